@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.18)
+project(stratview VERSION 0.1.0 DESCRIPTION "Stratified multi-view geometry" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STRATVIEW_BUILD_TESTS "Build the C++ tests (gtest + ctest)" ON)
+option(STRATVIEW_BUILD_PYTHON "Build the pybind11 module stratview._core" OFF)
+option(STRATVIEW_BUILD_VISION "Build stratview::vision (OpenCV adapters)" ON)
+option(STRATVIEW_BUILD_COLMAP_PLUGIN "Build stratview::colmap (COLMAP formats, SQLite3)" ON)
+option(STRATVIEW_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+option(STRATVIEW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+
+if(STRATVIEW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+
+add_subdirectory(core)
+if(STRATVIEW_BUILD_COLMAP_PLUGIN)
+  add_subdirectory(colmap_plugin)
+endif()
+if(STRATVIEW_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(STRATVIEW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(STRATVIEW_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# ---- install / export: find_package(stratview) from another project ----
+include(CMakePackageConfigHelpers)
+include(GNUInstallDirs)
+set(STRATVIEW_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/stratview)
+install(EXPORT stratviewTargets NAMESPACE stratview:: DESTINATION ${STRATVIEW_CMAKE_DIR}
+        COMPONENT dev)
+configure_package_config_file(cmake/stratviewConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/stratviewConfig.cmake INSTALL_DESTINATION ${STRATVIEW_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/stratviewConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stratviewConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/stratviewConfigVersion.cmake
+        DESTINATION ${STRATVIEW_CMAKE_DIR} COMPONENT dev)

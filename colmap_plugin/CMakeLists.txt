@@ -1,0 +1,13 @@
+# stratview::colmap — COLMAP model/database formats (SQLite3). Never writes to a user's database.
+find_package(SQLite3 REQUIRED)
+file(GLOB_RECURSE STRATVIEW_COLMAP_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/stratview/colmap/*.cc)
+add_library(stratview_colmap STATIC ${STRATVIEW_COLMAP_SOURCES})
+add_library(stratview::colmap ALIAS stratview_colmap)
+set_target_properties(stratview_colmap PROPERTIES EXPORT_NAME colmap)
+target_include_directories(stratview_colmap PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
+target_link_libraries(stratview_colmap PUBLIC stratview_core SQLite::SQLite3)
+install(TARGETS stratview_colmap EXPORT stratviewTargets
+        ARCHIVE DESTINATION lib COMPONENT dev LIBRARY DESTINATION lib COMPONENT dev)
+install(DIRECTORY stratview DESTINATION include COMPONENT dev FILES_MATCHING PATTERN "*.h")

@@ -1,0 +1,43 @@
+// Homogeneous-coordinate helpers.
+// Skew(v) is the matrix [v]ₓ with [v]ₓ x = v × x (seed 000, after eq. 10).
+// Up-to-scale comparison: RelativeErrorUpToScale(A, B) = min over s of ‖A − sB‖ / ‖A‖, which is
+// also invariant to sign, so it implements the seed's "∼".
+#pragma once
+
+#include <Eigen/Core>
+
+#include "stratview/base/types.h"
+
+namespace stratview {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
+
+// Inverse of Skew for an (approximately) antisymmetric matrix: the v with [v]ₓ ≈ (M − Mᵀ)/2.
+Eigen::Vector3d Unskew(const Eigen::Matrix3d& m);
+
+// Unit vector spanning the (right) null space of m: the right singular vector of the smallest
+// singular value. Sign fixed so that its largest-magnitude entry is positive (deterministic).
+Eigen::VectorXd NullVector(const Eigen::MatrixXd& m);
+
+// Fixes the sign of v so that its largest-magnitude entry is positive.
+Eigen::VectorXd CanonicalSign(const Eigen::VectorXd& v);
+
+// min_s ‖a − s b‖_F / ‖a‖_F (0 when a ∼ b). Both must be non-zero.
+double RelativeErrorUpToScale(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
+// ‖a − b‖_F / max(‖a‖_F, ‖b‖_F) (exact comparison, scale kept).
+double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
+// Ratio of the smallest to the largest singular value (0 for a rank-deficient matrix).
+double InverseConditionNumber(const Eigen::MatrixXd& m);
+
+// x ↦ Hx for a 4×4 space homography acting on points, and P ↦ P H⁻¹ on cameras, so that the
+// images P X are unchanged (seed 001 §4.2, "projective transform of a reconstruction").
+Matrix3x4d TransformCamera(const Matrix3x4d& P, const Eigen::Matrix4d& H);
+Eigen::Vector4d TransformPoint(const Eigen::Vector4d& X, const Eigen::Matrix4d& H);
+
+// (x, y) → (x, y, 1) and back (throws for a point at infinity).
+Eigen::Vector3d Homogenize(const Eigen::Vector2d& x);
+Eigen::Vector2d Dehomogenize(const Eigen::Vector3d& x);
+
+}  // namespace stratview

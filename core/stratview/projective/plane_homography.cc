@@ -1,0 +1,80 @@
+#include "stratview/projective/plane_homography.h"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include "stratview/base/check.h"
+#include "stratview/base/homogeneous.h"
+#include "stratview/projective/two_view.h"
+
+namespace stratview {
+
+double CompatibilityResidual(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F) {
+  CheckFinite(H, "H");
+  CheckFinite(F, "F");
+  const double n = H.norm() * F.norm();
+  STRATVIEW_CHECK(n > 0.0, "H and F must be non-zero");
+  return (H.transpose() * F + F.transpose() * H).norm() / n;
+}
+
+bool IsCompatibleHomography(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F, double tol) {
+  CheckFundamental(F);
+  CheckPositive(tol, "tol");
+  return CompatibilityResidual(H, F) <= tol;
+}
+
+Eigen::Vector3d PlaneVector(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F, double tol) {
+  CheckFundamental(F);
+  CheckPositive(tol, "tol");
+  const double res = CompatibilityResidual(H, F);
+  STRATVIEW_CHECK(res <= tol, "H is not compatible with F (‖HᵀF + FᵀH‖/(‖H‖‖F‖) = "
+                                  << res << " > " << tol << ")");
+  const Eigen::Vector3d e2 = Epipoles(F).e2;
+  const Eigen::Matrix3d eH = Skew(e2) * H;
+  // [e2]ₓ H = λ F for a compatible H; least-squares λ.
+  const double lambda = (eH.array() * F.array()).sum() / F.squaredNorm();
+  STRATVIEW_CHECK(std::abs(lambda) * F.norm() > 1e-12 * H.norm(),
+                  "H maps everything onto the line through e2 ([e2]ₓH = 0): not a plane homography");
+  const Eigen::Matrix3d Hs = H / lambda;  // now [e2]ₓ Hs = F
+  return Hs.transpose() * e2;
+}
+
+Eigen::Matrix3d HomographyFromPlaneVector(const Eigen::Matrix3d& F, const Eigen::Vector3d& r) {
+  CheckFinite(r, "r");
+  const Eigen::Vector3d e2 = Epipoles(F).e2;
+  return -Skew(e2) * F + e2 * r.transpose();
+}
+
+Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F,
+                                                   const Vector3dList& x1,
+                                                   const Vector3dList& x2) {
+  STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 must have the same number of points ("
+                                              << x1.size() << " vs " << x2.size() << ")");
+  STRATVIEW_CHECK(x1.size() >= 3, "at least three point correspondences are needed, got "
+                                      << x1.size());
+  const Eigen::Vector3d e2 = Epipoles(F).e2;
+  const Eigen::Matrix3d S = -Skew(e2) * F;
+  const int n = static_cast<int>(x1.size());
+  Eigen::MatrixXd A(3 * n, 3);
+  Eigen::VectorXd b(3 * n);
+  for (int i = 0; i < n; ++i) {
+    CheckFinite(x1[i], "x1");
+    CheckFinite(x2[i], "x2");
+    const Eigen::Vector3d a1 = x1[i] / x1[i].norm();
+    const Eigen::Vector3d a2 = x2[i] / x2[i].norm();
+    const Eigen::Matrix3d X2 = Skew(a2);
+    // X2 (S a1 + e2 a1ᵀ r) = 0  ⇒  (X2 e2) a1ᵀ r = −X2 S a1
+    A.middleRows<3>(3 * i) = (X2 * e2) * a1.transpose();
+    b.segment<3>(3 * i) = -X2 * S * a1;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& s = svd.singularValues();
+  STRATVIEW_CHECK(s(0) > 0.0 && s(2) > 1e-9 * s(0),
+                  "degenerate configuration: the points do not determine a plane (collinear "
+                  "points, or points on an epipolar line through the epipole); σ3/σ1 = "
+                      << (s(0) > 0.0 ? s(2) / s(0) : 0.0));
+  const Eigen::Vector3d r = svd.solve(b);
+  return S + e2 * r.transpose();
+}
+
+}  // namespace stratview

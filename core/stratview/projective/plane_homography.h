@@ -1,0 +1,40 @@
+// Plane homographies between two views (seed 000 §3.3, §6.2; eq. 18–25).
+//
+// Convention: x2 ∼ H x1 for the images of a point of the plane Π; x2ᵀ F x1 = 0; e2 is the unit
+// second epipole returned by Epipoles(F) (its sign is fixed there).
+// A matrix H is compatible with F iff Hᵀ F + Fᵀ H = 0 (eq. 19) ⇔ F ∼ [e2]ₓ H (eq. 20).
+// Relative representation of Π (eq. 25): λ H = S + e2 r_Πᵀ, with S = EpipolarProjection(F) and
+// the scale λ fixed by [e2]ₓ (λ H) = F. Since e2 is unit, r_Π = (λH)ᵀ e2.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "stratview/base/types.h"
+
+namespace stratview {
+
+// ‖HᵀF + FᵀH‖ / (‖H‖ ‖F‖) — zero for a compatible pair (eq. 19).
+double CompatibilityResidual(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F);
+
+// CompatibilityResidual(H, F) ≤ tol. Throws for invalid F (rank ≠ 2) or non-finite H.
+bool IsCompatibleHomography(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F,
+                            double tol = 1e-9);
+
+// eq. (25): r_Π for a compatible H (any scale). Throws if H is not compatible with F
+// (residual > tol) or if H ∼ S (H e1 = 0, plane through C2 — still returns r = 0 then).
+Eigen::Vector3d PlaneVector(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F,
+                            double tol = 1e-6);
+
+// H_Π = S + e2 rᵀ (eq. 25).
+Eigen::Matrix3d HomographyFromPlaneVector(const Eigen::Matrix3d& F, const Eigen::Vector3d& r);
+
+// The homography induced by the plane through three (or more, in least squares) scene points
+// given by their images x1_i ↔ x2_i, plus F (seed 000 §3.3: "each of them being defined by three
+// corresponding points"). Solves x2_i × (S x1_i + e2 (r·x1_i)) = 0 for r. Inputs are homogeneous
+// 3-vectors. Throws for fewer than three points, or for a degenerate configuration (collinear
+// points, points on the epipolar line through e1… — the system has rank < 3).
+Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F,
+                                                   const Vector3dList& x1,
+                                                   const Vector3dList& x2);
+
+}  // namespace stratview

@@ -1,0 +1,152 @@
+#include "stratview/projective/reconstruction.h"
+
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+
+#include <Eigen/SVD>
+#include <cmath>
+
+#include "stratview/base/check.h"
+#include "stratview/base/homogeneous.h"
+#include "stratview/camera/camera.h"
+
+namespace stratview {
+
+namespace {
+
+void CheckViews(const Matrix34dList& Ps, const Vector3dList& xs) {
+  STRATVIEW_CHECK(Ps.size() == xs.size(), "number of cameras (" << Ps.size()
+                                              << ") and image points (" << xs.size()
+                                              << ") differ");
+  STRATVIEW_CHECK(Ps.size() >= 2, "triangulation needs at least two views, got " << Ps.size());
+  for (const auto& P : Ps) CheckCameraMatrix(P, "camera");
+  for (const auto& x : xs) {
+    CheckFinite(x, "image point");
+    STRATVIEW_CHECK(x.norm() > 0.0, "image point is the zero vector");
+  }
+}
+
+// Sign convention: positive depth in the first view if the first camera is finite.
+Eigen::Vector4d FixSign(const Matrix3x4d& P1, const Eigen::Vector3d& x1, Eigen::Vector4d X) {
+  X.normalize();
+  const double w = (P1 * X).dot(x1);
+  if (IsFiniteCamera(P1)) {
+    // depth ∝ sign(det P) · (P X)_3 · X_4 (HZ); make it positive.
+    const double depth_sign = P1.leftCols<3>().determinant() * (P1.row(2).dot(X)) * X(3);
+    if (depth_sign < 0.0) X = -X;
+  } else if (w < 0.0) {
+    X = -X;
+  }
+  return X;
+}
+
+struct ReprojectionCost {
+  ReprojectionCost(const Matrix3x4d& P, const Eigen::Vector2d& x) : P_(P), x_(x) {}
+  template <typename T>
+  bool operator()(const T* X, T* residual) const {
+    T p[3];
+    for (int r = 0; r < 3; ++r) {
+      p[r] = T(P_(r, 0)) * X[0] + T(P_(r, 1)) * X[1] + T(P_(r, 2)) * X[2] + T(P_(r, 3)) * X[3];
+    }
+    residual[0] = p[0] / p[2] - T(x_(0));
+    residual[1] = p[1] / p[2] - T(x_(1));
+    return true;
+  }
+  static ceres::CostFunction* Create(const Matrix3x4d& P, const Eigen::Vector2d& x) {
+    return new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 4>(new ReprojectionCost(P, x));
+  }
+  Matrix3x4d P_;
+  Eigen::Vector2d x_;
+};
+
+}  // namespace
+
+Eigen::Vector4d TriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs) {
+  CheckViews(Ps, xs);
+  const int n = static_cast<int>(Ps.size());
+  Eigen::MatrixXd A(3 * n, 4);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d x = xs[i] / xs[i].norm();
+    const Matrix3x4d P = Ps[i] / Ps[i].norm();
+    A.middleRows<3>(3 * i) = Skew(x) * P;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const auto& s = svd.singularValues();
+  STRATVIEW_CHECK(s(2) > 1e-10 * s(0),
+                  "degenerate triangulation: the rays do not determine a point (coincident "
+                  "centres or a point on the baseline); σ3/σ1 = " << s(2) / s(0));
+  return FixSign(Ps[0], xs[0], svd.matrixV().col(3));
+}
+
+Eigen::Vector4d TriangulateCanonicalPair(const Matrix3x4d& P2, const Eigen::Vector3d& x1,
+                                         const Eigen::Vector3d& x2) {
+  CheckCameraMatrix(P2, "P2");
+  CheckFinite(x1, "x1");
+  CheckFinite(x2, "x2");
+  const Eigen::Matrix3d M = P2.leftCols<3>();
+  const Eigen::Vector3d t = P2.col(3);
+  // Solve M x1 = β x2 − α t in least squares for (β, α).
+  Eigen::Matrix<double, 3, 2> B;
+  B.col(0) = x2;
+  B.col(1) = -t;
+  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  STRATVIEW_CHECK(svd.singularValues()(1) > 1e-12 * svd.singularValues()(0),
+                  "degenerate: x2 coincides with the epipole t, the point is not determined");
+  const Eigen::Vector2d ba = svd.solve(M * x1);
+  Eigen::Vector4d X;
+  X << x1, ba(1);
+  Matrix3x4d P1 = Matrix3x4d::Zero();
+  P1.leftCols<3>().setIdentity();
+  return FixSign(P1, x1, X);
+}
+
+Vector4dList TriangulatePoints(const Matrix3x4d& P1, const Matrix3x4d& P2, const Vector3dList& x1,
+                               const Vector3dList& x2) {
+  STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 have different lengths");
+  Vector4dList X;
+  X.reserve(x1.size());
+  for (size_t i = 0; i < x1.size(); ++i) X.push_back(TriangulatePoint({P1, P2}, {x1[i], x2[i]}));
+  return X;
+}
+
+void TriangulationRefinementOptions::Check() const {
+  STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
+  CheckPositive(function_tolerance, "function_tolerance");
+}
+
+Eigen::Vector4d TriangulatePointRefined(const Matrix34dList& Ps, const Vector3dList& xs,
+                                        const TriangulationRefinementOptions& options) {
+  options.Check();
+  Eigen::Vector4d X = TriangulatePoint(Ps, xs);
+  ceres::Problem problem;
+  for (size_t i = 0; i < Ps.size(); ++i) {
+    STRATVIEW_CHECK(std::abs(xs[i].z()) > 0.0, "image points at infinity cannot be refined");
+    problem.AddResidualBlock(ReprojectionCost::Create(Ps[i], xs[i].hnormalized()), nullptr,
+                             X.data());
+  }
+  problem.SetManifold(X.data(), new ceres::SphereManifold<4>());
+  ceres::Solver::Options solver_options;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  STRATVIEW_CHECK(X.allFinite(), "triangulation refinement diverged");
+  return FixSign(Ps[0], xs[0], X);
+}
+
+double ReprojectionError(const Matrix34dList& Ps, const Vector3dList& xs,
+                         const Eigen::Vector4d& X) {
+  CheckViews(Ps, xs);
+  CheckFinite(X, "X");
+  double sum = 0.0;
+  for (size_t i = 0; i < Ps.size(); ++i) {
+    const Eigen::Vector3d p = Ps[i] * X;
+    STRATVIEW_CHECK(p.z() != 0.0 && xs[i].z() != 0.0, "point projects to infinity");
+    sum += (p.hnormalized() - xs[i].hnormalized()).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(Ps.size()));
+}
+
+}  // namespace stratview

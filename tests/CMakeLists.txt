@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE STRATVIEW_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cc)
+list(FILTER STRATVIEW_CORE_TESTS EXCLUDE REGEX ".*/core/vision/.*")
+add_executable(stratview_core_tests ${STRATVIEW_CORE_TESTS})
+target_include_directories(stratview_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stratview_core_tests PRIVATE stratview::core GTest::gtest_main)
+gtest_discover_tests(stratview_core_tests DISCOVERY_TIMEOUT 60)
+
+if(STRATVIEW_BUILD_VISION)
+  file(GLOB_RECURSE STRATVIEW_VISION_TESTS CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/core/vision/*_test.cc)
+  add_executable(stratview_vision_tests ${STRATVIEW_VISION_TESTS})
+  target_link_libraries(stratview_vision_tests PRIVATE stratview::vision GTest::gtest_main)
+  gtest_discover_tests(stratview_vision_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(STRATVIEW_BUILD_COLMAP_PLUGIN)
+  file(GLOB_RECURSE STRATVIEW_COLMAP_TESTS CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/colmap/*_test.cc)
+  add_executable(stratview_colmap_tests ${STRATVIEW_COLMAP_TESTS})
+  target_link_libraries(stratview_colmap_tests PRIVATE stratview::colmap GTest::gtest_main)
+  gtest_discover_tests(stratview_colmap_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# A separate project must be able to find_package(stratview) from an install tree.
+if(NOT STRATVIEW_SANITIZE)
+  add_test(NAME consumer_find_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+endif()

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.18)
+project(stratview_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(stratview 0.1 REQUIRED)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE stratview::core)

@@ -1,0 +1,120 @@
+#include "stratview/projective/plane_homography.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include "stratview/affine/infinity_homography.h"
+#include "stratview/base/homogeneous.h"
+#include "stratview/base/random.h"
+#include "stratview/camera/camera.h"
+#include "stratview/projective/two_view.h"
+#include "testing/matchers.h"
+#include "testing/scenes.h"
+
+namespace stratview {
+namespace {
+
+using testing::kIdentityTol;
+using testing::kTrials;
+
+Eigen::Vector4d RandomPlane(Random& rng) {
+  const Eigen::Vector3d n = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+  return Eigen::Vector4d(n.x(), n.y(), n.z(), rng.Uniform(-0.5, 0.5));
+}
+
+// A point on the plane π near the origin.
+Eigen::Vector4d PointOnPlane(Random& rng, const Eigen::Vector4d& pi) {
+  Eigen::Vector3d X(rng.Normal(), rng.Normal(), rng.Normal());
+  const Eigen::Vector3d n = pi.head<3>();
+  X -= n * (n.dot(X) + pi(3)) / n.squaredNorm();
+  return Eigen::Vector4d(X.x(), X.y(), X.z(), 1.0);
+}
+
+TEST(PlaneHomography, IsCompatibleWithFAndMapsPlanePoints) {
+  Random rng(31);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera();
+    const Eigen::Vector4d pi = RandomPlane(rng);
+    const Eigen::Matrix3d H = PlaneHomographyFromProjections(P1, P2, pi);
+    const Eigen::Matrix3d F = FundamentalFromProjections(P1, P2);
+    EXPECT_LE(CompatibilityResidual(H, F), 1e-12);                  // eq. (19)
+    EXPECT_TRUE(IsCompatibleHomography(H, F));
+    EXPECT_MATRIX_NEAR(Skew(SecondEpipole(P1, P2)) * H, F, kIdentityTol);  // eq. (20), scale kept
+    for (int k = 0; k < 5; ++k) {
+      const Eigen::Vector4d X = PointOnPlane(rng, pi);
+      EXPECT_UP_TO_SCALE(H * (P1 * X), P2 * X, kIdentityTol);
+    }
+    // H e1 ∼ e2 (eq. 22), and with the scale-consistent epipoles H e1 = −e2 (eq. 30 for H∞).
+    EXPECT_UP_TO_SCALE(H * FirstEpipole(P1, P2), SecondEpipole(P1, P2), kIdentityTol);
+  }
+}
+
+TEST(PlaneHomography, CompatibilityConditionsNineteenAndTwentyAreEquivalent) {
+  Random rng(32);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Matrix3d F = FundamentalFromProjections(rng.Camera(), rng.Camera());
+    const Eigen::Vector3d e2 = Epipoles(F).e2;
+    // Random compatible matrix: S + e2 rᵀ, scaled.
+    const Eigen::Vector3d r(rng.Normal(), rng.Normal(), rng.Normal());
+    const Eigen::Matrix3d H = 3.7 * HomographyFromPlaneVector(F, r);
+    EXPECT_TRUE(IsCompatibleHomography(H, F));
+    EXPECT_UP_TO_SCALE(Skew(e2) * H, F, kIdentityTol);
+    // A random matrix is neither.
+    const Eigen::Matrix3d R = rng.NormalMatrix(3, 3);
+    EXPECT_FALSE(IsCompatibleHomography(R, F));
+    EXPECT_GT(RelativeErrorUpToScale(Skew(e2) * R, F), 1e-3);
+  }
+}
+
+TEST(PlaneVector, RoundTripsThroughEquationTwentyFive) {
+  Random rng(33);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Matrix3d F = FundamentalFromProjections(rng.Camera(), rng.Camera());
+    // r of the size of S, so that H = S + e2 rᵀ is a generic mix of the two terms (a tiny r
+    // would only measure the cancellation in Hᵀe2 = Sᵀe2 + r).
+    const Eigen::Vector3d r =
+        EpipolarProjection(F).norm() * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+    const Eigen::Matrix3d H = HomographyFromPlaneVector(F, r);
+    EXPECT_MATRIX_NEAR(PlaneVector(H, F), r, kIdentityTol);
+    EXPECT_MATRIX_NEAR(PlaneVector(-0.25 * H, F), r, kIdentityTol);  // any scale of H
+  }
+}
+
+TEST(HomographyFromFundamentalAndPoints, RecoversThePlaneOfThreePoints) {
+  Random rng(34);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera();
+    const Eigen::Vector4d pi = RandomPlane(rng);
+    Vector3dList x1, x2;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector4d X = PointOnPlane(rng, pi);
+      x1.push_back(P1 * X);
+      x2.push_back(P2 * X);
+    }
+    const Eigen::Matrix3d F = FundamentalFromProjections(P1, P2);
+    const Eigen::Matrix3d H = HomographyFromFundamentalAndPoints(F, x1, x2);
+    EXPECT_UP_TO_SCALE(H, PlaneHomographyFromProjections(P1, P2, pi), 1e-8);
+  }
+}
+
+TEST(HomographyFromFundamentalAndPoints, RejectsTooFewAndCollinearPoints) {
+  Random rng(35);
+  const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera();
+  const Eigen::Matrix3d F = FundamentalFromProjections(P1, P2);
+  const Eigen::Vector4d A = rng.PointNearOrigin(), B = rng.PointNearOrigin();
+  Vector3dList x1, x2;
+  for (double s : {0.0, 0.4, 1.0}) {  // three collinear space points
+    const Eigen::Vector4d X = (1 - s) * A + s * B;
+    x1.push_back(P1 * X);
+    x2.push_back(P2 * X);
+  }
+  EXPECT_THROW(HomographyFromFundamentalAndPoints(F, x1, x2), std::invalid_argument);
+  x1.pop_back();
+  x2.pop_back();
+  EXPECT_THROW(HomographyFromFundamentalAndPoints(F, x1, x2), std::invalid_argument);
+  EXPECT_THROW(PlaneVector(rng.NormalMatrix(3, 3), F), std::invalid_argument);  // not compatible
+}
+
+}  // namespace
+}  // namespace stratview

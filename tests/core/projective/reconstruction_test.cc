@@ -1,0 +1,85 @@
+#include "stratview/projective/reconstruction.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "stratview/base/random.h"
+#include "stratview/camera/camera.h"
+#include "stratview/projective/two_view.h"
+#include "testing/matchers.h"
+#include "testing/scenes.h"
+
+namespace stratview {
+namespace {
+
+using testing::kIdentityTol;
+using testing::kTrials;
+
+TEST(TriangulatePoint, RecoversExactPointsFromTwoAndMoreViews) {
+  Random rng(41);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const auto s = testing::MakeTwoViewScene(rng, 10);
+    const Matrix3x4d P3 = rng.Camera();
+    for (size_t i = 0; i < s.X.size(); ++i) {
+      EXPECT_UP_TO_SCALE(TriangulatePoint({s.P1, s.P2}, {s.x1[i], s.x2[i]}), s.X[i], 1e-9);
+      EXPECT_UP_TO_SCALE(TriangulatePoint({s.P1, s.P2, P3}, {s.x1[i], s.x2[i], P3 * s.X[i]}),
+                         s.X[i], 1e-9);
+    }
+  }
+}
+
+TEST(TriangulateCanonicalPair, AgreesWithDltOnARealizationOfF) {
+  // seed 001 §4.3 construction X = [x1; α].
+  Random rng(42);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const auto s = testing::MakeTwoViewScene(rng, 10);
+    const CameraPair p = CamerasFromFundamental(FundamentalFromProjections(s.P1, s.P2));
+    for (size_t i = 0; i < s.X.size(); ++i) {
+      const Eigen::Vector4d X = TriangulateCanonicalPair(p.P2, s.x1[i], s.x2[i]);
+      EXPECT_UP_TO_SCALE(p.P1 * X, s.x1[i], kIdentityTol);
+      EXPECT_UP_TO_SCALE(p.P2 * X, s.x2[i], 1e-8);
+      EXPECT_UP_TO_SCALE(X, TriangulatePoint({p.P1, p.P2}, {s.x1[i], s.x2[i]}), 1e-8);
+    }
+  }
+}
+
+TEST(TriangulatePointRefined, ReducesTheReprojectionErrorOfNoisyData) {
+  Random rng(43);
+  int improved = 0, total = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto s = testing::MakeTwoViewScene(rng, 5);
+    const Matrix3x4d P3 = rng.Camera();
+    for (size_t i = 0; i < s.X.size(); ++i) {
+      Vector3dList xs = {s.x1[i], s.x2[i], P3 * s.X[i]};
+      for (auto& x : xs) {
+        x = x / x.z();
+        x.head<2>() += Eigen::Vector2d(rng.Normal(0, 1.0), rng.Normal(0, 1.0));
+      }
+      const Matrix34dList Ps = {s.P1, s.P2, P3};
+      const double e_lin = ReprojectionError(Ps, xs, TriangulatePoint(Ps, xs));
+      const double e_opt = ReprojectionError(Ps, xs, TriangulatePointRefined(Ps, xs));
+      EXPECT_LE(e_opt, e_lin + 1e-9);
+      improved += e_opt < e_lin - 1e-6;
+      ++total;
+    }
+  }
+  EXPECT_GT(improved, total / 2);
+}
+
+TEST(TriangulatePoint, RejectsDegenerateAndBadInput) {
+  Random rng(44);
+  const auto s = testing::MakeTwoViewScene(rng, 1);
+  EXPECT_THROW(TriangulatePoint({s.P1}, {s.x1[0]}), std::invalid_argument);
+  EXPECT_THROW(TriangulatePoint({s.P1, s.P2}, {s.x1[0]}), std::invalid_argument);
+  // The same camera twice: the ray does not determine a point.
+  EXPECT_THROW(TriangulatePoint({s.P1, s.P1}, {s.x1[0], s.x1[0]}), std::invalid_argument);
+  Eigen::Vector3d bad = s.x2[0];
+  bad(1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(TriangulatePoint({s.P1, s.P2}, {s.x1[0], bad}), std::invalid_argument);
+  EXPECT_THROW(TriangulatePoint({s.P1, s.P2}, {s.x1[0], Eigen::Vector3d::Zero()}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stratview
