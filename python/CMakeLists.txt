@@ -1,0 +1,6 @@
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+file(GLOB STRATVIEW_BINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cc)
+pybind11_add_module(_core ${STRATVIEW_BINDINGS})
+target_link_libraries(_core PRIVATE stratview::core)
+install(TARGETS _core DESTINATION stratview COMPONENT python)

@@ -1,0 +1,104 @@
+// Bindings for core/stratview/metric: essential matrix, Euclidean canonical pair, eq. (50).
+#include "common.h"
+#include "stratview/metric/euclidean.h"
+
+namespace stratview::python {
+
+void BindMetric(py::module_& m) {
+  using namespace pybind11::literals;
+  m.def("essential_from_motion",
+        [](const Array& R, const Array& T) { return EssentialFromMotion(ToMat3(R, "R"), ToVec3(T, "T")); },
+        "R"_a, "T"_a, "E = [T]ₓ R (seed 000 eq. 53), M2 = R M1 + T.");
+  m.def("fundamental_from_essential",
+        [](const Array& E, const Array& A1, const Array& A2) {
+          return FundamentalFromEssential(ToMat3(E, "E"), ToMat3(A1, "A1"), ToMat3(A2, "A2"));
+        },
+        "E"_a, "A1"_a, "A2"_a, "F = A2⁻ᵀ E A1⁻¹ (seed 000 eq. 52).");
+  m.def("essential_from_fundamental",
+        [](const Array& F, const Array& A1, const Array& A2) {
+          return EssentialFromFundamental(ToMat3(F, "F"), ToMat3(A1, "A1"), ToMat3(A2, "A2"));
+        },
+        "F"_a, "A1"_a, "A2"_a, "E = A2ᵀ F A1 (seed 000 eq. 61).");
+  m.def("relative_motion",
+        [](const Array& P1, const Array& P2) {
+          const RelativeMotion r = RelativeMotionFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+          return py::make_tuple(r.R, r.T);
+        },
+        "P1"_a, "P2"_a, "(R, T) with R = R′_w R_wᵀ, T = T′_w − R T_w (Table 2).");
+  m.def("essential_candidates",
+        [](const Array& E) {
+          py::list out;
+          for (const RelativeMotion& c : EssentialCandidates(ToMat3(E, "E")))
+            out.append(py::make_tuple(c.R, c.T));
+          return out;
+        },
+        "E"_a, "The four (R, t), ‖t‖ = 1, with [t]ₓ R ∼ E.");
+
+  py::class_<EssentialDecomposition>(m, "EssentialDecomposition", "E → (R, t) with cheirality.")
+      .def_readonly("R", &EssentialDecomposition::R)
+      .def_readonly("t", &EssentialDecomposition::t)
+      .def_readonly("num_in_front", &EssentialDecomposition::num_in_front)
+      .def_readonly("num_points", &EssentialDecomposition::num_points);
+  m.def("essential_decompose",
+        [](const Array& E, const Array& x1, const Array& x2) {
+          return DecomposeEssential(ToMat3(E, "E"), ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+        },
+        "E"_a, "x1"_a, "x2"_a,
+        "(R, t) from E choosing the candidate with most points in front of both cameras; x1, x2 "
+        "are normalised coordinates A⁻¹x, (N, 2) or (N, 3).");
+
+  py::class_<CanonicalEuclideanPair>(
+      m, "CanonicalEuclideanPair",
+      "Table 2, Euclidean level: P1 = first @ T, P2 = second @ T with first = A1 [I | 0], "
+      "second = scale_ratio · A2 [R | t], T a (scaled) similarity.")
+      .def_readonly("first", &CanonicalEuclideanPair::first)
+      .def_readonly("second", &CanonicalEuclideanPair::second)
+      .def_readonly("T", &CanonicalEuclideanPair::T)
+      .def_readonly("A1", &CanonicalEuclideanPair::A1)
+      .def_readonly("A2", &CanonicalEuclideanPair::A2)
+      .def_readonly("R", &CanonicalEuclideanPair::R)
+      .def_readonly("t", &CanonicalEuclideanPair::t)
+      .def_readonly("scale_ratio", &CanonicalEuclideanPair::scale_ratio)
+      .def_readonly("baseline", &CanonicalEuclideanPair::baseline)
+      .def_property_readonly_static("parameters",
+                                    [](py::object) { return CanonicalEuclideanPair::Parameters(); })
+      .def_property_readonly("level", [](const CanonicalEuclideanPair&) { return "euclidean"; });
+  m.def("canonical_euclidean",
+        [](const Array& P1, const Array& P2) {
+          return CanonicalEuclidean(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+        },
+        "P1"_a, "P2"_a, "Euclidean canonical decomposition (Table 2).");
+
+  py::class_<StratifiedFactorization>(
+      m, "StratifiedFactorization",
+      "seed 000 eq. (50): projective T = scale · T_P @ T_A @ D @ Lambda.")
+      .def_readonly("T_P", &StratifiedFactorization::T_P)
+      .def_readonly("T_A", &StratifiedFactorization::T_A)
+      .def_readonly("D", &StratifiedFactorization::D)
+      .def_readonly("Lambda", &StratifiedFactorization::Lambda)
+      .def_readonly("scale", &StratifiedFactorization::scale)
+      .def("product", &StratifiedFactorization::Product);
+  m.def("factorize_stratified",
+        [](const Array& P1, const Array& P2) {
+          return FactorizeStratified(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+        },
+        "P1"_a, "P2"_a, "The factorization of eq. (50) for two finite cameras.");
+  m.def("projective_to_affine",
+        [](const Array& r) { return ProjectiveToAffine(ToVec3(r, "r_inf_N")); }, "r_inf_N"_a,
+        "T_P = [I 0; r∞Nᵀ 1]: cameras P ↦ P T_P, points X ↦ T_P⁻¹ X.");
+  m.def("affine_to_metric", [](const Array& A) { return AffineToMetric(ToMat3(A, "A1")); }, "A1"_a,
+        "T_A = [A1 0; 0 1]: cameras P ↦ P T_A, points X ↦ T_A⁻¹ X.");
+
+  py::class_<StratifiedPlane>(m, "StratifiedPlane", "§6.2 table: r_Π, ν_Π, n/d.")
+      .def_readonly("r", &StratifiedPlane::r)
+      .def_readonly("nu", &StratifiedPlane::nu)
+      .def_readonly("n_over_d", &StratifiedPlane::n_over_d);
+  m.def("stratify_plane",
+        [](const Array& P1, const Array& P2, const Array& plane) {
+          return StratifyPlane(ToCamera(P1, "P1"), ToCamera(P2, "P2"), ToVec4(plane, "plane"));
+        },
+        "P1"_a, "P2"_a, "plane"_a,
+        "Projective r_Π, affine ν_Π and Euclidean n/d (camera-1 frame) of a world plane.");
+}
+
+}  // namespace stratview::python

@@ -1,0 +1,513 @@
+"""
+stratview: stratified (projective → affine → metric) multi-view geometry.
+
+Conventions: cameras are 3×4 arrays P = [P | p] with x ∼ P X; x2ᵀ F x1 = 0; e1, e2 are the
+epipoles in images 1 and 2 (F e1 = 0, Fᵀ e2 = 0); the canonical first camera is [I | 0].
+Equation numbers refer to Luong & Viéville 1996 (seed 000) and Hartley 1994 (seed 001).
+Bad input raises ValueError naming the problem.
+"""
+from __future__ import annotations
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['CameraClassOptions', 'CameraDecomposition', 'CanonicalAffinePair', 'CanonicalEuclideanPair', 'CanonicalProjectivePair', 'EssentialDecomposition', 'NormalizedAffine', 'ParameterCount', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'UnimodularPair', 'affine_plane_vector', 'affine_to_metric', 'cameras_from_fundamental', 'canonical_affine', 'canonical_euclidean', 'canonical_projective', 'check_fundamental', 'classify_camera', 'compatibility_residual', 'compose_camera', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_plane_vector', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'projective_to_affine', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'unimodular']
+class Random:
+    """
+    Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
+    """
+    def __init__(self, seed: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def camera(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        """
+        A random finite camera (3×4) with random intrinsics.
+        """
+    def camera_with_intrinsics(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    def intrinsics(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        Random upper-triangular A with A[2,2] = 1.
+        """
+    def point_near_origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        A point of [-1, 1]³, homogeneous.
+        """
+    def rotation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        A uniformly distributed rotation.
+        """
+    def space_affinity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        A random affine 4×4 [M V; 0 μ].
+        """
+    def space_homography(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        A well-conditioned random 4×4 H.
+        """
+class CameraDecomposition:
+    """
+    P = scale · A [R | T] (seed 000 eq. 6); center = −Rᵀ T.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        intrinsics, upper triangular, A[2,2] = 1
+        """
+    @property
+    def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        world → camera rotation R_w
+        """
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        world → camera translation T_w
+        """
+    @property
+    def center(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        optical centre (3-vector)
+        """
+    @property
+    def scale(self) -> float:
+        """
+        λ_w (sign of det P)
+        """
+class CameraClassOptions:
+    """
+    Tolerances of classify_camera.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def aspect_tol(self) -> float:
+        ...
+    @aspect_tol.setter
+    def aspect_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def calibrated_tol(self) -> float:
+        ...
+    @calibrated_tol.setter
+    def calibrated_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def finite_tol(self) -> float:
+        ...
+    @finite_tol.setter
+    def finite_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def skew_tol(self) -> float:
+        ...
+    @skew_tol.setter
+    def skew_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ParameterCount:
+    """
+    Parameter counts of a canonical decomposition.
+    """
+    @property
+    def invariant(self) -> int:
+        ...
+    @property
+    def total(self) -> int:
+        ...
+    @property
+    def transform(self) -> int:
+        ...
+class CanonicalProjectivePair:
+    """
+    Table 2, projective level: P1 = first @ T, P2 = second @ T with first = [I | 0], second = [S | e_N].
+    """
+    parameters: typing.ClassVar[ParameterCount]
+    @property
+    def S(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def e_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def first(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def second(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+class NormalizedAffine:
+    """
+    seed 000 eq. 28–29: e_N, r∞N, L_N, ν_N and ‖e2‖.
+    """
+    @property
+    def L_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e_norm(self) -> float:
+        ...
+    @property
+    def nu_N(self) -> float:
+        ...
+    @property
+    def r_inf_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class CanonicalAffinePair:
+    """
+    Table 2, affine level: P1 = first @ T, P2 = second @ T, first = [I | 0], second = [H_inf | e_N], T affine.
+    """
+    parameters: typing.ClassVar[ParameterCount]
+    @property
+    def H_inf(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def e_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def first(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def second(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+class UnimodularPair:
+    """
+    (Q, s): P1 = kappa1 [I | 0] U, P2 = kappa2 [Q | s] U, det U[:3,:3] = 1.
+    """
+    @property
+    def Q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def U(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def kappa1(self) -> float:
+        ...
+    @property
+    def kappa2(self) -> float:
+        ...
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class EssentialDecomposition:
+    """
+    E → (R, t) with cheirality.
+    """
+    @property
+    def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def num_in_front(self) -> int:
+        ...
+    @property
+    def num_points(self) -> int:
+        ...
+    @property
+    def t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class CanonicalEuclideanPair:
+    """
+    Table 2, Euclidean level: P1 = first @ T, P2 = second @ T with first = A1 [I | 0], second = scale_ratio · A2 [R | t], T a (scaled) similarity.
+    """
+    parameters: typing.ClassVar[ParameterCount]
+    @property
+    def A1(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def A2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def baseline(self) -> float:
+        ...
+    @property
+    def first(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def scale_ratio(self) -> float:
+        ...
+    @property
+    def second(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    @property
+    def t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class StratifiedFactorization:
+    """
+    seed 000 eq. (50): projective T = scale · T_P @ T_A @ D @ Lambda.
+    """
+    def product(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def D(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def Lambda(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def T_A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def T_P(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def scale(self) -> float:
+        ...
+class StratifiedPlane:
+    """
+    §6.2 table: r_Π, ν_Π, n/d.
+    """
+    @property
+    def n_over_d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def nu(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def r(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+def affine_plane_vector(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    ν_Π with H_Π = H∞ + e2 ν_Πᵀ (seed 000 eq. 55); plane πᵀX = 0.
+    """
+def affine_to_metric(A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+    """
+    T_A = [A1 0; 0 1]: cameras P ↦ P T_A, points X ↦ T_A⁻¹ X.
+    """
+def cameras_from_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Any = None, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+    """
+    (P1, P2) with P1 = [I | 0], P2 = [M + t aᵀ | scale·t] realizing F (seed 001 Prop. 4.6, Theorem 4.8: every realization has this form).
+    """
+def canonical_affine(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalAffinePair:
+    """
+    Affine canonical decomposition (Table 2).
+    """
+def canonical_euclidean(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalEuclideanPair:
+    """
+    Euclidean canonical decomposition (Table 2).
+    """
+def canonical_projective(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalProjectivePair:
+    """
+    Projective canonical decomposition of two finite cameras (Table 2).
+    """
+def check_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rank_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-07) -> None:
+    """
+    ValueError unless F has rank 2.
+    """
+def classify_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], options: CameraClassOptions = ...) -> str:
+    """
+    Most specific class of seed 001 §2: 'general_projective', 'finite', 'zero_skew', 'pinhole' or 'calibrated'.
+    """
+def compatibility_residual(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    ‖HᵀF + FᵀH‖ / (‖H‖‖F‖) (seed 000 eq. 19).
+    """
+def compose_camera(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+    """
+    scale · A [R | T].
+    """
+def decompose_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CameraDecomposition:
+    """
+    Unique decomposition P = scale · A [R | T] (seed 000 eq. 6) with A upper triangular, positive diagonal, A[2,2] = 1 and R a rotation. Raises ValueError for a centre at infinity, rank < 3 or NaN/Inf.
+    """
+def dual_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    G = [e2]ₓ F [e1]ₓ (seed 000 eq. 26), maps lines to points.
+    """
+def enforce_rank2(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    Closest rank-2 matrix (Frobenius).
+    """
+def epipolar_projection(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    S = −[e2]ₓ F with the unit e2 of epipoles(F) (seed 000 eq. 11): F = [e2]ₓ S, Sᵀ e2 = 0.
+    """
+def epipolar_projection_from_projections(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    S = −[e2]ₓ² H∞ / ‖e2‖² (seed 000 eq. 16) for the scale-consistent e2.
+    """
+def epipoles(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    """
+    (e1, e2), unit vectors with F e1 = 0 and Fᵀ e2 = 0. ValueError unless rank F = 2.
+    """
+def essential_candidates(E: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> list:
+    """
+    The four (R, t), ‖t‖ = 1, with [t]ₓ R ∼ E.
+    """
+def essential_decompose(E: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> EssentialDecomposition:
+    """
+    (R, t) from E choosing the candidate with most points in front of both cameras; x1, x2 are normalised coordinates A⁻¹x, (N, 2) or (N, 3).
+    """
+def essential_from_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    E = A2ᵀ F A1 (seed 000 eq. 61).
+    """
+def essential_from_motion(R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    E = [T]ₓ R (seed 000 eq. 53), M2 = R M1 + T.
+    """
+def factorize_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], alpha: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    """
+    (M, t) with F = [t]ₓ M by the SVD (seed 001 Prop. 4.6).
+    """
+def factorize_stratified(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> StratifiedFactorization:
+    """
+    The factorization of eq. (50) for two finite cameras.
+    """
+def first_epipole(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    Scale-consistent e1 = p1 − P1 P2⁻¹ p2, with H∞ e1 = −e2 (eq. 30).
+    """
+def fundamental_from_essential(E: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    F = A2⁻ᵀ E A1⁻¹ (seed 000 eq. 52).
+    """
+def fundamental_from_projections(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    F with x2ᵀ F x1 = 0; for finite P1 exactly F = [e2]ₓ P2 P1⁻¹ (seed 000 eq. 13, scale kept). ValueError for coincident centres.
+    """
+def homography_from_fundamental_and_points(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    Homography of the plane through ≥ 3 points (x1, x2: (N, 2) or (N, 3)), compatible with F. ValueError for collinear/degenerate points.
+    """
+def homography_from_plane_vector(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    H_Π = S + e2 rᵀ (seed 000 eq. 25).
+    """
+def image_of_absolute_conic(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    B = A⁻ᵀ A⁻¹ = K⁻¹ (the seed's OCR prints A⁻¹A⁻ᵀ).
+    """
+def infinity_homography(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    H∞ = P2 P1⁻¹ (seed 000 eq. 15): v2 ∼ H∞ v1 for vanishing points. Both cameras finite.
+    """
+def infinity_homography_from_plane_vector(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r_inf: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    H∞ = S + e2 r∞ᵀ with the unit e2 of epipoles(F).
+    """
+def intrinsics_from_kruppa(K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    The upper-triangular A (A[2,2] = 1) with K ∼ A Aᵀ; ValueError unless K is symmetric positive definite.
+    """
+def is_compatible_homography(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> bool:
+    """
+    Hᵀ F + Fᵀ H = 0 within tol (eq. 19 ⇔ eq. 20).
+    """
+def is_finite_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> bool:
+    """
+    |det P| / ‖P‖³ > tol (finite optical centre).
+    """
+def kruppa_from_intrinsics(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    Kruppa matrix K = A Aᵀ (seed 000 eq. 7).
+    """
+def normalized_affine(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> NormalizedAffine:
+    """
+    Normalised affine quantities of a pair (seed 000 eq. 28–29).
+    """
+def optical_center(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    C = [−P⁻¹p; 1] (seed 000 eq. 4); ValueError if the centre is at infinity.
+    """
+def optical_center_homogeneous(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    Unit-norm kernel of P (defined for centres at infinity too).
+    """
+def plane_at_infinity_vector(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    r∞ = H∞ᵀ e2 / ‖e2‖² (seed 000 eq. 17), so that H∞ = S + e2 r∞ᵀ.
+    """
+def plane_homography_from_projections(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    H_Π with x2 ∼ H_Π x1 for points of the plane πᵀX = 0.
+    """
+def plane_vector(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    r_Π with λH = S + e2 r_Πᵀ (seed 000 eq. 25), e2 the unit epipole of epipoles(F).
+    """
+def projective_to_affine(r_inf_N: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+    """
+    T_P = [I 0; r∞Nᵀ 1]: cameras P ↦ P T_P, points X ↦ T_P⁻¹ X.
+    """
+def relative_error_up_to_scale(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    min over s of ‖a − s b‖ / ‖a‖ (0 when a ∼ b, sign included).
+    """
+def relative_motion(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    """
+    (R, T) with R = R′_w R_wᵀ, T = T′_w − R T_w (Table 2).
+    """
+def reprojection_error(Ps: typing.Any, xs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    RMS reprojection error (pixels) of X.
+    """
+def second_epipole(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    Scale-consistent e2 = p2 − P2 P1⁻¹ p1 (seed 000 eq. 12).
+    """
+def skew(v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    [v]ₓ, the matrix with [v]ₓ x = v × x.
+    """
+def stratify_plane(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> StratifiedPlane:
+    """
+    Projective r_Π, affine ν_Π and Euclidean n/d (camera-1 frame) of a world plane.
+    """
+def swapped_epipolar_projection(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    S′ = [e1]ₓ Sᵀ [e2]ₓ, the epipolar projection of the swapped pair (up to scale).
+    """
+def swapped_fundamental(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    F′ = [e1]ₓ H∞⁻¹ = Fᵀ / det H∞ (eq. 30 corrected).
+    """
+def transform_between_camera_pairs(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Q1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Q2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"], float]:
+    """
+    (G, residual) with Q1 ∼ P1 G, Q2 ∼ P2 G; residual ≈ 0 iff the pairs are projectively equivalent (seed 001 Theorem 4.8).
+    """
+def transform_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+    """
+    P H⁻¹: the camera after the space homography X ↦ H X (images unchanged).
+    """
+def transform_point(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    H X for a homogeneous 4-vector X.
+    """
+def triangulate(Ps: typing.Any, xs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], refine: bool = False) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    Homogeneous 4-vector X with xs[i] ∼ Ps[i] X: linear DLT (seed 001 §4.3), optionally refined by Ceres on reprojection error. xs: (V, 2) or (V, 3), one row per view.
+    """
+def triangulate_canonical_pair(P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    seed 001 §4.3 for P1 = [I | 0], P2 = [M | t]: X = [x1; α] with M x1 = β x2 − α t.
+    """
+def triangulate_points(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    (N, 4) homogeneous points from two views (DLT).
+    """
+def unimodular(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], normalization: str = 'unit_determinant') -> UnimodularPair:
+    """
+    The unimodular (Q, s) representation (seed 000 §4.2): det Q = 1 or ‖s‖ = 1.
+    """
+__version__: str = '0.1.0'

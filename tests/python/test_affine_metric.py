@@ -1,0 +1,117 @@
+import numpy as np
+import pytest
+
+import stratview as sv
+from conftest import TOL, rel, rel_up_to_scale
+
+
+def test_infinity_homography_invariant_under_affinity(pair, rng):
+    P1, P2 = pair[:2]
+    A = rng.space_affinity()
+    H = sv.infinity_homography(P1, P2)
+    assert rel(sv.infinity_homography(P1 @ A, P2 @ A), H) < TOL
+    d = np.array([0.3, -0.2, 1.0, 0.0])
+    assert rel(H @ (P1 @ d), P2 @ d) < TOL
+
+
+def test_scale_consistent_relations_eq30(pair):
+    P1, P2 = pair[:2]
+    H = sv.infinity_homography(P1, P2)
+    e1, e2 = sv.first_epipole(P1, P2), sv.second_epipole(P1, P2)
+    assert rel(H @ e1, -e2) < TOL
+    F = sv.fundamental_from_projections(P1, P2)
+    assert rel(sv.swapped_fundamental(P1, P2), F.T / np.linalg.det(H)) < TOL
+    r = sv.plane_at_infinity_vector(P1, P2)
+    assert rel(sv.epipolar_projection_from_projections(P1, P2) + np.outer(e2, r), H) < TOL
+    q = sv.normalized_affine(P1, P2)
+    assert rel(q.e_N * q.e_norm, e2) < TOL
+    assert rel(q.r_inf_N, H.T @ q.e_N) < TOL
+    assert rel(q.L_N, P2[:, :3].T @ q.e_N) < TOL
+    assert q.nu_N == pytest.approx(P2[:, 3] @ q.e_N, rel=1e-12)
+
+
+def test_canonical_affine_and_euclidean_reproduce_cameras(pair):
+    P1, P2 = pair[:2]
+    a = sv.canonical_two_view(P1, P2, "affine")
+    assert rel(a.first @ a.T, P1) < TOL and rel(a.second @ a.T, P2) < TOL
+    assert np.all(a.T[3, :3] == 0)
+    assert (a.parameters.invariant, a.parameters.transform) == (10, 12)
+    assert rel(a.H_inf, sv.infinity_homography(P1, P2)) < TOL
+    e = sv.canonical_two_view(P1, P2, "euclidean")
+    assert rel(e.first @ e.T, P1) < TOL and rel(e.second @ e.T, P2) < TOL
+    assert (e.parameters.invariant, e.parameters.transform) == (15, 7)
+    assert np.allclose(e.R @ e.R.T, np.eye(3), atol=1e-12)
+    assert np.linalg.norm(e.t) == pytest.approx(1.0)
+    assert rel(e.A1, sv.decompose_camera(P1).A) < TOL
+    with pytest.raises(ValueError, match="level"):
+        sv.canonical_two_view(P1, P2, "metric-ish")
+
+
+def test_unimodular(rng):
+    A = rng.intrinsics()
+    P1, P2 = rng.camera_with_intrinsics(A), rng.camera_with_intrinsics(A)
+    u = sv.unimodular(P1, P2)
+    I0 = np.hstack([np.eye(3), np.zeros((3, 1))])
+    assert rel(u.kappa1 * I0 @ u.U, P1) < TOL
+    assert rel(u.kappa2 * np.hstack([u.Q, u.s[:, None]]) @ u.U, P2) < TOL
+    assert np.linalg.det(u.Q) == pytest.approx(1.0, abs=1e-9)
+    v = sv.unimodular(P1, P2, normalization="unit_translation")
+    assert np.linalg.norm(v.s) == pytest.approx(1.0, abs=1e-12)
+    with pytest.raises(ValueError, match="normalization"):
+        sv.unimodular(P1, P2, normalization="bogus")
+
+
+def test_essential_and_cheirality(rng):
+    A1, A2 = rng.intrinsics(), rng.intrinsics()
+    P1, P2 = rng.camera_with_intrinsics(A1), rng.camera_with_intrinsics(A2)
+    R, T = sv.relative_motion(P1, P2)
+    E = sv.essential_from_motion(R, T)
+    F = sv.fundamental_from_projections(P1, P2)
+    assert rel_up_to_scale(sv.fundamental_from_essential(E, A1, A2), F) < TOL
+    assert rel_up_to_scale(sv.essential_from_fundamental(F, A1, A2), E) < TOL
+    X = np.array([rng.point_near_origin() for _ in range(10)])
+    x1 = (np.linalg.inv(A1) @ (P1 @ X.T)).T
+    x2 = (np.linalg.inv(A2) @ (P2 @ X.T)).T
+    d = sv.essential_decompose(E, x1, x2)
+    assert rel(d.R, R) < 1e-9 and rel(d.t, T / np.linalg.norm(T)) < 1e-9
+    assert d.num_in_front == 10
+    assert len(sv.essential_candidates(E)) == 4
+    with pytest.raises(ValueError, match="essential"):
+        sv.essential_candidates(np.diag([1.0, 2.0, 3.0]))
+
+
+def test_stratified_factorization_eq50(pair):
+    P1, P2 = pair[:2]
+    f = sv.factorize_stratified(P1, P2)
+    proj = sv.canonical_projective(P1, P2)
+    assert rel(f.product(), proj.T) < TOL
+    aff = sv.canonical_affine(P1, P2)
+    TP = sv.projective_to_affine(sv.normalized_affine(P1, P2).r_inf_N)
+    assert rel(proj.second @ TP, aff.second) < TOL
+    TA = sv.affine_to_metric(sv.decompose_camera(P1).A)
+    assert rel((aff.first @ TA)[:, :3], sv.decompose_camera(P1).A) < TOL
+    X = np.array([0.1, 0.2, -0.3, 1.0])
+    Xp = proj.T @ X
+    Xa = sv.transform_point(Xp, np.linalg.inv(TP))
+    assert rel_up_to_scale(sv.transform_camera(proj.second, np.linalg.inv(TP)) @ Xa, P2 @ X) < TOL
+
+
+def test_stratify_plane(rng):
+    A1 = rng.intrinsics()
+    P1 = sv.compose_camera(A1, np.eye(3), np.zeros(3), 1.3)
+    P2 = rng.camera()
+    n = np.array([0.1, 0.2, 1.0])
+    n /= np.linalg.norm(n)
+    s = sv.stratify_plane(P1, P2, np.append(n, -4.0))
+    assert rel(s.n_over_d, n / 4.0) < TOL
+    assert rel(s.r, sv.plane_at_infinity_vector(P1, P2) + s.nu) < 1e-14
+
+
+def test_affine_inputs_need_finite_cameras(rng):
+    P = rng.camera()
+    P[:, 1] = 2 * P[:, 0]
+    with pytest.raises(ValueError, match="infinity"):
+        sv.infinity_homography(P, rng.camera())
+    Q = rng.camera()
+    with pytest.raises(ValueError, match="coincident"):
+        sv.plane_at_infinity_vector(Q, 3.0 * Q)
