@@ -1,0 +1,287 @@
+#include "stratview/projective/multi_view.h"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <cmath>
+
+#include "stratview/base/check.h"
+#include "stratview/base/homogeneous.h"
+#include "stratview/camera/camera.h"
+#include "stratview/projective/reconstruction.h"
+
+namespace stratview {
+
+namespace {
+
+Eigen::Matrix3d Hinf(const Matrix3x4d& Pi, const Matrix3x4d& Pj) {
+  return Pj.leftCols<3>() * Pi.leftCols<3>().inverse();
+}
+
+// r∞ of the pair (i, j): H∞ij = S_ij + e_ji r∞ijᵀ (eq. 17).
+Eigen::Vector3d RInf(const Matrix3x4d& Pi, const Matrix3x4d& Pj) {
+  const Eigen::Vector3d e = SecondEpipole(Pi, Pj);
+  return Hinf(Pi, Pj).transpose() * e / e.squaredNorm();
+}
+
+// The 10 independent entries of the symmetric part of Pᵀ F Q + Qᵀ Fᵀ P, as a linear function
+// of P (12 entries, column-major): returns the 10×12 matrix M with sym(P) = M vec(P).
+Eigen::Matrix<double, 10, 12> AntisymmetryRows(const Eigen::Matrix3d& F, const Matrix3x4d& Q) {
+  Eigen::Matrix<double, 10, 12> M;
+  const Eigen::Matrix<double, 3, 4> G = F * Q;  // Pᵀ G + Gᵀ P
+  for (int k = 0; k < 12; ++k) {
+    Matrix3x4d E = Matrix3x4d::Zero();
+    E(k % 3, k / 3) = 1.0;
+    const Eigen::Matrix4d S = E.transpose() * G + G.transpose() * E;
+    int r = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i; j < 4; ++j) M(r++, k) = S(i, j);
+  }
+  return M;
+}
+
+Eigen::Matrix<double, 10, 1> SymUpper(const Eigen::Matrix4d& S) {
+  Eigen::Matrix<double, 10, 1> v;
+  int r = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i; j < 4; ++j) v(r++) = S(i, j);
+  return v;
+}
+
+double LineConsistency(const Eigen::Vector3d& a, const Eigen::Matrix3d& F, const Eigen::Vector3d& b) {
+  return std::abs(a.dot(F * b)) / (a.norm() * F.norm() * b.norm());
+}
+
+}  // namespace
+
+ThreeViewProjective ThreeViewProjectiveFromProjections(const Matrix3x4d& P1, const Matrix3x4d& P2,
+                                                       const Matrix3x4d& P3) {
+  for (const Matrix3x4d* P : {&P1, &P2, &P3}) CheckFiniteCamera(*P, "camera");
+  ThreeViewProjective t;
+  t.S12 = EpipolarProjectionFromProjections(P1, P2);
+  t.S13 = EpipolarProjectionFromProjections(P1, P3);
+  t.S23 = EpipolarProjectionFromProjections(P2, P3);
+  t.e21 = SecondEpipole(P1, P2);
+  t.e31 = SecondEpipole(P1, P3);
+  t.e32 = SecondEpipole(P2, P3);
+  t.e12 = SecondEpipole(P2, P1);
+  t.e_N21 = t.e21.normalized();
+  t.e_N31 = t.e31.normalized();
+  t.e_N32 = t.e32.normalized();
+  t.e_N12 = t.e12.normalized();
+  t.q2 = RInf(P2, P3) - RInf(P2, P1);  // eq. (36)
+  t.q1 = RInf(P1, P2) - RInf(P1, P3);
+  t.beta1 = t.e31.norm() / t.e21.norm();
+  t.beta2 = t.e32.norm() / t.e21.norm();
+  t.gamma1 = t.e21.norm() / t.e12.norm();
+  t.q_N1 = t.e21.norm() * t.q1;
+  t.q_N2 = t.e21.norm() * t.q2;
+  return t;
+}
+
+ProjectiveComposition ComposeProjective(const Eigen::Matrix3d& S12, const Eigen::Vector3d& e_N21,
+                                        const Eigen::Matrix3d& S23, const Eigen::Vector3d& e_N32,
+                                        double beta2, const Eigen::Vector3d& q_N2, double gamma1,
+                                        const Eigen::Vector3d& e_N12) {
+  for (const auto* m : {&S12, &S23}) CheckFinite(*m, "S");
+  for (const auto* v : {&e_N21, &e_N32, &q_N2, &e_N12}) CheckFinite(*v, "vector");
+  STRATVIEW_CHECK(std::isfinite(beta2) && std::isfinite(gamma1), "beta2 and gamma1 must be finite");
+  ProjectiveComposition c;
+  c.beta1_e_N31 = S23 * e_N21 + beta2 * e_N32 * q_N2.dot(e_N21);  // eq. (38)
+  const double n = c.beta1_e_N31.norm();
+  STRATVIEW_CHECK(n > 0.0, "degenerate composition: e31 vanishes (collinear centres?)");
+  // eq. (39) without its last term β1 e_N31 q_N1ᵀ, which only restores S13ᵀ e_N31 = 0 (eq. 24):
+  // removing the e_N31 component is the same thing without needing q_N1.
+  const Eigen::Matrix3d M =
+      S23 * S12 + beta2 * e_N32 * (q_N2.transpose() * S12 + gamma1 * e_N12.transpose());
+  const Eigen::Vector3d u = c.beta1_e_N31 / n;
+  c.S13 = M - u * (u.transpose() * M);
+  return c;
+}
+
+Eigen::Vector3d TrifocalResidual(const Eigen::Matrix3d& F12, const Eigen::Matrix3d& F13,
+                                 const Eigen::Matrix3d& F23) {
+  const EpipolePair a = Epipoles(F12), b = Epipoles(F13), c = Epipoles(F23);
+  // a.e1 = e12, a.e2 = e21; b.e1 = e13, b.e2 = e31; c.e1 = e23, c.e2 = e32.
+  return Eigen::Vector3d(LineConsistency(c.e2, F13, a.e1),   // e32ᵀ F13 e12 = 0 (image 1)
+                         LineConsistency(c.e1, F12, b.e1),   // e23ᵀ F12 e13 = 0 (image 2)
+                         LineConsistency(b.e2, F23, a.e2));  // e31ᵀ F23 e21 = 0 (image 3)
+}
+
+ThreeViewReconstruction ThreeViewFromFundamentals(const Eigen::Matrix3d& F12,
+                                                  const Eigen::Matrix3d& F13,
+                                                  const Eigen::Matrix3d& F23) {
+  ThreeViewReconstruction r;
+  r.trifocal_residual = TrifocalResidual(F12, F13, F23);  // validates all three
+  r.S12 = EpipolarProjection(F12);
+  r.e_N21 = Epipoles(F12).e2;
+  r.S13 = EpipolarProjection(F13);
+  r.e_N31 = Epipoles(F13).e2;
+  r.P1.setZero();
+  r.P1.leftCols<3>().setIdentity();
+  r.P2 << r.S12, r.e_N21;
+  // P3 = [S13 − e xᵀ | b e] with x = β1 q_N1, b = β1; P3ᵀ F23 P2 antisymmetric.
+  const Eigen::Matrix3d F = F23 / F23.norm();
+  const Eigen::Matrix<double, 10, 12> M = AntisymmetryRows(F, r.P2);
+  Matrix3x4d C = Matrix3x4d::Zero();
+  C.leftCols<3>() = r.S13;
+  const Eigen::Map<const Eigen::Matrix<double, 12, 1>> c(C.data());
+  Eigen::Matrix<double, 10, 4> A;
+  for (int k = 0; k < 3; ++k) {
+    Matrix3x4d B = Matrix3x4d::Zero();
+    B.col(k) = -r.e_N31;
+    A.col(k) = M * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(B.data());
+  }
+  Matrix3x4d B = Matrix3x4d::Zero();
+  B.col(3) = r.e_N31;
+  A.col(3) = M * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(B.data());
+  const Eigen::Matrix<double, 10, 1> rhs = -M * c;
+  Eigen::JacobiSVD<Eigen::Matrix<double, 10, 4>> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& s = svd.singularValues();
+  STRATVIEW_CHECK(s(3) > 1e-9 * s(0),
+                  "β1 and q_N1 are not determined by the three fundamental matrices (σ4/σ1 = "
+                      << s(3) / s(0) << "): collinear camera centres?");
+  const Eigen::Vector4d y = svd.solve(rhs);
+  STRATVIEW_CHECK(std::abs(y(3)) > 1e-12, "β1 ≈ 0: the third camera is degenerate");
+  r.beta1 = y(3);
+  r.q_N1 = y.head<3>() / y(3);
+  r.P3.leftCols<3>() = r.S13 - r.e_N31 * y.head<3>().transpose();
+  r.P3.col(3) = y(3) * r.e_N31;
+  r.f23_residual = RelativeErrorUpToScale(FundamentalFromProjections(r.P2, r.P3), F23);
+  return r;
+}
+
+Matrix3x4d CameraFromFundamentals(const Matrix34dList& known,
+                                  const std::vector<Eigen::Matrix3d>& F) {
+  STRATVIEW_CHECK(known.size() == F.size(), "one fundamental matrix per known camera is needed");
+  STRATVIEW_CHECK(known.size() >= 2, "a camera is determined by its F's with at least two "
+                                     "known cameras, got " << known.size());
+  Eigen::MatrixXd A(10 * static_cast<int>(known.size()), 12);
+  for (size_t i = 0; i < known.size(); ++i) {
+    CheckCameraMatrix(known[i], "known camera");
+    CheckFundamental(F[i]);
+    A.middleRows<10>(10 * static_cast<int>(i)) =
+        AntisymmetryRows(F[i] / F[i].norm(), known[i] / known[i].norm());
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const auto& s = svd.singularValues();
+  STRATVIEW_CHECK(s(10) > 1e-8 * s(0),
+                  "the new camera is not determined by these F's (second-smallest σ/σ1 = "
+                      << s(10) / s(0) << "): collinear centres or inconsistent input");
+  const Eigen::Matrix<double, 12, 1> p = svd.matrixV().col(11);
+  Matrix3x4d P = Eigen::Map<const Matrix3x4d>(p.data());
+  CheckCameraMatrix(P, "recovered camera");
+  return P;
+}
+
+Matrix34dList CamerasFromFundamentalGraph(const FundamentalGraph& F, int num_views) {
+  STRATVIEW_CHECK(num_views >= 2, "at least two views are needed");
+  for (const auto& [key, f] : F) {
+    STRATVIEW_CHECK(key.first >= 0 && key.first < key.second && key.second < num_views,
+                    "fundamental matrix keys must be (i, j) with 0 ≤ i < j < N, got ("
+                        << key.first << ", " << key.second << ")");
+  }
+  const auto it = F.find({0, 1});
+  STRATVIEW_CHECK(it != F.end(), "F(0, 1) is needed to start the chain");
+  Matrix34dList P;
+  const CameraPair pair = CamerasFromFundamental(it->second);
+  P.push_back(pair.P1);
+  P.push_back(pair.P2);
+  for (int k = 2; k < num_views; ++k) {
+    Matrix34dList known;
+    std::vector<Eigen::Matrix3d> Fs;
+    for (int i = 0; i < k; ++i) {
+      const auto f = F.find({i, k});
+      if (f != F.end()) {
+        known.push_back(P[i]);
+        Fs.push_back(f->second);
+      }
+    }
+    STRATVIEW_CHECK(known.size() >= 2, "view " << k << " has fundamental matrices with only "
+                                               << known.size()
+                                               << " earlier view(s); two are needed");
+    P.push_back(CameraFromFundamentals(known, Fs));
+  }
+  return P;
+}
+
+Matrix3x4d ResectCamera(const Vector4dList& X, const Vector3dList& x) {
+  STRATVIEW_CHECK(X.size() == x.size(), "X and x have different lengths");
+  STRATVIEW_CHECK(X.size() >= 6, "resection needs at least 6 correspondences, got " << X.size());
+  const int n = static_cast<int>(X.size());
+  // Normalisation (Hartley): centroid at the origin, mean distance √3 (3D) and √2 (2D).
+  Eigen::Vector3d c3 = Eigen::Vector3d::Zero();
+  Eigen::Vector2d c2 = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector3d> Xe(n);
+  std::vector<Eigen::Vector2d> xe(n);
+  for (int i = 0; i < n; ++i) {
+    CheckFinite(X[i], "X");
+    CheckFinite(x[i], "x");
+    STRATVIEW_CHECK(std::abs(X[i](3)) > 0.0 && std::abs(x[i](2)) > 0.0,
+                    "points at infinity are not supported by the resection DLT");
+    Xe[i] = X[i].hnormalized();
+    xe[i] = x[i].hnormalized();
+    c3 += Xe[i];
+    c2 += xe[i];
+  }
+  c3 /= n;
+  c2 /= n;
+  double d3 = 0.0, d2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    d3 += (Xe[i] - c3).norm();
+    d2 += (xe[i] - c2).norm();
+  }
+  STRATVIEW_CHECK(d3 > 0.0 && d2 > 0.0, "all points coincide");
+  const double s3 = std::sqrt(3.0) * n / d3, s2 = std::sqrt(2.0) * n / d2;
+  Eigen::Matrix4d T3 = Eigen::Matrix4d::Identity();
+  T3.topLeftCorner<3, 3>() *= s3;
+  T3.topRightCorner<3, 1>() = -s3 * c3;
+  Eigen::Matrix3d T2 = Eigen::Matrix3d::Identity();
+  T2.topLeftCorner<2, 2>() *= s2;
+  T2.topRightCorner<2, 1>() = -s2 * c2;
+  Eigen::MatrixXd A(2 * n, 12);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector4d Xn = T3 * Xe[i].homogeneous();
+    const Eigen::Vector2d xn = (T2 * xe[i].homogeneous()).head<2>();
+    A.row(2 * i) << Xn.transpose(), Eigen::RowVector4d::Zero(), -xn.x() * Xn.transpose();
+    A.row(2 * i + 1) << Eigen::RowVector4d::Zero(), Xn.transpose(), -xn.y() * Xn.transpose();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const auto& s = svd.singularValues();
+  STRATVIEW_CHECK(s(10) > 1e-8 * s(0),
+                  "degenerate resection (second-smallest σ/σ1 = " << s(10) / s(0)
+                                                                  << "): coplanar points?");
+  const Eigen::Matrix<double, 12, 1> p = svd.matrixV().col(11);
+  Eigen::Matrix<double, 3, 4> Pn;
+  Pn.row(0) = p.segment<4>(0).transpose();
+  Pn.row(1) = p.segment<4>(4).transpose();
+  Pn.row(2) = p.segment<4>(8).transpose();
+  return T2.inverse() * Pn * T3;
+}
+
+Eigen::Vector3d PredictPoint(const Matrix3x4d& Pa, const Matrix3x4d& Pb, const Matrix3x4d& target,
+                             const Eigen::Vector3d& xa, const Eigen::Vector3d& xb) {
+  CheckCameraMatrix(target, "target");
+  const Eigen::Vector3d ea = Pa * OpticalCenterHomogeneous(Pb);
+  STRATVIEW_CHECK(ea.norm() > 1e-12 * Pa.norm(), "views a and b share their centre");
+  const double sine = xa.normalized().cross(ea.normalized()).norm();
+  STRATVIEW_CHECK(sine > 1e-9, "critical set: the point lies on the baseline of the two views "
+                               "(its image is the epipole), transfer is undefined");
+  const Eigen::Vector4d X = TriangulatePoint({Pa, Pb}, {xa, xb});
+  return target * X;
+}
+
+CanonicalNView CanonicalProjectiveNView(const Matrix34dList& Ps) {
+  STRATVIEW_CHECK(Ps.size() >= 2, "at least two cameras are needed, got " << Ps.size());
+  CanonicalNView c;
+  c.T = CanonicalProjective(Ps[0], Ps[1]).T;
+  const Eigen::Matrix4d Tinv = c.T.inverse();
+  for (const auto& P : Ps) {
+    CheckCameraMatrix(P, "camera");
+    c.cameras.push_back(P * Tinv);
+  }
+  const int n = static_cast<int>(Ps.size());
+  c.parameters = {11 * n - 15, 15};
+  return c;
+}
+
+}  // namespace stratview
