@@ -5,6 +5,7 @@ file(GLOB_RECURSE STRATVIEW_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 list(FILTER STRATVIEW_CORE_TESTS EXCLUDE REGEX ".*/core/vision/.*")
 add_executable(stratview_core_tests ${STRATVIEW_CORE_TESTS})
 target_include_directories(stratview_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(stratview_core_tests PRIVATE STRATVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stratview_core_tests PRIVATE stratview::core GTest::gtest_main)
 gtest_discover_tests(stratview_core_tests DISCOVERY_TIMEOUT 60)
 

@@ -31,6 +31,18 @@ double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
 // Ratio of the smallest to the largest singular value (0 for a rank-deficient matrix).
 double InverseConditionNumber(const Eigen::MatrixXd& m);
 
+// D_r m D_c with diagonal power-of-two scalings (exact) that equilibrate the row and column
+// norms. Rank is unchanged; geometric matrices in pixel units (F, cameras of a projective frame)
+// have entries spanning many orders of magnitude, and their rank is judged on this form.
+struct Equilibrated {
+  Eigen::MatrixXd m;
+  Eigen::VectorXd row_scale, col_scale;  // m = diag(row_scale) · input · diag(col_scale)
+};
+Equilibrated Equilibrate(const Eigen::MatrixXd& m);
+
+// InverseConditionNumber of Equilibrate(m).m.
+double BalancedInverseConditionNumber(const Eigen::MatrixXd& m);
+
 // x ↦ Hx for a 4×4 space homography acting on points, and P ↦ P H⁻¹ on cameras, so that the
 // images P X are unchanged (seed 001 §4.2, "projective transform of a reconstruction").
 Matrix3x4d TransformCamera(const Matrix3x4d& P, const Eigen::Matrix4d& H);

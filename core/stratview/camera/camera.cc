@@ -15,10 +15,9 @@ namespace stratview {
 void CheckCameraMatrix(const Matrix3x4d& P, const char* name) {
   CheckFinite(P, name);
   STRATVIEW_CHECK(P.norm() > 0.0, name << " is the zero matrix");
-  Eigen::JacobiSVD<Matrix3x4d> svd(P);
-  const auto& s = svd.singularValues();
-  STRATVIEW_CHECK(s(2) > 1e-12 * s(0), name << " has rank < 3 (σ3/σ1 = " << s(2) / s(0)
-                                            << "): not a camera matrix");
+  const double c = BalancedInverseConditionNumber(P);
+  STRATVIEW_CHECK(c > 1e-12, name << " has rank < 3 (σ3/σ1 = " << c
+                                  << " after equilibration): not a camera matrix");
 }
 
 Eigen::Matrix3d LeftBlock(const Matrix3x4d& P) { return P.leftCols<3>(); }
@@ -33,9 +32,13 @@ Eigen::Vector4d OpticalCenterHomogeneous(const Matrix3x4d& P) {
 
 bool IsFiniteCamera(const Matrix3x4d& P, double tol) {
   CheckCameraMatrix(P);
-  const double n = P.leftCols<3>().norm();
+  // Scale-free: equilibrate rows (image coordinates) and the columns of the whole camera (space
+  // coordinates) before comparing |det P| with ‖P‖³.
+  const Equilibrated e = Equilibrate(P);
+  const Eigen::Matrix3d M = e.m.leftCols<3>();
+  const double n = M.norm();
   if (n == 0.0) return false;
-  return std::abs(P.leftCols<3>().determinant()) / (n * n * n) > tol;
+  return std::abs(M.determinant()) / (n * n * n) > tol;
 }
 
 void CheckFiniteCamera(const Matrix3x4d& P, const char* name) {

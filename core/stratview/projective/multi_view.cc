@@ -48,7 +48,60 @@ Eigen::Matrix<double, 10, 1> SymUpper(const Eigen::Matrix4d& S) {
 }
 
 double LineConsistency(const Eigen::Vector3d& a, const Eigen::Matrix3d& F, const Eigen::Vector3d& b) {
-  return std::abs(a.dot(F * b)) / (a.norm() * F.norm() * b.norm());
+  // Incidence of the point a with the line F b: |aᵀl| / (‖a‖‖l‖).
+  const Eigen::Vector3d l = F * b;
+  return std::abs(a.dot(l)) / (a.norm() * l.norm());
+}
+
+// Per-image diagonal scalings K_i (powers of two) equilibrating a set of fundamental matrices
+// F_ij (x_jᵀ F_ij x_i = 0): in the coordinates x′_i = K_i x_i they become
+// F′_ij = K_j⁻¹ F_ij K_i⁻¹ with rows and columns of comparable size. Pixel-unit F's have entries
+// spanning ~6 orders of magnitude; solving for cameras in balanced coordinates keeps the linear
+// systems well conditioned. Cameras map back as P_i = K_i⁻¹ P′_i.
+struct Edge {
+  int i, j;
+  Eigen::Matrix3d F;
+};
+std::vector<Eigen::Vector3d> BalanceImages(std::vector<Edge>& edges, int num_images) {
+  std::vector<Eigen::Vector3d> k(num_images, Eigen::Vector3d::Ones());
+  for (auto& e : edges) e.F /= e.F.norm();
+  for (int iter = 0; iter < 10; ++iter) {
+    for (int img = 0; img < num_images; ++img) {
+      for (int c = 0; c < 3; ++c) {
+        double log_sum = 0.0;
+        int count = 0;
+        for (const auto& e : edges) {
+          if (e.j == img && e.F.row(c).norm() > 0) log_sum += std::log2(e.F.row(c).norm()), ++count;
+          if (e.i == img && e.F.col(c).norm() > 0) log_sum += std::log2(e.F.col(c).norm()), ++count;
+        }
+        if (count == 0) continue;
+        const double s = std::exp2(std::round(log_sum / count));  // divide coordinate c by s
+        k[img](c) *= s;
+        for (auto& e : edges) {
+          if (e.j == img) e.F.row(c) /= s;
+          if (e.i == img) e.F.col(c) /= s;
+        }
+      }
+    }
+    for (auto& e : edges) e.F /= e.F.norm();
+  }
+  return k;
+}
+
+// Solve for P with Pᵀ F_i P_i antisymmetric for all i (null vector of the stacked rows).
+Matrix3x4d SolveCamera(const Matrix34dList& known, const std::vector<Eigen::Matrix3d>& F) {
+  Eigen::MatrixXd A(10 * static_cast<int>(known.size()), 12);
+  for (size_t i = 0; i < known.size(); ++i) {
+    A.middleRows<10>(10 * static_cast<int>(i)) =
+        AntisymmetryRows(F[i] / F[i].norm(), known[i] / known[i].norm());
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const auto& s = svd.singularValues();
+  STRATVIEW_CHECK(s(10) > 1e-8 * s(0),
+                  "the new camera is not determined by these F's (second-smallest σ/σ1 = "
+                      << s(10) / s(0) << "): collinear centres or inconsistent input");
+  const Eigen::Matrix<double, 12, 1> p = svd.matrixV().col(11);
+  return Eigen::Map<const Matrix3x4d>(p.data());
 }
 
 }  // namespace
@@ -116,36 +169,44 @@ ThreeViewReconstruction ThreeViewFromFundamentals(const Eigen::Matrix3d& F12,
   r.e_N21 = Epipoles(F12).e2;
   r.S13 = EpipolarProjection(F13);
   r.e_N31 = Epipoles(F13).e2;
-  r.P1.setZero();
-  r.P1.leftCols<3>().setIdentity();
-  r.P2 << r.S12, r.e_N21;
-  // P3 = [S13 − e xᵀ | b e] with x = β1 q_N1, b = β1; P3ᵀ F23 P2 antisymmetric.
-  const Eigen::Matrix3d F = F23 / F23.norm();
-  const Eigen::Matrix<double, 10, 12> M = AntisymmetryRows(F, r.P2);
-  Matrix3x4d C = Matrix3x4d::Zero();
-  C.leftCols<3>() = r.S13;
-  const Eigen::Map<const Eigen::Matrix<double, 12, 1>> c(C.data());
-  Eigen::Matrix<double, 10, 4> A;
-  for (int k = 0; k < 3; ++k) {
-    Matrix3x4d B = Matrix3x4d::Zero();
-    B.col(k) = -r.e_N31;
-    A.col(k) = M * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(B.data());
+  // 1. Cameras reproducing the three F's, solved in balanced image coordinates.
+  FundamentalGraph graph;
+  graph[{0, 1}] = F12;
+  graph[{0, 2}] = F13;
+  graph[{1, 2}] = F23;
+  Matrix34dList P;
+  try {
+    P = CamerasFromFundamentalGraph(graph, 3);
+  } catch (const std::invalid_argument& e) {
+    ThrowInvalid(std::string("β1 and q_N1 are not determined by the three fundamental matrices: ") +
+                 e.what());
   }
-  Matrix3x4d B = Matrix3x4d::Zero();
-  B.col(3) = r.e_N31;
-  A.col(3) = M * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(B.data());
-  const Eigen::Matrix<double, 10, 1> rhs = -M * c;
-  Eigen::JacobiSVD<Eigen::Matrix<double, 10, 4>> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const auto& s = svd.singularValues();
-  STRATVIEW_CHECK(s(3) > 1e-9 * s(0),
-                  "β1 and q_N1 are not determined by the three fundamental matrices (σ4/σ1 = "
-                      << s(3) / s(0) << "): collinear camera centres?");
-  const Eigen::Vector4d y = svd.solve(rhs);
-  STRATVIEW_CHECK(std::abs(y(3)) > 1e-12, "β1 ≈ 0: the third camera is degenerate");
-  r.beta1 = y(3);
-  r.q_N1 = y.head<3>() / y(3);
-  r.P3.leftCols<3>() = r.S13 - r.e_N31 * y.head<3>().transpose();
-  r.P3.col(3) = y(3) * r.e_N31;
+  // 2. The Theorem 4.8 transformation H = [I 0; aᵀ λ] (and a scale κ of P2) that brings P2 to
+  //    the canonical [S12 | e_N21]; P1 = [I | 0] is unchanged by it.
+  const Eigen::Vector3d& e = r.e_N21;
+  const Eigen::Matrix3d M = P[1].leftCols<3>();
+  const Eigen::Vector3d t = P[1].col(3);
+  const double tau = e.dot(t);
+  STRATVIEW_CHECK(std::abs(tau) > 1e-12 * t.norm(), "recovered second camera is inconsistent with F12");
+  const Eigen::Matrix3d Mp = M - e * (e.transpose() * M);
+  const double kappa = (Mp.array() * r.S12.array()).sum() / r.S12.squaredNorm();
+  Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
+  H.block<1, 3>(3, 0) = -(M.transpose() * e / tau).transpose();
+  H(3, 3) = kappa / tau;  // Mp = κ S12, so P2 H / κ = [S12 | e_N21]
+  r.P1 = P[0] * H;
+  r.P2 = P[1] * H / kappa;
+  Matrix3x4d P3 = P[2] * H;
+  // 3. Read off P3 = κ3 [S13 − β1 e_N31 q_N1ᵀ | β1 e_N31] (Table 3).
+  const Eigen::Vector3d& u = r.e_N31;
+  const Eigen::Matrix3d L = P3.leftCols<3>();
+  const double kappa3 = ((L - u * (u.transpose() * L)).array() * r.S13.array()).sum() /
+                        r.S13.squaredNorm();
+  STRATVIEW_CHECK(std::abs(kappa3) > 0.0, "third camera is degenerate");
+  P3 /= kappa3;
+  r.beta1 = u.dot(P3.col(3));
+  STRATVIEW_CHECK(std::abs(r.beta1) > 1e-12, "β1 ≈ 0: the third camera is degenerate");
+  r.q_N1 = -(P3.leftCols<3>().transpose() * u) / r.beta1;
+  r.P3 = P3;
   r.f23_residual = RelativeErrorUpToScale(FundamentalFromProjections(r.P2, r.P3), F23);
   return r;
 }
@@ -155,51 +216,66 @@ Matrix3x4d CameraFromFundamentals(const Matrix34dList& known,
   STRATVIEW_CHECK(known.size() == F.size(), "one fundamental matrix per known camera is needed");
   STRATVIEW_CHECK(known.size() >= 2, "a camera is determined by its F's with at least two "
                                      "known cameras, got " << known.size());
-  Eigen::MatrixXd A(10 * static_cast<int>(known.size()), 12);
-  for (size_t i = 0; i < known.size(); ++i) {
+  const int n = static_cast<int>(known.size());
+  std::vector<Edge> edges;
+  for (int i = 0; i < n; ++i) {
     CheckCameraMatrix(known[i], "known camera");
     CheckFundamental(F[i]);
-    A.middleRows<10>(10 * static_cast<int>(i)) =
-        AntisymmetryRows(F[i] / F[i].norm(), known[i] / known[i].norm());
+    edges.push_back({i, n, F[i]});  // image n is the new camera
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  const auto& s = svd.singularValues();
-  STRATVIEW_CHECK(s(10) > 1e-8 * s(0),
-                  "the new camera is not determined by these F's (second-smallest σ/σ1 = "
-                      << s(10) / s(0) << "): collinear centres or inconsistent input");
-  const Eigen::Matrix<double, 12, 1> p = svd.matrixV().col(11);
-  Matrix3x4d P = Eigen::Map<const Matrix3x4d>(p.data());
+  const std::vector<Eigen::Vector3d> k = BalanceImages(edges, n + 1);
+  Matrix34dList known_b;
+  std::vector<Eigen::Matrix3d> F_b;
+  for (int i = 0; i < n; ++i) {
+    known_b.push_back(k[i].asDiagonal() * known[i]);
+    F_b.push_back(edges[i].F);
+  }
+  const Matrix3x4d P = k[n].cwiseInverse().asDiagonal() * SolveCamera(known_b, F_b);
   CheckCameraMatrix(P, "recovered camera");
-  return P;
+  return P / P.norm();
 }
 
 Matrix34dList CamerasFromFundamentalGraph(const FundamentalGraph& F, int num_views) {
   STRATVIEW_CHECK(num_views >= 2, "at least two views are needed");
+  std::vector<Edge> edges;
   for (const auto& [key, f] : F) {
     STRATVIEW_CHECK(key.first >= 0 && key.first < key.second && key.second < num_views,
                     "fundamental matrix keys must be (i, j) with 0 ≤ i < j < N, got ("
                         << key.first << ", " << key.second << ")");
+    CheckFundamental(f);
+    edges.push_back({key.first, key.second, f});
   }
-  const auto it = F.find({0, 1});
-  STRATVIEW_CHECK(it != F.end(), "F(0, 1) is needed to start the chain");
-  Matrix34dList P;
-  const CameraPair pair = CamerasFromFundamental(it->second);
+  STRATVIEW_CHECK(F.count({0, 1}) == 1, "F(0, 1) is needed to start the chain");
+  const std::vector<Eigen::Vector3d> k = BalanceImages(edges, num_views);
+  FundamentalGraph Fb;
+  for (const auto& e : edges) Fb[{e.i, e.j}] = e.F;
+  Matrix34dList P;  // balanced coordinates
+  const CameraPair pair = CamerasFromFundamental(Fb.at({0, 1}));
   P.push_back(pair.P1);
-  P.push_back(pair.P2);
-  for (int k = 2; k < num_views; ++k) {
+  P.push_back(pair.P2 / pair.P2.norm());
+  for (int k_view = 2; k_view < num_views; ++k_view) {
     Matrix34dList known;
     std::vector<Eigen::Matrix3d> Fs;
-    for (int i = 0; i < k; ++i) {
-      const auto f = F.find({i, k});
-      if (f != F.end()) {
+    for (int i = 0; i < k_view; ++i) {
+      const auto f = Fb.find({i, k_view});
+      if (f != Fb.end()) {
         known.push_back(P[i]);
         Fs.push_back(f->second);
       }
     }
-    STRATVIEW_CHECK(known.size() >= 2, "view " << k << " has fundamental matrices with only "
+    STRATVIEW_CHECK(known.size() >= 2, "view " << k_view << " has fundamental matrices with only "
                                                << known.size()
                                                << " earlier view(s); two are needed");
-    P.push_back(CameraFromFundamentals(known, Fs));
+    const Matrix3x4d Pk = SolveCamera(known, Fs);
+    P.push_back(Pk / Pk.norm());
+  }
+  // Back to image coordinates (P_i = K_i⁻¹ P′_i), then the space transform G = diag(K_0, 1) that
+  // makes the first camera [I | 0] again.
+  Eigen::Matrix4d G = Eigen::Matrix4d::Identity();
+  G.topLeftCorner<3, 3>() = k[0].asDiagonal();
+  for (int i = 0; i < num_views; ++i) {
+    P[i] = k[i].cwiseInverse().asDiagonal() * P[i] * G;
+    CheckCameraMatrix(P[i], "recovered camera");
   }
   return P;
 }

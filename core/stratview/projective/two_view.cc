@@ -11,46 +11,13 @@
 
 namespace stratview {
 
-namespace {
-
-// Diagonal equilibration D2 F D1 (powers of two, so exact): a fundamental matrix in pixel
-// coordinates has entries spanning ~6 orders of magnitude (σ2/σ1 ~ 1e-6), which makes its null
-// vectors lose ~6 digits. The rank and the null vectors are computed on the balanced matrix,
-// whose kernels map back by D1 (F e1 = 0 ⇔ B D1⁻¹ e1 = 0) and D2.
-struct Balanced {
-  Eigen::Matrix3d B;
-  Eigen::Vector3d d1, d2;  // B = diag(d2) F diag(d1)
-};
-
-Balanced Balance(const Eigen::Matrix3d& F) {
-  Balanced b{F, Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones()};
-  for (int iter = 0; iter < 8; ++iter) {
-    for (int i = 0; i < 3; ++i) {
-      const double n = b.B.row(i).norm();
-      if (n > 0.0) {
-        const double s = std::exp2(-std::round(std::log2(n)));
-        b.B.row(i) *= s;
-        b.d2(i) *= s;
-      }
-      const double m = b.B.col(i).norm();
-      if (m > 0.0) {
-        const double s = std::exp2(-std::round(std::log2(m)));
-        b.B.col(i) *= s;
-        b.d1(i) *= s;
-      }
-    }
-  }
-  return b;
-}
-
-}  // namespace
 
 void CheckFundamental(const Eigen::Matrix3d& F, double rank_tol) {
   CheckFinite(F, "F");
   CheckPositive(rank_tol, "rank_tol");
   STRATVIEW_CHECK(F.norm() > 0.0, "F is the zero matrix");
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(Balance(F).B);
-  const Eigen::Vector3d s = svd.singularValues() / svd.singularValues()(0);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Equilibrate(F).m);
+  const Eigen::VectorXd s = svd.singularValues() / svd.singularValues()(0);
   STRATVIEW_CHECK(s(2) <= rank_tol, "F has rank 3 (σ3/σ1 = " << s(2)
                                         << "); a fundamental matrix has rank 2 — call "
                                            "EnforceRank2 first if F was estimated");
@@ -68,13 +35,39 @@ Eigen::Matrix3d EnforceRank2(const Eigen::Matrix3d& F) {
   return svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();
 }
 
+namespace {
+
+// Bilinear (determinant) form of F (seed 001 §4.2): F(j, i) = (−1)^{i+j} det[P1 without row i;
+// P2 without row j]. Needs no inverse, so it stays accurate for ill-conditioned cameras (e.g.
+// projective frames in pixel units), and F(P1 H, P2 H) = det(H) F(P1, P2).
+Eigen::Matrix3d FundamentalDeterminantForm(const Matrix3x4d& P1, const Matrix3x4d& P2) {
+  Eigen::Matrix3d F;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      Eigen::Matrix4d M;
+      int r = 0;
+      for (int k = 0; k < 3; ++k)
+        if (k != i) M.row(r++) = P1.row(k);
+      for (int k = 0; k < 3; ++k)
+        if (k != j) M.row(r++) = P2.row(k);
+      F(j, i) = ((i + j) % 2 ? -1.0 : 1.0) * M.determinant();
+    }
+  }
+  return F;
+}
+
+}  // namespace
+
 Eigen::Vector3d SecondEpipole(const Matrix3x4d& P1, const Matrix3x4d& P2) {
   CheckFiniteCamera(P1, "P1");
   CheckCameraMatrix(P2, "P2");
-  const Eigen::Matrix3d Pinv = P1.leftCols<3>().inverse();
-  const Eigen::Vector3d e2 = P2.col(3) - P2.leftCols<3>() * (Pinv * P1.col(3));
+  // C1 = [−P1⁻¹p1; 1] (eq. 4) from the SVD kernel of P̃1, which stays accurate when P1 is
+  // ill-conditioned; e2 = P̃2 C1 = p2 − P2 P1⁻¹ p1 (eq. 12).
+  const Eigen::Vector4d n = NullVector(P1);
+  const Eigen::Vector4d C1 = n / n(3);
+  const Eigen::Vector3d e2 = P2 * C1;
   // Compare with the size of the terms that cancelled.
-  const double ref = P2.col(3).norm() + (P2.leftCols<3>() * (Pinv * P1.col(3))).norm();
+  const double ref = (P2.cwiseAbs() * C1.cwiseAbs()).norm();
   STRATVIEW_CHECK(e2.norm() > 1e-10 * ref,
                   "coincident camera centres: the epipole is undefined (‖e2‖/scale = "
                       << e2.norm() / ref << ")");
@@ -84,26 +77,27 @@ Eigen::Vector3d SecondEpipole(const Matrix3x4d& P1, const Matrix3x4d& P2) {
 Eigen::Matrix3d FundamentalFromProjections(const Matrix3x4d& P1, const Matrix3x4d& P2) {
   CheckCameraMatrix(P1, "P1");
   CheckCameraMatrix(P2, "P2");
+  const Eigen::Vector4d C1 = NullVector(P1), C2 = NullVector(P2);  // unit centres
+  STRATVIEW_CHECK(std::sqrt(std::max(0.0, 1.0 - std::pow(C1.dot(C2), 2))) > 1e-10,
+                  "coincident camera centres: the fundamental matrix vanishes");
+  const Eigen::Matrix3d Fd = FundamentalDeterminantForm(P1, P2);
   if (IsFiniteCamera(P1)) {
-    const Eigen::Vector3d e2 = SecondEpipole(P1, P2);
-    return Skew(e2) * P2.leftCols<3>() * P1.leftCols<3>().inverse();  // eq. (13)
+    // eq. (13)'s scale: for P̃1 = [I | 0] H with H = [P1 p1; 0ᵀ 1], det H = det P1 and
+    // F_det([I | 0], [H∞ | e2]) = −[e2]ₓ H∞, so F = −F_det / det P1 (checked against eq. 13 in
+    // FundamentalFromProjections.KeepsTheScaleOfEquationThirteen).
+    SecondEpipole(P1, P2);  // throws for coincident centres with a clear message
+    return -Fd / P1.leftCols<3>().determinant();
   }
-  const Eigen::Vector4d C1 = OpticalCenterHomogeneous(P1);
-  const Eigen::Vector3d e2 = P2 * C1;
-  STRATVIEW_CHECK(e2.norm() > 1e-10 * P2.norm(),
-                  "coincident camera centres: the epipole is undefined");
-  // Any right inverse of P1 works; the pseudo-inverse P1ᵀ(P1P1ᵀ)⁻¹.
-  const Eigen::Matrix<double, 4, 3> P1plus =
-      P1.transpose() * (P1 * P1.transpose()).inverse();
-  return Skew(e2) * P2 * P1plus;
+  return Fd;
 }
 
 EpipolePair Epipoles(const Eigen::Matrix3d& F, double rank_tol) {
   CheckFundamental(F, rank_tol);
-  const Balanced b = Balance(F);
+  // Kernels of the equilibrated B = D2 F D1 map back by D1 (F e1 = 0 ⇔ B D1⁻¹ e1 = 0) and D2.
+  const Equilibrated b = Equilibrate(F);
   EpipolePair e;
-  e.e1 = CanonicalSign((b.d1.asDiagonal() * NullVector(b.B)).normalized());
-  e.e2 = CanonicalSign((b.d2.asDiagonal() * NullVector(b.B.transpose())).normalized());
+  e.e1 = CanonicalSign((b.col_scale.asDiagonal() * NullVector(b.m)).normalized());
+  e.e2 = CanonicalSign((b.row_scale.asDiagonal() * NullVector(b.m.transpose())).normalized());
   return e;
 }
 

@@ -32,9 +32,10 @@ Eigen::Matrix3d EnforceRank2(const Eigen::Matrix3d& F);
 // Requires P1 finite. Throws if the centres coincide (e2 ≈ 0).
 Eigen::Vector3d SecondEpipole(const Matrix3x4d& P1, const Matrix3x4d& P2);
 
-// F with x2ᵀ F x1 = 0. If P1 is finite this is exactly eq. (13), F = [e2]ₓ P2 P1⁻¹ (scale kept);
-// otherwise F = [P2 C1]ₓ P2 P1⁺ (seed 001 Prop. 4.2 in general form). Throws if the centres
-// coincide.
+// F with x2ᵀ F x1 = 0. If P1 is finite this has exactly the scale of eq. (13),
+// F = [e2]ₓ P2 P1⁻¹; it is computed from the determinant (bilinear) form, which needs no inverse
+// and so stays accurate for ill-conditioned cameras. If P1 has its centre at infinity the
+// determinant form itself is returned. Throws if the centres coincide.
 Eigen::Matrix3d FundamentalFromProjections(const Matrix3x4d& P1, const Matrix3x4d& P2);
 
 struct EpipolePair {
