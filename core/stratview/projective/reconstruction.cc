@@ -70,12 +70,20 @@ Eigen::Vector4d TriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs
     const Matrix3x4d P = Ps[i] / Ps[i].norm();
     A.middleRows<3>(3 * i) = Skew(x) * P;
   }
+  // Equilibrate the space coordinates (columns): cameras of a projective frame in pixel units
+  // are badly scaled, and X = D X′ keeps the null vector accurate. Rows keep their weights.
+  Eigen::Vector4d d = Eigen::Vector4d::Ones();
+  for (int j = 0; j < 4; ++j) {
+    const double n = A.col(j).norm();
+    if (n > 0.0) d(j) = std::exp2(-std::round(std::log2(n)));
+  }
+  A = A * d.asDiagonal();
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();
   STRATVIEW_CHECK(s(2) > 1e-10 * s(0),
                   "degenerate triangulation: the rays do not determine a point (coincident "
                   "centres or a point on the baseline); σ3/σ1 = " << s(2) / s(0));
-  return FixSign(Ps[0], xs[0], svd.matrixV().col(3));
+  return FixSign(Ps[0], xs[0], d.asDiagonal() * svd.matrixV().col(3));
 }
 
 Eigen::Vector4d TriangulateCanonicalPair(const Matrix3x4d& P2, const Eigen::Vector3d& x1,
@@ -128,6 +136,8 @@ Eigen::Vector4d TriangulatePointRefined(const Matrix34dList& Ps, const Vector3dL
   ceres::Solver::Options solver_options;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = 1e-16;
+  solver_options.parameter_tolerance = 1e-14;
   solver_options.linear_solver_type = ceres::DENSE_QR;
   solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;

@@ -1,0 +1,103 @@
+#include "stratview/projective/bundle_adjustment.h"
+
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+
+#include <cmath>
+
+#include "stratview/base/check.h"
+#include "stratview/camera/camera.h"
+
+namespace stratview {
+
+namespace {
+
+struct ProjectiveReprojectionCost {
+  explicit ProjectiveReprojectionCost(const Eigen::Vector2d& x) : x_(x) {}
+  template <typename T>
+  bool operator()(const T* P, const T* X, T* residual) const {
+    // P stored column-major (Eigen's default for Matrix3x4d).
+    T p[3];
+    for (int r = 0; r < 3; ++r)
+      p[r] = P[r] * X[0] + P[3 + r] * X[1] + P[6 + r] * X[2] + P[9 + r] * X[3];
+    residual[0] = p[0] / p[2] - T(x_(0));
+    residual[1] = p[1] / p[2] - T(x_(1));
+    return true;
+  }
+  static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
+    return new ceres::AutoDiffCostFunction<ProjectiveReprojectionCost, 2, 12, 4>(
+        new ProjectiveReprojectionCost(x));
+  }
+  Eigen::Vector2d x_;
+};
+
+double Rms(const Matrix34dList& P, const Vector4dList& X, const std::vector<Observation>& obs) {
+  double sum = 0.0;
+  for (const auto& o : obs) {
+    const Eigen::Vector3d p = P[o.camera] * X[o.point];
+    sum += (p.hnormalized() - o.x).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(obs.size()));
+}
+
+}  // namespace
+
+void BundleAdjustmentOptions::Check() const {
+  STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
+  CheckPositive(function_tolerance, "function_tolerance");
+}
+
+BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, const Vector4dList& points,
+                                              const std::vector<Observation>& observations,
+                                              const BundleAdjustmentOptions& options) {
+  options.Check();
+  STRATVIEW_CHECK(!observations.empty(), "no observations");
+  std::vector<int> per_camera(cameras.size(), 0), per_point(points.size(), 0);
+  for (const auto& o : observations) {
+    STRATVIEW_CHECK(o.camera >= 0 && o.camera < static_cast<int>(cameras.size()),
+                    "observation camera index " << o.camera << " out of range");
+    STRATVIEW_CHECK(o.point >= 0 && o.point < static_cast<int>(points.size()),
+                    "observation point index " << o.point << " out of range");
+    CheckFinite(o.x, "observation");
+    ++per_camera[o.camera];
+    ++per_point[o.point];
+  }
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    CheckCameraMatrix(cameras[c], "camera");
+    STRATVIEW_CHECK(per_camera[c] > 0, "camera " << c << " has no observations");
+  }
+  for (size_t p = 0; p < points.size(); ++p) {
+    CheckFinite(points[p], "point");
+    STRATVIEW_CHECK(points[p].norm() > 0.0, "point " << p << " is the zero vector");
+    STRATVIEW_CHECK(per_point[p] > 0, "point " << p << " has no observations");
+  }
+  BundleAdjustmentResult r;
+  r.cameras = cameras;
+  r.points = points;
+  for (auto& P : r.cameras) P /= P.norm();
+  for (auto& X : r.points) X /= X.norm();
+  r.initial_rms = Rms(r.cameras, r.points, observations);
+
+  ceres::Problem problem;
+  for (const auto& o : observations) {
+    problem.AddResidualBlock(ProjectiveReprojectionCost::Create(o.x), nullptr,
+                             r.cameras[o.camera].data(), r.points[o.point].data());
+  }
+  for (auto& P : r.cameras) problem.SetManifold(P.data(), new ceres::SphereManifold<12>());
+  for (auto& X : r.points) problem.SetManifold(X.data(), new ceres::SphereManifold<4>());
+  if (options.fix_first_camera) problem.SetParameterBlockConstant(r.cameras[0].data());
+  ceres::Solver::Options so;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.linear_solver_type = ceres::DENSE_SCHUR;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  r.iterations = static_cast<int>(summary.iterations.size());
+  r.final_rms = Rms(r.cameras, r.points, observations);
+  STRATVIEW_CHECK(std::isfinite(r.final_rms), "bundle adjustment diverged");
+  return r;
+}
+
+}  // namespace stratview

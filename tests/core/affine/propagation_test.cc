@@ -1,0 +1,109 @@
+#include "stratview/affine/propagation.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include "stratview/affine/infinity_homography.h"
+#include "stratview/base/homogeneous.h"
+#include "stratview/base/random.h"
+#include "stratview/camera/camera.h"
+#include "testing/matchers.h"
+#include "testing/scenes.h"
+
+namespace stratview {
+namespace {
+
+using testing::kIdentityTol;
+using testing::kTrials;
+
+TEST(AffineComposition, EquationsThirtyThreeAndThirtyFourHold) {
+  Random rng(81);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera(), P3 = rng.Camera();
+    const AffineComposition c = ComposeAffine(InfinityHomography(P1, P2), SecondEpipole(P1, P2),
+                                              InfinityHomography(P2, P3), SecondEpipole(P2, P3));
+    EXPECT_MATRIX_NEAR(c.H13, InfinityHomography(P1, P3), kIdentityTol);
+    EXPECT_MATRIX_NEAR(c.e31, SecondEpipole(P1, P3), kIdentityTol);
+    // Unimodular (Q, s), unit-determinant normalisation: Q13 = Q23 Q12, s31 = Q23 s21 + s32.
+    const UnimodularPair u12 = Unimodular(P1, P2), u23 = Unimodular(P2, P3), u13 = Unimodular(P1, P3);
+    EXPECT_MATRIX_NEAR(u23.Q * u12.Q, u13.Q, kIdentityTol);
+    EXPECT_MATRIX_NEAR(u23.Q * u12.s + u23.s, u13.s, kIdentityTol);
+    // eq. (48): the epipole ratios by least-squares vector division.
+    const Eigen::Vector3d e21 = SecondEpipole(P1, P2), e31 = SecondEpipole(P1, P3),
+                          e32 = SecondEpipole(P2, P3);
+    const Eigen::Vector2d b = AffineEpipoleRatios(InfinityHomography(P2, P3), e21.normalized(),
+                                                  e31.normalized(), e32.normalized());
+    EXPECT_NEAR(b(0), e31.norm() / e21.norm(), 1e-9 * b(0));
+    EXPECT_NEAR(b(1), e32.norm() / e21.norm(), 1e-9 * b(1));
+    // eq. (56): F13 = cof(H∞23) F12 + F23 H∞12, scale-consistent.
+    const Eigen::Matrix3d F13 = Cofactor(InfinityHomography(P2, P3)) *
+                                    FundamentalFromProjections(P1, P2) +
+                                FundamentalFromProjections(P2, P3) * InfinityHomography(P1, P2);
+    EXPECT_MATRIX_NEAR(F13, FundamentalFromProjections(P1, P3), kIdentityTol);
+  }
+}
+
+TEST(PlaneAtInfinity, IsRecoveredFromOneInfinityHomographyInAProjectiveFrame) {
+  Random rng(82);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera(), P3 = rng.Camera();
+    const Eigen::Matrix4d G = rng.SpaceHomography();  // a projective frame: cameras P G
+    const Matrix3x4d Q1 = P1 * G, Q2 = P2 * G, Q3 = P3 * G;
+    const PlaneAtInfinity pi = PlaneAtInfinityFromHomography(Q1, Q2, 5.0 * InfinityHomography(P1, P2));
+    EXPECT_LE(pi.residual, 1e-10);
+    // In the frame of Q, the plane at infinity is Gᵀ [0 0 0 1]ᵀ.
+    EXPECT_UP_TO_SCALE(pi.plane, Eigen::Vector4d(G.transpose() * Eigen::Vector4d::UnitW()), 1e-9);
+    EXPECT_UP_TO_SCALE(HomographyFromPlane(Q2, Q3, pi.plane), InfinityHomography(P2, P3), 1e-9);
+    EXPECT_UP_TO_SCALE(HomographyFromPlane(Q1, Q3, pi.plane), InfinityHomography(P1, P3), 1e-9);
+  }
+}
+
+TEST(PropagateInfinityHomography, GivesEveryPairFromOneAndTheFundamentalMatrices) {
+  Random rng(83);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera(), P3 = rng.Camera();
+    const PropagatedInfinityHomographies p = PropagateInfinityHomography(
+        FundamentalFromProjections(P1, P2), FundamentalFromProjections(P2, P3),
+        FundamentalFromProjections(P1, P3), InfinityHomography(P1, P2));
+    EXPECT_UP_TO_SCALE(p.H23, InfinityHomography(P2, P3), 1e-8);
+    EXPECT_UP_TO_SCALE(p.H13, InfinityHomography(P1, P3), 1e-8);
+    EXPECT_NEAR(p.H23(2, 2), 1.0, 1e-12);
+  }
+}
+
+TEST(PropagateInfinityHomography, RejectsAnIncompatibleHomography) {
+  Random rng(84);
+  const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera(), P3 = rng.Camera();
+  EXPECT_THROW(PropagateInfinityHomography(FundamentalFromProjections(P1, P2),
+                                           FundamentalFromProjections(P2, P3),
+                                           FundamentalFromProjections(P1, P3),
+                                           rng.NormalMatrix(3, 3)),
+               std::invalid_argument);
+  // Collinear centres: the epipole ratios are not determined.
+  const Eigen::Vector3d e(0.3, 0.4, 0.5);
+  EXPECT_THROW(AffineEpipoleRatios(Eigen::Matrix3d::Identity(), e, e, -e), std::invalid_argument);
+}
+
+TEST(CanonicalAffineNView, ReproducesTheCamerasWithTableFourCounts) {
+  Random rng(85);
+  for (int n = 2; n <= 10; ++n) {
+    Matrix34dList P;
+    for (int i = 0; i < n; ++i) P.push_back(rng.Camera());
+    const CanonicalAffineNView c = CanonicalAffineNViewFromProjections(P);
+    EXPECT_EQ(c.parameters.invariant, 11 * n - 12);
+    EXPECT_EQ(c.parameters.total(), 11 * n);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_MATRIX_NEAR(c.cameras[i] * c.T, P[i], 1e-9);
+      if (i > 0) {
+        Matrix3x4d expected;
+        expected << c.H_inf[i], c.beta[i] * c.e_N[i];
+        EXPECT_MATRIX_NEAR(c.cameras[i], expected, 1e-9);  // [H∞1i | β_i e_N i1]
+      }
+    }
+    EXPECT_NEAR(c.beta[1], 1.0, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace stratview

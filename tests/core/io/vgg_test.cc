@@ -1,0 +1,174 @@
+// Real data: the VGG multi-view sets (../shared/data/vgg). F's from the given cameras and from
+// the given matches (normalised 8-point), three-view and N-view recovery, reprojection.
+#include "stratview/io/vgg.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "stratview/base/homogeneous.h"
+#include "stratview/projective/bundle_adjustment.h"
+#include "stratview/projective/fundamental_estimation.h"
+#include "stratview/projective/multi_view.h"
+#include "stratview/projective/reconstruction.h"
+#include "testing/matchers.h"
+#include "testing/shared_data.h"
+
+namespace stratview {
+namespace {
+
+// Correspondences between views a and b from the nview tracks.
+void Matches(const VggDataset& d, int a, int b, Vector3dList* xa, Vector3dList* xb) {
+  for (const auto& t : d.tracks) {
+    if (t[a] >= 0 && t[b] >= 0) {
+      xa->push_back(Homogenize(d.corners[a][t[a]]));
+      xb->push_back(Homogenize(d.corners[b][t[b]]));
+    }
+  }
+}
+
+// RMS reprojection error (pixels) of the tracks seen in all given views, triangulating with the
+// given cameras from all of them.
+double RmsReprojection(const VggDataset& d, const Matrix34dList& P, const std::vector<int>& views,
+                       int* count) {
+  double sum = 0.0;
+  *count = 0;
+  for (const auto& t : d.tracks) {
+    Matrix34dList Ps;
+    Vector3dList xs;
+    for (int v : views)
+      if (t[v] >= 0) {
+        Ps.push_back(P[v]);
+        xs.push_back(Homogenize(d.corners[v][t[v]]));
+      }
+    if (Ps.size() < 2) continue;
+    // Optimal (reprojection-error) triangulation, so the RMS does not depend on the frame.
+    const Eigen::Vector4d X = TriangulatePointRefined(Ps, xs);
+    const double e = ReprojectionError(Ps, xs, X);
+    sum += e * e * static_cast<double>(Ps.size());
+    *count += static_cast<int>(Ps.size());
+  }
+  return std::sqrt(sum / *count);
+}
+
+void CheckThreeView(const std::string& name) {
+  STRATVIEW_REQUIRE_SHARED_DATA("vgg/" + name);
+  const VggDataset d = LoadVggDataset(shared_path);
+  ASSERT_GE(d.cameras.size(), 3u);
+  ASSERT_EQ(d.tracks.size(), d.points.size());
+  // F's from the given cameras: the recovered triplet reproduces them and is one projective
+  // transformation away from the VGG cameras.
+  const Eigen::Matrix3d F12 = FundamentalFromProjections(d.cameras[0], d.cameras[1]);
+  const Eigen::Matrix3d F13 = FundamentalFromProjections(d.cameras[0], d.cameras[2]);
+  const Eigen::Matrix3d F23 = FundamentalFromProjections(d.cameras[1], d.cameras[2]);
+  const ThreeViewReconstruction r = ThreeViewFromFundamentals(F12, F13, F23);
+  EXPECT_LE(r.trifocal_residual.maxCoeff(), 1e-9);
+  EXPECT_UP_TO_SCALE(FundamentalFromProjections(r.P1, r.P2), F12, 1e-8);
+  EXPECT_UP_TO_SCALE(FundamentalFromProjections(r.P1, r.P3), F13, 1e-8);
+  EXPECT_UP_TO_SCALE(FundamentalFromProjections(r.P2, r.P3), F23, 1e-8);
+  const PairTransform g = TransformBetweenCameraPairs(d.cameras[0], d.cameras[1], r.P1, r.P2);
+  EXPECT_UP_TO_SCALE(d.cameras[2] * g.G, r.P3, 1e-6);
+  // The given structure through the given cameras.
+  double sum = 0.0;
+  int n_p3d = 0;
+  for (size_t p = 0; p < d.points.size(); ++p)
+    for (int v = 0; v < 3; ++v)
+      if (d.tracks[p][v] >= 0) {
+        const Eigen::Vector2d e = (d.cameras[v] * d.points[p].homogeneous()).hnormalized() -
+                                  d.corners[v][d.tracks[p][v]];
+        sum += e.squaredNorm();
+        ++n_p3d;
+      }
+  std::cout << "[vgg " << name << "] p3d through the VGG cameras: RMS " << std::sqrt(sum / n_p3d)
+            << " px over " << n_p3d << " observations\n";
+  int n_vgg = 0, n_rec = 0;
+  const double rms_vgg = RmsReprojection(d, d.cameras, {0, 1, 2}, &n_vgg);
+  const double rms_rec = RmsReprojection(d, {r.P1, r.P2, r.P3}, {0, 1, 2}, &n_rec);
+  std::cout << "[vgg " << name << "] F from P: RMS reprojection VGG cameras " << rms_vgg
+            << " px, recovered cameras " << rms_rec << " px over " << n_rec << " observations\n";
+  EXPECT_NEAR(rms_rec, rms_vgg, 1e-3);
+
+  // F's from the point matches (normalised 8-point): a projective reconstruction of the data.
+  Vector3dList a, b;
+  Matches(d, 0, 1, &a, &b);
+  const Eigen::Matrix3d G12 = FundamentalEightPoint(a, b);
+  a.clear(), b.clear();
+  Matches(d, 0, 2, &a, &b);
+  const Eigen::Matrix3d G13 = FundamentalEightPoint(a, b);
+  a.clear(), b.clear();
+  Matches(d, 1, 2, &a, &b);
+  const Eigen::Matrix3d G23 = FundamentalEightPoint(a, b);
+  const ThreeViewReconstruction s = ThreeViewFromFundamentals(G12, G13, G23);
+  int n_est = 0;
+  const double rms_est = RmsReprojection(d, {s.P1, s.P2, s.P3}, {0, 1, 2}, &n_est);
+  std::cout << "[vgg " << name << "] F from matches (8-point): trifocal residual "
+            << s.trifocal_residual.maxCoeff() << ", F23 fit " << s.f23_residual
+            << ", RMS reprojection " << rms_est << " px over " << n_est << " observations\n";
+  // Projective bundle adjustment (Ceres) of that reconstruction over all tracks.
+  Vector4dList X;
+  std::vector<Observation> obs;
+  for (const auto& t : d.tracks) {
+    Matrix34dList Ps;
+    Vector3dList xs;
+    std::vector<int> vs;
+    for (int v = 0; v < 3; ++v)
+      if (t[v] >= 0) {
+        Ps.push_back(v == 0 ? s.P1 : v == 1 ? s.P2 : s.P3);
+        xs.push_back(Homogenize(d.corners[v][t[v]]));
+        vs.push_back(v);
+      }
+    if (Ps.size() < 2) continue;
+    X.push_back(TriangulatePoint(Ps, xs));
+    for (size_t k = 0; k < vs.size(); ++k)
+      obs.push_back({vs[k], static_cast<int>(X.size()) - 1, xs[k].hnormalized()});
+  }
+  const BundleAdjustmentResult ba = BundleAdjustProjective({s.P1, s.P2, s.P3}, X, obs);
+  std::cout << "[vgg " << name << "] after projective bundle adjustment: RMS " << ba.initial_rms
+            << " → " << ba.final_rms << " px (" << ba.iterations << " iterations, " << obs.size()
+            << " observations)\n";
+  EXPECT_LT(ba.final_rms, ba.initial_rms);
+  // The given structure through the given cameras is a (noisy) solution of the same problem; a
+  // projective BA must reach at least that level (it has more freedom than the metric one).
+  EXPECT_LE(ba.final_rms, rms_vgg * 1.01);
+}
+
+TEST(VggRealData, MertonCollegeOneThreeViews) { CheckThreeView("Merton-College-I"); }
+TEST(VggRealData, MertonCollegeTwoThreeViews) { CheckThreeView("Merton-College-II"); }
+
+TEST(VggRealData, CorridorElevenViewsAlongAChain) {
+  STRATVIEW_REQUIRE_SHARED_DATA("vgg/Corridor");
+  const VggDataset d = LoadVggDataset(shared_path);
+  const int n = static_cast<int>(d.cameras.size());
+  ASSERT_EQ(n, 11);
+  FundamentalGraph F;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < std::min(n, i + 3); ++j)
+      F[{i, j}] = FundamentalFromProjections(d.cameras[i], d.cameras[j]);
+  const Matrix34dList P = CamerasFromFundamentalGraph(F, n);
+  for (const auto& [key, f] : F)
+    EXPECT_UP_TO_SCALE(FundamentalFromProjections(P[key.first], P[key.second]), f, 1e-7);
+  std::vector<int> all(n);
+  for (int i = 0; i < n; ++i) all[i] = i;
+  int c1 = 0, c2 = 0;
+  const double rms_vgg = RmsReprojection(d, d.cameras, all, &c1);
+  const double rms_rec = RmsReprojection(d, P, all, &c2);
+  // How far the chain drifts from one projective transformation of the VGG cameras.
+  const PairTransform g = TransformBetweenCameraPairs(d.cameras[0], d.cameras[1], P[0], P[1]);
+  double drift = 0.0;
+  for (int i = 2; i < n; ++i)
+    drift = std::max(drift, RelativeErrorUpToScale(d.cameras[i] * g.G, P[i]));
+  std::cout << "[vgg Corridor] 11-view chain from F(P): RMS reprojection VGG " << rms_vgg
+            << " px, recovered " << rms_rec << " px over " << c2
+            << " observations; max camera drift from VGG·G " << drift << "\n";
+  EXPECT_LE(drift, 1e-9);
+  // Same projective geometry, so the same optimal (non-linear) triangulation error.
+  EXPECT_NEAR(rms_rec, rms_vgg, 1e-3);
+}
+
+TEST(VggRealData, LoaderRejectsMissingDirectories) {
+  EXPECT_THROW(LoadVggDataset("/nonexistent/stratview"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stratview
