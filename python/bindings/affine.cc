@@ -1,6 +1,7 @@
 // Bindings for core/stratview/affine: infinity homography, r∞, normalised quantities, (Q, s).
 #include "common.h"
 #include "stratview/affine/infinity_homography.h"
+#include "stratview/affine/propagation.h"
 
 namespace stratview::python {
 
@@ -80,6 +81,80 @@ void BindAffine(py::module_& m) {
                                                 ToVec4(plane, "plane"));
         },
         "P1"_a, "P2"_a, "plane"_a, "H_Π with x2 ∼ H_Π x1 for points of the plane πᵀX = 0.");
+
+  m.def("compose_affine",
+        [](const Array& H12, const Array& e21, const Array& H23, const Array& e32) {
+          const AffineComposition c = ComposeAffine(ToMat3(H12, "H12"), ToVec3(e21, "e21"),
+                                                    ToMat3(H23, "H23"), ToVec3(e32, "e32"));
+          return py::make_tuple(c.H13, c.e31);
+        },
+        "H12"_a, "e21"_a, "H23"_a, "e32"_a,
+        "(H∞13, e31) = (H∞23 H∞12, H∞23 e21 + e32) (seed 000 eq. 33–34), scale-consistent inputs.");
+  m.def("compose_unimodular",
+        [](const Array& Q12, const Array& s21, const Array& Q23, const Array& s32) {
+          const AffineComposition c = ComposeAffine(ToMat3(Q12, "Q12"), ToVec3(s21, "s21"),
+                                                    ToMat3(Q23, "Q23"), ToVec3(s32, "s32"));
+          return py::make_tuple(c.H13, c.e31);
+        },
+        "Q12"_a, "s21"_a, "Q23"_a, "s32"_a,
+        "(Q13, s31) = (Q23 Q12, Q23 s21 + s32) (eq. 33–34, unit-determinant (Q, s)).");
+  m.def("affine_epipole_ratios",
+        [](const Array& H23, const Array& a, const Array& b, const Array& c) {
+          return AffineEpipoleRatios(ToMat3(H23, "H23"), ToVec3(a, "e_N21"), ToVec3(b, "e_N31"),
+                                     ToVec3(c, "e_N32"));
+        },
+        "H23"_a, "e_N21"_a, "e_N31"_a, "e_N32"_a,
+        "(β1, β2) with β1 e_N31 = H∞23 e_N21 + β2 e_N32 (eq. 48), least squares.");
+  m.def("cofactor", [](const Array& M) { return Cofactor(ToMat3(M, "M")); }, "M"_a,
+        "cof(M) = det(M) M⁻ᵀ, with cof(M)[x]ₓy = [Mx]ₓMy (eq. 57).");
+  m.def("plane_at_infinity_from_homography",
+        [](const Array& P1, const Array& P2, const Array& H, double tol) {
+          const PlaneAtInfinity p = PlaneAtInfinityFromHomography(ToCamera(P1, "P1"), ToCamera(P2, "P2"),
+                                                                  ToMat3(H, "H_inf_12"), tol);
+          return py::make_tuple(p.plane, p.residual);
+        },
+        "P1"_a, "P2"_a, "H_inf_12"_a, "tol"_a = 1e-6,
+        "(π∞, residual): the plane at infinity of the cameras' frame from H∞ of one pair (§6.3).");
+  m.def("homography_from_plane",
+        [](const Array& Pi, const Array& Pj, const Array& plane) {
+          return HomographyFromPlane(ToCamera(Pi, "Pi"), ToCamera(Pj, "Pj"), ToVec4(plane, "plane"));
+        },
+        "Pi"_a, "Pj"_a, "plane"_a, "The homography x_j ∼ H x_i induced by the plane πᵀX = 0.");
+  m.def("propagate_infinity_homography",
+        [](const Array& F12, const Array& F23, const Array& F13, const Array& H12) {
+          const PropagatedInfinityHomographies p = PropagateInfinityHomography(
+              ToMat3(F12, "F12"), ToMat3(F23, "F23"), ToMat3(F13, "F13"), ToMat3(H12, "H_inf_12"));
+          return py::make_tuple(p.H23, p.H13);
+        },
+        "F12"_a, "F23"_a, "F13"_a, "H_inf_12"_a,
+        "(H∞23, H∞13) from the three F's and H∞12 (seed 000 §6.3), normalised to H[2,2] = 1.");
+
+  py::class_<CanonicalAffineNView>(m, "CanonicalAffineNView",
+                                   "Table 4 affine: Ps[i] = cameras[i] @ T, cameras[i] = [H∞1i | β_i e_N i1].")
+      .def_readonly("cameras", &CanonicalAffineNView::cameras)
+      .def_readonly("T", &CanonicalAffineNView::T)
+      .def_readonly("H_inf", &CanonicalAffineNView::H_inf)
+      .def_readonly("e_N", &CanonicalAffineNView::e_N)
+      .def_readonly("beta", &CanonicalAffineNView::beta)
+      .def_readonly("parameters", &CanonicalAffineNView::parameters)
+      .def_property_readonly("level", [](const CanonicalAffineNView&) { return "affine"; });
+  m.def("canonical_affine_n_view",
+        [](const py::object& Ps) { return CanonicalAffineNViewFromProjections(ToCameras(Ps, "Ps")); },
+        "Ps"_a, "Affine canonical decomposition of N cameras (Table 4, 11N − 12 + 12).");
+
+  py::class_<CanonicalRelativeAffinePair>(m, "CanonicalRelativeAffinePair",
+                                          "§7.1: P1 = first @ T, P2 = second @ T, second = [H_Π | e_N].")
+      .def_readonly("first", &CanonicalRelativeAffinePair::first)
+      .def_readonly("second", &CanonicalRelativeAffinePair::second)
+      .def_readonly("T", &CanonicalRelativeAffinePair::T)
+      .def_readonly("T_plane", &CanonicalRelativeAffinePair::T_plane)
+      .def_readonly("H_plane", &CanonicalRelativeAffinePair::H_plane)
+      .def_readonly("e_N", &CanonicalRelativeAffinePair::e_N);
+  m.def("canonical_relative_affine",
+        [](const Array& P1, const Array& P2, const Array& plane) {
+          return CanonicalRelativeAffine(ToCamera(P1, "P1"), ToCamera(P2, "P2"), ToVec4(plane, "plane"));
+        },
+        "P1"_a, "P2"_a, "plane"_a, "Canonical decomposition relative to the plane π (seed 000 §7.1).");
 }
 
 }  // namespace stratview::python

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_core, m) {
   stratview::python::BindProjective(m);
   stratview::python::BindAffine(m);
   stratview::python::BindMetric(m);
+  stratview::python::BindIo(m);
 }

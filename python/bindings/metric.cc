@@ -1,5 +1,6 @@
 // Bindings for core/stratview/metric: essential matrix, Euclidean canonical pair, eq. (50).
 #include "common.h"
+#include "stratview/metric/composition.h"
 #include "stratview/metric/euclidean.h"
 
 namespace stratview::python {
@@ -99,6 +100,34 @@ void BindMetric(py::module_& m) {
         },
         "P1"_a, "P2"_a, "plane"_a,
         "Projective r_Π, affine ν_Π and Euclidean n/d (camera-1 frame) of a world plane.");
+
+  m.def("compose_euclidean",
+        [](const Array& R12, const Array& t12, const Array& R23, const Array& t23, double alpha2) {
+          const EuclideanComposition c = ComposeEuclidean(ToMat3(R12, "R12"), ToVec3(t12, "t12"),
+                                                          ToMat3(R23, "R23"), ToVec3(t23, "t23"), alpha2);
+          return py::make_tuple(c.R13, c.alpha1_t13);
+        },
+        "R12"_a, "t12"_a, "R23"_a, "t23"_a, "alpha2"_a,
+        "(R13, α1 t13) = (R23 R12, R23 t12 + α2 t23) (seed 000 eq. 31–32).");
+  m.def("translation_ratios",
+        [](const Array& R23, const Array& t12, const Array& t23, const Array& t13) {
+          return TranslationRatios(ToMat3(R23, "R23"), ToVec3(t12, "t12"), ToVec3(t23, "t23"),
+                                   ToVec3(t13, "t13"));
+        },
+        "R23"_a, "t12"_a, "t23"_a, "t13"_a, "(α1, α2) of eq. (47) by least squares.");
+  py::class_<CanonicalEuclideanNView>(m, "CanonicalEuclideanNView",
+                                      "Table 4 Euclidean: Ps[i] = cameras[i] @ T.")
+      .def_readonly("cameras", &CanonicalEuclideanNView::cameras)
+      .def_readonly("T", &CanonicalEuclideanNView::T)
+      .def_readonly("A", &CanonicalEuclideanNView::A)
+      .def_readonly("R", &CanonicalEuclideanNView::R)
+      .def_readonly("t", &CanonicalEuclideanNView::t)
+      .def_readonly("alpha", &CanonicalEuclideanNView::alpha)
+      .def_readonly("parameters", &CanonicalEuclideanNView::parameters)
+      .def_property_readonly("level", [](const CanonicalEuclideanNView&) { return "euclidean"; });
+  m.def("canonical_euclidean_n_view",
+        [](const py::object& Ps) { return CanonicalEuclideanNViewFromProjections(ToCameras(Ps, "Ps")); },
+        "Ps"_a, "Euclidean canonical decomposition of N cameras (Table 4, 11N − 7 + 7).");
 }
 
 }  // namespace stratview::python

@@ -1,5 +1,8 @@
 // Bindings for core/stratview/projective: two_view, plane_homography, reconstruction.
 #include "common.h"
+#include "stratview/projective/bundle_adjustment.h"
+#include "stratview/projective/fundamental_estimation.h"
+#include "stratview/projective/multi_view.h"
 #include "stratview/projective/plane_homography.h"
 #include "stratview/projective/reconstruction.h"
 #include "stratview/projective/two_view.h"
@@ -147,6 +150,183 @@ void BindProjective(py::module_& m) {
         },
         "P2"_a, "x1"_a, "x2"_a,
         "seed 001 §4.3 for P1 = [I | 0], P2 = [M | t]: X = [x1; α] with M x1 = β x2 − α t.");
+  m.def("relative_affine_cameras",
+        [](const Array& F, const Array& H) {
+          const CameraPair p = RelativeAffineCameras(ToMat3(F, "F"), ToMat3(H, "H_plane"));
+          return py::make_tuple(p.P1, p.P2);
+        },
+        "F"_a, "H_plane"_a,
+        "(P1, P2) = ([I | 0], [H | e2]) with [e2]ₓH = F: the frame in which the plane of H is at "
+        "infinity (relative affine structure, seed 000 §7.1).");
+
+  // ---- estimation
+  m.def("fundamental_eight_point",
+        [](const Array& x1, const Array& x2) {
+          return FundamentalEightPoint(ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+        },
+        "x1"_a, "x2"_a, "Normalised 8-point F (x2ᵀ F x1 = 0) from ≥ 8 matches, unit norm, rank 2.");
+  m.def("sampson_distance",
+        [](const Array& F, const Array& x1, const Array& x2) {
+          const Eigen::Matrix3d f = ToMat3(F, "F");
+          const Vector3dList a = ToPoints2D(x1, "x1"), b = ToPoints2D(x2, "x2");
+          STRATVIEW_CHECK(a.size() == b.size(), "x1 and x2 have different lengths");
+          Eigen::VectorXd d(static_cast<Eigen::Index>(a.size()));
+          for (size_t i = 0; i < a.size(); ++i) d(i) = SampsonDistance(f, a[i], b[i]);
+          return d;
+        },
+        "F"_a, "x1"_a, "x2"_a, "Sampson distances (pixels), one per match.");
+
+  // ---- three and N views
+  py::class_<ThreeViewProjective>(m, "ThreeViewProjective",
+                                  "seed 000 eq. (35)–(41) quantities of three cameras.")
+      .def_readonly("S12", &ThreeViewProjective::S12)
+      .def_readonly("S13", &ThreeViewProjective::S13)
+      .def_readonly("S23", &ThreeViewProjective::S23)
+      .def_readonly("e21", &ThreeViewProjective::e21)
+      .def_readonly("e31", &ThreeViewProjective::e31)
+      .def_readonly("e32", &ThreeViewProjective::e32)
+      .def_readonly("e12", &ThreeViewProjective::e12)
+      .def_readonly("e_N21", &ThreeViewProjective::e_N21)
+      .def_readonly("e_N31", &ThreeViewProjective::e_N31)
+      .def_readonly("e_N32", &ThreeViewProjective::e_N32)
+      .def_readonly("e_N12", &ThreeViewProjective::e_N12)
+      .def_readonly("q1", &ThreeViewProjective::q1)
+      .def_readonly("q2", &ThreeViewProjective::q2)
+      .def_readonly("q_N1", &ThreeViewProjective::q_N1)
+      .def_readonly("q_N2", &ThreeViewProjective::q_N2)
+      .def_readonly("beta1", &ThreeViewProjective::beta1)
+      .def_readonly("beta2", &ThreeViewProjective::beta2)
+      .def_readonly("gamma1", &ThreeViewProjective::gamma1);
+  m.def("three_view_projective",
+        [](const Array& P1, const Array& P2, const Array& P3) {
+          return ThreeViewProjectiveFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"),
+                                                    ToCamera(P3, "P3"));
+        },
+        "P1"_a, "P2"_a, "P3"_a, "All quantities of seed 000 eq. (35)–(41) from three finite cameras.");
+  m.def("compose_projective",
+        [](const Array& S12, const Array& e_N21, const Array& S23, const Array& e_N32, double beta2,
+           const Array& q_N2, double gamma1, const Array& e_N12) {
+          const ProjectiveComposition c = ComposeProjective(
+              ToMat3(S12, "S12"), ToVec3(e_N21, "e_N21"), ToMat3(S23, "S23"), ToVec3(e_N32, "e_N32"),
+              beta2, ToVec3(q_N2, "q_N2"), gamma1, ToVec3(e_N12, "e_N12"));
+          return py::make_tuple(c.S13, c.beta1_e_N31);
+        },
+        "S12"_a, "e_N21"_a, "S23"_a, "e_N32"_a, "beta2"_a, "q_N2"_a, "gamma1"_a, "e_N12"_a,
+        "(S13, β1 e_N31) from the descriptions 1–2, 2–3 and (β2, q_N2, γ1, e_N12) (eq. 38–39).");
+  m.def("trifocal_residual",
+        [](const Array& F12, const Array& F13, const Array& F23) {
+          return TrifocalResidual(ToMat3(F12, "F12"), ToMat3(F13, "F13"), ToMat3(F23, "F23"));
+        },
+        "F12"_a, "F13"_a, "F23"_a,
+        "The three trifocal incidences of eq. (42) (sines), x_jᵀ F_ij x_i = 0; ≈ 0 iff consistent.");
+
+  py::class_<ThreeViewReconstruction>(
+      m, "ThreeViewReconstruction",
+      "Global projective representation of three views from their F's: P1 = [I | 0], "
+      "P2 = [S12 | e_N21], P3 = [S13 − β1 e_N31 q_N1ᵀ | β1 e_N31].")
+      .def_readonly("P1", &ThreeViewReconstruction::P1)
+      .def_readonly("P2", &ThreeViewReconstruction::P2)
+      .def_readonly("P3", &ThreeViewReconstruction::P3)
+      .def_readonly("S12", &ThreeViewReconstruction::S12)
+      .def_readonly("S13", &ThreeViewReconstruction::S13)
+      .def_readonly("e_N21", &ThreeViewReconstruction::e_N21)
+      .def_readonly("e_N31", &ThreeViewReconstruction::e_N31)
+      .def_readonly("q_N1", &ThreeViewReconstruction::q_N1)
+      .def_readonly("beta1", &ThreeViewReconstruction::beta1)
+      .def_readonly("trifocal_residual", &ThreeViewReconstruction::trifocal_residual)
+      .def_readonly("f23_residual", &ThreeViewReconstruction::f23_residual)
+      .def_property_readonly("cameras", [](const ThreeViewReconstruction& r) {
+        return Matrix34dList{r.P1, r.P2, r.P3};
+      });
+  m.def("three_view_from_fundamentals",
+        [](const Array& F12, const Array& F23, const Array& F13) {
+          return ThreeViewFromFundamentals(ToMat3(F12, "F12"), ToMat3(F13, "F13"),
+                                           ToMat3(F23, "F23"));
+        },
+        "F12"_a, "F23"_a, "F13"_a,
+        "Local → global for a triplet (seed 000 §5.4, §8.1); F_ij with x_jᵀ F_ij x_i = 0. "
+        "ValueError for collinear centres or invalid F's.");
+  m.def("camera_from_fundamentals",
+        [](const py::object& known, const py::object& Fs) {
+          std::vector<Eigen::Matrix3d> F;
+          for (const py::handle h : Fs) F.push_back(ToMat3(Array::ensure(h), "F"));
+          return CameraFromFundamentals(ToCameras(known, "known"), F);
+        },
+        "known"_a, "Fs"_a,
+        "The camera P with F(known[i], P) ∼ Fs[i] (x_newᵀ F x_i = 0), direct linear method.");
+  m.def("cameras_from_fundamental_graph",
+        [](const py::dict& graph, int n) {
+          FundamentalGraph F;
+          for (const auto& kv : graph) {
+            const auto key = kv.first.cast<std::pair<int, int>>();
+            F[key] = ToMat3(Array::ensure(kv.second), "F");
+          }
+          return CamerasFromFundamentalGraph(F, n);
+        },
+        "F"_a, "num_views"_a,
+        "N cameras from a dict {(i, j): F_ij} (i < j, x_jᵀ F_ij x_i = 0); P0 = [I | 0].");
+  m.def("resect_camera",
+        [](const Array& X, const Array& x) {
+          STRATVIEW_CHECK(X.ndim() == 2 && (X.shape(1) == 3 || X.shape(1) == 4),
+                          "X must have shape (N, 3) or (N, 4), got " << ShapeString(X));
+          Vector4dList pts;
+          for (py::ssize_t i = 0; i < X.shape(0); ++i)
+            pts.emplace_back(X.at(i, 0), X.at(i, 1), X.at(i, 2), X.shape(1) == 4 ? X.at(i, 3) : 1.0);
+          return ResectCamera(pts, ToPoints2D(x, "x"));
+        },
+        "X"_a, "x"_a, "Normalised DLT resection (seed 001 §6) from ≥ 6 3D–2D correspondences.");
+  m.def("predict_point_from_cameras",
+        [](const Array& Pa, const Array& Pb, const Array& Pt, const Array& xa, const Array& xb) {
+          Eigen::Vector3d a, b;
+          a = xa.size() == 2 ? Eigen::Vector3d(xa.at(0), xa.at(1), 1.0) : ToVec3(xa, "xa");
+          b = xb.size() == 2 ? Eigen::Vector3d(xb.at(0), xb.at(1), 1.0) : ToVec3(xb, "xb");
+          return PredictPoint(ToCamera(Pa, "Pa"), ToCamera(Pb, "Pb"), ToCamera(Pt, "Pt"), a, b);
+        },
+        "Pa"_a, "Pb"_a, "Pt"_a, "xa"_a, "xb"_a,
+        "Transfer: the homogeneous image in Pt of the point seen at xa, xb. ValueError in the "
+        "critical set (point on the baseline).");
+
+  py::class_<CanonicalNView>(m, "CanonicalNView", "Table 4: Ps[i] = cameras[i] @ T.")
+      .def_readonly("cameras", &CanonicalNView::cameras)
+      .def_readonly("T", &CanonicalNView::T)
+      .def_readonly("parameters", &CanonicalNView::parameters)
+      .def_property_readonly("level", [](const CanonicalNView&) { return "projective"; });
+  m.def("canonical_projective_n_view",
+        [](const py::object& Ps) { return CanonicalProjectiveNView(ToCameras(Ps, "Ps")); }, "Ps"_a,
+        "Projective canonical decomposition of N cameras (Table 4, 11N − 15 + 15).");
+
+  // ---- bundle adjustment
+  py::class_<BundleAdjustmentResult>(m, "BundleAdjustmentResult")
+      .def_readonly("cameras", &BundleAdjustmentResult::cameras)
+      .def_property_readonly("points", [](const BundleAdjustmentResult& r) { return ToRows(r.points); })
+      .def_readonly("initial_rms", &BundleAdjustmentResult::initial_rms)
+      .def_readonly("final_rms", &BundleAdjustmentResult::final_rms)
+      .def_readonly("iterations", &BundleAdjustmentResult::iterations);
+  m.def("bundle_adjust_projective",
+        [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
+           const Array& xy, int max_iterations) {
+          STRATVIEW_CHECK(X.ndim() == 2 && X.shape(1) == 4, "X must have shape (N, 4)");
+          STRATVIEW_CHECK(xy.ndim() == 2 && xy.shape(1) == 2, "xy must have shape (M, 2)");
+          STRATVIEW_CHECK(camera_idx.ndim() == 1 && point_idx.ndim() == 1 &&
+                              camera_idx.shape(0) == xy.shape(0) && point_idx.shape(0) == xy.shape(0),
+                          "camera_idx, point_idx and xy must have the same length");
+          Vector4dList pts;
+          for (py::ssize_t i = 0; i < X.shape(0); ++i)
+            pts.emplace_back(X.at(i, 0), X.at(i, 1), X.at(i, 2), X.at(i, 3));
+          std::vector<Observation> obs;
+          for (py::ssize_t i = 0; i < xy.shape(0); ++i) {
+            STRATVIEW_CHECK(std::isfinite(camera_idx.at(i)) && std::isfinite(point_idx.at(i)),
+                            "indices must be finite");
+            obs.push_back({static_cast<int>(camera_idx.at(i)), static_cast<int>(point_idx.at(i)),
+                           Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))});
+          }
+          BundleAdjustmentOptions o;
+          o.max_iterations = max_iterations;
+          return BundleAdjustProjective(ToCameras(Ps, "Ps"), pts, obs, o);
+        },
+        "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "max_iterations"_a = 100,
+        "Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel "
+        "reprojection error; the first camera is held fixed.");
   m.def("reprojection_error",
         [](const py::object& Ps, const Array& xs, const Array& X) {
           return ReprojectionError(ToCameras(Ps, "Ps"), ToPoints2D(xs, "xs"), ToVec4(X, "X"));

@@ -44,4 +44,43 @@ def canonical_two_view(P1, P2, level: str = "projective"):
     return fn(P1, P2)
 
 
-__all__ = [name for name in dir(_core) if not name.startswith("_")] + ["canonical_two_view"]
+_N_LEVELS = {
+    "projective": _core.canonical_projective_n_view,
+    "affine": _core.canonical_affine_n_view,
+    "euclidean": _core.canonical_euclidean_n_view,
+}
+
+
+def canonical_n_view(Ps, level: str = "projective"):
+    """Canonical decomposition of N cameras (seed 000, Table 4).
+
+    Returns an object with ``cameras`` (the canonical 𝓘_i) and ``T`` such that
+    ``Ps[i] = cameras[i] @ T`` exactly, ``parameters`` (11N − 15 + 15, 11N − 12 + 12,
+    11N − 7 + 7) and the named invariants of the level (affine: ``H_inf, e_N, beta``;
+    euclidean: ``A, R, t, alpha``).
+    """
+    try:
+        fn = _N_LEVELS[level]
+    except (KeyError, TypeError):
+        raise ValueError(f"level must be one of {sorted(_N_LEVELS)}, got {level!r}") from None
+    return fn(Ps)
+
+
+def predict_point(reconstruction, xa, xb, views=(0, 1), target=2):
+    """Transfer (seed 000 §9, seed 001 §6): the pixel position in view ``target`` of the point
+    seen at ``xa`` in view ``views[0]`` and ``xb`` in view ``views[1]``.
+
+    ``reconstruction`` is a ThreeViewReconstruction or a sequence of (3, 4) cameras. Raises
+    ValueError in the critical set (a point on the baseline of the two views).
+    """
+    cams = getattr(reconstruction, "cameras", reconstruction)
+    a, b = views
+    x = _core.predict_point_from_cameras(cams[a], cams[b], cams[target], xa, xb)
+    if abs(x[2]) < 1e-300:
+        raise ValueError("the predicted point is at infinity in the target view")
+    return x[:2] / x[2]
+
+
+__all__ = [name for name in dir(_core) if not name.startswith("_")] + [
+    "canonical_two_view", "canonical_n_view", "predict_point",
+]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CameraClassOptions', 'CameraDecomposition', 'CanonicalAffinePair', 'CanonicalEuclideanPair', 'CanonicalProjectivePair', 'EssentialDecomposition', 'NormalizedAffine', 'ParameterCount', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'UnimodularPair', 'affine_plane_vector', 'affine_to_metric', 'cameras_from_fundamental', 'canonical_affine', 'canonical_euclidean', 'canonical_projective', 'check_fundamental', 'classify_camera', 'compatibility_residual', 'compose_camera', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_plane_vector', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'projective_to_affine', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'unimodular']
+__all__: list[str] = ['BundleAdjustmentResult', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'EssentialDecomposition', 'NormalizedAffine', 'ParameterCount', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_projective', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_plane_vector', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'load_vgg_dataset', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_infinity_homography', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -140,6 +140,136 @@ class CanonicalProjectivePair:
     @property
     def second(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
         ...
+class ThreeViewProjective:
+    """
+    seed 000 eq. (35)–(41) quantities of three cameras.
+    """
+    @property
+    def S12(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def S13(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def S23(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def beta1(self) -> float:
+        ...
+    @property
+    def beta2(self) -> float:
+        ...
+    @property
+    def e12(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e21(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e31(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e32(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e_N12(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e_N21(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e_N31(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e_N32(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def gamma1(self) -> float:
+        ...
+    @property
+    def q1(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def q2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def q_N1(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def q_N2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class ThreeViewReconstruction:
+    """
+    Global projective representation of three views from their F's: P1 = [I | 0], P2 = [S12 | e_N21], P3 = [S13 − β1 e_N31 q_N1ᵀ | β1 e_N31].
+    """
+    @property
+    def P1(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    @property
+    def P2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    @property
+    def P3(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    @property
+    def S12(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def S13(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def beta1(self) -> float:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def e_N21(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def e_N31(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def f23_residual(self) -> float:
+        ...
+    @property
+    def q_N1(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def trifocal_residual(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class CanonicalNView:
+    """
+    Table 4: Ps[i] = cameras[i] @ T.
+    """
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def parameters(self) -> ParameterCount:
+        ...
+class BundleAdjustmentResult:
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def final_rms(self) -> float:
+        ...
+    @property
+    def initial_rms(self) -> float:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
 class NormalizedAffine:
     """
     seed 000 eq. 28–29: e_N, r∞N, L_N, ν_N and ‖e2‖.
@@ -200,6 +330,53 @@ class UnimodularPair:
         ...
     @property
     def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class CanonicalAffineNView:
+    """
+    Table 4 affine: Ps[i] = cameras[i] @ T, cameras[i] = [H∞1i | β_i e_N i1].
+    """
+    @property
+    def H_inf(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def beta(self) -> list[float]:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def e_N(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def parameters(self) -> ParameterCount:
+        ...
+class CanonicalRelativeAffinePair:
+    """
+    §7.1: P1 = first @ T, P2 = second @ T, second = [H_Π | e_N].
+    """
+    @property
+    def H_plane(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def T_plane(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def e_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def first(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+        ...
+    @property
+    def second(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
         ...
 class EssentialDecomposition:
     """
@@ -286,6 +463,59 @@ class StratifiedPlane:
     @property
     def r(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
+class CanonicalEuclideanNView:
+    """
+    Table 4 Euclidean: Ps[i] = cameras[i] @ T.
+    """
+    @property
+    def A(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def R(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def alpha(self) -> list[float]:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def parameters(self) -> ParameterCount:
+        ...
+    @property
+    def t(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        ...
+class VggDataset:
+    """
+    A VGG multi-view dataset (cameras, corners, tracks, p3d).
+    """
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def corners(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+        ...
+    @property
+    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def tracks(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, n]"]:
+        """
+        (P, V) corner index per view, −1 where unseen
+        """
+    @property
+    def view_names(self) -> list[str]:
+        ...
+def affine_epipole_ratios(H23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e_N21: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e_N31: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e_N32: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+    """
+    (β1, β2) with β1 e_N31 = H∞23 e_N21 + β2 e_N32 (eq. 48), least squares.
+    """
 def affine_plane_vector(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
     ν_Π with H_Π = H∞ + e2 ν_Πᵀ (seed 000 eq. 55); plane πᵀX = 0.
@@ -294,21 +524,49 @@ def affine_to_metric(A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
     """
     T_A = [A1 0; 0 1]: cameras P ↦ P T_A, points X ↦ T_A⁻¹ X.
     """
+def bundle_adjust_projective(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_iterations: typing.SupportsInt | typing.SupportsIndex = 100) -> BundleAdjustmentResult:
+    """
+    Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel reprojection error; the first camera is held fixed.
+    """
+def camera_from_fundamentals(known: typing.Any, Fs: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+    """
+    The camera P with F(known[i], P) ∼ Fs[i] (x_newᵀ F x_i = 0), direct linear method.
+    """
 def cameras_from_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Any = None, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
     """
     (P1, P2) with P1 = [I | 0], P2 = [M + t aᵀ | scale·t] realizing F (seed 001 Prop. 4.6, Theorem 4.8: every realization has this form).
+    """
+def cameras_from_fundamental_graph(F: dict, num_views: typing.SupportsInt | typing.SupportsIndex) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+    """
+    N cameras from a dict {(i, j): F_ij} (i < j, x_jᵀ F_ij x_i = 0); P0 = [I | 0].
     """
 def canonical_affine(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalAffinePair:
     """
     Affine canonical decomposition (Table 2).
     """
+def canonical_affine_n_view(Ps: typing.Any) -> CanonicalAffineNView:
+    """
+    Affine canonical decomposition of N cameras (Table 4, 11N − 12 + 12).
+    """
 def canonical_euclidean(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalEuclideanPair:
     """
     Euclidean canonical decomposition (Table 2).
     """
+def canonical_euclidean_n_view(Ps: typing.Any) -> CanonicalEuclideanNView:
+    """
+    Euclidean canonical decomposition of N cameras (Table 4, 11N − 7 + 7).
+    """
 def canonical_projective(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalProjectivePair:
     """
     Projective canonical decomposition of two finite cameras (Table 2).
+    """
+def canonical_projective_n_view(Ps: typing.Any) -> CanonicalNView:
+    """
+    Projective canonical decomposition of N cameras (Table 4, 11N − 15 + 15).
+    """
+def canonical_relative_affine(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalRelativeAffinePair:
+    """
+    Canonical decomposition relative to the plane π (seed 000 §7.1).
     """
 def check_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rank_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-07) -> None:
     """
@@ -318,13 +576,33 @@ def classify_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], 
     """
     Most specific class of seed 001 §2: 'general_projective', 'finite', 'zero_skew', 'pinhole' or 'calibrated'.
     """
+def cofactor(M: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    cof(M) = det(M) M⁻ᵀ, with cof(M)[x]ₓy = [Mx]ₓMy (eq. 57).
+    """
 def compatibility_residual(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
     """
     ‖HᵀF + FᵀH‖ / (‖H‖‖F‖) (seed 000 eq. 19).
     """
+def compose_affine(H12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e21: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e32: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    """
+    (H∞13, e31) = (H∞23 H∞12, H∞23 e21 + e32) (seed 000 eq. 33–34), scale-consistent inputs.
+    """
 def compose_camera(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
     """
     scale · A [R | T].
+    """
+def compose_euclidean(R12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], R23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], alpha2: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    """
+    (R13, α1 t13) = (R23 R12, R23 t12 + α2 t23) (seed 000 eq. 31–32).
+    """
+def compose_projective(S12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e_N21: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], S23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e_N32: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], beta2: typing.SupportsFloat | typing.SupportsIndex, q_N2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], gamma1: typing.SupportsFloat | typing.SupportsIndex, e_N12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    """
+    (S13, β1 e_N31) from the descriptions 1–2, 2–3 and (β2, q_N2, γ1, e_N12) (eq. 38–39).
+    """
+def compose_unimodular(Q12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s21: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Q23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s32: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    """
+    (Q13, s31) = (Q23 Q12, Q23 s21 + s32) (eq. 33–34, unit-determinant (Q, s)).
     """
 def decompose_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CameraDecomposition:
     """
@@ -378,6 +656,10 @@ def first_epipole(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P
     """
     Scale-consistent e1 = p1 − P1 P2⁻¹ p2, with H∞ e1 = −e2 (eq. 30).
     """
+def fundamental_eight_point(x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    Normalised 8-point F (x2ᵀ F x1 = 0) from ≥ 8 matches, unit norm, rank 2.
+    """
 def fundamental_from_essential(E: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     F = A2⁻ᵀ E A1⁻¹ (seed 000 eq. 52).
@@ -389,6 +671,10 @@ def fundamental_from_projections(P1: typing.Annotated[numpy.typing.ArrayLike, nu
 def homography_from_fundamental_and_points(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     Homography of the plane through ≥ 3 points (x1, x2: (N, 2) or (N, 3)), compatible with F. ValueError for collinear/degenerate points.
+    """
+def homography_from_plane(Pi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Pj: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    The homography x_j ∼ H x_i induced by the plane πᵀX = 0.
     """
 def homography_from_plane_vector(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -422,6 +708,10 @@ def kruppa_from_intrinsics(A: typing.Annotated[numpy.typing.ArrayLike, numpy.flo
     """
     Kruppa matrix K = A Aᵀ (seed 000 eq. 7).
     """
+def load_vgg_dataset(dir: str) -> VggDataset:
+    """
+    Load a VGG multi-view folder (NNN.P, NNN.corners, nview-corners, p3d).
+    """
 def normalized_affine(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> NormalizedAffine:
     """
     Normalised affine quantities of a pair (seed 000 eq. 28–29).
@@ -433,6 +723,10 @@ def optical_center(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -
 def optical_center_homogeneous(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
     Unit-norm kernel of P (defined for centres at infinity too).
+    """
+def plane_at_infinity_from_homography(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], float]:
+    """
+    (π∞, residual): the plane at infinity of the cameras' frame from H∞ of one pair (§6.3).
     """
 def plane_at_infinity_vector(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
@@ -446,9 +740,21 @@ def plane_vector(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: 
     """
     r_Π with λH = S + e2 r_Πᵀ (seed 000 eq. 25), e2 the unit epipole of epipoles(F).
     """
+def predict_point_from_cameras(Pa: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Pb: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Pt: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xa: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xb: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    Transfer: the homogeneous image in Pt of the point seen at xa, xb. ValueError in the critical set (point on the baseline).
+    """
 def projective_to_affine(r_inf_N: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
     """
     T_P = [I 0; r∞Nᵀ 1]: cameras P ↦ P T_P, points X ↦ T_P⁻¹ X.
+    """
+def propagate_infinity_homography(F12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F13: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+    """
+    (H∞23, H∞13) from the three F's and H∞12 (seed 000 §6.3), normalised to H[2,2] = 1.
+    """
+def relative_affine_cameras(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+    """
+    (P1, P2) = ([I | 0], [H | e2]) with [e2]ₓH = F: the frame in which the plane of H is at infinity (relative affine structure, seed 000 §7.1).
     """
 def relative_error_up_to_scale(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
     """
@@ -461,6 +767,14 @@ def relative_motion(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
 def reprojection_error(Ps: typing.Any, xs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
     """
     RMS reprojection error (pixels) of X.
+    """
+def resect_camera(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
+    """
+    Normalised DLT resection (seed 001 §6) from ≥ 6 3D–2D correspondences.
+    """
+def sampson_distance(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    Sampson distances (pixels), one per match.
     """
 def second_epipole(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
@@ -482,6 +796,14 @@ def swapped_fundamental(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float
     """
     F′ = [e1]ₓ H∞⁻¹ = Fᵀ / det H∞ (eq. 30 corrected).
     """
+def three_view_from_fundamentals(F12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F13: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> ThreeViewReconstruction:
+    """
+    Local → global for a triplet (seed 000 §5.4, §8.1); F_ij with x_jᵀ F_ij x_i = 0. ValueError for collinear centres or invalid F's.
+    """
+def three_view_projective(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P3: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> ThreeViewProjective:
+    """
+    All quantities of seed 000 eq. (35)–(41) from three finite cameras.
+    """
 def transform_between_camera_pairs(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Q1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], Q2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"], float]:
     """
     (G, residual) with Q1 ∼ P1 G, Q2 ∼ P2 G; residual ≈ 0 iff the pairs are projectively equivalent (seed 001 Theorem 4.8).
@@ -494,6 +816,10 @@ def transform_point(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], 
     """
     H X for a homogeneous 4-vector X.
     """
+def translation_ratios(R23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], t13: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+    """
+    (α1, α2) of eq. (47) by least squares.
+    """
 def triangulate(Ps: typing.Any, xs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], refine: bool = False) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
     Homogeneous 4-vector X with xs[i] ∼ Ps[i] X: linear DLT (seed 001 §4.3), optionally refined by Ceres on reprojection error. xs: (V, 2) or (V, 3), one row per view.
@@ -505,6 +831,10 @@ def triangulate_canonical_pair(P2: typing.Annotated[numpy.typing.ArrayLike, nump
 def triangulate_points(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
     (N, 4) homogeneous points from two views (DLT).
+    """
+def trifocal_residual(F12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F13: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    The three trifocal incidences of eq. (42) (sines), x_jᵀ F_ij x_i = 0; ≈ 0 iff consistent.
     """
 def unimodular(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], normalization: str = 'unit_determinant') -> UnimodularPair:
     """

@@ -132,4 +132,20 @@ CanonicalAffineNView CanonicalAffineNViewFromProjections(const Matrix34dList& Ps
   return c;
 }
 
+CanonicalRelativeAffinePair CanonicalRelativeAffine(const Matrix3x4d& P1, const Matrix3x4d& P2,
+                                                    const Eigen::Vector4d& plane) {
+  const CanonicalAffinePair a = CanonicalAffine(P1, P2);
+  const Eigen::Vector3d nu = AffinePlaneVector(P1, P2, plane);
+  const double e_norm = SecondEpipole(P1, P2).norm();
+  CanonicalRelativeAffinePair c;
+  c.e_N = a.e_N;
+  c.H_plane = a.H_inf + e_norm * a.e_N * nu.transpose();
+  c.first = a.first;
+  c.second << c.H_plane, c.e_N;
+  c.T_plane = Eigen::Matrix4d::Identity();
+  c.T_plane.block<1, 3>(3, 0) = -e_norm * nu.transpose();
+  c.T = c.T_plane * a.T;
+  return c;
+}
+
 }  // namespace stratview

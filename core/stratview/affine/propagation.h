@@ -75,4 +75,18 @@ struct CanonicalAffineNView {
 };
 CanonicalAffineNView CanonicalAffineNViewFromProjections(const Matrix34dList& Ps);
 
+// Canonical decomposition relative to a plane Π (seed 000 §7.1): P̃1 = [I | 0] 𝒯_Π 𝒜,
+// P̃2 = [H_Π12 | e_N21] 𝒯_Π 𝒜 with 𝒜 the affine 𝒯 of the pair, 𝒯_Π = [I 0; −‖e21‖ν_Πᵀ 1] and
+// H_Π12 = H∞ + e21 ν_Πᵀ (eq. 55). (The seed writes ν_Π = r∞ − r_Π here and ν_Π = r_Π − r∞ in
+// §6.2; with the §6.2 sign the last row of 𝒯_Π carries the minus.)
+struct CanonicalRelativeAffinePair {
+  Matrix3x4d first, second;
+  Eigen::Matrix4d T;        // 𝒯_Π 𝒜
+  Eigen::Matrix4d T_plane;  // 𝒯_Π
+  Eigen::Matrix3d H_plane;  // H_Π12 (scale-consistent)
+  Eigen::Vector3d e_N;
+};
+CanonicalRelativeAffinePair CanonicalRelativeAffine(const Matrix3x4d& P1, const Matrix3x4d& P2,
+                                                    const Eigen::Vector4d& plane);
+
 }  // namespace stratview

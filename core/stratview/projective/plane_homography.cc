@@ -77,4 +77,14 @@ Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F,
   return S + e2 * r.transpose();
 }
 
+CameraPair RelativeAffineCameras(const Eigen::Matrix3d& F, const Eigen::Matrix3d& H_plane) {
+  const Eigen::Vector3d r = PlaneVector(H_plane, F);  // checks compatibility, fixes the scale
+  const Eigen::Vector3d e2 = Epipoles(F).e2;
+  CameraPair p;
+  p.P1.setZero();
+  p.P1.leftCols<3>().setIdentity();
+  p.P2 << HomographyFromPlaneVector(F, r), e2;
+  return p;
+}
+
 }  // namespace stratview

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "stratview/base/types.h"
+#include "stratview/projective/two_view.h"
 
 namespace stratview {
 
@@ -36,5 +37,12 @@ Eigen::Matrix3d HomographyFromPlaneVector(const Eigen::Matrix3d& F, const Eigen:
 Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F,
                                                    const Vector3dList& x1,
                                                    const Vector3dList& x2);
+
+// Relative affine frame of a reference plane Π (seed 000 §7.1), from image data only:
+// P1 = [I | 0], P2 = [H | e2] with H ∼ H_Π scaled so that [e2]ₓ H = F (unit e2 of Epipoles(F)).
+// Π is the plane at infinity of this frame (its points have X4 = 0). Two such frames built for
+// the pairs 1–2 and 1–3 with the same Π give reconstructions that differ by an affine map
+// (diag(1, 1, 1, λ)), not a general homography. Throws if H is not compatible with F.
+CameraPair RelativeAffineCameras(const Eigen::Matrix3d& F, const Eigen::Matrix3d& H_plane);
 
 }  // namespace stratview

@@ -8,6 +8,8 @@
 #include "stratview/base/homogeneous.h"
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
+#include "stratview/projective/plane_homography.h"
+#include "stratview/projective/reconstruction.h"
 #include "testing/matchers.h"
 #include "testing/scenes.h"
 
@@ -102,6 +104,65 @@ TEST(CanonicalAffineNView, ReproducesTheCamerasWithTableFourCounts) {
       }
     }
     EXPECT_NEAR(c.beta[1], 1.0, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace stratview
+
+namespace stratview {
+namespace {
+
+// Scales every X so that its first three coordinates equal x1 (the canonical first camera
+// [I | 0] images X at its first three coordinates); returns the fourth coordinates.
+std::vector<double> FourthCoordinates(const Vector4dList& X, const Vector3dList& x1) {
+  std::vector<double> w;
+  for (size_t i = 0; i < X.size(); ++i) {
+    const double s = x1[i].dot(X[i].head<3>()) / X[i].head<3>().squaredNorm();
+    w.push_back(X[i](3) * s);
+  }
+  return w;
+}
+
+TEST(RelativeAffineStructure, ReconstructionsFromPairsOneTwoAndOneThreeDifferByAnAffinity) {
+  Random rng(86);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera(), P3 = rng.Camera();
+    const Eigen::Vector4d plane(0.3, -0.2, 1.0, 0.4);
+    Vector4dList X;
+    Vector3dList x1, x2, x3;
+    for (int i = 0; i < 12; ++i) {
+      X.push_back(rng.PointNearOrigin());
+      x1.push_back(P1 * X.back());
+      x2.push_back(P2 * X.back());
+      x3.push_back(P3 * X.back());
+    }
+    const Eigen::Matrix3d F12 = FundamentalFromProjections(P1, P2);
+    const Eigen::Matrix3d F13 = FundamentalFromProjections(P1, P3);
+    const CameraPair a = RelativeAffineCameras(F12, PlaneHomographyFromProjections(P1, P2, plane));
+    const CameraPair b = RelativeAffineCameras(F13, PlaneHomographyFromProjections(P1, P3, plane));
+    const auto wa = FourthCoordinates(TriangulatePoints(a.P1, a.P2, x1, x2), x1);
+    const auto wb = FourthCoordinates(TriangulatePoints(b.P1, b.P2, x1, x3), x1);
+    // X_b = diag(1, 1, 1, λ) X_a: one ratio for all points.
+    for (size_t i = 1; i < wa.size(); ++i)
+      EXPECT_NEAR(wb[i] / wa[i], wb[0] / wa[0], 1e-7 * std::abs(wb[0] / wa[0]));
+    // Whereas the projective canonical frames of the two pairs differ by a general homography.
+    const CameraPair pa = CamerasFromFundamental(F12), pb = CamerasFromFundamental(F13);
+    const auto qa = FourthCoordinates(TriangulatePoints(pa.P1, pa.P2, x1, x2), x1);
+    const auto qb = FourthCoordinates(TriangulatePoints(pb.P1, pb.P2, x1, x3), x1);
+    double spread = 0.0;
+    for (size_t i = 1; i < qa.size(); ++i)
+      spread = std::max(spread, std::abs(qb[i] / qa[i] - qb[0] / qa[0]) / std::abs(qb[0] / qa[0]));
+    EXPECT_GT(spread, 1e-3);
+    // The plane Π has X4 = 0 in the relative affine frame.
+    const CanonicalRelativeAffinePair c = CanonicalRelativeAffine(P1, P2, plane);
+    EXPECT_MATRIX_NEAR(c.first * c.T, P1, kIdentityTol);
+    EXPECT_MATRIX_NEAR(c.second * c.T, P2, kIdentityTol);
+    EXPECT_UP_TO_SCALE(c.H_plane, PlaneHomographyFromProjections(P1, P2, plane), kIdentityTol);
+    Eigen::Vector3d q(rng.Normal(), rng.Normal(), 0.0);
+    q.z() = -(plane.head<2>().dot(q.head<2>()) + plane(3)) / plane(2);
+    const Eigen::Vector4d Xp = c.T * q.homogeneous();
+    EXPECT_NEAR(Xp(3) / Xp.head<3>().norm(), 0.0, 1e-9);
   }
 }
 
