@@ -62,28 +62,7 @@ double InverseConditionNumber(const Eigen::MatrixXd& m) {
   return s(s.size() - 1) / s(0);
 }
 
-Equilibrated Equilibrate(const Eigen::MatrixXd& m) {
-  Equilibrated e{m, Eigen::VectorXd::Ones(m.rows()), Eigen::VectorXd::Ones(m.cols())};
-  for (int iter = 0; iter < 8; ++iter) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) {
-      const double n = e.m.row(i).norm();
-      if (n > 0.0) {
-        const double s = std::exp2(-std::round(std::log2(n)));
-        e.m.row(i) *= s;
-        e.row_scale(i) *= s;
-      }
-    }
-    for (Eigen::Index j = 0; j < m.cols(); ++j) {
-      const double n = e.m.col(j).norm();
-      if (n > 0.0) {
-        const double s = std::exp2(-std::round(std::log2(n)));
-        e.m.col(j) *= s;
-        e.col_scale(j) *= s;
-      }
-    }
-  }
-  return e;
-}
+Equilibrated Equilibrate(const Eigen::MatrixXd& m) { return EquilibrateFixed(m); }
 
 double BalancedInverseConditionNumber(const Eigen::MatrixXd& m) {
   return InverseConditionNumber(Equilibrate(m).m);

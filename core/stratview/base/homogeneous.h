@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "stratview/base/types.h"
 
@@ -34,10 +35,38 @@ double InverseConditionNumber(const Eigen::MatrixXd& m);
 // D_r m D_c with diagonal power-of-two scalings (exact) that equilibrate the row and column
 // norms. Rank is unchanged; geometric matrices in pixel units (F, cameras of a projective frame)
 // have entries spanning many orders of magnitude, and their rank is judged on this form.
-struct Equilibrated {
-  Eigen::MatrixXd m;
-  Eigen::VectorXd row_scale, col_scale;  // m = diag(row_scale) · input · diag(col_scale)
+template <int R, int C>
+struct EquilibratedFixed {
+  Eigen::Matrix<double, R, C> m;
+  Eigen::Matrix<double, R, 1> row_scale;  // m = diag(row_scale) · input · diag(col_scale)
+  Eigen::Matrix<double, C, 1> col_scale;
 };
+using Equilibrated = EquilibratedFixed<Eigen::Dynamic, Eigen::Dynamic>;
+
+template <int R, int C>
+EquilibratedFixed<R, C> EquilibrateFixed(const Eigen::Matrix<double, R, C>& in) {
+  EquilibratedFixed<R, C> e{in, Eigen::Matrix<double, R, 1>::Ones(in.rows()),
+                            Eigen::Matrix<double, C, 1>::Ones(in.cols())};
+  for (int iter = 0; iter < 8; ++iter) {
+    for (Eigen::Index i = 0; i < in.rows(); ++i) {
+      const double n = e.m.row(i).norm();
+      if (n > 0.0) {
+        const double s = std::exp2(-std::round(std::log2(n)));
+        e.m.row(i) *= s;
+        e.row_scale(i) *= s;
+      }
+    }
+    for (Eigen::Index j = 0; j < in.cols(); ++j) {
+      const double n = e.m.col(j).norm();
+      if (n > 0.0) {
+        const double s = std::exp2(-std::round(std::log2(n)));
+        e.m.col(j) *= s;
+        e.col_scale(j) *= s;
+      }
+    }
+  }
+  return e;
+}
 Equilibrated Equilibrate(const Eigen::MatrixXd& m);
 
 // InverseConditionNumber of Equilibrate(m).m.

@@ -15,7 +15,9 @@ namespace stratview {
 void CheckCameraMatrix(const Matrix3x4d& P, const char* name) {
   CheckFinite(P, name);
   STRATVIEW_CHECK(P.norm() > 0.0, name << " is the zero matrix");
-  const double c = BalancedInverseConditionNumber(P);
+  const Eigen::JacobiSVD<Matrix3x4d> svd(EquilibrateFixed<3, 4>(P).m);
+  const Eigen::Vector3d s = svd.singularValues();
+  const double c = s(0) > 0.0 ? s(2) / s(0) : 0.0;
   STRATVIEW_CHECK(c > 1e-12, name << " has rank < 3 (σ3/σ1 = " << c
                                   << " after equilibration): not a camera matrix");
 }
@@ -23,28 +25,42 @@ void CheckCameraMatrix(const Matrix3x4d& P, const char* name) {
 Eigen::Matrix3d LeftBlock(const Matrix3x4d& P) { return P.leftCols<3>(); }
 Eigen::Vector3d LastColumn(const Matrix3x4d& P) { return P.col(3); }
 
+Eigen::Vector4d CameraKernel(const Matrix3x4d& P) {
+  Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+  a.topRows<3>() = P;
+  const Eigen::JacobiSVD<Eigen::Matrix4d> svd(a, Eigen::ComputeFullV);
+  Eigen::Vector4d c = svd.matrixV().col(3);
+  Eigen::Index i = 0;
+  c.cwiseAbs().maxCoeff(&i);
+  return c(i) < 0.0 ? Eigen::Vector4d(-c) : c;
+}
+
 Eigen::Vector4d OpticalCenterHomogeneous(const Matrix3x4d& P) {
   CheckCameraMatrix(P);
-  Eigen::Vector4d c = NullVector(P);
+  Eigen::Vector4d c = CameraKernel(P);
   if (c(3) < 0.0) c = -c;
   return c;
 }
 
-bool IsFiniteCamera(const Matrix3x4d& P, double tol) {
-  CheckCameraMatrix(P);
+bool IsFiniteCameraUnchecked(const Matrix3x4d& P, double tol) {
   // Scale-free: equilibrate rows (image coordinates) and the columns of the whole camera (space
   // coordinates) before comparing |det P| with ‖P‖³.
-  const Equilibrated e = Equilibrate(P);
-  const Eigen::Matrix3d M = e.m.leftCols<3>();
+  const Eigen::Matrix3d M = EquilibrateFixed<3, 4>(P).m.leftCols<3>();
   const double n = M.norm();
   if (n == 0.0) return false;
   return std::abs(M.determinant()) / (n * n * n) > tol;
 }
 
+bool IsFiniteCamera(const Matrix3x4d& P, double tol) {
+  CheckCameraMatrix(P);
+  return IsFiniteCameraUnchecked(P, tol);
+}
+
 void CheckFiniteCamera(const Matrix3x4d& P, const char* name) {
   CheckCameraMatrix(P, name);
-  STRATVIEW_CHECK(IsFiniteCamera(P), name << " has its optical centre at infinity (det P ≈ 0); "
-                                          << "a finite camera is needed here");
+  STRATVIEW_CHECK(IsFiniteCameraUnchecked(P, kFiniteCameraTolerance),
+                  name << " has its optical centre at infinity (det P ≈ 0); "
+                       << "a finite camera is needed here");
 }
 
 Eigen::Vector4d OpticalCenter(const Matrix3x4d& P) {
@@ -106,7 +122,7 @@ namespace {
 void CheckIntrinsics(const Eigen::Matrix3d& A) {
   CheckFinite(A, "A");
   const double n = A.norm();
-  STRATVIEW_CHECK(n > 0.0, "A is the zero matrix");
+  STRATVIEW_CHECK(n > 0.0, "A is the zero matrix");  // NOLINT
   STRATVIEW_CHECK(std::abs(A(1, 0)) + std::abs(A(2, 0)) + std::abs(A(2, 1)) <= 1e-12 * n,
                   "A must be upper triangular");
   STRATVIEW_CHECK(A(0, 0) > 0.0 && A(1, 1) > 0.0 && A(2, 2) > 0.0,

@@ -43,8 +43,13 @@ Eigen::Vector4d OpticalCenterHomogeneous(const Matrix3x4d& P);
 // eq. (4): C̃ = [−P⁻¹p; 1]. Throws if the centre is at infinity.
 Eigen::Vector4d OpticalCenter(const Matrix3x4d& P);
 
-// True if det P is not negligible: |det P| / ‖P‖³ > tol.
+// True if det P is not negligible: |det P| / ‖P‖³ > tol, after equilibrating the rows and
+// columns of P̃ (so the test does not depend on pixel or world units).
 bool IsFiniteCamera(const Matrix3x4d& P, double tol = kFiniteCameraTolerance);
+// The same without validating P (for callers that already did).
+bool IsFiniteCameraUnchecked(const Matrix3x4d& P, double tol = kFiniteCameraTolerance);
+// Unit kernel of P̃ without validation, sign: largest-magnitude entry positive.
+Eigen::Vector4d CameraKernel(const Matrix3x4d& P);
 
 // Throws (naming `name`) if P̃ has its centre at infinity.
 void CheckFiniteCamera(const Matrix3x4d& P, const char* name = "P");

@@ -93,8 +93,11 @@ EssentialDecomposition DecomposeEssential(const Eigen::Matrix3d& E, const Vector
     P2.leftCols<3>() = c.R;
     P2.col(3) = c.T;
     int in_front = 0;
+    const Matrix34dList Ps = {P1, P2};
     for (size_t i = 0; i < x1.size(); ++i) {
-      const Eigen::Vector4d X = TriangulatePoint({P1, P2}, {x1[i], x2[i]});
+      CheckFinite(x1[i], "x1");
+      CheckFinite(x2[i], "x2");
+      const Eigen::Vector4d X = TriangulatePointUnchecked(Ps, {x1[i], x2[i]});
       const double d1 = X(2) * X(3);
       const double d2 = (P2 * X)(2) * X(3);
       if (d1 > 0.0 && d2 > 0.0) ++in_front;

@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
+#include <glog/logging.h>
 
 #include <cmath>
 
@@ -93,7 +94,16 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, cons
   so.logging_type = ceres::SILENT;
   so.num_threads = 1;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  {
+    // The projective gauge left after fixing the first camera (H = [I 0; aᵀ λ]) makes JᵀJ
+    // singular along 4 directions; Levenberg–Marquardt recovers from the resulting Cholesky
+    // failures by raising its damping, but Ceres reports each one as a glog WARNING. Silence
+    // those during the solve only.
+    const int saved = FLAGS_minloglevel;
+    FLAGS_minloglevel = 2;
+    ceres::Solve(so, &problem, &summary);
+    FLAGS_minloglevel = saved;
+  }
   r.iterations = static_cast<int>(summary.iterations.size());
   r.final_rms = Rms(r.cameras, r.points, observations);
   STRATVIEW_CHECK(std::isfinite(r.final_rms), "bundle adjustment diverged");

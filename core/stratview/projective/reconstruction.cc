@@ -30,7 +30,7 @@ void CheckViews(const Matrix34dList& Ps, const Vector3dList& xs) {
 Eigen::Vector4d FixSign(const Matrix3x4d& P1, const Eigen::Vector3d& x1, Eigen::Vector4d X) {
   X.normalize();
   const double w = (P1 * X).dot(x1);
-  if (IsFiniteCamera(P1)) {
+  if (IsFiniteCameraUnchecked(P1)) {
     // depth ∝ sign(det P) · (P X)_3 · X_4 (HZ); make it positive.
     const double depth_sign = P1.leftCols<3>().determinant() * (P1.row(2).dot(X)) * X(3);
     if (depth_sign < 0.0) X = -X;
@@ -63,8 +63,12 @@ struct ReprojectionCost {
 
 Eigen::Vector4d TriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs) {
   CheckViews(Ps, xs);
+  return TriangulatePointUnchecked(Ps, xs);
+}
+
+Eigen::Vector4d TriangulatePointUnchecked(const Matrix34dList& Ps, const Vector3dList& xs) {
   const int n = static_cast<int>(Ps.size());
-  Eigen::MatrixXd A(3 * n, 4);
+  Eigen::Matrix<double, Eigen::Dynamic, 4> A(3 * n, 4);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d x = xs[i] / xs[i].norm();
     const Matrix3x4d P = Ps[i] / Ps[i].norm();
@@ -78,7 +82,7 @@ Eigen::Vector4d TriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs
     if (n > 0.0) d(j) = std::exp2(-std::round(std::log2(n)));
   }
   A = A * d.asDiagonal();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 4>> svd(A, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();
   STRATVIEW_CHECK(s(2) > 1e-10 * s(0),
                   "degenerate triangulation: the rays do not determine a point (coincident "

@@ -63,7 +63,7 @@ Eigen::Vector3d SecondEpipole(const Matrix3x4d& P1, const Matrix3x4d& P2) {
   CheckCameraMatrix(P2, "P2");
   // C1 = [−P1⁻¹p1; 1] (eq. 4) from the SVD kernel of P̃1, which stays accurate when P1 is
   // ill-conditioned; e2 = P̃2 C1 = p2 − P2 P1⁻¹ p1 (eq. 12).
-  const Eigen::Vector4d n = NullVector(P1);
+  const Eigen::Vector4d n = CameraKernel(P1);
   const Eigen::Vector4d C1 = n / n(3);
   const Eigen::Vector3d e2 = P2 * C1;
   // Compare with the size of the terms that cancelled.
@@ -77,15 +77,15 @@ Eigen::Vector3d SecondEpipole(const Matrix3x4d& P1, const Matrix3x4d& P2) {
 Eigen::Matrix3d FundamentalFromProjections(const Matrix3x4d& P1, const Matrix3x4d& P2) {
   CheckCameraMatrix(P1, "P1");
   CheckCameraMatrix(P2, "P2");
-  const Eigen::Vector4d C1 = NullVector(P1), C2 = NullVector(P2);  // unit centres
-  STRATVIEW_CHECK(std::sqrt(std::max(0.0, 1.0 - std::pow(C1.dot(C2), 2))) > 1e-10,
+  const Eigen::Vector4d C1 = CameraKernel(P1), C2 = CameraKernel(P2);  // unit centres
+  // Sine of the angle between the unit centres, computed stably as ‖C1 − (C1·C2) C2‖.
+  STRATVIEW_CHECK((C1 - C1.dot(C2) * C2).norm() > 1e-10,
                   "coincident camera centres: the fundamental matrix vanishes");
   const Eigen::Matrix3d Fd = FundamentalDeterminantForm(P1, P2);
-  if (IsFiniteCamera(P1)) {
+  if (IsFiniteCameraUnchecked(P1)) {
     // eq. (13)'s scale: for P̃1 = [I | 0] H with H = [P1 p1; 0ᵀ 1], det H = det P1 and
     // F_det([I | 0], [H∞ | e2]) = −[e2]ₓ H∞, so F = −F_det / det P1 (checked against eq. 13 in
     // FundamentalFromProjections.KeepsTheScaleOfEquationThirteen).
-    SecondEpipole(P1, P2);  // throws for coincident centres with a clear message
     return -Fd / P1.leftCols<3>().determinant();
   }
   return Fd;
