@@ -142,6 +142,19 @@ void BindAffine(py::module_& m) {
         [](const py::object& Ps) { return CanonicalAffineNViewFromProjections(ToCameras(Ps, "Ps")); },
         "Ps"_a, "Affine canonical decomposition of N cameras (Table 4, 11N − 12 + 12).");
 
+  py::class_<CanonicalUnimodularNView>(m, "CanonicalUnimodularNView",
+                                       "Table 4 unimodular: Ps[i] = cameras[i] @ T, cameras[i] = κ_i [Q_1i | s_i1].")
+      .def_readonly("cameras", &CanonicalUnimodularNView::cameras)
+      .def_readonly("T", &CanonicalUnimodularNView::T)
+      .def_readonly("Q", &CanonicalUnimodularNView::Q)
+      .def_readonly("s", &CanonicalUnimodularNView::s)
+      .def_readonly("kappa", &CanonicalUnimodularNView::kappa)
+      .def_readonly("parameters", &CanonicalUnimodularNView::parameters)
+      .def_property_readonly("level", [](const CanonicalUnimodularNView&) { return "unimodular"; });
+  m.def("canonical_unimodular_n_view",
+        [](const py::object& Ps) { return CanonicalUnimodularNViewFromProjections(ToCameras(Ps, "Ps")); },
+        "Ps"_a, "Unimodular (Q, s) canonical decomposition of N cameras (Table 4, 11(N − 1) + 11).");
+
   py::class_<CanonicalRelativeAffinePair>(m, "CanonicalRelativeAffinePair",
                                           "§7.1: P1 = first @ T, P2 = second @ T, second = [H_Π | e_N].")
       .def_readonly("first", &CanonicalRelativeAffinePair::first)

@@ -125,6 +125,19 @@ void BindMetric(py::module_& m) {
       .def_readonly("alpha", &CanonicalEuclideanNView::alpha)
       .def_readonly("parameters", &CanonicalEuclideanNView::parameters)
       .def_property_readonly("level", [](const CanonicalEuclideanNView&) { return "euclidean"; });
+  py::class_<CanonicalDisplacementNView>(m, "CanonicalDisplacementNView",
+                                         "Table 4 displacement: Ps[i] = cameras[i] @ T = ρ_i A_i [R_1i | T_1i] @ T.")
+      .def_readonly("cameras", &CanonicalDisplacementNView::cameras)
+      .def_readonly("T", &CanonicalDisplacementNView::T)
+      .def_readonly("A", &CanonicalDisplacementNView::A)
+      .def_readonly("R", &CanonicalDisplacementNView::R)
+      .def_readonly("translation", &CanonicalDisplacementNView::translation)
+      .def_readonly("scale", &CanonicalDisplacementNView::scale)
+      .def_readonly("parameters", &CanonicalDisplacementNView::parameters)
+      .def_property_readonly("level", [](const CanonicalDisplacementNView&) { return "displacement"; });
+  m.def("canonical_displacement_n_view",
+        [](const py::object& Ps) { return CanonicalDisplacementNViewFromProjections(ToCameras(Ps, "Ps")); },
+        "Ps"_a, "Displacement canonical decomposition of N cameras (Table 4, 11N − 6 + 6).");
   m.def("canonical_euclidean_n_view",
         [](const py::object& Ps) { return CanonicalEuclideanNViewFromProjections(ToCameras(Ps, "Ps")); },
         "Ps"_a, "Euclidean canonical decomposition of N cameras (Table 4, 11N − 7 + 7).");

@@ -48,6 +48,8 @@ _N_LEVELS = {
     "projective": _core.canonical_projective_n_view,
     "affine": _core.canonical_affine_n_view,
     "euclidean": _core.canonical_euclidean_n_view,
+    "unimodular": _core.canonical_unimodular_n_view,
+    "displacement": _core.canonical_displacement_n_view,
 }
 
 
@@ -55,9 +57,10 @@ def canonical_n_view(Ps, level: str = "projective"):
     """Canonical decomposition of N cameras (seed 000, Table 4).
 
     Returns an object with ``cameras`` (the canonical 𝓘_i) and ``T`` such that
-    ``Ps[i] = cameras[i] @ T`` exactly, ``parameters`` (11N − 15 + 15, 11N − 12 + 12,
-    11N − 7 + 7) and the named invariants of the level (affine: ``H_inf, e_N, beta``;
-    euclidean: ``A, R, t, alpha``).
+    ``Ps[i] = cameras[i] @ T`` exactly, ``parameters`` (projective 11N − 15 + 15, affine
+    11N − 12 + 12, unimodular 11(N − 1) + 11, euclidean 11N − 7 + 7, displacement 11N − 6 + 6)
+    and the named invariants of the level (affine: ``H_inf, e_N, beta``; unimodular:
+    ``Q, s, kappa``; euclidean: ``A, R, t, alpha``; displacement: ``A, R, translation, scale``).
     """
     try:
         fn = _N_LEVELS[level]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'EssentialDecomposition', 'NormalizedAffine', 'ParameterCount', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_projective', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_plane_vector', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'load_vgg_dataset', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_infinity_homography', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular']
+__all__: list[str] = ['BundleAdjustmentResult', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'EssentialDecomposition', 'NormalizedAffine', 'ParameterCount', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_projective', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_plane_vector', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'load_vgg_dataset', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_infinity_homography', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -356,6 +356,31 @@ class CanonicalAffineNView:
     @property
     def parameters(self) -> ParameterCount:
         ...
+class CanonicalUnimodularNView:
+    """
+    Table 4 unimodular: Ps[i] = cameras[i] @ T, cameras[i] = κ_i [Q_1i | s_i1].
+    """
+    @property
+    def Q(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def kappa(self) -> list[float]:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def parameters(self) -> ParameterCount:
+        ...
+    @property
+    def s(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        ...
 class CanonicalRelativeAffinePair:
     """
     §7.1: P1 = first @ T, P2 = second @ T, second = [H_Π | e_N].
@@ -491,6 +516,34 @@ class CanonicalEuclideanNView:
     @property
     def t(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
         ...
+class CanonicalDisplacementNView:
+    """
+    Table 4 displacement: Ps[i] = cameras[i] @ T = ρ_i A_i [R_1i | T_1i] @ T.
+    """
+    @property
+    def A(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def R(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def T(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def parameters(self) -> ParameterCount:
+        ...
+    @property
+    def scale(self) -> list[float]:
+        ...
+    @property
+    def translation(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        ...
 class VggDataset:
     """
     A VGG multi-view dataset (cameras, corners, tracks, p3d).
@@ -548,6 +601,10 @@ def canonical_affine_n_view(Ps: typing.Any) -> CanonicalAffineNView:
     """
     Affine canonical decomposition of N cameras (Table 4, 11N − 12 + 12).
     """
+def canonical_displacement_n_view(Ps: typing.Any) -> CanonicalDisplacementNView:
+    """
+    Displacement canonical decomposition of N cameras (Table 4, 11N − 6 + 6).
+    """
 def canonical_euclidean(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalEuclideanPair:
     """
     Euclidean canonical decomposition (Table 2).
@@ -567,6 +624,10 @@ def canonical_projective_n_view(Ps: typing.Any) -> CanonicalNView:
 def canonical_relative_affine(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalRelativeAffinePair:
     """
     Canonical decomposition relative to the plane π (seed 000 §7.1).
+    """
+def canonical_unimodular_n_view(Ps: typing.Any) -> CanonicalUnimodularNView:
+    """
+    Unimodular (Q, s) canonical decomposition of N cameras (Table 4, 11(N − 1) + 11).
     """
 def check_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rank_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-07) -> None:
     """

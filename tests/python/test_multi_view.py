@@ -94,7 +94,8 @@ def test_propagate_infinity_homography(triplet):
 def test_canonical_n_view_all_levels(n):
     r = sv.Random(900 + n)
     Ps = [r.camera() for _ in range(n)]
-    for level, inv in [("projective", 11 * n - 15), ("affine", 11 * n - 12), ("euclidean", 11 * n - 7)]:
+    for level, inv in [("projective", 11 * n - 15), ("affine", 11 * n - 12), ("euclidean", 11 * n - 7),
+                       ("unimodular", 11 * n - 11), ("displacement", 11 * n - 6)]:
         c = sv.canonical_n_view(Ps, level)
         assert c.parameters.invariant == inv and c.parameters.total == 11 * n
         for P, I in zip(Ps, c.cameras):

@@ -132,6 +132,30 @@ CanonicalAffineNView CanonicalAffineNViewFromProjections(const Matrix34dList& Ps
   return c;
 }
 
+CanonicalUnimodularNView CanonicalUnimodularNViewFromProjections(const Matrix34dList& Ps) {
+  STRATVIEW_CHECK(Ps.size() >= 2, "at least two cameras are needed, got " << Ps.size());
+  CanonicalUnimodularNView c;
+  c.T = Unimodular(Ps[0], Ps[1]).U;
+  const Eigen::Matrix4d Tinv = c.T.inverse();
+  for (size_t i = 0; i < Ps.size(); ++i) {
+    CheckFiniteCamera(Ps[i], "camera");
+    c.cameras.push_back(Ps[i] * Tinv);
+    if (i == 0) {
+      c.Q.push_back(Eigen::Matrix3d::Identity());
+      c.s.push_back(Eigen::Vector3d::Zero());
+      c.kappa.push_back(std::cbrt(Ps[0].leftCols<3>().determinant()));
+    } else {
+      const UnimodularPair u = Unimodular(Ps[0], Ps[i]);
+      c.Q.push_back(u.Q);
+      c.s.push_back(u.s);
+      c.kappa.push_back(u.kappa2);
+    }
+  }
+  const int n = static_cast<int>(Ps.size());
+  c.parameters = {11 * n - 11, 11};
+  return c;
+}
+
 CanonicalRelativeAffinePair CanonicalRelativeAffine(const Matrix3x4d& P1, const Matrix3x4d& P2,
                                                     const Eigen::Vector4d& plane) {
   const CanonicalAffinePair a = CanonicalAffine(P1, P2);

@@ -75,6 +75,19 @@ struct CanonicalAffineNView {
 };
 CanonicalAffineNView CanonicalAffineNViewFromProjections(const Matrix34dList& Ps);
 
+// Table 4, affine unimodular level: 𝓘_i = P̃_i 𝒰⁻¹ = κ_i [Q_1i | s_i1] with 𝒰 the unimodular
+// transformation of the pair (1, 2) (unit-determinant normalisation, κ_i = ∛det P_i).
+// Counts: 11(N − 1) + 11.
+struct CanonicalUnimodularNView {
+  Matrix34dList cameras;
+  Eigen::Matrix4d T;
+  std::vector<Eigen::Matrix3d> Q;  // Q_1i (identity for i = 1)
+  Vector3dList s;                  // s_i1 (zero for i = 1)
+  std::vector<double> kappa;       // κ_i
+  ParameterCount parameters;
+};
+CanonicalUnimodularNView CanonicalUnimodularNViewFromProjections(const Matrix34dList& Ps);
+
 // Canonical decomposition relative to a plane Π (seed 000 §7.1): P̃1 = [I | 0] 𝒯_Π 𝒜,
 // P̃2 = [H_Π12 | e_N21] 𝒯_Π 𝒜 with 𝒜 the affine 𝒯 of the pair, 𝒯_Π = [I 0; −‖e21‖ν_Πᵀ 1] and
 // H_Π12 = H∞ + e21 ν_Πᵀ (eq. 55). (The seed writes ν_Π = r∞ − r_Π here and ν_Π = r_Π − r∞ in

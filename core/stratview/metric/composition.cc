@@ -59,4 +59,26 @@ CanonicalEuclideanNView CanonicalEuclideanNViewFromProjections(const Matrix34dLi
   return c;
 }
 
+CanonicalDisplacementNView CanonicalDisplacementNViewFromProjections(const Matrix34dList& Ps) {
+  STRATVIEW_CHECK(Ps.size() >= 2, "at least two cameras are needed, got " << Ps.size());
+  CanonicalDisplacementNView c;
+  const CameraDecomposition d1 = DecomposeCamera(Ps[0]);
+  c.T = Eigen::Matrix4d::Identity();
+  c.T.topLeftCorner<3, 3>() = d1.R;
+  c.T.topRightCorner<3, 1>() = d1.T;
+  c.T *= d1.scale;
+  const Eigen::Matrix4d Tinv = c.T.inverse();
+  for (const auto& P : Ps) {
+    const CameraDecomposition d = DecomposeCamera(P);
+    c.cameras.push_back(P * Tinv);
+    c.A.push_back(d.A);
+    c.R.push_back(d.R * d1.R.transpose());
+    c.translation.push_back(d.T - c.R.back() * d1.T);
+    c.scale.push_back(d.scale / d1.scale);
+  }
+  const int n = static_cast<int>(Ps.size());
+  c.parameters = {11 * n - 6, 6};
+  return c;
+}
+
 }  // namespace stratview

@@ -37,4 +37,16 @@ struct CanonicalEuclideanNView {
 };
 CanonicalEuclideanNView CanonicalEuclideanNViewFromProjections(const Matrix34dList& Ps);
 
+// Table 4, displacement level (absolute scale kept): 𝓘_i = P̃_i 𝒟⁻¹ = ρ_i A_i [R_1i | T_1i] with
+// 𝒟 = λ_w [R_w T_w; 0ᵀ 1] of the first camera. Counts: 11N − 6 + 6.
+struct CanonicalDisplacementNView {
+  Matrix34dList cameras;
+  Eigen::Matrix4d T;
+  std::vector<Eigen::Matrix3d> A, R;
+  Vector3dList translation;    // T_1i (zero for i = 1)
+  std::vector<double> scale;   // ρ_i = λ_wi / λ_w1
+  ParameterCount parameters;
+};
+CanonicalDisplacementNView CanonicalDisplacementNViewFromProjections(const Matrix34dList& Ps);
+
 }  // namespace stratview

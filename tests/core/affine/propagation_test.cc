@@ -43,6 +43,17 @@ TEST(AffineComposition, EquationsThirtyThreeAndThirtyFourHold) {
                                     FundamentalFromProjections(P1, P2) +
                                 FundamentalFromProjections(P2, P3) * InfinityHomography(P1, P2);
     EXPECT_MATRIX_NEAR(F13, FundamentalFromProjections(P1, P3), kIdentityTol);
+    // Last member of eq. (56) and its normalised form eq. (58):
+    // F13 = det(H∞23) H∞32ᵀ([e21]ₓ − [e23]ₓ) H∞12 ∼ H∞32ᵀ(γ2[e_N21]ₓ − β2[e_N23]ₓ) H∞12.
+    const Eigen::Matrix3d H12 = InfinityHomography(P1, P2), H23 = InfinityHomography(P2, P3),
+                          H32 = InfinityHomography(P3, P2);
+    const Eigen::Vector3d e23 = SecondEpipole(P3, P2);
+    EXPECT_MATRIX_NEAR(H23.determinant() * H32.transpose() * (Skew(e21) - Skew(e23)) * H12,
+                       FundamentalFromProjections(P1, P3), kIdentityTol);
+    const double gamma2 = e32.norm() / e23.norm(), beta2 = e32.norm() / e21.norm();
+    EXPECT_UP_TO_SCALE(H32.transpose() *
+                           (gamma2 * Skew(e21.normalized()) - beta2 * Skew(e23.normalized())) * H12,
+                       FundamentalFromProjections(P1, P3), kIdentityTol);
   }
 }
 
@@ -104,6 +115,17 @@ TEST(CanonicalAffineNView, ReproducesTheCamerasWithTableFourCounts) {
       }
     }
     EXPECT_NEAR(c.beta[1], 1.0, 1e-12);
+    const CanonicalUnimodularNView u = CanonicalUnimodularNViewFromProjections(P);
+    EXPECT_EQ(u.parameters.invariant, 11 * n - 11);
+    EXPECT_EQ(u.parameters.total(), 11 * n);
+    EXPECT_NEAR((u.T.topLeftCorner<3, 3>().determinant()), 1.0, 1e-9);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_MATRIX_NEAR(u.cameras[i] * u.T, P[i], 1e-9);
+      Matrix3x4d expected;
+      expected << u.Q[i], u.s[i];
+      EXPECT_MATRIX_NEAR(u.cameras[i], u.kappa[i] * expected, 1e-9);  // κ_i [Q_1i | s_i1]
+      EXPECT_NEAR(u.Q[i].determinant(), 1.0, 1e-9);
+    }
   }
 }
 

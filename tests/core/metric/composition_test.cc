@@ -43,6 +43,15 @@ TEST(CanonicalEuclideanNView, ReproducesTheCamerasWithTableFourCounts) {
     EXPECT_EQ(c.parameters.total(), 11 * n);
     for (int i = 0; i < n; ++i) EXPECT_MATRIX_NEAR(c.cameras[i] * c.T, P[i], 1e-9);
     EXPECT_NEAR(c.alpha[1], 1.0, 1e-12);
+    const CanonicalDisplacementNView d = CanonicalDisplacementNViewFromProjections(P);
+    EXPECT_EQ(d.parameters.invariant, 11 * n - 6);
+    EXPECT_EQ(d.parameters.total(), 11 * n);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_MATRIX_NEAR(d.cameras[i] * d.T, P[i], 1e-9);
+      Matrix3x4d expected;
+      expected << d.R[i], d.translation[i];
+      EXPECT_MATRIX_NEAR(d.cameras[i], d.scale[i] * d.A[i] * expected, 1e-9);
+    }
   }
 }
 
