@@ -1,5 +1,6 @@
 // Bindings for core/stratview/affine: infinity homography, r∞, normalised quantities, (Q, s).
 #include "common.h"
+#include "stratview/affine/affine_calibration.h"
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/affine/propagation.h"
 
@@ -81,6 +82,31 @@ void BindAffine(py::module_& m) {
                                                 ToVec4(plane, "plane"));
         },
         "P1"_a, "P2"_a, "plane"_a, "H_Π with x2 ∼ H_Π x1 for points of the plane πᵀX = 0.");
+
+  // ---- affine calibration (§7.2, §7.3)
+  m.def("infinity_homography_from_vanishing_points",
+        [](const Array& F, const Array& v1, const Array& v2) {
+          return InfinityHomographyFromVanishingPoints(ToMat3(F, "F"), ToPoints2D(v1, "v1"),
+                                                       ToPoints2D(v2, "v2"));
+        },
+        "F"_a, "v1"_a, "v2"_a,
+        "H∞ from ≥ 3 pairs of vanishing points ((N, 2) or (N, 3)) and F, least squares (§7.2).");
+  m.def("infinity_homography_from_far_points",
+        [](const Array& F, const Array& x1, const Array& x2) {
+          return InfinityHomographyFromFarPoints(ToMat3(F, "F"), ToPoints2D(x1, "x1"),
+                                                 ToPoints2D(x2, "x2"));
+        },
+        "F"_a, "x1"_a, "x2"_a,
+        "APPROXIMATION of H∞: the F-compatible homography through ≥ 3 distant points.");
+  m.def("pure_translation_residual",
+        [](const Array& F) { return PureTranslationResidual(ToMat3(F, "F")); }, "F"_a,
+        "Compatibility residual of H∞ = I with F (≈ 0 for a pure translation, same intrinsics).");
+  m.def("infinity_homography_moduli",
+        [](const Array& H) { return InfinityHomographyModuli(ToMat3(H, "H")); }, "H"_a,
+        "Moduli of the eigenvalues of H/∛det H, decreasing; all 1 for equal intrinsics (§7.3).");
+  m.def("moduli_suggest_equal_intrinsics",
+        [](const Array& H, double tol) { return ModuliSuggestEqualIntrinsics(ToMat3(H, "H"), tol); },
+        "H"_a, "tol"_a = 1e-6, "All eigenvalue moduli within tol of 1 (necessary for equal intrinsics).");
 
   m.def("compose_affine",
         [](const Array& H12, const Array& e21, const Array& H23, const Array& e32) {

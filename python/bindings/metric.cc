@@ -2,6 +2,7 @@
 #include "common.h"
 #include "stratview/metric/composition.h"
 #include "stratview/metric/euclidean.h"
+#include "stratview/metric/kruppa.h"
 
 namespace stratview::python {
 
@@ -100,6 +101,44 @@ void BindMetric(py::module_& m) {
         },
         "P1"_a, "P2"_a, "plane"_a,
         "Projective r_Π, affine ν_Π and Euclidean n/d (camera-1 frame) of a world plane.");
+
+  // ---- self-calibration from infinity homographies (§6.4 eq. 63)
+  m.def("update_calibration",
+        [](const Array& A, const Array& H) { return UpdateCalibration(ToMat3(A, "A"), ToMat3(H, "H_inf")); },
+        "A"_a, "H_inf"_a, "A′ with K′ = H∞ K H∞ᵀ (eq. 63, H∞ normalised to det 1).");
+  py::class_<CalibrationCandidate>(m, "CalibrationCandidate")
+      .def_readonly("K", &CalibrationCandidate::K)
+      .def_readonly("A", &CalibrationCandidate::A)
+      .def_readonly("residual", &CalibrationCandidate::residual)
+      .def_readonly("degenerate", &CalibrationCandidate::degenerate)
+      .def_readonly("reason", &CalibrationCandidate::reason);
+  py::class_<CalibrationResult>(m, "CalibrationResult",
+                                "candidates (non-degenerate first, by residual), best, family, status.")
+      .def_readonly("candidates", &CalibrationResult::candidates)
+      .def_property_readonly("best",
+                             [](const CalibrationResult& r) -> py::object {
+                               if (r.best < 0) return py::none();
+                               return py::cast(r.candidates[r.best]);
+                             })
+      .def_readonly("family", &CalibrationResult::family)
+      .def_readonly("status", &CalibrationResult::status);
+  m.def("calibrate_from_infinity_homographies",
+        [](const py::object& Hs, bool zero_skew, bool square_pixels, py::object principal_point) {
+          std::vector<Eigen::Matrix3d> H;
+          for (const py::handle h : Hs) H.push_back(ToMat3(Array::ensure(h), "H"));
+          CalibrationOptions o;
+          o.zero_skew = zero_skew;
+          o.square_pixels = square_pixels;
+          if (!principal_point.is_none()) {
+            const Array pp = Array::ensure(principal_point);
+            o.principal_point = ToFixed<2, 1>(pp, "principal_point");
+          }
+          return CalibrateFromInfinityHomographies(H, o);
+        },
+        "Hs"_a, "zero_skew"_a = false, "square_pixels"_a = false, "principal_point"_a = py::none(),
+        "Constant intrinsics from infinity homographies: K = H K Hᵀ (eq. 63) solved linearly; a "
+        "one-parameter family (one motion or parallel axes) is resolved by the constraints, every "
+        "real root returned with degenerate ones flagged.");
 
   m.def("compose_euclidean",
         [](const Array& R12, const Array& t12, const Array& R23, const Array& t23, double alpha2) {

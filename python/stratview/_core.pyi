@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'EssentialDecomposition', 'NormalizedAffine', 'ParameterCount', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_projective', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_plane_vector', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'load_vgg_dataset', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_infinity_homography', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationResult', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'EssentialDecomposition', 'NormalizedAffine', 'ParameterCount', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_projective', 'calibrate_from_infinity_homographies', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'load_vgg_dataset', 'moduli_suggest_equal_intrinsics', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_infinity_homography', 'pure_translation_residual', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular', 'update_calibration']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -488,6 +488,38 @@ class StratifiedPlane:
     @property
     def r(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
+class CalibrationCandidate:
+    @property
+    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def degenerate(self) -> bool:
+        ...
+    @property
+    def reason(self) -> str:
+        ...
+    @property
+    def residual(self) -> float:
+        ...
+class CalibrationResult:
+    """
+    candidates (non-degenerate first, by residual), best, family, status.
+    """
+    @property
+    def best(self) -> typing.Any:
+        ...
+    @property
+    def candidates(self) -> list[CalibrationCandidate]:
+        ...
+    @property
+    def family(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def status(self) -> str:
+        ...
 class CanonicalEuclideanNView:
     """
     Table 4 Euclidean: Ps[i] = cameras[i] @ T.
@@ -580,6 +612,10 @@ def affine_to_metric(A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
 def bundle_adjust_projective(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_iterations: typing.SupportsInt | typing.SupportsIndex = 100) -> BundleAdjustmentResult:
     """
     Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel reprojection error; the first camera is held fixed.
+    """
+def calibrate_from_infinity_homographies(Hs: typing.Any, zero_skew: bool = False, square_pixels: bool = False, principal_point: typing.Any = None) -> CalibrationResult:
+    """
+    Constant intrinsics from infinity homographies: K = H K Hᵀ (eq. 63) solved linearly; a one-parameter family (one motion or parallel axes) is resolved by the constraints, every real root returned with degenerate ones flagged.
     """
 def camera_from_fundamentals(known: typing.Any, Fs: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
     """
@@ -749,9 +785,21 @@ def infinity_homography(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float
     """
     H∞ = P2 P1⁻¹ (seed 000 eq. 15): v2 ∼ H∞ v1 for vanishing points. Both cameras finite.
     """
+def infinity_homography_from_far_points(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    APPROXIMATION of H∞: the F-compatible homography through ≥ 3 distant points.
+    """
 def infinity_homography_from_plane_vector(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r_inf: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     H∞ = S + e2 r∞ᵀ with the unit e2 of epipoles(F).
+    """
+def infinity_homography_from_vanishing_points(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], v1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], v2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    H∞ from ≥ 3 pairs of vanishing points ((N, 2) or (N, 3)) and F, least squares (§7.2).
+    """
+def infinity_homography_moduli(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    Moduli of the eigenvalues of H/∛det H, decreasing; all 1 for equal intrinsics (§7.3).
     """
 def intrinsics_from_kruppa(K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -772,6 +820,10 @@ def kruppa_from_intrinsics(A: typing.Annotated[numpy.typing.ArrayLike, numpy.flo
 def load_vgg_dataset(dir: str) -> VggDataset:
     """
     Load a VGG multi-view folder (NNN.P, NNN.corners, nview-corners, p3d).
+    """
+def moduli_suggest_equal_intrinsics(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> bool:
+    """
+    All eigenvalue moduli within tol of 1 (necessary for equal intrinsics).
     """
 def normalized_affine(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> NormalizedAffine:
     """
@@ -812,6 +864,10 @@ def projective_to_affine(r_inf_N: typing.Annotated[numpy.typing.ArrayLike, numpy
 def propagate_infinity_homography(F12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F13: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
     """
     (H∞23, H∞13) from the three F's and H∞12 (seed 000 §6.3), normalised to H[2,2] = 1.
+    """
+def pure_translation_residual(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    Compatibility residual of H∞ = I with F (≈ 0 for a pure translation, same intrinsics).
     """
 def relative_affine_cameras(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
     """
@@ -900,5 +956,9 @@ def trifocal_residual(F12: typing.Annotated[numpy.typing.ArrayLike, numpy.float6
 def unimodular(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], normalization: str = 'unit_determinant') -> UnimodularPair:
     """
     The unimodular (Q, s) representation (seed 000 §4.2): det Q = 1 or ‖s‖ = 1.
+    """
+def update_calibration(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    A′ with K′ = H∞ K H∞ᵀ (eq. 63, H∞ normalised to det 1).
     """
 __version__: str = '0.1.0'

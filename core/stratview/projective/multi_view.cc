@@ -39,14 +39,6 @@ Eigen::Matrix<double, 10, 12> AntisymmetryRows(const Eigen::Matrix3d& F, const M
   return M;
 }
 
-Eigen::Matrix<double, 10, 1> SymUpper(const Eigen::Matrix4d& S) {
-  Eigen::Matrix<double, 10, 1> v;
-  int r = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i; j < 4; ++j) v(r++) = S(i, j);
-  return v;
-}
-
 double LineConsistency(const Eigen::Vector3d& a, const Eigen::Matrix3d& F, const Eigen::Vector3d& b) {
   // Incidence of the point a with the line F b: |aᵀl| / (‖a‖‖l‖).
   const Eigen::Vector3d l = F * b;
