@@ -3,6 +3,7 @@
 #include "stratview/metric/composition.h"
 #include "stratview/metric/euclidean.h"
 #include "stratview/metric/kruppa.h"
+#include "stratview/metric/upgrade.h"
 
 namespace stratview::python {
 
@@ -139,6 +140,51 @@ void BindMetric(py::module_& m) {
         "Constant intrinsics from infinity homographies: K = H K Hᵀ (eq. 63) solved linearly; a "
         "one-parameter family (one motion or parallel axes) is resolved by the constraints, every "
         "real root returned with degenerate ones flagged.");
+
+  // ---- the ladder (constant intrinsics)
+  m.def("modulus_residual", [](const Array& H) { return ModulusResidual(ToMat3(H, "H")); }, "H"_a,
+        "(c2³c0 − c1³)/‖H‖⁶ of the characteristic polynomial: 0 iff the eigenvalue moduli are equal.");
+  py::class_<PlaneAtInfinityOptions>(m, "PlaneAtInfinityOptions")
+      .def(py::init<>())
+      .def_readwrite("num_starts", &PlaneAtInfinityOptions::num_starts)
+      .def_readwrite("seed", &PlaneAtInfinityOptions::seed)
+      .def_readwrite("accept_residual", &PlaneAtInfinityOptions::accept_residual)
+      .def_readwrite("stop_after_solutions", &PlaneAtInfinityOptions::stop_after_solutions);
+  py::class_<ModulusSolution>(m, "ModulusSolution")
+      .def_readonly("plane", &ModulusSolution::plane)
+      .def_readonly("residual", &ModulusSolution::residual)
+      .def_readonly("starts_converged", &ModulusSolution::starts_converged)
+      .def_readonly("status", &ModulusSolution::status);
+  m.def("locate_plane_at_infinity_modulus",
+        [](const py::object& Ps, const PlaneAtInfinityOptions& o) {
+          return LocatePlaneAtInfinityModulus(ToCameras(Ps, "Ps"), o);
+        },
+        "Ps"_a, py::arg_v("options", PlaneAtInfinityOptions(), "PlaneAtInfinityOptions()"),
+        "π∞ of a projective reconstruction of ≥ 3 views with constant intrinsics, by the modulus "
+        "constraint (§7.3) over all view pairs.");
+  py::class_<MetricUpgrade>(m, "MetricUpgrade",
+                            "cameras = Ps[i] @ H (metric up to similarity), A per view, status.")
+      .def_readonly("H", &MetricUpgrade::H)
+      .def_readonly("cameras", &MetricUpgrade::cameras)
+      .def_readonly("A", &MetricUpgrade::A)
+      .def_readonly("plane_at_infinity", &MetricUpgrade::plane_at_infinity)
+      .def_readonly("calibration", &MetricUpgrade::calibration)
+      .def_readonly("status", &MetricUpgrade::status);
+  m.def("upgrade_with_plane_at_infinity",
+        [](const py::object& Ps, const Array& plane, bool zero_skew, bool square_pixels) {
+          CalibrationOptions o;
+          o.zero_skew = zero_skew;
+          o.square_pixels = square_pixels;
+          return UpgradeWithPlaneAtInfinity(ToCameras(Ps, "Ps"), ToVec4(plane, "plane"), o);
+        },
+        "Ps"_a, "plane"_a, "zero_skew"_a = false, "square_pixels"_a = false,
+        "Affine → metric: K from the H∞'s of the plane, then the upgrade homography (eq. 50).");
+  m.def("upgrade_constant_intrinsics",
+        [](const py::object& Ps, const PlaneAtInfinityOptions& o) {
+          return UpgradeConstantIntrinsics(ToCameras(Ps, "Ps"), o);
+        },
+        "Ps"_a, py::arg_v("options", PlaneAtInfinityOptions(), "PlaneAtInfinityOptions()"),
+        "Projective → affine (modulus constraint) → metric for constant intrinsics.");
 
   m.def("compose_euclidean",
         [](const Array& R12, const Array& t12, const Array& R23, const Array& t23, double alpha2) {

@@ -87,3 +87,48 @@ def predict_point(reconstruction, xa, xb, views=(0, 1), target=2):
 __all__ = [name for name in dir(_core) if not name.startswith("_")] + [
     "canonical_two_view", "canonical_n_view", "predict_point",
 ]
+
+
+def locate_plane_at_infinity(Ps, method: str = "modulus", H_inf_12=None, options=None):
+    """The plane at infinity (a 4-vector, π∞ᵀX = 0) of a projective reconstruction.
+
+    ``method="modulus"``: ≥ 3 views with constant intrinsics, no scene knowledge (§7.3).
+    ``method="homography"``: from the infinity homography ``H_inf_12`` of the first pair
+    (e.g. from vanishing points, §7.2). Returns ``(plane, info)``.
+    """
+    if method == "modulus":
+        sol = _core.locate_plane_at_infinity_modulus(Ps, options or _core.PlaneAtInfinityOptions())
+        if sol.status != "ok":
+            raise ValueError("plane at infinity not found: " + sol.status)
+        return sol.plane, sol
+    if method == "homography":
+        if H_inf_12 is None:
+            raise ValueError("method='homography' needs H_inf_12")
+        plane, residual = _core.plane_at_infinity_from_homography(Ps[0], Ps[1], H_inf_12)
+        return plane, residual
+    raise ValueError(f"method must be 'modulus' or 'homography', got {method!r}")
+
+
+def upgrade(Ps, points=None, plane_at_infinity=None, options=None):
+    """Projective → affine → metric for constant intrinsics (seed 000 §6.4, §7.3, eq. 50).
+
+    Returns the MetricUpgrade (``cameras`` = Ps[i] @ H, ``A`` per view, ``H``, ``status``,
+    ``plane_at_infinity``, ``calibration``) and, if ``points`` ((N, 4) homogeneous) are given,
+    the metric points H⁻¹ X as a second value. Not yet: metric bundle adjustment, varying
+    intrinsics, critical-motion classification (see the open self-calibration issue).
+    """
+    import numpy as _np
+
+    if plane_at_infinity is None:
+        res = _core.upgrade_constant_intrinsics(Ps, options or _core.PlaneAtInfinityOptions())
+    else:
+        res = _core.upgrade_with_plane_at_infinity(Ps, plane_at_infinity)
+    if points is None:
+        return res
+    if res.status != "ok":
+        return res, None
+    X = _np.asarray(points, float)
+    return res, _np.linalg.solve(res.H, X.T).T
+
+
+__all__ += ["locate_plane_at_infinity", "upgrade"]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationResult', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'EssentialDecomposition', 'NormalizedAffine', 'ParameterCount', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_projective', 'calibrate_from_infinity_homographies', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'load_vgg_dataset', 'moduli_suggest_equal_intrinsics', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_infinity_homography', 'pure_translation_residual', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular', 'update_calibration']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationResult', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'EssentialDecomposition', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_projective', 'calibrate_from_infinity_homographies', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_infinity_homography', 'pure_translation_residual', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -520,6 +520,68 @@ class CalibrationResult:
     @property
     def status(self) -> str:
         ...
+class PlaneAtInfinityOptions:
+    def __init__(self) -> None:
+        ...
+    @property
+    def accept_residual(self) -> float:
+        ...
+    @accept_residual.setter
+    def accept_residual(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def num_starts(self) -> int:
+        ...
+    @num_starts.setter
+    def num_starts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stop_after_solutions(self) -> int:
+        ...
+    @stop_after_solutions.setter
+    def stop_after_solutions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class ModulusSolution:
+    @property
+    def plane(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def residual(self) -> float:
+        ...
+    @property
+    def starts_converged(self) -> int:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+class MetricUpgrade:
+    """
+    cameras = Ps[i] @ H (metric up to similarity), A per view, status.
+    """
+    @property
+    def A(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def H(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def calibration(self) -> CalibrationResult:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def plane_at_infinity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def status(self) -> str:
+        ...
 class CanonicalEuclideanNView:
     """
     Table 4 Euclidean: Ps[i] = cameras[i] @ T.
@@ -821,9 +883,17 @@ def load_vgg_dataset(dir: str) -> VggDataset:
     """
     Load a VGG multi-view folder (NNN.P, NNN.corners, nview-corners, p3d).
     """
+def locate_plane_at_infinity_modulus(Ps: typing.Any, options: PlaneAtInfinityOptions = ...) -> ModulusSolution:
+    """
+    π∞ of a projective reconstruction of ≥ 3 views with constant intrinsics, by the modulus constraint (§7.3) over all view pairs.
+    """
 def moduli_suggest_equal_intrinsics(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> bool:
     """
     All eigenvalue moduli within tol of 1 (necessary for equal intrinsics).
+    """
+def modulus_residual(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    (c2³c0 − c1³)/‖H‖⁶ of the characteristic polynomial: 0 iff the eigenvalue moduli are equal.
     """
 def normalized_affine(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> NormalizedAffine:
     """
@@ -960,5 +1030,13 @@ def unimodular(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: 
 def update_calibration(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     A′ with K′ = H∞ K H∞ᵀ (eq. 63, H∞ normalised to det 1).
+    """
+def upgrade_constant_intrinsics(Ps: typing.Any, options: PlaneAtInfinityOptions = ...) -> MetricUpgrade:
+    """
+    Projective → affine (modulus constraint) → metric for constant intrinsics.
+    """
+def upgrade_with_plane_at_infinity(Ps: typing.Any, plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], zero_skew: bool = False, square_pixels: bool = False) -> MetricUpgrade:
+    """
+    Affine → metric: K from the H∞'s of the plane, then the upgrade homography (eq. 50).
     """
 __version__: str = '0.1.0'

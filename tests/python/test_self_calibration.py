@@ -67,3 +67,26 @@ def test_vanishing_points_and_far_points():
     X = np.array([[1000.0, 200, -300, 1], [-500, 800, 900, 1], [300, -900, 100, 1], [700, 700, 700, 1]])
     Hf = sv.infinity_homography_from_far_points(F, (P1 @ X.T).T, (P2 @ X.T).T)
     assert rel_up_to_scale(Hf, sv.infinity_homography(P1, P2)) < 0.05  # an approximation
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_upgrade_ladder_constant_intrinsics(seed):
+    r = sv.Random(6000 + seed)
+    A = r.intrinsics()
+    G = r.space_homography()
+    P = [r.camera_with_intrinsics(A) for _ in range(5)]
+    Q = [p @ G for p in P]
+    X = np.array([r.point_near_origin() for _ in range(5)])
+    Xq = np.linalg.solve(G, X.T).T  # the same points in Q's frame
+    res, Xm = sv.upgrade(Q, points=Xq)
+    assert res.status == "ok", res.status
+    for Ai in res.A:
+        assert rel(Ai, A) < 1e-8
+    plane, _ = sv.locate_plane_at_infinity(Q)
+    assert rel_up_to_scale(plane, G.T @ np.array([0, 0, 0, 1.0])) < 1e-7
+    # Metric points reproject like the originals.
+    for Pm, Pq in zip(res.cameras, Q):
+        assert rel_up_to_scale(Pm @ Xm[0], Pq @ Xq[0]) < 1e-9
+    assert abs(sv.modulus_residual(sv.infinity_homography(P[0], P[1]))) < 1e-12
+    with pytest.raises(ValueError, match="at least 3"):
+        sv.locate_plane_at_infinity(Q[:2])

@@ -1,0 +1,245 @@
+#include "stratview/metric/upgrade.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <random>
+
+#include "stratview/base/check.h"
+#include "stratview/camera/camera.h"
+#include "stratview/projective/two_view.h"
+
+namespace stratview {
+
+namespace {
+
+template <typename T>
+T ModulusResidualT(const T H[9]) {  // row-major
+  const T c2 = H[0] + H[4] + H[8];
+  const T c1 = H[0] * H[4] - H[1] * H[3] + H[0] * H[8] - H[2] * H[6] + H[4] * H[8] - H[5] * H[7];
+  const T c0 = H[0] * (H[4] * H[8] - H[5] * H[7]) - H[1] * (H[3] * H[8] - H[5] * H[6]) +
+               H[2] * (H[3] * H[7] - H[4] * H[6]);
+  T n2 = T(0);
+  for (int k = 0; k < 9; ++k) n2 += H[k] * H[k];
+  return (c2 * c2 * c2 * c0 - c1 * c1 * c1) / (n2 * n2 * n2);
+}
+
+// H∞0j(v) = M_j − t_j vᵀ, row-major.
+template <typename T>
+void H0j(const Matrix3x4d& C, const T* v, T out[9]) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out[3 * r + c] = T(C(r, c)) - T(C(r, 3)) * v[c];
+}
+
+template <typename T>
+void Adjugate(const T a[9], T out[9]) {
+  out[0] = a[4] * a[8] - a[5] * a[7];
+  out[1] = a[2] * a[7] - a[1] * a[8];
+  out[2] = a[1] * a[5] - a[2] * a[4];
+  out[3] = a[5] * a[6] - a[3] * a[8];
+  out[4] = a[0] * a[8] - a[2] * a[6];
+  out[5] = a[2] * a[3] - a[0] * a[5];
+  out[6] = a[3] * a[7] - a[4] * a[6];
+  out[7] = a[1] * a[6] - a[0] * a[7];
+  out[8] = a[0] * a[4] - a[1] * a[3];
+}
+
+struct ModulusCost {
+  ModulusCost(const Matrix3x4d& Ci, const Matrix3x4d& Cj, bool from_first)
+      : Ci_(Ci), Cj_(Cj), from_first_(from_first) {}
+  template <typename T>
+  bool operator()(const T* v, T* residual) const {
+    T Hj[9];
+    H0j(Cj_, v, Hj);
+    if (from_first_) {
+      residual[0] = ModulusResidualT(Hj);
+      return true;
+    }
+    T Hi[9], adj[9], H[9];
+    H0j(Ci_, v, Hi);
+    Adjugate(Hi, adj);  // H_ij ∼ H_0j H_0i⁻¹ ∼ H_0j adj(H_0i)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        H[3 * r + c] = Hj[3 * r] * adj[c] + Hj[3 * r + 1] * adj[3 + c] + Hj[3 * r + 2] * adj[6 + c];
+    residual[0] = ModulusResidualT(H);
+    return true;
+  }
+  Matrix3x4d Ci_, Cj_;
+  bool from_first_;
+};
+
+struct Canonical {
+  Eigen::Matrix4d T;
+  Matrix34dList C;
+};
+
+Canonical Canonicalize(const Matrix34dList& Ps) {
+  Canonical c;
+  c.T = CanonicalProjective(Ps[0], Ps[1]).T;
+  const Eigen::Matrix4d Tinv = c.T.inverse();
+  for (const auto& P : Ps) c.C.push_back(P * Tinv);
+  return c;
+}
+
+std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const Canonical& c,
+                                                           const Eigen::Vector3d& v) {
+  std::vector<Eigen::Matrix3d> H;
+  for (size_t j = 1; j < c.C.size(); ++j)
+    H.push_back(c.C[j].leftCols<3>() - c.C[j].col(3) * v.transpose());
+  return H;
+}
+
+}  // namespace
+
+double ModulusResidual(const Eigen::Matrix3d& H) {
+  CheckFinite(H, "H");
+  STRATVIEW_CHECK(H.norm() > 0.0, "H is the zero matrix");
+  double h[9];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) h[3 * r + c] = H(r, c);
+  return ModulusResidualT(h);
+}
+
+void PlaneAtInfinityOptions::Check() const {
+  STRATVIEW_CHECK(num_starts > 0, "num_starts must be positive");
+  STRATVIEW_CHECK(stop_after_solutions > 0, "stop_after_solutions must be positive");
+  CheckPositive(accept_residual, "accept_residual");
+}
+
+ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
+                                             const PlaneAtInfinityOptions& options) {
+  options.Check();
+  STRATVIEW_CHECK(Ps.size() >= 3, "the modulus constraint needs at least 3 views (constant "
+                                  "intrinsics), got " << Ps.size());
+  for (const auto& P : Ps) CheckFiniteCamera(P, "camera");
+  const Canonical can0 = Canonicalize(Ps);
+  const int n = static_cast<int>(Ps.size());
+  // Common diagonal similarity D (Osborne balancing over all M_j): conjugating every H∞ by D
+  // keeps its eigenvalues, so the modulus constraint is unchanged, while pixel-unit H∞'s (entries
+  // spanning ~6 orders of magnitude) become well scaled. C′_j = D C_j diag(D⁻¹, 1), v = D v′.
+  Eigen::Vector3d dbal = Eigen::Vector3d::Ones();
+  for (int iter = 0; iter < 20; ++iter) {
+    for (int k = 0; k < 3; ++k) {
+      double row = 0.0, col = 0.0;
+      for (int j = 1; j < n; ++j) {
+        Eigen::Matrix3d M = dbal.asDiagonal() * can0.C[j].leftCols<3>() * dbal.cwiseInverse().asDiagonal();
+        row += M.row(k).squaredNorm() - M(k, k) * M(k, k);
+        col += M.col(k).squaredNorm() - M(k, k) * M(k, k);
+      }
+      if (row > 0.0 && col > 0.0) dbal(k) *= std::pow(col / row, 0.25);
+    }
+  }
+  Canonical can = can0;
+  for (auto& C : can.C) {
+    Matrix3x4d Cb;
+    Cb.leftCols<3>() = dbal.asDiagonal() * C.leftCols<3>() * dbal.cwiseInverse().asDiagonal();
+    Cb.col(3) = dbal.asDiagonal() * C.col(3);
+    C = Cb / Cb.norm();
+  }
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  // Scale of plausible v: r∞N-like, of the size of ‖M‖/‖t‖ of the second canonical camera.
+  const double base = can.C[1].leftCols<3>().norm() / can.C[1].col(3).norm();
+  ModulusSolution best;
+  best.residual = std::numeric_limits<double>::infinity();
+  best.status = "no start converged";
+  const int saved = FLAGS_minloglevel;
+  FLAGS_minloglevel = 2;
+  for (int s = 0; s < options.num_starts; ++s) {
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    if (s > 0) {
+      // Log-uniform scales over six decades around the size of the canonical cameras.
+      const double scale = base * std::pow(10.0, std::uniform_real_distribution<double>(-3.0, 3.0)(rng));
+      v = scale * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    }
+    ceres::Problem problem;
+    int residuals = 0;
+    for (int j = 1; j < n; ++j) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ModulusCost, 1, 3>(
+                                   new ModulusCost(can.C[0], can.C[j], true)),
+                               nullptr, v.data());
+      ++residuals;
+      for (int i = 1; i < j; ++i) {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ModulusCost, 1, 3>(
+                                     new ModulusCost(can.C[i], can.C[j], false)),
+                                 nullptr, v.data());
+        ++residuals;
+      }
+    }
+    ceres::Solver::Options so;
+    so.max_num_iterations = 200;
+    so.function_tolerance = 1e-16;
+    so.gradient_tolerance = 1e-20;
+    so.parameter_tolerance = 1e-16;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    const double rms = std::sqrt(2.0 * summary.final_cost / residuals);
+    if (!(rms < options.accept_residual) || !v.allFinite()) continue;
+    // Keep only planes that give a positive definite K.
+    CalibrationResult cal;
+    try {
+      cal = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v));
+    } catch (const std::invalid_argument&) {
+      continue;  // a singular H∞: v is the plane through a centre, not the plane at infinity
+    }
+    if (cal.best < 0) continue;
+    ++best.starts_converged;
+    if (rms < best.residual) {
+      best.residual = rms;
+      const Eigen::Vector3d v0 = dbal.asDiagonal() * v;  // back to the unbalanced canonical frame
+      best.plane = (can.T.transpose() * Eigen::Vector4d(v0.x(), v0.y(), v0.z(), 1.0)).normalized();
+      best.status = "ok";
+    }
+    if (best.starts_converged >= options.stop_after_solutions) break;
+  }
+  FLAGS_minloglevel = saved;
+  return best;
+}
+
+MetricUpgrade UpgradeWithPlaneAtInfinity(const Matrix34dList& Ps, const Eigen::Vector4d& plane,
+                                         const CalibrationOptions& options) {
+  STRATVIEW_CHECK(Ps.size() >= 2, "at least two cameras are needed");
+  CheckFinite(plane, "plane");
+  for (const auto& P : Ps) CheckFiniteCamera(P, "camera");
+  const Canonical can = Canonicalize(Ps);
+  const Eigen::Vector4d pc = can.T.inverse().transpose() * plane;  // plane in the canonical frame
+  STRATVIEW_CHECK(std::abs(pc(3)) > 1e-12 * pc.norm(),
+                  "the plane passes through the first optical centre: it cannot be at infinity");
+  const Eigen::Vector3d v = pc.head<3>() / pc(3);
+  MetricUpgrade u;
+  u.plane_at_infinity = plane.normalized();
+  u.calibration = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v), options);
+  if (u.calibration.best < 0) {
+    u.status = "calibration failed: " + u.calibration.status;
+    return u;
+  }
+  const Eigen::Matrix3d A = u.calibration.candidates[u.calibration.best].A;
+  Eigen::Matrix4d TP = Eigen::Matrix4d::Identity();
+  TP.block<1, 3>(3, 0) = -v.transpose();
+  Eigen::Matrix4d TA = Eigen::Matrix4d::Identity();
+  TA.topLeftCorner<3, 3>() = A;
+  u.H = can.T.inverse() * TP * TA;
+  for (const auto& P : Ps) {
+    u.cameras.push_back(P * u.H);
+    u.A.push_back(DecomposeCamera(u.cameras.back()).A);
+  }
+  u.status = "ok";
+  return u;
+}
+
+MetricUpgrade UpgradeConstantIntrinsics(const Matrix34dList& Ps,
+                                        const PlaneAtInfinityOptions& options) {
+  const ModulusSolution m = LocatePlaneAtInfinityModulus(Ps, options);
+  if (m.status != "ok") {
+    MetricUpgrade u;
+    u.status = "plane at infinity not found: " + m.status;
+    return u;
+  }
+  return UpgradeWithPlaneAtInfinity(Ps, m.plane);
+}
+
+}  // namespace stratview

@@ -1,0 +1,68 @@
+// The projective → affine → metric ladder for N views with constant intrinsics
+// (seed 000 §6.4, §7.3, eq. 50 and 63).
+//
+// 1. Plane at infinity from the modulus constraint (§7.3): for constant intrinsics every
+//    H∞ij ∼ A R_ij A⁻¹ has eigenvalues of equal modulus, i.e. with the characteristic polynomial
+//    λ³ − c2 λ² + c1 λ − c0, c2³ c0 = c1³. In the canonical frame of the first pair
+//    (P1 = [I | 0], P_i = [M_i | t_i]) the plane at infinity is (vᵀ, 1)ᵀ and H∞1i = M_i − t_i vᵀ;
+//    the constraints of all pairs (1, i) and (i, j) are solved for v by Levenberg–Marquardt
+//    (Ceres) from many log-uniformly scaled random starts (the basin of the true plane is small:
+//    ~1 start in 20–100 reaches it on random 5-view scenes), after a common Osborne balancing of
+//    the H∞'s (a similarity, so eigenvalue moduli are unchanged). Only planes giving a positive
+//    definite K are accepted; the one with the smallest residual is kept. If none is found the
+//    status says so — a wrong plane is never returned silently.
+// 2. K from all H∞1i (eq. 63, CalibrateFromInfinityHomographies).
+// 3. Upgrade homography ℋ (eq. 50 up to the similarity): ℋ = 𝒯⁻¹ 𝒯_P 𝒯_A with 𝒯 the projective
+//    canonical 𝒯 of the first pair, 𝒯_P = [I 0; −vᵀ 1], 𝒯_A = [A 0; 0ᵀ 1]; metric cameras are
+//    P_i ℋ (= λ_i A [R_i | t_i]) and metric points ℋ⁻¹ X.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "stratview/base/types.h"
+#include "stratview/metric/kruppa.h"
+
+namespace stratview {
+
+struct PlaneAtInfinityOptions {
+  int num_starts = 1000;
+  std::uint64_t seed = 1;
+  double accept_residual = 1e-6;  // modulus residual below which a start counts as a solution
+  int stop_after_solutions = 5;   // stop once this many starts reached an acceptable plane
+  void Check() const;
+};
+
+struct ModulusSolution {
+  Eigen::Vector4d plane = Eigen::Vector4d::Zero();  // π∞ in the frame of the input cameras
+  double residual = 0.0;                            // RMS normalised modulus residual
+  int starts_converged = 0;
+  std::string status;  // "ok", or why not
+};
+
+// Needs ≥ 3 finite cameras; throws for fewer.
+ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
+                                             const PlaneAtInfinityOptions& options = {});
+
+// The normalised modulus residual (c2³c0 − c1³)/‖H‖⁶ of one homography (0 for equal moduli).
+double ModulusResidual(const Eigen::Matrix3d& H);
+
+struct MetricUpgrade {
+  Eigen::Matrix4d H = Eigen::Matrix4d::Identity();  // metric cameras P_i H
+  Matrix34dList cameras;                            // P_i H
+  std::vector<Eigen::Matrix3d> A;                   // per view, from the metric cameras
+  Eigen::Vector4d plane_at_infinity = Eigen::Vector4d::Zero();
+  CalibrationResult calibration;
+  std::string status;  // "ok" or the reason
+};
+
+// Ladder with a given plane at infinity (e.g. from LocatePlaneAtInfinityModulus or from
+// affine calibration): K from the H∞1i, then ℋ. Throws for < 2 cameras.
+MetricUpgrade UpgradeWithPlaneAtInfinity(const Matrix34dList& Ps, const Eigen::Vector4d& plane,
+                                         const CalibrationOptions& options = {});
+
+// Whole ladder for constant intrinsics: modulus constraint → K → ℋ.
+MetricUpgrade UpgradeConstantIntrinsics(const Matrix34dList& Ps,
+                                        const PlaneAtInfinityOptions& options = {});
+
+}  // namespace stratview
