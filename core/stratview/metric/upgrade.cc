@@ -1,13 +1,14 @@
 #include "stratview/metric/upgrade.h"
 
 #include <ceres/ceres.h>
-#include <glog/logging.h>
 
 #include <Eigen/LU>
 #include <cmath>
 #include <random>
 
 #include "stratview/base/check.h"
+#include "stratview/base/quiet_ceres.h"
+#include "stratview/projective/multi_view.h"
 #include "stratview/camera/camera.h"
 #include "stratview/projective/two_view.h"
 
@@ -70,24 +71,15 @@ struct ModulusCost {
   bool from_first_;
 };
 
-struct Canonical {
-  Eigen::Matrix4d T;
-  Matrix34dList C;
-};
-
-Canonical Canonicalize(const Matrix34dList& Ps) {
-  Canonical c;
-  c.T = CanonicalProjective(Ps[0], Ps[1]).T;
-  const Eigen::Matrix4d Tinv = c.T.inverse();
-  for (const auto& P : Ps) c.C.push_back(P * Tinv);
-  return c;
-}
+// The projective canonical frame of the first pair: C_0 = [I | 0], C_j = P_j 𝒯⁻¹ (Table 4).
+using Canonical = CanonicalNView;
+Canonical Canonicalize(const Matrix34dList& Ps) { return CanonicalProjectiveNView(Ps); }
 
 std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const Canonical& c,
                                                            const Eigen::Vector3d& v) {
   std::vector<Eigen::Matrix3d> H;
-  for (size_t j = 1; j < c.C.size(); ++j)
-    H.push_back(c.C[j].leftCols<3>() - c.C[j].col(3) * v.transpose());
+  for (size_t j = 1; j < c.cameras.size(); ++j)
+    H.push_back(c.cameras[j].leftCols<3>() - c.cameras[j].col(3) * v.transpose());
   return H;
 }
 
@@ -124,7 +116,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     for (int k = 0; k < 3; ++k) {
       double row = 0.0, col = 0.0;
       for (int j = 1; j < n; ++j) {
-        Eigen::Matrix3d M = dbal.asDiagonal() * can0.C[j].leftCols<3>() * dbal.cwiseInverse().asDiagonal();
+        Eigen::Matrix3d M = dbal.asDiagonal() * can0.cameras[j].leftCols<3>() * dbal.cwiseInverse().asDiagonal();
         row += M.row(k).squaredNorm() - M(k, k) * M(k, k);
         col += M.col(k).squaredNorm() - M(k, k) * M(k, k);
       }
@@ -132,7 +124,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     }
   }
   Canonical can = can0;
-  for (auto& C : can.C) {
+  for (auto& C : can.cameras) {
     Matrix3x4d Cb;
     Cb.leftCols<3>() = dbal.asDiagonal() * C.leftCols<3>() * dbal.cwiseInverse().asDiagonal();
     Cb.col(3) = dbal.asDiagonal() * C.col(3);
@@ -141,12 +133,11 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   // Scale of plausible v: r∞N-like, of the size of ‖M‖/‖t‖ of the second canonical camera.
-  const double base = can.C[1].leftCols<3>().norm() / can.C[1].col(3).norm();
+  const double base = can.cameras[1].leftCols<3>().norm() / can.cameras[1].col(3).norm();
   ModulusSolution best;
   best.residual = std::numeric_limits<double>::infinity();
   best.status = "no start converged";
-  const int saved = FLAGS_minloglevel;
-  FLAGS_minloglevel = 2;
+  const ScopedQuietCeresLog quiet;
   for (int s = 0; s < options.num_starts; ++s) {
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     if (s > 0) {
@@ -158,12 +149,12 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     int residuals = 0;
     for (int j = 1; j < n; ++j) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ModulusCost, 1, 3>(
-                                   new ModulusCost(can.C[0], can.C[j], true)),
+                                   new ModulusCost(can.cameras[0], can.cameras[j], true)),
                                nullptr, v.data());
       ++residuals;
       for (int i = 1; i < j; ++i) {
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ModulusCost, 1, 3>(
-                                     new ModulusCost(can.C[i], can.C[j], false)),
+                                     new ModulusCost(can.cameras[i], can.cameras[j], false)),
                                  nullptr, v.data());
         ++residuals;
       }
@@ -196,7 +187,6 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     }
     if (best.starts_converged >= options.stop_after_solutions) break;
   }
-  FLAGS_minloglevel = saved;
   return best;
 }
 

@@ -2,11 +2,11 @@
 
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
-#include <glog/logging.h>
 
 #include <cmath>
 
 #include "stratview/base/check.h"
+#include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
 
 namespace stratview {
@@ -99,10 +99,8 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, cons
     // singular along 4 directions; Levenberg–Marquardt recovers from the resulting Cholesky
     // failures by raising its damping, but Ceres reports each one as a glog WARNING. Silence
     // those during the solve only.
-    const int saved = FLAGS_minloglevel;
-    FLAGS_minloglevel = 2;
+    const ScopedQuietCeresLog quiet;
     ceres::Solve(so, &problem, &summary);
-    FLAGS_minloglevel = saved;
   }
   r.iterations = static_cast<int>(summary.iterations.size());
   r.final_rms = Rms(r.cameras, r.points, observations);
