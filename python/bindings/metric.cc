@@ -1,5 +1,6 @@
 // Bindings for core/stratview/metric: essential matrix, Euclidean canonical pair, eq. (50).
 #include "common.h"
+#include "stratview/metric/bundle_adjustment.h"
 #include "stratview/metric/composition.h"
 #include "stratview/metric/euclidean.h"
 #include "stratview/metric/kruppa.h"
@@ -140,6 +141,51 @@ void BindMetric(py::module_& m) {
         "Constant intrinsics from infinity homographies: K = H K Hᵀ (eq. 63) solved linearly; a "
         "one-parameter family (one motion or parallel axes) is resolved by the constraints, every "
         "real root returned with degenerate ones flagged.");
+
+  // ---- metric bundle adjustment
+  py::class_<MetricBundleResult>(m, "MetricBundleResult")
+      .def_readonly("A", &MetricBundleResult::A)
+      .def_readonly("R", &MetricBundleResult::R)
+      .def_readonly("t", &MetricBundleResult::t)
+      .def_property_readonly("points",
+                             [](const MetricBundleResult& r) {
+                               Eigen::MatrixXd m(static_cast<Eigen::Index>(r.points.size()), 3);
+                               for (size_t i = 0; i < r.points.size(); ++i) m.row(i) = r.points[i].transpose();
+                               return m;
+                             })
+      .def_property_readonly("cameras", &MetricBundleResult::Cameras)
+      .def_readonly("initial_rms", &MetricBundleResult::initial_rms)
+      .def_readonly("final_rms", &MetricBundleResult::final_rms)
+      .def_readonly("iterations", &MetricBundleResult::iterations);
+  m.def("bundle_adjust_metric",
+        [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
+           const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_principal_point,
+           bool refine_skew, double huber_delta, int max_iterations) {
+          STRATVIEW_CHECK(X.ndim() == 2 && X.shape(1) == 3, "X must have shape (N, 3)");
+          STRATVIEW_CHECK(xy.ndim() == 2 && xy.shape(1) == 2, "xy must have shape (M, 2)");
+          STRATVIEW_CHECK(camera_idx.ndim() == 1 && point_idx.ndim() == 1 &&
+                              camera_idx.shape(0) == xy.shape(0) && point_idx.shape(0) == xy.shape(0),
+                          "camera_idx, point_idx and xy must have the same length");
+          Vector3dList pts;
+          for (py::ssize_t i = 0; i < X.shape(0); ++i) pts.emplace_back(X.at(i, 0), X.at(i, 1), X.at(i, 2));
+          std::vector<Observation> obs;
+          for (py::ssize_t i = 0; i < xy.shape(0); ++i)
+            obs.push_back({static_cast<int>(camera_idx.at(i)), static_cast<int>(point_idx.at(i)),
+                           Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))});
+          MetricBundleOptions o;
+          o.shared_intrinsics = shared_intrinsics;
+          o.refine_focal = refine_focal;
+          o.refine_principal_point = refine_principal_point;
+          o.refine_skew = refine_skew;
+          o.huber_delta = huber_delta;
+          o.max_iterations = max_iterations;
+          return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, obs, o);
+        },
+        "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "shared_intrinsics"_a = true,
+        "refine_focal"_a = true, "refine_principal_point"_a = true, "refine_skew"_a = false,
+        "huber_delta"_a = 0.0, "max_iterations"_a = 100,
+        "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters, "
+        "angle-axis poses (first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.");
 
   // ---- the ladder (constant intrinsics)
   m.def("modulus_residual", [](const Array& H) { return ModulusResidual(ToMat3(H, "H")); }, "H"_a,

@@ -90,3 +90,29 @@ def test_upgrade_ladder_constant_intrinsics(seed):
     assert abs(sv.modulus_residual(sv.infinity_homography(P[0], P[1]))) < 1e-12
     with pytest.raises(ValueError, match="at least 3"):
         sv.locate_plane_at_infinity(Q[:2])
+
+
+def test_metric_bundle_adjustment_after_upgrade():
+    r = sv.Random(77)
+    A = r.intrinsics()
+    A[0, 1] = 0.0
+    G = r.space_homography()
+    P = [r.camera_with_intrinsics(A) for _ in range(5)]
+    X = np.array([r.point_near_origin()[:3] for _ in range(40)])
+    g = np.random.default_rng(0)
+    ci, pi, xy = [], [], []
+    for i, Pi in enumerate(P):
+        h = (Pi @ np.c_[X, np.ones(len(X))].T).T
+        ci += [i] * len(X)
+        pi += list(range(len(X)))
+        xy.append(h[:, :2] / h[:, 2:] + g.normal(0, 0.5, (len(X), 2)))
+    xy = np.vstack(xy)
+    res, Xm = sv.upgrade([p @ G for p in P], points=np.linalg.solve(G, np.c_[X, np.ones(len(X))].T).T)
+    assert res.status == "ok"
+    ba = sv.bundle_adjust_metric(res.cameras, Xm[:, :3] / Xm[:, 3:], np.array(ci), np.array(pi), xy,
+                                 huber_delta=2.0)
+    assert ba.final_rms < ba.initial_rms
+    assert abs(ba.A[0][0, 0] - A[0, 0]) < 0.02 * A[0, 0]
+    assert len(ba.cameras) == 5
+    with pytest.raises(ValueError, match="shape"):
+        sv.bundle_adjust_metric(res.cameras, Xm, np.array(ci), np.array(pi), xy)

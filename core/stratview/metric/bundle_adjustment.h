@@ -1,0 +1,42 @@
+// Metric bundle adjustment (Ceres) after the upgrade: x ∼ A_c [R_i | t_i] X with intrinsics
+// shared by all views or per view, a choice of free intrinsic parameters, rotations as
+// angle-axis, optional robust (Huber) loss; pixel residuals. The first pose is held fixed (the
+// similarity gauge's rotation and translation); the remaining scale gauge is left to the damping.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "stratview/base/types.h"
+#include "stratview/projective/bundle_adjustment.h"
+
+namespace stratview {
+
+struct MetricBundleOptions {
+  bool shared_intrinsics = true;
+  // Free intrinsic parameters (the others stay at their initial values).
+  bool refine_focal = true;            // α_u, α_v
+  bool refine_principal_point = true;  // u0, v0
+  bool refine_skew = false;            // γ
+  double huber_delta = 0.0;            // > 0: Huber loss with this scale (pixels)
+  int max_iterations = 100;
+  void Check() const;
+};
+
+struct MetricBundleResult {
+  std::vector<Eigen::Matrix3d> A;   // one per view (identical if shared)
+  std::vector<Eigen::Matrix3d> R;   // world → camera
+  Vector3dList t;
+  Vector3dList points;              // Euclidean 3D points
+  double initial_rms = 0.0, final_rms = 0.0;
+  int iterations = 0;
+  Matrix34dList Cameras() const;    // A_i [R_i | t_i]
+};
+
+// Starts from finite cameras (e.g. the metric cameras of an upgrade, any scale) and Euclidean
+// points; observations as in BundleAdjustProjective. Throws for bad indices or input.
+MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector3dList& points,
+                                      const std::vector<Observation>& observations,
+                                      const MetricBundleOptions& options = {});
+
+}  // namespace stratview
