@@ -29,7 +29,7 @@ struct PlaneAtInfinityOptions {
   int num_starts = 1000;
   std::uint64_t seed = 1;
   double accept_residual = 1e-6;  // modulus residual below which a start counts as a solution
-  int stop_after_solutions = 5;   // stop once this many starts reached an acceptable plane
+  int stop_after_solutions = 2;   // stop once this many starts reached an acceptable plane
   void Check() const;
 };
 
