@@ -35,11 +35,18 @@ double Residual(const std::vector<Eigen::Matrix3d>& Hn, const Eigen::Matrix3d& K
 }
 
 CalibrationCandidate MakeCandidate(const std::vector<Eigen::Matrix3d>& Hn, Eigen::Matrix3d K,
-                                   double constraint_residual) {
+                                   double constraint_residual, double max_residual) {
   CalibrationCandidate c;
   if (std::abs(K(2, 2)) > 1e-300) K /= K(2, 2);
   c.K = K;
   c.residual = Residual(Hn, K) + constraint_residual;
+  if (!(c.residual <= max_residual)) {
+    c.degenerate = true;
+    c.reason = "inconsistent: max ‖H K Hᵀ − K‖/‖K‖ = " + std::to_string(c.residual) +
+               " > " + std::to_string(max_residual) +
+               " (intrinsics not constant, or wrong infinity homographies)";
+    return c;
+  }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (K + K.transpose()));
   const Eigen::Vector3d ev = es.eigenvalues();
   if (!(ev.minCoeff() > 1e-12 * ev.cwiseAbs().maxCoeff())) {
@@ -98,6 +105,7 @@ Eigen::Matrix3d UpdateCalibration(const Eigen::Matrix3d& A, const Eigen::Matrix3
 
 void CalibrationOptions::Check() const {
   CheckPositive(null_space_tol, "null_space_tol");
+  CheckPositive(max_residual, "max_residual");
   if (principal_point) CheckFinite(*principal_point, "principal_point");
 }
 
@@ -152,7 +160,7 @@ CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Mat
     return r;
   }
   if (null_dim <= 1) {
-    r.candidates.push_back(MakeCandidate(Hn, r.family.back(), 0.0));
+    r.candidates.push_back(MakeCandidate(Hn, r.family.back(), 0.0, options.max_residual));
     return finish("ok");
   }
   if (null_dim == 3) {
@@ -194,7 +202,7 @@ CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Mat
       cres += (Eigen::Vector2d(Kn(0, 2), Kn(1, 2)) - *options.principal_point).norm() /
               std::sqrt(scale);
     }
-    r.candidates.push_back(MakeCandidate(Hn, Kn, cres));
+    r.candidates.push_back(MakeCandidate(Hn, Kn, cres, options.max_residual));
   }
   return finish(family_status + ", resolved by the constraints");
 }

@@ -27,6 +27,9 @@ struct CalibrationOptions {
   bool square_pixels = false;                         // implies zero skew for the test
   std::optional<Eigen::Vector2d> principal_point;     // known (u0, v0)
   double null_space_tol = 1e-8;                       // σ/σ_max below which a direction is null
+  // A candidate whose max ‖H K Hᵀ − K‖/‖K‖ exceeds this is flagged degenerate ("inconsistent"):
+  // the intrinsics are not constant, or the H∞'s (the plane at infinity) are wrong.
+  double max_residual = 1e-3;
   void Check() const;
 };
 

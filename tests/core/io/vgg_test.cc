@@ -8,6 +8,9 @@
 #include <iostream>
 
 #include "stratview/base/homogeneous.h"
+#include "stratview/base/random.h"
+#include "stratview/camera/camera.h"
+#include "stratview/metric/upgrade.h"
 #include "stratview/projective/bundle_adjustment.h"
 #include "stratview/projective/fundamental_estimation.h"
 #include "stratview/projective/multi_view.h"
@@ -168,6 +171,37 @@ TEST(VggRealData, CorridorElevenViewsAlongAChain) {
 
 TEST(VggRealData, LoaderRejectsMissingDirectories) {
   EXPECT_THROW(LoadVggDataset("/nonexistent/stratview"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stratview
+
+namespace stratview {
+namespace {
+
+// Issue 4 (in progress): the constant-intrinsics ladder on real data. The VGG cameras' own
+// intrinsics differ by a few percent between views, so the ladder must either recover a K close
+// to theirs or say that it could not — never return a wrong K as "ok".
+TEST(VggRealData, ConstantIntrinsicsUpgradeIsRightOrSaysSo) {
+  for (const std::string name : {"Merton-College-I", "Merton-College-II", "Corridor"}) {
+    STRATVIEW_REQUIRE_SHARED_DATA("vgg/" + name);
+    const VggDataset d = LoadVggDataset(shared_path);
+    double f = 0.0;
+    for (const auto& P : d.cameras) f += DecomposeCamera(P).A(0, 0) / d.cameras.size();
+    Random rng(3);
+    const Eigen::Matrix4d G = rng.SpaceHomography();
+    Matrix34dList Q;
+    for (const auto& P : d.cameras) Q.push_back(P * G);
+    PlaneAtInfinityOptions o;
+    o.accept_residual = 1e-3;  // real data: the modulus constraint holds only approximately
+    const MetricUpgrade u = UpgradeConstantIntrinsics(Q, o);
+    std::cout << "[vgg " << name << "] constant-intrinsics upgrade: " << u.status;
+    if (u.status == "ok") {
+      std::cout << ", f = " << u.A[0](0, 0) << " (VGG mean " << f << ")";
+      EXPECT_NEAR(u.A[0](0, 0), f, 0.05 * f);
+    }
+    std::cout << "\n";
+  }
 }
 
 }  // namespace

@@ -67,6 +67,19 @@ TEST(UpgradeConstantIntrinsics, LocatesThePlaneAtInfinityByTheModulusConstraint)
   EXPECT_EQ(ok, 20);
 }
 
+TEST(UpgradeConstantIntrinsics, NeverReturnsAKWhenTheIntrinsicsAreNotConstant) {
+  Random rng(115);
+  int flagged = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    Matrix34dList Q;
+    const Eigen::Matrix4d G = rng.SpaceHomography();
+    for (int i = 0; i < 5; ++i) Q.push_back(rng.Camera() * G);  // a different A per view
+    const MetricUpgrade u = UpgradeConstantIntrinsics(Q);
+    flagged += u.status != "ok";
+  }
+  EXPECT_EQ(flagged, 10);
+}
+
 TEST(UpgradeConstantIntrinsics, RejectsTooFewViews) {
   Random rng(114);
   EXPECT_THROW(LocatePlaneAtInfinityModulus({rng.Camera(), rng.Camera()}), std::invalid_argument);
