@@ -164,3 +164,31 @@ TEST(AffineCalibration, VanishingPointsGiveTheInfinityHomography) {
 
 }  // namespace
 }  // namespace stratview
+
+namespace stratview {
+namespace {
+
+TEST(CalibrateFromInfinityHomographies, ReportsRotationsAboutParallelAxesAsAFamily) {
+  // Planar motion / turntable-like: every rotation about the same axis u leaves K + μ(Au)(Au)ᵀ
+  // undetermined, however many motions are used.
+  Random rng(107);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Matrix3d A = rng.Intrinsics();
+    const Eigen::Vector3d u = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+    std::vector<Eigen::Matrix3d> H;
+    for (double angle : {0.3, 0.7, -1.1})
+      H.push_back(A * Eigen::AngleAxisd(angle, u).toRotationMatrix() * A.inverse());
+    const CalibrationResult r = CalibrateFromInfinityHomographies(H);
+    EXPECT_EQ(r.family.size(), 2u);
+    EXPECT_EQ(r.best, -1);
+    EXPECT_NE(r.status.find("parallel rotation axes"), std::string::npos) << r.status;
+    // A rotation about another axis makes it unique again.
+    H.push_back(A * rng.Rotation() * A.inverse());
+    const CalibrationResult r2 = CalibrateFromInfinityHomographies(H);
+    ASSERT_EQ(r2.best, 0) << r2.status;
+    EXPECT_MATRIX_NEAR(r2.candidates[0].A, A, 1e-8);
+  }
+}
+
+}  // namespace
+}  // namespace stratview
