@@ -74,7 +74,9 @@ TEST(UpgradeConstantIntrinsics, NeverReturnsAKWhenTheIntrinsicsAreNotConstant) {
     Matrix34dList Q;
     const Eigen::Matrix4d G = rng.SpaceHomography();
     for (int i = 0; i < 5; ++i) Q.push_back(rng.Camera() * G);  // a different A per view
-    const MetricUpgrade u = UpgradeConstantIntrinsics(Q);
+    PlaneAtInfinityOptions o;
+    o.num_starts = 200;  // no start can succeed here, so every start runs; keep the test cheap
+    const MetricUpgrade u = UpgradeConstantIntrinsics(Q, o);
     flagged += u.status != "ok";
   }
   EXPECT_EQ(flagged, 10);
