@@ -8,10 +8,12 @@
 #include <pybind11/stl.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 
 #include "stratview/base/check.h"
 #include "stratview/base/types.h"
+#include "stratview/projective/bundle_adjustment.h"
 
 namespace stratview::python {
 
@@ -79,8 +81,42 @@ inline Matrix34dList ToCameras(const py::object& seq, const char* name) {
   return out;
 }
 
-inline Eigen::MatrixXd ToRows(const Vector4dList& X) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(X.size()), 4);
+// (N, 3) Euclidean or (N, 4) homogeneous points; `allowed_cols` is 3, 4, or 0 for either.
+inline Vector4dList ToPoints3D(const Array& X, const char* name, int allowed_cols = 0) {
+  const bool ok = X.ndim() == 2 && (allowed_cols == 0 ? (X.shape(1) == 3 || X.shape(1) == 4)
+                                                       : X.shape(1) == allowed_cols);
+  STRATVIEW_CHECK(ok, name << " must have shape (N, "
+                           << (allowed_cols == 0 ? std::string("3) or (N, 4")
+                                                 : std::to_string(allowed_cols))
+                           << "), got " << ShapeString(X));
+  Vector4dList out;
+  for (py::ssize_t i = 0; i < X.shape(0); ++i)
+    out.emplace_back(X.at(i, 0), X.at(i, 1), X.at(i, 2), X.shape(1) == 4 ? X.at(i, 3) : 1.0);
+  return out;
+}
+
+// Observations from parallel arrays camera_idx (M,), point_idx (M,), xy (M, 2).
+inline std::vector<Observation> ToObservations(const Array& camera_idx, const Array& point_idx,
+                                               const Array& xy) {
+  STRATVIEW_CHECK(xy.ndim() == 2 && xy.shape(1) == 2,
+                  "xy must have shape (M, 2), got " << ShapeString(xy));
+  STRATVIEW_CHECK(camera_idx.ndim() == 1 && point_idx.ndim() == 1 &&
+                      camera_idx.shape(0) == xy.shape(0) && point_idx.shape(0) == xy.shape(0),
+                  "camera_idx, point_idx and xy must have the same length");
+  std::vector<Observation> obs;
+  for (py::ssize_t i = 0; i < xy.shape(0); ++i) {
+    const double c = camera_idx.at(i), p = point_idx.at(i);
+    STRATVIEW_CHECK(std::isfinite(c) && std::isfinite(p) && c == std::floor(c) && p == std::floor(p),
+                    "camera_idx and point_idx must hold integers");
+    obs.push_back({static_cast<int>(c), static_cast<int>(p), Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))});
+  }
+  return obs;
+}
+
+// A list of fixed-size vectors as an (N, dim) array.
+template <int Dim>
+Eigen::MatrixXd ToRows(const std::vector<Eigen::Matrix<double, Dim, 1>>& X) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(X.size()), Dim);
   for (size_t i = 0; i < X.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = X[i].transpose();
   return m;
 }

@@ -28,11 +28,7 @@ void BindIo(py::module_& m) {
                                return t;
                              },
                              "(P, V) corner index per view, −1 where unseen")
-      .def_property_readonly("points", [](const VggDataset& d) {
-        Eigen::MatrixXd m(static_cast<Eigen::Index>(d.points.size()), 3);
-        for (size_t i = 0; i < d.points.size(); ++i) m.row(i) = d.points[i].transpose();
-        return m;
-      });
+      .def_property_readonly("points", [](const VggDataset& d) { return ToRows(d.points); });
   m.def("load_vgg_dataset", &LoadVggDataset, "dir"_a,
         "Load a VGG multi-view folder (NNN.P, NNN.corners, nview-corners, p3d).");
 }

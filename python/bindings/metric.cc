@@ -147,12 +147,7 @@ void BindMetric(py::module_& m) {
       .def_readonly("A", &MetricBundleResult::A)
       .def_readonly("R", &MetricBundleResult::R)
       .def_readonly("t", &MetricBundleResult::t)
-      .def_property_readonly("points",
-                             [](const MetricBundleResult& r) {
-                               Eigen::MatrixXd m(static_cast<Eigen::Index>(r.points.size()), 3);
-                               for (size_t i = 0; i < r.points.size(); ++i) m.row(i) = r.points[i].transpose();
-                               return m;
-                             })
+      .def_property_readonly("points", [](const MetricBundleResult& r) { return ToRows(r.points); })
       .def_property_readonly("cameras", &MetricBundleResult::Cameras)
       .def_readonly("initial_rms", &MetricBundleResult::initial_rms)
       .def_readonly("final_rms", &MetricBundleResult::final_rms)
@@ -161,17 +156,9 @@ void BindMetric(py::module_& m) {
         [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
            const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_principal_point,
            bool refine_skew, double huber_delta, int max_iterations) {
-          STRATVIEW_CHECK(X.ndim() == 2 && X.shape(1) == 3, "X must have shape (N, 3)");
-          STRATVIEW_CHECK(xy.ndim() == 2 && xy.shape(1) == 2, "xy must have shape (M, 2)");
-          STRATVIEW_CHECK(camera_idx.ndim() == 1 && point_idx.ndim() == 1 &&
-                              camera_idx.shape(0) == xy.shape(0) && point_idx.shape(0) == xy.shape(0),
-                          "camera_idx, point_idx and xy must have the same length");
           Vector3dList pts;
-          for (py::ssize_t i = 0; i < X.shape(0); ++i) pts.emplace_back(X.at(i, 0), X.at(i, 1), X.at(i, 2));
-          std::vector<Observation> obs;
-          for (py::ssize_t i = 0; i < xy.shape(0); ++i)
-            obs.push_back({static_cast<int>(camera_idx.at(i)), static_cast<int>(point_idx.at(i)),
-                           Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))});
+          for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
+          const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
           MetricBundleOptions o;
           o.shared_intrinsics = shared_intrinsics;
           o.refine_focal = refine_focal;

@@ -267,12 +267,7 @@ void BindProjective(py::module_& m) {
         "N cameras from a dict {(i, j): F_ij} (i < j, x_jᵀ F_ij x_i = 0); P0 = [I | 0].");
   m.def("resect_camera",
         [](const Array& X, const Array& x) {
-          STRATVIEW_CHECK(X.ndim() == 2 && (X.shape(1) == 3 || X.shape(1) == 4),
-                          "X must have shape (N, 3) or (N, 4), got " << ShapeString(X));
-          Vector4dList pts;
-          for (py::ssize_t i = 0; i < X.shape(0); ++i)
-            pts.emplace_back(X.at(i, 0), X.at(i, 1), X.at(i, 2), X.shape(1) == 4 ? X.at(i, 3) : 1.0);
-          return ResectCamera(pts, ToPoints2D(x, "x"));
+          return ResectCamera(ToPoints3D(X, "X"), ToPoints2D(x, "x"));
         },
         "X"_a, "x"_a, "Normalised DLT resection (seed 001 §6) from ≥ 6 3D–2D correspondences.");
   m.def("predict_point_from_cameras",
@@ -305,21 +300,8 @@ void BindProjective(py::module_& m) {
   m.def("bundle_adjust_projective",
         [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
            const Array& xy, int max_iterations) {
-          STRATVIEW_CHECK(X.ndim() == 2 && X.shape(1) == 4, "X must have shape (N, 4)");
-          STRATVIEW_CHECK(xy.ndim() == 2 && xy.shape(1) == 2, "xy must have shape (M, 2)");
-          STRATVIEW_CHECK(camera_idx.ndim() == 1 && point_idx.ndim() == 1 &&
-                              camera_idx.shape(0) == xy.shape(0) && point_idx.shape(0) == xy.shape(0),
-                          "camera_idx, point_idx and xy must have the same length");
-          Vector4dList pts;
-          for (py::ssize_t i = 0; i < X.shape(0); ++i)
-            pts.emplace_back(X.at(i, 0), X.at(i, 1), X.at(i, 2), X.at(i, 3));
-          std::vector<Observation> obs;
-          for (py::ssize_t i = 0; i < xy.shape(0); ++i) {
-            STRATVIEW_CHECK(std::isfinite(camera_idx.at(i)) && std::isfinite(point_idx.at(i)),
-                            "indices must be finite");
-            obs.push_back({static_cast<int>(camera_idx.at(i)), static_cast<int>(point_idx.at(i)),
-                           Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))});
-          }
+          const Vector4dList pts = ToPoints3D(X, "X", 4);
+          const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
           BundleAdjustmentOptions o;
           o.max_iterations = max_iterations;
           return BundleAdjustProjective(ToCameras(Ps, "Ps"), pts, obs, o);

@@ -191,3 +191,15 @@ def test_vgg_three_views(shared_data, name):
     print(f"[vgg {name}] 8-point F's → three-view cameras: RMS reprojection {rms:.3f} px "
           f"over {full.sum()} three-view tracks")
     assert rms < 10.0
+
+
+def test_bundle_adjustment_rejects_non_integer_indices():
+    P = [np.hstack([np.eye(3), np.zeros((3, 1))]), np.hstack([np.eye(3), np.ones((3, 1))])]
+    X = np.array([[0.1, 0.2, 3.0, 1.0]])
+    xy = np.array([[0.03, 0.07], [0.4, 0.5]])
+    with pytest.raises(ValueError, match="integers"):
+        sv.bundle_adjust_projective(P, X, np.array([0, np.nan]), np.array([0, 0]), xy)
+    with pytest.raises(ValueError, match="integers"):
+        sv.bundle_adjust_metric(P, X[:, :3], np.array([0, 0.5]), np.array([0, 0]), xy)
+    with pytest.raises(ValueError, match=r"shape \(N, 4\)"):
+        sv.bundle_adjust_projective(P, X[:, :3], np.array([0, 1]), np.array([0, 0]), xy)
