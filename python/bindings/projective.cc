@@ -2,6 +2,7 @@
 #include "common.h"
 #include "stratview/projective/bundle_adjustment.h"
 #include "stratview/projective/fundamental_estimation.h"
+#include "stratview/projective/incremental.h"
 #include "stratview/projective/multi_view.h"
 #include "stratview/projective/plane_homography.h"
 #include "stratview/projective/reconstruction.h"
@@ -309,6 +310,30 @@ void BindProjective(py::module_& m) {
         "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "max_iterations"_a = 100,
         "Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel "
         "reprojection error; the first camera is held fixed.");
+  py::class_<ProjectiveReconstruction>(m, "ProjectiveReconstruction",
+                                       "Cameras and homogeneous points up to one 4×4 H.")
+      .def_readonly("cameras", &ProjectiveReconstruction::cameras)
+      .def_readonly("registered", &ProjectiveReconstruction::registered)
+      .def_property_readonly("points",
+                             [](const ProjectiveReconstruction& r) { return ToRows(r.points); })
+      .def_readonly("triangulated", &ProjectiveReconstruction::triangulated)
+      .def_readonly("order", &ProjectiveReconstruction::order)
+      .def_readonly("rms", &ProjectiveReconstruction::rms)
+      .def_readonly("status", &ProjectiveReconstruction::status);
+  m.def("reconstruct_projective",
+        [](int num_views, const Array& camera_idx, const Array& point_idx, const Array& xy,
+           int min_resection_points, bool bundle_adjust_each_view, int max_iterations) {
+          IncrementalOptions o;
+          o.min_resection_points = min_resection_points;
+          o.bundle_adjust_each_view = bundle_adjust_each_view;
+          o.max_iterations = max_iterations;
+          return ReconstructProjective(num_views, ToObservations(camera_idx, point_idx, xy), o);
+        },
+        "num_views"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "min_resection_points"_a = 6,
+        "bundle_adjust_each_view"_a = true, "max_iterations"_a = 50,
+        "Projective reconstruction from point tracks (inlier observations): 8-point F of the "
+        "pair sharing most tracks, realization P1 = [I | 0], triangulation, DLT resection of "
+        "each further view, projective bundle adjustment.");
   m.def("reprojection_error",
         [](const py::object& Ps, const Array& xs, const Array& X) {
           return ReprojectionError(ToCameras(Ps, "Ps"), ToPoints2D(xs, "xs"), ToVec4(X, "X"));

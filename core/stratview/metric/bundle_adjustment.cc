@@ -13,7 +13,7 @@ namespace stratview {
 
 namespace {
 
-// Intrinsics block: [α_u, α_v, u0, v0, γ].
+// Intrinsics block: [f = α_u, aspect = α_v/α_u, u0, v0, γ].
 struct MetricReprojectionCost {
   explicit MetricReprojectionCost(const Eigen::Vector2d& x) : x_(x) {}
   template <typename T>
@@ -25,7 +25,7 @@ struct MetricReprojectionCost {
     p[2] += trans[2];
     const T u = p[0] / p[2], v = p[1] / p[2];
     r[0] = K[0] * u + K[4] * v + K[2] - T(x_(0));
-    r[1] = K[1] * v + K[3] - T(x_(1));
+    r[1] = K[1] * K[0] * v + K[3] - T(x_(1));
     return true;
   }
   Eigen::Vector2d x_;
@@ -77,9 +77,13 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(d.R.data()), rot[i].data());
     trans[i] = d.T;
     if (!options.shared_intrinsics || i == 0)
-      K[options.shared_intrinsics ? 0 : i] << d.A(0, 0), d.A(1, 1), d.A(0, 2), d.A(1, 2), d.A(0, 1);
+      K[options.shared_intrinsics ? 0 : i] << d.A(0, 0), d.A(1, 1) / d.A(0, 0), d.A(0, 2), d.A(1, 2),
+          d.A(0, 1);
+    if (options.square_pixels) K[options.shared_intrinsics ? 0 : i](1) = 1.0;
   }
   r.points = points;
+  if (options.square_pixels)
+    for (size_t i = 0; i < n; ++i) r.A[i](1, 1) = r.A[i](0, 0);  // the start actually used
   r.initial_rms = Rms(r, observations);
 
   ceres::Problem problem;
@@ -93,7 +97,8 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   problem.SetParameterBlockConstant(rot[0].data());
   problem.SetParameterBlockConstant(trans[0].data());
   std::vector<int> fixed;
-  if (!options.refine_focal) fixed.insert(fixed.end(), {0, 1});
+  if (!options.refine_focal) fixed.push_back(0);
+  if (!options.refine_focal || options.square_pixels || !options.refine_aspect) fixed.push_back(1);
   if (!options.refine_principal_point) fixed.insert(fixed.end(), {2, 3});
   if (!options.refine_skew) fixed.push_back(4);
   for (auto& k : K) {
@@ -118,7 +123,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   for (size_t i = 0; i < n; ++i) {
     const auto& k = K[options.shared_intrinsics ? 0 : i];
     Eigen::Matrix3d A;
-    A << k(0), k(4), k(2), 0.0, k(1), k(3), 0.0, 0.0, 1.0;
+    A << k(0), k(4), k(2), 0.0, k(1) * k(0), k(3), 0.0, 0.0, 1.0;
     r.A[i] = A;
     ceres::AngleAxisToRotationMatrix(rot[i].data(), ceres::ColumnMajorAdapter3x3(r.R[i].data()));
     r.t[i] = trans[i];

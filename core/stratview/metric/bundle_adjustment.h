@@ -15,7 +15,9 @@ namespace stratview {
 struct MetricBundleOptions {
   bool shared_intrinsics = true;
   // Free intrinsic parameters (the others stay at their initial values).
-  bool refine_focal = true;            // α_u, α_v
+  bool refine_focal = true;            // f = α_u (and α_v through the aspect ratio)
+  bool refine_aspect = true;           // α_v/α_u free (fx, fy); false: kept at its start
+  bool square_pixels = false;          // α_v = α_u (aspect 1, not refined)
   bool refine_principal_point = true;  // u0, v0
   bool refine_skew = false;            // γ
   double huber_delta = 0.0;            // > 0: Huber loss with this scale (pixels)

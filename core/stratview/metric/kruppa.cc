@@ -207,4 +207,34 @@ CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Mat
   return finish(family_status + ", resolved by the constraints");
 }
 
+CalibrationSequence PropagateCalibration(const Eigen::Matrix3d& A0,
+                                         const std::vector<Eigen::Matrix3d>& H_inf_from_first,
+                                         double change_tol, double moduli_tol) {
+  CheckFinite(A0, "A0");
+  CheckPositive(change_tol, "change_tol");
+  CheckPositive(moduli_tol, "moduli_tol");
+  const Eigen::Matrix3d K0 = KruppaFromIntrinsics(A0);
+  CalibrationSequence s;
+  s.A.push_back(IntrinsicsFromKruppa(K0));
+  s.changed.push_back(false);
+  s.moduli_equal.push_back(true);
+  s.segments.push_back(0);
+  Eigen::Matrix3d H_prev = Eigen::Matrix3d::Identity();
+  for (size_t i = 0; i < H_inf_from_first.size(); ++i) {
+    const Eigen::Matrix3d H = NormalizeDet(H_inf_from_first[i]);
+    s.A.push_back(IntrinsicsFromKruppa(H * K0 * H.transpose()));
+    const Eigen::Matrix3d& Ap = s.A[s.A.size() - 2];
+    const Eigen::Matrix3d& Ai = s.A.back();
+    const bool changed = (Ai - Ap).cwiseAbs().maxCoeff() > change_tol * Ap.cwiseAbs().maxCoeff();
+    s.changed.push_back(changed);
+    const Eigen::Matrix3d Hstep = H * H_prev.inverse();  // H∞(i−1)i
+    const Eigen::Matrix3d Hs = Hstep / std::cbrt(Hstep.determinant());
+    Eigen::EigenSolver<Eigen::Matrix3d> es(Hs);
+    s.moduli_equal.push_back((es.eigenvalues().cwiseAbs().array() - 1.0).abs().maxCoeff() <= moduli_tol);
+    if (changed) s.segments.push_back(static_cast<int>(s.A.size()) - 1);
+    H_prev = H;
+  }
+  return s;
+}
+
 }  // namespace stratview

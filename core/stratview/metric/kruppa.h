@@ -53,4 +53,20 @@ struct CalibrationResult {
 CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Matrix3d>& H,
                                                     const CalibrationOptions& options = {});
 
+// Calibration updating along a sequence (seed 000 §6.4, eq. 63, for a zooming camera): with
+// infinity homographies H∞0i from the first view to view i (e.g. PropagateInfinityHomography or
+// from a known plane at infinity), K_i ∼ H∞0i K_0 H∞0iᵀ — exact for any intrinsics, since the
+// scale of K is fixed by K(2,2) = 1. A view is flagged `changed` when its A differs from the
+// previous view's by more than change_tol (relative, largest entry); `moduli_equal` is the
+// necessary test of §7.3 on H∞(i−1)i (moduli 1 after det normalisation, tolerance moduli_tol).
+struct CalibrationSequence {
+  std::vector<Eigen::Matrix3d> A;  // per view, A[0] = A0
+  std::vector<bool> changed;       // changed[0] = false
+  std::vector<bool> moduli_equal;  // moduli_equal[0] = true
+  std::vector<int> segments;       // first view of each run of constant intrinsics
+};
+CalibrationSequence PropagateCalibration(const Eigen::Matrix3d& A0,
+                                         const std::vector<Eigen::Matrix3d>& H_inf_from_first,
+                                         double change_tol = 1e-6, double moduli_tol = 1e-6);
+
 }  // namespace stratview

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <random>
+#include <sstream>
 
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
@@ -98,6 +99,8 @@ void PlaneAtInfinityOptions::Check() const {
   STRATVIEW_CHECK(num_starts > 0, "num_starts must be positive");
   STRATVIEW_CHECK(stop_after_solutions > 0, "stop_after_solutions must be positive");
   CheckPositive(accept_residual, "accept_residual");
+  STRATVIEW_CHECK(min_starts_noisy > 0, "min_starts_noisy must be positive");
+  STRATVIEW_CHECK(max_candidates > 0, "max_candidates must be positive");
 }
 
 ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
@@ -136,9 +139,16 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
   const double base = can.cameras[1].leftCols<3>().norm() / can.cameras[1].col(3).norm();
   ModulusSolution best;
   best.residual = std::numeric_limits<double>::infinity();
-  best.status = "no start converged";
+  best.status = "no start converged to a plane giving a positive definite K";
+  struct Local {
+    Eigen::Vector3d v;  // balanced canonical frame
+    double residual;
+    int hits;
+  };
+  std::vector<Local> found;  // sorted by residual
   const ScopedQuietCeresLog quiet;
   for (int s = 0; s < options.num_starts; ++s) {
+    ++best.starts_tried;
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     if (s > 0) {
       // Log-uniform scales over six decades around the size of the canonical cameras.
@@ -169,23 +179,55 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     const double rms = std::sqrt(2.0 * summary.final_cost / residuals);
-    if (!(rms < options.accept_residual) || !v.allFinite()) continue;
-    // Keep only planes that give a positive definite K.
+    if (!std::isfinite(rms) || !v.allFinite()) continue;
+    // Keep only planes that give a positive definite K (the consistency gate is left to the
+    // caller for noisy data: a 1e-3 relative residual is a noise-free criterion).
+    CalibrationOptions copt;
+    copt.max_residual = 1e6;
     CalibrationResult cal;
     try {
-      cal = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v));
+      cal = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v), copt);
     } catch (const std::invalid_argument&) {
       continue;  // a singular H∞: v is the plane through a centre, not the plane at infinity
     }
     if (cal.best < 0) continue;
     ++best.starts_converged;
-    if (rms < best.residual) {
-      best.residual = rms;
-      const Eigen::Vector3d v0 = dbal.asDiagonal() * v;  // back to the unbalanced canonical frame
-      best.plane = (can.T.transpose() * Eigen::Vector4d(v0.x(), v0.y(), v0.z(), 1.0)).normalized();
+    bool merged = false;
+    for (auto& l : found)
+      if ((l.v - v).norm() <= 1e-4 * std::max(l.v.norm(), v.norm())) {
+        ++l.hits;
+        if (rms < l.residual) l.residual = rms, l.v = v;
+        merged = true;
+        break;
+      }
+    if (!merged) found.push_back({v, rms, 1});
+    std::stable_sort(found.begin(), found.end(),
+                     [](const Local& a, const Local& b) { return a.residual < b.residual; });
+    const Local& top = found.front();
+    if (top.hits >= options.stop_after_solutions &&
+        (top.residual < options.accept_residual || s + 1 >= options.min_starts_noisy))
+      break;
+  }
+  for (const auto& l : found) {
+    if (static_cast<int>(best.candidates.size()) >= options.max_candidates) break;
+    const Eigen::Vector3d v0 = dbal.asDiagonal() * l.v;  // back to the unbalanced canonical frame
+    PlaneCandidate c;
+    c.plane = (can.T.transpose() * Eigen::Vector4d(v0.x(), v0.y(), v0.z(), 1.0)).normalized();
+    c.residual = l.residual;
+    c.hits = l.hits;
+    best.candidates.push_back(c);
+  }
+  if (!best.candidates.empty()) {
+    best.plane = best.candidates[0].plane;
+    best.residual = best.candidates[0].residual;
+    if (best.residual < options.accept_residual) {
       best.status = "ok";
+    } else {
+      std::ostringstream os;
+      os << "approximate: best modulus residual " << best.residual << " ≥ accept_residual "
+         << options.accept_residual << " (noisy data; verify by metric bundle adjustment)";
+      best.status = os.str();
     }
-    if (best.starts_converged >= options.stop_after_solutions) break;
   }
   return best;
 }

@@ -29,15 +29,30 @@ struct PlaneAtInfinityOptions {
   int num_starts = 1000;
   std::uint64_t seed = 1;
   double accept_residual = 1e-6;  // modulus residual below which a start counts as a solution
-  int stop_after_solutions = 2;   // stop once this many starts reached an acceptable plane
+  // Stop once the best plane has been reached by this many starts and either its residual is
+  // below accept_residual or at least min_starts_noisy starts were tried (noisy data: no start
+  // reaches accept_residual, the best local minimum is kept).
+  int stop_after_solutions = 2;
+  int min_starts_noisy = 1000;
+  int max_candidates = 3;         // distinct planes kept (best first)
   void Check() const;
+};
+
+struct PlaneCandidate {
+  Eigen::Vector4d plane = Eigen::Vector4d::Zero();
+  double residual = 0.0;
+  int hits = 0;  // starts that converged to it
 };
 
 struct ModulusSolution {
   Eigen::Vector4d plane = Eigen::Vector4d::Zero();  // π∞ in the frame of the input cameras
   double residual = 0.0;                            // RMS normalised modulus residual
-  int starts_converged = 0;
-  std::string status;  // "ok", or why not
+  int starts_converged = 0;                         // starts that reached a plane with PD K
+  int starts_tried = 0;
+  std::vector<PlaneCandidate> candidates;  // distinct local minima with PD K, best first
+  // "ok" (residual < accept_residual), "approximate: …" (noisy data: the best local minimum, to
+  // be verified by metric bundle adjustment), or why no plane was found.
+  std::string status;
 };
 
 // Needs ≥ 3 finite cameras; throws for fewer.

@@ -1,0 +1,580 @@
+#include "stratview/metric/self_calibration.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "stratview/affine/affine_calibration.h"
+#include "stratview/affine/propagation.h"
+#include "stratview/base/check.h"
+#include "stratview/camera/camera.h"
+#include "stratview/metric/dual_quadric.h"
+#include "stratview/projective/multi_view.h"
+#include "stratview/projective/two_view.h"
+
+namespace stratview {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+double Deg(double rad) { return rad * 180.0 / kPi; }
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
+                       const std::vector<Observation>& obs) {
+  double s = 0.0;
+  for (const auto& o : obs) s += ((P[o.camera] * X[o.point]).hnormalized() - o.x).squaredNorm();
+  return std::sqrt(s / static_cast<double>(obs.size()));
+}
+
+// Euclidean points ℋ⁻¹X (w = 1); points on the plane at infinity become zero and are reported.
+Vector4dList MetricPoints(const Eigen::Matrix4d& H, const Vector4dList& X, int* at_infinity) {
+  const Eigen::Matrix4d Hi = H.inverse();
+  Vector4dList out;
+  *at_infinity = 0;
+  for (const auto& x : X) {
+    Eigen::Vector4d y = Hi * x;
+    if (std::abs(y(3)) <= 1e-12 * y.head<3>().norm()) {
+      out.push_back(Eigen::Vector4d::Zero());
+      ++*at_infinity;
+    } else {
+      out.push_back(y / y(3));
+    }
+  }
+  return out;
+}
+
+// Geometry of the metric cameras used to name critical and near-critical motions.
+struct MotionGeometry {
+  double max_rotation_deg = 0.0;  // largest relative rotation angle between two views
+  double axis_spread_deg = 0.0;   // largest angle between the axes of significant rotations
+  bool coplanar_centres = false;
+  bool axis_normal_to_plane = false;
+  bool centres_on_conic = false;  // only tested for ≥ 6 views
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+};
+
+MotionGeometry AnalyseMotion(const Matrix34dList& metric, double significant_deg) {
+  MotionGeometry g;
+  const int n = static_cast<int>(metric.size());
+  std::vector<Eigen::Matrix3d> R;
+  std::vector<Eigen::Vector3d> C;
+  for (const auto& P : metric) {
+    const CameraDecomposition d = DecomposeCamera(P);
+    R.push_back(d.R);
+    C.push_back(d.center);
+  }
+  std::vector<Eigen::Vector3d> axes;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Eigen::AngleAxisd aa(R[j] * R[i].transpose());
+      // The axis in world coordinates: R_i ᵀ times the axis in camera i.
+      const double deg = Deg(std::abs(aa.angle()));
+      g.max_rotation_deg = std::max(g.max_rotation_deg, deg);
+      if (deg > significant_deg) axes.push_back(R[i].transpose() * aa.axis());
+    }
+  for (size_t a = 0; a < axes.size(); ++a)
+    for (size_t b = a + 1; b < axes.size(); ++b)
+      g.axis_spread_deg = std::max(
+          g.axis_spread_deg, Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
+  if (!axes.empty()) g.axis = axes.front();
+  if (n >= 4) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& c : C) mean += c;
+    mean /= n;
+    Eigen::MatrixXd D(n, 3);
+    for (int i = 0; i < n; ++i) D.row(i) = (C[i] - mean).transpose();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(D, Eigen::ComputeFullV);
+    const Eigen::Vector3d s = svd.singularValues();
+    g.coplanar_centres = s(0) > 0.0 && s(2) <= 1e-3 * s(0);
+    if (g.coplanar_centres) {
+      const Eigen::Vector3d normal = svd.matrixV().col(2);
+      g.axis_normal_to_plane = !axes.empty() && std::abs(normal.dot(g.axis)) > std::cos(significant_deg * kPi / 180.0);
+      if (n >= 6) {
+        Eigen::MatrixXd Q(n, 6);
+        const double scale = s(0) / std::sqrt(static_cast<double>(n));
+        for (int i = 0; i < n; ++i) {
+          const double x = D.row(i).dot(svd.matrixV().col(0)) / scale;
+          const double y = D.row(i).dot(svd.matrixV().col(1)) / scale;
+          Q.row(i) << x * x, x * y, y * y, x, y, 1.0;
+        }
+        Eigen::JacobiSVD<Eigen::MatrixXd> cs(Q);
+        const Eigen::VectorXd q = cs.singularValues();
+        g.centres_on_conic = q(5) <= 1e-3 * q(0);
+      }
+    }
+  }
+  return g;
+}
+
+// A metric camera set from a plane at infinity and one calibration candidate (constant model).
+struct Hypothesis {
+  Eigen::Matrix4d H;
+  Matrix34dList cameras;
+  std::string label;
+};
+
+Hypothesis Build(const Matrix34dList& Ps, const CanonicalNView& can, const Eigen::Vector3d& v,
+                 const Eigen::Matrix3d& A, const std::string& label) {
+  Eigen::Matrix4d TP = Eigen::Matrix4d::Identity();
+  TP.block<1, 3>(3, 0) = -v.transpose();
+  Eigen::Matrix4d TA = Eigen::Matrix4d::Identity();
+  TA.topLeftCorner<3, 3>() = A;
+  Hypothesis h;
+  h.H = can.T.inverse() * TP * TA;
+  for (const auto& P : Ps) h.cameras.push_back(P * h.H);
+  h.label = label;
+  return h;
+}
+
+std::vector<Eigen::Matrix3d> InfinityHomographies(const CanonicalNView& can, const Eigen::Vector3d& v) {
+  std::vector<Eigen::Matrix3d> H;
+  for (size_t j = 1; j < can.cameras.size(); ++j)
+    H.push_back(can.cameras[j].leftCols<3>() - can.cameras[j].col(3) * v.transpose());
+  return H;
+}
+
+}  // namespace
+
+void SelfCalibrationOptions::Check() const {
+  STRATVIEW_CHECK(intrinsics == "constant" || intrinsics == "varying" || intrinsics == "auto",
+                  "intrinsics must be 'constant', 'varying' or 'auto', got '" << intrinsics << "'");
+  if (plane_at_infinity) CheckFinite(*plane_at_infinity, "plane_at_infinity");
+  calibration.Check();
+  modulus.Check();
+  bundle.Check();
+  for (const auto& p : principal_points) CheckFinite(p, "principal point");
+  CheckPositive(pure_translation_tol, "pure_translation_tol");
+  CheckPositive(coincident_centres_tol, "coincident_centres_tol");
+  CheckPositive(near_critical_deg, "near_critical_deg");
+  CheckPositive(max_metric_rms_ratio, "max_metric_rms_ratio");
+  CheckPositive(change_tol, "change_tol");
+}
+
+std::string SelfCalibrationResult::Report() const {
+  std::ostringstream os;
+  os << "| stage | method | status | values | detail |\n|---|---|---|---|---|\n";
+  for (const auto& s : stages) {
+    os << "| " << s.name << " | " << s.method << " | " << s.status << " | ";
+    for (size_t k = 0; k < s.values.size(); ++k)
+      os << (k ? ", " : "") << s.values[k].first << " = " << Num(s.values[k].second);
+    os << " | " << s.detail << " |\n";
+  }
+  os << "\nstatus: " << status;
+  if (!critical_motion.empty()) os << " (" << critical_motion << ")";
+  if (!reason.empty()) os << " — " << reason;
+  os << "\n";
+  return os.str();
+}
+
+SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dList& points_in,
+                                    const std::vector<Observation>& observations,
+                                    const SelfCalibrationOptions& options) {
+  options.Check();
+  const int n = static_cast<int>(Ps_in.size());
+  STRATVIEW_CHECK(n >= 2, "at least two cameras are needed, got " << n);
+  for (const auto& P : Ps_in) CheckFiniteCamera(P, "camera");
+  for (const auto& X : points_in) {
+    CheckFinite(X, "point");
+    STRATVIEW_CHECK(X.norm() > 0.0, "a point is the zero vector");
+  }
+  for (const auto& o : observations) {
+    STRATVIEW_CHECK(o.camera >= 0 && o.camera < n, "observation camera index " << o.camera << " out of range");
+    STRATVIEW_CHECK(o.point >= 0 && o.point < static_cast<int>(points_in.size()),
+                    "observation point index " << o.point << " out of range");
+    CheckFinite(o.x, "observation");
+  }
+  STRATVIEW_CHECK(options.principal_points.empty() || options.principal_points.size() == 1 ||
+                      static_cast<int>(options.principal_points.size()) == n,
+                  "principal_points: give one or one per view");
+  SelfCalibrationResult res;
+  res.intrinsics = options.intrinsics;
+  const bool have_obs = !observations.empty() && !points_in.empty();
+  {
+    StageReport s{"input", "", "ok", "", {}};
+    s.values = {{"views", double(n)}, {"points", double(points_in.size())},
+                {"observations", double(observations.size())}};
+    res.stages.push_back(s);
+  }
+  auto fail = [&](const std::string& status, const std::string& motion, const std::string& why) {
+    res.status = status;
+    res.critical_motion = motion;
+    res.reason = why;
+    return res;
+  };
+
+  // 1. Projective refinement.
+  Matrix34dList Ps = Ps_in;
+  Vector4dList X = points_in;
+  if (have_obs) {
+    StageReport s{"projective refinement", "bundle adjustment (Ceres, points on S³, cameras on S¹¹)", "", "", {}};
+    if (options.projective_refine) {
+      const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations);
+      Ps = b.cameras;
+      X = b.points;
+      res.projective_rms = b.final_rms;
+      s.status = "ok";
+      s.values = {{"rms_before", b.initial_rms}, {"rms_after", b.final_rms}};
+    } else {
+      res.projective_rms = ReprojectionRms(Ps, X, observations);
+      s.status = "skipped";
+      s.values = {{"rms", res.projective_rms}};
+    }
+    res.stages.push_back(s);
+  }
+
+  // 2. Critical motions visible in the projective reconstruction.
+  {
+    StageReport s{"critical motions (projective)", "centres rank; F + Fᵀ", "ok", "", {}};
+    Eigen::MatrixXd Cm(4, n);
+    for (int i = 0; i < n; ++i) Cm.col(i) = CameraKernel(Ps[i]).normalized();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Cm);
+    const double coincide = svd.singularValues()(1) / svd.singularValues()(0);
+    s.values = {{"centres σ2/σ1", coincide}};
+    if (coincide <= options.coincident_centres_tol) {
+      s.status = "critical";
+      s.detail = "all optical centres coincide";
+      res.stages.push_back(s);
+      res.unobservable = {"the scene structure (no projective reconstruction exists)"};
+      return fail("critical", "pure rotation",
+                  "all optical centres coincide: the views are related by homographies and no "
+                  "projective reconstruction of the scene is possible (calibrate from the "
+                  "homographies instead)");
+    }
+    double translation = 0.0;
+    for (int j = 1; j < n; ++j) {
+      try {
+        translation = std::max(translation, PureTranslationResidual(FundamentalFromProjections(Ps[0], Ps[j])));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("views 0 and ") + std::to_string(j) + ": " + e.what());
+      }
+    }
+    s.values.push_back({"max pure-translation residual", translation});
+    if (translation <= options.pure_translation_tol) {
+      s.status = "critical";
+      s.detail = "every F is skew-symmetric: H∞ = I";
+      res.stages.push_back(s);
+      // The affine stratum is available: H∞ = I between the first pair fixes π∞.
+      try {
+        const PlaneAtInfinity pr = PlaneAtInfinityFromHomography(Ps[0], Ps[1], Eigen::Matrix3d::Identity(), 1e-3);
+        res.plane_at_infinity = pr.plane.normalized();
+      } catch (const std::invalid_argument&) {
+      }
+      res.unobservable = {"all five intrinsic parameters (H∞ = I gives no constraint on K)",
+                          "hence the metric stratum (affine reconstruction only)"};
+      return fail("critical", "pure translation",
+                  "the camera only translates: the plane at infinity is found (H∞ = I) but the "
+                  "intrinsics are unobservable");
+    }
+    res.stages.push_back(s);
+  }
+
+  std::string model = options.intrinsics;
+  const CanonicalNView can = CanonicalProjectiveNView(Ps);
+  std::vector<Hypothesis> hyps;
+
+  // 3a. Constant intrinsics: plane at infinity (given or modulus) and K from eq. 63.
+  auto constant_path = [&]() -> bool {
+    std::vector<std::pair<Eigen::Vector3d, std::string>> planes;  // v in the canonical frame
+    StageReport s{"plane at infinity", "", "", "", {}};
+    if (options.plane_at_infinity) {
+      s.method = "given";
+      const Eigen::Vector4d pc = can.T.inverse().transpose() * *options.plane_at_infinity;
+      STRATVIEW_CHECK(std::abs(pc(3)) > 1e-12 * pc.norm(),
+                      "the given plane passes through the first optical centre");
+      planes.push_back({pc.head<3>() / pc(3), "given plane"});
+      s.status = "ok";
+    } else {
+      s.method = "modulus constraint over all pairs (§7.3), Ceres LM, multi-start";
+      if (n < 3) {
+        s.status = "failed";
+        s.detail = "the modulus constraint needs ≥ 3 views";
+        res.stages.push_back(s);
+        res.critical_motion = "too few views";
+        res.unobservable = {"the plane at infinity (3 parameters): two views of constant "
+                            "intrinsics give one modulus equation"};
+        res.reason = "two views: the plane at infinity cannot be located without scene "
+                     "knowledge (give plane_at_infinity, e.g. from vanishing points)";
+        return false;
+      }
+      const ModulusSolution m = LocatePlaneAtInfinityModulus(Ps, options.modulus);
+      s.values = {{"residual", m.residual}, {"starts_tried", double(m.starts_tried)},
+                  {"starts_converged", double(m.starts_converged)},
+                  {"candidates", double(m.candidates.size())}};
+      s.detail = m.status;
+      if (m.candidates.empty()) {
+        s.status = "failed";
+        res.stages.push_back(s);
+        res.reason = "plane at infinity not found: " + m.status;
+        return false;
+      }
+      s.status = m.status == "ok" ? "ok" : "approximate";
+      for (size_t k = 0; k < m.candidates.size(); ++k) {
+        const Eigen::Vector4d pc = can.T.inverse().transpose() * m.candidates[k].plane;
+        planes.push_back({pc.head<3>() / pc(3), "plane " + std::to_string(k) + " (modulus residual " +
+                                                    Num(m.candidates[k].residual) + ")"});
+        if (m.status == "ok") break;  // exact: the best plane only
+      }
+    }
+    res.stages.push_back(s);
+    StageReport c{"calibration", "K = H∞ K H∞ᵀ over all H∞1i (eq. 63)", "", "", {}};
+    CalibrationOptions copt = options.calibration;
+    if (have_obs) copt.max_residual = std::max(copt.max_residual, 0.5);  // BA decides below
+    for (size_t k = 0; k < planes.size(); ++k) {
+      CalibrationResult cal;
+      try {
+        cal = CalibrateFromInfinityHomographies(InfinityHomographies(can, planes[k].first), copt);
+      } catch (const std::invalid_argument& e) {
+        cal.status = std::string("singular infinity homography: ") + e.what();
+      }
+      if (k == 0) res.calibration = cal;
+      for (size_t r = 0; r < cal.candidates.size(); ++r) {
+        if (cal.candidates[r].degenerate) continue;
+        hyps.push_back(Build(Ps, can, planes[k].first, cal.candidates[r].A,
+                             planes[k].second + ", root " + std::to_string(r) + " (residual " +
+                                 Num(cal.candidates[r].residual) + ")"));
+      }
+    }
+    const CalibrationResult& cal = res.calibration;
+    c.detail = cal.status;
+    int degenerate = 0;
+    for (const auto& cd : cal.candidates) degenerate += cd.degenerate ? 1 : 0;
+    c.values = {{"candidates", double(cal.candidates.size())}, {"degenerate", double(degenerate)},
+                {"family_dimension", double(cal.family.size())}};
+    if (cal.best >= 0) c.values.push_back({"residual", cal.candidates[cal.best].residual});
+    for (const auto& cd : cal.candidates)
+      if (cd.degenerate) c.detail += "; flagged root: " + cd.reason;
+    const bool family = cal.status.rfind("one-parameter family", 0) == 0;
+    if (family) {
+      res.critical_motion = "parallel rotation axes";
+      res.unobservable = {"one combination of the intrinsics: K = λ AAᵀ + μ (Au)(Au)ᵀ (u the "
+                          "common rotation axis)"};
+    }
+    if (hyps.empty()) {
+      c.status = family ? "critical" : "failed";
+      res.stages.push_back(c);
+      res.reason = "calibration failed: " + cal.status;
+      return false;
+    }
+    c.status = family ? "resolved by constraints" : "ok";
+    res.stages.push_back(c);
+    return true;
+  };
+
+  // 3b. Varying intrinsics: the absolute dual quadric.
+  auto varying_path = [&]() -> bool {
+    StageReport s{"plane at infinity + calibration", "linear absolute dual quadric (zero skew, square "
+                  "pixels, known principal points), rank-3 PSD projection", "", "", {}};
+    if (options.principal_points.empty()) {
+      s.status = "failed";
+      s.detail = "varying intrinsics need principal_points";
+      res.stages.push_back(s);
+      res.reason = "varying intrinsics need principal_points (e.g. the image centres)";
+      return false;
+    }
+    DualQuadricOptions dq;
+    dq.principal_points = options.principal_points;
+    const DualQuadricResult d = SelfCalibrateDualQuadric(Ps, dq);
+    s.values = {{"residual", d.residual}, {"condition", d.condition},
+                {"eigenvalue ratio λ4/λ3", std::abs(d.eigenvalues(3)) / std::max(1e-300, std::abs(d.eigenvalues(2)))}};
+    s.detail = d.status;
+    s.status = d.status == "ok" ? "ok" : "failed";
+    res.stages.push_back(s);
+    if (d.status != "ok") {
+      if (d.status.rfind("too few", 0) == 0) res.critical_motion = "too few views";
+      res.reason = "dual quadric: " + d.status;
+      return false;
+    }
+    Hypothesis h;
+    h.H = d.H;
+    h.cameras = d.cameras;
+    h.label = "dual quadric";
+    hyps.push_back(h);
+    // Calibration updating along the sequence (eq. 63) with change detection.
+    StageReport u{"calibration updating", "K_i ∼ H∞1i K_1 H∞1iᵀ (eq. 63) along the sequence", "ok", "", {}};
+    const Eigen::Vector4d pc = can.T.inverse().transpose() * d.plane_at_infinity;
+    if (std::abs(pc(3)) > 1e-12 * pc.norm()) {
+      const CalibrationSequence seq = PropagateCalibration(d.A[0], InfinityHomographies(can, pc.head<3>() / pc(3)),
+                                                           options.change_tol);
+      res.intrinsics_changes.assign(seq.segments.begin() + 1, seq.segments.end());
+      std::ostringstream os;
+      os << "intrinsics change at views:";
+      for (int v : res.intrinsics_changes) os << " " << v;
+      if (res.intrinsics_changes.empty()) os << " none";
+      u.detail = os.str();
+      double dev = 0.0;
+      for (int i = 0; i < n; ++i) dev = std::max(dev, (seq.A[i] - d.A[i]).norm() / d.A[i].norm());
+      u.values = {{"max ‖A_propagated − A_quadric‖/‖A‖", dev}};
+    } else {
+      u.status = "skipped";
+      u.detail = "the plane at infinity passes through the first centre";
+    }
+    res.stages.push_back(u);
+    return true;
+  };
+
+  bool ok = false;
+  if (model == "constant") {
+    ok = constant_path();
+  } else if (model == "varying") {
+    ok = varying_path();
+  } else {  // auto
+    ok = n >= 3 && constant_path();
+    if (ok && !have_obs && res.calibration.best < 0) ok = false;
+    if (ok) {
+      model = "constant";
+    } else if (!options.principal_points.empty()) {
+      hyps.clear();
+      res.critical_motion.clear();
+      res.unobservable.clear();
+      model = "varying";
+      ok = varying_path();
+    }
+  }
+  res.intrinsics = model;
+  if (!ok) return fail(res.critical_motion.empty() || res.critical_motion == "too few views"
+                           ? (res.critical_motion.empty() ? "failed" : "critical")
+                           : "critical",
+                       res.critical_motion, res.reason);
+
+  // 4. Metric refinement: every hypothesis through metric BA, the lowest RMS kept.
+  int chosen = 0;
+  MetricBundleResult best_ba;
+  if (have_obs && options.metric_refine) {
+    StageReport s{"metric refinement", "metric bundle adjustment (Ceres), " +
+                                           std::string(model == "constant" ? "shared" : "per-view") +
+                                           " intrinsics", "", "", {}};
+    double best = std::numeric_limits<double>::infinity();
+    std::ostringstream tried;
+    for (size_t h = 0; h < hyps.size(); ++h) {
+      int at_inf = 0;
+      const Vector4dList Xm = MetricPoints(hyps[h].H, X, &at_inf);
+      Vector3dList X3;
+      std::vector<Observation> obs;
+      std::vector<int> map(X.size(), -1);
+      for (size_t p = 0; p < X.size(); ++p)
+        if (Xm[p](3) != 0.0) map[p] = static_cast<int>(X3.size()), X3.push_back(Xm[p].head<3>());
+      for (const auto& o : observations)
+        if (map[o.point] >= 0) obs.push_back({o.camera, map[o.point], o.x});
+      if (obs.empty()) continue;
+      MetricBundleOptions bo = options.bundle;
+      bo.shared_intrinsics = model == "constant";
+      if (model == "varying") bo.square_pixels = true, bo.refine_skew = false;
+      MetricBundleResult b;
+      try {
+        b = BundleAdjustMetric(hyps[h].cameras, X3, obs, bo);
+      } catch (const std::invalid_argument& e) {
+        tried << (h ? "; " : "") << hyps[h].label << ": " << e.what();
+        continue;
+      }
+      tried << (h ? "; " : "") << hyps[h].label << ": rms " << Num(b.initial_rms) << " → " << Num(b.final_rms);
+      if (b.final_rms < best) {
+        best = b.final_rms;
+        chosen = static_cast<int>(h);
+        // Points back in input indexing.
+        Vector3dList full(X.size(), Eigen::Vector3d::Zero());
+        for (size_t p = 0; p < X.size(); ++p)
+          if (map[p] >= 0) full[p] = b.points[map[p]];
+        b.points = full;
+        best_ba = b;
+      }
+    }
+    if (!std::isfinite(best)) {
+      s.status = "failed";
+      s.detail = tried.str();
+      res.stages.push_back(s);
+      return fail("failed", res.critical_motion, "metric bundle adjustment failed: " + tried.str());
+    }
+    res.metric_rms = best;
+    const double limit = options.max_metric_rms_ratio * res.projective_rms + 1e-3;
+    s.values = {{"rms", best}, {"projective_rms", res.projective_rms}, {"hypotheses", double(hyps.size())}};
+    s.detail = "chosen: " + hyps[chosen].label + " (lowest RMS); tried: " + tried.str();
+    s.status = best <= limit ? "ok" : "inconsistent";
+    res.stages.push_back(s);
+    res.cameras = best_ba.Cameras();
+    res.A = best_ba.A;
+    res.H = hyps[chosen].H;
+    res.points.assign(X.size(), Eigen::Vector4d::Zero());
+    for (size_t p = 0; p < X.size(); ++p)
+      if (best_ba.points[p] != Eigen::Vector3d::Zero()) res.points[p] = best_ba.points[p].homogeneous();
+    if (best > limit) {
+      res.status = "failed";
+      res.reason = "the metric fit costs too much: RMS " + Num(best) + " px vs projective " +
+                   Num(res.projective_rms) + " px (the intrinsics are not " +
+                   (model == "constant" ? "constant" : "of the assumed model") +
+                   ", or the plane at infinity is wrong)";
+      return res;
+    }
+  } else {
+    // Without observations the noise-free gates decide: exact modulus plane, consistent K.
+    chosen = 0;
+    res.cameras = hyps[0].cameras;
+    res.H = hyps[0].H;
+    for (const auto& P : res.cameras) res.A.push_back(DecomposeCamera(P).A);
+    int at_inf = 0;
+    res.points = MetricPoints(res.H, X, &at_inf);
+    bool approximate = false;
+    for (const auto& st : res.stages) approximate |= st.name == "plane at infinity" && st.status == "approximate";
+    if (approximate) {
+      res.status = "failed";
+      res.reason = "the modulus constraint has no exact solution and no observations were given "
+                   "to verify the best approximate plane by metric bundle adjustment";
+      return res;
+    }
+  }
+  // π∞ in the input frame: X_metric = ℋ⁻¹X, so π = ℋ⁻ᵀ e4.
+  res.plane_at_infinity = (res.H.inverse().transpose() * Eigen::Vector4d::UnitW()).normalized();
+
+  // 5. Critical motions visible in the metric reconstruction.
+  StageReport s{"critical motions (metric)", "relative rotations and centres of the metric cameras", "ok", "", {}};
+  const MotionGeometry g = AnalyseMotion(res.cameras, options.near_critical_deg);
+  s.values = {{"max rotation (deg)", g.max_rotation_deg}, {"axis spread (deg)", g.axis_spread_deg}};
+  std::string near;
+  if (g.max_rotation_deg < options.near_critical_deg) {
+    near = "near pure translation";
+    res.unobservable = {"the intrinsics are poorly determined: rotations of at most " +
+                        Num(g.max_rotation_deg) + "° (H∞ ≈ I)"};
+  } else if (g.axis_spread_deg < options.near_critical_deg) {
+    const bool planar = g.coplanar_centres && g.axis_normal_to_plane;
+    const std::string name = planar ? (g.centres_on_conic ? "orbital (turntable) motion" : "planar motion")
+                                    : "parallel rotation axes";
+    if (res.critical_motion.empty() || res.critical_motion == "parallel rotation axes") {
+      near = name;
+      if (res.unobservable.empty())
+        res.unobservable = {"one combination of the intrinsics (rotation axes within " +
+                            Num(g.axis_spread_deg) + "°)"};
+    }
+  }
+  if (!near.empty()) {
+    s.status = res.critical_motion.empty() ? "near-critical" : "critical";
+    s.detail = near;
+  }
+  res.stages.push_back(s);
+  if (!near.empty()) {
+    const bool exact = !res.critical_motion.empty();  // the calibration saw an exact family
+    res.critical_motion = near;
+    res.status = exact ? "ok" : "near-critical";
+    res.reason = exact ? "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")"
+                       : near + ": the result is returned but its intrinsics are poorly determined";
+    if (exact && hyps.size() > 1) {
+      res.reason += "; other roots of the constraints gave " + std::to_string(hyps.size() - 1) +
+                    " further hypotheses";
+    }
+    return res;
+  }
+  res.status = "ok";
+  if (!res.critical_motion.empty())
+    res.reason = "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")";
+  return res;
+}
+
+}  // namespace stratview

@@ -1,0 +1,90 @@
+// The whole stratified ladder as one call (seed 000 §6.4, §7.2–§7.3, §8.2; eq. 47, 50, 63):
+//
+//   projective cameras (+ points, observations)
+//     → [projective bundle adjustment]                       (if observations)
+//     → critical-motion checks: coincident centres (pure rotation), skew-symmetric F's (pure
+//       translation), too few views
+//     → plane at infinity: given, or the modulus constraint (constant intrinsics, ≥ 3 views), or
+//       the absolute dual quadric (varying focal lengths, known principal points)
+//     → K from the H∞'s (eq. 63; constant) or per view from Q* (varying), calibration updating
+//       along the sequence with change detection
+//     → ℋ (eq. 50 up to a similarity): metric cameras P_i ℋ, points ℋ⁻¹X
+//     → [metric bundle adjustment] (if observations), every candidate plane × calibration root
+//       tried, the lowest reprojection error kept, and accepted only if it costs little more
+//       than the projective fit
+//
+// Every stage is reported (method, status, residuals, condition numbers, chosen root and why).
+// A critical or near-critical motion is named, with the parameters it leaves unobservable; a
+// degenerate root is never the answer.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "stratview/base/types.h"
+#include "stratview/metric/bundle_adjustment.h"
+#include "stratview/metric/kruppa.h"
+#include "stratview/metric/upgrade.h"
+#include "stratview/projective/bundle_adjustment.h"
+
+namespace stratview {
+
+struct SelfCalibrationOptions {
+  // "constant" (modulus constraint + eq. 63), "varying" (dual quadric: zero skew, square pixels,
+  // known principal points, free focal length per view) or "auto" (constant if the modulus
+  // constraint finds a consistent plane, else varying when principal points are given).
+  std::string intrinsics = "constant";
+  std::optional<Eigen::Vector4d> plane_at_infinity;  // known (e.g. from vanishing points)
+  CalibrationOptions calibration;    // constraints for a one-parameter family (constant)
+  PlaneAtInfinityOptions modulus;
+  std::vector<Eigen::Vector2d> principal_points;  // one, or one per view (varying / auto)
+  bool projective_refine = true;     // projective BA first (needs points + observations)
+  bool metric_refine = true;         // metric BA last (needs points + observations)
+  MetricBundleOptions bundle;        // shared_intrinsics is set by the intrinsics model
+  double pure_translation_tol = 1e-6;   // max ‖F + Fᵀ‖-type residual over pairs
+  double coincident_centres_tol = 1e-9; // σ2/σ1 of the centres' 4×N matrix
+  double near_critical_deg = 3.0;       // rotation angles / axis spreads below this are flagged
+  double max_metric_rms_ratio = 1.5;    // metric RMS ≤ ratio · projective RMS + 1e-3 px
+  double change_tol = 1e-3;             // relative change of A flagged as a zoom
+  void Check() const;
+};
+
+struct StageReport {
+  std::string name;     // "input", "projective refinement", "critical motions", …
+  std::string method;
+  std::string status;   // "ok", "skipped", "failed", "critical", "near-critical", …
+  std::string detail;
+  std::vector<std::pair<std::string, double>> values;  // residuals, condition numbers, …
+};
+
+struct SelfCalibrationResult {
+  std::string status;           // "ok", "critical", "failed"
+  std::string reason;           // why, when not ok (also a note when ok but near-critical)
+  std::string critical_motion;  // "", "pure rotation", "pure translation", "too few views",
+                                // "parallel rotation axes", "planar motion",
+                                // "orbital (turntable) motion", "near pure translation", …
+  std::vector<std::string> unobservable;  // what the motion leaves undetermined
+  std::string intrinsics;       // "constant" or "varying" (the model used)
+  Matrix34dList cameras;        // metric, x ∼ A_i [R_i | t_i] X
+  std::vector<Eigen::Matrix3d> A;
+  Eigen::Matrix4d H = Eigen::Matrix4d::Identity();  // metric cameras ∼ P_i ℋ (before BA)
+  Eigen::Vector4d plane_at_infinity = Eigen::Vector4d::Zero();  // in the input frame
+  Vector4dList points;          // Euclidean (w = 1), one per input point (zero if at infinity)
+  CalibrationResult calibration;  // constant model: the candidates of eq. 63
+  std::vector<int> intrinsics_changes;  // views where A changes (varying model)
+  double projective_rms = -1.0, metric_rms = -1.0;  // pixels; −1 without observations
+  std::vector<StageReport> stages;
+  std::string Report() const;   // the stage report as Markdown
+};
+
+// points: homogeneous 4-vectors (may be empty); observations index cameras and points as in
+// BundleAdjustProjective (may be empty). Throws for bad input (< 2 cameras, non-finite,
+// infinite cameras, bad indices, bad options).
+SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps, const Vector4dList& points = {},
+                                    const std::vector<Observation>& observations = {},
+                                    const SelfCalibrationOptions& options = {});
+
+}  // namespace stratview

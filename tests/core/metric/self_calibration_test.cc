@@ -1,0 +1,321 @@
+#include "stratview/metric/self_calibration.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "stratview/base/random.h"
+#include "stratview/camera/camera.h"
+#include "stratview/metric/dual_quadric.h"
+#include "stratview/metric/euclidean.h"
+#include "stratview/metric/kruppa_equations.h"
+#include "stratview/projective/two_view.h"
+#include "testing/matchers.h"
+
+namespace stratview {
+namespace {
+
+Eigen::Matrix3d ZeroSkewSquare(Random& rng, double f) {
+  Eigen::Matrix3d A;
+  A << f, 0.0, 320.0 + rng.Uniform(-30, 30), 0.0, f, 240.0 + rng.Uniform(-30, 30), 0.0, 0.0, 1.0;
+  return A;
+}
+
+Matrix3x4d Pose(const Eigen::Matrix3d& A, const Eigen::Matrix3d& R, const Eigen::Vector3d& C) {
+  Matrix3x4d P;
+  P.leftCols<3>() = A * R;
+  P.col(3) = -A * R * C;
+  return P;
+}
+
+// A camera at centre C looking at the origin.
+Eigen::Matrix3d LookAt(const Eigen::Vector3d& C, Random& rng) {
+  const Eigen::Vector3d z = (-C + 0.2 * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())).normalized();
+  const Eigen::Vector3d x = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).cross(z).normalized();
+  Eigen::Matrix3d R;
+  R.row(0) = x.transpose();
+  R.row(1) = z.cross(x).transpose();
+  R.row(2) = z.transpose();
+  return R;
+}
+
+struct Scene {
+  Matrix34dList truth, projective;
+  Vector4dList X, Xp;
+  std::vector<Observation> obs;
+  Eigen::Matrix4d G;
+};
+
+Scene Distort(Random& rng, const Matrix34dList& P, int points, double sigma) {
+  Scene s;
+  s.truth = P;
+  s.G = rng.SpaceHomography();
+  for (const auto& Pi : P) s.projective.push_back(Pi * s.G);
+  for (int p = 0; p < points; ++p) {
+    s.X.push_back(rng.PointNearOrigin());
+    s.Xp.push_back(s.G.inverse() * s.X.back());
+  }
+  for (size_t v = 0; v < P.size(); ++v)
+    for (int p = 0; p < points; ++p) {
+      const Eigen::Vector2d x = (P[v] * s.X[p]).hnormalized();
+      s.obs.push_back({static_cast<int>(v), p, x + sigma * Eigen::Vector2d(rng.Normal(), rng.Normal())});
+    }
+  return s;
+}
+
+TEST(KruppaEquations, HoldForTheTrueIntrinsicsAndNotForOthers) {
+  Random rng(501);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d A = rng.Intrinsics();
+    const Eigen::Matrix3d F = FundamentalFromProjections(rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A));
+    const double truth = KruppaResidual(F, KruppaFromIntrinsics(A)).norm();
+    EXPECT_LE(truth, 1e-12);
+    Eigen::Matrix3d B = A;
+    B(0, 0) *= 1.3;
+    // Pixel-unit K is dominated by u0² + f², so a wrong focal moves the raw residual little,
+    // but it is many orders of magnitude above rounding.
+    EXPECT_GT(KruppaResidual(F, KruppaFromIntrinsics(B)).norm(), 1e-7);
+  }
+}
+
+TEST(KruppaEquations, RecoverConstantIntrinsicsFromFundamentalMatrices) {
+  Random rng(502);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d A = rng.Intrinsics();
+    Matrix34dList P;
+    for (int i = 0; i < 4; ++i) P.push_back(rng.CameraWithIntrinsics(A));
+    std::vector<Eigen::Matrix3d> F;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) F.push_back(FundamentalFromProjections(P[i], P[j]));
+    KruppaOptions o;
+    o.zero_skew = false;
+    o.initial_principal_point = Eigen::Vector2d(320, 240);
+    // A general-motion Kruppa system is non-convex: start from the 1-D focal search and
+    // require the true A (the global optimum at residual 0).
+    const KruppaResult r = CalibrateKruppa(F, o);
+    ASSERT_EQ(r.status, "ok");
+    EXPECT_LE(r.residual, 1e-9) << "trial " << trial;
+    EXPECT_MATRIX_NEAR(r.A, A, 1e-6) << "trial " << trial;
+  }
+}
+
+TEST(KruppaEquations, RejectBadInputAndReportUnderconstrained) {
+  EXPECT_THROW(CalibrateKruppa({}), std::invalid_argument);
+  EXPECT_THROW(CalibrateKruppa({Eigen::Matrix3d::Identity()}), std::invalid_argument);  // rank 3
+  Random rng(503);
+  const Eigen::Matrix3d A = rng.Intrinsics();
+  const Eigen::Matrix3d F = FundamentalFromProjections(rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A));
+  KruppaOptions o;
+  o.zero_skew = false;
+  EXPECT_NE(CalibrateKruppa({F}, o).status.find("underconstrained"), std::string::npos);
+}
+
+TEST(DualQuadric, RecoversVaryingFocalLengthsExactly) {
+  Random rng(504);
+  for (int trial = 0; trial < 20; ++trial) {
+    Matrix34dList P;
+    std::vector<Eigen::Matrix3d> A;
+    DualQuadricOptions o;
+    for (int i = 0; i < 5; ++i) {
+      A.push_back(ZeroSkewSquare(rng, rng.Uniform(500, 2000)));
+      const Eigen::Vector3d C = rng.Uniform(4, 8) * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+      P.push_back(Pose(A.back(), LookAt(C, rng), C));
+      o.principal_points.push_back(A.back().col(2).head<2>());
+    }
+    const Scene s = Distort(rng, P, 0, 0.0);
+    const DualQuadricResult d = SelfCalibrateDualQuadric(s.projective, o);
+    ASSERT_EQ(d.status, "ok") << "trial " << trial;
+    for (int i = 0; i < 5; ++i) EXPECT_MATRIX_NEAR(d.A[i], A[i], 1e-8) << "trial " << trial;
+    EXPECT_UP_TO_SCALE(d.plane_at_infinity, Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-8);
+  }
+}
+
+TEST(DualQuadric, ReportsTooFewViewsAndRejectsMissingPrincipalPoints) {
+  Random rng(505);
+  Matrix34dList P = {rng.Camera(), rng.Camera()};
+  DualQuadricOptions o;
+  EXPECT_THROW(SelfCalibrateDualQuadric(P, o), std::invalid_argument);
+  o.principal_points = {Eigen::Vector2d(320, 240)};
+  EXPECT_NE(SelfCalibrateDualQuadric(P, o).status.find("too few views"), std::string::npos);
+  o.principal_points = {Eigen::Vector2d(320, 240), Eigen::Vector2d(320, 240), Eigen::Vector2d(1, 1)};
+  EXPECT_THROW(SelfCalibrateDualQuadric(P, o), std::invalid_argument);  // 3 points, 2 views
+}
+
+TEST(PropagateCalibration, FollowsAZoomAndFlagsWhereItChanges) {
+  Random rng(506);
+  // Views 0–2 at f = 800, 3–4 at f = 1200: H∞0i = A_i R_i A_0⁻¹.
+  const Eigen::Matrix3d A0 = ZeroSkewSquare(rng, 800);
+  Eigen::Matrix3d A1 = A0;
+  A1(0, 0) = A1(1, 1) = 1200;
+  std::vector<Eigen::Matrix3d> H;
+  std::vector<Eigen::Matrix3d> truth = {A0};
+  for (int i = 1; i < 5; ++i) {
+    const Eigen::Matrix3d& Ai = i < 3 ? A0 : A1;
+    H.push_back(2.5 * Ai * rng.Rotation() * A0.inverse());
+    truth.push_back(Ai);
+  }
+  const CalibrationSequence s = PropagateCalibration(A0, H);
+  for (int i = 0; i < 5; ++i) EXPECT_MATRIX_NEAR(s.A[i], truth[i], 1e-9);
+  EXPECT_EQ(s.segments, (std::vector<int>{0, 3}));
+  EXPECT_TRUE(s.moduli_equal[1] && s.moduli_equal[2] && s.moduli_equal[4]);
+  EXPECT_FALSE(s.moduli_equal[3]);
+  EXPECT_FALSE(s.changed[4]);
+}
+
+TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
+  Random rng(507);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d A = rng.Intrinsics();
+    Matrix34dList P;
+    for (int i = 0; i < 5; ++i) P.push_back(rng.CameraWithIntrinsics(A));
+    const Scene s = Distort(rng, P, 30, 0.0);
+    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs);
+    ASSERT_EQ(r.status, "ok") << "trial " << trial << "\n" << r.Report();
+    for (const auto& Ai : r.A) EXPECT_MATRIX_NEAR(Ai, A, 1e-8) << "trial " << trial;
+    EXPECT_LE(r.metric_rms, 1e-6);
+    // Metric cameras differ from the truth by a similarity: same relative motions.
+    const CanonicalEuclideanPair t = CanonicalEuclidean(P[0], P[3]);
+    const CanonicalEuclideanPair m = CanonicalEuclidean(r.cameras[0], r.cameras[3]);
+    EXPECT_MATRIX_NEAR(m.R, t.R, 1e-8);
+    EXPECT_UP_TO_SCALE(r.plane_at_infinity, Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-8);
+  }
+}
+
+TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
+  Random rng(508);
+  for (int trial = 0; trial < 20; ++trial) {
+    Matrix34dList P;
+    std::vector<Eigen::Matrix3d> A;
+    SelfCalibrationOptions o;
+    o.intrinsics = "varying";
+    const Eigen::Vector2d pp(320 + rng.Uniform(-20, 20), 240 + rng.Uniform(-20, 20));
+    o.principal_points = {pp};
+    for (int i = 0; i < 6; ++i) {
+      A.push_back(Eigen::Matrix3d::Identity());
+      A.back()(0, 0) = A.back()(1, 1) = i < 3 ? 900.0 : 1400.0;  // a zoom after view 2
+      A.back().col(2).head<2>() = pp;
+      const Eigen::Vector3d C = rng.Uniform(4, 8) * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+      P.push_back(Pose(A.back(), LookAt(C, rng), C));
+    }
+    const Scene s = Distort(rng, P, 30, 0.0);
+    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+    ASSERT_EQ(r.status, "ok") << "trial " << trial << "\n" << r.Report();
+    EXPECT_EQ(r.intrinsics, "varying");
+    for (int i = 0; i < 6; ++i) EXPECT_MATRIX_NEAR(r.A[i], A[i], 1e-8) << "trial " << trial;
+    EXPECT_EQ(r.intrinsics_changes, (std::vector<int>{3})) << r.Report();
+  }
+}
+
+TEST(SelfCalibrate, NoisyConstantIntrinsicsStayNearTheTruthAndTheProjectiveFit) {
+  Random rng(509);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Matrix3d A = ZeroSkewSquare(rng, 1000);
+    Matrix34dList P;
+    for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
+    const Scene s = Distort(rng, P, 100, 0.5);
+    SelfCalibrationOptions o;
+    o.bundle.refine_skew = false;
+    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+    ASSERT_EQ(r.status, "ok") << r.Report();
+    EXPECT_LE(std::abs(r.A[0](0, 0) - 1000.0) / 1000.0, 0.02) << r.Report();
+    EXPECT_LE(r.metric_rms, 1.05 * r.projective_rms) << r.Report();
+  }
+}
+
+TEST(SelfCalibrate, PureRotationIsCritical) {
+  Random rng(510);
+  const Eigen::Matrix3d A = rng.Intrinsics();
+  const Eigen::Vector3d C(1, 2, 3);
+  Matrix34dList P;
+  for (int i = 0; i < 4; ++i) P.push_back(Pose(A, rng.Rotation(), C));
+  const Scene s = Distort(rng, P, 0, 0.0);
+  const SelfCalibrationResult r = SelfCalibrate(s.projective);
+  EXPECT_EQ(r.status, "critical");
+  EXPECT_EQ(r.critical_motion, "pure rotation");
+  EXPECT_FALSE(r.unobservable.empty());
+}
+
+TEST(SelfCalibrate, PureTranslationIsCriticalButGivesThePlaneAtInfinity) {
+  Random rng(511);
+  const Eigen::Matrix3d A = rng.Intrinsics();
+  const Eigen::Matrix3d R = LookAt(Eigen::Vector3d(0, 0, -6), rng);
+  Matrix34dList P;
+  for (int i = 0; i < 4; ++i)
+    P.push_back(Pose(A, R, Eigen::Vector3d(0, 0, -6) + Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())));
+  const Scene s = Distort(rng, P, 0, 0.0);
+  const SelfCalibrationResult r = SelfCalibrate(s.projective);
+  EXPECT_EQ(r.status, "critical");
+  EXPECT_EQ(r.critical_motion, "pure translation");
+  EXPECT_UP_TO_SCALE(r.plane_at_infinity, Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-6);
+  EXPECT_NE(r.unobservable.front().find("intrinsic"), std::string::npos);
+}
+
+TEST(SelfCalibrate, TwoViewsAreTooFewForTheModulusConstraint) {
+  Random rng(512);
+  const Eigen::Matrix3d A = rng.Intrinsics();
+  const Scene s = Distort(rng, {rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A)}, 0, 0.0);
+  const SelfCalibrationResult r = SelfCalibrate(s.projective);
+  EXPECT_EQ(r.status, "critical");
+  EXPECT_EQ(r.critical_motion, "too few views");
+  // With the plane at infinity given, two views and one motion leave a one-parameter family.
+  SelfCalibrationOptions o;
+  o.plane_at_infinity = s.G.transpose() * Eigen::Vector4d::UnitW();
+  const SelfCalibrationResult f = SelfCalibrate(s.projective, {}, {}, o);
+  EXPECT_EQ(f.status, "critical");
+  EXPECT_EQ(f.critical_motion, "parallel rotation axes");
+}
+
+// Rotations about one axis (z) through the scene: planar motion; on a circle: orbital.
+Matrix34dList AboutOneAxis(Random& rng, const Eigen::Matrix3d& A, int n, bool circle) {
+  Matrix34dList P;
+  const Eigen::Matrix3d R0 = LookAt(Eigen::Vector3d(6, 0, 1.5), rng);
+  for (int i = 0; i < n; ++i) {
+    const double th = 0.5 * i + rng.Uniform(-0.1, 0.1);
+    const Eigen::Matrix3d Rz = Eigen::AngleAxisd(th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const double r = circle ? 6.0 : rng.Uniform(4.0, 8.0);
+    const Eigen::Vector3d C = Rz.transpose() * Eigen::Vector3d(r, 0, 1.5);
+    P.push_back(Pose(A, R0 * Rz, C));
+  }
+  return P;
+}
+
+TEST(SelfCalibrate, OrbitalAndPlanarMotionAreNamedAndResolvedOnlyByConstraints) {
+  Random rng(513);
+  for (bool circle : {true, false}) {
+    const Eigen::Matrix3d A = ZeroSkewSquare(rng, 900);
+    const Scene s = Distort(rng, AboutOneAxis(rng, A, 7, circle), 40, 0.0);
+    SelfCalibrationOptions o;
+    o.plane_at_infinity = s.G.transpose() * Eigen::Vector4d::UnitW();
+    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+    EXPECT_EQ(r.status, "critical") << r.Report();
+    EXPECT_EQ(r.critical_motion, "parallel rotation axes") << r.Report();
+    EXPECT_FALSE(r.unobservable.empty());
+    o.calibration.zero_skew = true;
+    const SelfCalibrationResult z = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+    ASSERT_EQ(z.status, "ok") << z.Report();
+    EXPECT_EQ(z.critical_motion, circle ? "orbital (turntable) motion" : "planar motion") << z.Report();
+    EXPECT_MATRIX_NEAR(z.A[0], A, 1e-6) << z.Report();
+  }
+}
+
+TEST(SelfCalibrate, RejectsBadInput) {
+  Random rng(514);
+  const Matrix34dList P = {rng.Camera(), rng.Camera(), rng.Camera()};
+  EXPECT_THROW(SelfCalibrate({P[0]}), std::invalid_argument);
+  SelfCalibrationOptions o;
+  o.intrinsics = "zoom";
+  EXPECT_THROW(SelfCalibrate(P, {}, {}, o), std::invalid_argument);
+  EXPECT_THROW(SelfCalibrate(P, {Eigen::Vector4d(0, 0, 0, 1)}, {{3, 0, Eigen::Vector2d(1, 1)}}), std::invalid_argument);
+  EXPECT_THROW(SelfCalibrate(P, {Eigen::Vector4d::Zero()}), std::invalid_argument);
+  Matrix34dList bad = P;
+  bad[1](0, 0) = std::nan("");
+  EXPECT_THROW(SelfCalibrate(bad), std::invalid_argument);
+  o = {};
+  o.intrinsics = "varying";
+  const SelfCalibrationResult r = SelfCalibrate(P, {}, {}, o);  // no principal points
+  EXPECT_EQ(r.status, "failed");
+  EXPECT_NE(r.reason.find("principal_points"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace stratview
