@@ -126,6 +126,7 @@ void BindCamera(py::module_& m);
 void BindProjective(py::module_& m);
 void BindAffine(py::module_& m);
 void BindMetric(py::module_& m);
+void BindSelfCalibration(py::module_& m);
 void BindIo(py::module_& m);
 
 }  // namespace stratview::python

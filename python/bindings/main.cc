@@ -14,5 +14,6 @@ PYBIND11_MODULE(_core, m) {
   stratview::python::BindProjective(m);
   stratview::python::BindAffine(m);
   stratview::python::BindMetric(m);
+  stratview::python::BindSelfCalibration(m);
   stratview::python::BindIo(m);
 }

@@ -154,25 +154,32 @@ void BindMetric(py::module_& m) {
       .def_readonly("iterations", &MetricBundleResult::iterations);
   m.def("bundle_adjust_metric",
         [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
-           const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_principal_point,
-           bool refine_skew, double huber_delta, int max_iterations) {
+           const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_aspect,
+           bool square_pixels, bool refine_principal_point, bool refine_skew, bool zero_skew,
+           double huber_delta, int max_iterations) {
           Vector3dList pts;
           for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
           const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
           MetricBundleOptions o;
           o.shared_intrinsics = shared_intrinsics;
           o.refine_focal = refine_focal;
+          o.refine_aspect = refine_aspect;
+          o.square_pixels = square_pixels;
           o.refine_principal_point = refine_principal_point;
           o.refine_skew = refine_skew;
+          o.zero_skew = zero_skew;
           o.huber_delta = huber_delta;
           o.max_iterations = max_iterations;
           return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, obs, o);
         },
         "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "shared_intrinsics"_a = true,
-        "refine_focal"_a = true, "refine_principal_point"_a = true, "refine_skew"_a = false,
-        "huber_delta"_a = 0.0, "max_iterations"_a = 100,
-        "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters, "
-        "angle-axis poses (first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.");
+        "refine_focal"_a = true, "refine_aspect"_a = true, "square_pixels"_a = false,
+        "refine_principal_point"_a = true, "refine_skew"_a = false, "zero_skew"_a = false,
+        "huber_delta"_a = 0.0,
+        "max_iterations"_a = 100,
+        "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
+        "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
+        "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.");
 
   // ---- the ladder (constant intrinsics)
   m.def("modulus_residual", [](const Array& H) { return ModulusResidual(ToMat3(H, "H")); }, "H"_a,
@@ -182,11 +189,19 @@ void BindMetric(py::module_& m) {
       .def_readwrite("num_starts", &PlaneAtInfinityOptions::num_starts)
       .def_readwrite("seed", &PlaneAtInfinityOptions::seed)
       .def_readwrite("accept_residual", &PlaneAtInfinityOptions::accept_residual)
-      .def_readwrite("stop_after_solutions", &PlaneAtInfinityOptions::stop_after_solutions);
+      .def_readwrite("stop_after_solutions", &PlaneAtInfinityOptions::stop_after_solutions)
+      .def_readwrite("min_starts_noisy", &PlaneAtInfinityOptions::min_starts_noisy)
+      .def_readwrite("max_candidates", &PlaneAtInfinityOptions::max_candidates);
+  py::class_<PlaneCandidate>(m, "PlaneCandidate")
+      .def_readonly("plane", &PlaneCandidate::plane)
+      .def_readonly("residual", &PlaneCandidate::residual)
+      .def_readonly("hits", &PlaneCandidate::hits);
   py::class_<ModulusSolution>(m, "ModulusSolution")
       .def_readonly("plane", &ModulusSolution::plane)
       .def_readonly("residual", &ModulusSolution::residual)
       .def_readonly("starts_converged", &ModulusSolution::starts_converged)
+      .def_readonly("starts_tried", &ModulusSolution::starts_tried)
+      .def_readonly("candidates", &ModulusSolution::candidates)
       .def_readonly("status", &ModulusSolution::status);
   m.def("locate_plane_at_infinity_modulus",
         [](const py::object& Ps, const PlaneAtInfinityOptions& o) {

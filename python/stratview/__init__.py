@@ -89,12 +89,17 @@ __all__ = [name for name in dir(_core) if not name.startswith("_")] + [
 ]
 
 
-def locate_plane_at_infinity(Ps, method: str = "modulus", H_inf_12=None, options=None):
+def locate_plane_at_infinity(Ps, method: str = "modulus", H_inf_12=None, options=None,
+                             principal_points=None):
     """The plane at infinity (a 4-vector, π∞ᵀX = 0) of a projective reconstruction.
 
-    ``method="modulus"``: ≥ 3 views with constant intrinsics, no scene knowledge (§7.3).
+    ``method="modulus"``: ≥ 3 views with constant intrinsics, no scene knowledge (§7.3); raises
+    ValueError unless an exact solution is found (use :func:`upgrade` with observations for
+    noisy data: it verifies the approximate candidates by metric bundle adjustment).
     ``method="homography"``: from the infinity homography ``H_inf_12`` of the first pair
-    (e.g. from vanishing points, §7.2). Returns ``(plane, info)``.
+    (e.g. from vanishing points, §7.2).
+    ``method="dual_quadric"``: the null vector of the linear absolute dual quadric (varying
+    focal lengths; needs ``principal_points``). Returns ``(plane, info)``.
     """
     if method == "modulus":
         sol = _core.locate_plane_at_infinity_modulus(Ps, options or _core.PlaneAtInfinityOptions())
@@ -106,29 +111,65 @@ def locate_plane_at_infinity(Ps, method: str = "modulus", H_inf_12=None, options
             raise ValueError("method='homography' needs H_inf_12")
         plane, residual = _core.plane_at_infinity_from_homography(Ps[0], Ps[1], H_inf_12)
         return plane, residual
-    raise ValueError(f"method must be 'modulus' or 'homography', got {method!r}")
+    if method == "dual_quadric":
+        if principal_points is None:
+            raise ValueError("method='dual_quadric' needs principal_points")
+        d = _core.self_calibrate_dual_quadric(Ps, principal_points)
+        if d.status != "ok":
+            raise ValueError("dual quadric: " + d.status)
+        return d.plane_at_infinity, d
+    raise ValueError(f"method must be 'modulus', 'homography' or 'dual_quadric', got {method!r}")
 
 
-def upgrade(Ps, points=None, plane_at_infinity=None, options=None):
-    """Projective → affine → metric for constant intrinsics (seed 000 §6.4, §7.3, eq. 50).
+_CALIBRATION_KEYS = {"zero_skew", "square_pixels", "principal_point"}
 
-    Returns the MetricUpgrade (``cameras`` = Ps[i] @ H, ``A`` per view, ``H``, ``status``,
-    ``plane_at_infinity``, ``calibration``) and, if ``points`` ((N, 4) homogeneous) are given,
-    the metric points H⁻¹ X as a second value. Not yet: metric bundle adjustment, varying
-    intrinsics, critical-motion classification (see the open self-calibration issue).
+
+def _observation_arrays(observations):
+    import numpy as _np
+
+    if observations is None:
+        return None, None, None
+    if isinstance(observations, (tuple, list)) and len(observations) == 3:
+        ci, pi, xy = observations
+        return _np.asarray(ci, float), _np.asarray(pi, float), _np.asarray(xy, float)
+    o = _np.asarray(observations, float)
+    if o.ndim != 2 or o.shape[1] != 4:
+        raise ValueError("observations must be (camera_idx, point_idx, xy) or an (M, 4) array of "
+                         f"rows (camera, point, x, y), got shape {o.shape}")
+    return o[:, 0], o[:, 1], o[:, 2:]
+
+
+def upgrade(Ps, points=None, observations=None, options=None, **settings):
+    """The whole ladder: projective → affine → metric → refined (seed 000 §6.4, §7.3, eq. 50, 63).
+
+    ``Ps``: (3, 4) projective cameras; ``points``: (N, 4) homogeneous (or (N, 3)) points in the
+    same frame; ``observations``: ``(camera_idx, point_idx, xy)`` or an (M, 4) array of rows
+    ``(camera, point, x, y)`` in pixels. ``options``: a :class:`SelfCalibrationOptions`;
+    keyword settings override its fields (``intrinsics="constant"|"varying"|"auto"``,
+    ``principal_points``, ``plane_at_infinity``, ``metric_refine``, …) and the calibration
+    constraints ``zero_skew``, ``square_pixels``, ``principal_point``.
+
+    Returns a :class:`SelfCalibrationResult`: ``status`` ("ok", "near-critical", "critical",
+    "failed") with ``reason`` and ``critical_motion``, ``unobservable``, metric ``cameras``,
+    ``A`` (one per view), ``H`` (4×4, metric cameras ∼ Ps[i] @ H), Euclidean ``points``,
+    ``plane_at_infinity``, ``stages`` and ``report()``.
     """
     import numpy as _np
 
-    if plane_at_infinity is None:
-        res = _core.upgrade_constant_intrinsics(Ps, options or _core.PlaneAtInfinityOptions())
-    else:
-        res = _core.upgrade_with_plane_at_infinity(Ps, plane_at_infinity)
-    if points is None:
-        return res
-    if res.status != "ok":
-        return res, None
-    X = _np.asarray(points, float)
-    return res, _np.linalg.solve(res.H, X.T).T
+    opts = options if options is not None else _core.SelfCalibrationOptions()
+    for key, value in settings.items():
+        if key in _CALIBRATION_KEYS:
+            setattr(opts.calibration, key, value)
+        elif key == "principal_points":
+            pp = _np.asarray(value, float)
+            opts.principal_points = [pp] if pp.ndim == 1 else list(pp)
+        elif key.startswith("_") or not hasattr(opts, key):
+            raise ValueError(f"unknown upgrade setting {key!r}")
+        else:
+            setattr(opts, key, value)
+    ci, pi, xy = _observation_arrays(observations)
+    X = None if points is None else _np.asarray(points, float)
+    return _core.self_calibrate(Ps, X, ci, pi, xy, opts)
 
 
 __all__ += ["locate_plane_at_infinity", "upgrade"]

@@ -7,10 +7,11 @@ Equation numbers refer to Luong & Viéville 1996 (seed 000) and Hartley 1994 (se
 Bad input raises ValueError naming the problem.
 """
 from __future__ import annotations
+import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationResult', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'EssentialDecomposition', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'Random', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_metric', 'bundle_adjust_projective', 'calibrate_from_infinity_homographies', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_infinity_homography', 'pure_translation_residual', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'Random', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_metric', 'bundle_adjust_projective', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'kruppa_residual', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -269,6 +270,31 @@ class BundleAdjustmentResult:
         ...
     @property
     def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+class ProjectiveReconstruction:
+    """
+    Cameras and homogeneous points up to one 4×4 H.
+    """
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def order(self) -> list[int]:
+        ...
+    @property
+    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def registered(self) -> list[bool]:
+        ...
+    @property
+    def rms(self) -> float:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+    @property
+    def triangulated(self) -> list[bool]:
         ...
 class NormalizedAffine:
     """
@@ -555,6 +581,18 @@ class PlaneAtInfinityOptions:
     def accept_residual(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_candidates(self) -> int:
+        ...
+    @max_candidates.setter
+    def max_candidates(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_starts_noisy(self) -> int:
+        ...
+    @min_starts_noisy.setter
+    def min_starts_noisy(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def num_starts(self) -> int:
         ...
     @num_starts.setter
@@ -572,7 +610,20 @@ class PlaneAtInfinityOptions:
     @stop_after_solutions.setter
     def stop_after_solutions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+class PlaneCandidate:
+    @property
+    def hits(self) -> int:
+        ...
+    @property
+    def plane(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def residual(self) -> float:
+        ...
 class ModulusSolution:
+    @property
+    def candidates(self) -> list[PlaneCandidate]:
+        ...
     @property
     def plane(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
@@ -581,6 +632,9 @@ class ModulusSolution:
         ...
     @property
     def starts_converged(self) -> int:
+        ...
+    @property
+    def starts_tried(self) -> int:
         ...
     @property
     def status(self) -> str:
@@ -663,6 +717,238 @@ class CanonicalDisplacementNView:
     @property
     def translation(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
         ...
+class DualQuadricResult:
+    """
+    Q (rank 3, PSD), H (metric cameras Ps[i] @ H), plane_at_infinity, A per view.
+    """
+    @property
+    def A(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def H(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def Q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def condition(self) -> float:
+        ...
+    @property
+    def eigenvalues(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def plane_at_infinity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def residual(self) -> float:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+class KruppaResult:
+    @property
+    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def residual(self) -> float:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+class CalibrationSequence:
+    """
+    A per view, changed flags, moduli_equal flags, segments.
+    """
+    @property
+    def A(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def changed(self) -> list[bool]:
+        ...
+    @property
+    def moduli_equal(self) -> list[bool]:
+        ...
+    @property
+    def segments(self) -> list[int]:
+        ...
+class CalibrationOptions:
+    square_pixels: bool
+    zero_skew: bool
+    def __init__(self) -> None:
+        ...
+    @property
+    def max_residual(self) -> float:
+        ...
+    @max_residual.setter
+    def max_residual(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def null_space_tol(self) -> float:
+        ...
+    @null_space_tol.setter
+    def null_space_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def principal_point(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"] | None:
+        ...
+    @principal_point.setter
+    def principal_point(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] | None) -> None:
+        ...
+class MetricBundleOptions:
+    refine_aspect: bool
+    refine_focal: bool
+    refine_principal_point: bool
+    refine_skew: bool
+    shared_intrinsics: bool
+    square_pixels: bool
+    zero_skew: bool
+    def __init__(self) -> None:
+        ...
+    @property
+    def huber_delta(self) -> float:
+        ...
+    @huber_delta.setter
+    def huber_delta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        ...
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class SelfCalibrationOptions:
+    """
+    Options of the ladder; see the C++ header for every field.
+    """
+    bundle: MetricBundleOptions
+    calibration: CalibrationOptions
+    intrinsics: str
+    metric_refine: bool
+    modulus: PlaneAtInfinityOptions
+    projective_refine: bool
+    def __init__(self) -> None:
+        ...
+    @property
+    def change_tol(self) -> float:
+        ...
+    @change_tol.setter
+    def change_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def coincident_centres_tol(self) -> float:
+        ...
+    @coincident_centres_tol.setter
+    def coincident_centres_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_metric_rms_ratio(self) -> float:
+        ...
+    @max_metric_rms_ratio.setter
+    def max_metric_rms_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def near_critical_deg(self) -> float:
+        ...
+    @near_critical_deg.setter
+    def near_critical_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def plane_at_infinity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"] | None:
+        ...
+    @plane_at_infinity.setter
+    def plane_at_infinity(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"] | None) -> None:
+        ...
+    @property
+    def principal_points(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
+        ...
+    @principal_points.setter
+    def principal_points(self, arg0: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]]) -> None:
+        ...
+    @property
+    def pure_translation_tol(self) -> float:
+        ...
+    @pure_translation_tol.setter
+    def pure_translation_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class StageReport:
+    def __repr__(self) -> str:
+        ...
+    @property
+    def detail(self) -> str:
+        ...
+    @property
+    def method(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+    @property
+    def values(self) -> dict:
+        ...
+class SelfCalibrationResult:
+    """
+    Metric cameras, A per view, H, points, status and the stage report.
+    """
+    def __repr__(self) -> str:
+        ...
+    def report(self) -> str:
+        """
+        The stage report as a Markdown table.
+        """
+    @property
+    def A(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def H(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+    @property
+    def calibration(self) -> CalibrationResult:
+        ...
+    @property
+    def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def critical_motion(self) -> str:
+        ...
+    @property
+    def intrinsics(self) -> str:
+        ...
+    @property
+    def intrinsics_changes(self) -> list[int]:
+        ...
+    @property
+    def metric_rms(self) -> float:
+        ...
+    @property
+    def plane_at_infinity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def projective_rms(self) -> float:
+        ...
+    @property
+    def reason(self) -> str:
+        ...
+    @property
+    def stages(self) -> list[StageReport]:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+    @property
+    def unobservable(self) -> list[str]:
+        ...
 class VggDataset:
     """
     A VGG multi-view dataset (cameras, corners, tracks, p3d).
@@ -696,9 +982,9 @@ def affine_to_metric(A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
     """
     T_A = [A1 0; 0 1]: cameras P ↦ P T_A, points X ↦ T_A⁻¹ X.
     """
-def bundle_adjust_metric(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], shared_intrinsics: bool = True, refine_focal: bool = True, refine_principal_point: bool = True, refine_skew: bool = False, huber_delta: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 100) -> MetricBundleResult:
+def bundle_adjust_metric(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], shared_intrinsics: bool = True, refine_focal: bool = True, refine_aspect: bool = True, square_pixels: bool = False, refine_principal_point: bool = True, refine_skew: bool = False, zero_skew: bool = False, huber_delta: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 100) -> MetricBundleResult:
     """
-    Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters, angle-axis poses (first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.
+    Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters (f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses (first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.
     """
 def bundle_adjust_projective(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_iterations: typing.SupportsInt | typing.SupportsIndex = 100) -> BundleAdjustmentResult:
     """
@@ -707,6 +993,10 @@ def bundle_adjust_projective(Ps: typing.Any, X: typing.Annotated[numpy.typing.Ar
 def calibrate_from_infinity_homographies(Hs: typing.Any, zero_skew: bool = False, square_pixels: bool = False, principal_point: typing.Any = None) -> CalibrationResult:
     """
     Constant intrinsics from infinity homographies: K = H K Hᵀ (eq. 63) solved linearly; a one-parameter family (one motion or parallel axes) is resolved by the constraints, every real root returned with degenerate ones flagged.
+    """
+def calibrate_kruppa(Fs: typing.Any, zero_skew: bool = True, square_pixels: bool = False, principal_point: typing.Any = None, initial_principal_point: typing.Any = None, initial_focal: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 200) -> KruppaResult:
+    """
+    Constant intrinsics from fundamental matrices by the Kruppa equations (seed 001 §5), Ceres LM from a 1-D focal search.
     """
 def camera_from_fundamentals(known: typing.Any, Fs: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
     """
@@ -908,6 +1198,10 @@ def kruppa_from_intrinsics(A: typing.Annotated[numpy.typing.ArrayLike, numpy.flo
     """
     Kruppa matrix K = A Aᵀ (seed 000 eq. 7).
     """
+def kruppa_residual(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+    """
+    F K Fᵀ ∼ [e2]ₓ K [e2]ₓᵀ: the 6 entries of the difference of the normalised sides.
+    """
 def load_vgg_dataset(dir: str) -> VggDataset:
     """
     Load a VGG multi-view folder (NNN.P, NNN.corners, nview-corners, p3d).
@@ -960,6 +1254,10 @@ def projective_to_affine(r_inf_N: typing.Annotated[numpy.typing.ArrayLike, numpy
     """
     T_P = [I 0; r∞Nᵀ 1]: cameras P ↦ P T_P, points X ↦ T_P⁻¹ X.
     """
+def propagate_calibration(A0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_from_first: typing.Any, change_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, moduli_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> CalibrationSequence:
+    """
+    K_i ∼ H∞0i K_0 H∞0iᵀ along a sequence (eq. 63), flagging where the intrinsics change.
+    """
 def propagate_infinity_homography(F12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F13: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
     """
     (H∞23, H∞13) from the three F's and H∞12 (seed 000 §6.3), normalised to H[2,2] = 1.
@@ -967,6 +1265,10 @@ def propagate_infinity_homography(F12: typing.Annotated[numpy.typing.ArrayLike, 
 def pure_translation_residual(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
     """
     Compatibility residual of H∞ = I with F (≈ 0 for a pure translation, same intrinsics).
+    """
+def reconstruct_projective(num_views: typing.SupportsInt | typing.SupportsIndex, camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_resection_points: typing.SupportsInt | typing.SupportsIndex = 6, bundle_adjust_each_view: bool = True, max_iterations: typing.SupportsInt | typing.SupportsIndex = 50) -> ProjectiveReconstruction:
+    """
+    Projective reconstruction from point tracks (inlier observations): 8-point F of the pair sharing most tracks, realization P1 = [I | 0], triangulation, DLT resection of each further view, projective bundle adjustment.
     """
 def relative_affine_cameras(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
     """
@@ -995,6 +1297,14 @@ def sampson_distance(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
 def second_epipole(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
     Scale-consistent e2 = p2 − P2 P1⁻¹ p1 (seed 000 eq. 12).
+    """
+def self_calibrate(Ps: typing.Any, points: typing.Any = None, camera_idx: typing.Any = None, point_idx: typing.Any = None, xy: typing.Any = None, options: SelfCalibrationOptions = ...) -> SelfCalibrationResult:
+    """
+    The whole ladder: projective (+ points, observations) → affine → metric → refined, with a report of every stage and critical motions named.
+    """
+def self_calibrate_dual_quadric(Ps: typing.Any, principal_points: typing.Any, square_pixels: bool = True, scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, focal_prior_weight: typing.SupportsFloat | typing.SupportsIndex = 0.0, reweight_iterations: typing.SupportsInt | typing.SupportsIndex = 2) -> DualQuadricResult:
+    """
+    Linear absolute dual quadric: K_i ∼ P_i Q* P_iᵀ with zero skew, known principal points (one (2,) or (N, 2)), square pixels optional, free focal length per view.
     """
 def skew(v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """

@@ -69,50 +69,156 @@ def test_vanishing_points_and_far_points():
     assert rel_up_to_scale(Hf, sv.infinity_homography(P1, P2)) < 0.05  # an approximation
 
 
+def project(P, X, sigma=0.0, g=None):
+    """Observations (camera_idx, point_idx, xy) of Euclidean points X (N, 3)."""
+    ci, pi, xy = [], [], []
+    Xh = np.c_[X, np.ones(len(X))]
+    for i, Pi in enumerate(P):
+        h = (Pi @ Xh.T).T
+        ci += [i] * len(X)
+        pi += list(range(len(X)))
+        noise = g.normal(0, sigma, (len(X), 2)) if sigma > 0 else 0.0
+        xy.append(h[:, :2] / h[:, 2:] + noise)
+    return np.array(ci), np.array(pi), np.vstack(xy)
+
+
+def distorted_scene(seed, n=5, npts=30, A=None, sigma=0.0):
+    r = sv.Random(seed)
+    A = zero_skew_intrinsics(r) if A is None else A
+    G = r.space_homography()
+    P = [r.camera_with_intrinsics(A) for _ in range(n)]
+    X = np.array([r.point_near_origin()[:3] for _ in range(npts)])
+    obs = project(P, X, sigma, np.random.default_rng(seed))
+    Xq = np.linalg.solve(G, np.c_[X, np.ones(len(X))].T).T
+    return A, G, P, [p @ G for p in P], X, Xq, obs
+
+
 @pytest.mark.parametrize("seed", range(5))
 def test_upgrade_ladder_constant_intrinsics(seed):
-    r = sv.Random(6000 + seed)
-    A = r.intrinsics()
-    G = r.space_homography()
-    P = [r.camera_with_intrinsics(A) for _ in range(5)]
-    Q = [p @ G for p in P]
-    X = np.array([r.point_near_origin() for _ in range(5)])
-    Xq = np.linalg.solve(G, X.T).T  # the same points in Q's frame
-    res, Xm = sv.upgrade(Q, points=Xq)
-    assert res.status == "ok", res.status
-    for Ai in res.A:
-        assert rel(Ai, A) < 1e-8
+    A, G, P, Q, X, Xq, obs = distorted_scene(6000 + seed)
+    res = sv.upgrade(Q, points=Xq, observations=obs)
+    assert res.status == "ok", res.report()
+    assert len(res.A) == 5 and all(rel(Ai, A) < 1e-8 for Ai in res.A)
+    assert rel_up_to_scale(res.plane_at_infinity, G.T @ np.array([0, 0, 0, 1.0])) < 1e-7
+    assert res.metric_rms < 1e-6 and res.intrinsics == "constant"
+    assert [s.name for s in res.stages][:2] == ["input", "projective refinement"]
+    assert "| stage |" in res.report()
+    # Metric points reproject onto the observations; the first two centres are 1 apart.
+    for c, p, xy in zip(*obs):
+        x = res.cameras[c] @ res.points[p]
+        assert np.allclose(x[:2] / x[2], xy, atol=1e-6)
+    C = [sv.optical_center(Pm) for Pm in res.cameras[:2]]
+    assert abs(np.linalg.norm(C[1] - C[0]) - 1.0) < 1e-9
+    # The cameras alone (no observations): the exact gates decide.
+    res2 = sv.upgrade(Q)
+    assert res2.status == "ok" and rel(res2.A[0], A) < 1e-8
     plane, _ = sv.locate_plane_at_infinity(Q)
     assert rel_up_to_scale(plane, G.T @ np.array([0, 0, 0, 1.0])) < 1e-7
-    # Metric points reproject like the originals.
-    for Pm, Pq in zip(res.cameras, Q):
-        assert rel_up_to_scale(Pm @ Xm[0], Pq @ Xq[0]) < 1e-9
     assert abs(sv.modulus_residual(sv.infinity_homography(P[0], P[1]))) < 1e-12
     with pytest.raises(ValueError, match="at least 3"):
         sv.locate_plane_at_infinity(Q[:2])
 
 
-def test_metric_bundle_adjustment_after_upgrade():
+def test_upgrade_noisy_observations_and_metric_bundle_adjustment():
     r = sv.Random(77)
     A = r.intrinsics()
     A[0, 1] = 0.0
-    G = r.space_homography()
-    P = [r.camera_with_intrinsics(A) for _ in range(5)]
-    X = np.array([r.point_near_origin()[:3] for _ in range(40)])
-    g = np.random.default_rng(0)
-    ci, pi, xy = [], [], []
-    for i, Pi in enumerate(P):
-        h = (Pi @ np.c_[X, np.ones(len(X))].T).T
-        ci += [i] * len(X)
-        pi += list(range(len(X)))
-        xy.append(h[:, :2] / h[:, 2:] + g.normal(0, 0.5, (len(X), 2)))
-    xy = np.vstack(xy)
-    res, Xm = sv.upgrade([p @ G for p in P], points=np.linalg.solve(G, np.c_[X, np.ones(len(X))].T).T)
-    assert res.status == "ok"
-    ba = sv.bundle_adjust_metric(res.cameras, Xm[:, :3] / Xm[:, 3:], np.array(ci), np.array(pi), xy,
-                                 huber_delta=2.0)
-    assert ba.final_rms < ba.initial_rms
-    assert abs(ba.A[0][0, 0] - A[0, 0]) < 0.02 * A[0, 0]
-    assert len(ba.cameras) == 5
+    A, G, P, Q, X, Xq, obs = distorted_scene(77, n=6, npts=60, A=A, sigma=0.5)
+    res = sv.upgrade(Q, points=Xq, observations=obs)
+    assert res.status == "ok", res.report()
+    assert abs(res.A[0][0, 0] - A[0, 0]) < 0.02 * A[0, 0]
+    assert res.metric_rms <= 1.05 * res.projective_rms
+    ba = sv.bundle_adjust_metric(res.cameras, res.points[:, :3], *obs, huber_delta=2.0,
+                                 square_pixels=False)
+    assert ba.final_rms <= ba.initial_rms + 1e-9 and len(ba.cameras) == 6
     with pytest.raises(ValueError, match="shape"):
-        sv.bundle_adjust_metric(res.cameras, Xm, np.array(ci), np.array(pi), xy)
+        sv.bundle_adjust_metric(res.cameras, res.points, *obs)
+
+
+def test_upgrade_varying_focal_lengths_and_zoom_detection():
+    r = sv.Random(90)
+    pp = np.array([320.0, 240.0])
+    P, As = [], []
+    for i in range(6):
+        A = np.array([[800.0 if i < 3 else 1300.0, 0, pp[0]], [0, 800.0 if i < 3 else 1300.0, pp[1]], [0, 0, 1]])
+        As.append(A)
+        P.append(r.camera_with_intrinsics(A))
+    G = r.space_homography()
+    X = np.array([r.point_near_origin()[:3] for _ in range(30)])
+    obs = project(P, X)
+    Xq = np.linalg.solve(G, np.c_[X, np.ones(len(X))].T).T
+    Q = [p @ G for p in P]
+    res = sv.upgrade(Q, points=Xq, observations=obs, intrinsics="varying", principal_points=pp)
+    assert res.status == "ok", res.report()
+    assert all(rel(a, b) < 1e-8 for a, b in zip(res.A, As))
+    assert res.intrinsics_changes == [3]
+    d = sv.self_calibrate_dual_quadric(Q, pp)
+    assert d.status == "ok" and rel(d.A[4], As[4]) < 1e-8
+    plane, _ = sv.locate_plane_at_infinity(Q, method="dual_quadric", principal_points=pp)
+    assert rel_up_to_scale(plane, G.T @ np.array([0, 0, 0, 1.0])) < 1e-8
+    # "auto": the modulus constraint finds no consistent constant K, the dual quadric does.
+    auto = sv.upgrade(Q, points=Xq, observations=obs, intrinsics="auto", principal_points=pp)
+    assert auto.intrinsics == "varying" and auto.status == "ok", auto.report()
+    # Updating along the sequence from the true first A.
+    seq = sv.propagate_calibration(As[0], [sv.infinity_homography(P[0], p) for p in P[1:]])
+    assert seq.segments == [0, 3] and all(rel(a, b) < 1e-9 for a, b in zip(seq.A, As))
+
+
+def test_kruppa_equations_from_fundamental_matrices():
+    r = sv.Random(91)
+    A = r.intrinsics()
+    P = [r.camera_with_intrinsics(A) for _ in range(4)]
+    Fs = [sv.fundamental_from_projections(P[i], P[j]) for i in range(4) for j in range(i + 1, 4)]
+    assert np.linalg.norm(sv.kruppa_residual(Fs[0], sv.kruppa_from_intrinsics(A))) < 1e-12
+    k = sv.calibrate_kruppa(Fs, zero_skew=False, initial_principal_point=[320, 240])
+    assert k.status == "ok" and rel(k.A, A) < 1e-6
+    with pytest.raises(ValueError):
+        sv.calibrate_kruppa([np.eye(3)])
+
+
+def test_critical_motions_are_named():
+    r = sv.Random(92)
+    A = r.intrinsics()
+    G = r.space_homography()
+    # Pure rotation: one centre.
+    C = np.array([1.0, 2.0, 3.0])
+    rot = [sv.compose_camera(A, sv.Random(i).rotation(), -sv.Random(i).rotation() @ C) for i in range(3)]
+    rot = [sv.compose_camera(A, R, -R @ C) for R in (sv.Random(10 + i).rotation() for i in range(4))]
+    res = sv.upgrade([p @ G for p in rot])
+    assert (res.status, res.critical_motion) == ("critical", "pure rotation") and res.unobservable
+    # Pure translation: one orientation.
+    R = sv.Random(5).rotation()
+    tr = [sv.compose_camera(A, R, -R @ (np.array([0, 0, -6.0]) + np.random.default_rng(i).normal(size=3)))
+          for i in range(4)]
+    res = sv.upgrade([p @ G for p in tr])
+    assert (res.status, res.critical_motion) == ("critical", "pure translation")
+    assert rel_up_to_scale(res.plane_at_infinity, G.T @ np.array([0, 0, 0, 1.0])) < 1e-6
+    # Two views.
+    res = sv.upgrade([r.camera_with_intrinsics(A) @ G for _ in range(2)])
+    assert (res.status, res.critical_motion) == ("critical", "too few views")
+
+
+def test_upgrade_rejects_bad_input():
+    r = sv.Random(93)
+    P = [r.camera() for _ in range(3)]
+    with pytest.raises(ValueError, match="unknown upgrade setting"):
+        sv.upgrade(P, focal=3)
+    with pytest.raises(ValueError, match="intrinsics"):
+        sv.upgrade(P, intrinsics="zoom")
+    with pytest.raises(ValueError, match="out of range"):
+        sv.upgrade(P, points=np.ones((2, 4)), observations=np.array([[5, 0, 1.0, 2.0]]))
+    with pytest.raises(ValueError, match="observations"):
+        sv.upgrade(P, points=np.ones((2, 4)), observations=np.ones((3, 3)))
+    res = sv.upgrade(P, intrinsics="varying")
+    assert res.status == "failed" and "principal_points" in res.reason
+
+
+def test_reconstruct_projective_from_tracks_then_upgrade():
+    A, G, P, Q, X, Xq, obs = distorted_scene(94, n=6, npts=40)
+    rec = sv.reconstruct_projective(6, *obs)
+    assert rec.status == "ok" and rec.rms < 1e-6 and all(rec.registered)
+    res = sv.upgrade(rec.cameras, points=rec.points, observations=obs)
+    assert res.status == "ok", res.report()
+    assert rel(res.A[0], A) < 1e-7
+    with pytest.raises(ValueError, match="out of range"):
+        sv.reconstruct_projective(2, *obs)

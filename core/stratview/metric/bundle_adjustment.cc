@@ -80,10 +80,13 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
       K[options.shared_intrinsics ? 0 : i] << d.A(0, 0), d.A(1, 1) / d.A(0, 0), d.A(0, 2), d.A(1, 2),
           d.A(0, 1);
     if (options.square_pixels) K[options.shared_intrinsics ? 0 : i](1) = 1.0;
+    if (options.zero_skew) K[options.shared_intrinsics ? 0 : i](4) = 0.0;
   }
   r.points = points;
-  if (options.square_pixels)
-    for (size_t i = 0; i < n; ++i) r.A[i](1, 1) = r.A[i](0, 0);  // the start actually used
+  for (size_t i = 0; i < n; ++i) {  // the start actually used
+    const auto& k = K[options.shared_intrinsics ? 0 : i];
+    r.A[i] << k(0), k(4), k(2), 0.0, k(1) * k(0), k(3), 0.0, 0.0, 1.0;
+  }
   r.initial_rms = Rms(r, observations);
 
   ceres::Problem problem;
@@ -100,7 +103,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   if (!options.refine_focal) fixed.push_back(0);
   if (!options.refine_focal || options.square_pixels || !options.refine_aspect) fixed.push_back(1);
   if (!options.refine_principal_point) fixed.insert(fixed.end(), {2, 3});
-  if (!options.refine_skew) fixed.push_back(4);
+  if (!options.refine_skew || options.zero_skew) fixed.push_back(4);
   for (auto& k : K) {
     if (!problem.HasParameterBlock(k.data())) continue;
     if (fixed.size() == 5) {

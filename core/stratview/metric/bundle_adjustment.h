@@ -19,7 +19,8 @@ struct MetricBundleOptions {
   bool refine_aspect = true;           // α_v/α_u free (fx, fy); false: kept at its start
   bool square_pixels = false;          // α_v = α_u (aspect 1, not refined)
   bool refine_principal_point = true;  // u0, v0
-  bool refine_skew = false;            // γ
+  bool refine_skew = false;            // γ (held at its start unless refined)
+  bool zero_skew = false;              // γ = 0 (set, not refined)
   double huber_delta = 0.0;            // > 0: Huber loss with this scale (pixels)
   int max_iterations = 100;
   void Check() const;

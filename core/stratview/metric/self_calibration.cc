@@ -136,6 +136,17 @@ Hypothesis Build(const Matrix34dList& Ps, const CanonicalNView& can, const Eigen
   return h;
 }
 
+// Fixes the similarity's scale: the first two optical centres one unit apart (X′ = X/d, so
+// ℋ′ = ℋ diag(1, 1, 1, 1/d)). Also keeps bundle adjustment well scaled.
+void NormalizeScale(Hypothesis& h) {
+  const double d = (DecomposeCamera(h.cameras[1]).center - DecomposeCamera(h.cameras[0]).center).norm();
+  if (!(d > 0.0) || !std::isfinite(d)) return;
+  Eigen::Matrix4d S = Eigen::Matrix4d::Identity();
+  S(3, 3) = 1.0 / d;
+  h.H = h.H * S;
+  for (auto& C : h.cameras) C = C * S;
+}
+
 std::vector<Eigen::Matrix3d> InfinityHomographies(const CanonicalNView& can, const Eigen::Vector3d& v) {
   std::vector<Eigen::Matrix3d> H;
   for (size_t j = 1; j < can.cameras.size(); ++j)
@@ -342,6 +353,7 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
         hyps.push_back(Build(Ps, can, planes[k].first, cal.candidates[r].A,
                              planes[k].second + ", root " + std::to_string(r) + " (residual " +
                                  Num(cal.candidates[r].residual) + ")"));
+        NormalizeScale(hyps.back());
       }
     }
     const CalibrationResult& cal = res.calibration;
@@ -398,6 +410,7 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     h.H = d.H;
     h.cameras = d.cameras;
     h.label = "dual quadric";
+    NormalizeScale(h);
     hyps.push_back(h);
     // Calibration updating along the sequence (eq. 63) with change detection.
     StageReport u{"calibration updating", "K_i ∼ H∞1i K_1 H∞1iᵀ (eq. 63) along the sequence", "ok", "", {}};

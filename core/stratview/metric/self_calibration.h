@@ -43,7 +43,13 @@ struct SelfCalibrationOptions {
   std::vector<Eigen::Vector2d> principal_points;  // one, or one per view (varying / auto)
   bool projective_refine = true;     // projective BA first (needs points + observations)
   bool metric_refine = true;         // metric BA last (needs points + observations)
-  MetricBundleOptions bundle;        // shared_intrinsics is set by the intrinsics model
+  // shared_intrinsics is set by the intrinsics model; zero skew by default (set it false to keep
+  // the calibrated skew, or refine it with refine_skew).
+  MetricBundleOptions bundle = [] {
+    MetricBundleOptions b;
+    b.zero_skew = true;
+    return b;
+  }();
   double pure_translation_tol = 1e-6;   // max ‖F + Fᵀ‖-type residual over pairs
   double coincident_centres_tol = 1e-9; // σ2/σ1 of the centres' 4×N matrix
   double near_critical_deg = 3.0;       // rotation angles / axis spreads below this are flagged
@@ -68,7 +74,8 @@ struct SelfCalibrationResult {
                                 // "orbital (turntable) motion", "near pure translation", …
   std::vector<std::string> unobservable;  // what the motion leaves undetermined
   std::string intrinsics;       // "constant" or "varying" (the model used)
-  Matrix34dList cameras;        // metric, x ∼ A_i [R_i | t_i] X
+  Matrix34dList cameras;        // metric, x ∼ A_i [R_i | t_i] X; the first two centres are
+                                // one unit apart
   std::vector<Eigen::Matrix3d> A;
   Eigen::Matrix4d H = Eigen::Matrix4d::Identity();  // metric cameras ∼ P_i ℋ (before BA)
   Eigen::Vector4d plane_at_infinity = Eigen::Vector4d::Zero();  // in the input frame

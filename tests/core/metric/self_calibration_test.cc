@@ -169,7 +169,9 @@ TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
     Matrix34dList P;
     for (int i = 0; i < 5; ++i) P.push_back(rng.CameraWithIntrinsics(A));
     const Scene s = Distort(rng, P, 30, 0.0);
-    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs);
+    SelfCalibrationOptions o;
+    o.bundle.zero_skew = false;  // Random::Intrinsics has a small skew: keep the calibrated one
+    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
     ASSERT_EQ(r.status, "ok") << "trial " << trial << "\n" << r.Report();
     for (const auto& Ai : r.A) EXPECT_MATRIX_NEAR(Ai, A, 1e-8) << "trial " << trial;
     EXPECT_LE(r.metric_rms, 1e-6);
@@ -213,9 +215,7 @@ TEST(SelfCalibrate, NoisyConstantIntrinsicsStayNearTheTruthAndTheProjectiveFit) 
     Matrix34dList P;
     for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
     const Scene s = Distort(rng, P, 100, 0.5);
-    SelfCalibrationOptions o;
-    o.bundle.refine_skew = false;
-    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs);
     ASSERT_EQ(r.status, "ok") << r.Report();
     EXPECT_LE(std::abs(r.A[0](0, 0) - 1000.0) / 1000.0, 0.02) << r.Report();
     EXPECT_LE(r.metric_rms, 1.05 * r.projective_rms) << r.Report();

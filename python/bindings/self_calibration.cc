@@ -1,0 +1,199 @@
+// Bindings for the self-calibration ladder (core/stratview/metric/self_calibration.h) and the
+// direct projective → metric methods (dual_quadric.h, kruppa_equations.h).
+#include "common.h"
+#include "stratview/metric/dual_quadric.h"
+#include "stratview/metric/kruppa.h"
+#include "stratview/metric/kruppa_equations.h"
+#include "stratview/metric/self_calibration.h"
+
+namespace stratview::python {
+
+namespace {
+
+std::vector<Eigen::Vector2d> ToPoints2List(const py::object& pts, const char* name) {
+  std::vector<Eigen::Vector2d> out;
+  if (pts.is_none()) return out;
+  const Array a = Array::ensure(pts);
+  STRATVIEW_CHECK(a, name << " must be an array");
+  if (a.ndim() == 1) {
+    out.push_back(ToFixed<2, 1>(a, name));
+    return out;
+  }
+  STRATVIEW_CHECK(a.ndim() == 2 && a.shape(1) == 2, name << " must have shape (2,) or (N, 2), got " << ShapeString(a));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    out.emplace_back(a.at(i, 0), a.at(i, 1));
+    CheckFinite(out.back(), name);
+  }
+  return out;
+}
+
+std::vector<Eigen::Matrix3d> ToMat3List(const py::object& seq, const char* name) {
+  std::vector<Eigen::Matrix3d> out;
+  for (const py::handle h : seq) out.push_back(ToMat3(Array::ensure(h), name));
+  return out;
+}
+
+}  // namespace
+
+void BindSelfCalibration(py::module_& m) {
+  using namespace pybind11::literals;
+
+  // ---- the absolute dual quadric
+  py::class_<DualQuadricResult>(m, "DualQuadricResult",
+                                "Q (rank 3, PSD), H (metric cameras Ps[i] @ H), plane_at_infinity, A per view.")
+      .def_readonly("Q", &DualQuadricResult::Q)
+      .def_readonly("H", &DualQuadricResult::H)
+      .def_readonly("plane_at_infinity", &DualQuadricResult::plane_at_infinity)
+      .def_readonly("cameras", &DualQuadricResult::cameras)
+      .def_readonly("A", &DualQuadricResult::A)
+      .def_readonly("eigenvalues", &DualQuadricResult::eigenvalues)
+      .def_readonly("residual", &DualQuadricResult::residual)
+      .def_readonly("condition", &DualQuadricResult::condition)
+      .def_readonly("status", &DualQuadricResult::status);
+  m.def("self_calibrate_dual_quadric",
+        [](const py::object& Ps, const py::object& principal_points, bool square_pixels, double scale,
+           double focal_prior_weight, int reweight_iterations) {
+          DualQuadricOptions o;
+          o.principal_points = ToPoints2List(principal_points, "principal_points");
+          o.square_pixels = square_pixels;
+          o.scale = scale;
+          o.focal_prior_weight = focal_prior_weight;
+          o.reweight_iterations = reweight_iterations;
+          return SelfCalibrateDualQuadric(ToCameras(Ps, "Ps"), o);
+        },
+        "Ps"_a, "principal_points"_a, "square_pixels"_a = true, "scale"_a = 0.0,
+        "focal_prior_weight"_a = 0.0, "reweight_iterations"_a = 2,
+        "Linear absolute dual quadric: K_i ∼ P_i Q* P_iᵀ with zero skew, known principal points "
+        "(one (2,) or (N, 2)), square pixels optional, free focal length per view.");
+
+  // ---- the Kruppa equations
+  m.def("kruppa_residual",
+        [](const Array& F, const Array& K) { return KruppaResidual(ToMat3(F, "F"), ToMat3(K, "K")); },
+        "F"_a, "K"_a, "F K Fᵀ ∼ [e2]ₓ K [e2]ₓᵀ: the 6 entries of the difference of the normalised sides.");
+  py::class_<KruppaResult>(m, "KruppaResult")
+      .def_readonly("A", &KruppaResult::A)
+      .def_readonly("residual", &KruppaResult::residual)
+      .def_readonly("iterations", &KruppaResult::iterations)
+      .def_readonly("status", &KruppaResult::status);
+  m.def("calibrate_kruppa",
+        [](const py::object& Fs, bool zero_skew, bool square_pixels, const py::object& principal_point,
+           const py::object& initial_principal_point, double initial_focal, int max_iterations) {
+          KruppaOptions o;
+          o.zero_skew = zero_skew;
+          o.square_pixels = square_pixels;
+          if (!principal_point.is_none())
+            o.principal_point = ToFixed<2, 1>(Array::ensure(principal_point), "principal_point");
+          if (!initial_principal_point.is_none())
+            o.initial_principal_point = ToFixed<2, 1>(Array::ensure(initial_principal_point), "initial_principal_point");
+          o.initial_focal = initial_focal;
+          o.max_iterations = max_iterations;
+          return CalibrateKruppa(ToMat3List(Fs, "F"), o);
+        },
+        "Fs"_a, "zero_skew"_a = true, "square_pixels"_a = false, "principal_point"_a = py::none(),
+        "initial_principal_point"_a = py::none(), "initial_focal"_a = 0.0, "max_iterations"_a = 200,
+        "Constant intrinsics from fundamental matrices by the Kruppa equations (seed 001 §5), "
+        "Ceres LM from a 1-D focal search.");
+
+  // ---- calibration updating
+  py::class_<CalibrationSequence>(m, "CalibrationSequence",
+                                  "A per view, changed flags, moduli_equal flags, segments.")
+      .def_readonly("A", &CalibrationSequence::A)
+      .def_readonly("changed", &CalibrationSequence::changed)
+      .def_readonly("moduli_equal", &CalibrationSequence::moduli_equal)
+      .def_readonly("segments", &CalibrationSequence::segments);
+  m.def("propagate_calibration",
+        [](const Array& A0, const py::object& Hs, double change_tol, double moduli_tol) {
+          return PropagateCalibration(ToMat3(A0, "A0"), ToMat3List(Hs, "H_inf"), change_tol, moduli_tol);
+        },
+        "A0"_a, "H_inf_from_first"_a, "change_tol"_a = 1e-6, "moduli_tol"_a = 1e-6,
+        "K_i ∼ H∞0i K_0 H∞0iᵀ along a sequence (eq. 63), flagging where the intrinsics change.");
+
+  // ---- options
+  py::class_<CalibrationOptions>(m, "CalibrationOptions")
+      .def(py::init<>())
+      .def_readwrite("zero_skew", &CalibrationOptions::zero_skew)
+      .def_readwrite("square_pixels", &CalibrationOptions::square_pixels)
+      .def_readwrite("principal_point", &CalibrationOptions::principal_point)
+      .def_readwrite("null_space_tol", &CalibrationOptions::null_space_tol)
+      .def_readwrite("max_residual", &CalibrationOptions::max_residual);
+  py::class_<MetricBundleOptions>(m, "MetricBundleOptions")
+      .def(py::init<>())
+      .def_readwrite("shared_intrinsics", &MetricBundleOptions::shared_intrinsics)
+      .def_readwrite("refine_focal", &MetricBundleOptions::refine_focal)
+      .def_readwrite("refine_aspect", &MetricBundleOptions::refine_aspect)
+      .def_readwrite("square_pixels", &MetricBundleOptions::square_pixels)
+      .def_readwrite("refine_principal_point", &MetricBundleOptions::refine_principal_point)
+      .def_readwrite("refine_skew", &MetricBundleOptions::refine_skew)
+      .def_readwrite("zero_skew", &MetricBundleOptions::zero_skew)
+      .def_readwrite("huber_delta", &MetricBundleOptions::huber_delta)
+      .def_readwrite("max_iterations", &MetricBundleOptions::max_iterations);
+  py::class_<SelfCalibrationOptions>(m, "SelfCalibrationOptions",
+                                     "Options of the ladder; see the C++ header for every field.")
+      .def(py::init<>())
+      .def_readwrite("intrinsics", &SelfCalibrationOptions::intrinsics)
+      .def_readwrite("plane_at_infinity", &SelfCalibrationOptions::plane_at_infinity)
+      .def_readwrite("calibration", &SelfCalibrationOptions::calibration)
+      .def_readwrite("modulus", &SelfCalibrationOptions::modulus)
+      .def_readwrite("principal_points", &SelfCalibrationOptions::principal_points)
+      .def_readwrite("projective_refine", &SelfCalibrationOptions::projective_refine)
+      .def_readwrite("metric_refine", &SelfCalibrationOptions::metric_refine)
+      .def_readwrite("bundle", &SelfCalibrationOptions::bundle)
+      .def_readwrite("pure_translation_tol", &SelfCalibrationOptions::pure_translation_tol)
+      .def_readwrite("coincident_centres_tol", &SelfCalibrationOptions::coincident_centres_tol)
+      .def_readwrite("near_critical_deg", &SelfCalibrationOptions::near_critical_deg)
+      .def_readwrite("max_metric_rms_ratio", &SelfCalibrationOptions::max_metric_rms_ratio)
+      .def_readwrite("change_tol", &SelfCalibrationOptions::change_tol);
+
+  // ---- the ladder
+  py::class_<StageReport>(m, "StageReport")
+      .def_readonly("name", &StageReport::name)
+      .def_readonly("method", &StageReport::method)
+      .def_readonly("status", &StageReport::status)
+      .def_readonly("detail", &StageReport::detail)
+      .def_property_readonly("values", [](const StageReport& s) {
+        py::dict d;
+        for (const auto& [k, v] : s.values) d[py::str(k)] = v;
+        return d;
+      })
+      .def("__repr__", [](const StageReport& s) { return "<StageReport " + s.name + ": " + s.status + ">"; });
+  py::class_<SelfCalibrationResult>(m, "SelfCalibrationResult",
+                                    "Metric cameras, A per view, H, points, status and the stage report.")
+      .def_readonly("status", &SelfCalibrationResult::status)
+      .def_readonly("reason", &SelfCalibrationResult::reason)
+      .def_readonly("critical_motion", &SelfCalibrationResult::critical_motion)
+      .def_readonly("unobservable", &SelfCalibrationResult::unobservable)
+      .def_readonly("intrinsics", &SelfCalibrationResult::intrinsics)
+      .def_readonly("cameras", &SelfCalibrationResult::cameras)
+      .def_readonly("A", &SelfCalibrationResult::A)
+      .def_readonly("H", &SelfCalibrationResult::H)
+      .def_readonly("plane_at_infinity", &SelfCalibrationResult::plane_at_infinity)
+      .def_property_readonly("points", [](const SelfCalibrationResult& r) { return ToRows(r.points); })
+      .def_readonly("calibration", &SelfCalibrationResult::calibration)
+      .def_readonly("intrinsics_changes", &SelfCalibrationResult::intrinsics_changes)
+      .def_readonly("projective_rms", &SelfCalibrationResult::projective_rms)
+      .def_readonly("metric_rms", &SelfCalibrationResult::metric_rms)
+      .def_readonly("stages", &SelfCalibrationResult::stages)
+      .def("report", &SelfCalibrationResult::Report, "The stage report as a Markdown table.")
+      .def("__repr__", [](const SelfCalibrationResult& r) {
+        return "<SelfCalibrationResult " + r.status + (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")") + ">";
+      });
+  m.def("self_calibrate",
+        [](const py::object& Ps, const py::object& X, const py::object& camera_idx,
+           const py::object& point_idx, const py::object& xy, const SelfCalibrationOptions& o) {
+          Vector4dList pts;
+          if (!X.is_none()) pts = ToPoints3D(Array::ensure(X), "points");
+          std::vector<Observation> obs;
+          if (!xy.is_none()) {
+            STRATVIEW_CHECK(!camera_idx.is_none() && !point_idx.is_none(),
+                            "observations need camera_idx, point_idx and xy");
+            obs = ToObservations(Array::ensure(camera_idx), Array::ensure(point_idx), Array::ensure(xy));
+          }
+          return SelfCalibrate(ToCameras(Ps, "Ps"), pts, obs, o);
+        },
+        "Ps"_a, "points"_a = py::none(), "camera_idx"_a = py::none(), "point_idx"_a = py::none(),
+        "xy"_a = py::none(), py::arg_v("options", SelfCalibrationOptions(), "SelfCalibrationOptions()"),
+        "The whole ladder: projective (+ points, observations) → affine → metric → refined, with "
+        "a report of every stage and critical motions named.");
+}
+
+}  // namespace stratview::python
