@@ -142,7 +142,10 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("coincident_centres_tol", &SelfCalibrationOptions::coincident_centres_tol)
       .def_readwrite("near_critical_deg", &SelfCalibrationOptions::near_critical_deg)
       .def_readwrite("max_metric_rms_ratio", &SelfCalibrationOptions::max_metric_rms_ratio)
-      .def_readwrite("change_tol", &SelfCalibrationOptions::change_tol);
+      .def_readwrite("change_tol", &SelfCalibrationOptions::change_tol)
+      .def_readwrite("max_focal_uncertainty", &SelfCalibrationOptions::max_focal_uncertainty)
+      .def_readwrite("forward_motion_deg", &SelfCalibrationOptions::forward_motion_deg)
+      .def_readwrite("small_rotation_deg", &SelfCalibrationOptions::small_rotation_deg);
 
   // ---- the ladder
   py::class_<StageReport>(m, "StageReport")
@@ -172,6 +175,7 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("intrinsics_changes", &SelfCalibrationResult::intrinsics_changes)
       .def_readonly("projective_rms", &SelfCalibrationResult::projective_rms)
       .def_readonly("metric_rms", &SelfCalibrationResult::metric_rms)
+      .def_readonly("focal_uncertainty", &SelfCalibrationResult::focal_uncertainty)
       .def_readonly("stages", &SelfCalibrationResult::stages)
       .def("report", &SelfCalibrationResult::Report, "The stage report as a Markdown table.")
       .def("__repr__", [](const SelfCalibrationResult& r) {

@@ -146,8 +146,10 @@ def upgrade(Ps, points=None, observations=None, options=None, **settings):
     same frame; ``observations``: ``(camera_idx, point_idx, xy)`` or an (M, 4) array of rows
     ``(camera, point, x, y)`` in pixels. ``options``: a :class:`SelfCalibrationOptions`;
     keyword settings override its fields (``intrinsics="constant"|"varying"|"auto"``,
-    ``principal_points``, ``plane_at_infinity``, ``metric_refine``, …) and the calibration
-    constraints ``zero_skew``, ``square_pixels``, ``principal_point``.
+    ``principal_points`` (a guess also seeds the dual-quadric start), ``plane_at_infinity``,
+    ``metric_refine``, …) and the camera model: ``zero_skew`` and ``square_pixels`` constrain
+    both the calibration roots and metric BA (metric BA assumes zero skew by default),
+    ``principal_point`` (known) the calibration.
 
     Returns a :class:`SelfCalibrationResult`: ``status`` ("ok", "near-critical", "critical",
     "failed") with ``reason`` and ``critical_motion``, ``unobservable``, metric ``cameras``,
@@ -160,6 +162,8 @@ def upgrade(Ps, points=None, observations=None, options=None, **settings):
     for key, value in settings.items():
         if key in _CALIBRATION_KEYS:
             setattr(opts.calibration, key, value)
+            if key in ("zero_skew", "square_pixels"):  # the same model in metric BA
+                setattr(opts.bundle, key, bool(value))
         elif key == "principal_points":
             pp = _np.asarray(value, float)
             opts.principal_points = [pp] if pp.ndim == 1 else list(pp)

@@ -101,7 +101,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   problem.SetParameterBlockConstant(trans[0].data());
   std::vector<int> fixed;
   if (!options.refine_focal) fixed.push_back(0);
-  if (!options.refine_focal || options.square_pixels || !options.refine_aspect) fixed.push_back(1);
+  if (options.square_pixels || !options.refine_aspect) fixed.push_back(1);
   if (!options.refine_principal_point) fixed.insert(fixed.end(), {2, 3});
   if (!options.refine_skew || options.zero_skew) fixed.push_back(4);
   for (auto& k : K) {

@@ -15,7 +15,9 @@ namespace stratview {
 struct MetricBundleOptions {
   bool shared_intrinsics = true;
   // Free intrinsic parameters (the others stay at their initial values).
-  bool refine_focal = true;            // f = α_u (and α_v through the aspect ratio)
+  // Free intrinsic parameters: f = α_u, the aspect ratio α_v/α_u, (u0, v0), γ. To hold both
+  // focal lengths set refine_focal = refine_aspect = false.
+  bool refine_focal = true;            // f = α_u
   bool refine_aspect = true;           // α_v/α_u free (fx, fy); false: kept at its start
   bool square_pixels = false;          // α_v = α_u (aspect 1, not refined)
   bool refine_principal_point = true;  // u0, v0

@@ -108,11 +108,16 @@ DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
   for (int k = 0; k < 4; ++k) out.eigenvalues(k) = ev(idx[k]);
   const double sign = (out.eigenvalues.head<3>().sum() >= 0.0) ? 1.0 : -1.0;
   out.eigenvalues *= sign;
-  if (!(out.eigenvalues(2) > 0.0)) {
-    out.status = "degenerate: the dual quadric is not positive semi-definite of rank 3 "
-                 "(eigenvalues of mixed sign; the constraints do not fit this camera model or "
-                 "the motion is critical)";
-    return out;
+  bool clipped = false;
+  if (!(out.eigenvalues.head<3>().minCoeff() > 0.0)) {
+    if (!options.clip_eigenvalues || !(out.eigenvalues(0) > 0.0)) {
+      out.status = "degenerate: the dual quadric is not positive semi-definite of rank 3 "
+                   "(eigenvalues of mixed sign; the constraints do not fit this camera model or "
+                   "the motion is critical)";
+      return out;
+    }
+    for (int k = 1; k < 3; ++k) out.eigenvalues(k) = std::max(out.eigenvalues(k), 1e-6 * out.eigenvalues(0));
+    clipped = true;
   }
   Eigen::Matrix4d H;
   for (int k = 0; k < 3; ++k) H.col(k) = std::sqrt(out.eigenvalues(k)) * U.col(idx[k]);
@@ -134,7 +139,9 @@ DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
     out.cameras.push_back(C);
     out.A.push_back(DecomposeCamera(C).A);
   }
-  out.status = "ok";
+  out.status = clipped ? "approximate: eigenvalues of mixed sign clipped (noisy data; an "
+                         "initialisation only)"
+                       : "ok";
   return out;
 }
 

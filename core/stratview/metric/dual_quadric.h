@@ -28,6 +28,9 @@ struct DualQuadricOptions {
   double scale = 0.0;               // s; ≤ 0: |u| + |v| of the first principal point (≈ image size)
   double focal_prior_weight = 0.0;  // > 0: soft ω00 = ω22 (focal ≈ s), biased; off by default
   int reweight_iterations = 2;
+  // Noisy data: clip negative eigenvalues among the three largest to 1e-6·λ_max instead of
+  // failing; the status then starts with "approximate" (use as an initialisation only).
+  bool clip_eigenvalues = false;
   void Check(int num_views) const;
 };
 
@@ -40,7 +43,8 @@ struct DualQuadricResult {
   Eigen::Vector4d eigenvalues = Eigen::Vector4d::Zero();  // of the unconstrained Q*, by |λ| desc.
   double residual = 0.0;             // RMS of the normalised linear constraints
   double condition = 0.0;            // σ_1 / σ_(9) of the linear system (σ_10 is the solution)
-  std::string status;                // "ok", or why not ("degenerate: …", "too few views")
+  std::string status;                // "ok", "approximate: …" (clipped), or why not
+                                     // ("degenerate: …", "too few views")
 };
 
 // Needs ≥ 3 finite cameras (≥ 9 independent constraints: 4 per view with square pixels, 3

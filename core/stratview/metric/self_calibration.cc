@@ -60,6 +60,7 @@ struct MotionGeometry {
   bool coplanar_centres = false;
   bool axis_normal_to_plane = false;
   bool centres_on_conic = false;  // only tested for ≥ 6 views
+  double forward_deg = 90.0;      // median angle between baselines and the optical axis
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();
 };
 
@@ -82,6 +83,18 @@ MotionGeometry AnalyseMotion(const Matrix34dList& metric, double significant_deg
       g.max_rotation_deg = std::max(g.max_rotation_deg, deg);
       if (deg > significant_deg) axes.push_back(R[i].transpose() * aa.axis());
     }
+  std::vector<double> fwd;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Eigen::Vector3d b = C[j] - C[i];
+      if (b.norm() == 0.0) continue;
+      const double c = std::abs(b.normalized().dot(R[i].row(2).transpose()));
+      fwd.push_back(Deg(std::acos(std::min(1.0, c))));
+    }
+  if (!fwd.empty()) {
+    std::nth_element(fwd.begin(), fwd.begin() + fwd.size() / 2, fwd.end());
+    g.forward_deg = fwd[fwd.size() / 2];
+  }
   for (size_t a = 0; a < axes.size(); ++a)
     for (size_t b = a + 1; b < axes.size(); ++b)
       g.axis_spread_deg = std::max(
@@ -147,6 +160,18 @@ void NormalizeScale(Hypothesis& h) {
   for (auto& C : h.cameras) C = C * S;
 }
 
+// Every camera finite and well conditioned; then the scale is normalised. False otherwise.
+bool Usable(Hypothesis& h) {
+  for (const auto& C : h.cameras)
+    if (!C.allFinite() || !IsFiniteCameraUnchecked(C)) return false;
+  try {
+    NormalizeScale(h);
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  return true;
+}
+
 std::vector<Eigen::Matrix3d> InfinityHomographies(const CanonicalNView& can, const Eigen::Vector3d& v) {
   std::vector<Eigen::Matrix3d> H;
   for (size_t j = 1; j < can.cameras.size(); ++j)
@@ -169,6 +194,9 @@ void SelfCalibrationOptions::Check() const {
   CheckPositive(near_critical_deg, "near_critical_deg");
   CheckPositive(max_metric_rms_ratio, "max_metric_rms_ratio");
   CheckPositive(change_tol, "change_tol");
+  CheckPositive(max_focal_uncertainty, "max_focal_uncertainty");
+  CheckPositive(forward_motion_deg, "forward_motion_deg");
+  CheckPositive(small_rotation_deg, "small_rotation_deg");
 }
 
 std::string SelfCalibrationResult::Report() const {
@@ -292,6 +320,22 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
   std::string model = options.intrinsics;
   const CanonicalNView can = CanonicalProjectiveNView(Ps);
   std::vector<Hypothesis> hyps;
+  // A principal-point guess for the dual-quadric start: the user's, else the centre of the
+  // observations' bounding box (≈ the image centre), else none.
+  std::vector<Eigen::Vector2d> pp_guess = options.principal_points;
+  if (pp_guess.empty() && have_obs) {
+    Eigen::Vector2d lo = observations[0].x, hi = observations[0].x;
+    for (const auto& o : observations) lo = lo.cwiseMin(o.x), hi = hi.cwiseMax(o.x);
+    pp_guess = {0.5 * (lo + hi)};
+  }
+  std::optional<DualQuadricResult> daq;
+  if (!pp_guess.empty() && !options.plane_at_infinity && n >= 3) {
+    DualQuadricOptions dq;
+    dq.principal_points = pp_guess;
+    dq.clip_eigenvalues = have_obs;  // only a start: metric BA verifies it
+    daq = SelfCalibrateDualQuadric(Ps, dq);
+    if (daq->status != "ok" && daq->status.rfind("approximate", 0) != 0) daq.reset();
+  }
 
   // 3a. Constant intrinsics: plane at infinity (given or modulus) and K from eq. 63.
   auto constant_path = [&]() -> bool {
@@ -317,7 +361,16 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
                      "knowledge (give plane_at_infinity, e.g. from vanishing points)";
         return false;
       }
-      const ModulusSolution m = LocatePlaneAtInfinityModulus(Ps, options.modulus);
+      PlaneAtInfinityOptions mo = options.modulus;
+      if (daq) mo.initial_planes.push_back(daq->plane_at_infinity);
+      if (n == 3) {
+        // Three views give three modulus equations in three unknowns: several exact solutions
+        // (up to 64) exist even with noise, so collect them all; consistency of K (and the
+        // metric fit, when there are observations) chooses.
+        mo.stop_after_solutions = std::max(mo.stop_after_solutions, mo.num_starts + 1);
+        mo.max_candidates = std::max(mo.max_candidates, 64);
+      }
+      const ModulusSolution m = LocatePlaneAtInfinityModulus(Ps, mo);
       s.values = {{"residual", m.residual}, {"starts_tried", double(m.starts_tried)},
                   {"starts_converged", double(m.starts_converged)},
                   {"candidates", double(m.candidates.size())}};
@@ -326,20 +379,24 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
         s.status = "failed";
         res.stages.push_back(s);
         res.reason = "plane at infinity not found: " + m.status;
-        return false;
+        if (!daq) return false;
+        s.status = "";  // the dual quadric start below may still succeed
       }
-      s.status = m.status == "ok" ? "ok" : "approximate";
+      if (!m.candidates.empty()) s.status = m.status == "ok" ? "ok" : "approximate";
       for (size_t k = 0; k < m.candidates.size(); ++k) {
         const Eigen::Vector4d pc = can.T.inverse().transpose() * m.candidates[k].plane;
+        // Exact solutions only when the best is exact; otherwise every local minimum found.
+        if (m.status == "ok" && !(m.candidates[k].residual < options.modulus.accept_residual)) break;
         planes.push_back({pc.head<3>() / pc(3), "plane " + std::to_string(k) + " (modulus residual " +
                                                     Num(m.candidates[k].residual) + ")"});
-        if (m.status == "ok") break;  // exact: the best plane only
       }
+      if (planes.size() > 1) s.detail += "; " + std::to_string(planes.size()) + " candidate planes";
     }
-    res.stages.push_back(s);
+    if (!s.status.empty()) res.stages.push_back(s);
     StageReport c{"calibration", "K = H∞ K H∞ᵀ over all H∞1i (eq. 63)", "", "", {}};
+    std::vector<double> hyp_residual;
     CalibrationOptions copt = options.calibration;
-    if (have_obs) copt.max_residual = std::max(copt.max_residual, 0.5);  // BA decides below
+    if (have_obs) copt.max_residual = 1e6;  // every PD root is a hypothesis: metric BA decides
     for (size_t k = 0; k < planes.size(); ++k) {
       CalibrationResult cal;
       try {
@@ -347,17 +404,46 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
       } catch (const std::invalid_argument& e) {
         cal.status = std::string("singular infinity homography: ") + e.what();
       }
-      if (k == 0) res.calibration = cal;
+      if (k == 0 || (cal.best >= 0 && (res.calibration.best < 0 ||
+                                       cal.candidates[cal.best].residual <
+                                           res.calibration.candidates[res.calibration.best].residual)))
+        res.calibration = cal;
       for (size_t r = 0; r < cal.candidates.size(); ++r) {
         if (cal.candidates[r].degenerate) continue;
-        hyps.push_back(Build(Ps, can, planes[k].first, cal.candidates[r].A,
+        Hypothesis h = Build(Ps, can, planes[k].first, cal.candidates[r].A,
                              planes[k].second + ", root " + std::to_string(r) + " (residual " +
-                                 Num(cal.candidates[r].residual) + ")"));
-        NormalizeScale(hyps.back());
+                                 Num(cal.candidates[r].residual) + ")");
+        if (!Usable(h)) continue;  // a centre on the plane: not the plane at infinity
+        hyp_residual.push_back(cal.candidates[r].residual);
+        hyps.push_back(h);
       }
+    }
+    // With a principal-point guess the linear dual quadric gives one more start (often the
+    // only usable one for near-critical motions, where the modulus constraint is flat).
+    if (daq && have_obs) {
+      Hypothesis h;
+      h.H = daq->H;
+      h.cameras = daq->cameras;
+      h.label = options.principal_points.empty() ? "dual quadric (principal point: centre of the observations)"
+                                                 : "dual quadric (principal points given)";
+      if (Usable(h)) {
+        hyps.push_back(h);
+        hyp_residual.push_back(std::numeric_limits<double>::infinity());  // last without data
+      }
+    }
+    // Most consistent calibration first (the choice when there are no observations).
+    {
+      std::vector<size_t> order(hyps.size());
+      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return hyp_residual[a] < hyp_residual[b]; });
+      std::vector<Hypothesis> sorted;
+      for (size_t k : order) sorted.push_back(hyps[k]);
+      hyps = sorted;
     }
     const CalibrationResult& cal = res.calibration;
     c.detail = cal.status;
+    if (hyps.size() > 1) c.detail += "; " + std::to_string(hyps.size()) + " hypotheses (plane × root)";
     int degenerate = 0;
     for (const auto& cd : cal.candidates) degenerate += cd.degenerate ? 1 : 0;
     c.values = {{"candidates", double(cal.candidates.size())}, {"degenerate", double(degenerate)},
@@ -410,7 +496,10 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     h.H = d.H;
     h.cameras = d.cameras;
     h.label = "dual quadric";
-    NormalizeScale(h);
+    if (!Usable(h)) {
+      res.reason = "dual quadric: an optical centre lies on the recovered plane at infinity";
+      return false;
+    }
     hyps.push_back(h);
     // Calibration updating along the sequence (eq. 63) with change detection.
     StageReport u{"calibration updating", "K_i ∼ H∞1i K_1 H∞1iᵀ (eq. 63) along the sequence", "ok", "", {}};
@@ -490,6 +579,12 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
         continue;
       }
       tried << (h ? "; " : "") << hyps[h].label << ": rms " << Num(b.initial_rms) << " → " << Num(b.final_rms);
+      bool valid = std::isfinite(b.final_rms);
+      for (const auto& Ai : b.A) valid = valid && Ai.allFinite() && Ai(0, 0) > 0.0 && Ai(1, 1) > 0.0;
+      if (!valid) {
+        tried << " (rejected: degenerate intrinsics)";
+        continue;
+      }
       if (b.final_rms < best) {
         best = b.final_rms;
         chosen = static_cast<int>(h);
@@ -515,6 +610,52 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     res.stages.push_back(s);
     res.cameras = best_ba.Cameras();
     res.A = best_ba.A;
+    // Profile of the focal length (view 0's; shared, or the first of the per-view ones).
+    if (best <= limit) {
+      std::vector<Observation> obs;
+      Vector3dList X3;
+      std::vector<int> map(X.size(), -1);
+      for (size_t p = 0; p < X.size(); ++p)
+        if (best_ba.points[p] != Eigen::Vector3d::Zero())
+          map[p] = static_cast<int>(X3.size()), X3.push_back(best_ba.points[p]);
+      for (const auto& o : observations)
+        if (map[o.point] >= 0) obs.push_back({o.camera, map[o.point], o.x});
+      MetricBundleOptions bo = options.bundle;
+      bo.shared_intrinsics = model == "constant";
+      if (model == "varying") bo.square_pixels = true, bo.refine_skew = false;
+      bo.refine_focal = false;
+      const double S = best * best * static_cast<double>(obs.size());
+      const int free_intr = (bo.refine_aspect && !bo.square_pixels ? 1 : 0) + 1 +
+                            (bo.refine_principal_point ? 2 : 0) + (bo.refine_skew && !bo.zero_skew ? 1 : 0);
+      const double params = 3.0 * X3.size() + 6.0 * (n - 1) - 1.0 +
+                            free_intr * (bo.shared_intrinsics ? 1.0 : double(n));
+      const double dof = 2.0 * obs.size() - params;
+      double dchi2 = 0.0;
+      int sides = 0;
+      for (double delta : {-0.05, 0.05}) {
+        Matrix34dList cams = res.cameras;
+        for (auto& C : cams) {
+          const CameraDecomposition d = DecomposeCamera(C);
+          Eigen::Matrix3d A = d.A;
+          if (bo.shared_intrinsics || &C == &cams[0]) A.topRows<2>() << A(0, 0) * (1 + delta), A(0, 1),
+                                                          A(0, 2), 0.0, A(1, 1) * (1 + delta), A(1, 2);
+          C = ComposeCamera(A, d.R, d.T);
+        }
+        try {
+          const MetricBundleResult b = BundleAdjustMetric(cams, X3, obs, bo);
+          const double Sd = b.final_rms * b.final_rms * static_cast<double>(obs.size());
+          if (dof > 0 && S > 0) {
+            dchi2 += std::max(0.0, Sd - S) / (S / dof);
+            ++sides;
+          }
+        } catch (const std::invalid_argument&) {
+        }
+      }
+      if (sides == 2 && dchi2 > 0.0) {
+        res.focal_uncertainty = 0.05 / std::sqrt(dchi2 / 2.0);
+        res.stages.back().values.push_back({"focal 1σ (relative, profile)", res.focal_uncertainty});
+      }
+    }
     res.H = hyps[chosen].H;
     res.points.assign(X.size(), Eigen::Vector4d::Zero());
     for (size_t p = 0; p < X.size(); ++p)
@@ -550,12 +691,13 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
   // 5. Critical motions visible in the metric reconstruction.
   StageReport s{"critical motions (metric)", "relative rotations and centres of the metric cameras", "ok", "", {}};
   const MotionGeometry g = AnalyseMotion(res.cameras, options.near_critical_deg);
-  s.values = {{"max rotation (deg)", g.max_rotation_deg}, {"axis spread (deg)", g.axis_spread_deg}};
+  s.values = {{"max rotation (deg)", g.max_rotation_deg}, {"axis spread (deg)", g.axis_spread_deg},
+              {"baseline–axis angle (deg, median)", g.forward_deg}};
   std::string near;
+  std::vector<std::string> weak;
   if (g.max_rotation_deg < options.near_critical_deg) {
     near = "near pure translation";
-    res.unobservable = {"the intrinsics are poorly determined: rotations of at most " +
-                        Num(g.max_rotation_deg) + "° (H∞ ≈ I)"};
+    weak.push_back("the intrinsics: rotations of at most " + Num(g.max_rotation_deg) + "° (H∞ ≈ I)");
   } else if (g.axis_spread_deg < options.near_critical_deg) {
     const bool planar = g.coplanar_centres && g.axis_normal_to_plane;
     const std::string name = planar ? (g.centres_on_conic ? "orbital (turntable) motion" : "planar motion")
@@ -563,10 +705,24 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     if (res.critical_motion.empty() || res.critical_motion == "parallel rotation axes") {
       near = name;
       if (res.unobservable.empty())
-        res.unobservable = {"one combination of the intrinsics (rotation axes within " +
-                            Num(g.axis_spread_deg) + "°)"};
+        weak.push_back("one combination of the intrinsics (rotation axes within " +
+                       Num(g.axis_spread_deg) + "°)");
     }
   }
+  if (near.empty() && g.forward_deg < options.forward_motion_deg &&
+      g.max_rotation_deg < options.small_rotation_deg) {
+    near = "mostly forward motion with small rotations";
+    weak.push_back("the focal length and principal point: forward translation (baselines within " +
+                   Num(g.forward_deg) + "° of the optical axis) with rotations of at most " +
+                   Num(g.max_rotation_deg) + "° confounds them with each other and with lens "
+                   "distortion; the statistical 1σ understates the error");
+  }
+  if (res.focal_uncertainty > options.max_focal_uncertainty) {
+    if (near.empty()) near = "intrinsics poorly determined by the motion";
+    weak.push_back("the focal length: 1σ ≈ " + Num(100.0 * res.focal_uncertainty) +
+                   " % (profile of the metric fit)");
+  }
+  if (!weak.empty() && res.critical_motion.empty()) res.unobservable = weak;
   if (!near.empty()) {
     s.status = res.critical_motion.empty() ? "near-critical" : "critical";
     s.detail = near;
@@ -585,6 +741,7 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     return res;
   }
   res.status = "ok";
+  res.reason.clear();
   if (!res.critical_motion.empty())
     res.reason = "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")";
   return res;

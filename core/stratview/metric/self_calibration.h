@@ -55,6 +55,14 @@ struct SelfCalibrationOptions {
   double near_critical_deg = 3.0;       // rotation angles / axis spreads below this are flagged
   double max_metric_rms_ratio = 1.5;    // metric RMS ≤ ratio · projective RMS + 1e-3 px
   double change_tol = 1e-3;             // relative change of A flagged as a zoom
+  // After metric BA the 1σ focal uncertainty is estimated by profiling (f held at f̂(1 ± 5 %),
+  // everything else re-adjusted; σ_f = 0.05 f̂ / √Δχ²). Above this relative value the motion
+  // is reported near-critical (the intrinsics are poorly determined by the data).
+  double max_focal_uncertainty = 0.05;
+  // Forward motion (median angle between baselines and the optical axis below
+  // forward_motion_deg) with small rotations (all below small_rotation_deg) is near-critical.
+  double forward_motion_deg = 30.0;
+  double small_rotation_deg = 15.0;
   void Check() const;
 };
 
@@ -83,6 +91,7 @@ struct SelfCalibrationResult {
   CalibrationResult calibration;  // constant model: the candidates of eq. 63
   std::vector<int> intrinsics_changes;  // views where A changes (varying model)
   double projective_rms = -1.0, metric_rms = -1.0;  // pixels; −1 without observations
+  double focal_uncertainty = -1.0;  // relative 1σ of f from the profile (−1: not computed)
   std::vector<StageReport> stages;
   std::string Report() const;   // the stage report as Markdown
 };

@@ -147,10 +147,21 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
   };
   std::vector<Local> found;  // sorted by residual
   const ScopedQuietCeresLog quiet;
-  for (int s = 0; s < options.num_starts; ++s) {
+  std::vector<Eigen::Vector3d> seeds;  // balanced canonical frame
+  for (const auto& plane : options.initial_planes) {
+    CheckFinite(plane, "initial plane");
+    const Eigen::Vector4d pc = can0.T.inverse().transpose() * plane;
+    if (!(std::abs(pc(3)) > 1e-12 * pc.norm())) continue;  // through the first centre
+    seeds.push_back(dbal.cwiseInverse().asDiagonal() * Eigen::Vector3d(pc.head<3>() / pc(3)));
+  }
+  const int total_starts = options.num_starts + static_cast<int>(seeds.size());
+  for (int s = 0; s < total_starts; ++s) {
     ++best.starts_tried;
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    if (s > 0) {
+    const int r = s - static_cast<int>(seeds.size());  // index among the random starts
+    if (r < 0) {
+      v = seeds[s];
+    } else if (r > 0) {
       // Log-uniform scales over six decades around the size of the canonical cameras.
       const double scale = base * std::pow(10.0, std::uniform_real_distribution<double>(-3.0, 3.0)(rng));
       v = scale * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
@@ -205,7 +216,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
                      [](const Local& a, const Local& b) { return a.residual < b.residual; });
     const Local& top = found.front();
     if (top.hits >= options.stop_after_solutions &&
-        (top.residual < options.accept_residual || s + 1 >= options.min_starts_noisy))
+        (top.residual < options.accept_residual || r + 1 >= options.min_starts_noisy))
       break;
   }
   for (const auto& l : found) {

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "stratview/base/types.h"
 #include "stratview/metric/kruppa.h"
@@ -35,6 +36,9 @@ struct PlaneAtInfinityOptions {
   int stop_after_solutions = 2;
   int min_starts_noisy = 1000;
   int max_candidates = 3;         // distinct planes kept (best first)
+  // Planes (in the frame of the input cameras) tried as the first starts, e.g. the null vector
+  // of a dual quadric; the random starts follow.
+  std::vector<Eigen::Vector4d> initial_planes;
   void Check() const;
 };
 

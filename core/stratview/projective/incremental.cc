@@ -1,6 +1,9 @@
 #include "stratview/projective/incremental.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
+#include <tuple>
 #include <map>
 #include <sstream>
 
@@ -32,6 +35,37 @@ namespace {
 
 Eigen::Vector3d H(const Eigen::Vector2d& x) { return Eigen::Vector3d(x.x(), x.y(), 1.0); }
 
+// RMS transfer error (pixels, in image 2) of the normalised-DLT homography of ≥ 4 matches.
+double HomographyRms(const Vector3dList& a, const Vector3dList& b) {
+  auto normaliser = [](const Vector3dList& x) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (const auto& p : x) c += p.hnormalized();
+    c /= static_cast<double>(x.size());
+    double d = 0.0;
+    for (const auto& p : x) d += (p.hnormalized() - c).norm();
+    d = d > 0.0 ? d / x.size() : 1.0;
+    Eigen::Matrix3d T;
+    T << std::sqrt(2.0) / d, 0, -std::sqrt(2.0) / d * c.x(), 0, std::sqrt(2.0) / d,
+        -std::sqrt(2.0) / d * c.y(), 0, 0, 1;
+    return T;
+  };
+  const Eigen::Matrix3d Ta = normaliser(a), Tb = normaliser(b);
+  Eigen::MatrixXd M(2 * a.size(), 9);
+  for (size_t k = 0; k < a.size(); ++k) {
+    const Eigen::Vector3d p = Ta * a[k], q = Tb * b[k];
+    M.row(2 * k) << 0, 0, 0, -q.z() * p.transpose(), q.y() * p.transpose();
+    M.row(2 * k + 1) << q.z() * p.transpose(), 0, 0, 0, -q.x() * p.transpose();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
+  const Eigen::VectorXd h = svd.matrixV().col(8);
+  Eigen::Matrix3d Hn;
+  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  const Eigen::Matrix3d Hm = Tb.inverse() * Hn * Ta;
+  double s = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) s += ((Hm * a[k]).hnormalized() - b[k].hnormalized()).squaredNorm();
+  return std::sqrt(s / a.size());
+}
+
 }  // namespace
 
 ProjectiveReconstruction ReconstructProjective(int num_views,
@@ -54,17 +88,44 @@ ProjectiveReconstruction ReconstructProjective(int num_views,
                     "point " << o.point << " is observed twice in view " << o.camera);
     seen[o.camera][o.point] = o.x;
   }
-  // Initial pair: most shared tracks.
-  int best_i = -1, best_j = -1, best_n = -1;
+  // Initial pair: among the pairs sharing at least half as many tracks as the best-connected
+  // pair, the one with the most parallax — the largest RMS residual of a homography fit
+  // relative to the Sampson residual of the 8-point F (a pair related by a homography, e.g. a
+  // short baseline, gives a poorly conditioned realization).
+  std::vector<std::tuple<int, int, int>> pairs;  // (shared, i, j)
+  int most = 0;
   for (int i = 0; i < num_views; ++i)
     for (int j = i + 1; j < num_views; ++j) {
       int n = 0;
       for (const auto& [p, x] : seen[i]) n += seen[j].count(p) ? 1 : 0;
-      if (n > best_n) best_i = i, best_j = j, best_n = n;
+      pairs.emplace_back(n, i, j);
+      most = std::max(most, n);
     }
-  STRATVIEW_CHECK(best_n >= options.min_initial_matches,
+  STRATVIEW_CHECK(most >= options.min_initial_matches,
                   "no pair of views shares " << options.min_initial_matches
-                                             << " tracks (best: " << best_n << ")");
+                                             << " tracks (best: " << most << ")");
+  int best_i = -1, best_j = -1;
+  double best_score = -1.0;
+  for (const auto& [n, i, j] : pairs) {
+    if (n < std::max(options.min_initial_matches, most / 2)) continue;
+    Vector3dList a, b;
+    for (const auto& [p, x] : seen[i])
+      if (seen[j].count(p)) a.push_back(H(x)), b.push_back(H(seen[j].at(p)));
+    double score = 0.0;
+    try {
+      const Eigen::Matrix3d Fij = FundamentalEightPoint(a, b);
+      double sf = 0.0;
+      for (size_t k = 0; k < a.size(); ++k) sf += std::pow(SampsonDistance(Fij, a[k], b[k]), 2);
+      const double hr = HomographyRms(a, b);
+      score = hr / (std::sqrt(sf / a.size()) + 1e-9 * (1.0 + hr));
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
+    if (score > best_score) best_score = score, best_i = i, best_j = j;
+  }
+  STRATVIEW_CHECK(best_i >= 0, "no pair of views gives a non-degenerate fundamental matrix");
+  const int best_n = most;
+  (void)best_n;
   ProjectiveReconstruction r;
   r.cameras.assign(num_views, Matrix3x4d::Zero());
   r.registered.assign(num_views, false);

@@ -1,6 +1,7 @@
 #include "stratview/projective/multi_view.h"
 
 #include <Eigen/LU>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
 
@@ -276,39 +277,40 @@ Matrix3x4d ResectCamera(const Vector4dList& X, const Vector3dList& x) {
   STRATVIEW_CHECK(X.size() == x.size(), "X and x have different lengths");
   STRATVIEW_CHECK(X.size() >= 6, "resection needs at least 6 correspondences, got " << X.size());
   const int n = static_cast<int>(X.size());
-  // Normalisation (Hartley): centroid at the origin, mean distance √3 (3D) and √2 (2D).
-  Eigen::Vector3d c3 = Eigen::Vector3d::Zero();
+  // Normalisation. Image: Hartley's (centroid at the origin, mean distance √2). Space: the
+  // points are projective (a reconstruction's frame may put some of them near or across its
+  // plane at infinity, where dehomogenising explodes), so each X is scaled to unit norm and the
+  // cloud is whitened, X̃ = W X with W = (Σ X Xᵀ / n)^(−1/2) — a projective change of frame.
   Eigen::Vector2d c2 = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector3d> Xe(n);
+  std::vector<Eigen::Vector4d> Xu(n);
   std::vector<Eigen::Vector2d> xe(n);
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
   for (int i = 0; i < n; ++i) {
     CheckFinite(X[i], "X");
     CheckFinite(x[i], "x");
-    STRATVIEW_CHECK(std::abs(X[i](3)) > 0.0 && std::abs(x[i](2)) > 0.0,
-                    "points at infinity are not supported by the resection DLT");
-    Xe[i] = X[i].hnormalized();
+    STRATVIEW_CHECK(X[i].norm() > 0.0, "a space point is the zero vector");
+    STRATVIEW_CHECK(std::abs(x[i](2)) > 0.0, "image points at infinity are not supported by the resection DLT");
+    Xu[i] = X[i].normalized();
+    M += Xu[i] * Xu[i].transpose();
     xe[i] = x[i].hnormalized();
-    c3 += Xe[i];
     c2 += xe[i];
   }
-  c3 /= n;
   c2 /= n;
-  double d3 = 0.0, d2 = 0.0;
-  for (int i = 0; i < n; ++i) {
-    d3 += (Xe[i] - c3).norm();
-    d2 += (xe[i] - c2).norm();
-  }
-  STRATVIEW_CHECK(d3 > 0.0 && d2 > 0.0, "all points coincide");
-  const double s3 = std::sqrt(3.0) * n / d3, s2 = std::sqrt(2.0) * n / d2;
-  Eigen::Matrix4d T3 = Eigen::Matrix4d::Identity();
-  T3.topLeftCorner<3, 3>() *= s3;
-  T3.topRightCorner<3, 1>() = -s3 * c3;
+  double d2 = 0.0;
+  for (int i = 0; i < n; ++i) d2 += (xe[i] - c2).norm();
+  STRATVIEW_CHECK(d2 > 0.0, "all image points coincide");
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(M / n);
+  const Eigen::Vector4d ev = es.eigenvalues();
+  STRATVIEW_CHECK(ev(0) > 1e-14 * ev(3), "degenerate resection: the space points are coplanar");
+  const Eigen::Matrix4d T3 = es.eigenvectors() * ev.cwiseSqrt().cwiseInverse().asDiagonal() *
+                             es.eigenvectors().transpose();
+  const double s2 = std::sqrt(2.0) * n / d2;
   Eigen::Matrix3d T2 = Eigen::Matrix3d::Identity();
   T2.topLeftCorner<2, 2>() *= s2;
   T2.topRightCorner<2, 1>() = -s2 * c2;
   Eigen::MatrixXd A(2 * n, 12);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector4d Xn = T3 * Xe[i].homogeneous();
+    const Eigen::Vector4d Xn = T3 * Xu[i];
     const Eigen::Vector2d xn = (T2 * xe[i].homogeneous()).head<2>();
     A.row(2 * i) << Xn.transpose(), Eigen::RowVector4d::Zero(), -xn.x() * Xn.transpose();
     A.row(2 * i + 1) << Eigen::RowVector4d::Zero(), Xn.transpose(), -xn.y() * Xn.transpose();

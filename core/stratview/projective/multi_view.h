@@ -85,7 +85,9 @@ Matrix3x4d CameraFromFundamentals(const Matrix34dList& known, const std::vector<
 using FundamentalGraph = std::map<std::pair<int, int>, Eigen::Matrix3d>;
 Matrix34dList CamerasFromFundamentalGraph(const FundamentalGraph& F, int num_views);
 
-// Resection (seed 001 §6, DLT): P with x_i ∼ P X_i from ≥ 6 correspondences (normalised DLT).
+// Resection (seed 001 §6, DLT): P with x_i ∼ P X_i from ≥ 6 correspondences (normalised DLT;
+// the space points are homogeneous and may lie at or near infinity: they are whitened, not
+// dehomogenised).
 // Throws for fewer than six points or a degenerate configuration (e.g. coplanar points).
 Matrix3x4d ResectCamera(const Vector4dList& X, const Vector3dList& x);
 

@@ -141,6 +141,29 @@ TEST(DualQuadric, ReportsTooFewViewsAndRejectsMissingPrincipalPoints) {
   EXPECT_THROW(SelfCalibrateDualQuadric(P, o), std::invalid_argument);  // 3 points, 2 views
 }
 
+TEST(DualQuadric, ModelMismatchGivesAStatusNeverNaN) {
+  // Cameras whose intrinsics violate the model (random aspect, skew, principal points far from
+  // the assumed one): either a finite answer or a "degenerate" status, never NaN or a throw.
+  Random rng(515);
+  int degenerate = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Matrix34dList P;
+    for (int i = 0; i < 4; ++i) P.push_back(rng.Camera() * rng.SpaceHomography());
+    DualQuadricOptions o;
+    o.principal_points = {Eigen::Vector2d(rng.Uniform(-500, 500), rng.Uniform(-500, 500))};
+    DualQuadricResult d;
+    ASSERT_NO_THROW(d = SelfCalibrateDualQuadric(P, o));
+    if (d.status == "ok") {
+      for (const auto& A : d.A) EXPECT_TRUE(A.allFinite());
+      EXPECT_TRUE(d.H.allFinite());
+    } else {
+      EXPECT_EQ(d.status.rfind("degenerate", 0), 0u) << d.status;
+      ++degenerate;
+    }
+  }
+  EXPECT_GT(degenerate, 0);  // the mismatch is detected on some of them
+}
+
 TEST(PropagateCalibration, FollowsAZoomAndFlagsWhereItChanges) {
   Random rng(506);
   // Views 0–2 at f = 800, 3–4 at f = 1200: H∞0i = A_i R_i A_0⁻¹.

@@ -201,3 +201,27 @@ TEST(PredictPoint, TransfersExactlyAndReportsTheCriticalSet) {
 
 }  // namespace
 }  // namespace stratview
+
+namespace stratview {
+namespace {
+
+TEST(ResectCamera, HandlesPointsAtAndAcrossThePlaneAtInfinityOfTheFrame) {
+  // A projective frame in which some points lie at infinity (w = 0) or on either side of it:
+  // the DLT must not dehomogenise them.
+  Random rng(611);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Matrix3x4d P = rng.Camera();
+    Vector4dList X;
+    Vector3dList x;
+    for (int i = 0; i < 12; ++i) {
+      Eigen::Vector4d Xi = rng.PointNearOrigin();
+      Xi(3) = i == 0 ? 0.0 : rng.Uniform(-1.0, 1.0) * (i % 3 == 0 ? 1e-9 : 1.0);
+      X.push_back(Xi);
+      x.push_back(P * Xi);
+    }
+    EXPECT_UP_TO_SCALE(ResectCamera(X, x), P, 1e-8);
+  }
+}
+
+}  // namespace
+}  // namespace stratview
