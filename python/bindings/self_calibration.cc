@@ -145,7 +145,8 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("change_tol", &SelfCalibrationOptions::change_tol)
       .def_readwrite("max_focal_uncertainty", &SelfCalibrationOptions::max_focal_uncertainty)
       .def_readwrite("forward_motion_deg", &SelfCalibrationOptions::forward_motion_deg)
-      .def_readwrite("small_rotation_deg", &SelfCalibrationOptions::small_rotation_deg);
+      .def_readwrite("small_rotation_deg", &SelfCalibrationOptions::small_rotation_deg)
+      .def_readwrite("max_hypotheses", &SelfCalibrationOptions::max_hypotheses);
 
   // ---- the ladder
   py::class_<StageReport>(m, "StageReport")

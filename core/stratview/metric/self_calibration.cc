@@ -197,6 +197,7 @@ void SelfCalibrationOptions::Check() const {
   CheckPositive(max_focal_uncertainty, "max_focal_uncertainty");
   CheckPositive(forward_motion_deg, "forward_motion_deg");
   CheckPositive(small_rotation_deg, "small_rotation_deg");
+  STRATVIEW_CHECK(max_hypotheses > 0, "max_hypotheses must be positive");
 }
 
 std::string SelfCalibrationResult::Report() const {
@@ -235,6 +236,27 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
   STRATVIEW_CHECK(options.principal_points.empty() || options.principal_points.size() == 1 ||
                       static_cast<int>(options.principal_points.size()) == n,
                   "principal_points: give one or one per view");
+  if (options.intrinsics == "auto") {
+    // Constant intrinsics if they explain the data, else varying focal lengths.
+    SelfCalibrationOptions oc = options;
+    oc.intrinsics = "constant";
+    SelfCalibrationResult rc = SelfCalibrate(Ps_in, points_in, observations, oc);
+    const bool constant_ok = rc.status == "ok" || rc.status == "near-critical" ||
+                             (rc.status == "critical" && rc.critical_motion != "too few views");
+    StageReport a{"intrinsics model", "auto: constant if it fits, else varying", "", "", {}};
+    if (constant_ok) {
+      a.status = "constant";
+      a.detail = "constant intrinsics accepted (" + rc.status + ")";
+      rc.stages.insert(rc.stages.begin() + 1, a);
+      return rc;
+    }
+    oc.intrinsics = "varying";
+    SelfCalibrationResult rv = SelfCalibrate(Ps_in, points_in, observations, oc);
+    a.status = "varying";
+    a.detail = "constant intrinsics rejected: " + rc.reason;
+    rv.stages.insert(rv.stages.begin() + 1, a);
+    return rv;
+  }
   SelfCalibrationResult res;
   res.intrinsics = options.intrinsics;
   const bool have_obs = !observations.empty() && !points_in.empty();
@@ -438,7 +460,14 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
       std::stable_sort(order.begin(), order.end(),
                        [&](size_t a, size_t b) { return hyp_residual[a] < hyp_residual[b]; });
       std::vector<Hypothesis> sorted;
-      for (size_t k : order) sorted.push_back(hyps[k]);
+      for (size_t k : order) {
+        // The most consistent ones, and the dual-quadric start (last: infinite residual).
+        if (static_cast<int>(sorted.size()) < options.max_hypotheses || !std::isfinite(hyp_residual[k]))
+          sorted.push_back(hyps[k]);
+      }
+      if (sorted.size() < hyps.size())
+        c.detail += "; the " + std::to_string(options.max_hypotheses) +
+                    " most consistent of " + std::to_string(hyps.size()) + " hypotheses kept";
       hyps = sorted;
     }
     const CalibrationResult& cal = res.calibration;
@@ -472,19 +501,21 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
   auto varying_path = [&]() -> bool {
     StageReport s{"plane at infinity + calibration", "linear absolute dual quadric (zero skew, square "
                   "pixels, known principal points), rank-3 PSD projection", "", "", {}};
-    if (options.principal_points.empty()) {
+    if (pp_guess.empty()) {
       s.status = "failed";
-      s.detail = "varying intrinsics need principal_points";
+      s.detail = "varying intrinsics need principal_points (or observations)";
       res.stages.push_back(s);
-      res.reason = "varying intrinsics need principal_points (e.g. the image centres)";
+      res.reason = "varying intrinsics need principal_points (e.g. the image centres) or "
+                   "observations (their bounding-box centre is then used)";
       return false;
     }
+    if (options.principal_points.empty()) s.detail = "principal point: centre of the observations; ";
     DualQuadricOptions dq;
-    dq.principal_points = options.principal_points;
+    dq.principal_points = pp_guess;
     const DualQuadricResult d = SelfCalibrateDualQuadric(Ps, dq);
     s.values = {{"residual", d.residual}, {"condition", d.condition},
                 {"eigenvalue ratio λ4/λ3", std::abs(d.eigenvalues(3)) / std::max(1e-300, std::abs(d.eigenvalues(2)))}};
-    s.detail = d.status;
+    s.detail += d.status;
     s.status = d.status == "ok" ? "ok" : "failed";
     res.stages.push_back(s);
     if (d.status != "ok") {
@@ -529,18 +560,6 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     ok = constant_path();
   } else if (model == "varying") {
     ok = varying_path();
-  } else {  // auto
-    ok = n >= 3 && constant_path();
-    if (ok && !have_obs && res.calibration.best < 0) ok = false;
-    if (ok) {
-      model = "constant";
-    } else if (!options.principal_points.empty()) {
-      hyps.clear();
-      res.critical_motion.clear();
-      res.unobservable.clear();
-      model = "varying";
-      ok = varying_path();
-    }
   }
   res.intrinsics = model;
   if (!ok) return fail(res.critical_motion.empty() || res.critical_motion == "too few views"

@@ -63,6 +63,9 @@ struct SelfCalibrationOptions {
   // forward_motion_deg) with small rotations (all below small_rotation_deg) is near-critical.
   double forward_motion_deg = 30.0;
   double small_rotation_deg = 15.0;
+  // Plane × root hypotheses passed to metric BA: the most consistent ones (smallest
+  // ‖H K Hᵀ − K‖), plus the dual-quadric start.
+  int max_hypotheses = 8;
   void Check() const;
 };
 

@@ -10,6 +10,7 @@
 #include "stratview/base/homogeneous.h"
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
+#include "stratview/metric/self_calibration.h"
 #include "stratview/metric/upgrade.h"
 #include "stratview/projective/bundle_adjustment.h"
 #include "stratview/projective/fundamental_estimation.h"
@@ -179,10 +180,14 @@ TEST(VggRealData, LoaderRejectsMissingDirectories) {
 namespace stratview {
 namespace {
 
-// Issue 4 (in progress): the constant-intrinsics ladder on real data. The VGG cameras' own
-// intrinsics differ by a few percent between views, so the ladder must either recover a K close
-// to theirs or say that it could not — never return a wrong K as "ok".
-TEST(VggRealData, ConstantIntrinsicsUpgradeIsRightOrSaysSo) {
+// Issue 4: the whole constant-intrinsics ladder on real data, from the VGG cameras moved to a
+// random projective frame, the VGG tracks (nview-corners) and p3d. Square pixels and zero skew
+// are assumed; nothing else (no principal point, no image size). The VGG cameras' own
+// intrinsics differ by a few percent between views, so they are a reference, not a truth.
+// Merton I/II: the upgrade must be "ok", cost little over the projective fit, and give f within
+// 5 % of the VGG mean. Corridor (forward motion, rotations ≤ 8°): it must be reported
+// near-critical, never "ok".
+TEST(VggRealData, ConstantIntrinsicsLadderWithMetricBundleAdjustment) {
   for (const std::string name : {"Merton-College-I", "Merton-College-II", "Corridor"}) {
     STRATVIEW_REQUIRE_SHARED_DATA("vgg/" + name);
     const VggDataset d = LoadVggDataset(shared_path);
@@ -192,15 +197,31 @@ TEST(VggRealData, ConstantIntrinsicsUpgradeIsRightOrSaysSo) {
     const Eigen::Matrix4d G = rng.SpaceHomography();
     Matrix34dList Q;
     for (const auto& P : d.cameras) Q.push_back(P * G);
-    PlaneAtInfinityOptions o;
-    o.accept_residual = 1e-3;  // real data: the modulus constraint holds only approximately
-    const MetricUpgrade u = UpgradeConstantIntrinsics(Q, o);
-    std::cout << "[vgg " << name << "] constant-intrinsics upgrade: " << u.status;
-    if (u.status == "ok") {
-      std::cout << ", f = " << u.A[0](0, 0) << " (VGG mean " << f << ")";
-      EXPECT_NEAR(u.A[0](0, 0), f, 0.05 * f);
+    Vector4dList X;
+    for (const auto& p : d.points) X.push_back(G.inverse() * p.homogeneous());
+    std::vector<Observation> obs;
+    for (size_t p = 0; p < d.tracks.size(); ++p)
+      for (size_t v = 0; v < d.tracks[p].size(); ++v)
+        if (d.tracks[p][v] >= 0)
+          obs.push_back({static_cast<int>(v), static_cast<int>(p), d.corners[v][d.tracks[p][v]]});
+    SelfCalibrationOptions o;
+    o.calibration.square_pixels = true;
+    o.bundle.square_pixels = true;
+    const SelfCalibrationResult r = SelfCalibrate(Q, X, obs, o);
+    std::cout << "[vgg " << name << "] " << r.status
+              << (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")") << ": f = "
+              << (r.A.empty() ? 0.0 : r.A[0](0, 0)) << " (VGG mean " << f << "), principal point ("
+              << (r.A.empty() ? 0.0 : r.A[0](0, 2)) << ", " << (r.A.empty() ? 0.0 : r.A[0](1, 2))
+              << "), RMS projective BA " << r.projective_rms << " px, metric BA " << r.metric_rms
+              << " px, focal 1σ " << 100.0 * r.focal_uncertainty << " %\n";
+    if (name == "Corridor") {
+      EXPECT_EQ(r.status, "near-critical") << r.Report();
+      EXPECT_FALSE(r.unobservable.empty());
+      continue;
     }
-    std::cout << "\n";
+    ASSERT_EQ(r.status, "ok") << r.Report();
+    EXPECT_LE(r.metric_rms, 1.15 * r.projective_rms);
+    EXPECT_NEAR(r.A[0](0, 0), f, 0.05 * f);
   }
 }
 
