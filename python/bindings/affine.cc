@@ -91,6 +91,13 @@ void BindAffine(py::module_& m) {
         },
         "F"_a, "v1"_a, "v2"_a,
         "H∞ from ≥ 3 pairs of vanishing points ((N, 2) or (N, 3)) and F, least squares (§7.2).");
+  m.def("infinity_homography_average",
+        [](const Array& x1, const Array& x2) {
+          return InfinityHomographyAverage(ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+        },
+        "x1"_a, "x2"_a,
+        "The 'average homography' approximation of H∞ (§7.2): the homography of all "
+        "correspondences; exact for pure rotation, approximate with translation.");
   m.def("infinity_homography_from_far_points",
         [](const Array& F, const Array& x1, const Array& x2) {
           return InfinityHomographyFromFarPoints(ToMat3(F, "F"), ToPoints2D(x1, "x1"),

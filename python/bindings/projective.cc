@@ -161,6 +161,16 @@ void BindProjective(py::module_& m) {
         "infinity (relative affine structure, seed 000 §7.1).");
 
   // ---- estimation
+  m.def("estimate_homography",
+        [](const Array& x1, const Array& x2) {
+          return EstimateHomography(ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+        },
+        "x1"_a, "x2"_a, "x2 ∼ H x1 from ≥ 4 correspondences (normalised DLT, least squares).");
+  m.def("homography_transfer_rms",
+        [](const Array& H, const Array& x1, const Array& x2) {
+          return HomographyTransferRms(ToMat3(H, "H"), ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+        },
+        "H"_a, "x1"_a, "x2"_a, "RMS ‖x2 − H x1‖ in pixels of image 2.");
   m.def("fundamental_eight_point",
         [](const Array& x1, const Array& x2) {
           return FundamentalEightPoint(ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));

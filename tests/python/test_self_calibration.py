@@ -222,3 +222,19 @@ def test_reconstruct_projective_from_tracks_then_upgrade():
     assert rel(res.A[0], A) < 1e-7
     with pytest.raises(ValueError, match="out of range"):
         sv.reconstruct_projective(2, *obs)
+
+
+def test_average_homography_and_homography_dlt():
+    r = sv.Random(95)
+    A = zero_skew_intrinsics(r)
+    R1, R2 = r.rotation(), r.rotation()
+    C = np.array([0.2, 0.1, -6.0])
+    P1, P2 = sv.compose_camera(A, R1, -R1 @ C), sv.compose_camera(A, R2, -R2 @ C)
+    X = np.array([r.point_near_origin() for _ in range(20)])
+    x1, x2 = (P1 @ X.T).T, (P2 @ X.T).T
+    H_true = A @ R2 @ R1.T @ np.linalg.inv(A)
+    assert rel_up_to_scale(sv.infinity_homography_average(x1, x2), H_true) < 1e-9
+    H = sv.estimate_homography(x1, x2)
+    assert sv.homography_transfer_rms(H, x1, x2) < 1e-8
+    with pytest.raises(ValueError, match="at least 4"):
+        sv.estimate_homography(x1[:3], x2[:3])

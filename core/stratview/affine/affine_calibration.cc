@@ -29,6 +29,10 @@ Eigen::Matrix3d InfinityHomographyFromFarPoints(const Eigen::Matrix3d& F, const 
   return HomographyFromFundamentalAndPoints(F, x1, x2);
 }
 
+Eigen::Matrix3d InfinityHomographyAverage(const Vector3dList& x1, const Vector3dList& x2) {
+  return EstimateHomography(x1, x2);
+}
+
 Eigen::Vector3d InfinityHomographyModuli(const Eigen::Matrix3d& H) {
   CheckFinite(H, "H");
   const double d = H.determinant();

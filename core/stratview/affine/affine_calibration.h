@@ -8,6 +8,8 @@
 //   Pure translation of an unchanged camera: H∞ = I (exact).
 //   Far points: the F-compatible homography through the images of distant points — an
 //   approximation of H∞ whose error decreases with the depth of the points.
+//   Average homography: the homography of all correspondences — an approximation when the
+//   translation is negligible (exact for pure rotation).
 //   Modulus test (§7.3): for equal intrinsics H∞ ∼ A R A⁻¹, so after normalising det H∞ = 1 its
 //   three eigenvalues all have modulus 1.
 #pragma once
@@ -31,6 +33,11 @@ double PureTranslationResidual(const Eigen::Matrix3d& F);
 // Far-point approximation of H∞ (the F-compatible homography through ≥ 3 far points).
 Eigen::Matrix3d InfinityHomographyFromFarPoints(const Eigen::Matrix3d& F, const Vector3dList& x1,
                                                 const Vector3dList& x2);
+
+// "Average homography" approximation of H∞ (seed 000 §7.2, after eq. 64): the homography fitted
+// to all correspondences, ignoring parallax. Exact for a pure rotation; an approximation whose
+// error grows with the translation relative to the depths. Not constrained by F.
+Eigen::Matrix3d InfinityHomographyAverage(const Vector3dList& x1, const Vector3dList& x2);
 
 // Moduli of the eigenvalues of H/∛det H, sorted decreasingly. Throws for singular H.
 Eigen::Vector3d InfinityHomographyModuli(const Eigen::Matrix3d& H);

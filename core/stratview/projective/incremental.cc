@@ -10,6 +10,7 @@
 #include "stratview/base/check.h"
 #include "stratview/projective/fundamental_estimation.h"
 #include "stratview/projective/multi_view.h"
+#include "stratview/projective/plane_homography.h"
 #include "stratview/projective/reconstruction.h"
 #include "stratview/projective/two_view.h"
 
@@ -34,37 +35,6 @@ std::vector<Observation> ProjectiveReconstruction::UsableObservations(
 namespace {
 
 Eigen::Vector3d H(const Eigen::Vector2d& x) { return Eigen::Vector3d(x.x(), x.y(), 1.0); }
-
-// RMS transfer error (pixels, in image 2) of the normalised-DLT homography of ≥ 4 matches.
-double HomographyRms(const Vector3dList& a, const Vector3dList& b) {
-  auto normaliser = [](const Vector3dList& x) {
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (const auto& p : x) c += p.hnormalized();
-    c /= static_cast<double>(x.size());
-    double d = 0.0;
-    for (const auto& p : x) d += (p.hnormalized() - c).norm();
-    d = d > 0.0 ? d / x.size() : 1.0;
-    Eigen::Matrix3d T;
-    T << std::sqrt(2.0) / d, 0, -std::sqrt(2.0) / d * c.x(), 0, std::sqrt(2.0) / d,
-        -std::sqrt(2.0) / d * c.y(), 0, 0, 1;
-    return T;
-  };
-  const Eigen::Matrix3d Ta = normaliser(a), Tb = normaliser(b);
-  Eigen::MatrixXd M(2 * a.size(), 9);
-  for (size_t k = 0; k < a.size(); ++k) {
-    const Eigen::Vector3d p = Ta * a[k], q = Tb * b[k];
-    M.row(2 * k) << 0, 0, 0, -q.z() * p.transpose(), q.y() * p.transpose();
-    M.row(2 * k + 1) << q.z() * p.transpose(), 0, 0, 0, -q.x() * p.transpose();
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
-  const Eigen::VectorXd h = svd.matrixV().col(8);
-  Eigen::Matrix3d Hn;
-  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
-  const Eigen::Matrix3d Hm = Tb.inverse() * Hn * Ta;
-  double s = 0.0;
-  for (size_t k = 0; k < a.size(); ++k) s += ((Hm * a[k]).hnormalized() - b[k].hnormalized()).squaredNorm();
-  return std::sqrt(s / a.size());
-}
 
 }  // namespace
 
@@ -116,7 +86,7 @@ ProjectiveReconstruction ReconstructProjective(int num_views,
       const Eigen::Matrix3d Fij = FundamentalEightPoint(a, b);
       double sf = 0.0;
       for (size_t k = 0; k < a.size(); ++k) sf += std::pow(SampsonDistance(Fij, a[k], b[k]), 2);
-      const double hr = HomographyRms(a, b);
+      const double hr = HomographyTransferRms(EstimateHomography(a, b), a, b);
       score = hr / (std::sqrt(sf / a.size()) + 1e-9 * (1.0 + hr));
     } catch (const std::invalid_argument&) {
       continue;

@@ -2,6 +2,8 @@
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <cmath>
+#include <Eigen/SVD>
 
 #include "stratview/base/check.h"
 #include "stratview/base/homogeneous.h"
@@ -85,6 +87,58 @@ CameraPair RelativeAffineCameras(const Eigen::Matrix3d& F, const Eigen::Matrix3d
   p.P1.leftCols<3>().setIdentity();
   p.P2 << HomographyFromPlaneVector(F, r), e2;
   return p;
+}
+
+namespace {
+
+Eigen::Matrix3d Normaliser2D(const Vector3dList& x) {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& p : x) c += p.hnormalized();
+  c /= static_cast<double>(x.size());
+  double d = 0.0;
+  for (const auto& p : x) d += (p.hnormalized() - c).norm();
+  STRATVIEW_CHECK(d > 0.0, "all points coincide");
+  const double s = std::sqrt(2.0) * static_cast<double>(x.size()) / d;
+  Eigen::Matrix3d T;
+  T << s, 0, -s * c.x(), 0, s, -s * c.y(), 0, 0, 1;
+  return T;
+}
+
+}  // namespace
+
+Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x2) {
+  STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 have different lengths");
+  STRATVIEW_CHECK(x1.size() >= 4, "a homography needs at least 4 correspondences, got " << x1.size());
+  for (size_t k = 0; k < x1.size(); ++k) {
+    CheckFinite(x1[k], "x1");
+    CheckFinite(x2[k], "x2");
+    STRATVIEW_CHECK(x1[k](2) != 0.0 && x2[k](2) != 0.0, "points at infinity are not supported");
+  }
+  const Eigen::Matrix3d T1 = Normaliser2D(x1), T2 = Normaliser2D(x2);
+  const int n = static_cast<int>(x1.size());
+  Eigen::MatrixXd M(2 * n, 9);
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d p = T1 * x1[k] / x1[k](2), q = T2 * x2[k] / x2[k](2);
+    M.row(2 * k) << 0, 0, 0, -q.z() * p.transpose(), q.y() * p.transpose();
+    M.row(2 * k + 1) << q.z() * p.transpose(), 0, 0, 0, -q.x() * p.transpose();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  STRATVIEW_CHECK(sv(std::min(7, static_cast<int>(sv.size()) - 1)) > 1e-10 * sv(0),
+                  "degenerate configuration: the homography is not unique (collinear points?)");
+  const Eigen::VectorXd h = svd.matrixV().col(8);
+  Eigen::Matrix3d Hn;
+  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  const Eigen::Matrix3d H = T2.inverse() * Hn * T1;
+  return H / H.norm();
+}
+
+double HomographyTransferRms(const Eigen::Matrix3d& H, const Vector3dList& x1, const Vector3dList& x2) {
+  CheckFinite(H, "H");
+  STRATVIEW_CHECK(x1.size() == x2.size() && !x1.empty(), "x1 and x2 must be non-empty and of equal length");
+  double s = 0.0;
+  for (size_t k = 0; k < x1.size(); ++k) s += ((H * x1[k]).hnormalized() - x2[k].hnormalized()).squaredNorm();
+  return std::sqrt(s / static_cast<double>(x1.size()));
 }
 
 }  // namespace stratview

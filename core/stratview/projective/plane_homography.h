@@ -43,6 +43,14 @@ Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F,
 // Π is the plane at infinity of this frame (its points have X4 = 0). Two such frames built for
 // the pairs 1–2 and 1–3 with the same Π give reconstructions that differ by an affine map
 // (diag(1, 1, 1, λ)), not a general homography. Throws if H is not compatible with F.
+// Homography x2 ∼ H x1 from ≥ 4 correspondences (homogeneous, w ≠ 0) by the normalised DLT
+// (Hartley: each image's points to centroid 0 and mean distance √2), least squares for > 4.
+// Throws for < 4 points or a degenerate configuration (three of four collinear).
+Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x2);
+
+// RMS transfer error ‖x2 − H x1‖ (pixels, image 2) of H over the correspondences.
+double HomographyTransferRms(const Eigen::Matrix3d& H, const Vector3dList& x1, const Vector3dList& x2);
+
 CameraPair RelativeAffineCameras(const Eigen::Matrix3d& F, const Eigen::Matrix3d& H_plane);
 
 }  // namespace stratview

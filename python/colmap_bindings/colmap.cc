@@ -1,0 +1,134 @@
+// stratview._colmap: bindings of colmap_plugin/ (COLMAP model formats). Built only with the
+// plugin (SQLite3 and COLMAP formats stay out of the geometric core's module).
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "stratview/colmap/model.h"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+using namespace stratview::colmap;
+
+PYBIND11_MODULE(_colmap, m) {
+  m.doc() = "COLMAP sparse models (binary and text, rigs and frames), camera models, undistortion.";
+  m.attr("INVALID_POINT3D_ID") = py::int_(kInvalidPoint3DId);
+  m.def("camera_model_num_params", &CameraModelNumParams, "model_id"_a);
+  m.def("camera_model_name", &CameraModelName, "model_id"_a);
+  m.def("camera_model_id", &CameraModelIdFromName, "name"_a);
+
+  py::class_<Camera>(m, "Camera", "A COLMAP camera: id, model id, width, height, params.")
+      .def(py::init<>())
+      .def(py::init([](std::uint32_t id, int model_id, std::uint64_t w, std::uint64_t h, std::vector<double> p) {
+             return Camera{id, model_id, w, h, std::move(p)};
+           }),
+           "camera_id"_a, "model_id"_a, "width"_a, "height"_a, "params"_a)
+      .def_readwrite("camera_id", &Camera::camera_id)
+      .def_readwrite("model_id", &Camera::model_id)
+      .def_readwrite("width", &Camera::width)
+      .def_readwrite("height", &Camera::height)
+      .def_readwrite("params", &Camera::params)
+      .def_property_readonly("model_name", [](const Camera& c) { return CameraModelName(c.model_id); })
+      .def("pinhole_intrinsics", &Camera::PinholeIntrinsics,
+           "A = [fx 0 cx; 0 fy cy; 0 0 1] of the model's pinhole core.")
+      .def("undistort", [](const Camera& c, const py::array_t<double, py::array::c_style | py::array::forcecast>& xy) {
+             if (xy.ndim() != 2 || xy.shape(1) != 2) throw std::invalid_argument("xy must have shape (N, 2)");
+             Eigen::MatrixXd out(xy.shape(0), 2);
+             for (py::ssize_t i = 0; i < xy.shape(0); ++i) out.row(i) = c.Undistort(Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))).transpose();
+             return out;
+           }, "xy"_a, "Distorted pixels (N, 2) → ideal pinhole pixels of pinhole_intrinsics().")
+      .def("distort", [](const Camera& c, const py::array_t<double, py::array::c_style | py::array::forcecast>& xy) {
+             if (xy.ndim() != 2 || xy.shape(1) != 2) throw std::invalid_argument("xy must have shape (N, 2)");
+             Eigen::MatrixXd out(xy.shape(0), 2);
+             for (py::ssize_t i = 0; i < xy.shape(0); ++i) out.row(i) = c.Distort(Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))).transpose();
+             return out;
+           }, "xy"_a, "Ideal pinhole pixels (N, 2) → distorted pixels.");
+  py::class_<Point2D>(m, "Point2D")
+      .def(py::init<>())
+      .def_readwrite("xy", &Point2D::xy)
+      .def_readwrite("point3D_id", &Point2D::point3D_id);
+  py::class_<Image>(m, "Image", "A registered image: cam_from_world (qvec = qw, qx, qy, qz; tvec).")
+      .def(py::init<>())
+      .def_readwrite("image_id", &Image::image_id)
+      .def_readwrite("qvec", &Image::qvec)
+      .def_readwrite("tvec", &Image::tvec)
+      .def_readwrite("camera_id", &Image::camera_id)
+      .def_readwrite("name", &Image::name)
+      .def_readwrite("points2D", &Image::points2D)
+      .def("rotation", &Image::Rotation)
+      .def_property_readonly("xys", [](const Image& im) {
+        Eigen::MatrixXd out(im.points2D.size(), 2);
+        for (size_t i = 0; i < im.points2D.size(); ++i) out.row(i) = im.points2D[i].xy.transpose();
+        return out;
+      })
+      .def_property_readonly("point3D_ids", [](const Image& im) {
+        std::vector<std::uint64_t> ids;
+        for (const auto& p : im.points2D) ids.push_back(p.point3D_id);
+        return ids;
+      });
+  py::class_<TrackElement>(m, "TrackElement")
+      .def(py::init<>())
+      .def_readwrite("image_id", &TrackElement::image_id)
+      .def_readwrite("point2D_idx", &TrackElement::point2D_idx);
+  py::class_<Point3D>(m, "Point3D")
+      .def(py::init<>())
+      .def_readwrite("point3D_id", &Point3D::point3D_id)
+      .def_readwrite("xyz", &Point3D::xyz)
+      .def_property("rgb", [](const Point3D& p) { return std::vector<int>{p.rgb[0], p.rgb[1], p.rgb[2]}; },
+                    [](Point3D& p, const std::vector<int>& c) {
+                      if (c.size() != 3) throw std::invalid_argument("rgb needs 3 values");
+                      for (int k = 0; k < 3; ++k) {
+                        if (c[k] < 0 || c[k] > 255) throw std::invalid_argument("rgb values must be in [0, 255]");
+                        p.rgb[k] = static_cast<std::uint8_t>(c[k]);
+                      }
+                    })
+      .def_readwrite("error", &Point3D::error)
+      .def_readwrite("track", &Point3D::track);
+  py::class_<SensorId>(m, "SensorId")
+      .def(py::init<>())
+      .def_readwrite("type", &SensorId::type)
+      .def_readwrite("id", &SensorId::id);
+  py::class_<RigSensor>(m, "RigSensor")
+      .def(py::init<>())
+      .def_readwrite("sensor", &RigSensor::sensor)
+      .def_readwrite("has_pose", &RigSensor::has_pose)
+      .def_readwrite("qvec", &RigSensor::qvec)
+      .def_readwrite("tvec", &RigSensor::tvec);
+  py::class_<Rig>(m, "Rig")
+      .def(py::init<>())
+      .def_readwrite("rig_id", &Rig::rig_id)
+      .def_readwrite("ref_sensor", &Rig::ref_sensor)
+      .def_readwrite("sensors", &Rig::sensors);
+  py::class_<FrameData>(m, "FrameData")
+      .def(py::init<>())
+      .def_readwrite("sensor", &FrameData::sensor)
+      .def_readwrite("data_id", &FrameData::data_id);
+  py::class_<Frame>(m, "Frame")
+      .def(py::init<>())
+      .def_readwrite("frame_id", &Frame::frame_id)
+      .def_readwrite("rig_id", &Frame::rig_id)
+      .def_readwrite("qvec", &Frame::qvec)
+      .def_readwrite("tvec", &Frame::tvec)
+      .def_readwrite("data", &Frame::data);
+  py::class_<Model>(m, "Model", "cameras, images, points3D (file order), rigs, frames.")
+      .def(py::init<>())
+      .def_readwrite("cameras", &Model::cameras)
+      .def_readwrite("images", &Model::images)
+      .def_readwrite("points3D", &Model::points3D)
+      .def_readwrite("rigs", &Model::rigs)
+      .def_readwrite("frames", &Model::frames)
+      .def_readwrite("has_rigs_and_frames", &Model::has_rigs_and_frames)
+      .def("camera", &Model::CameraById, "camera_id"_a, py::return_value_policy::copy)
+      .def("image", &Model::ImageById, "image_id"_a, py::return_value_policy::copy)
+      .def("validate", &Model::Validate, "ValueError describing the first inconsistency, if any.")
+      .def("__repr__", [](const Model& m) {
+        return "<colmap.Model " + std::to_string(m.cameras.size()) + " cameras, " +
+               std::to_string(m.images.size()) + " images, " + std::to_string(m.points3D.size()) + " points>";
+      });
+  m.def("read_model", &ReadModel, "path"_a, "Reads a model folder (binary preferred, else text).");
+  m.def("read_model_binary", &ReadModelBinary, "path"_a);
+  m.def("read_model_text", &ReadModelText, "path"_a);
+  m.def("write_model_binary", &WriteModelBinary, "model"_a, "path"_a);
+  m.def("write_model_text", &WriteModelText, "model"_a, "path"_a);
+}

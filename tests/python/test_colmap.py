@@ -1,0 +1,146 @@
+"""COLMAP plugin: model I/O against real pycolmap 4.2.1, camera models, projective import."""
+
+import hashlib
+import pathlib
+
+import numpy as np
+import pytest
+
+import stratview as sv
+import stratview.colmap as svc
+
+pycolmap = pytest.importorskip("pycolmap")
+
+
+def synthetic_reconstruction(model="SIMPLE_RADIAL", params=None, rigs=1, cams_per_rig=1, frames=6,
+                             points=60, seed=0):
+    o = pycolmap.SyntheticDatasetOptions()
+    o.num_rigs = rigs
+    o.num_cameras_per_rig = cams_per_rig
+    o.num_frames_per_rig = frames
+    o.num_points3D = points
+    o.camera_model_id = getattr(pycolmap.CameraModelId, model)
+    if params is not None:
+        o.camera_params = params
+    pycolmap.set_random_seed(seed)
+    return pycolmap.synthesize_dataset(o)
+
+
+def write(rec, folder, text=False):
+    folder = pathlib.Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    (rec.write_text if text else rec.write_binary)(str(folder))
+
+
+def digest(folder):
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(pathlib.Path(folder).iterdir())}
+
+
+@pytest.mark.parametrize("rigs,cams", [(1, 1), (2, 2)])
+def test_binary_model_written_by_pycolmap_round_trips_byte_identically(tmp_path, rigs, cams):
+    rec = synthetic_reconstruction(rigs=rigs, cams_per_rig=cams)
+    write(rec, tmp_path / "a")
+    m = svc.read_model(tmp_path / "a")
+    m.validate()
+    assert m.has_rigs_and_frames and len(m.rigs) == rigs
+    svc.write_model(m, tmp_path / "b")
+    assert digest(tmp_path / "a") == digest(tmp_path / "b")
+    # pycolmap reads ours back.
+    rec2 = pycolmap.Reconstruction(str(tmp_path / "b"))
+    assert rec2.num_reg_images() == rec.num_reg_images() and rec2.num_points3D() == rec.num_points3D()
+
+
+def test_text_model_written_by_pycolmap_is_value_identical(tmp_path):
+    rec = synthetic_reconstruction(rigs=2, cams_per_rig=2)
+    write(rec, tmp_path / "t", text=True)
+    write(rec, tmp_path / "b")
+    mt, mb = svc.read_model(tmp_path / "t"), svc.read_model(tmp_path / "b")
+    for a, b in zip(mt.cameras, mb.cameras):
+        assert (a.camera_id, a.model_id, a.width, a.height, a.params) == (b.camera_id, b.model_id, b.width, b.height, b.params)
+    for a, b in zip(mt.images, mb.images):
+        assert a.name == b.name and np.array_equal(a.qvec, b.qvec) and np.array_equal(a.tvec, b.tvec)
+        assert np.array_equal(a.xys, b.xys) and a.point3D_ids == b.point3D_ids
+    for a, b in zip(mt.points3D, mb.points3D):
+        assert np.array_equal(a.xyz, b.xyz) and a.rgb == b.rgb and a.error == b.error
+        assert [(t.image_id, t.point2D_idx) for t in a.track] == [(t.image_id, t.point2D_idx) for t in b.track]
+    assert [(f.frame_id, f.rig_id, [d.data_id for d in f.data]) for f in mt.frames] == \
+        [(f.frame_id, f.rig_id, [d.data_id for d in f.data]) for f in mb.frames]
+    svc.write_model(mt, tmp_path / "t2", format="text")
+    # Our text is read by pycolmap to the same values.
+    r2 = pycolmap.Reconstruction(str(tmp_path / "t2"))
+    for image_id, im in rec.images.items():
+        assert np.allclose(r2.images[image_id].cam_from_world().matrix(), im.cam_from_world().matrix(), atol=0, rtol=0)
+    with pytest.raises(ValueError, match="format"):
+        svc.write_model(mt, tmp_path / "x", format="json")
+
+
+MODELS = {
+    "SIMPLE_PINHOLE": [500, 320, 240],
+    "PINHOLE": [500, 520, 320, 240],
+    "SIMPLE_RADIAL": [500, 320, 240, 0.05],
+    "RADIAL": [500, 320, 240, 0.05, -0.01],
+    "OPENCV": [500, 510, 320, 240, 0.05, -0.01, 1e-3, -2e-3],
+    "OPENCV_FISHEYE": [500, 510, 320, 240, 0.05, -0.01, 0.002, -0.001],
+    "FULL_OPENCV": [500, 510, 320, 240, 0.05, -0.01, 1e-3, -2e-3, 1e-3, 0.01, -0.002, 1e-4],
+    "FOV": [500, 510, 320, 240, 0.9],
+    "SIMPLE_RADIAL_FISHEYE": [500, 320, 240, 0.05],
+    "RADIAL_FISHEYE": [500, 320, 240, 0.05, -0.01],
+    "THIN_PRISM_FISHEYE": [500, 510, 320, 240, 0.05, -0.01, 1e-3, -2e-3, 1e-3, 1e-4, 1e-3, -1e-3],
+    "SIMPLE_DIVISION": [500, 320, 240, -0.05],
+    "DIVISION": [500, 510, 320, 240, -0.05],
+    "SIMPLE_FISHEYE": [500, 320, 240],
+    "FISHEYE": [500, 510, 320, 240],
+}
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_camera_models_match_pycolmap_and_undistort(name):
+    params = MODELS[name]
+    pc = pycolmap.Camera.create_from_model_id(1, getattr(pycolmap.CameraModelId, name), 500.0, 640, 480)
+    pc.params = params
+    ours = svc.Camera(1, svc.camera_model_id(name), 640, 480, params)
+    g = np.random.default_rng(1)
+    cam_xy = g.uniform(-0.5, 0.5, (40, 2))  # normalised ideal coordinates
+    expect = pc.img_from_cam(np.c_[cam_xy, np.ones(40)])
+    A = ours.pinhole_intrinsics()
+    ideal = cam_xy @ np.diag([A[0, 0], A[1, 1]]) + A[:2, 2]
+    assert np.allclose(ours.distort(ideal), expect, atol=1e-9, rtol=0), name
+    assert np.allclose(ours.undistort(expect), ideal, atol=1e-7, rtol=0), name
+
+
+def test_unsupported_and_bad_cameras_are_clear_errors(tmp_path):
+    eq = svc.Camera(1, svc.camera_model_id("EQUIRECTANGULAR"), 640, 480, [640, 480])
+    with pytest.raises(ValueError, match="not supported"):
+        eq.undistort(np.zeros((1, 2)))
+    assert svc.camera_model_id("NOPE") == -1
+    with pytest.raises(ValueError, match="not found"):
+        svc.read_model(tmp_path / "absent")
+    rec = synthetic_reconstruction()
+    write(rec, tmp_path / "m")
+    data = (tmp_path / "m" / "images.bin").read_bytes()
+    (tmp_path / "m" / "images.bin").write_bytes(data[: len(data) // 2])
+    with pytest.raises(ValueError, match="truncated|exceeds"):
+        svc.read_model(tmp_path / "m")
+
+
+def test_pycolmap_bridge_and_projective_import_then_upgrade(tmp_path):
+    rec = synthetic_reconstruction(model="PINHOLE", params=[1100.0, 1100.0, 512.0, 384.0], frames=8,
+                                   points=120, seed=3)
+    m = svc.from_pycolmap(rec)
+    assert len(m.images) == 8
+    back = svc.to_pycolmap(m)
+    assert back.num_points3D() == rec.num_points3D()
+    imp = svc.to_projective(m, random_H=True, seed=2)
+    # The projective cameras and points reproject onto the (undistorted) observations.
+    ci, pi, xy = imp.observations
+    proj = np.array([imp.cameras[c] @ imp.points[p] for c, p in zip(ci, pi)])
+    assert np.max(np.abs(proj[:, :2] / proj[:, 2:] - xy)) < 1e-6
+    out, res, _ = svc.upgrade(m, seed=2, square_pixels=True)
+    assert res.status in ("ok", "near-critical"), res.report()
+    assert abs(res.A[0][0, 0] - 1100.0) < 1e-3 * 1100.0, res.report()
+    svc.write_model(out, tmp_path / "metric")
+    r2 = pycolmap.Reconstruction(str(tmp_path / "metric"))
+    assert r2.num_reg_images() == 8 and r2.num_points3D() == rec.num_points3D()
+    assert sorted(im.name for im in r2.images.values()) == sorted(im.name for im in rec.images.values())
+    with pytest.raises(ValueError, match="assume"):
+        svc.upgrade(m, assume="zoom")
