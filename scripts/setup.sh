@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libceres-dev libopencv-dev libsqlite3-dev pybind11-dev
+  libeigen3-dev libceres-dev libopencv-dev libsqlite3-dev pybind11-dev colmap
   libgtest-dev libbenchmark-dev
   python3 python3-dev python3-venv python3-pip
 )

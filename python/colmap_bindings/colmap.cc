@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "stratview/colmap/database.h"
 #include "stratview/colmap/model.h"
 
 namespace py = pybind11;
@@ -126,6 +127,65 @@ PYBIND11_MODULE(_colmap, m) {
         return "<colmap.Model " + std::to_string(m.cameras.size()) + " cameras, " +
                std::to_string(m.images.size()) + " images, " + std::to_string(m.points3D.size()) + " points>";
       });
+  // ---- database (read-only)
+  m.def("pair_id", &PairId, "image_id1"_a, "image_id2"_a, "2147483647·min + max (COLMAP).");
+  m.def("image_ids_from_pair_id", &ImageIdsFromPairId, "pair_id"_a);
+  py::class_<DatabaseImage>(m, "DatabaseImage")
+      .def_readonly("image_id", &DatabaseImage::image_id)
+      .def_readonly("name", &DatabaseImage::name)
+      .def_readonly("camera_id", &DatabaseImage::camera_id);
+  auto pairs_to_array = [](const std::vector<std::pair<std::uint32_t, std::uint32_t>>& v) {
+    py::array_t<std::uint32_t> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{2}});
+    auto r = a.mutable_unchecked<2>();
+    for (size_t i = 0; i < v.size(); ++i) r(i, 0) = v[i].first, r(i, 1) = v[i].second;
+    return a;
+  };
+  py::class_<TwoViewGeometry>(m, "TwoViewGeometry", "config, F/E/H (has_F, …), inlier_matches (M, 2).")
+      .def_readonly("config", &TwoViewGeometry::config)
+      .def_readonly("has_F", &TwoViewGeometry::has_F)
+      .def_readonly("has_E", &TwoViewGeometry::has_E)
+      .def_readonly("has_H", &TwoViewGeometry::has_H)
+      .def_readonly("F", &TwoViewGeometry::F)
+      .def_readonly("E", &TwoViewGeometry::E)
+      .def_readonly("H", &TwoViewGeometry::H)
+      .def_property_readonly("inlier_matches", [pairs_to_array](const TwoViewGeometry& g) { return pairs_to_array(g.inlier_matches); });
+  py::class_<Database>(m, "Database", "A COLMAP database read strictly read-only (schema '3.8' or '4.x').")
+      .def_readonly("schema", &Database::schema)
+      .def_readonly("cameras", &Database::cameras)
+      .def_readonly("images", &Database::images)
+      .def("keypoints", [](const Database& d, std::uint32_t id) {
+             const auto it = d.keypoints.find(id);
+             if (it == d.keypoints.end()) throw std::invalid_argument("no keypoints for image " + std::to_string(id));
+             Eigen::MatrixXd out(it->second.size(), 2);
+             for (size_t i = 0; i < it->second.size(); ++i) out.row(i) = it->second[i].transpose();
+             return out;
+           }, "image_id"_a, "(N, 2) keypoint positions (x, y).")
+      .def("matches", [pairs_to_array](const Database& d, std::uint32_t a, std::uint32_t b) {
+             const auto it = d.matches.find({std::min(a, b), std::max(a, b)});
+             if (it == d.matches.end()) throw std::invalid_argument("no matches for this pair");
+             if (a <= b) return pairs_to_array(it->second);
+             std::vector<std::pair<std::uint32_t, std::uint32_t>> swapped;
+             for (const auto& [x, y] : it->second) swapped.emplace_back(y, x);
+             return pairs_to_array(swapped);
+           }, "image_id1"_a, "image_id2"_a, "Raw matches (M, 2) as keypoint indices in (image_id1, image_id2).")
+      .def("two_view_geometry", [](const Database& d, std::uint32_t a, std::uint32_t b) {
+             if (a > b) throw std::invalid_argument("give the pair as (smaller id, larger id): COLMAP stores F for id1 → id2");
+             const auto it = d.two_view_geometries.find({a, b});
+             if (it == d.two_view_geometries.end()) throw std::invalid_argument("no two-view geometry for this pair");
+             return it->second;
+           }, "image_id1"_a, "image_id2"_a)
+      .def_property_readonly("pairs", [](const Database& d) {
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> p;
+        for (const auto& kv : d.two_view_geometries) p.push_back(kv.first);
+        return p;
+      }, "Image-id pairs (id1 < id2) with a two-view geometry.")
+      .def("__repr__", [](const Database& d) {
+        return "<colmap.Database " + d.schema + ": " + std::to_string(d.cameras.size()) + " cameras, " +
+               std::to_string(d.images.size()) + " images, " + std::to_string(d.two_view_geometries.size()) + " verified pairs>";
+      });
+  m.def("read_database", &ReadDatabase, "path"_a,
+        "Reads a COLMAP database read-only (SQLite immutable URI: the file is never modified).");
+
   m.def("read_model", &ReadModel, "path"_a, "Reads a model folder (binary preferred, else text).");
   m.def("read_model_binary", &ReadModelBinary, "path"_a);
   m.def("read_model_text", &ReadModelText, "path"_a);

@@ -25,15 +25,22 @@ except ImportError as exc:  # pragma: no cover
 
 from ._colmap import (  # noqa: F401
     INVALID_POINT3D_ID, Camera, Frame, FrameData, Image, Model, Point2D, Point3D, Rig, RigSensor,
-    SensorId, TrackElement, camera_model_id, camera_model_name, camera_model_num_params,
+    SensorId, TrackElement, camera_model_id, camera_model_name, camera_model_num_params, pair_id,
 )
 
 __all__ = [
     "Camera", "Image", "Point2D", "Point3D", "TrackElement", "Rig", "RigSensor", "Frame",
     "FrameData", "SensorId", "Model", "INVALID_POINT3D_ID", "camera_model_id", "camera_model_name",
     "camera_model_num_params", "read_model", "write_model", "from_pycolmap", "to_pycolmap",
-    "to_projective", "ProjectiveImport", "metric_model", "upgrade",
+    "to_projective", "ProjectiveImport", "metric_model", "upgrade", "read_database", "pair_id",
 ]
+
+
+def read_database(path):
+    """Reads a COLMAP database (3.8 or 4.x schema) strictly read-only: cameras, images,
+    keypoints, matches, two-view geometries (F, E, H, config, inlier matches). ValueError for a
+    missing file or a file that is not a COLMAP database."""
+    return _colmap.read_database(os.fspath(path))
 
 
 def read_model(path) -> Model:

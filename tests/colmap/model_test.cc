@@ -206,3 +206,26 @@ TEST(ColmapCamera, UndistortInvertsDistortForEverySupportedModel) {
 
 }  // namespace
 }  // namespace stratview::colmap
+
+#include "stratview/colmap/database.h"
+
+namespace stratview::colmap {
+namespace {
+
+TEST(ColmapDatabase, PairIdsFollowColmapsConvention) {
+  EXPECT_EQ(PairId(1, 2), 2147483647ull + 2);
+  EXPECT_EQ(PairId(2, 1), PairId(1, 2));
+  for (std::uint32_t a : {1u, 7u, 100000u})
+    for (std::uint32_t b : {a, a + 1, a + 12345})
+      EXPECT_EQ(ImageIdsFromPairId(PairId(a, b)), std::make_pair(a, b));
+}
+
+TEST(ColmapDatabase, MissingOrForeignFilesAreClearErrors) {
+  const fs::path d = TempDir("db");
+  EXPECT_THROW(ReadDatabase((d / "none.db").string()), std::invalid_argument);
+  std::ofstream((d / "junk.db").string()) << "not an sqlite file, not at all, really not";
+  EXPECT_THROW(ReadDatabase((d / "junk.db").string()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stratview::colmap

@@ -144,3 +144,97 @@ def test_pycolmap_bridge_and_projective_import_then_upgrade(tmp_path):
     assert sorted(im.name for im in r2.images.values()) == sorted(im.name for im in rec.images.values())
     with pytest.raises(ValueError, match="assume"):
         svc.upgrade(m, assume="zoom")
+
+
+def sha(path):
+    return hashlib.sha256(pathlib.Path(path).read_bytes()).hexdigest()
+
+
+def test_database_4x_matches_pycolmap_and_is_never_modified(tmp_path):
+    path = tmp_path / "db4.db"
+    db = pycolmap.Database.open(str(path))
+    o = pycolmap.SyntheticDatasetOptions()
+    o.num_frames_per_rig = 5
+    o.num_points3D = 40
+    pycolmap.synthesize_dataset(o, db)
+    db.close()
+    before = sha(path)
+    d = svc.read_database(path)
+    assert sha(path) == before
+    assert d.schema == "4.x"
+    import shutil
+
+    shutil.copy(path, tmp_path / "copy.db")  # pycolmap may rewrite a database it opens
+    ref = pycolmap.Database.open(str(tmp_path / "copy.db"))
+    try:
+        assert [c.camera_id for c in d.cameras] == sorted(c.camera_id for c in ref.read_all_cameras())
+        assert sorted(im.name for im in d.images) == sorted(im.name for im in ref.read_all_images())
+        for im in d.images:
+            assert np.allclose(d.keypoints(im.image_id), ref.read_keypoints(im.image_id)[:, :2])
+        for a, b in d.pairs:
+            g = ref.read_two_view_geometry(a, b)
+            ours = d.two_view_geometry(a, b)
+            assert ours.config == int(g.config)
+            assert np.array_equal(ours.inlier_matches, g.inlier_matches)
+            if ours.has_F:
+                assert np.allclose(ours.F, g.F)
+            assert np.array_equal(d.matches(a, b), ref.read_matches(a, b))
+            assert np.array_equal(d.matches(b, a), ref.read_matches(a, b)[:, ::-1])
+    finally:
+        ref.close()
+    assert sha(path) == before
+    assert svc.pair_id(3, 1) == 2147483647 * 1 + 3
+
+
+def test_database_38_written_by_colmap_cli_and_a_locked_database(tmp_path, shared_data):
+    import shutil
+    import sqlite3
+    import subprocess
+
+    colmap = shutil.which("colmap")
+    if colmap is None:
+        pytest.skip("Debian's colmap CLI is not installed (scripts/setup.sh installs it)")
+    images = shared_data / "vgg" / "Merton-College-I" / "images"
+    path = tmp_path / "db38.db"
+    env = {"QT_QPA_PLATFORM": "offscreen", "PATH": "/usr/bin:/bin"}
+    subprocess.run([colmap, "feature_extractor", "--database_path", str(path), "--image_path", str(images),
+                    "--SiftExtraction.use_gpu", "0", "--SiftExtraction.max_num_features", "2000"],
+                   check=True, capture_output=True, env=env)
+    subprocess.run([colmap, "exhaustive_matcher", "--database_path", str(path), "--SiftMatching.use_gpu", "0"],
+                   check=True, capture_output=True, env=env)
+    before = sha(path)
+    # Hold an exclusive lock from another connection: reading still works (immutable) and
+    # nothing is written.
+    lock = sqlite3.connect(str(path))
+    lock.execute("BEGIN EXCLUSIVE")
+    try:
+        d = svc.read_database(path)
+    finally:
+        lock.rollback()
+        lock.close()
+    assert sha(path) == before
+    assert d.schema == "3.8" and len(d.images) == 3
+    assert all(len(d.keypoints(im.image_id)) > 100 for im in d.images)
+    assert len(d.pairs) >= 2
+    for a, b in d.pairs:
+        g = d.two_view_geometry(a, b)
+        if g.has_F and len(g.inlier_matches) >= 8:
+            x1 = d.keypoints(a)[g.inlier_matches[:, 0]]
+            x2 = d.keypoints(b)[g.inlier_matches[:, 1]]
+            h1, h2 = np.c_[x1, np.ones(len(x1))], np.c_[x2, np.ones(len(x2))]
+            # x2ᵀ F x1 ≈ 0 for the inliers (Sampson distance in pixels).
+            d_s = np.abs(sv.sampson_distance(g.F, h1, h2))
+            assert np.median(d_s) < 2.0
+    print(f"[colmap 3.8 db] {len(d.images)} images, {sum(len(d.keypoints(i.image_id)) for i in d.images)} "
+          f"keypoints, {len(d.pairs)} verified pairs")
+
+
+def test_database_bad_input(tmp_path):
+    with pytest.raises(ValueError, match="not found"):
+        svc.read_database(tmp_path / "missing.db")
+    (tmp_path / "empty.db").write_bytes(b"")
+    with pytest.raises(ValueError, match="not a COLMAP database"):
+        svc.read_database(tmp_path / "empty.db")
+    (tmp_path / "junk.db").write_bytes(b"this is not sqlite at all" * 100)
+    with pytest.raises(ValueError):
+        svc.read_database(tmp_path / "junk.db")

@@ -17,6 +17,7 @@
 #include "stratview/projective/multi_view.h"
 #include "stratview/projective/reconstruction.h"
 #include "testing/matchers.h"
+#include "testing/scale.h"
 #include "testing/shared_data.h"
 
 namespace stratview {
@@ -207,6 +208,7 @@ TEST(VggRealData, ConstantIntrinsicsLadderWithMetricBundleAdjustment) {
     SelfCalibrationOptions o;
     o.calibration.square_pixels = true;
     o.bundle.square_pixels = true;
+    o.modulus.num_starts = testing::Trials(1000);  // fewer starts under the sanitizers
     const SelfCalibrationResult r = SelfCalibrate(Q, X, obs, o);
     std::cout << "[vgg " << name << "] " << r.status
               << (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")") << ": f = "

@@ -11,6 +11,7 @@
 #include "stratview/metric/kruppa_equations.h"
 #include "stratview/projective/two_view.h"
 #include "testing/matchers.h"
+#include "testing/scale.h"
 
 namespace stratview {
 namespace {
@@ -187,7 +188,7 @@ TEST(PropagateCalibration, FollowsAZoomAndFlagsWhereItChanges) {
 
 TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
   Random rng(507);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < testing::Trials(20); ++trial) {
     const Eigen::Matrix3d A = rng.Intrinsics();
     Matrix34dList P;
     for (int i = 0; i < 5; ++i) P.push_back(rng.CameraWithIntrinsics(A));
@@ -208,7 +209,7 @@ TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
 
 TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
   Random rng(508);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < testing::Trials(20); ++trial) {
     Matrix34dList P;
     std::vector<Eigen::Matrix3d> A;
     SelfCalibrationOptions o;
@@ -233,12 +234,14 @@ TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
 
 TEST(SelfCalibrate, NoisyConstantIntrinsicsStayNearTheTruthAndTheProjectiveFit) {
   Random rng(509);
-  for (int trial = 0; trial < 5; ++trial) {
+  for (int trial = 0; trial < testing::Trials(5, 1); ++trial) {
     const Eigen::Matrix3d A = ZeroSkewSquare(rng, 1000);
     Matrix34dList P;
     for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
     const Scene s = Distort(rng, P, 100, 0.5);
-    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs);
+    SelfCalibrationOptions o;
+    o.modulus.num_starts = o.modulus.min_starts_noisy = testing::Trials(1000);
+    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
     ASSERT_EQ(r.status, "ok") << r.Report();
     EXPECT_LE(std::abs(r.A[0](0, 0) - 1000.0) / 1000.0, 0.02) << r.Report();
     EXPECT_LE(r.metric_rms, 1.05 * r.projective_rms) << r.Report();
