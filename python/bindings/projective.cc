@@ -329,18 +329,21 @@ void BindProjective(py::module_& m) {
       .def_readonly("triangulated", &ProjectiveReconstruction::triangulated)
       .def_readonly("order", &ProjectiveReconstruction::order)
       .def_readonly("rms", &ProjectiveReconstruction::rms)
+      .def_readonly("inlier", &ProjectiveReconstruction::inlier)
       .def_readonly("status", &ProjectiveReconstruction::status);
   m.def("reconstruct_projective",
         [](int num_views, const Array& camera_idx, const Array& point_idx, const Array& xy,
-           int min_resection_points, bool bundle_adjust_each_view, int max_iterations) {
+           int min_resection_points, bool bundle_adjust_each_view, int max_iterations,
+           double outlier_threshold) {
           IncrementalOptions o;
+          o.outlier_threshold = outlier_threshold;
           o.min_resection_points = min_resection_points;
           o.bundle_adjust_each_view = bundle_adjust_each_view;
           o.max_iterations = max_iterations;
           return ReconstructProjective(num_views, ToObservations(camera_idx, point_idx, xy), o);
         },
         "num_views"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "min_resection_points"_a = 6,
-        "bundle_adjust_each_view"_a = true, "max_iterations"_a = 50,
+        "bundle_adjust_each_view"_a = true, "max_iterations"_a = 50, "outlier_threshold"_a = 0.0,
         "Projective reconstruction from point tracks (inlier observations): 8-point F of the "
         "pair sharing most tracks, realization P1 = [I | 0], triangulation, DLT resection of "
         "each further view, projective bundle adjustment.");

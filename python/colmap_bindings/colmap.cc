@@ -7,6 +7,7 @@
 
 #include "stratview/colmap/database.h"
 #include "stratview/colmap/model.h"
+#include "stratview/colmap/pipeline.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -185,6 +186,54 @@ PYBIND11_MODULE(_colmap, m) {
       });
   m.def("read_database", &ReadDatabase, "path"_a,
         "Reads a COLMAP database read-only (SQLite immutable URI: the file is never modified).");
+
+  // ---- pipeline
+  py::class_<ProjectiveImport>(m, "ProjectiveImport",
+                               "A model as a projective reconstruction: cameras P_i = A_i [R_i | t_i] H⁻¹, points H X, "
+                               "undistorted observations (camera_idx, point_idx, xy).")
+      .def_readonly("cameras", &ProjectiveImport::cameras)
+      .def_property_readonly("points", [](const ProjectiveImport& p) {
+        Eigen::MatrixXd X(p.points.size(), 4);
+        for (size_t i = 0; i < p.points.size(); ++i) X.row(i) = p.points[i].transpose();
+        return X;
+      })
+      .def_property_readonly("observations", [](const ProjectiveImport& p) {
+        Eigen::VectorXi c(p.observations.size()), q(p.observations.size());
+        Eigen::MatrixXd xy(p.observations.size(), 2);
+        for (size_t i = 0; i < p.observations.size(); ++i)
+          c(i) = p.observations[i].camera, q(i) = p.observations[i].point, xy.row(i) = p.observations[i].x.transpose();
+        return py::make_tuple(c, q, xy);
+      })
+      .def_readonly("keypoints", &ProjectiveImport::keypoints)
+      .def_readonly("intrinsics", &ProjectiveImport::intrinsics)
+      .def_readonly("H", &ProjectiveImport::H)
+      .def("__repr__", [](const ProjectiveImport& p) {
+        return "<ProjectiveImport " + std::to_string(p.cameras.size()) + " views, " + std::to_string(p.points.size()) +
+               " points, " + std::to_string(p.observations.size()) + " observations>";
+      });
+  m.def("import_projective", &ImportProjective, "model"_a, "H"_a = Eigen::Matrix4d::Identity().eval());
+  m.def("random_space_homography", &RandomSpaceHomography, "seed"_a);
+  m.def("metric_model", &MetricModel, "source"_a, "imported"_a, "result"_a);
+  py::class_<ReconstructOptions>(m, "ReconstructOptions")
+      .def(py::init<>())
+      .def_readwrite("intrinsics", &ReconstructOptions::intrinsics)
+      .def_readwrite("min_inliers", &ReconstructOptions::min_inliers)
+      .def_readwrite("outlier_threshold", &ReconstructOptions::outlier_threshold)
+      .def_readwrite("square_pixels", &ReconstructOptions::square_pixels)
+      .def_readwrite("min_track_length", &ReconstructOptions::min_track_length)
+      .def_readwrite("ladder", &ReconstructOptions::ladder);
+  py::class_<ReconstructResult>(m, "ReconstructResult")
+      .def_readonly("model", &ReconstructResult::model)
+      .def_readonly("ladder", &ReconstructResult::ladder)
+      .def_readonly("projective", &ReconstructResult::projective)
+      .def_readonly("image_ids", &ReconstructResult::image_ids)
+      .def_readonly("num_tracks", &ReconstructResult::num_tracks)
+      .def_readonly("num_observations", &ReconstructResult::num_observations)
+      .def_readonly("num_pairs", &ReconstructResult::num_pairs)
+      .def_readonly("status", &ReconstructResult::status)
+      .def("__repr__", [](const ReconstructResult& r) { return "<ReconstructResult " + r.status + ">"; });
+  m.def("reconstruct_from_database", &ReconstructFromDatabase, "database"_a,
+        py::arg_v("options", ReconstructOptions(), "ReconstructOptions()"));
 
   m.def("read_model", &ReadModel, "path"_a, "Reads a model folder (binary preferred, else text).");
   m.def("read_model_binary", &ReadModelBinary, "path"_a);

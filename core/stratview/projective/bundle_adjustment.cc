@@ -46,6 +46,7 @@ double Rms(const Matrix34dList& P, const Vector4dList& X, const std::vector<Obse
 void BundleAdjustmentOptions::Check() const {
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
   CheckPositive(function_tolerance, "function_tolerance");
+  STRATVIEW_CHECK(std::isfinite(huber_delta) && huber_delta >= 0.0, "huber_delta must be ≥ 0");
 }
 
 BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, const Vector4dList& points,
@@ -81,7 +82,8 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, cons
 
   ceres::Problem problem;
   for (const auto& o : observations) {
-    problem.AddResidualBlock(ProjectiveReprojectionCost::Create(o.x), nullptr,
+    problem.AddResidualBlock(ProjectiveReprojectionCost::Create(o.x),
+                             options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr,
                              r.cameras[o.camera].data(), r.points[o.point].data());
   }
   for (auto& P : r.cameras) problem.SetManifold(P.data(), new ceres::SphereManifold<12>());

@@ -21,6 +21,7 @@ struct BundleAdjustmentOptions {
   int max_iterations = 100;
   double function_tolerance = 1e-12;
   bool fix_first_camera = true;
+  double huber_delta = 0.0;  // > 0: Huber loss with this scale (pixels)
   void Check() const;
 };
 

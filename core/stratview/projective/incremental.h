@@ -22,6 +22,10 @@ struct IncrementalOptions {
   int min_initial_matches = 8;     // ≥ 8 (8-point)
   bool bundle_adjust_each_view = true;
   int max_iterations = 50;         // per bundle adjustment
+  // > 0: after each bundle adjustment, observations reprojecting farther than this (pixels)
+  // are dropped as outliers (mismatches merged into tracks) and the adjustment is repeated;
+  // the bundle adjustments then use a Huber loss of half this scale. 0: no rejection.
+  double outlier_threshold = 0.0;
   void Check() const;
 };
 
@@ -31,9 +35,10 @@ struct ProjectiveReconstruction {
   Vector4dList points;            // one per track; zero for tracks seen by < 2 registered views
   std::vector<bool> triangulated; // per track
   std::vector<int> order;         // registration order (the first two are the initial pair)
-  double rms = 0.0;               // final RMS reprojection error (pixels)
+  double rms = 0.0;               // final RMS reprojection error (pixels), over the inliers
+  std::vector<bool> inlier;       // per input observation: used in the final adjustment
   std::string status;             // "ok", or which views could not be registered and why
-  // Observations whose camera is registered and whose point is triangulated.
+  // Observations whose camera is registered, whose point is triangulated and which are inliers.
   std::vector<Observation> UsableObservations(const std::vector<Observation>& obs) const;
 };
 

@@ -58,6 +58,32 @@ TEST(ReconstructProjective, NoisyTracksReachTheNoiseLevel) {
   EXPECT_EQ(r.UsableObservations(t.obs).size(), t.obs.size());
 }
 
+TEST(ReconstructProjective, DropsMismatchedObservationsAsOutliers) {
+  Random rng(405);
+  Tracks t = MakeTracks(rng, 6, 80, 0.5);
+  std::vector<bool> corrupted(t.obs.size(), false);
+  for (size_t k = 0; k < t.obs.size(); k += 17) {  // ~6 % mismatches, 20–60 px off
+    const double a = rng.Uniform(0.0, 6.283), d = rng.Uniform(20.0, 60.0);
+    t.obs[k].x += d * Eigen::Vector2d(std::cos(a), std::sin(a));
+    corrupted[k] = true;
+  }
+  IncrementalOptions o;
+  o.outlier_threshold = 3.0;
+  const ProjectiveReconstruction r = ReconstructProjective(6, t.obs, o);
+  ASSERT_EQ(r.status, "ok");
+  int caught = 0, false_alarms = 0;
+  for (size_t k = 0; k < t.obs.size(); ++k) {
+    const bool used = r.inlier[k] && r.triangulated[t.obs[k].point];
+    if (corrupted[k] && !used) ++caught;
+    if (!corrupted[k] && !used) ++false_alarms;
+  }
+  int n_corrupted = 0;
+  for (bool c : corrupted) n_corrupted += c ? 1 : 0;
+  EXPECT_EQ(caught, n_corrupted) << "false alarms " << false_alarms << " of " << t.obs.size();
+  EXPECT_LE(false_alarms, static_cast<int>(t.obs.size()) / 100);
+  EXPECT_LT(r.rms, 0.8);  // ≈ 1.2 σ over the inliers
+}
+
 TEST(ReconstructProjective, ReportsViewsThatCannotBeRegistered) {
   Random rng(403);
   Tracks t = MakeTracks(rng, 4, 30, 0.0);

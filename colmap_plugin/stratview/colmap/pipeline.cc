@@ -1,0 +1,295 @@
+#include "stratview/colmap/pipeline.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "stratview/base/check.h"
+#include "stratview/camera/camera.h"
+
+namespace stratview::colmap {
+
+ProjectiveImport ImportProjective(const Model& model, const Eigen::Matrix4d& H) {
+  model.Validate();
+  STRATVIEW_CHECK(H.allFinite() && std::abs(H.determinant()) > 1e-12 * std::pow(H.norm(), 4),
+                  "H must be a finite, invertible 4×4 matrix");
+  ProjectiveImport out;
+  out.H = H;
+  const Eigen::Matrix4d Hi = H.inverse();
+  std::map<std::uint64_t, int> point_index;
+  for (size_t k = 0; k < model.points3D.size(); ++k) {
+    point_index[model.points3D[k].point3D_id] = static_cast<int>(k);
+    out.points.push_back(H * model.points3D[k].xyz.homogeneous());
+  }
+  for (size_t i = 0; i < model.images.size(); ++i) {
+    const Image& im = model.images[i];
+    const Camera& cam = model.CameraById(im.camera_id);
+    const Eigen::Matrix3d A = cam.PinholeIntrinsics();
+    Matrix3x4d Rt;
+    Rt.leftCols<3>() = im.Rotation();
+    Rt.col(3) = im.tvec;
+    out.cameras.push_back(A * Rt * Hi);
+    out.intrinsics.push_back(A);
+    for (size_t k = 0; k < im.points2D.size(); ++k) {
+      const auto it = point_index.find(im.points2D[k].point3D_id);
+      if (im.points2D[k].point3D_id == kInvalidPoint3DId || it == point_index.end()) continue;
+      out.observations.push_back({static_cast<int>(i), it->second, cam.Undistort(im.points2D[k].xy)});
+      out.keypoints.emplace_back(static_cast<int>(i), static_cast<int>(k));
+    }
+  }
+  return out;
+}
+
+Eigen::Matrix4d RandomSpaceHomography(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 0.5);
+  for (;;) {
+    Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) H(r, c) += n(rng);
+    Eigen::JacobiSVD<Eigen::Matrix4d> svd(H);
+    if (svd.singularValues()(3) > 0.05 * svd.singularValues()(0)) return H;
+  }
+}
+
+namespace {
+
+Eigen::Vector4d Quaternion(const Eigen::Matrix3d& R) {
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+}
+
+Camera PinholeCamera(std::uint32_t id, const Eigen::Matrix3d& A, std::uint64_t w, std::uint64_t h) {
+  return Camera{id, static_cast<int>(CameraModelId::kPinhole), w, h, {A(0, 0), A(1, 1), A(0, 2), A(1, 2)}};
+}
+
+}  // namespace
+
+Model MetricModel(const Model& source, const ProjectiveImport& imp, const SelfCalibrationResult& r) {
+  STRATVIEW_CHECK(r.status == "ok" || r.status == "near-critical",
+                  "the upgrade did not succeed (" << r.status << "): " << r.reason);
+  STRATVIEW_CHECK(r.cameras.size() == source.images.size() && r.points.size() == source.points3D.size(),
+                  "the result does not match the model (" << r.cameras.size() << " cameras, "
+                                                          << r.points.size() << " points)");
+  Model m;
+  const bool shared = r.intrinsics == "constant";
+  std::map<std::pair<int, int>, Eigen::Vector2d> undistorted;
+  for (size_t k = 0; k < imp.keypoints.size(); ++k) undistorted[imp.keypoints[k]] = imp.observations[k].x;
+  for (size_t i = 0; i < source.images.size(); ++i) {
+    const Image& src = source.images[i];
+    const Camera& sc = source.CameraById(src.camera_id);
+    const CameraDecomposition d = DecomposeCamera(r.cameras[i]);
+    const std::uint32_t cid = shared ? 1u : static_cast<std::uint32_t>(i + 1);
+    if (!shared || i == 0) m.cameras.push_back(PinholeCamera(cid, d.A, sc.width, sc.height));
+    Image im;
+    im.image_id = src.image_id;
+    im.name = src.name;
+    im.camera_id = cid;
+    im.qvec = Quaternion(d.R);
+    im.tvec = d.T;
+    for (size_t k = 0; k < src.points2D.size(); ++k) {
+      Point2D p = src.points2D[k];
+      const auto it = undistorted.find({static_cast<int>(i), static_cast<int>(k)});
+      if (it != undistorted.end()) p.xy = it->second;
+      else p.xy = sc.Undistort(p.xy);
+      im.points2D.push_back(p);
+    }
+    m.images.push_back(im);
+  }
+  for (size_t k = 0; k < source.points3D.size(); ++k) {
+    Point3D p = source.points3D[k];
+    const Eigen::Vector4d X = r.points[k];
+    if (X(3) != 0.0) p.xyz = X.hnormalized();
+    m.points3D.push_back(p);
+  }
+  return m;
+}
+
+void ReconstructOptions::Check() const {
+  STRATVIEW_CHECK(intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
+                  "intrinsics must be 'constant', 'per_image' or 'auto', got '" << intrinsics << "'");
+  STRATVIEW_CHECK(min_inliers >= 8, "min_inliers must be ≥ 8");
+  STRATVIEW_CHECK(std::isfinite(outlier_threshold) && outlier_threshold > 0.0, "outlier_threshold must be positive");
+  STRATVIEW_CHECK(min_track_length >= 2, "min_track_length must be ≥ 2");
+}
+
+namespace {
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int Find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void Unite(int a, int b) { parent[Find(a)] = Find(b); }
+};
+
+}  // namespace
+
+ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructOptions& options) {
+  options.Check();
+  ReconstructResult res;
+  // Verified pairs (not undefined, degenerate or watermark) with enough inliers.
+  std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, const TwoViewGeometry*>> pairs;
+  std::set<std::uint32_t> used;
+  for (const auto& [ids, g] : db.two_view_geometries) {
+    if (g.config == 0 || g.config == 1 || g.config == 7) continue;
+    if (static_cast<int>(g.inlier_matches.size()) < options.min_inliers) continue;
+    if (!db.keypoints.count(ids.first) || !db.keypoints.count(ids.second)) continue;
+    pairs.push_back({ids, &g});
+    used.insert(ids.first);
+    used.insert(ids.second);
+  }
+  STRATVIEW_CHECK(pairs.size() >= 1 && used.size() >= 2,
+                  "the database has no verified image pair with ≥ " << options.min_inliers << " inlier matches");
+  std::map<std::uint32_t, int> view;
+  for (const auto& im : db.images)
+    if (used.count(im.image_id)) view[im.image_id] = static_cast<int>(res.image_ids.size()), res.image_ids.push_back(im.image_id);
+  // Nodes = (view, keypoint); tracks by union–find over the inlier matches.
+  std::vector<int> offset(res.image_ids.size() + 1, 0);
+  for (size_t v = 0; v < res.image_ids.size(); ++v)
+    offset[v + 1] = offset[v] + static_cast<int>(db.keypoints.at(res.image_ids[v]).size());
+  UnionFind uf(offset.back());
+  for (const auto& [ids, g] : pairs) {
+    const int va = view.at(ids.first), vb = view.at(ids.second);
+    const int na = offset[va + 1] - offset[va], nb = offset[vb + 1] - offset[vb];
+    for (const auto& [a, b] : g->inlier_matches) {
+      STRATVIEW_CHECK(static_cast<int>(a) < na && static_cast<int>(b) < nb,
+                      "inlier match (" << a << ", " << b << ") out of range for images " << ids.first << ", " << ids.second);
+      uf.Unite(offset[va] + static_cast<int>(a), offset[vb] + static_cast<int>(b));
+    }
+  }
+  res.num_pairs = static_cast<int>(pairs.size());
+  std::map<int, std::vector<int>> members;
+  for (int node = 0; node < offset.back(); ++node) members[uf.Find(node)].push_back(node);
+  std::vector<Observation> obs;
+  std::vector<std::pair<int, int>> obs_kp;  // (view, keypoint)
+  int track_id = 0;
+  for (const auto& [root, nodes] : members) {
+    if (static_cast<int>(nodes.size()) < options.min_track_length) continue;
+    std::set<int> views;
+    bool conflict = false;
+    for (int node : nodes) {
+      const int v = static_cast<int>(std::upper_bound(offset.begin(), offset.end(), node) - offset.begin()) - 1;
+      conflict |= !views.insert(v).second;
+    }
+    if (conflict) continue;  // two keypoints of one image in a track: a mismatch, dropped
+    for (int node : nodes) {
+      const int v = static_cast<int>(std::upper_bound(offset.begin(), offset.end(), node) - offset.begin()) - 1;
+      const int k = node - offset[v];
+      obs.push_back({v, track_id, db.keypoints.at(res.image_ids[v])[k]});
+      obs_kp.emplace_back(v, k);
+    }
+    ++track_id;
+  }
+  res.num_tracks = track_id;
+  res.num_observations = static_cast<int>(obs.size());
+  IncrementalOptions io;
+  io.outlier_threshold = options.outlier_threshold;
+  res.projective = ReconstructProjective(static_cast<int>(res.image_ids.size()), obs, io);
+  const ProjectiveReconstruction& pr = res.projective;
+  // The registered views and triangulated tracks, reindexed.
+  std::vector<int> vmap(res.image_ids.size(), -1), pmap(track_id, -1);
+  Matrix34dList Ps;
+  Vector4dList X;
+  std::vector<std::uint32_t> reg_ids;
+  for (size_t v = 0; v < res.image_ids.size(); ++v)
+    if (pr.registered[v]) vmap[v] = static_cast<int>(Ps.size()), Ps.push_back(pr.cameras[v]), reg_ids.push_back(res.image_ids[v]);
+  for (int p = 0; p < track_id; ++p)
+    if (pr.triangulated[p]) pmap[p] = static_cast<int>(X.size()), X.push_back(pr.points[p]);
+  std::vector<Observation> used_obs;
+  std::vector<std::pair<int, int>> used_kp;
+  for (size_t k = 0; k < obs.size(); ++k) {
+    if (!pr.inlier[k] || vmap[obs[k].camera] < 0 || pmap[obs[k].point] < 0) continue;
+    used_obs.push_back({vmap[obs[k].camera], pmap[obs[k].point], obs[k].x});
+    used_kp.push_back(obs_kp[k]);
+  }
+  SelfCalibrationOptions lo = options.ladder;
+  lo.intrinsics = options.intrinsics == "per_image" ? "varying" : options.intrinsics;
+  lo.calibration.square_pixels = lo.calibration.square_pixels || options.square_pixels;
+  lo.bundle.square_pixels = lo.bundle.square_pixels || options.square_pixels;
+  if (lo.principal_points.empty()) {
+    for (std::uint32_t id : reg_ids) {
+      const DatabaseImage* im = nullptr;
+      for (const auto& x : db.images)
+        if (x.image_id == id) im = &x;
+      const Camera* cam = nullptr;
+      for (const auto& c : db.cameras)
+        if (c.camera_id == im->camera_id) cam = &c;
+      STRATVIEW_CHECK(cam != nullptr, "image " << id << " has no camera row");
+      lo.principal_points.emplace_back(0.5 * static_cast<double>(cam->width), 0.5 * static_cast<double>(cam->height));
+    }
+  }
+  if (Ps.size() < 2) {
+    res.status = "failed: fewer than two views registered (" + pr.status + ")";
+    return res;
+  }
+  res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
+  res.status = res.ladder.status;
+  if (res.ladder.status != "ok" && res.ladder.status != "near-critical") return res;
+  // The metric model: one image per registered view, one point per triangulated track.
+  const bool shared = res.ladder.intrinsics == "constant";
+  Model& m = res.model;
+  std::map<std::pair<int, int>, std::uint64_t> point_of;  // (view, keypoint) → point3D_id
+  for (size_t k = 0; k < used_obs.size(); ++k) point_of[used_kp[k]] = static_cast<std::uint64_t>(used_obs[k].point) + 1;
+  for (size_t v = 0; v < Ps.size(); ++v) {
+    const std::uint32_t id = reg_ids[v];
+    const int vi = view.at(id);
+    const DatabaseImage* dim = nullptr;
+    for (const auto& x : db.images)
+      if (x.image_id == id) dim = &x;
+    const Camera* dcam = nullptr;
+    for (const auto& c : db.cameras)
+      if (c.camera_id == dim->camera_id) dcam = &c;
+    const CameraDecomposition d = DecomposeCamera(res.ladder.cameras[v]);
+    const std::uint32_t cid = shared ? 1u : static_cast<std::uint32_t>(v + 1);
+    if (!shared || v == 0) m.cameras.push_back(PinholeCamera(cid, d.A, dcam->width, dcam->height));
+    Image im;
+    im.image_id = id;
+    im.name = dim->name;
+    im.camera_id = cid;
+    im.qvec = Quaternion(d.R);
+    im.tvec = d.T;
+    const auto& kps = db.keypoints.at(id);
+    for (size_t k = 0; k < kps.size(); ++k) {
+      const auto it = point_of.find({vi, static_cast<int>(k)});
+      im.points2D.push_back({kps[k], it == point_of.end() ? kInvalidPoint3DId : it->second});
+    }
+    m.images.push_back(im);
+  }
+  std::vector<Point3D> pts(X.size());
+  for (size_t p = 0; p < X.size(); ++p) pts[p].point3D_id = p + 1;
+  std::vector<double> err2(X.size(), 0.0);
+  for (size_t k = 0; k < used_obs.size(); ++k) {
+    const auto& o = used_obs[k];
+    const int vi = used_kp[k].first;
+    (void)vi;
+    pts[o.point].track.push_back({reg_ids[o.camera], static_cast<std::uint32_t>(used_kp[k].second)});
+    const Eigen::Vector4d& Xm = res.ladder.points[o.point];
+    if (Xm(3) != 0.0) err2[o.point] += ((res.ladder.cameras[o.camera] * Xm).hnormalized() - o.x).squaredNorm();
+  }
+  for (size_t p = 0; p < X.size(); ++p) {
+    const Eigen::Vector4d& Xm = res.ladder.points[p];
+    if (Xm(3) == 0.0 || pts[p].track.size() < 2) continue;
+    pts[p].xyz = Xm.hnormalized();
+    pts[p].error = std::sqrt(err2[p] / pts[p].track.size());
+    m.points3D.push_back(pts[p]);
+  }
+  // Keypoints whose point was dropped (at infinity) lose their reference.
+  std::set<std::uint64_t> kept;
+  for (const auto& p : m.points3D) kept.insert(p.point3D_id);
+  for (auto& im : m.images)
+    for (auto& p : im.points2D)
+      if (p.point3D_id != kInvalidPoint3DId && !kept.count(p.point3D_id)) p.point3D_id = kInvalidPoint3DId;
+  m.Validate();
+  return res;
+}
+
+}  // namespace stratview::colmap

@@ -1,0 +1,61 @@
+// COLMAP ↔ stratified geometry: a sparse model as a projective reconstruction, a metric result
+// as a sparse model, and uncalibrated SfM from a COLMAP database alone (keypoints, verified
+// inlier matches; never COLMAP's intrinsics — only the image sizes, for the principal-point
+// guess of the dual-quadric start).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "stratview/base/types.h"
+#include "stratview/colmap/database.h"
+#include "stratview/colmap/model.h"
+#include "stratview/metric/self_calibration.h"
+#include "stratview/projective/incremental.h"
+
+namespace stratview::colmap {
+
+// A model as a projective reconstruction: P_i = A_i [R_i | t_i] H⁻¹ with A_i the pinhole core of
+// the image's camera, points H X, observations undistorted to ideal pinhole pixels.
+struct ProjectiveImport {
+  Matrix34dList cameras;                    // one per image, model order
+  Vector4dList points;                      // one per point3D, model order
+  std::vector<Observation> observations;    // camera = image index, point = point index
+  std::vector<std::pair<int, int>> keypoints;  // (image index, point2D_idx) per observation
+  std::vector<Eigen::Matrix3d> intrinsics;  // A_i
+  Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
+};
+ProjectiveImport ImportProjective(const Model& model, const Eigen::Matrix4d& H = Eigen::Matrix4d::Identity());
+
+// A well-conditioned random 4×4 (for discarding the metric frame), seeded.
+Eigen::Matrix4d RandomSpaceHomography(std::uint64_t seed);
+
+// A metric COLMAP model from a successful ladder result on `imported` (from `source`): PINHOLE
+// cameras (one shared camera for constant intrinsics, else one per image), poses from the
+// metric cameras, points from the result, names/ids/tracks of `source`, undistorted keypoints.
+Model MetricModel(const Model& source, const ProjectiveImport& imported, const SelfCalibrationResult& result);
+
+struct ReconstructOptions {
+  std::string intrinsics = "constant";  // "constant", "per_image" or "auto"
+  int min_inliers = 15;                 // verified pairs with fewer inlier matches are ignored
+  double outlier_threshold = 4.0;       // pixels (projective reconstruction)
+  bool square_pixels = true;
+  int min_track_length = 2;
+  SelfCalibrationOptions ladder;        // intrinsics/principal_points are set from the above
+  void Check() const;
+};
+
+struct ReconstructResult {
+  Model model;                          // metric (empty cameras if the ladder failed)
+  SelfCalibrationResult ladder;
+  ProjectiveReconstruction projective;
+  std::vector<std::uint32_t> image_ids; // per view index
+  int num_tracks = 0, num_observations = 0, num_pairs = 0;
+  std::string status;                   // the ladder's status, or why reconstruction failed
+};
+
+// Throws std::invalid_argument for a database without usable images or pairs.
+ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructOptions& options = {});
+
+}  // namespace stratview::colmap
