@@ -115,7 +115,8 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("square_pixels", &CalibrationOptions::square_pixels)
       .def_readwrite("principal_point", &CalibrationOptions::principal_point)
       .def_readwrite("null_space_tol", &CalibrationOptions::null_space_tol)
-      .def_readwrite("max_residual", &CalibrationOptions::max_residual);
+      .def_readwrite("max_residual", &CalibrationOptions::max_residual)
+      .def_readwrite("family_dimension", &CalibrationOptions::family_dimension);
   py::class_<MetricBundleOptions>(m, "MetricBundleOptions")
       .def(py::init<>())
       .def_readwrite("shared_intrinsics", &MetricBundleOptions::shared_intrinsics)

@@ -106,6 +106,7 @@ Eigen::Matrix3d UpdateCalibration(const Eigen::Matrix3d& A, const Eigen::Matrix3
 void CalibrationOptions::Check() const {
   CheckPositive(null_space_tol, "null_space_tol");
   CheckPositive(max_residual, "max_residual");
+  STRATVIEW_CHECK(family_dimension == 0 || family_dimension == 2, "family_dimension must be 0 (auto) or 2");
   if (principal_point) CheckFinite(*principal_point, "principal_point");
 }
 
@@ -140,6 +141,7 @@ CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Mat
   for (int k = 0; k < 6; ++k)
     if (k >= s.size() || s(k) <= options.null_space_tol * s(0)) ++null_dim;
   if (s(0) == 0.0) null_dim = 6;
+  if (options.family_dimension == 2 && null_dim < 2) null_dim = 2;  // known parallel axes (noisy)
   CalibrationResult r;
   for (int k = 6 - std::max(null_dim, 1); k < 6; ++k)
     r.family.push_back(FromVec(d.asDiagonal() * svd.matrixV().col(k)));

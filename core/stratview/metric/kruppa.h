@@ -30,6 +30,9 @@ struct CalibrationOptions {
   // A candidate whose max ‖H K Hᵀ − K‖/‖K‖ exceeds this is flagged degenerate ("inconsistent"):
   // the intrinsics are not constant, or the H∞'s (the plane at infinity) are wrong.
   double max_residual = 1e-3;
+  // 0: the null-space dimension from null_space_tol; 2: treat the two smallest singular vectors
+  // as the one-parameter family (rotation axes known to be parallel, noisy data).
+  int family_dimension = 0;
   void Check() const;
 };
 

@@ -1,10 +1,12 @@
 #include "stratview/metric/self_calibration.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <sstream>
 
 #include "stratview/affine/affine_calibration.h"
@@ -216,9 +218,40 @@ std::string SelfCalibrationResult::Report() const {
   return os.str();
 }
 
+namespace {
+SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector4dList& points_in,
+                                        const std::vector<Observation>& observations,
+                                        const SelfCalibrationOptions& options);
+}  // namespace
+
 SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dList& points_in,
                                     const std::vector<Observation>& observations,
                                     const SelfCalibrationOptions& options) {
+  SelfCalibrationResult r = SelfCalibrateImpl(Ps_in, points_in, observations, options);
+  bool orbit = false;
+  for (const auto& st : r.stages)
+    orbit |= st.name == "critical motions (projective)" && st.detail.find("orbital") != std::string::npos;
+  if (!orbit) return r;
+  const std::string name = "orbital (turntable) motion";
+  if (r.status == "failed" || r.status == "near-critical") {
+    r.reason = name + ": the modulus constraint is degenerate (a family of planes satisfies it) and "
+                      "one combination of the intrinsics is unobservable; give the plane at infinity "
+                      "(e.g. from vanishing points) and zero-skew / square-pixel constraints (" + r.reason + ")";
+    r.status = "critical";
+    r.critical_motion = name;
+    r.unobservable = {"the plane at infinity (modulus constraint degenerate for a single-axis orbit)",
+                      "one combination of the intrinsics: K = λAAᵀ + μ(Au)(Au)ᵀ"};
+  } else if (r.critical_motion.empty()) {
+    r.critical_motion = name;
+  }
+  return r;
+}
+
+namespace {
+
+SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector4dList& points_in,
+                                        const std::vector<Observation>& observations,
+                                        const SelfCalibrationOptions& options) {
   options.Check();
   const int n = static_cast<int>(Ps_in.size());
   STRATVIEW_CHECK(n >= 2, "at least two cameras are needed, got " << n);
@@ -294,6 +327,7 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
   }
 
   // 2. Critical motions visible in the projective reconstruction.
+  bool projective_orbit = false;
   {
     StageReport s{"critical motions (projective)", "centres rank; F + Fᵀ", "ok", "", {}};
     Eigen::MatrixXd Cm(4, n);
@@ -335,6 +369,45 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
       return fail("critical", "pure translation",
                   "the camera only translates: the plane at infinity is found (H∞ = I) but the "
                   "intrinsics are unobservable");
+    }
+    // Orbital (turntable) motion is visible projectively: coplanar centres on a conic. The
+    // modulus constraint is then degenerate (a family of planes satisfies it).
+    if (n >= 6) {
+      const Eigen::Vector4d sv4 = svd.singularValues();
+      const double planarity = sv4(3) / sv4(0);
+      s.values.push_back({"centres σ4/σ1 (coplanarity)", planarity});
+      const double collinearity = sv4(2) / sv4(0);
+      if (planarity < 1e-3 && collinearity > 1e-2) {  // coplanar, not collinear
+        Eigen::JacobiSVD<Eigen::MatrixXd> full(Cm, Eigen::ComputeFullU);
+        const Eigen::Matrix<double, 4, 3> U3 = full.matrixU().leftCols<3>();
+        // Plane coordinates, whitened (a projective change of frame that conditions the fit).
+        std::vector<Eigen::Vector3d> pc(n);
+        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+        for (int i = 0; i < n; ++i) pc[i] = (U3.transpose() * Cm.col(i)).normalized(), M += pc[i] * pc[i].transpose();
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> wes(M / n);
+        const Eigen::Matrix3d W = wes.eigenvectors() *
+                                  wes.eigenvalues().cwiseMax(1e-300).cwiseSqrt().cwiseInverse().asDiagonal() *
+                                  wes.eigenvectors().transpose();
+        Eigen::MatrixXd Q(n, 6);
+        for (int i = 0; i < n; ++i) {
+          const Eigen::Vector3d c = (W * pc[i]).normalized();
+          Q.row(i) << c(0) * c(0), c(0) * c(1), c(1) * c(1), c(0) * c(2), c(1) * c(2), c(2) * c(2);
+        }
+        Eigen::JacobiSVD<Eigen::MatrixXd> cs(Q, Eigen::ComputeFullV);
+        const double conic = cs.singularValues()(5) / cs.singularValues()(0);
+        const Eigen::VectorXd q = cs.matrixV().col(5);
+        Eigen::Matrix3d C;
+        C << q(0), q(1) / 2, q(3) / 2, q(1) / 2, q(2), q(4) / 2, q(3) / 2, q(4) / 2, q(5);
+        const Eigen::Vector3d ce = Eigen::JacobiSVD<Eigen::Matrix3d>(C).singularValues();
+        const bool proper = ce(2) > 1e-3 * ce(0);  // not a line pair
+        s.values.push_back({"centres on a conic (σ6/σ1)", conic});
+        s.values.push_back({"conic properness (σ3/σ1)", ce(2) / ce(0)});
+        if (conic < 1e-3 && proper) {
+          s.status = "critical";
+          s.detail = "coplanar optical centres on a conic: orbital (turntable) motion";
+          projective_orbit = true;
+        }
+      }
     }
     res.stages.push_back(s);
   }
@@ -419,6 +492,42 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     std::vector<double> hyp_residual;
     CalibrationOptions copt = options.calibration;
     if (have_obs) copt.max_residual = 1e6;  // every PD root is a hypothesis: metric BA decides
+    // Parallel rotation axes are visible before calibration: the real eigenvectors of the
+    // H∞1i (the images of the axes) coincide. Compared as rays after scaling by the image size,
+    // so that angles are roughly metric. Noisy data then still get the family treatment.
+    double axis_spread = -1.0;
+    if (!planes.empty()) {
+      const double scale = pp_guess.empty() ? 1.0 : std::max(1.0, pp_guess[0].norm());
+      std::vector<Eigen::Vector3d> axes;
+      for (const auto& Hm : InfinityHomographies(can, planes[0].first)) {
+        const double d = Hm.determinant();
+        if (!(std::abs(d) > 0.0)) continue;
+        Eigen::EigenSolver<Eigen::Matrix3d> es(Hm / std::cbrt(d));
+        int best = -1;
+        double gap = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < 3; ++k) {
+          const std::complex<double> l = es.eigenvalues()(k);
+          const double g = std::abs(l.imag()) + std::abs(l.real() - 1.0);
+          if (std::abs(l.imag()) < 1e-9 * std::abs(l) && g < gap) gap = g, best = k;
+        }
+        if (best < 0) continue;
+        Eigen::Vector3d v = es.eigenvectors().col(best).real();
+        v.head<2>() /= scale;
+        // A rotation by a tiny angle has no well-defined axis: skip it.
+        const Eigen::Vector3cd ev = es.eigenvalues();
+        double max_imag = 0.0;
+        for (int k = 0; k < 3; ++k) max_imag = std::max(max_imag, std::abs(ev(k).imag()));
+        if (max_imag < std::sin(options.near_critical_deg * kPi / 180.0)) continue;
+        axes.push_back(v.normalized());
+      }
+      if (axes.size() >= 1) {
+        axis_spread = 0.0;
+        for (size_t a = 0; a < axes.size(); ++a)
+          for (size_t b = a + 1; b < axes.size(); ++b)
+            axis_spread = std::max(axis_spread, Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
+        if (axis_spread < options.near_critical_deg) copt.family_dimension = 2;
+      }
+    }
     for (size_t k = 0; k < planes.size(); ++k) {
       CalibrationResult cal;
       try {
@@ -477,6 +586,7 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     for (const auto& cd : cal.candidates) degenerate += cd.degenerate ? 1 : 0;
     c.values = {{"candidates", double(cal.candidates.size())}, {"degenerate", double(degenerate)},
                 {"family_dimension", double(cal.family.size())}};
+    if (axis_spread >= 0.0) c.values.push_back({"image rotation-axis spread (deg)", axis_spread});
     if (cal.best >= 0) c.values.push_back({"residual", cal.candidates[cal.best].residual});
     for (const auto& cd : cal.candidates)
       if (cd.degenerate) c.detail += "; flagged root: " + cd.reason;
@@ -750,9 +860,11 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
   if (!near.empty()) {
     const bool exact = !res.critical_motion.empty();  // the calibration saw an exact family
     res.critical_motion = near;
-    res.status = exact ? "ok" : "near-critical";
-    res.reason = exact ? "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")"
-                       : near + ": the result is returned but its intrinsics are poorly determined";
+    const bool determined = !(res.focal_uncertainty > options.max_focal_uncertainty);
+    res.status = exact && determined ? "ok" : "near-critical";
+    res.reason = exact && determined
+                     ? "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")"
+                     : near + ": the result is returned but its intrinsics are poorly determined";
     if (exact && hyps.size() > 1) {
       res.reason += "; other roots of the constraints gave " + std::to_string(hyps.size() - 1) +
                     " further hypotheses";
@@ -765,5 +877,7 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     res.reason = "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")";
   return res;
 }
+
+}  // namespace
 
 }  // namespace stratview

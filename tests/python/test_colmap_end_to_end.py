@@ -1,0 +1,94 @@
+"""End to end with real COLMAP (pycolmap 4.2.1, CPU): rendered scenes → SIFT extraction and
+matching → stratview reconstruct from the database alone → metric model vs the ground truth."""
+
+import json
+
+import numpy as np
+import pytest
+
+import stratview.colmap as svc
+import stratview.render as render
+
+pycolmap = pytest.importorskip("pycolmap")
+
+
+def colmap_database(folder):
+    db = folder / "database.db"
+    ro = pycolmap.ImageReaderOptions()
+    ro.camera_model = "SIMPLE_PINHOLE"
+    pycolmap.extract_features(str(db), str(folder / "images"), camera_mode=pycolmap.CameraMode.SINGLE,
+                              reader_options=ro, device=pycolmap.Device.cpu)
+    pycolmap.match_exhaustive(str(db), device=pycolmap.Device.cpu)
+    return db
+
+
+def errors(model, truth):
+    by_name = {im["name"]: im for im in truth["images"]}
+    cams = {c.camera_id: c for c in model.cameras}
+    focal = [abs(cams[im.camera_id].params[0] - by_name[im.name]["K"][0][0]) / by_name[im.name]["K"][0][0]
+             for im in model.images]
+    ref = model.images[0]
+    R0, T0 = ref.rotation(), np.array(by_name[ref.name]["R"])
+    rot = []
+    for im in model.images[1:]:
+        D = (im.rotation() @ R0.T) @ (np.array(by_name[im.name]["R"]) @ T0.T).T
+        rot.append(np.degrees(np.arccos(np.clip((np.trace(D) - 1) / 2, -1, 1))))
+    return np.array(focal), np.array(rot)
+
+
+@pytest.fixture(scope="module")
+def scenes(tmp_path_factory):
+    out = {}
+    for motion, seed in (("general", 1), ("zoom", 2), ("orbit", 2)):
+        folder = tmp_path_factory.mktemp(motion)
+        truth = render.render_dataset(folder, motion, 10, seed=seed)
+        out[motion] = (folder, truth, colmap_database(folder))
+    return out
+
+
+def test_constant_intrinsics_from_the_database_alone(scenes, tmp_path):
+    folder, truth, db = scenes["general"]
+    before = (db.stat().st_size, db.read_bytes())
+    r = svc.reconstruct(db)
+    assert (db.stat().st_size, db.read_bytes()) == before  # never written
+    assert r.status == "ok", r.ladder.report()
+    focal, rot = errors(r.model, truth)
+    print(f"[e2e general] {len(r.model.images)} views, {len(r.model.points3D)} points, focal error "
+          f"max {100 * focal.max():.3f} %, rotation error max {rot.max():.3f}°, RMS {r.ladder.metric_rms:.3f} px")
+    assert len(r.model.images) == 10
+    assert focal.max() <= 0.01 and rot.max() <= 0.2
+    svc.write_model(r.model, tmp_path / "model")
+    rec = pycolmap.Reconstruction(str(tmp_path / "model"))
+    assert rec.num_reg_images() == 10 and rec.num_points3D() == len(r.model.points3D)
+
+
+def test_zooming_camera_with_per_image_intrinsics(scenes):
+    folder, truth, db = scenes["zoom"]
+    r = svc.reconstruct(db, assume="per_image")
+    assert r.status == "ok", r.ladder.report()
+    focal, rot = errors(r.model, truth)
+    print(f"[e2e zoom] focal error max {100 * focal.max():.3f} %, rotation error max {rot.max():.3f}°")
+    assert focal.max() <= 0.01 and rot.max() <= 0.5
+    assert len(r.ladder.intrinsics_changes) >= 5  # the focal length changes at every view
+
+
+def test_single_axis_orbit_is_reported_critical(scenes):
+    folder, truth, db = scenes["orbit"]
+    r = svc.reconstruct(db)
+    print(f"[e2e orbit] {r.status}: {r.ladder.critical_motion}")
+    assert r.status == "critical"
+    assert "orbital" in r.ladder.critical_motion
+    assert r.ladder.unobservable
+
+
+def test_reconstruct_bad_input(tmp_path):
+    with pytest.raises(ValueError, match="not found"):
+        svc.reconstruct(tmp_path / "none.db")
+    with pytest.raises(ValueError, match="assume"):
+        svc.reconstruct(tmp_path / "none.db", assume="zoom")
+    with pytest.raises(ValueError, match="unknown reconstruct setting"):
+        svc.reconstruct(tmp_path / "none.db", focal=3)
+    db = tmp_path / "empty.db"
+    pycolmap.Database.open(str(db)).close()  # the schema, no images
+    with pytest.raises(ValueError, match="no verified image pair"):
+        svc.reconstruct(db)
