@@ -11,3 +11,9 @@ target_link_libraries(stratview_colmap PUBLIC stratview_core SQLite::SQLite3)
 install(TARGETS stratview_colmap EXPORT stratviewTargets
         ARCHIVE DESTINATION lib COMPONENT dev LIBRARY DESTINATION lib COMPONENT dev)
 install(DIRECTORY stratview DESTINATION include COMPONENT dev FILES_MATCHING PATTERN "*.h")
+
+# The stratview command-line tool (COLMAP-style flags), installed with the library.
+add_executable(stratview_cli tools/stratview_cli.cc)
+set_target_properties(stratview_cli PROPERTIES OUTPUT_NAME stratview)
+target_link_libraries(stratview_cli PRIVATE stratview_colmap)
+install(TARGETS stratview_cli RUNTIME DESTINATION bin COMPONENT dev)

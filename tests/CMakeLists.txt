@@ -25,6 +25,8 @@ if(STRATVIEW_BUILD_COLMAP_PLUGIN)
        ${CMAKE_CURRENT_SOURCE_DIR}/colmap/*_test.cc)
   add_executable(stratview_colmap_tests ${STRATVIEW_COLMAP_TESTS})
   target_link_libraries(stratview_colmap_tests PRIVATE stratview::colmap GTest::gtest_main)
+  target_compile_definitions(stratview_colmap_tests PRIVATE STRATVIEW_CLI="$<TARGET_FILE:stratview_cli>")
+  add_dependencies(stratview_colmap_tests stratview_cli)
   gtest_discover_tests(stratview_colmap_tests DISCOVERY_TIMEOUT 60)
 endif()
 

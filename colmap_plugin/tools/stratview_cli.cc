@@ -1,0 +1,249 @@
+// stratview — command-line tool in COLMAP's style of flags:
+//   stratview upgrade     --input_path MODEL --output_path DIR [--assume constant|per_image|auto]
+//   stratview reconstruct --database_path DB --output_path DIR [--assume …]
+//   stratview analyze     --input_path MODEL | --database_path DB
+// Every command accepts --help. Errors print a message and exit with status 1 (2 for usage
+// errors). Databases are opened read-only.
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "stratview/affine/affine_calibration.h"
+#include "stratview/colmap/database.h"
+#include "stratview/colmap/model.h"
+#include "stratview/colmap/pipeline.h"
+#include "stratview/metric/self_calibration.h"
+
+namespace {
+
+using namespace stratview;
+using namespace stratview::colmap;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Flags {
+  std::map<std::string, std::string> values;
+  bool help = false;
+};
+
+Flags Parse(int argc, char** argv, int first, const std::set<std::string>& allowed) {
+  Flags f;
+  for (int i = first; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      f.help = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+    std::string key = a.substr(2), value;
+    const size_t eq = key.find('=');
+    if (eq != std::string::npos) {
+      value = key.substr(eq + 1);
+      key = key.substr(0, eq);
+    } else {
+      if (i + 1 >= argc) throw UsageError("--" + key + " needs a value");
+      value = argv[++i];
+    }
+    if (!allowed.count(key)) throw UsageError("unknown option --" + key);
+    f.values[key] = value;
+  }
+  return f;
+}
+
+std::string Get(const Flags& f, const std::string& key, const std::string& fallback = "") {
+  const auto it = f.values.find(key);
+  return it == f.values.end() ? fallback : it->second;
+}
+
+std::string Require(const Flags& f, const std::string& key) {
+  const std::string v = Get(f, key);
+  if (v.empty()) throw UsageError("--" + key + " is required");
+  return v;
+}
+
+void Progress(const std::string& msg) {
+  static const auto start = std::chrono::steady_clock::now();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cerr << "[stratview " << std::fixed;
+  std::cerr.precision(1);
+  std::cerr << s << " s] " << msg << std::endl;
+}
+
+std::string Assume(const Flags& f) {
+  const std::string a = Get(f, "assume", "constant");
+  if (a != "constant" && a != "per_image" && a != "auto")
+    throw UsageError("--assume must be constant, per_image or auto, got '" + a + "'");
+  return a;
+}
+
+void Write(const Model& m, const std::string& dir, const std::string& type) {
+  if (type == "BIN" || type == "bin") WriteModelBinary(m, dir);
+  else if (type == "TXT" || type == "txt") WriteModelText(m, dir);
+  else throw UsageError("--output_type must be BIN or TXT, got '" + type + "'");
+}
+
+void PrintSummary(const SelfCalibrationResult& r) {
+  std::cout << r.Report();
+  if (!r.A.empty()) {
+    std::cout << "\nrecovered intrinsics (view 0): f = (" << r.A[0](0, 0) << ", " << r.A[0](1, 1)
+              << "), principal point = (" << r.A[0](0, 2) << ", " << r.A[0](1, 2) << ")\n";
+    if (r.projective_rms >= 0)
+      std::cout << "reprojection RMS: projective " << r.projective_rms << " px, metric " << r.metric_rms << " px\n";
+  }
+  for (const auto& u : r.unobservable) std::cout << "unobservable: " << u << "\n";
+}
+
+const char* kUpgradeHelp =
+    "stratview upgrade --input_path MODEL --output_path DIR [options]\n"
+    "  Discards the metric frame of a COLMAP model (random 4×4 H), upgrades the projective\n"
+    "  reconstruction to metric (self-calibration ladder) and writes a PINHOLE model.\n"
+    "  --assume constant|per_image|auto   intrinsics model (default constant)\n"
+    "  --output_type BIN|TXT              (default BIN)\n"
+    "  --seed N                           seed of the random H (default 0)\n";
+const char* kReconstructHelp =
+    "stratview reconstruct --database_path DB --output_path DIR [options]\n"
+    "  Uncalibrated SfM from a COLMAP database alone (opened read-only): tracks from the verified\n"
+    "  inlier matches, projective reconstruction, self-calibration, metric bundle adjustment.\n"
+    "  --assume constant|per_image|auto   intrinsics model (default constant)\n"
+    "  --output_type BIN|TXT              (default BIN)\n"
+    "  --min_inliers N                    verified pairs with fewer inliers are ignored (15)\n";
+const char* kAnalyzeHelp =
+    "stratview analyze --input_path MODEL | --database_path DB [--assume …]\n"
+    "  Stratified diagnostics: per-pair constant-intrinsics test (eigenvalue moduli of H∞),\n"
+    "  critical motions, the plane at infinity, reprojection errors. Writes nothing.\n";
+const char* kMainHelp =
+    "stratview — stratified (projective → affine → metric) geometry for COLMAP data\n"
+    "usage: stratview <command> [options]   (stratview <command> --help)\n"
+    "commands:\n"
+    "  upgrade      projective → metric upgrade of a COLMAP model\n"
+    "  reconstruct  uncalibrated SfM from a COLMAP database\n"
+    "  analyze      stratified diagnostics of a model or a database\n";
+
+int Upgrade(const Flags& f) {
+  if (f.help) return std::cout << kUpgradeHelp, 0;
+  const std::string in = Require(f, "input_path"), out = Require(f, "output_path");
+  const std::string assume = Assume(f), type = Get(f, "output_type", "BIN");
+  Progress("reading " + in);
+  const Model m = ReadModel(in);
+  Progress(std::to_string(m.images.size()) + " images, " + std::to_string(m.points3D.size()) + " points; importing as projective");
+  const ProjectiveImport imp = ImportProjective(m, RandomSpaceHomography(std::stoull(Get(f, "seed", "0"))));
+  SelfCalibrationOptions o;
+  o.intrinsics = assume == "per_image" ? "varying" : assume;
+  o.calibration.square_pixels = o.bundle.square_pixels = true;
+  for (const auto& im : m.images) {
+    const Camera& c = m.CameraById(im.camera_id);
+    o.principal_points.emplace_back(0.5 * c.width, 0.5 * c.height);
+  }
+  Progress("self-calibration ladder");
+  const SelfCalibrationResult r = SelfCalibrate(imp.cameras, imp.points, imp.observations, o);
+  PrintSummary(r);
+  if (r.status != "ok" && r.status != "near-critical") {
+    std::cerr << "stratview upgrade: " << r.status << ": " << r.reason << "\n";
+    return 1;
+  }
+  Write(MetricModel(m, imp, r), out, type);
+  Progress("wrote " + out);
+  return 0;
+}
+
+int Reconstruct(const Flags& f) {
+  if (f.help) return std::cout << kReconstructHelp, 0;
+  const std::string db_path = Require(f, "database_path"), out = Require(f, "output_path");
+  ReconstructOptions o;
+  o.intrinsics = Assume(f);
+  o.min_inliers = std::stoi(Get(f, "min_inliers", "15"));
+  const std::string type = Get(f, "output_type", "BIN");
+  Progress("reading " + db_path + " (read-only)");
+  const Database db = ReadDatabase(db_path);
+  Progress(std::to_string(db.images.size()) + " images, " + std::to_string(db.two_view_geometries.size()) +
+           " two-view geometries (schema " + db.schema + "); reconstructing");
+  const ReconstructResult r = ReconstructFromDatabase(db, o);
+  Progress(std::to_string(r.num_tracks) + " tracks, " + std::to_string(r.num_observations) +
+           " observations; projective RMS " + std::to_string(r.projective.rms) + " px");
+  PrintSummary(r.ladder);
+  if (r.status != "ok" && r.status != "near-critical") {
+    std::cerr << "stratview reconstruct: " << r.status << ": " << r.ladder.reason << "\n";
+    return 1;
+  }
+  Write(r.model, out, type);
+  Progress("wrote " + out + " (" + std::to_string(r.model.images.size()) + " images, " +
+           std::to_string(r.model.points3D.size()) + " points)");
+  return 0;
+}
+
+void PrintModuli(const Matrix34dList& P) {
+  std::cout << "\nconstant-intrinsics test per pair (eigenvalue moduli of H∞ij, det-normalised; equal "
+               "intrinsics ⇒ all 1):\n| pair | moduli | equal? |\n|---|---|---|\n";
+  for (size_t i = 0; i < P.size(); ++i)
+    for (size_t j = i + 1; j < P.size(); ++j) {
+      const Eigen::Matrix3d H = P[j].leftCols<3>() * P[i].leftCols<3>().inverse();
+      const Eigen::Vector3d m = InfinityHomographyModuli(H);
+      std::cout << "| " << i << "–" << j << " | " << m.transpose() << " | "
+                << (ModuliSuggestEqualIntrinsics(H, 1e-2) ? "yes" : "no") << " |\n";
+    }
+}
+
+int Analyze(const Flags& f) {
+  if (f.help) return std::cout << kAnalyzeHelp, 0;
+  const std::string in = Get(f, "input_path"), db_path = Get(f, "database_path");
+  if (in.empty() == db_path.empty()) throw UsageError("give exactly one of --input_path and --database_path");
+  if (!in.empty()) {
+    Progress("reading " + in);
+    const Model m = ReadModel(in);
+    const ProjectiveImport metric = ImportProjective(m);  // the model's own (metric) frame
+    PrintModuli(metric.cameras);
+    const ProjectiveImport imp = ImportProjective(m, RandomSpaceHomography(0));
+    SelfCalibrationOptions o;
+    o.intrinsics = Assume(f) == "per_image" ? "varying" : Assume(f);
+    o.calibration.square_pixels = o.bundle.square_pixels = true;
+    Progress("self-calibration ladder (the model's frame discarded)");
+    PrintSummary(SelfCalibrate(imp.cameras, imp.points, imp.observations, o));
+    return 0;
+  }
+  Progress("reading " + db_path + " (read-only)");
+  const Database db = ReadDatabase(db_path);
+  ReconstructOptions o;
+  o.intrinsics = Assume(f);
+  const ReconstructResult r = ReconstructFromDatabase(db, o);
+  std::cout << "database: schema " << db.schema << ", " << db.images.size() << " images, " << r.num_pairs
+            << " usable verified pairs, " << r.num_tracks << " tracks; projective reconstruction: "
+            << r.projective.status << ", RMS " << r.projective.rms << " px\n";
+  if (!r.ladder.cameras.empty()) PrintModuli(r.ladder.cameras);
+  PrintSummary(r.ladder);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "help") {
+    std::cout << kMainHelp;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string cmd = argv[1];
+  try {
+    if (cmd == "upgrade") return Upgrade(Parse(argc, argv, 2, {"input_path", "output_path", "assume", "output_type", "seed"}));
+    if (cmd == "reconstruct")
+      return Reconstruct(Parse(argc, argv, 2, {"database_path", "output_path", "assume", "output_type", "min_inliers"}));
+    if (cmd == "analyze") return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
+    std::cerr << "stratview: unknown command '" << cmd << "'\n" << kMainHelp;
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "stratview " << cmd << ": " << e.what() << "\n(see stratview " << cmd << " --help)\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "stratview " << cmd << ": error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "stratview " << cmd << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}

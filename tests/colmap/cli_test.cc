@@ -1,0 +1,92 @@
+// The stratview CLI, run as a subprocess (path from CMake): help, usage errors, missing input,
+// and a full upgrade of a synthetic COLMAP model whose intrinsics are known.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <Eigen/Geometry>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "stratview/colmap/model.h"
+
+namespace stratview::colmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+int RunCli(const std::string& args) {
+  const std::string cmd = std::string(STRATVIEW_CLI) + " " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(StratviewCli, HelpAndUsageErrors) {
+  EXPECT_EQ(RunCli("--help"), 0);
+  for (const char* c : {"upgrade", "reconstruct", "analyze"}) EXPECT_EQ(RunCli(std::string(c) + " --help"), 0) << c;
+  EXPECT_EQ(RunCli(""), 2);
+  EXPECT_EQ(RunCli("frobnicate"), 2);
+  EXPECT_EQ(RunCli("upgrade --input_path x"), 2);                   // --output_path missing
+  EXPECT_EQ(RunCli("upgrade --input_path x --output_path y --bogus 1"), 2);
+  EXPECT_EQ(RunCli("upgrade --input_path /nonexistent --output_path /tmp/never"), 1);
+  EXPECT_EQ(RunCli("reconstruct --database_path /nonexistent.db --output_path /tmp/never"), 1);
+  EXPECT_EQ(RunCli("analyze"), 2);
+}
+
+TEST(StratviewCli, UpgradesASyntheticModelAndWritesAValidModel) {
+  // 8 views of 150 points with f = 800, pp (320, 240), PINHOLE, poses around the origin.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Model m;
+  m.cameras.push_back({1, static_cast<int>(CameraModelId::kPinhole), 640, 480, {800, 800, 320, 240}});
+  std::vector<Eigen::Vector3d> X;
+  for (int p = 0; p < 150; ++p) X.emplace_back(U(rng), U(rng), U(rng));
+  for (int i = 0; i < 8; ++i) {
+    Eigen::Vector3d C(N(rng), N(rng), N(rng));
+    C = C.normalized() * 6.0;
+    const Eigen::Vector3d z = (-C + 0.2 * Eigen::Vector3d(N(rng), N(rng), N(rng))).normalized();
+    const Eigen::Vector3d x = Eigen::Vector3d(N(rng), N(rng), N(rng)).cross(z).normalized();
+    Eigen::Matrix3d R;
+    R << x.transpose(), z.cross(x).transpose(), z.transpose();
+    Image im;
+    im.image_id = 100 + i;
+    im.camera_id = 1;
+    im.name = "img" + std::to_string(i) + ".png";
+    const Eigen::Quaterniond q(R);
+    im.qvec = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+    im.tvec = -R * C;
+    for (int p = 0; p < 150; ++p) {
+      const Eigen::Vector3d c = R * X[p] + im.tvec;
+      im.points2D.push_back({Eigen::Vector2d(800 * c.x() / c.z() + 320, 800 * c.y() / c.z() + 240),
+                             static_cast<std::uint64_t>(p + 1)});
+    }
+    m.images.push_back(im);
+  }
+  for (int p = 0; p < 150; ++p) {
+    Point3D pt;
+    pt.point3D_id = p + 1;
+    pt.xyz = X[p];
+    for (int i = 0; i < 8; ++i) pt.track.push_back({static_cast<std::uint32_t>(100 + i), static_cast<std::uint32_t>(p)});
+    m.points3D.push_back(pt);
+  }
+  const fs::path dir = fs::temp_directory_path() / ("stratview_cli_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  WriteModelBinary(m, (dir / "in").string());
+  ASSERT_EQ(RunCli("upgrade --input_path " + (dir / "in").string() + " --output_path " + (dir / "out").string()), 0);
+  const Model out = ReadModel((dir / "out").string());
+  out.Validate();
+  ASSERT_EQ(out.cameras.size(), 1u);
+  EXPECT_NEAR(out.cameras[0].params[0], 800.0, 1e-5);
+  EXPECT_NEAR(out.cameras[0].params[2], 320.0, 1e-5);
+  ASSERT_EQ(out.images.size(), 8u);
+  EXPECT_EQ(out.images[3].name, "img3.png");
+  EXPECT_EQ(out.images[3].image_id, 103u);
+  EXPECT_EQ(out.points3D.size(), 150u);
+  EXPECT_EQ(RunCli("analyze --input_path " + (dir / "in").string()), 0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace stratview::colmap
