@@ -6,3 +6,4 @@ bash scripts/setup.sh
 echo "[demo] building and installing stratview into .venv"
 .venv/bin/python -m pip install -q --no-build-isolation .
 .venv/bin/python -m stratview.demo "$@"
+echo "[demo] outputs in stratview_demo/ (images, COLMAP database, stratview_model/, top_view.png, results.md)"

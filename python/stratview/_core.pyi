@@ -11,7 +11,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'Random', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_metric', 'bundle_adjust_projective', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'kruppa_residual', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'Random', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_metric', 'bundle_adjust_projective', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'kruppa_residual', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -277,6 +277,9 @@ class ProjectiveReconstruction:
     """
     @property
     def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
+        ...
+    @property
+    def inlier(self) -> list[bool]:
         ...
     @property
     def order(self) -> list[int]:
@@ -783,6 +786,12 @@ class CalibrationOptions:
     def __init__(self) -> None:
         ...
     @property
+    def family_dimension(self) -> int:
+        ...
+    @family_dimension.setter
+    def family_dimension(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_residual(self) -> float:
         ...
     @max_residual.setter
@@ -1149,6 +1158,10 @@ def essential_from_motion(R: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
     """
     E = [T]ₓ R (seed 000 eq. 53), M2 = R M1 + T.
     """
+def estimate_homography(x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    x2 ∼ H x1 from ≥ 4 correspondences (normalised DLT, least squares).
+    """
 def factorize_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], alpha: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
     """
     (M, t) with F = [t]ₓ M by the SVD (seed 001 Prop. 4.6).
@@ -1185,6 +1198,10 @@ def homography_from_plane_vector(F: typing.Annotated[numpy.typing.ArrayLike, num
     """
     H_Π = S + e2 rᵀ (seed 000 eq. 25).
     """
+def homography_transfer_rms(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    RMS ‖x2 − H x1‖ in pixels of image 2.
+    """
 def image_of_absolute_conic(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     B = A⁻ᵀ A⁻¹ = K⁻¹ (the seed's OCR prints A⁻¹A⁻ᵀ).
@@ -1192,6 +1209,10 @@ def image_of_absolute_conic(A: typing.Annotated[numpy.typing.ArrayLike, numpy.fl
 def infinity_homography(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     H∞ = P2 P1⁻¹ (seed 000 eq. 15): v2 ∼ H∞ v1 for vanishing points. Both cameras finite.
+    """
+def infinity_homography_average(x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    The 'average homography' approximation of H∞ (§7.2): the homography of all correspondences; exact for pure rotation, approximate with translation.
     """
 def infinity_homography_from_far_points(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -1293,7 +1314,7 @@ def pure_translation_residual(F: typing.Annotated[numpy.typing.ArrayLike, numpy.
     """
     Compatibility residual of H∞ = I with F (≈ 0 for a pure translation, same intrinsics).
     """
-def reconstruct_projective(num_views: typing.SupportsInt | typing.SupportsIndex, camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_resection_points: typing.SupportsInt | typing.SupportsIndex = 6, bundle_adjust_each_view: bool = True, max_iterations: typing.SupportsInt | typing.SupportsIndex = 50) -> ProjectiveReconstruction:
+def reconstruct_projective(num_views: typing.SupportsInt | typing.SupportsIndex, camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_resection_points: typing.SupportsInt | typing.SupportsIndex = 6, bundle_adjust_each_view: bool = True, max_iterations: typing.SupportsInt | typing.SupportsIndex = 50, outlier_threshold: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> ProjectiveReconstruction:
     """
     Projective reconstruction from point tracks (inlier observations): 8-point F of the pair sharing most tracks, realization P1 = [I | 0], triangulation, DLT resection of each further view, projective bundle adjustment.
     """

@@ -163,7 +163,31 @@ void NormalizeScale(Hypothesis& h) {
 }
 
 // Every camera finite and well conditioned; then the scale is normalised. False otherwise.
-bool Usable(Hypothesis& h) {
+// The similarity of a metric upgrade includes a reflection ambiguity (ℋ and ℋ diag(1, 1, −1, 1)
+// give the same K); cheirality fixes it: the points must lie in front of the cameras that see
+// them. depth ∝ sign(det M) (P X)₃ X₄ (Hartley); a reflection flips every depth.
+void FixReflection(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>& obs) {
+  if (X.empty()) return;
+  const Eigen::Matrix4d Hi = h.H.inverse();
+  auto depth_sign = [&](int c, int p) {
+    const Eigen::Vector4d Xm = Hi * X[p];
+    const double d = h.cameras[c].leftCols<3>().determinant() * (h.cameras[c] * Xm)(2) * Xm(3);
+    return d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+  };
+  long balance = 0;
+  if (!obs.empty()) {
+    for (const auto& o : obs) balance += depth_sign(o.camera, o.point);
+  } else {
+    for (size_t c = 0; c < h.cameras.size(); ++c)
+      for (size_t p = 0; p < X.size(); ++p) balance += depth_sign(static_cast<int>(c), static_cast<int>(p));
+  }
+  if (balance >= 0) return;
+  const Eigen::Matrix4d M = Eigen::Vector4d(1.0, 1.0, -1.0, 1.0).asDiagonal();
+  h.H = h.H * M;
+  for (auto& C : h.cameras) C = C * M;
+}
+
+bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>& obs) {
   for (const auto& C : h.cameras)
     if (!C.allFinite() || !IsFiniteCameraUnchecked(C)) return false;
   try {
@@ -171,6 +195,7 @@ bool Usable(Hypothesis& h) {
   } catch (const std::invalid_argument&) {
     return false;
   }
+  FixReflection(h, X, obs);
   return true;
 }
 
@@ -544,7 +569,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         Hypothesis h = Build(Ps, can, planes[k].first, cal.candidates[r].A,
                              planes[k].second + ", root " + std::to_string(r) + " (residual " +
                                  Num(cal.candidates[r].residual) + ")");
-        if (!Usable(h)) continue;  // a centre on the plane: not the plane at infinity
+        if (!Usable(h, X, observations)) continue;  // a centre on the plane: not the plane at infinity
         hyp_residual.push_back(cal.candidates[r].residual);
         hyps.push_back(h);
       }
@@ -557,7 +582,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       h.cameras = daq->cameras;
       h.label = options.principal_points.empty() ? "dual quadric (principal point: centre of the observations)"
                                                  : "dual quadric (principal points given)";
-      if (Usable(h)) {
+      if (Usable(h, X, observations)) {
         hyps.push_back(h);
         hyp_residual.push_back(std::numeric_limits<double>::infinity());  // last without data
       }
@@ -637,7 +662,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     h.H = d.H;
     h.cameras = d.cameras;
     h.label = "dual quadric";
-    if (!Usable(h)) {
+    if (!Usable(h, X, observations)) {
       res.reason = "dual quadric: an optical centre lies on the recovered plane at infinity";
       return false;
     }

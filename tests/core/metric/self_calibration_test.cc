@@ -199,6 +199,11 @@ TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
     ASSERT_EQ(r.status, "ok") << "trial " << trial << "\n" << r.Report();
     for (const auto& Ai : r.A) EXPECT_MATRIX_NEAR(Ai, A, 1e-8) << "trial " << trial;
     EXPECT_LE(r.metric_rms, 1e-6);
+    // Cheirality (the reflection ambiguity resolved): every point in front of every camera.
+    for (const auto& C : r.cameras) {
+      const CameraDecomposition d = DecomposeCamera(C);
+      for (const auto& Xm : r.points) EXPECT_GT((d.R * Xm.hnormalized() + d.T).z(), 0.0);
+    }
     // Metric cameras differ from the truth by a similarity: same relative motions.
     const CanonicalEuclideanPair t = CanonicalEuclidean(P[0], P[3]);
     const CanonicalEuclideanPair m = CanonicalEuclidean(r.cameras[0], r.cameras[3]);
