@@ -13,6 +13,20 @@ namespace py = pybind11;
 using namespace pybind11::literals;
 using namespace stratview::colmap;
 
+namespace {
+
+using Pixels = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+template <typename F>
+Eigen::MatrixXd MapPixels(const Pixels& xy, F f) {
+  if (xy.ndim() != 2 || xy.shape(1) != 2) throw std::invalid_argument("xy must have shape (N, 2)");
+  Eigen::MatrixXd out(xy.shape(0), 2);
+  for (py::ssize_t i = 0; i < xy.shape(0); ++i) out.row(i) = f(Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))).transpose();
+  return out;
+}
+
+}  // namespace
+
 PYBIND11_MODULE(_colmap, m) {
   m.doc() = "COLMAP sparse models (binary and text, rigs and frames), camera models, undistortion.";
   m.attr("INVALID_POINT3D_ID") = py::int_(kInvalidPoint3DId);
@@ -34,18 +48,10 @@ PYBIND11_MODULE(_colmap, m) {
       .def_property_readonly("model_name", [](const Camera& c) { return CameraModelName(c.model_id); })
       .def("pinhole_intrinsics", &Camera::PinholeIntrinsics,
            "A = [fx 0 cx; 0 fy cy; 0 0 1] of the model's pinhole core.")
-      .def("undistort", [](const Camera& c, const py::array_t<double, py::array::c_style | py::array::forcecast>& xy) {
-             if (xy.ndim() != 2 || xy.shape(1) != 2) throw std::invalid_argument("xy must have shape (N, 2)");
-             Eigen::MatrixXd out(xy.shape(0), 2);
-             for (py::ssize_t i = 0; i < xy.shape(0); ++i) out.row(i) = c.Undistort(Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))).transpose();
-             return out;
-           }, "xy"_a, "Distorted pixels (N, 2) → ideal pinhole pixels of pinhole_intrinsics().")
-      .def("distort", [](const Camera& c, const py::array_t<double, py::array::c_style | py::array::forcecast>& xy) {
-             if (xy.ndim() != 2 || xy.shape(1) != 2) throw std::invalid_argument("xy must have shape (N, 2)");
-             Eigen::MatrixXd out(xy.shape(0), 2);
-             for (py::ssize_t i = 0; i < xy.shape(0); ++i) out.row(i) = c.Distort(Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))).transpose();
-             return out;
-           }, "xy"_a, "Ideal pinhole pixels (N, 2) → distorted pixels.");
+      .def("undistort", [](const Camera& c, const Pixels& xy) { return MapPixels(xy, [&](auto p) { return c.Undistort(p); }); },
+           "xy"_a, "Distorted pixels (N, 2) → ideal pinhole pixels of pinhole_intrinsics().")
+      .def("distort", [](const Camera& c, const Pixels& xy) { return MapPixels(xy, [&](auto p) { return c.Distort(p); }); },
+           "xy"_a, "Ideal pinhole pixels (N, 2) → distorted pixels.");
   py::class_<Point2D>(m, "Point2D")
       .def(py::init<>())
       .def_readwrite("xy", &Point2D::xy)

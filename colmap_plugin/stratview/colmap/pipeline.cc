@@ -121,6 +121,21 @@ void ReconstructOptions::Check() const {
 
 namespace {
 
+const DatabaseImage& DbImage(const Database& db, std::uint32_t id) {
+  for (const auto& x : db.images)
+    if (x.image_id == id) return x;
+  STRATVIEW_CHECK(false, "the database has no image " << id);
+  return db.images.front();
+}
+
+const Camera& DbCamera(const Database& db, std::uint32_t image_id) {
+  const std::uint32_t cid = DbImage(db, image_id).camera_id;
+  for (const auto& c : db.cameras)
+    if (c.camera_id == cid) return c;
+  STRATVIEW_CHECK(false, "image " << image_id << " has no camera row (camera " << cid << ")");
+  return db.cameras.front();
+}
+
 struct UnionFind {
   std::vector<int> parent;
   explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
@@ -217,14 +232,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   lo.bundle.square_pixels = lo.bundle.square_pixels || options.square_pixels;
   if (lo.principal_points.empty()) {
     for (std::uint32_t id : reg_ids) {
-      const DatabaseImage* im = nullptr;
-      for (const auto& x : db.images)
-        if (x.image_id == id) im = &x;
-      const Camera* cam = nullptr;
-      for (const auto& c : db.cameras)
-        if (c.camera_id == im->camera_id) cam = &c;
-      STRATVIEW_CHECK(cam != nullptr, "image " << id << " has no camera row");
-      lo.principal_points.emplace_back(0.5 * static_cast<double>(cam->width), 0.5 * static_cast<double>(cam->height));
+      const Camera& cam = DbCamera(db, id);
+      lo.principal_points.emplace_back(0.5 * static_cast<double>(cam.width), 0.5 * static_cast<double>(cam.height));
     }
   }
   if (Ps.size() < 2) {
@@ -242,18 +251,13 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   for (size_t v = 0; v < Ps.size(); ++v) {
     const std::uint32_t id = reg_ids[v];
     const int vi = view.at(id);
-    const DatabaseImage* dim = nullptr;
-    for (const auto& x : db.images)
-      if (x.image_id == id) dim = &x;
-    const Camera* dcam = nullptr;
-    for (const auto& c : db.cameras)
-      if (c.camera_id == dim->camera_id) dcam = &c;
+    const Camera& dcam = DbCamera(db, id);
     const CameraDecomposition d = DecomposeCamera(res.ladder.cameras[v]);
     const std::uint32_t cid = shared ? 1u : static_cast<std::uint32_t>(v + 1);
-    if (!shared || v == 0) m.cameras.push_back(PinholeCamera(cid, d.A, dcam->width, dcam->height));
+    if (!shared || v == 0) m.cameras.push_back(PinholeCamera(cid, d.A, dcam.width, dcam.height));
     Image im;
     im.image_id = id;
-    im.name = dim->name;
+    im.name = DbImage(db, id).name;
     im.camera_id = cid;
     im.qvec = Quaternion(d.R);
     im.tvec = d.T;
@@ -269,8 +273,6 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   std::vector<double> err2(X.size(), 0.0);
   for (size_t k = 0; k < used_obs.size(); ++k) {
     const auto& o = used_obs[k];
-    const int vi = used_kp[k].first;
-    (void)vi;
     pts[o.point].track.push_back({reg_ids[o.camera], static_cast<std::uint32_t>(used_kp[k].second)});
     const Eigen::Vector4d& Xm = res.ladder.points[o.point];
     if (Xm(3) != 0.0) err2[o.point] += ((res.ladder.cameras[o.camera] * Xm).hnormalized() - o.x).squaredNorm();

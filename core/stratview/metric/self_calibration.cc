@@ -488,6 +488,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         // (up to 64) exist even with noise, so collect them all; consistency of K (and the
         // metric fit, when there are observations) chooses.
         mo.stop_after_solutions = std::max(mo.stop_after_solutions, mo.num_starts + 1);
+        mo.trust_initial_planes = false;
         mo.max_candidates = std::max(mo.max_candidates, 64);
       }
       const ModulusSolution m = LocatePlaneAtInfinityModulus(Ps, mo);

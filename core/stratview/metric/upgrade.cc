@@ -212,6 +212,11 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
         break;
       }
     if (!merged) found.push_back({v, rms, 1});
+    // A seeded start (e.g. the dual quadric's plane) that converges to an exact solution is
+    // trusted as if it had been reached repeatedly.
+    if (options.trust_initial_planes && r < 0 && rms < options.accept_residual)
+      for (auto& l : found)
+        if ((l.v - v).norm() <= 1e-4 * std::max(l.v.norm(), v.norm())) l.hits = std::max(l.hits, options.stop_after_solutions);
     std::stable_sort(found.begin(), found.end(),
                      [](const Local& a, const Local& b) { return a.residual < b.residual; });
     const Local& top = found.front();

@@ -39,6 +39,9 @@ struct PlaneAtInfinityOptions {
   // Planes (in the frame of the input cameras) tried as the first starts, e.g. the null vector
   // of a dual quadric; the random starts follow.
   std::vector<Eigen::Vector4d> initial_planes;
+  // An initial plane that converges to an exact solution (residual < accept_residual) stops the
+  // search at once. Off when several exact solutions are expected (three views).
+  bool trust_initial_planes = true;
   void Check() const;
 };
 

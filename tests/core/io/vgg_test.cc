@@ -189,7 +189,11 @@ namespace {
 // 5 % of the VGG mean. Corridor (forward motion, rotations ≤ 8°): it must be reported
 // near-critical, never "ok".
 TEST(VggRealData, ConstantIntrinsicsLadderWithMetricBundleAdjustment) {
-  for (const std::string name : {"Merton-College-I", "Merton-College-II", "Corridor"}) {
+  // The sanitizer build (memory checks, -O0) runs the smallest set only; Release runs all three.
+  const std::vector<std::string> sets = testing::kSanitizerBuild
+                                            ? std::vector<std::string>{"Merton-College-II"}
+                                            : std::vector<std::string>{"Merton-College-I", "Merton-College-II", "Corridor"};
+  for (const std::string& name : sets) {
     STRATVIEW_REQUIRE_SHARED_DATA("vgg/" + name);
     const VggDataset d = LoadVggDataset(shared_path);
     double f = 0.0;

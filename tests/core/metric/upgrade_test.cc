@@ -8,6 +8,7 @@
 #include "stratview/camera/camera.h"
 #include "stratview/metric/euclidean.h"
 #include "testing/matchers.h"
+#include "testing/scale.h"
 
 namespace stratview {
 namespace {
@@ -44,7 +45,7 @@ TEST(UpgradeWithPlaneAtInfinity, RecoversTheIntrinsicsOfAProjectivelyDistortedSc
 TEST(UpgradeConstantIntrinsics, LocatesThePlaneAtInfinityByTheModulusConstraint) {
   Random rng(113);
   int ok = 0;
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < testing::Trials(20); ++trial) {
     const Eigen::Matrix3d A = rng.Intrinsics();
     Matrix34dList P, Q;
     const Eigen::Matrix4d G = rng.SpaceHomography();
@@ -64,13 +65,13 @@ TEST(UpgradeConstantIntrinsics, LocatesThePlaneAtInfinityByTheModulusConstraint)
     EXPECT_TRUE(good) << "trial " << trial << " A0 =\n" << u.A[0] << "\ntruth\n" << A;
     ok += good;
   }
-  EXPECT_EQ(ok, 20);
+  EXPECT_EQ(ok, testing::Trials(20));
 }
 
 TEST(UpgradeConstantIntrinsics, NeverReturnsAKWhenTheIntrinsicsAreNotConstant) {
   Random rng(115);
   int flagged = 0;
-  for (int trial = 0; trial < 10; ++trial) {
+  for (int trial = 0; trial < testing::Trials(10); ++trial) {
     Matrix34dList Q;
     const Eigen::Matrix4d G = rng.SpaceHomography();
     for (int i = 0; i < 5; ++i) Q.push_back(rng.Camera() * G);  // a different A per view
