@@ -575,6 +575,7 @@ class MetricBundleResult:
     def t(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
         ...
 class PlaneAtInfinityOptions:
+    trust_initial_planes: bool
     def __init__(self) -> None:
         ...
     @property
