@@ -80,7 +80,7 @@ TEST(UpgradeConstantIntrinsics, NeverReturnsAKWhenTheIntrinsicsAreNotConstant) {
     const MetricUpgrade u = UpgradeConstantIntrinsics(Q, o);
     flagged += u.status != "ok";
   }
-  EXPECT_EQ(flagged, 10);
+  EXPECT_EQ(flagged, testing::Trials(10));
 }
 
 TEST(UpgradeConstantIntrinsics, RejectsTooFewViews) {
