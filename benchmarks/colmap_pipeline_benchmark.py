@@ -48,6 +48,18 @@ def mapper(db, images, out):
     return max(recs.values(), key=lambda r: r.num_reg_images()) if recs else None
 
 
+def rms_of(rec):
+    """RMS of the 2-D reprojection error of a pycolmap reconstruction (as stratview reports it)."""
+    e = []
+    for im in rec.images.values():
+        cam = rec.cameras[im.camera_id]
+        for p in im.points2D:
+            if p.has_point3D():
+                x = cam.img_from_cam(im.cam_from_world() * rec.points3D[p.point3D_id].xyz)
+                e.append(np.sum((x - p.xy) ** 2))
+    return float(np.sqrt(np.mean(e)))
+
+
 def ba_comparison(model):
     """The same metric BA problem by both libraries, from stratview's metric model."""
     rec = svc.to_pycolmap(model)
@@ -75,8 +87,8 @@ def ba_comparison(model):
     t0 = time.perf_counter()
     pycolmap.bundle_adjustment(rec, o)
     t_theirs = time.perf_counter() - t0
-    return dict(ours_s=t_ours, theirs_s=t_theirs, ours_rms=ours.final_rms,
-                theirs_rms=rec.compute_mean_reprojection_error(), n_obs=len(ci))
+    return dict(ours_s=t_ours, theirs_s=t_theirs, ours_rms=ours.final_rms, theirs_rms=rms_of(rec),
+                n_obs=len(ci))
 
 
 def focal_error(model_cams, images, truth):
@@ -149,14 +161,15 @@ def main(argv=None):
         lines.append("| " + " | ".join([r[0], str(r[1]), r[2], str(r[3]), f"{r[4]:.3f}", str(r[5]), f"{r[6]:.3f}"]
                                        + [f"{x:.2f}" for x in r[7:]]) + " |")
     lines += ["", "Metric bundle adjustment of the same problem (shared intrinsics, from stratview's model):", "",
-              "| seed | stratview s | pycolmap s | time ratio | stratview RMS px | pycolmap mean error px | observations |",
+              "| seed | stratview s | pycolmap s | time ratio | stratview RMS px | pycolmap RMS px | observations |",
               "|---|---|---|---|---|---|---|"]
     for b in ba_rows:
-        lines.append(f"| {b[0]} | {b[1]:.3f} | {b[2]:.3f} | {b[1] / b[2]:.2f} | {b[3]:.4f} | {b[4]:.4f} | {b[5]} |")
+        lines.append(f"| {b[0]} | {b[1]:.3f} | {b[2]:.3f} | {b[1] / b[2]:.2f} | {b[3]:.6f} | {b[4]:.6f} | {b[5]} |")
     lines += ["", "Real photographs:", ""] + real_rows + [
         "", "Notes: the zoom scenes use per-image intrinsics for both (COLMAP: one camera per image). "
         "COLMAP's mapper fixes the principal point at the image centre (the truth here); stratview "
-        "estimates it. pycolmap reports the mean (not RMS) reprojection error."]
+        "estimates it. Both BAs start from stratview's metric model (already at its optimum after the "
+        "ladder's own metric BA), so the BA rows measure the cost of one more converged adjustment."]
     text = "\n".join(lines) + "\n"
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(text)
