@@ -33,7 +33,9 @@ def write(rec, folder, text=False):
 
 
 def digest(folder):
-    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(pathlib.Path(folder).iterdir())}
+    """SHA-256 of the model files (COLMAP's mapper also writes a project.ini beside them)."""
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(pathlib.Path(folder).iterdir()) if p.suffix in (".bin", ".txt")}
 
 
 @pytest.mark.parametrize("rigs,cams", [(1, 1), (2, 2)])
@@ -186,7 +188,7 @@ def test_database_4x_matches_pycolmap_and_is_never_modified(tmp_path):
     assert svc.pair_id(3, 1) == 2147483647 * 1 + 3
 
 
-def test_database_38_written_by_colmap_cli_and_a_locked_database(tmp_path, shared_data):
+def test_database_and_model_written_by_colmap_38_cli(tmp_path, shared_data):
     import shutil
     import sqlite3
     import subprocess
@@ -227,6 +229,26 @@ def test_database_38_written_by_colmap_cli_and_a_locked_database(tmp_path, share
             assert np.median(d_s) < 2.0
     print(f"[colmap 3.8 db] {len(d.images)} images, {sum(len(d.keypoints(i.image_id)) for i in d.images)} "
           f"keypoints, {len(d.pairs)} verified pairs")
+    # A model written by COLMAP 3.8's mapper (no rigs/frames) round-trips byte-identically.
+    sparse = tmp_path / "sparse"
+    sparse.mkdir()
+    subprocess.run([colmap, "mapper", "--database_path", str(path), "--image_path", str(images),
+                    "--output_path", str(sparse)], check=True, capture_output=True, env=env)
+    model_dir = sparse / "0"
+    m = svc.read_model(model_dir)
+    m.validate()
+    assert not m.has_rigs_and_frames and len(m.images) == 3
+    svc.write_model(m, tmp_path / "rt")
+    assert digest(model_dir) == digest(tmp_path / "rt")
+    (tmp_path / "txt38").mkdir()
+    subprocess.run([colmap, "model_converter", "--input_path", str(model_dir), "--output_path",
+                    str(tmp_path / "txt38"), "--output_type", "TXT"], check=True, capture_output=True, env=env)
+    mt = svc.read_model(tmp_path / "txt38")
+    # COLMAP's text writer orders images differently: compare by id.
+    assert sorted(im.image_id for im in mt.images) == sorted(im.image_id for im in m.images)
+    for b in m.images:
+        a = mt.image(b.image_id)
+        assert a.name == b.name and np.array_equal(a.qvec, b.qvec) and np.array_equal(a.xys, b.xys)
 
 
 def test_database_bad_input(tmp_path):
@@ -238,3 +260,26 @@ def test_database_bad_input(tmp_path):
     (tmp_path / "junk.db").write_bytes(b"this is not sqlite at all" * 100)
     with pytest.raises(ValueError):
         svc.read_database(tmp_path / "junk.db")
+
+
+def test_reconstruct_skips_images_without_matches(tmp_path):
+    path = tmp_path / "db.db"
+    db = pycolmap.Database.open(str(path))
+    o = pycolmap.SyntheticDatasetOptions()
+    o.num_frames_per_rig = 6
+    o.num_points3D = 150
+    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
+    o.camera_params = [900.0, 900.0, 512.0, 384.0]
+    pycolmap.set_random_seed(4)
+    pycolmap.synthesize_dataset(o, db)
+    cam = pycolmap.Camera.create_from_model_id(99, pycolmap.CameraModelId.SIMPLE_PINHOLE, 800.0, 1024, 768)
+    cid = db.write_camera(cam, use_camera_id=True) if "use_camera_id" in db.write_camera.__doc__ else db.write_camera(cam)
+    img = pycolmap.Image(name="lonely.png", camera_id=cid)
+    iid = db.write_image(img)
+    db.write_keypoints(iid, np.random.default_rng(0).uniform(0, 700, (50, 2)).astype(np.float32))
+    db.close()
+    r = svc.reconstruct(path)
+    assert r.status in ("ok", "near-critical"), r.ladder.report()
+    names = [im.name for im in r.model.images]
+    assert "lonely.png" not in names and len(names) == len(svc.read_database(path).images) - 1
+    assert abs(r.model.cameras[0].params[0] - 900.0) < 0.01 * 900.0
