@@ -140,12 +140,8 @@ struct Hypothesis {
 
 Hypothesis Build(const Matrix34dList& Ps, const CanonicalNView& can, const Eigen::Vector3d& v,
                  const Eigen::Matrix3d& A, const std::string& label) {
-  Eigen::Matrix4d TP = Eigen::Matrix4d::Identity();
-  TP.block<1, 3>(3, 0) = -v.transpose();
-  Eigen::Matrix4d TA = Eigen::Matrix4d::Identity();
-  TA.topLeftCorner<3, 3>() = A;
   Hypothesis h;
-  h.H = can.T.inverse() * TP * TA;
+  h.H = UpgradeHomography(can, v, A);
   for (const auto& P : Ps) h.cameras.push_back(P * h.H);
   h.label = label;
   return h;
@@ -199,12 +195,6 @@ bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>
   return true;
 }
 
-std::vector<Eigen::Matrix3d> InfinityHomographies(const CanonicalNView& can, const Eigen::Vector3d& v) {
-  std::vector<Eigen::Matrix3d> H;
-  for (size_t j = 1; j < can.cameras.size(); ++j)
-    H.push_back(can.cameras[j].leftCols<3>() - can.cameras[j].col(3) * v.transpose());
-  return H;
-}
 
 }  // namespace
 
@@ -352,7 +342,6 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   }
 
   // 2. Critical motions visible in the projective reconstruction.
-  bool projective_orbit = false;
   {
     StageReport s{"critical motions (projective)", "centres rank; F + Fᵀ", "ok", "", {}};
     Eigen::MatrixXd Cm(4, n);
@@ -430,7 +419,6 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         if (conic < 1e-3 && proper) {
           s.status = "critical";
           s.detail = "coplanar optical centres on a conic: orbital (turntable) motion";
-          projective_orbit = true;
         }
       }
     }
@@ -525,7 +513,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (!planes.empty()) {
       const double scale = pp_guess.empty() ? 1.0 : std::max(1.0, pp_guess[0].norm());
       std::vector<Eigen::Vector3d> axes;
-      for (const auto& Hm : InfinityHomographies(can, planes[0].first)) {
+      for (const auto& Hm : InfinityHomographiesFromFirst(can, planes[0].first)) {
         const double d = Hm.determinant();
         if (!(std::abs(d) > 0.0)) continue;
         Eigen::EigenSolver<Eigen::Matrix3d> es(Hm / std::cbrt(d));
@@ -557,7 +545,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     for (size_t k = 0; k < planes.size(); ++k) {
       CalibrationResult cal;
       try {
-        cal = CalibrateFromInfinityHomographies(InfinityHomographies(can, planes[k].first), copt);
+        cal = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, planes[k].first), copt);
       } catch (const std::invalid_argument& e) {
         cal.status = std::string("singular infinity homography: ") + e.what();
       }
@@ -672,7 +660,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     StageReport u{"calibration updating", "K_i ∼ H∞1i K_1 H∞1iᵀ (eq. 63) along the sequence", "ok", "", {}};
     const Eigen::Vector4d pc = can.T.inverse().transpose() * d.plane_at_infinity;
     if (std::abs(pc(3)) > 1e-12 * pc.norm()) {
-      const CalibrationSequence seq = PropagateCalibration(d.A[0], InfinityHomographies(can, pc.head<3>() / pc(3)),
+      const CalibrationSequence seq = PropagateCalibration(d.A[0], InfinityHomographiesFromFirst(can, pc.head<3>() / pc(3)),
                                                            options.change_tol);
       res.intrinsics_changes.assign(seq.segments.begin() + 1, seq.segments.end());
       std::ostringstream os;

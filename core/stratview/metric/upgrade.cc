@@ -72,11 +72,11 @@ struct ModulusCost {
   bool from_first_;
 };
 
-// The projective canonical frame of the first pair: C_0 = [I | 0], C_j = P_j 𝒯⁻¹ (Table 4).
-using Canonical = CanonicalNView;
-Canonical Canonicalize(const Matrix34dList& Ps) { return CanonicalProjectiveNView(Ps); }
 
-std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const Canonical& c,
+
+}  // namespace
+
+std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const CanonicalNView& c,
                                                            const Eigen::Vector3d& v) {
   std::vector<Eigen::Matrix3d> H;
   for (size_t j = 1; j < c.cameras.size(); ++j)
@@ -84,7 +84,14 @@ std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const Canonical& c,
   return H;
 }
 
-}  // namespace
+Eigen::Matrix4d UpgradeHomography(const CanonicalNView& c, const Eigen::Vector3d& v,
+                                  const Eigen::Matrix3d& A) {
+  Eigen::Matrix4d TP = Eigen::Matrix4d::Identity();
+  TP.block<1, 3>(3, 0) = -v.transpose();
+  Eigen::Matrix4d TA = Eigen::Matrix4d::Identity();
+  TA.topLeftCorner<3, 3>() = A;
+  return c.T.inverse() * TP * TA;
+}
 
 double ModulusResidual(const Eigen::Matrix3d& H) {
   CheckFinite(H, "H");
@@ -109,7 +116,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
   STRATVIEW_CHECK(Ps.size() >= 3, "the modulus constraint needs at least 3 views (constant "
                                   "intrinsics), got " << Ps.size());
   for (const auto& P : Ps) CheckFiniteCamera(P, "camera");
-  const Canonical can0 = Canonicalize(Ps);
+  const CanonicalNView can0 = CanonicalProjectiveNView(Ps);
   const int n = static_cast<int>(Ps.size());
   // Common diagonal similarity D (Osborne balancing over all M_j): conjugating every H∞ by D
   // keeps its eigenvalues, so the modulus constraint is unchanged, while pixel-unit H∞'s (entries
@@ -126,7 +133,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
       if (row > 0.0 && col > 0.0) dbal(k) *= std::pow(col / row, 0.25);
     }
   }
-  Canonical can = can0;
+  CanonicalNView can = can0;
   for (auto& C : can.cameras) {
     Matrix3x4d Cb;
     Cb.leftCols<3>() = dbal.asDiagonal() * C.leftCols<3>() * dbal.cwiseInverse().asDiagonal();
@@ -253,7 +260,7 @@ MetricUpgrade UpgradeWithPlaneAtInfinity(const Matrix34dList& Ps, const Eigen::V
   STRATVIEW_CHECK(Ps.size() >= 2, "at least two cameras are needed");
   CheckFinite(plane, "plane");
   for (const auto& P : Ps) CheckFiniteCamera(P, "camera");
-  const Canonical can = Canonicalize(Ps);
+  const CanonicalNView can = CanonicalProjectiveNView(Ps);
   const Eigen::Vector4d pc = can.T.inverse().transpose() * plane;  // plane in the canonical frame
   STRATVIEW_CHECK(std::abs(pc(3)) > 1e-12 * pc.norm(),
                   "the plane passes through the first optical centre: it cannot be at infinity");
@@ -266,11 +273,7 @@ MetricUpgrade UpgradeWithPlaneAtInfinity(const Matrix34dList& Ps, const Eigen::V
     return u;
   }
   const Eigen::Matrix3d A = u.calibration.candidates[u.calibration.best].A;
-  Eigen::Matrix4d TP = Eigen::Matrix4d::Identity();
-  TP.block<1, 3>(3, 0) = -v.transpose();
-  Eigen::Matrix4d TA = Eigen::Matrix4d::Identity();
-  TA.topLeftCorner<3, 3>() = A;
-  u.H = can.T.inverse() * TP * TA;
+  u.H = UpgradeHomography(can, v, A);
   for (const auto& P : Ps) {
     u.cameras.push_back(P * u.H);
     u.A.push_back(DecomposeCamera(u.cameras.back()).A);

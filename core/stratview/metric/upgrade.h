@@ -23,6 +23,7 @@
 
 #include "stratview/base/types.h"
 #include "stratview/metric/kruppa.h"
+#include "stratview/projective/multi_view.h"
 
 namespace stratview {
 
@@ -65,6 +66,15 @@ struct ModulusSolution {
 // Needs ≥ 3 finite cameras; throws for fewer.
 ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
                                              const PlaneAtInfinityOptions& options = {});
+
+// In the projective canonical frame of the first pair (P1 = [I | 0], P_i = [M_i | t_i], Table 4)
+// with the plane at infinity (vᵀ, 1)ᵀ: the infinity homographies H∞1i = M_i − t_i vᵀ (i ≥ 1),
+// and the upgrade ℋ = 𝒯⁻¹ 𝒯_P 𝒯_A with 𝒯_P = [I 0; −vᵀ 1], 𝒯_A = [A 0; 0ᵀ 1] (eq. 50 up to
+// the similarity): metric cameras P_i ℋ.
+std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const CanonicalNView& canonical,
+                                                           const Eigen::Vector3d& v);
+Eigen::Matrix4d UpgradeHomography(const CanonicalNView& canonical, const Eigen::Vector3d& v,
+                                  const Eigen::Matrix3d& A);
 
 // The normalised modulus residual (c2³c0 − c1³)/‖H‖⁶ of one homography (0 for equal moduli).
 double ModulusResidual(const Eigen::Matrix3d& H);

@@ -126,8 +126,6 @@ ProjectiveReconstruction ReconstructProjective(int num_views,
     if (score > best_score) best_score = score, best_i = i, best_j = j;
   }
   STRATVIEW_CHECK(best_i >= 0, "no pair of views gives a non-degenerate fundamental matrix");
-  const int best_n = most;
-  (void)best_n;
   ProjectiveReconstruction r;
   r.cameras.assign(num_views, Matrix3x4d::Zero());
   r.registered.assign(num_views, false);
