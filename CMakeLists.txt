@@ -15,7 +15,12 @@ option(STRATVIEW_BUILD_VISION "Build stratview::vision (OpenCV adapters)" ON)
 option(STRATVIEW_BUILD_COLMAP_PLUGIN "Build stratview::colmap (COLMAP formats, SQLite3)" ON)
 option(STRATVIEW_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(STRATVIEW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(STRATVIEW_FUZZ "Link the fuzz targets with libFuzzer (Clang only)" OFF)
 
+if(STRATVIEW_FUZZ)
+  # Coverage instrumentation for everything the fuzz targets reach (the targets add -fsanitize=fuzzer).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(STRATVIEW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)

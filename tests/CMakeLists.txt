@@ -28,6 +28,7 @@ if(STRATVIEW_BUILD_COLMAP_PLUGIN)
   target_compile_definitions(stratview_colmap_tests PRIVATE STRATVIEW_CLI="$<TARGET_FILE:stratview_cli>")
   add_dependencies(stratview_colmap_tests stratview_cli)
   gtest_discover_tests(stratview_colmap_tests DISCOVERY_TIMEOUT 60)
+  add_subdirectory(fuzz)
 endif()
 
 # A separate project must be able to find_package(stratview) from an install tree.

@@ -1,0 +1,70 @@
+"""Regenerates the fuzz seed corpus in data/fuzz/<target>/ from small pycolmap 4.2.1 outputs.
+
+    .venv/bin/python tests/fuzz/make_corpus.py
+
+Seeds: a synthetic reconstruction (SIMPLE_RADIAL and OPENCV cameras, 2 rigs × 2 cameras, so rigs
+and frames are non-trivial) written by pycolmap in binary and text, and a COLMAP 4.x database
+holding 3 images with keypoints, matches and two-view geometries. Kept small on purpose.
+"""
+
+import pathlib
+import sqlite3
+import tempfile
+
+import pycolmap
+
+ROOT = pathlib.Path(__file__).resolve().parents[2] / "data" / "fuzz"
+
+
+def reconstruction(model, seed):
+    o = pycolmap.SyntheticDatasetOptions()
+    o.num_rigs = 2
+    o.num_cameras_per_rig = 2
+    o.num_frames_per_rig = 2
+    o.num_points3D = 6
+    o.camera_model_id = getattr(pycolmap.CameraModelId, model)
+    if model == "OPENCV":
+        o.camera_params = [500.0, 510.0, 320.0, 240.0, 0.01, -0.002, 1e-4, -2e-4]
+    pycolmap.set_random_seed(seed)
+    return pycolmap.synthesize_dataset(o)
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = pathlib.Path(tmp)
+        for k, model in enumerate(["SIMPLE_RADIAL", "OPENCV"]):
+            rec = reconstruction(model, k)
+            b, t = tmp / f"bin{k}", tmp / f"txt{k}"
+            b.mkdir()
+            t.mkdir()
+            rec.write_binary(str(b))
+            rec.write_text(str(t))
+            for name in ["cameras", "images", "points3D", "rigs", "frames"]:
+                out = ROOT / f"{name.lower()}_bin"
+                out.mkdir(parents=True, exist_ok=True)
+                (out / f"seed_{model.lower()}.bin").write_bytes((b / f"{name}.bin").read_bytes())
+            text = b"\0".join((t / f"{n}.txt").read_bytes()
+                              for n in ["cameras", "images", "points3D", "rigs", "frames"])
+            out = ROOT / "model_text"
+            out.mkdir(parents=True, exist_ok=True)
+            (out / f"seed_{model.lower()}.txt").write_bytes(text)
+        path = tmp / "db.db"
+        db = pycolmap.Database.open(str(path))
+        o = pycolmap.SyntheticDatasetOptions()
+        o.num_frames_per_rig = 3
+        o.num_points3D = 8
+        pycolmap.synthesize_dataset(o, db)
+        db.close()
+        con = sqlite3.connect(str(path))
+        con.execute("VACUUM")
+        con.close()
+        out = ROOT / "database"
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "seed_4x.db").write_bytes(path.read_bytes())
+    for p in sorted(ROOT.rglob("*")):
+        if p.is_file():
+            print(p.relative_to(ROOT), p.stat().st_size)
+
+
+if __name__ == "__main__":
+    main()
