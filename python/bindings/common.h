@@ -128,5 +128,6 @@ void BindAffine(py::module_& m);
 void BindMetric(py::module_& m);
 void BindSelfCalibration(py::module_& m);
 void BindIo(py::module_& m);
+void BindInvariants(py::module_& m);
 
 }  // namespace stratview::python

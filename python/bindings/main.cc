@@ -16,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   stratview::python::BindMetric(m);
   stratview::python::BindSelfCalibration(m);
   stratview::python::BindIo(m);
+  stratview::python::BindInvariants(m);
 }

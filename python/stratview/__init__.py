@@ -177,3 +177,68 @@ def upgrade(Ps, points=None, observations=None, options=None, **settings):
 
 
 __all__ += ["locate_plane_at_infinity", "upgrade"]
+
+
+_STRATA = ("projective", "affine", "similarity", "euclidean")
+
+
+def invariants(level, points=None, known="projective", plane_at_infinity=None, reconstruction=None):
+    """Stratified invariants of a point structure (seed 001 Table 1, seed 000 §6.2).
+
+    ``level``: which invariants ("projective", "affine", "similarity", "euclidean"); ``points``
+    (N, 3) or (N, 4) in a frame known up to ``known`` (a projective reconstruction is
+    "projective"; with its ``plane_at_infinity`` it becomes affine; after self-calibration
+    "similarity"). ``reconstruction``: a :class:`SelfCalibrationResult` instead of points — its
+    Euclidean points count as "similarity" when its status is "ok" or "near-critical".
+    Asking for a level the data does not have raises ValueError.
+
+    Returns a dict ``level``, ``values`` (complete invariant set: projective — §10.1 canonical-
+    frame coordinates of points 6.. in the frame of 1..5; affine — affine coordinates of points
+    5.. in the frame of 1..4, i.e. ratios of tetrahedral volumes; similarity — coordinates in the
+    frame of points 1..3 with |x1x2| = 1; euclidean — the same unscaled) and ``names``.
+    """
+    import numpy as _np
+
+    if level not in _STRATA:
+        raise ValueError(f"level must be one of {_STRATA}, got {level!r}")
+    if reconstruction is not None:
+        if points is not None:
+            raise ValueError("give points or reconstruction, not both")
+        status = getattr(reconstruction, "status", None)
+        if status not in ("ok", "near-critical"):
+            raise ValueError(
+                f"the self-calibration did not reach a metric reconstruction (status {status!r}: "
+                f"{getattr(reconstruction, 'reason', '')}); only its input points' projective "
+                "invariants are available")
+        points, known = reconstruction.points, "similarity"
+    if points is None:
+        raise ValueError("points (or reconstruction) are required")
+    return _core._point_invariants(_np.asarray(points, float), level, known, plane_at_infinity)
+
+
+def transfer_by_reconstruction(ref1, ref2, ref3, x1, x2, P1=None, P2=None, F=None, min_ray_sine=1e-3):
+    """Transfer by projective reconstruction (seed 001 §6): triangulate from views 1–2,
+    resect view 3 by DLT from ≥ 6 reference triplets ``ref1, ref2, ref3``, project the query
+    points ``x1, x2``.
+
+    Views 1–2 come from ``P1, P2``, or from ``F`` (x2ᵀ F x1 = 0, cameras [I | 0], [M | e2]), or
+    are estimated from the references (≥ 8, normalised 8-point). Returns a dict with ``points``
+    (N, 2), ``degenerate`` (points on the baseline of views 1–2: the critical set),
+    ``conditioning`` (sine of the angle between the rays), ``reason``, ``P3``.
+    """
+    import numpy as _np
+
+    ref1, ref2, ref3 = (_np.asarray(a, float) for a in (ref1, ref2, ref3))
+    if (P1 is None) != (P2 is None):
+        raise ValueError("give both P1 and P2, or neither")
+    if P1 is None:
+        if F is None:
+            F = _core.fundamental_eight_point(ref1, ref2)
+        P1, P2 = _core.cameras_from_fundamental(_np.asarray(F, float))
+    elif F is not None:
+        raise ValueError("give cameras or F, not both")
+    return _core._transfer_by_reconstruction(P1, P2, ref1, ref2, ref3, _np.asarray(x1, float),
+                                             _np.asarray(x2, float), min_ray_sine)
+
+
+__all__ += ["invariants", "transfer_by_reconstruction"]

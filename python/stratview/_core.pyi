@@ -11,7 +11,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'Random', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'bundle_adjust_metric', 'bundle_adjust_projective', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'decompose_camera', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'kruppa_from_intrinsics', 'kruppa_residual', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FourLineResult', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'Random', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -997,8 +997,23 @@ class VggDataset:
     def corners(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
         ...
     @property
+    def line_tracks(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, n]"]:
+        """
+        (L, V) line index per view, −1 where unseen
+        """
+    @property
+    def lines(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+        """
+        per view, (L, 4) segments x0 y0 x1 y1
+        """
+    @property
     def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
+    @property
+    def segments3d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (L, 6) l3d segments
+        """
     @property
     def tracks(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, n]"]:
         """
@@ -1007,6 +1022,31 @@ class VggDataset:
     @property
     def view_names(self) -> list[str]:
         ...
+class FourLineResult:
+    """
+    Eq. (22) and the §11.3 configuration.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def configuration(self) -> str:
+        ...
+    @property
+    def degenerate(self) -> bool:
+        ...
+    @property
+    def description(self) -> str:
+        ...
+    @property
+    def invariant(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def meet(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+def _point_invariants(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], level: str, known: str, plane_at_infinity: typing.Any = None) -> dict:
+    ...
+def _transfer_by_reconstruction(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref3: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_ray_sine: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> dict:
+    ...
 def affine_epipole_ratios(H23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e_N21: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e_N31: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], e_N32: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
     """
     (β1, β2) with β1 e_N31 = H∞23 e_N21 + β2 e_N32 (eq. 48), least squares.
@@ -1019,6 +1059,10 @@ def affine_to_metric(A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
     """
     T_A = [A1 0; 0 1]: cameras P ↦ P T_A, points X ↦ T_A⁻¹ X.
     """
+def angle(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], vertex: typing.SupportsInt | typing.SupportsIndex, a: typing.SupportsInt | typing.SupportsIndex, b: typing.SupportsInt | typing.SupportsIndex, known: str = 'projective') -> float:
+    """
+    The angle a–vertex–b in radians: similarity.
+    """
 def bundle_adjust_metric(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], shared_intrinsics: bool = True, refine_focal: bool = True, refine_aspect: bool = True, square_pixels: bool = False, refine_principal_point: bool = True, refine_skew: bool = False, zero_skew: bool = False, huber_delta: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 100) -> MetricBundleResult:
     """
     Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters (f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses (first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.
@@ -1026,6 +1070,14 @@ def bundle_adjust_metric(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayL
 def bundle_adjust_projective(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_iterations: typing.SupportsInt | typing.SupportsIndex = 100) -> BundleAdjustmentResult:
     """
     Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel reprojection error; the first camera is held fixed.
+    """
+def butterfly_invariant(x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    §9.1 from one image: x1, x2 on the hinge, x3, x4 on one wing, x5, x6 on the other (6×2 or 6×3).
+    """
+def butterfly_invariant_3d(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    §9.1 in space (6×3 or 6×4; the two wings must be planar).
     """
 def calibrate_from_infinity_homographies(Hs: typing.Any, zero_skew: bool = False, square_pixels: bool = False, principal_point: typing.Any = None) -> CalibrationResult:
     """
@@ -1067,6 +1119,10 @@ def canonical_euclidean_n_view(Ps: typing.Any) -> CanonicalEuclideanNView:
     """
     Euclidean canonical decomposition of N cameras (Table 4, 11N − 7 + 7).
     """
+def canonical_frame(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+    """
+    §10.1: the 4×4 H with H x1..x4 = e1..e4 and H x5 ∼ (1, 1, 1, 1).
+    """
 def canonical_projective(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CanonicalProjectivePair:
     """
     Projective canonical decomposition of two finite cameras (Table 2).
@@ -1090,6 +1146,10 @@ def check_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
 def classify_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], options: CameraClassOptions = ...) -> str:
     """
     Most specific class of seed 001 §2: 'general_projective', 'finite', 'zero_skew', 'pinhole' or 'calibrated'.
+    """
+def classify_transform(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-09, allow_reflection: bool = False) -> str:
+    """
+    'euclidean', 'similarity', 'affine' or 'projective': the least-specific group of Table 1 containing T.
     """
 def cofactor(M: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -1119,9 +1179,37 @@ def compose_unimodular(Q12: typing.Annotated[numpy.typing.ArrayLike, numpy.float
     """
     (Q13, s31) = (Q23 Q12, Q23 s21 + s32) (eq. 33–34, unit-determinant (Q, s)).
     """
+def conic_line_invariant(C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    (l1ᵀC*l2)² / ((l1ᵀC*l1)(l2ᵀC*l2)) with C* = adj(C) (eq. 16).
+    """
+def conic_point_invariant(C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    (x1ᵀCx2)² / ((x1ᵀCx1)(x2ᵀCx2)) (eq. 15). sigma applies to the points; cov is over [C.ravel(), x1, x2].
+    """
+def coplanarity_test(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tolerance_px: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> dict:
+    """
+    Prop. 12.11: are the four space points coplanar? (the homography u1,u2,u3,e1 → u′1,u′2,u′3,e2 must take u4 to u′4; transfer_error in pixels).
+    """
+def cross_ratio(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    Cross ratio (X3−X1)(X4−X2)/((X3−X2)(X4−X1)) of four collinear points (eq. 13): 4 positions, (4, 2) or (4, 3) points (noisy points are taken on their fitted line).
+    """
+def cross_ratio_j(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    j(λ) = (λ²−λ+1)³/(λ²(λ−1)²) of the cross ratio: the same for every labelling of the four points.
+    """
+def cross_ratio_of_lines(lines: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    Cross ratio of four concurrent lines ((4, 3) or segments (4, 4)), the dual of eq. (13).
+    """
 def decompose_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CameraDecomposition:
     """
     Unique decomposition P = scale · A [R | T] (seed 000 eq. 6) with A upper triangular, positive diagonal, A[2,2] = 1 and R a rotation. Raises ValueError for a centre at infinity, rank < 3 or NaN/Inf.
+    """
+def dual_conic(C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    adj(C) ∼ C⁻¹, the line conic.
     """
 def dual_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -1138,6 +1226,10 @@ def epipolar_projection(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float6
 def epipolar_projection_from_projections(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     S = −[e2]ₓ² H∞ / ‖e2‖² (seed 000 eq. 16) for the scale-consistent e2.
+    """
+def epipolar_transfer(F13: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_sine: typing.SupportsFloat | typing.SupportsIndex = 0.01) -> dict:
+    """
+    x3 = (F13 x1) × (F23 x2) (x3ᵀ F13 x1 = 0). Returns points (N, 2), degenerate (near the trifocal plane), conditioning (|sin| between the epipolar lines), reason.
     """
 def epipoles(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
     """
@@ -1163,6 +1255,14 @@ def estimate_homography(x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float
     """
     x2 ∼ H x1 from ≥ 4 correspondences (normalised DLT, least squares).
     """
+def estimate_transform(x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], level: str = 'projective') -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    The transformation of that level mapping x1 to x2 (least squares).
+    """
+def estimate_trifocal_tensor(x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x3: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Linear (normalised) estimate from ≥ 7 point triplets.
+    """
 def factorize_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], alpha: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
     """
     (M, t) with F = [t]ₓ M by the SVD (seed 001 Prop. 4.6).
@@ -1174,6 +1274,42 @@ def factorize_stratified(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
 def first_epipole(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
     Scale-consistent e1 = p1 − P1 P2⁻¹ p2, with H∞ e1 = −e2 (eq. 30).
+    """
+def fit_conic(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    The conic through 5 points, or the least-squares conic of more (xᵀCx = 0).
+    """
+def five_line_invariants(lines: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], symmetric: bool = False, sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    The dual of eq. (14) for five lines, no three concurrent ((5, 3) or segments (5, 4)).
+    """
+def five_point_canonical_order(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> list[int]:
+    """
+    The labelling that sorts the pencil j-invariants (a canonical ordering of the five points).
+    """
+def five_point_invariants(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], symmetric: bool = False, sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    I1 = |431||521|/(|421||531|), I2 = |421||532|/(|432||521|) (eq. 14) of five points, no three collinear; symmetric=True: the five sorted pencil j-invariants (labelling-free).
+    """
+def four_line_invariants(L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], representation: str = 'points', sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    Four lines in space, (4, 2, 3|4): each as two points (or two planes, representation='planes'). Returns a FourLineResult: the unit homogeneous vector (|λ1λ2||λ3λ4|, |λ1λ3||λ2λ4|, |λ1λ4||λ2λ3|) (eq. 22) and the named §11.3 configuration; with sigma/cov: (invariant, covariance).
+    """
+def four_line_invariants_two_view(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lines1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lines2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    Eq. (22) from two views by Carlsson's eq. (23), no reconstruction: lines (4, 3) or segments (4, 4) per view (x2ᵀ F x1 = 0). sigma applies to the line/segment entries; cov is over [F.ravel(), lines1.ravel(), lines2.ravel()].
+    """
+def four_line_transversals(L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], representation: str = 'points') -> dict:
+    """
+    §11.4: the two transversals meeting all four lines (real or complex) and the cross ratio of the four intersections on each.
+    """
+def four_points_one_line_invariant(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    Gros–Quan (§12): the cross ratio of four points and one line.
+    """
+def four_points_one_line_invariant_3d(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], line: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    The space counterpart of four_points_one_line_invariant.
     """
 def fundamental_eight_point(x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -1243,6 +1379,8 @@ def is_finite_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
     """
     |det P| / ‖P‖³ > tol (finite optical centre).
     """
+def j_invariant(cross_ratio: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    ...
 def kruppa_from_intrinsics(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     Kruppa matrix K = A Aᵀ (seed 000 eq. 7).
@@ -1251,13 +1389,37 @@ def kruppa_residual(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], 
     """
     F K Fᵀ ∼ [e2]ₓ K [e2]ₓᵀ: the 6 entries of the difference of the normalised sides.
     """
+def length_ratio(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a0: typing.SupportsInt | typing.SupportsIndex, a1: typing.SupportsInt | typing.SupportsIndex, b0: typing.SupportsInt | typing.SupportsIndex, b1: typing.SupportsInt | typing.SupportsIndex, known: str = 'projective') -> float:
+    """
+    |a0a1|/|b0b1|: similarity.
+    """
+def line_from_two_views(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 4]"]:
+    """
+    Lemma 11.10: the planes P1ᵀl1 and P2ᵀl2 (a (2, 4) array) meeting in the line.
+    """
+def line_plane_intersection_two_view(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    §12: the image in view 2 (homogeneous) of the point where a line meets the plane of three points.
+    """
+def line_through(p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    The line p × q through two points (§3.3).
+    """
 def load_vgg_dataset(dir: str) -> VggDataset:
     """
-    Load a VGG multi-view folder (NNN.P, NNN.corners, nview-corners, p3d).
+    Load a VGG multi-view folder (NNN.P, NNN.corners, nview-corners, p3d; NNN.lines, nview-lines, l3d).
     """
 def locate_plane_at_infinity_modulus(Ps: typing.Any, options: PlaneAtInfinityOptions = ...) -> ModulusSolution:
     """
     π∞ of a projective reconstruction of ≥ 3 views with constant intrinsics, by the modulus constraint (§7.3) over all view pairs.
+    """
+def meet(l: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    The point l × m where two lines meet (§3.3).
+    """
+def midpoint(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.SupportsInt | typing.SupportsIndex, b: typing.SupportsInt | typing.SupportsIndex, known: str = 'projective', plane_at_infinity: typing.Any = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    The midpoint (homogeneous, in the structure's affine frame): affine.
     """
 def moduli_suggest_equal_intrinsics(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> bool:
     """
@@ -1278,6 +1440,10 @@ def optical_center(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -
 def optical_center_homogeneous(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
     Unit-norm kernel of P (defined for centres at infinity too).
+    """
+def parallel_length_ratio(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a0: typing.SupportsInt | typing.SupportsIndex, a1: typing.SupportsInt | typing.SupportsIndex, b0: typing.SupportsInt | typing.SupportsIndex, b1: typing.SupportsInt | typing.SupportsIndex, known: str = 'projective', plane_at_infinity: typing.Any = None) -> float:
+    """
+    Signed |a0a1|/|b0b1| for parallel segments: an affine invariant (parallelism checked).
     """
 def plane_at_infinity_from_homography(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], float]:
     """
@@ -1355,6 +1521,22 @@ def self_calibrate_dual_quadric(Ps: typing.Any, principal_points: typing.Any, sq
     """
     Linear absolute dual quadric: K_i ∼ P_i Q* P_iᵀ with zero skew, known principal points (one (2,) or (N, 2)), square pixels optional, free focal length per view.
     """
+def six_point_invariants(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], form: str = 'eq24', sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    Six points in space (6×3 or 6×4), general position. form='eq24': I(1;2,3|4;5,6), I(2;1,3|5;4,6), I(3;1,2|6;4,5) with I(a;b,c|d;e,f) = [abde][acdf]/([abdf][acde]) (eq. 24; the values eq. 25 gives from two views); 'eq17': [1234][1256]/([1235][1246]); 'canonical': §10.1 coordinates of x6 in the frame of x1..x5; 'symmetric': the 15 sorted pencil j-invariants (labelling-free).
+    """
+def six_point_invariants_two_view(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    Eq. (25) and two relabellings: the six_point_invariants (form 'eq24') of the space points, from their images in two views and F.
+    """
+def six_points_gros_quan_invariants(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    Gros–Quan (§12): three cross ratios of six points on the line x5x6.
+    """
+def six_points_gros_quan_invariants_3d(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    The space counterpart of six_points_gros_quan_invariants.
+    """
 def skew(v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     [v]ₓ, the matrix with [v]ₓ x = v × x.
@@ -1371,6 +1553,14 @@ def swapped_fundamental(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float
     """
     F′ = [e1]ₓ H∞⁻¹ = Fᵀ / det H∞ (eq. 30 corrected).
     """
+def three_points_two_lines_invariants(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lines1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lines2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+    """
+    Gros–Quan (§12): the two invariants of three points and two lines.
+    """
+def three_points_two_lines_invariants_3d(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+    """
+    The space counterpart of three_points_two_lines_invariants.
+    """
 def three_view_from_fundamentals(F12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F23: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F13: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> ThreeViewReconstruction:
     """
     Local → global for a triplet (seed 000 §5.4, §8.1); F_ij with x_jᵀ F_ij x_i = 0. ValueError for collinear centres or invalid F's.
@@ -1386,6 +1576,14 @@ def transform_between_camera_pairs(P1: typing.Annotated[numpy.typing.ArrayLike, 
 def transform_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]:
     """
     P H⁻¹: the camera after the space homography X ↦ H X (images unchanged).
+    """
+def transform_conic(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    C′ = T⁻ᵀ C T⁻¹ (§3.4).
+    """
+def transform_line(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    l′ = T⁻ᵀ l for the point map x′ = T x (§3.2).
     """
 def transform_point(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
@@ -1411,6 +1609,22 @@ def trifocal_residual(F12: typing.Annotated[numpy.typing.ArrayLike, numpy.float6
     """
     The three trifocal incidences of eq. (42) (sines), x_jᵀ F_ij x_i = 0; ≈ 0 iff consistent.
     """
+def trifocal_tensor(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P3: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    T[i, j, k] = (−1)^{i+1} det[P1 without row i; P2 row j; P3 row k].
+    """
+def trifocal_tensor_residual(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x3: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    ‖[x2]ₓ(Σ x1^i T_i)[x3]ₓ‖ for unit x's and ‖T‖ = 1.
+    """
+def trifocal_transfer(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_conditioning: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> dict:
+    """
+    x3 ∼ (Σ x1^i T_i)ᵀ l2 over the lines l2 through x2; degenerate only for x1 on the baseline of views 1–2.
+    """
+def two_conic_invariants(C1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], C2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], symmetric: bool = False, sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
+    """
+    tr(C1⁻¹C2)(|C1|/|C2|)^{1/3} and tr(C2⁻¹C1)(|C2|/|C1|)^{1/3} (§7.4); symmetric=True sorts them. sigma applies to the conic entries.
+    """
 def unimodular(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], normalization: str = 'unit_determinant') -> UnimodularPair:
     """
     The unimodular (Q, s) representation (seed 000 §4.2): det Q = 1 or ‖s‖ = 1.
@@ -1426,5 +1640,9 @@ def upgrade_constant_intrinsics(Ps: typing.Any, options: PlaneAtInfinityOptions 
 def upgrade_with_plane_at_infinity(Ps: typing.Any, plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], zero_skew: bool = False, square_pixels: bool = False) -> MetricUpgrade:
     """
     Affine → metric: K from the H∞'s of the plane, then the upgrade homography (eq. 50).
+    """
+def volume_ratio(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(4)"], b: typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(4)"], known: str = 'projective', plane_at_infinity: typing.Any = None) -> float:
+    """
+    V(a)/V(b) for two tetrahedra (indices): an affine invariant.
     """
 __version__: str = '0.1.0'

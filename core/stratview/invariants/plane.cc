@@ -12,22 +12,42 @@
 
 namespace stratview {
 
-Eigen::MatrixXd ConditionHomogeneous(const Eigen::MatrixXd& V) {
+Eigen::MatrixXd ConditionHomogeneous(const Eigen::MatrixXd& V, bool points) {
   CheckFinite(V, "input");
-  for (Eigen::Index j = 0; j < V.cols(); ++j)
+  const Eigen::Index d = V.rows() - 1;
+  bool finite = points && V.cols() > 1;
+  for (Eigen::Index j = 0; j < V.cols(); ++j) {
     STRATVIEW_CHECK(V.col(j).norm() > 0, "element " << j << " is the zero vector");
-  Eigen::MatrixXd W = Equilibrate(V).m;
+    if (std::abs(V(d, j)) <= 1e-12 * V.col(j).norm()) finite = false;
+  }
+  Eigen::MatrixXd W = V;
+  if (finite) {
+    // Hartley: centroid to 0, mean distance √d — a similarity, smooth in the data.
+    Eigen::MatrixXd E(d, V.cols());
+    for (Eigen::Index j = 0; j < V.cols(); ++j) E.col(j) = V.col(j).head(d) / V(d, j);
+    const Eigen::VectorXd c = E.rowwise().mean();
+    double mean = 0;
+    for (Eigen::Index j = 0; j < V.cols(); ++j) mean += (E.col(j) - c).norm();
+    mean /= static_cast<double>(V.cols());
+    if (mean > 0) {
+      const double s = std::sqrt(static_cast<double>(d)) / mean;
+      for (Eigen::Index j = 0; j < V.cols(); ++j) {
+        W.col(j).head(d) = s * (E.col(j) - c);
+        W(d, j) = 1.0;
+      }
+    }
+  }
   for (Eigen::Index j = 0; j < W.cols(); ++j) W.col(j).normalize();
   return W;
 }
 
 namespace {
 
-Eigen::Matrix3Xd Stack(const Vector3dList& v, size_t expected, const char* what) {
+Eigen::Matrix3Xd Stack(const Vector3dList& v, size_t expected, const char* what, bool points) {
   STRATVIEW_CHECK(v.size() == expected, "expected " << expected << " " << what << ", got " << v.size());
   Eigen::Matrix3Xd M(3, v.size());
   for (size_t i = 0; i < v.size(); ++i) M.col(i) = v[i];
-  return ConditionHomogeneous(M);
+  return ConditionHomogeneous(M, points);
 }
 
 double Det3(const Eigen::Matrix3Xd& M, int i, int j, int k) {
@@ -42,26 +62,33 @@ double CrossRatioConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOpti
   Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(M, Eigen::ComputeFullU);
   const Eigen::Vector3d s = svd.singularValues();
   STRATVIEW_CHECK(s(1) > o.degenerate_tolerance * s(0), "the four " << what << " coincide");
-  STRATVIEW_CHECK(s(2) <= o.max_noncollinearity * s(0),
-                  "the four " << what << " are not " << relation << " (σ_min/σ_max = " << s(2) / s(0) << ")");
+  STRATVIEW_CHECK(s(2) <= o.max_noncollinearity * s(1),
+                  "the four " << what << " are not " << relation << " (σ3/σ2 = " << s(2) / s(1) << ")");
   const Eigen::Vector3d aux = svd.matrixU().col(2);  // the fitted line (point), off every element
   auto b = [&](int i, int j) {
     Eigen::Matrix3d S;
     S << M.col(i), M.col(j), aux;
     return S.determinant();
   };
+  double scale = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) scale = std::max(scale, std::abs(b(i, j)));
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j)
-      STRATVIEW_CHECK(std::abs(b(i, j)) > o.degenerate_tolerance, what << " " << i << " and " << j << " coincide");
+      STRATVIEW_CHECK(std::abs(b(i, j)) > o.degenerate_tolerance * scale, what << " " << i << " and " << j << " coincide");
   return b(2, 0) * b(3, 1) / (b(2, 1) * b(3, 0));
 }
 
 Eigen::Vector2d FiveConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o, const char* what,
                                 const char* relation) {
+  double scale = 0;
+  for (int i = 0; i < 5; ++i)
+    for (int j = i + 1; j < 5; ++j)
+      for (int k = j + 1; k < 5; ++k) scale = std::max(scale, std::abs(Det3(M, i, j, k)));
   for (int i = 0; i < 5; ++i)
     for (int j = i + 1; j < 5; ++j)
       for (int k = j + 1; k < 5; ++k)
-        STRATVIEW_CHECK(std::abs(Det3(M, i, j, k)) > o.degenerate_tolerance,
+        STRATVIEW_CHECK(std::abs(Det3(M, i, j, k)) > o.degenerate_tolerance * scale,
                         "three of the five " << what << " (" << i << ", " << j << ", " << k << ") are " << relation);
   // eq. (14) with 1-based labels: I1 = |431||521| / (|421||531|), I2 = |421||532| / (|432||521|).
   const double s431 = Det3(M, 3, 2, 0), s521 = Det3(M, 4, 1, 0), s421 = Det3(M, 3, 1, 0), s531 = Det3(M, 4, 2, 0),
@@ -128,11 +155,11 @@ double CrossRatio1D(double X1, double X2, double X3, double X4) {
 }
 
 double CrossRatio(const Vector3dList& x, const PlaneInvariantOptions& o) {
-  return CrossRatioConditioned(Stack(x, 4, "points"), o, "points", "collinear");
+  return CrossRatioConditioned(Stack(x, 4, "points", true), o, "points", "collinear");
 }
 
 double CrossRatioOfLines(const Vector3dList& l, const PlaneInvariantOptions& o) {
-  return CrossRatioConditioned(Stack(l, 4, "lines"), o, "lines", "concurrent");
+  return CrossRatioConditioned(Stack(l, 4, "lines", false), o, "lines", "concurrent");
 }
 
 double JInvariant(double l) {
@@ -145,19 +172,19 @@ double JInvariant(double l) {
 }
 
 Eigen::Vector2d FivePointInvariants(const Vector3dList& x, const PlaneInvariantOptions& o) {
-  return FiveConditioned(Stack(x, 5, "points"), o, "points", "collinear");
+  return FiveConditioned(Stack(x, 5, "points", true), o, "points", "collinear");
 }
 
 Eigen::Vector2d FiveLineInvariants(const Vector3dList& l, const PlaneInvariantOptions& o) {
-  return FiveConditioned(Stack(l, 5, "lines"), o, "lines", "concurrent");
+  return FiveConditioned(Stack(l, 5, "lines", false), o, "lines", "concurrent");
 }
 
 SymmetricFiveInvariants SymmetricFivePointInvariants(const Vector3dList& x, const PlaneInvariantOptions& o) {
-  return SymmetricFive(Stack(x, 5, "points"), o, "points", "collinear");
+  return SymmetricFive(Stack(x, 5, "points", true), o, "points", "collinear");
 }
 
 SymmetricFiveInvariants SymmetricFiveLineInvariants(const Vector3dList& l, const PlaneInvariantOptions& o) {
-  return SymmetricFive(Stack(l, 5, "lines"), o, "lines", "concurrent");
+  return SymmetricFive(Stack(l, 5, "lines", false), o, "lines", "concurrent");
 }
 
 double ConicPointInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,

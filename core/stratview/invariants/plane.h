@@ -32,11 +32,11 @@
 namespace stratview {
 
 struct PlaneInvariantOptions {
-  // Relative tolerance under which a bracket (of unit, conditioned vectors) counts as zero.
+  // Tolerance, relative to the largest bracket of the configuration, under which a bracket counts as zero.
   double degenerate_tolerance = 1e-10;
-  // Largest allowed σ_min/σ_max of the four conditioned points (lines) of a cross ratio; above it
+  // Largest allowed σ3/σ2 of the four conditioned points (lines) of a cross ratio; above it
   // they are not collinear (concurrent). Noisy measurements are projected onto the fitted line.
-  double max_noncollinearity = 0.02;
+  double max_noncollinearity = 0.05;
 };
 
 double CrossRatio1D(double X1, double X2, double X3, double X4);
@@ -61,8 +61,11 @@ double ConicLineInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& l1, c
 Eigen::Vector2d TwoConicInvariants(const Eigen::Matrix3d& C1, const Eigen::Matrix3d& C2,
                                    const PlaneInvariantOptions& o = {});
 
-// Columns of V (homogeneous vectors) after the common row equilibration and unit normalisation
-// used by every invariant here (exposed for the space/two-view invariants and for tests).
-Eigen::MatrixXd ConditionHomogeneous(const Eigen::MatrixXd& V);
+// Columns of V (homogeneous vectors) conditioned as every invariant here uses them: finite points
+// (points = true, every w ≠ 0) by Hartley's similarity (centroid 0, mean distance √d — smooth in
+// the data, so first-order propagation is well defined), then every column to unit norm. Lines,
+// planes and points at infinity are only unit-normalised; degeneracy thresholds are relative to
+// the largest bracket of the configuration, so pixel-unit lines are judged by their shape.
+Eigen::MatrixXd ConditionHomogeneous(const Eigen::MatrixXd& V, bool points = true);
 
 }  // namespace stratview

@@ -27,18 +27,30 @@ double Br(const Eigen::Matrix4Xd& M, int i, int j, int k, int l) {
   return S.determinant();
 }
 
-double CheckedBr(const Eigen::Matrix4Xd& M, int i, int j, int k, int l, const SpaceInvariantOptions& o) {
+// The largest bracket over all quadruples (thresholds are relative to it).
+double MaxBracket(const Eigen::Matrix4Xd& M) {
+  double m = 0;
+  const int n = static_cast<int>(M.cols());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k)
+        for (int l = k + 1; l < n; ++l) m = std::max(m, std::abs(Br(M, i, j, k, l)));
+  return m;
+}
+
+double CheckedBr(const Eigen::Matrix4Xd& M, int i, int j, int k, int l, const SpaceInvariantOptions& o,
+                 double scale) {
   const double b = Br(M, i, j, k, l);
-  STRATVIEW_CHECK(std::abs(b) > o.degenerate_tolerance,
+  STRATVIEW_CHECK(std::abs(b) > o.degenerate_tolerance * scale,
                   "points " << i << ", " << j << ", " << k << ", " << l << " are coplanar (degenerate configuration)");
   return b;
 }
 
 // I(a; b, c | d; e, f) = [a b d e][a c d f] / ([a b d f][a c d e]).
 double LinePairInvariant(const Eigen::Matrix4Xd& M, int a, int b, int c, int d, int e, int f,
-                         const SpaceInvariantOptions& o) {
-  return CheckedBr(M, a, b, d, e, o) * CheckedBr(M, a, c, d, f, o) /
-         (CheckedBr(M, a, b, d, f, o) * CheckedBr(M, a, c, d, e, o));
+                         const SpaceInvariantOptions& o, double sc) {
+  return CheckedBr(M, a, b, d, e, o, sc) * CheckedBr(M, a, c, d, f, o, sc) /
+         (CheckedBr(M, a, b, d, f, o, sc) * CheckedBr(M, a, c, d, e, o, sc));
 }
 
 void CheckNoThreeCollinear(const Eigen::Matrix4Xd& M, const SpaceInvariantOptions& o) {
@@ -60,10 +72,11 @@ void CheckNoThreeCollinear(const Eigen::Matrix4Xd& M, const SpaceInvariantOption
 // General position of six points: no three collinear, no four coplanar.
 void CheckGeneralPosition(const Eigen::Matrix4Xd& M, const SpaceInvariantOptions& o) {
   CheckNoThreeCollinear(M, o);
+  const double sc = MaxBracket(M);
   for (int i = 0; i < 6; ++i)
     for (int j = i + 1; j < 6; ++j)
       for (int k = j + 1; k < 6; ++k)
-        for (int l = k + 1; l < 6; ++l) CheckedBr(M, i, j, k, l, o);
+        for (int l = k + 1; l < 6; ++l) CheckedBr(M, i, j, k, l, o, sc);
 }
 
 }  // namespace
@@ -71,25 +84,28 @@ void CheckGeneralPosition(const Eigen::Matrix4Xd& M, const SpaceInvariantOptions
 Eigen::Vector3d SixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
-  return Eigen::Vector3d(LinePairInvariant(M, 0, 1, 2, 3, 4, 5, o), LinePairInvariant(M, 1, 0, 2, 4, 3, 5, o),
-                         LinePairInvariant(M, 2, 0, 1, 5, 3, 4, o));
+  const double sc = MaxBracket(M);
+  return Eigen::Vector3d(LinePairInvariant(M, 0, 1, 2, 3, 4, 5, o, sc), LinePairInvariant(M, 1, 0, 2, 4, 3, 5, o, sc),
+                         LinePairInvariant(M, 2, 0, 1, 5, 3, 4, o, sc));
 }
 
 double SixPointInvariantEq17(const Vector4dList& X, const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
-  return CheckedBr(M, 0, 1, 2, 3, o) * CheckedBr(M, 0, 1, 4, 5, o) /
-         (CheckedBr(M, 0, 1, 2, 4, o) * CheckedBr(M, 0, 1, 3, 5, o));
+  const double sc = MaxBracket(M);
+  return CheckedBr(M, 0, 1, 2, 3, o, sc) * CheckedBr(M, 0, 1, 4, 5, o, sc) /
+         (CheckedBr(M, 0, 1, 2, 4, o, sc) * CheckedBr(M, 0, 1, 3, 5, o, sc));
 }
 
 Eigen::Matrix4d CanonicalFrame(const Vector4dList& five, const SpaceInvariantOptions& o) {
   STRATVIEW_CHECK(five.size() == 5, "a canonical frame needs 5 points, got " << five.size());
   const Eigen::Matrix4Xd M = StackPoints(five, 5);
+  const double sc = MaxBracket(M);
   for (int skip = 0; skip < 5; ++skip) {
     int idx[4], n = 0;
     for (int k = 0; k < 5; ++k)
       if (k != skip) idx[n++] = k;
-    CheckedBr(M, idx[0], idx[1], idx[2], idx[3], o);
+    CheckedBr(M, idx[0], idx[1], idx[2], idx[3], o, sc);
   }
   Eigen::Matrix4d B;
   for (int k = 0; k < 4; ++k) B.col(k) = five[k];
@@ -110,6 +126,7 @@ Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X, const Sp
 Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
+  const double sc = MaxBracket(M);
   Eigen::Matrix<double, 15, 1> j;
   int n = 0;
   for (int a = 0; a < 6; ++a)
@@ -118,8 +135,8 @@ Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, 
       for (int k = 0; k < 6; ++k)
         if (k != a && k != b) r[m++] = k;
       // Pencil of planes through line ab and r0..r3: cross ratio [ab r2 r0][ab r3 r1] / ([ab r2 r1][ab r3 r0]).
-      const double cr = CheckedBr(M, a, b, r[2], r[0], o) * CheckedBr(M, a, b, r[3], r[1], o) /
-                        (CheckedBr(M, a, b, r[2], r[1], o) * CheckedBr(M, a, b, r[3], r[0], o));
+      const double cr = CheckedBr(M, a, b, r[2], r[0], o, sc) * CheckedBr(M, a, b, r[3], r[1], o, sc) /
+                        (CheckedBr(M, a, b, r[2], r[1], o, sc) * CheckedBr(M, a, b, r[3], r[0], o, sc));
       j(n++) = JInvariant(cr);
     }
   std::sort(j.data(), j.data() + 15);
@@ -178,7 +195,7 @@ FourLineResult FourLineInvariants(const std::vector<SpaceLine>& lines, LineRepre
     V.col(2 * i) = lines[i].a;
     V.col(2 * i + 1) = lines[i].b;
   }
-  const Eigen::MatrixXd Vc = ConditionHomogeneous(V);
+  const Eigen::MatrixXd Vc = ConditionHomogeneous(V, rep == LineRepresentation::points);
   std::array<Eigen::Matrix<double, 2, 4>, 4> L;
   for (int i = 0; i < 4; ++i) L[i] = Orthonormal(Vc.middleCols<2>(2 * i), i, o);
   FourLineResult r;
@@ -186,7 +203,8 @@ FourLineResult FourLineInvariants(const std::vector<SpaceLine>& lines, LineRepre
     for (int j = i + 1; j < 4; ++j) r.meet(i, j) = r.meet(j, i) = LineBracket(L[i], L[j]);
   const auto& m = r.meet;
   const Eigen::Vector3d I(m(0, 1) * m(2, 3), m(0, 2) * m(1, 3), m(0, 3) * m(1, 2));
-  auto meets = [&](int i, int j) { return std::abs(m(i, j)) <= o.degenerate_tolerance; };
+  const double scale = std::max(m.cwiseAbs().maxCoeff(), 1e-300);
+  auto meets = [&](int i, int j) { return std::abs(m(i, j)) <= o.degenerate_tolerance * scale; };
   auto rank_of = [&](std::initializer_list<int> idx) {
     Eigen::MatrixXd S(2 * static_cast<int>(idx.size()), 4);
     int k = 0;
@@ -227,7 +245,7 @@ FourLineResult FourLineInvariants(const std::vector<SpaceLine>& lines, LineRepre
       why << "line " << i << " meets the other three";
     }
   }
-  if (!r.degenerate && I.norm() <= o.degenerate_tolerance) {
+  if (!r.degenerate && I.norm() <= o.degenerate_tolerance * scale * scale) {
     r.degenerate = true;  // not reachable for exact configurations (§11.3 enumerates the cases)
     why << "all three components vanish";
   }

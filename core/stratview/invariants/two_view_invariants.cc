@@ -43,25 +43,6 @@ Vector3dList Unit(const Vector3dList& v, size_t n, const char* what) {
   return out;
 }
 
-// F equilibrated (F_eq = diag(r) F diag(c), exact powers of two) and the matching diagonal
-// projectivities of the images: x̂1 = diag(c)⁻¹ x1, x̂2 = diag(r)⁻¹ x2 (lines l̂1 = diag(c) l1,
-// l̂2 = diag(r) l2), so x̂2ᵀ F_eq x̂1 = x2ᵀ F x1. Pixel-unit F's are thus judged by their shape.
-struct Conditioned {
-  Eigen::Matrix3d F;
-  Eigen::Vector3d r, c;
-};
-Conditioned ConditionF(const Eigen::Matrix3d& F) {
-  CheckFundamental(F);
-  const auto e = EquilibrateFixed<3, 3>(F);
-  return Conditioned{e.m / e.m.norm(), e.row_scale, e.col_scale};
-}
-
-Vector3dList Scaled(const Vector3dList& v, const Eigen::Vector3d& s, bool inverse) {
-  Vector3dList out;
-  for (const auto& x : v) out.push_back(((inverse ? s.cwiseInverse() : s).asDiagonal() * x).normalized());
-  return out;
-}
-
 // u′_{ij:kl}ᵀ F u_{ij:kl}.
 double PointBracket(const Eigen::Matrix3d& F, const Vector3dList& u, const Vector3dList& v, int i, int j, int k,
                     int l) {
@@ -72,14 +53,48 @@ double PointBracket(const Eigen::Matrix3d& F, const Vector3dList& u, const Vecto
 
 Eigen::Vector3d Line(const Eigen::Vector3d& l) { return l.normalized(); }
 
+// Hartley similarity of finite image points (identity if one is at infinity).
+Eigen::Matrix3d Conditioner(const Vector3dList& x) {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  bool finite = true;
+  for (const auto& p : x) finite = finite && std::abs(p(2)) > 1e-12 * p.norm();
+  if (!finite) return Eigen::Matrix3d::Identity().eval();
+  for (const auto& p : x) c += p.hnormalized();
+  c /= static_cast<double>(x.size());
+  double d = 0;
+  for (const auto& p : x) d += (p.hnormalized() - c).norm();
+  d /= static_cast<double>(x.size());
+  if (!(d > 0)) return Eigen::Matrix3d::Identity().eval();
+  const double s = std::sqrt(2.0) / d;
+  Eigen::Matrix3d T;
+  T << s, 0, -s * c(0), 0, s, -s * c(1), 0, 0, 1;
+  return T;
+}
+
 }  // namespace
 
 Eigen::Vector3d FourLineInvariantsTwoView(const Eigen::Matrix3d& F_in, const Vector3dList& lines1,
                                           const Vector3dList& lines2, double tol) {
-  const Conditioned C = ConditionF(F_in);
-  const Vector3dList a = Scaled(Unit(lines1, 4, "lines (view 1)"), C.c, false),
-                     b = Scaled(Unit(lines2, 4, "lines (view 2)"), C.r, false);
-  auto br = [&](int i, int j) { return TwoViewLineBracket(C.F, a[i], b[i], a[j], b[j]); };
+  CheckFundamental(F_in);
+  const Vector3dList a0 = Unit(lines1, 4, "lines (view 1)"), b0 = Unit(lines2, 4, "lines (view 2)");
+  // Condition each image by the Hartley similarity of the lines' six intersections: lines map by
+  // T⁻ᵀ, F by T2⁻ᵀ F T1⁻¹; every intersection u_ij then maps to T u_ij up to one global factor,
+  // which cancels in the homogeneous vector.
+  auto meets = [](const Vector3dList& l) {
+    Vector3dList u;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) u.push_back(l[i].cross(l[j]));
+    return u;
+  };
+  const Eigen::Matrix3d T1 = Conditioner(meets(a0)), T2 = Conditioner(meets(b0));
+  Eigen::Matrix3d F = T2.inverse().transpose() * F_in * T1.inverse();
+  F /= F.norm();
+  Vector3dList a, b;
+  for (int i = 0; i < 4; ++i) {
+    a.push_back((T1.inverse().transpose() * a0[i]).normalized());
+    b.push_back((T2.inverse().transpose() * b0[i]).normalized());
+  }
+  auto br = [&](int i, int j) { return TwoViewLineBracket(F, a[i], b[i], a[j], b[j]); };
   const Eigen::Vector3d I(br(0, 1) * br(2, 3), br(0, 2) * br(1, 3), br(0, 3) * br(1, 2));
   STRATVIEW_CHECK(I.norm() > tol, "degenerate four-line configuration (all three components vanish, §11.3)");
   return CanonicalSign(I.normalized());
@@ -87,10 +102,18 @@ Eigen::Vector3d FourLineInvariantsTwoView(const Eigen::Matrix3d& F_in, const Vec
 
 Eigen::Vector3d SixPointInvariantsTwoView(const Eigen::Matrix3d& F_in, const Vector3dList& x1, const Vector3dList& x2,
                                           double tol) {
-  const Conditioned C = ConditionF(F_in);
-  const Eigen::Matrix3d& F = C.F;
-  const Vector3dList u = Scaled(Unit(x1, 6, "points (view 1)"), C.c, true),
-                     v = Scaled(Unit(x2, 6, "points (view 2)"), C.r, true);
+  CheckFundamental(F_in);
+  const Vector3dList a = Unit(x1, 6, "points (view 1)"), b = Unit(x2, 6, "points (view 2)");
+  // Hartley-condition each image (x̂ = T x, F̂ = T2⁻ᵀ F T1⁻¹): x̂2ᵀ F̂ x̂1 = x2ᵀ F x1, and every
+  // bracket below is balanced, so the conditioning cancels exactly.
+  const Eigen::Matrix3d T1 = Conditioner(a), T2 = Conditioner(b);
+  Eigen::Matrix3d F = T2.inverse().transpose() * F_in * T1.inverse();
+  F /= F.norm();
+  Vector3dList u, v;
+  for (int i = 0; i < 6; ++i) {
+    u.push_back((T1 * a[i]).normalized());
+    v.push_back((T2 * b[i]).normalized());
+  }
   auto I = [&](int a, int b, int c, int d, int e, int f) {
     const double n1 = PointBracket(F, u, v, a, b, d, e), n2 = PointBracket(F, u, v, a, c, d, f),
                  d1 = PointBracket(F, u, v, a, b, d, f), d2 = PointBracket(F, u, v, a, c, d, e);

@@ -73,25 +73,46 @@ VggDataset LoadVggDataset(const std::string& dir) {
       }
     }
     d.corners.push_back(c);
+    const fs::path pl = fs::path(dir) / (stem + ".lines");
+    std::vector<Eigen::Vector4d> segs;
+    if (fs::exists(pl)) {
+      for (const auto& r : ReadTokens(pl)) {
+        STRATVIEW_CHECK(r.size() == 4, "expected 'x0 y0 x1 y1' rows in " << pl.string());
+        segs.emplace_back(ToDouble(r[0], pl), ToDouble(r[1], pl), ToDouble(r[2], pl), ToDouble(r[3], pl));
+      }
+    }
+    d.lines.push_back(segs);
   }
-  const fs::path pn = fs::path(dir) / (prefix + "nview-corners");
-  if (fs::exists(pn)) {
+  // nview-corners / nview-lines: one row per feature, an index per view or '*'.
+  auto read_tracks = [&](const char* name, auto count, const char* what) {
+    std::vector<std::vector<int>> tracks;
+    const fs::path pn = fs::path(dir) / (prefix + name);
+    if (!fs::exists(pn)) return tracks;
     for (const auto& r : ReadTokens(pn)) {
-      STRATVIEW_CHECK(r.size() == stems.size(), "nview-corners row with " << r.size()
-                                                    << " columns for " << stems.size()
-                                                    << " views in " << pn.string());
+      STRATVIEW_CHECK(r.size() == stems.size(), name << " row with " << r.size() << " columns for " << stems.size()
+                                                     << " views in " << pn.string());
       std::vector<int> t;
       for (size_t v = 0; v < r.size(); ++v) {
         if (r[v] == "*") {
           t.push_back(-1);
         } else {
           const int idx = static_cast<int>(ToDouble(r[v], pn));
-          STRATVIEW_CHECK(idx >= 0 && idx < static_cast<int>(d.corners[v].size()),
-                          "corner index " << idx << " out of range in " << pn.string());
+          STRATVIEW_CHECK(idx >= 0 && idx < count(v), what << " index " << idx << " out of range in " << pn.string());
           t.push_back(idx);
         }
       }
-      d.tracks.push_back(t);
+      tracks.push_back(t);
+    }
+    return tracks;
+  };
+  d.tracks = read_tracks("nview-corners", [&](size_t v) { return static_cast<int>(d.corners[v].size()); }, "corner");
+  d.line_tracks = read_tracks("nview-lines", [&](size_t v) { return static_cast<int>(d.lines[v].size()); }, "line");
+  const fs::path l3 = fs::path(dir) / (prefix + "l3d");
+  if (fs::exists(l3)) {
+    for (const auto& r : ReadTokens(l3)) {
+      STRATVIEW_CHECK(r.size() == 6, "expected 'x0 y0 z0 x1 y1 z1' rows in " << l3.string());
+      d.segments3d.emplace_back(Eigen::Vector3d(ToDouble(r[0], l3), ToDouble(r[1], l3), ToDouble(r[2], l3)),
+                                Eigen::Vector3d(ToDouble(r[3], l3), ToDouble(r[4], l3), ToDouble(r[5], l3)));
     }
   }
   const fs::path p3 = fs::path(dir) / (prefix + "p3d");

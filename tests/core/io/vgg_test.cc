@@ -233,3 +233,35 @@ TEST(VggRealData, ConstantIntrinsicsLadderWithMetricBundleAdjustment) {
 
 }  // namespace
 }  // namespace stratview
+
+namespace stratview {
+namespace {
+
+TEST(VggRealData, LinesLoadAndReprojectOntoTheirImageSegments) {
+  for (const char* name : {"Merton-College-I", "Corridor"}) {
+    STRATVIEW_REQUIRE_SHARED_DATA(std::string("vgg/") + name);
+    const VggDataset d = LoadVggDataset(shared_path);
+    ASSERT_FALSE(d.line_tracks.empty()) << name;
+    ASSERT_EQ(d.line_tracks.size(), d.segments3d.size()) << name;
+    std::vector<double> dist;
+    for (size_t l = 0; l < d.line_tracks.size(); ++l)
+      for (size_t v = 0; v < d.cameras.size(); ++v) {
+        const int k = d.line_tracks[l][v];
+        if (k < 0) continue;
+        const Eigen::Vector4d s = d.lines[v][static_cast<size_t>(k)];
+        const Eigen::Vector3d line = Eigen::Vector3d(s(0), s(1), 1).cross(Eigen::Vector3d(s(2), s(3), 1));
+        for (const auto& X : {d.segments3d[l].first, d.segments3d[l].second}) {
+          const Eigen::Vector3d x = d.cameras[v] * X.homogeneous();
+          dist.push_back(std::abs(line.dot(x / x(2))) / line.head<2>().norm());
+        }
+      }
+    std::sort(dist.begin(), dist.end());
+    const double median = dist[dist.size() / 2];
+    std::cout << name << ": " << d.segments3d.size() << " 3D lines, median distance of projected l3d endpoints to "
+              << "their image lines " << median << " px\n";
+    EXPECT_LE(median, 1.0) << name;
+  }
+}
+
+}  // namespace
+}  // namespace stratview
