@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "common.h"
+#include "stratview/base/homogeneous.h"
 #include "stratview/invariants/plane.h"
 #include "stratview/invariants/primitives.h"
 #include "stratview/invariants/space.h"
@@ -115,6 +116,15 @@ std::vector<SpaceLine> SpaceLines(const Array& a, const char* name) {
     L.push_back({v(0), v(1)});
   }
   return L;
+}
+
+// F for a perturbed evaluation: unchanged entries give F itself; a perturbed F is projected back
+// to rank 2 on its equilibrated form (pixel-unit F's span many orders of magnitude), so F's own
+// uncertainty (given through cov) enters through the rank-2 projection.
+Eigen::Matrix3d RankTwoIfPerturbed(const Eigen::Matrix3d& Fv, const Eigen::Matrix3d& F0) {
+  if (Fv == F0) return F0;
+  const auto e = EquilibrateFixed<3, 3>(Fv);
+  return e.row_scale.cwiseInverse().asDiagonal() * EnforceRank2(e.m) * e.col_scale.cwiseInverse().asDiagonal();
 }
 
 LineRepresentation Representation(const std::string& s) {
@@ -374,8 +384,18 @@ void BindInvariants(py::module_& m) {
         "L"_a, "representation"_a = "points",
         "§11.4: the two transversals meeting all four lines (real or complex) and the cross ratio of "
         "the four intersections on each.");
-  m.def("butterfly_invariant", [](const Array& x) { return ButterflyInvariant(Points2D(x, "x", 6)); }, "x"_a,
-        "§9.1 from one image: x1, x2 on the hinge, x3, x4 on one wing, x5, x6 on the other (6×2 or 6×3).");
+  m.def("butterfly_invariant",
+        [](const Array& x, const py::object& sigma, const py::object& c) {
+          Points2D(x, "x", 6);
+          Flat in;
+          in.Add(x, true);
+          const auto shape = Shape(x);
+          return WithUncertainty([&](const Vec& v) {
+            size_t at = 0;
+            return Vec::Constant(1, ButterflyInvariant(Points2D(in.Slice(v, at, shape), "x", 6)));
+          }, in, sigma, c, true);
+        },
+        "x"_a, unc, cov, "§9.1 from one image: x1, x2 on the hinge, x3, x4 on one wing, x5, x6 on the other (6×2 or 6×3).");
   m.def("butterfly_invariant_3d", [](const Array& X) { return ButterflyInvariant3D(ToPoints3D(X, "X")); }, "X"_a,
         "§9.1 in space (6×3 or 6×4; the two wings must be planar).");
   m.def("canonical_frame", [](const Array& X) { return CanonicalFrame(ToPoints3D(X, "X")); }, "X"_a,
@@ -403,8 +423,7 @@ void BindInvariants(py::module_& m) {
           const Eigen::Vector3d ref = FourLineInvariantsTwoView(ToMat3(F, "F"), Lines2D(l1, "lines1", 4), Lines2D(l2, "lines2", 4));
           return WithUncertainty([&](const Vec& v) {
             size_t at = 0;
-            // A perturbed F is projected back to rank 2 (F's own uncertainty enters only through cov).
-            const Eigen::Matrix3d Fm = EnforceRank2(ToMat3(in.Slice(v, at, {3, 3}), "F"));
+            const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(in.Slice(v, at, {3, 3}), "F"), ToMat3(F, "F"));
             const Vector3dList a = Lines2D(in.Slice(v, at, s1), "lines1", 4), b = Lines2D(in.Slice(v, at, s2), "lines2", 4);
             const Eigen::Vector3d q = FourLineInvariantsTwoView(Fm, a, b);
             return Vec(q.dot(ref) < 0 ? Eigen::Vector3d(-q) : q);
@@ -426,8 +445,7 @@ void BindInvariants(py::module_& m) {
           const auto s1 = Shape(x1), s2 = Shape(x2);
           return WithUncertainty([&](const Vec& v) {
             size_t at = 0;
-            // A perturbed F is projected back to rank 2 (F's own uncertainty enters only through cov).
-            const Eigen::Matrix3d Fm = EnforceRank2(ToMat3(in.Slice(v, at, {3, 3}), "F"));
+            const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(in.Slice(v, at, {3, 3}), "F"), ToMat3(F, "F"));
             const Vector3dList a = Points2D(in.Slice(v, at, s1), "x1", 6), b = Points2D(in.Slice(v, at, s2), "x2", 6);
             return Vec(SixPointInvariantsTwoView(Fm, a, b));
           }, in, sigma, c, false);
@@ -455,24 +473,50 @@ void BindInvariants(py::module_& m) {
         },
         "F"_a, "x1"_a, "x2"_a, "l1"_a, "l2"_a,
         "§12: the image in view 2 (homogeneous) of the point where a line meets the plane of three points.");
-  m.def("three_points_two_lines_invariants",
-        [](const Array& F, const Array& x1, const Array& x2, const Array& l1, const Array& l2) {
-          return ThreePointsTwoLinesInvariants(ToMat3(F, "F"), Points2D(x1, "x1", 3), Points2D(x2, "x2", 3),
-                                               Lines2D(l1, "lines1", 2), Lines2D(l2, "lines2", 2));
-        },
-        "F"_a, "x1"_a, "x2"_a, "lines1"_a, "lines2"_a, "Gros–Quan (§12): the two invariants of three points and two lines.");
-  m.def("four_points_one_line_invariant",
-        [](const Array& F, const Array& x1, const Array& x2, const Array& l1, const Array& l2) {
-          return FourPointsOneLineInvariant(ToMat3(F, "F"), Points2D(x1, "x1", 4), Points2D(x2, "x2", 4),
-                                            Line2D(l1, "l1"),
-                                            Line2D(l2, "l2"));
-        },
-        "F"_a, "x1"_a, "x2"_a, "l1"_a, "l2"_a, "Gros–Quan (§12): the cross ratio of four points and one line.");
+  // Gros–Quan functions: F (exact unless cov says otherwise), then the measured entries.
+  auto gq = [](const char* what, int np, int nl, bool single_line, bool scalar) {
+    return [=](const Array& F, const Array& x1, const Array& x2, const py::object& l1, const py::object& l2,
+               const py::object& sigma, const py::object& c) {
+      const Eigen::Matrix3d F0 = ToMat3(F, "F");
+      Points2D(x1, "x1", np);
+      Points2D(x2, "x2", np);
+      Flat in;
+      in.Add(F, false);
+      in.Add(x1, true);
+      in.Add(x2, true);
+      Array a1, a2;
+      if (nl > 0) {
+        STRATVIEW_CHECK(!l1.is_none() && !l2.is_none(), what << " needs lines in both views");
+        a1 = Array::ensure(l1);
+        a2 = Array::ensure(l2);
+        STRATVIEW_CHECK(a1 && a2, "lines must be numeric arrays");
+        in.Add(a1, true);
+        in.Add(a2, true);
+      }
+      const auto s1 = Shape(x1), s2 = Shape(x2);
+      const auto t1 = nl > 0 ? Shape(a1) : std::vector<py::ssize_t>{}, t2 = nl > 0 ? Shape(a2) : std::vector<py::ssize_t>{};
+      return WithUncertainty([&](const Vec& v) {
+        size_t at = 0;
+        const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(in.Slice(v, at, {3, 3}), "F"), F0);
+        const Vector3dList p1 = Points2D(in.Slice(v, at, s1), "x1", np), p2 = Points2D(in.Slice(v, at, s2), "x2", np);
+        if (nl == 0) return Vec(SixPointsGrosQuanInvariants(Fm, p1, p2));
+        const Array b1 = in.Slice(v, at, t1), b2 = in.Slice(v, at, t2);
+        if (single_line) return Vec(Vec::Constant(1, FourPointsOneLineInvariant(Fm, p1, p2, Line2D(b1, "l1"), Line2D(b2, "l2"))));
+        return Vec(ThreePointsTwoLinesInvariants(Fm, p1, p2, Lines2D(b1, "lines1", 2), Lines2D(b2, "lines2", 2)));
+      }, in, sigma, c, scalar);
+    };
+  };
+  m.def("three_points_two_lines_invariants", gq("three points + two lines", 3, 2, false, false), "F"_a, "x1"_a, "x2"_a,
+        "lines1"_a, "lines2"_a, unc, cov,
+        "Gros–Quan (§12): the two invariants of three points and two lines (lines (2, 3) or segments (2, 4)).");
+  m.def("four_points_one_line_invariant", gq("four points + one line", 4, 1, true, true), "F"_a, "x1"_a, "x2"_a,
+        "l1"_a, "l2"_a, unc, cov, "Gros–Quan (§12): the cross ratio of four points and one line ((3,) or a (4,) segment).");
   m.def("six_points_gros_quan_invariants",
-        [](const Array& F, const Array& x1, const Array& x2) {
-          return SixPointsGrosQuanInvariants(ToMat3(F, "F"), Points2D(x1, "x1", 6), Points2D(x2, "x2", 6));
+        [g = gq("six points", 6, 0, false, false)](const Array& F, const Array& x1, const Array& x2,
+                                                    const py::object& sigma, const py::object& c) {
+          return g(F, x1, x2, py::none(), py::none(), sigma, c);
         },
-        "F"_a, "x1"_a, "x2"_a, "Gros–Quan (§12): three cross ratios of six points on the line x5x6.");
+        "F"_a, "x1"_a, "x2"_a, unc, cov, "Gros–Quan (§12): three cross ratios of six points on the line x5x6.");
   m.def("three_points_two_lines_invariants_3d",
         [](const Array& X, const Array& L) {
           const Vector4dList P = ToPoints3D(X, "X");
@@ -500,15 +544,27 @@ void BindInvariants(py::module_& m) {
 
   // ---- stratified (Table 1)
   m.def("_point_invariants",
-        [](const Array& X, const std::string& level, const std::string& known, const py::object& pi) {
-          const StratifiedInvariants r = PointInvariants(MakeStructure(X, known, pi), StratumFromName(level));
+        [](const Array& X, const std::string& level, const std::string& known, const py::object& pi,
+           const py::object& sigma, const py::object& c) {
+          const Stratum st = StratumFromName(level);
+          const StratifiedInvariants r = PointInvariants(MakeStructure(X, known, pi), st);
           py::dict d;
           d["level"] = StratumName(r.level);
           d["values"] = r.values;
           d["names"] = r.names;
+          if (!sigma.is_none() || !c.is_none()) {
+            Flat in;
+            in.Add(X, true);
+            const auto shape = Shape(X);
+            const py::tuple u = WithUncertainty([&](const Vec& v) {
+              size_t at = 0;
+              return Vec(PointInvariants(MakeStructure(in.Slice(v, at, shape), known, pi), st).values);
+            }, in, sigma, c, false);
+            d["covariance"] = u[1];
+          }
           return d;
         },
-        "points"_a, "level"_a, "known"_a, "plane_at_infinity"_a = py::none());
+        "points"_a, "level"_a, "known"_a, "plane_at_infinity"_a = py::none(), unc, cov);
   m.def("volume_ratio",
         [](const Array& X, std::array<int, 4> a, std::array<int, 4> b, const std::string& known, const py::object& pi) {
           return VolumeRatio(MakeStructure(X, known, pi), a, b);

@@ -182,7 +182,8 @@ __all__ += ["locate_plane_at_infinity", "upgrade"]
 _STRATA = ("projective", "affine", "similarity", "euclidean")
 
 
-def invariants(level, points=None, known="projective", plane_at_infinity=None, reconstruction=None):
+def invariants(level, points=None, known="projective", plane_at_infinity=None, reconstruction=None,
+               sigma=None, cov=None):
     """Stratified invariants of a point structure (seed 001 Table 1, seed 000 §6.2).
 
     ``level``: which invariants ("projective", "affine", "similarity", "euclidean"); ``points``
@@ -195,7 +196,8 @@ def invariants(level, points=None, known="projective", plane_at_infinity=None, r
     Returns a dict ``level``, ``values`` (complete invariant set: projective — §10.1 canonical-
     frame coordinates of points 6.. in the frame of 1..5; affine — affine coordinates of points
     5.. in the frame of 1..4, i.e. ratios of tetrahedral volumes; similarity — coordinates in the
-    frame of points 1..3 with |x1x2| = 1; euclidean — the same unscaled) and ``names``.
+    frame of points 1..3 with |x1x2| = 1; euclidean — the same unscaled) and ``names``; with
+    ``sigma`` (per coordinate of ``points``) or ``cov`` also ``covariance``.
     """
     import numpy as _np
 
@@ -213,7 +215,7 @@ def invariants(level, points=None, known="projective", plane_at_infinity=None, r
         points, known = reconstruction.points, "similarity"
     if points is None:
         raise ValueError("points (or reconstruction) are required")
-    return _core._point_invariants(_np.asarray(points, float), level, known, plane_at_infinity)
+    return _core._point_invariants(_np.asarray(points, float), level, known, plane_at_infinity, sigma, cov)
 
 
 def transfer_by_reconstruction(ref1, ref2, ref3, x1, x2, P1=None, P2=None, F=None, min_ray_sine=1e-3):

@@ -1043,7 +1043,7 @@ class FourLineResult:
     @property
     def meet(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         ...
-def _point_invariants(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], level: str, known: str, plane_at_infinity: typing.Any = None) -> dict:
+def _point_invariants(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], level: str, known: str, plane_at_infinity: typing.Any = None, sigma: typing.Any = None, cov: typing.Any = None) -> dict:
     ...
 def _transfer_by_reconstruction(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref3: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_ray_sine: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> dict:
     ...
@@ -1071,7 +1071,7 @@ def bundle_adjust_projective(Ps: typing.Any, X: typing.Annotated[numpy.typing.Ar
     """
     Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel reprojection error; the first camera is held fixed.
     """
-def butterfly_invariant(x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+def butterfly_invariant(x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
     """
     §9.1 from one image: x1, x2 on the hinge, x3, x4 on one wing, x5, x6 on the other (6×2 or 6×3).
     """
@@ -1303,9 +1303,9 @@ def four_line_transversals(L: typing.Annotated[numpy.typing.ArrayLike, numpy.flo
     """
     §11.4: the two transversals meeting all four lines (real or complex) and the cross ratio of the four intersections on each.
     """
-def four_points_one_line_invariant(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+def four_points_one_line_invariant(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], l1: typing.Any, l2: typing.Any, sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
     """
-    Gros–Quan (§12): the cross ratio of four points and one line.
+    Gros–Quan (§12): the cross ratio of four points and one line ((3,) or a (4,) segment).
     """
 def four_points_one_line_invariant_3d(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], line: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
     """
@@ -1529,7 +1529,7 @@ def six_point_invariants_two_view(F: typing.Annotated[numpy.typing.ArrayLike, nu
     """
     Eq. (25) and two relabellings: the six_point_invariants (form 'eq24') of the space points, from their images in two views and F.
     """
-def six_points_gros_quan_invariants(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+def six_points_gros_quan_invariants(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
     """
     Gros–Quan (§12): three cross ratios of six points on the line x5x6.
     """
@@ -1553,9 +1553,9 @@ def swapped_fundamental(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float
     """
     F′ = [e1]ₓ H∞⁻¹ = Fᵀ / det H∞ (eq. 30 corrected).
     """
-def three_points_two_lines_invariants(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lines1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lines2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+def three_points_two_lines_invariants(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], lines1: typing.Any, lines2: typing.Any, sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
     """
-    Gros–Quan (§12): the two invariants of three points and two lines.
+    Gros–Quan (§12): the two invariants of three points and two lines (lines (2, 3) or segments (2, 4)).
     """
 def three_points_two_lines_invariants_3d(X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
     """

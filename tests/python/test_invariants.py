@@ -435,3 +435,38 @@ def test_vgg_transfer_into_a_third_view_by_each_method(shared_data, name, a, b, 
     base = med["trifocal (VGG cameras)"]
     for method in ("trifocal (linear)", "reconstruction + DLT"):
         assert med[method] < 4 * base, (method, med[method], base)
+
+
+def test_covariance_of_butterfly_gros_quan_and_stratified_invariants():
+    g = RNG(11)
+    r, P1, P2 = random_cameras(321)
+    F = sv.fundamental_from_projections(P1, P2)
+    X = np.array([r.point_near_origin() for _ in range(6)])
+    L = np.array([r.point_near_origin(), r.point_near_origin()])
+    px = lambda P, Y: (P @ Y.T).T[:, :2] / (P @ Y.T).T[:, 2:]
+    x1, x2 = px(P1, X), px(P2, X)
+    s1 = np.r_[px(P1, L).ravel()]
+    s2 = np.r_[px(P2, L).ravel()]
+    sigma = 0.05  # pixels
+    v, var = sv.four_points_one_line_invariant(F, x1[:4], x2[:4], s1, s2, sigma=sigma)
+    f = lambda z: sv.four_points_one_line_invariant(F, z[:8].reshape(4, 2), z[8:16].reshape(4, 2), z[16:20], z[20:])
+    mc = monte_carlo(f, np.r_[x1[:4].ravel(), x2[:4].ravel(), s1, s2], sigma, 3000, g)
+    assert abs(np.sqrt(mc[0, 0] / var) - 1) < 0.10
+    v, C = sv.six_points_gros_quan_invariants(F, x1, x2, sigma=sigma)
+    f = lambda z: sv.six_points_gros_quan_invariants(F, z[:12].reshape(6, 2), z[12:].reshape(6, 2))
+    mc = monte_carlo(f, np.r_[x1.ravel(), x2.ravel()], sigma, 3000, g)
+    assert np.allclose(np.sqrt(np.diag(mc)), np.sqrt(np.diag(C)), rtol=0.10)
+    # Butterfly in one image.
+    A, B = r.point_near_origin()[:3], r.point_near_origin()[:3]
+    u, w = r.point_near_origin()[:3], r.point_near_origin()[:3]
+    wing = lambda d: np.r_[A + g.uniform(-1, 1) * (B - A) + g.uniform(0.3, 1) * d, 1]
+    Bf = np.array([np.r_[A, 1], np.r_[B, 1], wing(u), wing(u), wing(w), wing(w)])
+    xb = px(P1, Bf)
+    v, var = sv.butterfly_invariant(xb, sigma=sigma)
+    mc = monte_carlo(sv.butterfly_invariant, xb, sigma, 3000, g)
+    assert abs(np.sqrt(mc[0, 0] / var) - 1) < 0.10
+    # Stratified (affine) invariants of noisy 3D points.
+    Y = g.normal(size=(6, 3))
+    res = sv.invariants("affine", Y, known="affine", sigma=0.001)
+    mc = monte_carlo(lambda z: sv.invariants("affine", z, known="affine")["values"], Y, 0.001, 3000, g)
+    assert np.allclose(np.sqrt(np.diag(mc)), np.sqrt(np.diag(res["covariance"])), rtol=0.10)
