@@ -1,0 +1,195 @@
+// Invariant index (seed 001 §8): recognition of planar point models under perspective, noise,
+// clutter and occlusion; false-alarm control; persistence and corrupted files.
+#include "stratview/recognition/index.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <iostream>
+#include <random>
+
+#include "stratview/base/random.h"
+#include "testing/scale.h"
+
+namespace stratview {
+namespace {
+
+Vector2dList RandomPattern(Random& rng, int n) {
+  Vector2dList p;
+  for (int i = 0; i < n; ++i) p.emplace_back(rng.Uniform(0, 640), rng.Uniform(0, 480));
+  return p;
+}
+
+// A perspective view of the model plane: a homography close to a fronto-parallel similarity.
+Eigen::Matrix3d RandomView(Random& rng) {
+  const double th = rng.Uniform(-0.5, 0.5), s = rng.Uniform(0.7, 1.3);
+  Eigen::Matrix3d S;
+  S << s * std::cos(th), -s * std::sin(th), rng.Uniform(-50, 50), s * std::sin(th), s * std::cos(th), rng.Uniform(-50, 50),
+      0, 0, 1;
+  Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
+  P(2, 0) = rng.Uniform(-4e-4, 4e-4);
+  P(2, 1) = rng.Uniform(-4e-4, 4e-4);
+  return P * S;
+}
+
+Vector2dList View(Random& rng, const Vector2dList& model, const Eigen::Matrix3d& H, double sigma, double clutter,
+                  double occlusion) {
+  Vector2dList q;
+  for (const auto& p : model) {
+    if (rng.Uniform(0, 1) < occlusion) continue;
+    const Eigen::Vector2d y = (H * p.homogeneous()).hnormalized();
+    q.emplace_back(y.x() + rng.Normal(0, sigma), y.y() + rng.Normal(0, sigma));
+  }
+  const int extra = static_cast<int>(clutter * static_cast<double>(model.size()));
+  Eigen::Vector2d lo = q[0], hi = q[0];
+  for (const auto& p : q) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  for (int i = 0; i < extra; ++i) q.emplace_back(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()));
+  std::shuffle(q.begin(), q.end(), rng.engine());
+  return q;
+}
+
+struct Library {
+  std::vector<Vector2dList> models;
+  InvariantIndex index;
+};
+
+Library MakeLibrary(int n_models, const IndexOptions& o, std::uint64_t seed) {
+  Random rng(seed);
+  Library lib{{}, InvariantIndex(o)};
+  for (int m = 0; m < n_models; ++m) {
+    lib.models.push_back(RandomPattern(rng, 40));
+    lib.index.AddModel("model" + std::to_string(m), lib.models.back());
+  }
+  lib.index.Build();
+  return lib;
+}
+
+TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOcclusion) {
+  for (Stratum level : {Stratum::projective, Stratum::affine, Stratum::similarity}) {
+    for (IndexStructure structure : {IndexStructure::kdtree, IndexStructure::hash}) {
+      IndexOptions o;
+      o.level = level;
+      o.sigma = 0.5;
+      o.structure = structure;
+      Library lib = MakeLibrary(testing::Trials(30, 10), o, 5);
+      Random rng(17);
+      int correct = 0, trials = testing::Trials(20, 5);
+      for (int t = 0; t < trials; ++t) {
+        const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
+        Eigen::Matrix3d H = RandomView(rng);
+        if (level != Stratum::projective) H.row(2) << 0, 0, 1;  // the level's own group
+        if (level == Stratum::similarity) {
+          const Eigen::Matrix2d A = H.topLeftCorner<2, 2>();
+          H.topLeftCorner<2, 2>() = std::sqrt(std::abs(A.determinant())) * Eigen::Rotation2Dd(std::atan2(A(1, 0), A(0, 0))).toRotationMatrix();
+        }
+        // Affine and similarity codes (4 and 6 dof) survive 20 % clutter and 20 % occlusion; the
+        // projective code (2 dof) is tested under perspective and noise only — its recall under
+        // clutter is measured in benchmarks/recognition_benchmark.py, not asserted.
+        const bool full = level != Stratum::projective;
+        const QueryResult r =
+            lib.index.Query(View(rng, lib.models[static_cast<size_t>(m)], H, 0.5, full ? 0.2 : 0.0, full ? 0.2 : 0.0));
+        ASSERT_EQ(r.status, "ok");
+        if (!r.matches.empty() && r.matches[0].name == "model" + std::to_string(m) && r.matches[0].accepted) ++correct;
+      }
+      std::cout << StratumName(level) << " " << IndexStructureName(structure) << ": " << correct << "/" << trials << "\n";
+      EXPECT_GE(correct, trials - 1) << StratumName(level) << " " << IndexStructureName(structure);
+    }
+  }
+}
+
+TEST(InvariantIndex, PureClutterIsNotAccepted) {
+  IndexOptions o;
+  o.sigma = 0.5;
+  Library lib = MakeLibrary(testing::Trials(30, 10), o, 6);
+  Random rng(18);
+  int false_alarms = 0;
+  for (int t = 0; t < testing::Trials(20, 5); ++t) {
+    const QueryResult r = lib.index.Query(RandomPattern(rng, 50));
+    for (const auto& m : r.matches) false_alarms += m.accepted;
+  }
+  EXPECT_EQ(false_alarms, 0);
+}
+
+TEST(InvariantIndex, SaveLoadRoundTripAndCorruptedFilesAreClearErrors) {
+  IndexOptions o;
+  o.sigma = 0.5;
+  Library lib = MakeLibrary(8, o, 7);
+  const auto dir = std::filesystem::temp_directory_path() / "stratview_index_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "index.svx").string();
+  lib.index.Save(path);
+  const InvariantIndex loaded = InvariantIndex::Load(path);
+  EXPECT_EQ(loaded.num_codes(), lib.index.num_codes());
+  EXPECT_EQ(loaded.model_names(), lib.index.model_names());
+  Random rng(19);
+  const Vector2dList q = View(rng, lib.models[3], RandomView(rng), 0.5, 0.2, 0.1);
+  const QueryResult a = lib.index.Query(q), b = loaded.Query(q);
+  ASSERT_FALSE(a.matches.empty());
+  ASSERT_EQ(a.matches.size(), b.matches.size());
+  EXPECT_EQ(a.matches[0].name, b.matches[0].name);
+  EXPECT_DOUBLE_EQ(a.matches[0].score, b.matches[0].score);
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  auto write = [&](const std::string& s) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << s;
+  };
+  for (size_t n : {size_t{0}, size_t{7}, size_t{40}, bytes.size() / 2, bytes.size() - 1}) {
+    write(bytes.substr(0, n));
+    EXPECT_THROW(InvariantIndex::Load(path), std::invalid_argument) << n;
+  }
+  std::string flipped = bytes;
+  flipped[bytes.size() / 3] ^= 0x20;
+  write(flipped);
+  try {
+    InvariantIndex::Load(path);
+    ADD_FAILURE() << "a corrupted file was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+  std::string version = bytes;
+  version[8] = 9;
+  write(version);
+  try {
+    InvariantIndex::Load(path);
+    ADD_FAILURE() << "a future version was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("version"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(InvariantIndex::Load((dir / "missing.svx").string()), std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(InvariantIndex, BadInputIsAClearError) {
+  InvariantIndex idx;
+  EXPECT_THROW(idx.AddModel("", RandomPattern(*std::make_unique<Random>(1), 10)), std::invalid_argument);
+  Random rng(2);
+  EXPECT_THROW(idx.AddModel("few", RandomPattern(rng, 4)), std::invalid_argument);
+  EXPECT_THROW(idx.Build(), std::invalid_argument);  // no models
+  EXPECT_THROW(idx.Query(RandomPattern(rng, 10)), std::invalid_argument);  // not built
+  idx.AddModel("a", RandomPattern(rng, 20));
+  EXPECT_THROW(idx.AddModel("a", RandomPattern(rng, 20)), std::invalid_argument);  // duplicate
+  idx.Build();
+  EXPECT_THROW(idx.AddModel("b", RandomPattern(rng, 20)), std::invalid_argument);  // after build
+  EXPECT_EQ(idx.Query(RandomPattern(rng, 3)).status.rfind("too few", 0), 0u);
+  IndexOptions bad;
+  bad.level = Stratum::euclidean;
+  EXPECT_THROW(InvariantIndex{bad}, std::invalid_argument);
+  bad.level = Stratum::projective;
+  bad.sigma = -1;
+  EXPECT_THROW(InvariantIndex{bad}, std::invalid_argument);
+  // Collinear models give no code.
+  InvariantIndex line;
+  Vector2dList l;
+  for (int i = 0; i < 10; ++i) l.emplace_back(i, 2 * i);
+  line.AddModel("line", l);
+  EXPECT_THROW(line.Build(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stratview
