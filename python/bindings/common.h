@@ -129,5 +129,6 @@ void BindMetric(py::module_& m);
 void BindSelfCalibration(py::module_& m);
 void BindIo(py::module_& m);
 void BindInvariants(py::module_& m);
+void BindRecognition(py::module_& m);
 
 }  // namespace stratview::python

@@ -17,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   stratview::python::BindSelfCalibration(m);
   stratview::python::BindIo(m);
   stratview::python::BindInvariants(m);
+  stratview::python::BindRecognition(m);
 }

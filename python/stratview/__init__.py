@@ -244,3 +244,75 @@ def transfer_by_reconstruction(ref1, ref2, ref3, x1, x2, P1=None, P2=None, F=Non
 
 
 __all__ += ["invariants", "transfer_by_reconstruction"]
+
+
+class InvariantIndex:
+    """Invariant-based object index (seed 001 §8): models → codes of their feature groups →
+    look-up → hypotheses → verification with a likelihood-ratio acceptance.
+
+    ``kind="plane"`` (planar point models; ``"space"`` is not implemented yet and raises
+    ValueError), ``level="projective"|"affine"|"similarity"`` (the transformation the views may
+    apply), ``sigma`` (expected noise of query points, in their units — it sets the code
+    tolerances through the propagated covariance), ``structure="kdtree"|"hash"``,
+    ``neighbours`` (grouping: every point with each 4-subset of its nearest neighbours).
+    """
+
+    def __init__(self, kind="plane", level="projective", sigma=1.0, structure="kdtree", neighbours=6, _impl=None):
+        if kind != "plane":
+            raise ValueError(f"kind must be 'plane' (space models are not implemented yet), got {kind!r}")
+        self.kind = kind
+        self._impl = _impl if _impl is not None else _core._InvariantIndex(level, neighbours, float(sigma), structure)
+
+    def add_model(self, name, points=None, lines=None, conics=None):
+        """Add a model from its (N, 2) points (N ≥ 5). Lines and conics are not indexed yet."""
+        if lines is not None or conics is not None:
+            raise ValueError("lines and conics are not indexed yet: give the model's points")
+        if points is None:
+            raise ValueError("a model needs points")
+        import numpy as _np
+
+        self._impl.add_model(str(name), _np.asarray(points, float))
+        return self
+
+    def build(self):
+        self._impl.build()
+        return self
+
+    def save(self, path):
+        self._impl.save(str(path))
+
+    @classmethod
+    def load(cls, path):
+        return cls(_impl=_core._InvariantIndex.load(str(path)))
+
+    def query(self, points=None, lines=None, conics=None, top_k=5, **options):
+        """Ranked matches (``name``, ``score``, ``transform`` (3×3, model → query), ``accepted``,
+        ``inliers``) for the (N, 2) query points; options: ``tolerance_sigmas``, ``inlier_px``,
+        ``accept_log_lr`` (the false-alarm control), ``query_neighbours``. Too few points give an
+        empty list (see ``last_status``)."""
+        if lines is not None or conics is not None:
+            raise ValueError("lines and conics are not indexed yet: query with points")
+        if points is None:
+            raise ValueError("a query needs points")
+        import numpy as _np
+
+        r = self._impl.query(_np.asarray(points, float), top_k=top_k, **options)
+        self.last_status = r.status
+        self.last_query_codes = r.query_codes
+        self.last_candidates = r.candidates
+        return list(r.matches)
+
+    level = property(lambda self: self._impl.level)
+    sigma = property(lambda self: self._impl.sigma)
+    structure = property(lambda self: self._impl.structure)
+    num_models = property(lambda self: self._impl.num_models)
+    num_codes = property(lambda self: self._impl.num_codes)
+    memory_bytes = property(lambda self: self._impl.memory_bytes)
+    model_names = property(lambda self: self._impl.model_names)
+
+    def __repr__(self):
+        return (f"<InvariantIndex {self.kind}/{self.level} {self.num_models} models, {self.num_codes} codes, "
+                f"{self.structure}>")
+
+
+__all__ += ["InvariantIndex"]

@@ -11,7 +11,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FourLineResult', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'Random', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FourLineResult', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -1043,6 +1043,84 @@ class FourLineResult:
     @property
     def meet(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         ...
+class RecognitionMatch:
+    """
+    One recognised model: name, score (log LR), transform, accepted.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def accepted(self) -> bool:
+        ...
+    @property
+    def inliers(self) -> int:
+        ...
+    @property
+    def model_points(self) -> int:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def score(self) -> float:
+        ...
+    @property
+    def transform(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def votes(self) -> int:
+        ...
+class QueryResult:
+    @property
+    def candidates(self) -> int:
+        ...
+    @property
+    def matches(self) -> list[RecognitionMatch]:
+        ...
+    @property
+    def query_codes(self) -> int:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+class _InvariantIndex:
+    @staticmethod
+    def load(path: str) -> _InvariantIndex:
+        ...
+    def __init__(self, level: str, neighbours: typing.SupportsInt | typing.SupportsIndex, sigma: typing.SupportsFloat | typing.SupportsIndex, structure: str) -> None:
+        ...
+    def add_model(self, name: str, points: typing.Any) -> None:
+        ...
+    def build(self) -> None:
+        ...
+    def query(self, points: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0) -> QueryResult:
+        ...
+    def save(self, path: str) -> None:
+        ...
+    @property
+    def built(self) -> bool:
+        ...
+    @property
+    def level(self) -> str:
+        ...
+    @property
+    def memory_bytes(self) -> int:
+        ...
+    @property
+    def model_names(self) -> list[str]:
+        ...
+    @property
+    def num_codes(self) -> int:
+        ...
+    @property
+    def num_models(self) -> int:
+        ...
+    @property
+    def sigma(self) -> float:
+        ...
+    @property
+    def structure(self) -> str:
+        ...
 def _point_invariants(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], level: str, known: str, plane_at_infinity: typing.Any = None, sigma: typing.Any = None, cov: typing.Any = None) -> dict:
     ...
 def _transfer_by_reconstruction(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ref3: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_ray_sine: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> dict:
@@ -1322,6 +1400,10 @@ def fundamental_from_essential(E: typing.Annotated[numpy.typing.ArrayLike, numpy
 def fundamental_from_projections(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     F with x2ᵀ F x1 = 0; for finite P1 exactly F = [e2]ₓ P2 P1⁻¹ (seed 000 eq. 13, scale kept). ValueError for coincident centres.
+    """
+def group_code(points: typing.Any, level: str = 'projective') -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], list[int]]:
+    """
+    The labelling-free code of five points (projective: sorted log pencil j's; affine: sorted area shares; similarity: sorted distance shares) and the canonical ordering of the points.
     """
 def homography_from_fundamental_and_points(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """

@@ -437,13 +437,15 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     best.votes = static_cast<int>(v.size());
     best.model_points = static_cast<int>(mp.size());
     best.score = -std::numeric_limits<double>::infinity();
+    double best_sse = std::numeric_limits<double>::infinity();
     // Score a hypothesis, then one least-squares refinement on its inliers.
     auto evaluate = [&](Eigen::Matrix3d T) {
       ++hypotheses;
       // Score, then one least-squares refinement on the inliers.
-      for (int pass = 0; pass < 2; ++pass) {
+      for (int pass = 0; pass < 3; ++pass) {  // score, refine on the inliers, rescore, refine, rescore
         Vector3dList ia, ib;
         int n_visible = 0, k_in = 0;
+        double sse = 0;
         std::vector<char> used(q.size(), 0);  // one-to-one: a query point supports one model point
         for (const auto& p : mp) {
           const Eigen::Vector3d y = T * p.homogeneous();
@@ -455,6 +457,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
           if (j >= 0 && !used[static_cast<size_t>(j)]) {
             used[static_cast<size_t>(j)] = 1;
             ++k_in;
+            sse += (q[static_cast<size_t>(j)] - z).squaredNorm();
             ia.push_back(p.homogeneous());
             ib.push_back(q[static_cast<size_t>(j)].homogeneous());
           }
@@ -463,12 +466,13 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
         // evidence, so they are left out of both counts.
         const int k_ev = std::max(0, k_in - 5), n_ev = std::max(k_ev, n_visible - 5);
         const double llr = k_ev * std::log(p1 / p0) + (n_ev - k_ev) * std::log((1 - p1) / (1 - p0));
-        if (llr > best.score) {
+        if (llr > best.score || (llr == best.score && sse < best_sse)) {  // ties: the smaller residual
+          best_sse = sse;
           best.score = llr;
           best.transform = T;
           best.inliers = k_in;
         }
-        if (pass == 0) {
+        if (pass < 2) {
           if (ia.size() < 6) break;
           try {
             T = estimate(ia, ib);

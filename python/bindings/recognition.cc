@@ -1,0 +1,88 @@
+// Bindings for core/stratview/recognition (seed 001 §8). The Python class InvariantIndex (in
+// stratview/__init__.py) wraps _InvariantIndex with the contract's keyword API.
+#include "common.h"
+#include "stratview/recognition/index.h"
+
+namespace stratview::python {
+
+namespace {
+
+Vector2dList ToXY(const py::object& o, const char* name) {
+  const Array a = Array::ensure(o);
+  STRATVIEW_CHECK(a && a.ndim() == 2 && a.shape(1) == 2, name << " must have shape (N, 2), got "
+                                                               << (a ? ShapeString(a) : std::string("a non-array")));
+  Vector2dList out;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.at(i, 0), a.at(i, 1));
+  return out;
+}
+
+}  // namespace
+
+void BindRecognition(py::module_& m) {
+  using namespace pybind11::literals;
+  py::class_<RecognitionMatch>(m, "RecognitionMatch", "One recognised model: name, score (log LR), transform, accepted.")
+      .def_readonly("name", &RecognitionMatch::name)
+      .def_readonly("score", &RecognitionMatch::score)
+      .def_readonly("transform", &RecognitionMatch::transform)
+      .def_readonly("accepted", &RecognitionMatch::accepted)
+      .def_readonly("inliers", &RecognitionMatch::inliers)
+      .def_readonly("model_points", &RecognitionMatch::model_points)
+      .def_readonly("votes", &RecognitionMatch::votes)
+      .def("__repr__", [](const RecognitionMatch& r) {
+        return "<RecognitionMatch " + r.name + " score " + std::to_string(r.score) + (r.accepted ? " accepted>" : ">");
+      });
+  py::class_<QueryResult>(m, "QueryResult")
+      .def_readonly("matches", &QueryResult::matches)
+      .def_readonly("query_codes", &QueryResult::query_codes)
+      .def_readonly("candidates", &QueryResult::candidates)
+      .def_readonly("status", &QueryResult::status);
+  py::class_<InvariantIndex>(m, "_InvariantIndex")
+      .def(py::init([](const std::string& level, int neighbours, double sigma, const std::string& structure) {
+             IndexOptions o;
+             o.level = StratumFromName(level);
+             o.neighbours = neighbours;
+             o.sigma = sigma;
+             o.structure = IndexStructureFromName(structure);
+             return InvariantIndex(o);
+           }),
+           "level"_a, "neighbours"_a, "sigma"_a, "structure"_a)
+      .def("add_model", [](InvariantIndex& i, const std::string& name, const py::object& pts) { i.AddModel(name, ToXY(pts, "points")); },
+           "name"_a, "points"_a)
+      .def("build", &InvariantIndex::Build, py::call_guard<py::gil_scoped_release>())
+      .def("save", &InvariantIndex::Save, "path"_a)
+      .def_static("load", &InvariantIndex::Load, "path"_a)
+      .def("query",
+           [](const InvariantIndex& i, const py::object& pts, int top_k, double tolerance_sigmas, double inlier_px,
+              double accept_log_lr, int query_neighbours) {
+             QueryOptions o;
+             o.top_k = top_k;
+             o.tolerance_sigmas = tolerance_sigmas;
+             o.inlier_px = inlier_px;
+             o.accept_log_lr = accept_log_lr;
+             o.query_neighbours = query_neighbours;
+             const Vector2dList q = ToXY(pts, "points");
+             py::gil_scoped_release release;
+             return i.Query(q, o);
+           },
+           "points"_a, "top_k"_a = 5, "tolerance_sigmas"_a = 3.0, "inlier_px"_a = 0.0, "accept_log_lr"_a = 20.0,
+           "query_neighbours"_a = 0)
+      .def_property_readonly("level", [](const InvariantIndex& i) { return StratumName(i.options().level); })
+      .def_property_readonly("sigma", [](const InvariantIndex& i) { return i.options().sigma; })
+      .def_property_readonly("structure", [](const InvariantIndex& i) { return IndexStructureName(i.options().structure); })
+      .def_property_readonly("num_models", &InvariantIndex::num_models)
+      .def_property_readonly("num_codes", &InvariantIndex::num_codes)
+      .def_property_readonly("memory_bytes", &InvariantIndex::memory_bytes)
+      .def_property_readonly("model_names", &InvariantIndex::model_names)
+      .def_property_readonly("built", &InvariantIndex::built);
+  m.def("group_code",
+        [](const py::object& five, const std::string& level) {
+          std::vector<int> order;
+          const Eigen::VectorXd c = InvariantIndex::GroupCode(ToXY(five, "points"), StratumFromName(level), &order);
+          return py::make_tuple(c, order);
+        },
+        "points"_a, "level"_a = "projective",
+        "The labelling-free code of five points (projective: sorted log pencil j's; affine: sorted "
+        "area shares; similarity: sorted distance shares) and the canonical ordering of the points.");
+}
+
+}  // namespace stratview::python
