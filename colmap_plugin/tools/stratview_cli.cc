@@ -5,7 +5,11 @@
 // Every command accepts --help. Errors print a message and exit with status 1 (2 for usage
 // errors). Databases are opened read-only.
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -19,6 +23,7 @@
 #include "stratview/colmap/model.h"
 #include "stratview/colmap/pipeline.h"
 #include "stratview/metric/self_calibration.h"
+#include "stratview/recognition/index.h"
 
 namespace {
 
@@ -125,7 +130,104 @@ const char* kMainHelp =
     "commands:\n"
     "  upgrade      projective → metric upgrade of a COLMAP model\n"
     "  reconstruct  uncalibrated SfM from a COLMAP database\n"
-    "  analyze      stratified diagnostics of a model or a database\n";
+    "  analyze      stratified diagnostics of a model or a database\n"
+    "  index        invariant index of planar point models: build | query | info\n";
+
+const char* kIndexHelp =
+    "stratview index build --models FILE[,FILE…]|DIR --output INDEX [--level projective|affine|similarity]\n"
+    "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N]\n"
+    "stratview index query --index INDEX --points FILE [--top_k K] [--accept_log_lr T]\n"
+    "stratview index info  --index INDEX\n"
+    "Point files: one 'x y' per line ('#' comments); a model is named after its file (stem).\n"
+    "A directory means every *.txt in it. query prints rank, name, score (log likelihood ratio),\n"
+    "accepted, inliers/points and the 3×3 transform model → query; exit 0 if a model is accepted,\n"
+    "3 if none is, 1 on errors, 2 on usage errors.\n";
+
+Vector2dList ReadPointFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open point file " + path);
+  Vector2dList pts;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream ss(line);
+    double x, y;
+    std::string extra;
+    if (!(ss >> x >> y) || (ss >> extra) || !std::isfinite(x) || !std::isfinite(y))
+      throw std::invalid_argument(path + ":" + std::to_string(n) + ": expected 'x y'");
+    pts.emplace_back(x, y);
+  }
+  return pts;
+}
+
+int Index(int argc, char** argv) {
+  if (argc < 3 || std::string(argv[2]) == "--help" || std::string(argv[2]) == "-h") return std::cout << kIndexHelp, argc < 3 ? 2 : 0;
+  const std::string sub = argv[2];
+  if (sub == "build") {
+    const Flags f = Parse(argc, argv, 3, {"models", "output", "level", "sigma", "structure", "neighbours"});
+    if (f.help) return std::cout << kIndexHelp, 0;
+    IndexOptions o;
+    o.level = StratumFromName(Get(f, "level", "projective"));
+    o.sigma = std::stod(Get(f, "sigma", "1.0"));
+    o.structure = IndexStructureFromName(Get(f, "structure", "kdtree"));
+    o.neighbours = std::stoi(Get(f, "neighbours", "6"));
+    const std::string models = Require(f, "models"), out = Require(f, "output");
+    std::vector<std::string> files;
+    if (std::filesystem::is_directory(models)) {
+      for (const auto& e : std::filesystem::directory_iterator(models))
+        if (e.path().extension() == ".txt") files.push_back(e.path().string());
+      std::sort(files.begin(), files.end());
+    } else {
+      std::stringstream ss(models);
+      std::string item;
+      while (std::getline(ss, item, ',')) files.push_back(item);
+    }
+    if (files.empty()) throw UsageError("--models names no point file");
+    InvariantIndex index(o);
+    for (const auto& file : files) index.AddModel(std::filesystem::path(file).stem().string(), ReadPointFile(file));
+    Progress("building the index of " + std::to_string(files.size()) + " models");
+    index.Build();
+    index.Save(out);
+    std::cout << "index: " << index.num_models() << " models, " << index.num_codes() << " codes, level "
+              << StratumName(o.level) << ", " << IndexStructureName(o.structure) << " → " << out << "\n";
+    return 0;
+  }
+  if (sub == "query") {
+    const Flags f = Parse(argc, argv, 3, {"index", "points", "top_k", "accept_log_lr"});
+    if (f.help) return std::cout << kIndexHelp, 0;
+    const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
+    QueryOptions o;
+    o.top_k = std::stoi(Get(f, "top_k", "5"));
+    o.accept_log_lr = std::stod(Get(f, "accept_log_lr", "20"));
+    const QueryResult r = index.Query(ReadPointFile(Require(f, "points")), o);
+    std::cout << "query: " << r.status << ", " << r.query_codes << " codes, " << r.candidates << " candidates\n";
+    bool any = false;
+    for (size_t i = 0; i < r.matches.size(); ++i) {
+      const auto& m = r.matches[i];
+      any = any || m.accepted;
+      const Eigen::Matrix3d T = m.transform / m.transform(2, 2);
+      std::cout << i + 1 << " " << m.name << " score " << m.score << (m.accepted ? " accepted" : " rejected") << " inliers "
+                << m.inliers << "/" << m.model_points << " T [" << T.row(0) << "; " << T.row(1) << "; " << T.row(2)
+                << "]\n";
+    }
+    return any ? 0 : 3;
+  }
+  if (sub == "info") {
+    const Flags f = Parse(argc, argv, 3, {"index"});
+    if (f.help) return std::cout << kIndexHelp, 0;
+    const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
+    std::cout << "level " << StratumName(index.options().level) << ", structure " << IndexStructureName(index.options().structure)
+              << ", sigma " << index.options().sigma << " px, neighbours " << index.options().neighbours << "\n"
+              << index.num_models() << " models, " << index.num_codes() << " codes, " << index.memory_bytes() / 1e6
+              << " MB in memory\n";
+    for (const auto& n : index.model_names()) std::cout << "  " << n << "\n";
+    return 0;
+  }
+  throw UsageError("index subcommand must be build, query or info, got '" + sub + "'");
+}
 
 int Upgrade(const Flags& f) {
   if (f.help) return std::cout << kUpgradeHelp, 0;
@@ -234,6 +336,7 @@ int main(int argc, char** argv) {
     if (cmd == "reconstruct")
       return Reconstruct(Parse(argc, argv, 2, {"database_path", "output_path", "assume", "output_type", "min_inliers"}));
     if (cmd == "analyze") return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
+    if (cmd == "index") return Index(argc, argv);
     std::cerr << "stratview: unknown command '" << cmd << "'\n" << kMainHelp;
     return 2;
   } catch (const UsageError& e) {

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -86,6 +87,41 @@ TEST(StratviewCli, UpgradesASyntheticModelAndWritesAValidModel) {
   EXPECT_EQ(out.points3D.size(), 150u);
   EXPECT_EQ(RunCli("analyze --input_path " + (dir / "in").string()), 0);
   fs::remove_all(dir);
+}
+
+TEST(StratviewCli, IndexBuildQueryInfo) {
+  const fs::path d = fs::temp_directory_path() / "stratview_cli_index";
+  fs::remove_all(d);
+  fs::create_directories(d / "models");
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(0, 500);
+  std::vector<std::vector<std::pair<double, double>>> models(6);
+  for (size_t m = 0; m < models.size(); ++m) {
+    std::ofstream f(d / "models" / ("m" + std::to_string(m) + ".txt"));
+    f << "# x y\n";
+    for (int i = 0; i < 40; ++i) {
+      models[m].push_back({U(rng), U(rng)});
+      f << models[m].back().first << " " << models[m].back().second << "\n";
+    }
+  }
+  {
+    std::ofstream q(d / "query.txt");  // model 3, rotated, scaled and shifted
+    for (const auto& [x, y] : models[3]) q << 1.1 * (0.9 * x - 0.3 * y) + 20 << " " << 1.1 * (0.3 * x + 0.9 * y) - 10 << "\n";
+    std::ofstream c(d / "clutter.txt");
+    for (int i = 0; i < 40; ++i) c << U(rng) << " " << U(rng) << "\n";
+  }
+  const std::string idx = (d / "i.svx").string();
+  EXPECT_EQ(RunCli("index build --models " + (d / "models").string() + " --output " + idx + " --level similarity --sigma 0.5"), 0);
+  EXPECT_EQ(RunCli("index info --index " + idx), 0);
+  EXPECT_EQ(RunCli("index query --index " + idx + " --points " + (d / "query.txt").string()), 0);
+  EXPECT_EQ(RunCli("index query --index " + idx + " --points " + (d / "clutter.txt").string()), 3);  // nothing accepted
+  EXPECT_EQ(RunCli("index --help"), 0);
+  EXPECT_EQ(RunCli("index"), 2);
+  EXPECT_EQ(RunCli("index frob"), 2);
+  EXPECT_EQ(RunCli("index query --index " + (d / "missing.svx").string() + " --points x"), 1);
+  std::ofstream(d / "bad.txt") << "1 2\nnot a number\n";
+  EXPECT_EQ(RunCli("index build --models " + (d / "bad.txt").string() + " --output " + idx), 1);
+  fs::remove_all(d);
 }
 
 }  // namespace
