@@ -53,19 +53,20 @@ void BindRecognition(py::module_& m) {
       .def_static("load", &InvariantIndex::Load, "path"_a)
       .def("query",
            [](const InvariantIndex& i, const py::object& pts, int top_k, double tolerance_sigmas, double inlier_px,
-              double accept_log_lr, int query_neighbours) {
+              double accept_log_lr, int query_neighbours, int max_models) {
              QueryOptions o;
              o.top_k = top_k;
              o.tolerance_sigmas = tolerance_sigmas;
              o.inlier_px = inlier_px;
              o.accept_log_lr = accept_log_lr;
              o.query_neighbours = query_neighbours;
+             o.max_models = max_models;
              const Vector2dList q = ToXY(pts, "points");
              py::gil_scoped_release release;
              return i.Query(q, o);
            },
            "points"_a, "top_k"_a = 5, "tolerance_sigmas"_a = 3.0, "inlier_px"_a = 0.0, "accept_log_lr"_a = 20.0,
-           "query_neighbours"_a = 0)
+           "query_neighbours"_a = 0, "max_models"_a = 0)
       .def_property_readonly("level", [](const InvariantIndex& i) { return StratumName(i.options().level); })
       .def_property_readonly("sigma", [](const InvariantIndex& i) { return i.options().sigma; })
       .def_property_readonly("structure", [](const InvariantIndex& i) { return IndexStructureName(i.options().structure); })

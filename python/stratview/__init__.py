@@ -288,7 +288,8 @@ class InvariantIndex:
     def query(self, points=None, lines=None, conics=None, top_k=5, **options):
         """Ranked matches (``name``, ``score``, ``transform`` (3×3, model → query), ``accepted``,
         ``inliers``) for the (N, 2) query points; options: ``tolerance_sigmas``, ``inlier_px``,
-        ``accept_log_lr`` (the false-alarm control), ``query_neighbours``. Too few points give an
+        ``accept_log_lr`` (the false-alarm control), ``query_neighbours``, ``max_models`` (models
+        verified, most voted first; default max(4·top_k, 64)). Too few points give an
         empty list (see ``last_status``)."""
         if lines is not None or conics is not None:
             raise ValueError("lines and conics are not indexed yet: query with points")

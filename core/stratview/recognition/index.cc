@@ -390,7 +390,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     std::sort(v.begin(), v.end(), [](const Vote& a, const Vote& b) { return a.distance < b.distance; });
   }
   std::sort(ranked.rbegin(), ranked.rend());
-  const size_t consider = std::min(ranked.size(), static_cast<size_t>(4 * o.top_k));
+  const size_t consider = std::min(ranked.size(), static_cast<size_t>(o.max_models > 0 ? o.max_models : std::max(4 * o.top_k, 64)));
   Eigen::Vector2d qmin = q[0], qmax = q[0];
   for (const auto& p : q) {
     qmin = qmin.cwiseMin(p);

@@ -60,6 +60,10 @@ struct QueryOptions {
   double detection_probability = 0.5;
   double accept_log_lr = 20.0;        // log likelihood ratio needed (plus log #hypotheses)
   int max_hypotheses_per_model = 50;
+  // Models verified, most voted first (0: max(4 · top_k, 64)). The projective code (2 dof) votes
+  // almost uniformly, so the true model is often not among the first few: measured on 120 models,
+  // recall without clutter 0.33 verifying 20, 1.0 verifying all.
+  int max_models = 0;
   int min_points = 5;
   // Query grouping: 4-subsets of this many nearest neighbours (0: the index's). Larger values let
   // a model group survive clutter inserted into its neighbourhood (the LLAH idea) but multiply
