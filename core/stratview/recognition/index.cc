@@ -183,17 +183,44 @@ struct InvariantIndex::Impl {
     if (hi(dim) >= v) Search(mid + 1, b, depth + 1, lo, hi, out);
   }
 
-  std::uint64_t Key(std::int64_t b0, std::int64_t b1) const {
-    return (static_cast<std::uint64_t>(b0 + (1ll << 31)) << 32) ^ static_cast<std::uint64_t>(b1 + (1ll << 31));
+  // Hash: quantile (equal-population) bins on the four dimensions of largest spread (the LLAH
+  // idea), recomputed deterministically from the stored codes at build and load.
+  std::vector<int> hash_dims;
+  std::vector<std::vector<double>> edges;  // interior bin edges per hashed dimension
+
+  int Bin(int k, double v) const {
+    const auto& e = edges[static_cast<size_t>(k)];
+    return static_cast<int>(std::upper_bound(e.begin(), e.end(), v) - e.begin());
   }
 
   void BuildHash() {
     hash.clear();
-    for (size_t i = 0; i < size(); ++i) {
-      const float* c = code(i);
-      hash[Key(static_cast<std::int64_t>(std::floor(c[0] / bin_width[0])),
-               static_cast<std::int64_t>(std::floor(c[1] / bin_width[1])))]
-          .push_back(static_cast<std::uint32_t>(i));
+    hash_dims.clear();
+    edges.clear();
+    const size_t n = size();
+    std::vector<std::pair<double, int>> spread;
+    std::vector<double> col(n);
+    for (int d = 0; d < dims; ++d) {
+      for (size_t i = 0; i < n; ++i) col[i] = code(i)[d];
+      std::sort(col.begin(), col.end());
+      spread.push_back({col[(3 * n) / 4] - col[n / 4], d});
+    }
+    std::sort(spread.rbegin(), spread.rend());
+    const int h = std::min(dims, 4);
+    const int bins = std::clamp(static_cast<int>(std::pow(static_cast<double>(n) / 8.0, 1.0 / h)), 1, 32);
+    for (int k = 0; k < h; ++k) {
+      const int d = spread[static_cast<size_t>(k)].second;
+      hash_dims.push_back(d);
+      for (size_t i = 0; i < n; ++i) col[i] = code(i)[d];
+      std::sort(col.begin(), col.end());
+      std::vector<double> e;
+      for (int b = 1; b < bins; ++b) e.push_back(col[(static_cast<size_t>(b) * n) / static_cast<size_t>(bins)]);
+      edges.push_back(e);
+    }
+    for (size_t i = 0; i < n; ++i) {
+      std::uint64_t key = 0;
+      for (int k = 0; k < h; ++k) key = key * 64 + static_cast<std::uint64_t>(Bin(k, code(i)[hash_dims[static_cast<size_t>(k)]]));
+      hash[key].push_back(static_cast<std::uint32_t>(i));
     }
   }
 
@@ -202,18 +229,29 @@ struct InvariantIndex::Impl {
       Search(0, size(), 0, lo, hi, out);
       return;
     }
-    // Multi-probe: every bin the box overlaps in the two hashed dimensions.
-    const auto b0 = static_cast<std::int64_t>(std::floor(lo(0) / bin_width[0])),
-               e0 = static_cast<std::int64_t>(std::floor(hi(0) / bin_width[0]));
-    const auto b1 = static_cast<std::int64_t>(std::floor(lo(1) / bin_width[1])),
-               e1 = static_cast<std::int64_t>(std::floor(hi(1) / bin_width[1]));
-    for (auto x = b0; x <= e0 && x - b0 < 64; ++x)
-      for (auto y = b1; y <= e1 && y - b1 < 64; ++y) {
-        const auto it = hash.find(Key(x, y));
-        if (it == hash.end()) continue;
+    // Multi-probe: every bucket the box overlaps in the hashed dimensions (none is skipped).
+    const int h = static_cast<int>(hash_dims.size());
+    std::array<int, 4> b{}, e{}, cur{};
+    for (int k = 0; k < h; ++k) {
+      b[static_cast<size_t>(k)] = Bin(k, lo(hash_dims[static_cast<size_t>(k)]));
+      e[static_cast<size_t>(k)] = Bin(k, hi(hash_dims[static_cast<size_t>(k)]));
+    }
+    cur = b;
+    while (true) {
+      std::uint64_t key = 0;
+      for (int k = 0; k < h; ++k) key = key * 64 + static_cast<std::uint64_t>(cur[static_cast<size_t>(k)]);
+      const auto it = hash.find(key);
+      if (it != hash.end())
         for (std::uint32_t i : it->second)
           if (InBox(i, lo, hi)) out.push_back(i);
+      int k = h - 1;
+      while (k >= 0 && cur[static_cast<size_t>(k)] == e[static_cast<size_t>(k)]) {
+        cur[static_cast<size_t>(k)] = b[static_cast<size_t>(k)];
+        --k;
       }
+      if (k < 0) break;
+      ++cur[static_cast<size_t>(k)];
+    }
   }
 };
 
@@ -556,6 +594,23 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   r.matches = matches;
   r.status = "ok";
   return r;
+}
+
+std::vector<std::uint32_t> InvariantIndex::Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tol) const {
+  const Impl& m = *impl_;
+  STRATVIEW_CHECK(m.built, "build() the index before looking codes up");
+  STRATVIEW_CHECK(code.size() == m.dims && tol.size() == m.dims, "code and tolerance must have " << m.dims << " entries");
+  std::vector<std::uint32_t> out;
+  m.Lookup(code - tol, code + tol, out);
+  return out;
+}
+
+Eigen::VectorXd InvariantIndex::StoredCode(size_t i) const {
+  const Impl& m = *impl_;
+  STRATVIEW_CHECK(i < m.size(), "code index " << i << " out of range");
+  Eigen::VectorXd c(m.dims);
+  for (int d = 0; d < m.dims; ++d) c(d) = m.code(i)[d];
+  return c;
 }
 
 // ---------------------------------------------------------------- file

@@ -14,8 +14,8 @@
 // into five point correspondences.
 // Tolerances: each query code's covariance is propagated from the pixel noise σ (uncertainty.h);
 // a candidate must lie within `tolerance_sigmas` standard deviations in every dimension.
-// Look-up structures: a k-d tree (box range search) or a quantised hash on the first two
-// dimensions with multi-probe of the neighbouring bins (bin width from the median code σ).
+// Look-up structures: a k-d tree (box range search) or a hash of quantile (equal-population) bins
+// on the four dimensions of largest spread, probing every bucket the tolerance box overlaps.
 // Verification: the transformation of the level (homography / affinity / similarity) from the
 // matched correspondences, the model points mapped into the query, inliers within `inlier_px`;
 // acceptance by a likelihood ratio: each mapped model point is an inlier with probability
@@ -99,6 +99,11 @@ class InvariantIndex {
   void AddModel(const std::string& name, const Vector2dList& points);
   void Build();  // computes codes and the look-up structure; throws if no model gave a code
   QueryResult Query(const Vector2dList& points, const QueryOptions& options = {}) const;
+
+  // The indices of the stored codes inside the box code ± tolerance (the raw look-up, for
+  // benchmarks and custom voting). Requires Build().
+  std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance) const;
+  Eigen::VectorXd StoredCode(size_t i) const;
 
   void Save(const std::string& path) const;  // requires Build()
   static InvariantIndex Load(const std::string& path);  // throws on any corruption / mismatch
