@@ -4,7 +4,7 @@
 # Otherwise each links the stand-alone mutation driver (fuzz_driver.cc) and ctest runs it on the
 # seed corpus in data/fuzz/ with a fixed seed — under the sanitizer build that is a memory-safety
 # check of every reader on every test run.
-set(STRATVIEW_FUZZ_TARGETS cameras_bin images_bin points3d_bin rigs_bin frames_bin model_text database)
+set(STRATVIEW_FUZZ_TARGETS cameras_bin images_bin points3d_bin rigs_bin frames_bin model_text database index)
 if(STRATVIEW_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "STRATVIEW_FUZZ=ON needs Clang (libFuzzer); configure with CXX=clang++")
 endif()
@@ -23,7 +23,7 @@ foreach(t IN LISTS STRATVIEW_FUZZ_TARGETS)
   else()
     target_sources(fuzz_${t} PRIVATE fuzz_driver.cc)
     set(runs ${STRATVIEW_FUZZ_RUNS})
-    if(t STREQUAL "database" OR t STREQUAL "model_text")
+    if(t STREQUAL "database" OR t STREQUAL "model_text" OR t STREQUAL "index")
       math(EXPR runs "${runs} / 10")  # file-backed targets: each run writes and reopens files
     endif()
     add_test(NAME fuzz_${t} COMMAND fuzz_${t} -runs=${runs} -seed=1 ${PROJECT_SOURCE_DIR}/data/fuzz/${t})

@@ -1,4 +1,5 @@
-"""Regenerates the fuzz seed corpus in data/fuzz/<target>/ from small pycolmap 4.2.1 outputs.
+"""Regenerates the fuzz seed corpus in data/fuzz/<target>/ from small pycolmap 4.2.1 outputs (and
+small stratview index files).
 
     .venv/bin/python tests/fuzz/make_corpus.py
 
@@ -61,6 +62,19 @@ def main():
         out = ROOT / "database"
         out.mkdir(parents=True, exist_ok=True)
         (out / "seed_4x.db").write_bytes(path.read_bytes())
+    # Invariant index files (recognition): small, one per level/structure.
+    import numpy as np
+    import stratview as sv
+
+    out = ROOT / "index"
+    out.mkdir(parents=True, exist_ok=True)
+    g = np.random.default_rng(0)
+    for level, structure in [("projective", "kdtree"), ("affine", "hash"), ("similarity", "kdtree")]:
+        idx = sv.InvariantIndex(level=level, structure=structure, sigma=0.5)
+        for k in range(2):
+            idx.add_model(f"model{k}", points=g.uniform(0, 100, (7, 2)))
+        idx.build()
+        idx.save(out / f"seed_{level}_{structure}.svx")
     for p in sorted(ROOT.rglob("*")):
         if p.is_file():
             print(p.relative_to(ROOT), p.stat().st_size)

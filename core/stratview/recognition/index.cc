@@ -772,7 +772,7 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   STRATVIEW_CHECK(n_codes <= s.size() / (dims * sizeof(float)), path << ": code count exceeds the file size");
   const char* codes = r.Take(n_codes * dims * sizeof(float), "codes");
   m.codes.resize(n_codes * dims);
-  std::memcpy(m.codes.data(), codes, m.codes.size() * sizeof(float));
+  if (!m.codes.empty()) std::memcpy(m.codes.data(), codes, m.codes.size() * sizeof(float));
   r.Align();
   STRATVIEW_CHECK(n_codes <= s.size() / 24, path << ": entry count exceeds the file size");
   m.entries.resize(n_codes);
