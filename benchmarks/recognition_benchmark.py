@@ -53,6 +53,8 @@ def recognition_table(rows, g):
             for sigma in (0.5, 1.0, 2.0):
                 if structure == "hash" and sigma != 0.5:
                     continue
+                if level == "projective" and sigma == 2.0:
+                    continue  # ≈ 0.2 queries/s and recall ≈ 0: not informative
                 idx = sv.InvariantIndex(level=level, sigma=sigma, structure=structure)
                 for i, m in enumerate(models):
                     idx.add_model(f"m{i}", points=m)
@@ -118,7 +120,7 @@ def brute_force_table(g):
     """Pose-based recognition without an index: for every model, every (model group, query group)
     alignment is a hypothesis (O(λ · G_m · G_q)); the index only verifies what its codes select."""
     out = ["\n## Index vs brute-force alignment (affine, σ = 0.5 px, no clutter; 30 query groups × all model groups)\n",
-           "| models λ | brute-force hypotheses | brute-force s/query | index hypotheses (≤ 4·top_k·100) | index s/query |",
+           "| models λ | brute-force hypotheses | brute-force s/query | index hypotheses (bound: ≤ min(λ, 64) models × 100) | index s/query |",
            "|---|---|---|---|---|"]
     for lam in (1, 2, 4, 8, 16):
         models = [g.uniform(0, 1, (40, 2)) * [640, 480] for _ in range(lam)]
@@ -158,7 +160,7 @@ def brute_force_table(g):
                     dmin = np.min(np.linalg.norm(proj[:, None] - q[None], axis=2), axis=1)
                     best = max(best, int((dmin < 2.5).sum()))
         t_brute = time.perf_counter() - t0
-        out.append(f"| {lam} | {hyp} | {t_brute:.2f} | {min(lam, 20) * 100} | {t_index:.3f} |")
+        out.append(f"| {lam} | {hyp} | {t_brute:.2f} | {min(lam, 64) * 100} | {t_index:.3f} |")
         print(out[-1], flush=True)
     out.append("\n(The brute force is numpy; its hypothesis count is the like-for-like measure: it grows as "
                "λ·G_m·G_q while the index's verification work stays bounded by the models its codes vote for.)")

@@ -226,7 +226,7 @@ def transfer_by_reconstruction(ref1, ref2, ref3, x1, x2, P1=None, P2=None, F=Non
     Views 1–2 come from ``P1, P2``, or from ``F`` (x2ᵀ F x1 = 0, cameras [I | 0], [M | e2]), or
     are estimated from the references (≥ 8, normalised 8-point). Returns a dict with ``points``
     (N, 2), ``degenerate`` (points on the baseline of views 1–2: the critical set),
-    ``conditioning`` (sine of the angle between the rays), ``reason``, ``P3``.
+    ``conditioning`` (σ3/σ1 of the unit vectors X, C1, C2: 0 on the baseline), ``reason``, ``P3``.
     """
     import numpy as _np
 

@@ -172,8 +172,6 @@ ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matr
   const Eigen::Vector4d C1 = OpticalCenterHomogeneous(P1), C2 = OpticalCenterHomogeneous(P2);
   for (size_t k = 0; k < query1.size(); ++k) {
     TransferPoint t;
-    // The rays' directions as planes through the baseline: the point X is determined iff the
-    // back-projected rays are distinct; measure the sine between the two rays through X.
     Eigen::Vector4d Xq;
     try {
       Xq = TriangulatePointUnchecked({P1, P2}, {query1[k], query2[k]});
@@ -184,8 +182,8 @@ ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matr
       continue;
     }
     t.x = out.P3 * Xq;
-    // Sine of the angle at X between the directions to C1 and C2, in the (projective) frame of
-    // the reconstruction made Euclidean by dehomogenising — a conditioning measure, 0 on the baseline.
+    // Conditioning: σ3/σ1 of the unit 4-vectors X, C1, C2 — 0 exactly when X lies on the line
+    // C1C2 (the baseline), a projectively meaningful distance from the critical set.
     const Eigen::Matrix<double, 4, 3> S = (Eigen::Matrix<double, 4, 3>() << Xq.normalized(), C1.normalized(),
                                            C2.normalized())
                                               .finished();

@@ -14,7 +14,7 @@
 //    per triplet), Hartley-normalised in each image, ‖T‖ = 1 by SVD, then denormalised.
 //  · Transfer by projective reconstruction: triangulate from views 1–2 (P1, P2 — e.g. from F),
 //    resect P3 by DLT from ≥ 6 reference points, project. Critical set: points on the baseline
-//    of views 1–2 (their rays coincide), flagged by the angle between the two rays.
+//    of views 1–2 (their rays coincide), flagged by σ3/σ1 of the unit vectors X, C1, C2.
 #pragma once
 
 #include <Eigen/Core>
@@ -54,10 +54,10 @@ double TrifocalResidual(const TrifocalTensor& T, const Eigen::Vector3d& x1, cons
 
 struct ReconstructionTransfer {
   Matrix3x4d P3 = Matrix3x4d::Zero();
-  std::vector<TransferPoint> points;  // conditioning = sine of the angle between the two rays
+  std::vector<TransferPoint> points;  // conditioning = σ3/σ1 of [X C1 C2] (0 on the baseline)
 };
 // Reference triplets (≥ 6) resect P3; each query (x1, x2) is triangulated and projected.
-// Points whose rays meet at less than `min_ray_sine` are flagged (the critical set).
+// Points with σ3/σ1([X C1 C2]) < `min_ray_sine` are flagged (near the baseline: the critical set).
 ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matrix3x4d& P2,
                                                 const Vector3dList& ref1, const Vector3dList& ref2,
                                                 const Vector3dList& ref3, const Vector3dList& query1,
