@@ -651,15 +651,15 @@ void BindInvariants(py::module_& m) {
         "T"_a, "x1"_a, "x2"_a, "x3"_a, "‖[x2]ₓ(Σ x1^i T_i)[x3]ₓ‖ for unit x's and ‖T‖ = 1.");
   m.def("_transfer_by_reconstruction",
         [](const Array& P1, const Array& P2, const Array& r1, const Array& r2, const Array& r3, const Array& q1,
-           const Array& q2, double min_ray_sine) {
+           const Array& q2, double min_conditioning) {
           const ReconstructionTransfer r =
               TransferByReconstruction(ToCamera(P1, "P1"), ToCamera(P2, "P2"), ToPoints2D(r1, "ref1"), ToPoints2D(r2, "ref2"),
-                                       ToPoints2D(r3, "ref3"), ToPoints2D(q1, "x1"), ToPoints2D(q2, "x2"), min_ray_sine);
+                                       ToPoints2D(r3, "ref3"), ToPoints2D(q1, "x1"), ToPoints2D(q2, "x2"), min_conditioning);
           py::dict d = TransferDict(r.points);
           d["P3"] = r.P3;
           return d;
         },
-        "P1"_a, "P2"_a, "ref1"_a, "ref2"_a, "ref3"_a, "x1"_a, "x2"_a, "min_ray_sine"_a = 1e-3);
+        "P1"_a, "P2"_a, "ref1"_a, "ref2"_a, "ref3"_a, "x1"_a, "x2"_a, "min_conditioning"_a = 1e-3);
 }
 
 }  // namespace stratview::python

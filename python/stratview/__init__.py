@@ -218,7 +218,7 @@ def invariants(level, points=None, known="projective", plane_at_infinity=None, r
     return _core._point_invariants(_np.asarray(points, float), level, known, plane_at_infinity, sigma, cov)
 
 
-def transfer_by_reconstruction(ref1, ref2, ref3, x1, x2, P1=None, P2=None, F=None, min_ray_sine=1e-3):
+def transfer_by_reconstruction(ref1, ref2, ref3, x1, x2, P1=None, P2=None, F=None, min_conditioning=1e-3):
     """Transfer by projective reconstruction (seed 001 §6): triangulate from views 1–2,
     resect view 3 by DLT from ≥ 6 reference triplets ``ref1, ref2, ref3``, project the query
     points ``x1, x2``.
@@ -240,7 +240,7 @@ def transfer_by_reconstruction(ref1, ref2, ref3, x1, x2, P1=None, P2=None, F=Non
     elif F is not None:
         raise ValueError("give cameras or F, not both")
     return _core._transfer_by_reconstruction(P1, P2, ref1, ref2, ref3, _np.asarray(x1, float),
-                                             _np.asarray(x2, float), min_ray_sine)
+                                             _np.asarray(x2, float), min_conditioning)
 
 
 __all__ += ["invariants", "transfer_by_reconstruction"]

@@ -158,7 +158,7 @@ double TrifocalResidual(const TrifocalTensor& T, const Eigen::Vector3d& x1, cons
 ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matrix3x4d& P2, const Vector3dList& ref1,
                                                 const Vector3dList& ref2, const Vector3dList& ref3,
                                                 const Vector3dList& query1, const Vector3dList& query2,
-                                                double min_ray_sine) {
+                                                double min_conditioning) {
   CheckCameraMatrix(P1, "P1");
   CheckCameraMatrix(P2, "P2");
   STRATVIEW_CHECK(ref1.size() == ref2.size() && ref1.size() == ref3.size(), "reference lists differ in length");
@@ -189,7 +189,7 @@ ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matr
                                               .finished();
     Eigen::JacobiSVD<Eigen::Matrix<double, 4, 3>> svd(S);
     t.conditioning = svd.singularValues()(2) / svd.singularValues()(0);
-    if (t.conditioning < min_ray_sine) {
+    if (t.conditioning < min_conditioning) {
       t.degenerate = true;
       t.reason = "the point is on (near) the baseline of views 1–2: its position is not determined";
     }

@@ -57,10 +57,10 @@ struct ReconstructionTransfer {
   std::vector<TransferPoint> points;  // conditioning = σ3/σ1 of [X C1 C2] (0 on the baseline)
 };
 // Reference triplets (≥ 6) resect P3; each query (x1, x2) is triangulated and projected.
-// Points with σ3/σ1([X C1 C2]) < `min_ray_sine` are flagged (near the baseline: the critical set).
+// Points with σ3/σ1([X C1 C2]) < `min_conditioning` are flagged (near the baseline: the critical set).
 ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matrix3x4d& P2,
                                                 const Vector3dList& ref1, const Vector3dList& ref2,
                                                 const Vector3dList& ref3, const Vector3dList& query1,
-                                                const Vector3dList& query2, double min_ray_sine = 1e-3);
+                                                const Vector3dList& query2, double min_conditioning = 1e-3);
 
 }  // namespace stratview
