@@ -9,7 +9,6 @@
 #include <random>
 
 #include "stratview/base/random.h"
-#include "stratview/invariants/uncertainty.h"
 #include "stratview/recognition/index.h"
 
 namespace {
@@ -46,16 +45,10 @@ void BM_Lookup(benchmark::State& state) {
     for (int i = 0; i < 50; ++i) p.emplace_back(r.Uniform(0, 640), r.Uniform(0, 480));
     std::vector<std::vector<double>> s(10);
     for (const auto& g : InvariantIndex::Groups(p, 6)) {
-      Eigen::VectorXd x(10);
-      for (int k = 0; k < 5; ++k) x.segment<2>(2 * k) = p[static_cast<size_t>(g[static_cast<size_t>(k)])];
+      Vector2dList five;
+      for (int k = 0; k < 5; ++k) five.push_back(p[static_cast<size_t>(g[static_cast<size_t>(k)])]);
       try {
-        const Uncertain u = PropagateCovariance(
-            [](const Eigen::VectorXd& v) {
-              Vector2dList f;
-              for (int k = 0; k < 5; ++k) f.push_back(v.segment<2>(2 * k));
-              return InvariantIndex::GroupCode(f, Stratum::affine);
-            },
-            x, IsotropicCovariance(10, 0.5));
+        const Uncertain u = InvariantIndex::GroupCodeWithCovariance(five, Stratum::affine, 0.5);
         for (int d = 0; d < 10; ++d) s[static_cast<size_t>(d)].push_back(std::sqrt(u.covariance(d, d)));
       } catch (const std::invalid_argument&) {
       }

@@ -19,11 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const fs::path file = fs::temp_directory_path() / ("stratview_fuzz_index_" + std::to_string(getpid()) + ".svx");
   std::string s(reinterpret_cast<const char*>(data), size);
   if (s.size() >= 16) {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64, as the file format specifies
-    for (size_t i = 0; i < s.size() - 8; ++i) {
-      h ^= static_cast<unsigned char>(s[i]);
-      h *= 1099511628211ull;
-    }
+    const std::uint64_t h = stratview::InvariantIndex::FileChecksum(s.data(), s.size() - 8);
     std::memcpy(&s[s.size() - 8], &h, 8);
   }
   std::ofstream(file, std::ios::binary | std::ios::trunc).write(s.data(), static_cast<std::streamsize>(s.size()));

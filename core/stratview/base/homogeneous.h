@@ -77,6 +77,10 @@ double BalancedInverseConditionNumber(const Eigen::MatrixXd& m);
 Matrix3x4d TransformCamera(const Matrix3x4d& P, const Eigen::Matrix4d& H);
 Eigen::Vector4d TransformPoint(const Eigen::Vector4d& X, const Eigen::Matrix4d& H);
 
+// Hartley's normalising similarity of image points: centroid to the origin, mean distance √2.
+// Throws for a point at (or numerically at, |w| ≤ 1e-12‖x‖) infinity, or if all points coincide.
+Eigen::Matrix3d HartleyNormalization(const Vector3dList& x);
+
 // (x, y) → (x, y, 1) and back (throws for a point at infinity).
 Eigen::Vector3d Homogenize(const Eigen::Vector2d& x);
 Eigen::Vector2d Dehomogenize(const Eigen::Vector3d& x);

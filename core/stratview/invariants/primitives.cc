@@ -63,32 +63,10 @@ Eigen::Matrix3d DualConic(const Eigen::Matrix3d& C) {
   return adj;
 }
 
-namespace {
-
-// Hartley conditioning of finite points: centroid to 0, mean distance √2.
-Eigen::Matrix3d Conditioning(const Vector3dList& x) {
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (const auto& p : x) {
-    STRATVIEW_CHECK(std::abs(p(2)) > 1e-12 * p.norm(), "points must be finite (w ≠ 0)");
-    c += p.hnormalized();
-  }
-  c /= static_cast<double>(x.size());
-  double d = 0;
-  for (const auto& p : x) d += (p.hnormalized() - c).norm();
-  d /= static_cast<double>(x.size());
-  STRATVIEW_CHECK(d > 0, "all points coincide");
-  const double s = std::sqrt(2.0) / d;
-  Eigen::Matrix3d T;
-  T << s, 0, -s * c(0), 0, s, -s * c(1), 0, 0, 1;
-  return T;
-}
-
-}  // namespace
-
 Eigen::Matrix3d FitConic(const Vector3dList& x) {
   STRATVIEW_CHECK(x.size() >= 5, "a conic needs at least 5 points, got " << x.size());
   for (const auto& p : x) CheckFinite(p, "point");
-  const Eigen::Matrix3d T = Conditioning(x);
+  const Eigen::Matrix3d T = HartleyNormalization(x);
   Eigen::MatrixXd A(x.size(), 6);
   for (size_t i = 0; i < x.size(); ++i) {
     const Eigen::Vector3d p = (T * x[i]).normalized();

@@ -63,20 +63,6 @@ double TensorNorm(const TrifocalTensor& T) {
   return std::sqrt(T[0].squaredNorm() + T[1].squaredNorm() + T[2].squaredNorm());
 }
 
-Eigen::Matrix3d Normaliser(const Vector3dList& x) {
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (const auto& p : x) c += p.hnormalized();
-  c /= static_cast<double>(x.size());
-  double d = 0;
-  for (const auto& p : x) d += (p.hnormalized() - c).norm();
-  d /= static_cast<double>(x.size());
-  STRATVIEW_CHECK(d > 0, "all points of an image coincide");
-  const double s = std::sqrt(2.0) / d;
-  Eigen::Matrix3d N;
-  N << s, 0, -s * c(0), 0, s, -s * c(1), 0, 0, 1;
-  return N;
-}
-
 }  // namespace
 
 TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList& x2, const Vector3dList& x3) {
@@ -90,7 +76,7 @@ TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList
     STRATVIEW_CHECK(std::abs(x1[k](2)) > 0 && std::abs(x2[k](2)) > 0 && std::abs(x3[k](2)) > 0,
                     "points must be finite (w ≠ 0)");
   }
-  const Eigen::Matrix3d N1 = Normaliser(x1), N2 = Normaliser(x2), N3 = Normaliser(x3);
+  const Eigen::Matrix3d N1 = HartleyNormalization(x1), N2 = HartleyNormalization(x2), N3 = HartleyNormalization(x3);
   Eigen::MatrixXd A(9 * n, 27);
   for (size_t k = 0; k < n; ++k) {
     const Eigen::Vector3d a = N1 * x1[k] / x1[k](2), b = N2 * x2[k] / x2[k](2), c = N3 * x3[k] / x3[k](2);

@@ -53,22 +53,14 @@ double PointBracket(const Eigen::Matrix3d& F, const Vector3dList& u, const Vecto
 
 Eigen::Vector3d Line(const Eigen::Vector3d& l) { return l.normalized(); }
 
-// Hartley similarity of finite image points (identity if one is at infinity).
+// Hartley similarity of finite image points; identity if one is at infinity or all coincide
+// (a conditioning only: the invariants do not depend on it).
 Eigen::Matrix3d Conditioner(const Vector3dList& x) {
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  bool finite = true;
-  for (const auto& p : x) finite = finite && std::abs(p(2)) > 1e-12 * p.norm();
-  if (!finite) return Eigen::Matrix3d::Identity().eval();
-  for (const auto& p : x) c += p.hnormalized();
-  c /= static_cast<double>(x.size());
-  double d = 0;
-  for (const auto& p : x) d += (p.hnormalized() - c).norm();
-  d /= static_cast<double>(x.size());
-  if (!(d > 0)) return Eigen::Matrix3d::Identity().eval();
-  const double s = std::sqrt(2.0) / d;
-  Eigen::Matrix3d T;
-  T << s, 0, -s * c(0), 0, s, -s * c(1), 0, 0, 1;
-  return T;
+  try {
+    return HartleyNormalization(x);
+  } catch (const std::invalid_argument&) {
+    return Eigen::Matrix3d::Identity();
+  }
 }
 
 }  // namespace
@@ -128,24 +120,9 @@ Eigen::Matrix3d PlaneHomographyFromThreePoints(const Eigen::Matrix3d& F, const V
                                                const Vector3dList& x2) {
   STRATVIEW_CHECK(x1.size() == 3 && x2.size() == 3, "three point correspondences are needed");
   const EpipolePair e = Epipoles(F);
-  // Similarity conditioning of each image (centroid of the three points to 0, mean distance √2);
-  // the epipoles may be at infinity and are mapped as homogeneous points.
-  auto conditioner = [](const Vector3dList& x) {
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (const auto& p : x) {
-      STRATVIEW_CHECK(std::abs(p(2)) > 1e-12 * p.norm(), "points must be finite (w ≠ 0)");
-      c += p.hnormalized();
-    }
-    c /= 3.0;
-    double d = 0;
-    for (const auto& p : x) d += (p.hnormalized() - c).norm();
-    STRATVIEW_CHECK(d > 0, "the three points coincide");
-    const double s = std::sqrt(2.0) * 3.0 / d;
-    Eigen::Matrix3d T;
-    T << s, 0, -s * c(0), 0, s, -s * c(1), 0, 0, 1;
-    return T;
-  };
-  const Eigen::Matrix3d T1 = conditioner(x1), T2 = conditioner(x2);
+  // Similarity conditioning of each image by its three points; the epipoles may be at infinity
+  // and are mapped as homogeneous points.
+  const Eigen::Matrix3d T1 = HartleyNormalization(x1), T2 = HartleyNormalization(x2);
   Vector3dList a, b;
   for (int i = 0; i < 3; ++i) {
     a.push_back(T1 * x1[i]);

@@ -133,6 +133,21 @@ std::vector<std::array<int, 5>> InvariantIndex::Groups(const Vector2dList& pts, 
   return groups;
 }
 
+Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma) {
+  STRATVIEW_CHECK(five.size() == 5, "a group has 5 points, got " << five.size());
+  Eigen::VectorXd x(10);
+  for (int k = 0; k < 5; ++k) x.segment<2>(2 * k) = five[static_cast<size_t>(k)];
+  return PropagateCovariance(
+      [level](const Eigen::VectorXd& v) {
+        Vector2dList f;
+        for (int k = 0; k < 5; ++k) f.push_back(v.segment<2>(2 * k));
+        return GroupCode(f, level);
+      },
+      x, IsotropicCovariance(10, sigma));
+}
+
+std::uint64_t InvariantIndex::FileChecksum(const char* data, size_t n) { return Fnv1a(data, n); }
+
 struct InvariantIndex::Impl {
   IndexOptions options;
   bool built = false;
@@ -331,17 +346,10 @@ void InvariantIndex::Build() {
   std::vector<double> s0, s1;
   for (size_t i = 0; i < m.entries.size() && s0.size() < 200; i += std::max<size_t>(1, m.entries.size() / 200)) {
     const Entry& e = m.entries[i];
-    Eigen::VectorXd x(10);
-    for (int k = 0; k < 5; ++k) x.segment<2>(2 * k) = m.points[m.first_point[e.model] + e.p[static_cast<size_t>(k)]];
-    const Stratum level = m.options.level;
+    Vector2dList five;
+    for (int k = 0; k < 5; ++k) five.push_back(m.points[m.first_point[e.model] + e.p[static_cast<size_t>(k)]]);
     try {
-      const Uncertain u = PropagateCovariance(
-          [level](const Eigen::VectorXd& v) {
-            Vector2dList f;
-            for (int k = 0; k < 5; ++k) f.push_back(v.segment<2>(2 * k));
-            return GroupCode(f, level);
-          },
-          x, IsotropicCovariance(10, m.options.sigma));
+      const Uncertain u = GroupCodeWithCovariance(five, m.options.level, m.options.sigma);
       s0.push_back(std::sqrt(u.covariance(0, 0)));
       s1.push_back(std::sqrt(u.covariance(1, 1)));
     } catch (const std::invalid_argument&) {
@@ -369,11 +377,6 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   }
   // Codes of the query groups with their propagated tolerances.
   const Stratum level = m.options.level;
-  const FlatFunction code_of = [level](const Eigen::VectorXd& v) {
-    Vector2dList f;
-    for (int k = 0; k < 5; ++k) f.push_back(v.segment<2>(2 * k));
-    return GroupCode(f, level);
-  };
   struct Vote {
     std::uint32_t entry;
     std::array<int, 5> query;
@@ -385,16 +388,12 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   const int qn = o.query_neighbours > 0 ? o.query_neighbours : m.options.neighbours;
   for (const auto& g : Groups(q, qn)) {
     Vector2dList five;
-    Eigen::VectorXd x(10);
-    for (int k = 0; k < 5; ++k) {
-      five.push_back(q[static_cast<size_t>(g[static_cast<size_t>(k)])]);
-      x.segment<2>(2 * k) = five.back();
-    }
+    for (int k = 0; k < 5; ++k) five.push_back(q[static_cast<size_t>(g[static_cast<size_t>(k)])]);
     Eigen::VectorXd c;
     Uncertain u;
     try {
       c = GroupCode(five, level, &order);
-      u = PropagateCovariance(code_of, x, IsotropicCovariance(10, m.options.sigma));
+      u = GroupCodeWithCovariance(five, level, m.options.sigma);
     } catch (const std::invalid_argument&) {
       continue;
     }
@@ -462,7 +461,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       }
     return best;
   };
-  auto estimate = [&](const Vector3dList& a, const Vector3dList& b) { return EstimateTransform2D(a, b, level); };
+
   long hypotheses = 0;
   std::vector<RecognitionMatch> matches;
   for (size_t t = 0; t < consider; ++t) {
@@ -513,27 +512,33 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
         if (pass < 2) {
           if (ia.size() < 6) break;
           try {
-            T = estimate(ia, ib);
+            T = EstimateTransform2D(ia, ib, level);
           } catch (const std::invalid_argument&) {
             break;
           }
         }
       }
     };
-    for (size_t h = 0; h < std::min(v.size(), static_cast<size_t>(o.max_hypotheses_per_model)); ++h) {
-      const Entry& e = m.entries[v[h].entry];
+    // A hypothesis from correspondences (model point index, query point index).
+    auto hypothesis = [&](const std::vector<std::pair<std::uint32_t, int>>& pairs) {
       Vector3dList a, b;
-      for (int k = 0; k < 5; ++k) {
-        a.push_back(mp[e.p[static_cast<size_t>(k)]].homogeneous());
-        b.push_back(q[static_cast<size_t>(v[h].query[static_cast<size_t>(k)])].homogeneous());
+      for (const auto& [mi, qi] : pairs) {
+        a.push_back(mp[mi].homogeneous());
+        b.push_back(q[static_cast<size_t>(qi)].homogeneous());
       }
       Eigen::Matrix3d T;
       try {
-        T = estimate(a, b);
+        T = EstimateTransform2D(a, b, level);
       } catch (const std::invalid_argument&) {
-        continue;
+        return;  // degenerate sample
       }
       evaluate(T);
+    };
+    for (size_t h = 0; h < std::min(v.size(), static_cast<size_t>(o.max_hypotheses_per_model)); ++h) {
+      const Entry& e = m.entries[v[h].entry];
+      std::vector<std::pair<std::uint32_t, int>> pairs;
+      for (int k = 0; k < 5; ++k) pairs.push_back({e.p[static_cast<size_t>(k)], v[h].query[static_cast<size_t>(k)]});
+      hypothesis(pairs);
     }
     // Correspondence voting: every matched group votes for its five point pairs; the pairs the
     // model's groups agree on are sampled (RANSAC, minimal sets of the level) — robust when the
@@ -571,18 +576,9 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
           const int c = static_cast<int>(sampler() % top.size());
           if (std::find(pick.begin(), pick.end(), c) == pick.end()) pick.push_back(c);
         }
-        Vector3dList a, b;
-        for (int c : pick) {
-          a.push_back(mp[top[static_cast<size_t>(c)].first].homogeneous());
-          b.push_back(q[static_cast<size_t>(top[static_cast<size_t>(c)].second)].homogeneous());
-        }
-        Eigen::Matrix3d T;
-        try {
-          T = estimate(a, b);
-        } catch (const std::invalid_argument&) {
-          continue;
-        }
-        evaluate(T);
+        std::vector<std::pair<std::uint32_t, int>> pairs;
+        for (int c : pick) pairs.push_back(top[static_cast<size_t>(c)]);
+        hypothesis(pairs);
       }
     }
     if (std::isfinite(best.score)) matches.push_back(best);

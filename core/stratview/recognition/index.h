@@ -41,6 +41,7 @@
 
 #include "stratview/base/types.h"
 #include "stratview/invariants/primitives.h"
+#include "stratview/invariants/uncertainty.h"
 
 namespace stratview {
 
@@ -118,6 +119,10 @@ class InvariantIndex {
   // The labelling-free code of five points at a level, and its canonical labelling.
   static Eigen::VectorXd GroupCode(const Vector2dList& five, Stratum level, std::vector<int>* order = nullptr);
   static int CodeDimension(Stratum level);
+  // GroupCode and its covariance for isotropic noise σ on the ten coordinates (the tolerances).
+  static Uncertain GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma);
+  // The file's trailing checksum (FNV-1a 64) of `n` bytes.
+  static std::uint64_t FileChecksum(const char* data, size_t n);
   // The groups (indices of 5 points, centre first) of a point set under the grouping rule.
   static std::vector<std::array<int, 5>> Groups(const Vector2dList& points, int neighbours);
 
