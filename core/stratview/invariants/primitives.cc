@@ -101,6 +101,55 @@ Stratum ClassifyTransform(const Eigen::Matrix3d& T_in, double tol, bool allow_re
   return Stratum::similarity;
 }
 
+namespace {
+
+// Affine (linear least squares) or similarity/Euclidean (Umeyama) map of R^N taking the columns
+// of a to those of b, as an (N+1)×(N+1) homogeneous matrix.
+template <int N>
+Eigen::Matrix<double, N + 1, N + 1> AffineOrSimilarity(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Stratum stratum) {
+  using MatN = Eigen::Matrix<double, N, N>;
+  const Eigen::Matrix<double, N, 1> ma = a.rowwise().mean(), mb = b.rowwise().mean();
+  const Eigen::MatrixXd ac = a.colwise() - ma, bc = b.colwise() - mb;
+  Eigen::Matrix<double, N + 1, N + 1> T = Eigen::Matrix<double, N + 1, N + 1>::Identity();
+  if (stratum == Stratum::affine) {
+    const MatN S = ac * ac.transpose();
+    STRATVIEW_CHECK(InverseConditionNumber(S) > 1e-12,
+                    "degenerate configuration for an affine map (points " << (N == 2 ? "collinear" : "coplanar") << ")");
+    const MatN A = (bc * ac.transpose()) * S.inverse();
+    T.template topLeftCorner<N, N>() = A;
+    T.template topRightCorner<N, 1>() = mb - A * ma;
+    return T;
+  }
+  // Umeyama: R = U diag(1, …, det) Vᵀ from the cross-covariance, s = tr(DS)/σa².
+  const double va = ac.squaredNorm();
+  STRATVIEW_CHECK(va > 0, "degenerate configuration: all points of x1 coincide");
+  const MatN Sigma = bc * ac.transpose();
+  Eigen::JacobiSVD<MatN> svd(Sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  MatN D = MatN::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(N - 1, N - 1) = -1;
+  const MatN R = svd.matrixU() * D * svd.matrixV().transpose();
+  const double s = stratum == Stratum::euclidean ? 1.0 : (svd.singularValues().asDiagonal() * D).trace() / va;
+  T.template topLeftCorner<N, N>() = s * R;
+  T.template topRightCorner<N, 1>() = mb - s * R * ma;
+  return T;
+}
+
+template <typename List>
+Eigen::MatrixXd Dehomogenized(const List& x, const char* name) {
+  const int n = static_cast<int>(x.size());
+  const int d = static_cast<int>(x.empty() ? 0 : x[0].size()) - 1;
+  Eigen::MatrixXd a(d, n);
+  for (int i = 0; i < n; ++i) {
+    CheckFinite(x[static_cast<size_t>(i)], name);
+    const auto& p = x[static_cast<size_t>(i)];
+    STRATVIEW_CHECK(std::abs(p(d)) > 1e-12 * p.norm(), "points must be finite (w ≠ 0)");
+    a.col(i) = p.head(d) / p(d);
+  }
+  return a;
+}
+
+}  // namespace
+
 Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& x2, Stratum stratum) {
   STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 must have the same length (" << x1.size() << " vs "
                                                                                    << x2.size() << ")");
@@ -112,36 +161,48 @@ Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& 
   if (stratum == Stratum::projective) return EstimateHomography(x1, x2);
   const size_t need = stratum == Stratum::affine ? 3 : 2;
   STRATVIEW_CHECK(n >= need, StratumName(stratum) << " transformation needs at least " << need << " points, got " << n);
-  Eigen::MatrixXd a(2, n), b(2, n);
-  for (size_t i = 0; i < n; ++i) {
-    STRATVIEW_CHECK(std::abs(x1[i](2)) > 1e-12 * x1[i].norm() && std::abs(x2[i](2)) > 1e-12 * x2[i].norm(),
-                    "points must be finite (w ≠ 0)");
-    a.col(i) = x1[i].hnormalized();
-    b.col(i) = x2[i].hnormalized();
-  }
-  const Eigen::Vector2d ma = a.rowwise().mean(), mb = b.rowwise().mean();
-  const Eigen::MatrixXd ac = a.colwise() - ma, bc = b.colwise() - mb;
-  Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
-  if (stratum == Stratum::affine) {
-    const Eigen::Matrix2d S = ac * ac.transpose();
-    STRATVIEW_CHECK(InverseConditionNumber(S) > 1e-12, "degenerate configuration for an affine map (collinear points)");
-    const Eigen::Matrix2d A = (bc * ac.transpose()) * S.inverse();
-    T.topLeftCorner<2, 2>() = A;
-    T.topRightCorner<2, 1>() = mb - A * ma;
+  return AffineOrSimilarity<2>(Dehomogenized(x1, "x1"), Dehomogenized(x2, "x2"), stratum);
+}
+
+Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2, Stratum stratum) {
+  STRATVIEW_CHECK(X1.size() == X2.size(), "X1 and X2 must have the same length (" << X1.size() << " vs "
+                                                                                   << X2.size() << ")");
+  const size_t n = X1.size();
+  const size_t need = stratum == Stratum::projective ? 5 : stratum == Stratum::affine ? 4 : 3;
+  STRATVIEW_CHECK(n >= need, StratumName(stratum) << " transformation of space needs at least " << need
+                                                  << " points, got " << n);
+  const Eigen::MatrixXd a = Dehomogenized(X1, "X1"), b = Dehomogenized(X2, "X2");
+  if (stratum != Stratum::projective) return AffineOrSimilarity<3>(a, b, stratum);
+  // Normalised DLT: centroid to the origin, mean distance √3 on both sides; three equations
+  // Y_i (H X)_4 − (H X)_i = 0 per point, H the null vector of the 3n × 16 system.
+  auto normaliser = [](const Eigen::MatrixXd& p) {
+    const Eigen::Vector3d c = p.rowwise().mean();
+    const double d = (p.colwise() - c).colwise().norm().mean();
+    STRATVIEW_CHECK(d > 0, "degenerate configuration: all points coincide");
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.topLeftCorner<3, 3>() *= std::sqrt(3.0) / d;
+    T.topRightCorner<3, 1>() = -std::sqrt(3.0) / d * c;
     return T;
+  };
+  const Eigen::Matrix4d T1 = normaliser(a), T2 = normaliser(b);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(n), 16);
+  for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
+    const Eigen::Vector4d p = T1 * a.col(k).homogeneous();
+    const Eigen::Vector4d q = T2 * b.col(k).homogeneous();
+    for (int i = 0; i < 3; ++i) {
+      M.block<1, 4>(3 * k + i, 4 * i) = -q(3) * p.transpose();
+      M.block<1, 4>(3 * k + i, 12) = q(i) * p.transpose();
+    }
   }
-  // Umeyama: R = U diag(1, det) Vᵀ from the cross-covariance, s = tr(DS)/σa².
-  const double va = ac.squaredNorm();
-  STRATVIEW_CHECK(va > 0, "degenerate configuration: all points of x1 coincide");
-  const Eigen::Matrix2d Sigma = bc * ac.transpose();
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(Sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix2d D = Eigen::Matrix2d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(1, 1) = -1;
-  const Eigen::Matrix2d R = svd.matrixU() * D * svd.matrixV().transpose();
-  const double s = stratum == Stratum::euclidean ? 1.0 : (svd.singularValues().asDiagonal() * D).trace() / va;
-  T.topLeftCorner<2, 2>() = s * R;
-  T.topRightCorner<2, 1>() = mb - s * R * ma;
-  return T;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  STRATVIEW_CHECK(sv.size() >= 15 && sv(14) > 1e-10 * sv(0),
+                  "degenerate configuration: the transformation of space is not unique (coplanar points?)");
+  const Eigen::VectorXd h = svd.matrixV().col(15);
+  Eigen::Matrix4d Hn;
+  for (int i = 0; i < 4; ++i) Hn.row(i) = h.segment<4>(4 * i).transpose();
+  const Eigen::Matrix4d H = T2.inverse() * Hn * T1;
+  return H / H.norm();
 }
 
 }  // namespace stratview

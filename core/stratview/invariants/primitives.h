@@ -46,5 +46,9 @@ Stratum ClassifyTransform(const Eigen::Matrix3d& T, double tol = 1e-9, bool allo
 // x2's coordinates; affine: linear least squares; projective: normalised DLT.
 // Throws for too few points or a degenerate configuration.
 Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& x2, Stratum stratum);
+// The same in space (4×4, X2_i ∼ T X1_i): Euclidean/similarity 3, affine 4, projective 5 points
+// (normalised DLT, 3 equations per point). Throws for too few points or a degenerate
+// configuration (coplanar points for affine/projective).
+Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2, Stratum stratum);
 
 }  // namespace stratview

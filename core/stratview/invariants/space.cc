@@ -123,7 +123,7 @@ Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X, const Sp
   return y.head<3>() / y(3);
 }
 
-Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o) {
+Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X, const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
   const double sc = MaxBracket(M);
@@ -139,6 +139,11 @@ Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, 
                         (CheckedBr(M, a, b, r[2], r[1], o, sc) * CheckedBr(M, a, b, r[3], r[0], o, sc));
       j(n++) = JInvariant(cr);
     }
+  return j;
+}
+
+Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o) {
+  Eigen::Matrix<double, 15, 1> j = SixPointLinePencilJ(X, o);
   std::sort(j.data(), j.data() + 15);
   return j;
 }

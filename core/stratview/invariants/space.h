@@ -44,6 +44,8 @@ Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X, const Sp
 // The H of §10.1 for five points in general position (no four coplanar).
 Eigen::Matrix4d CanonicalFrame(const Vector4dList& five, const SpaceInvariantOptions& o = {});
 Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o = {});
+// The same 15 j's unsorted, line x_a x_b in lexicographic order (a < b): (0,1), (0,2), …, (4,5).
+Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X, const SpaceInvariantOptions& o = {});
 
 // A line in space given by two points (representation = points) or two planes (= planes).
 struct SpaceLine {

@@ -7,15 +7,19 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
-#include <random>
 #include <numeric>
+#include <random>
 #include <set>
 #include <unordered_map>
 
 #include "stratview/base/check.h"
+#include "stratview/base/homogeneous.h"
 #include "stratview/invariants/plane.h"
+#include "stratview/invariants/space.h"
 #include "stratview/invariants/uncertainty.h"
+#include "stratview/projective/reconstruction.h"
 
 namespace stratview {
 
@@ -24,11 +28,15 @@ namespace {
 constexpr char kMagic[8] = {'S', 'V', 'I', 'N', 'D', 'E', 'X', '\0'};
 constexpr std::uint32_t kVersion = 1;
 constexpr int kLeaf = 8;
+constexpr int kMaxGroup = 6;
 
 struct Entry {
   std::uint32_t model;
-  std::array<std::uint32_t, 5> p;  // model point indices in canonical order
+  std::array<std::uint32_t, kMaxGroup> p;  // model point indices in canonical order (first G used)
 };
+
+int GroupSize(IndexKind k) { return k == IndexKind::plane ? 5 : 6; }
+int DefaultNeighbours(IndexKind k) { return k == IndexKind::plane ? 6 : 7; }
 
 std::uint64_t Fnv1a(const char* data, size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -43,6 +51,119 @@ double Area2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Ve
   return std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
 }
 
+double Volume6(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+  return std::abs((b - a).dot((c - a).cross(d - a)));
+}
+
+// Labelling: the points sorted by their share of the code's terms.
+template <size_t N>
+void ShareOrder(const std::array<double, N>& share, std::vector<int>* order) {
+  if (!order) return;
+  order->resize(N);
+  std::iota(order->begin(), order->end(), 0);
+  std::stable_sort(order->begin(), order->end(), [&](int a, int b) { return share[static_cast<size_t>(a)] < share[static_cast<size_t>(b)]; });
+}
+
+// Every point with each (G − 1)-subset of its k nearest neighbours, lexicographic.
+template <int G, typename Point>
+std::vector<std::array<int, G>> NearestGroups(const std::vector<Point>& pts, int neighbours) {
+  const int n = static_cast<int>(pts.size());
+  std::vector<std::array<int, G>> groups;
+  if (n < G) return groups;
+  const int k = std::min(neighbours, n - 1);
+  std::vector<std::pair<double, int>> d(static_cast<size_t>(n));
+  std::array<int, G - 1> c{};
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j)
+      d[static_cast<size_t>(j)] = {j == i ? std::numeric_limits<double>::infinity() : (pts[static_cast<size_t>(j)] - pts[static_cast<size_t>(i)]).squaredNorm(), j};
+    std::partial_sort(d.begin(), d.begin() + k, d.end());
+    std::iota(c.begin(), c.end(), 0);
+    while (true) {
+      std::array<int, G> g{};
+      g[0] = i;
+      for (int t = 0; t < G - 1; ++t) g[static_cast<size_t>(t + 1)] = d[static_cast<size_t>(c[static_cast<size_t>(t)])].second;
+      groups.push_back(g);
+      int t = G - 2;
+      while (t >= 0 && c[static_cast<size_t>(t)] == k - (G - 1) + t) --t;
+      if (t < 0) break;
+      ++c[static_cast<size_t>(t)];
+      for (int u = t + 1; u < G - 1; ++u) c[static_cast<size_t>(u)] = c[static_cast<size_t>(u - 1)] + 1;
+    }
+  }
+  return groups;
+}
+
+// Affine normalisation: centroid to the origin, second moments to the identity. Two affinely
+// related point sets become related by an orthogonal map, so nearest neighbours (the grouping)
+// survive an affinity (up to the moments' change under clutter and occlusion).
+Vector3dList Whitened(const Vector3dList& p) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& x : p) c += x;
+  c /= static_cast<double>(p.size());
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (const auto& x : p) S += (x - c) * (x - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S / static_cast<double>(p.size()));
+  if (!(es.eigenvalues().minCoeff() > 1e-12 * es.eigenvalues().maxCoeff())) return p;  // flat: leave as is
+  const Eigen::Matrix3d W = es.operatorInverseSqrt();
+  Vector3dList out;
+  for (const auto& x : p) out.push_back(W * (x - c));
+  return out;
+}
+
+// The space code of six homogeneous points (projective: any frame; affine/similarity: finite).
+Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>* order) {
+  const int dims = InvariantIndex::CodeDimension(level, IndexKind::space);
+  std::array<double, 6> share{};
+  std::vector<double> v;
+  if (level == Stratum::projective) {
+    const Eigen::Matrix<double, 15, 1> j = SixPointLinePencilJ(X);
+    int n = 0;
+    for (int a = 0; a < 6; ++a)
+      for (int b = a + 1; b < 6; ++b) {
+        const double t = std::log(j(n++) - 27.0 / 4.0 + 1.0);
+        v.push_back(t);
+        share[static_cast<size_t>(a)] += t;
+        share[static_cast<size_t>(b)] += t;
+      }
+  } else {
+    std::array<Eigen::Vector3d, 6> p;
+    for (int k = 0; k < 6; ++k) {
+      const auto& x = X[static_cast<size_t>(k)];
+      STRATVIEW_CHECK(std::abs(x(3)) > 1e-12 * x.norm(), "an affine or similarity code needs finite points");
+      p[static_cast<size_t>(k)] = x.head<3>() / x(3);
+    }
+    double total = 0;
+    for (int a = 0; a < 6; ++a)
+      for (int b = a + 1; b < 6; ++b) {
+        if (level == Stratum::affine) {
+          for (int c = b + 1; c < 6; ++c)
+            for (int e = c + 1; e < 6; ++e) {
+              const double vol = Volume6(p[a], p[b], p[c], p[e]);
+              v.push_back(vol);
+              for (int w : {a, b, c, e}) share[static_cast<size_t>(w)] += vol;
+              total += vol;
+            }
+        } else {
+          const double dd = (p[a] - p[b]).norm();
+          v.push_back(dd);
+          share[static_cast<size_t>(a)] += dd;
+          share[static_cast<size_t>(b)] += dd;
+          total += dd;
+        }
+      }
+    STRATVIEW_CHECK(std::isfinite(total) && total > 0, "degenerate group (all points coincide or are coplanar)");
+    for (double& x : v) x /= total;
+  }
+  std::sort(v.begin(), v.end());
+  if (level == Stratum::affine)
+    STRATVIEW_CHECK(v[0] > 1e-6, "degenerate group: four of the six points are coplanar");
+  STRATVIEW_CHECK(static_cast<int>(v.size()) == dims, "internal: space code size");
+  Eigen::VectorXd code(dims);
+  for (int k = 0; k < dims; ++k) code(k) = v[static_cast<size_t>(k)];
+  ShareOrder(share, order);
+  return code;
+}
+
 }  // namespace
 
 std::string IndexStructureName(IndexStructure s) { return s == IndexStructure::kdtree ? "kdtree" : "hash"; }
@@ -54,11 +175,21 @@ IndexStructure IndexStructureFromName(const std::string& name) {
   return IndexStructure::kdtree;
 }
 
-int InvariantIndex::CodeDimension(Stratum level) {
+std::string IndexKindName(IndexKind k) { return k == IndexKind::plane ? "plane" : "space"; }
+
+IndexKind IndexKindFromName(const std::string& name) {
+  if (name == "plane") return IndexKind::plane;
+  if (name == "space") return IndexKind::space;
+  STRATVIEW_CHECK(false, "kind must be 'plane' or 'space', got '" << name << "'");
+  return IndexKind::plane;
+}
+
+int InvariantIndex::CodeDimension(Stratum level, IndexKind kind) {
+  const bool plane = kind == IndexKind::plane;
   switch (level) {
-    case Stratum::projective: return 5;
-    case Stratum::affine:
-    case Stratum::similarity: return 10;
+    case Stratum::projective: return plane ? 5 : 15;
+    case Stratum::affine: return plane ? 10 : 15;
+    case Stratum::similarity: return plane ? 10 : 15;
     default: break;
   }
   STRATVIEW_CHECK(false, "an index level must be projective, affine or similarity, got " << StratumName(level));
@@ -106,31 +237,28 @@ Eigen::VectorXd InvariantIndex::GroupCode(const Vector2dList& f, Stratum level, 
     STRATVIEW_CHECK(v[0] > 1e-6, "degenerate group: three of the five points are collinear");
   }
   for (size_t k = 0; k < v.size(); ++k) code(static_cast<Eigen::Index>(k)) = v[k];
-  if (order) {
-    order->resize(5);
-    std::iota(order->begin(), order->end(), 0);
-    std::stable_sort(order->begin(), order->end(), [&](int a, int b) { return share[a] < share[b]; });
-  }
+  ShareOrder(share, order);
   return code;
+}
+
+Eigen::VectorXd InvariantIndex::GroupCode(const Vector3dList& f, Stratum level, std::vector<int>* order) {
+  STRATVIEW_CHECK(f.size() == 6, "a space group has 6 points, got " << f.size());
+  Vector4dList X;
+  for (const auto& p : f) {
+    CheckFinite(p, "point");
+    X.push_back(p.homogeneous());
+  }
+  return SpaceCode(X, level, order);
 }
 
 std::vector<std::array<int, 5>> InvariantIndex::Groups(const Vector2dList& pts, int neighbours) {
   STRATVIEW_CHECK(neighbours >= 4 && neighbours <= 12, "neighbours must be in [4, 12], got " << neighbours);
-  const int n = static_cast<int>(pts.size());
-  std::vector<std::array<int, 5>> groups;
-  if (n < 5) return groups;
-  const int k = std::min(neighbours, n - 1);
-  std::vector<std::pair<double, int>> d(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) d[j] = {j == i ? std::numeric_limits<double>::infinity() : (pts[j] - pts[i]).squaredNorm(), j};
-    std::partial_sort(d.begin(), d.begin() + k, d.end());
-    // Every 4-subset of the k nearest neighbours.
-    for (int a = 0; a < k; ++a)
-      for (int b = a + 1; b < k; ++b)
-        for (int c = b + 1; c < k; ++c)
-          for (int e = c + 1; e < k; ++e) groups.push_back({i, d[a].second, d[b].second, d[c].second, d[e].second});
-  }
-  return groups;
+  return NearestGroups<5>(pts, neighbours);
+}
+
+std::vector<std::array<int, 6>> InvariantIndex::Groups(const Vector3dList& pts, int neighbours) {
+  STRATVIEW_CHECK(neighbours >= 5 && neighbours <= 12, "neighbours must be in [5, 12] for space, got " << neighbours);
+  return NearestGroups<6>(pts, neighbours);
 }
 
 Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma) {
@@ -146,14 +274,28 @@ Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector2dList& five, Stra
       x, IsotropicCovariance(10, sigma));
 }
 
+Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector3dList& six, Stratum level, double sigma) {
+  STRATVIEW_CHECK(six.size() == 6, "a space group has 6 points, got " << six.size());
+  Eigen::VectorXd x(18);
+  for (int k = 0; k < 6; ++k) x.segment<3>(3 * k) = six[static_cast<size_t>(k)];
+  return PropagateCovariance(
+      [level](const Eigen::VectorXd& v) {
+        Vector3dList f;
+        for (int k = 0; k < 6; ++k) f.push_back(v.segment<3>(3 * k));
+        return GroupCode(f, level);
+      },
+      x, IsotropicCovariance(18, sigma));
+}
+
 std::uint64_t InvariantIndex::FileChecksum(const char* data, size_t n) { return Fnv1a(data, n); }
 
 struct InvariantIndex::Impl {
   IndexOptions options;
   bool built = false;
+  int pdim = 2, gsize = 5;
   std::vector<std::string> names;
   std::vector<std::uint64_t> first_point, num_points;
-  std::vector<Eigen::Vector2d> points;
+  std::vector<double> coords;  // points, pdim per point
   int dims = 0;
   std::vector<float> codes;    // n × dims, in k-d tree order after Build
   std::vector<Entry> entries;  // same order
@@ -161,7 +303,19 @@ struct InvariantIndex::Impl {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> hash;
 
   size_t size() const { return entries.size(); }
+  size_t num_points_total() const { return coords.size() / static_cast<size_t>(pdim); }
   const float* code(size_t i) const { return codes.data() + i * static_cast<size_t>(dims); }
+  Vector2dList Plane(size_t mi) const {
+    Vector2dList p;
+    for (size_t i = first_point[mi]; i < first_point[mi] + num_points[mi]; ++i) p.emplace_back(coords[2 * i], coords[2 * i + 1]);
+    return p;
+  }
+  Vector3dList Space(size_t mi) const {
+    Vector3dList p;
+    for (size_t i = first_point[mi]; i < first_point[mi] + num_points[mi]; ++i)
+      p.emplace_back(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]);
+    return p;
+  }
 
   // Implicit balanced k-d tree: the median of [lo, hi) splits on dimension depth % dims.
   void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi, int depth, const std::vector<float>& raw) {
@@ -268,14 +422,231 @@ struct InvariantIndex::Impl {
       ++cur[static_cast<size_t>(k)];
     }
   }
+
+  // ---- query machinery shared by plane and space
+  struct Vote {
+    std::uint32_t entry;
+    std::array<int, kMaxGroup> query;  // query point indices in canonical order
+    float distance;                    // normalised code distance (in propagated σ's, RMS over dimensions)
+  };
+  using Votes = std::unordered_map<std::uint32_t, std::vector<Vote>>;
+
+  // Looks one query code up and records the votes; returns the number of hits.
+  long Cast(const Eigen::VectorXd& c, const Uncertain& u, const std::array<int, kMaxGroup>& qo, double tolerance_sigmas,
+            Votes& votes, std::vector<std::uint32_t>& hits) const {
+    const Eigen::VectorXd sd = u.covariance.diagonal().cwiseMax(0).cwiseSqrt() + Eigen::VectorXd::Constant(c.size(), 1e-6);
+    const Eigen::VectorXd tol = tolerance_sigmas * sd;
+    hits.clear();
+    Lookup(c - tol, c + tol, hits);
+    for (std::uint32_t h : hits) {
+      double d2 = 0;
+      for (int d = 0; d < dims; ++d) d2 += std::pow((code(h)[d] - c(d)) / sd(d), 2);
+      votes[entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / dims))});
+    }
+    return static_cast<long>(hits.size());
+  }
+
+  // Models ranked by weighted votes (a match at d σ weighs exp(−d²/2)); within a model the
+  // votes are sorted closest code first. Returns the models to verify.
+  std::vector<std::uint32_t> Rank(Votes& votes, const QueryOptions& o) const {
+    std::vector<std::pair<double, std::uint32_t>> ranked;
+    for (auto& [model, v] : votes) {
+      double w = 0;
+      for (const auto& x : v) w += std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
+      ranked.push_back({w, model});
+      std::sort(v.begin(), v.end(), [](const Vote& a, const Vote& b) { return a.distance < b.distance; });
+    }
+    std::sort(ranked.rbegin(), ranked.rend());
+    const size_t consider = std::min(ranked.size(), static_cast<size_t>(o.max_models > 0 ? o.max_models : std::max(4 * o.top_k, 64)));
+    std::vector<std::uint32_t> out;
+    for (size_t t = 0; t < consider; ++t) out.push_back(ranked[t].second);
+    return out;
+  }
+
+  // Hypotheses for one model: each of its closest group matches (gsize correspondences), then a
+  // RANSAC over correspondence votes — every matched group votes for its point pairs; the pairs
+  // the model's groups agree on are sampled in minimal sets (robust when the codes alone are not
+  // discriminative). `fit` receives (model point, query point) pairs.
+  template <typename Fit>
+  void Hypotheses(std::uint32_t model, const std::vector<Vote>& v, size_t n_query, int minimal, const QueryOptions& o,
+                  Fit&& fit) const {
+    const size_t np = num_points[model];
+    using Pairs = std::vector<std::pair<std::uint32_t, int>>;
+    for (size_t h = 0; h < std::min(v.size(), static_cast<size_t>(o.max_hypotheses_per_model)); ++h) {
+      const Entry& e = entries[v[h].entry];
+      Pairs pairs;
+      for (int k = 0; k < gsize; ++k) pairs.push_back({e.p[static_cast<size_t>(k)], v[h].query[static_cast<size_t>(k)]});
+      fit(pairs);
+    }
+    std::vector<double> pair_votes(np * n_query, 0.0);  // dense: model point × query point
+    for (const auto& x : v) {
+      const double w = std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
+      const Entry& e = entries[x.entry];
+      for (int k = 0; k < gsize; ++k)
+        pair_votes[e.p[static_cast<size_t>(k)] * n_query + static_cast<size_t>(x.query[static_cast<size_t>(k)])] += w;
+    }
+    std::vector<std::pair<double, std::pair<std::uint32_t, int>>> pv;
+    for (size_t i = 0; i < pair_votes.size(); ++i)
+      if (pair_votes[i] > 0) pv.push_back({pair_votes[i], {static_cast<std::uint32_t>(i / n_query), static_cast<int>(i % n_query)}});
+    std::sort(pv.rbegin(), pv.rend());
+    Pairs top;
+    std::set<std::uint32_t> seen_m;
+    std::set<int> seen_q;
+    for (const auto& [w, key] : pv) {
+      if (top.size() >= 30) break;
+      if (seen_m.count(key.first) || seen_q.count(key.second)) continue;
+      seen_m.insert(key.first);
+      seen_q.insert(key.second);
+      top.push_back(key);
+    }
+    if (static_cast<int>(top.size()) < minimal + 1) return;
+    std::mt19937 sampler(static_cast<unsigned>(model) * 2654435761u + 7u);
+    for (int it = 0; it < o.max_hypotheses_per_model; ++it) {
+      std::vector<int> pick;
+      while (static_cast<int>(pick.size()) < minimal) {
+        const int c = static_cast<int>(sampler() % top.size());
+        if (std::find(pick.begin(), pick.end(), c) == pick.end()) pick.push_back(c);
+      }
+      Pairs pairs;
+      for (int c : pick) pairs.push_back(top[static_cast<size_t>(c)]);
+      fit(pairs);
+    }
+  }
+
+  static void Finish(std::vector<RecognitionMatch>& matches, long hypotheses, const QueryOptions& o, QueryResult& r) {
+    const double threshold = o.accept_log_lr + std::log(std::max<long>(1, hypotheses));
+    for (auto& mt : matches) mt.accepted = mt.score > threshold;
+    std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) { return x.score > y.score; });
+    if (matches.size() > static_cast<size_t>(o.top_k)) matches.resize(static_cast<size_t>(o.top_k));
+    r.matches = matches;
+    r.status = "ok";
+  }
 };
 
+namespace {
+
+// Uniform grid over 2D points for nearest-neighbour look-ups within a radius.
+class PointGrid {
+ public:
+  PointGrid(const Vector2dList& p, double radius) : p_(p), r_(radius) {
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!std::isfinite(p[i].x()) || !std::isfinite(p[i].y())) continue;
+      grid_[Key(Cell(p[i].x()), Cell(p[i].y()))].push_back(static_cast<int>(i));
+      if (n_ == 0) lo_ = hi_ = p[i];
+      lo_ = lo_.cwiseMin(p[i]);
+      hi_ = hi_.cwiseMax(p[i]);
+      ++n_;
+    }
+  }
+  int Nearest(const Eigen::Vector2d& z) const {
+    const long cx = Cell(z.x()), cy = Cell(z.y());
+    int best = -1;
+    double bd = r_ * r_;
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = grid_.find(Key(cx + dx, cy + dy));
+        if (it == grid_.end()) continue;
+        for (int i : it->second) {
+          const double d = (p_[static_cast<size_t>(i)] - z).squaredNorm();
+          if (d <= bd) {
+            bd = d;
+            best = i;
+          }
+        }
+      }
+    return best;
+  }
+  bool Inside(const Eigen::Vector2d& z) const {
+    return n_ > 0 && z.x() >= lo_.x() && z.y() >= lo_.y() && z.x() <= hi_.x() && z.y() <= hi_.y();
+  }
+  // Chance that a random point of the extent lies within r of one of the points.
+  double Density() const {
+    const double area = std::max(1e-12, (hi_ - lo_).prod());
+    return std::min(0.99, static_cast<double>(n_) * M_PI * r_ * r_ / area);
+  }
+  const Eigen::Vector2d& lo() const { return lo_; }
+  const Eigen::Vector2d& hi() const { return hi_; }
+
+ private:
+  long Cell(double v) const { return static_cast<long>(std::floor(v / r_)); }
+  static std::uint64_t Key(long x, long y) {
+    return (static_cast<std::uint64_t>(x + (1l << 30)) << 32) ^ static_cast<std::uint64_t>(y + (1l << 30));
+  }
+  const Vector2dList& p_;
+  double r_;
+  size_t n_ = 0;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();
+  std::unordered_map<std::uint64_t, std::vector<int>> grid_;
+};
+
+double LogLikelihoodRatio(int k_in, int n_visible, int fitted, double p1, double p0) {
+  // The points the hypothesis was fitted to are inliers by construction: they are not evidence,
+  // so they are left out of both counts.
+  const int k_ev = std::max(0, k_in - fitted), n_ev = std::max(k_ev, n_visible - fitted);
+  return k_ev * std::log(p1 / p0) + (n_ev - k_ev) * std::log((1 - p1) / (1 - p0));
+}
+
+// Normalised linear estimate of the 4×4 H with x_c ∼ P_c H X for observations (camera c, X, x):
+// two rows of [x]ₓ P_c H X = 0 per observation (model points and images Hartley-normalised).
+Eigen::Matrix4d SpaceHomographyFromImages(const Matrix34dList& P, const std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>>& obs) {
+  STRATVIEW_CHECK(obs.size() >= 8, "too few observations for a projective map of space");
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& o : obs) c += std::get<1>(o);
+  c /= static_cast<double>(obs.size());
+  double d = 0;
+  for (const auto& o : obs) d += (std::get<1>(o) - c).norm();
+  d /= static_cast<double>(obs.size());
+  STRATVIEW_CHECK(d > 0, "degenerate configuration: the model points coincide");
+  Eigen::Matrix4d N = Eigen::Matrix4d::Identity();
+  N.topLeftCorner<3, 3>() *= std::sqrt(3.0) / d;
+  N.topRightCorner<3, 1>() = -std::sqrt(3.0) / d * c;
+  std::vector<Vector3dList> per_camera(P.size());
+  for (const auto& o : obs) per_camera[static_cast<size_t>(std::get<0>(o))].push_back(std::get<2>(o).homogeneous());
+  std::vector<Eigen::Matrix3d> T(P.size(), Eigen::Matrix3d::Identity());
+  std::vector<Matrix3x4d> Pn(P.size());
+  for (size_t k = 0; k < P.size(); ++k) {
+    if (per_camera[k].size() >= 2) T[k] = HartleyNormalization(per_camera[k]);
+    Pn[k] = T[k] * P[k];
+    Pn[k] /= Pn[k].norm();
+  }
+  Eigen::MatrixXd A(2 * static_cast<Eigen::Index>(obs.size()), 16);
+  Eigen::Index row = 0;
+  for (const auto& o : obs) {
+    const size_t k = static_cast<size_t>(std::get<0>(o));
+    const Eigen::Vector2d x = (T[k] * std::get<2>(o).homogeneous()).hnormalized();
+    const Eigen::Vector4d X = N * std::get<1>(o).homogeneous();
+    // (P H X)_i = Σ_ab P_ia H_ab X_b: the coefficient of H_ab is P_ia X_b.
+    Eigen::Matrix<double, 3, 16> J;
+    for (int i = 0; i < 3; ++i)
+      for (int a = 0; a < 4; ++a) J.block<1, 4>(i, 4 * a) = Pn[k](i, a) * X.transpose();
+    A.row(row++) = x.x() * J.row(2) - J.row(0);
+    A.row(row++) = x.y() * J.row(2) - J.row(1);
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  STRATVIEW_CHECK(sv(14) > 1e-10 * sv(0), "degenerate configuration for a projective map of space");
+  const Eigen::VectorXd h = svd.matrixV().col(15);
+  Eigen::Matrix4d H;
+  for (int a = 0; a < 4; ++a) H.row(a) = h.segment<4>(4 * a).transpose();
+  H = H * N;
+  return H / H.norm();
+}
+
+}  // namespace
+
 InvariantIndex::InvariantIndex(const IndexOptions& o) : impl_(std::make_unique<Impl>()) {
-  CodeDimension(o.level);
-  Groups({}, o.neighbours);  // validates neighbours
+  CodeDimension(o.level, o.kind);
+  IndexOptions r = o;
+  if (r.neighbours == 0) r.neighbours = DefaultNeighbours(o.kind);
+  if (o.kind == IndexKind::plane)
+    Groups(Vector2dList{}, r.neighbours);  // validates neighbours
+  else
+    Groups(Vector3dList{}, r.neighbours);
   CheckPositive(o.sigma, "sigma");
-  impl_->options = o;
-  impl_->dims = CodeDimension(o.level);
+  impl_->options = r;
+  impl_->dims = CodeDimension(o.level, o.kind);
+  impl_->pdim = o.kind == IndexKind::plane ? 2 : 3;
+  impl_->gsize = GroupSize(o.kind);
 }
 InvariantIndex::~InvariantIndex() = default;
 InvariantIndex::InvariantIndex(InvariantIndex&&) noexcept = default;
@@ -288,22 +659,40 @@ bool InvariantIndex::built() const { return impl_->built; }
 std::vector<std::string> InvariantIndex::model_names() const { return impl_->names; }
 size_t InvariantIndex::memory_bytes() const {
   size_t b = impl_->codes.size() * sizeof(float) + impl_->entries.size() * sizeof(Entry) +
-             impl_->points.size() * sizeof(Eigen::Vector2d);
+             impl_->coords.size() * sizeof(double);
   for (const auto& kv : impl_->hash) b += sizeof(kv) + kv.second.size() * sizeof(std::uint32_t);
   return b;
 }
 
-void InvariantIndex::AddModel(const std::string& name, const Vector2dList& pts) {
-  STRATVIEW_CHECK(!impl_->built, "the index is built: models cannot be added any more");
+namespace {
+
+template <typename List>
+void CheckNewModel(const std::vector<std::string>& names, bool built, const std::string& name, const List& pts, size_t need) {
+  STRATVIEW_CHECK(!built, "the index is built: models cannot be added any more");
   STRATVIEW_CHECK(!name.empty(), "a model needs a name");
-  STRATVIEW_CHECK(std::find(impl_->names.begin(), impl_->names.end(), name) == impl_->names.end(),
-                  "duplicate model name '" << name << "'");
-  STRATVIEW_CHECK(pts.size() >= 5, "model '" << name << "' has " << pts.size() << " points; at least 5 are needed");
+  STRATVIEW_CHECK(std::find(names.begin(), names.end(), name) == names.end(), "duplicate model name '" << name << "'");
+  STRATVIEW_CHECK(pts.size() >= need, "model '" << name << "' has " << pts.size() << " points; at least " << need << " are needed");
   for (const auto& p : pts) CheckFinite(p, "model point");
+}
+
+}  // namespace
+
+void InvariantIndex::AddModel(const std::string& name, const Vector2dList& pts) {
+  STRATVIEW_CHECK(impl_->options.kind == IndexKind::plane, "a space index takes 3D model points (N × 3)");
+  CheckNewModel(impl_->names, impl_->built, name, pts, 5);
   impl_->names.push_back(name);
-  impl_->first_point.push_back(impl_->points.size());
+  impl_->first_point.push_back(impl_->num_points_total());
   impl_->num_points.push_back(pts.size());
-  impl_->points.insert(impl_->points.end(), pts.begin(), pts.end());
+  for (const auto& p : pts) impl_->coords.insert(impl_->coords.end(), {p.x(), p.y()});
+}
+
+void InvariantIndex::AddModel(const std::string& name, const Vector3dList& pts) {
+  STRATVIEW_CHECK(impl_->options.kind == IndexKind::space, "a plane index takes 2D model points (N × 2)");
+  CheckNewModel(impl_->names, impl_->built, name, pts, 6);
+  impl_->names.push_back(name);
+  impl_->first_point.push_back(impl_->num_points_total());
+  impl_->num_points.push_back(pts.size());
+  for (const auto& p : pts) impl_->coords.insert(impl_->coords.end(), {p.x(), p.y(), p.z()});
 }
 
 void InvariantIndex::Build() {
@@ -313,22 +702,29 @@ void InvariantIndex::Build() {
   std::vector<float> raw;
   std::vector<Entry> entries;
   std::vector<int> order;
+  const bool plane = m.options.kind == IndexKind::plane;
+  auto add = [&](size_t mi, const auto& g, const auto& pts) {
+    std::remove_cv_t<std::remove_reference_t<decltype(pts)>> sub;
+    for (int i : g) sub.push_back(pts[static_cast<size_t>(i)]);
+    Eigen::VectorXd c;
+    try {
+      c = GroupCode(sub, m.options.level, &order);
+    } catch (const std::invalid_argument&) {
+      return;  // degenerate group (collinear / coplanar points): no code
+    }
+    for (int d = 0; d < m.dims; ++d) raw.push_back(static_cast<float>(c(d)));
+    Entry e{static_cast<std::uint32_t>(mi), {}};
+    for (int k = 0; k < m.gsize; ++k) e.p[static_cast<size_t>(k)] = static_cast<std::uint32_t>(g[static_cast<size_t>(order[static_cast<size_t>(k)])]);
+    entries.push_back(e);
+  };
   for (size_t mi = 0; mi < m.names.size(); ++mi) {
-    const Vector2dList pts(m.points.begin() + static_cast<long>(m.first_point[mi]),
-                           m.points.begin() + static_cast<long>(m.first_point[mi] + m.num_points[mi]));
-    for (const auto& g : Groups(pts, m.options.neighbours)) {
-      Vector2dList five;
-      for (int i : g) five.push_back(pts[static_cast<size_t>(i)]);
-      Eigen::VectorXd c;
-      try {
-        c = GroupCode(five, m.options.level, &order);
-      } catch (const std::invalid_argument&) {
-        continue;  // degenerate group (collinear points): no code
-      }
-      for (int d = 0; d < m.dims; ++d) raw.push_back(static_cast<float>(c(d)));
-      Entry e{static_cast<std::uint32_t>(mi), {}};
-      for (int k = 0; k < 5; ++k) e.p[static_cast<size_t>(k)] = static_cast<std::uint32_t>(g[static_cast<size_t>(order[static_cast<size_t>(k)])]);
-      entries.push_back(e);
+    if (plane) {
+      const Vector2dList pts = m.Plane(mi);
+      for (const auto& g : Groups(pts, m.options.neighbours)) add(mi, g, pts);
+    } else {
+      const Vector3dList pts = m.Space(mi);
+      const Vector3dList grouping = m.options.level == Stratum::affine ? Whitened(pts) : pts;
+      for (const auto& g : Groups(grouping, m.options.neighbours)) add(mi, g, pts);
     }
   }
   STRATVIEW_CHECK(!entries.empty(), "no model gave a single non-degenerate group");
@@ -341,24 +737,28 @@ void InvariantIndex::Build() {
     std::copy_n(raw.begin() + static_cast<long>(perm[i]) * m.dims, m.dims, m.codes.begin() + static_cast<long>(i) * m.dims);
     m.entries[i] = entries[perm[i]];
   }
-  // Hash bin widths: the tolerance box (±3σ) of a typical code, σ propagated at the index's noise
-  // on a sample of groups.
-  std::vector<double> s0, s1;
-  for (size_t i = 0; i < m.entries.size() && s0.size() < 200; i += std::max<size_t>(1, m.entries.size() / 200)) {
-    const Entry& e = m.entries[i];
-    Vector2dList five;
-    for (int k = 0; k < 5; ++k) five.push_back(m.points[m.first_point[e.model] + e.p[static_cast<size_t>(k)]]);
-    try {
-      const Uncertain u = GroupCodeWithCovariance(five, m.options.level, m.options.sigma);
-      s0.push_back(std::sqrt(u.covariance(0, 0)));
-      s1.push_back(std::sqrt(u.covariance(1, 1)));
-    } catch (const std::invalid_argument&) {
+  // Plane: the tolerance box (±3σ) of a typical code, σ propagated at the index's noise on a
+  // sample of groups (kept in the file for information; the hash bins are quantiles). Space
+  // queries propagate image noise through triangulation, so a model-frame value means nothing.
+  if (plane) {
+    std::vector<double> s0, s1;
+    for (size_t i = 0; i < m.entries.size() && s0.size() < 200; i += std::max<size_t>(1, m.entries.size() / 200)) {
+      const Entry& e = m.entries[i];
+      const Vector2dList pts = m.Plane(e.model);
+      Vector2dList five;
+      for (int k = 0; k < 5; ++k) five.push_back(pts[e.p[static_cast<size_t>(k)]]);
+      try {
+        const Uncertain u = GroupCodeWithCovariance(five, m.options.level, m.options.sigma);
+        s0.push_back(std::sqrt(u.covariance(0, 0)));
+        s1.push_back(std::sqrt(u.covariance(1, 1)));
+      } catch (const std::invalid_argument&) {
+      }
     }
-  }
-  if (!s0.empty()) {
-    std::nth_element(s0.begin(), s0.begin() + static_cast<long>(s0.size() / 2), s0.end());
-    std::nth_element(s1.begin(), s1.begin() + static_cast<long>(s1.size() / 2), s1.end());
-    m.bin_width = {std::max(1e-6, 6 * s0[s0.size() / 2]), std::max(1e-6, 6 * s1[s1.size() / 2])};
+    if (!s0.empty()) {
+      std::nth_element(s0.begin(), s0.begin() + static_cast<long>(s0.size() / 2), s0.end());
+      std::nth_element(s1.begin(), s1.begin() + static_cast<long>(s1.size() / 2), s1.end());
+      m.bin_width = {std::max(1e-6, 6 * s0[s0.size() / 2]), std::max(1e-6, 6 * s1[s1.size() / 2])};
+    }
   }
   if (m.options.structure == IndexStructure::hash) m.BuildHash();
   m.built = true;
@@ -366,6 +766,8 @@ void InvariantIndex::Build() {
 
 QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) const {
   const Impl& m = *impl_;
+  STRATVIEW_CHECK(m.options.kind == IndexKind::plane,
+                  "a space index is queried with a SpaceQuery (3D points, cameras, observations)");
   STRATVIEW_CHECK(m.built, "build() the index before querying it");
   STRATVIEW_CHECK(o.top_k > 0, "top_k must be positive");
   for (const auto& p : q) CheckFinite(p, "query point");
@@ -377,12 +779,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   }
   // Codes of the query groups with their propagated tolerances.
   const Stratum level = m.options.level;
-  struct Vote {
-    std::uint32_t entry;
-    std::array<int, 5> query;
-    float distance;  // normalised code distance (in propagated σ's, RMS over dimensions)
-  };
-  std::unordered_map<std::uint32_t, std::vector<Vote>> votes;
+  Impl::Votes votes;
   std::vector<std::uint32_t> hits;
   std::vector<int> order;
   const int qn = o.query_neighbours > 0 ? o.query_neighbours : m.options.neighbours;
@@ -398,87 +795,32 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       continue;
     }
     ++r.query_codes;
-    const Eigen::VectorXd tol = o.tolerance_sigmas * u.covariance.diagonal().cwiseMax(0).cwiseSqrt() +
-                                Eigen::VectorXd::Constant(c.size(), 1e-6);
-    hits.clear();
-    m.Lookup(c - tol, c + tol, hits);
-    r.candidates += static_cast<long>(hits.size());
-    std::array<int, 5> qo{};
+    std::array<int, kMaxGroup> qo{};
     for (int k = 0; k < 5; ++k) qo[static_cast<size_t>(k)] = g[static_cast<size_t>(order[static_cast<size_t>(k)])];
-    const Eigen::VectorXd sd = u.covariance.diagonal().cwiseMax(0).cwiseSqrt() + Eigen::VectorXd::Constant(c.size(), 1e-6);
-    for (std::uint32_t h : hits) {
-      double d2 = 0;
-      for (int d = 0; d < m.dims; ++d) d2 += std::pow((m.code(h)[d] - c(d)) / sd(d), 2);
-      votes[m.entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / m.dims))});
-    }
+    r.candidates += m.Cast(c, u, qo, o.tolerance_sigmas, votes, hits);
   }
   if (r.query_codes == 0) {
     r.status = "no non-degenerate group in the query";
     return r;
   }
-  // Verification of the most voted models.
-  // Models ranked by weighted votes (a match at d σ weighs exp(−d²/2)); within a model the
-  // hypotheses are tried closest code first.
-  std::vector<std::pair<double, std::uint32_t>> ranked;
-  for (auto& [model, v] : votes) {
-    double w = 0;
-    for (const auto& x : v) w += std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
-    ranked.push_back({w, model});
-    std::sort(v.begin(), v.end(), [](const Vote& a, const Vote& b) { return a.distance < b.distance; });
-  }
-  std::sort(ranked.rbegin(), ranked.rend());
-  const size_t consider = std::min(ranked.size(), static_cast<size_t>(o.max_models > 0 ? o.max_models : std::max(4 * o.top_k, 64)));
-  Eigen::Vector2d qmin = q[0], qmax = q[0];
-  for (const auto& p : q) {
-    qmin = qmin.cwiseMin(p);
-    qmax = qmax.cwiseMax(p);
-  }
-  const double area = std::max(1e-12, (qmax - qmin).prod());
+  const std::vector<std::uint32_t> models = m.Rank(votes, o);
   const double radius = o.inlier_px > 0 ? o.inlier_px : 3 * m.options.sigma + 1.0;
-  const double p0 = std::min(0.99, static_cast<double>(q.size()) * M_PI * radius * radius / area);
+  const PointGrid grid(q, radius);
+  const double p0 = grid.Density();
   const double p1 = std::max(p0 + 1e-6, o.detection_probability);
-  // Uniform grid over the query points for inlier counting.
-  const double cell = radius;
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;
-  auto cell_key = [&](long x, long y) { return (static_cast<std::uint64_t>(x + (1l << 30)) << 32) ^ static_cast<std::uint64_t>(y + (1l << 30)); };
-  for (size_t i = 0; i < q.size(); ++i)
-    grid[cell_key(static_cast<long>(std::floor(q[i].x() / cell)), static_cast<long>(std::floor(q[i].y() / cell)))].push_back(static_cast<int>(i));
-  auto nearest = [&](const Eigen::Vector2d& p) {
-    const long cx = static_cast<long>(std::floor(p.x() / cell)), cy = static_cast<long>(std::floor(p.y() / cell));
-    int best = -1;
-    double bd = radius * radius;
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) {
-        const auto it = grid.find(cell_key(cx + dx, cy + dy));
-        if (it == grid.end()) continue;
-        for (int i : it->second) {
-          const double d = (q[static_cast<size_t>(i)] - p).squaredNorm();
-          if (d <= bd) {
-            bd = d;
-            best = i;
-          }
-        }
-      }
-    return best;
-  };
 
   long hypotheses = 0;
   std::vector<RecognitionMatch> matches;
-  for (size_t t = 0; t < consider; ++t) {
-    const std::uint32_t model = ranked[t].second;
-    const auto& v = votes.at(model);
-    const Vector2dList mp(m.points.begin() + static_cast<long>(m.first_point[model]),
-                          m.points.begin() + static_cast<long>(m.first_point[model] + m.num_points[model]));
+  for (const std::uint32_t model : models) {
+    const Vector2dList mp = m.Plane(model);
     RecognitionMatch best;
     best.name = m.names[model];
-    best.votes = static_cast<int>(v.size());
+    best.votes = static_cast<int>(votes.at(model).size());
     best.model_points = static_cast<int>(mp.size());
     best.score = -std::numeric_limits<double>::infinity();
     double best_sse = std::numeric_limits<double>::infinity();
-    // Score a hypothesis, then one least-squares refinement on its inliers.
     auto evaluate = [&](Eigen::Matrix3d T) {
       ++hypotheses;
-      // Score, then one least-squares refinement on the inliers.
       for (int pass = 0; pass < 3; ++pass) {  // score, refine on the inliers, rescore, refine, rescore
         Vector3dList ia, ib;
         int n_visible = 0, k_in = 0;
@@ -488,9 +830,9 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
           const Eigen::Vector3d y = T * p.homogeneous();
           if (!(std::abs(y(2)) > 1e-12)) continue;
           const Eigen::Vector2d z = y.hnormalized();
-          if (z.x() < qmin.x() || z.y() < qmin.y() || z.x() > qmax.x() || z.y() > qmax.y()) continue;
+          if (!grid.Inside(z)) continue;
           ++n_visible;
-          const int j = nearest(z);
+          const int j = grid.Nearest(z);
           if (j >= 0 && !used[static_cast<size_t>(j)]) {
             used[static_cast<size_t>(j)] = 1;
             ++k_in;
@@ -499,10 +841,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
             ib.push_back(q[static_cast<size_t>(j)].homogeneous());
           }
         }
-        // The five points the hypothesis was fitted to are inliers by construction: they are not
-        // evidence, so they are left out of both counts.
-        const int k_ev = std::max(0, k_in - 5), n_ev = std::max(k_ev, n_visible - 5);
-        const double llr = k_ev * std::log(p1 / p0) + (n_ev - k_ev) * std::log((1 - p1) / (1 - p0));
+        const double llr = LogLikelihoodRatio(k_in, n_visible, 5, p1, p0);
         if (llr > best.score || (llr == best.score && sse < best_sse)) {  // ties: the smaller residual
           best_sse = sse;
           best.score = llr;
@@ -519,8 +858,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
         }
       }
     };
-    // A hypothesis from correspondences (model point index, query point index).
-    auto hypothesis = [&](const std::vector<std::pair<std::uint32_t, int>>& pairs) {
+    auto fit = [&](const std::vector<std::pair<std::uint32_t, int>>& pairs) {
       Vector3dList a, b;
       for (const auto& [mi, qi] : pairs) {
         a.push_back(mp[mi].homogeneous());
@@ -534,61 +872,237 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       }
       evaluate(T);
     };
-    for (size_t h = 0; h < std::min(v.size(), static_cast<size_t>(o.max_hypotheses_per_model)); ++h) {
-      const Entry& e = m.entries[v[h].entry];
-      std::vector<std::pair<std::uint32_t, int>> pairs;
-      for (int k = 0; k < 5; ++k) pairs.push_back({e.p[static_cast<size_t>(k)], v[h].query[static_cast<size_t>(k)]});
-      hypothesis(pairs);
-    }
-    // Correspondence voting: every matched group votes for its five point pairs; the pairs the
-    // model's groups agree on are sampled (RANSAC, minimal sets of the level) — robust when the
-    // codes alone are not discriminative (the projective code has 2 degrees of freedom).
-    const size_t nq = q.size();
-    std::vector<double> pair_votes(mp.size() * nq, 0.0);  // dense: model point × query point
-    for (size_t h = 0; h < v.size(); ++h) {
-      const auto& x = v[h];
-      const double w = std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
-      const Entry& e = m.entries[x.entry];
-      for (int k = 0; k < 5; ++k)
-        pair_votes[e.p[static_cast<size_t>(k)] * nq + static_cast<size_t>(x.query[static_cast<size_t>(k)])] += w;
-    }
-    std::vector<std::pair<double, std::pair<std::uint32_t, int>>> pv;
-    for (size_t i = 0; i < pair_votes.size(); ++i)
-      if (pair_votes[i] > 0)
-        pv.push_back({pair_votes[i], {static_cast<std::uint32_t>(i / nq), static_cast<int>(i % nq)}});
-    std::sort(pv.rbegin(), pv.rend());
-    std::vector<std::pair<std::uint32_t, int>> top;
-    std::set<std::uint32_t> seen_m;
-    std::set<int> seen_q;
-    for (const auto& [w, key] : pv) {
-      if (top.size() >= 30) break;
-      if (seen_m.count(key.first) || seen_q.count(key.second)) continue;
-      seen_m.insert(key.first);
-      seen_q.insert(key.second);
-      top.push_back(key);
-    }
     const int minimal = level == Stratum::projective ? 4 : level == Stratum::affine ? 3 : 2;
-    if (static_cast<int>(top.size()) >= minimal + 1) {
-      std::mt19937 sampler(static_cast<unsigned>(model) * 2654435761u + 7u);
-      for (int it = 0; it < o.max_hypotheses_per_model; ++it) {
-        std::vector<int> pick;
-        while (static_cast<int>(pick.size()) < minimal) {
-          const int c = static_cast<int>(sampler() % top.size());
-          if (std::find(pick.begin(), pick.end(), c) == pick.end()) pick.push_back(c);
-        }
-        std::vector<std::pair<std::uint32_t, int>> pairs;
-        for (int c : pick) pairs.push_back(top[static_cast<size_t>(c)]);
-        hypothesis(pairs);
-      }
-    }
+    m.Hypotheses(model, votes.at(model), q.size(), minimal, o, fit);
     if (std::isfinite(best.score)) matches.push_back(best);
   }
-  const double threshold = o.accept_log_lr + std::log(std::max<long>(1, hypotheses));
-  for (auto& mt : matches) mt.accepted = mt.score > threshold;
-  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) { return x.score > y.score; });
-  if (matches.size() > static_cast<size_t>(o.top_k)) matches.resize(static_cast<size_t>(o.top_k));
-  r.matches = matches;
-  r.status = "ok";
+  Impl::Finish(matches, hypotheses, o, r);
+  return r;
+}
+
+QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) const {
+  const Impl& m = *impl_;
+  STRATVIEW_CHECK(m.options.kind == IndexKind::space, "a plane index is queried with 2D points");
+  STRATVIEW_CHECK(m.built, "build() the index before querying it");
+  STRATVIEW_CHECK(o.top_k > 0, "top_k must be positive");
+  const size_t n = sq.points.size(), nc = sq.cameras.size();
+  STRATVIEW_CHECK(nc >= 1, "a space query needs at least one camera (verification projects the model)");
+  STRATVIEW_CHECK(sq.observations.size() == nc, "observations must hold one list per camera (" << nc << " cameras, "
+                                                                                            << sq.observations.size() << " lists)");
+  for (size_t c = 0; c < nc; ++c) {
+    CheckFinite(sq.cameras[c], "camera");
+    STRATVIEW_CHECK(sq.observations[c].size() == n, "observations of camera " << c << " have " << sq.observations[c].size()
+                                                                              << " entries for " << n << " points");
+    for (const auto& x : sq.observations[c])
+      STRATVIEW_CHECK(std::isfinite(x.x()) == std::isfinite(x.y()), "an observation must have both coordinates or none (NaN)");
+  }
+  for (const auto& X : sq.points) CheckFinite(X, "query point");
+  QueryResult r;
+  // Points with ≥ 2 observations: their code covariance comes from the image noise through triangulation.
+  std::vector<int> usable;
+  std::vector<std::vector<int>> seen(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t c = 0; c < nc; ++c)
+      if (std::isfinite(sq.observations[c][i].x())) seen[i].push_back(static_cast<int>(c));
+    if (seen[i].size() >= 2) usable.push_back(static_cast<int>(i));
+  }
+  const int need = std::max(6, o.min_points);
+  if (static_cast<int>(usable.size()) < need) {
+    r.status = "too few query points seen in two views (" + std::to_string(usable.size()) + "; at least " +
+               std::to_string(need) + ")";
+    return r;
+  }
+  const Stratum level = m.options.level;
+  const int qn = o.query_neighbours > 0 ? o.query_neighbours : m.options.neighbours;
+  std::vector<std::array<int, 6>> groups;
+  if (level == Stratum::projective) {
+    // A projective frame has no meaningful distances: neighbours in the first camera's image.
+    Vector2dList z;
+    for (int i : usable) {
+      const Eigen::Vector3d y = sq.cameras[0] * sq.points[static_cast<size_t>(i)];
+      z.push_back(std::abs(y(2)) > 1e-12 * y.norm() ? Eigen::Vector2d(y.hnormalized()) : Eigen::Vector2d(1e12, 1e12));
+    }
+    groups = NearestGroups<6>(z, qn);
+  } else {
+    Vector3dList z;
+    for (int i : usable) {
+      const Eigen::Vector4d& X = sq.points[static_cast<size_t>(i)];
+      STRATVIEW_CHECK(std::abs(X(3)) > 1e-12 * X.norm(), "a query at the " << StratumName(level) << " level needs finite points");
+      z.push_back(X.hnormalized());
+    }
+    groups = NearestGroups<6>(level == Stratum::affine ? Whitened(z) : z, qn);
+  }
+  Impl::Votes votes;
+  std::vector<std::uint32_t> hits;
+  std::vector<int> order;
+  for (auto& g : groups) {
+    for (int& i : g) i = usable[static_cast<size_t>(i)];
+    Vector4dList X;
+    for (int i : g) X.push_back(sq.points[static_cast<size_t>(i)]);
+    // Covariance: each point triangulated from (at most three of) its observations, σ on each coordinate.
+    std::vector<std::vector<int>> views;
+    int params = 0;
+    for (int i : g) {
+      views.emplace_back(seen[static_cast<size_t>(i)].begin(), seen[static_cast<size_t>(i)].begin() + std::min<size_t>(3, seen[static_cast<size_t>(i)].size()));
+      params += 2 * static_cast<int>(views.back().size());
+    }
+    Eigen::VectorXd x(params);
+    int at = 0;
+    for (size_t k = 0; k < 6; ++k)
+      for (int c : views[k]) {
+        x.segment<2>(at) = sq.observations[static_cast<size_t>(c)][static_cast<size_t>(g[k])];
+        at += 2;
+      }
+    Eigen::VectorXd c;
+    Uncertain u;
+    try {
+      c = SpaceCode(X, level, &order);
+      u = PropagateCovariance(
+          [&](const Eigen::VectorXd& v) {
+            Vector4dList T;
+            int a = 0;
+            for (size_t k = 0; k < 6; ++k) {
+              Matrix34dList Ps;
+              Vector3dList xs;
+              for (int cam : views[k]) {
+                Ps.push_back(sq.cameras[static_cast<size_t>(cam)]);
+                xs.push_back(v.segment<2>(a).homogeneous());
+                a += 2;
+              }
+              T.push_back(TriangulatePointUnchecked(Ps, xs));
+            }
+            return SpaceCode(T, level, nullptr);
+          },
+          x, IsotropicCovariance(params, m.options.sigma));
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
+    ++r.query_codes;
+    std::array<int, kMaxGroup> qo{};
+    for (int k = 0; k < 6; ++k) qo[static_cast<size_t>(k)] = g[static_cast<size_t>(order[static_cast<size_t>(k)])];
+    r.candidates += m.Cast(c, u, qo, o.tolerance_sigmas, votes, hits);
+  }
+  if (r.query_codes == 0) {
+    r.status = "no non-degenerate group in the query";
+    return r;
+  }
+  const std::vector<std::uint32_t> models = m.Rank(votes, o);
+  const double radius = o.inlier_px > 0 ? o.inlier_px : 3 * m.options.sigma + 1.0;
+  std::vector<PointGrid> grids;
+  double p0 = 0;
+  for (size_t c = 0; c < nc; ++c) {
+    grids.emplace_back(sq.observations[c], radius);
+    p0 = std::max(p0, grids.back().Density());
+  }
+  p0 = std::max(p0, 1e-9);
+  const double p1 = std::max(p0 + 1e-6, o.detection_probability);
+  const double r2 = radius * radius;
+
+  long hypotheses = 0;
+  std::vector<RecognitionMatch> matches;
+  for (const std::uint32_t model : models) {
+    const Vector3dList mp = m.Space(model);
+    RecognitionMatch best;
+    best.name = m.names[model];
+    best.votes = static_cast<int>(votes.at(model).size());
+    best.model_points = static_cast<int>(mp.size());
+    best.score = -std::numeric_limits<double>::infinity();
+    double best_sse = std::numeric_limits<double>::infinity();
+    using Pairs = std::vector<std::pair<std::uint32_t, int>>;
+    // The map of the level from (model point, query point) pairs: projective — linear in H from
+    // the query's image observations (the query frame's 3D coordinates carry no metric);
+    // affine/similarity — from the query's 3D points.
+    auto estimate = [&](const Pairs& pairs) {
+      if (level == Stratum::projective) {
+        std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>> obs;
+        for (const auto& [mi, qi] : pairs)
+          for (int c : seen[static_cast<size_t>(qi)]) obs.emplace_back(c, mp[mi], sq.observations[static_cast<size_t>(c)][static_cast<size_t>(qi)]);
+        return SpaceHomographyFromImages(sq.cameras, obs);
+      }
+      Vector4dList a, b;
+      for (const auto& [mi, qi] : pairs) {
+        a.push_back(mp[mi].homogeneous());
+        b.push_back(sq.points[static_cast<size_t>(qi)]);
+      }
+      return EstimateTransform3D(a, b, level);
+    };
+    auto evaluate = [&](Eigen::Matrix4d H) {
+      ++hypotheses;
+      for (int pass = 0; pass < 3; ++pass) {
+        Pairs inl;
+        int n_visible = 0, k_in = 0;
+        double sse = 0;
+        std::vector<char> used(n, 0);
+        for (size_t mi = 0; mi < mp.size(); ++mi) {
+          const Eigen::Vector4d Y = H * mp[mi].homogeneous();
+          bool visible = false;
+          int found = -1;
+          for (size_t c = 0; c < nc && found < 0; ++c) {
+            const Eigen::Vector3d y = sq.cameras[c] * Y;
+            if (!(std::abs(y(2)) > 1e-12 * y.norm())) continue;
+            const Eigen::Vector2d z = y.hnormalized();
+            if (!grids[c].Inside(z)) continue;
+            visible = true;
+            const int j = grids[c].Nearest(z);
+            if (j < 0 || used[static_cast<size_t>(j)]) continue;
+            // Every observation of the query point must agree with the projection.
+            double e = 0;
+            bool ok = true;
+            for (int c2 : seen[static_cast<size_t>(j)]) {
+              const Eigen::Vector3d y2 = sq.cameras[static_cast<size_t>(c2)] * Y;
+              const double d = std::abs(y2(2)) > 1e-12 * y2.norm()
+                                   ? (y2.hnormalized() - sq.observations[static_cast<size_t>(c2)][static_cast<size_t>(j)]).squaredNorm()
+                                   : std::numeric_limits<double>::infinity();
+              if (!(d <= r2)) {
+                ok = false;
+                break;
+              }
+              e += d;
+            }
+            if (ok) {
+              found = j;
+              sse += e;
+            }
+          }
+          if (visible) ++n_visible;
+          if (found >= 0) {
+            used[static_cast<size_t>(found)] = 1;
+            ++k_in;
+            inl.push_back({static_cast<std::uint32_t>(mi), found});
+          }
+        }
+        const double llr = LogLikelihoodRatio(k_in, n_visible, 6, p1, p0);
+        if (llr > best.score || (llr == best.score && sse < best_sse)) {
+          best_sse = sse;
+          best.score = llr;
+          best.transform3d = H;
+          best.camera = sq.cameras[0] * H;
+          best.inliers = k_in;
+        }
+        if (pass < 2) {
+          if (inl.size() < 7) break;
+          try {
+            H = estimate(inl);
+          } catch (const std::invalid_argument&) {
+            break;
+          }
+        }
+      }
+    };
+    auto fit = [&](const Pairs& pairs) {
+      Eigen::Matrix4d H;
+      try {
+        H = estimate(pairs);
+      } catch (const std::invalid_argument&) {
+        return;  // degenerate sample
+      }
+      evaluate(H);
+    };
+    const int minimal = level == Stratum::projective ? 5 : level == Stratum::affine ? 4 : 3;
+    m.Hypotheses(model, votes.at(model), n, minimal, o, fit);
+    if (std::isfinite(best.score)) matches.push_back(best);
+  }
+  Impl::Finish(matches, hypotheses, o, r);
   return r;
 }
 
@@ -668,14 +1182,14 @@ void InvariantIndex::Save(const std::string& path) const {
   Writer w;
   w.Bytes(kMagic, 8);
   w.Put<std::uint32_t>(kVersion);
-  w.Put<std::uint32_t>(0);  // kind: plane
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(m.options.kind));
   w.Put<std::uint32_t>(static_cast<std::uint32_t>(m.options.level));
   w.Put<std::uint32_t>(static_cast<std::uint32_t>(m.dims));
   w.Put<std::uint32_t>(static_cast<std::uint32_t>(m.options.neighbours));
   w.Put<std::uint32_t>(static_cast<std::uint32_t>(m.options.structure));
   w.Put<std::uint64_t>(m.names.size());
   w.Put<std::uint64_t>(m.entries.size());
-  w.Put<std::uint64_t>(m.points.size());
+  w.Put<std::uint64_t>(m.num_points_total());
   w.Put<double>(m.options.sigma);
   w.Put<double>(m.bin_width[0]);
   w.Put<double>(m.bin_width[1]);
@@ -687,10 +1201,7 @@ void InvariantIndex::Save(const std::string& path) const {
     w.Put<std::uint64_t>(m.names[i].size());
     names += m.names[i];
   }
-  for (const auto& p : m.points) {
-    w.Put<double>(p.x());
-    w.Put<double>(p.y());
-  }
+  for (const double v : m.coords) w.Put<double>(v);
   w.Put<std::uint64_t>(names.size());
   w.Bytes(names.data(), names.size());
   w.Align();
@@ -698,7 +1209,7 @@ void InvariantIndex::Save(const std::string& path) const {
   w.Align();
   for (const auto& e : m.entries) {
     w.Put<std::uint32_t>(e.model);
-    for (auto p : e.p) w.Put<std::uint32_t>(p);
+    for (int k = 0; k < m.gsize; ++k) w.Put<std::uint32_t>(e.p[static_cast<size_t>(k)]);
   }
   w.Align();
   const std::uint64_t sum = Fnv1a(w.str().data(), w.str().size());
@@ -724,13 +1235,14 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
                                             << kVersion);
   STRATVIEW_CHECK(Fnv1a(s.data(), s.size() - 8) == stored, path << ": checksum mismatch (corrupted index file)");
   const auto kind = r.Get<std::uint32_t>("kind");
-  STRATVIEW_CHECK(kind == 0, path << ": unknown index kind " << kind);
+  STRATVIEW_CHECK(kind <= 1, path << ": unknown index kind " << kind);
   IndexOptions o;
+  o.kind = static_cast<IndexKind>(kind);
   const auto level = r.Get<std::uint32_t>("level");
   STRATVIEW_CHECK(level <= 2, path << ": bad level " << level);
   o.level = static_cast<Stratum>(level);
   const auto dims = r.Get<std::uint32_t>("dims");
-  STRATVIEW_CHECK(static_cast<int>(dims) == CodeDimension(o.level), path << ": code dimension mismatch");
+  STRATVIEW_CHECK(static_cast<int>(dims) == CodeDimension(o.level, o.kind), path << ": code dimension mismatch");
   o.neighbours = static_cast<int>(r.Get<std::uint32_t>("neighbours"));
   const auto structure = r.Get<std::uint32_t>("structure");
   STRATVIEW_CHECK(structure <= 1, path << ": bad structure " << structure);
@@ -752,12 +1264,9 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
     STRATVIEW_CHECK(m.first_point.back() <= n_points && m.num_points.back() <= n_points - m.first_point.back(),
                     path << ": model " << i << " points out of range");
   }
-  STRATVIEW_CHECK(n_points <= s.size() / 16, path << ": point count exceeds the file size");
-  m.points.resize(n_points);
-  for (auto& p : m.points) {
-    p.x() = r.Get<double>("points");
-    p.y() = r.Get<double>("points");
-  }
+  STRATVIEW_CHECK(n_points <= s.size() / (8 * static_cast<size_t>(m.pdim)), path << ": point count exceeds the file size");
+  m.coords.resize(n_points * static_cast<size_t>(m.pdim));
+  for (auto& v : m.coords) v = r.Get<double>("points");
   const auto names_len = r.Get<std::uint64_t>("names");
   const char* names = r.Take(names_len, "names");
   for (const auto& [off, len] : name_ref) {
@@ -770,12 +1279,14 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   m.codes.resize(n_codes * dims);
   if (!m.codes.empty()) std::memcpy(m.codes.data(), codes, m.codes.size() * sizeof(float));
   r.Align();
-  STRATVIEW_CHECK(n_codes <= s.size() / 24, path << ": entry count exceeds the file size");
+  STRATVIEW_CHECK(n_codes <= s.size() / (4 * (1 + static_cast<size_t>(m.gsize))), path << ": entry count exceeds the file size");
   m.entries.resize(n_codes);
   for (auto& e : m.entries) {
     e.model = r.Get<std::uint32_t>("entries");
     STRATVIEW_CHECK(e.model < n_models, path << ": entry model out of range");
-    for (auto& p : e.p) {
+    e.p.fill(0);
+    for (int k = 0; k < m.gsize; ++k) {
+      auto& p = e.p[static_cast<size_t>(k)];
       p = r.Get<std::uint32_t>("entries");
       STRATVIEW_CHECK(p < m.num_points[e.model], path << ": entry point out of range");
     }

@@ -1,39 +1,59 @@
-// Invariant-based indexing and recognition of planar point models (seed 001 §8: grouping →
+// Invariant-based indexing and recognition of planar and space models (seed 001 §8: grouping →
 // indexing → verification; a hash table of invariants, O(iᵏ) look-ups instead of matching every
 // model in every alignment, O(λ iᵏ mᵏ)).
 //
-// Grouping rule (stated, linear in the number of points): every point with each 4-subset of its
-// `neighbours` nearest neighbours (default 6 → 15 groups per point).
-// Codes of a 5-point group, labelling-free, one per level:
-//   projective — the five pencil j-invariants (seed 001 §7.2, plane.h), sorted, as log(j − 27/4 + 1)
-//                (2 degrees of freedom);
-//   affine     — the 10 triangle areas over their sum, sorted (4 dof);
-//   similarity — the 10 pairwise distances over their sum, sorted (6 dof).
-// Each code also fixes a canonical labelling of its five points (projective: by pencil j;
-// affine/similarity: by the share of areas/distances at each point), which turns a code match
-// into five point correspondences.
-// Tolerances: each query code's covariance is propagated from the pixel noise σ (uncertainty.h);
-// a candidate must lie within `tolerance_sigmas` standard deviations in every dimension.
+// kind = plane (points in an image plane; transform: 3×3, x_q ∼ T x_m)
+//   Grouping rule (stated, linear in the number of points): every point with each 4-subset of
+//   its `neighbours` nearest neighbours (default 6 → 15 groups per point).
+//   Codes of a 5-point group, labelling-free, one per level:
+//     projective — the five pencil j-invariants (seed 001 §7.2, plane.h), sorted, as
+//                  log(j − 27/4 + 1) (2 degrees of freedom);
+//     affine     — the 10 triangle areas over their sum, sorted (4 dof);
+//     similarity — the 10 pairwise distances over their sum, sorted (6 dof).
+// kind = space (points of a 3D structure; transform: 4×4, X_q ∼ T X_m, and the 3×4 camera
+//   P_0 T that projects the model into the query's first view)
+//   Grouping: every point with each 5-subset of its `neighbours` nearest neighbours (default 7 →
+//   21 groups per point); nearest in space (similarity), in the affinely normalised structure
+//   (affine: centroid at the origin, second moments the identity, so neighbourhoods survive an
+//   affinity), and for projective queries — whose frame has no meaningful distances — nearest
+//   among the points' images in the first view (models: in space).
+//   Codes of a 6-point group:
+//     projective — for each of the 15 lines x_a x_b the j-invariant of the pencil of planes
+//                  through it and the other four points (seed 001 §10.1, eq. 17 type; space.h),
+//                  sorted, as log(j − 27/4 + 1) (3 dof);
+//     affine     — the 15 tetrahedron volumes over their sum, sorted (6 dof);
+//     similarity — the 15 pairwise distances over their sum, sorted (11 dof).
+// Each code also fixes a canonical labelling of its points (by the share of the j's / areas /
+// volumes / distances at each point), which turns a code match into point correspondences.
+// Tolerances: each query code's covariance is propagated from the noise σ of the query's
+// coordinates (uncertainty.h); a candidate must lie within `tolerance_sigmas` standard deviations
+// in every dimension.
 // Look-up structures: a k-d tree (box range search) or a hash of quantile (equal-population) bins
 // on the four dimensions of largest spread, probing every bucket the tolerance box overlaps.
-// Verification: the transformation of the level (homography / affinity / similarity) from the
-// matched correspondences, the model points mapped into the query, inliers within `inlier_px`;
-// acceptance by a likelihood ratio: each mapped model point is an inlier with probability
-// p1 = `detection_probability` if the model is there, p0 = (query point density)·π r² if not;
+// Verification: the transformation of the level (homography / affinity / similarity of the plane
+// or of space) from the matched correspondences; plane: the model points mapped into the query,
+// inliers within `inlier_px`; space: the model points mapped into the query frame and projected by
+// every query camera; a model point is an inlier if a query point's observations all lie within
+// `inlier_px` of its projections. Acceptance by a likelihood ratio: each mapped model point is an
+// inlier with probability p1 = `detection_probability` if the model is there, p0 = (query point
+// density)·π r² if not (space: the densest view's, ignoring the other views' extra evidence);
 // log LR = k log(p1/p0) + (n − k) log((1 − p1)/(1 − p0)) over the n mapped model points inside
-// the query's extent, k of them inliers, the five the hypothesis was fitted to left out; accepted if log LR exceeds
-// `accept_log_lr` + log(number of hypotheses tested) (a Bonferroni-style false-alarm control).
+// the query's extent, k of them inliers, the points the hypothesis was fitted to left out;
+// accepted if log LR exceeds `accept_log_lr` + log(number of hypotheses tested) (a
+// Bonferroni-style false-alarm control).
 //
 // File format (little-endian, every array 8-byte aligned, no pointers: memory-mappable; one file
 // holds a self-contained set of models, so an index can be sharded into several files):
-//   "SVINDEX\0" · u32 version · u32 kind · u32 level · u32 dims · u32 neighbours · u32 reserved ·
-//   u64 models · u64 codes · u64 points · f64 sigma · f64 bin_width[2] ·
-//   model table (u64 first_point, u64 num_points, u64 name_offset, u64 name_length) ·
-//   points (f64 x, y) · names (bytes, padded) · codes (f32 × dims) · entries (u32 model, u32 p[5]) ·
-//   k-d tree (u32 permutation) · u64 FNV-1a checksum of everything before it.
+//   "SVINDEX\0" · u32 version · u32 kind (0 plane, 1 space) · u32 level · u32 dims ·
+//   u32 neighbours · u32 structure · u64 models · u64 codes · u64 points · f64 sigma ·
+//   f64 bin_width[2] · model table (u64 first_point, u64 num_points, u64 name_offset,
+//   u64 name_length) · points (f64 × 2 or 3) · names (u64 length, bytes, padded) ·
+//   codes (f32 × dims) · entries (u32 model, u32 p[5 or 6]) · u64 FNV-1a checksum of everything
+//   before it. (The k-d tree is the order of the codes; the hash is rebuilt on load.)
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -46,11 +66,16 @@
 namespace stratview {
 
 enum class IndexStructure { kdtree, hash };
+enum class IndexKind { plane, space };
 
 struct IndexOptions {
+  IndexKind kind = IndexKind::plane;
   Stratum level = Stratum::projective;  // projective, affine or similarity
-  int neighbours = 6;                   // grouping: 4-subsets of this many nearest neighbours
-  double sigma = 1.0;                   // expected pixel noise (tolerances, bin widths)
+  // Grouping: (group size − 1)-subsets of this many nearest neighbours; 0: 6 (plane), 7 (space).
+  int neighbours = 0;
+  // Expected noise of the query coordinates (plane: pixels; space: the query structure's units)
+  // — the code tolerances and bin widths.
+  double sigma = 1.0;
   IndexStructure structure = IndexStructure::kdtree;
 };
 
@@ -65,8 +90,8 @@ struct QueryOptions {
   // almost uniformly, so the true model is often not among the first few: measured on 120 models,
   // recall without clutter 0.33 verifying 20, 1.0 verifying all.
   int max_models = 0;
-  int min_points = 5;
-  // Query grouping: 4-subsets of this many nearest neighbours (0: the index's). Larger values let
+  int min_points = 5;  // (space: at least 6)
+  // Query grouping: 4-subsets (space: 5-subsets) of this many nearest neighbours (0: the index's). Larger values let
   // a model group survive clutter inserted into its neighbourhood (the LLAH idea) but multiply
   // the look-ups; measured: it does not help the 2-dof projective code (more random votes).
   int query_neighbours = 0;
@@ -75,7 +100,9 @@ struct QueryOptions {
 struct RecognitionMatch {
   std::string name;
   double score = 0;                 // log likelihood ratio of the best hypothesis
-  Eigen::Matrix3d transform = Eigen::Matrix3d::Identity();  // model → query (x_q ∼ T x_m)
+  Eigen::Matrix3d transform = Eigen::Matrix3d::Identity();  // plane: model → query (x_q ∼ T x_m)
+  Eigen::Matrix4d transform3d = Eigen::Matrix4d::Identity();  // space: model → query (X_q ∼ T X_m)
+  Matrix3x4d camera = Matrix3x4d::Zero();                      // space: P_0 T (model → first view)
   bool accepted = false;
   int inliers = 0;
   int model_points = 0;
@@ -89,6 +116,15 @@ struct QueryResult {
   std::string status;                     // "ok", or why nothing could be looked up
 };
 
+// A space query: a 3D structure in the frame of the index level (projective: any frame) with the
+// cameras that observed it, for verification by projection. observations[c][i] is point i's
+// image in camera c, NaN where camera c does not see it.
+struct SpaceQuery {
+  Vector4dList points;  // homogeneous (a projective frame may hold points at its infinity)
+  Matrix34dList cameras;
+  std::vector<Vector2dList> observations;
+};
+
 class InvariantIndex {
  public:
   explicit InvariantIndex(const IndexOptions& options = {});
@@ -97,9 +133,13 @@ class InvariantIndex {
   InvariantIndex& operator=(InvariantIndex&&) noexcept;
 
   // Throws for an empty name, a duplicate name, fewer than 5 points, non-finite points, or after build().
-  void AddModel(const std::string& name, const Vector2dList& points);
+  void AddModel(const std::string& name, const Vector2dList& points);  // plane index
+  void AddModel(const std::string& name, const Vector3dList& points);  // space index (≥ 6 points)
   void Build();  // computes codes and the look-up structure; throws if no model gave a code
-  QueryResult Query(const Vector2dList& points, const QueryOptions& options = {}) const;
+  QueryResult Query(const Vector2dList& points, const QueryOptions& options = {}) const;  // plane
+  // Space index. Throws for inconsistent sizes (cameras vs observations vs points), no camera, or
+  // non-finite input; too few points give an empty result with a status.
+  QueryResult Query(const SpaceQuery& query, const QueryOptions& options = {}) const;
 
   // The indices of the stored codes inside the box code ± tolerance (the raw look-up, for
   // benchmarks and custom voting). Requires Build().
@@ -118,13 +158,18 @@ class InvariantIndex {
 
   // The labelling-free code of five points at a level, and its canonical labelling.
   static Eigen::VectorXd GroupCode(const Vector2dList& five, Stratum level, std::vector<int>* order = nullptr);
-  static int CodeDimension(Stratum level);
-  // GroupCode and its covariance for isotropic noise σ on the ten coordinates (the tolerances).
+  // The same for six points in space.
+  static Eigen::VectorXd GroupCode(const Vector3dList& six, Stratum level, std::vector<int>* order = nullptr);
+  static int CodeDimension(Stratum level, IndexKind kind = IndexKind::plane);
+  // GroupCode and its covariance for isotropic noise σ on the coordinates (the tolerances).
   static Uncertain GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma);
+  static Uncertain GroupCodeWithCovariance(const Vector3dList& six, Stratum level, double sigma);
   // The file's trailing checksum (FNV-1a 64) of `n` bytes.
   static std::uint64_t FileChecksum(const char* data, size_t n);
   // The groups (indices of 5 points, centre first) of a point set under the grouping rule.
   static std::vector<std::array<int, 5>> Groups(const Vector2dList& points, int neighbours);
+  // Space: indices of 6 points (centre first), 5-subsets of the `neighbours` nearest.
+  static std::vector<std::array<int, 6>> Groups(const Vector3dList& points, int neighbours);
 
  private:
   struct Impl;
@@ -133,5 +178,7 @@ class InvariantIndex {
 
 std::string IndexStructureName(IndexStructure s);
 IndexStructure IndexStructureFromName(const std::string& name);
+std::string IndexKindName(IndexKind k);
+IndexKind IndexKindFromName(const std::string& name);
 
 }  // namespace stratview
