@@ -16,6 +16,39 @@ Vector2dList ToXY(const py::object& o, const char* name) {
   return out;
 }
 
+Vector3dList ToXYZ(const py::object& o, const char* name) {
+  const Array a = Array::ensure(o);
+  STRATVIEW_CHECK(a && a.ndim() == 2 && a.shape(1) == 3, name << " must have shape (N, 3), got "
+                                                               << (a ? ShapeString(a) : std::string("a non-array")));
+  Vector3dList out;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.at(i, 0), a.at(i, 1), a.at(i, 2));
+  return out;
+}
+
+// (N, 3) finite or (N, 4) homogeneous points.
+Vector4dList ToPoints4(const py::object& o, const char* name) {
+  const Array a = Array::ensure(o);
+  STRATVIEW_CHECK(a && a.ndim() == 2 && (a.shape(1) == 3 || a.shape(1) == 4),
+                  name << " must have shape (N, 3) or (N, 4), got " << (a ? ShapeString(a) : std::string("a non-array")));
+  Vector4dList out;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    out.emplace_back(a.at(i, 0), a.at(i, 1), a.at(i, 2), a.shape(1) == 4 ? a.at(i, 3) : 1.0);
+  return out;
+}
+
+QueryOptions MakeQueryOptions(int top_k, double tolerance_sigmas, double inlier_px, double accept_log_lr,
+                              int query_neighbours, int max_models, int max_votes_per_code) {
+  QueryOptions o;
+  o.max_votes_per_code = max_votes_per_code;
+  o.top_k = top_k;
+  o.tolerance_sigmas = tolerance_sigmas;
+  o.inlier_px = inlier_px;
+  o.accept_log_lr = accept_log_lr;
+  o.query_neighbours = query_neighbours;
+  o.max_models = max_models;
+  return o;
+}
+
 }  // namespace
 
 void BindRecognition(py::module_& m) {
@@ -23,7 +56,15 @@ void BindRecognition(py::module_& m) {
   py::class_<RecognitionMatch>(m, "RecognitionMatch", "One recognised model: name, score (log LR), transform, accepted.")
       .def_readonly("name", &RecognitionMatch::name)
       .def_readonly("score", &RecognitionMatch::score)
-      .def_readonly("transform", &RecognitionMatch::transform)
+      .def_property_readonly("transform",
+                             [](const RecognitionMatch& r) -> py::object {
+                               if (r.kind == IndexKind::space) return py::cast(r.camera);
+                               return py::cast(r.transform);
+                             },
+                             "plane: the 3×3 homography model → query; space: the 3×4 camera P0·T projecting "
+                             "the model into the query's first view")
+      .def_readonly("transform3d", &RecognitionMatch::transform3d, "space: the 4×4 map model → query frame")
+      .def_property_readonly("kind", [](const RecognitionMatch& r) { return IndexKindName(r.kind); })
       .def_readonly("accepted", &RecognitionMatch::accepted)
       .def_readonly("inliers", &RecognitionMatch::inliers)
       .def_readonly("model_points", &RecognitionMatch::model_points)
@@ -37,36 +78,60 @@ void BindRecognition(py::module_& m) {
       .def_readonly("candidates", &QueryResult::candidates)
       .def_readonly("status", &QueryResult::status);
   py::class_<InvariantIndex>(m, "_InvariantIndex")
-      .def(py::init([](const std::string& level, int neighbours, double sigma, const std::string& structure) {
+      .def(py::init([](const std::string& kind, const std::string& level, int neighbours, double sigma,
+                       const std::string& structure) {
              IndexOptions o;
+             o.kind = IndexKindFromName(kind);
              o.level = StratumFromName(level);
              o.neighbours = neighbours;
              o.sigma = sigma;
              o.structure = IndexStructureFromName(structure);
              return InvariantIndex(o);
            }),
-           "level"_a, "neighbours"_a, "sigma"_a, "structure"_a)
-      .def("add_model", [](InvariantIndex& i, const std::string& name, const py::object& pts) { i.AddModel(name, ToXY(pts, "points")); },
+           "kind"_a, "level"_a, "neighbours"_a, "sigma"_a, "structure"_a)
+      .def("add_model",
+           [](InvariantIndex& i, const std::string& name, const py::object& pts) {
+             if (i.options().kind == IndexKind::plane)
+               i.AddModel(name, ToXY(pts, "points"));
+             else
+               i.AddModel(name, ToXYZ(pts, "points"));
+           },
            "name"_a, "points"_a)
       .def("build", &InvariantIndex::Build, py::call_guard<py::gil_scoped_release>())
       .def("save", &InvariantIndex::Save, "path"_a)
       .def_static("load", &InvariantIndex::Load, "path"_a)
       .def("query",
            [](const InvariantIndex& i, const py::object& pts, int top_k, double tolerance_sigmas, double inlier_px,
-              double accept_log_lr, int query_neighbours, int max_models) {
-             QueryOptions o;
-             o.top_k = top_k;
-             o.tolerance_sigmas = tolerance_sigmas;
-             o.inlier_px = inlier_px;
-             o.accept_log_lr = accept_log_lr;
-             o.query_neighbours = query_neighbours;
-             o.max_models = max_models;
+              double accept_log_lr, int query_neighbours, int max_models, int max_votes_per_code) {
+             const QueryOptions o = MakeQueryOptions(top_k, tolerance_sigmas, inlier_px, accept_log_lr, query_neighbours,
+                                                     max_models, max_votes_per_code);
              const Vector2dList q = ToXY(pts, "points");
              py::gil_scoped_release release;
              return i.Query(q, o);
            },
            "points"_a, "top_k"_a = 5, "tolerance_sigmas"_a = 3.0, "inlier_px"_a = 0.0, "accept_log_lr"_a = 20.0,
-           "query_neighbours"_a = 0, "max_models"_a = 0)
+           "query_neighbours"_a = 0, "max_models"_a = 0, "max_votes_per_code"_a = 200)
+      .def("query_space",
+           [](const InvariantIndex& i, const py::object& pts, const py::object& cameras, const py::object& observations,
+              int top_k, double tolerance_sigmas, double inlier_px, double accept_log_lr, int query_neighbours,
+              int max_models, int max_votes_per_code) {
+             const QueryOptions o = MakeQueryOptions(top_k, tolerance_sigmas, inlier_px, accept_log_lr, query_neighbours,
+                                                     max_models, max_votes_per_code);
+             SpaceQuery q;
+             q.points = ToPoints4(pts, "points");
+             q.cameras = ToCameras(cameras, "cameras");
+             STRATVIEW_CHECK(py::isinstance<py::sequence>(observations) || py::isinstance<py::array>(observations),
+                             "observations must be a sequence of (N, 2) arrays, one per camera");
+             for (const py::handle ob : observations) q.observations.push_back(ToXY(py::reinterpret_borrow<py::object>(ob), "observations"));
+             py::gil_scoped_release release;
+             return i.Query(q, o);
+           },
+           "points"_a, "cameras"_a, "observations"_a, "top_k"_a = 5, "tolerance_sigmas"_a = 3.0, "inlier_px"_a = 0.0,
+           "accept_log_lr"_a = 20.0, "query_neighbours"_a = 0, "max_models"_a = 0, "max_votes_per_code"_a = 200,
+           "Space index: points (N, 3|4) in the frame of the level, cameras (3×4 each) and per camera "
+           "(N, 2) observations, NaN where a camera does not see a point.")
+      .def_property_readonly("kind", [](const InvariantIndex& i) { return IndexKindName(i.options().kind); })
+      .def_property_readonly("neighbours", [](const InvariantIndex& i) { return i.options().neighbours; })
       .def_property_readonly("level", [](const InvariantIndex& i) { return StratumName(i.options().level); })
       .def_property_readonly("sigma", [](const InvariantIndex& i) { return i.options().sigma; })
       .def_property_readonly("structure", [](const InvariantIndex& i) { return IndexStructureName(i.options().structure); })

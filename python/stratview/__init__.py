@@ -250,21 +250,27 @@ class InvariantIndex:
     """Invariant-based object index (seed 001 §8): models → codes of their feature groups →
     look-up → hypotheses → verification with a likelihood-ratio acceptance.
 
-    ``kind="plane"`` (planar point models; ``"space"`` is not implemented yet and raises
-    ValueError), ``level="projective"|"affine"|"similarity"`` (the transformation the views may
-    apply), ``sigma`` (expected noise of query points, in their units — it sets the code
-    tolerances through the propagated covariance), ``structure="kdtree"|"hash"``,
-    ``neighbours`` (grouping: every point with each 4-subset of its nearest neighbours).
+    ``kind="plane"`` (planar point models, (N, 2); matches carry a 3×3 homography) or
+    ``"space"`` (3D point structures, (N, 3); queried with a reconstruction and its cameras, or
+    with two views; matches carry the 3×4 camera that projects the model into the first query
+    view), ``level="projective"|"affine"|"similarity"`` (the transformation the query may differ
+    by), ``sigma`` (expected noise of the query's image points in pixels — it sets the code
+    tolerances through the propagated covariance), ``structure="kdtree"|"hash"``, ``neighbours``
+    (grouping: every point with each 4-subset (space: 5-subset) of its nearest neighbours;
+    default 6 for planes, 7 for space).
     """
 
-    def __init__(self, kind="plane", level="projective", sigma=1.0, structure="kdtree", neighbours=6, _impl=None):
-        if kind != "plane":
-            raise ValueError(f"kind must be 'plane' (space models are not implemented yet), got {kind!r}")
-        self.kind = kind
-        self._impl = _impl if _impl is not None else _core._InvariantIndex(level, neighbours, float(sigma), structure)
+    def __init__(self, kind="plane", level="projective", sigma=1.0, structure="kdtree", neighbours=None, _impl=None):
+        if _impl is None:
+            if kind not in ("plane", "space"):
+                raise ValueError(f"kind must be 'plane' or 'space', got {kind!r}")
+            _impl = _core._InvariantIndex(kind, level, 0 if neighbours is None else int(neighbours), float(sigma), structure)
+        self._impl = _impl
+        self.kind = _impl.kind
 
     def add_model(self, name, points=None, lines=None, conics=None):
-        """Add a model from its (N, 2) points (N ≥ 5). Lines and conics are not indexed yet."""
+        """Add a model from its points: (N, 2) for a plane index (N ≥ 5), (N, 3) for a space
+        index (N ≥ 6). Lines and conics are not indexed yet (ValueError)."""
         if lines is not None or conics is not None:
             raise ValueError("lines and conics are not indexed yet: give the model's points")
         if points is None:
@@ -285,19 +291,45 @@ class InvariantIndex:
     def load(cls, path):
         return cls(_impl=_core._InvariantIndex.load(str(path)))
 
-    def query(self, points=None, lines=None, conics=None, top_k=5, **options):
-        """Ranked matches (``name``, ``score``, ``transform`` (3×3, model → query), ``accepted``,
-        ``inliers``) for the (N, 2) query points; options: ``tolerance_sigmas``, ``inlier_px``,
-        ``accept_log_lr`` (the false-alarm control), ``query_neighbours``, ``max_models`` (models
-        verified, most voted first; default max(4·top_k, 64)). Too few points give an
-        empty list (see ``last_status``)."""
+    def query(self, points=None, lines=None, conics=None, top_k=5, cameras=None, observations=None, views=None, F=None,
+              **options):
+        """Ranked matches (``name``, ``score`` (log likelihood ratio), ``transform``, ``accepted``,
+        ``inliers``).
+
+        Plane index: ``points`` (N, 2); ``transform`` is the 3×3 homography model → query.
+        Space index, either ``points`` (N, 3) or (N, 4) — a reconstruction in the frame of the
+        level — with its ``cameras`` (3×4 each) and ``observations`` (one (N, 2) array per
+        camera, NaN where unseen), or ``views=(x1, x2)``: matched image points of two views,
+        reconstructed projectively here (P1 = [I | 0], P2 from ``F``, or from the normalised
+        eight-point F of the matches; projective level only). ``transform`` is the 3×4 camera
+        projecting the model into the first view; ``transform3d`` the 4×4 map into the
+        reconstruction's frame.
+
+        Options: ``tolerance_sigmas``, ``inlier_px``, ``accept_log_lr`` (the false-alarm
+        control), ``query_neighbours``, ``max_models`` (models verified, most voted first;
+        default max(4·top_k, 64)). Too few points give an empty list (see ``last_status``)."""
         if lines is not None or conics is not None:
             raise ValueError("lines and conics are not indexed yet: query with points")
-        if points is None:
-            raise ValueError("a query needs points")
         import numpy as _np
 
-        r = self._impl.query(_np.asarray(points, float), top_k=top_k, **options)
+        if self.kind == "plane":
+            if points is None:
+                raise ValueError("a query needs points")
+            if cameras is not None or observations is not None or views is not None:
+                raise ValueError("cameras/observations/views are for space indexes")
+            r = self._impl.query(_np.asarray(points, float), top_k=top_k, **options)
+        else:
+            if views is not None:
+                if points is not None or cameras is not None or observations is not None:
+                    raise ValueError("give either views=(x1, x2) or points with cameras and observations")
+                if self.level != "projective":
+                    raise ValueError("views=(x1, x2) give a projective reconstruction: use a projective space index, "
+                                     "or pass an affine/metric reconstruction with its cameras")
+                points, cameras, observations = two_view_reconstruction(views[0], views[1], F)
+            if points is None or cameras is None or observations is None:
+                raise ValueError("a space query needs points, cameras and observations (or views=(x1, x2))")
+            r = self._impl.query_space(_np.asarray(points, float), [_np.asarray(P, float) for P in cameras],
+                                       [_np.asarray(o, float) for o in observations], top_k=top_k, **options)
         self.last_status = r.status
         self.last_query_codes = r.query_codes
         self.last_candidates = r.candidates
@@ -306,6 +338,7 @@ class InvariantIndex:
     level = property(lambda self: self._impl.level)
     sigma = property(lambda self: self._impl.sigma)
     structure = property(lambda self: self._impl.structure)
+    neighbours = property(lambda self: self._impl.neighbours)
     num_models = property(lambda self: self._impl.num_models)
     num_codes = property(lambda self: self._impl.num_codes)
     memory_bytes = property(lambda self: self._impl.memory_bytes)
@@ -316,4 +349,25 @@ class InvariantIndex:
                 f"{self.structure}>")
 
 
-__all__ += ["InvariantIndex"]
+def two_view_reconstruction(x1, x2, F=None):
+    """Projective reconstruction of matched points (N, 2) of two views: ``(X (N, 4), [P1, P2],
+    [x1, x2])`` with P1 = [I | 0] and P2 from F (seed 001 Prop. 4.6; F from the normalised eight
+    point algorithm of the matches when not given; x2ᵀ F x1 = 0)."""
+    import numpy as _np
+
+    x1 = _np.asarray(x1, float)
+    x2 = _np.asarray(x2, float)
+    if x1.ndim != 2 or x1.shape[1] != 2 or x1.shape != x2.shape:
+        raise ValueError(f"x1 and x2 must both have shape (N, 2), got {x1.shape} and {x2.shape}")
+    h1 = _np.column_stack([x1, _np.ones(len(x1))])
+    h2 = _np.column_stack([x2, _np.ones(len(x2))])
+    if F is None:
+        F = _core.fundamental_eight_point(h1, h2)
+    P1, P2 = _core.cameras_from_fundamental(_np.asarray(F, float))
+    X = _np.asarray(_core.triangulate_points(P1, P2, h1, h2))
+    if X.shape[0] == 4 and X.shape[1] != 4:
+        X = X.T
+    return X, [P1, P2], [x1, x2]
+
+
+__all__ += ["InvariantIndex", "two_view_reconstruction"]

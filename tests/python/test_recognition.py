@@ -61,7 +61,7 @@ def test_index_recognises_models_and_round_trips(tmp_path, level, structure):
 
 def test_index_bad_input_and_corrupted_files(tmp_path):
     with pytest.raises(ValueError):
-        sv.InvariantIndex(kind="space")
+        sv.InvariantIndex(kind="volume")
     with pytest.raises(ValueError):
         sv.InvariantIndex(level="euclidean")
     with pytest.raises(ValueError):
@@ -109,3 +109,128 @@ def test_group_codes_are_invariant_and_labelling_free():
     H = np.array([[1, 0.2, 0.1], [0.1, 1, 0.3], [0.2, 0.1, 1]])
     y = (H @ np.c_[p, np.ones(5)].T).T
     assert np.allclose(sv.group_code(p)[0], sv.group_code(y[:, :2] / y[:, 2:])[0], atol=1e-9)
+
+
+# ---------------------------------------------------------------- space models
+
+
+def look_at(K, c):
+    z = -c / np.linalg.norm(c)
+    x = np.cross([0, 1, 0], z)
+    x /= np.linalg.norm(x)
+    R = np.array([x, np.cross(z, x), z])
+    return K @ np.hstack([R, (-R @ c)[:, None]])
+
+
+def two_views(g, X, sigma):
+    K = np.array([[1000, 0, 320], [0, 1000, 240], [0, 0, 1.0]])
+    cams = [look_at(K, np.array([g.uniform(-1, 1), g.uniform(-0.5, 0.5), -6.0])),
+            look_at(K, np.array([g.uniform(2, 3), g.uniform(-0.5, 0.5), -5.5]))]
+    obs = []
+    for P in cams:
+        y = np.c_[X, np.ones(len(X))] @ P.T
+        obs.append(y[:, :2] / y[:, 2:] + g.normal(0, sigma, (len(X), 2)))
+    return cams, obs
+
+
+@pytest.mark.parametrize("level,sigma", [("similarity", 0.5), ("affine", 0.05), ("projective", 0.05)])
+def test_space_index_recognises_structures_from_two_views(tmp_path, level, sigma):
+    g = np.random.default_rng(7)
+    models = [g.uniform(-1, 1, (40, 3)) * g.uniform(0.5, 1, 3) for _ in range(20)]
+    idx = sv.InvariantIndex(kind="space", level=level, sigma=sigma)
+    for i, m in enumerate(models):
+        idx.add_model(f"s{i}", points=m)
+    idx.build()
+    assert idx.kind == "space" and idx.neighbours == 7 and idx.num_codes > 20 * 40
+    correct = 0
+    for t in range(4):
+        k = int(g.integers(20))
+        keep = g.uniform(size=40) >= 0.2
+        X = np.vstack([models[k][keep], g.uniform(-1.2, 1.2, (8, 3))])  # occlusion + clutter
+        cams, obs = two_views(g, X, sigma)
+        if level == "projective":
+            res = idx.query(views=(obs[0], obs[1]), top_k=3)  # F from the matches, P1 = [I | 0]
+        else:
+            # A reconstruction known up to the level: the true one moved by a map of the level.
+            T = np.eye(4)
+            T[:3, :3] = g.normal(size=(3, 3)) if level == "affine" else 2.0 * np.linalg.qr(g.normal(size=(3, 3)))[0]
+            T[:3, 3] = g.normal(size=3)
+            Xq = (np.c_[X, np.ones(len(X))] @ T.T)[:, :3]
+            Ti = np.linalg.inv(T)
+            res = idx.query(points=Xq, cameras=[P @ Ti for P in cams], observations=obs, top_k=3)
+        assert idx.last_status == "ok"
+        if res and res[0].name == f"s{k}" and res[0].accepted:
+            correct += 1
+            # The reported camera projects the model onto the first view.
+            y = np.c_[models[k], np.ones(40)] @ res[0].transform.T
+            y = y[:, :2] / y[:, 2:]
+            truth = np.c_[models[k], np.ones(40)] @ cams[0].T
+            assert np.median(np.linalg.norm(y - truth[:, :2] / truth[:, 2:], axis=1)) < 3 * sigma + 1
+            assert res[0].transform.shape == (3, 4) and res[0].transform3d.shape == (4, 4)
+        assert not any(m.accepted for m in res[1:])
+    assert correct >= 3
+    path = tmp_path / "space.svx"
+    idx.save(path)
+    back = sv.InvariantIndex.load(path)
+    assert back.kind == "space" and back.level == level and back.num_codes == idx.num_codes
+
+
+def test_space_index_bad_input():
+    g = np.random.default_rng(8)
+    idx = sv.InvariantIndex(kind="space", level="similarity")
+    with pytest.raises(ValueError):
+        idx.add_model("flat", points=g.uniform(size=(10, 2)))
+    with pytest.raises(ValueError):
+        idx.add_model("few", points=g.uniform(size=(5, 3)))
+    idx.add_model("a", points=g.uniform(size=(20, 3)))
+    idx.build()
+    X = g.uniform(size=(20, 3))
+    cams, obs = two_views(g, X, 0.5)
+    with pytest.raises(ValueError):
+        idx.query(points=X)  # no cameras
+    with pytest.raises(ValueError):
+        idx.query(points=X, cameras=cams, observations=obs[:1])  # one list for two cameras
+    with pytest.raises(ValueError):
+        idx.query(points=X, cameras=cams, observations=[obs[0], obs[1][:-1]])
+    with pytest.raises(ValueError):
+        idx.query(views=(obs[0], obs[1]))  # two views give a projective frame, not a similarity one
+    nan = np.full_like(obs[1], np.nan)
+    assert idx.query(points=X, cameras=cams, observations=[obs[0], nan]) == []
+    assert idx.last_status.startswith("too few")
+    with pytest.raises(ValueError):
+        sv.InvariantIndex(kind="space").add_model("x", points=g.uniform(size=(10, 3)), lines=np.zeros((4, 6)))
+    with pytest.raises(ValueError):
+        sv.two_view_reconstruction(np.zeros((10, 2)), np.zeros((9, 2)))
+
+
+VGG_STRUCTURES = ["Merton-College-I", "Merton-College-II", "Corridor"]
+
+
+def test_vgg_structures_recognised_from_their_images(shared_data):
+    """Real data: the VGG 3D structures (p3d) as space models among random distractor
+    structures of the same extent; each queried with its own metric two-view reconstruction
+    (VGG cameras, corner matches of the views, σ = 1 px). Ranks and scores are printed; the
+    Merton sets must come first and be accepted, no distractor may be accepted."""
+    ds = {n: sv.load_vgg_dataset(str(shared_data / "vgg" / n)) for n in VGG_STRUCTURES}
+    g = np.random.default_rng(5)
+    idx = sv.InvariantIndex(kind="space", level="similarity", sigma=1.0)
+    for n, d in ds.items():
+        idx.add_model(n, points=d.points)
+    for k in range(6):
+        d = ds[VGG_STRUCTURES[k % 3]]
+        idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (300, 3)))
+    idx.build()
+    for n, (a, b) in [("Merton-College-I", (0, 1)), ("Merton-College-II", (0, 1)), ("Corridor", (0, 4))]:
+        d = ds[n]
+        both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
+        x1 = np.array([d.corners[a][d.tracks[p][a]] for p in both])
+        x2 = np.array([d.corners[b][d.tracks[p][b]] for p in both])
+        P = [d.cameras[a], d.cameras[b]]
+        X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(x1, x2)]).reshape(-1, 4)
+        res = idx.query(points=X, cameras=P, observations=[x1, x2], query_neighbours=6)
+        names = [m.name for m in res]
+        rank = names.index(n) + 1 if n in names else None
+        print(n, (a, b), "points", len(both), "rank", rank, [(m.name, round(m.score, 1), m.accepted, m.inliers) for m in res[:3]])
+        assert not any(m.accepted for m in res if m.name.startswith("distractor"))
+        if n.startswith("Merton"):
+            assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(both)

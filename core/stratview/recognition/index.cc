@@ -431,18 +431,27 @@ struct InvariantIndex::Impl {
   };
   using Votes = std::unordered_map<std::uint32_t, std::vector<Vote>>;
 
-  // Looks one query code up and records the votes; returns the number of hits.
+  // Looks one query code up and records the votes of its `max_votes` closest hits (0: all);
+  // returns the number of hits.
   long Cast(const Eigen::VectorXd& c, const Uncertain& u, const std::array<int, kMaxGroup>& qo, double tolerance_sigmas,
-            Votes& votes, std::vector<std::uint32_t>& hits) const {
-    const Eigen::VectorXd sd = u.covariance.diagonal().cwiseMax(0).cwiseSqrt() + Eigen::VectorXd::Constant(c.size(), 1e-6);
-    const Eigen::VectorXd tol = tolerance_sigmas * sd;
+            int max_votes, Votes& votes, std::vector<std::uint32_t>& hits) const {
+    const Eigen::VectorXd raw = u.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+    const Eigen::VectorXd sd = raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
+    const Eigen::VectorXd tol = tolerance_sigmas * raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
     hits.clear();
     Lookup(c - tol, c + tol, hits);
+    std::vector<std::pair<float, std::uint32_t>> scored;
+    scored.reserve(hits.size());
     for (std::uint32_t h : hits) {
       double d2 = 0;
       for (int d = 0; d < dims; ++d) d2 += std::pow((code(h)[d] - c(d)) / sd(d), 2);
-      votes[entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / dims))});
+      scored.push_back({static_cast<float>(std::sqrt(d2 / dims)), h});
     }
+    if (max_votes > 0 && scored.size() > static_cast<size_t>(max_votes)) {
+      std::nth_element(scored.begin(), scored.begin() + max_votes, scored.end());
+      scored.resize(static_cast<size_t>(max_votes));
+    }
+    for (const auto& [dist, h] : scored) votes[entries[h].model].push_back({h, qo, dist});
     return static_cast<long>(hits.size());
   }
 
@@ -797,7 +806,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     ++r.query_codes;
     std::array<int, kMaxGroup> qo{};
     for (int k = 0; k < 5; ++k) qo[static_cast<size_t>(k)] = g[static_cast<size_t>(order[static_cast<size_t>(k)])];
-    r.candidates += m.Cast(c, u, qo, o.tolerance_sigmas, votes, hits);
+    r.candidates += m.Cast(c, u, qo, o.tolerance_sigmas, o.max_votes_per_code, votes, hits);
   }
   if (r.query_codes == 0) {
     r.status = "no non-degenerate group in the query";
@@ -819,6 +828,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     best.model_points = static_cast<int>(mp.size());
     best.score = -std::numeric_limits<double>::infinity();
     double best_sse = std::numeric_limits<double>::infinity();
+    Vector3dList best_a, best_b;  // the best hypothesis's inlier correspondences
     auto evaluate = [&](Eigen::Matrix3d T) {
       ++hypotheses;
       for (int pass = 0; pass < 3; ++pass) {  // score, refine on the inliers, rescore, refine, rescore
@@ -847,6 +857,8 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
           best.score = llr;
           best.transform = T;
           best.inliers = k_in;
+          best_a = ia;
+          best_b = ib;
         }
         if (pass < 2) {
           if (ia.size() < 6) break;
@@ -874,6 +886,15 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     };
     const int minimal = level == Stratum::projective ? 4 : level == Stratum::affine ? 3 : 2;
     m.Hypotheses(model, votes.at(model), q.size(), minimal, o, fit);
+    // The score is the best hypothesis's evidence; the reported transform is the least-squares
+    // fit to its inliers (the hypothesis itself may gain likelihood by mapping unmatched model
+    // points out of the query's extent, which biases it).
+    if (best_a.size() >= 6) {
+      try {
+        best.transform = EstimateTransform2D(best_a, best_b, level);
+      } catch (const std::invalid_argument&) {
+      }
+    }
     if (std::isfinite(best.score)) matches.push_back(best);
   }
   Impl::Finish(matches, hypotheses, o, r);
@@ -980,7 +1001,7 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     ++r.query_codes;
     std::array<int, kMaxGroup> qo{};
     for (int k = 0; k < 6; ++k) qo[static_cast<size_t>(k)] = g[static_cast<size_t>(order[static_cast<size_t>(k)])];
-    r.candidates += m.Cast(c, u, qo, o.tolerance_sigmas, votes, hits);
+    r.candidates += m.Cast(c, u, qo, o.tolerance_sigmas, o.max_votes_per_code, votes, hits);
   }
   if (r.query_codes == 0) {
     r.status = "no non-degenerate group in the query";
@@ -1004,11 +1025,13 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     const Vector3dList mp = m.Space(model);
     RecognitionMatch best;
     best.name = m.names[model];
+    best.kind = IndexKind::space;
     best.votes = static_cast<int>(votes.at(model).size());
     best.model_points = static_cast<int>(mp.size());
     best.score = -std::numeric_limits<double>::infinity();
     double best_sse = std::numeric_limits<double>::infinity();
     using Pairs = std::vector<std::pair<std::uint32_t, int>>;
+    Pairs best_pairs;
     // The map of the level from (model point, query point) pairs: projective — linear in H from
     // the query's image observations (the query frame's 3D coordinates carry no metric);
     // affine/similarity — from the query's 3D points.
@@ -1076,8 +1099,8 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
           best_sse = sse;
           best.score = llr;
           best.transform3d = H;
-          best.camera = sq.cameras[0] * H;
           best.inliers = k_in;
+          best_pairs = inl;
         }
         if (pass < 2) {
           if (inl.size() < 7) break;
@@ -1100,6 +1123,13 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     };
     const int minimal = level == Stratum::projective ? 5 : level == Stratum::affine ? 4 : 3;
     m.Hypotheses(model, votes.at(model), n, minimal, o, fit);
+    if (best_pairs.size() >= 7) {  // the least-squares map on the best hypothesis's inliers (as for planes)
+      try {
+        best.transform3d = estimate(best_pairs);
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    best.camera = sq.cameras[0] * best.transform3d;
     if (std::isfinite(best.score)) matches.push_back(best);
   }
   Impl::Finish(matches, hypotheses, o, r);

@@ -86,6 +86,10 @@ struct QueryOptions {
   double detection_probability = 0.5;
   double accept_log_lr = 20.0;        // log likelihood ratio needed (plus log #hypotheses)
   int max_hypotheses_per_model = 50;
+  // Votes per query code: its closest hits only (0: every hit). An uninformative code (a noisy
+  // one whose tolerance box holds a large share of the index) would otherwise cast millions of
+  // votes; measured on the VGG structures that exhausted memory.
+  int max_votes_per_code = 200;
   // Models verified, most voted first (0: max(4 · top_k, 64)). The projective code (2 dof) votes
   // almost uniformly, so the true model is often not among the first few: measured on 120 models,
   // recall without clutter 0.33 verifying 20, 1.0 verifying all.
@@ -99,6 +103,7 @@ struct QueryOptions {
 
 struct RecognitionMatch {
   std::string name;
+  IndexKind kind = IndexKind::plane;
   double score = 0;                 // log likelihood ratio of the best hypothesis
   Eigen::Matrix3d transform = Eigen::Matrix3d::Identity();  // plane: model → query (x_q ∼ T x_m)
   Eigen::Matrix4d transform3d = Eigen::Matrix4d::Identity();  // space: model → query (X_q ∼ T X_m)
