@@ -1,8 +1,10 @@
 """Recognition benchmark (issue 7): recall@1, false alarms, throughput and memory on a generated
-test set of planar models; a scale run (10⁶ codes; 10⁷ with --large); and the index against a
-brute-force pose-based recogniser as the number of models λ grows.
+test set of planar models and of 3D structures; the VGG structures recognised from their images;
+a scale run (10⁶ codes; 10⁷ with --large); and the index against a brute-force pose-based
+recogniser as the number of models λ grows.
 
-    .venv/bin/python benchmarks/recognition_benchmark.py [--large] [--out benchmarks/results/recognition.md]
+    .venv/bin/python benchmarks/recognition_benchmark.py [--large] [--only plane,space,vgg,scale,brute]
+        [--out benchmarks/results/recognition.md]
 
 Models: random dot patterns (40–60 points in a 640 × 480 frame). Queries: a model seen under a
 random transformation of the index's level (perspective for projective), σ px noise, 20 %
@@ -73,6 +75,124 @@ def recognition_table(rows, g):
                 dt = time.perf_counter() - t0
                 out.append(f"| {level} | {sigma} | {structure} | {idx.num_codes} | {idx.memory_bytes / 1e6:.1f} | "
                            f"{hit / 60:.2f} | {fa / 60:.2f} | {wrong / 60:.2f} | {120 / dt:.1f} |")
+                print(out[-1], flush=True)
+    return out
+
+
+def structure(g):
+    return g.uniform(-1, 1, (int(g.integers(40, 61)), 3)) * g.uniform(0.5, 1.0, 3)
+
+
+def look_at(K, c):
+    z = -c / np.linalg.norm(c)
+    x = np.cross([0, 1, 0], z)
+    x /= np.linalg.norm(x)
+    R = np.array([x, np.cross(z, x), z])
+    return K @ np.hstack([R, (-R @ c)[:, None]])
+
+
+def space_query(g, model, level, sigma, clutter=0.2, occlusion=0.2):
+    """Two views (f = 1000 px, 6 m away, 2–3.5 m baseline) of the structure with occlusion and
+    clutter points around it; projective: the matched image points only (views=); affine /
+    similarity: the triangulated reconstruction moved by a random map of the level, with its cameras."""
+    keep = g.uniform(size=len(model)) >= occlusion
+    lo, hi = model.min(0), model.max(0)
+    X = np.vstack([model[keep], g.uniform(lo - 0.2, hi + 0.2, (int(clutter * len(model)), 3))])
+    K = np.array([[1000, 0, 320], [0, 1000, 240], [0, 0, 1.0]])
+    cams = [look_at(K, np.array([g.uniform(-1, 1), g.uniform(-0.5, 0.5), -6.0])),
+            look_at(K, np.array([g.uniform(2, 3.5), g.uniform(-0.5, 0.5), -5.5]))]
+    obs = []
+    for P in cams:
+        y = np.c_[X, np.ones(len(X))] @ P.T
+        obs.append(y[:, :2] / y[:, 2:] + g.normal(0, sigma, (len(X), 2)))
+    if level == "projective":
+        return dict(views=(obs[0], obs[1]))
+    Xr = np.array([sv.triangulate(cams, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(*obs)]).reshape(-1, 4)
+    T = np.eye(4)
+    T[:3, :3] = g.normal(size=(3, 3)) if level == "affine" else g.uniform(0.2, 5) * np.linalg.qr(g.normal(size=(3, 3)))[0]
+    T[:3, 3] = g.normal(size=3)
+    Ti = np.linalg.inv(T)
+    return dict(points=Xr @ T.T, cameras=[P @ Ti for P in cams], observations=obs)
+
+
+def space_table(g):
+    n_models, n_q = 24, 20
+    out = [f"\n## Space models ({n_models} 3D point structures of 40–60 points; two-view queries, 20 % clutter, "
+           f"20 % occlusion, {n_q} present + {n_q} absent queries per cell)\n",
+           "Projective: only the matched image points of the two views are given (F by the normalised eight-point "
+           "algorithm, P1 = [I | 0]); affine / similarity: the reconstruction known up to a random map of the level, "
+           "with its cameras. Absent queries show a structure that is not in the index.\n",
+           "| level | σ px | codes | memory MB | recall@1 | false alarms (absent) | wrong accepted (present) | queries/s |",
+           "|---|---|---|---|---|---|---|---|"]
+    models = [structure(g) for _ in range(n_models)]
+    for level in ("similarity", "affine", "projective"):
+        idx = None
+        for sigma in (0.05, 0.5, 1.0):
+            idx = sv.InvariantIndex(kind="space", level=level, sigma=sigma)
+            for i, m in enumerate(models):
+                idx.add_model(f"s{i}", points=m)
+            idx.build()
+            hit = wrong = fa = 0
+            t0 = time.perf_counter()
+            for _ in range(n_q):
+                k = int(g.integers(n_models))
+                res = idx.query(**space_query(g, models[k], level, sigma))
+                acc = [r for r in res if r.accepted]
+                hit += bool(acc) and acc[0].name == f"s{k}"
+                wrong += any(r.name != f"s{k}" for r in acc)
+            for _ in range(n_q):
+                res = idx.query(**space_query(g, structure(g), level, sigma))
+                fa += any(r.accepted for r in res)
+            dt = time.perf_counter() - t0
+            out.append(f"| {level} | {sigma} | {idx.num_codes} | {idx.memory_bytes / 1e6:.1f} | {hit / n_q:.2f} | "
+                       f"{fa / n_q:.2f} | {wrong / n_q:.2f} | {2 * n_q / dt:.2f} |")
+            print(out[-1], flush=True)
+    return out
+
+
+def vgg_table(g):
+    root = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA", pathlib.Path(__file__).resolve().parents[2] / "shared" / "data")) / "vgg"
+    names = ["Merton-College-I", "Merton-College-II", "Corridor"]
+    if not root.is_dir():
+        return [f"\n## VGG structures: skipped ({root} not found)"]
+    ds = {n: sv.load_vgg_dataset(str(root / n)) for n in names}
+    out = ["\n## Real data: the VGG structures recognised from two of their images\n",
+           "Models: the three VGG 3D point sets (p3d) plus 20 random distractor structures of the same extent. "
+           "Queries: the corners matched between two views (VGG tracks); similarity — the metric two-view "
+           "reconstruction with the VGG cameras; projective — the matches only (F by the eight-point algorithm). "
+           "σ = 1 px, `query_neighbours = 6`.\n",
+           "| level | structure | views | matched points | codes looked up | rank | score (log LR) | accepted | inliers | best other (score) | s/query |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for level in ("similarity", "projective"):
+        idx = sv.InvariantIndex(kind="space", level=level, sigma=1.0)
+        for n, d in ds.items():
+            idx.add_model(n, points=d.points)
+        for k in range(20):
+            d = ds[names[k % 3]]
+            idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (len(d.points) // 2, 3)))
+        idx.build()
+        for n, pairs in [("Merton-College-I", [(0, 1), (0, 2)]), ("Merton-College-II", [(0, 1), (0, 2)]), ("Corridor", [(0, 4), (0, 8)])]:
+            d = ds[n]
+            for a, b in pairs:
+                both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
+                x1 = np.array([d.corners[a][d.tracks[p][a]] for p in both])
+                x2 = np.array([d.corners[b][d.tracks[p][b]] for p in both])
+                t0 = time.perf_counter()
+                if level == "projective":
+                    res = idx.query(views=(x1, x2), query_neighbours=6)
+                else:
+                    P = [d.cameras[a], d.cameras[b]]
+                    X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(x1, x2)]).reshape(-1, 4)
+                    res = idx.query(points=X, cameras=P, observations=[x1, x2], query_neighbours=6)
+                dt = time.perf_counter() - t0
+                names_r = [r.name for r in res]
+                rank = names_r.index(n) + 1 if n in names_r else "—"
+                me = res[names_r.index(n)] if n in names_r else None
+                other = next((r for r in res if r.name != n), None)
+                out.append(f"| {level} | {n} | {a},{b} | {len(both)} | {idx.last_query_codes} | {rank} | "
+                           f"{me.score:.1f} | {me.accepted} | {me.inliers} | " if me else
+                           f"| {level} | {n} | {a},{b} | {len(both)} | {idx.last_query_codes} | — | — | — | — | ")
+                out[-1] += (f"{other.name} ({other.score:.1f}) | {dt:.1f} |" if other else "— | {dt:.1f} |")
                 print(out[-1], flush=True)
     return out
 
@@ -171,14 +291,23 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--large", action="store_true", help="also run 10⁷ codes (≈ 2 GB RAM, minutes)")
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "recognition.md"))
+    ap.add_argument("--only", default="plane,space,vgg,scale,brute", help="comma-separated sections to run")
     args = ap.parse_args()
+    only = set(args.only.split(","))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     g = np.random.default_rng(2026)
     lines = ["# Recognition benchmark (benchmarks/recognition_benchmark.py)\n",
              f"stratview {sv.__version__}; single core; {time.strftime('%Y-%m-%d')}.\n"]
-    lines += recognition_table([], g)
-    lines += scale_table(g, [1e5, 1e6] + ([1e7] if args.large else []))
-    lines += brute_force_table(g)
+    if "plane" in only:
+        lines += recognition_table([], g)
+    if "space" in only:
+        lines += space_table(g)
+    if "vgg" in only:
+        lines += vgg_table(g)
+    if "scale" in only:
+        lines += scale_table(g, [1e5, 1e6] + ([1e7] if args.large else []))
+    if "brute" in only:
+        lines += brute_force_table(g)
     pathlib.Path(args.out).write_text("\n".join(lines) + "\n")
     print("wrote", args.out)
 

@@ -131,22 +131,28 @@ const char* kMainHelp =
     "  upgrade      projective → metric upgrade of a COLMAP model\n"
     "  reconstruct  uncalibrated SfM from a COLMAP database\n"
     "  analyze      stratified diagnostics of a model or a database\n"
-    "  index        invariant index of planar point models: build | query | info\n";
+    "  index        invariant index of planar or 3D point models: build | query | info\n";
 
 const char* kIndexHelp =
-    "stratview index build --models FILE[,FILE…]|DIR --output INDEX [--level projective|affine|similarity]\n"
+    "stratview index build --models FILE[,FILE…]|DIR | --model_path MODEL[,MODEL…] --output INDEX\n"
+    "                      [--kind plane|space] [--level projective|affine|similarity]\n"
     "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N]\n"
-    "stratview index query --index INDEX --points FILE [--top_k K] [--accept_log_lr T]\n"
+    "stratview index query --index INDEX --points FILE | --model_path MODEL [--top_k K] [--accept_log_lr T]\n"
     "stratview index info  --index INDEX\n"
-    "Point files: one 'x y' per line ('#' comments); a model is named after its file (stem).\n"
-    "A directory means every *.txt in it. query prints rank, name, score (log likelihood ratio),\n"
-    "accepted, inliers/points and the 3×3 transform model → query; exit 0 if a model is accepted,\n"
-    "3 if none is, 1 on errors, 2 on usage errors.\n";
+    "Point files: one 'x y' (plane) or 'x y z' (space) per line ('#' comments); a model is named\n"
+    "after its file (stem). A directory means every *.txt in it. --model_path: COLMAP sparse models\n"
+    "(cameras/images/points3D .bin or .txt, read-only): for build, their 3D points are space\n"
+    "models (named after the directory); for query, the model — points, cameras and undistorted\n"
+    "observations — is the query of a space index. query prints rank, name, score (log likelihood\n"
+    "ratio), accepted, inliers/points and the transform (plane: 3×3 model → query; space: the\n"
+    "3×4 camera projecting the model into the query's first image); exit 0 if a model is\n"
+    "accepted, 3 if none is, 1 on errors, 2 on usage errors.\n";
 
-Vector2dList ReadPointFile(const std::string& path) {
+// Rows of `dims` numbers (2 or 3), one point per line.
+std::vector<Eigen::Vector3d> ReadPointRows(const std::string& path, int dims) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("cannot open point file " + path);
-  Vector2dList pts;
+  std::vector<Eigen::Vector3d> pts;
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
@@ -154,64 +160,118 @@ Vector2dList ReadPointFile(const std::string& path) {
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
     std::istringstream ss(line);
-    double x, y;
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
     std::string extra;
-    if (!(ss >> x >> y) || (ss >> extra) || !std::isfinite(x) || !std::isfinite(y))
-      throw std::invalid_argument(path + ":" + std::to_string(n) + ": expected 'x y'");
-    pts.emplace_back(x, y);
+    bool ok = true;
+    for (int k = 0; k < dims; ++k) ok = ok && static_cast<bool>(ss >> x(k)) && std::isfinite(x(k));
+    if (!ok || (ss >> extra))
+      throw std::invalid_argument(path + ":" + std::to_string(n) + (dims == 2 ? ": expected 'x y'" : ": expected 'x y z'"));
+    pts.push_back(x);
   }
   return pts;
+}
+
+Vector2dList ReadPointFile(const std::string& path) {
+  Vector2dList out;
+  for (const auto& p : ReadPointRows(path, 2)) out.push_back(p.head<2>());
+  return out;
+}
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
 }
 
 int Index(int argc, char** argv) {
   if (argc < 3 || std::string(argv[2]) == "--help" || std::string(argv[2]) == "-h") return std::cout << kIndexHelp, argc < 3 ? 2 : 0;
   const std::string sub = argv[2];
   if (sub == "build") {
-    const Flags f = Parse(argc, argv, 3, {"models", "output", "level", "sigma", "structure", "neighbours"});
+    const Flags f = Parse(argc, argv, 3, {"models", "model_path", "output", "kind", "level", "sigma", "structure", "neighbours"});
     if (f.help) return std::cout << kIndexHelp, 0;
     IndexOptions o;
+    const bool colmap_models = f.values.count("model_path") > 0;
+    if (colmap_models == (f.values.count("models") > 0)) throw UsageError("give exactly one of --models and --model_path");
+    o.kind = IndexKindFromName(Get(f, "kind", colmap_models ? "space" : "plane"));
+    if (colmap_models && o.kind != IndexKind::space) throw UsageError("--model_path models are 3D: --kind space");
     o.level = StratumFromName(Get(f, "level", "projective"));
     o.sigma = std::stod(Get(f, "sigma", "1.0"));
     o.structure = IndexStructureFromName(Get(f, "structure", "kdtree"));
-    o.neighbours = std::stoi(Get(f, "neighbours", "6"));
-    const std::string models = Require(f, "models"), out = Require(f, "output");
-    std::vector<std::string> files;
-    if (std::filesystem::is_directory(models)) {
-      for (const auto& e : std::filesystem::directory_iterator(models))
-        if (e.path().extension() == ".txt") files.push_back(e.path().string());
-      std::sort(files.begin(), files.end());
-    } else {
-      std::stringstream ss(models);
-      std::string item;
-      while (std::getline(ss, item, ',')) files.push_back(item);
-    }
-    if (files.empty()) throw UsageError("--models names no point file");
+    o.neighbours = std::stoi(Get(f, "neighbours", "0"));
+    const std::string out = Require(f, "output");
     InvariantIndex index(o);
-    for (const auto& file : files) index.AddModel(std::filesystem::path(file).stem().string(), ReadPointFile(file));
-    Progress("building the index of " + std::to_string(files.size()) + " models");
+    size_t n_models = 0;
+    if (colmap_models) {
+      for (const auto& dir : SplitList(Require(f, "model_path"))) {
+        const colmap::Model model = colmap::ReadModel(dir);
+        Vector3dList pts;
+        for (const auto& p : model.points3D) pts.push_back(p.xyz);
+        std::filesystem::path name = std::filesystem::path(dir).lexically_normal();
+        if (name.filename().empty()) name = name.parent_path();  // "dir/"
+        index.AddModel(name.filename().string(), pts);
+        ++n_models;
+      }
+    } else {
+      const std::string models = Require(f, "models");
+      std::vector<std::string> files;
+      if (std::filesystem::is_directory(models)) {
+        for (const auto& e : std::filesystem::directory_iterator(models))
+          if (e.path().extension() == ".txt") files.push_back(e.path().string());
+        std::sort(files.begin(), files.end());
+      } else {
+        files = SplitList(models);
+      }
+      if (files.empty()) throw UsageError("--models names no point file");
+      for (const auto& file : files) {
+        const std::string name = std::filesystem::path(file).stem().string();
+        if (o.kind == IndexKind::plane) {
+          index.AddModel(name, ReadPointFile(file));
+        } else {
+          const auto rows = ReadPointRows(file, 3);
+          index.AddModel(name, Vector3dList(rows.begin(), rows.end()));
+        }
+        ++n_models;
+      }
+    }
+    Progress("building the index of " + std::to_string(n_models) + " models");
     index.Build();
     index.Save(out);
-    std::cout << "index: " << index.num_models() << " models, " << index.num_codes() << " codes, level "
-              << StratumName(o.level) << ", " << IndexStructureName(o.structure) << " → " << out << "\n";
+    std::cout << "index: " << index.num_models() << " models, " << index.num_codes() << " codes, " << IndexKindName(o.kind)
+              << ", level " << StratumName(o.level) << ", " << IndexStructureName(o.structure) << " → " << out << "\n";
     return 0;
   }
   if (sub == "query") {
-    const Flags f = Parse(argc, argv, 3, {"index", "points", "top_k", "accept_log_lr"});
+    const Flags f = Parse(argc, argv, 3, {"index", "points", "model_path", "top_k", "accept_log_lr"});
     if (f.help) return std::cout << kIndexHelp, 0;
     const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
     QueryOptions o;
     o.top_k = std::stoi(Get(f, "top_k", "5"));
     o.accept_log_lr = std::stod(Get(f, "accept_log_lr", "20"));
-    const QueryResult r = index.Query(ReadPointFile(Require(f, "points")), o);
+    const bool space = index.options().kind == IndexKind::space;
+    QueryResult r;
+    if (space) {
+      if (!f.values.count("model_path")) throw UsageError("a space index is queried with --model_path MODEL");
+      r = index.Query(colmap::SpaceQueryFromModel(colmap::ReadModel(Require(f, "model_path"))), o);
+    } else {
+      if (!f.values.count("points")) throw UsageError("a plane index is queried with --points FILE");
+      r = index.Query(ReadPointFile(Require(f, "points")), o);
+    }
     std::cout << "query: " << r.status << ", " << r.query_codes << " codes, " << r.candidates << " candidates\n";
     bool any = false;
     for (size_t i = 0; i < r.matches.size(); ++i) {
       const auto& m = r.matches[i];
       any = any || m.accepted;
-      const Eigen::Matrix3d T = m.transform / m.transform(2, 2);
       std::cout << i + 1 << " " << m.name << " score " << m.score << (m.accepted ? " accepted" : " rejected") << " inliers "
-                << m.inliers << "/" << m.model_points << " T [" << T.row(0) << "; " << T.row(1) << "; " << T.row(2)
-                << "]\n";
+                << m.inliers << "/" << m.model_points;
+      if (space) {
+        const Matrix3x4d P = m.camera / m.camera.norm();
+        std::cout << " P [" << P.row(0) << "; " << P.row(1) << "; " << P.row(2) << "]\n";
+      } else {
+        const Eigen::Matrix3d T = m.transform / m.transform(2, 2);
+        std::cout << " T [" << T.row(0) << "; " << T.row(1) << "; " << T.row(2) << "]\n";
+      }
     }
     return any ? 0 : 3;
   }
@@ -219,8 +279,9 @@ int Index(int argc, char** argv) {
     const Flags f = Parse(argc, argv, 3, {"index"});
     if (f.help) return std::cout << kIndexHelp, 0;
     const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
-    std::cout << "level " << StratumName(index.options().level) << ", structure " << IndexStructureName(index.options().structure)
-              << ", sigma " << index.options().sigma << " px, neighbours " << index.options().neighbours << "\n"
+    std::cout << "kind " << IndexKindName(index.options().kind) << ", level " << StratumName(index.options().level)
+              << ", structure " << IndexStructureName(index.options().structure) << ", sigma " << index.options().sigma
+              << " px, neighbours " << index.options().neighbours << "\n"
               << index.num_models() << " models, " << index.num_codes() << " codes, " << index.memory_bytes() / 1e6
               << " MB in memory\n";
     for (const auto& n : index.model_names()) std::cout << "  " << n << "\n";

@@ -35,16 +35,15 @@ TEST(StratviewCli, HelpAndUsageErrors) {
   EXPECT_EQ(RunCli("analyze"), 2);
 }
 
-TEST(StratviewCli, UpgradesASyntheticModelAndWritesAValidModel) {
-  // 8 views of 150 points with f = 800, pp (320, 240), PINHOLE, poses around the origin.
-  std::mt19937 rng(5);
+// A PINHOLE model (f = 800, pp (320, 240)) of the points X seen by `views` cameras 6 away from
+// the origin, looking at it; image noise σ px.
+Model SyntheticModel(const std::vector<Eigen::Vector3d>& X, int views, unsigned seed, double sigma = 0.0) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> N(0.0, 1.0);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
   Model m;
   m.cameras.push_back({1, static_cast<int>(CameraModelId::kPinhole), 640, 480, {800, 800, 320, 240}});
-  std::vector<Eigen::Vector3d> X;
-  for (int p = 0; p < 150; ++p) X.emplace_back(U(rng), U(rng), U(rng));
-  for (int i = 0; i < 8; ++i) {
+  const int n = static_cast<int>(X.size());
+  for (int i = 0; i < views; ++i) {
     Eigen::Vector3d C(N(rng), N(rng), N(rng));
     C = C.normalized() * 6.0;
     const Eigen::Vector3d z = (-C + 0.2 * Eigen::Vector3d(N(rng), N(rng), N(rng))).normalized();
@@ -58,20 +57,30 @@ TEST(StratviewCli, UpgradesASyntheticModelAndWritesAValidModel) {
     const Eigen::Quaterniond q(R);
     im.qvec = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
     im.tvec = -R * C;
-    for (int p = 0; p < 150; ++p) {
+    for (int p = 0; p < n; ++p) {
       const Eigen::Vector3d c = R * X[p] + im.tvec;
-      im.points2D.push_back({Eigen::Vector2d(800 * c.x() / c.z() + 320, 800 * c.y() / c.z() + 240),
+      im.points2D.push_back({Eigen::Vector2d(800 * c.x() / c.z() + 320 + sigma * N(rng), 800 * c.y() / c.z() + 240 + sigma * N(rng)),
                              static_cast<std::uint64_t>(p + 1)});
     }
     m.images.push_back(im);
   }
-  for (int p = 0; p < 150; ++p) {
+  for (int p = 0; p < n; ++p) {
     Point3D pt;
     pt.point3D_id = p + 1;
     pt.xyz = X[p];
-    for (int i = 0; i < 8; ++i) pt.track.push_back({static_cast<std::uint32_t>(100 + i), static_cast<std::uint32_t>(p)});
+    for (int i = 0; i < views; ++i) pt.track.push_back({static_cast<std::uint32_t>(100 + i), static_cast<std::uint32_t>(p)});
     m.points3D.push_back(pt);
   }
+  return m;
+}
+
+TEST(StratviewCli, UpgradesASyntheticModelAndWritesAValidModel) {
+  // 8 views of 150 points with f = 800, pp (320, 240), PINHOLE, poses around the origin.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> X;
+  for (int p = 0; p < 150; ++p) X.emplace_back(U(rng), U(rng), U(rng));
+  const Model m = SyntheticModel(X, 8, 6);
   const fs::path dir = fs::temp_directory_path() / ("stratview_cli_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   WriteModelBinary(m, (dir / "in").string());
@@ -121,6 +130,40 @@ TEST(StratviewCli, IndexBuildQueryInfo) {
   EXPECT_EQ(RunCli("index query --index " + (d / "missing.svx").string() + " --points x"), 1);
   std::ofstream(d / "bad.txt") << "1 2\nnot a number\n";
   EXPECT_EQ(RunCli("index build --models " + (d / "bad.txt").string() + " --output " + idx), 1);
+  fs::remove_all(d);
+}
+
+TEST(StratviewCli, SpaceIndexFromColmapModelsQueriedWithAColmapModel) {
+  const fs::path d = fs::temp_directory_path() / ("stratview_cli_space_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<std::vector<Eigen::Vector3d>> structures(6);
+  std::string list;
+  for (size_t k = 0; k < structures.size(); ++k) {
+    for (int p = 0; p < 40; ++p) structures[k].emplace_back(U(rng), U(rng), U(rng));
+    const fs::path dir = d / ("structure" + std::to_string(k));
+    WriteModelBinary(SyntheticModel(structures[k], 2, 10 + static_cast<unsigned>(k)), dir.string());
+    list += (list.empty() ? "" : ",") + dir.string();
+  }
+  // The query: structure 3 in another metric frame (rotation, scale 2, shift), three new views,
+  // σ = 0.3 px; and an unrelated structure.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  std::vector<Eigen::Vector3d> moved, other;
+  for (const auto& x : structures[3]) moved.push_back(2.0 * R * x + Eigen::Vector3d(0.3, -0.2, 0.1));
+  for (int p = 0; p < 40; ++p) other.emplace_back(U(rng), U(rng), U(rng));
+  WriteModelBinary(SyntheticModel(moved, 3, 30, 0.3), (d / "query").string());
+  WriteModelBinary(SyntheticModel(other, 3, 31, 0.3), (d / "other").string());
+  const std::string idx = (d / "space.svx").string();
+  EXPECT_EQ(RunCli("index build --model_path " + list + " --output " + idx + " --level similarity --sigma 0.5"), 0);
+  EXPECT_EQ(RunCli("index info --index " + idx), 0);
+  EXPECT_EQ(RunCli("index query --index " + idx + " --model_path " + (d / "query").string()), 0);
+  EXPECT_EQ(RunCli("index query --index " + idx + " --model_path " + (d / "other").string()), 3);
+  // Usage errors: both model sources, a space index queried with points, plane kind for COLMAP models.
+  EXPECT_EQ(RunCli("index build --models x --model_path " + list + " --output " + idx), 2);
+  EXPECT_EQ(RunCli("index query --index " + idx + " --points x"), 2);
+  EXPECT_EQ(RunCli("index build --model_path " + list + " --kind plane --output " + idx), 2);
+  EXPECT_EQ(RunCli("index build --model_path " + (d / "missing").string() + " --output " + idx), 1);
   fs::remove_all(d);
 }
 

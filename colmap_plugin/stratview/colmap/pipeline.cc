@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <random>
@@ -42,6 +43,17 @@ ProjectiveImport ImportProjective(const Model& model, const Eigen::Matrix4d& H) 
     }
   }
   return out;
+}
+
+SpaceQuery SpaceQueryFromModel(const Model& model) {
+  const ProjectiveImport imp = ImportProjective(model);
+  SpaceQuery q;
+  q.points = imp.points;
+  q.cameras = imp.cameras;
+  const Eigen::Vector2d none = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  q.observations.assign(imp.cameras.size(), Vector2dList(imp.points.size(), none));
+  for (const auto& o : imp.observations) q.observations[static_cast<size_t>(o.camera)][static_cast<size_t>(o.point)] = o.x;
+  return q;
 }
 
 Eigen::Matrix4d RandomSpaceHomography(std::uint64_t seed) {

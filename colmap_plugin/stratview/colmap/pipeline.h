@@ -13,6 +13,7 @@
 #include "stratview/colmap/model.h"
 #include "stratview/metric/self_calibration.h"
 #include "stratview/projective/incremental.h"
+#include "stratview/recognition/index.h"
 
 namespace stratview::colmap {
 
@@ -27,6 +28,11 @@ struct ProjectiveImport {
   Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
 };
 ProjectiveImport ImportProjective(const Model& model, const Eigen::Matrix4d& H = Eigen::Matrix4d::Identity());
+
+// A model as a query of a space invariant index (recognition/index.h): its points, the cameras
+// A_i [R_i | t_i] of its images and, per image, the undistorted observation of each point (NaN
+// where the image does not see it). A metric model serves an index of any level.
+SpaceQuery SpaceQueryFromModel(const Model& model);
 
 // A well-conditioned random 4×4 (for discarding the metric frame), seeded.
 Eigen::Matrix4d RandomSpaceHomography(std::uint64_t seed);

@@ -953,27 +953,60 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     }
     groups = NearestGroups<6>(level == Stratum::affine ? Whitened(z) : z, qn);
   }
+  // Each usable point triangulated from (at most three of) its observations, with the covariance
+  // of its homogeneous (unit) vector from σ on each image coordinate (first order, numeric); a
+  // group's code covariance follows by the chain rule through the block-diagonal point covariances.
+  std::vector<Eigen::Vector4d> tri(n, Eigen::Vector4d::Zero());
+  std::vector<Eigen::Matrix4d> tri_cov(n, Eigen::Matrix4d::Zero());
+  std::vector<char> tri_ok(n, 0);
+  for (int i : usable) {
+    const auto& vs = seen[static_cast<size_t>(i)];
+    const size_t nv = std::min<size_t>(3, vs.size());
+    Matrix34dList Ps;
+    Eigen::VectorXd x(2 * static_cast<Eigen::Index>(nv));
+    for (size_t k = 0; k < nv; ++k) {
+      Ps.push_back(sq.cameras[static_cast<size_t>(vs[k])]);
+      x.segment<2>(2 * static_cast<Eigen::Index>(k)) = sq.observations[static_cast<size_t>(vs[k])][static_cast<size_t>(i)];
+    }
+    try {
+      const Eigen::Vector4d X0 = TriangulatePointUnchecked(Ps, [&] {
+        Vector3dList xs;
+        for (size_t k = 0; k < nv; ++k) xs.push_back(x.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
+        return xs;
+      }());
+      const Uncertain u = PropagateCovariance(
+          [&](const Eigen::VectorXd& v) {
+            Vector3dList xs;
+            for (size_t k = 0; k < nv; ++k) xs.push_back(v.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
+            Eigen::Vector4d X = TriangulatePointUnchecked(Ps, xs);
+            if (X.dot(X0) < 0) X = -X;  // one sign, so the numeric derivative is continuous
+            return Eigen::VectorXd(X);
+          },
+          x, IsotropicCovariance(static_cast<int>(x.size()), m.options.sigma));
+      tri[static_cast<size_t>(i)] = u.value;
+      tri_cov[static_cast<size_t>(i)] = u.covariance;
+      tri_ok[static_cast<size_t>(i)] = 1;
+    } catch (const std::invalid_argument&) {
+    }
+  }
   Impl::Votes votes;
   std::vector<std::uint32_t> hits;
   std::vector<int> order;
   for (auto& g : groups) {
     for (int& i : g) i = usable[static_cast<size_t>(i)];
     Vector4dList X;
-    for (int i : g) X.push_back(sq.points[static_cast<size_t>(i)]);
-    // Covariance: each point triangulated from (at most three of) its observations, σ on each coordinate.
-    std::vector<std::vector<int>> views;
-    int params = 0;
+    bool ok = true;
     for (int i : g) {
-      views.emplace_back(seen[static_cast<size_t>(i)].begin(), seen[static_cast<size_t>(i)].begin() + std::min<size_t>(3, seen[static_cast<size_t>(i)].size()));
-      params += 2 * static_cast<int>(views.back().size());
+      X.push_back(sq.points[static_cast<size_t>(i)]);
+      ok = ok && tri_ok[static_cast<size_t>(i)];
     }
-    Eigen::VectorXd x(params);
-    int at = 0;
-    for (size_t k = 0; k < 6; ++k)
-      for (int c : views[k]) {
-        x.segment<2>(at) = sq.observations[static_cast<size_t>(c)][static_cast<size_t>(g[k])];
-        at += 2;
-      }
+    if (!ok) continue;
+    Eigen::VectorXd x(24);
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(24, 24);
+    for (int k = 0; k < 6; ++k) {
+      x.segment<4>(4 * k) = tri[static_cast<size_t>(g[static_cast<size_t>(k)])];
+      cov.block<4, 4>(4 * k, 4 * k) = tri_cov[static_cast<size_t>(g[static_cast<size_t>(k)])];
+    }
     Eigen::VectorXd c;
     Uncertain u;
     try {
@@ -981,20 +1014,10 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
       u = PropagateCovariance(
           [&](const Eigen::VectorXd& v) {
             Vector4dList T;
-            int a = 0;
-            for (size_t k = 0; k < 6; ++k) {
-              Matrix34dList Ps;
-              Vector3dList xs;
-              for (int cam : views[k]) {
-                Ps.push_back(sq.cameras[static_cast<size_t>(cam)]);
-                xs.push_back(v.segment<2>(a).homogeneous());
-                a += 2;
-              }
-              T.push_back(TriangulatePointUnchecked(Ps, xs));
-            }
+            for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
             return SpaceCode(T, level, nullptr);
           },
-          x, IsotropicCovariance(params, m.options.sigma));
+          x, cov);
     } catch (const std::invalid_argument&) {
       continue;
     }
