@@ -3,7 +3,7 @@ test set of planar models and of 3D structures; the VGG structures recognised fr
 a scale run (10⁶ codes; 10⁷ with --large); and the index against a brute-force pose-based
 recogniser as the number of models λ grows.
 
-    .venv/bin/python benchmarks/recognition_benchmark.py [--large] [--only plane,space,vgg,scale,brute]
+    .venv/bin/python benchmarks/recognition_benchmark.py [--large] [--only plane,space,vgg,sacre,scale,brute]
         [--out benchmarks/results/recognition.md]
 
 Models: random dot patterns (40–60 points in a 640 × 480 frame). Queries: a model seen under a
@@ -197,6 +197,79 @@ def vgg_table(g):
     return out
 
 
+def sacre_coeur_table(g):
+    """COLMAP (pycolmap 4.2.1, CPU) on ../shared/data/sacre_coeur: the reconstruction of all 10
+    photos is the model (among distractors); queries: (a) separate COLMAP reconstructions of
+    photo subsets (their own SIFT, matching, mapping, frame), (b) metric two-view reconstructions
+    from pairs of the model's images (their keypoints and cameras)."""
+    root = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA", pathlib.Path(__file__).resolve().parents[2] / "shared" / "data")) / "sacre_coeur" / "images"
+    try:
+        import pycolmap
+    except ImportError:
+        return ["\n## Sacre Coeur: skipped (pycolmap not installed)"]
+    if not root.is_dir():
+        return [f"\n## Sacre Coeur: skipped ({root} not found)"]
+    import shutil
+
+    import stratview.colmap as svc
+
+    names = sorted(p.name for p in root.iterdir())
+    models = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for tag, subset in (("all 10", names), ("photos 1–6", names[:6]), ("photos 5–10", names[4:])):
+            d = pathlib.Path(tmp) / tag.replace(" ", "_")
+            (d / "images").mkdir(parents=True)
+            for n in subset:
+                shutil.copy(root / n, d / "images" / n)
+            db = d / "database.db"
+            pycolmap.extract_features(str(db), str(d / "images"), camera_mode=pycolmap.CameraMode.PER_IMAGE,
+                                      device=pycolmap.Device.cpu)
+            pycolmap.match_exhaustive(str(db), device=pycolmap.Device.cpu)
+            (d / "sparse").mkdir()
+            recs = pycolmap.incremental_mapping(str(db), str(d / "images"), str(d / "sparse"))
+            best = max(recs.values(), key=lambda r: r.num_points3D())
+            (d / "model").mkdir()
+            best.write(str(d / "model"))
+            models[tag] = svc.read_model(d / "model")
+    full = models["all 10"]
+    X = svc.to_projective(full).points[:, :3]
+    out = ["\n## Real data: Sacre Coeur (COLMAP reconstruction of the 10 photos as the model)\n",
+           f"Model: {len(X)} points of {len(full.images)} registered photos, among 10 random distractor structures of "
+           "the same extent; similarity level, σ = 1 px.\n",
+           "| query | images | points | codes looked up | rank | score (log LR) | accepted | inliers | best other (score) | s/query |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    idx = sv.InvariantIndex(kind="space", level="similarity", sigma=1.0)
+    idx.add_model("sacre_coeur", model=full)
+    for k in range(10):
+        idx.add_model(f"distractor{k}", points=X.mean(0) + X.std(0) * g.uniform(-1.7, 1.7, (len(X) // 2, 3)))
+    idx.build()
+    queries = []
+    for tag in ("photos 1–6", "photos 5–10"):
+        m = models[tag]
+        queries.append((f"separate COLMAP run, {tag}", len(m.images), dict(model=m)))
+    Xf, cams, obs = sv.colmap_space_query(full)
+    seen = np.array([np.isfinite(o[:, 0]) for o in obs])
+    pairs = sorted(((int((seen[i] & seen[j]).sum()), i, j) for i in range(len(cams)) for j in range(i + 1, len(cams))), reverse=True)[:3]
+    for n_common, i, j in pairs:
+        both = seen[i] & seen[j]
+        queries.append((f"two-view, images {i},{j} of the model", 2,
+                        dict(points=Xf[both], cameras=[cams[i], cams[j]], observations=[obs[i][both], obs[j][both]])))
+    for label, n_img, q in queries:
+        t0 = time.perf_counter()
+        res = idx.query(**q, query_neighbours=6)
+        dt = time.perf_counter() - t0
+        names_r = [r.name for r in res]
+        me = res[names_r.index("sacre_coeur")] if "sacre_coeur" in names_r else None
+        other = next((r for r in res if r.name != "sacre_coeur"), None)
+        npts = len(q["points"]) if "points" in q else len(q["model"].points3D)
+        row = f"| {label} | {n_img} | {npts} | {idx.last_query_codes} | "
+        row += (f"{names_r.index('sacre_coeur') + 1} | {me.score:.1f} | {me.accepted} | {me.inliers} | " if me else "— | — | — | — | ")
+        row += (f"{other.name} ({other.score:.1f}) | " if other else "— | ") + f"{dt:.1f} |"
+        out.append(row)
+        print(row, flush=True)
+    return out
+
+
 def scale_table(g, sizes):
     out = ["\n## Scale (affine level, σ = 0.5 px, k-d tree; synthetic models of 50 points)\n",
            "| codes | models | build s | file MB | load s | query codes/s (look-ups) | queries/s | recall@1 (40 queries) |",
@@ -291,7 +364,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--large", action="store_true", help="also run 10⁷ codes (≈ 2 GB RAM, minutes)")
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "recognition.md"))
-    ap.add_argument("--only", default="plane,space,vgg,scale,brute", help="comma-separated sections to run")
+    ap.add_argument("--only", default="plane,space,vgg,sacre,scale,brute", help="comma-separated sections to run")
     args = ap.parse_args()
     only = set(args.only.split(","))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -304,6 +377,8 @@ def main():
         lines += space_table(g)
     if "vgg" in only:
         lines += vgg_table(g)
+    if "sacre" in only:
+        lines += sacre_coeur_table(g)
     if "scale" in only:
         lines += scale_table(g, [1e5, 1e6] + ([1e7] if args.large else []))
     if "brute" in only:

@@ -16,4 +16,8 @@ install(DIRECTORY stratview DESTINATION include COMPONENT dev FILES_MATCHING PAT
 add_executable(stratview_cli tools/stratview_cli.cc)
 set_target_properties(stratview_cli PROPERTIES OUTPUT_NAME stratview)
 target_link_libraries(stratview_cli PRIVATE stratview_colmap)
+if(TARGET stratview_vision)  # image models and queries (corners) for `stratview index`
+  target_link_libraries(stratview_cli PRIVATE stratview_vision)
+  target_compile_definitions(stratview_cli PRIVATE STRATVIEW_CLI_VISION=1)
+endif()
 install(TARGETS stratview_cli RUNTIME DESTINATION bin COMPONENT dev)

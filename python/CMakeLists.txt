@@ -12,3 +12,11 @@ if(STRATVIEW_BUILD_COLMAP_PLUGIN)
   target_link_libraries(_colmap PRIVATE stratview::colmap)
   install(TARGETS _colmap DESTINATION stratview COMPONENT python)
 endif()
+
+# stratview._vision: stratview::vision (OpenCV) — corners for image models and queries.
+if(STRATVIEW_BUILD_VISION)
+  file(GLOB STRATVIEW_VISION_BINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vision_bindings/*.cc)
+  pybind11_add_module(_vision ${STRATVIEW_VISION_BINDINGS})
+  target_link_libraries(_vision PRIVATE stratview::vision)
+  install(TARGETS _vision DESTINATION stratview COMPONENT python)
+endif()

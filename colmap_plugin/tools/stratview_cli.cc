@@ -24,6 +24,9 @@
 #include "stratview/colmap/pipeline.h"
 #include "stratview/metric/self_calibration.h"
 #include "stratview/recognition/index.h"
+#ifdef STRATVIEW_CLI_VISION
+#include "stratview/vision/keypoints.h"
+#endif
 
 namespace {
 
@@ -137,10 +140,13 @@ const char* kIndexHelp =
     "stratview index build --models FILE[,FILE…]|DIR | --model_path MODEL[,MODEL…] --output INDEX\n"
     "                      [--kind plane|space] [--level projective|affine|similarity]\n"
     "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N]\n"
-    "stratview index query --index INDEX --points FILE | --model_path MODEL [--top_k K] [--accept_log_lr T]\n"
+    "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k K]\n"
+    "                      [--accept_log_lr T]\n"
     "stratview index info  --index INDEX\n"
     "Point files: one 'x y' (plane) or 'x y z' (space) per line ('#' comments); a model is named\n"
-    "after its file (stem). A directory means every *.txt in it. --model_path: COLMAP sparse models\n"
+    "after its file (stem). Image files (png, jpg, tif, bmp, pgm, ppm) give plane models and\n"
+    "queries from their Shi–Tomasi corners (sub-pixel; --max_corners, default 300). A directory\n"
+    "means every *.txt and image in it. --model_path: COLMAP sparse models\n"
     "(cameras/images/points3D .bin or .txt, read-only): for build, their 3D points are space\n"
     "models (named after the directory); for query, the model — points, cameras and undistorted\n"
     "observations — is the query of a space index. query prints rank, name, score (log likelihood\n"
@@ -177,6 +183,29 @@ Vector2dList ReadPointFile(const std::string& path) {
   return out;
 }
 
+bool IsImageFile(const std::string& path) {
+#ifdef STRATVIEW_CLI_VISION
+  return vision::IsImagePath(path);
+#else
+  (void)path;
+  return false;
+#endif
+}
+
+// Plane points of a point file or, for an image, its corners.
+Vector2dList ReadPlanePoints(const std::string& path, int max_corners) {
+#ifdef STRATVIEW_CLI_VISION
+  if (vision::IsImagePath(path)) {
+    vision::CornerOptions o;
+    o.max_corners = max_corners;
+    return vision::DetectCorners(path, o);
+  }
+#else
+  (void)max_corners;
+#endif
+  return ReadPointFile(path);
+}
+
 std::vector<std::string> SplitList(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -189,7 +218,8 @@ int Index(int argc, char** argv) {
   if (argc < 3 || std::string(argv[2]) == "--help" || std::string(argv[2]) == "-h") return std::cout << kIndexHelp, argc < 3 ? 2 : 0;
   const std::string sub = argv[2];
   if (sub == "build") {
-    const Flags f = Parse(argc, argv, 3, {"models", "model_path", "output", "kind", "level", "sigma", "structure", "neighbours"});
+    const Flags f =
+        Parse(argc, argv, 3, {"models", "model_path", "output", "kind", "level", "sigma", "structure", "neighbours", "max_corners"});
     if (f.help) return std::cout << kIndexHelp, 0;
     IndexOptions o;
     const bool colmap_models = f.values.count("model_path") > 0;
@@ -218,7 +248,8 @@ int Index(int argc, char** argv) {
       std::vector<std::string> files;
       if (std::filesystem::is_directory(models)) {
         for (const auto& e : std::filesystem::directory_iterator(models))
-          if (e.path().extension() == ".txt") files.push_back(e.path().string());
+          if (e.path().extension() == ".txt" || (o.kind == IndexKind::plane && IsImageFile(e.path().string())))
+            files.push_back(e.path().string());
         std::sort(files.begin(), files.end());
       } else {
         files = SplitList(models);
@@ -227,7 +258,7 @@ int Index(int argc, char** argv) {
       for (const auto& file : files) {
         const std::string name = std::filesystem::path(file).stem().string();
         if (o.kind == IndexKind::plane) {
-          index.AddModel(name, ReadPointFile(file));
+          index.AddModel(name, ReadPlanePoints(file, std::stoi(Get(f, "max_corners", "300"))));
         } else {
           const auto rows = ReadPointRows(file, 3);
           index.AddModel(name, Vector3dList(rows.begin(), rows.end()));
@@ -243,7 +274,7 @@ int Index(int argc, char** argv) {
     return 0;
   }
   if (sub == "query") {
-    const Flags f = Parse(argc, argv, 3, {"index", "points", "model_path", "top_k", "accept_log_lr"});
+    const Flags f = Parse(argc, argv, 3, {"index", "points", "image", "model_path", "top_k", "accept_log_lr", "max_corners"});
     if (f.help) return std::cout << kIndexHelp, 0;
     const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
     QueryOptions o;
@@ -255,8 +286,18 @@ int Index(int argc, char** argv) {
       if (!f.values.count("model_path")) throw UsageError("a space index is queried with --model_path MODEL");
       r = index.Query(colmap::SpaceQueryFromModel(colmap::ReadModel(Require(f, "model_path"))), o);
     } else {
-      if (!f.values.count("points")) throw UsageError("a plane index is queried with --points FILE");
-      r = index.Query(ReadPointFile(Require(f, "points")), o);
+      if (f.values.count("points") + f.values.count("image") != 1)
+        throw UsageError("a plane index is queried with --points FILE or --image IMG");
+      if (f.values.count("image")) {
+#ifdef STRATVIEW_CLI_VISION
+        if (!vision::IsImagePath(Require(f, "image"))) throw UsageError("--image needs an image file (png, jpg, tif, bmp, pgm, ppm)");
+        r = index.Query(ReadPlanePoints(Require(f, "image"), std::stoi(Get(f, "max_corners", "300"))), o);
+#else
+        throw std::invalid_argument("this stratview was built without stratview::vision (OpenCV): --image is unavailable");
+#endif
+      } else {
+        r = index.Query(ReadPointFile(Require(f, "points")), o);
+      }
     }
     std::cout << "query: " << r.status << ", " << r.query_codes << " codes, " << r.candidates << " candidates\n";
     bool any = false;

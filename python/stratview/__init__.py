@@ -268,14 +268,32 @@ class InvariantIndex:
         self._impl = _impl
         self.kind = _impl.kind
 
-    def add_model(self, name, points=None, lines=None, conics=None):
+    def add_model(self, name, points=None, lines=None, conics=None, model=None, image=None, max_corners=300):
         """Add a model from its points: (N, 2) for a plane index (N ≥ 5), (N, 3) for a space
-        index (N ≥ 6). Lines and conics are not indexed yet (ValueError)."""
+        index (N ≥ 6); or, for a space index, ``model=`` a COLMAP model
+        (:func:`stratview.colmap.read_model`) whose 3D points are the model; or, for a plane
+        index, ``image=`` an image (path or 2-D uint8 array) whose corners
+        (:func:`detect_corners`) are the model. Lines and conics are not indexed yet (ValueError)."""
         if lines is not None or conics is not None:
             raise ValueError("lines and conics are not indexed yet: give the model's points")
+        import numpy as _np
+
+        if image is not None:
+            if points is not None or model is not None:
+                raise ValueError("give one of points, model, image")
+            if self.kind != "plane":
+                raise ValueError("an image gives plane models: use kind='plane'")
+            points = detect_corners(image, max_corners=max_corners)
+        if model is not None:
+            if points is not None:
+                raise ValueError("give either points or model")
+            if self.kind != "space":
+                raise ValueError("a COLMAP model is a 3D structure: use kind='space'")
+            from . import colmap as _colmap_api
+
+            points = _colmap_api.to_projective(model).points[:, :3]
         if points is None:
             raise ValueError("a model needs points")
-        import numpy as _np
 
         self._impl.add_model(str(name), _np.asarray(points, float))
         return self
@@ -292,16 +310,19 @@ class InvariantIndex:
         return cls(_impl=_core._InvariantIndex.load(str(path)))
 
     def query(self, points=None, lines=None, conics=None, top_k=5, cameras=None, observations=None, views=None, F=None,
-              **options):
+              model=None, image=None, max_corners=300, **options):
         """Ranked matches (``name``, ``score`` (log likelihood ratio), ``transform``, ``accepted``,
         ``inliers``).
 
-        Plane index: ``points`` (N, 2); ``transform`` is the 3×3 homography model → query.
+        Plane index: ``points`` (N, 2) or ``image=`` (path or 2-D uint8 array: its corners);
+        ``transform`` is the 3×3 homography model → query.
         Space index, either ``points`` (N, 3) or (N, 4) — a reconstruction in the frame of the
         level — with its ``cameras`` (3×4 each) and ``observations`` (one (N, 2) array per
         camera, NaN where unseen), or ``views=(x1, x2)``: matched image points of two views,
         reconstructed projectively here (P1 = [I | 0], P2 from ``F``, or from the normalised
-        eight-point F of the matches; projective level only). ``transform`` is the 3×4 camera
+        eight-point F of the matches; projective level only), or ``model=`` a COLMAP model (its
+        points, the cameras A_i [R_i | t_i] of its images and their undistorted observations; a
+        metric model serves every level). ``transform`` is the 3×4 camera
         projecting the model into the first view; ``transform3d`` the 4×4 map into the
         reconstruction's frame.
 
@@ -313,12 +334,20 @@ class InvariantIndex:
         import numpy as _np
 
         if self.kind == "plane":
+            if image is not None:
+                if points is not None:
+                    raise ValueError("give either points or image")
+                points = detect_corners(image, max_corners=max_corners)
             if points is None:
                 raise ValueError("a query needs points")
             if cameras is not None or observations is not None or views is not None:
                 raise ValueError("cameras/observations/views are for space indexes")
             r = self._impl.query(_np.asarray(points, float), top_k=top_k, **options)
         else:
+            if model is not None:
+                if points is not None or cameras is not None or observations is not None or views is not None:
+                    raise ValueError("give either model or points/cameras/observations/views")
+                points, cameras, observations = colmap_space_query(model)
             if views is not None:
                 if points is not None or cameras is not None or observations is not None:
                     raise ValueError("give either views=(x1, x2) or points with cameras and observations")
@@ -349,6 +378,41 @@ class InvariantIndex:
                 f"{self.structure}>")
 
 
+def detect_corners(image, max_corners=300, quality=0.01, min_distance=8.0):
+    """Shi–Tomasi corners refined to sub-pixel accuracy (stratview::vision, OpenCV) of an image
+    file or a 2-D uint8 grey array: (N, 2) pixel coordinates, (0, 0) the centre of the top-left
+    pixel."""
+    import os as _os
+
+    import numpy as _np
+
+    from . import _vision
+
+    if isinstance(image, (str, bytes, _os.PathLike)):
+        return _vision.detect_corners_file(_os.fspath(image), max_corners, quality, min_distance)
+    a = _np.asarray(image)
+    if a.ndim != 2 or a.dtype != _np.uint8:
+        raise ValueError(f"an image array must be 2-D uint8 (grey), got shape {a.shape} dtype {a.dtype}")
+    return _vision.detect_corners_array(a, max_corners, quality, min_distance)
+
+
+def colmap_space_query(model):
+    """A COLMAP model as a space query: ``(X (N, 4), cameras, observations)`` with the cameras
+    A_i [R_i | t_i] of its images and, per image, the (N, 2) undistorted observations (NaN where
+    the image does not see a point)."""
+    import numpy as _np
+
+    from . import colmap as _colmap_api
+
+    imp = _colmap_api.to_projective(model)
+    X = _np.asarray(imp.points)
+    cams, pts, xy = imp.observations
+    obs = [_np.full((len(X), 2), _np.nan) for _ in imp.cameras]
+    for c, p, x in zip(cams, pts, xy):
+        obs[int(c)][int(p)] = x
+    return X, list(imp.cameras), obs
+
+
 def two_view_reconstruction(x1, x2, F=None):
     """Projective reconstruction of matched points (N, 2) of two views: ``(X (N, 4), [P1, P2],
     [x1, x2])`` with P1 = [I | 0] and P2 from F (seed 001 Prop. 4.6; F from the normalised eight
@@ -370,4 +434,4 @@ def two_view_reconstruction(x1, x2, F=None):
     return X, [P1, P2], [x1, x2]
 
 
-__all__ += ["InvariantIndex", "two_view_reconstruction"]
+__all__ += ["InvariantIndex", "two_view_reconstruction", "colmap_space_query", "detect_corners"]

@@ -133,6 +133,63 @@ TEST(StratviewCli, IndexBuildQueryInfo) {
   fs::remove_all(d);
 }
 
+// A 640 × 480 PGM of rotated black squares (centre, half side, angle), seen through the
+// similarity x ↦ s R(θ) (x − c) + c + t about the image centre c; 2 × 2 supersampling.
+void WriteSquaresPgm(const fs::path& path, const std::vector<Eigen::Vector4d>& squares, double s, double th,
+                     const Eigen::Vector2d& t) {
+  const int w = 640, h = 480;
+  const Eigen::Vector2d c(320, 240);
+  const Eigen::Matrix2d Ri = Eigen::Rotation2Dd(-th).toRotationMatrix() / s;
+  std::string pix(static_cast<size_t>(w * h), '\0');
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int black = 0;
+      for (int sy = 0; sy < 2; ++sy)
+        for (int sx = 0; sx < 2; ++sx) {
+          const Eigen::Vector2d p = Ri * (Eigen::Vector2d(x - 0.25 + 0.5 * sx, y - 0.25 + 0.5 * sy) - c - t) + c;
+          for (const auto& q : squares) {
+            const Eigen::Vector2d d = Eigen::Rotation2Dd(-q(3)).toRotationMatrix() * (p - q.head<2>());
+            if (std::abs(d.x()) < q(2) && std::abs(d.y()) < q(2)) {
+              ++black;
+              break;
+            }
+          }
+        }
+      pix[static_cast<size_t>(y * w + x)] = static_cast<char>(255 - 255 * black / 4);
+    }
+  std::ofstream f(path, std::ios::binary);
+  f << "P5\n" << w << " " << h << "\n255\n" << pix;
+}
+
+TEST(StratviewCli, PlaneIndexFromImagesQueriedWithAnImage) {
+  const fs::path d = fs::temp_directory_path() / ("stratview_cli_images_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d / "models");
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> X(90, 550), Y(90, 390), S(12, 26), A(0, 1.5);
+  std::vector<std::vector<Eigen::Vector4d>> patterns(4);
+  for (size_t k = 0; k < patterns.size(); ++k) {
+    for (int i = 0; i < 12; ++i) patterns[k].emplace_back(X(rng), Y(rng), S(rng), A(rng));
+    WriteSquaresPgm(d / "models" / ("pattern" + std::to_string(k) + ".pgm"), patterns[k], 1.0, 0.0, Eigen::Vector2d::Zero());
+  }
+  WriteSquaresPgm(d / "query.pgm", patterns[2], 0.9, 0.3, Eigen::Vector2d(12, -8));
+  const std::string idx = (d / "images.svx").string();
+  EXPECT_EQ(RunCli("index build --models " + (d / "models").string() + " --output " + idx + " --level similarity --sigma 1"), 0);
+  const std::string out = (d / "out.txt").string();
+  const int rc = std::system((std::string(STRATVIEW_CLI) + " index query --index " + idx + " --image " + (d / "query.pgm").string() +
+                              " > " + out + " 2>&1").c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 0);
+  std::ifstream in(out);
+  std::string line, all;
+  while (std::getline(in, line)) all += line + "\n";
+  EXPECT_NE(all.find("1 pattern2 score"), std::string::npos) << all;
+  EXPECT_EQ(RunCli("index query --index " + idx + " --image " + (d / "missing.png").string()), 1);
+  EXPECT_EQ(RunCli("index query --index " + idx + " --image " + out), 2);  // not an image file
+  EXPECT_EQ(RunCli("index query --index " + idx + " --image " + (d / "query.pgm").string() + " --points " + out), 2);
+  fs::remove_all(d);
+}
+
 TEST(StratviewCli, SpaceIndexFromColmapModelsQueriedWithAColmapModel) {
   const fs::path d = fs::temp_directory_path() / ("stratview_cli_space_" + std::to_string(::getpid()));
   fs::remove_all(d);

@@ -75,6 +75,12 @@ def main():
             idx.add_model(f"model{k}", points=g.uniform(0, 100, (7, 2)))
         idx.build()
         idx.save(out / f"seed_{level}_{structure}.svx")
+    for level, structure in [("projective", "hash"), ("similarity", "kdtree")]:
+        idx = sv.InvariantIndex(kind="space", level=level, structure=structure, sigma=0.5, neighbours=5)
+        for k in range(2):
+            idx.add_model(f"structure{k}", points=g.uniform(0, 10, (7, 3)))
+        idx.build()
+        idx.save(out / f"seed_space_{level}_{structure}.svx")
     for p in sorted(ROOT.rglob("*")):
         if p.is_file():
             print(p.relative_to(ROOT), p.stat().st_size)

@@ -234,3 +234,88 @@ def test_vgg_structures_recognised_from_their_images(shared_data):
         assert not any(m.accepted for m in res if m.name.startswith("distractor"))
         if n.startswith("Merton"):
             assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(both)
+
+
+# ---------------------------------------------------------------- images (stratview::vision corners)
+
+
+def polygon_image(polys, H=np.eye(3), size=(480, 640), ss=2):
+    """Grey image of black convex polygons (model coordinates) seen through the homography H
+    (model → image), white background, ss×ss supersampling."""
+    h, w = size
+    ys, xs = np.mgrid[0:h * ss, 0:w * ss]
+    pix = np.c_[(xs.ravel() + 0.5) / ss - 0.5, (ys.ravel() + 0.5) / ss - 0.5, np.ones(xs.size)]
+    m = pix @ np.linalg.inv(H).T
+    m = m[:, :2] / m[:, 2:]
+    inside = np.zeros(len(m), bool)
+    for P in polys:
+        e = np.roll(P, -1, axis=0) - P
+        cross = e[:, 0][None] * (m[:, 1:2] - P[:, 1][None]) - e[:, 1][None] * (m[:, 0:1] - P[:, 0][None])
+        inside |= np.all(cross > 0, axis=1) | np.all(cross < 0, axis=1)
+    img = np.where(inside, 0.0, 255.0).reshape(h * ss, w * ss)
+    return img.reshape(h, ss, w, ss).mean(axis=(1, 3)).astype(np.uint8)
+
+
+def random_polygons(g, n=10):
+    """Rotated rectangles and right triangles (well-defined corners of 90° and 30–60°)."""
+    polys = []
+    for _ in range(n):
+        c = g.uniform([80, 80], [560, 400])
+        th = g.uniform(0, np.pi)
+        R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+        a, b = g.uniform(14, 34, 2)
+        P = np.array([[-a, -b], [a, -b], [a, b], [-a, b]]) if g.uniform() < 0.6 else np.array([[-a, -b], [a, -b], [-a, b]])
+        polys.append(c + P @ R.T)
+    return polys
+
+
+def test_detect_corners_finds_polygon_vertices():
+    g = np.random.default_rng(11)
+    polys = random_polygons(g, 6)
+    c = sv.detect_corners(polygon_image(polys))
+    vertices = np.vstack(polys)
+    d = np.linalg.norm(vertices[:, None] - c[None], axis=2).min(axis=1)
+    print("vertex → nearest corner, px:", np.round(np.sort(d), 2))
+    assert np.median(d) < 1.0 and np.mean(d < 2.0) > 0.7
+    with pytest.raises(ValueError):
+        sv.detect_corners(np.zeros((10, 10, 3), np.uint8))
+    with pytest.raises(ValueError):
+        sv.detect_corners("/nonexistent.png")
+
+
+def test_plane_index_from_images(tmp_path):
+    """Models are images of random polygon patterns (their corners); queries are rendered views of
+    one pattern under a similarity with a perspective component (files, through stratview::vision)."""
+    from PIL import Image
+
+    g = np.random.default_rng(12)
+    patterns = [random_polygons(g, 12) for _ in range(8)]
+    idx = sv.InvariantIndex(kind="plane", level="similarity", sigma=1.0)
+    for i, polys in enumerate(patterns):
+        path = tmp_path / f"pattern{i}.png"
+        Image.fromarray(polygon_image(polys)).save(path)
+        idx.add_model(f"pattern{i}", image=path)
+    idx.build()
+    correct = 0
+    for k in (2, 5, 7):
+        th, s = g.uniform(-0.4, 0.4), g.uniform(0.8, 1.1)
+        c = np.array([320, 240])
+        R = s * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+        H = np.eye(3)
+        H[:2, :2] = R
+        H[:2, 2] = c - R @ c + g.uniform(-20, 20, 2)
+        q = tmp_path / f"query{k}.png"
+        Image.fromarray(polygon_image(patterns[k], H)).save(q)
+        res = idx.query(image=q)
+        if res and res[0].name == f"pattern{k}" and res[0].accepted:
+            correct += 1
+            # The recovered similarity maps the pattern's vertices where the view put them.
+            v = np.vstack(patterns[k])
+            a = np.c_[v, np.ones(len(v))] @ res[0].transform.T
+            b = np.c_[v, np.ones(len(v))] @ H.T
+            assert np.median(np.linalg.norm(a[:, :2] / a[:, 2:] - b[:, :2] / b[:, 2:], axis=1)) < 2.0
+    assert correct == 3
+    with pytest.raises(ValueError):
+        idx.query(image=q, points=np.zeros((6, 2)))
+    with pytest.raises(ValueError):
+        sv.InvariantIndex(kind="space").add_model("x", image=q)
