@@ -431,28 +431,76 @@ struct InvariantIndex::Impl {
   };
   using Votes = std::unordered_map<std::uint32_t, std::vector<Vote>>;
 
-  // Looks one query code up and records the votes of its `max_votes` closest hits (0: all);
-  // returns the number of hits.
+  // The k codes inside [lo, hi] closest to c in the σ-scaled distance Σ ((x − c)/sd)²: a
+  // best-first descent of the k-d tree that prunes a subtree when the box excludes it or its
+  // splitting plane is farther than the k-th best (a lower bound) — the same set as "all hits of
+  // the box, keep the k closest", without visiting every hit of a wide (uninformative) box.
+  void NearestInBox(size_t a, size_t b, int depth, const Eigen::VectorXd& c, const Eigen::VectorXd& inv_sd,
+                    const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, size_t k,
+                    std::vector<std::pair<float, std::uint32_t>>& heap) const {
+    auto consider = [&](size_t i) {
+      if (!InBox(i, lo, hi)) return;
+      double d2 = 0;
+      for (int d = 0; d < dims; ++d) d2 += std::pow((code(i)[d] - c(d)) * inv_sd(d), 2);
+      const float f = static_cast<float>(d2);
+      if (heap.size() < k) {
+        heap.push_back({f, static_cast<std::uint32_t>(i)});
+        std::push_heap(heap.begin(), heap.end());
+      } else if (f < heap.front().first) {
+        std::pop_heap(heap.begin(), heap.end());
+        heap.back() = {f, static_cast<std::uint32_t>(i)};
+        std::push_heap(heap.begin(), heap.end());
+      }
+    };
+    if (b - a <= static_cast<size_t>(kLeaf)) {
+      for (size_t i = a; i < b; ++i) consider(i);
+      return;
+    }
+    const size_t mid = (a + b) / 2;
+    const int dim = depth % dims;
+    const double v = code(mid)[dim];
+    consider(mid);
+    const bool left_first = c(dim) <= v;
+    for (int side = 0; side < 2; ++side) {
+      const bool left = (side == 0) == left_first;
+      if (left ? lo(dim) > v : hi(dim) < v) continue;  // outside the box
+      if (side == 1 && heap.size() >= k) {
+        const double plane = (v - c(dim)) * inv_sd(dim);
+        if (plane * plane >= heap.front().first) continue;  // farther than the k-th best
+      }
+      if (left)
+        NearestInBox(a, mid, depth + 1, c, inv_sd, lo, hi, k, heap);
+      else
+        NearestInBox(mid + 1, b, depth + 1, c, inv_sd, lo, hi, k, heap);
+    }
+  }
+
+  // Looks one query code up and records the votes of its `max_votes` closest hits in the
+  // tolerance box (0: every hit); returns the number of votes cast.
   long Cast(const Eigen::VectorXd& c, const Uncertain& u, const std::array<int, kMaxGroup>& qo, double tolerance_sigmas,
             int max_votes, Votes& votes, std::vector<std::uint32_t>& hits) const {
     const Eigen::VectorXd raw = u.covariance.diagonal().cwiseMax(0).cwiseSqrt();
     const Eigen::VectorXd sd = raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
     const Eigen::VectorXd tol = tolerance_sigmas * raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
-    hits.clear();
-    Lookup(c - tol, c + tol, hits);
-    std::vector<std::pair<float, std::uint32_t>> scored;
-    scored.reserve(hits.size());
-    for (std::uint32_t h : hits) {
-      double d2 = 0;
-      for (int d = 0; d < dims; ++d) d2 += std::pow((code(h)[d] - c(d)) / sd(d), 2);
-      scored.push_back({static_cast<float>(std::sqrt(d2 / dims)), h});
+    std::vector<std::pair<float, std::uint32_t>> scored;  // (squared scaled distance, code)
+    if (options.structure == IndexStructure::kdtree && max_votes > 0) {
+      NearestInBox(0, size(), 0, c, sd.cwiseInverse(), c - tol, c + tol, static_cast<size_t>(max_votes), scored);
+    } else {
+      hits.clear();
+      Lookup(c - tol, c + tol, hits);
+      scored.reserve(hits.size());
+      for (std::uint32_t h : hits) {
+        double d2 = 0;
+        for (int d = 0; d < dims; ++d) d2 += std::pow((code(h)[d] - c(d)) / sd(d), 2);
+        scored.push_back({static_cast<float>(d2), h});
+      }
+      if (max_votes > 0 && scored.size() > static_cast<size_t>(max_votes)) {
+        std::nth_element(scored.begin(), scored.begin() + max_votes, scored.end());
+        scored.resize(static_cast<size_t>(max_votes));
+      }
     }
-    if (max_votes > 0 && scored.size() > static_cast<size_t>(max_votes)) {
-      std::nth_element(scored.begin(), scored.begin() + max_votes, scored.end());
-      scored.resize(static_cast<size_t>(max_votes));
-    }
-    for (const auto& [dist, h] : scored) votes[entries[h].model].push_back({h, qo, dist});
-    return static_cast<long>(hits.size());
+    for (const auto& [d2, h] : scored) votes[entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / dims))});
+    return static_cast<long>(scored.size());
   }
 
   // Models ranked by weighted votes (a match at d σ weighs exp(−d²/2)); within a model the

@@ -117,7 +117,7 @@ struct RecognitionMatch {
 struct QueryResult {
   std::vector<RecognitionMatch> matches;  // ranked by score
   int query_codes = 0;
-  long candidates = 0;                    // code look-up hits
+  long candidates = 0;                    // votes cast (code hits kept, ≤ max_votes_per_code per query code)
   std::string status;                     // "ok", or why nothing could be looked up
 };
 
