@@ -1056,6 +1056,9 @@ class RecognitionMatch:
     def inliers(self) -> int:
         ...
     @property
+    def kind(self) -> str:
+        ...
+    @property
     def model_points(self) -> int:
         ...
     @property
@@ -1065,8 +1068,15 @@ class RecognitionMatch:
     def score(self) -> float:
         ...
     @property
-    def transform(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        ...
+    def transform(self) -> typing.Any:
+        """
+        plane: the 3×3 homography model → query; space: the 3×4 camera P0·T projecting the model into the query's first view
+        """
+    @property
+    def transform3d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        space: the 4×4 map model → query frame
+        """
     @property
     def votes(self) -> int:
         ...
@@ -1087,18 +1097,25 @@ class _InvariantIndex:
     @staticmethod
     def load(path: str) -> _InvariantIndex:
         ...
-    def __init__(self, level: str, neighbours: typing.SupportsInt | typing.SupportsIndex, sigma: typing.SupportsFloat | typing.SupportsIndex, structure: str) -> None:
+    def __init__(self, kind: str, level: str, neighbours: typing.SupportsInt | typing.SupportsIndex, sigma: typing.SupportsFloat | typing.SupportsIndex, structure: str) -> None:
         ...
     def add_model(self, name: str, points: typing.Any) -> None:
         ...
     def build(self) -> None:
         ...
-    def query(self, points: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0) -> QueryResult:
+    def query(self, points: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0, max_votes_per_code: typing.SupportsInt | typing.SupportsIndex = 200) -> QueryResult:
         ...
+    def query_space(self, points: typing.Any, cameras: typing.Any, observations: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0, max_votes_per_code: typing.SupportsInt | typing.SupportsIndex = 200) -> QueryResult:
+        """
+        Space index: points (N, 3|4) in the frame of the level, cameras (3×4 each) and per camera (N, 2) observations, NaN where a camera does not see a point.
+        """
     def save(self, path: str) -> None:
         ...
     @property
     def built(self) -> bool:
+        ...
+    @property
+    def kind(self) -> str:
         ...
     @property
     def level(self) -> str:
@@ -1108,6 +1125,9 @@ class _InvariantIndex:
         ...
     @property
     def model_names(self) -> list[str]:
+        ...
+    @property
+    def neighbours(self) -> int:
         ...
     @property
     def num_codes(self) -> int:
