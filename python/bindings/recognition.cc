@@ -1,6 +1,7 @@
 // Bindings for core/stratview/recognition (seed 001 §8). The Python class InvariantIndex (in
 // stratview/__init__.py) wraps _InvariantIndex with the contract's keyword API.
 #include "common.h"
+#include "stratview/recognition/features.h"
 #include "stratview/recognition/index.h"
 
 namespace stratview::python {
@@ -140,6 +141,36 @@ void BindRecognition(py::module_& m) {
       .def_property_readonly("memory_bytes", &InvariantIndex::memory_bytes)
       .def_property_readonly("model_names", &InvariantIndex::model_names)
       .def_property_readonly("built", &InvariantIndex::built);
+  m.def("feature_points",
+        [](const py::object& points, const py::object& segments, const py::object& conics, const std::string& level,
+           int neighbours, double reach) {
+          Vector2dList p;
+          if (!points.is_none()) p = ToXY(points, "points");
+          std::vector<Segment> segs;
+          if (!segments.is_none()) {
+            const Array a = Array::ensure(segments);
+            STRATVIEW_CHECK(a && a.ndim() == 2 && a.shape(1) == 4, "lines must be segments of shape (M, 4): x1, y1, x2, y2");
+            for (py::ssize_t i = 0; i < a.shape(0); ++i) segs.emplace_back(a.at(i, 0), a.at(i, 1), a.at(i, 2), a.at(i, 3));
+          }
+          std::vector<Eigen::Matrix3d> cs;
+          if (!conics.is_none()) {
+            STRATVIEW_CHECK(py::isinstance<py::sequence>(conics) || py::isinstance<py::array>(conics),
+                            "conics must be a sequence of 3×3 matrices");
+            for (const py::handle h : conics) cs.push_back(ToFixed<3, 3>(Array::ensure(h), "conic"));
+          }
+          DerivedPointOptions o;
+          o.neighbours = neighbours;
+          o.reach = reach;
+          const Vector2dList out = FeaturePoints(p, segs, cs, StratumFromName(level), o);
+          Eigen::MatrixXd X(static_cast<Eigen::Index>(out.size()), 2);
+          for (size_t i = 0; i < out.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = out[i].transpose();
+          return X;
+        },
+        "points"_a = py::none(), "lines"_a = py::none(), "conics"_a = py::none(), "level"_a = "affine",
+        "neighbours"_a = 3, "reach"_a = 1.5,
+        "Points for the invariant index from mixed planar features: the points, the intersections of each line "
+        "segment (x1, y1, x2, y2) with its nearest segments (kept within `reach` segment lengths of both), and the "
+        "conics' centres (affine/similarity levels only).");
   m.def("group_code",
         [](const py::object& five, const std::string& level) {
           std::vector<int> order;

@@ -273,10 +273,16 @@ class InvariantIndex:
         index (N ≥ 6); or, for a space index, ``model=`` a COLMAP model
         (:func:`stratview.colmap.read_model`) whose 3D points are the model; or, for a plane
         index, ``image=`` an image (path or 2-D uint8 array) whose corners
-        (:func:`detect_corners`) are the model. Lines and conics are not indexed yet (ValueError)."""
-        if lines is not None or conics is not None:
-            raise ValueError("lines and conics are not indexed yet: give the model's points")
+        (:func:`detect_corners`) are the model. Plane indexes also take ``lines`` (segments
+        (M, 4): x1, y1, x2, y2) and ``conics`` (3×3 each), reduced to points by
+        :func:`feature_points` (segment intersections; conic centres at the affine and
+        similarity levels); space indexes take points only."""
         import numpy as _np
+
+        if lines is not None or conics is not None:
+            if self.kind != "plane":
+                raise ValueError("space models take points only (lines and conics are not indexed in space)")
+            points = feature_points(points, lines, conics, level=self.level)
 
         if image is not None:
             if points is not None or model is not None:
@@ -328,10 +334,16 @@ class InvariantIndex:
 
         Options: ``tolerance_sigmas``, ``inlier_px``, ``accept_log_lr`` (the false-alarm
         control), ``query_neighbours``, ``max_models`` (models verified, most voted first;
-        default max(4·top_k, 64)). Too few points give an empty list (see ``last_status``)."""
-        if lines is not None or conics is not None:
-            raise ValueError("lines and conics are not indexed yet: query with points")
+        default max(4·top_k, 64)). Plane queries also take ``lines`` and ``conics`` (as in
+        :meth:`add_model`). Too few points give an empty list (see ``last_status``)."""
         import numpy as _np
+
+        if lines is not None or conics is not None:
+            if self.kind != "plane":
+                raise ValueError("space queries take points only (lines and conics are not indexed in space)")
+            if image is not None:
+                raise ValueError("give either an image or features (points, lines, conics)")
+            points = feature_points(points, lines, conics, level=self.level)
 
         if self.kind == "plane":
             if image is not None:
@@ -376,6 +388,20 @@ class InvariantIndex:
     def __repr__(self):
         return (f"<InvariantIndex {self.kind}/{self.level} {self.num_models} models, {self.num_codes} codes, "
                 f"{self.structure}>")
+
+
+def feature_points(points=None, lines=None, conics=None, level="affine", neighbours=3, reach=1.5):
+    """(N, 2) points for the invariant index from mixed planar features (C++
+    recognition/features.h): the given points, the intersection of each line segment
+    (x1, y1, x2, y2) with its ``neighbours`` nearest segments (kept within ``reach`` segment
+    lengths of both midpoints), and the centres of the conics (affine and similarity levels only:
+    the centre is not a projective construction; ValueError at the projective level)."""
+    import numpy as _np
+
+    pts = None if points is None else _np.asarray(points, float)
+    segs = None if lines is None else _np.asarray(lines, float)
+    cs = None if conics is None else [_np.asarray(c, float) for c in conics]
+    return _core.feature_points(pts, segs, cs, level, neighbours, reach)
 
 
 def detect_corners(image, max_corners=300, quality=0.01, min_distance=8.0):
@@ -434,4 +460,4 @@ def two_view_reconstruction(x1, x2, F=None):
     return X, [P1, P2], [x1, x2]
 
 
-__all__ += ["InvariantIndex", "two_view_reconstruction", "colmap_space_query", "detect_corners"]
+__all__ += ["InvariantIndex", "two_view_reconstruction", "colmap_space_query", "detect_corners", "feature_points"]

@@ -319,3 +319,88 @@ def test_plane_index_from_images(tmp_path):
         idx.query(image=q, points=np.zeros((6, 2)))
     with pytest.raises(ValueError):
         sv.InvariantIndex(kind="space").add_model("x", image=q)
+
+
+# ---------------------------------------------------------------- lines and conics (as derived points)
+
+
+def segments(g, n=40):
+    c = g.uniform([40, 40], [600, 440], (n, 2))
+    a = g.uniform(0, np.pi, n)
+    h = g.uniform(15, 40, n)[:, None] * np.c_[np.cos(a), np.sin(a)]
+    return np.hstack([c - h, c + h])
+
+
+def map_segments(T, s, sigma, g):
+    ends = [s[:, :2], s[:, 2:]]
+    out = []
+    for e in ends:
+        y = np.c_[e, np.ones(len(e))] @ T.T
+        out.append(y[:, :2] / y[:, 2:] + g.normal(0, sigma, e.shape))
+    return np.hstack(out)
+
+
+def conic_of_ellipse(c, a, b, th):
+    R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    A = R @ np.diag([1 / a**2, 1 / b**2]) @ R.T
+    C = np.zeros((3, 3))
+    C[:2, :2] = A
+    C[:2, 2] = C[2, :2] = -A @ c
+    C[2, 2] = c @ A @ c - 1
+    return C
+
+
+def test_feature_points_transform_with_the_features():
+    g = np.random.default_rng(13)
+    s = segments(g, 30)
+    T = np.array([[0.9, 0.2, 30], [-0.1, 1.1, -20], [2e-4, -1e-4, 1]])
+    p = sv.feature_points(lines=s, level="projective")
+    q = sv.feature_points(lines=map_segments(T, s, 0.0, g), level="projective")
+    assert len(p) > 20
+    y = np.c_[p, np.ones(len(p))] @ T.T
+    y = y[:, :2] / y[:, 2:]
+    # The same construction on the mapped segments gives the mapped points (those whose reach test
+    # is decided the same way on both sides).
+    d = np.linalg.norm(y[:, None] - q[None], axis=2).min(axis=1)
+    assert np.mean(d < 1e-6) > 0.9
+    C = conic_of_ellipse(np.array([100.0, 50.0]), 30, 10, 0.4)
+    assert np.allclose(sv.feature_points(conics=[C], level="affine"), [[100, 50]])
+    with pytest.raises(ValueError):
+        sv.feature_points(conics=[C], level="projective")  # the centre is affine
+    with pytest.raises(ValueError):
+        sv.feature_points(lines=np.array([[1.0, 1, 1, 1]]))  # zero length
+    with pytest.raises(ValueError):
+        sv.feature_points(lines=np.zeros((3, 3)))
+
+
+def test_plane_index_of_line_and_conic_models():
+    g = np.random.default_rng(14)
+    # Line models (projective level is too weak a code; affine) and ellipse + point models (similarity).
+    line_models = [segments(g) for _ in range(10)]
+    idx = sv.InvariantIndex(kind="plane", level="affine", sigma=0.5)
+    for i, s in enumerate(line_models):
+        idx.add_model(f"lines{i}", lines=s)
+    idx.build()
+    hits = 0
+    for k in (1, 4, 8):
+        T = np.array([[0.9, 0.25, 20], [-0.1, 1.05, -15], [0, 0, 1]])
+        res = idx.query(lines=map_segments(T, line_models[k], 0.3, g))
+        hits += bool(res) and res[0].name == f"lines{k}" and res[0].accepted
+    assert hits == 3
+    conic_models = []
+    for _ in range(6):
+        cs = [conic_of_ellipse(g.uniform([50, 50], [590, 430]), g.uniform(8, 20), g.uniform(4, 8), g.uniform(0, np.pi))
+              for _ in range(30)]
+        conic_models.append(cs)
+    idx2 = sv.InvariantIndex(kind="plane", level="similarity", sigma=0.5)
+    for i, cs in enumerate(conic_models):
+        idx2.add_model(f"ellipses{i}", conics=cs)
+    idx2.build()
+    S = np.array([[0.8, -0.6, 40], [0.6, 0.8, -30], [0, 0, 1]])
+    Si = np.linalg.inv(S)
+    res = idx2.query(conics=[Si.T @ C @ Si for C in conic_models[3]])  # C′ = T⁻ᵀ C T⁻¹
+    assert res and res[0].name == "ellipses3" and res[0].accepted
+    with pytest.raises(ValueError):
+        sv.InvariantIndex(kind="plane", level="projective").add_model("e", conics=conic_models[0])
+    with pytest.raises(ValueError):
+        sv.InvariantIndex(kind="space").add_model("l", lines=line_models[0])

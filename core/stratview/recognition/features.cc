@@ -1,0 +1,78 @@
+#include "stratview/recognition/features.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "stratview/base/check.h"
+
+namespace stratview {
+
+Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segs, const DerivedPointOptions& o) {
+  STRATVIEW_CHECK(o.neighbours >= 1, "neighbours must be ≥ 1, got " << o.neighbours);
+  STRATVIEW_CHECK(o.reach > 0, "reach must be positive, got " << o.reach);
+  const size_t n = segs.size();
+  std::vector<Eigen::Vector3d> line(n);
+  std::vector<Eigen::Vector2d> mid(n);
+  std::vector<double> len(n);
+  for (size_t i = 0; i < n; ++i) {
+    CheckFinite(segs[i], "segment");
+    const Eigen::Vector2d a = segs[i].head<2>(), b = segs[i].tail<2>();
+    len[i] = (b - a).norm();
+    STRATVIEW_CHECK(len[i] > 0, "segment " << i << " has zero length");
+    line[i] = LineThrough(a.homogeneous(), b.homogeneous());
+    mid[i] = 0.5 * (a + b);
+  }
+  Vector2dList out;
+  std::set<std::pair<size_t, size_t>> done;
+  std::vector<std::pair<double, size_t>> d(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) d[j] = {j == i ? std::numeric_limits<double>::infinity() : (mid[j] - mid[i]).squaredNorm(), j};
+    const size_t k = std::min(static_cast<size_t>(o.neighbours), n - 1);
+    std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end());
+    for (size_t t = 0; t < k; ++t) {
+      const size_t j = d[t].second;
+      if (!done.insert({std::min(i, j), std::max(i, j)}).second) continue;
+      const Eigen::Vector3d x = Meet(line[i], line[j]);
+      if (!(std::abs(x(2)) > 1e-12 * x.norm())) continue;  // parallel
+      const Eigen::Vector2d p = x.hnormalized();
+      if ((p - mid[i]).norm() <= o.reach * len[i] && (p - mid[j]).norm() <= o.reach * len[j]) out.push_back(p);
+    }
+  }
+  return out;
+}
+
+Vector2dList ConicCentres(const std::vector<Eigen::Matrix3d>& conics, Stratum level) {
+  STRATVIEW_CHECK(level != Stratum::projective,
+                  "a conic's centre is an affine construction: conics serve affine and similarity indexes only");
+  Vector2dList out;
+  for (size_t i = 0; i < conics.size(); ++i) {
+    CheckFinite(conics[i], "conic");
+    const Eigen::Matrix3d C = 0.5 * (conics[i] + conics[i].transpose());
+    const double s = C.norm();
+    STRATVIEW_CHECK(s > 0, "conic " << i << " is zero");
+    const Eigen::Matrix2d A = C.topLeftCorner<2, 2>();
+    // Scale-free test of the quadratic part (a line pair keeps a centre: its crossing point).
+    STRATVIEW_CHECK(std::abs(A.determinant()) > 1e-12 * A.squaredNorm(),
+                    "conic " << i << " has no finite centre (a parabola, parallel lines or a double line)");
+    out.push_back(-A.inverse() * C.topRightCorner<2, 1>());
+  }
+  return out;
+}
+
+Vector2dList FeaturePoints(const Vector2dList& points, const std::vector<Segment>& segments,
+                           const std::vector<Eigen::Matrix3d>& conics, Stratum level, const DerivedPointOptions& o) {
+  Vector2dList out = points;
+  if (!segments.empty()) {
+    const Vector2dList s = SegmentIntersectionPoints(segments, o);
+    out.insert(out.end(), s.begin(), s.end());
+  }
+  if (!conics.empty()) {
+    const Vector2dList c = ConicCentres(conics, level);
+    out.insert(out.end(), c.begin(), c.end());
+  }
+  return out;
+}
+
+}  // namespace stratview

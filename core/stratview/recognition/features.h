@@ -1,0 +1,39 @@
+// Points derived from line segments and conics, so that planar models and queries made of lines
+// and conics can be indexed by the point codes of index.h (seed 001 §8 groups features of any
+// kind; here every feature is reduced to points that transform like points under the level):
+//   · line segments (x1, y1, x2, y2): the intersection of each segment's line with the lines of
+//     its `neighbours` nearest segments (by midpoint distance) — a projective construction
+//     (l × m, l′ = T⁻ᵀ l) — kept when it lies within `reach` segment lengths of both midpoints
+//     (near-parallel pairs meet far away, where noise dominates); each pair once;
+//   · conics (3×3 symmetric, xᵀ C x = 0): the centre C⁻¹ (0, 0, 1)ᵀ — the pole of the line at
+//     infinity, an affine construction, so conics serve affine and similarity indexes only.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "stratview/base/types.h"
+#include "stratview/invariants/primitives.h"
+
+namespace stratview {
+
+using Segment = Eigen::Vector4d;  // (x1, y1, x2, y2)
+
+struct DerivedPointOptions {
+  int neighbours = 3;
+  double reach = 1.5;
+};
+
+// Throws for non-finite or zero-length segments.
+Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segments, const DerivedPointOptions& options = {});
+
+// Throws for a conic without a finite centre (a parabola, parallel lines, a double line), or if
+// `level` is projective (the centre is not a projective construction).
+Vector2dList ConicCentres(const std::vector<Eigen::Matrix3d>& conics, Stratum level);
+
+// points ∪ segment intersections ∪ conic centres (the index's input for mixed features).
+Vector2dList FeaturePoints(const Vector2dList& points, const std::vector<Segment>& segments,
+                           const std::vector<Eigen::Matrix3d>& conics, Stratum level,
+                           const DerivedPointOptions& options = {});
+
+}  // namespace stratview
