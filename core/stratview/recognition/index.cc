@@ -330,26 +330,40 @@ struct InvariantIndex::Impl {
     BuildTree(perm, mid + 1, hi, depth + 1, raw);
   }
 
-  bool InBox(size_t i, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const {
+  bool InBox(size_t i, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const { return InBox(i, lo.data(), hi.data()); }
+  bool InBox(size_t i, const double* lo, const double* hi) const {
     const float* c = code(i);
     for (int d = 0; d < dims; ++d)
-      if (c[d] < lo(d) || c[d] > hi(d)) return false;
+      if (c[d] < lo[d] || c[d] > hi[d]) return false;
     return true;
   }
 
-  void Search(size_t a, size_t b, int depth, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+  // Box range search of the implicit tree, iterative (an explicit stack of [a, b) ranges).
+  void Search(size_t a0, size_t b0, int depth0, const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v,
               std::vector<std::uint32_t>& out) const {
-    if (b - a <= static_cast<size_t>(kLeaf)) {
-      for (size_t i = a; i < b; ++i)
-        if (InBox(i, lo, hi)) out.push_back(static_cast<std::uint32_t>(i));
-      return;
+    const double* lo = lo_v.data();
+    const double* hi = hi_v.data();
+    struct Range {
+      size_t a, b;
+      int depth;
+    };
+    Range stack[128];
+    int top = 0;
+    stack[top++] = {a0, b0, depth0};
+    while (top > 0) {
+      const Range r = stack[--top];
+      if (r.b - r.a <= static_cast<size_t>(kLeaf)) {
+        for (size_t i = r.a; i < r.b; ++i)
+          if (InBox(i, lo, hi)) out.push_back(static_cast<std::uint32_t>(i));
+        continue;
+      }
+      const size_t mid = (r.a + r.b) / 2;
+      const int dim = r.depth % dims;
+      const double v = code(mid)[dim];
+      if (InBox(mid, lo, hi)) out.push_back(static_cast<std::uint32_t>(mid));
+      if (hi[dim] >= v) stack[top++] = {mid + 1, r.b, r.depth + 1};
+      if (lo[dim] <= v) stack[top++] = {r.a, mid, r.depth + 1};
     }
-    const size_t mid = (a + b) / 2;
-    const int dim = depth % dims;
-    const double v = code(mid)[dim];
-    if (InBox(mid, lo, hi)) out.push_back(static_cast<std::uint32_t>(mid));
-    if (lo(dim) <= v) Search(a, mid, depth + 1, lo, hi, out);
-    if (hi(dim) >= v) Search(mid + 1, b, depth + 1, lo, hi, out);
   }
 
   // Hash: quantile (equal-population) bins on the four dimensions of largest spread (the LLAH
