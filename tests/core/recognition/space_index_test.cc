@@ -126,7 +126,8 @@ SpaceLibrary MakeSpaceLibrary(int n, const IndexOptions& o, std::uint64_t seed) 
   Random rng(seed);
   SpaceLibrary lib{{}, InvariantIndex(o)};
   for (int m = 0; m < n; ++m) {
-    lib.models.push_back(RandomStructure(rng, 40));
+    // 40 points per structure; 20 under the sanitizers (memory safety, ~50× slower codes).
+    lib.models.push_back(RandomStructure(rng, testing::Trials(40, 20)));
     lib.index.AddModel("structure" + std::to_string(m), lib.models.back());
   }
   lib.index.Build();
@@ -147,7 +148,7 @@ TEST(SpaceIndex, RecognisesStructuresFromTwoViewReconstructionsAtEveryLevel) {
     SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), o, 11);
     Random rng(23);
     int correct = 0, false_alarms = 0;
-    const int trials = testing::Trials(10, 3);
+    const int trials = testing::Trials(10, 2);
     for (int t = 0; t < trials; ++t) {
       const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
       const SpaceQuery q = TwoViewQuery(rng, lib.models[static_cast<size_t>(m)], level, o.sigma, 0.2, 0.2);
@@ -175,8 +176,8 @@ TEST(SpaceIndex, AnAbsentStructureIsNotAccepted) {
   SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), o, 12);
   Random rng(24);
   int false_alarms = 0;
-  for (int t = 0; t < testing::Trials(4, 2); ++t) {
-    const Vector3dList other = RandomStructure(rng, 40);  // not in the index
+  for (int t = 0; t < testing::Trials(4, 1); ++t) {
+    const Vector3dList other = RandomStructure(rng, testing::Trials(40, 20));  // not in the index
     const QueryResult r = lib.index.Query(TwoViewQuery(rng, other, Stratum::projective, 0.5, 0.2, 0.0));
     ASSERT_EQ(r.status, "ok");
     for (const auto& m : r.matches) false_alarms += m.accepted;
