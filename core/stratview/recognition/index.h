@@ -73,8 +73,8 @@ struct IndexOptions {
   Stratum level = Stratum::projective;  // projective, affine or similarity
   // Grouping: (group size − 1)-subsets of this many nearest neighbours; 0: 6 (plane), 7 (space).
   int neighbours = 0;
-  // Expected noise of the query coordinates (plane: pixels; space: the query structure's units)
-  // — the code tolerances and bin widths.
+  // Expected noise of the query's image points in pixels (plane: the query points; space: the
+  // observations, propagated through triangulation) — the code tolerances.
   double sigma = 1.0;
   IndexStructure structure = IndexStructure::kdtree;
 };
