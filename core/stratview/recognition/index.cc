@@ -517,6 +517,29 @@ struct InvariantIndex::Impl {
     return static_cast<long>(scored.size());
   }
 
+  // A query group's code (c, u) with its canonical labelling votes; counts it in the result.
+  template <size_t G>
+  void CastGroup(const Eigen::VectorXd& c, const Uncertain& u, const std::array<int, G>& g, const std::vector<int>& order,
+                 const QueryOptions& o, Votes& votes, std::vector<std::uint32_t>& hits, QueryResult& r) const {
+    std::array<int, kMaxGroup> qo{};
+    for (size_t k = 0; k < G; ++k) qo[k] = g[static_cast<size_t>(order[k])];
+    ++r.query_codes;
+    r.candidates += Cast(c, u, qo, o.tolerance_sigmas, o.max_votes_per_code, votes, hits);
+  }
+
+  double InlierRadius(const QueryOptions& o) const { return o.inlier_px > 0 ? o.inlier_px : 3 * options.sigma + 1.0; }
+
+  // The empty best match of a model before its hypotheses are scored.
+  RecognitionMatch NewMatch(std::uint32_t model, size_t votes_cast) const {
+    RecognitionMatch best;
+    best.name = names[model];
+    best.kind = options.kind;
+    best.votes = static_cast<int>(votes_cast);
+    best.model_points = static_cast<int>(num_points[model]);
+    best.score = -std::numeric_limits<double>::infinity();
+    return best;
+  }
+
   // Models ranked by weighted votes (a match at d σ weighs exp(−d²/2)); within a model the
   // votes are sorted closest code first. Returns the models to verify.
   std::vector<std::uint32_t> Rank(Votes& votes, const QueryOptions& o) const {
@@ -865,17 +888,14 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     } catch (const std::invalid_argument&) {
       continue;
     }
-    ++r.query_codes;
-    std::array<int, kMaxGroup> qo{};
-    for (int k = 0; k < 5; ++k) qo[static_cast<size_t>(k)] = g[static_cast<size_t>(order[static_cast<size_t>(k)])];
-    r.candidates += m.Cast(c, u, qo, o.tolerance_sigmas, o.max_votes_per_code, votes, hits);
+    m.CastGroup(c, u, g, order, o, votes, hits, r);
   }
   if (r.query_codes == 0) {
     r.status = "no non-degenerate group in the query";
     return r;
   }
   const std::vector<std::uint32_t> models = m.Rank(votes, o);
-  const double radius = o.inlier_px > 0 ? o.inlier_px : 3 * m.options.sigma + 1.0;
+  const double radius = m.InlierRadius(o);
   const PointGrid grid(q, radius);
   const double p0 = grid.Density();
   const double p1 = std::max(p0 + 1e-6, o.detection_probability);
@@ -884,11 +904,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   std::vector<RecognitionMatch> matches;
   for (const std::uint32_t model : models) {
     const Vector2dList mp = m.Plane(model);
-    RecognitionMatch best;
-    best.name = m.names[model];
-    best.votes = static_cast<int>(votes.at(model).size());
-    best.model_points = static_cast<int>(mp.size());
-    best.score = -std::numeric_limits<double>::infinity();
+    RecognitionMatch best = m.NewMatch(model, votes.at(model).size());
     double best_sse = std::numeric_limits<double>::infinity();
     Vector3dList best_a, best_b;  // the best hypothesis's inlier correspondences
     auto evaluate = [&](Eigen::Matrix3d T) {
@@ -1083,17 +1099,14 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     } catch (const std::invalid_argument&) {
       continue;
     }
-    ++r.query_codes;
-    std::array<int, kMaxGroup> qo{};
-    for (int k = 0; k < 6; ++k) qo[static_cast<size_t>(k)] = g[static_cast<size_t>(order[static_cast<size_t>(k)])];
-    r.candidates += m.Cast(c, u, qo, o.tolerance_sigmas, o.max_votes_per_code, votes, hits);
+    m.CastGroup(c, u, g, order, o, votes, hits, r);
   }
   if (r.query_codes == 0) {
     r.status = "no non-degenerate group in the query";
     return r;
   }
   const std::vector<std::uint32_t> models = m.Rank(votes, o);
-  const double radius = o.inlier_px > 0 ? o.inlier_px : 3 * m.options.sigma + 1.0;
+  const double radius = m.InlierRadius(o);
   std::vector<PointGrid> grids;
   double p0 = 0;
   for (size_t c = 0; c < nc; ++c) {
@@ -1108,12 +1121,7 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
   std::vector<RecognitionMatch> matches;
   for (const std::uint32_t model : models) {
     const Vector3dList mp = m.Space(model);
-    RecognitionMatch best;
-    best.name = m.names[model];
-    best.kind = IndexKind::space;
-    best.votes = static_cast<int>(votes.at(model).size());
-    best.model_points = static_cast<int>(mp.size());
-    best.score = -std::numeric_limits<double>::infinity();
+    RecognitionMatch best = m.NewMatch(model, votes.at(model).size());
     double best_sse = std::numeric_limits<double>::infinity();
     using Pairs = std::vector<std::pair<std::uint32_t, int>>;
     Pairs best_pairs;
