@@ -1,7 +1,9 @@
 // Raw code look-ups of the invariant index (issue 7 goal: ≥ 2·10⁵ look-ups/s/core with recall
-// ≥ 0.99 at σ = 0.5 px). Codes of random 50-point models (affine level); each look-up is a stored
-// code perturbed by its typical noise (the propagated σ of a group at 0.5 px) and searched with
-// the ±3σ box the query path uses; "recall" counts look-ups whose box contains the original code.
+// ≥ 0.99 at σ = 0.5 px). Codes of random 50-point models (affine level, 6 neighbours). Each query
+// is a stored group whose five points are perturbed by N(0, 0.5²) px: its code and the ±kσ box of
+// its own propagated covariance (what a query casts), computed before timing. "recall" counts the
+// look-ups whose answer holds the group's stored code; "candidates" is the mean number of codes
+// returned.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -15,8 +17,13 @@ namespace {
 
 using namespace stratview;
 
-const InvariantIndex& Index(int codes, IndexStructure structure) {
-  static std::map<std::pair<int, int>, InvariantIndex> cache;
+struct Fixture {
+  InvariantIndex index;
+  std::vector<Vector2dList> models;
+};
+
+const Fixture& Index(int codes, IndexStructure structure) {
+  static std::map<std::pair<int, int>, Fixture> cache;
   const auto key = std::make_pair(codes, static_cast<int>(structure));
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
@@ -24,60 +31,87 @@ const InvariantIndex& Index(int codes, IndexStructure structure) {
   o.level = Stratum::affine;
   o.sigma = 0.5;
   o.structure = structure;
-  InvariantIndex idx(o);
+  Fixture f{InvariantIndex(o), {}};
   Random rng(1);
   for (int m = 0; m * 50 * 15 < codes; ++m) {
     Vector2dList p;
     for (int i = 0; i < 50; ++i) p.emplace_back(rng.Uniform(0, 640), rng.Uniform(0, 480));
-    idx.AddModel("m" + std::to_string(m), p);
+    f.index.AddModel("m" + std::to_string(m), p);
+    f.models.push_back(p);
   }
-  idx.Build();
-  return cache.emplace(key, std::move(idx)).first->second;
+  f.index.Build();
+  return cache.emplace(key, std::move(f)).first->second;
+}
+
+struct Query {
+  Eigen::VectorXd code, tol;
+  std::uint32_t stored;  // the stored code of the unperturbed group
+};
+
+std::vector<Query> Queries(const Fixture& f, double sigmas, int n) {
+  Random rng(2);
+  std::vector<Query> out;
+  while (static_cast<int>(out.size()) < n) {
+    const Vector2dList& p = f.models[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(f.models.size() - 1))];
+    const auto groups = InvariantIndex::Groups(p, 6);
+    const auto& g = groups[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(groups.size() - 1))];
+    Vector2dList five, noisy;
+    for (int k = 0; k < 5; ++k) {
+      five.push_back(p[static_cast<size_t>(g[static_cast<size_t>(k)])]);
+      noisy.push_back(five.back() + Eigen::Vector2d(rng.Normal(0, 0.5), rng.Normal(0, 0.5)));
+    }
+    try {
+      const Eigen::VectorXd exact = InvariantIndex::GroupCode(five, Stratum::affine);
+      const Uncertain u = InvariantIndex::GroupCodeWithCovariance(noisy, Stratum::affine, 0.5);
+      // The stored code: the float-rounded exact code, found with a box of a few float ulps.
+      const auto at = f.index.Candidates(exact, Eigen::VectorXd::Constant(exact.size(), 1e-6));
+      for (const std::uint32_t i : at)
+        if ((f.index.StoredCode(i) - exact).cwiseAbs().maxCoeff() < 1e-6) {
+          const Eigen::VectorXd sd = u.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+          out.push_back({u.value, sigmas * sd + Eigen::VectorXd::Constant(sd.size(), 1e-6), i});
+          break;
+        }
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  return out;
 }
 
 void BM_Lookup(benchmark::State& state) {
-  const InvariantIndex& idx = Index(static_cast<int>(state.range(0)), static_cast<IndexStructure>(state.range(1)));
-  std::mt19937 rng(2);
-  // The median per-dimension σ of affine codes at 0.5 px, propagated on groups of a random model.
-  static const Eigen::VectorXd sd = [] {
-    Random r(3);
-    Vector2dList p;
-    for (int i = 0; i < 50; ++i) p.emplace_back(r.Uniform(0, 640), r.Uniform(0, 480));
-    std::vector<std::vector<double>> s(10);
-    for (const auto& g : InvariantIndex::Groups(p, 6)) {
-      Vector2dList five;
-      for (int k = 0; k < 5; ++k) five.push_back(p[static_cast<size_t>(g[static_cast<size_t>(k)])]);
-      try {
-        const Uncertain u = InvariantIndex::GroupCodeWithCovariance(five, Stratum::affine, 0.5);
-        for (int d = 0; d < 10; ++d) s[static_cast<size_t>(d)].push_back(std::sqrt(u.covariance(d, d)));
-      } catch (const std::invalid_argument&) {
-      }
-    }
-    Eigen::VectorXd out(10);
-    for (int d = 0; d < 10; ++d) {
-      auto& v = s[static_cast<size_t>(d)];
-      std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-      out(d) = v[v.size() / 2];
-    }
-    return out;
-  }();
-  std::normal_distribution<double> noise(0, 1);
-  const Eigen::VectorXd tol = 3 * sd;
+  const Fixture& f = Index(static_cast<int>(state.range(0)), static_cast<IndexStructure>(state.range(1)));
+  const double sigmas = static_cast<double>(state.range(2)) / 10.0;
+  const size_t closest = static_cast<size_t>(state.range(3));
+  const size_t max_hits = static_cast<size_t>(state.range(4));
+  const std::vector<Query> queries = Queries(f, sigmas, 2000);
   long found = 0, lookups = 0, hits = 0;
+  std::vector<long> per_query(queries.size(), -1);
+  size_t q = 0;
   for (auto _ : state) {
-    const size_t i = rng() % idx.num_codes();
-    Eigen::VectorXd c = idx.StoredCode(i);
-    for (int d = 0; d < c.size(); ++d) c(d) += sd(d) * noise(rng);
-    const auto out = idx.Candidates(c, tol);
+    const Query& x = queries[q];
+    const auto out = f.index.Candidates(x.code, x.tol, closest, max_hits);
     hits += static_cast<long>(out.size());
-    found += std::find(out.begin(), out.end(), static_cast<std::uint32_t>(i)) != out.end();
+    per_query[q] = static_cast<long>(out.size());
+    found += std::find(out.begin(), out.end(), x.stored) != out.end();
     ++lookups;
+    q = (q + 1) % queries.size();
   }
+  per_query.erase(std::remove(per_query.begin(), per_query.end(), -1), per_query.end());
+  std::sort(per_query.begin(), per_query.end());
+  state.counters["median candidates"] = static_cast<double>(per_query[per_query.size() / 2]);
+  state.counters["p99 candidates"] = static_cast<double>(per_query[per_query.size() * 99 / 100]);
   state.counters["lookups/s"] = benchmark::Counter(static_cast<double>(lookups), benchmark::Counter::kIsRate);
   state.counters["recall"] = static_cast<double>(found) / static_cast<double>(lookups);
   state.counters["candidates"] = static_cast<double>(hits) / static_cast<double>(lookups);
-  state.counters["codes"] = static_cast<double>(idx.num_codes());
+  state.counters["codes"] = static_cast<double>(f.index.num_codes());
 }
-BENCHMARK(BM_Lookup)->Args({100000, 0})->Args({1000000, 0})->Args({100000, 1})->Args({1000000, 1})->Unit(benchmark::kMicrosecond);
+// Arguments: codes, structure (0 k-d tree, 1 hash), box half-width in σ × 10, closest (0: every
+// code in the box; 200: the 200 closest, what a query votes with by default), max hits (0: no
+// limit; 2000: the query default — a code with more is skipped, and counts as a miss here).
+BENCHMARK(BM_Lookup)
+    ->ArgsProduct({{100000, 1000000}, {0}, {30, 35}, {0}, {0}})
+    ->ArgsProduct({{100000, 1000000}, {0}, {35}, {200}, {2000}})
+    ->ArgsProduct({{100000, 1000000}, {1}, {35}, {0}, {0}})
+    ->ArgsProduct({{100000, 1000000}, {1}, {35}, {200}, {2000}})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

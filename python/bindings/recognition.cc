@@ -38,9 +38,10 @@ Vector4dList ToPoints4(const py::object& o, const char* name) {
 }
 
 QueryOptions MakeQueryOptions(int top_k, double tolerance_sigmas, double inlier_px, double accept_log_lr,
-                              int query_neighbours, int max_models, int max_votes_per_code) {
+                              int query_neighbours, int max_models, int max_votes_per_code, int max_hits_per_code) {
   QueryOptions o;
   o.max_votes_per_code = max_votes_per_code;
+  o.max_hits_per_code = max_hits_per_code;
   o.top_k = top_k;
   o.tolerance_sigmas = tolerance_sigmas;
   o.inlier_px = inlier_px;
@@ -77,6 +78,7 @@ void BindRecognition(py::module_& m) {
       .def_readonly("matches", &QueryResult::matches)
       .def_readonly("query_codes", &QueryResult::query_codes)
       .def_readonly("candidates", &QueryResult::candidates)
+      .def_readonly("uninformative_codes", &QueryResult::uninformative_codes)
       .def_readonly("status", &QueryResult::status);
   py::class_<InvariantIndex>(m, "_InvariantIndex")
       .def(py::init([](const std::string& kind, const std::string& level, int neighbours, double sigma,
@@ -103,21 +105,24 @@ void BindRecognition(py::module_& m) {
       .def_static("load", &InvariantIndex::Load, "path"_a)
       .def("query",
            [](const InvariantIndex& i, const py::object& pts, int top_k, double tolerance_sigmas, double inlier_px,
-              double accept_log_lr, int query_neighbours, int max_models, int max_votes_per_code) {
-             const QueryOptions o = MakeQueryOptions(top_k, tolerance_sigmas, inlier_px, accept_log_lr, query_neighbours,
-                                                     max_models, max_votes_per_code);
+              double accept_log_lr, int query_neighbours, int max_models, int max_votes_per_code, int max_hits_per_code,
+              bool homography_pose) {
+             QueryOptions o = MakeQueryOptions(top_k, tolerance_sigmas, inlier_px, accept_log_lr, query_neighbours,
+                                               max_models, max_votes_per_code, max_hits_per_code);
+             o.homography_pose = homography_pose;
              const Vector2dList q = ToXY(pts, "points");
              py::gil_scoped_release release;
              return i.Query(q, o);
            },
            "points"_a, "top_k"_a = 5, "tolerance_sigmas"_a = 3.0, "inlier_px"_a = 0.0, "accept_log_lr"_a = 20.0,
-           "query_neighbours"_a = 0, "max_models"_a = 0, "max_votes_per_code"_a = 200)
+           "query_neighbours"_a = 0, "max_models"_a = 0, "max_votes_per_code"_a = 200, "max_hits_per_code"_a = 2000,
+           "homography_pose"_a = true)
       .def("query_space",
            [](const InvariantIndex& i, const py::object& pts, const py::object& cameras, const py::object& observations,
               int top_k, double tolerance_sigmas, double inlier_px, double accept_log_lr, int query_neighbours,
-              int max_models, int max_votes_per_code) {
+              int max_models, int max_votes_per_code, int max_hits_per_code) {
              const QueryOptions o = MakeQueryOptions(top_k, tolerance_sigmas, inlier_px, accept_log_lr, query_neighbours,
-                                                     max_models, max_votes_per_code);
+                                                     max_models, max_votes_per_code, max_hits_per_code);
              SpaceQuery q;
              q.points = ToPoints4(pts, "points");
              q.cameras = ToCameras(cameras, "cameras");
@@ -129,8 +134,21 @@ void BindRecognition(py::module_& m) {
            },
            "points"_a, "cameras"_a, "observations"_a, "top_k"_a = 5, "tolerance_sigmas"_a = 3.0, "inlier_px"_a = 0.0,
            "accept_log_lr"_a = 20.0, "query_neighbours"_a = 0, "max_models"_a = 0, "max_votes_per_code"_a = 200,
+           "max_hits_per_code"_a = 2000,
            "Space index: points (N, 3|4) in the frame of the level, cameras (3×4 each) and per camera "
            "(N, 2) observations, NaN where a camera does not see a point.")
+      .def(
+          "candidates",
+          [](const InvariantIndex& i, const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance, size_t closest,
+             size_t max_hits) {
+            py::gil_scoped_release release;
+            return i.Candidates(code, tolerance, closest, max_hits);
+          },
+          "code"_a, "tolerance"_a, "closest"_a = 0, "max_hits"_a = 0,
+          "Indices of the stored codes inside code ± tolerance (the raw look-up); with closest > 0 only "
+          "that many, closest first in the tolerance-scaled distance; none when the box holds more than "
+          "max_hits (> 0) codes.")
+      .def("stored_code", &InvariantIndex::StoredCode, "i"_a, "The i-th stored code (look-up order).")
       .def_property_readonly("kind", [](const InvariantIndex& i) { return IndexKindName(i.options().kind); })
       .def_property_readonly("neighbours", [](const InvariantIndex& i) { return i.options().neighbours; })
       .def_property_readonly("level", [](const InvariantIndex& i) { return StratumName(i.options().level); })
@@ -143,7 +161,7 @@ void BindRecognition(py::module_& m) {
       .def_property_readonly("built", &InvariantIndex::built);
   m.def("feature_points",
         [](const py::object& points, const py::object& segments, const py::object& conics, const std::string& level,
-           int neighbours, double reach) {
+           int neighbours, double reach, double merge_px) {
           Vector2dList p;
           if (!points.is_none()) p = ToXY(points, "points");
           std::vector<Segment> segs;
@@ -161,16 +179,18 @@ void BindRecognition(py::module_& m) {
           DerivedPointOptions o;
           o.neighbours = neighbours;
           o.reach = reach;
+          o.merge_px = merge_px;
           const Vector2dList out = FeaturePoints(p, segs, cs, StratumFromName(level), o);
           Eigen::MatrixXd X(static_cast<Eigen::Index>(out.size()), 2);
           for (size_t i = 0; i < out.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = out[i].transpose();
           return X;
         },
         "points"_a = py::none(), "lines"_a = py::none(), "conics"_a = py::none(), "level"_a = "affine",
-        "neighbours"_a = 3, "reach"_a = 1.5,
+        "neighbours"_a = 3, "reach"_a = 1.5, "merge_px"_a = 0.0,
         "Points for the invariant index from mixed planar features: the points, the intersections of each line "
         "segment (x1, y1, x2, y2) with its nearest segments (kept within `reach` segment lengths of both), and the "
-        "conics' centres (affine/similarity levels only).");
+        "conics' centres (affine/similarity levels only); a derived point within merge_px (> 0) of one kept "
+        "before is dropped.");
   m.def("group_code",
         [](const py::object& five, const std::string& level) {
           std::vector<int> order;

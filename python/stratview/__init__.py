@@ -268,12 +268,15 @@ class InvariantIndex:
         self._impl = _impl
         self.kind = _impl.kind
 
-    def add_model(self, name, points=None, lines=None, conics=None, model=None, image=None, max_corners=300):
+    def add_model(self, name, points=None, lines=None, conics=None, model=None, image=None, max_corners=300,
+                  image_features="all"):
         """Add a model from its points: (N, 2) for a plane index (N ≥ 5), (N, 3) for a space
         index (N ≥ 6); or, for a space index, ``model=`` a COLMAP model
         (:func:`stratview.colmap.read_model`) whose 3D points are the model; or, for a plane
-        index, ``image=`` an image (path or 2-D uint8 array) whose corners
-        (:func:`detect_corners`) are the model. Plane indexes also take ``lines`` (segments
+        index, ``image=`` an image (path or 2-D uint8 array) whose features are the model
+        (:func:`image_feature_points`; ``image_features``: ``"all"`` = corners, segment
+        crossings and ellipse centres, or a comma-separated subset such as ``"corners"``).
+        Plane indexes also take ``lines`` (segments
         (M, 4): x1, y1, x2, y2) and ``conics`` (3×3 each), reduced to points by
         :func:`feature_points` (segment intersections; conic centres at the affine and
         similarity levels); space indexes take points only."""
@@ -289,7 +292,7 @@ class InvariantIndex:
                 raise ValueError("give one of points, model, image")
             if self.kind != "plane":
                 raise ValueError("an image gives plane models: use kind='plane'")
-            points = detect_corners(image, max_corners=max_corners)
+            points = image_feature_points(image, self.level, image_features, max_corners=max_corners)
         if model is not None:
             if points is not None:
                 raise ValueError("give either points or model")
@@ -316,11 +319,12 @@ class InvariantIndex:
         return cls(_impl=_core._InvariantIndex.load(str(path)))
 
     def query(self, points=None, lines=None, conics=None, top_k=5, cameras=None, observations=None, views=None, F=None,
-              model=None, image=None, max_corners=300, **options):
+              model=None, image=None, max_corners=300, image_features="all", **options):
         """Ranked matches (``name``, ``score`` (log likelihood ratio), ``transform``, ``accepted``,
         ``inliers``).
 
-        Plane index: ``points`` (N, 2) or ``image=`` (path or 2-D uint8 array: its corners);
+        Plane index: ``points`` (N, 2) or ``image=`` (path or 2-D uint8 array: its features, as
+        in :meth:`add_model`);
         ``transform`` is the 3×3 homography model → query.
         Space index, either ``points`` (N, 3) or (N, 4) — a reconstruction in the frame of the
         level — with its ``cameras`` (3×4 each) and ``observations`` (one (N, 2) array per
@@ -334,7 +338,10 @@ class InvariantIndex:
 
         Options: ``tolerance_sigmas``, ``inlier_px``, ``accept_log_lr`` (the false-alarm
         control), ``query_neighbours``, ``max_models`` (models verified, most voted first;
-        default max(4·top_k, 64)). Plane queries also take ``lines`` and ``conics`` (as in
+        default max(4·top_k, 64)), ``max_votes_per_code`` (200), ``max_hits_per_code`` (2000: a
+        code whose tolerance box holds more codes is skipped as uninformative; counted in
+        ``last_uninformative_codes``), ``homography_pose`` (plane, default True: ``transform`` is
+        the homography fitted to the verified matches at every level, not the level's map). Plane queries also take ``lines`` and ``conics`` (as in
         :meth:`add_model`). Too few points give an empty list (see ``last_status``)."""
         import numpy as _np
 
@@ -349,7 +356,7 @@ class InvariantIndex:
             if image is not None:
                 if points is not None:
                     raise ValueError("give either points or image")
-                points = detect_corners(image, max_corners=max_corners)
+                points = image_feature_points(image, self.level, image_features, max_corners=max_corners)
             if points is None:
                 raise ValueError("a query needs points")
             if cameras is not None or observations is not None or views is not None:
@@ -374,7 +381,21 @@ class InvariantIndex:
         self.last_status = r.status
         self.last_query_codes = r.query_codes
         self.last_candidates = r.candidates
+        self.last_uninformative_codes = r.uninformative_codes
         return list(r.matches)
+
+    def candidates(self, code, tolerance, closest=0, max_hits=0):
+        """Indices of the stored codes inside ``code ± tolerance`` (the raw look-up, requires
+        :meth:`build`); with ``closest`` > 0 only that many, closest first in the tolerance-scaled
+        distance; none when the box holds more than ``max_hits`` (> 0) codes."""
+        import numpy as _np
+
+        return _np.asarray(self._impl.candidates(_np.asarray(code, float), _np.asarray(tolerance, float), closest, max_hits),
+                           dtype=_np.int64)
+
+    def stored_code(self, i):
+        """The ``i``-th stored code (look-up order)."""
+        return self._impl.stored_code(i)
 
     level = property(lambda self: self._impl.level)
     sigma = property(lambda self: self._impl.sigma)
@@ -390,18 +411,53 @@ class InvariantIndex:
                 f"{self.structure}>")
 
 
-def feature_points(points=None, lines=None, conics=None, level="affine", neighbours=3, reach=1.5):
+def feature_points(points=None, lines=None, conics=None, level="affine", neighbours=3, reach=1.5, merge_px=0.0):
     """(N, 2) points for the invariant index from mixed planar features (C++
     recognition/features.h): the given points, the intersection of each line segment
     (x1, y1, x2, y2) with its ``neighbours`` nearest segments (kept within ``reach`` segment
     lengths of both midpoints), and the centres of the conics (affine and similarity levels only:
-    the centre is not a projective construction; ValueError at the projective level)."""
+    the centre is not a projective construction; ValueError at the projective level). With
+    ``merge_px`` > 0 a derived point within that distance of one kept before is dropped."""
     import numpy as _np
 
     pts = None if points is None else _np.asarray(points, float)
     segs = None if lines is None else _np.asarray(lines, float)
     cs = None if conics is None else [_np.asarray(c, float) for c in conics]
-    return _core.feature_points(pts, segs, cs, level, neighbours, reach)
+    return _core.feature_points(pts, segs, cs, level, neighbours, reach, merge_px)
+
+
+def detect_segments(image, min_length=15.0):
+    """Line segments (M, 4) — x1, y1, x2, y2 — of an image file or 2-D uint8 grey array by
+    OpenCV's line segment detector (LSD), shorter than ``min_length`` px dropped."""
+    from . import _vision
+
+    return _vision.detect_segments(image, min_length)
+
+
+def detect_ellipses(image, min_points=24, max_residual=0.75, min_coverage=0.85, min_axis=4.0):
+    """Ellipses of an image (file or 2-D uint8 grey array) as conics (3×3, xᵀ C x = 0, negative
+    inside): Canny edges → contours → direct least-squares ellipse fits, kept when the contour
+    has ≥ ``min_points`` points, an RMS residual ≤ ``max_residual`` px, points in ≥
+    ``min_coverage`` of 36 sectors around the ellipse and semi-axes ≥ ``min_axis`` px."""
+    from . import _vision
+
+    return list(_vision.detect_ellipses(image, min_points, max_residual, min_coverage, min_axis))
+
+
+def image_feature_points(image, level="affine", features="all", max_corners=300, merge_px=3.0):
+    """(N, 2) points of an image for a plane index: its corners, the crossings of its line
+    segments' lines (:func:`detect_segments` → :func:`feature_points`) and its ellipses' centres
+    (affine and similarity levels only), a point within ``merge_px`` of one kept before dropped.
+    ``features``: ``"all"`` or a comma-separated subset of ``corners``, ``segments``,
+    ``ellipses``."""
+    from . import _vision
+
+    chosen = {"corners", "segments", "ellipses"} if features == "all" else {f.strip() for f in features.split(",")}
+    unknown = chosen - {"corners", "segments", "ellipses"}
+    if unknown or not chosen:
+        raise ValueError(f"image features are 'all' or a subset of corners, segments, ellipses; got {features!r}")
+    return _vision.image_feature_points(image, level, "corners" in chosen, "segments" in chosen, "ellipses" in chosen,
+                                        max_corners, merge_px)
 
 
 def detect_corners(image, max_corners=300, quality=0.01, min_distance=8.0):
@@ -460,4 +516,5 @@ def two_view_reconstruction(x1, x2, F=None):
     return X, [P1, P2], [x1, x2]
 
 
-__all__ += ["InvariantIndex", "two_view_reconstruction", "colmap_space_query", "detect_corners", "feature_points"]
+__all__ += ["InvariantIndex", "two_view_reconstruction", "colmap_space_query", "detect_corners", "feature_points",
+            "detect_segments", "detect_ellipses", "image_feature_points"]

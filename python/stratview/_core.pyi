@@ -1093,6 +1093,9 @@ class QueryResult:
     @property
     def status(self) -> str:
         ...
+    @property
+    def uninformative_codes(self) -> int:
+        ...
 class _InvariantIndex:
     @staticmethod
     def load(path: str) -> _InvariantIndex:
@@ -1103,14 +1106,22 @@ class _InvariantIndex:
         ...
     def build(self) -> None:
         ...
-    def query(self, points: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0, max_votes_per_code: typing.SupportsInt | typing.SupportsIndex = 200) -> QueryResult:
+    def candidates(self, code: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], tolerance: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], closest: typing.SupportsInt | typing.SupportsIndex = 0, max_hits: typing.SupportsInt | typing.SupportsIndex = 0) -> list[int]:
+        """
+        Indices of the stored codes inside code ± tolerance (the raw look-up); with closest > 0 only that many, closest first in the tolerance-scaled distance; none when the box holds more than max_hits (> 0) codes.
+        """
+    def query(self, points: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0, max_votes_per_code: typing.SupportsInt | typing.SupportsIndex = 200, max_hits_per_code: typing.SupportsInt | typing.SupportsIndex = 2000, homography_pose: bool = True) -> QueryResult:
         ...
-    def query_space(self, points: typing.Any, cameras: typing.Any, observations: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0, max_votes_per_code: typing.SupportsInt | typing.SupportsIndex = 200) -> QueryResult:
+    def query_space(self, points: typing.Any, cameras: typing.Any, observations: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0, max_votes_per_code: typing.SupportsInt | typing.SupportsIndex = 200, max_hits_per_code: typing.SupportsInt | typing.SupportsIndex = 2000) -> QueryResult:
         """
         Space index: points (N, 3|4) in the frame of the level, cameras (3×4 each) and per camera (N, 2) observations, NaN where a camera does not see a point.
         """
     def save(self, path: str) -> None:
         ...
+    def stored_code(self, i: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        The i-th stored code (look-up order).
+        """
     @property
     def built(self) -> bool:
         ...
@@ -1369,9 +1380,9 @@ def factorize_stratified(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
     """
     The factorization of eq. (50) for two finite cameras.
     """
-def feature_points(points: typing.Any = None, lines: typing.Any = None, conics: typing.Any = None, level: str = 'affine', neighbours: typing.SupportsInt | typing.SupportsIndex = 3, reach: typing.SupportsFloat | typing.SupportsIndex = 1.5) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+def feature_points(points: typing.Any = None, lines: typing.Any = None, conics: typing.Any = None, level: str = 'affine', neighbours: typing.SupportsInt | typing.SupportsIndex = 3, reach: typing.SupportsFloat | typing.SupportsIndex = 1.5, merge_px: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
-    Points for the invariant index from mixed planar features: the points, the intersections of each line segment (x1, y1, x2, y2) with its nearest segments (kept within `reach` segment lengths of both), and the conics' centres (affine/similarity levels only).
+    Points for the invariant index from mixed planar features: the points, the intersections of each line segment (x1, y1, x2, y2) with its nearest segments (kept within `reach` segment lengths of both), and the conics' centres (affine/similarity levels only); a derived point within merge_px (> 0) of one kept before is dropped.
     """
 def first_epipole(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """

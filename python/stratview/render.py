@@ -179,3 +179,108 @@ def render_dataset(folder, motion: str = "general", n: int = 10, seed: int = 0, 
         truth["images"].append({"name": name, "K": K.tolist(), "R": R.tolist(), "t": t.tolist()})
     (folder / "ground_truth.json").write_text(json.dumps(truth, indent=1))
     return truth
+
+
+# ---------------------------------------------------------------- planar shape patterns (recognition)
+
+
+def random_shapes(g, n_polygons: int = 8, n_ellipses: int = 5, size=(480, 640), min_gap: float = 80.0):
+    """Non-overlapping black shapes for a ``size`` = (height, width) pattern: ``n_polygons``
+    rotated rectangles and right triangles (vertex arrays (k, 2)) and ``n_ellipses`` ellipses
+    (centre, a, b, θ), in pixel coordinates ((0, 0) the centre of the top-left pixel)."""
+    h, w = size
+    polys, ellipses, centres = [], [], []
+    for _ in range(10000):
+        if len(polys) + len(ellipses) == n_polygons + n_ellipses:
+            break
+        c = g.uniform([70, 70], [w - 70, h - 70])
+        if centres and np.min(np.linalg.norm(np.array(centres) - c, axis=1)) < min_gap:
+            continue
+        centres.append(c)
+        th = g.uniform(0, np.pi)
+        if len(polys) < n_polygons:
+            R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+            a, b = g.uniform(14, 32, 2)
+            P = np.array([[-a, -b], [a, -b], [a, b], [-a, b]]) if g.uniform() < 0.6 else np.array([[-a, -b], [a, -b], [-a, b]])
+            polys.append(c + P @ R.T)
+        else:
+            ellipses.append((c, g.uniform(18, 32), g.uniform(9, 16), th))
+    else:
+        raise ValueError("cannot place that many shapes with that gap")
+    return polys, ellipses
+
+
+def shape_image(polygons, ellipses=(), H=np.eye(3), size=(480, 640), supersample: int = 3) -> np.ndarray:
+    """(height, width) uint8 image: black convex polygons and ellipses (model coordinates) seen
+    through the homography H (model → image pixel), white elsewhere; each shape is rasterised in
+    its bounding box only, ``supersample``² samples per pixel."""
+    h, w = size
+    ss = supersample
+    Hinv = np.linalg.inv(np.asarray(H, float))
+    acc = np.zeros((h, w))
+
+    def bbox(pts):
+        y = np.c_[pts, np.ones(len(pts))] @ np.asarray(H, float).T
+        y = y[:, :2] / y[:, 2:]
+        lo = np.clip(np.floor(y.min(0)).astype(int) - 2, 0, [w, h])
+        hi = np.clip(np.ceil(y.max(0)).astype(int) + 3, 0, [w, h])
+        return lo, hi
+
+    shapes = [("polygon", np.asarray(P, float)) for P in polygons] + [("ellipse", e) for e in ellipses]
+    for kind, s in shapes:
+        if kind == "polygon":
+            outline = s
+        else:
+            c, a, b, th = s
+            R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+            outline = np.asarray(c) + np.array([[-a, -b], [a, -b], [a, b], [-a, b]]) @ R.T
+        lo, hi = bbox(outline)
+        if np.any(hi <= lo):
+            continue
+        ys, xs = np.mgrid[lo[1] * ss:hi[1] * ss, lo[0] * ss:hi[0] * ss]
+        pix = np.c_[(xs.ravel() + 0.5) / ss - 0.5, (ys.ravel() + 0.5) / ss - 0.5, np.ones(xs.size)]
+        m = pix @ Hinv.T
+        m = m[:, :2] / m[:, 2:]
+        if kind == "polygon":
+            e = np.roll(s, -1, axis=0) - s
+            cross = e[:, 0][None] * (m[:, 1:2] - s[:, 1][None]) - e[:, 1][None] * (m[:, 0:1] - s[:, 0][None])
+            inside = np.all(cross > 0, axis=1) | np.all(cross < 0, axis=1)
+        else:
+            q = (m - c) @ R
+            inside = (q[:, 0] / a) ** 2 + (q[:, 1] / b) ** 2 <= 1
+        cover = inside.reshape(hi[1] - lo[1], ss, hi[0] - lo[0], ss).mean(axis=(1, 3))
+        acc[lo[1]:hi[1], lo[0]:hi[0]] = np.maximum(acc[lo[1]:hi[1], lo[0]:hi[0]], cover)
+    return np.round(255 * (1 - acc)).astype(np.uint8)
+
+
+def plane_scene(texture, extent=(6.4, 4.8)) -> Scene:
+    """A scene of one textured rectangle in the plane z = 0: ``texture`` (h, w) or (h, w, 3)
+    uint8 spread over [0, extent[0]] × [0, extent[1]], on a white background."""
+    tex = np.asarray(texture)
+    if tex.ndim == 2:
+        tex = np.repeat(tex[:, :, None], 3, axis=2)
+    return Scene(quads=[Quad(np.zeros(3), np.array([extent[0], 0, 0.0]), np.array([0, extent[1], 0.0]), tex)],
+                 sky=(255, 255, 255))
+
+
+def plane_homography(K, R, t, texture_shape, extent=(6.4, 4.8)) -> np.ndarray:
+    """The homography texture pixel → image pixel of :func:`plane_scene` seen by (K, R, t), both
+    with (0, 0) the centre of the top-left pixel (``render`` samples the texture at
+    (a (w − 1), b (h − 1)) and puts pixel centres at (i + 0.5)), normalised to H[2, 2] = 1."""
+    h, w = texture_shape[:2]
+    M = np.array([[extent[0] / (w - 1), 0, 0], [0, extent[1] / (h - 1), 0], [0, 0, 1.0]])
+    H = np.array([[1, 0, -0.5], [0, 1, -0.5], [0, 0, 1.0]]) @ np.asarray(K, float) @ np.c_[np.asarray(R, float)[:, :2],
+                                                                                        np.asarray(t, float)] @ M
+    return H / H[2, 2]
+
+
+def plane_view(g, distance=(9.0, 12.0), tilt: float = 0.6, focal: float = 900.0, width: int = 640, height: int = 480,
+               extent=(6.4, 4.8)):
+    """A random camera (K, R, t) looking at the centre of :func:`plane_scene`'s rectangle from
+    ``distance`` at up to ``tilt`` rad off its normal, with a random roll."""
+    K = np.array([[focal, 0, width / 2], [0, focal, height / 2], [0, 0, 1.0]])
+    centre = np.array([extent[0] / 2, extent[1] / 2, 0.0])
+    az, el, d = g.uniform(0, 2 * np.pi), g.uniform(0, tilt), g.uniform(*distance)
+    C = centre + d * np.array([np.sin(el) * np.cos(az), np.sin(el) * np.sin(az), -np.cos(el)])
+    R = look_at(C, centre + g.uniform(-0.3, 0.3, 3) * [1, 1, 0], up=(0, -1.0, 0), roll=g.uniform(-0.5, 0.5))
+    return K, R, -R @ C

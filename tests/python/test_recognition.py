@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import stratview as sv
+from stratview import render
 
 
 def pattern(g, n=40):
@@ -95,6 +96,36 @@ def test_index_bad_input_and_corrupted_files(tmp_path):
         sv.InvariantIndex.load(path)
     with pytest.raises(ValueError):
         sv.InvariantIndex.load(tmp_path / "missing.svx")
+
+
+@pytest.mark.parametrize("structure", ["kdtree", "hash"])
+def test_raw_look_ups_are_exact_and_uninformative_codes_are_skipped(structure):
+    g = np.random.default_rng(8)
+    idx = sv.InvariantIndex(level="affine", sigma=0.5, structure=structure)
+    for i in range(10):
+        idx.add_model(f"m{i}", points=pattern(g))
+    idx.build()
+    codes = np.array([idx.stored_code(i) for i in range(idx.num_codes)])
+    span = codes.max(0) - codes.min(0)
+    for t in range(30):
+        c = codes[g.integers(len(codes))] + g.normal(0, 0.01, codes.shape[1]) * span
+        tol = span * 10 ** g.uniform(-2, -0.5)
+        want = np.flatnonzero(np.all(np.abs(codes - c) <= tol, axis=1))
+        got = np.sort(idx.candidates(c, tol))
+        assert np.array_equal(got, want)
+        closest = idx.candidates(c, tol, closest=3)
+        d = (((codes[want] - c) / tol) ** 2).sum(1)
+        assert np.allclose((((codes[closest] - c) / tol) ** 2).sum(1), np.sort(d)[:3], rtol=1e-5)
+        if len(want) > 5:
+            assert len(idx.candidates(c, tol, max_hits=5)) == 0
+    with pytest.raises(ValueError):
+        idx.candidates(codes[0][:3], span[:3])
+    with pytest.raises(ValueError):
+        idx.stored_code(idx.num_codes)
+    # Codes whose (here huge) tolerance boxes hold more than max_hits_per_code codes cast no votes.
+    q, _ = view(g, pattern(g), "affine", clutter=0.0, occlusion=0.0)
+    assert idx.query(points=q, tolerance_sigmas=1e4, max_hits_per_code=1) == []
+    assert idx.last_uninformative_codes == idx.last_query_codes > 0 and idx.last_candidates == 0
 
 
 def test_group_codes_are_invariant_and_labelling_free():
@@ -239,21 +270,8 @@ def test_vgg_structures_recognised_from_their_images(shared_data):
 # ---------------------------------------------------------------- images (stratview::vision corners)
 
 
-def polygon_image(polys, H=np.eye(3), size=(480, 640), ss=2):
-    """Grey image of black convex polygons (model coordinates) seen through the homography H
-    (model → image), white background, ss×ss supersampling."""
-    h, w = size
-    ys, xs = np.mgrid[0:h * ss, 0:w * ss]
-    pix = np.c_[(xs.ravel() + 0.5) / ss - 0.5, (ys.ravel() + 0.5) / ss - 0.5, np.ones(xs.size)]
-    m = pix @ np.linalg.inv(H).T
-    m = m[:, :2] / m[:, 2:]
-    inside = np.zeros(len(m), bool)
-    for P in polys:
-        e = np.roll(P, -1, axis=0) - P
-        cross = e[:, 0][None] * (m[:, 1:2] - P[:, 1][None]) - e[:, 1][None] * (m[:, 0:1] - P[:, 0][None])
-        inside |= np.all(cross > 0, axis=1) | np.all(cross < 0, axis=1)
-    img = np.where(inside, 0.0, 255.0).reshape(h * ss, w * ss)
-    return img.reshape(h, ss, w, ss).mean(axis=(1, 3)).astype(np.uint8)
+def polygon_image(polys, H=np.eye(3)):
+    return render.shape_image(polys, (), H, supersample=2)
 
 
 def random_polygons(g, n=10):
@@ -404,3 +422,89 @@ def test_plane_index_of_line_and_conic_models():
         sv.InvariantIndex(kind="plane", level="projective").add_model("e", conics=conic_models[0])
     with pytest.raises(ValueError):
         sv.InvariantIndex(kind="space").add_model("l", lines=line_models[0])
+
+
+# ---------------------------------------------------------------- features detected in images
+
+
+def test_detect_segments_and_ellipses_find_the_drawn_shapes():
+    g = np.random.default_rng(21)
+    polys, ellipses = render.random_shapes(g)
+    img = render.shape_image(polys, ellipses)
+    found = sv.detect_ellipses(img)
+    centres = np.array([sv.feature_points(conics=[C], level="affine")[0] for C in found])
+    truth = np.array([c for c, *_ in ellipses])
+    assert len(found) == len(ellipses)  # the polygons are not taken for ellipses
+    d = np.linalg.norm(truth[:, None] - centres[None], axis=2).min(axis=1)
+    print("ellipse centre errors, px:", np.round(d, 3))
+    assert d.max() < 0.3
+    segs = sv.detect_segments(img)
+    assert segs.shape[1] == 4 and len(segs) >= sum(len(P) for P in polys)
+
+    def line(s):
+        ell = np.cross([s[0], s[1], 1.0], [s[2], s[3], 1.0])
+        return ell / np.linalg.norm(ell[:2])
+
+    lines = np.array([line(s) for s in segs])
+    edge_err = []
+    for P in polys:
+        for a, b in zip(P, np.roll(P, -1, axis=0)):
+            edge_err.append(np.min(np.maximum(np.abs(lines @ [*a, 1]), np.abs(lines @ [*b, 1]))))
+    print("polygon edge → nearest segment line, px:", np.round(np.sort(edge_err), 2))
+    assert np.median(edge_err) < 0.5 and np.max(edge_err) < 1.5
+    # The image's points: polygon vertices (corners and edge crossings, merged) and ellipse centres.
+    pts = sv.image_feature_points(img, "affine")
+    vertices = np.vstack(polys)
+    dv = np.linalg.norm(vertices[:, None] - pts[None], axis=2).min(axis=1)
+    assert np.median(dv) < 0.5 and np.mean(dv < 1.5) > 0.9
+    dc = np.linalg.norm(truth[:, None] - pts[None], axis=2).min(axis=1)
+    assert dc.max() < 0.3
+    # No two kept points closer than the merge distance.
+    dd = np.linalg.norm(pts[:, None] - pts[None], axis=2) + 1e9 * np.eye(len(pts))
+    assert dd.min() > 3.0
+    # The projective level has no ellipse centres.
+    proj = sv.image_feature_points(img, "projective")
+    assert np.linalg.norm(truth[:, None] - proj[None], axis=2).min(axis=1).min() > 3.0
+    only = sv.image_feature_points(img, "affine", features="ellipses")
+    assert len(only) == len(ellipses)
+    with pytest.raises(ValueError):
+        sv.image_feature_points(img, "affine", features="blobs")
+    with pytest.raises(ValueError):
+        sv.detect_ellipses(np.zeros((4, 4), np.uint8))
+    with pytest.raises(ValueError):
+        sv.detect_segments("/nonexistent.png")
+    with pytest.raises(ValueError):
+        sv.detect_ellipses(np.zeros((20, 20, 3), np.uint8))
+    assert len(sv.detect_ellipses(np.full((50, 50), 128, np.uint8))) == 0
+
+
+def test_plane_index_from_rendered_views_of_shape_patterns(tmp_path):
+    """Models: images of patterns of polygons and ellipses, indexed by their detected features
+    (corners, segment crossings, ellipse centres). Queries: views of a pattern rendered by the
+    renderer of the COLMAP pipeline (render.py) from random perspective cameras."""
+    from PIL import Image
+
+    g = np.random.default_rng(22)
+    patterns = [render.random_shapes(g) for _ in range(8)]
+    textures = [render.shape_image(*p) for p in patterns]
+    idx = sv.InvariantIndex(kind="plane", level="affine", sigma=1.0)
+    for i, tex in enumerate(textures):
+        idx.add_model(f"pattern{i}", image=tex)
+    idx.build()
+    correct = 0
+    for k in (1, 4, 6):
+        K, R, t = render.plane_view(g)
+        H = render.plane_homography(K, R, t, textures[k].shape)
+        path = tmp_path / f"view{k}.png"
+        view = render.render(render.plane_scene(textures[k]), K, R, t, 640, 480, supersample=3)
+        Image.fromarray(view.mean(axis=2).astype(np.uint8)).save(path)
+        res = idx.query(image=path)
+        if res and res[0].name == f"pattern{k}" and res[0].accepted:
+            correct += 1
+            v = np.vstack(patterns[k][0])
+            a = np.c_[v, np.ones(len(v))] @ res[0].transform.T
+            b = np.c_[v, np.ones(len(v))] @ H.T
+            err = np.linalg.norm(a[:, :2] / a[:, 2:] - b[:, :2] / b[:, 2:], axis=1)
+            print(f"view {k}: score {res[0].score:.0f}, inliers {res[0].inliers}, vertex error median {np.median(err):.2f} px")
+            assert np.median(err) < 2.0
+    assert correct == 3

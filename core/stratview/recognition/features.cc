@@ -63,16 +63,24 @@ Vector2dList ConicCentres(const std::vector<Eigen::Matrix3d>& conics, Stratum le
 
 Vector2dList FeaturePoints(const Vector2dList& points, const std::vector<Segment>& segments,
                            const std::vector<Eigen::Matrix3d>& conics, Stratum level, const DerivedPointOptions& o) {
+  STRATVIEW_CHECK(std::isfinite(o.merge_px) && o.merge_px >= 0, "merge_px must be ≥ 0, got " << o.merge_px);
   Vector2dList out = points;
-  if (!segments.empty()) {
-    const Vector2dList s = SegmentIntersectionPoints(segments, o);
-    out.insert(out.end(), s.begin(), s.end());
-  }
-  if (!conics.empty()) {
-    const Vector2dList c = ConicCentres(conics, level);
-    out.insert(out.end(), c.begin(), c.end());
-  }
+  if (!segments.empty()) AppendDistinct(out, SegmentIntersectionPoints(segments, o), o.merge_px);
+  if (!conics.empty()) AppendDistinct(out, ConicCentres(conics, level), o.merge_px);
   return out;
+}
+
+void AppendDistinct(Vector2dList& kept, const Vector2dList& more, double radius) {
+  STRATVIEW_CHECK(std::isfinite(radius) && radius >= 0, "the merge radius must be ≥ 0, got " << radius);
+  for (const auto& p : more) {
+    bool near = false;
+    for (const auto& q : kept)
+      if (radius > 0 && (p - q).norm() <= radius) {
+        near = true;
+        break;
+      }
+    if (!near) kept.push_back(p);
+  }
 }
 
 }  // namespace stratview

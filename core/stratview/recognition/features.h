@@ -22,6 +22,10 @@ using Segment = Eigen::Vector4d;  // (x1, y1, x2, y2)
 struct DerivedPointOptions {
   int neighbours = 3;
   double reach = 1.5;
+  // FeaturePoints: a derived point within this distance of one already kept (the given points
+  // first, then segment intersections, then conic centres) is dropped — e.g. a polygon vertex
+  // found both as a corner and as the crossing of its two edges. 0: keep all.
+  double merge_px = 0;
 };
 
 // Throws for non-finite or zero-length segments.
@@ -30,6 +34,10 @@ Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segments, con
 // Throws for a conic without a finite centre (a parabola, parallel lines, a double line), or if
 // `level` is projective (the centre is not a projective construction).
 Vector2dList ConicCentres(const std::vector<Eigen::Matrix3d>& conics, Stratum level);
+
+// Appends to `kept` each point of `more` farther than `radius` from every point kept so far
+// (radius 0: all of them).
+void AppendDistinct(Vector2dList& kept, const Vector2dList& more, double radius);
 
 // points ∪ segment intersections ∪ conic centres (the index's input for mixed features).
 Vector2dList FeaturePoints(const Vector2dList& points, const std::vector<Segment>& segments,

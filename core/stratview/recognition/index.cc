@@ -26,8 +26,8 @@ namespace stratview {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'V', 'I', 'N', 'D', 'E', 'X', '\0'};
-constexpr std::uint32_t kVersion = 1;
-constexpr int kLeaf = 8;
+constexpr std::uint32_t kVersion = 2;  // 2: widest-dimension k-d splits, leaves of 16 (1: cyclic, 8)
+constexpr int kLeaf = 16;
 constexpr int kMaxGroup = 6;
 
 struct Entry {
@@ -317,53 +317,142 @@ struct InvariantIndex::Impl {
     return p;
   }
 
-  // Implicit balanced k-d tree: the median of [lo, hi) splits on dimension depth % dims.
-  void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi, int depth, const std::vector<float>& raw) {
-    if (hi - lo <= static_cast<size_t>(kLeaf)) return;
+  // Implicit balanced k-d tree over the codes in stored order: the node of [a, b) (heap
+  // numbering: root 1, children 2t and 2t + 1) holds its median at mid = (a + b) / 2, the left
+  // child [a, mid) and the right one [mid + 1, b); ranges of ≤ `leaf` codes are leaves. Format 2
+  // splits each node on its widest dimension (bounding-box extent relative to the whole index's,
+  // lowest dimension on ties) — recomputed exactly from the stored codes at load, since minima
+  // and maxima do not depend on order; format 1 split on dimension depth % dims with leaves of 8.
+  int leaf = kLeaf;
+  bool widest_split = true;
+  std::vector<float> extent;         // per dimension, of all codes (1 where they are all equal)
+  std::vector<std::uint8_t> split;   // per node
+  std::vector<float> node_lo, node_hi;  // per node × dims: bounding boxes (pruning on every dimension)
+
+  size_t NodeCount() const {
+    size_t nodes = 2;
+    while (nodes / 2 * static_cast<size_t>(leaf) < 2 * size() + 2) nodes *= 2;
+    return nodes;
+  }
+  void MakeExtent(const float* c, size_t n) {
+    extent.assign(static_cast<size_t>(dims), 1.0f);
+    for (int d = 0; d < dims; ++d) {
+      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+      for (size_t i = 0; i < n; ++i) {
+        lo = std::min(lo, c[i * static_cast<size_t>(dims) + static_cast<size_t>(d)]);
+        hi = std::max(hi, c[i * static_cast<size_t>(dims) + static_cast<size_t>(d)]);
+      }
+      if (hi > lo) extent[static_cast<size_t>(d)] = hi - lo;
+    }
+  }
+  int Widest(const float* lo, const float* hi) const {
+    int best = 0;
+    float w = -1;
+    for (int d = 0; d < dims; ++d) {
+      const float x = (hi[d] - lo[d]) / extent[static_cast<size_t>(d)];
+      if (x > w) {
+        w = x;
+        best = d;
+      }
+    }
+    return best;
+  }
+
+  void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi, size_t t, const std::vector<float>& raw) {
+    if (hi - lo <= static_cast<size_t>(leaf)) return;
+    std::vector<float> bl(static_cast<size_t>(dims), std::numeric_limits<float>::infinity()),
+        bh(static_cast<size_t>(dims), -std::numeric_limits<float>::infinity());
+    for (size_t i = lo; i < hi; ++i)
+      for (int d = 0; d < dims; ++d) {
+        const float v = raw[perm[i] * static_cast<size_t>(dims) + static_cast<size_t>(d)];
+        bl[static_cast<size_t>(d)] = std::min(bl[static_cast<size_t>(d)], v);
+        bh[static_cast<size_t>(d)] = std::max(bh[static_cast<size_t>(d)], v);
+      }
+    const int dim = Widest(bl.data(), bh.data());
     const size_t mid = (lo + hi) / 2;
-    const int dim = depth % dims;
     std::nth_element(perm.begin() + static_cast<long>(lo), perm.begin() + static_cast<long>(mid),
                      perm.begin() + static_cast<long>(hi), [&](std::uint32_t a, std::uint32_t b) {
                        return raw[a * static_cast<size_t>(dims) + dim] < raw[b * static_cast<size_t>(dims) + dim];
                      });
-    BuildTree(perm, lo, mid, depth + 1, raw);
-    BuildTree(perm, mid + 1, hi, depth + 1, raw);
+    BuildTree(perm, lo, mid, 2 * t, raw);
+    BuildTree(perm, mid + 1, hi, 2 * t + 1, raw);
+  }
+
+  // Node boxes and split dimensions from the stored codes (after build and load).
+  void BuildBounds() {
+    const size_t nodes = NodeCount();
+    node_lo.assign(nodes * static_cast<size_t>(dims), std::numeric_limits<float>::infinity());
+    node_hi.assign(nodes * static_cast<size_t>(dims), -std::numeric_limits<float>::infinity());
+    split.assign(nodes, 0);
+    Bound(1, 0, size(), 0);
+  }
+  void Bound(size_t t, size_t a, size_t b, int depth) {
+    float* lo = node_lo.data() + t * static_cast<size_t>(dims);
+    float* hi = node_hi.data() + t * static_cast<size_t>(dims);
+    auto grow = [&](const float* l, const float* h) {
+      for (int d = 0; d < dims; ++d) {
+        lo[d] = std::min(lo[d], l[d]);
+        hi[d] = std::max(hi[d], h[d]);
+      }
+    };
+    if (b - a <= static_cast<size_t>(leaf)) {
+      for (size_t i = a; i < b; ++i) grow(code(i), code(i));
+      return;
+    }
+    const size_t mid = (a + b) / 2;
+    Bound(2 * t, a, mid, depth + 1);
+    Bound(2 * t + 1, mid + 1, b, depth + 1);
+    grow(code(mid), code(mid));
+    for (const size_t c : {2 * t, 2 * t + 1})
+      grow(node_lo.data() + c * static_cast<size_t>(dims), node_hi.data() + c * static_cast<size_t>(dims));
+    split[t] = static_cast<std::uint8_t>(widest_split ? Widest(lo, hi) : depth % dims);
+  }
+  template <typename T>
+  bool Meets(size_t t, const T* lo, const T* hi) const {
+    const float* nl = node_lo.data() + t * static_cast<size_t>(dims);
+    const float* nh = node_hi.data() + t * static_cast<size_t>(dims);
+    for (int d = 0; d < dims; ++d)
+      if (nh[d] < lo[d] || nl[d] > hi[d]) return false;
+    return true;
   }
 
   bool InBox(size_t i, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const { return InBox(i, lo.data(), hi.data()); }
-  bool InBox(size_t i, const double* lo, const double* hi) const {
+  template <typename T>
+  bool InBox(size_t i, const T* lo, const T* hi) const {
     const float* c = code(i);
     for (int d = 0; d < dims; ++d)
       if (c[d] < lo[d] || c[d] > hi[d]) return false;
     return true;
   }
 
-  // Box range search of the implicit tree, iterative (an explicit stack of [a, b) ranges).
-  void Search(size_t a0, size_t b0, int depth0, const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v,
-              std::vector<std::uint32_t>& out) const {
+  // Box range search of the implicit tree, iterative (an explicit stack of nodes).
+  // Stops (returns false) once more than `limit` codes were found (0: no limit).
+  bool Search(const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v, std::vector<std::uint32_t>& out, size_t limit) const {
     const double* lo = lo_v.data();
     const double* hi = hi_v.data();
     struct Range {
-      size_t a, b;
-      int depth;
+      size_t a, b, t;
     };
     Range stack[128];
     int top = 0;
-    stack[top++] = {a0, b0, depth0};
+    stack[top++] = {0, size(), 1};
     while (top > 0) {
+      if (limit > 0 && out.size() > limit) return false;
       const Range r = stack[--top];
-      if (r.b - r.a <= static_cast<size_t>(kLeaf)) {
+      if (!Meets(r.t, lo, hi)) continue;
+      if (r.b - r.a <= static_cast<size_t>(leaf)) {
         for (size_t i = r.a; i < r.b; ++i)
           if (InBox(i, lo, hi)) out.push_back(static_cast<std::uint32_t>(i));
         continue;
       }
       const size_t mid = (r.a + r.b) / 2;
-      const int dim = r.depth % dims;
+      const int dim = split[r.t];
       const double v = code(mid)[dim];
       if (InBox(mid, lo, hi)) out.push_back(static_cast<std::uint32_t>(mid));
-      if (hi[dim] >= v) stack[top++] = {mid + 1, r.b, r.depth + 1};
-      if (lo[dim] <= v) stack[top++] = {r.a, mid, r.depth + 1};
+      if (hi[dim] >= v) stack[top++] = {mid + 1, r.b, 2 * r.t + 1};
+      if (lo[dim] <= v) stack[top++] = {r.a, mid, 2 * r.t};
     }
+    return limit == 0 || out.size() <= limit;
   }
 
   // Hash: quantile (equal-population) bins on the four dimensions of largest spread (the LLAH
@@ -407,11 +496,9 @@ struct InvariantIndex::Impl {
     }
   }
 
-  void Lookup(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, std::vector<std::uint32_t>& out) const {
-    if (options.structure == IndexStructure::kdtree) {
-      Search(0, size(), 0, lo, hi, out);
-      return;
-    }
+  // The codes in the box [lo, hi]; false (and a partial `out`) once more than `limit` (> 0) were found.
+  bool Lookup(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, std::vector<std::uint32_t>& out, size_t limit = 0) const {
+    if (options.structure == IndexStructure::kdtree) return Search(lo, hi, out, limit);
     // Multi-probe: every bucket the box overlaps in the hashed dimensions (none is skipped).
     const int h = static_cast<int>(hash_dims.size());
     std::array<int, 4> b{}, e{}, cur{};
@@ -427,6 +514,7 @@ struct InvariantIndex::Impl {
       if (it != hash.end())
         for (std::uint32_t i : it->second)
           if (InBox(i, lo, hi)) out.push_back(i);
+      if (limit > 0 && out.size() > limit) return false;
       int k = h - 1;
       while (k >= 0 && cur[static_cast<size_t>(k)] == e[static_cast<size_t>(k)]) {
         cur[static_cast<size_t>(k)] = b[static_cast<size_t>(k)];
@@ -435,6 +523,7 @@ struct InvariantIndex::Impl {
       if (k < 0) break;
       ++cur[static_cast<size_t>(k)];
     }
+    return true;
   }
 
   // ---- query machinery shared by plane and space
@@ -445,73 +534,38 @@ struct InvariantIndex::Impl {
   };
   using Votes = std::unordered_map<std::uint32_t, std::vector<Vote>>;
 
-  // The k codes inside [lo, hi] closest to c in the σ-scaled distance Σ ((x − c)/sd)²: a
-  // best-first descent of the k-d tree that prunes a subtree when the box excludes it or its
-  // splitting plane is farther than the k-th best (a lower bound) — the same set as "all hits of
-  // the box, keep the k closest", without visiting every hit of a wide (uninformative) box.
-  void NearestInBox(size_t a, size_t b, int depth, const Eigen::VectorXd& c, const Eigen::VectorXd& inv_sd,
-                    const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, size_t k,
-                    std::vector<std::pair<float, std::uint32_t>>& heap) const {
-    auto consider = [&](size_t i) {
-      if (!InBox(i, lo, hi)) return;
+  // The codes in the box c ± tol, scored by the squared σ-scaled distance Σ ((x − c)/sd)²; with
+  // k > 0 only the k closest. Empty, and false, when the box holds more than `limit` (> 0) codes.
+  bool Closest(const Eigen::VectorXd& c, const Eigen::VectorXd& sd, const Eigen::VectorXd& tol, size_t k, size_t limit,
+               std::vector<std::uint32_t>& hits, std::vector<std::pair<float, std::uint32_t>>& scored) const {
+    hits.clear();
+    scored.clear();
+    if (!Lookup(c - tol, c + tol, hits, limit)) return false;
+    scored.reserve(hits.size());
+    for (std::uint32_t h : hits) {
       double d2 = 0;
-      for (int d = 0; d < dims; ++d) d2 += std::pow((code(i)[d] - c(d)) * inv_sd(d), 2);
-      const float f = static_cast<float>(d2);
-      if (heap.size() < k) {
-        heap.push_back({f, static_cast<std::uint32_t>(i)});
-        std::push_heap(heap.begin(), heap.end());
-      } else if (f < heap.front().first) {
-        std::pop_heap(heap.begin(), heap.end());
-        heap.back() = {f, static_cast<std::uint32_t>(i)};
-        std::push_heap(heap.begin(), heap.end());
-      }
-    };
-    if (b - a <= static_cast<size_t>(kLeaf)) {
-      for (size_t i = a; i < b; ++i) consider(i);
-      return;
+      for (int d = 0; d < dims; ++d) d2 += std::pow((code(h)[d] - c(d)) / sd(d), 2);
+      scored.push_back({static_cast<float>(d2), h});
     }
-    const size_t mid = (a + b) / 2;
-    const int dim = depth % dims;
-    const double v = code(mid)[dim];
-    consider(mid);
-    const bool left_first = c(dim) <= v;
-    for (int side = 0; side < 2; ++side) {
-      const bool left = (side == 0) == left_first;
-      if (left ? lo(dim) > v : hi(dim) < v) continue;  // outside the box
-      if (side == 1 && heap.size() >= k) {
-        const double plane = (v - c(dim)) * inv_sd(dim);
-        if (plane * plane >= heap.front().first) continue;  // farther than the k-th best
-      }
-      if (left)
-        NearestInBox(a, mid, depth + 1, c, inv_sd, lo, hi, k, heap);
-      else
-        NearestInBox(mid + 1, b, depth + 1, c, inv_sd, lo, hi, k, heap);
+    if (k > 0 && scored.size() > k) {
+      std::nth_element(scored.begin(), scored.begin() + static_cast<long>(k), scored.end());
+      scored.resize(k);
     }
+    return true;
   }
 
   // Looks one query code up and records the votes of its `max_votes` closest hits in the
   // tolerance box (0: every hit); returns the number of votes cast.
-  long Cast(const Eigen::VectorXd& c, const Uncertain& u, const std::array<int, kMaxGroup>& qo, double tolerance_sigmas,
-            int max_votes, Votes& votes, std::vector<std::uint32_t>& hits) const {
+  long Cast(const Eigen::VectorXd& c, const Uncertain& u, const std::array<int, kMaxGroup>& qo, const QueryOptions& o,
+            Votes& votes, std::vector<std::uint32_t>& hits, QueryResult& r) const {
     const Eigen::VectorXd raw = u.covariance.diagonal().cwiseMax(0).cwiseSqrt();
     const Eigen::VectorXd sd = raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
-    const Eigen::VectorXd tol = tolerance_sigmas * raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
-    std::vector<std::pair<float, std::uint32_t>> scored;  // (squared scaled distance, code)
-    if (options.structure == IndexStructure::kdtree && max_votes > 0) {
-      NearestInBox(0, size(), 0, c, sd.cwiseInverse(), c - tol, c + tol, static_cast<size_t>(max_votes), scored);
-    } else {
-      hits.clear();
-      Lookup(c - tol, c + tol, hits);
-      scored.reserve(hits.size());
-      for (std::uint32_t h : hits) {
-        double d2 = 0;
-        for (int d = 0; d < dims; ++d) d2 += std::pow((code(h)[d] - c(d)) / sd(d), 2);
-        scored.push_back({static_cast<float>(d2), h});
-      }
-      if (max_votes > 0 && scored.size() > static_cast<size_t>(max_votes)) {
-        std::nth_element(scored.begin(), scored.begin() + max_votes, scored.end());
-        scored.resize(static_cast<size_t>(max_votes));
-      }
+    const Eigen::VectorXd tol = o.tolerance_sigmas * raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
+    std::vector<std::pair<float, std::uint32_t>> scored;
+    if (!Closest(c, sd, tol, static_cast<size_t>(std::max(0, o.max_votes_per_code)),
+                 static_cast<size_t>(std::max(0, o.max_hits_per_code)), hits, scored)) {
+      ++r.uninformative_codes;
+      return 0;
     }
     for (const auto& [d2, h] : scored) votes[entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / dims))});
     return static_cast<long>(scored.size());
@@ -524,7 +578,7 @@ struct InvariantIndex::Impl {
     std::array<int, kMaxGroup> qo{};
     for (size_t k = 0; k < G; ++k) qo[k] = g[static_cast<size_t>(order[k])];
     ++r.query_codes;
-    r.candidates += Cast(c, u, qo, o.tolerance_sigmas, o.max_votes_per_code, votes, hits);
+    r.candidates += Cast(c, u, qo, o, votes, hits, r);
   }
 
   double InlierRadius(const QueryOptions& o) const { return o.inlier_px > 0 ? o.inlier_px : 3 * options.sigma + 1.0; }
@@ -564,7 +618,6 @@ struct InvariantIndex::Impl {
   template <typename Fit>
   void Hypotheses(std::uint32_t model, const std::vector<Vote>& v, size_t n_query, int minimal, const QueryOptions& o,
                   Fit&& fit) const {
-    const size_t np = num_points[model];
     using Pairs = std::vector<std::pair<std::uint32_t, int>>;
     for (size_t h = 0; h < std::min(v.size(), static_cast<size_t>(o.max_hypotheses_per_model)); ++h) {
       const Entry& e = entries[v[h].entry];
@@ -572,6 +625,30 @@ struct InvariantIndex::Impl {
       for (int k = 0; k < gsize; ++k) pairs.push_back({e.p[static_cast<size_t>(k)], v[h].query[static_cast<size_t>(k)]});
       fit(pairs);
     }
+    const Pairs top = TopPairs(model, v, n_query);
+    if (static_cast<int>(top.size()) < minimal + 1) return;
+    std::mt19937 sampler(static_cast<unsigned>(model) * 2654435761u + 7u);
+    for (int it = 0; it < o.max_hypotheses_per_model; ++it) fit(Sample(top, minimal, sampler));
+  }
+
+  // `minimal` distinct pairs of `top`, drawn at random.
+  static std::vector<std::pair<std::uint32_t, int>> Sample(const std::vector<std::pair<std::uint32_t, int>>& top, int minimal,
+                                                           std::mt19937& sampler) {
+    std::vector<int> pick;
+    while (static_cast<int>(pick.size()) < minimal) {
+      const int c = static_cast<int>(sampler() % top.size());
+      if (std::find(pick.begin(), pick.end(), c) == pick.end()) pick.push_back(c);
+    }
+    std::vector<std::pair<std::uint32_t, int>> pairs;
+    for (int c : pick) pairs.push_back(top[static_cast<size_t>(c)]);
+    return pairs;
+  }
+
+  // The (≤ 30) most voted (model point, query point) pairs of a model, one-to-one; a pair's
+  // weight sums its group matches' exp(−d²/2).
+  std::vector<std::pair<std::uint32_t, int>> TopPairs(std::uint32_t model, const std::vector<Vote>& v, size_t n_query) const {
+    using Pairs = std::vector<std::pair<std::uint32_t, int>>;
+    const size_t np = num_points[model];
     std::vector<double> pair_votes(np * n_query, 0.0);  // dense: model point × query point
     for (const auto& x : v) {
       const double w = std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
@@ -593,18 +670,7 @@ struct InvariantIndex::Impl {
       seen_q.insert(key.second);
       top.push_back(key);
     }
-    if (static_cast<int>(top.size()) < minimal + 1) return;
-    std::mt19937 sampler(static_cast<unsigned>(model) * 2654435761u + 7u);
-    for (int it = 0; it < o.max_hypotheses_per_model; ++it) {
-      std::vector<int> pick;
-      while (static_cast<int>(pick.size()) < minimal) {
-        const int c = static_cast<int>(sampler() % top.size());
-        if (std::find(pick.begin(), pick.end(), c) == pick.end()) pick.push_back(c);
-      }
-      Pairs pairs;
-      for (int c : pick) pairs.push_back(top[static_cast<size_t>(c)]);
-      fit(pairs);
-    }
+    return top;
   }
 
   static void Finish(std::vector<RecognitionMatch>& matches, long hypotheses, const QueryOptions& o, QueryResult& r) {
@@ -824,7 +890,8 @@ void InvariantIndex::Build() {
   STRATVIEW_CHECK(!entries.empty(), "no model gave a single non-degenerate group");
   std::vector<std::uint32_t> perm(entries.size());
   std::iota(perm.begin(), perm.end(), 0u);
-  m.BuildTree(perm, 0, perm.size(), 0, raw);
+  m.MakeExtent(raw.data(), entries.size());
+  m.BuildTree(perm, 0, perm.size(), 1, raw);
   m.codes.resize(raw.size());
   m.entries.resize(entries.size());
   for (size_t i = 0; i < perm.size(); ++i) {
@@ -854,6 +921,7 @@ void InvariantIndex::Build() {
       m.bin_width = {std::max(1e-6, 6 * s0[s0.size() / 2]), std::max(1e-6, 6 * s1[s1.size() / 2])};
     }
   }
+  m.BuildBounds();
   if (m.options.structure == IndexStructure::hash) m.BuildHash();
   m.built = true;
 }
@@ -896,7 +964,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   }
   const std::vector<std::uint32_t> models = m.Rank(votes, o);
   const double radius = m.InlierRadius(o);
-  const PointGrid grid(q, radius);
+  const PointGrid grid(q, radius), wide(q, 3 * radius);
   const double p0 = grid.Density();
   const double p1 = std::max(p0 + 1e-6, o.detection_probability);
 
@@ -907,28 +975,36 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     RecognitionMatch best = m.NewMatch(model, votes.at(model).size());
     double best_sse = std::numeric_limits<double>::infinity();
     Vector3dList best_a, best_b;  // the best hypothesis's inlier correspondences
+    // The model points T maps inside the query's extent (n_visible) and their nearest query points
+    // within the inlier radius, one-to-one (ia ↔ ib; sse their squared distances).
+    auto match = [&](const Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib, int& n_visible, double& sse,
+                     const PointGrid& grid) {
+      n_visible = 0;
+      sse = 0;
+      std::vector<char> used(q.size(), 0);  // one-to-one: a query point supports one model point
+      for (const auto& p : mp) {
+        const Eigen::Vector3d y = T * p.homogeneous();
+        if (!(std::abs(y(2)) > 1e-12)) continue;
+        const Eigen::Vector2d z = y.hnormalized();
+        if (!grid.Inside(z)) continue;
+        ++n_visible;
+        const int j = grid.Nearest(z);
+        if (j >= 0 && !used[static_cast<size_t>(j)]) {
+          used[static_cast<size_t>(j)] = 1;
+          sse += (q[static_cast<size_t>(j)] - z).squaredNorm();
+          ia.push_back(p.homogeneous());
+          ib.push_back(q[static_cast<size_t>(j)].homogeneous());
+        }
+      }
+      return static_cast<int>(ia.size());
+    };
     auto evaluate = [&](Eigen::Matrix3d T) {
       ++hypotheses;
       for (int pass = 0; pass < 3; ++pass) {  // score, refine on the inliers, rescore, refine, rescore
         Vector3dList ia, ib;
-        int n_visible = 0, k_in = 0;
+        int n_visible = 0;
         double sse = 0;
-        std::vector<char> used(q.size(), 0);  // one-to-one: a query point supports one model point
-        for (const auto& p : mp) {
-          const Eigen::Vector3d y = T * p.homogeneous();
-          if (!(std::abs(y(2)) > 1e-12)) continue;
-          const Eigen::Vector2d z = y.hnormalized();
-          if (!grid.Inside(z)) continue;
-          ++n_visible;
-          const int j = grid.Nearest(z);
-          if (j >= 0 && !used[static_cast<size_t>(j)]) {
-            used[static_cast<size_t>(j)] = 1;
-            ++k_in;
-            sse += (q[static_cast<size_t>(j)] - z).squaredNorm();
-            ia.push_back(p.homogeneous());
-            ib.push_back(q[static_cast<size_t>(j)].homogeneous());
-          }
-        }
+        const int k_in = match(T, ia, ib, n_visible, sse, grid);
         const double llr = LogLikelihoodRatio(k_in, n_visible, 5, p1, p0);
         if (llr > best.score || (llr == best.score && sse < best_sse)) {  // ties: the smaller residual
           best_sse = sse;
@@ -971,6 +1047,67 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       try {
         best.transform = EstimateTransform2D(best_a, best_b, level);
       } catch (const std::invalid_argument&) {
+      }
+    }
+    // A plane and its image are related by a homography whatever the index level: the reported
+    // transform is the homography fitted to the matches of the current map within three times
+    // the inlier radius — first the level's map, then each new homography while the matches grow —
+    // and finally to its matches within the inlier radius. (A perspective view is affine only
+    // locally: the level's inliers may cover a band only, and the matches grow outwards.)
+    if (o.homography_pose && level != Stratum::projective && best_a.size() >= 8) {
+      // Start: the map with the most matches among the level's and homographies of 4-pair
+      // samples of the model's most voted pairs (local groups match under perspective too, so
+      // those pairs cover the model where the level's map does not).
+      Eigen::Matrix3d T = best.transform;
+      {
+        Vector3dList na, nb;
+        int n_visible = 0;
+        double sse = 0;
+        int most = match(T, na, nb, n_visible, sse, wide);
+        const auto top = m.TopPairs(model, votes.at(model), q.size());
+        std::mt19937 sampler(static_cast<unsigned>(model) * 2246822519u + 3u);
+        for (int it = 0; top.size() >= 6 && it < 64; ++it) {
+          Vector3dList a, b;
+          for (const auto& [mi, qi] : Impl::Sample(top, 4, sampler)) {
+            a.push_back(mp[mi].homogeneous());
+            b.push_back(q[static_cast<size_t>(qi)].homogeneous());
+          }
+          Eigen::Matrix3d H;
+          try {
+            H = EstimateTransform2D(a, b, Stratum::projective);
+          } catch (const std::invalid_argument&) {
+            continue;
+          }
+          na.clear();
+          nb.clear();
+          const int n = match(H, na, nb, n_visible, sse, wide);
+          if (n > most) {
+            most = n;
+            T = H;
+          }
+        }
+      }
+      size_t matched = 0;
+      for (int pass = 0; pass < 8; ++pass) {
+        Vector3dList na, nb;
+        int n_visible = 0;
+        double sse = 0;
+        if (match(T, na, nb, n_visible, sse, wide) < 8 || (pass > 0 && na.size() <= matched)) break;
+        try {
+          T = EstimateTransform2D(na, nb, Stratum::projective);
+        } catch (const std::invalid_argument&) {
+          break;
+        }
+        matched = na.size();
+      }
+      Vector3dList na, nb;
+      int n_visible = 0;
+      double sse = 0;
+      if (matched > 0 && match(T, na, nb, n_visible, sse, grid) >= 8) {
+        try {
+          best.transform = EstimateTransform2D(na, nb, Stratum::projective);
+        } catch (const std::invalid_argument&) {
+        }
       }
     }
     if (std::isfinite(best.score)) matches.push_back(best);
@@ -1238,6 +1375,23 @@ std::vector<std::uint32_t> InvariantIndex::Candidates(const Eigen::VectorXd& cod
   return out;
 }
 
+std::vector<std::uint32_t> InvariantIndex::Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tol,
+                                                      size_t closest, size_t max_hits) const {
+  const Impl& m = *impl_;
+  STRATVIEW_CHECK(m.built, "build() the index before looking codes up");
+  STRATVIEW_CHECK(code.size() == m.dims && tol.size() == m.dims, "code and tolerance must have " << m.dims << " entries");
+  STRATVIEW_CHECK(code.allFinite() && tol.allFinite() && (tol.array() > 0).all(),
+                  "code and tolerance must be finite, the tolerance positive");
+  std::vector<std::uint32_t> hits;
+  std::vector<std::pair<float, std::uint32_t>> scored;
+  if (!m.Closest(code, tol, tol, closest, max_hits, hits, scored)) return {};
+  if (closest == 0) return hits;
+  std::sort(scored.begin(), scored.end());
+  std::vector<std::uint32_t> out;
+  for (const auto& x : scored) out.push_back(x.second);
+  return out;
+}
+
 Eigen::VectorXd InvariantIndex::StoredCode(size_t i) const {
   const Impl& m = *impl_;
   STRATVIEW_CHECK(i < m.size(), "code index " << i << " out of range");
@@ -1354,8 +1508,8 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   Reader r(s, path);
   r.Take(8, "magic");
   const auto version = r.Get<std::uint32_t>("version");
-  STRATVIEW_CHECK(version == kVersion, path << ": index format version " << version << ", this library reads "
-                                            << kVersion);
+  STRATVIEW_CHECK(version == kVersion || version == 1, path << ": index format version " << version
+                                                             << ", this library reads 1 to " << kVersion);
   STRATVIEW_CHECK(Fnv1a(s.data(), s.size() - 8) == stored, path << ": checksum mismatch (corrupted index file)");
   const auto kind = r.Get<std::uint32_t>("kind");
   STRATVIEW_CHECK(kind <= 1, path << ": unknown index kind " << kind);
@@ -1417,6 +1571,12 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   r.Align();
   STRATVIEW_CHECK(r.at() == s.size() - 8, path << ": trailing bytes before the checksum");
   STRATVIEW_CHECK(!m.entries.empty(), path << ": the index holds no codes");
+  if (version == 1) {
+    m.leaf = 8;
+    m.widest_split = false;
+  }
+  m.MakeExtent(m.codes.data(), m.size());
+  m.BuildBounds();
   if (o.structure == IndexStructure::hash) m.BuildHash();
   m.built = true;
   return idx;

@@ -90,6 +90,15 @@ struct QueryOptions {
   // one whose tolerance box holds a large share of the index) would otherwise cast millions of
   // votes; measured on the VGG structures that exhausted memory.
   int max_votes_per_code = 200;
+  // A query code whose tolerance box holds more than this many codes is skipped as uninformative
+  // (0: no limit): its votes would spread over the index, and collecting them dominates the
+  // look-up time (measured at 10⁶ codes, σ 0.5 px: median 17 codes per box, 99th percentile 5500).
+  int max_hits_per_code = 2000;
+  // Plane indexes at the affine and similarity levels: report the homography fitted to the
+  // verified matches (re-matched with it) — a plane's image is a homography of it, and a
+  // perspective view is only approximately affine — rather than the level's map. The score and
+  // acceptance are the level's either way.
+  bool homography_pose = true;
   // Models verified, most voted first (0: max(4 · top_k, 64)). The projective code (2 dof) votes
   // almost uniformly, so the true model is often not among the first few: measured on 120 models,
   // recall without clutter 0.33 verifying 20, 1.0 verifying all.
@@ -118,6 +127,7 @@ struct QueryResult {
   std::vector<RecognitionMatch> matches;  // ranked by score
   int query_codes = 0;
   long candidates = 0;                    // votes cast (code hits kept, ≤ max_votes_per_code per query code)
+  int uninformative_codes = 0;            // query codes skipped: more than max_hits_per_code hits
   std::string status;                     // "ok", or why nothing could be looked up
 };
 
@@ -149,6 +159,11 @@ class InvariantIndex {
   // The indices of the stored codes inside the box code ± tolerance (the raw look-up, for
   // benchmarks and custom voting). Requires Build().
   std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance) const;
+  // The `closest` (> 0) of them in the tolerance-scaled distance Σ ((x − code)/tolerance)², closest
+  // first — what a query code votes with (QueryOptions::max_votes_per_code; 0: all, unordered) —
+  // and none when the box holds more than `max_hits` (> 0) codes (QueryOptions::max_hits_per_code).
+  std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance, size_t closest,
+                                        size_t max_hits = 0) const;
   Eigen::VectorXd StoredCode(size_t i) const;
 
   void Save(const std::string& path) const;  // requires Build()

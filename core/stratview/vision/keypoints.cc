@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stratview/base/check.h"
+#include "stratview/vision/grey_image.h"
 
 namespace stratview::vision {
 
@@ -17,7 +18,7 @@ Vector2dList Detect(const cv::Mat& grey, const CornerOptions& o) {
   STRATVIEW_CHECK(o.quality > 0 && o.quality < 1, "quality must be in (0, 1), got " << o.quality);
   STRATVIEW_CHECK(o.min_distance >= 0, "min_distance must be ≥ 0, got " << o.min_distance);
   STRATVIEW_CHECK(o.block_size >= 3 && o.block_size % 2 == 1, "block_size must be odd and ≥ 3, got " << o.block_size);
-  STRATVIEW_CHECK(!grey.empty() && grey.cols >= 8 && grey.rows >= 8, "the image is empty or smaller than 8 × 8");
+  detail::CheckSize(grey);
   std::vector<cv::Point2f> c;
   cv::goodFeaturesToTrack(grey, c, o.max_corners, o.quality, o.min_distance, cv::noArray(), o.block_size);
   if (o.subpixel && !c.empty())
@@ -31,16 +32,11 @@ Vector2dList Detect(const cv::Mat& grey, const CornerOptions& o) {
 }  // namespace
 
 Vector2dList DetectCorners(const std::string& image_path, const CornerOptions& options) {
-  STRATVIEW_CHECK(std::filesystem::is_regular_file(image_path), "cannot read image " << image_path);
-  const cv::Mat grey = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
-  STRATVIEW_CHECK(!grey.empty(), "cannot decode image " << image_path);
-  return Detect(grey, options);
+  return Detect(detail::ReadGrey(image_path), options);
 }
 
 Vector2dList DetectCorners(const unsigned char* grey, int width, int height, const CornerOptions& options) {
-  STRATVIEW_CHECK(grey != nullptr && width > 0 && height > 0, "an image needs pixels (" << width << " × " << height << ")");
-  const cv::Mat m(height, width, CV_8UC1, const_cast<unsigned char*>(grey));
-  return Detect(m, options);
+  return Detect(detail::WrapGrey(grey, width, height), options);
 }
 
 bool IsImagePath(const std::string& path) {

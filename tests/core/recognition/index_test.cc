@@ -103,6 +103,44 @@ TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOc
   }
 }
 
+// Median distance between where T and H put the model's points.
+double MedianPoseError(const Eigen::Matrix3d& T, const Eigen::Matrix3d& H, const Vector2dList& model) {
+  std::vector<double> e;
+  for (const auto& p : model) e.push_back(((T * p.homogeneous()).hnormalized() - (H * p.homogeneous()).hnormalized()).norm());
+  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+  return e[e.size() / 2];
+}
+
+TEST(InvariantIndex, AffineIndexReportsTheHomographyOfAPerspectiveView) {
+  IndexOptions o;
+  o.level = Stratum::affine;
+  o.sigma = 0.5;
+  Library lib = MakeLibrary(testing::Trials(20, 6), o, 31);
+  Random rng(32);
+  int checked = 0;
+  for (int t = 0; t < testing::Trials(10, 3); ++t) {
+    const size_t m = static_cast<size_t>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
+    Eigen::Matrix3d H = RandomView(rng);
+    H(2, 0) = std::copysign(2e-4, H(2, 0));  // perspective: ≈ ±12 % scale change across the model
+    H(2, 1) = std::copysign(1.5e-4, H(2, 1));
+    const Vector2dList q = View(rng, lib.models[m], H, 0.5, 0.0, 0.0);
+    QueryOptions with, without;
+    without.homography_pose = false;
+    const QueryResult a = lib.index.Query(q, with), b = lib.index.Query(q, without);
+    if (a.matches.empty() || !a.matches[0].accepted || a.matches[0].name != "model" + std::to_string(m)) continue;
+    ++checked;
+    ASSERT_FALSE(b.matches.empty());
+    EXPECT_EQ(b.matches[0].name, a.matches[0].name);
+    EXPECT_DOUBLE_EQ(b.matches[0].score, a.matches[0].score);  // the pose does not change the evidence
+    const double e_h = MedianPoseError(a.matches[0].transform, H, lib.models[m]);
+    const double e_a = MedianPoseError(b.matches[0].transform, H, lib.models[m]);
+    std::cout << "pose error: homography " << e_h << " px, affine " << e_a << " px; inliers " << a.matches[0].inliers << " of " << q.size() << "\n";
+    EXPECT_LT(e_h, 0.5);
+    EXPECT_LT(e_h, e_a);
+  }
+  EXPECT_GE(checked, testing::Trials(10, 3) - 2);
+}
+
 TEST(InvariantIndex, PureClutterIsNotAccepted) {
   IndexOptions o;
   o.sigma = 0.5;
@@ -163,6 +201,84 @@ TEST(InvariantIndex, SaveLoadRoundTripAndCorruptedFilesAreClearErrors) {
   }
   EXPECT_THROW(InvariantIndex::Load((dir / "missing.svx").string()), std::invalid_argument);
   std::filesystem::remove_all(dir);
+}
+
+// Every stored code inside a box, by scanning them all (the reference for the tree and hash).
+std::vector<std::uint32_t> BruteForce(const InvariantIndex& idx, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  std::vector<std::uint32_t> out;
+  for (size_t i = 0; i < idx.num_codes(); ++i) {
+    const Eigen::VectorXd c = idx.StoredCode(i);
+    if (((c - lo).array() >= 0).all() && ((hi - c).array() >= 0).all()) out.push_back(static_cast<std::uint32_t>(i));
+  }
+  return out;
+}
+
+void ExpectLookUpsEqualBruteForce(const InvariantIndex& idx, std::uint64_t seed, int lookups) {
+  Random rng(seed);
+  Eigen::VectorXd lo = idx.StoredCode(0), hi = lo;
+  for (size_t i = 1; i < idx.num_codes(); ++i) {
+    lo = lo.cwiseMin(idx.StoredCode(i));
+    hi = hi.cwiseMax(idx.StoredCode(i));
+  }
+  long found = 0;
+  for (int k = 0; k < lookups; ++k) {
+    // Boxes about stored codes (hits) and about random points, narrow to very wide.
+    const double frac = std::pow(10.0, rng.Uniform(-3, -0.3));
+    Eigen::VectorXd c = idx.StoredCode(static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(idx.num_codes() - 1)));
+    if (k % 2)
+      for (int d = 0; d < c.size(); ++d) c(d) = rng.Uniform(lo(d), hi(d));
+    const Eigen::VectorXd tol = frac * (hi - lo);
+    std::vector<std::uint32_t> got = idx.Candidates(c, tol);
+    std::sort(got.begin(), got.end());
+    const std::vector<std::uint32_t> want = BruteForce(idx, c - tol, c + tol);
+    std::vector<std::uint32_t> extra, missing;
+    std::set_difference(got.begin(), got.end(), want.begin(), want.end(), std::back_inserter(extra));
+    std::set_difference(want.begin(), want.end(), got.begin(), got.end(), std::back_inserter(missing));
+    ASSERT_TRUE(extra.empty() && missing.empty()) << extra.size() << " codes outside the box returned, " << missing.size()
+                                                  << " in the box missed (of " << want.size() << "); look-up " << k << " (box " << frac << " of the range)";
+    found += static_cast<long>(want.size());
+    // The k closest in the tolerance-scaled distance, closest first.
+    std::vector<std::pair<double, std::uint32_t>> scored;
+    for (const std::uint32_t i : want) scored.push_back({((idx.StoredCode(i) - c).array() / tol.array()).square().sum(), i});
+    std::sort(scored.begin(), scored.end());
+    const size_t k = 5;
+    const std::vector<std::uint32_t> closest = idx.Candidates(c, tol, k);
+    ASSERT_EQ(closest.size(), std::min(k, want.size()));
+    for (size_t j = 0; j < closest.size(); ++j)
+      EXPECT_NEAR(((idx.StoredCode(closest[j]) - c).array() / tol.array()).square().sum(), scored[j].first,
+                  1e-5 * (1 + scored[j].first))
+          << "rank " << j;
+  }
+  EXPECT_GT(found, lookups);  // the boxes are not all empty
+}
+
+TEST(InvariantIndex, BoxLookUpsReturnExactlyTheCodesInTheBox) {
+  for (const IndexStructure s : {IndexStructure::kdtree, IndexStructure::hash})
+    for (const Stratum level : {Stratum::projective, Stratum::affine, Stratum::similarity}) {
+      SCOPED_TRACE(IndexStructureName(s) + " " + StratumName(level));
+      IndexOptions o;
+      o.level = level;
+      o.structure = s;
+      Library lib = MakeLibrary(testing::Trials(12, 4), o, 23);
+      ExpectLookUpsEqualBruteForce(lib.index, 5, testing::Trials(200, 50));
+      // The same after a save/load round trip (the tree is re-derived from the stored codes).
+      const auto path = (std::filesystem::temp_directory_path() / "stratview_lookup_test.svx").string();
+      lib.index.Save(path);
+      ExpectLookUpsEqualBruteForce(InvariantIndex::Load(path), 5, testing::Trials(100, 25));
+      std::filesystem::remove(path);
+    }
+}
+
+TEST(InvariantIndex, ReadsFormatOneFiles) {
+  // Files written by format 1 (k-d splits cycling over the dimensions, leaves of 8), kept in the
+  // fuzz corpus: they load and their look-ups are exact.
+  for (const char* name : {"seed_v1_affine_hash.svx", "seed_v1_projective_kdtree.svx", "seed_v1_similarity_kdtree.svx",
+                           "seed_v1_space_similarity_kdtree.svx"}) {
+    SCOPED_TRACE(name);
+    const InvariantIndex idx = InvariantIndex::Load(std::string(STRATVIEW_SOURCE_DIR) + "/data/fuzz/index/" + name);
+    EXPECT_EQ(idx.num_models(), 2u);
+    ExpectLookUpsEqualBruteForce(idx, 3, 100);
+  }
 }
 
 TEST(InvariantIndex, BadInputIsAClearError) {
