@@ -25,6 +25,7 @@
 #include "stratview/metric/self_calibration.h"
 #include "stratview/recognition/index.h"
 #ifdef STRATVIEW_CLI_VISION
+#include "stratview/vision/image_features.h"
 #include "stratview/vision/keypoints.h"
 #endif
 
@@ -140,12 +141,15 @@ const char* kIndexHelp =
     "stratview index build --models FILE[,FILE…]|DIR | --model_path MODEL[,MODEL…] --output INDEX\n"
     "                      [--kind plane|space] [--level projective|affine|similarity]\n"
     "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N]\n"
+    "                      [--max_corners N] [--image_features all|corners,segments,ellipses]\n"
     "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k K]\n"
-    "                      [--accept_log_lr T]\n"
+    "                      [--accept_log_lr T] [--max_corners N] [--image_features …]\n"
     "stratview index info  --index INDEX\n"
     "Point files: one 'x y' (plane) or 'x y z' (space) per line ('#' comments); a model is named\n"
     "after its file (stem). Image files (png, jpg, tif, bmp, pgm, ppm) give plane models and\n"
-    "queries from their Shi–Tomasi corners (sub-pixel; --max_corners, default 300). A directory\n"
+    "queries from their features: Shi–Tomasi corners (sub-pixel; --max_corners, default 300),\n"
+    "crossings of LSD line segments and ellipse centres (affine/similarity levels), merged within\n"
+    "3 px (--image_features all | a comma list of corners, segments, ellipses). A directory\n"
     "means every *.txt and image in it. --model_path: COLMAP sparse models\n"
     "(cameras/images/points3D .bin or .txt, read-only): for build, their 3D points are space\n"
     "models (named after the directory); for query, the model — points, cameras and undistorted\n"
@@ -192,16 +196,30 @@ bool IsImageFile(const std::string& path) {
 #endif
 }
 
-// Plane points of a point file or, for an image, its corners.
-Vector2dList ReadPlanePoints(const std::string& path, int max_corners) {
+// Plane points of a point file or, for an image, its features at the index level: corners,
+// segment crossings and ellipse centres, or the subset `features` ("all" or a comma list).
+Vector2dList ReadPlanePoints(const std::string& path, int max_corners, Stratum level, const std::string& features) {
 #ifdef STRATVIEW_CLI_VISION
   if (vision::IsImagePath(path)) {
-    vision::CornerOptions o;
-    o.max_corners = max_corners;
-    return vision::DetectCorners(path, o);
+    vision::ImageFeatureOptions o;
+    o.corner.max_corners = max_corners;
+    if (features != "all") {
+      o.corners = o.segments = o.ellipses = false;
+      std::stringstream ss(features);
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        if (item == "corners") o.corners = true;
+        else if (item == "segments") o.segments = true;
+        else if (item == "ellipses") o.ellipses = true;
+        else throw UsageError("--image_features is 'all' or a comma list of corners, segments, ellipses; got '" + features + "'");
+      }
+    }
+    return vision::ImageFeaturePoints(path, level, o);
   }
 #else
   (void)max_corners;
+  (void)level;
+  (void)features;
 #endif
   return ReadPointFile(path);
 }
@@ -219,7 +237,8 @@ int Index(int argc, char** argv) {
   const std::string sub = argv[2];
   if (sub == "build") {
     const Flags f =
-        Parse(argc, argv, 3, {"models", "model_path", "output", "kind", "level", "sigma", "structure", "neighbours", "max_corners"});
+        Parse(argc, argv, 3, {"models", "model_path", "output", "kind", "level", "sigma", "structure", "neighbours", "max_corners",
+                               "image_features"});
     if (f.help) return std::cout << kIndexHelp, 0;
     IndexOptions o;
     const bool colmap_models = f.values.count("model_path") > 0;
@@ -258,7 +277,8 @@ int Index(int argc, char** argv) {
       for (const auto& file : files) {
         const std::string name = std::filesystem::path(file).stem().string();
         if (o.kind == IndexKind::plane) {
-          index.AddModel(name, ReadPlanePoints(file, std::stoi(Get(f, "max_corners", "300"))));
+          index.AddModel(name, ReadPlanePoints(file, std::stoi(Get(f, "max_corners", "300")), o.level,
+                                               Get(f, "image_features", "all")));
         } else {
           const auto rows = ReadPointRows(file, 3);
           index.AddModel(name, Vector3dList(rows.begin(), rows.end()));
@@ -274,7 +294,7 @@ int Index(int argc, char** argv) {
     return 0;
   }
   if (sub == "query") {
-    const Flags f = Parse(argc, argv, 3, {"index", "points", "image", "model_path", "top_k", "accept_log_lr", "max_corners"});
+    const Flags f = Parse(argc, argv, 3, {"index", "points", "image", "model_path", "top_k", "accept_log_lr", "max_corners", "image_features"});
     if (f.help) return std::cout << kIndexHelp, 0;
     const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
     QueryOptions o;
@@ -291,7 +311,9 @@ int Index(int argc, char** argv) {
       if (f.values.count("image")) {
 #ifdef STRATVIEW_CLI_VISION
         if (!vision::IsImagePath(Require(f, "image"))) throw UsageError("--image needs an image file (png, jpg, tif, bmp, pgm, ppm)");
-        r = index.Query(ReadPlanePoints(Require(f, "image"), std::stoi(Get(f, "max_corners", "300"))), o);
+        r = index.Query(ReadPlanePoints(Require(f, "image"), std::stoi(Get(f, "max_corners", "300")),
+                                        index.options().level, Get(f, "image_features", "all")),
+                        o);
 #else
         throw std::invalid_argument("this stratview was built without stratview::vision (OpenCV): --image is unavailable");
 #endif

@@ -187,6 +187,13 @@ TEST(StratviewCli, PlaneIndexFromImagesQueriedWithAnImage) {
   EXPECT_EQ(RunCli("index query --index " + idx + " --image " + (d / "missing.png").string()), 1);
   EXPECT_EQ(RunCli("index query --index " + idx + " --image " + out), 2);  // not an image file
   EXPECT_EQ(RunCli("index query --index " + idx + " --image " + (d / "query.pgm").string() + " --points " + out), 2);
+  // Corners only, both sides; an unknown feature kind is a usage error.
+  const std::string corners = (d / "corners.svx").string();
+  EXPECT_EQ(RunCli("index build --models " + (d / "models").string() + " --output " + corners +
+                   " --level similarity --sigma 1 --image_features corners"),
+            0);
+  EXPECT_EQ(RunCli("index query --index " + corners + " --image " + (d / "query.pgm").string() + " --image_features corners"), 0);
+  EXPECT_EQ(RunCli("index query --index " + corners + " --image " + (d / "query.pgm").string() + " --image_features blobs"), 2);
   fs::remove_all(d);
 }
 
