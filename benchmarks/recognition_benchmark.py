@@ -3,7 +3,7 @@ test set of planar models and of 3D structures; the VGG structures recognised fr
 a scale run (10⁶ codes; 10⁷ with --large); and the index against a brute-force pose-based
 recogniser as the number of models λ grows.
 
-    .venv/bin/python benchmarks/recognition_benchmark.py [--large] [--only plane,space,vgg,sacre,scale,brute]
+    .venv/bin/python benchmarks/recognition_benchmark.py [--large] [--only plane,images,space,vgg,sacre,scale,brute]
         [--out benchmarks/results/recognition.md]
 
 Models: random dot patterns (40–60 points in a 640 × 480 frame). Queries: a model seen under a
@@ -79,6 +79,96 @@ def recognition_table(rows, g):
     return out
 
 
+def images_table(g, n_models=100, n_queries=40):
+    """Planar models from images: patterns of 8 polygons and 5 ellipses (render.random_shapes),
+    indexed by their detected features; queries: perspective views rendered by render.py (the
+    renderer of the COLMAP pipeline) with 3 clutter shapes added to the pattern, a grey occluder
+    over ≈ 15 % of it and Gaussian pixel noise; absent queries show patterns not in the index."""
+    from stratview import render
+
+    out = ["## Planar models from images (rendered views; features detected by stratview::vision)\n",
+           f"{n_models} models (8 polygons + 5 ellipses each, 640 × 480 images); {n_queries} present + {n_queries} "
+           "absent queries: render.py views (f = 900 px, 9–12 units from a 6.4 × 4.8 pattern, up to 0.5 rad off its "
+           "normal, random roll), 3 clutter shapes, a grey occluder covering ≈ 15 % of the pattern, N(0, 4²) grey-level "
+           "pixel noise. Point error: median distance from the model's features mapped by the true homography to the "
+           "nearest detected query feature. Pose error: median over the model's polygon vertices of |T x − H x| for "
+           "the accepted match (T the reported homography).\n",
+           "| level | image features | model points (mean) | recall@1 | false alarms (absent) | wrong accepted | "
+           "median pose error px | queries/s |",
+           "|---|---|---|---|---|---|---|---|"]
+    patterns = [render.random_shapes(g) for _ in range(n_models)]
+    textures = [render.shape_image(*p) for p in patterns]
+    views = []  # (image, model index or None, H, vertices)
+    t0 = time.perf_counter()
+    for q in range(2 * n_queries):
+        present = q < n_queries
+        if present:
+            k = int(g.integers(n_models))
+            polys, ellipses = patterns[k]
+        else:
+            k = None
+            polys, ellipses = render.random_shapes(g)
+        # Clutter: three more shapes in free places of the pattern.
+        extra_p, extra_e = render.random_shapes(g, 2, 1, min_gap=0)
+        centres = np.array([P.mean(0) for P in polys] + [c for c, *_ in ellipses])
+        keep_p = [P for P in extra_p if np.min(np.linalg.norm(centres - P.mean(0), axis=1)) > 70]
+        keep_e = [e for e in extra_e if np.min(np.linalg.norm(centres - e[0], axis=1)) > 70]
+        tex = render.shape_image(list(polys) + keep_p, list(ellipses) + keep_e)
+        # Occluder: a grey rectangle over ≈ 15 % of the pattern.
+        h, w = tex.shape
+        ow, oh = int(w * g.uniform(0.3, 0.5)), int(h * g.uniform(0.3, 0.45))
+        ox, oy = int(g.integers(0, w - ow)), int(g.integers(0, h - oh))
+        tex = tex.copy()
+        tex[oy:oy + oh, ox:ox + ow] = 160
+        K, R, t = render.plane_view(g, tilt=0.5)
+        H = render.plane_homography(K, R, t, tex.shape)
+        img = render.render(render.plane_scene(tex), K, R, t, 640, 480, supersample=3).mean(axis=2)
+        img = np.clip(img + g.normal(0, 4, img.shape), 0, 255).astype(np.uint8)
+        views.append((img, k, H, np.vstack(polys)))
+    print(f"rendered {len(views)} query views in {time.perf_counter() - t0:.0f} s", flush=True)
+    for level, features in (("affine", "all"), ("affine", "corners"), ("similarity", "all"), ("projective", "all")):
+        idx = sv.InvariantIndex(level=level, sigma=1.0)
+        npts = []
+        for i, tex in enumerate(textures):
+            pts = sv.image_feature_points(tex, level, features)
+            npts.append(len(pts))
+            idx.add_model(f"p{i}", points=pts)
+        idx.build()
+        hit = wrong = fa = 0
+        pose = []
+        t0 = time.perf_counter()
+        for img, k, H, vertices in views:
+            res = idx.query(image=img, image_features=features)
+            acc = [r for r in res if r.accepted]
+            if k is None:
+                fa += bool(acc)
+                continue
+            ok = bool(acc) and acc[0].name == f"p{k}"
+            hit += ok
+            wrong += any(r.name != f"p{k}" for r in acc)
+            if ok:
+                a = np.c_[vertices, np.ones(len(vertices))] @ acc[0].transform.T
+                b = np.c_[vertices, np.ones(len(vertices))] @ H.T
+                pose.append(np.median(np.linalg.norm(a[:, :2] / a[:, 2:] - b[:, :2] / b[:, 2:], axis=1)))
+        dt = time.perf_counter() - t0
+        out.append(f"| {level} | {features} | {np.mean(npts):.0f} | {hit / n_queries:.2f} | {fa / n_queries:.2f} | "
+                   f"{wrong / n_queries:.2f} | {np.median(pose) if pose else float('nan'):.2f} | {len(views) / dt:.1f} |")
+        print(out[-1], flush=True)
+    # Detection accuracy of the query features (all features, affine level).
+    errs = []
+    for img, k, H, _ in views[:n_queries]:
+        mp = sv.image_feature_points(textures[k], "affine")
+        qp = sv.image_feature_points(img, "affine")
+        y = np.c_[mp, np.ones(len(mp))] @ H.T
+        y = y[:, :2] / y[:, 2:]
+        d = np.linalg.norm(y[:, None] - qp[None], axis=2).min(axis=1)
+        errs.append(np.median(d))
+    out.append(f"\nPoint error of the detected query features (affine, all kinds): median {np.median(errs):.2f} px over the "
+               f"{n_queries} present views (per view: median over the model's features; occluded features count with "
+               "their distance to the nearest detection).\n")
+    return out
+
+
 def structure(g):
     return g.uniform(-1, 1, (int(g.integers(40, 61)), 3)) * g.uniform(0.5, 1.0, 3)
 
@@ -146,6 +236,78 @@ def space_table(g):
             dt = time.perf_counter() - t0
             out.append(f"| {level} | {sigma} | {idx.num_codes} | {idx.memory_bytes / 1e6:.1f} | {hit / n_q:.2f} | "
                        f"{fa / n_q:.2f} | {wrong / n_q:.2f} | {2 * n_q / dt:.2f} |")
+            print(out[-1], flush=True)
+    return out
+
+
+def vgg_lines_table(g):
+    """The VGG 3D line sets (l3d) as space models through their junctions (space_feature_points);
+    queries: the segments of two views matched by the VGG line tracks, triangulated with the VGG
+    cameras (triangulate_segment) — alone, or with the two-view points."""
+    root = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA", pathlib.Path(__file__).resolve().parents[2] / "shared" / "data")) / "vgg"
+    names = ["Merton-College-I", "Merton-College-II", "Corridor"]
+    if not root.is_dir():
+        return [f"\n## VGG lines: skipped ({root} not found)"]
+    ds = {n: sv.load_vgg_dataset(str(root / n)) for n in names}
+    out = ["\n## Real data: VGG 3D lines (l3d) through their junctions\n",
+           "Models: junctions of the l3d segments (`space_feature_points`: a segment's line with its 6 nearest that "
+           "meet it within 10 % of the shorter length), alone or with the p3d points, plus 6 distractors (random "
+           "axis-aligned segments, and points, of the same extent). Queries: views (a, b)'s segments matched by the VGG "
+           "line tracks, triangulated with the VGG cameras; with the points: also the corner matches. Similarity, "
+           "σ = 1 px. Query→model junction distance: median over the query's junctions of the distance to the nearest "
+           "model junction (in VGG units; p3d neighbour spacing ≈ 0.2–0.35).\n",
+           "| features | structure | views | model junctions | query junctions | query→model junction distance | rank | "
+           "score | accepted | inliers |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    for mode in ("lines", "points+lines"):
+        idx = sv.InvariantIndex(kind="space", level="similarity", sigma=1.0)
+        junctions = {}
+        for n, d in ds.items():
+            junctions[n] = sv.space_feature_points(lines=d.segments3d)
+            if mode == "lines":
+                idx.add_model(n, lines=d.segments3d)
+            else:
+                idx.add_model(n, points=d.points, lines=d.segments3d)
+        for k in range(6):
+            d = ds[names[k % 3]]
+            flat = d.segments3d.reshape(-1, 3)
+            c, sd = flat.mean(0), flat.std(0)
+            segs = []
+            for _ in range(len(d.segments3d)):
+                a = c + sd * g.uniform(-1.7, 1.7, 3)
+                e = a.copy()
+                ax = int(g.integers(3))
+                e[ax] += g.uniform(0.3, 1.5) * sd[ax]
+                segs.append(np.r_[a, e])
+            pts = None if mode == "lines" else c + sd * g.uniform(-1.7, 1.7, (300, 3))
+            idx.add_model(f"distractor{k}", points=pts, lines=np.array(segs))
+        idx.build()
+        for n, (a, b) in [("Merton-College-I", (0, 1)), ("Merton-College-II", (0, 1)), ("Corridor", (0, 4))]:
+            d = ds[n]
+            P = [d.cameras[a], d.cameras[b]]
+            lt = d.line_tracks
+            segs = []
+            for i in range(len(lt)):
+                if lt[i, a] >= 0 and lt[i, b] >= 0:
+                    try:
+                        segs.append(sv.triangulate_segment(P[0], d.lines[a][lt[i, a]], P[1], d.lines[b][lt[i, b]]))
+                    except ValueError:
+                        pass
+            segs = np.array(segs)
+            jq = sv.space_feature_points(lines=segs)
+            dist = np.median(np.linalg.norm(jq[:, None] - junctions[n][None], axis=2).min(axis=1)) if len(jq) else float("nan")
+            if mode == "lines":
+                res = idx.query(lines=segs, cameras=P, query_neighbours=6)
+            else:
+                tr = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
+                x1 = np.array([d.corners[a][d.tracks[p][a]] for p in tr])
+                x2 = np.array([d.corners[b][d.tracks[p][b]] for p in tr])
+                X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(x1, x2)]).reshape(-1, 4)
+                res = idx.query(points=X, lines=segs, cameras=P, observations=[x1, x2], query_neighbours=6)
+            names_r = [r.name for r in res]
+            me = res[names_r.index(n)] if n in names_r else None
+            cells = (f"{names_r.index(n) + 1} | {me.score:.1f} | {me.accepted} | {me.inliers}" if me else "— | — | — | —")
+            out.append(f"| {mode} | {n} | {a},{b} | {len(junctions[n])} | {len(jq)} | {dist:.2f} | {cells} |")
             print(out[-1], flush=True)
     return out
 
@@ -364,7 +526,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--large", action="store_true", help="also run 10⁷ codes (≈ 2 GB RAM, minutes)")
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "recognition.md"))
-    ap.add_argument("--only", default="plane,space,vgg,sacre,scale,brute", help="comma-separated sections to run")
+    ap.add_argument("--only", default="plane,images,space,vgg,sacre,scale,brute", help="comma-separated sections to run")
     args = ap.parse_args()
     only = set(args.only.split(","))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -373,10 +535,13 @@ def main():
              f"stratview {sv.__version__}; single core; {time.strftime('%Y-%m-%d')}.\n"]
     if "plane" in only:
         lines += recognition_table([], g)
+    if "images" in only:
+        lines += images_table(g)
     if "space" in only:
         lines += space_table(g)
     if "vgg" in only:
         lines += vgg_table(g)
+        lines += vgg_lines_table(g)
     if "sacre" in only:
         lines += sacre_coeur_table(g)
     if "scale" in only:

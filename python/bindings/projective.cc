@@ -151,6 +151,16 @@ void BindProjective(py::module_& m) {
         },
         "P2"_a, "x1"_a, "x2"_a,
         "seed 001 §4.3 for P1 = [I | 0], P2 = [M | t]: X = [x1; α] with M x1 = β x2 − α t.");
+  m.def("triangulate_segment",
+        [](const Array& P1, const Array& s1, const Array& P2, const Array& s2) {
+          const auto [X0, X1] = TriangulateSegment(ToCamera(P1, "P1"), ToVec4(s1, "s1"), ToCamera(P2, "P2"), ToVec4(s2, "s2"));
+          Eigen::Matrix<double, 6, 1> out;
+          out << X0, X1;
+          return out;
+        },
+        "P1"_a, "s1"_a, "P2"_a, "s2"_a,
+        "The 3D segment (x0, y0, z0, x1, y1, z1) of image segments s1, s2 (x0, y0, x1, y1) of one line: the rays "
+        "of s1's end points met with the plane P2ᵀ l2 of s2's line. ValueError on epipolar lines.");
   m.def("relative_affine_cameras",
         [](const Array& F, const Array& H) {
           const CameraPair p = RelativeAffineCameras(ToMat3(F, "F"), ToMat3(H, "H_plane"));

@@ -191,6 +191,39 @@ void BindRecognition(py::module_& m) {
         "segment (x1, y1, x2, y2) with its nearest segments (kept within `reach` segment lengths of both), and the "
         "conics' centres (affine/similarity levels only); a derived point within merge_px (> 0) of one kept "
         "before is dropped.");
+  m.def("space_feature_points",
+        [](const py::object& points, const py::object& lines, int neighbours, double reach, double meet,
+           double min_angle_deg, double merge) {
+          Vector3dList p;
+          if (!points.is_none()) p = ToXYZ(points, "points");
+          std::vector<Segment3> segs;
+          if (!lines.is_none()) {
+            const Array a = Array::ensure(lines);
+            STRATVIEW_CHECK(a && a.ndim() == 2 && a.shape(1) == 6,
+                            "space lines must be segments of shape (M, 6): x0, y0, z0, x1, y1, z1");
+            for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+              Segment3 s;
+              for (int k = 0; k < 6; ++k) s(k) = a.at(i, k);
+              segs.push_back(s);
+            }
+          }
+          JunctionOptions o;
+          o.neighbours = neighbours;
+          o.reach = reach;
+          o.meet = meet;
+          o.min_angle_deg = min_angle_deg;
+          o.merge = merge;
+          const Vector3dList out = SpaceFeaturePoints(p, segs, o);
+          Eigen::MatrixXd X(static_cast<Eigen::Index>(out.size()), 3);
+          for (size_t i = 0; i < out.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = out[i].transpose();
+          return X;
+        },
+        "points"_a = py::none(), "lines"_a = py::none(), "neighbours"_a = 6, "reach"_a = 1.5, "meet"_a = 0.1,
+        "min_angle_deg"_a = 15.0, "merge"_a = 0.0,
+        "Points for a space index: the points and the junctions of 3D line segments (x0, y0, z0, x1, y1, z1) — "
+        "each segment's line with its nearest segments' lines where they meet (common perpendicular ≤ meet × the "
+        "shorter length, angle ≥ min_angle_deg, within reach lengths of both midpoints); a junction within merge "
+        "of a point kept before is dropped.");
   m.def("group_code",
         [](const py::object& five, const std::string& level) {
           std::vector<int> order;

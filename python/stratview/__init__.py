@@ -279,13 +279,18 @@ class InvariantIndex:
         Plane indexes also take ``lines`` (segments
         (M, 4): x1, y1, x2, y2) and ``conics`` (3×3 each), reduced to points by
         :func:`feature_points` (segment intersections; conic centres at the affine and
-        similarity levels); space indexes take points only."""
+        similarity levels); space indexes take ``lines`` as 3D segments (M, 6) — x0, y0, z0, x1,
+        y1, z1, e.g. a VGG l3d file — reduced to their junctions by :func:`space_feature_points`
+        (merged within 0.5 % of the structure's extent)."""
         import numpy as _np
 
         if lines is not None or conics is not None:
             if self.kind != "plane":
-                raise ValueError("space models take points only (lines and conics are not indexed in space)")
-            points = feature_points(points, lines, conics, level=self.level)
+                if conics is not None:
+                    raise ValueError("space models take points and lines (conics are not indexed in space)")
+                points = space_feature_points(points, lines, merge=_merge_distance(points, lines))
+            else:
+                points = feature_points(points, lines, conics, level=self.level)
 
         if image is not None:
             if points is not None or model is not None:
@@ -328,7 +333,8 @@ class InvariantIndex:
         ``transform`` is the 3×3 homography model → query.
         Space index, either ``points`` (N, 3) or (N, 4) — a reconstruction in the frame of the
         level — with its ``cameras`` (3×4 each) and ``observations`` (one (N, 2) array per
-        camera, NaN where unseen), or ``views=(x1, x2)``: matched image points of two views,
+        camera, NaN where unseen), and/or ``lines`` (M, 6) 3D segments in that frame (their
+        junctions join the points, observed at their projections), or ``views=(x1, x2)``: matched image points of two views,
         reconstructed projectively here (P1 = [I | 0], P2 from ``F``, or from the normalised
         eight-point F of the matches; projective level only), or ``model=`` a COLMAP model (its
         points, the cameras A_i [R_i | t_i] of its images and their undistorted observations; a
@@ -345,9 +351,16 @@ class InvariantIndex:
         :meth:`add_model`). Too few points give an empty list (see ``last_status``)."""
         import numpy as _np
 
+        if self.kind != "plane" and lines is not None:
+            if conics is not None:
+                raise ValueError("space queries take points and lines (conics are not indexed in space)")
+            if cameras is None:
+                raise ValueError("a space query with lines needs its cameras (the junctions are projected into them)")
+            points, observations = _with_junctions(points, lines, cameras, observations)
+            lines = None
         if lines is not None or conics is not None:
             if self.kind != "plane":
-                raise ValueError("space queries take points only (lines and conics are not indexed in space)")
+                raise ValueError("space queries take points and lines (conics are not indexed in space)")
             if image is not None:
                 raise ValueError("give either an image or features (points, lines, conics)")
             points = feature_points(points, lines, conics, level=self.level)
@@ -409,6 +422,56 @@ class InvariantIndex:
     def __repr__(self):
         return (f"<InvariantIndex {self.kind}/{self.level} {self.num_models} models, {self.num_codes} codes, "
                 f"{self.structure}>")
+
+
+def _merge_distance(points, lines):
+    """Junctions closer than 0.5 % of the structure's extent count once."""
+    import numpy as _np
+
+    parts = [_np.asarray(lines, float).reshape(-1, 3)]
+    if points is not None:
+        p = _np.asarray(points, float)
+        parts.append(p[:, :3] / p[:, 3:] if p.shape[1] == 4 else p)
+    allp = _np.vstack(parts)
+    return 0.005 * float(_np.linalg.norm(allp.max(0) - allp.min(0)))
+
+
+def _with_junctions(points, lines, cameras, observations):
+    """A space query's points and observations with the junctions of its 3D lines appended (each
+    junction observed at its projection in every camera)."""
+    import numpy as _np
+
+    J = space_feature_points(None, lines, merge=_merge_distance(points, lines))
+    Ps = [_np.asarray(P, float) for P in cameras]
+    if points is None:
+        pts = _np.c_[J, _np.ones(len(J))]
+        obs = [_np.zeros((0, 2)) for _ in Ps]
+    else:
+        p = _np.asarray(points, float)
+        pts = _np.vstack([p if p.shape[1] == 4 else _np.c_[p, _np.ones(len(p))], _np.c_[J, _np.ones(len(J))]])
+        if observations is None:
+            raise ValueError("a space query needs observations for its points")
+        obs = [_np.asarray(o, float) for o in observations]
+    proj = []
+    for P, o in zip(Ps, obs):
+        y = _np.c_[J, _np.ones(len(J))] @ P.T
+        proj.append(_np.vstack([o, y[:, :2] / y[:, 2:]]))
+    return pts, proj
+
+
+def space_feature_points(points=None, lines=None, neighbours=6, reach=1.5, meet=0.1, min_angle_deg=15.0, merge=0.0):
+    """(N, 3) points for a space index from 3D points and line segments (M, 6) — x0, y0, z0, x1,
+    y1, z1, e.g. VGG l3d (C++ recognition/features.h): the points and the junctions of each
+    segment's line with its ``neighbours`` nearest segments' lines that meet it (common
+    perpendicular ≤ ``meet`` × the shorter length, angle ≥ ``min_angle_deg``, within ``reach``
+    lengths of both midpoints); a junction within ``merge`` of a point kept before is dropped."""
+    import numpy as _np
+
+    pts = None if points is None else _np.asarray(points, float)
+    if pts is not None and pts.ndim == 2 and pts.shape[1] == 4:
+        pts = pts[:, :3] / pts[:, 3:]
+    segs = None if lines is None else _np.asarray(lines, float)
+    return _core.space_feature_points(pts, segs, neighbours, reach, meet, min_angle_deg, merge)
 
 
 def feature_points(points=None, lines=None, conics=None, level="affine", neighbours=3, reach=1.5, merge_px=0.0):
@@ -517,4 +580,4 @@ def two_view_reconstruction(x1, x2, F=None):
 
 
 __all__ += ["InvariantIndex", "two_view_reconstruction", "colmap_space_query", "detect_corners", "feature_points",
-            "detect_segments", "detect_ellipses", "image_feature_points"]
+            "detect_segments", "detect_ellipses", "image_feature_points", "space_feature_points"]

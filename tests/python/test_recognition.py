@@ -508,3 +508,75 @@ def test_plane_index_from_rendered_views_of_shape_patterns(tmp_path):
             print(f"view {k}: score {res[0].score:.0f}, inliers {res[0].inliers}, vertex error median {np.median(err):.2f} px")
             assert np.median(err) < 2.0
     assert correct == 3
+
+
+# ---------------------------------------------------------------- space lines (junctions)
+
+
+def box_edges(g, n_boxes=6, with_corners=False):
+    """Edges (M, 6) of random boxes in [-1, 1]³, each shortened by 2 % at both ends (and the
+    boxes' corners)."""
+    out, all_corners = [], []
+    for _ in range(n_boxes):
+        c, h = g.uniform(-0.7, 0.7, 3), g.uniform(0.1, 0.3, 3)
+        corners = np.array([c + h * [(-1) ** (k & 1), (-1) ** (k >> 1 & 1), (-1) ** (k >> 2 & 1)] for k in range(8)])
+        all_corners.append(corners)
+        for a in range(8):
+            for b in range(a + 1, 8):
+                if bin(a ^ b).count("1") == 1:
+                    p, q = corners[a], corners[b]
+                    out.append(np.r_[p + 0.02 * (q - p), q - 0.02 * (q - p)])
+    return (np.array(out), np.vstack(all_corners)) if with_corners else np.array(out)
+
+
+def test_space_index_of_line_structures_queried_with_two_view_lines():
+    """Models: the edges of random boxes (their junctions); queries: the same edges triangulated
+    (triangulate_segment) from two noisy views after a similarity."""
+    g = np.random.default_rng(31)
+    models = [box_edges(g) for _ in range(6)]
+    idx = sv.InvariantIndex(kind="space", level="similarity", sigma=0.5)
+    for i, m in enumerate(models):
+        idx.add_model(f"boxes{i}", lines=m)
+    idx.build()
+    K = np.array([[1000.0, 0, 320], [0, 1000, 240], [0, 0, 1]])
+
+    def camera(C):
+        z = -C / np.linalg.norm(C)
+        x = np.cross([0, 1, 0], z)
+        x /= np.linalg.norm(x)
+        R = np.array([x, np.cross(z, x), z])
+        return K @ np.c_[R, -R @ C]
+
+    P = [camera(np.array([-1.2, 0.3, 6.0])), camera(np.array([1.5, -0.2, 6.0]))]
+    hits = 0
+    for k in (0, 3, 5):
+        th = g.uniform(-0.5, 0.5)
+        R = np.array([[np.cos(th), -np.sin(th), 0], [np.sin(th), np.cos(th), 0], [0, 0, 1]])
+        moved = np.hstack([(1.3 * models[k][:, :3] @ R.T), (1.3 * models[k][:, 3:] @ R.T)])
+
+        def img(Pc, X):
+            y = np.c_[X, np.ones(len(X))] @ Pc.T
+            return y[:, :2] / y[:, 2:] + g.normal(0, 0.3, (len(X), 2))
+
+        s1 = np.hstack([img(P[0], moved[:, :3]), img(P[0], moved[:, 3:])])
+        s2 = np.hstack([img(P[1], moved[:, :3]), img(P[1], moved[:, 3:])])
+        segs = []
+        for a, b in zip(s1, s2):
+            try:
+                segs.append(sv.triangulate_segment(P[0], a, P[1], b))
+            except ValueError:
+                pass
+        res = idx.query(lines=np.array(segs), cameras=P)
+        print(k, len(segs), [(m.name, round(m.score, 1), m.accepted, m.inliers) for m in res[:3]])
+        hits += bool(res) and res[0].name == f"boxes{k}" and res[0].accepted
+    assert hits == 3
+    edges, corners = box_edges(g, with_corners=True)
+    j = sv.space_feature_points(lines=edges, merge=0.01)
+    # Every box corner is a junction (three edges meet there; merged to one), to rounding.
+    assert np.linalg.norm(corners[:, None] - j[None], axis=2).min(axis=1).max() < 1e-9
+    with pytest.raises(ValueError):
+        idx.query(lines=np.zeros((3, 5)), cameras=P)
+    with pytest.raises(ValueError):
+        idx.query(lines=models[0])  # no cameras
+    with pytest.raises(ValueError):
+        sv.triangulate_segment(P[0], [1, 1, 1, 1], P[1], [0, 0, 5, 5])

@@ -83,4 +83,62 @@ void AppendDistinct(Vector2dList& kept, const Vector2dList& more, double radius)
   }
 }
 
+Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segs, const JunctionOptions& o) {
+  STRATVIEW_CHECK(o.neighbours >= 1, "neighbours must be ≥ 1, got " << o.neighbours);
+  STRATVIEW_CHECK(o.reach > 0 && o.meet > 0, "reach and meet must be positive");
+  STRATVIEW_CHECK(o.min_angle_deg >= 0 && o.min_angle_deg < 90, "min_angle_deg must be in [0, 90)");
+  const size_t n = segs.size();
+  std::vector<Eigen::Vector3d> a(n), u(n), mid(n);
+  std::vector<double> len(n);
+  for (size_t i = 0; i < n; ++i) {
+    CheckFinite(segs[i], "segment");
+    a[i] = segs[i].head<3>();
+    const Eigen::Vector3d d = segs[i].tail<3>() - a[i];
+    len[i] = d.norm();
+    STRATVIEW_CHECK(len[i] > 0, "3D segment " << i << " has zero length");
+    u[i] = d / len[i];
+    mid[i] = a[i] + 0.5 * d;
+  }
+  const double min_sin = std::sin(o.min_angle_deg * M_PI / 180.0);
+  Vector3dList out;
+  std::set<std::pair<size_t, size_t>> done;
+  std::vector<std::pair<double, size_t>> d(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) d[j] = {j == i ? std::numeric_limits<double>::infinity() : (mid[j] - mid[i]).squaredNorm(), j};
+    const size_t k = std::min(static_cast<size_t>(o.neighbours), n - 1);
+    std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end());
+    for (size_t t = 0; t < k; ++t) {
+      const size_t j = d[t].second;
+      if (!done.insert({std::min(i, j), std::max(i, j)}).second) continue;
+      const Eigen::Vector3d c = u[i].cross(u[j]);
+      const double s = c.norm();
+      if (s < min_sin) continue;  // near-parallel
+      // Closest points a_i + λ u_i and a_j + μ u_j of the two lines.
+      const Eigen::Vector3d w = a[j] - a[i];
+      const double lambda = w.cross(u[j]).dot(c) / (s * s), mu = w.cross(u[i]).dot(c) / (s * s);
+      const Eigen::Vector3d pi = a[i] + lambda * u[i], pj = a[j] + mu * u[j];
+      if ((pi - pj).norm() > o.meet * std::min(len[i], len[j])) continue;
+      const Eigen::Vector3d x = 0.5 * (pi + pj);
+      if ((x - mid[i]).norm() <= o.reach * len[i] && (x - mid[j]).norm() <= o.reach * len[j]) out.push_back(x);
+    }
+  }
+  return out;
+}
+
+Vector3dList SpaceFeaturePoints(const Vector3dList& points, const std::vector<Segment3>& segments, const JunctionOptions& o) {
+  STRATVIEW_CHECK(std::isfinite(o.merge) && o.merge >= 0, "merge must be ≥ 0, got " << o.merge);
+  Vector3dList out = points;
+  if (segments.size() < 2) return out;
+  for (const auto& p : SpaceLineJunctions(segments, o)) {
+    bool near = false;
+    for (const auto& q : out)
+      if (o.merge > 0 && (p - q).norm() <= o.merge) {
+        near = true;
+        break;
+      }
+    if (!near) out.push_back(p);
+  }
+  return out;
+}
+
 }  // namespace stratview

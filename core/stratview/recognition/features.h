@@ -39,6 +39,25 @@ Vector2dList ConicCentres(const std::vector<Eigen::Matrix3d>& conics, Stratum le
 // (radius 0: all of them).
 void AppendDistinct(Vector2dList& kept, const Vector2dList& more, double radius);
 
+// 3D line segments (x0, y0, z0, x1, y1, z1), e.g. VGG l3d, for space models: the junctions of
+// each segment's line with those of its `neighbours` nearest segments (by midpoint distance)
+// that meet it — the common perpendicular shorter than `meet` × the shorter segment's length and
+// an angle of at least `min_angle_deg` between them — within `reach` segment lengths of both
+// midpoints; a junction is the midpoint of the common perpendicular (the intersection for lines
+// that do meet: a projective construction). Throws for non-finite or zero-length segments.
+using Segment3 = Eigen::Matrix<double, 6, 1>;
+struct JunctionOptions {  // defaults: measured on the VGG l3d sets, whose lines rarely meet exactly
+  int neighbours = 6;
+  double reach = 1.5;
+  double meet = 0.1;
+  double min_angle_deg = 15.0;
+  double merge = 0;  // SpaceFeaturePoints: drop a junction within this distance of a point kept before
+};
+Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segments, const JunctionOptions& options = {});
+// points ∪ junctions (merged as `options.merge` says).
+Vector3dList SpaceFeaturePoints(const Vector3dList& points, const std::vector<Segment3>& segments,
+                                const JunctionOptions& options = {});
+
 // points ∪ segment intersections ∪ conic centres (the index's input for mixed features).
 Vector2dList FeaturePoints(const Vector2dList& points, const std::vector<Segment>& segments,
                            const std::vector<Eigen::Matrix3d>& conics, Stratum level,

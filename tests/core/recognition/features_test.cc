@@ -75,5 +75,61 @@ TEST(FeaturePoints, ConicCentresAreAffinelyCovariantAndBadInputIsAnError) {
   EXPECT_THROW(SegmentIntersectionPoints({}, bad), std::invalid_argument);
 }
 
+// The 12 edges of a box (corners c ± h), each shortened by `gap` at both ends (detected edges
+// rarely reach the corner).
+std::vector<Segment3> BoxEdges(const Eigen::Vector3d& c, const Eigen::Vector3d& h, double gap, Vector3dList* corners) {
+  std::vector<Segment3> out;
+  for (int k = 0; k < 8; ++k)
+    corners->push_back(c + Eigen::Vector3d(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z()));
+  for (int a = 0; a < 8; ++a)
+    for (int b = a + 1; b < 8; ++b) {
+      const int diff = a ^ b;
+      if (diff != 1 && diff != 2 && diff != 4) continue;  // an edge: one coordinate differs
+      const Eigen::Vector3d p = (*corners)[static_cast<size_t>(a)], q = (*corners)[static_cast<size_t>(b)];
+      const Eigen::Vector3d u = (q - p).normalized();
+      out.push_back((Segment3() << p + gap * u, q - gap * u).finished());
+    }
+  return out;
+}
+
+TEST(SpaceLineJunctions, BoxEdgesMeetAtTheCornersAndTransformWithTheLines) {
+  Random rng(5);
+  Vector3dList corners;
+  const auto edges = BoxEdges(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1.0, 0.7, 0.5), 0.05, &corners);
+  ASSERT_EQ(edges.size(), 12u);
+  JunctionOptions o;
+  o.merge = 0.01;
+  const Vector3dList j = SpaceFeaturePoints({}, edges, o);
+  ASSERT_EQ(j.size(), 8u);  // three edges per corner, merged
+  for (const auto& c : corners) {
+    double best = 1e9;
+    for (const auto& x : j) best = std::min(best, (x - c).norm());
+    EXPECT_LT(best, 1e-12) << c.transpose();
+  }
+  // Under a random 3D projectivity that keeps the box finite, the junctions of the mapped edges
+  // are the mapped junctions (intersections are projective constructions).
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity() + 0.2 * rng.NormalMatrix(4, 4);
+  T.row(3) << 0.02 * rng.Normal(), 0.02 * rng.Normal(), 0.02 * rng.Normal(), 1;
+  auto map = [&](const Eigen::Vector3d& x) { return Eigen::Vector3d((T * x.homogeneous()).hnormalized()); };
+  std::vector<Segment3> moved;
+  for (const auto& e : edges) moved.push_back((Segment3() << map(e.head<3>()), map(e.tail<3>())).finished());
+  const Vector3dList jm = SpaceLineJunctions(moved);
+  ASSERT_FALSE(jm.empty());
+  for (const auto& x : jm) {
+    double best = 1e9;
+    for (const auto& c : corners) best = std::min(best, (map(c) - x).norm());
+    EXPECT_LT(best, 1e-9 * (1 + x.norm()));
+  }
+  // Skew lines do not meet; parallel ones neither.
+  const Segment3 a = (Segment3() << 0, 0, 0, 1, 0, 0).finished(), b = (Segment3() << 0.5, -0.5, 0.2, 0.5, 0.5, 0.2).finished(),
+                 c = (Segment3() << 0, 0.1, 0, 1, 0.1, 0).finished();
+  EXPECT_TRUE(SpaceLineJunctions({a, b}).empty());
+  EXPECT_TRUE(SpaceLineJunctions({a, c}).empty());
+  EXPECT_THROW(SpaceLineJunctions({a, (Segment3() << 1, 1, 1, 1, 1, 1).finished()}), std::invalid_argument);
+  JunctionOptions bad;
+  bad.meet = 0;
+  EXPECT_THROW(SpaceLineJunctions({a, b}, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace stratview
