@@ -240,15 +240,22 @@ def space_table(g):
     return out
 
 
+def load_vgg(names):
+    """The named VGG sets from STRATVIEW_SHARED_DATA (default ../shared/data), or None."""
+    root = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA", pathlib.Path(__file__).resolve().parents[2] / "shared" / "data")) / "vgg"
+    if not root.is_dir():
+        return None
+    return {n: sv.load_vgg_dataset(str(root / n)) for n in names}
+
+
 def vgg_lines_table(g):
     """The VGG 3D line sets (l3d) as space models through their junctions (space_feature_points);
     queries: the segments of two views matched by the VGG line tracks, triangulated with the VGG
     cameras (triangulate_segment) — alone, or with the two-view points."""
-    root = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA", pathlib.Path(__file__).resolve().parents[2] / "shared" / "data")) / "vgg"
     names = ["Merton-College-I", "Merton-College-II", "Corridor"]
-    if not root.is_dir():
-        return [f"\n## VGG lines: skipped ({root} not found)"]
-    ds = {n: sv.load_vgg_dataset(str(root / n)) for n in names}
+    ds = load_vgg(names)
+    if ds is None:
+        return ["\n## VGG lines: skipped (the shared VGG data was not found)"]
     out = ["\n## Real data: VGG 3D lines (l3d) through their junctions\n",
            "Models: junctions of the l3d segments (`space_feature_points`: a segment's line with its 6 nearest that "
            "meet it within 10 % of the shorter length), alone or with the p3d points, plus 6 distractors (random "
@@ -313,11 +320,10 @@ def vgg_lines_table(g):
 
 
 def vgg_table(g):
-    root = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA", pathlib.Path(__file__).resolve().parents[2] / "shared" / "data")) / "vgg"
     names = ["Merton-College-I", "Merton-College-II", "Corridor"]
-    if not root.is_dir():
-        return [f"\n## VGG structures: skipped ({root} not found)"]
-    ds = {n: sv.load_vgg_dataset(str(root / n)) for n in names}
+    ds = load_vgg(names)
+    if ds is None:
+        return ["\n## VGG structures: skipped (the shared VGG data was not found)"]
     out = ["\n## Real data: the VGG structures recognised from two of their images\n",
            "Models: the three VGG 3D point sets (p3d) plus 20 random distractor structures of the same extent. "
            "Queries: the corners matched between two views (VGG tracks); similarity — the metric two-view "

@@ -9,6 +9,28 @@
 
 namespace stratview {
 
+namespace {
+
+// Calls f(i, j) once for each unordered pair of a segment i and one of its k nearest segments
+// (by midpoint distance).
+template <typename Point, typename F>
+void ForNeighbourPairs(const std::vector<Point>& mid, int k_neighbours, F&& f) {
+  const size_t n = mid.size();
+  std::set<std::pair<size_t, size_t>> done;
+  std::vector<std::pair<double, size_t>> d(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) d[j] = {j == i ? std::numeric_limits<double>::infinity() : (mid[j] - mid[i]).squaredNorm(), j};
+    const size_t k = std::min(static_cast<size_t>(k_neighbours), n - 1);
+    std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end());
+    for (size_t t = 0; t < k; ++t) {
+      const size_t j = d[t].second;
+      if (done.insert({std::min(i, j), std::max(i, j)}).second) f(i, j);
+    }
+  }
+}
+
+}  // namespace
+
 Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segs, const DerivedPointOptions& o) {
   STRATVIEW_CHECK(o.neighbours >= 1, "neighbours must be ≥ 1, got " << o.neighbours);
   STRATVIEW_CHECK(o.reach > 0, "reach must be positive, got " << o.reach);
@@ -25,21 +47,12 @@ Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segs, const D
     mid[i] = 0.5 * (a + b);
   }
   Vector2dList out;
-  std::set<std::pair<size_t, size_t>> done;
-  std::vector<std::pair<double, size_t>> d(n);
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = 0; j < n; ++j) d[j] = {j == i ? std::numeric_limits<double>::infinity() : (mid[j] - mid[i]).squaredNorm(), j};
-    const size_t k = std::min(static_cast<size_t>(o.neighbours), n - 1);
-    std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end());
-    for (size_t t = 0; t < k; ++t) {
-      const size_t j = d[t].second;
-      if (!done.insert({std::min(i, j), std::max(i, j)}).second) continue;
-      const Eigen::Vector3d x = Meet(line[i], line[j]);
-      if (!(std::abs(x(2)) > 1e-12 * x.norm())) continue;  // parallel
-      const Eigen::Vector2d p = x.hnormalized();
-      if ((p - mid[i]).norm() <= o.reach * len[i] && (p - mid[j]).norm() <= o.reach * len[j]) out.push_back(p);
-    }
-  }
+  ForNeighbourPairs(mid, o.neighbours, [&](size_t i, size_t j) {
+    const Eigen::Vector3d x = Meet(line[i], line[j]);
+    if (!(std::abs(x(2)) > 1e-12 * x.norm())) return;  // parallel
+    const Eigen::Vector2d p = x.hnormalized();
+    if ((p - mid[i]).norm() <= o.reach * len[i] && (p - mid[j]).norm() <= o.reach * len[j]) out.push_back(p);
+  });
   return out;
 }
 
@@ -101,27 +114,18 @@ Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segs, const Junctio
   }
   const double min_sin = std::sin(o.min_angle_deg * M_PI / 180.0);
   Vector3dList out;
-  std::set<std::pair<size_t, size_t>> done;
-  std::vector<std::pair<double, size_t>> d(n);
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = 0; j < n; ++j) d[j] = {j == i ? std::numeric_limits<double>::infinity() : (mid[j] - mid[i]).squaredNorm(), j};
-    const size_t k = std::min(static_cast<size_t>(o.neighbours), n - 1);
-    std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end());
-    for (size_t t = 0; t < k; ++t) {
-      const size_t j = d[t].second;
-      if (!done.insert({std::min(i, j), std::max(i, j)}).second) continue;
-      const Eigen::Vector3d c = u[i].cross(u[j]);
-      const double s = c.norm();
-      if (s < min_sin) continue;  // near-parallel
-      // Closest points a_i + λ u_i and a_j + μ u_j of the two lines.
-      const Eigen::Vector3d w = a[j] - a[i];
-      const double lambda = w.cross(u[j]).dot(c) / (s * s), mu = w.cross(u[i]).dot(c) / (s * s);
-      const Eigen::Vector3d pi = a[i] + lambda * u[i], pj = a[j] + mu * u[j];
-      if ((pi - pj).norm() > o.meet * std::min(len[i], len[j])) continue;
-      const Eigen::Vector3d x = 0.5 * (pi + pj);
-      if ((x - mid[i]).norm() <= o.reach * len[i] && (x - mid[j]).norm() <= o.reach * len[j]) out.push_back(x);
-    }
-  }
+  ForNeighbourPairs(mid, o.neighbours, [&](size_t i, size_t j) {
+    const Eigen::Vector3d c = u[i].cross(u[j]);
+    const double s = c.norm();
+    if (s < min_sin) return;  // near-parallel
+    // Closest points a_i + λ u_i and a_j + μ u_j of the two lines.
+    const Eigen::Vector3d w = a[j] - a[i];
+    const double lambda = w.cross(u[j]).dot(c) / (s * s), mu = w.cross(u[i]).dot(c) / (s * s);
+    const Eigen::Vector3d pi = a[i] + lambda * u[i], pj = a[j] + mu * u[j];
+    if ((pi - pj).norm() > o.meet * std::min(len[i], len[j])) return;
+    const Eigen::Vector3d x = 0.5 * (pi + pj);
+    if ((x - mid[i]).norm() <= o.reach * len[i] && (x - mid[j]).norm() <= o.reach * len[j]) out.push_back(x);
+  });
   return out;
 }
 
