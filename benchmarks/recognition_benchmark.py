@@ -280,7 +280,7 @@ def vgg_lines_table(g):
             flat = d.segments3d.reshape(-1, 3)
             c, sd = flat.mean(0), flat.std(0)
             segs = []
-            for _ in range(len(d.segments3d)):
+            while len(segs) < len(d.segments3d) or len(sv.space_feature_points(lines=np.array(segs))) < 12:
                 a = c + sd * g.uniform(-1.7, 1.7, 3)
                 e = a.copy()
                 ax = int(g.integers(3))
@@ -360,7 +360,7 @@ def vgg_table(g):
                 out.append(f"| {level} | {n} | {a},{b} | {len(both)} | {idx.last_query_codes} | {rank} | "
                            f"{me.score:.1f} | {me.accepted} | {me.inliers} | " if me else
                            f"| {level} | {n} | {a},{b} | {len(both)} | {idx.last_query_codes} | — | — | — | — | ")
-                out[-1] += (f"{other.name} ({other.score:.1f}) | {dt:.1f} |" if other else "— | {dt:.1f} |")
+                out[-1] += (f"{other.name} ({other.score:.1f}) | {dt:.1f} |" if other else f"— | {dt:.1f} |")
                 print(out[-1], flush=True)
     return out
 
@@ -395,11 +395,16 @@ def sacre_coeur_table(g):
             pycolmap.match_exhaustive(str(db), device=pycolmap.Device.cpu)
             (d / "sparse").mkdir()
             recs = pycolmap.incremental_mapping(str(db), str(d / "images"), str(d / "sparse"))
+            if not recs:  # COLMAP's registrations vary between runs; none is a result too
+                models[tag] = None
+                continue
             best = max(recs.values(), key=lambda r: r.num_points3D())
             (d / "model").mkdir()
             best.write(str(d / "model"))
             models[tag] = svc.read_model(d / "model")
     full = models["all 10"]
+    if full is None:
+        return ["\n## Sacre Coeur: COLMAP built no model of the 10 photos in this run"]
     X = svc.to_projective(full).points[:, :3]
     out = ["\n## Real data: Sacre Coeur (COLMAP reconstruction of the 10 photos as the model)\n",
            f"Model: {len(X)} points of {len(full.images)} registered photos, among 10 random distractor structures of "
@@ -412,9 +417,14 @@ def sacre_coeur_table(g):
         idx.add_model(f"distractor{k}", points=X.mean(0) + X.std(0) * g.uniform(-1.7, 1.7, (len(X) // 2, 3)))
     idx.build()
     queries = []
+    failed = []
     for tag in ("photos 1–6", "photos 5–10"):
         m = models[tag]
+        if m is None:
+            failed.append(f"| separate COLMAP run, {tag} | 0 | 0 | — | — | — | — | — | (COLMAP built no model) | — |")
+            continue
         queries.append((f"separate COLMAP run, {tag}", len(m.images), dict(model=m)))
+    out += failed
     Xf, cams, obs = sv.colmap_space_query(full)
     seen = np.array([np.isfinite(o[:, 0]) for o in obs])
     pairs = sorted(((int((seen[i] & seen[j]).sum()), i, j) for i in range(len(cams)) for j in range(i + 1, len(cams))), reverse=True)[:3]
