@@ -248,6 +248,12 @@ def load_vgg(names):
     return {n: sv.load_vgg_dataset(str(root / n)) for n in names}
 
 
+def vgg_matches(d, a, b):
+    """The corners of views a and b matched by the VGG point tracks: (x1, x2), each (N, 2)."""
+    both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
+    return (np.array([d.corners[a][d.tracks[p][a]] for p in both]), np.array([d.corners[b][d.tracks[p][b]] for p in both]))
+
+
 def vgg_lines_table(g):
     """The VGG 3D line sets (l3d) as space models through their junctions (space_feature_points);
     queries: the segments of two views matched by the VGG line tracks, triangulated with the VGG
@@ -306,9 +312,7 @@ def vgg_lines_table(g):
             if mode == "lines":
                 res = idx.query(lines=segs, cameras=P, query_neighbours=6)
             else:
-                tr = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
-                x1 = np.array([d.corners[a][d.tracks[p][a]] for p in tr])
-                x2 = np.array([d.corners[b][d.tracks[p][b]] for p in tr])
+                x1, x2 = vgg_matches(d, a, b)
                 X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(x1, x2)]).reshape(-1, 4)
                 res = idx.query(points=X, lines=segs, cameras=P, observations=[x1, x2], query_neighbours=6)
             names_r = [r.name for r in res]
@@ -342,9 +346,7 @@ def vgg_table(g):
         for n, pairs in [("Merton-College-I", [(0, 1), (0, 2)]), ("Merton-College-II", [(0, 1), (0, 2)]), ("Corridor", [(0, 4), (0, 8)])]:
             d = ds[n]
             for a, b in pairs:
-                both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
-                x1 = np.array([d.corners[a][d.tracks[p][a]] for p in both])
-                x2 = np.array([d.corners[b][d.tracks[p][b]] for p in both])
+                x1, x2 = vgg_matches(d, a, b)
                 t0 = time.perf_counter()
                 if level == "projective":
                     res = idx.query(views=(x1, x2), query_neighbours=6)
@@ -357,9 +359,9 @@ def vgg_table(g):
                 rank = names_r.index(n) + 1 if n in names_r else "—"
                 me = res[names_r.index(n)] if n in names_r else None
                 other = next((r for r in res if r.name != n), None)
-                out.append(f"| {level} | {n} | {a},{b} | {len(both)} | {idx.last_query_codes} | {rank} | "
+                out.append(f"| {level} | {n} | {a},{b} | {len(x1)} | {idx.last_query_codes} | {rank} | "
                            f"{me.score:.1f} | {me.accepted} | {me.inliers} | " if me else
-                           f"| {level} | {n} | {a},{b} | {len(both)} | {idx.last_query_codes} | — | — | — | — | ")
+                           f"| {level} | {n} | {a},{b} | {len(x1)} | {idx.last_query_codes} | — | — | — | — | ")
                 out[-1] += (f"{other.name} ({other.score:.1f}) | {dt:.1f} |" if other else f"— | {dt:.1f} |")
                 print(out[-1], flush=True)
     return out

@@ -358,7 +358,7 @@ struct InvariantIndex::Impl {
     return best;
   }
 
-  void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi, size_t t, const std::vector<float>& raw) {
+  void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi, const std::vector<float>& raw) {
     if (hi - lo <= static_cast<size_t>(leaf)) return;
     std::vector<float> bl(static_cast<size_t>(dims), std::numeric_limits<float>::infinity()),
         bh(static_cast<size_t>(dims), -std::numeric_limits<float>::infinity());
@@ -374,8 +374,8 @@ struct InvariantIndex::Impl {
                      perm.begin() + static_cast<long>(hi), [&](std::uint32_t a, std::uint32_t b) {
                        return raw[a * static_cast<size_t>(dims) + dim] < raw[b * static_cast<size_t>(dims) + dim];
                      });
-    BuildTree(perm, lo, mid, 2 * t, raw);
-    BuildTree(perm, mid + 1, hi, 2 * t + 1, raw);
+    BuildTree(perm, lo, mid, raw);
+    BuildTree(perm, mid + 1, hi, raw);
   }
 
   // Node boxes and split dimensions from the stored codes (after build and load).
@@ -407,8 +407,7 @@ struct InvariantIndex::Impl {
       grow(node_lo.data() + c * static_cast<size_t>(dims), node_hi.data() + c * static_cast<size_t>(dims));
     split[t] = static_cast<std::uint8_t>(widest_split ? Widest(lo, hi) : depth % dims);
   }
-  template <typename T>
-  bool Meets(size_t t, const T* lo, const T* hi) const {
+  bool Meets(size_t t, const double* lo, const double* hi) const {
     const float* nl = node_lo.data() + t * static_cast<size_t>(dims);
     const float* nh = node_hi.data() + t * static_cast<size_t>(dims);
     for (int d = 0; d < dims; ++d)
@@ -417,8 +416,7 @@ struct InvariantIndex::Impl {
   }
 
   bool InBox(size_t i, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const { return InBox(i, lo.data(), hi.data()); }
-  template <typename T>
-  bool InBox(size_t i, const T* lo, const T* hi) const {
+  bool InBox(size_t i, const double* lo, const double* hi) const {
     const float* c = code(i);
     for (int d = 0; d < dims; ++d)
       if (c[d] < lo[d] || c[d] > hi[d]) return false;
@@ -891,7 +889,7 @@ void InvariantIndex::Build() {
   std::vector<std::uint32_t> perm(entries.size());
   std::iota(perm.begin(), perm.end(), 0u);
   m.MakeExtent(raw.data(), entries.size());
-  m.BuildTree(perm, 0, perm.size(), 1, raw);
+  m.BuildTree(perm, 0, perm.size(), raw);
   m.codes.resize(raw.size());
   m.entries.resize(entries.size());
   for (size_t i = 0; i < perm.size(); ++i) {
@@ -1058,41 +1056,37 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       // Start: the map with the most matches among the level's and homographies of 4-pair
       // samples of the model's most voted pairs (local groups match under perspective too, so
       // those pairs cover the model where the level's map does not).
-      Eigen::Matrix3d T = best.transform;
-      {
-        Vector3dList na, nb;
+      auto matches_of = [&](const Eigen::Matrix3d& T, const PointGrid& g) {
+        std::pair<Vector3dList, Vector3dList> ab;
         int n_visible = 0;
         double sse = 0;
-        int most = match(T, na, nb, n_visible, sse, wide);
-        const auto top = m.TopPairs(model, votes.at(model), q.size());
-        std::mt19937 sampler(static_cast<unsigned>(model) * 2246822519u + 3u);
-        for (int it = 0; top.size() >= 6 && it < 64; ++it) {
-          Vector3dList a, b;
-          for (const auto& [mi, qi] : Impl::Sample(top, 4, sampler)) {
-            a.push_back(mp[mi].homogeneous());
-            b.push_back(q[static_cast<size_t>(qi)].homogeneous());
-          }
-          Eigen::Matrix3d H;
-          try {
-            H = EstimateTransform2D(a, b, Stratum::projective);
-          } catch (const std::invalid_argument&) {
-            continue;
-          }
-          na.clear();
-          nb.clear();
-          const int n = match(H, na, nb, n_visible, sse, wide);
+        match(T, ab.first, ab.second, n_visible, sse, g);
+        return ab;
+      };
+      Eigen::Matrix3d T = best.transform;
+      size_t most = matches_of(T, wide).first.size();
+      const auto top = m.TopPairs(model, votes.at(model), q.size());
+      std::mt19937 sampler(static_cast<unsigned>(model) * 2246822519u + 3u);
+      for (int it = 0; top.size() >= 6 && it < 64; ++it) {
+        Vector3dList a, b;
+        for (const auto& [mi, qi] : Impl::Sample(top, 4, sampler)) {
+          a.push_back(mp[mi].homogeneous());
+          b.push_back(q[static_cast<size_t>(qi)].homogeneous());
+        }
+        try {
+          const Eigen::Matrix3d H = EstimateTransform2D(a, b, Stratum::projective);
+          const size_t n = matches_of(H, wide).first.size();
           if (n > most) {
             most = n;
             T = H;
           }
+        } catch (const std::invalid_argument&) {
         }
       }
       size_t matched = 0;
       for (int pass = 0; pass < 8; ++pass) {
-        Vector3dList na, nb;
-        int n_visible = 0;
-        double sse = 0;
-        if (match(T, na, nb, n_visible, sse, wide) < 8 || (pass > 0 && na.size() <= matched)) break;
+        const auto [na, nb] = matches_of(T, wide);
+        if (na.size() < 8 || (pass > 0 && na.size() <= matched)) break;
         try {
           T = EstimateTransform2D(na, nb, Stratum::projective);
         } catch (const std::invalid_argument&) {
@@ -1100,10 +1094,8 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
         }
         matched = na.size();
       }
-      Vector3dList na, nb;
-      int n_visible = 0;
-      double sse = 0;
-      if (matched > 0 && match(T, na, nb, n_visible, sse, grid) >= 8) {
+      const auto [na, nb] = matches_of(T, grid);
+      if (matched > 0 && na.size() >= 8) {
         try {
           best.transform = EstimateTransform2D(na, nb, Stratum::projective);
         } catch (const std::invalid_argument&) {
@@ -1364,15 +1356,6 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
   }
   Impl::Finish(matches, hypotheses, o, r);
   return r;
-}
-
-std::vector<std::uint32_t> InvariantIndex::Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tol) const {
-  const Impl& m = *impl_;
-  STRATVIEW_CHECK(m.built, "build() the index before looking codes up");
-  STRATVIEW_CHECK(code.size() == m.dims && tol.size() == m.dims, "code and tolerance must have " << m.dims << " entries");
-  std::vector<std::uint32_t> out;
-  m.Lookup(code - tol, code + tol, out);
-  return out;
 }
 
 std::vector<std::uint32_t> InvariantIndex::Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tol,

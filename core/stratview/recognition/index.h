@@ -157,12 +157,12 @@ class InvariantIndex {
   QueryResult Query(const SpaceQuery& query, const QueryOptions& options = {}) const;
 
   // The indices of the stored codes inside the box code ± tolerance (the raw look-up, for
-  // benchmarks and custom voting). Requires Build().
-  std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance) const;
-  // The `closest` (> 0) of them in the tolerance-scaled distance Σ ((x − code)/tolerance)², closest
-  // first — what a query code votes with (QueryOptions::max_votes_per_code; 0: all, unordered) —
-  // and none when the box holds more than `max_hits` (> 0) codes (QueryOptions::max_hits_per_code).
-  std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance, size_t closest,
+  // benchmarks and custom voting; requires Build(), a finite code and a positive tolerance):
+  // with `closest` > 0 only that many, closest first in the tolerance-scaled distance
+  // Σ ((x − code)/tolerance)² — what a query code votes with (QueryOptions::max_votes_per_code);
+  // 0: all, unordered — and none when the box holds more than `max_hits` (> 0) codes
+  // (QueryOptions::max_hits_per_code).
+  std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance, size_t closest = 0,
                                         size_t max_hits = 0) const;
   Eigen::VectorXd StoredCode(size_t i) const;
 
