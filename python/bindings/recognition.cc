@@ -148,6 +148,16 @@ void BindRecognition(py::module_& m) {
           "Indices of the stored codes inside code ± tolerance (the raw look-up); with closest > 0 only "
           "that many, closest first in the tolerance-scaled distance; none when the box holds more than "
           "max_hits (> 0) codes.")
+      .def(
+          "candidates_in_box",
+          [](const InvariantIndex& i, const Eigen::VectorXd& code, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+             size_t closest, size_t max_hits) {
+            py::gil_scoped_release release;
+            return i.Candidates(CodeBox{code, lo, hi, {}}, closest, max_hits);
+          },
+          "code"_a, "lo"_a, "hi"_a, "closest"_a = 0, "max_hits"_a = 0,
+          "Indices of the stored codes inside the box [lo, hi] about code (a query group's box: "
+          "group_code_box); closest first in the distance scaled by the larger half-width per dimension.")
       .def("stored_code", &InvariantIndex::StoredCode, "i"_a, "The i-th stored code (look-up order).")
       .def_property_readonly("kind", [](const InvariantIndex& i) { return IndexKindName(i.options().kind); })
       .def_property_readonly("neighbours", [](const InvariantIndex& i) { return i.options().neighbours; })
@@ -233,6 +243,15 @@ void BindRecognition(py::module_& m) {
         "points"_a, "level"_a = "projective",
         "The labelling-free code of five points (projective: sorted log pencil j's; affine: sorted "
         "area shares; similarity: sorted distance shares) and the canonical ordering of the points.");
+  m.def(
+      "group_code_box",
+      [](const py::object& five, const std::string& level, double sigma, double sigmas) {
+        const CodeBox b = InvariantIndex::GroupCodeBox(ToXY(five, "points"), StratumFromName(level), sigma, sigmas);
+        return py::make_tuple(b.code, b.lo, b.hi);
+      },
+      "points"_a, "level"_a = "projective", "sigma"_a = 1.0, "sigmas"_a = 3.0,
+      "(code, lo, hi): group_code with the tolerance box a query casts for it at noise sigma — each "
+      "unsorted value's interval ± sigmas σ (first-order propagation), sorted end by end.");
 }
 
 }  // namespace stratview::python

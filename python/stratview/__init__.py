@@ -406,6 +406,15 @@ class InvariantIndex:
         return _np.asarray(self._impl.candidates(_np.asarray(code, float), _np.asarray(tolerance, float), closest, max_hits),
                            dtype=_np.int64)
 
+    def candidates_in_box(self, code, lo, hi, closest=0, max_hits=0):
+        """Indices of the stored codes inside the box ``[lo, hi]`` about ``code`` — the box a query
+        group casts (:func:`group_code_box`); ``closest`` and ``max_hits`` as in :meth:`candidates`,
+        the distance scaled by the larger half-width of the box per dimension."""
+        import numpy as _np
+
+        return _np.asarray(self._impl.candidates_in_box(_np.asarray(code, float), _np.asarray(lo, float),
+                                                        _np.asarray(hi, float), closest, max_hits), dtype=_np.int64)
+
     def stored_code(self, i):
         """The ``i``-th stored code (look-up order)."""
         return self._impl.stored_code(i)

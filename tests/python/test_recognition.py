@@ -118,6 +118,9 @@ def test_raw_look_ups_are_exact_and_uninformative_codes_are_skipped(structure):
         assert np.allclose((((codes[closest] - c) / tol) ** 2).sum(1), np.sort(d)[:3], rtol=1e-5)
         if len(want) > 5:
             assert len(idx.candidates(c, tol, max_hits=5)) == 0
+        lo, hi = c - tol * g.uniform(0.2, 1, len(c)), c + tol * g.uniform(0.2, 1, len(c))
+        want = np.flatnonzero(np.all((codes >= lo) & (codes <= hi), axis=1))
+        assert np.array_equal(np.sort(idx.candidates_in_box(c, lo, hi)), want)
     with pytest.raises(ValueError):
         idx.candidates(codes[0][:3], span[:3])
     with pytest.raises(ValueError):
@@ -126,6 +129,34 @@ def test_raw_look_ups_are_exact_and_uninformative_codes_are_skipped(structure):
     q, _ = view(g, pattern(g), "affine", clutter=0.0, occlusion=0.0)
     assert idx.query(points=q, tolerance_sigmas=1e4, max_hits_per_code=1) == []
     assert idx.last_uninformative_codes == idx.last_query_codes > 0 and idx.last_candidates == 0
+
+
+def test_group_code_boxes_hold_the_codes_of_noisy_views():
+    # The box a query casts: each unsorted value's ±kσ interval, sorted end by end; it holds the
+    # exact code of noisy perspective views at least as often as the sorted code's covariance box.
+    g = np.random.default_rng(12)
+    H = np.array([[0.9, 0.1, 20], [-0.1, 1.0, 5], [3e-4, -2e-4, 1]])
+    held = {}
+    for level in ("projective", "affine"):
+        n = k = 0
+        while n < 200:
+            p = g.uniform(0, 200, (5, 2))
+            y = (H @ np.c_[p, np.ones(5)].T).T
+            y = y[:, :2] / y[:, 2:]
+            try:
+                truth, _ = sv.group_code(y, level)
+                code, lo, hi = sv.group_code_box(y + g.normal(0, 0.5, y.shape), level, sigma=0.5, sigmas=3.5)
+            except ValueError:
+                continue
+            assert np.all(lo <= code) and np.all(code <= hi)
+            n += 1
+            k += np.all((truth >= lo) & (truth <= hi))
+        held[level] = k / n
+    assert held["projective"] >= 0.95 and held["affine"] >= 0.97, held
+    with pytest.raises(ValueError):
+        sv.group_code_box(np.zeros((4, 2)), "affine", 0.5)
+    with pytest.raises(ValueError):
+        sv.group_code_box(g.uniform(0, 1, (5, 2)), "affine", sigma=0.0)
 
 
 def test_group_codes_are_invariant_and_labelling_free():

@@ -29,6 +29,7 @@ constexpr char kMagic[8] = {'S', 'V', 'I', 'N', 'D', 'E', 'X', '\0'};
 constexpr std::uint32_t kVersion = 2;  // 2: widest-dimension k-d splits, leaves of 16 (1: cyclic, 8)
 constexpr int kLeaf = 16;
 constexpr int kMaxGroup = 6;
+constexpr int kMaxDims = 15;  // the largest CodeDimension (space, similarity)
 
 struct Entry {
   std::uint32_t model;
@@ -110,9 +111,9 @@ Vector3dList Whitened(const Vector3dList& p) {
   return out;
 }
 
-// The space code of six homogeneous points (projective: any frame; affine/similarity: finite).
-Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>* order) {
-  const int dims = InvariantIndex::CodeDimension(level, IndexKind::space);
+// The values the space code of six homogeneous points sorts (projective: any frame;
+// affine/similarity: finite), in the points' order, and the canonical labelling.
+std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vector<int>* order) {
   std::array<double, 6> share{};
   std::vector<double> v;
   if (level == Stratum::projective) {
@@ -154,14 +155,39 @@ Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>
     STRATVIEW_CHECK(std::isfinite(total) && total > 0, "degenerate group (all points coincide or are coplanar)");
     for (double& x : v) x /= total;
   }
-  std::sort(v.begin(), v.end());
   if (level == Stratum::affine)
-    STRATVIEW_CHECK(v[0] > 1e-6, "degenerate group: four of the six points are coplanar");
-  STRATVIEW_CHECK(static_cast<int>(v.size()) == dims, "internal: space code size");
-  Eigen::VectorXd code(dims);
-  for (int k = 0; k < dims; ++k) code(k) = v[static_cast<size_t>(k)];
+    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6, "degenerate group: four of the six points are coplanar");
+  STRATVIEW_CHECK(static_cast<int>(v.size()) == InvariantIndex::CodeDimension(level, IndexKind::space), "internal: space code size");
   ShareOrder(share, order);
-  return code;
+  return v;
+}
+
+Eigen::VectorXd Sorted(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>* order) { return Sorted(SpaceValues(X, level, order)); }
+
+// The tolerance box of a sorted code from its unsorted values x and their covariance: each value's
+// interval x_i ± k σ_i, the ends sorted. Sorting is monotone, so if every x_i lies in its interval
+// the k-th smallest lies between the k-th smallest lower and the k-th smallest upper end: this
+// stays right where values (nearly) tie and swap places under noise — there the sorted code's
+// first-order covariance takes one value's σ for a place the other, noisier one may take.
+CodeBox SortedBox(const Uncertain& raw, double sigmas) {
+  const Eigen::VectorXd sd = raw.covariance.diagonal().cwiseMax(0).cwiseSqrt();
+  std::vector<double> v(raw.value.data(), raw.value.data() + raw.value.size()), lo(v), hi(v);
+  for (size_t i = 0; i < v.size(); ++i) {
+    lo[i] -= sigmas * sd(static_cast<Eigen::Index>(i)) + 1e-6;
+    hi[i] += sigmas * sd(static_cast<Eigen::Index>(i)) + 1e-6;
+  }
+  // The σ of the value sorted to each place (the sorted code's first-order σ).
+  std::vector<int> at(v.size());
+  std::iota(at.begin(), at.end(), 0);
+  std::stable_sort(at.begin(), at.end(), [&](int a, int b) { return v[static_cast<size_t>(a)] < v[static_cast<size_t>(b)]; });
+  Eigen::VectorXd sorted_sd(sd.size());
+  for (Eigen::Index k = 0; k < sd.size(); ++k) sorted_sd(k) = sd(at[static_cast<size_t>(k)]) + 1e-6;
+  return {Sorted(v), Sorted(lo), Sorted(hi), sorted_sd};
 }
 
 }  // namespace
@@ -196,19 +222,23 @@ int InvariantIndex::CodeDimension(Stratum level, IndexKind kind) {
   return 0;
 }
 
-Eigen::VectorXd InvariantIndex::GroupCode(const Vector2dList& f, Stratum level, std::vector<int>* order) {
+namespace {
+
+// The values the code of five points sorts, in the points' order, and the canonical labelling.
+std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vector<int>* order) {
   STRATVIEW_CHECK(f.size() == 5, "a group has 5 points, got " << f.size());
-  Eigen::VectorXd code(CodeDimension(level));
-  std::array<double, 5> share{};
+  InvariantIndex::CodeDimension(level);  // a valid level
+  std::vector<double> v;
   if (level == Stratum::projective) {
     Vector3dList h;
     for (const auto& p : f) h.push_back(p.homogeneous());
     const SymmetricFiveInvariants s = SymmetricFivePointInvariants(h);
-    for (int k = 0; k < 5; ++k) code(k) = std::log(s.j(k) - 27.0 / 4.0 + 1.0);
+    v.resize(5);
+    for (int k = 0; k < 5; ++k) v[static_cast<size_t>(s.order[static_cast<size_t>(k)])] = std::log(s.j(k) - 27.0 / 4.0 + 1.0);
     if (order) order->assign(s.order.begin(), s.order.end());
-    return code;
+    return v;
   }
-  std::vector<double> v;
+  std::array<double, 5> share{};
   double total = 0;
   for (int i = 0; i < 5; ++i)
     for (int j = i + 1; j < 5; ++j) {
@@ -231,14 +261,30 @@ Eigen::VectorXd InvariantIndex::GroupCode(const Vector2dList& f, Stratum level, 
     }
   STRATVIEW_CHECK(std::isfinite(total) && total > 0, "degenerate group (all points coincide or are collinear)");
   for (double& x : v) x /= total;
-  std::sort(v.begin(), v.end());
   if (level == Stratum::affine) {
     // Three collinear points of five make one area vanish: unstable (like the projective case).
-    STRATVIEW_CHECK(v[0] > 1e-6, "degenerate group: three of the five points are collinear");
+    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6, "degenerate group: three of the five points are collinear");
   }
-  for (size_t k = 0; k < v.size(); ++k) code(static_cast<Eigen::Index>(k)) = v[k];
   ShareOrder(share, order);
-  return code;
+  return v;
+}
+
+Eigen::VectorXd FlatPoints(const Vector2dList& five) {
+  Eigen::VectorXd x(10);
+  for (int k = 0; k < 5; ++k) x.segment<2>(2 * k) = five[static_cast<size_t>(k)];
+  return x;
+}
+
+Vector2dList UnflatPoints(const Eigen::VectorXd& v) {
+  Vector2dList f;
+  for (int k = 0; k < 5; ++k) f.push_back(v.segment<2>(2 * k));
+  return f;
+}
+
+}  // namespace
+
+Eigen::VectorXd InvariantIndex::GroupCode(const Vector2dList& f, Stratum level, std::vector<int>* order) {
+  return Sorted(PlaneValues(f, level, order));
 }
 
 Eigen::VectorXd InvariantIndex::GroupCode(const Vector3dList& f, Stratum level, std::vector<int>* order) {
@@ -263,15 +309,21 @@ std::vector<std::array<int, 6>> InvariantIndex::Groups(const Vector3dList& pts, 
 
 Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma) {
   STRATVIEW_CHECK(five.size() == 5, "a group has 5 points, got " << five.size());
-  Eigen::VectorXd x(10);
-  for (int k = 0; k < 5; ++k) x.segment<2>(2 * k) = five[static_cast<size_t>(k)];
-  return PropagateCovariance(
+  return PropagateCovariance([level](const Eigen::VectorXd& v) { return GroupCode(UnflatPoints(v), level); }, FlatPoints(five),
+                             IsotropicCovariance(10, sigma));
+}
+
+CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, double sigma, double sigmas) {
+  STRATVIEW_CHECK(five.size() == 5, "a group has 5 points, got " << five.size());
+  STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
+                  "sigma and the box half-width in sigmas must be positive");
+  const Uncertain raw = PropagateCovariance(
       [level](const Eigen::VectorXd& v) {
-        Vector2dList f;
-        for (int k = 0; k < 5; ++k) f.push_back(v.segment<2>(2 * k));
-        return GroupCode(f, level);
+        const std::vector<double> x = PlaneValues(UnflatPoints(v), level, nullptr);
+        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
       },
-      x, IsotropicCovariance(10, sigma));
+      FlatPoints(five), IsotropicCovariance(10, sigma));
+  return SortedBox(raw, sigmas);
 }
 
 Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector3dList& six, Stratum level, double sigma) {
@@ -327,7 +379,16 @@ struct InvariantIndex::Impl {
   bool widest_split = true;
   std::vector<float> extent;         // per dimension, of all codes (1 where they are all equal)
   std::vector<std::uint8_t> split;   // per node
-  std::vector<float> node_lo, node_hi;  // per node × dims: bounding boxes (pruning on every dimension)
+  // Per node: its bounding box — pruning on every dimension —, quantised outward to 16 bits of
+  // the index's extent (lo rounded down, hi up: a node is never pruned that the exact box would
+  // keep, and the codes themselves are tested exactly), lo[dims] then hi[dims] side by side: one
+  // cache line per node visit, which is what a look-up mostly waits for (perf, 10⁶ codes).
+  std::vector<float> origin;            // per dimension, the least code
+  std::vector<std::uint16_t> node_box;  // per node × 2 dims
+  const std::uint16_t* NodeBox(size_t t) const { return node_box.data() + 2 * t * static_cast<size_t>(dims); }
+  double Quantised(double x, int d) const {
+    return std::clamp((x - origin[static_cast<size_t>(d)]) / extent[static_cast<size_t>(d)] * 65535.0, 0.0, 65535.0);
+  }
 
   size_t NodeCount() const {
     size_t nodes = 2;
@@ -336,6 +397,7 @@ struct InvariantIndex::Impl {
   }
   void MakeExtent(const float* c, size_t n) {
     extent.assign(static_cast<size_t>(dims), 1.0f);
+    origin.assign(static_cast<size_t>(dims), 0.0f);
     for (int d = 0; d < dims; ++d) {
       float lo = std::numeric_limits<float>::infinity(), hi = -lo;
       for (size_t i = 0; i < n; ++i) {
@@ -343,6 +405,7 @@ struct InvariantIndex::Impl {
         hi = std::max(hi, c[i * static_cast<size_t>(dims) + static_cast<size_t>(d)]);
       }
       if (hi > lo) extent[static_cast<size_t>(d)] = hi - lo;
+      if (n > 0) origin[static_cast<size_t>(d)] = lo;
     }
   }
   int Widest(const float* lo, const float* hi) const {
@@ -381,14 +444,28 @@ struct InvariantIndex::Impl {
   // Node boxes and split dimensions from the stored codes (after build and load).
   void BuildBounds() {
     const size_t nodes = NodeCount();
-    node_lo.assign(nodes * static_cast<size_t>(dims), std::numeric_limits<float>::infinity());
-    node_hi.assign(nodes * static_cast<size_t>(dims), -std::numeric_limits<float>::infinity());
+    const size_t D = static_cast<size_t>(dims);
+    std::vector<float> box(2 * nodes * D);
+    for (size_t t = 0; t < nodes; ++t) {
+      std::fill(box.begin() + static_cast<long>(2 * t * D), box.begin() + static_cast<long>((2 * t + 1) * D),
+                std::numeric_limits<float>::infinity());
+      std::fill(box.begin() + static_cast<long>((2 * t + 1) * D), box.begin() + static_cast<long>((2 * t + 2) * D),
+                -std::numeric_limits<float>::infinity());
+    }
     split.assign(nodes, 0);
-    Bound(1, 0, size(), 0);
+    Bound(box, 1, 0, size(), 0);
+    node_box.assign(2 * nodes * D, 0);
+    for (size_t t = 0; t < nodes; ++t)
+      for (int d = 0; d < dims; ++d) {
+        const float lo = box[2 * t * D + static_cast<size_t>(d)], hi = box[(2 * t + 1) * D + static_cast<size_t>(d)];
+        if (!(lo <= hi)) continue;  // an empty (unused) node: never visited
+        node_box[2 * t * D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::floor(Quantised(lo, d)));
+        node_box[(2 * t + 1) * D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi, d)));
+      }
   }
-  void Bound(size_t t, size_t a, size_t b, int depth) {
-    float* lo = node_lo.data() + t * static_cast<size_t>(dims);
-    float* hi = node_hi.data() + t * static_cast<size_t>(dims);
+  void Bound(std::vector<float>& box, size_t t, size_t a, size_t b, int depth) {
+    float* lo = box.data() + 2 * t * static_cast<size_t>(dims);
+    float* hi = lo + dims;
     auto grow = [&](const float* l, const float* h) {
       for (int d = 0; d < dims; ++d) {
         lo[d] = std::min(lo[d], l[d]);
@@ -400,57 +477,99 @@ struct InvariantIndex::Impl {
       return;
     }
     const size_t mid = (a + b) / 2;
-    Bound(2 * t, a, mid, depth + 1);
-    Bound(2 * t + 1, mid + 1, b, depth + 1);
+    Bound(box, 2 * t, a, mid, depth + 1);
+    Bound(box, 2 * t + 1, mid + 1, b, depth + 1);
     grow(code(mid), code(mid));
-    for (const size_t c : {2 * t, 2 * t + 1})
-      grow(node_lo.data() + c * static_cast<size_t>(dims), node_hi.data() + c * static_cast<size_t>(dims));
+    for (const size_t c : {2 * t, 2 * t + 1}) {
+      const float* cl = box.data() + 2 * c * static_cast<size_t>(dims);
+      grow(cl, cl + dims);
+    }
     split[t] = static_cast<std::uint8_t>(widest_split ? Widest(lo, hi) : depth % dims);
   }
-  bool Meets(size_t t, const double* lo, const double* hi) const {
-    const float* nl = node_lo.data() + t * static_cast<size_t>(dims);
-    const float* nh = node_hi.data() + t * static_cast<size_t>(dims);
+
+  // A double box as the float box holding exactly the same float codes: x ≥ lo ⟺ x ≥ (the
+  // least float ≥ lo), x ≤ hi ⟺ x ≤ (the greatest float ≤ hi).
+  struct FloatBox {
+    std::array<float, kMaxDims> lo, hi;
+    std::array<std::uint16_t, kMaxDims> qlo, qhi;  // the box quantised outward like the node boxes
+  };
+  FloatBox ToFloat(const double* lo, const double* hi) const {
+    FloatBox b;
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    for (int d = 0; d < dims; ++d) {
+      float l = static_cast<float>(lo[d]), h = static_cast<float>(hi[d]);
+      if (static_cast<double>(l) < lo[d]) l = std::nextafter(l, inf);
+      if (static_cast<double>(h) > hi[d]) h = std::nextafter(h, -inf);
+      b.lo[static_cast<size_t>(d)] = l;
+      b.hi[static_cast<size_t>(d)] = h;
+      b.qlo[static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::floor(Quantised(lo[d], d)));
+      b.qhi[static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi[d], d)));
+    }
+    return b;
+  }
+  bool Meets(size_t t, const FloatBox& b) const {
+    const std::uint16_t* nl = NodeBox(t);
+    const std::uint16_t* nh = nl + dims;
     for (int d = 0; d < dims; ++d)
-      if (nh[d] < lo[d] || nl[d] > hi[d]) return false;
+      if (nh[d] < b.qlo[static_cast<size_t>(d)] || nl[d] > b.qhi[static_cast<size_t>(d)]) return false;
     return true;
   }
-
-  bool InBox(size_t i, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const { return InBox(i, lo.data(), hi.data()); }
-  bool InBox(size_t i, const double* lo, const double* hi) const {
+  bool InBox(size_t i, const FloatBox& b) const {
     const float* c = code(i);
     for (int d = 0; d < dims; ++d)
-      if (c[d] < lo[d] || c[d] > hi[d]) return false;
+      if (c[d] < b.lo[static_cast<size_t>(d)] || c[d] > b.hi[static_cast<size_t>(d)]) return false;
     return true;
   }
 
   // Box range search of the implicit tree, iterative (an explicit stack of nodes).
   // Stops (returns false) once more than `limit` codes were found (0: no limit).
   bool Search(const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v, std::vector<std::uint32_t>& out, size_t limit) const {
-    const double* lo = lo_v.data();
-    const double* hi = hi_v.data();
+    const FloatBox box = ToFloat(lo_v.data(), hi_v.data());
     struct Range {
       size_t a, b, t;
     };
     Range stack[128];
+    // A pushed node's box and median code are fetched while the search goes on (most of the
+    // look-up time is waiting for them: measured with perf at 10⁶ codes).
+    auto Push = [&](const Range& r) {
+#if defined(__GNUC__)
+      __builtin_prefetch(NodeBox(r.t));
+      __builtin_prefetch(code((r.a + r.b) / 2));
+#else
+      (void)r;
+#endif
+    };
     int top = 0;
     stack[top++] = {0, size(), 1};
     while (top > 0) {
       if (limit > 0 && out.size() > limit) return false;
       const Range r = stack[--top];
-      if (!Meets(r.t, lo, hi)) continue;
+      if (!Meets(r.t, box)) continue;
       if (r.b - r.a <= static_cast<size_t>(leaf)) {
         for (size_t i = r.a; i < r.b; ++i)
-          if (InBox(i, lo, hi)) out.push_back(static_cast<std::uint32_t>(i));
+          if (InBox(i, box)) out.push_back(static_cast<std::uint32_t>(i));
         continue;
       }
       const size_t mid = (r.a + r.b) / 2;
-      const int dim = split[r.t];
-      const double v = code(mid)[dim];
-      if (InBox(mid, lo, hi)) out.push_back(static_cast<std::uint32_t>(mid));
-      if (hi[dim] >= v) stack[top++] = {mid + 1, r.b, 2 * r.t + 1};
-      if (lo[dim] <= v) stack[top++] = {r.a, mid, 2 * r.t};
+      const size_t dim = split[r.t];
+      const float v = code(mid)[dim];
+      const bool right = box.hi[dim] >= v, left = box.lo[dim] <= v;
+      if (right && left && InBox(mid, box)) out.push_back(static_cast<std::uint32_t>(mid));
+      if (right) Push(stack[top++] = {mid + 1, r.b, 2 * r.t + 1});
+      if (left) Push(stack[top++] = {r.a, mid, 2 * r.t});
     }
     return limit == 0 || out.size() <= limit;
+  }
+
+  // Σ ((x − c)/sd)² of a code (scaled: w = 1/sd).
+  double Scaled2(size_t i, const double* c, const double* w) const {
+    const float* x = code(i);
+    double d2 = 0;
+    for (int d = 0; d < dims; ++d) {
+      const double e = (x[d] - c[d]) * w[d];
+      d2 += e * e;
+    }
+    return d2;
   }
 
   // Hash: quantile (equal-population) bins on the four dimensions of largest spread (the LLAH
@@ -505,13 +624,14 @@ struct InvariantIndex::Impl {
       e[static_cast<size_t>(k)] = Bin(k, hi(hash_dims[static_cast<size_t>(k)]));
     }
     cur = b;
+    const FloatBox box = ToFloat(lo.data(), hi.data());
     while (true) {
       std::uint64_t key = 0;
       for (int k = 0; k < h; ++k) key = key * 64 + static_cast<std::uint64_t>(cur[static_cast<size_t>(k)]);
       const auto it = hash.find(key);
       if (it != hash.end())
         for (std::uint32_t i : it->second)
-          if (InBox(i, lo, hi)) out.push_back(i);
+          if (InBox(i, box)) out.push_back(i);
       if (limit > 0 && out.size() > limit) return false;
       int k = h - 1;
       while (k >= 0 && cur[static_cast<size_t>(k)] == e[static_cast<size_t>(k)]) {
@@ -532,19 +652,23 @@ struct InvariantIndex::Impl {
   };
   using Votes = std::unordered_map<std::uint32_t, std::vector<Vote>>;
 
-  // The codes in the box c ± tol, scored by the squared σ-scaled distance Σ ((x − c)/sd)²; with
-  // k > 0 only the k closest. Empty, and false, when the box holds more than `limit` (> 0) codes.
-  bool Closest(const Eigen::VectorXd& c, const Eigen::VectorXd& sd, const Eigen::VectorXd& tol, size_t k, size_t limit,
-               std::vector<std::uint32_t>& hits, std::vector<std::pair<float, std::uint32_t>>& scored) const {
+  // The codes in the box [lo, hi] about c, scored by the squared scaled distance Σ ((x − c)/sd)²;
+  // with k > 0 only the k closest. Empty, and false, when the box holds more than `limit` (> 0)
+  // codes. `score` false (and k = 0): `hits` only.
+  bool Closest(const Eigen::VectorXd& c, const Eigen::VectorXd& sd, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, size_t k,
+               size_t limit, std::vector<std::uint32_t>& hits, std::vector<std::pair<double, std::uint32_t>>& scored,
+               bool score = true) const {
     hits.clear();
     scored.clear();
-    if (!Lookup(c - tol, c + tol, hits, limit)) return false;
+    if (!Lookup(lo, hi, hits, limit)) return false;
+    if (!score && k == 0) return true;
     scored.reserve(hits.size());
-    for (std::uint32_t h : hits) {
-      double d2 = 0;
-      for (int d = 0; d < dims; ++d) d2 += std::pow((code(h)[d] - c(d)) / sd(d), 2);
-      scored.push_back({static_cast<float>(d2), h});
+    std::array<double, kMaxDims> cc{}, w{};
+    for (int d = 0; d < dims; ++d) {
+      cc[static_cast<size_t>(d)] = c(d);
+      w[static_cast<size_t>(d)] = 1.0 / sd(d);
     }
+    for (std::uint32_t h : hits) scored.push_back({Scaled2(h, cc.data(), w.data()), h});
     if (k > 0 && scored.size() > k) {
       std::nth_element(scored.begin(), scored.begin() + static_cast<long>(k), scored.end());
       scored.resize(k);
@@ -552,15 +676,16 @@ struct InvariantIndex::Impl {
     return true;
   }
 
-  // Looks one query code up and records the votes of its `max_votes` closest hits in the
-  // tolerance box (0: every hit); returns the number of votes cast.
-  long Cast(const Eigen::VectorXd& c, const Uncertain& u, const std::array<int, kMaxGroup>& qo, const QueryOptions& o,
-            Votes& votes, std::vector<std::uint32_t>& hits, QueryResult& r) const {
-    const Eigen::VectorXd raw = u.covariance.diagonal().cwiseMax(0).cwiseSqrt();
-    const Eigen::VectorXd sd = raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
-    const Eigen::VectorXd tol = o.tolerance_sigmas * raw + Eigen::VectorXd::Constant(c.size(), 1e-6);
-    std::vector<std::pair<float, std::uint32_t>> scored;
-    if (!Closest(c, sd, tol, static_cast<size_t>(std::max(0, o.max_votes_per_code)),
+  // Per dimension the larger half-width of the box about its code.
+  static Eigen::VectorXd HalfWidth(const CodeBox& b) { return (b.code - b.lo).cwiseMax(b.hi - b.code); }
+
+  // Looks one query code up and records the votes of its `max_votes` closest hits in its
+  // tolerance box (0: every hit); returns the number of votes cast. Vote distances are in the
+  // sorted code's σ's (b.sd).
+  long Cast(const CodeBox& b, const std::array<int, kMaxGroup>& qo, const QueryOptions& o, Votes& votes,
+            std::vector<std::uint32_t>& hits, QueryResult& r) const {
+    std::vector<std::pair<double, std::uint32_t>> scored;
+    if (!Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(std::max(0, o.max_votes_per_code)),
                  static_cast<size_t>(std::max(0, o.max_hits_per_code)), hits, scored)) {
       ++r.uninformative_codes;
       return 0;
@@ -569,14 +694,14 @@ struct InvariantIndex::Impl {
     return static_cast<long>(scored.size());
   }
 
-  // A query group's code (c, u) with its canonical labelling votes; counts it in the result.
+  // A query group's code box with its canonical labelling votes; counts it in the result.
   template <size_t G>
-  void CastGroup(const Eigen::VectorXd& c, const Uncertain& u, const std::array<int, G>& g, const std::vector<int>& order,
-                 const QueryOptions& o, Votes& votes, std::vector<std::uint32_t>& hits, QueryResult& r) const {
+  void CastGroup(const CodeBox& b, const std::array<int, G>& g, const std::vector<int>& order, const QueryOptions& o,
+                 Votes& votes, std::vector<std::uint32_t>& hits, QueryResult& r) const {
     std::array<int, kMaxGroup> qo{};
     for (size_t k = 0; k < G; ++k) qo[k] = g[static_cast<size_t>(order[k])];
     ++r.query_codes;
-    r.candidates += Cast(c, u, qo, o, votes, hits, r);
+    r.candidates += Cast(b, qo, o, votes, hits, r);
   }
 
   double InlierRadius(const QueryOptions& o) const { return o.inlier_px > 0 ? o.inlier_px : 3 * options.sigma + 1.0; }
@@ -817,7 +942,7 @@ bool InvariantIndex::built() const { return impl_->built; }
 std::vector<std::string> InvariantIndex::model_names() const { return impl_->names; }
 size_t InvariantIndex::memory_bytes() const {
   size_t b = impl_->codes.size() * sizeof(float) + impl_->entries.size() * sizeof(Entry) +
-             impl_->coords.size() * sizeof(double);
+             impl_->coords.size() * sizeof(double) + impl_->node_box.size() * sizeof(std::uint16_t) + impl_->split.size();
   for (const auto& kv : impl_->hash) b += sizeof(kv) + kv.second.size() * sizeof(std::uint32_t);
   return b;
 }
@@ -930,6 +1055,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
                   "a space index is queried with a SpaceQuery (3D points, cameras, observations)");
   STRATVIEW_CHECK(m.built, "build() the index before querying it");
   STRATVIEW_CHECK(o.top_k > 0, "top_k must be positive");
+  STRATVIEW_CHECK(std::isfinite(o.tolerance_sigmas) && o.tolerance_sigmas > 0, "tolerance_sigmas must be positive");
   for (const auto& p : q) CheckFinite(p, "query point");
   QueryResult r;
   if (static_cast<int>(q.size()) < std::max(5, o.min_points)) {
@@ -946,15 +1072,14 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   for (const auto& g : Groups(q, qn)) {
     Vector2dList five;
     for (int k = 0; k < 5; ++k) five.push_back(q[static_cast<size_t>(g[static_cast<size_t>(k)])]);
-    Eigen::VectorXd c;
-    Uncertain u;
+    CodeBox b;
     try {
-      c = GroupCode(five, level, &order);
-      u = GroupCodeWithCovariance(five, level, m.options.sigma);
+      GroupCode(five, level, &order);
+      b = GroupCodeBox(five, level, m.options.sigma, o.tolerance_sigmas);
     } catch (const std::invalid_argument&) {
       continue;
     }
-    m.CastGroup(c, u, g, order, o, votes, hits, r);
+    m.CastGroup(b, g, order, o, votes, hits, r);
   }
   if (r.query_codes == 0) {
     r.status = "no non-degenerate group in the query";
@@ -1113,6 +1238,7 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
   STRATVIEW_CHECK(m.options.kind == IndexKind::space, "a plane index is queried with 2D points");
   STRATVIEW_CHECK(m.built, "build() the index before querying it");
   STRATVIEW_CHECK(o.top_k > 0, "top_k must be positive");
+  STRATVIEW_CHECK(std::isfinite(o.tolerance_sigmas) && o.tolerance_sigmas > 0, "tolerance_sigmas must be positive");
   const size_t n = sq.points.size(), nc = sq.cameras.size();
   STRATVIEW_CHECK(nc >= 1, "a space query needs at least one camera (verification projects the model)");
   STRATVIEW_CHECK(sq.observations.size() == nc, "observations must hold one list per camera (" << nc << " cameras, "
@@ -1214,21 +1340,22 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
       x.segment<4>(4 * k) = tri[static_cast<size_t>(g[static_cast<size_t>(k)])];
       cov.block<4, 4>(4 * k, 4 * k) = tri_cov[static_cast<size_t>(g[static_cast<size_t>(k)])];
     }
-    Eigen::VectorXd c;
-    Uncertain u;
+    CodeBox b;
     try {
-      c = SpaceCode(X, level, &order);
-      u = PropagateCovariance(
-          [&](const Eigen::VectorXd& v) {
-            Vector4dList T;
-            for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
-            return SpaceCode(T, level, nullptr);
-          },
-          x, cov);
+      SpaceValues(X, level, &order);
+      b = SortedBox(PropagateCovariance(
+                        [&](const Eigen::VectorXd& v) {
+                          Vector4dList T;
+                          for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
+                          const std::vector<double> y = SpaceValues(T, level, nullptr);
+                          return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())));
+                        },
+                        x, cov),
+                    o.tolerance_sigmas);
     } catch (const std::invalid_argument&) {
       continue;
     }
-    m.CastGroup(c, u, g, order, o, votes, hits, r);
+    m.CastGroup(b, g, order, o, votes, hits, r);
   }
   if (r.query_codes == 0) {
     r.status = "no non-degenerate group in the query";
@@ -1365,9 +1492,20 @@ std::vector<std::uint32_t> InvariantIndex::Candidates(const Eigen::VectorXd& cod
   STRATVIEW_CHECK(code.size() == m.dims && tol.size() == m.dims, "code and tolerance must have " << m.dims << " entries");
   STRATVIEW_CHECK(code.allFinite() && tol.allFinite() && (tol.array() > 0).all(),
                   "code and tolerance must be finite, the tolerance positive");
+  return Candidates(CodeBox{code, code - tol, code + tol, tol}, closest, max_hits);
+}
+
+std::vector<std::uint32_t> InvariantIndex::Candidates(const CodeBox& b, size_t closest, size_t max_hits) const {
+  const Impl& m = *impl_;
+  STRATVIEW_CHECK(m.built, "build() the index before looking codes up");
+  STRATVIEW_CHECK(b.code.size() == m.dims && b.lo.size() == m.dims && b.hi.size() == m.dims,
+                  "code and box must have " << m.dims << " entries");
+  STRATVIEW_CHECK(b.code.allFinite() && b.lo.allFinite() && b.hi.allFinite() && (b.lo.array() <= b.code.array()).all() &&
+                      (b.code.array() <= b.hi.array()).all() && (b.lo.array() < b.hi.array()).all(),
+                  "code and box must be finite, lo ≤ code ≤ hi and lo < hi");
   std::vector<std::uint32_t> hits;
-  std::vector<std::pair<float, std::uint32_t>> scored;
-  if (!m.Closest(code, tol, tol, closest, max_hits, hits, scored)) return {};
+  std::vector<std::pair<double, std::uint32_t>> scored;
+  if (!m.Closest(b.code, Impl::HalfWidth(b), b.lo, b.hi, closest, max_hits, hits, scored, false)) return {};
   if (closest == 0) return hits;
   std::sort(scored.begin(), scored.end());
   std::vector<std::uint32_t> out;

@@ -25,9 +25,13 @@
 //     similarity — the 15 pairwise distances over their sum, sorted (11 dof).
 // Each code also fixes a canonical labelling of its points (by the share of the j's / areas /
 // volumes / distances at each point), which turns a code match into point correspondences.
-// Tolerances: each query code's covariance is propagated from the noise σ of the query's
-// coordinates (uncertainty.h); a candidate must lie within `tolerance_sigmas` standard deviations
-// in every dimension.
+// Tolerances: the covariance of the values a query code sorts (areas, distances, j's in the
+// points' order) is propagated from the noise σ of the query's coordinates (uncertainty.h); each
+// value's interval ± `tolerance_sigmas` σ is sorted end by end into the code's box (sorting is
+// monotone, so the box holds the code whenever every value lies in its interval — also where
+// values tie and swap under noise, which the sorted code's own first-order covariance misses:
+// measured on projective codes of perspective views, σ 0.5 px, 3.5σ: per-code recall 0.953 with
+// that covariance, 0.983 with the sorted intervals). A candidate must lie in the box.
 // Look-up structures: a k-d tree (box range search) or a hash of quantile (equal-population) bins
 // on the four dimensions of largest spread, probing every bucket the tolerance box overlaps.
 // Verification: the transformation of the level (homography / affinity / similarity of the plane
@@ -123,6 +127,12 @@ struct RecognitionMatch {
   int votes = 0;
 };
 
+// A code with its tolerance box [lo, hi] (InvariantIndex::GroupCodeBox) and, per place, the
+// first-order σ of the value sorted there (what votes are ranked and weighted by).
+struct CodeBox {
+  Eigen::VectorXd code, lo, hi, sd;
+};
+
 struct QueryResult {
   std::vector<RecognitionMatch> matches;  // ranked by score
   int query_codes = 0;
@@ -164,6 +174,9 @@ class InvariantIndex {
   // (QueryOptions::max_hits_per_code).
   std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance, size_t closest = 0,
                                         size_t max_hits = 0) const;
+  // The same for a box [lo, hi] about a code (what a query group casts, GroupCodeBox); closest
+  // first in Σ ((x − code)/h)², h the larger of code − lo and hi − code per dimension.
+  std::vector<std::uint32_t> Candidates(const CodeBox& box, size_t closest = 0, size_t max_hits = 0) const;
   Eigen::VectorXd StoredCode(size_t i) const;
 
   void Save(const std::string& path) const;  // requires Build()
@@ -184,6 +197,9 @@ class InvariantIndex {
   // GroupCode and its covariance for isotropic noise σ on the coordinates (the tolerances).
   static Uncertain GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma);
   static Uncertain GroupCodeWithCovariance(const Vector3dList& six, Stratum level, double sigma);
+  // GroupCode with the tolerance box a query casts for it: the unsorted values' intervals
+  // ± sigmas σ (isotropic noise σ on the coordinates), sorted end by end.
+  static CodeBox GroupCodeBox(const Vector2dList& five, Stratum level, double sigma, double sigmas);
   // The file's trailing checksum (FNV-1a 64) of `n` bytes.
   static std::uint64_t FileChecksum(const char* data, size_t n);
   // The groups (indices of 5 points, centre first) of a point set under the grouping rule.

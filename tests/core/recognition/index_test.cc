@@ -248,6 +248,15 @@ void ExpectLookUpsEqualBruteForce(const InvariantIndex& idx, std::uint64_t seed,
       EXPECT_NEAR(((idx.StoredCode(closest[j]) - c).array() / tol.array()).square().sum(), scored[j].first,
                   1e-5 * (1 + scored[j].first))
           << "rank " << j;
+    // An asymmetric box about c (what a query casts: sorted value intervals).
+    CodeBox box{c, c, c, {}};
+    for (int d = 0; d < c.size(); ++d) {
+      box.lo(d) -= rng.Uniform(0.2, 1.0) * tol(d);
+      box.hi(d) += rng.Uniform(0.2, 1.0) * tol(d);
+    }
+    std::vector<std::uint32_t> in_box = idx.Candidates(box);
+    std::sort(in_box.begin(), in_box.end());
+    ASSERT_EQ(in_box, BruteForce(idx, box.lo, box.hi)) << "asymmetric box (" << frac << " of the range)";
   }
   EXPECT_GT(found, lookups);  // the boxes are not all empty
 }
@@ -267,6 +276,64 @@ TEST(InvariantIndex, BoxLookUpsReturnExactlyTheCodesInTheBox) {
       ExpectLookUpsEqualBruteForce(InvariantIndex::Load(path), 5, testing::Trials(100, 25));
       std::filesystem::remove(path);
     }
+}
+
+TEST(InvariantIndex, SortedValueIntervalsHoldTheCodesOfNoisyPerspectiveViews) {
+  // The box a query casts (GroupCodeBox: each unsorted value's ±kσ interval, sorted end by end)
+  // against the ±kσ box of the sorted code's own first-order covariance: on the same groups of
+  // noisy perspective views, the exact code of the model group must lie in the box. Sorting is
+  // monotone, so the sorted box holds it whenever every value lies in its interval; the covariance
+  // box misses it where values tie and swap (measured here, 600 groups: projective 0.94 → 0.97,
+  // affine 0.98 → 0.99, similarity 0.998 both).
+  Random rng(41);
+  const double sigma = 0.5, k = 3.5;
+  for (const Stratum level : {Stratum::projective, Stratum::affine, Stratum::similarity}) {
+    SCOPED_TRACE(StratumName(level));
+    int n = 0, in_sorted = 0, in_cov = 0;
+    while (n < testing::Trials(600, 150)) {
+      const Vector2dList model = RandomPattern(rng, 30);
+      const Eigen::Matrix3d H = RandomView(rng);
+      const auto groups = InvariantIndex::Groups(model, 6);
+      const auto& g = groups[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(groups.size() - 1))];
+      Vector2dList exact, noisy;
+      for (const int i : g) {
+        exact.push_back((H * model[static_cast<size_t>(i)].homogeneous()).hnormalized());
+        noisy.push_back(exact.back() + Eigen::Vector2d(rng.Normal(0, sigma), rng.Normal(0, sigma)));
+      }
+      Eigen::VectorXd truth;
+      CodeBox box;
+      Uncertain u;
+      try {
+        truth = InvariantIndex::GroupCode(exact, level);
+        box = InvariantIndex::GroupCodeBox(noisy, level, sigma, k);
+        u = InvariantIndex::GroupCodeWithCovariance(noisy, level, sigma);
+      } catch (const std::invalid_argument&) {
+        continue;
+      }
+      ++n;
+      ASSERT_LT((box.code - InvariantIndex::GroupCode(noisy, level)).cwiseAbs().maxCoeff(), 1e-12);
+      ASSERT_TRUE((box.lo.array() <= box.code.array()).all() && (box.code.array() <= box.hi.array()).all());
+      in_sorted += (truth.array() >= box.lo.array()).all() && (truth.array() <= box.hi.array()).all();
+      const Eigen::ArrayXd sd = u.covariance.diagonal().cwiseMax(0).cwiseSqrt().array() * k + 1e-6;
+      in_cov += ((truth - u.value).array().abs() <= sd).all();
+    }
+    const double sorted = static_cast<double>(in_sorted) / n, cov = static_cast<double>(in_cov) / n;
+    std::cout << StratumName(level) << ": true code in the sorted-interval box " << sorted << ", in the covariance box " << cov
+              << " (" << n << " groups)\n";
+    EXPECT_GE(in_sorted, in_cov);
+    EXPECT_GE(sorted, level == Stratum::projective ? 0.96 : 0.98);
+  }
+  // Well separated values: the box is the covariance box (no value's interval crosses another's).
+  Vector2dList five{{0, 0}, {100, 3}, {40, 90}, {170, 130}, {-60, 200}};
+  const CodeBox box = InvariantIndex::GroupCodeBox(five, Stratum::similarity, 0.01, 3.0);
+  const Uncertain u = InvariantIndex::GroupCodeWithCovariance(five, Stratum::similarity, 0.01);
+  const Eigen::VectorXd sd = u.covariance.diagonal().cwiseSqrt();
+  EXPECT_LT((box.hi - box.code - 3 * sd).cwiseAbs().maxCoeff(), 1e-5 * sd.maxCoeff() + 1.1e-6);
+  EXPECT_LT((box.code - box.lo - 3 * sd).cwiseAbs().maxCoeff(), 1e-5 * sd.maxCoeff() + 1.1e-6);
+  EXPECT_THROW(InvariantIndex::GroupCodeBox(five, Stratum::similarity, 0.0, 3.0), std::invalid_argument);
+  EXPECT_THROW(InvariantIndex::GroupCodeBox(five, Stratum::similarity, 0.5, -1.0), std::invalid_argument);
+  EXPECT_THROW(InvariantIndex::GroupCodeBox(Vector2dList(five.begin(), five.begin() + 4), Stratum::affine, 0.5, 3.0),
+               std::invalid_argument);
 }
 
 TEST(InvariantIndex, ReadsFormatOneFiles) {
