@@ -47,17 +47,18 @@ def view(g, model, H, sigma, clutter=0.2, occlusion=0.2):
 
 def recognition_table(rows, g):
     out = ["## Recognition (120 planar models, 20 % clutter, 20 % occlusion, 60 present + 60 absent queries per cell)\n",
-           "| level | σ px | structure | codes | memory MB | recall@1 | false alarms (absent) | wrong accepted (present) | queries/s |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "| level | points per group | σ px | structure | codes | memory MB | recall@1 | false alarms (absent) | "
+           "wrong accepted (present) | queries/s |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     models = [pattern(g) for _ in range(120)]
-    for level in ("affine", "similarity", "projective"):
+    for level, group in (("affine", 5), ("similarity", 5), ("projective", 6), ("projective", 5)):
         for structure in ("kdtree", "hash"):
             for sigma in (0.5, 1.0, 2.0):
                 if structure == "hash" and sigma != 0.5:
                     continue
-                if level == "projective" and sigma == 2.0:
+                if level == "projective" and sigma == 2.0 and group == 5:
                     continue  # ≈ 0.2 queries/s and recall ≈ 0: not informative
-                idx = sv.InvariantIndex(level=level, sigma=sigma, structure=structure)
+                idx = sv.InvariantIndex(level=level, sigma=sigma, structure=structure, group=group)
                 for i, m in enumerate(models):
                     idx.add_model(f"m{i}", points=m)
                 idx.build()
@@ -73,7 +74,7 @@ def recognition_table(rows, g):
                     res = idx.query(points=pattern(g))
                     fa += any(r.accepted for r in res)
                 dt = time.perf_counter() - t0
-                out.append(f"| {level} | {sigma} | {structure} | {idx.num_codes} | {idx.memory_bytes / 1e6:.1f} | "
+                out.append(f"| {level} | {group} | {sigma} | {structure} | {idx.num_codes} | {idx.memory_bytes / 1e6:.1f} | "
                            f"{hit / 60:.2f} | {fa / 60:.2f} | {wrong / 60:.2f} | {120 / dt:.1f} |")
                 print(out[-1], flush=True)
     return out
@@ -93,9 +94,9 @@ def images_table(g, n_models=100, n_queries=40):
            "pixel noise. Point error: median distance from the model's features mapped by the true homography to the "
            "nearest detected query feature. Pose error: median over the model's polygon vertices of |T x − H x| for "
            "the accepted match (T the reported homography).\n",
-           "| level | image features | model points (mean) | recall@1 | false alarms (absent) | wrong accepted | "
-           "median pose error px | queries/s |",
-           "|---|---|---|---|---|---|---|---|"]
+           "| level | points per group | image features | model points (mean) | recall@1 | false alarms (absent) | "
+           "wrong accepted | median pose error px | queries/s |",
+           "|---|---|---|---|---|---|---|---|---|"]
     patterns = [render.random_shapes(g) for _ in range(n_models)]
     textures = [render.shape_image(*p) for p in patterns]
     views = []  # (image, model index or None, H, vertices)
@@ -126,8 +127,9 @@ def images_table(g, n_models=100, n_queries=40):
         img = np.clip(img + g.normal(0, 4, img.shape), 0, 255).astype(np.uint8)
         views.append((img, k, H, np.vstack(polys)))
     print(f"rendered {len(views)} query views in {time.perf_counter() - t0:.0f} s", flush=True)
-    for level, features in (("affine", "all"), ("affine", "corners"), ("similarity", "all"), ("projective", "all")):
-        idx = sv.InvariantIndex(level=level, sigma=1.0)
+    for level, features, group in (("affine", "all", 5), ("affine", "corners", 5), ("similarity", "all", 5),
+                                   ("projective", "all", 6), ("projective", "all", 5)):
+        idx = sv.InvariantIndex(level=level, sigma=1.0, group=group)
         npts = []
         for i, tex in enumerate(textures):
             pts = sv.image_feature_points(tex, level, features)
@@ -151,7 +153,7 @@ def images_table(g, n_models=100, n_queries=40):
                 b = np.c_[vertices, np.ones(len(vertices))] @ H.T
                 pose.append(np.median(np.linalg.norm(a[:, :2] / a[:, 2:] - b[:, :2] / b[:, 2:], axis=1)))
         dt = time.perf_counter() - t0
-        out.append(f"| {level} | {features} | {np.mean(npts):.0f} | {hit / n_queries:.2f} | {fa / n_queries:.2f} | "
+        out.append(f"| {level} | {group} | {features} | {np.mean(npts):.0f} | {hit / n_queries:.2f} | {fa / n_queries:.2f} | "
                    f"{wrong / n_queries:.2f} | {np.median(pose) if pose else float('nan'):.2f} | {len(views) / dt:.1f} |")
         print(out[-1], flush=True)
     # Detection accuracy of the query features (all features, affine level).

@@ -140,7 +140,7 @@ const char* kMainHelp =
 const char* kIndexHelp =
     "stratview index build --models FILE[,FILE…]|DIR | --model_path MODEL[,MODEL…] --output INDEX\n"
     "                      [--kind plane|space] [--level projective|affine|similarity]\n"
-    "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N]\n"
+    "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N] [--group 5|6]\n"
     "                      [--max_corners N] [--image_features all|corners,segments,ellipses]\n"
     "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k K]\n"
     "                      [--accept_log_lr T] [--max_corners N] [--image_features …]\n"
@@ -237,8 +237,8 @@ int Index(int argc, char** argv) {
   const std::string sub = argv[2];
   if (sub == "build") {
     const Flags f =
-        Parse(argc, argv, 3, {"models", "model_path", "output", "kind", "level", "sigma", "structure", "neighbours", "max_corners",
-                               "image_features"});
+        Parse(argc, argv, 3, {"models", "model_path", "output", "kind", "level", "sigma", "structure", "neighbours", "group",
+                               "max_corners", "image_features"});
     if (f.help) return std::cout << kIndexHelp, 0;
     IndexOptions o;
     const bool colmap_models = f.values.count("model_path") > 0;
@@ -249,6 +249,7 @@ int Index(int argc, char** argv) {
     o.sigma = std::stod(Get(f, "sigma", "1.0"));
     o.structure = IndexStructureFromName(Get(f, "structure", "kdtree"));
     o.neighbours = std::stoi(Get(f, "neighbours", "0"));
+    o.group = std::stoi(Get(f, "group", "0"));
     const std::string out = Require(f, "output");
     InvariantIndex index(o);
     size_t n_models = 0;
@@ -344,7 +345,7 @@ int Index(int argc, char** argv) {
     const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
     std::cout << "kind " << IndexKindName(index.options().kind) << ", level " << StratumName(index.options().level)
               << ", structure " << IndexStructureName(index.options().structure) << ", sigma " << index.options().sigma
-              << " px, neighbours " << index.options().neighbours << "\n"
+              << " px, groups of " << index.options().group << " points, neighbours " << index.options().neighbours << "\n"
               << index.num_models() << " models, " << index.num_codes() << " codes, " << index.memory_bytes() / 1e6
               << " MB in memory\n";
     for (const auto& n : index.model_names()) std::cout << "  " << n << "\n";

@@ -82,16 +82,17 @@ void BindRecognition(py::module_& m) {
       .def_readonly("status", &QueryResult::status);
   py::class_<InvariantIndex>(m, "_InvariantIndex")
       .def(py::init([](const std::string& kind, const std::string& level, int neighbours, double sigma,
-                       const std::string& structure) {
+                       const std::string& structure, int group) {
              IndexOptions o;
              o.kind = IndexKindFromName(kind);
              o.level = StratumFromName(level);
              o.neighbours = neighbours;
              o.sigma = sigma;
              o.structure = IndexStructureFromName(structure);
+             o.group = group;
              return InvariantIndex(o);
            }),
-           "kind"_a, "level"_a, "neighbours"_a, "sigma"_a, "structure"_a)
+           "kind"_a, "level"_a, "neighbours"_a, "sigma"_a, "structure"_a, "group"_a = 0)
       .def("add_model",
            [](InvariantIndex& i, const std::string& name, const py::object& pts) {
              if (i.options().kind == IndexKind::plane)
@@ -161,6 +162,7 @@ void BindRecognition(py::module_& m) {
       .def("stored_code", &InvariantIndex::StoredCode, "i"_a, "The i-th stored code (look-up order).")
       .def_property_readonly("kind", [](const InvariantIndex& i) { return IndexKindName(i.options().kind); })
       .def_property_readonly("neighbours", [](const InvariantIndex& i) { return i.options().neighbours; })
+      .def_property_readonly("group", [](const InvariantIndex& i) { return i.options().group; })
       .def_property_readonly("level", [](const InvariantIndex& i) { return StratumName(i.options().level); })
       .def_property_readonly("sigma", [](const InvariantIndex& i) { return i.options().sigma; })
       .def_property_readonly("structure", [](const InvariantIndex& i) { return IndexStructureName(i.options().structure); })
@@ -241,8 +243,8 @@ void BindRecognition(py::module_& m) {
           return py::make_tuple(c, order);
         },
         "points"_a, "level"_a = "projective",
-        "The labelling-free code of five points (projective: sorted log pencil j's; affine: sorted "
-        "area shares; similarity: sorted distance shares) and the canonical ordering of the points.");
+        "The labelling-free code of five or six points (projective: sorted log pencil j's; affine: "
+        "sorted area shares; similarity: sorted distance shares) and the canonical ordering of the points.");
   m.def(
       "group_code_box",
       [](const py::object& five, const std::string& level, double sigma, double sigmas) {

@@ -255,16 +255,20 @@ class InvariantIndex:
     with two views; matches carry the 3×4 camera that projects the model into the first query
     view), ``level="projective"|"affine"|"similarity"`` (the transformation the query may differ
     by), ``sigma`` (expected noise of the query's image points in pixels — it sets the code
-    tolerances through the propagated covariance), ``structure="kdtree"|"hash"``, ``neighbours``
-    (grouping: every point with each 4-subset (space: 5-subset) of its nearest neighbours;
-    default 6 for planes, 7 for space).
+    tolerances through the propagated covariance), ``structure="kdtree"|"hash"``, ``group``
+    (points per feature group: 5 or 6 for planes — six points give codes with more degrees of
+    freedom, far more selective, notably at the projective level —, 6 for space; default 5 /
+    6), ``neighbours`` (grouping: every point with each (group − 1)-subset of its nearest
+    neighbours; default 6 for five-point plane groups, 7 otherwise).
     """
 
-    def __init__(self, kind="plane", level="projective", sigma=1.0, structure="kdtree", neighbours=None, _impl=None):
+    def __init__(self, kind="plane", level="projective", sigma=1.0, structure="kdtree", neighbours=None, group=None,
+                 _impl=None):
         if _impl is None:
             if kind not in ("plane", "space"):
                 raise ValueError(f"kind must be 'plane' or 'space', got {kind!r}")
-            _impl = _core._InvariantIndex(kind, level, 0 if neighbours is None else int(neighbours), float(sigma), structure)
+            _impl = _core._InvariantIndex(kind, level, 0 if neighbours is None else int(neighbours), float(sigma), structure,
+                                          0 if group is None else int(group))
         self._impl = _impl
         self.kind = _impl.kind
 
@@ -423,6 +427,7 @@ class InvariantIndex:
     sigma = property(lambda self: self._impl.sigma)
     structure = property(lambda self: self._impl.structure)
     neighbours = property(lambda self: self._impl.neighbours)
+    group = property(lambda self: self._impl.group)
     num_models = property(lambda self: self._impl.num_models)
     num_codes = property(lambda self: self._impl.num_codes)
     memory_bytes = property(lambda self: self._impl.memory_bytes)

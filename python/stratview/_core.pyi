@@ -1100,7 +1100,7 @@ class _InvariantIndex:
     @staticmethod
     def load(path: str) -> _InvariantIndex:
         ...
-    def __init__(self, kind: str, level: str, neighbours: typing.SupportsInt | typing.SupportsIndex, sigma: typing.SupportsFloat | typing.SupportsIndex, structure: str) -> None:
+    def __init__(self, kind: str, level: str, neighbours: typing.SupportsInt | typing.SupportsIndex, sigma: typing.SupportsFloat | typing.SupportsIndex, structure: str, group: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     def add_model(self, name: str, points: typing.Any) -> None:
         ...
@@ -1128,6 +1128,9 @@ class _InvariantIndex:
         """
     @property
     def built(self) -> bool:
+        ...
+    @property
+    def group(self) -> int:
         ...
     @property
     def kind(self) -> str:
@@ -1442,7 +1445,7 @@ def fundamental_from_projections(P1: typing.Annotated[numpy.typing.ArrayLike, nu
     """
 def group_code(points: typing.Any, level: str = 'projective') -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], list[int]]:
     """
-    The labelling-free code of five points (projective: sorted log pencil j's; affine: sorted area shares; similarity: sorted distance shares) and the canonical ordering of the points.
+    The labelling-free code of five or six points (projective: sorted log pencil j's; affine: sorted area shares; similarity: sorted distance shares) and the canonical ordering of the points.
     """
 def group_code_box(points: typing.Any, level: str = 'projective', sigma: typing.SupportsFloat | typing.SupportsIndex = 1.0, sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
     """

@@ -124,6 +124,12 @@ TEST(StratviewCli, IndexBuildQueryInfo) {
   EXPECT_EQ(RunCli("index info --index " + idx), 0);
   EXPECT_EQ(RunCli("index query --index " + idx + " --points " + (d / "query.txt").string()), 0);
   EXPECT_EQ(RunCli("index query --index " + idx + " --points " + (d / "clutter.txt").string()), 3);  // nothing accepted
+  // Six-point groups (--group 6), reported by info.
+  const std::string idx6 = (d / "i6.svx").string();
+  EXPECT_EQ(RunCli("index build --models " + (d / "models").string() + " --output " + idx6 + " --level similarity --group 6"), 0);
+  EXPECT_EQ(RunCli("index query --index " + idx6 + " --points " + (d / "query.txt").string()), 0);
+  EXPECT_EQ(std::system((std::string(STRATVIEW_CLI) + " index info --index " + idx6 + " | grep -q 'groups of 6 points'").c_str()), 0);
+  EXPECT_EQ(RunCli("index build --models " + (d / "models").string() + " --output " + idx6 + " --group 4"), 1);
   EXPECT_EQ(RunCli("index --help"), 0);
   EXPECT_EQ(RunCli("index"), 2);
   EXPECT_EQ(RunCli("index frob"), 2);

@@ -70,7 +70,7 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     g = np.random.default_rng(0)
     for level, structure in [("projective", "kdtree"), ("affine", "hash"), ("similarity", "kdtree")]:
-        idx = sv.InvariantIndex(level=level, structure=structure, sigma=0.5)
+        idx = sv.InvariantIndex(level=level, structure=structure, sigma=0.5, group=5)
         for k in range(2):
             idx.add_model(f"model{k}", points=g.uniform(0, 100, (7, 2)))
         idx.build()
@@ -81,6 +81,12 @@ def main():
             idx.add_model(f"structure{k}", points=g.uniform(0, 10, (7, 3)))
         idx.build()
         idx.save(out / f"seed_space_{level}_{structure}.svx")
+    # Six-point plane groups (the projective default; code dimension 30).
+    idx = sv.InvariantIndex(level="projective", structure="kdtree", sigma=0.5, group=6)
+    for k in range(2):
+        idx.add_model(f"model{k}", points=g.uniform(0, 100, (7, 2)))
+    idx.build()
+    idx.save(out / "seed_projective6_kdtree.svx")
     for p in sorted(ROOT.rglob("*")):
         if p.is_file():
             print(p.relative_to(ROOT), p.stat().st_size)

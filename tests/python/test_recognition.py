@@ -27,16 +27,18 @@ def view(g, model, level, sigma=0.5, clutter=0.2, occlusion=0.2):
     return g.permutation(q), H
 
 
-@pytest.mark.parametrize("level,structure", [("affine", "kdtree"), ("similarity", "hash"), ("projective", "kdtree")])
-def test_index_recognises_models_and_round_trips(tmp_path, level, structure):
+@pytest.mark.parametrize("level,structure,group", [("affine", "kdtree", None), ("similarity", "hash", None),
+                                                   ("projective", "kdtree", None), ("projective", "kdtree", 5)])
+def test_index_recognises_models_and_round_trips(tmp_path, level, structure, group):
     g = np.random.default_rng(3)
     models = [pattern(g) for _ in range(20)]
-    idx = sv.InvariantIndex(kind="plane", level=level, sigma=0.5, structure=structure)
+    idx = sv.InvariantIndex(kind="plane", level=level, sigma=0.5, structure=structure, group=group)
     for i, m in enumerate(models):
         idx.add_model(f"m{i}", points=m)
     idx.build()
+    assert idx.group == (group or (6 if level == "projective" else 5))
     assert idx.num_models == 20 and idx.num_codes > 20 * 40 and idx.memory_bytes > 0
-    full = level != "projective"  # the 2-dof projective code is only asserted without clutter
+    full = idx.group == 6 or level != "projective"  # the 2-dof 5-point projective code: asserted without clutter
     correct = 0
     for t in range(8):
         k = int(g.integers(20))
@@ -53,6 +55,7 @@ def test_index_recognises_models_and_round_trips(tmp_path, level, structure):
     idx.save(path)
     back = sv.InvariantIndex.load(path)
     assert back.num_codes == idx.num_codes and back.model_names == idx.model_names and back.level == level
+    assert back.group == idx.group
     q, _ = view(g, models[4], level, clutter=0.0, occlusion=0.0)
     a, b = idx.query(points=q), back.query(points=q)
     assert [m.name for m in a] == [m.name for m in b] and a[0].score == b[0].score
@@ -157,6 +160,26 @@ def test_group_code_boxes_hold_the_codes_of_noisy_views():
         sv.group_code_box(np.zeros((4, 2)), "affine", 0.5)
     with pytest.raises(ValueError):
         sv.group_code_box(g.uniform(0, 1, (5, 2)), "affine", sigma=0.0)
+
+
+def test_six_point_group_codes():
+    g = np.random.default_rng(21)
+    p = g.uniform(0, 100, (6, 2))
+    H = np.array([[1, 0.2, 0.1], [0.1, 1, 0.3], [2e-3, 1e-3, 1]])
+    y = (H @ np.c_[p, np.ones(6)].T).T
+    c, order = sv.group_code(p, "projective")
+    c2, order2 = sv.group_code((y[:, :2] / y[:, 2:])[::-1], "projective")
+    assert len(c) == 30 and np.allclose(c, c2, atol=1e-9)
+    assert [5 - i for i in order2] == order
+    assert len(sv.group_code(p, "affine")[0]) == 20 and len(sv.group_code(p, "similarity")[0]) == 15
+    code, lo, hi = sv.group_code_box(p, "projective", sigma=0.5)
+    assert len(lo) == 30 and np.all(lo <= code) and np.all(code <= hi)
+    with pytest.raises(ValueError):
+        sv.InvariantIndex(level="affine", group=4)
+    with pytest.raises(ValueError):
+        sv.InvariantIndex(kind="space", group=5)
+    with pytest.raises(ValueError):
+        sv.group_code(g.uniform(0, 1, (7, 2)))
 
 
 def test_group_codes_are_invariant_and_labelling_free():

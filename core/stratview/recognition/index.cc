@@ -29,15 +29,19 @@ constexpr char kMagic[8] = {'S', 'V', 'I', 'N', 'D', 'E', 'X', '\0'};
 constexpr std::uint32_t kVersion = 2;  // 2: widest-dimension k-d splits, leaves of 16 (1: cyclic, 8)
 constexpr int kLeaf = 16;
 constexpr int kMaxGroup = 6;
-constexpr int kMaxDims = 15;  // the largest CodeDimension (space, similarity)
+constexpr int kMaxDims = 30;  // the largest CodeDimension (plane, six points, projective)
 
 struct Entry {
   std::uint32_t model;
   std::array<std::uint32_t, kMaxGroup> p;  // model point indices in canonical order (first G used)
 };
 
-int GroupSize(IndexKind k) { return k == IndexKind::plane ? 5 : 6; }
-int DefaultNeighbours(IndexKind k) { return k == IndexKind::plane ? 6 : 7; }
+// Plane projective indexes group six points by default (measured on 120 planar models, σ 0.5 /
+// 1 px, 20 % clutter and occlusion: recall 0.47 / 0.12 with five, 0.97 / 0.57 with six).
+int GroupSize(IndexKind k, Stratum level, int group) {
+  return group > 0 ? group : k == IndexKind::plane && level != Stratum::projective ? 5 : 6;
+}
+int DefaultNeighbours(IndexKind k, int group) { return k == IndexKind::plane && group != 6 ? 6 : 7; }
 
 std::uint64_t Fnv1a(const char* data, size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -210,12 +214,15 @@ IndexKind IndexKindFromName(const std::string& name) {
   return IndexKind::plane;
 }
 
-int InvariantIndex::CodeDimension(Stratum level, IndexKind kind) {
+int InvariantIndex::CodeDimension(Stratum level, IndexKind kind, int group) {
   const bool plane = kind == IndexKind::plane;
+  STRATVIEW_CHECK(group == 0 || (plane && (group == 5 || group == 6)) || (!plane && group == 6),
+                  "a group has 5 or 6 points (plane) or 6 (space), got " << group);
+  const bool six = plane && GroupSize(kind, level, group) == 6;
   switch (level) {
-    case Stratum::projective: return plane ? 5 : 15;
-    case Stratum::affine: return plane ? 10 : 15;
-    case Stratum::similarity: return plane ? 10 : 15;
+    case Stratum::projective: return six ? 30 : plane ? 5 : 15;
+    case Stratum::affine: return six ? 20 : plane ? 10 : 15;
+    case Stratum::similarity: return six ? 15 : plane ? 10 : 15;
     default: break;
   }
   STRATVIEW_CHECK(false, "an index level must be projective, affine or similarity, got " << StratumName(level));
@@ -224,26 +231,46 @@ int InvariantIndex::CodeDimension(Stratum level, IndexKind kind) {
 
 namespace {
 
-// The values the code of five points sorts, in the points' order, and the canonical labelling.
+// The values the code of five or six points sorts, in the points' order, and the canonical
+// labelling (the points by their share of the values). Projective: for every point and every 4
+// of the others, the j-invariant of the pencil of lines from it to them (five points: one per
+// point; six: the five-point j's of each of the six five-point subsets), as log(j − 27/4 + 1);
+// affine: every triangle's area over their sum; similarity: every distance over their sum.
 std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vector<int>* order) {
-  STRATVIEW_CHECK(f.size() == 5, "a group has 5 points, got " << f.size());
+  const int n = static_cast<int>(f.size());
+  STRATVIEW_CHECK(n == 5 || n == 6, "a group has 5 or 6 points, got " << n);
   InvariantIndex::CodeDimension(level);  // a valid level
   std::vector<double> v;
+  std::array<double, 6> share{};
   if (level == Stratum::projective) {
-    Vector3dList h;
-    for (const auto& p : f) h.push_back(p.homogeneous());
-    const SymmetricFiveInvariants s = SymmetricFivePointInvariants(h);
-    v.resize(5);
-    for (int k = 0; k < 5; ++k) v[static_cast<size_t>(s.order[static_cast<size_t>(k)])] = std::log(s.j(k) - 27.0 / 4.0 + 1.0);
-    if (order) order->assign(s.order.begin(), s.order.end());
+    for (int out = n == 6 ? 0 : -1; out < (n == 6 ? 6 : 0); ++out) {  // the five-point subsets
+      Vector3dList h;
+      std::array<int, 5> id{};
+      for (int i = 0, k = 0; i < n; ++i)
+        if (i != out) {
+          id[static_cast<size_t>(k++)] = i;
+          h.push_back(f[static_cast<size_t>(i)].homogeneous());
+        }
+      const SymmetricFiveInvariants s = SymmetricFivePointInvariants(h);
+      std::array<double, 5> t{};
+      for (int k = 0; k < 5; ++k) t[static_cast<size_t>(s.order[static_cast<size_t>(k)])] = std::log(s.j(k) - 27.0 / 4.0 + 1.0);
+      for (int k = 0; k < 5; ++k) {
+        v.push_back(t[static_cast<size_t>(k)]);
+        share[static_cast<size_t>(id[static_cast<size_t>(k)])] += t[static_cast<size_t>(k)];
+      }
+      if (n == 5 && order) order->assign(s.order.begin(), s.order.end());  // as format 1 and 2 label
+    }
+    if (n == 6 && order) {
+      std::array<double, 6> sh = share;
+      ShareOrder(sh, order);
+    }
     return v;
   }
-  std::array<double, 5> share{};
   double total = 0;
-  for (int i = 0; i < 5; ++i)
-    for (int j = i + 1; j < 5; ++j) {
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
       if (level == Stratum::affine) {
-        for (int k = j + 1; k < 5; ++k) {
+        for (int k = j + 1; k < n; ++k) {
           const double a = Area2(f[i], f[j], f[k]);
           v.push_back(a);
           share[i] += a;
@@ -262,22 +289,28 @@ std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vecto
   STRATVIEW_CHECK(std::isfinite(total) && total > 0, "degenerate group (all points coincide or are collinear)");
   for (double& x : v) x /= total;
   if (level == Stratum::affine) {
-    // Three collinear points of five make one area vanish: unstable (like the projective case).
-    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6, "degenerate group: three of the five points are collinear");
+    // Three collinear points make one area vanish: unstable (like the projective case).
+    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6, "degenerate group: three of the points are collinear");
   }
-  ShareOrder(share, order);
+  if (n == 5) {
+    std::array<double, 5> sh{};
+    std::copy_n(share.begin(), 5, sh.begin());
+    ShareOrder(sh, order);
+  } else {
+    ShareOrder(share, order);
+  }
   return v;
 }
 
-Eigen::VectorXd FlatPoints(const Vector2dList& five) {
-  Eigen::VectorXd x(10);
-  for (int k = 0; k < 5; ++k) x.segment<2>(2 * k) = five[static_cast<size_t>(k)];
+Eigen::VectorXd FlatPoints(const Vector2dList& f) {
+  Eigen::VectorXd x(2 * static_cast<Eigen::Index>(f.size()));
+  for (size_t k = 0; k < f.size(); ++k) x.segment<2>(2 * static_cast<Eigen::Index>(k)) = f[k];
   return x;
 }
 
 Vector2dList UnflatPoints(const Eigen::VectorXd& v) {
   Vector2dList f;
-  for (int k = 0; k < 5; ++k) f.push_back(v.segment<2>(2 * k));
+  for (Eigen::Index k = 0; k < v.size() / 2; ++k) f.push_back(v.segment<2>(2 * k));
   return f;
 }
 
@@ -302,19 +335,24 @@ std::vector<std::array<int, 5>> InvariantIndex::Groups(const Vector2dList& pts, 
   return NearestGroups<5>(pts, neighbours);
 }
 
+std::vector<std::array<int, 6>> InvariantIndex::SixGroups(const Vector2dList& pts, int neighbours) {
+  STRATVIEW_CHECK(neighbours >= 5 && neighbours <= 12, "neighbours must be in [5, 12], got " << neighbours);
+  return NearestGroups<6>(pts, neighbours);
+}
+
 std::vector<std::array<int, 6>> InvariantIndex::Groups(const Vector3dList& pts, int neighbours) {
   STRATVIEW_CHECK(neighbours >= 5 && neighbours <= 12, "neighbours must be in [5, 12] for space, got " << neighbours);
   return NearestGroups<6>(pts, neighbours);
 }
 
 Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma) {
-  STRATVIEW_CHECK(five.size() == 5, "a group has 5 points, got " << five.size());
+  STRATVIEW_CHECK(five.size() == 5 || five.size() == 6, "a group has 5 or 6 points, got " << five.size());
   return PropagateCovariance([level](const Eigen::VectorXd& v) { return GroupCode(UnflatPoints(v), level); }, FlatPoints(five),
-                             IsotropicCovariance(10, sigma));
+                             IsotropicCovariance(2 * static_cast<int>(five.size()), sigma));
 }
 
 CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, double sigma, double sigmas) {
-  STRATVIEW_CHECK(five.size() == 5, "a group has 5 points, got " << five.size());
+  STRATVIEW_CHECK(five.size() == 5 || five.size() == 6, "a group has 5 or 6 points, got " << five.size());
   STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
                   "sigma and the box half-width in sigmas must be positive");
   const Uncertain raw = PropagateCovariance(
@@ -322,7 +360,7 @@ CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, do
         const std::vector<double> x = PlaneValues(UnflatPoints(v), level, nullptr);
         return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
       },
-      FlatPoints(five), IsotropicCovariance(10, sigma));
+      FlatPoints(five), IsotropicCovariance(2 * static_cast<int>(five.size()), sigma));
   return SortedBox(raw, sigmas);
 }
 
@@ -918,18 +956,21 @@ Eigen::Matrix4d SpaceHomographyFromImages(const Matrix34dList& P, const std::vec
 }  // namespace
 
 InvariantIndex::InvariantIndex(const IndexOptions& o) : impl_(std::make_unique<Impl>()) {
-  CodeDimension(o.level, o.kind);
+  CodeDimension(o.level, o.kind, o.group);
   IndexOptions r = o;
-  if (r.neighbours == 0) r.neighbours = DefaultNeighbours(o.kind);
-  if (o.kind == IndexKind::plane)
+  r.group = GroupSize(o.kind, o.level, o.group);
+  if (r.neighbours == 0) r.neighbours = DefaultNeighbours(o.kind, r.group);
+  if (o.kind == IndexKind::plane && r.group == 5)
     Groups(Vector2dList{}, r.neighbours);  // validates neighbours
+  else if (o.kind == IndexKind::plane)
+    SixGroups(Vector2dList{}, r.neighbours);
   else
     Groups(Vector3dList{}, r.neighbours);
   CheckPositive(o.sigma, "sigma");
   impl_->options = r;
-  impl_->dims = CodeDimension(o.level, o.kind);
+  impl_->dims = CodeDimension(o.level, o.kind, r.group);
   impl_->pdim = o.kind == IndexKind::plane ? 2 : 3;
-  impl_->gsize = GroupSize(o.kind);
+  impl_->gsize = r.group;
 }
 InvariantIndex::~InvariantIndex() = default;
 InvariantIndex::InvariantIndex(InvariantIndex&&) noexcept = default;
@@ -962,7 +1003,7 @@ void CheckNewModel(const std::vector<std::string>& names, bool built, const std:
 
 void InvariantIndex::AddModel(const std::string& name, const Vector2dList& pts) {
   STRATVIEW_CHECK(impl_->options.kind == IndexKind::plane, "a space index takes 3D model points (N × 3)");
-  CheckNewModel(impl_->names, impl_->built, name, pts, 5);
+  CheckNewModel(impl_->names, impl_->built, name, pts, static_cast<size_t>(impl_->gsize));
   impl_->names.push_back(name);
   impl_->first_point.push_back(impl_->num_points_total());
   impl_->num_points.push_back(pts.size());
@@ -1003,7 +1044,10 @@ void InvariantIndex::Build() {
   for (size_t mi = 0; mi < m.names.size(); ++mi) {
     if (plane) {
       const Vector2dList pts = m.Plane(mi);
-      for (const auto& g : Groups(pts, m.options.neighbours)) add(mi, g, pts);
+      if (m.gsize == 5)
+        for (const auto& g : Groups(pts, m.options.neighbours)) add(mi, g, pts);
+      else
+        for (const auto& g : SixGroups(pts, m.options.neighbours)) add(mi, g, pts);
     } else {
       const Vector3dList pts = m.Space(mi);
       const Vector3dList grouping = m.options.level == Stratum::affine ? Whitened(pts) : pts;
@@ -1030,7 +1074,7 @@ void InvariantIndex::Build() {
       const Entry& e = m.entries[i];
       const Vector2dList pts = m.Plane(e.model);
       Vector2dList five;
-      for (int k = 0; k < 5; ++k) five.push_back(pts[e.p[static_cast<size_t>(k)]]);
+      for (int k = 0; k < m.gsize; ++k) five.push_back(pts[e.p[static_cast<size_t>(k)]]);
       try {
         const Uncertain u = GroupCodeWithCovariance(five, m.options.level, m.options.sigma);
         s0.push_back(std::sqrt(u.covariance(0, 0)));
@@ -1058,9 +1102,9 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   STRATVIEW_CHECK(std::isfinite(o.tolerance_sigmas) && o.tolerance_sigmas > 0, "tolerance_sigmas must be positive");
   for (const auto& p : q) CheckFinite(p, "query point");
   QueryResult r;
-  if (static_cast<int>(q.size()) < std::max(5, o.min_points)) {
+  if (static_cast<int>(q.size()) < std::max(m.gsize, o.min_points)) {
     r.status = "too few query points (" + std::to_string(q.size()) + "; at least " +
-               std::to_string(std::max(5, o.min_points)) + ")";
+               std::to_string(std::max(m.gsize, o.min_points)) + ")";
     return r;
   }
   // Codes of the query groups with their propagated tolerances.
@@ -1069,18 +1113,22 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   std::vector<std::uint32_t> hits;
   std::vector<int> order;
   const int qn = o.query_neighbours > 0 ? o.query_neighbours : m.options.neighbours;
-  for (const auto& g : Groups(q, qn)) {
-    Vector2dList five;
-    for (int k = 0; k < 5; ++k) five.push_back(q[static_cast<size_t>(g[static_cast<size_t>(k)])]);
+  auto cast = [&](const auto& g) {
+    Vector2dList sub;
+    for (const int i : g) sub.push_back(q[static_cast<size_t>(i)]);
     CodeBox b;
     try {
-      GroupCode(five, level, &order);
-      b = GroupCodeBox(five, level, m.options.sigma, o.tolerance_sigmas);
+      GroupCode(sub, level, &order);
+      b = GroupCodeBox(sub, level, m.options.sigma, o.tolerance_sigmas);
     } catch (const std::invalid_argument&) {
-      continue;
+      return;
     }
     m.CastGroup(b, g, order, o, votes, hits, r);
-  }
+  };
+  if (m.gsize == 5)
+    for (const auto& g : Groups(q, qn)) cast(g);
+  else
+    for (const auto& g : SixGroups(q, qn)) cast(g);
   if (r.query_codes == 0) {
     r.status = "no non-degenerate group in the query";
     return r;
@@ -1640,7 +1688,9 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   STRATVIEW_CHECK(level <= 2, path << ": bad level " << level);
   o.level = static_cast<Stratum>(level);
   const auto dims = r.Get<std::uint32_t>("dims");
-  STRATVIEW_CHECK(static_cast<int>(dims) == CodeDimension(o.level, o.kind), path << ": code dimension mismatch");
+  // A plane index's group size follows from its code dimension (5 or 6 points).
+  if (o.kind == IndexKind::plane) o.group = static_cast<int>(dims) == CodeDimension(o.level, o.kind, 6) ? 6 : 5;
+  STRATVIEW_CHECK(static_cast<int>(dims) == CodeDimension(o.level, o.kind, o.group), path << ": code dimension mismatch");
   o.neighbours = static_cast<int>(r.Get<std::uint32_t>("neighbours"));
   const auto structure = r.Get<std::uint32_t>("structure");
   STRATVIEW_CHECK(structure <= 1, path << ": bad structure " << structure);

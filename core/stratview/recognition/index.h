@@ -4,12 +4,19 @@
 //
 // kind = plane (points in an image plane; transform: 3×3, x_q ∼ T x_m)
 //   Grouping rule (stated, linear in the number of points): every point with each 4-subset of
-//   its `neighbours` nearest neighbours (default 6 → 15 groups per point).
+//   its `neighbours` nearest neighbours (default 6 → 15 groups per point); with group = 6 (the
+//   default at the projective level), each 5-subset (default 7 neighbours → 21 groups per point).
 //   Codes of a 5-point group, labelling-free, one per level:
 //     projective — the five pencil j-invariants (seed 001 §7.2, plane.h), sorted, as
 //                  log(j − 27/4 + 1) (2 degrees of freedom);
 //     affine     — the 10 triangle areas over their sum, sorted (4 dof);
 //     similarity — the 10 pairwise distances over their sum, sorted (6 dof).
+//   Codes of a 6-point group (group = 6): projective — the 30 pencil j's (each point with each 4
+//   of the other five: the five-point j's of the six five-point subsets), sorted, as above (4
+//   dof); affine — the 20 triangle areas over their sum (6 dof); similarity — the 15 distances
+//   over their sum (8 dof). More degrees of freedom make a code far more selective (measured,
+//   projective, σ 0.5 px: a query box holds 0.9 % of the index instead of 4 %) at the price of
+//   groups that need six points to survive clutter and occlusion.
 // kind = space (points of a 3D structure; transform: 4×4, X_q ∼ T X_m, and the 3×4 camera
 //   P_0 T that projects the model into the query's first view)
 //   Grouping: every point with each 5-subset of its `neighbours` nearest neighbours (default 7 →
@@ -52,8 +59,10 @@
 //   u32 neighbours · u32 structure · u64 models · u64 codes · u64 points · f64 sigma ·
 //   f64 bin_width[2] · model table (u64 first_point, u64 num_points, u64 name_offset,
 //   u64 name_length) · points (f64 × 2 or 3) · names (u64 length, bytes, padded) ·
-//   codes (f32 × dims) · entries (u32 model, u32 p[5 or 6]) · u64 FNV-1a checksum of everything
-//   before it. (The k-d tree is the order of the codes; the hash is rebuilt on load.)
+//   codes (f32 × dims) · entries (u32 model, u32 p[group]) · u64 FNV-1a checksum of everything
+//   before it. (The k-d tree is the order of the codes; the hash is rebuilt on load. A plane
+//   index's group size follows from dims: 5 / 10 / 10 for five points at the projective / affine
+//   / similarity level, 30 / 20 / 15 for six; format 2 files hold five-point plane indexes.)
 #pragma once
 
 #include <Eigen/Core>
@@ -75,7 +84,13 @@ enum class IndexKind { plane, space };
 struct IndexOptions {
   IndexKind kind = IndexKind::plane;
   Stratum level = Stratum::projective;  // projective, affine or similarity
-  // Grouping: (group size − 1)-subsets of this many nearest neighbours; 0: 6 (plane), 7 (space).
+  // Points per group: 5 or 6 (plane), 6 (space); 0 — 6 for projective planes (measured on 120
+  // planar models with 20 % clutter and occlusion, σ 0.5 / 1 px: recall 0.47 / 0.12 with five
+  // points, 0.97 / 0.57 with six, at a third of the queries/s), 5 for affine and similarity
+  // planes (recall 1.00 with five), 6 for space.
+  int group = 0;
+  // Grouping: (group size − 1)-subsets of this many nearest neighbours; 0: 6 (plane, 5-point
+  // groups), 7 (6-point groups, space).
   int neighbours = 0;
   // Expected noise of the query's image points in pixels (plane: the query points; space: the
   // observations, propagated through triangulation) — the code tolerances.
@@ -108,7 +123,7 @@ struct QueryOptions {
   // recall without clutter 0.33 verifying 20, 1.0 verifying all.
   int max_models = 0;
   int min_points = 5;  // (space: at least 6)
-  // Query grouping: 4-subsets (space: 5-subsets) of this many nearest neighbours (0: the index's). Larger values let
+  // Query grouping: (group − 1)-subsets of this many nearest neighbours (0: the index's). Larger values let
   // a model group survive clutter inserted into its neighbourhood (the LLAH idea) but multiply
   // the look-ups; measured: it does not help the 2-dof projective code (more random votes).
   int query_neighbours = 0;
@@ -189,11 +204,11 @@ class InvariantIndex {
   std::vector<std::string> model_names() const;
   bool built() const;
 
-  // The labelling-free code of five points at a level, and its canonical labelling.
+  // The labelling-free code of five (or six) points at a level, and its canonical labelling.
   static Eigen::VectorXd GroupCode(const Vector2dList& five, Stratum level, std::vector<int>* order = nullptr);
   // The same for six points in space.
   static Eigen::VectorXd GroupCode(const Vector3dList& six, Stratum level, std::vector<int>* order = nullptr);
-  static int CodeDimension(Stratum level, IndexKind kind = IndexKind::plane);
+  static int CodeDimension(Stratum level, IndexKind kind = IndexKind::plane, int group = 0);  // 0: the default group
   // GroupCode and its covariance for isotropic noise σ on the coordinates (the tolerances).
   static Uncertain GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma);
   static Uncertain GroupCodeWithCovariance(const Vector3dList& six, Stratum level, double sigma);
@@ -204,6 +219,8 @@ class InvariantIndex {
   static std::uint64_t FileChecksum(const char* data, size_t n);
   // The groups (indices of 5 points, centre first) of a point set under the grouping rule.
   static std::vector<std::array<int, 5>> Groups(const Vector2dList& points, int neighbours);
+  // Plane, group = 6: indices of 6 points (centre first), 5-subsets of the `neighbours` nearest.
+  static std::vector<std::array<int, 6>> SixGroups(const Vector2dList& points, int neighbours);
   // Space: indices of 6 points (centre first), 5-subsets of the `neighbours` nearest.
   static std::vector<std::array<int, 6>> Groups(const Vector3dList& points, int neighbours);
 

@@ -10,6 +10,10 @@
 #include <iterator>
 #include <iostream>
 #include <random>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "stratview/base/random.h"
 #include "testing/scale.h"
@@ -71,12 +75,16 @@ Library MakeLibrary(int n_models, const IndexOptions& o, std::uint64_t seed) {
 }
 
 TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOcclusion) {
-  for (Stratum level : {Stratum::projective, Stratum::affine, Stratum::similarity}) {
+  // group 0: the level's default (six points at the projective level, five otherwise); the
+  // five-point projective code is tested too.
+  for (const auto& [level, group] : std::vector<std::pair<Stratum, int>>{
+           {Stratum::projective, 0}, {Stratum::projective, 5}, {Stratum::affine, 0}, {Stratum::similarity, 0}}) {
     for (IndexStructure structure : {IndexStructure::kdtree, IndexStructure::hash}) {
       IndexOptions o;
       o.level = level;
       o.sigma = 0.5;
       o.structure = structure;
+      o.group = group;
       Library lib = MakeLibrary(testing::Trials(30, 10), o, 5);
       Random rng(17);
       int correct = 0, trials = testing::Trials(20, 5);
@@ -88,17 +96,20 @@ TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOc
           const Eigen::Matrix2d A = H.topLeftCorner<2, 2>();
           H.topLeftCorner<2, 2>() = std::sqrt(std::abs(A.determinant())) * Eigen::Rotation2Dd(std::atan2(A(1, 0), A(0, 0))).toRotationMatrix();
         }
-        // Affine and similarity codes (4 and 6 dof) survive 20 % clutter and 20 % occlusion; the
-        // projective code (2 dof) is tested under perspective and noise only — its recall under
-        // clutter is measured in benchmarks/recognition_benchmark.py, not asserted.
-        const bool full = level != Stratum::projective;
+        // Affine and similarity codes (4 and 6 dof) and the six-point projective code (4 dof)
+        // survive 20 % clutter and 20 % occlusion; the five-point projective code (2 dof) is
+        // tested under perspective and noise only — its recall under clutter is measured in
+        // benchmarks/recognition_benchmark.py, not asserted.
+        const bool full = lib.index.options().group == 6 || level != Stratum::projective;
         const QueryResult r =
             lib.index.Query(View(rng, lib.models[static_cast<size_t>(m)], H, 0.5, full ? 0.2 : 0.0, full ? 0.2 : 0.0));
         ASSERT_EQ(r.status, "ok");
         if (!r.matches.empty() && r.matches[0].name == "model" + std::to_string(m) && r.matches[0].accepted) ++correct;
       }
-      std::cout << StratumName(level) << " " << IndexStructureName(structure) << ": " << correct << "/" << trials << "\n";
-      EXPECT_GE(correct, trials - 1) << StratumName(level) << " " << IndexStructureName(structure);
+      const std::string name = StratumName(level) + " " + IndexStructureName(structure) + " groups of " +
+                               std::to_string(lib.index.options().group);
+      std::cout << name << ": " << correct << "/" << trials << "\n";
+      EXPECT_GE(correct, trials - 1) << name;
     }
   }
 }
@@ -263,17 +274,27 @@ void ExpectLookUpsEqualBruteForce(const InvariantIndex& idx, std::uint64_t seed,
 
 TEST(InvariantIndex, BoxLookUpsReturnExactlyTheCodesInTheBox) {
   for (const IndexStructure s : {IndexStructure::kdtree, IndexStructure::hash})
-    for (const Stratum level : {Stratum::projective, Stratum::affine, Stratum::similarity}) {
-      SCOPED_TRACE(IndexStructureName(s) + " " + StratumName(level));
+    for (const auto& [level, group] : std::vector<std::pair<Stratum, int>>{{Stratum::projective, 5},
+                                                                          {Stratum::projective, 6},
+                                                                          {Stratum::affine, 5},
+                                                                          {Stratum::affine, 6},
+                                                                          {Stratum::similarity, 5},
+                                                                          {Stratum::similarity, 6}}) {
+      SCOPED_TRACE(IndexStructureName(s) + " " + StratumName(level) + " groups of " + std::to_string(group));
       IndexOptions o;
       o.level = level;
       o.structure = s;
+      o.group = group;
       Library lib = MakeLibrary(testing::Trials(12, 4), o, 23);
+      EXPECT_EQ(lib.index.options().group, group);
+      EXPECT_EQ(static_cast<int>(lib.index.StoredCode(0).size()), InvariantIndex::CodeDimension(level, IndexKind::plane, group));
       ExpectLookUpsEqualBruteForce(lib.index, 5, testing::Trials(200, 50));
       // The same after a save/load round trip (the tree is re-derived from the stored codes).
       const auto path = (std::filesystem::temp_directory_path() / "stratview_lookup_test.svx").string();
       lib.index.Save(path);
-      ExpectLookUpsEqualBruteForce(InvariantIndex::Load(path), 5, testing::Trials(100, 25));
+      const InvariantIndex loaded = InvariantIndex::Load(path);
+      EXPECT_EQ(loaded.options().group, group);  // the group size follows from the code dimension
+      ExpectLookUpsEqualBruteForce(loaded, 5, testing::Trials(100, 25));
       std::filesystem::remove(path);
     }
 }
@@ -334,6 +355,69 @@ TEST(InvariantIndex, SortedValueIntervalsHoldTheCodesOfNoisyPerspectiveViews) {
   EXPECT_THROW(InvariantIndex::GroupCodeBox(five, Stratum::similarity, 0.5, -1.0), std::invalid_argument);
   EXPECT_THROW(InvariantIndex::GroupCodeBox(Vector2dList(five.begin(), five.begin() + 4), Stratum::affine, 0.5, 3.0),
                std::invalid_argument);
+}
+
+TEST(InvariantIndex, SixPointCodesAreInvariantAndLabellingFree) {
+  Random rng(51);
+  Eigen::Matrix3d H;
+  H << 1.1, 0.2, 30, -0.15, 0.9, 10, 3e-4, -2e-4, 1;
+  Eigen::Matrix3d A = H;
+  A.row(2) << 0, 0, 1;
+  const double c = std::cos(0.7), s = std::sin(0.7);
+  Eigen::Matrix3d S;
+  S << 1.4 * c, -1.4 * s, -20, 1.4 * s, 1.4 * c, 5, 0, 0, 1;
+  for (const auto& [level, T, dims] : std::vector<std::tuple<Stratum, Eigen::Matrix3d, int>>{
+           {Stratum::projective, H, 30}, {Stratum::affine, A, 20}, {Stratum::similarity, S, 15}}) {
+    SCOPED_TRACE(StratumName(level));
+    EXPECT_EQ(InvariantIndex::CodeDimension(level, IndexKind::plane, 6), dims);
+    for (int t = 0; t < 20; ++t) {
+      const Vector2dList six = RandomPattern(rng, 6);
+      Vector2dList moved;
+      for (const auto& p : six) moved.push_back((T * p.homogeneous()).hnormalized());
+      std::vector<int> perm{0, 1, 2, 3, 4, 5};
+      std::shuffle(perm.begin(), perm.end(), rng.engine());
+      Vector2dList shuffled;
+      for (const int i : perm) shuffled.push_back(moved[static_cast<size_t>(i)]);
+      std::vector<int> o1, o2;
+      const Eigen::VectorXd a = InvariantIndex::GroupCode(six, level, &o1), b = InvariantIndex::GroupCode(shuffled, level, &o2);
+      ASSERT_EQ(a.size(), dims);
+      EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9 * (1 + a.cwiseAbs().maxCoeff()));
+      // The canonical labelling follows the points: the k-th labelled point is the same point.
+      for (int k = 0; k < 6; ++k) EXPECT_EQ(perm[static_cast<size_t>(o2[static_cast<size_t>(k)])], o1[static_cast<size_t>(k)]);
+    }
+  }
+  // The projective six-point code is the five-point codes of the six five-point subsets, pooled.
+  const Vector2dList six = RandomPattern(rng, 6);
+  std::vector<double> pooled;
+  for (int out = 0; out < 6; ++out) {
+    Vector2dList five;
+    for (int i = 0; i < 6; ++i)
+      if (i != out) five.push_back(six[static_cast<size_t>(i)]);
+    const Eigen::VectorXd c5 = InvariantIndex::GroupCode(five, Stratum::projective);
+    pooled.insert(pooled.end(), c5.data(), c5.data() + c5.size());
+  }
+  std::sort(pooled.begin(), pooled.end());
+  EXPECT_LT((InvariantIndex::GroupCode(six, Stratum::projective) - Eigen::Map<const Eigen::VectorXd>(pooled.data(), 30))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+  // Bad group sizes and models too small for their groups.
+  IndexOptions bad;
+  bad.group = 4;
+  EXPECT_THROW(InvariantIndex{bad}, std::invalid_argument);
+  bad.group = 5;
+  bad.kind = IndexKind::space;
+  EXPECT_THROW(InvariantIndex{bad}, std::invalid_argument);
+  IndexOptions six_groups;
+  six_groups.group = 6;
+  six_groups.neighbours = 4;
+  EXPECT_THROW(InvariantIndex{six_groups}, std::invalid_argument);
+  six_groups.neighbours = 0;
+  InvariantIndex idx(six_groups);
+  EXPECT_EQ(idx.options().neighbours, 7);
+  EXPECT_THROW(idx.AddModel("five", RandomPattern(rng, 5)), std::invalid_argument);
+  EXPECT_THROW(InvariantIndex::GroupCode(RandomPattern(rng, 7), Stratum::projective), std::invalid_argument);
+  EXPECT_EQ(InvariantIndex(IndexOptions{}).options().group, 6);  // projective planes: six by default
 }
 
 TEST(InvariantIndex, ReadsFormatOneFiles) {
