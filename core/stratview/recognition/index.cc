@@ -1388,18 +1388,21 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
       x.segment<4>(4 * k) = tri[static_cast<size_t>(g[static_cast<size_t>(k)])];
       cov.block<4, 4>(4 * k, 4 * k) = tri_cov[static_cast<size_t>(g[static_cast<size_t>(k)])];
     }
+    // The box about the code of the query's points (the covariance of its values is that of
+    // their re-triangulation from the observations, whose codes differ from the points' own).
     CodeBox b;
     try {
-      SpaceValues(X, level, &order);
-      b = SortedBox(PropagateCovariance(
-                        [&](const Eigen::VectorXd& v) {
-                          Vector4dList T;
-                          for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
-                          const std::vector<double> y = SpaceValues(T, level, nullptr);
-                          return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())));
-                        },
-                        x, cov),
-                    o.tolerance_sigmas);
+      const std::vector<double> at = SpaceValues(X, level, &order);
+      Uncertain raw = PropagateCovariance(
+          [&](const Eigen::VectorXd& v) {
+            Vector4dList T;
+            for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
+            const std::vector<double> y = SpaceValues(T, level, nullptr);
+            return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())));
+          },
+          x, cov);
+      raw.value = Eigen::Map<const Eigen::VectorXd>(at.data(), static_cast<Eigen::Index>(at.size()));
+      b = SortedBox(raw, o.tolerance_sigmas);
     } catch (const std::invalid_argument&) {
       continue;
     }

@@ -85,9 +85,12 @@ TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOc
       o.sigma = 0.5;
       o.structure = structure;
       o.group = group;
-      Library lib = MakeLibrary(testing::Trials(30, 10), o, 5);
+      // Six-point projective codes cost most (30 values, each through a numeric Jacobian): the
+      // sanitizer build (-O0) runs fewer of them.
+      const bool six = level == Stratum::projective && group != 5;
+      Library lib = MakeLibrary(six ? testing::Trials(30, 6) : testing::Trials(30, 10), o, 5);
       Random rng(17);
-      int correct = 0, trials = testing::Trials(20, 5);
+      int correct = 0, trials = six ? testing::Trials(20, 2) : testing::Trials(20, 5);
       for (int t = 0; t < trials; ++t) {
         const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
         Eigen::Matrix3d H = RandomView(rng);
@@ -153,12 +156,12 @@ TEST(InvariantIndex, AffineIndexReportsTheHomographyOfAPerspectiveView) {
 }
 
 TEST(InvariantIndex, PureClutterIsNotAccepted) {
-  IndexOptions o;
+  IndexOptions o;  // projective, six-point groups
   o.sigma = 0.5;
-  Library lib = MakeLibrary(testing::Trials(30, 10), o, 6);
+  Library lib = MakeLibrary(testing::Trials(30, 6), o, 6);
   Random rng(18);
   int false_alarms = 0;
-  for (int t = 0; t < testing::Trials(20, 5); ++t) {
+  for (int t = 0; t < testing::Trials(20, 2); ++t) {
     const QueryResult r = lib.index.Query(RandomPattern(rng, 50));
     for (const auto& m : r.matches) false_alarms += m.accepted;
   }
