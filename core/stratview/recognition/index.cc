@@ -62,9 +62,9 @@ double Volume6(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::
 
 // Labelling: the points sorted by their share of the code's terms.
 template <size_t N>
-void ShareOrder(const std::array<double, N>& share, std::vector<int>* order) {
+void ShareOrder(const std::array<double, N>& share, std::vector<int>* order, size_t n = N) {
   if (!order) return;
-  order->resize(N);
+  order->resize(n);
   std::iota(order->begin(), order->end(), 0);
   std::stable_sort(order->begin(), order->end(), [&](int a, int b) { return share[static_cast<size_t>(a)] < share[static_cast<size_t>(b)]; });
 }
@@ -166,9 +166,13 @@ std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vecto
   return v;
 }
 
+Eigen::VectorXd AsVector(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
 Eigen::VectorXd Sorted(std::vector<double> v) {
   std::sort(v.begin(), v.end());
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  return AsVector(v);
 }
 
 Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>* order) { return Sorted(SpaceValues(X, level, order)); }
@@ -260,10 +264,7 @@ std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vecto
       }
       if (n == 5 && order) order->assign(s.order.begin(), s.order.end());  // as format 1 and 2 label
     }
-    if (n == 6 && order) {
-      std::array<double, 6> sh = share;
-      ShareOrder(sh, order);
-    }
+    if (n == 6) ShareOrder(share, order);
     return v;
   }
   double total = 0;
@@ -292,13 +293,7 @@ std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vecto
     // Three collinear points make one area vanish: unstable (like the projective case).
     STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6, "degenerate group: three of the points are collinear");
   }
-  if (n == 5) {
-    std::array<double, 5> sh{};
-    std::copy_n(share.begin(), 5, sh.begin());
-    ShareOrder(sh, order);
-  } else {
-    ShareOrder(share, order);
-  }
+  ShareOrder(share, order, static_cast<size_t>(n));
   return v;
 }
 
@@ -356,10 +351,7 @@ CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, do
   STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
                   "sigma and the box half-width in sigmas must be positive");
   const Uncertain raw = PropagateCovariance(
-      [level](const Eigen::VectorXd& v) {
-        const std::vector<double> x = PlaneValues(UnflatPoints(v), level, nullptr);
-        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
-      },
+      [level](const Eigen::VectorXd& v) { return AsVector(PlaneValues(UnflatPoints(v), level, nullptr)); },
       FlatPoints(five), IsotropicCovariance(2 * static_cast<int>(five.size()), sigma));
   return SortedBox(raw, sigmas);
 }
@@ -1118,7 +1110,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     for (const int i : g) sub.push_back(q[static_cast<size_t>(i)]);
     CodeBox b;
     try {
-      GroupCode(sub, level, &order);
+      PlaneValues(sub, level, &order);  // the canonical labelling (the box holds the code)
       b = GroupCodeBox(sub, level, m.options.sigma, o.tolerance_sigmas);
     } catch (const std::invalid_argument&) {
       return;
@@ -1397,11 +1389,10 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
           [&](const Eigen::VectorXd& v) {
             Vector4dList T;
             for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
-            const std::vector<double> y = SpaceValues(T, level, nullptr);
-            return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())));
+            return AsVector(SpaceValues(T, level, nullptr));
           },
           x, cov);
-      raw.value = Eigen::Map<const Eigen::VectorXd>(at.data(), static_cast<Eigen::Index>(at.size()));
+      raw.value = AsVector(at);
       b = SortedBox(raw, o.tolerance_sigmas);
     } catch (const std::invalid_argument&) {
       continue;
