@@ -2,6 +2,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -537,18 +540,52 @@ struct InvariantIndex::Impl {
     }
     return b;
   }
+  // Whether node t's box meets the query box, and whether code i lies in it. With SSE2 (every
+  // x86-64) all dimensions are compared at once — 8 or 4 per instruction, a last block
+  // overlapping the previous one — and the one branch left (mostly "no") is well predicted; a
+  // branch per dimension is mispredicted about once per node or code.
   bool Meets(size_t t, const FloatBox& b) const {
     const std::uint16_t* nl = NodeBox(t);
     const std::uint16_t* nh = nl + dims;
+#if defined(__SSE2__)
+    // Unsigned 16-bit order as signed order after flipping the top bit.
+    const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
+    __m128i bad = _mm_setzero_si128();
+    auto block = [&](int d, auto load) {
+      const __m128i l = _mm_xor_si128(load(nl + d), flip), h = _mm_xor_si128(load(nh + d), flip);
+      const __m128i ql = _mm_xor_si128(load(b.qlo.data() + d), flip), qh = _mm_xor_si128(load(b.qhi.data() + d), flip);
+      bad = _mm_or_si128(bad, _mm_or_si128(_mm_cmpgt_epi16(ql, h), _mm_cmpgt_epi16(l, qh)));
+    };
+    auto load8 = [](const std::uint16_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
+    auto load4 = [](const std::uint16_t* p) { return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)); };
+    int d = 0;
+    for (; d + 8 <= dims; d += 8) block(d, load8);
+    for (; d + 4 <= dims; d += 4) block(d, load4);
+    if (d < dims) block(dims - 4, load4);  // dims ≥ 5 always
+    return _mm_movemask_epi8(bad) == 0;
+#else
     for (int d = 0; d < dims; ++d)
       if (nh[d] < b.qlo[static_cast<size_t>(d)] || nl[d] > b.qhi[static_cast<size_t>(d)]) return false;
     return true;
+#endif
   }
   bool InBox(size_t i, const FloatBox& b) const {
     const float* c = code(i);
+#if defined(__SSE2__)
+    __m128 bad = _mm_setzero_ps();
+    auto block = [&](int d) {
+      const __m128 x = _mm_loadu_ps(c + d);
+      bad = _mm_or_ps(bad, _mm_or_ps(_mm_cmplt_ps(x, _mm_loadu_ps(b.lo.data() + d)), _mm_cmpgt_ps(x, _mm_loadu_ps(b.hi.data() + d))));
+    };
+    int d = 0;
+    for (; d + 4 <= dims; d += 4) block(d);
+    if (d < dims) block(dims - 4);
+    return _mm_movemask_ps(bad) == 0;
+#else
     for (int d = 0; d < dims; ++d)
       if (c[d] < b.lo[static_cast<size_t>(d)] || c[d] > b.hi[static_cast<size_t>(d)]) return false;
     return true;
+#endif
   }
 
   // Box range search of the implicit tree, iterative (an explicit stack of nodes).
