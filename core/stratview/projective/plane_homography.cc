@@ -3,7 +3,6 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
-#include <Eigen/SVD>
 
 #include "stratview/base/check.h"
 #include "stratview/base/homogeneous.h"
@@ -122,11 +121,27 @@ Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x
     M.row(2 * k) << 0, 0, 0, -q.z() * p.transpose(), q.y() * p.transpose();
     M.row(2 * k + 1) << q.z() * p.transpose(), 0, 0, 0, -q.x() * p.transpose();
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
-  const Eigen::VectorXd sv = svd.singularValues();
-  STRATVIEW_CHECK(sv(std::min(7, static_cast<int>(sv.size()) - 1)) > 1e-10 * sv(0),
-                  "degenerate configuration: the homography is not unique (collinear points?)");
-  const Eigen::VectorXd h = svd.matrixV().col(8);
+  Eigen::Matrix<double, 9, 1> h;
+  if (n == 4) {
+    // Minimal: the null vector of the 8 × 9 M is the last column of Q in Mᵀ = QR (column-pivoted
+    // Householder; |R77| / |R00| measures how far M is from rank 7, as σ8/σ1 does) — exact, and
+    // a fraction of the cost of an SVD (RANSAC solves thousands per query).
+    const Eigen::Matrix<double, 9, 8> Mt = M.transpose();
+    const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 9, 8>> qr(Mt);
+    const auto& R = qr.matrixR();
+    STRATVIEW_CHECK(std::abs(R(7, 7)) > 1e-10 * std::abs(R(0, 0)),
+                    "degenerate configuration: the homography is not unique (collinear points?)");
+    h = qr.householderQ() * Eigen::Matrix<double, 9, 1>::Unit(8);
+  } else {
+    // M and its 9 × 9 triangular factor R (M = QR, Householder) have the same singular values
+    // and right singular vectors; a fixed-size SVD of R allocates nothing.
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(M);
+    const Eigen::Matrix<double, 9, 9> R = qr.matrixQR().topRows<9>().triangularView<Eigen::Upper>();
+    Eigen::JacobiSVD<Eigen::Matrix<double, 9, 9>> svd(R, Eigen::ComputeFullV);
+    const Eigen::Matrix<double, 9, 1> sv = svd.singularValues();
+    STRATVIEW_CHECK(sv(7) > 1e-10 * sv(0), "degenerate configuration: the homography is not unique (collinear points?)");
+    h = svd.matrixV().col(8);
+  }
   Eigen::Matrix3d Hn;
   Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
   const Eigen::Matrix3d H = T2.inverse() * Hn * T1;

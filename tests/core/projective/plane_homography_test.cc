@@ -116,5 +116,52 @@ TEST(HomographyFromFundamentalAndPoints, RejectsTooFewAndCollinearPoints) {
   EXPECT_THROW(PlaneVector(rng.NormalMatrix(3, 3), F), std::invalid_argument);  // not compatible
 }
 
+// H up to scale and sign: the relative distance of the unit-norm representatives.
+double HomographyDistance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
+  const Eigen::Matrix3d a = A / A.norm(), b = B / B.norm();
+  return std::min((a - b).norm(), (a + b).norm());
+}
+
+TEST(EstimateHomography, RecoversExactHomographiesFromFourAndMorePoints) {
+  Random rng(131);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Identity() + 0.3 * rng.NormalMatrix(3, 3);
+    H.row(2).head<2>() *= 1e-3;  // a plausible image-to-image perspective part
+    H.col(2).head<2>() *= 300.0;
+    for (const int n : {4, 5, 12}) {
+      Vector3dList x1, x2;
+      for (int k = 0; k < n; ++k) {
+        const Eigen::Vector3d p(rng.Uniform(0, 640), rng.Uniform(0, 480), 1.0);
+        x1.push_back(p);
+        x2.push_back(H * p);
+      }
+      const Eigen::Matrix3d E = EstimateHomography(x1, x2);
+      EXPECT_LT(HomographyDistance(E, H), 1e-9) << "trial " << trial << ", " << n << " points";
+      EXPECT_LT(HomographyTransferRms(E, x1, x2), 1e-7);
+    }
+  }
+}
+
+TEST(EstimateHomography, RejectsDegenerateAndTooFewPoints) {
+  Random rng(132);
+  const Eigen::Matrix3d H = Eigen::Matrix3d::Identity() + 0.2 * rng.NormalMatrix(3, 3);
+  Vector3dList x1, x2;
+  for (int k = 0; k < 4; ++k) {  // four collinear points
+    const Eigen::Vector3d p(10.0 + 30.0 * k, 20.0 + 10.0 * k, 1.0);
+    x1.push_back(p);
+    x2.push_back(H * p);
+  }
+  EXPECT_THROW(EstimateHomography(x1, x2), std::invalid_argument);
+  x1[3] = Eigen::Vector3d(300, 40, 1);  // three of four collinear: not unique either
+  x2[3] = H * x1[3];
+  EXPECT_THROW(EstimateHomography(x1, x2), std::invalid_argument);
+  x1.pop_back();
+  x2.pop_back();
+  EXPECT_THROW(EstimateHomography(x1, x2), std::invalid_argument);  // three points
+  x1.push_back(Eigen::Vector3d(1, 2, 0));                              // a point at infinity
+  x2.push_back(Eigen::Vector3d(1, 2, 1));
+  EXPECT_THROW(EstimateHomography(x1, x2), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace stratview
