@@ -1,5 +1,7 @@
 #include "stratview/recognition/index.h"
 
+#include <ceres/jet.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #if defined(__SSE2__)
@@ -185,6 +187,45 @@ Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>
 // the k-th smallest lies between the k-th smallest lower and the k-th smallest upper end: this
 // stays right where values (nearly) tie and swap places under noise — there the sorted code's
 // first-order covariance takes one value's σ for a place the other, noisier one may take.
+// The gradients of the projective PlaneValues of N = 5 or 6 points with respect to their 2N
+// coordinates, by automatic differentiation (ceres::Jet), one row per value in PlaneValues'
+// order: per five-point subset (the point left out 0…5; N = 5: the only one), per base point b of
+// the subset, log(j(λ) − 27/4 + 1) with λ = |b c a||b d e| / (|b c e||b d a|) the cross ratio of
+// the pencil at b (a, e, c, d the other four in order) and j(λ) = (λ² − λ + 1)³ / (λ²(λ − 1)²).
+// λ is unchanged by a similarity of the points and by scaling their homogeneous vectors, so the
+// conditioning SymmetricFivePointInvariants applies first is left out. Tested against the
+// numeric Jacobian; one pass instead of 4N evaluations of every subset.
+template <int N>
+Eigen::MatrixXd ProjectiveValueGradients(const Vector2dList& f) {
+  using J = ceres::Jet<double, 2 * N>;
+  std::array<std::array<J, 3>, N> p;
+  for (int k = 0; k < N; ++k)
+    p[static_cast<size_t>(k)] = {J(f[static_cast<size_t>(k)].x(), 2 * k), J(f[static_cast<size_t>(k)].y(), 2 * k + 1), J(1.0)};
+  auto det = [&](int a, int b, int c) {
+    const auto &u = p[static_cast<size_t>(a)], &v = p[static_cast<size_t>(b)], &w = p[static_cast<size_t>(c)];
+    return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
+  };
+  Eigen::MatrixXd g(N == 6 ? 30 : 5, 2 * N);
+  int row = 0;
+  for (int out = N == 6 ? 0 : -1; out < (N == 6 ? 6 : 0); ++out) {
+    std::array<int, 5> id{};
+    for (int i = 0, k = 0; i < N; ++i)
+      if (i != out) id[static_cast<size_t>(k++)] = i;
+    for (int base = 0; base < 5; ++base) {
+      std::array<int, 4> o{};
+      for (int k = 0, n = 0; k < 5; ++k)
+        if (k != base) o[static_cast<size_t>(n++)] = id[static_cast<size_t>(k)];
+      const int b = id[static_cast<size_t>(base)];
+      const J l = det(b, o[2], o[0]) * det(b, o[3], o[1]) / (det(b, o[2], o[1]) * det(b, o[3], o[0]));
+      const J q = l * l - l + 1.0;
+      const J v = log(q * q * q / (l * l * (l - 1.0) * (l - 1.0)) - 27.0 / 4.0 + 1.0);
+      STRATVIEW_CHECK(v.v.allFinite(), "the invariant is not differentiable at this input (degenerate group)");
+      g.row(row++) = v.v.transpose();
+    }
+  }
+  return g;
+}
+
 CodeBox SortedBox(const Uncertain& raw, double sigmas) {
   const Eigen::VectorXd sd = raw.covariance.diagonal().cwiseMax(0).cwiseSqrt();
   std::vector<double> v(raw.value.data(), raw.value.data() + raw.value.size()), lo(v), hi(v);
@@ -353,6 +394,14 @@ CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, do
   STRATVIEW_CHECK(five.size() == 5 || five.size() == 6, "a group has 5 or 6 points, got " << five.size());
   STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
                   "sigma and the box half-width in sigmas must be positive");
+  if (level == Stratum::projective) {  // gradients by automatic differentiation (the box needs variances only)
+    for (const auto& x : five) CheckFinite(x, "point");
+    Uncertain raw;
+    raw.value = AsVector(PlaneValues(five, level, nullptr));
+    const Eigen::MatrixXd g = five.size() == 6 ? ProjectiveValueGradients<6>(five) : ProjectiveValueGradients<5>(five);
+    raw.covariance = (sigma * sigma * g.rowwise().squaredNorm()).asDiagonal();
+    return SortedBox(raw, sigmas);
+  }
   const Uncertain raw = PropagateCovariance(
       [level](const Eigen::VectorXd& v) { return AsVector(PlaneValues(UnflatPoints(v), level, nullptr)); },
       FlatPoints(five), IsotropicCovariance(2 * static_cast<int>(five.size()), sigma));
