@@ -187,16 +187,17 @@ Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>
 // the k-th smallest lies between the k-th smallest lower and the k-th smallest upper end: this
 // stays right where values (nearly) tie and swap places under noise — there the sorted code's
 // first-order covariance takes one value's σ for a place the other, noisier one may take.
-// The gradients of the projective PlaneValues of N = 5 or 6 points with respect to their 2N
+// The gradients of PlaneValues (unsorted) of N = 5 or 6 points with respect to their 2N
 // coordinates, by automatic differentiation (ceres::Jet), one row per value in PlaneValues'
-// order: per five-point subset (the point left out 0…5; N = 5: the only one), per base point b of
-// the subset, log(j(λ) − 27/4 + 1) with λ = |b c a||b d e| / (|b c e||b d a|) the cross ratio of
-// the pencil at b (a, e, c, d the other four in order) and j(λ) = (λ² − λ + 1)³ / (λ²(λ − 1)²).
-// λ is unchanged by a similarity of the points and by scaling their homogeneous vectors, so the
-// conditioning SymmetricFivePointInvariants applies first is left out. Tested against the
-// numeric Jacobian; one pass instead of 4N evaluations of every subset.
+// order. Projective: per five-point subset (the point left out 0…5; N = 5: the only one), per
+// base point b of the subset, log(j(λ) − 27/4 + 1) with λ = |b c a||b d e| / (|b c e||b d a|)
+// the cross ratio of the pencil at b (a, e, c, d the other four in order) and j(λ) = (λ² − λ +
+// 1)³ / (λ²(λ − 1)²); λ is unchanged by a similarity of the points and by scaling their
+// homogeneous vectors, so the conditioning SymmetricFivePointInvariants applies first is left
+// out. Affine: the triangle areas (i < j < k) over their sum; similarity: the distances (i < j)
+// over their sum. Tested against finite differences; one pass instead of 4N evaluations.
 template <int N>
-Eigen::MatrixXd ProjectiveValueGradients(const Vector2dList& f) {
+Eigen::MatrixXd PlaneValueGradients(const Vector2dList& f, Stratum level) {
   using J = ceres::Jet<double, 2 * N>;
   std::array<std::array<J, 3>, N> p;
   for (int k = 0; k < N; ++k)
@@ -205,23 +206,44 @@ Eigen::MatrixXd ProjectiveValueGradients(const Vector2dList& f) {
     const auto &u = p[static_cast<size_t>(a)], &v = p[static_cast<size_t>(b)], &w = p[static_cast<size_t>(c)];
     return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
   };
-  Eigen::MatrixXd g(N == 6 ? 30 : 5, 2 * N);
-  int row = 0;
-  for (int out = N == 6 ? 0 : -1; out < (N == 6 ? 6 : 0); ++out) {
-    std::array<int, 5> id{};
-    for (int i = 0, k = 0; i < N; ++i)
-      if (i != out) id[static_cast<size_t>(k++)] = i;
-    for (int base = 0; base < 5; ++base) {
-      std::array<int, 4> o{};
-      for (int k = 0, n = 0; k < 5; ++k)
-        if (k != base) o[static_cast<size_t>(n++)] = id[static_cast<size_t>(k)];
-      const int b = id[static_cast<size_t>(base)];
-      const J l = det(b, o[2], o[0]) * det(b, o[3], o[1]) / (det(b, o[2], o[1]) * det(b, o[3], o[0]));
-      const J q = l * l - l + 1.0;
-      const J v = log(q * q * q / (l * l * (l - 1.0) * (l - 1.0)) - 27.0 / 4.0 + 1.0);
-      STRATVIEW_CHECK(v.v.allFinite(), "the invariant is not differentiable at this input (degenerate group)");
-      g.row(row++) = v.v.transpose();
+  std::vector<J> v;
+  if (level == Stratum::projective) {
+    for (int out = N == 6 ? 0 : -1; out < (N == 6 ? 6 : 0); ++out) {
+      std::array<int, 5> id{};
+      for (int i = 0, k = 0; i < N; ++i)
+        if (i != out) id[static_cast<size_t>(k++)] = i;
+      for (int base = 0; base < 5; ++base) {
+        std::array<int, 4> o{};
+        for (int k = 0, n = 0; k < 5; ++k)
+          if (k != base) o[static_cast<size_t>(n++)] = id[static_cast<size_t>(k)];
+        const int b = id[static_cast<size_t>(base)];
+        const J l = det(b, o[2], o[0]) * det(b, o[3], o[1]) / (det(b, o[2], o[1]) * det(b, o[3], o[0]));
+        const J q = l * l - l + 1.0;
+        v.push_back(log(q * q * q / (l * l * (l - 1.0) * (l - 1.0)) - 27.0 / 4.0 + 1.0));
+      }
     }
+  } else {
+    J total(0.0);
+    for (int i = 0; i < N; ++i)
+      for (int j = i + 1; j < N; ++j) {
+        if (level == Stratum::affine) {
+          for (int k = j + 1; k < N; ++k) {
+            v.push_back(abs(det(i, j, k)));  // twice the area (the last coordinates are 1)
+            total += v.back();
+          }
+        } else {
+          const J dx = p[static_cast<size_t>(i)][0] - p[static_cast<size_t>(j)][0];
+          const J dy = p[static_cast<size_t>(i)][1] - p[static_cast<size_t>(j)][1];
+          v.push_back(sqrt(dx * dx + dy * dy));
+          total += v.back();
+        }
+      }
+    for (J& x : v) x /= total;
+  }
+  Eigen::MatrixXd g(static_cast<Eigen::Index>(v.size()), 2 * N);
+  for (size_t r = 0; r < v.size(); ++r) {
+    STRATVIEW_CHECK(v[r].v.allFinite(), "the invariant is not differentiable at this input (degenerate group)");
+    g.row(static_cast<Eigen::Index>(r)) = v[r].v.transpose();
   }
   return g;
 }
@@ -394,17 +416,12 @@ CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, do
   STRATVIEW_CHECK(five.size() == 5 || five.size() == 6, "a group has 5 or 6 points, got " << five.size());
   STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
                   "sigma and the box half-width in sigmas must be positive");
-  if (level == Stratum::projective) {  // gradients by automatic differentiation (the box needs variances only)
-    for (const auto& x : five) CheckFinite(x, "point");
-    Uncertain raw;
-    raw.value = AsVector(PlaneValues(five, level, nullptr));
-    const Eigen::MatrixXd g = five.size() == 6 ? ProjectiveValueGradients<6>(five) : ProjectiveValueGradients<5>(five);
-    raw.covariance = (sigma * sigma * g.rowwise().squaredNorm()).asDiagonal();
-    return SortedBox(raw, sigmas);
-  }
-  const Uncertain raw = PropagateCovariance(
-      [level](const Eigen::VectorXd& v) { return AsVector(PlaneValues(UnflatPoints(v), level, nullptr)); },
-      FlatPoints(five), IsotropicCovariance(2 * static_cast<int>(five.size()), sigma));
+  // The values' variances from their gradients (automatic differentiation; the box needs no covariances).
+  for (const auto& x : five) CheckFinite(x, "point");
+  Uncertain raw;
+  raw.value = AsVector(PlaneValues(five, level, nullptr));  // and the degeneracy checks
+  const Eigen::MatrixXd g = five.size() == 6 ? PlaneValueGradients<6>(five, level) : PlaneValueGradients<5>(five, level);
+  raw.covariance = (sigma * sigma * g.rowwise().squaredNorm()).asDiagonal();
   return SortedBox(raw, sigmas);
 }
 

@@ -303,36 +303,58 @@ TEST(InvariantIndex, BoxLookUpsReturnExactlyTheCodesInTheBox) {
     }
 }
 
-// The unsorted projective values of a five- or six-point group, from the library's symmetric
-// five-point invariants: per five-point subset (the point left out 0…5), per point of the
-// subset, log(j − 27/4 + 1) of the pencil at that point.
-Eigen::VectorXd ProjectiveValues(const Vector2dList& f) {
+// The unsorted values of a five- or six-point group, computed independently of the index.
+// Projective (from the library's symmetric five-point invariants): per five-point subset (the
+// point left out 0…5), per point of the subset, log(j − 27/4 + 1) of the pencil at that point;
+// affine: the triangle areas (i < j < k) over their sum; similarity: the distances (i < j) over
+// their sum.
+Eigen::VectorXd UnsortedValues(const Vector2dList& f, Stratum level) {
   const int n = static_cast<int>(f.size());
   std::vector<double> v;
-  for (int out = n == 6 ? 0 : -1; out < (n == 6 ? 6 : 0); ++out) {
-    Vector3dList h;
+  if (level == Stratum::projective) {
+    for (int out = n == 6 ? 0 : -1; out < (n == 6 ? 6 : 0); ++out) {
+      Vector3dList h;
+      for (int i = 0; i < n; ++i)
+        if (i != out) h.push_back(f[static_cast<size_t>(i)].homogeneous());
+      const SymmetricFiveInvariants s = SymmetricFivePointInvariants(h);
+      std::array<double, 5> t{};
+      for (int k = 0; k < 5; ++k) t[static_cast<size_t>(s.order[static_cast<size_t>(k)])] = std::log(s.j(k) - 27.0 / 4.0 + 1.0);
+      v.insert(v.end(), t.begin(), t.end());
+    }
+  } else {
+    double total = 0;
     for (int i = 0; i < n; ++i)
-      if (i != out) h.push_back(f[static_cast<size_t>(i)].homogeneous());
-    const SymmetricFiveInvariants s = SymmetricFivePointInvariants(h);
-    std::array<double, 5> t{};
-    for (int k = 0; k < 5; ++k) t[static_cast<size_t>(s.order[static_cast<size_t>(k)])] = std::log(s.j(k) - 27.0 / 4.0 + 1.0);
-    v.insert(v.end(), t.begin(), t.end());
+      for (int j = i + 1; j < n; ++j) {
+        const Eigen::Vector2d a = f[static_cast<size_t>(i)], b = f[static_cast<size_t>(j)];
+        if (level == Stratum::affine) {
+          for (int k = j + 1; k < n; ++k) {
+            const Eigen::Vector2d c = f[static_cast<size_t>(k)];
+            v.push_back(0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x()));
+          }
+        } else {
+          v.push_back((a - b).norm());
+        }
+      }
+    for (const double x : v) total += x;
+    for (double& x : v) x /= total;
   }
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-TEST(InvariantIndex, ProjectiveBoxesHaveTheVariancesOfTheValuesGradients) {
-  // The projective box differentiates the values automatically; the reference here by central
+TEST(InvariantIndex, QueryBoxesHaveTheVariancesOfTheValuesGradients) {
+  // A query box differentiates the values automatically; the reference here by central
   // differences with Richardson extrapolation (error O(h⁴), h = 0.002 px): the per-value σ and
-  // hence every box end agree to 1e-9 of the box width (the numeric Jacobian of PlaneValues the
-  // box used before agreed to ≈ 4e-6, its truncation error).
+  // hence every box end agree to 1e-9 of the box width (the numeric Jacobian the projective box
+  // used before agreed to ≈ 4e-6, its truncation error).
   Random rng(41);
   const double sigma = 0.7, sigmas = 3.0;
-  for (int trial = 0; trial < 100; ++trial) {
+  for (int trial = 0; trial < 150; ++trial) {
     const int n = trial % 2 ? 5 : 6;
+    const Stratum level = trial % 3 == 0 ? Stratum::projective : trial % 3 == 1 ? Stratum::affine : Stratum::similarity;
+    SCOPED_TRACE(StratumName(level) + ", " + std::to_string(n) + " points");
     Vector2dList f;
     for (int k = 0; k < n; ++k) f.emplace_back(rng.Uniform(0, 640), rng.Uniform(0, 480));
-    const Eigen::VectorXd v = ProjectiveValues(f);
+    const Eigen::VectorXd v = UnsortedValues(f, level);
     Eigen::VectorXd var = Eigen::VectorXd::Zero(v.size());
     for (int k = 0; k < n; ++k)
       for (int c = 0; c < 2; ++c) {
@@ -340,7 +362,7 @@ TEST(InvariantIndex, ProjectiveBoxesHaveTheVariancesOfTheValuesGradients) {
           Vector2dList a = f, b = f;
           a[static_cast<size_t>(k)](c) += h;
           b[static_cast<size_t>(k)](c) -= h;
-          return ((ProjectiveValues(a) - ProjectiveValues(b)) / (2 * h)).eval();
+          return ((UnsortedValues(a, level) - UnsortedValues(b, level)) / (2 * h)).eval();
         };
         const Eigen::VectorXd d = (4 * diff(0.001) - diff(0.002)) / 3;
         var += (sigma * d).cwiseAbs2();
@@ -352,19 +374,22 @@ TEST(InvariantIndex, ProjectiveBoxesHaveTheVariancesOfTheValuesGradients) {
     }
     std::sort(lo.begin(), lo.end());
     std::sort(hi.begin(), hi.end());
-    const CodeBox box = InvariantIndex::GroupCodeBox(f, Stratum::projective, sigma, sigmas);
+    const CodeBox box = InvariantIndex::GroupCodeBox(f, level, sigma, sigmas);
     ASSERT_EQ(box.lo.size(), v.size());
     for (Eigen::Index i = 0; i < v.size(); ++i) {
       const double width = hi[static_cast<size_t>(i)] - lo[static_cast<size_t>(i)];
       EXPECT_NEAR(box.lo(i), lo[static_cast<size_t>(i)], 1e-9 * width) << "trial " << trial << ", end " << i;
       EXPECT_NEAR(box.hi(i), hi[static_cast<size_t>(i)], 1e-9 * width) << "trial " << trial << ", end " << i;
     }
-    EXPECT_TRUE(box.code.isApprox(InvariantIndex::GroupCode(f, Stratum::projective), 1e-12));
+    EXPECT_TRUE(box.code.isApprox(InvariantIndex::GroupCode(f, level), 1e-12));
   }
   // Degenerate groups stay a clear error.
   Vector2dList line;
   for (int k = 0; k < 6; ++k) line.emplace_back(10.0 * k, 5.0 * k + 1);
-  EXPECT_THROW(InvariantIndex::GroupCodeBox(line, Stratum::projective, 0.5, 3.0), std::invalid_argument);
+  for (const Stratum level : {Stratum::projective, Stratum::affine})
+    EXPECT_THROW(InvariantIndex::GroupCodeBox(line, level, 0.5, 3.0), std::invalid_argument);
+  const Vector2dList same(5, Eigen::Vector2d(3, 4));
+  EXPECT_THROW(InvariantIndex::GroupCodeBox(same, Stratum::similarity, 0.5, 3.0), std::invalid_argument);
 }
 
 TEST(InvariantIndex, SortedValueIntervalsHoldTheCodesOfNoisyPerspectiveViews) {
