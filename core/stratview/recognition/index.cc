@@ -483,8 +483,17 @@ struct InvariantIndex::Impl {
   // keep, and the codes themselves are tested exactly), lo[dims] then hi[dims] side by side: one
   // cache line per node visit, which is what a look-up mostly waits for (perf, 10⁶ codes).
   std::vector<float> origin;            // per dimension, the least code
-  std::vector<std::uint16_t> node_box;  // per node × 2 dims
-  const std::uint16_t* NodeBox(size_t t) const { return node_box.data() + 2 * t * static_cast<size_t>(dims); }
+  // Each node's record also holds its split: the median code's value on the split dimension (a
+  // float, 2 words) and the dimension (1 word, 1 of padding), so that a visit reads one record
+  // and not also the median code (at 10⁷ codes a look-up waits mostly for these loads).
+  std::vector<std::uint16_t> node_box;  // per node: lo[dims], hi[dims], split value, split dimension, 0
+  size_t Stride() const { return 2 * static_cast<size_t>(dims) + 4; }
+  const std::uint16_t* NodeBox(size_t t) const { return node_box.data() + t * Stride(); }
+  float SplitValue(const std::uint16_t* rec) const {
+    float v;
+    std::memcpy(&v, rec + 2 * dims, sizeof v);
+    return v;
+  }
   double Quantised(double x, int d) const {
     return std::clamp((x - origin[static_cast<size_t>(d)]) / extent[static_cast<size_t>(d)] * 65535.0, 0.0, 65535.0);
   }
@@ -552,15 +561,21 @@ struct InvariantIndex::Impl {
                 -std::numeric_limits<float>::infinity());
     }
     split.assign(nodes, 0);
+    split_value.assign(nodes, 0.0f);
     Bound(box, 1, 0, size(), 0);
-    node_box.assign(2 * nodes * D, 0);
-    for (size_t t = 0; t < nodes; ++t)
+    node_box.assign(nodes * Stride(), 0);
+    for (size_t t = 0; t < nodes; ++t) {
+      std::uint16_t* rec = node_box.data() + t * Stride();
       for (int d = 0; d < dims; ++d) {
         const float lo = box[2 * t * D + static_cast<size_t>(d)], hi = box[(2 * t + 1) * D + static_cast<size_t>(d)];
         if (!(lo <= hi)) continue;  // an empty (unused) node: never visited
-        node_box[2 * t * D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::floor(Quantised(lo, d)));
-        node_box[(2 * t + 1) * D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi, d)));
+        rec[d] = static_cast<std::uint16_t>(std::floor(Quantised(lo, d)));
+        rec[D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi, d)));
       }
+      std::memcpy(rec + 2 * D, &split_value[t], sizeof(float));
+      rec[2 * D + 2] = split[t];
+    }
+    std::vector<float>().swap(split_value);
   }
   void Bound(std::vector<float>& box, size_t t, size_t a, size_t b, int depth) {
     float* lo = box.data() + 2 * t * static_cast<size_t>(dims);
@@ -584,7 +599,9 @@ struct InvariantIndex::Impl {
       grow(cl, cl + dims);
     }
     split[t] = static_cast<std::uint8_t>(widest_split ? Widest(lo, hi) : depth % dims);
+    split_value[t] = code(mid)[split[t]];
   }
+  std::vector<float> split_value;  // per node, while the records are made
 
   // A double box as the float box holding exactly the same float codes: x ≥ lo ⟺ x ≥ (the
   // least float ≥ lo), x ≤ hi ⟺ x ≤ (the greatest float ≤ hi).
@@ -662,12 +679,13 @@ struct InvariantIndex::Impl {
       size_t a, b, t;
     };
     Range stack[128];
-    // A pushed node's box and median code are fetched while the search goes on (most of the
-    // look-up time is waiting for them: measured with perf at 10⁶ codes).
+    // A pushed node's record is fetched while the search goes on (perf at 10⁷ codes: most of the
+    // look-up time is waiting for records and leaf codes; prefetching the leaves' codes as well
+    // made no difference beyond the noise).
     auto Push = [&](const Range& r) {
 #if defined(__GNUC__)
       __builtin_prefetch(NodeBox(r.t));
-      __builtin_prefetch(code((r.a + r.b) / 2));
+      __builtin_prefetch(NodeBox(r.t) + Stride() - 1);  // a record (48 bytes for 10 dimensions) may span two lines
 #else
       (void)r;
 #endif
@@ -684,8 +702,9 @@ struct InvariantIndex::Impl {
         continue;
       }
       const size_t mid = (r.a + r.b) / 2;
-      const size_t dim = split[r.t];
-      const float v = code(mid)[dim];
+      const std::uint16_t* rec = NodeBox(r.t);
+      const size_t dim = rec[2 * dims + 2];
+      const float v = SplitValue(rec);
       const bool right = box.hi[dim] >= v, left = box.lo[dim] <= v;
       if (right && left && InBox(mid, box)) out.push_back(static_cast<std::uint32_t>(mid));
       if (right) Push(stack[top++] = {mid + 1, r.b, 2 * r.t + 1});
