@@ -182,11 +182,6 @@ Eigen::VectorXd Sorted(std::vector<double> v) {
 
 Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>* order) { return Sorted(SpaceValues(X, level, order)); }
 
-// The tolerance box of a sorted code from its unsorted values x and their covariance: each value's
-// interval x_i ± k σ_i, the ends sorted. Sorting is monotone, so if every x_i lies in its interval
-// the k-th smallest lies between the k-th smallest lower and the k-th smallest upper end: this
-// stays right where values (nearly) tie and swap places under noise — there the sorted code's
-// first-order covariance takes one value's σ for a place the other, noisier one may take.
 // The gradients of PlaneValues (unsorted) of N = 5 or 6 points with respect to their 2N
 // coordinates, by automatic differentiation (ceres::Jet), one row per value in PlaneValues'
 // order. Projective: per five-point subset (the point left out 0…5; N = 5: the only one), per
@@ -248,6 +243,11 @@ Eigen::MatrixXd PlaneValueGradients(const Vector2dList& f, Stratum level) {
   return g;
 }
 
+// The tolerance box of a sorted code from its unsorted values x and their covariance: each value's
+// interval x_i ± k σ_i, the ends sorted. Sorting is monotone, so if every x_i lies in its interval
+// the k-th smallest lies between the k-th smallest lower and the k-th smallest upper end: this
+// stays right where values (nearly) tie and swap places under noise — there the sorted code's
+// first-order covariance takes one value's σ for a place the other, noisier one may take.
 CodeBox SortedBox(const Uncertain& raw, double sigmas) {
   const Eigen::VectorXd sd = raw.covariance.diagonal().cwiseMax(0).cwiseSqrt();
   std::vector<double> v(raw.value.data(), raw.value.data() + raw.value.size()), lo(v), hi(v);
@@ -375,6 +375,17 @@ Vector2dList UnflatPoints(const Eigen::VectorXd& v) {
   return f;
 }
 
+// The box a plane group casts (GroupCodeBox) with its canonical labelling: the values' variances
+// from their gradients (automatic differentiation; the box needs no covariances).
+CodeBox PlaneBox(const Vector2dList& f, Stratum level, double sigma, double sigmas, std::vector<int>* order) {
+  for (const auto& x : f) CheckFinite(x, "point");
+  Uncertain raw;
+  raw.value = AsVector(PlaneValues(f, level, order));  // and the degeneracy checks
+  const Eigen::MatrixXd g = f.size() == 6 ? PlaneValueGradients<6>(f, level) : PlaneValueGradients<5>(f, level);
+  raw.covariance = (sigma * sigma * g.rowwise().squaredNorm()).asDiagonal();
+  return SortedBox(raw, sigmas);
+}
+
 }  // namespace
 
 Eigen::VectorXd InvariantIndex::GroupCode(const Vector2dList& f, Stratum level, std::vector<int>* order) {
@@ -416,13 +427,7 @@ CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, do
   STRATVIEW_CHECK(five.size() == 5 || five.size() == 6, "a group has 5 or 6 points, got " << five.size());
   STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
                   "sigma and the box half-width in sigmas must be positive");
-  // The values' variances from their gradients (automatic differentiation; the box needs no covariances).
-  for (const auto& x : five) CheckFinite(x, "point");
-  Uncertain raw;
-  raw.value = AsVector(PlaneValues(five, level, nullptr));  // and the degeneracy checks
-  const Eigen::MatrixXd g = five.size() == 6 ? PlaneValueGradients<6>(five, level) : PlaneValueGradients<5>(five, level);
-  raw.covariance = (sigma * sigma * g.rowwise().squaredNorm()).asDiagonal();
-  return SortedBox(raw, sigmas);
+  return PlaneBox(five, level, sigma, sigmas, nullptr);
 }
 
 Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector3dList& six, Stratum level, double sigma) {
@@ -477,7 +482,6 @@ struct InvariantIndex::Impl {
   int leaf = kLeaf;
   bool widest_split = true;
   std::vector<float> extent;         // per dimension, of all codes (1 where they are all equal)
-  std::vector<std::uint8_t> split;   // per node
   // Per node: its bounding box — pruning on every dimension —, quantised outward to 16 bits of
   // the index's extent (lo rounded down, hi up: a node is never pruned that the exact box would
   // keep, and the codes themselves are tested exactly), lo[dims] then hi[dims] side by side: one
@@ -549,7 +553,7 @@ struct InvariantIndex::Impl {
     BuildTree(perm, mid + 1, hi, raw);
   }
 
-  // Node boxes and split dimensions from the stored codes (after build and load).
+  // Node records (boxes and splits) from the stored codes (after build and load).
   void BuildBounds() {
     const size_t nodes = NodeCount();
     const size_t D = static_cast<size_t>(dims);
@@ -560,9 +564,8 @@ struct InvariantIndex::Impl {
       std::fill(box.begin() + static_cast<long>((2 * t + 1) * D), box.begin() + static_cast<long>((2 * t + 2) * D),
                 -std::numeric_limits<float>::infinity());
     }
-    split.assign(nodes, 0);
-    split_value.assign(nodes, 0.0f);
-    Bound(box, 1, 0, size(), 0);
+    std::vector<Split> split(nodes);
+    Bound(box, split, 1, 0, size(), 0);
     node_box.assign(nodes * Stride(), 0);
     for (size_t t = 0; t < nodes; ++t) {
       std::uint16_t* rec = node_box.data() + t * Stride();
@@ -572,12 +575,15 @@ struct InvariantIndex::Impl {
         rec[d] = static_cast<std::uint16_t>(std::floor(Quantised(lo, d)));
         rec[D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi, d)));
       }
-      std::memcpy(rec + 2 * D, &split_value[t], sizeof(float));
-      rec[2 * D + 2] = split[t];
+      std::memcpy(rec + 2 * D, &split[t].value, sizeof(float));
+      rec[2 * D + 2] = split[t].dim;
     }
-    std::vector<float>().swap(split_value);
   }
-  void Bound(std::vector<float>& box, size_t t, size_t a, size_t b, int depth) {
+  struct Split {
+    std::uint16_t dim = 0;
+    float value = 0;  // the median code's on dim
+  };
+  void Bound(std::vector<float>& box, std::vector<Split>& split, size_t t, size_t a, size_t b, int depth) {
     float* lo = box.data() + 2 * t * static_cast<size_t>(dims);
     float* hi = lo + dims;
     auto grow = [&](const float* l, const float* h) {
@@ -591,17 +597,16 @@ struct InvariantIndex::Impl {
       return;
     }
     const size_t mid = (a + b) / 2;
-    Bound(box, 2 * t, a, mid, depth + 1);
-    Bound(box, 2 * t + 1, mid + 1, b, depth + 1);
+    Bound(box, split, 2 * t, a, mid, depth + 1);
+    Bound(box, split, 2 * t + 1, mid + 1, b, depth + 1);
     grow(code(mid), code(mid));
     for (const size_t c : {2 * t, 2 * t + 1}) {
       const float* cl = box.data() + 2 * c * static_cast<size_t>(dims);
       grow(cl, cl + dims);
     }
-    split[t] = static_cast<std::uint8_t>(widest_split ? Widest(lo, hi) : depth % dims);
-    split_value[t] = code(mid)[split[t]];
+    split[t].dim = static_cast<std::uint16_t>(widest_split ? Widest(lo, hi) : depth % dims);
+    split[t].value = code(mid)[split[t].dim];
   }
-  std::vector<float> split_value;  // per node, while the records are made
 
   // A double box as the float box holding exactly the same float codes: x ≥ lo ⟺ x ≥ (the
   // least float ≥ lo), x ≤ hi ⟺ x ≤ (the greatest float ≤ hi).
@@ -1097,7 +1102,7 @@ bool InvariantIndex::built() const { return impl_->built; }
 std::vector<std::string> InvariantIndex::model_names() const { return impl_->names; }
 size_t InvariantIndex::memory_bytes() const {
   size_t b = impl_->codes.size() * sizeof(float) + impl_->entries.size() * sizeof(Entry) +
-             impl_->coords.size() * sizeof(double) + impl_->node_box.size() * sizeof(std::uint16_t) + impl_->split.size();
+             impl_->coords.size() * sizeof(double) + impl_->node_box.size() * sizeof(std::uint16_t);
   for (const auto& kv : impl_->hash) b += sizeof(kv) + kv.second.size() * sizeof(std::uint32_t);
   return b;
 }
@@ -1232,8 +1237,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     for (const int i : g) sub.push_back(q[static_cast<size_t>(i)]);
     CodeBox b;
     try {
-      PlaneValues(sub, level, &order);  // the canonical labelling (the box holds the code)
-      b = GroupCodeBox(sub, level, m.options.sigma, o.tolerance_sigmas);
+      b = PlaneBox(sub, level, m.options.sigma, o.tolerance_sigmas, &order);  // and the canonical labelling
     } catch (const std::invalid_argument&) {
       return;
     }
