@@ -21,3 +21,8 @@ if(TARGET stratview_vision)  # image models and queries (corners) for `stratview
   target_compile_definitions(stratview_cli PRIVATE STRATVIEW_CLI_VISION=1)
 endif()
 install(TARGETS stratview_cli RUNTIME DESTINATION bin COMPONENT dev)
+# `pip install .` puts the same executable on the environment's PATH (scikit-build-core's
+# scripts directory, i.e. .venv/bin/stratview).
+if(DEFINED SKBUILD_SCRIPTS_DIR)
+  install(TARGETS stratview_cli RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR} COMPONENT python)
+endif()

@@ -3,7 +3,8 @@
 //   stratview reconstruct --database_path DB --output_path DIR [--assume …]
 //   stratview analyze     --input_path MODEL | --database_path DB
 // Every command accepts --help. Errors print a message and exit with status 1 (2 for usage
-// errors). Databases are opened read-only.
+// errors; 3 when reconstruct finds no metric model and writes the projective one). Databases are
+// opened read-only.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
@@ -113,15 +114,22 @@ void PrintSummary(const SelfCalibrationResult& r) {
 const char* kUpgradeHelp =
     "stratview upgrade --input_path MODEL --output_path DIR [options]\n"
     "  Discards the metric frame of a COLMAP model (random 4×4 H), upgrades the projective\n"
-    "  reconstruction to metric (self-calibration ladder) and writes a PINHOLE model.\n"
+    "  reconstruction to metric (self-calibration ladder) and writes a model of --camera_model.\n"
     "  --assume constant|per_image|auto   intrinsics model (default constant)\n"
+    "  --camera_model SIMPLE_PINHOLE|PINHOLE|SIMPLE_RADIAL|RADIAL|OPENCV  (default SIMPLE_RADIAL;\n"
+    "                                     lens distortion is estimated in the metric BA)\n"
     "  --output_type BIN|TXT              (default BIN)\n"
     "  --seed N                           seed of the random H (default 0)\n";
 const char* kReconstructHelp =
     "stratview reconstruct --database_path DB --output_path DIR [options]\n"
     "  Uncalibrated SfM from a COLMAP database alone (opened read-only): tracks from the verified\n"
     "  inlier matches, projective reconstruction, self-calibration, metric bundle adjustment.\n"
+    "  Exit status 0: a metric model was written (status ok or near-critical); 3: no camera model\n"
+    "  fits (status failed/critical) — the projective reconstruction is written instead, as\n"
+    "  DIR/projective/cameras.txt (NAME and the 3×4 P row-major per line) and points.txt (X Y Z W).\n"
     "  --assume constant|per_image|auto   intrinsics model (default constant)\n"
+    "  --camera_model SIMPLE_PINHOLE|PINHOLE|SIMPLE_RADIAL|RADIAL|OPENCV  (default SIMPLE_RADIAL;\n"
+    "                                     lens distortion is estimated in the metric BA)\n"
     "  --output_type BIN|TXT              (default BIN)\n"
     "  --min_inliers N                    verified pairs with fewer inliers are ignored (15)\n";
 const char* kAnalyzeHelp =
@@ -365,6 +373,7 @@ int Upgrade(const Flags& f) {
   SelfCalibrationOptions o;
   o.intrinsics = assume == "per_image" ? "varying" : assume;
   o.calibration.square_pixels = o.bundle.square_pixels = true;
+  o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   for (const auto& im : m.images) {
     const Camera& c = m.CameraById(im.camera_id);
     o.principal_points.emplace_back(0.5 * c.width, 0.5 * c.height);
@@ -381,12 +390,39 @@ int Upgrade(const Flags& f) {
   return 0;
 }
 
+// The projective reconstruction of a failed ladder: cameras.txt (image name, P row-major) and
+// points.txt (homogeneous points of the triangulated tracks).
+void WriteProjective(const Database& db, const ReconstructResult& r, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  std::ofstream cams(dir + "/cameras.txt"), pts(dir + "/points.txt");
+  if (!cams || !pts) throw std::runtime_error("cannot write " + dir);
+  cams.precision(17);
+  pts.precision(17);
+  cams << "# NAME P00 P01 P02 P03 P10 … P23 (x ∼ P X, pixels; a projective reconstruction)\n";
+  for (size_t v = 0; v < r.image_ids.size(); ++v) {
+    if (!r.projective.registered[v]) continue;
+    std::string name = std::to_string(r.image_ids[v]);
+    for (const auto& im : db.images)
+      if (im.image_id == r.image_ids[v]) name = im.name;
+    cams << name;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 4; ++b) cams << " " << r.projective.cameras[v](a, b);
+    cams << "\n";
+  }
+  pts << "# X Y Z W (homogeneous, the frame of cameras.txt)\n";
+  for (size_t p = 0; p < r.projective.points.size(); ++p)
+    if (r.projective.triangulated[p])
+      pts << r.projective.points[p](0) << " " << r.projective.points[p](1) << " " << r.projective.points[p](2)
+          << " " << r.projective.points[p](3) << "\n";
+}
+
 int Reconstruct(const Flags& f) {
   if (f.help) return std::cout << kReconstructHelp, 0;
   const std::string db_path = Require(f, "database_path"), out = Require(f, "output_path");
   ReconstructOptions o;
   o.intrinsics = Assume(f);
   o.min_inliers = std::stoi(Get(f, "min_inliers", "15"));
+  o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   const std::string type = Get(f, "output_type", "BIN");
   Progress("reading " + db_path + " (read-only)");
   const Database db = ReadDatabase(db_path);
@@ -398,7 +434,12 @@ int Reconstruct(const Flags& f) {
   PrintSummary(r.ladder);
   if (r.status != "ok" && r.status != "near-critical") {
     std::cerr << "stratview reconstruct: " << r.status << ": " << r.ladder.reason << "\n";
-    return 1;
+    if (!r.projective.cameras.empty()) {
+      WriteProjective(db, r, out + "/projective");
+      std::cerr << "stratview reconstruct: no metric model; the projective reconstruction was written to "
+                << out << "/projective (exit status 3)\n";
+    }
+    return 3;
   }
   Write(r.model, out, type);
   Progress("wrote " + out + " (" + std::to_string(r.model.images.size()) + " images, " +
@@ -457,9 +498,9 @@ int main(int argc, char** argv) {
   }
   const std::string cmd = argv[1];
   try {
-    if (cmd == "upgrade") return Upgrade(Parse(argc, argv, 2, {"input_path", "output_path", "assume", "output_type", "seed"}));
+    if (cmd == "upgrade") return Upgrade(Parse(argc, argv, 2, {"input_path", "output_path", "assume", "output_type", "seed", "camera_model"}));
     if (cmd == "reconstruct")
-      return Reconstruct(Parse(argc, argv, 2, {"database_path", "output_path", "assume", "output_type", "min_inliers"}));
+      return Reconstruct(Parse(argc, argv, 2, {"database_path", "output_path", "assume", "output_type", "min_inliers", "camera_model"}));
     if (cmd == "analyze") return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
     if (cmd == "index") return Index(argc, argv);
     std::cerr << "stratview: unknown command '" << cmd << "'\n" << kMainHelp;

@@ -151,7 +151,9 @@ void BindMetric(py::module_& m) {
       .def_property_readonly("cameras", &MetricBundleResult::Cameras)
       .def_readonly("initial_rms", &MetricBundleResult::initial_rms)
       .def_readonly("final_rms", &MetricBundleResult::final_rms)
-      .def_readonly("iterations", &MetricBundleResult::iterations);
+      .def_readonly("iterations", &MetricBundleResult::iterations)
+      .def_readonly("distortion", &MetricBundleResult::distortion)
+      .def_readonly("cost", &MetricBundleResult::cost);
   m.def("bundle_adjust_metric",
         [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
            const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_aspect,

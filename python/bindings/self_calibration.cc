@@ -4,6 +4,7 @@
 #include "stratview/metric/dual_quadric.h"
 #include "stratview/metric/kruppa.h"
 #include "stratview/metric/kruppa_equations.h"
+#include "stratview/camera/distortion.h"
 #include "stratview/metric/self_calibration.h"
 
 namespace stratview::python {
@@ -109,6 +110,22 @@ void BindSelfCalibration(py::module_& m) {
         "K_i ∼ H∞0i K_0 H∞0iᵀ along a sequence (eq. 63), flagging where the intrinsics change.");
 
   // ---- options
+  py::enum_<CameraModel>(m, "CameraModel", "Camera models of the metric stage (COLMAP's names).")
+      .value("SIMPLE_PINHOLE", CameraModel::kSimplePinhole)
+      .value("PINHOLE", CameraModel::kPinhole)
+      .value("SIMPLE_RADIAL", CameraModel::kSimpleRadial)
+      .value("RADIAL", CameraModel::kRadial)
+      .value("OPENCV", CameraModel::kOpenCV);
+  m.def("camera_model_from_name", &CameraModelFromName, "name"_a,
+        "CameraModel from COLMAP's name (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV); ValueError otherwise.");
+  m.def("distort",
+        [](const Eigen::Vector4d& d, double u, double v) {
+          double ud, vd;
+          Distort(d.data(), u, v, &ud, &vd);
+          return Eigen::Vector2d(ud, vd);
+        },
+        "d"_a, "u"_a, "v"_a,
+        "Distorted normalised coordinates of (u, v) with d = (k1, k2, p1, p2) (COLMAP / OpenCV formulas).");
   py::class_<CalibrationOptions>(m, "CalibrationOptions")
       .def(py::init<>())
       .def_readwrite("zero_skew", &CalibrationOptions::zero_skew)
@@ -127,7 +144,13 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("refine_skew", &MetricBundleOptions::refine_skew)
       .def_readwrite("zero_skew", &MetricBundleOptions::zero_skew)
       .def_readwrite("huber_delta", &MetricBundleOptions::huber_delta)
-      .def_readwrite("max_iterations", &MetricBundleOptions::max_iterations);
+      .def_readwrite("max_iterations", &MetricBundleOptions::max_iterations)
+      .def_readwrite("radial_coefficients", &MetricBundleOptions::radial_coefficients)
+      .def_readwrite("tangential", &MetricBundleOptions::tangential)
+      .def_readwrite("initial_distortion", &MetricBundleOptions::initial_distortion)
+      .def_readwrite("focal_prior", &MetricBundleOptions::focal_prior)
+      .def_readwrite("focal_prior_sigma", &MetricBundleOptions::focal_prior_sigma)
+      .def_readwrite("prior_noise", &MetricBundleOptions::prior_noise);
   py::class_<SelfCalibrationOptions>(m, "SelfCalibrationOptions",
                                      "Options of the ladder; see the C++ header for every field.")
       .def(py::init<>())
@@ -147,7 +170,13 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("max_focal_uncertainty", &SelfCalibrationOptions::max_focal_uncertainty)
       .def_readwrite("forward_motion_deg", &SelfCalibrationOptions::forward_motion_deg)
       .def_readwrite("small_rotation_deg", &SelfCalibrationOptions::small_rotation_deg)
-      .def_readwrite("max_hypotheses", &SelfCalibrationOptions::max_hypotheses);
+      .def_readwrite("max_hypotheses", &SelfCalibrationOptions::max_hypotheses)
+      .def_readwrite("camera_model", &SelfCalibrationOptions::camera_model)
+      .def_readwrite("focal_sweep", &SelfCalibrationOptions::focal_sweep)
+      .def_readwrite("focal_sweep_candidates", &SelfCalibrationOptions::focal_sweep_candidates)
+      .def_readwrite("model_ladder", &SelfCalibrationOptions::model_ladder)
+      .def_readwrite("focal_prior", &SelfCalibrationOptions::focal_prior)
+      .def_readwrite("focal_prior_sigma", &SelfCalibrationOptions::focal_prior_sigma);
 
   // ---- the ladder
   py::class_<StageReport>(m, "StageReport")
@@ -178,6 +207,10 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("projective_rms", &SelfCalibrationResult::projective_rms)
       .def_readonly("metric_rms", &SelfCalibrationResult::metric_rms)
       .def_readonly("focal_uncertainty", &SelfCalibrationResult::focal_uncertainty)
+      .def_readonly("camera_model", &SelfCalibrationResult::camera_model)
+      .def_readonly("distortion", &SelfCalibrationResult::distortion)
+      .def_readonly("model_chosen", &SelfCalibrationResult::model_chosen)
+      .def_readonly("fixed", &SelfCalibrationResult::fixed)
       .def_readonly("stages", &SelfCalibrationResult::stages)
       .def("report", &SelfCalibrationResult::Report, "The stage report as a Markdown table.")
       .def("__repr__", [](const SelfCalibrationResult& r) {

@@ -226,6 +226,7 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readwrite("min_inliers", &ReconstructOptions::min_inliers)
       .def_readwrite("outlier_threshold", &ReconstructOptions::outlier_threshold)
       .def_readwrite("square_pixels", &ReconstructOptions::square_pixels)
+      .def_readwrite("camera_model", &ReconstructOptions::camera_model)
       .def_readwrite("min_track_length", &ReconstructOptions::min_track_length)
       .def_readwrite("ladder", &ReconstructOptions::ladder);
   py::class_<ReconstructResult>(m, "ReconstructResult")

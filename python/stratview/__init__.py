@@ -139,6 +139,15 @@ def _observation_arrays(observations):
     return o[:, 0], o[:, 1], o[:, 2:]
 
 
+def camera_model(value) -> "CameraModel":
+    """A :class:`CameraModel` from itself or COLMAP's name ("SIMPLE_RADIAL", …); ValueError otherwise."""
+    if isinstance(value, _core.CameraModel):
+        return value
+    if not isinstance(value, str):
+        raise ValueError(f"camera_model must be a CameraModel or a COLMAP model name, got {value!r}")
+    return _core.camera_model_from_name(value)
+
+
 def upgrade(Ps, points=None, observations=None, options=None, **settings):
     """The whole ladder: projective → affine → metric → refined (seed 000 §6.4, §7.3, eq. 50, 63).
 
@@ -147,14 +156,17 @@ def upgrade(Ps, points=None, observations=None, options=None, **settings):
     ``(camera, point, x, y)`` in pixels. ``options``: a :class:`SelfCalibrationOptions`;
     keyword settings override its fields (``intrinsics="constant"|"varying"|"auto"``,
     ``principal_points`` (a guess also seeds the dual-quadric start), ``plane_at_infinity``,
-    ``metric_refine``, …) and the camera model: ``zero_skew`` and ``square_pixels`` constrain
+    ``metric_refine``, ``camera_model`` ("PINHOLE" by default; "SIMPLE_RADIAL", "RADIAL",
+    "OPENCV" estimate lens distortion in metric BA), …) and: ``zero_skew`` and ``square_pixels`` constrain
     both the calibration roots and metric BA (metric BA assumes zero skew by default),
     ``principal_point`` (known) the calibration.
 
     Returns a :class:`SelfCalibrationResult`: ``status`` ("ok", "near-critical", "critical",
     "failed") with ``reason`` and ``critical_motion``, ``unobservable``, metric ``cameras``,
     ``A`` (one per view), ``H`` (4×4, metric cameras ∼ Ps[i] @ H), Euclidean ``points``,
-    ``plane_at_infinity``, ``stages`` and ``report()``.
+    ``plane_at_infinity``, ``camera_model``, ``distortion`` (k1, k2, p1, p2 per view),
+    ``model_chosen`` (the rung of the camera-model ladder) and ``fixed`` (what it fixes, and why),
+    ``stages`` and ``report()``.
     """
     import numpy as _np
 
@@ -167,6 +179,8 @@ def upgrade(Ps, points=None, observations=None, options=None, **settings):
         elif key == "principal_points":
             pp = _np.asarray(value, float)
             opts.principal_points = [pp] if pp.ndim == 1 else list(pp)
+        elif key == "camera_model":
+            opts.camera_model = camera_model(value)
         elif key.startswith("_") or not hasattr(opts, key):
             raise ValueError(f"unknown upgrade setting {key!r}")
         else:
@@ -176,7 +190,7 @@ def upgrade(Ps, points=None, observations=None, options=None, **settings):
     return _core.self_calibrate(Ps, X, ci, pi, xy, opts)
 
 
-__all__ += ["locate_plane_at_infinity", "upgrade"]
+__all__ += ["locate_plane_at_infinity", "upgrade", "camera_model"]
 
 
 _STRATA = ("projective", "affine", "similarity", "euclidean")

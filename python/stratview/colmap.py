@@ -125,7 +125,10 @@ def reconstruct(database_path, assume: str = "constant", options=None, **setting
     rejection), the self-calibration ladder (``assume="constant"|"per_image"|"auto"``; only the
     image sizes are used, for the principal-point guess), metric BA. Returns a
     ReconstructResult (``model`` — a metric COLMAP model —, ``ladder`` with its stage report,
-    ``projective``, ``status``). ``settings`` set ReconstructOptions fields."""
+    ``projective``, ``status``). ``settings`` set ReconstructOptions fields, e.g.
+    ``camera_model="SIMPLE_RADIAL"`` (the default; "SIMPLE_PINHOLE", "PINHOLE", "RADIAL", "OPENCV")."""
+    import stratview as sv
+
     opts = options if options is not None else ReconstructOptions()
     modes = {"constant": "constant", "per_image": "per_image", "auto": "auto"}
     if assume not in modes:
@@ -134,6 +137,8 @@ def reconstruct(database_path, assume: str = "constant", options=None, **setting
     for key, value in settings.items():
         if key.startswith("_") or not hasattr(opts, key):
             raise ValueError(f"unknown reconstruct setting {key!r}")
+        if key == "camera_model":
+            value = sv.camera_model(value)
         setattr(opts, key, value)
     db = read_database(database_path)
     return _colmap.reconstruct_from_database(db, opts)

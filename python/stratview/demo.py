@@ -230,6 +230,16 @@ def run_pipeline(output, n=10, seed=1, compare_colmap=True):
     return 0
 
 
+def quiet_colmap() -> None:
+    """Silences pycolmap's glog INFO/WARNING lines (errors still print); stratview's own progress
+    lines are unaffected."""
+    try:
+        import pycolmap
+    except ImportError:
+        return
+    pycolmap.logging.minloglevel = 2
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--identities", action="store_true",
@@ -238,7 +248,10 @@ def main(argv=None) -> int:
     parser.add_argument("--output", default="stratview_demo", help="output folder")
     parser.add_argument("--views", type=int, default=10)
     parser.add_argument("--no-colmap-mapper", action="store_true", help="skip COLMAP's mapper")
+    parser.add_argument("--verbose", action="store_true", help="keep COLMAP's own (glog) log lines")
     args = parser.parse_args(argv)
+    if not args.verbose:
+        quiet_colmap()
     if not args.identities:
         return run_pipeline(args.output, args.views, 1 if args.seed is None else args.seed,
                             not args.no_colmap_mapper)

@@ -9,6 +9,9 @@ import numpy as np
 import pytest
 
 import stratview as sv
+from stratview.demo import quiet_colmap
+
+quiet_colmap()  # pycolmap's glog lines would flood the test log (pytest -s)
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 TOL = 1e-9  # relative tolerance of the seed identities

@@ -77,8 +77,29 @@ Eigen::Vector4d Quaternion(const Eigen::Matrix3d& R) {
   return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
 }
 
-Camera PinholeCamera(std::uint32_t id, const Eigen::Matrix3d& A, std::uint64_t w, std::uint64_t h) {
+// A COLMAP camera of the metric stage's model: intrinsics A (zero skew) and distortion d =
+// (k1, k2, p1, p2) (camera/distortion.h, the same formulas as COLMAP's models).
+Camera MetricCamera(std::uint32_t id, CameraModel model, const Eigen::Matrix3d& A, const Eigen::Vector4d& d,
+                    std::uint64_t w, std::uint64_t h) {
+  const double f = HasSquarePixels(model) ? 0.5 * (A(0, 0) + A(1, 1)) : A(0, 0);
+  switch (model) {
+    case CameraModel::kSimplePinhole:
+      return Camera{id, static_cast<int>(CameraModelId::kSimplePinhole), w, h, {f, A(0, 2), A(1, 2)}};
+    case CameraModel::kSimpleRadial:
+      return Camera{id, static_cast<int>(CameraModelId::kSimpleRadial), w, h, {f, A(0, 2), A(1, 2), d(0)}};
+    case CameraModel::kRadial:
+      return Camera{id, static_cast<int>(CameraModelId::kRadial), w, h, {f, A(0, 2), A(1, 2), d(0), d(1)}};
+    case CameraModel::kOpenCV:
+      return Camera{id, static_cast<int>(CameraModelId::kOpenCV), w, h,
+                    {A(0, 0), A(1, 1), A(0, 2), A(1, 2), d(0), d(1), d(2), d(3)}};
+    case CameraModel::kPinhole:
+      break;
+  }
   return Camera{id, static_cast<int>(CameraModelId::kPinhole), w, h, {A(0, 0), A(1, 1), A(0, 2), A(1, 2)}};
+}
+
+Eigen::Vector4d DistortionOf(const SelfCalibrationResult& r, size_t view) {
+  return view < r.distortion.size() ? r.distortion[view] : Eigen::Vector4d::Zero();
 }
 
 }  // namespace
@@ -98,7 +119,8 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp, const SelfCa
     const Camera& sc = source.CameraById(src.camera_id);
     const CameraDecomposition d = DecomposeCamera(r.cameras[i]);
     const std::uint32_t cid = shared ? 1u : static_cast<std::uint32_t>(i + 1);
-    if (!shared || i == 0) m.cameras.push_back(PinholeCamera(cid, d.A, sc.width, sc.height));
+    if (!shared || i == 0)
+      m.cameras.push_back(MetricCamera(cid, r.camera_model, d.A, DistortionOf(r, i), sc.width, sc.height));
     Image im;
     im.image_id = src.image_id;
     im.name = src.name;
@@ -240,6 +262,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   }
   SelfCalibrationOptions lo = options.ladder;
   lo.intrinsics = options.intrinsics == "per_image" ? "varying" : options.intrinsics;
+  lo.camera_model = options.camera_model;
   lo.calibration.square_pixels = lo.calibration.square_pixels || options.square_pixels;
   lo.bundle.square_pixels = lo.bundle.square_pixels || options.square_pixels;
   if (lo.principal_points.empty()) {
@@ -266,7 +289,9 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     const Camera& dcam = DbCamera(db, id);
     const CameraDecomposition d = DecomposeCamera(res.ladder.cameras[v]);
     const std::uint32_t cid = shared ? 1u : static_cast<std::uint32_t>(v + 1);
-    if (!shared || v == 0) m.cameras.push_back(PinholeCamera(cid, d.A, dcam.width, dcam.height));
+    if (!shared || v == 0)
+      m.cameras.push_back(MetricCamera(cid, res.ladder.camera_model, d.A, DistortionOf(res.ladder, v),
+                                       dcam.width, dcam.height));
     Image im;
     im.image_id = id;
     im.name = DbImage(db, id).name;
@@ -287,7 +312,10 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     const auto& o = used_obs[k];
     pts[o.point].track.push_back({reg_ids[o.camera], static_cast<std::uint32_t>(used_kp[k].second)});
     const Eigen::Vector4d& Xm = res.ladder.points[o.point];
-    if (Xm(3) != 0.0) err2[o.point] += ((res.ladder.cameras[o.camera] * Xm).hnormalized() - o.x).squaredNorm();
+    if (Xm(3) == 0.0) continue;
+    const CameraDecomposition dc = DecomposeCamera(res.ladder.cameras[o.camera]);
+    const Eigen::Vector3d Xc = dc.R * Xm.hnormalized() + dc.T;
+    err2[o.point] += (ProjectWithDistortion(dc.A, DistortionOf(res.ladder, o.camera), Xc) - o.x).squaredNorm();
   }
   for (size_t p = 0; p < X.size(); ++p) {
     const Eigen::Vector4d& Xm = res.ladder.points[p];

@@ -37,8 +37,9 @@ SpaceQuery SpaceQueryFromModel(const Model& model);
 // A well-conditioned random 4×4 (for discarding the metric frame), seeded.
 Eigen::Matrix4d RandomSpaceHomography(std::uint64_t seed);
 
-// A metric COLMAP model from a successful ladder result on `imported` (from `source`): PINHOLE
-// cameras (one shared camera for constant intrinsics, else one per image), poses from the
+// A metric COLMAP model from a successful ladder result on `imported` (from `source`): cameras of
+// the result's camera model with its distortion (one shared camera for constant intrinsics, else
+// one per image), poses from the
 // metric cameras, points from the result, names/ids/tracks of `source`, undistorted keypoints.
 Model MetricModel(const Model& source, const ProjectiveImport& imported, const SelfCalibrationResult& result);
 
@@ -47,6 +48,9 @@ struct ReconstructOptions {
   int min_inliers = 15;                 // verified pairs with fewer inlier matches are ignored
   double outlier_threshold = 4.0;       // pixels (projective reconstruction)
   bool square_pixels = true;
+  // The camera model of the metric stage and of the model written (COLMAP's names; lens
+  // distortion estimated in the metric bundle adjustment). COLMAP's default.
+  CameraModel camera_model = CameraModel::kSimpleRadial;
   int min_track_length = 2;
   SelfCalibrationOptions ladder;        // intrinsics/principal_points are set from the above
   void Check() const;

@@ -8,34 +8,51 @@
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
+#include "stratview/camera/distortion.h"
 
 namespace stratview {
 
 namespace {
 
-// Intrinsics block: [f = α_u, aspect = α_v/α_u, u0, v0, γ].
+// Intrinsics block: [f = α_u, aspect = α_v/α_u, u0, v0, γ]; distortion block [k1, k2, p1, p2].
 struct MetricReprojectionCost {
   explicit MetricReprojectionCost(const Eigen::Vector2d& x) : x_(x) {}
   template <typename T>
-  bool operator()(const T* K, const T* rot, const T* trans, const T* X, T* r) const {
+  bool operator()(const T* K, const T* dist, const T* rot, const T* trans, const T* X, T* r) const {
     T p[3];
     ceres::AngleAxisRotatePoint(rot, X, p);
     p[0] += trans[0];
     p[1] += trans[1];
     p[2] += trans[2];
-    const T u = p[0] / p[2], v = p[1] / p[2];
+    T u, v;
+    Distort(dist, p[0] / p[2], p[1] / p[2], &u, &v);
     r[0] = K[0] * u + K[4] * v + K[2] - T(x_(0));
     r[1] = K[1] * K[0] * v + K[3] - T(x_(1));
     return true;
   }
+  static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
+    return new ceres::AutoDiffCostFunction<MetricReprojectionCost, 2, 5, 4, 3, 3, 3>(new MetricReprojectionCost(x));
+  }
   Eigen::Vector2d x_;
 };
 
+// Soft focal prior: weight · (f − f0).
+struct FocalPriorCost {
+  FocalPriorCost(double f0, double weight) : f0_(f0), weight_(weight) {}
+  template <typename T>
+  bool operator()(const T* K, T* r) const {
+    r[0] = T(weight_) * (K[0] - T(f0_));
+    return true;
+  }
+  static ceres::CostFunction* Create(double f0, double weight) {
+    return new ceres::AutoDiffCostFunction<FocalPriorCost, 1, 5>(new FocalPriorCost(f0, weight));
+  }
+  double f0_, weight_;
+};
+
 double Rms(const MetricBundleResult& r, const std::vector<Observation>& obs) {
-  const Matrix34dList P = r.Cameras();
   double sum = 0.0;
-  for (const auto& o : obs)
-    sum += ((P[o.camera] * r.points[o.point].homogeneous()).hnormalized() - o.x).squaredNorm();
+  for (const auto& o : obs) sum += (r.Project(o.camera, r.points[o.point]) - o.x).squaredNorm();
   return std::sqrt(sum / static_cast<double>(obs.size()));
 }
 
@@ -44,6 +61,18 @@ double Rms(const MetricBundleResult& r, const std::vector<Observation>& obs) {
 void MetricBundleOptions::Check() const {
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
   STRATVIEW_CHECK(std::isfinite(huber_delta) && huber_delta >= 0.0, "huber_delta must be ≥ 0");
+  STRATVIEW_CHECK(radial_coefficients >= 0 && radial_coefficients <= 2,
+                  "radial_coefficients must be 0, 1 or 2, got " << radial_coefficients);
+  for (const auto& d : initial_distortion) CheckFinite(d, "initial_distortion");
+  STRATVIEW_CHECK(std::isfinite(focal_prior) && focal_prior >= 0.0, "focal_prior must be ≥ 0");
+  if (focal_prior > 0.0) CheckPositive(focal_prior_sigma, "focal_prior_sigma");
+  CheckPositive(prior_noise, "prior_noise");
+}
+
+Eigen::Vector2d MetricBundleResult::Project(int view, const Eigen::Vector3d& X) const {
+  const Eigen::Vector3d Xc = R[view] * X + t[view];
+  if (distortion.empty()) return (A[view] * Xc).hnormalized();
+  return ProjectWithDistortion(A[view], distortion[view], Xc);
 }
 
 Matrix34dList MetricBundleResult::Cameras() const {
@@ -69,6 +98,17 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   const size_t n = cameras.size();
   std::vector<Eigen::Matrix<double, 5, 1>> K(options.shared_intrinsics ? 1 : n);
   std::vector<Eigen::Vector3d> rot(n), trans(n);
+  const size_t nd = options.shared_intrinsics ? 1 : n;
+  STRATVIEW_CHECK(options.initial_distortion.size() <= 1 || options.initial_distortion.size() == n,
+                  "initial_distortion: give none, one or one per view");
+  std::vector<Eigen::Vector4d> dist(nd, Eigen::Vector4d::Zero());
+  for (size_t k = 0; k < nd; ++k) {
+    if (!options.initial_distortion.empty())
+      dist[k] = options.initial_distortion[options.initial_distortion.size() == 1 ? 0 : k];
+    if (options.radial_coefficients < 2) dist[k](1) = 0.0;
+    if (options.radial_coefficients < 1) dist[k](0) = 0.0;
+    if (!options.tangential) dist[k].tail<2>().setZero();
+  }
   for (size_t i = 0; i < n; ++i) {
     const CameraDecomposition d = DecomposeCamera(cameras[i]);
     r.A.push_back(d.A);
@@ -86,16 +126,35 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   for (size_t i = 0; i < n; ++i) {  // the start actually used
     const auto& k = K[options.shared_intrinsics ? 0 : i];
     r.A[i] << k(0), k(4), k(2), 0.0, k(1) * k(0), k(3), 0.0, 0.0, 1.0;
+    r.distortion.push_back(dist[options.shared_intrinsics ? 0 : i]);
   }
   r.initial_rms = Rms(r, observations);
 
   ceres::Problem problem;
   ceres::LossFunction* loss = options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr;
   for (const auto& o : observations) {
-    auto* cost = new ceres::AutoDiffCostFunction<MetricReprojectionCost, 2, 5, 3, 3, 3>(
-        new MetricReprojectionCost(o.x));
-    problem.AddResidualBlock(cost, loss, K[options.shared_intrinsics ? 0 : o.camera].data(),
+    const size_t k = options.shared_intrinsics ? 0 : static_cast<size_t>(o.camera);
+    problem.AddResidualBlock(MetricReprojectionCost::Create(o.x), loss, K[k].data(), dist[k].data(),
                              rot[o.camera].data(), trans[o.camera].data(), r.points[o.point].data());
+  }
+  if (options.focal_prior > 0.0) {
+    for (auto& k : K)
+      if (problem.HasParameterBlock(k.data()))
+        problem.AddResidualBlock(FocalPriorCost::Create(options.focal_prior,
+                                                        options.prior_noise / options.focal_prior_sigma),
+                                 nullptr, k.data());
+  }
+  std::vector<int> fixed_dist;
+  if (options.radial_coefficients < 1) fixed_dist.push_back(0);
+  if (options.radial_coefficients < 2) fixed_dist.push_back(1);
+  if (!options.tangential) fixed_dist.insert(fixed_dist.end(), {2, 3});
+  for (auto& d : dist) {
+    if (!problem.HasParameterBlock(d.data())) continue;
+    if (fixed_dist.size() == 4) {
+      problem.SetParameterBlockConstant(d.data());
+    } else if (!fixed_dist.empty()) {
+      problem.SetManifold(d.data(), new ceres::SubsetManifold(4, fixed_dist));
+    }
   }
   problem.SetParameterBlockConstant(rot[0].data());
   problem.SetParameterBlockConstant(trans[0].data());
@@ -128,10 +187,16 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     Eigen::Matrix3d A;
     A << k(0), k(4), k(2), 0.0, k(1) * k(0), k(3), 0.0, 0.0, 1.0;
     r.A[i] = A;
+    r.distortion[i] = dist[options.shared_intrinsics ? 0 : i];
     ceres::AngleAxisToRotationMatrix(rot[i].data(), ceres::ColumnMajorAdapter3x3(r.R[i].data()));
     r.t[i] = trans[i];
   }
   r.final_rms = Rms(r, observations);
+  r.cost = 0.5 * r.final_rms * r.final_rms * static_cast<double>(observations.size());
+  if (options.focal_prior > 0.0) {
+    const double w = options.prior_noise / options.focal_prior_sigma;
+    for (const auto& k : K) r.cost += 0.5 * std::pow(w * (k(0) - options.focal_prior), 2);
+  }
   STRATVIEW_CHECK(std::isfinite(r.final_rms), "metric bundle adjustment diverged");
   return r;
 }

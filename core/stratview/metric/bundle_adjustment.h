@@ -1,6 +1,7 @@
-// Metric bundle adjustment (Ceres) after the upgrade: x ∼ A_c [R_i | t_i] X with intrinsics
-// shared by all views or per view, a choice of free intrinsic parameters, rotations as
-// angle-axis, optional robust (Huber) loss; pixel residuals. The first pose is held fixed (the
+// Metric bundle adjustment (Ceres) after the upgrade: x = A_c · distort_c(π([R_i | t_i] X)) with
+// intrinsics (and lens distortion, camera/distortion.h) shared by all views or per view, a choice
+// of free intrinsic parameters, rotations as angle-axis, optional robust (Huber) loss and a soft
+// focal-length prior; pixel residuals. The first pose is held fixed (the
 // similarity gauge's rotation and translation); the remaining scale gauge is left to the damping.
 #pragma once
 
@@ -24,18 +25,32 @@ struct MetricBundleOptions {
   bool refine_skew = false;            // γ (held at its start unless refined)
   bool zero_skew = false;              // γ = 0 (set, not refined)
   double huber_delta = 0.0;            // > 0: Huber loss with this scale (pixels)
+  // Lens distortion (k1, k2, p1, p2 of camera/distortion.h), estimated from zero (or from
+  // initial_distortion): 0, 1 (k1) or 2 (k1, k2) radial coefficients, tangential p1 p2 (OpenCV).
+  int radial_coefficients = 0;
+  bool tangential = false;
+  std::vector<Eigen::Vector4d> initial_distortion;  // empty, one (shared) or one per view
+  // focal_prior > 0: a soft prior on f = α_u, the residual prior_noise · (f − focal_prior) /
+  // focal_prior_sigma added to the pixel residuals (one per intrinsics block): a Gaussian prior
+  // of standard deviation focal_prior_sigma (pixels of f) against pixel noise prior_noise.
+  double focal_prior = 0.0;
+  double focal_prior_sigma = 0.0;
+  double prior_noise = 1.0;
   int max_iterations = 100;
   void Check() const;
 };
 
 struct MetricBundleResult {
   std::vector<Eigen::Matrix3d> A;   // one per view (identical if shared)
+  std::vector<Eigen::Vector4d> distortion;  // (k1, k2, p1, p2) per view (zero: none)
   std::vector<Eigen::Matrix3d> R;   // world → camera
   Vector3dList t;
   Vector3dList points;              // Euclidean 3D points
   double initial_rms = 0.0, final_rms = 0.0;
   int iterations = 0;
-  Matrix34dList Cameras() const;    // A_i [R_i | t_i]
+  double cost = 0.0;                // ½ Σ residual² at the end (with the prior, without the loss)
+  Matrix34dList Cameras() const;    // A_i [R_i | t_i] (the pinhole part)
+  Eigen::Vector2d Project(int view, const Eigen::Vector3d& X) const;  // with distortion
 };
 
 // Starts from finite cameras (e.g. the metric cameras of an upgrade, any scale) and Euclidean

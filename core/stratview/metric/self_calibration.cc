@@ -14,6 +14,7 @@
 #include "stratview/base/check.h"
 #include "stratview/camera/camera.h"
 #include "stratview/metric/dual_quadric.h"
+#include "stratview/metric/focal_sweep.h"
 #include "stratview/projective/multi_view.h"
 #include "stratview/projective/two_view.h"
 
@@ -195,6 +196,223 @@ bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>
   return true;
 }
 
+// The metric BA options of the general model: the user's bundle options with the camera model's
+// focal lengths and distortion; one shared intrinsics block for constant intrinsics.
+MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options, const std::string& model) {
+  MetricBundleOptions bo = options.bundle;
+  bo.shared_intrinsics = model == "constant";
+  if (model == "varying") bo.square_pixels = true, bo.refine_skew = false;
+  if (HasSquarePixels(options.camera_model)) bo.square_pixels = true;
+  bo.radial_coefficients = RadialCoefficients(options.camera_model);
+  bo.tangential = HasTangential(options.camera_model);
+  return bo;
+}
+
+// Euclidean points of one hypothesis (those not at infinity) and the observations re-indexed.
+struct MetricProblem {
+  Vector3dList X3;
+  std::vector<Observation> obs;
+  std::vector<int> map;  // input point → X3 index, −1 at infinity
+};
+
+MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
+                             const std::vector<Observation>& observations) {
+  int at_inf = 0;
+  const Vector4dList Xm = MetricPoints(H, X, &at_inf);
+  MetricProblem p;
+  p.map.assign(X.size(), -1);
+  for (size_t k = 0; k < X.size(); ++k)
+    if (Xm[k](3) != 0.0) p.map[k] = static_cast<int>(p.X3.size()), p.X3.push_back(Xm[k].head<3>());
+  for (const auto& o : observations)
+    if (p.map[o.point] >= 0) p.obs.push_back({o.camera, p.map[o.point], o.x});
+  return p;
+}
+
+bool ValidIntrinsics(const MetricBundleResult& b) {
+  bool valid = std::isfinite(b.final_rms);
+  for (const auto& Ai : b.A) valid = valid && Ai.allFinite() && Ai(0, 0) > 0.0 && Ai(1, 1) > 0.0;
+  for (const auto& d : b.distortion) valid = valid && d.allFinite();
+  return valid;
+}
+
+// One metric fit: a hypothesis' problem, the options it was adjusted with and the result.
+struct MetricFit {
+  MetricProblem problem;
+  MetricBundleOptions options;
+  MetricBundleResult ba;
+  std::string rung;
+  int hypothesis = 0;
+  bool valid = false;
+};
+
+// Free intrinsic and distortion parameters of a fit (the poses and points are common to all).
+int FreeIntrinsics(const MetricBundleOptions& bo, int views) {
+  const int per = (bo.refine_focal ? 1 : 0) + (bo.refine_aspect && !bo.square_pixels ? 1 : 0) +
+                  (bo.refine_principal_point ? 2 : 0) + (bo.refine_skew && !bo.zero_skew ? 1 : 0) +
+                  bo.radial_coefficients + (bo.tangential ? 2 : 0);
+  return per * (bo.shared_intrinsics ? 1 : views);
+}
+
+struct LadderChoice {
+  int index = -1;           // rung chosen (−1: none accepted)
+  int hypothesis = 0;
+  bool general_accepted = false;
+  MetricFit fit;
+  std::vector<std::string> fixed;
+};
+
+// A start for a rung: the cameras (principal point moved to `pp` when given), points and
+// distortion of a previous fit.
+MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,
+                const std::optional<Eigen::Vector2d>& pp) {
+  MetricFit f;
+  f.problem = start.problem;
+  f.options = bo;
+  f.options.initial_distortion = start.ba.distortion;
+  f.rung = rung;
+  f.hypothesis = start.hypothesis;
+  Matrix34dList cams;
+  for (size_t i = 0; i < start.ba.R.size(); ++i) {
+    Eigen::Matrix3d A = start.ba.A[i];
+    if (pp) A(0, 2) = (*pp)(0), A(1, 2) = (*pp)(1);
+    cams.push_back(ComposeCamera(A, start.ba.R[i], start.ba.t[i]));
+  }
+  try {
+    f.ba = BundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);
+    f.valid = ValidIntrinsics(f.ba);
+  } catch (const std::invalid_argument&) {
+    f.valid = false;
+  }
+  return f;
+}
+
+// The model ladder of the constant-intrinsics metric stage (see SelfCalibrationOptions).
+LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
+                            const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
+                            double limit, int num_points, int views, StageReport* stage) {
+  LadderChoice out;
+  std::vector<int> order;
+  for (size_t h = 0; h < fits.size(); ++h)
+    if (fits[h].valid) fits[h].hypothesis = static_cast<int>(h), order.push_back(static_cast<int>(h));
+  if (order.empty()) return out;
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return fits[a].ba.final_rms < fits[b].ba.final_rms; });
+  const MetricFit& general = fits[order[0]];
+  const double n_obs = static_cast<double>(general.problem.obs.size());
+  const double dof_p = 2.0 * n_obs - (11.0 * views - 15.0 + 3.0 * num_points);
+  const double sigma2 = dof_p > 0.0 ? projective_rms * projective_rms * n_obs / dof_p
+                                    : projective_rms * projective_rms;
+  auto bic = [&](const MetricFit& f) {
+    const double S = f.ba.final_rms * f.ba.final_rms * static_cast<double>(f.problem.obs.size());
+    return S / std::max(sigma2, 1e-300) + FreeIntrinsics(f.options, views) * std::log(2.0 * n_obs);
+  };
+  std::vector<MetricFit> rungs{general};
+  out.general_accepted = general.ba.final_rms <= limit;
+  // The constrained rungs, each from the previous rung's fit (and, when the general model was
+  // not accepted, also from the best three hypotheses' general fits).
+  MetricBundleOptions bo = general.options;
+  const bool square_rung = !bo.square_pixels;
+  const std::optional<Eigen::Vector2d> pp = pp_guess.empty() ? std::nullopt
+                                                              : std::optional<Eigen::Vector2d>(pp_guess[0]);
+  struct Step { std::string name; MetricBundleOptions bo; bool move_pp; };
+  std::vector<Step> steps;
+  if (square_rung) bo.square_pixels = true, steps.push_back({"square pixels", bo, false});
+  if (pp) bo.refine_principal_point = false, steps.push_back({"principal point at prior", bo, true});
+  const double f0 = options.focal_prior > 0.0 ? options.focal_prior
+                                              : (pp ? 1.2 * 2.0 * pp->maxCoeff() : 0.0);
+  if (f0 > 0.0) {
+    bo.focal_prior = f0;
+    bo.focal_prior_sigma = options.focal_prior_sigma * f0;
+    bo.prior_noise = std::max(projective_rms, 1e-3);
+    steps.push_back({"focal prior", bo, true});
+  }
+  for (const Step& st : steps) {
+    std::vector<const MetricFit*> starts{&rungs.back()};
+    if (!out.general_accepted)
+      for (size_t k = 0; k < order.size() && k < 3; ++k) starts.push_back(&fits[order[k]]);
+    MetricFit best;
+    for (const MetricFit* s : starts) {
+      if (!s->valid) continue;
+      MetricFit f = Refit(*s, st.bo, st.name, st.move_pp ? pp : std::nullopt);
+      if (f.valid && (!best.valid || f.ba.final_rms < best.ba.final_rms)) best = std::move(f);
+    }
+    if (!best.valid) break;
+    rungs.push_back(std::move(best));
+  }
+  std::ostringstream os;
+  int pick = -1;
+  for (size_t k = 0; k < rungs.size(); ++k) {
+    const bool ok = rungs[k].ba.final_rms <= limit;
+    const double b = bic(rungs[k]);
+    os << (k ? "; " : "") << rungs[k].rung << ": rms " << Num(rungs[k].ba.final_rms) << " px, BIC " << Num(b)
+       << (ok ? " (accepted)" : " (rejected: rms > " + Num(limit) + ")");
+    stage->values.push_back({rungs[k].rung + " rms", rungs[k].ba.final_rms});
+    if (ok && (pick < 0 || b < bic(rungs[pick]))) pick = static_cast<int>(k);
+  }
+  if (pick < 0) {
+    stage->status = "failed";
+    stage->detail = "no camera model accepted: " + os.str();
+    return out;
+  }
+  out.index = pick;
+  out.fit = rungs[pick];
+  out.hypothesis = rungs[pick].hypothesis;
+  stage->status = out.general_accepted ? "ok" : "constrained";
+  stage->detail = "chosen: " + rungs[pick].rung + "; " + os.str();
+  const std::string why = out.general_accepted
+                              ? "BIC prefers it"
+                              : "the general model failed the gate (rms " + Num(general.ba.final_rms) + " px)";
+  const MetricBundleOptions& c = out.fit.options;
+  if (HasSquarePixels(options.camera_model))
+    out.fixed.push_back(std::string("aspect ratio 1 (camera model ") + CameraModelName(options.camera_model) + ")");
+  else if (c.square_pixels)
+    out.fixed.push_back("aspect ratio 1 (" + why + ")");
+  if (c.zero_skew) out.fixed.push_back("skew 0 (assumed)");
+  if (!c.refine_principal_point && pp)
+    out.fixed.push_back("principal point at (" + Num((*pp)(0)) + ", " + Num((*pp)(1)) + ") (" + why + ")");
+  if (c.focal_prior > 0.0)
+    out.fixed.push_back("focal length tied to " + Num(c.focal_prior) + " px by a soft prior (σ " +
+                        Num(100.0 * options.focal_prior_sigma) + " %) (" + why + ")");
+  return out;
+}
+
+// Relative 1σ of the focal length from a profile of the metric fit (f held at f̂(1 ± 5 %),
+// everything else re-adjusted; σ_f = 0.05 / √(Δχ²)); −1 when it cannot be computed.
+double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, StageReport* stage) {
+  MetricBundleOptions bo = fit.options;
+  bo.refine_focal = false;
+  bo.initial_distortion = fit.ba.distortion;
+  const auto& obs = fit.problem.obs;
+  const double S = fit.ba.final_rms * fit.ba.final_rms * static_cast<double>(obs.size());
+  const double params = 3.0 * fit.ba.points.size() + 6.0 * (n - 1) - 1.0 + FreeIntrinsics(fit.options, n);
+  const double dof = 2.0 * obs.size() - params;
+  double dchi2 = 0.0;
+  int sides = 0;
+  for (double delta : {-0.05, 0.05}) {
+    Matrix34dList cams = cameras;
+    for (auto& C : cams) {
+      const CameraDecomposition d = DecomposeCamera(C);
+      Eigen::Matrix3d A = d.A;
+      if (bo.shared_intrinsics || &C == &cams[0])
+        A.topRows<2>() << A(0, 0) * (1 + delta), A(0, 1), A(0, 2), 0.0, A(1, 1) * (1 + delta), A(1, 2);
+      C = ComposeCamera(A, d.R, d.T);
+    }
+    try {
+      const MetricBundleResult b = BundleAdjustMetric(cams, fit.ba.points, obs, bo);
+      const double Sd = b.final_rms * b.final_rms * static_cast<double>(obs.size());
+      if (dof > 0 && S > 0) {
+        dchi2 += std::max(0.0, Sd - S) / (S / dof);
+        ++sides;
+      }
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  if (sides != 2 || !(dchi2 > 0.0)) return -1.0;
+  const double sigma = 0.05 / std::sqrt(dchi2 / 2.0);
+  stage->values.push_back({"focal 1σ (relative, profile)", sigma});
+  return sigma;
+}
+
 
 }  // namespace
 
@@ -215,6 +433,9 @@ void SelfCalibrationOptions::Check() const {
   CheckPositive(forward_motion_deg, "forward_motion_deg");
   CheckPositive(small_rotation_deg, "small_rotation_deg");
   STRATVIEW_CHECK(max_hypotheses > 0, "max_hypotheses must be positive");
+  STRATVIEW_CHECK(focal_sweep_candidates > 0, "focal_sweep_candidates must be positive");
+  STRATVIEW_CHECK(std::isfinite(focal_prior) && focal_prior >= 0.0, "focal_prior must be ≥ 0");
+  CheckPositive(focal_prior_sigma, "focal_prior_sigma");
 }
 
 std::string SelfCalibrationResult::Report() const {
@@ -593,8 +814,31 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                     " most consistent of " + std::to_string(hyps.size()) + " hypotheses kept";
       hyps = sorted;
     }
+    // Focal-sweep candidates (zero skew, square pixels, principal-point guess): on real noise
+    // the modulus minima can miss the true plane; these come with their own A.
+    int swept = 0;
+    if (options.focal_sweep && !options.plane_at_infinity && !pp_guess.empty()) {
+      FocalSweepOptions fo;
+      fo.principal_point = pp_guess[0];
+      fo.scale = 2.0 * pp_guess[0].maxCoeff();
+      fo.max_candidates = options.focal_sweep_candidates;
+      if (fo.scale > 0.0) {
+        for (const FocalCandidate& fc : FocalSweep(Ps, fo)) {
+          const Eigen::Vector4d pc = can.T.inverse().transpose() * fc.plane.plane;
+          if (!(std::abs(pc(3)) > 1e-12 * pc.norm())) continue;
+          Eigen::Matrix3d A;
+          A << fc.focal, 0.0, pp_guess[0](0), 0.0, fc.focal, pp_guess[0](1), 0.0, 0.0, 1.0;
+          Hypothesis h = Build(Ps, can, pc.head<3>() / pc(3), A,
+                               "focal sweep f = " + Num(fc.focal) + " (residual " + Num(fc.plane.residual) + ")");
+          if (!Usable(h, X, observations)) continue;
+          hyps.push_back(h);
+          ++swept;
+        }
+      }
+    }
     const CalibrationResult& cal = res.calibration;
     c.detail = cal.status;
+    if (swept > 0) c.detail += "; " + std::to_string(swept) + " focal-sweep hypotheses";
     if (hyps.size() > 1) c.detail += "; " + std::to_string(hyps.size()) + " hypotheses (plane × root)";
     int degenerate = 0;
     for (const auto& cd : cal.candidates) degenerate += cd.degenerate ? 1 : 0;
@@ -691,53 +935,38 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                            : "critical",
                        res.critical_motion, res.reason);
 
-  // 4. Metric refinement: every hypothesis through metric BA, the lowest RMS kept.
+  // 4. Metric refinement: every hypothesis through metric BA under the general model, the lowest
+  // RMS kept; then the model ladder (constant intrinsics) and the acceptance gate.
   int chosen = 0;
   MetricBundleResult best_ba;
+  bool constrained_only = false;
   if (have_obs && options.metric_refine) {
+    const MetricBundleOptions general = GeneralBundleOptions(options, model);
     StageReport s{"metric refinement", "metric bundle adjustment (Ceres), " +
                                            std::string(model == "constant" ? "shared" : "per-view") +
-                                           " intrinsics", "", "", {}};
+                                           " intrinsics, " + CameraModelName(options.camera_model), "", "", {}};
     double best = std::numeric_limits<double>::infinity();
     std::ostringstream tried;
+    std::vector<MetricFit> fits(hyps.size());
     for (size_t h = 0; h < hyps.size(); ++h) {
-      int at_inf = 0;
-      const Vector4dList Xm = MetricPoints(hyps[h].H, X, &at_inf);
-      Vector3dList X3;
-      std::vector<Observation> obs;
-      std::vector<int> map(X.size(), -1);
-      for (size_t p = 0; p < X.size(); ++p)
-        if (Xm[p](3) != 0.0) map[p] = static_cast<int>(X3.size()), X3.push_back(Xm[p].head<3>());
-      for (const auto& o : observations)
-        if (map[o.point] >= 0) obs.push_back({o.camera, map[o.point], o.x});
-      if (obs.empty()) continue;
-      MetricBundleOptions bo = options.bundle;
-      bo.shared_intrinsics = model == "constant";
-      if (model == "varying") bo.square_pixels = true, bo.refine_skew = false;
-      MetricBundleResult b;
+      MetricFit& f = fits[h];
+      f.problem = CompactProblem(hyps[h].H, X, observations);
+      f.options = general;
+      f.rung = "general";
+      if (f.problem.obs.empty()) continue;
       try {
-        b = BundleAdjustMetric(hyps[h].cameras, X3, obs, bo);
+        f.ba = BundleAdjustMetric(hyps[h].cameras, f.problem.X3, f.problem.obs, general);
       } catch (const std::invalid_argument& e) {
         tried << (h ? "; " : "") << hyps[h].label << ": " << e.what();
         continue;
       }
-      tried << (h ? "; " : "") << hyps[h].label << ": rms " << Num(b.initial_rms) << " → " << Num(b.final_rms);
-      bool valid = std::isfinite(b.final_rms);
-      for (const auto& Ai : b.A) valid = valid && Ai.allFinite() && Ai(0, 0) > 0.0 && Ai(1, 1) > 0.0;
-      if (!valid) {
+      tried << (h ? "; " : "") << hyps[h].label << ": rms " << Num(f.ba.initial_rms) << " → " << Num(f.ba.final_rms);
+      if (!ValidIntrinsics(f.ba)) {
         tried << " (rejected: degenerate intrinsics)";
         continue;
       }
-      if (b.final_rms < best) {
-        best = b.final_rms;
-        chosen = static_cast<int>(h);
-        // Points back in input indexing.
-        Vector3dList full(X.size(), Eigen::Vector3d::Zero());
-        for (size_t p = 0; p < X.size(); ++p)
-          if (map[p] >= 0) full[p] = b.points[map[p]];
-        b.points = full;
-        best_ba = b;
-      }
+      f.valid = true;
+      if (f.ba.final_rms < best) best = f.ba.final_rms, chosen = static_cast<int>(h);
     }
     if (!std::isfinite(best)) {
       s.status = "failed";
@@ -745,59 +974,46 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       res.stages.push_back(s);
       return fail("failed", res.critical_motion, "metric bundle adjustment failed: " + tried.str());
     }
-    res.metric_rms = best;
     const double limit = options.max_metric_rms_ratio * res.projective_rms + 1e-3;
+    const double general_rms = best;
     s.values = {{"rms", best}, {"projective_rms", res.projective_rms}, {"hypotheses", double(hyps.size())}};
-    s.detail = "chosen: " + hyps[chosen].label + " (lowest RMS); tried: " + tried.str();
+    s.detail = "best: " + hyps[chosen].label + " (lowest RMS); tried: " + tried.str();
     s.status = best <= limit ? "ok" : "inconsistent";
     res.stages.push_back(s);
+    MetricFit fit = fits[chosen];
+    if (model == "constant" && options.model_ladder) {
+      StageReport l{"camera model", "ladder: general → square pixels → principal point at prior → "
+                                    "focal prior; RMS gate, then BIC", "", "", {}};
+      const LadderChoice lc = FitModelLadder(options, fits, pp_guess, res.projective_rms, limit,
+                                             static_cast<int>(X.size()), n, &l);
+      res.stages.push_back(l);
+      if (lc.index >= 0) {
+        fit = lc.fit;
+        chosen = lc.hypothesis;
+        constrained_only = !lc.general_accepted;
+        res.fixed = lc.fixed;
+        if (constrained_only)
+          res.reason = "the general model failed the metric gate (RMS " + Num(general_rms) + " px > " +
+                       Num(limit) + " px); accepted: " + fit.rung;
+      }
+    }
+    res.model_chosen = fit.rung;
+    res.camera_model = options.camera_model;
+    best = fit.ba.final_rms;
+    best_ba = fit.ba;
+    // Points back in input indexing.
+    Vector3dList full(X.size(), Eigen::Vector3d::Zero());
+    for (size_t p = 0; p < X.size(); ++p)
+      if (fit.problem.map[p] >= 0) full[p] = best_ba.points[fit.problem.map[p]];
+    best_ba.points = full;
+    res.metric_rms = best;
     res.cameras = best_ba.Cameras();
     res.A = best_ba.A;
+    res.distortion = best_ba.distortion;
     // Profile of the focal length (view 0's; shared, or the first of the per-view ones).
-    if (best <= limit) {
-      std::vector<Observation> obs;
-      Vector3dList X3;
-      std::vector<int> map(X.size(), -1);
-      for (size_t p = 0; p < X.size(); ++p)
-        if (best_ba.points[p] != Eigen::Vector3d::Zero())
-          map[p] = static_cast<int>(X3.size()), X3.push_back(best_ba.points[p]);
-      for (const auto& o : observations)
-        if (map[o.point] >= 0) obs.push_back({o.camera, map[o.point], o.x});
-      MetricBundleOptions bo = options.bundle;
-      bo.shared_intrinsics = model == "constant";
-      if (model == "varying") bo.square_pixels = true, bo.refine_skew = false;
-      bo.refine_focal = false;
-      const double S = best * best * static_cast<double>(obs.size());
-      const int free_intr = (bo.refine_aspect && !bo.square_pixels ? 1 : 0) + 1 +
-                            (bo.refine_principal_point ? 2 : 0) + (bo.refine_skew && !bo.zero_skew ? 1 : 0);
-      const double params = 3.0 * X3.size() + 6.0 * (n - 1) - 1.0 +
-                            free_intr * (bo.shared_intrinsics ? 1.0 : double(n));
-      const double dof = 2.0 * obs.size() - params;
-      double dchi2 = 0.0;
-      int sides = 0;
-      for (double delta : {-0.05, 0.05}) {
-        Matrix34dList cams = res.cameras;
-        for (auto& C : cams) {
-          const CameraDecomposition d = DecomposeCamera(C);
-          Eigen::Matrix3d A = d.A;
-          if (bo.shared_intrinsics || &C == &cams[0]) A.topRows<2>() << A(0, 0) * (1 + delta), A(0, 1),
-                                                          A(0, 2), 0.0, A(1, 1) * (1 + delta), A(1, 2);
-          C = ComposeCamera(A, d.R, d.T);
-        }
-        try {
-          const MetricBundleResult b = BundleAdjustMetric(cams, X3, obs, bo);
-          const double Sd = b.final_rms * b.final_rms * static_cast<double>(obs.size());
-          if (dof > 0 && S > 0) {
-            dchi2 += std::max(0.0, Sd - S) / (S / dof);
-            ++sides;
-          }
-        } catch (const std::invalid_argument&) {
-        }
-      }
-      if (sides == 2 && dchi2 > 0.0) {
-        res.focal_uncertainty = 0.05 / std::sqrt(dchi2 / 2.0);
-        res.stages.back().values.push_back({"focal 1σ (relative, profile)", res.focal_uncertainty});
-      }
+    if (best <= limit && fit.options.focal_prior <= 0.0) {
+      const double sigma = FocalProfile(fit, res.cameras, n, &res.stages.back());
+      if (sigma > 0.0) res.focal_uncertainty = sigma;
     }
     res.H = hyps[chosen].H;
     res.points.assign(X.size(), Eigen::Vector4d::Zero());
@@ -806,7 +1022,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (best > limit) {
       res.status = "failed";
       res.reason = "the metric fit costs too much: RMS " + Num(best) + " px vs projective " +
-                   Num(res.projective_rms) + " px (the intrinsics are not " +
+                   Num(res.projective_rms) + " px under every camera model tried (the intrinsics are not " +
                    (model == "constant" ? "constant" : "of the assumed model") +
                    ", or the plane at infinity is wrong)";
       return res;
@@ -875,14 +1091,23 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     const bool exact = !res.critical_motion.empty();  // the calibration saw an exact family
     res.critical_motion = near;
     const bool determined = !(res.focal_uncertainty > options.max_focal_uncertainty);
-    res.status = exact && determined ? "ok" : "near-critical";
+    const std::string constrained = constrained_only ? "; " + res.reason : "";
+    res.status = exact && determined && !constrained_only ? "ok" : "near-critical";
     res.reason = exact && determined
                      ? "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")"
                      : near + ": the result is returned but its intrinsics are poorly determined";
+    res.reason += constrained;
     if (exact && hyps.size() > 1) {
       res.reason += "; other roots of the constraints gave " + std::to_string(hyps.size() - 1) +
                     " further hypotheses";
     }
+    return res;
+  }
+  if (constrained_only) {
+    // Only a constrained camera model fits: returned, with what was fixed and why.
+    res.status = "near-critical";
+    if (res.critical_motion.empty()) res.critical_motion = "intrinsics not determined by the data";
+    res.unobservable = res.fixed;
     return res;
   }
   res.status = "ok";

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "stratview/base/types.h"
+#include "stratview/camera/distortion.h"
 #include "stratview/metric/bundle_adjustment.h"
 #include "stratview/metric/kruppa.h"
 #include "stratview/metric/upgrade.h"
@@ -66,6 +67,24 @@ struct SelfCalibrationOptions {
   // Plane × root hypotheses passed to metric BA: the most consistent ones (smallest
   // ‖H K Hᵀ − K‖), plus the dual-quadric start.
   int max_hypotheses = 8;
+  // The camera model of the metric stage (camera/distortion.h): PINHOLE keeps f_x and f_y
+  // (unless bundle.square_pixels), the SIMPLE_* and RADIAL models one focal length, *RADIAL and
+  // OPENCV estimate lens distortion in the metric bundle adjustment.
+  CameraModel camera_model = CameraModel::kPinhole;
+  // Plane-at-infinity candidates from a sweep of the focal length with zero skew, square pixels
+  // and the principal-point guess (metric/focal_sweep.h), tried beside the modulus minima
+  // (constant intrinsics).
+  bool focal_sweep = true;
+  int focal_sweep_candidates = 3;
+  // The model ladder (constant intrinsics, with observations): after the general model, the
+  // constrained ones — square pixels, principal point at its prior (principal_points or the
+  // observations' centre), a soft focal prior — are fitted; a model is accepted by the RMS gate
+  // (max_metric_rms_ratio) and the accepted one with the lowest BIC is kept. The status is "ok"
+  // only when the general model was accepted, "near-critical" when only a constrained one was.
+  bool model_ladder = true;
+  double focal_prior = 0.0;          // pixels; ≤ 0: 1.2 · max(w, h), the image size taken as
+                                     // twice the largest principal-point coordinate
+  double focal_prior_sigma = 0.25;   // relative standard deviation of the soft focal prior
   void Check() const;
 };
 
@@ -95,6 +114,11 @@ struct SelfCalibrationResult {
   std::vector<int> intrinsics_changes;  // views where A changes (varying model)
   double projective_rms = -1.0, metric_rms = -1.0;  // pixels; −1 without observations
   double focal_uncertainty = -1.0;  // relative 1σ of f from the profile (−1: not computed)
+  CameraModel camera_model = CameraModel::kPinhole;  // the model fitted by the metric stage
+  std::vector<Eigen::Vector4d> distortion;  // (k1, k2, p1, p2) per view (camera/distortion.h)
+  std::string model_chosen;        // rung of the model ladder: "general", "square pixels",
+                                   // "principal point at prior", "focal prior"
+  std::vector<std::string> fixed;  // parameters the chosen model fixes, and why
   std::vector<StageReport> stages;
   std::string Report() const;   // the stage report as Markdown
 };

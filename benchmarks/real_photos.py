@@ -1,0 +1,218 @@
+"""Real-photograph benchmark (issue 16): stratview reconstruct vs COLMAP's uncalibrated incremental
+mapper on the same COLMAP database, against ground-truth cameras where they exist.
+
+Sets (from ../shared/data, STRATVIEW_SHARED_DATA): strecha/entry-P10 and strecha/castle-P30 (true K,
+R, C in truth.json), vgg/Merton-College-I (3 photos; VGG's own cameras, an estimate, used for
+rotations only) and sacre_coeur (10 Internet photos, per-image cameras, no truth).
+
+Per set: pycolmap 4.2.1 SIFT extraction (SIMPLE_RADIAL, one camera for the set unless per-image)
+and exhaustive matching on CPU, then, on that database, `stratview.colmap.reconstruct` and
+`pycolmap.incremental_mapping` (its uncalibrated defaults: SIMPLE_RADIAL, focal prior
+1.2·max(w, h), principal point fixed at the centre). Reported: views registered, focal error
+(|f_x − f_x,true| / f_x,true; the true camera has aspect 1.0017, so a square-pixel model cannot do
+better than ≈ 0.085 % against f_x — the error against √(f_x f_y) is given beside it), principal point
+error (px), median / max relative rotation error over all pairs of registered views (gauge-free),
+reprojection RMS, camera model chosen, status and wall time.
+
+Run: .venv/bin/python benchmarks/real_photos.py [--sets entry-P10 castle-P30 ...] [--work DIR]
+Writes benchmarks/results/real_photos.md (and prints it). Databases are cached in --work.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import os
+import pathlib
+import tempfile
+import time
+
+import numpy as np
+import pycolmap
+
+import stratview.colmap as svc
+
+OUT = pathlib.Path(__file__).resolve().parent / "results" / "real_photos.md"
+SHARED = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA",
+                                     pathlib.Path(__file__).resolve().parents[2] / "shared" / "data"))
+
+SETS = {
+    "entry-P10": ("strecha/entry-P10/images", "strecha", False),
+    "castle-P30": ("strecha/castle-P30/images", "strecha", False),
+    "Merton-College-I": ("vgg/Merton-College-I/images", "vgg", False),
+    "sacre_coeur": ("sacre_coeur/images", None, True),
+}
+
+
+def build_database(db: pathlib.Path, images: pathlib.Path, per_image: bool) -> float:
+    if db.exists():
+        return 0.0
+    t0 = time.perf_counter()
+    ro = pycolmap.ImageReaderOptions()
+    ro.camera_model = "SIMPLE_RADIAL"
+    mode = pycolmap.CameraMode.PER_IMAGE if per_image else pycolmap.CameraMode.SINGLE
+    tmp = db.with_suffix(".partial")
+    tmp.unlink(missing_ok=True)
+    pycolmap.extract_features(str(tmp), str(images), camera_mode=mode, reader_options=ro,
+                              device=pycolmap.Device.cpu)
+    pycolmap.match_exhaustive(str(tmp), device=pycolmap.Device.cpu)
+    tmp.rename(db)
+    return time.perf_counter() - t0
+
+
+def truth_of(name: str, kind: str | None):
+    """name → (K, R world→cam) or None."""
+    if kind == "strecha":
+        d = json.loads((SHARED / "strecha" / name / "truth.json").read_text())
+        return {k: (np.array(v["K"]), np.array(v["R_cam_to_world"]).T) for k, v in d.items()}
+    if kind == "vgg":
+        root = SHARED / "vgg" / name
+        out = {}
+        for p in sorted(root.glob("*.P")):
+            P = np.loadtxt(p)
+            K, R = rq(P[:, :3])
+            out[p.stem + ".jpg"] = (K, R)
+        return out
+    return None
+
+
+def rq(M):
+    """M = K R with K upper triangular, positive diagonal, R a rotation."""
+    Q, U = np.linalg.qr(np.flipud(M).T)
+    K = np.flipud(np.fliplr(U.T))
+    R = np.flipud(Q.T)
+    S = np.diag(np.sign(np.diag(K)))
+    K, R = K @ S, S @ R
+    if np.linalg.det(R) < 0:
+        R = -R
+    return K / K[2, 2], R
+
+
+def cameras_of(model):
+    """image name → (K, R world→cam) of a stratview Model."""
+    cams = {c.camera_id: c for c in model.cameras}
+    out = {}
+    for im in model.images:
+        c = cams[im.camera_id]
+        p = list(c.params)
+        if len(p) == 3 or c.model_id in (0, 2, 3):  # SIMPLE_PINHOLE, SIMPLE_RADIAL, RADIAL: f cx cy …
+            K = np.array([[p[0], 0, p[1]], [0, p[0], p[2]], [0, 0, 1.0]])
+        else:  # PINHOLE, OPENCV: fx fy cx cy …
+            K = np.array([[p[0], 0, p[2]], [0, p[1], p[3]], [0, 0, 1.0]])
+        out[im.name] = (K, im.rotation())
+    return out
+
+
+def rotation_errors(est, truth):
+    names = sorted(set(est) & set(truth))
+    errs = []
+    for a, b in itertools.combinations(names, 2):
+        Re = est[b][1] @ est[a][1].T
+        Rt = truth[b][1] @ truth[a][1].T
+        c = (np.trace(Re @ Rt.T) - 1) / 2
+        errs.append(np.degrees(np.arccos(np.clip(c, -1, 1))))
+    return (float(np.median(errs)), float(np.max(errs))) if errs else (np.nan, np.nan)
+
+
+def intrinsics_errors(est, truth):
+    names = sorted(set(est) & set(truth))
+    fe, fg, pe = [], [], []
+    for n in names:
+        K, Kt = est[n][0], truth[n][0]
+        fe.append(abs(K[0, 0] - Kt[0, 0]) / Kt[0, 0])
+        fg.append(abs(np.sqrt(K[0, 0] * K[1, 1]) - np.sqrt(Kt[0, 0] * Kt[1, 1])) / np.sqrt(Kt[0, 0] * Kt[1, 1]))
+        pe.append(np.linalg.norm(K[:2, 2] - Kt[:2, 2]))
+    if not names:
+        return np.nan, np.nan, np.nan
+    return 100 * float(np.max(fe)), 100 * float(np.max(fg)), float(np.max(pe))
+
+
+def rms_pycolmap(rec):
+    e = []
+    for im in rec.images.values():
+        cam = rec.cameras[im.camera_id]
+        for p in im.points2D:
+            if p.has_point3D():
+                x = cam.img_from_cam(im.cam_from_world() * rec.points3D[p.point3D_id].xyz)
+                e.append(np.sum((x - p.xy) ** 2))
+    return float(np.sqrt(np.mean(e))) if e else np.nan
+
+
+def run_stratview(db, per_image):
+    t0 = time.perf_counter()
+    r = svc.reconstruct(db, assume="per_image" if per_image else "constant")
+    t = time.perf_counter() - t0
+    ok = r.status in ("ok", "near-critical")
+    return dict(status=r.status, views=len(r.model.images) if ok else 0,
+                cams=cameras_of(r.model) if ok else {}, rms=r.ladder.metric_rms if ok else np.nan,
+                model=getattr(r.ladder, "camera_model", "PINHOLE"), time=t,
+                note=r.ladder.reason)
+
+
+def run_colmap(db, images, work):
+    out = work / "mapper"
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    recs = pycolmap.incremental_mapping(str(db), str(images), str(out))
+    t = time.perf_counter() - t0
+    if not recs:
+        return dict(status="no model", views=0, cams={}, rms=np.nan, model="SIMPLE_RADIAL", time=t, note="")
+    best = max(recs.values(), key=lambda r: r.num_reg_images())
+    m = svc.from_pycolmap(best)
+    return dict(status="ok", views=best.num_reg_images(), cams=cameras_of(m), rms=rms_pycolmap(best),
+                model="SIMPLE_RADIAL", time=t, note="")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sets", nargs="*", default=list(SETS))
+    ap.add_argument("--work", type=pathlib.Path, default=None, help="database cache (default: a temporary folder)")
+    ap.add_argument("--out", type=pathlib.Path, default=OUT)
+    args = ap.parse_args(argv)
+    pycolmap.logging.minloglevel = 2
+    rows, notes = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        work = args.work or pathlib.Path(tmp)
+        for name in args.sets:
+            rel, kind, per_image = SETS[name]
+            images = SHARED / rel
+            if not images.is_dir():
+                notes.append(f"- {name}: not found at {images} (set STRATVIEW_SHARED_DATA)")
+                continue
+            d = work / name
+            d.mkdir(parents=True, exist_ok=True)
+            db = d / "database.db"
+            t_db = build_database(db, images, per_image)
+            truth = truth_of(name, kind)
+            n_images = len(list(images.glob("*.jpg")))
+            for who, res in (("stratview", run_stratview(db, per_image)), ("COLMAP mapper", run_colmap(db, images, d))):
+                fe, fg, pe = intrinsics_errors(res["cams"], truth) if truth and kind == "strecha" else (np.nan,) * 3
+                med, mx = rotation_errors(res["cams"], truth) if truth else (np.nan, np.nan)
+                rows.append([name, who, f"{res['views']}/{n_images}", fe, fg, pe, med, mx, res["rms"],
+                             res["model"], res["status"], res["time"]])
+                if res["note"]:
+                    notes.append(f"- {name}, {who}: {res['note']}")
+            if t_db:
+                notes.append(f"- {name}: features + exhaustive matching {t_db:.0f} s")
+    f = lambda x, p=3: "—" if x is None or (isinstance(x, float) and np.isnan(x)) else f"{x:.{p}f}"
+    lines = ["# Real photographs: stratview reconstruct vs COLMAP's mapper", "",
+             "Generated by `benchmarks/real_photos.py` (pycolmap 4.2.1, CPU, same database for both; "
+             "COLMAP with its uncalibrated defaults). Focal error: |f_x − f_x,true|/f_x,true; "
+             "√(f_x f_y) error beside it (the true aspect is 1.0017). Rotation: relative rotation error "
+             "over all pairs. Merton-I: VGG's cameras (an estimate) for rotations only.", "",
+             "| set | program | views | focal error % | √(fx fy) error % | pp error px | rot. median ° | rot. max ° | "
+             "RMS px | camera model | status | time s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append("| " + " | ".join([r[0], r[1], r[2], f(r[3]), f(r[4]), f(r[5], 1), f(r[6]), f(r[7]), f(r[8]),
+                                        r[9], r[10], f(r[11], 1)]) + " |")
+    lines += ["", "Notes:", ""] + notes
+    text = "\n".join(lines) + "\n"
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
