@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates python/stratview/_core.pyi from the installed extension (pybind11-stubgen).
-# tests/python/test_stubs.py checks that the committed stub matches.
+# tests/python/test_package.py (test_committed_stubs_match_the_extension) checks that the committed stub matches.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}

@@ -2,6 +2,7 @@
 // direct projective → metric methods (dual_quadric.h, kruppa_equations.h).
 #include "common.h"
 #include "stratview/metric/dual_quadric.h"
+#include "stratview/metric/focal_sweep.h"
 #include "stratview/metric/kruppa.h"
 #include "stratview/metric/kruppa_equations.h"
 #include "stratview/camera/distortion.h"
@@ -109,6 +110,32 @@ void BindSelfCalibration(py::module_& m) {
         "A0"_a, "H_inf_from_first"_a, "change_tol"_a = 1e-6, "moduli_tol"_a = 1e-6,
         "K_i ∼ H∞0i K_0 H∞0iᵀ along a sequence (eq. 63), flagging where the intrinsics change.");
 
+  // ---- plane at infinity from an assumed calibration; focal sweep (metric/focal_sweep.h)
+  py::class_<CalibratedPlane>(m, "CalibratedPlane")
+      .def_readonly("plane", &CalibratedPlane::plane)
+      .def_readonly("residual", &CalibratedPlane::residual);
+  m.def("plane_at_infinity_from_calibration",
+        [](const py::object& Ps, const Array& A) { return PlaneAtInfinityFromCalibration(ToCameras(Ps, "Ps"), ToMat3(A, "A")); },
+        "Ps"_a, "A"_a,
+        "π∞ from ≥ 3 projective cameras and their assumed constant calibration A (eq. 63 made linear in "
+        "a = ωv, b = vᵀωv, λ_i); residual 0 when A is exactly right.");
+  py::class_<FocalSweepOptions>(m, "FocalSweepOptions")
+      .def(py::init<>())
+      .def_readwrite("principal_point", &FocalSweepOptions::principal_point)
+      .def_readwrite("scale", &FocalSweepOptions::scale)
+      .def_readwrite("min_focal", &FocalSweepOptions::min_focal)
+      .def_readwrite("max_focal", &FocalSweepOptions::max_focal)
+      .def_readwrite("steps", &FocalSweepOptions::steps)
+      .def_readwrite("max_candidates", &FocalSweepOptions::max_candidates);
+  py::class_<FocalCandidate>(m, "FocalCandidate")
+      .def_readonly("focal", &FocalCandidate::focal)
+      .def_readonly("plane", &FocalCandidate::plane);
+  m.def("focal_sweep",
+        [](const py::object& Ps, const FocalSweepOptions& o) { return FocalSweep(ToCameras(Ps, "Ps"), o); },
+        "Ps"_a, "options"_a,
+        "Local minima over a log-spaced focal sweep (zero skew, square pixels, given principal point) of "
+        "the calibrated-plane residual, best first.");
+
   // ---- options
   py::enum_<CameraModel>(m, "CameraModel", "Camera models of the metric stage (COLMAP's names).")
       .value("SIMPLE_PINHOLE", CameraModel::kSimplePinhole)
@@ -137,6 +164,7 @@ void BindSelfCalibration(py::module_& m) {
   py::class_<MetricBundleOptions>(m, "MetricBundleOptions")
       .def(py::init<>())
       .def_readwrite("shared_intrinsics", &MetricBundleOptions::shared_intrinsics)
+      .def_readwrite("intrinsics_groups", &MetricBundleOptions::intrinsics_groups)
       .def_readwrite("refine_focal", &MetricBundleOptions::refine_focal)
       .def_readwrite("refine_aspect", &MetricBundleOptions::refine_aspect)
       .def_readwrite("square_pixels", &MetricBundleOptions::square_pixels)
@@ -176,7 +204,9 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("focal_sweep_candidates", &SelfCalibrationOptions::focal_sweep_candidates)
       .def_readwrite("model_ladder", &SelfCalibrationOptions::model_ladder)
       .def_readwrite("focal_prior", &SelfCalibrationOptions::focal_prior)
-      .def_readwrite("focal_prior_sigma", &SelfCalibrationOptions::focal_prior_sigma);
+      .def_readwrite("focal_prior_sigma", &SelfCalibrationOptions::focal_prior_sigma)
+      .def_readwrite("detect_intrinsics_changes", &SelfCalibrationOptions::detect_intrinsics_changes)
+      .def_readwrite("change_rms_ratio", &SelfCalibrationOptions::change_rms_ratio);
 
   // ---- the ladder
   py::class_<StageReport>(m, "StageReport")
@@ -211,6 +241,7 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("distortion", &SelfCalibrationResult::distortion)
       .def_readonly("model_chosen", &SelfCalibrationResult::model_chosen)
       .def_readonly("fixed", &SelfCalibrationResult::fixed)
+      .def_readonly("intrinsics_groups", &SelfCalibrationResult::intrinsics_groups)
       .def_readonly("stages", &SelfCalibrationResult::stages)
       .def("report", &SelfCalibrationResult::Report, "The stage report as a Markdown table.")
       .def("__repr__", [](const SelfCalibrationResult& r) {

@@ -234,6 +234,19 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readonly("ladder", &ReconstructResult::ladder)
       .def_readonly("projective", &ReconstructResult::projective)
       .def_readonly("image_ids", &ReconstructResult::image_ids)
+      .def_readonly("ladder_cameras", &ReconstructResult::ladder_cameras)
+      .def_property_readonly("ladder_points", [](const ReconstructResult& r) {
+        Eigen::MatrixXd X(r.ladder_points.size(), 4);
+        for (size_t i = 0; i < r.ladder_points.size(); ++i) X.row(i) = r.ladder_points[i].transpose();
+        return X;
+      })
+      .def_property_readonly("ladder_observations", [](const ReconstructResult& r) {
+        Eigen::VectorXi c(r.ladder_observations.size()), q(r.ladder_observations.size());
+        Eigen::MatrixXd xy(r.ladder_observations.size(), 2);
+        for (size_t i = 0; i < r.ladder_observations.size(); ++i)
+          c(i) = r.ladder_observations[i].camera, q(i) = r.ladder_observations[i].point, xy.row(i) = r.ladder_observations[i].x.transpose();
+        return py::make_tuple(c, q, xy);
+      }, "(camera_idx, point_idx, xy) of the ladder's input.")
       .def_readonly("num_tracks", &ReconstructResult::num_tracks)
       .def_readonly("num_observations", &ReconstructResult::num_observations)
       .def_readonly("num_pairs", &ReconstructResult::num_pairs)

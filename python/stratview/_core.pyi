@@ -11,7 +11,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FourLineResult', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'feature_points', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'group_code_box', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'space_feature_points', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'triangulate_segment', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibratedPlane', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CameraModel', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FocalCandidate', 'FocalSweepOptions', 'FourLineResult', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'camera_model_from_name', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'distort', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'feature_points', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'focal_sweep', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'group_code_box', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_calibration', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'space_feature_points', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'triangulate_segment', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -560,6 +560,12 @@ class MetricBundleResult:
     def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
         ...
     @property
+    def cost(self) -> float:
+        ...
+    @property
+    def distortion(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]]:
+        ...
+    @property
     def final_rms(self) -> float:
         ...
     @property
@@ -781,6 +787,115 @@ class CalibrationSequence:
     @property
     def segments(self) -> list[int]:
         ...
+class CalibratedPlane:
+    @property
+    def plane(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def residual(self) -> float:
+        ...
+class FocalSweepOptions:
+    def __init__(self) -> None:
+        ...
+    @property
+    def max_candidates(self) -> int:
+        ...
+    @max_candidates.setter
+    def max_candidates(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_focal(self) -> float:
+        ...
+    @max_focal.setter
+    def max_focal(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_focal(self) -> float:
+        ...
+    @min_focal.setter
+    def min_focal(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def principal_point(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @principal_point.setter
+    def principal_point(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> None:
+        ...
+    @property
+    def scale(self) -> float:
+        ...
+    @scale.setter
+    def scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def steps(self) -> int:
+        ...
+    @steps.setter
+    def steps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class FocalCandidate:
+    @property
+    def focal(self) -> float:
+        ...
+    @property
+    def plane(self) -> CalibratedPlane:
+        ...
+class CameraModel:
+    """
+    Camera models of the metric stage (COLMAP's names).
+    
+    Members:
+    
+      SIMPLE_PINHOLE
+    
+      PINHOLE
+    
+      SIMPLE_RADIAL
+    
+      RADIAL
+    
+      OPENCV
+    """
+    OPENCV: typing.ClassVar[CameraModel]
+    PINHOLE: typing.ClassVar[CameraModel]
+    RADIAL: typing.ClassVar[CameraModel]
+    SIMPLE_PINHOLE: typing.ClassVar[CameraModel]
+    SIMPLE_RADIAL: typing.ClassVar[CameraModel]
+    __members__: typing.ClassVar[dict[str, CameraModel]]
+    @typing.overload
+    def __eq__(self, other: CameraModel) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: CameraModel) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class CalibrationOptions:
     square_pixels: bool
     zero_skew: bool
@@ -817,8 +932,21 @@ class MetricBundleOptions:
     refine_skew: bool
     shared_intrinsics: bool
     square_pixels: bool
+    tangential: bool
     zero_skew: bool
     def __init__(self) -> None:
+        ...
+    @property
+    def focal_prior(self) -> float:
+        ...
+    @focal_prior.setter
+    def focal_prior(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def focal_prior_sigma(self) -> float:
+        ...
+    @focal_prior_sigma.setter
+    def focal_prior_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def huber_delta(self) -> float:
@@ -827,10 +955,28 @@ class MetricBundleOptions:
     def huber_delta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def initial_distortion(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]]:
+        ...
+    @initial_distortion.setter
+    def initial_distortion(self, arg0: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"]]) -> None:
+        ...
+    @property
     def max_iterations(self) -> int:
         ...
     @max_iterations.setter
     def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def prior_noise(self) -> float:
+        ...
+    @prior_noise.setter
+    def prior_noise(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radial_coefficients(self) -> int:
+        ...
+    @radial_coefficients.setter
+    def radial_coefficients(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
 class SelfCalibrationOptions:
     """
@@ -838,8 +984,11 @@ class SelfCalibrationOptions:
     """
     bundle: MetricBundleOptions
     calibration: CalibrationOptions
+    camera_model: CameraModel
+    focal_sweep: bool
     intrinsics: str
     metric_refine: bool
+    model_ladder: bool
     modulus: PlaneAtInfinityOptions
     projective_refine: bool
     def __init__(self) -> None:
@@ -855,6 +1004,24 @@ class SelfCalibrationOptions:
         ...
     @coincident_centres_tol.setter
     def coincident_centres_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def focal_prior(self) -> float:
+        ...
+    @focal_prior.setter
+    def focal_prior(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def focal_prior_sigma(self) -> float:
+        ...
+    @focal_prior_sigma.setter
+    def focal_prior_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def focal_sweep_candidates(self) -> int:
+        ...
+    @focal_sweep_candidates.setter
+    def focal_sweep_candidates(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def forward_motion_deg(self) -> float:
@@ -948,10 +1115,19 @@ class SelfCalibrationResult:
     def calibration(self) -> CalibrationResult:
         ...
     @property
+    def camera_model(self) -> CameraModel:
+        ...
+    @property
     def cameras(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
         ...
     @property
     def critical_motion(self) -> str:
+        ...
+    @property
+    def distortion(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]]:
+        ...
+    @property
+    def fixed(self) -> list[str]:
         ...
     @property
     def focal_uncertainty(self) -> float:
@@ -964,6 +1140,9 @@ class SelfCalibrationResult:
         ...
     @property
     def metric_rms(self) -> float:
+        ...
+    @property
+    def model_chosen(self) -> str:
         ...
     @property
     def plane_at_infinity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
@@ -1207,6 +1386,10 @@ def camera_from_fundamentals(known: typing.Any, Fs: typing.Any) -> typing.Annota
     """
     The camera P with F(known[i], P) ∼ Fs[i] (x_newᵀ F x_i = 0), direct linear method.
     """
+def camera_model_from_name(name: str) -> CameraModel:
+    """
+    CameraModel from COLMAP's name (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV); ValueError otherwise.
+    """
 def cameras_from_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Any = None, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
     """
     (P1, P2) with P1 = [I | 0], P2 = [M + t aᵀ | scale·t] realizing F (seed 001 Prop. 4.6, Theorem 4.8: every realization has this form).
@@ -1323,6 +1506,10 @@ def decompose_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64])
     """
     Unique decomposition P = scale · A [R | T] (seed 000 eq. 6) with A upper triangular, positive diagonal, A[2,2] = 1 and R a rotation. Raises ValueError for a centre at infinity, rank < 3 or NaN/Inf.
     """
+def distort(d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], u: typing.SupportsFloat | typing.SupportsIndex, v: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+    """
+    Distorted normalised coordinates of (u, v) with d = (k1, k2, p1, p2) (COLMAP / OpenCV formulas).
+    """
 def dual_conic(C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     adj(C) ∼ C⁻¹, the line conic.
@@ -1410,6 +1597,10 @@ def five_point_canonical_order(points: typing.Annotated[numpy.typing.ArrayLike, 
 def five_point_invariants(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], symmetric: bool = False, sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
     """
     I1 = |431||521|/(|421||531|), I2 = |421||532|/(|432||521|) (eq. 14) of five points, no three collinear; symmetric=True: the five sorted pencil j-invariants (labelling-free).
+    """
+def focal_sweep(Ps: typing.Any, options: FocalSweepOptions) -> list[FocalCandidate]:
+    """
+    Local minima over a log-spaced focal sweep (zero skew, square pixels, given principal point) of the calibrated-plane residual, best first.
     """
 def four_line_invariants(L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], representation: str = 'points', sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
     """
@@ -1572,6 +1763,10 @@ def optical_center_homogeneous(P: typing.Annotated[numpy.typing.ArrayLike, numpy
 def parallel_length_ratio(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a0: typing.SupportsInt | typing.SupportsIndex, a1: typing.SupportsInt | typing.SupportsIndex, b0: typing.SupportsInt | typing.SupportsIndex, b1: typing.SupportsInt | typing.SupportsIndex, known: str = 'projective', plane_at_infinity: typing.Any = None) -> float:
     """
     Signed |a0a1|/|b0b1| for parallel segments: an affine invariant (parallelism checked).
+    """
+def plane_at_infinity_from_calibration(Ps: typing.Any, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> CalibratedPlane:
+    """
+    π∞ from ≥ 3 projective cameras and their assumed constant calibration A (eq. 63 made linear in a = ωv, b = vᵀωv, λ_i); residual 0 when A is exactly right.
     """
 def plane_at_infinity_from_homography(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], float]:
     """

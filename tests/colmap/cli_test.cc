@@ -88,8 +88,19 @@ TEST(StratviewCli, UpgradesASyntheticModelAndWritesAValidModel) {
   const Model out = ReadModel((dir / "out").string());
   out.Validate();
   ASSERT_EQ(out.cameras.size(), 1u);
+  // The default camera model is COLMAP's SIMPLE_RADIAL: f, cx, cy, k (no distortion here).
+  EXPECT_EQ(out.cameras[0].model_id, static_cast<int>(CameraModelId::kSimpleRadial));
   EXPECT_NEAR(out.cameras[0].params[0], 800.0, 1e-5);
-  EXPECT_NEAR(out.cameras[0].params[2], 320.0, 1e-5);
+  EXPECT_NEAR(out.cameras[0].params[1], 320.0, 1e-5);
+  EXPECT_NEAR(out.cameras[0].params[2], 240.0, 1e-5);
+  EXPECT_NEAR(out.cameras[0].params[3], 0.0, 1e-8);
+  ASSERT_EQ(RunCli("upgrade --camera_model PINHOLE --input_path " + (dir / "in").string() + " --output_path " +
+                   (dir / "pinhole").string()), 0);
+  const Model pinhole = ReadModel((dir / "pinhole").string());
+  EXPECT_EQ(pinhole.cameras[0].model_id, static_cast<int>(CameraModelId::kPinhole));
+  EXPECT_NEAR(pinhole.cameras[0].params[2], 320.0, 1e-5);
+  EXPECT_EQ(RunCli("upgrade --camera_model FISHEYE --input_path " + (dir / "in").string() + " --output_path " +
+                   (dir / "never").string()), 1);
   ASSERT_EQ(out.images.size(), 8u);
   EXPECT_EQ(out.images[3].name, "img3.png");
   EXPECT_EQ(out.images[3].image_id, 103u);

@@ -238,3 +238,61 @@ def test_average_homography_and_homography_dlt():
     assert sv.homography_transfer_rms(H, x1, x2) < 1e-8
     with pytest.raises(ValueError, match="at least 4"):
         sv.estimate_homography(x1[:3], x2[:3])
+
+
+def radially_distorted_scene(seed, k1, n=8, npts=80):
+    """Constant square-pixel camera with radial distortion k1; projective frame G."""
+    r = sv.Random(seed)
+    A = zero_skew_intrinsics(r)
+    A[1, 1] = A[0, 0]
+    G = r.space_homography()
+    P = [r.camera_with_intrinsics(A) for _ in range(n)]
+    X = np.array([r.point_near_origin()[:3] for _ in range(npts)])
+    ci, pi, xy = [], [], []
+    for i, Pi in enumerate(P):
+        d = sv.decompose_camera(Pi)
+        for p, Xp in enumerate(X):
+            Xc = d.R @ Xp + d.T
+            u, v = sv.distort(np.array([k1, 0, 0, 0.0]), Xc[0] / Xc[2], Xc[1] / Xc[2])
+            ci.append(i), pi.append(p), xy.append([A[0, 0] * u + A[0, 2], A[1, 1] * v + A[1, 2]])
+    Xq = np.linalg.solve(G, np.c_[X, np.ones(len(X))].T).T
+    return A, [p @ G for p in P], Xq, (np.array(ci), np.array(pi), np.array(xy))
+
+
+def test_upgrade_estimates_radial_distortion_with_a_radial_camera_model():
+    A, Q, Xq, obs = radially_distorted_scene(81, k1=-0.05)
+    res = sv.upgrade(Q, points=Xq, observations=obs, camera_model="SIMPLE_RADIAL")
+    assert res.status in ("ok", "near-critical"), res.report()
+    assert res.camera_model == sv.CameraModel.SIMPLE_RADIAL
+    assert abs(res.distortion[0][0] - (-0.05)) < 1e-4
+    assert abs(res.A[0][0, 0] - A[0, 0]) < 1e-3 * A[0, 0]
+    assert res.metric_rms < 1e-3
+    assert res.model_chosen in ("general", "principal point at prior")
+    assert any("aspect ratio 1" in f for f in res.fixed)
+    # A pinhole model cannot absorb the distortion: its metric fit costs more.
+    pin = sv.upgrade(Q, points=Xq, observations=obs, camera_model="PINHOLE", square_pixels=True)
+    assert pin.metric_rms > 10 * res.metric_rms
+    with pytest.raises(ValueError, match="camera_model"):
+        sv.upgrade(Q, points=Xq, observations=obs, camera_model="FISHEYE")
+    with pytest.raises(ValueError, match="camera_model"):
+        sv.upgrade(Q, points=Xq, observations=obs, camera_model=3)
+
+
+def test_focal_sweep_and_calibrated_plane():
+    r = sv.Random(82)
+    A = zero_skew_intrinsics(r)
+    A[1, 1] = A[0, 0]
+    G = r.space_homography()
+    Q = [r.camera_with_intrinsics(A) @ G for _ in range(5)]
+    plane = G.T @ np.array([0, 0, 0, 1.0])
+    c = sv.plane_at_infinity_from_calibration(Q, A)
+    assert c.residual < 1e-9 and rel_up_to_scale(c.plane, plane) < 1e-9
+    o = sv.FocalSweepOptions()
+    o.principal_point = A[:2, 2]
+    o.scale = 2 * A[:2, 2].max()
+    best = sv.focal_sweep(Q, o)[0]
+    assert abs(best.focal - A[0, 0]) < 1e-6 * A[0, 0]
+    with pytest.raises(ValueError, match="three cameras"):
+        sv.focal_sweep(Q[:2], o)
+    with pytest.raises(ValueError, match="scale"):
+        sv.focal_sweep(Q, sv.FocalSweepOptions())

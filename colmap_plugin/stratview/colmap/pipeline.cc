@@ -98,6 +98,12 @@ Camera MetricCamera(std::uint32_t id, CameraModel model, const Eigen::Matrix3d& 
   return Camera{id, static_cast<int>(CameraModelId::kPinhole), w, h, {A(0, 0), A(1, 1), A(0, 2), A(1, 2)}};
 }
 
+// COLMAP camera id of a view: one per intrinsics block (shared, groups with changes, per view).
+std::uint32_t CameraIdOf(const SelfCalibrationResult& r, size_t view) {
+  if (!r.intrinsics_groups.empty()) return static_cast<std::uint32_t>(r.intrinsics_groups[view] + 1);
+  return r.intrinsics == "constant" ? 1u : static_cast<std::uint32_t>(view + 1);
+}
+
 Eigen::Vector4d DistortionOf(const SelfCalibrationResult& r, size_t view) {
   return view < r.distortion.size() ? r.distortion[view] : Eigen::Vector4d::Zero();
 }
@@ -111,15 +117,15 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp, const SelfCa
                   "the result does not match the model (" << r.cameras.size() << " cameras, "
                                                           << r.points.size() << " points)");
   Model m;
-  const bool shared = r.intrinsics == "constant";
+  std::set<std::uint32_t> written;
   std::map<std::pair<int, int>, Eigen::Vector2d> undistorted;
   for (size_t k = 0; k < imp.keypoints.size(); ++k) undistorted[imp.keypoints[k]] = imp.observations[k].x;
   for (size_t i = 0; i < source.images.size(); ++i) {
     const Image& src = source.images[i];
     const Camera& sc = source.CameraById(src.camera_id);
     const CameraDecomposition d = DecomposeCamera(r.cameras[i]);
-    const std::uint32_t cid = shared ? 1u : static_cast<std::uint32_t>(i + 1);
-    if (!shared || i == 0)
+    const std::uint32_t cid = CameraIdOf(r, i);
+    if (!written.count(cid) && written.insert(cid).second)
       m.cameras.push_back(MetricCamera(cid, r.camera_model, d.A, DistortionOf(r, i), sc.width, sc.height));
     Image im;
     im.image_id = src.image_id;
@@ -275,11 +281,14 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     res.status = "failed: fewer than two views registered (" + pr.status + ")";
     return res;
   }
+  res.ladder_cameras = Ps;
+  res.ladder_points = X;
+  res.ladder_observations = used_obs;
   res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
   res.status = res.ladder.status;
   if (res.ladder.status != "ok" && res.ladder.status != "near-critical") return res;
   // The metric model: one image per registered view, one point per triangulated track.
-  const bool shared = res.ladder.intrinsics == "constant";
+  std::set<std::uint32_t> written;
   Model& m = res.model;
   std::map<std::pair<int, int>, std::uint64_t> point_of;  // (view, keypoint) → point3D_id
   for (size_t k = 0; k < used_obs.size(); ++k) point_of[used_kp[k]] = static_cast<std::uint64_t>(used_obs[k].point) + 1;
@@ -288,8 +297,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     const int vi = view.at(id);
     const Camera& dcam = DbCamera(db, id);
     const CameraDecomposition d = DecomposeCamera(res.ladder.cameras[v]);
-    const std::uint32_t cid = shared ? 1u : static_cast<std::uint32_t>(v + 1);
-    if (!shared || v == 0)
+    const std::uint32_t cid = CameraIdOf(res.ladder, v);
+    if (!written.count(cid) && written.insert(cid).second)
       m.cameras.push_back(MetricCamera(cid, res.ladder.camera_model, d.A, DistortionOf(res.ladder, v),
                                        dcam.width, dcam.height));
     Image im;

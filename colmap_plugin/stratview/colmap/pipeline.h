@@ -61,6 +61,11 @@ struct ReconstructResult {
   SelfCalibrationResult ladder;
   ProjectiveReconstruction projective;
   std::vector<std::uint32_t> image_ids; // per view index
+  // The ladder's input: the registered views' projective cameras, the triangulated tracks and
+  // their inlier observations (indices into these two lists; pixels).
+  Matrix34dList ladder_cameras;
+  Vector4dList ladder_points;
+  std::vector<Observation> ladder_observations;
   int num_tracks = 0, num_observations = 0, num_pairs = 0;
   std::string status;                   // the ladder's status, or why reconstruction failed
 };

@@ -96,15 +96,32 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   for (const auto& X : points) CheckFinite(X, "point");
   MetricBundleResult r;
   const size_t n = cameras.size();
-  std::vector<Eigen::Matrix<double, 5, 1>> K(options.shared_intrinsics ? 1 : n);
+  // Intrinsics block of each view: options.intrinsics_groups, else one shared or one per view.
+  std::vector<size_t> group(n);
+  size_t blocks = options.shared_intrinsics ? 1 : n;
+  if (!options.intrinsics_groups.empty()) {
+    STRATVIEW_CHECK(options.intrinsics_groups.size() == n,
+                    "intrinsics_groups: one group per view (" << n << "), got " << options.intrinsics_groups.size());
+    blocks = 0;
+    for (int g : options.intrinsics_groups) {
+      STRATVIEW_CHECK(g >= 0, "intrinsics_groups must be ≥ 0");
+      blocks = std::max(blocks, static_cast<size_t>(g) + 1);
+    }
+  }
+  for (size_t i = 0; i < n; ++i)
+    group[i] = !options.intrinsics_groups.empty() ? static_cast<size_t>(options.intrinsics_groups[i])
+                                                  : (options.shared_intrinsics ? 0 : i);
+  std::vector<Eigen::Matrix<double, 5, 1>> K(blocks);
+  std::vector<bool> started(blocks, false);
   std::vector<Eigen::Vector3d> rot(n), trans(n);
-  const size_t nd = options.shared_intrinsics ? 1 : n;
+  const size_t nd = blocks;
   STRATVIEW_CHECK(options.initial_distortion.size() <= 1 || options.initial_distortion.size() == n,
                   "initial_distortion: give none, one or one per view");
   std::vector<Eigen::Vector4d> dist(nd, Eigen::Vector4d::Zero());
-  for (size_t k = 0; k < nd; ++k) {
+  for (size_t i = n; i-- > 0;)  // each block starts from the distortion of its first view
     if (!options.initial_distortion.empty())
-      dist[k] = options.initial_distortion[options.initial_distortion.size() == 1 ? 0 : k];
+      dist[group[i]] = options.initial_distortion[options.initial_distortion.size() == 1 ? 0 : i];
+  for (size_t k = 0; k < nd; ++k) {
     if (options.radial_coefficients < 2) dist[k](1) = 0.0;
     if (options.radial_coefficients < 1) dist[k](0) = 0.0;
     if (!options.tangential) dist[k].tail<2>().setZero();
@@ -116,24 +133,24 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     r.t.push_back(d.T);
     ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(d.R.data()), rot[i].data());
     trans[i] = d.T;
-    if (!options.shared_intrinsics || i == 0)
-      K[options.shared_intrinsics ? 0 : i] << d.A(0, 0), d.A(1, 1) / d.A(0, 0), d.A(0, 2), d.A(1, 2),
+    if (!started[group[i]])
+      started[group[i]] = true, K[group[i]] << d.A(0, 0), d.A(1, 1) / d.A(0, 0), d.A(0, 2), d.A(1, 2),
           d.A(0, 1);
-    if (options.square_pixels) K[options.shared_intrinsics ? 0 : i](1) = 1.0;
-    if (options.zero_skew) K[options.shared_intrinsics ? 0 : i](4) = 0.0;
+    if (options.square_pixels) K[group[i]](1) = 1.0;
+    if (options.zero_skew) K[group[i]](4) = 0.0;
   }
   r.points = points;
   for (size_t i = 0; i < n; ++i) {  // the start actually used
-    const auto& k = K[options.shared_intrinsics ? 0 : i];
+    const auto& k = K[group[i]];
     r.A[i] << k(0), k(4), k(2), 0.0, k(1) * k(0), k(3), 0.0, 0.0, 1.0;
-    r.distortion.push_back(dist[options.shared_intrinsics ? 0 : i]);
+    r.distortion.push_back(dist[group[i]]);
   }
   r.initial_rms = Rms(r, observations);
 
   ceres::Problem problem;
   ceres::LossFunction* loss = options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr;
   for (const auto& o : observations) {
-    const size_t k = options.shared_intrinsics ? 0 : static_cast<size_t>(o.camera);
+    const size_t k = group[static_cast<size_t>(o.camera)];
     problem.AddResidualBlock(MetricReprojectionCost::Create(o.x), loss, K[k].data(), dist[k].data(),
                              rot[o.camera].data(), trans[o.camera].data(), r.points[o.point].data());
   }
@@ -183,11 +200,11 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   }
   r.iterations = static_cast<int>(summary.iterations.size());
   for (size_t i = 0; i < n; ++i) {
-    const auto& k = K[options.shared_intrinsics ? 0 : i];
+    const auto& k = K[group[i]];
     Eigen::Matrix3d A;
     A << k(0), k(4), k(2), 0.0, k(1) * k(0), k(3), 0.0, 0.0, 1.0;
     r.A[i] = A;
-    r.distortion[i] = dist[options.shared_intrinsics ? 0 : i];
+    r.distortion[i] = dist[group[i]];
     ceres::AngleAxisToRotationMatrix(rot[i].data(), ceres::ColumnMajorAdapter3x3(r.R[i].data()));
     r.t[i] = trans[i];
   }

@@ -15,6 +15,10 @@ namespace stratview {
 
 struct MetricBundleOptions {
   bool shared_intrinsics = true;
+  // Non-empty: the intrinsics block of each view (0, 1, …; views of one group share A and the
+  // distortion), overriding shared_intrinsics — e.g. constant intrinsics except at views where
+  // they changed.
+  std::vector<int> intrinsics_groups;
   // Free intrinsic parameters (the others stay at their initial values).
   // Free intrinsic parameters: f = α_u, the aspect ratio α_v/α_u, (u0, v0), γ. To hold both
   // focal lengths set refine_focal = refine_aspect = false.
@@ -29,7 +33,7 @@ struct MetricBundleOptions {
   // initial_distortion): 0, 1 (k1) or 2 (k1, k2) radial coefficients, tangential p1 p2 (OpenCV).
   int radial_coefficients = 0;
   bool tangential = false;
-  std::vector<Eigen::Vector4d> initial_distortion;  // empty, one (shared) or one per view
+  std::vector<Eigen::Vector4d> initial_distortion;  // empty, one (shared) or one per view/block
   // focal_prior > 0: a soft prior on f = α_u, the residual prior_noise · (f − focal_prior) /
   // focal_prior_sigma added to the pixel residuals (one per intrinsics block): a Gaussian prior
   // of standard deviation focal_prior_sigma (pixels of f) against pixel noise prior_noise.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "stratview/base/check.h"
 #include "stratview/camera/camera.h"
@@ -38,12 +39,20 @@ Calibrated Canonical(const Matrix34dList& Ps, const Eigen::Matrix3d& A) {
   return c;
 }
 
-CalibratedPlane Solve(const Calibrated& c) {
+// Per-view orthogonality residuals of the plane v.
+std::vector<double> ViewResiduals(const Calibrated& c, const Eigen::Vector3d& v) {
+  std::vector<double> r;
+  for (size_t i = 1; i < c.cameras.size(); ++i)
+    r.push_back(OrthogonalityResidual(c.cameras[i].leftCols<3>() - c.cameras[i].col(3) * v.transpose()));
+  return r;
+}
+
+// Weighted least squares for (a, b, λ_i) with per-view weights; nullopt when rank-deficient.
+std::optional<Eigen::Vector3d> SolveWeighted(const Calibrated& c, const std::vector<double>& weight) {
   const int n = static_cast<int>(c.cameras.size());
   const int unknowns = 4 + (n - 1);
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(6 * (n - 1), unknowns);
   Eigen::VectorXd rhs(6 * (n - 1));
-  const double w_off = std::sqrt(2.0);
   int row = 0;
   for (int i = 1; i < n; ++i) {
     const Eigen::Matrix3d M = c.cameras[i].leftCols<3>();
@@ -51,30 +60,46 @@ CalibratedPlane Solve(const Calibrated& c) {
     const Eigen::Matrix3d MMt = M * M.transpose();
     for (int r = 0; r < 3; ++r)
       for (int s = r; s < 3; ++s, ++row) {
-        const double w = r == s ? 1.0 : w_off;
+        const double w = weight[i - 1] * (r == s ? 1.0 : std::sqrt(2.0));
         for (int j = 0; j < 3; ++j) L(row, j) = -w * (M(r, j) * t(s) + M(s, j) * t(r));
         L(row, 3) = w * t(r) * t(s);
-        if (r == s) L(row, 4 + (i - 1)) = -1.0;
+        if (r == s) L(row, 4 + (i - 1)) = -weight[i - 1];
         rhs(row) = -w * MMt(r, s);
       }
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(L);
+  if (qr.rank() < unknowns) return std::nullopt;
+  return Eigen::Vector3d(qr.solve(rhs).head<3>());
+}
+
+// The linear solve, then iteratively reweighted (Cauchy weights on the per-view residuals, scale
+// 1.4826 · median) so that a few badly reconstructed views do not move the plane; the residual
+// is the RMS over the best 70 % of the views (all of them for ≤ 3 other views).
+CalibratedPlane Solve(const Calibrated& c) {
+  const int m = static_cast<int>(c.cameras.size()) - 1;
+  std::vector<double> weight(m, 1.0);
   CalibratedPlane out;
-  if (qr.rank() < unknowns) {
-    out.residual = std::numeric_limits<double>::infinity();
-    return out;
+  out.residual = std::numeric_limits<double>::infinity();
+  std::optional<Eigen::Vector3d> v = SolveWeighted(c, weight);
+  if (!v) return out;
+  std::vector<double> r = ViewResiduals(c, *v);
+  for (int it = 0; it < 5 && m > 3; ++it) {
+    std::vector<double> sorted = r;
+    std::nth_element(sorted.begin(), sorted.begin() + m / 2, sorted.end());
+    const double scale = std::max(1.4826 * sorted[m / 2], 1e-12);
+    for (int i = 0; i < m; ++i) weight[i] = 1.0 / (1.0 + std::pow(r[i] / scale, 2));
+    const std::optional<Eigen::Vector3d> next = SolveWeighted(c, weight);
+    if (!next) break;
+    v = next;
+    r = ViewResiduals(c, *v);
   }
-  const Eigen::VectorXd z = qr.solve(rhs);
-  const Eigen::Vector3d v = z.head<3>();
+  std::sort(r.begin(), r.end());
+  const int keep = m > 3 ? std::max(3, static_cast<int>(std::ceil(0.7 * m))) : m;
   double sum = 0.0;
-  for (int i = 1; i < n; ++i) {
-    const Eigen::Matrix3d H = c.cameras[i].leftCols<3>() - c.cameras[i].col(3) * v.transpose();
-    const double r = OrthogonalityResidual(H);
-    sum += r * r;
-  }
-  out.residual = std::sqrt(sum / (n - 1));
+  for (int i = 0; i < keep; ++i) sum += r[i] * r[i];
+  out.residual = std::sqrt(sum / keep);
   // The plane (vᵀ, 1)ᵀ of the canonical frame, in the input frame: π = 𝒯ᵀ π_canonical.
-  out.plane = (c.T.transpose() * v.homogeneous()).normalized();
+  out.plane = (c.T.transpose() * v->homogeneous()).normalized();
   if (!std::isfinite(out.residual) || !out.plane.allFinite())
     out.residual = std::numeric_limits<double>::infinity();
   return out;

@@ -7,10 +7,12 @@
 // Kruppa matrix ω = A Aᵀ known, eq. 63 (ω ∼ H∞1i ω H∞1iᵀ) reads
 //     M_i ω M_iᵀ − M_i a t_iᵀ − t_i aᵀ M_iᵀ + b t_i t_iᵀ = λ_i ω,   a = ω v,  b = vᵀ ω v,
 // which is linear in (a, b, λ_2 … λ_n): 6 equations per view i ≥ 2, solved by least squares
-// (b is then re-derived from a; the residual is that of v = ω⁻¹ a itself). Cameras are
+// (b is then re-derived from a; the residual is that of v = ω⁻¹ a itself), then reweighted per
+// view (Cauchy weights) so that a few badly reconstructed views do not move the plane. Cameras are
 // normalised first (pixels → N x with N = [1/s 0 −u0/s; 0 1/s −v0/s; 0 0 1], each P_i to unit
 // norm), so the residual is comparable across focal lengths: the RMS over views of
-// ‖H ω Hᵀ/‖H ω Hᵀ‖ − ω/‖ω‖‖ (0 when A is exactly the calibration of a metric reconstruction).
+// ‖H ω Hᵀ/‖H ω Hᵀ‖ − ω/‖ω‖‖ over the best 70 % of the views (0 when A is exactly the calibration
+// of a metric reconstruction).
 #pragma once
 
 #include <Eigen/Core>

@@ -39,6 +39,17 @@ double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
   return std::sqrt(s / static_cast<double>(obs.size()));
 }
 
+std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList& X,
+                                      const std::vector<Observation>& obs) {
+  std::vector<double> sum(P.size(), 0.0), count(P.size(), 0.0);
+  for (const auto& o : obs) {
+    sum[o.camera] += ((P[o.camera] * X[o.point]).hnormalized() - o.x).squaredNorm();
+    count[o.camera] += 1.0;
+  }
+  for (size_t i = 0; i < P.size(); ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
+  return sum;
+}
+
 // Euclidean points ℋ⁻¹X (w = 1); points on the plane at infinity become zero and are reported.
 Vector4dList MetricPoints(const Eigen::Matrix4d& H, const Vector4dList& X, int* at_infinity) {
   const Eigen::Matrix4d Hi = H.inverse();
@@ -250,7 +261,21 @@ int FreeIntrinsics(const MetricBundleOptions& bo, int views) {
   const int per = (bo.refine_focal ? 1 : 0) + (bo.refine_aspect && !bo.square_pixels ? 1 : 0) +
                   (bo.refine_principal_point ? 2 : 0) + (bo.refine_skew && !bo.zero_skew ? 1 : 0) +
                   bo.radial_coefficients + (bo.tangential ? 2 : 0);
-  return per * (bo.shared_intrinsics ? 1 : views);
+  int blocks = bo.shared_intrinsics ? 1 : views;
+  if (!bo.intrinsics_groups.empty())
+    blocks = 1 + *std::max_element(bo.intrinsics_groups.begin(), bo.intrinsics_groups.end());
+  return per * blocks;
+}
+
+// Per-view RMS of a metric fit.
+std::vector<double> ViewRms(const MetricFit& f, int views) {
+  std::vector<double> sum(views, 0.0), count(views, 0.0);
+  for (const auto& o : f.problem.obs) {
+    sum[o.camera] += (f.ba.Project(o.camera, f.ba.points[o.point]) - o.x).squaredNorm();
+    count[o.camera] += 1.0;
+  }
+  for (int i = 0; i < views; ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
+  return sum;
 }
 
 struct LadderChoice {
@@ -289,7 +314,8 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
 // The model ladder of the constant-intrinsics metric stage (see SelfCalibrationOptions).
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
                             const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
-                            double limit, int num_points, int views, StageReport* stage) {
+                            const std::vector<double>& projective_view_rms, double limit, int num_points,
+                            int views, StageReport* stage) {
   LadderChoice out;
   std::vector<int> order;
   for (size_t h = 0; h < fits.size(); ++h)
@@ -308,9 +334,38 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   };
   std::vector<MetricFit> rungs{general};
   out.general_accepted = general.ba.final_rms <= limit;
+  // Intrinsics changes (eq. 63 along the sequence): views whose metric RMS exceeds
+  // change_rms_ratio × their projective RMS get intrinsics of their own, for as long as views are
+  // flagged, worst first (the views sharing the first view's intrinsics stay a majority, ≥ 3).
+  if (options.detect_intrinsics_changes && views >= 4) {
+    MetricFit cur = general;
+    std::vector<int> groups(views, 0);
+    int next_group = 1;
+    // Greedy: the worst view first (one view's change spreads over the others' residuals).
+    for (int main_group = views; main_group - 1 >= std::max(3, (views + 1) / 2); --main_group) {
+      const std::vector<double> vr = ViewRms(cur, views);
+      int worst = -1;
+      double worst_ratio = options.change_rms_ratio;
+      for (int i = 1; i < views; ++i) {
+        const double ratio = vr[i] / (projective_view_rms[i] + 1e-3);
+        if (groups[i] == 0 && ratio > worst_ratio) worst_ratio = ratio, worst = i;
+      }
+      if (worst < 0) break;
+      groups[worst] = next_group++;
+      MetricBundleOptions bo = cur.options;
+      bo.intrinsics_groups = groups;
+      MetricFit f = Refit(cur, bo, "intrinsics change", std::nullopt);
+      if (!f.valid) break;
+      cur = std::move(f);
+    }
+    if (cur.rung == "intrinsics change") {
+      rungs.push_back(cur);
+      out.general_accepted = out.general_accepted || cur.ba.final_rms <= limit;
+    }
+  }
   // The constrained rungs, each from the previous rung's fit (and, when the general model was
   // not accepted, also from the best three hypotheses' general fits).
-  MetricBundleOptions bo = general.options;
+  MetricBundleOptions bo = rungs.back().options;
   const bool square_rung = !bo.square_pixels;
   const std::optional<Eigen::Vector2d> pp = pp_guess.empty() ? std::nullopt
                                                               : std::optional<Eigen::Vector2d>(pp_guess[0]);
@@ -436,6 +491,7 @@ void SelfCalibrationOptions::Check() const {
   STRATVIEW_CHECK(focal_sweep_candidates > 0, "focal_sweep_candidates must be positive");
   STRATVIEW_CHECK(std::isfinite(focal_prior) && focal_prior >= 0.0, "focal_prior must be ≥ 0");
   CheckPositive(focal_prior_sigma, "focal_prior_sigma");
+  STRATVIEW_CHECK(std::isfinite(change_rms_ratio) && change_rms_ratio > 1.0, "change_rms_ratio must exceed 1");
 }
 
 std::string SelfCalibrationResult::Report() const {
@@ -469,7 +525,7 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
     orbit |= st.name == "critical motions (projective)" && st.detail.find("orbital") != std::string::npos;
   if (!orbit) return r;
   const std::string name = "orbital (turntable) motion";
-  if (r.status == "failed" || r.status == "near-critical") {
+  if (r.status == "failed" || r.status == "near-critical" || (r.status == "ok" && !options.plane_at_infinity)) {
     r.reason = name + ": the modulus constraint is degenerate (a family of planes satisfies it) and "
                       "one combination of the intrinsics is unobservable; give the plane at infinity "
                       "(e.g. from vanishing points) and zero-skew / square-pixel constraints (" + r.reason + ")";
@@ -984,7 +1040,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (model == "constant" && options.model_ladder) {
       StageReport l{"camera model", "ladder: general → square pixels → principal point at prior → "
                                     "focal prior; RMS gate, then BIC", "", "", {}};
-      const LadderChoice lc = FitModelLadder(options, fits, pp_guess, res.projective_rms, limit,
+      const LadderChoice lc = FitModelLadder(options, fits, pp_guess, res.projective_rms,
+                                             ProjectiveViewRms(Ps, X, observations), limit,
                                              static_cast<int>(X.size()), n, &l);
       res.stages.push_back(l);
       if (lc.index >= 0) {
@@ -992,6 +1049,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         chosen = lc.hypothesis;
         constrained_only = !lc.general_accepted;
         res.fixed = lc.fixed;
+        res.intrinsics_groups = fit.options.intrinsics_groups;
+        for (size_t i = 0; i < res.intrinsics_groups.size(); ++i)
+          if (res.intrinsics_groups[i] != 0) res.intrinsics_changes.push_back(static_cast<int>(i));
         if (constrained_only)
           res.reason = "the general model failed the metric gate (RMS " + Num(general_rms) + " px > " +
                        Num(limit) + " px); accepted: " + fit.rung;

@@ -85,6 +85,11 @@ struct SelfCalibrationOptions {
   double focal_prior = 0.0;          // pixels; ≤ 0: 1.2 · max(w, h), the image size taken as
                                      // twice the largest principal-point coordinate
   double focal_prior_sigma = 0.25;   // relative standard deviation of the soft focal prior
+  // Intrinsics changes (constant model): views whose metric RMS exceeds change_rms_ratio × their
+  // projective RMS get intrinsics of their own (a rung of the ladder, kept if BIC prefers it);
+  // the result lists them in intrinsics_changes / intrinsics_groups.
+  bool detect_intrinsics_changes = true;
+  double change_rms_ratio = 1.25;
   void Check() const;
 };
 
@@ -111,7 +116,8 @@ struct SelfCalibrationResult {
   Eigen::Vector4d plane_at_infinity = Eigen::Vector4d::Zero();  // in the input frame
   Vector4dList points;          // Euclidean (w = 1), one per input point (zero if at infinity)
   CalibrationResult calibration;  // constant model: the candidates of eq. 63
-  std::vector<int> intrinsics_changes;  // views where A changes (varying model)
+  std::vector<int> intrinsics_changes;  // views where A changes (varying model, or constant
+                                        // with changes detected by the model ladder)
   double projective_rms = -1.0, metric_rms = -1.0;  // pixels; −1 without observations
   double focal_uncertainty = -1.0;  // relative 1σ of f from the profile (−1: not computed)
   CameraModel camera_model = CameraModel::kPinhole;  // the model fitted by the metric stage
@@ -119,6 +125,8 @@ struct SelfCalibrationResult {
   std::string model_chosen;        // rung of the model ladder: "general", "square pixels",
                                    // "principal point at prior", "focal prior"
   std::vector<std::string> fixed;  // parameters the chosen model fixes, and why
+  std::vector<int> intrinsics_groups;  // constant model with changes: intrinsics block per view
+                                       // (empty: one block, or one per view when varying)
   std::vector<StageReport> stages;
   std::string Report() const;   // the stage report as Markdown
 };

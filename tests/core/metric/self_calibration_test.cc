@@ -348,5 +348,64 @@ TEST(SelfCalibrate, RejectsBadInput) {
   EXPECT_NE(r.reason.find("principal_points"), std::string::npos);
 }
 
+// Eight views around the origin with one camera; view 5 with a 10 % longer focal length.
+Matrix34dList RingOfViews(Random& rng, const Eigen::Matrix3d& A, int changed, double factor) {
+  Matrix34dList P;
+  for (int i = 0; i < 8; ++i) {
+    const double a = 0.35 * i;
+    const Eigen::Vector3d C(4.0 * std::sin(a), 0.8 * std::cos(1.7 * a), -4.0 * std::cos(a) - 1.0);
+    Eigen::Matrix3d Ai = A;
+    if (i == changed) Ai(0, 0) *= factor, Ai(1, 1) *= factor;
+    P.push_back(Pose(Ai, LookAt(C, rng), C));
+  }
+  return P;
+}
+
+TEST(SelfCalibrationLadder, DetectsAViewWhoseIntrinsicsChanged) {
+  Random rng(551);
+  const Eigen::Matrix3d A = ZeroSkewSquare(rng, 700.0);
+  const Scene s = Distort(rng, RingOfViews(rng, A, 5, 1.1), 150, 0.3);
+  SelfCalibrationOptions o;
+  o.bundle.square_pixels = true;
+  o.principal_points = {Eigen::Vector2d(320, 240)};
+  const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  ASSERT_EQ(r.status, "ok") << r.Report();
+  EXPECT_EQ(r.model_chosen, "intrinsics change") << r.Report();
+  EXPECT_EQ(r.intrinsics_changes, std::vector<int>({5}));
+  ASSERT_EQ(r.intrinsics_groups.size(), 8u);
+  EXPECT_NE(r.intrinsics_groups[5], r.intrinsics_groups[0]);
+  EXPECT_NEAR(r.A[0](0, 0), A(0, 0), 0.005 * A(0, 0));
+  EXPECT_NEAR(r.A[5](0, 0), 1.1 * A(0, 0), 0.02 * A(0, 0));
+  EXPECT_LE(r.metric_rms, 1.1 * r.projective_rms);
+  // Without the rung the constant model is the best there is, and it fits worse.
+  o.detect_intrinsics_changes = false;
+  const SelfCalibrationResult c = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  EXPECT_GT(c.metric_rms, 1.2 * r.metric_rms) << c.Report();
+  EXPECT_TRUE(c.intrinsics_changes.empty());
+}
+
+TEST(SelfCalibrationLadder, KeepsTheGeneralModelWhenNothingChanged) {
+  Random rng(552);
+  const Eigen::Matrix3d A = ZeroSkewSquare(rng, 700.0);
+  const Scene s = Distort(rng, RingOfViews(rng, A, -1, 1.0), 150, 0.3);
+  SelfCalibrationOptions o;
+  o.bundle.square_pixels = true;
+  o.principal_points = {Eigen::Vector2d(320, 240)};
+  const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  ASSERT_EQ(r.status, "ok") << r.Report();
+  EXPECT_TRUE(r.intrinsics_changes.empty());
+  EXPECT_TRUE(r.model_chosen == "general" || r.model_chosen == "principal point at prior") << r.Report();
+  EXPECT_NEAR(r.A[0](0, 0), A(0, 0), 0.005 * A(0, 0));
+  bool ladder_reported = false;
+  for (const auto& st : r.stages) ladder_reported |= st.name == "camera model" && st.status == "ok";
+  EXPECT_TRUE(ladder_reported) << r.Report();
+  SelfCalibrationOptions bad = o;
+  bad.change_rms_ratio = 1.0;
+  EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, bad), std::invalid_argument);
+  bad = o;
+  bad.focal_prior_sigma = 0.0;
+  EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace stratview
