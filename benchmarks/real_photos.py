@@ -89,6 +89,16 @@ def rq(M):
     return K / K[2, 2], R
 
 
+def main_camera_images(model):
+    """Names of the images of the camera shared by most images (a model with intrinsics changes
+    has further cameras for the views that changed)."""
+    count = {}
+    for im in model.images:
+        count[im.camera_id] = count.get(im.camera_id, 0) + 1
+    main = max(count, key=count.get)
+    return {im.name for im in model.images if im.camera_id == main}
+
+
 def cameras_of(model):
     """image name → (K, R world→cam) of a stratview Model."""
     cams = {c.camera_id: c for c in model.cameras}
@@ -115,8 +125,8 @@ def rotation_errors(est, truth):
     return (float(np.median(errs)), float(np.max(errs))) if errs else (np.nan, np.nan)
 
 
-def intrinsics_errors(est, truth):
-    names = sorted(set(est) & set(truth))
+def intrinsics_errors(est, truth, main=None):
+    names = sorted(set(est) & set(truth) & (main if main is not None else set(est)))
     fe, fg, pe = [], [], []
     for n in names:
         K, Kt = est[n][0], truth[n][0]
@@ -144,9 +154,12 @@ def run_stratview(db, per_image):
     r = svc.reconstruct(db, assume="per_image" if per_image else "constant")
     t = time.perf_counter() - t0
     ok = r.status in ("ok", "near-critical")
+    model = f"{r.ladder.camera_model.name} ({r.ladder.model_chosen or '—'})"
+    if ok and len(r.model.cameras) > 1:
+        model += f", {len(r.model.cameras)} cameras (changes at views {list(r.ladder.intrinsics_changes)})"
     return dict(status=r.status, views=len(r.model.images) if ok else 0,
                 cams=cameras_of(r.model) if ok else {}, rms=r.ladder.metric_rms if ok else np.nan,
-                model=getattr(r.ladder, "camera_model", "PINHOLE"), time=t,
+                main=main_camera_images(r.model) if ok else set(), model=model, time=t,
                 note=r.ladder.reason)
 
 
@@ -157,11 +170,43 @@ def run_colmap(db, images, work):
     recs = pycolmap.incremental_mapping(str(db), str(images), str(out))
     t = time.perf_counter() - t0
     if not recs:
-        return dict(status="no model", views=0, cams={}, rms=np.nan, model="SIMPLE_RADIAL", time=t, note="")
+        return dict(status="no model", views=0, cams={}, rms=np.nan, main=set(), model="SIMPLE_RADIAL", time=t,
+                    note="")
     best = max(recs.values(), key=lambda r: r.num_reg_images())
     m = svc.from_pycolmap(best)
     return dict(status="ok", views=best.num_reg_images(), cams=cameras_of(m), rms=rms_pycolmap(best),
-                model="SIMPLE_RADIAL", time=t, note="")
+                main=main_camera_images(m), model="SIMPLE_RADIAL", time=t, note="")
+
+
+def corridor_rows():
+    """The VGG Corridor tracks (11 views, forward motion: near-critical for self-calibration),
+    discarded to a random projective frame and upgraded with each camera model."""
+    import stratview as sv
+
+    root = SHARED / "vgg" / "Corridor"
+    if not root.is_dir():
+        return [f"- Corridor: not found at {root}"]
+    d = sv.load_vgg_dataset(str(root))
+    X = np.c_[d.points, np.ones(len(d.points))]
+    G = np.random.default_rng(0).normal(size=(4, 4)) + 3 * np.eye(4)
+    ci, pi, xy = [], [], []
+    for p, row in enumerate(d.tracks):
+        for v, k in enumerate(row):
+            if k >= 0:
+                ci.append(v), pi.append(p), xy.append(d.corners[v][k])
+    Kv = rq(np.asarray(d.cameras[0])[:, :3])[0]
+    out = [f"VGG Corridor tracks ({len(d.cameras)} views, {len(X)} points; VGG's own camera 0: "
+           f"f = {Kv[0, 0]:.1f}, {Kv[1, 1]:.1f}, pp = ({Kv[0, 2]:.1f}, {Kv[1, 2]:.1f})):", ""]
+    for cm in ("PINHOLE", "SIMPLE_RADIAL"):
+        t0 = time.perf_counter()
+        res = sv.upgrade([P @ G for P in d.cameras], points=np.linalg.solve(G, X.T).T,
+                         observations=(np.array(ci), np.array(pi), np.array(xy)), camera_model=cm,
+                         principal_points=[256.0, 256.0])
+        f = f"{res.A[0][0, 0]:.1f}" if len(res.A) else "—"
+        out.append(f"- {cm}: status **{res.status}** ({res.critical_motion or 'no critical motion'}), model "
+                   f"{res.model_chosen or '—'}, f = {f}, {time.perf_counter() - t0:.1f} s; fixed: "
+                   f"{'; '.join(res.fixed) or '—'}; unobservable: {'; '.join(res.unobservable) or '—'}")
+    return out
 
 
 def main(argv=None):
@@ -187,7 +232,8 @@ def main(argv=None):
             truth = truth_of(name, kind)
             n_images = len(list(images.glob("*.jpg")))
             for who, res in (("stratview", run_stratview(db, per_image)), ("COLMAP mapper", run_colmap(db, images, d))):
-                fe, fg, pe = intrinsics_errors(res["cams"], truth) if truth and kind == "strecha" else (np.nan,) * 3
+                fe, fg, pe = (intrinsics_errors(res["cams"], truth, res["main"]) if truth and kind == "strecha"
+                              else (np.nan,) * 3)
                 med, mx = rotation_errors(res["cams"], truth) if truth else (np.nan, np.nan)
                 rows.append([name, who, f"{res['views']}/{n_images}", fe, fg, pe, med, mx, res["rms"],
                              res["model"], res["status"], res["time"]])
@@ -198,7 +244,8 @@ def main(argv=None):
     f = lambda x, p=3: "—" if x is None or (isinstance(x, float) and np.isnan(x)) else f"{x:.{p}f}"
     lines = ["# Real photographs: stratview reconstruct vs COLMAP's mapper", "",
              "Generated by `benchmarks/real_photos.py` (pycolmap 4.2.1, CPU, same database for both; "
-             "COLMAP with its uncalibrated defaults). Focal error: |f_x − f_x,true|/f_x,true; "
+             "COLMAP with its uncalibrated defaults). Focal error (max over the images of the main camera, "
+             "the one most images share): |f_x − f_x,true|/f_x,true; "
              "√(f_x f_y) error beside it (the true aspect is 1.0017). Rotation: relative rotation error "
              "over all pairs. Merton-I: VGG's cameras (an estimate) for rotations only.", "",
              "| set | program | views | focal error % | √(fx fy) error % | pp error px | rot. median ° | rot. max ° | "
@@ -207,6 +254,7 @@ def main(argv=None):
     for r in rows:
         lines.append("| " + " | ".join([r[0], r[1], r[2], f(r[3]), f(r[4]), f(r[5], 1), f(r[6]), f(r[7]), f(r[8]),
                                         r[9], r[10], f(r[11], 1)]) + " |")
+    lines += [""] + corridor_rows()
     lines += ["", "Notes:", ""] + notes
     text = "\n".join(lines) + "\n"
     args.out.parent.mkdir(parents=True, exist_ok=True)

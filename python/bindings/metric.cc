@@ -182,16 +182,6 @@ void BindMetric(py::module_& m) {
         "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
         "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
         "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.");
-  m.def("bundle_adjust_metric_with",
-        [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
-           const Array& xy, const MetricBundleOptions& o) {
-          Vector3dList pts;
-          for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
-          return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, ToObservations(camera_idx, point_idx, xy), o);
-        },
-        "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a,
-        "Metric bundle adjustment with every MetricBundleOptions field (intrinsics groups, lens "
-        "distortion, focal prior, …).");
 
   // ---- the ladder (constant intrinsics)
   m.def("modulus_residual", [](const Array& H) { return ModulusResidual(ToMat3(H, "H")); }, "H"_a,

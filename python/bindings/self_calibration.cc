@@ -179,6 +179,16 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("focal_prior", &MetricBundleOptions::focal_prior)
       .def_readwrite("focal_prior_sigma", &MetricBundleOptions::focal_prior_sigma)
       .def_readwrite("prior_noise", &MetricBundleOptions::prior_noise);
+  m.def("bundle_adjust_metric_with",
+        [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
+           const Array& xy, const MetricBundleOptions& o) {
+          Vector3dList pts;
+          for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
+          return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, ToObservations(camera_idx, point_idx, xy), o);
+        },
+        "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a,
+        "Metric bundle adjustment with every MetricBundleOptions field (intrinsics groups, lens "
+        "distortion, focal prior, …).");
   py::class_<SelfCalibrationOptions>(m, "SelfCalibrationOptions",
                                      "Options of the ladder; see the C++ header for every field.")
       .def(py::init<>())
