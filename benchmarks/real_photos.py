@@ -155,7 +155,7 @@ def run_stratview(db, per_image):
     t = time.perf_counter() - t0
     ok = r.status in ("ok", "near-critical")
     model = f"{r.ladder.camera_model.name} ({r.ladder.model_chosen or '—'})"
-    if ok and len(r.model.cameras) > 1:
+    if ok and len(r.model.cameras) > 1 and r.ladder.intrinsics == "constant":
         model += f", {len(r.model.cameras)} cameras (changes at views {list(r.ladder.intrinsics_changes)})"
     return dict(status=r.status, views=len(r.model.images) if ok else 0,
                 cams=cameras_of(r.model) if ok else {}, rms=r.ladder.metric_rms if ok else np.nan,

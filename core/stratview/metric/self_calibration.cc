@@ -336,13 +336,17 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   out.general_accepted = general.ba.final_rms <= limit;
   // Intrinsics changes (eq. 63 along the sequence): views whose metric RMS exceeds
   // change_rms_ratio × their projective RMS get intrinsics of their own, for as long as views are
-  // flagged, worst first (the views sharing the first view's intrinsics stay a majority, ≥ 3).
+  // flagged, worst first, at most a fifth of the views (the views sharing the first view's
+  // intrinsics stay a majority, ≥ 3).
   if (options.detect_intrinsics_changes && views >= 4) {
     MetricFit cur = general;
+    bool changed = false;
     std::vector<int> groups(views, 0);
     int next_group = 1;
     // Greedy: the worst view first (one view's change spreads over the others' residuals).
-    for (int main_group = views; main_group - 1 >= std::max(3, (views + 1) / 2); --main_group) {
+    const int max_changes = std::max(1, views / 5);
+    for (int main_group = views; views - main_group < max_changes && main_group - 1 >= std::max(3, (views + 1) / 2);
+         --main_group) {
       const std::vector<double> vr = ViewRms(cur, views);
       int worst = -1;
       double worst_ratio = options.change_rms_ratio;
@@ -357,10 +361,12 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
       MetricFit f = Refit(cur, bo, "intrinsics change", std::nullopt);
       if (!f.valid) break;
       cur = std::move(f);
+      changed = true;
     }
-    if (cur.rung == "intrinsics change") {
+    if (changed) {
       rungs.push_back(cur);
-      out.general_accepted = out.general_accepted || cur.ba.final_rms <= limit;
+      // Not a reason for "ok" by itself: freeing views can also absorb a distorted projective
+      // reconstruction, so only a constant model that already fitted keeps the status "ok".
     }
   }
   // The constrained rungs, each from the previous rung's fit (and, when the general model was
@@ -1164,9 +1170,18 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     return res;
   }
   if (constrained_only) {
-    // Only a constrained camera model fits: returned, with what was fixed and why.
+    // Only a constrained (or a changing-intrinsics) camera model fits: returned, with what was
+    // fixed or freed and why.
     res.status = "near-critical";
-    if (res.critical_motion.empty()) res.critical_motion = "intrinsics not determined by the data";
+    if (res.critical_motion.empty() && res.intrinsics_changes.empty())
+      res.critical_motion = "intrinsics not determined by the data";
+    if (!res.intrinsics_changes.empty()) {
+      std::ostringstream os;
+      for (int v : res.intrinsics_changes) os << " " << v;
+      res.reason += "; intrinsics of their own at views" + os.str() +
+                    " (constant intrinsics do not fit them; also the sign of a distorted projective "
+                    "reconstruction of those views)";
+    }
     res.unobservable = res.fixed;
     return res;
   }

@@ -86,8 +86,9 @@ struct SelfCalibrationOptions {
                                      // twice the largest principal-point coordinate
   double focal_prior_sigma = 0.25;   // relative standard deviation of the soft focal prior
   // Intrinsics changes (constant model): views whose metric RMS exceeds change_rms_ratio × their
-  // projective RMS get intrinsics of their own (a rung of the ladder, kept if BIC prefers it);
-  // the result lists them in intrinsics_changes / intrinsics_groups.
+  // projective RMS get intrinsics of their own, worst first, at most a fifth of the views (a rung
+  // of the ladder, kept if BIC prefers it); the result lists them in intrinsics_changes /
+  // intrinsics_groups. The status is "ok" only if the constant model itself passed the gate.
   bool detect_intrinsics_changes = true;
   double change_rms_ratio = 1.25;
   void Check() const;

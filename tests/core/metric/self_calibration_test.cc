@@ -369,7 +369,10 @@ TEST(SelfCalibrationLadder, DetectsAViewWhoseIntrinsicsChanged) {
   o.bundle.square_pixels = true;
   o.principal_points = {Eigen::Vector2d(320, 240)};
   const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
-  ASSERT_EQ(r.status, "ok") << r.Report();
+  // The constant model fails the gate, so the result is near-critical (not "ok"), with the view
+  // named.
+  ASSERT_EQ(r.status, "near-critical") << r.Report();
+  EXPECT_NE(r.reason.find("views 5"), std::string::npos) << r.reason;
   EXPECT_EQ(r.model_chosen, "intrinsics change") << r.Report();
   EXPECT_EQ(r.intrinsics_changes, std::vector<int>({5}));
   ASSERT_EQ(r.intrinsics_groups.size(), 8u);
