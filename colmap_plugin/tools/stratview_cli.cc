@@ -371,7 +371,7 @@ int Upgrade(const Flags& f) {
   Progress(std::to_string(m.images.size()) + " images, " + std::to_string(m.points3D.size()) + " points; importing as projective");
   const ProjectiveImport imp = ImportProjective(m, RandomSpaceHomography(std::stoull(Get(f, "seed", "0"))));
   SelfCalibrationOptions o;
-  o.intrinsics = assume == "per_image" ? "varying" : assume;
+  o.intrinsics = assume;
   o.calibration.square_pixels = o.bundle.square_pixels = true;
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   for (const auto& im : m.images) {
@@ -470,7 +470,7 @@ int Analyze(const Flags& f) {
     PrintModuli(metric.cameras);
     const ProjectiveImport imp = ImportProjective(m, RandomSpaceHomography(0));
     SelfCalibrationOptions o;
-    o.intrinsics = Assume(f) == "per_image" ? "varying" : Assume(f);
+    o.intrinsics = Assume(f);
     o.calibration.square_pixels = o.bundle.square_pixels = true;
     Progress("self-calibration ladder (the model's frame discarded)");
     PrintSummary(SelfCalibrate(imp.cameras, imp.points, imp.observations, o));

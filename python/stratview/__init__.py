@@ -154,7 +154,7 @@ def upgrade(Ps, points=None, observations=None, options=None, **settings):
     ``Ps``: (3, 4) projective cameras; ``points``: (N, 4) homogeneous (or (N, 3)) points in the
     same frame; ``observations``: ``(camera_idx, point_idx, xy)`` or an (M, 4) array of rows
     ``(camera, point, x, y)`` in pixels. ``options``: a :class:`SelfCalibrationOptions`;
-    keyword settings override its fields (``intrinsics="constant"|"varying"|"auto"``,
+    keyword settings override its fields (``intrinsics="constant"|"per_image"|"auto"``,
     ``principal_points`` (a guess also seeds the dual-quadric start), ``plane_at_infinity``,
     ``metric_refine``, ``camera_model`` ("PINHOLE" by default; "SIMPLE_RADIAL", "RADIAL",
     "OPENCV" estimate lens distortion in metric BA), …) and: ``zero_skew`` and ``square_pixels`` constrain

@@ -109,7 +109,7 @@ def upgrade(model: Model, assume: str = "constant", H=None, random_H: bool = Tru
     returns ``(metric_model, result, imported)``."""
     import stratview as sv
 
-    modes = {"constant": "constant", "per_image": "varying", "auto": "auto"}
+    modes = {"constant": "constant", "per_image": "per_image", "auto": "auto"}
     if assume not in modes:
         raise ValueError(f"assume must be one of {sorted(modes)}, got {assume!r}")
     imp = to_projective(model, H=H, random_H=random_H, seed=seed)

@@ -283,3 +283,34 @@ def test_reconstruct_skips_images_without_matches(tmp_path):
     names = [im.name for im in r.model.images]
     assert "lonely.png" not in names and len(names) == len(svc.read_database(path).images) - 1
     assert abs(r.model.cameras[0].params[0] - 900.0) < 0.01 * 900.0
+
+
+def test_cli_reconstruct_without_a_metric_model_exits_3_and_writes_the_projective_one(tmp_path):
+    import shutil
+    import subprocess
+    import sys
+
+    path = tmp_path / "db.db"
+    db = pycolmap.Database.open(str(path))
+    o = pycolmap.SyntheticDatasetOptions()
+    o.num_rigs = 1
+    o.num_frames_per_rig = 2  # two views: the plane at infinity cannot be located
+    o.num_points3D = 120
+    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
+    o.camera_params = [900.0, 900.0, 512.0, 384.0]
+    pycolmap.set_random_seed(5)
+    pycolmap.synthesize_dataset(o, db)
+    db.close()
+    exe = shutil.which("stratview") or str(pathlib.Path(sys.prefix) / "bin" / "stratview")
+    out = subprocess.run([exe, "reconstruct", "--database_path", str(path), "--output_path", str(tmp_path / "out")],
+                         capture_output=True, text=True)
+    assert out.returncode == 3, out.stdout + out.stderr
+    assert "projective reconstruction was written" in out.stderr
+    cams = [l.split() for l in (tmp_path / "out" / "projective" / "cameras.txt").read_text().splitlines()[1:]]
+    assert len(cams) == 2 and all(len(c) == 13 for c in cams)
+    pts = np.loadtxt(tmp_path / "out" / "projective" / "points.txt")
+    assert pts.shape[1] == 4 and len(pts) >= 50
+    # The cameras reproject the points (a projective reconstruction, pixels).
+    P = np.array([np.array(c[1:], float).reshape(3, 4) for c in cams])
+    x = P[0] @ pts.T
+    assert np.all(np.isfinite(x[:2] / x[2]))

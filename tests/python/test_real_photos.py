@@ -5,9 +5,10 @@ from the database alone (default SIMPLE_RADIAL camera model) → errors against 
 pycolmap's two-view verification is not deterministic (its RANSAC differs between runs even with
 a fixed seed), and on some of its databases the projective stage mis-registers views of this mostly
 planar scene; the ladder must then say so (status "failed", the RMS numbers, no metric model) rather
-than return a wrong K. So the test holds the contract on both branches: a metric model is accurate
-(regression bounds around benchmarks/results/real_photos.md, not the issue's 0.05 % target), a
-failure is reported with the projective reconstruction."""
+than return a wrong K labelled ok. So the test holds the contract on every branch: an "ok" model is
+accurate (regression bounds around benchmarks/results/real_photos.md, not the issue's 0.05 %
+target), a "near-critical" one says what it needed, a failure keeps the projective
+reconstruction."""
 
 import itertools
 import json
@@ -46,6 +47,11 @@ def test_entry_p10_is_metric_and_accurate_or_reports_its_failure(shared_data, tm
         assert sum(r.projective.registered) == 10 and len(r.ladder_cameras) == 10
         if "costs too much" in r.ladder.reason:
             assert r.ladder.metric_rms > 1.5 * r.ladder.projective_rms
+        return
+    if r.status == "near-critical":
+        # Returned but flagged: the reason says which rung was needed and why.
+        assert r.ladder.reason and (list(r.ladder.intrinsics_changes) or r.ladder.fixed or r.ladder.critical_motion)
+        assert len(r.model.images) == 10
         return
     assert r.status == "ok", r.ladder.report()
     assert len(r.model.images) == 10

@@ -148,7 +148,7 @@ def test_upgrade_varying_focal_lengths_and_zoom_detection():
     obs = project(P, X)
     Xq = np.linalg.solve(G, np.c_[X, np.ones(len(X))].T).T
     Q = [p @ G for p in P]
-    res = sv.upgrade(Q, points=Xq, observations=obs, intrinsics="varying", principal_points=pp)
+    res = sv.upgrade(Q, points=Xq, observations=obs, intrinsics="per_image", principal_points=pp)
     assert res.status == "ok", res.report()
     assert all(rel(a, b) < 1e-8 for a, b in zip(res.A, As))
     assert res.intrinsics_changes == [3]
@@ -158,7 +158,7 @@ def test_upgrade_varying_focal_lengths_and_zoom_detection():
     assert rel_up_to_scale(plane, G.T @ np.array([0, 0, 0, 1.0])) < 1e-8
     # "auto": the modulus constraint finds no consistent constant K, the dual quadric does.
     auto = sv.upgrade(Q, points=Xq, observations=obs, intrinsics="auto", principal_points=pp)
-    assert auto.intrinsics == "varying" and auto.status == "ok", auto.report()
+    assert auto.intrinsics == "per_image" and auto.status == "ok", auto.report()
     # Updating along the sequence from the true first A.
     seq = sv.propagate_calibration(As[0], [sv.infinity_homography(P[0], p) for p in P[1:]])
     assert seq.segments == [0, 3] and all(rel(a, b) < 1e-9 for a, b in zip(seq.A, As))
@@ -209,7 +209,7 @@ def test_upgrade_rejects_bad_input():
         sv.upgrade(P, points=np.ones((2, 4)), observations=np.array([[5, 0, 1.0, 2.0]]))
     with pytest.raises(ValueError, match="observations"):
         sv.upgrade(P, points=np.ones((2, 4)), observations=np.ones((3, 3)))
-    res = sv.upgrade(P, intrinsics="varying")
+    res = sv.upgrade(P, intrinsics="per_image")
     assert res.status == "failed" and "principal_points" in res.reason
 
 

@@ -267,7 +267,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     used_kp.push_back(obs_kp[k]);
   }
   SelfCalibrationOptions lo = options.ladder;
-  lo.intrinsics = options.intrinsics == "per_image" ? "varying" : options.intrinsics;
+  lo.intrinsics = options.intrinsics;
   lo.camera_model = options.camera_model;
   lo.calibration.square_pixels = lo.calibration.square_pixels || options.square_pixels;
   lo.bundle.square_pixels = lo.bundle.square_pixels || options.square_pixels;

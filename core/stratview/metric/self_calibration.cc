@@ -212,7 +212,7 @@ bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>
 MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options, const std::string& model) {
   MetricBundleOptions bo = options.bundle;
   bo.shared_intrinsics = model == "constant";
-  if (model == "varying") bo.square_pixels = true, bo.refine_skew = false;
+  if (model == "per_image") bo.square_pixels = true, bo.refine_skew = false;
   if (HasSquarePixels(options.camera_model)) bo.square_pixels = true;
   bo.radial_coefficients = RadialCoefficients(options.camera_model);
   bo.tangential = HasTangential(options.camera_model);
@@ -478,7 +478,7 @@ double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, S
 }  // namespace
 
 void SelfCalibrationOptions::Check() const {
-  STRATVIEW_CHECK(intrinsics == "constant" || intrinsics == "varying" || intrinsics == "auto",
+  STRATVIEW_CHECK(intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
                   "intrinsics must be 'constant', 'varying' or 'auto', got '" << intrinsics << "'");
   if (plane_at_infinity) CheckFinite(*plane_at_infinity, "plane_at_infinity");
   calibration.Check();
@@ -574,16 +574,16 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     SelfCalibrationResult rc = SelfCalibrate(Ps_in, points_in, observations, oc);
     const bool constant_ok = rc.status == "ok" || rc.status == "near-critical" ||
                              (rc.status == "critical" && rc.critical_motion != "too few views");
-    StageReport a{"intrinsics model", "auto: constant if it fits, else varying", "", "", {}};
+    StageReport a{"intrinsics model", "auto: constant if it fits, else per_image", "", "", {}};
     if (constant_ok) {
       a.status = "constant";
       a.detail = "constant intrinsics accepted (" + rc.status + ")";
       rc.stages.insert(rc.stages.begin() + 1, a);
       return rc;
     }
-    oc.intrinsics = "varying";
+    oc.intrinsics = "per_image";
     SelfCalibrationResult rv = SelfCalibrate(Ps_in, points_in, observations, oc);
-    a.status = "varying";
+    a.status = "per_image";
     a.detail = "constant intrinsics rejected: " + rc.reason;
     rv.stages.insert(rv.stages.begin() + 1, a);
     return rv;
@@ -988,7 +988,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   bool ok = false;
   if (model == "constant") {
     ok = constant_path();
-  } else if (model == "varying") {
+  } else if (model == "per_image") {
     ok = varying_path();
   }
   res.intrinsics = model;

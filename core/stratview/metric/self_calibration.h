@@ -34,7 +34,7 @@
 namespace stratview {
 
 struct SelfCalibrationOptions {
-  // "constant" (modulus constraint + eq. 63), "varying" (dual quadric: zero skew, square pixels,
+  // "constant" (modulus constraint + eq. 63), "per_image" (dual quadric: zero skew, square pixels,
   // known principal points, free focal length per view) or "auto" (constant if the modulus
   // constraint finds a consistent plane, else varying when principal points are given).
   std::string intrinsics = "constant";
@@ -109,7 +109,7 @@ struct SelfCalibrationResult {
                                 // "parallel rotation axes", "planar motion",
                                 // "orbital (turntable) motion", "near pure translation", …
   std::vector<std::string> unobservable;  // what the motion leaves undetermined
-  std::string intrinsics;       // "constant" or "varying" (the model used)
+  std::string intrinsics;       // "constant" or "per_image" (the model used)
   Matrix34dList cameras;        // metric, x ∼ A_i [R_i | t_i] X; the first two centres are
                                 // one unit apart
   std::vector<Eigen::Matrix3d> A;

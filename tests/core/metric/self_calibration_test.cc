@@ -218,7 +218,7 @@ TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
     Matrix34dList P;
     std::vector<Eigen::Matrix3d> A;
     SelfCalibrationOptions o;
-    o.intrinsics = "varying";
+    o.intrinsics = "per_image";
     const Eigen::Vector2d pp(320 + rng.Uniform(-20, 20), 240 + rng.Uniform(-20, 20));
     o.principal_points = {pp};
     for (int i = 0; i < 6; ++i) {
@@ -231,7 +231,7 @@ TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
     const Scene s = Distort(rng, P, 30, 0.0);
     const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
     ASSERT_EQ(r.status, "ok") << "trial " << trial << "\n" << r.Report();
-    EXPECT_EQ(r.intrinsics, "varying");
+    EXPECT_EQ(r.intrinsics, "per_image");
     for (int i = 0; i < 6; ++i) EXPECT_MATRIX_NEAR(r.A[i], A[i], 1e-8) << "trial " << trial;
     EXPECT_EQ(r.intrinsics_changes, (std::vector<int>{3})) << r.Report();
   }
@@ -342,7 +342,7 @@ TEST(SelfCalibrate, RejectsBadInput) {
   bad[1](0, 0) = std::nan("");
   EXPECT_THROW(SelfCalibrate(bad), std::invalid_argument);
   o = {};
-  o.intrinsics = "varying";
+  o.intrinsics = "per_image";
   const SelfCalibrationResult r = SelfCalibrate(P, {}, {}, o);  // no principal points
   EXPECT_EQ(r.status, "failed");
   EXPECT_NE(r.reason.find("principal_points"), std::string::npos);
