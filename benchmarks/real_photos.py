@@ -32,6 +32,7 @@ import numpy as np
 import pycolmap
 
 import stratview.colmap as svc
+from colmap_pipeline_benchmark import rms_of  # the RMS of a pycolmap model, as stratview reports it
 
 OUT = pathlib.Path(__file__).resolve().parent / "results" / "real_photos.md"
 SHARED = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA",
@@ -138,17 +139,6 @@ def intrinsics_errors(est, truth, main=None):
     return 100 * float(np.max(fe)), 100 * float(np.max(fg)), float(np.max(pe))
 
 
-def rms_pycolmap(rec):
-    e = []
-    for im in rec.images.values():
-        cam = rec.cameras[im.camera_id]
-        for p in im.points2D:
-            if p.has_point3D():
-                x = cam.img_from_cam(im.cam_from_world() * rec.points3D[p.point3D_id].xyz)
-                e.append(np.sum((x - p.xy) ** 2))
-    return float(np.sqrt(np.mean(e))) if e else np.nan
-
-
 def run_stratview(db, per_image):
     t0 = time.perf_counter()
     r = svc.reconstruct(db, assume="per_image" if per_image else "constant")
@@ -174,7 +164,7 @@ def run_colmap(db, images, work):
                     note="")
     best = max(recs.values(), key=lambda r: r.num_reg_images())
     m = svc.from_pycolmap(best)
-    return dict(status="ok", views=best.num_reg_images(), cams=cameras_of(m), rms=rms_pycolmap(best),
+    return dict(status="ok", views=best.num_reg_images(), cams=cameras_of(m), rms=rms_of(best),
                 main=main_camera_images(m), model="SIMPLE_RADIAL", time=t, note="")
 
 

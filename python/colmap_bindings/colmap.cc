@@ -25,7 +25,24 @@ Eigen::MatrixXd MapPixels(const Pixels& xy, F f) {
   return out;
 }
 
+
+// (camera_idx, point_idx, xy) arrays of observations.
+py::tuple ObservationArrays(const std::vector<stratview::Observation>& obs) {
+  Eigen::VectorXi c(obs.size()), q(obs.size());
+  Eigen::MatrixXd xy(obs.size(), 2);
+  for (size_t i = 0; i < obs.size(); ++i) c(i) = obs[i].camera, q(i) = obs[i].point, xy.row(i) = obs[i].x.transpose();
+  return py::make_tuple(c, q, xy);
+}
+
+// (N, 4) rows of homogeneous points.
+Eigen::MatrixXd PointRows(const stratview::Vector4dList& X) {
+  Eigen::MatrixXd out(X.size(), 4);
+  for (size_t i = 0; i < X.size(); ++i) out.row(i) = X[i].transpose();
+  return out;
+}
+
 }  // namespace
+
 
 PYBIND11_MODULE(_colmap, m) {
   m.doc() = "COLMAP sparse models (binary and text, rigs and frames), camera models, undistortion.";
@@ -198,18 +215,8 @@ PYBIND11_MODULE(_colmap, m) {
                                "A model as a projective reconstruction: cameras P_i = A_i [R_i | t_i] H⁻¹, points H X, "
                                "undistorted observations (camera_idx, point_idx, xy).")
       .def_readonly("cameras", &ProjectiveImport::cameras)
-      .def_property_readonly("points", [](const ProjectiveImport& p) {
-        Eigen::MatrixXd X(p.points.size(), 4);
-        for (size_t i = 0; i < p.points.size(); ++i) X.row(i) = p.points[i].transpose();
-        return X;
-      })
-      .def_property_readonly("observations", [](const ProjectiveImport& p) {
-        Eigen::VectorXi c(p.observations.size()), q(p.observations.size());
-        Eigen::MatrixXd xy(p.observations.size(), 2);
-        for (size_t i = 0; i < p.observations.size(); ++i)
-          c(i) = p.observations[i].camera, q(i) = p.observations[i].point, xy.row(i) = p.observations[i].x.transpose();
-        return py::make_tuple(c, q, xy);
-      })
+      .def_property_readonly("points", [](const ProjectiveImport& p) { return PointRows(p.points); })
+      .def_property_readonly("observations", [](const ProjectiveImport& p) { return ObservationArrays(p.observations); })
       .def_readonly("keypoints", &ProjectiveImport::keypoints)
       .def_readonly("intrinsics", &ProjectiveImport::intrinsics)
       .def_readonly("H", &ProjectiveImport::H)
@@ -235,18 +242,10 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readonly("projective", &ReconstructResult::projective)
       .def_readonly("image_ids", &ReconstructResult::image_ids)
       .def_readonly("ladder_cameras", &ReconstructResult::ladder_cameras)
-      .def_property_readonly("ladder_points", [](const ReconstructResult& r) {
-        Eigen::MatrixXd X(r.ladder_points.size(), 4);
-        for (size_t i = 0; i < r.ladder_points.size(); ++i) X.row(i) = r.ladder_points[i].transpose();
-        return X;
-      })
-      .def_property_readonly("ladder_observations", [](const ReconstructResult& r) {
-        Eigen::VectorXi c(r.ladder_observations.size()), q(r.ladder_observations.size());
-        Eigen::MatrixXd xy(r.ladder_observations.size(), 2);
-        for (size_t i = 0; i < r.ladder_observations.size(); ++i)
-          c(i) = r.ladder_observations[i].camera, q(i) = r.ladder_observations[i].point, xy.row(i) = r.ladder_observations[i].x.transpose();
-        return py::make_tuple(c, q, xy);
-      }, "(camera_idx, point_idx, xy) of the ladder's input.")
+      .def_property_readonly("ladder_points", [](const ReconstructResult& r) { return PointRows(r.ladder_points); })
+      .def_property_readonly("ladder_observations",
+                             [](const ReconstructResult& r) { return ObservationArrays(r.ladder_observations); },
+                             "(camera_idx, point_idx, xy) of the ladder's input.")
       .def_readonly("num_tracks", &ReconstructResult::num_tracks)
       .def_readonly("num_observations", &ReconstructResult::num_observations)
       .def_readonly("num_pairs", &ReconstructResult::num_pairs)

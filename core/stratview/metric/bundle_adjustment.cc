@@ -50,6 +50,16 @@ struct FocalPriorCost {
   double f0_, weight_;
 };
 
+// Holds the listed coordinates of a parameter block (of `size`) at their start values.
+void HoldFixed(ceres::Problem& problem, double* block, int size, const std::vector<int>& fixed) {
+  if (!problem.HasParameterBlock(block) || fixed.empty()) return;
+  if (static_cast<int>(fixed.size()) == size) {
+    problem.SetParameterBlockConstant(block);
+  } else {
+    problem.SetManifold(block, new ceres::SubsetManifold(size, fixed));
+  }
+}
+
 double Rms(const MetricBundleResult& r, const std::vector<Observation>& obs) {
   double sum = 0.0;
   for (const auto& o : obs) sum += (r.Project(o.camera, r.points[o.point]) - o.x).squaredNorm();
@@ -165,14 +175,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   if (options.radial_coefficients < 1) fixed_dist.push_back(0);
   if (options.radial_coefficients < 2) fixed_dist.push_back(1);
   if (!options.tangential) fixed_dist.insert(fixed_dist.end(), {2, 3});
-  for (auto& d : dist) {
-    if (!problem.HasParameterBlock(d.data())) continue;
-    if (fixed_dist.size() == 4) {
-      problem.SetParameterBlockConstant(d.data());
-    } else if (!fixed_dist.empty()) {
-      problem.SetManifold(d.data(), new ceres::SubsetManifold(4, fixed_dist));
-    }
-  }
+  for (auto& d : dist) HoldFixed(problem, d.data(), 4, fixed_dist);
   problem.SetParameterBlockConstant(rot[0].data());
   problem.SetParameterBlockConstant(trans[0].data());
   std::vector<int> fixed;
@@ -180,14 +183,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   if (options.square_pixels || !options.refine_aspect) fixed.push_back(1);
   if (!options.refine_principal_point) fixed.insert(fixed.end(), {2, 3});
   if (!options.refine_skew || options.zero_skew) fixed.push_back(4);
-  for (auto& k : K) {
-    if (!problem.HasParameterBlock(k.data())) continue;
-    if (fixed.size() == 5) {
-      problem.SetParameterBlockConstant(k.data());
-    } else if (!fixed.empty()) {
-      problem.SetManifold(k.data(), new ceres::SubsetManifold(5, fixed));
-    }
-  }
+  for (auto& k : K) HoldFixed(problem, k.data(), 5, fixed);
   ceres::Solver::Options so;
   so.max_num_iterations = options.max_iterations;
   so.linear_solver_type = ceres::DENSE_SCHUR;
