@@ -117,7 +117,8 @@ def main(argv=None):
                 t_read = time.perf_counter()
                 svc.read_database(d / "db.db")
                 t_read = time.perf_counter() - t_read
-                r = svc.reconstruct(d / "db.db", assume="per_image" if motion == "zoom" else "constant")
+                r = svc.reconstruct(d / "db.db", assume="per_image" if motion == "zoom" else "constant",
+                                    camera_model="PINHOLE")  # the BA comparison below is PINHOLE
                 t3 = time.perf_counter()
                 best = mapper(d / "db.db", d / "images", d / "mapper")
                 t4 = time.perf_counter()
