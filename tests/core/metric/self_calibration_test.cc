@@ -361,13 +361,21 @@ Matrix34dList RingOfViews(Random& rng, const Eigen::Matrix3d& A, int changed, do
   return P;
 }
 
+// Square pixels, the principal-point prior, 100 modulus starts instead of 1000 (the focal sweep
+// supplies the winning start in both tests; 4× faster, which matters under the sanitizers).
+SelfCalibrationOptions LadderOptions() {
+  SelfCalibrationOptions o;
+  o.bundle.square_pixels = true;
+  o.principal_points = {Eigen::Vector2d(320, 240)};
+  o.modulus.num_starts = o.modulus.min_starts_noisy = 100;
+  return o;
+}
+
 TEST(SelfCalibrationLadder, DetectsAViewWhoseIntrinsicsChanged) {
   Random rng(551);
   const Eigen::Matrix3d A = ZeroSkewSquare(rng, 700.0);
   const Scene s = Distort(rng, RingOfViews(rng, A, 5, 1.1), 150, 0.3);
-  SelfCalibrationOptions o;
-  o.bundle.square_pixels = true;
-  o.principal_points = {Eigen::Vector2d(320, 240)};
+  SelfCalibrationOptions o = LadderOptions();
   const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
   // The constant model fails the gate, so the result is near-critical (not "ok"), with the view
   // named.
@@ -391,9 +399,7 @@ TEST(SelfCalibrationLadder, KeepsTheGeneralModelWhenNothingChanged) {
   Random rng(552);
   const Eigen::Matrix3d A = ZeroSkewSquare(rng, 700.0);
   const Scene s = Distort(rng, RingOfViews(rng, A, -1, 1.0), 150, 0.3);
-  SelfCalibrationOptions o;
-  o.bundle.square_pixels = true;
-  o.principal_points = {Eigen::Vector2d(320, 240)};
+  SelfCalibrationOptions o = LadderOptions();
   const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
   ASSERT_EQ(r.status, "ok") << r.Report();
   EXPECT_TRUE(r.intrinsics_changes.empty());
