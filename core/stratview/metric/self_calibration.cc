@@ -15,22 +15,19 @@
 #include "stratview/camera/camera.h"
 #include "stratview/metric/dual_quadric.h"
 #include "stratview/metric/focal_sweep.h"
+#include "stratview/metric/model_ladder.h"
 #include "stratview/projective/multi_view.h"
 #include "stratview/projective/two_view.h"
 
 namespace stratview {
+
+using namespace ladder_internal;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 double Deg(double rad) { return rad * 180.0 / kPi; }
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
 
 double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
                        const std::vector<Observation>& obs) {
@@ -50,22 +47,6 @@ std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList
   return sum;
 }
 
-// Euclidean points ℋ⁻¹X (w = 1); points on the plane at infinity become zero and are reported.
-Vector4dList MetricPoints(const Eigen::Matrix4d& H, const Vector4dList& X, int* at_infinity) {
-  const Eigen::Matrix4d Hi = H.inverse();
-  Vector4dList out;
-  *at_infinity = 0;
-  for (const auto& x : X) {
-    Eigen::Vector4d y = Hi * x;
-    if (std::abs(y(3)) <= 1e-12 * y.head<3>().norm()) {
-      out.push_back(Eigen::Vector4d::Zero());
-      ++*at_infinity;
-    } else {
-      out.push_back(y / y(3));
-    }
-  }
-  return out;
-}
 
 // Geometry of the metric cameras used to name critical and near-critical motions.
 struct MotionGeometry {
@@ -206,274 +187,6 @@ bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>
   FixReflection(h, X, obs);
   return true;
 }
-
-// The metric BA options of the general model: the user's bundle options with the camera model's
-// focal lengths and distortion; one shared intrinsics block for constant intrinsics.
-MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options, const std::string& model) {
-  MetricBundleOptions bo = options.bundle;
-  bo.shared_intrinsics = model == "constant";
-  if (model == "per_image") bo.square_pixels = true, bo.refine_skew = false;
-  if (HasSquarePixels(options.camera_model)) bo.square_pixels = true;
-  bo.radial_coefficients = RadialCoefficients(options.camera_model);
-  bo.tangential = HasTangential(options.camera_model);
-  return bo;
-}
-
-// Euclidean points of one hypothesis (those not at infinity) and the observations re-indexed.
-struct MetricProblem {
-  Vector3dList X3;
-  std::vector<Observation> obs;
-  std::vector<int> map;  // input point → X3 index, −1 at infinity
-};
-
-MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
-                             const std::vector<Observation>& observations) {
-  int at_inf = 0;
-  const Vector4dList Xm = MetricPoints(H, X, &at_inf);
-  MetricProblem p;
-  p.map.assign(X.size(), -1);
-  for (size_t k = 0; k < X.size(); ++k)
-    if (Xm[k](3) != 0.0) p.map[k] = static_cast<int>(p.X3.size()), p.X3.push_back(Xm[k].head<3>());
-  for (const auto& o : observations)
-    if (p.map[o.point] >= 0) p.obs.push_back({o.camera, p.map[o.point], o.x});
-  return p;
-}
-
-bool ValidIntrinsics(const MetricBundleResult& b) {
-  bool valid = std::isfinite(b.final_rms);
-  for (const auto& Ai : b.A) valid = valid && Ai.allFinite() && Ai(0, 0) > 0.0 && Ai(1, 1) > 0.0;
-  for (const auto& d : b.distortion) valid = valid && d.allFinite();
-  return valid;
-}
-
-// One metric fit: a hypothesis' problem, the options it was adjusted with and the result.
-struct MetricFit {
-  MetricProblem problem;
-  MetricBundleOptions options;
-  MetricBundleResult ba;
-  std::string rung;
-  int hypothesis = 0;
-  bool valid = false;
-};
-
-// Free intrinsic and distortion parameters of a fit (the poses and points are common to all).
-int FreeIntrinsics(const MetricBundleOptions& bo, int views) {
-  const int per = (bo.refine_focal ? 1 : 0) + (bo.refine_aspect && !bo.square_pixels ? 1 : 0) +
-                  (bo.refine_principal_point ? 2 : 0) + (bo.refine_skew && !bo.zero_skew ? 1 : 0) +
-                  bo.radial_coefficients + (bo.tangential ? 2 : 0);
-  int blocks = bo.shared_intrinsics ? 1 : views;
-  if (!bo.intrinsics_groups.empty())
-    blocks = 1 + *std::max_element(bo.intrinsics_groups.begin(), bo.intrinsics_groups.end());
-  return per * blocks;
-}
-
-// Per-view RMS of a metric fit.
-std::vector<double> ViewRms(const MetricFit& f, int views) {
-  std::vector<double> sum(views, 0.0), count(views, 0.0);
-  for (const auto& o : f.problem.obs) {
-    sum[o.camera] += (f.ba.Project(o.camera, f.ba.points[o.point]) - o.x).squaredNorm();
-    count[o.camera] += 1.0;
-  }
-  for (int i = 0; i < views; ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
-  return sum;
-}
-
-struct LadderChoice {
-  int index = -1;           // rung chosen (−1: none accepted)
-  int hypothesis = 0;
-  bool general_accepted = false;
-  MetricFit fit;
-  std::vector<std::string> fixed;
-};
-
-// A start for a rung: the cameras (principal point moved to `pp` when given), points and
-// distortion of a previous fit.
-MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,
-                const std::optional<Eigen::Vector2d>& pp) {
-  MetricFit f;
-  f.problem = start.problem;
-  f.options = bo;
-  f.options.initial_distortion = start.ba.distortion;
-  f.rung = rung;
-  f.hypothesis = start.hypothesis;
-  Matrix34dList cams;
-  for (size_t i = 0; i < start.ba.R.size(); ++i) {
-    Eigen::Matrix3d A = start.ba.A[i];
-    if (pp) A(0, 2) = (*pp)(0), A(1, 2) = (*pp)(1);
-    cams.push_back(ComposeCamera(A, start.ba.R[i], start.ba.t[i]));
-  }
-  try {
-    f.ba = BundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);
-    f.valid = ValidIntrinsics(f.ba);
-  } catch (const std::invalid_argument&) {
-    f.valid = false;
-  }
-  return f;
-}
-
-// The model ladder of the constant-intrinsics metric stage (see SelfCalibrationOptions).
-LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
-                            const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
-                            const std::vector<double>& projective_view_rms, double limit, int num_points,
-                            int views, StageReport* stage) {
-  LadderChoice out;
-  std::vector<int> order;
-  for (size_t h = 0; h < fits.size(); ++h)
-    if (fits[h].valid) fits[h].hypothesis = static_cast<int>(h), order.push_back(static_cast<int>(h));
-  if (order.empty()) return out;
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return fits[a].ba.final_rms < fits[b].ba.final_rms; });
-  const MetricFit& general = fits[order[0]];
-  const double n_obs = static_cast<double>(general.problem.obs.size());
-  const double dof_p = 2.0 * n_obs - (11.0 * views - 15.0 + 3.0 * num_points);
-  const double sigma2 = dof_p > 0.0 ? projective_rms * projective_rms * n_obs / dof_p
-                                    : projective_rms * projective_rms;
-  auto bic = [&](const MetricFit& f) {
-    const double S = f.ba.final_rms * f.ba.final_rms * static_cast<double>(f.problem.obs.size());
-    return S / std::max(sigma2, 1e-300) + FreeIntrinsics(f.options, views) * std::log(2.0 * n_obs);
-  };
-  std::vector<MetricFit> rungs{general};
-  out.general_accepted = general.ba.final_rms <= limit;
-  // Intrinsics changes (eq. 63 along the sequence): views whose metric RMS exceeds
-  // change_rms_ratio × their projective RMS get intrinsics of their own, for as long as views are
-  // flagged, worst first, at most a fifth of the views (the views sharing the first view's
-  // intrinsics stay a majority, ≥ 3).
-  if (options.detect_intrinsics_changes && views >= 4) {
-    MetricFit cur = general;
-    bool changed = false;
-    std::vector<int> groups(views, 0);
-    int next_group = 1;
-    // Greedy: the worst view first (one view's change spreads over the others' residuals).
-    const int max_changes = std::max(1, views / 5);
-    for (int main_group = views; views - main_group < max_changes && main_group - 1 >= std::max(3, (views + 1) / 2);
-         --main_group) {
-      const std::vector<double> vr = ViewRms(cur, views);
-      int worst = -1;
-      double worst_ratio = options.change_rms_ratio;
-      for (int i = 1; i < views; ++i) {
-        const double ratio = vr[i] / (projective_view_rms[i] + 1e-3);
-        if (groups[i] == 0 && ratio > worst_ratio) worst_ratio = ratio, worst = i;
-      }
-      if (worst < 0) break;
-      groups[worst] = next_group++;
-      MetricBundleOptions bo = cur.options;
-      bo.intrinsics_groups = groups;
-      MetricFit f = Refit(cur, bo, "intrinsics change", std::nullopt);
-      if (!f.valid) break;
-      cur = std::move(f);
-      changed = true;
-    }
-    if (changed) {
-      rungs.push_back(cur);
-      // Not a reason for "ok" by itself: freeing views can also absorb a distorted projective
-      // reconstruction, so only a constant model that already fitted keeps the status "ok".
-    }
-  }
-  // The constrained rungs, each from the previous rung's fit (and, when the general model was
-  // not accepted, also from the best three hypotheses' general fits).
-  MetricBundleOptions bo = rungs.back().options;
-  const bool square_rung = !bo.square_pixels;
-  const std::optional<Eigen::Vector2d> pp = pp_guess.empty() ? std::nullopt
-                                                              : std::optional<Eigen::Vector2d>(pp_guess[0]);
-  struct Step { std::string name; MetricBundleOptions bo; bool move_pp; };
-  std::vector<Step> steps;
-  if (square_rung) bo.square_pixels = true, steps.push_back({"square pixels", bo, false});
-  if (pp) bo.refine_principal_point = false, steps.push_back({"principal point at prior", bo, true});
-  const double f0 = options.focal_prior > 0.0 ? options.focal_prior
-                                              : (pp ? 1.2 * 2.0 * pp->maxCoeff() : 0.0);
-  if (f0 > 0.0) {
-    bo.focal_prior = f0;
-    bo.focal_prior_sigma = options.focal_prior_sigma * f0;
-    bo.prior_noise = std::max(projective_rms, 1e-3);
-    steps.push_back({"focal prior", bo, true});
-  }
-  for (const Step& st : steps) {
-    std::vector<const MetricFit*> starts{&rungs.back()};
-    if (!out.general_accepted)
-      for (size_t k = 0; k < order.size() && k < 3; ++k) starts.push_back(&fits[order[k]]);
-    MetricFit best;
-    for (const MetricFit* s : starts) {
-      if (!s->valid) continue;
-      MetricFit f = Refit(*s, st.bo, st.name, st.move_pp ? pp : std::nullopt);
-      if (f.valid && (!best.valid || f.ba.final_rms < best.ba.final_rms)) best = std::move(f);
-    }
-    if (!best.valid) break;
-    rungs.push_back(std::move(best));
-  }
-  std::ostringstream os;
-  int pick = -1;
-  for (size_t k = 0; k < rungs.size(); ++k) {
-    const bool ok = rungs[k].ba.final_rms <= limit;
-    const double b = bic(rungs[k]);
-    os << (k ? "; " : "") << rungs[k].rung << ": rms " << Num(rungs[k].ba.final_rms) << " px, BIC " << Num(b)
-       << (ok ? " (accepted)" : " (rejected: rms > " + Num(limit) + ")");
-    stage->values.push_back({rungs[k].rung + " rms", rungs[k].ba.final_rms});
-    if (ok && (pick < 0 || b < bic(rungs[pick]))) pick = static_cast<int>(k);
-  }
-  if (pick < 0) {
-    stage->status = "failed";
-    stage->detail = "no camera model accepted: " + os.str();
-    return out;
-  }
-  out.index = pick;
-  out.fit = rungs[pick];
-  out.hypothesis = rungs[pick].hypothesis;
-  stage->status = out.general_accepted ? "ok" : "constrained";
-  stage->detail = "chosen: " + rungs[pick].rung + "; " + os.str();
-  const std::string why = out.general_accepted
-                              ? "BIC prefers it"
-                              : "the general model failed the gate (rms " + Num(general.ba.final_rms) + " px)";
-  const MetricBundleOptions& c = out.fit.options;
-  if (HasSquarePixels(options.camera_model))
-    out.fixed.push_back(std::string("aspect ratio 1 (camera model ") + CameraModelName(options.camera_model) + ")");
-  else if (c.square_pixels)
-    out.fixed.push_back("aspect ratio 1 (" + why + ")");
-  if (c.zero_skew) out.fixed.push_back("skew 0 (assumed)");
-  if (!c.refine_principal_point && pp)
-    out.fixed.push_back("principal point at (" + Num((*pp)(0)) + ", " + Num((*pp)(1)) + ") (" + why + ")");
-  if (c.focal_prior > 0.0)
-    out.fixed.push_back("focal length tied to " + Num(c.focal_prior) + " px by a soft prior (σ " +
-                        Num(100.0 * options.focal_prior_sigma) + " %) (" + why + ")");
-  return out;
-}
-
-// Relative 1σ of the focal length from a profile of the metric fit (f held at f̂(1 ± 5 %),
-// everything else re-adjusted; σ_f = 0.05 / √(Δχ²)); −1 when it cannot be computed.
-double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, StageReport* stage) {
-  MetricBundleOptions bo = fit.options;
-  bo.refine_focal = false;
-  bo.initial_distortion = fit.ba.distortion;
-  const auto& obs = fit.problem.obs;
-  const double S = fit.ba.final_rms * fit.ba.final_rms * static_cast<double>(obs.size());
-  const double params = 3.0 * fit.ba.points.size() + 6.0 * (n - 1) - 1.0 + FreeIntrinsics(fit.options, n);
-  const double dof = 2.0 * obs.size() - params;
-  double dchi2 = 0.0;
-  int sides = 0;
-  for (double delta : {-0.05, 0.05}) {
-    Matrix34dList cams = cameras;
-    for (auto& C : cams) {
-      const CameraDecomposition d = DecomposeCamera(C);
-      Eigen::Matrix3d A = d.A;
-      if (bo.shared_intrinsics || &C == &cams[0])
-        A.topRows<2>() << A(0, 0) * (1 + delta), A(0, 1), A(0, 2), 0.0, A(1, 1) * (1 + delta), A(1, 2);
-      C = ComposeCamera(A, d.R, d.T);
-    }
-    try {
-      const MetricBundleResult b = BundleAdjustMetric(cams, fit.ba.points, obs, bo);
-      const double Sd = b.final_rms * b.final_rms * static_cast<double>(obs.size());
-      if (dof > 0 && S > 0) {
-        dchi2 += std::max(0.0, Sd - S) / (S / dof);
-        ++sides;
-      }
-    } catch (const std::invalid_argument&) {
-    }
-  }
-  if (sides != 2 || !(dchi2 > 0.0)) return -1.0;
-  const double sigma = 0.05 / std::sqrt(dchi2 / 2.0);
-  stage->values.push_back({"focal 1σ (relative, profile)", sigma});
-  return sigma;
-}
-
 
 }  // namespace
 

@@ -1,0 +1,63 @@
+// Internal to the metric stage (not installed for users): the camera-model ladder of
+// SelfCalibrate (see SelfCalibrationOptions::model_ladder, docs/colmap.md) and the helpers it
+// shares with self_calibration.cc.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stratview/base/types.h"
+#include "stratview/metric/bundle_adjustment.h"
+#include "stratview/metric/self_calibration.h"
+
+namespace stratview::ladder_internal {
+
+std::string Num(double v);  // 4 significant digits, for reports
+
+// Euclidean points ℋ⁻¹X (w = 1); points on the plane at infinity become zero and are counted.
+Vector4dList MetricPoints(const Eigen::Matrix4d& H, const Vector4dList& X, int* at_infinity);
+
+// The metric BA options of the general model ("constant" or "per_image" intrinsics).
+MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options, const std::string& model);
+
+// Euclidean points of one hypothesis (those not at infinity) and the observations re-indexed.
+struct MetricProblem {
+  Vector3dList X3;
+  std::vector<Observation> obs;
+  std::vector<int> map;  // input point → X3 index, −1 at infinity
+};
+
+// One metric fit: a hypothesis' problem, the options it was adjusted with and the result.
+struct MetricFit {
+  MetricProblem problem;
+  MetricBundleOptions options;
+  MetricBundleResult ba;
+  std::string rung;
+  int hypothesis = 0;
+  bool valid = false;
+};
+
+struct LadderChoice {
+  int index = -1;           // rung chosen (−1: none accepted)
+  int hypothesis = 0;
+  bool general_accepted = false;
+  MetricFit fit;
+  std::vector<std::string> fixed;
+};
+
+MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
+                             const std::vector<Observation>& observations);
+bool ValidIntrinsics(const MetricBundleResult& b);
+
+// The ladder from the general fits of every hypothesis; adds its values to `stage`.
+LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
+                            const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
+                            const std::vector<double>& projective_view_rms, double limit, int num_points,
+                            int views, StageReport* stage);
+
+// Relative 1σ of the focal length by profiling the fit; −1 when it cannot be computed.
+double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, StageReport* stage);
+
+}  // namespace stratview::ladder_internal
