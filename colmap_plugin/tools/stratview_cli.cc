@@ -42,7 +42,10 @@ struct UsageError : std::runtime_error {
 struct Flags {
   std::map<std::string, std::string> values;
   bool help = false;
+  bool quiet = false;  // --quiet: no progress lines on stderr
 };
+
+bool g_quiet = false;  // --quiet on any command: set by Parse before any work
 
 Flags Parse(int argc, char** argv, int first, const std::set<std::string>& allowed) {
   Flags f;
@@ -50,6 +53,10 @@ Flags Parse(int argc, char** argv, int first, const std::set<std::string>& allow
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       f.help = true;
+      continue;
+    }
+    if (a == "--quiet") {
+      f.quiet = g_quiet = true;
       continue;
     }
     if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
@@ -80,6 +87,7 @@ std::string Require(const Flags& f, const std::string& key) {
 }
 
 void Progress(const std::string& msg) {
+  if (g_quiet) return;
   static const auto start = std::chrono::steady_clock::now();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << "[stratview " << std::fixed;
@@ -131,7 +139,8 @@ const char* kReconstructHelp =
     "  --camera_model SIMPLE_PINHOLE|PINHOLE|SIMPLE_RADIAL|RADIAL|OPENCV  (default SIMPLE_RADIAL;\n"
     "                                     lens distortion is estimated in the metric BA)\n"
     "  --output_type BIN|TXT              (default BIN)\n"
-    "  --min_inliers N                    verified pairs with fewer inliers are ignored (15)\n";
+    "  --min_inliers N                    verified pairs with fewer inliers are ignored (15)\n"
+    "  --quiet                            no progress lines (stage, views registered, elapsed) on stderr\n";
 const char* kAnalyzeHelp =
     "stratview analyze --input_path MODEL | --database_path DB [--assume …]\n"
     "  Stratified diagnostics: per-pair constant-intrinsics test (eigenvalue moduli of H∞),\n"
@@ -424,6 +433,14 @@ int Reconstruct(const Flags& f) {
   o.min_inliers = std::stoi(Get(f, "min_inliers", "15"));
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   const std::string type = Get(f, "output_type", "BIN");
+  // Stage lines; the projective stage reports views registered / total, at most ~20 lines.
+  o.progress = [last = -1](const std::string& stage, int done, int total) mutable {
+    if (total <= 0) return Progress(stage);
+    const int step = std::max(1, total / 20);
+    if (stage == "projective" && done / step == last && done != total) return;
+    last = done / step;
+    Progress(stage + ": " + std::to_string(done) + " / " + std::to_string(total) + " views");
+  };
   Progress("reading " + db_path + " (read-only)");
   const Database db = ReadDatabase(db_path);
   Progress(std::to_string(db.images.size()) + " images, " + std::to_string(db.two_view_geometries.size()) +

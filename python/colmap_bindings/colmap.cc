@@ -1,6 +1,7 @@
 // stratview._colmap: bindings of colmap_plugin/ (COLMAP model formats). Built only with the
 // plugin (SQLite3 and COLMAP formats stay out of the geometric core's module).
 #include <pybind11/eigen.h>
+#include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -235,7 +236,10 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readwrite("square_pixels", &ReconstructOptions::square_pixels)
       .def_readwrite("camera_model", &ReconstructOptions::camera_model)
       .def_readwrite("min_track_length", &ReconstructOptions::min_track_length)
-      .def_readwrite("ladder", &ReconstructOptions::ladder);
+      .def_readwrite("ladder", &ReconstructOptions::ladder)
+      .def_readwrite("progress", &ReconstructOptions::progress,
+                     "None, or a callable (stage: str, done: int, total: int) called as stages start "
+                     "and as views are registered.");
   py::class_<ReconstructResult>(m, "ReconstructResult")
       .def_readonly("model", &ReconstructResult::model)
       .def_readonly("ladder", &ReconstructResult::ladder)

@@ -119,14 +119,46 @@ def upgrade(model: Model, assume: str = "constant", H=None, random_H: bool = Tru
     return out, res, imp
 
 
-def reconstruct(database_path, assume: str = "constant", options=None, **settings):
+class _ProgressBar:
+    """A tqdm bar over the views registered by the projective stage, the stage in its
+    description (a plain stderr line per stage when tqdm is not installed)."""
+
+    def __init__(self):
+        try:
+            from tqdm import tqdm
+        except ImportError:  # pragma: no cover - tqdm comes with scripts/setup.sh
+            tqdm = None
+        self._tqdm, self.bar = tqdm, None
+
+    def __call__(self, stage, done, total):
+        if self._tqdm is None:
+            import sys
+
+            print(f"[stratview] {stage}" + (f": {done} / {total} views" if total else ""), file=sys.stderr)
+            return
+        if self.bar is None and total:
+            self.bar = self._tqdm(total=total, unit="view", desc=stage, leave=True)
+        if self.bar is not None:
+            self.bar.set_description(stage, refresh=False)
+            if total:
+                self.bar.update(max(0, done - self.bar.n))
+            else:
+                self.bar.refresh()
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def reconstruct(database_path, assume: str = "constant", options=None, progress: bool = False, **settings):
     """Uncalibrated SfM from a COLMAP database alone (read-only): tracks from the verified
-    inlier matches, projective reconstruction (RANSAC + resection + projective BA with outlier
-    rejection), the self-calibration ladder (``assume="constant"|"per_image"|"auto"``; only the
-    image sizes are used, for the principal-point guess), metric BA. Returns a
+    inlier matches, projective reconstruction (RANSAC + resection + local / global projective BA
+    with outlier rejection), the self-calibration ladder (``assume="constant"|"per_image"|"auto"``;
+    only the image sizes are used, for the principal-point guess), metric BA. Returns a
     ReconstructResult (``model`` — a metric COLMAP model —, ``ladder`` with its stage report,
     ``projective``, ``status``). ``settings`` set ReconstructOptions fields, e.g.
-    ``camera_model="SIMPLE_RADIAL"`` (the default; "SIMPLE_PINHOLE", "PINHOLE", "RADIAL", "OPENCV")."""
+    ``camera_model="SIMPLE_RADIAL"`` (the default; "SIMPLE_PINHOLE", "PINHOLE", "RADIAL", "OPENCV").
+    ``progress=True`` shows a tqdm progress bar (stage, views registered / total)."""
     import stratview as sv
 
     opts = options if options is not None else ReconstructOptions()
@@ -141,4 +173,12 @@ def reconstruct(database_path, assume: str = "constant", options=None, **setting
             value = sv.camera_model(value)
         setattr(opts, key, value)
     db = read_database(database_path)
-    return _colmap.reconstruct_from_database(db, opts)
+    if not progress:
+        return _colmap.reconstruct_from_database(db, opts)
+    bar = _ProgressBar()
+    opts.progress = bar
+    try:
+        return _colmap.reconstruct_from_database(db, opts)
+    finally:
+        opts.progress = None
+        bar.close()

@@ -191,6 +191,7 @@ struct UnionFind {
 ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructOptions& options) {
   options.Check();
   ReconstructResult res;
+  ReportProgress(options.progress, "tracks", 0, 0);
   // Verified pairs (not undefined, degenerate or watermark) with enough inliers.
   std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, const TwoViewGeometry*>> pairs;
   std::set<std::uint32_t> used;
@@ -248,6 +249,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   res.num_observations = static_cast<int>(obs.size());
   IncrementalOptions io;
   io.outlier_threshold = options.outlier_threshold;
+  io.progress = options.progress;
   res.projective = ReconstructProjective(static_cast<int>(res.image_ids.size()), obs, io);
   const ProjectiveReconstruction& pr = res.projective;
   // The registered views and triangulated tracks, reindexed.
@@ -267,6 +269,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     used_kp.push_back(obs_kp[k]);
   }
   SelfCalibrationOptions lo = options.ladder;
+  // The projective stage ended with a global adjustment: the ladder does not repeat it.
+  lo.projective_refine = false;
   lo.intrinsics = options.intrinsics;
   lo.camera_model = options.camera_model;
   lo.calibration.square_pixels = lo.calibration.square_pixels || options.square_pixels;
@@ -284,8 +288,10 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   res.ladder_cameras = Ps;
   res.ladder_points = X;
   res.ladder_observations = used_obs;
+  ReportProgress(options.progress, "self-calibration", static_cast<int>(Ps.size()), static_cast<int>(res.image_ids.size()));
   res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
   res.status = res.ladder.status;
+  ReportProgress(options.progress, "metric model", 0, 0);
   if (res.ladder.status != "ok" && res.ladder.status != "near-critical") return res;
   // The metric model: one image per registered view, one point per triangulated track.
   std::set<std::uint32_t> written;

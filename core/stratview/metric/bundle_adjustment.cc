@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
@@ -71,6 +72,8 @@ double Rms(const MetricBundleResult& r, const std::vector<Observation>& obs) {
 void MetricBundleOptions::Check() const {
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
   STRATVIEW_CHECK(std::isfinite(huber_delta) && huber_delta >= 0.0, "huber_delta must be ≥ 0");
+  STRATVIEW_CHECK(num_threads >= 0, "num_threads must be ≥ 0");
+  STRATVIEW_CHECK(dense_schur_max_cameras >= 0, "dense_schur_max_cameras must be ≥ 0");
   STRATVIEW_CHECK(radial_coefficients >= 0 && radial_coefficients <= 2,
                   "radial_coefficients must be 0, 1 or 2, got " << radial_coefficients);
   for (const auto& d : initial_distortion) CheckFinite(d, "initial_distortion");
@@ -186,9 +189,9 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   for (auto& k : K) HoldFixed(problem, k.data(), 5, fixed);
   ceres::Solver::Options so;
   so.max_num_iterations = options.max_iterations;
-  so.linear_solver_type = ceres::DENSE_SCHUR;
+  ChooseSchurSolver(static_cast<int>(n), options.dense_schur_max_cameras, &so);
   so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
+  so.num_threads = CeresThreads(options.num_threads, static_cast<int>(observations.size()));
   ceres::Solver::Summary summary;
   {
     const ScopedQuietCeresLog quiet;  // the scale gauge makes some LM steps fail; they recover

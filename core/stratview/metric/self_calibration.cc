@@ -17,6 +17,7 @@
 #include "stratview/metric/focal_sweep.h"
 #include "stratview/metric/model_ladder.h"
 #include "stratview/projective/multi_view.h"
+#include "stratview/projective/reconstruction.h"
 #include "stratview/projective/two_view.h"
 
 namespace stratview {
@@ -211,6 +212,7 @@ void SelfCalibrationOptions::Check() const {
   STRATVIEW_CHECK(std::isfinite(focal_prior) && focal_prior >= 0.0, "focal_prior must be ≥ 0");
   CheckPositive(focal_prior_sigma, "focal_prior_sigma");
   STRATVIEW_CHECK(std::isfinite(change_rms_ratio) && change_rms_ratio > 1.0, "change_rms_ratio must exceed 1");
+  STRATVIEW_CHECK(calibration_points_per_view >= 0, "calibration_points_per_view must be ≥ 0");
 }
 
 std::string SelfCalibrationResult::Report() const {
@@ -230,6 +232,56 @@ std::string SelfCalibrationResult::Report() const {
 }
 
 namespace {
+
+// The calibration subset (SelfCalibrationOptions::calibration_points_per_view): per view, its
+// points ordered by track length (longest first) and dealt round-robin over a 4 × 4 grid of the
+// view's observation bounding box, the first `per_view` kept; the union over views. Returns the
+// sorted point indices (all of them when per_view is 0 or nothing would be left out).
+std::vector<int> CalibrationSubset(int num_views, int num_points, const std::vector<Observation>& obs, int per_view) {
+  std::vector<int> all(num_points);
+  for (int p = 0; p < num_points; ++p) all[p] = p;
+  if (per_view <= 0) return all;
+  std::vector<int> length(num_points, 0);
+  std::vector<std::vector<const Observation*>> by_view(num_views);
+  for (const auto& o : obs) ++length[o.point], by_view[o.camera].push_back(&o);
+  std::vector<char> keep(num_points, 0);
+  for (const auto& v : by_view) {
+    if (static_cast<int>(v.size()) <= per_view) {
+      for (const Observation* o : v) keep[o->point] = 1;
+      continue;
+    }
+    Eigen::Vector2d lo = v[0]->x, hi = v[0]->x;
+    for (const Observation* o : v) lo = lo.cwiseMin(o->x), hi = hi.cwiseMax(o->x);
+    const Eigen::Vector2d size = (hi - lo).cwiseMax(Eigen::Vector2d::Constant(1e-9));
+    std::vector<std::vector<const Observation*>> cell(16);
+    for (const Observation* o : v) {
+      const Eigen::Vector2d u = (o->x - lo).cwiseQuotient(size) * 4.0;
+      const int cx = std::min(3, std::max(0, static_cast<int>(u.x())));
+      const int cy = std::min(3, std::max(0, static_cast<int>(u.y())));
+      cell[4 * cy + cx].push_back(o);
+    }
+    for (auto& c : cell)
+      std::stable_sort(c.begin(), c.end(), [&](const Observation* a, const Observation* b) {
+        return length[a->point] != length[b->point] ? length[a->point] > length[b->point] : a->point < b->point;
+      });
+    int taken = 0;
+    for (size_t rank = 0; taken < per_view; ++rank) {
+      bool any = false;
+      for (auto& c : cell) {
+        if (rank >= c.size() || taken >= per_view) continue;
+        any = true;
+        keep[c[rank]->point] = 1;
+        ++taken;
+      }
+      if (!any) break;
+    }
+  }
+  std::vector<int> out;
+  for (int p = 0; p < num_points; ++p)
+    if (keep[p]) out.push_back(p);
+  return out;
+}
+
 SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector4dList& points_in,
                                         const std::vector<Observation>& observations,
                                         const SelfCalibrationOptions& options);
@@ -717,6 +769,19 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   bool constrained_only = false;
   if (have_obs && options.metric_refine) {
     const MetricBundleOptions general = GeneralBundleOptions(options, model);
+    // The working set of the hypotheses, the ladder and the profile (all tracks on small problems).
+    const std::vector<int> subset = CalibrationSubset(n, static_cast<int>(X.size()), observations,
+                                                      options.calibration_points_per_view);
+    const bool subsampled = subset.size() < X.size();
+    Vector4dList Xs;
+    std::vector<Observation> obs_s;
+    {
+      std::vector<int> at(X.size(), -1);
+      for (int p : subset) at[p] = static_cast<int>(Xs.size()), Xs.push_back(X[p]);
+      for (const auto& o : observations)
+        if (at[o.point] >= 0) obs_s.push_back({o.camera, at[o.point], o.x});
+    }
+    const double projective_rms_s = subsampled ? ReprojectionRms(Ps, Xs, obs_s) : res.projective_rms;
     StageReport s{"metric refinement", "metric bundle adjustment (Ceres), " +
                                            std::string(model == "constant" ? "shared" : "per-view") +
                                            " intrinsics, " + CameraModelName(options.camera_model), "", "", {}};
@@ -725,7 +790,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     std::vector<MetricFit> fits(hyps.size());
     for (size_t h = 0; h < hyps.size(); ++h) {
       MetricFit& f = fits[h];
-      f.problem = CompactProblem(hyps[h].H, X, observations);
+      f.problem = CompactProblem(hyps[h].H, Xs, obs_s);
       f.options = general;
       f.rung = "general";
       if (f.problem.obs.empty()) continue;
@@ -749,9 +814,11 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       res.stages.push_back(s);
       return fail("failed", res.critical_motion, "metric bundle adjustment failed: " + tried.str());
     }
-    const double limit = options.max_metric_rms_ratio * res.projective_rms + 1e-3;
+    const double limit = options.max_metric_rms_ratio * projective_rms_s + 1e-3;
     const double general_rms = best;
-    s.values = {{"rms", best}, {"projective_rms", res.projective_rms}, {"hypotheses", double(hyps.size())}};
+    s.values = {{"rms", best}, {"projective_rms", projective_rms_s}, {"hypotheses", double(hyps.size())}};
+    if (subsampled)
+      s.values.push_back({"calibration subset (tracks)", double(Xs.size())});
     s.detail = "best: " + hyps[chosen].label + " (lowest RMS); tried: " + tried.str();
     s.status = best <= limit ? "ok" : "inconsistent";
     res.stages.push_back(s);
@@ -759,9 +826,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (model == "constant" && options.model_ladder) {
       StageReport l{"camera model", "ladder: general → square pixels → principal point at prior → "
                                     "focal prior; RMS gate, then BIC", "", "", {}};
-      const LadderChoice lc = FitModelLadder(options, fits, pp_guess, res.projective_rms,
-                                             ProjectiveViewRms(Ps, X, observations), limit,
-                                             static_cast<int>(X.size()), n, &l);
+      const LadderChoice lc = FitModelLadder(options, fits, pp_guess, projective_rms_s,
+                                             ProjectiveViewRms(Ps, Xs, obs_s), limit,
+                                             static_cast<int>(Xs.size()), n, &l);
       res.stages.push_back(l);
       if (lc.index >= 0) {
         fit = lc.fit;
@@ -778,6 +845,64 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     }
     res.model_chosen = fit.rung;
     res.camera_model = options.camera_model;
+    // Profile of the focal length (view 0's; shared, or the first of the per-view ones), on the
+    // working set: with a subset the 1σ is conservative (fewer observations than the final fit).
+    if (fit.ba.final_rms <= limit && fit.options.focal_prior <= 0.0) {
+      const double sigma = FocalProfile(fit, fit.ba.Cameras(), n, &res.stages.back());
+      if (sigma > 0.0) res.focal_uncertainty = sigma;
+    }
+    double final_limit = limit;
+    if (subsampled && fit.valid) {
+      // The chosen model on every track, started from the fitted cameras and the points in their
+      // frame: ℋ′ with P_i ℋ′ ∼ P_metric,i over all views (least squares, the per-view scales
+      // eliminated), X_metric = ℋ′⁻¹ X; the gate again on all tracks.
+      const Matrix34dList Pm = fit.ba.Cameras();
+      Eigen::Matrix<double, 16, 16> N = Eigen::Matrix<double, 16, 16>::Zero();
+      for (int i = 0; i < n; ++i) {
+        const Matrix3x4d Pi = Ps[i] / Ps[i].norm();
+        Eigen::Matrix<double, 12, 1> q;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 4; ++c) q(4 * r + c) = Pm[i](r, c);
+        q.normalize();
+        Eigen::Matrix<double, 12, 16> A = Eigen::Matrix<double, 12, 16>::Zero();  // vec(P_i ℋ′) = A h
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 4; ++c)
+            for (int k = 0; k < 4; ++k) A(4 * r + c, 4 * k + c) = Pi(r, k);
+        const Eigen::Matrix<double, 12, 16> B = A - q * (q.transpose() * A);
+        N += B.transpose() * B;
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 16, 16>> es(N);
+      Eigen::Matrix4d Hc;
+      for (int k = 0; k < 4; ++k)
+        for (int c = 0; c < 4; ++c) Hc(k, c) = es.eigenvectors()(4 * k + c, 0);
+      int at_inf = 0;
+      const Vector4dList Xm = MetricPoints(Hc, X, &at_inf);
+      MetricProblem full;
+      full.map.assign(X.size(), -1);
+      for (size_t p = 0; p < X.size(); ++p)
+        if (Xm[p](3) != 0.0) full.map[p] = static_cast<int>(full.X3.size()), full.X3.push_back(Xm[p].head<3>());
+      for (const auto& o : observations)
+        if (full.map[o.point] >= 0) full.obs.push_back({o.camera, full.map[o.point], o.x});
+      MetricBundleOptions fo = fit.options;
+      fo.initial_distortion = fit.ba.distortion;
+      try {
+        MetricBundleResult all = BundleAdjustMetric(Pm, full.X3, full.obs, fo);
+        if (ValidIntrinsics(all)) {
+          fit.ba = std::move(all);
+          fit.problem = std::move(full);
+          final_limit = options.max_metric_rms_ratio * res.projective_rms + 1e-3;
+          res.stages.back().values.push_back({"rms (all tracks)", fit.ba.final_rms});
+        }
+      } catch (const std::invalid_argument& e) {
+        res.stages.back().detail += std::string("; final adjustment on all tracks failed: ") + e.what();
+      }
+    }
+    if (fit.problem.map.size() != X.size()) {
+      // Still the subset's fit: its points in input indexing, the others left out.
+      std::vector<int> map(X.size(), -1);
+      for (size_t k = 0; k < subset.size(); ++k) map[subset[k]] = fit.problem.map[k];
+      fit.problem.map = std::move(map);
+    }
     best = fit.ba.final_rms;
     best_ba = fit.ba;
     // Points back in input indexing.
@@ -789,16 +914,11 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     res.cameras = best_ba.Cameras();
     res.A = best_ba.A;
     res.distortion = best_ba.distortion;
-    // Profile of the focal length (view 0's; shared, or the first of the per-view ones).
-    if (best <= limit && fit.options.focal_prior <= 0.0) {
-      const double sigma = FocalProfile(fit, res.cameras, n, &res.stages.back());
-      if (sigma > 0.0) res.focal_uncertainty = sigma;
-    }
     res.H = hyps[chosen].H;
     res.points.assign(X.size(), Eigen::Vector4d::Zero());
     for (size_t p = 0; p < X.size(); ++p)
       if (best_ba.points[p] != Eigen::Vector3d::Zero()) res.points[p] = best_ba.points[p].homogeneous();
-    if (best > limit) {
+    if (best > final_limit) {
       res.status = "failed";
       res.reason = "the metric fit costs too much: RMS " + Num(best) + " px vs projective " +
                    Num(res.projective_rms) + " px under every camera model tried (the intrinsics are not " +

@@ -91,6 +91,11 @@ struct SelfCalibrationOptions {
   // intrinsics_groups. The status is "ok" only if the constant model itself passed the gate.
   bool detect_intrinsics_changes = true;
   double change_rms_ratio = 1.25;
+  // The metric hypotheses, the model ladder and the focal profile work on a subset of the tracks
+  // — per view at most this many, the longest tracks first, spread over a 4 × 4 grid of the
+  // view's observations — and the final metric bundle adjustment of the chosen model uses every
+  // track (0: all tracks throughout). The gate compares metric and projective RMS on the subset.
+  int calibration_points_per_view = 100;
   void Check() const;
 };
 

@@ -108,6 +108,7 @@ void PlaneAtInfinityOptions::Check() const {
   CheckPositive(accept_residual, "accept_residual");
   STRATVIEW_CHECK(min_starts_noisy > 0, "min_starts_noisy must be positive");
   STRATVIEW_CHECK(max_candidates > 0, "max_candidates must be positive");
+  STRATVIEW_CHECK(max_search_views == 0 || max_search_views >= 3, "max_search_views must be 0 or ≥ 3");
 }
 
 ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
@@ -161,29 +162,20 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     if (!(std::abs(pc(3)) > 1e-12 * pc.norm())) continue;  // through the first centre
     seeds.push_back(dbal.cwiseInverse().asDiagonal() * Eigen::Vector3d(pc.head<3>() / pc(3)));
   }
-  const int total_starts = options.num_starts + static_cast<int>(seeds.size());
-  for (int s = 0; s < total_starts; ++s) {
-    ++best.starts_tried;
-    Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    const int r = s - static_cast<int>(seeds.size());  // index among the random starts
-    if (r < 0) {
-      v = seeds[s];
-    } else if (r > 0) {
-      // Log-uniform scales over six decades around the size of the canonical cameras.
-      const double scale = base * std::pow(10.0, std::uniform_real_distribution<double>(-3.0, 3.0)(rng));
-      v = scale * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
-    }
+  // LM on the modulus residuals of every pair of `views` (view 0 first), from *v; the RMS.
+  auto solve = [&](const std::vector<int>& views, Eigen::Vector3d* v) {
     ceres::Problem problem;
     int residuals = 0;
-    for (int j = 1; j < n; ++j) {
+    for (size_t b = 1; b < views.size(); ++b) {
+      const int j = views[b];
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ModulusCost, 1, 3>(
                                    new ModulusCost(can.cameras[0], can.cameras[j], true)),
-                               nullptr, v.data());
+                               nullptr, v->data());
       ++residuals;
-      for (int i = 1; i < j; ++i) {
+      for (size_t a = 1; a < b; ++a) {
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ModulusCost, 1, 3>(
-                                     new ModulusCost(can.cameras[i], can.cameras[j], false)),
-                                 nullptr, v.data());
+                                     new ModulusCost(can.cameras[views[a]], can.cameras[j], false)),
+                                 nullptr, v->data());
         ++residuals;
       }
     }
@@ -196,7 +188,32 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
-    const double rms = std::sqrt(2.0 * summary.final_cost / residuals);
+    return std::sqrt(2.0 * summary.final_cost / residuals);
+  };
+  // The multi-start runs on the pairs of at most max_search_views views spread evenly over the
+  // sequence (O(n²) pairs per start otherwise); its local minima are then polished on all pairs.
+  std::vector<int> all(n), screen;
+  for (int j = 0; j < n; ++j) all[j] = j;
+  if (options.max_search_views <= 0 || n <= options.max_search_views) {
+    screen = all;
+  } else {
+    for (int k = 0; k < options.max_search_views; ++k)
+      screen.push_back(static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (options.max_search_views - 1))));
+  }
+  const bool polish = screen.size() < all.size();
+  const int total_starts = options.num_starts + static_cast<int>(seeds.size());
+  for (int s = 0; s < total_starts; ++s) {
+    ++best.starts_tried;
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    const int r = s - static_cast<int>(seeds.size());  // index among the random starts
+    if (r < 0) {
+      v = seeds[s];
+    } else if (r > 0) {
+      // Log-uniform scales over six decades around the size of the canonical cameras.
+      const double scale = base * std::pow(10.0, std::uniform_real_distribution<double>(-3.0, 3.0)(rng));
+      v = scale * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    }
+    const double rms = solve(screen, &v);
     if (!std::isfinite(rms) || !v.allFinite()) continue;
     // Keep only planes that give a positive definite K (the consistency gate is left to the
     // caller for noisy data: a 1e-3 relative residual is a noise-free criterion).
@@ -230,6 +247,32 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     if (top.hits >= options.stop_after_solutions &&
         (top.residual < options.accept_residual || r + 1 >= options.min_starts_noisy))
       break;
+  }
+  if (polish) {
+    // Each local minimum of the screening pairs, refined on all pairs (still with a PD K).
+    std::vector<Local> refined;
+    for (Local l : found) {
+      if (static_cast<int>(refined.size()) >= 4 * options.max_candidates) break;
+      l.residual = solve(all, &l.v);
+      if (!std::isfinite(l.residual) || !l.v.allFinite()) continue;
+      CalibrationOptions copt;
+      copt.max_residual = 1e6;
+      try {
+        if (CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, l.v), copt).best < 0) continue;
+      } catch (const std::invalid_argument&) {
+        continue;
+      }
+      bool merged = false;
+      for (auto& q : refined)
+        if ((q.v - l.v).norm() <= 1e-4 * std::max(q.v.norm(), l.v.norm())) {
+          q.hits += l.hits, merged = true;
+          if (l.residual < q.residual) q.residual = l.residual, q.v = l.v;
+          break;
+        }
+      if (!merged) refined.push_back(l);
+    }
+    std::stable_sort(refined.begin(), refined.end(), [](const Local& a, const Local& b) { return a.residual < b.residual; });
+    found = refined;
   }
   for (const auto& l : found) {
     if (static_cast<int>(best.candidates.size()) >= options.max_candidates) break;

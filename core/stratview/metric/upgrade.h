@@ -43,6 +43,10 @@ struct PlaneAtInfinityOptions {
   // An initial plane that converges to an exact solution (residual < accept_residual) stops the
   // search at once. Off when several exact solutions are expected (three views).
   bool trust_initial_planes = true;
+  // More views than this: the multi-start uses the pairs of this many views spread evenly over
+  // the sequence (view 0 included), and every local minimum found is then refined on all pairs
+  // (0: all pairs throughout; a start costs O(views²)).
+  int max_search_views = 12;
   void Check() const;
 };
 

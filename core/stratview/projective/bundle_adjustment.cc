@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
@@ -47,6 +48,8 @@ void BundleAdjustmentOptions::Check() const {
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
   CheckPositive(function_tolerance, "function_tolerance");
   STRATVIEW_CHECK(std::isfinite(huber_delta) && huber_delta >= 0.0, "huber_delta must be ≥ 0");
+  STRATVIEW_CHECK(num_threads >= 0, "num_threads must be ≥ 0");
+  STRATVIEW_CHECK(dense_schur_max_cameras >= 0, "dense_schur_max_cameras must be ≥ 0");
 }
 
 BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, const Vector4dList& points,
@@ -64,6 +67,9 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, cons
     ++per_camera[o.camera];
     ++per_point[o.point];
   }
+  for (int c : options.constant_cameras)
+    STRATVIEW_CHECK(c >= 0 && c < static_cast<int>(cameras.size()),
+                    "constant camera index " << c << " out of range");
   for (size_t c = 0; c < cameras.size(); ++c) {
     CheckCameraMatrix(cameras[c], "camera");
     STRATVIEW_CHECK(per_camera[c] > 0, "camera " << c << " has no observations");
@@ -89,12 +95,13 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, cons
   for (auto& P : r.cameras) problem.SetManifold(P.data(), new ceres::SphereManifold<12>());
   for (auto& X : r.points) problem.SetManifold(X.data(), new ceres::SphereManifold<4>());
   if (options.fix_first_camera) problem.SetParameterBlockConstant(r.cameras[0].data());
+  for (int c : options.constant_cameras) problem.SetParameterBlockConstant(r.cameras[c].data());
   ceres::Solver::Options so;
   so.max_num_iterations = options.max_iterations;
   so.function_tolerance = options.function_tolerance;
-  so.linear_solver_type = ceres::DENSE_SCHUR;
+  ChooseSchurSolver(static_cast<int>(cameras.size()), options.dense_schur_max_cameras, &so);
   so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
+  so.num_threads = CeresThreads(options.num_threads, static_cast<int>(observations.size()));
   ceres::Solver::Summary summary;
   {
     // The projective gauge left after fixing the first camera (H = [I 0; aᵀ λ]) makes JᵀJ

@@ -1,7 +1,9 @@
 // Projective bundle adjustment (Ceres): minimises Σ ‖π(P_c X_p) − x_cp‖² over all cameras
 // (3×4, on the unit sphere of ℝ¹²) and points (homogeneous, on the unit sphere of ℝ⁴). The first
-// camera is held fixed; the remaining projective gauge is left to the damping of
-// Levenberg–Marquardt. Convention: x ∼ P X, pixel residuals.
+// camera (and any listed in constant_cameras) is held fixed; the projective gauge left by one fixed
+// camera is left to the damping of Levenberg–Marquardt. Convention: x ∼ P X, pixel residuals.
+// Linear solver: dense Schur up to dense_schur_max_cameras cameras, sparse Schur (SuiteSparse)
+// above, iterative Schur (Schur–Jacobi) when no sparse library is available.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +24,10 @@ struct BundleAdjustmentOptions {
   double function_tolerance = 1e-12;
   bool fix_first_camera = true;
   double huber_delta = 0.0;  // > 0: Huber loss with this scale (pixels)
+  std::vector<int> constant_cameras;  // indices of further cameras held fixed (local adjustment)
+  int num_threads = 0;                // Ceres threads; 0: automatic (all cores from
+                                      // 50 000 observations, else one)
+  int dense_schur_max_cameras = 60;   // larger problems use a sparse Schur solver
   void Check() const;
 };
 

@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <optional>
 
 #include "stratview/base/check.h"
 #include "stratview/projective/two_view.h"
@@ -9,7 +10,8 @@
 namespace stratview {
 
 namespace {
-Eigen::Matrix3d NormalizingTransform(const Vector3dList& x, std::vector<Eigen::Vector2d>* out) {
+// Hartley's normalisation; nullopt when all points coincide (degenerate, not a contract violation).
+std::optional<Eigen::Matrix3d> NormalizingTransform(const Vector3dList& x, std::vector<Eigen::Vector2d>* out) {
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (const auto& p : x) {
     CheckFinite(p, "image point");
@@ -21,7 +23,7 @@ Eigen::Matrix3d NormalizingTransform(const Vector3dList& x, std::vector<Eigen::V
   double d = 0.0;
   for (const auto& p : *out) d += (p - c).norm();
   d /= static_cast<double>(x.size());
-  STRATVIEW_CHECK(d > 0.0, "all points coincide");
+  if (!(d > 0.0)) return std::nullopt;
   const double s = std::sqrt(2.0) / d;
   Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
   T(0, 0) = T(1, 1) = s;
@@ -30,13 +32,19 @@ Eigen::Matrix3d NormalizingTransform(const Vector3dList& x, std::vector<Eigen::V
 }
 }  // namespace
 
-Eigen::Matrix3d FundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2) {
+namespace {
+// The 8-point solution and σ8/σ1 of its design matrix (0 when the points of a view coincide).
+std::optional<Eigen::Matrix3d> EightPoint(const Vector3dList& x1, const Vector3dList& x2, double* conditioning) {
   STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 have different lengths");
   STRATVIEW_CHECK(x1.size() >= 8, "the 8-point algorithm needs at least 8 correspondences, got "
                                       << x1.size());
+  *conditioning = 0.0;
   std::vector<Eigen::Vector2d> a, b;
-  const Eigen::Matrix3d T1 = NormalizingTransform(x1, &a);
-  const Eigen::Matrix3d T2 = NormalizingTransform(x2, &b);
+  const std::optional<Eigen::Matrix3d> N1 = NormalizingTransform(x1, &a);
+  const std::optional<Eigen::Matrix3d> N2 = NormalizingTransform(x2, &b);
+  if (!N1 || !N2) return std::nullopt;
+  const Eigen::Matrix3d& T1 = *N1;
+  const Eigen::Matrix3d& T2 = *N2;
   const int n = static_cast<int>(x1.size());
   Eigen::MatrixXd A(n, 9);
   for (int i = 0; i < n; ++i) {
@@ -48,14 +56,26 @@ Eigen::Matrix3d FundamentalEightPoint(const Vector3dList& x1, const Vector3dList
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();
-  STRATVIEW_CHECK(s.size() >= 8 && s(7) > 1e-10 * s(0),
-                  "degenerate configuration for the 8-point algorithm (σ8/σ1 = "
-                      << (s.size() >= 8 ? s(7) / s(0) : 0.0) << ")");
+  *conditioning = s.size() >= 8 && s(0) > 0.0 ? s(7) / s(0) : 0.0;
+  if (!(*conditioning > 1e-10)) return std::nullopt;
   const Eigen::Matrix<double, 9, 1> f = svd.matrixV().col(8);
   Eigen::Matrix3d Fn;
   Fn << f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7), f(8);
   const Eigen::Matrix3d F = T2.transpose() * EnforceRank2(Fn) * T1;
   return F / F.norm();
+}
+}  // namespace
+
+std::optional<Eigen::Matrix3d> TryFundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2) {
+  double c = 0.0;
+  return EightPoint(x1, x2, &c);
+}
+
+Eigen::Matrix3d FundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2) {
+  double c = 0.0;
+  const std::optional<Eigen::Matrix3d> F = EightPoint(x1, x2, &c);
+  STRATVIEW_CHECK(F.has_value(), "degenerate configuration for the 8-point algorithm (σ8/σ1 = " << c << ")");
+  return *F;
 }
 
 double SampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector3d& x1,

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "stratview/base/types.h"
 
@@ -12,6 +13,9 @@ namespace stratview {
 // solve the linear system by SVD, enforce rank 2, denormalise. Throws for < 8 points or a
 // degenerate configuration (the solution is not unique).
 Eigen::Matrix3d FundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2);
+// The same for minimal samples in robust loops: nullopt for a degenerate configuration (the
+// points of a view coincide, or the solution is not unique); throws only for bad input.
+std::optional<Eigen::Matrix3d> TryFundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2);
 
 // First-order geometric (Sampson) distance of a correspondence to F, in pixels.
 double SampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector3d& x1,

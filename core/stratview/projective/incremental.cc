@@ -1,11 +1,11 @@
 #include "stratview/projective/incremental.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <tuple>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -23,6 +23,14 @@ void IncrementalOptions::Check() const {
   STRATVIEW_CHECK(min_initial_matches >= 8, "min_initial_matches must be ≥ 8");
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
   STRATVIEW_CHECK(std::isfinite(outlier_threshold) && outlier_threshold >= 0.0, "outlier_threshold must be ≥ 0");
+  STRATVIEW_CHECK(local_ba_views >= 0, "local_ba_views must be ≥ 0");
+  STRATVIEW_CHECK(local_ba_iterations > 0, "local_ba_iterations must be positive");
+  STRATVIEW_CHECK(global_ba_ratio > 1.0, "global_ba_ratio must be > 1");
+  STRATVIEW_CHECK(function_tolerance > 0.0 && final_function_tolerance > 0.0, "function tolerances must be positive");
+  STRATVIEW_CHECK(ransac_confidence > 0.0 && ransac_confidence < 1.0, "ransac_confidence must be in (0, 1)");
+  STRATVIEW_CHECK(ransac_min_iterations >= 1 && ransac_max_iterations >= ransac_min_iterations,
+                  "need 1 ≤ ransac_min_iterations ≤ ransac_max_iterations");
+  STRATVIEW_CHECK(max_initial_pair_candidates >= 1, "max_initial_pair_candidates must be ≥ 1");
 }
 
 std::vector<Observation> ProjectiveReconstruction::UsableObservations(
@@ -42,30 +50,461 @@ namespace {
 
 Eigen::Vector3d H(const Eigen::Vector2d& x) { return Eigen::Vector3d(x.x(), x.y(), 1.0); }
 
-// RANSAC (fixed seed, so results are reproducible) over minimal samples of a linear fit;
-// returns the inlier mask of the best model refitted on its inliers.
+// Reprojection error of a homogeneous point (∞ when it projects to infinity).
+double ReprojectionError(const Matrix3x4d& P, const Eigen::Vector4d& X, const Eigen::Vector2d& x) {
+  const Eigen::Vector3d y = P * X;
+  return std::abs(y.z()) > 0.0 ? (y.hnormalized() - x).norm() : std::numeric_limits<double>::infinity();
+}
+
+// Adaptive RANSAC (fixed seed, so results are reproducible) over minimal samples of a linear fit:
+// the iteration count is re-derived from the best inlier ratio so far for the given confidence.
+// fit returns false for a degenerate sample. Returns the best inlier mask (empty: no model).
 template <typename Fit, typename Error>
-std::vector<bool> Ransac(int n, int sample, double threshold, int iterations, Fit fit, Error error) {
+std::vector<bool> Ransac(int n, int sample, double threshold, const IncrementalOptions& o, Fit fit,
+                         Error error) {
   std::mt19937 rng(12345);
   std::vector<bool> best;
   int best_count = -1;
-  std::vector<int> idx(n);
+  std::vector<int> idx(n), subset(sample);
   for (int i = 0; i < n; ++i) idx[i] = i;
-  for (int it = 0; it < iterations; ++it) {
+  int needed = o.ransac_max_iterations;
+  for (int it = 0; it < needed; ++it) {
     for (int k = 0; k < sample; ++k) std::swap(idx[k], idx[k + static_cast<int>(rng() % (n - k))]);
-    std::vector<int> subset(idx.begin(), idx.begin() + sample);
+    std::copy(idx.begin(), idx.begin() + sample, subset.begin());
+    if (!fit(subset)) continue;  // a degenerate sample
     std::vector<bool> mask(n, false);
     int count = 0;
-    try {
-      fit(subset);
-      for (int i = 0; i < n; ++i)
-        if (error(i) <= threshold) mask[i] = true, ++count;
-    } catch (const std::invalid_argument&) {
-      continue;  // a degenerate sample
-    }
-    if (count > best_count) best_count = count, best = mask;
+    for (int i = 0; i < n; ++i)
+      if (error(i) <= threshold) mask[i] = true, ++count;
+    if (count <= best_count) continue;
+    best_count = count, best = std::move(mask);
+    const double w = static_cast<double>(count) / n;
+    const double miss = 1.0 - std::pow(w, sample);
+    const double k = miss <= 0.0 ? 0.0 : std::log(1.0 - o.ransac_confidence) / std::log(miss);
+    needed = std::clamp(static_cast<int>(std::ceil(k)), o.ransac_min_iterations, o.ransac_max_iterations);
   }
   return best;
+}
+
+// The incremental reconstruction's state and steps. Observations are indexed by their position k
+// in the input; per view and per track the indices of their observations; inlier[k] says whether
+// observation k is used.
+class IncrementalMapper {
+ public:
+  IncrementalMapper(int num_views, const std::vector<Observation>& observations, const IncrementalOptions& o)
+      : n_(num_views), obs_(observations), o_(o) {
+    for (const auto& ob : obs_) num_points_ = std::max(num_points_, ob.point + 1);
+    view_obs_.resize(n_);
+    track_.resize(num_points_);
+    for (size_t k = 0; k < obs_.size(); ++k) {
+      view_obs_[obs_[k].camera].push_back(k);
+      track_[obs_[k].point].push_back(k);
+    }
+    for (int v = 0; v < n_; ++v) {
+      std::vector<int> pts;
+      for (size_t k : view_obs_[v]) pts.push_back(obs_[k].point);
+      std::sort(pts.begin(), pts.end());
+      const auto dup = std::adjacent_find(pts.begin(), pts.end());
+      STRATVIEW_CHECK(dup == pts.end(), "point " << *dup << " is observed twice in view " << v);
+    }
+    r_.cameras.assign(n_, Matrix3x4d::Zero());
+    r_.registered.assign(n_, false);
+    r_.points.assign(num_points_, Eigen::Vector4d::Zero());
+    r_.triangulated.assign(num_points_, false);
+    r_.inlier.assign(obs_.size(), true);
+  }
+
+  ProjectiveReconstruction Run();
+
+ private:
+  bool Usable(size_t k) const {
+    return r_.inlier[k] && r_.registered[obs_[k].camera] && r_.triangulated[obs_[k].point];
+  }
+  double Error(size_t k) const { return ReprojectionError(r_.cameras[obs_[k].camera], r_.points[obs_[k].point], obs_[k].x); }
+  void InitialPair();
+  void Triangulate(const std::vector<int>& points);
+  void TriangulateSeenBy(int v);
+  void TriangulateAll();
+  bool Register(int v, std::string* why);
+  // Bundle adjustment of the given cameras (free) and points; every other registered camera
+  // observing the points is held fixed (none: the first registered camera is). Then outliers
+  // beyond the threshold are dropped and tracks left with < 2 views untriangulated; returns the
+  // number dropped.
+  int AdjustOnce(const std::vector<int>& free_views, const std::vector<int>& points, int iterations,
+                 double tolerance);
+  void AdjustGlobal(double tolerance, int rounds);
+  void AdjustLocal(int v);
+  void RetriangulateRejectedTracks();
+  int Readmit();
+  double InlierRms() const;
+
+  int n_;
+  int num_points_ = 0;
+  const std::vector<Observation>& obs_;
+  const IncrementalOptions& o_;
+  std::vector<std::vector<size_t>> view_obs_, track_;
+  ProjectiveReconstruction r_;
+  int registered_at_last_global_ = 0;
+};
+
+void IncrementalMapper::InitialPair() {
+  // Shared tracks per pair of views, counted along the tracks (Σ track length²).
+  std::map<std::pair<int, int>, int> shared;
+  for (const auto& t : track_)
+    for (size_t a = 0; a < t.size(); ++a)
+      for (size_t b = a + 1; b < t.size(); ++b) {
+        const int i = obs_[t[a]].camera, j = obs_[t[b]].camera;
+        ++shared[{std::min(i, j), std::max(i, j)}];
+      }
+  std::vector<std::tuple<int, int, int>> pairs;  // (shared, i, j)
+  int most = 0;
+  for (const auto& [ij, c] : shared) pairs.emplace_back(c, ij.first, ij.second), most = std::max(most, c);
+  STRATVIEW_CHECK(most >= o_.min_initial_matches,
+                  "no pair of views shares " << o_.min_initial_matches << " tracks (best: " << most << ")");
+  // Most shared first; ties by view indices (deterministic).
+  std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) {
+    return std::get<0>(a) != std::get<0>(b) ? std::get<0>(a) > std::get<0>(b) : a < b;
+  });
+  auto matches = [&](int i, int j, Vector3dList* a, Vector3dList* b, std::vector<int>* ids) {
+    std::map<int, Eigen::Vector2d> in_j;
+    for (size_t k : view_obs_[j])
+      if (r_.inlier[k]) in_j[obs_[k].point] = obs_[k].x;
+    for (size_t k : view_obs_[i]) {
+      const auto it = in_j.find(obs_[k].point);
+      if (!r_.inlier[k] || it == in_j.end()) continue;
+      a->push_back(H(obs_[k].x)), b->push_back(H(it->second));
+      if (ids) ids->push_back(obs_[k].point);
+    }
+  };
+  // Among the pairs sharing at least half as many tracks as the best-connected pair, the one with
+  // the most parallax — the largest RMS residual of a homography fit relative to the Sampson
+  // residual of the 8-point F (a pair related by a homography, e.g. a short baseline, gives a
+  // poorly conditioned realization).
+  int best_i = -1, best_j = -1;
+  double best_score = -1.0;
+  int scored = 0;
+  for (const auto& [c, i, j] : pairs) {
+    if (c < std::max(o_.min_initial_matches, most / 2) || scored >= o_.max_initial_pair_candidates) break;
+    ++scored;
+    Vector3dList a, b;
+    matches(i, j, &a, &b, nullptr);
+    double score = 0.0;
+    try {
+      const Eigen::Matrix3d Fij = FundamentalEightPoint(a, b);
+      double sf = 0.0;
+      for (size_t k = 0; k < a.size(); ++k) sf += std::pow(SampsonDistance(Fij, a[k], b[k]), 2);
+      const double hr = HomographyTransferRms(EstimateHomography(a, b), a, b);
+      score = hr / (std::sqrt(sf / a.size()) + 1e-9 * (1.0 + hr));
+    } catch (const std::invalid_argument&) {
+      continue;  // a degenerate configuration of this pair's matches: not a candidate
+    }
+    if (score > best_score) best_score = score, best_i = i, best_j = j;
+  }
+  STRATVIEW_CHECK(best_i >= 0, "no pair of views gives a non-degenerate fundamental matrix");
+
+  Vector3dList x1, x2;
+  std::vector<int> ids;
+  matches(best_i, best_j, &x1, &x2, &ids);
+  Eigen::Matrix3d F = FundamentalEightPoint(x1, x2);
+  if (o_.outlier_threshold > 0.0 && x1.size() > 8) {
+    Eigen::Matrix3d Fs;
+    Vector3dList a(8), b(8);
+    const std::vector<bool> mask = Ransac(
+        static_cast<int>(x1.size()), 8, o_.outlier_threshold, o_,
+        [&](const std::vector<int>& sub) {
+          for (int s = 0; s < 8; ++s) a[s] = x1[sub[s]], b[s] = x2[sub[s]];
+          const std::optional<Eigen::Matrix3d> f = TryFundamentalEightPoint(a, b);
+          if (f) Fs = *f;
+          return f.has_value();
+        },
+        [&](int i) { return SampsonDistance(Fs, x1[i], x2[i]); });
+    STRATVIEW_CHECK(!mask.empty(), "every 8-point sample of the initial pair is degenerate");
+    a.clear(), b.clear();
+    std::map<int, bool> keep;
+    for (size_t i = 0; i < mask.size(); ++i) {
+      if (mask[i]) a.push_back(x1[i]), b.push_back(x2[i]);
+      keep[ids[i]] = mask[i];
+    }
+    for (int v : {best_i, best_j})
+      for (size_t k : view_obs_[v]) {
+        const auto it = keep.find(obs_[k].point);
+        if (it != keep.end() && !it->second) r_.inlier[k] = false;
+      }
+    STRATVIEW_CHECK(a.size() >= 8, "the initial pair has fewer than 8 inlier matches");
+    F = FundamentalEightPoint(a, b);
+  }
+  const CameraPair pair = CamerasFromFundamental(F);
+  r_.cameras[best_i] = pair.P1;
+  r_.cameras[best_j] = pair.P2;
+  r_.registered[best_i] = r_.registered[best_j] = true;
+  r_.order = {best_i, best_j};
+}
+
+void IncrementalMapper::Triangulate(const std::vector<int>& points) {
+  Matrix34dList Ps;
+  Vector3dList xs;
+  for (int p : points) {
+    if (r_.triangulated[p]) continue;
+    Ps.clear(), xs.clear();
+    for (size_t k : track_[p])
+      if (r_.inlier[k] && r_.registered[obs_[k].camera]) Ps.push_back(r_.cameras[obs_[k].camera]), xs.push_back(H(obs_[k].x));
+    if (Ps.size() < 2) continue;
+    const std::optional<Eigen::Vector4d> X = TryTriangulatePoint(Ps, xs);
+    if (!X || !X->allFinite() || X->norm() == 0.0) continue;  // e.g. along the baseline: retried later
+    r_.points[p] = *X;
+    r_.triangulated[p] = true;
+  }
+}
+
+void IncrementalMapper::TriangulateSeenBy(int v) {
+  std::vector<int> pts;
+  for (size_t k : view_obs_[v])
+    if (r_.inlier[k]) pts.push_back(obs_[k].point);
+  Triangulate(pts);
+}
+
+void IncrementalMapper::TriangulateAll() {
+  std::vector<int> pts(num_points_);
+  for (int p = 0; p < num_points_; ++p) pts[p] = p;
+  Triangulate(pts);
+}
+
+bool IncrementalMapper::Register(int v, std::string* why) {
+  Vector4dList X;
+  Vector3dList x;
+  std::vector<size_t> ks;
+  for (size_t k : view_obs_[v])
+    if (r_.inlier[k] && r_.triangulated[obs_[k].point]) X.push_back(r_.points[obs_[k].point]), x.push_back(H(obs_[k].x)), ks.push_back(k);
+  if (o_.outlier_threshold > 0.0 && X.size() > 6) {
+    Matrix3x4d Ps;
+    Vector4dList A(6);
+    Vector3dList b(6);
+    const std::vector<bool> mask = Ransac(
+        static_cast<int>(X.size()), 6, o_.outlier_threshold, o_,
+        [&](const std::vector<int>& sub) {
+          for (int s = 0; s < 6; ++s) A[s] = X[sub[s]], b[s] = x[sub[s]];
+          const std::optional<Matrix3x4d> P = TryResectCamera(A, b);
+          if (P) Ps = *P;
+          return P.has_value();
+        },
+        [&](int i) { return ReprojectionError(Ps, X[i], x[i].hnormalized()); });
+    if (mask.empty()) {
+      *why = "every 6-point resection sample is degenerate";
+      return false;
+    }
+    A.clear(), b.clear();
+    for (size_t i = 0; i < mask.size(); ++i) {
+      if (mask[i]) A.push_back(X[i]), b.push_back(x[i]);
+      else r_.inlier[ks[i]] = false;
+    }
+    if (static_cast<int>(A.size()) < o_.min_resection_points) {
+      *why = "fewer than " + std::to_string(o_.min_resection_points) + " inliers for the resection";
+      return false;
+    }
+    X = A, x = b;
+  }
+  const std::optional<Matrix3x4d> P = TryResectCamera(X, x);
+  if (!P) {
+    *why = "degenerate resection";
+    return false;
+  }
+  r_.cameras[v] = *P;
+  r_.registered[v] = true;
+  r_.order.push_back(v);
+  return true;
+}
+
+int IncrementalMapper::AdjustOnce(const std::vector<int>& free_views, const std::vector<int>& points,
+                                  int iterations, double tolerance) {
+  std::vector<int> cam_map(n_, -1), pt_map(num_points_, -1);
+  std::vector<char> is_free(n_, 0);
+  for (int v : free_views) is_free[v] = 1;
+  Matrix34dList cams;
+  Vector4dList pts;
+  std::vector<int> cam_of;  // sub-problem camera → view
+  // The first registered view first: a global adjustment holds it fixed.
+  auto add_cam = [&](int v) {
+    if (cam_map[v] < 0) cam_map[v] = static_cast<int>(cams.size()), cams.push_back(r_.cameras[v]), cam_of.push_back(v);
+  };
+  const bool global = static_cast<int>(free_views.size()) == static_cast<int>(r_.order.size());
+  if (global) add_cam(r_.order[0]);
+  std::vector<Observation> sub;
+  std::vector<size_t> sub_k;
+  for (int p : points) {
+    if (!r_.triangulated[p]) continue;
+    for (size_t k : track_[p]) {
+      if (!Usable(k)) continue;
+      if (pt_map[p] < 0) pt_map[p] = static_cast<int>(pts.size()), pts.push_back(r_.points[p]);
+      add_cam(obs_[k].camera);
+      sub.push_back({cam_map[obs_[k].camera], pt_map[p], obs_[k].x});
+      sub_k.push_back(k);
+    }
+  }
+  if (sub.empty()) return 0;
+  BundleAdjustmentOptions bo;
+  bo.max_iterations = iterations;
+  bo.function_tolerance = tolerance;
+  bo.huber_delta = 0.5 * o_.outlier_threshold;
+  bo.fix_first_camera = global;
+  for (size_t c = 0; c < cams.size(); ++c)
+    if (!is_free[cam_of[c]]) bo.constant_cameras.push_back(static_cast<int>(c));
+  if (bo.constant_cameras.empty()) bo.fix_first_camera = true;
+  const BundleAdjustmentResult b = BundleAdjustProjective(cams, pts, sub, bo);
+  for (size_t c = 0; c < cams.size(); ++c)
+    if (is_free[cam_of[c]]) r_.cameras[cam_of[c]] = b.cameras[c];
+  for (int p : points)
+    if (pt_map[p] >= 0) r_.points[p] = b.points[pt_map[p]];
+  if (global) r_.rms = b.final_rms;
+  if (!(o_.outlier_threshold > 0.0)) return 0;
+  // Outliers: drop them, untriangulate tracks left with < 2 registered inlier views.
+  int dropped = 0;
+  for (size_t k : sub_k)
+    if (!(Error(k) <= o_.outlier_threshold)) r_.inlier[k] = false, ++dropped;
+  for (int p : points) {
+    if (pt_map[p] < 0) continue;
+    int support = 0;
+    for (size_t k : track_[p]) support += Usable(k) ? 1 : 0;
+    if (support < 2) r_.triangulated[p] = false, r_.points[p].setZero();
+  }
+  return dropped;
+}
+
+double IncrementalMapper::InlierRms() const {
+  double s = 0.0;
+  int m = 0;
+  for (size_t k = 0; k < obs_.size(); ++k)
+    if (Usable(k)) s += std::pow(Error(k), 2), ++m;
+  return m ? std::sqrt(s / m) : 0.0;
+}
+
+void IncrementalMapper::AdjustGlobal(double tolerance, int rounds) {
+  std::vector<int> pts(num_points_);
+  for (int p = 0; p < num_points_; ++p) pts[p] = p;
+  // Another round only while a round drops more than 0.1 % of the observations it adjusted.
+  for (int round = 0; round < rounds; ++round) {
+    int used = 0;
+    for (size_t k = 0; k < obs_.size(); ++k) used += Usable(k) ? 1 : 0;
+    if (AdjustOnce(r_.order, pts, o_.max_iterations, tolerance) <= used / 1000) break;
+  }
+  if (o_.outlier_threshold > 0.0) r_.rms = InlierRms();  // over the inliers, without the Huber loss
+  registered_at_last_global_ = static_cast<int>(r_.order.size());
+}
+
+void IncrementalMapper::AdjustLocal(int v) {
+  const int m = static_cast<int>(r_.order.size());
+  if (o_.local_ba_views <= 0 || m <= o_.local_ba_views ||
+      m >= o_.global_ba_ratio * registered_at_last_global_) {
+    AdjustGlobal(o_.function_tolerance, 2);
+    return;
+  }
+  // The new view and its most covisible registered views.
+  std::vector<int> covis(n_, 0);
+  for (size_t k : view_obs_[v]) {
+    if (!Usable(k)) continue;
+    for (size_t q : track_[obs_[k].point])
+      if (obs_[q].camera != v && Usable(q)) ++covis[obs_[q].camera];
+  }
+  std::vector<int> others;
+  for (int u : r_.order)
+    if (u != v && covis[u] > 0) others.push_back(u);
+  std::stable_sort(others.begin(), others.end(), [&](int a, int b) { return covis[a] > covis[b]; });
+  if (static_cast<int>(others.size()) > o_.local_ba_views - 1) others.resize(o_.local_ba_views - 1);
+  std::vector<int> free_views = {v};
+  free_views.insert(free_views.end(), others.begin(), others.end());
+  std::vector<char> mark(num_points_, 0);
+  std::vector<int> pts;
+  for (int u : free_views)
+    for (size_t k : view_obs_[u])
+      if (Usable(k) && !mark[obs_[k].point]) mark[obs_[k].point] = 1, pts.push_back(obs_[k].point);
+  for (int round = 0; round < 2; ++round)
+    if (AdjustOnce(free_views, pts, o_.local_ba_iterations, o_.function_tolerance) <= static_cast<int>(pts.size()) / 1000) break;
+}
+
+void IncrementalMapper::RetriangulateRejectedTracks() {
+  // Tracks with rejections may have been captured by the mismatch itself: re-triangulate them
+  // robustly (the two-view triangulation, over all pairs of the track's registered views, that
+  // most observations agree with) and reset their inlier flags.
+  for (int p = 0; p < num_points_; ++p) {
+    std::vector<size_t> t;
+    bool any_rejected = false;
+    for (size_t k : track_[p])
+      if (r_.registered[obs_[k].camera]) t.push_back(k), any_rejected |= !r_.inlier[k];
+    if (!any_rejected || t.size() < 3) continue;
+    int best_count = -1;
+    Eigen::Vector4d best_X = Eigen::Vector4d::Zero();
+    for (size_t a = 0; a < t.size(); ++a)
+      for (size_t b = a + 1; b < t.size(); ++b) {
+        const auto& oa = obs_[t[a]];
+        const auto& ob = obs_[t[b]];
+        const std::optional<Eigen::Vector4d> X =
+            TryTriangulatePoint({r_.cameras[oa.camera], r_.cameras[ob.camera]}, {H(oa.x), H(ob.x)});
+        if (!X) continue;
+        int count = 0;
+        for (size_t k : t) count += ReprojectionError(r_.cameras[obs_[k].camera], *X, obs_[k].x) <= o_.outlier_threshold ? 1 : 0;
+        if (count > best_count) best_count = count, best_X = *X;
+      }
+    if (best_count < 2) continue;
+    for (size_t k : t) r_.inlier[k] = ReprojectionError(r_.cameras[obs_[k].camera], best_X, obs_[k].x) <= o_.outlier_threshold;
+    r_.points[p] = best_X;
+    r_.triangulated[p] = true;
+  }
+}
+
+int IncrementalMapper::Readmit() {
+  // Early rejections were judged on a weaker reconstruction: re-admit every observation that now
+  // reprojects within the threshold.
+  int readmitted = 0;
+  for (size_t k = 0; k < obs_.size(); ++k) {
+    if (r_.inlier[k] || !r_.registered[obs_[k].camera] || !r_.triangulated[obs_[k].point]) continue;
+    if (Error(k) <= o_.outlier_threshold) r_.inlier[k] = true, ++readmitted;
+  }
+  return readmitted;
+}
+
+ProjectiveReconstruction IncrementalMapper::Run() {
+  InitialPair();
+  TriangulateSeenBy(r_.order[0]);
+  ReportProgress(o_.progress, "projective", 2, n_);
+  std::ostringstream failures;
+  std::vector<bool> failed(n_, false);
+  while (true) {
+    // The unregistered view that sees the most triangulated tracks.
+    int next = -1, next_n = -1;
+    for (int v = 0; v < n_; ++v) {
+      if (r_.registered[v] || failed[v]) continue;
+      int c = 0;
+      for (size_t k : view_obs_[v]) c += r_.inlier[k] && r_.triangulated[obs_[k].point] ? 1 : 0;
+      if (c > next_n) next = v, next_n = c;
+    }
+    if (next < 0) break;
+    if (next_n < o_.min_resection_points) {
+      for (int v = 0; v < n_; ++v)
+        if (!r_.registered[v] && !failed[v]) failures << " view " << v << " (too few triangulated tracks)";
+      break;
+    }
+    std::string why;
+    if (!Register(next, &why)) {
+      failures << " view " << next << " (" << why << ")";
+      failed[next] = true;  // never retried
+      continue;
+    }
+    TriangulateSeenBy(next);
+    if (o_.bundle_adjust_each_view) AdjustLocal(next);
+    ReportProgress(o_.progress, "projective", static_cast<int>(r_.order.size()), n_);
+  }
+  ReportProgress(o_.progress, "projective: final adjustment", static_cast<int>(r_.order.size()), n_);
+  AdjustGlobal(o_.function_tolerance, 4);
+  if (o_.outlier_threshold > 0.0) {
+    RetriangulateRejectedTracks();
+    Readmit();
+    TriangulateAll();  // tracks that lost support
+    AdjustGlobal(o_.function_tolerance, 2);
+    Readmit();
+    TriangulateAll();
+  }
+  AdjustGlobal(o_.final_function_tolerance, 2);
+  r_.status = failures.str().empty() ? "ok" : "not registered:" + failures.str();
+  return r_;
 }
 
 }  // namespace
@@ -75,307 +514,13 @@ ProjectiveReconstruction ReconstructProjective(int num_views,
                                                const IncrementalOptions& options) {
   options.Check();
   STRATVIEW_CHECK(num_views >= 2, "at least two views are needed, got " << num_views);
-  int num_points = 0;
   for (const auto& o : observations) {
     STRATVIEW_CHECK(o.camera >= 0 && o.camera < num_views,
                     "observation camera index " << o.camera << " out of range [0, " << num_views << ")");
     STRATVIEW_CHECK(o.point >= 0, "negative point index " << o.point);
     CheckFinite(o.x, "observation");
-    num_points = std::max(num_points, o.point + 1);
   }
-  // seen[v][p] = x
-  std::vector<std::map<int, Eigen::Vector2d>> seen(num_views);
-  for (const auto& o : observations) {
-    STRATVIEW_CHECK(!seen[o.camera].count(o.point),
-                    "point " << o.point << " is observed twice in view " << o.camera);
-    seen[o.camera][o.point] = o.x;
-  }
-  // Initial pair: among the pairs sharing at least half as many tracks as the best-connected
-  // pair, the one with the most parallax — the largest RMS residual of a homography fit
-  // relative to the Sampson residual of the 8-point F (a pair related by a homography, e.g. a
-  // short baseline, gives a poorly conditioned realization).
-  std::vector<std::tuple<int, int, int>> pairs;  // (shared, i, j)
-  int most = 0;
-  for (int i = 0; i < num_views; ++i)
-    for (int j = i + 1; j < num_views; ++j) {
-      int n = 0;
-      for (const auto& [p, x] : seen[i]) n += seen[j].count(p) ? 1 : 0;
-      pairs.emplace_back(n, i, j);
-      most = std::max(most, n);
-    }
-  STRATVIEW_CHECK(most >= options.min_initial_matches,
-                  "no pair of views shares " << options.min_initial_matches
-                                             << " tracks (best: " << most << ")");
-  int best_i = -1, best_j = -1;
-  double best_score = -1.0;
-  for (const auto& [n, i, j] : pairs) {
-    if (n < std::max(options.min_initial_matches, most / 2)) continue;
-    Vector3dList a, b;
-    for (const auto& [p, x] : seen[i])
-      if (seen[j].count(p)) a.push_back(H(x)), b.push_back(H(seen[j].at(p)));
-    double score = 0.0;
-    try {
-      const Eigen::Matrix3d Fij = FundamentalEightPoint(a, b);
-      double sf = 0.0;
-      for (size_t k = 0; k < a.size(); ++k) sf += std::pow(SampsonDistance(Fij, a[k], b[k]), 2);
-      const double hr = HomographyTransferRms(EstimateHomography(a, b), a, b);
-      score = hr / (std::sqrt(sf / a.size()) + 1e-9 * (1.0 + hr));
-    } catch (const std::invalid_argument&) {
-      continue;
-    }
-    if (score > best_score) best_score = score, best_i = i, best_j = j;
-  }
-  STRATVIEW_CHECK(best_i >= 0, "no pair of views gives a non-degenerate fundamental matrix");
-  ProjectiveReconstruction r;
-  r.cameras.assign(num_views, Matrix3x4d::Zero());
-  r.registered.assign(num_views, false);
-  r.points.assign(num_points, Eigen::Vector4d::Zero());
-  r.triangulated.assign(num_points, false);
-
-  r.inlier.assign(observations.size(), true);
-  std::vector<std::map<int, size_t>> obs_index(num_views);
-  for (size_t k = 0; k < observations.size(); ++k) obs_index[observations[k].camera][observations[k].point] = k;
-  auto reject = [&](int v, int p) {
-    r.inlier[obs_index[v].at(p)] = false;
-    seen[v].erase(p);
-  };
-  Vector3dList x1, x2;
-  std::vector<int> ids;
-  for (const auto& [p, x] : seen[best_i])
-    if (seen[best_j].count(p)) x1.push_back(H(x)), x2.push_back(H(seen[best_j].at(p))), ids.push_back(p);
-  Eigen::Matrix3d F = FundamentalEightPoint(x1, x2);
-  if (options.outlier_threshold > 0.0 && x1.size() > 8) {
-    Eigen::Matrix3d Fs;
-    const std::vector<bool> mask = Ransac(
-        static_cast<int>(x1.size()), 8, options.outlier_threshold, 500,
-        [&](const std::vector<int>& sub) {
-          Vector3dList a, b;
-          for (int i : sub) a.push_back(x1[i]), b.push_back(x2[i]);
-          Fs = FundamentalEightPoint(a, b);
-        },
-        [&](int i) { return SampsonDistance(Fs, x1[i], x2[i]); });
-    Vector3dList a, b;
-    for (size_t i = 0; i < mask.size(); ++i) {
-      if (mask[i]) {
-        a.push_back(x1[i]), b.push_back(x2[i]);
-      } else {
-        reject(best_i, ids[i]);
-        reject(best_j, ids[i]);
-      }
-    }
-    STRATVIEW_CHECK(a.size() >= 8, "the initial pair has fewer than 8 inlier matches");
-    F = FundamentalEightPoint(a, b);
-  }
-  const CameraPair pair = CamerasFromFundamental(F);
-  r.cameras[best_i] = pair.P1;
-  r.cameras[best_j] = pair.P2;
-  r.registered[best_i] = r.registered[best_j] = true;
-  r.order = {best_i, best_j};
-
-  auto triangulate_new = [&]() {
-    for (int p = 0; p < num_points; ++p) {
-      if (r.triangulated[p]) continue;
-      Matrix34dList Ps;
-      Vector3dList xs;
-      for (int v = 0; v < num_views; ++v)
-        if (r.registered[v] && seen[v].count(p)) Ps.push_back(r.cameras[v]), xs.push_back(H(seen[v].at(p)));
-      if (Ps.size() < 2) continue;
-      Eigen::Vector4d X;
-      try {
-        X = TriangulatePointUnchecked(Ps, xs);
-      } catch (const std::invalid_argument&) {
-        continue;  // e.g. a track along the baseline: retried when another view sees it
-      }
-      if (!X.allFinite() || X.norm() == 0.0) continue;
-      r.points[p] = X;
-      r.triangulated[p] = true;
-    }
-  };
-  auto adjust_once = [&]() {
-    std::vector<int> cam_map(num_views, -1), pt_map(num_points, -1);
-    Matrix34dList cams;
-    Vector4dList pts;
-    // The initial view first: bundle adjustment holds the first camera fixed.
-    for (int v : r.order) cam_map[v] = static_cast<int>(cams.size()), cams.push_back(r.cameras[v]);
-    std::vector<Observation> obs;
-    for (size_t k = 0; k < observations.size(); ++k) {
-      const auto& o = observations[k];
-      if (!r.inlier[k] || !r.registered[o.camera] || !r.triangulated[o.point]) continue;
-      if (pt_map[o.point] < 0) pt_map[o.point] = static_cast<int>(pts.size()), pts.push_back(r.points[o.point]);
-      obs.push_back({cam_map[o.camera], pt_map[o.point], o.x});
-    }
-    if (obs.empty()) return 0;
-    BundleAdjustmentOptions bo;
-    bo.max_iterations = options.max_iterations;
-    bo.huber_delta = 0.5 * options.outlier_threshold;
-    const BundleAdjustmentResult b = BundleAdjustProjective(cams, pts, obs, bo);
-    for (int v = 0; v < num_views; ++v)
-      if (cam_map[v] >= 0) r.cameras[v] = b.cameras[cam_map[v]];
-    for (int p = 0; p < num_points; ++p)
-      if (pt_map[p] >= 0) r.points[p] = b.points[pt_map[p]];
-    r.rms = b.final_rms;
-    if (!(options.outlier_threshold > 0.0)) return 0;
-    // Outliers: drop them, untriangulate tracks left with < 2 registered inlier views.
-    int dropped = 0;
-    std::vector<int> support(num_points, 0);
-    for (size_t k = 0; k < observations.size(); ++k) {
-      const auto& o = observations[k];
-      if (!r.inlier[k] || !r.registered[o.camera] || !r.triangulated[o.point]) continue;
-      const Eigen::Vector3d x = r.cameras[o.camera] * r.points[o.point];
-      const double e = std::abs(x.z()) > 0.0 ? (x.hnormalized() - o.x).norm() : std::numeric_limits<double>::infinity();
-      if (!(e <= options.outlier_threshold)) {
-        r.inlier[k] = false;
-        seen[o.camera].erase(o.point);
-        ++dropped;
-      } else {
-        ++support[o.point];
-      }
-    }
-    for (int p = 0; p < num_points; ++p)
-      if (r.triangulated[p] && support[p] < 2) r.triangulated[p] = false, r.points[p].setZero();
-    return dropped;
-  };
-  auto adjust = [&]() {
-    for (int round = 0; round < 4; ++round)
-      if (adjust_once() == 0) break;
-    if (options.outlier_threshold > 0.0) {  // final RMS over the inliers, without the Huber loss
-      double s = 0.0;
-      int m = 0;
-      for (size_t k = 0; k < observations.size(); ++k) {
-        const auto& o = observations[k];
-        if (!r.inlier[k] || !r.registered[o.camera] || !r.triangulated[o.point]) continue;
-        s += ((r.cameras[o.camera] * r.points[o.point]).hnormalized() - o.x).squaredNorm();
-        ++m;
-      }
-      r.rms = m ? std::sqrt(s / m) : 0.0;
-    }
-  };
-  triangulate_new();
-  std::ostringstream failures;
-  std::vector<bool> failed(num_views, false);
-  while (true) {
-    int next = -1, next_n = -1;
-    for (int v = 0; v < num_views; ++v) {
-      if (r.registered[v] || failed[v]) continue;
-      int n = 0;
-      for (const auto& [p, x] : seen[v]) n += r.triangulated[p] ? 1 : 0;
-      if (n > next_n) next = v, next_n = n;
-    }
-    if (next < 0) break;
-    if (next_n < options.min_resection_points) {
-      for (int v = 0; v < num_views; ++v)
-        if (!r.registered[v] && !failed[v]) failures << " view " << v << " (too few triangulated tracks)";
-      break;
-    }
-    Vector4dList X;
-    Vector3dList x;
-    std::vector<int> pids;
-    for (const auto& [p, xp] : seen[next])
-      if (r.triangulated[p]) X.push_back(r.points[p]), x.push_back(H(xp)), pids.push_back(p);
-    try {
-      if (options.outlier_threshold > 0.0 && X.size() > 6) {
-        Matrix3x4d Ps;
-        const std::vector<bool> mask = Ransac(
-            static_cast<int>(X.size()), 6, options.outlier_threshold, 300,
-            [&](const std::vector<int>& sub) {
-              Vector4dList A;
-              Vector3dList b;
-              for (int i : sub) A.push_back(X[i]), b.push_back(x[i]);
-              Ps = ResectCamera(A, b);
-            },
-            [&](int i) {
-              const Eigen::Vector3d y = Ps * X[i];
-              return std::abs(y.z()) > 0.0 ? (y.hnormalized() - x[i].hnormalized()).norm()
-                                           : std::numeric_limits<double>::infinity();
-            });
-        Vector4dList A;
-        Vector3dList b;
-        for (size_t i = 0; i < mask.size(); ++i) {
-          if (mask[i]) A.push_back(X[i]), b.push_back(x[i]);
-          else reject(next, pids[i]);
-        }
-        STRATVIEW_CHECK(static_cast<int>(A.size()) >= options.min_resection_points,
-                        "fewer than " << options.min_resection_points << " inliers for the resection");
-        X = A;
-        x = b;
-      }
-      r.cameras[next] = ResectCamera(X, x);
-    } catch (const std::invalid_argument& e) {
-      failures << " view " << next << " (" << e.what() << ")";
-      failed[next] = true;  // never retried
-      continue;
-    }
-    r.registered[next] = true;
-    r.order.push_back(next);
-    triangulate_new();
-    if (options.bundle_adjust_each_view) adjust();
-  }
-  adjust();
-  if (options.outlier_threshold > 0.0) {
-    // Tracks with rejections may have been captured by the mismatch itself: re-triangulate them
-    // robustly (the two-view triangulation, over all pairs of the track's registered views,
-    // that most observations agree with) and reset their inlier flags.
-    std::vector<std::vector<size_t>> track(num_points);
-    for (size_t k = 0; k < observations.size(); ++k)
-      if (r.registered[observations[k].camera]) track[observations[k].point].push_back(k);
-    for (int p = 0; p < num_points; ++p) {
-      bool any_rejected = false;
-      for (size_t k : track[p]) any_rejected |= !r.inlier[k];
-      if (!any_rejected || track[p].size() < 3) continue;
-      int best_count = -1;
-      Eigen::Vector4d best_X = Eigen::Vector4d::Zero();
-      for (size_t a = 0; a < track[p].size(); ++a)
-        for (size_t b = a + 1; b < track[p].size(); ++b) {
-          const auto& oa = observations[track[p][a]];
-          const auto& ob = observations[track[p][b]];
-          Eigen::Vector4d X;
-          try {
-            X = TriangulatePointUnchecked({r.cameras[oa.camera], r.cameras[ob.camera]}, {H(oa.x), H(ob.x)});
-          } catch (const std::invalid_argument&) {
-            continue;
-          }
-          int count = 0;
-          for (size_t k : track[p]) {
-            const Eigen::Vector3d y = r.cameras[observations[k].camera] * X;
-            if (std::abs(y.z()) > 0.0 && (y.hnormalized() - observations[k].x).norm() <= options.outlier_threshold) ++count;
-          }
-          if (count > best_count) best_count = count, best_X = X;
-        }
-      if (best_count < 2) continue;
-      for (size_t k : track[p]) {
-        const auto& o = observations[k];
-        const Eigen::Vector3d y = r.cameras[o.camera] * best_X;
-        const bool in = std::abs(y.z()) > 0.0 && (y.hnormalized() - o.x).norm() <= options.outlier_threshold;
-        r.inlier[k] = in;
-        if (in) seen[o.camera][o.point] = o.x;
-        else seen[o.camera].erase(o.point);
-      }
-      r.points[p] = best_X;
-      r.triangulated[p] = true;
-    }
-    adjust();
-    // Early rejections were judged on a weaker reconstruction: re-admit every observation that
-    // now reprojects within the threshold (re-triangulating tracks that lost support), adjust.
-    for (int round = 0; round < 2; ++round) {
-      int readmitted = 0;
-      for (size_t k = 0; k < observations.size(); ++k) {
-        const auto& o = observations[k];
-        if (r.inlier[k] || !r.registered[o.camera]) continue;
-        if (!r.triangulated[o.point]) continue;
-        const Eigen::Vector3d y = r.cameras[o.camera] * r.points[o.point];
-        if (std::abs(y.z()) > 0.0 && (y.hnormalized() - o.x).norm() <= options.outlier_threshold) {
-          r.inlier[k] = true;
-          seen[o.camera][o.point] = o.x;
-          ++readmitted;
-        }
-      }
-      triangulate_new();
-      if (readmitted == 0) break;
-      adjust();
-    }
-  }
-  r.status = failures.str().empty() ? "ok" : "not registered:" + failures.str();
-  return r;
+  return IncrementalMapper(num_views, observations, options).Run();
 }
 
 }  // namespace stratview

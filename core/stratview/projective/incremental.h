@@ -1,17 +1,24 @@
 // Projective reconstruction from point tracks (seed 001 §4–§6, the multi-view issue's methods):
-// the initial pair is the pair of views sharing the most tracks; its F comes from the normalised
-// 8-point algorithm, its cameras from the realization of F (P1 = [I | 0], Prop. 4.6); shared
-// tracks are triangulated (§4.3), every further view is resected by the normalised DLT from ≥ 6
-// triangulated tracks, new tracks are triangulated as soon as two registered views see them,
-// and projective bundle adjustment (Ceres) refines after each added view and at the end.
-// Convention: x ∼ P X, pixel observations. No outlier rejection: the observations are assumed
-// to be inliers (e.g. the verified matches of a COLMAP database).
+// the initial pair is, among the pairs sharing at least half as many tracks as the best-connected
+// pair, the one with the most parallax (homography vs 8-point residual); its F comes from the
+// normalised 8-point algorithm (adaptive RANSAC), its cameras from the realization of F
+// (P1 = [I | 0], Prop. 4.6); shared tracks are triangulated (§4.3), every further view is resected by
+// the normalised DLT from ≥ 6 triangulated tracks (adaptive RANSAC), new tracks are triangulated as
+// soon as two registered views see them.
+// Refinement (Ceres projective bundle adjustment), as in incremental SfM mappers: after each added
+// view a local adjustment of that view and its local_ba_views − 1 most covisible registered views
+// (the points they see free, every other camera seeing those points held fixed — the fixed
+// cameras hold the projective gauge); a global adjustment whenever the registered set has grown by
+// global_ba_ratio since the last one, and at the end. Each step costs what its window costs, so
+// the whole run grows about linearly with the number of views instead of quadratically.
+// Convention: x ∼ P X, pixel observations.
 #pragma once
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "stratview/base/progress.h"
 #include "stratview/base/types.h"
 #include "stratview/projective/bundle_adjustment.h"
 
@@ -20,8 +27,29 @@ namespace stratview {
 struct IncrementalOptions {
   int min_resection_points = 6;    // ≥ 6 (DLT)
   int min_initial_matches = 8;     // ≥ 8 (8-point)
-  bool bundle_adjust_each_view = true;
-  int max_iterations = 50;         // per bundle adjustment
+  bool bundle_adjust_each_view = true;  // local adjustment after each view (else only global)
+  int max_iterations = 50;         // per global bundle adjustment
+  // Local adjustment window: free cameras (0: a global adjustment after every view) and its
+  // iterations; a global adjustment when the registered views have grown by global_ba_ratio.
+  int local_ba_views = 8;
+  int local_ba_iterations = 25;
+  double global_ba_ratio = 1.25;
+  // Relative cost change at which an adjustment stops (Ceres function_tolerance): the loose one
+  // while views are added, the tight one for the final global adjustments. The projective gauge
+  // left free makes Levenberg–Marquardt creep, so a tight tolerance mostly buys iterations.
+  double function_tolerance = 1e-6;
+  double final_function_tolerance = 1e-9;
+  // RANSAC (8-point F of the initial pair, 6-point DLT resection): iterations from the inlier
+  // ratio found so far, for this confidence, between ransac_min_iterations and
+  // ransac_max_iterations; deterministic (seeded).
+  double ransac_confidence = 0.9999;
+  int ransac_min_iterations = 50;
+  int ransac_max_iterations = 2000;
+  // Initial pair: at most this many of the best-connected pairs are scored for parallax.
+  int max_initial_pair_candidates = 100;
+  // Called with ("projective", views registered, views) after each registration and each global
+  // adjustment (base/progress.h).
+  ProgressCallback progress;
   // > 0: after each bundle adjustment, observations reprojecting farther than this (pixels)
   // are dropped as outliers (mismatches merged into tracks) and the adjustment is repeated;
   // the bundle adjustments then use a Huber loss of half this scale. 0: no rejection.

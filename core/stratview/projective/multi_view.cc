@@ -4,6 +4,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
+#include <string>
+#include <sstream>
+#include <optional>
 
 #include "stratview/base/check.h"
 #include "stratview/base/homogeneous.h"
@@ -273,7 +276,9 @@ Matrix34dList CamerasFromFundamentalGraph(const FundamentalGraph& F, int num_vie
   return P;
 }
 
-Matrix3x4d ResectCamera(const Vector4dList& X, const Vector3dList& x) {
+namespace {
+// The normalised DLT; nullopt with *why set for a degenerate configuration.
+std::optional<Matrix3x4d> Resect(const Vector4dList& X, const Vector3dList& x, std::string* why) {
   STRATVIEW_CHECK(X.size() == x.size(), "X and x have different lengths");
   STRATVIEW_CHECK(X.size() >= 6, "resection needs at least 6 correspondences, got " << X.size());
   const int n = static_cast<int>(X.size());
@@ -298,10 +303,16 @@ Matrix3x4d ResectCamera(const Vector4dList& X, const Vector3dList& x) {
   c2 /= n;
   double d2 = 0.0;
   for (int i = 0; i < n; ++i) d2 += (xe[i] - c2).norm();
-  STRATVIEW_CHECK(d2 > 0.0, "all image points coincide");
+  if (!(d2 > 0.0)) {
+    *why = "all image points coincide";
+    return std::nullopt;
+  }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(M / n);
   const Eigen::Vector4d ev = es.eigenvalues();
-  STRATVIEW_CHECK(ev(0) > 1e-14 * ev(3), "degenerate resection: the space points are coplanar");
+  if (!(ev(0) > 1e-14 * ev(3))) {
+    *why = "degenerate resection: the space points are coplanar";
+    return std::nullopt;
+  }
   const Eigen::Matrix4d T3 = es.eigenvectors() * ev.cwiseSqrt().cwiseInverse().asDiagonal() *
                              es.eigenvectors().transpose();
   const double s2 = std::sqrt(2.0) * n / d2;
@@ -317,15 +328,31 @@ Matrix3x4d ResectCamera(const Vector4dList& X, const Vector3dList& x) {
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();
-  STRATVIEW_CHECK(s(10) > 1e-8 * s(0),
-                  "degenerate resection (second-smallest σ/σ1 = " << s(10) / s(0)
-                                                                  << "): coplanar points?");
+  if (!(s(10) > 1e-8 * s(0))) {
+    std::ostringstream os;
+    os << "degenerate resection (second-smallest σ/σ1 = " << s(10) / s(0) << "): coplanar points?";
+    *why = os.str();
+    return std::nullopt;
+  }
   const Eigen::Matrix<double, 12, 1> p = svd.matrixV().col(11);
   Eigen::Matrix<double, 3, 4> Pn;
   Pn.row(0) = p.segment<4>(0).transpose();
   Pn.row(1) = p.segment<4>(4).transpose();
   Pn.row(2) = p.segment<4>(8).transpose();
   return T2.inverse() * Pn * T3;
+}
+}  // namespace
+
+std::optional<Matrix3x4d> TryResectCamera(const Vector4dList& X, const Vector3dList& x) {
+  std::string why;
+  return Resect(X, x, &why);
+}
+
+Matrix3x4d ResectCamera(const Vector4dList& X, const Vector3dList& x) {
+  std::string why;
+  const std::optional<Matrix3x4d> P = Resect(X, x, &why);
+  STRATVIEW_CHECK(P.has_value(), why);
+  return *P;
 }
 
 Eigen::Vector3d PredictPoint(const Matrix3x4d& Pa, const Matrix3x4d& Pb, const Matrix3x4d& target,

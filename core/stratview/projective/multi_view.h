@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <map>
 #include <utility>
 
@@ -90,6 +91,8 @@ Matrix34dList CamerasFromFundamentalGraph(const FundamentalGraph& F, int num_vie
 // dehomogenised).
 // Throws for fewer than six points or a degenerate configuration (e.g. coplanar points).
 Matrix3x4d ResectCamera(const Vector4dList& X, const Vector3dList& x);
+// The same for robust loops: nullopt for a degenerate configuration; throws only for bad input.
+std::optional<Matrix3x4d> TryResectCamera(const Vector4dList& X, const Vector3dList& x);
 
 // Transfer (seed 000 §9; seed 001 §6): the image in `target` of the point seen at x_a, x_b in two
 // other views, by triangulation then projection. Throws when the point is in the critical set

@@ -60,14 +60,8 @@ struct ReprojectionCost {
   Eigen::Vector2d x_;
 };
 
-}  // namespace
-
-Eigen::Vector4d TriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs) {
-  CheckViews(Ps, xs);
-  return TriangulatePointUnchecked(Ps, xs);
-}
-
-Eigen::Vector4d TriangulatePointUnchecked(const Matrix34dList& Ps, const Vector3dList& xs) {
+// The DLT point and σ3/σ1 of its (equilibrated) design matrix; nullopt when degenerate.
+std::optional<Eigen::Vector4d> Triangulate(const Matrix34dList& Ps, const Vector3dList& xs, double* conditioning) {
   const int n = static_cast<int>(Ps.size());
   Eigen::Matrix<double, Eigen::Dynamic, 4> A(3 * n, 4);
   for (int i = 0; i < n; ++i) {
@@ -85,11 +79,31 @@ Eigen::Vector4d TriangulatePointUnchecked(const Matrix34dList& Ps, const Vector3
   A = A * d.asDiagonal();
   const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 4>> svd(A, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();
-  STRATVIEW_CHECK(s(2) > 1e-10 * s(0),
-                  "degenerate triangulation: the rays do not determine a point (coincident "
-                  "centres or a point on the baseline); σ3/σ1 = " << s(2) / s(0));
+  *conditioning = s(0) > 0.0 ? s(2) / s(0) : 0.0;
+  if (!(*conditioning > 1e-10)) return std::nullopt;
   return FixSign(Ps[0], xs[0], d.asDiagonal() * svd.matrixV().col(3));
 }
+}  // namespace
+
+Eigen::Vector4d TriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs) {
+  CheckViews(Ps, xs);
+  return TriangulatePointUnchecked(Ps, xs);
+}
+
+Eigen::Vector4d TriangulatePointUnchecked(const Matrix34dList& Ps, const Vector3dList& xs) {
+  double c = 0.0;
+  const std::optional<Eigen::Vector4d> X = Triangulate(Ps, xs, &c);
+  STRATVIEW_CHECK(X.has_value(),
+                  "degenerate triangulation: the rays do not determine a point (coincident "
+                  "centres or a point on the baseline); σ3/σ1 = " << c);
+  return *X;
+}
+
+std::optional<Eigen::Vector4d> TryTriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs) {
+  double c = 0.0;
+  return Triangulate(Ps, xs, &c);
+}
+
 
 Eigen::Vector4d TriangulateCanonicalPair(const Matrix3x4d& P2, const Eigen::Vector3d& x1,
                                          const Eigen::Vector3d& x2) {

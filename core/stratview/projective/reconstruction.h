@@ -21,6 +21,8 @@ Eigen::Vector4d TriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs
 // TriangulatePoint without validating its inputs (sizes, finiteness, ranks): for inner loops
 // whose callers already checked them. Still throws for a degenerate geometry.
 Eigen::Vector4d TriangulatePointUnchecked(const Matrix34dList& Ps, const Vector3dList& xs);
+// The same for robust loops: nullopt for a degenerate geometry instead of an exception.
+std::optional<Eigen::Vector4d> TryTriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs);
 
 // seed 001 §4.3 for the canonical pair P1 = [I | 0], P2 = [M | t]: M x1 = β x2 − α t gives
 // X = [x1; α]. Throws if x1 lies on the epipolar line degenerate set (x2, M x1, t dependent in
