@@ -341,22 +341,44 @@ void BindProjective(py::module_& m) {
       .def_readonly("rms", &ProjectiveReconstruction::rms)
       .def_readonly("inlier", &ProjectiveReconstruction::inlier)
       .def_readonly("status", &ProjectiveReconstruction::status);
+  py::class_<IncrementalOptions>(m, "IncrementalOptions",
+                                 "Options of reconstruct_projective (defaults from C++).")
+      .def(py::init<>())
+      .def_readwrite("min_resection_points", &IncrementalOptions::min_resection_points)
+      .def_readwrite("min_initial_matches", &IncrementalOptions::min_initial_matches)
+      .def_readwrite("bundle_adjust_each_view", &IncrementalOptions::bundle_adjust_each_view)
+      .def_readwrite("max_iterations", &IncrementalOptions::max_iterations)
+      .def_readwrite("outlier_threshold", &IncrementalOptions::outlier_threshold)
+      .def_readwrite("local_ba_views", &IncrementalOptions::local_ba_views)
+      .def_readwrite("local_ba_iterations", &IncrementalOptions::local_ba_iterations)
+      .def_readwrite("global_ba_ratio", &IncrementalOptions::global_ba_ratio)
+      .def_readwrite("function_tolerance", &IncrementalOptions::function_tolerance)
+      .def_readwrite("final_function_tolerance", &IncrementalOptions::final_function_tolerance)
+      .def_readwrite("ransac_confidence", &IncrementalOptions::ransac_confidence)
+      .def_readwrite("ransac_min_iterations", &IncrementalOptions::ransac_min_iterations)
+      .def_readwrite("ransac_max_iterations", &IncrementalOptions::ransac_max_iterations)
+      .def_readwrite("max_initial_pair_candidates", &IncrementalOptions::max_initial_pair_candidates)
+      .def_readwrite("progress", &IncrementalOptions::progress,
+                     "None, or a callable (stage: str, done: int, total: int).");
   m.def("reconstruct_projective",
         [](int num_views, const Array& camera_idx, const Array& point_idx, const Array& xy,
-           int min_resection_points, bool bundle_adjust_each_view, int max_iterations,
-           double outlier_threshold) {
-          IncrementalOptions o;
-          o.outlier_threshold = outlier_threshold;
-          o.min_resection_points = min_resection_points;
-          o.bundle_adjust_each_view = bundle_adjust_each_view;
-          o.max_iterations = max_iterations;
-          return ReconstructProjective(num_views, ToObservations(camera_idx, point_idx, xy), o);
+           const std::optional<IncrementalOptions>& options, const py::kwargs& kwargs) {
+          // kwargs set fields of (a copy of) options by name, e.g. outlier_threshold=3.0.
+          py::object o = py::cast(options ? *options : IncrementalOptions());
+          for (const auto& [key, value] : kwargs) {
+            const std::string k = py::str(key);
+            if (k.rfind("_", 0) == 0 || !py::hasattr(o, k.c_str()))
+              throw std::invalid_argument("unknown reconstruct_projective option '" + k + "'");
+            o.attr(k.c_str()) = value;
+          }
+          const IncrementalOptions io = o.cast<IncrementalOptions>();
+          return ReconstructProjective(num_views, ToObservations(camera_idx, point_idx, xy), io);
         },
-        "num_views"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "min_resection_points"_a = 6,
-        "bundle_adjust_each_view"_a = true, "max_iterations"_a = 50, "outlier_threshold"_a = 0.0,
-        "Projective reconstruction from point tracks (inlier observations): 8-point F of the "
-        "pair sharing most tracks, realization P1 = [I | 0], triangulation, DLT resection of "
-        "each further view, projective bundle adjustment.");
+        "num_views"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a = py::none(),
+        "Projective reconstruction from point tracks: 8-point F of the initial pair (adaptive "
+        "RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, "
+        "local projective bundle adjustment windows and periodic global ones. Keyword arguments "
+        "set IncrementalOptions fields (e.g. outlier_threshold=3.0, local_ba_views=8).");
   m.def("reprojection_error",
         [](const py::object& Ps, const Array& xs, const Array& X) {
           return ReprojectionError(ToCameras(Ps, "Ps"), ToPoints2D(xs, "xs"), ToVec4(X, "X"));

@@ -172,6 +172,8 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("refine_skew", &MetricBundleOptions::refine_skew)
       .def_readwrite("zero_skew", &MetricBundleOptions::zero_skew)
       .def_readwrite("huber_delta", &MetricBundleOptions::huber_delta)
+      .def_readwrite("num_threads", &MetricBundleOptions::num_threads)
+      .def_readwrite("dense_schur_max_cameras", &MetricBundleOptions::dense_schur_max_cameras)
       .def_readwrite("max_iterations", &MetricBundleOptions::max_iterations)
       .def_readwrite("radial_coefficients", &MetricBundleOptions::radial_coefficients)
       .def_readwrite("tangential", &MetricBundleOptions::tangential)
@@ -216,7 +218,8 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("focal_prior", &SelfCalibrationOptions::focal_prior)
       .def_readwrite("focal_prior_sigma", &SelfCalibrationOptions::focal_prior_sigma)
       .def_readwrite("detect_intrinsics_changes", &SelfCalibrationOptions::detect_intrinsics_changes)
-      .def_readwrite("change_rms_ratio", &SelfCalibrationOptions::change_rms_ratio);
+      .def_readwrite("change_rms_ratio", &SelfCalibrationOptions::change_rms_ratio)
+      .def_readwrite("calibration_points_per_view", &SelfCalibrationOptions::calibration_points_per_view);
 
   // ---- the ladder
   py::class_<StageReport>(m, "StageReport")

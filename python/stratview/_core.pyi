@@ -11,7 +11,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CalibratedPlane', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CameraModel', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FocalCandidate', 'FocalSweepOptions', 'FourLineResult', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_metric_with', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'camera_model_from_name', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'distort', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'feature_points', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'focal_sweep', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'group_code_box', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_calibration', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'space_feature_points', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'triangulate_segment', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibratedPlane', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CameraModel', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FocalCandidate', 'FocalSweepOptions', 'FourLineResult', 'IncrementalOptions', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_metric_with', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'camera_model_from_name', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'distort', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'feature_points', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'focal_sweep', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'group_code_box', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_calibration', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'space_feature_points', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'triangulate_segment', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -298,6 +298,99 @@ class ProjectiveReconstruction:
         ...
     @property
     def triangulated(self) -> list[bool]:
+        ...
+class IncrementalOptions:
+    """
+    Options of reconstruct_projective (defaults from C++).
+    """
+    bundle_adjust_each_view: bool
+    def __init__(self) -> None:
+        ...
+    @property
+    def final_function_tolerance(self) -> float:
+        ...
+    @final_function_tolerance.setter
+    def final_function_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def function_tolerance(self) -> float:
+        ...
+    @function_tolerance.setter
+    def function_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def global_ba_ratio(self) -> float:
+        ...
+    @global_ba_ratio.setter
+    def global_ba_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def local_ba_iterations(self) -> int:
+        ...
+    @local_ba_iterations.setter
+    def local_ba_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def local_ba_views(self) -> int:
+        ...
+    @local_ba_views.setter
+    def local_ba_views(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_initial_pair_candidates(self) -> int:
+        ...
+    @max_initial_pair_candidates.setter
+    def max_initial_pair_candidates(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        ...
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_initial_matches(self) -> int:
+        ...
+    @min_initial_matches.setter
+    def min_initial_matches(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_resection_points(self) -> int:
+        ...
+    @min_resection_points.setter
+    def min_resection_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def outlier_threshold(self) -> float:
+        ...
+    @outlier_threshold.setter
+    def outlier_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def progress(self) -> collections.abc.Callable[[str, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex], None]:
+        """
+        None, or a callable (stage: str, done: int, total: int).
+        """
+    @progress.setter
+    def progress(self, arg0: collections.abc.Callable[[str, int, int], None]) -> None:
+        ...
+    @property
+    def ransac_confidence(self) -> float:
+        ...
+    @ransac_confidence.setter
+    def ransac_confidence(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ransac_max_iterations(self) -> int:
+        ...
+    @ransac_max_iterations.setter
+    def ransac_max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ransac_min_iterations(self) -> int:
+        ...
+    @ransac_min_iterations.setter
+    def ransac_min_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
 class NormalizedAffine:
     """
@@ -595,6 +688,12 @@ class PlaneAtInfinityOptions:
         ...
     @max_candidates.setter
     def max_candidates(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_search_views(self) -> int:
+        ...
+    @max_search_views.setter
+    def max_search_views(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def min_starts_noisy(self) -> int:
@@ -937,6 +1036,12 @@ class MetricBundleOptions:
     def __init__(self) -> None:
         ...
     @property
+    def dense_schur_max_cameras(self) -> int:
+        ...
+    @dense_schur_max_cameras.setter
+    def dense_schur_max_cameras(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def focal_prior(self) -> float:
         ...
     @focal_prior.setter
@@ -973,6 +1078,12 @@ class MetricBundleOptions:
     def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def num_threads(self) -> int:
+        ...
+    @num_threads.setter
+    def num_threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def prior_noise(self) -> float:
         ...
     @prior_noise.setter
@@ -999,6 +1110,12 @@ class SelfCalibrationOptions:
     modulus: PlaneAtInfinityOptions
     projective_refine: bool
     def __init__(self) -> None:
+        ...
+    @property
+    def calibration_points_per_view(self) -> int:
+        ...
+    @calibration_points_per_view.setter
+    def calibration_points_per_view(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def change_rms_ratio(self) -> float:
@@ -1824,9 +1941,9 @@ def pure_translation_residual(F: typing.Annotated[numpy.typing.ArrayLike, numpy.
     """
     Compatibility residual of H∞ = I with F (≈ 0 for a pure translation, same intrinsics).
     """
-def reconstruct_projective(num_views: typing.SupportsInt | typing.SupportsIndex, camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_resection_points: typing.SupportsInt | typing.SupportsIndex = 6, bundle_adjust_each_view: bool = True, max_iterations: typing.SupportsInt | typing.SupportsIndex = 50, outlier_threshold: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> ProjectiveReconstruction:
+def reconstruct_projective(num_views: typing.SupportsInt | typing.SupportsIndex, camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], options: IncrementalOptions | None = None, **kwargs) -> ProjectiveReconstruction:
     """
-    Projective reconstruction from point tracks (inlier observations): 8-point F of the pair sharing most tracks, realization P1 = [I | 0], triangulation, DLT resection of each further view, projective bundle adjustment.
+    Projective reconstruction from point tracks: 8-point F of the initial pair (adaptive RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, local projective bundle adjustment windows and periodic global ones. Keyword arguments set IncrementalOptions fields (e.g. outlier_threshold=3.0, local_ba_views=8).
     """
 def relative_affine_cameras(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
     """

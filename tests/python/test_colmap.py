@@ -314,3 +314,42 @@ def test_cli_reconstruct_without_a_metric_model_exits_3_and_writes_the_projectiv
     P = np.array([np.array(c[1:], float).reshape(3, 4) for c in cams])
     x = P[0] @ pts.T
     assert np.all(np.isfinite(x[:2] / x[2]))
+
+
+def test_reconstruct_reports_progress_and_the_cli_is_quiet_on_request(tmp_path, capsys):
+    import shutil
+    import subprocess
+    import sys
+
+    path = tmp_path / "db.db"
+    db = pycolmap.Database.open(str(path))
+    o = pycolmap.SyntheticDatasetOptions()
+    o.num_rigs = 1
+    o.num_frames_per_rig = 6
+    o.num_points3D = 150
+    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
+    o.camera_params = [900.0, 900.0, 512.0, 384.0]
+    pycolmap.set_random_seed(6)
+    pycolmap.synthesize_dataset(o, db)
+    db.close()
+    calls = []
+    opts = svc.ReconstructOptions()
+    opts.progress = lambda stage, done, total: calls.append((stage, done, total))
+    r = svc.reconstruct(path, options=opts)
+    assert r.status in ("ok", "near-critical"), r.ladder.report()
+    stages = [c[0] for c in calls]
+    assert stages[0] == "tracks" and stages[-1] == "metric model" and "self-calibration" in stages
+    views = [d for s, d, t in calls if s == "projective"]
+    assert views[-1] == 6 and views == sorted(views)
+    # progress=True: a tqdm bar on stderr, the same result.
+    r2 = svc.reconstruct(path, progress=True)
+    assert r2.status == r.status and len(r2.model.images) == len(r.model.images)
+    assert "view" in capsys.readouterr().err
+    exe = shutil.which("stratview") or str(pathlib.Path(sys.prefix) / "bin" / "stratview")
+    loud = subprocess.run([exe, "reconstruct", "--database_path", str(path), "--output_path", str(tmp_path / "a")],
+                          capture_output=True, text=True)
+    quiet = subprocess.run([exe, "reconstruct", "--quiet", "--database_path", str(path), "--output_path",
+                            str(tmp_path / "b")], capture_output=True, text=True)
+    assert loud.returncode == 0 and quiet.returncode == 0, loud.stderr + quiet.stderr
+    assert "projective: 6 / 6 views" in loud.stderr and "[stratview" in loud.stderr
+    assert "[stratview" not in quiet.stderr

@@ -224,6 +224,25 @@ def test_reconstruct_projective_from_tracks_then_upgrade():
         sv.reconstruct_projective(2, *obs)
 
 
+def test_reconstruct_projective_options_local_windows_and_progress():
+    A, G, P, Q, X, Xq, obs = distorted_scene(96, n=9, npts=40)
+    calls = []
+    o = sv.IncrementalOptions()
+    assert o.local_ba_views == 8 and o.ransac_max_iterations == 2000  # the C++ defaults
+    o.local_ba_views = 3
+    o.progress = lambda stage, done, total: calls.append((stage, done, total))
+    rec = sv.reconstruct_projective(9, *obs, options=o, outlier_threshold=2.0)
+    assert rec.status == "ok" and rec.rms < 1e-6 and all(rec.registered)
+    done = [d for s, d, t in calls if s == "projective"]
+    assert done[0] == 2 and done[-1] == 9 and done == sorted(done)
+    assert all(t == 9 for s, d, t in calls)
+    assert o.outlier_threshold == 0.0  # keyword arguments set a copy
+    with pytest.raises(ValueError, match="unknown"):
+        sv.reconstruct_projective(9, *obs, no_such_option=1)
+    with pytest.raises(ValueError, match="global_ba_ratio"):
+        sv.reconstruct_projective(9, *obs, global_ba_ratio=0.5)
+
+
 def test_average_homography_and_homography_dlt():
     r = sv.Random(95)
     A = zero_skew_intrinsics(r)

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "stratview/base/homogeneous.h"
 #include "stratview/base/random.h"
 #include "stratview/projective/two_view.h"
@@ -93,6 +96,87 @@ TEST(ReconstructProjective, ReportsViewsThatCannotBeRegistered) {
   const ProjectiveReconstruction r = ReconstructProjective(4, obs);
   EXPECT_FALSE(r.registered[3]);
   EXPECT_NE(r.status.find("view 3"), std::string::npos) << r.status;
+}
+
+// Tracks of a sweep: view v sees the points p with |p / per_step − v| ≤ window (tracks of
+// 2·window + 1 views), so local adjustment windows are a strict part of the problem.
+Tracks MakeSweep(Random& rng, int views, int per_step, int window, double sigma) {
+  Tracks t;
+  const Eigen::Matrix3d A = rng.Intrinsics();
+  for (int v = 0; v < views; ++v) t.P.push_back(rng.CameraWithIntrinsics(A));
+  const int points = views * per_step;
+  for (int p = 0; p < points; ++p) t.X.push_back(rng.PointNearOrigin());
+  for (int v = 0; v < views; ++v)
+    for (int p = 0; p < points; ++p) {
+      if (std::abs(p / per_step - v) > window) continue;
+      const Eigen::Vector3d x = t.P[v] * t.X[p];
+      t.obs.push_back({v, p, x.hnormalized() + sigma * Eigen::Vector2d(rng.Normal(), rng.Normal())});
+    }
+  return t;
+}
+
+TEST(ReconstructProjective, LocalWindowsReachTheFitOfGlobalAdjustmentsAfterEveryView) {
+  Random rng(405);
+  const Tracks t = MakeSweep(rng, 16, 25, 4, 0.5);
+  IncrementalOptions local;
+  local.local_ba_views = 4;
+  IncrementalOptions global;
+  global.local_ba_views = 0;  // a global adjustment after every view
+  std::vector<int> progress;
+  local.progress = [&](const std::string& stage, int done, int total) {
+    EXPECT_EQ(total, 16);
+    if (stage == "projective") progress.push_back(done);
+  };
+  const ProjectiveReconstruction a = ReconstructProjective(16, t.obs, local);
+  const ProjectiveReconstruction b = ReconstructProjective(16, t.obs, global);
+  ASSERT_EQ(a.status, "ok");
+  ASSERT_EQ(b.status, "ok");
+  // Both end at the maximum-likelihood fit: the same RMS to 1 %, at the noise level.
+  EXPECT_NEAR(a.rms, b.rms, 0.01 * b.rms);
+  EXPECT_LT(a.rms, 0.5 * 1.3);
+  // Every pair of views that shares tracks has the fundamental matrix of the truth (to noise).
+  for (int i = 0; i + 1 < 16; ++i)
+    EXPECT_LE(RelativeErrorUpToScale(FundamentalFromProjections(a.cameras[i], a.cameras[i + 1]),
+                                     FundamentalFromProjections(t.P[i], t.P[i + 1])),
+              2e-2);
+  // Progress: the initial pair, then one call per registered view, ending at all of them.
+  ASSERT_EQ(progress.size(), 15u);
+  EXPECT_EQ(progress.front(), 2);
+  EXPECT_EQ(progress.back(), 16);
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+}
+
+TEST(ReconstructProjective, AdaptiveRansacDropsMismatchesWithFewIterations) {
+  Random rng(406);
+  Tracks t = MakeTracks(rng, 6, 60, 0.3);
+  // Every 7th observation (14 %, at most one per track in most tracks) moved by 30–60 px.
+  for (size_t k = 0; k < t.obs.size(); k += 7)
+    t.obs[k].x += Eigen::Vector2d(rng.Uniform(30.0, 60.0), -rng.Uniform(30.0, 60.0));
+  IncrementalOptions o;
+  o.outlier_threshold = 3.0;
+  o.ransac_max_iterations = 200;  // enough for ~90 % inliers at 99.99 % confidence (8-point: 77)
+  const ProjectiveReconstruction r = ReconstructProjective(6, t.obs, o);
+  ASSERT_EQ(r.status, "ok");
+  EXPECT_LT(r.rms, 0.3 * 1.5);
+  int kept_bad = 0;
+  for (size_t k = 0; k < t.obs.size(); k += 7) kept_bad += r.inlier[k] ? 1 : 0;
+  EXPECT_EQ(kept_bad, 0);
+}
+
+TEST(IncrementalOptions, BadValuesAreClearErrors) {
+  Random rng(407);
+  const Tracks t = MakeTracks(rng, 3, 20, 0.0);
+  auto bad = [&](auto set) {
+    IncrementalOptions o;
+    set(o);
+    EXPECT_THROW(ReconstructProjective(3, t.obs, o), std::invalid_argument);
+  };
+  bad([](IncrementalOptions& o) { o.local_ba_views = -1; });
+  bad([](IncrementalOptions& o) { o.global_ba_ratio = 1.0; });
+  bad([](IncrementalOptions& o) { o.ransac_confidence = 1.0; });
+  bad([](IncrementalOptions& o) { o.ransac_min_iterations = 10, o.ransac_max_iterations = 5; });
+  bad([](IncrementalOptions& o) { o.function_tolerance = 0.0; });
+  bad([](IncrementalOptions& o) { o.max_initial_pair_candidates = 0; });
 }
 
 TEST(ReconstructProjective, RejectsBadInput) {

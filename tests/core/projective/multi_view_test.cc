@@ -180,6 +180,20 @@ TEST(ResectCamera, RecoversTheCameraFromSixOrMorePoints) {
     x.push_back(P * X.back());
   }
   EXPECT_THROW(ResectCamera(X, x), std::invalid_argument);
+  // The robust-loop form: nothing for the degenerate configuration, an exception only for bad
+  // input; the camera otherwise.
+  EXPECT_FALSE(TryResectCamera(X, x).has_value());
+  EXPECT_THROW(TryResectCamera(Vector4dList(5, Eigen::Vector4d(0, 0, 0, 1)), Vector3dList(5, Eigen::Vector3d(0, 0, 1))),
+               std::invalid_argument);
+  X.clear();
+  x.clear();
+  for (int i = 0; i < 8; ++i) {
+    X.push_back(rng.PointNearOrigin());
+    x.push_back(P * X.back());
+  }
+  const std::optional<Matrix3x4d> Q = TryResectCamera(X, x);
+  ASSERT_TRUE(Q.has_value());
+  EXPECT_UP_TO_SCALE(*Q, P, 1e-9);
 }
 
 TEST(PredictPoint, TransfersExactlyAndReportsTheCriticalSet) {

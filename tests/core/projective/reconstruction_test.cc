@@ -81,6 +81,15 @@ TEST(TriangulatePoint, RejectsDegenerateAndBadInput) {
                std::invalid_argument);
 }
 
+TEST(TryTriangulatePoint, ReturnsNothingForADegenerateGeometryAndThePointOtherwise) {
+  Random rng(45);
+  const auto s = testing::MakeTwoViewScene(rng, 3);
+  EXPECT_FALSE(TryTriangulatePoint({s.P1, s.P1}, {s.x1[0], s.x1[0]}).has_value());
+  const std::optional<Eigen::Vector4d> X = TryTriangulatePoint({s.P1, s.P2}, {s.x1[1], s.x2[1]});
+  ASSERT_TRUE(X.has_value());
+  EXPECT_LE((*X - TriangulatePoint({s.P1, s.P2}, {s.x1[1], s.x2[1]})).norm(), 1e-12);
+}
+
 TEST(TriangulateSegment, EndPointsLieOnTheLineAndProjectOntoTheFirstSegment) {
   Random rng(77);
   int solved = 0;
