@@ -1,7 +1,7 @@
 """Speed and scale: `stratview reconstruct` vs COLMAP's incremental mapper on the same database.
 
-Synthetic COLMAP databases are written with pycolmap's Database API: N views on a closed loop
-(radius N·spacing/2π) looking outwards at a textured cylindrical wall 10 units away (yaw following
+Synthetic COLMAP databases are written with pycolmap's Database API: N views on an arc (yaw steps
+of 6°; a closed loop from 60 views on, steps 360°/N) looking outwards at a textured cylindrical wall 10 units away (yaw following
 the loop, ±8° pitch and ±5° roll jitter, so the motion is not planar), one shared SIMPLE_PINHOLE
 camera (f = 1000 px, 1024 × 768) with COLMAP's uncalibrated prior (1.2 · max(w, h)) in the
 database, keypoints with 0.5 px noise, 10 % outlier keypoints, matches between views up to
@@ -43,7 +43,9 @@ def rot(axis, a):
 def loop_scene(n, seed=0, spacing=1.0, depth=10.0, height=10.0, per_view=1200):
     """True cameras (R, t: x_cam = R X + t) and wall points of a loop of n views."""
     rng = np.random.default_rng(seed)
-    radius = max(n * spacing / (2 * np.pi), 1.5)
+    # Yaw steps of at most 6° (a view overlaps ~9 neighbours): an arc for n < 60, a loop above.
+    arc = min(2 * np.pi, n * np.deg2rad(6.0))
+    radius = max(n * spacing / arc, 1.5)
     wall = radius + depth
     # Visible wall width per view ≈ 2 · depth · tan(fov/2); points so that a view sees per_view.
     visible = 2 * depth * (WIDTH / 2) / FOCAL * (height * 0.8)
@@ -54,7 +56,7 @@ def loop_scene(n, seed=0, spacing=1.0, depth=10.0, height=10.0, per_view=1200):
     X = np.stack([r * np.cos(phi), r * np.sin(phi), z], 1)
     cams = []
     for i in range(n):
-        a = 2 * np.pi * i / n
+        a = arc * i / n
         c = np.array([radius * np.cos(a), radius * np.sin(a), rng.uniform(-0.5, 0.5)])
         # Camera axes: z (optical axis) radially outwards, y down (world −z), x = y × z.
         zc = np.array([np.cos(a), np.sin(a), 0.0])
@@ -171,11 +173,10 @@ def _has_progress():
 def run_colmap(db_path, out_dir):
     import pycolmap
 
-    pycolmap.logging.minloglevel = 2 if hasattr(pycolmap, "logging") else None
     opts = pycolmap.IncrementalPipelineOptions()
     opts.num_threads = 1
     os.makedirs(out_dir, exist_ok=True)
-    recs = pycolmap.incremental_mapping(db_path, "/nonexistent", out_dir, options=opts)
+    recs = pycolmap.incremental_mapping(db_path, out_dir, out_dir, options=opts)  # no images are read
     if not recs:
         return {"registered": 0, "focal": float("nan"), "status": "failed"}
     best = max(recs.values(), key=lambda r: r.num_reg_images())

@@ -163,7 +163,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     seeds.push_back(dbal.cwiseInverse().asDiagonal() * Eigen::Vector3d(pc.head<3>() / pc(3)));
   }
   // LM on the modulus residuals of every pair of `views` (view 0 first), from *v; the RMS.
-  auto solve = [&](const std::vector<int>& views, Eigen::Vector3d* v) {
+  auto solve = [&](const std::vector<int>& views, Eigen::Vector3d* v, int iterations = 200) {
     ceres::Problem problem;
     int residuals = 0;
     for (size_t b = 1; b < views.size(); ++b) {
@@ -180,7 +180,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
       }
     }
     ceres::Solver::Options so;
-    so.max_num_iterations = 200;
+    so.max_num_iterations = iterations;
     so.function_tolerance = 1e-16;
     so.gradient_tolerance = 1e-20;
     so.parameter_tolerance = 1e-16;
@@ -251,16 +251,26 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
   if (polish) {
     // Each local minimum of the screening pairs, refined on all pairs (still with a PD K).
     std::vector<Local> refined;
-    for (Local l : found) {
-      if (static_cast<int>(refined.size()) >= 4 * options.max_candidates) break;
-      l.residual = solve(all, &l.v);
-      if (!std::isfinite(l.residual) || !l.v.allFinite()) continue;
+    auto positive_definite = [&](const Eigen::Vector3d& v) {
       CalibrationOptions copt;
       copt.max_residual = 1e6;
       try {
-        if (CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, l.v), copt).best < 0) continue;
+        return CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v), copt).best >= 0;
       } catch (const std::invalid_argument&) {
-        continue;
+        return false;
+      }
+    };
+    for (Local l : found) {
+      if (static_cast<int>(refined.size()) >= 4 * options.max_candidates) break;
+      // The polished minimum, or the screening one (all-pairs residual, no iterations) when
+      // polishing leaves the region of positive definite K.
+      Eigen::Vector3d v = l.v;
+      const double polished = solve(all, &v);
+      if (std::isfinite(polished) && v.allFinite() && positive_definite(v)) {
+        l.v = v, l.residual = polished;
+      } else {
+        l.residual = solve(all, &l.v, 0);
+        if (!std::isfinite(l.residual)) continue;
       }
       bool merged = false;
       for (auto& q : refined)
