@@ -12,6 +12,25 @@ install(TARGETS stratview_colmap EXPORT stratviewTargets
         ARCHIVE DESTINATION lib COMPONENT dev LIBRARY DESTINATION lib COMPONENT dev)
 install(DIRECTORY stratview DESTINATION include COMPONENT dev FILES_MATCHING PATTERN "*.h")
 
+# stratview::colmap_c — the plugin's C API (<stratview/stratview_colmap.h>), a shared library on
+# top of stratview::c.
+add_library(stratview_colmap_c SHARED c_api/stratview_colmap.cc)
+add_library(stratview::colmap_c ALIAS stratview_colmap_c)
+set_target_properties(stratview_colmap_c PROPERTIES EXPORT_NAME colmap_c VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR} CXX_VISIBILITY_PRESET hidden
+                      VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(stratview_colmap_c PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/core/c_api)
+target_link_libraries(stratview_colmap_c PUBLIC stratview_c PRIVATE stratview_colmap)
+target_link_options(stratview_colmap_c PRIVATE "LINKER:--exclude-libs,ALL")
+set_target_properties(stratview_colmap_c PROPERTIES INSTALL_RPATH "$ORIGIN")  # beside libstratview_c
+install(TARGETS stratview_colmap_c EXPORT stratviewTargets
+        LIBRARY DESTINATION lib COMPONENT dev ARCHIVE DESTINATION lib COMPONENT dev)
+if(DEFINED SKBUILD_PLATLIB_DIR)
+  install(TARGETS stratview_colmap_c LIBRARY DESTINATION stratview COMPONENT python NAMELINK_SKIP)
+endif()
+
 # The stratview command-line tool (COLMAP-style flags), installed with the library.
 add_executable(stratview_cli tools/stratview_cli.cc)
 set_target_properties(stratview_cli PROPERTIES OUTPUT_NAME stratview)

@@ -30,3 +30,25 @@ if(STRATVIEW_BUILD_VISION)
   install(DIRECTORY stratview/vision DESTINATION include/stratview COMPONENT dev
           FILES_MATCHING PATTERN "*.h")
 endif()
+
+# stratview::c — the C API (<stratview/stratview.h>, C99) as a shared library: only the sv_*
+# entry points are exported (the static core inside stays hidden). Found by CMake
+# (stratview::c) and by pkg-config (stratview).
+add_library(stratview_c SHARED c_api/stratview.cc)
+add_library(stratview::c ALIAS stratview_c)
+set_target_properties(stratview_c PROPERTIES EXPORT_NAME c VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR} CXX_VISIBILITY_PRESET hidden
+                      VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(stratview_c PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c_api)
+target_link_libraries(stratview_c PRIVATE stratview_core)
+target_link_options(stratview_c PRIVATE "LINKER:--exclude-libs,ALL")
+target_compile_options(stratview_c PRIVATE -Wall -Wextra)
+install(TARGETS stratview_c EXPORT stratviewTargets
+        LIBRARY DESTINATION lib COMPONENT dev ARCHIVE DESTINATION lib COMPONENT dev)
+if(DEFINED SKBUILD_PLATLIB_DIR)  # the wheel carries it too (ctypes users, stratview.c_library())
+  install(TARGETS stratview_c LIBRARY DESTINATION stratview COMPONENT python NAMELINK_SKIP)
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/stratview.pc.in ${PROJECT_BINARY_DIR}/stratview.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/stratview.pc DESTINATION lib/pkgconfig COMPONENT dev)

@@ -18,12 +18,12 @@ RELEASE_DEFS=(-DCMAKE_BUILD_TYPE=Release -DSTRATVIEW_BUILD_TESTS=ON -DSTRATVIEW_
   -DSTRATVIEW_BUILD_VISION=ON -DSTRATVIEW_BUILD_COLMAP_PLUGIN=ON -DSTRATVIEW_BUILD_BENCHMARKS=ON
   -DPython_EXECUTABLE="$PWD/$PY" -Dpybind11_DIR="$PYBIND11_DIR")
 
-echo "[test] C++ Release build (library, tests, benchmarks, Python extension)"
+echo "[test $((SECONDS / 60)) min] C++ Release build (library, tests, benchmarks, Python extension)"
 cmake -S . -B build/release -G Ninja "${RELEASE_DEFS[@]}" "${LAUNCHER[@]}" > /dev/null
 cmake --build build/release -j "$JOBS"
 ctest --test-dir build/release --output-on-failure -j "$JOBS"
 
-echo "[test] Python package (built in build/release)"
+echo "[test $((SECONDS / 60)) min] Python package (built in build/release)"
 SKB=(-C build-dir=build/release)
 for d in "${RELEASE_DEFS[@]}" "${LAUNCHER[@]}"; do
   d=${d#-D}
@@ -31,7 +31,7 @@ for d in "${RELEASE_DEFS[@]}" "${LAUNCHER[@]}"; do
 done
 $PY -m pip install -q --no-build-isolation "${SKB[@]}" .
 
-echo "[test] C++ sanitizer build (address, undefined)"
+echo "[test $((SECONDS / 60)) min] C++ sanitizer build (address, undefined)"
 # -O1 without debug info: the sanitizers see everything they see at -O0, it compiles in about the
 # same time, and the tests (Eigen, Ceres) run several times faster than at -O0.
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DSTRATVIEW_SANITIZE=ON \
@@ -41,7 +41,7 @@ ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1} \
 UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
   ctest --test-dir build/asan --output-on-failure -j "$JOBS"
 
-echo "[test] Python tests"
+echo "[test $((SECONDS / 60)) min] Python tests"
 set +e
 $PY -m pytest -q -n "$JOBS" tests/python
 rc=$?
@@ -51,4 +51,4 @@ if [ $rc -eq 5 ]; then
   rc=0
 fi
 [ $rc -eq 0 ] || exit $rc
-echo "[test] all tests passed"
+echo "[test $((SECONDS / 60)) min] all tests passed"

@@ -37,3 +37,19 @@ if(NOT STRATVIEW_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR}
                    ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
 endif()
+
+# The C API from C99 (strict): every entry point, bad input included (also under ASan).
+if(STRATVIEW_BUILD_COLMAP_PLUGIN)
+  enable_language(C)
+  add_executable(stratview_c_api_test c/c_api_test.c)
+  set_target_properties(stratview_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(stratview_c_api_test PRIVATE -Wall -Wextra -Werror -pedantic)
+  target_link_libraries(stratview_c_api_test PRIVATE stratview_colmap_c m)
+  add_test(NAME c_api COMMAND stratview_c_api_test ${CMAKE_CURRENT_BINARY_DIR})
+  if(NOT STRATVIEW_SANITIZE)
+    # The installed library through pkg-config, from a plain C compiler.
+    add_test(NAME consumer_c_pkg_config
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_c.sh ${CMAKE_BINARY_DIR}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+  endif()
+endif()

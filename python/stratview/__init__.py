@@ -609,3 +609,20 @@ def two_view_reconstruction(x1, x2, F=None):
 
 __all__ += ["InvariantIndex", "two_view_reconstruction", "colmap_space_query", "detect_corners", "feature_points",
             "detect_segments", "detect_ellipses", "image_feature_points", "space_feature_points"]
+
+
+def c_library(name: str = "stratview_c") -> str:
+    """Path of the C API's shared library shipped in the package (``"stratview_c"``: the core,
+    <stratview/stratview.h>; ``"stratview_colmap_c"``: the COLMAP plugin), for ctypes / cffi
+    users. Raises FileNotFoundError when the package was built without it."""
+    import glob
+    import os
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    found = sorted(glob.glob(os.path.join(here, f"lib{name}.so*")), key=len)
+    if not found:
+        raise FileNotFoundError(f"lib{name}.so is not in {here} (build with scikit-build-core: pip install .)")
+    return found[0]
+
+
+__all__ += ["c_library"]

@@ -1,0 +1,227 @@
+/* The C API from C99 (-std=c99 -pedantic -Werror): every entry point, bad input included. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <stratview/stratview.h>
+#include <stratview/stratview_colmap.h>
+
+static int failures = 0;
+#define CHECK(cond)                                                   \
+  do {                                                                \
+    if (!(cond)) {                                                    \
+      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                     \
+    }                                                                 \
+  } while (0)
+
+/* Deterministic uniform numbers in [-1, 1). */
+static unsigned long long state = 88172645463325252ULL;
+static double uniform(void) {
+  state ^= state << 13;
+  state ^= state >> 7;
+  state ^= state << 17;
+  return (double)(state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+}
+
+/* R from an axis-angle vector (Rodrigues), row-major. */
+static void rotation(const double w[3], double R[9]) {
+  const double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  const double k[3] = {w[0] / th, w[1] / th, w[2] / th};
+  const double c = cos(th), s = sin(th), v = 1.0 - c;
+  R[0] = c + k[0] * k[0] * v, R[1] = k[0] * k[1] * v - k[2] * s, R[2] = k[0] * k[2] * v + k[1] * s;
+  R[3] = k[1] * k[0] * v + k[2] * s, R[4] = c + k[1] * k[1] * v, R[5] = k[1] * k[2] * v - k[0] * s;
+  R[6] = k[2] * k[0] * v - k[1] * s, R[7] = k[2] * k[1] * v + k[0] * s, R[8] = c + k[2] * k[2] * v;
+}
+
+static void test_version_and_context(void) {
+  sv_context *ctx = sv_context_create();
+  CHECK(ctx != NULL);
+  CHECK(strcmp(sv_version(), SV_VERSION_STRING) == 0);
+  CHECK(strcmp(sv_context_last_error(ctx), "") == 0);
+  sv_context_destroy(ctx);
+  sv_context_destroy(NULL); /* accepted */
+}
+
+static void test_fundamental(void) {
+  sv_context *ctx = sv_context_create();
+  double P1[12], P2[12], F[9], X[4], x1[3], x2[3], Fx1[3], e;
+  int i, r, c, trial;
+  for (trial = 0; trial < 20; ++trial) {
+    for (i = 0; i < 12; ++i) P1[i] = uniform(), P2[i] = uniform();
+    CHECK(sv_fundamental_from_projections(ctx, P1, P2, F) == SV_OK);
+    for (i = 0; i < 4; ++i) X[i] = uniform();
+    for (r = 0; r < 3; ++r) {
+      x1[r] = x2[r] = 0.0;
+      for (c = 0; c < 4; ++c) x1[r] += P1[4 * r + c] * X[c], x2[r] += P2[4 * r + c] * X[c];
+    }
+    for (r = 0; r < 3; ++r) Fx1[r] = F[3 * r] * x1[0] + F[3 * r + 1] * x1[1] + F[3 * r + 2] * x1[2];
+    e = x2[0] * Fx1[0] + x2[1] * Fx1[1] + x2[2] * Fx1[2]; /* x2ᵀ F x1 = 0 */
+    CHECK(fabs(e) < 1e-9 * sqrt(x1[0] * x1[0] + x1[1] * x1[1] + x1[2] * x1[2]) *
+                        sqrt(x2[0] * x2[0] + x2[1] * x2[1] + x2[2] * x2[2]));
+  }
+  CHECK(sv_fundamental_from_projections(ctx, P1, P1, F) == SV_ERROR_DEGENERATE); /* one centre */
+  CHECK(sv_fundamental_from_projections(ctx, NULL, P2, F) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(sv_context_last_error(ctx), "NULL") != NULL);
+  P1[3] = NAN;
+  CHECK(sv_fundamental_from_projections(ctx, P1, P2, F) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_fundamental_from_projections(NULL, P1, P2, F) == SV_ERROR_INVALID_ARGUMENT);
+  sv_context_destroy(ctx);
+}
+
+static void test_six_points(void) {
+  sv_context *ctx = sv_context_create();
+  double X[18], Y[18], a[3], b[3], H[16];
+  int i, r, k;
+  for (i = 0; i < 18; ++i) X[i] = uniform();
+  CHECK(sv_six_point_invariants(ctx, X, a) == SV_OK);
+  /* Invariant under a projective transformation of space (H near the identity, w stays > 0). */
+  for (i = 0; i < 16; ++i) H[i] = (i % 5 == 0 ? 1.0 : 0.0) + 0.2 * uniform();
+  for (i = 0; i < 6; ++i) {
+    double h[4];
+    for (r = 0; r < 4; ++r) h[r] = H[4 * r] * X[3 * i] + H[4 * r + 1] * X[3 * i + 1] + H[4 * r + 2] * X[3 * i + 2] + H[4 * r + 3];
+    for (k = 0; k < 3; ++k) Y[3 * i + k] = h[k] / h[3];
+  }
+  CHECK(sv_six_point_invariants(ctx, Y, b) == SV_OK);
+  for (k = 0; k < 3; ++k) CHECK(fabs(a[k] - b[k]) <= 1e-8 * (1.0 + fabs(a[k])));
+  /* Four coplanar points (z = 0 for points 1–4): degenerate. */
+  for (i = 0; i < 4; ++i) X[3 * i + 2] = 0.0;
+  CHECK(sv_six_point_invariants(ctx, X, a) == SV_ERROR_DEGENERATE);
+  CHECK(strlen(sv_context_last_error(ctx)) > 0);
+  CHECK(sv_six_point_invariants(ctx, NULL, a) == SV_ERROR_INVALID_ARGUMENT);
+  X[0] = NAN;
+  CHECK(sv_six_point_invariants(ctx, X, a) == SV_ERROR_INVALID_ARGUMENT);
+  sv_context_destroy(ctx);
+}
+
+enum { kViews = 6, kPoints = 40 };
+
+/* Metric cameras K [R | t] with f = 800, a projective frame X′ = H X with H = [I 0; aᵀ 1]. */
+static void make_scene(double *cameras, double *points, double *obs) {
+  const double K[9] = {800, 0, 320, 0, 800, 240, 0, 0, 1};
+  const double a[3] = {0.05, -0.03, 0.02};
+  double Xw[kPoints][3];
+  int v, p, r, c, k;
+  for (p = 0; p < kPoints; ++p)
+    for (k = 0; k < 3; ++k) Xw[p][k] = uniform();
+  for (v = 0; v < kViews; ++v) {
+    double w[3] = {0.4 * uniform(), 0.4 * uniform(), 0.4 * uniform()}, R[9], t[3], M[12], P[12];
+    rotation(w, R);
+    for (r = 0; r < 3; ++r) t[r] = 0.3 * uniform() + (r == 2 ? 5.0 : 0.0);
+    for (r = 0; r < 3; ++r)
+      for (c = 0; c < 4; ++c) {
+        M[4 * r + c] = 0.0;
+        for (k = 0; k < 3; ++k) M[4 * r + c] += K[3 * r + k] * (c < 3 ? R[3 * k + c] : t[k]);
+      }
+    /* P′ = P H⁻¹, H⁻¹ = [I 0; −aᵀ 1]: columns 0–2 get −M_col3 aᵀ. */
+    for (r = 0; r < 3; ++r) {
+      for (c = 0; c < 3; ++c) P[4 * r + c] = M[4 * r + c] - M[4 * r + 3] * a[c];
+      P[4 * r + 3] = M[4 * r + 3];
+    }
+    memcpy(cameras + 12 * v, P, sizeof P);
+    for (p = 0; p < kPoints; ++p) {
+      double y[3];
+      for (r = 0; r < 3; ++r) y[r] = M[4 * r] * Xw[p][0] + M[4 * r + 1] * Xw[p][1] + M[4 * r + 2] * Xw[p][2] + M[4 * r + 3];
+      obs[4 * (v * kPoints + p) + 0] = v;
+      obs[4 * (v * kPoints + p) + 1] = p;
+      obs[4 * (v * kPoints + p) + 2] = y[0] / y[2];
+      obs[4 * (v * kPoints + p) + 3] = y[1] / y[2];
+    }
+  }
+  for (p = 0; p < kPoints; ++p) {
+    const double wh = a[0] * Xw[p][0] + a[1] * Xw[p][1] + a[2] * Xw[p][2] + 1.0;
+    for (k = 0; k < 3; ++k) points[3 * p + k] = Xw[p][k] / wh;
+  }
+}
+
+static void test_upgrade(void) {
+  sv_context *ctx = sv_context_create();
+  static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints];
+  sv_upgrade_result *res = NULL;
+  sv_upgrade_options o;
+  double P[12], K[9], X[3];
+  size_t i;
+  make_scene(cameras, points, obs);
+  sv_upgrade_options_init(&o);
+  CHECK(o.struct_size == sizeof o && o.intrinsics == SV_INTRINSICS_CONSTANT);
+  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, &o, &res) == SV_OK);
+  CHECK(res != NULL);
+  CHECK(sv_upgrade_result_status(res) == SV_STATUS_OK);
+  CHECK(sv_upgrade_result_num_cameras(res) == kViews);
+  for (i = 0; i < kViews; ++i) {
+    CHECK(sv_upgrade_result_camera(res, i, P, K) == SV_OK);
+    CHECK(fabs(K[0] - 800.0) < 1e-4 && fabs(K[4] - 800.0) < 1e-4 && fabs(K[2] - 320.0) < 1e-4 &&
+          fabs(K[5] - 240.0) < 1e-4 && K[8] == 1.0);
+  }
+  CHECK(sv_upgrade_result_point(res, 0, X) == SV_OK);
+  CHECK(sv_upgrade_result_camera(res, kViews, P, K) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_upgrade_result_metric_rms(res) >= 0.0 && sv_upgrade_result_metric_rms(res) < 1e-4);
+  CHECK(strlen(sv_upgrade_result_report(res)) > 0);
+  sv_upgrade_result_destroy(res);
+  /* Defaults (NULL options), no points: the modulus constraint alone. */
+  res = NULL;
+  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, &res) == SV_OK);
+  CHECK(sv_upgrade_result_status(res) == SV_STATUS_OK);
+  sv_upgrade_result_destroy(res);
+  /* Two views: the plane at infinity is not determined — a status, not an error. */
+  res = NULL;
+  CHECK(sv_upgrade(ctx, 2, cameras, 0, NULL, 0, NULL, NULL, &res) == SV_OK);
+  CHECK(sv_upgrade_result_status(res) != SV_STATUS_OK && sv_upgrade_result_num_cameras(res) == 0);
+  CHECK(strlen(sv_upgrade_result_reason(res)) > 0);
+  sv_upgrade_result_destroy(res);
+  /* Bad input: errors with messages, no result. */
+  res = NULL;
+  CHECK(sv_upgrade(ctx, kViews, NULL, 0, NULL, 0, NULL, NULL, &res) == SV_ERROR_INVALID_ARGUMENT && res == NULL);
+  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, NULL, 0, NULL, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, NULL) == SV_ERROR_INVALID_ARGUMENT);
+  obs[0] = 99; /* camera index out of range */
+  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(sv_context_last_error(ctx), "out of range") != NULL);
+  obs[0] = 0.5; /* not an index */
+  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  obs[0] = 0;
+  cameras[5] = NAN;
+  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  o.intrinsics = 7;
+  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, &o, &res) == SV_ERROR_INVALID_ARGUMENT);
+  o.struct_size = 0;
+  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, &o, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_upgrade_result_status(NULL) == SV_ERROR_INVALID_ARGUMENT);
+  sv_upgrade_result_destroy(NULL);
+  sv_context_destroy(ctx);
+}
+
+static void test_colmap_bad_input(const char *tmpdir) {
+  sv_context *ctx = sv_context_create();
+  sv_reconstruct_options o;
+  char path[4096];
+  FILE *f;
+  sv_reconstruct_options_init(&o);
+  CHECK(o.camera_model == SV_CAMERA_SIMPLE_RADIAL && o.min_inliers == 15);
+  CHECK(sv_colmap_reconstruct(ctx, NULL, tmpdir, NULL) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_colmap_reconstruct(ctx, "/nonexistent/database.db", tmpdir, NULL) == SV_ERROR_IO);
+  CHECK(strstr(sv_context_last_error(ctx), "nonexistent") != NULL);
+  snprintf(path, sizeof path, "%s/junk.db", tmpdir);
+  f = fopen(path, "wb");
+  CHECK(f != NULL);
+  if (f) {
+    fputs("this is not an sqlite database, not at all, not even close to one", f);
+    fclose(f);
+    CHECK(sv_colmap_reconstruct(ctx, path, tmpdir, NULL) == SV_ERROR_IO);
+  }
+  o.camera_model = 42;
+  CHECK(sv_colmap_reconstruct(ctx, path, tmpdir, &o) == SV_ERROR_INVALID_ARGUMENT);
+  sv_context_destroy(ctx);
+}
+
+int main(int argc, char **argv) {
+  test_version_and_context();
+  test_fundamental();
+  test_six_points();
+  test_upgrade();
+  test_colmap_bad_input(argc > 1 ? argv[1] : ".");
+  if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
+  else printf("C API: all checks passed\n");
+  return failures ? 1 : 0;
+}
