@@ -390,7 +390,7 @@ int Upgrade(const Flags& f) {
   Progress("self-calibration ladder");
   const SelfCalibrationResult r = SelfCalibrate(imp.cameras, imp.points, imp.observations, o);
   PrintSummary(r);
-  if (r.status != "ok" && r.status != "near-critical") {
+  if (!r.HasMetricModel()) {
     std::cerr << "stratview upgrade: " << r.status << ": " << r.reason << "\n";
     return 1;
   }

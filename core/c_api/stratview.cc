@@ -38,12 +38,11 @@ bool AllFinite(const double* a, size_t n) {
   return true;
 }
 
-int StatusCode(const std::string& s) {
-  if (s == "ok") return SV_STATUS_OK;
-  if (s == "near-critical") return SV_STATUS_NEAR_CRITICAL;
-  if (s == "critical") return SV_STATUS_CRITICAL;
-  return SV_STATUS_FAILED;
-}
+static_assert(static_cast<int>(stratview::SelfCalibrationStatus::kOk) == SV_STATUS_OK &&
+                  static_cast<int>(stratview::SelfCalibrationStatus::kNearCritical) == SV_STATUS_NEAR_CRITICAL &&
+                  static_cast<int>(stratview::SelfCalibrationStatus::kCritical) == SV_STATUS_CRITICAL &&
+                  static_cast<int>(stratview::SelfCalibrationStatus::kFailed) == SV_STATUS_FAILED,
+              "SV_STATUS_* mirror SelfCalibrationStatus");
 
 }  // namespace
 
@@ -152,7 +151,7 @@ int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t 
     }
     auto out = std::make_unique<sv_upgrade_result>();
     out->r = stratview::SelfCalibrate(Ps, X, obs, so);  // throws std::invalid_argument for bad input
-    out->status = StatusCode(out->r.status);
+    out->status = static_cast<int>(out->r.status);  // SV_STATUS_* = SelfCalibrationStatus
     out->report = out->r.Report();
     *result = out.release();
     return SV_OK;

@@ -233,9 +233,18 @@ void BindSelfCalibration(py::module_& m) {
         return d;
       })
       .def("__repr__", [](const StageReport& s) { return "<StageReport " + s.name + ": " + s.status + ">"; });
+  py::enum_<SelfCalibrationStatus>(m, "SelfCalibrationStatus",
+                                   "Outcome of the self-calibration ladder (C API: SV_STATUS_*).")
+      .value("ok", SelfCalibrationStatus::kOk, "the general camera model fitted")
+      .value("near_critical", SelfCalibrationStatus::kNearCritical,
+             "only a constrained model fitted, or the motion is nearly critical (cameras returned)")
+      .value("critical", SelfCalibrationStatus::kCritical, "a critical motion: intrinsics undetermined")
+      .value("failed", SelfCalibrationStatus::kFailed, "no camera model fits");
   py::class_<SelfCalibrationResult>(m, "SelfCalibrationResult",
                                     "Metric cameras, A per view, H, points, status and the stage report.")
-      .def_readonly("status", &SelfCalibrationResult::status)
+      .def_property_readonly("status", &SelfCalibrationResult::StatusName,
+                             "'ok', 'near-critical', 'critical' or 'failed' (status_code: the enum)")
+      .def_readonly("status_code", &SelfCalibrationResult::status)
       .def_readonly("reason", &SelfCalibrationResult::reason)
       .def_readonly("critical_motion", &SelfCalibrationResult::critical_motion)
       .def_readonly("unobservable", &SelfCalibrationResult::unobservable)
@@ -258,7 +267,7 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("stages", &SelfCalibrationResult::stages)
       .def("report", &SelfCalibrationResult::Report, "The stage report as a Markdown table.")
       .def("__repr__", [](const SelfCalibrationResult& r) {
-        return "<SelfCalibrationResult " + r.status + (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")") + ">";
+        return "<SelfCalibrationResult " + r.StatusName() + (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")") + ">";
       });
   m.def("self_calibrate",
         [](const py::object& Ps, const py::object& X, const py::object& camera_idx,

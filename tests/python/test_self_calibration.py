@@ -219,6 +219,9 @@ def test_reconstruct_projective_from_tracks_then_upgrade():
     assert rec.status == "ok" and rec.rms < 1e-6 and all(rec.registered)
     res = sv.upgrade(rec.cameras, points=rec.points, observations=obs)
     assert res.status == "ok", res.report()
+    # The typed outcome beside its name (the C API's SV_STATUS_* values).
+    assert res.status_code == sv.SelfCalibrationStatus.ok and int(res.status_code) == 0
+    assert int(sv.SelfCalibrationStatus.failed) == 3
     assert rel(res.A[0], A) < 1e-7
     with pytest.raises(ValueError, match="out of range"):
         sv.reconstruct_projective(2, *obs)

@@ -111,8 +111,7 @@ Eigen::Vector4d DistortionOf(const SelfCalibrationResult& r, size_t view) {
 }  // namespace
 
 Model MetricModel(const Model& source, const ProjectiveImport& imp, const SelfCalibrationResult& r) {
-  STRATVIEW_CHECK(r.status == "ok" || r.status == "near-critical",
-                  "the upgrade did not succeed (" << r.status << "): " << r.reason);
+  STRATVIEW_CHECK(r.HasMetricModel(), "the upgrade did not succeed (" << r.status << "): " << r.reason);
   STRATVIEW_CHECK(r.cameras.size() == source.images.size() && r.points.size() == source.points3D.size(),
                   "the result does not match the model (" << r.cameras.size() << " cameras, "
                                                           << r.points.size() << " points)");
@@ -290,9 +289,9 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   res.ladder_observations = used_obs;
   ReportProgress(options.progress, "self-calibration", static_cast<int>(Ps.size()), static_cast<int>(res.image_ids.size()));
   res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
-  res.status = res.ladder.status;
+  res.status = res.ladder.StatusName();
   ReportProgress(options.progress, "metric model", 0, 0);
-  if (res.ladder.status != "ok" && res.ladder.status != "near-critical") return res;
+  if (!res.ladder.HasMetricModel()) return res;
   // The metric model: one image per registered view, one point per triangulated track.
   std::set<std::uint32_t> written;
   Model& m = res.model;

@@ -215,6 +215,16 @@ void SelfCalibrationOptions::Check() const {
   STRATVIEW_CHECK(calibration_points_per_view >= 0, "calibration_points_per_view must be ≥ 0");
 }
 
+const char* SelfCalibrationStatusName(SelfCalibrationStatus status) {
+  switch (status) {
+    case SelfCalibrationStatus::kOk: return "ok";
+    case SelfCalibrationStatus::kNearCritical: return "near-critical";
+    case SelfCalibrationStatus::kCritical: return "critical";
+    case SelfCalibrationStatus::kFailed: return "failed";
+  }
+  return "failed";
+}
+
 std::string SelfCalibrationResult::Report() const {
   std::ostringstream os;
   os << "| stage | method | status | values | detail |\n|---|---|---|---|---|\n";
@@ -224,7 +234,7 @@ std::string SelfCalibrationResult::Report() const {
       os << (k ? ", " : "") << s.values[k].first << " = " << Num(s.values[k].second);
     os << " | " << s.detail << " |\n";
   }
-  os << "\nstatus: " << status;
+  os << "\nstatus: " << StatusName();
   if (!critical_motion.empty()) os << " (" << critical_motion << ")";
   if (!reason.empty()) os << " — " << reason;
   os << "\n";
@@ -291,16 +301,14 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
                                     const std::vector<Observation>& observations,
                                     const SelfCalibrationOptions& options) {
   SelfCalibrationResult r = SelfCalibrateImpl(Ps_in, points_in, observations, options);
-  bool orbit = false;
-  for (const auto& st : r.stages)
-    orbit |= st.name == "critical motions (projective)" && st.detail.find("orbital") != std::string::npos;
-  if (!orbit) return r;
+  if (!r.orbital_projective) return r;
   const std::string name = "orbital (turntable) motion";
-  if (r.status == "failed" || r.status == "near-critical" || (r.status == "ok" && !options.plane_at_infinity)) {
+  if (r.status == SelfCalibrationStatus::kFailed || r.status == SelfCalibrationStatus::kNearCritical ||
+      (r.status == SelfCalibrationStatus::kOk && !options.plane_at_infinity)) {
     r.reason = name + ": the modulus constraint is degenerate (a family of planes satisfies it) and "
                       "one combination of the intrinsics is unobservable; give the plane at infinity "
                       "(e.g. from vanishing points) and zero-skew / square-pixel constraints (" + r.reason + ")";
-    r.status = "critical";
+    r.status = SelfCalibrationStatus::kCritical;
     r.critical_motion = name;
     r.unobservable = {"the plane at infinity (modulus constraint degenerate for a single-axis orbit)",
                       "one combination of the intrinsics: K = λAAᵀ + μ(Au)(Au)ᵀ"};
@@ -337,12 +345,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     SelfCalibrationOptions oc = options;
     oc.intrinsics = "constant";
     SelfCalibrationResult rc = SelfCalibrate(Ps_in, points_in, observations, oc);
-    const bool constant_ok = rc.status == "ok" || rc.status == "near-critical" ||
-                             (rc.status == "critical" && rc.critical_motion != "too few views");
+    const bool constant_ok = rc.HasMetricModel() ||
+                             (rc.status == SelfCalibrationStatus::kCritical && rc.critical_motion != "too few views");
     StageReport a{"intrinsics model", "auto: constant if it fits, else per_image", "", "", {}};
     if (constant_ok) {
       a.status = "constant";
-      a.detail = "constant intrinsics accepted (" + rc.status + ")";
+      a.detail = "constant intrinsics accepted (" + rc.StatusName() + ")";
       rc.stages.insert(rc.stages.begin() + 1, a);
       return rc;
     }
@@ -362,7 +370,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                 {"observations", double(observations.size())}};
     res.stages.push_back(s);
   }
-  auto fail = [&](const std::string& status, const std::string& motion, const std::string& why) {
+  auto fail = [&](SelfCalibrationStatus status, const std::string& motion, const std::string& why) {
     res.status = status;
     res.critical_motion = motion;
     res.reason = why;
@@ -402,7 +410,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       s.detail = "all optical centres coincide";
       res.stages.push_back(s);
       res.unobservable = {"the scene structure (no projective reconstruction exists)"};
-      return fail("critical", "pure rotation",
+      return fail(SelfCalibrationStatus::kCritical, "pure rotation",
                   "all optical centres coincide: the views are related by homographies and no "
                   "projective reconstruction of the scene is possible (calibrate from the "
                   "homographies instead)");
@@ -428,7 +436,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       }
       res.unobservable = {"all five intrinsic parameters (H∞ = I gives no constraint on K)",
                           "hence the metric stratum (affine reconstruction only)"};
-      return fail("critical", "pure translation",
+      return fail(SelfCalibrationStatus::kCritical, "pure translation",
                   "the camera only translates: the plane at infinity is found (H∞ = I) but the "
                   "intrinsics are unobservable");
     }
@@ -467,6 +475,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         if (conic < 1e-3 && proper) {
           s.status = "critical";
           s.detail = "coplanar optical centres on a conic: orbital (turntable) motion";
+          res.orbital_projective = true;
         }
       }
     }
@@ -757,10 +766,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     ok = varying_path();
   }
   res.intrinsics = model;
-  if (!ok) return fail(res.critical_motion.empty() || res.critical_motion == "too few views"
-                           ? (res.critical_motion.empty() ? "failed" : "critical")
-                           : "critical",
-                       res.critical_motion, res.reason);
+  // Too few views or another critical motion: critical; nothing named: failed.
+  if (!ok)
+    return fail(res.critical_motion.empty() ? SelfCalibrationStatus::kFailed : SelfCalibrationStatus::kCritical,
+                res.critical_motion, res.reason);
 
   // 4. Metric refinement: every hypothesis through metric BA under the general model, the lowest
   // RMS kept; then the model ladder (constant intrinsics) and the acceptance gate.
@@ -812,7 +821,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       s.status = "failed";
       s.detail = tried.str();
       res.stages.push_back(s);
-      return fail("failed", res.critical_motion, "metric bundle adjustment failed: " + tried.str());
+      return fail(SelfCalibrationStatus::kFailed, res.critical_motion, "metric bundle adjustment failed: " + tried.str());
     }
     const double limit = options.max_metric_rms_ratio * projective_rms_s + 1e-3;
     const double general_rms = best;
@@ -919,7 +928,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     for (size_t p = 0; p < X.size(); ++p)
       if (best_ba.points[p] != Eigen::Vector3d::Zero()) res.points[p] = best_ba.points[p].homogeneous();
     if (best > final_limit) {
-      res.status = "failed";
+      res.status = SelfCalibrationStatus::kFailed;
       res.reason = "the metric fit costs too much: RMS " + Num(best) + " px vs projective " +
                    Num(res.projective_rms) + " px under every camera model tried (the intrinsics are not " +
                    (model == "constant" ? "constant" : "of the assumed model") +
@@ -937,7 +946,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     bool approximate = false;
     for (const auto& st : res.stages) approximate |= st.name == "plane at infinity" && st.status == "approximate";
     if (approximate) {
-      res.status = "failed";
+      res.status = SelfCalibrationStatus::kFailed;
       res.reason = "the modulus constraint has no exact solution and no observations were given "
                    "to verify the best approximate plane by metric bundle adjustment";
       return res;
@@ -991,7 +1000,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     res.critical_motion = near;
     const bool determined = !(res.focal_uncertainty > options.max_focal_uncertainty);
     const std::string constrained = constrained_only ? "; " + res.reason : "";
-    res.status = exact && determined && !constrained_only ? "ok" : "near-critical";
+    res.status = exact && determined && !constrained_only ? SelfCalibrationStatus::kOk : SelfCalibrationStatus::kNearCritical;
     res.reason = exact && determined
                      ? "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")"
                      : near + ": the result is returned but its intrinsics are poorly determined";
@@ -1005,7 +1014,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   if (constrained_only) {
     // Only a constrained (or a changing-intrinsics) camera model fits: returned, with what was
     // fixed or freed and why.
-    res.status = "near-critical";
+    res.status = SelfCalibrationStatus::kNearCritical;
     if (res.critical_motion.empty() && res.intrinsics_changes.empty())
       res.critical_motion = "intrinsics not determined by the data";
     if (!res.intrinsics_changes.empty()) {
@@ -1018,7 +1027,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     res.unobservable = res.fixed;
     return res;
   }
-  res.status = "ok";
+  res.status = SelfCalibrationStatus::kOk;
   res.reason.clear();
   if (!res.critical_motion.empty())
     res.reason = "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")";

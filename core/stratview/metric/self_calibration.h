@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -107,8 +108,21 @@ struct StageReport {
   std::vector<std::pair<std::string, double>> values;  // residuals, condition numbers, …
 };
 
+// The outcome of the ladder (the C API's SV_STATUS_* have the same values).
+enum class SelfCalibrationStatus {
+  kOk = 0,            // the general camera model fitted (or a critical motion resolved exactly
+                      // by the user's constraints)
+  kNearCritical = 1,  // only a constrained model fitted, or the motion is nearly critical:
+                      // cameras returned, `reason` says what was assumed
+  kCritical = 2,      // a critical motion leaves the intrinsics undetermined
+  kFailed = 3,        // no camera model fits
+};
+// "ok", "near-critical", "critical", "failed".
+const char* SelfCalibrationStatusName(SelfCalibrationStatus status);
+inline std::ostream& operator<<(std::ostream& os, SelfCalibrationStatus s) { return os << SelfCalibrationStatusName(s); }
+
 struct SelfCalibrationResult {
-  std::string status;           // "ok", "critical", "failed"
+  SelfCalibrationStatus status = SelfCalibrationStatus::kFailed;
   std::string reason;           // why, when not ok (also a note when ok but near-critical)
   std::string critical_motion;  // "", "pure rotation", "pure translation", "too few views",
                                 // "parallel rotation axes", "planar motion",
@@ -135,6 +149,12 @@ struct SelfCalibrationResult {
                                        // (empty: one block, or one per view when varying)
   std::vector<StageReport> stages;
   std::string Report() const;   // the stage report as Markdown
+  std::string StatusName() const { return SelfCalibrationStatusName(status); }
+  // Metric cameras were returned (status ok or near-critical).
+  bool HasMetricModel() const {
+    return status == SelfCalibrationStatus::kOk || status == SelfCalibrationStatus::kNearCritical;
+  }
+  bool orbital_projective = false;  // the projective centres lie on a conic (turntable motion)
 };
 
 // points: homogeneous 4-vectors (may be empty); observations index cameras and points as in

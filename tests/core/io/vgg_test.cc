@@ -221,11 +221,11 @@ TEST(VggRealData, ConstantIntrinsicsLadderWithMetricBundleAdjustment) {
               << "), RMS projective BA " << r.projective_rms << " px, metric BA " << r.metric_rms
               << " px, focal 1σ " << 100.0 * r.focal_uncertainty << " %\n";
     if (name == "Corridor") {
-      EXPECT_EQ(r.status, "near-critical") << r.Report();
+      EXPECT_EQ(r.status, SelfCalibrationStatus::kNearCritical) << r.Report();
       EXPECT_FALSE(r.unobservable.empty());
       continue;
     }
-    ASSERT_EQ(r.status, "ok") << r.Report();
+    ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << r.Report();
     EXPECT_LE(r.metric_rms, 1.15 * r.projective_rms);
     EXPECT_NEAR(r.A[0](0, 0), f, 0.05 * f);
   }

@@ -196,7 +196,7 @@ TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
     SelfCalibrationOptions o;
     o.bundle.zero_skew = false;  // Random::Intrinsics has a small skew: keep the calibrated one
     const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
-    ASSERT_EQ(r.status, "ok") << "trial " << trial << "\n" << r.Report();
+    ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << "trial " << trial << "\n" << r.Report();
     for (const auto& Ai : r.A) EXPECT_MATRIX_NEAR(Ai, A, 1e-8) << "trial " << trial;
     EXPECT_LE(r.metric_rms, 1e-6);
     // Cheirality (the reflection ambiguity resolved): every point in front of every camera.
@@ -230,7 +230,7 @@ TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
     }
     const Scene s = Distort(rng, P, 30, 0.0);
     const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
-    ASSERT_EQ(r.status, "ok") << "trial " << trial << "\n" << r.Report();
+    ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << "trial " << trial << "\n" << r.Report();
     EXPECT_EQ(r.intrinsics, "per_image");
     for (int i = 0; i < 6; ++i) EXPECT_MATRIX_NEAR(r.A[i], A[i], 1e-8) << "trial " << trial;
     EXPECT_EQ(r.intrinsics_changes, (std::vector<int>{3})) << r.Report();
@@ -247,7 +247,7 @@ TEST(SelfCalibrate, NoisyConstantIntrinsicsStayNearTheTruthAndTheProjectiveFit) 
     SelfCalibrationOptions o;
     o.modulus.num_starts = o.modulus.min_starts_noisy = testing::Trials(1000);
     const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
-    ASSERT_EQ(r.status, "ok") << r.Report();
+    ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << r.Report();
     EXPECT_LE(std::abs(r.A[0](0, 0) - 1000.0) / 1000.0, 0.02) << r.Report();
     EXPECT_LE(r.metric_rms, 1.05 * r.projective_rms) << r.Report();
   }
@@ -261,7 +261,7 @@ TEST(SelfCalibrate, PureRotationIsCritical) {
   for (int i = 0; i < 4; ++i) P.push_back(Pose(A, rng.Rotation(), C));
   const Scene s = Distort(rng, P, 0, 0.0);
   const SelfCalibrationResult r = SelfCalibrate(s.projective);
-  EXPECT_EQ(r.status, "critical");
+  EXPECT_EQ(r.status, SelfCalibrationStatus::kCritical);
   EXPECT_EQ(r.critical_motion, "pure rotation");
   EXPECT_FALSE(r.unobservable.empty());
 }
@@ -275,7 +275,7 @@ TEST(SelfCalibrate, PureTranslationIsCriticalButGivesThePlaneAtInfinity) {
     P.push_back(Pose(A, R, Eigen::Vector3d(0, 0, -6) + Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())));
   const Scene s = Distort(rng, P, 0, 0.0);
   const SelfCalibrationResult r = SelfCalibrate(s.projective);
-  EXPECT_EQ(r.status, "critical");
+  EXPECT_EQ(r.status, SelfCalibrationStatus::kCritical);
   EXPECT_EQ(r.critical_motion, "pure translation");
   EXPECT_UP_TO_SCALE(r.plane_at_infinity, Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-6);
   EXPECT_NE(r.unobservable.front().find("intrinsic"), std::string::npos);
@@ -286,13 +286,13 @@ TEST(SelfCalibrate, TwoViewsAreTooFewForTheModulusConstraint) {
   const Eigen::Matrix3d A = rng.Intrinsics();
   const Scene s = Distort(rng, {rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A)}, 0, 0.0);
   const SelfCalibrationResult r = SelfCalibrate(s.projective);
-  EXPECT_EQ(r.status, "critical");
+  EXPECT_EQ(r.status, SelfCalibrationStatus::kCritical);
   EXPECT_EQ(r.critical_motion, "too few views");
   // With the plane at infinity given, two views and one motion leave a one-parameter family.
   SelfCalibrationOptions o;
   o.plane_at_infinity = s.G.transpose() * Eigen::Vector4d::UnitW();
   const SelfCalibrationResult f = SelfCalibrate(s.projective, {}, {}, o);
-  EXPECT_EQ(f.status, "critical");
+  EXPECT_EQ(f.status, SelfCalibrationStatus::kCritical);
   EXPECT_EQ(f.critical_motion, "parallel rotation axes");
 }
 
@@ -318,12 +318,12 @@ TEST(SelfCalibrate, OrbitalAndPlanarMotionAreNamedAndResolvedOnlyByConstraints) 
     SelfCalibrationOptions o;
     o.plane_at_infinity = s.G.transpose() * Eigen::Vector4d::UnitW();
     const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
-    EXPECT_EQ(r.status, "critical") << r.Report();
+    EXPECT_EQ(r.status, SelfCalibrationStatus::kCritical) << r.Report();
     EXPECT_EQ(r.critical_motion, "parallel rotation axes") << r.Report();
     EXPECT_FALSE(r.unobservable.empty());
     o.calibration.zero_skew = true;
     const SelfCalibrationResult z = SelfCalibrate(s.projective, s.Xp, s.obs, o);
-    ASSERT_EQ(z.status, "ok") << z.Report();
+    ASSERT_EQ(z.status, SelfCalibrationStatus::kOk) << z.Report();
     EXPECT_EQ(z.critical_motion, circle ? "orbital (turntable) motion" : "planar motion") << z.Report();
     EXPECT_MATRIX_NEAR(z.A[0], A, 1e-6) << z.Report();
   }
@@ -344,7 +344,7 @@ TEST(SelfCalibrate, RejectsBadInput) {
   o = {};
   o.intrinsics = "per_image";
   const SelfCalibrationResult r = SelfCalibrate(P, {}, {}, o);  // no principal points
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, SelfCalibrationStatus::kFailed);
   EXPECT_NE(r.reason.find("principal_points"), std::string::npos);
 }
 
@@ -379,7 +379,7 @@ TEST(SelfCalibrationLadder, DetectsAViewWhoseIntrinsicsChanged) {
   const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
   // The constant model fails the gate, so the result is near-critical (not "ok"), with the view
   // named.
-  ASSERT_EQ(r.status, "near-critical") << r.Report();
+  ASSERT_EQ(r.status, SelfCalibrationStatus::kNearCritical) << r.Report();
   EXPECT_NE(r.reason.find("views 5"), std::string::npos) << r.reason;
   EXPECT_EQ(r.model_chosen, "intrinsics change") << r.Report();
   EXPECT_EQ(r.intrinsics_changes, std::vector<int>({5}));
@@ -401,7 +401,7 @@ TEST(SelfCalibrationLadder, KeepsTheGeneralModelWhenNothingChanged) {
   const Scene s = Distort(rng, RingOfViews(rng, A, -1, 1.0), 150, 0.3);
   SelfCalibrationOptions o = LadderOptions();
   const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
-  ASSERT_EQ(r.status, "ok") << r.Report();
+  ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << r.Report();
   EXPECT_TRUE(r.intrinsics_changes.empty());
   EXPECT_TRUE(r.model_chosen == "general" || r.model_chosen == "principal point at prior") << r.Report();
   EXPECT_NEAR(r.A[0](0, 0), A(0, 0), 0.005 * A(0, 0));
