@@ -92,11 +92,14 @@ struct SelfCalibrationOptions {
   // intrinsics_groups. The status is "ok" only if the constant model itself passed the gate.
   bool detect_intrinsics_changes = true;
   double change_rms_ratio = 1.25;
-  // The metric hypotheses, the model ladder and the focal profile work on a subset of the tracks
-  // — per view at most this many, the longest tracks first, spread over a 4 × 4 grid of the
-  // view's observations — and the final metric bundle adjustment of the chosen model uses every
-  // track (0: all tracks throughout). The gate compares metric and projective RMS on the subset.
-  int calibration_points_per_view = 100;
+  // > 0: the metric hypotheses, the model ladder and the focal profile work on a subset of the
+  // tracks — per view at most this many, the longest tracks first, spread over a 4 × 4 grid of
+  // the view's observations — and the final metric bundle adjustment of the chosen model uses
+  // every track; the gate is checked on the subset, then again on all tracks. 0 (default): all
+  // tracks throughout. Off by default: on the synthetic loops of benchmarks/scale.py (30 and 100
+  // views) it saved no time, and on 30 views the final adjustment from the subset's fit ended in
+  // a worse local minimum (1.6 % focal error instead of 0.19 %).
+  int calibration_points_per_view = 0;
   void Check() const;
 };
 

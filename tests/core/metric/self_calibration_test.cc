@@ -253,6 +253,31 @@ TEST(SelfCalibrate, NoisyConstantIntrinsicsStayNearTheTruthAndTheProjectiveFit) 
   }
 }
 
+TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
+  Random rng(519);
+  const Eigen::Matrix3d A = ZeroSkewSquare(rng, 1000);
+  Matrix34dList P;
+  for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
+  const Scene s = Distort(rng, P, 150, 0.5);
+  SelfCalibrationOptions o;
+  o.modulus.num_starts = o.modulus.min_starts_noisy = 200;
+  const SelfCalibrationResult all = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  o.calibration_points_per_view = 30;  // 30 of the 150 tracks per view for the ladder
+  const SelfCalibrationResult sub = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  ASSERT_EQ(all.status, SelfCalibrationStatus::kOk) << all.Report();
+  ASSERT_EQ(sub.status, SelfCalibrationStatus::kOk) << sub.Report();
+  bool reported = false;
+  for (const auto& st : sub.stages)
+    for (const auto& [name, value] : st.values) reported |= name == "calibration subset (tracks)" && value < 150;
+  EXPECT_TRUE(reported) << sub.Report();
+  // The final adjustment on every track reaches the fit of the full ladder.
+  EXPECT_NEAR(sub.metric_rms, all.metric_rms, 1e-3 * all.metric_rms) << sub.Report();
+  EXPECT_NEAR(sub.A[0](0, 0), all.A[0](0, 0), 1e-3 * all.A[0](0, 0));
+  ASSERT_EQ(sub.points.size(), s.Xp.size());
+  o.calibration_points_per_view = -1;
+  EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, o), std::invalid_argument);
+}
+
 TEST(SelfCalibrate, PureRotationIsCritical) {
   Random rng(510);
   const Eigen::Matrix3d A = rng.Intrinsics();
