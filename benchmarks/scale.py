@@ -184,12 +184,41 @@ def run_colmap(db_path, out_dir):
     return {"registered": best.num_reg_images(), "focal": float(cam.params[0]), "status": "ok"}
 
 
+def plot(out, views, stratview_s, colmap_s=None):
+    """Time vs images (log–log) to out/scale.png."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ax.loglog(views, stratview_s, "o-", label="stratview reconstruct")
+    if colmap_s is not None:
+        ax.loglog(views, colmap_s, "s-", label="COLMAP incremental mapper")
+    ax.set_xlabel("images")
+    ax.set_ylabel("wall time (s)")
+    ax.legend()
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(pathlib.Path(out) / "scale.png", dpi=120)
+
+
+def replot(out):
+    """The figure again from the table in out/scale.md (no run)."""
+    rows = [l.split("|")[1:-1] for l in (pathlib.Path(out) / "scale.md").read_text().splitlines()
+            if l.startswith("| ") and l[2].isdigit()]
+    plot(out, [int(r[0]) for r in rows], [float(r[3]) for r in rows], [float(r[4]) for r in rows])
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sizes", type=int, nargs="+", default=[10, 30, 100, 300])
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results"))
     ap.add_argument("--skip-colmap", action="store_true")
+    ap.add_argument("--replot", action="store_true", help="only redraw scale.png from scale.md")
     args = ap.parse_args(argv)
+    if args.replot:
+        return replot(args.out)
     rows = []
     work = pathlib.Path(tempfile.mkdtemp(prefix="stratview_scale_"))
     for n in args.sizes:
@@ -202,7 +231,7 @@ def main(argv=None):
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     lines = ["# Speed and scale (benchmarks/scale.py)", "",
-             "Synthetic loop databases (see the script's docstring); one run each on this machine, each",
+             "Synthetic databases: arcs (6° yaw steps) below 60 views, closed loops above (see the script's docstring); one run each on this machine, each",
              "program in its own process. Focal error against the true f = 1000 px.", "",
              "| views | pairs | points | stratview s | COLMAP s | ratio | stratview RSS MB | COLMAP RSS MB | registered (sv / COLMAP) | focal err % (sv / COLMAP) | stratview status |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -213,24 +242,8 @@ def main(argv=None):
                      f"{s['rss_mb']:.0f} | {c.get('rss_mb', float('nan')):.0f} | {s.get('registered', 0)} / {c.get('registered', 0)} | "
                      f"{fe(s):.3f} / {fe(c):.3f} | {s.get('status', s.get('error'))} |")
     (out / "scale.md").write_text("\n".join(lines) + "\n")
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(5, 3.5))
-        ax.loglog([r[0] for r in rows], [r[3]["time"] for r in rows], "o-", label="stratview reconstruct")
-        if not args.skip_colmap:
-            ax.loglog([r[0] for r in rows], [r[4]["time"] for r in rows], "s-", label="COLMAP incremental mapper")
-        ax.set_xlabel("images")
-        ax.set_ylabel("wall time (s)")
-        ax.legend()
-        ax.grid(True, which="both", alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(out / "scale.png", dpi=120)
-    except ImportError:
-        print("matplotlib not installed: no figure")
+    plot(out, [r[0] for r in rows], [r[3]["time"] for r in rows],
+         None if args.skip_colmap else [r[4]["time"] for r in rows])
     print((out / "scale.md").read_text())
 
 
