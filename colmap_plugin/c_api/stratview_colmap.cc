@@ -39,13 +39,10 @@ int sv_colmap_reconstruct(sv_context* ctx, const char* database_path, const char
       std::memcpy(&o, options, options->struct_size);  // an older caller's struct: its fields only
     }
     stratview::colmap::ReconstructOptions ro;
-    switch (o.intrinsics) {
-      case SV_INTRINSICS_CONSTANT: ro.intrinsics = "constant"; break;
-      case SV_INTRINSICS_PER_IMAGE: ro.intrinsics = "per_image"; break;
-      case SV_INTRINSICS_AUTO: ro.intrinsics = "auto"; break;
-      default: return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown intrinsics model " + std::to_string(o.intrinsics));
-    }
-    if (o.camera_model < SV_CAMERA_SIMPLE_PINHOLE || o.camera_model > SV_CAMERA_OPENCV)
+    ro.intrinsics = stratview::c_api::IntrinsicsName(o.intrinsics);
+    if (ro.intrinsics.empty())
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown intrinsics model " + std::to_string(o.intrinsics));
+    if (!stratview::c_api::KnownCameraModel(o.camera_model))
       return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown camera model " + std::to_string(o.camera_model));
     ro.camera_model = static_cast<stratview::CameraModel>(o.camera_model);
     ro.min_inliers = o.min_inliers;

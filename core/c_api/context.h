@@ -37,6 +37,18 @@ int Guard(sv_context* ctx, const char* function, F&& f) noexcept {
   }
 }
 
+// SV_INTRINSICS_* → the core's mode name ("constant", "per_image", "auto"); empty if unknown.
+inline std::string IntrinsicsName(int intrinsics) {
+  switch (intrinsics) {
+    case SV_INTRINSICS_CONSTANT: return "constant";
+    case SV_INTRINSICS_PER_IMAGE: return "per_image";
+    case SV_INTRINSICS_AUTO: return "auto";
+    default: return "";
+  }
+}
+
+inline bool KnownCameraModel(int model) { return model >= SV_CAMERA_SIMPLE_PINHOLE && model <= SV_CAMERA_OPENCV; }
+
 inline int Fail(sv_context* ctx, const char* function, int code, const std::string& why) {
   ctx->last_error = std::string(function) + ": " + why;
   return code;

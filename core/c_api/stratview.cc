@@ -126,13 +126,10 @@ int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t 
       std::memcpy(&o, options, options->struct_size);  // an older caller's struct: its fields only
     }
     stratview::SelfCalibrationOptions so;
-    switch (o.intrinsics) {
-      case SV_INTRINSICS_CONSTANT: so.intrinsics = "constant"; break;
-      case SV_INTRINSICS_PER_IMAGE: so.intrinsics = "per_image"; break;
-      case SV_INTRINSICS_AUTO: so.intrinsics = "auto"; break;
-      default: return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown intrinsics model " + std::to_string(o.intrinsics));
-    }
-    if (o.camera_model < SV_CAMERA_SIMPLE_PINHOLE || o.camera_model > SV_CAMERA_OPENCV)
+    so.intrinsics = stratview::c_api::IntrinsicsName(o.intrinsics);
+    if (so.intrinsics.empty())
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown intrinsics model " + std::to_string(o.intrinsics));
+    if (!stratview::c_api::KnownCameraModel(o.camera_model))
       return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown camera model " + std::to_string(o.camera_model));
     so.camera_model = static_cast<stratview::CameraModel>(o.camera_model);
     so.projective_refine = o.projective_refine != 0;

@@ -2,6 +2,8 @@
 // metric fit per rung, the RMS gate, BIC, the intrinsics-change rung and the focal profile.
 #include "stratview/metric/model_ladder.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -59,6 +61,79 @@ MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
   for (const auto& o : observations)
     if (p.map[o.point] >= 0) p.obs.push_back({o.camera, p.map[o.point], o.x});
   return p;
+}
+
+// The calibration subset (SelfCalibrationOptions::calibration_points_per_view): per view, its
+// points ordered by track length (longest first) and dealt round-robin over a 4 × 4 grid of the
+// view's observation bounding box, the first `per_view` kept; the union over views. Returns the
+// sorted point indices (all of them when per_view is 0 or nothing would be left out).
+std::vector<int> CalibrationSubset(int num_views, int num_points, const std::vector<Observation>& obs, int per_view) {
+  std::vector<int> all(num_points);
+  for (int p = 0; p < num_points; ++p) all[p] = p;
+  if (per_view <= 0) return all;
+  std::vector<int> length(num_points, 0);
+  std::vector<std::vector<const Observation*>> by_view(num_views);
+  for (const auto& o : obs) ++length[o.point], by_view[o.camera].push_back(&o);
+  std::vector<char> keep(num_points, 0);
+  for (const auto& v : by_view) {
+    if (static_cast<int>(v.size()) <= per_view) {
+      for (const Observation* o : v) keep[o->point] = 1;
+      continue;
+    }
+    Eigen::Vector2d lo = v[0]->x, hi = v[0]->x;
+    for (const Observation* o : v) lo = lo.cwiseMin(o->x), hi = hi.cwiseMax(o->x);
+    const Eigen::Vector2d size = (hi - lo).cwiseMax(Eigen::Vector2d::Constant(1e-9));
+    std::vector<std::vector<const Observation*>> cell(16);
+    for (const Observation* o : v) {
+      const Eigen::Vector2d u = (o->x - lo).cwiseQuotient(size) * 4.0;
+      const int cx = std::min(3, std::max(0, static_cast<int>(u.x())));
+      const int cy = std::min(3, std::max(0, static_cast<int>(u.y())));
+      cell[4 * cy + cx].push_back(o);
+    }
+    for (auto& c : cell)
+      std::stable_sort(c.begin(), c.end(), [&](const Observation* a, const Observation* b) {
+        return length[a->point] != length[b->point] ? length[a->point] > length[b->point] : a->point < b->point;
+      });
+    int taken = 0;
+    for (size_t rank = 0; taken < per_view; ++rank) {
+      bool any = false;
+      for (auto& c : cell) {
+        if (rank >= c.size() || taken >= per_view) continue;
+        any = true;
+        keep[c[rank]->point] = 1;
+        ++taken;
+      }
+      if (!any) break;
+    }
+  }
+  std::vector<int> out;
+  for (int p = 0; p < num_points; ++p)
+    if (keep[p]) out.push_back(p);
+  return out;
+}
+
+// ℋ′ with P_i ℋ′ ∼ Q_i over all views, least squares on the unit-norm 12-vectors with the per-view
+// scales eliminated: h minimises Σ ‖(I − q_i q_iᵀ) vec(P_i ℋ′)‖², ‖h‖ = 1.
+Eigen::Matrix4d HomographyToCameras(const Matrix34dList& P, const Matrix34dList& Q) {
+  Eigen::Matrix<double, 16, 16> N = Eigen::Matrix<double, 16, 16>::Zero();
+  for (size_t i = 0; i < P.size(); ++i) {
+    const Matrix3x4d Pi = P[i] / P[i].norm();
+    Eigen::Matrix<double, 12, 1> q;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) q(4 * r + c) = Q[i](r, c);
+    q.normalize();
+    Eigen::Matrix<double, 12, 16> A = Eigen::Matrix<double, 12, 16>::Zero();  // vec(P_i ℋ′) = A h
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c)
+        for (int k = 0; k < 4; ++k) A(4 * r + c, 4 * k + c) = Pi(r, k);
+    const Eigen::Matrix<double, 12, 16> B = A - q * (q.transpose() * A);
+    N += B.transpose() * B;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 16, 16>> es(N);
+  Eigen::Matrix4d H;
+  for (int k = 0; k < 4; ++k)
+    for (int c = 0; c < 4; ++c) H(k, c) = es.eigenvectors()(4 * k + c, 0);
+  return H;
 }
 
 bool ValidIntrinsics(const MetricBundleResult& b) {

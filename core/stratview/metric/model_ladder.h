@@ -49,6 +49,12 @@ struct LadderChoice {
 
 MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
                              const std::vector<Observation>& observations);
+// The calibration subset (SelfCalibrationOptions::calibration_points_per_view): per view, its
+// points ordered by track length (longest first) dealt round-robin over a 4 × 4 grid of the
+// view's observations, the first per_view kept; the sorted union (all points when per_view ≤ 0).
+std::vector<int> CalibrationSubset(int num_views, int num_points, const std::vector<Observation>& obs, int per_view);
+// ℋ′ with P_i ℋ′ ∼ Q_i over all views (least squares, per-view scales eliminated).
+Eigen::Matrix4d HomographyToCameras(const Matrix34dList& P, const Matrix34dList& Q);
 bool ValidIntrinsics(const MetricBundleResult& b);
 
 // The ladder from the general fits of every hypothesis; adds its values to `stage`.

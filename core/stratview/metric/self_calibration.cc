@@ -16,6 +16,7 @@
 #include "stratview/metric/dual_quadric.h"
 #include "stratview/metric/focal_sweep.h"
 #include "stratview/metric/model_ladder.h"
+#include "stratview/metric/motion_geometry.h"
 #include "stratview/projective/multi_view.h"
 #include "stratview/projective/reconstruction.h"
 #include "stratview/projective/two_view.h"
@@ -48,82 +49,6 @@ std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList
   return sum;
 }
 
-
-// Geometry of the metric cameras used to name critical and near-critical motions.
-struct MotionGeometry {
-  double max_rotation_deg = 0.0;  // largest relative rotation angle between two views
-  double axis_spread_deg = 0.0;   // largest angle between the axes of significant rotations
-  bool coplanar_centres = false;
-  bool axis_normal_to_plane = false;
-  bool centres_on_conic = false;  // only tested for ≥ 6 views
-  double forward_deg = 90.0;      // median angle between baselines and the optical axis
-  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
-};
-
-MotionGeometry AnalyseMotion(const Matrix34dList& metric, double significant_deg) {
-  MotionGeometry g;
-  const int n = static_cast<int>(metric.size());
-  std::vector<Eigen::Matrix3d> R;
-  std::vector<Eigen::Vector3d> C;
-  for (const auto& P : metric) {
-    const CameraDecomposition d = DecomposeCamera(P);
-    R.push_back(d.R);
-    C.push_back(d.center);
-  }
-  std::vector<Eigen::Vector3d> axes;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const Eigen::AngleAxisd aa(R[j] * R[i].transpose());
-      // The axis in world coordinates: R_i ᵀ times the axis in camera i.
-      const double deg = Deg(std::abs(aa.angle()));
-      g.max_rotation_deg = std::max(g.max_rotation_deg, deg);
-      if (deg > significant_deg) axes.push_back(R[i].transpose() * aa.axis());
-    }
-  std::vector<double> fwd;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const Eigen::Vector3d b = C[j] - C[i];
-      if (b.norm() == 0.0) continue;
-      const double c = std::abs(b.normalized().dot(R[i].row(2).transpose()));
-      fwd.push_back(Deg(std::acos(std::min(1.0, c))));
-    }
-  if (!fwd.empty()) {
-    std::nth_element(fwd.begin(), fwd.begin() + fwd.size() / 2, fwd.end());
-    g.forward_deg = fwd[fwd.size() / 2];
-  }
-  for (size_t a = 0; a < axes.size(); ++a)
-    for (size_t b = a + 1; b < axes.size(); ++b)
-      g.axis_spread_deg = std::max(
-          g.axis_spread_deg, Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
-  if (!axes.empty()) g.axis = axes.front();
-  if (n >= 4) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& c : C) mean += c;
-    mean /= n;
-    Eigen::MatrixXd D(n, 3);
-    for (int i = 0; i < n; ++i) D.row(i) = (C[i] - mean).transpose();
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(D, Eigen::ComputeFullV);
-    const Eigen::Vector3d s = svd.singularValues();
-    g.coplanar_centres = s(0) > 0.0 && s(2) <= 1e-3 * s(0);
-    if (g.coplanar_centres) {
-      const Eigen::Vector3d normal = svd.matrixV().col(2);
-      g.axis_normal_to_plane = !axes.empty() && std::abs(normal.dot(g.axis)) > std::cos(significant_deg * kPi / 180.0);
-      if (n >= 6) {
-        Eigen::MatrixXd Q(n, 6);
-        const double scale = s(0) / std::sqrt(static_cast<double>(n));
-        for (int i = 0; i < n; ++i) {
-          const double x = D.row(i).dot(svd.matrixV().col(0)) / scale;
-          const double y = D.row(i).dot(svd.matrixV().col(1)) / scale;
-          Q.row(i) << x * x, x * y, y * y, x, y, 1.0;
-        }
-        Eigen::JacobiSVD<Eigen::MatrixXd> cs(Q);
-        const Eigen::VectorXd q = cs.singularValues();
-        g.centres_on_conic = q(5) <= 1e-3 * q(0);
-      }
-    }
-  }
-  return g;
-}
 
 // A metric camera set from a plane at infinity and one calibration candidate (constant model).
 struct Hypothesis {
@@ -242,55 +167,6 @@ std::string SelfCalibrationResult::Report() const {
 }
 
 namespace {
-
-// The calibration subset (SelfCalibrationOptions::calibration_points_per_view): per view, its
-// points ordered by track length (longest first) and dealt round-robin over a 4 × 4 grid of the
-// view's observation bounding box, the first `per_view` kept; the union over views. Returns the
-// sorted point indices (all of them when per_view is 0 or nothing would be left out).
-std::vector<int> CalibrationSubset(int num_views, int num_points, const std::vector<Observation>& obs, int per_view) {
-  std::vector<int> all(num_points);
-  for (int p = 0; p < num_points; ++p) all[p] = p;
-  if (per_view <= 0) return all;
-  std::vector<int> length(num_points, 0);
-  std::vector<std::vector<const Observation*>> by_view(num_views);
-  for (const auto& o : obs) ++length[o.point], by_view[o.camera].push_back(&o);
-  std::vector<char> keep(num_points, 0);
-  for (const auto& v : by_view) {
-    if (static_cast<int>(v.size()) <= per_view) {
-      for (const Observation* o : v) keep[o->point] = 1;
-      continue;
-    }
-    Eigen::Vector2d lo = v[0]->x, hi = v[0]->x;
-    for (const Observation* o : v) lo = lo.cwiseMin(o->x), hi = hi.cwiseMax(o->x);
-    const Eigen::Vector2d size = (hi - lo).cwiseMax(Eigen::Vector2d::Constant(1e-9));
-    std::vector<std::vector<const Observation*>> cell(16);
-    for (const Observation* o : v) {
-      const Eigen::Vector2d u = (o->x - lo).cwiseQuotient(size) * 4.0;
-      const int cx = std::min(3, std::max(0, static_cast<int>(u.x())));
-      const int cy = std::min(3, std::max(0, static_cast<int>(u.y())));
-      cell[4 * cy + cx].push_back(o);
-    }
-    for (auto& c : cell)
-      std::stable_sort(c.begin(), c.end(), [&](const Observation* a, const Observation* b) {
-        return length[a->point] != length[b->point] ? length[a->point] > length[b->point] : a->point < b->point;
-      });
-    int taken = 0;
-    for (size_t rank = 0; taken < per_view; ++rank) {
-      bool any = false;
-      for (auto& c : cell) {
-        if (rank >= c.size() || taken >= per_view) continue;
-        any = true;
-        keep[c[rank]->point] = 1;
-        ++taken;
-      }
-      if (!any) break;
-    }
-  }
-  std::vector<int> out;
-  for (int p = 0; p < num_points; ++p)
-    if (keep[p]) out.push_back(p);
-  return out;
-}
 
 SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector4dList& points_in,
                                         const std::vector<Observation>& observations,
@@ -862,36 +738,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     }
     double final_limit = limit;
     if (subsampled && fit.valid) {
-      // The chosen model on every track, started from the fitted cameras and the points in their
-      // frame: ℋ′ with P_i ℋ′ ∼ P_metric,i over all views (least squares, the per-view scales
-      // eliminated), X_metric = ℋ′⁻¹ X; the gate again on all tracks.
+      // The chosen model on every track, the gate again on all tracks.
       const Matrix34dList Pm = fit.ba.Cameras();
-      Eigen::Matrix<double, 16, 16> N = Eigen::Matrix<double, 16, 16>::Zero();
-      for (int i = 0; i < n; ++i) {
-        const Matrix3x4d Pi = Ps[i] / Ps[i].norm();
-        Eigen::Matrix<double, 12, 1> q;
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 4; ++c) q(4 * r + c) = Pm[i](r, c);
-        q.normalize();
-        Eigen::Matrix<double, 12, 16> A = Eigen::Matrix<double, 12, 16>::Zero();  // vec(P_i ℋ′) = A h
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 4; ++c)
-            for (int k = 0; k < 4; ++k) A(4 * r + c, 4 * k + c) = Pi(r, k);
-        const Eigen::Matrix<double, 12, 16> B = A - q * (q.transpose() * A);
-        N += B.transpose() * B;
-      }
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 16, 16>> es(N);
-      Eigen::Matrix4d Hc;
-      for (int k = 0; k < 4; ++k)
-        for (int c = 0; c < 4; ++c) Hc(k, c) = es.eigenvectors()(4 * k + c, 0);
-      int at_inf = 0;
-      const Vector4dList Xm = MetricPoints(Hc, X, &at_inf);
-      MetricProblem full;
-      full.map.assign(X.size(), -1);
-      for (size_t p = 0; p < X.size(); ++p)
-        if (Xm[p](3) != 0.0) full.map[p] = static_cast<int>(full.X3.size()), full.X3.push_back(Xm[p].head<3>());
-      for (const auto& o : observations)
-        if (full.map[o.point] >= 0) full.obs.push_back({o.camera, full.map[o.point], o.x});
+      MetricProblem full = CompactProblem(HomographyToCameras(Ps, Pm), X, observations);
       MetricBundleOptions fo = fit.options;
       fo.initial_distortion = fit.ba.distortion;
       try {
