@@ -35,7 +35,7 @@ want=$(sha256sum scripts/requirements.txt | cut -d' ' -f1)
 # Reinstall when the requirements changed, or when the venv lost its packages (the stamp alone
 # can survive a venv that was deleted and recreated).
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ] ||
-   ! .venv/bin/python -c "import numpy, pytest, scikit_build_core, pybind11, pybind11_stubgen" 2>/dev/null; then
+   ! .venv/bin/python -c "import numpy, pytest, scikit_build_core, pybind11, pybind11_stubgen, dask.distributed" 2>/dev/null; then
   echo "[setup] installing Python requirements"
   .venv/bin/python -m pip install -q --upgrade pip
   .venv/bin/python -m pip install -q -r scripts/requirements.txt

@@ -2,6 +2,10 @@
 //   stratview upgrade     --input_path MODEL --output_path DIR [--assume constant|per_image|auto]
 //   stratview reconstruct --database_path DB --output_path DIR [--assume …]
 //   stratview analyze     --input_path MODEL | --database_path DB
+//   stratview index       build | query | info (invariant index of planar or 3D point models)
+//   stratview batch       reconstruct | upgrade many inputs on a Dask cluster; like
+//                         `index build --shards N` and `index query` of a shard folder, it runs
+//                         the Python package (python -m stratview.distributed)
 // Every command accepts --help. Errors print a message and exit with status 1 (2 for usage
 // errors; 3 when reconstruct finds no metric model and writes the projective one). Databases are
 // opened read-only.
@@ -11,13 +15,17 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "stratview/affine/affine_calibration.h"
 #include "stratview/colmap/database.h"
@@ -152,7 +160,10 @@ const char* kMainHelp =
     "  upgrade      projective → metric upgrade of a COLMAP model\n"
     "  reconstruct  uncalibrated SfM from a COLMAP database\n"
     "  analyze      stratified diagnostics of a model or a database\n"
-    "  index        invariant index of planar or 3D point models: build | query | info\n";
+    "  index        invariant index of planar or 3D point models: build | query | info\n"
+    "               (build --shards N: a sharded index on a Dask cluster)\n"
+    "  batch        reconstruct | upgrade: one task per database / model on a Dask cluster\n"
+    "               (--database_paths DB… | --input_paths MODEL… --output_path DIR [--scheduler ADDR])\n";
 
 const char* kIndexHelp =
     "stratview index build --models FILE[,FILE…]|DIR | --model_path MODEL[,MODEL…] --output INDEX\n"
@@ -162,6 +173,9 @@ const char* kIndexHelp =
     "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k K]\n"
     "                      [--accept_log_lr T] [--max_corners N] [--image_features …]\n"
     "stratview index info  --index INDEX\n"
+    "With --shards N, build writes N shard files and index.json to the folder --output, one task\n"
+    "per shard on a Dask cluster (--scheduler ADDR, else a local one); query --index FOLDER then\n"
+    "asks every shard (both run the Python package: python -m stratview.distributed).\n"
     "Point files: one 'x y' (plane) or 'x y z' (space) per line ('#' comments); a model is named\n"
     "after its file (stem). Image files (png, jpg, tif, bmp, pgm, ppm) give plane models and\n"
     "queries from their features: Shi–Tomasi corners (sub-pixel; --max_corners, default 300),\n"
@@ -506,6 +520,46 @@ int Analyze(const Flags& f) {
   return 0;
 }
 
+// `batch`, `index build --shards` and `index query` of a shard folder run on Dask, in Python:
+// the interpreter of $STRATVIEW_PYTHON, else the python3 beside this executable (a virtualenv's
+// bin/, where `pip install .` puts it), else python3 on PATH.
+bool RunsInPython(int argc, char** argv) {
+  const std::string cmd = argv[1];
+  if (cmd == "batch") return true;
+  if (cmd != "index" || argc < 3) return false;
+  const std::string sub = argv[2];
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (sub == "build" && (a == "--shards" || a.rfind("--shards=", 0) == 0)) return true;
+    if (sub == "query" && (a == "--index" || a.rfind("--index=", 0) == 0)) {
+      const std::string v = a == "--index" ? (i + 1 < argc ? argv[i + 1] : "") : a.substr(8);
+      return std::filesystem::is_directory(v) && std::filesystem::exists(std::filesystem::path(v) / "index.json");
+    }
+  }
+  return false;
+}
+
+int RunPython(int argc, char** argv) {
+  std::string python = "python3";
+  if (const char* env = std::getenv("STRATVIEW_PYTHON"); env && *env) {
+    python = env;
+  } else {
+    std::error_code ec;
+    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec && std::filesystem::exists(self.parent_path() / "python3")) python = (self.parent_path() / "python3").string();
+  }
+  std::vector<std::string> args = {python, "-m", "stratview.distributed"};
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  std::cout.flush();
+  execvp(cargs[0], cargs.data());
+  std::cerr << "stratview " << argv[1] << ": cannot run " << python << " (" << std::strerror(errno)
+            << "); it needs Python with the stratview package and dask[distributed] — set STRATVIEW_PYTHON\n";
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -514,6 +568,7 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   const std::string cmd = argv[1];
+  if (RunsInPython(argc, argv)) return RunPython(argc, argv);
   try {
     if (cmd == "upgrade") return Upgrade(Parse(argc, argv, 2, {"input_path", "output_path", "assume", "output_type", "seed", "camera_model"}));
     if (cmd == "reconstruct")

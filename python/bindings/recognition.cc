@@ -37,20 +37,6 @@ Vector4dList ToPoints4(const py::object& o, const char* name) {
   return out;
 }
 
-QueryOptions MakeQueryOptions(int top_k, double tolerance_sigmas, double inlier_px, double accept_log_lr,
-                              int query_neighbours, int max_models, int max_votes_per_code, int max_hits_per_code) {
-  QueryOptions o;
-  o.max_votes_per_code = max_votes_per_code;
-  o.max_hits_per_code = max_hits_per_code;
-  o.top_k = top_k;
-  o.tolerance_sigmas = tolerance_sigmas;
-  o.inlier_px = inlier_px;
-  o.accept_log_lr = accept_log_lr;
-  o.query_neighbours = query_neighbours;
-  o.max_models = max_models;
-  return o;
-}
-
 }  // namespace
 
 void BindRecognition(py::module_& m) {
@@ -73,12 +59,62 @@ void BindRecognition(py::module_& m) {
       .def_readonly("votes", &RecognitionMatch::votes)
       .def("__repr__", [](const RecognitionMatch& r) {
         return "<RecognitionMatch " + r.name + " score " + std::to_string(r.score) + (r.accepted ? " accepted>" : ">");
-      });
+      })
+      // Picklable, so that matches come back from other processes (stratview.distributed).
+      .def(py::pickle(
+          [](const RecognitionMatch& r) {
+            return py::make_tuple(r.name, IndexKindName(r.kind), r.score, r.transform, r.transform3d, r.camera, r.accepted,
+                                  r.inliers, r.model_points, r.votes);
+          },
+          [](const py::tuple& t) {
+            STRATVIEW_CHECK(t.size() == 10, "a pickled RecognitionMatch holds 10 values, got " << t.size());
+            RecognitionMatch r;
+            r.name = t[0].cast<std::string>();
+            r.kind = IndexKindFromName(t[1].cast<std::string>());
+            r.score = t[2].cast<double>();
+            r.transform = t[3].cast<Eigen::Matrix3d>();
+            r.transform3d = t[4].cast<Eigen::Matrix4d>();
+            r.camera = t[5].cast<Matrix3x4d>();
+            r.accepted = t[6].cast<bool>();
+            r.inliers = t[7].cast<int>();
+            r.model_points = t[8].cast<int>();
+            r.votes = t[9].cast<int>();
+            return r;
+          }))
+      .def("_with_acceptance", [](RecognitionMatch r, bool accepted) {
+        r.accepted = accepted;
+        return r;
+      }, "accepted"_a, "A copy with `accepted` set (the acceptance of a merged sharded answer).");
+  py::class_<QueryOptions>(m, "QueryOptions",
+                           "Options of InvariantIndex.query (defaults are the C++ ones; see recognition/index.h).")
+      .def(py::init<>())
+      .def_readwrite("top_k", &QueryOptions::top_k)
+      .def_readwrite("tolerance_sigmas", &QueryOptions::tolerance_sigmas)
+      .def_readwrite("inlier_px", &QueryOptions::inlier_px)
+      .def_readwrite("detection_probability", &QueryOptions::detection_probability)
+      .def_readwrite("accept_log_lr", &QueryOptions::accept_log_lr)
+      .def_readwrite("max_hypotheses_per_model", &QueryOptions::max_hypotheses_per_model)
+      .def_readwrite("max_votes_per_code", &QueryOptions::max_votes_per_code)
+      .def_readwrite("max_hits_per_code", &QueryOptions::max_hits_per_code)
+      .def_readwrite("homography_pose", &QueryOptions::homography_pose)
+      .def_readwrite("max_models", &QueryOptions::max_models)
+      .def_readwrite("min_points", &QueryOptions::min_points)
+      .def_readwrite("query_neighbours", &QueryOptions::query_neighbours)
+      .def_property("stage", [](const QueryOptions& o) { return std::string(QueryStageName(o.stage)); },
+                    [](QueryOptions& o, const std::string& s) { o.stage = QueryStageFromName(s); },
+                    "'full' (default), 'census' or 'votes': the stages of a sharded query")
+      .def_readwrite("code_vote_limits", &QueryOptions::code_vote_limits)
+      .def_readwrite("min_vote_weight", &QueryOptions::min_vote_weight)
+      .def("check", &QueryOptions::Check, "ValueError for an option out of its range");
   py::class_<QueryResult>(m, "QueryResult")
       .def_readonly("matches", &QueryResult::matches)
       .def_readonly("query_codes", &QueryResult::query_codes)
       .def_readonly("candidates", &QueryResult::candidates)
       .def_readonly("uninformative_codes", &QueryResult::uninformative_codes)
+      .def_readonly("hypotheses", &QueryResult::hypotheses)
+      .def_readonly("code_hits", &QueryResult::code_hits)
+      .def_readonly("code_distances", &QueryResult::code_distances)
+      .def_readonly("model_votes", &QueryResult::model_votes)
       .def_readonly("status", &QueryResult::status);
   py::class_<InvariantIndex>(m, "_InvariantIndex")
       .def(py::init([](const std::string& kind, const std::string& level, int neighbours, double sigma,
@@ -105,25 +141,15 @@ void BindRecognition(py::module_& m) {
       .def("save", &InvariantIndex::Save, "path"_a)
       .def_static("load", &InvariantIndex::Load, "path"_a)
       .def("query",
-           [](const InvariantIndex& i, const py::object& pts, int top_k, double tolerance_sigmas, double inlier_px,
-              double accept_log_lr, int query_neighbours, int max_models, int max_votes_per_code, int max_hits_per_code,
-              bool homography_pose) {
-             QueryOptions o = MakeQueryOptions(top_k, tolerance_sigmas, inlier_px, accept_log_lr, query_neighbours,
-                                               max_models, max_votes_per_code, max_hits_per_code);
-             o.homography_pose = homography_pose;
+           [](const InvariantIndex& i, const py::object& pts, const QueryOptions& o) {
              const Vector2dList q = ToXY(pts, "points");
              py::gil_scoped_release release;
              return i.Query(q, o);
            },
-           "points"_a, "top_k"_a = 5, "tolerance_sigmas"_a = 3.0, "inlier_px"_a = 0.0, "accept_log_lr"_a = 20.0,
-           "query_neighbours"_a = 0, "max_models"_a = 0, "max_votes_per_code"_a = 200, "max_hits_per_code"_a = 2000,
-           "homography_pose"_a = true)
+           "points"_a, "options"_a)
       .def("query_space",
            [](const InvariantIndex& i, const py::object& pts, const py::object& cameras, const py::object& observations,
-              int top_k, double tolerance_sigmas, double inlier_px, double accept_log_lr, int query_neighbours,
-              int max_models, int max_votes_per_code, int max_hits_per_code) {
-             const QueryOptions o = MakeQueryOptions(top_k, tolerance_sigmas, inlier_px, accept_log_lr, query_neighbours,
-                                                     max_models, max_votes_per_code, max_hits_per_code);
+              const QueryOptions& o) {
              SpaceQuery q;
              q.points = ToPoints4(pts, "points");
              q.cameras = ToCameras(cameras, "cameras");
@@ -133,9 +159,7 @@ void BindRecognition(py::module_& m) {
              py::gil_scoped_release release;
              return i.Query(q, o);
            },
-           "points"_a, "cameras"_a, "observations"_a, "top_k"_a = 5, "tolerance_sigmas"_a = 3.0, "inlier_px"_a = 0.0,
-           "accept_log_lr"_a = 20.0, "query_neighbours"_a = 0, "max_models"_a = 0, "max_votes_per_code"_a = 200,
-           "max_hits_per_code"_a = 2000,
+           "points"_a, "cameras"_a, "observations"_a, "options"_a,
            "Space index: points (N, 3|4) in the frame of the level, cameras (3×4 each) and per camera "
            "(N, 2) observations, NaN where a camera does not see a point.")
       .def(

@@ -260,6 +260,21 @@ def transfer_by_reconstruction(ref1, ref2, ref3, x1, x2, P1=None, P2=None, F=Non
 __all__ += ["invariants", "transfer_by_reconstruction"]
 
 
+def query_options(**options) -> "QueryOptions":
+    """A :class:`QueryOptions` (defaults from C++) with the given fields set; ValueError for an
+    unknown field or a value out of range."""
+    o = _core.QueryOptions()
+    for key, value in options.items():
+        if key.startswith("_") or not hasattr(o, key) or callable(getattr(o, key)):
+            raise ValueError(f"unknown query option {key!r}")
+        try:
+            setattr(o, key, value)
+        except TypeError as exc:
+            raise ValueError(f"query option {key}: {exc}") from None
+    o.check()
+    return o
+
+
 class InvariantIndex:
     """Invariant-based object index (seed 001 §8): models → codes of their feature groups →
     look-up → hypotheses → verification with a likelihood-ratio acceptance.
@@ -367,53 +382,23 @@ class InvariantIndex:
         ``last_uninformative_codes``), ``homography_pose`` (plane, default True: ``transform`` is
         the homography fitted to the verified matches at every level, not the level's map). Plane queries also take ``lines`` and ``conics`` (as in
         :meth:`add_model`). Too few points give an empty list (see ``last_status``)."""
-        import numpy as _np
-
-        if self.kind != "plane" and lines is not None:
-            if conics is not None:
-                raise ValueError("space queries take points and lines (conics are not indexed in space)")
-            if cameras is None:
-                raise ValueError("a space query with lines needs its cameras (the junctions are projected into them)")
-            points, observations = _with_junctions(points, lines, cameras, observations)
-            lines = None
-        if lines is not None or conics is not None:
-            if self.kind != "plane":
-                raise ValueError("space queries take points and lines (conics are not indexed in space)")
-            if image is not None:
-                raise ValueError("give either an image or features (points, lines, conics)")
-            points = feature_points(points, lines, conics, level=self.level)
-
-        if self.kind == "plane":
-            if image is not None:
-                if points is not None:
-                    raise ValueError("give either points or image")
-                points = image_feature_points(image, self.level, image_features, max_corners=max_corners)
-            if points is None:
-                raise ValueError("a query needs points")
-            if cameras is not None or observations is not None or views is not None:
-                raise ValueError("cameras/observations/views are for space indexes")
-            r = self._impl.query(_np.asarray(points, float), top_k=top_k, **options)
-        else:
-            if model is not None:
-                if points is not None or cameras is not None or observations is not None or views is not None:
-                    raise ValueError("give either model or points/cameras/observations/views")
-                points, cameras, observations = colmap_space_query(model)
-            if views is not None:
-                if points is not None or cameras is not None or observations is not None:
-                    raise ValueError("give either views=(x1, x2) or points with cameras and observations")
-                if self.level != "projective":
-                    raise ValueError("views=(x1, x2) give a projective reconstruction: use a projective space index, "
-                                     "or pass an affine/metric reconstruction with its cameras")
-                points, cameras, observations = two_view_reconstruction(views[0], views[1], F)
-            if points is None or cameras is None or observations is None:
-                raise ValueError("a space query needs points, cameras and observations (or views=(x1, x2))")
-            r = self._impl.query_space(_np.asarray(points, float), [_np.asarray(P, float) for P in cameras],
-                                       [_np.asarray(o, float) for o in observations], top_k=top_k, **options)
+        prepared = _prepare_query(self.kind, self.level, points, lines, conics, cameras, observations, views, F, model,
+                                  image, max_corners, image_features)
+        r = self._run(prepared, query_options(top_k=top_k, **options))
         self.last_status = r.status
         self.last_query_codes = r.query_codes
         self.last_candidates = r.candidates
         self.last_uninformative_codes = r.uninformative_codes
+        self.last_result = r
         return list(r.matches)
+
+    def _run(self, prepared, options):
+        """The C++ query of a prepared query (:func:`_prepare_query`) with QueryOptions."""
+        if prepared[0] != self.kind:
+            raise ValueError(f"a {prepared[0]} query for a {self.kind} index")
+        if self.kind == "plane":
+            return self._impl.query(prepared[1], options)
+        return self._impl.query_space(prepared[1], prepared[2], prepared[3], options)
 
     def candidates(self, code, tolerance, closest=0, max_hits=0):
         """Indices of the stored codes inside ``code ± tolerance`` (the raw look-up, requires
@@ -450,6 +435,55 @@ class InvariantIndex:
     def __repr__(self):
         return (f"<InvariantIndex {self.kind}/{self.level} {self.num_models} models, {self.num_codes} codes, "
                 f"{self.structure}>")
+
+
+def _prepare_query(kind, level, points, lines, conics, cameras, observations, views, F, model, image, max_corners,
+                   image_features):
+    """The arrays a query of an index of this kind and level is made of, from the features
+    :meth:`InvariantIndex.query` takes: ("plane", points) or ("space", points, cameras,
+    observations)."""
+    import numpy as _np
+
+    if kind != "plane" and lines is not None:
+        if conics is not None:
+            raise ValueError("space queries take points and lines (conics are not indexed in space)")
+        if cameras is None:
+            raise ValueError("a space query with lines needs its cameras (the junctions are projected into them)")
+        points, observations = _with_junctions(points, lines, cameras, observations)
+        lines = None
+    if lines is not None or conics is not None:
+        if kind != "plane":
+            raise ValueError("space queries take points and lines (conics are not indexed in space)")
+        if image is not None:
+            raise ValueError("give either an image or features (points, lines, conics)")
+        points = feature_points(points, lines, conics, level=level)
+
+    if kind == "plane":
+        if image is not None:
+            if points is not None:
+                raise ValueError("give either points or image")
+            points = image_feature_points(image, level, image_features, max_corners=max_corners)
+        if points is None:
+            raise ValueError("a query needs points")
+        if cameras is not None or observations is not None or views is not None:
+            raise ValueError("cameras/observations/views are for space indexes")
+        return ("plane", _np.asarray(points, float))
+    else:
+        if model is not None:
+            if points is not None or cameras is not None or observations is not None or views is not None:
+                raise ValueError("give either model or points/cameras/observations/views")
+            points, cameras, observations = colmap_space_query(model)
+        if views is not None:
+            if points is not None or cameras is not None or observations is not None:
+                raise ValueError("give either views=(x1, x2) or points with cameras and observations")
+            if level != "projective":
+                raise ValueError("views=(x1, x2) give a projective reconstruction: use a projective space index, "
+                                 "or pass an affine/metric reconstruction with its cameras")
+            points, cameras, observations = two_view_reconstruction(views[0], views[1], F)
+        if points is None or cameras is None or observations is None:
+            raise ValueError("a space query needs points, cameras and observations (or views=(x1, x2))")
+        return ("space", _np.asarray(points, float), [_np.asarray(P, float) for P in cameras],
+                [_np.asarray(o, float) for o in observations])
 
 
 def _merge_distance(points, lines):
@@ -607,7 +641,7 @@ def two_view_reconstruction(x1, x2, F=None):
     return X, [P1, P2], [x1, x2]
 
 
-__all__ += ["InvariantIndex", "two_view_reconstruction", "colmap_space_query", "detect_corners", "feature_points",
+__all__ += ["InvariantIndex", "query_options", "two_view_reconstruction", "colmap_space_query", "detect_corners", "feature_points",
             "detect_segments", "detect_ellipses", "image_feature_points", "space_feature_points"]
 
 

@@ -11,7 +11,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BundleAdjustmentResult', 'CalibratedPlane', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CameraModel', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FocalCandidate', 'FocalSweepOptions', 'FourLineResult', 'IncrementalOptions', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'SelfCalibrationStatus', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_metric_with', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'camera_model_from_name', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'distort', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'feature_points', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'focal_sweep', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'group_code_box', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_calibration', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'space_feature_points', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'triangulate_segment', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
+__all__: list[str] = ['BundleAdjustmentResult', 'CalibratedPlane', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CameraModel', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricResult', 'EssentialDecomposition', 'FocalCandidate', 'FocalSweepOptions', 'FourLineResult', 'IncrementalOptions', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryOptions', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'SelfCalibrationStatus', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'bundle_adjust_metric', 'bundle_adjust_metric_with', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'camera_model_from_name', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'distort', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'feature_points', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'focal_sweep', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'group_code_box', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'parallel_length_ratio', 'plane_at_infinity_from_calibration', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'space_feature_points', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'triangulate_segment', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -1417,8 +1417,16 @@ class RecognitionMatch:
     """
     One recognised model: name, score (log LR), transform, accepted.
     """
+    def __getstate__(self) -> tuple[str, str, float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], bool, int, int, int]:
+        ...
     def __repr__(self) -> str:
         ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def _with_acceptance(self, accepted: bool) -> RecognitionMatch:
+        """
+        A copy with `accepted` set (the acceptance of a merged sharded answer).
+        """
     @property
     def accepted(self) -> bool:
         ...
@@ -1450,12 +1458,121 @@ class RecognitionMatch:
     @property
     def votes(self) -> int:
         ...
+class QueryOptions:
+    """
+    Options of InvariantIndex.query (defaults are the C++ ones; see recognition/index.h).
+    """
+    homography_pose: bool
+    def __init__(self) -> None:
+        ...
+    def check(self) -> None:
+        """
+        ValueError for an option out of its range
+        """
+    @property
+    def accept_log_lr(self) -> float:
+        ...
+    @accept_log_lr.setter
+    def accept_log_lr(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def code_vote_limits(self) -> list[float]:
+        ...
+    @code_vote_limits.setter
+    def code_vote_limits(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def detection_probability(self) -> float:
+        ...
+    @detection_probability.setter
+    def detection_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inlier_px(self) -> float:
+        ...
+    @inlier_px.setter
+    def inlier_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_hits_per_code(self) -> int:
+        ...
+    @max_hits_per_code.setter
+    def max_hits_per_code(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_hypotheses_per_model(self) -> int:
+        ...
+    @max_hypotheses_per_model.setter
+    def max_hypotheses_per_model(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_models(self) -> int:
+        ...
+    @max_models.setter
+    def max_models(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_votes_per_code(self) -> int:
+        ...
+    @max_votes_per_code.setter
+    def max_votes_per_code(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_points(self) -> int:
+        ...
+    @min_points.setter
+    def min_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_vote_weight(self) -> float:
+        ...
+    @min_vote_weight.setter
+    def min_vote_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def query_neighbours(self) -> int:
+        ...
+    @query_neighbours.setter
+    def query_neighbours(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stage(self) -> str:
+        """
+        'full' (default), 'census' or 'votes': the stages of a sharded query
+        """
+    @stage.setter
+    def stage(self, arg1: str) -> None:
+        ...
+    @property
+    def tolerance_sigmas(self) -> float:
+        ...
+    @tolerance_sigmas.setter
+    def tolerance_sigmas(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def top_k(self) -> int:
+        ...
+    @top_k.setter
+    def top_k(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class QueryResult:
     @property
     def candidates(self) -> int:
         ...
     @property
+    def code_distances(self) -> list[list[float]]:
+        ...
+    @property
+    def code_hits(self) -> list[int]:
+        ...
+    @property
+    def hypotheses(self) -> int:
+        ...
+    @property
     def matches(self) -> list[RecognitionMatch]:
+        ...
+    @property
+    def model_votes(self) -> list[tuple[str, float]]:
         ...
     @property
     def query_codes(self) -> int:
@@ -1484,9 +1601,9 @@ class _InvariantIndex:
         """
         Indices of the stored codes inside the box [lo, hi] about code (a query group's box: group_code_box); closest first in the distance scaled by the larger half-width per dimension.
         """
-    def query(self, points: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0, max_votes_per_code: typing.SupportsInt | typing.SupportsIndex = 200, max_hits_per_code: typing.SupportsInt | typing.SupportsIndex = 2000, homography_pose: bool = True) -> QueryResult:
+    def query(self, points: typing.Any, options: QueryOptions) -> QueryResult:
         ...
-    def query_space(self, points: typing.Any, cameras: typing.Any, observations: typing.Any, top_k: typing.SupportsInt | typing.SupportsIndex = 5, tolerance_sigmas: typing.SupportsFloat | typing.SupportsIndex = 3.0, inlier_px: typing.SupportsFloat | typing.SupportsIndex = 0.0, accept_log_lr: typing.SupportsFloat | typing.SupportsIndex = 20.0, query_neighbours: typing.SupportsInt | typing.SupportsIndex = 0, max_models: typing.SupportsInt | typing.SupportsIndex = 0, max_votes_per_code: typing.SupportsInt | typing.SupportsIndex = 200, max_hits_per_code: typing.SupportsInt | typing.SupportsIndex = 2000) -> QueryResult:
+    def query_space(self, points: typing.Any, cameras: typing.Any, observations: typing.Any, options: QueryOptions) -> QueryResult:
         """
         Space index: points (N, 3|4) in the frame of the level, cameras (3×4 each) and per camera (N, 2) observations, NaN where a camera does not see a point.
         """

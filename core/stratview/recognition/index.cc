@@ -810,11 +810,12 @@ struct InvariantIndex::Impl {
   using Votes = std::unordered_map<std::uint32_t, std::vector<Vote>>;
 
   // The codes in the box [lo, hi] about c, scored by the squared scaled distance Σ ((x − c)/sd)²;
-  // with k > 0 only the k closest. Empty, and false, when the box holds more than `limit` (> 0)
-  // codes. `score` false (and k = 0): `hits` only.
+  // with k > 0 only the k closest (`ties`: and every code as close as the k-th — a set that does not
+  // depend on where the codes sit in the index). Empty, and false, when the box holds more than
+  // `limit` (> 0) codes. `score` false (and k = 0): `hits` only.
   bool Closest(const Eigen::VectorXd& c, const Eigen::VectorXd& sd, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, size_t k,
                size_t limit, std::vector<std::uint32_t>& hits, std::vector<std::pair<double, std::uint32_t>>& scored,
-               bool score = true) const {
+               bool score = true, bool ties = false) const {
     hits.clear();
     scored.clear();
     if (!Lookup(lo, hi, hits, limit)) return false;
@@ -828,7 +829,13 @@ struct InvariantIndex::Impl {
     for (std::uint32_t h : hits) scored.push_back({Scaled2(h, cc.data(), w.data()), h});
     if (k > 0 && scored.size() > k) {
       std::nth_element(scored.begin(), scored.begin() + static_cast<long>(k), scored.end());
-      scored.resize(k);
+      if (!ties) {
+        scored.resize(k);
+      } else {
+        const double kth = std::max_element(scored.begin(), scored.begin() + static_cast<long>(k))->first;
+        scored.erase(std::partition(scored.begin(), scored.end(), [kth](const auto& x) { return x.first <= kth; }),
+                     scored.end());
+      }
     }
     return true;
   }
@@ -839,16 +846,52 @@ struct InvariantIndex::Impl {
   // Looks one query code up and records the votes of its `max_votes` closest hits in its
   // tolerance box (0: every hit); returns the number of votes cast. Vote distances are in the
   // sorted code's σ's (b.sd).
+  // Stage census records the code's hit count and closest distances instead of voting; given
+  // code_vote_limits, the code's limit replaces max_votes_per_code / max_hits_per_code.
   long Cast(const CodeBox& b, const std::array<int, kMaxGroup>& qo, const QueryOptions& o, Votes& votes,
             std::vector<std::uint32_t>& hits, QueryResult& r) const {
     std::vector<std::pair<double, std::uint32_t>> scored;
-    if (!Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(std::max(0, o.max_votes_per_code)),
-                 static_cast<size_t>(std::max(0, o.max_hits_per_code)), hits, scored)) {
+    const size_t code = static_cast<size_t>(r.query_codes - 1);
+    const size_t max_hits = static_cast<size_t>(o.max_hits_per_code);
+    if (o.stage == QueryStage::census) {
+      std::vector<double> d2s;
+      if (Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(o.max_votes_per_code), max_hits, hits, scored,
+                  o.max_votes_per_code > 0, true)) {
+        r.code_hits.push_back(static_cast<int>(hits.size()));
+        for (const auto& sc : scored) d2s.push_back(sc.first);
+        std::sort(d2s.begin(), d2s.end());
+      } else {
+        r.code_hits.push_back(static_cast<int>(max_hits + 1));
+      }
+      r.code_distances.push_back(std::move(d2s));
+      return 0;
+    }
+    if (!o.code_vote_limits.empty()) {
+      STRATVIEW_CHECK(code < o.code_vote_limits.size(), "code_vote_limits holds " << o.code_vote_limits.size()
+                                                            << " limits, the query has more codes");
+      const double limit = o.code_vote_limits[code];
+      if (limit < 0) {
+        ++r.uninformative_codes;
+        return 0;
+      }
+      Closest(b.code, b.sd, b.lo, b.hi, 0, 0, hits, scored);
+      scored.erase(std::remove_if(scored.begin(), scored.end(), [&](const auto& sc) { return sc.first > limit; }),
+                   scored.end());
+    } else if (!Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(o.max_votes_per_code), max_hits, hits, scored, true,
+                        true)) {
       ++r.uninformative_codes;
       return 0;
     }
     for (const auto& [d2, h] : scored) votes[entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / dims))});
     return static_cast<long>(scored.size());
+  }
+
+  // A sampler seed of a model that depends on its name only, so that a model's hypotheses are the
+  // same in every index that holds it (shards of one library): FNV-1a of the name.
+  std::uint32_t ModelSeed(std::uint32_t model, std::uint32_t salt) const {
+    std::uint32_t h = 2166136261u ^ salt;
+    for (const unsigned char c : names[model]) h = (h ^ c) * 16777619u;
+    return h;
   }
 
   // A query group's code box with its canonical labelling votes; counts it in the result.
@@ -876,18 +919,32 @@ struct InvariantIndex::Impl {
 
   // Models ranked by weighted votes (a match at d σ weighs exp(−d²/2)); within a model the
   // votes are sorted closest code first. Returns the models to verify.
-  std::vector<std::uint32_t> Rank(Votes& votes, const QueryOptions& o) const {
+  // The votes are ordered, and summed in that order, by what does not depend on where the model
+  // sits in the index (distance, then the model's and the query's points), so that shards rank
+  // as one index does; ties between models go to the name. Fills r.model_votes.
+  std::vector<std::uint32_t> Rank(Votes& votes, const QueryOptions& o, QueryResult& r) const {
     std::vector<std::pair<double, std::uint32_t>> ranked;
     for (auto& [model, v] : votes) {
+      std::sort(v.begin(), v.end(), [&](const Vote& a, const Vote& b) {
+        if (a.distance != b.distance) return a.distance < b.distance;
+        const auto& pa = entries[a.entry].p;
+        const auto& pb = entries[b.entry].p;
+        if (pa != pb) return std::lexicographical_compare(pa.begin(), pa.end(), pb.begin(), pb.end());
+        return a.query < b.query;
+      });
       double w = 0;
       for (const auto& x : v) w += std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
-      ranked.push_back({w, model});
-      std::sort(v.begin(), v.end(), [](const Vote& a, const Vote& b) { return a.distance < b.distance; });
+      if (w >= o.min_vote_weight) ranked.push_back({w, model});
     }
-    std::sort(ranked.rbegin(), ranked.rend());
+    std::sort(ranked.begin(), ranked.end(), [&](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first > b.first : names[a.second] < names[b.second];
+    });
     const size_t consider = std::min(ranked.size(), static_cast<size_t>(o.max_models > 0 ? o.max_models : std::max(4 * o.top_k, 64)));
     std::vector<std::uint32_t> out;
-    for (size_t t = 0; t < consider; ++t) out.push_back(ranked[t].second);
+    for (size_t t = 0; t < consider; ++t) {
+      out.push_back(ranked[t].second);
+      r.model_votes.push_back({names[ranked[t].second], ranked[t].first});
+    }
     return out;
   }
 
@@ -907,7 +964,7 @@ struct InvariantIndex::Impl {
     }
     const Pairs top = TopPairs(model, v, n_query);
     if (static_cast<int>(top.size()) < minimal + 1) return;
-    std::mt19937 sampler(static_cast<unsigned>(model) * 2654435761u + 7u);
+    std::mt19937 sampler(ModelSeed(model, 7u));
     for (int it = 0; it < o.max_hypotheses_per_model; ++it) fit(Sample(top, minimal, sampler));
   }
 
@@ -956,9 +1013,13 @@ struct InvariantIndex::Impl {
   static void Finish(std::vector<RecognitionMatch>& matches, long hypotheses, const QueryOptions& o, QueryResult& r) {
     const double threshold = o.accept_log_lr + std::log(std::max<long>(1, hypotheses));
     for (auto& mt : matches) mt.accepted = mt.score > threshold;
-    std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) { return x.score > y.score; });
+    // Ties (e.g. models no hypothesis supports, score 0) go to the name: the order is the same in
+    // every index that holds the models (shards of one library).
+    std::sort(matches.begin(), matches.end(),
+              [](const auto& x, const auto& y) { return x.score != y.score ? x.score > y.score : x.name < y.name; });
     if (matches.size() > static_cast<size_t>(o.top_k)) matches.resize(static_cast<size_t>(o.top_k));
     r.matches = matches;
+    r.hypotheses = hypotheses;
     r.status = "ok";
   }
 };
@@ -1212,13 +1273,44 @@ void InvariantIndex::Build() {
   m.built = true;
 }
 
+const char* QueryStageName(QueryStage s) {
+  switch (s) {
+    case QueryStage::census:
+      return "census";
+    case QueryStage::votes:
+      return "votes";
+    case QueryStage::full:
+      break;
+  }
+  return "full";
+}
+
+QueryStage QueryStageFromName(const std::string& name) {
+  for (const QueryStage s : {QueryStage::full, QueryStage::census, QueryStage::votes})
+    if (name == QueryStageName(s)) return s;
+  ThrowInvalid("query stage must be full, census or votes, got '" + name + "'");
+}
+
+void QueryOptions::Check() const {
+  STRATVIEW_CHECK(top_k > 0, "top_k must be positive");
+  STRATVIEW_CHECK(std::isfinite(tolerance_sigmas) && tolerance_sigmas > 0, "tolerance_sigmas must be positive");
+  STRATVIEW_CHECK(std::isfinite(inlier_px) && inlier_px >= 0, "inlier_px must be ≥ 0 (0: 3·sigma + 1 px)");
+  STRATVIEW_CHECK(detection_probability > 0 && detection_probability < 1, "detection_probability must lie in (0, 1)");
+  STRATVIEW_CHECK(std::isfinite(accept_log_lr), "accept_log_lr must be finite");
+  STRATVIEW_CHECK(max_hypotheses_per_model >= 0 && max_votes_per_code >= 0 && max_hits_per_code >= 0 && max_models >= 0 &&
+                      min_points >= 0 && query_neighbours >= 0,
+                  "max_hypotheses_per_model, max_votes_per_code, max_hits_per_code, max_models, min_points and "
+                  "query_neighbours must be ≥ 0");
+  STRATVIEW_CHECK(std::isfinite(min_vote_weight) && min_vote_weight >= 0, "min_vote_weight must be finite and ≥ 0");
+  for (const double l : code_vote_limits) STRATVIEW_CHECK(!std::isnan(l), "code_vote_limits must not hold NaN");
+}
+
 QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) const {
   const Impl& m = *impl_;
   STRATVIEW_CHECK(m.options.kind == IndexKind::plane,
                   "a space index is queried with a SpaceQuery (3D points, cameras, observations)");
   STRATVIEW_CHECK(m.built, "build() the index before querying it");
-  STRATVIEW_CHECK(o.top_k > 0, "top_k must be positive");
-  STRATVIEW_CHECK(std::isfinite(o.tolerance_sigmas) && o.tolerance_sigmas > 0, "tolerance_sigmas must be positive");
+  o.Check();
   for (const auto& p : q) CheckFinite(p, "query point");
   QueryResult r;
   if (static_cast<int>(q.size()) < std::max(m.gsize, o.min_points)) {
@@ -1251,7 +1343,18 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     r.status = "no non-degenerate group in the query";
     return r;
   }
-  const std::vector<std::uint32_t> models = m.Rank(votes, o);
+  STRATVIEW_CHECK(o.code_vote_limits.empty() || o.code_vote_limits.size() == static_cast<size_t>(r.query_codes),
+                  "code_vote_limits holds " << o.code_vote_limits.size() << " limits, the query has " << r.query_codes
+                                            << " codes");
+  if (o.stage == QueryStage::census) {
+    r.status = "ok";
+    return r;
+  }
+  const std::vector<std::uint32_t> models = m.Rank(votes, o, r);
+  if (o.stage == QueryStage::votes) {
+    r.status = "ok";
+    return r;
+  }
   const double radius = m.InlierRadius(o);
   const PointGrid grid(q, radius), wide(q, 3 * radius);
   const double p0 = grid.Density();
@@ -1357,7 +1460,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       Eigen::Matrix3d T = best.transform;
       size_t most = matches_of(T, wide).first.size();
       const auto top = m.TopPairs(model, votes.at(model), q.size());
-      std::mt19937 sampler(static_cast<unsigned>(model) * 2246822519u + 3u);
+      std::mt19937 sampler(m.ModelSeed(model, 3u));
       for (int it = 0; top.size() >= 6 && it < 64; ++it) {
         Vector3dList a, b;
         for (const auto& [mi, qi] : Impl::Sample(top, 4, sampler)) {
@@ -1403,8 +1506,7 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
   const Impl& m = *impl_;
   STRATVIEW_CHECK(m.options.kind == IndexKind::space, "a plane index is queried with 2D points");
   STRATVIEW_CHECK(m.built, "build() the index before querying it");
-  STRATVIEW_CHECK(o.top_k > 0, "top_k must be positive");
-  STRATVIEW_CHECK(std::isfinite(o.tolerance_sigmas) && o.tolerance_sigmas > 0, "tolerance_sigmas must be positive");
+  o.Check();
   const size_t n = sq.points.size(), nc = sq.cameras.size();
   STRATVIEW_CHECK(nc >= 1, "a space query needs at least one camera (verification projects the model)");
   STRATVIEW_CHECK(sq.observations.size() == nc, "observations must hold one list per camera (" << nc << " cameras, "
@@ -1529,7 +1631,18 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     r.status = "no non-degenerate group in the query";
     return r;
   }
-  const std::vector<std::uint32_t> models = m.Rank(votes, o);
+  STRATVIEW_CHECK(o.code_vote_limits.empty() || o.code_vote_limits.size() == static_cast<size_t>(r.query_codes),
+                  "code_vote_limits holds " << o.code_vote_limits.size() << " limits, the query has " << r.query_codes
+                                            << " codes");
+  if (o.stage == QueryStage::census) {
+    r.status = "ok";
+    return r;
+  }
+  const std::vector<std::uint32_t> models = m.Rank(votes, o, r);
+  if (o.stage == QueryStage::votes) {
+    r.status = "ok";
+    return r;
+  }
   const double radius = m.InlierRadius(o);
   std::vector<PointGrid> grids;
   double p0 = 0;

@@ -98,6 +98,10 @@ struct IndexOptions {
   IndexStructure structure = IndexStructure::kdtree;
 };
 
+enum class QueryStage { full, census, votes };
+const char* QueryStageName(QueryStage s);
+QueryStage QueryStageFromName(const std::string& name);  // std::invalid_argument if unknown
+
 struct QueryOptions {
   int top_k = 5;
   double tolerance_sigmas = 3.0;
@@ -105,7 +109,7 @@ struct QueryOptions {
   double detection_probability = 0.5;
   double accept_log_lr = 20.0;        // log likelihood ratio needed (plus log #hypotheses)
   int max_hypotheses_per_model = 50;
-  // Votes per query code: its closest hits only (0: every hit). An uninformative code (a noisy
+  // Votes per query code: its closest hits only, with every hit as close as the last (0: every hit). An uninformative code (a noisy
   // one whose tolerance box holds a large share of the index) would otherwise cast millions of
   // votes; measured on the VGG structures that exhausted memory.
   int max_votes_per_code = 200;
@@ -127,6 +131,21 @@ struct QueryOptions {
   // a model group survive clutter inserted into its neighbourhood (the LLAH idea) but multiply
   // the look-ups; measured: it does not help the 2-dof projective code (more random votes).
   int query_neighbours = 0;
+
+  // Sharded queries (stratview.distributed.ShardedIndex): the three stages by which shards answer
+  // exactly what one index over all their models answers. `census` looks the query codes up and
+  // returns their hit counts and closest distances (QueryResult::code_hits / code_distances);
+  // `votes` casts the votes and returns the models to verify with their weights
+  // (QueryResult::model_votes); `full` (the default) also verifies.
+  QueryStage stage = QueryStage::full;
+  // Per query code, in look-up order (empty: max_votes_per_code / max_hits_per_code apply): the
+  // squared scaled distance its votes may reach — the global max_votes_per_code-th closest —, or
+  // < 0 for a code skipped as uninformative over all shards. Its size must equal the query's codes.
+  std::vector<double> code_vote_limits;
+  // Models are verified only when their weighted votes reach this (the global max_models-th).
+  double min_vote_weight = 0;
+
+  void Check() const;  // std::invalid_argument for an option out of its range
 };
 
 struct RecognitionMatch {
@@ -153,7 +172,16 @@ struct QueryResult {
   int query_codes = 0;
   long candidates = 0;                    // votes cast (code hits kept, ≤ max_votes_per_code per query code)
   int uninformative_codes = 0;            // query codes skipped: more than max_hits_per_code hits
+  long hypotheses = 0;                    // hypotheses scored (the acceptance threshold adds their log)
   std::string status;                     // "ok", or why nothing could be looked up
+  // Stage census, per query code in look-up order: the codes in its box (max_hits_per_code + 1
+  // when there are more) and the squared scaled distances of its closest max_votes_per_code of
+  // them, ascending (empty when over the limit).
+  std::vector<int> code_hits;
+  std::vector<std::vector<double>> code_distances;
+  // Stages votes and full: the models chosen for verification with their weighted votes (a vote
+  // at d σ weighs exp(−d²/2)), most voted first.
+  std::vector<std::pair<std::string, double>> model_votes;
 };
 
 // A space query: a 3D structure in the frame of the index level (projective: any frame) with the

@@ -169,6 +169,104 @@ TEST(InvariantIndex, PureClutterIsNotAccepted) {
   EXPECT_EQ(false_alarms, 0);
 }
 
+// The three query stages of a sharded index (stratview.distributed), run here on two indexes that
+// split one library: with the global per-code limits from the census and the global
+// max_models-th vote weight, the merged answer is the one index's (names, scores, poses).
+TEST(InvariantIndex, ShardStagesAnswerWhatOneIndexAnswers) {
+  IndexOptions o;
+  o.level = Stratum::affine;
+  o.sigma = 0.5;
+  Random rng(31);
+  InvariantIndex one(o), a(o), b(o);
+  std::vector<Vector2dList> models;
+  for (int m = 0; m < 16; ++m) {
+    models.push_back(RandomPattern(rng, 30));
+    const std::string name = "model" + std::to_string(m);
+    one.AddModel(name, models.back());
+    (m % 3 == 0 ? a : b).AddModel(name, models.back());
+  }
+  one.Build();
+  a.Build();
+  b.Build();
+  const std::vector<const InvariantIndex*> shards = {&a, &b};
+  for (int t = 0; t < 4; ++t) {
+    const Vector2dList q = View(rng, models[static_cast<size_t>(5 * t % 16)], RandomView(rng), 0.5, 0.3, 0.2);
+    QueryOptions qo;
+    qo.top_k = 4;
+    qo.max_votes_per_code = 2;  // limits that bind
+    qo.max_models = 3;
+    qo.max_hits_per_code = 60;
+    const QueryResult ref = one.Query(q, qo);
+    // Census: per code, the hits and closest distances of each shard → the global limits.
+    QueryOptions census = qo;
+    census.stage = QueryStage::census;
+    std::vector<QueryResult> cs;
+    for (const auto* s : shards) cs.push_back(s->Query(q, census));
+    ASSERT_EQ(cs[0].code_hits.size(), static_cast<size_t>(ref.query_codes));
+    std::vector<double> limits;
+    for (size_t c = 0; c < cs[0].code_hits.size(); ++c) {
+      std::vector<double> d;
+      int hits = 0;
+      for (const auto& r : cs) {
+        hits += r.code_hits[c];
+        d.insert(d.end(), r.code_distances[c].begin(), r.code_distances[c].end());
+      }
+      std::sort(d.begin(), d.end());
+      limits.push_back(hits > qo.max_hits_per_code ? -1.0 : d.size() >= 2 ? d[1] : 1e300);
+    }
+    QueryOptions votes = qo;
+    votes.stage = QueryStage::votes;
+    votes.code_vote_limits = limits;
+    std::vector<double> weights;
+    for (const auto* s : shards)
+      for (const auto& [name, w] : s->Query(q, votes).model_votes) weights.push_back(w);
+    std::sort(weights.rbegin(), weights.rend());
+    QueryOptions full = votes;
+    full.stage = QueryStage::full;
+    full.min_vote_weight = weights.size() >= 3 ? weights[2] : 0.0;
+    std::vector<RecognitionMatch> merged;
+    long hypotheses = 0;
+    for (const auto* s : shards) {
+      const QueryResult r = s->Query(q, full);
+      merged.insert(merged.end(), r.matches.begin(), r.matches.end());
+      hypotheses += r.hypotheses;
+    }
+    EXPECT_EQ(hypotheses, ref.hypotheses);
+    std::sort(merged.begin(), merged.end(),
+              [](const auto& x, const auto& y) { return x.score != y.score ? x.score > y.score : x.name < y.name; });
+    merged.resize(std::min(merged.size(), ref.matches.size()));
+    ASSERT_EQ(merged.size(), ref.matches.size());
+    for (size_t i = 0; i < merged.size(); ++i) {
+      EXPECT_EQ(merged[i].name, ref.matches[i].name);
+      EXPECT_DOUBLE_EQ(merged[i].score, ref.matches[i].score);
+      EXPECT_EQ(merged[i].votes, ref.matches[i].votes);
+      EXPECT_LT((merged[i].transform - ref.matches[i].transform).norm(), 1e-9 * ref.matches[i].transform.norm());
+    }
+  }
+}
+
+TEST(InvariantIndex, QueryOptionsAreChecked) {
+  IndexOptions o;
+  o.level = Stratum::affine;
+  Library lib = MakeLibrary(2, o, 3);
+  Random rng(4);
+  const Vector2dList q = RandomPattern(rng, 20);
+  QueryOptions bad;
+  bad.detection_probability = 1.0;  // log(0) in the likelihood ratio
+  EXPECT_THROW(lib.index.Query(q, bad), std::invalid_argument);
+  bad = QueryOptions();
+  bad.max_models = -1;
+  EXPECT_THROW(lib.index.Query(q, bad), std::invalid_argument);
+  bad = QueryOptions();
+  bad.code_vote_limits = {1.0, 2.0};  // not one per query code
+  EXPECT_THROW(lib.index.Query(q, bad), std::invalid_argument);
+  bad = QueryOptions();
+  bad.min_vote_weight = std::nan("");
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+  EXPECT_THROW(QueryStageFromName("everything"), std::invalid_argument);
+  EXPECT_EQ(QueryStageFromName(QueryStageName(QueryStage::census)), QueryStage::census);
+}
+
 TEST(InvariantIndex, SaveLoadRoundTripAndCorruptedFilesAreClearErrors) {
   IndexOptions o;
   o.sigma = 0.5;
