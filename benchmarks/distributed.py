@@ -27,7 +27,19 @@ import time
 
 import numpy as np
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
+# This file's name is the package's (dask.distributed imports `distributed`): its folder must not
+# be on the import path. scale.py (the database generator) is loaded from its path instead.
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path[:] = [p for p in sys.path if pathlib.Path(p or ".").resolve() != HERE]
+
+
+def _scale():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("stratview_scale_benchmark", HERE / "scale.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
 
 
 def rss_mb():
@@ -64,8 +76,9 @@ class _Lazy:
 def batch_section(work, n_db, views):
     from dask.distributed import Client, LocalCluster
 
-    import scale
     import stratview.distributed as svd
+
+    scale = _scale()
 
     dbs = {}
     for i in range(n_db):
@@ -74,7 +87,7 @@ def batch_section(work, n_db, views):
         dbs[f"db{i}"] = p
     rows = []
     for workers in (1, 2):
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
         c = Client(cluster)
         c.run(lambda: __import__("stratview.colmap"))  # warm the workers' imports
         t = time.perf_counter()
@@ -104,7 +117,7 @@ def index_section(work, target_codes, n_queries, single):
     n_models = int(np.ceil(target_codes / per_model))
     print(f"index: {per_model:.0f} codes per model → {n_models} models", flush=True)
     models = {f"m{s:07d}": _Lazy(s) for s in range(n_models)}
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, memory_limit=0)
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", memory_limit=0)
     c = Client(cluster)
     base = c.run(rss_mb)
     t = time.perf_counter()

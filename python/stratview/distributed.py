@@ -85,7 +85,7 @@ def _client(client=None, scheduler=None, n_workers=None):
             c.close()
         return
     cluster = LocalCluster(n_workers=n_workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                           dashboard_address=None)
+                           dashboard_address=":0")
     c = Client(cluster)
     try:
         yield c

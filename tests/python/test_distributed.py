@@ -26,7 +26,7 @@ import stratview.distributed as svd  # noqa: E402
 
 @pytest.fixture(scope="module")
 def client():
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
     c = distributed.Client(cluster)
     yield c
     c.close()
@@ -81,7 +81,7 @@ def test_reconstruct_many_good_and_broken_inputs_then_resume(tmp_path, client):
 
 def test_a_killed_worker_loses_nothing(tmp_path):
     dbs = {f"db{i}": synthetic_database(tmp_path / f"db{i}.db", 1 + i, views=16, points=500) for i in range(4)}
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
     c = distributed.Client(cluster)
     try:
         pids = c.run(os.getpid)
