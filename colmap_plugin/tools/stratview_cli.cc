@@ -391,24 +391,20 @@ int Upgrade(const Flags& f) {
   const std::string assume = Assume(f), type = Get(f, "output_type", "BIN");
   Progress("reading " + in);
   const Model m = ReadModel(in);
-  Progress(std::to_string(m.images.size()) + " images, " + std::to_string(m.points3D.size()) + " points; importing as projective");
-  const ProjectiveImport imp = ImportProjective(m, RandomSpaceHomography(std::stoull(Get(f, "seed", "0"))));
-  SelfCalibrationOptions o;
+  Progress(std::to_string(m.images.size()) + " images, " + std::to_string(m.points3D.size()) +
+           " points; importing as projective, self-calibration ladder");
+  UpgradeOptions o;
   o.intrinsics = assume;
-  o.calibration.square_pixels = o.bundle.square_pixels = true;
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
-  for (const auto& im : m.images) {
-    const Camera& c = m.CameraById(im.camera_id);
-    o.principal_points.emplace_back(0.5 * c.width, 0.5 * c.height);
-  }
-  Progress("self-calibration ladder");
-  const SelfCalibrationResult r = SelfCalibrate(imp.cameras, imp.points, imp.observations, o);
+  o.seed = std::stoull(Get(f, "seed", "0"));
+  const UpgradeResult u = UpgradeModel(m, o);
+  const SelfCalibrationResult& r = u.ladder;
   PrintSummary(r);
   if (!r.HasMetricModel()) {
     std::cerr << "stratview upgrade: " << r.status << ": " << r.reason << "\n";
     return 1;
   }
-  Write(MetricModel(m, imp, r), out, type);
+  Write(u.model, out, type);
   Progress("wrote " + out);
   return 0;
 }

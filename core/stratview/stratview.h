@@ -60,8 +60,21 @@ extern "C" {
 #define SV_CAMERA_RADIAL 3
 #define SV_CAMERA_OPENCV 4
 
+/* Strata (levels) of canonical forms and of the invariant index. */
+#define SV_LEVEL_PROJECTIVE 0
+#define SV_LEVEL_AFFINE 1
+#define SV_LEVEL_EUCLIDEAN 2 /* the index calls it similarity (Euclidean up to scale) */
+
+/* Invariant index kinds and look-up structures. */
+#define SV_INDEX_PLANE 0
+#define SV_INDEX_SPACE 1
+#define SV_INDEX_KDTREE 0
+#define SV_INDEX_HASH 1
+
 typedef struct sv_context sv_context;
 typedef struct sv_upgrade_result sv_upgrade_result;
+typedef struct sv_index sv_index;
+typedef struct sv_query_result sv_query_result;
 
 /* "0.1.0" (static storage). */
 SV_API const char *sv_version(void);
@@ -120,6 +133,115 @@ SV_API double sv_upgrade_result_projective_rms(const sv_upgrade_result *result);
 SV_API const char *sv_upgrade_result_reason(const sv_upgrade_result *result);
 SV_API const char *sv_upgrade_result_report(const sv_upgrade_result *result);
 SV_API void sv_upgrade_result_destroy(sv_upgrade_result *result);
+
+/* ---- Stratification (seed 000, Tables 2 and 4) ------------------------------------------- */
+
+/* The canonical form of two cameras at a level: P1 = first · T, P2 = second · T exactly (scale
+ * included). first, second: 3×4 row-major; T: 4×4 row-major; any output may be NULL.
+ * Projective: first = [I | 0], second = [S | e2_N]; affine: second = [H∞ | e2_N] (H∞ = its first
+ * three columns); Euclidean: first = A1 [I | 0], second = ρ A2 [R | t] (the cameras must then
+ * be metric). SV_ERROR_DEGENERATE when the optical centres coincide or the decomposition does
+ * not exist. */
+SV_API int sv_canonical_two_view(sv_context *ctx, int level, const double P1[12], const double P2[12],
+                                 double first[12], double second[12], double T[16]);
+
+/* The canonical form of n ≥ 2 cameras (cameras: n × 12 row-major) at a level: cameras[i] =
+ * canonical[i] · T exactly; canonical: n × 12 row-major (caller-allocated), T: 4×4; canonical
+ * or T may be NULL. */
+SV_API int sv_canonical_n_view(sv_context *ctx, int level, size_t n, const double *cameras, double *canonical,
+                               double T[16]);
+
+/* ---- Invariants with their first-order covariance (seed 001 §5) --------------------------- */
+
+/* The two projective invariants of five coplanar points (x: 5 × 2 row-major, pixels), eq. 14,
+ * as Python's five_point_invariants. SV_ERROR_DEGENERATE when three of the points are collinear. */
+SV_API int sv_five_point_invariants(sv_context *ctx, const double x[10], double invariants[2]);
+
+/* The same invariants with their covariance Σ = J Σ_x Jᵀ (first order, J by central differences):
+ * input_covariance is 10 × 10 row-major over (x1, y1, x2, …), or NULL for independent isotropic
+ * noise of standard deviation sigma (pixels, ≥ 0). covariance: 2 × 2 row-major (may be NULL). */
+SV_API int sv_five_point_invariants_with_covariance(sv_context *ctx, const double x[10],
+                                                    const double *input_covariance, double sigma,
+                                                    double invariants[2], double covariance[4]);
+
+/* sv_six_point_invariants with covariance: input_covariance 18 × 18 over (X1, Y1, Z1, X2, …) or
+ * NULL for isotropic noise sigma; covariance 3 × 3 row-major (may be NULL). */
+SV_API int sv_six_point_invariants_with_covariance(sv_context *ctx, const double X[18],
+                                                   const double *input_covariance, double sigma,
+                                                   double invariants[3], double covariance[9]);
+
+/* ---- Transfer (seed 001 §7) ----------------------------------------------------------------- */
+
+/* Epipolar transfer: the point of view 3 matching x1 (view 1) and x2 (view 2), pixels, from
+ * F13 (x3ᵀ F13 x1 = 0) and F23 (x3ᵀ F23 x2 = 0), row-major. SV_ERROR_DEGENERATE when the two
+ * epipolar lines in view 3 are nearly parallel (|sin| < 0.01: the trifocal plane). */
+SV_API int sv_epipolar_transfer(sv_context *ctx, const double F13[9], const double F23[9], const double x1[2],
+                                const double x2[2], double x3[2]);
+
+/* Trifocal transfer from three cameras (3 × 4 row-major each): the image in view 3 of the point
+ * seen at x1 and x2. SV_ERROR_DEGENERATE when x1, x2 are inconsistent or on the critical set. */
+SV_API int sv_trifocal_transfer(sv_context *ctx, const double P1[12], const double P2[12], const double P3[12],
+                                const double x1[2], const double x2[2], double x3[2]);
+
+/* ---- The invariant index (seed 001 §8) ------------------------------------------------------ */
+
+typedef struct sv_index_options {
+  size_t struct_size; /* set by sv_index_options_init */
+  int kind;           /* SV_INDEX_PLANE (default) or SV_INDEX_SPACE */
+  int level;          /* SV_LEVEL_* the queries may differ by (default projective) */
+  double sigma;       /* expected noise of query image points, pixels (default 1) */
+  int structure;      /* SV_INDEX_KDTREE (default) or SV_INDEX_HASH */
+  int group;          /* points per feature group (0: the level's default — 6 projective planes and space, else 5) */
+  int neighbours;     /* grouping neighbourhood (0: default) */
+} sv_index_options;
+
+SV_API void sv_index_options_init(sv_index_options *options);
+
+/* A new, empty index (options NULL = defaults); destroy with sv_index_destroy. */
+SV_API int sv_index_create(sv_context *ctx, const sv_index_options *options, sv_index **index);
+/* Adds a model: points n × 2 (plane, n ≥ 5) or n × 3 (space, n ≥ 6), row-major; name copied. */
+SV_API int sv_index_add_model(sv_context *ctx, sv_index *index, const char *name, size_t n, const double *points);
+/* Builds the look-up structure (after the last sv_index_add_model, before queries). */
+SV_API int sv_index_build(sv_context *ctx, sv_index *index);
+SV_API int sv_index_save(sv_context *ctx, const sv_index *index, const char *path);
+/* A built index from a file written by sv_index_save (or Python's InvariantIndex.save). */
+SV_API int sv_index_load(sv_context *ctx, const char *path, sv_index **index);
+SV_API size_t sv_index_num_models(const sv_index *index);
+SV_API size_t sv_index_num_codes(const sv_index *index);
+SV_API void sv_index_destroy(sv_index *index);
+
+typedef struct sv_query_options {
+  size_t struct_size;      /* set by sv_query_options_init */
+  int top_k;               /* matches returned (default 5) */
+  double tolerance_sigmas; /* code tolerance in propagated σ's (default 3) */
+  double accept_log_lr;    /* log likelihood ratio needed, plus log #hypotheses (default 20) */
+  int max_models;          /* models verified, most voted first (0: max(4 top_k, 64)) */
+  int max_votes_per_code;  /* default 200 */
+  int max_hits_per_code;   /* default 2000 */
+} sv_query_options;
+
+SV_API void sv_query_options_init(sv_query_options *options);
+
+/* Query of a plane index: points n × 2 row-major (pixels). On SV_OK *result is a new handle
+ * (sv_query_result_destroy), possibly with no match (sv_query_result_status says why). */
+SV_API int sv_index_query(sv_context *ctx, const sv_index *index, size_t n, const double *points,
+                          const sv_query_options *options, sv_query_result **result);
+/* Query of a space index: a reconstruction in the frame of the index level — points n_points × 3
+ * — with its cameras (n_cameras × 12) and observations (n_cameras × n_points × 2 row-major:
+ * point j in camera c at [2 (c n_points + j)]; NaN where camera c does not see point j). */
+SV_API int sv_index_query_space(sv_context *ctx, const sv_index *index, size_t n_points, const double *points,
+                                size_t n_cameras, const double *cameras, const double *observations,
+                                const sv_query_options *options, sv_query_result **result);
+SV_API size_t sv_query_result_num_matches(const sv_query_result *result);
+/* Match i (0 = best): its model name (owned by result), score (log likelihood ratio), accepted
+ * (0/1), inliers, and transform: plane — the 3×3 homography model → query in transform[0..8];
+ * space — the 3×4 camera projecting the model into the query's first view in transform[0..11].
+ * Any output may be NULL. */
+SV_API int sv_query_result_match(const sv_query_result *result, size_t i, const char **name, double *score,
+                                 int *accepted, int *inliers, double transform[12]);
+/* "ok", or why nothing could be looked up; owned by result. */
+SV_API const char *sv_query_result_status(const sv_query_result *result);
+SV_API void sv_query_result_destroy(sv_query_result *result);
 
 #ifdef __cplusplus
 }

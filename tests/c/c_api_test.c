@@ -215,12 +215,237 @@ static void test_colmap_bad_input(const char *tmpdir) {
   sv_context_destroy(ctx);
 }
 
+/* y = P X for a 3×4 row-major P and homogeneous X; returns the pixel of it. */
+static void project(const double P[12], const double X[4], double x[2]) {
+  double y[3];
+  int r;
+  for (r = 0; r < 3; ++r) y[r] = P[4 * r] * X[0] + P[4 * r + 1] * X[1] + P[4 * r + 2] * X[2] + P[4 * r + 3] * X[3];
+  x[0] = y[0] / y[2];
+  x[1] = y[1] / y[2];
+}
+
+/* C = A B for row-major A (3 × 4) and B (4 × 4). */
+static void times4(const double A[12], const double B[16], double C[12]) {
+  int r, c, k;
+  for (r = 0; r < 3; ++r)
+    for (c = 0; c < 4; ++c) {
+      C[4 * r + c] = 0.0;
+      for (k = 0; k < 4; ++k) C[4 * r + c] += A[4 * r + k] * B[4 * k + c];
+    }
+}
+
+static double max_rel_diff(const double *a, const double *b, int n) {
+  double num = 0.0, den = 0.0;
+  int i;
+  for (i = 0; i < n; ++i) {
+    num = fabs(a[i] - b[i]) > num ? fabs(a[i] - b[i]) : num;
+    den = fabs(b[i]) > den ? fabs(b[i]) : den;
+  }
+  return num / (den > 0 ? den : 1.0);
+}
+
+static void test_canonical_forms(void) {
+  sv_context *ctx = sv_context_create();
+  static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints];
+  double first[12], second[12], T[16], back[12], canonical[12 * kViews];
+  int level, i;
+  make_scene(cameras, points, obs);
+  /* Projective and affine: the products reproduce the cameras exactly. */
+  for (level = SV_LEVEL_PROJECTIVE; level <= SV_LEVEL_AFFINE; ++level) {
+    CHECK(sv_canonical_two_view(ctx, level, cameras, cameras + 12, first, second, T) == SV_OK);
+    times4(first, T, back);
+    CHECK(max_rel_diff(back, cameras, 12) < 1e-9);
+    times4(second, T, back);
+    CHECK(max_rel_diff(back, cameras + 12, 12) < 1e-9);
+    CHECK(fabs(first[0] - 1.0) < 1e-12 && fabs(first[3]) < 1e-12); /* [I | 0] */
+    CHECK(sv_canonical_n_view(ctx, level, kViews, cameras, canonical, T) == SV_OK);
+    for (i = 0; i < kViews; ++i) {
+      times4(canonical + 12 * i, T, back);
+      CHECK(max_rel_diff(back, cameras + 12 * i, 12) < 1e-9);
+    }
+  }
+  CHECK(sv_canonical_two_view(ctx, SV_LEVEL_PROJECTIVE, cameras, cameras, first, second, T) == SV_ERROR_DEGENERATE);
+  CHECK(sv_canonical_two_view(ctx, 7, cameras, cameras + 12, first, second, T) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_canonical_two_view(ctx, SV_LEVEL_AFFINE, NULL, cameras + 12, first, second, T) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_canonical_n_view(ctx, SV_LEVEL_AFFINE, 1, cameras, canonical, T) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_canonical_n_view(ctx, SV_LEVEL_AFFINE, kViews, NULL, canonical, T) == SV_ERROR_INVALID_ARGUMENT);
+  sv_context_destroy(ctx);
+}
+
+static void test_invariants_with_covariance(void) {
+  sv_context *ctx = sv_context_create();
+  double x[10], y[10], a[2], b[2], cov[4], cov2[4], Sx[100], X[18], c[3], c3[9];
+  const double H[9] = {1.1, 0.2, 5.0, -0.1, 0.9, -3.0, 1e-4, -2e-4, 1.0};
+  int i, k;
+  for (i = 0; i < 10; ++i) x[i] = 300.0 * uniform();
+  CHECK(sv_five_point_invariants(ctx, x, a) == SV_OK);
+  for (i = 0; i < 5; ++i) { /* a homography of the plane leaves them unchanged */
+    const double w = H[6] * x[2 * i] + H[7] * x[2 * i + 1] + H[8];
+    y[2 * i] = (H[0] * x[2 * i] + H[1] * x[2 * i + 1] + H[2]) / w;
+    y[2 * i + 1] = (H[3] * x[2 * i] + H[4] * x[2 * i + 1] + H[5]) / w;
+  }
+  CHECK(sv_five_point_invariants(ctx, y, b) == SV_OK);
+  for (k = 0; k < 2; ++k) CHECK(fabs(a[k] - b[k]) <= 1e-8 * (1.0 + fabs(a[k])));
+  CHECK(sv_five_point_invariants_with_covariance(ctx, x, NULL, 0.5, b, cov) == SV_OK);
+  for (k = 0; k < 2; ++k) CHECK(a[k] == b[k]);
+  CHECK(cov[0] > 0 && cov[3] > 0 && fabs(cov[1] - cov[2]) <= 1e-12 * (cov[0] + cov[3]));
+  /* An explicit σ² I gives the same covariance; 2σ gives four times it. */
+  for (i = 0; i < 100; ++i) Sx[i] = (i % 11 == 0) ? 0.25 : 0.0;
+  CHECK(sv_five_point_invariants_with_covariance(ctx, x, Sx, 0.0, b, cov2) == SV_OK);
+  for (k = 0; k < 4; ++k) CHECK(fabs(cov2[k] - cov[k]) <= 1e-9 * (fabs(cov[0]) + fabs(cov[3])));
+  CHECK(sv_five_point_invariants_with_covariance(ctx, x, NULL, 1.0, b, cov2) == SV_OK);
+  CHECK(fabs(cov2[0] - 4.0 * cov[0]) <= 1e-6 * cov2[0]);
+  CHECK(sv_five_point_invariants_with_covariance(ctx, x, NULL, -1.0, b, cov) == SV_ERROR_INVALID_ARGUMENT);
+  Sx[1] = 1.0; /* not symmetric */
+  CHECK(sv_five_point_invariants_with_covariance(ctx, x, Sx, 0.0, b, cov) == SV_ERROR_INVALID_ARGUMENT);
+  x[4] = x[0], x[5] = x[1]; /* two coincident points: degenerate */
+  CHECK(sv_five_point_invariants(ctx, x, a) == SV_ERROR_DEGENERATE);
+  for (i = 0; i < 18; ++i) X[i] = uniform();
+  CHECK(sv_six_point_invariants(ctx, X, c) == SV_OK);
+  CHECK(sv_six_point_invariants_with_covariance(ctx, X, NULL, 0.01, c, c3) == SV_OK);
+  CHECK(c3[0] > 0 && c3[4] > 0 && c3[8] > 0 && fabs(c3[1] - c3[3]) <= 1e-9 * (c3[0] + c3[4]));
+  CHECK(sv_six_point_invariants_with_covariance(ctx, NULL, NULL, 0.01, c, c3) == SV_ERROR_INVALID_ARGUMENT);
+  sv_context_destroy(ctx);
+}
+
+static void test_transfer(void) {
+  sv_context *ctx = sv_context_create();
+  static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints];
+  double F13[9], F23[9], X[4], x1[2], x2[2], x3[2], t[2];
+  int p, ok = 0;
+  make_scene(cameras, points, obs);
+  CHECK(sv_fundamental_from_projections(ctx, cameras, cameras + 24, F13) == SV_OK);
+  CHECK(sv_fundamental_from_projections(ctx, cameras + 12, cameras + 24, F23) == SV_OK);
+  for (p = 0; p < kPoints; ++p) {
+    int rc;
+    X[0] = points[3 * p], X[1] = points[3 * p + 1], X[2] = points[3 * p + 2], X[3] = 1.0;
+    project(cameras, X, x1);
+    project(cameras + 12, X, x2);
+    project(cameras + 24, X, x3);
+    CHECK(sv_trifocal_transfer(ctx, cameras, cameras + 12, cameras + 24, x1, x2, t) == SV_OK);
+    CHECK(fabs(t[0] - x3[0]) < 1e-6 && fabs(t[1] - x3[1]) < 1e-6);
+    rc = sv_epipolar_transfer(ctx, F13, F23, x1, x2, t);
+    CHECK(rc == SV_OK || rc == SV_ERROR_DEGENERATE);
+    if (rc == SV_OK) {
+      ++ok;
+      CHECK(fabs(t[0] - x3[0]) < 1e-5 && fabs(t[1] - x3[1]) < 1e-5);
+    }
+  }
+  CHECK(ok > kPoints / 2);
+  CHECK(sv_epipolar_transfer(ctx, F13, F13, x1, x1, t) == SV_ERROR_DEGENERATE); /* the same line twice */
+  CHECK(sv_epipolar_transfer(ctx, NULL, F23, x1, x2, t) == SV_ERROR_INVALID_ARGUMENT);
+  x1[0] = NAN;
+  CHECK(sv_trifocal_transfer(ctx, cameras, cameras + 12, cameras + 24, x1, x2, t) == SV_ERROR_INVALID_ARGUMENT);
+  sv_context_destroy(ctx);
+}
+
+static void test_index(const char *tmpdir) {
+  sv_context *ctx = sv_context_create();
+  sv_index *index = NULL, *back = NULL;
+  sv_index_options o;
+  sv_query_options q;
+  sv_query_result *res = NULL;
+  static double models[8][2 * 30];
+  double query[2 * 30], T[12], score;
+  const char *name = NULL;
+  char path[4096];
+  int m, i, accepted, inliers;
+  sv_index_options_init(&o);
+  CHECK(o.struct_size == sizeof o && o.kind == SV_INDEX_PLANE && o.level == SV_LEVEL_PROJECTIVE && o.sigma == 1.0);
+  o.level = SV_LEVEL_AFFINE;
+  o.sigma = 0.5;
+  CHECK(sv_index_create(ctx, &o, &index) == SV_OK && index != NULL);
+  for (m = 0; m < 8; ++m) {
+    char label[16];
+    for (i = 0; i < 60; ++i) models[m][i] = 320.0 + 300.0 * uniform();
+    snprintf(label, sizeof label, "model%d", m);
+    CHECK(sv_index_add_model(ctx, index, label, 30, models[m]) == SV_OK);
+  }
+  CHECK(sv_index_add_model(ctx, index, "few", 3, models[0]) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_index_build(ctx, index) == SV_OK);
+  CHECK(sv_index_num_models(index) == 8 && sv_index_num_codes(index) > 8 * 30);
+  /* Query: model 5 under an affine map. */
+  for (i = 0; i < 30; ++i) {
+    query[2 * i] = 0.9 * models[5][2 * i] + 0.2 * models[5][2 * i + 1] + 7.0;
+    query[2 * i + 1] = -0.1 * models[5][2 * i] + 1.1 * models[5][2 * i + 1] - 4.0;
+  }
+  sv_query_options_init(&q);
+  CHECK(q.top_k == 5 && q.accept_log_lr == 20.0);
+  q.top_k = 3;
+  CHECK(sv_index_query(ctx, index, 30, query, &q, &res) == SV_OK && res != NULL);
+  CHECK(strcmp(sv_query_result_status(res), "ok") == 0 && sv_query_result_num_matches(res) >= 1);
+  CHECK(sv_query_result_match(res, 0, &name, &score, &accepted, &inliers, T) == SV_OK);
+  CHECK(name && strcmp(name, "model5") == 0 && accepted == 1 && inliers >= 25 && score > 20);
+  CHECK(fabs(T[0] / T[8] - 0.9) < 1e-3 && fabs(T[2] / T[8] - 7.0) < 1e-2); /* the homography model → query */
+  CHECK(sv_query_result_match(res, 99, &name, &score, &accepted, &inliers, T) == SV_ERROR_INVALID_ARGUMENT);
+  sv_query_result_destroy(res);
+  /* Save, load, the same answer. */
+  snprintf(path, sizeof path, "%s/c_api_index.svx", tmpdir);
+  CHECK(sv_index_save(ctx, index, path) == SV_OK);
+  CHECK(sv_index_load(ctx, path, &back) == SV_OK && sv_index_num_codes(back) == sv_index_num_codes(index));
+  res = NULL;
+  CHECK(sv_index_query(ctx, back, 30, query, NULL, &res) == SV_OK);
+  CHECK(sv_query_result_match(res, 0, &name, NULL, NULL, NULL, NULL) == SV_OK && strcmp(name, "model5") == 0);
+  sv_query_result_destroy(res);
+  /* Too few points: a status, no match. */
+  res = NULL;
+  CHECK(sv_index_query(ctx, index, 3, query, NULL, &res) == SV_OK && sv_query_result_num_matches(res) == 0);
+  CHECK(strstr(sv_query_result_status(res), "too few") != NULL);
+  sv_query_result_destroy(res);
+  /* Bad input. */
+  CHECK(sv_index_query_space(ctx, index, 0, NULL, 0, query, query, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  query[0] = NAN;
+  CHECK(sv_index_query(ctx, index, 30, query, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_index_load(ctx, "/nonexistent/index.svx", &back) == SV_ERROR_IO);
+  CHECK(sv_index_load(ctx, tmpdir, &back) == SV_ERROR_IO); /* a folder, not an index */
+  o.kind = 9;
+  CHECK(sv_index_create(ctx, &o, &back) == SV_ERROR_INVALID_ARGUMENT && back == NULL);
+  o.kind = SV_INDEX_PLANE;
+  o.sigma = -1.0;
+  CHECK(sv_index_create(ctx, &o, &back) == SV_ERROR_INVALID_ARGUMENT);
+  q.struct_size = 0;
+  CHECK(sv_index_query(ctx, index, 30, query, &q, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_index_num_models(NULL) == 0);
+  sv_index_destroy(index);
+  sv_index_destroy(NULL);
+  sv_query_result_destroy(NULL);
+  sv_context_destroy(ctx);
+}
+
+static void test_colmap_model_and_database(const char *tmpdir) {
+  sv_context *ctx = sv_context_create();
+  sv_colmap_model *model = NULL;
+  sv_colmap_database *db = NULL;
+  sv_colmap_upgrade_options u;
+  char path[4096];
+  sv_colmap_upgrade_options_init(&u);
+  CHECK(u.struct_size == sizeof u && u.camera_model == SV_CAMERA_SIMPLE_RADIAL && u.seed == 0);
+  CHECK(sv_colmap_model_read(ctx, "/nonexistent/sparse", &model) == SV_ERROR_IO && model == NULL);
+  CHECK(sv_colmap_model_read(ctx, NULL, &model) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_colmap_upgrade(ctx, "/nonexistent/sparse", tmpdir, NULL) == SV_ERROR_IO);
+  u.intrinsics = 12;
+  CHECK(sv_colmap_upgrade(ctx, "/nonexistent/sparse", tmpdir, &u) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_colmap_database_read(ctx, "/nonexistent/database.db", &db) == SV_ERROR_IO && db == NULL);
+  snprintf(path, sizeof path, "%s/junk.db", tmpdir); /* written by test_colmap_bad_input */
+  CHECK(sv_colmap_database_read(ctx, path, &db) == SV_ERROR_IO);
+  CHECK(sv_colmap_model_num_images(NULL) == 0 && sv_colmap_database_num_images(NULL) == 0);
+  CHECK(sv_colmap_model_image(NULL, 0, NULL, NULL, NULL) == SV_ERROR_INVALID_ARGUMENT);
+  sv_colmap_model_destroy(NULL);
+  sv_colmap_database_destroy(NULL);
+  sv_context_destroy(ctx);
+}
+
 int main(int argc, char **argv) {
   test_version_and_context();
   test_fundamental();
   test_six_points();
   test_upgrade();
   test_colmap_bad_input(argc > 1 ? argv[1] : ".");
+  test_canonical_forms();
+  test_invariants_with_covariance();
+  test_transfer();
+  test_index(argc > 1 ? argv[1] : ".");
+  test_colmap_model_and_database(argc > 1 ? argv[1] : ".");
   if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
   else printf("C API: all checks passed\n");
   return failures ? 1 : 0;

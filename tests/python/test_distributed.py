@@ -132,7 +132,8 @@ def test_upgrade_many_of_colmap_models(tmp_path, client):
         rec.write_binary(str(folder))
         models[f"scene{i}"] = folder
     (tmp_path / "empty").mkdir()
-    res = svd.upgrade_many({**models, "empty": tmp_path / "empty"}, tmp_path / "out", client=client)
+    # Through the scheduler's address, as on a cluster started elsewhere.
+    res = svd.upgrade_many({**models, "empty": tmp_path / "empty"}, tmp_path / "out", scheduler=client.scheduler.address)
     for r, f in zip(res, (800.0, 1000.0)):
         assert r.status in ("ok", "near-critical"), r.message
         model = svc.read_model(r.model_path)

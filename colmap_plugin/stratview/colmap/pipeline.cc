@@ -187,6 +187,23 @@ struct UnionFind {
 
 }  // namespace
 
+UpgradeResult UpgradeModel(const Model& model, const UpgradeOptions& options) {
+  const ProjectiveImport imp = ImportProjective(model, RandomSpaceHomography(options.seed));
+  SelfCalibrationOptions o = options.ladder;
+  o.intrinsics = options.intrinsics;
+  o.calibration.square_pixels = o.bundle.square_pixels = true;
+  o.camera_model = options.camera_model;
+  o.principal_points.clear();
+  for (const auto& im : model.images) {
+    const Camera& c = model.CameraById(im.camera_id);
+    o.principal_points.emplace_back(0.5 * c.width, 0.5 * c.height);
+  }
+  UpgradeResult r;
+  r.ladder = SelfCalibrate(imp.cameras, imp.points, imp.observations, o);
+  if (r.ladder.HasMetricModel()) r.model = MetricModel(model, imp, r.ladder);
+  return r;
+}
+
 ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructOptions& options) {
   options.Check();
   ReconstructResult res;

@@ -76,4 +76,20 @@ struct ReconstructResult {
 // Throws std::invalid_argument for a database without usable images or pairs.
 ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructOptions& options = {});
 
+// The upgrade of a COLMAP model (`stratview upgrade`, sv_colmap_upgrade): its metric frame is
+// discarded by a random space homography (seeded), the ladder runs with square pixels and the
+// image centres as principal-point guesses, and the metric model is written with `camera_model`
+// (distortion estimated in the metric bundle adjustment).
+struct UpgradeOptions {
+  std::string intrinsics = "constant";  // "constant", "per_image" or "auto"
+  CameraModel camera_model = CameraModel::kSimpleRadial;
+  std::uint64_t seed = 0;               // of the homography that discards the metric frame
+  SelfCalibrationOptions ladder;        // intrinsics, camera model, principal points set from the above
+};
+struct UpgradeResult {
+  Model model;  // metric; empty unless ladder.HasMetricModel()
+  SelfCalibrationResult ladder;
+};
+UpgradeResult UpgradeModel(const Model& model, const UpgradeOptions& options = {});
+
 }  // namespace stratview::colmap
