@@ -412,6 +412,44 @@ static void test_index(const char *tmpdir) {
   sv_context_destroy(ctx);
 }
 
+static void test_space_index(void) {
+  sv_context *ctx = sv_context_create();
+  static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints], xy[2 * kViews * kPoints];
+  static double other[3 * kPoints];
+  sv_index *index = NULL;
+  sv_index_options o;
+  sv_query_result *res = NULL;
+  const char *name = NULL;
+  double P[12];
+  int accepted = 0, m, i;
+  make_scene(cameras, points, obs);
+  for (i = 0; i < kViews * kPoints; ++i) xy[2 * i] = obs[4 * i + 2], xy[2 * i + 1] = obs[4 * i + 3];
+  sv_index_options_init(&o);
+  o.kind = SV_INDEX_SPACE;
+  o.sigma = 0.5;
+  CHECK(sv_index_create(ctx, &o, &index) == SV_OK);
+  CHECK(sv_index_add_model(ctx, index, "scene", kPoints, points) == SV_OK);
+  for (m = 0; m < 3; ++m) {
+    char label[16];
+    for (i = 0; i < 3 * kPoints; ++i) other[i] = uniform();
+    snprintf(label, sizeof label, "other%d", m);
+    CHECK(sv_index_add_model(ctx, index, label, kPoints, other) == SV_OK);
+  }
+  CHECK(sv_index_build(ctx, index) == SV_OK);
+  /* The projective reconstruction (points in its frame, its cameras and their images) finds it. */
+  CHECK(sv_index_query_space(ctx, index, kPoints, points, kViews, cameras, xy, NULL, &res) == SV_OK);
+  CHECK(sv_query_result_num_matches(res) >= 1);
+  CHECK(sv_query_result_match(res, 0, &name, NULL, &accepted, NULL, P) == SV_OK);
+  CHECK(name && strcmp(name, "scene") == 0 && accepted == 1);
+  sv_query_result_destroy(res);
+  res = NULL;
+  CHECK(sv_index_query(ctx, index, kPoints, xy, NULL, &res) == SV_ERROR_INVALID_ARGUMENT && res == NULL); /* 2D query */
+  points[0] = NAN;
+  CHECK(sv_index_query_space(ctx, index, kPoints, points, kViews, cameras, xy, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  sv_index_destroy(index);
+  sv_context_destroy(ctx);
+}
+
 static void test_colmap_model_and_database(const char *tmpdir) {
   sv_context *ctx = sv_context_create();
   sv_colmap_model *model = NULL;
@@ -445,6 +483,7 @@ int main(int argc, char **argv) {
   test_invariants_with_covariance();
   test_transfer();
   test_index(argc > 1 ? argv[1] : ".");
+  test_space_index();
   test_colmap_model_and_database(argc > 1 ? argv[1] : ".");
   if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
   else printf("C API: all checks passed\n");

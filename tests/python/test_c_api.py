@@ -218,3 +218,55 @@ def test_colmap_model_read_and_upgrade_through_the_c_abi(ctx, tmp_path):
         LIB.sv_context_last_error(ctx)
     up = sv.colmap.read_model(out)
     assert abs(up.cameras[0].params[0] - 850.0) < 0.01 * 850.0
+
+
+def test_colmap_database_and_model_write_through_the_c_abi(ctx, tmp_path):
+    pycolmap = pytest.importorskip("pycolmap")
+    import stratview.colmap as svc
+
+    lib = ctypes.CDLL(sv.c_library("stratview_colmap_c"))
+    lib.sv_colmap_database_read.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.POINTER(ctypes.c_void_p)]
+    lib.sv_colmap_database_num_images.argtypes = [ctypes.c_void_p]
+    lib.sv_colmap_database_num_images.restype = ctypes.c_size_t
+    lib.sv_colmap_database_num_two_view_geometries.argtypes = [ctypes.c_void_p]
+    lib.sv_colmap_database_num_two_view_geometries.restype = ctypes.c_size_t
+    lib.sv_colmap_database_image.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_char_p),
+                                             ctypes.POINTER(ctypes.c_uint), ctypes.POINTER(ctypes.c_size_t)]
+    lib.sv_colmap_database_destroy.argtypes = [ctypes.c_void_p]
+    lib.sv_colmap_model_read.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.POINTER(ctypes.c_void_p)]
+    lib.sv_colmap_model_write.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int]
+    lib.sv_colmap_model_destroy.argtypes = [ctypes.c_void_p]
+    path = tmp_path / "db.db"
+    db = pycolmap.Database.open(str(path))
+    o = pycolmap.SyntheticDatasetOptions()
+    o.num_frames_per_rig = 5
+    o.num_points3D = 80
+    pycolmap.set_random_seed(2)
+    rec = pycolmap.synthesize_dataset(o, db)
+    db.close()
+    before = path.read_bytes()
+    d = ctypes.c_void_p()
+    assert lib.sv_colmap_database_read(ctx, str(path).encode(), ctypes.byref(d)) == 0
+    try:
+        ref = svc.read_database(path)
+        assert lib.sv_colmap_database_num_images(d) == len(ref.images)
+        assert lib.sv_colmap_database_num_two_view_geometries(d) == len(ref.pairs) > 0
+        name, iid, nk = ctypes.c_char_p(), ctypes.c_uint(), ctypes.c_size_t()
+        assert lib.sv_colmap_database_image(d, 0, ctypes.byref(name), ctypes.byref(iid), ctypes.byref(nk)) == 0
+        assert name.value.decode() == ref.images[0].name and iid.value == ref.images[0].image_id and nk.value > 0
+    finally:
+        lib.sv_colmap_database_destroy(d)
+    assert path.read_bytes() == before  # read-only
+    # A model read and written back as text by the C library reads as the same model.
+    (tmp_path / "bin").mkdir()
+    rec.write_binary(str(tmp_path / "bin"))
+    m = ctypes.c_void_p()
+    assert lib.sv_colmap_model_read(ctx, str(tmp_path / "bin").encode(), ctypes.byref(m)) == 0
+    try:
+        assert lib.sv_colmap_model_write(ctx, m, str(tmp_path / "txt").encode(), 1) == 0
+        assert lib.sv_colmap_model_write(ctx, m, None, 1) == -1
+    finally:
+        lib.sv_colmap_model_destroy(m)
+    a, b = svc.read_model(tmp_path / "bin"), svc.read_model(tmp_path / "txt")
+    assert (tmp_path / "txt" / "images.txt").exists() and len(a.images) == len(b.images)
+    assert np.allclose([p.xyz for p in a.points3D], [p.xyz for p in b.points3D])
