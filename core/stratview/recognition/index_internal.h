@@ -1,0 +1,727 @@
+// Internal (not installed): what the translation units of the invariant index share —
+// index_codes.cc (group codes, their gradients and tolerance boxes), index.cc (build, plane
+// queries, raw look-ups), index_space_query.cc (space queries), index_file.cc (the file format) —
+// and the index's implementation, InvariantIndex::Impl: the look-up structures (implicit k-d
+// tree with 16-bit node records, or a hash over quantile bins) and the query machinery shared by
+// plane and space queries (casting votes, ranking models, hypotheses, acceptance).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <set>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "stratview/base/check.h"
+#include "stratview/invariants/uncertainty.h"
+#include "stratview/recognition/index.h"
+
+namespace stratview {
+namespace index_internal {
+
+constexpr char kMagic[8] = {'S', 'V', 'I', 'N', 'D', 'E', 'X', '\0'};
+constexpr std::uint32_t kVersion = 2;  // 2: widest-dimension k-d splits, leaves of 16 (1: cyclic, 8)
+constexpr int kLeaf = 16;
+constexpr int kMaxGroup = 6;
+constexpr int kMaxDims = 30;  // the largest CodeDimension (plane, six points, projective)
+
+struct Entry {
+  std::uint32_t model;
+  std::array<std::uint32_t, kMaxGroup> p;  // model point indices in canonical order (first G used)
+};
+
+// Points per group and grouping neighbourhood of an index (0 in the options: the defaults).
+int GroupSize(IndexKind k, Stratum level, int group);
+int DefaultNeighbours(IndexKind k, int group);
+std::uint64_t Fnv1a(const char* data, size_t n);
+
+// Every point with each (G − 1)-subset of its k nearest neighbours, lexicographic.
+template <int G, typename Point>
+std::vector<std::array<int, G>> NearestGroups(const std::vector<Point>& pts, int neighbours) {
+  const int n = static_cast<int>(pts.size());
+  std::vector<std::array<int, G>> groups;
+  if (n < G) return groups;
+  const int k = std::min(neighbours, n - 1);
+  std::vector<std::pair<double, int>> d(static_cast<size_t>(n));
+  std::array<int, G - 1> c{};
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j)
+      d[static_cast<size_t>(j)] = {j == i ? std::numeric_limits<double>::infinity() : (pts[static_cast<size_t>(j)] - pts[static_cast<size_t>(i)]).squaredNorm(), j};
+    std::partial_sort(d.begin(), d.begin() + k, d.end());
+    std::iota(c.begin(), c.end(), 0);
+    while (true) {
+      std::array<int, G> g{};
+      g[0] = i;
+      for (int t = 0; t < G - 1; ++t) g[static_cast<size_t>(t + 1)] = d[static_cast<size_t>(c[static_cast<size_t>(t)])].second;
+      groups.push_back(g);
+      int t = G - 2;
+      while (t >= 0 && c[static_cast<size_t>(t)] == k - (G - 1) + t) --t;
+      if (t < 0) break;
+      ++c[static_cast<size_t>(t)];
+      for (int u = t + 1; u < G - 1; ++u) c[static_cast<size_t>(u)] = c[static_cast<size_t>(u - 1)] + 1;
+    }
+  }
+  return groups;
+}
+
+// Affine normalisation of 3D points: centroid to the origin, second moments to the identity.
+Vector3dList Whitened(const Vector3dList& p);
+// The values a space code sorts, in the points' order, and the canonical labelling (order).
+std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vector<int>* order);
+Eigen::VectorXd AsVector(const std::vector<double>& v);
+// The box of the sorted code from the values' intervals x_i ± k σ_i.
+CodeBox SortedBox(const Uncertain& raw, double sigmas);
+// The code box of five or six plane points with isotropic noise σ (and their labelling).
+CodeBox PlaneBox(const Vector2dList& f, Stratum level, double sigma, double sigmas, std::vector<int>* order);
+
+// Uniform grid over 2D points for nearest-neighbour look-ups within a radius.
+class PointGrid {
+ public:
+  PointGrid(const Vector2dList& p, double radius) : p_(p), r_(radius) {
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!std::isfinite(p[i].x()) || !std::isfinite(p[i].y())) continue;
+      grid_[Key(Cell(p[i].x()), Cell(p[i].y()))].push_back(static_cast<int>(i));
+      if (n_ == 0) lo_ = hi_ = p[i];
+      lo_ = lo_.cwiseMin(p[i]);
+      hi_ = hi_.cwiseMax(p[i]);
+      ++n_;
+    }
+  }
+  int Nearest(const Eigen::Vector2d& z) const {
+    const long cx = Cell(z.x()), cy = Cell(z.y());
+    int best = -1;
+    double bd = r_ * r_;
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = grid_.find(Key(cx + dx, cy + dy));
+        if (it == grid_.end()) continue;
+        for (int i : it->second) {
+          const double d = (p_[static_cast<size_t>(i)] - z).squaredNorm();
+          if (d <= bd) {
+            bd = d;
+            best = i;
+          }
+        }
+      }
+    return best;
+  }
+  bool Inside(const Eigen::Vector2d& z) const {
+    return n_ > 0 && z.x() >= lo_.x() && z.y() >= lo_.y() && z.x() <= hi_.x() && z.y() <= hi_.y();
+  }
+  // Chance that a random point of the extent lies within r of one of the points.
+  double Density() const {
+    const double area = std::max(1e-12, (hi_ - lo_).prod());
+    return std::min(0.99, static_cast<double>(n_) * M_PI * r_ * r_ / area);
+  }
+  const Eigen::Vector2d& lo() const { return lo_; }
+  const Eigen::Vector2d& hi() const { return hi_; }
+
+ private:
+  long Cell(double v) const { return static_cast<long>(std::floor(v / r_)); }
+  static std::uint64_t Key(long x, long y) {
+    return (static_cast<std::uint64_t>(x + (1l << 30)) << 32) ^ static_cast<std::uint64_t>(y + (1l << 30));
+  }
+  const Vector2dList& p_;
+  double r_;
+  size_t n_ = 0;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();
+  std::unordered_map<std::uint64_t, std::vector<int>> grid_;
+};
+
+// log of the likelihood ratio of k_in inliers among n_visible model points (p1: inlier
+// probability of a present model, p0: of a random point), the `fitted` ones left out.
+double LogLikelihoodRatio(int k_in, int n_visible, int fitted, double p1, double p0);
+
+}  // namespace index_internal
+
+struct InvariantIndex::Impl {
+  IndexOptions options;
+  bool built = false;
+  int pdim = 2, gsize = 5;
+  std::vector<std::string> names;
+  std::vector<std::uint64_t> first_point, num_points;
+  std::vector<double> coords;  // points, pdim per point
+  int dims = 0;
+  std::vector<float> codes;    // n × dims, in k-d tree order after Build
+  std::vector<index_internal::Entry> entries;  // same order
+  std::array<double, 2> bin_width{1, 1};
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> hash;
+
+  size_t size() const { return entries.size(); }
+  size_t num_points_total() const { return coords.size() / static_cast<size_t>(pdim); }
+  const float* code(size_t i) const { return codes.data() + i * static_cast<size_t>(dims); }
+  Vector2dList Plane(size_t mi) const {
+    Vector2dList p;
+    for (size_t i = first_point[mi]; i < first_point[mi] + num_points[mi]; ++i) p.emplace_back(coords[2 * i], coords[2 * i + 1]);
+    return p;
+  }
+  Vector3dList Space(size_t mi) const {
+    Vector3dList p;
+    for (size_t i = first_point[mi]; i < first_point[mi] + num_points[mi]; ++i)
+      p.emplace_back(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]);
+    return p;
+  }
+
+  // Implicit balanced k-d tree over the codes in stored order: the node of [a, b) (heap
+  // numbering: root 1, children 2t and 2t + 1) holds its median at mid = (a + b) / 2, the left
+  // child [a, mid) and the right one [mid + 1, b); ranges of ≤ `leaf` codes are leaves. Format 2
+  // splits each node on its widest dimension (bounding-box extent relative to the whole index's,
+  // lowest dimension on ties) — recomputed exactly from the stored codes at load, since minima
+  // and maxima do not depend on order; format 1 split on dimension depth % dims with leaves of 8.
+  int leaf = index_internal::kLeaf;
+  bool widest_split = true;
+  std::vector<float> extent;         // per dimension, of all codes (1 where they are all equal)
+  // Per node: its bounding box — pruning on every dimension —, quantised outward to 16 bits of
+  // the index's extent (lo rounded down, hi up: a node is never pruned that the exact box would
+  // keep, and the codes themselves are tested exactly), lo[dims] then hi[dims] side by side: one
+  // cache line per node visit, which is what a look-up mostly waits for (perf, 10⁶ codes).
+  std::vector<float> origin;            // per dimension, the least code
+  // Each node's record also holds its split: the median code's value on the split dimension (a
+  // float, 2 words) and the dimension (1 word, 1 of padding), so that a visit reads one record
+  // and not also the median code (at 10⁷ codes a look-up waits mostly for these loads).
+  std::vector<std::uint16_t> node_box;  // per node: lo[dims], hi[dims], split value, split dimension, 0
+  size_t Stride() const { return 2 * static_cast<size_t>(dims) + 4; }
+  const std::uint16_t* NodeBox(size_t t) const { return node_box.data() + t * Stride(); }
+  float SplitValue(const std::uint16_t* rec) const {
+    float v;
+    std::memcpy(&v, rec + 2 * dims, sizeof v);
+    return v;
+  }
+  double Quantised(double x, int d) const {
+    return std::clamp((x - origin[static_cast<size_t>(d)]) / extent[static_cast<size_t>(d)] * 65535.0, 0.0, 65535.0);
+  }
+
+  size_t NodeCount() const {
+    size_t nodes = 2;
+    while (nodes / 2 * static_cast<size_t>(leaf) < 2 * size() + 2) nodes *= 2;
+    return nodes;
+  }
+  void MakeExtent(const float* c, size_t n) {
+    extent.assign(static_cast<size_t>(dims), 1.0f);
+    origin.assign(static_cast<size_t>(dims), 0.0f);
+    for (int d = 0; d < dims; ++d) {
+      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+      for (size_t i = 0; i < n; ++i) {
+        lo = std::min(lo, c[i * static_cast<size_t>(dims) + static_cast<size_t>(d)]);
+        hi = std::max(hi, c[i * static_cast<size_t>(dims) + static_cast<size_t>(d)]);
+      }
+      if (hi > lo) extent[static_cast<size_t>(d)] = hi - lo;
+      if (n > 0) origin[static_cast<size_t>(d)] = lo;
+    }
+  }
+  int Widest(const float* lo, const float* hi) const {
+    int best = 0;
+    float w = -1;
+    for (int d = 0; d < dims; ++d) {
+      const float x = (hi[d] - lo[d]) / extent[static_cast<size_t>(d)];
+      if (x > w) {
+        w = x;
+        best = d;
+      }
+    }
+    return best;
+  }
+
+  void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi, const std::vector<float>& raw) {
+    if (hi - lo <= static_cast<size_t>(leaf)) return;
+    std::vector<float> bl(static_cast<size_t>(dims), std::numeric_limits<float>::infinity()),
+        bh(static_cast<size_t>(dims), -std::numeric_limits<float>::infinity());
+    for (size_t i = lo; i < hi; ++i)
+      for (int d = 0; d < dims; ++d) {
+        const float v = raw[perm[i] * static_cast<size_t>(dims) + static_cast<size_t>(d)];
+        bl[static_cast<size_t>(d)] = std::min(bl[static_cast<size_t>(d)], v);
+        bh[static_cast<size_t>(d)] = std::max(bh[static_cast<size_t>(d)], v);
+      }
+    const int dim = Widest(bl.data(), bh.data());
+    const size_t mid = (lo + hi) / 2;
+    std::nth_element(perm.begin() + static_cast<long>(lo), perm.begin() + static_cast<long>(mid),
+                     perm.begin() + static_cast<long>(hi), [&](std::uint32_t a, std::uint32_t b) {
+                       return raw[a * static_cast<size_t>(dims) + dim] < raw[b * static_cast<size_t>(dims) + dim];
+                     });
+    BuildTree(perm, lo, mid, raw);
+    BuildTree(perm, mid + 1, hi, raw);
+  }
+
+  // Node records (boxes and splits) from the stored codes (after build and load).
+  void BuildBounds() {
+    const size_t nodes = NodeCount();
+    const size_t D = static_cast<size_t>(dims);
+    std::vector<float> box(2 * nodes * D);
+    for (size_t t = 0; t < nodes; ++t) {
+      std::fill(box.begin() + static_cast<long>(2 * t * D), box.begin() + static_cast<long>((2 * t + 1) * D),
+                std::numeric_limits<float>::infinity());
+      std::fill(box.begin() + static_cast<long>((2 * t + 1) * D), box.begin() + static_cast<long>((2 * t + 2) * D),
+                -std::numeric_limits<float>::infinity());
+    }
+    std::vector<Split> split(nodes);
+    Bound(box, split, 1, 0, size(), 0);
+    node_box.assign(nodes * Stride(), 0);
+    for (size_t t = 0; t < nodes; ++t) {
+      std::uint16_t* rec = node_box.data() + t * Stride();
+      for (int d = 0; d < dims; ++d) {
+        const float lo = box[2 * t * D + static_cast<size_t>(d)], hi = box[(2 * t + 1) * D + static_cast<size_t>(d)];
+        if (!(lo <= hi)) continue;  // an empty (unused) node: never visited
+        rec[d] = static_cast<std::uint16_t>(std::floor(Quantised(lo, d)));
+        rec[D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi, d)));
+      }
+      std::memcpy(rec + 2 * D, &split[t].value, sizeof(float));
+      rec[2 * D + 2] = split[t].dim;
+    }
+  }
+  struct Split {
+    std::uint16_t dim = 0;
+    float value = 0;  // the median code's on dim
+  };
+  void Bound(std::vector<float>& box, std::vector<Split>& split, size_t t, size_t a, size_t b, int depth) {
+    float* lo = box.data() + 2 * t * static_cast<size_t>(dims);
+    float* hi = lo + dims;
+    auto grow = [&](const float* l, const float* h) {
+      for (int d = 0; d < dims; ++d) {
+        lo[d] = std::min(lo[d], l[d]);
+        hi[d] = std::max(hi[d], h[d]);
+      }
+    };
+    if (b - a <= static_cast<size_t>(leaf)) {
+      for (size_t i = a; i < b; ++i) grow(code(i), code(i));
+      return;
+    }
+    const size_t mid = (a + b) / 2;
+    Bound(box, split, 2 * t, a, mid, depth + 1);
+    Bound(box, split, 2 * t + 1, mid + 1, b, depth + 1);
+    grow(code(mid), code(mid));
+    for (const size_t c : {2 * t, 2 * t + 1}) {
+      const float* cl = box.data() + 2 * c * static_cast<size_t>(dims);
+      grow(cl, cl + dims);
+    }
+    split[t].dim = static_cast<std::uint16_t>(widest_split ? Widest(lo, hi) : depth % dims);
+    split[t].value = code(mid)[split[t].dim];
+  }
+
+  // A double box as the float box holding exactly the same float codes: x ≥ lo ⟺ x ≥ (the
+  // least float ≥ lo), x ≤ hi ⟺ x ≤ (the greatest float ≤ hi).
+  struct FloatBox {
+    std::array<float, index_internal::kMaxDims> lo, hi;
+    std::array<std::uint16_t, index_internal::kMaxDims> qlo, qhi;  // the box quantised outward like the node boxes
+  };
+  FloatBox ToFloat(const double* lo, const double* hi) const {
+    FloatBox b;
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    for (int d = 0; d < dims; ++d) {
+      float l = static_cast<float>(lo[d]), h = static_cast<float>(hi[d]);
+      if (static_cast<double>(l) < lo[d]) l = std::nextafter(l, inf);
+      if (static_cast<double>(h) > hi[d]) h = std::nextafter(h, -inf);
+      b.lo[static_cast<size_t>(d)] = l;
+      b.hi[static_cast<size_t>(d)] = h;
+      b.qlo[static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::floor(Quantised(lo[d], d)));
+      b.qhi[static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi[d], d)));
+    }
+    return b;
+  }
+  // Whether node t's box meets the query box, and whether code i lies in it. With SSE2 (every
+  // x86-64) all dimensions are compared at once — 8 or 4 per instruction, a last block
+  // overlapping the previous one — and the one branch left (mostly "no") is well predicted; a
+  // branch per dimension is mispredicted about once per node or code.
+  bool Meets(size_t t, const FloatBox& b) const {
+    const std::uint16_t* nl = NodeBox(t);
+    const std::uint16_t* nh = nl + dims;
+#if defined(__SSE2__)
+    // Unsigned 16-bit order as signed order after flipping the top bit.
+    const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
+    __m128i bad = _mm_setzero_si128();
+    auto block = [&](int d, auto load) {
+      const __m128i l = _mm_xor_si128(load(nl + d), flip), h = _mm_xor_si128(load(nh + d), flip);
+      const __m128i ql = _mm_xor_si128(load(b.qlo.data() + d), flip), qh = _mm_xor_si128(load(b.qhi.data() + d), flip);
+      bad = _mm_or_si128(bad, _mm_or_si128(_mm_cmpgt_epi16(ql, h), _mm_cmpgt_epi16(l, qh)));
+    };
+    auto load8 = [](const std::uint16_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
+    auto load4 = [](const std::uint16_t* p) { return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)); };
+    int d = 0;
+    for (; d + 8 <= dims; d += 8) block(d, load8);
+    for (; d + 4 <= dims; d += 4) block(d, load4);
+    if (d < dims) block(dims - 4, load4);  // dims ≥ 5 always
+    return _mm_movemask_epi8(bad) == 0;
+#else
+    for (int d = 0; d < dims; ++d)
+      if (nh[d] < b.qlo[static_cast<size_t>(d)] || nl[d] > b.qhi[static_cast<size_t>(d)]) return false;
+    return true;
+#endif
+  }
+  bool InBox(size_t i, const FloatBox& b) const {
+    const float* c = code(i);
+#if defined(__SSE2__)
+    __m128 bad = _mm_setzero_ps();
+    auto block = [&](int d) {
+      const __m128 x = _mm_loadu_ps(c + d);
+      bad = _mm_or_ps(bad, _mm_or_ps(_mm_cmplt_ps(x, _mm_loadu_ps(b.lo.data() + d)), _mm_cmpgt_ps(x, _mm_loadu_ps(b.hi.data() + d))));
+    };
+    int d = 0;
+    for (; d + 4 <= dims; d += 4) block(d);
+    if (d < dims) block(dims - 4);
+    return _mm_movemask_ps(bad) == 0;
+#else
+    for (int d = 0; d < dims; ++d)
+      if (c[d] < b.lo[static_cast<size_t>(d)] || c[d] > b.hi[static_cast<size_t>(d)]) return false;
+    return true;
+#endif
+  }
+
+  // Box range search of the implicit tree, iterative (an explicit stack of nodes).
+  // Stops (returns false) once more than `limit` codes were found (0: no limit).
+  bool Search(const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v, std::vector<std::uint32_t>& out, size_t limit) const {
+    const FloatBox box = ToFloat(lo_v.data(), hi_v.data());
+    struct Range {
+      size_t a, b, t;
+    };
+    Range stack[128];
+    // A pushed node's record is fetched while the search goes on (perf at 10⁷ codes: most of the
+    // look-up time is waiting for records and leaf codes; prefetching the leaves' codes as well
+    // made no difference beyond the noise).
+    auto Push = [&](const Range& r) {
+#if defined(__GNUC__)
+      __builtin_prefetch(NodeBox(r.t));
+      __builtin_prefetch(NodeBox(r.t) + Stride() - 1);  // a record (48 bytes for 10 dimensions) may span two lines
+#else
+      (void)r;
+#endif
+    };
+    int top = 0;
+    stack[top++] = {0, size(), 1};
+    while (top > 0) {
+      if (limit > 0 && out.size() > limit) return false;
+      const Range r = stack[--top];
+      if (!Meets(r.t, box)) continue;
+      if (r.b - r.a <= static_cast<size_t>(leaf)) {
+        for (size_t i = r.a; i < r.b; ++i)
+          if (InBox(i, box)) out.push_back(static_cast<std::uint32_t>(i));
+        continue;
+      }
+      const size_t mid = (r.a + r.b) / 2;
+      const std::uint16_t* rec = NodeBox(r.t);
+      const size_t dim = rec[2 * dims + 2];
+      const float v = SplitValue(rec);
+      const bool right = box.hi[dim] >= v, left = box.lo[dim] <= v;
+      if (right && left && InBox(mid, box)) out.push_back(static_cast<std::uint32_t>(mid));
+      if (right) Push(stack[top++] = {mid + 1, r.b, 2 * r.t + 1});
+      if (left) Push(stack[top++] = {r.a, mid, 2 * r.t});
+    }
+    return limit == 0 || out.size() <= limit;
+  }
+
+  // Σ ((x − c)/sd)² of a code (scaled: w = 1/sd).
+  double Scaled2(size_t i, const double* c, const double* w) const {
+    const float* x = code(i);
+    double d2 = 0;
+    for (int d = 0; d < dims; ++d) {
+      const double e = (x[d] - c[d]) * w[d];
+      d2 += e * e;
+    }
+    return d2;
+  }
+
+  // Hash: quantile (equal-population) bins on the four dimensions of largest spread (the LLAH
+  // idea), recomputed deterministically from the stored codes at build and load.
+  std::vector<int> hash_dims;
+  std::vector<std::vector<double>> edges;  // interior bin edges per hashed dimension
+
+  int Bin(int k, double v) const {
+    const auto& e = edges[static_cast<size_t>(k)];
+    return static_cast<int>(std::upper_bound(e.begin(), e.end(), v) - e.begin());
+  }
+
+  void BuildHash() {
+    hash.clear();
+    hash_dims.clear();
+    edges.clear();
+    const size_t n = size();
+    std::vector<std::pair<double, int>> spread;
+    std::vector<double> col(n);
+    for (int d = 0; d < dims; ++d) {
+      for (size_t i = 0; i < n; ++i) col[i] = code(i)[d];
+      std::sort(col.begin(), col.end());
+      spread.push_back({col[(3 * n) / 4] - col[n / 4], d});
+    }
+    std::sort(spread.rbegin(), spread.rend());
+    const int h = std::min(dims, 4);
+    const int bins = std::clamp(static_cast<int>(std::pow(static_cast<double>(n) / 8.0, 1.0 / h)), 1, 32);
+    for (int k = 0; k < h; ++k) {
+      const int d = spread[static_cast<size_t>(k)].second;
+      hash_dims.push_back(d);
+      for (size_t i = 0; i < n; ++i) col[i] = code(i)[d];
+      std::sort(col.begin(), col.end());
+      std::vector<double> e;
+      for (int b = 1; b < bins; ++b) e.push_back(col[(static_cast<size_t>(b) * n) / static_cast<size_t>(bins)]);
+      edges.push_back(e);
+    }
+    for (size_t i = 0; i < n; ++i) {
+      std::uint64_t key = 0;
+      for (int k = 0; k < h; ++k) key = key * 64 + static_cast<std::uint64_t>(Bin(k, code(i)[hash_dims[static_cast<size_t>(k)]]));
+      hash[key].push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+
+  // The codes in the box [lo, hi]; false (and a partial `out`) once more than `limit` (> 0) were found.
+  bool Lookup(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, std::vector<std::uint32_t>& out, size_t limit = 0) const {
+    if (options.structure == IndexStructure::kdtree) return Search(lo, hi, out, limit);
+    // Multi-probe: every bucket the box overlaps in the hashed dimensions (none is skipped).
+    const int h = static_cast<int>(hash_dims.size());
+    std::array<int, 4> b{}, e{}, cur{};
+    for (int k = 0; k < h; ++k) {
+      b[static_cast<size_t>(k)] = Bin(k, lo(hash_dims[static_cast<size_t>(k)]));
+      e[static_cast<size_t>(k)] = Bin(k, hi(hash_dims[static_cast<size_t>(k)]));
+    }
+    cur = b;
+    const FloatBox box = ToFloat(lo.data(), hi.data());
+    while (true) {
+      std::uint64_t key = 0;
+      for (int k = 0; k < h; ++k) key = key * 64 + static_cast<std::uint64_t>(cur[static_cast<size_t>(k)]);
+      const auto it = hash.find(key);
+      if (it != hash.end())
+        for (std::uint32_t i : it->second)
+          if (InBox(i, box)) out.push_back(i);
+      if (limit > 0 && out.size() > limit) return false;
+      int k = h - 1;
+      while (k >= 0 && cur[static_cast<size_t>(k)] == e[static_cast<size_t>(k)]) {
+        cur[static_cast<size_t>(k)] = b[static_cast<size_t>(k)];
+        --k;
+      }
+      if (k < 0) break;
+      ++cur[static_cast<size_t>(k)];
+    }
+    return true;
+  }
+
+  // ---- query machinery shared by plane and space
+  struct Vote {
+    std::uint32_t entry;
+    std::array<int, index_internal::kMaxGroup> query;  // query point indices in canonical order
+    float distance;                    // normalised code distance (in propagated σ's, RMS over dimensions)
+  };
+  using Votes = std::unordered_map<std::uint32_t, std::vector<Vote>>;
+
+  // The codes in the box [lo, hi] about c, scored by the squared scaled distance Σ ((x − c)/sd)²;
+  // with k > 0 only the k closest (`ties`: and every code as close as the k-th — a set that does not
+  // depend on where the codes sit in the index). Empty, and false, when the box holds more than
+  // `limit` (> 0) codes. `score` false (and k = 0): `hits` only.
+  bool Closest(const Eigen::VectorXd& c, const Eigen::VectorXd& sd, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, size_t k,
+               size_t limit, std::vector<std::uint32_t>& hits, std::vector<std::pair<double, std::uint32_t>>& scored,
+               bool score = true, bool ties = false) const {
+    hits.clear();
+    scored.clear();
+    if (!Lookup(lo, hi, hits, limit)) return false;
+    if (!score && k == 0) return true;
+    scored.reserve(hits.size());
+    std::array<double, index_internal::kMaxDims> cc{}, w{};
+    for (int d = 0; d < dims; ++d) {
+      cc[static_cast<size_t>(d)] = c(d);
+      w[static_cast<size_t>(d)] = 1.0 / sd(d);
+    }
+    for (std::uint32_t h : hits) scored.push_back({Scaled2(h, cc.data(), w.data()), h});
+    if (k > 0 && scored.size() > k) {
+      std::nth_element(scored.begin(), scored.begin() + static_cast<long>(k), scored.end());
+      if (!ties) {
+        scored.resize(k);
+      } else {
+        const double kth = std::max_element(scored.begin(), scored.begin() + static_cast<long>(k))->first;
+        scored.erase(std::partition(scored.begin(), scored.end(), [kth](const auto& x) { return x.first <= kth; }),
+                     scored.end());
+      }
+    }
+    return true;
+  }
+
+  // Per dimension the larger half-width of the box about its code.
+  static Eigen::VectorXd HalfWidth(const CodeBox& b) { return (b.code - b.lo).cwiseMax(b.hi - b.code); }
+
+  // Looks one query code up and records the votes of its `max_votes` closest hits in its
+  // tolerance box (0: every hit); returns the number of votes cast. Vote distances are in the
+  // sorted code's σ's (b.sd).
+  // Stage census records the code's hit count and closest distances instead of voting; given
+  // code_vote_limits, the code's limit replaces max_votes_per_code / max_hits_per_code.
+  long Cast(const CodeBox& b, const std::array<int, index_internal::kMaxGroup>& qo, const QueryOptions& o, Votes& votes,
+            std::vector<std::uint32_t>& hits, QueryResult& r) const {
+    std::vector<std::pair<double, std::uint32_t>> scored;
+    const size_t code = static_cast<size_t>(r.query_codes - 1);
+    const size_t max_hits = static_cast<size_t>(o.max_hits_per_code);
+    if (o.stage == QueryStage::census) {
+      std::vector<double> d2s;
+      if (Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(o.max_votes_per_code), max_hits, hits, scored,
+                  o.max_votes_per_code > 0, true)) {
+        r.code_hits.push_back(static_cast<int>(hits.size()));
+        for (const auto& sc : scored) d2s.push_back(sc.first);
+        std::sort(d2s.begin(), d2s.end());
+      } else {
+        r.code_hits.push_back(static_cast<int>(max_hits + 1));
+      }
+      r.code_distances.push_back(std::move(d2s));
+      return 0;
+    }
+    if (!o.code_vote_limits.empty()) {
+      STRATVIEW_CHECK(code < o.code_vote_limits.size(), "code_vote_limits holds " << o.code_vote_limits.size()
+                                                            << " limits, the query has more codes");
+      const double limit = o.code_vote_limits[code];
+      if (limit < 0) {
+        ++r.uninformative_codes;
+        return 0;
+      }
+      Closest(b.code, b.sd, b.lo, b.hi, 0, 0, hits, scored);
+      scored.erase(std::remove_if(scored.begin(), scored.end(), [&](const auto& sc) { return sc.first > limit; }),
+                   scored.end());
+    } else if (!Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(o.max_votes_per_code), max_hits, hits, scored, true,
+                        true)) {
+      ++r.uninformative_codes;
+      return 0;
+    }
+    for (const auto& [d2, h] : scored) votes[entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / dims))});
+    return static_cast<long>(scored.size());
+  }
+
+  // A sampler seed of a model that depends on its name only, so that a model's hypotheses are the
+  // same in every index that holds it (shards of one library): FNV-1a of the name.
+  std::uint32_t ModelSeed(std::uint32_t model, std::uint32_t salt) const {
+    std::uint32_t h = 2166136261u ^ salt;
+    for (const unsigned char c : names[model]) h = (h ^ c) * 16777619u;
+    return h;
+  }
+
+  // A query group's code box with its canonical labelling votes; counts it in the result.
+  template <size_t G>
+  void CastGroup(const CodeBox& b, const std::array<int, G>& g, const std::vector<int>& order, const QueryOptions& o,
+                 Votes& votes, std::vector<std::uint32_t>& hits, QueryResult& r) const {
+    std::array<int, index_internal::kMaxGroup> qo{};
+    for (size_t k = 0; k < G; ++k) qo[k] = g[static_cast<size_t>(order[k])];
+    ++r.query_codes;
+    r.candidates += Cast(b, qo, o, votes, hits, r);
+  }
+
+  double InlierRadius(const QueryOptions& o) const { return o.inlier_px > 0 ? o.inlier_px : 3 * options.sigma + 1.0; }
+
+  // The empty best match of a model before its hypotheses are scored.
+  RecognitionMatch NewMatch(std::uint32_t model, size_t votes_cast) const {
+    RecognitionMatch best;
+    best.name = names[model];
+    best.kind = options.kind;
+    best.votes = static_cast<int>(votes_cast);
+    best.model_points = static_cast<int>(num_points[model]);
+    best.score = -std::numeric_limits<double>::infinity();
+    return best;
+  }
+
+  // Models ranked by weighted votes (a match at d σ weighs exp(−d²/2)); within a model the
+  // votes are sorted closest code first. Returns the models to verify.
+  // The votes are ordered, and summed in that order, by what does not depend on where the model
+  // sits in the index (distance, then the model's and the query's points), so that shards rank
+  // as one index does; ties between models go to the name. Fills r.model_votes.
+  std::vector<std::uint32_t> Rank(Votes& votes, const QueryOptions& o, QueryResult& r) const {
+    std::vector<std::pair<double, std::uint32_t>> ranked;
+    for (auto& [model, v] : votes) {
+      std::sort(v.begin(), v.end(), [&](const Vote& a, const Vote& b) {
+        if (a.distance != b.distance) return a.distance < b.distance;
+        const auto& pa = entries[a.entry].p;
+        const auto& pb = entries[b.entry].p;
+        if (pa != pb) return std::lexicographical_compare(pa.begin(), pa.end(), pb.begin(), pb.end());
+        return a.query < b.query;
+      });
+      double w = 0;
+      for (const auto& x : v) w += std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
+      if (w >= o.min_vote_weight) ranked.push_back({w, model});
+    }
+    std::sort(ranked.begin(), ranked.end(), [&](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first > b.first : names[a.second] < names[b.second];
+    });
+    const size_t consider = std::min(ranked.size(), static_cast<size_t>(o.max_models > 0 ? o.max_models : std::max(4 * o.top_k, 64)));
+    std::vector<std::uint32_t> out;
+    for (size_t t = 0; t < consider; ++t) {
+      out.push_back(ranked[t].second);
+      r.model_votes.push_back({names[ranked[t].second], ranked[t].first});
+    }
+    return out;
+  }
+
+  // Hypotheses for one model: each of its closest group matches (gsize correspondences), then a
+  // RANSAC over correspondence votes — every matched group votes for its point pairs; the pairs
+  // the model's groups agree on are sampled in minimal sets (robust when the codes alone are not
+  // discriminative). `fit` receives (model point, query point) pairs.
+  template <typename Fit>
+  void Hypotheses(std::uint32_t model, const std::vector<Vote>& v, size_t n_query, int minimal, const QueryOptions& o,
+                  Fit&& fit) const {
+    using Pairs = std::vector<std::pair<std::uint32_t, int>>;
+    for (size_t h = 0; h < std::min(v.size(), static_cast<size_t>(o.max_hypotheses_per_model)); ++h) {
+      const index_internal::Entry& e = entries[v[h].entry];
+      Pairs pairs;
+      for (int k = 0; k < gsize; ++k) pairs.push_back({e.p[static_cast<size_t>(k)], v[h].query[static_cast<size_t>(k)]});
+      fit(pairs);
+    }
+    const Pairs top = TopPairs(model, v, n_query);
+    if (static_cast<int>(top.size()) < minimal + 1) return;
+    std::mt19937 sampler(ModelSeed(model, 7u));
+    for (int it = 0; it < o.max_hypotheses_per_model; ++it) fit(Sample(top, minimal, sampler));
+  }
+
+  // `minimal` distinct pairs of `top`, drawn at random.
+  static std::vector<std::pair<std::uint32_t, int>> Sample(const std::vector<std::pair<std::uint32_t, int>>& top, int minimal,
+                                                           std::mt19937& sampler) {
+    std::vector<int> pick;
+    while (static_cast<int>(pick.size()) < minimal) {
+      const int c = static_cast<int>(sampler() % top.size());
+      if (std::find(pick.begin(), pick.end(), c) == pick.end()) pick.push_back(c);
+    }
+    std::vector<std::pair<std::uint32_t, int>> pairs;
+    for (int c : pick) pairs.push_back(top[static_cast<size_t>(c)]);
+    return pairs;
+  }
+
+  // The (≤ 30) most voted (model point, query point) pairs of a model, one-to-one; a pair's
+  // weight sums its group matches' exp(−d²/2).
+  std::vector<std::pair<std::uint32_t, int>> TopPairs(std::uint32_t model, const std::vector<Vote>& v, size_t n_query) const {
+    using Pairs = std::vector<std::pair<std::uint32_t, int>>;
+    const size_t np = num_points[model];
+    std::vector<double> pair_votes(np * n_query, 0.0);  // dense: model point × query point
+    for (const auto& x : v) {
+      const double w = std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
+      const index_internal::Entry& e = entries[x.entry];
+      for (int k = 0; k < gsize; ++k)
+        pair_votes[e.p[static_cast<size_t>(k)] * n_query + static_cast<size_t>(x.query[static_cast<size_t>(k)])] += w;
+    }
+    std::vector<std::pair<double, std::pair<std::uint32_t, int>>> pv;
+    for (size_t i = 0; i < pair_votes.size(); ++i)
+      if (pair_votes[i] > 0) pv.push_back({pair_votes[i], {static_cast<std::uint32_t>(i / n_query), static_cast<int>(i % n_query)}});
+    std::sort(pv.rbegin(), pv.rend());
+    Pairs top;
+    std::set<std::uint32_t> seen_m;
+    std::set<int> seen_q;
+    for (const auto& [w, key] : pv) {
+      if (top.size() >= 30) break;
+      if (seen_m.count(key.first) || seen_q.count(key.second)) continue;
+      seen_m.insert(key.first);
+      seen_q.insert(key.second);
+      top.push_back(key);
+    }
+    return top;
+  }
+
+  static void Finish(std::vector<RecognitionMatch>& matches, long hypotheses, const QueryOptions& o, QueryResult& r) {
+    const double threshold = o.accept_log_lr + std::log(std::max<long>(1, hypotheses));
+    for (auto& mt : matches) mt.accepted = mt.score > threshold;
+    // Ties (e.g. models no hypothesis supports, score 0) go to the name: the order is the same in
+    // every index that holds the models (shards of one library).
+    std::sort(matches.begin(), matches.end(),
+              [](const auto& x, const auto& y) { return x.score != y.score ? x.score > y.score : x.name < y.name; });
+    if (matches.size() > static_cast<size_t>(o.top_k)) matches.resize(static_cast<size_t>(o.top_k));
+    r.matches = matches;
+    r.hypotheses = hypotheses;
+    r.status = "ok";
+  }
+};
+
+}  // namespace stratview

@@ -1,0 +1,332 @@
+// Space queries of the invariant index (index.h): a 3D structure with the cameras that saw it,
+// its groups' codes with tolerances from re-triangulation, verification by projection.
+#include "stratview/recognition/index.h"
+
+#include <Eigen/Dense>
+#include <map>
+#include <tuple>
+
+#include "stratview/base/homogeneous.h"
+#include "stratview/invariants/space.h"
+#include "stratview/projective/reconstruction.h"
+#include "index_internal.h"
+
+namespace stratview {
+
+using namespace index_internal;
+
+namespace {
+
+// Normalised linear estimate of the 4×4 H with x_c ∼ P_c H X for observations (camera c, X, x):
+// two rows of [x]ₓ P_c H X = 0 per observation (model points and images Hartley-normalised).
+Eigen::Matrix4d SpaceHomographyFromImages(const Matrix34dList& P, const std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>>& obs) {
+  STRATVIEW_CHECK(obs.size() >= 8, "too few observations for a projective map of space");
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& o : obs) c += std::get<1>(o);
+  c /= static_cast<double>(obs.size());
+  double d = 0;
+  for (const auto& o : obs) d += (std::get<1>(o) - c).norm();
+  d /= static_cast<double>(obs.size());
+  STRATVIEW_CHECK(d > 0, "degenerate configuration: the model points coincide");
+  Eigen::Matrix4d N = Eigen::Matrix4d::Identity();
+  N.topLeftCorner<3, 3>() *= std::sqrt(3.0) / d;
+  N.topRightCorner<3, 1>() = -std::sqrt(3.0) / d * c;
+  std::vector<Vector3dList> per_camera(P.size());
+  for (const auto& o : obs) per_camera[static_cast<size_t>(std::get<0>(o))].push_back(std::get<2>(o).homogeneous());
+  std::vector<Eigen::Matrix3d> T(P.size(), Eigen::Matrix3d::Identity());
+  std::vector<Matrix3x4d> Pn(P.size());
+  for (size_t k = 0; k < P.size(); ++k) {
+    if (per_camera[k].size() >= 2) T[k] = HartleyNormalization(per_camera[k]);
+    Pn[k] = T[k] * P[k];
+    Pn[k] /= Pn[k].norm();
+  }
+  Eigen::MatrixXd A(2 * static_cast<Eigen::Index>(obs.size()), 16);
+  Eigen::Index row = 0;
+  for (const auto& o : obs) {
+    const size_t k = static_cast<size_t>(std::get<0>(o));
+    const Eigen::Vector2d x = (T[k] * std::get<2>(o).homogeneous()).hnormalized();
+    const Eigen::Vector4d X = N * std::get<1>(o).homogeneous();
+    // (P H X)_i = Σ_ab P_ia H_ab X_b: the coefficient of H_ab is P_ia X_b.
+    Eigen::Matrix<double, 3, 16> J;
+    for (int i = 0; i < 3; ++i)
+      for (int a = 0; a < 4; ++a) J.block<1, 4>(i, 4 * a) = Pn[k](i, a) * X.transpose();
+    A.row(row++) = x.x() * J.row(2) - J.row(0);
+    A.row(row++) = x.y() * J.row(2) - J.row(1);
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  STRATVIEW_CHECK(sv(14) > 1e-10 * sv(0), "degenerate configuration for a projective map of space");
+  const Eigen::VectorXd h = svd.matrixV().col(15);
+  Eigen::Matrix4d H;
+  for (int a = 0; a < 4; ++a) H.row(a) = h.segment<4>(4 * a).transpose();
+  H = H * N;
+  return H / H.norm();
+}
+
+}  // namespace
+
+QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) const {
+  const Impl& m = *impl_;
+  STRATVIEW_CHECK(m.options.kind == IndexKind::space, "a plane index is queried with 2D points");
+  STRATVIEW_CHECK(m.built, "build() the index before querying it");
+  o.Check();
+  const size_t n = sq.points.size(), nc = sq.cameras.size();
+  STRATVIEW_CHECK(nc >= 1, "a space query needs at least one camera (verification projects the model)");
+  STRATVIEW_CHECK(sq.observations.size() == nc, "observations must hold one list per camera (" << nc << " cameras, "
+                                                                                            << sq.observations.size() << " lists)");
+  for (size_t c = 0; c < nc; ++c) {
+    CheckFinite(sq.cameras[c], "camera");
+    STRATVIEW_CHECK(sq.observations[c].size() == n, "observations of camera " << c << " have " << sq.observations[c].size()
+                                                                              << " entries for " << n << " points");
+    for (const auto& x : sq.observations[c])
+      STRATVIEW_CHECK(std::isfinite(x.x()) == std::isfinite(x.y()), "an observation must have both coordinates or none (NaN)");
+  }
+  for (const auto& X : sq.points) CheckFinite(X, "query point");
+  QueryResult r;
+  // Points with ≥ 2 observations: their code covariance comes from the image noise through triangulation.
+  std::vector<int> usable;
+  std::vector<std::vector<int>> seen(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t c = 0; c < nc; ++c)
+      if (std::isfinite(sq.observations[c][i].x())) seen[i].push_back(static_cast<int>(c));
+    if (seen[i].size() >= 2) usable.push_back(static_cast<int>(i));
+  }
+  const int need = std::max(6, o.min_points);
+  if (static_cast<int>(usable.size()) < need) {
+    r.status = "too few query points seen in two views (" + std::to_string(usable.size()) + "; at least " +
+               std::to_string(need) + ")";
+    return r;
+  }
+  const Stratum level = m.options.level;
+  const int qn = o.query_neighbours > 0 ? o.query_neighbours : m.options.neighbours;
+  std::vector<std::array<int, 6>> groups;
+  if (level == Stratum::projective) {
+    // A projective frame has no meaningful distances: neighbours in the first camera's image.
+    Vector2dList z;
+    for (int i : usable) {
+      const Eigen::Vector3d y = sq.cameras[0] * sq.points[static_cast<size_t>(i)];
+      z.push_back(std::abs(y(2)) > 1e-12 * y.norm() ? Eigen::Vector2d(y.hnormalized()) : Eigen::Vector2d(1e12, 1e12));
+    }
+    groups = NearestGroups<6>(z, qn);
+  } else {
+    Vector3dList z;
+    for (int i : usable) {
+      const Eigen::Vector4d& X = sq.points[static_cast<size_t>(i)];
+      STRATVIEW_CHECK(std::abs(X(3)) > 1e-12 * X.norm(), "a query at the " << StratumName(level) << " level needs finite points");
+      z.push_back(X.hnormalized());
+    }
+    groups = NearestGroups<6>(level == Stratum::affine ? Whitened(z) : z, qn);
+  }
+  // Each usable point triangulated from (at most three of) its observations, with the covariance
+  // of its homogeneous (unit) vector from σ on each image coordinate (first order, numeric); a
+  // group's code covariance follows by the chain rule through the block-diagonal point covariances.
+  std::vector<Eigen::Vector4d> tri(n, Eigen::Vector4d::Zero());
+  std::vector<Eigen::Matrix4d> tri_cov(n, Eigen::Matrix4d::Zero());
+  std::vector<char> tri_ok(n, 0);
+  for (int i : usable) {
+    const auto& vs = seen[static_cast<size_t>(i)];
+    const size_t nv = std::min<size_t>(3, vs.size());
+    Matrix34dList Ps;
+    Eigen::VectorXd x(2 * static_cast<Eigen::Index>(nv));
+    for (size_t k = 0; k < nv; ++k) {
+      Ps.push_back(sq.cameras[static_cast<size_t>(vs[k])]);
+      x.segment<2>(2 * static_cast<Eigen::Index>(k)) = sq.observations[static_cast<size_t>(vs[k])][static_cast<size_t>(i)];
+    }
+    try {
+      const Eigen::Vector4d X0 = TriangulatePointUnchecked(Ps, [&] {
+        Vector3dList xs;
+        for (size_t k = 0; k < nv; ++k) xs.push_back(x.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
+        return xs;
+      }());
+      const Uncertain u = PropagateCovariance(
+          [&](const Eigen::VectorXd& v) {
+            Vector3dList xs;
+            for (size_t k = 0; k < nv; ++k) xs.push_back(v.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
+            Eigen::Vector4d X = TriangulatePointUnchecked(Ps, xs);
+            if (X.dot(X0) < 0) X = -X;  // one sign, so the numeric derivative is continuous
+            return Eigen::VectorXd(X);
+          },
+          x, IsotropicCovariance(static_cast<int>(x.size()), m.options.sigma));
+      tri[static_cast<size_t>(i)] = u.value;
+      tri_cov[static_cast<size_t>(i)] = u.covariance;
+      tri_ok[static_cast<size_t>(i)] = 1;
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  Impl::Votes votes;
+  std::vector<std::uint32_t> hits;
+  std::vector<int> order;
+  for (auto& g : groups) {
+    for (int& i : g) i = usable[static_cast<size_t>(i)];
+    Vector4dList X;
+    bool ok = true;
+    for (int i : g) {
+      X.push_back(sq.points[static_cast<size_t>(i)]);
+      ok = ok && tri_ok[static_cast<size_t>(i)];
+    }
+    if (!ok) continue;
+    Eigen::VectorXd x(24);
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(24, 24);
+    for (int k = 0; k < 6; ++k) {
+      x.segment<4>(4 * k) = tri[static_cast<size_t>(g[static_cast<size_t>(k)])];
+      cov.block<4, 4>(4 * k, 4 * k) = tri_cov[static_cast<size_t>(g[static_cast<size_t>(k)])];
+    }
+    // The box about the code of the query's points (the covariance of its values is that of
+    // their re-triangulation from the observations, whose codes differ from the points' own).
+    CodeBox b;
+    try {
+      const std::vector<double> at = SpaceValues(X, level, &order);
+      Uncertain raw = PropagateCovariance(
+          [&](const Eigen::VectorXd& v) {
+            Vector4dList T;
+            for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
+            return AsVector(SpaceValues(T, level, nullptr));
+          },
+          x, cov);
+      raw.value = AsVector(at);
+      b = SortedBox(raw, o.tolerance_sigmas);
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
+    m.CastGroup(b, g, order, o, votes, hits, r);
+  }
+  if (r.query_codes == 0) {
+    r.status = "no non-degenerate group in the query";
+    return r;
+  }
+  STRATVIEW_CHECK(o.code_vote_limits.empty() || o.code_vote_limits.size() == static_cast<size_t>(r.query_codes),
+                  "code_vote_limits holds " << o.code_vote_limits.size() << " limits, the query has " << r.query_codes
+                                            << " codes");
+  if (o.stage == QueryStage::census) {
+    r.status = "ok";
+    return r;
+  }
+  const std::vector<std::uint32_t> models = m.Rank(votes, o, r);
+  if (o.stage == QueryStage::votes) {
+    r.status = "ok";
+    return r;
+  }
+  const double radius = m.InlierRadius(o);
+  std::vector<PointGrid> grids;
+  double p0 = 0;
+  for (size_t c = 0; c < nc; ++c) {
+    grids.emplace_back(sq.observations[c], radius);
+    p0 = std::max(p0, grids.back().Density());
+  }
+  p0 = std::max(p0, 1e-9);
+  const double p1 = std::max(p0 + 1e-6, o.detection_probability);
+  const double r2 = radius * radius;
+
+  long hypotheses = 0;
+  std::vector<RecognitionMatch> matches;
+  for (const std::uint32_t model : models) {
+    const Vector3dList mp = m.Space(model);
+    RecognitionMatch best = m.NewMatch(model, votes.at(model).size());
+    double best_sse = std::numeric_limits<double>::infinity();
+    using Pairs = std::vector<std::pair<std::uint32_t, int>>;
+    Pairs best_pairs;
+    // The map of the level from (model point, query point) pairs: projective — linear in H from
+    // the query's image observations (the query frame's 3D coordinates carry no metric);
+    // affine/similarity — from the query's 3D points.
+    auto estimate = [&](const Pairs& pairs) {
+      if (level == Stratum::projective) {
+        std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>> obs;
+        for (const auto& [mi, qi] : pairs)
+          for (int c : seen[static_cast<size_t>(qi)]) obs.emplace_back(c, mp[mi], sq.observations[static_cast<size_t>(c)][static_cast<size_t>(qi)]);
+        return SpaceHomographyFromImages(sq.cameras, obs);
+      }
+      Vector4dList a, b;
+      for (const auto& [mi, qi] : pairs) {
+        a.push_back(mp[mi].homogeneous());
+        b.push_back(sq.points[static_cast<size_t>(qi)]);
+      }
+      return EstimateTransform3D(a, b, level);
+    };
+    auto evaluate = [&](Eigen::Matrix4d H) {
+      ++hypotheses;
+      for (int pass = 0; pass < 3; ++pass) {
+        Pairs inl;
+        int n_visible = 0, k_in = 0;
+        double sse = 0;
+        std::vector<char> used(n, 0);
+        for (size_t mi = 0; mi < mp.size(); ++mi) {
+          const Eigen::Vector4d Y = H * mp[mi].homogeneous();
+          bool visible = false;
+          int found = -1;
+          for (size_t c = 0; c < nc && found < 0; ++c) {
+            const Eigen::Vector3d y = sq.cameras[c] * Y;
+            if (!(std::abs(y(2)) > 1e-12 * y.norm())) continue;
+            const Eigen::Vector2d z = y.hnormalized();
+            if (!grids[c].Inside(z)) continue;
+            visible = true;
+            const int j = grids[c].Nearest(z);
+            if (j < 0 || used[static_cast<size_t>(j)]) continue;
+            // Every observation of the query point must agree with the projection.
+            double e = 0;
+            bool ok = true;
+            for (int c2 : seen[static_cast<size_t>(j)]) {
+              const Eigen::Vector3d y2 = sq.cameras[static_cast<size_t>(c2)] * Y;
+              const double d = std::abs(y2(2)) > 1e-12 * y2.norm()
+                                   ? (y2.hnormalized() - sq.observations[static_cast<size_t>(c2)][static_cast<size_t>(j)]).squaredNorm()
+                                   : std::numeric_limits<double>::infinity();
+              if (!(d <= r2)) {
+                ok = false;
+                break;
+              }
+              e += d;
+            }
+            if (ok) {
+              found = j;
+              sse += e;
+            }
+          }
+          if (visible) ++n_visible;
+          if (found >= 0) {
+            used[static_cast<size_t>(found)] = 1;
+            ++k_in;
+            inl.push_back({static_cast<std::uint32_t>(mi), found});
+          }
+        }
+        const double llr = LogLikelihoodRatio(k_in, n_visible, 6, p1, p0);
+        if (llr > best.score || (llr == best.score && sse < best_sse)) {
+          best_sse = sse;
+          best.score = llr;
+          best.transform3d = H;
+          best.inliers = k_in;
+          best_pairs = inl;
+        }
+        if (pass < 2) {
+          if (inl.size() < 7) break;
+          try {
+            H = estimate(inl);
+          } catch (const std::invalid_argument&) {
+            break;
+          }
+        }
+      }
+    };
+    auto fit = [&](const Pairs& pairs) {
+      Eigen::Matrix4d H;
+      try {
+        H = estimate(pairs);
+      } catch (const std::invalid_argument&) {
+        return;  // degenerate sample
+      }
+      evaluate(H);
+    };
+    const int minimal = level == Stratum::projective ? 5 : level == Stratum::affine ? 4 : 3;
+    m.Hypotheses(model, votes.at(model), n, minimal, o, fit);
+    if (best_pairs.size() >= 7) {  // the least-squares map on the best hypothesis's inliers (as for planes)
+      try {
+        best.transform3d = estimate(best_pairs);
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    best.camera = sq.cameras[0] * best.transform3d;
+    if (std::isfinite(best.score)) matches.push_back(best);
+  }
+  Impl::Finish(matches, hypotheses, o, r);
+  return r;
+}
+
+}  // namespace stratview
