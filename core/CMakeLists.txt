@@ -13,7 +13,7 @@ install(TARGETS stratview_core EXPORT stratviewTargets
         ARCHIVE DESTINATION lib COMPONENT dev LIBRARY DESTINATION lib COMPONENT dev)
 install(DIRECTORY stratview DESTINATION include COMPONENT dev
         FILES_MATCHING PATTERN "*.h" PATTERN "vision" EXCLUDE PATTERN "model_ladder.h" EXCLUDE PATTERN "motion_geometry.h" EXCLUDE
-        PATTERN "quiet_ceres.h" EXCLUDE PATTERN "ceres_solver.h" EXCLUDE PATTERN "index_internal.h" EXCLUDE)
+        PATTERN "quiet_ceres.h" EXCLUDE PATTERN "ceres_solver.h" EXCLUDE PATTERN "index_internal.h" EXCLUDE PATTERN "byte_io.h" EXCLUDE)
 
 # stratview::vision — OpenCV adapters at the edge (features, lines, conics, drawing).
 if(STRATVIEW_BUILD_VISION)

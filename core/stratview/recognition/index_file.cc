@@ -1,71 +1,19 @@
 // The invariant index's file format (index.h: Save / Load): a checksummed binary file.
 #include "stratview/recognition/index.h"
 
-#include <fstream>
-#include <iterator>
+#include <cstring>
+
+#include "stratview/base/byte_io.h"
 #include "index_internal.h"
 
 namespace stratview {
 
 using namespace index_internal;
 
-// ---------------------------------------------------------------- file
-
-namespace {
-
-class Writer {
- public:
-  template <typename T>
-  void Put(const T& v) {
-    const char* p = reinterpret_cast<const char*>(&v);
-    s_.append(p, sizeof(T));
-  }
-  void Bytes(const char* p, size_t n) { s_.append(p, n); }
-  void Align() {
-    while (s_.size() % 8) s_.push_back('\0');
-  }
-  std::string& str() { return s_; }
-
- private:
-  std::string s_;
-};
-
-class Reader {
- public:
-  Reader(const std::string& s, std::string path) : s_(s), path_(std::move(path)) {}
-  template <typename T>
-  T Get(const char* what) {
-    Need(sizeof(T), what);
-    T v;
-    std::memcpy(&v, s_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return v;
-  }
-  const char* Take(size_t n, const char* what) {
-    Need(n, what);
-    const char* p = s_.data() + at_;
-    at_ += n;
-    return p;
-  }
-  void Align() { at_ = (at_ + 7) / 8 * 8; }
-  void Need(size_t n, const char* what) const {
-    STRATVIEW_CHECK(n <= s_.size() && at_ <= s_.size() - n,
-                    path_ << ": truncated index file (reading " << what << " at byte " << at_ << ")");
-  }
-  size_t at() const { return at_; }
-
- private:
-  const std::string& s_;
-  std::string path_;
-  size_t at_ = 0;
-};
-
-}  // namespace
-
 void InvariantIndex::Save(const std::string& path) const {
   const Impl& m = *impl_;
   STRATVIEW_CHECK(m.built, "build() the index before saving it");
-  Writer w;
+  ByteWriter w;
   w.Bytes(kMagic, 8);
   w.Put<std::uint32_t>(kVersion);
   w.Put<std::uint32_t>(static_cast<std::uint32_t>(m.options.kind));
@@ -100,21 +48,16 @@ void InvariantIndex::Save(const std::string& path) const {
   w.Align();
   const std::uint64_t sum = Fnv1a(w.str().data(), w.str().size());
   w.Put<std::uint64_t>(sum);
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  STRATVIEW_CHECK(f.good(), "cannot write " << path);
-  f.write(w.str().data(), static_cast<std::streamsize>(w.str().size()));
-  STRATVIEW_CHECK(f.good(), "failed writing " << path);
+  WriteFileBytes(path, w.str());
 }
 
 InvariantIndex InvariantIndex::Load(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  STRATVIEW_CHECK(f.good(), "cannot open index file " << path);
-  const std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string s = ReadFileBytes(path);
   STRATVIEW_CHECK(s.size() >= 16, path << ": not a stratview index (too short)");
   STRATVIEW_CHECK(std::memcmp(s.data(), kMagic, 8) == 0, path << ": not a stratview index (bad magic)");
   std::uint64_t stored;
   std::memcpy(&stored, s.data() + s.size() - 8, 8);
-  Reader r(s, path);
+  ByteReader r(s, path);
   r.Take(8, "magic");
   const auto version = r.Get<std::uint32_t>("version");
   STRATVIEW_CHECK(version == kVersion || version == 1, path << ": index format version " << version
