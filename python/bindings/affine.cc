@@ -146,7 +146,7 @@ void BindAffine(py::module_& m) {
                                                                   ToMat3(H, "H_inf_12"), tol);
           return py::make_tuple(p.plane, p.residual);
         },
-        "P1"_a, "P2"_a, "H_inf_12"_a, "tol"_a = 1e-6,
+        "P1"_a, "P2"_a, "H_inf_12"_a, "tol"_a = kMeasuredTolerance,
         "(π∞, residual): the plane at infinity of the cameras' frame from H∞ of one pair (§6.3).");
   m.def("homography_from_plane",
         [](const Array& Pi, const Array& Pj, const Array& plane) {

@@ -109,12 +109,12 @@ void BindProjective(py::module_& m) {
         [](const Array& H, const Array& F, double tol) {
           return IsCompatibleHomography(ToMat3(H, "H"), ToMat3(F, "F"), tol);
         },
-        "H"_a, "F"_a, "tol"_a = 1e-9, "Hᵀ F + Fᵀ H = 0 within tol (eq. 19 ⇔ eq. 20).");
+        "H"_a, "F"_a, "tol"_a = kMeasuredTolerance, "Hᵀ F + Fᵀ H = 0 within tol (eq. 19 ⇔ eq. 20); the default is sized for measured matrices.");
   m.def("plane_vector",
         [](const Array& H, const Array& F, double tol) {
           return PlaneVector(ToMat3(H, "H"), ToMat3(F, "F"), tol);
         },
-        "H"_a, "F"_a, "tol"_a = 1e-6,
+        "H"_a, "F"_a, "tol"_a = kMeasuredTolerance,
         "r_Π with λH = S + e2 r_Πᵀ (seed 000 eq. 25), e2 the unit epipole of epipoles(F).");
   m.def("homography_from_plane_vector",
         [](const Array& F, const Array& r) {

@@ -1750,7 +1750,7 @@ def canonical_unimodular_n_view(Ps: typing.Any) -> CanonicalUnimodularNView:
     """
     Unimodular (Q, s) canonical decomposition of N cameras (Table 4, 11(N − 1) + 11).
     """
-def check_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rank_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-07) -> None:
+def check_fundamental(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rank_tol: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> None:
     """
     ValueError unless F has rank 2.
     """
@@ -2002,9 +2002,9 @@ def intrinsics_from_kruppa(K: typing.Annotated[numpy.typing.ArrayLike, numpy.flo
     """
     The upper-triangular A (A[2,2] = 1) with K ∼ A Aᵀ; ValueError unless K is symmetric positive definite.
     """
-def is_compatible_homography(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> bool:
+def is_compatible_homography(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> bool:
     """
-    Hᵀ F + Fᵀ H = 0 within tol (eq. 19 ⇔ eq. 20).
+    Hᵀ F + Fᵀ H = 0 within tol (eq. 19 ⇔ eq. 20); the default is sized for measured matrices.
     """
 def is_finite_camera(P: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> bool:
     """
@@ -2080,7 +2080,7 @@ def plane_at_infinity_from_calibration(Ps: typing.Any, A: typing.Annotated[numpy
     """
     π∞ from ≥ 3 projective cameras and their assumed constant calibration A (eq. 63 made linear in a = ωv, b = vᵀωv, λ_i); residual 0 when A is exactly right.
     """
-def plane_at_infinity_from_homography(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], float]:
+def plane_at_infinity_from_homography(P1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], P2: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_inf_12: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], float]:
     """
     (π∞, residual): the plane at infinity of the cameras' frame from H∞ of one pair (§6.3).
     """
@@ -2092,7 +2092,7 @@ def plane_homography_from_projections(P1: typing.Annotated[numpy.typing.ArrayLik
     """
     H_Π with x2 ∼ H_Π x1 for points of the plane πᵀX = 0.
     """
-def plane_vector(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+def plane_vector(H: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """
     r_Π with λH = S + e2 r_Πᵀ (seed 000 eq. 25), e2 the unit epipole of epipoles(F).
     """

@@ -387,6 +387,8 @@ static void test_index(const char *tmpdir) {
   CHECK(sv_index_query(ctx, back, 30, query, NULL, &res) == SV_OK);
   CHECK(sv_query_result_match(res, 0, &name, NULL, NULL, NULL, NULL) == SV_OK && strcmp(name, "model5") == 0);
   sv_query_result_destroy(res);
+  sv_index_destroy(back);
+  back = NULL;
   /* Too few points: a status, no match. */
   res = NULL;
   CHECK(sv_index_query(ctx, index, 3, query, NULL, &res) == SV_OK && sv_query_result_num_matches(res) == 0);

@@ -203,3 +203,36 @@ def test_bundle_adjustment_rejects_non_integer_indices():
         sv.bundle_adjust_metric(P, X[:, :3], np.array([0, 0.5]), np.array([0, 0]), xy)
     with pytest.raises(ValueError, match=r"shape \(N, 4\)"):
         sv.bundle_adjust_projective(P, X[:, :3], np.array([0, 1]), np.array([0, 0]), xy)
+
+
+def four_digits(M):
+    """M as a paper prints it: every entry to 4 significant digits."""
+    M = np.asarray(M, float)
+    return np.array([float(f"{x:.4g}") for x in M.ravel()]).reshape(M.shape)
+
+
+def test_measured_matrices_printed_to_four_digits_are_accepted(triplet):
+    # Issue 18 item 4: F's and H∞ rounded to 4 significant digits are consistent only to ~1e-4;
+    # the §6.3 propagation, the three-view local → global and the plane vector accept them and
+    # agree with the exact results to about 1e-3.
+    r, P1, P2, P3 = triplet
+    F12, F23, F13 = fs(P1, P2, P3)
+    H12 = sv.infinity_homography(P1, P2)
+    exact = sv.propagate_infinity_homography(F12, F23, F13, H12)
+    rounded = sv.propagate_infinity_homography(four_digits(F12), four_digits(F23), four_digits(F13), four_digits(H12))
+    for a, b in zip(exact, rounded):
+        assert rel_up_to_scale(b, a) < 2e-3
+    t = sv.three_view_from_fundamentals(four_digits(F12), four_digits(F23), four_digits(F13))
+    assert max(t.trifocal_residual) < 1e-2
+    F = four_digits(F12)
+    e1, e2 = sv.epipoles(F)
+    e1x, e2x = sv.epipoles(F12)
+    assert rel_up_to_scale(e1, e1x) < 1e-3 and rel_up_to_scale(e2, e2x) < 1e-3
+    r_exact = sv.plane_vector(H12, F12)
+    r_meas = sv.plane_vector(four_digits(H12), F)
+    assert np.linalg.norm(r_meas - r_exact) < 2e-3 * max(1.0, np.linalg.norm(r_exact))
+    # Beyond measurement precision the matrices are still refused.
+    with pytest.raises(ValueError, match="rank 3"):
+        sv.epipoles(F12 + 0.01 * np.linalg.norm(F12) * np.eye(3))
+    with pytest.raises(ValueError, match="compatible"):
+        sv.plane_vector(H12 + 0.05 * np.linalg.norm(H12) * np.eye(3), F12)

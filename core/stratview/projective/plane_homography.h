@@ -19,12 +19,12 @@ double CompatibilityResidual(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F)
 
 // CompatibilityResidual(H, F) ≤ tol. Throws for invalid F (rank ≠ 2) or non-finite H.
 bool IsCompatibleHomography(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F,
-                            double tol = 1e-9);
+                            double tol = kMeasuredTolerance);
 
 // eq. (25): r_Π for a compatible H (any scale). Throws if H is not compatible with F
 // (residual > tol) or if H ∼ S (H e1 = 0, plane through C2 — still returns r = 0 then).
 Eigen::Vector3d PlaneVector(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F,
-                            double tol = 1e-6);
+                            double tol = kMeasuredTolerance);
 
 // H_Π = S + e2 rᵀ (eq. 25).
 Eigen::Matrix3d HomographyFromPlaneVector(const Eigen::Matrix3d& F, const Eigen::Vector3d& r);

@@ -21,15 +21,15 @@ void CheckFundamental(const Eigen::Matrix3d& F, double rank_tol) {
   STRATVIEW_CHECK(s(2) <= rank_tol, "F has rank 3 (σ3/σ1 = " << s(2)
                                         << "); a fundamental matrix has rank 2 — call "
                                            "EnforceRank2 first if F was estimated");
-  STRATVIEW_CHECK(s(1) > rank_tol, "F has rank 1 (σ2/σ1 = " << s(1)
-                                       << "); a fundamental matrix has rank 2");
+  STRATVIEW_CHECK(s(1) > kFundamentalRankOneTolerance, "F has rank 1 (σ2/σ1 = " << s(1)
+                                                            << "); a fundamental matrix has rank 2");
 }
 
 Eigen::Matrix3d EnforceRank2(const Eigen::Matrix3d& F) {
   CheckFinite(F, "F");
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(F, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Vector3d s = svd.singularValues();
-  STRATVIEW_CHECK(s(0) > 0.0 && s(1) > kFundamentalRankTolerance * s(0),
+  STRATVIEW_CHECK(s(0) > 0.0 && s(1) > kFundamentalRankOneTolerance * s(0),
                   "F has rank < 2; it cannot be made a fundamental matrix");
   s(2) = 0.0;
   return svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();

@@ -17,10 +17,20 @@
 
 namespace stratview {
 
-// Default tolerance on σ3/σ1 below which F counts as rank 2.
-inline constexpr double kFundamentalRankTolerance = 1e-7;
+// Tolerances sized for measured data. Matrices estimated from images, or typed in as papers
+// print them (4 significant digits: relative errors up to 5e-5 per entry, so an F's σ3/σ1 and a
+// plane homography's compatibility residual ≈ 1e-4), are consistent only to that precision; the
+// functions that take them use them in least squares (the epipoles are the singular vectors of
+// the smallest singular value, π∞ and r_Π are least-squares solutions) and report the residual.
+// Exact data sit near 1e-15; a matrix beyond these is not of the kind asked for (a random 3×3 has
+// σ3/σ1 ≈ 0.1–0.3).
+inline constexpr double kMeasuredTolerance = 1e-3;
+// σ3/σ1 (of the equilibrated F) up to which F counts as rank 2.
+inline constexpr double kFundamentalRankTolerance = kMeasuredTolerance;
+// σ2/σ1 at or below which F has rank 1 (a degenerate matrix, not a noisy one).
+inline constexpr double kFundamentalRankOneTolerance = 1e-7;
 
-// Throws unless F is finite, and of rank exactly 2 (σ3/σ1 ≤ tol and σ2/σ1 > tol), the singular
+// Throws unless F is finite, and of rank 2 (σ3/σ1 ≤ rank_tol and σ2/σ1 > kFundamentalRankOneTolerance), the singular
 // values being those of F after an exact diagonal equilibration (so that pixel-coordinate F's,
 // whose entries span many orders of magnitude, are judged by their shape, not their units).
 void CheckFundamental(const Eigen::Matrix3d& F, double rank_tol = kFundamentalRankTolerance);
