@@ -133,29 +133,6 @@ void InvariantIndex::Build() {
     std::copy_n(raw.begin() + static_cast<long>(perm[i]) * m.dims, m.dims, m.codes.begin() + static_cast<long>(i) * m.dims);
     m.entries[i] = entries[perm[i]];
   }
-  // Plane: the tolerance box (±3σ) of a typical code, σ propagated at the index's noise on a
-  // sample of groups (kept in the file for information; the hash bins are quantiles). Space
-  // queries propagate image noise through triangulation, so a model-frame value means nothing.
-  if (plane) {
-    std::vector<double> s0, s1;
-    for (size_t i = 0; i < m.entries.size() && s0.size() < 200; i += std::max<size_t>(1, m.entries.size() / 200)) {
-      const Entry& e = m.entries[i];
-      const Vector2dList pts = m.Plane(e.model);
-      Vector2dList five;
-      for (int k = 0; k < m.gsize; ++k) five.push_back(pts[e.p[static_cast<size_t>(k)]]);
-      try {
-        const Uncertain u = GroupCodeWithCovariance(five, m.options.level, m.options.sigma);
-        s0.push_back(std::sqrt(u.covariance(0, 0)));
-        s1.push_back(std::sqrt(u.covariance(1, 1)));
-      } catch (const std::invalid_argument&) {
-      }
-    }
-    if (!s0.empty()) {
-      std::nth_element(s0.begin(), s0.begin() + static_cast<long>(s0.size() / 2), s0.end());
-      std::nth_element(s1.begin(), s1.begin() + static_cast<long>(s1.size() / 2), s1.end());
-      m.bin_width = {std::max(1e-6, 6 * s0[s0.size() / 2]), std::max(1e-6, 6 * s1[s1.size() / 2])};
-    }
-  }
   m.BuildBounds();
   if (m.options.structure == IndexStructure::hash) m.BuildHash();
   m.built = true;

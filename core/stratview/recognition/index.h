@@ -57,7 +57,7 @@
 // holds a self-contained set of models, so an index can be sharded into several files):
 //   "SVINDEX\0" · u32 version · u32 kind (0 plane, 1 space) · u32 level · u32 dims ·
 //   u32 neighbours · u32 structure · u64 models · u64 codes · u64 points · f64 sigma ·
-//   f64 bin_width[2] · model table (u64 first_point, u64 num_points, u64 name_offset,
+//   f64 reserved[2] (written as 1; once unused bin widths) · model table (u64 first_point, u64 num_points, u64 name_offset,
 //   u64 name_length) · points (f64 × 2 or 3) · names (u64 length, bytes, padded) ·
 //   codes (f32 × dims) · entries (u32 model, u32 p[group]) · u64 FNV-1a checksum of everything
 //   before it. (The k-d tree is the order of the codes; the hash is rebuilt on load. A plane

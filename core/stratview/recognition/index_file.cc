@@ -25,8 +25,8 @@ void InvariantIndex::Save(const std::string& path) const {
   w.Put<std::uint64_t>(m.entries.size());
   w.Put<std::uint64_t>(m.num_points_total());
   w.Put<double>(m.options.sigma);
-  w.Put<double>(m.bin_width[0]);
-  w.Put<double>(m.bin_width[1]);
+  w.Put<double>(1.0);  // two reserved values (files before 2026-12 held unused bin widths here)
+  w.Put<double>(1.0);
   std::string names;
   for (size_t i = 0; i < m.names.size(); ++i) {
     w.Put<std::uint64_t>(m.first_point[i]);
@@ -83,8 +83,8 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   o.sigma = r.Get<double>("sigma");
   InvariantIndex idx(o);
   Impl& m = *idx.impl_;
-  m.bin_width = {r.Get<double>("bin width"), r.Get<double>("bin width")};
-  STRATVIEW_CHECK(m.bin_width[0] > 0 && m.bin_width[1] > 0, path << ": bad bin widths");
+  const double reserved0 = r.Get<double>("reserved"), reserved1 = r.Get<double>("reserved");  // ignored
+  STRATVIEW_CHECK(reserved0 > 0 && reserved1 > 0, path << ": bad reserved values (a damaged file)");
   // Every count is checked against the bytes that remain before anything is allocated.
   STRATVIEW_CHECK(n_models <= s.size() / 32, path << ": model count exceeds the file size");
   std::vector<std::pair<std::uint64_t, std::uint64_t>> name_ref;

@@ -155,7 +155,6 @@ struct InvariantIndex::Impl {
   int dims = 0;
   std::vector<float> codes;    // n × dims, in k-d tree order after Build
   std::vector<index_internal::Entry> entries;  // same order
-  std::array<double, 2> bin_width{1, 1};
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> hash;
 
   size_t size() const { return entries.size(); }

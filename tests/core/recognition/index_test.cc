@@ -86,8 +86,8 @@ TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOc
       o.sigma = 0.5;
       o.structure = structure;
       o.group = group;
-      // Six-point projective codes cost most (30 values, each through a numeric Jacobian): the
-      // sanitizer build (-O0) runs fewer of them.
+      // Six-point projective codes cost most (30 values, their gradients by automatic
+      // differentiation): the sanitizer build runs fewer of them.
       const bool six = level == Stratum::projective && group != 5;
       Library lib = MakeLibrary(six ? testing::Trials(30, 6) : testing::Trials(30, 10), o, 5);
       Random rng(17);
@@ -442,8 +442,7 @@ Eigen::VectorXd UnsortedValues(const Vector2dList& f, Stratum level) {
 TEST(InvariantIndex, QueryBoxesHaveTheVariancesOfTheValuesGradients) {
   // A query box differentiates the values automatically; the reference here by central
   // differences with Richardson extrapolation (error O(h⁴), h = 0.002 px): the per-value σ and
-  // hence every box end agree to 1e-9 of the box width (the numeric Jacobian the projective box
-  // used before agreed to ≈ 4e-6, its truncation error).
+  // hence every box end agree to 1e-9 of the box width.
   Random rng(41);
   const double sigma = 0.7, sigmas = 3.0;
   for (int trial = 0; trial < 150; ++trial) {
