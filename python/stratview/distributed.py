@@ -173,7 +173,6 @@ def _reconstruct_task(name, database, target, assume, settings):
 
     t0 = time.perf_counter()
     try:
-        db = svc.read_database(database)
         r = svc.reconstruct(database, assume=assume, **settings)
     except ValueError as exc:  # a bad input: reported, not retried
         return dict(status="error", message=str(exc), model_path=None, seconds=time.perf_counter() - t0)
@@ -187,7 +186,7 @@ def _reconstruct_task(name, database, target, assume, settings):
         if has_model:
             svc.write_model(r.model, tmp)
         elif len(r.projective.cameras):
-            _write_projective(r, db, os.path.join(tmp, "projective"))
+            _write_projective(r, svc.read_database(database), os.path.join(tmp, "projective"))  # for the names
         with open(os.path.join(tmp, MARKER), "w") as f:
             json.dump(info, f, indent=1)
 

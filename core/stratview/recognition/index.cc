@@ -204,22 +204,8 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     for (const auto& g : Groups(q, qn)) cast(g);
   else
     for (const auto& g : SixGroups(q, qn)) cast(g);
-  if (r.query_codes == 0) {
-    r.status = "no non-degenerate group in the query";
-    return r;
-  }
-  STRATVIEW_CHECK(o.code_vote_limits.empty() || o.code_vote_limits.size() == static_cast<size_t>(r.query_codes),
-                  "code_vote_limits holds " << o.code_vote_limits.size() << " limits, the query has " << r.query_codes
-                                            << " codes");
-  if (o.stage == QueryStage::census) {
-    r.status = "ok";
-    return r;
-  }
-  const std::vector<std::uint32_t> models = m.Rank(votes, o, r);
-  if (o.stage == QueryStage::votes) {
-    r.status = "ok";
-    return r;
-  }
+  std::vector<std::uint32_t> models;
+  if (!m.ModelsToVerify(votes, o, r, models)) return r;
   const double radius = m.InlierRadius(o);
   const PointGrid grid(q, radius), wide(q, 3 * radius);
   const double p0 = grid.Density();

@@ -603,6 +603,29 @@ struct InvariantIndex::Impl {
     r.candidates += Cast(b, qo, o, votes, hits, r);
   }
 
+  // After the votes are cast: where the query ends before verification — no usable code (a
+  // status), the census or the votes stage (QueryOptions::stage) — or, returning true, the
+  // models to verify, most voted first.
+  bool ModelsToVerify(Votes& votes, const QueryOptions& o, QueryResult& r, std::vector<std::uint32_t>& models) const {
+    if (r.query_codes == 0) {
+      r.status = "no non-degenerate group in the query";
+      return false;
+    }
+    STRATVIEW_CHECK(o.code_vote_limits.empty() || o.code_vote_limits.size() == static_cast<size_t>(r.query_codes),
+                    "code_vote_limits holds " << o.code_vote_limits.size() << " limits, the query has "
+                                              << r.query_codes << " codes");
+    if (o.stage == QueryStage::census) {
+      r.status = "ok";
+      return false;
+    }
+    models = Rank(votes, o, r);
+    if (o.stage == QueryStage::votes) {
+      r.status = "ok";
+      return false;
+    }
+    return true;
+  }
+
   double InlierRadius(const QueryOptions& o) const { return o.inlier_px > 0 ? o.inlier_px : 3 * options.sigma + 1.0; }
 
   // The empty best match of a model before its hypotheses are scored.
