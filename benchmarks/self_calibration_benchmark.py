@@ -98,9 +98,12 @@ def focal_err(A, f):
 
 
 def run_stratview(t):
+    """The projective reconstruction and the upgrade, with the seconds each took."""
+    t0 = time.perf_counter()
     rec = sv.reconstruct_projective(len(t["P"]), *t["obs"])
+    t1 = time.perf_counter()
     res = sv.upgrade(rec.cameras, points=rec.points, observations=t["obs"])
-    return rec, res
+    return rec, res, t1 - t0, time.perf_counter() - t1
 
 
 def run_oracle(t):
@@ -196,15 +199,16 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as work:
         for sigma in args.sigmas:
             m = {k: [] for k in ["sv_f", "sv_pp", "sv_rot", "or_f", "or_pp", "or_rot", "pl_f", "pt_f", "pc_f"]}
-            times = {k: 0.0 for k in ["sv", "or", "pl", "pt", "pc"]}
+            times = {k: 0.0 for k in ["sv", "sv_proj", "sv_up", "or", "pl", "pt", "pc"]}
             status = {}
             for trial in range(args.trials):
                 t = make_trial(1000 * int(10 * sigma) + trial, args.views, args.points, sigma)
                 f = t["A"][0, 0]
                 pp = t["A"][:2, 2]
-                t0 = time.perf_counter()
-                rec, res = run_stratview(t)
-                times["sv"] += time.perf_counter() - t0
+                rec, res, t_proj, t_up = run_stratview(t)
+                times["sv"] += t_proj + t_up
+                times["sv_proj"] += t_proj
+                times["sv_up"] += t_up
                 status[res.status] = status.get(res.status, 0) + 1
                 if res.status in ("ok", "near-critical"):
                     m["sv_f"].append(focal_err(res.A[0], f))
@@ -236,7 +240,9 @@ def main(argv=None):
             ratio = (np.median([x for x in m["sv_f"] if np.isfinite(x)] or [np.nan]) /
                      max(np.median(m["or_f"]), 1e-300))
             rows.append([f"{sigma:g}", "stratview (ladder + metric BA)", fmt(m["sv_f"], 100),
-                         fmt(m["sv_pp"]), fmt(m["sv_rot"]), f"{1e3 * times['sv'] / n:.0f}",
+                         fmt(m["sv_pp"]), fmt(m["sv_rot"]),
+                         f"{1e3 * times['sv'] / n:.0f} ({1e3 * times['sv_proj'] / n:.0f} + "
+                         f"{1e3 * times['sv_up'] / n:.0f})",
                          f"{ratio:.3g}" if sigma > 0 else "—"])
             rows.append([f"{sigma:g}", "oracle metric BA (from truth)", fmt(m["or_f"], 100),
                          fmt(m["or_pp"]), fmt(m["or_rot"]), f"{1e3 * times['or'] / n:.0f}", "1"])
@@ -250,7 +256,7 @@ def main(argv=None):
             status_rows.append(f"σ = {sigma:g}: stratview status counts {status} over {n} trials")
             print(status_rows[-1], file=sys.stderr)
     header = ("| σ (px) | method | focal error % (median / p90) | principal point error px "
-              "(median / p90) | rotation error ° (median / p90) | ms / trial | focal error ÷ oracle |")
+              "(median / p90) | rotation error ° (median / p90) | ms / trial (stratview: projective + upgrade) | focal error ÷ oracle |")
     lines = [
         "# Self-calibration benchmark",
         "",
@@ -264,7 +270,10 @@ def main(argv=None):
         "",
         "Notes: stratview estimates the principal point; the peers are given it (the true one, "
         "the image centre). Failures of stratview count as infinite errors in its columns. "
-        "Peer focal lengths are the median over the 45 pairs; they give no rotations.",
+        "Peer focal lengths are the median over the 45 pairs; they give no rotations. "
+        "stratview's time is the projective reconstruction + the upgrade (self-calibration: "
+        "projective BA, plane at infinity, calibration, metric BA of the hypotheses, camera-model "
+        "ladder, focal profile).",
     ]
     text = "\n".join(lines) + "\n"
     args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -135,6 +135,27 @@ def test_upgrade_noisy_observations_and_metric_bundle_adjustment():
         sv.bundle_adjust_metric(res.cameras, res.points, *obs)
 
 
+def test_upgrade_screened_search_matches_the_exhaustive_one():
+    """The default fast path (a few random modulus starts after the dual-quadric and focal-sweep
+    seeds; hypotheses screened, one refinement per distinct minimum) and the exhaustive settings
+    give the same fit; the options are checked."""
+    r = sv.Random(81)
+    A = r.intrinsics()
+    A[0, 1] = 0.0
+    A, G, P, Q, X, Xq, obs = distorted_scene(81, n=7, npts=80, A=A, sigma=0.5)
+    fast = sv.upgrade(Q, points=Xq, observations=obs)
+    full = sv.upgrade(Q, points=Xq, observations=obs, verified_modulus_starts=0, hypotheses_refined=0)
+    assert fast.status == full.status == "ok", fast.report()
+    assert abs(fast.metric_rms - full.metric_rms) <= 1e-4 * full.metric_rms
+    assert abs(fast.A[0][0, 0] - full.A[0][0, 0]) <= 1e-4 * full.A[0][0, 0]
+    tried = [dict(s.values)["starts_tried"] for res in (fast, full) for s in res.stages if s.name == "plane at infinity"]
+    assert tried[0] < tried[1]
+    for bad in (dict(hypotheses_refined=-1), dict(screen_iterations=0), dict(screen_points_per_view=0),
+                dict(verified_modulus_starts=-2)):
+        with pytest.raises(ValueError):
+            sv.upgrade(Q, points=Xq, observations=obs, **bad)
+
+
 def test_upgrade_varying_focal_lengths_and_zoom_detection():
     r = sv.Random(90)
     pp = np.array([320.0, 240.0])

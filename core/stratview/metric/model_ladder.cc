@@ -167,6 +167,18 @@ std::vector<double> ViewRms(const MetricFit& f, int views) {
 }
 
 
+MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
+                  const std::vector<Observation>& observations) {
+  const Matrix34dList Pm = fit.ba.Cameras();
+  MetricFit out = fit;
+  out.problem = CompactProblem(HomographyToCameras(Ps, Pm), X, observations);
+  MetricBundleOptions bo = fit.options;
+  bo.initial_distortion = fit.ba.distortion;
+  out.ba = BundleAdjustMetric(Pm, out.problem.X3, out.problem.obs, bo);
+  out.valid = ValidIntrinsics(out.ba);
+  return out;
+}
+
 // A start for a rung: the cameras (principal point moved to `pp` when given), points and
 // distortion of a previous fit.
 MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,
@@ -318,8 +330,11 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   return out;
 }
 
-// Relative 1σ of the focal length from a profile of the metric fit (f held at f̂(1 ± 5 %),
-// everything else re-adjusted; σ_f = 0.05 / √(Δχ²)); −1 when it cannot be computed.
+// Relative 1σ of the focal length from a profile of the metric fit (f held at f̂(1 ± δ),
+// everything else re-adjusted; σ_f = δ / √(Δχ²)); −1 when it cannot be computed. δ = 2 %: near
+// enough for few iterations from the fit, far enough that the gate's σ (5 %) still raises χ²
+// by 0.16, well above the adjustment's convergence tolerance.
+constexpr double kProfileStep = 0.02;
 double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, StageReport* stage) {
   MetricBundleOptions bo = fit.options;
   bo.refine_focal = false;
@@ -330,7 +345,7 @@ double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, S
   const double dof = 2.0 * obs.size() - params;
   double dchi2 = 0.0;
   int sides = 0;
-  for (double delta : {-0.05, 0.05}) {
+  for (double delta : {-kProfileStep, kProfileStep}) {
     Matrix34dList cams = cameras;
     for (auto& C : cams) {
       const CameraDecomposition d = DecomposeCamera(C);
@@ -350,7 +365,7 @@ double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, S
     }
   }
   if (sides != 2 || !(dchi2 > 0.0)) return -1.0;
-  const double sigma = 0.05 / std::sqrt(dchi2 / 2.0);
+  const double sigma = kProfileStep / std::sqrt(dchi2 / 2.0);
   stage->values.push_back({"focal 1σ (relative, profile)", sigma});
   return sigma;
 }

@@ -56,6 +56,16 @@ std::vector<int> CalibrationSubset(int num_views, int num_points, const std::vec
 // ℋ′ with P_i ℋ′ ∼ Q_i over all views (least squares, per-view scales eliminated).
 Eigen::Matrix4d HomographyToCameras(const Matrix34dList& P, const Matrix34dList& Q);
 bool ValidIntrinsics(const MetricBundleResult& b);
+// A fit carried over to another point set (X, observations in the frame of the projective
+// cameras Ps, e.g. all tracks after a subset): its metric cameras and distortion, the points
+// mapped by the homography Ps → those cameras, then metric BA under the fit's options. Throws
+// std::invalid_argument when the adjustment does.
+MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
+                  const std::vector<Observation>& observations);
+// Metric BA under `bo` started from a previous fit's cameras (principal point moved to `pp` when
+// given), points and distortion; valid if it succeeded with valid intrinsics.
+MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,
+                const std::optional<Eigen::Vector2d>& pp);
 
 // The ladder from the general fits of every hypothesis; adds its values to `stage`.
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,

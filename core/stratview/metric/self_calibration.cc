@@ -133,6 +133,10 @@ void SelfCalibrationOptions::Check() const {
   CheckPositive(forward_motion_deg, "forward_motion_deg");
   CheckPositive(small_rotation_deg, "small_rotation_deg");
   STRATVIEW_CHECK(max_hypotheses > 0, "max_hypotheses must be positive");
+  STRATVIEW_CHECK(hypotheses_refined >= 0, "hypotheses_refined must be ≥ 0");
+  STRATVIEW_CHECK(verified_modulus_starts >= 0, "verified_modulus_starts must be ≥ 0");
+  STRATVIEW_CHECK(screen_iterations > 0, "screen_iterations must be positive");
+  STRATVIEW_CHECK(screen_points_per_view > 0, "screen_points_per_view must be positive");
   STRATVIEW_CHECK(focal_sweep_candidates > 0, "focal_sweep_candidates must be positive");
   STRATVIEW_CHECK(std::isfinite(focal_prior) && focal_prior >= 0.0, "focal_prior must be ≥ 0");
   CheckPositive(focal_prior_sigma, "focal_prior_sigma");
@@ -381,6 +385,17 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   // 3a. Constant intrinsics: plane at infinity (given or modulus) and K from eq. 63.
   auto constant_path = [&]() -> bool {
     std::vector<std::pair<Eigen::Vector3d, std::string>> planes;  // v in the canonical frame
+    // Focal-sweep candidates (zero skew, square pixels, principal-point guess): seeds of the
+    // modulus search and hypotheses of their own (on real noise the modulus minima can miss the
+    // true plane; these come with their own A).
+    std::vector<FocalCandidate> sweep;
+    if (options.focal_sweep && !options.plane_at_infinity && n >= 3 && !pp_guess.empty() && pp_guess[0].maxCoeff() > 0.0) {
+      FocalSweepOptions fo;
+      fo.principal_point = pp_guess[0];
+      fo.scale = 2.0 * pp_guess[0].maxCoeff();
+      fo.max_candidates = options.focal_sweep_candidates;
+      sweep = FocalSweep(Ps, fo);
+    }
     StageReport s{"plane at infinity", "", "", "", {}};
     if (options.plane_at_infinity) {
       s.method = "given";
@@ -404,11 +419,15 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       }
       PlaneAtInfinityOptions mo = options.modulus;
       if (daq) mo.initial_planes.push_back(daq->plane_at_infinity);
+      for (const FocalCandidate& fc : sweep) mo.initial_planes.push_back(fc.plane.plane);
+      if (have_obs && options.verified_modulus_starts > 0)
+        mo.min_starts_noisy = std::min(mo.min_starts_noisy, options.verified_modulus_starts);
       if (n == 3) {
         // Three views give three modulus equations in three unknowns: several exact solutions
         // (up to 64) exist even with noise, so collect them all; consistency of K (and the
         // metric fit, when there are observations) chooses.
         mo.stop_after_solutions = std::max(mo.stop_after_solutions, mo.num_starts + 1);
+        mo.min_starts_noisy = mo.num_starts;
         mo.trust_initial_planes = false;
         mo.max_candidates = std::max(mo.max_candidates, 64);
       }
@@ -526,27 +545,18 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                     " most consistent of " + std::to_string(hyps.size()) + " hypotheses kept";
       hyps = sorted;
     }
-    // Focal-sweep candidates (zero skew, square pixels, principal-point guess): on real noise
-    // the modulus minima can miss the true plane; these come with their own A.
+    // The focal-sweep candidates as hypotheses with their own A.
     int swept = 0;
-    if (options.focal_sweep && !options.plane_at_infinity && !pp_guess.empty()) {
-      FocalSweepOptions fo;
-      fo.principal_point = pp_guess[0];
-      fo.scale = 2.0 * pp_guess[0].maxCoeff();
-      fo.max_candidates = options.focal_sweep_candidates;
-      if (fo.scale > 0.0) {
-        for (const FocalCandidate& fc : FocalSweep(Ps, fo)) {
-          const Eigen::Vector4d pc = can.T.inverse().transpose() * fc.plane.plane;
-          if (!(std::abs(pc(3)) > 1e-12 * pc.norm())) continue;
-          Eigen::Matrix3d A;
-          A << fc.focal, 0.0, pp_guess[0](0), 0.0, fc.focal, pp_guess[0](1), 0.0, 0.0, 1.0;
-          Hypothesis h = Build(Ps, can, pc.head<3>() / pc(3), A,
-                               "focal sweep f = " + Num(fc.focal) + " (residual " + Num(fc.plane.residual) + ")");
-          if (!Usable(h, X, observations)) continue;
-          hyps.push_back(h);
-          ++swept;
-        }
-      }
+    for (const FocalCandidate& fc : sweep) {
+      const Eigen::Vector4d pc = can.T.inverse().transpose() * fc.plane.plane;
+      if (!(std::abs(pc(3)) > 1e-12 * pc.norm())) continue;
+      Eigen::Matrix3d A;
+      A << fc.focal, 0.0, pp_guess[0](0), 0.0, fc.focal, pp_guess[0](1), 0.0, 0.0, 1.0;
+      Hypothesis h = Build(Ps, can, pc.head<3>() / pc(3), A,
+                           "focal sweep f = " + Num(fc.focal) + " (residual " + Num(fc.plane.residual) + ")");
+      if (!Usable(h, X, observations)) continue;
+      hyps.push_back(h);
+      ++swept;
     }
     const CalibrationResult& cal = res.calibration;
     c.detail = cal.status;
@@ -673,25 +683,85 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     double best = std::numeric_limits<double>::infinity();
     std::ostringstream tried;
     std::vector<MetricFit> fits(hyps.size());
+    // Screening (more hypotheses than hypotheses_refined): each hypothesis adjusted for at most
+    // screen_iterations on at most screen_points_per_view tracks per view; the hypotheses_refined
+    // lowest screened RMS (distinct minima within twice the lowest) are then adjusted to
+    // convergence on the working set, the others are not fitted.
+    const bool screen = options.hypotheses_refined > 0 && static_cast<int>(hyps.size()) > options.hypotheses_refined;
+    MetricBundleOptions first = general;
+    Vector4dList Xss;  // the screening set: at most screen_points_per_view tracks per view
+    std::vector<Observation> obs_ss;
+    if (screen) {
+      first.max_iterations = options.screen_iterations;
+      std::vector<int> at(Xs.size(), -1);
+      for (int p : CalibrationSubset(n, static_cast<int>(Xs.size()), obs_s, options.screen_points_per_view))
+        at[p] = static_cast<int>(Xss.size()), Xss.push_back(Xs[p]);
+      for (const auto& o : obs_s)
+        if (at[o.point] >= 0) obs_ss.push_back({o.camera, at[o.point], o.x});
+    }
+    std::vector<std::string> notes(hyps.size());
     for (size_t h = 0; h < hyps.size(); ++h) {
       MetricFit& f = fits[h];
-      f.problem = CompactProblem(hyps[h].H, Xs, obs_s);
+      f.problem = screen ? CompactProblem(hyps[h].H, Xss, obs_ss) : CompactProblem(hyps[h].H, Xs, obs_s);
       f.options = general;
       f.rung = "general";
       if (f.problem.obs.empty()) continue;
       try {
-        f.ba = BundleAdjustMetric(hyps[h].cameras, f.problem.X3, f.problem.obs, general);
+        f.ba = BundleAdjustMetric(hyps[h].cameras, f.problem.X3, f.problem.obs, first);
       } catch (const std::invalid_argument& e) {
-        tried << (h ? "; " : "") << hyps[h].label << ": " << e.what();
+        notes[h] = e.what();
         continue;
       }
-      tried << (h ? "; " : "") << hyps[h].label << ": rms " << Num(f.ba.initial_rms) << " → " << Num(f.ba.final_rms);
+      notes[h] = "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms);
       if (!ValidIntrinsics(f.ba)) {
-        tried << " (rejected: degenerate intrinsics)";
+        notes[h] += " (rejected: degenerate intrinsics)";
         continue;
       }
       f.valid = true;
-      if (f.ba.final_rms < best) best = f.ba.final_rms, chosen = static_cast<int>(h);
+    }
+    if (screen) {
+      std::vector<size_t> order;
+      for (size_t h = 0; h < hyps.size(); ++h)
+        if (fits[h].valid) order.push_back(h);
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return fits[a].ba.final_rms < fits[b].ba.final_rms; });
+      const std::vector<MetricFit> screened = fits;
+      // Screened fits at one minimum (RMS within 1e-4, focal length within 1e-3, relative) are
+      // refined once.
+      std::vector<size_t> refined;
+      auto same_minimum = [&](const MetricFit& a, const MetricFit& b) {
+        return std::abs(a.ba.final_rms - b.ba.final_rms) <= 1e-4 * a.ba.final_rms &&
+               std::abs(a.ba.A[0](0, 0) - b.ba.A[0](0, 0)) <= 1e-3 * std::abs(a.ba.A[0](0, 0));
+      };
+      for (size_t k = 0; k < order.size(); ++k) {
+        MetricFit& f = fits[order[k]];
+        const auto twin = std::find_if(refined.begin(), refined.end(),
+                                       [&](size_t j) { return same_minimum(screened[j], f); });
+        // Beyond twice the lowest screened RMS: another basin, which does not win.
+        const bool far = f.ba.final_rms > 2.0 * fits[order[0]].ba.final_rms;
+        if (twin != refined.end() || far || static_cast<int>(refined.size()) >= options.hypotheses_refined) {
+          f.valid = false;
+          notes[order[k]] += twin != refined.end() ? " (screened: the minimum of " + hyps[*twin].label + ")"
+                                                    : " (screened out)";
+          continue;
+        }
+        refined.push_back(order[k]);
+        const int done = f.ba.iterations;
+        notes[order[k]] = "screened " + notes[order[k]] + " in " + std::to_string(done) + " iterations";
+        try {
+          f = RefitOn(f, Ps, Xs, obs_s);
+        } catch (const std::invalid_argument& e) {
+          f.valid = false;
+          notes[order[k]] += std::string(", then ") + e.what();
+          continue;
+        }
+        notes[order[k]] += ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
+                           (f.valid ? "" : " (rejected: degenerate intrinsics)");
+      }
+    }
+    for (size_t h = 0; h < hyps.size(); ++h) {
+      tried << (h ? "; " : "") << hyps[h].label << ": " << notes[h];
+      if (fits[h].valid && fits[h].ba.final_rms < best) best = fits[h].ba.final_rms, chosen = static_cast<int>(h);
     }
     if (!std::isfinite(best)) {
       s.status = "failed";
@@ -739,15 +809,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     double final_limit = limit;
     if (subsampled && fit.valid) {
       // The chosen model on every track, the gate again on all tracks.
-      const Matrix34dList Pm = fit.ba.Cameras();
-      MetricProblem full = CompactProblem(HomographyToCameras(Ps, Pm), X, observations);
-      MetricBundleOptions fo = fit.options;
-      fo.initial_distortion = fit.ba.distortion;
       try {
-        MetricBundleResult all = BundleAdjustMetric(Pm, full.X3, full.obs, fo);
-        if (ValidIntrinsics(all)) {
-          fit.ba = std::move(all);
-          fit.problem = std::move(full);
+        MetricFit all = RefitOn(fit, Ps, X, observations);
+        if (all.valid) {
+          fit = std::move(all);
           final_limit = options.max_metric_rms_ratio * res.projective_rms + 1e-3;
           res.stages.back().values.push_back({"rms (all tracks)", fit.ba.final_rms});
         }

@@ -42,6 +42,13 @@ struct SelfCalibrationOptions {
   std::optional<Eigen::Vector4d> plane_at_infinity;  // known (e.g. from vanishing points)
   CalibrationOptions calibration;    // constraints for a one-parameter family (constant)
   PlaneAtInfinityOptions modulus;
+  // With observations (metric BA verifies every candidate plane): the modulus search starts from
+  // the dual quadric's plane and the focal sweep's planes, then stops after this many random
+  // starts (its min_starts_noisy, if smaller; 0: modulus.min_starts_noisy) once one gave a
+  // positive definite K. Measured on 10-view × 200-point trials, σ 0.5 px: the same planes
+  // chosen after 8 random starts as after 1000. Without observations the exact gates decide and
+  // the search runs as `modulus` says.
+  int verified_modulus_starts = 8;
   std::vector<Eigen::Vector2d> principal_points;  // one, or one per view (varying / auto)
   bool projective_refine = true;     // projective BA first (needs points + observations)
   bool metric_refine = true;         // metric BA last (needs points + observations)
@@ -68,6 +75,13 @@ struct SelfCalibrationOptions {
   // Plane × root hypotheses passed to metric BA: the most consistent ones (smallest
   // ‖H K Hᵀ − K‖), plus the dual-quadric start.
   int max_hypotheses = 8;
+  // Metric BA of the hypotheses: with more than hypotheses_refined of them, each is first
+  // adjusted for at most screen_iterations on at most screen_points_per_view tracks per view
+  // (chosen as calibration_points_per_view's), and only the hypotheses_refined lowest RMS go on
+  // to convergence on all tracks (0: every hypothesis to convergence on all tracks).
+  int hypotheses_refined = 2;
+  int screen_iterations = 10;
+  int screen_points_per_view = 40;
   // The camera model of the metric stage (camera/distortion.h): PINHOLE keeps f_x and f_y
   // (unless bundle.square_pixels), the SIMPLE_* and RADIAL models one focal length, *RADIAL and
   // OPENCV estimate lens distortion in the metric bundle adjustment.

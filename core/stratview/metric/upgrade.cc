@@ -244,8 +244,10 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     std::stable_sort(found.begin(), found.end(),
                      [](const Local& a, const Local& b) { return a.residual < b.residual; });
     const Local& top = found.front();
-    if (top.hits >= options.stop_after_solutions &&
-        (top.residual < options.accept_residual || r + 1 >= options.min_starts_noisy))
+    // Exact data: the best plane reached repeatedly. Noisy data: min_starts_noisy random starts
+    // after the seeds, the local minima found so far kept.
+    if ((top.hits >= options.stop_after_solutions && top.residual < options.accept_residual) ||
+        (top.residual >= options.accept_residual && r + 1 >= options.min_starts_noisy))
       break;
   }
   if (polish) {

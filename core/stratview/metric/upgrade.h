@@ -31,9 +31,10 @@ struct PlaneAtInfinityOptions {
   int num_starts = 1000;
   std::uint64_t seed = 1;
   double accept_residual = 1e-6;  // modulus residual below which a start counts as a solution
-  // Stop once the best plane has been reached by this many starts and either its residual is
-  // below accept_residual or at least min_starts_noisy starts were tried (noisy data: no start
-  // reaches accept_residual, the best local minimum is kept).
+  // Stop once the best plane has been reached by this many starts with a residual below
+  // accept_residual, or, when no plane found reaches accept_residual (noisy data), once
+  // min_starts_noisy random starts (after the initial planes) have been tried and at least one
+  // gave a positive definite K — the local minima found are kept; otherwise go on to num_starts.
   int stop_after_solutions = 2;
   int min_starts_noisy = 1000;
   int max_candidates = 3;         // distinct planes kept (best first)

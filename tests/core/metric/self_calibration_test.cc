@@ -278,6 +278,51 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
   EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, o), std::invalid_argument);
 }
 
+// The fast path (seeded modulus search stopped after a few random starts, hypotheses screened
+// on a subset and refined once per distinct minimum) against the exhaustive one (1000 random
+// starts, every hypothesis adjusted to convergence on all tracks): the same fit.
+TEST(SelfCalibrate, ScreenedHypothesesReachTheFitOfTheExhaustiveSearch) {
+  Random rng(523);
+  for (int trial = 0; trial < testing::Trials(3, 1); ++trial) {
+    const Eigen::Matrix3d A = ZeroSkewSquare(rng, 900);
+    Matrix34dList P;
+    for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
+    const Scene s = Distort(rng, P, 120, 0.5);
+    SelfCalibrationOptions fast;
+    SelfCalibrationOptions full;
+    full.verified_modulus_starts = 0;
+    full.modulus.num_starts = full.modulus.min_starts_noisy = testing::Trials(1000, 200);
+    full.hypotheses_refined = 0;
+    const SelfCalibrationResult a = SelfCalibrate(s.projective, s.Xp, s.obs, fast);
+    const SelfCalibrationResult b = SelfCalibrate(s.projective, s.Xp, s.obs, full);
+    ASSERT_EQ(a.status, SelfCalibrationStatus::kOk) << a.Report();
+    ASSERT_EQ(b.status, SelfCalibrationStatus::kOk) << b.Report();
+    EXPECT_NEAR(a.metric_rms, b.metric_rms, 1e-4 * b.metric_rms) << a.Report() << b.Report();
+    EXPECT_NEAR(a.A[0](0, 0), b.A[0](0, 0), 1e-4 * b.A[0](0, 0));
+    EXPECT_EQ(a.model_chosen, b.model_chosen);
+    double tried_fast = 0, tried_full = 0;
+    for (const auto& st : a.stages)
+      for (const auto& [name, value] : st.values)
+        if (name == "starts_tried") tried_fast = value;
+    for (const auto& st : b.stages)
+      for (const auto& [name, value] : st.values)
+        if (name == "starts_tried") tried_full = value;
+    EXPECT_LT(tried_fast, tried_full);
+  }
+  SelfCalibrationOptions o;
+  o.hypotheses_refined = -1;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = {};
+  o.screen_iterations = 0;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = {};
+  o.screen_points_per_view = 0;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = {};
+  o.verified_modulus_starts = -1;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+}
+
 TEST(SelfCalibrate, PureRotationIsCritical) {
   Random rng(510);
   const Eigen::Matrix3d A = rng.Intrinsics();
