@@ -156,6 +156,46 @@ def test_upgrade_screened_search_matches_the_exhaustive_one():
             sv.upgrade(Q, points=Xq, observations=obs, **bad)
 
 
+def _random_views(seed, views=10, points=200, W=640, H=480):
+    """benchmarks/self_calibration_benchmark.py's trial scene: one K, cameras 4–8 units from the
+    origin in random directions looking near it, points in [-1, 1]³; exact observations."""
+    g = np.random.default_rng(seed)
+    f = g.uniform(600, 1400)
+    A = np.array([[f, 0, W / 2], [0, f, H / 2], [0, 0, 1.0]])
+    P = []
+    for _ in range(views):
+        r = g.uniform(4, 8)
+        c = g.normal(size=3)
+        c = r * c / np.linalg.norm(c)
+        z = -c + 0.3 * g.normal(size=3)
+        z /= np.linalg.norm(z)
+        x = np.cross(g.normal(size=3), z)
+        x /= np.linalg.norm(x)
+        R = np.vstack([x, np.cross(z, x), z])
+        P.append(A @ np.c_[R, -R @ c])
+    X = g.uniform(-1, 1, (points, 3))
+    ci, pi, xy = [], [], []
+    for i, Pi in enumerate(P):
+        h = (Pi @ np.c_[X, np.ones(points)].T).T
+        ci += [i] * points
+        pi += list(range(points))
+        xy.append(h[:, :2] / h[:, 2:])
+    return A, (np.array(ci), np.array(pi), np.vstack(xy))
+
+
+def test_an_orbit_seen_only_in_a_poorly_conditioned_projective_frame_is_not_critical():
+    """Random (non-orbital) motion whose projective frame passes the orbit test (σ4/σ1 of the
+    centres ≈ 6e-4): the metric centres are not coplanar, so the exact fit stays ok."""
+    A, obs = _random_views(6)
+    rec = sv.reconstruct_projective(10, *obs)
+    res = sv.upgrade(rec.cameras, points=rec.points, observations=obs)
+    stages = {s.name: s for s in res.stages}
+    assert stages["critical motions (projective)"].status == "critical"  # the frame's test fires
+    assert res.status == "ok", res.report()
+    assert "not confirmed" in stages["critical motions (metric)"].detail
+    assert abs(res.A[0][0, 0] - A[0, 0]) < 1e-6 * A[0, 0]
+
+
 def test_upgrade_varying_focal_lengths_and_zoom_detection():
     r = sv.Random(90)
     pp = np.array([320.0, 240.0])

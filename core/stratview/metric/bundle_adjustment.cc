@@ -15,16 +15,17 @@ namespace stratview {
 
 namespace {
 
-// Intrinsics block: [f = α_u, aspect = α_v/α_u, u0, v0, γ]; distortion block [k1, k2, p1, p2].
+// Intrinsics block: [f = α_u, aspect = α_v/α_u, u0, v0, γ]; distortion block [k1, k2, p1, p2];
+// pose block [angle-axis of R, t] (world → camera).
 struct MetricReprojectionCost {
   explicit MetricReprojectionCost(const Eigen::Vector2d& x) : x_(x) {}
   template <typename T>
-  bool operator()(const T* K, const T* dist, const T* rot, const T* trans, const T* X, T* r) const {
+  bool operator()(const T* K, const T* dist, const T* pose, const T* X, T* r) const {
     T p[3];
-    ceres::AngleAxisRotatePoint(rot, X, p);
-    p[0] += trans[0];
-    p[1] += trans[1];
-    p[2] += trans[2];
+    ceres::AngleAxisRotatePoint(pose, X, p);
+    p[0] += pose[3];
+    p[1] += pose[4];
+    p[2] += pose[5];
     T u, v;
     Distort(dist, p[0] / p[2], p[1] / p[2], &u, &v);
     r[0] = K[0] * u + K[4] * v + K[2] - T(x_(0));
@@ -32,7 +33,29 @@ struct MetricReprojectionCost {
     return true;
   }
   static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
-    return new ceres::AutoDiffCostFunction<MetricReprojectionCost, 2, 5, 4, 3, 3, 3>(new MetricReprojectionCost(x));
+    return new ceres::AutoDiffCostFunction<MetricReprojectionCost, 2, 5, 4, 6, 3>(new MetricReprojectionCost(x));
+  }
+  Eigen::Vector2d x_;
+};
+
+// The same without lens distortion (a pinhole camera model): three fewer derivative
+// dimensions per residual and no distortion block in the Schur complement.
+struct PinholeReprojectionCost {
+  explicit PinholeReprojectionCost(const Eigen::Vector2d& x) : x_(x) {}
+  template <typename T>
+  bool operator()(const T* K, const T* pose, const T* X, T* r) const {
+    T p[3];
+    ceres::AngleAxisRotatePoint(pose, X, p);
+    p[0] += pose[3];
+    p[1] += pose[4];
+    p[2] += pose[5];
+    const T u = p[0] / p[2], v = p[1] / p[2];
+    r[0] = K[0] * u + K[4] * v + K[2] - T(x_(0));
+    r[1] = K[1] * K[0] * v + K[3] - T(x_(1));
+    return true;
+  }
+  static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
+    return new ceres::AutoDiffCostFunction<PinholeReprojectionCost, 2, 5, 6, 3>(new PinholeReprojectionCost(x));
   }
   Eigen::Vector2d x_;
 };
@@ -126,7 +149,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
                                                   : (options.shared_intrinsics ? 0 : i);
   std::vector<Eigen::Matrix<double, 5, 1>> K(blocks);
   std::vector<bool> started(blocks, false);
-  std::vector<Eigen::Vector3d> rot(n), trans(n);
+  std::vector<Eigen::Matrix<double, 6, 1>> pose(n);
   const size_t nd = blocks;
   STRATVIEW_CHECK(options.initial_distortion.size() <= 1 || options.initial_distortion.size() == n,
                   "initial_distortion: give none, one or one per view");
@@ -144,8 +167,8 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     r.A.push_back(d.A);
     r.R.push_back(d.R);
     r.t.push_back(d.T);
-    ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(d.R.data()), rot[i].data());
-    trans[i] = d.T;
+    ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(d.R.data()), pose[i].data());
+    pose[i].tail<3>() = d.T;
     if (!started[group[i]])
       started[group[i]] = true, K[group[i]] << d.A(0, 0), d.A(1, 1) / d.A(0, 0), d.A(0, 2), d.A(1, 2),
           d.A(0, 1);
@@ -162,10 +185,15 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
 
   ceres::Problem problem;
   ceres::LossFunction* loss = options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr;
+  const bool pinhole = options.radial_coefficients == 0 && !options.tangential;  // dist stays zero
   for (const auto& o : observations) {
     const size_t k = group[static_cast<size_t>(o.camera)];
-    problem.AddResidualBlock(MetricReprojectionCost::Create(o.x), loss, K[k].data(), dist[k].data(),
-                             rot[o.camera].data(), trans[o.camera].data(), r.points[o.point].data());
+    if (pinhole)
+      problem.AddResidualBlock(PinholeReprojectionCost::Create(o.x), loss, K[k].data(), pose[o.camera].data(),
+                               r.points[o.point].data());
+    else
+      problem.AddResidualBlock(MetricReprojectionCost::Create(o.x), loss, K[k].data(), dist[k].data(),
+                               pose[o.camera].data(), r.points[o.point].data());
   }
   if (options.focal_prior > 0.0) {
     for (auto& k : K)
@@ -179,8 +207,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   if (options.radial_coefficients < 2) fixed_dist.push_back(1);
   if (!options.tangential) fixed_dist.insert(fixed_dist.end(), {2, 3});
   for (auto& d : dist) HoldFixed(problem, d.data(), 4, fixed_dist);
-  problem.SetParameterBlockConstant(rot[0].data());
-  problem.SetParameterBlockConstant(trans[0].data());
+  problem.SetParameterBlockConstant(pose[0].data());
   std::vector<int> fixed;
   if (!options.refine_focal) fixed.push_back(0);
   if (options.square_pixels || !options.refine_aspect) fixed.push_back(1);
@@ -204,8 +231,8 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     A << k(0), k(4), k(2), 0.0, k(1) * k(0), k(3), 0.0, 0.0, 1.0;
     r.A[i] = A;
     r.distortion[i] = dist[group[i]];
-    ceres::AngleAxisToRotationMatrix(rot[i].data(), ceres::ColumnMajorAdapter3x3(r.R[i].data()));
-    r.t[i] = trans[i];
+    ceres::AngleAxisToRotationMatrix(pose[i].data(), ceres::ColumnMajorAdapter3x3(r.R[i].data()));
+    r.t[i] = pose[i].tail<3>();
   }
   r.final_rms = Rms(r, observations);
   r.cost = 0.5 * r.final_rms * r.final_rms * static_cast<double>(observations.size());

@@ -904,6 +904,16 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                    " % (profile of the metric fit)");
   }
   if (!weak.empty() && res.critical_motion.empty()) res.unobservable = weak;
+  // The orbit test of the projective frame (coplanar centres on a conic, by singular-value
+  // ratios) depends on that frame's conditioning: in a poorly conditioned frame non-coplanar
+  // centres can pass it. Coplanarity is invariant, so the metric centres — a well-conditioned
+  // frame — must show it too (measured: 2 of 50 exact 10-view trials of random motion flagged
+  // in the projective frame at σ4/σ1 ≈ 6e-4, with metric axes 90° apart).
+  if (res.orbital_projective && !g.coplanar_centres) {
+    res.orbital_projective = false;
+    s.detail = "the projective frame's orbit test (coplanar centres on a conic) is not confirmed: the "
+               "metric centres are not coplanar";
+  }
   if (!near.empty()) {
     s.status = res.critical_motion.empty() ? "near-critical" : "critical";
     s.detail = near;
