@@ -80,6 +80,65 @@ def recognition_table(rows, g):
     return out
 
 
+def small_objects_table(g, n_models=30, n_present=30, n_absent=1000, accept_log_lrs=(None, 20.0)):
+    """Issue 21: small objects. 25-point models spread over E × E pixels (E = 100: a small object in
+    a photo; 1000: the same at ten times the size), each queried by a view of the level (a
+    perspective one for projective) with σ 0.5 px, 20 of its 25 points and 8 clutter points (≈ 30 %)
+    in their bounding box; absent queries are such views of models not in the index."""
+    out = [f"## Small objects ({n_models} models of 25 points over E × E px; views with σ 0.5 px, 20 % "
+           f"occlusion, 8 clutter points; {n_present} present + {n_absent} absent-model queries per cell)\n",
+           "Absent-model queries show a model of the same kind that is not in the index; a false acceptance is any "
+           "accepted match for one. `accept_log_lr` default: the library's.\n",
+           "| level | E px | accept_log_lr | rank 1 | rank 1 and accepted | false acceptances (absent) | "
+           "absent max score (p99 / max) | present score p10 | queries/s |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    default = sv.query_options().accept_log_lr
+    for level in ("affine", "projective"):
+        for E in (100.0, 1000.0):
+            models = [g.uniform(0, E, (25, 2)) for _ in range(n_models + n_absent)]
+            idx = sv.InvariantIndex(level=level, sigma=0.5)
+            for i, m in enumerate(models[:n_models]):
+                idx.add_model(f"m{i}", points=m)
+            idx.build()
+
+            def small_view(m):
+                th, sc = g.uniform(-0.5, 0.5), g.uniform(0.8, 1.2)
+                H = np.array([[sc * np.cos(th), -sc * np.sin(th) + 0.2, 0], [sc * np.sin(th), sc * np.cos(th), 0],
+                              [0, 0, 1]])
+                if level == "projective":  # w varies by up to ±30 % over the object
+                    H = np.array([[1, 0, 0], [0, 1, 0], [g.uniform(-0.3, 0.3) / E, g.uniform(-0.3, 0.3) / E, 1]]) @ H
+                keep = g.permutation(25)[:20]
+                y = (H @ np.c_[m[keep], np.ones(20)].T).T
+                q = y[:, :2] / y[:, 2:] + g.normal(0, 0.5, (20, 2))
+                lo, hi = q.min(0), q.max(0)
+                return g.permutation(np.vstack([q, g.uniform(lo, hi, (8, 2))]))
+
+            present = [(k, small_view(models[k])) for k in (int(g.integers(n_models)) for _ in range(n_present))]
+            absent = [small_view(models[n_models + k]) for k in range(n_absent)]
+            for a in accept_log_lrs:
+                opts = {} if a is None else {"accept_log_lr": a}
+                t0 = time.perf_counter()
+                r1 = acc = fa = 0
+                scores, worst = [], []
+                for k, q in present:
+                    res = idx.query(points=q, **opts)
+                    top = bool(res) and res[0].name == f"m{k}"
+                    r1 += top
+                    acc += top and res[0].accepted
+                    scores.append(next((r.score for r in res if r.name == f"m{k}"), 0.0))
+                for q in absent:
+                    res = idx.query(points=q, **opts)
+                    fa += any(r.accepted for r in res)
+                    worst.append(max([r.score for r in res] + [0.0]))
+                dt = time.perf_counter() - t0
+                out.append(f"| {level} | {E:g} | {default if a is None else a:g}{' (default)' if a is None else ''} | "
+                           f"{r1}/{n_present} | {acc}/{n_present} | {fa}/{n_absent} | "
+                           f"{np.percentile(worst, 99):.1f} / {max(worst):.1f} | {np.percentile(scores, 10):.1f} | "
+                           f"{(n_present + n_absent) / dt:.1f} |")
+                print(out[-1], flush=True)
+    return out
+
+
 def images_table(g, n_models=100, n_queries=40):
     """Planar models from images: patterns of 8 polygons and 5 ellipses (render.random_shapes),
     indexed by their detected features; queries: perspective views rendered by render.py (the
@@ -546,7 +605,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--large", action="store_true", help="also run 10⁷ codes (≈ 2 GB RAM, minutes)")
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "recognition.md"))
-    ap.add_argument("--only", default="plane,images,space,vgg,sacre,scale,brute", help="comma-separated sections to run")
+    ap.add_argument("--only", default="plane,small,images,space,vgg,sacre,scale,brute", help="comma-separated sections to run")
     args = ap.parse_args()
     only = set(args.only.split(","))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -555,6 +614,8 @@ def main():
              f"stratview {sv.__version__}; single core; {time.strftime('%Y-%m-%d')}.\n"]
     if "plane" in only:
         lines += recognition_table([], g)
+    if "small" in only:
+        lines += small_objects_table(g)
     if "images" in only:
         lines += images_table(g)
     if "space" in only:
