@@ -330,8 +330,8 @@ int Index(int argc, char** argv) {
     if (f.help) return std::cout << kIndexHelp, 0;
     const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
     QueryOptions o;
-    o.top_k = std::stoi(Get(f, "top_k", "5"));
-    o.accept_log_lr = std::stod(Get(f, "accept_log_lr", "20"));
+    if (f.values.count("top_k")) o.top_k = std::stoi(Get(f, "top_k"));
+    if (f.values.count("accept_log_lr")) o.accept_log_lr = std::stod(Get(f, "accept_log_lr"));
     const bool space = index.options().kind == IndexKind::space;
     QueryResult r;
     if (space) {

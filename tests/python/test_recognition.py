@@ -634,3 +634,34 @@ def test_space_index_of_line_structures_queried_with_two_view_lines():
         idx.query(lines=models[0])  # no cameras
     with pytest.raises(ValueError):
         sv.triangulate_segment(P[0], [1, 1, 1, 1], P[1], [0, 0, 5, 5])
+
+
+def test_small_objects_are_recognised_and_absent_ones_rejected():
+    """Issue 21: 25-point models over 100 × 100 px (σ 0.5 px is 0.5 % of the object), affine
+    level, views with 20 % occlusion and 8 clutter points: found at rank 1 and accepted (the
+    tight 3σ radius gives each inlier enough evidence where the points are dense); views of
+    models not in the index are not accepted."""
+    g = np.random.default_rng(21)
+    models = [g.uniform(0, 100, (25, 2)) for _ in range(30)]
+    idx = sv.InvariantIndex(level="affine", sigma=0.5)
+    for i, m in enumerate(models[:15]):
+        idx.add_model(f"m{i}", points=m)
+    idx.build()
+
+    def small_view(m):
+        th, s = g.uniform(-0.5, 0.5), g.uniform(0.8, 1.2)
+        H = np.array([[s * np.cos(th), -s * np.sin(th) + 0.2, 0], [s * np.sin(th), s * np.cos(th), 0], [0, 0, 1]])
+        keep = g.permutation(25)[:20]
+        q = (H @ np.c_[m[keep], np.ones(20)].T).T[:, :2] + g.normal(0, 0.5, (20, 2))
+        return g.permutation(np.vstack([q, g.uniform(q.min(0), q.max(0), (8, 2))]))
+
+    found = 0
+    for k in range(15):
+        res = idx.query(points=small_view(models[k]))
+        found += bool(res) and res[0].name == f"m{k}" and res[0].accepted
+    assert found >= 14
+    assert not any(any(r.accepted for r in idx.query(points=small_view(models[k]))) for k in range(15, 30))
+    # An explicit inlier radius is the only test (no second, tight radius).
+    q = small_view(models[0])
+    wide = idx.query(points=q, inlier_px=2.5)
+    assert wide[0].score < idx.query(points=q)[0].score + np.log(2) + 1e-9

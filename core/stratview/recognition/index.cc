@@ -210,6 +210,18 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   const PointGrid grid(q, radius), wide(q, 3 * radius);
   const double p0 = grid.Density();
   const double p1 = std::max(p0 + 1e-6, o.detection_probability);
+  // With the default radius (3σ + 1 px) each hypothesis is also scored with the tight radius 3σ,
+  // and the larger log LR less log 2 (the choice between two tests) is its score: the 1 px margin
+  // absorbs feature errors larger than σ, while small objects — where the query points are dense
+  // and p0 of the wide radius leaves each inlier little evidence — gain from the tight one.
+  const double tight = o.inlier_px > 0 ? 0.0 : 3 * m.options.sigma;
+  const double p0_tight = tight > 0 ? PointGrid(q, tight).Density() : 0.0;
+  const double p1_tight = std::max(p0_tight + 1e-6, o.detection_probability);
+  auto score = [&](int k_in, int k_tight, int n_visible) {
+    const double wide_llr = LogLikelihoodRatio(k_in, n_visible, 5, p1, p0);
+    if (!(tight > 0)) return wide_llr;
+    return std::max(wide_llr, LogLikelihoodRatio(k_tight, n_visible, 5, p1_tight, p0_tight)) - std::log(2.0);
+  };
 
   long hypotheses = 0;
   std::vector<RecognitionMatch> matches;
@@ -221,9 +233,10 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     // The model points T maps inside the query's extent (n_visible) and their nearest query points
     // within the inlier radius, one-to-one (ia ↔ ib; sse their squared distances).
     auto match = [&](const Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib, int& n_visible, double& sse,
-                     const PointGrid& grid) {
+                     const PointGrid& grid, int* k_tight = nullptr) {
       n_visible = 0;
       sse = 0;
+      if (k_tight) *k_tight = 0;
       std::vector<char> used(q.size(), 0);  // one-to-one: a query point supports one model point
       for (const auto& p : mp) {
         const Eigen::Vector3d y = T * p.homogeneous();
@@ -234,7 +247,9 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
         const int j = grid.Nearest(z);
         if (j >= 0 && !used[static_cast<size_t>(j)]) {
           used[static_cast<size_t>(j)] = 1;
-          sse += (q[static_cast<size_t>(j)] - z).squaredNorm();
+          const double d2 = (q[static_cast<size_t>(j)] - z).squaredNorm();
+          sse += d2;
+          if (k_tight && d2 <= tight * tight) ++*k_tight;
           ia.push_back(p.homogeneous());
           ib.push_back(q[static_cast<size_t>(j)].homogeneous());
         }
@@ -245,10 +260,10 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       ++hypotheses;
       for (int pass = 0; pass < 3; ++pass) {  // score, refine on the inliers, rescore, refine, rescore
         Vector3dList ia, ib;
-        int n_visible = 0;
+        int n_visible = 0, k_tight = 0;
         double sse = 0;
-        const int k_in = match(T, ia, ib, n_visible, sse, grid);
-        const double llr = LogLikelihoodRatio(k_in, n_visible, 5, p1, p0);
+        const int k_in = match(T, ia, ib, n_visible, sse, grid, &k_tight);
+        const double llr = score(k_in, k_tight, n_visible);
         if (llr > best.score || (llr == best.score && sse < best_sse)) {  // ties: the smaller residual
           best_sse = sse;
           best.score = llr;

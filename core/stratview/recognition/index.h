@@ -107,7 +107,12 @@ struct QueryOptions {
   double tolerance_sigmas = 3.0;
   double inlier_px = 0;               // 0: 3·sigma + 1 px
   double detection_probability = 0.5;
-  double accept_log_lr = 20.0;        // log likelihood ratio needed (plus log #hypotheses)
+  // Log likelihood ratio needed, plus log(#hypotheses): under the absent-model hypothesis a
+  // likelihood ratio has mean 1, so by Markov's inequality and the union over the hypotheses a
+  // query accepts a false model with probability ≤ exp(−accept_log_lr) (10: ≤ 4.5e-5).
+  // Measured (benchmarks/results/recognition.md, small objects): 0 false acceptances in 4000
+  // absent-model queries, whose best scores stay below 11.
+  double accept_log_lr = 10.0;
   int max_hypotheses_per_model = 50;
   // Votes per query code: its closest hits only, with every hit as close as the last (0: every hit). An uninformative code (a noisy
   // one whose tolerance box holds a large share of the index) would otherwise cast millions of
