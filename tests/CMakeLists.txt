@@ -31,6 +31,11 @@ if(STRATVIEW_BUILD_COLMAP_PLUGIN)
   add_subdirectory(fuzz)
 endif()
 
+# The areas' includes follow their declared dependencies (core/CMakeLists.txt).
+add_test(NAME layering
+         COMMAND ${CMAKE_COMMAND} -DLAYERS=${PROJECT_BINARY_DIR}/stratview_layers.cmake
+                 -DSOURCE=${PROJECT_SOURCE_DIR}/core/stratview -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+
 # A separate project must be able to find_package(stratview) from an install tree.
 if(NOT STRATVIEW_SANITIZE)
   add_test(NAME consumer_find_package

@@ -214,7 +214,7 @@ typedef struct sv_query_options {
   size_t struct_size;      /* set by sv_query_options_init */
   int top_k;               /* matches returned (default 5) */
   double tolerance_sigmas; /* code tolerance in propagated σ's (default 3) */
-  double accept_log_lr;    /* log likelihood ratio needed, plus log #hypotheses (default 20) */
+  double accept_log_lr;    /* log likelihood ratio needed, plus log #hypotheses (default 10) */
   int max_models;          /* models verified, most voted first (0: max(4 top_k, 64)) */
   int max_votes_per_code;  /* default 200 */
   int max_hits_per_code;   /* default 2000 */

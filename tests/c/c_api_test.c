@@ -370,7 +370,7 @@ static void test_index(const char *tmpdir) {
     query[2 * i + 1] = -0.1 * models[5][2 * i] + 1.1 * models[5][2 * i + 1] - 4.0;
   }
   sv_query_options_init(&q);
-  CHECK(q.top_k == 5 && q.accept_log_lr == 20.0);
+  CHECK(q.top_k == 5 && q.accept_log_lr == 10.0);
   q.top_k = 3;
   CHECK(sv_index_query(ctx, index, 30, query, &q, &res) == SV_OK && res != NULL);
   CHECK(strcmp(sv_query_result_status(res), "ok") == 0 && sv_query_result_num_matches(res) >= 1);
