@@ -75,6 +75,23 @@ py::object WithUncertainty(const FlatFunction& f, const Flat& in, const py::obje
   return py::make_tuple(Eigen::VectorXd(u.value), u.covariance);
 }
 
+// f of the given arrays — each measured (sigma applies) or exact unless cov says otherwise —
+// evaluated on their (perturbed) flattened entries, reshaped as given; with sigma or cov,
+// returns (value, covariance) as well (cov over the arrays' entries in order).
+template <typename F>
+py::object Propagated(const std::vector<std::pair<Array, bool>>& inputs, F&& f, const py::object& sigma,
+                      const py::object& cov, bool scalar) {
+  Flat in;
+  std::vector<std::vector<py::ssize_t>> shapes;
+  for (const auto& [a, measured] : inputs) in.Add(a, measured), shapes.push_back(Shape(a));
+  return WithUncertainty([&](const Vec& v) {
+    size_t at = 0;
+    std::vector<Array> parts;
+    for (const auto& sh : shapes) parts.push_back(in.Slice(v, at, sh));
+    return Vec(f(parts));
+  }, in, sigma, cov, scalar);
+}
+
 Vector3dList Points2D(const Array& a, const char* name, py::ssize_t n) {
   STRATVIEW_CHECK(a.ndim() == 2 && a.shape(0) == n, name << " must have " << n << " rows, got " << ShapeString(a));
   return ToPoints2D(a, name);
@@ -200,19 +217,16 @@ void BindInvariants(py::module_& m) {
   // ---- plane invariants (§7)
   m.def("cross_ratio",
         [](const Array& p, const py::object& sigma, const py::object& c) {
-          Flat in;
-          in.Add(p, true);
           if (p.ndim() == 1) {
             STRATVIEW_CHECK(p.shape(0) == 4, "points must be 4 positions on a line, (4, 2) or (4, 3), got " << ShapeString(p));
-            return WithUncertainty([](const Vec& v) { return Vec::Constant(1, CrossRatio1D(v(0), v(1), v(2), v(3))); },
-                                   in, sigma, c, true);
+          } else {
+            Points2D(p, "points", 4);
           }
-          const auto shape = Shape(p);
-          Points2D(p, "points", 4);
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            return Vec::Constant(1, CrossRatio(ToPoints2D(in.Slice(v, at, shape), "points")));
-          }, in, sigma, c, true);
+          return Propagated({{p, true}}, [](const std::vector<Array>& a) {
+            const Array& x = a[0];
+            if (x.ndim() == 1) return Vec::Constant(1, CrossRatio1D(x.at(0), x.at(1), x.at(2), x.at(3)));
+            return Vec::Constant(1, CrossRatio(ToPoints2D(x, "points")));
+          }, sigma, c, true);
         },
         "points"_a, unc, cov,
         "Cross ratio (X3−X1)(X4−X2)/((X3−X2)(X4−X1)) of four collinear points (eq. 13): 4 positions, "
@@ -220,26 +234,18 @@ void BindInvariants(py::module_& m) {
   m.def("cross_ratio_of_lines",
         [](const Array& l, const py::object& sigma, const py::object& c) {
           Lines2D(l, "lines", 4);
-          Flat in;
-          in.Add(l, true);
-          const auto shape = Shape(l);
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            return Vec::Constant(1, CrossRatioOfLines(Lines2D(in.Slice(v, at, shape), "lines", 4)));
-          }, in, sigma, c, true);
+          return Propagated({{l, true}}, [](const std::vector<Array>& a) {
+            return Vec::Constant(1, CrossRatioOfLines(Lines2D(a[0], "lines", 4)));
+          }, sigma, c, true);
         },
         "lines"_a, unc, cov, "Cross ratio of four concurrent lines ((4, 3) or segments (4, 4)), the dual of eq. (13).");
   m.def("cross_ratio_j",
         [](const Array& p, const py::object& sigma, const py::object& c) {
-          Flat in;
-          in.Add(p, true);
-          const auto shape = Shape(p);
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            const Array a = in.Slice(v, at, shape);
-            const double cr = a.ndim() == 1 ? CrossRatio1D(v(0), v(1), v(2), v(3)) : CrossRatio(Points2D(a, "points", 4));
+          return Propagated({{p, true}}, [](const std::vector<Array>& x) {
+            const Array& a = x[0];
+            const double cr = a.ndim() == 1 ? CrossRatio1D(a.at(0), a.at(1), a.at(2), a.at(3)) : CrossRatio(Points2D(a, "points", 4));
             return Vec::Constant(1, JInvariant(cr));
-          }, in, sigma, c, true);
+          }, sigma, c, true);
         },
         "points"_a, unc, cov,
         "j(λ) = (λ²−λ+1)³/(λ²(λ−1)²) of the cross ratio: the same for every labelling of the four points.");
@@ -247,16 +253,11 @@ void BindInvariants(py::module_& m) {
   auto five = [](bool lines) {
     return [lines](const Array& a, bool symmetric, const py::object& sigma, const py::object& c) {
       lines ? Lines2D(a, "lines", 5) : Points2D(a, "points", 5);
-      Flat in;
-      in.Add(a, true);
-      const auto shape = Shape(a);
-      return WithUncertainty([&](const Vec& v) {
-        size_t at = 0;
-        const Array s = in.Slice(v, at, shape);
-        const Vector3dList e = lines ? Lines2D(s, "lines", 5) : Points2D(s, "points", 5);
+      return Propagated({{a, true}}, [&](const std::vector<Array>& x) {
+        const Vector3dList e = lines ? Lines2D(x[0], "lines", 5) : Points2D(x[0], "points", 5);
         if (symmetric) return Vec(lines ? SymmetricFiveLineInvariants(e).j : SymmetricFivePointInvariants(e).j);
         return Vec(lines ? FiveLineInvariants(e) : FivePointInvariants(e));
-      }, in, sigma, c, false);
+      }, sigma, c, false);
     };
   };
   m.def("five_point_invariants", five(false), "points"_a, "symmetric"_a = false, unc, cov,
@@ -273,24 +274,17 @@ void BindInvariants(py::module_& m) {
   auto conic_two = [](bool lines) {
     return [lines](const Array& C, const Array& a, const Array& b, const py::object& sigma, const py::object& c) {
       ToMat3(C, "C");
-      Flat in;
-      in.Add(C, false);
-      in.Add(a, true);
-      in.Add(b, true);
-      const auto sa = Shape(a), sb = Shape(b);
       STRATVIEW_CHECK(a.ndim() == 1 && b.ndim() == 1 && (a.shape(0) == 2 || a.shape(0) == 3) && a.shape(0) == b.shape(0),
                       "the two " << (lines ? "lines" : "points") << " must be (2,) or (3,) vectors");
-      return WithUncertainty([&, lines](const Vec& v) {
-        size_t at = 0;
-        const Eigen::Matrix3d Cr = ToMat3(in.Slice(v, at, {3, 3}), "C");
+      return Propagated({{C, false}, {a, true}, {b, true}}, [lines](const std::vector<Array>& x) {
+        const Eigen::Matrix3d Cr = ToMat3(x[0], "C");
         const Eigen::Matrix3d Cm = 0.5 * (Cr + Cr.transpose());  // perturbations keep C symmetric
-        auto vec = [&](const std::vector<py::ssize_t>& s) {
-          const Array x = in.Slice(v, at, s);
-          return s[0] == 2 ? Eigen::Vector3d(x.at(0), x.at(1), 1.0) : Eigen::Vector3d(x.at(0), x.at(1), x.at(2));
+        auto vec = [](const Array& y) {
+          return y.shape(0) == 2 ? Eigen::Vector3d(y.at(0), y.at(1), 1.0) : Eigen::Vector3d(y.at(0), y.at(1), y.at(2));
         };
-        const Eigen::Vector3d p = vec(sa), q = vec(sb);
+        const Eigen::Vector3d p = vec(x[1]), q = vec(x[2]);
         return Vec::Constant(1, lines ? ConicLineInvariant(Cm, p, q) : ConicPointInvariant(Cm, p, q));
-      }, in, sigma, c, true);
+      }, sigma, c, true);
     };
   };
   m.def("conic_point_invariant", conic_two(false), "C"_a, "x1"_a, "x2"_a, unc, cov,
@@ -302,16 +296,12 @@ void BindInvariants(py::module_& m) {
         [](const Array& C1, const Array& C2, bool symmetric, const py::object& sigma, const py::object& c) {
           ToMat3(C1, "C1");
           ToMat3(C2, "C2");
-          Flat in;
-          in.Add(C1, true);
-          in.Add(C2, true);
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            const Eigen::Matrix3d A = ToMat3(in.Slice(v, at, {3, 3}), "C1"), B = ToMat3(in.Slice(v, at, {3, 3}), "C2");
+          return Propagated({{C1, true}, {C2, true}}, [&](const std::vector<Array>& x) {
+            const Eigen::Matrix3d A = ToMat3(x[0], "C1"), B = ToMat3(x[1], "C2");
             Eigen::Vector2d I = TwoConicInvariants(0.5 * (A + A.transpose()), 0.5 * (B + B.transpose()));
             if (symmetric && I(0) > I(1)) std::swap(I(0), I(1));
             return Vec(I);
-          }, in, sigma, c, false);
+          }, sigma, c, false);
         },
         "C1"_a, "C2"_a, "symmetric"_a = false, unc, cov,
         "tr(C1⁻¹C2)(|C1|/|C2|)^{1/3} and tr(C2⁻¹C1)(|C2|/|C1|)^{1/3} (§7.4); symmetric=True sorts them. "
@@ -322,19 +312,15 @@ void BindInvariants(py::module_& m) {
         [](const Array& X, const std::string& form, const py::object& sigma, const py::object& c) {
           ToPoints3D(X, "X");
           STRATVIEW_CHECK(X.shape(0) == 6, "X must have 6 rows, got " << ShapeString(X));
-          Flat in;
-          in.Add(X, true);
-          const auto shape = Shape(X);
           STRATVIEW_CHECK(form == "eq24" || form == "eq17" || form == "canonical" || form == "symmetric",
                           "form must be 'eq24', 'eq17', 'canonical' or 'symmetric', got '" << form << "'");
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            const Vector4dList P = ToPoints3D(in.Slice(v, at, shape), "X");
+          return Propagated({{X, true}}, [&](const std::vector<Array>& x) {
+            const Vector4dList P = ToPoints3D(x[0], "X");
             if (form == "eq17") return Vec(Vec::Constant(1, SixPointInvariantEq17(P)));
             if (form == "canonical") return Vec(SixPointCanonicalFrameInvariants(P));
             if (form == "symmetric") return Vec(SymmetricSixPointInvariants(P));
             return Vec(SixPointInvariants(P));
-          }, in, sigma, c, false);
+          }, sigma, c, false);
         },
         "X"_a, "form"_a = "eq24", unc, cov,
         "Six points in space (6×3 or 6×4), general position. form='eq24': I(1;2,3|4;5,6), I(2;1,3|5;4,6), "
@@ -354,16 +340,12 @@ void BindInvariants(py::module_& m) {
           const FourLineResult r = FourLineInvariants(SpaceLines(L, "L"), rep);
           if (sigma.is_none() && c.is_none()) return py::cast(r);
           STRATVIEW_CHECK(!r.degenerate, "degenerate four-line configuration: " << r.description);
-          Flat in;
-          in.Add(L, true);
-          const auto shape = Shape(L);
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            const FourLineResult q = FourLineInvariants(SpaceLines(in.Slice(v, at, shape), "L"), rep);
+          return Propagated({{L, true}}, [&](const std::vector<Array>& x) {
+            const FourLineResult q = FourLineInvariants(SpaceLines(x[0], "L"), rep);
             STRATVIEW_CHECK(!q.degenerate, "degenerate four-line configuration: " << q.description);
             // Fix the sign relative to the unperturbed value (the homogeneous vector is defined up to sign).
             return Vec(q.invariant.dot(r.invariant) < 0 ? Eigen::Vector3d(-q.invariant) : q.invariant);
-          }, in, sigma, c, false);
+          }, sigma, c, false);
         },
         "L"_a, "representation"_a = "points", unc, cov,
         "Four lines in space, (4, 2, 3|4): each as two points (or two planes, representation='planes'). "
@@ -387,13 +369,9 @@ void BindInvariants(py::module_& m) {
   m.def("butterfly_invariant",
         [](const Array& x, const py::object& sigma, const py::object& c) {
           Points2D(x, "x", 6);
-          Flat in;
-          in.Add(x, true);
-          const auto shape = Shape(x);
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            return Vec::Constant(1, ButterflyInvariant(Points2D(in.Slice(v, at, shape), "x", 6)));
-          }, in, sigma, c, true);
+          return Propagated({{x, true}}, [](const std::vector<Array>& a) {
+            return Vec::Constant(1, ButterflyInvariant(Points2D(a[0], "x", 6)));
+          }, sigma, c, true);
         },
         "x"_a, unc, cov, "§9.1 from one image: x1, x2 on the hinge, x3, x4 on one wing, x5, x6 on the other (6×2 or 6×3).");
   m.def("butterfly_invariant_3d", [](const Array& X) { return ButterflyInvariant3D(ToPoints3D(X, "X")); }, "X"_a,
@@ -415,19 +393,12 @@ void BindInvariants(py::module_& m) {
           ToMat3(F, "F");
           Lines2D(l1, "lines1", 4);
           Lines2D(l2, "lines2", 4);
-          Flat in;
-          in.Add(F, false);
-          in.Add(l1, true);
-          in.Add(l2, true);
-          const auto s1 = Shape(l1), s2 = Shape(l2);
           const Eigen::Vector3d ref = FourLineInvariantsTwoView(ToMat3(F, "F"), Lines2D(l1, "lines1", 4), Lines2D(l2, "lines2", 4));
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(in.Slice(v, at, {3, 3}), "F"), ToMat3(F, "F"));
-            const Vector3dList a = Lines2D(in.Slice(v, at, s1), "lines1", 4), b = Lines2D(in.Slice(v, at, s2), "lines2", 4);
-            const Eigen::Vector3d q = FourLineInvariantsTwoView(Fm, a, b);
+          return Propagated({{F, false}, {l1, true}, {l2, true}}, [&](const std::vector<Array>& x) {
+            const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(x[0], "F"), ToMat3(F, "F"));
+            const Eigen::Vector3d q = FourLineInvariantsTwoView(Fm, Lines2D(x[1], "lines1", 4), Lines2D(x[2], "lines2", 4));
             return Vec(q.dot(ref) < 0 ? Eigen::Vector3d(-q) : q);
-          }, in, sigma, c, false);
+          }, sigma, c, false);
         },
         "F"_a, "lines1"_a, "lines2"_a, unc, cov,
         "Eq. (22) from two views by Carlsson's eq. (23), no reconstruction: lines (4, 3) or segments "
@@ -438,17 +409,10 @@ void BindInvariants(py::module_& m) {
           ToMat3(F, "F");
           Points2D(x1, "x1", 6);
           Points2D(x2, "x2", 6);
-          Flat in;
-          in.Add(F, false);
-          in.Add(x1, true);
-          in.Add(x2, true);
-          const auto s1 = Shape(x1), s2 = Shape(x2);
-          return WithUncertainty([&](const Vec& v) {
-            size_t at = 0;
-            const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(in.Slice(v, at, {3, 3}), "F"), ToMat3(F, "F"));
-            const Vector3dList a = Points2D(in.Slice(v, at, s1), "x1", 6), b = Points2D(in.Slice(v, at, s2), "x2", 6);
-            return Vec(SixPointInvariantsTwoView(Fm, a, b));
-          }, in, sigma, c, false);
+          return Propagated({{F, false}, {x1, true}, {x2, true}}, [&](const std::vector<Array>& x) {
+            const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(x[0], "F"), ToMat3(F, "F"));
+            return Vec(SixPointInvariantsTwoView(Fm, Points2D(x[1], "x1", 6), Points2D(x[2], "x2", 6)));
+          }, sigma, c, false);
         },
         "F"_a, "x1"_a, "x2"_a, unc, cov,
         "Eq. (25) and two relabellings: the six_point_invariants (form 'eq24') of the space points, "
@@ -480,30 +444,21 @@ void BindInvariants(py::module_& m) {
       const Eigen::Matrix3d F0 = ToMat3(F, "F");
       Points2D(x1, "x1", np);
       Points2D(x2, "x2", np);
-      Flat in;
-      in.Add(F, false);
-      in.Add(x1, true);
-      in.Add(x2, true);
-      Array a1, a2;
+      std::vector<std::pair<Array, bool>> inputs{{F, false}, {x1, true}, {x2, true}};
       if (nl > 0) {
         STRATVIEW_CHECK(!l1.is_none() && !l2.is_none(), what << " needs lines in both views");
-        a1 = Array::ensure(l1);
-        a2 = Array::ensure(l2);
+        const Array a1 = Array::ensure(l1), a2 = Array::ensure(l2);
         STRATVIEW_CHECK(a1 && a2, "lines must be numeric arrays");
-        in.Add(a1, true);
-        in.Add(a2, true);
+        inputs.push_back({a1, true});
+        inputs.push_back({a2, true});
       }
-      const auto s1 = Shape(x1), s2 = Shape(x2);
-      const auto t1 = nl > 0 ? Shape(a1) : std::vector<py::ssize_t>{}, t2 = nl > 0 ? Shape(a2) : std::vector<py::ssize_t>{};
-      return WithUncertainty([&](const Vec& v) {
-        size_t at = 0;
-        const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(in.Slice(v, at, {3, 3}), "F"), F0);
-        const Vector3dList p1 = Points2D(in.Slice(v, at, s1), "x1", np), p2 = Points2D(in.Slice(v, at, s2), "x2", np);
+      return Propagated(inputs, [&](const std::vector<Array>& x) {
+        const Eigen::Matrix3d Fm = RankTwoIfPerturbed(ToMat3(x[0], "F"), F0);
+        const Vector3dList p1 = Points2D(x[1], "x1", np), p2 = Points2D(x[2], "x2", np);
         if (nl == 0) return Vec(SixPointsGrosQuanInvariants(Fm, p1, p2));
-        const Array b1 = in.Slice(v, at, t1), b2 = in.Slice(v, at, t2);
-        if (single_line) return Vec(Vec::Constant(1, FourPointsOneLineInvariant(Fm, p1, p2, Line2D(b1, "l1"), Line2D(b2, "l2"))));
-        return Vec(ThreePointsTwoLinesInvariants(Fm, p1, p2, Lines2D(b1, "lines1", 2), Lines2D(b2, "lines2", 2)));
-      }, in, sigma, c, scalar);
+        if (single_line) return Vec(Vec::Constant(1, FourPointsOneLineInvariant(Fm, p1, p2, Line2D(x[3], "l1"), Line2D(x[4], "l2"))));
+        return Vec(ThreePointsTwoLinesInvariants(Fm, p1, p2, Lines2D(x[3], "lines1", 2), Lines2D(x[4], "lines2", 2)));
+      }, sigma, c, scalar);
     };
   };
   m.def("three_points_two_lines_invariants", gq("three points + two lines", 3, 2, false, false), "F"_a, "x1"_a, "x2"_a,
@@ -553,13 +508,9 @@ void BindInvariants(py::module_& m) {
           d["values"] = r.values;
           d["names"] = r.names;
           if (!sigma.is_none() || !c.is_none()) {
-            Flat in;
-            in.Add(X, true);
-            const auto shape = Shape(X);
-            const py::tuple u = WithUncertainty([&](const Vec& v) {
-              size_t at = 0;
-              return Vec(PointInvariants(MakeStructure(in.Slice(v, at, shape), known, pi), st).values);
-            }, in, sigma, c, false);
+            const py::tuple u = Propagated({{X, true}}, [&](const std::vector<Array>& x) {
+              return Vec(PointInvariants(MakeStructure(x[0], known, pi), st).values);
+            }, sigma, c, false);
             d["covariance"] = u[1];
           }
           return d;
