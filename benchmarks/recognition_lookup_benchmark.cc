@@ -53,9 +53,11 @@ std::vector<Query> Queries(const Fixture& f, Stratum level, double sigmas, int n
   Random rng(2);
   std::vector<Query> out;
   while (static_cast<int>(out.size()) < n) {
-    const Vector2dList& p = f.models[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(f.models.size() - 1))];
+    const Vector2dList& p =
+        f.models[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(f.models.size() - 1))];
     const auto groups = InvariantIndex::Groups(p, 6);
-    const auto& g = groups[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(groups.size() - 1))];
+    const auto& g =
+        groups[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(groups.size() - 1))];
     Vector2dList five, noisy;
     for (int k = 0; k < 5; ++k) {
       five.push_back(p[static_cast<size_t>(g[static_cast<size_t>(k)])]);
@@ -78,8 +80,11 @@ std::vector<Query> Queries(const Fixture& f, Stratum level, double sigmas, int n
 }
 
 void BM_Lookup(benchmark::State& state) {
-  const Stratum level = state.range(5) == 0 ? Stratum::projective : state.range(5) == 1 ? Stratum::affine : Stratum::similarity;
-  const Fixture& f = Index(static_cast<int>(state.range(0)), static_cast<IndexStructure>(state.range(1)), level);
+  const Stratum level = state.range(5) == 0   ? Stratum::projective
+                        : state.range(5) == 1 ? Stratum::affine
+                                              : Stratum::similarity;
+  const Fixture& f =
+      Index(static_cast<int>(state.range(0)), static_cast<IndexStructure>(state.range(1)), level);
   const double sigmas = static_cast<double>(state.range(2)) / 10.0;
   const size_t closest = static_cast<size_t>(state.range(3));
   const size_t max_hits = static_cast<size_t>(state.range(4));
@@ -100,7 +105,8 @@ void BM_Lookup(benchmark::State& state) {
   std::sort(per_query.begin(), per_query.end());
   state.counters["median candidates"] = static_cast<double>(per_query[per_query.size() / 2]);
   state.counters["p99 candidates"] = static_cast<double>(per_query[per_query.size() * 99 / 100]);
-  state.counters["lookups/s"] = benchmark::Counter(static_cast<double>(lookups), benchmark::Counter::kIsRate);
+  state.counters["lookups/s"] =
+      benchmark::Counter(static_cast<double>(lookups), benchmark::Counter::kIsRate);
   state.counters["recall"] = static_cast<double>(found) / static_cast<double>(lookups);
   state.counters["candidates"] = static_cast<double>(hits) / static_cast<double>(lookups);
   state.counters["codes"] = static_cast<double>(f.index.num_codes());

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(
-  build-essential cmake ninja-build pkg-config git ccache
+  build-essential cmake ninja-build pkg-config git ccache clang-format
   libeigen3-dev libceres-dev libopencv-dev libsqlite3-dev pybind11-dev colmap
   libgtest-dev libbenchmark-dev
   python3 python3-dev python3-venv python3-pip

@@ -36,6 +36,16 @@ add_test(NAME layering
          COMMAND ${CMAKE_COMMAND} -DLAYERS=${PROJECT_BINARY_DIR}/stratview_layers.cmake
                  -DSOURCE=${PROJECT_SOURCE_DIR}/core/stratview -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
 
+# Formatting (.clang-format) of every C and C++ file; clang-format comes with scripts/setup.sh.
+find_program(STRATVIEW_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(STRATVIEW_CLANG_FORMAT AND NOT STRATVIEW_SANITIZE)
+  add_test(NAME format
+           COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${STRATVIEW_CLANG_FORMAT} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)
+elseif(NOT STRATVIEW_SANITIZE)
+  message(WARNING "clang-format not found: the format test is not run (scripts/setup.sh installs it)")
+endif()
+
 # A separate project must be able to find_package(stratview) from an install tree.
 if(NOT STRATVIEW_SANITIZE)
   add_test(NAME consumer_find_package

@@ -36,11 +36,14 @@ int ReadOrIo(sv_context* ctx, const char* name, F&& read) {
   return SV_OK;
 }
 
-int WriteModel(sv_context* ctx, const char* name, const stratview::colmap::Model& m, const char* path, bool text) {
+int WriteModel(sv_context* ctx, const char* name, const stratview::colmap::Model& m,
+               const char* path, bool text) {
   try {
     std::filesystem::create_directories(path);
-    if (text) stratview::colmap::WriteModelText(m, path);
-    else stratview::colmap::WriteModelBinary(m, path);
+    if (text)
+      stratview::colmap::WriteModelText(m, path);
+    else
+      stratview::colmap::WriteModelBinary(m, path);
   } catch (const std::exception& e) {
     return Fail(ctx, name, SV_ERROR_IO, e.what());
   }
@@ -65,25 +68,29 @@ int sv_colmap_reconstruct(sv_context* ctx, const char* database_path, const char
                           const sv_reconstruct_options* options) {
   static const char* kName = "sv_colmap_reconstruct";
   return Guard(ctx, kName, [&] {
-    if (!database_path || !output_path) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL path");
+    if (!database_path || !output_path)
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL path");
     sv_reconstruct_options o;
     stratview::colmap::ReconstructOptions ro;
-    const int rc =
-        stratview::c_api::ReadModeOptions(ctx, kName, options, o, sv_reconstruct_options_init, &ro.intrinsics);
+    const int rc = stratview::c_api::ReadModeOptions(ctx, kName, options, o,
+                                                     sv_reconstruct_options_init, &ro.intrinsics);
     if (rc != SV_OK) return rc;
     ro.camera_model = static_cast<stratview::CameraModel>(o.camera_model);
     ro.min_inliers = o.min_inliers;
     if (!std::ifstream(database_path, std::ios::binary))
-      return Fail(ctx, kName, SV_ERROR_IO, std::string("cannot open the database '") + database_path + "'");
+      return Fail(ctx, kName, SV_ERROR_IO,
+                  std::string("cannot open the database '") + database_path + "'");
     stratview::colmap::Database db;
     try {
       db = stratview::colmap::ReadDatabase(database_path);
     } catch (const std::exception& e) {
       return Fail(ctx, kName, SV_ERROR_IO, e.what());
     }
-    const stratview::colmap::ReconstructResult r = stratview::colmap::ReconstructFromDatabase(db, ro);
+    const stratview::colmap::ReconstructResult r =
+        stratview::colmap::ReconstructFromDatabase(db, ro);
     if (r.status != "ok" && r.status != "near-critical")
-      return Fail(ctx, kName, SV_ERROR_DEGENERATE, "no metric model: " + r.status + ": " + r.ladder.reason);
+      return Fail(ctx, kName, SV_ERROR_DEGENERATE,
+                  "no metric model: " + r.status + ": " + r.ladder.reason);
     return WriteModel(ctx, kName, r.model, output_path, o.text_output != 0);
   });
 }
@@ -102,10 +109,12 @@ int sv_colmap_upgrade(sv_context* ctx, const char* input_path, const char* outpu
                       const sv_colmap_upgrade_options* options) {
   static const char* kName = "sv_colmap_upgrade";
   return Guard(ctx, kName, [&] {
-    if (!input_path || !output_path) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL path");
+    if (!input_path || !output_path)
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL path");
     sv_colmap_upgrade_options o;
     stratview::colmap::UpgradeOptions uo;
-    int rc = stratview::c_api::ReadModeOptions(ctx, kName, options, o, sv_colmap_upgrade_options_init, &uo.intrinsics);
+    int rc = stratview::c_api::ReadModeOptions(ctx, kName, options, o,
+                                               sv_colmap_upgrade_options_init, &uo.intrinsics);
     if (rc != SV_OK) return rc;
     uo.camera_model = static_cast<stratview::CameraModel>(o.camera_model);
     uo.seed = o.seed;
@@ -115,7 +124,9 @@ int sv_colmap_upgrade(sv_context* ctx, const char* input_path, const char* outpu
     const stratview::colmap::UpgradeResult r = stratview::colmap::UpgradeModel(m, uo);
     if (!r.ladder.HasMetricModel())
       return Fail(ctx, kName, SV_ERROR_DEGENERATE,
-                  std::string("no metric model: ") + stratview::SelfCalibrationStatusName(r.ladder.status) + ": " + r.ladder.reason);
+                  std::string("no metric model: ") +
+                      stratview::SelfCalibrationStatusName(r.ladder.status) + ": " +
+                      r.ladder.reason);
     return WriteModel(ctx, kName, r.model, output_path, o.text_output != 0);
   });
 }
@@ -132,7 +143,8 @@ int sv_colmap_model_read(sv_context* ctx, const char* path, sv_colmap_model** mo
   });
 }
 
-int sv_colmap_model_write(sv_context* ctx, const sv_colmap_model* model, const char* path, int text) {
+int sv_colmap_model_write(sv_context* ctx, const sv_colmap_model* model, const char* path,
+                          int text) {
   static const char* kName = "sv_colmap_model_write";
   return Guard(ctx, kName, [&] {
     if (!model || !path) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL argument");
@@ -140,10 +152,15 @@ int sv_colmap_model_write(sv_context* ctx, const sv_colmap_model* model, const c
   });
 }
 
-size_t sv_colmap_model_num_images(const sv_colmap_model* model) { return model ? model->model.images.size() : 0; }
-size_t sv_colmap_model_num_points(const sv_colmap_model* model) { return model ? model->model.points3D.size() : 0; }
+size_t sv_colmap_model_num_images(const sv_colmap_model* model) {
+  return model ? model->model.images.size() : 0;
+}
+size_t sv_colmap_model_num_points(const sv_colmap_model* model) {
+  return model ? model->model.points3D.size() : 0;
+}
 
-int sv_colmap_model_image(const sv_colmap_model* model, size_t i, const char** name, double P[12], double K[9]) {
+int sv_colmap_model_image(const sv_colmap_model* model, size_t i, const char** name, double P[12],
+                          double K[9]) {
   if (!model || i >= model->model.images.size()) return SV_ERROR_INVALID_ARGUMENT;
   const stratview::colmap::Image& im = model->model.images[i];
   if (name) *name = im.name.c_str();
@@ -165,7 +182,8 @@ int sv_colmap_model_image(const sv_colmap_model* model, size_t i, const char** n
   return SV_OK;
 }
 
-int sv_colmap_model_point(const sv_colmap_model* model, size_t j, double X[3], size_t* track_length) {
+int sv_colmap_model_point(const sv_colmap_model* model, size_t j, double X[3],
+                          size_t* track_length) {
   if (!model || j >= model->model.points3D.size()) return SV_ERROR_INVALID_ARGUMENT;
   const auto& p = model->model.points3D[j];
   if (X)
@@ -190,13 +208,15 @@ int sv_colmap_database_read(sv_context* ctx, const char* path, sv_colmap_databas
   });
 }
 
-size_t sv_colmap_database_num_images(const sv_colmap_database* d) { return d ? d->db.images.size() : 0; }
+size_t sv_colmap_database_num_images(const sv_colmap_database* d) {
+  return d ? d->db.images.size() : 0;
+}
 size_t sv_colmap_database_num_two_view_geometries(const sv_colmap_database* d) {
   return d ? d->db.two_view_geometries.size() : 0;
 }
 
-int sv_colmap_database_image(const sv_colmap_database* d, size_t i, const char** name, unsigned int* image_id,
-                             size_t* num_keypoints) {
+int sv_colmap_database_image(const sv_colmap_database* d, size_t i, const char** name,
+                             unsigned int* image_id, size_t* num_keypoints) {
   if (!d || i >= d->db.images.size()) return SV_ERROR_INVALID_ARGUMENT;
   const auto& im = d->db.images[i];
   if (name) *name = im.name.c_str();

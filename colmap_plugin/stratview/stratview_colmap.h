@@ -28,8 +28,8 @@ SV_API void sv_reconstruct_options_init(sv_reconstruct_options *options);
  * SV_OK: a metric model was written (status ok or near-critical); SV_ERROR_DEGENERATE: no camera
  * model fits the data (nothing written; the message says why); SV_ERROR_IO: the database cannot
  * be read or the model not written. */
-SV_API int sv_colmap_reconstruct(sv_context *ctx, const char *database_path, const char *output_path,
-                          const sv_reconstruct_options *options);
+SV_API int sv_colmap_reconstruct(sv_context *ctx, const char *database_path,
+                                 const char *output_path, const sv_reconstruct_options *options);
 
 typedef struct sv_colmap_upgrade_options {
   size_t struct_size;      /* set by sv_colmap_upgrade_options_init */
@@ -55,23 +55,26 @@ typedef struct sv_colmap_model sv_colmap_model;
 /* Reads the model folder at path (binary preferred); destroy with sv_colmap_model_destroy. */
 SV_API int sv_colmap_model_read(sv_context *ctx, const char *path, sv_colmap_model **model);
 /* Writes it to the folder path (created), binary (text = 0) or text (1). */
-SV_API int sv_colmap_model_write(sv_context *ctx, const sv_colmap_model *model, const char *path, int text);
+SV_API int sv_colmap_model_write(sv_context *ctx, const sv_colmap_model *model, const char *path,
+                                 int text);
 SV_API size_t sv_colmap_model_num_images(const sv_colmap_model *model);
 SV_API size_t sv_colmap_model_num_points(const sv_colmap_model *model);
 /* Image i (file order): its name (owned by model), its camera P = A [R | t] (3×4 row-major, the
  * pinhole core A of its camera, cam_from_world pose; x ∼ P X for undistorted pixels) and A (3×3).
  * Any output may be NULL; SV_ERROR_INVALID_ARGUMENT for a camera model without a pinhole core. */
-SV_API int sv_colmap_model_image(const sv_colmap_model *model, size_t i, const char **name, double P[12],
-                                 double K[9]);
+SV_API int sv_colmap_model_image(const sv_colmap_model *model, size_t i, const char **name,
+                                 double P[12], double K[9]);
 /* 3D point j (file order) and the number of images that see it (either may be NULL). */
-SV_API int sv_colmap_model_point(const sv_colmap_model *model, size_t j, double X[3], size_t *track_length);
+SV_API int sv_colmap_model_point(const sv_colmap_model *model, size_t j, double X[3],
+                                 size_t *track_length);
 SV_API void sv_colmap_model_destroy(sv_colmap_model *model);
 
 /* ---- COLMAP databases (opened read-only, never modified) --------------------------------- */
 
 typedef struct sv_colmap_database sv_colmap_database;
 
-SV_API int sv_colmap_database_read(sv_context *ctx, const char *path, sv_colmap_database **database);
+SV_API int sv_colmap_database_read(sv_context *ctx, const char *path,
+                                   sv_colmap_database **database);
 SV_API size_t sv_colmap_database_num_images(const sv_colmap_database *database);
 SV_API size_t sv_colmap_database_num_two_view_geometries(const sv_colmap_database *database);
 /* Image i (id order): its name (owned by database), image id and number of keypoints (outputs may

@@ -9,23 +9,23 @@
 // Every command accepts --help. Errors print a message and exit with status 1 (2 for usage
 // errors; 3 when reconstruct finds no metric model and writes the projective one). Databases are
 // opened read-only.
+#include <unistd.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include "stratview/affine/affine_calibration.h"
 #include "stratview/colmap/database.h"
@@ -111,9 +111,12 @@ std::string Assume(const Flags& f) {
 }
 
 void Write(const Model& m, const std::string& dir, const std::string& type) {
-  if (type == "BIN" || type == "bin") WriteModelBinary(m, dir);
-  else if (type == "TXT" || type == "txt") WriteModelText(m, dir);
-  else throw UsageError("--output_type must be BIN or TXT, got '" + type + "'");
+  if (type == "BIN" || type == "bin")
+    WriteModelBinary(m, dir);
+  else if (type == "TXT" || type == "txt")
+    WriteModelText(m, dir);
+  else
+    throw UsageError("--output_type must be BIN or TXT, got '" + type + "'");
 }
 
 void PrintSummary(const SelfCalibrationResult& r) {
@@ -122,7 +125,8 @@ void PrintSummary(const SelfCalibrationResult& r) {
     std::cout << "\nrecovered intrinsics (view 0): f = (" << r.A[0](0, 0) << ", " << r.A[0](1, 1)
               << "), principal point = (" << r.A[0](0, 2) << ", " << r.A[0](1, 2) << ")\n";
     if (r.projective_rms >= 0)
-      std::cout << "reprojection RMS: projective " << r.projective_rms << " px, metric " << r.metric_rms << " px\n";
+      std::cout << "reprojection RMS: projective " << r.projective_rms << " px, metric "
+                << r.metric_rms << " px\n";
   }
   for (const auto& u : r.unobservable) std::cout << "unobservable: " << u << "\n";
 }
@@ -142,13 +146,15 @@ const char* kReconstructHelp =
     "  inlier matches, projective reconstruction, self-calibration, metric bundle adjustment.\n"
     "  Exit status 0: a metric model was written (status ok or near-critical); 3: no camera model\n"
     "  fits (status failed/critical) — the projective reconstruction is written instead, as\n"
-    "  DIR/projective/cameras.txt (NAME and the 3×4 P row-major per line) and points.txt (X Y Z W).\n"
+    "  DIR/projective/cameras.txt (NAME and the 3×4 P row-major per line) and points.txt (X Y Z "
+    "W).\n"
     "  --assume constant|per_image|auto   intrinsics model (default constant)\n"
     "  --camera_model SIMPLE_PINHOLE|PINHOLE|SIMPLE_RADIAL|RADIAL|OPENCV  (default SIMPLE_RADIAL;\n"
     "                                     lens distortion is estimated in the metric BA)\n"
     "  --output_type BIN|TXT              (default BIN)\n"
     "  --min_inliers N                    verified pairs with fewer inliers are ignored (15)\n"
-    "  --quiet                            no progress lines (stage, views registered, elapsed) on stderr\n";
+    "  --quiet                            no progress lines (stage, views registered, elapsed) on "
+    "stderr\n";
 const char* kAnalyzeHelp =
     "stratview analyze --input_path MODEL | --database_path DB [--assume …]\n"
     "  Stratified diagnostics: per-pair constant-intrinsics test (eigenvalue moduli of H∞),\n"
@@ -163,14 +169,16 @@ const char* kMainHelp =
     "  index        invariant index of planar or 3D point models: build | query | info\n"
     "               (build --shards N: a sharded index on a Dask cluster)\n"
     "  batch        reconstruct | upgrade: one task per database / model on a Dask cluster\n"
-    "               (--database_paths DB… | --input_paths MODEL… --output_path DIR [--scheduler ADDR])\n";
+    "               (--database_paths DB… | --input_paths MODEL… --output_path DIR [--scheduler "
+    "ADDR])\n";
 
 const char* kIndexHelp =
     "stratview index build --models FILE[,FILE…]|DIR | --model_path MODEL[,MODEL…] --output INDEX\n"
     "                      [--kind plane|space] [--level projective|affine|similarity]\n"
     "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N] [--group 5|6]\n"
     "                      [--max_corners N] [--image_features all|corners,segments,ellipses]\n"
-    "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k K]\n"
+    "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k "
+    "K]\n"
     "                      [--accept_log_lr T] [--max_corners N] [--image_features …]\n"
     "stratview index info  --index INDEX\n"
     "With --shards N, build writes N shard files and index.json to the folder --output, one task\n"
@@ -206,7 +214,8 @@ std::vector<Eigen::Vector3d> ReadPointRows(const std::string& path, int dims) {
     bool ok = true;
     for (int k = 0; k < dims; ++k) ok = ok && static_cast<bool>(ss >> x(k)) && std::isfinite(x(k));
     if (!ok || (ss >> extra))
-      throw std::invalid_argument(path + ":" + std::to_string(n) + (dims == 2 ? ": expected 'x y'" : ": expected 'x y z'"));
+      throw std::invalid_argument(path + ":" + std::to_string(n) +
+                                  (dims == 2 ? ": expected 'x y'" : ": expected 'x y z'"));
     pts.push_back(x);
   }
   return pts;
@@ -229,7 +238,8 @@ bool IsImageFile(const std::string& path) {
 
 // Plane points of a point file or, for an image, its features at the index level: corners,
 // segment crossings and ellipse centres, or the subset `features` ("all" or a comma list).
-Vector2dList ReadPlanePoints(const std::string& path, int max_corners, Stratum level, const std::string& features) {
+Vector2dList ReadPlanePoints(const std::string& path, int max_corners, Stratum level,
+                             const std::string& features) {
 #ifdef STRATVIEW_CLI_VISION
   if (vision::IsImagePath(path)) {
     vision::ImageFeatureOptions o;
@@ -239,10 +249,16 @@ Vector2dList ReadPlanePoints(const std::string& path, int max_corners, Stratum l
       std::stringstream ss(features);
       std::string item;
       while (std::getline(ss, item, ',')) {
-        if (item == "corners") o.corners = true;
-        else if (item == "segments") o.segments = true;
-        else if (item == "ellipses") o.ellipses = true;
-        else throw UsageError("--image_features is 'all' or a comma list of corners, segments, ellipses; got '" + features + "'");
+        if (item == "corners")
+          o.corners = true;
+        else if (item == "segments")
+          o.segments = true;
+        else if (item == "ellipses")
+          o.ellipses = true;
+        else
+          throw UsageError(
+              "--image_features is 'all' or a comma list of corners, segments, ellipses; got '" +
+              features + "'");
       }
     }
     return vision::ImageFeaturePoints(path, level, o);
@@ -264,18 +280,21 @@ std::vector<std::string> SplitList(const std::string& s) {
 }
 
 int Index(int argc, char** argv) {
-  if (argc < 3 || std::string(argv[2]) == "--help" || std::string(argv[2]) == "-h") return std::cout << kIndexHelp, argc < 3 ? 2 : 0;
+  if (argc < 3 || std::string(argv[2]) == "--help" || std::string(argv[2]) == "-h")
+    return std::cout << kIndexHelp, argc < 3 ? 2 : 0;
   const std::string sub = argv[2];
   if (sub == "build") {
-    const Flags f =
-        Parse(argc, argv, 3, {"models", "model_path", "output", "kind", "level", "sigma", "structure", "neighbours", "group",
-                               "max_corners", "image_features"});
+    const Flags f = Parse(argc, argv, 3,
+                          {"models", "model_path", "output", "kind", "level", "sigma", "structure",
+                           "neighbours", "group", "max_corners", "image_features"});
     if (f.help) return std::cout << kIndexHelp, 0;
     IndexOptions o;
     const bool colmap_models = f.values.count("model_path") > 0;
-    if (colmap_models == (f.values.count("models") > 0)) throw UsageError("give exactly one of --models and --model_path");
+    if (colmap_models == (f.values.count("models") > 0))
+      throw UsageError("give exactly one of --models and --model_path");
     o.kind = IndexKindFromName(Get(f, "kind", colmap_models ? "space" : "plane"));
-    if (colmap_models && o.kind != IndexKind::space) throw UsageError("--model_path models are 3D: --kind space");
+    if (colmap_models && o.kind != IndexKind::space)
+      throw UsageError("--model_path models are 3D: --kind space");
     o.level = StratumFromName(Get(f, "level", "projective"));
     o.sigma = std::stod(Get(f, "sigma", "1.0"));
     o.structure = IndexStructureFromName(Get(f, "structure", "kdtree"));
@@ -299,7 +318,8 @@ int Index(int argc, char** argv) {
       std::vector<std::string> files;
       if (std::filesystem::is_directory(models)) {
         for (const auto& e : std::filesystem::directory_iterator(models))
-          if (e.path().extension() == ".txt" || (o.kind == IndexKind::plane && IsImageFile(e.path().string())))
+          if (e.path().extension() == ".txt" ||
+              (o.kind == IndexKind::plane && IsImageFile(e.path().string())))
             files.push_back(e.path().string());
         std::sort(files.begin(), files.end());
       } else {
@@ -309,8 +329,8 @@ int Index(int argc, char** argv) {
       for (const auto& file : files) {
         const std::string name = std::filesystem::path(file).stem().string();
         if (o.kind == IndexKind::plane) {
-          index.AddModel(name, ReadPlanePoints(file, std::stoi(Get(f, "max_corners", "300")), o.level,
-                                               Get(f, "image_features", "all")));
+          index.AddModel(name, ReadPlanePoints(file, std::stoi(Get(f, "max_corners", "300")),
+                                               o.level, Get(f, "image_features", "all")));
         } else {
           const auto rows = ReadPointRows(file, 3);
           index.AddModel(name, Vector3dList(rows.begin(), rows.end()));
@@ -321,12 +341,15 @@ int Index(int argc, char** argv) {
     Progress("building the index of " + std::to_string(n_models) + " models");
     index.Build();
     index.Save(out);
-    std::cout << "index: " << index.num_models() << " models, " << index.num_codes() << " codes, " << IndexKindName(o.kind)
-              << ", level " << StratumName(o.level) << ", " << IndexStructureName(o.structure) << " → " << out << "\n";
+    std::cout << "index: " << index.num_models() << " models, " << index.num_codes() << " codes, "
+              << IndexKindName(o.kind) << ", level " << StratumName(o.level) << ", "
+              << IndexStructureName(o.structure) << " → " << out << "\n";
     return 0;
   }
   if (sub == "query") {
-    const Flags f = Parse(argc, argv, 3, {"index", "points", "image", "model_path", "top_k", "accept_log_lr", "max_corners", "image_features"});
+    const Flags f = Parse(argc, argv, 3,
+                          {"index", "points", "image", "model_path", "top_k", "accept_log_lr",
+                           "max_corners", "image_features"});
     if (f.help) return std::cout << kIndexHelp, 0;
     const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
     QueryOptions o;
@@ -335,31 +358,37 @@ int Index(int argc, char** argv) {
     const bool space = index.options().kind == IndexKind::space;
     QueryResult r;
     if (space) {
-      if (!f.values.count("model_path")) throw UsageError("a space index is queried with --model_path MODEL");
+      if (!f.values.count("model_path"))
+        throw UsageError("a space index is queried with --model_path MODEL");
       r = index.Query(colmap::SpaceQueryFromModel(colmap::ReadModel(Require(f, "model_path"))), o);
     } else {
       if (f.values.count("points") + f.values.count("image") != 1)
         throw UsageError("a plane index is queried with --points FILE or --image IMG");
       if (f.values.count("image")) {
 #ifdef STRATVIEW_CLI_VISION
-        if (!vision::IsImagePath(Require(f, "image"))) throw UsageError("--image needs an image file (png, jpg, tif, bmp, pgm, ppm)");
-        r = index.Query(ReadPlanePoints(Require(f, "image"), std::stoi(Get(f, "max_corners", "300")),
-                                        index.options().level, Get(f, "image_features", "all")),
-                        o);
+        if (!vision::IsImagePath(Require(f, "image")))
+          throw UsageError("--image needs an image file (png, jpg, tif, bmp, pgm, ppm)");
+        r = index.Query(
+            ReadPlanePoints(Require(f, "image"), std::stoi(Get(f, "max_corners", "300")),
+                            index.options().level, Get(f, "image_features", "all")),
+            o);
 #else
-        throw std::invalid_argument("this stratview was built without stratview::vision (OpenCV): --image is unavailable");
+        throw std::invalid_argument(
+            "this stratview was built without stratview::vision (OpenCV): --image is unavailable");
 #endif
       } else {
         r = index.Query(ReadPointFile(Require(f, "points")), o);
       }
     }
-    std::cout << "query: " << r.status << ", " << r.query_codes << " codes, " << r.candidates << " candidates\n";
+    std::cout << "query: " << r.status << ", " << r.query_codes << " codes, " << r.candidates
+              << " candidates\n";
     bool any = false;
     for (size_t i = 0; i < r.matches.size(); ++i) {
       const auto& m = r.matches[i];
       any = any || m.accepted;
-      std::cout << i + 1 << " " << m.name << " score " << m.score << (m.accepted ? " accepted" : " rejected") << " inliers "
-                << m.inliers << "/" << m.model_points;
+      std::cout << i + 1 << " " << m.name << " score " << m.score
+                << (m.accepted ? " accepted" : " rejected") << " inliers " << m.inliers << "/"
+                << m.model_points;
       if (space) {
         const Matrix3x4d P = m.camera / m.camera.norm();
         std::cout << " P [" << P.row(0) << "; " << P.row(1) << "; " << P.row(2) << "]\n";
@@ -374,11 +403,13 @@ int Index(int argc, char** argv) {
     const Flags f = Parse(argc, argv, 3, {"index"});
     if (f.help) return std::cout << kIndexHelp, 0;
     const InvariantIndex index = InvariantIndex::Load(Require(f, "index"));
-    std::cout << "kind " << IndexKindName(index.options().kind) << ", level " << StratumName(index.options().level)
-              << ", structure " << IndexStructureName(index.options().structure) << ", sigma " << index.options().sigma
-              << " px, groups of " << index.options().group << " points, neighbours " << index.options().neighbours << "\n"
-              << index.num_models() << " models, " << index.num_codes() << " codes, " << index.memory_bytes() / 1e6
-              << " MB in memory\n";
+    std::cout << "kind " << IndexKindName(index.options().kind) << ", level "
+              << StratumName(index.options().level) << ", structure "
+              << IndexStructureName(index.options().structure) << ", sigma "
+              << index.options().sigma << " px, groups of " << index.options().group
+              << " points, neighbours " << index.options().neighbours << "\n"
+              << index.num_models() << " models, " << index.num_codes() << " codes, "
+              << index.memory_bytes() / 1e6 << " MB in memory\n";
     for (const auto& n : index.model_names()) std::cout << "  " << n << "\n";
     return 0;
   }
@@ -431,8 +462,8 @@ void WriteProjective(const Database& db, const ReconstructResult& r, const std::
   pts << "# X Y Z W (homogeneous, the frame of cameras.txt)\n";
   for (size_t p = 0; p < r.projective.points.size(); ++p)
     if (r.projective.triangulated[p])
-      pts << r.projective.points[p](0) << " " << r.projective.points[p](1) << " " << r.projective.points[p](2)
-          << " " << r.projective.points[p](3) << "\n";
+      pts << r.projective.points[p](0) << " " << r.projective.points[p](1) << " "
+          << r.projective.points[p](2) << " " << r.projective.points[p](3) << "\n";
 }
 
 int Reconstruct(const Flags& f) {
@@ -453,8 +484,9 @@ int Reconstruct(const Flags& f) {
   };
   Progress("reading " + db_path + " (read-only)");
   const Database db = ReadDatabase(db_path);
-  Progress(std::to_string(db.images.size()) + " images, " + std::to_string(db.two_view_geometries.size()) +
-           " two-view geometries (schema " + db.schema + "); reconstructing");
+  Progress(std::to_string(db.images.size()) + " images, " +
+           std::to_string(db.two_view_geometries.size()) + " two-view geometries (schema " +
+           db.schema + "); reconstructing");
   const ReconstructResult r = ReconstructFromDatabase(db, o);
   Progress(std::to_string(r.num_tracks) + " tracks, " + std::to_string(r.num_observations) +
            " observations; projective RMS " + std::to_string(r.projective.rms) + " px");
@@ -463,8 +495,9 @@ int Reconstruct(const Flags& f) {
     std::cerr << "stratview reconstruct: " << r.status << ": " << r.ladder.reason << "\n";
     if (!r.projective.cameras.empty()) {
       WriteProjective(db, r, out + "/projective");
-      std::cerr << "stratview reconstruct: no metric model; the projective reconstruction was written to "
-                << out << "/projective (exit status 3)\n";
+      std::cerr
+          << "stratview reconstruct: no metric model; the projective reconstruction was written to "
+          << out << "/projective (exit status 3)\n";
     }
     return 3;
   }
@@ -475,8 +508,9 @@ int Reconstruct(const Flags& f) {
 }
 
 void PrintModuli(const Matrix34dList& P) {
-  std::cout << "\nconstant-intrinsics test per pair (eigenvalue moduli of H∞ij, det-normalised; equal "
-               "intrinsics ⇒ all 1):\n| pair | moduli | equal? |\n|---|---|---|\n";
+  std::cout
+      << "\nconstant-intrinsics test per pair (eigenvalue moduli of H∞ij, det-normalised; equal "
+         "intrinsics ⇒ all 1):\n| pair | moduli | equal? |\n|---|---|---|\n";
   for (size_t i = 0; i < P.size(); ++i)
     for (size_t j = i + 1; j < P.size(); ++j) {
       const Eigen::Matrix3d H = P[j].leftCols<3>() * P[i].leftCols<3>().inverse();
@@ -489,7 +523,8 @@ void PrintModuli(const Matrix34dList& P) {
 int Analyze(const Flags& f) {
   if (f.help) return std::cout << kAnalyzeHelp, 0;
   const std::string in = Get(f, "input_path"), db_path = Get(f, "database_path");
-  if (in.empty() == db_path.empty()) throw UsageError("give exactly one of --input_path and --database_path");
+  if (in.empty() == db_path.empty())
+    throw UsageError("give exactly one of --input_path and --database_path");
   if (!in.empty()) {
     Progress("reading " + in);
     const Model m = ReadModel(in);
@@ -508,9 +543,10 @@ int Analyze(const Flags& f) {
   ReconstructOptions o;
   o.intrinsics = Assume(f);
   const ReconstructResult r = ReconstructFromDatabase(db, o);
-  std::cout << "database: schema " << db.schema << ", " << db.images.size() << " images, " << r.num_pairs
-            << " usable verified pairs, " << r.num_tracks << " tracks; projective reconstruction: "
-            << r.projective.status << ", RMS " << r.projective.rms << " px\n";
+  std::cout << "database: schema " << db.schema << ", " << db.images.size() << " images, "
+            << r.num_pairs << " usable verified pairs, " << r.num_tracks
+            << " tracks; projective reconstruction: " << r.projective.status << ", RMS "
+            << r.projective.rms << " px\n";
   if (!r.ladder.cameras.empty()) PrintModuli(r.ladder.cameras);
   PrintSummary(r.ladder);
   return 0;
@@ -529,7 +565,8 @@ bool RunsInPython(int argc, char** argv) {
     if (sub == "build" && (a == "--shards" || a.rfind("--shards=", 0) == 0)) return true;
     if (sub == "query" && (a == "--index" || a.rfind("--index=", 0) == 0)) {
       const std::string v = a == "--index" ? (i + 1 < argc ? argv[i + 1] : "") : a.substr(8);
-      return std::filesystem::is_directory(v) && std::filesystem::exists(std::filesystem::path(v) / "index.json");
+      return std::filesystem::is_directory(v) &&
+             std::filesystem::exists(std::filesystem::path(v) / "index.json");
     }
   }
   return false;
@@ -542,7 +579,8 @@ int RunPython(int argc, char** argv) {
   } else {
     std::error_code ec;
     const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec && std::filesystem::exists(self.parent_path() / "python3")) python = (self.parent_path() / "python3").string();
+    if (!ec && std::filesystem::exists(self.parent_path() / "python3"))
+      python = (self.parent_path() / "python3").string();
   }
   std::vector<std::string> args = {python, "-m", "stratview.distributed"};
   for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
@@ -552,29 +590,38 @@ int RunPython(int argc, char** argv) {
   std::cout.flush();
   execvp(cargs[0], cargs.data());
   std::cerr << "stratview " << argv[1] << ": cannot run " << python << " (" << std::strerror(errno)
-            << "); it needs Python with the stratview package and dask[distributed] — set STRATVIEW_PYTHON\n";
+            << "); it needs Python with the stratview package and dask[distributed] — set "
+               "STRATVIEW_PYTHON\n";
   return 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "help") {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
+      std::string(argv[1]) == "help") {
     std::cout << kMainHelp;
     return argc < 2 ? 2 : 0;
   }
   const std::string cmd = argv[1];
   if (RunsInPython(argc, argv)) return RunPython(argc, argv);
   try {
-    if (cmd == "upgrade") return Upgrade(Parse(argc, argv, 2, {"input_path", "output_path", "assume", "output_type", "seed", "camera_model"}));
+    if (cmd == "upgrade")
+      return Upgrade(
+          Parse(argc, argv, 2,
+                {"input_path", "output_path", "assume", "output_type", "seed", "camera_model"}));
     if (cmd == "reconstruct")
-      return Reconstruct(Parse(argc, argv, 2, {"database_path", "output_path", "assume", "output_type", "min_inliers", "camera_model"}));
-    if (cmd == "analyze") return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
+      return Reconstruct(Parse(argc, argv, 2,
+                               {"database_path", "output_path", "assume", "output_type",
+                                "min_inliers", "camera_model"}));
+    if (cmd == "analyze")
+      return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
     if (cmd == "index") return Index(argc, argv);
     std::cerr << "stratview: unknown command '" << cmd << "'\n" << kMainHelp;
     return 2;
   } catch (const UsageError& e) {
-    std::cerr << "stratview " << cmd << ": " << e.what() << "\n(see stratview " << cmd << " --help)\n";
+    std::cerr << "stratview " << cmd << ": " << e.what() << "\n(see stratview " << cmd
+              << " --help)\n";
     return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "stratview " << cmd << ": error: " << e.what() << "\n";

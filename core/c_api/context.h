@@ -41,14 +41,20 @@ int Guard(sv_context* ctx, const char* function, F&& f) noexcept {
 // SV_INTRINSICS_* → the core's mode name ("constant", "per_image", "auto"); empty if unknown.
 inline std::string IntrinsicsName(int intrinsics) {
   switch (intrinsics) {
-    case SV_INTRINSICS_CONSTANT: return "constant";
-    case SV_INTRINSICS_PER_IMAGE: return "per_image";
-    case SV_INTRINSICS_AUTO: return "auto";
-    default: return "";
+    case SV_INTRINSICS_CONSTANT:
+      return "constant";
+    case SV_INTRINSICS_PER_IMAGE:
+      return "per_image";
+    case SV_INTRINSICS_AUTO:
+      return "auto";
+    default:
+      return "";
   }
 }
 
-inline bool KnownCameraModel(int model) { return model >= SV_CAMERA_SIMPLE_PINHOLE && model <= SV_CAMERA_OPENCV; }
+inline bool KnownCameraModel(int model) {
+  return model >= SV_CAMERA_SIMPLE_PINHOLE && model <= SV_CAMERA_OPENCV;
+}
 
 inline int Fail(sv_context* ctx, const char* function, int code, const std::string& why) {
   ctx->last_error = std::string(function) + ": " + why;
@@ -69,15 +75,18 @@ bool ReadOptions(const Options* given, Options& o, Init init) {
 // Reads the caller's options (see ReadOptions) and checks their intrinsics model and camera model
 // fields; on failure the status with its message, else SV_OK and *intrinsics the core's name.
 template <typename Options, typename Init>
-int ReadModeOptions(sv_context* ctx, const char* function, const Options* given, Options& o, Init init,
-                    std::string* intrinsics) {
+int ReadModeOptions(sv_context* ctx, const char* function, const Options* given, Options& o,
+                    Init init, std::string* intrinsics) {
   if (!ReadOptions(given, o, init))
-    return Fail(ctx, function, SV_ERROR_INVALID_ARGUMENT, "options->struct_size not set (call the options' _init)");
+    return Fail(ctx, function, SV_ERROR_INVALID_ARGUMENT,
+                "options->struct_size not set (call the options' _init)");
   *intrinsics = IntrinsicsName(o.intrinsics);
   if (intrinsics->empty())
-    return Fail(ctx, function, SV_ERROR_INVALID_ARGUMENT, "unknown intrinsics model " + std::to_string(o.intrinsics));
+    return Fail(ctx, function, SV_ERROR_INVALID_ARGUMENT,
+                "unknown intrinsics model " + std::to_string(o.intrinsics));
   if (!KnownCameraModel(o.camera_model))
-    return Fail(ctx, function, SV_ERROR_INVALID_ARGUMENT, "unknown camera model " + std::to_string(o.camera_model));
+    return Fail(ctx, function, SV_ERROR_INVALID_ARGUMENT,
+                "unknown camera model " + std::to_string(o.camera_model));
   return SV_OK;
 }
 

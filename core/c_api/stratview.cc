@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "context.h"
-#include "stratview/base/check.h"
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/affine/propagation.h"
+#include "stratview/base/check.h"
 #include "stratview/camera/camera.h"
 #include "stratview/invariants/plane.h"
 #include "stratview/invariants/space.h"
@@ -69,14 +69,16 @@ void ToRowMajor(const M& m, double* out) {
 // The input covariance: the caller's (n × n row-major; finite and symmetric) or σ² I.
 Eigen::MatrixXd InputCovariance(int n, const double* cov, double sigma) {
   if (!cov) {
-    STRATVIEW_CHECK(std::isfinite(sigma) && sigma >= 0, "sigma must be finite and ≥ 0, got " << sigma);
+    STRATVIEW_CHECK(std::isfinite(sigma) && sigma >= 0,
+                    "sigma must be finite and ≥ 0, got " << sigma);
     return stratview::IsotropicCovariance(n, sigma);
   }
   Eigen::MatrixXd C(n, n);
   for (int r = 0; r < n; ++r)
     for (int c = 0; c < n; ++c) C(r, c) = cov[n * r + c];
   STRATVIEW_CHECK(C.allFinite(), "input_covariance is not finite");
-  STRATVIEW_CHECK((C - C.transpose()).norm() <= 1e-12 * std::max(1.0, C.norm()), "input_covariance is not symmetric");
+  STRATVIEW_CHECK((C - C.transpose()).norm() <= 1e-12 * std::max(1.0, C.norm()),
+                  "input_covariance is not symmetric");
   return C;
 }
 
@@ -94,10 +96,14 @@ int Degenerate(sv_context* ctx, const char* name, F&& f) {
 
 stratview::Stratum IndexLevel(int level) {
   switch (level) {
-    case SV_LEVEL_PROJECTIVE: return stratview::Stratum::projective;
-    case SV_LEVEL_AFFINE: return stratview::Stratum::affine;
-    case SV_LEVEL_EUCLIDEAN: return stratview::Stratum::similarity;
-    default: stratview::ThrowInvalid("unknown level " + std::to_string(level));
+    case SV_LEVEL_PROJECTIVE:
+      return stratview::Stratum::projective;
+    case SV_LEVEL_AFFINE:
+      return stratview::Stratum::affine;
+    case SV_LEVEL_EUCLIDEAN:
+      return stratview::Stratum::similarity;
+    default:
+      stratview::ThrowInvalid("unknown level " + std::to_string(level));
   }
 }
 
@@ -114,14 +120,17 @@ stratview::Vector4dList SpacePoints(const Eigen::VectorXd& v) {
 }
 
 // Invariants f of the flat input x (n values) with or without covariance (k outputs).
-int Invariants(sv_context* ctx, const char* name, const double* x, int n, const stratview::FlatFunction& f, bool with_cov,
-               const double* cov, double sigma, double* invariants, double* covariance, int k) {
+int Invariants(sv_context* ctx, const char* name, const double* x, int n,
+               const stratview::FlatFunction& f, bool with_cov, const double* cov, double sigma,
+               double* invariants, double* covariance, int k) {
   if (!x || !invariants) return Fail(ctx, name, SV_ERROR_INVALID_ARGUMENT, "NULL array");
-  if (!AllFinite(x, static_cast<size_t>(n))) return Fail(ctx, name, SV_ERROR_INVALID_ARGUMENT, "the points are not finite");
+  if (!AllFinite(x, static_cast<size_t>(n)))
+    return Fail(ctx, name, SV_ERROR_INVALID_ARGUMENT, "the points are not finite");
   const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(x, n);
   Eigen::VectorXd value;
   Eigen::MatrixXd c;
-  const Eigen::MatrixXd C = with_cov ? InputCovariance(n, cov, sigma) : Eigen::MatrixXd();  // bad: invalid argument
+  const Eigen::MatrixXd C =
+      with_cov ? InputCovariance(n, cov, sigma) : Eigen::MatrixXd();  // bad: invalid argument
   const int rc = Degenerate(ctx, name, [&] {
     if (with_cov) {
       const stratview::Uncertain u = stratview::PropagateCovariance(f, v, C);
@@ -144,7 +153,6 @@ const stratview::FlatFunction kSix = [](const Eigen::VectorXd& v) -> Eigen::Vect
   return stratview::SixPointInvariants(SpacePoints(v));
 };
 
-
 bool QueryOptionsOf(const sv_query_options* given, stratview::QueryOptions& q) {
   sv_query_options o;
   if (!ReadOptions(given, o, sv_query_options_init)) return false;
@@ -158,8 +166,10 @@ bool QueryOptionsOf(const sv_query_options* given, stratview::QueryOptions& q) {
 }
 
 static_assert(static_cast<int>(stratview::SelfCalibrationStatus::kOk) == SV_STATUS_OK &&
-                  static_cast<int>(stratview::SelfCalibrationStatus::kNearCritical) == SV_STATUS_NEAR_CRITICAL &&
-                  static_cast<int>(stratview::SelfCalibrationStatus::kCritical) == SV_STATUS_CRITICAL &&
+                  static_cast<int>(stratview::SelfCalibrationStatus::kNearCritical) ==
+                      SV_STATUS_NEAR_CRITICAL &&
+                  static_cast<int>(stratview::SelfCalibrationStatus::kCritical) ==
+                      SV_STATUS_CRITICAL &&
                   static_cast<int>(stratview::SelfCalibrationStatus::kFailed) == SV_STATUS_FAILED,
               "SV_STATUS_* mirror SelfCalibrationStatus");
 
@@ -177,11 +187,14 @@ const char* sv_context_last_error(const sv_context* ctx) {
   return ctx ? ctx->last_error.c_str() : "sv_context_last_error: NULL context";
 }
 
-int sv_fundamental_from_projections(sv_context* ctx, const double P1[12], const double P2[12], double F[9]) {
+int sv_fundamental_from_projections(sv_context* ctx, const double P1[12], const double P2[12],
+                                    double F[9]) {
   return Guard(ctx, "sv_fundamental_from_projections", [&] {
-    if (!P1 || !P2 || !F) return Fail(ctx, "sv_fundamental_from_projections", SV_ERROR_INVALID_ARGUMENT, "NULL array");
+    if (!P1 || !P2 || !F)
+      return Fail(ctx, "sv_fundamental_from_projections", SV_ERROR_INVALID_ARGUMENT, "NULL array");
     if (!AllFinite(P1, 12) || !AllFinite(P2, 12))
-      return Fail(ctx, "sv_fundamental_from_projections", SV_ERROR_INVALID_ARGUMENT, "a camera is not finite");
+      return Fail(ctx, "sv_fundamental_from_projections", SV_ERROR_INVALID_ARGUMENT,
+                  "a camera is not finite");
     const stratview::Matrix3x4d A = CameraFromRowMajor(P1), B = CameraFromRowMajor(P2);
     stratview::CheckCameraMatrix(A, "P1");  // rank < 3: not a camera (invalid argument)
     stratview::CheckCameraMatrix(B, "P2");
@@ -199,8 +212,10 @@ int sv_fundamental_from_projections(sv_context* ctx, const double P1[12], const 
 
 int sv_six_point_invariants(sv_context* ctx, const double X[18], double invariants[3]) {
   return Guard(ctx, "sv_six_point_invariants", [&] {
-    if (!X || !invariants) return Fail(ctx, "sv_six_point_invariants", SV_ERROR_INVALID_ARGUMENT, "NULL array");
-    if (!AllFinite(X, 18)) return Fail(ctx, "sv_six_point_invariants", SV_ERROR_INVALID_ARGUMENT, "X is not finite");
+    if (!X || !invariants)
+      return Fail(ctx, "sv_six_point_invariants", SV_ERROR_INVALID_ARGUMENT, "NULL array");
+    if (!AllFinite(X, 18))
+      return Fail(ctx, "sv_six_point_invariants", SV_ERROR_INVALID_ARGUMENT, "X is not finite");
     stratview::Vector4dList P;
     for (int i = 0; i < 6; ++i) P.emplace_back(X[3 * i], X[3 * i + 1], X[3 * i + 2], 1.0);
     Eigen::Vector3d v;
@@ -226,20 +241,23 @@ void sv_upgrade_options_init(sv_upgrade_options* o) {
   o->max_metric_rms_ratio = d.max_metric_rms_ratio;
 }
 
-int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t n_points, const double* points,
-               size_t n_observations, const double* observations, const sv_upgrade_options* options,
-               sv_upgrade_result** result) {
+int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t n_points,
+               const double* points, size_t n_observations, const double* observations,
+               const sv_upgrade_options* options, sv_upgrade_result** result) {
   static const char* kName = "sv_upgrade";
   return Guard(ctx, kName, [&] {
     if (!result) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL result pointer");
     *result = nullptr;
     if (!cameras) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL cameras");
-    if (n_points > 0 && !points) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL points with n_points > 0");
+    if (n_points > 0 && !points)
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL points with n_points > 0");
     if (n_observations > 0 && !observations)
-      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL observations with n_observations > 0");
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "NULL observations with n_observations > 0");
     sv_upgrade_options o;
     stratview::SelfCalibrationOptions so;
-    const int rc = stratview::c_api::ReadModeOptions(ctx, kName, options, o, sv_upgrade_options_init, &so.intrinsics);
+    const int rc = stratview::c_api::ReadModeOptions(ctx, kName, options, o,
+                                                     sv_upgrade_options_init, &so.intrinsics);
     if (rc != SV_OK) return rc;
     so.camera_model = static_cast<stratview::CameraModel>(o.camera_model);
     so.projective_refine = o.projective_refine != 0;
@@ -248,16 +266,22 @@ int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t 
     stratview::Matrix34dList Ps;
     for (size_t i = 0; i < n_cameras; ++i) Ps.push_back(CameraFromRowMajor(cameras + 12 * i));
     stratview::Vector4dList X;
-    for (size_t j = 0; j < n_points; ++j) X.emplace_back(points[3 * j], points[3 * j + 1], points[3 * j + 2], 1.0);
+    for (size_t j = 0; j < n_points; ++j)
+      X.emplace_back(points[3 * j], points[3 * j + 1], points[3 * j + 2], 1.0);
     std::vector<stratview::Observation> obs;
     for (size_t k = 0; k < n_observations; ++k) {
       const double* row = observations + 4 * k;
-      if (!AllFinite(row, 4) || row[0] < 0 || row[1] < 0 || row[0] != std::floor(row[0]) || row[1] != std::floor(row[1]))
-        return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "observation " + std::to_string(k) + " is not (camera, point, x, y) with integer indices");
-      obs.push_back({static_cast<int>(row[0]), static_cast<int>(row[1]), Eigen::Vector2d(row[2], row[3])});
+      if (!AllFinite(row, 4) || row[0] < 0 || row[1] < 0 || row[0] != std::floor(row[0]) ||
+          row[1] != std::floor(row[1]))
+        return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                    "observation " + std::to_string(k) +
+                        " is not (camera, point, x, y) with integer indices");
+      obs.push_back(
+          {static_cast<int>(row[0]), static_cast<int>(row[1]), Eigen::Vector2d(row[2], row[3])});
     }
     auto out = std::make_unique<sv_upgrade_result>();
-    out->r = stratview::SelfCalibrate(Ps, X, obs, so);  // throws std::invalid_argument for bad input
+    out->r =
+        stratview::SelfCalibrate(Ps, X, obs, so);   // throws std::invalid_argument for bad input
     out->status = static_cast<int>(out->r.status);  // SV_STATUS_* = SelfCalibrationStatus
     out->report = out->r.Report();
     *result = out.release();
@@ -270,12 +294,14 @@ int sv_upgrade_result_status(const sv_upgrade_result* result) {
 }
 
 size_t sv_upgrade_result_num_cameras(const sv_upgrade_result* result) {
-  if (!result || (result->status != SV_STATUS_OK && result->status != SV_STATUS_NEAR_CRITICAL)) return 0;
+  if (!result || (result->status != SV_STATUS_OK && result->status != SV_STATUS_NEAR_CRITICAL))
+    return 0;
   return result->r.cameras.size();
 }
 
 int sv_upgrade_result_camera(const sv_upgrade_result* result, size_t i, double P[12], double K[9]) {
-  if (!result || i >= sv_upgrade_result_num_cameras(result) || i >= result->r.A.size()) return SV_ERROR_INVALID_ARGUMENT;
+  if (!result || i >= sv_upgrade_result_num_cameras(result) || i >= result->r.A.size())
+    return SV_ERROR_INVALID_ARGUMENT;
   const auto& Pm = result->r.cameras[i];
   const Eigen::Matrix3d A = result->r.A[i] / result->r.A[i](2, 2);
   if (P)
@@ -296,20 +322,27 @@ int sv_upgrade_result_point(const sv_upgrade_result* result, size_t j, double X[
   return SV_OK;
 }
 
-double sv_upgrade_result_metric_rms(const sv_upgrade_result* result) { return result ? result->r.metric_rms : -1.0; }
+double sv_upgrade_result_metric_rms(const sv_upgrade_result* result) {
+  return result ? result->r.metric_rms : -1.0;
+}
 double sv_upgrade_result_projective_rms(const sv_upgrade_result* result) {
   return result ? result->r.projective_rms : -1.0;
 }
-const char* sv_upgrade_result_reason(const sv_upgrade_result* result) { return result ? result->r.reason.c_str() : ""; }
-const char* sv_upgrade_result_report(const sv_upgrade_result* result) { return result ? result->report.c_str() : ""; }
+const char* sv_upgrade_result_reason(const sv_upgrade_result* result) {
+  return result ? result->r.reason.c_str() : "";
+}
+const char* sv_upgrade_result_report(const sv_upgrade_result* result) {
+  return result ? result->report.c_str() : "";
+}
 void sv_upgrade_result_destroy(sv_upgrade_result* result) { delete result; }
 
-int sv_canonical_two_view(sv_context* ctx, int level, const double P1[12], const double P2[12], double first[12],
-                          double second[12], double T[16]) {
+int sv_canonical_two_view(sv_context* ctx, int level, const double P1[12], const double P2[12],
+                          double first[12], double second[12], double T[16]) {
   static const char* kName = "sv_canonical_two_view";
   return Guard(ctx, kName, [&] {
     if (!P1 || !P2) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL camera");
-    if (!AllFinite(P1, 12) || !AllFinite(P2, 12)) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "a camera is not finite");
+    if (!AllFinite(P1, 12) || !AllFinite(P2, 12))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "a camera is not finite");
     if (level < SV_LEVEL_PROJECTIVE || level > SV_LEVEL_EUCLIDEAN)
       return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown level " + std::to_string(level));
     const stratview::Matrix3x4d A = CameraFromRowMajor(P1), B = CameraFromRowMajor(P2);
@@ -337,12 +370,16 @@ int sv_canonical_two_view(sv_context* ctx, int level, const double P1[12], const
   });
 }
 
-int sv_canonical_n_view(sv_context* ctx, int level, size_t n, const double* cameras, double* canonical, double T[16]) {
+int sv_canonical_n_view(sv_context* ctx, int level, size_t n, const double* cameras,
+                        double* canonical, double T[16]) {
   static const char* kName = "sv_canonical_n_view";
   return Guard(ctx, kName, [&] {
     if (!cameras) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL cameras");
-    if (n < 2) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "needs at least 2 cameras, got " + std::to_string(n));
-    if (!AllFinite(cameras, 12 * n)) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "a camera is not finite");
+    if (n < 2)
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "needs at least 2 cameras, got " + std::to_string(n));
+    if (!AllFinite(cameras, 12 * n))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "a camera is not finite");
     if (level < SV_LEVEL_PROJECTIVE || level > SV_LEVEL_EUCLIDEAN)
       return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown level " + std::to_string(level));
     stratview::Matrix34dList Ps;
@@ -372,65 +409,77 @@ int sv_canonical_n_view(sv_context* ctx, int level, size_t n, const double* came
   });
 }
 
-
 int sv_five_point_invariants(sv_context* ctx, const double x[10], double invariants[2]) {
   return Guard(ctx, "sv_five_point_invariants", [&] {
-    return Invariants(ctx, "sv_five_point_invariants", x, 10, kFive, false, nullptr, 0, invariants, nullptr, 2);
+    return Invariants(ctx, "sv_five_point_invariants", x, 10, kFive, false, nullptr, 0, invariants,
+                      nullptr, 2);
   });
 }
 
-int sv_five_point_invariants_with_covariance(sv_context* ctx, const double x[10], const double* input_covariance,
-                                             double sigma, double invariants[2], double covariance[4]) {
+int sv_five_point_invariants_with_covariance(sv_context* ctx, const double x[10],
+                                             const double* input_covariance, double sigma,
+                                             double invariants[2], double covariance[4]) {
   static const char* kName = "sv_five_point_invariants_with_covariance";
   return Guard(ctx, kName, [&] {
-    return Invariants(ctx, kName, x, 10, kFive, true, input_covariance, sigma, invariants, covariance, 2);
+    return Invariants(ctx, kName, x, 10, kFive, true, input_covariance, sigma, invariants,
+                      covariance, 2);
   });
 }
 
-int sv_six_point_invariants_with_covariance(sv_context* ctx, const double X[18], const double* input_covariance,
-                                            double sigma, double invariants[3], double covariance[9]) {
+int sv_six_point_invariants_with_covariance(sv_context* ctx, const double X[18],
+                                            const double* input_covariance, double sigma,
+                                            double invariants[3], double covariance[9]) {
   static const char* kName = "sv_six_point_invariants_with_covariance";
   return Guard(ctx, kName, [&] {
-    return Invariants(ctx, kName, X, 18, kSix, true, input_covariance, sigma, invariants, covariance, 3);
+    return Invariants(ctx, kName, X, 18, kSix, true, input_covariance, sigma, invariants,
+                      covariance, 3);
   });
 }
 
-int sv_epipolar_transfer(sv_context* ctx, const double F13[9], const double F23[9], const double x1[2],
-                         const double x2[2], double x3[2]) {
+int sv_epipolar_transfer(sv_context* ctx, const double F13[9], const double F23[9],
+                         const double x1[2], const double x2[2], double x3[2]) {
   static const char* kName = "sv_epipolar_transfer";
   return Guard(ctx, kName, [&] {
-    if (!F13 || !F23 || !x1 || !x2 || !x3) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL array");
+    if (!F13 || !F23 || !x1 || !x2 || !x3)
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL array");
     if (!AllFinite(F13, 9) || !AllFinite(F23, 9) || !AllFinite(x1, 2) || !AllFinite(x2, 2))
       return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "an input is not finite");
     const Eigen::Matrix3d A = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(F13);
     const Eigen::Matrix3d B = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(F23);
-    const stratview::TransferPoint t =
-        stratview::EpipolarTransfer(A, B, Eigen::Vector3d(x1[0], x1[1], 1), Eigen::Vector3d(x2[0], x2[1], 1));
-    if (t.degenerate || t.x(2) == 0.0) return Fail(ctx, kName, SV_ERROR_DEGENERATE, t.reason.empty() ? "degenerate" : t.reason);
+    const stratview::TransferPoint t = stratview::EpipolarTransfer(
+        A, B, Eigen::Vector3d(x1[0], x1[1], 1), Eigen::Vector3d(x2[0], x2[1], 1));
+    if (t.degenerate || t.x(2) == 0.0)
+      return Fail(ctx, kName, SV_ERROR_DEGENERATE, t.reason.empty() ? "degenerate" : t.reason);
     x3[0] = t.x(0) / t.x(2);
     x3[1] = t.x(1) / t.x(2);
     return SV_OK;
   });
 }
 
-int sv_trifocal_transfer(sv_context* ctx, const double P1[12], const double P2[12], const double P3[12],
-                         const double x1[2], const double x2[2], double x3[2]) {
+int sv_trifocal_transfer(sv_context* ctx, const double P1[12], const double P2[12],
+                         const double P3[12], const double x1[2], const double x2[2],
+                         double x3[2]) {
   static const char* kName = "sv_trifocal_transfer";
   return Guard(ctx, kName, [&] {
-    if (!P1 || !P2 || !P3 || !x1 || !x2 || !x3) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL array");
-    if (!AllFinite(P1, 12) || !AllFinite(P2, 12) || !AllFinite(P3, 12) || !AllFinite(x1, 2) || !AllFinite(x2, 2))
+    if (!P1 || !P2 || !P3 || !x1 || !x2 || !x3)
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL array");
+    if (!AllFinite(P1, 12) || !AllFinite(P2, 12) || !AllFinite(P3, 12) || !AllFinite(x1, 2) ||
+        !AllFinite(x2, 2))
       return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "an input is not finite");
-    const stratview::Matrix3x4d A = CameraFromRowMajor(P1), B = CameraFromRowMajor(P2), C = CameraFromRowMajor(P3);
+    const stratview::Matrix3x4d A = CameraFromRowMajor(P1), B = CameraFromRowMajor(P2),
+                                C = CameraFromRowMajor(P3);
     stratview::CheckCameraMatrix(A, "P1");
     stratview::CheckCameraMatrix(B, "P2");
     stratview::CheckCameraMatrix(C, "P3");
     stratview::TransferPoint t;
     const int rc = Degenerate(ctx, kName, [&] {
-      t = stratview::TrifocalTransfer(stratview::TrifocalTensorFromCameras(A, B, C), Eigen::Vector3d(x1[0], x1[1], 1),
+      t = stratview::TrifocalTransfer(stratview::TrifocalTensorFromCameras(A, B, C),
+                                      Eigen::Vector3d(x1[0], x1[1], 1),
                                       Eigen::Vector3d(x2[0], x2[1], 1));
     });
     if (rc != SV_OK) return rc;
-    if (t.degenerate || t.x(2) == 0.0) return Fail(ctx, kName, SV_ERROR_DEGENERATE, t.reason.empty() ? "degenerate" : t.reason);
+    if (t.degenerate || t.x(2) == 0.0)
+      return Fail(ctx, kName, SV_ERROR_DEGENERATE, t.reason.empty() ? "degenerate" : t.reason);
     x3[0] = t.x(0) / t.x(2);
     x3[1] = t.x(1) / t.x(2);
     return SV_OK;
@@ -456,16 +505,20 @@ int sv_index_create(sv_context* ctx, const sv_index_options* options, sv_index**
     *index = nullptr;
     sv_index_options o;
     if (!ReadOptions(options, o, sv_index_options_init))
-      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "options->struct_size not set (call sv_index_options_init)");
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "options->struct_size not set (call sv_index_options_init)");
     if (o.kind != SV_INDEX_PLANE && o.kind != SV_INDEX_SPACE)
-      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown index kind " + std::to_string(o.kind));
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "unknown index kind " + std::to_string(o.kind));
     if (o.structure != SV_INDEX_KDTREE && o.structure != SV_INDEX_HASH)
-      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "unknown index structure " + std::to_string(o.structure));
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "unknown index structure " + std::to_string(o.structure));
     stratview::IndexOptions io;
     io.kind = o.kind == SV_INDEX_PLANE ? stratview::IndexKind::plane : stratview::IndexKind::space;
     io.level = IndexLevel(o.level);
     io.sigma = o.sigma;
-    io.structure = o.structure == SV_INDEX_KDTREE ? stratview::IndexStructure::kdtree : stratview::IndexStructure::hash;
+    io.structure = o.structure == SV_INDEX_KDTREE ? stratview::IndexStructure::kdtree
+                                                  : stratview::IndexStructure::hash;
     io.group = o.group;
     io.neighbours = o.neighbours;
     *index = new sv_index{stratview::InvariantIndex(io)};  // the constructor checks the options
@@ -473,20 +526,24 @@ int sv_index_create(sv_context* ctx, const sv_index_options* options, sv_index**
   });
 }
 
-int sv_index_add_model(sv_context* ctx, sv_index* index, const char* name, size_t n, const double* points) {
+int sv_index_add_model(sv_context* ctx, sv_index* index, const char* name, size_t n,
+                       const double* points) {
   static const char* kName = "sv_index_add_model";
   return Guard(ctx, kName, [&] {
-    if (!index || !name || (n > 0 && !points)) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL argument");
+    if (!index || !name || (n > 0 && !points))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL argument");
     const bool plane = index->index.options().kind == stratview::IndexKind::plane;
     const size_t d = plane ? 2 : 3;
-    if (!AllFinite(points, d * n)) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "the points are not finite");
+    if (!AllFinite(points, d * n))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "the points are not finite");
     if (plane) {
       stratview::Vector2dList p;
       for (size_t i = 0; i < n; ++i) p.emplace_back(points[2 * i], points[2 * i + 1]);
       index->index.AddModel(name, p);
     } else {
       stratview::Vector3dList p;
-      for (size_t i = 0; i < n; ++i) p.emplace_back(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+      for (size_t i = 0; i < n; ++i)
+        p.emplace_back(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
       index->index.AddModel(name, p);
     }
     return SV_OK;
@@ -545,17 +602,19 @@ void sv_query_options_init(sv_query_options* o) {
   o->max_hits_per_code = d.max_hits_per_code;
 }
 
-
-int sv_index_query(sv_context* ctx, const sv_index* index, size_t n, const double* points, const sv_query_options* options,
-                   sv_query_result** result) {
+int sv_index_query(sv_context* ctx, const sv_index* index, size_t n, const double* points,
+                   const sv_query_options* options, sv_query_result** result) {
   static const char* kName = "sv_index_query";
   return Guard(ctx, kName, [&] {
-    if (!index || !result || (n > 0 && !points)) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL argument");
+    if (!index || !result || (n > 0 && !points))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL argument");
     *result = nullptr;
     stratview::QueryOptions q;
     if (!QueryOptionsOf(options, q))
-      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "options->struct_size not set (call sv_query_options_init)");
-    if (!AllFinite(points, 2 * n)) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "the points are not finite");
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "options->struct_size not set (call sv_query_options_init)");
+    if (!AllFinite(points, 2 * n))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "the points are not finite");
     stratview::Vector2dList p;
     for (size_t i = 0; i < n; ++i) p.emplace_back(points[2 * i], points[2 * i + 1]);
     auto out = std::make_unique<sv_query_result>();
@@ -565,8 +624,9 @@ int sv_index_query(sv_context* ctx, const sv_index* index, size_t n, const doubl
   });
 }
 
-int sv_index_query_space(sv_context* ctx, const sv_index* index, size_t n_points, const double* points, size_t n_cameras,
-                         const double* cameras, const double* observations, const sv_query_options* options,
+int sv_index_query_space(sv_context* ctx, const sv_index* index, size_t n_points,
+                         const double* points, size_t n_cameras, const double* cameras,
+                         const double* observations, const sv_query_options* options,
                          sv_query_result** result) {
   static const char* kName = "sv_index_query_space";
   return Guard(ctx, kName, [&] {
@@ -575,11 +635,13 @@ int sv_index_query_space(sv_context* ctx, const sv_index* index, size_t n_points
     *result = nullptr;
     stratview::QueryOptions q;
     if (!QueryOptionsOf(options, q))
-      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "options->struct_size not set (call sv_query_options_init)");
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "options->struct_size not set (call sv_query_options_init)");
     if (!AllFinite(points, 3 * n_points) || !AllFinite(cameras, 12 * n_cameras))
       return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "the points or cameras are not finite");
     stratview::SpaceQuery sq;
-    for (size_t j = 0; j < n_points; ++j) sq.points.emplace_back(points[3 * j], points[3 * j + 1], points[3 * j + 2], 1.0);
+    for (size_t j = 0; j < n_points; ++j)
+      sq.points.emplace_back(points[3 * j], points[3 * j + 1], points[3 * j + 2], 1.0);
     for (size_t c = 0; c < n_cameras; ++c) {
       sq.cameras.push_back(CameraFromRowMajor(cameras + 12 * c));
       stratview::Vector2dList o;
@@ -596,10 +658,12 @@ int sv_index_query_space(sv_context* ctx, const sv_index* index, size_t n_points
   });
 }
 
-size_t sv_query_result_num_matches(const sv_query_result* result) { return result ? result->r.matches.size() : 0; }
+size_t sv_query_result_num_matches(const sv_query_result* result) {
+  return result ? result->r.matches.size() : 0;
+}
 
-int sv_query_result_match(const sv_query_result* result, size_t i, const char** name, double* score, int* accepted,
-                          int* inliers, double transform[12]) {
+int sv_query_result_match(const sv_query_result* result, size_t i, const char** name, double* score,
+                          int* accepted, int* inliers, double transform[12]) {
   if (!result || i >= result->r.matches.size()) return SV_ERROR_INVALID_ARGUMENT;
   const stratview::RecognitionMatch& m = result->r.matches[i];
   if (name) *name = m.name.c_str();
@@ -607,13 +671,17 @@ int sv_query_result_match(const sv_query_result* result, size_t i, const char** 
   if (accepted) *accepted = m.accepted ? 1 : 0;
   if (inliers) *inliers = m.inliers;
   if (transform) {
-    if (m.kind == stratview::IndexKind::space) ToRowMajor(m.camera, transform);
-    else ToRowMajor(m.transform, transform);
+    if (m.kind == stratview::IndexKind::space)
+      ToRowMajor(m.camera, transform);
+    else
+      ToRowMajor(m.transform, transform);
   }
   return SV_OK;
 }
 
-const char* sv_query_result_status(const sv_query_result* result) { return result ? result->r.status.c_str() : ""; }
+const char* sv_query_result_status(const sv_query_result* result) {
+  return result ? result->r.status.c_str() : "";
+}
 void sv_query_result_destroy(sv_query_result* result) { delete result; }
 
 }  // extern "C"

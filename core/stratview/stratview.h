@@ -3,7 +3,8 @@
  *
  * Conventions (docs/c_api.md):
  *   - Every entry point returns an int status: SV_OK (0) or a negative SV_ERROR_*; on error the
- *     context's last error message says why (sv_context_last_error). Nothing throws, nothing aborts.
+ *     context's last error message says why (sv_context_last_error). Nothing throws, nothing
+ * aborts.
  *   - Matrices are row-major double arrays: a 3×4 camera P is P[0..3] = first row, …; a 3×3 F or K
  *     likewise. Point and observation lists are row-major n × k arrays (documented per function).
  *   - Ownership: the caller owns every array it passes and every handle it gets from a *_create or
@@ -88,8 +89,8 @@ SV_API const char *sv_context_last_error(const sv_context *ctx);
 /* F with x2ᵀ F x1 = 0 from two 3×4 cameras (row-major), with the scale of eq. 13,
  * F = [e2]ₓ P2 P1⁺ (as Python's fundamental_from_projections). SV_ERROR_DEGENERATE when the
  * optical centres coincide. */
-SV_API int sv_fundamental_from_projections(sv_context *ctx, const double P1[12], const double P2[12],
-                                           double F[9]);
+SV_API int sv_fundamental_from_projections(sv_context *ctx, const double P1[12],
+                                           const double P2[12], double F[9]);
 
 /* The three projective invariants of six points in space (X: 6 × 3 row-major, Euclidean), eq. 24:
  * I(1;2,3|4;5,6), I(2;1,3|5;4,6), I(3;1,2|6;4,5) — the default form of Python's
@@ -121,9 +122,10 @@ SV_API int sv_upgrade(sv_context *ctx, size_t n_cameras, const double *cameras, 
 SV_API int sv_upgrade_result_status(const sv_upgrade_result *result);
 /* Number of metric cameras (0 unless the status is OK or NEAR_CRITICAL). */
 SV_API size_t sv_upgrade_result_num_cameras(const sv_upgrade_result *result);
-/* Metric camera i (3×4, row-major; x ∼ A [R | t] X) and its intrinsics K (3×3, row-major, K[8] = 1);
- * either output may be NULL. */
-SV_API int sv_upgrade_result_camera(const sv_upgrade_result *result, size_t i, double P[12], double K[9]);
+/* Metric camera i (3×4, row-major; x ∼ A [R | t] X) and its intrinsics K (3×3, row-major, K[8] =
+ * 1); either output may be NULL. */
+SV_API int sv_upgrade_result_camera(const sv_upgrade_result *result, size_t i, double P[12],
+                                    double K[9]);
 /* Metric point j (Euclidean, 3 values); SV_ERROR_DEGENERATE for a point at infinity. */
 SV_API int sv_upgrade_result_point(const sv_upgrade_result *result, size_t j, double X[3]);
 /* RMS reprojection errors in pixels (−1 without observations). */
@@ -142,14 +144,15 @@ SV_API void sv_upgrade_result_destroy(sv_upgrade_result *result);
  * three columns); Euclidean: first = A1 [I | 0], second = ρ A2 [R | t] (the cameras must then
  * be metric). SV_ERROR_DEGENERATE when the optical centres coincide or the decomposition does
  * not exist. */
-SV_API int sv_canonical_two_view(sv_context *ctx, int level, const double P1[12], const double P2[12],
-                                 double first[12], double second[12], double T[16]);
+SV_API int sv_canonical_two_view(sv_context *ctx, int level, const double P1[12],
+                                 const double P2[12], double first[12], double second[12],
+                                 double T[16]);
 
 /* The canonical form of n ≥ 2 cameras (cameras: n × 12 row-major) at a level: cameras[i] =
  * canonical[i] · T exactly; canonical: n × 12 row-major (caller-allocated), T: 4×4; canonical
  * or T may be NULL. */
-SV_API int sv_canonical_n_view(sv_context *ctx, int level, size_t n, const double *cameras, double *canonical,
-                               double T[16]);
+SV_API int sv_canonical_n_view(sv_context *ctx, int level, size_t n, const double *cameras,
+                               double *canonical, double T[16]);
 
 /* ---- Invariants with their first-order covariance (seed 001 §5) --------------------------- */
 
@@ -175,13 +178,14 @@ SV_API int sv_six_point_invariants_with_covariance(sv_context *ctx, const double
 /* Epipolar transfer: the point of view 3 matching x1 (view 1) and x2 (view 2), pixels, from
  * F13 (x3ᵀ F13 x1 = 0) and F23 (x3ᵀ F23 x2 = 0), row-major. SV_ERROR_DEGENERATE when the two
  * epipolar lines in view 3 are nearly parallel (|sin| < 0.01: the trifocal plane). */
-SV_API int sv_epipolar_transfer(sv_context *ctx, const double F13[9], const double F23[9], const double x1[2],
-                                const double x2[2], double x3[2]);
+SV_API int sv_epipolar_transfer(sv_context *ctx, const double F13[9], const double F23[9],
+                                const double x1[2], const double x2[2], double x3[2]);
 
 /* Trifocal transfer from three cameras (3 × 4 row-major each): the image in view 3 of the point
  * seen at x1 and x2. SV_ERROR_DEGENERATE when x1, x2 are inconsistent or on the critical set. */
-SV_API int sv_trifocal_transfer(sv_context *ctx, const double P1[12], const double P2[12], const double P3[12],
-                                const double x1[2], const double x2[2], double x3[2]);
+SV_API int sv_trifocal_transfer(sv_context *ctx, const double P1[12], const double P2[12],
+                                const double P3[12], const double x1[2], const double x2[2],
+                                double x3[2]);
 
 /* ---- The invariant index (seed 001 §8) ------------------------------------------------------ */
 
@@ -191,8 +195,9 @@ typedef struct sv_index_options {
   int level;          /* SV_LEVEL_* the queries may differ by (default projective) */
   double sigma;       /* expected noise of query image points, pixels (default 1) */
   int structure;      /* SV_INDEX_KDTREE (default) or SV_INDEX_HASH */
-  int group;          /* points per feature group (0: the level's default — 6 projective planes and space, else 5) */
-  int neighbours;     /* grouping neighbourhood (0: default) */
+  int group; /* points per feature group (0: the level's default — 6 projective planes and space,
+                else 5) */
+  int neighbours; /* grouping neighbourhood (0: default) */
 } sv_index_options;
 
 SV_API void sv_index_options_init(sv_index_options *options);
@@ -200,7 +205,8 @@ SV_API void sv_index_options_init(sv_index_options *options);
 /* A new, empty index (options NULL = defaults); destroy with sv_index_destroy. */
 SV_API int sv_index_create(sv_context *ctx, const sv_index_options *options, sv_index **index);
 /* Adds a model: points n × 2 (plane, n ≥ 5) or n × 3 (space, n ≥ 6), row-major; name copied. */
-SV_API int sv_index_add_model(sv_context *ctx, sv_index *index, const char *name, size_t n, const double *points);
+SV_API int sv_index_add_model(sv_context *ctx, sv_index *index, const char *name, size_t n,
+                              const double *points);
 /* Builds the look-up structure (after the last sv_index_add_model, before queries). */
 SV_API int sv_index_build(sv_context *ctx, sv_index *index);
 SV_API int sv_index_save(sv_context *ctx, const sv_index *index, const char *path);
@@ -229,16 +235,17 @@ SV_API int sv_index_query(sv_context *ctx, const sv_index *index, size_t n, cons
 /* Query of a space index: a reconstruction in the frame of the index level — points n_points × 3
  * — with its cameras (n_cameras × 12) and observations (n_cameras × n_points × 2 row-major:
  * point j in camera c at [2 (c n_points + j)]; NaN where camera c does not see point j). */
-SV_API int sv_index_query_space(sv_context *ctx, const sv_index *index, size_t n_points, const double *points,
-                                size_t n_cameras, const double *cameras, const double *observations,
-                                const sv_query_options *options, sv_query_result **result);
+SV_API int sv_index_query_space(sv_context *ctx, const sv_index *index, size_t n_points,
+                                const double *points, size_t n_cameras, const double *cameras,
+                                const double *observations, const sv_query_options *options,
+                                sv_query_result **result);
 SV_API size_t sv_query_result_num_matches(const sv_query_result *result);
 /* Match i (0 = best): its model name (owned by result), score (log likelihood ratio), accepted
  * (0/1), inliers, and transform: plane — the 3×3 homography model → query in transform[0..8];
  * space — the 3×4 camera projecting the model into the query's first view in transform[0..11].
  * Any output may be NULL. */
-SV_API int sv_query_result_match(const sv_query_result *result, size_t i, const char **name, double *score,
-                                 int *accepted, int *inliers, double transform[12]);
+SV_API int sv_query_result_match(const sv_query_result *result, size_t i, const char **name,
+                                 double *score, int *accepted, int *inliers, double transform[12]);
 /* "ok", or why nothing could be looked up; owned by result. */
 SV_API const char *sv_query_result_status(const sv_query_result *result);
 SV_API void sv_query_result_destroy(sv_query_result *result);

@@ -1,6 +1,7 @@
 // Bindings for core/stratview/camera (seed 000 §2.2, eq. 2–7; seed 001 §2).
-#include "common.h"
 #include "stratview/camera/camera.h"
+
+#include "common.h"
 
 namespace stratview::python {
 
@@ -18,34 +19,40 @@ void BindCamera(py::module_& m) {
                std::to_string(d.A(1, 1)) + "), scale=" + std::to_string(d.scale) + ")";
       });
 
-  m.def("decompose_camera", [](const Array& P) { return DecomposeCamera(ToCamera(P, "P")); },
-        "P"_a,
-        "Unique decomposition P = scale · A [R | T] (seed 000 eq. 6) with A upper triangular, "
-        "positive diagonal, A[2,2] = 1 and R a rotation. Raises ValueError for a centre at "
-        "infinity, rank < 3 or NaN/Inf.");
-  m.def("compose_camera",
-        [](const Array& A, const Array& R, const Array& T, double scale) {
-          return ComposeCamera(ToMat3(A, "A"), ToMat3(R, "R"), ToVec3(T, "T"), scale);
-        },
-        "A"_a, "R"_a, "T"_a, "scale"_a = 1.0, "scale · A [R | T].");
-  m.def("optical_center", [](const Array& P) { return OpticalCenter(ToCamera(P, "P")); }, "P"_a,
-        "C = [−P⁻¹p; 1] (seed 000 eq. 4); ValueError if the centre is at infinity.");
-  m.def("optical_center_homogeneous",
-        [](const Array& P) { return OpticalCenterHomogeneous(ToCamera(P, "P")); }, "P"_a,
-        "Unit-norm kernel of P (defined for centres at infinity too).");
-  m.def("is_finite_camera",
-        [](const Array& P, double tol) { return IsFiniteCamera(ToCamera(P, "P"), tol); }, "P"_a,
-        "tol"_a = kFiniteCameraTolerance, "|det P| / ‖P‖³ > tol (finite optical centre).");
-  m.def("kruppa_from_intrinsics",
-        [](const Array& A) { return KruppaFromIntrinsics(ToMat3(A, "A")); }, "A"_a,
-        "Kruppa matrix K = A Aᵀ (seed 000 eq. 7).");
-  m.def("intrinsics_from_kruppa",
-        [](const Array& K) { return IntrinsicsFromKruppa(ToMat3(K, "K")); }, "K"_a,
-        "The upper-triangular A (A[2,2] = 1) with K ∼ A Aᵀ; ValueError unless K is symmetric "
-        "positive definite.");
-  m.def("image_of_absolute_conic",
-        [](const Array& A) { return ImageOfAbsoluteConic(ToMat3(A, "A")); }, "A"_a,
-        "B = A⁻ᵀ A⁻¹ = K⁻¹ (the seed's OCR prints A⁻¹A⁻ᵀ).");
+  m.def(
+      "decompose_camera", [](const Array& P) { return DecomposeCamera(ToCamera(P, "P")); }, "P"_a,
+      "Unique decomposition P = scale · A [R | T] (seed 000 eq. 6) with A upper triangular, "
+      "positive diagonal, A[2,2] = 1 and R a rotation. Raises ValueError for a centre at "
+      "infinity, rank < 3 or NaN/Inf.");
+  m.def(
+      "compose_camera",
+      [](const Array& A, const Array& R, const Array& T, double scale) {
+        return ComposeCamera(ToMat3(A, "A"), ToMat3(R, "R"), ToVec3(T, "T"), scale);
+      },
+      "A"_a, "R"_a, "T"_a, "scale"_a = 1.0, "scale · A [R | T].");
+  m.def(
+      "optical_center", [](const Array& P) { return OpticalCenter(ToCamera(P, "P")); }, "P"_a,
+      "C = [−P⁻¹p; 1] (seed 000 eq. 4); ValueError if the centre is at infinity.");
+  m.def(
+      "optical_center_homogeneous",
+      [](const Array& P) { return OpticalCenterHomogeneous(ToCamera(P, "P")); }, "P"_a,
+      "Unit-norm kernel of P (defined for centres at infinity too).");
+  m.def(
+      "is_finite_camera",
+      [](const Array& P, double tol) { return IsFiniteCamera(ToCamera(P, "P"), tol); }, "P"_a,
+      "tol"_a = kFiniteCameraTolerance, "|det P| / ‖P‖³ > tol (finite optical centre).");
+  m.def(
+      "kruppa_from_intrinsics", [](const Array& A) { return KruppaFromIntrinsics(ToMat3(A, "A")); },
+      "A"_a, "Kruppa matrix K = A Aᵀ (seed 000 eq. 7).");
+  m.def(
+      "intrinsics_from_kruppa", [](const Array& K) { return IntrinsicsFromKruppa(ToMat3(K, "K")); },
+      "K"_a,
+      "The upper-triangular A (A[2,2] = 1) with K ∼ A Aᵀ; ValueError unless K is symmetric "
+      "positive definite.");
+  m.def(
+      "image_of_absolute_conic",
+      [](const Array& A) { return ImageOfAbsoluteConic(ToMat3(A, "A")); }, "A"_a,
+      "B = A⁻ᵀ A⁻¹ = K⁻¹ (the seed's OCR prints A⁻¹A⁻ᵀ).");
 
   py::class_<CameraClassOptions>(m, "CameraClassOptions", "Tolerances of classify_camera.")
       .def(py::init<>())
@@ -53,13 +60,14 @@ void BindCamera(py::module_& m) {
       .def_readwrite("skew_tol", &CameraClassOptions::skew_tol)
       .def_readwrite("aspect_tol", &CameraClassOptions::aspect_tol)
       .def_readwrite("calibrated_tol", &CameraClassOptions::calibrated_tol);
-  m.def("classify_camera",
-        [](const Array& P, const CameraClassOptions& o) {
-          return CameraClassName(ClassifyCamera(ToCamera(P, "P"), o));
-        },
-        "P"_a, py::arg_v("options", CameraClassOptions(), "CameraClassOptions()"),
-        "Most specific class of seed 001 §2: 'general_projective', 'finite', 'zero_skew', "
-        "'pinhole' or 'calibrated'.");
+  m.def(
+      "classify_camera",
+      [](const Array& P, const CameraClassOptions& o) {
+        return CameraClassName(ClassifyCamera(ToCamera(P, "P"), o));
+      },
+      "P"_a, py::arg_v("options", CameraClassOptions(), "CameraClassOptions()"),
+      "Most specific class of seed 001 §2: 'general_projective', 'finite', 'zero_skew', "
+      "'pinhole' or 'calibrated'.");
 }
 
 }  // namespace stratview::python

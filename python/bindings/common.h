@@ -77,7 +77,8 @@ inline Matrix34dList ToCameras(const py::object& seq, const char* name) {
     }
     return out;
   }
-  STRATVIEW_CHECK(py::isinstance<py::sequence>(seq), name << " must be a sequence of (3, 4) arrays");
+  STRATVIEW_CHECK(py::isinstance<py::sequence>(seq),
+                  name << " must be a sequence of (3, 4) arrays");
   for (const py::handle h : seq) out.push_back(ToCamera(Array::ensure(h), name));
   return out;
 }
@@ -85,11 +86,11 @@ inline Matrix34dList ToCameras(const py::object& seq, const char* name) {
 // (N, 3) Euclidean or (N, 4) homogeneous points; `allowed_cols` is 3, 4, or 0 for either.
 inline Vector4dList ToPoints3D(const Array& X, const char* name, int allowed_cols = 0) {
   const bool ok = X.ndim() == 2 && (allowed_cols == 0 ? (X.shape(1) == 3 || X.shape(1) == 4)
-                                                       : X.shape(1) == allowed_cols);
-  STRATVIEW_CHECK(ok, name << " must have shape (N, "
-                           << (allowed_cols == 0 ? std::string("3) or (N, 4")
-                                                 : std::to_string(allowed_cols))
-                           << "), got " << ShapeString(X));
+                                                      : X.shape(1) == allowed_cols);
+  STRATVIEW_CHECK(
+      ok, name << " must have shape (N, "
+               << (allowed_cols == 0 ? std::string("3) or (N, 4") : std::to_string(allowed_cols))
+               << "), got " << ShapeString(X));
   Vector4dList out;
   for (py::ssize_t i = 0; i < X.shape(0); ++i)
     out.emplace_back(X.at(i, 0), X.at(i, 1), X.at(i, 2), X.shape(1) == 4 ? X.at(i, 3) : 1.0);
@@ -107,9 +108,11 @@ inline std::vector<Observation> ToObservations(const Array& camera_idx, const Ar
   std::vector<Observation> obs;
   for (py::ssize_t i = 0; i < xy.shape(0); ++i) {
     const double c = camera_idx.at(i), p = point_idx.at(i);
-    STRATVIEW_CHECK(std::isfinite(c) && std::isfinite(p) && c == std::floor(c) && p == std::floor(p),
-                    "camera_idx and point_idx must hold integers");
-    obs.push_back({static_cast<int>(c), static_cast<int>(p), Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))});
+    STRATVIEW_CHECK(
+        std::isfinite(c) && std::isfinite(p) && c == std::floor(c) && p == std::floor(p),
+        "camera_idx and point_idx must hold integers");
+    obs.push_back(
+        {static_cast<int>(c), static_cast<int>(p), Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))});
   }
   return obs;
 }

@@ -10,46 +10,55 @@ namespace stratview::python {
 
 void BindMetric(py::module_& m) {
   using namespace pybind11::literals;
-  m.def("essential_from_motion",
-        [](const Array& R, const Array& T) { return EssentialFromMotion(ToMat3(R, "R"), ToVec3(T, "T")); },
-        "R"_a, "T"_a, "E = [T]ₓ R (seed 000 eq. 53), M2 = R M1 + T.");
-  m.def("fundamental_from_essential",
-        [](const Array& E, const Array& A1, const Array& A2) {
-          return FundamentalFromEssential(ToMat3(E, "E"), ToMat3(A1, "A1"), ToMat3(A2, "A2"));
-        },
-        "E"_a, "A1"_a, "A2"_a, "F = A2⁻ᵀ E A1⁻¹ (seed 000 eq. 52).");
-  m.def("essential_from_fundamental",
-        [](const Array& F, const Array& A1, const Array& A2) {
-          return EssentialFromFundamental(ToMat3(F, "F"), ToMat3(A1, "A1"), ToMat3(A2, "A2"));
-        },
-        "F"_a, "A1"_a, "A2"_a, "E = A2ᵀ F A1 (seed 000 eq. 61).");
-  m.def("relative_motion",
-        [](const Array& P1, const Array& P2) {
-          const RelativeMotion r = RelativeMotionFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
-          return py::make_tuple(r.R, r.T);
-        },
-        "P1"_a, "P2"_a, "(R, T) with R = R′_w R_wᵀ, T = T′_w − R T_w (Table 2).");
-  m.def("essential_candidates",
-        [](const Array& E) {
-          py::list out;
-          for (const RelativeMotion& c : EssentialCandidates(ToMat3(E, "E")))
-            out.append(py::make_tuple(c.R, c.T));
-          return out;
-        },
-        "E"_a, "The four (R, t), ‖t‖ = 1, with [t]ₓ R ∼ E.");
+  m.def(
+      "essential_from_motion",
+      [](const Array& R, const Array& T) {
+        return EssentialFromMotion(ToMat3(R, "R"), ToVec3(T, "T"));
+      },
+      "R"_a, "T"_a, "E = [T]ₓ R (seed 000 eq. 53), M2 = R M1 + T.");
+  m.def(
+      "fundamental_from_essential",
+      [](const Array& E, const Array& A1, const Array& A2) {
+        return FundamentalFromEssential(ToMat3(E, "E"), ToMat3(A1, "A1"), ToMat3(A2, "A2"));
+      },
+      "E"_a, "A1"_a, "A2"_a, "F = A2⁻ᵀ E A1⁻¹ (seed 000 eq. 52).");
+  m.def(
+      "essential_from_fundamental",
+      [](const Array& F, const Array& A1, const Array& A2) {
+        return EssentialFromFundamental(ToMat3(F, "F"), ToMat3(A1, "A1"), ToMat3(A2, "A2"));
+      },
+      "F"_a, "A1"_a, "A2"_a, "E = A2ᵀ F A1 (seed 000 eq. 61).");
+  m.def(
+      "relative_motion",
+      [](const Array& P1, const Array& P2) {
+        const RelativeMotion r =
+            RelativeMotionFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+        return py::make_tuple(r.R, r.T);
+      },
+      "P1"_a, "P2"_a, "(R, T) with R = R′_w R_wᵀ, T = T′_w − R T_w (Table 2).");
+  m.def(
+      "essential_candidates",
+      [](const Array& E) {
+        py::list out;
+        for (const RelativeMotion& c : EssentialCandidates(ToMat3(E, "E")))
+          out.append(py::make_tuple(c.R, c.T));
+        return out;
+      },
+      "E"_a, "The four (R, t), ‖t‖ = 1, with [t]ₓ R ∼ E.");
 
   py::class_<EssentialDecomposition>(m, "EssentialDecomposition", "E → (R, t) with cheirality.")
       .def_readonly("R", &EssentialDecomposition::R)
       .def_readonly("t", &EssentialDecomposition::t)
       .def_readonly("num_in_front", &EssentialDecomposition::num_in_front)
       .def_readonly("num_points", &EssentialDecomposition::num_points);
-  m.def("essential_decompose",
-        [](const Array& E, const Array& x1, const Array& x2) {
-          return DecomposeEssential(ToMat3(E, "E"), ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
-        },
-        "E"_a, "x1"_a, "x2"_a,
-        "(R, t) from E choosing the candidate with most points in front of both cameras; x1, x2 "
-        "are normalised coordinates A⁻¹x, (N, 2) or (N, 3).");
+  m.def(
+      "essential_decompose",
+      [](const Array& E, const Array& x1, const Array& x2) {
+        return DecomposeEssential(ToMat3(E, "E"), ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+      },
+      "E"_a, "x1"_a, "x2"_a,
+      "(R, t) from E choosing the candidate with most points in front of both cameras; x1, x2 "
+      "are normalised coordinates A⁻¹x, (N, 2) or (N, 3).");
 
   py::class_<CanonicalEuclideanPair>(
       m, "CanonicalEuclideanPair",
@@ -67,11 +76,12 @@ void BindMetric(py::module_& m) {
       .def_property_readonly_static("parameters",
                                     [](py::object) { return CanonicalEuclideanPair::Parameters(); })
       .def_property_readonly("level", [](const CanonicalEuclideanPair&) { return "euclidean"; });
-  m.def("canonical_euclidean",
-        [](const Array& P1, const Array& P2) {
-          return CanonicalEuclidean(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
-        },
-        "P1"_a, "P2"_a, "Euclidean canonical decomposition (Table 2).");
+  m.def(
+      "canonical_euclidean",
+      [](const Array& P1, const Array& P2) {
+        return CanonicalEuclidean(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+      },
+      "P1"_a, "P2"_a, "Euclidean canonical decomposition (Table 2).");
 
   py::class_<StratifiedFactorization>(
       m, "StratifiedFactorization",
@@ -82,40 +92,48 @@ void BindMetric(py::module_& m) {
       .def_readonly("Lambda", &StratifiedFactorization::Lambda)
       .def_readonly("scale", &StratifiedFactorization::scale)
       .def("product", &StratifiedFactorization::Product);
-  m.def("factorize_stratified",
-        [](const Array& P1, const Array& P2) {
-          return FactorizeStratified(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
-        },
-        "P1"_a, "P2"_a, "The factorization of eq. (50) for two finite cameras.");
-  m.def("projective_to_affine",
-        [](const Array& r) { return ProjectiveToAffine(ToVec3(r, "r_inf_N")); }, "r_inf_N"_a,
-        "T_P = [I 0; r∞Nᵀ 1]: cameras P ↦ P T_P, points X ↦ T_P⁻¹ X.");
-  m.def("affine_to_metric", [](const Array& A) { return AffineToMetric(ToMat3(A, "A1")); }, "A1"_a,
-        "T_A = [A1 0; 0 1]: cameras P ↦ P T_A, points X ↦ T_A⁻¹ X.");
+  m.def(
+      "factorize_stratified",
+      [](const Array& P1, const Array& P2) {
+        return FactorizeStratified(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+      },
+      "P1"_a, "P2"_a, "The factorization of eq. (50) for two finite cameras.");
+  m.def(
+      "projective_to_affine",
+      [](const Array& r) { return ProjectiveToAffine(ToVec3(r, "r_inf_N")); }, "r_inf_N"_a,
+      "T_P = [I 0; r∞Nᵀ 1]: cameras P ↦ P T_P, points X ↦ T_P⁻¹ X.");
+  m.def(
+      "affine_to_metric", [](const Array& A) { return AffineToMetric(ToMat3(A, "A1")); }, "A1"_a,
+      "T_A = [A1 0; 0 1]: cameras P ↦ P T_A, points X ↦ T_A⁻¹ X.");
 
   py::class_<StratifiedPlane>(m, "StratifiedPlane", "§6.2 table: r_Π, ν_Π, n/d.")
       .def_readonly("r", &StratifiedPlane::r)
       .def_readonly("nu", &StratifiedPlane::nu)
       .def_readonly("n_over_d", &StratifiedPlane::n_over_d);
-  m.def("stratify_plane",
-        [](const Array& P1, const Array& P2, const Array& plane) {
-          return StratifyPlane(ToCamera(P1, "P1"), ToCamera(P2, "P2"), ToVec4(plane, "plane"));
-        },
-        "P1"_a, "P2"_a, "plane"_a,
-        "Projective r_Π, affine ν_Π and Euclidean n/d (camera-1 frame) of a world plane.");
+  m.def(
+      "stratify_plane",
+      [](const Array& P1, const Array& P2, const Array& plane) {
+        return StratifyPlane(ToCamera(P1, "P1"), ToCamera(P2, "P2"), ToVec4(plane, "plane"));
+      },
+      "P1"_a, "P2"_a, "plane"_a,
+      "Projective r_Π, affine ν_Π and Euclidean n/d (camera-1 frame) of a world plane.");
 
   // ---- self-calibration from infinity homographies (§6.4 eq. 63)
-  m.def("update_calibration",
-        [](const Array& A, const Array& H) { return UpdateCalibration(ToMat3(A, "A"), ToMat3(H, "H_inf")); },
-        "A"_a, "H_inf"_a, "A′ with K′ = H∞ K H∞ᵀ (eq. 63, H∞ normalised to det 1).");
+  m.def(
+      "update_calibration",
+      [](const Array& A, const Array& H) {
+        return UpdateCalibration(ToMat3(A, "A"), ToMat3(H, "H_inf"));
+      },
+      "A"_a, "H_inf"_a, "A′ with K′ = H∞ K H∞ᵀ (eq. 63, H∞ normalised to det 1).");
   py::class_<CalibrationCandidate>(m, "CalibrationCandidate")
       .def_readonly("K", &CalibrationCandidate::K)
       .def_readonly("A", &CalibrationCandidate::A)
       .def_readonly("residual", &CalibrationCandidate::residual)
       .def_readonly("degenerate", &CalibrationCandidate::degenerate)
       .def_readonly("reason", &CalibrationCandidate::reason);
-  py::class_<CalibrationResult>(m, "CalibrationResult",
-                                "candidates (non-degenerate first, by residual), best, family, status.")
+  py::class_<CalibrationResult>(
+      m, "CalibrationResult",
+      "candidates (non-degenerate first, by residual), best, family, status.")
       .def_readonly("candidates", &CalibrationResult::candidates)
       .def_property_readonly("best",
                              [](const CalibrationResult& r) -> py::object {
@@ -124,23 +142,24 @@ void BindMetric(py::module_& m) {
                              })
       .def_readonly("family", &CalibrationResult::family)
       .def_readonly("status", &CalibrationResult::status);
-  m.def("calibrate_from_infinity_homographies",
-        [](const py::object& Hs, bool zero_skew, bool square_pixels, py::object principal_point) {
-          std::vector<Eigen::Matrix3d> H;
-          for (const py::handle h : Hs) H.push_back(ToMat3(Array::ensure(h), "H"));
-          CalibrationOptions o;
-          o.zero_skew = zero_skew;
-          o.square_pixels = square_pixels;
-          if (!principal_point.is_none()) {
-            const Array pp = Array::ensure(principal_point);
-            o.principal_point = ToFixed<2, 1>(pp, "principal_point");
-          }
-          return CalibrateFromInfinityHomographies(H, o);
-        },
-        "Hs"_a, "zero_skew"_a = false, "square_pixels"_a = false, "principal_point"_a = py::none(),
-        "Constant intrinsics from infinity homographies: K = H K Hᵀ (eq. 63) solved linearly; a "
-        "one-parameter family (one motion or parallel axes) is resolved by the constraints, every "
-        "real root returned with degenerate ones flagged.");
+  m.def(
+      "calibrate_from_infinity_homographies",
+      [](const py::object& Hs, bool zero_skew, bool square_pixels, py::object principal_point) {
+        std::vector<Eigen::Matrix3d> H;
+        for (const py::handle h : Hs) H.push_back(ToMat3(Array::ensure(h), "H"));
+        CalibrationOptions o;
+        o.zero_skew = zero_skew;
+        o.square_pixels = square_pixels;
+        if (!principal_point.is_none()) {
+          const Array pp = Array::ensure(principal_point);
+          o.principal_point = ToFixed<2, 1>(pp, "principal_point");
+        }
+        return CalibrateFromInfinityHomographies(H, o);
+      },
+      "Hs"_a, "zero_skew"_a = false, "square_pixels"_a = false, "principal_point"_a = py::none(),
+      "Constant intrinsics from infinity homographies: K = H K Hᵀ (eq. 63) solved linearly; a "
+      "one-parameter family (one motion or parallel axes) is resolved by the constraints, every "
+      "real root returned with degenerate ones flagged.");
 
   // ---- metric bundle adjustment
   py::class_<MetricBundleResult>(m, "MetricBundleResult")
@@ -154,38 +173,40 @@ void BindMetric(py::module_& m) {
       .def_readonly("iterations", &MetricBundleResult::iterations)
       .def_readonly("distortion", &MetricBundleResult::distortion)
       .def_readonly("cost", &MetricBundleResult::cost);
-  m.def("bundle_adjust_metric",
-        [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
-           const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_aspect,
-           bool square_pixels, bool refine_principal_point, bool refine_skew, bool zero_skew,
-           double huber_delta, int max_iterations) {
-          Vector3dList pts;
-          for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
-          const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
-          MetricBundleOptions o;
-          o.shared_intrinsics = shared_intrinsics;
-          o.refine_focal = refine_focal;
-          o.refine_aspect = refine_aspect;
-          o.square_pixels = square_pixels;
-          o.refine_principal_point = refine_principal_point;
-          o.refine_skew = refine_skew;
-          o.zero_skew = zero_skew;
-          o.huber_delta = huber_delta;
-          o.max_iterations = max_iterations;
-          return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, obs, o);
-        },
-        "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "shared_intrinsics"_a = true,
-        "refine_focal"_a = true, "refine_aspect"_a = true, "square_pixels"_a = false,
-        "refine_principal_point"_a = true, "refine_skew"_a = false, "zero_skew"_a = false,
-        "huber_delta"_a = 0.0,
-        "max_iterations"_a = 100,
-        "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
-        "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
-        "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.");
+  m.def(
+      "bundle_adjust_metric",
+      [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
+         const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_aspect,
+         bool square_pixels, bool refine_principal_point, bool refine_skew, bool zero_skew,
+         double huber_delta, int max_iterations) {
+        Vector3dList pts;
+        for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
+        const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
+        MetricBundleOptions o;
+        o.shared_intrinsics = shared_intrinsics;
+        o.refine_focal = refine_focal;
+        o.refine_aspect = refine_aspect;
+        o.square_pixels = square_pixels;
+        o.refine_principal_point = refine_principal_point;
+        o.refine_skew = refine_skew;
+        o.zero_skew = zero_skew;
+        o.huber_delta = huber_delta;
+        o.max_iterations = max_iterations;
+        return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, obs, o);
+      },
+      "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "shared_intrinsics"_a = true,
+      "refine_focal"_a = true, "refine_aspect"_a = true, "square_pixels"_a = false,
+      "refine_principal_point"_a = true, "refine_skew"_a = false, "zero_skew"_a = false,
+      "huber_delta"_a = 0.0, "max_iterations"_a = 100,
+      "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
+      "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
+      "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.");
 
   // ---- the ladder (constant intrinsics)
-  m.def("modulus_residual", [](const Array& H) { return ModulusResidual(ToMat3(H, "H")); }, "H"_a,
-        "(c2³c0 − c1³)/‖H‖⁶ of the characteristic polynomial: 0 iff the eigenvalue moduli are equal.");
+  m.def(
+      "modulus_residual", [](const Array& H) { return ModulusResidual(ToMat3(H, "H")); }, "H"_a,
+      "(c2³c0 − c1³)/‖H‖⁶ of the characteristic polynomial: 0 iff the eigenvalue moduli are "
+      "equal.");
   py::class_<PlaneAtInfinityOptions>(m, "PlaneAtInfinityOptions")
       .def(py::init<>())
       .def_readwrite("num_starts", &PlaneAtInfinityOptions::num_starts)
@@ -207,13 +228,14 @@ void BindMetric(py::module_& m) {
       .def_readonly("starts_tried", &ModulusSolution::starts_tried)
       .def_readonly("candidates", &ModulusSolution::candidates)
       .def_readonly("status", &ModulusSolution::status);
-  m.def("locate_plane_at_infinity_modulus",
-        [](const py::object& Ps, const PlaneAtInfinityOptions& o) {
-          return LocatePlaneAtInfinityModulus(ToCameras(Ps, "Ps"), o);
-        },
-        "Ps"_a, py::arg_v("options", PlaneAtInfinityOptions(), "PlaneAtInfinityOptions()"),
-        "π∞ of a projective reconstruction of ≥ 3 views with constant intrinsics, by the modulus "
-        "constraint (§7.3) over all view pairs.");
+  m.def(
+      "locate_plane_at_infinity_modulus",
+      [](const py::object& Ps, const PlaneAtInfinityOptions& o) {
+        return LocatePlaneAtInfinityModulus(ToCameras(Ps, "Ps"), o);
+      },
+      "Ps"_a, py::arg_v("options", PlaneAtInfinityOptions(), "PlaneAtInfinityOptions()"),
+      "π∞ of a projective reconstruction of ≥ 3 views with constant intrinsics, by the modulus "
+      "constraint (§7.3) over all view pairs.");
   py::class_<MetricUpgrade>(m, "MetricUpgrade",
                             "cameras = Ps[i] @ H (metric up to similarity), A per view, status.")
       .def_readonly("H", &MetricUpgrade::H)
@@ -222,36 +244,40 @@ void BindMetric(py::module_& m) {
       .def_readonly("plane_at_infinity", &MetricUpgrade::plane_at_infinity)
       .def_readonly("calibration", &MetricUpgrade::calibration)
       .def_readonly("status", &MetricUpgrade::status);
-  m.def("upgrade_with_plane_at_infinity",
-        [](const py::object& Ps, const Array& plane, bool zero_skew, bool square_pixels) {
-          CalibrationOptions o;
-          o.zero_skew = zero_skew;
-          o.square_pixels = square_pixels;
-          return UpgradeWithPlaneAtInfinity(ToCameras(Ps, "Ps"), ToVec4(plane, "plane"), o);
-        },
-        "Ps"_a, "plane"_a, "zero_skew"_a = false, "square_pixels"_a = false,
-        "Affine → metric: K from the H∞'s of the plane, then the upgrade homography (eq. 50).");
-  m.def("upgrade_constant_intrinsics",
-        [](const py::object& Ps, const PlaneAtInfinityOptions& o) {
-          return UpgradeConstantIntrinsics(ToCameras(Ps, "Ps"), o);
-        },
-        "Ps"_a, py::arg_v("options", PlaneAtInfinityOptions(), "PlaneAtInfinityOptions()"),
-        "Projective → affine (modulus constraint) → metric for constant intrinsics.");
+  m.def(
+      "upgrade_with_plane_at_infinity",
+      [](const py::object& Ps, const Array& plane, bool zero_skew, bool square_pixels) {
+        CalibrationOptions o;
+        o.zero_skew = zero_skew;
+        o.square_pixels = square_pixels;
+        return UpgradeWithPlaneAtInfinity(ToCameras(Ps, "Ps"), ToVec4(plane, "plane"), o);
+      },
+      "Ps"_a, "plane"_a, "zero_skew"_a = false, "square_pixels"_a = false,
+      "Affine → metric: K from the H∞'s of the plane, then the upgrade homography (eq. 50).");
+  m.def(
+      "upgrade_constant_intrinsics",
+      [](const py::object& Ps, const PlaneAtInfinityOptions& o) {
+        return UpgradeConstantIntrinsics(ToCameras(Ps, "Ps"), o);
+      },
+      "Ps"_a, py::arg_v("options", PlaneAtInfinityOptions(), "PlaneAtInfinityOptions()"),
+      "Projective → affine (modulus constraint) → metric for constant intrinsics.");
 
-  m.def("compose_euclidean",
-        [](const Array& R12, const Array& t12, const Array& R23, const Array& t23, double alpha2) {
-          const EuclideanComposition c = ComposeEuclidean(ToMat3(R12, "R12"), ToVec3(t12, "t12"),
-                                                          ToMat3(R23, "R23"), ToVec3(t23, "t23"), alpha2);
-          return py::make_tuple(c.R13, c.alpha1_t13);
-        },
-        "R12"_a, "t12"_a, "R23"_a, "t23"_a, "alpha2"_a,
-        "(R13, α1 t13) = (R23 R12, R23 t12 + α2 t23) (seed 000 eq. 31–32).");
-  m.def("translation_ratios",
-        [](const Array& R23, const Array& t12, const Array& t23, const Array& t13) {
-          return TranslationRatios(ToMat3(R23, "R23"), ToVec3(t12, "t12"), ToVec3(t23, "t23"),
-                                   ToVec3(t13, "t13"));
-        },
-        "R23"_a, "t12"_a, "t23"_a, "t13"_a, "(α1, α2) of eq. (47) by least squares.");
+  m.def(
+      "compose_euclidean",
+      [](const Array& R12, const Array& t12, const Array& R23, const Array& t23, double alpha2) {
+        const EuclideanComposition c = ComposeEuclidean(
+            ToMat3(R12, "R12"), ToVec3(t12, "t12"), ToMat3(R23, "R23"), ToVec3(t23, "t23"), alpha2);
+        return py::make_tuple(c.R13, c.alpha1_t13);
+      },
+      "R12"_a, "t12"_a, "R23"_a, "t23"_a, "alpha2"_a,
+      "(R13, α1 t13) = (R23 R12, R23 t12 + α2 t23) (seed 000 eq. 31–32).");
+  m.def(
+      "translation_ratios",
+      [](const Array& R23, const Array& t12, const Array& t23, const Array& t13) {
+        return TranslationRatios(ToMat3(R23, "R23"), ToVec3(t12, "t12"), ToVec3(t23, "t23"),
+                                 ToVec3(t13, "t13"));
+      },
+      "R23"_a, "t12"_a, "t23"_a, "t13"_a, "(α1, α2) of eq. (47) by least squares.");
   py::class_<CanonicalEuclideanNView>(m, "CanonicalEuclideanNView",
                                       "Table 4 Euclidean: Ps[i] = cameras[i] @ T.")
       .def_readonly("cameras", &CanonicalEuclideanNView::cameras)
@@ -262,8 +288,9 @@ void BindMetric(py::module_& m) {
       .def_readonly("alpha", &CanonicalEuclideanNView::alpha)
       .def_readonly("parameters", &CanonicalEuclideanNView::parameters)
       .def_property_readonly("level", [](const CanonicalEuclideanNView&) { return "euclidean"; });
-  py::class_<CanonicalDisplacementNView>(m, "CanonicalDisplacementNView",
-                                         "Table 4 displacement: Ps[i] = cameras[i] @ T = ρ_i A_i [R_1i | T_1i] @ T.")
+  py::class_<CanonicalDisplacementNView>(
+      m, "CanonicalDisplacementNView",
+      "Table 4 displacement: Ps[i] = cameras[i] @ T = ρ_i A_i [R_1i | T_1i] @ T.")
       .def_readonly("cameras", &CanonicalDisplacementNView::cameras)
       .def_readonly("T", &CanonicalDisplacementNView::T)
       .def_readonly("A", &CanonicalDisplacementNView::A)
@@ -271,13 +298,20 @@ void BindMetric(py::module_& m) {
       .def_readonly("translation", &CanonicalDisplacementNView::translation)
       .def_readonly("scale", &CanonicalDisplacementNView::scale)
       .def_readonly("parameters", &CanonicalDisplacementNView::parameters)
-      .def_property_readonly("level", [](const CanonicalDisplacementNView&) { return "displacement"; });
-  m.def("canonical_displacement_n_view",
-        [](const py::object& Ps) { return CanonicalDisplacementNViewFromProjections(ToCameras(Ps, "Ps")); },
-        "Ps"_a, "Displacement canonical decomposition of N cameras (Table 4, 11N − 6 + 6).");
-  m.def("canonical_euclidean_n_view",
-        [](const py::object& Ps) { return CanonicalEuclideanNViewFromProjections(ToCameras(Ps, "Ps")); },
-        "Ps"_a, "Euclidean canonical decomposition of N cameras (Table 4, 11N − 7 + 7).");
+      .def_property_readonly("level",
+                             [](const CanonicalDisplacementNView&) { return "displacement"; });
+  m.def(
+      "canonical_displacement_n_view",
+      [](const py::object& Ps) {
+        return CanonicalDisplacementNViewFromProjections(ToCameras(Ps, "Ps"));
+      },
+      "Ps"_a, "Displacement canonical decomposition of N cameras (Table 4, 11N − 6 + 6).");
+  m.def(
+      "canonical_euclidean_n_view",
+      [](const py::object& Ps) {
+        return CanonicalEuclideanNViewFromProjections(ToCameras(Ps, "Ps"));
+      },
+      "Ps"_a, "Euclidean canonical decomposition of N cameras (Table 4, 11N − 7 + 7).");
 }
 
 }  // namespace stratview::python

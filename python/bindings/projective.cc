@@ -18,43 +18,51 @@ void BindProjective(py::module_& m) {
       .def_readonly("transform", &ParameterCount::transform)
       .def_property_readonly("total", &ParameterCount::total);
 
-  m.def("fundamental_from_projections",
-        [](const Array& P1, const Array& P2) {
-          return FundamentalFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
-        },
-        "P1"_a, "P2"_a,
-        "F with x2ᵀ F x1 = 0; for finite P1 exactly F = [e2]ₓ P2 P1⁻¹ (seed 000 eq. 13, scale "
-        "kept). ValueError for coincident centres.");
-  m.def("second_epipole",
-        [](const Array& P1, const Array& P2) {
-          return SecondEpipole(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
-        },
-        "P1"_a, "P2"_a, "Scale-consistent e2 = p2 − P2 P1⁻¹ p1 (seed 000 eq. 12).");
-  m.def("check_fundamental",
-        [](const Array& F, double tol) { CheckFundamental(ToMat3(F, "F"), tol); }, "F"_a,
-        "rank_tol"_a = kFundamentalRankTolerance, "ValueError unless F has rank 2.");
-  m.def("enforce_rank2", [](const Array& F) { return EnforceRank2(ToMat3(F, "F")); }, "F"_a,
-        "Closest rank-2 matrix (Frobenius).");
-  m.def("epipoles",
-        [](const Array& F) {
-          const EpipolePair e = Epipoles(ToMat3(F, "F"));
-          return py::make_tuple(e.e1, e.e2);
-        },
-        "F"_a, "(e1, e2), unit vectors with F e1 = 0 and Fᵀ e2 = 0. ValueError unless rank F = 2.");
-  m.def("epipolar_projection", [](const Array& F) { return EpipolarProjection(ToMat3(F, "F")); },
-        "F"_a,
-        "S = −[e2]ₓ F with the unit e2 of epipoles(F) (seed 000 eq. 11): F = [e2]ₓ S, Sᵀ e2 = 0.");
-  m.def("epipolar_projection_from_projections",
-        [](const Array& P1, const Array& P2) {
-          return EpipolarProjectionFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
-        },
-        "P1"_a, "P2"_a,
-        "S = −[e2]ₓ² H∞ / ‖e2‖² (seed 000 eq. 16) for the scale-consistent e2.");
-  m.def("swapped_epipolar_projection",
-        [](const Array& F) { return SwappedEpipolarProjection(ToMat3(F, "F")); }, "F"_a,
-        "S′ = [e1]ₓ Sᵀ [e2]ₓ, the epipolar projection of the swapped pair (up to scale).");
-  m.def("dual_fundamental", [](const Array& F) { return DualFundamental(ToMat3(F, "F")); },
-        "F"_a, "G = [e2]ₓ F [e1]ₓ (seed 000 eq. 26), maps lines to points.");
+  m.def(
+      "fundamental_from_projections",
+      [](const Array& P1, const Array& P2) {
+        return FundamentalFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+      },
+      "P1"_a, "P2"_a,
+      "F with x2ᵀ F x1 = 0; for finite P1 exactly F = [e2]ₓ P2 P1⁻¹ (seed 000 eq. 13, scale "
+      "kept). ValueError for coincident centres.");
+  m.def(
+      "second_epipole",
+      [](const Array& P1, const Array& P2) {
+        return SecondEpipole(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+      },
+      "P1"_a, "P2"_a, "Scale-consistent e2 = p2 − P2 P1⁻¹ p1 (seed 000 eq. 12).");
+  m.def(
+      "check_fundamental",
+      [](const Array& F, double tol) { CheckFundamental(ToMat3(F, "F"), tol); }, "F"_a,
+      "rank_tol"_a = kFundamentalRankTolerance, "ValueError unless F has rank 2.");
+  m.def(
+      "enforce_rank2", [](const Array& F) { return EnforceRank2(ToMat3(F, "F")); }, "F"_a,
+      "Closest rank-2 matrix (Frobenius).");
+  m.def(
+      "epipoles",
+      [](const Array& F) {
+        const EpipolePair e = Epipoles(ToMat3(F, "F"));
+        return py::make_tuple(e.e1, e.e2);
+      },
+      "F"_a, "(e1, e2), unit vectors with F e1 = 0 and Fᵀ e2 = 0. ValueError unless rank F = 2.");
+  m.def(
+      "epipolar_projection", [](const Array& F) { return EpipolarProjection(ToMat3(F, "F")); },
+      "F"_a,
+      "S = −[e2]ₓ F with the unit e2 of epipoles(F) (seed 000 eq. 11): F = [e2]ₓ S, Sᵀ e2 = 0.");
+  m.def(
+      "epipolar_projection_from_projections",
+      [](const Array& P1, const Array& P2) {
+        return EpipolarProjectionFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+      },
+      "P1"_a, "P2"_a, "S = −[e2]ₓ² H∞ / ‖e2‖² (seed 000 eq. 16) for the scale-consistent e2.");
+  m.def(
+      "swapped_epipolar_projection",
+      [](const Array& F) { return SwappedEpipolarProjection(ToMat3(F, "F")); }, "F"_a,
+      "S′ = [e1]ₓ Sᵀ [e2]ₓ, the epipolar projection of the swapped pair (up to scale).");
+  m.def(
+      "dual_fundamental", [](const Array& F) { return DualFundamental(ToMat3(F, "F")); }, "F"_a,
+      "G = [e2]ₓ F [e1]ₓ (seed 000 eq. 26), maps lines to points.");
 
   py::class_<CanonicalProjectivePair>(
       m, "CanonicalProjectivePair",
@@ -68,134 +76,155 @@ void BindProjective(py::module_& m) {
       .def_property_readonly_static(
           "parameters", [](py::object) { return CanonicalProjectivePair::Parameters(); })
       .def_property_readonly("level", [](const CanonicalProjectivePair&) { return "projective"; });
-  m.def("canonical_projective",
-        [](const Array& P1, const Array& P2) {
-          return CanonicalProjective(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
-        },
-        "P1"_a, "P2"_a, "Projective canonical decomposition of two finite cameras (Table 2).");
+  m.def(
+      "canonical_projective",
+      [](const Array& P1, const Array& P2) {
+        return CanonicalProjective(ToCamera(P1, "P1"), ToCamera(P2, "P2"));
+      },
+      "P1"_a, "P2"_a, "Projective canonical decomposition of two finite cameras (Table 2).");
 
-  m.def("factorize_fundamental",
-        [](const Array& F, double alpha) {
-          const FundamentalFactorization f = FactorizeFundamental(ToMat3(F, "F"), alpha);
-          return py::make_tuple(f.M, f.t);
-        },
-        "F"_a, "alpha"_a = 1.0, "(M, t) with F = [t]ₓ M by the SVD (seed 001 Prop. 4.6).");
-  m.def("cameras_from_fundamental",
-        [](const Array& F, py::object a, double lambda) {
-          const Eigen::Vector3d av =
-              a.is_none() ? Eigen::Vector3d::Zero() : ToVec3(Array::ensure(a), "a");
-          const CameraPair p = CamerasFromFundamental(ToMat3(F, "F"), av, lambda);
-          return py::make_tuple(p.P1, p.P2);
-        },
-        "F"_a, "a"_a = py::none(), "scale"_a = 1.0,
-        "(P1, P2) with P1 = [I | 0], P2 = [M + t aᵀ | scale·t] realizing F (seed 001 Prop. 4.6, "
-        "Theorem 4.8: every realization has this form).");
-  m.def("transform_between_camera_pairs",
-        [](const Array& P1, const Array& P2, const Array& Q1, const Array& Q2) {
-          const PairTransform t = TransformBetweenCameraPairs(
-              ToCamera(P1, "P1"), ToCamera(P2, "P2"), ToCamera(Q1, "Q1"), ToCamera(Q2, "Q2"));
-          return py::make_tuple(t.G, t.residual);
-        },
-        "P1"_a, "P2"_a, "Q1"_a, "Q2"_a,
-        "(G, residual) with Q1 ∼ P1 G, Q2 ∼ P2 G; residual ≈ 0 iff the pairs are projectively "
-        "equivalent (seed 001 Theorem 4.8).");
+  m.def(
+      "factorize_fundamental",
+      [](const Array& F, double alpha) {
+        const FundamentalFactorization f = FactorizeFundamental(ToMat3(F, "F"), alpha);
+        return py::make_tuple(f.M, f.t);
+      },
+      "F"_a, "alpha"_a = 1.0, "(M, t) with F = [t]ₓ M by the SVD (seed 001 Prop. 4.6).");
+  m.def(
+      "cameras_from_fundamental",
+      [](const Array& F, py::object a, double lambda) {
+        const Eigen::Vector3d av =
+            a.is_none() ? Eigen::Vector3d::Zero() : ToVec3(Array::ensure(a), "a");
+        const CameraPair p = CamerasFromFundamental(ToMat3(F, "F"), av, lambda);
+        return py::make_tuple(p.P1, p.P2);
+      },
+      "F"_a, "a"_a = py::none(), "scale"_a = 1.0,
+      "(P1, P2) with P1 = [I | 0], P2 = [M + t aᵀ | scale·t] realizing F (seed 001 Prop. 4.6, "
+      "Theorem 4.8: every realization has this form).");
+  m.def(
+      "transform_between_camera_pairs",
+      [](const Array& P1, const Array& P2, const Array& Q1, const Array& Q2) {
+        const PairTransform t = TransformBetweenCameraPairs(ToCamera(P1, "P1"), ToCamera(P2, "P2"),
+                                                            ToCamera(Q1, "Q1"), ToCamera(Q2, "Q2"));
+        return py::make_tuple(t.G, t.residual);
+      },
+      "P1"_a, "P2"_a, "Q1"_a, "Q2"_a,
+      "(G, residual) with Q1 ∼ P1 G, Q2 ∼ P2 G; residual ≈ 0 iff the pairs are projectively "
+      "equivalent (seed 001 Theorem 4.8).");
 
-  m.def("compatibility_residual",
-        [](const Array& H, const Array& F) {
-          return CompatibilityResidual(ToMat3(H, "H"), ToMat3(F, "F"));
-        },
-        "H"_a, "F"_a, "‖HᵀF + FᵀH‖ / (‖H‖‖F‖) (seed 000 eq. 19).");
-  m.def("is_compatible_homography",
-        [](const Array& H, const Array& F, double tol) {
-          return IsCompatibleHomography(ToMat3(H, "H"), ToMat3(F, "F"), tol);
-        },
-        "H"_a, "F"_a, "tol"_a = kMeasuredTolerance, "Hᵀ F + Fᵀ H = 0 within tol (eq. 19 ⇔ eq. 20); the default is sized for measured matrices.");
-  m.def("plane_vector",
-        [](const Array& H, const Array& F, double tol) {
-          return PlaneVector(ToMat3(H, "H"), ToMat3(F, "F"), tol);
-        },
-        "H"_a, "F"_a, "tol"_a = kMeasuredTolerance,
-        "r_Π with λH = S + e2 r_Πᵀ (seed 000 eq. 25), e2 the unit epipole of epipoles(F).");
-  m.def("homography_from_plane_vector",
-        [](const Array& F, const Array& r) {
-          return HomographyFromPlaneVector(ToMat3(F, "F"), ToVec3(r, "r"));
-        },
-        "F"_a, "r"_a, "H_Π = S + e2 rᵀ (seed 000 eq. 25).");
-  m.def("homography_from_fundamental_and_points",
-        [](const Array& F, const Array& x1, const Array& x2) {
-          return HomographyFromFundamentalAndPoints(ToMat3(F, "F"), ToPoints2D(x1, "x1"),
-                                                    ToPoints2D(x2, "x2"));
-        },
-        "F"_a, "x1"_a, "x2"_a,
-        "Homography of the plane through ≥ 3 points (x1, x2: (N, 2) or (N, 3)), compatible with "
-        "F. ValueError for collinear/degenerate points.");
+  m.def(
+      "compatibility_residual",
+      [](const Array& H, const Array& F) {
+        return CompatibilityResidual(ToMat3(H, "H"), ToMat3(F, "F"));
+      },
+      "H"_a, "F"_a, "‖HᵀF + FᵀH‖ / (‖H‖‖F‖) (seed 000 eq. 19).");
+  m.def(
+      "is_compatible_homography",
+      [](const Array& H, const Array& F, double tol) {
+        return IsCompatibleHomography(ToMat3(H, "H"), ToMat3(F, "F"), tol);
+      },
+      "H"_a, "F"_a, "tol"_a = kMeasuredTolerance,
+      "Hᵀ F + Fᵀ H = 0 within tol (eq. 19 ⇔ eq. 20); the default is sized for measured matrices.");
+  m.def(
+      "plane_vector",
+      [](const Array& H, const Array& F, double tol) {
+        return PlaneVector(ToMat3(H, "H"), ToMat3(F, "F"), tol);
+      },
+      "H"_a, "F"_a, "tol"_a = kMeasuredTolerance,
+      "r_Π with λH = S + e2 r_Πᵀ (seed 000 eq. 25), e2 the unit epipole of epipoles(F).");
+  m.def(
+      "homography_from_plane_vector",
+      [](const Array& F, const Array& r) {
+        return HomographyFromPlaneVector(ToMat3(F, "F"), ToVec3(r, "r"));
+      },
+      "F"_a, "r"_a, "H_Π = S + e2 rᵀ (seed 000 eq. 25).");
+  m.def(
+      "homography_from_fundamental_and_points",
+      [](const Array& F, const Array& x1, const Array& x2) {
+        return HomographyFromFundamentalAndPoints(ToMat3(F, "F"), ToPoints2D(x1, "x1"),
+                                                  ToPoints2D(x2, "x2"));
+      },
+      "F"_a, "x1"_a, "x2"_a,
+      "Homography of the plane through ≥ 3 points (x1, x2: (N, 2) or (N, 3)), compatible with "
+      "F. ValueError for collinear/degenerate points.");
 
-  m.def("triangulate",
-        [](const py::object& Ps, const Array& xs, bool refine) {
-          const Matrix34dList cams = ToCameras(Ps, "Ps");
-          const Vector3dList pts = ToPoints2D(xs, "xs");
-          return refine ? TriangulatePointRefined(cams, pts) : TriangulatePoint(cams, pts);
-        },
-        "Ps"_a, "xs"_a, "refine"_a = false,
-        "Homogeneous 4-vector X with xs[i] ∼ Ps[i] X: linear DLT (seed 001 §4.3), optionally "
-        "refined by Ceres on reprojection error. xs: (V, 2) or (V, 3), one row per view.");
-  m.def("triangulate_points",
-        [](const Array& P1, const Array& P2, const Array& x1, const Array& x2) {
-          return ToRows(TriangulatePoints(ToCamera(P1, "P1"), ToCamera(P2, "P2"),
-                                          ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2")));
-        },
-        "P1"_a, "P2"_a, "x1"_a, "x2"_a, "(N, 4) homogeneous points from two views (DLT).");
-  m.def("triangulate_canonical_pair",
-        [](const Array& P2, const Array& x1, const Array& x2) {
-          return TriangulateCanonicalPair(ToCamera(P2, "P2"), ToVec3(x1, "x1"), ToVec3(x2, "x2"));
-        },
-        "P2"_a, "x1"_a, "x2"_a,
-        "seed 001 §4.3 for P1 = [I | 0], P2 = [M | t]: X = [x1; α] with M x1 = β x2 − α t.");
-  m.def("triangulate_segment",
-        [](const Array& P1, const Array& s1, const Array& P2, const Array& s2) {
-          const auto [X0, X1] = TriangulateSegment(ToCamera(P1, "P1"), ToVec4(s1, "s1"), ToCamera(P2, "P2"), ToVec4(s2, "s2"));
-          Eigen::Matrix<double, 6, 1> out;
-          out << X0, X1;
-          return out;
-        },
-        "P1"_a, "s1"_a, "P2"_a, "s2"_a,
-        "The 3D segment (x0, y0, z0, x1, y1, z1) of image segments s1, s2 (x0, y0, x1, y1) of one line: the rays "
-        "of s1's end points met with the plane P2ᵀ l2 of s2's line. ValueError on epipolar lines.");
-  m.def("relative_affine_cameras",
-        [](const Array& F, const Array& H) {
-          const CameraPair p = RelativeAffineCameras(ToMat3(F, "F"), ToMat3(H, "H_plane"));
-          return py::make_tuple(p.P1, p.P2);
-        },
-        "F"_a, "H_plane"_a,
-        "(P1, P2) = ([I | 0], [H | e2]) with [e2]ₓH = F: the frame in which the plane of H is at "
-        "infinity (relative affine structure, seed 000 §7.1).");
+  m.def(
+      "triangulate",
+      [](const py::object& Ps, const Array& xs, bool refine) {
+        const Matrix34dList cams = ToCameras(Ps, "Ps");
+        const Vector3dList pts = ToPoints2D(xs, "xs");
+        return refine ? TriangulatePointRefined(cams, pts) : TriangulatePoint(cams, pts);
+      },
+      "Ps"_a, "xs"_a, "refine"_a = false,
+      "Homogeneous 4-vector X with xs[i] ∼ Ps[i] X: linear DLT (seed 001 §4.3), optionally "
+      "refined by Ceres on reprojection error. xs: (V, 2) or (V, 3), one row per view.");
+  m.def(
+      "triangulate_points",
+      [](const Array& P1, const Array& P2, const Array& x1, const Array& x2) {
+        return ToRows(TriangulatePoints(ToCamera(P1, "P1"), ToCamera(P2, "P2"),
+                                        ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2")));
+      },
+      "P1"_a, "P2"_a, "x1"_a, "x2"_a, "(N, 4) homogeneous points from two views (DLT).");
+  m.def(
+      "triangulate_canonical_pair",
+      [](const Array& P2, const Array& x1, const Array& x2) {
+        return TriangulateCanonicalPair(ToCamera(P2, "P2"), ToVec3(x1, "x1"), ToVec3(x2, "x2"));
+      },
+      "P2"_a, "x1"_a, "x2"_a,
+      "seed 001 §4.3 for P1 = [I | 0], P2 = [M | t]: X = [x1; α] with M x1 = β x2 − α t.");
+  m.def(
+      "triangulate_segment",
+      [](const Array& P1, const Array& s1, const Array& P2, const Array& s2) {
+        const auto [X0, X1] = TriangulateSegment(ToCamera(P1, "P1"), ToVec4(s1, "s1"),
+                                                 ToCamera(P2, "P2"), ToVec4(s2, "s2"));
+        Eigen::Matrix<double, 6, 1> out;
+        out << X0, X1;
+        return out;
+      },
+      "P1"_a, "s1"_a, "P2"_a, "s2"_a,
+      "The 3D segment (x0, y0, z0, x1, y1, z1) of image segments s1, s2 (x0, y0, x1, y1) of one "
+      "line: the rays "
+      "of s1's end points met with the plane P2ᵀ l2 of s2's line. ValueError on epipolar lines.");
+  m.def(
+      "relative_affine_cameras",
+      [](const Array& F, const Array& H) {
+        const CameraPair p = RelativeAffineCameras(ToMat3(F, "F"), ToMat3(H, "H_plane"));
+        return py::make_tuple(p.P1, p.P2);
+      },
+      "F"_a, "H_plane"_a,
+      "(P1, P2) = ([I | 0], [H | e2]) with [e2]ₓH = F: the frame in which the plane of H is at "
+      "infinity (relative affine structure, seed 000 §7.1).");
 
   // ---- estimation
-  m.def("estimate_homography",
-        [](const Array& x1, const Array& x2) {
-          return EstimateHomography(ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
-        },
-        "x1"_a, "x2"_a, "x2 ∼ H x1 from ≥ 4 correspondences (normalised DLT, least squares).");
-  m.def("homography_transfer_rms",
-        [](const Array& H, const Array& x1, const Array& x2) {
-          return HomographyTransferRms(ToMat3(H, "H"), ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
-        },
-        "H"_a, "x1"_a, "x2"_a, "RMS ‖x2 − H x1‖ in pixels of image 2.");
-  m.def("fundamental_eight_point",
-        [](const Array& x1, const Array& x2) {
-          return FundamentalEightPoint(ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
-        },
-        "x1"_a, "x2"_a, "Normalised 8-point F (x2ᵀ F x1 = 0) from ≥ 8 matches, unit norm, rank 2.");
-  m.def("sampson_distance",
-        [](const Array& F, const Array& x1, const Array& x2) {
-          const Eigen::Matrix3d f = ToMat3(F, "F");
-          const Vector3dList a = ToPoints2D(x1, "x1"), b = ToPoints2D(x2, "x2");
-          STRATVIEW_CHECK(a.size() == b.size(), "x1 and x2 have different lengths");
-          Eigen::VectorXd d(static_cast<Eigen::Index>(a.size()));
-          for (size_t i = 0; i < a.size(); ++i) d(i) = SampsonDistance(f, a[i], b[i]);
-          return d;
-        },
-        "F"_a, "x1"_a, "x2"_a, "Sampson distances (pixels), one per match.");
+  m.def(
+      "estimate_homography",
+      [](const Array& x1, const Array& x2) {
+        return EstimateHomography(ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+      },
+      "x1"_a, "x2"_a, "x2 ∼ H x1 from ≥ 4 correspondences (normalised DLT, least squares).");
+  m.def(
+      "homography_transfer_rms",
+      [](const Array& H, const Array& x1, const Array& x2) {
+        return HomographyTransferRms(ToMat3(H, "H"), ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+      },
+      "H"_a, "x1"_a, "x2"_a, "RMS ‖x2 − H x1‖ in pixels of image 2.");
+  m.def(
+      "fundamental_eight_point",
+      [](const Array& x1, const Array& x2) {
+        return FundamentalEightPoint(ToPoints2D(x1, "x1"), ToPoints2D(x2, "x2"));
+      },
+      "x1"_a, "x2"_a, "Normalised 8-point F (x2ᵀ F x1 = 0) from ≥ 8 matches, unit norm, rank 2.");
+  m.def(
+      "sampson_distance",
+      [](const Array& F, const Array& x1, const Array& x2) {
+        const Eigen::Matrix3d f = ToMat3(F, "F");
+        const Vector3dList a = ToPoints2D(x1, "x1"), b = ToPoints2D(x2, "x2");
+        STRATVIEW_CHECK(a.size() == b.size(), "x1 and x2 have different lengths");
+        Eigen::VectorXd d(static_cast<Eigen::Index>(a.size()));
+        for (size_t i = 0; i < a.size(); ++i) d(i) = SampsonDistance(f, a[i], b[i]);
+        return d;
+      },
+      "F"_a, "x1"_a, "x2"_a, "Sampson distances (pixels), one per match.");
 
   // ---- three and N views
   py::class_<ThreeViewProjective>(m, "ThreeViewProjective",
@@ -218,28 +247,32 @@ void BindProjective(py::module_& m) {
       .def_readonly("beta1", &ThreeViewProjective::beta1)
       .def_readonly("beta2", &ThreeViewProjective::beta2)
       .def_readonly("gamma1", &ThreeViewProjective::gamma1);
-  m.def("three_view_projective",
-        [](const Array& P1, const Array& P2, const Array& P3) {
-          return ThreeViewProjectiveFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"),
-                                                    ToCamera(P3, "P3"));
-        },
-        "P1"_a, "P2"_a, "P3"_a, "All quantities of seed 000 eq. (35)–(41) from three finite cameras.");
-  m.def("compose_projective",
-        [](const Array& S12, const Array& e_N21, const Array& S23, const Array& e_N32, double beta2,
-           const Array& q_N2, double gamma1, const Array& e_N12) {
-          const ProjectiveComposition c = ComposeProjective(
-              ToMat3(S12, "S12"), ToVec3(e_N21, "e_N21"), ToMat3(S23, "S23"), ToVec3(e_N32, "e_N32"),
-              beta2, ToVec3(q_N2, "q_N2"), gamma1, ToVec3(e_N12, "e_N12"));
-          return py::make_tuple(c.S13, c.beta1_e_N31);
-        },
-        "S12"_a, "e_N21"_a, "S23"_a, "e_N32"_a, "beta2"_a, "q_N2"_a, "gamma1"_a, "e_N12"_a,
-        "(S13, β1 e_N31) from the descriptions 1–2, 2–3 and (β2, q_N2, γ1, e_N12) (eq. 38–39).");
-  m.def("trifocal_residual",
-        [](const Array& F12, const Array& F13, const Array& F23) {
-          return TrifocalResidual(ToMat3(F12, "F12"), ToMat3(F13, "F13"), ToMat3(F23, "F23"));
-        },
-        "F12"_a, "F13"_a, "F23"_a,
-        "The three trifocal incidences of eq. (42) (sines), x_jᵀ F_ij x_i = 0; ≈ 0 iff consistent.");
+  m.def(
+      "three_view_projective",
+      [](const Array& P1, const Array& P2, const Array& P3) {
+        return ThreeViewProjectiveFromProjections(ToCamera(P1, "P1"), ToCamera(P2, "P2"),
+                                                  ToCamera(P3, "P3"));
+      },
+      "P1"_a, "P2"_a, "P3"_a,
+      "All quantities of seed 000 eq. (35)–(41) from three finite cameras.");
+  m.def(
+      "compose_projective",
+      [](const Array& S12, const Array& e_N21, const Array& S23, const Array& e_N32, double beta2,
+         const Array& q_N2, double gamma1, const Array& e_N12) {
+        const ProjectiveComposition c = ComposeProjective(
+            ToMat3(S12, "S12"), ToVec3(e_N21, "e_N21"), ToMat3(S23, "S23"), ToVec3(e_N32, "e_N32"),
+            beta2, ToVec3(q_N2, "q_N2"), gamma1, ToVec3(e_N12, "e_N12"));
+        return py::make_tuple(c.S13, c.beta1_e_N31);
+      },
+      "S12"_a, "e_N21"_a, "S23"_a, "e_N32"_a, "beta2"_a, "q_N2"_a, "gamma1"_a, "e_N12"_a,
+      "(S13, β1 e_N31) from the descriptions 1–2, 2–3 and (β2, q_N2, γ1, e_N12) (eq. 38–39).");
+  m.def(
+      "trifocal_residual",
+      [](const Array& F12, const Array& F13, const Array& F23) {
+        return TrifocalResidual(ToMat3(F12, "F12"), ToMat3(F13, "F13"), ToMat3(F23, "F23"));
+      },
+      "F12"_a, "F13"_a, "F23"_a,
+      "The three trifocal incidences of eq. (42) (sines), x_jᵀ F_ij x_i = 0; ≈ 0 iff consistent.");
 
   py::class_<ThreeViewReconstruction>(
       m, "ThreeViewReconstruction",
@@ -259,77 +292,85 @@ void BindProjective(py::module_& m) {
       .def_property_readonly("cameras", [](const ThreeViewReconstruction& r) {
         return Matrix34dList{r.P1, r.P2, r.P3};
       });
-  m.def("three_view_from_fundamentals",
-        [](const Array& F12, const Array& F23, const Array& F13) {
-          return ThreeViewFromFundamentals(ToMat3(F12, "F12"), ToMat3(F13, "F13"),
-                                           ToMat3(F23, "F23"));
-        },
-        "F12"_a, "F23"_a, "F13"_a,
-        "Local → global for a triplet (seed 000 §5.4, §8.1); F_ij with x_jᵀ F_ij x_i = 0. "
-        "ValueError for collinear centres or invalid F's.");
-  m.def("camera_from_fundamentals",
-        [](const py::object& known, const py::object& Fs) {
-          std::vector<Eigen::Matrix3d> F;
-          for (const py::handle h : Fs) F.push_back(ToMat3(Array::ensure(h), "F"));
-          return CameraFromFundamentals(ToCameras(known, "known"), F);
-        },
-        "known"_a, "Fs"_a,
-        "The camera P with F(known[i], P) ∼ Fs[i] (x_newᵀ F x_i = 0), direct linear method.");
-  m.def("cameras_from_fundamental_graph",
-        [](const py::dict& graph, int n) {
-          FundamentalGraph F;
-          for (const auto& kv : graph) {
-            const auto key = kv.first.cast<std::pair<int, int>>();
-            F[key] = ToMat3(Array::ensure(kv.second), "F");
-          }
-          return CamerasFromFundamentalGraph(F, n);
-        },
-        "F"_a, "num_views"_a,
-        "N cameras from a dict {(i, j): F_ij} (i < j, x_jᵀ F_ij x_i = 0); P0 = [I | 0].");
-  m.def("resect_camera",
-        [](const Array& X, const Array& x) {
-          return ResectCamera(ToPoints3D(X, "X"), ToPoints2D(x, "x"));
-        },
-        "X"_a, "x"_a, "Normalised DLT resection (seed 001 §6) from ≥ 6 3D–2D correspondences.");
-  m.def("predict_point_from_cameras",
-        [](const Array& Pa, const Array& Pb, const Array& Pt, const Array& xa, const Array& xb) {
-          Eigen::Vector3d a, b;
-          a = xa.size() == 2 ? Eigen::Vector3d(xa.at(0), xa.at(1), 1.0) : ToVec3(xa, "xa");
-          b = xb.size() == 2 ? Eigen::Vector3d(xb.at(0), xb.at(1), 1.0) : ToVec3(xb, "xb");
-          return PredictPoint(ToCamera(Pa, "Pa"), ToCamera(Pb, "Pb"), ToCamera(Pt, "Pt"), a, b);
-        },
-        "Pa"_a, "Pb"_a, "Pt"_a, "xa"_a, "xb"_a,
-        "Transfer: the homogeneous image in Pt of the point seen at xa, xb. ValueError in the "
-        "critical set (point on the baseline).");
+  m.def(
+      "three_view_from_fundamentals",
+      [](const Array& F12, const Array& F23, const Array& F13) {
+        return ThreeViewFromFundamentals(ToMat3(F12, "F12"), ToMat3(F13, "F13"),
+                                         ToMat3(F23, "F23"));
+      },
+      "F12"_a, "F23"_a, "F13"_a,
+      "Local → global for a triplet (seed 000 §5.4, §8.1); F_ij with x_jᵀ F_ij x_i = 0. "
+      "ValueError for collinear centres or invalid F's.");
+  m.def(
+      "camera_from_fundamentals",
+      [](const py::object& known, const py::object& Fs) {
+        std::vector<Eigen::Matrix3d> F;
+        for (const py::handle h : Fs) F.push_back(ToMat3(Array::ensure(h), "F"));
+        return CameraFromFundamentals(ToCameras(known, "known"), F);
+      },
+      "known"_a, "Fs"_a,
+      "The camera P with F(known[i], P) ∼ Fs[i] (x_newᵀ F x_i = 0), direct linear method.");
+  m.def(
+      "cameras_from_fundamental_graph",
+      [](const py::dict& graph, int n) {
+        FundamentalGraph F;
+        for (const auto& kv : graph) {
+          const auto key = kv.first.cast<std::pair<int, int>>();
+          F[key] = ToMat3(Array::ensure(kv.second), "F");
+        }
+        return CamerasFromFundamentalGraph(F, n);
+      },
+      "F"_a, "num_views"_a,
+      "N cameras from a dict {(i, j): F_ij} (i < j, x_jᵀ F_ij x_i = 0); P0 = [I | 0].");
+  m.def(
+      "resect_camera",
+      [](const Array& X, const Array& x) {
+        return ResectCamera(ToPoints3D(X, "X"), ToPoints2D(x, "x"));
+      },
+      "X"_a, "x"_a, "Normalised DLT resection (seed 001 §6) from ≥ 6 3D–2D correspondences.");
+  m.def(
+      "predict_point_from_cameras",
+      [](const Array& Pa, const Array& Pb, const Array& Pt, const Array& xa, const Array& xb) {
+        Eigen::Vector3d a, b;
+        a = xa.size() == 2 ? Eigen::Vector3d(xa.at(0), xa.at(1), 1.0) : ToVec3(xa, "xa");
+        b = xb.size() == 2 ? Eigen::Vector3d(xb.at(0), xb.at(1), 1.0) : ToVec3(xb, "xb");
+        return PredictPoint(ToCamera(Pa, "Pa"), ToCamera(Pb, "Pb"), ToCamera(Pt, "Pt"), a, b);
+      },
+      "Pa"_a, "Pb"_a, "Pt"_a, "xa"_a, "xb"_a,
+      "Transfer: the homogeneous image in Pt of the point seen at xa, xb. ValueError in the "
+      "critical set (point on the baseline).");
 
   py::class_<CanonicalNView>(m, "CanonicalNView", "Table 4: Ps[i] = cameras[i] @ T.")
       .def_readonly("cameras", &CanonicalNView::cameras)
       .def_readonly("T", &CanonicalNView::T)
       .def_readonly("parameters", &CanonicalNView::parameters)
       .def_property_readonly("level", [](const CanonicalNView&) { return "projective"; });
-  m.def("canonical_projective_n_view",
-        [](const py::object& Ps) { return CanonicalProjectiveNView(ToCameras(Ps, "Ps")); }, "Ps"_a,
-        "Projective canonical decomposition of N cameras (Table 4, 11N − 15 + 15).");
+  m.def(
+      "canonical_projective_n_view",
+      [](const py::object& Ps) { return CanonicalProjectiveNView(ToCameras(Ps, "Ps")); }, "Ps"_a,
+      "Projective canonical decomposition of N cameras (Table 4, 11N − 15 + 15).");
 
   // ---- bundle adjustment
   py::class_<BundleAdjustmentResult>(m, "BundleAdjustmentResult")
       .def_readonly("cameras", &BundleAdjustmentResult::cameras)
-      .def_property_readonly("points", [](const BundleAdjustmentResult& r) { return ToRows(r.points); })
+      .def_property_readonly("points",
+                             [](const BundleAdjustmentResult& r) { return ToRows(r.points); })
       .def_readonly("initial_rms", &BundleAdjustmentResult::initial_rms)
       .def_readonly("final_rms", &BundleAdjustmentResult::final_rms)
       .def_readonly("iterations", &BundleAdjustmentResult::iterations);
-  m.def("bundle_adjust_projective",
-        [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
-           const Array& xy, int max_iterations) {
-          const Vector4dList pts = ToPoints3D(X, "X", 4);
-          const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
-          BundleAdjustmentOptions o;
-          o.max_iterations = max_iterations;
-          return BundleAdjustProjective(ToCameras(Ps, "Ps"), pts, obs, o);
-        },
-        "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "max_iterations"_a = 100,
-        "Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel "
-        "reprojection error; the first camera is held fixed.");
+  m.def(
+      "bundle_adjust_projective",
+      [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
+         const Array& xy, int max_iterations) {
+        const Vector4dList pts = ToPoints3D(X, "X", 4);
+        const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
+        BundleAdjustmentOptions o;
+        o.max_iterations = max_iterations;
+        return BundleAdjustProjective(ToCameras(Ps, "Ps"), pts, obs, o);
+      },
+      "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "max_iterations"_a = 100,
+      "Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel "
+      "reprojection error; the first camera is held fixed.");
   py::class_<ProjectiveReconstruction>(m, "ProjectiveReconstruction",
                                        "Cameras and homogeneous points up to one 4×4 H.")
       .def_readonly("cameras", &ProjectiveReconstruction::cameras)
@@ -357,33 +398,36 @@ void BindProjective(py::module_& m) {
       .def_readwrite("ransac_confidence", &IncrementalOptions::ransac_confidence)
       .def_readwrite("ransac_min_iterations", &IncrementalOptions::ransac_min_iterations)
       .def_readwrite("ransac_max_iterations", &IncrementalOptions::ransac_max_iterations)
-      .def_readwrite("max_initial_pair_candidates", &IncrementalOptions::max_initial_pair_candidates)
+      .def_readwrite("max_initial_pair_candidates",
+                     &IncrementalOptions::max_initial_pair_candidates)
       .def_readwrite("progress", &IncrementalOptions::progress,
                      "None, or a callable (stage: str, done: int, total: int).");
-  m.def("reconstruct_projective",
-        [](int num_views, const Array& camera_idx, const Array& point_idx, const Array& xy,
-           const std::optional<IncrementalOptions>& options, const py::kwargs& kwargs) {
-          // kwargs set fields of (a copy of) options by name, e.g. outlier_threshold=3.0.
-          py::object o = py::cast(options ? *options : IncrementalOptions());
-          for (const auto& [key, value] : kwargs) {
-            const std::string k = py::str(key);
-            if (k.rfind("_", 0) == 0 || !py::hasattr(o, k.c_str()))
-              throw std::invalid_argument("unknown reconstruct_projective option '" + k + "'");
-            o.attr(k.c_str()) = value;
-          }
-          const IncrementalOptions io = o.cast<IncrementalOptions>();
-          return ReconstructProjective(num_views, ToObservations(camera_idx, point_idx, xy), io);
-        },
-        "num_views"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a = py::none(),
-        "Projective reconstruction from point tracks: 8-point F of the initial pair (adaptive "
-        "RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, "
-        "local projective bundle adjustment windows and periodic global ones. Keyword arguments "
-        "set IncrementalOptions fields (e.g. outlier_threshold=3.0, local_ba_views=8).");
-  m.def("reprojection_error",
-        [](const py::object& Ps, const Array& xs, const Array& X) {
-          return ReprojectionError(ToCameras(Ps, "Ps"), ToPoints2D(xs, "xs"), ToVec4(X, "X"));
-        },
-        "Ps"_a, "xs"_a, "X"_a, "RMS reprojection error (pixels) of X.");
+  m.def(
+      "reconstruct_projective",
+      [](int num_views, const Array& camera_idx, const Array& point_idx, const Array& xy,
+         const std::optional<IncrementalOptions>& options, const py::kwargs& kwargs) {
+        // kwargs set fields of (a copy of) options by name, e.g. outlier_threshold=3.0.
+        py::object o = py::cast(options ? *options : IncrementalOptions());
+        for (const auto& [key, value] : kwargs) {
+          const std::string k = py::str(key);
+          if (k.rfind("_", 0) == 0 || !py::hasattr(o, k.c_str()))
+            throw std::invalid_argument("unknown reconstruct_projective option '" + k + "'");
+          o.attr(k.c_str()) = value;
+        }
+        const IncrementalOptions io = o.cast<IncrementalOptions>();
+        return ReconstructProjective(num_views, ToObservations(camera_idx, point_idx, xy), io);
+      },
+      "num_views"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a = py::none(),
+      "Projective reconstruction from point tracks: 8-point F of the initial pair (adaptive "
+      "RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, "
+      "local projective bundle adjustment windows and periodic global ones. Keyword arguments "
+      "set IncrementalOptions fields (e.g. outlier_threshold=3.0, local_ba_views=8).");
+  m.def(
+      "reprojection_error",
+      [](const py::object& Ps, const Array& xs, const Array& X) {
+        return ReprojectionError(ToCameras(Ps, "Ps"), ToPoints2D(xs, "xs"), ToVec4(X, "X"));
+      },
+      "Ps"_a, "xs"_a, "X"_a, "RMS reprojection error (pixels) of X.");
 }
 
 }  // namespace stratview::python

@@ -1,12 +1,13 @@
 // Bindings for the self-calibration ladder (core/stratview/metric/self_calibration.h) and the
 // direct projective → metric methods (dual_quadric.h, kruppa_equations.h).
+#include "stratview/metric/self_calibration.h"
+
 #include "common.h"
+#include "stratview/camera/distortion.h"
 #include "stratview/metric/dual_quadric.h"
 #include "stratview/metric/focal_sweep.h"
 #include "stratview/metric/kruppa.h"
 #include "stratview/metric/kruppa_equations.h"
-#include "stratview/camera/distortion.h"
-#include "stratview/metric/self_calibration.h"
 
 namespace stratview::python {
 
@@ -21,7 +22,8 @@ std::vector<Eigen::Vector2d> ToPoints2List(const py::object& pts, const char* na
     out.push_back(ToFixed<2, 1>(a, name));
     return out;
   }
-  STRATVIEW_CHECK(a.ndim() == 2 && a.shape(1) == 2, name << " must have shape (2,) or (N, 2), got " << ShapeString(a));
+  STRATVIEW_CHECK(a.ndim() == 2 && a.shape(1) == 2,
+                  name << " must have shape (2,) or (N, 2), got " << ShapeString(a));
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     out.emplace_back(a.at(i, 0), a.at(i, 1));
     CheckFinite(out.back(), name);
@@ -41,8 +43,9 @@ void BindSelfCalibration(py::module_& m) {
   using namespace pybind11::literals;
 
   // ---- the absolute dual quadric
-  py::class_<DualQuadricResult>(m, "DualQuadricResult",
-                                "Q (rank 3, PSD), H (metric cameras Ps[i] @ H), plane_at_infinity, A per view.")
+  py::class_<DualQuadricResult>(
+      m, "DualQuadricResult",
+      "Q (rank 3, PSD), H (metric cameras Ps[i] @ H), plane_at_infinity, A per view.")
       .def_readonly("Q", &DualQuadricResult::Q)
       .def_readonly("H", &DualQuadricResult::H)
       .def_readonly("plane_at_infinity", &DualQuadricResult::plane_at_infinity)
@@ -52,49 +55,55 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("residual", &DualQuadricResult::residual)
       .def_readonly("condition", &DualQuadricResult::condition)
       .def_readonly("status", &DualQuadricResult::status);
-  m.def("self_calibrate_dual_quadric",
-        [](const py::object& Ps, const py::object& principal_points, bool square_pixels, double scale,
-           double focal_prior_weight, int reweight_iterations) {
-          DualQuadricOptions o;
-          o.principal_points = ToPoints2List(principal_points, "principal_points");
-          o.square_pixels = square_pixels;
-          o.scale = scale;
-          o.focal_prior_weight = focal_prior_weight;
-          o.reweight_iterations = reweight_iterations;
-          return SelfCalibrateDualQuadric(ToCameras(Ps, "Ps"), o);
-        },
-        "Ps"_a, "principal_points"_a, "square_pixels"_a = true, "scale"_a = 0.0,
-        "focal_prior_weight"_a = 0.0, "reweight_iterations"_a = 2,
-        "Linear absolute dual quadric: K_i ∼ P_i Q* P_iᵀ with zero skew, known principal points "
-        "(one (2,) or (N, 2)), square pixels optional, free focal length per view.");
+  m.def(
+      "self_calibrate_dual_quadric",
+      [](const py::object& Ps, const py::object& principal_points, bool square_pixels, double scale,
+         double focal_prior_weight, int reweight_iterations) {
+        DualQuadricOptions o;
+        o.principal_points = ToPoints2List(principal_points, "principal_points");
+        o.square_pixels = square_pixels;
+        o.scale = scale;
+        o.focal_prior_weight = focal_prior_weight;
+        o.reweight_iterations = reweight_iterations;
+        return SelfCalibrateDualQuadric(ToCameras(Ps, "Ps"), o);
+      },
+      "Ps"_a, "principal_points"_a, "square_pixels"_a = true, "scale"_a = 0.0,
+      "focal_prior_weight"_a = 0.0, "reweight_iterations"_a = 2,
+      "Linear absolute dual quadric: K_i ∼ P_i Q* P_iᵀ with zero skew, known principal points "
+      "(one (2,) or (N, 2)), square pixels optional, free focal length per view.");
 
   // ---- the Kruppa equations
-  m.def("kruppa_residual",
-        [](const Array& F, const Array& K) { return KruppaResidual(ToMat3(F, "F"), ToMat3(K, "K")); },
-        "F"_a, "K"_a, "F K Fᵀ ∼ [e2]ₓ K [e2]ₓᵀ: the 6 entries of the difference of the normalised sides.");
+  m.def(
+      "kruppa_residual",
+      [](const Array& F, const Array& K) { return KruppaResidual(ToMat3(F, "F"), ToMat3(K, "K")); },
+      "F"_a, "K"_a,
+      "F K Fᵀ ∼ [e2]ₓ K [e2]ₓᵀ: the 6 entries of the difference of the normalised sides.");
   py::class_<KruppaResult>(m, "KruppaResult")
       .def_readonly("A", &KruppaResult::A)
       .def_readonly("residual", &KruppaResult::residual)
       .def_readonly("iterations", &KruppaResult::iterations)
       .def_readonly("status", &KruppaResult::status);
-  m.def("calibrate_kruppa",
-        [](const py::object& Fs, bool zero_skew, bool square_pixels, const py::object& principal_point,
-           const py::object& initial_principal_point, double initial_focal, int max_iterations) {
-          KruppaOptions o;
-          o.zero_skew = zero_skew;
-          o.square_pixels = square_pixels;
-          if (!principal_point.is_none())
-            o.principal_point = ToFixed<2, 1>(Array::ensure(principal_point), "principal_point");
-          if (!initial_principal_point.is_none())
-            o.initial_principal_point = ToFixed<2, 1>(Array::ensure(initial_principal_point), "initial_principal_point");
-          o.initial_focal = initial_focal;
-          o.max_iterations = max_iterations;
-          return CalibrateKruppa(ToMat3List(Fs, "F"), o);
-        },
-        "Fs"_a, "zero_skew"_a = true, "square_pixels"_a = false, "principal_point"_a = py::none(),
-        "initial_principal_point"_a = py::none(), "initial_focal"_a = 0.0, "max_iterations"_a = 200,
-        "Constant intrinsics from fundamental matrices by the Kruppa equations (seed 001 §5), "
-        "Ceres LM from a 1-D focal search.");
+  m.def(
+      "calibrate_kruppa",
+      [](const py::object& Fs, bool zero_skew, bool square_pixels,
+         const py::object& principal_point, const py::object& initial_principal_point,
+         double initial_focal, int max_iterations) {
+        KruppaOptions o;
+        o.zero_skew = zero_skew;
+        o.square_pixels = square_pixels;
+        if (!principal_point.is_none())
+          o.principal_point = ToFixed<2, 1>(Array::ensure(principal_point), "principal_point");
+        if (!initial_principal_point.is_none())
+          o.initial_principal_point =
+              ToFixed<2, 1>(Array::ensure(initial_principal_point), "initial_principal_point");
+        o.initial_focal = initial_focal;
+        o.max_iterations = max_iterations;
+        return CalibrateKruppa(ToMat3List(Fs, "F"), o);
+      },
+      "Fs"_a, "zero_skew"_a = true, "square_pixels"_a = false, "principal_point"_a = py::none(),
+      "initial_principal_point"_a = py::none(), "initial_focal"_a = 0.0, "max_iterations"_a = 200,
+      "Constant intrinsics from fundamental matrices by the Kruppa equations (seed 001 §5), "
+      "Ceres LM from a 1-D focal search.");
 
   // ---- calibration updating
   py::class_<CalibrationSequence>(m, "CalibrationSequence",
@@ -103,22 +112,28 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("changed", &CalibrationSequence::changed)
       .def_readonly("moduli_equal", &CalibrationSequence::moduli_equal)
       .def_readonly("segments", &CalibrationSequence::segments);
-  m.def("propagate_calibration",
-        [](const Array& A0, const py::object& Hs, double change_tol, double moduli_tol) {
-          return PropagateCalibration(ToMat3(A0, "A0"), ToMat3List(Hs, "H_inf"), change_tol, moduli_tol);
-        },
-        "A0"_a, "H_inf_from_first"_a, "change_tol"_a = 1e-6, "moduli_tol"_a = 1e-6,
-        "K_i ∼ H∞0i K_0 H∞0iᵀ along a sequence (eq. 63), flagging where the intrinsics change.");
+  m.def(
+      "propagate_calibration",
+      [](const Array& A0, const py::object& Hs, double change_tol, double moduli_tol) {
+        return PropagateCalibration(ToMat3(A0, "A0"), ToMat3List(Hs, "H_inf"), change_tol,
+                                    moduli_tol);
+      },
+      "A0"_a, "H_inf_from_first"_a, "change_tol"_a = 1e-6, "moduli_tol"_a = 1e-6,
+      "K_i ∼ H∞0i K_0 H∞0iᵀ along a sequence (eq. 63), flagging where the intrinsics change.");
 
   // ---- plane at infinity from an assumed calibration; focal sweep (metric/focal_sweep.h)
   py::class_<CalibratedPlane>(m, "CalibratedPlane")
       .def_readonly("plane", &CalibratedPlane::plane)
       .def_readonly("residual", &CalibratedPlane::residual);
-  m.def("plane_at_infinity_from_calibration",
-        [](const py::object& Ps, const Array& A) { return PlaneAtInfinityFromCalibration(ToCameras(Ps, "Ps"), ToMat3(A, "A")); },
-        "Ps"_a, "A"_a,
-        "π∞ from ≥ 3 projective cameras and their assumed constant calibration A (eq. 63 made linear in "
-        "a = ωv, b = vᵀωv, λ_i); residual 0 when A is exactly right.");
+  m.def(
+      "plane_at_infinity_from_calibration",
+      [](const py::object& Ps, const Array& A) {
+        return PlaneAtInfinityFromCalibration(ToCameras(Ps, "Ps"), ToMat3(A, "A"));
+      },
+      "Ps"_a, "A"_a,
+      "π∞ from ≥ 3 projective cameras and their assumed constant calibration A (eq. 63 made linear "
+      "in "
+      "a = ωv, b = vᵀωv, λ_i); residual 0 when A is exactly right.");
   py::class_<FocalSweepOptions>(m, "FocalSweepOptions")
       .def(py::init<>())
       .def_readwrite("principal_point", &FocalSweepOptions::principal_point)
@@ -130,11 +145,15 @@ void BindSelfCalibration(py::module_& m) {
   py::class_<FocalCandidate>(m, "FocalCandidate")
       .def_readonly("focal", &FocalCandidate::focal)
       .def_readonly("plane", &FocalCandidate::plane);
-  m.def("focal_sweep",
-        [](const py::object& Ps, const FocalSweepOptions& o) { return FocalSweep(ToCameras(Ps, "Ps"), o); },
-        "Ps"_a, "options"_a,
-        "Local minima over a log-spaced focal sweep (zero skew, square pixels, given principal point) of "
-        "the calibrated-plane residual, best first.");
+  m.def(
+      "focal_sweep",
+      [](const py::object& Ps, const FocalSweepOptions& o) {
+        return FocalSweep(ToCameras(Ps, "Ps"), o);
+      },
+      "Ps"_a, "options"_a,
+      "Local minima over a log-spaced focal sweep (zero skew, square pixels, given principal "
+      "point) of "
+      "the calibrated-plane residual, best first.");
 
   // ---- options
   py::enum_<CameraModel>(m, "CameraModel", "Camera models of the metric stage (COLMAP's names).")
@@ -144,15 +163,18 @@ void BindSelfCalibration(py::module_& m) {
       .value("RADIAL", CameraModel::kRadial)
       .value("OPENCV", CameraModel::kOpenCV);
   m.def("camera_model_from_name", &CameraModelFromName, "name"_a,
-        "CameraModel from COLMAP's name (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV); ValueError otherwise.");
-  m.def("distort",
-        [](const Eigen::Vector4d& d, double u, double v) {
-          double ud, vd;
-          Distort(d.data(), u, v, &ud, &vd);
-          return Eigen::Vector2d(ud, vd);
-        },
-        "d"_a, "u"_a, "v"_a,
-        "Distorted normalised coordinates of (u, v) with d = (k1, k2, p1, p2) (COLMAP / OpenCV formulas).");
+        "CameraModel from COLMAP's name (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV); "
+        "ValueError otherwise.");
+  m.def(
+      "distort",
+      [](const Eigen::Vector4d& d, double u, double v) {
+        double ud, vd;
+        Distort(d.data(), u, v, &ud, &vd);
+        return Eigen::Vector2d(ud, vd);
+      },
+      "d"_a, "u"_a, "v"_a,
+      "Distorted normalised coordinates of (u, v) with d = (k1, k2, p1, p2) (COLMAP / OpenCV "
+      "formulas).");
   py::class_<CalibrationOptions>(m, "CalibrationOptions")
       .def(py::init<>())
       .def_readwrite("zero_skew", &CalibrationOptions::zero_skew)
@@ -181,16 +203,18 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("focal_prior", &MetricBundleOptions::focal_prior)
       .def_readwrite("focal_prior_sigma", &MetricBundleOptions::focal_prior_sigma)
       .def_readwrite("prior_noise", &MetricBundleOptions::prior_noise);
-  m.def("bundle_adjust_metric_with",
-        [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
-           const Array& xy, const MetricBundleOptions& o) {
-          Vector3dList pts;
-          for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
-          return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, ToObservations(camera_idx, point_idx, xy), o);
-        },
-        "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a,
-        "Metric bundle adjustment with every MetricBundleOptions field (intrinsics groups, lens "
-        "distortion, focal prior, …).");
+  m.def(
+      "bundle_adjust_metric_with",
+      [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
+         const Array& xy, const MetricBundleOptions& o) {
+        Vector3dList pts;
+        for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
+        return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts,
+                                  ToObservations(camera_idx, point_idx, xy), o);
+      },
+      "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a,
+      "Metric bundle adjustment with every MetricBundleOptions field (intrinsics groups, lens "
+      "distortion, focal prior, …).");
   py::class_<SelfCalibrationOptions>(m, "SelfCalibrationOptions",
                                      "Options of the ladder; see the C++ header for every field.")
       .def(py::init<>())
@@ -221,9 +245,11 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("model_ladder", &SelfCalibrationOptions::model_ladder)
       .def_readwrite("focal_prior", &SelfCalibrationOptions::focal_prior)
       .def_readwrite("focal_prior_sigma", &SelfCalibrationOptions::focal_prior_sigma)
-      .def_readwrite("detect_intrinsics_changes", &SelfCalibrationOptions::detect_intrinsics_changes)
+      .def_readwrite("detect_intrinsics_changes",
+                     &SelfCalibrationOptions::detect_intrinsics_changes)
       .def_readwrite("change_rms_ratio", &SelfCalibrationOptions::change_rms_ratio)
-      .def_readwrite("calibration_points_per_view", &SelfCalibrationOptions::calibration_points_per_view);
+      .def_readwrite("calibration_points_per_view",
+                     &SelfCalibrationOptions::calibration_points_per_view);
 
   // ---- the ladder
   py::class_<StageReport>(m, "StageReport")
@@ -231,23 +257,28 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("method", &StageReport::method)
       .def_readonly("status", &StageReport::status)
       .def_readonly("detail", &StageReport::detail)
-      .def_property_readonly("values", [](const StageReport& s) {
-        py::dict d;
-        for (const auto& [k, v] : s.values) d[py::str(k)] = v;
-        return d;
-      })
-      .def("__repr__", [](const StageReport& s) { return "<StageReport " + s.name + ": " + s.status + ">"; });
+      .def_property_readonly("values",
+                             [](const StageReport& s) {
+                               py::dict d;
+                               for (const auto& [k, v] : s.values) d[py::str(k)] = v;
+                               return d;
+                             })
+      .def("__repr__",
+           [](const StageReport& s) { return "<StageReport " + s.name + ": " + s.status + ">"; });
   py::enum_<SelfCalibrationStatus>(m, "SelfCalibrationStatus",
                                    "Outcome of the self-calibration ladder (C API: SV_STATUS_*).")
       .value("ok", SelfCalibrationStatus::kOk, "the general camera model fitted")
       .value("near_critical", SelfCalibrationStatus::kNearCritical,
              "only a constrained model fitted, or the motion is nearly critical (cameras returned)")
-      .value("critical", SelfCalibrationStatus::kCritical, "a critical motion: intrinsics undetermined")
+      .value("critical", SelfCalibrationStatus::kCritical,
+             "a critical motion: intrinsics undetermined")
       .value("failed", SelfCalibrationStatus::kFailed, "no camera model fits");
-  py::class_<SelfCalibrationResult>(m, "SelfCalibrationResult",
-                                    "Metric cameras, A per view, H, points, status and the stage report.")
-      .def_property_readonly("status", &SelfCalibrationResult::StatusName,
-                             "'ok', 'near-critical', 'critical' or 'failed' (status_code: the enum)")
+  py::class_<SelfCalibrationResult>(
+      m, "SelfCalibrationResult",
+      "Metric cameras, A per view, H, points, status and the stage report.")
+      .def_property_readonly(
+          "status", &SelfCalibrationResult::StatusName,
+          "'ok', 'near-critical', 'critical' or 'failed' (status_code: the enum)")
       .def_readonly("status_code", &SelfCalibrationResult::status)
       .def_readonly("reason", &SelfCalibrationResult::reason)
       .def_readonly("critical_motion", &SelfCalibrationResult::critical_motion)
@@ -257,7 +288,8 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("A", &SelfCalibrationResult::A)
       .def_readonly("H", &SelfCalibrationResult::H)
       .def_readonly("plane_at_infinity", &SelfCalibrationResult::plane_at_infinity)
-      .def_property_readonly("points", [](const SelfCalibrationResult& r) { return ToRows(r.points); })
+      .def_property_readonly("points",
+                             [](const SelfCalibrationResult& r) { return ToRows(r.points); })
       .def_readonly("calibration", &SelfCalibrationResult::calibration)
       .def_readonly("intrinsics_changes", &SelfCalibrationResult::intrinsics_changes)
       .def_readonly("projective_rms", &SelfCalibrationResult::projective_rms)
@@ -271,25 +303,29 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("stages", &SelfCalibrationResult::stages)
       .def("report", &SelfCalibrationResult::Report, "The stage report as a Markdown table.")
       .def("__repr__", [](const SelfCalibrationResult& r) {
-        return "<SelfCalibrationResult " + r.StatusName() + (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")") + ">";
+        return "<SelfCalibrationResult " + r.StatusName() +
+               (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")") + ">";
       });
-  m.def("self_calibrate",
-        [](const py::object& Ps, const py::object& X, const py::object& camera_idx,
-           const py::object& point_idx, const py::object& xy, const SelfCalibrationOptions& o) {
-          Vector4dList pts;
-          if (!X.is_none()) pts = ToPoints3D(Array::ensure(X), "points");
-          std::vector<Observation> obs;
-          if (!xy.is_none()) {
-            STRATVIEW_CHECK(!camera_idx.is_none() && !point_idx.is_none(),
-                            "observations need camera_idx, point_idx and xy");
-            obs = ToObservations(Array::ensure(camera_idx), Array::ensure(point_idx), Array::ensure(xy));
-          }
-          return SelfCalibrate(ToCameras(Ps, "Ps"), pts, obs, o);
-        },
-        "Ps"_a, "points"_a = py::none(), "camera_idx"_a = py::none(), "point_idx"_a = py::none(),
-        "xy"_a = py::none(), py::arg_v("options", SelfCalibrationOptions(), "SelfCalibrationOptions()"),
-        "The whole ladder: projective (+ points, observations) → affine → metric → refined, with "
-        "a report of every stage and critical motions named.");
+  m.def(
+      "self_calibrate",
+      [](const py::object& Ps, const py::object& X, const py::object& camera_idx,
+         const py::object& point_idx, const py::object& xy, const SelfCalibrationOptions& o) {
+        Vector4dList pts;
+        if (!X.is_none()) pts = ToPoints3D(Array::ensure(X), "points");
+        std::vector<Observation> obs;
+        if (!xy.is_none()) {
+          STRATVIEW_CHECK(!camera_idx.is_none() && !point_idx.is_none(),
+                          "observations need camera_idx, point_idx and xy");
+          obs = ToObservations(Array::ensure(camera_idx), Array::ensure(point_idx),
+                               Array::ensure(xy));
+        }
+        return SelfCalibrate(ToCameras(Ps, "Ps"), pts, obs, o);
+      },
+      "Ps"_a, "points"_a = py::none(), "camera_idx"_a = py::none(), "point_idx"_a = py::none(),
+      "xy"_a = py::none(),
+      py::arg_v("options", SelfCalibrationOptions(), "SelfCalibrationOptions()"),
+      "The whole ladder: projective (+ points, observations) → affine → metric → refined, with "
+      "a report of every stage and critical motions named.");
 }
 
 }  // namespace stratview::python

@@ -22,16 +22,17 @@ template <typename F>
 Eigen::MatrixXd MapPixels(const Pixels& xy, F f) {
   if (xy.ndim() != 2 || xy.shape(1) != 2) throw std::invalid_argument("xy must have shape (N, 2)");
   Eigen::MatrixXd out(xy.shape(0), 2);
-  for (py::ssize_t i = 0; i < xy.shape(0); ++i) out.row(i) = f(Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))).transpose();
+  for (py::ssize_t i = 0; i < xy.shape(0); ++i)
+    out.row(i) = f(Eigen::Vector2d(xy.at(i, 0), xy.at(i, 1))).transpose();
   return out;
 }
-
 
 // (camera_idx, point_idx, xy) arrays of observations.
 py::tuple ObservationArrays(const std::vector<stratview::Observation>& obs) {
   Eigen::VectorXi c(obs.size()), q(obs.size());
   Eigen::MatrixXd xy(obs.size(), 2);
-  for (size_t i = 0; i < obs.size(); ++i) c(i) = obs[i].camera, q(i) = obs[i].point, xy.row(i) = obs[i].x.transpose();
+  for (size_t i = 0; i < obs.size(); ++i)
+    c(i) = obs[i].camera, q(i) = obs[i].point, xy.row(i) = obs[i].x.transpose();
   return py::make_tuple(c, q, xy);
 }
 
@@ -44,7 +45,6 @@ Eigen::MatrixXd PointRows(const stratview::Vector4dList& X) {
 
 }  // namespace
 
-
 PYBIND11_MODULE(_colmap, m) {
   m.doc() = "COLMAP sparse models (binary and text, rigs and frames), camera models, undistortion.";
   m.attr("INVALID_POINT3D_ID") = py::int_(kInvalidPoint3DId);
@@ -54,7 +54,8 @@ PYBIND11_MODULE(_colmap, m) {
 
   py::class_<Camera>(m, "Camera", "A COLMAP camera: id, model id, width, height, params.")
       .def(py::init<>())
-      .def(py::init([](std::uint32_t id, int model_id, std::uint64_t w, std::uint64_t h, std::vector<double> p) {
+      .def(py::init([](std::uint32_t id, int model_id, std::uint64_t w, std::uint64_t h,
+                       std::vector<double> p) {
              return Camera{id, model_id, w, h, std::move(p)};
            }),
            "camera_id"_a, "model_id"_a, "width"_a, "height"_a, "params"_a)
@@ -63,13 +64,22 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readwrite("width", &Camera::width)
       .def_readwrite("height", &Camera::height)
       .def_readwrite("params", &Camera::params)
-      .def_property_readonly("model_name", [](const Camera& c) { return CameraModelName(c.model_id); })
+      .def_property_readonly("model_name",
+                             [](const Camera& c) { return CameraModelName(c.model_id); })
       .def("pinhole_intrinsics", &Camera::PinholeIntrinsics,
            "A = [fx 0 cx; 0 fy cy; 0 0 1] of the model's pinhole core.")
-      .def("undistort", [](const Camera& c, const Pixels& xy) { return MapPixels(xy, [&](auto p) { return c.Undistort(p); }); },
-           "xy"_a, "Distorted pixels (N, 2) → ideal pinhole pixels of pinhole_intrinsics().")
-      .def("distort", [](const Camera& c, const Pixels& xy) { return MapPixels(xy, [&](auto p) { return c.Distort(p); }); },
-           "xy"_a, "Ideal pinhole pixels (N, 2) → distorted pixels.");
+      .def(
+          "undistort",
+          [](const Camera& c, const Pixels& xy) {
+            return MapPixels(xy, [&](auto p) { return c.Undistort(p); });
+          },
+          "xy"_a, "Distorted pixels (N, 2) → ideal pinhole pixels of pinhole_intrinsics().")
+      .def(
+          "distort",
+          [](const Camera& c, const Pixels& xy) {
+            return MapPixels(xy, [&](auto p) { return c.Distort(p); });
+          },
+          "xy"_a, "Ideal pinhole pixels (N, 2) → distorted pixels.");
   py::class_<Point2D>(m, "Point2D")
       .def(py::init<>())
       .def_readwrite("xy", &Point2D::xy)
@@ -83,11 +93,13 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readwrite("name", &Image::name)
       .def_readwrite("points2D", &Image::points2D)
       .def("rotation", &Image::Rotation)
-      .def_property_readonly("xys", [](const Image& im) {
-        Eigen::MatrixXd out(im.points2D.size(), 2);
-        for (size_t i = 0; i < im.points2D.size(); ++i) out.row(i) = im.points2D[i].xy.transpose();
-        return out;
-      })
+      .def_property_readonly("xys",
+                             [](const Image& im) {
+                               Eigen::MatrixXd out(im.points2D.size(), 2);
+                               for (size_t i = 0; i < im.points2D.size(); ++i)
+                                 out.row(i) = im.points2D[i].xy.transpose();
+                               return out;
+                             })
       .def_property_readonly("point3D_ids", [](const Image& im) {
         std::vector<std::uint64_t> ids;
         for (const auto& p : im.points2D) ids.push_back(p.point3D_id);
@@ -101,14 +113,19 @@ PYBIND11_MODULE(_colmap, m) {
       .def(py::init<>())
       .def_readwrite("point3D_id", &Point3D::point3D_id)
       .def_readwrite("xyz", &Point3D::xyz)
-      .def_property("rgb", [](const Point3D& p) { return std::vector<int>{p.rgb[0], p.rgb[1], p.rgb[2]}; },
-                    [](Point3D& p, const std::vector<int>& c) {
-                      if (c.size() != 3) throw std::invalid_argument("rgb needs 3 values");
-                      for (int k = 0; k < 3; ++k) {
-                        if (c[k] < 0 || c[k] > 255) throw std::invalid_argument("rgb values must be in [0, 255]");
-                        p.rgb[k] = static_cast<std::uint8_t>(c[k]);
-                      }
-                    })
+      .def_property(
+          "rgb",
+          [](const Point3D& p) {
+            return std::vector<int>{p.rgb[0], p.rgb[1], p.rgb[2]};
+          },
+          [](Point3D& p, const std::vector<int>& c) {
+            if (c.size() != 3) throw std::invalid_argument("rgb needs 3 values");
+            for (int k = 0; k < 3; ++k) {
+              if (c[k] < 0 || c[k] > 255)
+                throw std::invalid_argument("rgb values must be in [0, 255]");
+              p.rgb[k] = static_cast<std::uint8_t>(c[k]);
+            }
+          })
       .def_readwrite("error", &Point3D::error)
       .def_readwrite("track", &Point3D::track);
   py::class_<SensorId>(m, "SensorId")
@@ -150,7 +167,8 @@ PYBIND11_MODULE(_colmap, m) {
       .def("validate", &Model::Validate, "ValueError describing the first inconsistency, if any.")
       .def("__repr__", [](const Model& m) {
         return "<colmap.Model " + std::to_string(m.cameras.size()) + " cameras, " +
-               std::to_string(m.images.size()) + " images, " + std::to_string(m.points3D.size()) + " points>";
+               std::to_string(m.images.size()) + " images, " + std::to_string(m.points3D.size()) +
+               " points>";
       });
   // ---- database (read-only)
   m.def("pair_id", &PairId, "image_id1"_a, "image_id2"_a, "2147483647·min + max (COLMAP).");
@@ -165,7 +183,8 @@ PYBIND11_MODULE(_colmap, m) {
     for (size_t i = 0; i < v.size(); ++i) r(i, 0) = v[i].first, r(i, 1) = v[i].second;
     return a;
   };
-  py::class_<TwoViewGeometry>(m, "TwoViewGeometry", "config, F/E/H (has_F, …), inlier_matches (M, 2).")
+  py::class_<TwoViewGeometry>(m, "TwoViewGeometry",
+                              "config, F/E/H (has_F, …), inlier_matches (M, 2).")
       .def_readonly("config", &TwoViewGeometry::config)
       .def_readonly("has_F", &TwoViewGeometry::has_F)
       .def_readonly("has_E", &TwoViewGeometry::has_E)
@@ -173,59 +192,86 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readonly("F", &TwoViewGeometry::F)
       .def_readonly("E", &TwoViewGeometry::E)
       .def_readonly("H", &TwoViewGeometry::H)
-      .def_property_readonly("inlier_matches", [pairs_to_array](const TwoViewGeometry& g) { return pairs_to_array(g.inlier_matches); });
-  py::class_<Database>(m, "Database", "A COLMAP database read strictly read-only (schema '3.8' or '4.x').")
+      .def_property_readonly("inlier_matches", [pairs_to_array](const TwoViewGeometry& g) {
+        return pairs_to_array(g.inlier_matches);
+      });
+  py::class_<Database>(m, "Database",
+                       "A COLMAP database read strictly read-only (schema '3.8' or '4.x').")
       .def_readonly("schema", &Database::schema)
       .def_readonly("cameras", &Database::cameras)
       .def_readonly("images", &Database::images)
-      .def("keypoints", [](const Database& d, std::uint32_t id) {
-             const auto it = d.keypoints.find(id);
-             if (it == d.keypoints.end()) throw std::invalid_argument("no keypoints for image " + std::to_string(id));
-             Eigen::MatrixXd out(it->second.size(), 2);
-             for (size_t i = 0; i < it->second.size(); ++i) out.row(i) = it->second[i].transpose();
-             return out;
-           }, "image_id"_a, "(N, 2) keypoint positions (x, y).")
-      .def("matches", [pairs_to_array](const Database& d, std::uint32_t a, std::uint32_t b) {
-             const auto it = d.matches.find({std::min(a, b), std::max(a, b)});
-             if (it == d.matches.end()) throw std::invalid_argument("no matches for this pair");
-             if (a <= b) return pairs_to_array(it->second);
-             std::vector<std::pair<std::uint32_t, std::uint32_t>> swapped;
-             for (const auto& [x, y] : it->second) swapped.emplace_back(y, x);
-             return pairs_to_array(swapped);
-           }, "image_id1"_a, "image_id2"_a, "Raw matches (M, 2) as keypoint indices in (image_id1, image_id2).")
-      .def("two_view_geometry", [](const Database& d, std::uint32_t a, std::uint32_t b) {
-             if (a > b) throw std::invalid_argument("give the pair as (smaller id, larger id): COLMAP stores F for id1 → id2");
-             const auto it = d.two_view_geometries.find({a, b});
-             if (it == d.two_view_geometries.end()) throw std::invalid_argument("no two-view geometry for this pair");
-             return it->second;
-           }, "image_id1"_a, "image_id2"_a)
-      .def_property_readonly("pairs", [](const Database& d) {
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> p;
-        for (const auto& kv : d.two_view_geometries) p.push_back(kv.first);
-        return p;
-      }, "Image-id pairs (id1 < id2) with a two-view geometry.")
+      .def(
+          "keypoints",
+          [](const Database& d, std::uint32_t id) {
+            const auto it = d.keypoints.find(id);
+            if (it == d.keypoints.end())
+              throw std::invalid_argument("no keypoints for image " + std::to_string(id));
+            Eigen::MatrixXd out(it->second.size(), 2);
+            for (size_t i = 0; i < it->second.size(); ++i) out.row(i) = it->second[i].transpose();
+            return out;
+          },
+          "image_id"_a, "(N, 2) keypoint positions (x, y).")
+      .def(
+          "matches",
+          [pairs_to_array](const Database& d, std::uint32_t a, std::uint32_t b) {
+            const auto it = d.matches.find({std::min(a, b), std::max(a, b)});
+            if (it == d.matches.end()) throw std::invalid_argument("no matches for this pair");
+            if (a <= b) return pairs_to_array(it->second);
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> swapped;
+            for (const auto& [x, y] : it->second) swapped.emplace_back(y, x);
+            return pairs_to_array(swapped);
+          },
+          "image_id1"_a, "image_id2"_a,
+          "Raw matches (M, 2) as keypoint indices in (image_id1, image_id2).")
+      .def(
+          "two_view_geometry",
+          [](const Database& d, std::uint32_t a, std::uint32_t b) {
+            if (a > b)
+              throw std::invalid_argument(
+                  "give the pair as (smaller id, larger id): COLMAP stores F for id1 → id2");
+            const auto it = d.two_view_geometries.find({a, b});
+            if (it == d.two_view_geometries.end())
+              throw std::invalid_argument("no two-view geometry for this pair");
+            return it->second;
+          },
+          "image_id1"_a, "image_id2"_a)
+      .def_property_readonly(
+          "pairs",
+          [](const Database& d) {
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> p;
+            for (const auto& kv : d.two_view_geometries) p.push_back(kv.first);
+            return p;
+          },
+          "Image-id pairs (id1 < id2) with a two-view geometry.")
       .def("__repr__", [](const Database& d) {
-        return "<colmap.Database " + d.schema + ": " + std::to_string(d.cameras.size()) + " cameras, " +
-               std::to_string(d.images.size()) + " images, " + std::to_string(d.two_view_geometries.size()) + " verified pairs>";
+        return "<colmap.Database " + d.schema + ": " + std::to_string(d.cameras.size()) +
+               " cameras, " + std::to_string(d.images.size()) + " images, " +
+               std::to_string(d.two_view_geometries.size()) + " verified pairs>";
       });
   m.def("read_database", &ReadDatabase, "path"_a,
         "Reads a COLMAP database read-only (SQLite immutable URI: the file is never modified).");
 
   // ---- pipeline
-  py::class_<ProjectiveImport>(m, "ProjectiveImport",
-                               "A model as a projective reconstruction: cameras P_i = A_i [R_i | t_i] H⁻¹, points H X, "
-                               "undistorted observations (camera_idx, point_idx, xy).")
+  py::class_<ProjectiveImport>(
+      m, "ProjectiveImport",
+      "A model as a projective reconstruction: cameras P_i = A_i [R_i | t_i] H⁻¹, points H X, "
+      "undistorted observations (camera_idx, point_idx, xy).")
       .def_readonly("cameras", &ProjectiveImport::cameras)
-      .def_property_readonly("points", [](const ProjectiveImport& p) { return PointRows(p.points); })
-      .def_property_readonly("observations", [](const ProjectiveImport& p) { return ObservationArrays(p.observations); })
+      .def_property_readonly("points",
+                             [](const ProjectiveImport& p) { return PointRows(p.points); })
+      .def_property_readonly(
+          "observations",
+          [](const ProjectiveImport& p) { return ObservationArrays(p.observations); })
       .def_readonly("keypoints", &ProjectiveImport::keypoints)
       .def_readonly("intrinsics", &ProjectiveImport::intrinsics)
       .def_readonly("H", &ProjectiveImport::H)
       .def("__repr__", [](const ProjectiveImport& p) {
-        return "<ProjectiveImport " + std::to_string(p.cameras.size()) + " views, " + std::to_string(p.points.size()) +
-               " points, " + std::to_string(p.observations.size()) + " observations>";
+        return "<ProjectiveImport " + std::to_string(p.cameras.size()) + " views, " +
+               std::to_string(p.points.size()) + " points, " +
+               std::to_string(p.observations.size()) + " observations>";
       });
-  m.def("import_projective", &ImportProjective, "model"_a, "H"_a = Eigen::Matrix4d::Identity().eval());
+  m.def("import_projective", &ImportProjective, "model"_a,
+        "H"_a = Eigen::Matrix4d::Identity().eval());
   m.def("random_space_homography", &RandomSpaceHomography, "seed"_a);
   m.def("metric_model", &MetricModel, "source"_a, "imported"_a, "result"_a);
   py::class_<ReconstructOptions>(m, "ReconstructOptions")
@@ -237,24 +283,28 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readwrite("camera_model", &ReconstructOptions::camera_model)
       .def_readwrite("min_track_length", &ReconstructOptions::min_track_length)
       .def_readwrite("ladder", &ReconstructOptions::ladder)
-      .def_readwrite("progress", &ReconstructOptions::progress,
-                     "None, or a callable (stage: str, done: int, total: int) called as stages start "
-                     "and as views are registered.");
+      .def_readwrite(
+          "progress", &ReconstructOptions::progress,
+          "None, or a callable (stage: str, done: int, total: int) called as stages start "
+          "and as views are registered.");
   py::class_<ReconstructResult>(m, "ReconstructResult")
       .def_readonly("model", &ReconstructResult::model)
       .def_readonly("ladder", &ReconstructResult::ladder)
       .def_readonly("projective", &ReconstructResult::projective)
       .def_readonly("image_ids", &ReconstructResult::image_ids)
       .def_readonly("ladder_cameras", &ReconstructResult::ladder_cameras)
-      .def_property_readonly("ladder_points", [](const ReconstructResult& r) { return PointRows(r.ladder_points); })
-      .def_property_readonly("ladder_observations",
-                             [](const ReconstructResult& r) { return ObservationArrays(r.ladder_observations); },
-                             "(camera_idx, point_idx, xy) of the ladder's input.")
+      .def_property_readonly("ladder_points",
+                             [](const ReconstructResult& r) { return PointRows(r.ladder_points); })
+      .def_property_readonly(
+          "ladder_observations",
+          [](const ReconstructResult& r) { return ObservationArrays(r.ladder_observations); },
+          "(camera_idx, point_idx, xy) of the ladder's input.")
       .def_readonly("num_tracks", &ReconstructResult::num_tracks)
       .def_readonly("num_observations", &ReconstructResult::num_observations)
       .def_readonly("num_pairs", &ReconstructResult::num_pairs)
       .def_readonly("status", &ReconstructResult::status)
-      .def("__repr__", [](const ReconstructResult& r) { return "<ReconstructResult " + r.status + ">"; });
+      .def("__repr__",
+           [](const ReconstructResult& r) { return "<ReconstructResult " + r.status + ">"; });
   m.def("reconstruct_from_database", &ReconstructFromDatabase, "database"_a,
         py::arg_v("options", ReconstructOptions(), "ReconstructOptions()"));
 

@@ -9,8 +9,8 @@
 
 #include "stratview/vision/image_features.h"
 #include "stratview/vision/keypoints.h"
-#include "stratview/vision/shapes.h"
 #include "stratview/vision/opencv_info.h"
+#include "stratview/vision/shapes.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -57,46 +57,54 @@ PYBIND11_MODULE(_vision, m) {
     }
   });
   m.def("opencv_version", &stratview::vision::OpenCvVersion);
-  m.def("detect_corners_file",
-        [](const std::string& path, int max_corners, double quality, double min_distance) {
-          return ToArray(stratview::vision::DetectCorners(path, Options(max_corners, quality, min_distance)));
-        },
-        "path"_a, "max_corners"_a = 300, "quality"_a = 0.01, "min_distance"_a = 8.0);
-  m.def("detect_corners_array",
-        [](const py::array_t<unsigned char, py::array::c_style | py::array::forcecast>& grey, int max_corners,
-           double quality, double min_distance) {
-          if (grey.ndim() != 2) throw std::invalid_argument("a grey image must be a 2-D uint8 array");
-          return ToArray(stratview::vision::DetectCorners(grey.data(), static_cast<int>(grey.shape(1)),
-                                                          static_cast<int>(grey.shape(0)),
-                                                          Options(max_corners, quality, min_distance)));
-        },
-        "grey"_a, "max_corners"_a = 300, "quality"_a = 0.01, "min_distance"_a = 8.0);
+  m.def(
+      "detect_corners_file",
+      [](const std::string& path, int max_corners, double quality, double min_distance) {
+        return ToArray(
+            stratview::vision::DetectCorners(path, Options(max_corners, quality, min_distance)));
+      },
+      "path"_a, "max_corners"_a = 300, "quality"_a = 0.01, "min_distance"_a = 8.0);
+  m.def(
+      "detect_corners_array",
+      [](const py::array_t<unsigned char, py::array::c_style | py::array::forcecast>& grey,
+         int max_corners, double quality, double min_distance) {
+        if (grey.ndim() != 2) throw std::invalid_argument("a grey image must be a 2-D uint8 array");
+        return ToArray(stratview::vision::DetectCorners(
+            grey.data(), static_cast<int>(grey.shape(1)), static_cast<int>(grey.shape(0)),
+            Options(max_corners, quality, min_distance)));
+      },
+      "grey"_a, "max_corners"_a = 300, "quality"_a = 0.01, "min_distance"_a = 8.0);
   m.def(
       "detect_segments",
       [](const py::object& image, double min_length) {
         stratview::vision::SegmentOptions o;
         o.min_length = min_length;
-        const auto segs = OnImage(image, [&](auto&&... a) { return stratview::vision::DetectSegments(a..., o); });
+        const auto segs =
+            OnImage(image, [&](auto&&... a) { return stratview::vision::DetectSegments(a..., o); });
         Eigen::MatrixXd out(static_cast<Eigen::Index>(segs.size()), 4);
-        for (size_t i = 0; i < segs.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = segs[i].transpose();
+        for (size_t i = 0; i < segs.size(); ++i)
+          out.row(static_cast<Eigen::Index>(i)) = segs[i].transpose();
         return out;
       },
       "image"_a, "min_length"_a = 15.0);
   m.def(
       "detect_ellipses",
-      [](const py::object& image, int min_points, double max_residual, double min_coverage, double min_axis) {
+      [](const py::object& image, int min_points, double max_residual, double min_coverage,
+         double min_axis) {
         stratview::vision::EllipseOptions o;
         o.min_points = min_points;
         o.max_residual = max_residual;
         o.min_coverage = min_coverage;
         o.min_axis = min_axis;
-        return OnImage(image, [&](auto&&... a) { return stratview::vision::DetectEllipses(a..., o); });
+        return OnImage(image,
+                       [&](auto&&... a) { return stratview::vision::DetectEllipses(a..., o); });
       },
-      "image"_a, "min_points"_a = 24, "max_residual"_a = 0.75, "min_coverage"_a = 0.85, "min_axis"_a = 4.0);
+      "image"_a, "min_points"_a = 24, "max_residual"_a = 0.75, "min_coverage"_a = 0.85,
+      "min_axis"_a = 4.0);
   m.def(
       "image_feature_points",
-      [](const py::object& image, const std::string& level, bool corners, bool segments, bool ellipses, int max_corners,
-         double merge_px) {
+      [](const py::object& image, const std::string& level, bool corners, bool segments,
+         bool ellipses, int max_corners, double merge_px) {
         stratview::vision::ImageFeatureOptions o;
         o.corners = corners;
         o.segments = segments;
@@ -104,8 +112,9 @@ PYBIND11_MODULE(_vision, m) {
         o.corner.max_corners = max_corners;
         o.derived.merge_px = merge_px;
         const stratview::Stratum s = stratview::StratumFromName(level);
-        return ToArray(OnImage(image, [&](auto&&... a) { return stratview::vision::ImageFeaturePoints(a..., s, o); }));
+        return ToArray(OnImage(
+            image, [&](auto&&... a) { return stratview::vision::ImageFeaturePoints(a..., s, o); }));
       },
-      "image"_a, "level"_a, "corners"_a = true, "segments"_a = true, "ellipses"_a = true, "max_corners"_a = 300,
-      "merge_px"_a = 3.0);
+      "image"_a, "level"_a, "corners"_a = true, "segments"_a = true, "ellipses"_a = true,
+      "max_corners"_a = 300, "merge_px"_a = 3.0);
 }

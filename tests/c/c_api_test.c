@@ -2,18 +2,17 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
-
 #include <stratview/stratview.h>
 #include <stratview/stratview_colmap.h>
+#include <string.h>
 
 static int failures = 0;
-#define CHECK(cond)                                                   \
-  do {                                                                \
-    if (!(cond)) {                                                    \
+#define CHECK(cond)                                                            \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
       fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                     \
-    }                                                                 \
+      ++failures;                                                              \
+    }                                                                          \
   } while (0)
 
 /* Deterministic uniform numbers in [-1, 1). */
@@ -80,7 +79,9 @@ static void test_six_points(void) {
   for (i = 0; i < 16; ++i) H[i] = (i % 5 == 0 ? 1.0 : 0.0) + 0.2 * uniform();
   for (i = 0; i < 6; ++i) {
     double h[4];
-    for (r = 0; r < 4; ++r) h[r] = H[4 * r] * X[3 * i] + H[4 * r + 1] * X[3 * i + 1] + H[4 * r + 2] * X[3 * i + 2] + H[4 * r + 3];
+    for (r = 0; r < 4; ++r)
+      h[r] = H[4 * r] * X[3 * i] + H[4 * r + 1] * X[3 * i + 1] + H[4 * r + 2] * X[3 * i + 2] +
+             H[4 * r + 3];
     for (k = 0; k < 3; ++k) Y[3 * i + k] = h[k] / h[3];
   }
   CHECK(sv_six_point_invariants(ctx, Y, b) == SV_OK);
@@ -122,7 +123,9 @@ static void make_scene(double *cameras, double *points, double *obs) {
     memcpy(cameras + 12 * v, P, sizeof P);
     for (p = 0; p < kPoints; ++p) {
       double y[3];
-      for (r = 0; r < 3; ++r) y[r] = M[4 * r] * Xw[p][0] + M[4 * r + 1] * Xw[p][1] + M[4 * r + 2] * Xw[p][2] + M[4 * r + 3];
+      for (r = 0; r < 3; ++r)
+        y[r] =
+            M[4 * r] * Xw[p][0] + M[4 * r + 1] * Xw[p][1] + M[4 * r + 2] * Xw[p][2] + M[4 * r + 3];
       obs[4 * (v * kPoints + p) + 0] = v;
       obs[4 * (v * kPoints + p) + 1] = p;
       obs[4 * (v * kPoints + p) + 2] = y[0] / y[2];
@@ -145,7 +148,8 @@ static void test_upgrade(void) {
   make_scene(cameras, points, obs);
   sv_upgrade_options_init(&o);
   CHECK(o.struct_size == sizeof o && o.intrinsics == SV_INTRINSICS_CONSTANT);
-  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, &o, &res) == SV_OK);
+  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, &o,
+                   &res) == SV_OK);
   CHECK(res != NULL);
   CHECK(sv_upgrade_result_status(res) == SV_STATUS_OK);
   CHECK(sv_upgrade_result_num_cameras(res) == kViews);
@@ -172,17 +176,23 @@ static void test_upgrade(void) {
   sv_upgrade_result_destroy(res);
   /* Bad input: errors with messages, no result. */
   res = NULL;
-  CHECK(sv_upgrade(ctx, kViews, NULL, 0, NULL, 0, NULL, NULL, &res) == SV_ERROR_INVALID_ARGUMENT && res == NULL);
-  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, NULL, 0, NULL, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
-  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, NULL) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_upgrade(ctx, kViews, NULL, 0, NULL, 0, NULL, NULL, &res) == SV_ERROR_INVALID_ARGUMENT &&
+        res == NULL);
+  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, NULL, 0, NULL, NULL, &res) ==
+        SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, NULL) ==
+        SV_ERROR_INVALID_ARGUMENT);
   obs[0] = 99; /* camera index out of range */
-  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, NULL,
+                   &res) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(strstr(sv_context_last_error(ctx), "out of range") != NULL);
   obs[0] = 0.5; /* not an index */
-  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, NULL,
+                   &res) == SV_ERROR_INVALID_ARGUMENT);
   obs[0] = 0;
   cameras[5] = NAN;
-  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, &res) ==
+        SV_ERROR_INVALID_ARGUMENT);
   o.intrinsics = 7;
   CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, &o, &res) == SV_ERROR_INVALID_ARGUMENT);
   o.struct_size = 0;
@@ -219,7 +229,8 @@ static void test_colmap_bad_input(const char *tmpdir) {
 static void project(const double P[12], const double X[4], double x[2]) {
   double y[3];
   int r;
-  for (r = 0; r < 3; ++r) y[r] = P[4 * r] * X[0] + P[4 * r + 1] * X[1] + P[4 * r + 2] * X[2] + P[4 * r + 3] * X[3];
+  for (r = 0; r < 3; ++r)
+    y[r] = P[4 * r] * X[0] + P[4 * r + 1] * X[1] + P[4 * r + 2] * X[2] + P[4 * r + 3] * X[3];
   x[0] = y[0] / y[2];
   x[1] = y[1] / y[2];
 }
@@ -264,11 +275,16 @@ static void test_canonical_forms(void) {
       CHECK(max_rel_diff(back, cameras + 12 * i, 12) < 1e-9);
     }
   }
-  CHECK(sv_canonical_two_view(ctx, SV_LEVEL_PROJECTIVE, cameras, cameras, first, second, T) == SV_ERROR_DEGENERATE);
-  CHECK(sv_canonical_two_view(ctx, 7, cameras, cameras + 12, first, second, T) == SV_ERROR_INVALID_ARGUMENT);
-  CHECK(sv_canonical_two_view(ctx, SV_LEVEL_AFFINE, NULL, cameras + 12, first, second, T) == SV_ERROR_INVALID_ARGUMENT);
-  CHECK(sv_canonical_n_view(ctx, SV_LEVEL_AFFINE, 1, cameras, canonical, T) == SV_ERROR_INVALID_ARGUMENT);
-  CHECK(sv_canonical_n_view(ctx, SV_LEVEL_AFFINE, kViews, NULL, canonical, T) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_canonical_two_view(ctx, SV_LEVEL_PROJECTIVE, cameras, cameras, first, second, T) ==
+        SV_ERROR_DEGENERATE);
+  CHECK(sv_canonical_two_view(ctx, 7, cameras, cameras + 12, first, second, T) ==
+        SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_canonical_two_view(ctx, SV_LEVEL_AFFINE, NULL, cameras + 12, first, second, T) ==
+        SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_canonical_n_view(ctx, SV_LEVEL_AFFINE, 1, cameras, canonical, T) ==
+        SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_canonical_n_view(ctx, SV_LEVEL_AFFINE, kViews, NULL, canonical, T) ==
+        SV_ERROR_INVALID_ARGUMENT);
   sv_context_destroy(ctx);
 }
 
@@ -295,16 +311,19 @@ static void test_invariants_with_covariance(void) {
   for (k = 0; k < 4; ++k) CHECK(fabs(cov2[k] - cov[k]) <= 1e-9 * (fabs(cov[0]) + fabs(cov[3])));
   CHECK(sv_five_point_invariants_with_covariance(ctx, x, NULL, 1.0, b, cov2) == SV_OK);
   CHECK(fabs(cov2[0] - 4.0 * cov[0]) <= 1e-6 * cov2[0]);
-  CHECK(sv_five_point_invariants_with_covariance(ctx, x, NULL, -1.0, b, cov) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_five_point_invariants_with_covariance(ctx, x, NULL, -1.0, b, cov) ==
+        SV_ERROR_INVALID_ARGUMENT);
   Sx[1] = 1.0; /* not symmetric */
-  CHECK(sv_five_point_invariants_with_covariance(ctx, x, Sx, 0.0, b, cov) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_five_point_invariants_with_covariance(ctx, x, Sx, 0.0, b, cov) ==
+        SV_ERROR_INVALID_ARGUMENT);
   x[4] = x[0], x[5] = x[1]; /* two coincident points: degenerate */
   CHECK(sv_five_point_invariants(ctx, x, a) == SV_ERROR_DEGENERATE);
   for (i = 0; i < 18; ++i) X[i] = uniform();
   CHECK(sv_six_point_invariants(ctx, X, c) == SV_OK);
   CHECK(sv_six_point_invariants_with_covariance(ctx, X, NULL, 0.01, c, c3) == SV_OK);
   CHECK(c3[0] > 0 && c3[4] > 0 && c3[8] > 0 && fabs(c3[1] - c3[3]) <= 1e-9 * (c3[0] + c3[4]));
-  CHECK(sv_six_point_invariants_with_covariance(ctx, NULL, NULL, 0.01, c, c3) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_six_point_invariants_with_covariance(ctx, NULL, NULL, 0.01, c, c3) ==
+        SV_ERROR_INVALID_ARGUMENT);
   sv_context_destroy(ctx);
 }
 
@@ -332,10 +351,12 @@ static void test_transfer(void) {
     }
   }
   CHECK(ok > kPoints / 2);
-  CHECK(sv_epipolar_transfer(ctx, F13, F13, x1, x1, t) == SV_ERROR_DEGENERATE); /* the same line twice */
+  CHECK(sv_epipolar_transfer(ctx, F13, F13, x1, x1, t) ==
+        SV_ERROR_DEGENERATE); /* the same line twice */
   CHECK(sv_epipolar_transfer(ctx, NULL, F23, x1, x2, t) == SV_ERROR_INVALID_ARGUMENT);
   x1[0] = NAN;
-  CHECK(sv_trifocal_transfer(ctx, cameras, cameras + 12, cameras + 24, x1, x2, t) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_trifocal_transfer(ctx, cameras, cameras + 12, cameras + 24, x1, x2, t) ==
+        SV_ERROR_INVALID_ARGUMENT);
   sv_context_destroy(ctx);
 }
 
@@ -351,7 +372,8 @@ static void test_index(const char *tmpdir) {
   char path[4096];
   int m, i, accepted, inliers;
   sv_index_options_init(&o);
-  CHECK(o.struct_size == sizeof o && o.kind == SV_INDEX_PLANE && o.level == SV_LEVEL_PROJECTIVE && o.sigma == 1.0);
+  CHECK(o.struct_size == sizeof o && o.kind == SV_INDEX_PLANE && o.level == SV_LEVEL_PROJECTIVE &&
+        o.sigma == 1.0);
   o.level = SV_LEVEL_AFFINE;
   o.sigma = 0.5;
   CHECK(sv_index_create(ctx, &o, &index) == SV_OK && index != NULL);
@@ -376,26 +398,32 @@ static void test_index(const char *tmpdir) {
   CHECK(strcmp(sv_query_result_status(res), "ok") == 0 && sv_query_result_num_matches(res) >= 1);
   CHECK(sv_query_result_match(res, 0, &name, &score, &accepted, &inliers, T) == SV_OK);
   CHECK(name && strcmp(name, "model5") == 0 && accepted == 1 && inliers >= 25 && score > 20);
-  CHECK(fabs(T[0] / T[8] - 0.9) < 1e-3 && fabs(T[2] / T[8] - 7.0) < 1e-2); /* the homography model → query */
-  CHECK(sv_query_result_match(res, 99, &name, &score, &accepted, &inliers, T) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(fabs(T[0] / T[8] - 0.9) < 1e-3 &&
+        fabs(T[2] / T[8] - 7.0) < 1e-2); /* the homography model → query */
+  CHECK(sv_query_result_match(res, 99, &name, &score, &accepted, &inliers, T) ==
+        SV_ERROR_INVALID_ARGUMENT);
   sv_query_result_destroy(res);
   /* Save, load, the same answer. */
   snprintf(path, sizeof path, "%s/c_api_index.svx", tmpdir);
   CHECK(sv_index_save(ctx, index, path) == SV_OK);
-  CHECK(sv_index_load(ctx, path, &back) == SV_OK && sv_index_num_codes(back) == sv_index_num_codes(index));
+  CHECK(sv_index_load(ctx, path, &back) == SV_OK &&
+        sv_index_num_codes(back) == sv_index_num_codes(index));
   res = NULL;
   CHECK(sv_index_query(ctx, back, 30, query, NULL, &res) == SV_OK);
-  CHECK(sv_query_result_match(res, 0, &name, NULL, NULL, NULL, NULL) == SV_OK && strcmp(name, "model5") == 0);
+  CHECK(sv_query_result_match(res, 0, &name, NULL, NULL, NULL, NULL) == SV_OK &&
+        strcmp(name, "model5") == 0);
   sv_query_result_destroy(res);
   sv_index_destroy(back);
   back = NULL;
   /* Too few points: a status, no match. */
   res = NULL;
-  CHECK(sv_index_query(ctx, index, 3, query, NULL, &res) == SV_OK && sv_query_result_num_matches(res) == 0);
+  CHECK(sv_index_query(ctx, index, 3, query, NULL, &res) == SV_OK &&
+        sv_query_result_num_matches(res) == 0);
   CHECK(strstr(sv_query_result_status(res), "too few") != NULL);
   sv_query_result_destroy(res);
   /* Bad input. */
-  CHECK(sv_index_query_space(ctx, index, 0, NULL, 0, query, query, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_index_query_space(ctx, index, 0, NULL, 0, query, query, NULL, &res) ==
+        SV_ERROR_INVALID_ARGUMENT);
   query[0] = NAN;
   CHECK(sv_index_query(ctx, index, 30, query, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(sv_index_load(ctx, "/nonexistent/index.svx", &back) == SV_ERROR_IO);
@@ -416,7 +444,8 @@ static void test_index(const char *tmpdir) {
 
 static void test_space_index(void) {
   sv_context *ctx = sv_context_create();
-  static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints], xy[2 * kViews * kPoints];
+  static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints],
+      xy[2 * kViews * kPoints];
   static double other[3 * kPoints];
   sv_index *index = NULL;
   sv_index_options o;
@@ -439,15 +468,18 @@ static void test_space_index(void) {
   }
   CHECK(sv_index_build(ctx, index) == SV_OK);
   /* The projective reconstruction (points in its frame, its cameras and their images) finds it. */
-  CHECK(sv_index_query_space(ctx, index, kPoints, points, kViews, cameras, xy, NULL, &res) == SV_OK);
+  CHECK(sv_index_query_space(ctx, index, kPoints, points, kViews, cameras, xy, NULL, &res) ==
+        SV_OK);
   CHECK(sv_query_result_num_matches(res) >= 1);
   CHECK(sv_query_result_match(res, 0, &name, NULL, &accepted, NULL, P) == SV_OK);
   CHECK(name && strcmp(name, "scene") == 0 && accepted == 1);
   sv_query_result_destroy(res);
   res = NULL;
-  CHECK(sv_index_query(ctx, index, kPoints, xy, NULL, &res) == SV_ERROR_INVALID_ARGUMENT && res == NULL); /* 2D query */
+  CHECK(sv_index_query(ctx, index, kPoints, xy, NULL, &res) == SV_ERROR_INVALID_ARGUMENT &&
+        res == NULL); /* 2D query */
   points[0] = NAN;
-  CHECK(sv_index_query_space(ctx, index, kPoints, points, kViews, cameras, xy, NULL, &res) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_index_query_space(ctx, index, kPoints, points, kViews, cameras, xy, NULL, &res) ==
+        SV_ERROR_INVALID_ARGUMENT);
   sv_index_destroy(index);
   sv_context_destroy(ctx);
 }
@@ -487,7 +519,9 @@ int main(int argc, char **argv) {
   test_index(argc > 1 ? argv[1] : ".");
   test_space_index();
   test_colmap_model_and_database(argc > 1 ? argv[1] : ".");
-  if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
-  else printf("C API: all checks passed\n");
+  if (failures)
+    fprintf(stderr, "%d check(s) failed\n", failures);
+  else
+    printf("C API: all checks passed\n");
   return failures ? 1 : 0;
 }

@@ -20,7 +20,8 @@ std::string Slurp(const fs::path& p) {
 }
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("stratview_colmap_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = fs::temp_directory_path() /
+                     ("stratview_colmap_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -39,7 +40,9 @@ Model SampleModel() {
     im.tvec = Eigen::Vector3d(0.1 * i, -1.0, 2.5);
     im.camera_id = i == 2 ? 7 : 1;
     im.name = "dir/image " + std::to_string(i) + ".png";
-    for (int k = 0; k < 4; ++k) im.points2D.push_back({Eigen::Vector2d(10.25 * k + i, 5.5 * k), k < 2 ? std::uint64_t(100 + k) : kInvalidPoint3DId});
+    for (int k = 0; k < 4; ++k)
+      im.points2D.push_back({Eigen::Vector2d(10.25 * k + i, 5.5 * k),
+                             k < 2 ? std::uint64_t(100 + k) : kInvalidPoint3DId});
     m.images.push_back(im);
   }
   for (int k = 0; k < 2; ++k) {
@@ -49,7 +52,8 @@ Model SampleModel() {
     p.rgb[0] = 255;
     p.rgb[1] = static_cast<std::uint8_t>(k);
     p.error = 0.25;
-    for (std::uint32_t i = 0; i < 3; ++i) p.track.push_back({10 + i, static_cast<std::uint32_t>(k)});
+    for (std::uint32_t i = 0; i < 3; ++i)
+      p.track.push_back({10 + i, static_cast<std::uint32_t>(k)});
     m.points3D.push_back(p);
   }
   m.has_rigs_and_frames = true;
@@ -113,12 +117,18 @@ TEST(ColmapModel, EveryTruncationOfEveryBinaryFileIsAClearError) {
   const fs::path a = TempDir("trunc");
   WriteModelBinary(SampleModel(), a.string());
   const std::string cams = Slurp(a / "cameras.bin"), imgs = Slurp(a / "images.bin"),
-                    pts = Slurp(a / "points3D.bin"), rigs = Slurp(a / "rigs.bin"), frames = Slurp(a / "frames.bin");
-  for (size_t n = 0; n < cams.size(); ++n) EXPECT_THROW(ParseCamerasBinary(cams.substr(0, n)), std::invalid_argument) << n;
-  for (size_t n = 0; n < imgs.size(); ++n) EXPECT_THROW(ParseImagesBinary(imgs.substr(0, n)), std::invalid_argument) << n;
-  for (size_t n = 0; n < pts.size(); ++n) EXPECT_THROW(ParsePoints3DBinary(pts.substr(0, n)), std::invalid_argument) << n;
-  for (size_t n = 0; n < rigs.size(); ++n) EXPECT_THROW(ParseRigsBinary(rigs.substr(0, n)), std::invalid_argument) << n;
-  for (size_t n = 0; n < frames.size(); ++n) EXPECT_THROW(ParseFramesBinary(frames.substr(0, n)), std::invalid_argument) << n;
+                    pts = Slurp(a / "points3D.bin"), rigs = Slurp(a / "rigs.bin"),
+                    frames = Slurp(a / "frames.bin");
+  for (size_t n = 0; n < cams.size(); ++n)
+    EXPECT_THROW(ParseCamerasBinary(cams.substr(0, n)), std::invalid_argument) << n;
+  for (size_t n = 0; n < imgs.size(); ++n)
+    EXPECT_THROW(ParseImagesBinary(imgs.substr(0, n)), std::invalid_argument) << n;
+  for (size_t n = 0; n < pts.size(); ++n)
+    EXPECT_THROW(ParsePoints3DBinary(pts.substr(0, n)), std::invalid_argument) << n;
+  for (size_t n = 0; n < rigs.size(); ++n)
+    EXPECT_THROW(ParseRigsBinary(rigs.substr(0, n)), std::invalid_argument) << n;
+  for (size_t n = 0; n < frames.size(); ++n)
+    EXPECT_THROW(ParseFramesBinary(frames.substr(0, n)), std::invalid_argument) << n;
   EXPECT_THROW(ParseCamerasBinary(cams + "x"), std::invalid_argument);  // trailing bytes
 }
 
@@ -156,11 +166,16 @@ TEST(ColmapModel, RandomByteCorruptionNeverCrashes) {
       for (int k = 0; k < flips; ++k) s[rng() % s.size()] = static_cast<char>(rng() & 0xff);
       try {
         const std::string name(f);
-        if (name == "cameras.bin") ParseCamerasBinary(s);
-        else if (name == "images.bin") ParseImagesBinary(s);
-        else if (name == "points3D.bin") ParsePoints3DBinary(s);
-        else if (name == "rigs.bin") ParseRigsBinary(s);
-        else ParseFramesBinary(s);
+        if (name == "cameras.bin")
+          ParseCamerasBinary(s);
+        else if (name == "images.bin")
+          ParseImagesBinary(s);
+        else if (name == "points3D.bin")
+          ParsePoints3DBinary(s);
+        else if (name == "rigs.bin")
+          ParseRigsBinary(s);
+        else
+          ParseFramesBinary(s);
         ++parsed;
       } catch (const std::invalid_argument&) {
         ++rejected;

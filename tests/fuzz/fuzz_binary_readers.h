@@ -9,13 +9,13 @@
 
 #include "stratview/colmap/model.h"
 
-#define STRATVIEW_FUZZ_BINARY(parse)                                                    \
-  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {  \
-    try {                                                                              \
+#define STRATVIEW_FUZZ_BINARY(parse)                                                  \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
+    try {                                                                             \
       const auto parsed = stratview::colmap::parse(                                   \
           std::string(reinterpret_cast<const char*>(data), size), "fuzz input");      \
-      (void)parsed;                                                                    \
-    } catch (const std::invalid_argument&) {                                           \
-    }                                                                                  \
-    return 0;                                                                          \
+      (void)parsed;                                                                   \
+    } catch (const std::invalid_argument&) {                                          \
+    }                                                                                 \
+    return 0;                                                                         \
   }

@@ -14,9 +14,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fs = std::filesystem;
-  static const fs::path file = fs::temp_directory_path() / ("stratview_fuzz_db_" + std::to_string(getpid()) + ".db");
-  std::ofstream(file, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                                 static_cast<std::streamsize>(size));
+  static const fs::path file =
+      fs::temp_directory_path() / ("stratview_fuzz_db_" + std::to_string(getpid()) + ".db");
+  std::ofstream(file, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   try {
     const auto db = stratview::colmap::ReadDatabase(file.string());
     (void)db;

@@ -32,10 +32,12 @@ void Run(const std::string& s) {
 }
 
 std::string Mutate(std::string s, std::mt19937_64& rng, std::size_t max_len) {
-  auto pick = [&](std::size_t n) { return n == 0 ? std::size_t{0} : static_cast<std::size_t>(rng() % n); };
-  static const std::uint64_t kInteresting[] = {0,          1,          2,          0x7f,       0x80,
-                                               0xff,       0x7fff,     0xffff,     0x7fffffff, 0x80000000,
-                                               0xffffffff, 1ull << 40, ~0ull,      ~0ull >> 1, 1000000};
+  auto pick = [&](std::size_t n) {
+    return n == 0 ? std::size_t{0} : static_cast<std::size_t>(rng() % n);
+  };
+  static const std::uint64_t kInteresting[] = {
+      0,          1,          2,          0x7f,       0x80,  0xff,       0x7fff, 0xffff,
+      0x7fffffff, 0x80000000, 0xffffffff, 1ull << 40, ~0ull, ~0ull >> 1, 1000000};
   const int n = 1 + static_cast<int>(rng() % 8);
   for (int k = 0; k < n; ++k) {
     switch (rng() % 8) {
@@ -69,13 +71,27 @@ std::string Mutate(std::string s, std::mt19937_64& rng, std::size_t max_len) {
       }
       case 6: {
         if (s.empty()) break;
-        const std::size_t at = pick(s.size()), len = 1 + pick(std::min<std::size_t>(64, s.size() - at));
+        const std::size_t at = pick(s.size()),
+                          len = 1 + pick(std::min<std::size_t>(64, s.size() - at));
         s.insert(pick(s.size() + 1), s.substr(at, len));
         break;
       }
       default: {  // a decimal/text token, for the text readers
-        static const char* kTokens[] = {" ", "\n", "#", "-1", "0", "nan", "inf", "1e309", "-0", "99999999999999999999",
-                                        "SIMPLE_PINHOLE", "PINHOLE", "CAMERA", "\r\n", "\t"};
+        static const char* kTokens[] = {" ",
+                                        "\n",
+                                        "#",
+                                        "-1",
+                                        "0",
+                                        "nan",
+                                        "inf",
+                                        "1e309",
+                                        "-0",
+                                        "99999999999999999999",
+                                        "SIMPLE_PINHOLE",
+                                        "PINHOLE",
+                                        "CAMERA",
+                                        "\r\n",
+                                        "\t"};
         s.insert(pick(s.size() + 1), kTokens[pick(std::size(kTokens))]);
         break;
       }
@@ -94,9 +110,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> corpus;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("-runs=", 0) == 0) runs = std::atol(a.c_str() + 6);
-    else if (a.rfind("-seed=", 0) == 0) seed = std::strtoull(a.c_str() + 6, nullptr, 10);
-    else if (a.rfind("-max_len=", 0) == 0) max_len = std::strtoull(a.c_str() + 9, nullptr, 10);
+    if (a.rfind("-runs=", 0) == 0)
+      runs = std::atol(a.c_str() + 6);
+    else if (a.rfind("-seed=", 0) == 0)
+      seed = std::strtoull(a.c_str() + 6, nullptr, 10);
+    else if (a.rfind("-max_len=", 0) == 0)
+      max_len = std::strtoull(a.c_str() + 9, nullptr, 10);
     else if (std::filesystem::is_directory(a)) {
       std::vector<std::filesystem::path> files;
       for (const auto& e : std::filesystem::directory_iterator(a))
@@ -117,7 +136,7 @@ int main(int argc, char** argv) {
   for (const auto& s : corpus) Run(s);
   std::mt19937_64 rng(seed);
   for (long r = 0; r < runs; ++r) Run(Mutate(corpus[rng() % corpus.size()], rng, max_len));
-  std::cout << "fuzz driver: " << corpus.size() << " corpus inputs + " << runs << " mutations, seed " << seed
-            << ", no crash\n";
+  std::cout << "fuzz driver: " << corpus.size() << " corpus inputs + " << runs
+            << " mutations, seed " << seed << ", no crash\n";
   return 0;
 }

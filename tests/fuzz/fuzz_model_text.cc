@@ -1,6 +1,7 @@
-// Fuzz target: the text model reader (cameras.txt, images.txt, points3D.txt[, rigs.txt, frames.txt]).
-// The input is the files' contents separated by NUL bytes, written to a private temporary folder
-// and read with stratview::colmap::ReadModelText. Bad input may only raise std::invalid_argument.
+// Fuzz target: the text model reader (cameras.txt, images.txt, points3D.txt[, rigs.txt,
+// frames.txt]). The input is the files' contents separated by NUL bytes, written to a private
+// temporary folder and read with stratview::colmap::ReadModelText. Bad input may only raise
+// std::invalid_argument.
 #include <unistd.h>
 
 #include <cstddef>
@@ -14,7 +15,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fs = std::filesystem;
-  static const fs::path dir = fs::temp_directory_path() / ("stratview_fuzz_text_" + std::to_string(getpid()));
+  static const fs::path dir =
+      fs::temp_directory_path() / ("stratview_fuzz_text_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string in(reinterpret_cast<const char*>(data), size);

@@ -15,13 +15,16 @@ namespace stratview::testing {
 inline constexpr double kIdentityTol = 1e-9;
 
 template <typename A, typename B>
-::testing::AssertionResult NearUpToScale(const char* ea, const char* eb, const char*,
-                                         const A& a, const B& b, double tol) {
+::testing::AssertionResult NearUpToScale(const char* ea, const char* eb, const char*, const A& a,
+                                         const B& b, double tol) {
   const double err = RelativeErrorUpToScale(Eigen::MatrixXd(a), Eigen::MatrixXd(b));
   if (err <= tol) return ::testing::AssertionSuccess();
   std::ostringstream s;
   s << ea << " ≁ " << eb << " (relative error up to scale " << err << " > " << tol << ")\n"
-    << ea << " =\n" << a << "\n" << eb << " =\n" << b;
+    << ea << " =\n"
+    << a << "\n"
+    << eb << " =\n"
+    << b;
   return ::testing::AssertionFailure() << s.str();
 }
 
@@ -32,7 +35,10 @@ template <typename A, typename B>
   if (err <= tol) return ::testing::AssertionSuccess();
   std::ostringstream s;
   s << ea << " ≠ " << eb << " (relative error " << err << " > " << tol << ")\n"
-    << ea << " =\n" << a << "\n" << eb << " =\n" << b;
+    << ea << " =\n"
+    << a << "\n"
+    << eb << " =\n"
+    << b;
   return ::testing::AssertionFailure() << s.str();
 }
 

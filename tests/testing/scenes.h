@@ -13,7 +13,7 @@ inline constexpr int kTrials = 40;  // random instances per property test
 
 struct TwoViewScene {
   Matrix3x4d P1, P2;
-  Vector4dList X;      // world points near the origin
+  Vector4dList X;       // world points near the origin
   Vector3dList x1, x2;  // their exact images (homogeneous)
 };
 

@@ -23,9 +23,10 @@ inline bool UnderCi() {
 }  // namespace stratview::testing
 
 // Use at the top of a test body: skips (or fails under CI=true) when `sub` is missing.
-#define STRATVIEW_REQUIRE_SHARED_DATA(sub)                                                   \
-  const std::string shared_path = ::stratview::testing::SharedDataDir() + "/" + (sub);        \
-  if (!std::filesystem::exists(shared_path)) {                                               \
-    if (::stratview::testing::UnderCi()) FAIL() << "shared data missing under CI: " << shared_path; \
+#define STRATVIEW_REQUIRE_SHARED_DATA(sub)                                                        \
+  const std::string shared_path = ::stratview::testing::SharedDataDir() + "/" + (sub);            \
+  if (!std::filesystem::exists(shared_path)) {                                                    \
+    if (::stratview::testing::UnderCi())                                                          \
+      FAIL() << "shared data missing under CI: " << shared_path;                                  \
     GTEST_SKIP() << "shared data not found at " << shared_path << " (set STRATVIEW_SHARED_DATA)"; \
   }

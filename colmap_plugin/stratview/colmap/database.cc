@@ -68,17 +68,21 @@ std::set<std::string> Tables(sqlite3* db) {
 std::set<std::string> Columns(sqlite3* db, const std::string& table) {
   std::set<std::string> c;
   Stmt s = Prepare(db, "PRAGMA table_info(" + table + ")");
-  while (sqlite3_step(s.get()) == SQLITE_ROW) c.insert(reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 1)));
+  while (sqlite3_step(s.get()) == SQLITE_ROW)
+    c.insert(reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 1)));
   return c;
 }
 
 template <typename T>
-std::vector<T> Blob(sqlite3_stmt* s, int col, std::int64_t rows, std::int64_t cols, const std::string& what) {
-  STRATVIEW_CHECK(rows >= 0 && cols >= 0 && (cols == 0 || rows <= (1LL << 40) / cols), what << ": bad blob shape " << rows << "×" << cols);
+std::vector<T> Blob(sqlite3_stmt* s, int col, std::int64_t rows, std::int64_t cols,
+                    const std::string& what) {
+  STRATVIEW_CHECK(rows >= 0 && cols >= 0 && (cols == 0 || rows <= (1LL << 40) / cols),
+                  what << ": bad blob shape " << rows << "×" << cols);
   const int bytes = sqlite3_column_bytes(s, col);
   const void* data = sqlite3_column_blob(s, col);
   const std::int64_t need = rows * cols * static_cast<std::int64_t>(sizeof(T));
-  STRATVIEW_CHECK(bytes == need, what << ": blob of " << bytes << " bytes, expected " << need << " for " << rows << "×" << cols);
+  STRATVIEW_CHECK(bytes == need, what << ": blob of " << bytes << " bytes, expected " << need
+                                      << " for " << rows << "×" << cols);
   std::vector<T> v(static_cast<size_t>(rows * cols));
   if (need > 0) std::memcpy(v.data(), data, static_cast<size_t>(need));
   return v;
@@ -100,10 +104,13 @@ bool Matrix3(sqlite3_stmt* s, int col, Eigen::Matrix3d* M, const std::string& wh
 Database ReadDatabase(const std::string& path) {
   STRATVIEW_CHECK(std::filesystem::is_regular_file(path), "database not found: " << path);
   sqlite3* raw = nullptr;
-  const std::string uri = "file:" + UriEscape(std::filesystem::absolute(path).string()) + "?mode=ro&immutable=1";
-  const int rc = sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+  const std::string uri =
+      "file:" + UriEscape(std::filesystem::absolute(path).string()) + "?mode=ro&immutable=1";
+  const int rc =
+      sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
   Db db(raw);
-  STRATVIEW_CHECK(rc == SQLITE_OK, "cannot open " << path << " read-only: " << (raw ? sqlite3_errmsg(raw) : "out of memory"));
+  STRATVIEW_CHECK(rc == SQLITE_OK, "cannot open " << path << " read-only: "
+                                                  << (raw ? sqlite3_errmsg(raw) : "out of memory"));
   std::set<std::string> tables;
   try {
     tables = Tables(db.get());
@@ -115,10 +122,12 @@ Database ReadDatabase(const std::string& path) {
   Database d;
   d.schema = (tables.count("frames") && tables.count("rigs")) ? "4.x" : "3.8";
   if (d.schema == "3.8")
-    STRATVIEW_CHECK(Columns(db.get(), "images").count("camera_id"), path << ": images table without camera_id");
+    STRATVIEW_CHECK(Columns(db.get(), "images").count("camera_id"),
+                    path << ": images table without camera_id");
 
   {
-    Stmt s = Prepare(db.get(), "SELECT camera_id, model, width, height, params FROM cameras ORDER BY camera_id");
+    Stmt s = Prepare(
+        db.get(), "SELECT camera_id, model, width, height, params FROM cameras ORDER BY camera_id");
     while (sqlite3_step(s.get()) == SQLITE_ROW) {
       Camera c;
       c.camera_id = static_cast<std::uint32_t>(sqlite3_column_int64(s.get(), 0));
@@ -126,8 +135,10 @@ Database ReadDatabase(const std::string& path) {
       c.width = static_cast<std::uint64_t>(sqlite3_column_int64(s.get(), 2));
       c.height = static_cast<std::uint64_t>(sqlite3_column_int64(s.get(), 3));
       const int np = CameraModelNumParams(c.model_id);
-      STRATVIEW_CHECK(np >= 0, path << ": camera " << c.camera_id << " has unknown model id " << c.model_id);
-      c.params = Blob<double>(s.get(), 4, np, 1, "camera " + std::to_string(c.camera_id) + " params");
+      STRATVIEW_CHECK(np >= 0,
+                      path << ": camera " << c.camera_id << " has unknown model id " << c.model_id);
+      c.params =
+          Blob<double>(s.get(), 4, np, 1, "camera " + std::to_string(c.camera_id) + " params");
       d.cameras.push_back(c);
     }
   }
@@ -146,14 +157,18 @@ Database ReadDatabase(const std::string& path) {
     Stmt s = Prepare(db.get(), "SELECT image_id, rows, cols, data FROM keypoints");
     while (sqlite3_step(s.get()) == SQLITE_ROW) {
       const auto id = static_cast<std::uint32_t>(sqlite3_column_int64(s.get(), 0));
-      const std::int64_t rows = sqlite3_column_int64(s.get(), 1), cols = sqlite3_column_int64(s.get(), 2);
-      STRATVIEW_CHECK(rows == 0 || cols >= 2, path << ": keypoints of image " << id << " have " << cols << " columns");
-      const auto v = Blob<float>(s.get(), 3, rows, cols, "keypoints of image " + std::to_string(id));
+      const std::int64_t rows = sqlite3_column_int64(s.get(), 1),
+                         cols = sqlite3_column_int64(s.get(), 2);
+      STRATVIEW_CHECK(rows == 0 || cols >= 2,
+                      path << ": keypoints of image " << id << " have " << cols << " columns");
+      const auto v =
+          Blob<float>(s.get(), 3, rows, cols, "keypoints of image " + std::to_string(id));
       auto& kp = d.keypoints[id];
       for (std::int64_t r = 0; r < rows; ++r) kp.emplace_back(v[r * cols], v[r * cols + 1]);
     }
   }
-  auto read_pairs = [&](sqlite3_stmt* s, int col, std::int64_t rows, std::int64_t cols, const std::string& what) {
+  auto read_pairs = [&](sqlite3_stmt* s, int col, std::int64_t rows, std::int64_t cols,
+                        const std::string& what) {
     STRATVIEW_CHECK(rows == 0 || cols == 2, what << ": " << cols << " columns (expected 2)");
     const auto v = Blob<std::uint32_t>(s, col, rows, cols, what);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
@@ -163,18 +178,24 @@ Database ReadDatabase(const std::string& path) {
   {
     Stmt s = Prepare(db.get(), "SELECT pair_id, rows, cols, data FROM matches");
     while (sqlite3_step(s.get()) == SQLITE_ROW) {
-      const auto ids = ImageIdsFromPairId(static_cast<std::uint64_t>(sqlite3_column_int64(s.get(), 0)));
-      d.matches[ids] = read_pairs(s.get(), 3, sqlite3_column_int64(s.get(), 1), sqlite3_column_int64(s.get(), 2),
-                                  "matches " + std::to_string(ids.first) + "-" + std::to_string(ids.second));
+      const auto ids =
+          ImageIdsFromPairId(static_cast<std::uint64_t>(sqlite3_column_int64(s.get(), 0)));
+      d.matches[ids] =
+          read_pairs(s.get(), 3, sqlite3_column_int64(s.get(), 1), sqlite3_column_int64(s.get(), 2),
+                     "matches " + std::to_string(ids.first) + "-" + std::to_string(ids.second));
     }
   }
   {
-    Stmt s = Prepare(db.get(), "SELECT pair_id, rows, cols, data, config, F, E, H FROM two_view_geometries");
+    Stmt s = Prepare(db.get(),
+                     "SELECT pair_id, rows, cols, data, config, F, E, H FROM two_view_geometries");
     while (sqlite3_step(s.get()) == SQLITE_ROW) {
-      const auto ids = ImageIdsFromPairId(static_cast<std::uint64_t>(sqlite3_column_int64(s.get(), 0)));
-      const std::string what = "two-view geometry " + std::to_string(ids.first) + "-" + std::to_string(ids.second);
+      const auto ids =
+          ImageIdsFromPairId(static_cast<std::uint64_t>(sqlite3_column_int64(s.get(), 0)));
+      const std::string what =
+          "two-view geometry " + std::to_string(ids.first) + "-" + std::to_string(ids.second);
       TwoViewGeometry g;
-      g.inlier_matches = read_pairs(s.get(), 3, sqlite3_column_int64(s.get(), 1), sqlite3_column_int64(s.get(), 2), what);
+      g.inlier_matches = read_pairs(s.get(), 3, sqlite3_column_int64(s.get(), 1),
+                                    sqlite3_column_int64(s.get(), 2), what);
       g.config = sqlite3_column_int(s.get(), 4);
       g.has_F = Matrix3(s.get(), 5, &g.F, what + " F");
       g.has_E = Matrix3(s.get(), 6, &g.E, what + " E");

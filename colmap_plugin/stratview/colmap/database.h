@@ -19,7 +19,7 @@
 namespace stratview::colmap {
 
 inline constexpr std::uint64_t kMaxImageId = 2147483647;
-std::uint64_t PairId(std::uint32_t image_id1, std::uint32_t image_id2);   // orders the ids
+std::uint64_t PairId(std::uint32_t image_id1, std::uint32_t image_id2);  // orders the ids
 std::pair<std::uint32_t, std::uint32_t> ImageIdsFromPairId(std::uint64_t pair_id);
 
 struct DatabaseImage {
@@ -31,8 +31,10 @@ struct DatabaseImage {
 struct TwoViewGeometry {
   int config = 0;  // COLMAP's TwoViewGeometry::ConfigurationType (2 CALIBRATED, 3 UNCALIBRATED, …)
   bool has_F = false, has_E = false, has_H = false;
-  Eigen::Matrix3d F = Eigen::Matrix3d::Zero(), E = Eigen::Matrix3d::Zero(), H = Eigen::Matrix3d::Zero();
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> inlier_matches;  // keypoint indices (id1, id2)
+  Eigen::Matrix3d F = Eigen::Matrix3d::Zero(), E = Eigen::Matrix3d::Zero(),
+                  H = Eigen::Matrix3d::Zero();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>>
+      inlier_matches;  // keypoint indices (id1, id2)
 };
 
 struct Database {
@@ -40,7 +42,9 @@ struct Database {
   std::vector<Camera> cameras;
   std::vector<DatabaseImage> images;
   std::map<std::uint32_t, std::vector<Eigen::Vector2d>> keypoints;  // x, y (first two columns)
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::pair<std::uint32_t, std::uint32_t>>> matches;
+  std::map<std::pair<std::uint32_t, std::uint32_t>,
+           std::vector<std::pair<std::uint32_t, std::uint32_t>>>
+      matches;
   std::map<std::pair<std::uint32_t, std::uint32_t>, TwoViewGeometry> two_view_geometries;
 };
 

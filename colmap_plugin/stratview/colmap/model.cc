@@ -30,15 +30,24 @@ struct ModelInfo {
   int num_params;
 };
 constexpr ModelInfo kModels[] = {
-    {0, "SIMPLE_PINHOLE", 3},        {1, "PINHOLE", 4},
-    {2, "SIMPLE_RADIAL", 4},         {3, "RADIAL", 5},
-    {4, "OPENCV", 8},                {5, "OPENCV_FISHEYE", 8},
-    {6, "FULL_OPENCV", 12},          {7, "FOV", 5},
-    {8, "SIMPLE_RADIAL_FISHEYE", 4}, {9, "RADIAL_FISHEYE", 5},
-    {10, "THIN_PRISM_FISHEYE", 12},  {11, "RAD_TAN_THIN_PRISM_FISHEYE", 16},
-    {12, "SIMPLE_DIVISION", 4},      {13, "DIVISION", 5},
-    {14, "SIMPLE_FISHEYE", 3},       {15, "FISHEYE", 4},
-    {16, "EUCM", 6},                 {17, "EQUIRECTANGULAR", 2},
+    {0, "SIMPLE_PINHOLE", 3},
+    {1, "PINHOLE", 4},
+    {2, "SIMPLE_RADIAL", 4},
+    {3, "RADIAL", 5},
+    {4, "OPENCV", 8},
+    {5, "OPENCV_FISHEYE", 8},
+    {6, "FULL_OPENCV", 12},
+    {7, "FOV", 5},
+    {8, "SIMPLE_RADIAL_FISHEYE", 4},
+    {9, "RADIAL_FISHEYE", 5},
+    {10, "THIN_PRISM_FISHEYE", 12},
+    {11, "RAD_TAN_THIN_PRISM_FISHEYE", 16},
+    {12, "SIMPLE_DIVISION", 4},
+    {13, "DIVISION", 5},
+    {14, "SIMPLE_FISHEYE", 3},
+    {15, "FISHEYE", 4},
+    {16, "EUCM", 6},
+    {17, "EQUIRECTANGULAR", 2},
 };
 
 const ModelInfo* Find(int id) {
@@ -47,7 +56,9 @@ const ModelInfo* Find(int id) {
   return nullptr;
 }
 
-bool SingleFocal(int id) { return id == 0 || id == 2 || id == 3 || id == 8 || id == 9 || id == 12 || id == 14; }
+bool SingleFocal(int id) {
+  return id == 0 || id == 2 || id == 3 || id == 8 || id == 9 || id == 12 || id == 14;
+}
 
 // Normalised ideal (u, v) → normalised distorted, for the models with a pinhole core.
 Eigen::Vector2d DistortNormalised(int id, const std::vector<double>& p, const Eigen::Vector2d& uv) {
@@ -84,7 +95,8 @@ Eigen::Vector2d DistortNormalised(int id, const std::vector<double>& p, const Ei
               v + v * radial + 2 * p2 * u * v + p1 * (r2 + 2 * v * v)};
     }
     case 6: {
-      const double k1 = p[4], k2 = p[5], p1 = p[6], p2 = p[7], k3 = p[8], k4 = p[9], k5 = p[10], k6 = p[11];
+      const double k1 = p[4], k2 = p[5], p1 = p[6], p2 = p[7], k3 = p[8], k4 = p[9], k5 = p[10],
+                   k6 = p[11];
       const double r4 = r2 * r2, r6 = r4 * r2;
       const double radial = (1 + k1 * r2 + k2 * r4 + k3 * r6) / (1 + k4 * r2 + k5 * r4 + k6 * r6);
       return {u * radial + 2 * p1 * u * v + p2 * (r2 + 2 * u * u),
@@ -94,7 +106,8 @@ Eigen::Vector2d DistortNormalised(int id, const std::vector<double>& p, const Ei
       double ut, vt, th;
       fisheye_theta(&ut, &vt, &th);
       const double t2 = th * th;
-      const double f = 1 + p[4] * t2 + p[5] * t2 * t2 + p[6] * t2 * t2 * t2 + p[7] * t2 * t2 * t2 * t2;
+      const double f =
+          1 + p[4] * t2 + p[5] * t2 * t2 + p[6] * t2 * t2 * t2 + p[7] * t2 * t2 * t2 * t2;
       return {ut * f, vt * f};
     }
     case 8:
@@ -114,7 +127,8 @@ Eigen::Vector2d DistortNormalised(int id, const std::vector<double>& p, const Ei
     case 10: {
       double ut, vt, th;
       fisheye_theta(&ut, &vt, &th);
-      const double k1 = p[4], k2 = p[5], p1 = p[6], p2 = p[7], k3 = p[8], k4 = p[9], sx1 = p[10], sy1 = p[11];
+      const double k1 = p[4], k2 = p[5], p1 = p[6], p2 = p[7], k3 = p[8], k4 = p[9], sx1 = p[10],
+                   sy1 = p[11];
       const double s2 = ut * ut + vt * vt, s4 = s2 * s2;
       const double radial = k1 * s2 + k2 * s4 + k3 * s4 * s2 + k4 * s4 * s4;
       return {ut + ut * radial + 2 * p1 * ut * vt + p2 * (s2 + 2 * ut * ut) + sx1 * s2,
@@ -135,8 +149,9 @@ Eigen::Vector2d DistortNormalised(int id, const std::vector<double>& p, const Ei
       return uv * factor;
     }
     default:
-      STRATVIEW_CHECK(false, "camera model " << CameraModelName(id)
-                                              << " has no pinhole core: undistortion is not supported");
+      STRATVIEW_CHECK(false, "camera model "
+                                 << CameraModelName(id)
+                                 << " has no pinhole core: undistortion is not supported");
   }
   return uv;
 }
@@ -168,7 +183,8 @@ int CameraModelIdFromName(const std::string& name) {
 Eigen::Matrix3d Camera::PinholeIntrinsics() const {
   STRATVIEW_CHECK(CameraModelNumParams(model_id) == static_cast<int>(params.size()),
                   "camera " << camera_id << ": model " << CameraModelName(model_id) << " needs "
-                            << CameraModelNumParams(model_id) << " parameters, has " << params.size());
+                            << CameraModelNumParams(model_id) << " parameters, has "
+                            << params.size());
   STRATVIEW_CHECK(model_id != 11 && model_id != 16 && model_id != 17,
                   "camera " << camera_id << ": model " << CameraModelName(model_id)
                             << " is not supported for undistortion to a pinhole camera");
@@ -190,7 +206,8 @@ Eigen::Matrix3d Camera::PinholeIntrinsics() const {
 
 Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& ideal_pixel) const {
   const Eigen::Matrix3d A = PinholeIntrinsics();
-  const Eigen::Vector2d uv((ideal_pixel.x() - A(0, 2)) / A(0, 0), (ideal_pixel.y() - A(1, 2)) / A(1, 1));
+  const Eigen::Vector2d uv((ideal_pixel.x() - A(0, 2)) / A(0, 0),
+                           (ideal_pixel.y() - A(1, 2)) / A(1, 1));
   Eigen::Vector2d d;
   if (model_id == 12 || model_id == 13) {
     // Invert the division model's undistortion by Newton.
@@ -202,7 +219,8 @@ Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& ideal_pixel) const {
       for (int k = 0; k < 2; ++k) {
         Eigen::Vector2d h = Eigen::Vector2d::Zero();
         h(k) = 1e-7 * (1.0 + std::abs(d(k)));
-        J.col(k) = (UndistortDivision(params, d + h) - UndistortDivision(params, d - h)) / (2 * h(k));
+        J.col(k) =
+            (UndistortDivision(params, d + h) - UndistortDivision(params, d - h)) / (2 * h(k));
       }
       d -= J.inverse() * r;
     }
@@ -235,22 +253,26 @@ Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& pixel) const {
       for (int k = 0; k < 2; ++k) {
         Eigen::Vector2d h = Eigen::Vector2d::Zero();
         h(k) = 1e-7 * (1.0 + std::abs(uv(k)));
-        J.col(k) = (DistortNormalised(model_id, params, uv + h) - DistortNormalised(model_id, params, uv - h)) / (2 * h(k));
+        J.col(k) = (DistortNormalised(model_id, params, uv + h) -
+                    DistortNormalised(model_id, params, uv - h)) /
+                   (2 * h(k));
       }
       const double det = J.determinant();
       if (!std::isfinite(det) || std::abs(det) < 1e-14) break;
       uv -= J.inverse() * r;
       if (!uv.allFinite()) break;
     }
-    STRATVIEW_CHECK(converged, "camera " << camera_id << " (" << CameraModelName(model_id)
-                                         << "): undistortion of (" << pixel.x() << ", " << pixel.y()
-                                         << ") did not converge (outside the model's valid field?)");
+    STRATVIEW_CHECK(converged, "camera "
+                                   << camera_id << " (" << CameraModelName(model_id)
+                                   << "): undistortion of (" << pixel.x() << ", " << pixel.y()
+                                   << ") did not converge (outside the model's valid field?)");
   }
   return {A(0, 0) * uv.x() + A(0, 2), A(1, 1) * uv.y() + A(1, 2)};
 }
 
 Eigen::Matrix3d Image::Rotation() const {
-  STRATVIEW_CHECK(qvec.allFinite() && qvec.norm() > 0.0, "image " << image_id << ": invalid quaternion");
+  STRATVIEW_CHECK(qvec.allFinite() && qvec.norm() > 0.0,
+                  "image " << image_id << ": invalid quaternion");
   const Eigen::Quaterniond q(qvec(0), qvec(1), qvec(2), qvec(3));
   return q.normalized().toRotationMatrix();
 }
@@ -278,12 +300,15 @@ void Model::Validate() const {
   for (const auto& p : points3D)
     for (const auto& t : p.track) {
       const auto it = by_id.find(t.image_id);
-      STRATVIEW_CHECK(it != by_id.end(), "point3D " << p.point3D_id << ": track refers to missing image " << t.image_id);
+      STRATVIEW_CHECK(it != by_id.end(), "point3D " << p.point3D_id
+                                                    << ": track refers to missing image "
+                                                    << t.image_id);
       STRATVIEW_CHECK(t.point2D_idx < it->second->points2D.size(),
-                      "point3D " << p.point3D_id << ": keypoint " << t.point2D_idx << " out of range in image " << t.image_id);
+                      "point3D " << p.point3D_id << ": keypoint " << t.point2D_idx
+                                 << " out of range in image " << t.image_id);
       STRATVIEW_CHECK(it->second->points2D[t.point2D_idx].point3D_id == p.point3D_id,
-                      "point3D " << p.point3D_id << ": image " << t.image_id << " keypoint " << t.point2D_idx
-                                 << " does not refer back to it");
+                      "point3D " << p.point3D_id << ": image " << t.image_id << " keypoint "
+                                 << t.point2D_idx << " does not refer back to it");
     }
 }
 

@@ -21,10 +21,24 @@ inline constexpr std::uint64_t kInvalidPoint3DId = ~std::uint64_t{0};
 
 // COLMAP camera model ids (sensor/models.h) and their parameter counts.
 enum class CameraModelId : int {
-  kSimplePinhole = 0, kPinhole = 1, kSimpleRadial = 2, kRadial = 3, kOpenCV = 4,
-  kOpenCVFisheye = 5, kFullOpenCV = 6, kFOV = 7, kSimpleRadialFisheye = 8, kRadialFisheye = 9,
-  kThinPrismFisheye = 10, kRadTanThinPrismFisheye = 11, kSimpleDivision = 12, kDivision = 13,
-  kSimpleFisheye = 14, kFisheye = 15, kEUCM = 16, kEquirectangular = 17,
+  kSimplePinhole = 0,
+  kPinhole = 1,
+  kSimpleRadial = 2,
+  kRadial = 3,
+  kOpenCV = 4,
+  kOpenCVFisheye = 5,
+  kFullOpenCV = 6,
+  kFOV = 7,
+  kSimpleRadialFisheye = 8,
+  kRadialFisheye = 9,
+  kThinPrismFisheye = 10,
+  kRadTanThinPrismFisheye = 11,
+  kSimpleDivision = 12,
+  kDivision = 13,
+  kSimpleFisheye = 14,
+  kFisheye = 15,
+  kEUCM = 16,
+  kEquirectangular = 17,
 };
 // −1 for an unknown id / name.
 int CameraModelNumParams(int model_id);
@@ -106,10 +120,10 @@ struct Frame {
 };
 
 struct Model {
-  std::vector<Camera> cameras;    // file order
+  std::vector<Camera> cameras;  // file order
   std::vector<Image> images;
   std::vector<Point3D> points3D;
-  std::vector<Rig> rigs;          // empty for COLMAP ≤ 3.11 models
+  std::vector<Rig> rigs;  // empty for COLMAP ≤ 3.11 models
   std::vector<Frame> frames;
   bool has_rigs_and_frames = false;
 
@@ -131,10 +145,14 @@ void WriteModelBinary(const Model& model, const std::string& dir);
 void WriteModelText(const Model& model, const std::string& dir);
 
 // Parsers of single files from memory (for tests and fuzzing).
-std::vector<Camera> ParseCamerasBinary(const std::string& bytes, const std::string& name = "cameras.bin");
-std::vector<Image> ParseImagesBinary(const std::string& bytes, const std::string& name = "images.bin");
-std::vector<Point3D> ParsePoints3DBinary(const std::string& bytes, const std::string& name = "points3D.bin");
+std::vector<Camera> ParseCamerasBinary(const std::string& bytes,
+                                       const std::string& name = "cameras.bin");
+std::vector<Image> ParseImagesBinary(const std::string& bytes,
+                                     const std::string& name = "images.bin");
+std::vector<Point3D> ParsePoints3DBinary(const std::string& bytes,
+                                         const std::string& name = "points3D.bin");
 std::vector<Rig> ParseRigsBinary(const std::string& bytes, const std::string& name = "rigs.bin");
-std::vector<Frame> ParseFramesBinary(const std::string& bytes, const std::string& name = "frames.bin");
+std::vector<Frame> ParseFramesBinary(const std::string& bytes,
+                                     const std::string& name = "frames.bin");
 
 }  // namespace stratview::colmap

@@ -1,6 +1,4 @@
 // COLMAP's binary model format (cameras/images/points3D/rigs/frames .bin; model.h).
-#include "stratview/colmap/model.h"
-
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
@@ -14,6 +12,7 @@
 
 #include "stratview/base/byte_io.h"
 #include "stratview/base/check.h"
+#include "stratview/colmap/model.h"
 
 namespace stratview::colmap {
 
@@ -50,7 +49,8 @@ std::vector<Camera> ParseCamerasBinary(const std::string& bytes, const std::stri
     c.width = r.Get<std::uint64_t>();
     c.height = r.Get<std::uint64_t>();
     const int np = CameraModelNumParams(c.model_id);
-    STRATVIEW_CHECK(np >= 0, name << ": camera " << c.camera_id << " has unknown model id " << c.model_id);
+    STRATVIEW_CHECK(np >= 0,
+                    name << ": camera " << c.camera_id << " has unknown model id " << c.model_id);
     r.Need(8 * static_cast<size_t>(np));
     for (int k = 0; k < np; ++k) c.params.push_back(r.Get<double>());
     out.push_back(std::move(c));
@@ -117,7 +117,8 @@ std::vector<Rig> ParseRigsBinary(const std::string& bytes, const std::string& na
     rig.rig_id = r.Get<std::uint32_t>();
     const std::uint32_t num_sensors = r.Count<std::uint32_t>(0);
     STRATVIEW_CHECK(num_sensors >= 1, name << ": rig " << rig.rig_id << " has no sensor");
-    STRATVIEW_CHECK(num_sensors - 1 <= r.Remaining() / 9, name << ": rig " << rig.rig_id << " sensor count exceeds the file");
+    STRATVIEW_CHECK(num_sensors - 1 <= r.Remaining() / 9,
+                    name << ": rig " << rig.rig_id << " sensor count exceeds the file");
     rig.ref_sensor.type = r.Get<std::int32_t>();
     rig.ref_sensor.id = r.Get<std::uint32_t>();
     for (std::uint32_t k = 1; k < num_sensors; ++k) {
@@ -125,7 +126,8 @@ std::vector<Rig> ParseRigsBinary(const std::string& bytes, const std::string& na
       s.sensor.type = r.Get<std::int32_t>();
       s.sensor.id = r.Get<std::uint32_t>();
       const std::uint8_t has_pose = r.Get<std::uint8_t>();
-      STRATVIEW_CHECK(has_pose <= 1, name << ": rig " << rig.rig_id << ": invalid has_pose byte " << int(has_pose));
+      STRATVIEW_CHECK(has_pose <= 1, name << ": rig " << rig.rig_id << ": invalid has_pose byte "
+                                          << int(has_pose));
       s.has_pose = has_pose == 1;
       if (s.has_pose) {
         s.qvec = GetQ(r);
@@ -266,8 +268,10 @@ Model ReadModelBinary(const std::string& dir) {
     STRATVIEW_CHECK(fs::is_regular_file(d / f), "missing " << (d / f).string());
   m.cameras = ParseCamerasBinary(ReadFileBytes(d / "cameras.bin"), (d / "cameras.bin").string());
   m.images = ParseImagesBinary(ReadFileBytes(d / "images.bin"), (d / "images.bin").string());
-  m.points3D = ParsePoints3DBinary(ReadFileBytes(d / "points3D.bin"), (d / "points3D.bin").string());
-  const bool rigs = fs::is_regular_file(d / "rigs.bin"), frames = fs::is_regular_file(d / "frames.bin");
+  m.points3D =
+      ParsePoints3DBinary(ReadFileBytes(d / "points3D.bin"), (d / "points3D.bin").string());
+  const bool rigs = fs::is_regular_file(d / "rigs.bin"),
+             frames = fs::is_regular_file(d / "frames.bin");
   STRATVIEW_CHECK(rigs == frames, dir << ": rigs.bin and frames.bin must come together");
   if (rigs) {
     m.rigs = ParseRigsBinary(ReadFileBytes(d / "rigs.bin"), (d / "rigs.bin").string());

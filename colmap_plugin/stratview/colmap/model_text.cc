@@ -1,6 +1,4 @@
 // COLMAP's text model format (cameras/images/points3D/rigs/frames .txt; model.h).
-#include "stratview/colmap/model.h"
-
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
@@ -14,6 +12,7 @@
 
 #include "stratview/base/byte_io.h"
 #include "stratview/base/check.h"
+#include "stratview/colmap/model.h"
 
 namespace stratview::colmap {
 
@@ -45,7 +44,8 @@ std::vector<std::string> DataLines(const fs::path& p) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') {
-      // images.txt: an empty POINTS2D line is meaningful; keep blank lines there (handled by caller).
+      // images.txt: an empty POINTS2D line is meaningful; keep blank lines there (handled by
+      // caller).
       if (first == std::string::npos) out.push_back("");
       continue;
     }
@@ -70,7 +70,8 @@ class Tokens {
       STRATVIEW_CHECK(used == s.size(), where_ << ": bad number '" << s << "'");
       return v;
     } catch (const std::out_of_range&) {
-      return s[0] == '-' ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+      return s[0] == '-' ? -std::numeric_limits<double>::infinity()
+                         : std::numeric_limits<double>::infinity();
     } catch (const std::invalid_argument&) {
       STRATVIEW_CHECK(false, where_ << ": bad number '" << s << "'");
     }
@@ -142,7 +143,8 @@ Model ReadModelText(const std::string& dir) {
       if (!line.empty() && line[0] == '#') continue;
       lines.push_back(line);
     }
-    while (!lines.empty() && lines.back().find_first_not_of(" \t") == std::string::npos) lines.pop_back();
+    while (!lines.empty() && lines.back().find_first_not_of(" \t") == std::string::npos)
+      lines.pop_back();
     size_t i = 0;
     while (i < lines.size()) {
       if (lines[i].find_first_not_of(" \t") == std::string::npos) {
@@ -172,7 +174,9 @@ Model ReadModelText(const std::string& dir) {
       std::vector<std::string> fields;
       std::string tok;
       while (probe >> tok) fields.push_back(tok);
-      STRATVIEW_CHECK(fields.size() % 3 == 0, "images.txt: POINTS2D of image " << im.image_id << " is not a multiple of 3 values");
+      STRATVIEW_CHECK(fields.size() % 3 == 0, "images.txt: POINTS2D of image "
+                                                  << im.image_id
+                                                  << " is not a multiple of 3 values");
       for (size_t k = 0; k < fields.size() / 3; ++k) {
         Point2D q;
         q.xy.x() = p.Dbl();
@@ -207,7 +211,8 @@ Model ReadModelText(const std::string& dir) {
     }
     m.points3D.push_back(p);
   }
-  const bool rigs = fs::is_regular_file(d / "rigs.txt"), frames = fs::is_regular_file(d / "frames.txt");
+  const bool rigs = fs::is_regular_file(d / "rigs.txt"),
+             frames = fs::is_regular_file(d / "frames.txt");
   STRATVIEW_CHECK(rigs == frames, dir << ": rigs.txt and frames.txt must come together");
   if (rigs) {
     m.has_rigs_and_frames = true;
@@ -294,8 +299,10 @@ void WriteModelText(const Model& m, const std::string& dir) {
       bool first = true;
       for (const auto& p : im.points2D) {
         os << (first ? "" : " ") << Num << p.xy.x() << " " << Num << p.xy.y() << " ";
-        if (p.point3D_id == kInvalidPoint3DId) os << -1;
-        else os << p.point3D_id;
+        if (p.point3D_id == kInvalidPoint3DId)
+          os << -1;
+        else
+          os << p.point3D_id;
         first = false;
       }
       os << "\n";
@@ -308,8 +315,9 @@ void WriteModelText(const Model& m, const std::string& dir) {
     std::ostringstream os;
     os << "# 3D point list with one line of data per point:\n"
        << "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
-       << "# Number of points: " << m.points3D.size() << ", mean track length: "
-       << (m.points3D.empty() ? 0.0 : double(tl) / m.points3D.size()) << "\n";
+       << "# Number of points: " << m.points3D.size()
+       << ", mean track length: " << (m.points3D.empty() ? 0.0 : double(tl) / m.points3D.size())
+       << "\n";
     for (const auto& p : m.points3D) {
       os << p.point3D_id;
       for (int k = 0; k < 3; ++k) os << " " << Num << p.xyz(k);
@@ -327,10 +335,11 @@ void WriteModelText(const Model& m, const std::string& dir) {
           "SENSOR_ID, HAS_POSE, [QW, QX, QY, QZ, TX, TY, TZ])\n"
        << "# Number of rigs: " << m.rigs.size() << "\n";
     for (const auto& r : m.rigs) {
-      os << r.rig_id << " " << r.sensors.size() + 1 << " " << SensorTypeName(r.ref_sensor.type) << " "
-         << r.ref_sensor.id;
+      os << r.rig_id << " " << r.sensors.size() + 1 << " " << SensorTypeName(r.ref_sensor.type)
+         << " " << r.ref_sensor.id;
       for (const auto& s : r.sensors) {
-        os << " " << SensorTypeName(s.sensor.type) << " " << s.sensor.id << " " << (s.has_pose ? 1 : 0);
+        os << " " << SensorTypeName(s.sensor.type) << " " << s.sensor.id << " "
+           << (s.has_pose ? 1 : 0);
         if (s.has_pose) {
           for (int k = 0; k < 4; ++k) os << " " << Num << s.qvec(k);
           for (int k = 0; k < 3; ++k) os << " " << Num << s.tvec(k);
@@ -349,7 +358,8 @@ void WriteModelText(const Model& m, const std::string& dir) {
       for (int k = 0; k < 4; ++k) fs_ << " " << Num << f.qvec(k);
       for (int k = 0; k < 3; ++k) fs_ << " " << Num << f.tvec(k);
       fs_ << " " << f.data.size();
-      for (const auto& dd : f.data) fs_ << " " << SensorTypeName(dd.sensor.type) << " " << dd.sensor.id << " " << dd.data_id;
+      for (const auto& dd : f.data)
+        fs_ << " " << SensorTypeName(dd.sensor.type) << " " << dd.sensor.id << " " << dd.data_id;
       fs_ << "\n";
     }
     WriteFileBytes(d / "frames.txt", fs_.str());

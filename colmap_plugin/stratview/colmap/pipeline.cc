@@ -38,7 +38,8 @@ ProjectiveImport ImportProjective(const Model& model, const Eigen::Matrix4d& H) 
     for (size_t k = 0; k < im.points2D.size(); ++k) {
       const auto it = point_index.find(im.points2D[k].point3D_id);
       if (im.points2D[k].point3D_id == kInvalidPoint3DId || it == point_index.end()) continue;
-      out.observations.push_back({static_cast<int>(i), it->second, cam.Undistort(im.points2D[k].xy)});
+      out.observations.push_back(
+          {static_cast<int>(i), it->second, cam.Undistort(im.points2D[k].xy)});
       out.keypoints.emplace_back(static_cast<int>(i), static_cast<int>(k));
     }
   }
@@ -52,7 +53,8 @@ SpaceQuery SpaceQueryFromModel(const Model& model) {
   q.cameras = imp.cameras;
   const Eigen::Vector2d none = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   q.observations.assign(imp.cameras.size(), Vector2dList(imp.points.size(), none));
-  for (const auto& o : imp.observations) q.observations[static_cast<size_t>(o.camera)][static_cast<size_t>(o.point)] = o.x;
+  for (const auto& o : imp.observations)
+    q.observations[static_cast<size_t>(o.camera)][static_cast<size_t>(o.point)] = o.x;
   return q;
 }
 
@@ -79,28 +81,36 @@ Eigen::Vector4d Quaternion(const Eigen::Matrix3d& R) {
 
 // A COLMAP camera of the metric stage's model: intrinsics A (zero skew) and distortion d =
 // (k1, k2, p1, p2) (camera/distortion.h, the same formulas as COLMAP's models).
-Camera MetricCamera(std::uint32_t id, CameraModel model, const Eigen::Matrix3d& A, const Eigen::Vector4d& d,
-                    std::uint64_t w, std::uint64_t h) {
+Camera MetricCamera(std::uint32_t id, CameraModel model, const Eigen::Matrix3d& A,
+                    const Eigen::Vector4d& d, std::uint64_t w, std::uint64_t h) {
   const double f = HasSquarePixels(model) ? 0.5 * (A(0, 0) + A(1, 1)) : A(0, 0);
   switch (model) {
     case CameraModel::kSimplePinhole:
-      return Camera{id, static_cast<int>(CameraModelId::kSimplePinhole), w, h, {f, A(0, 2), A(1, 2)}};
+      return Camera{
+          id, static_cast<int>(CameraModelId::kSimplePinhole), w, h, {f, A(0, 2), A(1, 2)}};
     case CameraModel::kSimpleRadial:
-      return Camera{id, static_cast<int>(CameraModelId::kSimpleRadial), w, h, {f, A(0, 2), A(1, 2), d(0)}};
+      return Camera{
+          id, static_cast<int>(CameraModelId::kSimpleRadial), w, h, {f, A(0, 2), A(1, 2), d(0)}};
     case CameraModel::kRadial:
-      return Camera{id, static_cast<int>(CameraModelId::kRadial), w, h, {f, A(0, 2), A(1, 2), d(0), d(1)}};
+      return Camera{
+          id, static_cast<int>(CameraModelId::kRadial), w, h, {f, A(0, 2), A(1, 2), d(0), d(1)}};
     case CameraModel::kOpenCV:
-      return Camera{id, static_cast<int>(CameraModelId::kOpenCV), w, h,
+      return Camera{id,
+                    static_cast<int>(CameraModelId::kOpenCV),
+                    w,
+                    h,
                     {A(0, 0), A(1, 1), A(0, 2), A(1, 2), d(0), d(1), d(2), d(3)}};
     case CameraModel::kPinhole:
       break;
   }
-  return Camera{id, static_cast<int>(CameraModelId::kPinhole), w, h, {A(0, 0), A(1, 1), A(0, 2), A(1, 2)}};
+  return Camera{
+      id, static_cast<int>(CameraModelId::kPinhole), w, h, {A(0, 0), A(1, 1), A(0, 2), A(1, 2)}};
 }
 
 // COLMAP camera id of a view: one per intrinsics block (shared, groups with changes, per view).
 std::uint32_t CameraIdOf(const SelfCalibrationResult& r, size_t view) {
-  if (!r.intrinsics_groups.empty()) return static_cast<std::uint32_t>(r.intrinsics_groups[view] + 1);
+  if (!r.intrinsics_groups.empty())
+    return static_cast<std::uint32_t>(r.intrinsics_groups[view] + 1);
   return r.intrinsics == "constant" ? 1u : static_cast<std::uint32_t>(view + 1);
 }
 
@@ -110,22 +120,27 @@ Eigen::Vector4d DistortionOf(const SelfCalibrationResult& r, size_t view) {
 
 }  // namespace
 
-Model MetricModel(const Model& source, const ProjectiveImport& imp, const SelfCalibrationResult& r) {
-  STRATVIEW_CHECK(r.HasMetricModel(), "the upgrade did not succeed (" << r.status << "): " << r.reason);
-  STRATVIEW_CHECK(r.cameras.size() == source.images.size() && r.points.size() == source.points3D.size(),
-                  "the result does not match the model (" << r.cameras.size() << " cameras, "
-                                                          << r.points.size() << " points)");
+Model MetricModel(const Model& source, const ProjectiveImport& imp,
+                  const SelfCalibrationResult& r) {
+  STRATVIEW_CHECK(r.HasMetricModel(),
+                  "the upgrade did not succeed (" << r.status << "): " << r.reason);
+  STRATVIEW_CHECK(
+      r.cameras.size() == source.images.size() && r.points.size() == source.points3D.size(),
+      "the result does not match the model (" << r.cameras.size() << " cameras, " << r.points.size()
+                                              << " points)");
   Model m;
   std::set<std::uint32_t> written;
   std::map<std::pair<int, int>, Eigen::Vector2d> undistorted;
-  for (size_t k = 0; k < imp.keypoints.size(); ++k) undistorted[imp.keypoints[k]] = imp.observations[k].x;
+  for (size_t k = 0; k < imp.keypoints.size(); ++k)
+    undistorted[imp.keypoints[k]] = imp.observations[k].x;
   for (size_t i = 0; i < source.images.size(); ++i) {
     const Image& src = source.images[i];
     const Camera& sc = source.CameraById(src.camera_id);
     const CameraDecomposition d = DecomposeCamera(r.cameras[i]);
     const std::uint32_t cid = CameraIdOf(r, i);
     if (!written.count(cid) && written.insert(cid).second)
-      m.cameras.push_back(MetricCamera(cid, r.camera_model, d.A, DistortionOf(r, i), sc.width, sc.height));
+      m.cameras.push_back(
+          MetricCamera(cid, r.camera_model, d.A, DistortionOf(r, i), sc.width, sc.height));
     Image im;
     im.image_id = src.image_id;
     im.name = src.name;
@@ -135,8 +150,10 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp, const SelfCa
     for (size_t k = 0; k < src.points2D.size(); ++k) {
       Point2D p = src.points2D[k];
       const auto it = undistorted.find({static_cast<int>(i), static_cast<int>(k)});
-      if (it != undistorted.end()) p.xy = it->second;
-      else p.xy = sc.Undistort(p.xy);
+      if (it != undistorted.end())
+        p.xy = it->second;
+      else
+        p.xy = sc.Undistort(p.xy);
       im.points2D.push_back(p);
     }
     m.images.push_back(im);
@@ -151,10 +168,12 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp, const SelfCa
 }
 
 void ReconstructOptions::Check() const {
-  STRATVIEW_CHECK(intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
-                  "intrinsics must be 'constant', 'per_image' or 'auto', got '" << intrinsics << "'");
+  STRATVIEW_CHECK(
+      intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
+      "intrinsics must be 'constant', 'per_image' or 'auto', got '" << intrinsics << "'");
   STRATVIEW_CHECK(min_inliers >= 8, "min_inliers must be ≥ 8");
-  STRATVIEW_CHECK(std::isfinite(outlier_threshold) && outlier_threshold > 0.0, "outlier_threshold must be positive");
+  STRATVIEW_CHECK(std::isfinite(outlier_threshold) && outlier_threshold > 0.0,
+                  "outlier_threshold must be positive");
   STRATVIEW_CHECK(min_track_length >= 2, "min_track_length must be ≥ 2");
 }
 
@@ -220,10 +239,13 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     used.insert(ids.second);
   }
   STRATVIEW_CHECK(pairs.size() >= 1 && used.size() >= 2,
-                  "the database has no verified image pair with ≥ " << options.min_inliers << " inlier matches");
+                  "the database has no verified image pair with ≥ " << options.min_inliers
+                                                                    << " inlier matches");
   std::map<std::uint32_t, int> view;
   for (const auto& im : db.images)
-    if (used.count(im.image_id)) view[im.image_id] = static_cast<int>(res.image_ids.size()), res.image_ids.push_back(im.image_id);
+    if (used.count(im.image_id))
+      view[im.image_id] = static_cast<int>(res.image_ids.size()),
+      res.image_ids.push_back(im.image_id);
   // Nodes = (view, keypoint); tracks by union–find over the inlier matches.
   std::vector<int> offset(res.image_ids.size() + 1, 0);
   for (size_t v = 0; v < res.image_ids.size(); ++v)
@@ -234,7 +256,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     const int na = offset[va + 1] - offset[va], nb = offset[vb + 1] - offset[vb];
     for (const auto& [a, b] : g->inlier_matches) {
       STRATVIEW_CHECK(static_cast<int>(a) < na && static_cast<int>(b) < nb,
-                      "inlier match (" << a << ", " << b << ") out of range for images " << ids.first << ", " << ids.second);
+                      "inlier match (" << a << ", " << b << ") out of range for images "
+                                       << ids.first << ", " << ids.second);
       uf.Unite(offset[va] + static_cast<int>(a), offset[vb] + static_cast<int>(b));
     }
   }
@@ -249,12 +272,16 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     std::set<int> views;
     bool conflict = false;
     for (int node : nodes) {
-      const int v = static_cast<int>(std::upper_bound(offset.begin(), offset.end(), node) - offset.begin()) - 1;
+      const int v =
+          static_cast<int>(std::upper_bound(offset.begin(), offset.end(), node) - offset.begin()) -
+          1;
       conflict |= !views.insert(v).second;
     }
     if (conflict) continue;  // two keypoints of one image in a track: a mismatch, dropped
     for (int node : nodes) {
-      const int v = static_cast<int>(std::upper_bound(offset.begin(), offset.end(), node) - offset.begin()) - 1;
+      const int v =
+          static_cast<int>(std::upper_bound(offset.begin(), offset.end(), node) - offset.begin()) -
+          1;
       const int k = node - offset[v];
       obs.push_back({v, track_id, db.keypoints.at(res.image_ids[v])[k]});
       obs_kp.emplace_back(v, k);
@@ -274,7 +301,9 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   Vector4dList X;
   std::vector<std::uint32_t> reg_ids;
   for (size_t v = 0; v < res.image_ids.size(); ++v)
-    if (pr.registered[v]) vmap[v] = static_cast<int>(Ps.size()), Ps.push_back(pr.cameras[v]), reg_ids.push_back(res.image_ids[v]);
+    if (pr.registered[v])
+      vmap[v] = static_cast<int>(Ps.size()), Ps.push_back(pr.cameras[v]),
+      reg_ids.push_back(res.image_ids[v]);
   for (int p = 0; p < track_id; ++p)
     if (pr.triangulated[p]) pmap[p] = static_cast<int>(X.size()), X.push_back(pr.points[p]);
   std::vector<Observation> used_obs;
@@ -294,7 +323,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   if (lo.principal_points.empty()) {
     for (std::uint32_t id : reg_ids) {
       const Camera& cam = DbCamera(db, id);
-      lo.principal_points.emplace_back(0.5 * static_cast<double>(cam.width), 0.5 * static_cast<double>(cam.height));
+      lo.principal_points.emplace_back(0.5 * static_cast<double>(cam.width),
+                                       0.5 * static_cast<double>(cam.height));
     }
   }
   if (Ps.size() < 2) {
@@ -304,7 +334,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   res.ladder_cameras = Ps;
   res.ladder_points = X;
   res.ladder_observations = used_obs;
-  ReportProgress(options.progress, "self-calibration", static_cast<int>(Ps.size()), static_cast<int>(res.image_ids.size()));
+  ReportProgress(options.progress, "self-calibration", static_cast<int>(Ps.size()),
+                 static_cast<int>(res.image_ids.size()));
   res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
   res.status = res.ladder.StatusName();
   ReportProgress(options.progress, "metric model", 0, 0);
@@ -313,7 +344,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   std::set<std::uint32_t> written;
   Model& m = res.model;
   std::map<std::pair<int, int>, std::uint64_t> point_of;  // (view, keypoint) → point3D_id
-  for (size_t k = 0; k < used_obs.size(); ++k) point_of[used_kp[k]] = static_cast<std::uint64_t>(used_obs[k].point) + 1;
+  for (size_t k = 0; k < used_obs.size(); ++k)
+    point_of[used_kp[k]] = static_cast<std::uint64_t>(used_obs[k].point) + 1;
   for (size_t v = 0; v < Ps.size(); ++v) {
     const std::uint32_t id = reg_ids[v];
     const int vi = view.at(id);
@@ -321,8 +353,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     const CameraDecomposition d = DecomposeCamera(res.ladder.cameras[v]);
     const std::uint32_t cid = CameraIdOf(res.ladder, v);
     if (!written.count(cid) && written.insert(cid).second)
-      m.cameras.push_back(MetricCamera(cid, res.ladder.camera_model, d.A, DistortionOf(res.ladder, v),
-                                       dcam.width, dcam.height));
+      m.cameras.push_back(MetricCamera(cid, res.ladder.camera_model, d.A,
+                                       DistortionOf(res.ladder, v), dcam.width, dcam.height));
     Image im;
     im.image_id = id;
     im.name = DbImage(db, id).name;
@@ -341,12 +373,14 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   std::vector<double> err2(X.size(), 0.0);
   for (size_t k = 0; k < used_obs.size(); ++k) {
     const auto& o = used_obs[k];
-    pts[o.point].track.push_back({reg_ids[o.camera], static_cast<std::uint32_t>(used_kp[k].second)});
+    pts[o.point].track.push_back(
+        {reg_ids[o.camera], static_cast<std::uint32_t>(used_kp[k].second)});
     const Eigen::Vector4d& Xm = res.ladder.points[o.point];
     if (Xm(3) == 0.0) continue;
     const CameraDecomposition dc = DecomposeCamera(res.ladder.cameras[o.camera]);
     const Eigen::Vector3d Xc = dc.R * Xm.hnormalized() + dc.T;
-    err2[o.point] += (ProjectWithDistortion(dc.A, DistortionOf(res.ladder, o.camera), Xc) - o.x).squaredNorm();
+    err2[o.point] +=
+        (ProjectWithDistortion(dc.A, DistortionOf(res.ladder, o.camera), Xc) - o.x).squaredNorm();
   }
   for (size_t p = 0; p < X.size(); ++p) {
     const Eigen::Vector4d& Xm = res.ladder.points[p];
@@ -360,7 +394,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   for (const auto& p : m.points3D) kept.insert(p.point3D_id);
   for (auto& im : m.images)
     for (auto& p : im.points2D)
-      if (p.point3D_id != kInvalidPoint3DId && !kept.count(p.point3D_id)) p.point3D_id = kInvalidPoint3DId;
+      if (p.point3D_id != kInvalidPoint3DId && !kept.count(p.point3D_id))
+        p.point3D_id = kInvalidPoint3DId;
   m.Validate();
   return res;
 }

@@ -20,14 +20,15 @@ namespace stratview::colmap {
 // A model as a projective reconstruction: P_i = A_i [R_i | t_i] H⁻¹ with A_i the pinhole core of
 // the image's camera, points H X, observations undistorted to ideal pinhole pixels.
 struct ProjectiveImport {
-  Matrix34dList cameras;                    // one per image, model order
-  Vector4dList points;                      // one per point3D, model order
-  std::vector<Observation> observations;    // camera = image index, point = point index
+  Matrix34dList cameras;                       // one per image, model order
+  Vector4dList points;                         // one per point3D, model order
+  std::vector<Observation> observations;       // camera = image index, point = point index
   std::vector<std::pair<int, int>> keypoints;  // (image index, point2D_idx) per observation
-  std::vector<Eigen::Matrix3d> intrinsics;  // A_i
+  std::vector<Eigen::Matrix3d> intrinsics;     // A_i
   Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
 };
-ProjectiveImport ImportProjective(const Model& model, const Eigen::Matrix4d& H = Eigen::Matrix4d::Identity());
+ProjectiveImport ImportProjective(const Model& model,
+                                  const Eigen::Matrix4d& H = Eigen::Matrix4d::Identity());
 
 // A model as a query of a space invariant index (recognition/index.h): its points, the cameras
 // A_i [R_i | t_i] of its images and, per image, the undistorted observation of each point (NaN
@@ -41,7 +42,8 @@ Eigen::Matrix4d RandomSpaceHomography(std::uint64_t seed);
 // the result's camera model with its distortion (one shared camera for constant intrinsics, else
 // one per image), poses from the
 // metric cameras, points from the result, names/ids/tracks of `source`, undistorted keypoints.
-Model MetricModel(const Model& source, const ProjectiveImport& imported, const SelfCalibrationResult& result);
+Model MetricModel(const Model& source, const ProjectiveImport& imported,
+                  const SelfCalibrationResult& result);
 
 struct ReconstructOptions {
   std::string intrinsics = "constant";  // "constant", "per_image" or "auto"
@@ -52,7 +54,7 @@ struct ReconstructOptions {
   // distortion estimated in the metric bundle adjustment). COLMAP's default.
   CameraModel camera_model = CameraModel::kSimpleRadial;
   int min_track_length = 2;
-  SelfCalibrationOptions ladder;        // intrinsics/principal_points are set from the above
+  SelfCalibrationOptions ladder;  // intrinsics/principal_points are set from the above
   // Stages ("tracks", "projective" with views registered / total, "self-calibration",
   // "metric model") as they start or progress; empty: silent (base/progress.h).
   ProgressCallback progress;
@@ -60,21 +62,22 @@ struct ReconstructOptions {
 };
 
 struct ReconstructResult {
-  Model model;                          // metric (empty cameras if the ladder failed)
+  Model model;  // metric (empty cameras if the ladder failed)
   SelfCalibrationResult ladder;
   ProjectiveReconstruction projective;
-  std::vector<std::uint32_t> image_ids; // per view index
+  std::vector<std::uint32_t> image_ids;  // per view index
   // The ladder's input: the registered views' projective cameras, the triangulated tracks and
   // their inlier observations (indices into these two lists; pixels).
   Matrix34dList ladder_cameras;
   Vector4dList ladder_points;
   std::vector<Observation> ladder_observations;
   int num_tracks = 0, num_observations = 0, num_pairs = 0;
-  std::string status;                   // the ladder's status, or why reconstruction failed
+  std::string status;  // the ladder's status, or why reconstruction failed
 };
 
 // Throws std::invalid_argument for a database without usable images or pairs.
-ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructOptions& options = {});
+ReconstructResult ReconstructFromDatabase(const Database& db,
+                                          const ReconstructOptions& options = {});
 
 // The upgrade of a COLMAP model (`stratview upgrade`, sv_colmap_upgrade): its metric frame is
 // discarded by a random space homography (seeded), the ladder runs with square pixels and the
@@ -83,8 +86,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
 struct UpgradeOptions {
   std::string intrinsics = "constant";  // "constant", "per_image" or "auto"
   CameraModel camera_model = CameraModel::kSimpleRadial;
-  std::uint64_t seed = 0;               // of the homography that discards the metric frame
-  SelfCalibrationOptions ladder;        // intrinsics, camera model, principal points set from the above
+  std::uint64_t seed = 0;         // of the homography that discards the metric frame
+  SelfCalibrationOptions ladder;  // intrinsics, camera model, principal points set from the above
 };
 struct UpgradeResult {
   Model model;  // metric; empty unless ladder.HasMetricModel()

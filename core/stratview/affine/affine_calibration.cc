@@ -14,8 +14,8 @@ namespace stratview {
 Eigen::Matrix3d InfinityHomographyFromVanishingPoints(const Eigen::Matrix3d& F,
                                                       const Vector3dList& v1,
                                                       const Vector3dList& v2) {
-  STRATVIEW_CHECK(v1.size() >= 3, "at least three pairs of vanishing points are needed, got "
-                                      << v1.size());
+  STRATVIEW_CHECK(v1.size() >= 3,
+                  "at least three pairs of vanishing points are needed, got " << v1.size());
   return HomographyFromFundamentalAndPoints(F, v1, v2);
 }
 

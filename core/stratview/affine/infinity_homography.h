@@ -70,14 +70,14 @@ enum class UnimodularNormalization { kUnitDeterminant, kUnitTranslation };
 struct UnimodularPair {
   Eigen::Matrix3d Q;
   Eigen::Vector3d s;
-  Eigen::Matrix4d U;   // 𝒰, with det of its 3×3 block = 1
-  double kappa1 = 1.0;  // P̃1 = kappa1 [I | 0] U
-  double kappa2 = 1.0;  // P̃2 = kappa2 [Q | s] U
+  Eigen::Matrix4d U;                                       // 𝒰, with det of its 3×3 block = 1
+  double kappa1 = 1.0;                                     // P̃1 = kappa1 [I | 0] U
+  double kappa2 = 1.0;                                     // P̃2 = kappa2 [Q | s] U
   static ParameterCount Parameters() { return {11, 11}; }  // Q, s: 11 once one scale is fixed
 };
-UnimodularPair Unimodular(const Matrix3x4d& P1, const Matrix3x4d& P2,
-                          UnimodularNormalization normalization =
-                              UnimodularNormalization::kUnitDeterminant);
+UnimodularPair Unimodular(
+    const Matrix3x4d& P1, const Matrix3x4d& P2,
+    UnimodularNormalization normalization = UnimodularNormalization::kUnitDeterminant);
 
 // eq. (55): ν_Π for the world plane π (4-vector, πᵀX = 0), scale-consistent with H∞ and e2.
 // Throws if the plane passes through the first centre (H_Π undefined).

@@ -67,8 +67,10 @@ PlaneAtInfinity PlaneAtInfinityFromHomography(const Matrix3x4d& P1, const Matrix
   const Eigen::Vector4d y = A.colPivHouseholderQr().solve(b);
   PlaneAtInfinity out;
   out.residual = (A * y - b).norm() / b.norm();
-  STRATVIEW_CHECK(out.residual <= tol, "H_inf_12 is not compatible with the pair (relative "
-                                       "residual " << out.residual << " > " << tol << ")");
+  STRATVIEW_CHECK(out.residual <= tol,
+                  "H_inf_12 is not compatible with the pair (relative "
+                  "residual "
+                      << out.residual << " > " << tol << ")");
   const Eigen::Vector4d pi_canonical(y(1), y(2), y(3), 1.0);
   out.plane = (c.T.transpose() * pi_canonical).normalized();  // πᵀX = π′ᵀ(T X)
   return out;
@@ -101,7 +103,8 @@ PropagatedInfinityHomographies PropagateInfinityHomography(const Eigen::Matrix3d
                                                            const Eigen::Matrix3d& H_inf_12) {
   PropagatedInfinityHomographies out;
   out.cameras = ThreeViewFromFundamentals(F12, F13, F23);
-  const PlaneAtInfinity pi = PlaneAtInfinityFromHomography(out.cameras.P1, out.cameras.P2, H_inf_12);
+  const PlaneAtInfinity pi =
+      PlaneAtInfinityFromHomography(out.cameras.P1, out.cameras.P2, H_inf_12);
   out.plane_at_infinity = pi.plane;
   out.H23 = NormalizeForDisplay(HomographyFromPlane(out.cameras.P2, out.cameras.P3, pi.plane));
   out.H13 = NormalizeForDisplay(HomographyFromPlane(out.cameras.P1, out.cameras.P3, pi.plane));

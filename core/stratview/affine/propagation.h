@@ -43,7 +43,8 @@ struct PlaneAtInfinity {
   double residual = 0.0;
 };
 PlaneAtInfinity PlaneAtInfinityFromHomography(const Matrix3x4d& P1, const Matrix3x4d& P2,
-                                              const Eigen::Matrix3d& H_inf_12, double tol = kMeasuredTolerance);
+                                              const Eigen::Matrix3d& H_inf_12,
+                                              double tol = kMeasuredTolerance);
 
 // The homography from view i to view j induced by the plane π (x_j ∼ H x_i for its points).
 // Throws if π contains the centre of camera i.

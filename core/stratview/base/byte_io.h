@@ -58,7 +58,8 @@ class ByteReader {
   }
   std::string CString() {
     const size_t end = b_.find('\0', pos_);
-    STRATVIEW_CHECK(end != std::string::npos, name_ << ": unterminated string at byte " << pos_ << " (truncated file?)");
+    STRATVIEW_CHECK(end != std::string::npos,
+                    name_ << ": unterminated string at byte " << pos_ << " (truncated file?)");
     std::string s = b_.substr(pos_, end - pos_);
     pos_ = end + 1;
     return s;
@@ -73,12 +74,14 @@ class ByteReader {
     return n;
   }
   void Need(size_t n, const char* what = "a value") const {
-    STRATVIEW_CHECK(n <= Remaining(), name_ << ": truncated at byte " << pos_ << " (reading " << what << ": needs " << n
-                                            << " more bytes, " << Remaining() << " left)");
+    STRATVIEW_CHECK(n <= Remaining(), name_ << ": truncated at byte " << pos_ << " (reading "
+                                            << what << ": needs " << n << " more bytes, "
+                                            << Remaining() << " left)");
   }
   void Align(size_t k = 8) { pos_ = (pos_ + k - 1) / k * k; }
   void End() const {
-    STRATVIEW_CHECK(pos_ == b_.size(), name_ << ": " << Remaining() << " trailing bytes after the last record");
+    STRATVIEW_CHECK(pos_ == b_.size(),
+                    name_ << ": " << Remaining() << " trailing bytes after the last record");
   }
   size_t Remaining() const { return pos_ <= b_.size() ? b_.size() - pos_ : 0; }
   size_t at() const { return pos_; }

@@ -13,13 +13,13 @@ namespace stratview {
   throw std::invalid_argument(message);
 }
 
-#define STRATVIEW_CHECK(condition, message)          \
-  do {                                               \
-    if (!(condition)) {                              \
-      std::ostringstream stratview_check_stream_;    \
-      stratview_check_stream_ << message;            \
+#define STRATVIEW_CHECK(condition, message)                     \
+  do {                                                          \
+    if (!(condition)) {                                         \
+      std::ostringstream stratview_check_stream_;               \
+      stratview_check_stream_ << message;                       \
       ::stratview::ThrowInvalid(stratview_check_stream_.str()); \
-    }                                                \
+    }                                                           \
   } while (false)
 
 // Throws if any entry of `m` is NaN or ±Inf.

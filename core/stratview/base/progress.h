@@ -11,7 +11,8 @@ namespace stratview {
 
 using ProgressCallback = std::function<void(const std::string& stage, int done, int total)>;
 
-inline void ReportProgress(const ProgressCallback& cb, const std::string& stage, int done, int total) {
+inline void ReportProgress(const ProgressCallback& cb, const std::string& stage, int done,
+                           int total) {
   if (cb) cb(stage, done, total);
 }
 

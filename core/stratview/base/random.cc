@@ -33,7 +33,7 @@ Eigen::Matrix3d Random::Intrinsics() {
   const double aspect = Uniform(0.8, 1.25);
   Eigen::Matrix3d A;
   A << f, Uniform(-5.0, 5.0), 320.0 + Uniform(-100.0, 100.0),  //
-      0.0, f * aspect, 240.0 + Uniform(-100.0, 100.0),          //
+      0.0, f * aspect, 240.0 + Uniform(-100.0, 100.0),         //
       0.0, 0.0, 1.0;
   return A;
 }
@@ -43,7 +43,8 @@ Matrix3x4d Random::CameraWithIntrinsics(const Eigen::Matrix3d& A) {
   Eigen::Vector3d dir(Normal(), Normal(), Normal());
   dir.normalize();
   const Eigen::Vector3d centre = Uniform(4.0, 8.0) * dir;
-  const Eigen::Vector3d z = (-centre + 0.3 * Eigen::Vector3d(Normal(), Normal(), Normal())).normalized();
+  const Eigen::Vector3d z =
+      (-centre + 0.3 * Eigen::Vector3d(Normal(), Normal(), Normal())).normalized();
   Eigen::Vector3d up(Normal(), Normal(), Normal());
   const Eigen::Vector3d x = up.cross(z).normalized();
   const Eigen::Vector3d y = z.cross(x);

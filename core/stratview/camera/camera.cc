@@ -186,11 +186,16 @@ CameraClass ClassifyCamera(const Matrix3x4d& P, const CameraClassOptions& option
 
 std::string CameraClassName(CameraClass c) {
   switch (c) {
-    case CameraClass::kGeneralProjective: return "general_projective";
-    case CameraClass::kFinite: return "finite";
-    case CameraClass::kZeroSkew: return "zero_skew";
-    case CameraClass::kPinhole: return "pinhole";
-    case CameraClass::kCalibrated: return "calibrated";
+    case CameraClass::kGeneralProjective:
+      return "general_projective";
+    case CameraClass::kFinite:
+      return "finite";
+    case CameraClass::kZeroSkew:
+      return "zero_skew";
+    case CameraClass::kPinhole:
+      return "pinhole";
+    case CameraClass::kCalibrated:
+      return "calibrated";
   }
   return "unknown";
 }

@@ -10,18 +10,25 @@ CameraModel CameraModelFromName(const std::string& name) {
   if (name == "SIMPLE_RADIAL") return CameraModel::kSimpleRadial;
   if (name == "RADIAL") return CameraModel::kRadial;
   if (name == "OPENCV") return CameraModel::kOpenCV;
-  STRATVIEW_CHECK(false, "camera_model must be SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL or "
-                         "OPENCV, got '" << name << "'");
+  STRATVIEW_CHECK(false,
+                  "camera_model must be SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL or "
+                  "OPENCV, got '"
+                      << name << "'");
   return CameraModel::kPinhole;
 }
 
 const char* CameraModelName(CameraModel model) {
   switch (model) {
-    case CameraModel::kSimplePinhole: return "SIMPLE_PINHOLE";
-    case CameraModel::kPinhole: return "PINHOLE";
-    case CameraModel::kSimpleRadial: return "SIMPLE_RADIAL";
-    case CameraModel::kRadial: return "RADIAL";
-    case CameraModel::kOpenCV: return "OPENCV";
+    case CameraModel::kSimplePinhole:
+      return "SIMPLE_PINHOLE";
+    case CameraModel::kPinhole:
+      return "PINHOLE";
+    case CameraModel::kSimpleRadial:
+      return "SIMPLE_RADIAL";
+    case CameraModel::kRadial:
+      return "RADIAL";
+    case CameraModel::kOpenCV:
+      return "OPENCV";
   }
   return "PINHOLE";
 }
@@ -33,10 +40,13 @@ bool HasSquarePixels(CameraModel model) {
 
 int RadialCoefficients(CameraModel model) {
   switch (model) {
-    case CameraModel::kSimpleRadial: return 1;
+    case CameraModel::kSimpleRadial:
+      return 1;
     case CameraModel::kRadial:
-    case CameraModel::kOpenCV: return 2;
-    default: return 0;
+    case CameraModel::kOpenCV:
+      return 2;
+    default:
+      return 0;
   }
 }
 

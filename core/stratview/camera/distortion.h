@@ -33,7 +33,7 @@ enum class CameraModel {
 // std::invalid_argument for others.
 CameraModel CameraModelFromName(const std::string& name);
 const char* CameraModelName(CameraModel model);
-bool HasSquarePixels(CameraModel model);  // one focal length
+bool HasSquarePixels(CameraModel model);    // one focal length
 int RadialCoefficients(CameraModel model);  // 0, 1 or 2
 bool HasTangential(CameraModel model);
 

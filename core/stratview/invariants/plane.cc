@@ -44,7 +44,8 @@ Eigen::MatrixXd ConditionHomogeneous(const Eigen::MatrixXd& V, bool points) {
 namespace {
 
 Eigen::Matrix3Xd Stack(const Vector3dList& v, size_t expected, const char* what, bool points) {
-  STRATVIEW_CHECK(v.size() == expected, "expected " << expected << " " << what << ", got " << v.size());
+  STRATVIEW_CHECK(v.size() == expected,
+                  "expected " << expected << " " << what << ", got " << v.size());
   Eigen::Matrix3Xd M(3, v.size());
   for (size_t i = 0; i < v.size(); ++i) M.col(i) = v[i];
   return ConditionHomogeneous(M, points);
@@ -57,13 +58,14 @@ double Det3(const Eigen::Matrix3Xd& M, int i, int j, int k) {
 }
 
 // Cross ratio of four collinear (dual: concurrent) unit vectors, eq. (13) ordering.
-double CrossRatioConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o, const char* what,
-                             const char* relation) {
+double CrossRatioConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o,
+                             const char* what, const char* relation) {
   Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(M, Eigen::ComputeFullU);
   const Eigen::Vector3d s = svd.singularValues();
   STRATVIEW_CHECK(s(1) > o.degenerate_tolerance * s(0), "the four " << what << " coincide");
-  STRATVIEW_CHECK(s(2) <= o.max_noncollinearity * s(1),
-                  "the four " << what << " are not " << relation << " (σ3/σ2 = " << s(2) / s(1) << ")");
+  STRATVIEW_CHECK(s(2) <= o.max_noncollinearity * s(1), "the four "
+                                                            << what << " are not " << relation
+                                                            << " (σ3/σ2 = " << s(2) / s(1) << ")");
   const Eigen::Vector3d aux = svd.matrixU().col(2);  // the fitted line (point), off every element
   auto b = [&](int i, int j) {
     Eigen::Matrix3d S;
@@ -75,12 +77,13 @@ double CrossRatioConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOpti
     for (int j = i + 1; j < 4; ++j) scale = std::max(scale, std::abs(b(i, j)));
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j)
-      STRATVIEW_CHECK(std::abs(b(i, j)) > o.degenerate_tolerance * scale, what << " " << i << " and " << j << " coincide");
+      STRATVIEW_CHECK(std::abs(b(i, j)) > o.degenerate_tolerance * scale,
+                      what << " " << i << " and " << j << " coincide");
   return b(2, 0) * b(3, 1) / (b(2, 1) * b(3, 0));
 }
 
-Eigen::Vector2d FiveConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o, const char* what,
-                                const char* relation) {
+Eigen::Vector2d FiveConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o,
+                                const char* what, const char* relation) {
   double scale = 0;
   for (int i = 0; i < 5; ++i)
     for (int j = i + 1; j < 5; ++j)
@@ -89,15 +92,16 @@ Eigen::Vector2d FiveConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantO
     for (int j = i + 1; j < 5; ++j)
       for (int k = j + 1; k < 5; ++k)
         STRATVIEW_CHECK(std::abs(Det3(M, i, j, k)) > o.degenerate_tolerance * scale,
-                        "three of the five " << what << " (" << i << ", " << j << ", " << k << ") are " << relation);
+                        "three of the five " << what << " (" << i << ", " << j << ", " << k
+                                             << ") are " << relation);
   // eq. (14) with 1-based labels: I1 = |431||521| / (|421||531|), I2 = |421||532| / (|432||521|).
-  const double s431 = Det3(M, 3, 2, 0), s521 = Det3(M, 4, 1, 0), s421 = Det3(M, 3, 1, 0), s531 = Det3(M, 4, 2, 0),
-               s532 = Det3(M, 4, 2, 1), s432 = Det3(M, 3, 2, 1);
+  const double s431 = Det3(M, 3, 2, 0), s521 = Det3(M, 4, 1, 0), s421 = Det3(M, 3, 1, 0),
+               s531 = Det3(M, 4, 2, 0), s532 = Det3(M, 4, 2, 1), s432 = Det3(M, 3, 2, 1);
   return Eigen::Vector2d(s431 * s521 / (s421 * s531), s421 * s532 / (s432 * s521));
 }
 
-SymmetricFiveInvariants SymmetricFive(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o, const char* what,
-                                      const char* relation) {
+SymmetricFiveInvariants SymmetricFive(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o,
+                                      const char* what, const char* relation) {
   FiveConditioned(M, o, what, relation);  // the degeneracy checks
   Eigen::Matrix<double, 5, 1> j;
   for (int base = 0; base < 5; ++base) {
@@ -125,8 +129,9 @@ Eigen::Matrix3d SymmetricUnit(const Eigen::Matrix3d& C, const char* name) {
   return S / S.norm();
 }
 
-double QuadraticInvariant(const Eigen::Matrix3d& Q, const Eigen::Vector3d& a_in, const Eigen::Vector3d& b_in,
-                          const PlaneInvariantOptions& o, const char* what, const char* relation) {
+double QuadraticInvariant(const Eigen::Matrix3d& Q, const Eigen::Vector3d& a_in,
+                          const Eigen::Vector3d& b_in, const PlaneInvariantOptions& o,
+                          const char* what, const char* relation) {
   CheckFinite(a_in, what);
   CheckFinite(b_in, what);
   STRATVIEW_CHECK(a_in.norm() > 0 && b_in.norm() > 0, "a " << what << " is the zero vector");
@@ -138,7 +143,8 @@ double QuadraticInvariant(const Eigen::Matrix3d& Q, const Eigen::Vector3d& a_in,
   return ab * ab / (aa * bb);
 }
 
-void CheckNonSingularConic(const Eigen::Matrix3d& Cu, const PlaneInvariantOptions& o, const char* name) {
+void CheckNonSingularConic(const Eigen::Matrix3d& Cu, const PlaneInvariantOptions& o,
+                           const char* name) {
   STRATVIEW_CHECK(std::abs(Cu.determinant()) > o.degenerate_tolerance,
                   name << " is a singular (degenerate) conic: |C| ≈ 0");
 }
@@ -179,21 +185,23 @@ Eigen::Vector2d FiveLineInvariants(const Vector3dList& l, const PlaneInvariantOp
   return FiveConditioned(Stack(l, 5, "lines", false), o, "lines", "concurrent");
 }
 
-SymmetricFiveInvariants SymmetricFivePointInvariants(const Vector3dList& x, const PlaneInvariantOptions& o) {
+SymmetricFiveInvariants SymmetricFivePointInvariants(const Vector3dList& x,
+                                                     const PlaneInvariantOptions& o) {
   return SymmetricFive(Stack(x, 5, "points", true), o, "points", "collinear");
 }
 
-SymmetricFiveInvariants SymmetricFiveLineInvariants(const Vector3dList& l, const PlaneInvariantOptions& o) {
+SymmetricFiveInvariants SymmetricFiveLineInvariants(const Vector3dList& l,
+                                                    const PlaneInvariantOptions& o) {
   return SymmetricFive(Stack(l, 5, "lines", false), o, "lines", "concurrent");
 }
 
-double ConicPointInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                           const PlaneInvariantOptions& o) {
+double ConicPointInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& x1,
+                           const Eigen::Vector3d& x2, const PlaneInvariantOptions& o) {
   return QuadraticInvariant(SymmetricUnit(C, "C"), x1, x2, o, "point", "lies on");
 }
 
-double ConicLineInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& l1, const Eigen::Vector3d& l2,
-                          const PlaneInvariantOptions& o) {
+double ConicLineInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& l1,
+                          const Eigen::Vector3d& l2, const PlaneInvariantOptions& o) {
   const Eigen::Matrix3d Cu = SymmetricUnit(C, "C");
   CheckNonSingularConic(Cu, o, "C");
   const Eigen::Matrix3d D = DualConic(Cu);
@@ -206,7 +214,8 @@ Eigen::Vector2d TwoConicInvariants(const Eigen::Matrix3d& C1_in, const Eigen::Ma
   CheckNonSingularConic(C1, o, "C1");
   CheckNonSingularConic(C2, o, "C2");
   const double d1 = C1.determinant(), d2 = C2.determinant();
-  return Eigen::Vector2d((C1.inverse() * C2).trace() * std::cbrt(d1 / d2), (C2.inverse() * C1).trace() * std::cbrt(d2 / d1));
+  return Eigen::Vector2d((C1.inverse() * C2).trace() * std::cbrt(d1 / d2),
+                         (C2.inverse() * C1).trace() * std::cbrt(d2 / d1));
 }
 
 }  // namespace stratview

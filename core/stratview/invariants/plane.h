@@ -32,7 +32,8 @@
 namespace stratview {
 
 struct PlaneInvariantOptions {
-  // Tolerance, relative to the largest bracket of the configuration, under which a bracket counts as zero.
+  // Tolerance, relative to the largest bracket of the configuration, under which a bracket counts
+  // as zero.
   double degenerate_tolerance = 1e-10;
   // Largest allowed σ3/σ2 of the four conditioned points (lines) of a cross ratio; above it
   // they are not collinear (concurrent). Noisy measurements are projected onto the fitted line.
@@ -44,20 +45,23 @@ double CrossRatio(const Vector3dList& collinear_points, const PlaneInvariantOpti
 double CrossRatioOfLines(const Vector3dList& concurrent_lines, const PlaneInvariantOptions& o = {});
 double JInvariant(double cross_ratio);  // throws for λ ∈ {0, 1} (coincident elements)
 
-Eigen::Vector2d FivePointInvariants(const Vector3dList& points, const PlaneInvariantOptions& o = {});
+Eigen::Vector2d FivePointInvariants(const Vector3dList& points,
+                                    const PlaneInvariantOptions& o = {});
 Eigen::Vector2d FiveLineInvariants(const Vector3dList& lines, const PlaneInvariantOptions& o = {});
 
 struct SymmetricFiveInvariants {
   Eigen::Matrix<double, 5, 1> j;  // sorted ascending
   std::array<int, 5> order{};     // order[k] = input index of the element with the k-th smallest j
 };
-SymmetricFiveInvariants SymmetricFivePointInvariants(const Vector3dList& points, const PlaneInvariantOptions& o = {});
-SymmetricFiveInvariants SymmetricFiveLineInvariants(const Vector3dList& lines, const PlaneInvariantOptions& o = {});
+SymmetricFiveInvariants SymmetricFivePointInvariants(const Vector3dList& points,
+                                                     const PlaneInvariantOptions& o = {});
+SymmetricFiveInvariants SymmetricFiveLineInvariants(const Vector3dList& lines,
+                                                    const PlaneInvariantOptions& o = {});
 
-double ConicPointInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                           const PlaneInvariantOptions& o = {});
-double ConicLineInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& l1, const Eigen::Vector3d& l2,
-                          const PlaneInvariantOptions& o = {});
+double ConicPointInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& x1,
+                           const Eigen::Vector3d& x2, const PlaneInvariantOptions& o = {});
+double ConicLineInvariant(const Eigen::Matrix3d& C, const Eigen::Vector3d& l1,
+                          const Eigen::Vector3d& l2, const PlaneInvariantOptions& o = {});
 Eigen::Vector2d TwoConicInvariants(const Eigen::Matrix3d& C1, const Eigen::Matrix3d& C2,
                                    const PlaneInvariantOptions& o = {});
 

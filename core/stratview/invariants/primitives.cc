@@ -12,10 +12,14 @@ namespace stratview {
 
 std::string StratumName(Stratum s) {
   switch (s) {
-    case Stratum::projective: return "projective";
-    case Stratum::affine: return "affine";
-    case Stratum::similarity: return "similarity";
-    case Stratum::euclidean: return "euclidean";
+    case Stratum::projective:
+      return "projective";
+    case Stratum::affine:
+      return "affine";
+    case Stratum::similarity:
+      return "similarity";
+    case Stratum::euclidean:
+      return "euclidean";
   }
   return "?";
 }
@@ -23,11 +27,14 @@ std::string StratumName(Stratum s) {
 Stratum StratumFromName(const std::string& name) {
   for (Stratum s : {Stratum::projective, Stratum::affine, Stratum::similarity, Stratum::euclidean})
     if (StratumName(s) == name) return s;
-  STRATVIEW_CHECK(false, "unknown level '" << name << "' (projective, affine, similarity, euclidean)");
+  STRATVIEW_CHECK(false,
+                  "unknown level '" << name << "' (projective, affine, similarity, euclidean)");
   return Stratum::projective;
 }
 
-Eigen::Vector3d LineThrough(const Eigen::Vector3d& p, const Eigen::Vector3d& q) { return p.cross(q); }
+Eigen::Vector3d LineThrough(const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+  return p.cross(q);
+}
 Eigen::Vector3d Meet(const Eigen::Vector3d& l, const Eigen::Vector3d& m) { return l.cross(m); }
 
 namespace {
@@ -75,8 +82,9 @@ Eigen::Matrix3d FitConic(const Vector3dList& x) {
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const Eigen::VectorXd sv = svd.singularValues();
   // Unique conic: the null space (least-squares) must be one-dimensional.
-  STRATVIEW_CHECK(sv(4) > 1e-9 * sv(0),
-                  "degenerate point set for a conic (four collinear or coincident points): not unique");
+  STRATVIEW_CHECK(
+      sv(4) > 1e-9 * sv(0),
+      "degenerate point set for a conic (four collinear or coincident points): not unique");
   const Eigen::VectorXd c = svd.matrixV().col(5);
   Eigen::Matrix3d Cn;
   Cn << c(0), c(1) / 2, c(3) / 2, c(1) / 2, c(2), c(4) / 2, c(3) / 2, c(4) / 2, c(5);
@@ -87,13 +95,15 @@ Eigen::Matrix3d FitConic(const Vector3dList& x) {
 Stratum ClassifyTransform(const Eigen::Matrix3d& T_in, double tol, bool allow_reflection) {
   CheckInvertible(T_in);
   const Eigen::Matrix3d T = T_in / T_in.norm();
-  if (std::abs(T(2, 0)) > tol || std::abs(T(2, 1)) > tol || std::abs(T(2, 2)) <= tol) return Stratum::projective;
+  if (std::abs(T(2, 0)) > tol || std::abs(T(2, 1)) > tol || std::abs(T(2, 2)) <= tol)
+    return Stratum::projective;
   const Eigen::Matrix3d A3 = T / T(2, 2);
   const Eigen::Matrix2d A = A3.topLeftCorner<2, 2>();
   const Eigen::Matrix2d AtA = A.transpose() * A;
   const double s2 = 0.5 * AtA.trace();
-  const bool conformal = (AtA - s2 * Eigen::Matrix2d::Identity()).norm() <= tol * std::max(1.0, s2) &&
-                         (allow_reflection || A.determinant() > 0);
+  const bool conformal =
+      (AtA - s2 * Eigen::Matrix2d::Identity()).norm() <= tol * std::max(1.0, s2) &&
+      (allow_reflection || A.determinant() > 0);
   if (!conformal) return Stratum::affine;
   // T is only defined up to scale: s·[R | t] and [R | t] differ by the scale of T. Euclidean
   // means the 2×2 block is a rotation when T₃₃ = 1.
@@ -106,7 +116,8 @@ namespace {
 // Affine (linear least squares) or similarity/Euclidean (Umeyama) map of R^N taking the columns
 // of a to those of b, as an (N+1)×(N+1) homogeneous matrix.
 template <int N>
-Eigen::Matrix<double, N + 1, N + 1> AffineOrSimilarity(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Stratum stratum) {
+Eigen::Matrix<double, N + 1, N + 1> AffineOrSimilarity(const Eigen::MatrixXd& a,
+                                                       const Eigen::MatrixXd& b, Stratum stratum) {
   using MatN = Eigen::Matrix<double, N, N>;
   const Eigen::Matrix<double, N, 1> ma = a.rowwise().mean(), mb = b.rowwise().mean();
   const Eigen::MatrixXd ac = a.colwise() - ma, bc = b.colwise() - mb;
@@ -114,7 +125,8 @@ Eigen::Matrix<double, N + 1, N + 1> AffineOrSimilarity(const Eigen::MatrixXd& a,
   if (stratum == Stratum::affine) {
     const MatN S = ac * ac.transpose();
     STRATVIEW_CHECK(InverseConditionNumber(S) > 1e-12,
-                    "degenerate configuration for an affine map (points " << (N == 2 ? "collinear" : "coplanar") << ")");
+                    "degenerate configuration for an affine map (points "
+                        << (N == 2 ? "collinear" : "coplanar") << ")");
     const MatN A = (bc * ac.transpose()) * S.inverse();
     T.template topLeftCorner<N, N>() = A;
     T.template topRightCorner<N, 1>() = mb - A * ma;
@@ -128,7 +140,8 @@ Eigen::Matrix<double, N + 1, N + 1> AffineOrSimilarity(const Eigen::MatrixXd& a,
   MatN D = MatN::Identity();
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(N - 1, N - 1) = -1;
   const MatN R = svd.matrixU() * D * svd.matrixV().transpose();
-  const double s = stratum == Stratum::euclidean ? 1.0 : (svd.singularValues().asDiagonal() * D).trace() / va;
+  const double s =
+      stratum == Stratum::euclidean ? 1.0 : (svd.singularValues().asDiagonal() * D).trace() / va;
   T.template topLeftCorner<N, N>() = s * R;
   T.template topRightCorner<N, 1>() = mb - s * R * ma;
   return T;
@@ -150,9 +163,10 @@ Eigen::MatrixXd Dehomogenized(const List& x, const char* name) {
 
 }  // namespace
 
-Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& x2, Stratum stratum) {
-  STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 must have the same length (" << x1.size() << " vs "
-                                                                                   << x2.size() << ")");
+Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& x2,
+                                    Stratum stratum) {
+  STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 must have the same length ("
+                                              << x1.size() << " vs " << x2.size() << ")");
   for (size_t i = 0; i < x1.size(); ++i) {
     CheckFinite(x1[i], "x1");
     CheckFinite(x2[i], "x2");
@@ -160,17 +174,19 @@ Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& 
   const size_t n = x1.size();
   if (stratum == Stratum::projective) return EstimateHomography(x1, x2);
   const size_t need = stratum == Stratum::affine ? 3 : 2;
-  STRATVIEW_CHECK(n >= need, StratumName(stratum) << " transformation needs at least " << need << " points, got " << n);
+  STRATVIEW_CHECK(n >= need, StratumName(stratum) << " transformation needs at least " << need
+                                                  << " points, got " << n);
   return AffineOrSimilarity<2>(Dehomogenized(x1, "x1"), Dehomogenized(x2, "x2"), stratum);
 }
 
-Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2, Stratum stratum) {
-  STRATVIEW_CHECK(X1.size() == X2.size(), "X1 and X2 must have the same length (" << X1.size() << " vs "
-                                                                                   << X2.size() << ")");
+Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2,
+                                    Stratum stratum) {
+  STRATVIEW_CHECK(X1.size() == X2.size(), "X1 and X2 must have the same length ("
+                                              << X1.size() << " vs " << X2.size() << ")");
   const size_t n = X1.size();
   const size_t need = stratum == Stratum::projective ? 5 : stratum == Stratum::affine ? 4 : 3;
-  STRATVIEW_CHECK(n >= need, StratumName(stratum) << " transformation of space needs at least " << need
-                                                  << " points, got " << n);
+  STRATVIEW_CHECK(n >= need, StratumName(stratum) << " transformation of space needs at least "
+                                                  << need << " points, got " << n);
   const Eigen::MatrixXd a = Dehomogenized(X1, "X1"), b = Dehomogenized(X2, "X2");
   if (stratum != Stratum::projective) return AffineOrSimilarity<3>(a, b, stratum);
   // Normalised DLT: centroid to the origin, mean distance √3 on both sides; three equations
@@ -196,8 +212,9 @@ Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& 
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
   const Eigen::VectorXd sv = svd.singularValues();
-  STRATVIEW_CHECK(sv.size() >= 15 && sv(14) > 1e-10 * sv(0),
-                  "degenerate configuration: the transformation of space is not unique (coplanar points?)");
+  STRATVIEW_CHECK(
+      sv.size() >= 15 && sv(14) > 1e-10 * sv(0),
+      "degenerate configuration: the transformation of space is not unique (coplanar points?)");
   const Eigen::VectorXd h = svd.matrixV().col(15);
   Eigen::Matrix4d Hn;
   for (int i = 0; i < 4; ++i) Hn.row(i) = h.segment<4>(4 * i).transpose();

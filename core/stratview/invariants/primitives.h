@@ -28,7 +28,7 @@ Eigen::Vector3d Meet(const Eigen::Vector3d& l, const Eigen::Vector3d& m);       
 
 Eigen::Vector3d TransformPoint2D(const Eigen::Matrix3d& T, const Eigen::Vector3d& x);  // T x
 Eigen::Vector3d TransformLine2D(const Eigen::Matrix3d& T, const Eigen::Vector3d& l);   // T⁻ᵀ l
-Eigen::Matrix3d TransformConic(const Eigen::Matrix3d& T, const Eigen::Matrix3d& C);    // T⁻ᵀ C T⁻¹
+Eigen::Matrix3d TransformConic(const Eigen::Matrix3d& T, const Eigen::Matrix3d& C);  // T⁻ᵀ C T⁻¹
 Eigen::Matrix3d DualConic(const Eigen::Matrix3d& C);  // adj(C) (defined for singular C too)
 
 // The conic through five points (exact, DLT null vector) or the algebraic least-squares conic of
@@ -38,17 +38,20 @@ Eigen::Matrix3d FitConic(const Vector3dList& x);
 
 // The least-specific stratum containing T (relative tolerance `tol` on the defining equalities,
 // T normalised so that ‖T‖ = 1 … and T₃₃ = 1 for the affine tests). Throws for singular T.
-Stratum ClassifyTransform(const Eigen::Matrix3d& T, double tol = 1e-9, bool allow_reflection = false);
+Stratum ClassifyTransform(const Eigen::Matrix3d& T, double tol = 1e-9,
+                          bool allow_reflection = false);
 
 // The transformation of the given stratum mapping x1_i to x2_i (homogeneous, finite points),
 // least squares for more points than the minimum (Euclidean 2, similarity 2, affine 3,
 // projective 4). Euclidean/similarity: closed-form Procrustes (Umeyama) — least squares in
 // x2's coordinates; affine: linear least squares; projective: normalised DLT.
 // Throws for too few points or a degenerate configuration.
-Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& x2, Stratum stratum);
+Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& x2,
+                                    Stratum stratum);
 // The same in space (4×4, X2_i ∼ T X1_i): Euclidean/similarity 3, affine 4, projective 5 points
 // (normalised DLT, 3 equations per point). Throws for too few points or a degenerate
 // configuration (coplanar points for affine/projective).
-Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2, Stratum stratum);
+Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2,
+                                    Stratum stratum);
 
 }  // namespace stratview

@@ -38,11 +38,12 @@ double MaxBracket(const Eigen::Matrix4Xd& M) {
   return m;
 }
 
-double CheckedBr(const Eigen::Matrix4Xd& M, int i, int j, int k, int l, const SpaceInvariantOptions& o,
-                 double scale) {
+double CheckedBr(const Eigen::Matrix4Xd& M, int i, int j, int k, int l,
+                 const SpaceInvariantOptions& o, double scale) {
   const double b = Br(M, i, j, k, l);
   STRATVIEW_CHECK(std::abs(b) > o.degenerate_tolerance * scale,
-                  "points " << i << ", " << j << ", " << k << ", " << l << " are coplanar (degenerate configuration)");
+                  "points " << i << ", " << j << ", " << k << ", " << l
+                            << " are coplanar (degenerate configuration)");
   return b;
 }
 
@@ -64,7 +65,8 @@ void CheckNoThreeCollinear(const Eigen::Matrix4Xd& M, const SpaceInvariantOption
         S << M.col(i), M.col(j), M.col(k);
         Eigen::JacobiSVD<Eigen::Matrix<double, 4, 3>> svd(S);
         STRATVIEW_CHECK(svd.singularValues()(2) > o.degenerate_tolerance,
-                        "points " << i << ", " << j << ", " << k << " are collinear (degenerate configuration)");
+                        "points " << i << ", " << j << ", " << k
+                                  << " are collinear (degenerate configuration)");
       }
     }
 }
@@ -85,7 +87,8 @@ Eigen::Vector3d SixPointInvariants(const Vector4dList& X, const SpaceInvariantOp
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
   const double sc = MaxBracket(M);
-  return Eigen::Vector3d(LinePairInvariant(M, 0, 1, 2, 3, 4, 5, o, sc), LinePairInvariant(M, 1, 0, 2, 4, 3, 5, o, sc),
+  return Eigen::Vector3d(LinePairInvariant(M, 0, 1, 2, 3, 4, 5, o, sc),
+                         LinePairInvariant(M, 1, 0, 2, 4, 3, 5, o, sc),
                          LinePairInvariant(M, 2, 0, 1, 5, 3, 4, o, sc));
 }
 
@@ -113,7 +116,8 @@ Eigen::Matrix4d CanonicalFrame(const Vector4dList& five, const SpaceInvariantOpt
   return (B * c.asDiagonal()).inverse();
 }
 
-Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X, const SpaceInvariantOptions& o) {
+Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X,
+                                                 const SpaceInvariantOptions& o) {
   STRATVIEW_CHECK(X.size() == 6, "expected 6 points, got " << X.size());
   for (const auto& x : X) CheckFinite(x, "point");
   const Vector4dList five(X.begin(), X.begin() + 5);
@@ -123,7 +127,8 @@ Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X, const Sp
   return y.head<3>() / y(3);
 }
 
-Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X, const SpaceInvariantOptions& o) {
+Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X,
+                                                 const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
   const double sc = MaxBracket(M);
@@ -134,15 +139,18 @@ Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X, const Sp
       int r[4], m = 0;
       for (int k = 0; k < 6; ++k)
         if (k != a && k != b) r[m++] = k;
-      // Pencil of planes through line ab and r0..r3: cross ratio [ab r2 r0][ab r3 r1] / ([ab r2 r1][ab r3 r0]).
-      const double cr = CheckedBr(M, a, b, r[2], r[0], o, sc) * CheckedBr(M, a, b, r[3], r[1], o, sc) /
-                        (CheckedBr(M, a, b, r[2], r[1], o, sc) * CheckedBr(M, a, b, r[3], r[0], o, sc));
+      // Pencil of planes through line ab and r0..r3: cross ratio [ab r2 r0][ab r3 r1] / ([ab r2
+      // r1][ab r3 r0]).
+      const double cr =
+          CheckedBr(M, a, b, r[2], r[0], o, sc) * CheckedBr(M, a, b, r[3], r[1], o, sc) /
+          (CheckedBr(M, a, b, r[2], r[1], o, sc) * CheckedBr(M, a, b, r[3], r[0], o, sc));
       j(n++) = JInvariant(cr);
     }
   return j;
 }
 
-Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o) {
+Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X,
+                                                         const SpaceInvariantOptions& o) {
   Eigen::Matrix<double, 15, 1> j = SixPointLinePencilJ(X, o);
   std::sort(j.data(), j.data() + 15);
   return j;
@@ -150,11 +158,16 @@ Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, 
 
 std::string FourLineConfigurationName(FourLineConfiguration c) {
   switch (c) {
-    case FourLineConfiguration::general: return "general";
-    case FourLineConfiguration::three_coplanar: return "three-coplanar";
-    case FourLineConfiguration::three_concurrent: return "three-concurrent";
-    case FourLineConfiguration::one_meets_three: return "one-meets-three";
-    case FourLineConfiguration::coincident: return "coincident";
+    case FourLineConfiguration::general:
+      return "general";
+    case FourLineConfiguration::three_coplanar:
+      return "three-coplanar";
+    case FourLineConfiguration::three_concurrent:
+      return "three-concurrent";
+    case FourLineConfiguration::one_meets_three:
+      return "one-meets-three";
+    case FourLineConfiguration::coincident:
+      return "coincident";
   }
   return "?";
 }
@@ -186,7 +199,8 @@ SpaceLine LineAsPoints(const SpaceLine& line, LineRepresentation representation)
   P.row(1) = line.b.transpose();
   CheckFinite(P, "line");
   Eigen::JacobiSVD<Eigen::Matrix<double, 2, 4>> svd(P, Eigen::ComputeFullV);
-  STRATVIEW_CHECK(svd.singularValues()(1) > 1e-12 * svd.singularValues()(0), "the two planes of a line coincide");
+  STRATVIEW_CHECK(svd.singularValues()(1) > 1e-12 * svd.singularValues()(0),
+                  "the two planes of a line coincide");
   return SpaceLine{svd.matrixV().col(2), svd.matrixV().col(3)};
 }
 
@@ -237,8 +251,10 @@ FourLineResult FourLineInvariants(const std::vector<SpaceLine>& lines, LineRepre
           // representation the two swap.
           const bool spans_plane = rank_of({i, j, k}) == 3;
           const bool coplanar = spans_plane == (rep == LineRepresentation::points);
-          r.configuration = coplanar ? FourLineConfiguration::three_coplanar : FourLineConfiguration::three_concurrent;
-          why << "lines " << i << ", " << j << ", " << k << (coplanar ? " are coplanar" : " are concurrent");
+          r.configuration = coplanar ? FourLineConfiguration::three_coplanar
+                                     : FourLineConfiguration::three_concurrent;
+          why << "lines " << i << ", " << j << ", " << k
+              << (coplanar ? " are coplanar" : " are concurrent");
         }
   for (int i = 0; i < 4 && !r.degenerate; ++i) {
     bool all = true;
@@ -269,7 +285,8 @@ template <typename V>
 Eigen::Matrix<typename V::Scalar, 6, 1> Plucker(const V& p, const V& q) {
   Eigen::Matrix<typename V::Scalar, 6, 1> L;
   const int pairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  for (int k = 0; k < 6; ++k) L(k) = p(pairs[k][0]) * q(pairs[k][1]) - p(pairs[k][1]) * q(pairs[k][0]);
+  for (int k = 0; k < 6; ++k)
+    L(k) = p(pairs[k][0]) * q(pairs[k][1]) - p(pairs[k][1]) * q(pairs[k][0]);
   return L;
 }
 
@@ -286,8 +303,7 @@ Eigen::Matrix<double, 6, 6> Omega() {
 std::complex<double> CrossRatioComplex(const std::array<Vec4c, 4>& X) {
   Eigen::Matrix<std::complex<double>, 4, 2> B;
   B << X[0], X[1];
-  const Eigen::Matrix<std::complex<double>, 2, 4> G =
-      (B.adjoint() * B).inverse() * B.adjoint();
+  const Eigen::Matrix<std::complex<double>, 2, 4> G = (B.adjoint() * B).inverse() * B.adjoint();
   std::array<Eigen::Matrix<std::complex<double>, 2, 1>, 4> y;
   for (int i = 0; i < 4; ++i) y[i] = G * X[i];
   auto d = [&](int i, int j) { return y[i](0) * y[j](1) - y[i](1) * y[j](0); };
@@ -312,15 +328,16 @@ Transversals FourLineTransversals(const std::vector<SpaceLine>& lines, LineRepre
   const Eigen::MatrixXd Vc = ConditionHomogeneous(V);
   for (int i = 0; i < 4; ++i) {
     P[i] = Orthonormal(Vc.middleCols<2>(2 * i), i, o);
-    const Eigen::Matrix<double, 6, 1> Li = Plucker(Eigen::Vector4d(P[i].row(0).transpose()),
-                                                   Eigen::Vector4d(P[i].row(1).transpose()));
+    const Eigen::Matrix<double, 6, 1> Li =
+        Plucker(Eigen::Vector4d(P[i].row(0).transpose()), Eigen::Vector4d(P[i].row(1).transpose()));
     A.row(i) = (W * Li).transpose();
   }
   Eigen::JacobiSVD<Eigen::Matrix<double, 4, 6>> svd(A, Eigen::ComputeFullV);
   STRATVIEW_CHECK(svd.singularValues()(3) > 1e-9 * svd.singularValues()(0),
                   "the four lines lie on one regulus: infinitely many transversals");
   const Eigen::Matrix<double, 6, 1> N1 = svd.matrixV().col(4), N2 = svd.matrixV().col(5);
-  // Klein quadric on s N1 + t N2:  a s² + 2 b s t + c t² = 0 with ⟨·,·⟩ / 2 (Ω counts each term twice).
+  // Klein quadric on s N1 + t N2:  a s² + 2 b s t + c t² = 0 with ⟨·,·⟩ / 2 (Ω counts each term
+  // twice).
   const double a = N1.dot(W * N1), b = N1.dot(W * N2), c = N2.dot(W * N2);
   Transversals out;
   const double disc = b * b - a * c;
@@ -335,14 +352,22 @@ Transversals FourLineTransversals(const std::vector<SpaceLine>& lines, LineRepre
     st[1] = {1.0, (-b - sq) / c};
   }
   for (int k = 0; k < 2; ++k) {
-    const Vec6c T = st[k].first * N1.cast<std::complex<double>>() + st[k].second * N2.cast<std::complex<double>>();
+    const Vec6c T = st[k].first * N1.cast<std::complex<double>>() +
+                    st[k].second * N2.cast<std::complex<double>>();
     // The intersection with line i: X = α p_i + β q_i with ⟨T, X ∧ Y⟩ = 0 for all Y, i.e. the
     // points of line i on T. Dual Plücker matrix of T annihilates its points: T* X = 0.
-    Eigen::Matrix<std::complex<double>, 4, 4> Td = Eigen::Matrix<std::complex<double>, 4, 4>::Zero();
-    // Primal coordinates L_ij → dual L*_kl with (ijkl) an even permutation: L*_01 = L_23, L*_02 = −L_13,
-    // L*_03 = L_12, L*_12 = L_03, L*_13 = −L_02, L*_23 = L_01.
-    const std::complex<double> d01 = T(5), d02 = -T(4), d03 = T(3), d12 = T(2), d13 = -T(1), d23 = T(0);
-    Td(0, 1) = d01; Td(0, 2) = d02; Td(0, 3) = d03; Td(1, 2) = d12; Td(1, 3) = d13; Td(2, 3) = d23;
+    Eigen::Matrix<std::complex<double>, 4, 4> Td =
+        Eigen::Matrix<std::complex<double>, 4, 4>::Zero();
+    // Primal coordinates L_ij → dual L*_kl with (ijkl) an even permutation: L*_01 = L_23, L*_02 =
+    // −L_13, L*_03 = L_12, L*_12 = L_03, L*_13 = −L_02, L*_23 = L_01.
+    const std::complex<double> d01 = T(5), d02 = -T(4), d03 = T(3), d12 = T(2), d13 = -T(1),
+                               d23 = T(0);
+    Td(0, 1) = d01;
+    Td(0, 2) = d02;
+    Td(0, 3) = d03;
+    Td(1, 2) = d12;
+    Td(1, 3) = d13;
+    Td(2, 3) = d23;
     Td = (Td - Td.transpose()).eval();
     std::array<Vec4c, 4> X;
     for (int i = 0; i < 4; ++i) {
@@ -364,13 +389,15 @@ Transversals FourLineTransversals(const std::vector<SpaceLine>& lines, LineRepre
 double CrossRatioSpace(const Vector4dList& X, const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 4);
   Eigen::JacobiSVD<Eigen::Matrix4Xd> svd(M, Eigen::ComputeFullU);
-  STRATVIEW_CHECK(svd.singularValues()(2) <= 1e-6 * svd.singularValues()(0), "the four points are not collinear");
+  STRATVIEW_CHECK(svd.singularValues()(2) <= 1e-6 * svd.singularValues()(0),
+                  "the four points are not collinear");
   const Eigen::Matrix<double, 2, 4> G = svd.matrixU().leftCols<2>().transpose();
   Eigen::Matrix<double, 2, 4> y = G * M;
   auto d = [&](int i, int j) { return y(0, i) * y(1, j) - y(1, i) * y(0, j); };
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j)
-      STRATVIEW_CHECK(std::abs(d(i, j)) > o.degenerate_tolerance, "points " << i << " and " << j << " coincide");
+      STRATVIEW_CHECK(std::abs(d(i, j)) > o.degenerate_tolerance,
+                      "points " << i << " and " << j << " coincide");
   return d(2, 0) * d(3, 1) / (d(2, 1) * d(3, 0));
 }
 
@@ -380,14 +407,17 @@ double ButterflyInvariant(const Vector3dList& x) {
   for (int i = 0; i < 6; ++i) M.col(i) = x[i];
   M = ConditionHomogeneous(M);
   const Eigen::Vector3d hinge = M.col(0).cross(M.col(1));
-  const Eigen::Vector3d p = hinge.cross(M.col(2).cross(M.col(3))), q = hinge.cross(M.col(4).cross(M.col(5)));
+  const Eigen::Vector3d p = hinge.cross(M.col(2).cross(M.col(3))),
+                        q = hinge.cross(M.col(4).cross(M.col(5)));
   return CrossRatio({M.col(0), M.col(1), p, q});
 }
 
 double ButterflyInvariant3D(const Vector4dList& X, const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
-  STRATVIEW_CHECK(std::abs(Br(M, 0, 1, 2, 3)) <= 1e-7, "points 0, 1, 2, 3 (a wing) are not coplanar");
-  STRATVIEW_CHECK(std::abs(Br(M, 0, 1, 4, 5)) <= 1e-7, "points 0, 1, 4, 5 (a wing) are not coplanar");
+  STRATVIEW_CHECK(std::abs(Br(M, 0, 1, 2, 3)) <= 1e-7,
+                  "points 0, 1, 2, 3 (a wing) are not coplanar");
+  STRATVIEW_CHECK(std::abs(Br(M, 0, 1, 4, 5)) <= 1e-7,
+                  "points 0, 1, 4, 5 (a wing) are not coplanar");
   // The point of line (i, j) on the plane through 0, 1 and k.
   auto on_hinge = [&](int i, int j, int k) {
     Eigen::Matrix<double, 3, 4> S;
@@ -396,7 +426,8 @@ double ButterflyInvariant3D(const Vector4dList& X, const SpaceInvariantOptions& 
     S.row(2) = M.col(k).transpose();
     const Eigen::Vector4d plane = NullVector(S);
     const double ai = plane.dot(M.col(i)), aj = plane.dot(M.col(j));
-    STRATVIEW_CHECK(std::abs(ai) + std::abs(aj) > o.degenerate_tolerance, "a wing line lies on the hinge");
+    STRATVIEW_CHECK(std::abs(ai) + std::abs(aj) > o.degenerate_tolerance,
+                    "a wing line lies on the hinge");
     return Eigen::Vector4d(aj * M.col(i) - ai * M.col(j));
   };
   return CrossRatioSpace({M.col(0), M.col(1), on_hinge(2, 3, 4), on_hinge(4, 5, 2)}, o);

@@ -40,12 +40,15 @@ struct SpaceInvariantOptions {
 
 Eigen::Vector3d SixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o = {});
 double SixPointInvariantEq17(const Vector4dList& X, const SpaceInvariantOptions& o = {});
-Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X, const SpaceInvariantOptions& o = {});
+Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X,
+                                                 const SpaceInvariantOptions& o = {});
 // The H of §10.1 for five points in general position (no four coplanar).
 Eigen::Matrix4d CanonicalFrame(const Vector4dList& five, const SpaceInvariantOptions& o = {});
-Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o = {});
+Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X,
+                                                         const SpaceInvariantOptions& o = {});
 // The same 15 j's unsorted, line x_a x_b in lexicographic order (a < b): (0,1), (0,2), …, (4,5).
-Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X, const SpaceInvariantOptions& o = {});
+Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X,
+                                                 const SpaceInvariantOptions& o = {});
 
 // A line in space given by two points (representation = points) or two planes (= planes).
 struct SpaceLine {
@@ -53,14 +56,20 @@ struct SpaceLine {
 };
 enum class LineRepresentation { points, planes };
 
-enum class FourLineConfiguration { general, three_coplanar, three_concurrent, one_meets_three, coincident };
+enum class FourLineConfiguration {
+  general,
+  three_coplanar,
+  three_concurrent,
+  one_meets_three,
+  coincident
+};
 std::string FourLineConfigurationName(FourLineConfiguration c);
 
 struct FourLineResult {
   Eigen::Vector3d invariant = Eigen::Vector3d::Zero();  // unit, sign fixed; zero if degenerate
   FourLineConfiguration configuration = FourLineConfiguration::general;
   bool degenerate = false;
-  std::string description;                    // e.g. "lines 0, 1, 2 are coplanar"
+  std::string description;                         // e.g. "lines 0, 1, 2 are coplanar"
   Eigen::Matrix4d meet = Eigen::Matrix4d::Zero();  // |λiλj| of orthonormalised lines, in [−1, 1]
 };
 FourLineResult FourLineInvariants(const std::vector<SpaceLine>& lines,
@@ -68,9 +77,11 @@ FourLineResult FourLineInvariants(const std::vector<SpaceLine>& lines,
                                   const SpaceInvariantOptions& o = {});
 
 struct Transversals {
-  std::array<Eigen::Matrix<std::complex<double>, 4, 1>, 2> line_point_a, line_point_b;  // two points on each
-  std::array<std::complex<double>, 2> cross_ratio;  // of the intersections with lines 1..4, eq. (13) order
-  bool real = true;                                 // false: complex-conjugate pair
+  std::array<Eigen::Matrix<std::complex<double>, 4, 1>, 2> line_point_a,
+      line_point_b;  // two points on each
+  std::array<std::complex<double>, 2>
+      cross_ratio;   // of the intersections with lines 1..4, eq. (13) order
+  bool real = true;  // false: complex-conjugate pair
 };
 // Throws for a degenerate configuration (FourLineInvariants(...).degenerate) or infinitely many
 // transversals (the four lines on one quadric ruling).

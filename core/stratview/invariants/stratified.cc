@@ -13,7 +13,8 @@ namespace {
 
 void Require(const Structure& s, Stratum level, const char* what) {
   STRATVIEW_CHECK(static_cast<int>(level) <= static_cast<int>(s.stratum),
-                  what << " is a " << StratumName(level) << " invariant, but the structure is only known up to a "
+                  what << " is a " << StratumName(level)
+                       << " invariant, but the structure is only known up to a "
                        << StratumName(s.stratum) << " transformation");
 }
 
@@ -58,10 +59,12 @@ StratifiedInvariants PointInvariants(const Structure& s, Stratum level) {
   switch (level) {
     case Stratum::projective: {
       STRATVIEW_CHECK(n >= 6, "projective invariants of points need at least 6 points, got " << n);
-      const Eigen::Matrix4d H = CanonicalFrame(Vector4dList(s.points.begin(), s.points.begin() + 5));
+      const Eigen::Matrix4d H =
+          CanonicalFrame(Vector4dList(s.points.begin(), s.points.begin() + 5));
       for (int i = 5; i < n; ++i) {
         const Eigen::Vector4d y = H * s.points[static_cast<size_t>(i)];
-        STRATVIEW_CHECK(std::abs(y(3)) > 1e-12 * y.norm(), "point " << i << " lies on the plane x1x2x3");
+        STRATVIEW_CHECK(std::abs(y(3)) > 1e-12 * y.norm(),
+                        "point " << i << " lies on the plane x1x2x3");
         for (int k = 0; k < 3; ++k) {
           v.push_back(y(k) / y(3));
           out.names.push_back("x" + std::to_string(i + 1) + "." + "abc"[k] + "/d");
@@ -74,7 +77,8 @@ StratifiedInvariants PointInvariants(const Structure& s, Stratum level) {
       Eigen::Matrix3d B;
       const Eigen::Vector3d o = Finite(s, 0);
       for (int k = 0; k < 3; ++k) B.col(k) = Finite(s, k + 1) - o;
-      STRATVIEW_CHECK(InverseConditionNumber(B) > 1e-10, "points 1..4 are coplanar: no affine frame");
+      STRATVIEW_CHECK(InverseConditionNumber(B) > 1e-10,
+                      "points 1..4 are coplanar: no affine frame");
       const Eigen::Matrix3d Bi = B.inverse();
       for (int i = 4; i < n; ++i) {
         const Eigen::Vector3d c = Bi * (Finite(s, i) - o);
@@ -102,7 +106,7 @@ StratifiedInvariants PointInvariants(const Structure& s, Stratum level) {
         const double c[3] = {q.dot(ex), q.dot(ey), q.dot(ez)};
         for (int k = 0; k < 3; ++k) {
           if (i == 1 && (k > 0 || level == Stratum::similarity)) continue;  // x2 = (1 or d, 0, 0)
-          if (i == 2 && k == 2) continue;                                  // x3 in the xy-plane
+          if (i == 2 && k == 2) continue;                                   // x3 in the xy-plane
           v.push_back(c[k]);
           out.names.push_back("x" + std::to_string(i + 1) + "." + "xyz"[k]);
         }
@@ -131,8 +135,9 @@ double ParallelLengthRatio(const Structure& s, int a0, int a1, int b0, int b1, d
   Require(s, Stratum::affine, "a ratio of lengths on parallel lines");
   const Eigen::Vector3d u = Finite(s, a1) - Finite(s, a0), w = Finite(s, b1) - Finite(s, b0);
   STRATVIEW_CHECK(u.norm() > 0 && w.norm() > 0, "a segment has zero length");
-  STRATVIEW_CHECK(u.normalized().cross(w.normalized()).norm() <= tol,
-                  "the segments are not parallel (an affine ratio of lengths needs parallel lines)");
+  STRATVIEW_CHECK(
+      u.normalized().cross(w.normalized()).norm() <= tol,
+      "the segments are not parallel (an affine ratio of lengths needs parallel lines)");
   return u.dot(w) / w.squaredNorm();  // signed: + for the same direction
 }
 

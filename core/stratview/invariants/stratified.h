@@ -14,8 +14,8 @@
 //   similarity: coordinates in the frame of points 1..3 (origin x1, x-axis towards x2, x2 at unit
 //               distance, x3 in the xy half-plane y > 0): 3n − 7 numbers, n ≥ 3;
 //   euclidean:  the same without the scaling (3n − 6 numbers).
-// Named measurements: volume ratio (affine), ratio of lengths on parallel lines (affine, parallelism
-// checked), midpoint (affine), angle and length ratio (similarity), length (Euclidean).
+// Named measurements: volume ratio (affine), ratio of lengths on parallel lines (affine,
+// parallelism checked), midpoint (affine), angle and length ratio (similarity), length (Euclidean).
 #pragma once
 
 #include <Eigen/Core>
@@ -46,11 +46,13 @@ struct StratifiedInvariants {
 StratifiedInvariants PointInvariants(const Structure& s, Stratum level);
 
 // The individual measurements (indices into s.points). Each checks s.stratum.
-double VolumeRatio(const Structure& s, const std::array<int, 4>& a, const std::array<int, 4>& b);  // affine
-double ParallelLengthRatio(const Structure& s, int a0, int a1, int b0, int b1, double parallel_tol = 1e-6);  // affine
-Eigen::Vector4d Midpoint(const Structure& s, int a, int b);                                       // affine
-double Angle(const Structure& s, int vertex, int a, int b);                                      // similarity, radians
-double LengthRatio(const Structure& s, int a0, int a1, int b0, int b1);                          // similarity
-double Length(const Structure& s, int a, int b);                                                 // euclidean
+double VolumeRatio(const Structure& s, const std::array<int, 4>& a,
+                   const std::array<int, 4>& b);  // affine
+double ParallelLengthRatio(const Structure& s, int a0, int a1, int b0, int b1,
+                           double parallel_tol = 1e-6);                  // affine
+Eigen::Vector4d Midpoint(const Structure& s, int a, int b);              // affine
+double Angle(const Structure& s, int vertex, int a, int b);              // similarity, radians
+double LengthRatio(const Structure& s, int a0, int a1, int b0, int b1);  // similarity
+double Length(const Structure& s, int a, int b);                         // euclidean
 
 }  // namespace stratview

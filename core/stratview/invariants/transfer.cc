@@ -13,8 +13,9 @@
 
 namespace stratview {
 
-TransferPoint EpipolarTransfer(const Eigen::Matrix3d& F13, const Eigen::Matrix3d& F23, const Eigen::Vector3d& x1,
-                               const Eigen::Vector3d& x2, double min_sine) {
+TransferPoint EpipolarTransfer(const Eigen::Matrix3d& F13, const Eigen::Matrix3d& F23,
+                               const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                               double min_sine) {
   CheckFundamental(F13);
   CheckFundamental(F23);
   CheckFinite(x1, "x1");
@@ -32,7 +33,8 @@ TransferPoint EpipolarTransfer(const Eigen::Matrix3d& F13, const Eigen::Matrix3d
   return t;
 }
 
-TrifocalTensor TrifocalTensorFromCameras(const Matrix3x4d& P1, const Matrix3x4d& P2, const Matrix3x4d& P3) {
+TrifocalTensor TrifocalTensorFromCameras(const Matrix3x4d& P1, const Matrix3x4d& P2,
+                                         const Matrix3x4d& P3) {
   CheckCameraMatrix(P1, "P1");
   CheckCameraMatrix(P2, "P2");
   CheckCameraMatrix(P3, "P3");
@@ -65,7 +67,8 @@ double TensorNorm(const TrifocalTensor& T) {
 
 }  // namespace
 
-TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList& x2, const Vector3dList& x3) {
+TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList& x2,
+                                      const Vector3dList& x3) {
   const size_t n = x1.size();
   STRATVIEW_CHECK(x2.size() == n && x3.size() == n, "x1, x2, x3 must have the same length");
   STRATVIEW_CHECK(n >= 7, "the linear trifocal estimate needs at least 7 triplets, got " << n);
@@ -76,10 +79,12 @@ TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList
     STRATVIEW_CHECK(std::abs(x1[k](2)) > 0 && std::abs(x2[k](2)) > 0 && std::abs(x3[k](2)) > 0,
                     "points must be finite (w ≠ 0)");
   }
-  const Eigen::Matrix3d N1 = HartleyNormalization(x1), N2 = HartleyNormalization(x2), N3 = HartleyNormalization(x3);
+  const Eigen::Matrix3d N1 = HartleyNormalization(x1), N2 = HartleyNormalization(x2),
+                        N3 = HartleyNormalization(x3);
   Eigen::MatrixXd A(9 * n, 27);
   for (size_t k = 0; k < n; ++k) {
-    const Eigen::Vector3d a = N1 * x1[k] / x1[k](2), b = N2 * x2[k] / x2[k](2), c = N3 * x3[k] / x3[k](2);
+    const Eigen::Vector3d a = N1 * x1[k] / x1[k](2), b = N2 * x2[k] / x2[k](2),
+                          c = N3 * x3[k] / x3[k](2);
     const Eigen::Matrix3d Sb = Skew(b), Sc = Skew(c);
     // ([b]ₓ M [c]ₓ)_{pq} = Σ_{ijk} a^i Sb(p, j) T_i^{jk} Sc(k, q).
     for (int p = 0; p < 3; ++p)
@@ -92,7 +97,8 @@ TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const Eigen::VectorXd s = svd.singularValues();
-  STRATVIEW_CHECK(s(25) > 1e-9 * s(0), "degenerate triplets: the trifocal tensor is not determined");
+  STRATVIEW_CHECK(s(25) > 1e-9 * s(0),
+                  "degenerate triplets: the trifocal tensor is not determined");
   const Eigen::VectorXd t = svd.matrixV().col(26);
   TrifocalTensor Tn;
   for (int i = 0; i < 3; ++i)
@@ -111,8 +117,8 @@ TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList
   return T;
 }
 
-TransferPoint TrifocalTransfer(const TrifocalTensor& T, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                               double min_conditioning) {
+TransferPoint TrifocalTransfer(const TrifocalTensor& T, const Eigen::Vector3d& x1,
+                               const Eigen::Vector3d& x2, double min_conditioning) {
   for (const auto& Ti : T) CheckFinite(Ti, "T");
   CheckFinite(x1, "x1");
   CheckFinite(x2, "x2");
@@ -135,24 +141,29 @@ TransferPoint TrifocalTransfer(const TrifocalTensor& T, const Eigen::Vector3d& x
   return t;
 }
 
-double TrifocalResidual(const TrifocalTensor& T, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                        const Eigen::Vector3d& x3) {
+double TrifocalResidual(const TrifocalTensor& T, const Eigen::Vector3d& x1,
+                        const Eigen::Vector3d& x2, const Eigen::Vector3d& x3) {
   const Eigen::Matrix3d M = Contract(T, x1.normalized()) / TensorNorm(T);
   return (Skew(x2.normalized()) * M * Skew(x3.normalized())).norm();
 }
 
-ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matrix3x4d& P2, const Vector3dList& ref1,
-                                                const Vector3dList& ref2, const Vector3dList& ref3,
-                                                const Vector3dList& query1, const Vector3dList& query2,
+ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matrix3x4d& P2,
+                                                const Vector3dList& ref1, const Vector3dList& ref2,
+                                                const Vector3dList& ref3,
+                                                const Vector3dList& query1,
+                                                const Vector3dList& query2,
                                                 double min_conditioning) {
   CheckCameraMatrix(P1, "P1");
   CheckCameraMatrix(P2, "P2");
-  STRATVIEW_CHECK(ref1.size() == ref2.size() && ref1.size() == ref3.size(), "reference lists differ in length");
-  STRATVIEW_CHECK(ref1.size() >= 6, "resection of the third camera needs at least 6 reference points, got "
-                                        << ref1.size());
+  STRATVIEW_CHECK(ref1.size() == ref2.size() && ref1.size() == ref3.size(),
+                  "reference lists differ in length");
+  STRATVIEW_CHECK(
+      ref1.size() >= 6,
+      "resection of the third camera needs at least 6 reference points, got " << ref1.size());
   STRATVIEW_CHECK(query1.size() == query2.size(), "query lists differ in length");
   Vector4dList X;
-  for (size_t k = 0; k < ref1.size(); ++k) X.push_back(TriangulatePoint({P1, P2}, {ref1[k], ref2[k]}));
+  for (size_t k = 0; k < ref1.size(); ++k)
+    X.push_back(TriangulatePoint({P1, P2}, {ref1[k], ref2[k]}));
   ReconstructionTransfer out;
   out.P3 = ResectCamera(X, ref3);
   const Eigen::Vector4d C1 = OpticalCenterHomogeneous(P1), C2 = OpticalCenterHomogeneous(P2);
@@ -170,9 +181,9 @@ ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matr
     t.x = out.P3 * Xq;
     // Conditioning: σ3/σ1 of the unit 4-vectors X, C1, C2 — 0 exactly when X lies on the line
     // C1C2 (the baseline), a projectively meaningful distance from the critical set.
-    const Eigen::Matrix<double, 4, 3> S = (Eigen::Matrix<double, 4, 3>() << Xq.normalized(), C1.normalized(),
-                                           C2.normalized())
-                                              .finished();
+    const Eigen::Matrix<double, 4, 3> S =
+        (Eigen::Matrix<double, 4, 3>() << Xq.normalized(), C1.normalized(), C2.normalized())
+            .finished();
     Eigen::JacobiSVD<Eigen::Matrix<double, 4, 3>> svd(S);
     t.conditioning = svd.singularValues()(2) / svd.singularValues()(0);
     if (t.conditioning < min_conditioning) {

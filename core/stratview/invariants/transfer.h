@@ -37,30 +37,37 @@ struct TransferPoint {
 
 // conditioning = |sin| of the angle between the two epipolar lines in view 3; degenerate if
 // below `min_sine` (default 0.01 ≈ 0.6°). Throws for bad F's.
-TransferPoint EpipolarTransfer(const Eigen::Matrix3d& F13, const Eigen::Matrix3d& F23, const Eigen::Vector3d& x1,
-                               const Eigen::Vector3d& x2, double min_sine = 0.01);
+TransferPoint EpipolarTransfer(const Eigen::Matrix3d& F13, const Eigen::Matrix3d& F23,
+                               const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                               double min_sine = 0.01);
 
-TrifocalTensor TrifocalTensorFromCameras(const Matrix3x4d& P1, const Matrix3x4d& P2, const Matrix3x4d& P3);
-TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList& x2, const Vector3dList& x3);
+TrifocalTensor TrifocalTensorFromCameras(const Matrix3x4d& P1, const Matrix3x4d& P2,
+                                         const Matrix3x4d& P3);
+TrifocalTensor EstimateTrifocalTensor(const Vector3dList& x1, const Vector3dList& x2,
+                                      const Vector3dList& x3);
 
 // conditioning = σ1 of (Σ x1^i T_i)ᵀ[x2]ₓ relative to ‖T‖ (unit x1, x2); degenerate if below
 // `min_conditioning` or if σ2/σ1 > 0.5 (x2 inconsistent with x1: no dominant direction).
-TransferPoint TrifocalTransfer(const TrifocalTensor& T, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                               double min_conditioning = 1e-6);
+TransferPoint TrifocalTransfer(const TrifocalTensor& T, const Eigen::Vector3d& x1,
+                               const Eigen::Vector3d& x2, double min_conditioning = 1e-6);
 
-// Residual of the point–point–point incidence [x2]ₓ(Σ x1^i T_i)[x3]ₓ, relative (0 for an exact triplet).
-double TrifocalResidual(const TrifocalTensor& T, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                        const Eigen::Vector3d& x3);
+// Residual of the point–point–point incidence [x2]ₓ(Σ x1^i T_i)[x3]ₓ, relative (0 for an exact
+// triplet).
+double TrifocalResidual(const TrifocalTensor& T, const Eigen::Vector3d& x1,
+                        const Eigen::Vector3d& x2, const Eigen::Vector3d& x3);
 
 struct ReconstructionTransfer {
   Matrix3x4d P3 = Matrix3x4d::Zero();
   std::vector<TransferPoint> points;  // conditioning = σ3/σ1 of [X C1 C2] (0 on the baseline)
 };
 // Reference triplets (≥ 6) resect P3; each query (x1, x2) is triangulated and projected.
-// Points with σ3/σ1([X C1 C2]) < `min_conditioning` are flagged (near the baseline: the critical set).
+// Points with σ3/σ1([X C1 C2]) < `min_conditioning` are flagged (near the baseline: the critical
+// set).
 ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matrix3x4d& P2,
                                                 const Vector3dList& ref1, const Vector3dList& ref2,
-                                                const Vector3dList& ref3, const Vector3dList& query1,
-                                                const Vector3dList& query2, double min_conditioning = 1e-3);
+                                                const Vector3dList& ref3,
+                                                const Vector3dList& query1,
+                                                const Vector3dList& query2,
+                                                double min_conditioning = 1e-3);
 
 }  // namespace stratview

@@ -20,13 +20,15 @@ SpaceLine LineFromTwoViews(const Matrix3x4d& P1, const Eigen::Vector3d& l1, cons
   SpaceLine L{P1.transpose() * l1, P2.transpose() * l2};
   Eigen::Matrix<double, 4, 2> S;
   S << L.a.normalized(), L.b.normalized();
-  STRATVIEW_CHECK(InverseConditionNumber(S) > 1e-9,
-                  "the two planes coincide: the line lies in an epipolar plane (not determined by two views)");
+  STRATVIEW_CHECK(
+      InverseConditionNumber(S) > 1e-9,
+      "the two planes coincide: the line lies in an epipolar plane (not determined by two views)");
   return L;
 }
 
-double TwoViewLineBracket(const Eigen::Matrix3d& F, const Eigen::Vector3d& l1_i, const Eigen::Vector3d& l2_i,
-                          const Eigen::Vector3d& l1_j, const Eigen::Vector3d& l2_j) {
+double TwoViewLineBracket(const Eigen::Matrix3d& F, const Eigen::Vector3d& l1_i,
+                          const Eigen::Vector3d& l2_i, const Eigen::Vector3d& l1_j,
+                          const Eigen::Vector3d& l2_j) {
   return l2_i.cross(l2_j).dot(F * l1_i.cross(l1_j));
 }
 
@@ -44,8 +46,8 @@ Vector3dList Unit(const Vector3dList& v, size_t n, const char* what) {
 }
 
 // u′_{ij:kl}ᵀ F u_{ij:kl}.
-double PointBracket(const Eigen::Matrix3d& F, const Vector3dList& u, const Vector3dList& v, int i, int j, int k,
-                    int l) {
+double PointBracket(const Eigen::Matrix3d& F, const Vector3dList& u, const Vector3dList& v, int i,
+                    int j, int k, int l) {
   const Eigen::Vector3d a = u[i].cross(u[j]).normalized().cross(u[k].cross(u[l]).normalized());
   const Eigen::Vector3d b = v[i].cross(v[j]).normalized().cross(v[k].cross(v[l]).normalized());
   return b.dot(F * a);
@@ -88,12 +90,13 @@ Eigen::Vector3d FourLineInvariantsTwoView(const Eigen::Matrix3d& F_in, const Vec
   }
   auto br = [&](int i, int j) { return TwoViewLineBracket(F, a[i], b[i], a[j], b[j]); };
   const Eigen::Vector3d I(br(0, 1) * br(2, 3), br(0, 2) * br(1, 3), br(0, 3) * br(1, 2));
-  STRATVIEW_CHECK(I.norm() > tol, "degenerate four-line configuration (all three components vanish, §11.3)");
+  STRATVIEW_CHECK(I.norm() > tol,
+                  "degenerate four-line configuration (all three components vanish, §11.3)");
   return CanonicalSign(I.normalized());
 }
 
-Eigen::Vector3d SixPointInvariantsTwoView(const Eigen::Matrix3d& F_in, const Vector3dList& x1, const Vector3dList& x2,
-                                          double tol) {
+Eigen::Vector3d SixPointInvariantsTwoView(const Eigen::Matrix3d& F_in, const Vector3dList& x1,
+                                          const Vector3dList& x2, double tol) {
   CheckFundamental(F_in);
   const Vector3dList a = Unit(x1, 6, "points (view 1)"), b = Unit(x2, 6, "points (view 2)");
   // Hartley-condition each image (x̂ = T x, F̂ = T2⁻ᵀ F T1⁻¹): x̂2ᵀ F̂ x̂1 = x2ᵀ F x1, and every
@@ -109,8 +112,9 @@ Eigen::Vector3d SixPointInvariantsTwoView(const Eigen::Matrix3d& F_in, const Vec
   auto I = [&](int a, int b, int c, int d, int e, int f) {
     const double n1 = PointBracket(F, u, v, a, b, d, e), n2 = PointBracket(F, u, v, a, c, d, f),
                  d1 = PointBracket(F, u, v, a, b, d, f), d2 = PointBracket(F, u, v, a, c, d, e);
-    STRATVIEW_CHECK(std::abs(d1) > tol && std::abs(d2) > tol && std::abs(n1) > tol && std::abs(n2) > tol,
-                    "degenerate six-point configuration (four points coplanar or three collinear)");
+    STRATVIEW_CHECK(
+        std::abs(d1) > tol && std::abs(d2) > tol && std::abs(n1) > tol && std::abs(n2) > tol,
+        "degenerate six-point configuration (four points coplanar or three collinear)");
     return n1 * n2 / (d1 * d2);
   };
   return Eigen::Vector3d(I(0, 1, 2, 3, 4, 5), I(1, 0, 2, 4, 3, 5), I(2, 0, 1, 5, 3, 4));
@@ -160,9 +164,10 @@ Eigen::Matrix3d PlaneHomographyFromThreePoints(const Eigen::Matrix3d& F, const V
   return T2.inverse() * H * T1;
 }
 
-CoplanarityResult CoplanarityTest(const Eigen::Matrix3d& F, const Vector3dList& x1, const Vector3dList& x2,
-                                  double tolerance_px) {
-  STRATVIEW_CHECK(x1.size() == 4 && x2.size() == 4, "the coplanarity test takes four correspondences");
+CoplanarityResult CoplanarityTest(const Eigen::Matrix3d& F, const Vector3dList& x1,
+                                  const Vector3dList& x2, double tolerance_px) {
+  STRATVIEW_CHECK(x1.size() == 4 && x2.size() == 4,
+                  "the coplanarity test takes four correspondences");
   CoplanarityResult r;
   r.H = PlaneHomographyFromThreePoints(F, {x1[0], x1[1], x1[2]}, {x2[0], x2[1], x2[2]});
   const Eigen::Vector3d t = r.H * x1[3];
@@ -173,21 +178,25 @@ CoplanarityResult CoplanarityTest(const Eigen::Matrix3d& F, const Vector3dList& 
   return r;
 }
 
-Eigen::Vector3d LinePlaneIntersectionTwoView(const Eigen::Matrix3d& F, const Vector3dList& x1, const Vector3dList& x2,
-                                             const Eigen::Vector3d& l1, const Eigen::Vector3d& l2) {
+Eigen::Vector3d LinePlaneIntersectionTwoView(const Eigen::Matrix3d& F, const Vector3dList& x1,
+                                             const Vector3dList& x2, const Eigen::Vector3d& l1,
+                                             const Eigen::Vector3d& l2) {
   const Eigen::Matrix3d H = PlaneHomographyFromThreePoints(F, x1, x2);
   const Eigen::Vector3d Hl = H.inverse().transpose() * Line(l1);
   const Eigen::Vector3d p = Line(l2).cross(Hl.normalized());
-  STRATVIEW_CHECK(p.norm() > 1e-12, "the line lies in the plane of the three points (or is an epipolar line)");
+  STRATVIEW_CHECK(p.norm() > 1e-12,
+                  "the line lies in the plane of the three points (or is an epipolar line)");
   return p;
 }
 
-Eigen::Vector2d ThreePointsTwoLinesInvariants(const Eigen::Matrix3d& F, const Vector3dList& x1, const Vector3dList& x2,
-                                              const Vector3dList& lines1, const Vector3dList& lines2) {
+Eigen::Vector2d ThreePointsTwoLinesInvariants(const Eigen::Matrix3d& F, const Vector3dList& x1,
+                                              const Vector3dList& x2, const Vector3dList& lines1,
+                                              const Vector3dList& lines2) {
   STRATVIEW_CHECK(x1.size() == 3 && x2.size() == 3 && lines1.size() == 2 && lines2.size() == 2,
                   "three points and two lines in each view are needed");
   Vector3dList pts = x2;
-  for (int k = 0; k < 2; ++k) pts.push_back(LinePlaneIntersectionTwoView(F, x1, x2, lines1[k], lines2[k]));
+  for (int k = 0; k < 2; ++k)
+    pts.push_back(LinePlaneIntersectionTwoView(F, x1, x2, lines1[k], lines2[k]));
   return FivePointInvariants(pts);
 }
 
@@ -202,27 +211,33 @@ Vector3dList Without(const Vector3dList& v, int j) {
 
 }  // namespace
 
-double FourPointsOneLineInvariant(const Eigen::Matrix3d& F, const Vector3dList& x1, const Vector3dList& x2,
-                                  const Eigen::Vector3d& l1, const Eigen::Vector3d& l2) {
+double FourPointsOneLineInvariant(const Eigen::Matrix3d& F, const Vector3dList& x1,
+                                  const Vector3dList& x2, const Eigen::Vector3d& l1,
+                                  const Eigen::Vector3d& l2) {
   STRATVIEW_CHECK(x1.size() == 4 && x2.size() == 4, "four point correspondences are needed");
   Vector3dList y;
-  for (int j = 0; j < 4; ++j) y.push_back(LinePlaneIntersectionTwoView(F, Without(x1, j), Without(x2, j), l1, l2));
+  for (int j = 0; j < 4; ++j)
+    y.push_back(LinePlaneIntersectionTwoView(F, Without(x1, j), Without(x2, j), l1, l2));
   return CrossRatio(y);
 }
 
-Eigen::Vector3d SixPointsGrosQuanInvariants(const Eigen::Matrix3d& F, const Vector3dList& x1, const Vector3dList& x2) {
+Eigen::Vector3d SixPointsGrosQuanInvariants(const Eigen::Matrix3d& F, const Vector3dList& x1,
+                                            const Vector3dList& x2) {
   STRATVIEW_CHECK(x1.size() == 6 && x2.size() == 6, "six point correspondences are needed");
   const Eigen::Vector3d l1 = x1[4].cross(x1[5]), l2 = x2[4].cross(x2[5]);
   const Vector3dList a(x1.begin(), x1.begin() + 4), b(x2.begin(), x2.begin() + 4);
   Vector3dList y;
-  for (int j = 0; j < 4; ++j) y.push_back(LinePlaneIntersectionTwoView(F, Without(a, j), Without(b, j), l1, l2));
-  return Eigen::Vector3d(CrossRatio({y[0], y[1], y[2], y[3]}), CrossRatio({y[0], y[1], y[2], x2[4]}),
+  for (int j = 0; j < 4; ++j)
+    y.push_back(LinePlaneIntersectionTwoView(F, Without(a, j), Without(b, j), l1, l2));
+  return Eigen::Vector3d(CrossRatio({y[0], y[1], y[2], y[3]}),
+                         CrossRatio({y[0], y[1], y[2], x2[4]}),
                          CrossRatio({y[0], y[1], y[2], x2[5]}));
 }
 
 namespace {
 
-Eigen::Vector4d PlaneThrough(const Eigen::Vector4d& a, const Eigen::Vector4d& b, const Eigen::Vector4d& c) {
+Eigen::Vector4d PlaneThrough(const Eigen::Vector4d& a, const Eigen::Vector4d& b,
+                             const Eigen::Vector4d& c) {
   Eigen::Matrix<double, 3, 4> S;
   S << a.normalized().transpose(), b.normalized().transpose(), c.normalized().transpose();
   Eigen::JacobiSVD<Eigen::Matrix<double, 3, 4>> svd(S);
@@ -246,7 +261,8 @@ Vector4dList Without4(const Vector4dList& v, int j) {
 
 }  // namespace
 
-Eigen::Vector2d ThreePointsTwoLinesInvariants3D(const Vector4dList& X, const std::vector<SpaceLine>& lines) {
+Eigen::Vector2d ThreePointsTwoLinesInvariants3D(const Vector4dList& X,
+                                                const std::vector<SpaceLine>& lines) {
   STRATVIEW_CHECK(X.size() == 3 && lines.size() == 2, "three points and two lines are needed");
   const Eigen::Vector4d pi = PlaneThrough(X[0], X[1], X[2]);
   Vector4dList Y = X;
@@ -277,7 +293,8 @@ Eigen::Vector3d SixPointsGrosQuanInvariants3D(const Vector4dList& X) {
     const Vector4dList t = Without4(Vector4dList(X.begin(), X.begin() + 4), j);
     Y.push_back(MeetLinePlane(L, PlaneThrough(t[0], t[1], t[2])));
   }
-  return Eigen::Vector3d(CrossRatioSpace({Y[0], Y[1], Y[2], Y[3]}), CrossRatioSpace({Y[0], Y[1], Y[2], X[4]}),
+  return Eigen::Vector3d(CrossRatioSpace({Y[0], Y[1], Y[2], Y[3]}),
+                         CrossRatioSpace({Y[0], Y[1], Y[2], X[4]}),
                          CrossRatioSpace({Y[0], Y[1], Y[2], X[5]}));
 }
 

@@ -29,16 +29,19 @@ SpaceLine LineFromTwoViews(const Matrix3x4d& P1, const Eigen::Vector3d& l1, cons
                            const Eigen::Vector3d& l2);  // planes P1ᵀl1, P2ᵀl2
 
 // eq. (23) right-hand side for lines i, j: (l2_i × l2_j)ᵀ F (l1_i × l1_j).
-double TwoViewLineBracket(const Eigen::Matrix3d& F, const Eigen::Vector3d& l1_i, const Eigen::Vector3d& l2_i,
-                          const Eigen::Vector3d& l1_j, const Eigen::Vector3d& l2_j);
+double TwoViewLineBracket(const Eigen::Matrix3d& F, const Eigen::Vector3d& l1_i,
+                          const Eigen::Vector3d& l2_i, const Eigen::Vector3d& l1_j,
+                          const Eigen::Vector3d& l2_j);
 
 // eq. (22) via (23): unit homogeneous 3-vector, sign fixed like FourLineInvariants. Throws if all
 // three components vanish (degenerate, see §11.3).
 Eigen::Vector3d FourLineInvariantsTwoView(const Eigen::Matrix3d& F, const Vector3dList& lines1,
-                                          const Vector3dList& lines2, double degenerate_tolerance = 1e-10);
+                                          const Vector3dList& lines2,
+                                          double degenerate_tolerance = 1e-10);
 
 // eq. (25) and its two relabellings: the same three values as SixPointInvariants.
-Eigen::Vector3d SixPointInvariantsTwoView(const Eigen::Matrix3d& F, const Vector3dList& x1, const Vector3dList& x2,
+Eigen::Vector3d SixPointInvariantsTwoView(const Eigen::Matrix3d& F, const Vector3dList& x1,
+                                          const Vector3dList& x2,
                                           double degenerate_tolerance = 1e-10);
 
 struct CoplanarityResult {
@@ -48,8 +51,8 @@ struct CoplanarityResult {
 };
 // Prop. 12.11. `tolerance_px` decides `coplanar`. Throws if a point coincides with an epipole or
 // three of {u1, u2, u3, e} are collinear.
-CoplanarityResult CoplanarityTest(const Eigen::Matrix3d& F, const Vector3dList& x1, const Vector3dList& x2,
-                                  double tolerance_px = 1.0);
+CoplanarityResult CoplanarityTest(const Eigen::Matrix3d& F, const Vector3dList& x1,
+                                  const Vector3dList& x2, double tolerance_px = 1.0);
 
 // The homography of the plane through three points (images u_i ↔ u′_i) fixed by the epipoles.
 Eigen::Matrix3d PlaneHomographyFromThreePoints(const Eigen::Matrix3d& F, const Vector3dList& x1,
@@ -66,15 +69,17 @@ Eigen::Vector2d ThreePointsTwoLinesInvariants(const Eigen::Matrix3d& F, const Ve
                                               const Vector3dList& lines2);
 // Four points + one line: the cross ratio of the points where the line meets the planes of the
 // four triples (triple j omits point j), in that order.
-double FourPointsOneLineInvariant(const Eigen::Matrix3d& F, const Vector3dList& x1, const Vector3dList& x2,
-                                  const Eigen::Vector3d& l1, const Eigen::Vector3d& l2);
+double FourPointsOneLineInvariant(const Eigen::Matrix3d& F, const Vector3dList& x1,
+                                  const Vector3dList& x2, const Eigen::Vector3d& l1,
+                                  const Eigen::Vector3d& l2);
 // Six points: on the line x5x6, Y_j = its meet with the plane of {x1..x4} \ {x_j}; returns
 // CR(Y1, Y2, Y3, Y4), CR(Y1, Y2, Y3, x5), CR(Y1, Y2, Y3, x6).
 Eigen::Vector3d SixPointsGrosQuanInvariants(const Eigen::Matrix3d& F, const Vector3dList& x1,
                                             const Vector3dList& x2);
 
 // Space counterparts (points homogeneous 4-vectors, lines as two points).
-Eigen::Vector2d ThreePointsTwoLinesInvariants3D(const Vector4dList& X, const std::vector<SpaceLine>& lines);
+Eigen::Vector2d ThreePointsTwoLinesInvariants3D(const Vector4dList& X,
+                                                const std::vector<SpaceLine>& lines);
 double FourPointsOneLineInvariant3D(const Vector4dList& X, const SpaceLine& line);
 Eigen::Vector3d SixPointsGrosQuanInvariants3D(const Vector4dList& X);
 

@@ -32,7 +32,8 @@ Uncertain PropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
                               const Eigen::MatrixXd& input_covariance) {
   STRATVIEW_CHECK(input_covariance.rows() == x.size() && input_covariance.cols() == x.size(),
                   "input covariance must be " << x.size() << "×" << x.size() << ", got "
-                                              << input_covariance.rows() << "×" << input_covariance.cols());
+                                              << input_covariance.rows() << "×"
+                                              << input_covariance.cols());
   CheckFinite(input_covariance, "input covariance");
   STRATVIEW_CHECK((input_covariance - input_covariance.transpose()).norm() <=
                       1e-9 * std::max(1.0, input_covariance.norm()),
@@ -48,7 +49,8 @@ Uncertain PropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
 
 Eigen::MatrixXd IsotropicCovariance(int n, double sigma) {
   STRATVIEW_CHECK(n > 0, "covariance size must be positive");
-  STRATVIEW_CHECK(std::isfinite(sigma) && sigma >= 0.0, "sigma must be finite and ≥ 0, got " << sigma);
+  STRATVIEW_CHECK(std::isfinite(sigma) && sigma >= 0.0,
+                  "sigma must be finite and ≥ 0, got " << sigma);
   return Eigen::MatrixXd::Identity(n, n) * sigma * sigma;
 }
 

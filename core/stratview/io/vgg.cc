@@ -57,9 +57,9 @@ VggDataset LoadVggDataset(const std::string& dir) {
   for (const auto& stem : stems) {
     const fs::path pp = fs::path(dir) / (stem + ".P");
     const auto rows = ReadTokens(pp);
-    STRATVIEW_CHECK(rows.size() == 3 && rows[0].size() == 4 && rows[1].size() == 4 &&
-                        rows[2].size() == 4,
-                    "expected a 3×4 matrix in " << pp.string());
+    STRATVIEW_CHECK(
+        rows.size() == 3 && rows[0].size() == 4 && rows[1].size() == 4 && rows[2].size() == 4,
+        "expected a 3×4 matrix in " << pp.string());
     Matrix3x4d P;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 4; ++j) P(i, j) = ToDouble(rows[i][j], pp);
@@ -78,7 +78,8 @@ VggDataset LoadVggDataset(const std::string& dir) {
     if (fs::exists(pl)) {
       for (const auto& r : ReadTokens(pl)) {
         STRATVIEW_CHECK(r.size() == 4, "expected 'x0 y0 x1 y1' rows in " << pl.string());
-        segs.emplace_back(ToDouble(r[0], pl), ToDouble(r[1], pl), ToDouble(r[2], pl), ToDouble(r[3], pl));
+        segs.emplace_back(ToDouble(r[0], pl), ToDouble(r[1], pl), ToDouble(r[2], pl),
+                          ToDouble(r[3], pl));
       }
     }
     d.lines.push_back(segs);
@@ -89,15 +90,17 @@ VggDataset LoadVggDataset(const std::string& dir) {
     const fs::path pn = fs::path(dir) / (prefix + name);
     if (!fs::exists(pn)) return tracks;
     for (const auto& r : ReadTokens(pn)) {
-      STRATVIEW_CHECK(r.size() == stems.size(), name << " row with " << r.size() << " columns for " << stems.size()
-                                                     << " views in " << pn.string());
+      STRATVIEW_CHECK(r.size() == stems.size(), name << " row with " << r.size() << " columns for "
+                                                     << stems.size() << " views in "
+                                                     << pn.string());
       std::vector<int> t;
       for (size_t v = 0; v < r.size(); ++v) {
         if (r[v] == "*") {
           t.push_back(-1);
         } else {
           const int idx = static_cast<int>(ToDouble(r[v], pn));
-          STRATVIEW_CHECK(idx >= 0 && idx < count(v), what << " index " << idx << " out of range in " << pn.string());
+          STRATVIEW_CHECK(idx >= 0 && idx < count(v),
+                          what << " index " << idx << " out of range in " << pn.string());
           t.push_back(idx);
         }
       }
@@ -105,14 +108,17 @@ VggDataset LoadVggDataset(const std::string& dir) {
     }
     return tracks;
   };
-  d.tracks = read_tracks("nview-corners", [&](size_t v) { return static_cast<int>(d.corners[v].size()); }, "corner");
-  d.line_tracks = read_tracks("nview-lines", [&](size_t v) { return static_cast<int>(d.lines[v].size()); }, "line");
+  d.tracks = read_tracks(
+      "nview-corners", [&](size_t v) { return static_cast<int>(d.corners[v].size()); }, "corner");
+  d.line_tracks = read_tracks(
+      "nview-lines", [&](size_t v) { return static_cast<int>(d.lines[v].size()); }, "line");
   const fs::path l3 = fs::path(dir) / (prefix + "l3d");
   if (fs::exists(l3)) {
     for (const auto& r : ReadTokens(l3)) {
       STRATVIEW_CHECK(r.size() == 6, "expected 'x0 y0 z0 x1 y1 z1' rows in " << l3.string());
-      d.segments3d.emplace_back(Eigen::Vector3d(ToDouble(r[0], l3), ToDouble(r[1], l3), ToDouble(r[2], l3)),
-                                Eigen::Vector3d(ToDouble(r[3], l3), ToDouble(r[4], l3), ToDouble(r[5], l3)));
+      d.segments3d.emplace_back(
+          Eigen::Vector3d(ToDouble(r[0], l3), ToDouble(r[1], l3), ToDouble(r[2], l3)),
+          Eigen::Vector3d(ToDouble(r[3], l3), ToDouble(r[4], l3), ToDouble(r[5], l3)));
     }
   }
   const fs::path p3 = fs::path(dir) / (prefix + "p3d");

@@ -13,11 +13,11 @@
 namespace stratview {
 
 struct VggDataset {
-  std::vector<std::string> view_names;     // e.g. "001" or "bt.000"
-  Matrix34dList cameras;                   // VGG's P per view
-  std::vector<Vector2dList> corners;       // corners per view
-  std::vector<std::vector<int>> tracks;    // tracks[p][v] = corner index in view v, or −1
-  Vector3dList points;                     // p3d (same row order as tracks)
+  std::vector<std::string> view_names;   // e.g. "001" or "bt.000"
+  Matrix34dList cameras;                 // VGG's P per view
+  std::vector<Vector2dList> corners;     // corners per view
+  std::vector<std::vector<int>> tracks;  // tracks[p][v] = corner index in view v, or −1
+  Vector3dList points;                   // p3d (same row order as tracks)
   // Lines (when the files exist): NNN.lines segments "x0 y0 x1 y1" per view, nview-lines
   // (line index per view or −1), l3d segments "x0 y0 z0 x1 y1 z1" (same row order as line_tracks).
   std::vector<std::vector<Eigen::Vector4d>> lines;

@@ -33,7 +33,8 @@ struct MetricReprojectionCost {
     return true;
   }
   static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
-    return new ceres::AutoDiffCostFunction<MetricReprojectionCost, 2, 5, 4, 6, 3>(new MetricReprojectionCost(x));
+    return new ceres::AutoDiffCostFunction<MetricReprojectionCost, 2, 5, 4, 6, 3>(
+        new MetricReprojectionCost(x));
   }
   Eigen::Vector2d x_;
 };
@@ -55,7 +56,8 @@ struct PinholeReprojectionCost {
     return true;
   }
   static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
-    return new ceres::AutoDiffCostFunction<PinholeReprojectionCost, 2, 5, 6, 3>(new PinholeReprojectionCost(x));
+    return new ceres::AutoDiffCostFunction<PinholeReprojectionCost, 2, 5, 6, 3>(
+        new PinholeReprojectionCost(x));
   }
   Eigen::Vector2d x_;
 };
@@ -136,8 +138,9 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   std::vector<size_t> group(n);
   size_t blocks = options.shared_intrinsics ? 1 : n;
   if (!options.intrinsics_groups.empty()) {
-    STRATVIEW_CHECK(options.intrinsics_groups.size() == n,
-                    "intrinsics_groups: one group per view (" << n << "), got " << options.intrinsics_groups.size());
+    STRATVIEW_CHECK(options.intrinsics_groups.size() == n, "intrinsics_groups: one group per view ("
+                                                               << n << "), got "
+                                                               << options.intrinsics_groups.size());
     blocks = 0;
     for (int g : options.intrinsics_groups) {
       STRATVIEW_CHECK(g >= 0, "intrinsics_groups must be ≥ 0");
@@ -145,8 +148,9 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     }
   }
   for (size_t i = 0; i < n; ++i)
-    group[i] = !options.intrinsics_groups.empty() ? static_cast<size_t>(options.intrinsics_groups[i])
-                                                  : (options.shared_intrinsics ? 0 : i);
+    group[i] = !options.intrinsics_groups.empty()
+                   ? static_cast<size_t>(options.intrinsics_groups[i])
+                   : (options.shared_intrinsics ? 0 : i);
   std::vector<Eigen::Matrix<double, 5, 1>> K(blocks);
   std::vector<bool> started(blocks, false);
   std::vector<Eigen::Matrix<double, 6, 1>> pose(n);
@@ -170,8 +174,8 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(d.R.data()), pose[i].data());
     pose[i].tail<3>() = d.T;
     if (!started[group[i]])
-      started[group[i]] = true, K[group[i]] << d.A(0, 0), d.A(1, 1) / d.A(0, 0), d.A(0, 2), d.A(1, 2),
-          d.A(0, 1);
+      started[group[i]] = true, K[group[i]] << d.A(0, 0), d.A(1, 1) / d.A(0, 0), d.A(0, 2),
+      d.A(1, 2), d.A(0, 1);
     if (options.square_pixels) K[group[i]](1) = 1.0;
     if (options.zero_skew) K[group[i]](4) = 0.0;
   }
@@ -184,23 +188,25 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   r.initial_rms = Rms(r, observations);
 
   ceres::Problem problem;
-  ceres::LossFunction* loss = options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr;
+  ceres::LossFunction* loss =
+      options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr;
   const bool pinhole = options.radial_coefficients == 0 && !options.tangential;  // dist stays zero
   for (const auto& o : observations) {
     const size_t k = group[static_cast<size_t>(o.camera)];
     if (pinhole)
-      problem.AddResidualBlock(PinholeReprojectionCost::Create(o.x), loss, K[k].data(), pose[o.camera].data(),
-                               r.points[o.point].data());
-    else
-      problem.AddResidualBlock(MetricReprojectionCost::Create(o.x), loss, K[k].data(), dist[k].data(),
+      problem.AddResidualBlock(PinholeReprojectionCost::Create(o.x), loss, K[k].data(),
                                pose[o.camera].data(), r.points[o.point].data());
+    else
+      problem.AddResidualBlock(MetricReprojectionCost::Create(o.x), loss, K[k].data(),
+                               dist[k].data(), pose[o.camera].data(), r.points[o.point].data());
   }
   if (options.focal_prior > 0.0) {
     for (auto& k : K)
       if (problem.HasParameterBlock(k.data()))
-        problem.AddResidualBlock(FocalPriorCost::Create(options.focal_prior,
-                                                        options.prior_noise / options.focal_prior_sigma),
-                                 nullptr, k.data());
+        problem.AddResidualBlock(
+            FocalPriorCost::Create(options.focal_prior,
+                                   options.prior_noise / options.focal_prior_sigma),
+            nullptr, k.data());
   }
   std::vector<int> fixed_dist;
   if (options.radial_coefficients < 1) fixed_dist.push_back(0);

@@ -48,15 +48,15 @@ struct MetricBundleOptions {
 };
 
 struct MetricBundleResult {
-  std::vector<Eigen::Matrix3d> A;   // one per view (identical if shared)
+  std::vector<Eigen::Matrix3d> A;           // one per view (identical if shared)
   std::vector<Eigen::Vector4d> distortion;  // (k1, k2, p1, p2) per view (zero: none)
-  std::vector<Eigen::Matrix3d> R;   // world → camera
+  std::vector<Eigen::Matrix3d> R;           // world → camera
   Vector3dList t;
-  Vector3dList points;              // Euclidean 3D points
+  Vector3dList points;  // Euclidean 3D points
   double initial_rms = 0.0, final_rms = 0.0;
   int iterations = 0;
-  double cost = 0.0;                // ½ Σ residual² at the end (with the prior, without the loss)
-  Matrix34dList Cameras() const;    // A_i [R_i | t_i] (the pinhole part)
+  double cost = 0.0;              // ½ Σ residual² at the end (with the prior, without the loss)
+  Matrix34dList Cameras() const;  // A_i [R_i | t_i] (the pinhole part)
   Eigen::Vector2d Project(int view, const Eigen::Vector3d& X) const;  // with distortion
 };
 

@@ -43,8 +43,8 @@ struct CanonicalDisplacementNView {
   Matrix34dList cameras;
   Eigen::Matrix4d T;
   std::vector<Eigen::Matrix3d> A, R;
-  Vector3dList translation;    // T_1i (zero for i = 1)
-  std::vector<double> scale;   // ρ_i = λ_wi / λ_w1
+  Vector3dList translation;   // T_1i (zero for i = 1)
+  std::vector<double> scale;  // ρ_i = λ_wi / λ_w1
   ParameterCount parameters;
 };
 CanonicalDisplacementNView CanonicalDisplacementNViewFromProjections(const Matrix34dList& Ps);

@@ -38,10 +38,10 @@ Eigen::Matrix<double, 1, 10> Row(const Matrix3x4d& P, int a, int b) {
 void DualQuadricOptions::Check(int num_views) const {
   STRATVIEW_CHECK(!principal_points.empty(),
                   "the dual quadric needs the principal point(s) (e.g. the image centres)");
-  STRATVIEW_CHECK(principal_points.size() == 1 ||
-                      static_cast<int>(principal_points.size()) == num_views,
-                  "give one principal point or one per view (" << num_views << "), got "
-                                                               << principal_points.size());
+  STRATVIEW_CHECK(
+      principal_points.size() == 1 || static_cast<int>(principal_points.size()) == num_views,
+      "give one principal point or one per view (" << num_views << "), got "
+                                                   << principal_points.size());
   for (const auto& p : principal_points) CheckFinite(p, "principal point");
   STRATVIEW_CHECK(std::isfinite(scale), "scale must be finite");
   STRATVIEW_CHECK(std::isfinite(focal_prior_weight) && focal_prior_weight >= 0.0,
@@ -65,7 +65,8 @@ DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
   const double s = options.scale > 0.0 ? options.scale : std::max(1.0, p0.cwiseAbs().sum());
   Matrix34dList Pn;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector2d pp = options.principal_points.size() == 1 ? p0 : options.principal_points[i];
+    const Eigen::Vector2d pp =
+        options.principal_points.size() == 1 ? p0 : options.principal_points[i];
     Eigen::Matrix3d N;
     N << 1.0 / s, 0.0, -pp.x() / s, 0.0, 1.0 / s, -pp.y() / s, 0.0, 0.0, 1.0;
     const Matrix3x4d P = N * Ps[i];
@@ -104,19 +105,22 @@ DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
   Eigen::Vector4d ev = es.eigenvalues();
   Eigen::Matrix4d U = es.eigenvectors();
   std::array<int, 4> idx = {0, 1, 2, 3};
-  std::sort(idx.begin(), idx.end(), [&](int a, int b) { return std::abs(ev(a)) > std::abs(ev(b)); });
+  std::sort(idx.begin(), idx.end(),
+            [&](int a, int b) { return std::abs(ev(a)) > std::abs(ev(b)); });
   for (int k = 0; k < 4; ++k) out.eigenvalues(k) = ev(idx[k]);
   const double sign = (out.eigenvalues.head<3>().sum() >= 0.0) ? 1.0 : -1.0;
   out.eigenvalues *= sign;
   bool clipped = false;
   if (!(out.eigenvalues.head<3>().minCoeff() > 0.0)) {
     if (!options.clip_eigenvalues || !(out.eigenvalues(0) > 0.0)) {
-      out.status = "degenerate: the dual quadric is not positive semi-definite of rank 3 "
-                   "(eigenvalues of mixed sign; the constraints do not fit this camera model or "
-                   "the motion is critical)";
+      out.status =
+          "degenerate: the dual quadric is not positive semi-definite of rank 3 "
+          "(eigenvalues of mixed sign; the constraints do not fit this camera model or "
+          "the motion is critical)";
       return out;
     }
-    for (int k = 1; k < 3; ++k) out.eigenvalues(k) = std::max(out.eigenvalues(k), 1e-6 * out.eigenvalues(0));
+    for (int k = 1; k < 3; ++k)
+      out.eigenvalues(k) = std::max(out.eigenvalues(k), 1e-6 * out.eigenvalues(0));
     clipped = true;
   }
   Eigen::Matrix4d H;

@@ -25,7 +25,7 @@ struct DualQuadricOptions {
   // One principal point for all views, or one per view (pixels). Required.
   std::vector<Eigen::Vector2d> principal_points;
   bool square_pixels = true;
-  double scale = 0.0;               // s; ≤ 0: |u| + |v| of the first principal point (≈ image size)
+  double scale = 0.0;  // s; ≤ 0: |u| + |v| of the first principal point (≈ image size)
   double focal_prior_weight = 0.0;  // > 0: soft ω00 = ω22 (focal ≈ s), biased; off by default
   int reweight_iterations = 2;
   // Noisy data: clip negative eigenvalues among the three largest to 1e-6·λ_max instead of
@@ -35,20 +35,21 @@ struct DualQuadricOptions {
 };
 
 struct DualQuadricResult {
-  Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();   // rank 3, PSD, ‖Q‖ = 1
+  Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();  // rank 3, PSD, ‖Q‖ = 1
   Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
   Eigen::Vector4d plane_at_infinity = Eigen::Vector4d::Zero();
-  Matrix34dList cameras;             // P_i ℋ
-  std::vector<Eigen::Matrix3d> A;    // per view (A(2,2) = 1)
+  Matrix34dList cameras;                                  // P_i ℋ
+  std::vector<Eigen::Matrix3d> A;                         // per view (A(2,2) = 1)
   Eigen::Vector4d eigenvalues = Eigen::Vector4d::Zero();  // of the unconstrained Q*, by |λ| desc.
-  double residual = 0.0;             // RMS of the normalised linear constraints
-  double condition = 0.0;            // σ_1 / σ_(9) of the linear system (σ_10 is the solution)
-  std::string status;                // "ok", "approximate: …" (clipped), or why not
-                                     // ("degenerate: …", "too few views")
+  double residual = 0.0;   // RMS of the normalised linear constraints
+  double condition = 0.0;  // σ_1 / σ_(9) of the linear system (σ_10 is the solution)
+  std::string status;      // "ok", "approximate: …" (clipped), or why not
+                           // ("degenerate: …", "too few views")
 };
 
 // Needs ≥ 3 finite cameras (≥ 9 independent constraints: 4 per view with square pixels, 3
 // without — then ≥ 4 views). Throws for bad input.
-DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps, const DualQuadricOptions& options);
+DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
+                                           const DualQuadricOptions& options);
 
 }  // namespace stratview

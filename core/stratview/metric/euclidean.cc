@@ -14,9 +14,9 @@ namespace stratview {
 
 void CheckRotation(const Eigen::Matrix3d& R, double tol, const char* name) {
   CheckFinite(R, name);
-  STRATVIEW_CHECK((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() <= tol &&
-                      R.determinant() > 0.0,
-                  name << " is not a rotation matrix");
+  STRATVIEW_CHECK(
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() <= tol && R.determinant() > 0.0,
+      name << " is not a rotation matrix");
 }
 
 Eigen::Matrix3d EssentialFromMotion(const Eigen::Matrix3d& R, const Eigen::Vector3d& T) {
@@ -48,9 +48,9 @@ void CheckEssential(const Eigen::Matrix3d& E, double tol) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(E);
   const Eigen::Vector3d s = svd.singularValues();
   STRATVIEW_CHECK(s(0) > 0.0, "E is the zero matrix");
-  STRATVIEW_CHECK(s(2) <= tol * s(0) && (s(0) - s(1)) <= tol * s(0),
-                  "E is not an essential matrix (singular values " << s.transpose()
-                                                                   << "; expected (s, s, 0))");
+  STRATVIEW_CHECK(
+      s(2) <= tol * s(0) && (s(0) - s(1)) <= tol * s(0),
+      "E is not an essential matrix (singular values " << s.transpose() << "; expected (s, s, 0))");
 }
 
 RelativeMotion RelativeMotionFromProjections(const Matrix3x4d& P1, const Matrix3x4d& P2) {

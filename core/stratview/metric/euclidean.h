@@ -53,8 +53,8 @@ std::array<RelativeMotion, 4> EssentialCandidates(const Eigen::Matrix3d& E);
 // points, or if no candidate has a point in front of both cameras.
 struct EssentialDecomposition {
   Eigen::Matrix3d R;
-  Eigen::Vector3d t;      // unit
-  int num_in_front = 0;   // correspondences in front of both cameras for the chosen candidate
+  Eigen::Vector3d t;     // unit
+  int num_in_front = 0;  // correspondences in front of both cameras for the chosen candidate
   int num_points = 0;
 };
 EssentialDecomposition DecomposeEssential(const Eigen::Matrix3d& E, const Vector3dList& x1,

@@ -43,12 +43,14 @@ Calibrated Canonical(const Matrix34dList& Ps, const Eigen::Matrix3d& A) {
 std::vector<double> ViewResiduals(const Calibrated& c, const Eigen::Vector3d& v) {
   std::vector<double> r;
   for (size_t i = 1; i < c.cameras.size(); ++i)
-    r.push_back(OrthogonalityResidual(c.cameras[i].leftCols<3>() - c.cameras[i].col(3) * v.transpose()));
+    r.push_back(
+        OrthogonalityResidual(c.cameras[i].leftCols<3>() - c.cameras[i].col(3) * v.transpose()));
   return r;
 }
 
 // Weighted least squares for (a, b, λ_i) with per-view weights; nullopt when rank-deficient.
-std::optional<Eigen::Vector3d> SolveWeighted(const Calibrated& c, const std::vector<double>& weight) {
+std::optional<Eigen::Vector3d> SolveWeighted(const Calibrated& c,
+                                             const std::vector<double>& weight) {
   const int n = static_cast<int>(c.cameras.size());
   const int unknowns = 4 + (n - 1);
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(6 * (n - 1), unknowns);
@@ -117,7 +119,8 @@ CalibratedPlane PlaneAtInfinityFromCalibration(const Matrix34dList& Ps, const Ei
   STRATVIEW_CHECK(Ps.size() >= 3, "at least three cameras are needed, got " << Ps.size());
   for (const auto& P : Ps) CheckFiniteCamera(P, "camera");
   CheckFinite(A, "A");
-  STRATVIEW_CHECK(std::abs(A.determinant()) > 1e-12 * std::pow(A.norm(), 3), "A must be invertible");
+  STRATVIEW_CHECK(std::abs(A.determinant()) > 1e-12 * std::pow(A.norm(), 3),
+                  "A must be invertible");
   return Solve(Canonical(Ps, A));
 }
 
@@ -125,7 +128,8 @@ void FocalSweepOptions::Check() const {
   CheckFinite(principal_point, "principal_point");
   CheckPositive(scale, "scale");
   CheckPositive(min_focal, "min_focal");
-  STRATVIEW_CHECK(std::isfinite(max_focal) && max_focal > min_focal, "max_focal must exceed min_focal");
+  STRATVIEW_CHECK(std::isfinite(max_focal) && max_focal > min_focal,
+                  "max_focal must exceed min_focal");
   STRATVIEW_CHECK(steps >= 3, "steps must be ≥ 3");
   STRATVIEW_CHECK(max_candidates >= 1, "max_candidates must be ≥ 1");
 }
@@ -165,8 +169,9 @@ std::vector<FocalCandidate> FocalSweep(const Matrix34dList& Ps, const FocalSweep
     c.plane = eval(best);
     out.push_back(c);
   }
-  std::sort(out.begin(), out.end(),
-            [](const FocalCandidate& a, const FocalCandidate& b) { return a.plane.residual < b.plane.residual; });
+  std::sort(out.begin(), out.end(), [](const FocalCandidate& a, const FocalCandidate& b) {
+    return a.plane.residual < b.plane.residual;
+  });
   if (static_cast<int>(out.size()) > options.max_candidates) out.resize(options.max_candidates);
   return out;
 }

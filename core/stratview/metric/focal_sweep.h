@@ -38,12 +38,12 @@ struct FocalSweepOptions {
   double min_focal = 0.25;  // sweep range, in units of s (log-spaced)
   double max_focal = 6.0;
   int steps = 120;
-  int max_candidates = 3;   // local minima of the residual kept, best first
+  int max_candidates = 3;  // local minima of the residual kept, best first
   void Check() const;
 };
 
 struct FocalCandidate {
-  double focal = 0.0;       // pixels
+  double focal = 0.0;  // pixels
   CalibratedPlane plane;
 };
 

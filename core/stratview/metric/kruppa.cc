@@ -42,8 +42,8 @@ CalibrationCandidate MakeCandidate(const std::vector<Eigen::Matrix3d>& Hn, Eigen
   c.residual = Residual(Hn, K) + constraint_residual;
   if (!(c.residual <= max_residual)) {
     c.degenerate = true;
-    c.reason = "inconsistent: max ‖H K Hᵀ − K‖/‖K‖ = " + std::to_string(c.residual) +
-               " > " + std::to_string(max_residual) +
+    c.reason = "inconsistent: max ‖H K Hᵀ − K‖/‖K‖ = " + std::to_string(c.residual) + " > " +
+               std::to_string(max_residual) +
                " (intrinsics not constant, or wrong infinity homographies)";
     return c;
   }
@@ -106,7 +106,8 @@ Eigen::Matrix3d UpdateCalibration(const Eigen::Matrix3d& A, const Eigen::Matrix3
 void CalibrationOptions::Check() const {
   CheckPositive(null_space_tol, "null_space_tol");
   CheckPositive(max_residual, "max_residual");
-  STRATVIEW_CHECK(family_dimension == 0 || family_dimension == 2, "family_dimension must be 0 (auto) or 2");
+  STRATVIEW_CHECK(family_dimension == 0 || family_dimension == 2,
+                  "family_dimension must be 0 (auto) or 2");
   if (principal_point) CheckFinite(*principal_point, "principal_point");
 }
 
@@ -232,7 +233,8 @@ CalibrationSequence PropagateCalibration(const Eigen::Matrix3d& A0,
     const Eigen::Matrix3d Hstep = H * H_prev.inverse();  // H∞(i−1)i
     const Eigen::Matrix3d Hs = Hstep / std::cbrt(Hstep.determinant());
     Eigen::EigenSolver<Eigen::Matrix3d> es(Hs);
-    s.moduli_equal.push_back((es.eigenvalues().cwiseAbs().array() - 1.0).abs().maxCoeff() <= moduli_tol);
+    s.moduli_equal.push_back((es.eigenvalues().cwiseAbs().array() - 1.0).abs().maxCoeff() <=
+                             moduli_tol);
     if (changed) s.segments.push_back(static_cast<int>(s.A.size()) - 1);
     H_prev = H;
   }

@@ -24,9 +24,9 @@ Eigen::Matrix3d UpdateCalibration(const Eigen::Matrix3d& A, const Eigen::Matrix3
 
 struct CalibrationOptions {
   bool zero_skew = false;
-  bool square_pixels = false;                         // implies zero skew for the test
-  std::optional<Eigen::Vector2d> principal_point;     // known (u0, v0)
-  double null_space_tol = 1e-8;                       // σ/σ_max below which a direction is null
+  bool square_pixels = false;                      // implies zero skew for the test
+  std::optional<Eigen::Vector2d> principal_point;  // known (u0, v0)
+  double null_space_tol = 1e-8;                    // σ/σ_max below which a direction is null
   // A candidate whose max ‖H K Hᵀ − K‖/‖K‖ exceeds this is flagged degenerate ("inconsistent"):
   // the intrinsics are not constant, or the H∞'s (the plane at infinity) are wrong.
   double max_residual = 1e-3;
@@ -39,7 +39,7 @@ struct CalibrationOptions {
 struct CalibrationCandidate {
   Eigen::Matrix3d K = Eigen::Matrix3d::Zero();  // K(2,2) = 1
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();  // zero if degenerate
-  double residual = 0.0;    // max over H of ‖H K Hᵀ − K‖/‖K‖, plus the constraint residual
+  double residual = 0.0;  // max over H of ‖H K Hᵀ − K‖/‖K‖, plus the constraint residual
   bool degenerate = false;  // K not positive definite or rank-deficient
   std::string reason;
 };

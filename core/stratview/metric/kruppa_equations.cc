@@ -19,7 +19,9 @@ template <typename T>
 void KFromParams(const T* p, T K[9]) {
   const T A[9] = {p[0], p[2], p[3], T(0), p[1] * p[0], p[4], T(0), T(0), T(1)};
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) K[3 * r + c] = A[3 * r] * A[3 * c] + A[3 * r + 1] * A[3 * c + 1] + A[3 * r + 2] * A[3 * c + 2];
+    for (int c = 0; c < 3; ++c)
+      K[3 * r + c] =
+          A[3 * r] * A[3 * c] + A[3 * r + 1] * A[3 * c + 1] + A[3 * r + 2] * A[3 * c + 2];
 }
 
 // The two sides for one F (row-major F, e2 the unit second epipole).
@@ -28,16 +30,22 @@ void KruppaSides(const double F[9], const double e[3], const T K[9], T L[9], T R
   // L = F K Fᵀ
   T FK[9];
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) FK[3 * r + c] = F[3 * r] * K[c] + F[3 * r + 1] * K[3 + c] + F[3 * r + 2] * K[6 + c];
+    for (int c = 0; c < 3; ++c)
+      FK[3 * r + c] = F[3 * r] * K[c] + F[3 * r + 1] * K[3 + c] + F[3 * r + 2] * K[6 + c];
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) L[3 * r + c] = FK[3 * r] * F[3 * c] + FK[3 * r + 1] * F[3 * c + 1] + FK[3 * r + 2] * F[3 * c + 2];
+    for (int c = 0; c < 3; ++c)
+      L[3 * r + c] =
+          FK[3 * r] * F[3 * c] + FK[3 * r + 1] * F[3 * c + 1] + FK[3 * r + 2] * F[3 * c + 2];
   // R = [e]ₓ K [e]ₓᵀ
   const double X[9] = {0, -e[2], e[1], e[2], 0, -e[0], -e[1], e[0], 0};
   T XK[9];
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) XK[3 * r + c] = X[3 * r] * K[c] + X[3 * r + 1] * K[3 + c] + X[3 * r + 2] * K[6 + c];
+    for (int c = 0; c < 3; ++c)
+      XK[3 * r + c] = X[3 * r] * K[c] + X[3 * r + 1] * K[3 + c] + X[3 * r + 2] * K[6 + c];
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R[3 * r + c] = XK[3 * r] * X[3 * c] + XK[3 * r + 1] * X[3 * c + 1] + XK[3 * r + 2] * X[3 * c + 2];
+    for (int c = 0; c < 3; ++c)
+      R[3 * r + c] =
+          XK[3 * r] * X[3 * c] + XK[3 * r + 1] * X[3 * c + 1] + XK[3 * r + 2] * X[3 * c + 2];
 }
 
 template <typename T>
@@ -112,13 +120,13 @@ Eigen::Matrix<double, 6, 1> KruppaResidual(const Eigen::Matrix3d& F, const Eigen
 KruppaResult CalibrateKruppa(const std::vector<Eigen::Matrix3d>& F, const KruppaOptions& options) {
   options.Check();
   STRATVIEW_CHECK(!F.empty(), "at least one fundamental matrix is needed");
-  const Eigen::Vector2d pp0 = options.principal_point ? *options.principal_point
-                                                      : options.initial_principal_point;
+  const Eigen::Vector2d pp0 =
+      options.principal_point ? *options.principal_point : options.initial_principal_point;
   // Conditioning (pixel-unit F's are badly scaled): x̃ = N x with N = [1/s 0 −u/s; 0 1/s −v/s;
   // 0 0 1] centred on the (initial) principal point, F̃ = N⁻ᵀ F N⁻¹, Ã = N A. N keeps the zero
   // skew / square pixel / known principal point structure of A.
-  const double base = options.initial_focal > 0.0 ? options.initial_focal
-                                                  : std::max(1.0, pp0.cwiseAbs().sum());
+  const double base =
+      options.initial_focal > 0.0 ? options.initial_focal : std::max(1.0, pp0.cwiseAbs().sum());
   Eigen::Matrix3d N;
   N << 1.0 / base, 0.0, -pp0.x() / base, 0.0, 1.0 / base, -pp0.y() / base, 0.0, 0.0, 1.0;
   const Eigen::Matrix3d Ni = N.inverse();
@@ -139,7 +147,8 @@ KruppaResult CalibrateKruppa(const std::vector<Eigen::Matrix3d>& F, const Kruppa
     }
     std::vector<std::pair<double, double>> minima;
     for (int k = 0; k <= 80; ++k)
-      if ((k == 0 || grid[k].first <= grid[k - 1].first) && (k == 80 || grid[k].first <= grid[k + 1].first))
+      if ((k == 0 || grid[k].first <= grid[k - 1].first) &&
+          (k == 80 || grid[k].first <= grid[k + 1].first))
         minima.push_back(grid[k]);
     std::sort(minima.begin(), minima.end());
     for (size_t k = 0; k < minima.size() && k < 4; ++k) starts.push_back(minima[k].second);
@@ -156,10 +165,12 @@ KruppaResult CalibrateKruppa(const std::vector<Eigen::Matrix3d>& F, const Kruppa
     double q[5] = {f0, 1.0, 0.0, 0.0, 0.0};
     ceres::Problem problem;
     for (const auto& f : Fs)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<KruppaCost, 6, 5>(new KruppaCost(f.F, f.e2)),
-                               nullptr, q);
-    if (fixed.size() == 5) problem.SetParameterBlockConstant(q);
-    else if (!fixed.empty()) problem.SetManifold(q, new ceres::SubsetManifold(5, fixed));
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<KruppaCost, 6, 5>(new KruppaCost(f.F, f.e2)), nullptr, q);
+    if (fixed.size() == 5)
+      problem.SetParameterBlockConstant(q);
+    else if (!fixed.empty())
+      problem.SetManifold(q, new ceres::SubsetManifold(5, fixed));
     ceres::Solver::Options so;
     so.max_num_iterations = options.max_iterations;
     so.linear_solver_type = ceres::DENSE_QR;

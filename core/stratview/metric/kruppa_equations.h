@@ -20,7 +20,7 @@ namespace stratview {
 struct KruppaOptions {
   bool zero_skew = true;
   bool square_pixels = false;
-  std::optional<Eigen::Vector2d> principal_point;  // known → held fixed
+  std::optional<Eigen::Vector2d> principal_point;                     // known → held fixed
   Eigen::Vector2d initial_principal_point = Eigen::Vector2d::Zero();  // used if not known
   double initial_focal = 0.0;  // ≤ 0: 1-D search over f ∈ [0.1, 10]·(|u0| + |v0|)
   int max_iterations = 200;
@@ -31,7 +31,7 @@ struct KruppaResult {
   Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
   double residual = 0.0;  // RMS of the normalised Kruppa residuals
   int iterations = 0;
-  std::string status;     // "ok" or why not
+  std::string status;  // "ok" or why not
 };
 
 // Kruppa residual of one F for a given K (the 6 upper-triangle entries of the difference of
@@ -39,6 +39,7 @@ struct KruppaResult {
 Eigen::Matrix<double, 6, 1> KruppaResidual(const Eigen::Matrix3d& F, const Eigen::Matrix3d& K);
 
 // Needs ≥ 1 F (≥ 3 for a unique K without constraints). Throws for bad input.
-KruppaResult CalibrateKruppa(const std::vector<Eigen::Matrix3d>& F, const KruppaOptions& options = {});
+KruppaResult CalibrateKruppa(const std::vector<Eigen::Matrix3d>& F,
+                             const KruppaOptions& options = {});
 
 }  // namespace stratview

@@ -3,7 +3,6 @@
 #include "stratview/metric/model_ladder.h"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -39,7 +38,8 @@ Vector4dList MetricPoints(const Eigen::Matrix4d& H, const Vector4dList& X, int* 
 
 // The metric BA options of the general model: the user's bundle options with the camera model's
 // focal lengths and distortion; one shared intrinsics block for constant intrinsics.
-MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options, const std::string& model) {
+MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options,
+                                         const std::string& model) {
   MetricBundleOptions bo = options.bundle;
   bo.shared_intrinsics = model == "constant";
   if (model == "per_image") bo.square_pixels = true, bo.refine_skew = false;
@@ -48,7 +48,6 @@ MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options, 
   bo.tangential = HasTangential(options.camera_model);
   return bo;
 }
-
 
 MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
                              const std::vector<Observation>& observations) {
@@ -67,7 +66,8 @@ MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
 // points ordered by track length (longest first) and dealt round-robin over a 4 × 4 grid of the
 // view's observation bounding box, the first `per_view` kept; the union over views. Returns the
 // sorted point indices (all of them when per_view is 0 or nothing would be left out).
-std::vector<int> CalibrationSubset(int num_views, int num_points, const std::vector<Observation>& obs, int per_view) {
+std::vector<int> CalibrationSubset(int num_views, int num_points,
+                                   const std::vector<Observation>& obs, int per_view) {
   std::vector<int> all(num_points);
   for (int p = 0; p < num_points; ++p) all[p] = p;
   if (per_view <= 0) return all;
@@ -92,7 +92,8 @@ std::vector<int> CalibrationSubset(int num_views, int num_points, const std::vec
     }
     for (auto& c : cell)
       std::stable_sort(c.begin(), c.end(), [&](const Observation* a, const Observation* b) {
-        return length[a->point] != length[b->point] ? length[a->point] > length[b->point] : a->point < b->point;
+        return length[a->point] != length[b->point] ? length[a->point] > length[b->point]
+                                                    : a->point < b->point;
       });
     int taken = 0;
     for (size_t rank = 0; taken < per_view; ++rank) {
@@ -143,7 +144,6 @@ bool ValidIntrinsics(const MetricBundleResult& b) {
   return valid;
 }
 
-
 // Free intrinsic and distortion parameters of a fit (the poses and points are common to all).
 int FreeIntrinsics(const MetricBundleOptions& bo, int views) {
   const int per = (bo.refine_focal ? 1 : 0) + (bo.refine_aspect && !bo.square_pixels ? 1 : 0) +
@@ -165,7 +165,6 @@ std::vector<double> ViewRms(const MetricFit& f, int views) {
   for (int i = 0; i < views; ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
   return sum;
 }
-
 
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
                   const std::vector<Observation>& observations) {
@@ -207,12 +206,13 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
 // The model ladder of the constant-intrinsics metric stage (see SelfCalibrationOptions).
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
                             const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
-                            const std::vector<double>& projective_view_rms, double limit, int num_points,
-                            int views, StageReport* stage) {
+                            const std::vector<double>& projective_view_rms, double limit,
+                            int num_points, int views, StageReport* stage) {
   LadderChoice out;
   std::vector<int> order;
   for (size_t h = 0; h < fits.size(); ++h)
-    if (fits[h].valid) fits[h].hypothesis = static_cast<int>(h), order.push_back(static_cast<int>(h));
+    if (fits[h].valid)
+      fits[h].hypothesis = static_cast<int>(h), order.push_back(static_cast<int>(h));
   if (order.empty()) return out;
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return fits[a].ba.final_rms < fits[b].ba.final_rms; });
@@ -238,7 +238,8 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     int next_group = 1;
     // Greedy: the worst view first (one view's change spreads over the others' residuals).
     const int max_changes = std::max(1, views / 5);
-    for (int main_group = views; views - main_group < max_changes && main_group - 1 >= std::max(3, (views + 1) / 2);
+    for (int main_group = views;
+         views - main_group < max_changes && main_group - 1 >= std::max(3, (views + 1) / 2);
          --main_group) {
       const std::vector<double> vr = ViewRms(cur, views);
       int worst = -1;
@@ -266,14 +267,19 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   // not accepted, also from the best three hypotheses' general fits).
   MetricBundleOptions bo = rungs.back().options;
   const bool square_rung = !bo.square_pixels;
-  const std::optional<Eigen::Vector2d> pp = pp_guess.empty() ? std::nullopt
-                                                              : std::optional<Eigen::Vector2d>(pp_guess[0]);
-  struct Step { std::string name; MetricBundleOptions bo; bool move_pp; };
+  const std::optional<Eigen::Vector2d> pp =
+      pp_guess.empty() ? std::nullopt : std::optional<Eigen::Vector2d>(pp_guess[0]);
+  struct Step {
+    std::string name;
+    MetricBundleOptions bo;
+    bool move_pp;
+  };
   std::vector<Step> steps;
   if (square_rung) bo.square_pixels = true, steps.push_back({"square pixels", bo, false});
-  if (pp) bo.refine_principal_point = false, steps.push_back({"principal point at prior", bo, true});
-  const double f0 = options.focal_prior > 0.0 ? options.focal_prior
-                                              : (pp ? 1.2 * 2.0 * pp->maxCoeff() : 0.0);
+  if (pp)
+    bo.refine_principal_point = false, steps.push_back({"principal point at prior", bo, true});
+  const double f0 =
+      options.focal_prior > 0.0 ? options.focal_prior : (pp ? 1.2 * 2.0 * pp->maxCoeff() : 0.0);
   if (f0 > 0.0) {
     bo.focal_prior = f0;
     bo.focal_prior_sigma = options.focal_prior_sigma * f0;
@@ -298,8 +304,8 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   for (size_t k = 0; k < rungs.size(); ++k) {
     const bool ok = rungs[k].ba.final_rms <= limit;
     const double b = bic(rungs[k]);
-    os << (k ? "; " : "") << rungs[k].rung << ": rms " << Num(rungs[k].ba.final_rms) << " px, BIC " << Num(b)
-       << (ok ? " (accepted)" : " (rejected: rms > " + Num(limit) + ")");
+    os << (k ? "; " : "") << rungs[k].rung << ": rms " << Num(rungs[k].ba.final_rms) << " px, BIC "
+       << Num(b) << (ok ? " (accepted)" : " (rejected: rms > " + Num(limit) + ")");
     stage->values.push_back({rungs[k].rung + " rms", rungs[k].ba.final_rms});
     if (ok && (pick < 0 || b < bic(rungs[pick]))) pick = static_cast<int>(k);
   }
@@ -313,17 +319,19 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   out.hypothesis = rungs[pick].hypothesis;
   stage->status = out.general_accepted ? "ok" : "constrained";
   stage->detail = "chosen: " + rungs[pick].rung + "; " + os.str();
-  const std::string why = out.general_accepted
-                              ? "BIC prefers it"
-                              : "the general model failed the gate (rms " + Num(general.ba.final_rms) + " px)";
+  const std::string why = out.general_accepted ? "BIC prefers it"
+                                               : "the general model failed the gate (rms " +
+                                                     Num(general.ba.final_rms) + " px)";
   const MetricBundleOptions& c = out.fit.options;
   if (HasSquarePixels(options.camera_model))
-    out.fixed.push_back(std::string("aspect ratio 1 (camera model ") + CameraModelName(options.camera_model) + ")");
+    out.fixed.push_back(std::string("aspect ratio 1 (camera model ") +
+                        CameraModelName(options.camera_model) + ")");
   else if (c.square_pixels)
     out.fixed.push_back("aspect ratio 1 (" + why + ")");
   if (c.zero_skew) out.fixed.push_back("skew 0 (assumed)");
   if (!c.refine_principal_point && pp)
-    out.fixed.push_back("principal point at (" + Num((*pp)(0)) + ", " + Num((*pp)(1)) + ") (" + why + ")");
+    out.fixed.push_back("principal point at (" + Num((*pp)(0)) + ", " + Num((*pp)(1)) + ") (" +
+                        why + ")");
   if (c.focal_prior > 0.0)
     out.fixed.push_back("focal length tied to " + Num(c.focal_prior) + " px by a soft prior (σ " +
                         Num(100.0 * options.focal_prior_sigma) + " %) (" + why + ")");
@@ -341,7 +349,8 @@ double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, S
   bo.initial_distortion = fit.ba.distortion;
   const auto& obs = fit.problem.obs;
   const double S = fit.ba.final_rms * fit.ba.final_rms * static_cast<double>(obs.size());
-  const double params = 3.0 * fit.ba.points.size() + 6.0 * (n - 1) - 1.0 + FreeIntrinsics(fit.options, n);
+  const double params =
+      3.0 * fit.ba.points.size() + 6.0 * (n - 1) - 1.0 + FreeIntrinsics(fit.options, n);
   const double dof = 2.0 * obs.size() - params;
   double dchi2 = 0.0;
   int sides = 0;
@@ -351,7 +360,8 @@ double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, S
       const CameraDecomposition d = DecomposeCamera(C);
       Eigen::Matrix3d A = d.A;
       if (bo.shared_intrinsics || &C == &cams[0])
-        A.topRows<2>() << A(0, 0) * (1 + delta), A(0, 1), A(0, 2), 0.0, A(1, 1) * (1 + delta), A(1, 2);
+        A.topRows<2>() << A(0, 0) * (1 + delta), A(0, 1), A(0, 2), 0.0, A(1, 1) * (1 + delta),
+            A(1, 2);
       C = ComposeCamera(A, d.R, d.T);
     }
     try {
@@ -369,7 +379,5 @@ double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, S
   stage->values.push_back({"focal 1σ (relative, profile)", sigma});
   return sigma;
 }
-
-
 
 }  // namespace stratview::ladder_internal

@@ -20,7 +20,8 @@ std::string Num(double v);  // 4 significant digits, for reports
 Vector4dList MetricPoints(const Eigen::Matrix4d& H, const Vector4dList& X, int* at_infinity);
 
 // The metric BA options of the general model ("constant" or "per_image" intrinsics).
-MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options, const std::string& model);
+MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options,
+                                         const std::string& model);
 
 // Euclidean points of one hypothesis (those not at infinity) and the observations re-indexed.
 struct MetricProblem {
@@ -40,7 +41,7 @@ struct MetricFit {
 };
 
 struct LadderChoice {
-  int index = -1;           // rung chosen (−1: none accepted)
+  int index = -1;  // rung chosen (−1: none accepted)
   int hypothesis = 0;
   bool general_accepted = false;
   MetricFit fit;
@@ -52,7 +53,8 @@ MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
 // The calibration subset (SelfCalibrationOptions::calibration_points_per_view): per view, its
 // points ordered by track length (longest first) dealt round-robin over a 4 × 4 grid of the
 // view's observations, the first per_view kept; the sorted union (all points when per_view ≤ 0).
-std::vector<int> CalibrationSubset(int num_views, int num_points, const std::vector<Observation>& obs, int per_view);
+std::vector<int> CalibrationSubset(int num_views, int num_points,
+                                   const std::vector<Observation>& obs, int per_view);
 // ℋ′ with P_i ℋ′ ∼ Q_i over all views (least squares, per-view scales eliminated).
 Eigen::Matrix4d HomographyToCameras(const Matrix34dList& P, const Matrix34dList& Q);
 bool ValidIntrinsics(const MetricBundleResult& b);
@@ -70,8 +72,8 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
 // The ladder from the general fits of every hypothesis; adds its values to `stage`.
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
                             const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
-                            const std::vector<double>& projective_view_rms, double limit, int num_points,
-                            int views, StageReport* stage);
+                            const std::vector<double>& projective_view_rms, double limit,
+                            int num_points, int views, StageReport* stage);
 
 // Relative 1σ of the focal length by profiling the fit; −1 when it cannot be computed.
 double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, StageReport* stage);

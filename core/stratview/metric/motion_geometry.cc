@@ -48,8 +48,8 @@ MotionGeometry AnalyseMotion(const Matrix34dList& metric, double significant_deg
   }
   for (size_t a = 0; a < axes.size(); ++a)
     for (size_t b = a + 1; b < axes.size(); ++b)
-      g.axis_spread_deg = std::max(
-          g.axis_spread_deg, Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
+      g.axis_spread_deg = std::max(g.axis_spread_deg,
+                                   Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
   if (!axes.empty()) g.axis = axes.front();
   if (n >= 4) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -62,7 +62,8 @@ MotionGeometry AnalyseMotion(const Matrix34dList& metric, double significant_deg
     g.coplanar_centres = s(0) > 0.0 && s(2) <= 1e-3 * s(0);
     if (g.coplanar_centres) {
       const Eigen::Vector3d normal = svd.matrixV().col(2);
-      g.axis_normal_to_plane = !axes.empty() && std::abs(normal.dot(g.axis)) > std::cos(significant_deg * kPi / 180.0);
+      g.axis_normal_to_plane =
+          !axes.empty() && std::abs(normal.dot(g.axis)) > std::cos(significant_deg * kPi / 180.0);
       if (n >= 6) {
         Eigen::MatrixXd Q(n, 6);
         const double scale = s(0) / std::sqrt(static_cast<double>(n));

@@ -30,7 +30,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 double Deg(double rad) { return rad * 180.0 / kPi; }
 
-
 double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
                        const std::vector<Observation>& obs) {
   double s = 0.0;
@@ -48,7 +47,6 @@ std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList
   for (size_t i = 0; i < P.size(); ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
   return sum;
 }
-
 
 // A metric camera set from a plane at infinity and one calibration candidate (constant model).
 struct Hypothesis {
@@ -69,7 +67,8 @@ Hypothesis Build(const Matrix34dList& Ps, const CanonicalNView& can, const Eigen
 // Fixes the similarity's scale: the first two optical centres one unit apart (X′ = X/d, so
 // ℋ′ = ℋ diag(1, 1, 1, 1/d)). Also keeps bundle adjustment well scaled.
 void NormalizeScale(Hypothesis& h) {
-  const double d = (DecomposeCamera(h.cameras[1]).center - DecomposeCamera(h.cameras[0]).center).norm();
+  const double d =
+      (DecomposeCamera(h.cameras[1]).center - DecomposeCamera(h.cameras[0]).center).norm();
   if (!(d > 0.0) || !std::isfinite(d)) return;
   Eigen::Matrix4d S = Eigen::Matrix4d::Identity();
   S(3, 3) = 1.0 / d;
@@ -94,7 +93,8 @@ void FixReflection(Hypothesis& h, const Vector4dList& X, const std::vector<Obser
     for (const auto& o : obs) balance += depth_sign(o.camera, o.point);
   } else {
     for (size_t c = 0; c < h.cameras.size(); ++c)
-      for (size_t p = 0; p < X.size(); ++p) balance += depth_sign(static_cast<int>(c), static_cast<int>(p));
+      for (size_t p = 0; p < X.size(); ++p)
+        balance += depth_sign(static_cast<int>(c), static_cast<int>(p));
   }
   if (balance >= 0) return;
   const Eigen::Matrix4d M = Eigen::Vector4d(1.0, 1.0, -1.0, 1.0).asDiagonal();
@@ -140,16 +140,21 @@ void SelfCalibrationOptions::Check() const {
   STRATVIEW_CHECK(focal_sweep_candidates > 0, "focal_sweep_candidates must be positive");
   STRATVIEW_CHECK(std::isfinite(focal_prior) && focal_prior >= 0.0, "focal_prior must be ≥ 0");
   CheckPositive(focal_prior_sigma, "focal_prior_sigma");
-  STRATVIEW_CHECK(std::isfinite(change_rms_ratio) && change_rms_ratio > 1.0, "change_rms_ratio must exceed 1");
+  STRATVIEW_CHECK(std::isfinite(change_rms_ratio) && change_rms_ratio > 1.0,
+                  "change_rms_ratio must exceed 1");
   STRATVIEW_CHECK(calibration_points_per_view >= 0, "calibration_points_per_view must be ≥ 0");
 }
 
 const char* SelfCalibrationStatusName(SelfCalibrationStatus status) {
   switch (status) {
-    case SelfCalibrationStatus::kOk: return "ok";
-    case SelfCalibrationStatus::kNearCritical: return "near-critical";
-    case SelfCalibrationStatus::kCritical: return "critical";
-    case SelfCalibrationStatus::kFailed: return "failed";
+    case SelfCalibrationStatus::kOk:
+      return "ok";
+    case SelfCalibrationStatus::kNearCritical:
+      return "near-critical";
+    case SelfCalibrationStatus::kCritical:
+      return "critical";
+    case SelfCalibrationStatus::kFailed:
+      return "failed";
   }
   return "failed";
 }
@@ -183,15 +188,19 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
   SelfCalibrationResult r = SelfCalibrateImpl(Ps_in, points_in, observations, options);
   if (!r.orbital_projective) return r;
   const std::string name = "orbital (turntable) motion";
-  if (r.status == SelfCalibrationStatus::kFailed || r.status == SelfCalibrationStatus::kNearCritical ||
+  if (r.status == SelfCalibrationStatus::kFailed ||
+      r.status == SelfCalibrationStatus::kNearCritical ||
       (r.status == SelfCalibrationStatus::kOk && !options.plane_at_infinity)) {
-    r.reason = name + ": the modulus constraint is degenerate (a family of planes satisfies it) and "
-                      "one combination of the intrinsics is unobservable; give the plane at infinity "
-                      "(e.g. from vanishing points) and zero-skew / square-pixel constraints (" + r.reason + ")";
+    r.reason = name +
+               ": the modulus constraint is degenerate (a family of planes satisfies it) and "
+               "one combination of the intrinsics is unobservable; give the plane at infinity "
+               "(e.g. from vanishing points) and zero-skew / square-pixel constraints (" +
+               r.reason + ")";
     r.status = SelfCalibrationStatus::kCritical;
     r.critical_motion = name;
-    r.unobservable = {"the plane at infinity (modulus constraint degenerate for a single-axis orbit)",
-                      "one combination of the intrinsics: K = λAAᵀ + μ(Au)(Au)ᵀ"};
+    r.unobservable = {
+        "the plane at infinity (modulus constraint degenerate for a single-axis orbit)",
+        "one combination of the intrinsics: K = λAAᵀ + μ(Au)(Au)ᵀ"};
   } else if (r.critical_motion.empty()) {
     r.critical_motion = name;
   }
@@ -212,7 +221,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     STRATVIEW_CHECK(X.norm() > 0.0, "a point is the zero vector");
   }
   for (const auto& o : observations) {
-    STRATVIEW_CHECK(o.camera >= 0 && o.camera < n, "observation camera index " << o.camera << " out of range");
+    STRATVIEW_CHECK(o.camera >= 0 && o.camera < n,
+                    "observation camera index " << o.camera << " out of range");
     STRATVIEW_CHECK(o.point >= 0 && o.point < static_cast<int>(points_in.size()),
                     "observation point index " << o.point << " out of range");
     CheckFinite(o.x, "observation");
@@ -225,8 +235,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     SelfCalibrationOptions oc = options;
     oc.intrinsics = "constant";
     SelfCalibrationResult rc = SelfCalibrate(Ps_in, points_in, observations, oc);
-    const bool constant_ok = rc.HasMetricModel() ||
-                             (rc.status == SelfCalibrationStatus::kCritical && rc.critical_motion != "too few views");
+    const bool constant_ok =
+        rc.HasMetricModel() ||
+        (rc.status == SelfCalibrationStatus::kCritical && rc.critical_motion != "too few views");
     StageReport a{"intrinsics model", "auto: constant if it fits, else per_image", "", "", {}};
     if (constant_ok) {
       a.status = "constant";
@@ -246,7 +257,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   const bool have_obs = !observations.empty() && !points_in.empty();
   {
     StageReport s{"input", "", "ok", "", {}};
-    s.values = {{"views", double(n)}, {"points", double(points_in.size())},
+    s.values = {{"views", double(n)},
+                {"points", double(points_in.size())},
                 {"observations", double(observations.size())}};
     res.stages.push_back(s);
   }
@@ -261,7 +273,11 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   Matrix34dList Ps = Ps_in;
   Vector4dList X = points_in;
   if (have_obs) {
-    StageReport s{"projective refinement", "bundle adjustment (Ceres, points on S³, cameras on S¹¹)", "", "", {}};
+    StageReport s{"projective refinement",
+                  "bundle adjustment (Ceres, points on S³, cameras on S¹¹)",
+                  "",
+                  "",
+                  {}};
     if (options.projective_refine) {
       const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations);
       Ps = b.cameras;
@@ -298,9 +314,11 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     double translation = 0.0;
     for (int j = 1; j < n; ++j) {
       try {
-        translation = std::max(translation, PureTranslationResidual(FundamentalFromProjections(Ps[0], Ps[j])));
+        translation = std::max(translation,
+                               PureTranslationResidual(FundamentalFromProjections(Ps[0], Ps[j])));
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("views 0 and ") + std::to_string(j) + ": " + e.what());
+        throw std::invalid_argument(std::string("views 0 and ") + std::to_string(j) + ": " +
+                                    e.what());
       }
     }
     s.values.push_back({"max pure-translation residual", translation});
@@ -310,7 +328,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       res.stages.push_back(s);
       // The affine stratum is available: H∞ = I between the first pair fixes π∞.
       try {
-        const PlaneAtInfinity pr = PlaneAtInfinityFromHomography(Ps[0], Ps[1], Eigen::Matrix3d::Identity(), 1e-3);
+        const PlaneAtInfinity pr =
+            PlaneAtInfinityFromHomography(Ps[0], Ps[1], Eigen::Matrix3d::Identity(), 1e-3);
         res.plane_at_infinity = pr.plane.normalized();
       } catch (const std::invalid_argument&) {
       }
@@ -333,11 +352,13 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         // Plane coordinates, whitened (a projective change of frame that conditions the fit).
         std::vector<Eigen::Vector3d> pc(n);
         Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-        for (int i = 0; i < n; ++i) pc[i] = (U3.transpose() * Cm.col(i)).normalized(), M += pc[i] * pc[i].transpose();
+        for (int i = 0; i < n; ++i)
+          pc[i] = (U3.transpose() * Cm.col(i)).normalized(), M += pc[i] * pc[i].transpose();
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> wes(M / n);
-        const Eigen::Matrix3d W = wes.eigenvectors() *
-                                  wes.eigenvalues().cwiseMax(1e-300).cwiseSqrt().cwiseInverse().asDiagonal() *
-                                  wes.eigenvectors().transpose();
+        const Eigen::Matrix3d W =
+            wes.eigenvectors() *
+            wes.eigenvalues().cwiseMax(1e-300).cwiseSqrt().cwiseInverse().asDiagonal() *
+            wes.eigenvectors().transpose();
         Eigen::MatrixXd Q(n, 6);
         for (int i = 0; i < n; ++i) {
           const Eigen::Vector3d c = (W * pc[i]).normalized();
@@ -389,7 +410,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     // modulus search and hypotheses of their own (on real noise the modulus minima can miss the
     // true plane; these come with their own A).
     std::vector<FocalCandidate> sweep;
-    if (options.focal_sweep && !options.plane_at_infinity && n >= 3 && !pp_guess.empty() && pp_guess[0].maxCoeff() > 0.0) {
+    if (options.focal_sweep && !options.plane_at_infinity && n >= 3 && !pp_guess.empty() &&
+        pp_guess[0].maxCoeff() > 0.0) {
       FocalSweepOptions fo;
       fo.principal_point = pp_guess[0];
       fo.scale = 2.0 * pp_guess[0].maxCoeff();
@@ -411,10 +433,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         s.detail = "the modulus constraint needs ≥ 3 views";
         res.stages.push_back(s);
         res.critical_motion = "too few views";
-        res.unobservable = {"the plane at infinity (3 parameters): two views of constant "
-                            "intrinsics give one modulus equation"};
-        res.reason = "two views: the plane at infinity cannot be located without scene "
-                     "knowledge (give plane_at_infinity, e.g. from vanishing points)";
+        res.unobservable = {
+            "the plane at infinity (3 parameters): two views of constant "
+            "intrinsics give one modulus equation"};
+        res.reason =
+            "two views: the plane at infinity cannot be located without scene "
+            "knowledge (give plane_at_infinity, e.g. from vanishing points)";
         return false;
       }
       PlaneAtInfinityOptions mo = options.modulus;
@@ -432,7 +456,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         mo.max_candidates = std::max(mo.max_candidates, 64);
       }
       const ModulusSolution m = LocatePlaneAtInfinityModulus(Ps, mo);
-      s.values = {{"residual", m.residual}, {"starts_tried", double(m.starts_tried)},
+      s.values = {{"residual", m.residual},
+                  {"starts_tried", double(m.starts_tried)},
                   {"starts_converged", double(m.starts_converged)},
                   {"candidates", double(m.candidates.size())}};
       s.detail = m.status;
@@ -447,8 +472,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       for (size_t k = 0; k < m.candidates.size(); ++k) {
         const Eigen::Vector4d pc = can.T.inverse().transpose() * m.candidates[k].plane;
         // Exact solutions only when the best is exact; otherwise every local minimum found.
-        if (m.status == "ok" && !(m.candidates[k].residual < options.modulus.accept_residual)) break;
-        planes.push_back({pc.head<3>() / pc(3), "plane " + std::to_string(k) + " (modulus residual " +
+        if (m.status == "ok" && !(m.candidates[k].residual < options.modulus.accept_residual))
+          break;
+        planes.push_back({pc.head<3>() / pc(3), "plane " + std::to_string(k) +
+                                                    " (modulus residual " +
                                                     Num(m.candidates[k].residual) + ")"});
       }
       if (planes.size() > 1) s.detail += "; " + std::to_string(planes.size()) + " candidate planes";
@@ -490,27 +517,31 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         axis_spread = 0.0;
         for (size_t a = 0; a < axes.size(); ++a)
           for (size_t b = a + 1; b < axes.size(); ++b)
-            axis_spread = std::max(axis_spread, Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
+            axis_spread = std::max(axis_spread,
+                                   Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
         if (axis_spread < options.near_critical_deg) copt.family_dimension = 2;
       }
     }
     for (size_t k = 0; k < planes.size(); ++k) {
       CalibrationResult cal;
       try {
-        cal = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, planes[k].first), copt);
+        cal = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, planes[k].first),
+                                                copt);
       } catch (const std::invalid_argument& e) {
         cal.status = std::string("singular infinity homography: ") + e.what();
       }
-      if (k == 0 || (cal.best >= 0 && (res.calibration.best < 0 ||
-                                       cal.candidates[cal.best].residual <
-                                           res.calibration.candidates[res.calibration.best].residual)))
+      if (k == 0 ||
+          (cal.best >= 0 && (res.calibration.best < 0 ||
+                             cal.candidates[cal.best].residual <
+                                 res.calibration.candidates[res.calibration.best].residual)))
         res.calibration = cal;
       for (size_t r = 0; r < cal.candidates.size(); ++r) {
         if (cal.candidates[r].degenerate) continue;
         Hypothesis h = Build(Ps, can, planes[k].first, cal.candidates[r].A,
                              planes[k].second + ", root " + std::to_string(r) + " (residual " +
                                  Num(cal.candidates[r].residual) + ")");
-        if (!Usable(h, X, observations)) continue;  // a centre on the plane: not the plane at infinity
+        if (!Usable(h, X, observations))
+          continue;  // a centre on the plane: not the plane at infinity
         hyp_residual.push_back(cal.candidates[r].residual);
         hyps.push_back(h);
       }
@@ -521,8 +552,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       Hypothesis h;
       h.H = daq->H;
       h.cameras = daq->cameras;
-      h.label = options.principal_points.empty() ? "dual quadric (principal point: centre of the observations)"
-                                                 : "dual quadric (principal points given)";
+      h.label = options.principal_points.empty()
+                    ? "dual quadric (principal point: centre of the observations)"
+                    : "dual quadric (principal points given)";
       if (Usable(h, X, observations)) {
         hyps.push_back(h);
         hyp_residual.push_back(std::numeric_limits<double>::infinity());  // last without data
@@ -537,12 +569,13 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       std::vector<Hypothesis> sorted;
       for (size_t k : order) {
         // The most consistent ones, and the dual-quadric start (last: infinite residual).
-        if (static_cast<int>(sorted.size()) < options.max_hypotheses || !std::isfinite(hyp_residual[k]))
+        if (static_cast<int>(sorted.size()) < options.max_hypotheses ||
+            !std::isfinite(hyp_residual[k]))
           sorted.push_back(hyps[k]);
       }
       if (sorted.size() < hyps.size())
-        c.detail += "; the " + std::to_string(options.max_hypotheses) +
-                    " most consistent of " + std::to_string(hyps.size()) + " hypotheses kept";
+        c.detail += "; the " + std::to_string(options.max_hypotheses) + " most consistent of " +
+                    std::to_string(hyps.size()) + " hypotheses kept";
       hyps = sorted;
     }
     // The focal-sweep candidates as hypotheses with their own A.
@@ -552,8 +585,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       if (!(std::abs(pc(3)) > 1e-12 * pc.norm())) continue;
       Eigen::Matrix3d A;
       A << fc.focal, 0.0, pp_guess[0](0), 0.0, fc.focal, pp_guess[0](1), 0.0, 0.0, 1.0;
-      Hypothesis h = Build(Ps, can, pc.head<3>() / pc(3), A,
-                           "focal sweep f = " + Num(fc.focal) + " (residual " + Num(fc.plane.residual) + ")");
+      Hypothesis h =
+          Build(Ps, can, pc.head<3>() / pc(3), A,
+                "focal sweep f = " + Num(fc.focal) + " (residual " + Num(fc.plane.residual) + ")");
       if (!Usable(h, X, observations)) continue;
       hyps.push_back(h);
       ++swept;
@@ -561,10 +595,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     const CalibrationResult& cal = res.calibration;
     c.detail = cal.status;
     if (swept > 0) c.detail += "; " + std::to_string(swept) + " focal-sweep hypotheses";
-    if (hyps.size() > 1) c.detail += "; " + std::to_string(hyps.size()) + " hypotheses (plane × root)";
+    if (hyps.size() > 1)
+      c.detail += "; " + std::to_string(hyps.size()) + " hypotheses (plane × root)";
     int degenerate = 0;
     for (const auto& cd : cal.candidates) degenerate += cd.degenerate ? 1 : 0;
-    c.values = {{"candidates", double(cal.candidates.size())}, {"degenerate", double(degenerate)},
+    c.values = {{"candidates", double(cal.candidates.size())},
+                {"degenerate", double(degenerate)},
                 {"family_dimension", double(cal.family.size())}};
     if (axis_spread >= 0.0) c.values.push_back({"image rotation-axis spread (deg)", axis_spread});
     if (cal.best >= 0) c.values.push_back({"residual", cal.candidates[cal.best].residual});
@@ -573,8 +609,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     const bool family = cal.status.rfind("one-parameter family", 0) == 0;
     if (family) {
       res.critical_motion = "parallel rotation axes";
-      res.unobservable = {"one combination of the intrinsics: K = λ AAᵀ + μ (Au)(Au)ᵀ (u the "
-                          "common rotation axis)"};
+      res.unobservable = {
+          "one combination of the intrinsics: K = λ AAᵀ + μ (Au)(Au)ᵀ (u the "
+          "common rotation axis)"};
     }
     if (hyps.empty()) {
       c.status = family ? "critical" : "failed";
@@ -589,22 +626,30 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
 
   // 3b. Varying intrinsics: the absolute dual quadric.
   auto varying_path = [&]() -> bool {
-    StageReport s{"plane at infinity + calibration", "linear absolute dual quadric (zero skew, square "
-                  "pixels, known principal points), rank-3 PSD projection", "", "", {}};
+    StageReport s{"plane at infinity + calibration",
+                  "linear absolute dual quadric (zero skew, square "
+                  "pixels, known principal points), rank-3 PSD projection",
+                  "",
+                  "",
+                  {}};
     if (pp_guess.empty()) {
       s.status = "failed";
       s.detail = "varying intrinsics need principal_points (or observations)";
       res.stages.push_back(s);
-      res.reason = "varying intrinsics need principal_points (e.g. the image centres) or "
-                   "observations (their bounding-box centre is then used)";
+      res.reason =
+          "varying intrinsics need principal_points (e.g. the image centres) or "
+          "observations (their bounding-box centre is then used)";
       return false;
     }
-    if (options.principal_points.empty()) s.detail = "principal point: centre of the observations; ";
+    if (options.principal_points.empty())
+      s.detail = "principal point: centre of the observations; ";
     DualQuadricOptions dq;
     dq.principal_points = pp_guess;
     const DualQuadricResult d = SelfCalibrateDualQuadric(Ps, dq);
-    s.values = {{"residual", d.residual}, {"condition", d.condition},
-                {"eigenvalue ratio λ4/λ3", std::abs(d.eigenvalues(3)) / std::max(1e-300, std::abs(d.eigenvalues(2)))}};
+    s.values = {{"residual", d.residual},
+                {"condition", d.condition},
+                {"eigenvalue ratio λ4/λ3",
+                 std::abs(d.eigenvalues(3)) / std::max(1e-300, std::abs(d.eigenvalues(2)))}};
     s.detail += d.status;
     s.status = d.status == "ok" ? "ok" : "failed";
     res.stages.push_back(s);
@@ -623,11 +668,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     }
     hyps.push_back(h);
     // Calibration updating along the sequence (eq. 63) with change detection.
-    StageReport u{"calibration updating", "K_i ∼ H∞1i K_1 H∞1iᵀ (eq. 63) along the sequence", "ok", "", {}};
+    StageReport u{
+        "calibration updating", "K_i ∼ H∞1i K_1 H∞1iᵀ (eq. 63) along the sequence", "ok", "", {}};
     const Eigen::Vector4d pc = can.T.inverse().transpose() * d.plane_at_infinity;
     if (std::abs(pc(3)) > 1e-12 * pc.norm()) {
-      const CalibrationSequence seq = PropagateCalibration(d.A[0], InfinityHomographiesFromFirst(can, pc.head<3>() / pc(3)),
-                                                           options.change_tol);
+      const CalibrationSequence seq = PropagateCalibration(
+          d.A[0], InfinityHomographiesFromFirst(can, pc.head<3>() / pc(3)), options.change_tol);
       res.intrinsics_changes.assign(seq.segments.begin() + 1, seq.segments.end());
       std::ostringstream os;
       os << "intrinsics change at views:";
@@ -654,7 +700,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   res.intrinsics = model;
   // Too few views or another critical motion: critical; nothing named: failed.
   if (!ok)
-    return fail(res.critical_motion.empty() ? SelfCalibrationStatus::kFailed : SelfCalibrationStatus::kCritical,
+    return fail(res.critical_motion.empty() ? SelfCalibrationStatus::kFailed
+                                            : SelfCalibrationStatus::kCritical,
                 res.critical_motion, res.reason);
 
   // 4. Metric refinement: every hypothesis through metric BA under the general model, the lowest
@@ -676,10 +723,15 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       for (const auto& o : observations)
         if (at[o.point] >= 0) obs_s.push_back({o.camera, at[o.point], o.x});
     }
-    const double projective_rms_s = subsampled ? ReprojectionRms(Ps, Xs, obs_s) : res.projective_rms;
-    StageReport s{"metric refinement", "metric bundle adjustment (Ceres), " +
-                                           std::string(model == "constant" ? "shared" : "per-view") +
-                                           " intrinsics, " + CameraModelName(options.camera_model), "", "", {}};
+    const double projective_rms_s =
+        subsampled ? ReprojectionRms(Ps, Xs, obs_s) : res.projective_rms;
+    StageReport s{"metric refinement",
+                  "metric bundle adjustment (Ceres), " +
+                      std::string(model == "constant" ? "shared" : "per-view") + " intrinsics, " +
+                      CameraModelName(options.camera_model),
+                  "",
+                  "",
+                  {}};
     double best = std::numeric_limits<double>::infinity();
     std::ostringstream tried;
     std::vector<MetricFit> fits(hyps.size());
@@ -687,14 +739,16 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     // screen_iterations on at most screen_points_per_view tracks per view; the hypotheses_refined
     // lowest screened RMS (distinct minima within twice the lowest) are then adjusted to
     // convergence on the working set, the others are not fitted.
-    const bool screen = options.hypotheses_refined > 0 && static_cast<int>(hyps.size()) > options.hypotheses_refined;
+    const bool screen = options.hypotheses_refined > 0 &&
+                        static_cast<int>(hyps.size()) > options.hypotheses_refined;
     MetricBundleOptions first = general;
     Vector4dList Xss;  // the screening set: at most screen_points_per_view tracks per view
     std::vector<Observation> obs_ss;
     if (screen) {
       first.max_iterations = options.screen_iterations;
       std::vector<int> at(Xs.size(), -1);
-      for (int p : CalibrationSubset(n, static_cast<int>(Xs.size()), obs_s, options.screen_points_per_view))
+      for (int p :
+           CalibrationSubset(n, static_cast<int>(Xs.size()), obs_s, options.screen_points_per_view))
         at[p] = static_cast<int>(Xss.size()), Xss.push_back(Xs[p]);
       for (const auto& o : obs_s)
         if (at[o.point] >= 0) obs_ss.push_back({o.camera, at[o.point], o.x});
@@ -702,7 +756,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     std::vector<std::string> notes(hyps.size());
     for (size_t h = 0; h < hyps.size(); ++h) {
       MetricFit& f = fits[h];
-      f.problem = screen ? CompactProblem(hyps[h].H, Xss, obs_ss) : CompactProblem(hyps[h].H, Xs, obs_s);
+      f.problem =
+          screen ? CompactProblem(hyps[h].H, Xss, obs_ss) : CompactProblem(hyps[h].H, Xs, obs_s);
       f.options = general;
       f.rung = "general";
       if (f.problem.obs.empty()) continue;
@@ -723,8 +778,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       std::vector<size_t> order;
       for (size_t h = 0; h < hyps.size(); ++h)
         if (fits[h].valid) order.push_back(h);
-      std::stable_sort(order.begin(), order.end(),
-                       [&](size_t a, size_t b) { return fits[a].ba.final_rms < fits[b].ba.final_rms; });
+      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return fits[a].ba.final_rms < fits[b].ba.final_rms;
+      });
       const std::vector<MetricFit> screened = fits;
       // Screened fits at one minimum (RMS within 1e-4, focal length within 1e-3, relative) are
       // refined once.
@@ -739,15 +795,18 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                                        [&](size_t j) { return same_minimum(screened[j], f); });
         // Beyond twice the lowest screened RMS: another basin, which does not win.
         const bool far = f.ba.final_rms > 2.0 * fits[order[0]].ba.final_rms;
-        if (twin != refined.end() || far || static_cast<int>(refined.size()) >= options.hypotheses_refined) {
+        if (twin != refined.end() || far ||
+            static_cast<int>(refined.size()) >= options.hypotheses_refined) {
           f.valid = false;
-          notes[order[k]] += twin != refined.end() ? " (screened: the minimum of " + hyps[*twin].label + ")"
-                                                    : " (screened out)";
+          notes[order[k]] += twin != refined.end()
+                                 ? " (screened: the minimum of " + hyps[*twin].label + ")"
+                                 : " (screened out)";
           continue;
         }
         refined.push_back(order[k]);
         const int done = f.ba.iterations;
-        notes[order[k]] = "screened " + notes[order[k]] + " in " + std::to_string(done) + " iterations";
+        notes[order[k]] =
+            "screened " + notes[order[k]] + " in " + std::to_string(done) + " iterations";
         try {
           f = RefitOn(f, Ps, Xs, obs_s);
         } catch (const std::invalid_argument& e) {
@@ -761,26 +820,32 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     }
     for (size_t h = 0; h < hyps.size(); ++h) {
       tried << (h ? "; " : "") << hyps[h].label << ": " << notes[h];
-      if (fits[h].valid && fits[h].ba.final_rms < best) best = fits[h].ba.final_rms, chosen = static_cast<int>(h);
+      if (fits[h].valid && fits[h].ba.final_rms < best)
+        best = fits[h].ba.final_rms, chosen = static_cast<int>(h);
     }
     if (!std::isfinite(best)) {
       s.status = "failed";
       s.detail = tried.str();
       res.stages.push_back(s);
-      return fail(SelfCalibrationStatus::kFailed, res.critical_motion, "metric bundle adjustment failed: " + tried.str());
+      return fail(SelfCalibrationStatus::kFailed, res.critical_motion,
+                  "metric bundle adjustment failed: " + tried.str());
     }
     const double limit = options.max_metric_rms_ratio * projective_rms_s + 1e-3;
     const double general_rms = best;
-    s.values = {{"rms", best}, {"projective_rms", projective_rms_s}, {"hypotheses", double(hyps.size())}};
-    if (subsampled)
-      s.values.push_back({"calibration subset (tracks)", double(Xs.size())});
+    s.values = {
+        {"rms", best}, {"projective_rms", projective_rms_s}, {"hypotheses", double(hyps.size())}};
+    if (subsampled) s.values.push_back({"calibration subset (tracks)", double(Xs.size())});
     s.detail = "best: " + hyps[chosen].label + " (lowest RMS); tried: " + tried.str();
     s.status = best <= limit ? "ok" : "inconsistent";
     res.stages.push_back(s);
     MetricFit fit = fits[chosen];
     if (model == "constant" && options.model_ladder) {
-      StageReport l{"camera model", "ladder: general → square pixels → principal point at prior → "
-                                    "focal prior; RMS gate, then BIC", "", "", {}};
+      StageReport l{"camera model",
+                    "ladder: general → square pixels → principal point at prior → "
+                    "focal prior; RMS gate, then BIC",
+                    "",
+                    "",
+                    {}};
       const LadderChoice lc = FitModelLadder(options, fits, pp_guess, projective_rms_s,
                                              ProjectiveViewRms(Ps, Xs, obs_s), limit,
                                              static_cast<int>(Xs.size()), n, &l);
@@ -794,8 +859,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         for (size_t i = 0; i < res.intrinsics_groups.size(); ++i)
           if (res.intrinsics_groups[i] != 0) res.intrinsics_changes.push_back(static_cast<int>(i));
         if (constrained_only)
-          res.reason = "the general model failed the metric gate (RMS " + Num(general_rms) + " px > " +
-                       Num(limit) + " px); accepted: " + fit.rung;
+          res.reason = "the general model failed the metric gate (RMS " + Num(general_rms) +
+                       " px > " + Num(limit) + " px); accepted: " + fit.rung;
       }
     }
     res.model_chosen = fit.rung;
@@ -817,7 +882,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
           res.stages.back().values.push_back({"rms (all tracks)", fit.ba.final_rms});
         }
       } catch (const std::invalid_argument& e) {
-        res.stages.back().detail += std::string("; final adjustment on all tracks failed: ") + e.what();
+        res.stages.back().detail +=
+            std::string("; final adjustment on all tracks failed: ") + e.what();
       }
     }
     if (fit.problem.map.size() != X.size()) {
@@ -840,11 +906,13 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     res.H = hyps[chosen].H;
     res.points.assign(X.size(), Eigen::Vector4d::Zero());
     for (size_t p = 0; p < X.size(); ++p)
-      if (best_ba.points[p] != Eigen::Vector3d::Zero()) res.points[p] = best_ba.points[p].homogeneous();
+      if (best_ba.points[p] != Eigen::Vector3d::Zero())
+        res.points[p] = best_ba.points[p].homogeneous();
     if (best > final_limit) {
       res.status = SelfCalibrationStatus::kFailed;
       res.reason = "the metric fit costs too much: RMS " + Num(best) + " px vs projective " +
-                   Num(res.projective_rms) + " px under every camera model tried (the intrinsics are not " +
+                   Num(res.projective_rms) +
+                   " px under every camera model tried (the intrinsics are not " +
                    (model == "constant" ? "constant" : "of the assumed model") +
                    ", or the plane at infinity is wrong)";
       return res;
@@ -858,11 +926,13 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     int at_inf = 0;
     res.points = MetricPoints(res.H, X, &at_inf);
     bool approximate = false;
-    for (const auto& st : res.stages) approximate |= st.name == "plane at infinity" && st.status == "approximate";
+    for (const auto& st : res.stages)
+      approximate |= st.name == "plane at infinity" && st.status == "approximate";
     if (approximate) {
       res.status = SelfCalibrationStatus::kFailed;
-      res.reason = "the modulus constraint has no exact solution and no observations were given "
-                   "to verify the best approximate plane by metric bundle adjustment";
+      res.reason =
+          "the modulus constraint has no exact solution and no observations were given "
+          "to verify the best approximate plane by metric bundle adjustment";
       return res;
     }
   }
@@ -870,19 +940,26 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   res.plane_at_infinity = (res.H.inverse().transpose() * Eigen::Vector4d::UnitW()).normalized();
 
   // 5. Critical motions visible in the metric reconstruction.
-  StageReport s{"critical motions (metric)", "relative rotations and centres of the metric cameras", "ok", "", {}};
+  StageReport s{"critical motions (metric)",
+                "relative rotations and centres of the metric cameras",
+                "ok",
+                "",
+                {}};
   const MotionGeometry g = AnalyseMotion(res.cameras, options.near_critical_deg);
-  s.values = {{"max rotation (deg)", g.max_rotation_deg}, {"axis spread (deg)", g.axis_spread_deg},
+  s.values = {{"max rotation (deg)", g.max_rotation_deg},
+              {"axis spread (deg)", g.axis_spread_deg},
               {"baseline–axis angle (deg, median)", g.forward_deg}};
   std::string near;
   std::vector<std::string> weak;
   if (g.max_rotation_deg < options.near_critical_deg) {
     near = "near pure translation";
-    weak.push_back("the intrinsics: rotations of at most " + Num(g.max_rotation_deg) + "° (H∞ ≈ I)");
+    weak.push_back("the intrinsics: rotations of at most " + Num(g.max_rotation_deg) +
+                   "° (H∞ ≈ I)");
   } else if (g.axis_spread_deg < options.near_critical_deg) {
     const bool planar = g.coplanar_centres && g.axis_normal_to_plane;
-    const std::string name = planar ? (g.centres_on_conic ? "orbital (turntable) motion" : "planar motion")
-                                    : "parallel rotation axes";
+    const std::string name =
+        planar ? (g.centres_on_conic ? "orbital (turntable) motion" : "planar motion")
+               : "parallel rotation axes";
     if (res.critical_motion.empty() || res.critical_motion == "parallel rotation axes") {
       near = name;
       if (res.unobservable.empty())
@@ -895,7 +972,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     near = "mostly forward motion with small rotations";
     weak.push_back("the focal length and principal point: forward translation (baselines within " +
                    Num(g.forward_deg) + "° of the optical axis) with rotations of at most " +
-                   Num(g.max_rotation_deg) + "° confounds them with each other and with lens "
+                   Num(g.max_rotation_deg) +
+                   "° confounds them with each other and with lens "
                    "distortion; the statistical 1σ understates the error");
   }
   if (res.focal_uncertainty > options.max_focal_uncertainty) {
@@ -911,8 +989,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   // in the projective frame at σ4/σ1 ≈ 6e-4, with metric axes 90° apart).
   if (res.orbital_projective && !g.coplanar_centres) {
     res.orbital_projective = false;
-    s.detail = "the projective frame's orbit test (coplanar centres on a conic) is not confirmed: the "
-               "metric centres are not coplanar";
+    s.detail =
+        "the projective frame's orbit test (coplanar centres on a conic) is not confirmed: the "
+        "metric centres are not coplanar";
   }
   if (!near.empty()) {
     s.status = res.critical_motion.empty() ? "near-critical" : "critical";
@@ -924,10 +1003,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     res.critical_motion = near;
     const bool determined = !(res.focal_uncertainty > options.max_focal_uncertainty);
     const std::string constrained = constrained_only ? "; " + res.reason : "";
-    res.status = exact && determined && !constrained_only ? SelfCalibrationStatus::kOk : SelfCalibrationStatus::kNearCritical;
-    res.reason = exact && determined
-                     ? "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")"
-                     : near + ": the result is returned but its intrinsics are poorly determined";
+    res.status = exact && determined && !constrained_only ? SelfCalibrationStatus::kOk
+                                                          : SelfCalibrationStatus::kNearCritical;
+    res.reason =
+        exact && determined
+            ? "critical motion resolved by the user's constraints (" + hyps[chosen].label + ")"
+            : near + ": the result is returned but its intrinsics are poorly determined";
     res.reason += constrained;
     if (exact && hyps.size() > 1) {
       res.reason += "; other roots of the constraints gave " + std::to_string(hyps.size() - 1) +
@@ -944,9 +1025,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (!res.intrinsics_changes.empty()) {
       std::ostringstream os;
       for (int v : res.intrinsics_changes) os << " " << v;
-      res.reason += "; intrinsics of their own at views" + os.str() +
-                    " (constant intrinsics do not fit them; also the sign of a distorted projective "
-                    "reconstruction of those views)";
+      res.reason +=
+          "; intrinsics of their own at views" + os.str() +
+          " (constant intrinsics do not fit them; also the sign of a distorted projective "
+          "reconstruction of those views)";
     }
     res.unobservable = res.fixed;
     return res;

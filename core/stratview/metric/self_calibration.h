@@ -40,7 +40,7 @@ struct SelfCalibrationOptions {
   // constraint finds a consistent plane, else varying when principal points are given).
   std::string intrinsics = "constant";
   std::optional<Eigen::Vector4d> plane_at_infinity;  // known (e.g. from vanishing points)
-  CalibrationOptions calibration;    // constraints for a one-parameter family (constant)
+  CalibrationOptions calibration;  // constraints for a one-parameter family (constant)
   PlaneAtInfinityOptions modulus;
   // With observations (metric BA verifies every candidate plane): the modulus search starts from
   // the dual quadric's plane and the focal sweep's planes, then stops after this many random
@@ -50,8 +50,8 @@ struct SelfCalibrationOptions {
   // the search runs as `modulus` says.
   int verified_modulus_starts = 8;
   std::vector<Eigen::Vector2d> principal_points;  // one, or one per view (varying / auto)
-  bool projective_refine = true;     // projective BA first (needs points + observations)
-  bool metric_refine = true;         // metric BA last (needs points + observations)
+  bool projective_refine = true;  // projective BA first (needs points + observations)
+  bool metric_refine = true;      // metric BA last (needs points + observations)
   // shared_intrinsics is set by the intrinsics model; zero skew by default (set it false to keep
   // the calibrated skew, or refine it with refine_skew).
   MetricBundleOptions bundle = [] {
@@ -59,11 +59,11 @@ struct SelfCalibrationOptions {
     b.zero_skew = true;
     return b;
   }();
-  double pure_translation_tol = 1e-6;   // max ‖F + Fᵀ‖-type residual over pairs
-  double coincident_centres_tol = 1e-9; // σ2/σ1 of the centres' 4×N matrix
-  double near_critical_deg = 3.0;       // rotation angles / axis spreads below this are flagged
-  double max_metric_rms_ratio = 1.5;    // metric RMS ≤ ratio · projective RMS + 1e-3 px
-  double change_tol = 1e-3;             // relative change of A flagged as a zoom
+  double pure_translation_tol = 1e-6;    // max ‖F + Fᵀ‖-type residual over pairs
+  double coincident_centres_tol = 1e-9;  // σ2/σ1 of the centres' 4×N matrix
+  double near_critical_deg = 3.0;        // rotation angles / axis spreads below this are flagged
+  double max_metric_rms_ratio = 1.5;     // metric RMS ≤ ratio · projective RMS + 1e-3 px
+  double change_tol = 1e-3;              // relative change of A flagged as a zoom
   // After metric BA the 1σ focal uncertainty is estimated by profiling (f held at f̂(1 ± 5 %),
   // everything else re-adjusted; σ_f = 0.05 f̂ / √Δχ²). Above this relative value the motion
   // is reported near-critical (the intrinsics are poorly determined by the data).
@@ -97,9 +97,9 @@ struct SelfCalibrationOptions {
   // (max_metric_rms_ratio) and the accepted one with the lowest BIC is kept. The status is "ok"
   // only when the general model was accepted, "near-critical" when only a constrained one was.
   bool model_ladder = true;
-  double focal_prior = 0.0;          // pixels; ≤ 0: 1.2 · max(w, h), the image size taken as
-                                     // twice the largest principal-point coordinate
-  double focal_prior_sigma = 0.25;   // relative standard deviation of the soft focal prior
+  double focal_prior = 0.0;         // pixels; ≤ 0: 1.2 · max(w, h), the image size taken as
+                                    // twice the largest principal-point coordinate
+  double focal_prior_sigma = 0.25;  // relative standard deviation of the soft focal prior
   // Intrinsics changes (constant model): views whose metric RMS exceeds change_rms_ratio × their
   // projective RMS get intrinsics of their own, worst first, at most a fifth of the views (a rung
   // of the ladder, kept if BIC prefers it); the result lists them in intrinsics_changes /
@@ -118,9 +118,9 @@ struct SelfCalibrationOptions {
 };
 
 struct StageReport {
-  std::string name;     // "input", "projective refinement", "critical motions", …
+  std::string name;  // "input", "projective refinement", "critical motions", …
   std::string method;
-  std::string status;   // "ok", "skipped", "failed", "critical", "near-critical", …
+  std::string status;  // "ok", "skipped", "failed", "critical", "near-critical", …
   std::string detail;
   std::vector<std::pair<std::string, double>> values;  // residuals, condition numbers, …
 };
@@ -136,7 +136,9 @@ enum class SelfCalibrationStatus {
 };
 // "ok", "near-critical", "critical", "failed".
 const char* SelfCalibrationStatusName(SelfCalibrationStatus status);
-inline std::ostream& operator<<(std::ostream& os, SelfCalibrationStatus s) { return os << SelfCalibrationStatusName(s); }
+inline std::ostream& operator<<(std::ostream& os, SelfCalibrationStatus s) {
+  return os << SelfCalibrationStatusName(s);
+}
 
 struct SelfCalibrationResult {
   SelfCalibrationStatus status = SelfCalibrationStatus::kFailed;
@@ -145,13 +147,13 @@ struct SelfCalibrationResult {
                                 // "parallel rotation axes", "planar motion",
                                 // "orbital (turntable) motion", "near pure translation", …
   std::vector<std::string> unobservable;  // what the motion leaves undetermined
-  std::string intrinsics;       // "constant" or "per_image" (the model used)
-  Matrix34dList cameras;        // metric, x ∼ A_i [R_i | t_i] X; the first two centres are
-                                // one unit apart
+  std::string intrinsics;                 // "constant" or "per_image" (the model used)
+  Matrix34dList cameras;  // metric, x ∼ A_i [R_i | t_i] X; the first two centres are
+                          // one unit apart
   std::vector<Eigen::Matrix3d> A;
   Eigen::Matrix4d H = Eigen::Matrix4d::Identity();  // metric cameras ∼ P_i ℋ (before BA)
   Eigen::Vector4d plane_at_infinity = Eigen::Vector4d::Zero();  // in the input frame
-  Vector4dList points;          // Euclidean (w = 1), one per input point (zero if at infinity)
+  Vector4dList points;            // Euclidean (w = 1), one per input point (zero if at infinity)
   CalibrationResult calibration;  // constant model: the candidates of eq. 63
   std::vector<int> intrinsics_changes;  // views where A changes (varying model, or constant
                                         // with changes detected by the model ladder)
@@ -159,13 +161,13 @@ struct SelfCalibrationResult {
   double focal_uncertainty = -1.0;  // relative 1σ of f from the profile (−1: not computed)
   CameraModel camera_model = CameraModel::kPinhole;  // the model fitted by the metric stage
   std::vector<Eigen::Vector4d> distortion;  // (k1, k2, p1, p2) per view (camera/distortion.h)
-  std::string model_chosen;        // rung of the model ladder: "general", "square pixels",
-                                   // "principal point at prior", "focal prior"
-  std::vector<std::string> fixed;  // parameters the chosen model fixes, and why
+  std::string model_chosen;                 // rung of the model ladder: "general", "square pixels",
+                                            // "principal point at prior", "focal prior"
+  std::vector<std::string> fixed;           // parameters the chosen model fixes, and why
   std::vector<int> intrinsics_groups;  // constant model with changes: intrinsics block per view
                                        // (empty: one block, or one per view when varying)
   std::vector<StageReport> stages;
-  std::string Report() const;   // the stage report as Markdown
+  std::string Report() const;  // the stage report as Markdown
   std::string StatusName() const { return SelfCalibrationStatusName(status); }
   // Metric cameras were returned (status ok or near-critical).
   bool HasMetricModel() const {

@@ -9,8 +9,8 @@
 
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
-#include "stratview/projective/multi_view.h"
 #include "stratview/camera/camera.h"
+#include "stratview/projective/multi_view.h"
 #include "stratview/projective/two_view.h"
 
 namespace stratview {
@@ -72,8 +72,6 @@ struct ModulusCost {
   bool from_first_;
 };
 
-
-
 }  // namespace
 
 std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const CanonicalNView& c,
@@ -108,14 +106,17 @@ void PlaneAtInfinityOptions::Check() const {
   CheckPositive(accept_residual, "accept_residual");
   STRATVIEW_CHECK(min_starts_noisy > 0, "min_starts_noisy must be positive");
   STRATVIEW_CHECK(max_candidates > 0, "max_candidates must be positive");
-  STRATVIEW_CHECK(max_search_views == 0 || max_search_views >= 3, "max_search_views must be 0 or ≥ 3");
+  STRATVIEW_CHECK(max_search_views == 0 || max_search_views >= 3,
+                  "max_search_views must be 0 or ≥ 3");
 }
 
 ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
                                              const PlaneAtInfinityOptions& options) {
   options.Check();
-  STRATVIEW_CHECK(Ps.size() >= 3, "the modulus constraint needs at least 3 views (constant "
-                                  "intrinsics), got " << Ps.size());
+  STRATVIEW_CHECK(Ps.size() >= 3,
+                  "the modulus constraint needs at least 3 views (constant "
+                  "intrinsics), got "
+                      << Ps.size());
   for (const auto& P : Ps) CheckFiniteCamera(P, "camera");
   const CanonicalNView can0 = CanonicalProjectiveNView(Ps);
   const int n = static_cast<int>(Ps.size());
@@ -127,7 +128,8 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     for (int k = 0; k < 3; ++k) {
       double row = 0.0, col = 0.0;
       for (int j = 1; j < n; ++j) {
-        Eigen::Matrix3d M = dbal.asDiagonal() * can0.cameras[j].leftCols<3>() * dbal.cwiseInverse().asDiagonal();
+        Eigen::Matrix3d M =
+            dbal.asDiagonal() * can0.cameras[j].leftCols<3>() * dbal.cwiseInverse().asDiagonal();
         row += M.row(k).squaredNorm() - M(k, k) * M(k, k);
         col += M.col(k).squaredNorm() - M(k, k) * M(k, k);
       }
@@ -198,7 +200,8 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     screen = all;
   } else {
     for (int k = 0; k < options.max_search_views; ++k)
-      screen.push_back(static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (options.max_search_views - 1))));
+      screen.push_back(static_cast<int>(
+          std::lround(static_cast<double>(k) * (n - 1) / (options.max_search_views - 1))));
   }
   const bool polish = screen.size() < all.size();
   const int total_starts = options.num_starts + static_cast<int>(seeds.size());
@@ -210,7 +213,8 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
       v = seeds[s];
     } else if (r > 0) {
       // Log-uniform scales over six decades around the size of the canonical cameras.
-      const double scale = base * std::pow(10.0, std::uniform_real_distribution<double>(-3.0, 3.0)(rng));
+      const double scale =
+          base * std::pow(10.0, std::uniform_real_distribution<double>(-3.0, 3.0)(rng));
       v = scale * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
     }
     const double rms = solve(screen, &v);
@@ -240,7 +244,8 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     // trusted as if it had been reached repeatedly.
     if (options.trust_initial_planes && r < 0 && rms < options.accept_residual)
       for (auto& l : found)
-        if ((l.v - v).norm() <= 1e-4 * std::max(l.v.norm(), v.norm())) l.hits = std::max(l.hits, options.stop_after_solutions);
+        if ((l.v - v).norm() <= 1e-4 * std::max(l.v.norm(), v.norm()))
+          l.hits = std::max(l.hits, options.stop_after_solutions);
     std::stable_sort(found.begin(), found.end(),
                      [](const Local& a, const Local& b) { return a.residual < b.residual; });
     const Local& top = found.front();
@@ -257,7 +262,8 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
       CalibrationOptions copt;
       copt.max_residual = 1e6;
       try {
-        return CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v), copt).best >= 0;
+        return CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v), copt)
+                   .best >= 0;
       } catch (const std::invalid_argument&) {
         return false;
       }
@@ -283,7 +289,8 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
         }
       if (!merged) refined.push_back(l);
     }
-    std::stable_sort(refined.begin(), refined.end(), [](const Local& a, const Local& b) { return a.residual < b.residual; });
+    std::stable_sort(refined.begin(), refined.end(),
+                     [](const Local& a, const Local& b) { return a.residual < b.residual; });
     found = refined;
   }
   for (const auto& l : found) {

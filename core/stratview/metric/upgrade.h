@@ -37,7 +37,7 @@ struct PlaneAtInfinityOptions {
   // gave a positive definite K — the local minima found are kept; otherwise go on to num_starts.
   int stop_after_solutions = 2;
   int min_starts_noisy = 1000;
-  int max_candidates = 3;         // distinct planes kept (best first)
+  int max_candidates = 3;  // distinct planes kept (best first)
   // Planes (in the frame of the input cameras) tried as the first starts, e.g. the null vector
   // of a dual quadric; the random starts follow.
   std::vector<Eigen::Vector4d> initial_planes;

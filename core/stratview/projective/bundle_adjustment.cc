@@ -52,7 +52,8 @@ void BundleAdjustmentOptions::Check() const {
   STRATVIEW_CHECK(dense_schur_max_cameras >= 0, "dense_schur_max_cameras must be ≥ 0");
 }
 
-BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, const Vector4dList& points,
+BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras,
+                                              const Vector4dList& points,
                                               const std::vector<Observation>& observations,
                                               const BundleAdjustmentOptions& options) {
   options.Check();
@@ -88,9 +89,10 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, cons
 
   ceres::Problem problem;
   for (const auto& o : observations) {
-    problem.AddResidualBlock(ProjectiveReprojectionCost::Create(o.x),
-                             options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr,
-                             r.cameras[o.camera].data(), r.points[o.point].data());
+    problem.AddResidualBlock(
+        ProjectiveReprojectionCost::Create(o.x),
+        options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr,
+        r.cameras[o.camera].data(), r.points[o.point].data());
   }
   for (auto& P : r.cameras) problem.SetManifold(P.data(), new ceres::SphereManifold<12>());
   for (auto& X : r.points) problem.SetManifold(X.data(), new ceres::SphereManifold<4>());

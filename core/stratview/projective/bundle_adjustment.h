@@ -23,7 +23,7 @@ struct BundleAdjustmentOptions {
   int max_iterations = 100;
   double function_tolerance = 1e-12;
   bool fix_first_camera = true;
-  double huber_delta = 0.0;  // > 0: Huber loss with this scale (pixels)
+  double huber_delta = 0.0;           // > 0: Huber loss with this scale (pixels)
   std::vector<int> constant_cameras;  // indices of further cameras held fixed (local adjustment)
   int num_threads = 0;                // Ceres threads; 0: automatic (all cores from
                                       // 50 000 observations, else one)
@@ -40,7 +40,8 @@ struct BundleAdjustmentResult {
 };
 
 // Throws for indices out of range, non-finite input, or a camera/point without observations.
-BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras, const Vector4dList& points,
+BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras,
+                                              const Vector4dList& points,
                                               const std::vector<Observation>& observations,
                                               const BundleAdjustmentOptions& options = {});
 

@@ -11,7 +11,8 @@ namespace stratview {
 
 namespace {
 // Hartley's normalisation; nullopt when all points coincide (degenerate, not a contract violation).
-std::optional<Eigen::Matrix3d> NormalizingTransform(const Vector3dList& x, std::vector<Eigen::Vector2d>* out) {
+std::optional<Eigen::Matrix3d> NormalizingTransform(const Vector3dList& x,
+                                                    std::vector<Eigen::Vector2d>* out) {
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (const auto& p : x) {
     CheckFinite(p, "image point");
@@ -34,10 +35,11 @@ std::optional<Eigen::Matrix3d> NormalizingTransform(const Vector3dList& x, std::
 
 namespace {
 // The 8-point solution and σ8/σ1 of its design matrix (0 when the points of a view coincide).
-std::optional<Eigen::Matrix3d> EightPoint(const Vector3dList& x1, const Vector3dList& x2, double* conditioning) {
+std::optional<Eigen::Matrix3d> EightPoint(const Vector3dList& x1, const Vector3dList& x2,
+                                          double* conditioning) {
   STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 have different lengths");
-  STRATVIEW_CHECK(x1.size() >= 8, "the 8-point algorithm needs at least 8 correspondences, got "
-                                      << x1.size());
+  STRATVIEW_CHECK(x1.size() >= 8,
+                  "the 8-point algorithm needs at least 8 correspondences, got " << x1.size());
   *conditioning = 0.0;
   std::vector<Eigen::Vector2d> a, b;
   const std::optional<Eigen::Matrix3d> N1 = NormalizingTransform(x1, &a);
@@ -66,7 +68,8 @@ std::optional<Eigen::Matrix3d> EightPoint(const Vector3dList& x1, const Vector3d
 }
 }  // namespace
 
-std::optional<Eigen::Matrix3d> TryFundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2) {
+std::optional<Eigen::Matrix3d> TryFundamentalEightPoint(const Vector3dList& x1,
+                                                        const Vector3dList& x2) {
   double c = 0.0;
   return EightPoint(x1, x2, &c);
 }
@@ -74,7 +77,8 @@ std::optional<Eigen::Matrix3d> TryFundamentalEightPoint(const Vector3dList& x1, 
 Eigen::Matrix3d FundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2) {
   double c = 0.0;
   const std::optional<Eigen::Matrix3d> F = EightPoint(x1, x2, &c);
-  STRATVIEW_CHECK(F.has_value(), "degenerate configuration for the 8-point algorithm (σ8/σ1 = " << c << ")");
+  STRATVIEW_CHECK(F.has_value(),
+                  "degenerate configuration for the 8-point algorithm (σ8/σ1 = " << c << ")");
   return *F;
 }
 

@@ -15,7 +15,8 @@ namespace stratview {
 Eigen::Matrix3d FundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2);
 // The same for minimal samples in robust loops: nullopt for a degenerate configuration (the
 // points of a view coincide, or the solution is not unique); throws only for bad input.
-std::optional<Eigen::Matrix3d> TryFundamentalEightPoint(const Vector3dList& x1, const Vector3dList& x2);
+std::optional<Eigen::Matrix3d> TryFundamentalEightPoint(const Vector3dList& x1,
+                                                        const Vector3dList& x2);
 
 // First-order geometric (Sampson) distance of a correspondence to F, in pixels.
 double SampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector3d& x1,

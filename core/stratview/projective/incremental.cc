@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 #include <limits>
 #include <map>
 #include <optional>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "stratview/base/check.h"
 #include "stratview/projective/fundamental_estimation.h"
@@ -22,12 +22,15 @@ void IncrementalOptions::Check() const {
   STRATVIEW_CHECK(min_resection_points >= 6, "min_resection_points must be ≥ 6");
   STRATVIEW_CHECK(min_initial_matches >= 8, "min_initial_matches must be ≥ 8");
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
-  STRATVIEW_CHECK(std::isfinite(outlier_threshold) && outlier_threshold >= 0.0, "outlier_threshold must be ≥ 0");
+  STRATVIEW_CHECK(std::isfinite(outlier_threshold) && outlier_threshold >= 0.0,
+                  "outlier_threshold must be ≥ 0");
   STRATVIEW_CHECK(local_ba_views >= 0, "local_ba_views must be ≥ 0");
   STRATVIEW_CHECK(local_ba_iterations > 0, "local_ba_iterations must be positive");
   STRATVIEW_CHECK(global_ba_ratio > 1.0, "global_ba_ratio must be > 1");
-  STRATVIEW_CHECK(function_tolerance > 0.0 && final_function_tolerance > 0.0, "function tolerances must be positive");
-  STRATVIEW_CHECK(ransac_confidence > 0.0 && ransac_confidence < 1.0, "ransac_confidence must be in (0, 1)");
+  STRATVIEW_CHECK(function_tolerance > 0.0 && final_function_tolerance > 0.0,
+                  "function tolerances must be positive");
+  STRATVIEW_CHECK(ransac_confidence > 0.0 && ransac_confidence < 1.0,
+                  "ransac_confidence must be in (0, 1)");
   STRATVIEW_CHECK(ransac_min_iterations >= 1 && ransac_max_iterations >= ransac_min_iterations,
                   "need 1 ≤ ransac_min_iterations ≤ ransac_max_iterations");
   STRATVIEW_CHECK(max_initial_pair_candidates >= 1, "max_initial_pair_candidates must be ≥ 1");
@@ -53,7 +56,8 @@ Eigen::Vector3d H(const Eigen::Vector2d& x) { return Eigen::Vector3d(x.x(), x.y(
 // Reprojection error of a homogeneous point (∞ when it projects to infinity).
 double ReprojectionError(const Matrix3x4d& P, const Eigen::Vector4d& X, const Eigen::Vector2d& x) {
   const Eigen::Vector3d y = P * X;
-  return std::abs(y.z()) > 0.0 ? (y.hnormalized() - x).norm() : std::numeric_limits<double>::infinity();
+  return std::abs(y.z()) > 0.0 ? (y.hnormalized() - x).norm()
+                               : std::numeric_limits<double>::infinity();
 }
 
 // Adaptive RANSAC (fixed seed, so results are reproducible) over minimal samples of a linear fit:
@@ -81,7 +85,8 @@ std::vector<bool> Ransac(int n, int sample, double threshold, const IncrementalO
     const double w = static_cast<double>(count) / n;
     const double miss = 1.0 - std::pow(w, sample);
     const double k = miss <= 0.0 ? 0.0 : std::log(1.0 - o.ransac_confidence) / std::log(miss);
-    needed = std::clamp(static_cast<int>(std::ceil(k)), o.ransac_min_iterations, o.ransac_max_iterations);
+    needed = std::clamp(static_cast<int>(std::ceil(k)), o.ransac_min_iterations,
+                        o.ransac_max_iterations);
   }
   return best;
 }
@@ -91,7 +96,8 @@ std::vector<bool> Ransac(int n, int sample, double threshold, const IncrementalO
 // observation k is used.
 class IncrementalMapper {
  public:
-  IncrementalMapper(int num_views, const std::vector<Observation>& observations, const IncrementalOptions& o)
+  IncrementalMapper(int num_views, const std::vector<Observation>& observations,
+                    const IncrementalOptions& o)
       : n_(num_views), obs_(observations), o_(o) {
     for (const auto& ob : obs_) num_points_ = std::max(num_points_, ob.point + 1);
     view_obs_.resize(n_);
@@ -120,7 +126,9 @@ class IncrementalMapper {
   bool Usable(size_t k) const {
     return r_.inlier[k] && r_.registered[obs_[k].camera] && r_.triangulated[obs_[k].point];
   }
-  double Error(size_t k) const { return ReprojectionError(r_.cameras[obs_[k].camera], r_.points[obs_[k].point], obs_[k].x); }
+  double Error(size_t k) const {
+    return ReprojectionError(r_.cameras[obs_[k].camera], r_.points[obs_[k].point], obs_[k].x);
+  }
   void InitialPair();
   void Triangulate(const std::vector<int>& points);
   void TriangulateSeenBy(int v);
@@ -158,9 +166,11 @@ void IncrementalMapper::InitialPair() {
       }
   std::vector<std::tuple<int, int, int>> pairs;  // (shared, i, j)
   int most = 0;
-  for (const auto& [ij, c] : shared) pairs.emplace_back(c, ij.first, ij.second), most = std::max(most, c);
-  STRATVIEW_CHECK(most >= o_.min_initial_matches,
-                  "no pair of views shares " << o_.min_initial_matches << " tracks (best: " << most << ")");
+  for (const auto& [ij, c] : shared)
+    pairs.emplace_back(c, ij.first, ij.second), most = std::max(most, c);
+  STRATVIEW_CHECK(most >= o_.min_initial_matches, "no pair of views shares "
+                                                      << o_.min_initial_matches
+                                                      << " tracks (best: " << most << ")");
   // Most shared first; ties by view indices (deterministic).
   std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) {
     return std::get<0>(a) != std::get<0>(b) ? std::get<0>(a) > std::get<0>(b) : a < b;
@@ -184,7 +194,8 @@ void IncrementalMapper::InitialPair() {
   double best_score = -1.0;
   int scored = 0;
   for (const auto& [c, i, j] : pairs) {
-    if (c < std::max(o_.min_initial_matches, most / 2) || scored >= o_.max_initial_pair_candidates) break;
+    if (c < std::max(o_.min_initial_matches, most / 2) || scored >= o_.max_initial_pair_candidates)
+      break;
     ++scored;
     Vector3dList a, b;
     matches(i, j, &a, &b, nullptr);
@@ -247,10 +258,12 @@ void IncrementalMapper::Triangulate(const std::vector<int>& points) {
     if (r_.triangulated[p]) continue;
     Ps.clear(), xs.clear();
     for (size_t k : track_[p])
-      if (r_.inlier[k] && r_.registered[obs_[k].camera]) Ps.push_back(r_.cameras[obs_[k].camera]), xs.push_back(H(obs_[k].x));
+      if (r_.inlier[k] && r_.registered[obs_[k].camera])
+        Ps.push_back(r_.cameras[obs_[k].camera]), xs.push_back(H(obs_[k].x));
     if (Ps.size() < 2) continue;
     const std::optional<Eigen::Vector4d> X = TryTriangulatePoint(Ps, xs);
-    if (!X || !X->allFinite() || X->norm() == 0.0) continue;  // e.g. along the baseline: retried later
+    if (!X || !X->allFinite() || X->norm() == 0.0)
+      continue;  // e.g. along the baseline: retried later
     r_.points[p] = *X;
     r_.triangulated[p] = true;
   }
@@ -274,7 +287,8 @@ bool IncrementalMapper::Register(int v, std::string* why) {
   Vector3dList x;
   std::vector<size_t> ks;
   for (size_t k : view_obs_[v])
-    if (r_.inlier[k] && r_.triangulated[obs_[k].point]) X.push_back(r_.points[obs_[k].point]), x.push_back(H(obs_[k].x)), ks.push_back(k);
+    if (r_.inlier[k] && r_.triangulated[obs_[k].point])
+      X.push_back(r_.points[obs_[k].point]), x.push_back(H(obs_[k].x)), ks.push_back(k);
   if (o_.outlier_threshold > 0.0 && X.size() > 6) {
     Matrix3x4d Ps;
     Vector4dList A(6);
@@ -294,8 +308,10 @@ bool IncrementalMapper::Register(int v, std::string* why) {
     }
     A.clear(), b.clear();
     for (size_t i = 0; i < mask.size(); ++i) {
-      if (mask[i]) A.push_back(X[i]), b.push_back(x[i]);
-      else r_.inlier[ks[i]] = false;
+      if (mask[i])
+        A.push_back(X[i]), b.push_back(x[i]);
+      else
+        r_.inlier[ks[i]] = false;
     }
     if (static_cast<int>(A.size()) < o_.min_resection_points) {
       *why = "fewer than " + std::to_string(o_.min_resection_points) + " inliers for the resection";
@@ -314,8 +330,9 @@ bool IncrementalMapper::Register(int v, std::string* why) {
   return true;
 }
 
-int IncrementalMapper::AdjustOnce(const std::vector<int>& free_views, const std::vector<int>& points,
-                                  int iterations, double tolerance) {
+int IncrementalMapper::AdjustOnce(const std::vector<int>& free_views,
+                                  const std::vector<int>& points, int iterations,
+                                  double tolerance) {
   std::vector<int> cam_map(n_, -1), pt_map(num_points_, -1);
   std::vector<char> is_free(n_, 0);
   for (int v : free_views) is_free[v] = 1;
@@ -324,7 +341,9 @@ int IncrementalMapper::AdjustOnce(const std::vector<int>& free_views, const std:
   std::vector<int> cam_of;  // sub-problem camera → view
   // The first registered view first: a global adjustment holds it fixed.
   auto add_cam = [&](int v) {
-    if (cam_map[v] < 0) cam_map[v] = static_cast<int>(cams.size()), cams.push_back(r_.cameras[v]), cam_of.push_back(v);
+    if (cam_map[v] < 0)
+      cam_map[v] = static_cast<int>(cams.size()), cams.push_back(r_.cameras[v]),
+      cam_of.push_back(v);
   };
   const bool global = static_cast<int>(free_views.size()) == static_cast<int>(r_.order.size());
   if (global) add_cam(r_.order[0]);
@@ -417,7 +436,9 @@ void IncrementalMapper::AdjustLocal(int v) {
     for (size_t k : view_obs_[u])
       if (Usable(k) && !mark[obs_[k].point]) mark[obs_[k].point] = 1, pts.push_back(obs_[k].point);
   for (int round = 0; round < 2; ++round)
-    if (AdjustOnce(free_views, pts, o_.local_ba_iterations, o_.function_tolerance) <= static_cast<int>(pts.size()) / 1000) break;
+    if (AdjustOnce(free_views, pts, o_.local_ba_iterations, o_.function_tolerance) <=
+        static_cast<int>(pts.size()) / 1000)
+      break;
 }
 
 void IncrementalMapper::RetriangulateRejectedTracks() {
@@ -440,11 +461,17 @@ void IncrementalMapper::RetriangulateRejectedTracks() {
             TryTriangulatePoint({r_.cameras[oa.camera], r_.cameras[ob.camera]}, {H(oa.x), H(ob.x)});
         if (!X) continue;
         int count = 0;
-        for (size_t k : t) count += ReprojectionError(r_.cameras[obs_[k].camera], *X, obs_[k].x) <= o_.outlier_threshold ? 1 : 0;
+        for (size_t k : t)
+          count +=
+              ReprojectionError(r_.cameras[obs_[k].camera], *X, obs_[k].x) <= o_.outlier_threshold
+                  ? 1
+                  : 0;
         if (count > best_count) best_count = count, best_X = *X;
       }
     if (best_count < 2) continue;
-    for (size_t k : t) r_.inlier[k] = ReprojectionError(r_.cameras[obs_[k].camera], best_X, obs_[k].x) <= o_.outlier_threshold;
+    for (size_t k : t)
+      r_.inlier[k] =
+          ReprojectionError(r_.cameras[obs_[k].camera], best_X, obs_[k].x) <= o_.outlier_threshold;
     r_.points[p] = best_X;
     r_.triangulated[p] = true;
   }
@@ -479,7 +506,8 @@ ProjectiveReconstruction IncrementalMapper::Run() {
     if (next < 0) break;
     if (next_n < o_.min_resection_points) {
       for (int v = 0; v < n_; ++v)
-        if (!r_.registered[v] && !failed[v]) failures << " view " << v << " (too few triangulated tracks)";
+        if (!r_.registered[v] && !failed[v])
+          failures << " view " << v << " (too few triangulated tracks)";
       break;
     }
     std::string why;
@@ -492,7 +520,8 @@ ProjectiveReconstruction IncrementalMapper::Run() {
     if (o_.bundle_adjust_each_view) AdjustLocal(next);
     ReportProgress(o_.progress, "projective", static_cast<int>(r_.order.size()), n_);
   }
-  ReportProgress(o_.progress, "projective: final adjustment", static_cast<int>(r_.order.size()), n_);
+  ReportProgress(o_.progress, "projective: final adjustment", static_cast<int>(r_.order.size()),
+                 n_);
   AdjustGlobal(o_.function_tolerance, 4);
   if (o_.outlier_threshold > 0.0) {
     RetriangulateRejectedTracks();
@@ -515,8 +544,9 @@ ProjectiveReconstruction ReconstructProjective(int num_views,
   options.Check();
   STRATVIEW_CHECK(num_views >= 2, "at least two views are needed, got " << num_views);
   for (const auto& o : observations) {
-    STRATVIEW_CHECK(o.camera >= 0 && o.camera < num_views,
-                    "observation camera index " << o.camera << " out of range [0, " << num_views << ")");
+    STRATVIEW_CHECK(o.camera >= 0 && o.camera < num_views, "observation camera index "
+                                                               << o.camera << " out of range [0, "
+                                                               << num_views << ")");
     STRATVIEW_CHECK(o.point >= 0, "negative point index " << o.point);
     CheckFinite(o.x, "observation");
   }

@@ -2,16 +2,15 @@
 // the initial pair is, among the pairs sharing at least half as many tracks as the best-connected
 // pair, the one with the most parallax (homography vs 8-point residual); its F comes from the
 // normalised 8-point algorithm (adaptive RANSAC), its cameras from the realization of F
-// (P1 = [I | 0], Prop. 4.6); shared tracks are triangulated (§4.3), every further view is resected by
-// the normalised DLT from ≥ 6 triangulated tracks (adaptive RANSAC), new tracks are triangulated as
-// soon as two registered views see them.
-// Refinement (Ceres projective bundle adjustment), as in incremental SfM mappers: after each added
-// view a local adjustment of that view and its local_ba_views − 1 most covisible registered views
-// (the points they see free, every other camera seeing those points held fixed — the fixed
-// cameras hold the projective gauge); a global adjustment whenever the registered set has grown by
-// global_ba_ratio since the last one, and at the end. Each step costs what its window costs, so
-// the whole run grows about linearly with the number of views instead of quadratically.
-// Convention: x ∼ P X, pixel observations.
+// (P1 = [I | 0], Prop. 4.6); shared tracks are triangulated (§4.3), every further view is resected
+// by the normalised DLT from ≥ 6 triangulated tracks (adaptive RANSAC), new tracks are triangulated
+// as soon as two registered views see them. Refinement (Ceres projective bundle adjustment), as in
+// incremental SfM mappers: after each added view a local adjustment of that view and its
+// local_ba_views − 1 most covisible registered views (the points they see free, every other camera
+// seeing those points held fixed — the fixed cameras hold the projective gauge); a global
+// adjustment whenever the registered set has grown by global_ba_ratio since the last one, and at
+// the end. Each step costs what its window costs, so the whole run grows about linearly with the
+// number of views instead of quadratically. Convention: x ∼ P X, pixel observations.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,10 +24,10 @@
 namespace stratview {
 
 struct IncrementalOptions {
-  int min_resection_points = 6;    // ≥ 6 (DLT)
-  int min_initial_matches = 8;     // ≥ 8 (8-point)
+  int min_resection_points = 6;         // ≥ 6 (DLT)
+  int min_initial_matches = 8;          // ≥ 8 (8-point)
   bool bundle_adjust_each_view = true;  // local adjustment after each view (else only global)
-  int max_iterations = 50;         // per global bundle adjustment
+  int max_iterations = 50;              // per global bundle adjustment
   // Local adjustment window: free cameras (0: a global adjustment after every view) and its
   // iterations; a global adjustment when the registered views have grown by global_ba_ratio.
   int local_ba_views = 8;
@@ -58,14 +57,14 @@ struct IncrementalOptions {
 };
 
 struct ProjectiveReconstruction {
-  Matrix34dList cameras;          // one per view; zero for unregistered views
-  std::vector<bool> registered;   // per view
-  Vector4dList points;            // one per track; zero for tracks seen by < 2 registered views
-  std::vector<bool> triangulated; // per track
-  std::vector<int> order;         // registration order (the first two are the initial pair)
-  double rms = 0.0;               // final RMS reprojection error (pixels), over the inliers
-  std::vector<bool> inlier;       // per input observation: used in the final adjustment
-  std::string status;             // "ok", or which views could not be registered and why
+  Matrix34dList cameras;           // one per view; zero for unregistered views
+  std::vector<bool> registered;    // per view
+  Vector4dList points;             // one per track; zero for tracks seen by < 2 registered views
+  std::vector<bool> triangulated;  // per track
+  std::vector<int> order;          // registration order (the first two are the initial pair)
+  double rms = 0.0;                // final RMS reprojection error (pixels), over the inliers
+  std::vector<bool> inlier;        // per input observation: used in the final adjustment
+  std::string status;              // "ok", or which views could not be registered and why
   // Observations whose camera is registered, whose point is triangulated and which are inliers.
   std::vector<Observation> UsableObservations(const std::vector<Observation>& obs) const;
 };

@@ -1,12 +1,12 @@
 #include "stratview/projective/multi_view.h"
 
-#include <Eigen/LU>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
-#include <string>
-#include <sstream>
 #include <optional>
+#include <sstream>
+#include <string>
 
 #include "stratview/base/check.h"
 #include "stratview/base/homogeneous.h"
@@ -43,7 +43,8 @@ Eigen::Matrix<double, 10, 12> AntisymmetryRows(const Eigen::Matrix3d& F, const M
   return M;
 }
 
-double LineConsistency(const Eigen::Vector3d& a, const Eigen::Matrix3d& F, const Eigen::Vector3d& b) {
+double LineConsistency(const Eigen::Vector3d& a, const Eigen::Matrix3d& F,
+                       const Eigen::Vector3d& b) {
   // Incidence of the point a with the line F b: |aᵀl| / (‖a‖‖l‖).
   const Eigen::Vector3d l = F * b;
   return std::abs(a.dot(l)) / (a.norm() * l.norm());
@@ -183,7 +184,8 @@ ThreeViewReconstruction ThreeViewFromFundamentals(const Eigen::Matrix3d& F12,
   const Eigen::Matrix3d M = P[1].leftCols<3>();
   const Eigen::Vector3d t = P[1].col(3);
   const double tau = e.dot(t);
-  STRATVIEW_CHECK(std::abs(tau) > 1e-12 * t.norm(), "recovered second camera is inconsistent with F12");
+  STRATVIEW_CHECK(std::abs(tau) > 1e-12 * t.norm(),
+                  "recovered second camera is inconsistent with F12");
   const Eigen::Matrix3d Mp = M - e * (e.transpose() * M);
   const double kappa = (Mp.array() * r.S12.array()).sum() / r.S12.squaredNorm();
   Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
@@ -195,8 +197,8 @@ ThreeViewReconstruction ThreeViewFromFundamentals(const Eigen::Matrix3d& F12,
   // 3. Read off P3 = κ3 [S13 − β1 e_N31 q_N1ᵀ | β1 e_N31] (Table 3).
   const Eigen::Vector3d& u = r.e_N31;
   const Eigen::Matrix3d L = P3.leftCols<3>();
-  const double kappa3 = ((L - u * (u.transpose() * L)).array() * r.S13.array()).sum() /
-                        r.S13.squaredNorm();
+  const double kappa3 =
+      ((L - u * (u.transpose() * L)).array() * r.S13.array()).sum() / r.S13.squaredNorm();
   STRATVIEW_CHECK(std::abs(kappa3) > 0.0, "third camera is degenerate");
   P3 /= kappa3;
   r.beta1 = u.dot(P3.col(3));
@@ -210,8 +212,10 @@ ThreeViewReconstruction ThreeViewFromFundamentals(const Eigen::Matrix3d& F12,
 Matrix3x4d CameraFromFundamentals(const Matrix34dList& known,
                                   const std::vector<Eigen::Matrix3d>& F) {
   STRATVIEW_CHECK(known.size() == F.size(), "one fundamental matrix per known camera is needed");
-  STRATVIEW_CHECK(known.size() >= 2, "a camera is determined by its F's with at least two "
-                                     "known cameras, got " << known.size());
+  STRATVIEW_CHECK(known.size() >= 2,
+                  "a camera is determined by its F's with at least two "
+                  "known cameras, got "
+                      << known.size());
   const int n = static_cast<int>(known.size());
   std::vector<Edge> edges;
   for (int i = 0; i < n; ++i) {
@@ -294,7 +298,8 @@ std::optional<Matrix3x4d> Resect(const Vector4dList& X, const Vector3dList& x, s
     CheckFinite(X[i], "X");
     CheckFinite(x[i], "x");
     STRATVIEW_CHECK(X[i].norm() > 0.0, "a space point is the zero vector");
-    STRATVIEW_CHECK(std::abs(x[i](2)) > 0.0, "image points at infinity are not supported by the resection DLT");
+    STRATVIEW_CHECK(std::abs(x[i](2)) > 0.0,
+                    "image points at infinity are not supported by the resection DLT");
     Xu[i] = X[i].normalized();
     M += Xu[i] * Xu[i].transpose();
     xe[i] = x[i].hnormalized();
@@ -361,8 +366,9 @@ Eigen::Vector3d PredictPoint(const Matrix3x4d& Pa, const Matrix3x4d& Pb, const M
   const Eigen::Vector3d ea = Pa * OpticalCenterHomogeneous(Pb);
   STRATVIEW_CHECK(ea.norm() > 1e-12 * Pa.norm(), "views a and b share their centre");
   const double sine = xa.normalized().cross(ea.normalized()).norm();
-  STRATVIEW_CHECK(sine > 1e-9, "critical set: the point lies on the baseline of the two views "
-                               "(its image is the epipole), transfer is undefined");
+  STRATVIEW_CHECK(sine > 1e-9,
+                  "critical set: the point lies on the baseline of the two views "
+                  "(its image is the epipole), transfer is undefined");
   const Eigen::Vector4d X = TriangulatePoint({Pa, Pb}, {xa, xb});
   return target * X;
 }

@@ -16,8 +16,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <optional>
 #include <map>
+#include <optional>
 #include <utility>
 
 #include "stratview/base/types.h"
@@ -28,10 +28,10 @@ namespace stratview {
 // All the quantities of seed 000 eq. (35)–(41) for three finite cameras.
 struct ThreeViewProjective {
   Eigen::Matrix3d S12, S13, S23;
-  Eigen::Vector3d e21, e31, e32, e12;      // scale-consistent epipoles (eq. 12)
+  Eigen::Vector3d e21, e31, e32, e12;  // scale-consistent epipoles (eq. 12)
   Eigen::Vector3d e_N21, e_N31, e_N32, e_N12;
-  Eigen::Vector3d q1, q2;                  // eq. (36)
-  Eigen::Vector3d q_N1, q_N2;              // eq. (41)
+  Eigen::Vector3d q1, q2;                         // eq. (36)
+  Eigen::Vector3d q_N1, q_N2;                     // eq. (41)
   double beta1 = 0.0, beta2 = 0.0, gamma1 = 0.0;  // eq. (37), (40)
 };
 ThreeViewProjective ThreeViewProjectiveFromProjections(const Matrix3x4d& P1, const Matrix3x4d& P2,
@@ -56,8 +56,8 @@ Eigen::Vector3d TrifocalResidual(const Eigen::Matrix3d& F12, const Eigen::Matrix
 
 // Local → global for a triplet (seed 000 §5.4 and §8.1): from F12, F13, F23 (each up to scale),
 // the global projective representation (S12, e_N21, S13, e_N31, β1, q_N1) and cameras
-// P1 = [I | 0], P2 = [S12 | e_N21], P3 = [S13 − β1 e_N31 q_N1ᵀ | β1 e_N31] reproducing the three F's.
-// β1 q_N1 and β1 are found as in eq. (49) — by writing that the pair (2, 3) has fundamental
+// P1 = [I | 0], P2 = [S12 | e_N21], P3 = [S13 − β1 e_N31 q_N1ᵀ | β1 e_N31] reproducing the three
+// F's. β1 q_N1 and β1 are found as in eq. (49) — by writing that the pair (2, 3) has fundamental
 // matrix ∼ F23 — but solved as one linear least-squares problem (seed 001 Prop. 4.4: P3ᵀF23P2
 // antisymmetric), which is the "vector division" of §5.4 in least squares and stays well defined
 // under noise. Throws for invalid F's, and for collinear centres (β1, q_N1 not determined).
@@ -77,7 +77,8 @@ ThreeViewReconstruction ThreeViewFromFundamentals(const Eigen::Matrix3d& F12,
 // known cameras P_i (F_i in the convention xᵀ F_i x_i = 0), from the null vector of the stacked
 // antisymmetry conditions Pᵀ F_i P_i + P_iᵀ F_iᵀ P = 0 (10 each). Throws if the cameras' centres
 // and the new one are collinear or the F's are too few (the null space is not one-dimensional).
-Matrix3x4d CameraFromFundamentals(const Matrix34dList& known, const std::vector<Eigen::Matrix3d>& F);
+Matrix3x4d CameraFromFundamentals(const Matrix34dList& known,
+                                  const std::vector<Eigen::Matrix3d>& F);
 
 // N views from pairwise F's (keys (i, j), i < j, with x_jᵀ F x_i = 0): P0 = [I | 0], P1 from
 // F(0,1) (cameras_from_fundamental), then each later view k from its F's with ≥ 2 earlier views

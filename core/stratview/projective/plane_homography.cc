@@ -28,14 +28,15 @@ Eigen::Vector3d PlaneVector(const Eigen::Matrix3d& H, const Eigen::Matrix3d& F, 
   CheckFundamental(F);
   CheckPositive(tol, "tol");
   const double res = CompatibilityResidual(H, F);
-  STRATVIEW_CHECK(res <= tol, "H is not compatible with F (‖HᵀF + FᵀH‖/(‖H‖‖F‖) = "
-                                  << res << " > " << tol << ")");
+  STRATVIEW_CHECK(res <= tol, "H is not compatible with F (‖HᵀF + FᵀH‖/(‖H‖‖F‖) = " << res << " > "
+                                                                                    << tol << ")");
   const Eigen::Vector3d e2 = Epipoles(F).e2;
   const Eigen::Matrix3d eH = Skew(e2) * H;
   // [e2]ₓ H = λ F for a compatible H; least-squares λ.
   const double lambda = (eH.array() * F.array()).sum() / F.squaredNorm();
-  STRATVIEW_CHECK(std::abs(lambda) * F.norm() > 1e-12 * H.norm(),
-                  "H maps everything onto the line through e2 ([e2]ₓH = 0): not a plane homography");
+  STRATVIEW_CHECK(
+      std::abs(lambda) * F.norm() > 1e-12 * H.norm(),
+      "H maps everything onto the line through e2 ([e2]ₓH = 0): not a plane homography");
   const Eigen::Matrix3d Hs = H / lambda;  // now [e2]ₓ Hs = F
   return Hs.transpose() * e2;
 }
@@ -46,13 +47,12 @@ Eigen::Matrix3d HomographyFromPlaneVector(const Eigen::Matrix3d& F, const Eigen:
   return -Skew(e2) * F + e2 * r.transpose();
 }
 
-Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F,
-                                                   const Vector3dList& x1,
+Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F, const Vector3dList& x1,
                                                    const Vector3dList& x2) {
   STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 must have the same number of points ("
                                               << x1.size() << " vs " << x2.size() << ")");
-  STRATVIEW_CHECK(x1.size() >= 3, "at least three point correspondences are needed, got "
-                                      << x1.size());
+  STRATVIEW_CHECK(x1.size() >= 3,
+                  "at least three point correspondences are needed, got " << x1.size());
   const Eigen::Vector3d e2 = Epipoles(F).e2;
   const Eigen::Matrix3d S = -Skew(e2) * F;
   const int n = static_cast<int>(x1.size());
@@ -107,7 +107,8 @@ Eigen::Matrix3d Normaliser2D(const Vector3dList& x) {
 
 Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x2) {
   STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 have different lengths");
-  STRATVIEW_CHECK(x1.size() >= 4, "a homography needs at least 4 correspondences, got " << x1.size());
+  STRATVIEW_CHECK(x1.size() >= 4,
+                  "a homography needs at least 4 correspondences, got " << x1.size());
   for (size_t k = 0; k < x1.size(); ++k) {
     CheckFinite(x1[k], "x1");
     CheckFinite(x2[k], "x2");
@@ -139,7 +140,8 @@ Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x
     const Eigen::Matrix<double, 9, 9> R = qr.matrixQR().topRows<9>().triangularView<Eigen::Upper>();
     Eigen::JacobiSVD<Eigen::Matrix<double, 9, 9>> svd(R, Eigen::ComputeFullV);
     const Eigen::Matrix<double, 9, 1> sv = svd.singularValues();
-    STRATVIEW_CHECK(sv(7) > 1e-10 * sv(0), "degenerate configuration: the homography is not unique (collinear points?)");
+    STRATVIEW_CHECK(sv(7) > 1e-10 * sv(0),
+                    "degenerate configuration: the homography is not unique (collinear points?)");
     h = svd.matrixV().col(8);
   }
   Eigen::Matrix3d Hn;
@@ -148,11 +150,14 @@ Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x
   return H / H.norm();
 }
 
-double HomographyTransferRms(const Eigen::Matrix3d& H, const Vector3dList& x1, const Vector3dList& x2) {
+double HomographyTransferRms(const Eigen::Matrix3d& H, const Vector3dList& x1,
+                             const Vector3dList& x2) {
   CheckFinite(H, "H");
-  STRATVIEW_CHECK(x1.size() == x2.size() && !x1.empty(), "x1 and x2 must be non-empty and of equal length");
+  STRATVIEW_CHECK(x1.size() == x2.size() && !x1.empty(),
+                  "x1 and x2 must be non-empty and of equal length");
   double s = 0.0;
-  for (size_t k = 0; k < x1.size(); ++k) s += ((H * x1[k]).hnormalized() - x2[k].hnormalized()).squaredNorm();
+  for (size_t k = 0; k < x1.size(); ++k)
+    s += ((H * x1[k]).hnormalized() - x2[k].hnormalized()).squaredNorm();
   return std::sqrt(s / static_cast<double>(x1.size()));
 }
 

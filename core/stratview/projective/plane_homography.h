@@ -34,8 +34,7 @@ Eigen::Matrix3d HomographyFromPlaneVector(const Eigen::Matrix3d& F, const Eigen:
 // corresponding points"). Solves x2_i × (S x1_i + e2 (r·x1_i)) = 0 for r. Inputs are homogeneous
 // 3-vectors. Throws for fewer than three points, or for a degenerate configuration (collinear
 // points, points on the epipolar line through e1… — the system has rank < 3).
-Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F,
-                                                   const Vector3dList& x1,
+Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F, const Vector3dList& x1,
                                                    const Vector3dList& x2);
 
 // Relative affine frame of a reference plane Π (seed 000 §7.1), from image data only:
@@ -49,7 +48,8 @@ Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F,
 Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x2);
 
 // RMS transfer error ‖x2 − H x1‖ (pixels, image 2) of H over the correspondences.
-double HomographyTransferRms(const Eigen::Matrix3d& H, const Vector3dList& x1, const Vector3dList& x2);
+double HomographyTransferRms(const Eigen::Matrix3d& H, const Vector3dList& x1,
+                             const Vector3dList& x2);
 
 CameraPair RelativeAffineCameras(const Eigen::Matrix3d& F, const Eigen::Matrix3d& H_plane);
 

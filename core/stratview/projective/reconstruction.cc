@@ -16,8 +16,8 @@ namespace stratview {
 namespace {
 
 void CheckViews(const Matrix34dList& Ps, const Vector3dList& xs) {
-  STRATVIEW_CHECK(Ps.size() == xs.size(), "number of cameras (" << Ps.size()
-                                              << ") and image points (" << xs.size()
+  STRATVIEW_CHECK(Ps.size() == xs.size(), "number of cameras ("
+                                              << Ps.size() << ") and image points (" << xs.size()
                                               << ") differ");
   STRATVIEW_CHECK(Ps.size() >= 2, "triangulation needs at least two views, got " << Ps.size());
   for (const auto& P : Ps) CheckCameraMatrix(P, "camera");
@@ -61,7 +61,8 @@ struct ReprojectionCost {
 };
 
 // The DLT point and σ3/σ1 of its (equilibrated) design matrix; nullopt when degenerate.
-std::optional<Eigen::Vector4d> Triangulate(const Matrix34dList& Ps, const Vector3dList& xs, double* conditioning) {
+std::optional<Eigen::Vector4d> Triangulate(const Matrix34dList& Ps, const Vector3dList& xs,
+                                           double* conditioning) {
   const int n = static_cast<int>(Ps.size());
   Eigen::Matrix<double, Eigen::Dynamic, 4> A(3 * n, 4);
   for (int i = 0; i < n; ++i) {
@@ -95,15 +96,16 @@ Eigen::Vector4d TriangulatePointUnchecked(const Matrix34dList& Ps, const Vector3
   const std::optional<Eigen::Vector4d> X = Triangulate(Ps, xs, &c);
   STRATVIEW_CHECK(X.has_value(),
                   "degenerate triangulation: the rays do not determine a point (coincident "
-                  "centres or a point on the baseline); σ3/σ1 = " << c);
+                  "centres or a point on the baseline); σ3/σ1 = "
+                      << c);
   return *X;
 }
 
-std::optional<Eigen::Vector4d> TryTriangulatePoint(const Matrix34dList& Ps, const Vector3dList& xs) {
+std::optional<Eigen::Vector4d> TryTriangulatePoint(const Matrix34dList& Ps,
+                                                   const Vector3dList& xs) {
   double c = 0.0;
   return Triangulate(Ps, xs, &c);
 }
-
 
 Eigen::Vector4d TriangulateCanonicalPair(const Matrix3x4d& P2, const Eigen::Vector3d& x1,
                                          const Eigen::Vector3d& x2) {
@@ -178,15 +180,19 @@ double ReprojectionError(const Matrix34dList& Ps, const Vector3dList& xs,
   return std::sqrt(sum / static_cast<double>(Ps.size()));
 }
 
-std::pair<Eigen::Vector3d, Eigen::Vector3d> TriangulateSegment(const Matrix3x4d& P1, const Eigen::Vector4d& s1,
-                                                               const Matrix3x4d& P2, const Eigen::Vector4d& s2) {
+std::pair<Eigen::Vector3d, Eigen::Vector3d> TriangulateSegment(const Matrix3x4d& P1,
+                                                               const Eigen::Vector4d& s1,
+                                                               const Matrix3x4d& P2,
+                                                               const Eigen::Vector4d& s2) {
   CheckFinite(P1, "P1");
   CheckFinite(P2, "P2");
   CheckFinite(s1, "segment 1");
   CheckFinite(s2, "segment 2");
-  STRATVIEW_CHECK((s1.tail<2>() - s1.head<2>()).norm() > 0 && (s2.tail<2>() - s2.head<2>()).norm() > 0,
-                  "a segment has zero length");
-  const Eigen::Vector3d l2 = Eigen::Vector3d(s2(0), s2(1), 1).cross(Eigen::Vector3d(s2(2), s2(3), 1)).normalized();
+  STRATVIEW_CHECK(
+      (s1.tail<2>() - s1.head<2>()).norm() > 0 && (s2.tail<2>() - s2.head<2>()).norm() > 0,
+      "a segment has zero length");
+  const Eigen::Vector3d l2 =
+      Eigen::Vector3d(s2(0), s2(1), 1).cross(Eigen::Vector3d(s2(2), s2(3), 1)).normalized();
   const Eigen::Vector4d plane = P2.transpose() * l2;
   Eigen::JacobiSVD<Eigen::Matrix<double, 3, 4>> svd(P1, Eigen::ComputeFullV);
   const Eigen::Vector4d C1 = svd.matrixV().col(3);
@@ -196,18 +202,21 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> TriangulateSegment(const Matrix3x4d&
     // Ray X0 + λ C1; on the plane: plane·X0 + λ plane·C1 = 0. The plane holds the whole ray when
     // both vanish (relative to the magnitudes): the segment lies on an epipolar line.
     const double a = plane.dot(X0), b = plane.dot(C1);
-    STRATVIEW_CHECK(std::abs(b) > 1e-9 * plane.norm() * C1.norm(),
-                    "the second view's line plane contains the first camera centre (an epipolar line)");
+    STRATVIEW_CHECK(
+        std::abs(b) > 1e-9 * plane.norm() * C1.norm(),
+        "the second view's line plane contains the first camera centre (an epipolar line)");
     const Eigen::Vector4d X = X0 - (a / b) * C1;
     STRATVIEW_CHECK(std::abs(X(3)) > 1e-12 * X.norm(), "the segment's end point is at infinity");
     return Eigen::Vector3d(X.hnormalized());
   };
   // Corresponding epipolar lines back-project to one plane: the 3D line is then undetermined.
   const Eigen::Vector3d X0 = end(s1.head<2>()), X1 = end(s1.tail<2>());
-  const Eigen::Vector3d l1 = Eigen::Vector3d(s1(0), s1(1), 1).cross(Eigen::Vector3d(s1(2), s1(3), 1)).normalized();
+  const Eigen::Vector3d l1 =
+      Eigen::Vector3d(s1(0), s1(1), 1).cross(Eigen::Vector3d(s1(2), s1(3), 1)).normalized();
   const Eigen::Vector4d plane1 = P1.transpose() * l1;
   const double cosine = std::abs(plane1.head<3>().normalized().dot(plane.head<3>().normalized()));
-  STRATVIEW_CHECK(cosine < 1 - 1e-9, "the two line planes coincide: the segment lies on epipolar lines");
+  STRATVIEW_CHECK(cosine < 1 - 1e-9,
+                  "the two line planes coincide: the segment lies on epipolar lines");
   return {X0, X1};
 }
 

@@ -48,8 +48,7 @@ Eigen::Vector4d TriangulatePointRefined(const Matrix34dList& Ps, const Vector3dL
 
 // Root-mean-square reprojection error in pixels of X in the given views (the quantity
 // TriangulatePointRefined minimises).
-double ReprojectionError(const Matrix34dList& Ps, const Vector3dList& xs,
-                         const Eigen::Vector4d& X);
+double ReprojectionError(const Matrix34dList& Ps, const Vector3dList& xs, const Eigen::Vector4d& X);
 
 // A line segment seen in two views (image segments s1, s2 = (x0, y0, x1, y1) of the same 3D
 // line, not necessarily the same extent): the 3D segment whose end points are the back-projected
@@ -57,7 +56,9 @@ double ReprojectionError(const Matrix34dList& Ps, const Vector3dList& xs,
 // Returns (X0, X1) finite 3D points (the cameras must give a finite frame, e.g. metric or
 // affine). Throws for non-finite input, a zero-length segment, or a segment on an epipolar line
 // (the two planes coincide: the line is not determined).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> TriangulateSegment(const Matrix3x4d& P1, const Eigen::Vector4d& s1,
-                                                               const Matrix3x4d& P2, const Eigen::Vector4d& s2);
+std::pair<Eigen::Vector3d, Eigen::Vector3d> TriangulateSegment(const Matrix3x4d& P1,
+                                                               const Eigen::Vector4d& s1,
+                                                               const Matrix3x4d& P2,
+                                                               const Eigen::Vector4d& s2);
 
 }  // namespace stratview

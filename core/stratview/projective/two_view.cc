@@ -11,18 +11,18 @@
 
 namespace stratview {
 
-
 void CheckFundamental(const Eigen::Matrix3d& F, double rank_tol) {
   CheckFinite(F, "F");
   CheckPositive(rank_tol, "rank_tol");
   STRATVIEW_CHECK(F.norm() > 0.0, "F is the zero matrix");
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Equilibrate(F).m);
   const Eigen::VectorXd s = svd.singularValues() / svd.singularValues()(0);
-  STRATVIEW_CHECK(s(2) <= rank_tol, "F has rank 3 (σ3/σ1 = " << s(2)
-                                        << "); a fundamental matrix has rank 2 — call "
-                                           "EnforceRank2 first if F was estimated");
-  STRATVIEW_CHECK(s(1) > kFundamentalRankOneTolerance, "F has rank 1 (σ2/σ1 = " << s(1)
-                                                            << "); a fundamental matrix has rank 2");
+  STRATVIEW_CHECK(s(2) <= rank_tol,
+                  "F has rank 3 (σ3/σ1 = " << s(2)
+                                           << "); a fundamental matrix has rank 2 — call "
+                                              "EnforceRank2 first if F was estimated");
+  STRATVIEW_CHECK(s(1) > kFundamentalRankOneTolerance,
+                  "F has rank 1 (σ2/σ1 = " << s(1) << "); a fundamental matrix has rank 2");
 }
 
 Eigen::Matrix3d EnforceRank2(const Eigen::Matrix3d& F) {
@@ -137,7 +137,7 @@ CanonicalProjectivePair CanonicalProjective(const Matrix3x4d& P1, const Matrix3x
   c.second.col(3) = c.e_N;
   c.T.topRows<3>() = P1;
   c.T.block<1, 3>(3, 0) = (P2.leftCols<3>().transpose() * c.e_N).transpose();  // L_Nᵀ
-  c.T(3, 3) = P2.col(3).dot(c.e_N);                                              // ν_N
+  c.T(3, 3) = P2.col(3).dot(c.e_N);                                            // ν_N
   return c;
 }
 

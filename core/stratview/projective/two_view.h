@@ -30,9 +30,10 @@ inline constexpr double kFundamentalRankTolerance = kMeasuredTolerance;
 // σ2/σ1 at or below which F has rank 1 (a degenerate matrix, not a noisy one).
 inline constexpr double kFundamentalRankOneTolerance = 1e-7;
 
-// Throws unless F is finite, and of rank 2 (σ3/σ1 ≤ rank_tol and σ2/σ1 > kFundamentalRankOneTolerance), the singular
-// values being those of F after an exact diagonal equilibration (so that pixel-coordinate F's,
-// whose entries span many orders of magnitude, are judged by their shape, not their units).
+// Throws unless F is finite, and of rank 2 (σ3/σ1 ≤ rank_tol and σ2/σ1 >
+// kFundamentalRankOneTolerance), the singular values being those of F after an exact diagonal
+// equilibration (so that pixel-coordinate F's, whose entries span many orders of magnitude, are
+// judged by their shape, not their units).
 void CheckFundamental(const Eigen::Matrix3d& F, double rank_tol = kFundamentalRankTolerance);
 
 // Closest rank-2 matrix in Frobenius norm (zeroes σ3). Throws for rank < 2.

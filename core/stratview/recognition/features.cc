@@ -19,7 +19,9 @@ void ForNeighbourPairs(const std::vector<Point>& mid, int k_neighbours, F&& f) {
   std::set<std::pair<size_t, size_t>> done;
   std::vector<std::pair<double, size_t>> d(n);
   for (size_t i = 0; i < n; ++i) {
-    for (size_t j = 0; j < n; ++j) d[j] = {j == i ? std::numeric_limits<double>::infinity() : (mid[j] - mid[i]).squaredNorm(), j};
+    for (size_t j = 0; j < n; ++j)
+      d[j] = {j == i ? std::numeric_limits<double>::infinity() : (mid[j] - mid[i]).squaredNorm(),
+              j};
     const size_t k = std::min(static_cast<size_t>(k_neighbours), n - 1);
     std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end());
     for (size_t t = 0; t < k; ++t) {
@@ -31,7 +33,8 @@ void ForNeighbourPairs(const std::vector<Point>& mid, int k_neighbours, F&& f) {
 
 }  // namespace
 
-Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segs, const DerivedPointOptions& o) {
+Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segs,
+                                       const DerivedPointOptions& o) {
   STRATVIEW_CHECK(o.neighbours >= 1, "neighbours must be ≥ 1, got " << o.neighbours);
   STRATVIEW_CHECK(o.reach > 0, "reach must be positive, got " << o.reach);
   const size_t n = segs.size();
@@ -51,14 +54,16 @@ Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segs, const D
     const Eigen::Vector3d x = Meet(line[i], line[j]);
     if (!(std::abs(x(2)) > 1e-12 * x.norm())) return;  // parallel
     const Eigen::Vector2d p = x.hnormalized();
-    if ((p - mid[i]).norm() <= o.reach * len[i] && (p - mid[j]).norm() <= o.reach * len[j]) out.push_back(p);
+    if ((p - mid[i]).norm() <= o.reach * len[i] && (p - mid[j]).norm() <= o.reach * len[j])
+      out.push_back(p);
   });
   return out;
 }
 
 Vector2dList ConicCentres(const std::vector<Eigen::Matrix3d>& conics, Stratum level) {
   STRATVIEW_CHECK(level != Stratum::projective,
-                  "a conic's centre is an affine construction: conics serve affine and similarity indexes only");
+                  "a conic's centre is an affine construction: conics serve affine and similarity "
+                  "indexes only");
   Vector2dList out;
   for (size_t i = 0; i < conics.size(); ++i) {
     CheckFinite(conics[i], "conic");
@@ -67,16 +72,19 @@ Vector2dList ConicCentres(const std::vector<Eigen::Matrix3d>& conics, Stratum le
     STRATVIEW_CHECK(s > 0, "conic " << i << " is zero");
     const Eigen::Matrix2d A = C.topLeftCorner<2, 2>();
     // Scale-free test of the quadratic part (a line pair keeps a centre: its crossing point).
-    STRATVIEW_CHECK(std::abs(A.determinant()) > 1e-12 * A.squaredNorm(),
-                    "conic " << i << " has no finite centre (a parabola, parallel lines or a double line)");
+    STRATVIEW_CHECK(
+        std::abs(A.determinant()) > 1e-12 * A.squaredNorm(),
+        "conic " << i << " has no finite centre (a parabola, parallel lines or a double line)");
     out.push_back(-A.inverse() * C.topRightCorner<2, 1>());
   }
   return out;
 }
 
 Vector2dList FeaturePoints(const Vector2dList& points, const std::vector<Segment>& segments,
-                           const std::vector<Eigen::Matrix3d>& conics, Stratum level, const DerivedPointOptions& o) {
-  STRATVIEW_CHECK(std::isfinite(o.merge_px) && o.merge_px >= 0, "merge_px must be ≥ 0, got " << o.merge_px);
+                           const std::vector<Eigen::Matrix3d>& conics, Stratum level,
+                           const DerivedPointOptions& o) {
+  STRATVIEW_CHECK(std::isfinite(o.merge_px) && o.merge_px >= 0,
+                  "merge_px must be ≥ 0, got " << o.merge_px);
   Vector2dList out = points;
   if (!segments.empty()) AppendDistinct(out, SegmentIntersectionPoints(segments, o), o.merge_px);
   if (!conics.empty()) AppendDistinct(out, ConicCentres(conics, level), o.merge_px);
@@ -84,7 +92,8 @@ Vector2dList FeaturePoints(const Vector2dList& points, const std::vector<Segment
 }
 
 void AppendDistinct(Vector2dList& kept, const Vector2dList& more, double radius) {
-  STRATVIEW_CHECK(std::isfinite(radius) && radius >= 0, "the merge radius must be ≥ 0, got " << radius);
+  STRATVIEW_CHECK(std::isfinite(radius) && radius >= 0,
+                  "the merge radius must be ≥ 0, got " << radius);
   for (const auto& p : more) {
     bool near = false;
     for (const auto& q : kept)
@@ -124,12 +133,14 @@ Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segs, const Junctio
     const Eigen::Vector3d pi = a[i] + lambda * u[i], pj = a[j] + mu * u[j];
     if ((pi - pj).norm() > o.meet * std::min(len[i], len[j])) return;
     const Eigen::Vector3d x = 0.5 * (pi + pj);
-    if ((x - mid[i]).norm() <= o.reach * len[i] && (x - mid[j]).norm() <= o.reach * len[j]) out.push_back(x);
+    if ((x - mid[i]).norm() <= o.reach * len[i] && (x - mid[j]).norm() <= o.reach * len[j])
+      out.push_back(x);
   });
   return out;
 }
 
-Vector3dList SpaceFeaturePoints(const Vector3dList& points, const std::vector<Segment3>& segments, const JunctionOptions& o) {
+Vector3dList SpaceFeaturePoints(const Vector3dList& points, const std::vector<Segment3>& segments,
+                                const JunctionOptions& o) {
   STRATVIEW_CHECK(std::isfinite(o.merge) && o.merge >= 0, "merge must be ≥ 0, got " << o.merge);
   Vector3dList out = points;
   if (segments.size() < 2) return out;

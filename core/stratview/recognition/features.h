@@ -29,7 +29,8 @@ struct DerivedPointOptions {
 };
 
 // Throws for non-finite or zero-length segments.
-Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segments, const DerivedPointOptions& options = {});
+Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segments,
+                                       const DerivedPointOptions& options = {});
 
 // Throws for a conic without a finite centre (a parabola, parallel lines, a double line), or if
 // `level` is projective (the centre is not a projective construction).
@@ -51,9 +52,11 @@ struct JunctionOptions {  // defaults: measured on the VGG l3d sets, whose lines
   double reach = 1.5;
   double meet = 0.1;
   double min_angle_deg = 15.0;
-  double merge = 0;  // SpaceFeaturePoints: drop a junction within this distance of a point kept before
+  double merge =
+      0;  // SpaceFeaturePoints: drop a junction within this distance of a point kept before
 };
-Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segments, const JunctionOptions& options = {});
+Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segments,
+                                const JunctionOptions& options = {});
 // points ∪ junctions (merged as `options.merge` says).
 Vector3dList SpaceFeaturePoints(const Vector3dList& points, const std::vector<Segment3>& segments,
                                 const JunctionOptions& options = {});

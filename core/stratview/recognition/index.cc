@@ -5,8 +5,8 @@
 #include <Eigen/Dense>
 #include <map>
 
-#include "stratview/invariants/plane.h"
 #include "index_internal.h"
+#include "stratview/invariants/plane.h"
 
 namespace stratview {
 
@@ -59,18 +59,22 @@ size_t InvariantIndex::memory_bytes() const {
 namespace {
 
 template <typename List>
-void CheckNewModel(const std::vector<std::string>& names, bool built, const std::string& name, const List& pts, size_t need) {
+void CheckNewModel(const std::vector<std::string>& names, bool built, const std::string& name,
+                   const List& pts, size_t need) {
   STRATVIEW_CHECK(!built, "the index is built: models cannot be added any more");
   STRATVIEW_CHECK(!name.empty(), "a model needs a name");
-  STRATVIEW_CHECK(std::find(names.begin(), names.end(), name) == names.end(), "duplicate model name '" << name << "'");
-  STRATVIEW_CHECK(pts.size() >= need, "model '" << name << "' has " << pts.size() << " points; at least " << need << " are needed");
+  STRATVIEW_CHECK(std::find(names.begin(), names.end(), name) == names.end(),
+                  "duplicate model name '" << name << "'");
+  STRATVIEW_CHECK(pts.size() >= need, "model '" << name << "' has " << pts.size()
+                                                << " points; at least " << need << " are needed");
   for (const auto& p : pts) CheckFinite(p, "model point");
 }
 
 }  // namespace
 
 void InvariantIndex::AddModel(const std::string& name, const Vector2dList& pts) {
-  STRATVIEW_CHECK(impl_->options.kind == IndexKind::plane, "a space index takes 3D model points (N × 3)");
+  STRATVIEW_CHECK(impl_->options.kind == IndexKind::plane,
+                  "a space index takes 3D model points (N × 3)");
   CheckNewModel(impl_->names, impl_->built, name, pts, static_cast<size_t>(impl_->gsize));
   impl_->names.push_back(name);
   impl_->first_point.push_back(impl_->num_points_total());
@@ -79,7 +83,8 @@ void InvariantIndex::AddModel(const std::string& name, const Vector2dList& pts) 
 }
 
 void InvariantIndex::AddModel(const std::string& name, const Vector3dList& pts) {
-  STRATVIEW_CHECK(impl_->options.kind == IndexKind::space, "a plane index takes 2D model points (N × 2)");
+  STRATVIEW_CHECK(impl_->options.kind == IndexKind::space,
+                  "a plane index takes 2D model points (N × 2)");
   CheckNewModel(impl_->names, impl_->built, name, pts, 6);
   impl_->names.push_back(name);
   impl_->first_point.push_back(impl_->num_points_total());
@@ -106,7 +111,9 @@ void InvariantIndex::Build() {
     }
     for (int d = 0; d < m.dims; ++d) raw.push_back(static_cast<float>(c(d)));
     Entry e{static_cast<std::uint32_t>(mi), {}};
-    for (int k = 0; k < m.gsize; ++k) e.p[static_cast<size_t>(k)] = static_cast<std::uint32_t>(g[static_cast<size_t>(order[static_cast<size_t>(k)])]);
+    for (int k = 0; k < m.gsize; ++k)
+      e.p[static_cast<size_t>(k)] =
+          static_cast<std::uint32_t>(g[static_cast<size_t>(order[static_cast<size_t>(k)])]);
     entries.push_back(e);
   };
   for (size_t mi = 0; mi < m.names.size(); ++mi) {
@@ -130,7 +137,8 @@ void InvariantIndex::Build() {
   m.codes.resize(raw.size());
   m.entries.resize(entries.size());
   for (size_t i = 0; i < perm.size(); ++i) {
-    std::copy_n(raw.begin() + static_cast<long>(perm[i]) * m.dims, m.dims, m.codes.begin() + static_cast<long>(i) * m.dims);
+    std::copy_n(raw.begin() + static_cast<long>(perm[i]) * m.dims, m.dims,
+                m.codes.begin() + static_cast<long>(i) * m.dims);
     m.entries[i] = entries[perm[i]];
   }
   m.BuildBounds();
@@ -158,16 +166,22 @@ QueryStage QueryStageFromName(const std::string& name) {
 
 void QueryOptions::Check() const {
   STRATVIEW_CHECK(top_k > 0, "top_k must be positive");
-  STRATVIEW_CHECK(std::isfinite(tolerance_sigmas) && tolerance_sigmas > 0, "tolerance_sigmas must be positive");
-  STRATVIEW_CHECK(std::isfinite(inlier_px) && inlier_px >= 0, "inlier_px must be ≥ 0 (0: 3·sigma + 1 px)");
-  STRATVIEW_CHECK(detection_probability > 0 && detection_probability < 1, "detection_probability must lie in (0, 1)");
+  STRATVIEW_CHECK(std::isfinite(tolerance_sigmas) && tolerance_sigmas > 0,
+                  "tolerance_sigmas must be positive");
+  STRATVIEW_CHECK(std::isfinite(inlier_px) && inlier_px >= 0,
+                  "inlier_px must be ≥ 0 (0: 3·sigma + 1 px)");
+  STRATVIEW_CHECK(detection_probability > 0 && detection_probability < 1,
+                  "detection_probability must lie in (0, 1)");
   STRATVIEW_CHECK(std::isfinite(accept_log_lr), "accept_log_lr must be finite");
-  STRATVIEW_CHECK(max_hypotheses_per_model >= 0 && max_votes_per_code >= 0 && max_hits_per_code >= 0 && max_models >= 0 &&
-                      min_points >= 0 && query_neighbours >= 0,
-                  "max_hypotheses_per_model, max_votes_per_code, max_hits_per_code, max_models, min_points and "
-                  "query_neighbours must be ≥ 0");
-  STRATVIEW_CHECK(std::isfinite(min_vote_weight) && min_vote_weight >= 0, "min_vote_weight must be finite and ≥ 0");
-  for (const double l : code_vote_limits) STRATVIEW_CHECK(!std::isnan(l), "code_vote_limits must not hold NaN");
+  STRATVIEW_CHECK(
+      max_hypotheses_per_model >= 0 && max_votes_per_code >= 0 && max_hits_per_code >= 0 &&
+          max_models >= 0 && min_points >= 0 && query_neighbours >= 0,
+      "max_hypotheses_per_model, max_votes_per_code, max_hits_per_code, max_models, min_points and "
+      "query_neighbours must be ≥ 0");
+  STRATVIEW_CHECK(std::isfinite(min_vote_weight) && min_vote_weight >= 0,
+                  "min_vote_weight must be finite and ≥ 0");
+  for (const double l : code_vote_limits)
+    STRATVIEW_CHECK(!std::isnan(l), "code_vote_limits must not hold NaN");
 }
 
 QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) const {
@@ -194,7 +208,8 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     for (const int i : g) sub.push_back(q[static_cast<size_t>(i)]);
     CodeBox b;
     try {
-      b = PlaneBox(sub, level, m.options.sigma, o.tolerance_sigmas, &order);  // and the canonical labelling
+      b = PlaneBox(sub, level, m.options.sigma, o.tolerance_sigmas,
+                   &order);  // and the canonical labelling
     } catch (const std::invalid_argument&) {
       return;
     }
@@ -220,7 +235,8 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   auto score = [&](int k_in, int k_tight, int n_visible) {
     const double wide_llr = LogLikelihoodRatio(k_in, n_visible, 5, p1, p0);
     if (!(tight > 0)) return wide_llr;
-    return std::max(wide_llr, LogLikelihoodRatio(k_tight, n_visible, 5, p1_tight, p0_tight)) - std::log(2.0);
+    return std::max(wide_llr, LogLikelihoodRatio(k_tight, n_visible, 5, p1_tight, p0_tight)) -
+           std::log(2.0);
   };
 
   long hypotheses = 0;
@@ -232,8 +248,8 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     Vector3dList best_a, best_b;  // the best hypothesis's inlier correspondences
     // The model points T maps inside the query's extent (n_visible) and their nearest query points
     // within the inlier radius, one-to-one (ia ↔ ib; sse their squared distances).
-    auto match = [&](const Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib, int& n_visible, double& sse,
-                     const PointGrid& grid, int* k_tight = nullptr) {
+    auto match = [&](const Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib, int& n_visible,
+                     double& sse, const PointGrid& grid, int* k_tight = nullptr) {
       n_visible = 0;
       sse = 0;
       if (k_tight) *k_tight = 0;
@@ -258,13 +274,15 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
     };
     auto evaluate = [&](Eigen::Matrix3d T) {
       ++hypotheses;
-      for (int pass = 0; pass < 3; ++pass) {  // score, refine on the inliers, rescore, refine, rescore
+      for (int pass = 0; pass < 3;
+           ++pass) {  // score, refine on the inliers, rescore, refine, rescore
         Vector3dList ia, ib;
         int n_visible = 0, k_tight = 0;
         double sse = 0;
         const int k_in = match(T, ia, ib, n_visible, sse, grid, &k_tight);
         const double llr = score(k_in, k_tight, n_visible);
-        if (llr > best.score || (llr == best.score && sse < best_sse)) {  // ties: the smaller residual
+        if (llr > best.score ||
+            (llr == best.score && sse < best_sse)) {  // ties: the smaller residual
           best_sse = sse;
           best.score = llr;
           best.transform = T;
@@ -368,27 +386,32 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   return r;
 }
 
-std::vector<std::uint32_t> InvariantIndex::Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tol,
-                                                      size_t closest, size_t max_hits) const {
+std::vector<std::uint32_t> InvariantIndex::Candidates(const Eigen::VectorXd& code,
+                                                      const Eigen::VectorXd& tol, size_t closest,
+                                                      size_t max_hits) const {
   const Impl& m = *impl_;
   STRATVIEW_CHECK(m.built, "build() the index before looking codes up");
-  STRATVIEW_CHECK(code.size() == m.dims && tol.size() == m.dims, "code and tolerance must have " << m.dims << " entries");
+  STRATVIEW_CHECK(code.size() == m.dims && tol.size() == m.dims,
+                  "code and tolerance must have " << m.dims << " entries");
   STRATVIEW_CHECK(code.allFinite() && tol.allFinite() && (tol.array() > 0).all(),
                   "code and tolerance must be finite, the tolerance positive");
   return Candidates(CodeBox{code, code - tol, code + tol, tol}, closest, max_hits);
 }
 
-std::vector<std::uint32_t> InvariantIndex::Candidates(const CodeBox& b, size_t closest, size_t max_hits) const {
+std::vector<std::uint32_t> InvariantIndex::Candidates(const CodeBox& b, size_t closest,
+                                                      size_t max_hits) const {
   const Impl& m = *impl_;
   STRATVIEW_CHECK(m.built, "build() the index before looking codes up");
   STRATVIEW_CHECK(b.code.size() == m.dims && b.lo.size() == m.dims && b.hi.size() == m.dims,
                   "code and box must have " << m.dims << " entries");
-  STRATVIEW_CHECK(b.code.allFinite() && b.lo.allFinite() && b.hi.allFinite() && (b.lo.array() <= b.code.array()).all() &&
+  STRATVIEW_CHECK(b.code.allFinite() && b.lo.allFinite() && b.hi.allFinite() &&
+                      (b.lo.array() <= b.code.array()).all() &&
                       (b.code.array() <= b.hi.array()).all() && (b.lo.array() < b.hi.array()).all(),
                   "code and box must be finite, lo ≤ code ≤ hi and lo < hi");
   std::vector<std::uint32_t> hits;
   std::vector<std::pair<double, std::uint32_t>> scored;
-  if (!m.Closest(b.code, Impl::HalfWidth(b), b.lo, b.hi, closest, max_hits, hits, scored, false)) return {};
+  if (!m.Closest(b.code, Impl::HalfWidth(b), b.lo, b.hi, closest, max_hits, hits, scored, false))
+    return {};
   if (closest == 0) return hits;
   std::sort(scored.begin(), scored.end());
   std::vector<std::uint32_t> out;

@@ -57,12 +57,12 @@
 // holds a self-contained set of models, so an index can be sharded into several files):
 //   "SVINDEX\0" · u32 version · u32 kind (0 plane, 1 space) · u32 level · u32 dims ·
 //   u32 neighbours · u32 structure · u64 models · u64 codes · u64 points · f64 sigma ·
-//   f64 reserved[2] (written as 1; once unused bin widths) · model table (u64 first_point, u64 num_points, u64 name_offset,
-//   u64 name_length) · points (f64 × 2 or 3) · names (u64 length, bytes, padded) ·
-//   codes (f32 × dims) · entries (u32 model, u32 p[group]) · u64 FNV-1a checksum of everything
-//   before it. (The k-d tree is the order of the codes; the hash is rebuilt on load. A plane
-//   index's group size follows from dims: 5 / 10 / 10 for five points at the projective / affine
-//   / similarity level, 30 / 20 / 15 for six; format 2 files hold five-point plane indexes.)
+//   f64 reserved[2] (written as 1; once unused bin widths) · model table (u64 first_point, u64
+//   num_points, u64 name_offset, u64 name_length) · points (f64 × 2 or 3) · names (u64 length,
+//   bytes, padded) · codes (f32 × dims) · entries (u32 model, u32 p[group]) · u64 FNV-1a checksum
+//   of everything before it. (The k-d tree is the order of the codes; the hash is rebuilt on load.
+//   A plane index's group size follows from dims: 5 / 10 / 10 for five points at the projective /
+//   affine / similarity level, 30 / 20 / 15 for six; format 2 files hold five-point plane indexes.)
 #pragma once
 
 #include <Eigen/Core>
@@ -105,7 +105,7 @@ QueryStage QueryStageFromName(const std::string& name);  // std::invalid_argumen
 struct QueryOptions {
   int top_k = 5;
   double tolerance_sigmas = 3.0;
-  double inlier_px = 0;               // 0: 3·sigma + 1 px
+  double inlier_px = 0;  // 0: 3·sigma + 1 px
   double detection_probability = 0.5;
   // Log likelihood ratio needed, plus log(#hypotheses): under the absent-model hypothesis a
   // likelihood ratio has mean 1, so by Markov's inequality and the union over the hypotheses a
@@ -114,9 +114,9 @@ struct QueryOptions {
   // absent-model queries, whose best scores stay below 11.
   double accept_log_lr = 10.0;
   int max_hypotheses_per_model = 50;
-  // Votes per query code: its closest hits only, with every hit as close as the last (0: every hit). An uninformative code (a noisy
-  // one whose tolerance box holds a large share of the index) would otherwise cast millions of
-  // votes; measured on the VGG structures that exhausted memory.
+  // Votes per query code: its closest hits only, with every hit as close as the last (0: every
+  // hit). An uninformative code (a noisy one whose tolerance box holds a large share of the index)
+  // would otherwise cast millions of votes; measured on the VGG structures that exhausted memory.
   int max_votes_per_code = 200;
   // A query code whose tolerance box holds more than this many codes is skipped as uninformative
   // (0: no limit): its votes would spread over the index, and collecting them dominates the
@@ -132,9 +132,10 @@ struct QueryOptions {
   // recall without clutter 0.33 verifying 20, 1.0 verifying all.
   int max_models = 0;
   int min_points = 5;  // (space: at least 6)
-  // Query grouping: (group − 1)-subsets of this many nearest neighbours (0: the index's). Larger values let
-  // a model group survive clutter inserted into its neighbourhood (the LLAH idea) but multiply
-  // the look-ups; measured: it does not help the 2-dof projective code (more random votes).
+  // Query grouping: (group − 1)-subsets of this many nearest neighbours (0: the index's). Larger
+  // values let a model group survive clutter inserted into its neighbourhood (the LLAH idea) but
+  // multiply the look-ups; measured: it does not help the 2-dof projective code (more random
+  // votes).
   int query_neighbours = 0;
 
   // Sharded queries (stratview.distributed.ShardedIndex): the three stages by which shards answer
@@ -156,10 +157,10 @@ struct QueryOptions {
 struct RecognitionMatch {
   std::string name;
   IndexKind kind = IndexKind::plane;
-  double score = 0;                 // log likelihood ratio of the best hypothesis
+  double score = 0;  // log likelihood ratio of the best hypothesis
   Eigen::Matrix3d transform = Eigen::Matrix3d::Identity();  // plane: model → query (x_q ∼ T x_m)
   Eigen::Matrix4d transform3d = Eigen::Matrix4d::Identity();  // space: model → query (X_q ∼ T X_m)
-  Matrix3x4d camera = Matrix3x4d::Zero();                      // space: P_0 T (model → first view)
+  Matrix3x4d camera = Matrix3x4d::Zero();                     // space: P_0 T (model → first view)
   bool accepted = false;
   int inliers = 0;
   int model_points = 0;
@@ -175,10 +176,10 @@ struct CodeBox {
 struct QueryResult {
   std::vector<RecognitionMatch> matches;  // ranked by score
   int query_codes = 0;
-  long candidates = 0;                    // votes cast (code hits kept, ≤ max_votes_per_code per query code)
-  int uninformative_codes = 0;            // query codes skipped: more than max_hits_per_code hits
-  long hypotheses = 0;                    // hypotheses scored (the acceptance threshold adds their log)
-  std::string status;                     // "ok", or why nothing could be looked up
+  long candidates = 0;  // votes cast (code hits kept, ≤ max_votes_per_code per query code)
+  int uninformative_codes = 0;  // query codes skipped: more than max_hits_per_code hits
+  long hypotheses = 0;          // hypotheses scored (the acceptance threshold adds their log)
+  std::string status;           // "ok", or why nothing could be looked up
   // Stage census, per query code in look-up order: the codes in its box (max_hits_per_code + 1
   // when there are more) and the squared scaled distances of its closest max_votes_per_code of
   // them, ascending (empty when over the limit).
@@ -205,7 +206,8 @@ class InvariantIndex {
   InvariantIndex(InvariantIndex&&) noexcept;
   InvariantIndex& operator=(InvariantIndex&&) noexcept;
 
-  // Throws for an empty name, a duplicate name, fewer than 5 points, non-finite points, or after build().
+  // Throws for an empty name, a duplicate name, fewer than 5 points, non-finite points, or after
+  // build().
   void AddModel(const std::string& name, const Vector2dList& points);  // plane index
   void AddModel(const std::string& name, const Vector3dList& points);  // space index (≥ 6 points)
   void Build();  // computes codes and the look-up structure; throws if no model gave a code
@@ -220,14 +222,16 @@ class InvariantIndex {
   // Σ ((x − code)/tolerance)² — what a query code votes with (QueryOptions::max_votes_per_code);
   // 0: all, unordered — and none when the box holds more than `max_hits` (> 0) codes
   // (QueryOptions::max_hits_per_code).
-  std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code, const Eigen::VectorXd& tolerance, size_t closest = 0,
+  std::vector<std::uint32_t> Candidates(const Eigen::VectorXd& code,
+                                        const Eigen::VectorXd& tolerance, size_t closest = 0,
                                         size_t max_hits = 0) const;
   // The same for a box [lo, hi] about a code (what a query group casts, GroupCodeBox); closest
   // first in Σ ((x − code)/h)², h the larger of code − lo and hi − code per dimension.
-  std::vector<std::uint32_t> Candidates(const CodeBox& box, size_t closest = 0, size_t max_hits = 0) const;
+  std::vector<std::uint32_t> Candidates(const CodeBox& box, size_t closest = 0,
+                                        size_t max_hits = 0) const;
   Eigen::VectorXd StoredCode(size_t i) const;
 
-  void Save(const std::string& path) const;  // requires Build()
+  void Save(const std::string& path) const;             // requires Build()
   static InvariantIndex Load(const std::string& path);  // throws on any corruption / mismatch
 
   const IndexOptions& options() const;
@@ -238,10 +242,13 @@ class InvariantIndex {
   bool built() const;
 
   // The labelling-free code of five (or six) points at a level, and its canonical labelling.
-  static Eigen::VectorXd GroupCode(const Vector2dList& five, Stratum level, std::vector<int>* order = nullptr);
+  static Eigen::VectorXd GroupCode(const Vector2dList& five, Stratum level,
+                                   std::vector<int>* order = nullptr);
   // The same for six points in space.
-  static Eigen::VectorXd GroupCode(const Vector3dList& six, Stratum level, std::vector<int>* order = nullptr);
-  static int CodeDimension(Stratum level, IndexKind kind = IndexKind::plane, int group = 0);  // 0: the default group
+  static Eigen::VectorXd GroupCode(const Vector3dList& six, Stratum level,
+                                   std::vector<int>* order = nullptr);
+  static int CodeDimension(Stratum level, IndexKind kind = IndexKind::plane,
+                           int group = 0);  // 0: the default group
   // GroupCode and its covariance for isotropic noise σ on the coordinates (the tolerances).
   static Uncertain GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma);
   static Uncertain GroupCodeWithCovariance(const Vector3dList& six, Stratum level, double sigma);

@@ -1,15 +1,14 @@
 // The codes of the invariant index (index.h): feature groups, the values their codes sort and
 // the canonical labelling, first-order tolerance boxes, code dimensions and names.
-#include "stratview/recognition/index.h"
-
 #include <ceres/jet.h>
 
 #include <Eigen/Dense>
 
+#include "index_internal.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/invariants/plane.h"
 #include "stratview/invariants/space.h"
-#include "index_internal.h"
+#include "stratview/recognition/index.h"
 
 namespace stratview {
 
@@ -22,7 +21,9 @@ namespace index_internal {
 int GroupSize(IndexKind k, Stratum level, int group) {
   return group > 0 ? group : k == IndexKind::plane && level != Stratum::projective ? 5 : 6;
 }
-int DefaultNeighbours(IndexKind k, int group) { return k == IndexKind::plane && group != 6 ? 6 : 7; }
+int DefaultNeighbours(IndexKind k, int group) {
+  return k == IndexKind::plane && group != 6 ? 6 : 7;
+}
 
 std::uint64_t Fnv1a(const char* data, size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -37,7 +38,8 @@ double Area2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Ve
   return std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
 }
 
-double Volume6(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+double Volume6(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+               const Eigen::Vector3d& d) {
   return std::abs((b - a).dot((c - a).cross(d - a)));
 }
 
@@ -47,7 +49,9 @@ void ShareOrder(const std::array<double, N>& share, std::vector<int>* order, siz
   if (!order) return;
   order->resize(n);
   std::iota(order->begin(), order->end(), 0);
-  std::stable_sort(order->begin(), order->end(), [&](int a, int b) { return share[static_cast<size_t>(a)] < share[static_cast<size_t>(b)]; });
+  std::stable_sort(order->begin(), order->end(), [&](int a, int b) {
+    return share[static_cast<size_t>(a)] < share[static_cast<size_t>(b)];
+  });
 }
 
 // Affine normalisation: centroid to the origin, second moments to the identity. Two affinely
@@ -60,7 +64,8 @@ Vector3dList Whitened(const Vector3dList& p) {
   Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
   for (const auto& x : p) S += (x - c) * (x - c).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S / static_cast<double>(p.size()));
-  if (!(es.eigenvalues().minCoeff() > 1e-12 * es.eigenvalues().maxCoeff())) return p;  // flat: leave as is
+  if (!(es.eigenvalues().minCoeff() > 1e-12 * es.eigenvalues().maxCoeff()))
+    return p;  // flat: leave as is
   const Eigen::Matrix3d W = es.operatorInverseSqrt();
   Vector3dList out;
   for (const auto& x : p) out.push_back(W * (x - c));
@@ -86,7 +91,8 @@ std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vecto
     std::array<Eigen::Vector3d, 6> p;
     for (int k = 0; k < 6; ++k) {
       const auto& x = X[static_cast<size_t>(k)];
-      STRATVIEW_CHECK(std::abs(x(3)) > 1e-12 * x.norm(), "an affine or similarity code needs finite points");
+      STRATVIEW_CHECK(std::abs(x(3)) > 1e-12 * x.norm(),
+                      "an affine or similarity code needs finite points");
       p[static_cast<size_t>(k)] = x.head<3>() / x(3);
     }
     double total = 0;
@@ -108,12 +114,16 @@ std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vecto
           total += dd;
         }
       }
-    STRATVIEW_CHECK(std::isfinite(total) && total > 0, "degenerate group (all points coincide or are coplanar)");
+    STRATVIEW_CHECK(std::isfinite(total) && total > 0,
+                    "degenerate group (all points coincide or are coplanar)");
     for (double& x : v) x /= total;
   }
   if (level == Stratum::affine)
-    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6, "degenerate group: four of the six points are coplanar");
-  STRATVIEW_CHECK(static_cast<int>(v.size()) == InvariantIndex::CodeDimension(level, IndexKind::space), "internal: space code size");
+    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6,
+                    "degenerate group: four of the six points are coplanar");
+  STRATVIEW_CHECK(
+      static_cast<int>(v.size()) == InvariantIndex::CodeDimension(level, IndexKind::space),
+      "internal: space code size");
   ShareOrder(share, order);
   return v;
 }
@@ -127,7 +137,9 @@ Eigen::VectorXd Sorted(std::vector<double> v) {
   return AsVector(v);
 }
 
-Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>* order) { return Sorted(SpaceValues(X, level, order)); }
+Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>* order) {
+  return Sorted(SpaceValues(X, level, order));
+}
 
 // The gradients of PlaneValues (unsorted) of N = 5 or 6 points with respect to their 2N
 // coordinates, by automatic differentiation (ceres::Jet), one row per value in PlaneValues'
@@ -143,10 +155,13 @@ Eigen::MatrixXd PlaneValueGradients(const Vector2dList& f, Stratum level) {
   using J = ceres::Jet<double, 2 * N>;
   std::array<std::array<J, 3>, N> p;
   for (int k = 0; k < N; ++k)
-    p[static_cast<size_t>(k)] = {J(f[static_cast<size_t>(k)].x(), 2 * k), J(f[static_cast<size_t>(k)].y(), 2 * k + 1), J(1.0)};
+    p[static_cast<size_t>(k)] = {J(f[static_cast<size_t>(k)].x(), 2 * k),
+                                 J(f[static_cast<size_t>(k)].y(), 2 * k + 1), J(1.0)};
   auto det = [&](int a, int b, int c) {
-    const auto &u = p[static_cast<size_t>(a)], &v = p[static_cast<size_t>(b)], &w = p[static_cast<size_t>(c)];
-    return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
+    const auto &u = p[static_cast<size_t>(a)], &v = p[static_cast<size_t>(b)],
+               &w = p[static_cast<size_t>(c)];
+    return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+           u[2] * (v[0] * w[1] - v[1] * w[0]);
   };
   std::vector<J> v;
   if (level == Stratum::projective) {
@@ -159,7 +174,8 @@ Eigen::MatrixXd PlaneValueGradients(const Vector2dList& f, Stratum level) {
         for (int k = 0, n = 0; k < 5; ++k)
           if (k != base) o[static_cast<size_t>(n++)] = id[static_cast<size_t>(k)];
         const int b = id[static_cast<size_t>(base)];
-        const J l = det(b, o[2], o[0]) * det(b, o[3], o[1]) / (det(b, o[2], o[1]) * det(b, o[3], o[0]));
+        const J l =
+            det(b, o[2], o[0]) * det(b, o[3], o[1]) / (det(b, o[2], o[1]) * det(b, o[3], o[0]));
         const J q = l * l - l + 1.0;
         v.push_back(log(q * q * q / (l * l * (l - 1.0) * (l - 1.0)) - 27.0 / 4.0 + 1.0));
       }
@@ -184,7 +200,8 @@ Eigen::MatrixXd PlaneValueGradients(const Vector2dList& f, Stratum level) {
   }
   Eigen::MatrixXd g(static_cast<Eigen::Index>(v.size()), 2 * N);
   for (size_t r = 0; r < v.size(); ++r) {
-    STRATVIEW_CHECK(v[r].v.allFinite(), "the invariant is not differentiable at this input (degenerate group)");
+    STRATVIEW_CHECK(v[r].v.allFinite(),
+                    "the invariant is not differentiable at this input (degenerate group)");
     g.row(static_cast<Eigen::Index>(r)) = v[r].v.transpose();
   }
   return g;
@@ -205,7 +222,9 @@ CodeBox SortedBox(const Uncertain& raw, double sigmas) {
   // The σ of the value sorted to each place (the sorted code's first-order σ).
   std::vector<int> at(v.size());
   std::iota(at.begin(), at.end(), 0);
-  std::stable_sort(at.begin(), at.end(), [&](int a, int b) { return v[static_cast<size_t>(a)] < v[static_cast<size_t>(b)]; });
+  std::stable_sort(at.begin(), at.end(), [&](int a, int b) {
+    return v[static_cast<size_t>(a)] < v[static_cast<size_t>(b)];
+  });
   Eigen::VectorXd sorted_sd(sd.size());
   for (Eigen::Index k = 0; k < sd.size(); ++k) sorted_sd(k) = sd(at[static_cast<size_t>(k)]) + 1e-6;
   return {Sorted(v), Sorted(lo), Sorted(hi), sorted_sd};
@@ -213,7 +232,9 @@ CodeBox SortedBox(const Uncertain& raw, double sigmas) {
 
 }  // namespace index_internal
 
-std::string IndexStructureName(IndexStructure s) { return s == IndexStructure::kdtree ? "kdtree" : "hash"; }
+std::string IndexStructureName(IndexStructure s) {
+  return s == IndexStructure::kdtree ? "kdtree" : "hash";
+}
 
 IndexStructure IndexStructureFromName(const std::string& name) {
   if (name == "kdtree") return IndexStructure::kdtree;
@@ -237,12 +258,17 @@ int InvariantIndex::CodeDimension(Stratum level, IndexKind kind, int group) {
                   "a group has 5 or 6 points (plane) or 6 (space), got " << group);
   const bool six = plane && GroupSize(kind, level, group) == 6;
   switch (level) {
-    case Stratum::projective: return six ? 30 : plane ? 5 : 15;
-    case Stratum::affine: return six ? 20 : plane ? 10 : 15;
-    case Stratum::similarity: return six ? 15 : plane ? 10 : 15;
-    default: break;
+    case Stratum::projective:
+      return six ? 30 : plane ? 5 : 15;
+    case Stratum::affine:
+      return six ? 20 : plane ? 10 : 15;
+    case Stratum::similarity:
+      return six ? 15 : plane ? 10 : 15;
+    default:
+      break;
   }
-  STRATVIEW_CHECK(false, "an index level must be projective, affine or similarity, got " << StratumName(level));
+  STRATVIEW_CHECK(
+      false, "an index level must be projective, affine or similarity, got " << StratumName(level));
   return 0;
 }
 
@@ -270,12 +296,15 @@ std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vecto
         }
       const SymmetricFiveInvariants s = SymmetricFivePointInvariants(h);
       std::array<double, 5> t{};
-      for (int k = 0; k < 5; ++k) t[static_cast<size_t>(s.order[static_cast<size_t>(k)])] = std::log(s.j(k) - 27.0 / 4.0 + 1.0);
+      for (int k = 0; k < 5; ++k)
+        t[static_cast<size_t>(s.order[static_cast<size_t>(k)])] =
+            std::log(s.j(k) - 27.0 / 4.0 + 1.0);
       for (int k = 0; k < 5; ++k) {
         v.push_back(t[static_cast<size_t>(k)]);
         share[static_cast<size_t>(id[static_cast<size_t>(k)])] += t[static_cast<size_t>(k)];
       }
-      if (n == 5 && order) order->assign(s.order.begin(), s.order.end());  // as format 1 and 2 label
+      if (n == 5 && order)
+        order->assign(s.order.begin(), s.order.end());  // as format 1 and 2 label
     }
     if (n == 6) ShareOrder(share, order);
     return v;
@@ -300,11 +329,13 @@ std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vecto
         total += d;
       }
     }
-  STRATVIEW_CHECK(std::isfinite(total) && total > 0, "degenerate group (all points coincide or are collinear)");
+  STRATVIEW_CHECK(std::isfinite(total) && total > 0,
+                  "degenerate group (all points coincide or are collinear)");
   for (double& x : v) x /= total;
   if (level == Stratum::affine) {
     // Three collinear points make one area vanish: unstable (like the projective case).
-    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6, "degenerate group: three of the points are collinear");
+    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6,
+                    "degenerate group: three of the points are collinear");
   }
   ShareOrder(share, order, static_cast<size_t>(n));
   return v;
@@ -324,22 +355,26 @@ Vector2dList UnflatPoints(const Eigen::VectorXd& v) {
 
 // The box a plane group casts (GroupCodeBox) with its canonical labelling: the values' variances
 // from their gradients (automatic differentiation; the box needs no covariances).
-CodeBox PlaneBox(const Vector2dList& f, Stratum level, double sigma, double sigmas, std::vector<int>* order) {
+CodeBox PlaneBox(const Vector2dList& f, Stratum level, double sigma, double sigmas,
+                 std::vector<int>* order) {
   for (const auto& x : f) CheckFinite(x, "point");
   Uncertain raw;
   raw.value = AsVector(PlaneValues(f, level, order));  // and the degeneracy checks
-  const Eigen::MatrixXd g = f.size() == 6 ? PlaneValueGradients<6>(f, level) : PlaneValueGradients<5>(f, level);
+  const Eigen::MatrixXd g =
+      f.size() == 6 ? PlaneValueGradients<6>(f, level) : PlaneValueGradients<5>(f, level);
   raw.covariance = (sigma * sigma * g.rowwise().squaredNorm()).asDiagonal();
   return SortedBox(raw, sigmas);
 }
 
 }  // namespace index_internal
 
-Eigen::VectorXd InvariantIndex::GroupCode(const Vector2dList& f, Stratum level, std::vector<int>* order) {
+Eigen::VectorXd InvariantIndex::GroupCode(const Vector2dList& f, Stratum level,
+                                          std::vector<int>* order) {
   return Sorted(PlaneValues(f, level, order));
 }
 
-Eigen::VectorXd InvariantIndex::GroupCode(const Vector3dList& f, Stratum level, std::vector<int>* order) {
+Eigen::VectorXd InvariantIndex::GroupCode(const Vector3dList& f, Stratum level,
+                                          std::vector<int>* order) {
   STRATVIEW_CHECK(f.size() == 6, "a space group has 6 points, got " << f.size());
   Vector4dList X;
   for (const auto& p : f) {
@@ -350,34 +385,43 @@ Eigen::VectorXd InvariantIndex::GroupCode(const Vector3dList& f, Stratum level, 
 }
 
 std::vector<std::array<int, 5>> InvariantIndex::Groups(const Vector2dList& pts, int neighbours) {
-  STRATVIEW_CHECK(neighbours >= 4 && neighbours <= 12, "neighbours must be in [4, 12], got " << neighbours);
+  STRATVIEW_CHECK(neighbours >= 4 && neighbours <= 12,
+                  "neighbours must be in [4, 12], got " << neighbours);
   return NearestGroups<5>(pts, neighbours);
 }
 
 std::vector<std::array<int, 6>> InvariantIndex::SixGroups(const Vector2dList& pts, int neighbours) {
-  STRATVIEW_CHECK(neighbours >= 5 && neighbours <= 12, "neighbours must be in [5, 12], got " << neighbours);
+  STRATVIEW_CHECK(neighbours >= 5 && neighbours <= 12,
+                  "neighbours must be in [5, 12], got " << neighbours);
   return NearestGroups<6>(pts, neighbours);
 }
 
 std::vector<std::array<int, 6>> InvariantIndex::Groups(const Vector3dList& pts, int neighbours) {
-  STRATVIEW_CHECK(neighbours >= 5 && neighbours <= 12, "neighbours must be in [5, 12] for space, got " << neighbours);
+  STRATVIEW_CHECK(neighbours >= 5 && neighbours <= 12,
+                  "neighbours must be in [5, 12] for space, got " << neighbours);
   return NearestGroups<6>(pts, neighbours);
 }
 
-Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector2dList& five, Stratum level, double sigma) {
-  STRATVIEW_CHECK(five.size() == 5 || five.size() == 6, "a group has 5 or 6 points, got " << five.size());
-  return PropagateCovariance([level](const Eigen::VectorXd& v) { return GroupCode(UnflatPoints(v), level); }, FlatPoints(five),
-                             IsotropicCovariance(2 * static_cast<int>(five.size()), sigma));
+Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector2dList& five, Stratum level,
+                                                  double sigma) {
+  STRATVIEW_CHECK(five.size() == 5 || five.size() == 6,
+                  "a group has 5 or 6 points, got " << five.size());
+  return PropagateCovariance(
+      [level](const Eigen::VectorXd& v) { return GroupCode(UnflatPoints(v), level); },
+      FlatPoints(five), IsotropicCovariance(2 * static_cast<int>(five.size()), sigma));
 }
 
-CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, double sigma, double sigmas) {
-  STRATVIEW_CHECK(five.size() == 5 || five.size() == 6, "a group has 5 or 6 points, got " << five.size());
+CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, double sigma,
+                                     double sigmas) {
+  STRATVIEW_CHECK(five.size() == 5 || five.size() == 6,
+                  "a group has 5 or 6 points, got " << five.size());
   STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
                   "sigma and the box half-width in sigmas must be positive");
   return PlaneBox(five, level, sigma, sigmas, nullptr);
 }
 
-Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector3dList& six, Stratum level, double sigma) {
+Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector3dList& six, Stratum level,
+                                                  double sigma) {
   STRATVIEW_CHECK(six.size() == 6, "a space group has 6 points, got " << six.size());
   Eigen::VectorXd x(18);
   for (int k = 0; k < 6; ++k) x.segment<3>(3 * k) = six[static_cast<size_t>(k)];

@@ -1,10 +1,9 @@
 // The invariant index's file format (index.h: Save / Load): a checksummed binary file.
-#include "stratview/recognition/index.h"
-
 #include <cstring>
 
-#include "stratview/base/byte_io.h"
 #include "index_internal.h"
+#include "stratview/base/byte_io.h"
+#include "stratview/recognition/index.h"
 
 namespace stratview {
 
@@ -54,15 +53,18 @@ void InvariantIndex::Save(const std::string& path) const {
 InvariantIndex InvariantIndex::Load(const std::string& path) {
   const std::string s = ReadFileBytes(path);
   STRATVIEW_CHECK(s.size() >= 16, path << ": not a stratview index (too short)");
-  STRATVIEW_CHECK(std::memcmp(s.data(), kMagic, 8) == 0, path << ": not a stratview index (bad magic)");
+  STRATVIEW_CHECK(std::memcmp(s.data(), kMagic, 8) == 0,
+                  path << ": not a stratview index (bad magic)");
   std::uint64_t stored;
   std::memcpy(&stored, s.data() + s.size() - 8, 8);
   ByteReader r(s, path);
   r.Take(8, "magic");
   const auto version = r.Get<std::uint32_t>("version");
   STRATVIEW_CHECK(version == kVersion || version == 1, path << ": index format version " << version
-                                                             << ", this library reads 1 to " << kVersion);
-  STRATVIEW_CHECK(Fnv1a(s.data(), s.size() - 8) == stored, path << ": checksum mismatch (corrupted index file)");
+                                                            << ", this library reads 1 to "
+                                                            << kVersion);
+  STRATVIEW_CHECK(Fnv1a(s.data(), s.size() - 8) == stored,
+                  path << ": checksum mismatch (corrupted index file)");
   const auto kind = r.Get<std::uint32_t>("kind");
   STRATVIEW_CHECK(kind <= 1, path << ": unknown index kind " << kind);
   IndexOptions o;
@@ -72,8 +74,10 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   o.level = static_cast<Stratum>(level);
   const auto dims = r.Get<std::uint32_t>("dims");
   // A plane index's group size follows from its code dimension (5 or 6 points).
-  if (o.kind == IndexKind::plane) o.group = static_cast<int>(dims) == CodeDimension(o.level, o.kind, 6) ? 6 : 5;
-  STRATVIEW_CHECK(static_cast<int>(dims) == CodeDimension(o.level, o.kind, o.group), path << ": code dimension mismatch");
+  if (o.kind == IndexKind::plane)
+    o.group = static_cast<int>(dims) == CodeDimension(o.level, o.kind, 6) ? 6 : 5;
+  STRATVIEW_CHECK(static_cast<int>(dims) == CodeDimension(o.level, o.kind, o.group),
+                  path << ": code dimension mismatch");
   o.neighbours = static_cast<int>(r.Get<std::uint32_t>("neighbours"));
   const auto structure = r.Get<std::uint32_t>("structure");
   STRATVIEW_CHECK(structure <= 1, path << ": bad structure " << structure);
@@ -83,7 +87,8 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   o.sigma = r.Get<double>("sigma");
   InvariantIndex idx(o);
   Impl& m = *idx.impl_;
-  const double reserved0 = r.Get<double>("reserved"), reserved1 = r.Get<double>("reserved");  // ignored
+  const double reserved0 = r.Get<double>("reserved"),
+               reserved1 = r.Get<double>("reserved");  // ignored
   STRATVIEW_CHECK(reserved0 > 0 && reserved1 > 0, path << ": bad reserved values (a damaged file)");
   // Every count is checked against the bytes that remain before anything is allocated.
   STRATVIEW_CHECK(n_models <= s.size() / 32, path << ": model count exceeds the file size");
@@ -92,25 +97,30 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
     m.first_point.push_back(r.Get<std::uint64_t>("model table"));
     m.num_points.push_back(r.Get<std::uint64_t>("model table"));
     name_ref.push_back({r.Get<std::uint64_t>("model table"), r.Get<std::uint64_t>("model table")});
-    STRATVIEW_CHECK(m.first_point.back() <= n_points && m.num_points.back() <= n_points - m.first_point.back(),
-                    path << ": model " << i << " points out of range");
+    STRATVIEW_CHECK(
+        m.first_point.back() <= n_points && m.num_points.back() <= n_points - m.first_point.back(),
+        path << ": model " << i << " points out of range");
   }
-  STRATVIEW_CHECK(n_points <= s.size() / (8 * static_cast<size_t>(m.pdim)), path << ": point count exceeds the file size");
+  STRATVIEW_CHECK(n_points <= s.size() / (8 * static_cast<size_t>(m.pdim)),
+                  path << ": point count exceeds the file size");
   m.coords.resize(n_points * static_cast<size_t>(m.pdim));
   for (auto& v : m.coords) v = r.Get<double>("points");
   const auto names_len = r.Get<std::uint64_t>("names");
   const char* names = r.Take(names_len, "names");
   for (const auto& [off, len] : name_ref) {
-    STRATVIEW_CHECK(off <= names_len && len <= names_len - off, path << ": model name out of range");
+    STRATVIEW_CHECK(off <= names_len && len <= names_len - off,
+                    path << ": model name out of range");
     m.names.emplace_back(names + off, len);
   }
   r.Align();
-  STRATVIEW_CHECK(n_codes <= s.size() / (dims * sizeof(float)), path << ": code count exceeds the file size");
+  STRATVIEW_CHECK(n_codes <= s.size() / (dims * sizeof(float)),
+                  path << ": code count exceeds the file size");
   const char* codes = r.Take(n_codes * dims * sizeof(float), "codes");
   m.codes.resize(n_codes * dims);
   if (!m.codes.empty()) std::memcpy(m.codes.data(), codes, m.codes.size() * sizeof(float));
   r.Align();
-  STRATVIEW_CHECK(n_codes <= s.size() / (4 * (1 + static_cast<size_t>(m.gsize))), path << ": entry count exceeds the file size");
+  STRATVIEW_CHECK(n_codes <= s.size() / (4 * (1 + static_cast<size_t>(m.gsize))),
+                  path << ": entry count exceeds the file size");
   m.entries.resize(n_codes);
   for (auto& e : m.entries) {
     e.model = r.Get<std::uint32_t>("entries");

@@ -31,7 +31,8 @@ namespace stratview {
 namespace index_internal {
 
 constexpr char kMagic[8] = {'S', 'V', 'I', 'N', 'D', 'E', 'X', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 2: widest-dimension k-d splits, leaves of 16 (1: cyclic, 8)
+constexpr std::uint32_t kVersion =
+    2;  // 2: widest-dimension k-d splits, leaves of 16 (1: cyclic, 8)
 constexpr int kLeaf = 16;
 constexpr int kMaxGroup = 6;
 constexpr int kMaxDims = 30;  // the largest CodeDimension (plane, six points, projective)
@@ -57,19 +58,24 @@ std::vector<std::array<int, G>> NearestGroups(const std::vector<Point>& pts, int
   std::array<int, G - 1> c{};
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j)
-      d[static_cast<size_t>(j)] = {j == i ? std::numeric_limits<double>::infinity() : (pts[static_cast<size_t>(j)] - pts[static_cast<size_t>(i)]).squaredNorm(), j};
+      d[static_cast<size_t>(j)] = {
+          j == i ? std::numeric_limits<double>::infinity()
+                 : (pts[static_cast<size_t>(j)] - pts[static_cast<size_t>(i)]).squaredNorm(),
+          j};
     std::partial_sort(d.begin(), d.begin() + k, d.end());
     std::iota(c.begin(), c.end(), 0);
     while (true) {
       std::array<int, G> g{};
       g[0] = i;
-      for (int t = 0; t < G - 1; ++t) g[static_cast<size_t>(t + 1)] = d[static_cast<size_t>(c[static_cast<size_t>(t)])].second;
+      for (int t = 0; t < G - 1; ++t)
+        g[static_cast<size_t>(t + 1)] = d[static_cast<size_t>(c[static_cast<size_t>(t)])].second;
       groups.push_back(g);
       int t = G - 2;
       while (t >= 0 && c[static_cast<size_t>(t)] == k - (G - 1) + t) --t;
       if (t < 0) break;
       ++c[static_cast<size_t>(t)];
-      for (int u = t + 1; u < G - 1; ++u) c[static_cast<size_t>(u)] = c[static_cast<size_t>(u - 1)] + 1;
+      for (int u = t + 1; u < G - 1; ++u)
+        c[static_cast<size_t>(u)] = c[static_cast<size_t>(u - 1)] + 1;
     }
   }
   return groups;
@@ -83,7 +89,8 @@ Eigen::VectorXd AsVector(const std::vector<double>& v);
 // The box of the sorted code from the values' intervals x_i ± k σ_i.
 CodeBox SortedBox(const Uncertain& raw, double sigmas);
 // The code box of five or six plane points with isotropic noise σ (and their labelling).
-CodeBox PlaneBox(const Vector2dList& f, Stratum level, double sigma, double sigmas, std::vector<int>* order);
+CodeBox PlaneBox(const Vector2dList& f, Stratum level, double sigma, double sigmas,
+                 std::vector<int>* order);
 
 // Uniform grid over 2D points for nearest-neighbour look-ups within a radius.
 class PointGrid {
@@ -130,7 +137,8 @@ class PointGrid {
  private:
   long Cell(double v) const { return static_cast<long>(std::floor(v / r_)); }
   static std::uint64_t Key(long x, long y) {
-    return (static_cast<std::uint64_t>(x + (1l << 30)) << 32) ^ static_cast<std::uint64_t>(y + (1l << 30));
+    return (static_cast<std::uint64_t>(x + (1l << 30)) << 32) ^
+           static_cast<std::uint64_t>(y + (1l << 30));
   }
   const Vector2dList& p_;
   double r_;
@@ -153,7 +161,7 @@ struct InvariantIndex::Impl {
   std::vector<std::uint64_t> first_point, num_points;
   std::vector<double> coords;  // points, pdim per point
   int dims = 0;
-  std::vector<float> codes;    // n × dims, in k-d tree order after Build
+  std::vector<float> codes;                    // n × dims, in k-d tree order after Build
   std::vector<index_internal::Entry> entries;  // same order
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> hash;
 
@@ -162,7 +170,8 @@ struct InvariantIndex::Impl {
   const float* code(size_t i) const { return codes.data() + i * static_cast<size_t>(dims); }
   Vector2dList Plane(size_t mi) const {
     Vector2dList p;
-    for (size_t i = first_point[mi]; i < first_point[mi] + num_points[mi]; ++i) p.emplace_back(coords[2 * i], coords[2 * i + 1]);
+    for (size_t i = first_point[mi]; i < first_point[mi] + num_points[mi]; ++i)
+      p.emplace_back(coords[2 * i], coords[2 * i + 1]);
     return p;
   }
   Vector3dList Space(size_t mi) const {
@@ -180,16 +189,17 @@ struct InvariantIndex::Impl {
   // and maxima do not depend on order; format 1 split on dimension depth % dims with leaves of 8.
   int leaf = index_internal::kLeaf;
   bool widest_split = true;
-  std::vector<float> extent;         // per dimension, of all codes (1 where they are all equal)
+  std::vector<float> extent;  // per dimension, of all codes (1 where they are all equal)
   // Per node: its bounding box — pruning on every dimension —, quantised outward to 16 bits of
   // the index's extent (lo rounded down, hi up: a node is never pruned that the exact box would
   // keep, and the codes themselves are tested exactly), lo[dims] then hi[dims] side by side: one
   // cache line per node visit, which is what a look-up mostly waits for (perf, 10⁶ codes).
-  std::vector<float> origin;            // per dimension, the least code
+  std::vector<float> origin;  // per dimension, the least code
   // Each node's record also holds its split: the median code's value on the split dimension (a
   // float, 2 words) and the dimension (1 word, 1 of padding), so that a visit reads one record
   // and not also the median code (at 10⁷ codes a look-up waits mostly for these loads).
-  std::vector<std::uint16_t> node_box;  // per node: lo[dims], hi[dims], split value, split dimension, 0
+  std::vector<std::uint16_t>
+      node_box;  // per node: lo[dims], hi[dims], split value, split dimension, 0
   size_t Stride() const { return 2 * static_cast<size_t>(dims) + 4; }
   const std::uint16_t* NodeBox(size_t t) const { return node_box.data() + t * Stride(); }
   float SplitValue(const std::uint16_t* rec) const {
@@ -198,7 +208,9 @@ struct InvariantIndex::Impl {
     return v;
   }
   double Quantised(double x, int d) const {
-    return std::clamp((x - origin[static_cast<size_t>(d)]) / extent[static_cast<size_t>(d)] * 65535.0, 0.0, 65535.0);
+    return std::clamp(
+        (x - origin[static_cast<size_t>(d)]) / extent[static_cast<size_t>(d)] * 65535.0, 0.0,
+        65535.0);
   }
 
   size_t NodeCount() const {
@@ -232,7 +244,8 @@ struct InvariantIndex::Impl {
     return best;
   }
 
-  void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi, const std::vector<float>& raw) {
+  void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi,
+                 const std::vector<float>& raw) {
     if (hi - lo <= static_cast<size_t>(leaf)) return;
     std::vector<float> bl(static_cast<size_t>(dims), std::numeric_limits<float>::infinity()),
         bh(static_cast<size_t>(dims), -std::numeric_limits<float>::infinity());
@@ -246,7 +259,8 @@ struct InvariantIndex::Impl {
     const size_t mid = (lo + hi) / 2;
     std::nth_element(perm.begin() + static_cast<long>(lo), perm.begin() + static_cast<long>(mid),
                      perm.begin() + static_cast<long>(hi), [&](std::uint32_t a, std::uint32_t b) {
-                       return raw[a * static_cast<size_t>(dims) + dim] < raw[b * static_cast<size_t>(dims) + dim];
+                       return raw[a * static_cast<size_t>(dims) + dim] <
+                              raw[b * static_cast<size_t>(dims) + dim];
                      });
     BuildTree(perm, lo, mid, raw);
     BuildTree(perm, mid + 1, hi, raw);
@@ -258,9 +272,11 @@ struct InvariantIndex::Impl {
     const size_t D = static_cast<size_t>(dims);
     std::vector<float> box(2 * nodes * D);
     for (size_t t = 0; t < nodes; ++t) {
-      std::fill(box.begin() + static_cast<long>(2 * t * D), box.begin() + static_cast<long>((2 * t + 1) * D),
+      std::fill(box.begin() + static_cast<long>(2 * t * D),
+                box.begin() + static_cast<long>((2 * t + 1) * D),
                 std::numeric_limits<float>::infinity());
-      std::fill(box.begin() + static_cast<long>((2 * t + 1) * D), box.begin() + static_cast<long>((2 * t + 2) * D),
+      std::fill(box.begin() + static_cast<long>((2 * t + 1) * D),
+                box.begin() + static_cast<long>((2 * t + 2) * D),
                 -std::numeric_limits<float>::infinity());
     }
     std::vector<Split> split(nodes);
@@ -269,7 +285,8 @@ struct InvariantIndex::Impl {
     for (size_t t = 0; t < nodes; ++t) {
       std::uint16_t* rec = node_box.data() + t * Stride();
       for (int d = 0; d < dims; ++d) {
-        const float lo = box[2 * t * D + static_cast<size_t>(d)], hi = box[(2 * t + 1) * D + static_cast<size_t>(d)];
+        const float lo = box[2 * t * D + static_cast<size_t>(d)],
+                    hi = box[(2 * t + 1) * D + static_cast<size_t>(d)];
         if (!(lo <= hi)) continue;  // an empty (unused) node: never visited
         rec[d] = static_cast<std::uint16_t>(std::floor(Quantised(lo, d)));
         rec[D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi, d)));
@@ -282,7 +299,8 @@ struct InvariantIndex::Impl {
     std::uint16_t dim = 0;
     float value = 0;  // the median code's on dim
   };
-  void Bound(std::vector<float>& box, std::vector<Split>& split, size_t t, size_t a, size_t b, int depth) {
+  void Bound(std::vector<float>& box, std::vector<Split>& split, size_t t, size_t a, size_t b,
+             int depth) {
     float* lo = box.data() + 2 * t * static_cast<size_t>(dims);
     float* hi = lo + dims;
     auto grow = [&](const float* l, const float* h) {
@@ -311,7 +329,8 @@ struct InvariantIndex::Impl {
   // least float ≥ lo), x ≤ hi ⟺ x ≤ (the greatest float ≤ hi).
   struct FloatBox {
     std::array<float, index_internal::kMaxDims> lo, hi;
-    std::array<std::uint16_t, index_internal::kMaxDims> qlo, qhi;  // the box quantised outward like the node boxes
+    std::array<std::uint16_t, index_internal::kMaxDims> qlo,
+        qhi;  // the box quantised outward like the node boxes
   };
   FloatBox ToFloat(const double* lo, const double* hi) const {
     FloatBox b;
@@ -340,11 +359,16 @@ struct InvariantIndex::Impl {
     __m128i bad = _mm_setzero_si128();
     auto block = [&](int d, auto load) {
       const __m128i l = _mm_xor_si128(load(nl + d), flip), h = _mm_xor_si128(load(nh + d), flip);
-      const __m128i ql = _mm_xor_si128(load(b.qlo.data() + d), flip), qh = _mm_xor_si128(load(b.qhi.data() + d), flip);
+      const __m128i ql = _mm_xor_si128(load(b.qlo.data() + d), flip),
+                    qh = _mm_xor_si128(load(b.qhi.data() + d), flip);
       bad = _mm_or_si128(bad, _mm_or_si128(_mm_cmpgt_epi16(ql, h), _mm_cmpgt_epi16(l, qh)));
     };
-    auto load8 = [](const std::uint16_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
-    auto load4 = [](const std::uint16_t* p) { return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)); };
+    auto load8 = [](const std::uint16_t* p) {
+      return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    };
+    auto load4 = [](const std::uint16_t* p) {
+      return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+    };
     int d = 0;
     for (; d + 8 <= dims; d += 8) block(d, load8);
     for (; d + 4 <= dims; d += 4) block(d, load4);
@@ -352,7 +376,8 @@ struct InvariantIndex::Impl {
     return _mm_movemask_epi8(bad) == 0;
 #else
     for (int d = 0; d < dims; ++d)
-      if (nh[d] < b.qlo[static_cast<size_t>(d)] || nl[d] > b.qhi[static_cast<size_t>(d)]) return false;
+      if (nh[d] < b.qlo[static_cast<size_t>(d)] || nl[d] > b.qhi[static_cast<size_t>(d)])
+        return false;
     return true;
 #endif
   }
@@ -362,7 +387,8 @@ struct InvariantIndex::Impl {
     __m128 bad = _mm_setzero_ps();
     auto block = [&](int d) {
       const __m128 x = _mm_loadu_ps(c + d);
-      bad = _mm_or_ps(bad, _mm_or_ps(_mm_cmplt_ps(x, _mm_loadu_ps(b.lo.data() + d)), _mm_cmpgt_ps(x, _mm_loadu_ps(b.hi.data() + d))));
+      bad = _mm_or_ps(bad, _mm_or_ps(_mm_cmplt_ps(x, _mm_loadu_ps(b.lo.data() + d)),
+                                     _mm_cmpgt_ps(x, _mm_loadu_ps(b.hi.data() + d))));
     };
     int d = 0;
     for (; d + 4 <= dims; d += 4) block(d);
@@ -377,7 +403,8 @@ struct InvariantIndex::Impl {
 
   // Box range search of the implicit tree, iterative (an explicit stack of nodes).
   // Stops (returns false) once more than `limit` codes were found (0: no limit).
-  bool Search(const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v, std::vector<std::uint32_t>& out, size_t limit) const {
+  bool Search(const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v,
+              std::vector<std::uint32_t>& out, size_t limit) const {
     const FloatBox box = ToFloat(lo_v.data(), hi_v.data());
     struct Range {
       size_t a, b, t;
@@ -389,7 +416,8 @@ struct InvariantIndex::Impl {
     auto Push = [&](const Range& r) {
 #if defined(__GNUC__)
       __builtin_prefetch(NodeBox(r.t));
-      __builtin_prefetch(NodeBox(r.t) + Stride() - 1);  // a record (48 bytes for 10 dimensions) may span two lines
+      __builtin_prefetch(NodeBox(r.t) + Stride() -
+                         1);  // a record (48 bytes for 10 dimensions) may span two lines
 #else
       (void)r;
 #endif
@@ -452,25 +480,31 @@ struct InvariantIndex::Impl {
     }
     std::sort(spread.rbegin(), spread.rend());
     const int h = std::min(dims, 4);
-    const int bins = std::clamp(static_cast<int>(std::pow(static_cast<double>(n) / 8.0, 1.0 / h)), 1, 32);
+    const int bins =
+        std::clamp(static_cast<int>(std::pow(static_cast<double>(n) / 8.0, 1.0 / h)), 1, 32);
     for (int k = 0; k < h; ++k) {
       const int d = spread[static_cast<size_t>(k)].second;
       hash_dims.push_back(d);
       for (size_t i = 0; i < n; ++i) col[i] = code(i)[d];
       std::sort(col.begin(), col.end());
       std::vector<double> e;
-      for (int b = 1; b < bins; ++b) e.push_back(col[(static_cast<size_t>(b) * n) / static_cast<size_t>(bins)]);
+      for (int b = 1; b < bins; ++b)
+        e.push_back(col[(static_cast<size_t>(b) * n) / static_cast<size_t>(bins)]);
       edges.push_back(e);
     }
     for (size_t i = 0; i < n; ++i) {
       std::uint64_t key = 0;
-      for (int k = 0; k < h; ++k) key = key * 64 + static_cast<std::uint64_t>(Bin(k, code(i)[hash_dims[static_cast<size_t>(k)]]));
+      for (int k = 0; k < h; ++k)
+        key = key * 64 +
+              static_cast<std::uint64_t>(Bin(k, code(i)[hash_dims[static_cast<size_t>(k)]]));
       hash[key].push_back(static_cast<std::uint32_t>(i));
     }
   }
 
-  // The codes in the box [lo, hi]; false (and a partial `out`) once more than `limit` (> 0) were found.
-  bool Lookup(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, std::vector<std::uint32_t>& out, size_t limit = 0) const {
+  // The codes in the box [lo, hi]; false (and a partial `out`) once more than `limit` (> 0) were
+  // found.
+  bool Lookup(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, std::vector<std::uint32_t>& out,
+              size_t limit = 0) const {
     if (options.structure == IndexStructure::kdtree) return Search(lo, hi, out, limit);
     // Multi-probe: every bucket the box overlaps in the hashed dimensions (none is skipped).
     const int h = static_cast<int>(hash_dims.size());
@@ -483,7 +517,8 @@ struct InvariantIndex::Impl {
     const FloatBox box = ToFloat(lo.data(), hi.data());
     while (true) {
       std::uint64_t key = 0;
-      for (int k = 0; k < h; ++k) key = key * 64 + static_cast<std::uint64_t>(cur[static_cast<size_t>(k)]);
+      for (int k = 0; k < h; ++k)
+        key = key * 64 + static_cast<std::uint64_t>(cur[static_cast<size_t>(k)]);
       const auto it = hash.find(key);
       if (it != hash.end())
         for (std::uint32_t i : it->second)
@@ -504,17 +539,18 @@ struct InvariantIndex::Impl {
   struct Vote {
     std::uint32_t entry;
     std::array<int, index_internal::kMaxGroup> query;  // query point indices in canonical order
-    float distance;                    // normalised code distance (in propagated σ's, RMS over dimensions)
+    float distance;  // normalised code distance (in propagated σ's, RMS over dimensions)
   };
   using Votes = std::unordered_map<std::uint32_t, std::vector<Vote>>;
 
   // The codes in the box [lo, hi] about c, scored by the squared scaled distance Σ ((x − c)/sd)²;
-  // with k > 0 only the k closest (`ties`: and every code as close as the k-th — a set that does not
-  // depend on where the codes sit in the index). Empty, and false, when the box holds more than
+  // with k > 0 only the k closest (`ties`: and every code as close as the k-th — a set that does
+  // not depend on where the codes sit in the index). Empty, and false, when the box holds more than
   // `limit` (> 0) codes. `score` false (and k = 0): `hits` only.
-  bool Closest(const Eigen::VectorXd& c, const Eigen::VectorXd& sd, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, size_t k,
-               size_t limit, std::vector<std::uint32_t>& hits, std::vector<std::pair<double, std::uint32_t>>& scored,
-               bool score = true, bool ties = false) const {
+  bool Closest(const Eigen::VectorXd& c, const Eigen::VectorXd& sd, const Eigen::VectorXd& lo,
+               const Eigen::VectorXd& hi, size_t k, size_t limit, std::vector<std::uint32_t>& hits,
+               std::vector<std::pair<double, std::uint32_t>>& scored, bool score = true,
+               bool ties = false) const {
     hits.clear();
     scored.clear();
     if (!Lookup(lo, hi, hits, limit)) return false;
@@ -531,8 +567,10 @@ struct InvariantIndex::Impl {
       if (!ties) {
         scored.resize(k);
       } else {
-        const double kth = std::max_element(scored.begin(), scored.begin() + static_cast<long>(k))->first;
-        scored.erase(std::partition(scored.begin(), scored.end(), [kth](const auto& x) { return x.first <= kth; }),
+        const double kth =
+            std::max_element(scored.begin(), scored.begin() + static_cast<long>(k))->first;
+        scored.erase(std::partition(scored.begin(), scored.end(),
+                                    [kth](const auto& x) { return x.first <= kth; }),
                      scored.end());
       }
     }
@@ -540,22 +578,25 @@ struct InvariantIndex::Impl {
   }
 
   // Per dimension the larger half-width of the box about its code.
-  static Eigen::VectorXd HalfWidth(const CodeBox& b) { return (b.code - b.lo).cwiseMax(b.hi - b.code); }
+  static Eigen::VectorXd HalfWidth(const CodeBox& b) {
+    return (b.code - b.lo).cwiseMax(b.hi - b.code);
+  }
 
   // Looks one query code up and records the votes of its `max_votes` closest hits in its
   // tolerance box (0: every hit); returns the number of votes cast. Vote distances are in the
   // sorted code's σ's (b.sd).
   // Stage census records the code's hit count and closest distances instead of voting; given
   // code_vote_limits, the code's limit replaces max_votes_per_code / max_hits_per_code.
-  long Cast(const CodeBox& b, const std::array<int, index_internal::kMaxGroup>& qo, const QueryOptions& o, Votes& votes,
-            std::vector<std::uint32_t>& hits, QueryResult& r) const {
+  long Cast(const CodeBox& b, const std::array<int, index_internal::kMaxGroup>& qo,
+            const QueryOptions& o, Votes& votes, std::vector<std::uint32_t>& hits,
+            QueryResult& r) const {
     std::vector<std::pair<double, std::uint32_t>> scored;
     const size_t code = static_cast<size_t>(r.query_codes - 1);
     const size_t max_hits = static_cast<size_t>(o.max_hits_per_code);
     if (o.stage == QueryStage::census) {
       std::vector<double> d2s;
-      if (Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(o.max_votes_per_code), max_hits, hits, scored,
-                  o.max_votes_per_code > 0, true)) {
+      if (Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(o.max_votes_per_code), max_hits,
+                  hits, scored, o.max_votes_per_code > 0, true)) {
         r.code_hits.push_back(static_cast<int>(hits.size()));
         for (const auto& sc : scored) d2s.push_back(sc.first);
         std::sort(d2s.begin(), d2s.end());
@@ -566,7 +607,8 @@ struct InvariantIndex::Impl {
       return 0;
     }
     if (!o.code_vote_limits.empty()) {
-      STRATVIEW_CHECK(code < o.code_vote_limits.size(), "code_vote_limits holds " << o.code_vote_limits.size()
+      STRATVIEW_CHECK(code < o.code_vote_limits.size(), "code_vote_limits holds "
+                                                            << o.code_vote_limits.size()
                                                             << " limits, the query has more codes");
       const double limit = o.code_vote_limits[code];
       if (limit < 0) {
@@ -574,14 +616,16 @@ struct InvariantIndex::Impl {
         return 0;
       }
       Closest(b.code, b.sd, b.lo, b.hi, 0, 0, hits, scored);
-      scored.erase(std::remove_if(scored.begin(), scored.end(), [&](const auto& sc) { return sc.first > limit; }),
+      scored.erase(std::remove_if(scored.begin(), scored.end(),
+                                  [&](const auto& sc) { return sc.first > limit; }),
                    scored.end());
-    } else if (!Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(o.max_votes_per_code), max_hits, hits, scored, true,
-                        true)) {
+    } else if (!Closest(b.code, b.sd, b.lo, b.hi, static_cast<size_t>(o.max_votes_per_code),
+                        max_hits, hits, scored, true, true)) {
       ++r.uninformative_codes;
       return 0;
     }
-    for (const auto& [d2, h] : scored) votes[entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / dims))});
+    for (const auto& [d2, h] : scored)
+      votes[entries[h].model].push_back({h, qo, static_cast<float>(std::sqrt(d2 / dims))});
     return static_cast<long>(scored.size());
   }
 
@@ -595,8 +639,9 @@ struct InvariantIndex::Impl {
 
   // A query group's code box with its canonical labelling votes; counts it in the result.
   template <size_t G>
-  void CastGroup(const CodeBox& b, const std::array<int, G>& g, const std::vector<int>& order, const QueryOptions& o,
-                 Votes& votes, std::vector<std::uint32_t>& hits, QueryResult& r) const {
+  void CastGroup(const CodeBox& b, const std::array<int, G>& g, const std::vector<int>& order,
+                 const QueryOptions& o, Votes& votes, std::vector<std::uint32_t>& hits,
+                 QueryResult& r) const {
     std::array<int, index_internal::kMaxGroup> qo{};
     for (size_t k = 0; k < G; ++k) qo[k] = g[static_cast<size_t>(order[k])];
     ++r.query_codes;
@@ -606,14 +651,17 @@ struct InvariantIndex::Impl {
   // After the votes are cast: where the query ends before verification — no usable code (a
   // status), the census or the votes stage (QueryOptions::stage) — or, returning true, the
   // models to verify, most voted first.
-  bool ModelsToVerify(Votes& votes, const QueryOptions& o, QueryResult& r, std::vector<std::uint32_t>& models) const {
+  bool ModelsToVerify(Votes& votes, const QueryOptions& o, QueryResult& r,
+                      std::vector<std::uint32_t>& models) const {
     if (r.query_codes == 0) {
       r.status = "no non-degenerate group in the query";
       return false;
     }
-    STRATVIEW_CHECK(o.code_vote_limits.empty() || o.code_vote_limits.size() == static_cast<size_t>(r.query_codes),
-                    "code_vote_limits holds " << o.code_vote_limits.size() << " limits, the query has "
-                                              << r.query_codes << " codes");
+    STRATVIEW_CHECK(o.code_vote_limits.empty() ||
+                        o.code_vote_limits.size() == static_cast<size_t>(r.query_codes),
+                    "code_vote_limits holds " << o.code_vote_limits.size()
+                                              << " limits, the query has " << r.query_codes
+                                              << " codes");
     if (o.stage == QueryStage::census) {
       r.status = "ok";
       return false;
@@ -626,7 +674,9 @@ struct InvariantIndex::Impl {
     return true;
   }
 
-  double InlierRadius(const QueryOptions& o) const { return o.inlier_px > 0 ? o.inlier_px : 3 * options.sigma + 1.0; }
+  double InlierRadius(const QueryOptions& o) const {
+    return o.inlier_px > 0 ? o.inlier_px : 3 * options.sigma + 1.0;
+  }
 
   // The empty best match of a model before its hypotheses are scored.
   RecognitionMatch NewMatch(std::uint32_t model, size_t votes_cast) const {
@@ -651,7 +701,8 @@ struct InvariantIndex::Impl {
         if (a.distance != b.distance) return a.distance < b.distance;
         const auto& pa = entries[a.entry].p;
         const auto& pb = entries[b.entry].p;
-        if (pa != pb) return std::lexicographical_compare(pa.begin(), pa.end(), pb.begin(), pb.end());
+        if (pa != pb)
+          return std::lexicographical_compare(pa.begin(), pa.end(), pb.begin(), pb.end());
         return a.query < b.query;
       });
       double w = 0;
@@ -661,7 +712,9 @@ struct InvariantIndex::Impl {
     std::sort(ranked.begin(), ranked.end(), [&](const auto& a, const auto& b) {
       return a.first != b.first ? a.first > b.first : names[a.second] < names[b.second];
     });
-    const size_t consider = std::min(ranked.size(), static_cast<size_t>(o.max_models > 0 ? o.max_models : std::max(4 * o.top_k, 64)));
+    const size_t consider =
+        std::min(ranked.size(),
+                 static_cast<size_t>(o.max_models > 0 ? o.max_models : std::max(4 * o.top_k, 64)));
     std::vector<std::uint32_t> out;
     for (size_t t = 0; t < consider; ++t) {
       out.push_back(ranked[t].second);
@@ -675,13 +728,15 @@ struct InvariantIndex::Impl {
   // the model's groups agree on are sampled in minimal sets (robust when the codes alone are not
   // discriminative). `fit` receives (model point, query point) pairs.
   template <typename Fit>
-  void Hypotheses(std::uint32_t model, const std::vector<Vote>& v, size_t n_query, int minimal, const QueryOptions& o,
-                  Fit&& fit) const {
+  void Hypotheses(std::uint32_t model, const std::vector<Vote>& v, size_t n_query, int minimal,
+                  const QueryOptions& o, Fit&& fit) const {
     using Pairs = std::vector<std::pair<std::uint32_t, int>>;
-    for (size_t h = 0; h < std::min(v.size(), static_cast<size_t>(o.max_hypotheses_per_model)); ++h) {
+    for (size_t h = 0; h < std::min(v.size(), static_cast<size_t>(o.max_hypotheses_per_model));
+         ++h) {
       const index_internal::Entry& e = entries[v[h].entry];
       Pairs pairs;
-      for (int k = 0; k < gsize; ++k) pairs.push_back({e.p[static_cast<size_t>(k)], v[h].query[static_cast<size_t>(k)]});
+      for (int k = 0; k < gsize; ++k)
+        pairs.push_back({e.p[static_cast<size_t>(k)], v[h].query[static_cast<size_t>(k)]});
       fit(pairs);
     }
     const Pairs top = TopPairs(model, v, n_query);
@@ -691,8 +746,8 @@ struct InvariantIndex::Impl {
   }
 
   // `minimal` distinct pairs of `top`, drawn at random.
-  static std::vector<std::pair<std::uint32_t, int>> Sample(const std::vector<std::pair<std::uint32_t, int>>& top, int minimal,
-                                                           std::mt19937& sampler) {
+  static std::vector<std::pair<std::uint32_t, int>> Sample(
+      const std::vector<std::pair<std::uint32_t, int>>& top, int minimal, std::mt19937& sampler) {
     std::vector<int> pick;
     while (static_cast<int>(pick.size()) < minimal) {
       const int c = static_cast<int>(sampler() % top.size());
@@ -705,7 +760,9 @@ struct InvariantIndex::Impl {
 
   // The (≤ 30) most voted (model point, query point) pairs of a model, one-to-one; a pair's
   // weight sums its group matches' exp(−d²/2).
-  std::vector<std::pair<std::uint32_t, int>> TopPairs(std::uint32_t model, const std::vector<Vote>& v, size_t n_query) const {
+  std::vector<std::pair<std::uint32_t, int>> TopPairs(std::uint32_t model,
+                                                      const std::vector<Vote>& v,
+                                                      size_t n_query) const {
     using Pairs = std::vector<std::pair<std::uint32_t, int>>;
     const size_t np = num_points[model];
     std::vector<double> pair_votes(np * n_query, 0.0);  // dense: model point × query point
@@ -713,11 +770,14 @@ struct InvariantIndex::Impl {
       const double w = std::exp(-0.5 * static_cast<double>(x.distance) * x.distance);
       const index_internal::Entry& e = entries[x.entry];
       for (int k = 0; k < gsize; ++k)
-        pair_votes[e.p[static_cast<size_t>(k)] * n_query + static_cast<size_t>(x.query[static_cast<size_t>(k)])] += w;
+        pair_votes[e.p[static_cast<size_t>(k)] * n_query +
+                   static_cast<size_t>(x.query[static_cast<size_t>(k)])] += w;
     }
     std::vector<std::pair<double, std::pair<std::uint32_t, int>>> pv;
     for (size_t i = 0; i < pair_votes.size(); ++i)
-      if (pair_votes[i] > 0) pv.push_back({pair_votes[i], {static_cast<std::uint32_t>(i / n_query), static_cast<int>(i % n_query)}});
+      if (pair_votes[i] > 0)
+        pv.push_back({pair_votes[i],
+                      {static_cast<std::uint32_t>(i / n_query), static_cast<int>(i % n_query)}});
     std::sort(pv.rbegin(), pv.rend());
     Pairs top;
     std::set<std::uint32_t> seen_m;
@@ -732,13 +792,15 @@ struct InvariantIndex::Impl {
     return top;
   }
 
-  static void Finish(std::vector<RecognitionMatch>& matches, long hypotheses, const QueryOptions& o, QueryResult& r) {
+  static void Finish(std::vector<RecognitionMatch>& matches, long hypotheses, const QueryOptions& o,
+                     QueryResult& r) {
     const double threshold = o.accept_log_lr + std::log(std::max<long>(1, hypotheses));
     for (auto& mt : matches) mt.accepted = mt.score > threshold;
     // Ties (e.g. models no hypothesis supports, score 0) go to the name: the order is the same in
     // every index that holds the models (shards of one library).
-    std::sort(matches.begin(), matches.end(),
-              [](const auto& x, const auto& y) { return x.score != y.score ? x.score > y.score : x.name < y.name; });
+    std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
+      return x.score != y.score ? x.score > y.score : x.name < y.name;
+    });
     if (matches.size() > static_cast<size_t>(o.top_k)) matches.resize(static_cast<size_t>(o.top_k));
     r.matches = matches;
     r.hypotheses = hypotheses;

@@ -1,15 +1,14 @@
 // Space queries of the invariant index (index.h): a 3D structure with the cameras that saw it,
 // its groups' codes with tolerances from re-triangulation, verification by projection.
-#include "stratview/recognition/index.h"
-
 #include <Eigen/Dense>
 #include <map>
 #include <tuple>
 
+#include "index_internal.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/invariants/space.h"
 #include "stratview/projective/reconstruction.h"
-#include "index_internal.h"
+#include "stratview/recognition/index.h"
 
 namespace stratview {
 
@@ -19,7 +18,9 @@ namespace {
 
 // Normalised linear estimate of the 4×4 H with x_c ∼ P_c H X for observations (camera c, X, x):
 // two rows of [x]ₓ P_c H X = 0 per observation (model points and images Hartley-normalised).
-Eigen::Matrix4d SpaceHomographyFromImages(const Matrix34dList& P, const std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>>& obs) {
+Eigen::Matrix4d SpaceHomographyFromImages(
+    const Matrix34dList& P,
+    const std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>>& obs) {
   STRATVIEW_CHECK(obs.size() >= 8, "too few observations for a projective map of space");
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& o : obs) c += std::get<1>(o);
@@ -32,7 +33,8 @@ Eigen::Matrix4d SpaceHomographyFromImages(const Matrix34dList& P, const std::vec
   N.topLeftCorner<3, 3>() *= std::sqrt(3.0) / d;
   N.topRightCorner<3, 1>() = -std::sqrt(3.0) / d * c;
   std::vector<Vector3dList> per_camera(P.size());
-  for (const auto& o : obs) per_camera[static_cast<size_t>(std::get<0>(o))].push_back(std::get<2>(o).homogeneous());
+  for (const auto& o : obs)
+    per_camera[static_cast<size_t>(std::get<0>(o))].push_back(std::get<2>(o).homogeneous());
   std::vector<Eigen::Matrix3d> T(P.size(), Eigen::Matrix3d::Identity());
   std::vector<Matrix3x4d> Pn(P.size());
   for (size_t k = 0; k < P.size(); ++k) {
@@ -71,19 +73,24 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
   STRATVIEW_CHECK(m.built, "build() the index before querying it");
   o.Check();
   const size_t n = sq.points.size(), nc = sq.cameras.size();
-  STRATVIEW_CHECK(nc >= 1, "a space query needs at least one camera (verification projects the model)");
-  STRATVIEW_CHECK(sq.observations.size() == nc, "observations must hold one list per camera (" << nc << " cameras, "
-                                                                                            << sq.observations.size() << " lists)");
+  STRATVIEW_CHECK(nc >= 1,
+                  "a space query needs at least one camera (verification projects the model)");
+  STRATVIEW_CHECK(sq.observations.size() == nc, "observations must hold one list per camera ("
+                                                    << nc << " cameras, " << sq.observations.size()
+                                                    << " lists)");
   for (size_t c = 0; c < nc; ++c) {
     CheckFinite(sq.cameras[c], "camera");
-    STRATVIEW_CHECK(sq.observations[c].size() == n, "observations of camera " << c << " have " << sq.observations[c].size()
-                                                                              << " entries for " << n << " points");
+    STRATVIEW_CHECK(sq.observations[c].size() == n,
+                    "observations of camera " << c << " have " << sq.observations[c].size()
+                                              << " entries for " << n << " points");
     for (const auto& x : sq.observations[c])
-      STRATVIEW_CHECK(std::isfinite(x.x()) == std::isfinite(x.y()), "an observation must have both coordinates or none (NaN)");
+      STRATVIEW_CHECK(std::isfinite(x.x()) == std::isfinite(x.y()),
+                      "an observation must have both coordinates or none (NaN)");
   }
   for (const auto& X : sq.points) CheckFinite(X, "query point");
   QueryResult r;
-  // Points with ≥ 2 observations: their code covariance comes from the image noise through triangulation.
+  // Points with ≥ 2 observations: their code covariance comes from the image noise through
+  // triangulation.
   std::vector<int> usable;
   std::vector<std::vector<int>> seen(n);
   for (size_t i = 0; i < n; ++i) {
@@ -93,8 +100,8 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
   }
   const int need = std::max(6, o.min_points);
   if (static_cast<int>(usable.size()) < need) {
-    r.status = "too few query points seen in two views (" + std::to_string(usable.size()) + "; at least " +
-               std::to_string(need) + ")";
+    r.status = "too few query points seen in two views (" + std::to_string(usable.size()) +
+               "; at least " + std::to_string(need) + ")";
     return r;
   }
   const Stratum level = m.options.level;
@@ -105,14 +112,16 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     Vector2dList z;
     for (int i : usable) {
       const Eigen::Vector3d y = sq.cameras[0] * sq.points[static_cast<size_t>(i)];
-      z.push_back(std::abs(y(2)) > 1e-12 * y.norm() ? Eigen::Vector2d(y.hnormalized()) : Eigen::Vector2d(1e12, 1e12));
+      z.push_back(std::abs(y(2)) > 1e-12 * y.norm() ? Eigen::Vector2d(y.hnormalized())
+                                                    : Eigen::Vector2d(1e12, 1e12));
     }
     groups = NearestGroups<6>(z, qn);
   } else {
     Vector3dList z;
     for (int i : usable) {
       const Eigen::Vector4d& X = sq.points[static_cast<size_t>(i)];
-      STRATVIEW_CHECK(std::abs(X(3)) > 1e-12 * X.norm(), "a query at the " << StratumName(level) << " level needs finite points");
+      STRATVIEW_CHECK(std::abs(X(3)) > 1e-12 * X.norm(),
+                      "a query at the " << StratumName(level) << " level needs finite points");
       z.push_back(X.hnormalized());
     }
     groups = NearestGroups<6>(level == Stratum::affine ? Whitened(z) : z, qn);
@@ -130,18 +139,21 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     Eigen::VectorXd x(2 * static_cast<Eigen::Index>(nv));
     for (size_t k = 0; k < nv; ++k) {
       Ps.push_back(sq.cameras[static_cast<size_t>(vs[k])]);
-      x.segment<2>(2 * static_cast<Eigen::Index>(k)) = sq.observations[static_cast<size_t>(vs[k])][static_cast<size_t>(i)];
+      x.segment<2>(2 * static_cast<Eigen::Index>(k)) =
+          sq.observations[static_cast<size_t>(vs[k])][static_cast<size_t>(i)];
     }
     try {
       const Eigen::Vector4d X0 = TriangulatePointUnchecked(Ps, [&] {
         Vector3dList xs;
-        for (size_t k = 0; k < nv; ++k) xs.push_back(x.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
+        for (size_t k = 0; k < nv; ++k)
+          xs.push_back(x.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
         return xs;
       }());
       const Uncertain u = PropagateCovariance(
           [&](const Eigen::VectorXd& v) {
             Vector3dList xs;
-            for (size_t k = 0; k < nv; ++k) xs.push_back(v.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
+            for (size_t k = 0; k < nv; ++k)
+              xs.push_back(v.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
             Eigen::Vector4d X = TriangulatePointUnchecked(Ps, xs);
             if (X.dot(X0) < 0) X = -X;  // one sign, so the numeric derivative is continuous
             return Eigen::VectorXd(X);
@@ -218,7 +230,9 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
       if (level == Stratum::projective) {
         std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>> obs;
         for (const auto& [mi, qi] : pairs)
-          for (int c : seen[static_cast<size_t>(qi)]) obs.emplace_back(c, mp[mi], sq.observations[static_cast<size_t>(c)][static_cast<size_t>(qi)]);
+          for (int c : seen[static_cast<size_t>(qi)])
+            obs.emplace_back(c, mp[mi],
+                             sq.observations[static_cast<size_t>(c)][static_cast<size_t>(qi)]);
         return SpaceHomographyFromImages(sq.cameras, obs);
       }
       Vector4dList a, b;
@@ -252,9 +266,12 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
             bool ok = true;
             for (int c2 : seen[static_cast<size_t>(j)]) {
               const Eigen::Vector3d y2 = sq.cameras[static_cast<size_t>(c2)] * Y;
-              const double d = std::abs(y2(2)) > 1e-12 * y2.norm()
-                                   ? (y2.hnormalized() - sq.observations[static_cast<size_t>(c2)][static_cast<size_t>(j)]).squaredNorm()
-                                   : std::numeric_limits<double>::infinity();
+              const double d =
+                  std::abs(y2(2)) > 1e-12 * y2.norm()
+                      ? (y2.hnormalized() -
+                         sq.observations[static_cast<size_t>(c2)][static_cast<size_t>(j)])
+                            .squaredNorm()
+                      : std::numeric_limits<double>::infinity();
               if (!(d <= r2)) {
                 ok = false;
                 break;
@@ -302,7 +319,8 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     };
     const int minimal = level == Stratum::projective ? 5 : level == Stratum::affine ? 4 : 3;
     m.Hypotheses(model, votes.at(model), n, minimal, o, fit);
-    if (best_pairs.size() >= 7) {  // the least-squares map on the best hypothesis's inliers (as for planes)
+    if (best_pairs.size() >=
+        7) {  // the least-squares map on the best hypothesis's inliers (as for planes)
       try {
         best.transform3d = estimate(best_pairs);
       } catch (const std::invalid_argument&) {

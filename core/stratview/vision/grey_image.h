@@ -20,12 +20,14 @@ inline cv::Mat ReadGrey(const std::string& path) {
 
 // A view of caller-owned pixels (row-major, width × height bytes); not copied.
 inline cv::Mat WrapGrey(const unsigned char* grey, int width, int height) {
-  STRATVIEW_CHECK(grey != nullptr && width > 0 && height > 0, "an image needs pixels (" << width << " × " << height << ")");
+  STRATVIEW_CHECK(grey != nullptr && width > 0 && height > 0,
+                  "an image needs pixels (" << width << " × " << height << ")");
   return cv::Mat(height, width, CV_8UC1, const_cast<unsigned char*>(grey));
 }
 
 inline void CheckSize(const cv::Mat& grey) {
-  STRATVIEW_CHECK(!grey.empty() && grey.cols >= 8 && grey.rows >= 8, "the image is empty or smaller than 8 × 8");
+  STRATVIEW_CHECK(!grey.empty() && grey.cols >= 8 && grey.rows >= 8,
+                  "the image is empty or smaller than 8 × 8");
 }
 
 }  // namespace stratview::vision::detail

@@ -19,11 +19,13 @@ struct ImageFeatureOptions {
   CornerOptions corner;
   SegmentOptions segment;
   EllipseOptions ellipse;
-  DerivedPointOptions derived{3, 1.5, 3.0};  // intersections of 3 nearest segments; merge within 3 px
+  DerivedPointOptions derived{3, 1.5,
+                              3.0};  // intersections of 3 nearest segments; merge within 3 px
 };
 
 // Throws as the detectors do, or when no feature kind is selected.
-Vector2dList ImageFeaturePoints(const std::string& image_path, Stratum level, const ImageFeatureOptions& options = {});
+Vector2dList ImageFeaturePoints(const std::string& image_path, Stratum level,
+                                const ImageFeatureOptions& options = {});
 Vector2dList ImageFeaturePoints(const unsigned char* grey, int width, int height, Stratum level,
                                 const ImageFeatureOptions& options = {});
 

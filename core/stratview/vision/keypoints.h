@@ -14,7 +14,7 @@ struct CornerOptions {
   double quality = 0.01;      // relative to the strongest corner's response
   double min_distance = 8.0;  // px between corners
   int block_size = 5;
-  bool subpixel = true;       // cv::cornerSubPix on a 5×5 window
+  bool subpixel = true;  // cv::cornerSubPix on a 5×5 window
 };
 
 // Corners of an 8-bit grey or colour image file. Throws std::invalid_argument for an unreadable
@@ -22,7 +22,8 @@ struct CornerOptions {
 Vector2dList DetectCorners(const std::string& image_path, const CornerOptions& options = {});
 
 // The same on a row-major 8-bit grey image in memory (width × height bytes).
-Vector2dList DetectCorners(const unsigned char* grey, int width, int height, const CornerOptions& options = {});
+Vector2dList DetectCorners(const unsigned char* grey, int width, int height,
+                           const CornerOptions& options = {});
 
 // Whether a path names an image file this detector reads (by extension: png, jpg, jpeg, tif,
 // tiff, bmp, pgm, ppm; case-insensitive).

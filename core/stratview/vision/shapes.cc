@@ -14,7 +14,8 @@ namespace stratview::vision {
 namespace {
 
 std::vector<Eigen::Vector4d> Segments(const cv::Mat& grey, const SegmentOptions& o) {
-  STRATVIEW_CHECK(std::isfinite(o.min_length) && o.min_length >= 0, "min_length must be ≥ 0, got " << o.min_length);
+  STRATVIEW_CHECK(std::isfinite(o.min_length) && o.min_length >= 0,
+                  "min_length must be ≥ 0, got " << o.min_length);
   detail::CheckSize(grey);
   const cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_STD);
   std::vector<cv::Vec4f> lines;
@@ -36,10 +37,14 @@ struct Fitted {
 
 std::vector<Eigen::Matrix3d> Ellipses(const cv::Mat& grey, const EllipseOptions& o) {
   STRATVIEW_CHECK(o.min_points >= 6, "min_points must be ≥ 6, got " << o.min_points);
-  STRATVIEW_CHECK(o.max_residual > 0 && std::isfinite(o.max_residual), "max_residual must be positive, got " << o.max_residual);
-  STRATVIEW_CHECK(o.min_coverage >= 0 && o.min_coverage <= 1, "min_coverage must be in [0, 1], got " << o.min_coverage);
-  STRATVIEW_CHECK(o.min_axis > 0 && std::isfinite(o.min_axis), "min_axis must be positive, got " << o.min_axis);
-  STRATVIEW_CHECK(o.canny_low > 0 && o.canny_high >= o.canny_low, "Canny thresholds need 0 < low ≤ high");
+  STRATVIEW_CHECK(o.max_residual > 0 && std::isfinite(o.max_residual),
+                  "max_residual must be positive, got " << o.max_residual);
+  STRATVIEW_CHECK(o.min_coverage >= 0 && o.min_coverage <= 1,
+                  "min_coverage must be in [0, 1], got " << o.min_coverage);
+  STRATVIEW_CHECK(o.min_axis > 0 && std::isfinite(o.min_axis),
+                  "min_axis must be positive, got " << o.min_axis);
+  STRATVIEW_CHECK(o.canny_low > 0 && o.canny_high >= o.canny_low,
+                  "Canny thresholds need 0 < low ≤ high");
   detail::CheckSize(grey);
   cv::Mat edges;
   cv::Canny(grey, edges, o.canny_low, o.canny_high);
@@ -51,8 +56,8 @@ std::vector<Eigen::Matrix3d> Ellipses(const cv::Mat& grey, const EllipseOptions&
     if (static_cast<int>(c.size()) < o.min_points) continue;
     const cv::RotatedRect r = cv::fitEllipseDirect(c);
     const double a = 0.5 * r.size.width, b = 0.5 * r.size.height, th = r.angle * M_PI / 180.0;
-    if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(th) || std::min(a, b) < o.min_axis ||
-        std::max(a, b) > largest)
+    if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(th) ||
+        std::min(a, b) < o.min_axis || std::max(a, b) > largest)
       continue;
     const Eigen::Vector2d centre(r.center.x, r.center.y);
     const Eigen::Matrix3d C = EllipseConic(centre, a, b, th);
@@ -66,21 +71,26 @@ std::vector<Eigen::Matrix3d> Ellipses(const cv::Mat& grey, const EllipseOptions&
       ss += g > 0 ? std::pow(x.dot(Cx) / g, 2) : 1e6;
       const Eigen::Vector2d q = R.transpose() * (Eigen::Vector2d(p.x, p.y) - centre);
       const double t = std::atan2(q.y() / b, q.x() / a);
-      sector[static_cast<size_t>(std::clamp(static_cast<int>((t + M_PI) / (2 * M_PI) * 36), 0, 35))] = true;
+      sector[static_cast<size_t>(
+          std::clamp(static_cast<int>((t + M_PI) / (2 * M_PI) * 36), 0, 35))] = true;
     }
     const double rms = std::sqrt(ss / static_cast<double>(c.size()));
-    const double coverage = static_cast<double>(std::count(sector.begin(), sector.end(), true)) / 36.0;
-    if (rms <= o.max_residual && coverage >= o.min_coverage) found.push_back({centre, a, b, C, c.size()});
+    const double coverage =
+        static_cast<double>(std::count(sector.begin(), sector.end(), true)) / 36.0;
+    if (rms <= o.max_residual && coverage >= o.min_coverage)
+      found.push_back({centre, a, b, C, c.size()});
   }
   // One edge ring gives two contours (its two sides): keep the longer of near-identical fits.
-  std::sort(found.begin(), found.end(), [](const Fitted& x, const Fitted& y) { return x.points > y.points; });
+  std::sort(found.begin(), found.end(),
+            [](const Fitted& x, const Fitted& y) { return x.points > y.points; });
   std::vector<Eigen::Matrix3d> out;
   std::vector<Fitted> kept;
   for (const Fitted& f : found) {
     bool same = false;
     for (const Fitted& k : kept) {
       const double s = 1.5 + 0.05 * std::max(k.a, k.b);
-      if ((f.centre - k.centre).norm() < s && std::abs(std::max(f.a, f.b) - std::max(k.a, k.b)) < 2 * s &&
+      if ((f.centre - k.centre).norm() < s &&
+          std::abs(std::max(f.a, f.b) - std::max(k.a, k.b)) < 2 * s &&
           std::abs(std::min(f.a, f.b) - std::min(k.a, k.b)) < 2 * s)
         same = true;
     }
@@ -94,10 +104,12 @@ std::vector<Eigen::Matrix3d> Ellipses(const cv::Mat& grey, const EllipseOptions&
 }  // namespace
 
 Eigen::Matrix3d EllipseConic(const Eigen::Vector2d& centre, double a, double b, double theta) {
-  STRATVIEW_CHECK(a > 0 && b > 0 && std::isfinite(a) && std::isfinite(b) && std::isfinite(theta) && centre.allFinite(),
+  STRATVIEW_CHECK(a > 0 && b > 0 && std::isfinite(a) && std::isfinite(b) && std::isfinite(theta) &&
+                      centre.allFinite(),
                   "an ellipse needs positive finite semi-axes, a finite angle and centre");
   const Eigen::Matrix2d R = Eigen::Rotation2Dd(theta).toRotationMatrix();
-  const Eigen::Matrix2d M = R * Eigen::Vector2d(1 / (a * a), 1 / (b * b)).asDiagonal() * R.transpose();
+  const Eigen::Matrix2d M =
+      R * Eigen::Vector2d(1 / (a * a), 1 / (b * b)).asDiagonal() * R.transpose();
   Eigen::Matrix3d C;
   C.topLeftCorner<2, 2>() = M;
   C.topRightCorner<2, 1>() = -M * centre;
@@ -106,16 +118,20 @@ Eigen::Matrix3d EllipseConic(const Eigen::Vector2d& centre, double a, double b, 
   return C / C.norm();
 }
 
-std::vector<Eigen::Vector4d> DetectSegments(const std::string& image_path, const SegmentOptions& options) {
+std::vector<Eigen::Vector4d> DetectSegments(const std::string& image_path,
+                                            const SegmentOptions& options) {
   return Segments(detail::ReadGrey(image_path), options);
 }
-std::vector<Eigen::Vector4d> DetectSegments(const unsigned char* grey, int width, int height, const SegmentOptions& options) {
+std::vector<Eigen::Vector4d> DetectSegments(const unsigned char* grey, int width, int height,
+                                            const SegmentOptions& options) {
   return Segments(detail::WrapGrey(grey, width, height), options);
 }
-std::vector<Eigen::Matrix3d> DetectEllipses(const std::string& image_path, const EllipseOptions& options) {
+std::vector<Eigen::Matrix3d> DetectEllipses(const std::string& image_path,
+                                            const EllipseOptions& options) {
   return Ellipses(detail::ReadGrey(image_path), options);
 }
-std::vector<Eigen::Matrix3d> DetectEllipses(const unsigned char* grey, int width, int height, const EllipseOptions& options) {
+std::vector<Eigen::Matrix3d> DetectEllipses(const unsigned char* grey, int width, int height,
+                                            const EllipseOptions& options) {
   return Ellipses(detail::WrapGrey(grey, width, height), options);
 }
 

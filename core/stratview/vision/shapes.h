@@ -25,20 +25,22 @@ struct SegmentOptions {
 };
 
 struct EllipseOptions {
-  int min_points = 24;          // contour points
-  double max_residual = 0.75;   // px, RMS
-  double min_coverage = 0.85;   // share of 36 angular sectors holding contour points
-  double min_axis = 4.0;        // px (semi-axis)
+  int min_points = 24;         // contour points
+  double max_residual = 0.75;  // px, RMS
+  double min_coverage = 0.85;  // share of 36 angular sectors holding contour points
+  double min_axis = 4.0;       // px (semi-axis)
   double canny_low = 50, canny_high = 150;
 };
 
 // (x1, y1, x2, y2) per segment. Throws std::invalid_argument for an unreadable file, an image
 // smaller than 8 × 8 or bad options.
-std::vector<Eigen::Vector4d> DetectSegments(const std::string& image_path, const SegmentOptions& options = {});
+std::vector<Eigen::Vector4d> DetectSegments(const std::string& image_path,
+                                            const SegmentOptions& options = {});
 std::vector<Eigen::Vector4d> DetectSegments(const unsigned char* grey, int width, int height,
                                             const SegmentOptions& options = {});
 
-std::vector<Eigen::Matrix3d> DetectEllipses(const std::string& image_path, const EllipseOptions& options = {});
+std::vector<Eigen::Matrix3d> DetectEllipses(const std::string& image_path,
+                                            const EllipseOptions& options = {});
 std::vector<Eigen::Matrix3d> DetectEllipses(const unsigned char* grey, int width, int height,
                                             const EllipseOptions& options = {});
 

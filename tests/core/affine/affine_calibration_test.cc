@@ -20,7 +20,8 @@ TEST(InfinityHomographyAverage, ExactForPureRotationApproximateWithTranslation) 
     return ComposeCamera(A, R, -R * c);
   };
   Vector3dList x1, x2, y2;
-  const Matrix3x4d P1 = cam(R1, C), P2 = cam(R2, C), P3 = cam(R2, C + Eigen::Vector3d(0.2, 0.1, 0.0));
+  const Matrix3x4d P1 = cam(R1, C), P2 = cam(R2, C),
+                   P3 = cam(R2, C + Eigen::Vector3d(0.2, 0.1, 0.0));
   for (int i = 0; i < 30; ++i) {
     const Eigen::Vector4d X = rng.PointNearOrigin();
     x1.push_back(P1 * X);
@@ -32,7 +33,8 @@ TEST(InfinityHomographyAverage, ExactForPureRotationApproximateWithTranslation) 
   const double err = RelativeErrorUpToScale(InfinityHomographyAverage(x1, y2), H_true);
   EXPECT_GT(err, 1e-6);  // parallax: an approximation only
   EXPECT_LT(err, 0.2);
-  EXPECT_THROW(InfinityHomographyAverage({x1[0], x1[1], x1[2]}, {x2[0], x2[1], x2[2]}), std::invalid_argument);
+  EXPECT_THROW(InfinityHomographyAverage({x1[0], x1[1], x1[2]}, {x2[0], x2[1], x2[2]}),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 #include "stratview/base/homogeneous.h"
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
-#include "stratview/projective/two_view.h"
 #include "stratview/projective/plane_homography.h"
+#include "stratview/projective/two_view.h"
 #include "testing/matchers.h"
 #include "testing/scenes.h"
 
@@ -36,9 +36,9 @@ TEST(InfinityHomography, IsInvariantUnderSpaceAffinities) {
     EXPECT_MATRIX_NEAR(InfinityHomography(P1 * A, P2 * A), InfinityHomography(P1, P2), 1e-9);
     // ... but not under a general homography.
     const Eigen::Matrix4d G = rng.SpaceHomography();
-    EXPECT_GT(RelativeErrorUpToScale(InfinityHomography(P1 * G, P2 * G),
-                                     InfinityHomography(P1, P2)),
-              1e-6);
+    EXPECT_GT(
+        RelativeErrorUpToScale(InfinityHomography(P1 * G, P2 * G), InfinityHomography(P1, P2)),
+        1e-6);
   }
 }
 
@@ -92,8 +92,8 @@ TEST(NormalizedAffine, SatisfiesEquationsTwentyEightAndTwentyNine) {
     EXPECT_NEAR(q.e_N.norm(), 1.0, 1e-14);
     EXPECT_MATRIX_NEAR(q.e_N * q.e_norm, e2, kIdentityTol);
     const Eigen::Matrix3d H = InfinityHomography(P1, P2);
-    EXPECT_MATRIX_NEAR(EpipolarProjectionFromProjections(P1, P2) + q.e_N * q.r_inf_N.transpose(),
-                       H, kIdentityTol);
+    EXPECT_MATRIX_NEAR(EpipolarProjectionFromProjections(P1, P2) + q.e_N * q.r_inf_N.transpose(), H,
+                       kIdentityTol);
     EXPECT_MATRIX_NEAR(q.r_inf_N, PlaneAtInfinityVector(P1, P2) * q.e_norm, kIdentityTol);
   }
 }
@@ -122,8 +122,8 @@ TEST(Unimodular, ReproducesTheCamerasWithBothNormalizations) {
     // Same intrinsics: the unit-determinant normalisation is "exactly satisfied" [seed §4.2].
     const Eigen::Matrix3d A = rng.Intrinsics();
     const Matrix3x4d P1 = rng.CameraWithIntrinsics(A), P2 = rng.CameraWithIntrinsics(A);
-    for (auto norm : {UnimodularNormalization::kUnitDeterminant,
-                      UnimodularNormalization::kUnitTranslation}) {
+    for (auto norm :
+         {UnimodularNormalization::kUnitDeterminant, UnimodularNormalization::kUnitTranslation}) {
       const UnimodularPair u = Unimodular(P1, P2, norm);
       Matrix3x4d I0 = Matrix3x4d::Zero();
       I0.leftCols<3>().setIdentity();

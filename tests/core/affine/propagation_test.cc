@@ -28,7 +28,8 @@ TEST(AffineComposition, EquationsThirtyThreeAndThirtyFourHold) {
     EXPECT_MATRIX_NEAR(c.H13, InfinityHomography(P1, P3), kIdentityTol);
     EXPECT_MATRIX_NEAR(c.e31, SecondEpipole(P1, P3), kIdentityTol);
     // Unimodular (Q, s), unit-determinant normalisation: Q13 = Q23 Q12, s31 = Q23 s21 + s32.
-    const UnimodularPair u12 = Unimodular(P1, P2), u23 = Unimodular(P2, P3), u13 = Unimodular(P1, P3);
+    const UnimodularPair u12 = Unimodular(P1, P2), u23 = Unimodular(P2, P3),
+                         u13 = Unimodular(P1, P3);
     EXPECT_MATRIX_NEAR(u23.Q * u12.Q, u13.Q, kIdentityTol);
     EXPECT_MATRIX_NEAR(u23.Q * u12.s + u23.s, u13.s, kIdentityTol);
     // eq. (48): the epipole ratios by least-squares vector division.
@@ -39,9 +40,9 @@ TEST(AffineComposition, EquationsThirtyThreeAndThirtyFourHold) {
     EXPECT_NEAR(b(0), e31.norm() / e21.norm(), 1e-9 * b(0));
     EXPECT_NEAR(b(1), e32.norm() / e21.norm(), 1e-9 * b(1));
     // eq. (56): F13 = cof(H∞23) F12 + F23 H∞12, scale-consistent.
-    const Eigen::Matrix3d F13 = Cofactor(InfinityHomography(P2, P3)) *
-                                    FundamentalFromProjections(P1, P2) +
-                                FundamentalFromProjections(P2, P3) * InfinityHomography(P1, P2);
+    const Eigen::Matrix3d F13 =
+        Cofactor(InfinityHomography(P2, P3)) * FundamentalFromProjections(P1, P2) +
+        FundamentalFromProjections(P2, P3) * InfinityHomography(P1, P2);
     EXPECT_MATRIX_NEAR(F13, FundamentalFromProjections(P1, P3), kIdentityTol);
     // Last member of eq. (56) and its normalised form eq. (58):
     // F13 = det(H∞23) H∞32ᵀ([e21]ₓ − [e23]ₓ) H∞12 ∼ H∞32ᵀ(γ2[e_N21]ₓ − β2[e_N23]ₓ) H∞12.
@@ -51,9 +52,9 @@ TEST(AffineComposition, EquationsThirtyThreeAndThirtyFourHold) {
     EXPECT_MATRIX_NEAR(H23.determinant() * H32.transpose() * (Skew(e21) - Skew(e23)) * H12,
                        FundamentalFromProjections(P1, P3), kIdentityTol);
     const double gamma2 = e32.norm() / e23.norm(), beta2 = e32.norm() / e21.norm();
-    EXPECT_UP_TO_SCALE(H32.transpose() *
-                           (gamma2 * Skew(e21.normalized()) - beta2 * Skew(e23.normalized())) * H12,
-                       FundamentalFromProjections(P1, P3), kIdentityTol);
+    EXPECT_UP_TO_SCALE(
+        H32.transpose() * (gamma2 * Skew(e21.normalized()) - beta2 * Skew(e23.normalized())) * H12,
+        FundamentalFromProjections(P1, P3), kIdentityTol);
   }
 }
 
@@ -63,7 +64,8 @@ TEST(PlaneAtInfinity, IsRecoveredFromOneInfinityHomographyInAProjectiveFrame) {
     const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera(), P3 = rng.Camera();
     const Eigen::Matrix4d G = rng.SpaceHomography();  // a projective frame: cameras P G
     const Matrix3x4d Q1 = P1 * G, Q2 = P2 * G, Q3 = P3 * G;
-    const PlaneAtInfinity pi = PlaneAtInfinityFromHomography(Q1, Q2, 5.0 * InfinityHomography(P1, P2));
+    const PlaneAtInfinity pi =
+        PlaneAtInfinityFromHomography(Q1, Q2, 5.0 * InfinityHomography(P1, P2));
     EXPECT_LE(pi.residual, 1e-10);
     // In the frame of Q, the plane at infinity is Gᵀ [0 0 0 1]ᵀ.
     EXPECT_UP_TO_SCALE(pi.plane, Eigen::Vector4d(G.transpose() * Eigen::Vector4d::UnitW()), 1e-9);
@@ -88,10 +90,9 @@ TEST(PropagateInfinityHomography, GivesEveryPairFromOneAndTheFundamentalMatrices
 TEST(PropagateInfinityHomography, RejectsAnIncompatibleHomography) {
   Random rng(84);
   const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera(), P3 = rng.Camera();
-  EXPECT_THROW(PropagateInfinityHomography(FundamentalFromProjections(P1, P2),
-                                           FundamentalFromProjections(P2, P3),
-                                           FundamentalFromProjections(P1, P3),
-                                           rng.NormalMatrix(3, 3)),
+  EXPECT_THROW(PropagateInfinityHomography(
+                   FundamentalFromProjections(P1, P2), FundamentalFromProjections(P2, P3),
+                   FundamentalFromProjections(P1, P3), rng.NormalMatrix(3, 3)),
                std::invalid_argument);
   // Collinear centres: the epipole ratios are not determined.
   const Eigen::Vector3d e(0.3, 0.4, 0.5);

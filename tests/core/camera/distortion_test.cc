@@ -10,8 +10,8 @@ namespace stratview {
 namespace {
 
 TEST(CameraModel, NamesRoundTripAndUnknownNamesThrow) {
-  for (CameraModel m : {CameraModel::kSimplePinhole, CameraModel::kPinhole, CameraModel::kSimpleRadial,
-                        CameraModel::kRadial, CameraModel::kOpenCV})
+  for (CameraModel m : {CameraModel::kSimplePinhole, CameraModel::kPinhole,
+                        CameraModel::kSimpleRadial, CameraModel::kRadial, CameraModel::kOpenCV})
     EXPECT_EQ(CameraModelFromName(CameraModelName(m)), m);
   EXPECT_THROW(CameraModelFromName("FISHEYE"), std::invalid_argument);
   EXPECT_TRUE(HasSquarePixels(CameraModel::kSimpleRadial));
@@ -80,7 +80,8 @@ TEST(BundleAdjustMetric, FocalPriorPullsAnUnconstrainedFocalLength) {
   std::vector<Observation> obs;
   for (int p = 0; p < 30; ++p) {
     X.push_back(rng.PointNearOrigin().head<3>());
-    for (int i = 0; i < 3; ++i) obs.push_back({i, p, (P[i] * X.back().homogeneous()).hnormalized()});
+    for (int i = 0; i < 3; ++i)
+      obs.push_back({i, p, (P[i] * X.back().homogeneous()).hnormalized()});
   }
   MetricBundleOptions o;
   o.focal_prior = A(0, 0);

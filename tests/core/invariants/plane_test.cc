@@ -27,7 +27,9 @@ Eigen::Matrix3d RandomProjectivity(Random& rng) {
   return T * rng.Uniform(0.5, 3.0);
 }
 
-Eigen::Vector3d RandomPoint(Random& rng) { return Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 1.0); }
+Eigen::Vector3d RandomPoint(Random& rng) {
+  return Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 1.0);
+}
 
 Vector3dList Map(const Eigen::Matrix3d& T, const Vector3dList& x, Random& rng) {
   Vector3dList y;
@@ -56,7 +58,8 @@ double Rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), 
 TEST(CrossRatio, MatchesEq13AndIsProjectivelyInvariant) {
   Random rng(11);
   for (int t = 0; t < testing::Trials(50); ++t) {
-    const Eigen::Vector3d a = RandomPoint(rng), d = Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 0);
+    const Eigen::Vector3d a = RandomPoint(rng),
+                          d = Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 0);
     double X[4];
     Vector3dList x;
     for (double& s : X) {
@@ -79,7 +82,8 @@ TEST(CrossRatio, MatchesEq13AndIsProjectivelyInvariant) {
 TEST(CrossRatio, JInvariantIsLabellingFree) {
   Random rng(12);
   for (int t = 0; t < 20; ++t) {
-    const double X[4] = {rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(-2, 2)};
+    const double X[4] = {rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(-2, 2),
+                         rng.Uniform(-2, 2)};
     int p[4] = {0, 1, 2, 3};
     const double j0 = JInvariant(CrossRatio1D(X[0], X[1], X[2], X[3]));
     do {
@@ -121,7 +125,8 @@ TEST(FivePoints, Eq14InvariantUnderProjectivitiesNotUnderWarps) {
     // Five lines: the dual statement, with lines transforming by T⁻ᵀ.
     Vector3dList l;
     for (int k = 0; k < 5; ++k) l.push_back(LineThrough(RandomPoint(rng), RandomPoint(rng)));
-    EXPECT_LE((FiveLineInvariants(l) - FiveLineInvariants(MapLines(T, l))).norm() / FiveLineInvariants(l).norm(),
+    EXPECT_LE((FiveLineInvariants(l) - FiveLineInvariants(MapLines(T, l))).norm() /
+                  FiveLineInvariants(l).norm(),
               1e-9);
   }
   EXPECT_EQ(changed, trials);
@@ -141,7 +146,8 @@ TEST(FivePoints, SymmetricFormIsLabellingFree) {
       for (int k : p) y.push_back(T * x[k]);
       const auto s = SymmetricFivePointInvariants(y);
       EXPECT_LE((s.j - s0.j).norm() / s0.j.norm(), 1e-9);
-      for (int k = 0; k < 5; ++k) EXPECT_EQ(p[s.order[k]], s0.order[k]);  // canonical ordering follows labels
+      for (int k = 0; k < 5; ++k)
+        EXPECT_EQ(p[s.order[k]], s0.order[k]);  // canonical ordering follows labels
     } while (std::next_permutation(p.begin(), p.end()));
     Vector3dList l;
     for (int k = 0; k < 5; ++k) l.push_back(LineThrough(RandomPoint(rng), RandomPoint(rng)));
@@ -161,7 +167,8 @@ TEST(FivePoints, ThreeCollinearIsAClearError) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("collinear"), std::string::npos) << e.what();
   }
-  const Vector3dList l = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 1}, {0, 1, 2}};  // three through the origin
+  const Vector3dList l = {
+      {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 1}, {0, 1, 2}};  // three through the origin
   EXPECT_THROW(FiveLineInvariants(l), std::invalid_argument);
 }
 
@@ -170,7 +177,8 @@ Eigen::Matrix3d RandomEllipse(Random& rng) {
   const Eigen::Vector2d c(rng.Uniform(-1, 1), rng.Uniform(-1, 1));
   Eigen::Matrix2d R;
   R << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
-  const Eigen::Matrix2d Q = R * Eigen::Vector2d(1 / (a * a), 1 / (b * b)).asDiagonal() * R.transpose();
+  const Eigen::Matrix2d Q =
+      R * Eigen::Vector2d(1 / (a * a), 1 / (b * b)).asDiagonal() * R.transpose();
   Eigen::Matrix3d C;
   C.topLeftCorner<2, 2>() = Q;
   C.topRightCorner<2, 1>() = -Q * c;
@@ -188,12 +196,15 @@ TEST(Conics, Eq15Eq16AndTwoConicInvariantsAreProjective) {
                           l2 = LineThrough(RandomPoint(rng), RandomPoint(rng));
     const Eigen::Matrix3d T = RandomProjectivity(rng);
     const double s = rng.Uniform(-3, -0.2);  // conic scale and sign do not matter
-    EXPECT_LE(Rel(ConicPointInvariant(C, x1, x2), ConicPointInvariant(s * TransformConic(T, C), T * x1, -2 * (T * x2))),
+    EXPECT_LE(Rel(ConicPointInvariant(C, x1, x2),
+                  ConicPointInvariant(s * TransformConic(T, C), T * x1, -2 * (T * x2))),
               1e-9);
     EXPECT_LE(Rel(ConicLineInvariant(C, l1, l2),
-                  ConicLineInvariant(s * TransformConic(T, C), TransformLine2D(T, l1), TransformLine2D(T, l2))),
+                  ConicLineInvariant(s * TransformConic(T, C), TransformLine2D(T, l1),
+                                     TransformLine2D(T, l2))),
               1e-9);
-    const Eigen::Vector2d I = TwoConicInvariants(C, D), J = TwoConicInvariants(s * TransformConic(T, C), TransformConic(T, D));
+    const Eigen::Vector2d I = TwoConicInvariants(C, D),
+                          J = TwoConicInvariants(s * TransformConic(T, C), TransformConic(T, D));
     EXPECT_LE((I - J).norm() / I.norm(), 1e-9);
     const Eigen::Vector2d K = TwoConicInvariants(D, C);
     EXPECT_NEAR(K(0), I(1), 1e-9 * std::abs(I(1)));
@@ -206,7 +217,8 @@ TEST(Conics, Eq15Eq16AndTwoConicInvariantsAreProjective) {
 
 TEST(Conics, DegenerateConicsAndPointsOnTheConicAreClearErrors) {
   const Eigen::Matrix3d circle = Eigen::Vector3d(1, 1, -1).asDiagonal();
-  EXPECT_THROW(ConicPointInvariant(circle, {1, 0, 1}, {0, 3, 1}), std::invalid_argument);  // on the conic
+  EXPECT_THROW(ConicPointInvariant(circle, {1, 0, 1}, {0, 3, 1}),
+               std::invalid_argument);                                  // on the conic
   const Eigen::Matrix3d pair = Eigen::Vector3d(1, -1, 0).asDiagonal();  // two lines: singular
   EXPECT_THROW(ConicLineInvariant(pair, {1, 0, 0}, {0, 1, -2}), std::invalid_argument);
   EXPECT_THROW(TwoConicInvariants(circle, pair), std::invalid_argument);
@@ -224,12 +236,15 @@ TEST(Conics, FitConicRecoversTheConicAndRejectsFourCollinear) {
     const Eigen::Vector2d c = -C.topLeftCorner<2, 2>().inverse() * C.topRightCorner<2, 1>();
     const double th = rng.Uniform(0, 6.28);
     const Eigen::Vector2d d(std::cos(th), std::sin(th));
-    const double q = d.dot(C.topLeftCorner<2, 2>() * d), r = c.homogeneous().dot(C * c.homogeneous());
+    const double q = d.dot(C.topLeftCorner<2, 2>() * d),
+                 r = c.homogeneous().dot(C * c.homogeneous());
     x.push_back((c + std::sqrt(-r / q) * d).homogeneous());
   }
   const Eigen::Matrix3d F = FitConic(x);
-  EXPECT_LE(std::min((F / F.norm() - C / C.norm()).norm(), (F / F.norm() + C / C.norm()).norm()), 1e-9);
-  EXPECT_THROW(FitConic({{0, 0, 1}, {1, 0, 1}, {2, 0, 1}, {3, 0, 1}, {0, 1, 1}}), std::invalid_argument);
+  EXPECT_LE(std::min((F / F.norm() - C / C.norm()).norm(), (F / F.norm() + C / C.norm()).norm()),
+            1e-9);
+  EXPECT_THROW(FitConic({{0, 0, 1}, {1, 0, 1}, {2, 0, 1}, {3, 0, 1}, {0, 1, 1}}),
+               std::invalid_argument);
 }
 
 TEST(Transformations, ClassifyAndEstimateEachStratum) {
@@ -246,8 +261,11 @@ TEST(Transformations, ClassifyAndEstimateEachStratum) {
   EXPECT_EQ(ClassifyTransform(S), Stratum::similarity);
   EXPECT_EQ(ClassifyTransform(A), Stratum::affine);
   EXPECT_EQ(ClassifyTransform(P), Stratum::projective);
-  for (const auto& [T, st] : std::vector<std::pair<Eigen::Matrix3d, Stratum>>{
-           {E, Stratum::euclidean}, {S, Stratum::similarity}, {A, Stratum::affine}, {P, Stratum::projective}}) {
+  for (const auto& [T, st] :
+       std::vector<std::pair<Eigen::Matrix3d, Stratum>>{{E, Stratum::euclidean},
+                                                        {S, Stratum::similarity},
+                                                        {A, Stratum::affine},
+                                                        {P, Stratum::projective}}) {
     Vector3dList a, b;
     for (int k = 0; k < 10; ++k) {
       a.push_back(RandomPoint(rng));
@@ -264,7 +282,8 @@ TEST(Transformations, ClassifyAndEstimateEachStratum) {
   EXPECT_THROW(StratumFromName("conformal"), std::invalid_argument);
 }
 
-// First-order covariance of the five-point invariants vs Monte-Carlo (σ = 0.01 on unit-scale points).
+// First-order covariance of the five-point invariants vs Monte-Carlo (σ = 0.01 on unit-scale
+// points).
 TEST(Uncertainty, FivePointCovarianceMatchesMonteCarlo) {
   Random rng(18);
   Vector3dList x;
@@ -289,8 +308,11 @@ TEST(Uncertainty, FivePointCovarianceMatchesMonteCarlo) {
   const Eigen::MatrixXd c = samples.colwise() - mean;
   const Eigen::Matrix2d mc = c * c.transpose() / (n - 1);
   for (int k = 0; k < 2; ++k)
-    EXPECT_NEAR(std::sqrt(mc(k, k)), std::sqrt(u.covariance(k, k)), 0.10 * std::sqrt(u.covariance(k, k))) << k;
-  EXPECT_THROW(PropagateCovariance(f, flat, Eigen::MatrixXd::Identity(3, 3)), std::invalid_argument);
+    EXPECT_NEAR(std::sqrt(mc(k, k)), std::sqrt(u.covariance(k, k)),
+                0.10 * std::sqrt(u.covariance(k, k)))
+        << k;
+  EXPECT_THROW(PropagateCovariance(f, flat, Eigen::MatrixXd::Identity(3, 3)),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -38,7 +38,9 @@ std::vector<SpaceLine> RandomLines(Random& rng, int n) {
   return L;
 }
 
-double Rel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a - b).norm() / std::max(a.norm(), b.norm()); }
+double Rel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / std::max(a.norm(), b.norm());
+}
 
 TEST(SixPoints, InvariantUnderSpaceHomographiesAndIndependent) {
   Random rng(21);
@@ -47,12 +49,15 @@ TEST(SixPoints, InvariantUnderSpaceHomographiesAndIndependent) {
     const Eigen::Matrix4d H = rng.SpaceHomography();
     const Vector4dList Y = Map(H, X, rng);
     EXPECT_LE(Rel(SixPointInvariants(X), SixPointInvariants(Y)), 1e-9);
-    EXPECT_LE(std::abs(SixPointInvariantEq17(X) - SixPointInvariantEq17(Y)) / std::abs(SixPointInvariantEq17(X)), 1e-9);
+    EXPECT_LE(std::abs(SixPointInvariantEq17(X) - SixPointInvariantEq17(Y)) /
+                  std::abs(SixPointInvariantEq17(X)),
+              1e-9);
     EXPECT_LE(Rel(SixPointCanonicalFrameInvariants(X), SixPointCanonicalFrameInvariants(Y)), 1e-9);
     EXPECT_LE(Rel(SymmetricSixPointInvariants(X), SymmetricSixPointInvariants(Y)), 1e-9);
     // The canonical frame maps the first five points where §10.1 says.
     const Eigen::Matrix4d F = CanonicalFrame(Vector4dList(X.begin(), X.begin() + 5));
-    for (int k = 0; k < 4; ++k) EXPECT_LE(RelativeErrorUpToScale(F * X[k], Eigen::Vector4d::Unit(k)), 1e-9);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_LE(RelativeErrorUpToScale(F * X[k], Eigen::Vector4d::Unit(k)), 1e-9);
     EXPECT_LE(RelativeErrorUpToScale(F * X[4], Eigen::Vector4d::Ones()), 1e-9);
     // Three independent invariants: the Jacobian w.r.t. the 18 coordinates has rank 3.
     Eigen::VectorXd flat(18);
@@ -82,14 +87,16 @@ TEST(SixPoints, SymmetricFormIsLabellingFreeAndAffineMapsAreNotEnough) {
   } while (std::next_permutation(p.begin(), p.end()));
   // Not invariant under a non-projective warp of space.
   Vector4dList W;
-  for (const auto& x : X) W.push_back((x.head<3>() * (1 + 0.2 * x.head<3>().squaredNorm())).homogeneous());
+  for (const auto& x : X)
+    W.push_back((x.head<3>() * (1 + 0.2 * x.head<3>().squaredNorm())).homogeneous());
   EXPECT_GT(Rel(SixPointInvariants(W), SixPointInvariants(X)), 1e-4);
 }
 
 TEST(SixPoints, DegenerateConfigurationsAreClearErrors) {
-  Vector4dList X = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {1, 1, 0, 1}, {0, 0, 1, 1}, {1, 2, 3, 1}};
+  Vector4dList X = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1},
+                    {1, 1, 0, 1}, {0, 0, 1, 1}, {1, 2, 3, 1}};
   EXPECT_THROW(SixPointInvariants(X), std::invalid_argument);  // four coplanar
-  X[3] = {2, 0, 0, 1};                                          // three collinear
+  X[3] = {2, 0, 0, 1};                                         // three collinear
   EXPECT_THROW(SixPointInvariants(X), std::invalid_argument);
   EXPECT_THROW(SixPointInvariants(Vector4dList(X.begin(), X.begin() + 5)), std::invalid_argument);
 }
@@ -114,21 +121,25 @@ TEST(FourLines, InvariantVectorUnderHomographiesPointsOrPlanes) {
       planes.push_back({svd.matrixV().col(2), svd.matrixV().col(2) + svd.matrixV().col(3)});
     }
     EXPECT_LE(Rel(FourLineInvariants(M).invariant, r.invariant), 1e-9);
-    EXPECT_LE(Rel(FourLineInvariants(planes, LineRepresentation::planes).invariant, r.invariant), 1e-9);
+    EXPECT_LE(Rel(FourLineInvariants(planes, LineRepresentation::planes).invariant, r.invariant),
+              1e-9);
     // §11.4: the transversals meet all four lines; their cross ratios are projective invariants.
     const Transversals tr = FourLineTransversals(L), tr2 = FourLineTransversals(M);
     std::array<std::complex<double>, 2> a = tr.cross_ratio, b = tr2.cross_ratio;
     auto key = [](std::complex<double> z) { return std::make_pair(z.real(), z.imag()); };
     std::sort(a.begin(), a.end(), [&](auto u, auto v) { return key(u) < key(v); });
     std::sort(b.begin(), b.end(), [&](auto u, auto v) { return key(u) < key(v); });
-    for (int k = 0; k < 2; ++k) EXPECT_LE(std::abs(a[k] - b[k]) / std::abs(a[k]), 1e-9) << a[k] << " " << b[k];
+    for (int k = 0; k < 2; ++k)
+      EXPECT_LE(std::abs(a[k] - b[k]) / std::abs(a[k]), 1e-9) << a[k] << " " << b[k];
   }
 }
 
 TEST(FourLines, DegenerateConfigurationsAreNamed) {
-  const Eigen::Vector4d o(0, 0, 0, 1), ex(1, 0, 0, 1), ey(0, 1, 0, 1), exy(1, 1, 0, 1), ez(0, 0, 1, 1);
+  const Eigen::Vector4d o(0, 0, 0, 1), ex(1, 0, 0, 1), ey(0, 1, 0, 1), exy(1, 1, 0, 1),
+      ez(0, 0, 1, 1);
   // Three coplanar lines (in z = 0) and a general fourth.
-  std::vector<SpaceLine> L = {{o, ex}, {o, ey}, {ex, ey}, {Eigen::Vector4d(0.3, 0.2, 1, 1), Eigen::Vector4d(2, -1, 3, 1)}};
+  std::vector<SpaceLine> L = {
+      {o, ex}, {o, ey}, {ex, ey}, {Eigen::Vector4d(0.3, 0.2, 1, 1), Eigen::Vector4d(2, -1, 3, 1)}};
   auto r = FourLineInvariants(L);
   EXPECT_TRUE(r.degenerate);
   EXPECT_EQ(r.configuration, FourLineConfiguration::three_coplanar) << r.description;
@@ -141,13 +152,15 @@ TEST(FourLines, DegenerateConfigurationsAreNamed) {
     Eigen::JacobiSVD<Eigen::Matrix<double, 2, 4>> svd(S, Eigen::ComputeFullV);
     P.push_back({svd.matrixV().col(2), svd.matrixV().col(3)});
   }
-  EXPECT_EQ(FourLineInvariants(P, LineRepresentation::planes).configuration, FourLineConfiguration::three_coplanar);
+  EXPECT_EQ(FourLineInvariants(P, LineRepresentation::planes).configuration,
+            FourLineConfiguration::three_coplanar);
   // Three concurrent lines (through o, not coplanar).
   L = {{o, ex}, {o, ey}, {o, ez}, {Eigen::Vector4d(0.3, 0.2, 1, 1), Eigen::Vector4d(2, -1, 3, 1)}};
   EXPECT_EQ(FourLineInvariants(L).configuration, FourLineConfiguration::three_concurrent);
   // One line meeting the other three (which are pairwise skew).
   const SpaceLine m{o, ex};
-  L = {m, {Eigen::Vector4d(0.2, 0, 0, 1), Eigen::Vector4d(0.2, 1, 1, 1)},
+  L = {m,
+       {Eigen::Vector4d(0.2, 0, 0, 1), Eigen::Vector4d(0.2, 1, 1, 1)},
        {Eigen::Vector4d(0.5, 0, 0, 1), Eigen::Vector4d(0.5, -1, 2, 1)},
        {Eigen::Vector4d(0.8, 0, 0, 1), Eigen::Vector4d(0.8, 2, -1, 1)}};
   r = FourLineInvariants(L);
@@ -158,7 +171,8 @@ TEST(FourLines, DegenerateConfigurationsAreNamed) {
   r = FourLineInvariants(L);
   EXPECT_FALSE(r.degenerate) << r.description;
   EXPECT_EQ((r.invariant.array().abs() < 1e-9).count(), 2);
-  EXPECT_THROW(FourLineInvariants({{o, o}, {o, ex}, {o, ey}, {ex, ey}}), std::invalid_argument);  // not a line
+  EXPECT_THROW(FourLineInvariants({{o, o}, {o, ex}, {o, ey}, {ex, ey}}),
+               std::invalid_argument);  // not a line
 }
 
 TEST(Butterfly, OneViewEqualsTheSpaceInvariant) {
@@ -168,17 +182,22 @@ TEST(Butterfly, OneViewEqualsTheSpaceInvariant) {
     const Eigen::Vector3d A = rng.PointNearOrigin().head<3>(), B = rng.PointNearOrigin().head<3>();
     const Eigen::Vector3d u = rng.PointNearOrigin().head<3>(), w = rng.PointNearOrigin().head<3>();
     auto in_plane = [&](const Eigen::Vector3d& dir) {
-      return Eigen::Vector4d((A + rng.Uniform(-1, 1) * (B - A) + rng.Uniform(0.3, 1) * dir).homogeneous());
+      return Eigen::Vector4d(
+          (A + rng.Uniform(-1, 1) * (B - A) + rng.Uniform(0.3, 1) * dir).homogeneous());
     };
-    const Vector4dList X = {A.homogeneous(), B.homogeneous(), in_plane(u), in_plane(u), in_plane(w), in_plane(w)};
+    const Vector4dList X = {A.homogeneous(), B.homogeneous(), in_plane(u),
+                            in_plane(u),     in_plane(w),     in_plane(w)};
     const double I3 = ButterflyInvariant3D(X);
     const Matrix3x4d P = rng.Camera();
     Vector3dList x;
     for (const auto& p : X) x.push_back(P * p);
     EXPECT_LE(std::abs(ButterflyInvariant(x) - I3) / std::abs(I3), 1e-9);
-    EXPECT_LE(std::abs(ButterflyInvariant3D(Map(rng.SpaceHomography(), X, rng)) - I3) / std::abs(I3), 1e-9);
+    EXPECT_LE(
+        std::abs(ButterflyInvariant3D(Map(rng.SpaceHomography(), X, rng)) - I3) / std::abs(I3),
+        1e-9);
   }
-  Vector4dList bad = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {0, 1, 1, 1}, {0, 0, 1, 1}, {1, 1, 1, 1}};
+  Vector4dList bad = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1},
+                      {0, 1, 1, 1}, {0, 0, 1, 1}, {1, 1, 1, 1}};
   EXPECT_THROW(ButterflyInvariant3D(bad), std::invalid_argument);  // wings not planar
 }
 
@@ -218,17 +237,21 @@ TEST(TwoView, CarlssonFormulasEqualTheSpaceInvariants) {
     }
     EXPECT_LE(Rel(SixPointInvariantsTwoView(v.F, x1, x2), SixPointInvariants(X)), 1e-9);
     // Gros–Quan constructions vs their space counterparts.
-    EXPECT_LE(Rel(SixPointsGrosQuanInvariants(v.F, x1, x2), SixPointsGrosQuanInvariants3D(X)), 1e-9);
+    EXPECT_LE(Rel(SixPointsGrosQuanInvariants(v.F, x1, x2), SixPointsGrosQuanInvariants3D(X)),
+              1e-9);
     const Vector4dList X4(X.begin(), X.begin() + 4);
     EXPECT_LE(std::abs(FourPointsOneLineInvariant(v.F, Vector3dList(x1.begin(), x1.begin() + 4),
-                                                  Vector3dList(x2.begin(), x2.begin() + 4), l1[0], l2[0]) -
+                                                  Vector3dList(x2.begin(), x2.begin() + 4), l1[0],
+                                                  l2[0]) -
                        FourPointsOneLineInvariant3D(X4, L[0])) /
                   std::abs(FourPointsOneLineInvariant3D(X4, L[0])),
               1e-9);
-    EXPECT_LE(Rel(ThreePointsTwoLinesInvariants(v.F, Vector3dList(x1.begin(), x1.begin() + 3),
-                                                Vector3dList(x2.begin(), x2.begin() + 3), {l1[0], l1[1]}, {l2[0], l2[1]}),
-                  ThreePointsTwoLinesInvariants3D(Vector4dList(X.begin(), X.begin() + 3), {L[0], L[1]})),
-              1e-9);
+    EXPECT_LE(
+        Rel(ThreePointsTwoLinesInvariants(v.F, Vector3dList(x1.begin(), x1.begin() + 3),
+                                          Vector3dList(x2.begin(), x2.begin() + 3), {l1[0], l1[1]},
+                                          {l2[0], l2[1]}),
+            ThreePointsTwoLinesInvariants3D(Vector4dList(X.begin(), X.begin() + 3), {L[0], L[1]})),
+        1e-9);
   }
 }
 
@@ -252,9 +275,10 @@ TEST(TwoView, CoplanarityTestSeparatesCoplanarFromGeneralQuadruples) {
     b[3] = v.P2 * off;
     EXPECT_FALSE(CoplanarityTest(v.F, a, b).coplanar);
   }
-  EXPECT_THROW(CoplanarityTest(Eigen::Matrix3d::Identity(), {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}},
-                               {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}}),
-               std::invalid_argument);  // F of rank 3
+  EXPECT_THROW(
+      CoplanarityTest(Eigen::Matrix3d::Identity(), {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}},
+                      {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}}),
+      std::invalid_argument);  // F of rank 3
 }
 
 }  // namespace

@@ -15,7 +15,9 @@
 namespace stratview {
 namespace {
 
-double PixelError(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a.hnormalized() - b.hnormalized()).norm(); }
+double PixelError(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (a.hnormalized() - b.hnormalized()).norm();
+}
 
 TEST(Transfer, EveryMethodIsExactOnNoiseFreeTriplets) {
   Random rng(31);
@@ -28,7 +30,8 @@ TEST(Transfer, EveryMethodIsExactOnNoiseFreeTriplets) {
       x2.push_back(P2 * X);
       x3.push_back(P3 * X);
     }
-    const Eigen::Matrix3d F13 = FundamentalFromProjections(P1, P3), F23 = FundamentalFromProjections(P2, P3);
+    const Eigen::Matrix3d F13 = FundamentalFromProjections(P1, P3),
+                          F23 = FundamentalFromProjections(P2, P3);
     const TrifocalTensor T = TrifocalTensorFromCameras(P1, P2, P3);
     const TrifocalTensor Te = EstimateTrifocalTensor(x1, x2, x3);
     const auto rec = TransferByReconstruction(P1, P2, Vector3dList(x1.begin(), x1.begin() + 8),
@@ -54,13 +57,14 @@ TEST(Transfer, CriticalSetsAreReported) {
   const Eigen::Vector4d C1 = OpticalCenter(P1), C2 = OpticalCenter(P2), C3 = OpticalCenter(P3);
   // A point in the trifocal plane: epipolar transfer is degenerate, trilinear transfer is not.
   const Eigen::Vector4d X = 0.3 * C1 + 0.3 * C2 + 0.4 * C3;
-  const TransferPoint e = EpipolarTransfer(FundamentalFromProjections(P1, P3), FundamentalFromProjections(P2, P3),
-                                           P1 * X, P2 * X);
+  const TransferPoint e = EpipolarTransfer(FundamentalFromProjections(P1, P3),
+                                           FundamentalFromProjections(P2, P3), P1 * X, P2 * X);
   EXPECT_TRUE(e.degenerate);
   const TransferPoint t = TrifocalTransfer(TrifocalTensorFromCameras(P1, P2, P3), P1 * X, P2 * X);
   EXPECT_FALSE(t.degenerate) << t.reason;
   EXPECT_LE(PixelError(t.x, P3 * X), 1e-6);
-  // A point on the baseline of views 1–2: the critical set of both trilinear and reconstruction transfer.
+  // A point on the baseline of views 1–2: the critical set of both trilinear and reconstruction
+  // transfer.
   const Eigen::Vector4d B = 0.6 * C1 + 0.4 * C2;
   EXPECT_TRUE(TrifocalTransfer(TrifocalTensorFromCameras(P1, P2, P3), P1 * B, P2 * B).degenerate);
   Vector3dList r1, r2, r3;
@@ -72,12 +76,13 @@ TEST(Transfer, CriticalSetsAreReported) {
   }
   const auto rec = TransferByReconstruction(P1, P2, r1, r2, r3, {P1 * B}, {P2 * B});
   EXPECT_TRUE(rec.points[0].degenerate);
-  EXPECT_THROW(EstimateTrifocalTensor(Vector3dList(r1.begin(), r1.begin() + 6), Vector3dList(r2.begin(), r2.begin() + 6),
+  EXPECT_THROW(EstimateTrifocalTensor(Vector3dList(r1.begin(), r1.begin() + 6),
+                                      Vector3dList(r2.begin(), r2.begin() + 6),
                                       Vector3dList(r3.begin(), r3.begin() + 6)),
                std::invalid_argument);
   EXPECT_THROW(TransferByReconstruction(P1, P2, Vector3dList(r1.begin(), r1.begin() + 5),
-                                        Vector3dList(r2.begin(), r2.begin() + 5), Vector3dList(r3.begin(), r3.begin() + 5),
-                                        {}, {}),
+                                        Vector3dList(r2.begin(), r2.begin() + 5),
+                                        Vector3dList(r3.begin(), r3.begin() + 5), {}, {}),
                std::invalid_argument);
 }
 
@@ -104,7 +109,8 @@ TEST(Stratified, EachLevelIsInvariantUnderItsGroupOnlyAndRefusesFinerLevels) {
   Random rng(33);
   for (int t = 0; t < testing::Trials(20); ++t) {
     const Vector4dList X = RandomPoints(rng, 8);
-    const Eigen::Matrix4d H = rng.SpaceHomography(), A = rng.SpaceAffinity(), S = RandomSimilarity(rng);
+    const Eigen::Matrix4d H = rng.SpaceHomography(), A = rng.SpaceAffinity(),
+                          S = RandomSimilarity(rng);
     const Structure sim{Stratum::similarity, X};
     for (Stratum level : {Stratum::projective, Stratum::affine, Stratum::similarity}) {
       const auto I = PointInvariants(sim, level).values;
@@ -124,13 +130,17 @@ TEST(Stratified, EachLevelIsInvariantUnderItsGroupOnlyAndRefusesFinerLevels) {
     EXPECT_EQ(PointInvariants(sim, Stratum::affine).values.size(), 3 * (8 - 4));
     EXPECT_EQ(PointInvariants(sim, Stratum::projective).values.size(), 3 * (8 - 5));
     // Named measurements.
-    EXPECT_NEAR(Angle(sim, 0, 1, 2), Angle(Structure{Stratum::similarity, Map(S, X)}, 0, 1, 2), 1e-9);
-    EXPECT_NEAR(LengthRatio(sim, 0, 1, 2, 3), LengthRatio(Structure{Stratum::similarity, Map(S, X)}, 0, 1, 2, 3), 1e-9);
+    EXPECT_NEAR(Angle(sim, 0, 1, 2), Angle(Structure{Stratum::similarity, Map(S, X)}, 0, 1, 2),
+                1e-9);
+    EXPECT_NEAR(LengthRatio(sim, 0, 1, 2, 3),
+                LengthRatio(Structure{Stratum::similarity, Map(S, X)}, 0, 1, 2, 3), 1e-9);
     const Structure aff{Stratum::affine, X};
     EXPECT_NEAR(VolumeRatio(aff, {0, 1, 2, 3}, {4, 5, 6, 7}),
-                VolumeRatio(Structure{Stratum::affine, Map(A, X)}, {0, 1, 2, 3}, {4, 5, 6, 7}), 1e-9);
+                VolumeRatio(Structure{Stratum::affine, Map(A, X)}, {0, 1, 2, 3}, {4, 5, 6, 7}),
+                1e-9);
     EXPECT_LE((Map(A, {Midpoint(aff, 0, 1)})[0].hnormalized() -
-               Midpoint(Structure{Stratum::affine, Map(A, X)}, 0, 1).hnormalized()).norm(),
+               Midpoint(Structure{Stratum::affine, Map(A, X)}, 0, 1).hnormalized())
+                  .norm(),
               1e-9);
     // Refusals.
     const Structure proj{Stratum::projective, X};
@@ -150,14 +160,17 @@ TEST(Stratified, AffineStructureFromAPlaneAtInfinityAndParallelRatios) {
   const Eigen::Vector4d pi = H.inverse().transpose() * Eigen::Vector4d::UnitW();
   const Structure a = AffineStructure(Map(H, X), pi);
   const Structure truth{Stratum::affine, X};
-  const auto I = PointInvariants(a, Stratum::affine).values, J = PointInvariants(truth, Stratum::affine).values;
+  const auto I = PointInvariants(a, Stratum::affine).values,
+             J = PointInvariants(truth, Stratum::affine).values;
   EXPECT_LE((I - J).norm() / J.norm(), 1e-9);
   // Parallel segments: X1 → X1 + 2d, X3 → X3 + d.
   const Eigen::Vector3d d(0.3, -0.2, 0.5);
-  Vector4dList Y = {X[0], (X[0].head<3>() + 2 * d).homogeneous(), X[2], (X[2].head<3>() + d).homogeneous()};
+  Vector4dList Y = {X[0], (X[0].head<3>() + 2 * d).homogeneous(), X[2],
+                    (X[2].head<3>() + d).homogeneous()};
   const Structure ya = AffineStructure(Map(H, Y), pi);
   EXPECT_NEAR(ParallelLengthRatio(ya, 0, 1, 2, 3), 2.0, 1e-9);
-  EXPECT_THROW(ParallelLengthRatio(Structure{Stratum::affine, X}, 0, 1, 2, 3), std::invalid_argument);  // not parallel
+  EXPECT_THROW(ParallelLengthRatio(Structure{Stratum::affine, X}, 0, 1, 2, 3),
+               std::invalid_argument);  // not parallel
   EXPECT_THROW(AffineStructure(X, Eigen::Vector4d::Zero()), std::invalid_argument);
 }
 

@@ -80,8 +80,8 @@ void CheckThreeView(const std::string& name) {
   for (size_t p = 0; p < d.points.size(); ++p)
     for (int v = 0; v < 3; ++v)
       if (d.tracks[p][v] >= 0) {
-        const Eigen::Vector2d e = (d.cameras[v] * d.points[p].homogeneous()).hnormalized() -
-                                  d.corners[v][d.tracks[p][v]];
+        const Eigen::Vector2d e =
+            (d.cameras[v] * d.points[p].homogeneous()).hnormalized() - d.corners[v][d.tracks[p][v]];
         sum += e.squaredNorm();
         ++n_p3d;
       }
@@ -190,9 +190,10 @@ namespace {
 // near-critical, never "ok".
 TEST(VggRealData, ConstantIntrinsicsLadderWithMetricBundleAdjustment) {
   // The sanitizer build (memory checks, -O0) runs the smallest set only; Release runs all three.
-  const std::vector<std::string> sets = testing::kSanitizerBuild
-                                            ? std::vector<std::string>{"Merton-College-II"}
-                                            : std::vector<std::string>{"Merton-College-I", "Merton-College-II", "Corridor"};
+  const std::vector<std::string> sets =
+      testing::kSanitizerBuild
+          ? std::vector<std::string>{"Merton-College-II"}
+          : std::vector<std::string>{"Merton-College-I", "Merton-College-II", "Corridor"};
   for (const std::string& name : sets) {
     STRATVIEW_REQUIRE_SHARED_DATA("vgg/" + name);
     const VggDataset d = LoadVggDataset(shared_path);
@@ -215,11 +216,12 @@ TEST(VggRealData, ConstantIntrinsicsLadderWithMetricBundleAdjustment) {
     o.modulus.num_starts = testing::Trials(1000);  // fewer starts under the sanitizers
     const SelfCalibrationResult r = SelfCalibrate(Q, X, obs, o);
     std::cout << "[vgg " << name << "] " << r.status
-              << (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")") << ": f = "
-              << (r.A.empty() ? 0.0 : r.A[0](0, 0)) << " (VGG mean " << f << "), principal point ("
-              << (r.A.empty() ? 0.0 : r.A[0](0, 2)) << ", " << (r.A.empty() ? 0.0 : r.A[0](1, 2))
-              << "), RMS projective BA " << r.projective_rms << " px, metric BA " << r.metric_rms
-              << " px, focal 1σ " << 100.0 * r.focal_uncertainty << " %\n";
+              << (r.critical_motion.empty() ? "" : " (" + r.critical_motion + ")")
+              << ": f = " << (r.A.empty() ? 0.0 : r.A[0](0, 0)) << " (VGG mean " << f
+              << "), principal point (" << (r.A.empty() ? 0.0 : r.A[0](0, 2)) << ", "
+              << (r.A.empty() ? 0.0 : r.A[0](1, 2)) << "), RMS projective BA " << r.projective_rms
+              << " px, metric BA " << r.metric_rms << " px, focal 1σ "
+              << 100.0 * r.focal_uncertainty << " %\n";
     if (name == "Corridor") {
       EXPECT_EQ(r.status, SelfCalibrationStatus::kNearCritical) << r.Report();
       EXPECT_FALSE(r.unobservable.empty());
@@ -249,7 +251,8 @@ TEST(VggRealData, LinesLoadAndReprojectOntoTheirImageSegments) {
         const int k = d.line_tracks[l][v];
         if (k < 0) continue;
         const Eigen::Vector4d s = d.lines[v][static_cast<size_t>(k)];
-        const Eigen::Vector3d line = Eigen::Vector3d(s(0), s(1), 1).cross(Eigen::Vector3d(s(2), s(3), 1));
+        const Eigen::Vector3d line =
+            Eigen::Vector3d(s(0), s(1), 1).cross(Eigen::Vector3d(s(2), s(3), 1));
         for (const auto& X : {d.segments3d[l].first, d.segments3d[l].second}) {
           const Eigen::Vector3d x = d.cameras[v] * X.homogeneous();
           dist.push_back(std::abs(line.dot(x / x(2))) / line.head<2>().norm());
@@ -257,7 +260,8 @@ TEST(VggRealData, LinesLoadAndReprojectOntoTheirImageSegments) {
       }
     std::sort(dist.begin(), dist.end());
     const double median = dist[dist.size() / 2];
-    std::cout << name << ": " << d.segments3d.size() << " 3D lines, median distance of projected l3d endpoints to "
+    std::cout << name << ": " << d.segments3d.size()
+              << " 3D lines, median distance of projected l3d endpoints to "
               << "their image lines " << median << " px\n";
     EXPECT_LE(median, 1.0) << name;
   }

@@ -73,7 +73,8 @@ TEST(BundleAdjustMetric, AfterTheUpgradeCostsNothingOnExactData) {
   const MetricUpgrade u = UpgradeConstantIntrinsics(Q);
   ASSERT_EQ(u.status, "ok");
   Vector3dList Xm;
-  for (const auto& X : s.X) Xm.push_back((u.H.inverse() * (G.inverse() * X.homogeneous())).hnormalized());
+  for (const auto& X : s.X)
+    Xm.push_back((u.H.inverse() * (G.inverse() * X.homogeneous())).hnormalized());
   const MetricBundleResult r = BundleAdjustMetric(u.cameras, Xm, s.obs);
   EXPECT_LE(r.initial_rms, 1e-6);
   EXPECT_LE(r.final_rms, 1e-6);

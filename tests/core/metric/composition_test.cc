@@ -22,12 +22,12 @@ TEST(EuclideanComposition, EquationsThirtyOneThirtyTwoAndFortySevenHold) {
     const RelativeMotion m23 = RelativeMotionFromProjections(P2, P3);
     const RelativeMotion m13 = RelativeMotionFromProjections(P1, P3);
     const double alpha1 = m13.T.norm() / m12.T.norm(), alpha2 = m23.T.norm() / m12.T.norm();
-    const EuclideanComposition c = ComposeEuclidean(m12.R, m12.T.normalized(), m23.R,
-                                                    m23.T.normalized(), alpha2);
-    EXPECT_MATRIX_NEAR(c.R13, m13.R, kIdentityTol);                     // eq. (31)
+    const EuclideanComposition c =
+        ComposeEuclidean(m12.R, m12.T.normalized(), m23.R, m23.T.normalized(), alpha2);
+    EXPECT_MATRIX_NEAR(c.R13, m13.R, kIdentityTol);                               // eq. (31)
     EXPECT_MATRIX_NEAR(c.alpha1_t13, alpha1 * m13.T.normalized(), kIdentityTol);  // eq. (32)
-    const Eigen::Vector2d a = TranslationRatios(m23.R, m12.T.normalized(), m23.T.normalized(),
-                                                m13.T.normalized());
+    const Eigen::Vector2d a =
+        TranslationRatios(m23.R, m12.T.normalized(), m23.T.normalized(), m13.T.normalized());
     EXPECT_NEAR(a(0), alpha1, 1e-9 * alpha1);
     EXPECT_NEAR(a(1), alpha2, 1e-9 * alpha2);
   }

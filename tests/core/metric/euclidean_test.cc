@@ -137,8 +137,9 @@ TEST(StratifyPlane, GivesTheThreeLevelsOfThePlaneTable) {
     // Euclidean homography (eq. 54) with the unnormalised T.
     const RelativeMotion m = RelativeMotionFromProjections(P1, P2);
     const Eigen::Matrix3d H54 = A2 * (m.R + m.T * n.transpose() / d) * A1.inverse();
-    EXPECT_UP_TO_SCALE(PlaneHomographyFromProjections(P1, P2, Eigen::Vector4d(n.x(), n.y(), n.z(), -d)),
-                       H54, kIdentityTol);
+    EXPECT_UP_TO_SCALE(
+        PlaneHomographyFromProjections(P1, P2, Eigen::Vector4d(n.x(), n.y(), n.z(), -d)), H54,
+        kIdentityTol);
   }
 }
 
@@ -148,8 +149,7 @@ TEST(EuclideanInput, RejectsBadEssentialAndCoincidentCentres) {
   EXPECT_THROW(EssentialCandidates(Eigen::Matrix3d::Identity()), std::invalid_argument);
   EXPECT_THROW(EssentialFromMotion(rng.NormalMatrix(3, 3), Eigen::Vector3d(1, 0, 0)),
                std::invalid_argument);
-  EXPECT_THROW(EssentialFromMotion(rng.Rotation(), Eigen::Vector3d::Zero()),
-               std::invalid_argument);
+  EXPECT_THROW(EssentialFromMotion(rng.Rotation(), Eigen::Vector3d::Zero()), std::invalid_argument);
   const Matrix3x4d P = rng.Camera();
   EXPECT_THROW(CanonicalEuclidean(P, 2.0 * P), std::invalid_argument);
   const Eigen::Matrix3d E = EssentialFromMotion(rng.Rotation(), Eigen::Vector3d(1, 0, 0));

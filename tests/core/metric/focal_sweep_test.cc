@@ -29,7 +29,8 @@ Projective MakeProjective(Random& rng, int views) {
 }
 
 double PlaneError(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
-  return std::min((a.normalized() - b.normalized()).norm(), (a.normalized() + b.normalized()).norm());
+  return std::min((a.normalized() - b.normalized()).norm(),
+                  (a.normalized() + b.normalized()).norm());
 }
 
 TEST(PlaneAtInfinityFromCalibration, RecoversThePlaneExactlyWithTheTrueCalibration) {

@@ -142,7 +142,8 @@ TEST(AffineCalibration, VanishingPointsGiveTheInfinityHomography) {
       Vector3dList f1, f2;
       for (int k = 0; k < 4; ++k) {
         Eigen::Vector4d X = rng.PointNearOrigin();
-        X.head<3>() += depth * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+        X.head<3>() +=
+            depth * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
         f1.push_back(P1 * X);
         f2.push_back(P2 * X);
       }
@@ -174,7 +175,8 @@ TEST(CalibrateFromInfinityHomographies, ReportsRotationsAboutParallelAxesAsAFami
   Random rng(107);
   for (int trial = 0; trial < 10; ++trial) {
     const Eigen::Matrix3d A = rng.Intrinsics();
-    const Eigen::Vector3d u = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+    const Eigen::Vector3d u =
+        Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
     std::vector<Eigen::Matrix3d> H;
     for (double angle : {0.3, 0.7, -1.1})
       H.push_back(A * Eigen::AngleAxisd(angle, u).toRotationMatrix() * A.inverse());

@@ -31,8 +31,10 @@ Matrix3x4d Pose(const Eigen::Matrix3d& A, const Eigen::Matrix3d& R, const Eigen:
 
 // A camera at centre C looking at the origin.
 Eigen::Matrix3d LookAt(const Eigen::Vector3d& C, Random& rng) {
-  const Eigen::Vector3d z = (-C + 0.2 * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())).normalized();
-  const Eigen::Vector3d x = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).cross(z).normalized();
+  const Eigen::Vector3d z =
+      (-C + 0.2 * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())).normalized();
+  const Eigen::Vector3d x =
+      Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).cross(z).normalized();
   Eigen::Matrix3d R;
   R.row(0) = x.transpose();
   R.row(1) = z.cross(x).transpose();
@@ -59,7 +61,8 @@ Scene Distort(Random& rng, const Matrix34dList& P, int points, double sigma) {
   for (size_t v = 0; v < P.size(); ++v)
     for (int p = 0; p < points; ++p) {
       const Eigen::Vector2d x = (P[v] * s.X[p]).hnormalized();
-      s.obs.push_back({static_cast<int>(v), p, x + sigma * Eigen::Vector2d(rng.Normal(), rng.Normal())});
+      s.obs.push_back(
+          {static_cast<int>(v), p, x + sigma * Eigen::Vector2d(rng.Normal(), rng.Normal())});
     }
   return s;
 }
@@ -68,7 +71,8 @@ TEST(KruppaEquations, HoldForTheTrueIntrinsicsAndNotForOthers) {
   Random rng(501);
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::Matrix3d A = rng.Intrinsics();
-    const Eigen::Matrix3d F = FundamentalFromProjections(rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A));
+    const Eigen::Matrix3d F =
+        FundamentalFromProjections(rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A));
     const double truth = KruppaResidual(F, KruppaFromIntrinsics(A)).norm();
     EXPECT_LE(truth, 1e-12);
     Eigen::Matrix3d B = A;
@@ -105,7 +109,8 @@ TEST(KruppaEquations, RejectBadInputAndReportUnderconstrained) {
   EXPECT_THROW(CalibrateKruppa({Eigen::Matrix3d::Identity()}), std::invalid_argument);  // rank 3
   Random rng(503);
   const Eigen::Matrix3d A = rng.Intrinsics();
-  const Eigen::Matrix3d F = FundamentalFromProjections(rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A));
+  const Eigen::Matrix3d F =
+      FundamentalFromProjections(rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A));
   KruppaOptions o;
   o.zero_skew = false;
   EXPECT_NE(CalibrateKruppa({F}, o).status.find("underconstrained"), std::string::npos);
@@ -119,7 +124,9 @@ TEST(DualQuadric, RecoversVaryingFocalLengthsExactly) {
     DualQuadricOptions o;
     for (int i = 0; i < 5; ++i) {
       A.push_back(ZeroSkewSquare(rng, rng.Uniform(500, 2000)));
-      const Eigen::Vector3d C = rng.Uniform(4, 8) * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+      const Eigen::Vector3d C =
+          rng.Uniform(4, 8) *
+          Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
       P.push_back(Pose(A.back(), LookAt(C, rng), C));
       o.principal_points.push_back(A.back().col(2).head<2>());
     }
@@ -127,7 +134,8 @@ TEST(DualQuadric, RecoversVaryingFocalLengthsExactly) {
     const DualQuadricResult d = SelfCalibrateDualQuadric(s.projective, o);
     ASSERT_EQ(d.status, "ok") << "trial " << trial;
     for (int i = 0; i < 5; ++i) EXPECT_MATRIX_NEAR(d.A[i], A[i], 1e-8) << "trial " << trial;
-    EXPECT_UP_TO_SCALE(d.plane_at_infinity, Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-8);
+    EXPECT_UP_TO_SCALE(d.plane_at_infinity,
+                       Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-8);
   }
 }
 
@@ -138,7 +146,8 @@ TEST(DualQuadric, ReportsTooFewViewsAndRejectsMissingPrincipalPoints) {
   EXPECT_THROW(SelfCalibrateDualQuadric(P, o), std::invalid_argument);
   o.principal_points = {Eigen::Vector2d(320, 240)};
   EXPECT_NE(SelfCalibrateDualQuadric(P, o).status.find("too few views"), std::string::npos);
-  o.principal_points = {Eigen::Vector2d(320, 240), Eigen::Vector2d(320, 240), Eigen::Vector2d(1, 1)};
+  o.principal_points = {Eigen::Vector2d(320, 240), Eigen::Vector2d(320, 240),
+                        Eigen::Vector2d(1, 1)};
   EXPECT_THROW(SelfCalibrateDualQuadric(P, o), std::invalid_argument);  // 3 points, 2 views
 }
 
@@ -208,7 +217,8 @@ TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
     const CanonicalEuclideanPair t = CanonicalEuclidean(P[0], P[3]);
     const CanonicalEuclideanPair m = CanonicalEuclidean(r.cameras[0], r.cameras[3]);
     EXPECT_MATRIX_NEAR(m.R, t.R, 1e-8);
-    EXPECT_UP_TO_SCALE(r.plane_at_infinity, Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-8);
+    EXPECT_UP_TO_SCALE(r.plane_at_infinity,
+                       Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-8);
   }
 }
 
@@ -225,7 +235,9 @@ TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
       A.push_back(Eigen::Matrix3d::Identity());
       A.back()(0, 0) = A.back()(1, 1) = i < 3 ? 900.0 : 1400.0;  // a zoom after view 2
       A.back().col(2).head<2>() = pp;
-      const Eigen::Vector3d C = rng.Uniform(4, 8) * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+      const Eigen::Vector3d C =
+          rng.Uniform(4, 8) *
+          Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
       P.push_back(Pose(A.back(), LookAt(C, rng), C));
     }
     const Scene s = Distort(rng, P, 30, 0.0);
@@ -268,7 +280,8 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
   ASSERT_EQ(sub.status, SelfCalibrationStatus::kOk) << sub.Report();
   bool reported = false;
   for (const auto& st : sub.stages)
-    for (const auto& [name, value] : st.values) reported |= name == "calibration subset (tracks)" && value < 150;
+    for (const auto& [name, value] : st.values)
+      reported |= name == "calibration subset (tracks)" && value < 150;
   EXPECT_TRUE(reported) << sub.Report();
   // The final adjustment on every track reaches the fit of the full ladder.
   EXPECT_NEAR(sub.metric_rms, all.metric_rms, 1e-3 * all.metric_rms) << sub.Report();
@@ -342,12 +355,15 @@ TEST(SelfCalibrate, PureTranslationIsCriticalButGivesThePlaneAtInfinity) {
   const Eigen::Matrix3d R = LookAt(Eigen::Vector3d(0, 0, -6), rng);
   Matrix34dList P;
   for (int i = 0; i < 4; ++i)
-    P.push_back(Pose(A, R, Eigen::Vector3d(0, 0, -6) + Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())));
+    P.push_back(Pose(
+        A, R,
+        Eigen::Vector3d(0, 0, -6) + Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())));
   const Scene s = Distort(rng, P, 0, 0.0);
   const SelfCalibrationResult r = SelfCalibrate(s.projective);
   EXPECT_EQ(r.status, SelfCalibrationStatus::kCritical);
   EXPECT_EQ(r.critical_motion, "pure translation");
-  EXPECT_UP_TO_SCALE(r.plane_at_infinity, Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-6);
+  EXPECT_UP_TO_SCALE(r.plane_at_infinity,
+                     Eigen::Vector4d(s.G.transpose() * Eigen::Vector4d::UnitW()), 1e-6);
   EXPECT_NE(r.unobservable.front().find("intrinsic"), std::string::npos);
 }
 
@@ -394,7 +410,8 @@ TEST(SelfCalibrate, OrbitalAndPlanarMotionAreNamedAndResolvedOnlyByConstraints) 
     o.calibration.zero_skew = true;
     const SelfCalibrationResult z = SelfCalibrate(s.projective, s.Xp, s.obs, o);
     ASSERT_EQ(z.status, SelfCalibrationStatus::kOk) << z.Report();
-    EXPECT_EQ(z.critical_motion, circle ? "orbital (turntable) motion" : "planar motion") << z.Report();
+    EXPECT_EQ(z.critical_motion, circle ? "orbital (turntable) motion" : "planar motion")
+        << z.Report();
     EXPECT_MATRIX_NEAR(z.A[0], A, 1e-6) << z.Report();
   }
 }
@@ -406,7 +423,8 @@ TEST(SelfCalibrate, RejectsBadInput) {
   SelfCalibrationOptions o;
   o.intrinsics = "zoom";
   EXPECT_THROW(SelfCalibrate(P, {}, {}, o), std::invalid_argument);
-  EXPECT_THROW(SelfCalibrate(P, {Eigen::Vector4d(0, 0, 0, 1)}, {{3, 0, Eigen::Vector2d(1, 1)}}), std::invalid_argument);
+  EXPECT_THROW(SelfCalibrate(P, {Eigen::Vector4d(0, 0, 0, 1)}, {{3, 0, Eigen::Vector2d(1, 1)}}),
+               std::invalid_argument);
   EXPECT_THROW(SelfCalibrate(P, {Eigen::Vector4d::Zero()}), std::invalid_argument);
   Matrix34dList bad = P;
   bad[1](0, 0) = std::nan("");
@@ -473,7 +491,8 @@ TEST(SelfCalibrationLadder, KeepsTheGeneralModelWhenNothingChanged) {
   const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
   ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << r.Report();
   EXPECT_TRUE(r.intrinsics_changes.empty());
-  EXPECT_TRUE(r.model_chosen == "general" || r.model_chosen == "principal point at prior") << r.Report();
+  EXPECT_TRUE(r.model_chosen == "general" || r.model_chosen == "principal point at prior")
+      << r.Report();
   EXPECT_NEAR(r.A[0](0, 0), A(0, 0), 0.005 * A(0, 0));
   bool ladder_reported = false;
   for (const auto& st : r.stages) ladder_reported |= st.name == "camera model" && st.status == "ok";

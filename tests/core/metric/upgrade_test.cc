@@ -58,8 +58,8 @@ TEST(UpgradeConstantIntrinsics, LocatesThePlaneAtInfinityByTheModulusConstraint)
       ADD_FAILURE() << "trial " << trial << ": " << u.status;
       continue;
     }
-    EXPECT_UP_TO_SCALE(u.plane_at_infinity, Eigen::Vector4d(G.transpose() * Eigen::Vector4d::UnitW()),
-                       1e-7);
+    EXPECT_UP_TO_SCALE(u.plane_at_infinity,
+                       Eigen::Vector4d(G.transpose() * Eigen::Vector4d::UnitW()), 1e-7);
     bool good = true;
     for (const auto& Ai : u.A) good = good && RelativeError(Ai, A) < 1e-8;
     EXPECT_TRUE(good) << "trial " << trial << " A0 =\n" << u.A[0] << "\ntruth\n" << A;

@@ -27,7 +27,8 @@ Tracks MakeTracks(Random& rng, int views, int points, double sigma) {
   for (int v = 0; v < views; ++v)
     for (int p = 0; p < points; ++p) {
       const Eigen::Vector3d x = t.P[v] * t.X[p];
-      t.obs.push_back({v, p, x.hnormalized() + sigma * Eigen::Vector2d(rng.Normal(), rng.Normal())});
+      t.obs.push_back(
+          {v, p, x.hnormalized() + sigma * Eigen::Vector2d(rng.Normal(), rng.Normal())});
     }
   return t;
 }
@@ -110,7 +111,8 @@ Tracks MakeSweep(Random& rng, int views, int per_step, int window, double sigma)
     for (int p = 0; p < points; ++p) {
       if (std::abs(p / per_step - v) > window) continue;
       const Eigen::Vector3d x = t.P[v] * t.X[p];
-      t.obs.push_back({v, p, x.hnormalized() + sigma * Eigen::Vector2d(rng.Normal(), rng.Normal())});
+      t.obs.push_back(
+          {v, p, x.hnormalized() + sigma * Eigen::Vector2d(rng.Normal(), rng.Normal())});
     }
   return t;
 }

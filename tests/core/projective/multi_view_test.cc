@@ -28,14 +28,14 @@ TEST(ProjectiveComposition, EquationThirtyFiveHoldsWithScaleConsistentQuantities
     const ThreeViewProjective t = ThreeViewProjectiveFromProjections(P1, P2, P3);
     // eq. (35)
     EXPECT_MATRIX_NEAR(t.S23 * t.e21 + t.e32 * t.q2.dot(t.e21), t.e31, kIdentityTol);
-    const Eigen::Matrix3d S13 = t.S23 * t.S12 +
-                                t.e32 * (t.q2.transpose() * t.S12 +
-                                         t.e12.transpose() / t.e12.squaredNorm()) +
-                                t.e31 * t.q1.transpose();
+    const Eigen::Matrix3d S13 =
+        t.S23 * t.S12 +
+        t.e32 * (t.q2.transpose() * t.S12 + t.e12.transpose() / t.e12.squaredNorm()) +
+        t.e31 * t.q1.transpose();
     EXPECT_MATRIX_NEAR(S13, t.S13, kIdentityTol);
     // eq. (38–39), normalised.
-    EXPECT_MATRIX_NEAR(t.S23 * t.e_N21 + t.beta2 * t.e_N32 * t.q_N2.dot(t.e_N21),
-                       t.beta1 * t.e_N31, kIdentityTol);
+    EXPECT_MATRIX_NEAR(t.S23 * t.e_N21 + t.beta2 * t.e_N32 * t.q_N2.dot(t.e_N21), t.beta1 * t.e_N31,
+                       kIdentityTol);
     const Eigen::Matrix3d S13n =
         t.S23 * t.S12 +
         t.beta2 * t.e_N32 * (t.q_N2.transpose() * t.S12 + t.gamma1 * t.e_N12.transpose()) +
@@ -125,8 +125,7 @@ TEST(ThreeViewFromFundamentals, RejectsCollinearCentresAndCoincidentViews) {
                std::invalid_argument);
   // Two coincident views have no F at all.
   EXPECT_THROW(FundamentalFromProjections(P1, 2.0 * P1), std::invalid_argument);
-  EXPECT_THROW(ThreeViewFromFundamentals(F12, Eigen::Matrix3d::Zero(), F12),
-               std::invalid_argument);
+  EXPECT_THROW(ThreeViewFromFundamentals(F12, Eigen::Matrix3d::Zero(), F12), std::invalid_argument);
 }
 
 TEST(CamerasFromFundamentalGraph, ChainsTenViewsConsistently) {
@@ -183,7 +182,8 @@ TEST(ResectCamera, RecoversTheCameraFromSixOrMorePoints) {
   // The robust-loop form: nothing for the degenerate configuration, an exception only for bad
   // input; the camera otherwise.
   EXPECT_FALSE(TryResectCamera(X, x).has_value());
-  EXPECT_THROW(TryResectCamera(Vector4dList(5, Eigen::Vector4d(0, 0, 0, 1)), Vector3dList(5, Eigen::Vector3d(0, 0, 1))),
+  EXPECT_THROW(TryResectCamera(Vector4dList(5, Eigen::Vector4d(0, 0, 0, 1)),
+                               Vector3dList(5, Eigen::Vector3d(0, 0, 1))),
                std::invalid_argument);
   X.clear();
   x.clear();
@@ -201,10 +201,9 @@ TEST(PredictPoint, TransfersExactlyAndReportsTheCriticalSet) {
   for (int trial = 0; trial < kTrials; ++trial) {
     const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera(), P3 = rng.Camera();
     // Transfer with cameras recovered from F's only (a projective frame).
-    const ThreeViewReconstruction r =
-        ThreeViewFromFundamentals(FundamentalFromProjections(P1, P2),
-                                  FundamentalFromProjections(P1, P3),
-                                  FundamentalFromProjections(P2, P3));
+    const ThreeViewReconstruction r = ThreeViewFromFundamentals(FundamentalFromProjections(P1, P2),
+                                                                FundamentalFromProjections(P1, P3),
+                                                                FundamentalFromProjections(P2, P3));
     const Eigen::Vector4d X = rng.PointNearOrigin();
     EXPECT_UP_TO_SCALE(PredictPoint(r.P1, r.P2, r.P3, P1 * X, P2 * X), P3 * X, 1e-8);
     // A point on the baseline C1C2 images at the epipoles: critical.

@@ -38,7 +38,7 @@ TEST(PlaneHomography, IsCompatibleWithFAndMapsPlanePoints) {
     const Eigen::Vector4d pi = RandomPlane(rng);
     const Eigen::Matrix3d H = PlaneHomographyFromProjections(P1, P2, pi);
     const Eigen::Matrix3d F = FundamentalFromProjections(P1, P2);
-    EXPECT_LE(CompatibilityResidual(H, F), 1e-12);                  // eq. (19)
+    EXPECT_LE(CompatibilityResidual(H, F), 1e-12);  // eq. (19)
     EXPECT_TRUE(IsCompatibleHomography(H, F));
     EXPECT_MATRIX_NEAR(Skew(SecondEpipole(P1, P2)) * H, F, kIdentityTol);  // eq. (20), scale kept
     for (int k = 0; k < 5; ++k) {
@@ -158,7 +158,7 @@ TEST(EstimateHomography, RejectsDegenerateAndTooFewPoints) {
   x1.pop_back();
   x2.pop_back();
   EXPECT_THROW(EstimateHomography(x1, x2), std::invalid_argument);  // three points
-  x1.push_back(Eigen::Vector3d(1, 2, 0));                              // a point at infinity
+  x1.push_back(Eigen::Vector3d(1, 2, 0));                           // a point at infinity
   x2.push_back(Eigen::Vector3d(1, 2, 1));
   EXPECT_THROW(EstimateHomography(x1, x2), std::invalid_argument);
 }

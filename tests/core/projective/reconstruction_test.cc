@@ -95,10 +95,14 @@ TEST(TriangulateSegment, EndPointsLieOnTheLineAndProjectOntoTheFirstSegment) {
   int solved = 0;
   for (int t = 0; t < 50; ++t) {
     const Matrix3x4d P1 = rng.Camera(), P2 = rng.Camera();
-    const Eigen::Vector3d A = rng.PointNearOrigin().hnormalized(), B = rng.PointNearOrigin().hnormalized();
+    const Eigen::Vector3d A = rng.PointNearOrigin().hnormalized(),
+                          B = rng.PointNearOrigin().hnormalized();
     // Image segments of the line AB with different extents in the two views.
-    auto img = [](const Matrix3x4d& P, const Eigen::Vector3d& X) { return Eigen::Vector2d((P * X.homogeneous()).hnormalized()); };
-    const Eigen::Vector3d A1 = A + 0.2 * (B - A), B1 = A + 0.9 * (B - A), A2 = A - 0.1 * (B - A), B2 = A + 0.6 * (B - A);
+    auto img = [](const Matrix3x4d& P, const Eigen::Vector3d& X) {
+      return Eigen::Vector2d((P * X.homogeneous()).hnormalized());
+    };
+    const Eigen::Vector3d A1 = A + 0.2 * (B - A), B1 = A + 0.9 * (B - A), A2 = A - 0.1 * (B - A),
+                          B2 = A + 0.6 * (B - A);
     const Eigen::Vector4d s1 = (Eigen::Vector4d() << img(P1, A1), img(P1, B1)).finished();
     const Eigen::Vector4d s2 = (Eigen::Vector4d() << img(P2, A2), img(P2, B2)).finished();
     std::pair<Eigen::Vector3d, Eigen::Vector3d> X;
@@ -118,8 +122,12 @@ TEST(TriangulateSegment, EndPointsLieOnTheLineAndProjectOntoTheFirstSegment) {
   const Eigen::Vector4d C1 = svd.matrixV().col(3);
   const Eigen::Vector3d X = rng.PointNearOrigin().hnormalized();
   const Eigen::Vector4d Y = X.homogeneous() + 0.5 * C1 / C1(3);  // on the ray through C1 and X
-  auto img = [](const Matrix3x4d& P, const Eigen::Vector4d& Z) { return Eigen::Vector2d((P * Z).hnormalized()); };
-  const Eigen::Vector4d e1 = (Eigen::Vector4d() << img(P1, X.homogeneous()), img(P1, X.homogeneous()) + Eigen::Vector2d(30, 20)).finished();
+  auto img = [](const Matrix3x4d& P, const Eigen::Vector4d& Z) {
+    return Eigen::Vector2d((P * Z).hnormalized());
+  };
+  const Eigen::Vector4d e1 = (Eigen::Vector4d() << img(P1, X.homogeneous()),
+                              img(P1, X.homogeneous()) + Eigen::Vector2d(30, 20))
+                                 .finished();
   const Eigen::Vector4d e2 = (Eigen::Vector4d() << img(P2, X.homogeneous()), img(P2, Y)).finished();
   EXPECT_THROW(TriangulateSegment(P1, e1, P2, e2), std::invalid_argument);
   EXPECT_THROW(TriangulateSegment(P1, Eigen::Vector4d(1, 1, 1, 1), P2, e2), std::invalid_argument);

@@ -92,8 +92,8 @@ TEST(EpipolarProjection, SatisfiesEquationTwentyFour) {
     const Eigen::Matrix3d F = FundamentalFromProjections(P1, P2);
     const Eigen::Matrix3d S = EpipolarProjection(F);
     const Eigen::Vector3d e2 = Epipoles(F).e2;
-    EXPECT_MATRIX_NEAR(Skew(e2) * S, F, kIdentityTol);       // F = [e2]ₓ S
-    EXPECT_VANISHES(S.transpose() * e2, S.norm(), 1e-12);    // Sᵀ e2 = 0
+    EXPECT_MATRIX_NEAR(Skew(e2) * S, F, kIdentityTol);     // F = [e2]ₓ S
+    EXPECT_VANISHES(S.transpose() * e2, S.norm(), 1e-12);  // Sᵀ e2 = 0
     // eq. (16) form from the cameras: scale-consistent with e2 = SecondEpipole (eq. 12).
     const Eigen::Vector3d e2s = SecondEpipole(P1, P2);
     const Eigen::Matrix3d Sp = EpipolarProjectionFromProjections(P1, P2);

@@ -26,11 +26,14 @@ TEST(FeaturePoints, SegmentIntersectionsAreProjectivelyCovariant) {
   for (int t = 0; t < 10; ++t) {
     const auto segs = RandomSegments(rng, 30);
     Eigen::Matrix3d T;
-    T << rng.Uniform(0.8, 1.2), rng.Uniform(-0.3, 0.3), rng.Uniform(-40, 40), rng.Uniform(-0.3, 0.3), rng.Uniform(0.8, 1.2),
-        rng.Uniform(-40, 40), rng.Uniform(-3e-4, 3e-4), rng.Uniform(-3e-4, 3e-4), 1;
+    T << rng.Uniform(0.8, 1.2), rng.Uniform(-0.3, 0.3), rng.Uniform(-40, 40),
+        rng.Uniform(-0.3, 0.3), rng.Uniform(0.8, 1.2), rng.Uniform(-40, 40),
+        rng.Uniform(-3e-4, 3e-4), rng.Uniform(-3e-4, 3e-4), 1;
     std::vector<Segment> moved;
     for (const auto& s : segs)
-      moved.push_back((Segment() << (T * s.head<2>().homogeneous()).hnormalized(), (T * s.tail<2>().homogeneous()).hnormalized()).finished());
+      moved.push_back((Segment() << (T * s.head<2>().homogeneous()).hnormalized(),
+                       (T * s.tail<2>().homogeneous()).hnormalized())
+                          .finished());
     const Vector2dList p = SegmentIntersectionPoints(segs), q = SegmentIntersectionPoints(moved);
     ASSERT_GT(p.size(), 15u);
     int same = 0;
@@ -53,14 +56,16 @@ TEST(FeaturePoints, ConicCentresAreAffinelyCovariantAndBadInputIsAnError) {
   for (int t = 0; t < 10; ++t) {
     const Eigen::Vector2d c(rng.Uniform(-100, 100), rng.Uniform(-100, 100));
     Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    const Eigen::Matrix2d Q = (Eigen::Matrix2d() << 1 / 400.0, 1 / 2000.0, 1 / 2000.0, 1 / 100.0).finished();
+    const Eigen::Matrix2d Q =
+        (Eigen::Matrix2d() << 1 / 400.0, 1 / 2000.0, 1 / 2000.0, 1 / 100.0).finished();
     C.topLeftCorner<2, 2>() = Q;
     C.topRightCorner<2, 1>() = -Q * c;
     C.bottomLeftCorner<1, 2>() = (-Q * c).transpose();
     C(2, 2) = c.dot(Q * c) - 1;
     const Eigen::Matrix3d Ai = A.inverse();
     const Eigen::Matrix3d C2 = Ai.transpose() * C * Ai;  // C′ = T⁻ᵀ C T⁻¹
-    const Vector2dList a = ConicCentres({C}, Stratum::affine), b = ConicCentres({C2}, Stratum::similarity);
+    const Vector2dList a = ConicCentres({C}, Stratum::affine),
+                       b = ConicCentres({C2}, Stratum::similarity);
     EXPECT_LT((a[0] - c).norm(), 1e-9 * (1 + c.norm()));
     EXPECT_LT((b[0] - (A * c.homogeneous()).hnormalized()).norm(), 1e-9 * (1 + c.norm()));
   }
@@ -68,7 +73,8 @@ TEST(FeaturePoints, ConicCentresAreAffinelyCovariantAndBadInputIsAnError) {
   parabola(0, 0) = 1;
   parabola(1, 2) = parabola(2, 1) = -0.5;
   EXPECT_THROW(ConicCentres({parabola}, Stratum::affine), std::invalid_argument);
-  EXPECT_THROW(ConicCentres({Eigen::Matrix3d::Identity()}, Stratum::projective), std::invalid_argument);
+  EXPECT_THROW(ConicCentres({Eigen::Matrix3d::Identity()}, Stratum::projective),
+               std::invalid_argument);
   EXPECT_THROW(SegmentIntersectionPoints({Segment(1, 1, 1, 1)}), std::invalid_argument);
   DerivedPointOptions bad;
   bad.reach = 0;
@@ -77,15 +83,18 @@ TEST(FeaturePoints, ConicCentresAreAffinelyCovariantAndBadInputIsAnError) {
 
 // The 12 edges of a box (corners c ± h), each shortened by `gap` at both ends (detected edges
 // rarely reach the corner).
-std::vector<Segment3> BoxEdges(const Eigen::Vector3d& c, const Eigen::Vector3d& h, double gap, Vector3dList* corners) {
+std::vector<Segment3> BoxEdges(const Eigen::Vector3d& c, const Eigen::Vector3d& h, double gap,
+                               Vector3dList* corners) {
   std::vector<Segment3> out;
   for (int k = 0; k < 8; ++k)
-    corners->push_back(c + Eigen::Vector3d(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z()));
+    corners->push_back(c + Eigen::Vector3d(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(),
+                                           k & 4 ? h.z() : -h.z()));
   for (int a = 0; a < 8; ++a)
     for (int b = a + 1; b < 8; ++b) {
       const int diff = a ^ b;
       if (diff != 1 && diff != 2 && diff != 4) continue;  // an edge: one coordinate differs
-      const Eigen::Vector3d p = (*corners)[static_cast<size_t>(a)], q = (*corners)[static_cast<size_t>(b)];
+      const Eigen::Vector3d p = (*corners)[static_cast<size_t>(a)],
+                            q = (*corners)[static_cast<size_t>(b)];
       const Eigen::Vector3d u = (q - p).normalized();
       out.push_back((Segment3() << p + gap * u, q - gap * u).finished());
     }
@@ -95,7 +104,8 @@ std::vector<Segment3> BoxEdges(const Eigen::Vector3d& c, const Eigen::Vector3d& 
 TEST(SpaceLineJunctions, BoxEdgesMeetAtTheCornersAndTransformWithTheLines) {
   Random rng(5);
   Vector3dList corners;
-  const auto edges = BoxEdges(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1.0, 0.7, 0.5), 0.05, &corners);
+  const auto edges =
+      BoxEdges(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1.0, 0.7, 0.5), 0.05, &corners);
   ASSERT_EQ(edges.size(), 12u);
   JunctionOptions o;
   o.merge = 0.01;
@@ -110,9 +120,12 @@ TEST(SpaceLineJunctions, BoxEdgesMeetAtTheCornersAndTransformWithTheLines) {
   // are the mapped junctions (intersections are projective constructions).
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity() + 0.2 * rng.NormalMatrix(4, 4);
   T.row(3) << 0.02 * rng.Normal(), 0.02 * rng.Normal(), 0.02 * rng.Normal(), 1;
-  auto map = [&](const Eigen::Vector3d& x) { return Eigen::Vector3d((T * x.homogeneous()).hnormalized()); };
+  auto map = [&](const Eigen::Vector3d& x) {
+    return Eigen::Vector3d((T * x.homogeneous()).hnormalized());
+  };
   std::vector<Segment3> moved;
-  for (const auto& e : edges) moved.push_back((Segment3() << map(e.head<3>()), map(e.tail<3>())).finished());
+  for (const auto& e : edges)
+    moved.push_back((Segment3() << map(e.head<3>()), map(e.tail<3>())).finished());
   const Vector3dList jm = SpaceLineJunctions(moved);
   ASSERT_FALSE(jm.empty());
   for (const auto& x : jm) {
@@ -121,11 +134,13 @@ TEST(SpaceLineJunctions, BoxEdgesMeetAtTheCornersAndTransformWithTheLines) {
     EXPECT_LT(best, 1e-9 * (1 + x.norm()));
   }
   // Skew lines do not meet; parallel ones neither.
-  const Segment3 a = (Segment3() << 0, 0, 0, 1, 0, 0).finished(), b = (Segment3() << 0.5, -0.5, 0.2, 0.5, 0.5, 0.2).finished(),
+  const Segment3 a = (Segment3() << 0, 0, 0, 1, 0, 0).finished(),
+                 b = (Segment3() << 0.5, -0.5, 0.2, 0.5, 0.5, 0.2).finished(),
                  c = (Segment3() << 0, 0.1, 0, 1, 0.1, 0).finished();
   EXPECT_TRUE(SpaceLineJunctions({a, b}).empty());
   EXPECT_TRUE(SpaceLineJunctions({a, c}).empty());
-  EXPECT_THROW(SpaceLineJunctions({a, (Segment3() << 1, 1, 1, 1, 1, 1).finished()}), std::invalid_argument);
+  EXPECT_THROW(SpaceLineJunctions({a, (Segment3() << 1, 1, 1, 1, 1, 1).finished()}),
+               std::invalid_argument);
   JunctionOptions bad;
   bad.meet = 0;
   EXPECT_THROW(SpaceLineJunctions({a, b}, bad), std::invalid_argument);

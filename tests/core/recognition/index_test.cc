@@ -7,8 +7,8 @@
 #include <Eigen/Dense>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <iostream>
+#include <iterator>
 #include <random>
 #include <string>
 #include <tuple>
@@ -32,16 +32,16 @@ Vector2dList RandomPattern(Random& rng, int n) {
 Eigen::Matrix3d RandomView(Random& rng) {
   const double th = rng.Uniform(-0.5, 0.5), s = rng.Uniform(0.7, 1.3);
   Eigen::Matrix3d S;
-  S << s * std::cos(th), -s * std::sin(th), rng.Uniform(-50, 50), s * std::sin(th), s * std::cos(th), rng.Uniform(-50, 50),
-      0, 0, 1;
+  S << s * std::cos(th), -s * std::sin(th), rng.Uniform(-50, 50), s * std::sin(th),
+      s * std::cos(th), rng.Uniform(-50, 50), 0, 0, 1;
   Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
   P(2, 0) = rng.Uniform(-4e-4, 4e-4);
   P(2, 1) = rng.Uniform(-4e-4, 4e-4);
   return P * S;
 }
 
-Vector2dList View(Random& rng, const Vector2dList& model, const Eigen::Matrix3d& H, double sigma, double clutter,
-                  double occlusion) {
+Vector2dList View(Random& rng, const Vector2dList& model, const Eigen::Matrix3d& H, double sigma,
+                  double clutter, double occlusion) {
   Vector2dList q;
   for (const auto& p : model) {
     if (rng.Uniform(0, 1) < occlusion) continue;
@@ -54,7 +54,8 @@ Vector2dList View(Random& rng, const Vector2dList& model, const Eigen::Matrix3d&
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  for (int i = 0; i < extra; ++i) q.emplace_back(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()));
+  for (int i = 0; i < extra; ++i)
+    q.emplace_back(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()));
   std::shuffle(q.begin(), q.end(), rng.engine());
   return q;
 }
@@ -78,8 +79,11 @@ Library MakeLibrary(int n_models, const IndexOptions& o, std::uint64_t seed) {
 TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOcclusion) {
   // group 0: the level's default (six points at the projective level, five otherwise); the
   // five-point projective code is tested too.
-  for (const auto& [level, group] : std::vector<std::pair<Stratum, int>>{
-           {Stratum::projective, 0}, {Stratum::projective, 5}, {Stratum::affine, 0}, {Stratum::similarity, 0}}) {
+  for (const auto& [level, group] :
+       std::vector<std::pair<Stratum, int>>{{Stratum::projective, 0},
+                                            {Stratum::projective, 5},
+                                            {Stratum::affine, 0},
+                                            {Stratum::similarity, 0}}) {
     for (IndexStructure structure : {IndexStructure::kdtree, IndexStructure::hash}) {
       IndexOptions o;
       o.level = level;
@@ -93,25 +97,30 @@ TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOc
       Random rng(17);
       int correct = 0, trials = six ? testing::Trials(20, 2) : testing::Trials(20, 5);
       for (int t = 0; t < trials; ++t) {
-        const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
+        const int m =
+            static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
         Eigen::Matrix3d H = RandomView(rng);
         if (level != Stratum::projective) H.row(2) << 0, 0, 1;  // the level's own group
         if (level == Stratum::similarity) {
           const Eigen::Matrix2d A = H.topLeftCorner<2, 2>();
-          H.topLeftCorner<2, 2>() = std::sqrt(std::abs(A.determinant())) * Eigen::Rotation2Dd(std::atan2(A(1, 0), A(0, 0))).toRotationMatrix();
+          H.topLeftCorner<2, 2>() =
+              std::sqrt(std::abs(A.determinant())) *
+              Eigen::Rotation2Dd(std::atan2(A(1, 0), A(0, 0))).toRotationMatrix();
         }
         // Affine and similarity codes (4 and 6 dof) and the six-point projective code (4 dof)
         // survive 20 % clutter and 20 % occlusion; the five-point projective code (2 dof) is
         // tested under perspective and noise only — its recall under clutter is measured in
         // benchmarks/recognition_benchmark.py, not asserted.
         const bool full = lib.index.options().group == 6 || level != Stratum::projective;
-        const QueryResult r =
-            lib.index.Query(View(rng, lib.models[static_cast<size_t>(m)], H, 0.5, full ? 0.2 : 0.0, full ? 0.2 : 0.0));
+        const QueryResult r = lib.index.Query(View(rng, lib.models[static_cast<size_t>(m)], H, 0.5,
+                                                   full ? 0.2 : 0.0, full ? 0.2 : 0.0));
         ASSERT_EQ(r.status, "ok");
-        if (!r.matches.empty() && r.matches[0].name == "model" + std::to_string(m) && r.matches[0].accepted) ++correct;
+        if (!r.matches.empty() && r.matches[0].name == "model" + std::to_string(m) &&
+            r.matches[0].accepted)
+          ++correct;
       }
-      const std::string name = StratumName(level) + " " + IndexStructureName(structure) + " groups of " +
-                               std::to_string(lib.index.options().group);
+      const std::string name = StratumName(level) + " " + IndexStructureName(structure) +
+                               " groups of " + std::to_string(lib.index.options().group);
       std::cout << name << ": " << correct << "/" << trials << "\n";
       EXPECT_GE(correct, trials - 1) << name;
     }
@@ -119,9 +128,11 @@ TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOc
 }
 
 // Median distance between where T and H put the model's points.
-double MedianPoseError(const Eigen::Matrix3d& T, const Eigen::Matrix3d& H, const Vector2dList& model) {
+double MedianPoseError(const Eigen::Matrix3d& T, const Eigen::Matrix3d& H,
+                       const Vector2dList& model) {
   std::vector<double> e;
-  for (const auto& p : model) e.push_back(((T * p.homogeneous()).hnormalized() - (H * p.homogeneous()).hnormalized()).norm());
+  for (const auto& p : model)
+    e.push_back(((T * p.homogeneous()).hnormalized() - (H * p.homogeneous()).hnormalized()).norm());
   std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
   return e[e.size() / 2];
 }
@@ -134,7 +145,8 @@ TEST(InvariantIndex, AffineIndexReportsTheHomographyOfAPerspectiveView) {
   Random rng(32);
   int checked = 0;
   for (int t = 0; t < testing::Trials(10, 3); ++t) {
-    const size_t m = static_cast<size_t>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
+    const size_t m =
+        static_cast<size_t>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
     Eigen::Matrix3d H = RandomView(rng);
     H(2, 0) = std::copysign(2e-4, H(2, 0));  // perspective: ≈ ±12 % scale change across the model
     H(2, 1) = std::copysign(1.5e-4, H(2, 1));
@@ -142,14 +154,18 @@ TEST(InvariantIndex, AffineIndexReportsTheHomographyOfAPerspectiveView) {
     QueryOptions with, without;
     without.homography_pose = false;
     const QueryResult a = lib.index.Query(q, with), b = lib.index.Query(q, without);
-    if (a.matches.empty() || !a.matches[0].accepted || a.matches[0].name != "model" + std::to_string(m)) continue;
+    if (a.matches.empty() || !a.matches[0].accepted ||
+        a.matches[0].name != "model" + std::to_string(m))
+      continue;
     ++checked;
     ASSERT_FALSE(b.matches.empty());
     EXPECT_EQ(b.matches[0].name, a.matches[0].name);
-    EXPECT_DOUBLE_EQ(b.matches[0].score, a.matches[0].score);  // the pose does not change the evidence
+    EXPECT_DOUBLE_EQ(b.matches[0].score,
+                     a.matches[0].score);  // the pose does not change the evidence
     const double e_h = MedianPoseError(a.matches[0].transform, H, lib.models[m]);
     const double e_a = MedianPoseError(b.matches[0].transform, H, lib.models[m]);
-    std::cout << "pose error: homography " << e_h << " px, affine " << e_a << " px; inliers " << a.matches[0].inliers << " of " << q.size() << "\n";
+    std::cout << "pose error: homography " << e_h << " px, affine " << e_a << " px; inliers "
+              << a.matches[0].inliers << " of " << q.size() << "\n";
     EXPECT_LT(e_h, 0.5);
     EXPECT_LT(e_h, e_a);
   }
@@ -190,7 +206,8 @@ TEST(InvariantIndex, ShardStagesAnswerWhatOneIndexAnswers) {
   b.Build();
   const std::vector<const InvariantIndex*> shards = {&a, &b};
   for (int t = 0; t < 4; ++t) {
-    const Vector2dList q = View(rng, models[static_cast<size_t>(5 * t % 16)], RandomView(rng), 0.5, 0.3, 0.2);
+    const Vector2dList q =
+        View(rng, models[static_cast<size_t>(5 * t % 16)], RandomView(rng), 0.5, 0.3, 0.2);
     QueryOptions qo;
     qo.top_k = 4;
     qo.max_votes_per_code = 2;  // limits that bind
@@ -232,15 +249,17 @@ TEST(InvariantIndex, ShardStagesAnswerWhatOneIndexAnswers) {
       hypotheses += r.hypotheses;
     }
     EXPECT_EQ(hypotheses, ref.hypotheses);
-    std::sort(merged.begin(), merged.end(),
-              [](const auto& x, const auto& y) { return x.score != y.score ? x.score > y.score : x.name < y.name; });
+    std::sort(merged.begin(), merged.end(), [](const auto& x, const auto& y) {
+      return x.score != y.score ? x.score > y.score : x.name < y.name;
+    });
     merged.resize(std::min(merged.size(), ref.matches.size()));
     ASSERT_EQ(merged.size(), ref.matches.size());
     for (size_t i = 0; i < merged.size(); ++i) {
       EXPECT_EQ(merged[i].name, ref.matches[i].name);
       EXPECT_DOUBLE_EQ(merged[i].score, ref.matches[i].score);
       EXPECT_EQ(merged[i].votes, ref.matches[i].votes);
-      EXPECT_LT((merged[i].transform - ref.matches[i].transform).norm(), 1e-9 * ref.matches[i].transform.norm());
+      EXPECT_LT((merged[i].transform - ref.matches[i].transform).norm(),
+                1e-9 * ref.matches[i].transform.norm());
     }
   }
 }
@@ -317,11 +336,13 @@ TEST(InvariantIndex, SaveLoadRoundTripAndCorruptedFilesAreClearErrors) {
 }
 
 // Every stored code inside a box, by scanning them all (the reference for the tree and hash).
-std::vector<std::uint32_t> BruteForce(const InvariantIndex& idx, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+std::vector<std::uint32_t> BruteForce(const InvariantIndex& idx, const Eigen::VectorXd& lo,
+                                      const Eigen::VectorXd& hi) {
   std::vector<std::uint32_t> out;
   for (size_t i = 0; i < idx.num_codes(); ++i) {
     const Eigen::VectorXd c = idx.StoredCode(i);
-    if (((c - lo).array() >= 0).all() && ((hi - c).array() >= 0).all()) out.push_back(static_cast<std::uint32_t>(i));
+    if (((c - lo).array() >= 0).all() && ((hi - c).array() >= 0).all())
+      out.push_back(static_cast<std::uint32_t>(i));
   }
   return out;
 }
@@ -337,7 +358,8 @@ void ExpectLookUpsEqualBruteForce(const InvariantIndex& idx, std::uint64_t seed,
   for (int k = 0; k < lookups; ++k) {
     // Boxes about stored codes (hits) and about random points, narrow to very wide.
     const double frac = std::pow(10.0, rng.Uniform(-3, -0.3));
-    Eigen::VectorXd c = idx.StoredCode(static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(idx.num_codes() - 1)));
+    Eigen::VectorXd c = idx.StoredCode(
+        static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(idx.num_codes() - 1)));
     if (k % 2)
       for (int d = 0; d < c.size(); ++d) c(d) = rng.Uniform(lo(d), hi(d));
     const Eigen::VectorXd tol = frac * (hi - lo);
@@ -345,21 +367,26 @@ void ExpectLookUpsEqualBruteForce(const InvariantIndex& idx, std::uint64_t seed,
     std::sort(got.begin(), got.end());
     const std::vector<std::uint32_t> want = BruteForce(idx, c - tol, c + tol);
     std::vector<std::uint32_t> extra, missing;
-    std::set_difference(got.begin(), got.end(), want.begin(), want.end(), std::back_inserter(extra));
-    std::set_difference(want.begin(), want.end(), got.begin(), got.end(), std::back_inserter(missing));
-    ASSERT_TRUE(extra.empty() && missing.empty()) << extra.size() << " codes outside the box returned, " << missing.size()
-                                                  << " in the box missed (of " << want.size() << "); look-up " << k << " (box " << frac << " of the range)";
+    std::set_difference(got.begin(), got.end(), want.begin(), want.end(),
+                        std::back_inserter(extra));
+    std::set_difference(want.begin(), want.end(), got.begin(), got.end(),
+                        std::back_inserter(missing));
+    ASSERT_TRUE(extra.empty() && missing.empty())
+        << extra.size() << " codes outside the box returned, " << missing.size()
+        << " in the box missed (of " << want.size() << "); look-up " << k << " (box " << frac
+        << " of the range)";
     found += static_cast<long>(want.size());
     // The k closest in the tolerance-scaled distance, closest first.
     std::vector<std::pair<double, std::uint32_t>> scored;
-    for (const std::uint32_t i : want) scored.push_back({((idx.StoredCode(i) - c).array() / tol.array()).square().sum(), i});
+    for (const std::uint32_t i : want)
+      scored.push_back({((idx.StoredCode(i) - c).array() / tol.array()).square().sum(), i});
     std::sort(scored.begin(), scored.end());
     const size_t k = 5;
     const std::vector<std::uint32_t> closest = idx.Candidates(c, tol, k);
     ASSERT_EQ(closest.size(), std::min(k, want.size()));
     for (size_t j = 0; j < closest.size(); ++j)
-      EXPECT_NEAR(((idx.StoredCode(closest[j]) - c).array() / tol.array()).square().sum(), scored[j].first,
-                  1e-5 * (1 + scored[j].first))
+      EXPECT_NEAR(((idx.StoredCode(closest[j]) - c).array() / tol.array()).square().sum(),
+                  scored[j].first, 1e-5 * (1 + scored[j].first))
           << "rank " << j;
     // An asymmetric box about c (what a query casts: sorted value intervals).
     CodeBox box{c, c, c, {}};
@@ -369,30 +396,35 @@ void ExpectLookUpsEqualBruteForce(const InvariantIndex& idx, std::uint64_t seed,
     }
     std::vector<std::uint32_t> in_box = idx.Candidates(box);
     std::sort(in_box.begin(), in_box.end());
-    ASSERT_EQ(in_box, BruteForce(idx, box.lo, box.hi)) << "asymmetric box (" << frac << " of the range)";
+    ASSERT_EQ(in_box, BruteForce(idx, box.lo, box.hi))
+        << "asymmetric box (" << frac << " of the range)";
   }
   EXPECT_GT(found, lookups);  // the boxes are not all empty
 }
 
 TEST(InvariantIndex, BoxLookUpsReturnExactlyTheCodesInTheBox) {
   for (const IndexStructure s : {IndexStructure::kdtree, IndexStructure::hash})
-    for (const auto& [level, group] : std::vector<std::pair<Stratum, int>>{{Stratum::projective, 5},
-                                                                          {Stratum::projective, 6},
-                                                                          {Stratum::affine, 5},
-                                                                          {Stratum::affine, 6},
-                                                                          {Stratum::similarity, 5},
-                                                                          {Stratum::similarity, 6}}) {
-      SCOPED_TRACE(IndexStructureName(s) + " " + StratumName(level) + " groups of " + std::to_string(group));
+    for (const auto& [level, group] :
+         std::vector<std::pair<Stratum, int>>{{Stratum::projective, 5},
+                                              {Stratum::projective, 6},
+                                              {Stratum::affine, 5},
+                                              {Stratum::affine, 6},
+                                              {Stratum::similarity, 5},
+                                              {Stratum::similarity, 6}}) {
+      SCOPED_TRACE(IndexStructureName(s) + " " + StratumName(level) + " groups of " +
+                   std::to_string(group));
       IndexOptions o;
       o.level = level;
       o.structure = s;
       o.group = group;
       Library lib = MakeLibrary(testing::Trials(12, 4), o, 23);
       EXPECT_EQ(lib.index.options().group, group);
-      EXPECT_EQ(static_cast<int>(lib.index.StoredCode(0).size()), InvariantIndex::CodeDimension(level, IndexKind::plane, group));
+      EXPECT_EQ(static_cast<int>(lib.index.StoredCode(0).size()),
+                InvariantIndex::CodeDimension(level, IndexKind::plane, group));
       ExpectLookUpsEqualBruteForce(lib.index, 5, testing::Trials(200, 50));
       // The same after a save/load round trip (the tree is re-derived from the stored codes).
-      const auto path = (std::filesystem::temp_directory_path() / "stratview_lookup_test.svx").string();
+      const auto path =
+          (std::filesystem::temp_directory_path() / "stratview_lookup_test.svx").string();
       lib.index.Save(path);
       const InvariantIndex loaded = InvariantIndex::Load(path);
       EXPECT_EQ(loaded.options().group, group);  // the group size follows from the code dimension
@@ -416,7 +448,9 @@ Eigen::VectorXd UnsortedValues(const Vector2dList& f, Stratum level) {
         if (i != out) h.push_back(f[static_cast<size_t>(i)].homogeneous());
       const SymmetricFiveInvariants s = SymmetricFivePointInvariants(h);
       std::array<double, 5> t{};
-      for (int k = 0; k < 5; ++k) t[static_cast<size_t>(s.order[static_cast<size_t>(k)])] = std::log(s.j(k) - 27.0 / 4.0 + 1.0);
+      for (int k = 0; k < 5; ++k)
+        t[static_cast<size_t>(s.order[static_cast<size_t>(k)])] =
+            std::log(s.j(k) - 27.0 / 4.0 + 1.0);
       v.insert(v.end(), t.begin(), t.end());
     }
   } else {
@@ -447,7 +481,9 @@ TEST(InvariantIndex, QueryBoxesHaveTheVariancesOfTheValuesGradients) {
   const double sigma = 0.7, sigmas = 3.0;
   for (int trial = 0; trial < 150; ++trial) {
     const int n = trial % 2 ? 5 : 6;
-    const Stratum level = trial % 3 == 0 ? Stratum::projective : trial % 3 == 1 ? Stratum::affine : Stratum::similarity;
+    const Stratum level = trial % 3 == 0   ? Stratum::projective
+                          : trial % 3 == 1 ? Stratum::affine
+                                           : Stratum::similarity;
     SCOPED_TRACE(StratumName(level) + ", " + std::to_string(n) + " points");
     Vector2dList f;
     for (int k = 0; k < n; ++k) f.emplace_back(rng.Uniform(0, 640), rng.Uniform(0, 480));
@@ -475,8 +511,10 @@ TEST(InvariantIndex, QueryBoxesHaveTheVariancesOfTheValuesGradients) {
     ASSERT_EQ(box.lo.size(), v.size());
     for (Eigen::Index i = 0; i < v.size(); ++i) {
       const double width = hi[static_cast<size_t>(i)] - lo[static_cast<size_t>(i)];
-      EXPECT_NEAR(box.lo(i), lo[static_cast<size_t>(i)], 1e-9 * width) << "trial " << trial << ", end " << i;
-      EXPECT_NEAR(box.hi(i), hi[static_cast<size_t>(i)], 1e-9 * width) << "trial " << trial << ", end " << i;
+      EXPECT_NEAR(box.lo(i), lo[static_cast<size_t>(i)], 1e-9 * width)
+          << "trial " << trial << ", end " << i;
+      EXPECT_NEAR(box.hi(i), hi[static_cast<size_t>(i)], 1e-9 * width)
+          << "trial " << trial << ", end " << i;
     }
     EXPECT_TRUE(box.code.isApprox(InvariantIndex::GroupCode(f, level), 1e-12));
   }
@@ -486,7 +524,8 @@ TEST(InvariantIndex, QueryBoxesHaveTheVariancesOfTheValuesGradients) {
   for (const Stratum level : {Stratum::projective, Stratum::affine})
     EXPECT_THROW(InvariantIndex::GroupCodeBox(line, level, 0.5, 3.0), std::invalid_argument);
   const Vector2dList same(5, Eigen::Vector2d(3, 4));
-  EXPECT_THROW(InvariantIndex::GroupCodeBox(same, Stratum::similarity, 0.5, 3.0), std::invalid_argument);
+  EXPECT_THROW(InvariantIndex::GroupCodeBox(same, Stratum::similarity, 0.5, 3.0),
+               std::invalid_argument);
 }
 
 TEST(InvariantIndex, SortedValueIntervalsHoldTheCodesOfNoisyPerspectiveViews) {
@@ -505,7 +544,8 @@ TEST(InvariantIndex, SortedValueIntervalsHoldTheCodesOfNoisyPerspectiveViews) {
       const Vector2dList model = RandomPattern(rng, 30);
       const Eigen::Matrix3d H = RandomView(rng);
       const auto groups = InvariantIndex::Groups(model, 6);
-      const auto& g = groups[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(groups.size() - 1))];
+      const auto& g =
+          groups[static_cast<size_t>(rng.Uniform(0, 1) * static_cast<double>(groups.size() - 1))];
       Vector2dList exact, noisy;
       for (const int i : g) {
         exact.push_back((H * model[static_cast<size_t>(i)].homogeneous()).hnormalized());
@@ -523,14 +563,16 @@ TEST(InvariantIndex, SortedValueIntervalsHoldTheCodesOfNoisyPerspectiveViews) {
       }
       ++n;
       ASSERT_LT((box.code - InvariantIndex::GroupCode(noisy, level)).cwiseAbs().maxCoeff(), 1e-12);
-      ASSERT_TRUE((box.lo.array() <= box.code.array()).all() && (box.code.array() <= box.hi.array()).all());
-      in_sorted += (truth.array() >= box.lo.array()).all() && (truth.array() <= box.hi.array()).all();
+      ASSERT_TRUE((box.lo.array() <= box.code.array()).all() &&
+                  (box.code.array() <= box.hi.array()).all());
+      in_sorted +=
+          (truth.array() >= box.lo.array()).all() && (truth.array() <= box.hi.array()).all();
       const Eigen::ArrayXd sd = u.covariance.diagonal().cwiseMax(0).cwiseSqrt().array() * k + 1e-6;
       in_cov += ((truth - u.value).array().abs() <= sd).all();
     }
     const double sorted = static_cast<double>(in_sorted) / n, cov = static_cast<double>(in_cov) / n;
-    std::cout << StratumName(level) << ": true code in the sorted-interval box " << sorted << ", in the covariance box " << cov
-              << " (" << n << " groups)\n";
+    std::cout << StratumName(level) << ": true code in the sorted-interval box " << sorted
+              << ", in the covariance box " << cov << " (" << n << " groups)\n";
     EXPECT_GE(in_sorted, in_cov);
     EXPECT_GE(sorted, level == Stratum::projective ? 0.96 : 0.98);
   }
@@ -541,9 +583,12 @@ TEST(InvariantIndex, SortedValueIntervalsHoldTheCodesOfNoisyPerspectiveViews) {
   const Eigen::VectorXd sd = u.covariance.diagonal().cwiseSqrt();
   EXPECT_LT((box.hi - box.code - 3 * sd).cwiseAbs().maxCoeff(), 1e-5 * sd.maxCoeff() + 1.1e-6);
   EXPECT_LT((box.code - box.lo - 3 * sd).cwiseAbs().maxCoeff(), 1e-5 * sd.maxCoeff() + 1.1e-6);
-  EXPECT_THROW(InvariantIndex::GroupCodeBox(five, Stratum::similarity, 0.0, 3.0), std::invalid_argument);
-  EXPECT_THROW(InvariantIndex::GroupCodeBox(five, Stratum::similarity, 0.5, -1.0), std::invalid_argument);
-  EXPECT_THROW(InvariantIndex::GroupCodeBox(Vector2dList(five.begin(), five.begin() + 4), Stratum::affine, 0.5, 3.0),
+  EXPECT_THROW(InvariantIndex::GroupCodeBox(five, Stratum::similarity, 0.0, 3.0),
+               std::invalid_argument);
+  EXPECT_THROW(InvariantIndex::GroupCodeBox(five, Stratum::similarity, 0.5, -1.0),
+               std::invalid_argument);
+  EXPECT_THROW(InvariantIndex::GroupCodeBox(Vector2dList(five.begin(), five.begin() + 4),
+                                            Stratum::affine, 0.5, 3.0),
                std::invalid_argument);
 }
 
@@ -569,11 +614,14 @@ TEST(InvariantIndex, SixPointCodesAreInvariantAndLabellingFree) {
       Vector2dList shuffled;
       for (const int i : perm) shuffled.push_back(moved[static_cast<size_t>(i)]);
       std::vector<int> o1, o2;
-      const Eigen::VectorXd a = InvariantIndex::GroupCode(six, level, &o1), b = InvariantIndex::GroupCode(shuffled, level, &o2);
+      const Eigen::VectorXd a = InvariantIndex::GroupCode(six, level, &o1),
+                            b = InvariantIndex::GroupCode(shuffled, level, &o2);
       ASSERT_EQ(a.size(), dims);
       EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9 * (1 + a.cwiseAbs().maxCoeff()));
       // The canonical labelling follows the points: the k-th labelled point is the same point.
-      for (int k = 0; k < 6; ++k) EXPECT_EQ(perm[static_cast<size_t>(o2[static_cast<size_t>(k)])], o1[static_cast<size_t>(k)]);
+      for (int k = 0; k < 6; ++k)
+        EXPECT_EQ(perm[static_cast<size_t>(o2[static_cast<size_t>(k)])],
+                  o1[static_cast<size_t>(k)]);
     }
   }
   // The projective six-point code is the five-point codes of the six five-point subsets, pooled.
@@ -587,7 +635,8 @@ TEST(InvariantIndex, SixPointCodesAreInvariantAndLabellingFree) {
     pooled.insert(pooled.end(), c5.data(), c5.data() + c5.size());
   }
   std::sort(pooled.begin(), pooled.end());
-  EXPECT_LT((InvariantIndex::GroupCode(six, Stratum::projective) - Eigen::Map<const Eigen::VectorXd>(pooled.data(), 30))
+  EXPECT_LT((InvariantIndex::GroupCode(six, Stratum::projective) -
+             Eigen::Map<const Eigen::VectorXd>(pooled.data(), 30))
                 .cwiseAbs()
                 .maxCoeff(),
             1e-12);
@@ -606,17 +655,21 @@ TEST(InvariantIndex, SixPointCodesAreInvariantAndLabellingFree) {
   InvariantIndex idx(six_groups);
   EXPECT_EQ(idx.options().neighbours, 7);
   EXPECT_THROW(idx.AddModel("five", RandomPattern(rng, 5)), std::invalid_argument);
-  EXPECT_THROW(InvariantIndex::GroupCode(RandomPattern(rng, 7), Stratum::projective), std::invalid_argument);
-  EXPECT_EQ(InvariantIndex(IndexOptions{}).options().group, 6);  // projective planes: six by default
+  EXPECT_THROW(InvariantIndex::GroupCode(RandomPattern(rng, 7), Stratum::projective),
+               std::invalid_argument);
+  EXPECT_EQ(InvariantIndex(IndexOptions{}).options().group,
+            6);  // projective planes: six by default
 }
 
 TEST(InvariantIndex, ReadsFormatOneFiles) {
   // Files written by format 1 (k-d splits cycling over the dimensions, leaves of 8), kept in the
   // fuzz corpus: they load and their look-ups are exact.
-  for (const char* name : {"seed_v1_affine_hash.svx", "seed_v1_projective_kdtree.svx", "seed_v1_similarity_kdtree.svx",
-                           "seed_v1_space_similarity_kdtree.svx"}) {
+  for (const char* name :
+       {"seed_v1_affine_hash.svx", "seed_v1_projective_kdtree.svx", "seed_v1_similarity_kdtree.svx",
+        "seed_v1_space_similarity_kdtree.svx"}) {
     SCOPED_TRACE(name);
-    const InvariantIndex idx = InvariantIndex::Load(std::string(STRATVIEW_SOURCE_DIR) + "/data/fuzz/index/" + name);
+    const InvariantIndex idx =
+        InvariantIndex::Load(std::string(STRATVIEW_SOURCE_DIR) + "/data/fuzz/index/" + name);
     EXPECT_EQ(idx.num_models(), 2u);
     ExpectLookUpsEqualBruteForce(idx, 3, 100);
   }
@@ -624,10 +677,11 @@ TEST(InvariantIndex, ReadsFormatOneFiles) {
 
 TEST(InvariantIndex, BadInputIsAClearError) {
   InvariantIndex idx;
-  EXPECT_THROW(idx.AddModel("", RandomPattern(*std::make_unique<Random>(1), 10)), std::invalid_argument);
+  EXPECT_THROW(idx.AddModel("", RandomPattern(*std::make_unique<Random>(1), 10)),
+               std::invalid_argument);
   Random rng(2);
   EXPECT_THROW(idx.AddModel("few", RandomPattern(rng, 4)), std::invalid_argument);
-  EXPECT_THROW(idx.Build(), std::invalid_argument);  // no models
+  EXPECT_THROW(idx.Build(), std::invalid_argument);                        // no models
   EXPECT_THROW(idx.Query(RandomPattern(rng, 10)), std::invalid_argument);  // not built
   idx.AddModel("a", RandomPattern(rng, 20));
   EXPECT_THROW(idx.AddModel("a", RandomPattern(rng, 20)), std::invalid_argument);  // duplicate

@@ -23,7 +23,9 @@ namespace {
 Vector3dList RandomStructure(Random& rng, int n) {
   const Eigen::Vector3d half(rng.Uniform(0.5, 1.0), rng.Uniform(0.5, 1.0), rng.Uniform(0.5, 1.0));
   Vector3dList p;
-  for (int i = 0; i < n; ++i) p.push_back(Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1)).cwiseProduct(half));
+  for (int i = 0; i < n; ++i)
+    p.push_back(Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1))
+                    .cwiseProduct(half));
   return p;
 }
 
@@ -32,21 +34,23 @@ Eigen::Matrix4d LevelTransform(Random& rng, Stratum level) {
   if (level == Stratum::affine) return rng.SpaceAffinity();
   Eigen::Matrix4d S = Eigen::Matrix4d::Identity();
   S.topLeftCorner<3, 3>() = rng.Uniform(0.2, 5) * rng.Rotation();
-  S.topRightCorner<3, 1>() = Eigen::Vector3d(rng.Uniform(-3, 3), rng.Uniform(-3, 3), rng.Uniform(-3, 3));
+  S.topRightCorner<3, 1>() =
+      Eigen::Vector3d(rng.Uniform(-3, 3), rng.Uniform(-3, 3), rng.Uniform(-3, 3));
   return S;
 }
 
 // Two views of the model (a share occluded) plus clutter points of the scene around it, noisy
 // images, triangulated, everything expressed in a frame changed by a random map of the level.
-SpaceQuery TwoViewQuery(Random& rng, const Vector3dList& model, Stratum level, double sigma, double clutter,
-                        double occlusion) {
+SpaceQuery TwoViewQuery(Random& rng, const Vector3dList& model, Stratum level, double sigma,
+                        double clutter, double occlusion) {
   const Eigen::Matrix3d A = rng.Intrinsics();
   Matrix34dList P = {rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A)};
   Vector3dList X;
   for (const auto& p : model)
     if (rng.Uniform(0, 1) >= occlusion) X.push_back(p);
   const int extra = static_cast<int>(clutter * static_cast<double>(model.size()));
-  for (int i = 0; i < extra; ++i) X.emplace_back(rng.Uniform(-1.2, 1.2), rng.Uniform(-1.2, 1.2), rng.Uniform(-1.2, 1.2));
+  for (int i = 0; i < extra; ++i)
+    X.emplace_back(rng.Uniform(-1.2, 1.2), rng.Uniform(-1.2, 1.2), rng.Uniform(-1.2, 1.2));
   std::shuffle(X.begin(), X.end(), rng.engine());
   const Eigen::Matrix4d H = LevelTransform(rng, level);
   SpaceQuery q;
@@ -86,9 +90,10 @@ TEST(EstimateTransform3D, RecoversEveryLevelExactly) {
   }
   EXPECT_THROW(EstimateTransform3D(coplanar, other, Stratum::projective), std::invalid_argument);
   EXPECT_THROW(EstimateTransform3D(coplanar, other, Stratum::affine), std::invalid_argument);
-  EXPECT_THROW(EstimateTransform3D(Vector4dList(2, Eigen::Vector4d(0, 0, 0, 1)), Vector4dList(2, Eigen::Vector4d(0, 0, 0, 1)),
-                                   Stratum::similarity),
-               std::invalid_argument);
+  EXPECT_THROW(
+      EstimateTransform3D(Vector4dList(2, Eigen::Vector4d(0, 0, 0, 1)),
+                          Vector4dList(2, Eigen::Vector4d(0, 0, 0, 1)), Stratum::similarity),
+      std::invalid_argument);
 }
 
 TEST(SpaceGroupCode, IsInvariantUnderTheLevelAndIndependentOfTheLabelling) {
@@ -103,18 +108,22 @@ TEST(SpaceGroupCode, IsInvariantUnderTheLevelAndIndependentOfTheLabelling) {
       const Eigen::Matrix4d H = LevelTransform(rng, level);
       Vector3dList moved;
       std::vector<int> perm = {3, 0, 5, 1, 4, 2};
-      for (int i : perm) moved.push_back((H * six[static_cast<size_t>(i)].homogeneous()).hnormalized());
+      for (int i : perm)
+        moved.push_back((H * six[static_cast<size_t>(i)].homogeneous()).hnormalized());
       std::vector<int> order2;
       const Eigen::VectorXd c2 = InvariantIndex::GroupCode(moved, level, &order2);
       EXPECT_LT((c - c2).norm() / c.norm(), 1e-9) << StratumName(level);
       // The canonical labelling names the same points.
-      for (int k = 0; k < 6; ++k) EXPECT_EQ(perm[static_cast<size_t>(order2[static_cast<size_t>(k)])], order[static_cast<size_t>(k)]);
+      for (int k = 0; k < 6; ++k)
+        EXPECT_EQ(perm[static_cast<size_t>(order2[static_cast<size_t>(k)])],
+                  order[static_cast<size_t>(k)]);
     }
   }
   Vector3dList coplanar;
   for (int i = 0; i < 6; ++i) coplanar.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 0);
   for (Stratum level : {Stratum::projective, Stratum::affine})
-    EXPECT_THROW(InvariantIndex::GroupCode(coplanar, level), std::invalid_argument) << StratumName(level);
+    EXPECT_THROW(InvariantIndex::GroupCode(coplanar, level), std::invalid_argument)
+        << StratumName(level);
 }
 
 struct SpaceLibrary {
@@ -151,14 +160,17 @@ TEST(SpaceIndex, RecognisesStructuresFromTwoViewReconstructionsAtEveryLevel) {
     const int trials = testing::Trials(10, 2);
     for (int t = 0; t < trials; ++t) {
       const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
-      const SpaceQuery q = TwoViewQuery(rng, lib.models[static_cast<size_t>(m)], level, o.sigma, 0.2, 0.2);
+      const SpaceQuery q =
+          TwoViewQuery(rng, lib.models[static_cast<size_t>(m)], level, o.sigma, 0.2, 0.2);
       const QueryResult r = lib.index.Query(q);
       ASSERT_EQ(r.status, "ok");
-      if (!r.matches.empty() && r.matches[0].name == "structure" + std::to_string(m) && r.matches[0].accepted) {
+      if (!r.matches.empty() && r.matches[0].name == "structure" + std::to_string(m) &&
+          r.matches[0].accepted) {
         ++correct;
         // The reported camera projects the model onto the first view's observations.
         const RecognitionMatch& best = r.matches[0];
-        EXPECT_LT((best.camera - q.cameras[0] * best.transform3d).norm(), 1e-9 * best.camera.norm());
+        EXPECT_LT((best.camera - q.cameras[0] * best.transform3d).norm(),
+                  1e-9 * best.camera.norm());
       }
       for (size_t k = 1; k < r.matches.size(); ++k) false_alarms += r.matches[k].accepted;
     }
@@ -178,7 +190,8 @@ TEST(SpaceIndex, AnAbsentStructureIsNotAccepted) {
   int false_alarms = 0;
   for (int t = 0; t < testing::Trials(4, 1); ++t) {
     const Vector3dList other = RandomStructure(rng, testing::Trials(40, 20));  // not in the index
-    const QueryResult r = lib.index.Query(TwoViewQuery(rng, other, Stratum::projective, 0.5, 0.2, 0.0));
+    const QueryResult r =
+        lib.index.Query(TwoViewQuery(rng, other, Stratum::projective, 0.5, 0.2, 0.0));
     ASSERT_EQ(r.status, "ok");
     for (const auto& m : r.matches) false_alarms += m.accepted;
   }
@@ -211,10 +224,13 @@ TEST(SpaceIndex, SaveLoadRoundTripAndBadInput) {
   // Wrong kinds of input.
   EXPECT_THROW(lib.index.Query(Vector2dList(10, Eigen::Vector2d(1, 2))), std::invalid_argument);
   InvariantIndex fresh(o);
-  EXPECT_THROW(fresh.AddModel("flat", Vector2dList(10, Eigen::Vector2d(1, 2))), std::invalid_argument);
-  EXPECT_THROW(fresh.AddModel("few", Vector3dList(5, Eigen::Vector3d(1, 2, 3))), std::invalid_argument);
+  EXPECT_THROW(fresh.AddModel("flat", Vector2dList(10, Eigen::Vector2d(1, 2))),
+               std::invalid_argument);
+  EXPECT_THROW(fresh.AddModel("few", Vector3dList(5, Eigen::Vector3d(1, 2, 3))),
+               std::invalid_argument);
   InvariantIndex plane;
-  EXPECT_THROW(plane.AddModel("solid", Vector3dList(10, Eigen::Vector3d(1, 2, 3))), std::invalid_argument);
+  EXPECT_THROW(plane.AddModel("solid", Vector3dList(10, Eigen::Vector3d(1, 2, 3))),
+               std::invalid_argument);
   SpaceQuery bad = q;
   bad.cameras.clear();
   EXPECT_THROW(lib.index.Query(bad), std::invalid_argument);

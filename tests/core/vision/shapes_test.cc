@@ -1,6 +1,5 @@
 // Line segments and ellipses (stratview::vision) on synthetic images with known geometry.
 #include "stratview/vision/shapes.h"
-#include "stratview/vision/image_features.h"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +9,7 @@
 #include <vector>
 
 #include "stratview/base/random.h"
+#include "stratview/vision/image_features.h"
 
 namespace stratview::vision {
 namespace {
@@ -46,7 +46,8 @@ TEST(EllipseConic, HoldsTheEllipsePointsAndIsNegativeInside) {
     EXPECT_NEAR(C.norm(), 1.0, 1e-12);
     EXPECT_NEAR((C - C.transpose()).norm(), 0.0, 1e-15);
     for (double s = 0; s < 6.28; s += 0.5) {
-      const Eigen::Vector2d p = c + Eigen::Rotation2Dd(th) * Eigen::Vector2d(a * std::cos(s), b * std::sin(s));
+      const Eigen::Vector2d p =
+          c + Eigen::Rotation2Dd(th) * Eigen::Vector2d(a * std::cos(s), b * std::sin(s));
       EXPECT_NEAR(p.homogeneous().dot(C * p.homogeneous()), 0.0, 1e-12);
     }
     EXPECT_LT(c.homogeneous().dot(C * c.homogeneous()), 0);
@@ -59,8 +60,10 @@ TEST(EllipseConic, HoldsTheEllipsePointsAndIsNegativeInside) {
 
 TEST(DetectEllipses, FindsEachEllipseOnceWithItsCentreToSubPixelAccuracy) {
   const int w = 320, h = 240;
-  const std::vector<Ellipse> truth = {{{70.3, 60.7}, 30, 18, 0.4}, {{200.6, 70.2}, 22, 22, 0},
-                                      {{110.1, 170.4}, 40, 14, -0.9}, {{250.8, 170.9}, 16, 10, 1.3}};
+  const std::vector<Ellipse> truth = {{{70.3, 60.7}, 30, 18, 0.4},
+                                      {{200.6, 70.2}, 22, 22, 0},
+                                      {{110.1, 170.4}, 40, 14, -0.9},
+                                      {{250.8, 170.9}, 16, 10, 1.3}};
   // A square and a triangle too: they are not ellipses.
   auto inside = [&](double x, double y) {
     for (const auto& e : truth)
@@ -73,7 +76,8 @@ TEST(DetectEllipses, FindsEachEllipseOnceWithItsCentreToSubPixelAccuracy) {
   ASSERT_EQ(found.size(), truth.size());
   for (const auto& e : truth) {
     double best = 1e9;
-    for (const auto& C : found) best = std::min(best, ((C.inverse() * Eigen::Vector3d::UnitZ()).hnormalized() - e.c).norm());
+    for (const auto& C : found)
+      best = std::min(best, ((C.inverse() * Eigen::Vector3d::UnitZ()).hnormalized() - e.c).norm());
     EXPECT_LT(best, 0.25) << e.c.transpose();
   }
 }
@@ -84,7 +88,9 @@ TEST(DetectSegments, FindsTheEdgesOfPolygons) {
   const Eigen::Vector2d c(160.3, 120.6);
   const double th = 0.3;
   std::vector<Eigen::Vector2d> v;
-  for (int k = 0; k < 4; ++k) v.push_back(c + Eigen::Rotation2Dd(th + k * M_PI / 2) * Eigen::Vector2d(30 * std::sqrt(2.0), 0));
+  for (int k = 0; k < 4; ++k)
+    v.push_back(c +
+                Eigen::Rotation2Dd(th + k * M_PI / 2) * Eigen::Vector2d(30 * std::sqrt(2.0), 0));
   auto inside = [&](double x, double y) {
     const Eigen::Vector2d q = Eigen::Rotation2Dd(-th - M_PI / 4) * (Eigen::Vector2d(x, y) - c);
     return std::abs(q.x()) <= 30 && std::abs(q.y()) <= 30;
@@ -97,9 +103,11 @@ TEST(DetectSegments, FindsTheEdgesOfPolygons) {
     const Eigen::Vector2d p = v[static_cast<size_t>(k)], q = v[static_cast<size_t>((k + 1) % 4)];
     double best = 1e9;
     for (const auto& s : segs) {
-      const Eigen::Vector3d l = Eigen::Vector3d(s(0), s(1), 1).cross(Eigen::Vector3d(s(2), s(3), 1));
+      const Eigen::Vector3d l =
+          Eigen::Vector3d(s(0), s(1), 1).cross(Eigen::Vector3d(s(2), s(3), 1));
       const double n = l.head<2>().norm();
-      best = std::min(best, std::max(std::abs(l.dot(p.homogeneous())), std::abs(l.dot(q.homogeneous()))) / n);
+      best = std::min(
+          best, std::max(std::abs(l.dot(p.homogeneous())), std::abs(l.dot(q.homogeneous()))) / n);
     }
     EXPECT_LT(best, 1.0) << "edge " << k;
   }
@@ -110,8 +118,11 @@ TEST(ImageFeaturePoints, VerticesOnceAndEllipseCentresAtTheAffineLevelOnly) {
   const int w = 320, h = 240;
   const Ellipse e{{230.4, 80.6}, 28, 16, 0.5};
   // An axis-aligned rectangle [60.2, 140.7] × [50.3, 110.9] and the ellipse.
-  const std::vector<Eigen::Vector2d> vertices = {{60.2, 50.3}, {140.7, 50.3}, {140.7, 110.9}, {60.2, 110.9}};
-  auto inside = [&](double x, double y) { return e.Inside(x, y) || (x >= 60.2 && x <= 140.7 && y >= 50.3 && y <= 110.9); };
+  const std::vector<Eigen::Vector2d> vertices = {
+      {60.2, 50.3}, {140.7, 50.3}, {140.7, 110.9}, {60.2, 110.9}};
+  auto inside = [&](double x, double y) {
+    return e.Inside(x, y) || (x >= 60.2 && x <= 140.7 && y >= 50.3 && y <= 110.9);
+  };
   const auto img = Render(w, h, inside);
   auto nearest = [](const Vector2dList& pts, const Eigen::Vector2d& p, int* count) {
     double best = 1e9;
