@@ -249,13 +249,19 @@ TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
   }
 }
 
+// Eight views of one zero-skew, square-pixel camera (focal length about f) and `points` tracks
+// with σ px noise, in a random projective frame.
+std::pair<Eigen::Matrix3d, Scene> EightViews(Random& rng, double f, int points, double sigma) {
+  const Eigen::Matrix3d A = ZeroSkewSquare(rng, f);
+  Matrix34dList P;
+  for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
+  return {A, Distort(rng, P, points, sigma)};
+}
+
 TEST(SelfCalibrate, NoisyConstantIntrinsicsStayNearTheTruthAndTheProjectiveFit) {
   Random rng(509);
   for (int trial = 0; trial < testing::Trials(5, 1); ++trial) {
-    const Eigen::Matrix3d A = ZeroSkewSquare(rng, 1000);
-    Matrix34dList P;
-    for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
-    const Scene s = Distort(rng, P, 100, 0.5);
+    const auto [A, s] = EightViews(rng, 1000, 100, 0.5);
     SelfCalibrationOptions o;
     o.modulus.num_starts = o.modulus.min_starts_noisy = testing::Trials(1000);
     const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
@@ -267,10 +273,7 @@ TEST(SelfCalibrate, NoisyConstantIntrinsicsStayNearTheTruthAndTheProjectiveFit) 
 
 TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
   Random rng(519);
-  const Eigen::Matrix3d A = ZeroSkewSquare(rng, 1000);
-  Matrix34dList P;
-  for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
-  const Scene s = Distort(rng, P, 150, 0.5);
+  const auto [A, s] = EightViews(rng, 1000, 150, 0.5);
   SelfCalibrationOptions o;
   o.modulus.num_starts = o.modulus.min_starts_noisy = 200;
   const SelfCalibrationResult all = SelfCalibrate(s.projective, s.Xp, s.obs, o);
@@ -297,10 +300,7 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
 TEST(SelfCalibrate, ScreenedHypothesesReachTheFitOfTheExhaustiveSearch) {
   Random rng(523);
   for (int trial = 0; trial < testing::Trials(3, 1); ++trial) {
-    const Eigen::Matrix3d A = ZeroSkewSquare(rng, 900);
-    Matrix34dList P;
-    for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
-    const Scene s = Distort(rng, P, 120, 0.5);
+    const auto [A, s] = EightViews(rng, 900, 120, 0.5);
     SelfCalibrationOptions fast;
     SelfCalibrationOptions full;
     full.verified_modulus_starts = 0;
