@@ -794,7 +794,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         const auto twin = std::find_if(refined.begin(), refined.end(),
                                        [&](size_t j) { return same_minimum(screened[j], f); });
         // Beyond twice the lowest screened RMS: another basin, which does not win.
-        const bool far = f.ba.final_rms > 2.0 * fits[order[0]].ba.final_rms;
+        const bool far = f.ba.final_rms > 2.0 * screened[order[0]].ba.final_rms;
         if (twin != refined.end() || far ||
             static_cast<int>(refined.size()) >= options.hypotheses_refined) {
           f.valid = false;
