@@ -178,6 +178,105 @@ MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dL
   return out;
 }
 
+void Subproblem(const std::vector<int>& subset, const Vector4dList& X,
+                const std::vector<Observation>& obs, Vector4dList* Xs,
+                std::vector<Observation>* obs_s) {
+  std::vector<int> at(X.size(), -1);
+  for (int p : subset) at[p] = static_cast<int>(Xs->size()), Xs->push_back(X[p]);
+  for (const auto& o : obs)
+    if (at[o.point] >= 0) obs_s->push_back({o.camera, at[o.point], o.x});
+}
+
+std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
+                                     const MetricBundleOptions& general,
+                                     const std::vector<HypothesisStart>& starts,
+                                     const Matrix34dList& Ps, const Vector4dList& Xs,
+                                     const std::vector<Observation>& obs_s, int n,
+                                     std::vector<std::string>* notes) {
+  std::vector<MetricFit> fits(starts.size());
+  notes->assign(starts.size(), "");
+  // Screening (more hypotheses than hypotheses_refined): each hypothesis adjusted for at most
+  // screen_iterations on at most screen_points_per_view tracks per view; the hypotheses_refined
+  // lowest screened RMS (distinct minima within twice the lowest) are then adjusted to
+  // convergence on the working set, the others are not fitted.
+  const bool screen = options.hypotheses_refined > 0 &&
+                      static_cast<int>(starts.size()) > options.hypotheses_refined;
+  MetricBundleOptions first = general;
+  Vector4dList Xss;  // the screening set: at most screen_points_per_view tracks per view
+  std::vector<Observation> obs_ss;
+  if (screen) {
+    first.max_iterations = options.screen_iterations;
+    Subproblem(
+        CalibrationSubset(n, static_cast<int>(Xs.size()), obs_s, options.screen_points_per_view),
+        Xs, obs_s, &Xss, &obs_ss);
+  }
+  for (size_t h = 0; h < starts.size(); ++h) {
+    MetricFit& f = fits[h];
+    f.problem =
+        screen ? CompactProblem(starts[h].H, Xss, obs_ss) : CompactProblem(starts[h].H, Xs, obs_s);
+    f.options = general;
+    f.rung = "general";
+    if (f.problem.obs.empty()) continue;
+    try {
+      f.ba = BundleAdjustMetric(starts[h].cameras, f.problem.X3, f.problem.obs, first);
+    } catch (const std::invalid_argument& e) {
+      (*notes)[h] = e.what();
+      continue;
+    }
+    (*notes)[h] = "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms);
+    if (!ValidIntrinsics(f.ba)) {
+      (*notes)[h] += " (rejected: degenerate intrinsics)";
+      continue;
+    }
+    f.valid = true;
+  }
+  if (screen) {
+    std::vector<size_t> order;
+    for (size_t h = 0; h < starts.size(); ++h)
+      if (fits[h].valid) order.push_back(h);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return fits[a].ba.final_rms < fits[b].ba.final_rms;
+    });
+    const std::vector<MetricFit> screened = fits;
+    // Screened fits at one minimum (RMS within 1e-4, focal length within 1e-3, relative) are
+    // refined once.
+    std::vector<size_t> refined;
+    auto same_minimum = [&](const MetricFit& a, const MetricFit& b) {
+      return std::abs(a.ba.final_rms - b.ba.final_rms) <= 1e-4 * a.ba.final_rms &&
+             std::abs(a.ba.A[0](0, 0) - b.ba.A[0](0, 0)) <= 1e-3 * std::abs(a.ba.A[0](0, 0));
+    };
+    for (size_t k = 0; k < order.size(); ++k) {
+      MetricFit& f = fits[order[k]];
+      const auto twin = std::find_if(refined.begin(), refined.end(),
+                                     [&](size_t j) { return same_minimum(screened[j], f); });
+      // Beyond twice the lowest screened RMS: another basin, which does not win.
+      const bool far = f.ba.final_rms > 2.0 * screened[order[0]].ba.final_rms;
+      if (twin != refined.end() || far ||
+          static_cast<int>(refined.size()) >= options.hypotheses_refined) {
+        f.valid = false;
+        (*notes)[order[k]] += twin != refined.end()
+                                  ? " (screened: the minimum of " + starts[*twin].label + ")"
+                                  : " (screened out)";
+        continue;
+      }
+      refined.push_back(order[k]);
+      const int done = f.ba.iterations;
+      (*notes)[order[k]] =
+          "screened " + (*notes)[order[k]] + " in " + std::to_string(done) + " iterations";
+      try {
+        f = RefitOn(f, Ps, Xs, obs_s);
+      } catch (const std::invalid_argument& e) {
+        f.valid = false;
+        (*notes)[order[k]] += std::string(", then ") + e.what();
+        continue;
+      }
+      (*notes)[order[k]] += ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
+                            (f.valid ? "" : " (rejected: degenerate intrinsics)");
+    }
+  }
+  return fits;
+}
+
 // A start for a rung: the cameras (principal point moved to `pp` when given), points and
 // distortion of a previous fit.
 MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,

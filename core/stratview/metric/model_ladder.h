@@ -64,6 +64,28 @@ bool ValidIntrinsics(const MetricBundleResult& b);
 // std::invalid_argument when the adjustment does.
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
                   const std::vector<Observation>& observations);
+// The points of `subset` (indices into X) and their observations, renumbered, appended to
+// Xs / obs_s.
+void Subproblem(const std::vector<int>& subset, const Vector4dList& X,
+                const std::vector<Observation>& obs, Vector4dList* Xs,
+                std::vector<Observation>* obs_s);
+// A metric hypothesis: the homography from the projective frame, its metric cameras, a label.
+struct HypothesisStart {
+  Eigen::Matrix4d H;
+  Matrix34dList cameras;
+  std::string label;
+};
+// The general fit of every hypothesis on the working set (Xs, obs_s in the frame of Ps): each
+// adjusted to convergence, or — with more than options.hypotheses_refined of them — screened
+// (options.screen_iterations on ≤ options.screen_points_per_view tracks per view) and only the
+// best distinct minima within twice the lowest screened RMS refined on the working set; the
+// others are returned invalid. notes[h] says what happened to hypothesis h.
+std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
+                                     const MetricBundleOptions& general,
+                                     const std::vector<HypothesisStart>& starts,
+                                     const Matrix34dList& Ps, const Vector4dList& Xs,
+                                     const std::vector<Observation>& obs_s, int n,
+                                     std::vector<std::string>* notes);
 // Metric BA under `bo` started from a previous fit's cameras (principal point moved to `pp` when
 // given), points and distortion; valid if it succeeded with valid intrinsics.
 MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,

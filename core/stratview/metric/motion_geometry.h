@@ -4,6 +4,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "stratview/base/types.h"
 
@@ -22,5 +25,21 @@ struct MotionGeometry {
 
 // significant_deg: rotations below this angle do not count for the axis spread.
 MotionGeometry AnalyseMotion(const Matrix34dList& metric, double significant_deg);
+
+// Orbital (turntable) motion seen projectively (n ≥ 6 centres, the 4 × n matrix of their unit
+// homogeneous vectors): coplanar (σ4/σ1 < 1e-3, not collinear) and on a proper conic (σ6/σ1 <
+// 1e-3 in whitened plane coordinates). The modulus constraint is then degenerate. `values`: the
+// ratios tested, for the stage report.
+struct ProjectiveOrbit {
+  bool orbital = false;
+  std::vector<std::pair<std::string, double>> values;
+};
+ProjectiveOrbit TestProjectiveOrbit(const Eigen::MatrixXd& centres);
+
+// The largest angle (degrees) between the images of the rotation axes — the real eigenvectors of
+// the infinity homographies, image coordinates divided by `scale` so that angles are roughly
+// metric — skipping rotations below significant_deg; −1 when no axis is defined.
+double ImageRotationAxisSpread(const std::vector<Eigen::Matrix3d>& Hinf, double scale,
+                               double significant_deg);
 
 }  // namespace stratview::ladder_internal

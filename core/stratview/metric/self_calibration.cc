@@ -1,12 +1,10 @@
 #include "stratview/metric/self_calibration.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <sstream>
 
 #include "stratview/affine/affine_calibration.h"
@@ -26,9 +24,6 @@ namespace stratview {
 using namespace ladder_internal;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-double Deg(double rad) { return rad * 180.0 / kPi; }
 
 double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
                        const std::vector<Observation>& obs) {
@@ -342,42 +337,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     // Orbital (turntable) motion is visible projectively: coplanar centres on a conic. The
     // modulus constraint is then degenerate (a family of planes satisfies it).
     if (n >= 6) {
-      const Eigen::Vector4d sv4 = svd.singularValues();
-      const double planarity = sv4(3) / sv4(0);
-      s.values.push_back({"centres σ4/σ1 (coplanarity)", planarity});
-      const double collinearity = sv4(2) / sv4(0);
-      if (planarity < 1e-3 && collinearity > 1e-2) {  // coplanar, not collinear
-        Eigen::JacobiSVD<Eigen::MatrixXd> full(Cm, Eigen::ComputeFullU);
-        const Eigen::Matrix<double, 4, 3> U3 = full.matrixU().leftCols<3>();
-        // Plane coordinates, whitened (a projective change of frame that conditions the fit).
-        std::vector<Eigen::Vector3d> pc(n);
-        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-        for (int i = 0; i < n; ++i)
-          pc[i] = (U3.transpose() * Cm.col(i)).normalized(), M += pc[i] * pc[i].transpose();
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> wes(M / n);
-        const Eigen::Matrix3d W =
-            wes.eigenvectors() *
-            wes.eigenvalues().cwiseMax(1e-300).cwiseSqrt().cwiseInverse().asDiagonal() *
-            wes.eigenvectors().transpose();
-        Eigen::MatrixXd Q(n, 6);
-        for (int i = 0; i < n; ++i) {
-          const Eigen::Vector3d c = (W * pc[i]).normalized();
-          Q.row(i) << c(0) * c(0), c(0) * c(1), c(1) * c(1), c(0) * c(2), c(1) * c(2), c(2) * c(2);
-        }
-        Eigen::JacobiSVD<Eigen::MatrixXd> cs(Q, Eigen::ComputeFullV);
-        const double conic = cs.singularValues()(5) / cs.singularValues()(0);
-        const Eigen::VectorXd q = cs.matrixV().col(5);
-        Eigen::Matrix3d C;
-        C << q(0), q(1) / 2, q(3) / 2, q(1) / 2, q(2), q(4) / 2, q(3) / 2, q(4) / 2, q(5);
-        const Eigen::Vector3d ce = Eigen::JacobiSVD<Eigen::Matrix3d>(C).singularValues();
-        const bool proper = ce(2) > 1e-3 * ce(0);  // not a line pair
-        s.values.push_back({"centres on a conic (σ6/σ1)", conic});
-        s.values.push_back({"conic properness (σ3/σ1)", ce(2) / ce(0)});
-        if (conic < 1e-3 && proper) {
-          s.status = "critical";
-          s.detail = "coplanar optical centres on a conic: orbital (turntable) motion";
-          res.orbital_projective = true;
-        }
+      const ProjectiveOrbit orbit = TestProjectiveOrbit(Cm);
+      s.values.insert(s.values.end(), orbit.values.begin(), orbit.values.end());
+      if (orbit.orbital) {
+        s.status = "critical";
+        s.detail = "coplanar optical centres on a conic: orbital (turntable) motion";
+        res.orbital_projective = true;
       }
     }
     res.stages.push_back(s);
@@ -488,40 +453,13 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     // Parallel rotation axes are visible before calibration: the real eigenvectors of the
     // H∞1i (the images of the axes) coincide. Compared as rays after scaling by the image size,
     // so that angles are roughly metric. Noisy data then still get the family treatment.
-    double axis_spread = -1.0;
-    if (!planes.empty()) {
-      const double scale = pp_guess.empty() ? 1.0 : std::max(1.0, pp_guess[0].norm());
-      std::vector<Eigen::Vector3d> axes;
-      for (const auto& Hm : InfinityHomographiesFromFirst(can, planes[0].first)) {
-        const double d = Hm.determinant();
-        if (!(std::abs(d) > 0.0)) continue;
-        Eigen::EigenSolver<Eigen::Matrix3d> es(Hm / std::cbrt(d));
-        int best = -1;
-        double gap = std::numeric_limits<double>::infinity();
-        for (int k = 0; k < 3; ++k) {
-          const std::complex<double> l = es.eigenvalues()(k);
-          const double g = std::abs(l.imag()) + std::abs(l.real() - 1.0);
-          if (std::abs(l.imag()) < 1e-9 * std::abs(l) && g < gap) gap = g, best = k;
-        }
-        if (best < 0) continue;
-        Eigen::Vector3d v = es.eigenvectors().col(best).real();
-        v.head<2>() /= scale;
-        // A rotation by a tiny angle has no well-defined axis: skip it.
-        const Eigen::Vector3cd ev = es.eigenvalues();
-        double max_imag = 0.0;
-        for (int k = 0; k < 3; ++k) max_imag = std::max(max_imag, std::abs(ev(k).imag()));
-        if (max_imag < std::sin(options.near_critical_deg * kPi / 180.0)) continue;
-        axes.push_back(v.normalized());
-      }
-      if (axes.size() >= 1) {
-        axis_spread = 0.0;
-        for (size_t a = 0; a < axes.size(); ++a)
-          for (size_t b = a + 1; b < axes.size(); ++b)
-            axis_spread = std::max(axis_spread,
-                                   Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
-        if (axis_spread < options.near_critical_deg) copt.family_dimension = 2;
-      }
-    }
+    const double axis_spread =
+        planes.empty()
+            ? -1.0
+            : ImageRotationAxisSpread(InfinityHomographiesFromFirst(can, planes[0].first),
+                                      pp_guess.empty() ? 1.0 : std::max(1.0, pp_guess[0].norm()),
+                                      options.near_critical_deg);
+    if (axis_spread >= 0.0 && axis_spread < options.near_critical_deg) copt.family_dimension = 2;
     for (size_t k = 0; k < planes.size(); ++k) {
       CalibrationResult cal;
       try {
@@ -717,12 +655,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     const bool subsampled = subset.size() < X.size();
     Vector4dList Xs;
     std::vector<Observation> obs_s;
-    {
-      std::vector<int> at(X.size(), -1);
-      for (int p : subset) at[p] = static_cast<int>(Xs.size()), Xs.push_back(X[p]);
-      for (const auto& o : observations)
-        if (at[o.point] >= 0) obs_s.push_back({o.camera, at[o.point], o.x});
-    }
+    Subproblem(subset, X, observations, &Xs, &obs_s);
     const double projective_rms_s =
         subsampled ? ReprojectionRms(Ps, Xs, obs_s) : res.projective_rms;
     StageReport s{"metric refinement",
@@ -734,90 +667,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                   {}};
     double best = std::numeric_limits<double>::infinity();
     std::ostringstream tried;
-    std::vector<MetricFit> fits(hyps.size());
-    // Screening (more hypotheses than hypotheses_refined): each hypothesis adjusted for at most
-    // screen_iterations on at most screen_points_per_view tracks per view; the hypotheses_refined
-    // lowest screened RMS (distinct minima within twice the lowest) are then adjusted to
-    // convergence on the working set, the others are not fitted.
-    const bool screen = options.hypotheses_refined > 0 &&
-                        static_cast<int>(hyps.size()) > options.hypotheses_refined;
-    MetricBundleOptions first = general;
-    Vector4dList Xss;  // the screening set: at most screen_points_per_view tracks per view
-    std::vector<Observation> obs_ss;
-    if (screen) {
-      first.max_iterations = options.screen_iterations;
-      std::vector<int> at(Xs.size(), -1);
-      for (int p :
-           CalibrationSubset(n, static_cast<int>(Xs.size()), obs_s, options.screen_points_per_view))
-        at[p] = static_cast<int>(Xss.size()), Xss.push_back(Xs[p]);
-      for (const auto& o : obs_s)
-        if (at[o.point] >= 0) obs_ss.push_back({o.camera, at[o.point], o.x});
-    }
-    std::vector<std::string> notes(hyps.size());
-    for (size_t h = 0; h < hyps.size(); ++h) {
-      MetricFit& f = fits[h];
-      f.problem =
-          screen ? CompactProblem(hyps[h].H, Xss, obs_ss) : CompactProblem(hyps[h].H, Xs, obs_s);
-      f.options = general;
-      f.rung = "general";
-      if (f.problem.obs.empty()) continue;
-      try {
-        f.ba = BundleAdjustMetric(hyps[h].cameras, f.problem.X3, f.problem.obs, first);
-      } catch (const std::invalid_argument& e) {
-        notes[h] = e.what();
-        continue;
-      }
-      notes[h] = "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms);
-      if (!ValidIntrinsics(f.ba)) {
-        notes[h] += " (rejected: degenerate intrinsics)";
-        continue;
-      }
-      f.valid = true;
-    }
-    if (screen) {
-      std::vector<size_t> order;
-      for (size_t h = 0; h < hyps.size(); ++h)
-        if (fits[h].valid) order.push_back(h);
-      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-        return fits[a].ba.final_rms < fits[b].ba.final_rms;
-      });
-      const std::vector<MetricFit> screened = fits;
-      // Screened fits at one minimum (RMS within 1e-4, focal length within 1e-3, relative) are
-      // refined once.
-      std::vector<size_t> refined;
-      auto same_minimum = [&](const MetricFit& a, const MetricFit& b) {
-        return std::abs(a.ba.final_rms - b.ba.final_rms) <= 1e-4 * a.ba.final_rms &&
-               std::abs(a.ba.A[0](0, 0) - b.ba.A[0](0, 0)) <= 1e-3 * std::abs(a.ba.A[0](0, 0));
-      };
-      for (size_t k = 0; k < order.size(); ++k) {
-        MetricFit& f = fits[order[k]];
-        const auto twin = std::find_if(refined.begin(), refined.end(),
-                                       [&](size_t j) { return same_minimum(screened[j], f); });
-        // Beyond twice the lowest screened RMS: another basin, which does not win.
-        const bool far = f.ba.final_rms > 2.0 * screened[order[0]].ba.final_rms;
-        if (twin != refined.end() || far ||
-            static_cast<int>(refined.size()) >= options.hypotheses_refined) {
-          f.valid = false;
-          notes[order[k]] += twin != refined.end()
-                                 ? " (screened: the minimum of " + hyps[*twin].label + ")"
-                                 : " (screened out)";
-          continue;
-        }
-        refined.push_back(order[k]);
-        const int done = f.ba.iterations;
-        notes[order[k]] =
-            "screened " + notes[order[k]] + " in " + std::to_string(done) + " iterations";
-        try {
-          f = RefitOn(f, Ps, Xs, obs_s);
-        } catch (const std::invalid_argument& e) {
-          f.valid = false;
-          notes[order[k]] += std::string(", then ") + e.what();
-          continue;
-        }
-        notes[order[k]] += ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
-                           (f.valid ? "" : " (rejected: degenerate intrinsics)");
-      }
-    }
+    std::vector<HypothesisStart> starts;
+    for (const auto& h : hyps) starts.push_back({h.H, h.cameras, h.label});
+    std::vector<std::string> notes;
+    std::vector<MetricFit> fits = FitHypotheses(options, general, starts, Ps, Xs, obs_s, n, &notes);
     for (size_t h = 0; h < hyps.size(); ++h) {
       tried << (h ? "; " : "") << hyps[h].label << ": " << notes[h];
       if (fits[h].valid && fits[h].ba.final_rms < best)
