@@ -10,6 +10,7 @@
 #include <set>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
 
 namespace stratview::colmap {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/projective/plane_homography.h"
 #include "stratview/projective/two_view.h"
 

@@ -7,6 +7,7 @@
 
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/camera/camera.h"
 
@@ -28,7 +29,7 @@ Eigen::Vector2d AffineEpipoleRatios(const Eigen::Matrix3d& H23, const Eigen::Vec
   A.col(0) = e_N31;
   A.col(1) = -e_N32;
   CheckFinite(A, "epipoles");
-  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
   STRATVIEW_CHECK(svd.singularValues()(1) > 1e-9 * svd.singularValues()(0),
                   "e31 ∥ e32: collinear camera centres, the epipole ratios are not determined");
   return svd.solve(H23 * e_N21);
@@ -82,7 +83,7 @@ Eigen::Matrix3d HomographyFromPlane(const Matrix3x4d& Pi, const Matrix3x4d& Pj,
   CheckCameraMatrix(Pj, "Pj");
   CheckFinite(plane, "plane");
   STRATVIEW_CHECK(plane.norm() > 0.0, "plane is the zero vector");
-  Eigen::JacobiSVD<Eigen::Matrix<double, 1, 4>> svd(plane.transpose(), Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(plane.transpose(), Eigen::ComputeFullV);
   const Eigen::Matrix<double, 4, 3> N = svd.matrixV().rightCols<3>();  // basis of the plane
   const Eigen::Matrix3d B = Pi * N;
   STRATVIEW_CHECK(InverseConditionNumber(B) > 1e-12,

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 
 namespace stratview {
 

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 
 namespace stratview {

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/invariants/primitives.h"
 
@@ -60,7 +61,7 @@ double Det3(const Eigen::Matrix3Xd& M, int i, int j, int k) {
 // Cross ratio of four collinear (dual: concurrent) unit vectors, eq. (13) ordering.
 double CrossRatioConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o,
                              const char* what, const char* relation) {
-  Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(M, Eigen::ComputeFullU);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullU);
   const Eigen::Vector3d s = svd.singularValues();
   STRATVIEW_CHECK(s(1) > o.degenerate_tolerance * s(0), "the four " << what << " coincide");
   STRATVIEW_CHECK(s(2) <= o.max_noncollinearity * s(1), "the four "

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/invariants/plane.h"
 
@@ -63,7 +64,7 @@ void CheckNoThreeCollinear(const Eigen::Matrix4Xd& M, const SpaceInvariantOption
       for (int k = j + 1; k < M.cols(); ++k) {
         Eigen::Matrix<double, 4, 3> S;
         S << M.col(i), M.col(j), M.col(k);
-        Eigen::JacobiSVD<Eigen::Matrix<double, 4, 3>> svd(S);
+        Eigen::JacobiSVD<Eigen::MatrixXd> svd(S);
         STRATVIEW_CHECK(svd.singularValues()(2) > o.degenerate_tolerance,
                         "points " << i << ", " << j << ", " << k
                                   << " are collinear (degenerate configuration)");
@@ -178,7 +179,7 @@ namespace {
 // dependent. All lines of one invariant must share the conditioning (one diagonal map of space).
 Eigen::Matrix<double, 2, 4> Orthonormal(const Eigen::Matrix<double, 4, 2>& Mc, int index,
                                         const SpaceInvariantOptions& o) {
-  Eigen::JacobiSVD<Eigen::Matrix<double, 4, 2>> svd(Mc, Eigen::ComputeFullU);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Mc, Eigen::ComputeFullU);
   STRATVIEW_CHECK(svd.singularValues()(1) > o.degenerate_tolerance * svd.singularValues()(0),
                   "line " << index << ": its two vectors coincide (not a line)");
   return svd.matrixU().leftCols<2>().transpose();
@@ -198,7 +199,7 @@ SpaceLine LineAsPoints(const SpaceLine& line, LineRepresentation representation)
   P.row(0) = line.a.transpose();
   P.row(1) = line.b.transpose();
   CheckFinite(P, "line");
-  Eigen::JacobiSVD<Eigen::Matrix<double, 2, 4>> svd(P, Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(P, Eigen::ComputeFullV);
   STRATVIEW_CHECK(svd.singularValues()(1) > 1e-12 * svd.singularValues()(0),
                   "the two planes of a line coincide");
   return SpaceLine{svd.matrixV().col(2), svd.matrixV().col(3)};
@@ -332,7 +333,7 @@ Transversals FourLineTransversals(const std::vector<SpaceLine>& lines, LineRepre
         Plucker(Eigen::Vector4d(P[i].row(0).transpose()), Eigen::Vector4d(P[i].row(1).transpose()));
     A.row(i) = (W * Li).transpose();
   }
-  Eigen::JacobiSVD<Eigen::Matrix<double, 4, 6>> svd(A, Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   STRATVIEW_CHECK(svd.singularValues()(3) > 1e-9 * svd.singularValues()(0),
                   "the four lines lie on one regulus: infinitely many transversals");
   const Eigen::Matrix<double, 6, 1> N1 = svd.matrixV().col(4), N2 = svd.matrixV().col(5);
@@ -374,7 +375,7 @@ Transversals FourLineTransversals(const std::vector<SpaceLine>& lines, LineRepre
       Eigen::Matrix<std::complex<double>, 4, 2> S;
       S.col(0) = Td * P[i].row(0).transpose().cast<std::complex<double>>();
       S.col(1) = Td * P[i].row(1).transpose().cast<std::complex<double>>();
-      Eigen::JacobiSVD<Eigen::Matrix<std::complex<double>, 4, 2>> s2(S, Eigen::ComputeFullV);
+      Eigen::JacobiSVD<Eigen::MatrixXcd> s2(S, Eigen::ComputeFullV);
       const Eigen::Matrix<std::complex<double>, 2, 1> ab = s2.matrixV().col(1);
       X[i] = ab(0) * P[i].row(0).transpose().cast<std::complex<double>>() +
              ab(1) * P[i].row(1).transpose().cast<std::complex<double>>();
@@ -388,7 +389,7 @@ Transversals FourLineTransversals(const std::vector<SpaceLine>& lines, LineRepre
 
 double CrossRatioSpace(const Vector4dList& X, const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 4);
-  Eigen::JacobiSVD<Eigen::Matrix4Xd> svd(M, Eigen::ComputeFullU);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullU);
   STRATVIEW_CHECK(svd.singularValues()(2) <= 1e-6 * svd.singularValues()(0),
                   "the four points are not collinear");
   const Eigen::Matrix<double, 2, 4> G = svd.matrixU().leftCols<2>().transpose();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/invariants/space.h"
 
@@ -39,7 +40,7 @@ Structure AffineStructure(const Vector4dList& points, const Eigen::Vector4d& pi)
   // H⁻ᵀ π ∼ e4 ⇔ πᵀ H⁻¹ ∼ e4ᵀ ⇔ the last row of H is πᵀ (up to scale); complete to a basis.
   Eigen::Matrix4d H;
   const Eigen::Vector4d p = pi.normalized();
-  Eigen::JacobiSVD<Eigen::Matrix<double, 1, 4>> svd(p.transpose(), Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(p.transpose(), Eigen::ComputeFullV);
   H.topRows<3>() = svd.matrixV().rightCols<3>().transpose();
   H.row(3) = p.transpose();
   Structure s{Stratum::affine, {}};

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/camera/camera.h"
 #include "stratview/projective/multi_view.h"
@@ -184,7 +185,7 @@ ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matr
     const Eigen::Matrix<double, 4, 3> S =
         (Eigen::Matrix<double, 4, 3>() << Xq.normalized(), C1.normalized(), C2.normalized())
             .finished();
-    Eigen::JacobiSVD<Eigen::Matrix<double, 4, 3>> svd(S);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(S);
     t.conditioning = svd.singularValues()(2) / svd.singularValues()(0);
     if (t.conditioning < min_conditioning) {
       t.degenerate = true;

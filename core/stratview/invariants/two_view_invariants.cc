@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/invariants/plane.h"
 #include "stratview/projective/plane_homography.h"
@@ -240,7 +241,7 @@ Eigen::Vector4d PlaneThrough(const Eigen::Vector4d& a, const Eigen::Vector4d& b,
                              const Eigen::Vector4d& c) {
   Eigen::Matrix<double, 3, 4> S;
   S << a.normalized().transpose(), b.normalized().transpose(), c.normalized().transpose();
-  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 4>> svd(S);
+  Eigen::JacobiSVD<Matrix3x4d> svd(S);
   STRATVIEW_CHECK(svd.singularValues()(2) > 1e-10, "three collinear points do not define a plane");
   return NullVector(S);
 }

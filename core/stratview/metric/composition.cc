@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
 #include "stratview/metric/euclidean.h"
 
@@ -28,7 +29,7 @@ Eigen::Vector2d TranslationRatios(const Eigen::Matrix3d& R23, const Eigen::Vecto
   A.col(1) = -t23;
   CheckFinite(A, "translations");
   CheckFinite(t12, "t12");
-  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
   STRATVIEW_CHECK(svd.singularValues()(1) > 1e-9 * svd.singularValues()(0),
                   "t13 ∥ t23: collinear camera centres, the translation ratios are not determined");
   return svd.solve(R23 * t12);

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
 
 namespace stratview {

@@ -6,6 +6,7 @@
 
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/camera/camera.h"
 #include "stratview/projective/reconstruction.h"

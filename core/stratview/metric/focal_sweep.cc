@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
 #include "stratview/projective/multi_view.h"
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
 
 namespace stratview::ladder_internal {

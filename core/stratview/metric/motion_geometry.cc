@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
 
 namespace stratview::ladder_internal {

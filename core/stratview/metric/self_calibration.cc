@@ -10,6 +10,7 @@
 #include "stratview/affine/affine_calibration.h"
 #include "stratview/affine/propagation.h"
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
 #include "stratview/metric/dual_quadric.h"
 #include "stratview/metric/focal_sweep.h"

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/projective/two_view.h"
 
 namespace stratview {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/camera/camera.h"
 #include "stratview/projective/reconstruction.h"

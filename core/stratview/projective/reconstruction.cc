@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/camera/camera.h"
 
@@ -78,7 +79,7 @@ std::optional<Eigen::Vector4d> Triangulate(const Matrix34dList& Ps, const Vector
     if (n > 0.0) d(j) = std::exp2(-std::round(std::log2(n)));
   }
   A = A * d.asDiagonal();
-  const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 4>> svd(A, Eigen::ComputeFullV);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();
   *conditioning = s(0) > 0.0 ? s(2) / s(0) : 0.0;
   if (!(*conditioning > 1e-10)) return std::nullopt;
@@ -118,7 +119,7 @@ Eigen::Vector4d TriangulateCanonicalPair(const Matrix3x4d& P2, const Eigen::Vect
   Eigen::Matrix<double, 3, 2> B;
   B.col(0) = x2;
   B.col(1) = -t;
-  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
   STRATVIEW_CHECK(svd.singularValues()(1) > 1e-12 * svd.singularValues()(0),
                   "degenerate: x2 coincides with the epipole t, the point is not determined");
   const Eigen::Vector2d ba = svd.solve(M * x1);
@@ -194,7 +195,7 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> TriangulateSegment(const Matrix3x4d&
   const Eigen::Vector3d l2 =
       Eigen::Vector3d(s2(0), s2(1), 1).cross(Eigen::Vector3d(s2(2), s2(3), 1)).normalized();
   const Eigen::Vector4d plane = P2.transpose() * l2;
-  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 4>> svd(P1, Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Matrix3x4d> svd(P1, Eigen::ComputeFullV);
   const Eigen::Vector4d C1 = svd.matrixV().col(3);
   const Eigen::Matrix<double, 4, 3> pinv = P1.transpose() * (P1 * P1.transpose()).inverse();
   auto end = [&](const Eigen::Vector2d& x) {

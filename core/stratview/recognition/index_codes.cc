@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include "index_internal.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/invariants/plane.h"
 #include "stratview/invariants/space.h"

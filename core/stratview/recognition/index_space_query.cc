@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "index_internal.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/invariants/space.h"
 #include "stratview/projective/reconstruction.h"

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/base/random.h"
 #include "stratview/invariants/two_view_invariants.h"
@@ -117,7 +118,7 @@ TEST(FourLines, InvariantVectorUnderHomographiesPointsOrPlanes) {
       // The same line as two planes through it.
       Eigen::Matrix<double, 2, 4> S;
       S << l.a.transpose(), l.b.transpose();
-      Eigen::JacobiSVD<Eigen::Matrix<double, 2, 4>> svd(S, Eigen::ComputeFullV);
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(S, Eigen::ComputeFullV);
       planes.push_back({svd.matrixV().col(2), svd.matrixV().col(2) + svd.matrixV().col(3)});
     }
     EXPECT_LE(Rel(FourLineInvariants(M).invariant, r.invariant), 1e-9);
@@ -149,7 +150,7 @@ TEST(FourLines, DegenerateConfigurationsAreNamed) {
   for (const auto& l : L) {
     Eigen::Matrix<double, 2, 4> S;
     S << l.a.transpose(), l.b.transpose();
-    Eigen::JacobiSVD<Eigen::Matrix<double, 2, 4>> svd(S, Eigen::ComputeFullV);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(S, Eigen::ComputeFullV);
     P.push_back({svd.matrixV().col(2), svd.matrixV().col(3)});
   }
   EXPECT_EQ(FourLineInvariants(P, LineRepresentation::planes).configuration,

@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "stratview/base/decompositions.h"
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
 #include "stratview/projective/two_view.h"

@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <limits>
 
+#include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
