@@ -273,7 +273,7 @@ def main(argv=None):
         "Peer focal lengths are the median over the 45 pairs; they give no rotations. "
         "stratview's time is the projective reconstruction + the upgrade (self-calibration: "
         "projective BA, plane at infinity, calibration, metric BA of the hypotheses, camera-model "
-        "ladder, focal profile).",
+        "ladder, focal 1σ).",
     ]
     text = "\n".join(lines) + "\n"
     args.out.parent.mkdir(parents=True, exist_ok=True)

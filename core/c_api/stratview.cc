@@ -239,6 +239,10 @@ void sv_upgrade_options_init(sv_upgrade_options* o) {
   o->projective_refine = d.projective_refine ? 1 : 0;
   o->metric_refine = d.metric_refine ? 1 : 0;
   o->max_metric_rms_ratio = d.max_metric_rms_ratio;
+  o->verified_modulus_starts = d.verified_modulus_starts;
+  o->hypotheses_refined = d.hypotheses_refined;
+  o->screen_iterations = d.screen_iterations;
+  o->screen_points_per_view = d.screen_points_per_view;
 }
 
 int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t n_points,
@@ -263,6 +267,10 @@ int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t 
     so.projective_refine = o.projective_refine != 0;
     so.metric_refine = o.metric_refine != 0;
     so.max_metric_rms_ratio = o.max_metric_rms_ratio;
+    so.verified_modulus_starts = o.verified_modulus_starts;
+    so.hypotheses_refined = o.hypotheses_refined;
+    so.screen_iterations = o.screen_iterations;
+    so.screen_points_per_view = o.screen_points_per_view;
     stratview::Matrix34dList Ps;
     for (size_t i = 0; i < n_cameras; ++i) Ps.push_back(CameraFromRowMajor(cameras + 12 * i));
     stratview::Vector4dList X;
@@ -327,6 +335,10 @@ double sv_upgrade_result_metric_rms(const sv_upgrade_result* result) {
 }
 double sv_upgrade_result_projective_rms(const sv_upgrade_result* result) {
   return result ? result->r.projective_rms : -1.0;
+}
+
+double sv_upgrade_result_focal_uncertainty(const sv_upgrade_result* result) {
+  return result ? result->r.focal_uncertainty : -1.0;
 }
 const char* sv_upgrade_result_reason(const sv_upgrade_result* result) {
   return result ? result->r.reason.c_str() : "";

@@ -104,6 +104,14 @@ typedef struct sv_upgrade_options {
   int projective_refine;       /* projective bundle adjustment first (default 1) */
   int metric_refine;           /* metric bundle adjustment last (default 1) */
   double max_metric_rms_ratio; /* metric RMS ≤ ratio · projective RMS + 1e-3 px (default 1.5) */
+  /* The search's budget (C++ SelfCalibrationOptions, same names and defaults): random modulus
+   * starts after the seeded ones once a start verified by metric BA gave a positive definite K
+   * (8); hypotheses adjusted to convergence after screening (2; 0: all of them, unscreened);
+   * screening LM iterations (10) on at most screen_points_per_view tracks per view (20). */
+  int verified_modulus_starts;
+  int hypotheses_refined;
+  int screen_iterations;
+  int screen_points_per_view;
 } sv_upgrade_options;
 
 SV_API void sv_upgrade_options_init(sv_upgrade_options *options);
@@ -131,6 +139,9 @@ SV_API int sv_upgrade_result_point(const sv_upgrade_result *result, size_t j, do
 /* RMS reprojection errors in pixels (−1 without observations). */
 SV_API double sv_upgrade_result_metric_rms(const sv_upgrade_result *result);
 SV_API double sv_upgrade_result_projective_rms(const sv_upgrade_result *result);
+/* Relative 1σ of the focal length (Gauss–Newton at the metric optimum; −1: not computed, e.g.
+ * without observations, on exact data or with a focal prior). */
+SV_API double sv_upgrade_result_focal_uncertainty(const sv_upgrade_result *result);
 /* Why the status is not OK ("" when it is), and the stage report (Markdown); owned by result. */
 SV_API const char *sv_upgrade_result_reason(const sv_upgrade_result *result);
 SV_API const char *sv_upgrade_result_report(const sv_upgrade_result *result);

@@ -215,6 +215,16 @@ void BindSelfCalibration(py::module_& m) {
       "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a,
       "Metric bundle adjustment with every MetricBundleOptions field (intrinsics groups, lens "
       "distortion, focal prior, …).");
+  m.def(
+      "metric_focal_uncertainty",
+      [](const MetricBundleResult& fit, const Array& camera_idx, const Array& point_idx,
+         const Array& xy, const MetricBundleOptions& o) {
+        return MetricFocalUncertainty(fit, ToObservations(camera_idx, point_idx, xy), o);
+      },
+      "fit"_a, "camera_idx"_a, "point_idx"_a, "xy"_a,
+      py::arg_v("options", MetricBundleOptions(), "MetricBundleOptions()"),
+      "Relative 1σ of view 0's focal length at a metric adjustment's optimum (Gauss–Newton, "
+      "points eliminated, scale gauge removed); −1 if f is not refined or not determined.");
   py::class_<SelfCalibrationOptions>(m, "SelfCalibrationOptions",
                                      "Options of the ladder; see the C++ header for every field.")
       .def(py::init<>())

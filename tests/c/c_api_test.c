@@ -162,7 +162,49 @@ static void test_upgrade(void) {
   CHECK(sv_upgrade_result_camera(res, kViews, P, K) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(sv_upgrade_result_metric_rms(res) >= 0.0 && sv_upgrade_result_metric_rms(res) < 1e-4);
   CHECK(strlen(sv_upgrade_result_report(res)) > 0);
+  CHECK(sv_upgrade_result_focal_uncertainty(res) < 1e-9); /* exact data: −1 or ≈ 0 */
   sv_upgrade_result_destroy(res);
+  CHECK(o.hypotheses_refined == 2 && o.screen_iterations == 10 && o.screen_points_per_view == 20 &&
+        o.verified_modulus_starts == 8);
+  {
+    /* Noisy observations (±0.3 px), then the slow search (every hypothesis to convergence,
+     * the modulus search's own stopping rule): the same f within its 1σ, now positive. */
+    static double noisy[4 * kViews * kPoints];
+    double f_fast, f_full, u;
+    memcpy(noisy, obs, sizeof noisy);
+    for (i = 0; i < (size_t)kViews * kPoints; ++i) {
+      noisy[4 * i + 2] += 0.3 * uniform();
+      noisy[4 * i + 3] += 0.3 * uniform();
+    }
+    res = NULL;
+    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
+                     &res) == SV_OK);
+    CHECK(sv_upgrade_result_status(res) == SV_STATUS_OK);
+    CHECK(sv_upgrade_result_camera(res, 0, P, K) == SV_OK);
+    f_fast = K[0];
+    u = sv_upgrade_result_focal_uncertainty(res);
+    CHECK(u > 0.0 && u < 0.01);
+    sv_upgrade_result_destroy(res);
+    o.hypotheses_refined = 0;
+    o.verified_modulus_starts = 0;
+    res = NULL;
+    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
+                     &res) == SV_OK);
+    CHECK(sv_upgrade_result_camera(res, 0, P, K) == SV_OK);
+    f_full = K[0];
+    CHECK(fabs(f_fast - f_full) < u * f_full);
+    sv_upgrade_result_destroy(res);
+    o.hypotheses_refined = 2;
+    o.verified_modulus_starts = 8;
+    o.screen_iterations = 0; /* must be positive */
+    res = NULL;
+    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
+                     &res) == SV_ERROR_INVALID_ARGUMENT &&
+          res == NULL);
+    CHECK(strstr(sv_context_last_error(ctx), "screen_iterations") != NULL);
+    o.screen_iterations = 10;
+  }
+  CHECK(sv_upgrade_result_focal_uncertainty(NULL) == -1.0);
   /* Defaults (NULL options), no points: the modulus constraint alone. */
   res = NULL;
   CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, &res) == SV_OK);

@@ -135,6 +135,37 @@ def test_upgrade_noisy_observations_and_metric_bundle_adjustment():
         sv.bundle_adjust_metric(res.cameras, res.points, *obs)
 
 
+def test_metric_focal_uncertainty_matches_a_profile_of_the_cost():
+    """Gauss–Newton 1σ of f at the metric optimum against two adjustments with f held at
+    f̂(1 ± 2 %): σ = 0.02 / √(Δχ²/2), Δχ² in units of the residual variance."""
+    A, G, P, Q, X, Xq, obs = distorted_scene(78, n=6, npts=60, sigma=0.5)
+    o = sv.MetricBundleOptions()
+    o.zero_skew = True
+    fit = sv.bundle_adjust_metric_with(P, X, *obs, o)
+    u = sv.metric_focal_uncertainty(fit, *obs, o)
+    m = len(obs[0])
+    S = fit.final_rms ** 2 * m
+    dof = 2 * m - (3 * 60 + 6 * 5 - 1 + 4)
+    dchi2 = 0.0
+    for delta in (-0.02, 0.02):
+        cams = []
+        for Ai, R, t in zip(fit.A, fit.R, fit.t):
+            Ad = np.array(Ai) @ np.diag([1 + delta, 1 + delta, 1.0])
+            Ad[:, 2] = np.array(Ai)[:, 2]
+            cams.append(Ad @ np.hstack([R, np.reshape(t, (3, 1))]))
+        held = sv.MetricBundleOptions()
+        held.zero_skew = True
+        held.refine_focal = held.refine_aspect = False
+        b = sv.bundle_adjust_metric_with(cams, fit.points, *obs, held)
+        dchi2 += (b.final_rms ** 2 * m - S) / (S / dof)
+    assert u == pytest.approx(0.02 / np.sqrt(dchi2 / 2), rel=0.05)
+    held = sv.MetricBundleOptions()
+    held.refine_focal = False
+    assert sv.metric_focal_uncertainty(fit, *obs, held) == -1.0
+    with pytest.raises(ValueError, match="out of range"):
+        sv.metric_focal_uncertainty(fit, obs[0], obs[1] + 1000, obs[2], o)
+
+
 def test_upgrade_screened_search_matches_the_exhaustive_one():
     """The default fast path (a few random modulus starts after the dual-quadric and focal-sweep
     seeds; hypotheses screened, one refinement per distinct minimum) and the exhaustive settings

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "stratview/base/ceres_solver.h"
@@ -119,9 +120,21 @@ Matrix34dList MetricBundleResult::Cameras() const {
   return P;
 }
 
-MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector3dList& points,
-                                      const std::vector<Observation>& observations,
-                                      const MetricBundleOptions& options) {
+namespace {
+
+// The parameter blocks and the Ceres problem of a metric adjustment, at the start values.
+struct MetricProblemState {
+  std::vector<size_t> group;  // intrinsics (and distortion) block of each view
+  std::vector<Eigen::Matrix<double, 5, 1>> K;
+  std::vector<Eigen::Matrix<double, 6, 1>> pose;
+  std::vector<Eigen::Vector4d> dist;
+  MetricBundleResult r;  // the start (points are the point blocks)
+  ceres::Problem problem;
+};
+
+void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points,
+                        const std::vector<Observation>& observations,
+                        const MetricBundleOptions& options, MetricProblemState* state) {
   options.Check();
   STRATVIEW_CHECK(!cameras.empty() && !observations.empty(), "no cameras or no observations");
   for (const auto& o : observations) {
@@ -132,10 +145,11 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     CheckFinite(o.x, "observation");
   }
   for (const auto& X : points) CheckFinite(X, "point");
-  MetricBundleResult r;
+  MetricBundleResult& r = state->r;
   const size_t n = cameras.size();
   // Intrinsics block of each view: options.intrinsics_groups, else one shared or one per view.
-  std::vector<size_t> group(n);
+  std::vector<size_t>& group = state->group;
+  group.resize(n);
   size_t blocks = options.shared_intrinsics ? 1 : n;
   if (!options.intrinsics_groups.empty()) {
     STRATVIEW_CHECK(options.intrinsics_groups.size() == n, "intrinsics_groups: one group per view ("
@@ -151,13 +165,16 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     group[i] = !options.intrinsics_groups.empty()
                    ? static_cast<size_t>(options.intrinsics_groups[i])
                    : (options.shared_intrinsics ? 0 : i);
-  std::vector<Eigen::Matrix<double, 5, 1>> K(blocks);
+  auto& K = state->K;
+  K.resize(blocks);
   std::vector<bool> started(blocks, false);
-  std::vector<Eigen::Matrix<double, 6, 1>> pose(n);
+  auto& pose = state->pose;
+  pose.resize(n);
   const size_t nd = blocks;
   STRATVIEW_CHECK(options.initial_distortion.size() <= 1 || options.initial_distortion.size() == n,
                   "initial_distortion: give none, one or one per view");
-  std::vector<Eigen::Vector4d> dist(nd, Eigen::Vector4d::Zero());
+  auto& dist = state->dist;
+  dist.assign(nd, Eigen::Vector4d::Zero());
   for (size_t i = n; i-- > 0;)  // each block starts from the distortion of its first view
     if (!options.initial_distortion.empty())
       dist[group[i]] = options.initial_distortion[options.initial_distortion.size() == 1 ? 0 : i];
@@ -187,7 +204,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   }
   r.initial_rms = Rms(r, observations);
 
-  ceres::Problem problem;
+  ceres::Problem& problem = state->problem;
   ceres::LossFunction* loss =
       options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr;
   const bool pinhole = options.radial_coefficients == 0 && !options.tangential;  // dist stays zero
@@ -220,6 +237,22 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   if (!options.refine_principal_point) fixed.insert(fixed.end(), {2, 3});
   if (!options.refine_skew || options.zero_skew) fixed.push_back(4);
   for (auto& k : K) HoldFixed(problem, k.data(), 5, fixed);
+}
+
+}  // namespace
+
+MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector3dList& points,
+                                      const std::vector<Observation>& observations,
+                                      const MetricBundleOptions& options) {
+  MetricProblemState state;
+  BuildMetricProblem(cameras, points, observations, options, &state);
+  MetricBundleResult& r = state.r;
+  auto& K = state.K;
+  auto& pose = state.pose;
+  auto& dist = state.dist;
+  const auto& group = state.group;
+  ceres::Problem& problem = state.problem;
+  const size_t n = cameras.size();
   ceres::Solver::Options so;
   so.max_num_iterations = options.max_iterations;
   ChooseSchurSolver(static_cast<int>(n), options.dense_schur_max_cameras, &so);
@@ -248,6 +281,101 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   }
   STRATVIEW_CHECK(std::isfinite(r.final_rms), "metric bundle adjustment diverged");
   return r;
+}
+
+double MetricFocalUncertainty(const MetricBundleResult& fit,
+                              const std::vector<Observation>& observations,
+                              const MetricBundleOptions& options) {
+  STRATVIEW_CHECK(fit.distortion.size() == fit.A.size() && fit.R.size() == fit.A.size() &&
+                      fit.t.size() == fit.A.size(),
+                  "the fit must come from BundleAdjustMetric (one A, R, t, distortion per view)");
+  if (!options.refine_focal) return -1.0;
+  MetricBundleOptions o = options;
+  o.initial_distortion = fit.distortion;
+  MetricProblemState state;
+  BuildMetricProblem(fit.Cameras(), fit.points, observations, o, &state);
+  ceres::Problem& problem = state.problem;
+  // Columns: view 0's intrinsics block first (f is its first tangent coordinate: f is never held
+  // by the subset manifold here), the other camera-side blocks, then one 3-column block per
+  // point. Constant blocks are left out (they are not parameters).
+  double* const k0 = state.K[state.group[0]].data();
+  std::vector<double*> blocks{k0};
+  auto add = [&](double* b) {
+    if (b != k0 && problem.HasParameterBlock(b) && !problem.IsParameterBlockConstant(b))
+      blocks.push_back(b);
+  };
+  for (auto& k : state.K) add(k.data());
+  for (auto& d : state.dist) add(d.data());
+  for (auto& p : state.pose) add(p.data());
+  int camera_cols = 0;
+  for (double* b : blocks) camera_cols += problem.ParameterBlockTangentSize(b);
+  const size_t first_point = blocks.size();
+  std::vector<int> point_of_block;
+  for (size_t p = 0; p < state.r.points.size(); ++p)
+    if (problem.HasParameterBlock(state.r.points[p].data())) {
+      blocks.push_back(state.r.points[p].data());
+      point_of_block.push_back(static_cast<int>(p));
+    }
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  double cost = 0.0;
+  ceres::CRSMatrix J;
+  if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &J)) return -1.0;
+  // Information JᵀJ with the points eliminated: S = Hcc − Σ_p Hcp Hpp⁻¹ Hpc (the reduced camera
+  // system of bundle adjustment). Each row touches one point (its 3 columns after camera_cols).
+  const int nc = camera_cols;
+  const size_t np = point_of_block.size();
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nc, nc);
+  std::vector<Eigen::Matrix3d> Hpp(np, Eigen::Matrix3d::Zero());
+  std::vector<Eigen::MatrixXd> Hcp(np, Eigen::MatrixXd::Zero(nc, 3));
+  std::vector<std::pair<int, double>> jc;  // the row's camera-side entries (a dozen of nc)
+  for (int row = 0; row < J.num_rows; ++row) {
+    jc.clear();
+    Eigen::Vector3d jp = Eigen::Vector3d::Zero();
+    int point = -1;
+    for (int e = J.rows[row]; e < J.rows[row + 1]; ++e) {
+      const int c = J.cols[e];
+      if (c < nc) {
+        jc.emplace_back(c, J.values[e]);
+      } else {
+        point = (c - nc) / 3;
+        jp((c - nc) % 3) = J.values[e];
+      }
+    }
+    for (const auto& [ci, vi] : jc) {
+      for (const auto& [cj, vj] : jc) S(ci, cj) += vi * vj;
+      if (point >= 0) Hcp[point].row(ci) += vi * jp.transpose();
+    }
+    if (point >= 0) Hpp[point] += jp * jp.transpose();
+  }
+  for (size_t p = 0; p < np; ++p) {
+    const Eigen::LLT<Eigen::Matrix3d> llt(Hpp[p]);
+    if (llt.info() != Eigen::Success) return -1.0;  // a point the data do not determine
+    S.noalias() -= Hcp[p] * llt.solve(Hcp[p].transpose());
+  }
+  // The scale gauge (left to the damping in the adjustment) is a null direction of S; f does not
+  // change along it, so its variance is that of the pseudo-inverse.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (S + S.transpose()));
+  if (es.info() != Eigen::Success) return -1.0;
+  const Eigen::VectorXd& ev = es.eigenvalues();
+  const double top = ev.cwiseAbs().maxCoeff();
+  double var_f = 0.0;
+  int null = 0;
+  for (int i = 0; i < nc; ++i) {
+    if (ev(i) <= 1e-12 * top) {
+      ++null;
+      continue;
+    }
+    var_f += es.eigenvectors()(0, i) * es.eigenvectors()(0, i) / ev(i);
+  }
+  // One null direction (the scale) is expected; more means other parameters are not
+  // determined, and f's variance is only meaningful if f is orthogonal to all of them.
+  for (int i = 0; i < nc; ++i)
+    if (ev(i) <= 1e-12 * top && std::abs(es.eigenvectors()(0, i)) > 1e-6) return -1.0;
+  const double dof = static_cast<double>(J.num_rows) - (nc - null + 3.0 * np);
+  if (!(dof > 0.0) || !(var_f > 0.0)) return -1.0;
+  const double s2 = 2.0 * cost / dof;  // σ̂² of a pixel residual
+  return std::sqrt(s2 * var_f) / state.K[state.group[0]](0);
 }
 
 }  // namespace stratview

@@ -66,4 +66,14 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
                                       const std::vector<Observation>& observations,
                                       const MetricBundleOptions& options = {});
 
+// The standard deviation of f = α_u of view 0's intrinsics block, relative to f, at a
+// least-squares optimum `fit` of BundleAdjustMetric run with the same options: Gauss–Newton,
+// σ̂² [(JᵀJ)⁺]_ff with σ̂² = Σ residual² / degrees of freedom, the points eliminated (Schur
+// complement) and the scale gauge removed (f does not change along it). −1 when f is not refined
+// or the data do not determine it (a point or a direction of the cameras that moves f is free).
+// One evaluation of the Jacobian — no adjustment — in place of a profile of the cost in f.
+double MetricFocalUncertainty(const MetricBundleResult& fit,
+                              const std::vector<Observation>& observations,
+                              const MetricBundleOptions& options = {});
+
 }  // namespace stratview

@@ -1,5 +1,5 @@
 // The camera-model ladder of the metric stage (see SelfCalibrationOptions::model_ladder): one
-// metric fit per rung, the RMS gate, BIC, the intrinsics-change rung and the focal profile.
+// metric fit per rung, the RMS gate, BIC, the intrinsics-change rung and the focal length's 1σ.
 #include "stratview/metric/model_ladder.h"
 
 #include <Eigen/Eigenvalues>
@@ -438,45 +438,9 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   return out;
 }
 
-// Relative 1σ of the focal length from a profile of the metric fit (f held at f̂(1 ± δ),
-// everything else re-adjusted; σ_f = δ / √(Δχ²)); −1 when it cannot be computed. δ = 2 %: near
-// enough for few iterations from the fit, far enough that the gate's σ (5 %) still raises χ²
-// by 0.16, well above the adjustment's convergence tolerance.
-constexpr double kProfileStep = 0.02;
-double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, StageReport* stage) {
-  MetricBundleOptions bo = fit.options;
-  bo.refine_focal = false;
-  bo.initial_distortion = fit.ba.distortion;
-  const auto& obs = fit.problem.obs;
-  const double S = fit.ba.final_rms * fit.ba.final_rms * static_cast<double>(obs.size());
-  const double params =
-      3.0 * fit.ba.points.size() + 6.0 * (n - 1) - 1.0 + FreeIntrinsics(fit.options, n);
-  const double dof = 2.0 * obs.size() - params;
-  double dchi2 = 0.0;
-  int sides = 0;
-  for (double delta : {-kProfileStep, kProfileStep}) {
-    Matrix34dList cams = cameras;
-    for (auto& C : cams) {
-      const CameraDecomposition d = DecomposeCamera(C);
-      Eigen::Matrix3d A = d.A;
-      if (bo.shared_intrinsics || &C == &cams[0])
-        A.topRows<2>() << A(0, 0) * (1 + delta), A(0, 1), A(0, 2), 0.0, A(1, 1) * (1 + delta),
-            A(1, 2);
-      C = ComposeCamera(A, d.R, d.T);
-    }
-    try {
-      const MetricBundleResult b = BundleAdjustMetric(cams, fit.ba.points, obs, bo);
-      const double Sd = b.final_rms * b.final_rms * static_cast<double>(obs.size());
-      if (dof > 0 && S > 0) {
-        dchi2 += std::max(0.0, Sd - S) / (S / dof);
-        ++sides;
-      }
-    } catch (const std::invalid_argument&) {
-    }
-  }
-  if (sides != 2 || !(dchi2 > 0.0)) return -1.0;
-  const double sigma = kProfileStep / std::sqrt(dchi2 / 2.0);
-  stage->values.push_back({"focal 1σ (relative, profile)", sigma});
+double FocalUncertainty(const MetricFit& fit, StageReport* stage) {
+  const double sigma = MetricFocalUncertainty(fit.ba, fit.problem.obs, fit.options);
+  if (sigma > 0.0) stage->values.push_back({"focal 1σ (relative, Gauss–Newton)", sigma});
   return sigma;
 }
 

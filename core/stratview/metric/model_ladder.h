@@ -97,7 +97,8 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
                             const std::vector<double>& projective_view_rms, double limit,
                             int num_points, int views, StageReport* stage);
 
-// Relative 1σ of the focal length by profiling the fit; −1 when it cannot be computed.
-double FocalProfile(const MetricFit& fit, const Matrix34dList& cameras, int n, StageReport* stage);
+// Relative 1σ of view 0's focal length at the fit (Gauss–Newton, MetricFocalUncertainty); −1
+// when it cannot be computed.
+double FocalUncertainty(const MetricFit& fit, StageReport* stage);
 
 }  // namespace stratview::ladder_internal

@@ -275,7 +275,13 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                   "",
                   {}};
     if (options.projective_refine) {
-      const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations);
+      // Stop when an iteration lowers the cost by less than 1e-6 of itself (the RMS by 5e-7) —
+      // far below what any gate sees. The default 1e-12 let LM creep along the projective gauge
+      // on already-adjusted input: measured 20 iterations, 64 ms of a 10-view × 200-point upgrade,
+      // for an RMS change of 6e-8 of itself.
+      BundleAdjustmentOptions bo;
+      bo.function_tolerance = 1e-6;
+      const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations, bo);
       Ps = b.cameras;
       X = b.points;
       res.projective_rms = b.final_rms;
@@ -650,7 +656,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   bool constrained_only = false;
   if (have_obs && options.metric_refine) {
     const MetricBundleOptions general = GeneralBundleOptions(options, model);
-    // The working set of the hypotheses, the ladder and the profile (all tracks on small problems).
+    // The working set of the hypotheses, the ladder and the focal 1σ (all tracks on small
+    // problems).
     const std::vector<int> subset = CalibrationSubset(n, static_cast<int>(X.size()), observations,
                                                       options.calibration_points_per_view);
     const bool subsampled = subset.size() < X.size();
@@ -719,10 +726,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     }
     res.model_chosen = fit.rung;
     res.camera_model = options.camera_model;
-    // Profile of the focal length (view 0's; shared, or the first of the per-view ones), on the
+    // 1σ of the focal length (view 0's; shared, or the first of the per-view ones), on the
     // working set: with a subset the 1σ is conservative (fewer observations than the final fit).
     if (fit.ba.final_rms <= limit && fit.options.focal_prior <= 0.0) {
-      const double sigma = FocalProfile(fit, fit.ba.Cameras(), n, &res.stages.back());
+      const double sigma = FocalUncertainty(fit, &res.stages.back());
       if (sigma > 0.0) res.focal_uncertainty = sigma;
     }
     double final_limit = limit;
@@ -833,7 +840,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   if (res.focal_uncertainty > options.max_focal_uncertainty) {
     if (near.empty()) near = "intrinsics poorly determined by the motion";
     weak.push_back("the focal length: 1σ ≈ " + Num(100.0 * res.focal_uncertainty) +
-                   " % (profile of the metric fit)");
+                   " % (Gauss–Newton, metric fit)");
   }
   if (!weak.empty() && res.critical_motion.empty()) res.unobservable = weak;
   // The orbit test of the projective frame (coplanar centres on a conic, by singular-value

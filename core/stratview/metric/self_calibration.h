@@ -64,9 +64,10 @@ struct SelfCalibrationOptions {
   double near_critical_deg = 3.0;        // rotation angles / axis spreads below this are flagged
   double max_metric_rms_ratio = 1.5;     // metric RMS ≤ ratio · projective RMS + 1e-3 px
   double change_tol = 1e-3;              // relative change of A flagged as a zoom
-  // After metric BA the 1σ focal uncertainty is estimated by profiling (f held at f̂(1 ± 5 %),
-  // everything else re-adjusted; σ_f = 0.05 f̂ / √Δχ²). Above this relative value the motion
-  // is reported near-critical (the intrinsics are poorly determined by the data).
+  // After metric BA the 1σ focal uncertainty is estimated from the Gauss–Newton information at
+  // the optimum (MetricFocalUncertainty: points eliminated, scale gauge removed; it agrees with
+  // a profile of the cost at f̂(1 ± 2 %) to about 1 %). Above this relative value the motion is
+  // reported near-critical (the intrinsics are poorly determined by the data).
   double max_focal_uncertainty = 0.05;
   // Forward motion (median angle between baselines and the optical axis below
   // forward_motion_deg) with small rotations (all below small_rotation_deg) is near-critical.
@@ -81,7 +82,7 @@ struct SelfCalibrationOptions {
   // to convergence on all tracks (0: every hypothesis to convergence on all tracks).
   int hypotheses_refined = 2;
   int screen_iterations = 10;
-  int screen_points_per_view = 40;
+  int screen_points_per_view = 20;
   // The camera model of the metric stage (camera/distortion.h): PINHOLE keeps f_x and f_y
   // (unless bundle.square_pixels), the SIMPLE_* and RADIAL models one focal length, *RADIAL and
   // OPENCV estimate lens distortion in the metric bundle adjustment.
@@ -158,7 +159,7 @@ struct SelfCalibrationResult {
   std::vector<int> intrinsics_changes;  // views where A changes (varying model, or constant
                                         // with changes detected by the model ladder)
   double projective_rms = -1.0, metric_rms = -1.0;  // pixels; −1 without observations
-  double focal_uncertainty = -1.0;  // relative 1σ of f from the profile (−1: not computed)
+  double focal_uncertainty = -1.0;  // relative 1σ of f (Gauss–Newton; −1: not computed)
   CameraModel camera_model = CameraModel::kPinhole;  // the model fitted by the metric stage
   std::vector<Eigen::Vector4d> distortion;  // (k1, k2, p1, p2) per view (camera/distortion.h)
   std::string model_chosen;                 // rung of the model ladder: "general", "square pixels",

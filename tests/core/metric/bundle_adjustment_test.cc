@@ -81,6 +81,66 @@ TEST(BundleAdjustMetric, AfterTheUpgradeCostsNothingOnExactData) {
   EXPECT_MATRIX_NEAR(r.A[0], s.A, 1e-8);
 }
 
+// The focal length's Gauss–Newton 1σ against (a) a profile of the cost in f — two adjustments
+// with f held at f̂(1 ± 2 %), σ = 0.02 / √(Δχ²/2) — and (b) the spread of f̂ over noise draws.
+TEST(MetricFocalUncertainty, AgreesWithTheProfileAndTheSpreadOverNoise) {
+  Random rng(404);
+  const double sigma = 0.5;
+  std::vector<double> errors, predicted;
+  for (int trial = 0; trial < 16; ++trial) {
+    const Scene s = MakeScene(rng, 6, 80, sigma);
+    MetricBundleOptions o;
+    o.zero_skew = true;
+    const MetricBundleResult fit = BundleAdjustMetric(s.P, s.X, s.obs, o);
+    const double u = MetricFocalUncertainty(fit, s.obs, o);
+    ASSERT_GT(u, 0.0);
+    errors.push_back(fit.A[0](0, 0) / s.A(0, 0) - 1.0);
+    predicted.push_back(u);
+    if (trial >= 3) continue;
+    const double n_res = 2.0 * static_cast<double>(s.obs.size());
+    const double dof = n_res - (3.0 * 80 + 6.0 * 5 - 1.0 + 4.0);
+    const double S = fit.final_rms * fit.final_rms * static_cast<double>(s.obs.size());
+    double dchi2 = 0.0;
+    for (double delta : {-0.02, 0.02}) {
+      Matrix34dList P;
+      for (size_t i = 0; i < fit.A.size(); ++i) {
+        Eigen::Matrix3d A = fit.A[i];
+        A(0, 0) *= 1.0 + delta;
+        A(1, 1) *= 1.0 + delta;
+        P.push_back(ComposeCamera(A, fit.R[i], fit.t[i]));
+      }
+      MetricBundleOptions held = o;
+      held.refine_focal = held.refine_aspect = false;
+      const MetricBundleResult b = BundleAdjustMetric(P, fit.points, s.obs, held);
+      dchi2 += (b.final_rms * b.final_rms * static_cast<double>(s.obs.size()) - S) / (S / dof);
+    }
+    const double profile = 0.02 / std::sqrt(dchi2 / 2.0);
+    EXPECT_NEAR(u / profile, 1.0, 0.05) << "trial " << trial;
+  }
+  double mse = 0.0, mean_var = 0.0;
+  for (size_t k = 0; k < errors.size(); ++k)
+    mse += errors[k] * errors[k], mean_var += predicted[k] * predicted[k];
+  // 16 draws: the ratio of the empirical to the predicted variance is χ²₁₆/16 (5–95 %: 0.50–1.64).
+  EXPECT_GT(mse / mean_var, 0.4);
+  EXPECT_LT(mse / mean_var, 1.9);
+}
+
+TEST(MetricFocalUncertainty, NotComputedForAHeldFocalLengthAndRejectsAForeignFit) {
+  Random rng(405);
+  const Scene s = MakeScene(rng, 4, 30, 0.5);
+  MetricBundleOptions o;
+  const MetricBundleResult fit = BundleAdjustMetric(s.P, s.X, s.obs, o);
+  MetricBundleOptions held = o;
+  held.refine_focal = false;
+  EXPECT_EQ(MetricFocalUncertainty(fit, s.obs, held), -1.0);
+  MetricBundleResult broken = fit;
+  broken.distortion.pop_back();
+  EXPECT_THROW(MetricFocalUncertainty(broken, s.obs, o), std::invalid_argument);
+  std::vector<Observation> bad = s.obs;
+  bad[0].point = 1000;
+  EXPECT_THROW(MetricFocalUncertainty(fit, bad, o), std::invalid_argument);
+}
+
 TEST(BundleAdjustMetric, RejectsBadInput) {
   Random rng(123);
   const Scene s = MakeScene(rng, 2, 5, 0.0);
