@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <Eigen/SVD>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
@@ -116,18 +118,23 @@ namespace {
 
 // Affine (linear least squares) or similarity/Euclidean (Umeyama) map of R^N taking the columns
 // of a to those of b, as an (N+1)×(N+1) homogeneous matrix.
+// nullopt (and *why) for a degenerate configuration.
 template <int N>
-Eigen::Matrix<double, N + 1, N + 1> AffineOrSimilarity(const Eigen::MatrixXd& a,
-                                                       const Eigen::MatrixXd& b, Stratum stratum) {
+std::optional<Eigen::Matrix<double, N + 1, N + 1>> AffineOrSimilarity(const Eigen::MatrixXd& a,
+                                                                      const Eigen::MatrixXd& b,
+                                                                      Stratum stratum,
+                                                                      std::string* why) {
   using MatN = Eigen::Matrix<double, N, N>;
   const Eigen::Matrix<double, N, 1> ma = a.rowwise().mean(), mb = b.rowwise().mean();
   const Eigen::MatrixXd ac = a.colwise() - ma, bc = b.colwise() - mb;
   Eigen::Matrix<double, N + 1, N + 1> T = Eigen::Matrix<double, N + 1, N + 1>::Identity();
   if (stratum == Stratum::affine) {
     const MatN S = ac * ac.transpose();
-    STRATVIEW_CHECK(InverseConditionNumber(S) > 1e-12,
-                    "degenerate configuration for an affine map (points "
-                        << (N == 2 ? "collinear" : "coplanar") << ")");
+    if (!(InverseConditionNumber(S) > 1e-12)) {
+      *why = std::string("degenerate configuration for an affine map (points ") +
+             (N == 2 ? "collinear" : "coplanar") + ")";
+      return std::nullopt;
+    }
     const MatN A = (bc * ac.transpose()) * S.inverse();
     T.template topLeftCorner<N, N>() = A;
     T.template topRightCorner<N, 1>() = mb - A * ma;
@@ -135,7 +142,10 @@ Eigen::Matrix<double, N + 1, N + 1> AffineOrSimilarity(const Eigen::MatrixXd& a,
   }
   // Umeyama: R = U diag(1, …, det) Vᵀ from the cross-covariance, s = tr(DS)/σa².
   const double va = ac.squaredNorm();
-  STRATVIEW_CHECK(va > 0, "degenerate configuration: all points of x1 coincide");
+  if (!(va > 0)) {
+    *why = "degenerate configuration: all points of x1 coincide";
+    return std::nullopt;
+  }
   const MatN Sigma = bc * ac.transpose();
   Eigen::JacobiSVD<MatN> svd(Sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
   MatN D = MatN::Identity();
@@ -164,48 +174,65 @@ Eigen::MatrixXd Dehomogenized(const List& x, const char* name) {
 
 }  // namespace
 
-Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& x2,
-                                    Stratum stratum) {
+namespace {
+
+void CheckTransform2DInput(const Vector3dList& x1, const Vector3dList& x2, Stratum stratum) {
   STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 must have the same length ("
                                               << x1.size() << " vs " << x2.size() << ")");
   for (size_t i = 0; i < x1.size(); ++i) {
     CheckFinite(x1[i], "x1");
     CheckFinite(x2[i], "x2");
   }
-  const size_t n = x1.size();
-  if (stratum == Stratum::projective) return EstimateHomography(x1, x2);
+  if (stratum == Stratum::projective) return;  // EstimateHomography checks the rest
   const size_t need = stratum == Stratum::affine ? 3 : 2;
-  STRATVIEW_CHECK(n >= need, StratumName(stratum) << " transformation needs at least " << need
-                                                  << " points, got " << n);
-  return AffineOrSimilarity<2>(Dehomogenized(x1, "x1"), Dehomogenized(x2, "x2"), stratum);
+  STRATVIEW_CHECK(x1.size() >= need, StratumName(stratum) << " transformation needs at least "
+                                                          << need << " points, got " << x1.size());
 }
 
-Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2,
-                                    Stratum stratum) {
+std::optional<Eigen::Matrix3d> Transform2D(const Vector3dList& x1, const Vector3dList& x2,
+                                           Stratum stratum, std::string* why) {
+  if (stratum == Stratum::projective) {
+    const std::optional<Eigen::Matrix3d> H = TryEstimateHomography(x1, x2);
+    if (!H) *why = "degenerate configuration: the homography is not unique (collinear points?)";
+    return H;
+  }
+  return AffineOrSimilarity<2>(Dehomogenized(x1, "x1"), Dehomogenized(x2, "x2"), stratum, why);
+}
+
+void CheckTransform3DInput(const Vector4dList& X1, const Vector4dList& X2, Stratum stratum) {
   STRATVIEW_CHECK(X1.size() == X2.size(), "X1 and X2 must have the same length ("
                                               << X1.size() << " vs " << X2.size() << ")");
-  const size_t n = X1.size();
   const size_t need = stratum == Stratum::projective ? 5 : stratum == Stratum::affine ? 4 : 3;
-  STRATVIEW_CHECK(n >= need, StratumName(stratum) << " transformation of space needs at least "
-                                                  << need << " points, got " << n);
+  STRATVIEW_CHECK(X1.size() >= need, StratumName(stratum)
+                                         << " transformation of space needs at least " << need
+                                         << " points, got " << X1.size());
+}
+
+std::optional<Eigen::Matrix4d> Transform3D(const Vector4dList& X1, const Vector4dList& X2,
+                                           Stratum stratum, std::string* why) {
+  const size_t n = X1.size();
   const Eigen::MatrixXd a = Dehomogenized(X1, "X1"), b = Dehomogenized(X2, "X2");
-  if (stratum != Stratum::projective) return AffineOrSimilarity<3>(a, b, stratum);
+  if (stratum != Stratum::projective) return AffineOrSimilarity<3>(a, b, stratum, why);
   // Normalised DLT: centroid to the origin, mean distance √3 on both sides; three equations
   // Y_i (H X)_4 − (H X)_i = 0 per point, H the null vector of the 3n × 16 system.
-  auto normaliser = [](const Eigen::MatrixXd& p) {
+  auto normaliser = [](const Eigen::MatrixXd& p) -> std::optional<Eigen::Matrix4d> {
     const Eigen::Vector3d c = p.rowwise().mean();
     const double d = (p.colwise() - c).colwise().norm().mean();
-    STRATVIEW_CHECK(d > 0, "degenerate configuration: all points coincide");
+    if (!(d > 0)) return std::nullopt;
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     T.topLeftCorner<3, 3>() *= std::sqrt(3.0) / d;
     T.topRightCorner<3, 1>() = -std::sqrt(3.0) / d * c;
     return T;
   };
-  const Eigen::Matrix4d T1 = normaliser(a), T2 = normaliser(b);
+  const std::optional<Eigen::Matrix4d> T1 = normaliser(a), T2 = normaliser(b);
+  if (!T1 || !T2) {
+    *why = "degenerate configuration: all points coincide";
+    return std::nullopt;
+  }
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(n), 16);
   for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
-    const Eigen::Vector4d p = T1 * a.col(k).homogeneous();
-    const Eigen::Vector4d q = T2 * b.col(k).homogeneous();
+    const Eigen::Vector4d p = *T1 * a.col(k).homogeneous();
+    const Eigen::Vector4d q = *T2 * b.col(k).homogeneous();
     for (int i = 0; i < 3; ++i) {
       M.block<1, 4>(3 * k + i, 4 * i) = -q(3) * p.transpose();
       M.block<1, 4>(3 * k + i, 12) = q(i) * p.transpose();
@@ -213,14 +240,50 @@ Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& 
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
   const Eigen::VectorXd sv = svd.singularValues();
-  STRATVIEW_CHECK(
-      sv.size() >= 15 && sv(14) > 1e-10 * sv(0),
-      "degenerate configuration: the transformation of space is not unique (coplanar points?)");
+  if (!(sv.size() >= 15 && sv(14) > 1e-10 * sv(0))) {
+    *why = "degenerate configuration: the transformation of space is not unique (coplanar points?)";
+    return std::nullopt;
+  }
   const Eigen::VectorXd h = svd.matrixV().col(15);
   Eigen::Matrix4d Hn;
   for (int i = 0; i < 4; ++i) Hn.row(i) = h.segment<4>(4 * i).transpose();
-  const Eigen::Matrix4d H = T2.inverse() * Hn * T1;
-  return H / H.norm();
+  const Eigen::Matrix4d H = T2->inverse() * Hn * *T1;
+  return Eigen::Matrix4d(H / H.norm());
+}
+
+}  // namespace
+
+Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& x2,
+                                    Stratum stratum) {
+  CheckTransform2DInput(x1, x2, stratum);
+  if (stratum == Stratum::projective) return EstimateHomography(x1, x2);  // its own messages
+  std::string why;
+  const std::optional<Eigen::Matrix3d> T = Transform2D(x1, x2, stratum, &why);
+  STRATVIEW_CHECK(T.has_value(), why);
+  return *T;
+}
+
+std::optional<Eigen::Matrix3d> TryEstimateTransform2D(const Vector3dList& x1,
+                                                      const Vector3dList& x2, Stratum stratum) {
+  CheckTransform2DInput(x1, x2, stratum);
+  std::string why;
+  return Transform2D(x1, x2, stratum, &why);
+}
+
+Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2,
+                                    Stratum stratum) {
+  CheckTransform3DInput(X1, X2, stratum);
+  std::string why;
+  const std::optional<Eigen::Matrix4d> T = Transform3D(X1, X2, stratum, &why);
+  STRATVIEW_CHECK(T.has_value(), why);
+  return *T;
+}
+
+std::optional<Eigen::Matrix4d> TryEstimateTransform3D(const Vector4dList& X1,
+                                                      const Vector4dList& X2, Stratum stratum) {
+  CheckTransform3DInput(X1, X2, stratum);
+  std::string why;
+  return Transform3D(X1, X2, stratum, &why);
 }
 
 }  // namespace stratview

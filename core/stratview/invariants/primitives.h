@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "stratview/base/types.h"
@@ -53,5 +54,11 @@ Eigen::Matrix3d EstimateTransform2D(const Vector3dList& x1, const Vector3dList& 
 // configuration (coplanar points for affine/projective).
 Eigen::Matrix4d EstimateTransform3D(const Vector4dList& X1, const Vector4dList& X2,
                                     Stratum stratum);
+// The same two, but std::nullopt for a degenerate configuration (legal data, e.g. a RANSAC
+// sample); they still throw for bad input (lengths, too few points, non-finite, w = 0).
+std::optional<Eigen::Matrix3d> TryEstimateTransform2D(const Vector3dList& x1,
+                                                      const Vector3dList& x2, Stratum stratum);
+std::optional<Eigen::Matrix4d> TryEstimateTransform3D(const Vector4dList& X1,
+                                                      const Vector4dList& X2, Stratum stratum);
 
 }  // namespace stratview

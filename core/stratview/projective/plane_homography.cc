@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
+#include <optional>
 
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
@@ -91,22 +92,24 @@ CameraPair RelativeAffineCameras(const Eigen::Matrix3d& F, const Eigen::Matrix3d
 
 namespace {
 
-Eigen::Matrix3d Normaliser2D(const Vector3dList& x) {
+// Hartley's normalisation; nullopt (and *why) when all points coincide.
+std::optional<Eigen::Matrix3d> Normaliser2D(const Vector3dList& x, const char** why) {
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (const auto& p : x) c += p.hnormalized();
   c /= static_cast<double>(x.size());
   double d = 0.0;
   for (const auto& p : x) d += (p.hnormalized() - c).norm();
-  STRATVIEW_CHECK(d > 0.0, "all points coincide");
+  if (!(d > 0.0)) {
+    *why = "all points coincide";
+    return std::nullopt;
+  }
   const double s = std::sqrt(2.0) * static_cast<double>(x.size()) / d;
   Eigen::Matrix3d T;
   T << s, 0, -s * c.x(), 0, s, -s * c.y(), 0, 0, 1;
   return T;
 }
 
-}  // namespace
-
-Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x2) {
+void CheckHomographyInput(const Vector3dList& x1, const Vector3dList& x2) {
   STRATVIEW_CHECK(x1.size() == x2.size(), "x1 and x2 have different lengths");
   STRATVIEW_CHECK(x1.size() >= 4,
                   "a homography needs at least 4 correspondences, got " << x1.size());
@@ -115,11 +118,20 @@ Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x
     CheckFinite(x2[k], "x2");
     STRATVIEW_CHECK(x1[k](2) != 0.0 && x2[k](2) != 0.0, "points at infinity are not supported");
   }
-  const Eigen::Matrix3d T1 = Normaliser2D(x1), T2 = Normaliser2D(x2);
+}
+
+const char* const kNotUnique =
+    "degenerate configuration: the homography is not unique (collinear points?)";
+
+// The DLT on checked input; nullopt (and *why) for a degenerate configuration.
+std::optional<Eigen::Matrix3d> Homography(const Vector3dList& x1, const Vector3dList& x2,
+                                          const char** why) {
+  const std::optional<Eigen::Matrix3d> T1 = Normaliser2D(x1, why), T2 = Normaliser2D(x2, why);
+  if (!T1 || !T2) return std::nullopt;
   const int n = static_cast<int>(x1.size());
   Eigen::MatrixXd M(2 * n, 9);
   for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3d p = T1 * x1[k] / x1[k](2), q = T2 * x2[k] / x2[k](2);
+    const Eigen::Vector3d p = *T1 * x1[k] / x1[k](2), q = *T2 * x2[k] / x2[k](2);
     M.row(2 * k) << 0, 0, 0, -q.z() * p.transpose(), q.y() * p.transpose();
     M.row(2 * k + 1) << q.z() * p.transpose(), 0, 0, 0, -q.x() * p.transpose();
   }
@@ -131,8 +143,10 @@ Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x
     const Eigen::Matrix<double, 9, 8> Mt = M.transpose();
     const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 9, 8>> qr(Mt);
     const auto& R = qr.matrixR();
-    STRATVIEW_CHECK(std::abs(R(7, 7)) > 1e-10 * std::abs(R(0, 0)),
-                    "degenerate configuration: the homography is not unique (collinear points?)");
+    if (!(std::abs(R(7, 7)) > 1e-10 * std::abs(R(0, 0)))) {
+      *why = kNotUnique;
+      return std::nullopt;
+    }
     h = qr.householderQ() * Eigen::Matrix<double, 9, 1>::Unit(8);
   } else {
     // M and its 9 × 9 triangular factor R (M = QR, Householder) have the same singular values
@@ -141,14 +155,33 @@ Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x
     const Eigen::Matrix<double, 9, 9> R = qr.matrixQR().topRows<9>().triangularView<Eigen::Upper>();
     Eigen::JacobiSVD<Eigen::Matrix<double, 9, 9>> svd(R, Eigen::ComputeFullV);
     const Eigen::Matrix<double, 9, 1> sv = svd.singularValues();
-    STRATVIEW_CHECK(sv(7) > 1e-10 * sv(0),
-                    "degenerate configuration: the homography is not unique (collinear points?)");
+    if (!(sv(7) > 1e-10 * sv(0))) {
+      *why = kNotUnique;
+      return std::nullopt;
+    }
     h = svd.matrixV().col(8);
   }
   Eigen::Matrix3d Hn;
   Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
-  const Eigen::Matrix3d H = T2.inverse() * Hn * T1;
-  return H / H.norm();
+  const Eigen::Matrix3d H = T2->inverse() * Hn * *T1;
+  return Eigen::Matrix3d(H / H.norm());
+}
+
+}  // namespace
+
+std::optional<Eigen::Matrix3d> TryEstimateHomography(const Vector3dList& x1,
+                                                     const Vector3dList& x2) {
+  CheckHomographyInput(x1, x2);
+  const char* why = "";
+  return Homography(x1, x2, &why);
+}
+
+Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x2) {
+  CheckHomographyInput(x1, x2);
+  const char* why = "";
+  const std::optional<Eigen::Matrix3d> H = Homography(x1, x2, &why);
+  STRATVIEW_CHECK(H.has_value(), why);
+  return *H;
 }
 
 double HomographyTransferRms(const Eigen::Matrix3d& H, const Vector3dList& x1,

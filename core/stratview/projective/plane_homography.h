@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "stratview/base/types.h"
 #include "stratview/projective/two_view.h"
@@ -46,6 +47,10 @@ Eigen::Matrix3d HomographyFromFundamentalAndPoints(const Eigen::Matrix3d& F, con
 // (Hartley: each image's points to centroid 0 and mean distance √2), least squares for > 4.
 // Throws for < 4 points or a degenerate configuration (three of four collinear).
 Eigen::Matrix3d EstimateHomography(const Vector3dList& x1, const Vector3dList& x2);
+// The same, but std::nullopt for a degenerate configuration (coincident or collinear points —
+// legal data, e.g. a RANSAC sample); still throws for bad input (sizes, non-finite, w = 0).
+std::optional<Eigen::Matrix3d> TryEstimateHomography(const Vector3dList& x1,
+                                                     const Vector3dList& x2);
 
 // RMS transfer error ‖x2 − H x1‖ (pixels, image 2) of H over the correspondences.
 double HomographyTransferRms(const Eigen::Matrix3d& H, const Vector3dList& x1,

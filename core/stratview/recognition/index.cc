@@ -4,9 +4,12 @@
 
 #include <Eigen/Dense>
 #include <map>
+#include <optional>
 
 #include "index_internal.h"
 #include "stratview/invariants/plane.h"
+#include "stratview/invariants/primitives.h"
+#include "stratview/projective/plane_homography.h"
 
 namespace stratview {
 
@@ -292,11 +295,9 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
         }
         if (pass < 2) {
           if (ia.size() < 6) break;
-          try {
-            T = EstimateTransform2D(ia, ib, level);
-          } catch (const std::invalid_argument&) {
-            break;
-          }
+          const std::optional<Eigen::Matrix3d> refit = TryEstimateTransform2D(ia, ib, level);
+          if (!refit) break;
+          T = *refit;
         }
       }
     };
@@ -306,25 +307,16 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
         a.push_back(mp[mi].homogeneous());
         b.push_back(q[static_cast<size_t>(qi)].homogeneous());
       }
-      Eigen::Matrix3d T;
-      try {
-        T = EstimateTransform2D(a, b, level);
-      } catch (const std::invalid_argument&) {
-        return;  // degenerate sample
-      }
-      evaluate(T);
+      const std::optional<Eigen::Matrix3d> T = TryEstimateTransform2D(a, b, level);
+      if (T) evaluate(*T);  // else a degenerate sample
     };
     const int minimal = level == Stratum::projective ? 4 : level == Stratum::affine ? 3 : 2;
     m.Hypotheses(model, votes.at(model), q.size(), minimal, o, fit);
     // The score is the best hypothesis's evidence; the reported transform is the least-squares
     // fit to its inliers (the hypothesis itself may gain likelihood by mapping unmatched model
     // points out of the query's extent, which biases it).
-    if (best_a.size() >= 6) {
-      try {
-        best.transform = EstimateTransform2D(best_a, best_b, level);
-      } catch (const std::invalid_argument&) {
-      }
-    }
+    if (best_a.size() >= 6)
+      if (const auto T = TryEstimateTransform2D(best_a, best_b, level)) best.transform = *T;
     // A plane and its image are related by a homography whatever the index level: the reported
     // transform is the homography fitted to the matches of the current map within three times
     // the inlier radius — first the level's map, then each new homography while the matches grow —
@@ -351,34 +343,26 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
           a.push_back(mp[mi].homogeneous());
           b.push_back(q[static_cast<size_t>(qi)].homogeneous());
         }
-        try {
-          const Eigen::Matrix3d H = EstimateTransform2D(a, b, Stratum::projective);
-          const size_t n = matches_of(H, wide).first.size();
+        if (const auto H = TryEstimateHomography(a, b)) {
+          const size_t n = matches_of(*H, wide).first.size();
           if (n > most) {
             most = n;
-            T = H;
+            T = *H;
           }
-        } catch (const std::invalid_argument&) {
         }
       }
       size_t matched = 0;
       for (int pass = 0; pass < 8; ++pass) {
         const auto [na, nb] = matches_of(T, wide);
         if (na.size() < 8 || (pass > 0 && na.size() <= matched)) break;
-        try {
-          T = EstimateTransform2D(na, nb, Stratum::projective);
-        } catch (const std::invalid_argument&) {
-          break;
-        }
+        const std::optional<Eigen::Matrix3d> H = TryEstimateHomography(na, nb);
+        if (!H) break;
+        T = *H;
         matched = na.size();
       }
       const auto [na, nb] = matches_of(T, grid);
-      if (matched > 0 && na.size() >= 8) {
-        try {
-          best.transform = EstimateTransform2D(na, nb, Stratum::projective);
-        } catch (const std::invalid_argument&) {
-        }
-      }
+      if (matched > 0 && na.size() >= 8)
+        if (const auto H = TryEstimateHomography(na, nb)) best.transform = *H;
     }
     if (std::isfinite(best.score)) matches.push_back(best);
   }

@@ -1,12 +1,15 @@
 // Space queries of the invariant index (index.h): a 3D structure with the cameras that saw it,
 // its groups' codes with tolerances from re-triangulation, verification by projection.
 #include <Eigen/Dense>
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <tuple>
 
 #include "index_internal.h"
 #include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
+#include "stratview/invariants/primitives.h"
 #include "stratview/invariants/space.h"
 #include "stratview/projective/reconstruction.h"
 #include "stratview/recognition/index.h"
@@ -18,18 +21,19 @@ using namespace index_internal;
 namespace {
 
 // Normalised linear estimate of the 4×4 H with x_c ∼ P_c H X for observations (camera c, X, x):
-// two rows of [x]ₓ P_c H X = 0 per observation (model points and images Hartley-normalised).
-Eigen::Matrix4d SpaceHomographyFromImages(
+// two rows of [x]ₓ P_c H X = 0 per observation (model points and images Hartley-normalised);
+// std::nullopt for a degenerate sample (too few observations, coincident points, rank < 15).
+std::optional<Eigen::Matrix4d> SpaceHomographyFromImages(
     const Matrix34dList& P,
     const std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>>& obs) {
-  STRATVIEW_CHECK(obs.size() >= 8, "too few observations for a projective map of space");
+  if (obs.size() < 8) return std::nullopt;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& o : obs) c += std::get<1>(o);
   c /= static_cast<double>(obs.size());
   double d = 0;
   for (const auto& o : obs) d += (std::get<1>(o) - c).norm();
   d /= static_cast<double>(obs.size());
-  STRATVIEW_CHECK(d > 0, "degenerate configuration: the model points coincide");
+  if (!(d > 0)) return std::nullopt;  // the model points coincide
   Eigen::Matrix4d N = Eigen::Matrix4d::Identity();
   N.topLeftCorner<3, 3>() *= std::sqrt(3.0) / d;
   N.topRightCorner<3, 1>() = -std::sqrt(3.0) / d * c;
@@ -39,7 +43,13 @@ Eigen::Matrix4d SpaceHomographyFromImages(
   std::vector<Eigen::Matrix3d> T(P.size(), Eigen::Matrix3d::Identity());
   std::vector<Matrix3x4d> Pn(P.size());
   for (size_t k = 0; k < P.size(); ++k) {
-    if (per_camera[k].size() >= 2) T[k] = HartleyNormalization(per_camera[k]);
+    if (per_camera[k].size() >= 2) {
+      const Eigen::Vector2d first = per_camera[k].front().hnormalized();
+      if (std::none_of(per_camera[k].begin(), per_camera[k].end(),
+                       [&](const Eigen::Vector3d& x) { return x.hnormalized() != first; }))
+        return std::nullopt;  // every observation in this image coincides
+      T[k] = HartleyNormalization(per_camera[k]);
+    }
     Pn[k] = T[k] * P[k];
     Pn[k] /= Pn[k].norm();
   }
@@ -58,12 +68,12 @@ Eigen::Matrix4d SpaceHomographyFromImages(
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const Eigen::VectorXd sv = svd.singularValues();
-  STRATVIEW_CHECK(sv(14) > 1e-10 * sv(0), "degenerate configuration for a projective map of space");
+  if (!(sv(14) > 1e-10 * sv(0))) return std::nullopt;
   const Eigen::VectorXd h = svd.matrixV().col(15);
   Eigen::Matrix4d H;
   for (int a = 0; a < 4; ++a) H.row(a) = h.segment<4>(4 * a).transpose();
   H = H * N;
-  return H / H.norm();
+  return Eigen::Matrix4d(H / H.norm());
 }
 
 }  // namespace
@@ -227,7 +237,7 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     // The map of the level from (model point, query point) pairs: projective — linear in H from
     // the query's image observations (the query frame's 3D coordinates carry no metric);
     // affine/similarity — from the query's 3D points.
-    auto estimate = [&](const Pairs& pairs) {
+    auto estimate = [&](const Pairs& pairs) -> std::optional<Eigen::Matrix4d> {
       if (level == Stratum::projective) {
         std::vector<std::tuple<int, Eigen::Vector3d, Eigen::Vector2d>> obs;
         for (const auto& [mi, qi] : pairs)
@@ -241,7 +251,7 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
         a.push_back(mp[mi].homogeneous());
         b.push_back(sq.points[static_cast<size_t>(qi)]);
       }
-      return EstimateTransform3D(a, b, level);
+      return TryEstimateTransform3D(a, b, level);
     };
     auto evaluate = [&](Eigen::Matrix4d H) {
       ++hypotheses;
@@ -301,31 +311,21 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
         }
         if (pass < 2) {
           if (inl.size() < 7) break;
-          try {
-            H = estimate(inl);
-          } catch (const std::invalid_argument&) {
-            break;
-          }
+          const std::optional<Eigen::Matrix4d> refit = estimate(inl);
+          if (!refit) break;
+          H = *refit;
         }
       }
     };
     auto fit = [&](const Pairs& pairs) {
-      Eigen::Matrix4d H;
-      try {
-        H = estimate(pairs);
-      } catch (const std::invalid_argument&) {
-        return;  // degenerate sample
-      }
-      evaluate(H);
+      const std::optional<Eigen::Matrix4d> H = estimate(pairs);
+      if (H) evaluate(*H);  // else a degenerate sample
     };
     const int minimal = level == Stratum::projective ? 5 : level == Stratum::affine ? 4 : 3;
     m.Hypotheses(model, votes.at(model), n, minimal, o, fit);
     if (best_pairs.size() >=
         7) {  // the least-squares map on the best hypothesis's inliers (as for planes)
-      try {
-        best.transform3d = estimate(best_pairs);
-      } catch (const std::invalid_argument&) {
-      }
+      if (const auto H = estimate(best_pairs)) best.transform3d = *H;
     }
     best.camera = sq.cameras[0] * best.transform3d;
     if (std::isfinite(best.score)) matches.push_back(best);

@@ -277,6 +277,35 @@ TEST(Transformations, ClassifyAndEstimateEachStratum) {
   }
   EXPECT_THROW(EstimateTransform2D({{0, 0, 1}, {1, 0, 1}}, {{0, 0, 1}, {1, 0, 1}}, Stratum::affine),
                std::invalid_argument);
+  // The optional forms: degenerate samples give std::nullopt, bad input still throws.
+  const Vector3dList line{{0, 0, 1}, {1, 1, 1}, {2, 2, 1}}, pts{{0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
+  EXPECT_FALSE(TryEstimateTransform2D(line, pts, Stratum::affine).has_value());  // collinear
+  EXPECT_FALSE(TryEstimateTransform2D(Vector3dList(3, {1, 1, 1}), pts, Stratum::similarity)
+                   .has_value());  // coincident
+  const std::optional<Eigen::Matrix3d> Ta = TryEstimateTransform2D(pts, line, Stratum::affine);
+  ASSERT_TRUE(Ta.has_value());  // onto a line is a (singular) affine map: not degenerate here
+  EXPECT_EQ(*Ta, EstimateTransform2D(pts, line, Stratum::affine));
+  EXPECT_THROW(
+      TryEstimateTransform2D(line, Vector3dList(pts.begin(), pts.begin() + 2), Stratum::affine),
+      std::invalid_argument);  // lengths differ
+  EXPECT_THROW(
+      TryEstimateTransform2D({{0, 0, 1}, {1, 0, 1}}, {{0, 0, 1}, {1, 0, 1}}, Stratum::affine),
+      std::invalid_argument);  // too few points
+  Vector4dList plane, space;
+  for (int k = 0; k < 6; ++k) {
+    plane.emplace_back(k, k * k, 0.0, 1.0);  // coplanar (z = 0)
+    space.emplace_back(k, k * k, k * k * k, 1.0);
+  }
+  EXPECT_FALSE(TryEstimateTransform3D(plane, space, Stratum::projective).has_value());
+  EXPECT_FALSE(TryEstimateTransform3D(plane, space, Stratum::affine).has_value());
+  EXPECT_THROW(EstimateTransform3D(plane, space, Stratum::projective), std::invalid_argument);
+  const std::optional<Eigen::Matrix4d> Ts = TryEstimateTransform3D(space, space, Stratum::affine);
+  ASSERT_TRUE(Ts.has_value());
+  EXPECT_LE((*Ts / (*Ts)(3, 3) - Eigen::Matrix4d::Identity()).norm(), 1e-9);
+  EXPECT_THROW(
+      TryEstimateTransform3D(Vector4dList(space.begin(), space.begin() + 3),
+                             Vector4dList(space.begin(), space.begin() + 3), Stratum::affine),
+      std::invalid_argument);  // too few points
   EXPECT_THROW(ClassifyTransform(Eigen::Matrix3d::Zero()), std::invalid_argument);
   EXPECT_EQ(StratumFromName("affine"), Stratum::affine);
   EXPECT_THROW(StratumFromName("conformal"), std::invalid_argument);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <limits>
+#include <optional>
 
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/base/homogeneous.h"
@@ -161,6 +163,42 @@ TEST(EstimateHomography, RejectsDegenerateAndTooFewPoints) {
   x1.push_back(Eigen::Vector3d(1, 2, 0));                           // a point at infinity
   x2.push_back(Eigen::Vector3d(1, 2, 1));
   EXPECT_THROW(EstimateHomography(x1, x2), std::invalid_argument);
+}
+
+// The optional form: the same H on good data, std::nullopt (not an exception) for degenerate
+// samples, and still an exception for bad input.
+TEST(TryEstimateHomography, NulloptForDegenerateSamplesThrowsForBadInput) {
+  Random rng(133);
+  const Eigen::Matrix3d H = Eigen::Matrix3d::Identity() + 0.2 * rng.NormalMatrix(3, 3);
+  Vector3dList x1, x2;
+  for (int k = 0; k < 6; ++k) {
+    x1.emplace_back(rng.Uniform(0, 640), rng.Uniform(0, 480), 1.0);
+    x2.push_back(H * x1.back());
+  }
+  const std::optional<Eigen::Matrix3d> T = TryEstimateHomography(x1, x2);
+  ASSERT_TRUE(T.has_value());
+  EXPECT_EQ(*T, EstimateHomography(x1, x2));
+  for (int n : {4, 6}) {  // collinear: the minimal QR path and the SVD path
+    Vector3dList c1, c2;
+    for (int k = 0; k < n; ++k) {
+      c1.emplace_back(10.0 + 30.0 * k, 20.0 + 10.0 * k, 1.0);
+      c2.push_back(H * c1.back());
+    }
+    EXPECT_FALSE(TryEstimateHomography(c1, c2).has_value()) << n << " points";
+  }
+  const Vector3dList same(4, Eigen::Vector3d(5, 5, 1));  // all points coincide
+  EXPECT_FALSE(
+      TryEstimateHomography(same, x2.size() > 4 ? Vector3dList(x2.begin(), x2.begin() + 4) : x2)
+          .has_value());
+  EXPECT_THROW(TryEstimateHomography(Vector3dList(x1.begin(), x1.begin() + 3),
+                                     Vector3dList(x2.begin(), x2.begin() + 3)),
+               std::invalid_argument);  // too few
+  Vector3dList inf = x1;
+  inf[0](2) = 0.0;
+  EXPECT_THROW(TryEstimateHomography(inf, x2), std::invalid_argument);  // a point at infinity
+  Vector3dList nan = x1;
+  nan[1](0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(TryEstimateHomography(nan, x2), std::invalid_argument);
 }
 
 }  // namespace
