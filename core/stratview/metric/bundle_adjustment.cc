@@ -8,74 +8,15 @@
 
 #include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
+#include "stratview/base/homogeneous.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
 #include "stratview/camera/distortion.h"
+#include "stratview/metric/reprojection_costs.h"
 
 namespace stratview {
 
 namespace {
-
-// Intrinsics block: [f = α_u, aspect = α_v/α_u, u0, v0, γ]; distortion block [k1, k2, p1, p2];
-// pose block [angle-axis of R, t] (world → camera).
-struct MetricReprojectionCost {
-  explicit MetricReprojectionCost(const Eigen::Vector2d& x) : x_(x) {}
-  template <typename T>
-  bool operator()(const T* K, const T* dist, const T* pose, const T* X, T* r) const {
-    T p[3];
-    ceres::AngleAxisRotatePoint(pose, X, p);
-    p[0] += pose[3];
-    p[1] += pose[4];
-    p[2] += pose[5];
-    T u, v;
-    Distort(dist, p[0] / p[2], p[1] / p[2], &u, &v);
-    r[0] = K[0] * u + K[4] * v + K[2] - T(x_(0));
-    r[1] = K[1] * K[0] * v + K[3] - T(x_(1));
-    return true;
-  }
-  static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
-    return new ceres::AutoDiffCostFunction<MetricReprojectionCost, 2, 5, 4, 6, 3>(
-        new MetricReprojectionCost(x));
-  }
-  Eigen::Vector2d x_;
-};
-
-// The same without lens distortion (a pinhole camera model): three fewer derivative
-// dimensions per residual and no distortion block in the Schur complement.
-struct PinholeReprojectionCost {
-  explicit PinholeReprojectionCost(const Eigen::Vector2d& x) : x_(x) {}
-  template <typename T>
-  bool operator()(const T* K, const T* pose, const T* X, T* r) const {
-    T p[3];
-    ceres::AngleAxisRotatePoint(pose, X, p);
-    p[0] += pose[3];
-    p[1] += pose[4];
-    p[2] += pose[5];
-    const T u = p[0] / p[2], v = p[1] / p[2];
-    r[0] = K[0] * u + K[4] * v + K[2] - T(x_(0));
-    r[1] = K[1] * K[0] * v + K[3] - T(x_(1));
-    return true;
-  }
-  static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
-    return new ceres::AutoDiffCostFunction<PinholeReprojectionCost, 2, 5, 6, 3>(
-        new PinholeReprojectionCost(x));
-  }
-  Eigen::Vector2d x_;
-};
-
-// Soft focal prior: weight · (f − f0).
-struct FocalPriorCost {
-  FocalPriorCost(double f0, double weight) : f0_(f0), weight_(weight) {}
-  template <typename T>
-  bool operator()(const T* K, T* r) const {
-    r[0] = T(weight_) * (K[0] - T(f0_));
-    return true;
-  }
-  static ceres::CostFunction* Create(double f0, double weight) {
-    return new ceres::AutoDiffCostFunction<FocalPriorCost, 1, 5>(new FocalPriorCost(f0, weight));
-  }
-  double f0_, weight_;
-};
 
 // Holds the listed coordinates of a parameter block (of `size`) at their start values.
 void HoldFixed(ceres::Problem& problem, double* block, int size, const std::vector<int>& fixed) {
@@ -211,7 +152,7 @@ void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points
   for (const auto& o : observations) {
     const size_t k = group[static_cast<size_t>(o.camera)];
     if (pinhole)
-      problem.AddResidualBlock(PinholeReprojectionCost::Create(o.x), loss, K[k].data(),
+      problem.AddResidualBlock(new PinholeReprojectionAnalytic(o.x), loss, K[k].data(),
                                pose[o.camera].data(), r.points[o.point].data());
     else
       problem.AddResidualBlock(MetricReprojectionCost::Create(o.x), loss, K[k].data(),
@@ -376,6 +317,48 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
   if (!(dof > 0.0) || !(var_f > 0.0)) return -1.0;
   const double s2 = 2.0 * cost / dof;  // σ̂² of a pixel residual
   return std::sqrt(s2 * var_f) / state.K[state.group[0]](0);
+}
+
+bool PinholeReprojectionAnalytic::Evaluate(double const* const* parameters, double* residuals,
+                                           double** jacobians) const {
+  const double* K = parameters[0];
+  const double* pose = parameters[1];
+  const Eigen::Map<const Eigen::Vector3d> X(parameters[2]), w(pose), t(pose + 3);
+  Eigen::Matrix3d R;
+  ceres::AngleAxisToRotationMatrix(pose, ceres::ColumnMajorAdapter3x3(R.data()));
+  const Eigen::Vector3d p = R * X + t;
+  if (!(p.z() != 0.0)) return false;  // on the camera's principal plane: no projection
+  const double iz = 1.0 / p.z(), u = p.x() * iz, v = p.y() * iz;
+  const double fx = K[0], fy = K[1] * K[0], s = K[4];
+  residuals[0] = fx * u + s * v + K[2] - x_(0);
+  residuals[1] = fy * v + K[3] - x_(1);
+  if (!jacobians) return true;
+  Eigen::Matrix<double, 2, 3> dp;  // ∂x̂/∂p
+  dp << fx * iz, s * iz, -(fx * u + s * v) * iz, 0.0, fy * iz, -fy * v * iz;
+  if (jacobians[0]) {
+    Eigen::Map<Eigen::Matrix<double, 2, 5, Eigen::RowMajor>> J(jacobians[0]);
+    J << u, 0.0, 1.0, 0.0, v, K[1] * v, K[0] * v, 0.0, 1.0, 0.0;
+  }
+  if (jacobians[1]) {
+    const double theta2 = w.squaredNorm();
+    const Eigen::Matrix3d W = Skew(w);
+    Eigen::Matrix3d Jr;
+    if (theta2 > 1e-12) {
+      const double theta = std::sqrt(theta2);
+      Jr = Eigen::Matrix3d::Identity() - (1.0 - std::cos(theta)) / theta2 * W +
+           (theta - std::sin(theta)) / (theta2 * theta) * W * W;
+    } else {
+      Jr = Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 6.0;
+    }
+    Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J(jacobians[1]);
+    J.leftCols<3>() = -dp * R * Skew(X) * Jr;
+    J.rightCols<3>() = dp;
+  }
+  if (jacobians[2]) {
+    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> J(jacobians[2]);
+    J = dp * R;
+  }
+  return true;
 }
 
 }  // namespace stratview

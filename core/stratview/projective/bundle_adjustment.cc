@@ -9,29 +9,11 @@
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
+#include "stratview/projective/projective_cost.h"
 
 namespace stratview {
 
 namespace {
-
-struct ProjectiveReprojectionCost {
-  explicit ProjectiveReprojectionCost(const Eigen::Vector2d& x) : x_(x) {}
-  template <typename T>
-  bool operator()(const T* P, const T* X, T* residual) const {
-    // P stored column-major (Eigen's default for Matrix3x4d).
-    T p[3];
-    for (int r = 0; r < 3; ++r)
-      p[r] = P[r] * X[0] + P[3 + r] * X[1] + P[6 + r] * X[2] + P[9 + r] * X[3];
-    residual[0] = p[0] / p[2] - T(x_(0));
-    residual[1] = p[1] / p[2] - T(x_(1));
-    return true;
-  }
-  static ceres::CostFunction* Create(const Eigen::Vector2d& x) {
-    return new ceres::AutoDiffCostFunction<ProjectiveReprojectionCost, 2, 12, 4>(
-        new ProjectiveReprojectionCost(x));
-  }
-  Eigen::Vector2d x_;
-};
 
 double Rms(const Matrix34dList& P, const Vector4dList& X, const std::vector<Observation>& obs) {
   double sum = 0.0;
@@ -43,6 +25,30 @@ double Rms(const Matrix34dList& P, const Vector4dList& X, const std::vector<Obse
 }
 
 }  // namespace
+
+bool ProjectiveReprojectionAnalytic::Evaluate(double const* const* parameters, double* residuals,
+                                              double** jacobians) const {
+  const Eigen::Map<const Matrix3x4d> P(parameters[0]);  // column-major, as Eigen stores it
+  const Eigen::Map<const Eigen::Vector4d> X(parameters[1]);
+  const Eigen::Vector3d p = P * X;
+  if (!(p.z() != 0.0)) return false;  // the point projects to infinity
+  const double iz = 1.0 / p.z(), u = p.x() * iz, v = p.y() * iz;
+  residuals[0] = u - x_(0);
+  residuals[1] = v - x_(1);
+  if (!jacobians) return true;
+  Eigen::Matrix<double, 2, 3> dp;  // ∂(u, v)/∂p
+  dp << iz, 0.0, -u * iz, 0.0, iz, -v * iz;
+  if (jacobians[0]) {
+    // ∂p_r/∂P(r, c) = X_c; P(r, c) is parameter r + 3c.
+    Eigen::Map<Eigen::Matrix<double, 2, 12, Eigen::RowMajor>> J(jacobians[0]);
+    for (int c = 0; c < 4; ++c) J.middleCols<3>(3 * c) = dp * X(c);
+  }
+  if (jacobians[1]) {
+    Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> J(jacobians[1]);
+    J = dp * P;
+  }
+  return true;
+}
 
 void BundleAdjustmentOptions::Check() const {
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
@@ -90,7 +96,7 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras,
   ceres::Problem problem;
   for (const auto& o : observations) {
     problem.AddResidualBlock(
-        ProjectiveReprojectionCost::Create(o.x),
+        new ProjectiveReprojectionAnalytic(o.x),
         options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr,
         r.cameras[o.camera].data(), r.points[o.point].data());
   }

@@ -2,14 +2,48 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "stratview/base/random.h"
 #include "stratview/projective/fundamental_estimation.h"
+#include "stratview/projective/projective_cost.h"
 #include "stratview/projective/two_view.h"
 #include "testing/matchers.h"
 #include "testing/scenes.h"
 
 namespace stratview {
 namespace {
+
+// The analytic residual against its autodiff form: values and both Jacobian blocks.
+TEST(ProjectiveReprojectionAnalytic, MatchesAutomaticDifferentiation) {
+  Random rng(407);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::Vector2d x(rng.Uniform(0, 640), rng.Uniform(0, 480));
+    const Matrix3x4d P = rng.NormalMatrix(3, 4);
+    Eigen::Vector4d X = rng.NormalMatrix(4, 1);
+    if ((P * X).z() < 0.1) X *= -1.0;
+    const double* params[2] = {P.data(), X.data()};
+    const ProjectiveReprojectionAnalytic analytic(x);
+    const std::unique_ptr<ceres::CostFunction> autodiff(ProjectiveReprojectionCost::Create(x));
+    double ra[2], rb[2], ja[2][24], jb[2][24];
+    double* Ja[2] = {ja[0], ja[1]};
+    double* Jb[2] = {jb[0], jb[1]};
+    ASSERT_TRUE(analytic.Evaluate(params, ra, Ja));
+    ASSERT_TRUE(autodiff->Evaluate(params, rb, Jb));
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(ra[i], rb[i], 1e-12 * (1 + std::abs(rb[i])));
+    const int sizes[2] = {12, 4};
+    for (int b = 0; b < 2; ++b) {
+      const Eigen::Map<const Eigen::MatrixXd> A(ja[b], 1, 2 * sizes[b]), B(jb[b], 1, 2 * sizes[b]);
+      EXPECT_LE((A - B).norm(), 1e-12 * B.norm()) << "trial " << trial << ", block " << b;
+    }
+  }
+  Matrix3x4d P = Matrix3x4d::Zero();
+  P.leftCols<3>().setIdentity();
+  const Eigen::Vector4d X(1, 1, 0, 1);  // on the principal plane: projects to infinity
+  const double* params[2] = {P.data(), X.data()};
+  double r[2];
+  EXPECT_FALSE(ProjectiveReprojectionAnalytic(Eigen::Vector2d(1, 2)).Evaluate(params, r, nullptr));
+}
 
 TEST(BundleAdjustProjective, ConstantCamerasStayFixedAndTheOthersReachTheTruth) {
   Random rng(501);
