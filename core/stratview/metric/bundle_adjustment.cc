@@ -155,7 +155,7 @@ void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points
       problem.AddResidualBlock(new PinholeReprojectionAnalytic(o.x), loss, K[k].data(),
                                pose[o.camera].data(), r.points[o.point].data());
     else
-      problem.AddResidualBlock(MetricReprojectionCost::Create(o.x), loss, K[k].data(),
+      problem.AddResidualBlock(new MetricReprojectionAnalytic(o.x), loss, K[k].data(),
                                dist[k].data(), pose[o.camera].data(), r.points[o.point].data());
   }
   if (options.focal_prior > 0.0) {
@@ -250,7 +250,6 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
   for (auto& p : state.pose) add(p.data());
   int camera_cols = 0;
   for (double* b : blocks) camera_cols += problem.ParameterBlockTangentSize(b);
-  const size_t first_point = blocks.size();
   std::vector<int> point_of_block;
   for (size_t p = 0; p < state.r.points.size(); ++p)
     if (problem.HasParameterBlock(state.r.points[p].data())) {
@@ -319,11 +318,41 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
   return std::sqrt(s2 * var_f) / state.K[state.group[0]](0);
 }
 
+namespace {
+
+// The right Jacobian of SO(3) at ω: R(ω + δ) ≈ R(ω) Exp(J_r(ω) δ).
+Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& w) {
+  const double theta2 = w.squaredNorm();
+  const Eigen::Matrix3d W = Skew(w);
+  if (!(theta2 > 1e-12)) return Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 6.0;
+  const double theta = std::sqrt(theta2);
+  return Eigen::Matrix3d::Identity() - (1.0 - std::cos(theta)) / theta2 * W +
+         (theta - std::sin(theta)) / (theta2 * theta) * W * W;
+}
+
+// The camera-frame point p = R X + t of a pose block [ω, t] and, given ∂x̂/∂p (2×3), the
+// Jacobian blocks of the pose (2×6) and the point (2×3) — either may be null.
+void PoseAndPointJacobians(const double* pose, const double* point, const Eigen::Matrix3d& R,
+                           const Eigen::Matrix<double, 2, 3>& dp, double* J_pose, double* J_point) {
+  if (J_pose) {
+    const Eigen::Map<const Eigen::Vector3d> w(pose), X(point);
+    Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J(J_pose);
+    J.leftCols<3>() = -dp * R * Skew(X) * RightJacobian(w);
+    J.rightCols<3>() = dp;
+  }
+  if (J_point) {
+    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> J(J_point);
+    J = dp * R;
+  }
+}
+
+}  // namespace
+
 bool PinholeReprojectionAnalytic::Evaluate(double const* const* parameters, double* residuals,
                                            double** jacobians) const {
   const double* K = parameters[0];
   const double* pose = parameters[1];
-  const Eigen::Map<const Eigen::Vector3d> X(parameters[2]), w(pose), t(pose + 3);
+  const Eigen::Map<const Eigen::Vector3d> X(parameters[2]), t(pose + 3);
   Eigen::Matrix3d R;
   ceres::AngleAxisToRotationMatrix(pose, ceres::ColumnMajorAdapter3x3(R.data()));
   const Eigen::Vector3d p = R * X + t;
@@ -339,25 +368,51 @@ bool PinholeReprojectionAnalytic::Evaluate(double const* const* parameters, doub
     Eigen::Map<Eigen::Matrix<double, 2, 5, Eigen::RowMajor>> J(jacobians[0]);
     J << u, 0.0, 1.0, 0.0, v, K[1] * v, K[0] * v, 0.0, 1.0, 0.0;
   }
+  PoseAndPointJacobians(pose, parameters[2], R, dp, jacobians[1], jacobians[2]);
+  return true;
+}
+
+bool MetricReprojectionAnalytic::Evaluate(double const* const* parameters, double* residuals,
+                                          double** jacobians) const {
+  const double* K = parameters[0];
+  const double* d = parameters[1];  // k1, k2, p1, p2
+  const double* pose = parameters[2];
+  const Eigen::Map<const Eigen::Vector3d> X(parameters[3]), t(pose + 3);
+  Eigen::Matrix3d R;
+  ceres::AngleAxisToRotationMatrix(pose, ceres::ColumnMajorAdapter3x3(R.data()));
+  const Eigen::Vector3d p = R * X + t;
+  if (!(p.z() != 0.0)) return false;
+  const double iz = 1.0 / p.z(), u = p.x() * iz, v = p.y() * iz;
+  double ud, vd;
+  Distort(d, u, v, &ud, &vd);
+  const double fx = K[0], fy = K[1] * K[0], s = K[4];
+  residuals[0] = fx * ud + s * vd + K[2] - x_(0);
+  residuals[1] = fy * vd + K[3] - x_(1);
+  if (!jacobians) return true;
+  Eigen::Matrix2d A;  // ∂x̂/∂(ud, vd)
+  A << fx, s, 0.0, fy;
+  const double u2 = u * u, v2 = v * v, uv = u * v, r2 = u2 + v2;
+  const double radial = 1.0 + d[0] * r2 + d[1] * r2 * r2, dradial = d[0] + 2.0 * d[1] * r2;
+  Eigen::Matrix2d D;  // ∂(ud, vd)/∂(u, v)
+  D << radial + 2.0 * u2 * dradial + 2.0 * d[2] * v + 6.0 * d[3] * u,
+      2.0 * uv * dradial + 2.0 * d[2] * u + 2.0 * d[3] * v,
+      2.0 * uv * dradial + 2.0 * d[2] * u + 2.0 * d[3] * v,
+      radial + 2.0 * v2 * dradial + 6.0 * d[2] * v + 2.0 * d[3] * u;
+  Eigen::Matrix<double, 2, 3> duv;  // ∂(u, v)/∂p
+  duv << iz, 0.0, -u * iz, 0.0, iz, -v * iz;
+  if (jacobians[0]) {
+    Eigen::Map<Eigen::Matrix<double, 2, 5, Eigen::RowMajor>> J(jacobians[0]);
+    J << ud, 0.0, 1.0, 0.0, vd, K[1] * vd, K[0] * vd, 0.0, 1.0, 0.0;
+  }
   if (jacobians[1]) {
-    const double theta2 = w.squaredNorm();
-    const Eigen::Matrix3d W = Skew(w);
-    Eigen::Matrix3d Jr;
-    if (theta2 > 1e-12) {
-      const double theta = std::sqrt(theta2);
-      Jr = Eigen::Matrix3d::Identity() - (1.0 - std::cos(theta)) / theta2 * W +
-           (theta - std::sin(theta)) / (theta2 * theta) * W * W;
-    } else {
-      Jr = Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 6.0;
-    }
-    Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J(jacobians[1]);
-    J.leftCols<3>() = -dp * R * Skew(X) * Jr;
-    J.rightCols<3>() = dp;
+    Eigen::Matrix<double, 2, 4> Dd;  // ∂(ud, vd)/∂(k1, k2, p1, p2)
+    Dd << u * r2, u * r2 * r2, 2.0 * uv, r2 + 2.0 * u2, v * r2, v * r2 * r2, r2 + 2.0 * v2,
+        2.0 * uv;
+    Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> J(jacobians[1]);
+    J = A * Dd;
   }
-  if (jacobians[2]) {
-    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> J(jacobians[2]);
-    J = dp * R;
-  }
+  const Eigen::Matrix<double, 2, 3> dp = A * D * duv;
+  PoseAndPointJacobians(pose, parameters[3], R, dp, jacobians[2], jacobians[3]);
   return true;
 }
 

@@ -86,4 +86,16 @@ class PinholeReprojectionAnalytic : public ceres::SizedCostFunction<2, 5, 6, 3> 
   Eigen::Vector2d x_;
 };
 
+// MetricReprojectionCost with analytic derivatives: as the pinhole one, with ∂x̂/∂p through the
+// distortion's 2×2 Jacobian (camera/distortion.h) and the block of (k1, k2, p1, p2).
+class MetricReprojectionAnalytic : public ceres::SizedCostFunction<2, 5, 4, 6, 3> {
+ public:
+  explicit MetricReprojectionAnalytic(const Eigen::Vector2d& x) : x_(x) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  Eigen::Vector2d x_;
+};
+
 }  // namespace stratview

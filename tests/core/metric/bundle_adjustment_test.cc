@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
@@ -84,45 +86,67 @@ TEST(BundleAdjustMetric, AfterTheUpgradeCostsNothingOnExactData) {
   EXPECT_MATRIX_NEAR(r.A[0], s.A, 1e-8);
 }
 
-// The analytic pinhole residual against its autodiff form: values and all three Jacobian blocks,
-// for general rotations, a rotation near zero (the series of J_r) and exactly zero.
-TEST(PinholeReprojectionAnalytic, MatchesAutomaticDifferentiation) {
+// Values and every Jacobian block of two cost functions of the same shape agree (relative).
+void ExpectSameCost(const ceres::CostFunction& a, const ceres::CostFunction& b,
+                    const double* const* params, double tol, const std::string& what) {
+  const std::vector<int32_t>& sizes = a.parameter_block_sizes();
+  ASSERT_EQ(sizes, b.parameter_block_sizes());
+  const int m = a.num_residuals();
+  std::vector<double> ra(m), rb(m);
+  std::vector<std::vector<double>> ja, jb;
+  std::vector<double*> pa, pb;
+  for (int32_t n : sizes) {
+    ja.emplace_back(m * n), jb.emplace_back(m * n);
+    pa.push_back(ja.back().data()), pb.push_back(jb.back().data());
+  }
+  ASSERT_TRUE(a.Evaluate(params, ra.data(), pa.data())) << what;
+  ASSERT_TRUE(b.Evaluate(params, rb.data(), pb.data())) << what;
+  for (int i = 0; i < m; ++i) EXPECT_NEAR(ra[i], rb[i], tol * (1 + std::abs(rb[i]))) << what;
+  for (size_t k = 0; k < sizes.size(); ++k) {
+    const Eigen::Map<const Eigen::VectorXd> A(ja[k].data(), m * sizes[k]),
+        B(jb[k].data(), m * sizes[k]);
+    EXPECT_LE((A - B).norm(), tol * B.norm()) << what << ", block " << k;
+  }
+  std::vector<double> only(m);
+  ASSERT_TRUE(a.Evaluate(params, only.data(), nullptr));
+  EXPECT_EQ(only, ra) << what;
+}
+
+// The analytic residuals against their autodiff forms, for general rotations, rotations near
+// zero (the series of J_r) and exactly zero; with and without lens distortion.
+TEST(ReprojectionAnalytic, MatchesAutomaticDifferentiation) {
   Random rng(406);
-  std::unique_ptr<ceres::CostFunction> autodiff;
   for (int trial = 0; trial < 40; ++trial) {
     const Eigen::Vector2d x(rng.Uniform(0, 640), rng.Uniform(0, 480));
     double K[5] = {rng.Uniform(300, 1500), rng.Uniform(0.9, 1.1), rng.Uniform(200, 400),
                    rng.Uniform(150, 300), rng.Uniform(-2, 2)};
+    double dist[4] = {rng.Uniform(-0.3, 0.3), rng.Uniform(-0.1, 0.1), rng.Uniform(-0.01, 0.01),
+                      rng.Uniform(-0.01, 0.01)};
     double pose[6], X[3];
     const double scale = trial < 30 ? 1.0 : trial < 35 ? 1e-7 : 0.0;
     for (int k = 0; k < 3; ++k) pose[k] = scale * rng.Uniform(-1.5, 1.5);
     for (int k = 3; k < 6; ++k) pose[k] = rng.Uniform(-0.5, 0.5);
     pose[5] += 5.0;
     for (double& c : X) c = rng.Uniform(-1, 1);
-    const double* params[3] = {K, pose, X};
-    const PinholeReprojectionAnalytic analytic(x);
-    autodiff.reset(PinholeReprojectionCost::Create(x));
-    double ra[2], rb[2], ja[3][18], jb[3][18];
-    double* Ja[3] = {ja[0], ja[1], ja[2]};
-    double* Jb[3] = {jb[0], jb[1], jb[2]};
-    ASSERT_TRUE(analytic.Evaluate(params, ra, Ja));
-    ASSERT_TRUE(autodiff->Evaluate(params, rb, Jb));
-    for (int i = 0; i < 2; ++i) EXPECT_NEAR(ra[i], rb[i], 1e-9 * (1 + std::abs(rb[i])));
-    const int sizes[3] = {5, 6, 3};
-    for (int b = 0; b < 3; ++b) {
-      const Eigen::Map<const Eigen::MatrixXd> A(ja[b], 1, 2 * sizes[b]), B(jb[b], 1, 2 * sizes[b]);
-      EXPECT_LE((A - B).norm(), 1e-9 * B.norm()) << "trial " << trial << ", block " << b;
-    }
-    double only[2];
-    ASSERT_TRUE(analytic.Evaluate(params, only, nullptr));
-    EXPECT_EQ(only[0], ra[0]);
+    const std::string what = "trial " + std::to_string(trial);
+    const double* pinhole[3] = {K, pose, X};
+    const std::unique_ptr<ceres::CostFunction> pa(new PinholeReprojectionAnalytic(x)),
+        pb(PinholeReprojectionCost::Create(x));
+    ExpectSameCost(*pa, *pb, pinhole, 1e-9, "pinhole " + what);
+    const double* distorted[4] = {K, dist, pose, X};
+    const std::unique_ptr<ceres::CostFunction> da(new MetricReprojectionAnalytic(x)),
+        db(MetricReprojectionCost::Create(x));
+    ExpectSameCost(*da, *db, distorted, 1e-9, "distortion " + what);
   }
   // A point on the camera's principal plane has no projection: the evaluation fails.
   const Eigen::Vector2d x(1, 2);
   double K[5] = {800, 1, 320, 240, 0}, pose[6] = {0, 0, 0, 0, 0, 0}, X[3] = {1, 1, 0};
+  double dist[4] = {0.1, 0, 0, 0};
   const double* params[3] = {K, pose, X};
+  const double* with_dist[4] = {K, dist, pose, X};
   double r[2];
   EXPECT_FALSE(PinholeReprojectionAnalytic(x).Evaluate(params, r, nullptr));
+  EXPECT_FALSE(MetricReprojectionAnalytic(x).Evaluate(with_dist, r, nullptr));
 }
 
 // The focal length's Gauss–Newton 1σ against (a) a profile of the cost in f — two adjustments
