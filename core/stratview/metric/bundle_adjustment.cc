@@ -299,19 +299,19 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
   if (es.info() != Eigen::Success) return -1.0;
   const Eigen::VectorXd& ev = es.eigenvalues();
   const double top = ev.cwiseAbs().maxCoeff();
+  // One null direction (the scale) is expected; f's variance is meaningful only if f does not
+  // move along any of them (more means other parameters are not determined).
   double var_f = 0.0;
   int null = 0;
   for (int i = 0; i < nc; ++i) {
-    if (ev(i) <= 1e-12 * top) {
+    const double vf = es.eigenvectors()(0, i);
+    if (ev(i) > 1e-12 * top) {
+      var_f += vf * vf / ev(i);
+    } else {
       ++null;
-      continue;
+      if (std::abs(vf) > 1e-6) return -1.0;
     }
-    var_f += es.eigenvectors()(0, i) * es.eigenvectors()(0, i) / ev(i);
   }
-  // One null direction (the scale) is expected; more means other parameters are not
-  // determined, and f's variance is only meaningful if f is orthogonal to all of them.
-  for (int i = 0; i < nc; ++i)
-    if (ev(i) <= 1e-12 * top && std::abs(es.eigenvectors()(0, i)) > 1e-6) return -1.0;
   const double dof = static_cast<double>(J.num_rows) - (nc - null + 3.0 * np);
   if (!(dof > 0.0) || !(var_f > 0.0)) return -1.0;
   const double s2 = 2.0 * cost / dof;  // σ̂² of a pixel residual

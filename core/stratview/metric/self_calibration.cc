@@ -1,8 +1,5 @@
 #include "stratview/metric/self_calibration.h"
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -275,10 +272,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                   "",
                   {}};
     if (options.projective_refine) {
-      // Stop when an iteration lowers the cost by less than 1e-6 of itself (the RMS by 5e-7) —
-      // far below what any gate sees. The default 1e-12 let LM creep along the projective gauge
-      // on already-adjusted input: measured 20 iterations, 64 ms of a 10-view × 200-point upgrade,
-      // for an RMS change of 6e-8 of itself.
+      // Stop at a 1e-6 relative cost change: the default 1e-12 crept along the projective gauge on
+      // adjusted input (measured: 20 iterations, 64 ms, for an RMS change of 6e-8 of itself).
       BundleAdjustmentOptions bo;
       bo.function_tolerance = 1e-6;
       const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations, bo);
@@ -656,8 +651,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   bool constrained_only = false;
   if (have_obs && options.metric_refine) {
     const MetricBundleOptions general = GeneralBundleOptions(options, model);
-    // The working set of the hypotheses, the ladder and the focal 1σ (all tracks on small
-    // problems).
+    // Working set of the hypotheses, the ladder and the focal 1σ (all tracks on small problems).
     const std::vector<int> subset = CalibrationSubset(n, static_cast<int>(X.size()), observations,
                                                       options.calibration_points_per_view);
     const bool subsampled = subset.size() < X.size();
