@@ -5,11 +5,13 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
+#include "stratview/projective/reconstruction.h"
 
 namespace stratview::ladder_internal {
 
@@ -145,6 +147,24 @@ bool ValidIntrinsics(const MetricBundleResult& b) {
   return valid;
 }
 
+double BehindFraction(const MetricBundleResult& b, const std::vector<Observation>& obs) {
+  if (obs.empty()) return 0.0;
+  size_t behind = 0;
+  for (const auto& o : obs)
+    if ((b.R[o.camera] * b.points[o.point] + b.t[o.camera])(2) <= 0.0) ++behind;
+  return static_cast<double>(behind) / static_cast<double>(obs.size());
+}
+
+std::string Rejection(const MetricBundleResult& b, const std::vector<Observation>& obs) {
+  if (!ValidIntrinsics(b)) return "degenerate intrinsics";
+  const double behind = BehindFraction(b, obs);
+  if (behind > kMaxBehindFraction)
+    return Num(100.0 * behind) +
+           " % of the observations behind their cameras (the plane at infinity separates the "
+           "cameras)";
+  return "";
+}
+
 // Free intrinsic and distortion parameters of a fit (the poses and points are common to all).
 int FreeIntrinsics(const MetricBundleOptions& bo, int views) {
   const int per = (bo.refine_focal ? 1 : 0) + (bo.refine_aspect && !bo.square_pixels ? 1 : 0) +
@@ -167,15 +187,66 @@ std::vector<double> ViewRms(const MetricFit& f, int views) {
   return sum;
 }
 
+// Each point of X in the frame of a fit's cameras: the better, by squared reprojection error
+// under those cameras (distortion included), of its image under the homography Ps → cameras and
+// its linear triangulation from the cameras, a candidate in front of more of the cameras that
+// see it first; a point with no finite candidate is left out (map −1). The homography alone is
+// not enough: fitted on a subset, it maps points near the subset's plane at infinity far off.
+MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& Ps,
+                             const Vector4dList& X, const std::vector<Observation>& observations) {
+  const Matrix34dList Pm = ba.Cameras();
+  int at_inf = 0;
+  const Vector4dList Xm = MetricPoints(HomographyToCameras(Ps, Pm), X, &at_inf);
+  std::vector<std::vector<const Observation*>> seen(X.size());
+  for (const auto& o : observations) seen[o.point].push_back(&o);
+  // (observations behind their camera, squared reprojection error): fewer behind first.
+  using Cost = std::pair<int, double>;
+  const Cost none{std::numeric_limits<int>::max(), 0.0};
+  auto cost = [&](const std::vector<const Observation*>& v, const Eigen::Vector3d& Y) {
+    Cost c{0, 0.0};
+    for (const Observation* o : v) {
+      if ((Pm[o->camera] * Y.homogeneous())(2) <= 0.0) ++c.first;
+      c.second += (ba.Project(o->camera, Y) - o->x).squaredNorm();
+    }
+    return std::isfinite(c.second) ? c : none;
+  };
+  MetricProblem p;
+  p.map.assign(X.size(), -1);
+  Matrix34dList P;
+  Vector3dList x;
+  for (size_t k = 0; k < X.size(); ++k) {
+    const auto& v = seen[k];
+    if (v.empty()) continue;
+    Eigen::Vector3d best = Xm[k].head<3>();
+    Cost best_cost = Xm[k](3) != 0.0 ? cost(v, best) : none;
+    if (v.size() >= 2) {
+      P.clear(), x.clear();
+      for (const Observation* o : v) P.push_back(Pm[o->camera]), x.push_back(o->x.homogeneous());
+      const auto Y = TryTriangulatePoint(P, x);
+      if (Y && std::abs((*Y)(3)) > 1e-12 * Y->head<3>().norm()) {
+        const Eigen::Vector3d y = Y->head<3>() / (*Y)(3);
+        const Cost c = cost(v, y);
+        if (c < best_cost) best = y, best_cost = c;
+      }
+    }
+    if (best_cost == none) continue;
+    p.map[k] = static_cast<int>(p.X3.size());
+    p.X3.push_back(best);
+  }
+  for (const auto& o : observations)
+    if (p.map[o.point] >= 0) p.obs.push_back({o.camera, p.map[o.point], o.x});
+  return p;
+}
+
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
                   const std::vector<Observation>& observations) {
   const Matrix34dList Pm = fit.ba.Cameras();
   MetricFit out = fit;
-  out.problem = CompactProblem(HomographyToCameras(Ps, Pm), X, observations);
+  out.problem = CarriedProblem(fit.ba, Ps, X, observations);
   MetricBundleOptions bo = fit.options;
   bo.initial_distortion = fit.ba.distortion;
   out.ba = BundleAdjustMetric(Pm, out.problem.X3, out.problem.obs, bo);
-  out.valid = ValidIntrinsics(out.ba);
+  out.valid = Rejection(out.ba, out.problem.obs).empty();
   return out;
 }
 
@@ -225,8 +296,9 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
       continue;
     }
     (*notes)[h] = "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms);
-    if (!ValidIntrinsics(f.ba)) {
-      (*notes)[h] += " (rejected: degenerate intrinsics)";
+    const std::string why = Rejection(f.ba, f.problem.obs);
+    if (!why.empty()) {
+      (*notes)[h] += " (rejected: " + why + ")";
       continue;
     }
     f.valid = true;
@@ -272,7 +344,7 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
         continue;
       }
       (*notes)[order[k]] += ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
-                            (f.valid ? "" : " (rejected: degenerate intrinsics)");
+                            (f.valid ? "" : " (rejected: " + Rejection(f.ba, f.problem.obs) + ")");
     }
   }
   return fits;
@@ -296,7 +368,7 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
   }
   try {
     f.ba = BundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);
-    f.valid = ValidIntrinsics(f.ba);
+    f.valid = Rejection(f.ba, f.problem.obs).empty();
   } catch (const std::invalid_argument&) {
     f.valid = false;
   }

@@ -58,9 +58,24 @@ std::vector<int> CalibrationSubset(int num_views, int num_points,
 // ℋ′ with P_i ℋ′ ∼ Q_i over all views (least squares, per-view scales eliminated).
 Eigen::Matrix4d HomographyToCameras(const Matrix34dList& P, const Matrix34dList& Q);
 bool ValidIntrinsics(const MetricBundleResult& b);
+// Cheirality of a metric fit: the fraction of observations whose point is behind (depth ≤ 0)
+// the camera that sees it. Reprojection error is blind to the sign of the depth, so a plane at
+// infinity that separates the optical centres still fits — with some views facing away from
+// their points (Hartley's chirality); a few outlier tracks may be behind, not whole views.
+double BehindFraction(const MetricBundleResult& b, const std::vector<Observation>& obs);
+constexpr double kMaxBehindFraction = 0.02;
+// Why a fit is not acceptable ("" when it is): degenerate intrinsics, or more than
+// kMaxBehindFraction of its observations behind their cameras.
+std::string Rejection(const MetricBundleResult& b, const std::vector<Observation>& obs);
+// The points X (observations in the frame of the projective cameras Ps) carried to the frame of
+// a metric fit's cameras: per point, the lower-cost of its image under the homography Ps → those
+// cameras and its triangulation from them (see model_ladder.cc); points with no valid candidate
+// are left out.
+MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& Ps,
+                             const Vector4dList& X, const std::vector<Observation>& observations);
 // A fit carried over to another point set (X, observations in the frame of the projective
 // cameras Ps, e.g. all tracks after a subset): its metric cameras and distortion, the points
-// mapped by the homography Ps → those cameras, then metric BA under the fit's options. Throws
+// carried by CarriedProblem, then metric BA under the fit's options. Throws
 // std::invalid_argument when the adjustment does.
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
                   const std::vector<Observation>& observations);
