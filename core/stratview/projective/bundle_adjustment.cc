@@ -7,6 +7,7 @@
 
 #include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
+#include "stratview/base/decompositions.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
 #include "stratview/projective/projective_cost.h"
@@ -23,6 +24,64 @@ double Rms(const Matrix34dList& P, const Vector4dList& X, const std::vector<Obse
   }
   return std::sqrt(sum / static_cast<double>(obs.size()));
 }
+
+// A camera P_j (unit norm, column-major ℝ¹²) that also takes up the projective gauge left by a
+// fixed first camera P_1 with centre C_1: {H : P_1 H ∼ P_1} = {λI + C_1 aᵀ} moves P_j along
+// P_j (the sphere's normal) and along e eₖᵀ (k = 0…3), e = P_j C_1 the epipole. The tangent
+// space is the 7-dimensional orthogonal complement of those five directions at the start,
+// so Levenberg–Marquardt meets a non-singular JᵀJ instead of creeping along the gauge.
+// Plus(x, δ) = (x + Bδ)/‖x + Bδ‖.
+class GaugeFixedCameraManifold final : public ceres::Manifold {
+ public:
+  GaugeFixedCameraManifold(const Matrix3x4d& P, const Eigen::Vector4d& C1) {
+    Eigen::Matrix<double, 12, 5> N;
+    N.col(0) = Eigen::Map<const Eigen::Matrix<double, 12, 1>>(P.data());
+    const Eigen::Vector3d e = P * C1;
+    for (int k = 0; k < 4; ++k) {
+      Matrix3x4d D = Matrix3x4d::Zero();
+      D.col(k) = e;
+      N.col(1 + k) = Eigen::Map<const Eigen::Matrix<double, 12, 1>>(D.data());
+    }
+    // The complement: the last 7 left singular vectors of N (full U of a 12 × 5 matrix).
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(N), Eigen::ComputeFullU);
+    B_ = svd.matrixU().rightCols<7>();
+  }
+  int AmbientSize() const override { return 12; }
+  int TangentSize() const override { return 7; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    const Eigen::Map<const Eigen::Matrix<double, 12, 1>> X(x);
+    const Eigen::Matrix<double, 12, 1> y = X + B_ * Eigen::Map<const Vec7>(delta);
+    Eigen::Map<Eigen::Matrix<double, 12, 1>> out(x_plus_delta);
+    out = y / y.norm();
+    return true;
+  }
+  bool PlusJacobian(const double* x, double* jacobian) const override {
+    const Eigen::Map<const Eigen::Matrix<double, 12, 1>> X(x);
+    const double n = X.norm();
+    const Eigen::Matrix<double, 12, 1> u = X / n;
+    Eigen::Map<Eigen::Matrix<double, 12, 7, Eigen::RowMajor>> J(jacobian);
+    J = (B_ - u * (u.transpose() * B_)) / n;
+    return true;
+  }
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    const Eigen::Map<const Eigen::Matrix<double, 12, 1>> X(x), Y(y);
+    // y ∼ x + Bδ: δ = Bᵀ(y s − x) with s chosen so that y s − x ⊥ x.
+    const double s = X.squaredNorm() / X.dot(Y);
+    Eigen::Map<Vec7> out(y_minus_x);
+    out = B_.transpose() * (Y * s - X);
+    return true;
+  }
+  bool MinusJacobian(const double* x, double* jacobian) const override {
+    const Eigen::Map<const Eigen::Matrix<double, 12, 1>> X(x);
+    Eigen::Map<Eigen::Matrix<double, 7, 12, Eigen::RowMajor>> J(jacobian);
+    J = B_.transpose() * X.norm();
+    return true;
+  }
+
+ private:
+  using Vec7 = Eigen::Matrix<double, 7, 1>;
+  Eigen::Matrix<double, 12, 7> B_;
+};
 
 }  // namespace
 
@@ -93,14 +152,55 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras,
   for (auto& X : r.points) X /= X.norm();
   r.initial_rms = Rms(r.cameras, r.points, observations);
 
+  // Solved in normalised image coordinates x′ = s (x − c) (centroid c, mean distance √2, one
+  // scale for both axes: the same minimiser, the cost scaled by s²) with cameras T P: in pixels
+  // the camera entries span six orders of magnitude and Levenberg–Marquardt creeps.
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (const auto& o : observations) centroid += o.x;
+  centroid /= static_cast<double>(observations.size());
+  double spread = 0.0;
+  for (const auto& o : observations) spread += (o.x - centroid).norm();
+  spread /= static_cast<double>(observations.size());
+  const double scale = spread > 0.0 ? std::sqrt(2.0) / spread : 1.0;
+  Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
+  T.topLeftCorner<2, 2>() *= scale;
+  T.topRightCorner<2, 1>() = -scale * centroid;
+  // And in a whitened space frame X′ = W X (Σ X′X′ᵀ ∝ I for the unit points), cameras P W⁻¹: an
+  // arbitrary projective frame can squeeze the points towards a plane.
+  Eigen::Matrix4d S = Eigen::Matrix4d::Zero();
+  for (const auto& X : r.points) S += X * X.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(S / static_cast<double>(r.points.size()));
+  const Eigen::Vector4d lambda = es.eigenvalues().cwiseMax(1e-12 * es.eigenvalues().maxCoeff());
+  const Eigen::Matrix4d W = es.eigenvectors() * lambda.cwiseSqrt().cwiseInverse().asDiagonal() *
+                            es.eigenvectors().transpose();
+  const Eigen::Matrix4d Wi =
+      es.eigenvectors() * lambda.cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+  for (auto& X : r.points) X = W * X, X /= X.norm();
+  for (auto& P : r.cameras) P = T * P * Wi, P /= P.norm();
+
   ceres::Problem problem;
   for (const auto& o : observations) {
     problem.AddResidualBlock(
-        new ProjectiveReprojectionAnalytic(o.x),
-        options.huber_delta > 0.0 ? new ceres::HuberLoss(options.huber_delta) : nullptr,
+        new ProjectiveReprojectionAnalytic(scale * (o.x - centroid)),
+        options.huber_delta > 0.0 ? new ceres::HuberLoss(scale * options.huber_delta) : nullptr,
         r.cameras[o.camera].data(), r.points[o.point].data());
   }
-  for (auto& P : r.cameras) problem.SetManifold(P.data(), new ceres::SphereManifold<12>());
+  // With the first camera the only fixed one, the camera seen most often besides it (its centre
+  // distinct from the first's) also fixes the remaining gauge.
+  int gauge = -1;
+  if (options.fix_first_camera && options.constant_cameras.empty()) {
+    const Eigen::Vector4d C1 = OpticalCenterHomogeneous(r.cameras[0]);
+    for (size_t c = 1; c < cameras.size(); ++c)
+      if ((r.cameras[c] * C1).norm() > 1e-6 * C1.norm() &&
+          (gauge < 0 || per_camera[c] > per_camera[gauge]))
+        gauge = static_cast<int>(c);
+    if (gauge > 0)
+      problem.SetManifold(r.cameras[gauge].data(),
+                          new GaugeFixedCameraManifold(r.cameras[gauge], C1));
+  }
+  for (size_t c = 0; c < r.cameras.size(); ++c)
+    if (static_cast<int>(c) != gauge)
+      problem.SetManifold(r.cameras[c].data(), new ceres::SphereManifold<12>());
   for (auto& X : r.points) problem.SetManifold(X.data(), new ceres::SphereManifold<4>());
   if (options.fix_first_camera) problem.SetParameterBlockConstant(r.cameras[0].data());
   for (int c : options.constant_cameras) problem.SetParameterBlockConstant(r.cameras[c].data());
@@ -112,14 +212,16 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras,
   so.num_threads = CeresThreads(options.num_threads, static_cast<int>(observations.size()));
   ceres::Solver::Summary summary;
   {
-    // The projective gauge left after fixing the first camera (H = [I 0; aᵀ λ]) makes JᵀJ
-    // singular along 4 directions; Levenberg–Marquardt recovers from the resulting Cholesky
-    // failures by raising its damping, but Ceres reports each one as a glog WARNING. Silence
-    // those during the solve only.
+    // A gauge left free (no second camera with a distinct centre) makes JᵀJ singular;
+    // Levenberg–Marquardt recovers from the Cholesky failures by raising its damping, but Ceres
+    // reports each one as a glog WARNING. Silence those during the solve only.
     const ScopedQuietCeresLog quiet;
     ceres::Solve(so, &problem, &summary);
   }
   r.iterations = static_cast<int>(summary.iterations.size());
+  const Eigen::Matrix3d Ti = T.inverse();
+  for (auto& P : r.cameras) P = Ti * P * W, P /= P.norm();
+  for (auto& X : r.points) X = Wi * X, X /= X.norm();
   r.final_rms = Rms(r.cameras, r.points, observations);
   STRATVIEW_CHECK(std::isfinite(r.final_rms), "bundle adjustment diverged");
   return r;

@@ -1,7 +1,10 @@
 // Projective bundle adjustment (Ceres): minimises Σ ‖π(P_c X_p) − x_cp‖² over all cameras
 // (3×4, on the unit sphere of ℝ¹²) and points (homogeneous, on the unit sphere of ℝ⁴). The first
-// camera (and any listed in constant_cameras) is held fixed; the projective gauge left by one fixed
-// camera is left to the damping of Levenberg–Marquardt. Convention: x ∼ P X, pixel residuals.
+// camera (and any listed in constant_cameras) is held fixed; with the first camera the only fixed
+// one, the most-observed other camera is kept off the remaining 4-dimensional gauge (its tangent
+// space is the complement of the gauge directions). Solved in normalised image coordinates and a
+// whitened space frame (conditioning), returned in the input frames. Convention: x ∼ P X, pixel
+// residuals (the minimiser is that of the pixel cost).
 // Linear solver: dense Schur up to dense_schur_max_cameras cameras, sparse Schur (SuiteSparse)
 // above, iterative Schur (Schur–Jacobi) when no sparse library is available.
 #pragma once

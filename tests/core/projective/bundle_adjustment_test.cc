@@ -75,6 +75,47 @@ TEST(BundleAdjustProjective, ConstantCamerasStayFixedAndTheOthersReachTheTruth) 
   EXPECT_THROW(BundleAdjustProjective(start, Xs, obs, o), std::invalid_argument);
 }
 
+// Pixel cameras of a 3000 × 2000 image in a skewed projective frame (points squeezed towards a
+// plane), 0.5 px noise, only the first camera held: the gauge-fixed, normalised adjustment reaches
+// the optimum found from the truth in few iterations and returns the first camera unchanged.
+TEST(BundleAdjustProjective, ReachesTheOptimumInFewIterationsOnAnIllConditionedProblem) {
+  Random rng(503);
+  const Eigen::Matrix4d G =
+      rng.SpaceHomography() * Eigen::Vector4d(1.0, 1.0, 1.0, 1e-3).asDiagonal();
+  Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
+  shift(0, 2) = 1200.0, shift(1, 2) = 800.0;
+  // Euclidean cameras and points, then perturbed copies (1 %), both taken to the frame of G.
+  Matrix34dList P, start;
+  for (int v = 0; v < 12; ++v) {
+    const Matrix3x4d C = shift * rng.Camera();
+    P.push_back(C * G);
+    start.push_back((v == 0 ? C : Matrix3x4d(C + 1e-2 * C.cwiseProduct(Matrix3x4d::Random()))) * G);
+  }
+  Vector4dList X, Xs;
+  std::vector<Observation> obs;
+  for (int p = 0; p < 300; ++p) {
+    const Eigen::Vector4d Y = rng.PointNearOrigin();
+    X.push_back(G.inverse() * Y);
+    Xs.push_back(G.inverse() * (Y + 1e-2 * Eigen::Vector4d::Random()));
+    for (int v = 0; v < 12; ++v) {
+      if (rng.Uniform(0, 1) < 0.3) continue;
+      const Eigen::Vector2d noise(rng.Normal(0, 0.5), rng.Normal(0, 0.5));
+      obs.push_back({v, p, (P[v] * X.back()).hnormalized() + noise});
+    }
+  }
+  const BundleAdjustmentResult best = BundleAdjustProjective(P, X, obs);
+  const BundleAdjustmentResult r = BundleAdjustProjective(start, Xs, obs);
+  EXPECT_GT(r.initial_rms, 5.0 * best.final_rms);
+  EXPECT_NEAR(r.final_rms, best.final_rms, 1e-6 * best.final_rms);
+  EXPECT_LE(r.iterations, 30) << "from " << r.initial_rms << " px";
+  EXPECT_UP_TO_SCALE(r.cameras[0], start[0], 1e-12);
+  // The result is in the input frames: its reprojections give its RMS.
+  double sum = 0.0;
+  for (const auto& o : obs)
+    sum += ((r.cameras[o.camera] * r.points[o.point]).hnormalized() - o.x).squaredNorm();
+  EXPECT_NEAR(std::sqrt(sum / static_cast<double>(obs.size())), r.final_rms, 1e-12);
+}
+
 TEST(TryFundamentalEightPoint, NothingForCoincidentPointsTheMatrixOtherwise) {
   Random rng(502);
   const auto s = testing::MakeTwoViewScene(rng, 12);
