@@ -247,6 +247,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   }
   SelfCalibrationResult res;
   res.intrinsics = options.intrinsics;
+  res.camera_model = options.camera_model;  // the model fitted, or tried when none fits
   const bool have_obs = !observations.empty() && !points_in.empty();
   {
     StageReport s{"input", "", "ok", "", {}};
@@ -719,7 +720,6 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       }
     }
     res.model_chosen = fit.rung;
-    res.camera_model = options.camera_model;
     // 1σ of the focal length (view 0's; shared, or the first of the per-view ones), on the
     // working set: with a subset the 1σ is conservative (fewer observations than the final fit).
     if (fit.ba.final_rms <= limit && fit.options.focal_prior <= 0.0) {
