@@ -160,8 +160,7 @@ struct SelfCalibrationResult {
                                         // with changes detected by the model ladder)
   double projective_rms = -1.0, metric_rms = -1.0;  // pixels; −1 without observations
   double focal_uncertainty = -1.0;  // relative 1σ of f (Gauss–Newton; −1: not computed)
-  CameraModel camera_model =
-      CameraModel::kPinhole;                // the model fitted (or tried) by the metric stage
+  CameraModel camera_model = CameraModel::kPinhole;  // the model fitted (or tried) last
   std::vector<Eigen::Vector4d> distortion;  // (k1, k2, p1, p2) per view (camera/distortion.h)
   std::string model_chosen;                 // rung of the model ladder: "general", "square pixels",
                                             // "principal point at prior", "focal prior"

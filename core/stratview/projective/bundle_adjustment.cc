@@ -10,6 +10,7 @@
 #include "stratview/base/decompositions.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
+#include "stratview/projective/normalization.h"
 #include "stratview/projective/projective_cost.h"
 
 namespace stratview {
@@ -155,33 +156,23 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras,
   // Solved in normalised image coordinates x′ = s (x − c) (centroid c, mean distance √2, one
   // scale for both axes: the same minimiser, the cost scaled by s²) with cameras T P: in pixels
   // the camera entries span six orders of magnitude and Levenberg–Marquardt creeps.
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  for (const auto& o : observations) centroid += o.x;
-  centroid /= static_cast<double>(observations.size());
-  double spread = 0.0;
-  for (const auto& o : observations) spread += (o.x - centroid).norm();
-  spread /= static_cast<double>(observations.size());
-  const double scale = spread > 0.0 ? std::sqrt(2.0) / spread : 1.0;
-  Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
-  T.topLeftCorner<2, 2>() *= scale;
-  T.topRightCorner<2, 1>() = -scale * centroid;
+  std::vector<Eigen::Vector2d> pixels;
+  pixels.reserve(observations.size());
+  for (const auto& o : observations) pixels.push_back(o.x);
+  const Eigen::Matrix3d T =
+      projective_internal::ImageNormalization(pixels).value_or(Eigen::Matrix3d::Identity());
+  const double scale = T(0, 0);
   // And in a whitened space frame X′ = W X (Σ X′X′ᵀ ∝ I for the unit points), cameras P W⁻¹: an
   // arbitrary projective frame can squeeze the points towards a plane.
-  Eigen::Matrix4d S = Eigen::Matrix4d::Zero();
-  for (const auto& X : r.points) S += X * X.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(S / static_cast<double>(r.points.size()));
-  const Eigen::Vector4d lambda = es.eigenvalues().cwiseMax(1e-12 * es.eigenvalues().maxCoeff());
-  const Eigen::Matrix4d W = es.eigenvectors() * lambda.cwiseSqrt().cwiseInverse().asDiagonal() *
-                            es.eigenvectors().transpose();
-  const Eigen::Matrix4d Wi =
-      es.eigenvectors() * lambda.cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+  const projective_internal::SpaceWhitening wh = projective_internal::WhitenPoints(r.points, 1e-12);
+  const Eigen::Matrix4d &W = wh.W, &Wi = wh.W_inverse;
   for (auto& X : r.points) X = W * X, X /= X.norm();
   for (auto& P : r.cameras) P = T * P * Wi, P /= P.norm();
 
   ceres::Problem problem;
   for (const auto& o : observations) {
     problem.AddResidualBlock(
-        new ProjectiveReprojectionAnalytic(scale * (o.x - centroid)),
+        new ProjectiveReprojectionAnalytic((T * o.x.homogeneous()).head<2>()),
         options.huber_delta > 0.0 ? new ceres::HuberLoss(scale * options.huber_delta) : nullptr,
         r.cameras[o.camera].data(), r.points[o.point].data());
   }

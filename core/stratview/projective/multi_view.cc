@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
 #include "stratview/camera/camera.h"
+#include "stratview/projective/normalization.h"
 #include "stratview/projective/reconstruction.h"
 
 namespace stratview {
@@ -281,6 +283,39 @@ Matrix34dList CamerasFromFundamentalGraph(const FundamentalGraph& F, int num_vie
   return P;
 }
 
+namespace projective_internal {
+
+std::optional<Eigen::Matrix3d> ImageNormalization(const std::vector<Eigen::Vector2d>& x) {
+  if (x.empty()) return std::nullopt;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& p : x) c += p;
+  c /= static_cast<double>(x.size());
+  double d = 0.0;
+  for (const auto& p : x) d += (p - c).norm();
+  d /= static_cast<double>(x.size());
+  if (!(d > 0.0)) return std::nullopt;
+  const double s = std::sqrt(2.0) / d;
+  Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
+  T.topLeftCorner<2, 2>() *= s;
+  T.topRightCorner<2, 1>() = -s * c;
+  return T;
+}
+
+SpaceWhitening WhitenPoints(const Vector4dList& unit_points, double floor) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  for (const auto& X : unit_points) M += X * X.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(
+      M / static_cast<double>(std::max<size_t>(unit_points.size(), 1)));
+  SpaceWhitening w;
+  w.eigenvalues = es.eigenvalues();
+  const Eigen::Vector4d root = w.eigenvalues.cwiseMax(floor * w.eigenvalues.maxCoeff()).cwiseSqrt();
+  w.W = es.eigenvectors() * root.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+  w.W_inverse = es.eigenvectors() * root.asDiagonal() * es.eigenvectors().transpose();
+  return w;
+}
+
+}  // namespace projective_internal
+
 namespace {
 // The normalised DLT; nullopt with *why set for a degenerate configuration.
 std::optional<Matrix3x4d> Resect(const Vector4dList& X, const Vector3dList& x, std::string* why) {
@@ -291,10 +326,8 @@ std::optional<Matrix3x4d> Resect(const Vector4dList& X, const Vector3dList& x, s
   // points are projective (a reconstruction's frame may put some of them near or across its
   // plane at infinity, where dehomogenising explodes), so each X is scaled to unit norm and the
   // cloud is whitened, X̃ = W X with W = (Σ X Xᵀ / n)^(−1/2) — a projective change of frame.
-  Eigen::Vector2d c2 = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector4d> Xu(n);
+  Vector4dList Xu(n);
   std::vector<Eigen::Vector2d> xe(n);
-  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
   for (int i = 0; i < n; ++i) {
     CheckFinite(X[i], "X");
     CheckFinite(x[i], "x");
@@ -302,29 +335,21 @@ std::optional<Matrix3x4d> Resect(const Vector4dList& X, const Vector3dList& x, s
     STRATVIEW_CHECK(std::abs(x[i](2)) > 0.0,
                     "image points at infinity are not supported by the resection DLT");
     Xu[i] = X[i].normalized();
-    M += Xu[i] * Xu[i].transpose();
     xe[i] = x[i].hnormalized();
-    c2 += xe[i];
   }
-  c2 /= n;
-  double d2 = 0.0;
-  for (int i = 0; i < n; ++i) d2 += (xe[i] - c2).norm();
-  if (!(d2 > 0.0)) {
+  const std::optional<Eigen::Matrix3d> T2o = projective_internal::ImageNormalization(xe);
+  if (!T2o) {
     *why = "all image points coincide";
     return std::nullopt;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(M / n);
-  const Eigen::Vector4d ev = es.eigenvalues();
+  const Eigen::Matrix3d& T2 = *T2o;
+  const projective_internal::SpaceWhitening wh = projective_internal::WhitenPoints(Xu, 1e-14);
+  const Eigen::Vector4d& ev = wh.eigenvalues;
   if (!(ev(0) > 1e-14 * ev(3))) {
     *why = "degenerate resection: the space points are coplanar";
     return std::nullopt;
   }
-  const Eigen::Matrix4d T3 = es.eigenvectors() * ev.cwiseSqrt().cwiseInverse().asDiagonal() *
-                             es.eigenvectors().transpose();
-  const double s2 = std::sqrt(2.0) * n / d2;
-  Eigen::Matrix3d T2 = Eigen::Matrix3d::Identity();
-  T2.topLeftCorner<2, 2>() *= s2;
-  T2.topRightCorner<2, 1>() = -s2 * c2;
+  const Eigen::Matrix4d& T3 = wh.W;
   Eigen::MatrixXd A(2 * n, 12);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector4d Xn = T3 * Xu[i];
