@@ -62,6 +62,7 @@ void sv_reconstruct_options_init(sv_reconstruct_options* o) {
   o->camera_model = static_cast<int>(d.camera_model);
   o->min_inliers = d.min_inliers;
   o->text_output = 0;
+  o->max_reprojection_error = d.outlier_threshold;
 }
 
 int sv_colmap_reconstruct(sv_context* ctx, const char* database_path, const char* output_path,
@@ -77,6 +78,7 @@ int sv_colmap_reconstruct(sv_context* ctx, const char* database_path, const char
     if (rc != SV_OK) return rc;
     ro.camera_model = static_cast<stratview::CameraModel>(o.camera_model);
     ro.min_inliers = o.min_inliers;
+    ro.outlier_threshold = o.max_reprojection_error;
     if (!std::ifstream(database_path, std::ios::binary))
       return Fail(ctx, kName, SV_ERROR_IO,
                   std::string("cannot open the database '") + database_path + "'");

@@ -18,6 +18,7 @@ typedef struct sv_reconstruct_options {
   int camera_model;   /* SV_CAMERA_* of the model written (default SIMPLE_RADIAL, as COLMAP) */
   int min_inliers;    /* verified pairs with fewer inlier matches are ignored (default 15) */
   int text_output;    /* 1: cameras.txt / images.txt / points3D.txt; 0: binary (default) */
+  double max_reprojection_error; /* pixels, outlier gate of the projective stage (default 2) */
 } sv_reconstruct_options;
 
 SV_API void sv_reconstruct_options_init(sv_reconstruct_options *options);

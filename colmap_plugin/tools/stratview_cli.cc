@@ -153,6 +153,9 @@ const char* kReconstructHelp =
     "                                     lens distortion is estimated in the metric BA)\n"
     "  --output_type BIN|TXT              (default BIN)\n"
     "  --min_inliers N                    verified pairs with fewer inliers are ignored (15)\n"
+    "  --max_reprojection_error PX        outlier gate of the projective stage (2; if no camera\n"
+    "                                     model fits, once more at 4; the metric stage drops\n"
+    "                                     ≤ 2 % more, mismatches the projective fit absorbed)\n"
     "  --quiet                            no progress lines (stage, views registered, elapsed) on "
     "stderr\n";
 const char* kAnalyzeHelp =
@@ -472,6 +475,7 @@ int Reconstruct(const Flags& f) {
   ReconstructOptions o;
   o.intrinsics = Assume(f);
   o.min_inliers = std::stoi(Get(f, "min_inliers", "15"));
+  o.outlier_threshold = std::stod(Get(f, "max_reprojection_error", "2"));
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   const std::string type = Get(f, "output_type", "BIN");
   // Stage lines; the projective stage reports views registered / total, at most ~20 lines.
@@ -613,7 +617,7 @@ int main(int argc, char** argv) {
     if (cmd == "reconstruct")
       return Reconstruct(Parse(argc, argv, 2,
                                {"database_path", "output_path", "assume", "output_type",
-                                "min_inliers", "camera_model"}));
+                                "min_inliers", "max_reprojection_error", "camera_model"}));
     if (cmd == "analyze")
       return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
     if (cmd == "index") return Index(argc, argv);

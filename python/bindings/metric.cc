@@ -172,7 +172,16 @@ void BindMetric(py::module_& m) {
       .def_readonly("final_rms", &MetricBundleResult::final_rms)
       .def_readonly("iterations", &MetricBundleResult::iterations)
       .def_readonly("distortion", &MetricBundleResult::distortion)
-      .def_readonly("cost", &MetricBundleResult::cost);
+      .def_readonly("cost", &MetricBundleResult::cost)
+      .def(
+          "project",
+          [](const MetricBundleResult& r, int camera, const Eigen::Vector3d& X) {
+            if (camera < 0 || camera >= static_cast<int>(r.R.size()))
+              throw std::invalid_argument("camera index out of range");
+            return r.Project(camera, X);
+          },
+          "camera"_a, "X"_a,
+          "Pixel image of a Euclidean point in a camera of the fit (lens distortion included).");
   m.def(
       "bundle_adjust_metric",
       [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,

@@ -240,6 +240,7 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("coincident_centres_tol", &SelfCalibrationOptions::coincident_centres_tol)
       .def_readwrite("near_critical_deg", &SelfCalibrationOptions::near_critical_deg)
       .def_readwrite("max_metric_rms_ratio", &SelfCalibrationOptions::max_metric_rms_ratio)
+      .def_readwrite("metric_outlier_threshold", &SelfCalibrationOptions::metric_outlier_threshold)
       .def_readwrite("change_tol", &SelfCalibrationOptions::change_tol)
       .def_readwrite("max_focal_uncertainty", &SelfCalibrationOptions::max_focal_uncertainty)
       .def_readwrite("forward_motion_deg", &SelfCalibrationOptions::forward_motion_deg)
@@ -310,6 +311,7 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("model_chosen", &SelfCalibrationResult::model_chosen)
       .def_readonly("fixed", &SelfCalibrationResult::fixed)
       .def_readonly("intrinsics_groups", &SelfCalibrationResult::intrinsics_groups)
+      .def_readonly("inlier", &SelfCalibrationResult::inlier)
       .def_readonly("stages", &SelfCalibrationResult::stages)
       .def("report", &SelfCalibrationResult::Report, "The stage report as a Markdown table.")
       .def("__repr__", [](const SelfCalibrationResult& r) {

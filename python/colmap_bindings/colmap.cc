@@ -279,6 +279,8 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readwrite("intrinsics", &ReconstructOptions::intrinsics)
       .def_readwrite("min_inliers", &ReconstructOptions::min_inliers)
       .def_readwrite("outlier_threshold", &ReconstructOptions::outlier_threshold)
+      .def_readwrite("retry_outlier_thresholds", &ReconstructOptions::retry_outlier_thresholds)
+      .def("check", &ReconstructOptions::Check, "ValueError for an option out of its range.")
       .def_readwrite("square_pixels", &ReconstructOptions::square_pixels)
       .def_readwrite("camera_model", &ReconstructOptions::camera_model)
       .def_readwrite("min_track_length", &ReconstructOptions::min_track_length)
@@ -302,6 +304,7 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readonly("num_tracks", &ReconstructResult::num_tracks)
       .def_readonly("num_observations", &ReconstructResult::num_observations)
       .def_readonly("num_pairs", &ReconstructResult::num_pairs)
+      .def_readonly("outlier_threshold", &ReconstructResult::outlier_threshold)
       .def_readonly("status", &ReconstructResult::status)
       .def("__repr__",
            [](const ReconstructResult& r) { return "<ReconstructResult " + r.status + ">"; });

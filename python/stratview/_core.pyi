@@ -643,6 +643,10 @@ class CalibrationResult:
     def status(self) -> str:
         ...
 class MetricBundleResult:
+    def project(self, camera: typing.SupportsInt | typing.SupportsIndex, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        Pixel image of a Euclidean point in a camera of the fit (lens distortion included).
+        """
     @property
     def A(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
         ...
@@ -1184,6 +1188,12 @@ class SelfCalibrationOptions:
     def max_metric_rms_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def metric_outlier_threshold(self) -> float:
+        ...
+    @metric_outlier_threshold.setter
+    def metric_outlier_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def near_critical_deg(self) -> float:
         ...
     @near_critical_deg.setter
@@ -1338,6 +1348,9 @@ class SelfCalibrationResult:
         ...
     @property
     def focal_uncertainty(self) -> float:
+        ...
+    @property
+    def inlier(self) -> list[bool]:
         ...
     @property
     def intrinsics(self) -> str:

@@ -251,6 +251,7 @@ static void test_colmap_bad_input(const char *tmpdir) {
   FILE *f;
   sv_reconstruct_options_init(&o);
   CHECK(o.camera_model == SV_CAMERA_SIMPLE_RADIAL && o.min_inliers == 15);
+  CHECK(o.max_reprojection_error == 2.0);
   CHECK(sv_colmap_reconstruct(ctx, NULL, tmpdir, NULL) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(sv_colmap_reconstruct(ctx, "/nonexistent/database.db", tmpdir, NULL) == SV_ERROR_IO);
   CHECK(strstr(sv_context_last_error(ctx), "nonexistent") != NULL);

@@ -306,6 +306,11 @@ def test_cli_reconstruct_without_a_metric_model_exits_3_and_writes_the_projectiv
                          capture_output=True, text=True)
     assert out.returncode == 3, out.stdout + out.stderr
     assert "projective reconstruction was written" in out.stderr
+    # No model under the first gate (2 px), nor under the retry (4 px): the last attempt is kept
+    # and the reason lists the earlier one.
+    r = svc.reconstruct(path)
+    assert r.status in ("failed", "critical") and r.outlier_threshold == 4.0
+    assert "after: gate 2 px" in r.ladder.reason, r.ladder.reason
     cams = [l.split() for l in (tmp_path / "out" / "projective" / "cameras.txt").read_text().splitlines()[1:]]
     assert len(cams) == 2 and all(len(c) == 13 for c in cams)
     pts = np.loadtxt(tmp_path / "out" / "projective" / "points.txt")
@@ -337,6 +342,8 @@ def test_reconstruct_reports_progress_and_the_cli_is_quiet_on_request(tmp_path, 
     opts.progress = lambda stage, done, total: calls.append((stage, done, total))
     r = svc.reconstruct(path, options=opts)
     assert r.status in ("ok", "near-critical"), r.ladder.report()
+    assert opts.outlier_threshold == 2.0 and list(opts.retry_outlier_thresholds) == [4.0]
+    assert r.outlier_threshold == 2.0  # the first gate gave a model: no retry
     stages = [c[0] for c in calls]
     assert stages[0] == "tracks" and stages[-1] == "metric model" and "self-calibration" in stages
     views = [d for s, d, t in calls if s == "projective"]

@@ -88,6 +88,10 @@ def test_reconstruct_bad_input(tmp_path):
         svc.reconstruct(tmp_path / "none.db", assume="zoom")
     with pytest.raises(ValueError, match="unknown reconstruct setting"):
         svc.reconstruct(tmp_path / "none.db", focal=3)
+    opts = svc.ReconstructOptions()
+    opts.retry_outlier_thresholds = [4.0, -1.0]
+    with pytest.raises(ValueError, match="retry_outlier_thresholds"):
+        opts.check()
     db = tmp_path / "empty.db"
     pycolmap.Database.open(str(db)).close()  # the schema, no images
     with pytest.raises(ValueError, match="no verified image pair"):

@@ -410,3 +410,33 @@ def test_focal_sweep_and_calibrated_plane():
         sv.focal_sweep(Q[:2], o)
     with pytest.raises(ValueError, match="scale"):
         sv.focal_sweep(Q, sv.FocalSweepOptions())
+
+
+def test_upgrade_drops_gross_mismatches_as_metric_outliers():
+    r = sv.Random(78)
+    A = r.intrinsics()
+    A[0, 1] = 0.0
+    A, G, P, Q, X, Xq, obs = distorted_scene(78, n=6, npts=60, A=A, sigma=0.3)
+    cam, pt, xy = (np.asarray(a).copy() for a in obs)
+    bad = [5, 100, 250]  # three observations of three tracks, 30 px off (< 1 % of 360)
+    xy[bad] += np.array([30.0, -20.0])
+    res = sv.upgrade(Q, points=Xq, observations=(cam, pt, xy))
+    assert res.status == "ok", res.report()
+    inl = np.asarray(res.inlier)
+    assert inl.shape == (len(cam),) and not inl[bad].any()
+    assert inl.sum() >= len(cam) - 6  # the mismatches, and at most a few borderline inliers
+    assert abs(res.A[0][0, 0] - A[0, 0]) < 0.02 * A[0, 0]
+    refinement = next(s for s in res.stages if s.name == "metric refinement")
+    assert dict(refinement.values)["metric outliers (observations)"] >= 3
+    # Without the robust step every observation is used, and the fit is pulled by the mismatches.
+    plain = sv.upgrade(Q, points=Xq, observations=(cam, pt, xy), metric_outlier_threshold=-1.0)
+    assert np.asarray(plain.inlier).all()
+    assert plain.metric_rms > 2.0 * res.metric_rms
+    with pytest.raises(ValueError, match="metric_outlier_threshold"):
+        sv.upgrade(Q, points=Xq, observations=obs, metric_outlier_threshold=float("nan"))
+    # MetricBundleResult.project: pixel images under the fitted cameras (pinhole here).
+    ba = sv.bundle_adjust_metric(res.cameras, res.points[:, :3], cam, pt, xy)
+    x = ba.cameras[2] @ np.append(ba.points[7], 1.0)
+    assert np.allclose(ba.project(2, ba.points[7]), x[:2] / x[2], atol=1e-9)
+    with pytest.raises(ValueError, match="camera index"):
+        ba.project(6, ba.points[7])

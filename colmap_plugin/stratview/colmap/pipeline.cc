@@ -8,6 +8,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
@@ -132,8 +133,14 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp,
   Model m;
   std::set<std::uint32_t> written;
   std::map<std::pair<int, int>, Eigen::Vector2d> undistorted;
-  for (size_t k = 0; k < imp.keypoints.size(); ++k)
+  std::set<std::pair<int, int>> outlier;  // (image index, keypoint) the metric fit dropped
+  for (size_t k = 0; k < imp.keypoints.size(); ++k) {
     undistorted[imp.keypoints[k]] = imp.observations[k].x;
+    if (!r.inlier.empty() && !r.inlier[k]) outlier.insert(imp.keypoints[k]);
+  }
+  std::map<std::uint32_t, int> index_of;
+  for (size_t i = 0; i < source.images.size(); ++i)
+    index_of[source.images[i].image_id] = static_cast<int>(i);
   for (size_t i = 0; i < source.images.size(); ++i) {
     const Image& src = source.images[i];
     const Camera& sc = source.CameraById(src.camera_id);
@@ -159,12 +166,28 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp,
     }
     m.images.push_back(im);
   }
+  // Points the metric fit left out, and observations it dropped as outliers, are not written.
+  std::set<std::uint64_t> kept;
   for (size_t k = 0; k < source.points3D.size(); ++k) {
     Point3D p = source.points3D[k];
     const Eigen::Vector4d X = r.points[k];
-    if (X(3) != 0.0) p.xyz = X.hnormalized();
+    std::vector<TrackElement> track;
+    for (const auto& e : p.track)
+      if (!outlier.count({index_of.at(e.image_id), static_cast<int>(e.point2D_idx)}))
+        track.push_back(e);
+    if (X(3) == 0.0 || track.size() < 2) continue;
+    p.track = std::move(track);
+    p.xyz = X.hnormalized();
+    kept.insert(p.point3D_id);
     m.points3D.push_back(p);
   }
+  for (size_t i = 0; i < m.images.size(); ++i)
+    for (size_t k = 0; k < m.images[i].points2D.size(); ++k) {
+      auto& id = m.images[i].points2D[k].point3D_id;
+      if (id != kInvalidPoint3DId &&
+          (!kept.count(id) || outlier.count({static_cast<int>(i), static_cast<int>(k)})))
+        id = kInvalidPoint3DId;
+    }
   return m;
 }
 
@@ -175,10 +198,18 @@ void ReconstructOptions::Check() const {
   STRATVIEW_CHECK(min_inliers >= 8, "min_inliers must be ≥ 8");
   STRATVIEW_CHECK(std::isfinite(outlier_threshold) && outlier_threshold > 0.0,
                   "outlier_threshold must be positive");
+  for (double t : retry_outlier_thresholds)
+    STRATVIEW_CHECK(std::isfinite(t) && t > 0.0, "retry_outlier_thresholds must be positive");
   STRATVIEW_CHECK(min_track_length >= 2, "min_track_length must be ≥ 2");
 }
 
 namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
 
 const DatabaseImage& DbImage(const Database& db, std::uint32_t id) {
   for (const auto& x : db.images)
@@ -291,53 +322,76 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   }
   res.num_tracks = track_id;
   res.num_observations = static_cast<int>(obs.size());
-  IncrementalOptions io;
-  io.outlier_threshold = options.outlier_threshold;
-  io.progress = options.progress;
-  res.projective = ReconstructProjective(static_cast<int>(res.image_ids.size()), obs, io);
-  const ProjectiveReconstruction& pr = res.projective;
-  // The registered views and triangulated tracks, reindexed.
-  std::vector<int> vmap(res.image_ids.size(), -1), pmap(track_id, -1);
+  // The projective stage under each gate in turn until a camera model fits (see
+  // ReconstructOptions::retry_outlier_thresholds); the last attempt is kept if none does.
+  std::vector<double> gates{options.outlier_threshold};
+  gates.insert(gates.end(), options.retry_outlier_thresholds.begin(),
+               options.retry_outlier_thresholds.end());
   Matrix34dList Ps;
   Vector4dList X;
   std::vector<std::uint32_t> reg_ids;
-  for (size_t v = 0; v < res.image_ids.size(); ++v)
-    if (pr.registered[v])
-      vmap[v] = static_cast<int>(Ps.size()), Ps.push_back(pr.cameras[v]),
-      reg_ids.push_back(res.image_ids[v]);
-  for (int p = 0; p < track_id; ++p)
-    if (pr.triangulated[p]) pmap[p] = static_cast<int>(X.size()), X.push_back(pr.points[p]);
   std::vector<Observation> used_obs;
   std::vector<std::pair<int, int>> used_kp;
-  for (size_t k = 0; k < obs.size(); ++k) {
-    if (!pr.inlier[k] || vmap[obs[k].camera] < 0 || pmap[obs[k].point] < 0) continue;
-    used_obs.push_back({vmap[obs[k].camera], pmap[obs[k].point], obs[k].x});
-    used_kp.push_back(obs_kp[k]);
-  }
-  SelfCalibrationOptions lo = options.ladder;
-  // The projective stage ended with a global adjustment: the ladder does not repeat it.
-  lo.projective_refine = false;
-  lo.intrinsics = options.intrinsics;
-  lo.camera_model = options.camera_model;
-  lo.calibration.square_pixels = lo.calibration.square_pixels || options.square_pixels;
-  lo.bundle.square_pixels = lo.bundle.square_pixels || options.square_pixels;
-  if (lo.principal_points.empty()) {
-    for (std::uint32_t id : reg_ids) {
-      const Camera& cam = DbCamera(db, id);
-      lo.principal_points.emplace_back(0.5 * static_cast<double>(cam.width),
-                                       0.5 * static_cast<double>(cam.height));
+  std::string earlier;  // the attempts that found no model
+  for (size_t g = 0; g < gates.size(); ++g) {
+    Ps.clear(), X.clear(), reg_ids.clear(), used_obs.clear(), used_kp.clear();
+    res.outlier_threshold = gates[g];
+    IncrementalOptions io;
+    io.outlier_threshold = gates[g];
+    io.progress = options.progress;
+    res.projective = ReconstructProjective(static_cast<int>(res.image_ids.size()), obs, io);
+    const ProjectiveReconstruction& pr = res.projective;
+    // The registered views and triangulated tracks, reindexed.
+    std::vector<int> vmap(res.image_ids.size(), -1), pmap(track_id, -1);
+    for (size_t v = 0; v < res.image_ids.size(); ++v)
+      if (pr.registered[v])
+        vmap[v] = static_cast<int>(Ps.size()), Ps.push_back(pr.cameras[v]),
+        reg_ids.push_back(res.image_ids[v]);
+    for (int p = 0; p < track_id; ++p)
+      if (pr.triangulated[p]) pmap[p] = static_cast<int>(X.size()), X.push_back(pr.points[p]);
+    for (size_t k = 0; k < obs.size(); ++k) {
+      if (!pr.inlier[k] || vmap[obs[k].camera] < 0 || pmap[obs[k].point] < 0) continue;
+      used_obs.push_back({vmap[obs[k].camera], pmap[obs[k].point], obs[k].x});
+      used_kp.push_back(obs_kp[k]);
     }
+    SelfCalibrationOptions lo = options.ladder;
+    // The projective stage ended with a global adjustment: the ladder does not repeat it.
+    lo.projective_refine = false;
+    lo.intrinsics = options.intrinsics;
+    lo.camera_model = options.camera_model;
+    lo.calibration.square_pixels = lo.calibration.square_pixels || options.square_pixels;
+    lo.bundle.square_pixels = lo.bundle.square_pixels || options.square_pixels;
+    if (lo.principal_points.empty()) {
+      for (std::uint32_t id : reg_ids) {
+        const Camera& cam = DbCamera(db, id);
+        lo.principal_points.emplace_back(0.5 * static_cast<double>(cam.width),
+                                         0.5 * static_cast<double>(cam.height));
+      }
+    }
+    if (Ps.size() < 2) {
+      res.status = "failed: fewer than two views registered (" + pr.status + ")";
+      res.ladder = SelfCalibrationResult{};
+      if (g + 1 < gates.size()) {
+        earlier += " gate " + Num(gates[g]) + " px: " + res.status + ";";
+        continue;
+      }
+      if (!earlier.empty()) res.status += " (also tried:" + earlier + ")";
+      return res;
+    }
+    res.ladder_cameras = Ps;
+    res.ladder_points = X;
+    res.ladder_observations = used_obs;
+    ReportProgress(options.progress, "self-calibration", static_cast<int>(Ps.size()),
+                   static_cast<int>(res.image_ids.size()));
+    res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
+    if (res.ladder.HasMetricModel()) break;
+    if (g + 1 < gates.size())
+      earlier += " gate " + Num(gates[g]) + " px: " + res.ladder.StatusName() + " (" +
+                 res.ladder.reason + ");";
   }
-  if (Ps.size() < 2) {
-    res.status = "failed: fewer than two views registered (" + pr.status + ")";
-    return res;
-  }
-  res.ladder_cameras = Ps;
-  res.ladder_points = X;
-  res.ladder_observations = used_obs;
-  ReportProgress(options.progress, "self-calibration", static_cast<int>(Ps.size()),
-                 static_cast<int>(res.image_ids.size()));
-  res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
+  if (!earlier.empty())
+    res.ladder.reason += (res.ladder.reason.empty() ? "" : "; ") + std::string("projective gate ") +
+                         Num(res.outlier_threshold) + " px after:" + earlier;
   res.status = res.ladder.StatusName();
   ReportProgress(options.progress, "metric model", 0, 0);
   if (!res.ladder.HasMetricModel()) return res;
@@ -345,8 +399,10 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   std::set<std::uint32_t> written;
   Model& m = res.model;
   std::map<std::pair<int, int>, std::uint64_t> point_of;  // (view, keypoint) → point3D_id
+  // Observations the metric fit dropped as outliers are not part of any track.
+  auto metric_inlier = [&](size_t k) { return res.ladder.inlier.empty() || res.ladder.inlier[k]; };
   for (size_t k = 0; k < used_obs.size(); ++k)
-    point_of[used_kp[k]] = static_cast<std::uint64_t>(used_obs[k].point) + 1;
+    if (metric_inlier(k)) point_of[used_kp[k]] = static_cast<std::uint64_t>(used_obs[k].point) + 1;
   for (size_t v = 0; v < Ps.size(); ++v) {
     const std::uint32_t id = reg_ids[v];
     const int vi = view.at(id);
@@ -373,6 +429,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   for (size_t p = 0; p < X.size(); ++p) pts[p].point3D_id = p + 1;
   std::vector<double> err2(X.size(), 0.0);
   for (size_t k = 0; k < used_obs.size(); ++k) {
+    if (!metric_inlier(k)) continue;
     const auto& o = used_obs[k];
     pts[o.point].track.push_back(
         {reg_ids[o.camera], static_cast<std::uint32_t>(used_kp[k].second)});

@@ -48,7 +48,18 @@ Model MetricModel(const Model& source, const ProjectiveImport& imported,
 struct ReconstructOptions {
   std::string intrinsics = "constant";  // "constant", "per_image" or "auto"
   int min_inliers = 15;                 // verified pairs with fewer inlier matches are ignored
-  double outlier_threshold = 4.0;       // pixels (projective reconstruction)
+  // Pixels: the outlier gate of the projective reconstruction. Tighter than COLMAP's 4 px: a
+  // projective camera (11 parameters) of a nearly planar scene bends to fit mismatches within a
+  // loose gate (entry-P10 at 4 px: projective RMS 0.46 px, drifted, no metric model; at 2 px:
+  // 0.31 px and the focal length within 0.03 %). The metric stage then drops the few mismatches
+  // the projective fit still absorbed (SelfCalibrationOptions::metric_outlier_threshold).
+  double outlier_threshold = 2.0;
+  // When no camera model fits, the projective stage is run again under each of these gates in
+  // turn, the first that gives a metric model kept (ReconstructResult::outlier_threshold says
+  // which; the reason lists the earlier attempts). The tight gate also drops true matches of
+  // weakly connected views: on Sacre Coeur (one camera per photo) the 2 px reconstruction gives
+  // a dual quadric 7× less consistent (residual 0.096 vs 0.013) and no model, the 4 px one fits.
+  std::vector<double> retry_outlier_thresholds{4.0};
   bool square_pixels = true;
   // The camera model of the metric stage and of the model written (COLMAP's names; lens
   // distortion estimated in the metric bundle adjustment). COLMAP's default.
@@ -72,7 +83,8 @@ struct ReconstructResult {
   Vector4dList ladder_points;
   std::vector<Observation> ladder_observations;
   int num_tracks = 0, num_observations = 0, num_pairs = 0;
-  std::string status;  // the ladder's status, or why reconstruction failed
+  double outlier_threshold = 0.0;  // pixels: the projective gate of the result
+  std::string status;              // the ladder's status, or why reconstruction failed
 };
 
 // Throws std::invalid_argument for a database without usable images or pairs.

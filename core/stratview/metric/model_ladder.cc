@@ -60,8 +60,11 @@ MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
   p.map.assign(X.size(), -1);
   for (size_t k = 0; k < X.size(); ++k)
     if (Xm[k](3) != 0.0) p.map[k] = static_cast<int>(p.X3.size()), p.X3.push_back(Xm[k].head<3>());
-  for (const auto& o : observations)
-    if (p.map[o.point] >= 0) p.obs.push_back({o.camera, p.map[o.point], o.x});
+  for (size_t k = 0; k < observations.size(); ++k) {
+    const Observation& o = observations[k];
+    if (p.map[o.point] >= 0)
+      p.obs.push_back({o.camera, p.map[o.point], o.x}), p.source.push_back(static_cast<int>(k));
+  }
   return p;
 }
 
@@ -165,6 +168,24 @@ std::string Rejection(const MetricBundleResult& b, const std::vector<Observation
   return "";
 }
 
+double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
+                       const std::vector<Observation>& obs) {
+  double s = 0.0;
+  for (const auto& o : obs) s += ((P[o.camera] * X[o.point]).hnormalized() - o.x).squaredNorm();
+  return std::sqrt(s / static_cast<double>(obs.size()));
+}
+
+std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList& X,
+                                      const std::vector<Observation>& obs) {
+  std::vector<double> sum(P.size(), 0.0), count(P.size(), 0.0);
+  for (const auto& o : obs) {
+    sum[o.camera] += ((P[o.camera] * X[o.point]).hnormalized() - o.x).squaredNorm();
+    count[o.camera] += 1.0;
+  }
+  for (size_t i = 0; i < P.size(); ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
+  return sum;
+}
+
 // Free intrinsic and distortion parameters of a fit (the poses and points are common to all).
 int FreeIntrinsics(const MetricBundleOptions& bo, int views) {
   const int per = (bo.refine_focal ? 1 : 0) + (bo.refine_aspect && !bo.square_pixels ? 1 : 0) +
@@ -233,30 +254,123 @@ MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& 
     p.map[k] = static_cast<int>(p.X3.size());
     p.X3.push_back(best);
   }
-  for (const auto& o : observations)
-    if (p.map[o.point] >= 0) p.obs.push_back({o.camera, p.map[o.point], o.x});
+  for (size_t k = 0; k < observations.size(); ++k) {
+    const Observation& o = observations[k];
+    if (p.map[o.point] >= 0)
+      p.obs.push_back({o.camera, p.map[o.point], o.x}), p.source.push_back(static_cast<int>(k));
+  }
   return p;
 }
 
+void NormalizeDepthSign(MetricBundleResult* b, const std::vector<Observation>& obs) {
+  if (BehindFraction(*b, obs) <= 0.5) return;
+  for (auto& t : b->t) t = -t;
+  for (auto& X : b->points) X = -X;
+}
+
+MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
+                                   double threshold, MetricProblem* p) {
+  MetricBundleResult r;
+  if (!(threshold > 0.0)) {
+    r = BundleAdjustMetric(cameras, p->X3, p->obs, bo);
+    NormalizeDepthSign(&r, p->obs);
+    return r;
+  }
+  // A start far off (median error above the threshold, pinhole) is first adjusted by plain least
+  // squares: a Huber loss that far out moves like L1 and ends in worse minima (measured on the
+  // dual-quadric starts of Sacre Coeur, 58 px RMS).
+  std::vector<double> e;
+  for (const auto& o : p->obs)
+    e.push_back(((cameras[o.camera] * p->X3[o.point].homogeneous()).hnormalized() - o.x).norm());
+  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+  const bool far = !e.empty() && !(e[e.size() / 2] <= threshold);
+  MetricBundleOptions robust = bo;
+  robust.huber_delta = 0.5 * threshold;
+  double initial_rms = 0.0;
+  int iterations = 0;
+  if (far) {
+    r = BundleAdjustMetric(cameras, p->X3, p->obs, bo);
+    initial_rms = r.initial_rms, iterations = r.iterations;
+    robust.initial_distortion = r.distortion;
+    r = BundleAdjustMetric(r.Cameras(), r.points, p->obs, robust);
+  } else {
+    r = BundleAdjustMetric(cameras, p->X3, p->obs, robust);
+    initial_rms = r.initial_rms;
+  }
+  iterations += r.iterations;
+  std::vector<char> out(p->obs.size(), 0);
+  std::vector<int> seen(p->X3.size(), 0);
+  size_t dropped = 0;
+  for (size_t k = 0; k < p->obs.size(); ++k) {
+    const Observation& o = p->obs[k];
+    // A NaN error (point on a camera's principal plane) is an outlier too.
+    if (!((r.Project(o.camera, r.points[o.point]) - o.x).norm() <= threshold))
+      out[k] = 1, ++dropped;
+    else
+      ++seen[o.point];
+  }
+  // The tracks left with one observation go too (their point is no longer constrained).
+  for (size_t k = 0; k < p->obs.size(); ++k)
+    if (!out[k] && seen[p->obs[k].point] < 2) out[k] = 1, ++dropped;
+  MetricBundleOptions plain = bo;
+  plain.initial_distortion = r.distortion;
+  if (dropped > 0 &&
+      static_cast<double>(dropped) <= kMaxOutlierFraction * static_cast<double>(p->obs.size())) {
+    std::vector<Observation> obs;
+    std::vector<int> source;
+    for (size_t k = 0; k < p->obs.size(); ++k)
+      if (!out[k]) obs.push_back(p->obs[k]), source.push_back(p->source[k]);
+    for (size_t q = 0; q < p->map.size(); ++q)
+      if (p->map[q] >= 0 && seen[p->map[q]] < 2) p->map[q] = -1;
+    p->outliers += static_cast<int>(p->obs.size() - obs.size());
+    p->outlier_threshold = threshold;
+    p->obs = std::move(obs);
+    p->source = std::move(source);
+  }
+  // Least squares from the robust optimum (the unobserved points of dropped tracks stay put).
+  MetricBundleResult polished = BundleAdjustMetric(r.Cameras(), r.points, p->obs, plain);
+  polished.initial_rms = initial_rms;
+  polished.iterations += iterations;
+  NormalizeDepthSign(&polished, p->obs);
+  return polished;
+}
+
+std::vector<Observation> KeptObservations(const MetricProblem& p,
+                                          const std::vector<Observation>& obs) {
+  std::vector<Observation> kept;
+  for (int k : p.source) kept.push_back(obs[k]);
+  return kept;
+}
+
+double TruncatedRms(const MetricFit& f) {
+  const double kept = static_cast<double>(f.problem.obs.size());
+  const double out = static_cast<double>(f.problem.outliers);
+  if (out == 0.0) return f.ba.final_rms;
+  const double t = f.problem.outlier_threshold;
+  return std::sqrt((f.ba.final_rms * f.ba.final_rms * kept + t * t * out) / (kept + out));
+}
+
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
-                  const std::vector<Observation>& observations) {
-  const Matrix34dList Pm = fit.ba.Cameras();
+                  const std::vector<Observation>& observations, double outlier_threshold) {
   MetricFit out = fit;
   out.problem = CarriedProblem(fit.ba, Ps, X, observations);
   MetricBundleOptions bo = fit.options;
   bo.initial_distortion = fit.ba.distortion;
-  out.ba = BundleAdjustMetric(Pm, out.problem.X3, out.problem.obs, bo);
+  out.ba = RobustMetricFit(fit.ba.Cameras(), bo, outlier_threshold, &out.problem);
   out.valid = Rejection(out.ba, out.problem.obs).empty();
   return out;
 }
 
 void Subproblem(const std::vector<int>& subset, const Vector4dList& X,
                 const std::vector<Observation>& obs, Vector4dList* Xs,
-                std::vector<Observation>* obs_s) {
+                std::vector<Observation>* obs_s, std::vector<int>* source) {
   std::vector<int> at(X.size(), -1);
   for (int p : subset) at[p] = static_cast<int>(Xs->size()), Xs->push_back(X[p]);
-  for (const auto& o : obs)
-    if (at[o.point] >= 0) obs_s->push_back({o.camera, at[o.point], o.x});
+  for (size_t k = 0; k < obs.size(); ++k)
+    if (at[obs[k].point] >= 0) {
+      obs_s->push_back({obs[k].camera, at[obs[k].point], obs[k].x});
+      if (source) source->push_back(static_cast<int>(k));
+    }
 }
 
 std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
@@ -264,7 +378,7 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
                                      const std::vector<HypothesisStart>& starts,
                                      const Matrix34dList& Ps, const Vector4dList& Xs,
                                      const std::vector<Observation>& obs_s, int n,
-                                     std::vector<std::string>* notes) {
+                                     double outlier_threshold, std::vector<std::string>* notes) {
   std::vector<MetricFit> fits(starts.size());
   notes->assign(starts.size(), "");
   // Screening (more hypotheses than hypotheses_refined): each hypothesis adjusted for at most
@@ -290,12 +404,15 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
     f.rung = "general";
     if (f.problem.obs.empty()) continue;
     try {
-      f.ba = BundleAdjustMetric(starts[h].cameras, f.problem.X3, f.problem.obs, first);
+      f.ba =
+          RobustMetricFit(starts[h].cameras, first, screen ? 0.0 : outlier_threshold, &f.problem);
     } catch (const std::invalid_argument& e) {
       (*notes)[h] = e.what();
       continue;
     }
-    (*notes)[h] = "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms);
+    (*notes)[h] =
+        "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
+        (f.problem.outliers ? " (" + std::to_string(f.problem.outliers) + " outliers)" : "");
     const std::string why = Rejection(f.ba, f.problem.obs);
     if (!why.empty()) {
       (*notes)[h] += " (rejected: " + why + ")";
@@ -337,14 +454,16 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
       (*notes)[order[k]] =
           "screened " + (*notes)[order[k]] + " in " + std::to_string(done) + " iterations";
       try {
-        f = RefitOn(f, Ps, Xs, obs_s);
+        f = RefitOn(f, Ps, Xs, obs_s, outlier_threshold);
       } catch (const std::invalid_argument& e) {
         f.valid = false;
         (*notes)[order[k]] += std::string(", then ") + e.what();
         continue;
       }
-      (*notes)[order[k]] += ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
-                            (f.valid ? "" : " (rejected: " + Rejection(f.ba, f.problem.obs) + ")");
+      (*notes)[order[k]] +=
+          ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
+          (f.problem.outliers ? " (" + std::to_string(f.problem.outliers) + " outliers)" : "") +
+          (f.valid ? "" : " (rejected: " + Rejection(f.ba, f.problem.obs) + ")");
     }
   }
   return fits;
@@ -368,6 +487,7 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
   }
   try {
     f.ba = BundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);
+    NormalizeDepthSign(&f.ba, f.problem.obs);
     f.valid = Rejection(f.ba, f.problem.obs).empty();
   } catch (const std::invalid_argument&) {
     f.valid = false;
@@ -387,14 +507,16 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
       fits[h].hypothesis = static_cast<int>(h), order.push_back(static_cast<int>(h));
   if (order.empty()) return out;
   std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return fits[a].ba.final_rms < fits[b].ba.final_rms; });
+            [&](int a, int b) { return TruncatedRms(fits[a]) < TruncatedRms(fits[b]); });
   const MetricFit& general = fits[order[0]];
-  const double n_obs = static_cast<double>(general.problem.obs.size());
+  // Over the working set: the observations kept plus the outliers (at their threshold).
+  const double n_obs = static_cast<double>(general.problem.obs.size() + general.problem.outliers);
   const double dof_p = 2.0 * n_obs - (11.0 * views - 15.0 + 3.0 * num_points);
   const double sigma2 = dof_p > 0.0 ? projective_rms * projective_rms * n_obs / dof_p
                                     : projective_rms * projective_rms;
   auto bic = [&](const MetricFit& f) {
-    const double S = f.ba.final_rms * f.ba.final_rms * static_cast<double>(f.problem.obs.size());
+    const double S = TruncatedRms(f) * TruncatedRms(f) *
+                     static_cast<double>(f.problem.obs.size() + f.problem.outliers);
     return S / std::max(sigma2, 1e-300) + FreeIntrinsics(f.options, views) * std::log(2.0 * n_obs);
   };
   std::vector<MetricFit> rungs{general};
@@ -466,7 +588,7 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     for (const MetricFit* s : starts) {
       if (!s->valid) continue;
       MetricFit f = Refit(*s, st.bo, st.name, st.move_pp ? pp : std::nullopt);
-      if (f.valid && (!best.valid || f.ba.final_rms < best.ba.final_rms)) best = std::move(f);
+      if (f.valid && (!best.valid || TruncatedRms(f) < TruncatedRms(best))) best = std::move(f);
     }
     if (!best.valid) break;
     rungs.push_back(std::move(best));

@@ -27,7 +27,10 @@ MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options,
 struct MetricProblem {
   Vector3dList X3;
   std::vector<Observation> obs;
-  std::vector<int> map;  // input point → X3 index, −1 at infinity
+  std::vector<int> map;            // input point → X3 index, −1 at infinity or dropped
+  std::vector<int> source;         // per obs: index of the input observation it came from
+  int outliers = 0;                // input observations dropped as outliers of the metric model
+  double outlier_threshold = 0.0;  // pixels, the threshold they were dropped at
 };
 
 // One metric fit: a hypothesis' problem, the options it was adjusted with and the result.
@@ -58,6 +61,11 @@ std::vector<int> CalibrationSubset(int num_views, int num_points,
 // ℋ′ with P_i ℋ′ ∼ Q_i over all views (least squares, per-view scales eliminated).
 Eigen::Matrix4d HomographyToCameras(const Matrix34dList& P, const Matrix34dList& Q);
 bool ValidIntrinsics(const MetricBundleResult& b);
+// RMS reprojection error of projective cameras and points over observations (overall, per view).
+double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
+                       const std::vector<Observation>& obs);
+std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList& X,
+                                      const std::vector<Observation>& obs);
 // Cheirality of a metric fit: the fraction of observations whose point is behind (depth ≤ 0)
 // the camera that sees it. Reprojection error is blind to the sign of the depth, so a plane at
 // infinity that separates the optical centres still fits — with some views facing away from
@@ -67,23 +75,45 @@ constexpr double kMaxBehindFraction = 0.02;
 // Why a fit is not acceptable ("" when it is): degenerate intrinsics, or more than
 // kMaxBehindFraction of its observations behind their cameras.
 std::string Rejection(const MetricBundleResult& b, const std::vector<Observation>& obs);
+// A metric fit with most observations behind their cameras is the point reflection of one with
+// them in front (t_i → −t_i, X → −X: the same images, distortion included); it is reflected.
+void NormalizeDepthSign(MetricBundleResult* b, const std::vector<Observation>& obs);
 // The points X (observations in the frame of the projective cameras Ps) carried to the frame of
 // a metric fit's cameras: per point, the lower-cost of its image under the homography Ps → those
 // cameras and its triangulation from them (see model_ladder.cc); points with no valid candidate
 // are left out.
 MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& Ps,
                              const Vector4dList& X, const std::vector<Observation>& observations);
+// Metric BA robust to the mismatches a projective fit absorbs. A projective camera that sees a
+// nearly planar scene keeps about three poorly determined parameters, and mismatches along the
+// epipolar lines of a weakly connected pair bend them (entry-P10: 21 of the 35 two-view tracks
+// of one pair, 20 px off the true epipolar lines and 0.75 px off the projective ones); a metric
+// camera has no such freedom. So: BA under `bo` from `cameras`, first with a Huber loss of scale
+// threshold / 2 (after plain least squares when the start is far off); then the observations
+// farther than `threshold` are dropped, with the tracks they leave seen by fewer than two views,
+// and least squares on the rest continues from there. Nothing is dropped when more than
+// kMaxOutlierFraction of the observations would be (the plain fit and its gate then decide).
+// threshold ≤ 0: plain least squares only. NormalizeDepthSign last.
+constexpr double kMaxOutlierFraction = 0.02;
+MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
+                                   double threshold, MetricProblem* p);
+// The observations a fit kept (its problem's sources in `obs`, in input numbering).
+std::vector<Observation> KeptObservations(const MetricProblem& p,
+                                          const std::vector<Observation>& obs);
+// The RMS of a fit for comparing fits that dropped different outliers: each dropped observation
+// counted at the threshold it was dropped at (a truncated quadratic).
+double TruncatedRms(const MetricFit& f);
 // A fit carried over to another point set (X, observations in the frame of the projective
 // cameras Ps, e.g. all tracks after a subset): its metric cameras and distortion, the points
-// carried by CarriedProblem, then metric BA under the fit's options. Throws
+// carried by CarriedProblem, then RobustMetricFit under the fit's options. Throws
 // std::invalid_argument when the adjustment does.
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
-                  const std::vector<Observation>& observations);
+                  const std::vector<Observation>& observations, double outlier_threshold);
 // The points of `subset` (indices into X) and their observations, renumbered, appended to
-// Xs / obs_s.
+// Xs / obs_s; source (if given) receives each appended observation's index in obs.
 void Subproblem(const std::vector<int>& subset, const Vector4dList& X,
                 const std::vector<Observation>& obs, Vector4dList* Xs,
-                std::vector<Observation>* obs_s);
+                std::vector<Observation>* obs_s, std::vector<int>* source = nullptr);
 // A metric hypothesis: the homography from the projective frame, its metric cameras, a label.
 struct HypothesisStart {
   Eigen::Matrix4d H;
@@ -91,16 +121,17 @@ struct HypothesisStart {
   std::string label;
 };
 // The general fit of every hypothesis on the working set (Xs, obs_s in the frame of Ps): each
-// adjusted to convergence, or — with more than options.hypotheses_refined of them — screened
-// (options.screen_iterations on ≤ options.screen_points_per_view tracks per view) and only the
-// best distinct minima within twice the lowest screened RMS refined on the working set; the
-// others are returned invalid. notes[h] says what happened to hypothesis h.
+// adjusted to convergence (RobustMetricFit with outlier_threshold), or — with more than
+// options.hypotheses_refined of them — screened (options.screen_iterations on ≤
+// options.screen_points_per_view tracks per view) and only the best distinct minima within twice
+// the lowest screened RMS refined on the working set; the others are returned invalid. notes[h]
+// says what happened to hypothesis h.
 std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
                                      const MetricBundleOptions& general,
                                      const std::vector<HypothesisStart>& starts,
                                      const Matrix34dList& Ps, const Vector4dList& Xs,
                                      const std::vector<Observation>& obs_s, int n,
-                                     std::vector<std::string>* notes);
+                                     double outlier_threshold, std::vector<std::string>* notes);
 // Metric BA under `bo` started from a previous fit's cameras (principal point moved to `pp` when
 // given), points and distortion; valid if it succeeded with valid intrinsics.
 MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,

@@ -23,30 +23,8 @@ using namespace ladder_internal;
 
 namespace {
 
-double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
-                       const std::vector<Observation>& obs) {
-  double s = 0.0;
-  for (const auto& o : obs) s += ((P[o.camera] * X[o.point]).hnormalized() - o.x).squaredNorm();
-  return std::sqrt(s / static_cast<double>(obs.size()));
-}
-
-std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList& X,
-                                      const std::vector<Observation>& obs) {
-  std::vector<double> sum(P.size(), 0.0), count(P.size(), 0.0);
-  for (const auto& o : obs) {
-    sum[o.camera] += ((P[o.camera] * X[o.point]).hnormalized() - o.x).squaredNorm();
-    count[o.camera] += 1.0;
-  }
-  for (size_t i = 0; i < P.size(); ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
-  return sum;
-}
-
 // A metric camera set from a plane at infinity and one calibration candidate (constant model).
-struct Hypothesis {
-  Eigen::Matrix4d H;
-  Matrix34dList cameras;
-  std::string label;
-};
+using Hypothesis = HypothesisStart;
 
 Hypothesis Build(const Matrix34dList& Ps, const CanonicalNView& can, const Eigen::Vector3d& v,
                  const Eigen::Matrix3d& A, const std::string& label) {
@@ -121,6 +99,8 @@ void SelfCalibrationOptions::Check() const {
   CheckPositive(coincident_centres_tol, "coincident_centres_tol");
   CheckPositive(near_critical_deg, "near_critical_deg");
   CheckPositive(max_metric_rms_ratio, "max_metric_rms_ratio");
+  STRATVIEW_CHECK(std::isfinite(metric_outlier_threshold),
+                  "metric_outlier_threshold must be finite");
   CheckPositive(change_tol, "change_tol");
   CheckPositive(max_focal_uncertainty, "max_focal_uncertainty");
   CheckPositive(forward_motion_deg, "forward_motion_deg");
@@ -658,9 +638,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     const bool subsampled = subset.size() < X.size();
     Vector4dList Xs;
     std::vector<Observation> obs_s;
-    Subproblem(subset, X, observations, &Xs, &obs_s);
-    const double projective_rms_s =
-        subsampled ? ReprojectionRms(Ps, Xs, obs_s) : res.projective_rms;
+    std::vector<int> source_s;  // obs_s → observations
+    Subproblem(subset, X, observations, &Xs, &obs_s, &source_s);
+    double projective_rms_s = subsampled ? ReprojectionRms(Ps, Xs, obs_s) : res.projective_rms;
+    const double tau = options.metric_outlier_threshold != 0.0
+                           ? std::max(options.metric_outlier_threshold, 0.0)
+                           : std::max(5.0 * projective_rms_s, 1.0);
     StageReport s{"metric refinement",
                   "metric bundle adjustment (Ceres), " +
                       std::string(model == "constant" ? "shared" : "per-view") + " intrinsics, " +
@@ -670,14 +653,14 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                   {}};
     double best = std::numeric_limits<double>::infinity();
     std::ostringstream tried;
-    std::vector<HypothesisStart> starts;
-    for (const auto& h : hyps) starts.push_back({h.H, h.cameras, h.label});
+    const std::vector<HypothesisStart>& starts = hyps;
     std::vector<std::string> notes;
-    std::vector<MetricFit> fits = FitHypotheses(options, general, starts, Ps, Xs, obs_s, n, &notes);
+    std::vector<MetricFit> fits =
+        FitHypotheses(options, general, starts, Ps, Xs, obs_s, n, tau, &notes);
     for (size_t h = 0; h < hyps.size(); ++h) {
       tried << (h ? "; " : "") << hyps[h].label << ": " << notes[h];
-      if (fits[h].valid && fits[h].ba.final_rms < best)
-        best = fits[h].ba.final_rms, chosen = static_cast<int>(h);
+      if (fits[h].valid && TruncatedRms(fits[h]) < best)
+        best = TruncatedRms(fits[h]), chosen = static_cast<int>(h);
     }
     if (!std::isfinite(best)) {
       s.status = "failed";
@@ -686,10 +669,17 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       return fail(SelfCalibrationStatus::kFailed, res.critical_motion,
                   "metric bundle adjustment failed: " + tried.str());
     }
+    // The gate over the observations the best fit kept (the projective fit's RMS on them).
+    const int outliers = fits[chosen].problem.outliers;
+    std::vector<Observation> kept_s = KeptObservations(fits[chosen].problem, obs_s);
+    if (outliers > 0) projective_rms_s = ReprojectionRms(Ps, Xs, kept_s);
+    best = fits[chosen].ba.final_rms;
     const double limit = options.max_metric_rms_ratio * projective_rms_s + 1e-3;
     const double general_rms = best;
-    s.values = {
-        {"rms", best}, {"projective_rms", projective_rms_s}, {"hypotheses", double(hyps.size())}};
+    s.values = {{"rms", best},
+                {"projective_rms", projective_rms_s},
+                {"hypotheses", double(hyps.size())},
+                {"metric outliers (observations)", double(outliers)}};
     if (subsampled) s.values.push_back({"calibration subset (tracks)", double(Xs.size())});
     s.detail = "best: " + hyps[chosen].label + " (lowest RMS); tried: " + tried.str();
     s.status = best <= limit ? "ok" : "inconsistent";
@@ -703,7 +693,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                     "",
                     {}};
       const LadderChoice lc = FitModelLadder(options, fits, pp_guess, projective_rms_s,
-                                             ProjectiveViewRms(Ps, Xs, obs_s), limit,
+                                             ProjectiveViewRms(Ps, Xs, kept_s), limit,
                                              static_cast<int>(Xs.size()), n, &l);
       res.stages.push_back(l);
       if (lc.index >= 0) {
@@ -727,13 +717,17 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       if (sigma > 0.0) res.focal_uncertainty = sigma;
     }
     double final_limit = limit;
+    bool on_all = !subsampled;
     if (subsampled && fit.valid) {
       // The chosen model on every track, the gate again on all tracks.
       try {
-        MetricFit all = RefitOn(fit, Ps, X, observations);
+        MetricFit all = RefitOn(fit, Ps, X, observations, tau);
         if (all.valid) {
           fit = std::move(all);
-          final_limit = options.max_metric_rms_ratio * res.projective_rms + 1e-3;
+          on_all = true;
+          final_limit = options.max_metric_rms_ratio *
+                            ReprojectionRms(Ps, X, KeptObservations(fit.problem, observations)) +
+                        1e-3;
           res.stages.back().values.push_back({"rms (all tracks)", fit.ba.final_rms});
         }
       } catch (const std::invalid_argument& e) {
@@ -749,6 +743,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     }
     best = fit.ba.final_rms;
     best_ba = fit.ba;
+    res.inlier.assign(observations.size(), false);
+    for (int k : fit.problem.source) res.inlier[on_all && subsampled ? k : source_s[k]] = true;
     // Points back in input indexing.
     Vector3dList full(X.size(), Eigen::Vector3d::Zero());
     for (size_t p = 0; p < X.size(); ++p)

@@ -63,7 +63,14 @@ struct SelfCalibrationOptions {
   double coincident_centres_tol = 1e-9;  // σ2/σ1 of the centres' 4×N matrix
   double near_critical_deg = 3.0;        // rotation angles / axis spreads below this are flagged
   double max_metric_rms_ratio = 1.5;     // metric RMS ≤ ratio · projective RMS + 1e-3 px
-  double change_tol = 1e-3;              // relative change of A flagged as a zoom
+  // The metric fits are robust to mismatches the projective fit absorbs (a projective camera of
+  // a nearly planar scene bends to fit them; RobustMetricFit in metric/model_ladder.cc): Huber
+  // loss, then observations farther than this from the metric model (pixels) dropped — at most
+  // 2 % of them, else none — and the gate compares metric and projective RMS over the rest
+  // (result.inlier says which). 0: 5 × the projective RMS, at least 1 px; < 0: plain least
+  // squares throughout.
+  double metric_outlier_threshold = 0.0;
+  double change_tol = 1e-3;  // relative change of A flagged as a zoom
   // After metric BA the 1σ focal uncertainty is estimated from the Gauss–Newton information at
   // the optimum (MetricFocalUncertainty: points eliminated, scale gauge removed; it agrees with
   // a profile of the cost at f̂(1 ± 2 %) to about 1 %). Above this relative value the motion is
@@ -167,6 +174,9 @@ struct SelfCalibrationResult {
   std::vector<std::string> fixed;           // parameters the chosen model fixes, and why
   std::vector<int> intrinsics_groups;  // constant model with changes: intrinsics block per view
                                        // (empty: one block, or one per view when varying)
+  // Per input observation: used by the final metric fit (false: an outlier of the metric model,
+  // or its point left out); empty without a metric fit.
+  std::vector<bool> inlier;
   std::vector<StageReport> stages;
   std::string Report() const;  // the stage report as Markdown
   std::string StatusName() const { return SelfCalibrationStatusName(status); }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "stratview/base/random.h"
+#include "stratview/camera/camera.h"
 
 namespace stratview::ladder_internal {
 namespace {
@@ -47,6 +48,115 @@ TEST(LadderCheirality, AcceptsPointsInFrontAndRejectsAViewFacingAway) {
   b.A[1](0, 0) = -1.0;
   EXPECT_EQ(Rejection(b, obs), "degenerate intrinsics");
   EXPECT_EQ(BehindFraction(b, {}), 0.0);
+}
+
+TEST(LadderCheirality, AFitWithEveryPointBehindIsReflectedWithTheSameImages) {
+  Random rng(614);
+  std::vector<Observation> obs;
+  MetricBundleResult b = FourViewsOfACloud(rng, &obs);
+  b.distortion[1] = Eigen::Vector4d(-0.1, 0.02, 0.001, -0.002);
+  MetricBundleResult flipped = b;
+  for (auto& t : flipped.t) t = -t;
+  for (auto& X : flipped.points) X = -X;
+  EXPECT_EQ(BehindFraction(flipped, obs), 1.0);
+  NormalizeDepthSign(&flipped, obs);
+  EXPECT_EQ(BehindFraction(flipped, obs), 0.0);
+  for (const auto& o : obs)
+    EXPECT_LT((flipped.Project(o.camera, flipped.points[o.point]) -
+               b.Project(o.camera, b.points[o.point]))
+                  .norm(),
+              1e-9);
+  // A fit mostly in front is left alone.
+  const MetricBundleResult before = b;
+  NormalizeDepthSign(&b, obs);
+  EXPECT_EQ(b.t[2], before.t[2]);
+}
+
+// Six views of 200 points (shared A, f = 800), σ = 0.3 px, and `bad` observations moved 15 px
+// along x (mismatches); the cameras start from the truth with a 5 % focal error.
+struct NoisyScene {
+  Matrix34dList truth, start;
+  MetricProblem problem;
+  std::vector<int> bad;
+};
+NoisyScene SixViewsWithMismatches(Random& rng, int bad) {
+  NoisyScene s;
+  Eigen::Matrix3d A;
+  A << 800, 0, 320, 0, 800, 240, 0, 0, 1;
+  Eigen::Matrix3d A0 = A;
+  A0(0, 0) = A0(1, 1) = 840;
+  for (int v = 0; v < 6; ++v) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.15 * (v - 2.5), Eigen::Vector3d::UnitY()) *
+                              Eigen::AngleAxisd(0.05 * v, Eigen::Vector3d::UnitX()).matrix();
+    const Eigen::Vector3d t(0, 0, 6);
+    s.truth.push_back(ComposeCamera(A, R, t));
+    s.start.push_back(ComposeCamera(A0, R, t));
+  }
+  for (int p = 0; p < 200; ++p) {
+    const Eigen::Vector3d X = 1.5 * rng.PointNearOrigin().head<3>();
+    s.problem.X3.push_back(X);
+    s.problem.map.push_back(p);
+    for (int v = 0; v < 6; ++v) {
+      const Eigen::Vector2d x = (s.truth[v] * X.homogeneous()).hnormalized() +
+                                Eigen::Vector2d(rng.Normal(0, 0.3), rng.Normal(0, 0.3));
+      s.problem.source.push_back(static_cast<int>(s.problem.obs.size()));
+      s.problem.obs.push_back({v, p, x});
+    }
+  }
+  for (int k = 0; k < bad; ++k) {
+    const int o = 6 * (k * 7 % 200) + k % 6;  // distinct points, every view
+    s.problem.obs[o].x.x() += 15.0;
+    s.bad.push_back(o);
+  }
+  return s;
+}
+
+TEST(RobustMetricFit, DropsMismatchesThenFitsTheRestByLeastSquares) {
+  Random rng(612);
+  MetricBundleOptions bo;
+  bo.shared_intrinsics = true;
+  bo.square_pixels = true;
+  bo.zero_skew = true;
+  NoisyScene s = SixViewsWithMismatches(rng, 12);  // 1 % of 1200
+  MetricProblem plain = s.problem;
+  const MetricBundleResult lsq = RobustMetricFit(s.start, bo, 0.0, &plain);
+  EXPECT_EQ(plain.outliers, 0);
+  MetricProblem& p = s.problem;
+  const MetricBundleResult r = RobustMetricFit(s.start, bo, 2.0, &p);
+  // The 12 mismatches are gone (with at most a few borderline inliers), every other observation
+  // kept, and the sources still point at the input observations.
+  EXPECT_GE(p.outliers, 12);
+  EXPECT_LE(p.outliers, 15);
+  EXPECT_EQ(p.obs.size() + p.outliers, 1200u);
+  EXPECT_EQ(p.outlier_threshold, 2.0);
+  for (int b : s.bad) EXPECT_EQ(std::count(p.source.begin(), p.source.end(), b), 0) << b;
+  for (size_t k = 0; k < p.obs.size(); ++k)
+    EXPECT_EQ(p.obs[k].x, plain.obs[p.source[k]].x) << k;  // unchanged order and values
+  // The inliers' RMS is the noise's (σ √2 ≈ 0.42 px); least squares on everything is pulled by
+  // the mismatches.
+  EXPECT_LT(r.final_rms, 0.5);
+  EXPECT_GT(lsq.final_rms, 1.0);
+  EXPECT_LT(std::abs(r.A[0](0, 0) - 800.0), std::abs(lsq.A[0](0, 0) - 800.0));
+  EXPECT_NEAR(r.A[0](0, 0), 800.0, 8.0);
+  // Truncated RMS: the 12+ dropped observations counted at 2 px.
+  MetricFit f;
+  f.problem = p;
+  f.ba = r;
+  const double n = static_cast<double>(p.obs.size()), m = static_cast<double>(p.outliers);
+  EXPECT_NEAR(TruncatedRms(f), std::sqrt((r.final_rms * r.final_rms * n + 4.0 * m) / (n + m)),
+              1e-12);
+}
+
+TEST(RobustMetricFit, DropsNothingWhenMoreThanTwoPercentWouldGo) {
+  Random rng(613);
+  MetricBundleOptions bo;
+  bo.shared_intrinsics = true;
+  bo.square_pixels = true;
+  NoisyScene s = SixViewsWithMismatches(rng, 60);  // 5 %: not a few mismatches, a misfit
+  const MetricBundleResult r = RobustMetricFit(s.start, bo, 2.0, &s.problem);
+  EXPECT_EQ(s.problem.outliers, 0);
+  EXPECT_EQ(s.problem.obs.size(), 1200u);
+  EXPECT_GT(r.final_rms, 1.0);  // the plain fit over everything, for the gate to judge
 }
 
 }  // namespace
