@@ -288,51 +288,69 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
   robust.huber_delta = 0.5 * threshold;
   double initial_rms = 0.0;
   int iterations = 0;
+  // Beyond the Huber scale anywhere: the robust optimum differs from the least-squares one.
+  auto max_error = [&](const MetricBundleResult& b) {
+    double m = 0.0;
+    for (const auto& o : p->obs) {
+      const double d = (b.Project(o.camera, b.points[o.point]) - o.x).norm();
+      m = std::isfinite(d) ? std::max(m, d) : std::numeric_limits<double>::infinity();
+    }
+    return m;
+  };
   if (far) {
     r = BundleAdjustMetric(cameras, p->X3, p->obs, bo);
     initial_rms = r.initial_rms, iterations = r.iterations;
-    robust.initial_distortion = r.distortion;
-    r = BundleAdjustMetric(r.Cameras(), r.points, p->obs, robust);
+    if (max_error(r) > robust.huber_delta) {
+      robust.initial_distortion = r.distortion;
+      r = BundleAdjustMetric(r.Cameras(), r.points, p->obs, robust);
+      iterations += r.iterations;
+    }
   } else {
     r = BundleAdjustMetric(cameras, p->X3, p->obs, robust);
-    initial_rms = r.initial_rms;
+    initial_rms = r.initial_rms, iterations = r.iterations;
   }
-  iterations += r.iterations;
+  const bool huber_active = max_error(r) > robust.huber_delta;
   std::vector<char> out(p->obs.size(), 0);
-  std::vector<int> seen(p->X3.size(), 0);
+  std::vector<int> seen(p->X3.size(), 0), lost(p->X3.size(), 0);
   size_t dropped = 0;
   for (size_t k = 0; k < p->obs.size(); ++k) {
     const Observation& o = p->obs[k];
     // A NaN error (point on a camera's principal plane) is an outlier too.
     if (!((r.Project(o.camera, r.points[o.point]) - o.x).norm() <= threshold))
-      out[k] = 1, ++dropped;
+      out[k] = 1, ++dropped, lost[o.point] = 1;
     else
       ++seen[o.point];
   }
   // The tracks left with one observation go too (their point is no longer constrained).
   for (size_t k = 0; k < p->obs.size(); ++k)
-    if (!out[k] && seen[p->obs[k].point] < 2) out[k] = 1, ++dropped;
-  MetricBundleOptions plain = bo;
-  plain.initial_distortion = r.distortion;
-  if (dropped > 0 &&
-      static_cast<double>(dropped) <= kMaxOutlierFraction * static_cast<double>(p->obs.size())) {
+    if (!out[k] && lost[p->obs[k].point] && seen[p->obs[k].point] < 2) out[k] = 1, ++dropped;
+  const bool drop = dropped > 0 && static_cast<double>(dropped) <=
+                                       kMaxOutlierFraction * static_cast<double>(p->obs.size());
+  if (drop) {
     std::vector<Observation> obs;
     std::vector<int> source;
     for (size_t k = 0; k < p->obs.size(); ++k)
       if (!out[k]) obs.push_back(p->obs[k]), source.push_back(p->source[k]);
     for (size_t q = 0; q < p->map.size(); ++q)
-      if (p->map[q] >= 0 && seen[p->map[q]] < 2) p->map[q] = -1;
+      if (p->map[q] >= 0 && lost[p->map[q]] && seen[p->map[q]] < 2) p->map[q] = -1;
     p->outliers += static_cast<int>(p->obs.size() - obs.size());
     p->outlier_threshold = threshold;
     p->obs = std::move(obs);
     p->source = std::move(source);
   }
-  // Least squares from the robust optimum (the unobserved points of dropped tracks stay put).
-  MetricBundleResult polished = BundleAdjustMetric(r.Cameras(), r.points, p->obs, plain);
-  polished.initial_rms = initial_rms;
-  polished.iterations += iterations;
-  NormalizeDepthSign(&polished, p->obs);
-  return polished;
+  if (drop || huber_active) {
+    // Least squares from the robust optimum (the unobserved points of dropped tracks stay put).
+    MetricBundleOptions plain = bo;
+    plain.initial_distortion = r.distortion;
+    MetricBundleResult polished = BundleAdjustMetric(r.Cameras(), r.points, p->obs, plain);
+    polished.iterations += iterations;
+    r = std::move(polished);
+  } else {
+    r.iterations = iterations;
+  }
+  r.initial_rms = initial_rms;
+  NormalizeDepthSign(&r, p->obs);
+  return r;
 }
 
 std::vector<Observation> KeptObservations(const MetricProblem& p,
@@ -454,6 +472,11 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
       (*notes)[order[k]] =
           "screened " + (*notes)[order[k]] + " in " + std::to_string(done) + " iterations";
       try {
+        // To convergence on the screening set first: a fit still far off there carries the
+        // other tracks far off (castle-P30: 35.7 px after the screening iterations, then 10⁹ px).
+        MetricBundleOptions to_convergence = general;
+        to_convergence.initial_distortion = f.ba.distortion;
+        f.ba = RobustMetricFit(f.ba.Cameras(), to_convergence, 0.0, &f.problem);
         f = RefitOn(f, Ps, Xs, obs_s, outlier_threshold);
       } catch (const std::invalid_argument& e) {
         f.valid = false;
