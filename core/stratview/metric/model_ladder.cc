@@ -472,11 +472,18 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
       (*notes)[order[k]] =
           "screened " + (*notes)[order[k]] + " in " + std::to_string(done) + " iterations";
       try {
-        // To convergence on the screening set first: a fit still far off there carries the
-        // other tracks far off (castle-P30: 35.7 px after the screening iterations, then 10⁹ px).
-        MetricBundleOptions to_convergence = general;
-        to_convergence.initial_distortion = f.ba.distortion;
-        f.ba = RobustMetricFit(f.ba.Cameras(), to_convergence, 0.0, &f.problem);
+        // A screened fit still beyond the outlier threshold goes to convergence on the screening
+        // set first: carried from there, the other tracks land far off (castle-P30: 35.7 px after
+        // the screening iterations, then 10⁹ px). Not when it is already close: converged on the
+        // screening set alone, close fits of the 10-view benchmark trials then carried to a
+        // state with half the observations behind (2 of 100 trials).
+        if (outlier_threshold > 0.0 && f.ba.final_rms > outlier_threshold) {
+          MetricBundleOptions to_convergence = general;
+          to_convergence.initial_distortion = f.ba.distortion;
+          MetricProblem p = f.problem;
+          MetricBundleResult b = RobustMetricFit(f.ba.Cameras(), to_convergence, 0.0, &p);
+          if (Rejection(b, p.obs).empty()) f.ba = std::move(b);
+        }
         f = RefitOn(f, Ps, Xs, obs_s, outlier_threshold);
       } catch (const std::invalid_argument& e) {
         f.valid = false;
