@@ -288,19 +288,22 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
   robust.huber_delta = 0.5 * threshold;
   double initial_rms = 0.0;
   int iterations = 0;
-  // Beyond the Huber scale anywhere: the robust optimum differs from the least-squares one.
-  auto max_error = [&](const MetricBundleResult& b) {
-    double m = 0.0;
-    for (const auto& o : p->obs) {
+  // Per-observation errors of a fit (NaN — a point on a camera's principal plane — as ∞).
+  std::vector<double> err(p->obs.size());
+  auto errors = [&](const MetricBundleResult& b) {
+    double worst = 0.0;
+    for (size_t k = 0; k < p->obs.size(); ++k) {
+      const Observation& o = p->obs[k];
       const double d = (b.Project(o.camera, b.points[o.point]) - o.x).norm();
-      m = std::isfinite(d) ? std::max(m, d) : std::numeric_limits<double>::infinity();
+      err[k] = std::isfinite(d) ? d : std::numeric_limits<double>::infinity();
+      worst = std::max(worst, err[k]);
     }
-    return m;
+    return worst;  // beyond the Huber scale: the robust optimum is not the least-squares one
   };
   if (far) {
     r = BundleAdjustMetric(cameras, p->X3, p->obs, bo);
     initial_rms = r.initial_rms, iterations = r.iterations;
-    if (max_error(r) > robust.huber_delta) {
+    if (errors(r) > robust.huber_delta) {
       robust.initial_distortion = r.distortion;
       r = BundleAdjustMetric(r.Cameras(), r.points, p->obs, robust);
       iterations += r.iterations;
@@ -309,17 +312,15 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
     r = BundleAdjustMetric(cameras, p->X3, p->obs, robust);
     initial_rms = r.initial_rms, iterations = r.iterations;
   }
-  const bool huber_active = max_error(r) > robust.huber_delta;
+  const bool huber_active = errors(r) > robust.huber_delta;
   std::vector<char> out(p->obs.size(), 0);
   std::vector<int> seen(p->X3.size(), 0), lost(p->X3.size(), 0);
   size_t dropped = 0;
   for (size_t k = 0; k < p->obs.size(); ++k) {
-    const Observation& o = p->obs[k];
-    // A NaN error (point on a camera's principal plane) is an outlier too.
-    if (!((r.Project(o.camera, r.points[o.point]) - o.x).norm() <= threshold))
-      out[k] = 1, ++dropped, lost[o.point] = 1;
+    if (!(err[k] <= threshold))
+      out[k] = 1, ++dropped, lost[p->obs[k].point] = 1;
     else
-      ++seen[o.point];
+      ++seen[p->obs[k].point];
   }
   // The tracks left with one observation go too (their point is no longer constrained).
   for (size_t k = 0; k < p->obs.size(); ++k)
@@ -366,6 +367,11 @@ double TruncatedRms(const MetricFit& f) {
   if (out == 0.0) return f.ba.final_rms;
   const double t = f.problem.outlier_threshold;
   return std::sqrt((f.ba.final_rms * f.ba.final_rms * kept + t * t * out) / (kept + out));
+}
+
+// " (N outliers)" when a fit dropped any, for the stage report.
+std::string OutlierNote(const MetricProblem& p) {
+  return p.outliers ? " (" + std::to_string(p.outliers) + " outliers)" : "";
 }
 
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
@@ -429,8 +435,7 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
       continue;
     }
     (*notes)[h] =
-        "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
-        (f.problem.outliers ? " (" + std::to_string(f.problem.outliers) + " outliers)" : "");
+        "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) + OutlierNote(f.problem);
     const std::string why = Rejection(f.ba, f.problem.obs);
     if (!why.empty()) {
       (*notes)[h] += " (rejected: " + why + ")";
@@ -490,10 +495,9 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
         (*notes)[order[k]] += std::string(", then ") + e.what();
         continue;
       }
-      (*notes)[order[k]] +=
-          ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
-          (f.problem.outliers ? " (" + std::to_string(f.problem.outliers) + " outliers)" : "") +
-          (f.valid ? "" : " (rejected: " + Rejection(f.ba, f.problem.obs) + ")");
+      (*notes)[order[k]] += ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
+                            OutlierNote(f.problem) +
+                            (f.valid ? "" : " (rejected: " + Rejection(f.ba, f.problem.obs) + ")");
     }
   }
   return fits;
