@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 namespace stratview {
@@ -40,5 +41,10 @@ bool HasTangential(CameraModel model);
 // x = A · distort(X/Z, Y/Z) (pixels) for a point in camera coordinates (Z ≠ 0).
 Eigen::Vector2d ProjectWithDistortion(const Eigen::Matrix3d& A, const Eigen::Vector4d& d,
                                       const Eigen::Vector3d& X_cam);
+
+// The inverse of Distort: normalised (u, v) with distort(u, v) = ud (Newton's method from ud).
+// std::nullopt when it does not converge (a point beyond the fold of a strong distortion).
+std::optional<Eigen::Vector2d> UndistortNormalized(const Eigen::Vector4d& d,
+                                                   const Eigen::Vector2d& ud);
 
 }  // namespace stratview

@@ -5,11 +5,11 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <random>
 #include <sstream>
 #include <tuple>
 
 #include "stratview/base/check.h"
+#include "stratview/base/ransac.h"
 #include "stratview/projective/fundamental_estimation.h"
 #include "stratview/projective/multi_view.h"
 #include "stratview/projective/plane_homography.h"
@@ -60,35 +60,20 @@ double ReprojectionError(const Matrix3x4d& P, const Eigen::Vector4d& X, const Ei
                                : std::numeric_limits<double>::infinity();
 }
 
-// Adaptive RANSAC (fixed seed, so results are reproducible) over minimal samples of a linear fit:
-// the iteration count is re-derived from the best inlier ratio so far for the given confidence.
+// Adaptive RANSAC (base/ransac.h) over minimal samples of a linear fit with one model per sample:
 // fit returns false for a degenerate sample. Returns the best inlier mask (empty: no model).
 template <typename Fit, typename Error>
 std::vector<bool> Ransac(int n, int sample, double threshold, const IncrementalOptions& o, Fit fit,
                          Error error) {
-  std::mt19937 rng(12345);
-  std::vector<bool> best;
-  int best_count = -1;
-  std::vector<int> idx(n), subset(sample);
-  for (int i = 0; i < n; ++i) idx[i] = i;
-  int needed = o.ransac_max_iterations;
-  for (int it = 0; it < needed; ++it) {
-    for (int k = 0; k < sample; ++k) std::swap(idx[k], idx[k + static_cast<int>(rng() % (n - k))]);
-    std::copy(idx.begin(), idx.begin() + sample, subset.begin());
-    if (!fit(subset)) continue;  // a degenerate sample
-    std::vector<bool> mask(n, false);
-    int count = 0;
-    for (int i = 0; i < n; ++i)
-      if (error(i) <= threshold) mask[i] = true, ++count;
-    if (count <= best_count) continue;
-    best_count = count, best = std::move(mask);
-    const double w = static_cast<double>(count) / n;
-    const double miss = 1.0 - std::pow(w, sample);
-    const double k = miss <= 0.0 ? 0.0 : std::log(1.0 - o.ransac_confidence) / std::log(miss);
-    needed = std::clamp(static_cast<int>(std::ceil(k)), o.ransac_min_iterations,
-                        o.ransac_max_iterations);
-  }
-  return best;
+  RansacSettings s;
+  s.confidence = o.ransac_confidence;
+  s.min_iterations = o.ransac_min_iterations;
+  s.max_iterations = o.ransac_max_iterations;
+  return stratview::Ransac(
+             n, sample, threshold, s,
+             [&](const std::vector<int>& subset) { return fit(subset) ? 1 : 0; },
+             [&](int, int i) { return error(i); }, [](int) {})
+      .inlier;
 }
 
 // The incremental reconstruction's state and steps. Observations are indexed by their position k

@@ -1,0 +1,77 @@
+// Internal (not installed): adaptive RANSAC over minimal samples, shared by the projective stage
+// (8-point F, 6-point DLT resection) and the calibrated absolute pose (P3P). Fixed seed, so results
+// are reproducible; the iteration count is re-derived from the best inlier ratio so far for the
+// given confidence (Fischler & Bolles; Hartley & Zisserman's adaptive rule).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace stratview {
+
+struct RansacSettings {
+  double confidence = 0.9999;
+  int min_iterations = 50;
+  int max_iterations = 1000;
+  std::uint32_t seed = 12345;
+  // false: the best model has the most inliers (ties: the first); true: the lowest truncated
+  // quadratic cost Σ min(e², threshold²) (MSAC, Torr & Zisserman 2000) — between models with
+  // about as many inliers, the one that fits them better (e.g. the two poses of a planar scene).
+  bool msac = false;
+};
+
+struct RansacOutcome {
+  std::vector<bool> inlier;  // of the best model; empty: no sample gave a model
+  int num_inliers = 0;
+  int iterations = 0;
+};
+
+// n data, minimal samples of `sample` indices. fit(subset) returns the number of models it
+// found for the sample (0: a degenerate sample — legal data, not an error); error(m, i) is datum
+// i's error under model m of the current sample; keep(m) is called when model m of the current
+// sample becomes the best (by RansacSettings::msac).
+template <typename Fit, typename Error, typename Keep>
+RansacOutcome Ransac(int n, int sample, double threshold, const RansacSettings& s, Fit fit,
+                     Error error, Keep keep) {
+  RansacOutcome out;
+  if (n < sample || sample <= 0) return out;
+  std::mt19937 rng(s.seed);
+  int best_count = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  const double t2 = threshold * threshold;
+  std::vector<int> idx(n), subset(sample);
+  for (int i = 0; i < n; ++i) idx[i] = i;
+  int needed = s.max_iterations;
+  for (int it = 0; it < needed; ++it) {
+    out.iterations = it + 1;
+    for (int k = 0; k < sample; ++k) std::swap(idx[k], idx[k + static_cast<int>(rng() % (n - k))]);
+    std::copy(idx.begin(), idx.begin() + sample, subset.begin());
+    const int models = fit(subset);
+    for (int m = 0; m < models; ++m) {
+      std::vector<bool> mask(n, false);
+      int count = 0;
+      double cost = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double e = error(m, i);
+        if (e <= threshold)
+          mask[i] = true, ++count, cost += e * e;
+        else
+          cost += t2;
+      }
+      if (s.msac ? !(cost < best_cost) : count <= best_count) continue;
+      best_count = count, best_cost = cost, out.inlier = std::move(mask), out.num_inliers = count;
+      keep(m);
+      const double w = static_cast<double>(count) / n;
+      const double miss = 1.0 - std::pow(w, sample);
+      const double k = miss <= 0.0 ? 0.0 : std::log(1.0 - s.confidence) / std::log(miss);
+      needed = std::clamp(static_cast<int>(std::ceil(k)), s.min_iterations, s.max_iterations);
+    }
+  }
+  return out;
+}
+
+}  // namespace stratview
