@@ -11,6 +11,8 @@
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
+#include "stratview/camera/distortion.h"
+#include "stratview/metric/absolute_pose.h"
 #include "stratview/projective/reconstruction.h"
 
 namespace stratview::ladder_internal {
@@ -268,6 +270,114 @@ void NormalizeDepthSign(MetricBundleResult* b, const std::vector<Observation>& o
   for (auto& X : b->points) X = -X;
 }
 
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
+    const MetricBundleResult& r, const std::vector<Observation>& obs,
+    const std::vector<double>& err, double threshold, int* reregistered) {
+  const int n = static_cast<int>(r.A.size());
+  std::vector<std::vector<double>> view_err(n);
+  for (size_t k = 0; k < obs.size(); ++k) view_err[obs[k].camera].push_back(err[k]);
+  const double overall = Median(err);
+  std::vector<char> misplaced(n, 0);
+  int count = 0;
+  for (int i = 0; i < n; ++i)
+    if (!view_err[i].empty() && Median(view_err[i]) > kMisplacedViewFactor * overall)
+      misplaced[i] = 1, ++count;
+  if (count == 0 || 2 * count >= n || !(overall > 0.0)) return std::nullopt;
+  // Linear triangulation in normalised coordinates (cameras [R | t], pixels undistorted with the
+  // fit's own distortion): in pixel units the DLT is badly conditioned.
+  Matrix34dList P(n);
+  for (int i = 0; i < n; ++i) P[i] << r.R[i], r.t[i];
+  std::vector<Eigen::Vector3d> un(obs.size());
+  std::vector<char> usable(obs.size(), 1);
+  for (size_t k = 0; k < obs.size(); ++k) {
+    const int c = obs[k].camera;
+    const Eigen::Vector2d ud = (r.A[c].inverse() * obs[k].x.homogeneous()).head<2>();
+    const auto u = UndistortNormalized(r.distortion[c], ud);
+    if (u)
+      un[k] = u->homogeneous();
+    else
+      usable[k] = 0;
+  }
+  std::vector<std::vector<int>> track(r.points.size()), in_view(n);
+  for (size_t k = 0; k < obs.size(); ++k)
+    if (usable[k])
+      track[obs[k].point].push_back(static_cast<int>(k)),
+          in_view[obs[k].camera].push_back(static_cast<int>(k));
+  std::vector<char> placed(n);
+  for (int i = 0; i < n; ++i) placed[i] = !misplaced[i];
+  // A point from the observations of placed views: in front of each and, when strict, within
+  // the threshold of each (the points a view is registered against).
+  auto triangulate = [&](int j, bool strict) -> std::optional<Eigen::Vector3d> {
+    Matrix34dList Ps;
+    Vector3dList xs;
+    std::vector<int> cams;
+    for (int k : track[j])
+      if (placed[obs[k].camera])
+        Ps.push_back(P[obs[k].camera]), xs.push_back(un[k]), cams.push_back(obs[k].camera);
+    if (Ps.size() < 2) return std::nullopt;
+    const auto Y = TryTriangulatePoint(Ps, xs);
+    if (!Y || !(std::abs((*Y)(3)) > 1e-12 * Y->head<3>().norm())) return std::nullopt;
+    const Eigen::Vector3d y = Y->head<3>() / (*Y)(3);
+    for (size_t v = 0; v < Ps.size(); ++v) {
+      const Eigen::Vector3d q = Ps[v] * y.homogeneous();
+      if (!(q(2) > 0.0)) return std::nullopt;
+      const Eigen::Matrix3d& Av = r.A[cams[v]];
+      if (strict && !(((Av * q).hnormalized() - (Av * xs[v]).hnormalized()).norm() <= threshold))
+        return std::nullopt;
+    }
+    return y;
+  };
+  std::vector<std::optional<Eigen::Vector3d>> Y(r.points.size());
+  for (size_t j = 0; j < Y.size(); ++j) Y[j] = triangulate(static_cast<int>(j), true);
+  AbsolutePoseOptions po;
+  po.max_error = threshold;
+  *reregistered = 0;
+  for (int left = count; left > 0; --left) {
+    // The misplaced view with the most triangulated points next.
+    int best = -1;
+    size_t best_n = 0;
+    for (int i = 0; i < n; ++i) {
+      if (placed[i]) continue;
+      size_t m = 0;
+      for (int k : in_view[i]) m += Y[obs[k].point].has_value();
+      if (best < 0 || m > best_n) best = i, best_n = m;
+    }
+    placed[best] = 1;
+    Vector3dList X;
+    Vector2dList x;
+    for (int k : in_view[best])
+      if (Y[obs[k].point]) X.push_back(*Y[obs[k].point]), x.push_back(obs[k].x);
+    if (X.size() < 6) continue;  // too few points: the view keeps its pose
+    const auto pose = EstimateAbsolutePose(r.A[best], r.distortion[best], X, x, po);
+    if (!pose || 2 * pose->num_inliers < static_cast<int>(X.size())) continue;
+    P[best] << pose->pose.R, pose->pose.t;
+    ++*reregistered;
+    for (int k : in_view[best])
+      if (!Y[obs[k].point]) Y[obs[k].point] = triangulate(obs[k].point, true);
+  }
+  if (*reregistered == 0) return std::nullopt;
+  // The points of the re-registered views' tracks from all views (in front of them); the others
+  // keep the fit's.
+  Vector3dList X = r.points;
+  for (int i = 0; i < n; ++i) {
+    if (!misplaced[i]) continue;
+    for (int k : in_view[i])
+      if (const auto y = triangulate(obs[k].point, false)) X[obs[k].point] = *y;
+  }
+  for (int i = 0; i < n; ++i) P[i] = r.A[i] * P[i];
+  return std::make_pair(P, X);
+}
+
 MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
                                    double threshold, MetricProblem* p) {
   MetricBundleResult r;
@@ -312,7 +422,32 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
     r = BundleAdjustMetric(cameras, p->X3, p->obs, robust);
     initial_rms = r.initial_rms, iterations = r.iterations;
   }
-  const bool huber_active = errors(r) > robust.huber_delta;
+  errors(r);
+  // Views placed wrong by the start (a projective frame bent along a weakly connected chain of
+  // views: castle-P30's views 19–23) hold the fit in a local minimum that the Huber loss cannot
+  // leave; with more outliers than can be dropped, they are registered again against the others.
+  auto beyond = [&] {
+    return std::count_if(err.begin(), err.end(), [&](double e) { return !(e <= threshold); });
+  };
+  if (static_cast<double>(beyond()) > kMaxOutlierFraction * static_cast<double>(p->obs.size())) {
+    const auto before = beyond();
+    int moved = 0;
+    if (const auto start = ReRegisterMisplacedViews(r, p->obs, err, threshold, &moved)) {
+      robust.initial_distortion = r.distortion;
+      MetricBundleResult again = BundleAdjustMetric(start->first, start->second, p->obs, robust);
+      const std::vector<double> old_err = err;
+      errors(again);
+      if (beyond() < before) {
+        iterations += again.iterations;
+        r = std::move(again);
+        p->reregistered += moved;
+      } else {
+        err = old_err;
+      }
+    }
+  }
+  const bool huber_active =
+      !err.empty() && *std::max_element(err.begin(), err.end()) > robust.huber_delta;
   std::vector<char> out(p->obs.size(), 0);
   std::vector<int> seen(p->X3.size(), 0), lost(p->X3.size(), 0);
   size_t dropped = 0;
@@ -371,7 +506,9 @@ double TruncatedRms(const MetricFit& f) {
 
 // " (N outliers)" when a fit dropped any, for the stage report.
 std::string OutlierNote(const MetricProblem& p) {
-  return p.outliers ? " (" + std::to_string(p.outliers) + " outliers)" : "";
+  std::string note = p.outliers ? " (" + std::to_string(p.outliers) + " outliers)" : "";
+  if (p.reregistered) note += " (" + std::to_string(p.reregistered) + " views registered again)";
+  return note;
 }
 
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,

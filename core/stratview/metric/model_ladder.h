@@ -31,6 +31,7 @@ struct MetricProblem {
   std::vector<int> source;         // per obs: index of the input observation it came from
   int outliers = 0;                // input observations dropped as outliers of the metric model
   double outlier_threshold = 0.0;  // pixels, the threshold they were dropped at
+  int reregistered = 0;            // views registered again (ReRegisterMisplacedViews)
 };
 
 // One metric fit: a hypothesis' problem, the options it was adjusted with and the result.
@@ -94,9 +95,23 @@ MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& 
 // and least squares on the rest continues from there. Nothing is dropped when more than
 // kMaxOutlierFraction of the observations would be (the plain fit and its gate then decide).
 // threshold ≤ 0: plain least squares only. NormalizeDepthSign last.
+// Before the drop, when more than kMaxOutlierFraction of the observations are beyond the
+// threshold, the views the fit misplaced are registered again (ReRegisterMisplacedViews) and the
+// Huber fit repeated from there; kept when fewer observations are then beyond the threshold.
 constexpr double kMaxOutlierFraction = 0.02;
 MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
                                    double threshold, MetricProblem* p);
+// A view is misplaced by a fit when its median error exceeds kMisplacedViewFactor times the
+// median over all observations (err[k]: observation k's error under r). Fewer than half the views
+// may be: then each, the one with most points first, is registered again by RANSAC P3P at
+// `threshold` (EstimateAbsolutePose, the fit's intrinsics and distortion) against the points
+// triangulated (linear, undistorted pixels) from the well-placed and already re-registered views,
+// and the points of its tracks are triangulated again from all views. The start for a new fit
+// (cameras A [R | t], points) or std::nullopt (no view misplaced or none could be registered).
+constexpr double kMisplacedViewFactor = 2.0;
+std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
+    const MetricBundleResult& r, const std::vector<Observation>& obs,
+    const std::vector<double>& err, double threshold, int* reregistered);
 // The observations a fit kept (its problem's sources in `obs`, in input numbering).
 std::vector<Observation> KeptObservations(const MetricProblem& p,
                                           const std::vector<Observation>& obs);

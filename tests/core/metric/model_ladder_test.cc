@@ -159,5 +159,60 @@ TEST(RobustMetricFit, DropsNothingWhenMoreThanTwoPercentWouldGo) {
   EXPECT_GT(r.final_rms, 1.0);  // the plain fit over everything, for the gate to judge
 }
 
+// Eight views around 300 points (shared A, distortion k1), σ = 0.3 px; views 6 and 7 misplaced
+// by the fit (turned 4° and shifted), as a bent projective frame leaves a weakly connected chain.
+TEST(ReRegisterMisplacedViews, RegistersTheMisplacedViewsAgainstTheOthers) {
+  Random rng(615);
+  MetricBundleResult r;
+  Eigen::Matrix3d A;
+  A << 900, 0, 330, 0, 900, 250, 0, 0, 1;
+  const Eigen::Vector4d d(-0.05, 0.0, 0.0, 0.0);
+  for (int v = 0; v < 8; ++v) {
+    r.A.push_back(A);
+    r.distortion.push_back(d);
+    r.R.push_back(Eigen::AngleAxisd(0.12 * (v - 3.5), Eigen::Vector3d::UnitY()).matrix());
+    r.t.push_back(Eigen::Vector3d(0.3 * (v - 3.5), 0, 6));
+  }
+  const MetricBundleResult truth = r;
+  std::vector<Observation> obs;
+  for (int p = 0; p < 300; ++p) {
+    r.points.push_back(1.5 * rng.PointNearOrigin().head<3>());
+    for (int v = 0; v < 8; ++v)
+      obs.push_back({v, p,
+                     r.Project(v, r.points.back()) +
+                         Eigen::Vector2d(rng.Normal(0, 0.3), rng.Normal(0, 0.3))});
+  }
+  for (int v : {6, 7}) {
+    r.R[v] = Eigen::AngleAxisd(0.07, Eigen::Vector3d(1, 1, 0).normalized()) * r.R[v];
+    r.t[v] += Eigen::Vector3d(0.2, -0.1, 0.3);
+  }
+  std::vector<double> err;
+  for (const auto& o : obs) err.push_back((r.Project(o.camera, r.points[o.point]) - o.x).norm());
+  int moved = -1;
+  const auto start = ReRegisterMisplacedViews(r, obs, err, 2.0, &moved);
+  ASSERT_TRUE(start.has_value());
+  EXPECT_EQ(moved, 2);
+  const Matrix34dList& P = start->first;
+  for (int v = 0; v < 8; ++v) {
+    const CameraDecomposition c = DecomposeCamera(P[v]);
+    EXPECT_LT((c.A - A).norm(), 1e-9) << v;  // intrinsics kept
+    const double angle = Eigen::AngleAxisd(c.R * truth.R[v].transpose()).angle();
+    EXPECT_LT(angle, v >= 6 ? 2e-3 : 1e-12) << v;
+    EXPECT_LT((c.T - truth.t[v]).norm(), v >= 6 ? 0.02 : 1e-9) << v;
+  }
+  // Their points are triangulated again: each within noise of the truth's reprojection.
+  MetricBundleResult again = truth;
+  again.points = start->second;
+  double sum = 0.0;
+  for (const auto& o : obs)
+    sum += (again.Project(o.camera, again.points[o.point]) - o.x).squaredNorm();
+  EXPECT_LT(std::sqrt(sum / static_cast<double>(obs.size())), 0.6);
+  // A fit with no view misplaced is left alone; so is one with half its views misplaced.
+  std::vector<double> even(err.size(), 0.3);
+  EXPECT_FALSE(ReRegisterMisplacedViews(truth, obs, even, 2.0, &moved).has_value());
+  for (size_t k = 0; k < obs.size(); ++k) even[k] = obs[k].camera < 4 ? 5.0 : 0.3;
+  EXPECT_FALSE(ReRegisterMisplacedViews(truth, obs, even, 2.0, &moved).has_value());
+}
+
 }  // namespace
 }  // namespace stratview::ladder_internal
