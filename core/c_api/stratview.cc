@@ -19,6 +19,7 @@
 #include "stratview/invariants/space.h"
 #include "stratview/invariants/transfer.h"
 #include "stratview/invariants/uncertainty.h"
+#include "stratview/metric/absolute_pose.h"
 #include "stratview/metric/composition.h"
 #include "stratview/metric/euclidean.h"
 #include "stratview/metric/self_calibration.h"
@@ -206,6 +207,39 @@ int sv_fundamental_from_projections(sv_context* ctx, const double P1[12], const 
     }
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) F[3 * r + c] = f(r, c);
+    return SV_OK;
+  });
+}
+
+int sv_absolute_pose(sv_context* ctx, const double K[9], const double distortion[4], size_t n,
+                     const double* X, const double* x, double max_error, double R[9], double t[3],
+                     unsigned char* inlier, size_t* num_inliers) {
+  static const char* const kName = "sv_absolute_pose";
+  return Guard(ctx, kName, [&] {
+    if (!K || !X || !x || !R || !t)
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL array");
+    if (n < 4) return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "need at least 4 points");
+    Eigen::Matrix3d A;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) A(r, c) = K[3 * r + c];
+    Eigen::Vector4d d = Eigen::Vector4d::Zero();
+    if (distortion) d = Eigen::Vector4d(distortion[0], distortion[1], distortion[2], distortion[3]);
+    stratview::Vector3dList P(n);
+    stratview::Vector2dList p(n);
+    for (size_t i = 0; i < n; ++i)
+      P[i] = Eigen::Vector3d(X[3 * i], X[3 * i + 1], X[3 * i + 2]),
+      p[i] = Eigen::Vector2d(x[2 * i], x[2 * i + 1]);
+    stratview::AbsolutePoseOptions o;
+    if (max_error > 0.0) o.max_error = max_error;
+    const auto r = stratview::EstimateAbsolutePose(A, d, P, p, o);  // bad input throws: invalid
+    if (!r) return Fail(ctx, kName, SV_ERROR_DEGENERATE, "no pose has four inliers");
+    for (int a = 0; a < 3; ++a) {
+      t[a] = r->pose.t(a);
+      for (int b = 0; b < 3; ++b) R[3 * a + b] = r->pose.R(a, b);
+    }
+    if (inlier)
+      for (size_t i = 0; i < n; ++i) inlier[i] = r->inlier[i] ? 1 : 0;
+    if (num_inliers) *num_inliers = static_cast<size_t>(r->num_inliers);
     return SV_OK;
   });
 }

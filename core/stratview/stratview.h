@@ -97,6 +97,16 @@ SV_API int sv_fundamental_from_projections(sv_context *ctx, const double P1[12],
  * six_point_invariants. SV_ERROR_DEGENERATE when four of the points are coplanar. */
 SV_API int sv_six_point_invariants(sv_context *ctx, const double X[18], double invariants[3]);
 
+/* The pose of a calibrated camera — intrinsics K (3×3 row-major, upper triangular, K[8] = 1) and
+ * lens distortion (k1, k2, p1, p2; NULL: none) — from n ≥ 4 points X (n × 3 row-major) and their
+ * pixels x (n × 2): RANSAC over P3P with inlier threshold max_error pixels (≤ 0: 2), then least
+ * squares on the inliers (Python's estimate_absolute_pose). Outputs R (3×3 row-major, world →
+ * camera) and t with x ∼ K distort(π(R X + t)); inlier (n flags, may be NULL) and num_inliers
+ * (may be NULL). SV_ERROR_DEGENERATE when no pose has four inliers. */
+SV_API int sv_absolute_pose(sv_context *ctx, const double K[9], const double distortion[4],
+                            size_t n, const double *X, const double *x, double max_error,
+                            double R[9], double t[3], unsigned char *inlier, size_t *num_inliers);
+
 typedef struct sv_upgrade_options {
   size_t struct_size;          /* set by sv_upgrade_options_init */
   int intrinsics;              /* SV_INTRINSICS_* (default constant) */

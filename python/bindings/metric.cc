@@ -1,5 +1,6 @@
 // Bindings for core/stratview/metric: essential matrix, Euclidean canonical pair, eq. (50).
 #include "common.h"
+#include "stratview/metric/absolute_pose.h"
 #include "stratview/metric/bundle_adjustment.h"
 #include "stratview/metric/composition.h"
 #include "stratview/metric/euclidean.h"
@@ -210,6 +211,69 @@ void BindMetric(py::module_& m) {
       "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
       "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
       "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.");
+
+  // ---- calibrated absolute pose
+  py::class_<AbsolutePose>(m, "AbsolutePose", "X_cam = R X + t (R world → camera).")
+      .def(py::init<>())
+      .def(py::init([](const Array& R, const Array& t) {
+             AbsolutePose p;
+             p.R = ToMat3(R, "R"), p.t = ToVec3(t, "t");
+             return p;
+           }),
+           "R"_a, "t"_a)
+      .def_readwrite("R", &AbsolutePose::R)
+      .def_readwrite("t", &AbsolutePose::t);
+  m.def(
+      "p3p",
+      [](const Array& bearings, const Array& X) {
+        const Vector3dList f = ToPoints2D(bearings, "bearings");
+        Vector3dList Y;
+        for (const auto& Xh : ToPoints3D(X, "X", 3)) Y.push_back(Xh.head<3>());
+        return P3P(f, Y);
+      },
+      "bearings"_a, "X"_a,
+      "P3P (Grunert): the 0–4 poses with bearings[i] ∼ R X[i] + t, positive depth; bearings "
+      "(3, 3), X (3, 3). Empty for collinear points.");
+  py::class_<AbsolutePoseOptions>(m, "AbsolutePoseOptions")
+      .def(py::init<>())
+      .def_readwrite("max_error", &AbsolutePoseOptions::max_error, "inlier threshold, pixels")
+      .def_readwrite("confidence", &AbsolutePoseOptions::confidence)
+      .def_readwrite("min_iterations", &AbsolutePoseOptions::min_iterations)
+      .def_readwrite("max_iterations", &AbsolutePoseOptions::max_iterations)
+      .def_readwrite("refine", &AbsolutePoseOptions::refine)
+      .def("check", &AbsolutePoseOptions::Check, "ValueError for invalid options.");
+  py::class_<AbsolutePoseResult>(m, "AbsolutePoseResult")
+      .def_readonly("pose", &AbsolutePoseResult::pose)
+      .def_property_readonly("R", [](const AbsolutePoseResult& r) { return r.pose.R; })
+      .def_property_readonly("t", [](const AbsolutePoseResult& r) { return r.pose.t; })
+      .def_readonly("inlier", &AbsolutePoseResult::inlier)
+      .def_readonly("num_inliers", &AbsolutePoseResult::num_inliers)
+      .def_readonly("rms", &AbsolutePoseResult::rms)
+      .def_readonly("iterations", &AbsolutePoseResult::iterations);
+  m.def(
+      "estimate_absolute_pose",
+      [](const Array& A, const Array& X, const Array& x, const py::object& distortion,
+         const AbsolutePoseOptions& options,
+         const std::optional<AbsolutePose>& initial) -> py::object {
+        Vector3dList Y;
+        for (const auto& Xh : ToPoints3D(X, "X", 3)) Y.push_back(Xh.head<3>());
+        Vector2dList px;
+        for (const auto& h : ToPoints2D(x, "x")) {
+          STRATVIEW_CHECK(h(2) == 1.0, "x must be pixels, shape (N, 2)");
+          px.push_back(h.head<2>());
+        }
+        const Eigen::Vector4d d = distortion.is_none()
+                                      ? Eigen::Vector4d::Zero()
+                                      : ToVec4(py::cast<Array>(distortion), "distortion");
+        const auto r = EstimateAbsolutePose(ToMat3(A, "A"), d, Y, px, options, initial);
+        if (!r) return py::none();
+        return py::cast(*r);
+      },
+      "A"_a, "X"_a, "x"_a, "distortion"_a = py::none(), "options"_a = AbsolutePoseOptions(),
+      "initial"_a = py::none(),
+      "Pose of a camera with known intrinsics A and distortion (k1, k2, p1, p2) from ≥ 4 "
+      "points X (N, 3) and pixels x (N, 2): RANSAC over P3P, then least squares on the inliers; "
+      "None when no pose has four inliers. With `initial`, its inliers are refined (no RANSAC).");
 
   // ---- the ladder (constant intrinsics)
   m.def(

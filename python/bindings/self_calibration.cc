@@ -175,6 +175,18 @@ void BindSelfCalibration(py::module_& m) {
       "d"_a, "u"_a, "v"_a,
       "Distorted normalised coordinates of (u, v) with d = (k1, k2, p1, p2) (COLMAP / OpenCV "
       "formulas).");
+  m.def(
+      "undistort",
+      [](const Eigen::Vector4d& d, double ud, double vd) {
+        CheckFinite(d, "d");
+        const auto u = UndistortNormalized(d, Eigen::Vector2d(ud, vd));
+        STRATVIEW_CHECK(u.has_value(),
+                        "undistortion did not converge (beyond the distortion's fold)");
+        return *u;
+      },
+      "d"_a, "ud"_a, "vd"_a,
+      "The inverse of distort: normalised (u, v) with distort(d, u, v) = (ud, vd) (Newton); "
+      "ValueError where it does not converge.");
   py::class_<CalibrationOptions>(m, "CalibrationOptions")
       .def(py::init<>())
       .def_readwrite("zero_skew", &CalibrationOptions::zero_skew)

@@ -138,6 +138,46 @@ static void make_scene(double *cameras, double *points, double *obs) {
   }
 }
 
+static void test_absolute_pose(void) {
+  sv_context *ctx = sv_context_create();
+  const double K[9] = {800, 0, 320, 0, 800, 240, 0, 0, 1}, dist[4] = {-0.05, 0, 0, 0};
+  /* A camera at (0, 0, -6) looking along +z, turned 0.1 rad about y. */
+  const double c = cos(0.1), s = sin(0.1);
+  const double Rt[9] = {c, 0, s, 0, 1, 0, -s, 0, c}, tt[3] = {0.2, -0.1, 6.0};
+  double X[3 * 40], x[2 * 40], R[9], t[3], u, v, r2;
+  unsigned char in[40];
+  size_t n_in = 0;
+  int i, a, b;
+  for (i = 0; i < 40; ++i) {
+    double Y[3];
+    for (a = 0; a < 3; ++a) X[3 * i + a] = uniform();
+    for (a = 0; a < 3; ++a) {
+      Y[a] = tt[a];
+      for (b = 0; b < 3; ++b) Y[a] += Rt[3 * a + b] * X[3 * i + b];
+    }
+    u = Y[0] / Y[2], v = Y[1] / Y[2], r2 = u * u + v * v;
+    x[2 * i] = 800 * u * (1 + dist[0] * r2) + 320;
+    x[2 * i + 1] = 800 * v * (1 + dist[0] * r2) + 240;
+  }
+  x[0] += 50.0; /* one outlier */
+  CHECK(sv_absolute_pose(ctx, K, dist, 40, X, x, 0.0, R, t, in, &n_in) == SV_OK);
+  CHECK(n_in == 39 && in[0] == 0 && in[1] == 1);
+  for (a = 0; a < 9; ++a) CHECK(fabs(R[a] - Rt[a]) < 1e-9);
+  for (a = 0; a < 3; ++a) CHECK(fabs(t[a] - tt[a]) < 1e-9);
+  CHECK(sv_absolute_pose(ctx, K, dist, 3, X, x, 0.0, R, t, NULL, NULL) ==
+        SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_absolute_pose(ctx, K, dist, 40, NULL, x, 0.0, R, t, NULL, NULL) ==
+        SV_ERROR_INVALID_ARGUMENT);
+  X[4] = NAN;
+  CHECK(sv_absolute_pose(ctx, K, NULL, 40, X, x, 0.0, R, t, NULL, NULL) ==
+        SV_ERROR_INVALID_ARGUMENT);
+  X[4] = 0.0;
+  for (i = 0; i < 40; ++i) x[2 * i] = 37.0 * i, x[2 * i + 1] = 11.0 * (i % 7);
+  CHECK(sv_absolute_pose(ctx, K, NULL, 40, X, x, 1e-6, R, t, NULL, NULL) == SV_ERROR_DEGENERATE);
+  CHECK(strlen(sv_context_last_error(ctx)) > 0);
+  sv_context_destroy(ctx);
+}
+
 static void test_upgrade(void) {
   sv_context *ctx = sv_context_create();
   static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints];
@@ -554,6 +594,7 @@ int main(int argc, char **argv) {
   test_version_and_context();
   test_fundamental();
   test_six_points();
+  test_absolute_pose();
   test_upgrade();
   test_colmap_bad_input(argc > 1 ? argv[1] : ".");
   test_canonical_forms();

@@ -115,3 +115,65 @@ def test_affine_inputs_need_finite_cameras(rng):
     Q = rng.camera()
     with pytest.raises(ValueError, match="coincident"):
         sv.plane_at_infinity_vector(Q, 3.0 * Q)
+
+
+def _look_at_pose(rng_np):
+    """A pose 4–8 units from the origin looking at it (R world → camera)."""
+    C = rng_np.normal(size=3)
+    C *= rng_np.uniform(4, 8) / np.linalg.norm(C)
+    z = -C / np.linalg.norm(C)
+    x = np.cross(z, rng_np.normal(size=3))
+    x /= np.linalg.norm(x)
+    R = np.vstack([x, np.cross(z, x), z])
+    return R, -R @ C
+
+
+def test_p3p_contains_the_true_pose():
+    g = np.random.default_rng(41)
+    for _ in range(20):
+        R, t = _look_at_pose(g)
+        X = g.uniform(-1, 1, size=(3, 3))
+        f = (R @ X.T).T + t
+        poses = sv.p3p(f * g.uniform(0.5, 2, size=(3, 1)), X)
+        assert 1 <= len(poses) <= 4
+        err = min(np.linalg.norm(p.R - R) + np.linalg.norm(p.t - t) for p in poses)
+        assert err < 1e-7
+    assert sv.p3p(np.array([[0, 0, 1], [0.1, 0, 1], [0.2, 0, 1.0]]), np.array([[0, 0, 0], [1, 1, 1], [2, 2, 2.0]])) == []
+    with pytest.raises(ValueError):
+        sv.p3p(np.ones((2, 3)), np.ones((2, 3)))
+
+
+def test_estimate_absolute_pose_through_outliers_and_distortion():
+    g = np.random.default_rng(42)
+    A = np.array([[1000.0, 0, 320], [0, 1000, 240], [0, 0, 1]])
+    d = np.array([-0.08, 0.01, 0, 0])
+    R, t = _look_at_pose(g)
+    X = g.uniform(-1, 1, size=(200, 3))
+    Y = (R @ X.T).T + t
+    x = np.array([A[:2, :2] @ sv.distort(d, *(y[:2] / y[2])) + A[:2, 2] for y in Y])
+    x += g.normal(0, 0.5, size=x.shape)
+    bad = g.uniform(size=200) < 0.3
+    x[bad] += g.uniform(20, 200, size=(bad.sum(), 2))
+    r = sv.estimate_absolute_pose(A, X, x, distortion=d)
+    assert r is not None
+    assert np.linalg.norm(r.R - R) < 5e-3 and np.linalg.norm(r.t - t) < 5e-2
+    inl = np.array(r.inlier)
+    assert not inl[bad].any() and inl[~bad].mean() > 0.98
+    assert r.rms < 1.0 and r.num_inliers == inl.sum()
+    # Refined from a given pose: the same minimum.
+    again = sv.estimate_absolute_pose(A, X, x, distortion=d, initial=sv.AbsolutePose(R, t))
+    assert np.linalg.norm(again.R - r.R) < 1e-6
+    # Undistortion inverts distortion.
+    u = np.array([0.3, -0.2])
+    assert np.allclose(sv.undistort(d, *sv.distort(d, *u)), u, atol=1e-12)
+    # Bad input: ValueError; no consistent pose: None.
+    with pytest.raises(ValueError):
+        sv.estimate_absolute_pose(A, X[:3], x[:3])
+    with pytest.raises(ValueError):
+        sv.estimate_absolute_pose(A, X, x[:10])
+    o = sv.AbsolutePoseOptions()
+    o.max_error = 0.0
+    with pytest.raises(ValueError):
+        sv.estimate_absolute_pose(A, X, x, options=o)
+    o.max_error = 1e-6
+    assert sv.estimate_absolute_pose(A, X[:20], g.uniform(0, 600, size=(20, 2)), options=o) is None
