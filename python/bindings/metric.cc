@@ -269,7 +269,8 @@ void BindMetric(py::module_& m) {
         if (!r) return py::none();
         return py::cast(*r);
       },
-      "A"_a, "X"_a, "x"_a, "distortion"_a = py::none(), "options"_a = AbsolutePoseOptions(),
+      "A"_a, "X"_a, "x"_a, "distortion"_a = py::none(),
+      py::arg_v("options", AbsolutePoseOptions(), "AbsolutePoseOptions()"),
       "initial"_a = py::none(),
       "Pose of a camera with known intrinsics A and distortion (k1, k2, p1, p2) from ≥ 4 "
       "points X (N, 3) and pixels x (N, 2): RANSAC over P3P, then least squares on the inliers; "
