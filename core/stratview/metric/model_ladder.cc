@@ -210,6 +210,27 @@ std::vector<double> ViewRms(const MetricFit& f, int views) {
   return sum;
 }
 
+std::vector<std::optional<Eigen::Vector3d>> NormalisedObservations(
+    const MetricBundleResult& b, const std::vector<Observation>& obs) {
+  std::vector<Eigen::Matrix3d> Ai(b.A.size());
+  for (size_t i = 0; i < b.A.size(); ++i) Ai[i] = b.A[i].inverse();
+  std::vector<std::optional<Eigen::Vector3d>> u(obs.size());
+  for (size_t k = 0; k < obs.size(); ++k) {
+    const int c = obs[k].camera;
+    const Eigen::Vector2d ud = (Ai[c] * obs[k].x.homogeneous()).head<2>();
+    if (const auto v = UndistortNormalized(b.distortion[c], ud)) u[k] = v->homogeneous();
+  }
+  return u;
+}
+
+std::optional<Eigen::Vector3d> TriangulateNormalised(const Matrix34dList& Rt,
+                                                     const Vector3dList& u) {
+  if (Rt.size() < 2) return std::nullopt;
+  const auto Y = TryTriangulatePoint(Rt, u);
+  if (!Y || !(std::abs((*Y)(3)) > 1e-12 * Y->head<3>().norm())) return std::nullopt;
+  return Eigen::Vector3d(Y->head<3>() / (*Y)(3));
+}
+
 // Each point of X in the frame of a fit's cameras: the better, by squared reprojection error
 // under those cameras (distortion included), of its image under the homography Ps → cameras and
 // its linear triangulation from the cameras, a candidate in front of more of the cameras that
@@ -293,24 +314,12 @@ std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
     if (!view_err[i].empty() && Median(view_err[i]) > kMisplacedViewFactor * overall)
       misplaced[i] = 1, ++count;
   if (count == 0 || 2 * count >= n || !(overall > 0.0)) return std::nullopt;
-  // Linear triangulation in normalised coordinates (cameras [R | t], pixels undistorted with the
-  // fit's own distortion): in pixel units the DLT is badly conditioned.
-  Matrix34dList P(n);
+  Matrix34dList P(n);  // normalised cameras [R | t]
   for (int i = 0; i < n; ++i) P[i] << r.R[i], r.t[i];
-  std::vector<Eigen::Vector3d> un(obs.size());
-  std::vector<char> usable(obs.size(), 1);
-  for (size_t k = 0; k < obs.size(); ++k) {
-    const int c = obs[k].camera;
-    const Eigen::Vector2d ud = (r.A[c].inverse() * obs[k].x.homogeneous()).head<2>();
-    const auto u = UndistortNormalized(r.distortion[c], ud);
-    if (u)
-      un[k] = u->homogeneous();
-    else
-      usable[k] = 0;
-  }
+  const auto un = NormalisedObservations(r, obs);
   std::vector<std::vector<int>> track(r.points.size()), in_view(n);
   for (size_t k = 0; k < obs.size(); ++k)
-    if (usable[k])
+    if (un[k])
       track[obs[k].point].push_back(static_cast<int>(k)),
           in_view[obs[k].camera].push_back(static_cast<int>(k));
   std::vector<char> placed(n);
@@ -323,13 +332,11 @@ std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
     std::vector<int> cams;
     for (int k : track[j])
       if (placed[obs[k].camera])
-        Ps.push_back(P[obs[k].camera]), xs.push_back(un[k]), cams.push_back(obs[k].camera);
-    if (Ps.size() < 2) return std::nullopt;
-    const auto Y = TryTriangulatePoint(Ps, xs);
-    if (!Y || !(std::abs((*Y)(3)) > 1e-12 * Y->head<3>().norm())) return std::nullopt;
-    const Eigen::Vector3d y = Y->head<3>() / (*Y)(3);
+        Ps.push_back(P[obs[k].camera]), xs.push_back(*un[k]), cams.push_back(obs[k].camera);
+    const auto y = TriangulateNormalised(Ps, xs);
+    if (!y) return std::nullopt;
     for (size_t v = 0; v < Ps.size(); ++v) {
-      const Eigen::Vector3d q = Ps[v] * y.homogeneous();
+      const Eigen::Vector3d q = Ps[v] * y->homogeneous();
       if (!(q(2) > 0.0)) return std::nullopt;
       const Eigen::Matrix3d& Av = r.A[cams[v]];
       if (strict && !(((Av * q).hnormalized() - (Av * xs[v]).hnormalized()).norm() <= threshold))

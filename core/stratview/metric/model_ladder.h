@@ -79,6 +79,18 @@ std::string Rejection(const MetricBundleResult& b, const std::vector<Observation
 // A metric fit with most observations behind their cameras is the point reflection of one with
 // them in front (t_i → −t_i, X → −X: the same images, distortion included); it is reflected.
 void NormalizeDepthSign(MetricBundleResult* b, const std::vector<Observation>& obs);
+// Each observation in normalised camera coordinates (u, v, 1) under a fit: A⁻¹x undistorted with
+// the fit's distortion (std::nullopt beyond the distortion's fold).
+std::vector<std::optional<Eigen::Vector3d>> NormalisedObservations(
+    const MetricBundleResult& b, const std::vector<Observation>& obs);
+// Linear triangulation from normalised cameras [R | t] and normalised observations — in pixel
+// units the DLT is badly conditioned (errors of 0.4 scene units where this gives 0.02 on the same
+// tracks, measured in ReRegisterMisplacedViews' test). std::nullopt when degenerate or at infinity.
+// (CarriedProblem keeps its pixel-unit triangulation: with this one it prefers, by reprojection
+// error under the not yet converged cameras of a screened fit, points that lock those cameras in —
+// castle-P30 then failed, 2.38 px, and the fast and full searches of the C API test disagreed.)
+std::optional<Eigen::Vector3d> TriangulateNormalised(const Matrix34dList& Rt,
+                                                     const Vector3dList& u);
 // The points X (observations in the frame of the projective cameras Ps) carried to the frame of
 // a metric fit's cameras: per point, the lower-cost of its image under the homography Ps → those
 // cameras and its triangulation from them (see model_ladder.cc); points with no valid candidate
