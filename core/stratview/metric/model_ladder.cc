@@ -177,15 +177,25 @@ double ReprojectionRms(const Matrix34dList& P, const Vector4dList& X,
   return std::sqrt(s / static_cast<double>(obs.size()));
 }
 
+namespace {
+
+// Per view, the RMS of squared_error(o) over its observations (0 for a view without any).
+template <typename SquaredError>
+std::vector<double> PerViewRms(size_t views, const std::vector<Observation>& obs,
+                               SquaredError squared_error) {
+  std::vector<double> sum(views, 0.0), count(views, 0.0);
+  for (const auto& o : obs) sum[o.camera] += squared_error(o), count[o.camera] += 1.0;
+  for (size_t i = 0; i < views; ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
+  return sum;
+}
+
+}  // namespace
+
 std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList& X,
                                       const std::vector<Observation>& obs) {
-  std::vector<double> sum(P.size(), 0.0), count(P.size(), 0.0);
-  for (const auto& o : obs) {
-    sum[o.camera] += ((P[o.camera] * X[o.point]).hnormalized() - o.x).squaredNorm();
-    count[o.camera] += 1.0;
-  }
-  for (size_t i = 0; i < P.size(); ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
-  return sum;
+  return PerViewRms(P.size(), obs, [&](const Observation& o) {
+    return ((P[o.camera] * X[o.point]).hnormalized() - o.x).squaredNorm();
+  });
 }
 
 // Free intrinsic and distortion parameters of a fit (the poses and points are common to all).
@@ -201,13 +211,9 @@ int FreeIntrinsics(const MetricBundleOptions& bo, int views) {
 
 // Per-view RMS of a metric fit.
 std::vector<double> ViewRms(const MetricFit& f, int views) {
-  std::vector<double> sum(views, 0.0), count(views, 0.0);
-  for (const auto& o : f.problem.obs) {
-    sum[o.camera] += (f.ba.Project(o.camera, f.ba.points[o.point]) - o.x).squaredNorm();
-    count[o.camera] += 1.0;
-  }
-  for (int i = 0; i < views; ++i) sum[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 0.0;
-  return sum;
+  return PerViewRms(static_cast<size_t>(views), f.problem.obs, [&](const Observation& o) {
+    return (f.ba.Project(o.camera, f.ba.points[o.point]) - o.x).squaredNorm();
+  });
 }
 
 std::vector<std::optional<Eigen::Vector3d>> NormalisedObservations(
