@@ -36,4 +36,19 @@ inline void ChooseSchurSolver(int num_cameras, int dense_max_cameras, ceres::Sol
   }
 }
 
+// Solver options for a small dense problem (a pose, a point, a few intrinsics): dense QR, no
+// log output, the iteration cap and tolerances given (Ceres' defaults for the gradient's).
+inline ceres::Solver::Options SmallDenseOptions(int max_iterations, double function_tolerance,
+                                                double parameter_tolerance,
+                                                double gradient_tolerance = 1e-10) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = function_tolerance;
+  so.parameter_tolerance = parameter_tolerance;
+  so.gradient_tolerance = gradient_tolerance;
+  so.logging_type = ceres::SILENT;
+  return so;
+}
+
 }  // namespace stratview

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/base/ransac.h"
@@ -132,12 +133,7 @@ AbsolutePose Refine(const Eigen::Matrix3d& A, const Eigen::Vector4d& d, const Ab
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<PoseCost, 2, 6>(new PoseCost(A, d, X[i], x[i])), nullptr,
           pose);
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = 50;
-  so.function_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-12;
-  so.logging_type = ceres::SILENT;
+  const ceres::Solver::Options so = SmallDenseOptions(50, 1e-12, 1e-12);
   ceres::Solver::Summary summary;
   {
     const ScopedQuietCeresLog quiet;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
@@ -171,13 +172,8 @@ KruppaResult CalibrateKruppa(const std::vector<Eigen::Matrix3d>& F, const Kruppa
       problem.SetParameterBlockConstant(q);
     else if (!fixed.empty())
       problem.SetManifold(q, new ceres::SubsetManifold(5, fixed));
-    ceres::Solver::Options so;
-    so.max_num_iterations = options.max_iterations;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.function_tolerance = 1e-15;
-    so.parameter_tolerance = 1e-15;
-    so.gradient_tolerance = 1e-18;
-    so.logging_type = ceres::SILENT;
+    const ceres::Solver::Options so =
+        SmallDenseOptions(options.max_iterations, 1e-15, 1e-15, 1e-18);
     ceres::Solver::Summary summary;
     {
       const ScopedQuietCeresLog quiet;

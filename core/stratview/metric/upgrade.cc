@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
@@ -181,13 +182,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
         ++residuals;
       }
     }
-    ceres::Solver::Options so;
-    so.max_num_iterations = iterations;
-    so.function_tolerance = 1e-16;
-    so.gradient_tolerance = 1e-20;
-    so.parameter_tolerance = 1e-16;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.logging_type = ceres::SILENT;
+    const ceres::Solver::Options so = SmallDenseOptions(iterations, 1e-16, 1e-16, 1e-20);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     return std::sqrt(2.0 * summary.final_cost / residuals);

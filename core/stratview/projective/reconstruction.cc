@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
@@ -155,13 +156,8 @@ Eigen::Vector4d TriangulatePointRefined(const Matrix34dList& Ps, const Vector3dL
                              X.data());
   }
   problem.SetManifold(X.data(), new ceres::SphereManifold<4>());
-  ceres::Solver::Options solver_options;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.gradient_tolerance = 1e-16;
-  solver_options.parameter_tolerance = 1e-14;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.logging_type = ceres::SILENT;
+  const ceres::Solver::Options solver_options =
+      SmallDenseOptions(options.max_iterations, options.function_tolerance, 1e-14, 1e-16);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
   STRATVIEW_CHECK(X.allFinite(), "triangulation refinement diverged");
