@@ -280,6 +280,9 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readwrite("min_inliers", &ReconstructOptions::min_inliers)
       .def_readwrite("outlier_threshold", &ReconstructOptions::outlier_threshold)
       .def_readwrite("retry_outlier_thresholds", &ReconstructOptions::retry_outlier_thresholds)
+      .def_readwrite("projective", &ReconstructOptions::projective,
+                     "IncrementalOptions of the projective stage (outlier_threshold and progress "
+                     "are set from this struct's own)")
       .def("check", &ReconstructOptions::Check, "ValueError for an option out of its range.")
       .def_readwrite("square_pixels", &ReconstructOptions::square_pixels)
       .def_readwrite("camera_model", &ReconstructOptions::camera_model)

@@ -92,6 +92,12 @@ def test_reconstruct_bad_input(tmp_path):
     opts.retry_outlier_thresholds = [4.0, -1.0]
     with pytest.raises(ValueError, match="retry_outlier_thresholds"):
         opts.check()
+    opts = svc.ReconstructOptions()
+    opts.projective.local_ba_views = 6  # the projective stage's own settings, checked with the rest
+    assert opts.projective.local_ba_views == 6
+    opts.projective.max_iterations = 0
+    with pytest.raises(ValueError, match="max_iterations"):
+        opts.check()
     db = tmp_path / "empty.db"
     pycolmap.Database.open(str(db)).close()  # the schema, no images
     with pytest.raises(ValueError, match="no verified image pair"):

@@ -201,6 +201,7 @@ void ReconstructOptions::Check() const {
   for (double t : retry_outlier_thresholds)
     STRATVIEW_CHECK(std::isfinite(t) && t > 0.0, "retry_outlier_thresholds must be positive");
   STRATVIEW_CHECK(min_track_length >= 2, "min_track_length must be ≥ 2");
+  projective.Check();
 }
 
 namespace {
@@ -336,7 +337,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   for (size_t g = 0; g < gates.size(); ++g) {
     Ps.clear(), X.clear(), reg_ids.clear(), used_obs.clear(), used_kp.clear();
     res.outlier_threshold = gates[g];
-    IncrementalOptions io;
+    IncrementalOptions io = options.projective;
     io.outlier_threshold = gates[g];
     io.progress = options.progress;
     res.projective = ReconstructProjective(static_cast<int>(res.image_ids.size()), obs, io);

@@ -66,6 +66,9 @@ struct ReconstructOptions {
   CameraModel camera_model = CameraModel::kSimpleRadial;
   int min_track_length = 2;
   SelfCalibrationOptions ladder;  // intrinsics/principal_points are set from the above
+  // The projective stage (incremental registration, local and global adjustments, RANSAC);
+  // its outlier_threshold and progress are set from the fields above.
+  IncrementalOptions projective;
   // Stages ("tracks", "projective" with views registered / total, "self-calibration",
   // "metric model") as they start or progress; empty: silent (base/progress.h).
   ProgressCallback progress;
