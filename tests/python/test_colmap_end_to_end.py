@@ -93,8 +93,8 @@ def test_reconstruct_bad_input(tmp_path):
     with pytest.raises(ValueError, match="retry_outlier_thresholds"):
         opts.check()
     opts = svc.ReconstructOptions()
-    opts.projective.local_ba_views = 6  # the projective stage's own settings, checked with the rest
-    assert opts.projective.local_ba_views == 6
+    opts.projective.local_ba_views = 5  # the projective stage's own settings, checked with the rest
+    assert opts.projective.local_ba_views == 5
     opts.projective.max_iterations = 0
     with pytest.raises(ValueError, match="max_iterations"):
         opts.check()

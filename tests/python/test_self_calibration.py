@@ -323,7 +323,7 @@ def test_reconstruct_projective_options_local_windows_and_progress():
     A, G, P, Q, X, Xq, obs = distorted_scene(96, n=9, npts=40)
     calls = []
     o = sv.IncrementalOptions()
-    assert o.local_ba_views == 8 and o.ransac_max_iterations == 2000  # the C++ defaults
+    assert o.local_ba_views == 6 and o.ransac_max_iterations == 2000  # the C++ defaults
     o.local_ba_views = 3
     o.progress = lambda stage, done, total: calls.append((stage, done, total))
     rec = sv.reconstruct_projective(9, *obs, options=o, outlier_threshold=2.0)

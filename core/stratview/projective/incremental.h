@@ -30,8 +30,11 @@ struct IncrementalOptions {
   int max_iterations = 50;              // per global bundle adjustment
   // Local adjustment window: free cameras (0: a global adjustment after every view) and its
   // iterations; a global adjustment when the registered views have grown by global_ba_ratio.
-  int local_ba_views = 8;
-  int local_ba_iterations = 25;
+  // 6 views and 10 iterations (COLMAP's mapper frees 6): on castle-P30 the whole reconstruct took
+  // 139 s instead of 292 s with 8 and 25, and the metric result was as good (focal 0.106 % vs
+  // 0.110 %, median rotation error 0.085° vs 0.091°) — the global adjustments do the rest.
+  int local_ba_views = 6;
+  int local_ba_iterations = 10;
   double global_ba_ratio = 1.25;
   // Relative cost change at which an adjustment stops (Ceres function_tolerance): the loose one
   // while views are added, the tight one for the final global adjustments. The projective gauge
