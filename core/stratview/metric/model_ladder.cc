@@ -405,8 +405,7 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
   std::vector<double> e;
   for (const auto& o : p->obs)
     e.push_back(((cameras[o.camera] * p->X3[o.point].homogeneous()).hnormalized() - o.x).norm());
-  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
-  const bool far = !e.empty() && !(e[e.size() / 2] <= threshold);
+  const bool far = !e.empty() && !(Median(std::move(e)) <= threshold);
   MetricBundleOptions robust = bo;
   robust.huber_delta = 0.5 * threshold;
   double initial_rms = 0.0;
