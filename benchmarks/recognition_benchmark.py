@@ -47,18 +47,21 @@ def view(g, model, H, sigma, clutter=0.2, occlusion=0.2):
 
 def recognition_table(rows, g):
     out = ["## Recognition (120 planar models, 20 % clutter, 20 % occlusion, 60 present + 60 absent queries per cell)\n",
-           "| level | points per group | σ px | structure | codes | memory MB | recall@1 | false alarms (absent) | "
-           "wrong accepted (present) | queries/s |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           "Projective level: codes `local affine` (the default: affine codes of the groups, tolerances widened by "
+           "the view's deviation from an affinity) or `projective` (the groups' projective invariants).\n",
+           "| level | codes | points per group | σ px | structure | codes stored | memory MB | recall@1 | "
+           "false alarms (absent) | wrong accepted (present) | queries/s |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     models = [pattern(g) for _ in range(120)]
-    for level, group in (("affine", 5), ("similarity", 5), ("projective", 6), ("projective", 5)):
+    for level, group, local in (("affine", 5, False), ("similarity", 5, False), ("projective", 6, True),
+                                ("projective", 5, True), ("projective", 6, False), ("projective", 5, False)):
         for structure in ("kdtree", "hash"):
             for sigma in (0.5, 1.0, 2.0):
-                if structure == "hash" and sigma != 0.5:
+                if structure == "hash" and (sigma != 0.5 or (level == "projective" and not local)):
                     continue
-                if level == "projective" and sigma == 2.0 and group == 5:
+                if level == "projective" and not local and group == 5 and sigma != 0.5:
                     continue  # ≈ 0.2 queries/s and recall ≈ 0: not informative
-                idx = sv.InvariantIndex(level=level, sigma=sigma, structure=structure, group=group)
+                idx = sv.InvariantIndex(level=level, sigma=sigma, structure=structure, group=group, local_affine=local)
                 for i, m in enumerate(models):
                     idx.add_model(f"m{i}", points=m)
                 idx.build()
@@ -74,7 +77,9 @@ def recognition_table(rows, g):
                     res = idx.query(points=pattern(g))
                     fa += any(r.accepted for r in res)
                 dt = time.perf_counter() - t0
-                out.append(f"| {level} | {group} | {sigma} | {structure} | {idx.num_codes} | {idx.memory_bytes / 1e6:.1f} | "
+                codes = "—" if level != "projective" else "local affine" if local else "projective"
+                out.append(f"| {level} | {codes} | {group} | {sigma} | {structure} | {idx.num_codes} | "
+                           f"{idx.memory_bytes / 1e6:.1f} | "
                            f"{hit / 60:.2f} | {fa / 60:.2f} | {wrong / 60:.2f} | {120 / dt:.1f} |")
                 print(out[-1], flush=True)
     return out
@@ -89,14 +94,14 @@ def small_objects_table(g, n_models=30, n_present=30, n_absent=1000, accept_log_
            f"occlusion, 8 clutter points; {n_present} present + {n_absent} absent-model queries per cell)\n",
            "Absent-model queries show a model of the same kind that is not in the index; a false acceptance is any "
            "accepted match for one. `accept_log_lr` default: the library's.\n",
-           "| level | E px | accept_log_lr | rank 1 | rank 1 and accepted | false acceptances (absent) | "
+           "| level | codes | E px | accept_log_lr | rank 1 | rank 1 and accepted | false acceptances (absent) | "
            "absent max score (p99 / max) | present score p10 | queries/s |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|"]
     default = sv.query_options().accept_log_lr
-    for level in ("affine", "projective"):
+    for level, local in (("affine", False), ("projective", True), ("projective", False)):
         for E in (100.0, 1000.0):
             models = [g.uniform(0, E, (25, 2)) for _ in range(n_models + n_absent)]
-            idx = sv.InvariantIndex(level=level, sigma=0.5)
+            idx = sv.InvariantIndex(level=level, sigma=0.5, local_affine=local)
             for i, m in enumerate(models[:n_models]):
                 idx.add_model(f"m{i}", points=m)
             idx.build()
@@ -115,7 +120,8 @@ def small_objects_table(g, n_models=30, n_present=30, n_absent=1000, accept_log_
 
             present = [(k, small_view(models[k])) for k in (int(g.integers(n_models)) for _ in range(n_present))]
             absent = [small_view(models[n_models + k]) for k in range(n_absent)]
-            for a in accept_log_lrs:
+            codes = "—" if level != "projective" else "local affine" if local else "projective"
+            for a in (accept_log_lrs if local or level != "projective" else accept_log_lrs[:1]):
                 opts = {} if a is None else {"accept_log_lr": a}
                 t0 = time.perf_counter()
                 r1 = acc = fa = 0
@@ -131,7 +137,7 @@ def small_objects_table(g, n_models=30, n_present=30, n_absent=1000, accept_log_
                     fa += any(r.accepted for r in res)
                     worst.append(max([r.score for r in res] + [0.0]))
                 dt = time.perf_counter() - t0
-                out.append(f"| {level} | {E:g} | {default if a is None else a:g}{' (default)' if a is None else ''} | "
+                out.append(f"| {level} | {codes} | {E:g} | {default if a is None else a:g}{' (default)' if a is None else ''} | "
                            f"{r1}/{n_present} | {acc}/{n_present} | {fa}/{n_absent} | "
                            f"{np.percentile(worst, 99):.1f} / {max(worst):.1f} | {np.percentile(scores, 10):.1f} | "
                            f"{(n_present + n_absent) / dt:.1f} |")
@@ -153,9 +159,9 @@ def images_table(g, n_models=100, n_queries=40):
            "pixel noise. Point error: median distance from the model's features mapped by the true homography to the "
            "nearest detected query feature. Pose error: median over the model's polygon vertices of |T x − H x| for "
            "the accepted match (T the reported homography).\n",
-           "| level | points per group | image features | model points (mean) | recall@1 | false alarms (absent) | "
-           "wrong accepted | median pose error px | queries/s |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "| level | codes | points per group | image features | model points (mean) | recall@1 | "
+           "false alarms (absent) | wrong accepted | median pose error px | queries/s |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     patterns = [render.random_shapes(g) for _ in range(n_models)]
     textures = [render.shape_image(*p) for p in patterns]
     views = []  # (image, model index or None, H, vertices)
@@ -186,9 +192,11 @@ def images_table(g, n_models=100, n_queries=40):
         img = np.clip(img + g.normal(0, 4, img.shape), 0, 255).astype(np.uint8)
         views.append((img, k, H, np.vstack(polys)))
     print(f"rendered {len(views)} query views in {time.perf_counter() - t0:.0f} s", flush=True)
-    for level, features, group in (("affine", "all", 5), ("affine", "corners", 5), ("similarity", "all", 5),
-                                   ("projective", "all", 6), ("projective", "all", 5)):
-        idx = sv.InvariantIndex(level=level, sigma=1.0, group=group)
+    for level, features, group, local in (("affine", "all", 5, False), ("affine", "corners", 5, False),
+                                          ("similarity", "all", 5, False), ("projective", "all", 6, True),
+                                          ("projective", "all", 5, True), ("projective", "all", 6, False),
+                                          ("projective", "all", 5, False)):
+        idx = sv.InvariantIndex(level=level, sigma=1.0, group=group, local_affine=local)
         npts = []
         for i, tex in enumerate(textures):
             pts = sv.image_feature_points(tex, level, features)
@@ -212,7 +220,8 @@ def images_table(g, n_models=100, n_queries=40):
                 b = np.c_[vertices, np.ones(len(vertices))] @ H.T
                 pose.append(np.median(np.linalg.norm(a[:, :2] / a[:, 2:] - b[:, :2] / b[:, 2:], axis=1)))
         dt = time.perf_counter() - t0
-        out.append(f"| {level} | {group} | {features} | {np.mean(npts):.0f} | {hit / n_queries:.2f} | {fa / n_queries:.2f} | "
+        codes = "—" if level != "projective" else "local affine" if local else "projective"
+        out.append(f"| {level} | {codes} | {group} | {features} | {np.mean(npts):.0f} | {hit / n_queries:.2f} | {fa / n_queries:.2f} | "
                    f"{wrong / n_queries:.2f} | {np.median(pose) if pose else float('nan'):.2f} | {len(views) / dt:.1f} |")
         print(out[-1], flush=True)
     # Detection accuracy of the query features (all features, affine level).

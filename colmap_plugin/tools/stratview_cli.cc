@@ -179,6 +179,7 @@ const char* kIndexHelp =
     "stratview index build --models FILE[,FILE…]|DIR | --model_path MODEL[,MODEL…] --output INDEX\n"
     "                      [--kind plane|space] [--level projective|affine|similarity]\n"
     "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N] [--group 5|6]\n"
+    "                      [--local_affine 1|0] (plane, projective: affine codes of the groups)\n"
     "                      [--max_corners N] [--image_features all|corners,segments,ellipses]\n"
     "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k "
     "K]\n"
@@ -289,7 +290,7 @@ int Index(int argc, char** argv) {
   if (sub == "build") {
     const Flags f = Parse(argc, argv, 3,
                           {"models", "model_path", "output", "kind", "level", "sigma", "structure",
-                           "neighbours", "group", "max_corners", "image_features"});
+                           "neighbours", "group", "local_affine", "max_corners", "image_features"});
     if (f.help) return std::cout << kIndexHelp, 0;
     IndexOptions o;
     const bool colmap_models = f.values.count("model_path") > 0;
@@ -303,6 +304,9 @@ int Index(int argc, char** argv) {
     o.structure = IndexStructureFromName(Get(f, "structure", "kdtree"));
     o.neighbours = std::stoi(Get(f, "neighbours", "0"));
     o.group = std::stoi(Get(f, "group", "0"));
+    const std::string local_affine = Get(f, "local_affine", o.local_affine ? "1" : "0");
+    if (local_affine != "0" && local_affine != "1") throw UsageError("--local_affine is 1 or 0");
+    o.local_affine = local_affine == "1";
     const std::string out = Require(f, "output");
     InvariantIndex index(o);
     size_t n_models = 0;
@@ -410,7 +414,8 @@ int Index(int argc, char** argv) {
               << StratumName(index.options().level) << ", structure "
               << IndexStructureName(index.options().structure) << ", sigma "
               << index.options().sigma << " px, groups of " << index.options().group
-              << " points, neighbours " << index.options().neighbours << "\n"
+              << " points, neighbours " << index.options().neighbours
+              << (index.options().local_affine ? ", local affine codes" : "") << "\n"
               << index.num_models() << " models, " << index.num_codes() << " codes, "
               << index.memory_bytes() / 1e6 << " MB in memory\n";
     for (const auto& n : index.model_names()) std::cout << "  " << n << "\n";

@@ -163,6 +163,7 @@ bool QueryOptionsOf(const sv_query_options* given, stratview::QueryOptions& q) {
   q.max_models = o.max_models;
   q.max_votes_per_code = o.max_votes_per_code;
   q.max_hits_per_code = o.max_hits_per_code;
+  q.affine_deviation = o.affine_deviation;
   return true;
 }
 
@@ -542,6 +543,7 @@ void sv_index_options_init(sv_index_options* o) {
   o->structure = SV_INDEX_KDTREE;
   o->group = d.group;
   o->neighbours = d.neighbours;
+  o->local_affine = d.local_affine ? 1 : 0;
 }
 
 int sv_index_create(sv_context* ctx, const sv_index_options* options, sv_index** index) {
@@ -567,6 +569,7 @@ int sv_index_create(sv_context* ctx, const sv_index_options* options, sv_index**
                                                   : stratview::IndexStructure::hash;
     io.group = o.group;
     io.neighbours = o.neighbours;
+    io.local_affine = o.local_affine != 0;
     *index = new sv_index{stratview::InvariantIndex(io)};  // the constructor checks the options
     return SV_OK;
   });
@@ -646,6 +649,7 @@ void sv_query_options_init(sv_query_options* o) {
   o->max_models = d.max_models;
   o->max_votes_per_code = d.max_votes_per_code;
   o->max_hits_per_code = d.max_hits_per_code;
+  o->affine_deviation = d.affine_deviation;
 }
 
 int sv_index_query(sv_context* ctx, const sv_index* index, size_t n, const double* points,

@@ -218,7 +218,10 @@ typedef struct sv_index_options {
   int structure;      /* SV_INDEX_KDTREE (default) or SV_INDEX_HASH */
   int group; /* points per feature group (0: the level's default — 6 projective planes and space,
                 else 5) */
-  int neighbours; /* grouping neighbourhood (0: default) */
+  int neighbours;   /* grouping neighbourhood (0: default) */
+  int local_affine; /* plane, projective level: 1 (default) affine codes of the groups verified by
+                       homographies (a perspective view is affine over a group's few pixels), 0 the
+                       groups' projective codes; ignored otherwise */
 } sv_index_options;
 
 SV_API void sv_index_options_init(sv_index_options *options);
@@ -245,6 +248,8 @@ typedef struct sv_query_options {
   int max_models;          /* models verified, most voted first (0: max(4 top_k, 64)) */
   int max_votes_per_code;  /* default 200 */
   int max_hits_per_code;   /* default 2000 */
+  double affine_deviation; /* local affine codes: a view's deviation from an affinity over a group,
+                              as a fraction of its radius (default 0.02) */
 } sv_query_options;
 
 SV_API void sv_query_options_init(sv_query_options *options);

@@ -115,6 +115,7 @@ void BindRecognition(py::module_& m) {
       .def_readwrite("max_models", &QueryOptions::max_models)
       .def_readwrite("min_points", &QueryOptions::min_points)
       .def_readwrite("query_neighbours", &QueryOptions::query_neighbours)
+      .def_readwrite("affine_deviation", &QueryOptions::affine_deviation)
       .def_property(
           "stage", [](const QueryOptions& o) { return std::string(QueryStageName(o.stage)); },
           [](QueryOptions& o, const std::string& s) { o.stage = QueryStageFromName(s); },
@@ -134,7 +135,7 @@ void BindRecognition(py::module_& m) {
       .def_readonly("status", &QueryResult::status);
   py::class_<InvariantIndex>(m, "_InvariantIndex")
       .def(py::init([](const std::string& kind, const std::string& level, int neighbours,
-                       double sigma, const std::string& structure, int group) {
+                       double sigma, const std::string& structure, int group, bool local_affine) {
              IndexOptions o;
              o.kind = IndexKindFromName(kind);
              o.level = StratumFromName(level);
@@ -142,9 +143,11 @@ void BindRecognition(py::module_& m) {
              o.sigma = sigma;
              o.structure = IndexStructureFromName(structure);
              o.group = group;
+             o.local_affine = local_affine;
              return InvariantIndex(o);
            }),
-           "kind"_a, "level"_a, "neighbours"_a, "sigma"_a, "structure"_a, "group"_a = 0)
+           "kind"_a, "level"_a, "neighbours"_a, "sigma"_a, "structure"_a, "group"_a = 0,
+           "local_affine"_a = IndexOptions{}.local_affine)
       .def(
           "add_model",
           [](InvariantIndex& i, const std::string& name, const py::object& pts) {
@@ -216,6 +219,8 @@ void BindRecognition(py::module_& m) {
       .def_property_readonly("neighbours",
                              [](const InvariantIndex& i) { return i.options().neighbours; })
       .def_property_readonly("group", [](const InvariantIndex& i) { return i.options().group; })
+      .def_property_readonly("local_affine",
+                             [](const InvariantIndex& i) { return i.options().local_affine; })
       .def_property_readonly("level",
                              [](const InvariantIndex& i) { return StratumName(i.options().level); })
       .def_property_readonly("sigma", [](const InvariantIndex& i) { return i.options().sigma; })

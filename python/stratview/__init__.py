@@ -288,16 +288,21 @@ class InvariantIndex:
     (points per feature group: 5 or 6 for planes — six points give codes with more degrees of
     freedom, far more selective, notably at the projective level —, 6 for space; default 5 /
     6), ``neighbours`` (grouping: every point with each (group − 1)-subset of its nearest
-    neighbours; default 6 for five-point plane groups, 7 otherwise).
+    neighbours; default 6 for five-point plane groups, 7 otherwise), ``local_affine`` (plane
+    indexes at the projective level, default True: the groups' affine codes — a perspective view
+    is affine over a group's few pixels — with tolerances widened by the query option
+    ``affine_deviation`` (0.02 of the group's radius), verified by homographies; False: their
+    projective codes, which are noise for groups a few tens of pixels across).
     """
 
     def __init__(self, kind="plane", level="projective", sigma=1.0, structure="kdtree", neighbours=None, group=None,
-                 _impl=None):
+                 local_affine=None, _impl=None):
         if _impl is None:
             if kind not in ("plane", "space"):
                 raise ValueError(f"kind must be 'plane' or 'space', got {kind!r}")
             _impl = _core._InvariantIndex(kind, level, 0 if neighbours is None else int(neighbours), float(sigma), structure,
-                                          0 if group is None else int(group))
+                                          0 if group is None else int(group),
+                                          **({} if local_affine is None else {"local_affine": bool(local_affine)}))
         self._impl = _impl
         self.kind = _impl.kind
 
@@ -427,6 +432,7 @@ class InvariantIndex:
     structure = property(lambda self: self._impl.structure)
     neighbours = property(lambda self: self._impl.neighbours)
     group = property(lambda self: self._impl.group)
+    local_affine = property(lambda self: self._impl.local_affine)
     num_models = property(lambda self: self._impl.num_models)
     num_codes = property(lambda self: self._impl.num_codes)
     memory_bytes = property(lambda self: self._impl.memory_bytes)

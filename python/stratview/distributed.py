@@ -400,6 +400,7 @@ class _ShardActor:
     def info(self):
         i = self.index
         return dict(path=self.path, kind=i.kind, level=i.level, sigma=i.sigma, group=i.group, neighbours=i.neighbours,
+                    local_affine=i.local_affine,
                     num_models=i.num_models, num_codes=i.num_codes, memory_bytes=i.memory_bytes,
                     model_names=list(i.model_names), pid=os.getpid())
 
@@ -456,7 +457,7 @@ class ShardedIndex:
             raise
         first = self.shards[0]
         for s in self.shards[1:]:
-            for key in ("kind", "level", "sigma", "group", "neighbours"):
+            for key in ("kind", "level", "sigma", "group", "neighbours", "local_affine"):
                 if s[key] != first[key]:
                     raise ValueError(f"shards disagree on {key}: {first[key]!r} vs {s[key]!r} ({s['path']})")
         self.kind, self.level, self.sigma = first["kind"], first["level"], first["sigma"]
@@ -558,7 +559,8 @@ def _cli_index(args):
                 sources = args.models.split(",")
         if not sources:
             raise SystemExit("stratview index build: --models names no point file")
-        opts = {k: getattr(args, k) for k in ("sigma", "structure", "neighbours", "group") if getattr(args, k) is not None}
+        opts = {k: getattr(args, k) for k in ("sigma", "structure", "neighbours", "group", "local_affine")
+                if getattr(args, k) is not None}
         paths = build_sharded_index(sources, args.output, args.shards, kind=kind, level=args.level,
                                     scheduler=args.scheduler, n_workers=args.workers, max_corners=args.max_corners,
                                     image_features=args.image_features, **opts)
@@ -627,6 +629,8 @@ def main(argv=None):
     ib.add_argument("--structure", choices=["kdtree", "hash"])
     ib.add_argument("--neighbours", type=int)
     ib.add_argument("--group", type=int)
+    ib.add_argument("--local_affine", type=int, choices=[0, 1],
+                    help="plane, projective level: 1 (default) local affine codes, 0 projective codes")
     iq = isub.add_parser("query")
     iq.add_argument("--index", required=True, help="the shard folder (with index.json)")
     iq.add_argument("--points")

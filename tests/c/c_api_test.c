@@ -520,6 +520,34 @@ static void test_index(const char *tmpdir) {
   CHECK(sv_index_query(ctx, index, 30, query, &q, &res) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(sv_index_num_models(NULL) == 0);
   sv_index_destroy(index);
+  /* The projective level (local affine codes by default): model 5 in perspective. */
+  sv_index_options_init(&o);
+  CHECK(o.local_affine == 1);
+  o.sigma = 0.5;
+  CHECK(sv_index_create(ctx, &o, &index) == SV_OK);
+  for (m = 0; m < 8; ++m) {
+    char label[16];
+    snprintf(label, sizeof label, "model%d", m);
+    CHECK(sv_index_add_model(ctx, index, label, 30, models[m]) == SV_OK);
+  }
+  CHECK(sv_index_build(ctx, index) == SV_OK);
+  for (i = 0; i < 30; ++i) {
+    const double x = models[5][2 * i], y = models[5][2 * i + 1];
+    const double w = 1.0 + 3e-4 * x - 2e-4 * y;
+    query[2 * i] = (0.9 * x + 0.2 * y + 7.0) / w;
+    query[2 * i + 1] = (-0.1 * x + 1.1 * y - 4.0) / w;
+  }
+  sv_query_options_init(&q);
+  CHECK(q.affine_deviation == 0.02);
+  res = NULL;
+  CHECK(sv_index_query(ctx, index, 30, query, &q, &res) == SV_OK);
+  CHECK(sv_query_result_match(res, 0, &name, NULL, &accepted, &inliers, T) == SV_OK &&
+        strcmp(name, "model5") == 0 && accepted == 1 && inliers >= 25);
+  CHECK(fabs(T[6] / T[8] - 3e-4) < 1e-5); /* the homography's perspective row */
+  sv_query_result_destroy(res);
+  q.affine_deviation = -1.0;
+  CHECK(sv_index_query(ctx, index, 30, query, &q, &res) == SV_ERROR_INVALID_ARGUMENT);
+  sv_index_destroy(index);
   sv_index_destroy(NULL);
   sv_query_result_destroy(NULL);
   sv_context_destroy(ctx);

@@ -665,3 +665,53 @@ def test_small_objects_are_recognised_and_absent_ones_rejected():
     q = small_view(models[0])
     wide = idx.query(points=q, inlier_px=2.5)
     assert wide[0].score < idx.query(points=q)[0].score + np.log(2) + 1e-9
+
+
+def test_small_objects_in_perspective_are_found_by_local_affine_codes(tmp_path):
+    """Issue 21: the same small objects seen in perspective (the depth changes by up to ±30 %
+    across the object) at the projective level. The default codes are local affine ones
+    (`local_affine`: a perspective view is affine over a group's few pixels, the tolerance widened
+    by `affine_deviation`); the projective codes of such groups are noise. Verification stays
+    projective (homographies)."""
+    g = np.random.default_rng(22)
+    models = [g.uniform(0, 100, (25, 2)) for _ in range(30)]
+
+    def small_view(m):
+        th, s = g.uniform(-0.5, 0.5), g.uniform(0.8, 1.2)
+        H = np.array([[s * np.cos(th), -s * np.sin(th) + 0.2, 0], [s * np.sin(th), s * np.cos(th), 0], [0, 0, 1]])
+        H = np.array([[1, 0, 0], [0, 1, 0], [g.uniform(-0.3, 0.3) / 100, g.uniform(-0.3, 0.3) / 100, 1]]) @ H
+        keep = g.permutation(25)[:20]
+        y = (H @ np.c_[m[keep], np.ones(20)].T).T
+        q = y[:, :2] / y[:, 2:] + g.normal(0, 0.5, (20, 2))
+        return g.permutation(np.vstack([q, g.uniform(q.min(0), q.max(0), (8, 2))])), H
+
+    def found_by(idx):
+        for i, m in enumerate(models[:15]):
+            idx.add_model(f"m{i}", points=m)
+        idx.build()
+        found, poses = 0, []
+        for k in range(15):
+            q, H = small_view(models[k])
+            res = idx.query(points=q)
+            if res and res[0].name == f"m{k}" and res[0].accepted:
+                found += 1
+                a = np.c_[models[k], np.ones(25)] @ res[0].transform.T
+                b = np.c_[models[k], np.ones(25)] @ H.T
+                poses.append(np.median(np.linalg.norm(a[:, :2] / a[:, 2:] - b[:, :2] / b[:, 2:], axis=1)))
+        return found, poses
+
+    idx = sv.InvariantIndex(level="projective", sigma=0.5)
+    assert idx.local_affine and idx.group == 6
+    found, poses = found_by(idx)
+    assert found >= 13 and np.median(poses) < 0.5  # a homography: the perspective view, not an affinity
+    assert not any(any(r.accepted for r in idx.query(points=small_view(models[k])[0])) for k in range(15, 30))
+    exact, _ = found_by(sv.InvariantIndex(level="projective", sigma=0.5, local_affine=False))
+    assert exact < found
+    # The code kind is stored with the index; the option is checked.
+    path = tmp_path / "small.svx"
+    idx.save(path)
+    back = sv.InvariantIndex.load(path)
+    assert back.local_affine and back.group == 6 and back.num_codes == idx.num_codes
+    assert not sv.InvariantIndex(level="affine", local_affine=True).local_affine  # projective level only
+    with pytest.raises(ValueError):
+        idx.query(points=small_view(models[0])[0], affine_deviation=-1.0)

@@ -27,9 +27,13 @@ double LogLikelihoodRatio(int k_in, int n_visible, int fitted, double p1, double
 }  // namespace index_internal
 
 InvariantIndex::InvariantIndex(const IndexOptions& o) : impl_(std::make_unique<Impl>()) {
-  CodeDimension(o.level, o.kind, o.group);
   IndexOptions r = o;
-  r.group = GroupSize(o.kind, o.level, o.group);
+  r.local_affine = o.local_affine && o.kind == IndexKind::plane && o.level == Stratum::projective;
+  const Stratum code_level = r.local_affine ? Stratum::affine : o.level;
+  CodeDimension(code_level, o.kind, o.group);
+  // Local affine codes group six points by default (measured on 30 small objects, 100 px, σ 0.5
+  // px: rank 1 for 30 of 30 queries with six, 27 with five).
+  r.group = o.group > 0 ? o.group : r.local_affine ? 6 : GroupSize(o.kind, code_level, 0);
   if (r.neighbours == 0) r.neighbours = DefaultNeighbours(o.kind, r.group);
   if (o.kind == IndexKind::plane && r.group == 5)
     Groups(Vector2dList{}, r.neighbours);  // validates neighbours
@@ -39,7 +43,8 @@ InvariantIndex::InvariantIndex(const IndexOptions& o) : impl_(std::make_unique<I
     Groups(Vector3dList{}, r.neighbours);
   CheckPositive(o.sigma, "sigma");
   impl_->options = r;
-  impl_->dims = CodeDimension(o.level, o.kind, r.group);
+  impl_->code_level = code_level;
+  impl_->dims = CodeDimension(code_level, o.kind, r.group);
   impl_->pdim = o.kind == IndexKind::plane ? 2 : 3;
   impl_->gsize = r.group;
 }
@@ -71,6 +76,45 @@ void CheckNewModel(const std::vector<std::string>& names, bool built, const std:
   STRATVIEW_CHECK(pts.size() >= need, "model '" << name << "' has " << pts.size()
                                                 << " points; at least " << need << " are needed");
   for (const auto& p : pts) CheckFinite(p, "model point");
+}
+
+// A matched group's labelling corrected by an affinity: the canonical labelling of a code
+// (points by their share of the code's values) swaps points whose shares lie close — under noise,
+// and more often under the perspective a local affine code tolerates (measured on small objects:
+// 8 of 34 correctly matched groups kept the model's labelling) —, and a homography of swapped
+// pairs is no hypothesis at all. The query points are transposed, greedily and best first, while
+// that lowers the residual of the least-squares affinity model → query over the group.
+void AffineRelabel(const Vector2dList& mp, const Vector2dList& q,
+                   std::vector<std::pair<std::uint32_t, int>>& pairs) {
+  const int n = static_cast<int>(pairs.size());
+  Eigen::MatrixXd M(n, 3), Y(n, 2);
+  for (int i = 0; i < n; ++i) {
+    M.row(i) << mp[pairs[static_cast<size_t>(i)].first].transpose(), 1.0;
+    Y.row(i) = q[static_cast<size_t>(pairs[static_cast<size_t>(i)].second)].transpose();
+  }
+  // Residual projector I − M M⁺ (M of full rank: the group is not collinear).
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU);
+  if (!(svd.singularValues()(2) > 1e-9 * svd.singularValues()(0))) return;
+  const Eigen::MatrixXd R =
+      Eigen::MatrixXd::Identity(n, n) - svd.matrixU() * svd.matrixU().transpose();
+  double best = (R * Y).squaredNorm();
+  for (int round = 0; round < n; ++round) {
+    int bi = -1, bj = -1;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        Y.row(i).swap(Y.row(j));
+        const double r = (R * Y).squaredNorm();
+        Y.row(i).swap(Y.row(j));
+        if (r < best) {
+          best = r;
+          bi = i;
+          bj = j;
+        }
+      }
+    if (bi < 0) return;
+    Y.row(bi).swap(Y.row(bj));
+    std::swap(pairs[static_cast<size_t>(bi)].second, pairs[static_cast<size_t>(bj)].second);
+  }
 }
 
 }  // namespace
@@ -108,7 +152,7 @@ void InvariantIndex::Build() {
     for (int i : g) sub.push_back(pts[static_cast<size_t>(i)]);
     Eigen::VectorXd c;
     try {
-      c = GroupCode(sub, m.options.level, &order);
+      c = GroupCode(sub, m.code_level, &order);
     } catch (const std::invalid_argument&) {
       return;  // degenerate group (collinear / coplanar points): no code
     }
@@ -181,6 +225,8 @@ void QueryOptions::Check() const {
           max_models >= 0 && min_points >= 0 && query_neighbours >= 0,
       "max_hypotheses_per_model, max_votes_per_code, max_hits_per_code, max_models, min_points and "
       "query_neighbours must be ≥ 0");
+  STRATVIEW_CHECK(std::isfinite(affine_deviation) && affine_deviation >= 0,
+                  "affine_deviation must be finite and ≥ 0");
   STRATVIEW_CHECK(std::isfinite(min_vote_weight) && min_vote_weight >= 0,
                   "min_vote_weight must be finite and ≥ 0");
   for (const double l : code_vote_limits)
@@ -209,9 +255,15 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   auto cast = [&](const auto& g) {
     Vector2dList sub;
     for (const int i : g) sub.push_back(q[static_cast<size_t>(i)]);
+    double sigma = m.options.sigma;
+    if (m.options.local_affine) {  // the view's deviation from an affinity over the group
+      double r2 = 0;
+      for (const auto& x : sub) r2 = std::max(r2, (x - sub[0]).squaredNorm());
+      sigma = std::sqrt(sigma * sigma + o.affine_deviation * o.affine_deviation * r2);
+    }
     CodeBox b;
     try {
-      b = PlaneBox(sub, level, m.options.sigma, o.tolerance_sigmas,
+      b = PlaneBox(sub, m.code_level, sigma, o.tolerance_sigmas,
                    &order);  // and the canonical labelling
     } catch (const std::invalid_argument&) {
       return;
@@ -275,33 +327,69 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       }
       return static_cast<int>(ia.size());
     };
+    // Scores a map; the best of the model so far is kept with its inlier correspondences (true
+    // when it is the new best).
+    auto consider = [&](const Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib) {
+      ia.clear();
+      ib.clear();
+      int n_visible = 0, k_tight = 0;
+      double sse = 0;
+      const int k_in = match(T, ia, ib, n_visible, sse, grid, &k_tight);
+      const double llr = score(k_in, k_tight, n_visible);
+      if (!(llr > best.score ||
+            (llr == best.score && sse < best_sse)))  // ties: the smaller residual
+        return false;
+      best_sse = sse;
+      best.score = llr;
+      best.transform = T;
+      best.inliers = k_in;
+      best_a = ia;
+      best_b = ib;
+      return true;
+    };
+    // Twice refitted to its inliers, each map scored.
+    auto refine = [&](Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib) {
+      bool improved = false;
+      for (int pass = 0; pass < 2 && ia.size() >= 6; ++pass) {
+        const std::optional<Eigen::Matrix3d> refit = TryEstimateTransform2D(ia, ib, level);
+        if (!refit) break;
+        T = *refit;
+        improved |= consider(T, ia, ib);
+      }
+      return improved;
+    };
+    // A hypothesis is scored and refined; one that becomes the model's best is also grown (local
+    // optimisation, as in LO-RANSAC): a map fitted to one small group extrapolates poorly across
+    // the model (measured on small objects, σ 0.5 px: a homography of six matched points 30 px
+    // apart, refined twice on its inliers, reached 18 of 20 inliers for 5 % of the groups), so it
+    // is refitted to its matches within three times the inlier radius while they grow (36 %),
+    // then refined again.
     auto evaluate = [&](Eigen::Matrix3d T) {
       ++hypotheses;
-      for (int pass = 0; pass < 3;
-           ++pass) {  // score, refine on the inliers, rescore, refine, rescore
-        Vector3dList ia, ib;
-        int n_visible = 0, k_tight = 0;
+      Vector3dList ia, ib;
+      bool improved = consider(T, ia, ib);
+      improved |= refine(T, ia, ib);
+      if (!improved) return;
+      size_t grown = 0;
+      for (int pass = 0; pass < 5; ++pass) {
+        Vector3dList wa, wb;
+        int n_visible = 0;
         double sse = 0;
-        const int k_in = match(T, ia, ib, n_visible, sse, grid, &k_tight);
-        const double llr = score(k_in, k_tight, n_visible);
-        if (llr > best.score ||
-            (llr == best.score && sse < best_sse)) {  // ties: the smaller residual
-          best_sse = sse;
-          best.score = llr;
-          best.transform = T;
-          best.inliers = k_in;
-          best_a = ia;
-          best_b = ib;
-        }
-        if (pass < 2) {
-          if (ia.size() < 6) break;
-          const std::optional<Eigen::Matrix3d> refit = TryEstimateTransform2D(ia, ib, level);
-          if (!refit) break;
-          T = *refit;
-        }
+        match(T, wa, wb, n_visible, sse, wide);
+        if (wa.size() < 6 || wa.size() <= grown) break;
+        grown = wa.size();
+        const std::optional<Eigen::Matrix3d> refit = TryEstimateTransform2D(wa, wb, level);
+        if (!refit) break;
+        T = *refit;
+        consider(T, ia, ib);
       }
+      refine(T, ia, ib);
     };
-    auto fit = [&](const std::vector<std::pair<std::uint32_t, int>>& pairs) {
+    // Group matches of affine codes (every level but the projective codes): their labelling
+    // corrected by an affinity.
+    const bool relabel = m.code_level != Stratum::projective;
+    auto fit = [&](std::vector<std::pair<std::uint32_t, int>> pairs) {
+      if (relabel && static_cast<int>(pairs.size()) == m.gsize) AffineRelabel(mp, q, pairs);
       Vector3dList a, b;
       for (const auto& [mi, qi] : pairs) {
         a.push_back(mp[mi].homogeneous());

@@ -17,6 +17,13 @@
 //   over their sum (8 dof). More degrees of freedom make a code far more selective (measured,
 //   projective, σ 0.5 px: a query box holds 0.9 % of the index instead of 4 %) at the price of
 //   groups that need six points to survive clutter and occlusion.
+//   Local affine codes (IndexOptions::local_affine, the default at the projective level): the
+//   affine codes of the groups, the query's tolerances widened by the view's deviation from an
+//   affinity over the group (QueryOptions::affine_deviation), hypotheses and verification by
+//   homographies. The projective codes need groups many σ across (a perspective view's depth
+//   changes little over a group, so its affine code is nearly invariant; its projective code is
+//   invariant but far noisier): measured on 30 small objects (25 points over 100 px, σ 0.5 px,
+//   perspective, 20 % occlusion, 30 % clutter) 30 found and accepted against 5 found, 3 accepted.
 // kind = space (points of a 3D structure; transform: 4×4, X_q ∼ T X_m, and the 3×4 camera
 //   P_0 T that projects the model into the query's first view)
 //   Grouping: every point with each 5-subset of its `neighbours` nearest neighbours (default 7 →
@@ -96,6 +103,15 @@ struct IndexOptions {
   // observations, propagated through triangulation) — the code tolerances.
   double sigma = 1.0;
   IndexStructure structure = IndexStructure::kdtree;
+  // Plane indexes at the projective level: group codes of the affine level — a perspective view
+  // is affine over a small neighbourhood, up to a deviation of about δ·r at a group of radius r
+  // where the depth (the homography's w) changes by a fraction δ across it — with the query
+  // tolerances widened by that deviation (QueryOptions::affine_deviation); verification and
+  // acceptance stay projective (homographies). Projective codes of nearby points are
+  // uninformative where the points are few pixels apart (measured, σ 0.5 px, six points within
+  // 30 px: a query box holds 80 % of all codes; the five-point affine code's 1–8 %). Ignored at
+  // the other levels and for space indexes (false in options()).
+  bool local_affine = true;
 };
 
 enum class QueryStage { full, census, votes };
@@ -137,6 +153,11 @@ struct QueryOptions {
   // multiply the look-ups; measured: it does not help the 2-dof projective code (more random
   // votes).
   int query_neighbours = 0;
+  // Local affine codes (IndexOptions::local_affine): the deviation of the view of a group from an
+  // affinity, as a fraction ρ of the group's radius r in the query; each point's tolerance σ
+  // becomes √(σ² + (ρ r)²). (Measured on perspective views whose depth changes by ±30 % across
+  // the object, σ 0.5 px: per-code recall 0.95 with ρ = 0, 0.99 with 0.02.)
+  double affine_deviation = 0.02;
 
   // Sharded queries (stratview.distributed.ShardedIndex): the three stages by which shards answer
   // exactly what one index over all their models answers. `census` looks the query codes up and

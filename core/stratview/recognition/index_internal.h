@@ -157,6 +157,7 @@ struct InvariantIndex::Impl {
   IndexOptions options;
   bool built = false;
   int pdim = 2, gsize = 5;
+  Stratum code_level = Stratum::projective;  // the level of the codes (local_affine: affine)
   std::vector<std::string> names;
   std::vector<std::uint64_t> first_point, num_points;
   std::vector<double> coords;  // points, pdim per point

@@ -77,19 +77,26 @@ Library MakeLibrary(int n_models, const IndexOptions& o, std::uint64_t seed) {
 }
 
 TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOcclusion) {
-  // group 0: the level's default (six points at the projective level, five otherwise); the
-  // five-point projective code is tested too.
-  for (const auto& [level, group] :
-       std::vector<std::pair<Stratum, int>>{{Stratum::projective, 0},
-                                            {Stratum::projective, 5},
-                                            {Stratum::affine, 0},
-                                            {Stratum::similarity, 0}}) {
+  // group 0: the level's default (six points at the projective level — local affine codes by
+  // default —, five otherwise); the projective codes of six and five points are tested too.
+  struct Case {
+    Stratum level;
+    int group;
+    bool local_affine;
+  };
+  for (const auto& [level, group, local_affine] :
+       std::vector<Case>{{Stratum::projective, 0, true},
+                         {Stratum::projective, 6, false},
+                         {Stratum::projective, 5, false},
+                         {Stratum::affine, 0, false},
+                         {Stratum::similarity, 0, false}}) {
     for (IndexStructure structure : {IndexStructure::kdtree, IndexStructure::hash}) {
       IndexOptions o;
       o.level = level;
       o.sigma = 0.5;
       o.structure = structure;
       o.group = group;
+      o.local_affine = local_affine;
       // Six-point projective codes cost most (30 values, their gradients by automatic
       // differentiation): the sanitizer build runs fewer of them.
       const bool six = level == Stratum::projective && group != 5;
@@ -120,7 +127,8 @@ TEST(InvariantIndex, RecognisesEveryLevelUnderItsTransformationsWithClutterAndOc
           ++correct;
       }
       const std::string name = StratumName(level) + " " + IndexStructureName(structure) +
-                               " groups of " + std::to_string(lib.index.options().group);
+                               " groups of " + std::to_string(lib.index.options().group) +
+                               (local_affine ? " local affine" : "");
       std::cout << name << ": " << correct << "/" << trials << "\n";
       EXPECT_GE(correct, trials - 1) << name;
     }
@@ -183,6 +191,56 @@ TEST(InvariantIndex, PureClutterIsNotAccepted) {
     for (const auto& m : r.matches) false_alarms += m.accepted;
   }
   EXPECT_EQ(false_alarms, 0);
+}
+
+// A small object: 25 points over 100 × 100 px, seen in perspective (the depth changes by up to
+// ±30 % across it) with σ 0.5 px, 20 of its points and 6 clutter points. Its projective codes are
+// noise (a six-point group spans ≈ 30 px); the local affine codes — the default at the projective
+// level — find it, and absent objects of the same kind are not accepted.
+TEST(InvariantIndex, LocalAffineCodesFindSmallObjectsInPerspective) {
+  Random rng(41);
+  const double extent = 100;
+  auto pattern = [&] {
+    Vector2dList p;
+    for (int i = 0; i < 25; ++i) p.emplace_back(rng.Uniform(0, extent), rng.Uniform(0, extent));
+    return p;
+  };
+  auto view = [&](const Vector2dList& model) {
+    const double th = rng.Uniform(-0.5, 0.5), s = rng.Uniform(0.8, 1.2);
+    Eigen::Matrix3d H;
+    H << s * std::cos(th), -s * std::sin(th) + 0.2, 0, s * std::sin(th), s * std::cos(th), 0, 0, 0,
+        1;
+    Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
+    P(2, 0) = rng.Uniform(-0.3, 0.3) / extent;
+    P(2, 1) = rng.Uniform(-0.3, 0.3) / extent;
+    Vector2dList shown(model.begin(), model.begin() + 20);  // the others occluded
+    return View(rng, shown, P * H, 0.5, 0.3, 0.0);
+  };
+  const int n_models = testing::Trials(20, 6);
+  IndexOptions o;
+  o.sigma = 0.5;
+  InvariantIndex index(o);
+  EXPECT_TRUE(index.options().local_affine);
+  EXPECT_EQ(index.options().group, 6);
+  std::vector<Vector2dList> models;
+  for (int m = 0; m < n_models; ++m) {
+    models.push_back(pattern());
+    index.AddModel("m" + std::to_string(m), models.back());
+  }
+  index.Build();
+  int found = 0, false_accepted = 0;
+  const int trials = testing::Trials(20, 4);
+  for (int t = 0; t < trials; ++t) {
+    const int m = t % n_models;
+    const QueryResult r = index.Query(view(models[static_cast<size_t>(m)]));
+    found +=
+        !r.matches.empty() && r.matches[0].accepted && r.matches[0].name == "m" + std::to_string(m);
+    for (const auto& x : index.Query(view(pattern())).matches) false_accepted += x.accepted;
+  }
+  std::cout << "small objects found " << found << "/" << trials << ", absent accepted "
+            << false_accepted << "\n";
+  EXPECT_GE(found, trials - std::max(1, trials / 10));
+  EXPECT_EQ(false_accepted, 0);
 }
 
 // The three query stages of a sharded index (stratview.distributed), run here on two indexes that
@@ -282,6 +340,9 @@ TEST(InvariantIndex, QueryOptionsAreChecked) {
   bad = QueryOptions();
   bad.min_vote_weight = std::nan("");
   EXPECT_THROW(bad.Check(), std::invalid_argument);
+  bad = QueryOptions();
+  bad.affine_deviation = -0.1;
+  EXPECT_THROW(lib.index.Query(q, bad), std::invalid_argument);
   EXPECT_THROW(QueryStageFromName("everything"), std::invalid_argument);
   EXPECT_EQ(QueryStageFromName(QueryStageName(QueryStage::census)), QueryStage::census);
 }
@@ -403,31 +464,41 @@ void ExpectLookUpsEqualBruteForce(const InvariantIndex& idx, std::uint64_t seed,
 }
 
 TEST(InvariantIndex, BoxLookUpsReturnExactlyTheCodesInTheBox) {
+  struct Case {
+    Stratum level;
+    int group;
+    bool local_affine;  // projective: affine codes (the default) or the projective ones
+  };
   for (const IndexStructure s : {IndexStructure::kdtree, IndexStructure::hash})
-    for (const auto& [level, group] :
-         std::vector<std::pair<Stratum, int>>{{Stratum::projective, 5},
-                                              {Stratum::projective, 6},
-                                              {Stratum::affine, 5},
-                                              {Stratum::affine, 6},
-                                              {Stratum::similarity, 5},
-                                              {Stratum::similarity, 6}}) {
-      SCOPED_TRACE(IndexStructureName(s) + " " + StratumName(level) + " groups of " +
-                   std::to_string(group));
+    for (const Case& c : std::vector<Case>{{Stratum::projective, 5, false},
+                                           {Stratum::projective, 6, false},
+                                           {Stratum::projective, 6, true},
+                                           {Stratum::affine, 5, false},
+                                           {Stratum::affine, 6, false},
+                                           {Stratum::similarity, 5, false},
+                                           {Stratum::similarity, 6, false}}) {
+      SCOPED_TRACE(IndexStructureName(s) + " " + StratumName(c.level) + " groups of " +
+                   std::to_string(c.group) + (c.local_affine ? " local affine" : ""));
       IndexOptions o;
-      o.level = level;
+      o.level = c.level;
       o.structure = s;
-      o.group = group;
+      o.group = c.group;
+      o.local_affine = c.local_affine;
       Library lib = MakeLibrary(testing::Trials(12, 4), o, 23);
-      EXPECT_EQ(lib.index.options().group, group);
+      EXPECT_EQ(lib.index.options().group, c.group);
+      EXPECT_EQ(lib.index.options().local_affine, c.local_affine);
       EXPECT_EQ(static_cast<int>(lib.index.StoredCode(0).size()),
-                InvariantIndex::CodeDimension(level, IndexKind::plane, group));
+                InvariantIndex::CodeDimension(c.local_affine ? Stratum::affine : c.level,
+                                              IndexKind::plane, c.group));
       ExpectLookUpsEqualBruteForce(lib.index, 5, testing::Trials(200, 50));
       // The same after a save/load round trip (the tree is re-derived from the stored codes).
       const auto path =
           (std::filesystem::temp_directory_path() / "stratview_lookup_test.svx").string();
       lib.index.Save(path);
       const InvariantIndex loaded = InvariantIndex::Load(path);
-      EXPECT_EQ(loaded.options().group, group);  // the group size follows from the code dimension
+      // The group size and the code level follow from the level and the code dimension.
+      EXPECT_EQ(loaded.options().group, c.group);
+      EXPECT_EQ(loaded.options().local_affine, c.local_affine);
       ExpectLookUpsEqualBruteForce(loaded, 5, testing::Trials(100, 25));
       std::filesystem::remove(path);
     }
