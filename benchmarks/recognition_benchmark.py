@@ -239,6 +239,94 @@ def images_table(g, n_models=100, n_queries=40):
     return out
 
 
+def opencv_doc_data():
+    """The opencv-doc example images (graf1/graf3 with their homography, leuvenA/B): the installed
+    package's folder, else the package fetched with `apt-get download` into ~/.cache/stratview and
+    unpacked there (DATA.md); None if neither works."""
+    import shutil
+    import subprocess
+
+    for d in (pathlib.Path("/usr/share/doc/opencv-doc/examples/data"),
+              pathlib.Path.home() / ".cache/stratview/opencv-doc/usr/share/doc/opencv-doc/examples/data"):
+        if (d / "graf1.png").is_file():
+            return d
+    cache = pathlib.Path.home() / ".cache/stratview/opencv-doc"
+    cache.mkdir(parents=True, exist_ok=True)
+    try:
+        subprocess.run(["apt-get", "download", "opencv-doc"], cwd=cache, check=True, capture_output=True)
+        deb = next(cache.glob("opencv-doc_*.deb"))
+        subprocess.run(["dpkg-deb", "-x", str(deb), str(cache)], check=True, capture_output=True)
+        deb.unlink()
+    except (OSError, subprocess.CalledProcessError, StopIteration):
+        shutil.rmtree(cache, ignore_errors=True)
+        return None
+    d = cache / "usr/share/doc/opencv-doc/examples/data"
+    return d if (d / "graf1.png").is_file() else None
+
+
+def real_planar_table(g, n_distractors=6):
+    """Issue 21: real planar recognition from images. Models: graf1, leuvenA and Merton College I
+    image 001 (their features, `image=`), with photos of Sacre Coeur as distractors; queries: the
+    other views (graf3, leuvenB, Merton 002 and 003). Homography error: graf only (the dataset's
+    H1to3p): median over the model's feature points inside the query of |T x − H x|. Repeatability:
+    the share of the model's features that the true homography puts within 2 px of a query feature."""
+    d = opencv_doc_data()
+    root = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA", pathlib.Path(__file__).resolve().parents[2] / "shared" / "data"))
+    merton = root / "vgg/Merton-College-I/images"
+    if d is None or not merton.is_dir():
+        return ["## Real planar images\n", "_not run: opencv-doc images or the VGG Merton images unavailable_\n"]
+    H13 = np.array([[7.6285898e-01, -2.9922929e-01, 2.2567123e+02], [3.3443473e-01, 1.0143901e+00, -7.6999973e+01],
+                    [3.4663091e-04, -1.4364524e-05, 1.0]])  # H1to3p.xml
+    models = {"graf1": d / "graf1.png", "leuvenA": d / "leuvenA.jpg", "merton-001": sorted(merton.glob("*"))[0]}
+    queries = [("graf1", d / "graf3.png", H13), ("leuvenA", d / "leuvenB.jpg", None),
+               ("merton-001", sorted(merton.glob("*"))[1], None), ("merton-001", sorted(merton.glob("*"))[2], None)]
+    distractors = sorted((root / "sacre_coeur/images").glob("*.jpg"))[:n_distractors]
+    out = ["## Real planar images (opencv-doc pairs, VGG Merton College I)\n",
+           f"Models: graf1, leuvenA, Merton I image {models['merton-001'].name} and {len(distractors)} Sacre Coeur photos "
+           "(distractors), each indexed by its detected features (`all`: corners ≤ 300, segment crossings, ellipse "
+           "centres at the affine and similarity levels; `regions`: MSER centres); queries: the other views. Repeatability (graf): the share of graf1's features the true homography puts within 2 px of a "
+           "graf3 feature.\n",
+           "| image features | level | σ px | query | true model | rank | score | accepted | inliers | best other (score) | "
+           "homography error px | s/query |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    reps = []
+    for features, level, sigma in (("all", "projective", 1.0), ("all", "affine", 1.0), ("all", "similarity", 1.0),
+                                   ("regions", "projective", 1.0), ("regions", "projective", 0.5),
+                                   ("regions", "affine", 0.5), ("regions", "similarity", 0.5)):
+        a = sv.image_feature_points(str(d / "graf1.png"), level, features)
+        b = sv.image_feature_points(str(d / "graf3.png"), level, features)
+        y = np.c_[a, np.ones(len(a))] @ H13.T
+        y = y[:, :2] / y[:, 2:]
+        inside = (y[:, 0] >= 0) & (y[:, 0] < 800) & (y[:, 1] >= 0) & (y[:, 1] < 640)
+        if level == "projective":
+            reps.append((features, np.mean(np.linalg.norm(y[inside][:, None] - b[None], axis=2).min(1) < 2),
+                         inside.sum()))
+        idx = sv.InvariantIndex(level=level, sigma=sigma)
+        for name, path in models.items():
+            idx.add_model(name, image=str(path), image_features=features)
+        for path in distractors:
+            idx.add_model(path.stem, image=str(path), image_features=features)
+        idx.build()
+        for true, path, H in queries:
+            t0 = time.perf_counter()
+            res = idx.query(image=str(path), image_features=features)
+            dt = time.perf_counter() - t0
+            names = [r.name for r in res]
+            rank = names.index(true) + 1 if true in names else None
+            r = res[rank - 1] if rank else None
+            other = next((x for x in res if x.name != true), None)
+            err = "—"
+            if r is not None and r.accepted and H is not None:
+                z = np.c_[a[inside], np.ones(inside.sum())] @ r.transform.T
+                err = f"{np.median(np.linalg.norm(z[:, :2] / z[:, 2:] - y[inside], axis=1)):.1f}"
+            out.append(f"| {features} | {level} | {sigma:g} | {path.name} | {true} | {rank or '—'} | {f'{r.score:.1f}' if r else '—'} | "
+                       f"{r.accepted if r else '—'} | {r.inliers if r else '—'} | "
+                       f"{f'{other.name} ({other.score:.1f})' if other else '—'} | {err} | {dt:.1f} |")
+            print(out[-1], flush=True)
+    out.append("\nRepeatability of the detected features, graf1 → graf3 (within 2 px of a graf3 feature): " +
+               "; ".join(f"{f} {r:.2f} of {n} graf1 features inside graf3" for f, r, n in reps) + ".\n")
+    return out
+
+
 def structure(g):
     return g.uniform(-1, 1, (int(g.integers(40, 61)), 3)) * g.uniform(0.5, 1.0, 3)
 
@@ -614,7 +702,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--large", action="store_true", help="also run 10⁷ codes (≈ 2 GB RAM, minutes)")
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "recognition.md"))
-    ap.add_argument("--only", default="plane,small,images,space,vgg,sacre,scale,brute", help="comma-separated sections to run")
+    ap.add_argument("--only", default="plane,small,images,realplane,space,vgg,sacre,scale,brute", help="comma-separated sections to run")
     args = ap.parse_args()
     only = set(args.only.split(","))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -627,6 +715,8 @@ def main():
         lines += small_objects_table(g)
     if "images" in only:
         lines += images_table(g)
+    if "realplane" in only:
+        lines += real_planar_table(g)
     if "space" in only:
         lines += space_table(g)
     if "vgg" in only:

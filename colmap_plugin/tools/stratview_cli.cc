@@ -180,7 +180,8 @@ const char* kIndexHelp =
     "                      [--kind plane|space] [--level projective|affine|similarity]\n"
     "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N] [--group 5|6]\n"
     "                      [--local_affine 1|0] (plane, projective: affine codes of the groups)\n"
-    "                      [--max_corners N] [--image_features all|corners,segments,ellipses]\n"
+    "                      [--max_corners N] [--image_features "
+    "all|corners,segments,ellipses,regions]\n"
     "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k "
     "K]\n"
     "                      [--accept_log_lr T] [--max_corners N] [--image_features …]\n"
@@ -192,7 +193,8 @@ const char* kIndexHelp =
     "after its file (stem). Image files (png, jpg, tif, bmp, pgm, ppm) give plane models and\n"
     "queries from their features: Shi–Tomasi corners (sub-pixel; --max_corners, default 300),\n"
     "crossings of LSD line segments and ellipse centres (affine/similarity levels), merged within\n"
-    "3 px (--image_features all | a comma list of corners, segments, ellipses). A directory\n"
+    "3 px (--image_features all | a comma list of corners, segments, ellipses, regions — MSER\n"
+    "centres, the repeatable choice for real photographs). A directory\n"
     "means every *.txt and image in it. --model_path: COLMAP sparse models\n"
     "(cameras/images/points3D .bin or .txt, read-only): for build, their 3D points are space\n"
     "models (named after the directory); for query, the model — points, cameras and undistorted\n"
@@ -259,9 +261,12 @@ Vector2dList ReadPlanePoints(const std::string& path, int max_corners, Stratum l
           o.segments = true;
         else if (item == "ellipses")
           o.ellipses = true;
+        else if (item == "regions")
+          o.regions = true;
         else
           throw UsageError(
-              "--image_features is 'all' or a comma list of corners, segments, ellipses; got '" +
+              "--image_features is 'all' or a comma list of corners, segments, ellipses, regions; "
+              "got '" +
               features + "'");
       }
     }

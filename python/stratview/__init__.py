@@ -578,17 +578,30 @@ def detect_ellipses(image, min_points=24, max_residual=0.75, min_coverage=0.85, 
 def image_feature_points(image, level="affine", features="all", max_corners=300, merge_px=3.0):
     """(N, 2) points of an image for a plane index: its corners, the crossings of its line
     segments' lines (:func:`detect_segments` → :func:`feature_points`) and its ellipses' centres
-    (affine and similarity levels only), a point within ``merge_px`` of one kept before dropped.
-    ``features``: ``"all"`` or a comma-separated subset of ``corners``, ``segments``,
-    ``ellipses``."""
+    (affine and similarity levels only), and — when asked for — the centres of its stable regions
+    (:func:`detect_regions`, MSER), a point within ``merge_px`` of one kept before dropped.
+    ``features``: ``"all"`` (corners, segments, ellipses) or a comma-separated subset of
+    ``corners``, ``segments``, ``ellipses``, ``regions``."""
     from . import _vision
 
+    kinds = {"corners", "segments", "ellipses", "regions"}
     chosen = {"corners", "segments", "ellipses"} if features == "all" else {f.strip() for f in features.split(",")}
-    unknown = chosen - {"corners", "segments", "ellipses"}
+    unknown = chosen - kinds
     if unknown or not chosen:
-        raise ValueError(f"image features are 'all' or a subset of corners, segments, ellipses; got {features!r}")
+        raise ValueError(f"image features are 'all' or a subset of {', '.join(sorted(kinds))}; got {features!r}")
     return _vision.image_feature_points(image, level, "corners" in chosen, "segments" in chosen, "ellipses" in chosen,
-                                        max_corners, merge_px)
+                                        max_corners, merge_px, "regions" in chosen)
+
+
+def detect_regions(image, delta=5, min_area=30, max_area=3000, min_separation=1.5):
+    """Centres of maximally stable extremal regions (MSER, stratview::vision, OpenCV) of an image
+    file or a 2-D uint8 grey array: (N, 2) pixel coordinates, (0, 0) the centre of the top-left
+    pixel; each region's pixel centroid, nested regions with centres within ``min_separation``
+    px counted once. Centroids are affine-covariant, so far more repeatable under a change of
+    viewpoint than corners (graf1 → graf3: 44 % within 2 px against 24 %)."""
+    from . import _vision
+
+    return _vision.detect_regions(image, delta, min_area, max_area, min_separation)
 
 
 def detect_corners(image, max_corners=300, quality=0.01, min_distance=8.0):

@@ -102,13 +102,29 @@ PYBIND11_MODULE(_vision, m) {
       "image"_a, "min_points"_a = 24, "max_residual"_a = 0.75, "min_coverage"_a = 0.85,
       "min_axis"_a = 4.0);
   m.def(
+      "detect_regions",
+      [](const py::object& image, int delta, int min_area, int max_area, double min_separation) {
+        stratview::vision::RegionOptions o;
+        o.delta = delta;
+        o.min_area = min_area;
+        o.max_area = max_area;
+        o.min_separation = min_separation;
+        return ToArray(OnImage(
+            image, [&](auto&&... a) { return stratview::vision::DetectRegionCentres(a..., o); }));
+      },
+      "image"_a, "delta"_a = stratview::vision::RegionOptions{}.delta,
+      "min_area"_a = stratview::vision::RegionOptions{}.min_area,
+      "max_area"_a = stratview::vision::RegionOptions{}.max_area,
+      "min_separation"_a = stratview::vision::RegionOptions{}.min_separation);
+  m.def(
       "image_feature_points",
       [](const py::object& image, const std::string& level, bool corners, bool segments,
-         bool ellipses, int max_corners, double merge_px) {
+         bool ellipses, int max_corners, double merge_px, bool regions) {
         stratview::vision::ImageFeatureOptions o;
         o.corners = corners;
         o.segments = segments;
         o.ellipses = ellipses;
+        o.regions = regions;
         o.corner.max_corners = max_corners;
         o.derived.merge_px = merge_px;
         const stratview::Stratum s = stratview::StratumFromName(level);
@@ -116,5 +132,5 @@ PYBIND11_MODULE(_vision, m) {
             image, [&](auto&&... a) { return stratview::vision::ImageFeaturePoints(a..., s, o); }));
       },
       "image"_a, "level"_a, "corners"_a = true, "segments"_a = true, "ellipses"_a = true,
-      "max_corners"_a = 300, "merge_px"_a = 3.0);
+      "max_corners"_a = 300, "merge_px"_a = 3.0, "regions"_a = false);
 }

@@ -715,3 +715,35 @@ def test_small_objects_in_perspective_are_found_by_local_affine_codes(tmp_path):
     assert not sv.InvariantIndex(level="affine", local_affine=True).local_affine  # projective level only
     with pytest.raises(ValueError):
         idx.query(points=small_view(models[0])[0], affine_deviation=-1.0)
+
+
+def test_detect_regions_finds_blob_centroids_affine_covariantly():
+    """MSER centres (`detect_regions`, the `regions` image feature): each dark ellipse on white
+    once, at its centre; under an affinity at the mapped centre (area centroids are
+    affine-covariant, which makes them repeatable under a change of viewpoint)."""
+    h, w = 200, 260
+    truth = np.array([[60.3, 50.7], [180.6, 60.2], [100.1, 150.4], [210.8, 150.9]])
+    axes = [(14, 8, 0.4), (10, 10, 0.0), (20, 7, -0.9), (9, 6, 1.3)]
+    A, t = np.array([[0.9, 0.25], [-0.1, 0.8]]), np.array([15.0, 10.0])
+    ys, xs = np.mgrid[0:h * 4, 0:w * 4] / 4.0 - 0.375
+    for warped in (False, True):
+        p = np.stack([xs, ys], -1)
+        if warped:
+            p = (p - t) @ np.linalg.inv(A).T
+        inside = np.zeros(xs.shape, bool)
+        for c, (a, b, th) in zip(truth, axes):
+            R = np.array([[np.cos(th), np.sin(th)], [-np.sin(th), np.cos(th)]])
+            q = (p - c) @ R.T
+            inside |= (q[..., 0] / a) ** 2 + (q[..., 1] / b) ** 2 <= 1
+        img = (255 - 255 * inside.reshape(h, 4, w, 4).mean(axis=(1, 3))).astype(np.uint8)
+        found = sv.detect_regions(img)
+        assert found.shape == (4, 2)
+        want = truth @ A.T + t if warped else truth
+        assert np.max(np.min(np.linalg.norm(want[:, None] - found[None], axis=2), axis=1)) < 0.2
+        assert len(sv.image_feature_points(img, "projective", "regions")) == 4
+    with pytest.raises(ValueError):
+        sv.detect_regions(img, delta=0)
+    with pytest.raises(ValueError):
+        sv.detect_regions(img, min_area=50, max_area=40)
+    with pytest.raises(ValueError):
+        sv.image_feature_points(img, "projective", "regions,blobs")

@@ -8,8 +8,8 @@ namespace stratview::vision {
 namespace {
 
 Vector2dList Points(const cv::Mat& grey, Stratum level, const ImageFeatureOptions& o) {
-  STRATVIEW_CHECK(o.corners || o.segments || o.ellipses,
-                  "select at least one image feature (corners, segments, ellipses)");
+  STRATVIEW_CHECK(o.corners || o.segments || o.ellipses || o.regions,
+                  "select at least one image feature (corners, segments, ellipses, regions)");
   STRATVIEW_CHECK(
       level == Stratum::projective || level == Stratum::affine || level == Stratum::similarity,
       "image features serve projective, affine or similarity indexes, got " << StratumName(level));
@@ -27,6 +27,9 @@ Vector2dList Points(const cv::Mat& grey, Stratum level, const ImageFeatureOption
   // lines is more accurate than the corner (measured: acute corners 2 px off, crossings < 0.5 px).
   Vector2dList out;
   if (!ellipses.empty()) out = ConicCentres(ellipses, level);
+  if (o.regions)
+    AppendDistinct(out, DetectRegionCentres(px, grey.cols, grey.rows, o.region),
+                   o.derived.merge_px);
   if (!segments.empty())
     AppendDistinct(out, SegmentIntersectionPoints(segments, o.derived), o.derived.merge_px);
   AppendDistinct(out, corners, o.derived.merge_px);

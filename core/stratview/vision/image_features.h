@@ -2,7 +2,8 @@
 // the crossings of its line segments' lines (LSD, shapes.h → recognition/features.h) and the
 // centres of its ellipses (affine and similarity levels only: a centre is not a projective
 // construction), merged so that one vertex found twice (a corner and the crossing of its edges)
-// counts once — the ellipse centre or crossing is kept, the corner dropped.
+// counts once — the ellipse centre or crossing is kept, the corner dropped. Optionally the centres
+// of stable regions (MSER), kept after ellipse centres and before crossings.
 #pragma once
 
 #include <string>
@@ -16,7 +17,9 @@ namespace stratview::vision {
 
 struct ImageFeatureOptions {
   bool corners = true, segments = true, ellipses = true;
+  bool regions = false;  // MSER centres (keypoints.h)
   CornerOptions corner;
+  RegionOptions region;
   SegmentOptions segment;
   EllipseOptions ellipse;
   DerivedPointOptions derived{3, 1.5,

@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <unordered_map>
 
 #include "stratview/base/check.h"
 #include "stratview/vision/grey_image.h"
@@ -31,7 +35,56 @@ Vector2dList Detect(const cv::Mat& grey, const CornerOptions& o) {
   return out;
 }
 
+Vector2dList Regions(const cv::Mat& grey, const RegionOptions& o) {
+  STRATVIEW_CHECK(o.delta > 0, "delta must be positive, got " << o.delta);
+  STRATVIEW_CHECK(
+      o.min_area > 0 && o.max_area > o.min_area,
+      "areas must satisfy 0 < min_area < max_area, got " << o.min_area << ", " << o.max_area);
+  STRATVIEW_CHECK(std::isfinite(o.min_separation) && o.min_separation >= 0,
+                  "min_separation must be ≥ 0, got " << o.min_separation);
+  detail::CheckSize(grey);
+  const cv::Ptr<cv::MSER> mser = cv::MSER::create(o.delta, o.min_area, o.max_area);
+  std::vector<std::vector<cv::Point>> regions;
+  std::vector<cv::Rect> boxes;
+  mser->detectRegions(grey, regions, boxes);
+  Vector2dList out;
+  // Nested regions share a centre: a grid of min_separation cells finds the kept centres near one.
+  const double cell = std::max(o.min_separation, 1e-9);
+  std::unordered_map<std::int64_t, std::vector<size_t>> grid;
+  auto key = [&](long x, long y) {
+    return (static_cast<std::int64_t>(x) << 32) ^ (y & 0xffffffff);
+  };
+  for (const auto& r : regions) {
+    if (r.empty()) continue;
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (const auto& p : r) c += Eigen::Vector2d(p.x, p.y);
+    c /= static_cast<double>(r.size());
+    const long cx = static_cast<long>(std::floor(c.x() / cell)),
+               cy = static_cast<long>(std::floor(c.y() / cell));
+    bool near = false;
+    for (long dx = -1; dx <= 1 && !near; ++dx)
+      for (long dy = -1; dy <= 1 && !near; ++dy) {
+        const auto it = grid.find(key(cx + dx, cy + dy));
+        if (it == grid.end()) continue;
+        for (const size_t i : it->second) near |= (out[i] - c).norm() <= o.min_separation;
+      }
+    if (near) continue;
+    grid[key(cx, cy)].push_back(out.size());
+    out.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace
+
+Vector2dList DetectRegionCentres(const std::string& image_path, const RegionOptions& options) {
+  return Regions(detail::ReadGrey(image_path), options);
+}
+
+Vector2dList DetectRegionCentres(const unsigned char* grey, int width, int height,
+                                 const RegionOptions& options) {
+  return Regions(detail::WrapGrey(grey, width, height), options);
+}
 
 Vector2dList DetectCorners(const std::string& image_path, const CornerOptions& options) {
   return Detect(detail::ReadGrey(image_path), options);

@@ -25,6 +25,24 @@ Vector2dList DetectCorners(const std::string& image_path, const CornerOptions& o
 Vector2dList DetectCorners(const unsigned char* grey, int width, int height,
                            const CornerOptions& options = {});
 
+// Centres of maximally stable extremal regions (MSER, OpenCV): each region's pixel centroid,
+// nested regions whose centres lie within `min_separation` counted once. An area centroid is
+// covariant with affine maps and, for a region a few tens of pixels across, with a perspective
+// view up to a fraction of a pixel — far more repeatable under a change of viewpoint than corners
+// (measured on graf1 → graf3 with the true homography: 44 % of the centres within 2 px of a
+// detected one, against 24 % of the corners and segment crossings).
+struct RegionOptions {
+  int delta = 5;                // MSER stability step, grey levels
+  int min_area = 30;            // px
+  int max_area = 3000;          // px
+  double min_separation = 1.5;  // px
+};
+
+// Throws std::invalid_argument for an unreadable file, an empty image or bad options.
+Vector2dList DetectRegionCentres(const std::string& image_path, const RegionOptions& options = {});
+Vector2dList DetectRegionCentres(const unsigned char* grey, int width, int height,
+                                 const RegionOptions& options = {});
+
 // Whether a path names an image file this detector reads (by extension: png, jpg, jpeg, tif,
 // tiff, bmp, pgm, ppm; case-insensitive).
 bool IsImagePath(const std::string& path);

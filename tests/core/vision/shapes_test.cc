@@ -149,6 +149,56 @@ TEST(ImageFeaturePoints, VerticesOnceAndEllipseCentresAtTheAffineLevelOnly) {
   EXPECT_THROW(ImageFeaturePoints(img.data(), w, h, Stratum::euclidean), std::invalid_argument);
 }
 
+// Stable regions: dark blobs on white are extremal regions at every threshold between their grey
+// and the background's; the nested regions share one centre, each blob's centroid. The same
+// blobs under an affinity (an affine image of an ellipse is an ellipse about the mapped centre)
+// give the mapped centres: area centroids are affine-covariant.
+TEST(DetectRegionCentres, FindsEachBlobOnceAtItsCentroidAndIsAffineCovariant) {
+  const int w = 320, h = 240;
+  const std::vector<Ellipse> truth = {{{70.3, 60.7}, 14, 8, 0.4},
+                                      {{200.6, 70.2}, 10, 10, 0},
+                                      {{110.1, 170.4}, 20, 7, -0.9},
+                                      {{250.8, 170.9}, 8, 5, 1.3},
+                                      {{160.2, 120.6}, 12, 9, 2.0}};
+  Eigen::Matrix2d A;
+  A << 0.9, 0.25, -0.1, 0.8;
+  const Eigen::Vector2d t(20, 15);
+  for (const bool warped : {false, true}) {
+    SCOPED_TRACE(warped ? "affine image" : "image");
+    auto inside = [&](double x, double y) {
+      // The warped image shows the blob whose affine image covers (x, y).
+      const Eigen::Vector2d p = warped ? Eigen::Vector2d(A.inverse() * (Eigen::Vector2d(x, y) - t))
+                                       : Eigen::Vector2d(x, y);
+      for (const auto& e : truth)
+        if (e.Inside(p.x(), p.y())) return true;
+      return false;
+    };
+    const auto img = Render(w, h, inside);
+    const Vector2dList found = DetectRegionCentres(img.data(), w, h);
+    ASSERT_EQ(found.size(), truth.size());  // nested regions counted once
+    for (const auto& e : truth) {
+      const Eigen::Vector2d c = warped ? Eigen::Vector2d(A * e.c + t) : e.c;
+      double best = 1e9;
+      for (const auto& p : found) best = std::min(best, (p - c).norm());
+      EXPECT_LT(best, 0.2) << c.transpose();
+    }
+    // As an image feature kind, alone.
+    ImageFeatureOptions o;
+    o.corners = o.segments = o.ellipses = false;
+    o.regions = true;
+    EXPECT_EQ(ImageFeaturePoints(img.data(), w, h, Stratum::projective, o).size(), truth.size());
+  }
+  std::vector<unsigned char> flat(100 * 100, 128);
+  RegionOptions bad;
+  bad.max_area = bad.min_area;
+  EXPECT_THROW(DetectRegionCentres(flat.data(), 100, 100, bad), std::invalid_argument);
+  bad = RegionOptions();
+  bad.delta = 0;
+  EXPECT_THROW(DetectRegionCentres(flat.data(), 100, 100, bad), std::invalid_argument);
+  EXPECT_THROW(DetectRegionCentres("/nonexistent.png"), std::invalid_argument);
+  EXPECT_TRUE(DetectRegionCentres(flat.data(), 100, 100).empty());
+}
+
 TEST(DetectShapes, BadInputIsAClearError) {
   std::vector<unsigned char> tiny(16, 0), flat(100 * 100, 128);
   EXPECT_THROW(DetectSegments(tiny.data(), 4, 4), std::invalid_argument);
