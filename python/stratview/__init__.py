@@ -313,7 +313,8 @@ class InvariantIndex:
         (:func:`stratview.colmap.read_model`) whose 3D points are the model; or, for a plane
         index, ``image=`` an image (path or 2-D uint8 array) whose features are the model
         (:func:`image_feature_points`; ``image_features``: ``"all"`` = corners, segment
-        crossings and ellipse centres, or a comma-separated subset such as ``"corners"``).
+        crossings and ellipse centres, or a comma-separated subset of those and ``regions`` —
+        MSER centres, the repeatable features of real photographs: ``image_features="regions"``).
         Plane indexes also take ``lines`` (segments
         (M, 4): x1, y1, x2, y2) and ``conics`` (3×3 each), reduced to points by
         :func:`feature_points` (segment intersections; conic centres at the affine and
