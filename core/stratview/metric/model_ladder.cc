@@ -355,17 +355,20 @@ std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
   AbsolutePoseOptions po;
   po.max_error = threshold;
   *reregistered = 0;
+  // A view whose registration fails keeps its pose but stays out of the triangulations: its
+  // observations would pull the points later views are registered against.
+  std::vector<char> tried(n, 0);
   for (int left = count; left > 0; --left) {
     // The misplaced view with the most triangulated points next.
     int best = -1;
     size_t best_n = 0;
     for (int i = 0; i < n; ++i) {
-      if (placed[i]) continue;
+      if (placed[i] || tried[i]) continue;
       size_t m = 0;
       for (int k : in_view[i]) m += Y[obs[k].point].has_value();
       if (best < 0 || m > best_n) best = i, best_n = m;
     }
-    placed[best] = 1;
+    tried[best] = 1;
     Vector3dList X;
     Vector2dList x;
     for (int k : in_view[best])
@@ -374,6 +377,7 @@ std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
     const auto pose = EstimateAbsolutePose(r.A[best], r.distortion[best], X, x, po);
     if (!pose || 2 * pose->num_inliers < static_cast<int>(X.size())) continue;
     P[best] << pose->pose.R, pose->pose.t;
+    placed[best] = 1;
     ++*reregistered;
     for (int k : in_view[best])
       if (!Y[obs[k].point]) Y[obs[k].point] = triangulate(obs[k].point, true);
