@@ -195,7 +195,8 @@ def images_table(g, n_models=100, n_queries=40):
     for level, features, group, local in (("affine", "all", 5, False), ("affine", "corners", 5, False),
                                           ("similarity", "all", 5, False), ("projective", "all", 6, True),
                                           ("projective", "all", 5, True), ("projective", "all", 6, False),
-                                          ("projective", "all", 5, False)):
+                                          ("projective", "all", 5, False), ("projective", "regions", 6, True),
+                                          ("affine", "regions", 5, False)):
         idx = sv.InvariantIndex(level=level, sigma=1.0, group=group, local_affine=local)
         npts = []
         for i, tex in enumerate(textures):

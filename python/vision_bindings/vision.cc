@@ -39,7 +39,8 @@ auto OnImage(const py::object& image, F&& f) {
   if (py::isinstance<py::str>(image) || py::hasattr(image, "__fspath__"))
     return f(py::module_::import("os").attr("fspath")(image).cast<std::string>());
   const py::array a = py::array::ensure(image);
-  if (!a || a.ndim() != 2 || !a.dtype().is(py::dtype::of<unsigned char>()))
+  // By kind and size, not by identity: an unpickled array's dtype is an equal but distinct object.
+  if (!a || a.ndim() != 2 || a.dtype().kind() != 'u' || a.dtype().itemsize() != 1)
     throw std::invalid_argument("an image is a path or a 2-D uint8 (grey) array");
   const Grey g = Grey::ensure(a);
   return f(g.data(), static_cast<int>(g.shape(1)), static_cast<int>(g.shape(0)));

@@ -1,5 +1,7 @@
 """InvariantIndex (issue 7; seed 001 §8) from Python: build, query, persist, bad input."""
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -738,6 +740,9 @@ def test_detect_regions_finds_blob_centroids_affine_covariantly():
         img = (255 - 255 * inside.reshape(h, 4, w, 4).mean(axis=(1, 3))).astype(np.uint8)
         found = sv.detect_regions(img)
         assert found.shape == (4, 2)
+        # An unpickled array (its dtype an equal, distinct object — as Dask and multiprocessing
+        # hand them over) is an image too.
+        assert np.array_equal(sv.detect_regions(pickle.loads(pickle.dumps(img))), found)
         want = truth @ A.T + t if warped else truth
         assert np.max(np.min(np.linalg.norm(want[:, None] - found[None], axis=2), axis=1)) < 0.2
         assert len(sv.image_feature_points(img, "projective", "regions")) == 4

@@ -327,8 +327,7 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       }
       return static_cast<int>(ia.size());
     };
-    // Scores a map; the best of the model so far is kept with its inlier correspondences (true
-    // when it is the new best).
+    // Scores a map; the best of the model so far is kept with its inlier correspondences.
     auto consider = [&](const Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib) {
       ia.clear();
       ib.clear();
@@ -347,43 +346,19 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       best_b = ib;
       return true;
     };
-    // Twice refitted to its inliers, each map scored.
-    auto refine = [&](Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib) {
-      bool improved = false;
+    // A hypothesis is scored, then twice refitted to its inliers and rescored. (Growing the best
+    // hypotheses as well — refits to the matches within 3× the inlier radius while they grow —
+    // found 1 more of 30 small objects but accepted absent patterns in rendered images: not done.)
+    auto evaluate = [&](Eigen::Matrix3d T) {
+      ++hypotheses;
+      Vector3dList ia, ib;
+      consider(T, ia, ib);
       for (int pass = 0; pass < 2 && ia.size() >= 6; ++pass) {
         const std::optional<Eigen::Matrix3d> refit = TryEstimateTransform2D(ia, ib, level);
         if (!refit) break;
         T = *refit;
-        improved |= consider(T, ia, ib);
-      }
-      return improved;
-    };
-    // A hypothesis is scored and refined; one that becomes the model's best is also grown (local
-    // optimisation, as in LO-RANSAC): a map fitted to one small group extrapolates poorly across
-    // the model (measured on small objects, σ 0.5 px: a homography of six matched points 30 px
-    // apart, refined twice on its inliers, reached 18 of 20 inliers for 5 % of the groups), so it
-    // is refitted to its matches within three times the inlier radius while they grow (36 %),
-    // then refined again.
-    auto evaluate = [&](Eigen::Matrix3d T) {
-      ++hypotheses;
-      Vector3dList ia, ib;
-      bool improved = consider(T, ia, ib);
-      improved |= refine(T, ia, ib);
-      if (!improved) return;
-      size_t grown = 0;
-      for (int pass = 0; pass < 5; ++pass) {
-        Vector3dList wa, wb;
-        int n_visible = 0;
-        double sse = 0;
-        match(T, wa, wb, n_visible, sse, wide);
-        if (wa.size() < 6 || wa.size() <= grown) break;
-        grown = wa.size();
-        const std::optional<Eigen::Matrix3d> refit = TryEstimateTransform2D(wa, wb, level);
-        if (!refit) break;
-        T = *refit;
         consider(T, ia, ib);
       }
-      refine(T, ia, ib);
     };
     // Group matches of affine codes (every level but the projective codes): their labelling
     // corrected by an affinity.
