@@ -299,7 +299,7 @@ def real_planar_table(g, n_distractors=6):
         y = y[:, :2] / y[:, 2:]
         inside = (y[:, 0] >= 0) & (y[:, 0] < 800) & (y[:, 1] >= 0) & (y[:, 1] < 640)
         if level == "projective":
-            reps.append((features, np.mean(np.linalg.norm(y[inside][:, None] - b[None], axis=2).min(1) < 2),
+            reps.append((features, sigma, np.mean(np.linalg.norm(y[inside][:, None] - b[None], axis=2).min(1) < 2),
                          inside.sum()))
         idx = sv.InvariantIndex(level=level, sigma=sigma)
         for name, path in models.items():
@@ -324,7 +324,7 @@ def real_planar_table(g, n_distractors=6):
                        f"{f'{other.name} ({other.score:.1f})' if other else '—'} | {err} | {dt:.1f} |")
             print(out[-1], flush=True)
     out.append("\nRepeatability of the detected features, graf1 → graf3 (within 2 px of a graf3 feature): " +
-               "; ".join(f"{f} {r:.2f} of {n} graf1 features inside graf3" for f, r, n in reps) + ".\n")
+               "; ".join(f"{f} {r:.2f} of {n} graf1 features inside graf3" for f, s, r, n in reps if s == 1.0) + ".\n")
     return out
 
 

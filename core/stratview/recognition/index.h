@@ -23,7 +23,7 @@
 //   homographies. The projective codes need groups many σ across (a perspective view's depth
 //   changes little over a group, so its affine code is nearly invariant; its projective code is
 //   invariant but far noisier): measured on 30 small objects (25 points over 100 px, σ 0.5 px,
-//   perspective, 20 % occlusion, 30 % clutter) 30 found and accepted against 5 found, 3 accepted.
+//   perspective, 20 % occlusion, 30 % clutter) 30 found and accepted against 2.
 // kind = space (points of a 3D structure; transform: 4×4, X_q ∼ T X_m, and the 3×4 camera
 //   P_0 T that projects the model into the query's first view)
 //   Grouping: every point with each 5-subset of its `neighbours` nearest neighbours (default 7 →
