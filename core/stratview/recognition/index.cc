@@ -327,37 +327,32 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       }
       return static_cast<int>(ia.size());
     };
-    // Scores a map; the best of the model so far is kept with its inlier correspondences.
-    auto consider = [&](const Eigen::Matrix3d& T, Vector3dList& ia, Vector3dList& ib) {
-      ia.clear();
-      ib.clear();
-      int n_visible = 0, k_tight = 0;
-      double sse = 0;
-      const int k_in = match(T, ia, ib, n_visible, sse, grid, &k_tight);
-      const double llr = score(k_in, k_tight, n_visible);
-      if (!(llr > best.score ||
-            (llr == best.score && sse < best_sse)))  // ties: the smaller residual
-        return false;
-      best_sse = sse;
-      best.score = llr;
-      best.transform = T;
-      best.inliers = k_in;
-      best_a = ia;
-      best_b = ib;
-      return true;
-    };
     // A hypothesis is scored, then twice refitted to its inliers and rescored. (Growing the best
     // hypotheses as well — refits to the matches within 3× the inlier radius while they grow —
     // found 1 more of 30 small objects but accepted absent patterns in rendered images: not done.)
     auto evaluate = [&](Eigen::Matrix3d T) {
       ++hypotheses;
-      Vector3dList ia, ib;
-      consider(T, ia, ib);
-      for (int pass = 0; pass < 2 && ia.size() >= 6; ++pass) {
-        const std::optional<Eigen::Matrix3d> refit = TryEstimateTransform2D(ia, ib, level);
-        if (!refit) break;
-        T = *refit;
-        consider(T, ia, ib);
+      for (int pass = 0; pass < 3; ++pass) {
+        Vector3dList ia, ib;
+        int n_visible = 0, k_tight = 0;
+        double sse = 0;
+        const int k_in = match(T, ia, ib, n_visible, sse, grid, &k_tight);
+        const double llr = score(k_in, k_tight, n_visible);
+        if (llr > best.score ||
+            (llr == best.score && sse < best_sse)) {  // ties: the smaller residual
+          best_sse = sse;
+          best.score = llr;
+          best.transform = T;
+          best.inliers = k_in;
+          best_a = ia;
+          best_b = ib;
+        }
+        if (pass < 2) {
+          if (ia.size() < 6) break;
+          const std::optional<Eigen::Matrix3d> refit = TryEstimateTransform2D(ia, ib, level);
+          if (!refit) break;
+          T = *refit;
+        }
       }
     };
     // Group matches of affine codes (every level but the projective codes): their labelling
