@@ -711,8 +711,12 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   // Intrinsics changes (eq. 63 along the sequence): views whose metric RMS exceeds
   // change_rms_ratio × their projective RMS get intrinsics of their own, for as long as views are
   // flagged, worst first, at most a fifth of the views (the views sharing the first view's
-  // intrinsics stay a majority, ≥ 3).
-  if (options.detect_intrinsics_changes && views >= 4) {
+  // intrinsics stay a majority, ≥ 3). Only when the constant model itself fails the gate: a
+  // constant model that fits is what the user asserted, and on real photographs freeing the
+  // worst-fitting views always lowers the cost a little (the residual lens and aspect mismatch),
+  // which BIC over 10⁵ observations would take for a change of camera (castle-P30: view 23 split
+  // off at RMS 0.349 vs 0.355 px, one camera throughout).
+  if (options.detect_intrinsics_changes && views >= 4 && !out.general_accepted) {
     MetricFit cur = general;
     bool changed = false;
     std::vector<int> groups(views, 0);

@@ -108,10 +108,10 @@ struct SelfCalibrationOptions {
   double focal_prior = 0.0;         // pixels; ≤ 0: 1.2 · max(w, h), the image size taken as
                                     // twice the largest principal-point coordinate
   double focal_prior_sigma = 0.25;  // relative standard deviation of the soft focal prior
-  // Intrinsics changes (constant model): views whose metric RMS exceeds change_rms_ratio × their
-  // projective RMS get intrinsics of their own, worst first, at most a fifth of the views (a rung
-  // of the ladder, kept if BIC prefers it); the result lists them in intrinsics_changes /
-  // intrinsics_groups. The status is "ok" only if the constant model itself passed the gate.
+  // Intrinsics changes (constant model): when the constant model fails the gate, views whose
+  // metric RMS exceeds change_rms_ratio × their projective RMS get intrinsics of their own, worst
+  // first, at most a fifth of the views (a rung of the ladder, kept if BIC prefers it); the result
+  // lists them in intrinsics_changes / intrinsics_groups, and the status is then "near-critical".
   bool detect_intrinsics_changes = true;
   double change_rms_ratio = 1.25;
   // > 0: the metric hypotheses, the model ladder and the focal profile work on a subset of the
