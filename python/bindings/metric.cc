@@ -188,7 +188,7 @@ void BindMetric(py::module_& m) {
       [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
          const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_aspect,
          bool square_pixels, bool refine_principal_point, bool refine_skew, bool zero_skew,
-         double huber_delta, int max_iterations) {
+         double huber_delta, int max_iterations, double function_tolerance) {
         Vector3dList pts;
         for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
         const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
@@ -202,15 +202,17 @@ void BindMetric(py::module_& m) {
         o.zero_skew = zero_skew;
         o.huber_delta = huber_delta;
         o.max_iterations = max_iterations;
+        o.function_tolerance = function_tolerance;
         return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, obs, o);
       },
       "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "shared_intrinsics"_a = true,
       "refine_focal"_a = true, "refine_aspect"_a = true, "square_pixels"_a = false,
       "refine_principal_point"_a = true, "refine_skew"_a = false, "zero_skew"_a = false,
-      "huber_delta"_a = 0.0, "max_iterations"_a = 100,
+      "huber_delta"_a = 0.0, "max_iterations"_a = 100, "function_tolerance"_a = 1e-6,
       "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
       "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
-      "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after.");
+      "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after. Stops after "
+      "max_iterations or when a step changes the cost by less than function_tolerance of it.");
 
   // ---- calibrated absolute pose
   py::class_<AbsolutePose>(m, "AbsolutePose", "X_cam = R X + t (R world → camera).")

@@ -131,8 +131,16 @@ def test_upgrade_noisy_observations_and_metric_bundle_adjustment():
     ba = sv.bundle_adjust_metric(res.cameras, res.points[:, :3], *obs, huber_delta=2.0,
                                  square_pixels=False)
     assert ba.final_rms <= ba.initial_rms + 1e-9 and len(ba.cameras) == 6
+    # A looser function tolerance stops no later, near the same fit (from a perturbed start).
+    Ps = [p + 1e-4 * np.linalg.norm(p) * np.sin(np.arange(12.0) + i).reshape(3, 4)
+          for i, p in enumerate(res.cameras)]
+    tight = sv.bundle_adjust_metric(Ps, res.points[:, :3], *obs, function_tolerance=1e-10)
+    loose = sv.bundle_adjust_metric(Ps, res.points[:, :3], *obs, function_tolerance=1e-3)
+    assert loose.iterations <= tight.iterations and loose.final_rms <= 1.05 * tight.final_rms
     with pytest.raises(ValueError, match="shape"):
         sv.bundle_adjust_metric(res.cameras, res.points, *obs)
+    with pytest.raises(ValueError, match="function_tolerance"):
+        sv.bundle_adjust_metric(res.cameras, res.points[:, :3], *obs, function_tolerance=0.0)
 
 
 def test_metric_focal_uncertainty_matches_a_profile_of_the_cost():

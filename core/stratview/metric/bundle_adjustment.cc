@@ -38,6 +38,7 @@ double Rms(const MetricBundleResult& r, const std::vector<Observation>& obs) {
 
 void MetricBundleOptions::Check() const {
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
+  CheckPositive(function_tolerance, "function_tolerance");
   STRATVIEW_CHECK(std::isfinite(huber_delta) && huber_delta >= 0.0, "huber_delta must be ≥ 0");
   STRATVIEW_CHECK(num_threads >= 0, "num_threads must be ≥ 0");
   STRATVIEW_CHECK(dense_schur_max_cameras >= 0, "dense_schur_max_cameras must be ≥ 0");
@@ -196,6 +197,7 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
   const size_t n = cameras.size();
   ceres::Solver::Options so;
   so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
   ChooseSchurSolver(static_cast<int>(n), options.dense_schur_max_cameras, &so);
   so.logging_type = ceres::SILENT;
   so.num_threads = CeresThreads(options.num_threads, static_cast<int>(observations.size()));

@@ -44,6 +44,9 @@ struct MetricBundleOptions {
   double focal_prior_sigma = 0.0;
   double prior_noise = 1.0;
   int max_iterations = 100;
+  // Ceres' function tolerance: stop when a successful step changes the cost by less than this
+  // fraction of it.
+  double function_tolerance = 1e-6;
   void Check() const;
 };
 

@@ -412,6 +412,10 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
   const bool far = !e.empty() && !(Median(std::move(e)) <= threshold);
   MetricBundleOptions robust = bo;
   robust.huber_delta = 0.5 * threshold;
+  // The robust fit only sorts the observations and starts the least-squares polish below: it
+  // stops at a 1e-4 relative cost change (on entry-P10 the Huber cost crept down by 2 % over
+  // iterations 10–100 at the default 1e-6, 6 s of the 17 s stage, for the same final fit).
+  robust.function_tolerance = std::max(bo.function_tolerance, kRobustFunctionTolerance);
   double initial_rms = 0.0;
   int iterations = 0;
   // Per-observation errors of a fit (NaN — a point on a camera's principal plane — as ∞).

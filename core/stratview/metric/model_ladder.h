@@ -111,6 +111,8 @@ MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& 
 // threshold, the views the fit misplaced are registered again (ReRegisterMisplacedViews) and the
 // Huber fit repeated from there; kept when fewer observations are then beyond the threshold.
 constexpr double kMaxOutlierFraction = 0.02;
+// The function tolerance of RobustMetricFit's Huber stage.
+constexpr double kRobustFunctionTolerance = 1e-4;
 MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
                                    double threshold, MetricProblem* p);
 // A view is misplaced by a fit when its median error exceeds kMisplacedViewFactor times the

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -218,6 +219,11 @@ TEST(BundleAdjustMetric, RejectsBadInput) {
   MetricBundleOptions o;
   o.huber_delta = -1.0;
   EXPECT_THROW(BundleAdjustMetric(s.P, s.X, s.obs, o), std::invalid_argument);
+  o = MetricBundleOptions();
+  for (const double tol : {0.0, -1e-6, std::nan("")}) {
+    o.function_tolerance = tol;
+    EXPECT_THROW(BundleAdjustMetric(s.P, s.X, s.obs, o), std::invalid_argument) << tol;
+  }
 }
 
 }  // namespace
