@@ -292,7 +292,8 @@ void BindMetric(py::module_& m) {
       .def_readwrite("min_starts_noisy", &PlaneAtInfinityOptions::min_starts_noisy)
       .def_readwrite("max_search_views", &PlaneAtInfinityOptions::max_search_views)
       .def_readwrite("max_candidates", &PlaneAtInfinityOptions::max_candidates)
-      .def_readwrite("trust_initial_planes", &PlaneAtInfinityOptions::trust_initial_planes);
+      .def_readwrite("trust_initial_planes", &PlaneAtInfinityOptions::trust_initial_planes)
+      .def_readwrite("max_moduli_ratio", &PlaneAtInfinityOptions::max_moduli_ratio);
   py::class_<PlaneCandidate>(m, "PlaneCandidate")
       .def_readonly("plane", &PlaneCandidate::plane)
       .def_readonly("residual", &PlaneCandidate::residual)
@@ -302,6 +303,7 @@ void BindMetric(py::module_& m) {
       .def_readonly("residual", &ModulusSolution::residual)
       .def_readonly("starts_converged", &ModulusSolution::starts_converged)
       .def_readonly("starts_tried", &ModulusSolution::starts_tried)
+      .def_readonly("starts_unequal_moduli", &ModulusSolution::starts_unequal_moduli)
       .def_readonly("candidates", &ModulusSolution::candidates)
       .def_readonly("status", &ModulusSolution::status);
   m.def(

@@ -112,9 +112,15 @@ def test_upgrade_ladder_constant_intrinsics(seed):
     # The cameras alone (no observations): the exact gates decide.
     res2 = sv.upgrade(Q)
     assert res2.status == "ok" and rel(res2.A[0], A) < 1e-8
-    plane, _ = sv.locate_plane_at_infinity(Q)
+    plane, sol = sv.locate_plane_at_infinity(Q)
     assert rel_up_to_scale(plane, G.T @ np.array([0, 0, 0, 1.0])) < 1e-7
     assert abs(sv.modulus_residual(sv.infinity_homography(P[0], P[1]))) < 1e-12
+    # Minima whose H∞ eigenvalue moduli differ by more than max_moduli_ratio are not kept.
+    po = sv.PlaneAtInfinityOptions()
+    assert po.max_moduli_ratio == 2.0 and sol.starts_unequal_moduli >= 0
+    po.max_moduli_ratio = 0.5
+    with pytest.raises(ValueError, match="max_moduli_ratio"):
+        sv.locate_plane_at_infinity(Q, options=po)
     with pytest.raises(ValueError, match="at least 3"):
         sv.locate_plane_at_infinity(Q[:2])
 

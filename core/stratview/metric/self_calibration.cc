@@ -407,6 +407,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       s.values = {{"residual", m.residual},
                   {"starts_tried", double(m.starts_tried)},
                   {"starts_converged", double(m.starts_converged)},
+                  {"starts_unequal_moduli", double(m.starts_unequal_moduli)},
                   {"candidates", double(m.candidates.size())}};
       s.detail = m.status;
       if (m.candidates.empty()) {

@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
 #include <random>
@@ -109,6 +110,8 @@ void PlaneAtInfinityOptions::Check() const {
   STRATVIEW_CHECK(max_candidates > 0, "max_candidates must be positive");
   STRATVIEW_CHECK(max_search_views == 0 || max_search_views >= 3,
                   "max_search_views must be 0 or ≥ 3");
+  STRATVIEW_CHECK(max_moduli_ratio == 0.0 || max_moduli_ratio >= 1.0,
+                  "max_moduli_ratio must be 0 or ≥ 1, got " << max_moduli_ratio);
 }
 
 ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
@@ -199,6 +202,18 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
           std::lround(static_cast<double>(k) * (n - 1) / (options.max_search_views - 1))));
   }
   const bool polish = screen.size() < all.size();
+  // Whether the moduli of every H∞0j(v), j in `views`, are within max_moduli_ratio.
+  auto equal_moduli = [&](const Eigen::Vector3d& v, const std::vector<int>& views) {
+    if (options.max_moduli_ratio <= 0.0) return true;
+    const std::vector<Eigen::Matrix3d> H = InfinityHomographiesFromFirst(can, v);
+    for (int j : views) {
+      if (j == 0) continue;
+      const Eigen::Vector3d m =
+          Eigen::EigenSolver<Eigen::Matrix3d>(H[j - 1], false).eigenvalues().cwiseAbs();
+      if (!(m.maxCoeff() <= options.max_moduli_ratio * m.minCoeff())) return false;  // or NaN
+    }
+    return true;
+  };
   const int total_starts = options.num_starts + static_cast<int>(seeds.size());
   for (int s = 0; s < total_starts; ++s) {
     ++best.starts_tried;
@@ -225,6 +240,10 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
       continue;  // a singular H∞: v is the plane through a centre, not the plane at infinity
     }
     if (cal.best < 0) continue;
+    if (!equal_moduli(v, screen)) {
+      ++best.starts_unequal_moduli;
+      continue;
+    }
     ++best.starts_converged;
     bool merged = false;
     for (auto& l : found)
@@ -258,7 +277,8 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
       copt.max_residual = 1e6;
       try {
         return CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v), copt)
-                   .best >= 0;
+                       .best >= 0 &&
+               equal_moduli(v, all);
       } catch (const std::invalid_argument&) {
         return false;
       }
@@ -296,6 +316,13 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     c.residual = l.residual;
     c.hits = l.hits;
     best.candidates.push_back(c);
+  }
+  if (best.candidates.empty() && best.starts_unequal_moduli > 0) {
+    std::ostringstream os;
+    os << "no start converged to a plane at infinity: " << best.starts_unequal_moduli
+       << " reached minima whose H∞ eigenvalue moduli differ by more than max_moduli_ratio "
+       << options.max_moduli_ratio << " (spurious roots of the modulus polynomial)";
+    best.status = os.str();
   }
   if (!best.candidates.empty()) {
     best.plane = best.candidates[0].plane;

@@ -48,6 +48,14 @@ struct PlaneAtInfinityOptions {
   // the sequence (view 0 included), and every local minimum found is then refined on all pairs
   // (0: all pairs throughout; a start costs O(views²)).
   int max_search_views = 12;
+  // A minimum whose infinity homographies H∞0j (any view j) have eigenvalue moduli spread by more
+  // than this ratio, largest over smallest, is a spurious root of the modulus polynomial, not a
+  // plane at infinity (whose H∞ are conjugate to rotations: ratio 1, 1.04 at most on entry-P10 with
+  // real noise). The quartic also vanishes where H∞ nears rank one (c0, c1 → 0): on real sequences
+  // with coplanar centres (Strecha's entry-P10, castle-P30) every minimum the multi-start reached
+  // was such a root, ratios 5–10⁴, some with residual 10⁻⁹ (below that of the true plane). 0: no
+  // check.
+  double max_moduli_ratio = 2.0;
   void Check() const;
 };
 
@@ -62,6 +70,7 @@ struct ModulusSolution {
   double residual = 0.0;                            // RMS normalised modulus residual
   int starts_converged = 0;                         // starts that reached a plane with PD K
   int starts_tried = 0;
+  int starts_unequal_moduli = 0;           // starts whose minimum failed max_moduli_ratio
   std::vector<PlaneCandidate> candidates;  // distinct local minima with PD K, best first
   // "ok" (residual < accept_residual), "approximate: …" (noisy data: the best local minimum, to
   // be verified by metric bundle adjustment), or why no plane was found.

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <string>
+
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/affine/propagation.h"
 #include "stratview/base/random.h"
@@ -81,6 +86,57 @@ TEST(UpgradeConstantIntrinsics, NeverReturnsAKWhenTheIntrinsicsAreNotConstant) {
     flagged += u.status != "ok";
   }
   EXPECT_EQ(flagged, testing::Trials(10));
+}
+
+// The max over views j of max|λ|/min|λ| of H∞0j for the plane π (in the frame of Q).
+double ModuliSpread(const Matrix34dList& Q, const Eigen::Vector4d& plane) {
+  Eigen::Matrix4d Hp = Eigen::Matrix4d::Identity();
+  Hp.row(3) = plane.normalized().transpose();
+  const Eigen::Matrix4d Hi = Hp.inverse();
+  const Eigen::Matrix3d M0i = (Q[0] * Hi).leftCols<3>().inverse();
+  double worst = 1.0;
+  for (size_t j = 1; j < Q.size(); ++j) {
+    const Eigen::Vector3d m =
+        Eigen::EigenSolver<Eigen::Matrix3d>((Q[j] * Hi).leftCols<3>() * M0i, false)
+            .eigenvalues()
+            .cwiseAbs();
+    worst = std::max(worst, m.maxCoeff() / m.minCoeff());
+  }
+  return worst;
+}
+
+TEST(LocatePlaneAtInfinityModulus, KeepsOnlyMinimaWithEqualModuli) {
+  Random rng(116);
+  int rejected = 0;
+  for (int trial = 0; trial < testing::Trials(6); ++trial) {
+    // Exact data, constant intrinsics: the plane at infinity (spread 1) passes and comes first.
+    const Eigen::Matrix3d A = rng.Intrinsics();
+    const Eigen::Matrix4d G = rng.SpaceHomography();
+    Matrix34dList Q;
+    for (int i = 0; i < 5; ++i) Q.push_back(rng.CameraWithIntrinsics(A) * G);
+    const ModulusSolution m = LocatePlaneAtInfinityModulus(Q);
+    ASSERT_EQ(m.status, "ok") << "trial " << trial;
+    EXPECT_UP_TO_SCALE(m.plane, Eigen::Vector4d(G.transpose() * Eigen::Vector4d::UnitW()), 1e-7);
+    EXPECT_NEAR(ModuliSpread(Q, m.plane), 1.0, 1e-7);
+    // A different A per view: the minima the search reaches are not planes at infinity; those
+    // with unequal moduli are counted and never returned.
+    Matrix34dList V;
+    for (int i = 0; i < 5; ++i) V.push_back(rng.Camera() * G);
+    PlaneAtInfinityOptions o;
+    o.num_starts = o.min_starts_noisy = 100;
+    const ModulusSolution v = LocatePlaneAtInfinityModulus(V, o);
+    for (const auto& c : v.candidates) EXPECT_LE(ModuliSpread(V, c.plane), 2.0 + 1e-9);
+    rejected += v.starts_unequal_moduli;
+    if (v.candidates.empty() && v.starts_unequal_moduli > 0)
+      EXPECT_NE(v.status.find("spurious roots"), std::string::npos) << v.status;
+    o.max_moduli_ratio = 0.0;  // no check
+    EXPECT_EQ(LocatePlaneAtInfinityModulus(V, o).starts_unequal_moduli, 0);
+  }
+  EXPECT_GT(rejected, 0);
+  PlaneAtInfinityOptions bad;
+  bad.max_moduli_ratio = 0.5;
+  EXPECT_THROW(LocatePlaneAtInfinityModulus({rng.Camera(), rng.Camera(), rng.Camera()}, bad),
+               std::invalid_argument);
 }
 
 TEST(UpgradeConstantIntrinsics, RejectsTooFewViews) {
