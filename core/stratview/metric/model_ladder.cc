@@ -796,7 +796,11 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     os << (k ? "; " : "") << rungs[k].rung << ": rms " << Num(rungs[k].ba.final_rms) << " px, BIC "
        << Num(b) << (ok ? " (accepted)" : " (rejected: rms > " + Num(limit) + ")");
     stage->values.push_back({rungs[k].rung + " rms", rungs[k].ba.final_rms});
-    if (ok && (pick < 0 || b < bic(rungs[pick]))) pick = static_cast<int>(k);
+    // The soft focal prior frees nothing (f stays free, tied to a guess): BIC can prefer it over
+    // the rung it starts from only by the solver's last digits, so it is chosen only when no
+    // rung without it was accepted.
+    const bool fallback = rungs[k].options.focal_prior > 0.0;
+    if (ok && (pick < 0 || (!fallback && b < bic(rungs[pick])))) pick = static_cast<int>(k);
   }
   if (pick < 0) {
     stage->status = "failed";

@@ -102,7 +102,8 @@ struct SelfCalibrationOptions {
   // The model ladder (constant intrinsics, with observations): after the general model, the
   // constrained ones — square pixels, principal point at its prior (principal_points or the
   // observations' centre), a soft focal prior — are fitted; a model is accepted by the RMS gate
-  // (max_metric_rms_ratio) and the accepted one with the lowest BIC is kept. The status is "ok"
+  // (max_metric_rms_ratio) and the accepted one with the lowest BIC is kept (the focal-prior
+  // rung only when no other was accepted). The status is "ok"
   // only when the general model was accepted, "near-critical" when only a constrained one was.
   bool model_ladder = true;
   double focal_prior = 0.0;         // pixels; ≤ 0: 1.2 · max(w, h), the image size taken as

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -27,7 +28,9 @@ T ModulusResidualT(const T H[9]) {  // row-major
                H[2] * (H[3] * H[7] - H[4] * H[6]);
   T n2 = T(0);
   for (int k = 0; k < 9; ++k) n2 += H[k] * H[k];
-  return (c2 * c2 * c2 * c0 - c1 * c1 * c1) / (n2 * n2 * n2);
+  using std::abs;
+  using std::sqrt;
+  return (c2 * c2 * c2 * c0 - c1 * c1 * c1) / (abs(c0) * n2 * sqrt(n2) + T(1e-300));
 }
 
 // H∞0j(v) = M_j − t_j vᵀ, row-major.
@@ -99,7 +102,8 @@ double ModulusResidual(const Eigen::Matrix3d& H) {
   double h[9];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) h[3 * r + c] = H(r, c);
-  return ModulusResidualT(h);
+  const double r = ModulusResidualT(h);
+  return H.determinant() == 0.0 ? std::numeric_limits<double>::infinity() : r;
 }
 
 void PlaneAtInfinityOptions::Check() const {

@@ -90,7 +90,12 @@ std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const CanonicalNView&
 Eigen::Matrix4d UpgradeHomography(const CanonicalNView& canonical, const Eigen::Vector3d& v,
                                   const Eigen::Matrix3d& A);
 
-// The normalised modulus residual (c2³c0 − c1³)/‖H‖⁶ of one homography (0 for equal moduli).
+// The normalised modulus residual (c2³c0 − c1³)/(|c0| ‖H‖³) of one homography, with c_k the
+// coefficients of its characteristic polynomial (c0 = det H): 0 for equal moduli, invariant to
+// the scale of H. Divided by |det H| rather than ‖H‖⁶, the polynomial's spurious roots near
+// rank one (c0, c1 → 0, where (c2³c0 − c1³)/‖H‖⁶ also vanishes) are not zeros: with ‖H‖⁶ the
+// multi-start reached only such roots on real sequences (entry-P10, castle-P30). +∞ for a
+// singular H.
 double ModulusResidual(const Eigen::Matrix3d& H);
 
 struct MetricUpgrade {

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
+#include <limits>
 #include <string>
 
 #include "stratview/affine/infinity_homography.h"
@@ -23,6 +24,15 @@ TEST(ModulusResidual, VanishesForEqualIntrinsics) {
   const Eigen::Matrix3d A = rng.Intrinsics();
   EXPECT_LE(std::abs(ModulusResidual(-3.0 * A * rng.Rotation() * A.inverse())), 1e-12);
   EXPECT_GT(std::abs(ModulusResidual(rng.NormalMatrix(3, 3))), 1e-4);
+  // Scale invariant; near rank one (a spurious root of the unnormalised polynomial) not small.
+  const Eigen::Matrix3d H = rng.NormalMatrix(3, 3);
+  EXPECT_NEAR(ModulusResidual(-7.0 * H), ModulusResidual(H), 1e-12 * std::abs(ModulusResidual(H)));
+  const Eigen::Vector3d u = rng.NormalMatrix(3, 1);
+  const Eigen::Matrix3d near_rank_one = u * u.transpose() + 1e-6 * rng.NormalMatrix(3, 3);
+  EXPECT_GT(std::abs(ModulusResidual(near_rank_one)), 0.5);
+  Eigen::Matrix3d singular = H;
+  singular.row(2).setZero();
+  EXPECT_EQ(ModulusResidual(singular), std::numeric_limits<double>::infinity());
 }
 
 TEST(UpgradeWithPlaneAtInfinity, RecoversTheIntrinsicsOfAProjectivelyDistortedScene) {
