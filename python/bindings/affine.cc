@@ -122,6 +122,10 @@ void BindAffine(py::module_& m) {
       [](const Array& H) { return InfinityHomographyModuli(ToMat3(H, "H")); }, "H"_a,
       "Moduli of the eigenvalues of H/∛det H, decreasing; all 1 for equal intrinsics (§7.3).");
   m.def(
+      "infinity_homography_moduli_spread",
+      [](const Array& H) { return InfinityHomographyModuliSpread(ToMat3(H, "H")); }, "H"_a,
+      "Largest over smallest eigenvalue modulus of H: 1 for equal intrinsics, inf if singular.");
+  m.def(
       "moduli_suggest_equal_intrinsics",
       [](const Array& H, double tol) { return ModuliSuggestEqualIntrinsics(ToMat3(H, "H"), tol); },
       "H"_a, "tol"_a = 1e-6,

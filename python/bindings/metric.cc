@@ -208,7 +208,8 @@ void BindMetric(py::module_& m) {
       "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "shared_intrinsics"_a = true,
       "refine_focal"_a = true, "refine_aspect"_a = true, "square_pixels"_a = false,
       "refine_principal_point"_a = true, "refine_skew"_a = false, "zero_skew"_a = false,
-      "huber_delta"_a = 0.0, "max_iterations"_a = 100, "function_tolerance"_a = 1e-6,
+      "huber_delta"_a = 0.0, "max_iterations"_a = 100,
+      "function_tolerance"_a = MetricBundleOptions().function_tolerance,
       "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
       "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
       "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after. Stops after "

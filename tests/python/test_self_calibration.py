@@ -44,6 +44,8 @@ def test_moduli_and_degenerate_inputs():
     P1, P2 = r.camera_with_intrinsics(A), r.camera_with_intrinsics(A)
     m = sv.infinity_homography_moduli(sv.infinity_homography(P1, P2))
     assert np.allclose(m, 1.0, atol=1e-9)
+    assert abs(sv.infinity_homography_moduli_spread(-2 * sv.infinity_homography(P1, P2)) - 1) < 1e-9
+    assert sv.infinity_homography_moduli_spread(np.zeros((3, 3))) == np.inf
     B = A.copy()
     B[0, 0] *= 1.4
     assert not sv.moduli_suggest_equal_intrinsics(

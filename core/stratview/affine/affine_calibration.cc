@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
@@ -45,6 +46,14 @@ Eigen::Vector3d InfinityHomographyModuli(const Eigen::Matrix3d& H) {
   Eigen::Vector3d m = es.eigenvalues().cwiseAbs();
   std::sort(m.data(), m.data() + 3, std::greater<double>());
   return m;
+}
+
+double InfinityHomographyModuliSpread(const Eigen::Matrix3d& H) {
+  CheckFinite(H, "H");
+  const Eigen::EigenSolver<Eigen::Matrix3d> es(H, false);
+  if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d m = es.eigenvalues().cwiseAbs();
+  return m.minCoeff() > 0.0 ? m.maxCoeff() / m.minCoeff() : std::numeric_limits<double>::infinity();
 }
 
 bool ModuliSuggestEqualIntrinsics(const Eigen::Matrix3d& H, double tol) {

@@ -42,6 +42,11 @@ Eigen::Matrix3d InfinityHomographyAverage(const Vector3dList& x1, const Vector3d
 // Moduli of the eigenvalues of H/∛det H, sorted decreasingly. Throws for singular H.
 Eigen::Vector3d InfinityHomographyModuli(const Eigen::Matrix3d& H);
 
+// The spread of the eigenvalue moduli of H, largest over smallest (1 for a homography conjugate
+// to a scaled rotation, as an infinity homography of equal intrinsics is; +∞ for a singular H or
+// a failed decomposition). Scale invariant; never throws for finite H.
+double InfinityHomographyModuliSpread(const Eigen::Matrix3d& H);
+
 // True if all moduli are within tol of 1 (equal intrinsics are then possible; a necessary
 // condition, seed 000 §7.3 and §8.2).
 bool ModuliSuggestEqualIntrinsics(const Eigen::Matrix3d& H, double tol = 1e-6);

@@ -2,13 +2,13 @@
 
 #include <ceres/ceres.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <sstream>
 
+#include "stratview/affine/affine_calibration.h"
 #include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
 #include "stratview/base/quiet_ceres.h"
@@ -210,12 +210,9 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
   auto equal_moduli = [&](const Eigen::Vector3d& v, const std::vector<int>& views) {
     if (options.max_moduli_ratio <= 0.0) return true;
     const std::vector<Eigen::Matrix3d> H = InfinityHomographiesFromFirst(can, v);
-    for (int j : views) {
-      if (j == 0) continue;
-      const Eigen::Vector3d m =
-          Eigen::EigenSolver<Eigen::Matrix3d>(H[j - 1], false).eigenvalues().cwiseAbs();
-      if (!(m.maxCoeff() <= options.max_moduli_ratio * m.minCoeff())) return false;  // or NaN
-    }
+    for (int j : views)
+      if (j > 0 && !(InfinityHomographyModuliSpread(H[j - 1]) <= options.max_moduli_ratio))
+        return false;
     return true;
   };
   const int total_starts = options.num_starts + static_cast<int>(seeds.size());
@@ -276,7 +273,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
   if (polish) {
     // Each local minimum of the screening pairs, refined on all pairs (still with a PD K).
     std::vector<Local> refined;
-    auto positive_definite = [&](const Eigen::Vector3d& v) {
+    auto admissible = [&](const Eigen::Vector3d& v) {
       CalibrationOptions copt;
       copt.max_residual = 1e6;
       try {
@@ -293,7 +290,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
       // polishing leaves the region of positive definite K.
       Eigen::Vector3d v = l.v;
       const double polished = solve(all, &v);
-      if (std::isfinite(polished) && v.allFinite() && positive_definite(v)) {
+      if (std::isfinite(polished) && v.allFinite() && admissible(v)) {
         l.v = v, l.residual = polished;
       } else {
         l.residual = solve(all, &l.v, 0);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <cmath>
+#include <limits>
 
 #include "stratview/affine/affine_calibration.h"
 #include "stratview/affine/infinity_homography.h"
@@ -121,6 +123,17 @@ TEST(InfinityHomographyModuli, AreOneForEqualIntrinsicsOnly) {
     EXPECT_FALSE(ModuliSuggestEqualIntrinsics(InfinityHomography(P1, P3), 1e-3));
   }
   EXPECT_THROW(InfinityHomographyModuli(Eigen::Matrix3d::Zero()), std::invalid_argument);
+  // The spread: 1 for equal intrinsics (any scale), the eigenvalue ratio otherwise, ∞ if singular.
+  const Eigen::Matrix3d A = rng.Intrinsics();
+  const Eigen::Matrix3d H =
+      InfinityHomography(rng.CameraWithIntrinsics(A), rng.CameraWithIntrinsics(A));
+  EXPECT_NEAR(InfinityHomographyModuliSpread(-3.0 * H), 1.0, 1e-9);
+  EXPECT_NEAR(InfinityHomographyModuliSpread(Eigen::Vector3d(1.0, -2.0, 4.0).asDiagonal()), 4.0,
+              1e-12);
+  EXPECT_EQ(InfinityHomographyModuliSpread(Eigen::Matrix3d::Zero()),
+            std::numeric_limits<double>::infinity());
+  EXPECT_THROW(InfinityHomographyModuliSpread(Eigen::Matrix3d::Constant(std::nan(""))),
+               std::invalid_argument);
 }
 
 TEST(AffineCalibration, VanishingPointsGiveTheInfinityHomography) {

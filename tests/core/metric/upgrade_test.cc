@@ -2,12 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <limits>
 #include <string>
 
+#include "stratview/affine/affine_calibration.h"
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/affine/propagation.h"
 #include "stratview/base/random.h"
@@ -105,13 +105,8 @@ double ModuliSpread(const Matrix34dList& Q, const Eigen::Vector4d& plane) {
   const Eigen::Matrix4d Hi = Hp.inverse();
   const Eigen::Matrix3d M0i = (Q[0] * Hi).leftCols<3>().inverse();
   double worst = 1.0;
-  for (size_t j = 1; j < Q.size(); ++j) {
-    const Eigen::Vector3d m =
-        Eigen::EigenSolver<Eigen::Matrix3d>((Q[j] * Hi).leftCols<3>() * M0i, false)
-            .eigenvalues()
-            .cwiseAbs();
-    worst = std::max(worst, m.maxCoeff() / m.minCoeff());
-  }
+  for (size_t j = 1; j < Q.size(); ++j)
+    worst = std::max(worst, InfinityHomographyModuliSpread((Q[j] * Hi).leftCols<3>() * M0i));
   return worst;
 }
 
