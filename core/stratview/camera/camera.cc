@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
+#include <sstream>
 
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
@@ -13,14 +14,38 @@
 
 namespace stratview {
 
+namespace {
+
+// Why P̃ is not finite-valued of rank 3; empty if it is.
+std::string CameraMatrixDefect(const Matrix3x4d& P, const char* name) {
+  std::ostringstream why;
+  if (!P.allFinite()) {
+    why << name << " contains NaN or Inf";
+  } else if (!(P.norm() > 0.0)) {
+    why << name << " is the zero matrix";
+  } else {
+    const Eigen::JacobiSVD<Matrix3x4d> svd(EquilibrateFixed<3, 4>(P).m);
+    const Eigen::Vector3d s = svd.singularValues();
+    const double c = s(0) > 0.0 ? s(2) / s(0) : 0.0;
+    if (!(c > 1e-12))
+      why << name << " has rank < 3 (σ3/σ1 = " << c << " after equilibration): not a camera matrix";
+  }
+  return why.str();
+}
+
+}  // namespace
+
 void CheckCameraMatrix(const Matrix3x4d& P, const char* name) {
-  CheckFinite(P, name);
-  STRATVIEW_CHECK(P.norm() > 0.0, name << " is the zero matrix");
-  const Eigen::JacobiSVD<Matrix3x4d> svd(EquilibrateFixed<3, 4>(P).m);
-  const Eigen::Vector3d s = svd.singularValues();
-  const double c = s(0) > 0.0 ? s(2) / s(0) : 0.0;
-  STRATVIEW_CHECK(c > 1e-12, name << " has rank < 3 (σ3/σ1 = " << c
-                                  << " after equilibration): not a camera matrix");
+  const std::string defect = CameraMatrixDefect(P, name);
+  STRATVIEW_CHECK(defect.empty(), defect);
+}
+
+std::string FiniteCameraDefect(const Matrix3x4d& P, const char* name) {
+  std::string defect = CameraMatrixDefect(P, name);
+  if (defect.empty() && !IsFiniteCameraUnchecked(P, kFiniteCameraTolerance))
+    defect = std::string(name) +
+             " has its optical centre at infinity (det P ≈ 0); a finite camera is needed here";
+  return defect;
 }
 
 Eigen::Matrix3d LeftBlock(const Matrix3x4d& P) { return P.leftCols<3>(); }
@@ -58,10 +83,8 @@ bool IsFiniteCamera(const Matrix3x4d& P, double tol) {
 }
 
 void CheckFiniteCamera(const Matrix3x4d& P, const char* name) {
-  CheckCameraMatrix(P, name);
-  STRATVIEW_CHECK(IsFiniteCameraUnchecked(P, kFiniteCameraTolerance),
-                  name << " has its optical centre at infinity (det P ≈ 0); "
-                       << "a finite camera is needed here");
+  const std::string defect = FiniteCameraDefect(P, name);
+  STRATVIEW_CHECK(defect.empty(), defect);
 }
 
 Eigen::Vector4d OpticalCenter(const Matrix3x4d& P) {

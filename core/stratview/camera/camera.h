@@ -30,6 +30,9 @@ inline constexpr double kFiniteCameraTolerance = 1e-10;
 
 // Throws unless P̃ is finite-valued and of rank 3.
 void CheckCameraMatrix(const Matrix3x4d& P, const char* name = "P");
+// Why P̃ is not a finite camera (not finite-valued, zero, rank < 3, centre at infinity — the
+// tests of CheckCameraMatrix and CheckFiniteCamera), named `name`; empty if it is one.
+std::string FiniteCameraDefect(const Matrix3x4d& P, const char* name = "P");
 
 // The 3×3 block P of P̃ = [P | p].
 Eigen::Matrix3d LeftBlock(const Matrix3x4d& P);

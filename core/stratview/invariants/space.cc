@@ -55,31 +55,66 @@ double LinePairInvariant(const Eigen::Matrix4Xd& M, int a, int b, int c, int d, 
          (CheckedBr(M, a, b, d, f, o, sc) * CheckedBr(M, a, c, d, e, o, sc));
 }
 
-void CheckNoThreeCollinear(const Eigen::Matrix4Xd& M, const SpaceInvariantOptions& o) {
+// Why six conditioned points are not in general position (three collinear, four coplanar); empty
+// if they are.
+std::string GeneralPositionDefect(const Eigen::Matrix4Xd& M, const SpaceInvariantOptions& o) {
+  std::ostringstream why;
   for (int i = 0; i < M.cols(); ++i)
     for (int j = i + 1; j < M.cols(); ++j) {
-      STRATVIEW_CHECK((M.col(i) - M.col(j)).norm() > o.degenerate_tolerance &&
-                          (M.col(i) + M.col(j)).norm() > o.degenerate_tolerance,
-                      "points " << i << " and " << j << " coincide");
+      if (!((M.col(i) - M.col(j)).norm() > o.degenerate_tolerance &&
+            (M.col(i) + M.col(j)).norm() > o.degenerate_tolerance)) {
+        why << "points " << i << " and " << j << " coincide";
+        return why.str();
+      }
       for (int k = j + 1; k < M.cols(); ++k) {
         Eigen::Matrix<double, 4, 3> S;
         S << M.col(i), M.col(j), M.col(k);
         Eigen::JacobiSVD<Eigen::MatrixXd> svd(S);
-        STRATVIEW_CHECK(svd.singularValues()(2) > o.degenerate_tolerance,
-                        "points " << i << ", " << j << ", " << k
-                                  << " are collinear (degenerate configuration)");
+        if (!(svd.singularValues()(2) > o.degenerate_tolerance)) {
+          why << "points " << i << ", " << j << ", " << k
+              << " are collinear (degenerate configuration)";
+          return why.str();
+        }
       }
     }
-}
-
-// General position of six points: no three collinear, no four coplanar.
-void CheckGeneralPosition(const Eigen::Matrix4Xd& M, const SpaceInvariantOptions& o) {
-  CheckNoThreeCollinear(M, o);
   const double sc = MaxBracket(M);
   for (int i = 0; i < 6; ++i)
     for (int j = i + 1; j < 6; ++j)
       for (int k = j + 1; k < 6; ++k)
-        for (int l = k + 1; l < 6; ++l) CheckedBr(M, i, j, k, l, o, sc);
+        for (int l = k + 1; l < 6; ++l)
+          if (!(std::abs(Br(M, i, j, k, l)) > o.degenerate_tolerance * sc)) {
+            why << "points " << i << ", " << j << ", " << k << ", " << l
+                << " are coplanar (degenerate configuration)";
+            return why.str();
+          }
+  return {};
+}
+
+// General position of six points: no three collinear, no four coplanar.
+void CheckGeneralPosition(const Eigen::Matrix4Xd& M, const SpaceInvariantOptions& o) {
+  const std::string defect = GeneralPositionDefect(M, o);
+  STRATVIEW_CHECK(defect.empty(), defect);
+}
+
+// The 15 j's of SixPointLinePencilJ of six conditioned points in general position.
+Eigen::Matrix<double, 15, 1> LinePencilJ(const Eigen::Matrix4Xd& M,
+                                         const SpaceInvariantOptions& o) {
+  const double sc = MaxBracket(M);
+  Eigen::Matrix<double, 15, 1> j;
+  int n = 0;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a + 1; b < 6; ++b) {
+      int r[4], m = 0;
+      for (int k = 0; k < 6; ++k)
+        if (k != a && k != b) r[m++] = k;
+      // Pencil of planes through line ab and r0..r3: cross ratio [ab r2 r0][ab r3 r1] / ([ab r2
+      // r1][ab r3 r0]).
+      const double cr =
+          CheckedBr(M, a, b, r[2], r[0], o, sc) * CheckedBr(M, a, b, r[3], r[1], o, sc) /
+          (CheckedBr(M, a, b, r[2], r[1], o, sc) * CheckedBr(M, a, b, r[3], r[0], o, sc));
+      j(n++) = JInvariant(cr);
+    }
+  return j;
 }
 
 }  // namespace
@@ -132,22 +167,17 @@ Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X,
                                                  const SpaceInvariantOptions& o) {
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
-  const double sc = MaxBracket(M);
-  Eigen::Matrix<double, 15, 1> j;
-  int n = 0;
-  for (int a = 0; a < 6; ++a)
-    for (int b = a + 1; b < 6; ++b) {
-      int r[4], m = 0;
-      for (int k = 0; k < 6; ++k)
-        if (k != a && k != b) r[m++] = k;
-      // Pencil of planes through line ab and r0..r3: cross ratio [ab r2 r0][ab r3 r1] / ([ab r2
-      // r1][ab r3 r0]).
-      const double cr =
-          CheckedBr(M, a, b, r[2], r[0], o, sc) * CheckedBr(M, a, b, r[3], r[1], o, sc) /
-          (CheckedBr(M, a, b, r[2], r[1], o, sc) * CheckedBr(M, a, b, r[3], r[0], o, sc));
-      j(n++) = JInvariant(cr);
-    }
-  return j;
+  return LinePencilJ(M, o);
+}
+
+std::optional<Eigen::Matrix<double, 15, 1>> TrySixPointLinePencilJ(const Vector4dList& X,
+                                                                   const SpaceInvariantOptions& o) {
+  STRATVIEW_CHECK(X.size() == 6, "expected 6 points, got " << X.size());
+  for (const auto& x : X)
+    if (!x.allFinite() || !(x.norm() > 0)) return std::nullopt;
+  const Eigen::Matrix4Xd M = StackPoints(X, 6);
+  if (!GeneralPositionDefect(M, o).empty()) return std::nullopt;
+  return LinePencilJ(M, o);
 }
 
 Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X,

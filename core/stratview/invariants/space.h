@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,10 @@ Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X,
 // The same 15 j's unsorted, line x_a x_b in lexicographic order (a < b): (0,1), (0,2), …, (4,5).
 Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X,
                                                  const SpaceInvariantOptions& o = {});
+// The same, none where the six points are not in general position (three collinear, four
+// coplanar) or one is not finite or zero; std::invalid_argument only for a count other than six.
+std::optional<Eigen::Matrix<double, 15, 1>> TrySixPointLinePencilJ(
+    const Vector4dList& X, const SpaceInvariantOptions& o = {});
 
 // A line in space given by two points (representation = points) or two planes (= planes).
 struct SpaceLine {

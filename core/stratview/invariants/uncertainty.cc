@@ -7,10 +7,15 @@
 
 namespace stratview {
 
-Eigen::MatrixXd NumericJacobian(const FlatFunction& f, const Eigen::VectorXd& x) {
-  CheckFinite(x, "input");
+namespace {
+
+// ∂f/∂x at x by central differences; none if f is not finite at x or near it (failing names the
+// coordinate whose step left f's domain, -1 for x itself).
+std::optional<Eigen::MatrixXd> CentralDifferences(const FlatFunction& f, const Eigen::VectorXd& x,
+                                                  Eigen::Index* failing) {
   const Eigen::VectorXd y0 = f(x);
-  CheckFinite(y0, "invariant value");
+  *failing = -1;
+  if (!y0.allFinite()) return std::nullopt;
   const double scale = std::max(1e-300, x.cwiseAbs().mean());
   Eigen::MatrixXd J(y0.size(), x.size());
   Eigen::VectorXd xp = x;
@@ -21,15 +26,17 @@ Eigen::MatrixXd NumericJacobian(const FlatFunction& f, const Eigen::VectorXd& x)
     xp(i) = x(i) - h;
     const Eigen::VectorXd ym = f(xp);
     xp(i) = x(i);
-    STRATVIEW_CHECK(yp.allFinite() && ym.allFinite(),
-                    "the invariant is not differentiable at this input (coordinate " << i << ")");
+    if (!(yp.allFinite() && ym.allFinite())) {
+      *failing = i;
+      return std::nullopt;
+    }
     J.col(i) = (yp - ym) / (2.0 * h);
   }
   return J;
 }
 
-Uncertain PropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
-                              const Eigen::MatrixXd& input_covariance) {
+void CheckInputCovariance(const Eigen::VectorXd& x, const Eigen::MatrixXd& input_covariance) {
+  CheckFinite(x, "input");
   STRATVIEW_CHECK(input_covariance.rows() == x.size() && input_covariance.cols() == x.size(),
                   "input covariance must be " << x.size() << "×" << x.size() << ", got "
                                               << input_covariance.rows() << "×"
@@ -38,13 +45,43 @@ Uncertain PropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
   STRATVIEW_CHECK((input_covariance - input_covariance.transpose()).norm() <=
                       1e-9 * std::max(1.0, input_covariance.norm()),
                   "input covariance must be symmetric");
+}
+
+Uncertain Propagated(Eigen::VectorXd value, const Eigen::MatrixXd& J, const Eigen::MatrixXd& cov) {
   Uncertain u;
-  u.value = f(x);
-  CheckFinite(u.value, "invariant value");
-  const Eigen::MatrixXd J = NumericJacobian(f, x);
-  u.covariance = J * input_covariance * J.transpose();
+  u.value = std::move(value);
+  u.covariance = J * cov * J.transpose();
   u.covariance = 0.5 * (u.covariance + u.covariance.transpose()).eval();
   return u;
+}
+
+}  // namespace
+
+Eigen::MatrixXd NumericJacobian(const FlatFunction& f, const Eigen::VectorXd& x) {
+  CheckFinite(x, "input");
+  Eigen::Index failing = -1;
+  std::optional<Eigen::MatrixXd> J = CentralDifferences(f, x, &failing);
+  STRATVIEW_CHECK(failing >= 0 || J, "invariant value contains NaN or Inf");
+  STRATVIEW_CHECK(J.has_value(), "the invariant is not differentiable at this input (coordinate "
+                                     << failing << ")");
+  return *std::move(J);
+}
+
+std::optional<Uncertain> TryPropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
+                                                const Eigen::MatrixXd& input_covariance) {
+  CheckInputCovariance(x, input_covariance);
+  Eigen::Index failing = -1;
+  const std::optional<Eigen::MatrixXd> J = CentralDifferences(f, x, &failing);
+  if (!J) return std::nullopt;
+  return Propagated(f(x), *J, input_covariance);
+}
+
+Uncertain PropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
+                              const Eigen::MatrixXd& input_covariance) {
+  CheckInputCovariance(x, input_covariance);
+  Eigen::VectorXd value = f(x);
+  CheckFinite(value, "invariant value");
+  return Propagated(std::move(value), NumericJacobian(f, x), input_covariance);
 }
 
 Eigen::MatrixXd IsotropicCovariance(int n, double sigma) {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 
 namespace stratview {
 
@@ -23,6 +24,12 @@ Eigen::MatrixXd NumericJacobian(const FlatFunction& f, const Eigen::VectorXd& x)
 // f(x) and J Σ Jᵀ. `input_covariance` is x.size() × x.size(), symmetric positive semi-definite.
 Uncertain PropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
                               const Eigen::MatrixXd& input_covariance);
+
+// The same for a function that is undefined at some inputs (it returns a non-finite value there):
+// none when f is not finite at x or near it (legal but degenerate data); std::invalid_argument only
+// for a bad x or covariance.
+std::optional<Uncertain> TryPropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
+                                                const Eigen::MatrixXd& input_covariance);
 
 // σ² I of size n (isotropic, independent coordinates).
 Eigen::MatrixXd IsotropicCovariance(int n, double sigma);

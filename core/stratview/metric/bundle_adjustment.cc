@@ -74,9 +74,11 @@ struct MetricProblemState {
   ceres::Problem problem;
 };
 
-void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points,
-                        const std::vector<Observation>& observations,
-                        const MetricBundleOptions& options, MetricProblemState* state) {
+// The contract of the metric adjustment's input (std::invalid_argument): options, indices and
+// observations.
+void CheckMetricInput(const Matrix34dList& cameras, const Vector3dList& points,
+                      const std::vector<Observation>& observations,
+                      const MetricBundleOptions& options) {
   options.Check();
   STRATVIEW_CHECK(!cameras.empty() && !observations.empty(), "no cameras or no observations");
   for (const auto& o : observations) {
@@ -86,7 +88,23 @@ void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points
                     "observation point index out of range");
     CheckFinite(o.x, "observation");
   }
-  for (const auto& X : points) CheckFinite(X, "point");
+}
+
+// Why the start cannot be adjusted (a camera not finite, a point not finite); empty if it can.
+std::string MetricStartDefect(const Matrix34dList& cameras, const Vector3dList& points) {
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const std::string name = "camera " + std::to_string(i);
+    std::string defect = FiniteCameraDefect(cameras[i], name.c_str());
+    if (!defect.empty()) return defect;
+  }
+  for (const auto& X : points)
+    if (!X.allFinite()) return "point contains NaN or Inf";
+  return {};
+}
+
+void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points,
+                        const std::vector<Observation>& observations,
+                        const MetricBundleOptions& options, MetricProblemState* state) {
   MetricBundleResult& r = state->r;
   const size_t n = cameras.size();
   // Intrinsics block of each view: options.intrinsics_groups, else one shared or one per view.
@@ -186,6 +204,17 @@ void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points
 MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector3dList& points,
                                       const std::vector<Observation>& observations,
                                       const MetricBundleOptions& options) {
+  MetricBundleAttempt a = TryBundleAdjustMetric(cameras, points, observations, options);
+  STRATVIEW_CHECK(a.result.has_value(), a.failure);
+  return *std::move(a.result);
+}
+
+MetricBundleAttempt TryBundleAdjustMetric(const Matrix34dList& cameras, const Vector3dList& points,
+                                          const std::vector<Observation>& observations,
+                                          const MetricBundleOptions& options) {
+  CheckMetricInput(cameras, points, observations, options);
+  if (std::string defect = MetricStartDefect(cameras, points); !defect.empty())
+    return {std::nullopt, std::move(defect)};
   MetricProblemState state;
   BuildMetricProblem(cameras, points, observations, options, &state);
   MetricBundleResult& r = state.r;
@@ -222,8 +251,8 @@ MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector
     const double w = options.prior_noise / options.focal_prior_sigma;
     for (const auto& k : K) r.cost += 0.5 * std::pow(w * (k(0) - options.focal_prior), 2);
   }
-  STRATVIEW_CHECK(std::isfinite(r.final_rms), "metric bundle adjustment diverged");
-  return r;
+  if (!std::isfinite(r.final_rms)) return {std::nullopt, "metric bundle adjustment diverged"};
+  return {std::move(r), {}};
 }
 
 double MetricFocalUncertainty(const MetricBundleResult& fit,
@@ -235,8 +264,12 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
   if (!options.refine_focal) return -1.0;
   MetricBundleOptions o = options;
   o.initial_distortion = fit.distortion;
+  const Matrix34dList cameras = fit.Cameras();
+  CheckMetricInput(cameras, fit.points, observations, o);
+  const std::string defect = MetricStartDefect(cameras, fit.points);
+  STRATVIEW_CHECK(defect.empty(), defect);
   MetricProblemState state;
-  BuildMetricProblem(fit.Cameras(), fit.points, observations, o, &state);
+  BuildMetricProblem(cameras, fit.points, observations, o, &state);
   ceres::Problem& problem = state.problem;
   // Columns: view 0's intrinsics block first (f is its first tangent coordinate: f is never held
   // by the subset manifold here), the other camera-side blocks, then one 3-column block per

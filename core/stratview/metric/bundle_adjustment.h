@@ -6,6 +6,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "stratview/base/types.h"
@@ -68,6 +70,18 @@ struct MetricBundleResult {
 MetricBundleResult BundleAdjustMetric(const Matrix34dList& cameras, const Vector3dList& points,
                                       const std::vector<Observation>& observations,
                                       const MetricBundleOptions& options = {});
+
+// The same from a start that may not be usable — legal data, e.g. a self-calibration hypothesis:
+// instead of a result, the reason when a start camera is not a finite camera, a start point is
+// not finite or the adjustment diverges (std::invalid_argument still for bad options, indices or
+// observations).
+struct MetricBundleAttempt {
+  std::optional<MetricBundleResult> result;
+  std::string failure;  // empty when there is a result
+};
+MetricBundleAttempt TryBundleAdjustMetric(const Matrix34dList& cameras, const Vector3dList& points,
+                                          const std::vector<Observation>& observations,
+                                          const MetricBundleOptions& options = {});
 
 // The standard deviation of f = α_u of view 0's intrinsics block, relative to f, at a
 // least-squares optimum `fit` of BundleAdjustMetric run with the same options: Gauss–Newton,

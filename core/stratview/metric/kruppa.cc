@@ -12,14 +12,18 @@
 
 namespace stratview {
 
+bool IsNonSingularHomography(const Eigen::Matrix3d& H) {
+  if (!H.allFinite()) return false;
+  const double d = H.determinant();
+  return std::abs(d) > 1e-14 * std::pow(H.norm(), 3) && d != 0.0;
+}
+
 namespace {
 
 Eigen::Matrix3d NormalizeDet(const Eigen::Matrix3d& H) {
   CheckFinite(H, "H_inf");
-  const double d = H.determinant();
-  STRATVIEW_CHECK(std::abs(d) > 1e-14 * std::pow(H.norm(), 3) && d != 0.0,
-                  "H_inf is singular: not an infinity homography");
-  return H / std::cbrt(d);
+  STRATVIEW_CHECK(IsNonSingularHomography(H), "H_inf is singular: not an infinity homography");
+  return H / std::cbrt(H.determinant());
 }
 
 // Symmetric K ↔ 6-vector (k00, k01, k02, k11, k12, k22).

@@ -52,6 +52,10 @@ struct CalibrationResult {
                        // "pure translation", "underconstrained", "no valid root"
 };
 
+// Whether H is finite and far enough from singular to be an infinity homography (|det H| >
+// 1e-14 ‖H‖³): what the functions below require of each H∞ (they throw otherwise).
+bool IsNonSingularHomography(const Eigen::Matrix3d& H);
+
 // Constant intrinsics from one or more infinity homographies (any scale each).
 CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Matrix3d>& H,
                                                     const CalibrationOptions& options = {});

@@ -395,13 +395,21 @@ std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
   return std::make_pair(P, X);
 }
 
-MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
-                                   double threshold, MetricProblem* p) {
+MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
+                                    double threshold, MetricProblem* p) {
+  std::string failure;
+  auto adjust = [&](const Matrix34dList& c, const Vector3dList& X,
+                    const MetricBundleOptions& o) -> std::optional<MetricBundleResult> {
+    MetricBundleAttempt a = TryBundleAdjustMetric(c, X, p->obs, o);
+    if (!a.result) failure = std::move(a.failure);
+    return std::move(a.result);
+  };
   MetricBundleResult r;
   if (!(threshold > 0.0)) {
-    r = BundleAdjustMetric(cameras, p->X3, p->obs, bo);
-    NormalizeDepthSign(&r, p->obs);
-    return r;
+    std::optional<MetricBundleResult> b = adjust(cameras, p->X3, bo);
+    if (!b) return {std::nullopt, failure};
+    NormalizeDepthSign(&*b, p->obs);
+    return {std::move(b), {}};
   }
   // A start far off (median error above the threshold, pinhole) is first adjusted by plain least
   // squares: a Huber loss that far out moves like L1 and ends in worse minima (measured on the
@@ -430,17 +438,18 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
     }
     return worst;  // beyond the Huber scale: the robust optimum is not the least-squares one
   };
-  if (far) {
-    r = BundleAdjustMetric(cameras, p->X3, p->obs, bo);
+  {
+    std::optional<MetricBundleResult> b = adjust(cameras, p->X3, far ? bo : robust);
+    if (!b) return {std::nullopt, failure};
+    r = *std::move(b);
     initial_rms = r.initial_rms, iterations = r.iterations;
-    if (errors(r) > robust.huber_delta) {
-      robust.initial_distortion = r.distortion;
-      r = BundleAdjustMetric(r.Cameras(), r.points, p->obs, robust);
-      iterations += r.iterations;
-    }
-  } else {
-    r = BundleAdjustMetric(cameras, p->X3, p->obs, robust);
-    initial_rms = r.initial_rms, iterations = r.iterations;
+  }
+  if (far && errors(r) > robust.huber_delta) {
+    robust.initial_distortion = r.distortion;
+    std::optional<MetricBundleResult> b = adjust(r.Cameras(), r.points, robust);
+    if (!b) return {std::nullopt, failure};
+    r = *std::move(b);
+    iterations += r.iterations;
   }
   errors(r);
   // Views placed wrong by the start (a projective frame bent along a weakly connected chain of
@@ -454,15 +463,17 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
     int moved = 0;
     if (const auto start = ReRegisterMisplacedViews(r, p->obs, err, threshold, &moved)) {
       robust.initial_distortion = r.distortion;
-      MetricBundleResult again = BundleAdjustMetric(start->first, start->second, p->obs, robust);
-      const std::vector<double> old_err = err;
-      errors(again);
-      if (beyond() < before) {
-        iterations += again.iterations;
-        r = std::move(again);
-        p->reregistered += moved;
-      } else {
-        err = old_err;
+      // Kept only if it fits more observations (a start that cannot be adjusted does not).
+      if (std::optional<MetricBundleResult> again = adjust(start->first, start->second, robust)) {
+        const std::vector<double> old_err = err;
+        errors(*again);
+        if (beyond() < before) {
+          iterations += again->iterations;
+          r = *std::move(again);
+          p->reregistered += moved;
+        } else {
+          err = old_err;
+        }
       }
     }
   }
@@ -498,15 +509,16 @@ MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBun
     // Least squares from the robust optimum (the unobserved points of dropped tracks stay put).
     MetricBundleOptions plain = bo;
     plain.initial_distortion = r.distortion;
-    MetricBundleResult polished = BundleAdjustMetric(r.Cameras(), r.points, p->obs, plain);
-    polished.iterations += iterations;
-    r = std::move(polished);
+    std::optional<MetricBundleResult> polished = adjust(r.Cameras(), r.points, plain);
+    if (!polished) return {std::nullopt, failure};
+    polished->iterations += iterations;
+    r = *std::move(polished);
   } else {
     r.iterations = iterations;
   }
   r.initial_rms = initial_rms;
   NormalizeDepthSign(&r, p->obs);
-  return r;
+  return {std::move(r), {}};
 }
 
 std::vector<Observation> KeptObservations(const MetricProblem& p,
@@ -537,7 +549,13 @@ MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dL
   out.problem = CarriedProblem(fit.ba, Ps, X, observations);
   MetricBundleOptions bo = fit.options;
   bo.initial_distortion = fit.ba.distortion;
-  out.ba = RobustMetricFit(fit.ba.Cameras(), bo, outlier_threshold, &out.problem);
+  MetricBundleAttempt a = RobustMetricFit(fit.ba.Cameras(), bo, outlier_threshold, &out.problem);
+  if (!a.result) {
+    out.valid = false;
+    out.failure = std::move(a.failure);
+    return out;
+  }
+  out.ba = *std::move(a.result);
   out.valid = Rejection(out.ba, out.problem.obs).empty();
   return out;
 }
@@ -584,13 +602,13 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
     f.options = general;
     f.rung = "general";
     if (f.problem.obs.empty()) continue;
-    try {
-      f.ba =
-          RobustMetricFit(starts[h].cameras, first, screen ? 0.0 : outlier_threshold, &f.problem);
-    } catch (const std::invalid_argument& e) {
-      (*notes)[h] = e.what();
+    MetricBundleAttempt a =
+        RobustMetricFit(starts[h].cameras, first, screen ? 0.0 : outlier_threshold, &f.problem);
+    if (!a.result) {
+      f.failure = (*notes)[h] = a.failure;
       continue;
     }
+    f.ba = *std::move(a.result);
     (*notes)[h] =
         "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) + OutlierNote(f.problem);
     const std::string why = Rejection(f.ba, f.problem.obs);
@@ -633,23 +651,27 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
       const int done = f.ba.iterations;
       (*notes)[order[k]] =
           "screened " + (*notes)[order[k]] + " in " + std::to_string(done) + " iterations";
-      try {
-        // A screened fit still beyond the outlier threshold goes to convergence on the screening
-        // set first: carried from there, the other tracks land far off (castle-P30: 35.7 px after
-        // the screening iterations, then 10⁹ px). Not when it is already close: converged on the
-        // screening set alone, close fits of the 10-view benchmark trials then carried to a
-        // state with half the observations behind (2 of 100 trials).
-        if (outlier_threshold > 0.0 && f.ba.final_rms > outlier_threshold) {
-          MetricBundleOptions to_convergence = general;
-          to_convergence.initial_distortion = f.ba.distortion;
-          MetricProblem p = f.problem;
-          MetricBundleResult b = RobustMetricFit(f.ba.Cameras(), to_convergence, 0.0, &p);
-          if (Rejection(b, p.obs).empty()) f.ba = std::move(b);
+      // A screened fit still beyond the outlier threshold goes to convergence on the screening
+      // set first: carried from there, the other tracks land far off (castle-P30: 35.7 px after
+      // the screening iterations, then 10⁹ px). Not when it is already close: converged on the
+      // screening set alone, close fits of the 10-view benchmark trials then carried to a state
+      // with half the observations behind (2 of 100 trials).
+      if (outlier_threshold > 0.0 && f.ba.final_rms > outlier_threshold) {
+        MetricBundleOptions to_convergence = general;
+        to_convergence.initial_distortion = f.ba.distortion;
+        MetricProblem p = f.problem;
+        MetricBundleAttempt b = RobustMetricFit(f.ba.Cameras(), to_convergence, 0.0, &p);
+        if (!b.result) {
+          f.valid = false;
+          f.failure = b.failure;
+          (*notes)[order[k]] += ", then " + b.failure;
+          continue;
         }
-        f = RefitOn(f, Ps, Xs, obs_s, outlier_threshold);
-      } catch (const std::invalid_argument& e) {
-        f.valid = false;
-        (*notes)[order[k]] += std::string(", then ") + e.what();
+        if (Rejection(*b.result, p.obs).empty()) f.ba = *std::move(b.result);
+      }
+      f = RefitOn(f, Ps, Xs, obs_s, outlier_threshold);
+      if (!f.failure.empty()) {
+        (*notes)[order[k]] += ", then " + f.failure;
         continue;
       }
       (*notes)[order[k]] += ", then rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) +
@@ -676,13 +698,14 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
     if (pp) A(0, 2) = (*pp)(0), A(1, 2) = (*pp)(1);
     cams.push_back(ComposeCamera(A, start.ba.R[i], start.ba.t[i]));
   }
-  try {
-    f.ba = BundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);
-    NormalizeDepthSign(&f.ba, f.problem.obs);
-    f.valid = Rejection(f.ba, f.problem.obs).empty();
-  } catch (const std::invalid_argument&) {
-    f.valid = false;
+  MetricBundleAttempt a = TryBundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);
+  if (!a.result) {
+    f.failure = std::move(a.failure);
+    return f;  // not valid
   }
+  f.ba = *std::move(a.result);
+  NormalizeDepthSign(&f.ba, f.problem.obs);
+  f.valid = Rejection(f.ba, f.problem.obs).empty();
   return f;
 }
 

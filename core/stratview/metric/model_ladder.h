@@ -42,6 +42,7 @@ struct MetricFit {
   std::string rung;
   int hypothesis = 0;
   bool valid = false;
+  std::string failure;  // why the adjustment could not run or diverged (then not valid)
 };
 
 struct LadderChoice {
@@ -113,8 +114,9 @@ MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& 
 constexpr double kMaxOutlierFraction = 0.02;
 // The function tolerance of RobustMetricFit's Huber stage.
 constexpr double kRobustFunctionTolerance = 1e-4;
-MetricBundleResult RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
-                                   double threshold, MetricProblem* p);
+// No result (the reason instead) when an adjustment cannot start or diverges.
+MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
+                                    double threshold, MetricProblem* p);
 // A view is misplaced by a fit when its median error exceeds kMisplacedViewFactor times the
 // median over all observations (err[k]: observation k's error under r). Fewer than half the views
 // may be: then each, the one with most points first, is registered again by RANSAC P3P at
@@ -134,8 +136,8 @@ std::vector<Observation> KeptObservations(const MetricProblem& p,
 double TruncatedRms(const MetricFit& f);
 // A fit carried over to another point set (X, observations in the frame of the projective
 // cameras Ps, e.g. all tracks after a subset): its metric cameras and distortion, the points
-// carried by CarriedProblem, then RobustMetricFit under the fit's options. Throws
-// std::invalid_argument when the adjustment does.
+// carried by CarriedProblem, then RobustMetricFit under the fit's options; not valid, with the
+// failure, when that adjustment cannot run or diverges.
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,
                   const std::vector<Observation>& observations, double outlier_threshold);
 // The points of `subset` (indices into X) and their observations, renumbered, appended to

@@ -38,8 +38,11 @@ Hypothesis Build(const Matrix34dList& Ps, const CanonicalNView& can, const Eigen
 // Fixes the similarity's scale: the first two optical centres one unit apart (X′ = X/d, so
 // ℋ′ = ℋ diag(1, 1, 1, 1/d)). Also keeps bundle adjustment well scaled.
 void NormalizeScale(Hypothesis& h) {
-  const double d =
-      (DecomposeCamera(h.cameras[1]).center - DecomposeCamera(h.cameras[0]).center).norm();
+  auto centre = [](const Matrix3x4d& P) {  // of a finite camera (Usable checks)
+    const Eigen::Vector4d c = CameraKernel(P);
+    return Eigen::Vector3d(c.head<3>() / c(3));
+  };
+  const double d = (centre(h.cameras[1]) - centre(h.cameras[0])).norm();
   if (!(d > 0.0) || !std::isfinite(d)) return;
   Eigen::Matrix4d S = Eigen::Matrix4d::Identity();
   S(3, 3) = 1.0 / d;
@@ -76,11 +79,7 @@ void FixReflection(Hypothesis& h, const Vector4dList& X, const std::vector<Obser
 bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>& obs) {
   for (const auto& C : h.cameras)
     if (!C.allFinite() || !IsFiniteCameraUnchecked(C)) return false;
-  try {
-    NormalizeScale(h);
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
+  NormalizeScale(h);
   FixReflection(h, X, obs);
   return true;
 }
@@ -305,12 +304,9 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       s.detail = "every F is skew-symmetric: H∞ = I";
       res.stages.push_back(s);
       // The affine stratum is available: H∞ = I between the first pair fixes π∞.
-      try {
-        const PlaneAtInfinity pr =
-            PlaneAtInfinityFromHomography(Ps[0], Ps[1], Eigen::Matrix3d::Identity(), 1e-3);
-        res.plane_at_infinity = pr.plane.normalized();
-      } catch (const std::invalid_argument&) {
-      }
+      const PlaneAtInfinity pr = PlaneAtInfinityFromHomography(
+          Ps[0], Ps[1], Eigen::Matrix3d::Identity(), std::numeric_limits<double>::max());
+      if (pr.residual <= 1e-3) res.plane_at_infinity = pr.plane.normalized();
       res.unobservable = {"all five intrinsic parameters (H∞ = I gives no constraint on K)",
                           "hence the metric stratum (affine reconstruction only)"};
       return fail(SelfCalibrationStatus::kCritical, "pure translation",
@@ -445,13 +441,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                                       options.near_critical_deg);
     if (axis_spread >= 0.0 && axis_spread < options.near_critical_deg) copt.family_dimension = 2;
     for (size_t k = 0; k < planes.size(); ++k) {
+      std::optional<CalibrationResult> tried = TryCalibrateFromPlane(can, planes[k].first, copt);
       CalibrationResult cal;
-      try {
-        cal = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, planes[k].first),
-                                                copt);
-      } catch (const std::invalid_argument& e) {
-        cal.status = std::string("singular infinity homography: ") + e.what();
-      }
+      if (tried)
+        cal = *std::move(tried);
+      else
+        cal.status = "singular infinity homography: the plane passes through an optical centre";
       if (k == 0 ||
           (cal.best >= 0 && (res.calibration.best < 0 ||
                              cal.candidates[cal.best].residual <
@@ -721,19 +716,16 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     bool on_all = !subsampled;
     if (subsampled && fit.valid) {
       // The chosen model on every track, the gate again on all tracks.
-      try {
-        MetricFit all = RefitOn(fit, Ps, X, observations, tau);
-        if (all.valid) {
-          fit = std::move(all);
-          on_all = true;
-          final_limit = options.max_metric_rms_ratio *
-                            ReprojectionRms(Ps, X, KeptObservations(fit.problem, observations)) +
-                        1e-3;
-          res.stages.back().values.push_back({"rms (all tracks)", fit.ba.final_rms});
-        }
-      } catch (const std::invalid_argument& e) {
-        res.stages.back().detail +=
-            std::string("; final adjustment on all tracks failed: ") + e.what();
+      MetricFit all = RefitOn(fit, Ps, X, observations, tau);
+      if (all.valid) {
+        fit = std::move(all);
+        on_all = true;
+        final_limit = options.max_metric_rms_ratio *
+                          ReprojectionRms(Ps, X, KeptObservations(fit.problem, observations)) +
+                      1e-3;
+        res.stages.back().values.push_back({"rms (all tracks)", fit.ba.final_rms});
+      } else if (!all.failure.empty()) {
+        res.stages.back().detail += "; final adjustment on all tracks failed: " + all.failure;
       }
     }
     if (fit.problem.map.size() != X.size()) {

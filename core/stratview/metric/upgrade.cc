@@ -87,6 +87,15 @@ std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const CanonicalNView&
   return H;
 }
 
+std::optional<CalibrationResult> TryCalibrateFromPlane(const CanonicalNView& c,
+                                                       const Eigen::Vector3d& v,
+                                                       const CalibrationOptions& options) {
+  const std::vector<Eigen::Matrix3d> H = InfinityHomographiesFromFirst(c, v);
+  for (const auto& h : H)
+    if (!IsNonSingularHomography(h)) return std::nullopt;
+  return CalibrateFromInfinityHomographies(H, options);
+}
+
 Eigen::Matrix4d UpgradeHomography(const CanonicalNView& c, const Eigen::Vector3d& v,
                                   const Eigen::Matrix3d& A) {
   Eigen::Matrix4d TP = Eigen::Matrix4d::Identity();
@@ -234,13 +243,9 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     // caller for noisy data: a 1e-3 relative residual is a noise-free criterion).
     CalibrationOptions copt;
     copt.max_residual = 1e6;
-    CalibrationResult cal;
-    try {
-      cal = CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v), copt);
-    } catch (const std::invalid_argument&) {
-      continue;  // a singular H∞: v is the plane through a centre, not the plane at infinity
-    }
-    if (cal.best < 0) continue;
+    // None: a singular H∞ — v is a plane through a centre, not the plane at infinity.
+    const std::optional<CalibrationResult> cal = TryCalibrateFromPlane(can, v, copt);
+    if (!cal || cal->best < 0) continue;
     if (!equal_moduli(v, screen)) {
       ++best.starts_unequal_moduli;
       continue;
@@ -276,13 +281,8 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     auto admissible = [&](const Eigen::Vector3d& v) {
       CalibrationOptions copt;
       copt.max_residual = 1e6;
-      try {
-        return CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, v), copt)
-                       .best >= 0 &&
-               equal_moduli(v, all);
-      } catch (const std::invalid_argument&) {
-        return false;
-      }
+      const std::optional<CalibrationResult> cal = TryCalibrateFromPlane(can, v, copt);
+      return cal && cal->best >= 0 && equal_moduli(v, all);
     };
     for (Local l : found) {
       if (static_cast<int>(refined.size()) >= 4 * options.max_candidates) break;

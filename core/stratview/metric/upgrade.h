@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,11 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
 // the similarity): metric cameras P_i ℋ.
 std::vector<Eigen::Matrix3d> InfinityHomographiesFromFirst(const CanonicalNView& canonical,
                                                            const Eigen::Vector3d& v);
+// CalibrateFromInfinityHomographies of those H∞1i; none when one is singular (the plane passes
+// through an optical centre — legal for a candidate plane, not the plane at infinity).
+std::optional<CalibrationResult> TryCalibrateFromPlane(const CanonicalNView& canonical,
+                                                       const Eigen::Vector3d& v,
+                                                       const CalibrationOptions& options);
 Eigen::Matrix4d UpgradeHomography(const CanonicalNView& canonical, const Eigen::Vector3d& v,
                                   const Eigen::Matrix3d& A);
 

@@ -150,13 +150,9 @@ void InvariantIndex::Build() {
   auto add = [&](size_t mi, const auto& g, const auto& pts) {
     std::remove_cv_t<std::remove_reference_t<decltype(pts)>> sub;
     for (int i : g) sub.push_back(pts[static_cast<size_t>(i)]);
-    Eigen::VectorXd c;
-    try {
-      c = GroupCode(sub, m.code_level, &order);
-    } catch (const std::invalid_argument&) {
-      return;  // degenerate group (collinear / coplanar points): no code
-    }
-    for (int d = 0; d < m.dims; ++d) raw.push_back(static_cast<float>(c(d)));
+    const std::optional<Eigen::VectorXd> c = TryGroupCode(sub, m.code_level, &order);
+    if (!c) return;  // degenerate group (collinear / coplanar points): no code
+    for (int d = 0; d < m.dims; ++d) raw.push_back(static_cast<float>((*c)(d)));
     Entry e{static_cast<std::uint32_t>(mi), {}};
     for (int k = 0; k < m.gsize; ++k)
       e.p[static_cast<size_t>(k)] =
@@ -261,14 +257,10 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       for (const auto& x : sub) r2 = std::max(r2, (x - sub[0]).squaredNorm());
       sigma = std::sqrt(sigma * sigma + o.affine_deviation * o.affine_deviation * r2);
     }
-    CodeBox b;
-    try {
-      b = PlaneBox(sub, m.code_level, sigma, o.tolerance_sigmas,
-                   &order);  // and the canonical labelling
-    } catch (const std::invalid_argument&) {
-      return;
-    }
-    m.CastGroup(b, g, order, o, votes, hits, r);
+    const std::optional<CodeBox> b =
+        TryPlaneBox(sub, m.code_level, sigma, o.tolerance_sigmas, &order);  // and the labelling
+    if (!b) return;  // a degenerate group: no code
+    m.CastGroup(*b, g, order, o, votes, hits, r);
   };
   if (m.gsize == 5)
     for (const auto& g : Groups(q, qn)) cast(g);

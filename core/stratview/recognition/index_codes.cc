@@ -35,10 +35,6 @@ std::uint64_t Fnv1a(const char* data, size_t n) {
   return h;
 }
 
-double Area2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  return std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-}
-
 double Volume6(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                const Eigen::Vector3d& d) {
   return std::abs((b - a).dot((c - a).cross(d - a)));
@@ -74,16 +70,20 @@ Vector3dList Whitened(const Vector3dList& p) {
 }
 
 // The values the space code of six homogeneous points sorts (projective: any frame;
-// affine/similarity: finite), in the points' order, and the canonical labelling.
-std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vector<int>* order) {
+// affine/similarity: finite), in the points' order, and the canonical labelling; none for a
+// degenerate group (not in general position, or a point at infinity for a finite code).
+std::optional<std::vector<double>> TrySpaceValues(const Vector4dList& X, Stratum level,
+                                                  std::vector<int>* order) {
+  STRATVIEW_CHECK(X.size() == 6, "a space group has 6 points, got " << X.size());
   std::array<double, 6> share{};
   std::vector<double> v;
   if (level == Stratum::projective) {
-    const Eigen::Matrix<double, 15, 1> j = SixPointLinePencilJ(X);
+    const std::optional<Eigen::Matrix<double, 15, 1>> j = TrySixPointLinePencilJ(X);
+    if (!j) return std::nullopt;
     int n = 0;
     for (int a = 0; a < 6; ++a)
       for (int b = a + 1; b < 6; ++b) {
-        const double t = std::log(j(n++) - 27.0 / 4.0 + 1.0);
+        const double t = std::log((*j)(n++) - 27.0 / 4.0 + 1.0);
         v.push_back(t);
         share[static_cast<size_t>(a)] += t;
         share[static_cast<size_t>(b)] += t;
@@ -92,8 +92,7 @@ std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vecto
     std::array<Eigen::Vector3d, 6> p;
     for (int k = 0; k < 6; ++k) {
       const auto& x = X[static_cast<size_t>(k)];
-      STRATVIEW_CHECK(std::abs(x(3)) > 1e-12 * x.norm(),
-                      "an affine or similarity code needs finite points");
+      if (!x.allFinite() || !(std::abs(x(3)) > 1e-12 * x.norm())) return std::nullopt;
       p[static_cast<size_t>(k)] = x.head<3>() / x(3);
     }
     double total = 0;
@@ -115,16 +114,12 @@ std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vecto
           total += dd;
         }
       }
-    STRATVIEW_CHECK(std::isfinite(total) && total > 0,
-                    "degenerate group (all points coincide or are coplanar)");
+    if (!(std::isfinite(total) && total > 0)) return std::nullopt;  // all coincide / coplanar
     for (double& x : v) x /= total;
+    // Four coplanar points make one volume vanish: unstable (like the projective case).
+    if (level == Stratum::affine && !(*std::min_element(v.begin(), v.end()) > 1e-6))
+      return std::nullopt;
   }
-  if (level == Stratum::affine)
-    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6,
-                    "degenerate group: four of the six points are coplanar");
-  STRATVIEW_CHECK(
-      static_cast<int>(v.size()) == InvariantIndex::CodeDimension(level, IndexKind::space),
-      "internal: space code size");
   ShareOrder(share, order);
   return v;
 }
@@ -139,72 +134,130 @@ Eigen::VectorXd Sorted(std::vector<double> v) {
 }
 
 Eigen::VectorXd SpaceCode(const Vector4dList& X, Stratum level, std::vector<int>* order) {
-  return Sorted(SpaceValues(X, level, order));
+  for (const auto& x : X) CheckFinite(x, "point");
+  std::optional<std::vector<double>> v = TrySpaceValues(X, level, order);
+  STRATVIEW_CHECK(v.has_value(),
+                  "degenerate group: "
+                      << (level == Stratum::projective
+                              ? "the six points are not in general position (three collinear or "
+                                "four coplanar)"
+                          : level == Stratum::affine
+                              ? "four of the six points are coplanar (or one is at infinity)"
+                              : "all points coincide (or one is at infinity)"));
+  return Sorted(*std::move(v));
 }
 
-// The gradients of PlaneValues (unsorted) of N = 5 or 6 points with respect to their 2N
-// coordinates, by automatic differentiation (ceres::Jet), one row per value in PlaneValues'
-// order. Projective: per five-point subset (the point left out 0…5; N = 5: the only one), per
-// base point b of the subset, log(j(λ) − 27/4 + 1) with λ = |b c a||b d e| / (|b c e||b d a|)
-// the cross ratio of the pencil at b (a, e, c, d the other four in order) and j(λ) = (λ² − λ +
-// 1)³ / (λ²(λ − 1)²); λ is unchanged by a similarity of the points and by scaling their
-// homogeneous vectors, so the conditioning SymmetricFivePointInvariants applies first is left
-// out. Affine: the triangle areas (i < j < k) over their sum; similarity: the distances (i < j)
-// over their sum. Tested against finite differences; one pass instead of 4N evaluations.
-template <int N>
-Eigen::MatrixXd PlaneValueGradients(const Vector2dList& f, Stratum level) {
-  using J = ceres::Jet<double, 2 * N>;
-  std::array<std::array<J, 3>, N> p;
-  for (int k = 0; k < N; ++k)
-    p[static_cast<size_t>(k)] = {J(f[static_cast<size_t>(k)].x(), 2 * k),
-                                 J(f[static_cast<size_t>(k)].y(), 2 * k + 1), J(1.0)};
-  auto det = [&](int a, int b, int c) {
-    const auto &u = p[static_cast<size_t>(a)], &v = p[static_cast<size_t>(b)],
-               &w = p[static_cast<size_t>(c)];
-    return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-           u[2] * (v[0] * w[1] - v[1] * w[0]);
+// The scalar part of a double or of a ceres::Jet.
+inline double ValueOf(double x) { return x; }
+template <typename T, int N>
+double ValueOf(const ceres::Jet<T, N>& x) {
+  return x.a;
+}
+
+// The values the code of n = 5 or 6 points p = (x, y) sorts, in the points' order: T = double
+// for the code, ceres::Jet for its gradients (one implementation of both). Projective: per
+// five-point subset (the point left out 0…5; n = 5: the only one), per base point b of the
+// subset, log(j(λ) − 27/4 + 1) with λ = |b c a||b d e| / (|b c e||b d a|) the cross ratio of the
+// pencil of lines from b to the other four (a, e, c, d in order; eq. 13 with brackets through the
+// base) and j(λ) = (λ² − λ + 1)³ / (λ²(λ − 1)²) — λ is unchanged by a similarity of the points,
+// so no conditioning is needed; affine: every triangle's area (i < j < k) over their sum;
+// similarity: every distance (i < j) over their sum. `share`, if given, receives each point's
+// share of the values (before the division by the sum) for the canonical labelling. No degeneracy
+// checks (PlaneGroupDegenerate).
+template <typename T>
+std::vector<T> PlaneValuesOf(const std::vector<std::array<T, 2>>& p, Stratum level,
+                             std::array<double, 6>* share) {
+  using std::abs;
+  using std::log;
+  using std::sqrt;
+  const int n = static_cast<int>(p.size());
+  auto at = [&](int i) -> const std::array<T, 2>& { return p[static_cast<size_t>(i)]; };
+  auto det = [&](int a, int b, int c) {  // |a b c| of the points (x, y, 1)
+    return (at(b)[0] - at(a)[0]) * (at(c)[1] - at(a)[1]) -
+           (at(b)[1] - at(a)[1]) * (at(c)[0] - at(a)[0]);
   };
-  std::vector<J> v;
+  auto add_share = [&](int i, const T& x) {
+    if (share) (*share)[static_cast<size_t>(i)] += ValueOf(x);
+  };
+  std::vector<T> v;
   if (level == Stratum::projective) {
-    for (int out = N == 6 ? 0 : -1; out < (N == 6 ? 6 : 0); ++out) {
+    for (int out = n == 6 ? 0 : -1; out < (n == 6 ? 6 : 0); ++out) {
       std::array<int, 5> id{};
-      for (int i = 0, k = 0; i < N; ++i)
+      for (int i = 0, k = 0; i < n; ++i)
         if (i != out) id[static_cast<size_t>(k++)] = i;
       for (int base = 0; base < 5; ++base) {
         std::array<int, 4> o{};
-        for (int k = 0, n = 0; k < 5; ++k)
-          if (k != base) o[static_cast<size_t>(n++)] = id[static_cast<size_t>(k)];
+        for (int k = 0, m = 0; k < 5; ++k)
+          if (k != base) o[static_cast<size_t>(m++)] = id[static_cast<size_t>(k)];
         const int b = id[static_cast<size_t>(base)];
-        const J l =
+        const T l =
             det(b, o[2], o[0]) * det(b, o[3], o[1]) / (det(b, o[2], o[1]) * det(b, o[3], o[0]));
-        const J q = l * l - l + 1.0;
+        const T q = l * l - l + 1.0;
         v.push_back(log(q * q * q / (l * l * (l - 1.0) * (l - 1.0)) - 27.0 / 4.0 + 1.0));
+        add_share(b, v.back());
       }
     }
-  } else {
-    J total(0.0);
-    for (int i = 0; i < N; ++i)
-      for (int j = i + 1; j < N; ++j) {
-        if (level == Stratum::affine) {
-          for (int k = j + 1; k < N; ++k) {
-            v.push_back(abs(det(i, j, k)));  // twice the area (the last coordinates are 1)
-            total += v.back();
-          }
-        } else {
-          const J dx = p[static_cast<size_t>(i)][0] - p[static_cast<size_t>(j)][0];
-          const J dy = p[static_cast<size_t>(i)][1] - p[static_cast<size_t>(j)][1];
-          v.push_back(sqrt(dx * dx + dy * dy));
+    return v;
+  }
+  T total(0.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      if (level == Stratum::affine) {
+        for (int k = j + 1; k < n; ++k) {
+          v.push_back(abs(det(i, j, k)));  // twice the area
+          for (int w : {i, j, k}) add_share(w, v.back());
           total += v.back();
         }
+      } else {
+        const T dx = at(i)[0] - at(j)[0], dy = at(i)[1] - at(j)[1];
+        v.push_back(sqrt(dx * dx + dy * dy));
+        for (int w : {i, j}) add_share(w, v.back());
+        total += v.back();
       }
-    for (J& x : v) x /= total;
+    }
+  for (T& x : v) x /= total;
+  return v;
+}
+
+// Whether three points of a five-point subset of five or six plane points are collinear (after
+// Hartley conditioning, a bracket below 1e-10 of the subset's largest — as the five-point
+// invariants test): the projective code is then undefined.
+bool CollinearInSomeFive(const Vector2dList& f) {
+  const int n = static_cast<int>(f.size());
+  for (int out = n == 6 ? 0 : -1; out < (n == 6 ? 6 : 0); ++out) {
+    Eigen::Matrix<double, 3, 5> h;
+    for (int i = 0, k = 0; i < n; ++i)
+      if (i != out) h.col(k++) = f[static_cast<size_t>(i)].homogeneous();
+    const Eigen::MatrixXd M = ConditionHomogeneous(h);
+    std::array<double, 10> d{};
+    int t = 0;
+    for (int i = 0; i < 5; ++i)
+      for (int j = i + 1; j < 5; ++j)
+        for (int k = j + 1; k < 5; ++k) {
+          Eigen::Matrix3d S;
+          S << M.col(i), M.col(j), M.col(k);
+          d[static_cast<size_t>(t++)] = std::abs(S.determinant());
+        }
+    const double largest = *std::max_element(d.begin(), d.end());
+    for (double x : d)
+      if (!(x > 1e-10 * largest)) return true;
   }
+  return false;
+}
+
+// The gradients of the plane values (PlaneValuesOf, unsorted) of N = 5 or 6 points with respect
+// to their 2N coordinates, by automatic differentiation (ceres::Jet), one row per value; NaN rows
+// where a value is not differentiable. One pass instead of 4N evaluations.
+template <int N>
+Eigen::MatrixXd PlaneValueGradients(const Vector2dList& f, Stratum level) {
+  using J = ceres::Jet<double, 2 * N>;
+  std::vector<std::array<J, 2>> p;
+  for (int k = 0; k < N; ++k)
+    p.push_back(
+        {J(f[static_cast<size_t>(k)].x(), 2 * k), J(f[static_cast<size_t>(k)].y(), 2 * k + 1)});
+  const std::vector<J> v = PlaneValuesOf(p, level, nullptr);
   Eigen::MatrixXd g(static_cast<Eigen::Index>(v.size()), 2 * N);
-  for (size_t r = 0; r < v.size(); ++r) {
-    STRATVIEW_CHECK(v[r].v.allFinite(),
-                    "the invariant is not differentiable at this input (degenerate group)");
-    g.row(static_cast<Eigen::Index>(r)) = v[r].v.transpose();
-  }
+  for (size_t r = 0; r < v.size(); ++r) g.row(static_cast<Eigen::Index>(r)) = v[r].v.transpose();
   return g;
 }
 
@@ -275,71 +328,35 @@ int InvariantIndex::CodeDimension(Stratum level, IndexKind kind, int group) {
 
 namespace index_internal {
 
-// The values the code of five or six points sorts, in the points' order, and the canonical
-// labelling (the points by their share of the values). Projective: for every point and every 4
-// of the others, the j-invariant of the pencil of lines from it to them (five points: one per
-// point; six: the five-point j's of each of the six five-point subsets), as log(j − 27/4 + 1);
-// affine: every triangle's area over their sum; similarity: every distance over their sum.
-std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vector<int>* order) {
+std::optional<std::vector<double>> TryPlaneValues(const Vector2dList& f, Stratum level,
+                                                  std::vector<int>* order) {
   const int n = static_cast<int>(f.size());
   STRATVIEW_CHECK(n == 5 || n == 6, "a group has 5 or 6 points, got " << n);
   InvariantIndex::CodeDimension(level);  // a valid level
-  std::vector<double> v;
+  for (const auto& x : f)
+    if (!x.allFinite()) return std::nullopt;
+  if (level == Stratum::projective && CollinearInSomeFive(f)) return std::nullopt;
+  std::vector<std::array<double, 2>> p;
+  for (const auto& x : f) p.push_back({x.x(), x.y()});
   std::array<double, 6> share{};
-  if (level == Stratum::projective) {
-    for (int out = n == 6 ? 0 : -1; out < (n == 6 ? 6 : 0); ++out) {  // the five-point subsets
-      Vector3dList h;
-      std::array<int, 5> id{};
-      for (int i = 0, k = 0; i < n; ++i)
-        if (i != out) {
-          id[static_cast<size_t>(k++)] = i;
-          h.push_back(f[static_cast<size_t>(i)].homogeneous());
-        }
-      const SymmetricFiveInvariants s = SymmetricFivePointInvariants(h);
-      std::array<double, 5> t{};
-      for (int k = 0; k < 5; ++k)
-        t[static_cast<size_t>(s.order[static_cast<size_t>(k)])] =
-            std::log(s.j(k) - 27.0 / 4.0 + 1.0);
-      for (int k = 0; k < 5; ++k) {
-        v.push_back(t[static_cast<size_t>(k)]);
-        share[static_cast<size_t>(id[static_cast<size_t>(k)])] += t[static_cast<size_t>(k)];
-      }
-      if (n == 5 && order)
-        order->assign(s.order.begin(), s.order.end());  // as format 1 and 2 label
-    }
-    if (n == 6) ShareOrder(share, order);
-    return v;
-  }
-  double total = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      if (level == Stratum::affine) {
-        for (int k = j + 1; k < n; ++k) {
-          const double a = Area2(f[i], f[j], f[k]);
-          v.push_back(a);
-          share[i] += a;
-          share[j] += a;
-          share[k] += a;
-          total += a;
-        }
-      } else {
-        const double d = (f[i] - f[j]).norm();
-        v.push_back(d);
-        share[i] += d;
-        share[j] += d;
-        total += d;
-      }
-    }
-  STRATVIEW_CHECK(std::isfinite(total) && total > 0,
-                  "degenerate group (all points coincide or are collinear)");
-  for (double& x : v) x /= total;
-  if (level == Stratum::affine) {
-    // Three collinear points make one area vanish: unstable (like the projective case).
-    STRATVIEW_CHECK(*std::min_element(v.begin(), v.end()) > 1e-6,
-                    "degenerate group: three of the points are collinear");
-  }
+  std::vector<double> v = PlaneValuesOf(p, level, &share);
+  for (double x : v)
+    if (!std::isfinite(x)) return std::nullopt;  // all points coincide (or collinear: affine)
+  // Three collinear points make one area vanish: unstable (like the projective case).
+  if (level == Stratum::affine && !(*std::min_element(v.begin(), v.end()) > 1e-6))
+    return std::nullopt;
   ShareOrder(share, order, static_cast<size_t>(n));
   return v;
+}
+
+std::vector<double> PlaneValues(const Vector2dList& f, Stratum level, std::vector<int>* order) {
+  for (const auto& x : f) CheckFinite(x, "point");
+  std::optional<std::vector<double>> v = TryPlaneValues(f, level, order);
+  STRATVIEW_CHECK(
+      v.has_value(),
+      "degenerate group: " << (level == Stratum::similarity ? "all points coincide"
+                                                            : "three of the points are collinear"));
+  return *std::move(v);
 }
 
 Eigen::VectorXd FlatPoints(const Vector2dList& f) {
@@ -355,16 +372,35 @@ Vector2dList UnflatPoints(const Eigen::VectorXd& v) {
 }
 
 // The box a plane group casts (GroupCodeBox) with its canonical labelling: the values' variances
-// from their gradients (automatic differentiation; the box needs no covariances).
-CodeBox PlaneBox(const Vector2dList& f, Stratum level, double sigma, double sigmas,
-                 std::vector<int>* order) {
-  for (const auto& x : f) CheckFinite(x, "point");
-  Uncertain raw;
-  raw.value = AsVector(PlaneValues(f, level, order));  // and the degeneracy checks
+// from their gradients (automatic differentiation; the box needs no covariances). None for a
+// degenerate group (no code, or one not differentiable there: two points coincide).
+std::optional<CodeBox> TryPlaneBox(const Vector2dList& f, Stratum level, double sigma,
+                                   double sigmas, std::vector<int>* order) {
+  const std::optional<std::vector<double>> v = TryPlaneValues(f, level, order);
+  if (!v) return std::nullopt;
   const Eigen::MatrixXd g =
       f.size() == 6 ? PlaneValueGradients<6>(f, level) : PlaneValueGradients<5>(f, level);
+  if (!g.allFinite()) return std::nullopt;
+  Uncertain raw;
+  raw.value = AsVector(*v);
   raw.covariance = (sigma * sigma * g.rowwise().squaredNorm()).asDiagonal();
   return SortedBox(raw, sigmas);
+}
+
+std::optional<Eigen::VectorXd> TryGroupCode(const Vector2dList& f, Stratum level,
+                                            std::vector<int>* order) {
+  std::optional<std::vector<double>> v = TryPlaneValues(f, level, order);
+  if (!v) return std::nullopt;
+  return Sorted(*std::move(v));
+}
+
+std::optional<Eigen::VectorXd> TryGroupCode(const Vector3dList& f, Stratum level,
+                                            std::vector<int>* order) {
+  Vector4dList X;
+  for (const auto& p : f) X.push_back(p.homogeneous());
+  std::optional<std::vector<double>> v = TrySpaceValues(X, level, order);
+  if (!v) return std::nullopt;
+  return Sorted(*std::move(v));
 }
 
 }  // namespace index_internal
@@ -418,7 +454,11 @@ CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, do
                   "a group has 5 or 6 points, got " << five.size());
   STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
                   "sigma and the box half-width in sigmas must be positive");
-  return PlaneBox(five, level, sigma, sigmas, nullptr);
+  PlaneValues(five, level, nullptr);  // the clear errors: non-finite points, degenerate groups
+  const std::optional<CodeBox> b = TryPlaneBox(five, level, sigma, sigmas, nullptr);
+  STRATVIEW_CHECK(b.has_value(),
+                  "the invariant is not differentiable at this input (two points coincide)");
+  return *b;
 }
 
 Uncertain InvariantIndex::GroupCodeWithCovariance(const Vector3dList& six, Stratum level,

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -83,14 +84,27 @@ std::vector<std::array<int, G>> NearestGroups(const std::vector<Point>& pts, int
 
 // Affine normalisation of 3D points: centroid to the origin, second moments to the identity.
 Vector3dList Whitened(const Vector3dList& p);
-// The values a space code sorts, in the points' order, and the canonical labelling (order).
-std::vector<double> SpaceValues(const Vector4dList& X, Stratum level, std::vector<int>* order);
+// The values a space code sorts, in the points' order, and the canonical labelling (order); none
+// for a degenerate group.
+std::optional<std::vector<double>> TrySpaceValues(const Vector4dList& X, Stratum level,
+                                                  std::vector<int>* order);
 Eigen::VectorXd AsVector(const std::vector<double>& v);
 // The box of the sorted code from the values' intervals x_i ± k σ_i.
 CodeBox SortedBox(const Uncertain& raw, double sigmas);
-// The code box of five or six plane points with isotropic noise σ (and their labelling).
-CodeBox PlaneBox(const Vector2dList& f, Stratum level, double sigma, double sigmas,
-                 std::vector<int>* order);
+// The values a plane code of five or six points sorts, in the points' order, and the canonical
+// labelling (the points by their share of the values); none for a degenerate group.
+std::optional<std::vector<double>> TryPlaneValues(const Vector2dList& f, Stratum level,
+                                                  std::vector<int>* order);
+// The code of a plane group of five or six points, or of a space group of six, and its
+// labelling (InvariantIndex::GroupCode); none for a degenerate group.
+std::optional<Eigen::VectorXd> TryGroupCode(const Vector2dList& f, Stratum level,
+                                            std::vector<int>* order);
+std::optional<Eigen::VectorXd> TryGroupCode(const Vector3dList& f, Stratum level,
+                                            std::vector<int>* order);
+// The code box of five or six plane points with isotropic noise σ (and their labelling); none for
+// a degenerate group.
+std::optional<CodeBox> TryPlaneBox(const Vector2dList& f, Stratum level, double sigma,
+                                   double sigmas, std::vector<int>* order);
 
 // Uniform grid over 2D points for nearest-neighbour look-ups within a radius.
 class PointGrid {

@@ -153,28 +153,26 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
       x.segment<2>(2 * static_cast<Eigen::Index>(k)) =
           sq.observations[static_cast<size_t>(vs[k])][static_cast<size_t>(i)];
     }
-    try {
-      const Eigen::Vector4d X0 = TriangulatePointUnchecked(Ps, [&] {
-        Vector3dList xs;
-        for (size_t k = 0; k < nv; ++k)
-          xs.push_back(x.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
-        return xs;
-      }());
-      const Uncertain u = PropagateCovariance(
-          [&](const Eigen::VectorXd& v) {
-            Vector3dList xs;
-            for (size_t k = 0; k < nv; ++k)
-              xs.push_back(v.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
-            Eigen::Vector4d X = TriangulatePointUnchecked(Ps, xs);
-            if (X.dot(X0) < 0) X = -X;  // one sign, so the numeric derivative is continuous
-            return Eigen::VectorXd(X);
-          },
-          x, IsotropicCovariance(static_cast<int>(x.size()), m.options.sigma));
-      tri[static_cast<size_t>(i)] = u.value;
-      tri_cov[static_cast<size_t>(i)] = u.covariance;
-      tri_ok[static_cast<size_t>(i)] = 1;
-    } catch (const std::invalid_argument&) {
-    }
+    Vector3dList xs0;
+    for (size_t k = 0; k < nv; ++k)
+      xs0.push_back(x.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
+    const std::optional<Eigen::Vector4d> X0 = TryTriangulatePoint(Ps, xs0);
+    if (!X0) continue;  // the rays do not determine the point (on a baseline)
+    const std::optional<Uncertain> u = TryPropagateCovariance(
+        [&](const Eigen::VectorXd& v) {
+          Vector3dList xs;
+          for (size_t k = 0; k < nv; ++k)
+            xs.push_back(v.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
+          const std::optional<Eigen::Vector4d> X = TryTriangulatePoint(Ps, xs);
+          if (!X) return Eigen::VectorXd::Constant(4, std::nan("")).eval();
+          // One sign, so the numeric derivative is continuous.
+          return Eigen::VectorXd(X->dot(*X0) < 0 ? Eigen::Vector4d(-*X) : *X);
+        },
+        x, IsotropicCovariance(static_cast<int>(x.size()), m.options.sigma));
+    if (!u) continue;
+    tri[static_cast<size_t>(i)] = u->value;
+    tri_cov[static_cast<size_t>(i)] = u->covariance;
+    tri_ok[static_cast<size_t>(i)] = 1;
   }
   Impl::Votes votes;
   std::vector<std::uint32_t> hits;
@@ -196,22 +194,21 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     }
     // The box about the code of the query's points (the covariance of its values is that of
     // their re-triangulation from the observations, whose codes differ from the points' own).
-    CodeBox b;
-    try {
-      const std::vector<double> at = SpaceValues(X, level, &order);
-      Uncertain raw = PropagateCovariance(
-          [&](const Eigen::VectorXd& v) {
-            Vector4dList T;
-            for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
-            return AsVector(SpaceValues(T, level, nullptr));
-          },
-          x, cov);
-      raw.value = AsVector(at);
-      b = SortedBox(raw, o.tolerance_sigmas);
-    } catch (const std::invalid_argument&) {
-      continue;
-    }
-    m.CastGroup(b, g, order, o, votes, hits, r);
+    const std::optional<std::vector<double>> at = TrySpaceValues(X, level, &order);
+    if (!at) continue;  // a degenerate group: no code
+    const int dims = InvariantIndex::CodeDimension(level, IndexKind::space);
+    std::optional<Uncertain> raw = TryPropagateCovariance(
+        [&](const Eigen::VectorXd& v) {
+          Vector4dList T;
+          for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
+          const std::optional<std::vector<double>> values = TrySpaceValues(T, level, nullptr);
+          if (!values) return Eigen::VectorXd::Constant(dims, std::nan("")).eval();
+          return AsVector(*values);
+        },
+        x, cov);
+    if (!raw) continue;  // degenerate next to the query's points
+    raw->value = AsVector(*at);
+    m.CastGroup(SortedBox(*raw, o.tolerance_sigmas), g, order, o, votes, hits, r);
   }
   std::vector<std::uint32_t> models;
   if (!m.ModelsToVerify(votes, o, r, models)) return r;

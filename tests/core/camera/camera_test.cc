@@ -72,6 +72,17 @@ TEST(IsFiniteCamera, IsFalseExactlyWhenTheCentreIsAtInfinity) {
   EXPECT_THROW(OpticalCenter(P), std::invalid_argument);
   EXPECT_THROW(DecomposeCamera(P), std::invalid_argument);
   EXPECT_EQ(ClassifyCamera(P), CameraClass::kGeneralProjective);
+  // FiniteCameraDefect names what CheckFiniteCamera throws for, without throwing.
+  EXPECT_TRUE(FiniteCameraDefect(rng.Camera()).empty());
+  EXPECT_NE(FiniteCameraDefect(P, "view 3").find("view 3 has its optical centre at infinity"),
+            std::string::npos);
+  EXPECT_NE(FiniteCameraDefect(Matrix3x4d::Zero()).find("zero matrix"), std::string::npos);
+  Matrix3x4d rank2 = rng.Camera();
+  rank2.row(2) = rank2.row(0) + rank2.row(1);
+  EXPECT_NE(FiniteCameraDefect(rank2).find("rank < 3"), std::string::npos);
+  Matrix3x4d nan = rng.Camera();
+  nan(1, 1) = std::nan("");
+  EXPECT_NE(FiniteCameraDefect(nan).find("NaN"), std::string::npos);
 }
 
 TEST(KruppaMatrix, RoundTripsThroughIntrinsics) {

@@ -342,6 +342,30 @@ TEST(Uncertainty, FivePointCovarianceMatchesMonteCarlo) {
         << k;
   EXPECT_THROW(PropagateCovariance(f, flat, Eigen::MatrixXd::Identity(3, 3)),
                std::invalid_argument);
+  // The non-throwing form: the same where f is defined, none where it is not (at x or next to
+  // it), and still an error for a bad covariance.
+  const std::optional<Uncertain> t =
+      TryPropagateCovariance(f, flat, IsotropicCovariance(10, sigma));
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->value, u.value);
+  EXPECT_EQ(t->covariance, u.covariance);
+  auto undefined_right_of = [](double edge) {
+    return [edge](const Eigen::VectorXd& v) {
+      return v(0) > edge ? Eigen::VectorXd::Constant(1, std::nan("")).eval()
+                         : Eigen::VectorXd::Constant(1, v(0) * v(0)).eval();
+    };
+  };
+  const Eigen::VectorXd one = Eigen::VectorXd::Constant(1, 1.0);
+  EXPECT_FALSE(TryPropagateCovariance(undefined_right_of(0.5), one, IsotropicCovariance(1, 0.1)));
+  EXPECT_FALSE(TryPropagateCovariance(undefined_right_of(1.0), one, IsotropicCovariance(1, 0.1)));
+  EXPECT_THROW(PropagateCovariance(undefined_right_of(1.0), one, IsotropicCovariance(1, 0.1)),
+               std::invalid_argument);
+  const std::optional<Uncertain> sq =
+      TryPropagateCovariance(undefined_right_of(2.0), one, IsotropicCovariance(1, 0.1));
+  ASSERT_TRUE(sq.has_value());
+  EXPECT_NEAR(sq->covariance(0, 0), 4.0 * 0.01, 1e-9);  // (d x²/dx)² σ²
+  EXPECT_THROW(TryPropagateCovariance(f, flat, Eigen::MatrixXd::Identity(3, 3)),
+               std::invalid_argument);
 }
 
 }  // namespace

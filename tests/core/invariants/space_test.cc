@@ -102,6 +102,28 @@ TEST(SixPoints, DegenerateConfigurationsAreClearErrors) {
   EXPECT_THROW(SixPointInvariants(Vector4dList(X.begin(), X.begin() + 5)), std::invalid_argument);
 }
 
+TEST(SixPoints, TheNonThrowingPencilFormAgreesAndReturnsNoneForDegenerateSets) {
+  Random rng(23);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vector4dList X = RandomPoints(rng, 6);
+    const auto j = TrySixPointLinePencilJ(X);
+    ASSERT_TRUE(j.has_value());
+    EXPECT_EQ(*j, SixPointLinePencilJ(X));
+  }
+  Vector4dList X = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1},
+                    {1, 1, 0, 1}, {0, 0, 1, 1}, {1, 2, 3, 1}};
+  EXPECT_FALSE(TrySixPointLinePencilJ(X).has_value());  // four coplanar
+  EXPECT_THROW(SixPointLinePencilJ(X), std::invalid_argument);
+  X[3] = {2, 0, 0, 1};  // three collinear
+  EXPECT_FALSE(TrySixPointLinePencilJ(X).has_value());
+  X[3] = {std::nan(""), 0, 0, 1};
+  EXPECT_FALSE(TrySixPointLinePencilJ(X).has_value());
+  X[3] = Eigen::Vector4d::Zero();
+  EXPECT_FALSE(TrySixPointLinePencilJ(X).has_value());
+  EXPECT_THROW(TrySixPointLinePencilJ(Vector4dList(X.begin(), X.begin() + 5)),
+               std::invalid_argument);
+}
+
 TEST(FourLines, InvariantVectorUnderHomographiesPointsOrPlanes) {
   Random rng(23);
   for (int t = 0; t < testing::Trials(40); ++t) {

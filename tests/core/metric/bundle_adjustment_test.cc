@@ -226,5 +226,34 @@ TEST(BundleAdjustMetric, RejectsBadInput) {
   }
 }
 
+TEST(TryBundleAdjustMetric, ReportsAnUnusableStartAndThrowsOnlyForBadInput) {
+  Random rng(124);
+  const Scene s = MakeScene(rng, 3, 20, 0.3);
+  // A usable start: the same fit as BundleAdjustMetric.
+  const MetricBundleAttempt ok = TryBundleAdjustMetric(s.P, s.X, s.obs);
+  ASSERT_TRUE(ok.result.has_value()) << ok.failure;
+  EXPECT_TRUE(ok.failure.empty());
+  EXPECT_EQ(ok.result->final_rms, BundleAdjustMetric(s.P, s.X, s.obs).final_rms);
+  // A camera with its centre at infinity, a point not finite: legal data, a reason, no result.
+  Matrix34dList at_infinity = s.P;
+  at_infinity[1].leftCols<3>().col(2) = at_infinity[1].leftCols<3>().col(0);
+  const MetricBundleAttempt a = TryBundleAdjustMetric(at_infinity, s.X, s.obs);
+  EXPECT_FALSE(a.result.has_value());
+  EXPECT_NE(a.failure.find("camera 1"), std::string::npos) << a.failure;
+  EXPECT_THROW(BundleAdjustMetric(at_infinity, s.X, s.obs), std::invalid_argument);
+  Vector3dList nan_point = s.X;
+  nan_point[4].x() = std::nan("");
+  const MetricBundleAttempt b = TryBundleAdjustMetric(s.P, nan_point, s.obs);
+  EXPECT_FALSE(b.result.has_value());
+  EXPECT_NE(b.failure.find("NaN"), std::string::npos) << b.failure;
+  // Contract violations still throw.
+  std::vector<Observation> bad = s.obs;
+  bad[0].point = 99;
+  EXPECT_THROW(TryBundleAdjustMetric(s.P, s.X, bad), std::invalid_argument);
+  MetricBundleOptions o;
+  o.max_iterations = 0;
+  EXPECT_THROW(TryBundleAdjustMetric(at_infinity, s.X, s.obs, o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace stratview

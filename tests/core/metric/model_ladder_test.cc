@@ -119,10 +119,10 @@ TEST(RobustMetricFit, DropsMismatchesThenFitsTheRestByLeastSquares) {
   bo.zero_skew = true;
   NoisyScene s = SixViewsWithMismatches(rng, 12);  // 1 % of 1200
   MetricProblem plain = s.problem;
-  const MetricBundleResult lsq = RobustMetricFit(s.start, bo, 0.0, &plain);
+  const MetricBundleResult lsq = RobustMetricFit(s.start, bo, 0.0, &plain).result.value();
   EXPECT_EQ(plain.outliers, 0);
   MetricProblem& p = s.problem;
-  const MetricBundleResult r = RobustMetricFit(s.start, bo, 2.0, &p);
+  const MetricBundleResult r = RobustMetricFit(s.start, bo, 2.0, &p).result.value();
   // The 12 mismatches are gone (with at most a few borderline inliers), every other observation
   // kept, and the sources still point at the input observations.
   EXPECT_GE(p.outliers, 12);
@@ -153,7 +153,7 @@ TEST(RobustMetricFit, DropsNothingWhenMoreThanTwoPercentWouldGo) {
   bo.shared_intrinsics = true;
   bo.square_pixels = true;
   NoisyScene s = SixViewsWithMismatches(rng, 60);  // 5 %: not a few mismatches, a misfit
-  const MetricBundleResult r = RobustMetricFit(s.start, bo, 2.0, &s.problem);
+  const MetricBundleResult r = RobustMetricFit(s.start, bo, 2.0, &s.problem).result.value();
   EXPECT_EQ(s.problem.outliers, 0);
   EXPECT_EQ(s.problem.obs.size(), 1200u);
   EXPECT_GT(r.final_rms, 1.0);  // the plain fit over everything, for the gate to judge

@@ -57,6 +57,28 @@ TEST(UpgradeWithPlaneAtInfinity, RecoversTheIntrinsicsOfAProjectivelyDistortedSc
   }
 }
 
+TEST(TryCalibrateFromPlane, CalibratesFromThePlaneAtInfinityAndRefusesAPlaneThroughACentre) {
+  Random rng(113);
+  const Eigen::Matrix3d A = rng.Intrinsics();
+  Matrix34dList Q;
+  const Eigen::Matrix4d G = rng.SpaceHomography();
+  for (int i = 0; i < 4; ++i) Q.push_back(rng.CameraWithIntrinsics(A) * G);
+  const CanonicalNView can = CanonicalProjectiveNView(Q);
+  const Eigen::Vector4d pc = can.T.inverse().transpose() * G.transpose() * Eigen::Vector4d::UnitW();
+  const std::optional<CalibrationResult> cal =
+      TryCalibrateFromPlane(can, pc.head<3>() / pc(3), CalibrationOptions());
+  ASSERT_TRUE(cal.has_value());
+  ASSERT_GE(cal->best, 0);
+  EXPECT_MATRIX_NEAR(cal->candidates[cal->best].A, A, 1e-8);
+  // The plane (v, 1) through the centre c = −M⁻¹t of view 2 = [M | t]: vᵀc = −1, H∞12 singular.
+  const Eigen::Vector3d c = -can.cameras[2].leftCols<3>().inverse() * can.cameras[2].col(3);
+  const Eigen::Vector3d through = -c / c.squaredNorm();
+  EXPECT_FALSE(IsNonSingularHomography(InfinityHomographiesFromFirst(can, through)[1]));
+  EXPECT_FALSE(TryCalibrateFromPlane(can, through, CalibrationOptions()).has_value());
+  EXPECT_THROW(CalibrateFromInfinityHomographies(InfinityHomographiesFromFirst(can, through)),
+               std::invalid_argument);
+}
+
 TEST(UpgradeConstantIntrinsics, LocatesThePlaneAtInfinityByTheModulusConstraint) {
   Random rng(113);
   int ok = 0;
