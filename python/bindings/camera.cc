@@ -42,6 +42,14 @@ void BindCamera(py::module_& m) {
       [](const Array& P, double tol) { return IsFiniteCamera(ToCamera(P, "P"), tol); }, "P"_a,
       "tol"_a = kFiniteCameraTolerance, "|det P| / ‖P‖³ > tol (finite optical centre).");
   m.def(
+      "finite_camera_defect",
+      [](const Array& P, const std::string& name) {
+        return FiniteCameraDefect(ToCamera(P, "P"), name.c_str());
+      },
+      "P"_a, "name"_a = "P",
+      "Why P is not a finite camera (NaN/Inf, zero, rank < 3, centre at infinity), or '' if it "
+      "is one: what decompose_camera would raise for, without raising.");
+  m.def(
       "kruppa_from_intrinsics", [](const Array& A) { return KruppaFromIntrinsics(ToMat3(A, "A")); },
       "A"_a, "Kruppa matrix K = A Aᵀ (seed 000 eq. 7).");
   m.def(

@@ -144,6 +144,11 @@ void BindMetric(py::module_& m) {
       .def_readonly("family", &CalibrationResult::family)
       .def_readonly("status", &CalibrationResult::status);
   m.def(
+      "is_non_singular_homography",
+      [](const Array& H) { return IsNonSingularHomography(ToMat3(H, "H")); }, "H"_a,
+      "Whether H is finite with |det H| > 1e-14 ‖H‖³: what "
+      "calibrate_from_infinity_homographies requires of each H∞ (it raises otherwise).");
+  m.def(
       "calibrate_from_infinity_homographies",
       [](const py::object& Hs, bool zero_skew, bool square_pixels, py::object principal_point) {
         std::vector<Eigen::Matrix3d> H;

@@ -73,6 +73,11 @@ def test_bad_cameras_raise_value_error(rng):
     with pytest.raises(ValueError, match="infinity"):
         sv.optical_center(P)
     assert abs(sv.optical_center_homogeneous(P)[3]) < 1e-12
+    assert "view 2 has its optical centre at infinity" in sv.finite_camera_defect(P, "view 2")
+    assert sv.finite_camera_defect(rng.camera()) == ""
+    assert "zero matrix" in sv.finite_camera_defect(np.zeros((3, 4)))
+    with pytest.raises(ValueError, match="shape"):
+        sv.finite_camera_defect(np.eye(3))
 
 
 def test_bad_kruppa_raises_value_error():

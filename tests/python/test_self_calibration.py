@@ -36,6 +36,13 @@ def test_one_motion_family_and_zero_skew_roots(seed):
     assert all(c.reason for c in res.candidates if c.degenerate)
     pp = sv.calibrate_from_infinity_homographies([H], principal_point=A[:2, 2])
     assert rel(pp.best.A, A) < 1e-7
+    assert sv.is_non_singular_homography(H)
+    singular = H.copy()
+    singular[2] = singular[0] + singular[1]
+    assert not sv.is_non_singular_homography(singular)
+    assert not sv.is_non_singular_homography(np.full((3, 3), np.nan))
+    with pytest.raises(ValueError, match="singular"):
+        sv.calibrate_from_infinity_homographies([singular])
 
 
 def test_moduli_and_degenerate_inputs():
