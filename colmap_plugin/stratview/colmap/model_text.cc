@@ -7,11 +7,13 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
 #include "stratview/base/byte_io.h"
 #include "stratview/base/check.h"
+#include "stratview/base/text_io.h"
 #include "stratview/colmap/model.h"
 
 namespace stratview::colmap {
@@ -64,33 +66,18 @@ class Tokens {
   }
   double Dbl() {
     const std::string s = Str();
-    try {
-      size_t used = 0;
-      const double v = std::stod(s, &used);
-      STRATVIEW_CHECK(used == s.size(), where_ << ": bad number '" << s << "'");
-      return v;
-    } catch (const std::out_of_range&) {
-      return s[0] == '-' ? -std::numeric_limits<double>::infinity()
-                         : std::numeric_limits<double>::infinity();
-    } catch (const std::invalid_argument&) {
-      STRATVIEW_CHECK(false, where_ << ": bad number '" << s << "'");
-    }
-    return 0.0;
+    const std::optional<double> v = ParseDouble(s, /*overflow_to_infinity=*/true);
+    STRATVIEW_CHECK(v.has_value(), where_ << ": bad number '" << s << "'");
+    return *v;
   }
   template <typename T>
   T Int() {
     const std::string s = Str();
-    try {
-      size_t used = 0;
-      if (s == "-1") return static_cast<T>(-1);
-      const unsigned long long v = std::stoull(s, &used);
-      STRATVIEW_CHECK(used == s.size() && s[0] != '-' && v <= std::numeric_limits<T>::max(),
-                      where_ << ": bad integer '" << s << "'");
-      return static_cast<T>(v);
-    } catch (const std::logic_error&) {
-      STRATVIEW_CHECK(false, where_ << ": bad integer '" << s << "'");
-    }
-    return 0;
+    if (s == "-1") return static_cast<T>(-1);
+    const std::optional<unsigned long long> v =
+        ParseUnsigned(s, static_cast<unsigned long long>(std::numeric_limits<T>::max()));
+    STRATVIEW_CHECK(v.has_value(), where_ << ": bad integer '" << s << "'");
+    return static_cast<T>(*v);
   }
   bool Done() {
     std::string s;

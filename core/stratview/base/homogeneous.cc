@@ -96,23 +96,33 @@ Eigen::Vector2d Dehomogenize(const Eigen::Vector3d& x) {
   return x.hnormalized();
 }
 
-Eigen::Matrix3d HartleyNormalization(const Vector3dList& x) {
-  STRATVIEW_CHECK(!x.empty(), "no points to normalise");
+std::optional<Eigen::Matrix3d> TryHartleyNormalization(const std::vector<Eigen::Vector2d>& x) {
+  if (x.empty()) return std::nullopt;
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (const auto& p : x) {
-    CheckFinite(p, "image point");
-    STRATVIEW_CHECK(std::abs(p(2)) > 1e-12 * p.norm(), "points must be finite (w ≠ 0)");
-    c += p.hnormalized();
-  }
+  for (const auto& p : x) c += p;
   c /= static_cast<double>(x.size());
   double d = 0;
-  for (const auto& p : x) d += (p.hnormalized() - c).norm();
+  for (const auto& p : x) d += (p - c).norm();
   d /= static_cast<double>(x.size());
-  STRATVIEW_CHECK(d > 0, "all points coincide");
+  if (!(d > 0)) return std::nullopt;
   const double s = std::sqrt(2.0) / d;
   Eigen::Matrix3d T;
   T << s, 0, -s * c(0), 0, s, -s * c(1), 0, 0, 1;
   return T;
+}
+
+Eigen::Matrix3d HartleyNormalization(const Vector3dList& x) {
+  STRATVIEW_CHECK(!x.empty(), "no points to normalise");
+  std::vector<Eigen::Vector2d> e;
+  e.reserve(x.size());
+  for (const auto& p : x) {
+    CheckFinite(p, "image point");
+    STRATVIEW_CHECK(std::abs(p(2)) > 1e-12 * p.norm(), "points must be finite (w ≠ 0)");
+    e.push_back(p.hnormalized());
+  }
+  const std::optional<Eigen::Matrix3d> T = TryHartleyNormalization(e);
+  STRATVIEW_CHECK(T.has_value(), "all points coincide");
+  return *T;
 }
 
 }  // namespace stratview

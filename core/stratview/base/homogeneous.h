@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "stratview/base/types.h"
 
@@ -80,6 +82,9 @@ Eigen::Vector4d TransformPoint(const Eigen::Vector4d& X, const Eigen::Matrix4d& 
 // Hartley's normalising similarity of image points: centroid to the origin, mean distance √2.
 // Throws for a point at (or numerically at, |w| ≤ 1e-12‖x‖) infinity, or if all points coincide.
 Eigen::Matrix3d HartleyNormalization(const Vector3dList& x);
+// The same for pixel points (x, y) that may be degenerate: none when there are none or all
+// coincide.
+std::optional<Eigen::Matrix3d> TryHartleyNormalization(const std::vector<Eigen::Vector2d>& x);
 
 // (x, y) → (x, y, 1) and back (throws for a point at infinity).
 Eigen::Vector3d Homogenize(const Eigen::Vector2d& x);

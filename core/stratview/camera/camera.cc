@@ -159,27 +159,40 @@ Eigen::Matrix3d KruppaFromIntrinsics(const Eigen::Matrix3d& A) {
   return A * A.transpose();
 }
 
-Eigen::Matrix3d IntrinsicsFromKruppa(const Eigen::Matrix3d& K) {
-  CheckFinite(K, "K");
+std::optional<Eigen::Matrix3d> TryIntrinsicsFromKruppa(const Eigen::Matrix3d& K, std::string* why) {
+  std::ostringstream reason;
+  auto fail = [&]() -> std::optional<Eigen::Matrix3d> {
+    if (why) *why = reason.str();
+    return std::nullopt;
+  };
+  if (!K.allFinite()) return reason << "K contains NaN or Inf", fail();
   const double n = K.norm();
-  STRATVIEW_CHECK(n > 0.0, "K is the zero matrix");
-  STRATVIEW_CHECK((K - K.transpose()).norm() <= 1e-8 * n, "K is not symmetric");
+  if (!(n > 0.0)) return reason << "K is the zero matrix", fail();
+  if (!((K - K.transpose()).norm() <= 1e-8 * n)) return reason << "K is not symmetric", fail();
   const Eigen::Matrix3d Ks = 0.5 * (K + K.transpose()) / n;
   // K = A Aᵀ with A upper triangular ⇔ J K J = (J A J)(J A J)ᵀ with J A J lower triangular.
   Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
   J(0, 2) = J(1, 1) = J(2, 0) = 1.0;
   const Eigen::Matrix3d Kf = J * Ks * J;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Kf);
-  STRATVIEW_CHECK(eig.eigenvalues().minCoeff() > 1e-14 * eig.eigenvalues().cwiseAbs().maxCoeff(),
-                  "K is not positive definite (eigenvalues " << eig.eigenvalues().transpose()
-                                                             << " after normalisation)");
+  if (!(eig.eigenvalues().minCoeff() > 1e-14 * eig.eigenvalues().cwiseAbs().maxCoeff()))
+    return reason << "K is not positive definite (eigenvalues " << eig.eigenvalues().transpose()
+                  << " after normalisation)",
+           fail();
   Eigen::LLT<Eigen::Matrix3d> llt(Kf);
-  STRATVIEW_CHECK(llt.info() == Eigen::Success, "K is not positive definite");
+  if (llt.info() != Eigen::Success) return reason << "K is not positive definite", fail();
   const Eigen::Matrix3d L = llt.matrixL();
   Eigen::Matrix3d A = J * L * J;
   A /= A(2, 2);
   A(1, 0) = A(2, 0) = A(2, 1) = 0.0;
   return A;
+}
+
+Eigen::Matrix3d IntrinsicsFromKruppa(const Eigen::Matrix3d& K) {
+  std::string why;
+  const std::optional<Eigen::Matrix3d> A = TryIntrinsicsFromKruppa(K, &why);
+  STRATVIEW_CHECK(A.has_value(), why);
+  return *A;
 }
 
 Eigen::Matrix3d ImageOfAbsoluteConic(const Eigen::Matrix3d& A) {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "stratview/base/types.h"
@@ -72,6 +73,10 @@ Eigen::Matrix3d KruppaFromIntrinsics(const Eigen::Matrix3d& A);
 // symmetric (relative tolerance 1e-8) or not positive definite (a negative multiple of a positive
 // definite K is also rejected: pass −K if your scale is negative).
 Eigen::Matrix3d IntrinsicsFromKruppa(const Eigen::Matrix3d& K);
+// The same for an estimated K (legal data may not be positive definite): none — and, in `why`
+// if given, the reason IntrinsicsFromKruppa throws with — where it would throw.
+std::optional<Eigen::Matrix3d> TryIntrinsicsFromKruppa(const Eigen::Matrix3d& K,
+                                                       std::string* why = nullptr);
 
 // Image of the absolute conic B = A⁻ᵀA⁻¹ (∼ K⁻¹).
 Eigen::Matrix3d ImageOfAbsoluteConic(const Eigen::Matrix3d& A);

@@ -170,15 +170,14 @@ ReconstructionTransfer TransferByReconstruction(const Matrix3x4d& P1, const Matr
   const Eigen::Vector4d C1 = OpticalCenterHomogeneous(P1), C2 = OpticalCenterHomogeneous(P2);
   for (size_t k = 0; k < query1.size(); ++k) {
     TransferPoint t;
-    Eigen::Vector4d Xq;
-    try {
-      Xq = TriangulatePointUnchecked({P1, P2}, {query1[k], query2[k]});
-    } catch (const std::invalid_argument&) {
+    const std::optional<Eigen::Vector4d> X = TryTriangulatePoint({P1, P2}, {query1[k], query2[k]});
+    if (!X) {
       t.degenerate = true;
       t.reason = "the point is on the baseline of views 1–2: its position is not determined";
       out.points.push_back(t);
       continue;
     }
+    const Eigen::Vector4d& Xq = *X;
     t.x = out.P3 * Xq;
     // Conditioning: σ3/σ1 of the unit 4-vectors X, C1, C2 — 0 exactly when X lies on the line
     // C1C2 (the baseline), a projectively meaningful distance from the critical set.

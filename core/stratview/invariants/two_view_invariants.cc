@@ -59,11 +59,12 @@ Eigen::Vector3d Line(const Eigen::Vector3d& l) { return l.normalized(); }
 // Hartley similarity of finite image points; identity if one is at infinity or all coincide
 // (a conditioning only: the invariants do not depend on it).
 Eigen::Matrix3d Conditioner(const Vector3dList& x) {
-  try {
-    return HartleyNormalization(x);
-  } catch (const std::invalid_argument&) {
-    return Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Vector2d> e;
+  for (const auto& p : x) {
+    if (!(std::abs(p(2)) > 1e-12 * p.norm())) return Eigen::Matrix3d::Identity();
+    e.push_back(p.hnormalized());
   }
+  return TryHartleyNormalization(e).value_or(Eigen::Matrix3d::Identity());
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "stratview/base/check.h"
+#include "stratview/base/text_io.h"
 
 namespace stratview {
 
@@ -27,14 +28,9 @@ std::vector<std::vector<std::string>> ReadTokens(const std::filesystem::path& p)
 }
 
 double ToDouble(const std::string& s, const std::filesystem::path& p) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    STRATVIEW_CHECK(used == s.size(), "malformed number '" << s << "' in " << p.string());
-    return v;
-  } catch (const std::logic_error&) {
-    ThrowInvalid("malformed number '" + s + "' in " + p.string());
-  }
+  const std::optional<double> v = ParseDouble(s);
+  STRATVIEW_CHECK(v.has_value(), "malformed number '" << s << "' in " << p.string());
+  return *v;
 }
 
 }  // namespace

@@ -59,12 +59,10 @@ CalibrationCandidate MakeCandidate(const std::vector<Eigen::Matrix3d>& Hn, Eigen
     c.reason = ev.minCoeff() < 0.0 ? "K is not positive definite" : "K is rank-deficient";
     return c;
   }
-  try {
-    c.A = IntrinsicsFromKruppa(K);
-  } catch (const std::invalid_argument& e) {
+  if (const std::optional<Eigen::Matrix3d> A = TryIntrinsicsFromKruppa(K, &c.reason))
+    c.A = *A;
+  else
     c.degenerate = true;
-    c.reason = e.what();
-  }
   return c;
 }
 

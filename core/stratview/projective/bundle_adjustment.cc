@@ -8,6 +8,7 @@
 #include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
+#include "stratview/base/homogeneous.h"
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
 #include "stratview/projective/normalization.h"
@@ -159,8 +160,7 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras,
   std::vector<Eigen::Vector2d> pixels;
   pixels.reserve(observations.size());
   for (const auto& o : observations) pixels.push_back(o.x);
-  const Eigen::Matrix3d T =
-      projective_internal::ImageNormalization(pixels).value_or(Eigen::Matrix3d::Identity());
+  const Eigen::Matrix3d T = TryHartleyNormalization(pixels).value_or(Eigen::Matrix3d::Identity());
   const double scale = T(0, 0);
   // And in a whitened space frame X′ = W X (Σ X′X′ᵀ ∝ I for the unit points), cameras P W⁻¹: an
   // arbitrary projective frame can squeeze the points towards a plane.

@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "stratview/base/check.h"
@@ -83,16 +84,24 @@ Eigen::Matrix3d FundamentalEightPoint(const Vector3dList& x1, const Vector3dList
   return *F;
 }
 
-double SampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector3d& x1,
-                       const Eigen::Vector3d& x2) {
-  CheckFinite(F, "F");
-  STRATVIEW_CHECK(x1.z() != 0.0 && x2.z() != 0.0, "points at infinity are not supported");
+double SampsonError(const Eigen::Matrix3d& F, const Eigen::Vector3d& x1,
+                    const Eigen::Vector3d& x2) {
+  if (x1.z() == 0.0 || x2.z() == 0.0) return std::numeric_limits<double>::infinity();
   const Eigen::Vector3d p = x1 / x1.z(), q = x2 / x2.z();
   const Eigen::Vector3d Fp = F * p, Ftq = F.transpose() * q;
   const double num = q.dot(Fp);
   const double den = Fp.head<2>().squaredNorm() + Ftq.head<2>().squaredNorm();
-  STRATVIEW_CHECK(den > 0.0, "Sampson distance undefined (point at an epipole)");
-  return std::abs(num) / std::sqrt(den);
+  const double e = std::abs(num) / std::sqrt(den);
+  return den > 0.0 && std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+}
+
+double SampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector3d& x1,
+                       const Eigen::Vector3d& x2) {
+  CheckFinite(F, "F");
+  STRATVIEW_CHECK(x1.z() != 0.0 && x2.z() != 0.0, "points at infinity are not supported");
+  const double e = SampsonError(F, x1, x2);
+  STRATVIEW_CHECK(std::isfinite(e), "Sampson distance undefined (point at an epipole)");
+  return e;
 }
 
 }  // namespace stratview

@@ -21,5 +21,8 @@ std::optional<Eigen::Matrix3d> TryFundamentalEightPoint(const Vector3dList& x1,
 // First-order geometric (Sampson) distance of a correspondence to F, in pixels.
 double SampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector3d& x1,
                        const Eigen::Vector3d& x2);
+// The same without validation, for robust loops: +∞ where it is undefined (a point at infinity
+// or at an epipole) or F is not finite.
+double SampsonError(const Eigen::Matrix3d& F, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2);
 
 }  // namespace stratview

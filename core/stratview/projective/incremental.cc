@@ -184,16 +184,14 @@ void IncrementalMapper::InitialPair() {
     ++scored;
     Vector3dList a, b;
     matches(i, j, &a, &b, nullptr);
-    double score = 0.0;
-    try {
-      const Eigen::Matrix3d Fij = FundamentalEightPoint(a, b);
-      double sf = 0.0;
-      for (size_t k = 0; k < a.size(); ++k) sf += std::pow(SampsonDistance(Fij, a[k], b[k]), 2);
-      const double hr = HomographyTransferRms(EstimateHomography(a, b), a, b);
-      score = hr / (std::sqrt(sf / a.size()) + 1e-9 * (1.0 + hr));
-    } catch (const std::invalid_argument&) {
-      continue;  // a degenerate configuration of this pair's matches: not a candidate
-    }
+    // A degenerate configuration of this pair's matches: not a candidate.
+    const std::optional<Eigen::Matrix3d> Fij = TryFundamentalEightPoint(a, b);
+    const std::optional<Eigen::Matrix3d> Hij = Fij ? TryEstimateHomography(a, b) : std::nullopt;
+    if (!Hij) continue;
+    double sf = 0.0;
+    for (size_t k = 0; k < a.size(); ++k) sf += std::pow(SampsonError(*Fij, a[k], b[k]), 2);
+    const double hr = HomographyTransferRms(*Hij, a, b);
+    const double score = hr / (std::sqrt(sf / a.size()) + 1e-9 * (1.0 + hr));
     if (score > best_score) best_score = score, best_i = i, best_j = j;
   }
   STRATVIEW_CHECK(best_i >= 0, "no pair of views gives a non-degenerate fundamental matrix");
@@ -213,7 +211,7 @@ void IncrementalMapper::InitialPair() {
           if (f) Fs = *f;
           return f.has_value();
         },
-        [&](int i) { return SampsonDistance(Fs, x1[i], x2[i]); });
+        [&](int i) { return SampsonError(Fs, x1[i], x2[i]); });
     STRATVIEW_CHECK(!mask.empty(), "every 8-point sample of the initial pair is degenerate");
     a.clear(), b.clear();
     std::map<int, bool> keep;

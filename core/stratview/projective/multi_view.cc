@@ -285,22 +285,6 @@ Matrix34dList CamerasFromFundamentalGraph(const FundamentalGraph& F, int num_vie
 
 namespace projective_internal {
 
-std::optional<Eigen::Matrix3d> ImageNormalization(const std::vector<Eigen::Vector2d>& x) {
-  if (x.empty()) return std::nullopt;
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (const auto& p : x) c += p;
-  c /= static_cast<double>(x.size());
-  double d = 0.0;
-  for (const auto& p : x) d += (p - c).norm();
-  d /= static_cast<double>(x.size());
-  if (!(d > 0.0)) return std::nullopt;
-  const double s = std::sqrt(2.0) / d;
-  Eigen::Matrix3d T = Eigen::Matrix3d::Identity();
-  T.topLeftCorner<2, 2>() *= s;
-  T.topRightCorner<2, 1>() = -s * c;
-  return T;
-}
-
 SpaceWhitening WhitenPoints(const Vector4dList& unit_points, double floor) {
   Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
   for (const auto& X : unit_points) M += X * X.transpose();
@@ -337,7 +321,7 @@ std::optional<Matrix3x4d> Resect(const Vector4dList& X, const Vector3dList& x, s
     Xu[i] = X[i].normalized();
     xe[i] = x[i].hnormalized();
   }
-  const std::optional<Eigen::Matrix3d> T2o = projective_internal::ImageNormalization(xe);
+  const std::optional<Eigen::Matrix3d> T2o = TryHartleyNormalization(xe);
   if (!T2o) {
     *why = "all image points coincide";
     return std::nullopt;

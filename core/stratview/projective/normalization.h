@@ -1,5 +1,6 @@
-// Internal to the projective stage (not installed): the conditioning transforms shared by the
-// resection DLT and projective bundle adjustment (defined in multi_view.cc).
+// Internal to the projective stage (not installed): the space conditioning shared by the resection
+// DLT and projective bundle adjustment (defined in multi_view.cc); the image one is
+// base/homogeneous.h's TryHartleyNormalization.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,10 +10,6 @@
 #include "stratview/base/types.h"
 
 namespace stratview::projective_internal {
-
-// Hartley's similarity of pixel points: centroid to the origin, mean distance √2;
-// nullopt when the points coincide.
-std::optional<Eigen::Matrix3d> ImageNormalization(const std::vector<Eigen::Vector2d>& x);
 
 // The whitening of unit-norm homogeneous space points (a projective change of frame, for points
 // that may lie at or across a frame's plane at infinity): W = (Σ X Xᵀ / n)^(−1/2) and its inverse,

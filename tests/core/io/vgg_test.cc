@@ -3,9 +3,13 @@
 #include "stratview/io/vgg.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <string>
 
 #include "stratview/base/homogeneous.h"
 #include "stratview/base/random.h"
@@ -173,6 +177,32 @@ TEST(VggRealData, CorridorElevenViewsAlongAChain) {
 
 TEST(VggRealData, LoaderRejectsMissingDirectories) {
   EXPECT_THROW(LoadVggDataset("/nonexistent/stratview"), std::invalid_argument);
+}
+
+TEST(VggLoader, ReadsNumbersAsWrittenAndNamesMalformedOnes) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("stratview_vgg_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto write_camera = [&](const std::string& row0) {
+    std::ofstream(dir / "000.P") << row0 << "\n0 1 0 0\n0 0 1 0\n";
+  };
+  write_camera("+1.5 -2e-3 0 7");
+  const VggDataset d = LoadVggDataset(dir.string());
+  ASSERT_EQ(d.cameras.size(), 1u);
+  EXPECT_EQ(d.cameras[0](0, 0), 1.5);
+  EXPECT_EQ(d.cameras[0](0, 1), -2e-3);
+  EXPECT_EQ(d.cameras[0](0, 3), 7.0);
+  for (const std::string bad : {"1.5x", "1e999", "+", "+-1", "--2", "0x1p3"}) {
+    write_camera(bad + " 0 0 0");
+    try {
+      LoadVggDataset(dir.string());
+      ADD_FAILURE() << "'" << bad << "' was read";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("malformed number '" + bad + "'"), std::string::npos)
+          << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
