@@ -10,6 +10,9 @@
 namespace stratview::python {
 
 void BindMetric(py::module_& m) {
+  // Keyword defaults come from the options structs (the defaults live in C++).
+  const MetricBundleOptions kMetricBundle;
+  const CalibrationOptions kCalibration;
   using namespace pybind11::literals;
   m.def(
       "essential_from_motion",
@@ -162,7 +165,8 @@ void BindMetric(py::module_& m) {
         }
         return CalibrateFromInfinityHomographies(H, o);
       },
-      "Hs"_a, "zero_skew"_a = false, "square_pixels"_a = false, "principal_point"_a = py::none(),
+      "Hs"_a, "zero_skew"_a = kCalibration.zero_skew,
+      "square_pixels"_a = kCalibration.square_pixels, "principal_point"_a = py::none(),
       "Constant intrinsics from infinity homographies: K = H K Hᵀ (eq. 63) solved linearly; a "
       "one-parameter family (one motion or parallel axes) is resolved by the constraints, every "
       "real root returned with degenerate ones flagged.");
@@ -210,11 +214,16 @@ void BindMetric(py::module_& m) {
         o.function_tolerance = function_tolerance;
         return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, obs, o);
       },
-      "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "shared_intrinsics"_a = true,
-      "refine_focal"_a = true, "refine_aspect"_a = true, "square_pixels"_a = false,
-      "refine_principal_point"_a = true, "refine_skew"_a = false, "zero_skew"_a = false,
-      "huber_delta"_a = 0.0, "max_iterations"_a = 100,
-      "function_tolerance"_a = MetricBundleOptions().function_tolerance,
+      "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a,
+      "shared_intrinsics"_a = kMetricBundle.shared_intrinsics,
+      "refine_focal"_a = kMetricBundle.refine_focal,
+      "refine_aspect"_a = kMetricBundle.refine_aspect,
+      "square_pixels"_a = kMetricBundle.square_pixels,
+      "refine_principal_point"_a = kMetricBundle.refine_principal_point,
+      "refine_skew"_a = kMetricBundle.refine_skew, "zero_skew"_a = kMetricBundle.zero_skew,
+      "huber_delta"_a = kMetricBundle.huber_delta,
+      "max_iterations"_a = kMetricBundle.max_iterations,
+      "function_tolerance"_a = kMetricBundle.function_tolerance,
       "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
       "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
       "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after. Stops after "
@@ -336,7 +345,8 @@ void BindMetric(py::module_& m) {
         o.square_pixels = square_pixels;
         return UpgradeWithPlaneAtInfinity(ToCameras(Ps, "Ps"), ToVec4(plane, "plane"), o);
       },
-      "Ps"_a, "plane"_a, "zero_skew"_a = false, "square_pixels"_a = false,
+      "Ps"_a, "plane"_a, "zero_skew"_a = kCalibration.zero_skew,
+      "square_pixels"_a = kCalibration.square_pixels,
       "Affine → metric: K from the H∞'s of the plane, then the upgrade homography (eq. 50).");
   m.def(
       "upgrade_constant_intrinsics",

@@ -368,7 +368,8 @@ void BindProjective(py::module_& m) {
         o.max_iterations = max_iterations;
         return BundleAdjustProjective(ToCameras(Ps, "Ps"), pts, obs, o);
       },
-      "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "max_iterations"_a = 100,
+      "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a,
+      "max_iterations"_a = BundleAdjustmentOptions().max_iterations,
       "Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel "
       "reprojection error; the first camera is held fixed.");
   py::class_<ProjectiveReconstruction>(m, "ProjectiveReconstruction",

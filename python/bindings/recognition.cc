@@ -43,6 +43,10 @@ Vector4dList ToPoints4(const py::object& o, const char* name) {
 }  // namespace
 
 void BindRecognition(py::module_& m) {
+  // Keyword defaults come from the options structs (the defaults live in C++).
+  const IndexOptions kIndex;
+  const DerivedPointOptions kDerived;
+  const JunctionOptions kJunction;
   using namespace pybind11::literals;
   py::class_<RecognitionMatch>(m, "RecognitionMatch",
                                "One recognised model: name, score (log LR), transform, accepted.")
@@ -146,8 +150,10 @@ void BindRecognition(py::module_& m) {
              o.local_affine = local_affine;
              return InvariantIndex(o);
            }),
-           "kind"_a, "level"_a, "neighbours"_a, "sigma"_a, "structure"_a, "group"_a = 0,
-           "local_affine"_a = IndexOptions{}.local_affine)
+           "kind"_a = IndexKindName(kIndex.kind), "level"_a = StratumName(kIndex.level),
+           "neighbours"_a = kIndex.neighbours, "sigma"_a = kIndex.sigma,
+           "structure"_a = IndexStructureName(kIndex.structure), "group"_a = kIndex.group,
+           "local_affine"_a = kIndex.local_affine)
       .def(
           "add_model",
           [](InvariantIndex& i, const std::string& name, const py::object& pts) {
@@ -263,7 +269,8 @@ void BindRecognition(py::module_& m) {
         return X;
       },
       "points"_a = py::none(), "lines"_a = py::none(), "conics"_a = py::none(),
-      "level"_a = "affine", "neighbours"_a = 3, "reach"_a = 1.5, "merge_px"_a = 0.0,
+      "level"_a = "affine", "neighbours"_a = kDerived.neighbours, "reach"_a = kDerived.reach,
+      "merge_px"_a = kDerived.merge_px,
       "Points for the invariant index from mixed planar features: the points, the intersections of "
       "each line "
       "segment (x1, y1, x2, y2) with its nearest segments (kept within `reach` segment lengths of "
@@ -300,8 +307,9 @@ void BindRecognition(py::module_& m) {
           X.row(static_cast<Eigen::Index>(i)) = out[i].transpose();
         return X;
       },
-      "points"_a = py::none(), "lines"_a = py::none(), "neighbours"_a = 6, "reach"_a = 1.5,
-      "meet"_a = 0.1, "min_angle_deg"_a = 15.0, "merge"_a = 0.0,
+      "points"_a = py::none(), "lines"_a = py::none(), "neighbours"_a = kJunction.neighbours,
+      "reach"_a = kJunction.reach, "meet"_a = kJunction.meet,
+      "min_angle_deg"_a = kJunction.min_angle_deg, "merge"_a = kJunction.merge,
       "Points for a space index: the points and the junctions of 3D line segments (x0, y0, z0, x1, "
       "y1, z1) — "
       "each segment's line with its nearest segments' lines where they meet (common perpendicular "

@@ -40,6 +40,9 @@ std::vector<Eigen::Matrix3d> ToMat3List(const py::object& seq, const char* name)
 }  // namespace
 
 void BindSelfCalibration(py::module_& m) {
+  // Keyword defaults come from the options structs (the defaults live in C++).
+  const DualQuadricOptions kDualQuadric;
+  const KruppaOptions kKruppa;
   using namespace pybind11::literals;
 
   // ---- the absolute dual quadric
@@ -67,8 +70,9 @@ void BindSelfCalibration(py::module_& m) {
         o.reweight_iterations = reweight_iterations;
         return SelfCalibrateDualQuadric(ToCameras(Ps, "Ps"), o);
       },
-      "Ps"_a, "principal_points"_a, "square_pixels"_a = true, "scale"_a = 0.0,
-      "focal_prior_weight"_a = 0.0, "reweight_iterations"_a = 2,
+      "Ps"_a, "principal_points"_a, "square_pixels"_a = kDualQuadric.square_pixels,
+      "scale"_a = kDualQuadric.scale, "focal_prior_weight"_a = kDualQuadric.focal_prior_weight,
+      "reweight_iterations"_a = kDualQuadric.reweight_iterations,
       "Linear absolute dual quadric: K_i ∼ P_i Q* P_iᵀ with zero skew, known principal points "
       "(one (2,) or (N, 2)), square pixels optional, free focal length per view.");
 
@@ -100,8 +104,9 @@ void BindSelfCalibration(py::module_& m) {
         o.max_iterations = max_iterations;
         return CalibrateKruppa(ToMat3List(Fs, "F"), o);
       },
-      "Fs"_a, "zero_skew"_a = true, "square_pixels"_a = false, "principal_point"_a = py::none(),
-      "initial_principal_point"_a = py::none(), "initial_focal"_a = 0.0, "max_iterations"_a = 200,
+      "Fs"_a, "zero_skew"_a = kKruppa.zero_skew, "square_pixels"_a = kKruppa.square_pixels,
+      "principal_point"_a = py::none(), "initial_principal_point"_a = py::none(),
+      "initial_focal"_a = kKruppa.initial_focal, "max_iterations"_a = kKruppa.max_iterations,
       "Constant intrinsics from fundamental matrices by the Kruppa equations (seed 001 §5), "
       "Ceres LM from a 1-D focal search.");
 

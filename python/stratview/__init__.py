@@ -295,14 +295,17 @@ class InvariantIndex:
     projective codes, which are noise for groups a few tens of pixels across).
     """
 
-    def __init__(self, kind="plane", level="projective", sigma=1.0, structure="kdtree", neighbours=None, group=None,
+    def __init__(self, kind=None, level=None, sigma=None, structure=None, neighbours=None, group=None,
                  local_affine=None, _impl=None):
         if _impl is None:
-            if kind not in ("plane", "space"):
+            if kind is not None and kind not in ("plane", "space"):
                 raise ValueError(f"kind must be 'plane' or 'space', got {kind!r}")
-            _impl = _core._InvariantIndex(kind, level, 0 if neighbours is None else int(neighbours), float(sigma), structure,
-                                          0 if group is None else int(group),
-                                          **({} if local_affine is None else {"local_affine": bool(local_affine)}))
+            # Options not given keep the C++ defaults (IndexOptions).
+            given = dict(kind=kind, level=level, sigma=None if sigma is None else float(sigma), structure=structure,
+                         neighbours=None if neighbours is None else int(neighbours),
+                         group=None if group is None else int(group),
+                         local_affine=None if local_affine is None else bool(local_affine))
+            _impl = _core._InvariantIndex(**{k: v for k, v in given.items() if v is not None})
         self._impl = _impl
         self.kind = _impl.kind
 
@@ -528,34 +531,41 @@ def _with_junctions(points, lines, cameras, observations):
     return pts, proj
 
 
-def space_feature_points(points=None, lines=None, neighbours=6, reach=1.5, meet=0.1, min_angle_deg=15.0, merge=0.0):
+def space_feature_points(points=None, lines=None, neighbours=None, reach=None, meet=None, min_angle_deg=None,
+                         merge=None):
     """(N, 3) points for a space index from 3D points and line segments (M, 6) — x0, y0, z0, x1,
     y1, z1, e.g. VGG l3d (C++ recognition/features.h): the points and the junctions of each
     segment's line with its ``neighbours`` nearest segments' lines that meet it (common
     perpendicular ≤ ``meet`` × the shorter length, angle ≥ ``min_angle_deg``, within ``reach``
-    lengths of both midpoints); a junction within ``merge`` of a point kept before is dropped."""
+    lengths of both midpoints); a junction within ``merge`` of a point kept before is dropped.
+    Options not given keep the C++ defaults (JunctionOptions; ``help(stratview._core.space_feature_points)``
+    shows them)."""
     import numpy as _np
 
     pts = None if points is None else _np.asarray(points, float)
     if pts is not None and pts.ndim == 2 and pts.shape[1] == 4:
         pts = pts[:, :3] / pts[:, 3:]
     segs = None if lines is None else _np.asarray(lines, float)
-    return _core.space_feature_points(pts, segs, neighbours, reach, meet, min_angle_deg, merge)
+    given = dict(neighbours=neighbours, reach=reach, meet=meet, min_angle_deg=min_angle_deg, merge=merge)
+    return _core.space_feature_points(pts, segs, **{k: v for k, v in given.items() if v is not None})
 
 
-def feature_points(points=None, lines=None, conics=None, level="affine", neighbours=3, reach=1.5, merge_px=0.0):
+def feature_points(points=None, lines=None, conics=None, level="affine", neighbours=None, reach=None, merge_px=None):
     """(N, 2) points for the invariant index from mixed planar features (C++
     recognition/features.h): the given points, the intersection of each line segment
     (x1, y1, x2, y2) with its ``neighbours`` nearest segments (kept within ``reach`` segment
     lengths of both midpoints), and the centres of the conics (affine and similarity levels only:
     the centre is not a projective construction; ValueError at the projective level). With
-    ``merge_px`` > 0 a derived point within that distance of one kept before is dropped."""
+    ``merge_px`` > 0 a derived point within that distance of one kept before is dropped. Options
+    not given keep the C++ defaults (DerivedPointOptions; ``help(stratview._core.feature_points)`` shows
+    them)."""
     import numpy as _np
 
     pts = None if points is None else _np.asarray(points, float)
     segs = None if lines is None else _np.asarray(lines, float)
     cs = None if conics is None else [_np.asarray(c, float) for c in conics]
-    return _core.feature_points(pts, segs, cs, level, neighbours, reach, merge_px)
+    given = dict(neighbours=neighbours, reach=reach, merge_px=merge_px)
+    return _core.feature_points(pts, segs, cs, level, **{k: v for k, v in given.items() if v is not None})
 
 
 def detect_segments(image, min_length=15.0):
