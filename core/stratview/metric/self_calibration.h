@@ -45,9 +45,9 @@ struct SelfCalibrationOptions {
   // With observations (metric BA verifies every candidate plane): the modulus search starts from
   // the dual quadric's plane and the focal sweep's planes, then stops after this many random
   // starts (its min_starts_noisy, if smaller; 0: modulus.min_starts_noisy) once one gave a
-  // positive definite K. Measured on 10-view × 200-point trials, σ 0.5 px: the same planes
-  // chosen after 8 random starts as after 1000. Without observations the exact gates decide and
-  // the search runs as `modulus` says.
+  // positive definite K: the seeded planes are the candidates metric BA picks, a long random
+  // search adds none (benchmarks/results/defaults.md). Without observations the exact
+  // gates decide and the search runs as `modulus` says.
   int verified_modulus_starts = 8;
   std::vector<Eigen::Vector2d> principal_points;  // one, or one per view (varying / auto)
   bool projective_refine = true;  // projective BA first (needs points + observations)

@@ -47,7 +47,7 @@ void AppendDistinct(Vector2dList& kept, const Vector2dList& more, double radius)
 // midpoints; a junction is the midpoint of the common perpendicular (the intersection for lines
 // that do meet: a projective construction). Throws for non-finite or zero-length segments.
 using Segment3 = Eigen::Matrix<double, 6, 1>;
-struct JunctionOptions {  // defaults: measured on the VGG l3d sets, whose lines rarely meet exactly
+struct JunctionOptions {  // defaults chosen on the VGG l3d sets, whose lines rarely meet exactly
   int neighbours = 6;
   double reach = 1.5;
   double meet = 0.1;

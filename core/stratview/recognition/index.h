@@ -14,16 +14,15 @@
 //   Codes of a 6-point group (group = 6): projective — the 30 pencil j's (each point with each 4
 //   of the other five: the five-point j's of the six five-point subsets), sorted, as above (4
 //   dof); affine — the 20 triangle areas over their sum (6 dof); similarity — the 15 distances
-//   over their sum (8 dof). More degrees of freedom make a code far more selective (measured,
-//   projective, σ 0.5 px: a query box holds 0.9 % of the index instead of 4 %) at the price of
-//   groups that need six points to survive clutter and occlusion.
+//   over their sum (8 dof). More degrees of freedom make a code far more selective at the price
+//   of groups that need six points to survive clutter and occlusion.
 //   Local affine codes (IndexOptions::local_affine, the default at the projective level): the
 //   affine codes of the groups, the query's tolerances widened by the view's deviation from an
 //   affinity over the group (QueryOptions::affine_deviation), hypotheses and verification by
 //   homographies. The projective codes need groups many σ across (a perspective view's depth
 //   changes little over a group, so its affine code is nearly invariant; its projective code is
-//   invariant but far noisier): measured on 30 small objects (25 points over 100 px, σ 0.5 px,
-//   perspective, 20 % occlusion, 30 % clutter) 30 found and accepted against 2.
+//   invariant but far noisier).
+//   The measurements behind these defaults: benchmarks/results/defaults.md.
 // kind = space (points of a 3D structure; transform: 4×4, X_q ∼ T X_m, and the 3×4 camera
 //   P_0 T that projects the model into the query's first view)
 //   Grouping: every point with each 5-subset of its `neighbours` nearest neighbours (default 7 →
@@ -43,9 +42,8 @@
 // points' order) is propagated from the noise σ of the query's coordinates (uncertainty.h); each
 // value's interval ± `tolerance_sigmas` σ is sorted end by end into the code's box (sorting is
 // monotone, so the box holds the code whenever every value lies in its interval — also where
-// values tie and swap under noise, which the sorted code's own first-order covariance misses:
-// measured on projective codes of perspective views, σ 0.5 px, 3.5σ: per-code recall 0.953 with
-// that covariance, 0.983 with the sorted intervals). A candidate must lie in the box.
+// values tie and swap under noise, which the sorted code's own first-order covariance misses).
+// A candidate must lie in the box.
 // Look-up structures: a k-d tree (box range search) or a hash of quantile (equal-population) bins
 // on the four dimensions of largest spread, probing every bucket the tolerance box overlaps.
 // Verification: the transformation of the level (homography / affinity / similarity of the plane
@@ -91,10 +89,9 @@ enum class IndexKind { plane, space };
 struct IndexOptions {
   IndexKind kind = IndexKind::plane;
   Stratum level = Stratum::projective;  // projective, affine or similarity
-  // Points per group: 5 or 6 (plane), 6 (space); 0 — 6 for projective planes (measured on 120
-  // planar models with 20 % clutter and occlusion, σ 0.5 / 1 px: recall 0.47 / 0.12 with five
-  // points, 0.97 / 0.57 with six, at a third of the queries/s), 5 for affine and similarity
-  // planes (recall 1.00 with five), 6 for space.
+  // Points per group: 5 or 6 (plane), 6 (space); 0 — 6 for projective planes (the 2-dof
+  // five-point projective code is not selective enough under clutter), 5 for affine and
+  // similarity planes, 6 for space.
   int group = 0;
   // Grouping: (group size − 1)-subsets of this many nearest neighbours; 0: 6 (plane, 5-point
   // groups), 7 (6-point groups, space).
@@ -108,9 +105,8 @@ struct IndexOptions {
   // where the depth (the homography's w) changes by a fraction δ across it — with the query
   // tolerances widened by that deviation (QueryOptions::affine_deviation); verification and
   // acceptance stay projective (homographies). Projective codes of nearby points are
-  // uninformative where the points are few pixels apart (measured, σ 0.5 px, six points within
-  // 30 px: a query box holds 80 % of all codes; the five-point affine code's 1–8 %). Ignored at
-  // the other levels and for space indexes (false in options()).
+  // uninformative where the points are few pixels apart (a query box holds most of the index).
+  // Ignored at the other levels and for space indexes (false in options()).
   bool local_affine = true;
 };
 
@@ -126,17 +122,15 @@ struct QueryOptions {
   // Log likelihood ratio needed, plus log(#hypotheses): under the absent-model hypothesis a
   // likelihood ratio has mean 1, so by Markov's inequality and the union over the hypotheses a
   // query accepts a false model with probability ≤ exp(−accept_log_lr) (10: ≤ 4.5e-5).
-  // Measured (benchmarks/results/recognition.md, small objects): 0 false acceptances in 4000
-  // absent-model queries, whose best scores stay below 11.
   double accept_log_lr = 10.0;
   int max_hypotheses_per_model = 50;
   // Votes per query code: its closest hits only, with every hit as close as the last (0: every
   // hit). An uninformative code (a noisy one whose tolerance box holds a large share of the index)
-  // would otherwise cast millions of votes; measured on the VGG structures that exhausted memory.
+  // would otherwise cast millions of votes.
   int max_votes_per_code = 200;
   // A query code whose tolerance box holds more than this many codes is skipped as uninformative
   // (0: no limit): its votes would spread over the index, and collecting them dominates the
-  // look-up time (measured at 10⁶ codes, σ 0.5 px: median 17 codes per box, 99th percentile 5500).
+  // look-up time (an informative code's box holds tens of codes).
   int max_hits_per_code = 2000;
   // Plane indexes at the affine and similarity levels: report the homography fitted to the
   // verified matches (re-matched with it) — a plane's image is a homography of it, and a
@@ -144,19 +138,16 @@ struct QueryOptions {
   // acceptance are the level's either way.
   bool homography_pose = true;
   // Models verified, most voted first (0: max(4 · top_k, 64)). The projective code (2 dof) votes
-  // almost uniformly, so the true model is often not among the first few: measured on 120 models,
-  // recall without clutter 0.33 verifying 20, 1.0 verifying all.
+  // almost uniformly, so the true model is often not among the first few.
   int max_models = 0;
   int min_points = 5;  // (space: at least 6)
   // Query grouping: (group − 1)-subsets of this many nearest neighbours (0: the index's). Larger
   // values let a model group survive clutter inserted into its neighbourhood (the LLAH idea) but
-  // multiply the look-ups; measured: it does not help the 2-dof projective code (more random
-  // votes).
+  // multiply the look-ups (and add random votes to the 2-dof projective code).
   int query_neighbours = 0;
   // Local affine codes (IndexOptions::local_affine): the deviation of the view of a group from an
   // affinity, as a fraction ρ of the group's radius r in the query; each point's tolerance σ
-  // becomes √(σ² + (ρ r)²). (Measured on perspective views whose depth changes by ±30 % across
-  // the object, σ 0.5 px: per-code recall 0.95 with ρ = 0, 0.99 with 0.02.)
+  // becomes √(σ² + (ρ r)²).
   double affine_deviation = 0.02;
 
   // Sharded queries (stratview.distributed.ShardedIndex): the three stages by which shards answer

@@ -29,8 +29,7 @@ Vector2dList DetectCorners(const unsigned char* grey, int width, int height,
 // nested regions whose centres lie within `min_separation` counted once. An area centroid is
 // covariant with affine maps and, for a region a few tens of pixels across, with a perspective
 // view up to a fraction of a pixel — far more repeatable under a change of viewpoint than corners
-// (measured on graf1 → graf3 with the true homography: 44 % of the centres within 2 px of a
-// detected one, against 24 % of the corners and segment crossings).
+// (benchmarks/results/defaults.md).
 struct RegionOptions {
   int delta = 5;                // MSER stability step, grey levels
   int min_area = 30;            // px
