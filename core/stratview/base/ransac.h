@@ -1,5 +1,6 @@
-// Internal (not installed): adaptive RANSAC over minimal samples, shared by the projective stage
-// (8-point F, 6-point DLT resection) and the calibrated absolute pose (P3P). Fixed seed, so results
+// Internal (not installed): minimal samples and adaptive RANSAC over them, shared by the
+// projective stage (8-point F, 6-point DLT resection), the calibrated absolute pose (P3P) and the
+// recognition hypotheses (samples of voted correspondences). Fixed seed, so results
 // are reproducible; the iteration count is re-derived from the best inlier ratio so far for the
 // given confidence (Fischler & Bolles; Hartley & Zisserman's adaptive rule).
 #pragma once
@@ -12,6 +13,28 @@
 #include <vector>
 
 namespace stratview {
+
+// Minimal samples: k distinct indices of 0…n−1 (k ≤ n), uniformly, by a partial Fisher–Yates
+// shuffle of a permutation kept between draws; reproducible from the seed.
+class MinimalSampler {
+ public:
+  MinimalSampler(int n, std::uint32_t seed) : rng_(seed), idx_(static_cast<size_t>(n)) {
+    for (int i = 0; i < n; ++i) idx_[static_cast<size_t>(i)] = i;
+  }
+  // Valid until the next draw.
+  const std::vector<int>& Draw(int k) {
+    const int n = static_cast<int>(idx_.size());
+    for (int j = 0; j < k; ++j)
+      std::swap(idx_[static_cast<size_t>(j)],
+                idx_[static_cast<size_t>(j + static_cast<int>(rng_() % (n - j)))]);
+    sample_.assign(idx_.begin(), idx_.begin() + k);
+    return sample_;
+  }
+
+ private:
+  std::mt19937 rng_;
+  std::vector<int> idx_, sample_;
+};
 
 struct RansacSettings {
   double confidence = 0.9999;
@@ -39,18 +62,14 @@ RansacOutcome Ransac(int n, int sample, double threshold, const RansacSettings& 
                      Error error, Keep keep) {
   RansacOutcome out;
   if (n < sample || sample <= 0) return out;
-  std::mt19937 rng(s.seed);
+  MinimalSampler sampler(n, s.seed);
   int best_count = -1;
   double best_cost = std::numeric_limits<double>::infinity();
   const double t2 = threshold * threshold;
-  std::vector<int> idx(n), subset(sample);
-  for (int i = 0; i < n; ++i) idx[i] = i;
   int needed = s.max_iterations;
   for (int it = 0; it < needed; ++it) {
     out.iterations = it + 1;
-    for (int k = 0; k < sample; ++k) std::swap(idx[k], idx[k + static_cast<int>(rng() % (n - k))]);
-    std::copy(idx.begin(), idx.begin() + sample, subset.begin());
-    const int models = fit(subset);
+    const int models = fit(sampler.Draw(sample));
     for (int m = 0; m < models; ++m) {
       std::vector<bool> mask(n, false);
       int count = 0;
