@@ -278,6 +278,8 @@ void sv_upgrade_options_init(sv_upgrade_options* o) {
   o->hypotheses_refined = d.hypotheses_refined;
   o->screen_iterations = d.screen_iterations;
   o->screen_points_per_view = d.screen_points_per_view;
+  o->modulus_num_starts = d.modulus.num_starts;
+  o->modulus_max_moduli_ratio = d.modulus.max_moduli_ratio;
 }
 
 int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t n_points,
@@ -306,6 +308,8 @@ int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t 
     so.hypotheses_refined = o.hypotheses_refined;
     so.screen_iterations = o.screen_iterations;
     so.screen_points_per_view = o.screen_points_per_view;
+    so.modulus.num_starts = o.modulus_num_starts;
+    so.modulus.max_moduli_ratio = o.modulus_max_moduli_ratio;
     stratview::Matrix34dList Ps;
     for (size_t i = 0; i < n_cameras; ++i) Ps.push_back(CameraFromRowMajor(cameras + 12 * i));
     stratview::Vector4dList X;

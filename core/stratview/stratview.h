@@ -122,6 +122,12 @@ typedef struct sv_upgrade_options {
   int hypotheses_refined;
   int screen_iterations;
   int screen_points_per_view;
+  /* The modulus search (C++ PlaneAtInfinityOptions): random starts without observations or at
+   * most (1000), and the spread of the H∞ eigenvalue moduli beyond which a minimum is a spurious
+   * root of the modulus polynomial (2; 0: keep every minimum; else ≥ 1). Added after the fields
+   * above: a struct_size that ends before them keeps their defaults. */
+  int modulus_num_starts;
+  double modulus_max_moduli_ratio;
 } sv_upgrade_options;
 
 SV_API void sv_upgrade_options_init(sv_upgrade_options *options);

@@ -1,5 +1,6 @@
 /* The C API from C99 (-std=c99 -pedantic -Werror): every entry point, bad input included. */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <stratview/stratview.h>
@@ -243,6 +244,32 @@ static void test_upgrade(void) {
           res == NULL);
     CHECK(strstr(sv_context_last_error(ctx), "screen_iterations") != NULL);
     o.screen_iterations = 10;
+    /* The modulus search's options: defaults from C++, checked like the others. */
+    CHECK(o.modulus_num_starts == 1000 && o.modulus_max_moduli_ratio == 2.0);
+    o.modulus_max_moduli_ratio = 0.5; /* 0 (off) or ≥ 1 */
+    res = NULL;
+    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
+                     &res) == SV_ERROR_INVALID_ARGUMENT &&
+          res == NULL);
+    CHECK(strstr(sv_context_last_error(ctx), "max_moduli_ratio") != NULL);
+    /* A caller built before the modulus fields (a struct_size ending before them) keeps their
+     * defaults: the same fit as with the full struct. */
+    o.modulus_max_moduli_ratio = 2.0;
+    res = NULL;
+    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
+                     &res) == SV_OK);
+    CHECK(sv_upgrade_result_camera(res, 0, P, K) == SV_OK);
+    f_full = K[0];
+    sv_upgrade_result_destroy(res);
+    o.modulus_max_moduli_ratio = 0.5;
+    o.struct_size = offsetof(sv_upgrade_options, modulus_num_starts);
+    res = NULL;
+    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
+                     &res) == SV_OK);
+    CHECK(sv_upgrade_result_camera(res, 0, P, K) == SV_OK);
+    CHECK(K[0] == f_full);
+    sv_upgrade_result_destroy(res);
+    sv_upgrade_options_init(&o);
   }
   CHECK(sv_upgrade_result_focal_uncertainty(NULL) == -1.0);
   /* Defaults (NULL options), no points: the modulus constraint alone. */
