@@ -163,7 +163,7 @@ double ValueOf(const ceres::Jet<T, N>& x) {
 // so no conditioning is needed; affine: every triangle's area (i < j < k) over their sum;
 // similarity: every distance (i < j) over their sum. `share`, if given, receives each point's
 // share of the values (before the division by the sum) for the canonical labelling. No degeneracy
-// checks (PlaneGroupDegenerate).
+// checks (TryPlaneValues makes them).
 template <typename T>
 std::vector<T> PlaneValuesOf(const std::vector<std::array<T, 2>>& p, Stratum level,
                              std::array<double, 6>* share) {
