@@ -239,7 +239,15 @@ struct UnionFind {
 
 }  // namespace
 
+void UpgradeOptions::Check() const {
+  STRATVIEW_CHECK(
+      intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
+      "intrinsics must be 'constant', 'per_image' or 'auto', got '" << intrinsics << "'");
+  ladder.Check();
+}
+
 UpgradeResult UpgradeModel(const Model& model, const UpgradeOptions& options) {
+  options.Check();
   const ProjectiveImport imp = ImportProjective(model, RandomSpaceHomography(options.seed));
   SelfCalibrationOptions o = options.ladder;
   o.intrinsics = options.intrinsics;

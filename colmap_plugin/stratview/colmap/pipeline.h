@@ -103,6 +103,7 @@ struct UpgradeOptions {
   CameraModel camera_model = CameraModel::kSimpleRadial;
   std::uint64_t seed = 0;         // of the homography that discards the metric frame
   SelfCalibrationOptions ladder;  // intrinsics, camera model, principal points set from the above
+  void Check() const;             // std::invalid_argument for an option out of its range
 };
 struct UpgradeResult {
   Model model;  // metric; empty unless ladder.HasMetricModel()

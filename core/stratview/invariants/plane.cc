@@ -42,6 +42,13 @@ Eigen::MatrixXd ConditionHomogeneous(const Eigen::MatrixXd& V, bool points) {
   return W;
 }
 
+void PlaneInvariantOptions::Check() const {
+  STRATVIEW_CHECK(degenerate_tolerance >= 0 && degenerate_tolerance < 1,
+                  "degenerate_tolerance must be in [0, 1), got " << degenerate_tolerance);
+  STRATVIEW_CHECK(max_noncollinearity > 0 && max_noncollinearity <= 1,
+                  "max_noncollinearity must be in (0, 1], got " << max_noncollinearity);
+}
+
 namespace {
 
 Eigen::Matrix3Xd Stack(const Vector3dList& v, size_t expected, const char* what, bool points) {
@@ -61,6 +68,7 @@ double Det3(const Eigen::Matrix3Xd& M, int i, int j, int k) {
 // Cross ratio of four collinear (dual: concurrent) unit vectors, eq. (13) ordering.
 double CrossRatioConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o,
                              const char* what, const char* relation) {
+  o.Check();
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullU);
   const Eigen::Vector3d s = svd.singularValues();
   STRATVIEW_CHECK(s(1) > o.degenerate_tolerance * s(0), "the four " << what << " coincide");
@@ -85,6 +93,7 @@ double CrossRatioConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOpti
 
 Eigen::Vector2d FiveConditioned(const Eigen::Matrix3Xd& M, const PlaneInvariantOptions& o,
                                 const char* what, const char* relation) {
+  o.Check();
   double scale = 0;
   for (int i = 0; i < 5; ++i)
     for (int j = i + 1; j < 5; ++j)
@@ -133,6 +142,7 @@ Eigen::Matrix3d SymmetricUnit(const Eigen::Matrix3d& C, const char* name) {
 double QuadraticInvariant(const Eigen::Matrix3d& Q, const Eigen::Vector3d& a_in,
                           const Eigen::Vector3d& b_in, const PlaneInvariantOptions& o,
                           const char* what, const char* relation) {
+  o.Check();
   CheckFinite(a_in, what);
   CheckFinite(b_in, what);
   STRATVIEW_CHECK(a_in.norm() > 0 && b_in.norm() > 0, "a " << what << " is the zero vector");
@@ -146,6 +156,7 @@ double QuadraticInvariant(const Eigen::Matrix3d& Q, const Eigen::Vector3d& a_in,
 
 void CheckNonSingularConic(const Eigen::Matrix3d& Cu, const PlaneInvariantOptions& o,
                            const char* name) {
+  o.Check();
   STRATVIEW_CHECK(std::abs(Cu.determinant()) > o.degenerate_tolerance,
                   name << " is a singular (degenerate) conic: |C| ≈ 0");
 }

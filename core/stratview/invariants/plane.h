@@ -38,6 +38,8 @@ struct PlaneInvariantOptions {
   // Largest allowed σ3/σ2 of the four conditioned points (lines) of a cross ratio; above it
   // they are not collinear (concurrent). Noisy measurements are projected onto the fitted line.
   double max_noncollinearity = 0.05;
+  // std::invalid_argument unless 0 ≤ degenerate_tolerance < 1 and 0 < max_noncollinearity ≤ 1.
+  void Check() const;
 };
 
 double CrossRatio1D(double X1, double X2, double X3, double X4);

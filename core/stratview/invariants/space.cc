@@ -119,7 +119,13 @@ Eigen::Matrix<double, 15, 1> LinePencilJ(const Eigen::Matrix4Xd& M,
 
 }  // namespace
 
+void SpaceInvariantOptions::Check() const {
+  STRATVIEW_CHECK(degenerate_tolerance >= 0 && degenerate_tolerance < 1,
+                  "degenerate_tolerance must be in [0, 1), got " << degenerate_tolerance);
+}
+
 Eigen::Vector3d SixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o) {
+  o.Check();
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
   const double sc = MaxBracket(M);
@@ -129,6 +135,7 @@ Eigen::Vector3d SixPointInvariants(const Vector4dList& X, const SpaceInvariantOp
 }
 
 double SixPointInvariantEq17(const Vector4dList& X, const SpaceInvariantOptions& o) {
+  o.Check();
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
   const double sc = MaxBracket(M);
@@ -137,6 +144,7 @@ double SixPointInvariantEq17(const Vector4dList& X, const SpaceInvariantOptions&
 }
 
 Eigen::Matrix4d CanonicalFrame(const Vector4dList& five, const SpaceInvariantOptions& o) {
+  o.Check();
   STRATVIEW_CHECK(five.size() == 5, "a canonical frame needs 5 points, got " << five.size());
   const Eigen::Matrix4Xd M = StackPoints(five, 5);
   const double sc = MaxBracket(M);
@@ -154,6 +162,7 @@ Eigen::Matrix4d CanonicalFrame(const Vector4dList& five, const SpaceInvariantOpt
 
 Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X,
                                                  const SpaceInvariantOptions& o) {
+  o.Check();
   STRATVIEW_CHECK(X.size() == 6, "expected 6 points, got " << X.size());
   for (const auto& x : X) CheckFinite(x, "point");
   const Vector4dList five(X.begin(), X.begin() + 5);
@@ -165,6 +174,7 @@ Eigen::Vector3d SixPointCanonicalFrameInvariants(const Vector4dList& X,
 
 Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X,
                                                  const SpaceInvariantOptions& o) {
+  o.Check();
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   CheckGeneralPosition(M, o);
   return LinePencilJ(M, o);
@@ -172,6 +182,7 @@ Eigen::Matrix<double, 15, 1> SixPointLinePencilJ(const Vector4dList& X,
 
 std::optional<Eigen::Matrix<double, 15, 1>> TrySixPointLinePencilJ(const Vector4dList& X,
                                                                    const SpaceInvariantOptions& o) {
+  o.Check();
   STRATVIEW_CHECK(X.size() == 6, "expected 6 points, got " << X.size());
   for (const auto& x : X)
     if (!x.allFinite() || !(x.norm() > 0)) return std::nullopt;
@@ -182,6 +193,7 @@ std::optional<Eigen::Matrix<double, 15, 1>> TrySixPointLinePencilJ(const Vector4
 
 Eigen::Matrix<double, 15, 1> SymmetricSixPointInvariants(const Vector4dList& X,
                                                          const SpaceInvariantOptions& o) {
+  o.Check();
   Eigen::Matrix<double, 15, 1> j = SixPointLinePencilJ(X, o);
   std::sort(j.data(), j.data() + 15);
   return j;
@@ -237,6 +249,7 @@ SpaceLine LineAsPoints(const SpaceLine& line, LineRepresentation representation)
 
 FourLineResult FourLineInvariants(const std::vector<SpaceLine>& lines, LineRepresentation rep,
                                   const SpaceInvariantOptions& o) {
+  o.Check();
   STRATVIEW_CHECK(lines.size() == 4, "expected 4 lines, got " << lines.size());
   Eigen::Matrix<double, 4, 8> V;
   for (int i = 0; i < 4; ++i) {
@@ -345,6 +358,7 @@ std::complex<double> CrossRatioComplex(const std::array<Vec4c, 4>& X) {
 
 Transversals FourLineTransversals(const std::vector<SpaceLine>& lines, LineRepresentation rep,
                                   const SpaceInvariantOptions& o) {
+  o.Check();
   const FourLineResult check = FourLineInvariants(lines, rep, o);
   STRATVIEW_CHECK(!check.degenerate, "degenerate four-line configuration: " << check.description);
   std::array<Eigen::Matrix<double, 2, 4>, 4> P;
@@ -418,6 +432,7 @@ Transversals FourLineTransversals(const std::vector<SpaceLine>& lines, LineRepre
 }
 
 double CrossRatioSpace(const Vector4dList& X, const SpaceInvariantOptions& o) {
+  o.Check();
   const Eigen::Matrix4Xd M = StackPoints(X, 4);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullU);
   STRATVIEW_CHECK(svd.singularValues()(2) <= 1e-6 * svd.singularValues()(0),
@@ -444,6 +459,7 @@ double ButterflyInvariant(const Vector3dList& x) {
 }
 
 double ButterflyInvariant3D(const Vector4dList& X, const SpaceInvariantOptions& o) {
+  o.Check();
   const Eigen::Matrix4Xd M = StackPoints(X, 6);
   STRATVIEW_CHECK(std::abs(Br(M, 0, 1, 2, 3)) <= 1e-7,
                   "points 0, 1, 2, 3 (a wing) are not coplanar");

@@ -37,6 +37,7 @@ namespace stratview {
 
 struct SpaceInvariantOptions {
   double degenerate_tolerance = 1e-10;  // brackets of unit conditioned vectors below this are zero
+  void Check() const;  // std::invalid_argument unless 0 ≤ degenerate_tolerance < 1
 };
 
 Eigen::Vector3d SixPointInvariants(const Vector4dList& X, const SpaceInvariantOptions& o = {});

@@ -87,8 +87,9 @@ bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>
 }  // namespace
 
 void SelfCalibrationOptions::Check() const {
-  STRATVIEW_CHECK(intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
-                  "intrinsics must be 'constant', 'varying' or 'auto', got '" << intrinsics << "'");
+  STRATVIEW_CHECK(
+      intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
+      "intrinsics must be 'constant', 'per_image' or 'auto', got '" << intrinsics << "'");
   if (plane_at_infinity) CheckFinite(*plane_at_infinity, "plane_at_infinity");
   calibration.Check();
   modulus.Check();

@@ -33,10 +33,23 @@ void ForNeighbourPairs(const std::vector<Point>& mid, int k_neighbours, F&& f) {
 
 }  // namespace
 
+void DerivedPointOptions::Check() const {
+  STRATVIEW_CHECK(neighbours >= 1, "neighbours must be ≥ 1, got " << neighbours);
+  STRATVIEW_CHECK(reach > 0, "reach must be positive, got " << reach);
+  STRATVIEW_CHECK(std::isfinite(merge_px) && merge_px >= 0,
+                  "merge_px must be ≥ 0, got " << merge_px);
+}
+
+void JunctionOptions::Check() const {
+  STRATVIEW_CHECK(neighbours >= 1, "neighbours must be ≥ 1, got " << neighbours);
+  STRATVIEW_CHECK(reach > 0 && meet > 0, "reach and meet must be positive");
+  STRATVIEW_CHECK(min_angle_deg >= 0 && min_angle_deg < 90, "min_angle_deg must be in [0, 90)");
+  STRATVIEW_CHECK(std::isfinite(merge) && merge >= 0, "merge must be ≥ 0, got " << merge);
+}
+
 Vector2dList SegmentIntersectionPoints(const std::vector<Segment>& segs,
                                        const DerivedPointOptions& o) {
-  STRATVIEW_CHECK(o.neighbours >= 1, "neighbours must be ≥ 1, got " << o.neighbours);
-  STRATVIEW_CHECK(o.reach > 0, "reach must be positive, got " << o.reach);
+  o.Check();
   const size_t n = segs.size();
   std::vector<Eigen::Vector3d> line(n);
   std::vector<Eigen::Vector2d> mid(n);
@@ -83,8 +96,7 @@ Vector2dList ConicCentres(const std::vector<Eigen::Matrix3d>& conics, Stratum le
 Vector2dList FeaturePoints(const Vector2dList& points, const std::vector<Segment>& segments,
                            const std::vector<Eigen::Matrix3d>& conics, Stratum level,
                            const DerivedPointOptions& o) {
-  STRATVIEW_CHECK(std::isfinite(o.merge_px) && o.merge_px >= 0,
-                  "merge_px must be ≥ 0, got " << o.merge_px);
+  o.Check();
   Vector2dList out = points;
   if (!segments.empty()) AppendDistinct(out, SegmentIntersectionPoints(segments, o), o.merge_px);
   if (!conics.empty()) AppendDistinct(out, ConicCentres(conics, level), o.merge_px);
@@ -106,9 +118,7 @@ void AppendDistinct(Vector2dList& kept, const Vector2dList& more, double radius)
 }
 
 Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segs, const JunctionOptions& o) {
-  STRATVIEW_CHECK(o.neighbours >= 1, "neighbours must be ≥ 1, got " << o.neighbours);
-  STRATVIEW_CHECK(o.reach > 0 && o.meet > 0, "reach and meet must be positive");
-  STRATVIEW_CHECK(o.min_angle_deg >= 0 && o.min_angle_deg < 90, "min_angle_deg must be in [0, 90)");
+  o.Check();
   const size_t n = segs.size();
   std::vector<Eigen::Vector3d> a(n), u(n), mid(n);
   std::vector<double> len(n);
@@ -141,7 +151,7 @@ Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segs, const Junctio
 
 Vector3dList SpaceFeaturePoints(const Vector3dList& points, const std::vector<Segment3>& segments,
                                 const JunctionOptions& o) {
-  STRATVIEW_CHECK(std::isfinite(o.merge) && o.merge >= 0, "merge must be ≥ 0, got " << o.merge);
+  o.Check();
   Vector3dList out = points;
   if (segments.size() < 2) return out;
   for (const auto& p : SpaceLineJunctions(segments, o)) {

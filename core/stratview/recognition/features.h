@@ -26,6 +26,7 @@ struct DerivedPointOptions {
   // first, then segment intersections, then conic centres) is dropped — e.g. a polygon vertex
   // found both as a corner and as the crossing of its two edges. 0: keep all.
   double merge_px = 0;
+  void Check() const;  // std::invalid_argument: neighbours < 1, reach ≤ 0, merge_px < 0
 };
 
 // Throws for non-finite or zero-length segments.
@@ -52,8 +53,10 @@ struct JunctionOptions {  // defaults chosen on the VGG l3d sets, whose lines ra
   double reach = 1.5;
   double meet = 0.1;
   double min_angle_deg = 15.0;
-  double merge =
-      0;  // SpaceFeaturePoints: drop a junction within this distance of a point kept before
+  double merge = 0;  // SpaceFeaturePoints: drop a junction within this distance of a point kept
+  // std::invalid_argument: neighbours < 1, reach or meet ≤ 0, min_angle_deg outside [0, 90),
+  // merge < 0.
+  void Check() const;
 };
 Vector3dList SpaceLineJunctions(const std::vector<Segment3>& segments,
                                 const JunctionOptions& options = {});

@@ -26,22 +26,26 @@ double LogLikelihoodRatio(int k_in, int n_visible, int fitted, double p1, double
 
 }  // namespace index_internal
 
+void IndexOptions::Check() const {
+  const bool local = local_affine && kind == IndexKind::plane && level == Stratum::projective;
+  const Stratum code_level = local ? Stratum::affine : level;
+  InvariantIndex::CodeDimension(code_level, kind, group);  // the level and the group size
+  const int g = group > 0 ? group : local ? 6 : GroupSize(kind, code_level, 0);
+  STRATVIEW_CHECK(neighbours == 0 || (neighbours >= g - 1 && neighbours <= 12),
+                  "neighbours must be 0 (the default) or in ["
+                      << g - 1 << ", 12] for groups of " << g << " points, got " << neighbours);
+  CheckPositive(sigma, "sigma");
+}
+
 InvariantIndex::InvariantIndex(const IndexOptions& o) : impl_(std::make_unique<Impl>()) {
+  o.Check();
   IndexOptions r = o;
   r.local_affine = o.local_affine && o.kind == IndexKind::plane && o.level == Stratum::projective;
   const Stratum code_level = r.local_affine ? Stratum::affine : o.level;
-  CodeDimension(code_level, o.kind, o.group);
   // Local affine codes group six points by default (measured on 30 small objects, 100 px, σ 0.5
   // px: rank 1 for 30 of 30 queries with six, 27 with five).
   r.group = o.group > 0 ? o.group : r.local_affine ? 6 : GroupSize(o.kind, code_level, 0);
   if (r.neighbours == 0) r.neighbours = DefaultNeighbours(o.kind, r.group);
-  if (o.kind == IndexKind::plane && r.group == 5)
-    Groups(Vector2dList{}, r.neighbours);  // validates neighbours
-  else if (o.kind == IndexKind::plane)
-    SixGroups(Vector2dList{}, r.neighbours);
-  else
-    Groups(Vector3dList{}, r.neighbours);
-  CheckPositive(o.sigma, "sigma");
   impl_->options = r;
   impl_->code_level = code_level;
   impl_->dims = CodeDimension(code_level, o.kind, r.group);

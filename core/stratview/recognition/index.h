@@ -108,6 +108,8 @@ struct IndexOptions {
   // uninformative where the points are few pixels apart (a query box holds most of the index).
   // Ignored at the other levels and for space indexes (false in options()).
   bool local_affine = true;
+  // std::invalid_argument for a level, group size, neighbour count or σ out of range.
+  void Check() const;
 };
 
 enum class QueryStage { full, census, votes };

@@ -5,11 +5,20 @@
 
 namespace stratview::vision {
 
+void ImageFeatureOptions::Check() const {
+  STRATVIEW_CHECK(corners || segments || ellipses || regions,
+                  "select at least one image feature (corners, segments, ellipses, regions)");
+  if (corners) corner.Check();
+  if (regions) region.Check();
+  if (segments) segment.Check();
+  if (ellipses) ellipse.Check();
+  derived.Check();
+}
+
 namespace {
 
 Vector2dList Points(const cv::Mat& grey, Stratum level, const ImageFeatureOptions& o) {
-  STRATVIEW_CHECK(o.corners || o.segments || o.ellipses || o.regions,
-                  "select at least one image feature (corners, segments, ellipses, regions)");
+  o.Check();
   STRATVIEW_CHECK(
       level == Stratum::projective || level == Stratum::affine || level == Stratum::similarity,
       "image features serve projective, affine or similarity indexes, got " << StratumName(level));

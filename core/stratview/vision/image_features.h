@@ -22,8 +22,11 @@ struct ImageFeatureOptions {
   RegionOptions region;
   SegmentOptions segment;
   EllipseOptions ellipse;
-  DerivedPointOptions derived{3, 1.5,
-                              3.0};  // intersections of 3 nearest segments; merge within 3 px
+  // Intersections of the 3 nearest segments; derived points merged within 3 px.
+  DerivedPointOptions derived{3, 1.5, 3.0};
+  // std::invalid_argument when no feature is selected or a selected detector's options, or the
+  // derived points', are out of range.
+  void Check() const;
 };
 
 // Throws as the detectors do, or when no feature kind is selected.

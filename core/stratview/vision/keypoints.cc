@@ -15,14 +15,27 @@
 
 namespace stratview::vision {
 
+void CornerOptions::Check() const {
+  STRATVIEW_CHECK(max_corners > 0, "max_corners must be positive, got " << max_corners);
+  STRATVIEW_CHECK(quality > 0 && quality < 1, "quality must be in (0, 1), got " << quality);
+  STRATVIEW_CHECK(min_distance >= 0, "min_distance must be ≥ 0, got " << min_distance);
+  STRATVIEW_CHECK(block_size >= 3 && block_size % 2 == 1,
+                  "block_size must be odd and ≥ 3, got " << block_size);
+}
+
+void RegionOptions::Check() const {
+  STRATVIEW_CHECK(delta > 0, "delta must be positive, got " << delta);
+  STRATVIEW_CHECK(
+      min_area > 0 && max_area > min_area,
+      "areas must satisfy 0 < min_area < max_area, got " << min_area << ", " << max_area);
+  STRATVIEW_CHECK(std::isfinite(min_separation) && min_separation >= 0,
+                  "min_separation must be ≥ 0, got " << min_separation);
+}
+
 namespace {
 
 Vector2dList Detect(const cv::Mat& grey, const CornerOptions& o) {
-  STRATVIEW_CHECK(o.max_corners > 0, "max_corners must be positive, got " << o.max_corners);
-  STRATVIEW_CHECK(o.quality > 0 && o.quality < 1, "quality must be in (0, 1), got " << o.quality);
-  STRATVIEW_CHECK(o.min_distance >= 0, "min_distance must be ≥ 0, got " << o.min_distance);
-  STRATVIEW_CHECK(o.block_size >= 3 && o.block_size % 2 == 1,
-                  "block_size must be odd and ≥ 3, got " << o.block_size);
+  o.Check();
   detail::CheckSize(grey);
   std::vector<cv::Point2f> c;
   cv::goodFeaturesToTrack(grey, c, o.max_corners, o.quality, o.min_distance, cv::noArray(),
@@ -36,12 +49,7 @@ Vector2dList Detect(const cv::Mat& grey, const CornerOptions& o) {
 }
 
 Vector2dList Regions(const cv::Mat& grey, const RegionOptions& o) {
-  STRATVIEW_CHECK(o.delta > 0, "delta must be positive, got " << o.delta);
-  STRATVIEW_CHECK(
-      o.min_area > 0 && o.max_area > o.min_area,
-      "areas must satisfy 0 < min_area < max_area, got " << o.min_area << ", " << o.max_area);
-  STRATVIEW_CHECK(std::isfinite(o.min_separation) && o.min_separation >= 0,
-                  "min_separation must be ≥ 0, got " << o.min_separation);
+  o.Check();
   detail::CheckSize(grey);
   const cv::Ptr<cv::MSER> mser = cv::MSER::create(o.delta, o.min_area, o.max_area);
   std::vector<std::vector<cv::Point>> regions;

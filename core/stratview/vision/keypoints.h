@@ -15,6 +15,7 @@ struct CornerOptions {
   double min_distance = 8.0;  // px between corners
   int block_size = 5;
   bool subpixel = true;  // cv::cornerSubPix on a 5×5 window
+  void Check() const;    // std::invalid_argument for a value out of its range
 };
 
 // Corners of an 8-bit grey or colour image file. Throws std::invalid_argument for an unreadable
@@ -35,6 +36,7 @@ struct RegionOptions {
   int min_area = 30;            // px
   int max_area = 3000;          // px
   double min_separation = 1.5;  // px
+  void Check() const;           // std::invalid_argument for a value out of its range
 };
 
 // Throws std::invalid_argument for an unreadable file, an empty image or bad options.

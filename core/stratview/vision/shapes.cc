@@ -11,11 +11,26 @@
 
 namespace stratview::vision {
 
+void SegmentOptions::Check() const {
+  STRATVIEW_CHECK(std::isfinite(min_length) && min_length >= 0,
+                  "min_length must be ≥ 0, got " << min_length);
+}
+
+void EllipseOptions::Check() const {
+  STRATVIEW_CHECK(min_points >= 6, "min_points must be ≥ 6, got " << min_points);
+  STRATVIEW_CHECK(max_residual > 0 && std::isfinite(max_residual),
+                  "max_residual must be positive, got " << max_residual);
+  STRATVIEW_CHECK(min_coverage >= 0 && min_coverage <= 1,
+                  "min_coverage must be in [0, 1], got " << min_coverage);
+  STRATVIEW_CHECK(min_axis > 0 && std::isfinite(min_axis),
+                  "min_axis must be positive, got " << min_axis);
+  STRATVIEW_CHECK(canny_low > 0 && canny_high >= canny_low, "Canny thresholds need 0 < low ≤ high");
+}
+
 namespace {
 
 std::vector<Eigen::Vector4d> Segments(const cv::Mat& grey, const SegmentOptions& o) {
-  STRATVIEW_CHECK(std::isfinite(o.min_length) && o.min_length >= 0,
-                  "min_length must be ≥ 0, got " << o.min_length);
+  o.Check();
   detail::CheckSize(grey);
   const cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_STD);
   std::vector<cv::Vec4f> lines;
@@ -36,15 +51,7 @@ struct Fitted {
 };
 
 std::vector<Eigen::Matrix3d> Ellipses(const cv::Mat& grey, const EllipseOptions& o) {
-  STRATVIEW_CHECK(o.min_points >= 6, "min_points must be ≥ 6, got " << o.min_points);
-  STRATVIEW_CHECK(o.max_residual > 0 && std::isfinite(o.max_residual),
-                  "max_residual must be positive, got " << o.max_residual);
-  STRATVIEW_CHECK(o.min_coverage >= 0 && o.min_coverage <= 1,
-                  "min_coverage must be in [0, 1], got " << o.min_coverage);
-  STRATVIEW_CHECK(o.min_axis > 0 && std::isfinite(o.min_axis),
-                  "min_axis must be positive, got " << o.min_axis);
-  STRATVIEW_CHECK(o.canny_low > 0 && o.canny_high >= o.canny_low,
-                  "Canny thresholds need 0 < low ≤ high");
+  o.Check();
   detail::CheckSize(grey);
   cv::Mat edges;
   cv::Canny(grey, edges, o.canny_low, o.canny_high);

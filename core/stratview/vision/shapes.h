@@ -22,6 +22,7 @@ namespace stratview::vision {
 
 struct SegmentOptions {
   double min_length = 15.0;  // px
+  void Check() const;        // std::invalid_argument for a value out of its range
 };
 
 struct EllipseOptions {
@@ -30,6 +31,7 @@ struct EllipseOptions {
   double min_coverage = 0.85;  // share of 36 angular sectors holding contour points
   double min_axis = 4.0;       // px (semi-axis)
   double canny_low = 50, canny_high = 150;
+  void Check() const;  // std::invalid_argument for a value out of its range
 };
 
 // (x1, y1, x2, y2) per segment. Throws std::invalid_argument for an unreadable file, an image

@@ -8,9 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
+#include <vector>
 
 #include "stratview/base/random.h"
 #include "stratview/invariants/primitives.h"
+#include "stratview/invariants/space.h"
 #include "stratview/invariants/uncertainty.h"
 #include "testing/scale.h"
 
@@ -101,6 +104,29 @@ TEST(CrossRatio, DegenerateInputIsAClearError) {
   EXPECT_THROW(CrossRatio({{0, 0, 1}, {1, 0, 1}}), std::invalid_argument);
   EXPECT_THROW(JInvariant(1.0), std::invalid_argument);
   EXPECT_THROW(CrossRatio1D(1, 1, 2, 3), std::invalid_argument);
+}
+
+TEST(PlaneInvariantOptions, OutOfRangeTolerancesAreClearErrors) {
+  Random rng(97);
+  Vector3dList five;
+  for (int k = 0; k < 5; ++k) five.push_back(rng.PointNearOrigin().head<3>());
+  EXPECT_NO_THROW(PlaneInvariantOptions().Check());
+  for (const auto& [tol, noncol] : std::vector<std::pair<double, double>>{
+           {-1e-3, 0.05}, {1.0, 0.05}, {std::nan(""), 0.05}, {1e-10, 0.0}, {1e-10, 1.5}}) {
+    PlaneInvariantOptions o;
+    o.degenerate_tolerance = tol;
+    o.max_noncollinearity = noncol;
+    EXPECT_THROW(o.Check(), std::invalid_argument) << tol << ", " << noncol;
+    EXPECT_THROW(FivePointInvariants(five, o), std::invalid_argument) << tol << ", " << noncol;
+  }
+  SpaceInvariantOptions so;
+  EXPECT_NO_THROW(so.Check());
+  so.degenerate_tolerance = -1;
+  EXPECT_THROW(so.Check(), std::invalid_argument);
+  Vector4dList six;
+  for (int k = 0; k < 6; ++k) six.push_back(rng.PointNearOrigin());
+  EXPECT_THROW(SixPointInvariants(six, so), std::invalid_argument);
+  EXPECT_THROW(TrySixPointLinePencilJ(six, so), std::invalid_argument);
 }
 
 TEST(FivePoints, Eq14InvariantUnderProjectivitiesNotUnderWarps) {

@@ -101,6 +101,28 @@ std::vector<Segment3> BoxEdges(const Eigen::Vector3d& c, const Eigen::Vector3d& 
   return out;
 }
 
+TEST(FeatureOptions, CheckTheirRanges) {
+  EXPECT_NO_THROW(DerivedPointOptions().Check());
+  EXPECT_NO_THROW(JunctionOptions().Check());
+  DerivedPointOptions d;
+  d.merge_px = -1;
+  EXPECT_THROW(d.Check(), std::invalid_argument);
+  EXPECT_THROW(FeaturePoints({}, {Segment(0, 0, 1, 1)}, {}, Stratum::affine, d),
+               std::invalid_argument);
+  d = DerivedPointOptions();
+  d.neighbours = 0;
+  EXPECT_THROW(SegmentIntersectionPoints({Segment(0, 0, 1, 1)}, d), std::invalid_argument);
+  JunctionOptions j;
+  j.min_angle_deg = 90;
+  EXPECT_THROW(j.Check(), std::invalid_argument);
+  j = JunctionOptions();
+  j.meet = 0;
+  EXPECT_THROW(SpaceLineJunctions({}, j), std::invalid_argument);
+  j = JunctionOptions();
+  j.merge = std::nan("");
+  EXPECT_THROW(j.Check(), std::invalid_argument);
+}
+
 TEST(SpaceLineJunctions, BoxEdgesMeetAtTheCornersAndTransformWithTheLines) {
   Random rng(5);
   Vector3dList corners;

@@ -730,6 +730,23 @@ TEST(InvariantIndex, SixPointCodesAreInvariantAndLabellingFree) {
                std::invalid_argument);
   EXPECT_EQ(InvariantIndex(IndexOptions{}).options().group,
             6);  // projective planes: six by default
+  // IndexOptions::Check is what the constructor applies.
+  EXPECT_NO_THROW(IndexOptions().Check());
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+  IndexOptions o;
+  o.neighbours = 13;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o.neighbours = 5;  // six-point groups (the projective default) need ≥ 5 neighbours
+  EXPECT_NO_THROW(o.Check());
+  o.neighbours = 4;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o.group = 5;  // five-point groups need ≥ 4
+  EXPECT_NO_THROW(o.Check());
+  o.sigma = 0;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o.sigma = 1;
+  o.level = Stratum::euclidean;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
 }
 
 TEST(InvariantIndex, ReadsFormatOneFiles) {

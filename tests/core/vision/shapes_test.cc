@@ -214,6 +214,31 @@ TEST(DetectShapes, BadInputIsAClearError) {
   EXPECT_THROW(DetectSegments(flat.data(), 100, 100, so), std::invalid_argument);
   EXPECT_TRUE(DetectSegments(flat.data(), 100, 100).empty());
   EXPECT_TRUE(DetectEllipses(flat.data(), 100, 100).empty());
+  // Every detector's options check themselves; the defaults pass.
+  EXPECT_NO_THROW(CornerOptions().Check());
+  EXPECT_NO_THROW(RegionOptions().Check());
+  EXPECT_NO_THROW(SegmentOptions().Check());
+  EXPECT_NO_THROW(EllipseOptions().Check());
+  EXPECT_NO_THROW(ImageFeatureOptions().Check());
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  EXPECT_THROW(so.Check(), std::invalid_argument);
+  CornerOptions co;
+  co.block_size = 4;
+  EXPECT_THROW(co.Check(), std::invalid_argument);
+  RegionOptions ro;
+  ro.max_area = ro.min_area;
+  EXPECT_THROW(ro.Check(), std::invalid_argument);
+  ImageFeatureOptions fo;
+  fo.corners = fo.segments = fo.ellipses = fo.regions = false;
+  EXPECT_THROW(fo.Check(), std::invalid_argument);
+  fo.regions = true;
+  fo.region.delta = 0;  // a selected detector's options count
+  EXPECT_THROW(fo.Check(), std::invalid_argument);
+  fo.regions = false;
+  fo.corners = true;
+  EXPECT_NO_THROW(fo.Check());  // the unselected detector's do not
+  fo.derived.reach = 0;
+  EXPECT_THROW(fo.Check(), std::invalid_argument);
 }
 
 }  // namespace
