@@ -1,8 +1,7 @@
 // Internal (not installed): minimal samples and adaptive RANSAC over them, shared by the
-// projective stage (8-point F, 6-point DLT resection), the calibrated absolute pose (P3P) and the
-// recognition hypotheses (samples of voted correspondences). Fixed seed, so results
-// are reproducible; the iteration count is re-derived from the best inlier ratio so far for the
-// given confidence (Fischler & Bolles; Hartley & Zisserman's adaptive rule).
+// projective stage (8-point F, 6-point DLT resection) and the calibrated absolute pose (P3P). Fixed
+// seed, so results are reproducible; the iteration count is re-derived from the best inlier ratio
+// so far for the given confidence (Fischler & Bolles; Hartley & Zisserman's adaptive rule).
 #pragma once
 
 #include <algorithm>

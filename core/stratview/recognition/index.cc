@@ -390,10 +390,10 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
       Eigen::Matrix3d T = best.transform;
       size_t most = matches_of(T, wide).first.size();
       const auto top = m.TopPairs(model, votes.at(model), q.size());
-      MinimalSampler sampler(static_cast<int>(top.size()), m.ModelSeed(model, 3u));
+      std::mt19937 sampler(m.ModelSeed(model, 3u));
       for (int it = 0; top.size() >= 6 && it < 64; ++it) {
         Vector3dList a, b;
-        for (const auto& [mi, qi] : Impl::Picked(top, sampler.Draw(4))) {
+        for (const auto& [mi, qi] : Impl::Sample(top, 4, sampler)) {
           a.push_back(mp[mi].homogeneous());
           b.push_back(q[static_cast<size_t>(qi)].homogeneous());
         }
