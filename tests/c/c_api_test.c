@@ -179,6 +179,24 @@ static void test_absolute_pose(void) {
   sv_context_destroy(ctx);
 }
 
+/* sv_upgrade of the test scene's cameras and points with observations obs: its return code, and
+ * view 0's focal length in *f when it succeeded (the result is destroyed). */
+static int upgrade_focal(sv_context *ctx, const double *cameras, const double *points,
+                         const double *obs, const sv_upgrade_options *o, double *f) {
+  sv_upgrade_result *res = NULL;
+  double P[12], K[9];
+  const int rc =
+      sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, o, &res);
+  if (rc == SV_OK) {
+    CHECK(sv_upgrade_result_camera(res, 0, P, K) == SV_OK);
+    *f = K[0];
+  } else {
+    CHECK(res == NULL);
+  }
+  sv_upgrade_result_destroy(res);
+  return rc;
+}
+
 static void test_upgrade(void) {
   sv_context *ctx = sv_context_create();
   static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints];
@@ -228,47 +246,27 @@ static void test_upgrade(void) {
     sv_upgrade_result_destroy(res);
     o.hypotheses_refined = 0;
     o.verified_modulus_starts = 0;
-    res = NULL;
-    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
-                     &res) == SV_OK);
-    CHECK(sv_upgrade_result_camera(res, 0, P, K) == SV_OK);
-    f_full = K[0];
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_OK);
     CHECK(fabs(f_fast - f_full) < u * f_full);
-    sv_upgrade_result_destroy(res);
     o.hypotheses_refined = 2;
     o.verified_modulus_starts = 8;
     o.screen_iterations = 0; /* must be positive */
-    res = NULL;
-    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
-                     &res) == SV_ERROR_INVALID_ARGUMENT &&
-          res == NULL);
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_ERROR_INVALID_ARGUMENT);
     CHECK(strstr(sv_context_last_error(ctx), "screen_iterations") != NULL);
     o.screen_iterations = 10;
     /* The modulus search's options: defaults from C++, checked like the others. */
     CHECK(o.modulus_num_starts == 1000 && o.modulus_max_moduli_ratio == 2.0);
     o.modulus_max_moduli_ratio = 0.5; /* 0 (off) or ≥ 1 */
-    res = NULL;
-    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
-                     &res) == SV_ERROR_INVALID_ARGUMENT &&
-          res == NULL);
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_ERROR_INVALID_ARGUMENT);
     CHECK(strstr(sv_context_last_error(ctx), "max_moduli_ratio") != NULL);
     /* A caller built before the modulus fields (a struct_size ending before them) keeps their
      * defaults: the same fit as with the full struct. */
     o.modulus_max_moduli_ratio = 2.0;
-    res = NULL;
-    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
-                     &res) == SV_OK);
-    CHECK(sv_upgrade_result_camera(res, 0, P, K) == SV_OK);
-    f_full = K[0];
-    sv_upgrade_result_destroy(res);
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_OK);
     o.modulus_max_moduli_ratio = 0.5;
     o.struct_size = offsetof(sv_upgrade_options, modulus_num_starts);
-    res = NULL;
-    CHECK(sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, noisy, &o,
-                     &res) == SV_OK);
-    CHECK(sv_upgrade_result_camera(res, 0, P, K) == SV_OK);
-    CHECK(K[0] == f_full);
-    sv_upgrade_result_destroy(res);
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
+    CHECK(f_fast == f_full);
     sv_upgrade_options_init(&o);
   }
   CHECK(sv_upgrade_result_focal_uncertainty(NULL) == -1.0);
