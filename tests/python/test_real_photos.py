@@ -45,7 +45,10 @@ def test_entry_p10_is_metric_and_accurate_or_reports_its_failure(shared_data, tm
         assert r.status in ("failed", "critical"), r.ladder.report()
         assert r.ladder.reason and len(r.model.cameras) == 0
         assert sum(r.projective.registered) == 10 and len(r.ladder_cameras) == 10
-        if "costs too much" in r.ladder.reason:
+        # The final attempt's reason (after a retry at a wider projective gate the earlier
+        # attempts follow "; projective gate …": their costs are not metric_rms).
+        final_reason = r.ladder.reason.split("; projective gate ")[0]
+        if "costs too much" in final_reason:
             assert r.ladder.metric_rms > 1.5 * r.ladder.projective_rms
         return
     if r.status == "near-critical":
