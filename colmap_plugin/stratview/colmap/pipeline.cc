@@ -240,10 +240,9 @@ struct UnionFind {
 }  // namespace
 
 void UpgradeOptions::Check() const {
-  STRATVIEW_CHECK(
-      intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
-      "intrinsics must be 'constant', 'per_image' or 'auto', got '" << intrinsics << "'");
-  ladder.Check();
+  SelfCalibrationOptions o = ladder;  // as UpgradeModel runs it (its intrinsics from here)
+  o.intrinsics = intrinsics;
+  o.Check();
 }
 
 UpgradeResult UpgradeModel(const Model& model, const UpgradeOptions& options) {

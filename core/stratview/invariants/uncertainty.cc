@@ -12,8 +12,10 @@ namespace {
 // ∂f/∂x at x by central differences; none if f is not finite at x or near it (failing names the
 // coordinate whose step left f's domain, -1 for x itself).
 std::optional<Eigen::MatrixXd> CentralDifferences(const FlatFunction& f, const Eigen::VectorXd& x,
-                                                  Eigen::Index* failing) {
+                                                  Eigen::Index* failing,
+                                                  Eigen::VectorXd* value = nullptr) {
   const Eigen::VectorXd y0 = f(x);
+  if (value) *value = y0;
   *failing = -1;
   if (!y0.allFinite()) return std::nullopt;
   const double scale = std::max(1e-300, x.cwiseAbs().mean());
@@ -55,33 +57,40 @@ Uncertain Propagated(Eigen::VectorXd value, const Eigen::MatrixXd& J, const Eige
   return u;
 }
 
-}  // namespace
-
-Eigen::MatrixXd NumericJacobian(const FlatFunction& f, const Eigen::VectorXd& x) {
-  CheckFinite(x, "input");
+// CentralDifferences, throwing where f is not finite at x or near it.
+Eigen::MatrixXd CheckedJacobian(const FlatFunction& f, const Eigen::VectorXd& x,
+                                Eigen::VectorXd* value = nullptr) {
   Eigen::Index failing = -1;
-  std::optional<Eigen::MatrixXd> J = CentralDifferences(f, x, &failing);
+  std::optional<Eigen::MatrixXd> J = CentralDifferences(f, x, &failing, value);
   STRATVIEW_CHECK(failing >= 0 || J, "invariant value contains NaN or Inf");
   STRATVIEW_CHECK(J.has_value(), "the invariant is not differentiable at this input (coordinate "
                                      << failing << ")");
   return *std::move(J);
 }
 
+}  // namespace
+
+Eigen::MatrixXd NumericJacobian(const FlatFunction& f, const Eigen::VectorXd& x) {
+  CheckFinite(x, "input");
+  return CheckedJacobian(f, x);
+}
+
 std::optional<Uncertain> TryPropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
                                                 const Eigen::MatrixXd& input_covariance) {
   CheckInputCovariance(x, input_covariance);
   Eigen::Index failing = -1;
-  const std::optional<Eigen::MatrixXd> J = CentralDifferences(f, x, &failing);
+  Eigen::VectorXd value;
+  const std::optional<Eigen::MatrixXd> J = CentralDifferences(f, x, &failing, &value);
   if (!J) return std::nullopt;
-  return Propagated(f(x), *J, input_covariance);
+  return Propagated(std::move(value), *J, input_covariance);
 }
 
 Uncertain PropagateCovariance(const FlatFunction& f, const Eigen::VectorXd& x,
                               const Eigen::MatrixXd& input_covariance) {
   CheckInputCovariance(x, input_covariance);
-  Eigen::VectorXd value = f(x);
-  CheckFinite(value, "invariant value");
-  return Propagated(std::move(value), NumericJacobian(f, x), input_covariance);
+  Eigen::VectorXd value;
+  const Eigen::MatrixXd J = CheckedJacobian(f, x, &value);
+  return Propagated(std::move(value), J, input_covariance);
 }
 
 Eigen::MatrixXd IsotropicCovariance(int n, double sigma) {

@@ -454,8 +454,8 @@ CodeBox InvariantIndex::GroupCodeBox(const Vector2dList& five, Stratum level, do
                   "a group has 5 or 6 points, got " << five.size());
   STRATVIEW_CHECK(std::isfinite(sigma) && sigma > 0 && std::isfinite(sigmas) && sigmas > 0,
                   "sigma and the box half-width in sigmas must be positive");
-  PlaneValues(five, level, nullptr);  // the clear errors: non-finite points, degenerate groups
   const std::optional<CodeBox> b = TryPlaneBox(five, level, sigma, sigmas, nullptr);
+  if (!b) PlaneValues(five, level, nullptr);  // the clear errors: non-finite points, degenerate
   STRATVIEW_CHECK(b.has_value(),
                   "the invariant is not differentiable at this input (two points coincide)");
   return *b;
