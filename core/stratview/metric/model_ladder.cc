@@ -798,7 +798,16 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     bo.prior_noise = std::max(projective_rms, 1e-3);
     steps.push_back({"focal prior", bo, true});
   }
+  std::string skipped;
   for (const Step& st : steps) {
+    // The focal-prior rung can be chosen only when no rung without it was accepted (below): once
+    // one was, its adjustment would be work without a use.
+    if (st.bo.focal_prior > 0.0 && std::any_of(rungs.begin(), rungs.end(), [&](const MetricFit& r) {
+          return r.ba.final_rms <= limit;
+        })) {
+      skipped = "; " + st.name + ": not fitted (a rung without it was accepted)";
+      continue;
+    }
     std::vector<const MetricFit*> starts{&rungs.back()};
     if (!out.general_accepted)
       for (size_t k = 0; k < order.size() && k < 3; ++k) starts.push_back(&fits[order[k]]);
@@ -825,6 +834,7 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     const bool fallback = rungs[k].options.focal_prior > 0.0;
     if (ok && (pick < 0 || (!fallback && b < bic(rungs[pick])))) pick = static_cast<int>(k);
   }
+  os << skipped;
   if (pick < 0) {
     stage->status = "failed";
     stage->detail = "no camera model accepted: " + os.str();
