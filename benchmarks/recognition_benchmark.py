@@ -85,7 +85,7 @@ def recognition_table(rows, g):
     return out
 
 
-def small_objects_table(g, n_models=30, n_present=30, n_absent=1000, accept_log_lrs=(None, 20.0)):
+def small_objects_table(g, n_models=30, n_present=100, n_absent=1000, accept_log_lrs=(None, 20.0)):
     """Issue 21: small objects. 25-point models spread over E × E pixels (E = 100: a small object in
     a photo; 1000: the same at ten times the size), each queried by a view of the level (a
     perspective one for projective) with σ 0.5 px, 20 of its 25 points and 8 clutter points (≈ 30 %)

@@ -125,7 +125,10 @@ struct QueryOptions {
   // likelihood ratio has mean 1, so by Markov's inequality and the union over the hypotheses a
   // query accepts a false model with probability ≤ exp(−accept_log_lr) (10: ≤ 4.5e-5).
   double accept_log_lr = 10.0;
-  int max_hypotheses_per_model = 50;
+  // Hypotheses per verified model: its closest group matches, and as many minimal samples of its
+  // most voted point pairs. Small objects need the larger budget (the log of the hypotheses
+  // scored raises the acceptance threshold with it): benchmarks/results/defaults.md.
+  int max_hypotheses_per_model = 100;
   // Votes per query code: its closest hits only, with every hit as close as the last (0: every
   // hit). An uninformative code (a noisy one whose tolerance box holds a large share of the index)
   // would otherwise cast millions of votes.
