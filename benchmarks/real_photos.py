@@ -139,9 +139,9 @@ def intrinsics_errors(est, truth, main=None):
     return 100 * float(np.max(fe)), 100 * float(np.max(fg)), float(np.max(pe))
 
 
-def run_stratview(db, per_image):
+def run_stratview(db, per_image, camera_model="SIMPLE_RADIAL"):
     t0 = time.perf_counter()
-    r = svc.reconstruct(db, assume="per_image" if per_image else "constant")
+    r = svc.reconstruct(db, assume="per_image" if per_image else "constant", camera_model=camera_model)
     t = time.perf_counter() - t0
     ok = r.status in ("ok", "near-critical")
     model = f"{r.ladder.camera_model.name} ({r.ladder.model_chosen or '—'})"
@@ -204,6 +204,8 @@ def main(argv=None):
     ap.add_argument("--sets", nargs="*", default=list(SETS))
     ap.add_argument("--work", type=pathlib.Path, default=None, help="database cache (default: a temporary folder)")
     ap.add_argument("--out", type=pathlib.Path, default=OUT)
+    ap.add_argument("--camera_models", nargs="*", default=["SIMPLE_RADIAL"],
+                    help="stratview rows: one per camera model (COLMAP's mapper keeps its default)")
     args = ap.parse_args(argv)
     pycolmap.logging.minloglevel = 2
     rows, notes = [], []
@@ -221,7 +223,9 @@ def main(argv=None):
             t_db = build_database(db, images, per_image)
             truth = truth_of(name, kind)
             n_images = len(list(images.glob("*.jpg")))
-            for who, res in (("stratview", run_stratview(db, per_image)), ("COLMAP mapper", run_colmap(db, images, d))):
+            runs = [("stratview" if cm == "SIMPLE_RADIAL" else f"stratview, --camera_model {cm}",
+                     run_stratview(db, per_image, cm)) for cm in args.camera_models]
+            for who, res in runs + [("COLMAP mapper", run_colmap(db, images, d))]:
                 fe, fg, pe = (intrinsics_errors(res["cams"], truth, res["main"]) if truth and kind == "strecha"
                               else (np.nan,) * 3)
                 med, mx = rotation_errors(res["cams"], truth) if truth else (np.nan, np.nan)
