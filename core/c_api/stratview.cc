@@ -280,6 +280,7 @@ void sv_upgrade_options_init(sv_upgrade_options* o) {
   o->screen_points_per_view = d.screen_points_per_view;
   o->modulus_num_starts = d.modulus.num_starts;
   o->modulus_max_moduli_ratio = d.modulus.max_moduli_ratio;
+  o->modulus_give_up_starts = d.modulus_give_up_starts;
 }
 
 int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t n_points,
@@ -310,6 +311,7 @@ int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t 
     so.screen_points_per_view = o.screen_points_per_view;
     so.modulus.num_starts = o.modulus_num_starts;
     so.modulus.max_moduli_ratio = o.modulus_max_moduli_ratio;
+    so.modulus_give_up_starts = o.modulus_give_up_starts;
     stratview::Matrix34dList Ps;
     for (size_t i = 0; i < n_cameras; ++i) Ps.push_back(CameraFromRowMajor(cameras + 12 * i));
     stratview::Vector4dList X;

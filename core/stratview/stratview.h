@@ -128,6 +128,10 @@ typedef struct sv_upgrade_options {
    * above: a struct_size that ends before them keeps their defaults. */
   int modulus_num_starts;
   double modulus_max_moduli_ratio;
+  /* With observations and the dual quadric's plane: random modulus starts after which the search
+   * gives up when none reached an admissible plane (64; 0: modulus_num_starts). Added last: a
+   * struct_size ending before it keeps the default. */
+  int modulus_give_up_starts;
 } sv_upgrade_options;
 
 SV_API void sv_upgrade_options_init(sv_upgrade_options *options);

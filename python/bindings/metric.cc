@@ -305,6 +305,7 @@ void BindMetric(py::module_& m) {
       .def_readwrite("accept_residual", &PlaneAtInfinityOptions::accept_residual)
       .def_readwrite("stop_after_solutions", &PlaneAtInfinityOptions::stop_after_solutions)
       .def_readwrite("min_starts_noisy", &PlaneAtInfinityOptions::min_starts_noisy)
+      .def_readwrite("max_starts_without_plane", &PlaneAtInfinityOptions::max_starts_without_plane)
       .def_readwrite("max_search_views", &PlaneAtInfinityOptions::max_search_views)
       .def_readwrite("max_candidates", &PlaneAtInfinityOptions::max_candidates)
       .def_readwrite("trust_initial_planes", &PlaneAtInfinityOptions::trust_initial_planes)

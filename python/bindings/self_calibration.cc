@@ -265,6 +265,7 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("max_hypotheses", &SelfCalibrationOptions::max_hypotheses)
       .def_readwrite("hypotheses_refined", &SelfCalibrationOptions::hypotheses_refined)
       .def_readwrite("verified_modulus_starts", &SelfCalibrationOptions::verified_modulus_starts)
+      .def_readwrite("modulus_give_up_starts", &SelfCalibrationOptions::modulus_give_up_starts)
       .def_readwrite("screen_iterations", &SelfCalibrationOptions::screen_iterations)
       .def_readwrite("screen_points_per_view", &SelfCalibrationOptions::screen_points_per_view)
       .def_readwrite("camera_model", &SelfCalibrationOptions::camera_model)

@@ -268,6 +268,15 @@ static void test_upgrade(void) {
     CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
     CHECK(f_fast == f_full);
     sv_upgrade_options_init(&o);
+    CHECK(o.modulus_give_up_starts == 64);
+    o.modulus_give_up_starts = -1; /* ≥ 0 */
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_ERROR_INVALID_ARGUMENT);
+    CHECK(strstr(sv_context_last_error(ctx), "modulus_give_up_starts") != NULL);
+    o.struct_size = offsetof(sv_upgrade_options, modulus_give_up_starts); /* keeps the default */
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
+    sv_upgrade_options_init(&o);
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_OK);
+    CHECK(f_fast == f_full);
   }
   CHECK(sv_upgrade_result_focal_uncertainty(NULL) == -1.0);
   /* Defaults (NULL options), no points: the modulus constraint alone. */

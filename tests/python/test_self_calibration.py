@@ -210,6 +210,35 @@ def test_upgrade_screened_search_matches_the_exhaustive_one():
             sv.upgrade(Q, points=Xq, observations=obs, **bad)
 
 
+def test_modulus_search_gives_up_without_an_admissible_plane():
+    """PlaneAtInfinityOptions.max_starts_without_plane: where no minimum qualifies (a different A
+    per view), the search stops after that many random starts and says so; upgrade's
+    modulus_give_up_starts is the same budget (checked like the other options)."""
+    r = sv.Random(117)
+    G = r.space_homography()
+    gave_up = 0
+    for _ in range(6):
+        V = [r.camera() @ G for _ in range(5)]
+        o = sv.PlaneAtInfinityOptions()
+        o.num_starts = o.min_starts_noisy = 200
+        full = sv.locate_plane_at_infinity_modulus(V, o)
+        o.max_starts_without_plane = 10
+        capped = sv.locate_plane_at_infinity_modulus(V, o)
+        if not full.candidates:
+            assert full.starts_tried == 200 and capped.starts_tried == 10 and not capped.candidates
+            assert "gave up after 10 random starts" in capped.status
+            gave_up += 1
+    assert gave_up > 0
+    o = sv.PlaneAtInfinityOptions()
+    o.max_starts_without_plane = -1
+    with pytest.raises(ValueError):
+        sv.locate_plane_at_infinity_modulus(V, o)
+    A, G, P, Q, X, Xq, obs = distorted_scene(81, n=7, npts=80, sigma=0.5)
+    with pytest.raises(ValueError):
+        sv.upgrade(Q, points=Xq, observations=obs, modulus_give_up_starts=-1)
+    assert sv.SelfCalibrationOptions().modulus_give_up_starts == 64
+
+
 def _random_views(seed, views=10, points=200, W=640, H=480):
     """benchmarks/self_calibration_benchmark.py's trial scene: one K, cameras 4–8 units from the
     origin in random directions looking near it, points in [-1, 1]³; exact observations."""

@@ -108,6 +108,7 @@ void SelfCalibrationOptions::Check() const {
   STRATVIEW_CHECK(max_hypotheses > 0, "max_hypotheses must be positive");
   STRATVIEW_CHECK(hypotheses_refined >= 0, "hypotheses_refined must be ≥ 0");
   STRATVIEW_CHECK(verified_modulus_starts >= 0, "verified_modulus_starts must be ≥ 0");
+  STRATVIEW_CHECK(modulus_give_up_starts >= 0, "modulus_give_up_starts must be ≥ 0");
   STRATVIEW_CHECK(screen_iterations > 0, "screen_iterations must be positive");
   STRATVIEW_CHECK(screen_points_per_view > 0, "screen_points_per_view must be positive");
   STRATVIEW_CHECK(focal_sweep_candidates > 0, "focal_sweep_candidates must be positive");
@@ -391,6 +392,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       for (const FocalCandidate& fc : sweep) mo.initial_planes.push_back(fc.plane.plane);
       if (have_obs && options.verified_modulus_starts > 0)
         mo.min_starts_noisy = std::min(mo.min_starts_noisy, options.verified_modulus_starts);
+      if (have_obs && daq && options.modulus_give_up_starts > 0 && mo.max_starts_without_plane == 0)
+        mo.max_starts_without_plane = options.modulus_give_up_starts;
       if (n == 3) {
         // Three views give three modulus equations in three unknowns: several exact solutions
         // (up to 64) exist even with noise, so collect them all; consistency of K (and the
@@ -399,6 +402,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         mo.min_starts_noisy = mo.num_starts;
         mo.trust_initial_planes = false;
         mo.max_candidates = std::max(mo.max_candidates, 64);
+        mo.max_starts_without_plane = 0;
       }
       const ModulusSolution m = LocatePlaneAtInfinityModulus(Ps, mo);
       s.values = {{"residual", m.residual},

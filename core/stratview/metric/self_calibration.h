@@ -49,6 +49,11 @@ struct SelfCalibrationOptions {
   // search adds none (benchmarks/results/defaults.md). Without observations the exact
   // gates decide and the search runs as `modulus` says.
   int verified_modulus_starts = 8;
+  // With observations and the dual quadric's plane (a hypothesis metric BA verifies whatever the
+  // modulus search finds): the search gives up after this many random starts when none reached an
+  // admissible plane (its max_starts_without_plane; 0: modulus.num_starts). On real sequences
+  // with nearly coplanar centres no start may ever qualify (1000 starts tried for nothing).
+  int modulus_give_up_starts = 64;
   std::vector<Eigen::Vector2d> principal_points;  // one, or one per view (varying / auto)
   bool projective_refine = true;  // projective BA first (needs points + observations)
   bool metric_refine = true;      // metric BA last (needs points + observations)

@@ -120,6 +120,7 @@ void PlaneAtInfinityOptions::Check() const {
   STRATVIEW_CHECK(stop_after_solutions > 0, "stop_after_solutions must be positive");
   CheckPositive(accept_residual, "accept_residual");
   STRATVIEW_CHECK(min_starts_noisy > 0, "min_starts_noisy must be positive");
+  STRATVIEW_CHECK(max_starts_without_plane >= 0, "max_starts_without_plane must be ≥ 0");
   STRATVIEW_CHECK(max_candidates > 0, "max_candidates must be positive");
   STRATVIEW_CHECK(max_search_views == 0 || max_search_views >= 3,
                   "max_search_views must be 0 or ≥ 3");
@@ -226,9 +227,20 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
   };
   const int total_starts = options.num_starts + static_cast<int>(seeds.size());
   for (int s = 0; s < total_starts; ++s) {
+    const int r = s - static_cast<int>(seeds.size());  // index among the random starts
+    // Exact data: the best plane reached repeatedly. Noisy data: min_starts_noisy random starts
+    // after the seeds once one reached an admissible plane (whether or not the starts since did),
+    // the local minima found so far kept; none reached: max_starts_without_plane, if set.
+    if (!found.empty()) {
+      const Local& top = found.front();
+      if ((top.hits >= options.stop_after_solutions && top.residual < options.accept_residual) ||
+          (top.residual >= options.accept_residual && r >= options.min_starts_noisy))
+        break;
+    } else if (options.max_starts_without_plane > 0 && r >= options.max_starts_without_plane) {
+      break;
+    }
     ++best.starts_tried;
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    const int r = s - static_cast<int>(seeds.size());  // index among the random starts
     if (r < 0) {
       v = seeds[s];
     } else if (r > 0) {
@@ -268,12 +280,6 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
           l.hits = std::max(l.hits, options.stop_after_solutions);
     std::stable_sort(found.begin(), found.end(),
                      [](const Local& a, const Local& b) { return a.residual < b.residual; });
-    const Local& top = found.front();
-    // Exact data: the best plane reached repeatedly. Noisy data: min_starts_noisy random starts
-    // after the seeds, the local minima found so far kept.
-    if ((top.hits >= options.stop_after_solutions && top.residual < options.accept_residual) ||
-        (top.residual >= options.accept_residual && r + 1 >= options.min_starts_noisy))
-      break;
   }
   if (polish) {
     // Each local minimum of the screening pairs, refined on all pairs (still with a PD K).
@@ -325,6 +331,10 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
        << options.max_moduli_ratio << " (spurious roots of the modulus polynomial)";
     best.status = os.str();
   }
+  if (best.candidates.empty() && options.max_starts_without_plane > 0 &&
+      best.starts_tried < total_starts)
+    best.status += "; gave up after " + std::to_string(options.max_starts_without_plane) +
+                   " random starts (max_starts_without_plane)";
   if (!best.candidates.empty()) {
     best.plane = best.candidates[0].plane;
     best.residual = best.candidates[0].residual;

@@ -38,6 +38,10 @@ struct PlaneAtInfinityOptions {
   // gave a positive definite K — the local minima found are kept; otherwise go on to num_starts.
   int stop_after_solutions = 2;
   int min_starts_noisy = 1000;
+  // Random starts after which the search gives up when none has reached an admissible plane (a
+  // positive definite K, equal moduli) — for callers with other candidates to fall back on (0:
+  // num_starts).
+  int max_starts_without_plane = 0;
   int max_candidates = 3;  // distinct planes kept (best first)
   // Planes (in the frame of the input cameras) tried as the first starts, e.g. the null vector
   // of a dual quadric; the random starts follow.

@@ -166,6 +166,38 @@ TEST(LocatePlaneAtInfinityModulus, KeepsOnlyMinimaWithEqualModuli) {
                std::invalid_argument);
 }
 
+TEST(LocatePlaneAtInfinityModulus, GivesUpAfterMaxStartsWithoutPlane) {
+  Random rng(117);
+  int gave_up = 0;
+  for (int trial = 0; trial < testing::Trials(6); ++trial) {
+    // A different A per view: minima are rarely admissible (positive definite K, equal moduli).
+    const Eigen::Matrix4d G = rng.SpaceHomography();
+    Matrix34dList V;
+    for (int i = 0; i < 5; ++i) V.push_back(rng.Camera() * G);
+    PlaneAtInfinityOptions o;
+    o.num_starts = o.min_starts_noisy = 200;
+    const ModulusSolution all = LocatePlaneAtInfinityModulus(V, o);
+    o.max_starts_without_plane = 10;
+    const ModulusSolution capped = LocatePlaneAtInfinityModulus(V, o);
+    if (all.candidates.empty()) {
+      // No start qualified in 200: the capped search stops after its 10, and says so.
+      EXPECT_EQ(all.starts_tried, 200);
+      EXPECT_EQ(capped.starts_tried, 10);
+      EXPECT_TRUE(capped.candidates.empty());
+      EXPECT_NE(capped.status.find("gave up after 10 random starts"), std::string::npos)
+          << capped.status;
+      ++gave_up;
+    } else {
+      EXPECT_GE(capped.starts_tried, 10);  // a start qualified: min_starts_noisy applies
+    }
+  }
+  EXPECT_GT(gave_up, 0);
+  PlaneAtInfinityOptions bad;
+  bad.max_starts_without_plane = -1;
+  EXPECT_THROW(LocatePlaneAtInfinityModulus({rng.Camera(), rng.Camera(), rng.Camera()}, bad),
+               std::invalid_argument);
+}
+
 TEST(UpgradeConstantIntrinsics, RejectsTooFewViews) {
   Random rng(114);
   EXPECT_THROW(LocatePlaneAtInfinityModulus({rng.Camera(), rng.Camera()}), std::invalid_argument);
