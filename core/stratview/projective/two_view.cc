@@ -136,10 +136,17 @@ CanonicalProjectivePair CanonicalProjective(const Matrix3x4d& P1, const Matrix3x
   c.first.leftCols<3>().setIdentity();
   c.second.leftCols<3>() = c.S;
   c.second.col(3) = c.e_N;
-  c.T.topRows<3>() = P1;
-  c.T.block<1, 3>(3, 0) = (P2.leftCols<3>().transpose() * c.e_N).transpose();  // L_Nᵀ
-  c.T(3, 3) = P2.col(3).dot(c.e_N);                                            // ν_N
+  c.T = CanonicalFrame(P1, P2, c.e_N);
   return c;
+}
+
+Eigen::Matrix4d CanonicalFrame(const Matrix3x4d& P1, const Matrix3x4d& P2,
+                               const Eigen::Vector3d& e_N) {
+  Eigen::Matrix4d T;
+  T.topRows<3>() = P1;
+  T.block<1, 3>(3, 0) = (P2.leftCols<3>().transpose() * e_N).transpose();  // L_Nᵀ
+  T(3, 3) = P2.col(3).dot(e_N);                                            // ν_N
+  return T;
 }
 
 FundamentalFactorization FactorizeFundamental(const Eigen::Matrix3d& F, double alpha) {

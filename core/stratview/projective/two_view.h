@@ -93,6 +93,10 @@ struct CanonicalProjectivePair {
   static ParameterCount Parameters() { return {7, 15}; }
 };
 CanonicalProjectivePair CanonicalProjective(const Matrix3x4d& P1, const Matrix3x4d& P2);
+// Its 𝒯 from the normalised second epipole e_N, unchecked (for loops over one pair transformed
+// by known maps, e.g. A⁻¹ P_i, whose epipole follows from the first camera's centre).
+Eigen::Matrix4d CanonicalFrame(const Matrix3x4d& P1, const Matrix3x4d& P2,
+                               const Eigen::Vector3d& e_N);
 
 // seed 001 Prop. 4.6 and the SVD factorisation: F = [t]ₓ M with
 //   F = U diag(r, s, 0) Vᵀ, [t]ₓ = U Z Uᵀ, M = U E diag(r, s, α) Vᵀ.

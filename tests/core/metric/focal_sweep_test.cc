@@ -80,6 +80,11 @@ TEST(FocalSweep, RejectsBadInput) {
   bad[1](0, 0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(FocalSweep(bad, o), std::invalid_argument);
   EXPECT_THROW(PlaneAtInfinityFromCalibration(s.P, Eigen::Matrix3d::Zero()), std::invalid_argument);
+  // The first two centres coincide (a rotation about the first one): no epipole, no frame.
+  Matrix34dList same = s.P;
+  same[1] = rng.Rotation() * s.P[0];
+  EXPECT_THROW(FocalSweep(same, o), std::invalid_argument);
+  EXPECT_THROW(PlaneAtInfinityFromCalibration(same, s.A), std::invalid_argument);
 }
 
 }  // namespace
