@@ -83,8 +83,6 @@ def run_stratview(idx, codes, qs):
 
 
 def run_faiss(index, codes, qs, set_param=None, values=(None,)):
-    import faiss
-
     X = np.array([c for _, c, _, _ in qs], dtype=np.float32)
     truth = [t for t, _, _, _ in qs]
     best = None
@@ -103,7 +101,6 @@ def run_faiss(index, codes, qs, set_param=None, values=(None,)):
     for x in X[:500]:
         index.search(x[None], K)
     single = (time.perf_counter() - t0) / 500
-    del faiss
     return v, batch, single, recall
 
 

@@ -32,28 +32,19 @@ struct Calibrated {
 };
 
 // CanonicalProjectiveNView of A⁻¹ P_i without its per-call checks (the sweep evaluates hundreds
-// of A): the first centre C0 (checked once, with the epipole, by Centre) is A's kernel too, so
-// the second epipole is A⁻¹ P_1 C0.
-Calibrated Canonical(const Matrix34dList& Ps, const Eigen::Vector4d& C0, const Eigen::Matrix3d& A) {
+// of A): the second epipole of A⁻¹ P_0, A⁻¹ P_1 is A⁻¹ e2, e2 = SecondEpipole(P_0, P_1) (checked
+// once by the caller, which also checks every camera finite).
+Calibrated Canonical(const Matrix34dList& Ps, const Eigen::Vector3d& e2, const Eigen::Matrix3d& A) {
   const Eigen::Matrix3d Ai = A.inverse();
   Matrix34dList Pn;
   for (const auto& P : Ps) Pn.push_back(Ai * P);
-  const Eigen::Vector3d e2 = Pn[1] * C0;
+  const Eigen::Vector3d e = Ai * e2;
   Calibrated c;
-  c.T = CanonicalFrame(Pn[0], Pn[1], e2 / e2.norm());
+  c.T = CanonicalFrame(Pn[0], Pn[1], e / e.norm());
   const Eigen::Matrix4d Tinv = c.T.inverse();
   for (const auto& P : Pn) c.cameras.push_back(P * Tinv);
   for (size_t i = 1; i < c.cameras.size(); ++i) c.cameras[i] /= c.cameras[i].norm();
   return c;
-}
-
-// The first optical centre [−P0⁻¹p0; 1]; throws (as SecondEpipole) when the first two centres
-// coincide or a camera is not finite.
-Eigen::Vector4d Centre(const Matrix34dList& Ps) {
-  for (const auto& P : Ps) CheckCameraMatrix(P, "camera");
-  SecondEpipole(Ps[0], Ps[1]);
-  const Eigen::Vector4d n = CameraKernel(Ps[0]);
-  return n / n(3);
 }
 
 // Per-view orthogonality residuals of the plane v.
@@ -138,7 +129,7 @@ CalibratedPlane PlaneAtInfinityFromCalibration(const Matrix34dList& Ps, const Ei
   CheckFinite(A, "A");
   STRATVIEW_CHECK(std::abs(A.determinant()) > 1e-12 * std::pow(A.norm(), 3),
                   "A must be invertible");
-  return Solve(Canonical(Ps, Centre(Ps), A));
+  return Solve(Canonical(Ps, SecondEpipole(Ps[0], Ps[1]), A));
 }
 
 void FocalSweepOptions::Check() const {
@@ -157,9 +148,9 @@ std::vector<FocalCandidate> FocalSweep(const Matrix34dList& Ps, const FocalSweep
   for (const auto& P : Ps) CheckFiniteCamera(P, "camera");
   const double lo = std::log(options.min_focal * options.scale);
   const double hi = std::log(options.max_focal * options.scale);
-  const Eigen::Vector4d C0 = Centre(Ps);
+  const Eigen::Vector3d e2 = SecondEpipole(Ps[0], Ps[1]);  // throws for coincident centres
   auto eval = [&](double logf) {
-    return Solve(Canonical(Ps, C0, Calibration(std::exp(logf), options.principal_point)));
+    return Solve(Canonical(Ps, e2, Calibration(std::exp(logf), options.principal_point)));
   };
   std::vector<double> logf(options.steps), res(options.steps);
   for (int k = 0; k < options.steps; ++k) {
