@@ -371,13 +371,16 @@ def space_table(g):
            "Projective: only the matched image points of the two views are given (F by the normalised eight-point "
            "algorithm, P1 = [I | 0]); affine / similarity: the reconstruction known up to a random map of the level, "
            "with its cameras. Absent queries show a structure that is not in the index.\n",
-           "| level | σ px | codes | memory MB | recall@1 | false alarms (absent) | wrong accepted (present) | queries/s |",
-           "|---|---|---|---|---|---|---|---|"]
+           "Projective codes: local affine (the default: the models' affine codes, the query's in the frame that "
+           "sends its first camera's principal plane to infinity) or the projective six-point codes "
+           "(`local_affine=False`).\n",
+           "| level | codes | σ px | codes stored | memory MB | recall@1 | false alarms (absent) | wrong accepted (present) | queries/s |",
+           "|---|---|---|---|---|---|---|---|---|"]
     models = [structure(g) for _ in range(n_models)]
-    for level in ("similarity", "affine", "projective"):
+    for level, local in (("similarity", None), ("affine", None), ("projective", True), ("projective", False)):
         idx = None
         for sigma in (0.05, 0.5, 1.0):
-            idx = sv.InvariantIndex(kind="space", level=level, sigma=sigma)
+            idx = sv.InvariantIndex(kind="space", level=level, sigma=sigma, local_affine=local)
             for i, m in enumerate(models):
                 idx.add_model(f"s{i}", points=m)
             idx.build()
@@ -393,7 +396,8 @@ def space_table(g):
                 res = idx.query(**space_query(g, structure(g), level, sigma))
                 fa += any(r.accepted for r in res)
             dt = time.perf_counter() - t0
-            out.append(f"| {level} | {sigma} | {idx.num_codes} | {idx.memory_bytes / 1e6:.1f} | {hit / n_q:.2f} | "
+            codes = "—" if local is None else "local affine" if local else "projective"
+            out.append(f"| {level} | {codes} | {sigma} | {idx.num_codes} | {idx.memory_bytes / 1e6:.1f} | {hit / n_q:.2f} | "
                        f"{fa / n_q:.2f} | {wrong / n_q:.2f} | {2 * n_q / dt:.2f} |")
             print(out[-1], flush=True)
     return out
@@ -492,8 +496,8 @@ def vgg_table(g):
            "Queries: the corners matched between two views (VGG tracks); similarity — the metric two-view "
            "reconstruction with the VGG cameras; projective — the matches only (F by the eight-point algorithm). "
            "σ = 1 px, `query_neighbours = 6`.\n",
-           "| level | structure | views | matched points | codes looked up | rank | score (log LR) | accepted | inliers | best other (score) | s/query |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+           "| level | structure | views | matched points | codes looked up | uninformative (skipped) | rank | score (log LR) | accepted | inliers | best other (score) | s/query |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for level in ("similarity", "projective"):
         idx = sv.InvariantIndex(kind="space", level=level, sigma=1.0)
         for n, d in ds.items():
@@ -518,9 +522,8 @@ def vgg_table(g):
                 rank = names_r.index(n) + 1 if n in names_r else "—"
                 me = res[names_r.index(n)] if n in names_r else None
                 other = next((r for r in res if r.name != n), None)
-                out.append(f"| {level} | {n} | {a},{b} | {len(x1)} | {idx.last_query_codes} | {rank} | "
-                           f"{me.score:.1f} | {me.accepted} | {me.inliers} | " if me else
-                           f"| {level} | {n} | {a},{b} | {len(x1)} | {idx.last_query_codes} | — | — | — | — | ")
+                head = f"| {level} | {n} | {a},{b} | {len(x1)} | {idx.last_query_codes} | {idx.last_uninformative_codes} | "
+                out.append(head + (f"{rank} | {me.score:.1f} | {me.accepted} | {me.inliers} | " if me else "— | — | — | — | "))
                 out[-1] += (f"{other.name} ({other.score:.1f}) | {dt:.1f} |" if other else f"— | {dt:.1f} |")
                 print(out[-1], flush=True)
     return out

@@ -179,7 +179,7 @@ const char* kIndexHelp =
     "stratview index build --models FILE[,FILE…]|DIR | --model_path MODEL[,MODEL…] --output INDEX\n"
     "                      [--kind plane|space] [--level projective|affine|similarity]\n"
     "                      [--sigma PX] [--structure kdtree|hash] [--neighbours N] [--group 5|6]\n"
-    "                      [--local_affine 1|0] (plane, projective: affine codes of the groups)\n"
+    "                      [--local_affine 1|0] (projective: affine codes of the groups)\n"
     "                      [--max_corners N] [--image_features "
     "all|corners,segments,ellipses,regions]\n"
     "stratview index query --index INDEX --points FILE | --image IMG | --model_path MODEL [--top_k "

@@ -229,9 +229,10 @@ typedef struct sv_index_options {
   int group; /* points per feature group (0: the level's default — 6 projective planes and space,
                 else 5) */
   int neighbours;   /* grouping neighbourhood (0: default) */
-  int local_affine; /* plane, projective level: 1 (default) affine codes of the groups verified by
-                       homographies (a perspective view is affine over a group's few pixels), 0 the
-                       groups' projective codes; ignored otherwise */
+  int local_affine; /* projective level: 1 (default) affine codes of the groups verified by
+                       homographies (a perspective view is affine over a group's few pixels; space
+                       queries coded in their first camera's inverse-depth frame), 0 the groups'
+                       projective codes; ignored otherwise */
 } sv_index_options;
 
 SV_API void sv_index_options_init(sv_index_options *options);

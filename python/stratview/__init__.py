@@ -288,11 +288,13 @@ class InvariantIndex:
     (points per feature group: 5 or 6 for planes — six points give codes with more degrees of
     freedom, far more selective, notably at the projective level —, 6 for space; default 5 /
     6), ``neighbours`` (grouping: every point with each (group − 1)-subset of its nearest
-    neighbours; default 6 for five-point plane groups, 7 otherwise), ``local_affine`` (plane
-    indexes at the projective level, default True: the groups' affine codes — a perspective view
-    is affine over a group's few pixels — with tolerances widened by the query option
-    ``affine_deviation`` (0.02 of the group's radius), verified by homographies; False: their
-    projective codes, which are noise for groups a few tens of pixels across).
+    neighbours; default 6 for five-point plane groups, 7 otherwise), ``local_affine`` (indexes at
+    the projective level, default True: the groups' affine codes — a perspective view is affine
+    over a group's few pixels; a space query is coded in the frame that sends its first camera's
+    principal plane to infinity, image coordinates and inverse depth — with tolerances widened by
+    the query option ``affine_deviation`` (0.02 of the group's radius), verified by homographies
+    (space: 4×4 maps fitted to the query's images); False: their projective codes, which are
+    noise for groups a few tens of pixels across).
     """
 
     def __init__(self, kind=None, level=None, sigma=None, structure=None, neighbours=None, group=None,

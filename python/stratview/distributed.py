@@ -630,7 +630,7 @@ def main(argv=None):
     ib.add_argument("--neighbours", type=int)
     ib.add_argument("--group", type=int)
     ib.add_argument("--local_affine", type=int, choices=[0, 1],
-                    help="plane, projective level: 1 (default) local affine codes, 0 projective codes")
+                    help="projective level: 1 (default) local affine codes, 0 projective codes")
     iq = isub.add_parser("query")
     iq.add_argument("--index", required=True, help="the shard folder (with index.json)")
     iq.add_argument("--points")

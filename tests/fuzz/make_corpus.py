@@ -76,7 +76,8 @@ def main():
         idx.build()
         idx.save(out / f"seed_{level}_{structure}.svx")
     for level, structure in [("projective", "hash"), ("similarity", "kdtree")]:
-        idx = sv.InvariantIndex(kind="space", level=level, structure=structure, sigma=0.5, neighbours=5)
+        idx = sv.InvariantIndex(kind="space", level=level, structure=structure, sigma=0.5, neighbours=5,
+                                local_affine=False)
         for k in range(2):
             idx.add_model(f"structure{k}", points=g.uniform(0, 10, (7, 3)))
         idx.build()
@@ -87,6 +88,15 @@ def main():
         idx.add_model(f"model{k}", points=g.uniform(0, 100, (7, 2)))
     idx.build()
     idx.save(out / "seed_projective6_kdtree.svx")
+    # A space index of local affine codes (the projective default; code dimension 20: plane codes
+    # of flat groups and tagged volume codes).
+    idx = sv.InvariantIndex(kind="space", level="projective", structure="hash", sigma=0.5, neighbours=5)
+    for k in range(2):
+        pts = g.uniform(0, 10, (7, 3))
+        pts[:4, 2] = 5.0  # a flat group among them
+        idx.add_model(f"structure{k}", points=pts)
+    idx.build()
+    idx.save(out / "seed_space_projective_local_hash.svx")
     for p in sorted(ROOT.rglob("*")):
         if p.is_file():
             print(p.relative_to(ROOT), p.stat().st_size)

@@ -220,11 +220,14 @@ def two_views(g, X, sigma):
     return cams, obs
 
 
-@pytest.mark.parametrize("level,sigma", [("similarity", 0.5), ("affine", 0.05), ("projective", 0.05)])
-def test_space_index_recognises_structures_from_two_views(tmp_path, level, sigma):
+# Projective: local affine codes (the default) at σ 0.5 px; the projective codes at 0.05 px.
+@pytest.mark.parametrize("level,sigma,local", [("similarity", 0.5, None), ("affine", 0.05, None),
+                                               ("projective", 0.5, None), ("projective", 0.05, False)])
+def test_space_index_recognises_structures_from_two_views(tmp_path, level, sigma, local):
     g = np.random.default_rng(7)
     models = [g.uniform(-1, 1, (40, 3)) * g.uniform(0.5, 1, 3) for _ in range(20)]
-    idx = sv.InvariantIndex(kind="space", level=level, sigma=sigma)
+    idx = sv.InvariantIndex(kind="space", level=level, sigma=sigma, local_affine=local)
+    assert idx.local_affine == (level == "projective" and local is None)
     for i, m in enumerate(models):
         idx.add_model(f"s{i}", points=m)
     idx.build()
@@ -260,6 +263,7 @@ def test_space_index_recognises_structures_from_two_views(tmp_path, level, sigma
     idx.save(path)
     back = sv.InvariantIndex.load(path)
     assert back.kind == "space" and back.level == level and back.num_codes == idx.num_codes
+    assert back.local_affine == idx.local_affine
 
 
 def test_space_index_bad_input():
@@ -319,6 +323,38 @@ def test_vgg_structures_recognised_from_their_images(shared_data):
         rank = names.index(n) + 1 if n in names else None
         print(n, (a, b), "points", len(both), "rank", rank, [(m.name, round(m.score, 1), m.accepted, m.inliers) for m in res[:3]])
         assert not any(m.accepted for m in res if m.name.startswith("distractor"))
+        if n.startswith("Merton"):
+            assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(both)
+
+
+def test_vgg_structures_recognised_at_the_projective_level_from_two_uncalibrated_views(shared_data):
+    """The projective case: only the corners matched between two views are given (F by the
+    eight-point algorithm, P1 = [I | 0]; no camera, no calibration). Local affine codes (the
+    default): the façades' flat groups by the plane codes of the first image, the others in the
+    first camera's inverse-depth frame. Merton I and II must come first and be accepted from both
+    pairs of views; no other model may be accepted (the Corridor — forward motion, groups a few
+    pixels across at its far end — is not found: printed, see benchmarks/results/recognition.md)."""
+    ds = {n: sv.load_vgg_dataset(str(shared_data / "vgg" / n)) for n in VGG_STRUCTURES}
+    g = np.random.default_rng(5)
+    idx = sv.InvariantIndex(kind="space", level="projective", sigma=1.0)
+    assert idx.local_affine
+    for n, d in ds.items():
+        idx.add_model(n, points=d.points)
+    for k in range(6):
+        d = ds[VGG_STRUCTURES[k % 3]]
+        idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (300, 3)))
+    idx.build()
+    for n, (a, b) in [("Merton-College-I", (0, 1)), ("Merton-College-I", (0, 2)), ("Merton-College-II", (0, 1)),
+                      ("Merton-College-II", (0, 2)), ("Corridor", (0, 4))]:
+        d = ds[n]
+        both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
+        x1 = np.array([d.corners[a][d.tracks[p][a]] for p in both])
+        x2 = np.array([d.corners[b][d.tracks[p][b]] for p in both])
+        res = idx.query(views=(x1, x2), query_neighbours=6)
+        names = [m.name for m in res]
+        rank = names.index(n) + 1 if n in names else None
+        print(n, (a, b), "points", len(both), "rank", rank, [(m.name, round(m.score, 1), m.accepted, m.inliers) for m in res[:3]])
+        assert not any(m.accepted for m in res if m.name != n)
         if n.startswith("Merton"):
             assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(both)
 

@@ -27,7 +27,7 @@ double LogLikelihoodRatio(int k_in, int n_visible, int fitted, double p1, double
 }  // namespace index_internal
 
 void IndexOptions::Check() const {
-  const bool local = local_affine && kind == IndexKind::plane && level == Stratum::projective;
+  const bool local = local_affine && level == Stratum::projective;
   const Stratum code_level = local ? Stratum::affine : level;
   InvariantIndex::CodeDimension(code_level, kind, group);  // the level and the group size
   const int g = group > 0 ? group : local ? 6 : GroupSize(kind, code_level, 0);
@@ -40,7 +40,7 @@ void IndexOptions::Check() const {
 InvariantIndex::InvariantIndex(const IndexOptions& o) : impl_(std::make_unique<Impl>()) {
   o.Check();
   IndexOptions r = o;
-  r.local_affine = o.local_affine && o.kind == IndexKind::plane && o.level == Stratum::projective;
+  r.local_affine = o.local_affine && o.level == Stratum::projective;
   const Stratum code_level = r.local_affine ? Stratum::affine : o.level;
   // Local affine codes group six points by default (measured on 30 small objects, 100 px, σ 0.5
   // px: rank 1 for 30 of 30 queries with six, 27 with five).
@@ -48,7 +48,9 @@ InvariantIndex::InvariantIndex(const IndexOptions& o) : impl_(std::make_unique<I
   if (r.neighbours == 0) r.neighbours = DefaultNeighbours(o.kind, r.group);
   impl_->options = r;
   impl_->code_level = code_level;
-  impl_->dims = CodeDimension(code_level, o.kind, r.group);
+  impl_->dims = r.local_affine && o.kind == IndexKind::space
+                    ? kSpaceLocalDims
+                    : CodeDimension(code_level, o.kind, r.group);
   impl_->pdim = o.kind == IndexKind::plane ? 2 : 3;
   impl_->gsize = r.group;
 }
@@ -86,19 +88,20 @@ void CheckNewModel(const std::vector<std::string>& names, bool built, const std:
 // (points by their share of the code's values) swaps points whose shares lie close — under noise,
 // and more often under the perspective a local affine code tolerates (measured on small objects:
 // 8 of 34 correctly matched groups kept the model's labelling) —, and a homography of swapped
-// pairs is no hypothesis at all. The query points are transposed, greedily and best first, while
-// that lowers the residual of the least-squares affinity model → query over the group.
-void AffineRelabel(const Vector2dList& mp, const Vector2dList& q,
-                   std::vector<std::pair<std::uint32_t, int>>& pairs) {
+// pairs is no hypothesis at all.
+template <typename List>
+void RelabelByAffinity(const List& mp, const List& q,
+                       std::vector<std::pair<std::uint32_t, int>>& pairs) {
+  constexpr int D = List::value_type::RowsAtCompileTime;
   const int n = static_cast<int>(pairs.size());
-  Eigen::MatrixXd M(n, 3), Y(n, 2);
+  Eigen::MatrixXd M(n, D + 1), Y(n, D);
   for (int i = 0; i < n; ++i) {
     M.row(i) << mp[pairs[static_cast<size_t>(i)].first].transpose(), 1.0;
     Y.row(i) = q[static_cast<size_t>(pairs[static_cast<size_t>(i)].second)].transpose();
   }
-  // Residual projector I − M M⁺ (M of full rank: the group is not collinear).
+  // Residual projector I − M M⁺ (M of full rank: the group is not collinear / coplanar).
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU);
-  if (!(svd.singularValues()(2) > 1e-9 * svd.singularValues()(0))) return;
+  if (!(svd.singularValues()(D) > 1e-9 * svd.singularValues()(0))) return;
   const Eigen::MatrixXd R =
       Eigen::MatrixXd::Identity(n, n) - svd.matrixU() * svd.matrixU().transpose();
   double best = (R * Y).squaredNorm();
@@ -122,6 +125,15 @@ void AffineRelabel(const Vector2dList& mp, const Vector2dList& q,
 }
 
 }  // namespace
+
+void index_internal::AffineRelabel(const Vector2dList& model, const Vector2dList& query,
+                                   std::vector<std::pair<std::uint32_t, int>>& pairs) {
+  RelabelByAffinity(model, query, pairs);
+}
+void index_internal::AffineRelabel(const Vector3dList& model, const Vector3dList& query,
+                                   std::vector<std::pair<std::uint32_t, int>>& pairs) {
+  RelabelByAffinity(model, query, pairs);
+}
 
 void InvariantIndex::AddModel(const std::string& name, const Vector2dList& pts) {
   STRATVIEW_CHECK(impl_->options.kind == IndexKind::plane,
@@ -151,17 +163,20 @@ void InvariantIndex::Build() {
   std::vector<Entry> entries;
   std::vector<int> order;
   const bool plane = m.options.kind == IndexKind::plane;
-  auto add = [&](size_t mi, const auto& g, const auto& pts) {
-    std::remove_cv_t<std::remove_reference_t<decltype(pts)>> sub;
-    for (int i : g) sub.push_back(pts[static_cast<size_t>(i)]);
-    const std::optional<Eigen::VectorXd> c = TryGroupCode(sub, m.code_level, &order);
-    if (!c) return;  // degenerate group (collinear / coplanar points): no code
-    for (int d = 0; d < m.dims; ++d) raw.push_back(static_cast<float>((*c)(d)));
+  // A group's code, its points in the canonical labelling `order`.
+  auto store = [&](size_t mi, const auto& g, const Eigen::VectorXd& c) {
+    for (int d = 0; d < m.dims; ++d) raw.push_back(static_cast<float>(c(d)));
     Entry e{static_cast<std::uint32_t>(mi), {}};
     for (int k = 0; k < m.gsize; ++k)
       e.p[static_cast<size_t>(k)] =
           static_cast<std::uint32_t>(g[static_cast<size_t>(order[static_cast<size_t>(k)])]);
     entries.push_back(e);
+  };
+  auto add = [&](size_t mi, const auto& g, const auto& pts) {
+    std::remove_cv_t<std::remove_reference_t<decltype(pts)>> sub;
+    for (int i : g) sub.push_back(pts[static_cast<size_t>(i)]);
+    const std::optional<Eigen::VectorXd> c = TryGroupCode(sub, m.code_level, &order);
+    if (c) store(mi, g, *c);  // else a degenerate group (collinear / coplanar points): no code
   };
   for (size_t mi = 0; mi < m.names.size(); ++mi) {
     if (plane) {
@@ -173,7 +188,23 @@ void InvariantIndex::Build() {
     } else {
       const Vector3dList pts = m.Space(mi);
       const Vector3dList grouping = m.options.level == Stratum::affine ? Whitened(pts) : pts;
-      for (const auto& g : Groups(grouping, m.options.neighbours)) add(mi, g, pts);
+      for (const auto& g : Groups(grouping, m.options.neighbours)) {
+        if (!m.options.local_affine) {
+          add(mi, g, pts);
+          continue;
+        }
+        // Local affine codes: a flat group by its plane's area shares, any other by its tagged
+        // volume shares (index_internal.h).
+        Vector3dList sub;
+        for (int i : g) sub.push_back(pts[static_cast<size_t>(i)]);
+        std::optional<Eigen::VectorXd> c;
+        if (const std::optional<Vector2dList> flat = FlatGroupPlane(sub, kFlatGroup)) {
+          c = TryGroupCode(*flat, Stratum::affine, &order);
+        } else if (const auto c15 = TryGroupCode(sub, Stratum::affine, &order)) {
+          c = TaggedSpaceCode(*c15);
+        }
+        if (c) store(mi, g, *c);
+      }
     }
   }
   STRATVIEW_CHECK(!entries.empty(), "no model gave a single non-degenerate group");

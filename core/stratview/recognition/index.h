@@ -36,6 +36,13 @@
 //                  sorted, as log(j − 27/4 + 1) (3 dof);
 //     affine     — the 15 tetrahedron volumes over their sum, sorted (6 dof);
 //     similarity — the 15 pairwise distances over their sum, sorted (11 dof).
+//   Local affine codes (IndexOptions::local_affine, the default at the projective level): the
+//   models' affine codes; a query's groups are coded in the frame that sends its first camera's
+//   principal plane to infinity (X ↦ (P₀¹X, P₀²X, C₀ᵀX, P₀³X): image coordinates and an affine
+//   function of inverse depth, a projective image of the structure that is affine over a group
+//   up to about ΔZ / Z, as a perspective view is), their tolerances widened by
+//   QueryOptions::affine_deviation; hypotheses, verification and acceptance stay projective
+//   (x ∼ P_c H X from the query's image observations).
 // Each code also fixes a canonical labelling of its points (by the share of the j's / areas /
 // volumes / distances at each point), which turns a code match into point correspondences.
 // Tolerances: the covariance of the values a query code sorts (areas, distances, j's in the
@@ -100,13 +107,14 @@ struct IndexOptions {
   // observations, propagated through triangulation) — the code tolerances.
   double sigma = 1.0;
   IndexStructure structure = IndexStructure::kdtree;
-  // Plane indexes at the projective level: group codes of the affine level — a perspective view
-  // is affine over a small neighbourhood, up to a deviation of about δ·r at a group of radius r
+  // Indexes at the projective level: group codes of the affine level — a perspective view is
+  // affine over a small neighbourhood, up to a deviation of about δ·r at a group of radius r
   // where the depth (the homography's w) changes by a fraction δ across it — with the query
   // tolerances widened by that deviation (QueryOptions::affine_deviation); verification and
-  // acceptance stay projective (homographies). Projective codes of nearby points are
-  // uninformative where the points are few pixels apart (a query box holds most of the index).
-  // Ignored at the other levels and for space indexes (false in options()).
+  // acceptance stay projective (homographies; space: 4×4 maps fitted to the query's images).
+  // Projective codes of nearby points are uninformative where the points are few pixels apart (a
+  // query box holds most of the index); a space query is coded in the local affine frame of its
+  // first camera (see kind = space above). Ignored at the other levels (false in options()).
   bool local_affine = true;
   // std::invalid_argument for a level, group size, neighbour count or σ out of range.
   void Check() const;
@@ -152,7 +160,8 @@ struct QueryOptions {
   int query_neighbours = 0;
   // Local affine codes (IndexOptions::local_affine): the deviation of the view of a group from an
   // affinity, as a fraction ρ of the group's radius r in the query; each point's tolerance σ
-  // becomes √(σ² + (ρ r)²).
+  // becomes √(σ² + (ρ r)²) (space: each point's covariance in the local affine frame grows by ρ²
+  // times the group's second moments).
   double affine_deviation = 0.02;
 
   // Sharded queries (stratview.distributed.ShardedIndex): the three stages by which shards answer

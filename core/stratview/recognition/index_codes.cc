@@ -54,6 +54,39 @@ void ShareOrder(const std::array<double, N>& share, std::vector<int>* order, siz
 // Affine normalisation: centroid to the origin, second moments to the identity. Two affinely
 // related point sets become related by an orthogonal map, so nearest neighbours (the grouping)
 // survive an affinity (up to the moments' change under clutter and occlusion).
+std::optional<Vector2dList> FlatGroupPlane(const Vector3dList& six, double flat) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : six) mean += p / static_cast<double>(six.size());
+  Eigen::MatrixXd C(static_cast<Eigen::Index>(six.size()), 3);
+  for (size_t i = 0; i < six.size(); ++i)
+    C.row(static_cast<Eigen::Index>(i)) = (six[i] - mean).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeThinV);
+  const Eigen::Vector3d s = svd.singularValues();
+  if (!(s(2) < flat * s(0)) || !(s(1) > 1e-9 * s(0))) return std::nullopt;
+  Vector2dList out;
+  for (Eigen::Index i = 0; i < C.rows(); ++i)
+    out.emplace_back(C.row(i).dot(svd.matrixV().col(0)), C.row(i).dot(svd.matrixV().col(1)));
+  return out;
+}
+
+Eigen::VectorXd TaggedSpaceCode(const Eigen::VectorXd& code15) {
+  Eigen::VectorXd c = Eigen::VectorXd::Constant(kSpaceLocalDims, kSpaceCodeTag);
+  c.head(code15.size()) = code15;
+  return c;
+}
+
+CodeBox TaggedSpaceBox(const CodeBox& b) {
+  // The tag dimensions: ± 0.5 about the tag (never reaching a share ≤ 1), unit scale (a tagged
+  // code sits at the tag exactly, so they add nothing to a vote's distance).
+  CodeBox t{TaggedSpaceCode(b.code), TaggedSpaceCode(b.lo), TaggedSpaceCode(b.hi),
+            TaggedSpaceCode(b.sd)};
+  const Eigen::Index k = b.code.size(), rest = kSpaceLocalDims - k;
+  t.lo.tail(rest).array() -= 0.5;
+  t.hi.tail(rest).array() += 0.5;
+  t.sd.tail(rest).setOnes();
+  return t;
+}
+
 Vector3dList Whitened(const Vector3dList& p) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& x : p) c += x;

@@ -75,6 +75,9 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   const auto dims = r.Get<std::uint32_t>("dims");
   // A plane index's group size follows from its code dimension (5 or 6 points), and so do local
   // affine codes of a projective one (10 or 20 values, where projective codes have 5 or 30).
+  // A space index's local affine codes have their own dimension (kSpaceLocalDims).
+  if (o.kind == IndexKind::space)
+    o.local_affine = o.level == Stratum::projective && static_cast<int>(dims) == kSpaceLocalDims;
   if (o.kind == IndexKind::plane) {
     o.local_affine = o.level == Stratum::projective &&
                      (static_cast<int>(dims) == CodeDimension(Stratum::affine, o.kind, 5) ||
@@ -82,9 +85,12 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
     const Stratum code_level = o.local_affine ? Stratum::affine : o.level;
     o.group = static_cast<int>(dims) == CodeDimension(code_level, o.kind, 6) ? 6 : 5;
   }
-  STRATVIEW_CHECK(static_cast<int>(dims) ==
-                      CodeDimension(o.local_affine ? Stratum::affine : o.level, o.kind, o.group),
-                  path << ": code dimension mismatch");
+  STRATVIEW_CHECK(
+      static_cast<int>(dims) ==
+          (o.local_affine && o.kind == IndexKind::space
+               ? kSpaceLocalDims
+               : CodeDimension(o.local_affine ? Stratum::affine : o.level, o.kind, o.group)),
+      path << ": code dimension mismatch");
   o.neighbours = static_cast<int>(r.Get<std::uint32_t>("neighbours"));
   const auto structure = r.Get<std::uint32_t>("structure");
   STRATVIEW_CHECK(structure <= 1, path << ": bad structure " << structure);

@@ -82,8 +82,31 @@ std::vector<std::array<int, G>> NearestGroups(const std::vector<Point>& pts, int
   return groups;
 }
 
+// Space indexes of local affine codes (projective level) hold two kinds of code in one space of
+// kSpaceLocalDims values: a group flat to kFlatGroup of its extent (its third principal axis /
+// its first) by the 20 area shares of its points in their plane — their image in a view is a
+// homography of them, affine over the group —, any other by its 15 sorted tetrahedron volume
+// shares followed by 5 values kSpaceCodeTag, outside the shares' [0, 1], so that a box of one
+// kind never holds a code of the other.
+constexpr int kSpaceLocalDims = 20;
+constexpr double kSpaceCodeTag = 2.0;
+constexpr double kFlatGroup = 0.05;
+// A six-point group's coordinates in its best-fitting plane (an orthonormal basis of its first
+// two principal axes), when it is flat: its third singular value below `flat` times its first
+// and its second above 1e-9 times it (not collinear); none otherwise.
+std::optional<Vector2dList> FlatGroupPlane(const Vector3dList& six, double flat);
+// A space affine code (15 values) or its box in the space of local affine codes (tagged).
+Eigen::VectorXd TaggedSpaceCode(const Eigen::VectorXd& code15);
+CodeBox TaggedSpaceBox(const CodeBox& box15);
 // Affine normalisation of 3D points: centroid to the origin, second moments to the identity.
 Vector3dList Whitened(const Vector3dList& p);
+// A matched group's labelling corrected by an affinity (local affine codes): the query points of
+// `pairs` (model point index, query point index) transposed, greedily and best first, while that
+// lowers the residual of the least-squares affinity model → query over the group.
+void AffineRelabel(const Vector2dList& model, const Vector2dList& query,
+                   std::vector<std::pair<std::uint32_t, int>>& pairs);
+void AffineRelabel(const Vector3dList& model, const Vector3dList& query,
+                   std::vector<std::pair<std::uint32_t, int>>& pairs);
 // The values a space code sorts, in the points' order, and the canonical labelling (order); none
 // for a degenerate group.
 std::optional<std::vector<double>> TrySpaceValues(const Vector4dList& X, Stratum level,

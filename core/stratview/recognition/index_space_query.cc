@@ -116,9 +116,52 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     return r;
   }
   const Stratum level = m.options.level;
+  // Local affine codes (projective level): the query in the frame that maps the first camera's
+  // principal plane to infinity — X ↦ (P₀¹X, P₀²X, C₀ᵀX, P₀³X), the first image's coordinates and
+  // an affine function of inverse depth (C₀ the camera's centre, so the map is regular). That
+  // frame is a projective image of the true structure whose deviation from an affinity over a
+  // group of depth Z and depth range ΔZ is of order ΔZ / Z, as in a perspective image; its
+  // points' affine codes are compared with the models' (measured on the VGG structures, first
+  // views: median 0.6–1.5 % of a group's radius, 90 % below 1.2–3.2 %).
+  const bool local = m.options.local_affine;
+  Eigen::Matrix4d H0 = Eigen::Matrix4d::Identity();
+  Vector3dList yq(n, Eigen::Vector3d::Zero());
+  std::vector<char> y_ok(n, 0);
+  if (local) {
+    const Matrix3x4d& P0 = sq.cameras[0];
+    const Eigen::JacobiSVD<Matrix3x4d> svd(P0, Eigen::ComputeFullV);
+    STRATVIEW_CHECK(svd.singularValues()(2) > 1e-12 * svd.singularValues()(0),
+                    "the first camera of a projective query must have rank 3");
+    H0.row(0) = P0.row(0);
+    H0.row(1) = P0.row(1);
+    H0.row(2) = svd.matrixV().col(3).transpose() * P0.norm();
+    H0.row(3) = P0.row(2);
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector4d Y = H0 * sq.points[i];
+      if (!(std::abs(Y(3)) > 1e-12 * Y.norm())) continue;  // on the first principal plane
+      yq[i] = Y.hnormalized();
+      y_ok[i] = 1;
+    }
+    usable.erase(std::remove_if(usable.begin(), usable.end(),
+                                [&](int i) { return !y_ok[static_cast<size_t>(i)]; }),
+                 usable.end());
+    if (static_cast<int>(usable.size()) < need) {
+      r.status = "too few query points off the first camera's principal plane (" +
+                 std::to_string(usable.size()) + "; at least " + std::to_string(need) + ")";
+      return r;
+    }
+  }
+  const Stratum code_level = m.code_level;
   const int qn = o.query_neighbours > 0 ? o.query_neighbours : m.options.neighbours;
   std::vector<std::array<int, 6>> groups;
-  if (level == Stratum::projective) {
+  if (local) {
+    // Neighbours in the affinely normalised local affine frame (the models' groups are those of
+    // their affinely normalised points): measured on the benchmark's structures, σ 0.5 px, recall
+    // 0.70 with neighbours in the first image, 1.00 with these.
+    Vector3dList z;
+    for (int i : usable) z.push_back(yq[static_cast<size_t>(i)]);
+    groups = NearestGroups<6>(Whitened(z), qn);
+  } else if (level == Stratum::projective) {
     // A projective frame has no meaningful distances: neighbours in the first camera's image.
     Vector2dList z;
     for (int i : usable) {
@@ -192,23 +235,80 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
       x.segment<4>(4 * k) = tri[static_cast<size_t>(g[static_cast<size_t>(k)])];
       cov.block<4, 4>(4 * k, 4 * k) = tri_cov[static_cast<size_t>(g[static_cast<size_t>(k)])];
     }
+    if (local) {
+      // The group in the local affine frame, each point as (y, 1): its covariance through H0 and
+      // the division, plus the frame's deviation from an affinity, ρ² times the group's own
+      // second moments (an affine-covariant deviation of ρ of the group's radius).
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int i : g) mean += yq[static_cast<size_t>(i)] / 6.0;
+      Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+      for (int i : g) {
+        const Eigen::Vector3d d = yq[static_cast<size_t>(i)] - mean;
+        spread += d * d.transpose() / 6.0;
+      }
+      for (int k = 0; k < 6; ++k) {
+        const Eigen::Vector4d Y = H0 * x.segment<4>(4 * k);
+        if (!(std::abs(Y(3)) > 1e-12 * Y.norm())) {
+          ok = false;
+          break;
+        }
+        Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
+        J.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() / Y(3);
+        J.topRightCorner<3, 1>() = -Y.head<3>() / (Y(3) * Y(3));
+        const Eigen::Matrix4d JH = J * H0;
+        Eigen::Matrix4d c = JH * cov.block<4, 4>(4 * k, 4 * k) * JH.transpose();
+        c.topLeftCorner<3, 3>() += o.affine_deviation * o.affine_deviation * spread;
+        cov.block<4, 4>(4 * k, 4 * k) = c;
+        x.segment<4>(4 * k) = Y / Y(3);
+        X[static_cast<size_t>(k)] =
+            yq[static_cast<size_t>(g[static_cast<size_t>(k)])].homogeneous();
+      }
+      if (!ok) continue;
+    }
     // The box about the code of the query's points (the covariance of its values is that of
     // their re-triangulation from the observations, whose codes differ from the points' own).
-    const std::optional<std::vector<double>> at = TrySpaceValues(X, level, &order);
+    const std::optional<std::vector<double>> at = TrySpaceValues(X, code_level, &order);
     if (!at) continue;  // a degenerate group: no code
-    const int dims = InvariantIndex::CodeDimension(level, IndexKind::space);
+    const int dims = InvariantIndex::CodeDimension(code_level, IndexKind::space);
     std::optional<Uncertain> raw = TryPropagateCovariance(
         [&](const Eigen::VectorXd& v) {
           Vector4dList T;
           for (int k = 0; k < 6; ++k) T.push_back(v.segment<4>(4 * k));
-          const std::optional<std::vector<double>> values = TrySpaceValues(T, level, nullptr);
+          const std::optional<std::vector<double>> values = TrySpaceValues(T, code_level, nullptr);
           if (!values) return Eigen::VectorXd::Constant(dims, std::nan("")).eval();
           return AsVector(*values);
         },
         x, cov);
     if (!raw) continue;  // degenerate next to the query's points
     raw->value = AsVector(*at);
-    m.CastGroup(SortedBox(*raw, o.tolerance_sigmas), g, order, o, votes, hits, r);
+    const CodeBox box = SortedBox(*raw, o.tolerance_sigmas);
+    m.CastGroup(local ? TaggedSpaceBox(box) : box, g, order, o, votes, hits, r);
+  }
+  if (local) {
+    // Flat model groups (index_internal.h): the plane codes of the first view's image groups,
+    // tolerances widened as a plane index's local affine codes are (the view of a flat group is a
+    // homography of it, affine over the group up to ≈ δ r). (The second view's groups as well
+    // lost Merton-College-II from views 0, 2 and found no Corridor.)
+    std::vector<int> in_view;
+    Vector2dList z;
+    for (int i : usable)
+      if (std::isfinite(sq.observations[0][static_cast<size_t>(i)].x())) {
+        in_view.push_back(i);
+        z.push_back(sq.observations[0][static_cast<size_t>(i)]);
+      }
+    for (auto g : NearestGroups<6>(z, qn)) {
+      Vector2dList sub;
+      for (int i : g) sub.push_back(z[static_cast<size_t>(i)]);
+      double r2 = 0;
+      for (const auto& p : sub) r2 = std::max(r2, (p - sub[0]).squaredNorm());
+      const double sigma = std::sqrt(m.options.sigma * m.options.sigma +
+                                     o.affine_deviation * o.affine_deviation * r2);
+      const std::optional<CodeBox> b =
+          TryPlaneBox(sub, Stratum::affine, sigma, o.tolerance_sigmas, &order);
+      if (!b) continue;  // collinear image points: no code
+      for (int& i : g) i = in_view[static_cast<size_t>(i)];
+      m.CastGroup(*b, g, order, o, votes, hits, r);
+    }
   }
   std::vector<std::uint32_t> models;
   if (!m.ModelsToVerify(votes, o, r, models)) return r;
@@ -314,12 +414,62 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
         }
       }
     };
-    auto fit = [&](const Pairs& pairs) {
+    // A flat group's match determines no map of space (its points are coplanar): the first
+    // kFlatPairs of them are combined two by two (two planes of the structure, or one plane and
+    // points off it) after the other hypotheses. (VGG Merton-College-I and II from two of their
+    // views: 10 found 4 of 4 queries with the default options, 2 of 4 with affine_deviation 0.01
+    // or max_hits_per_code 5000; 20 found 4 of 4 with all three; 40 the same, slower.)
+    constexpr size_t kFlatPairs = 20;
+    std::vector<Pairs> flat_matches;
+    auto fit = [&](Pairs pairs) {
+      if (local && static_cast<int>(pairs.size()) == m.gsize) {
+        Vector3dList six;
+        for (const auto& pr : pairs) six.push_back(mp[pr.first]);
+        if (FlatGroupPlane(six, kFlatGroup)) {
+          if (flat_matches.size() < kFlatPairs) flat_matches.push_back(pairs);
+          return;
+        }
+        // A group match of local affine codes: its labelling corrected by an affinity between
+        // the model's points and the query's in the local affine frame.
+        AffineRelabel(mp, yq, pairs);
+      }
       const std::optional<Eigen::Matrix4d> H = estimate(pairs);
       if (H) evaluate(*H);  // else a degenerate sample
     };
     const int minimal = level == Stratum::projective ? 5 : level == Stratum::affine ? 4 : 3;
     m.Hypotheses(model, votes.at(model), n, minimal, o, fit);
+    for (size_t a = 0; a < flat_matches.size(); ++a)
+      for (size_t b = a + 1; b < flat_matches.size(); ++b) {
+        // The union, one-to-one (a point of both groups kept once, conflicting pairs dropped).
+        Pairs both = flat_matches[a];
+        for (const auto& pr : flat_matches[b]) {
+          const auto same = std::find_if(both.begin(), both.end(), [&](const auto& x) {
+            return x.first == pr.first || x.second == pr.second;
+          });
+          if (same == both.end())
+            both.push_back(pr);
+          else if (*same != pr)
+            both.erase(same);
+        }
+        if (both.size() < 8) continue;
+        const std::optional<Eigen::Matrix4d> H = estimate(both);
+        // Scored only when the map fits the two groups (every pair projects within the inlier
+        // radius in the views that see it): most combinations hold a wrong match.
+        if (!H || !std::all_of(both.begin(), both.end(), [&](const auto& pr) {
+              const Eigen::Vector4d Y = *H * mp[pr.first].homogeneous();
+              return std::all_of(
+                  seen[static_cast<size_t>(pr.second)].begin(),
+                  seen[static_cast<size_t>(pr.second)].end(), [&](int c) {
+                    const Eigen::Vector3d y = sq.cameras[static_cast<size_t>(c)] * Y;
+                    return std::abs(y(2)) > 1e-12 * y.norm() &&
+                           (y.hnormalized() -
+                            sq.observations[static_cast<size_t>(c)][static_cast<size_t>(pr.second)])
+                                   .squaredNorm() <= r2;
+                  });
+            }))
+          continue;
+        evaluate(*H);
+      }
     if (best_pairs.size() >=
         7) {  // the least-squares map on the best hypothesis's inliers (as for planes)
       if (const auto H = estimate(best_pairs)) best.transform3d = *H;

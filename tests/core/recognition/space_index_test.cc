@@ -148,11 +148,18 @@ SpaceLibrary MakeSpaceLibrary(int n, const IndexOptions& o, std::uint64_t seed) 
 // sensitive to depth noise — measured recall@1 over σ is in benchmarks/results/recognition.md
 // (at σ = 0.5 px, 20 % clutter + occlusion: projective ≈ 0, affine ≈ 0.8) — so they are asserted at
 // σ = 0.05 px here, which checks codes, labelling, hypotheses and verification end to end.
+// The projective level is run with both codes: the local affine ones (the default, asserted at
+// σ = 0.5 px in the next test too) and the projective ones (local_affine = false).
 TEST(SpaceIndex, RecognisesStructuresFromTwoViewReconstructionsAtEveryLevel) {
-  for (Stratum level : {Stratum::projective, Stratum::affine, Stratum::similarity}) {
+  for (const auto& [level, local] :
+       std::vector<std::pair<Stratum, bool>>{{Stratum::projective, true},
+                                             {Stratum::projective, false},
+                                             {Stratum::affine, true},
+                                             {Stratum::similarity, true}}) {
     IndexOptions o;
     o.kind = IndexKind::space;
     o.level = level;
+    o.local_affine = local;
     o.sigma = level == Stratum::similarity ? 0.5 : 0.05;
     SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), o, 11);
     Random rng(23);
@@ -174,10 +181,40 @@ TEST(SpaceIndex, RecognisesStructuresFromTwoViewReconstructionsAtEveryLevel) {
       }
       for (size_t k = 1; k < r.matches.size(); ++k) false_alarms += r.matches[k].accepted;
     }
-    std::cout << StratumName(level) << ": " << correct << "/" << trials << "\n";
+    std::cout << StratumName(level)
+              << (local && level == Stratum::projective ? " (local affine)" : "") << ": " << correct
+              << "/" << trials << "\n";
     EXPECT_GE(correct, trials - 1) << StratumName(level);
     EXPECT_EQ(false_alarms, 0) << StratumName(level);
   }
+}
+
+// Local affine codes (the projective default): the query's groups coded in the frame that sends
+// its first camera's principal plane to infinity. At σ = 0.5 px, where the projective codes of
+// two-view reconstructions find almost nothing (benchmark: recall 0.05), they find the structure
+// (benchmark: 1.00 / 0.95 on two draws of 20 queries).
+TEST(SpaceIndex, ProjectiveLocalAffineCodesRecogniseAtHalfAPixel) {
+  IndexOptions o;
+  o.kind = IndexKind::space;
+  o.level = Stratum::projective;
+  o.sigma = 0.5;
+  SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), o, 31);
+  ASSERT_TRUE(lib.index.options().local_affine);
+  Random rng(32);
+  int correct = 0, false_alarms = 0;
+  const int trials = testing::Trials(10, 2);
+  for (int t = 0; t < trials; ++t) {
+    const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
+    const QueryResult r = lib.index.Query(
+        TwoViewQuery(rng, lib.models[static_cast<size_t>(m)], Stratum::projective, 0.5, 0.2, 0.2));
+    ASSERT_EQ(r.status, "ok");
+    correct += !r.matches.empty() && r.matches[0].name == "structure" + std::to_string(m) &&
+               r.matches[0].accepted;
+    for (size_t k = 1; k < r.matches.size(); ++k) false_alarms += r.matches[k].accepted;
+  }
+  std::cout << "projective, local affine codes, σ 0.5 px: " << correct << "/" << trials << "\n";
+  EXPECT_GE(correct, trials - 2);
+  EXPECT_EQ(false_alarms, 0);
 }
 
 TEST(SpaceIndex, AnAbsentStructureIsNotAccepted) {
@@ -219,7 +256,32 @@ TEST(SpaceIndex, SaveLoadRoundTripAndBadInput) {
   EXPECT_EQ(a.matches[0].name, "structure2");
   EXPECT_EQ(a.matches[0].name, b.matches[0].name);
   EXPECT_DOUBLE_EQ(a.matches[0].score, b.matches[0].score);
+  // A projective index records which codes it holds (15 values either way).
+  for (const bool local : {true, false}) {
+    IndexOptions po = o;
+    po.level = Stratum::projective;
+    po.local_affine = local;
+    SpaceLibrary plib = MakeSpaceLibrary(3, po, 14);
+    const std::string ppath = (dir / "projective.svx").string();
+    plib.index.Save(ppath);
+    const InvariantIndex back = InvariantIndex::Load(ppath);
+    EXPECT_EQ(back.options().local_affine, local);
+    const SpaceQuery pq = TwoViewQuery(rng, plib.models[1], Stratum::projective, 0.05, 0.2, 0.1);
+    const QueryResult pa = plib.index.Query(pq), pb = back.Query(pq);
+    ASSERT_EQ(pa.matches.size(), pb.matches.size());
+    if (!pa.matches.empty()) EXPECT_DOUBLE_EQ(pa.matches[0].score, pb.matches[0].score);
+    EXPECT_EQ(pa.query_codes, pb.query_codes);
+  }
   std::filesystem::remove_all(dir);
+  // Files written before local affine space codes hold projective ones; the dimension tells.
+  for (const auto& [name, kind_local] :
+       std::vector<std::pair<std::string, bool>>{{"seed_space_projective_hash.svx", false},
+                                                 {"seed_space_projective_local_hash.svx", true}}) {
+    const InvariantIndex seed =
+        InvariantIndex::Load(std::string(STRATVIEW_SOURCE_DIR) + "/data/fuzz/index/" + name);
+    EXPECT_EQ(seed.options().local_affine, kind_local) << name;
+    EXPECT_EQ(seed.StoredCode(0).size(), kind_local ? 20 : 15) << name;
+  }
 
   // Wrong kinds of input.
   EXPECT_THROW(lib.index.Query(Vector2dList(10, Eigen::Vector2d(1, 2))), std::invalid_argument);
