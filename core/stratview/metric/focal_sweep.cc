@@ -57,28 +57,39 @@ std::vector<double> ViewResiduals(const Calibrated& c, const Eigen::Vector3d& v)
 }
 
 // Weighted least squares for (a, b, λ_i) with per-view weights; nullopt when rank-deficient.
+// Each λ_i enters only its own view's six equations (the three diagonal ones), so it is
+// eliminated there: the view's rows projected onto the complement of λ_i's column leave a
+// least-squares problem in (a, b) alone with the same minimiser (variable projection) — O(n)
+// instead of the O(n³) QR of all 4 + (n − 1) unknowns (a 1000-view sweep: ~200 such solves).
 std::optional<Eigen::Vector3d> SolveWeighted(const Calibrated& c,
                                              const std::vector<double>& weight) {
   const int n = static_cast<int>(c.cameras.size());
-  const int unknowns = 4 + (n - 1);
-  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(6 * (n - 1), unknowns);
+  Eigen::MatrixXd L(6 * (n - 1), 4);
   Eigen::VectorXd rhs(6 * (n - 1));
-  int row = 0;
   for (int i = 1; i < n; ++i) {
     const Eigen::Matrix3d M = c.cameras[i].leftCols<3>();
     const Eigen::Vector3d t = c.cameras[i].col(3);
     const Eigen::Matrix3d MMt = M * M.transpose();
-    for (int r = 0; r < 3; ++r)
-      for (int s = r; s < 3; ++s, ++row) {
-        const double w = weight[i - 1] * (r == s ? 1.0 : std::sqrt(2.0));
-        for (int j = 0; j < 3; ++j) L(row, j) = -w * (M(r, j) * t(s) + M(s, j) * t(r));
-        L(row, 3) = w * t(r) * t(s);
-        if (r == s) L(row, 4 + (i - 1)) = -weight[i - 1];
-        rhs(row) = -w * MMt(r, s);
+    Eigen::Matrix<double, 6, 4> R;
+    Eigen::Matrix<double, 6, 1> r, lambda_col = Eigen::Matrix<double, 6, 1>::Zero();
+    int row = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int b = a; b < 3; ++b, ++row) {
+        const double w = weight[i - 1] * (a == b ? 1.0 : std::sqrt(2.0));
+        for (int j = 0; j < 3; ++j) R(row, j) = -w * (M(a, j) * t(b) + M(b, j) * t(a));
+        R(row, 3) = w * t(a) * t(b);
+        if (a == b) lambda_col(row) = -weight[i - 1];
+        r(row) = -w * MMt(a, b);
       }
+    const double cc = lambda_col.squaredNorm();
+    if (!(cc > 0.0)) return std::nullopt;  // λ_i undetermined
+    const Eigen::Matrix<double, 6, 6> proj =
+        Eigen::Matrix<double, 6, 6>::Identity() - lambda_col * lambda_col.transpose() / cc;
+    L.middleRows<6>(6 * (i - 1)) = proj * R;
+    rhs.segment<6>(6 * (i - 1)) = proj * r;
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(L);
-  if (qr.rank() < unknowns) return std::nullopt;
+  if (qr.rank() < 4) return std::nullopt;
   return Eigen::Vector3d(qr.solve(rhs).head<3>());
 }
 
