@@ -4,6 +4,7 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "stratview/base/ceres_solver.h"
@@ -255,6 +256,12 @@ MetricBundleAttempt TryBundleAdjustMetric(const Matrix34dList& cameras, const Ve
   return {std::move(r), {}};
 }
 
+namespace {
+// Reduced camera systems up to this size are analysed by their eigendecomposition (the null
+// directions counted and checked one by one); larger ones by a pivoted LDLᵀ solve.
+constexpr int kDenseFocalUncertaintyColumns = 1000;
+}  // namespace
+
 double MetricFocalUncertainty(const MetricBundleResult& fit,
                               const std::vector<Observation>& observations,
                               const MetricBundleOptions& options) {
@@ -302,7 +309,10 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
   const size_t np = point_of_block.size();
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nc, nc);
   std::vector<Eigen::Matrix3d> Hpp(np, Eigen::Matrix3d::Zero());
-  std::vector<Eigen::MatrixXd> Hcp(np, Eigen::MatrixXd::Zero(nc, 3));
+  // Hcp of a point is nonzero only in the columns of the views that see it: kept sparse, as
+  // (column, row of Hcp) pairs (dense, it took np · nc · 3 doubles — 14 GB for 1000 views and
+  // 10⁵ points — and np · nc² operations to eliminate).
+  std::vector<std::vector<std::pair<int, Eigen::RowVector3d>>> Hcp(np);
   std::vector<std::pair<int, double>> jc;  // the row's camera-side entries (a dozen of nc)
   for (int row = 0; row < J.num_rows; ++row) {
     jc.clear();
@@ -319,33 +329,60 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
     }
     for (const auto& [ci, vi] : jc) {
       for (const auto& [cj, vj] : jc) S(ci, cj) += vi * vj;
-      if (point >= 0) Hcp[point].row(ci) += vi * jp.transpose();
+      if (point < 0) continue;
+      auto& h = Hcp[static_cast<size_t>(point)];
+      const auto at =
+          std::find_if(h.begin(), h.end(), [c = ci](const auto& x) { return x.first == c; });
+      if (at == h.end())
+        h.emplace_back(ci, vi * jp.transpose());
+      else
+        at->second += vi * jp.transpose();
     }
     if (point >= 0) Hpp[point] += jp * jp.transpose();
   }
   for (size_t p = 0; p < np; ++p) {
     const Eigen::LLT<Eigen::Matrix3d> llt(Hpp[p]);
     if (llt.info() != Eigen::Success) return -1.0;  // a point the data do not determine
-    S.noalias() -= Hcp[p] * llt.solve(Hcp[p].transpose());
+    const auto& h = Hcp[p];
+    for (const auto& [ci, hi] : h) {
+      const Eigen::Vector3d w = llt.solve(hi.transpose());
+      for (const auto& [cj, hj] : h) S(ci, cj) -= hj.dot(w);
+    }
   }
   // The scale gauge (left to the damping in the adjustment) is a null direction of S; f does not
   // change along it, so its variance is that of the pseudo-inverse.
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (S + S.transpose()));
-  if (es.info() != Eigen::Success) return -1.0;
-  const Eigen::VectorXd& ev = es.eigenvalues();
-  const double top = ev.cwiseAbs().maxCoeff();
-  // One null direction (the scale) is expected; f's variance is meaningful only if f does not
-  // move along any of them (more means other parameters are not determined).
+  const Eigen::MatrixXd Ss = 0.5 * (S + S.transpose());
   double var_f = 0.0;
   int null = 0;
-  for (int i = 0; i < nc; ++i) {
-    const double vf = es.eigenvectors()(0, i);
-    if (ev(i) > 1e-12 * top) {
-      var_f += vf * vf / ev(i);
-    } else {
-      ++null;
-      if (std::abs(vf) > 1e-6) return -1.0;
+  if (nc <= kDenseFocalUncertaintyColumns) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ss);
+    if (es.info() != Eigen::Success) return -1.0;
+    const Eigen::VectorXd& ev = es.eigenvalues();
+    const double top = ev.cwiseAbs().maxCoeff();
+    // One null direction (the scale) is expected; f's variance is meaningful only if f does not
+    // move along any of them (more means other parameters are not determined).
+    for (int i = 0; i < nc; ++i) {
+      const double vf = es.eigenvectors()(0, i);
+      if (ev(i) > 1e-12 * top) {
+        var_f += vf * vf / ev(i);
+      } else {
+        ++null;
+        if (std::abs(vf) > 1e-6) return -1.0;
+      }
     }
+  } else {
+    // Large problems (the eigendecomposition is ~10 n³): e₀ᵀ x for any solution of S x = e₀ is
+    // e₀ᵀ S⁺ e₀ when e₀ is orthogonal to the null space — which the system's consistency tests
+    // (a residual of S x − e₀ means f moves along a null direction). Pivoted LDLᵀ, n³/3.
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Ss);
+    if (ldlt.info() != Eigen::Success) return -1.0;
+    const Eigen::VectorXd d = ldlt.vectorD();
+    const double top = d.cwiseAbs().maxCoeff();
+    for (int i = 0; i < nc; ++i) null += !(std::abs(d(i)) > 1e-12 * top);
+    const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(nc, 0);
+    const Eigen::VectorXd x = ldlt.solve(e0);
+    if (!x.allFinite() || !((Ss * x - e0).norm() <= 1e-6)) return -1.0;
+    var_f = x(0);
   }
   const double dof = static_cast<double>(J.num_rows) - (nc - null + 3.0 * np);
   if (!(dof > 0.0) || !(var_f > 0.0)) return -1.0;
