@@ -297,34 +297,52 @@ def test_space_index_bad_input():
 VGG_STRUCTURES = ["Merton-College-I", "Merton-College-II", "Corridor"]
 
 
-def test_vgg_structures_recognised_from_their_images(shared_data):
-    """Real data: the VGG 3D structures (p3d) as space models among random distractor
-    structures of the same extent; each queried with its own metric two-view reconstruction
-    (VGG cameras, corner matches of the views, σ = 1 px). Ranks and scores are printed; the
-    Merton sets must come first and be accepted, no distractor may be accepted."""
+def vgg_space_index(shared_data, level):
+    """The VGG structures (p3d) and 6 random distractor structures of the same extent in a space
+    index at ``level`` (σ = 1 px): ``(datasets, index)``."""
     ds = {n: sv.load_vgg_dataset(str(shared_data / "vgg" / n)) for n in VGG_STRUCTURES}
     g = np.random.default_rng(5)
-    idx = sv.InvariantIndex(kind="space", level="similarity", sigma=1.0)
+    idx = sv.InvariantIndex(kind="space", level=level, sigma=1.0)
     for n, d in ds.items():
         idx.add_model(n, points=d.points)
     for k in range(6):
         d = ds[VGG_STRUCTURES[k % 3]]
         idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (300, 3)))
     idx.build()
+    return ds, idx
+
+
+def vgg_pair(d, a, b):
+    """The corners of views a and b matched by the VGG point tracks: (x1, x2), each (N, 2)."""
+    both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
+    return (np.array([d.corners[a][d.tracks[p][a]] for p in both]),
+            np.array([d.corners[b][d.tracks[p][b]] for p in both]))
+
+
+def vgg_rank(name, views, n_points, res):
+    """The rank of ``name`` among the matches (None when absent), printed with the top three."""
+    names = [m.name for m in res]
+    rank = names.index(name) + 1 if name in names else None
+    print(name, views, "points", n_points, "rank", rank, [(m.name, round(m.score, 1), m.accepted, m.inliers) for m in res[:3]])
+    return rank
+
+
+def test_vgg_structures_recognised_from_their_images(shared_data):
+    """Real data: the VGG 3D structures (p3d) as space models among random distractor
+    structures of the same extent; each queried with its own metric two-view reconstruction
+    (VGG cameras, corner matches of the views, σ = 1 px). Ranks and scores are printed; the
+    Merton sets must come first and be accepted, no distractor may be accepted."""
+    ds, idx = vgg_space_index(shared_data, "similarity")
     for n, (a, b) in [("Merton-College-I", (0, 1)), ("Merton-College-II", (0, 1)), ("Corridor", (0, 4))]:
         d = ds[n]
-        both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
-        x1 = np.array([d.corners[a][d.tracks[p][a]] for p in both])
-        x2 = np.array([d.corners[b][d.tracks[p][b]] for p in both])
+        x1, x2 = vgg_pair(d, a, b)
         P = [d.cameras[a], d.cameras[b]]
         X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(x1, x2)]).reshape(-1, 4)
         res = idx.query(points=X, cameras=P, observations=[x1, x2], query_neighbours=6)
-        names = [m.name for m in res]
-        rank = names.index(n) + 1 if n in names else None
-        print(n, (a, b), "points", len(both), "rank", rank, [(m.name, round(m.score, 1), m.accepted, m.inliers) for m in res[:3]])
+        rank = vgg_rank(n, (a, b), len(x1), res)
         assert not any(m.accepted for m in res if m.name.startswith("distractor"))
         if n.startswith("Merton"):
-            assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(both)
+            assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(x1)
 
 
 def test_vgg_structures_recognised_at_the_projective_level_from_two_uncalibrated_views(shared_data):
@@ -334,29 +352,16 @@ def test_vgg_structures_recognised_at_the_projective_level_from_two_uncalibrated
     first camera's inverse-depth frame. Merton I and II must come first and be accepted from both
     pairs of views; no other model may be accepted (the Corridor — forward motion, groups a few
     pixels across at its far end — is not found: printed, see benchmarks/results/recognition.md)."""
-    ds = {n: sv.load_vgg_dataset(str(shared_data / "vgg" / n)) for n in VGG_STRUCTURES}
-    g = np.random.default_rng(5)
-    idx = sv.InvariantIndex(kind="space", level="projective", sigma=1.0)
+    ds, idx = vgg_space_index(shared_data, "projective")
     assert idx.local_affine
-    for n, d in ds.items():
-        idx.add_model(n, points=d.points)
-    for k in range(6):
-        d = ds[VGG_STRUCTURES[k % 3]]
-        idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (300, 3)))
-    idx.build()
     for n, (a, b) in [("Merton-College-I", (0, 1)), ("Merton-College-I", (0, 2)), ("Merton-College-II", (0, 1)),
                       ("Merton-College-II", (0, 2)), ("Corridor", (0, 4))]:
-        d = ds[n]
-        both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
-        x1 = np.array([d.corners[a][d.tracks[p][a]] for p in both])
-        x2 = np.array([d.corners[b][d.tracks[p][b]] for p in both])
+        x1, x2 = vgg_pair(ds[n], a, b)
         res = idx.query(views=(x1, x2), query_neighbours=6)
-        names = [m.name for m in res]
-        rank = names.index(n) + 1 if n in names else None
-        print(n, (a, b), "points", len(both), "rank", rank, [(m.name, round(m.score, 1), m.accepted, m.inliers) for m in res[:3]])
+        rank = vgg_rank(n, (a, b), len(x1), res)
         assert not any(m.accepted for m in res if m.name != n)
         if n.startswith("Merton"):
-            assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(both)
+            assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(x1)
 
 
 # ---------------------------------------------------------------- images (stratview::vision corners)

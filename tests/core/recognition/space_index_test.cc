@@ -143,6 +143,37 @@ SpaceLibrary MakeSpaceLibrary(int n, const IndexOptions& o, std::uint64_t seed) 
   return lib;
 }
 
+IndexOptions ProjectiveSpaceOptions(double sigma) {
+  IndexOptions o;
+  o.kind = IndexKind::space;
+  o.level = Stratum::projective;
+  o.sigma = sigma;
+  return o;
+}
+
+// `trials` two-view queries (20 % clutter and occlusion) of random structures of the library:
+// (accepted at rank 1, other models accepted). An accepted match's camera must project the model
+// onto the first view.
+std::pair<int, int> CountRecognised(const SpaceLibrary& lib, Random& rng, Stratum level,
+                                    double sigma, int trials) {
+  int correct = 0, false_alarms = 0;
+  for (int t = 0; t < trials; ++t) {
+    const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
+    const SpaceQuery q =
+        TwoViewQuery(rng, lib.models[static_cast<size_t>(m)], level, sigma, 0.2, 0.2);
+    const QueryResult r = lib.index.Query(q);
+    EXPECT_EQ(r.status, "ok");
+    if (!r.matches.empty() && r.matches[0].name == "structure" + std::to_string(m) &&
+        r.matches[0].accepted) {
+      ++correct;
+      const RecognitionMatch& best = r.matches[0];
+      EXPECT_LT((best.camera - q.cameras[0] * best.transform3d).norm(), 1e-9 * best.camera.norm());
+    }
+    for (size_t k = 1; k < r.matches.size(); ++k) false_alarms += r.matches[k].accepted;
+  }
+  return {correct, false_alarms};
+}
+
 // Each level at the image noise it is claimed for: the similarity code (11 dof) at σ = 0.5 px; the
 // affine (6 dof) and projective (3 dof) six-point codes of two-view reconstructions are far more
 // sensitive to depth noise — measured recall@1 over σ is in benchmarks/results/recognition.md
@@ -163,24 +194,8 @@ TEST(SpaceIndex, RecognisesStructuresFromTwoViewReconstructionsAtEveryLevel) {
     o.sigma = level == Stratum::similarity ? 0.5 : 0.05;
     SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), o, 11);
     Random rng(23);
-    int correct = 0, false_alarms = 0;
     const int trials = testing::Trials(10, 2);
-    for (int t = 0; t < trials; ++t) {
-      const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
-      const SpaceQuery q =
-          TwoViewQuery(rng, lib.models[static_cast<size_t>(m)], level, o.sigma, 0.2, 0.2);
-      const QueryResult r = lib.index.Query(q);
-      ASSERT_EQ(r.status, "ok");
-      if (!r.matches.empty() && r.matches[0].name == "structure" + std::to_string(m) &&
-          r.matches[0].accepted) {
-        ++correct;
-        // The reported camera projects the model onto the first view's observations.
-        const RecognitionMatch& best = r.matches[0];
-        EXPECT_LT((best.camera - q.cameras[0] * best.transform3d).norm(),
-                  1e-9 * best.camera.norm());
-      }
-      for (size_t k = 1; k < r.matches.size(); ++k) false_alarms += r.matches[k].accepted;
-    }
+    const auto [correct, false_alarms] = CountRecognised(lib, rng, level, o.sigma, trials);
     std::cout << StratumName(level)
               << (local && level == Stratum::projective ? " (local affine)" : "") << ": " << correct
               << "/" << trials << "\n";
@@ -194,35 +209,18 @@ TEST(SpaceIndex, RecognisesStructuresFromTwoViewReconstructionsAtEveryLevel) {
 // two-view reconstructions find almost nothing (benchmark: recall 0.05), they find the structure
 // (benchmark: 1.00 / 0.95 on two draws of 20 queries).
 TEST(SpaceIndex, ProjectiveLocalAffineCodesRecogniseAtHalfAPixel) {
-  IndexOptions o;
-  o.kind = IndexKind::space;
-  o.level = Stratum::projective;
-  o.sigma = 0.5;
-  SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), o, 31);
+  SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), ProjectiveSpaceOptions(0.5), 31);
   ASSERT_TRUE(lib.index.options().local_affine);
   Random rng(32);
-  int correct = 0, false_alarms = 0;
   const int trials = testing::Trials(10, 2);
-  for (int t = 0; t < trials; ++t) {
-    const int m = static_cast<int>(rng.Uniform(0, static_cast<double>(lib.models.size()) - 1e-9));
-    const QueryResult r = lib.index.Query(
-        TwoViewQuery(rng, lib.models[static_cast<size_t>(m)], Stratum::projective, 0.5, 0.2, 0.2));
-    ASSERT_EQ(r.status, "ok");
-    correct += !r.matches.empty() && r.matches[0].name == "structure" + std::to_string(m) &&
-               r.matches[0].accepted;
-    for (size_t k = 1; k < r.matches.size(); ++k) false_alarms += r.matches[k].accepted;
-  }
+  const auto [correct, false_alarms] = CountRecognised(lib, rng, Stratum::projective, 0.5, trials);
   std::cout << "projective, local affine codes, σ 0.5 px: " << correct << "/" << trials << "\n";
   EXPECT_GE(correct, trials - 2);
   EXPECT_EQ(false_alarms, 0);
 }
 
 TEST(SpaceIndex, AnAbsentStructureIsNotAccepted) {
-  IndexOptions o;
-  o.kind = IndexKind::space;
-  o.level = Stratum::projective;
-  o.sigma = 0.5;
-  SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), o, 12);
+  SpaceLibrary lib = MakeSpaceLibrary(testing::Trials(24, 6), ProjectiveSpaceOptions(0.5), 12);
   Random rng(24);
   int false_alarms = 0;
   for (int t = 0; t < testing::Trials(4, 1); ++t) {
