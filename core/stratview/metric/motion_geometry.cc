@@ -50,10 +50,21 @@ MotionGeometry AnalyseMotion(const Matrix34dList& metric, double significant_deg
     std::nth_element(fwd.begin(), fwd.begin() + fwd.size() / 2, fwd.end());
     g.forward_deg = fwd[fwd.size() / 2];
   }
-  for (size_t a = 0; a < axes.size(); ++a)
-    for (size_t b = a + 1; b < axes.size(); ++b)
-      g.axis_spread_deg = std::max(g.axis_spread_deg,
-                                   Deg(std::acos(std::min(1.0, std::abs(axes[a].dot(axes[b]))))));
+  // The largest angle between two rotation axes, over at most kMaxAxes of them evenly spread over
+  // the pairs (all of them up to 90 views): every pair of the n(n − 1)/2 axes took O(n⁴) — hours
+  // at 1000 views.
+  constexpr size_t kMaxAxes = 4000;
+  std::vector<Eigen::Vector3d> spread;
+  if (axes.size() <= kMaxAxes) {
+    spread = axes;
+  } else {
+    for (size_t k = 0; k < kMaxAxes; ++k) spread.push_back(axes[k * axes.size() / kMaxAxes]);
+  }
+  double min_dot = 1.0;
+  for (size_t a = 0; a < spread.size(); ++a)
+    for (size_t b = a + 1; b < spread.size(); ++b)
+      min_dot = std::min(min_dot, std::abs(spread[a].dot(spread[b])));
+  if (spread.size() >= 2) g.axis_spread_deg = Deg(std::acos(std::min(1.0, min_dot)));
   if (!axes.empty()) g.axis = axes.front();
   if (n >= 4) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
