@@ -99,7 +99,9 @@ def write_scene(path: pathlib.Path, n_cams: int, n_points: int, seed: int = 0, m
     return sum(len(t[2]) for t in tracks), len(tracks)
 
 
-def stratview_upgrade(path, threads, points_per_view=0):
+def stratview_upgrade(path, threads, points_per_view=0, linear_only=False):
+    """``linear_only``: no projective refinement, no metric BA — the plane at infinity and the
+    calibration from the input cameras (the linear stages)."""
     import stratview as sv
     import stratview.colmap as svc
 
@@ -107,6 +109,9 @@ def stratview_upgrade(path, threads, points_per_view=0):
     opts = sv._core.SelfCalibrationOptions()
     opts.bundle.num_threads = threads
     opts.calibration_points_per_view = points_per_view
+    if linear_only:
+        opts.projective_refine = False
+        opts.metric_refine = False
     t0 = time.perf_counter()
     out, res, _ = svc.upgrade(model, assume="constant", options=opts)
     total = time.perf_counter() - t0
@@ -155,6 +160,8 @@ def main(argv=None):
         n_obs, n_pts = write_scene(path, args.cameras, args.points)
         print(f"scene: {args.cameras} cameras, {n_pts} points, {n_obs} observations ({time.perf_counter() - t0:.0f} s)", flush=True)
         runs = []
+        lin = stratview_upgrade(path, args.threads, linear_only=True)
+        print(f"stratview linear stages {lin['total']:.1f} s, status {lin['status']}", flush=True)
         for ppv in args.points_per_view:
             r = stratview_upgrade(path, args.threads, ppv)
             print(f"stratview upgrade (calibration_points_per_view {ppv}) {r['total']:.1f} s, status {r['status']}", flush=True)
@@ -165,6 +172,8 @@ def main(argv=None):
              f"{args.cameras} cameras, {n_pts} points, {n_obs} observations (one shared PINHOLE camera, f = 1000 px, "
              f"0.5 px noise); Ceres threads: {args.threads or 'automatic'} (both).", "",
              "| program | what | s | ratio to pycolmap | focal err % | status |", "|---|---|---|---|---|---|"]
+    lines.append(f"| stratview | linear stages only (no projective refinement, no metric BA; import included) | "
+                 f"{lin['total']:.1f} | {lin['total'] / cm['total']:.2f} | {lin['focal_err']:.4f} | {lin['status']} |")
     for ppv, r in runs:
         what = "upgrade (random H, ladder, metric BA)" + (f", calibration on {ppv} points per view" if ppv else "")
         lines.append(f"| stratview | {what} | {r['total']:.1f} | {r['total'] / cm['total']:.2f} | {r['focal_err']:.4f} | {r['status']} |")
