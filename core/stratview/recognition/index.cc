@@ -286,12 +286,10 @@ QueryResult InvariantIndex::Query(const Vector2dList& q, const QueryOptions& o) 
   auto cast = [&](const auto& g) {
     Vector2dList sub;
     for (const int i : g) sub.push_back(q[static_cast<size_t>(i)]);
-    double sigma = m.options.sigma;
-    if (m.options.local_affine) {  // the view's deviation from an affinity over the group
-      double r2 = 0;
-      for (const auto& x : sub) r2 = std::max(r2, (x - sub[0]).squaredNorm());
-      sigma = std::sqrt(sigma * sigma + o.affine_deviation * o.affine_deviation * r2);
-    }
+    // Local affine codes: widened by the view's deviation from an affinity over the group.
+    const double sigma = m.options.local_affine
+                             ? LocalAffineSigma(sub, m.options.sigma, o.affine_deviation)
+                             : m.options.sigma;
     const std::optional<CodeBox> b =
         TryPlaneBox(sub, m.code_level, sigma, o.tolerance_sigmas, &order);  // and the labelling
     if (!b) return;  // a degenerate group: no code

@@ -87,6 +87,12 @@ CodeBox TaggedSpaceBox(const CodeBox& b) {
   return t;
 }
 
+double LocalAffineSigma(const Vector2dList& group, double sigma, double rho) {
+  double r2 = 0;
+  for (const auto& x : group) r2 = std::max(r2, (x - group[0]).squaredNorm());
+  return std::sqrt(sigma * sigma + rho * rho * r2);
+}
+
 Vector3dList Whitened(const Vector3dList& p) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& x : p) c += x;

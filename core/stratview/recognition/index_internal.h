@@ -98,6 +98,9 @@ std::optional<Vector2dList> FlatGroupPlane(const Vector3dList& six, double flat)
 // A space affine code (15 values) or its box in the space of local affine codes (tagged).
 Eigen::VectorXd TaggedSpaceCode(const Eigen::VectorXd& code15);
 CodeBox TaggedSpaceBox(const CodeBox& box15);
+// A plane group's tolerance σ for local affine codes: √(σ² + (ρ r)²), r the group's largest
+// distance from its first point (a view is affine over the group up to ≈ ρ r).
+double LocalAffineSigma(const Vector2dList& group, double sigma, double rho);
 // Affine normalisation of 3D points: centroid to the origin, second moments to the identity.
 Vector3dList Whitened(const Vector3dList& p);
 // A matched group's labelling corrected by an affinity (local affine codes): the query points of

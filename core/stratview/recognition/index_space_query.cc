@@ -299,12 +299,9 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     for (auto g : NearestGroups<6>(z, qn)) {
       Vector2dList sub;
       for (int i : g) sub.push_back(z[static_cast<size_t>(i)]);
-      double r2 = 0;
-      for (const auto& p : sub) r2 = std::max(r2, (p - sub[0]).squaredNorm());
-      const double sigma = std::sqrt(m.options.sigma * m.options.sigma +
-                                     o.affine_deviation * o.affine_deviation * r2);
-      const std::optional<CodeBox> b =
-          TryPlaneBox(sub, Stratum::affine, sigma, o.tolerance_sigmas, &order);
+      const std::optional<CodeBox> b = TryPlaneBox(
+          sub, Stratum::affine, LocalAffineSigma(sub, m.options.sigma, o.affine_deviation),
+          o.tolerance_sigmas, &order);
       if (!b) continue;  // collinear image points: no code
       for (int& i : g) i = in_view[static_cast<size_t>(i)];
       m.CastGroup(*b, g, order, o, votes, hits, r);
