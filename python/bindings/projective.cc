@@ -1,4 +1,7 @@
 // Bindings for core/stratview/projective: two_view, plane_homography, reconstruction.
+#include <cstdint>
+#include <limits>
+
 #include "common.h"
 #include "stratview/projective/bundle_adjustment.h"
 #include "stratview/projective/fundamental_estimation.h"
@@ -6,6 +9,7 @@
 #include "stratview/projective/multi_view.h"
 #include "stratview/projective/plane_homography.h"
 #include "stratview/projective/reconstruction.h"
+#include "stratview/projective/tracks.h"
 #include "stratview/projective/two_view.h"
 
 namespace stratview::python {
@@ -423,6 +427,62 @@ void BindProjective(py::module_& m) {
       "RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, "
       "local projective bundle adjustment windows and periodic global ones. Keyword arguments "
       "set IncrementalOptions fields (e.g. outlier_threshold=3.0, local_ba_views=8).");
+  py::class_<TrackStatistics>(m, "TrackStatistics", "How build_tracks grew its tracks.")
+      .def_readonly("matches", &TrackStatistics::matches, "distinct matches")
+      .def_readonly("supported", &TrackStatistics::supported,
+                    "matches closing at least one triangle")
+      .def_readonly("refused", &TrackStatistics::refused,
+                    "merges refused (two features of one view in one track)")
+      .def_readonly("ambiguous", &TrackStatistics::ambiguous,
+                    "components dropped: a refused match closing a triangle touched them")
+      .def_readonly("ambiguous_features", &TrackStatistics::ambiguous_features)
+      .def_readonly("tracks", &TrackStatistics::tracks)
+      .def("__repr__", [](const TrackStatistics& t) {
+        return "<TrackStatistics " + std::to_string(t.tracks) + " tracks from " +
+               std::to_string(t.matches) + " matches, " + std::to_string(t.refused) +
+               " merges refused>";
+      });
+  m.def(
+      "build_tracks",
+      [](const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& node_view,
+         const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& matches,
+         int min_length) {
+        STRATVIEW_CHECK(node_view.ndim() == 1, "node_view must be 1-D");
+        STRATVIEW_CHECK(matches.ndim() == 2 && matches.shape(1) == 2,
+                        "matches must be (m, 2), got ndim " << matches.ndim());
+        auto to_int = [](std::int64_t v, const char* what) {
+          STRATVIEW_CHECK(
+              v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max(),
+              what << " value " << v << " out of range");
+          return static_cast<int>(v);
+        };
+        std::vector<int> views(node_view.shape(0));
+        for (py::ssize_t i = 0; i < node_view.shape(0); ++i)
+          views[i] = to_int(node_view.at(i), "node_view");
+        std::vector<std::pair<int, int>> m2(matches.shape(0));
+        for (py::ssize_t k = 0; k < matches.shape(0); ++k)
+          m2[k] = {to_int(matches.at(k, 0), "matches"), to_int(matches.at(k, 1), "matches")};
+        TrackStatistics st;
+        std::vector<std::vector<int>> tracks;
+        {
+          py::gil_scoped_release release;
+          tracks = BuildTracks(views, m2, min_length, &st);
+        }
+        py::list out;
+        for (const auto& t : tracks)
+          out.append(
+              py::array_t<std::int64_t>(static_cast<py::ssize_t>(t.size()),
+                                        std::vector<std::int64_t>(t.begin(), t.end()).data()));
+        return py::make_tuple(out, st);
+      },
+      "node_view"_a, "matches"_a, "min_length"_a = 2,
+      "Feature tracks from pairwise matches (nodes = features, node_view[i] the view of node "
+      "i; matches an (m, 2) array of node pairs): matches merged in order of decreasing "
+      "support (triangles they close), a merge that would put two features of one view in one "
+      "track refused, and both tracks of a refused match that closes a triangle dropped "
+      "(repeated structure). Returns (tracks — sorted node arrays ordered by first node —, "
+      "TrackStatistics). ValueError for a node out of range, a match within one view, "
+      "min_length < 2.");
   m.def(
       "reprojection_error",
       [](const py::object& Ps, const Array& xs, const Array& X) {

@@ -307,6 +307,7 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readonly("num_tracks", &ReconstructResult::num_tracks)
       .def_readonly("num_observations", &ReconstructResult::num_observations)
       .def_readonly("num_pairs", &ReconstructResult::num_pairs)
+      .def_readonly("track_statistics", &ReconstructResult::track_statistics)
       .def_readonly("outlier_threshold", &ReconstructResult::outlier_threshold)
       .def_readonly("status", &ReconstructResult::status)
       .def("__repr__",

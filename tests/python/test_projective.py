@@ -127,3 +127,61 @@ def test_coincident_centres_and_degenerate_points_raise(pair, rng):
     F = sv.fundamental_from_projections(*pair[:2])
     with pytest.raises(ValueError, match="three"):
         sv.homography_from_fundamental_and_points(F, np.ones((2, 2)), np.ones((2, 2)))
+
+
+def test_build_tracks_refuses_two_features_of_one_view_and_drops_repeated_structure():
+    # Points A (nodes 0, 1, 2) and B (3, 4, 5) in views 0, 1, 2; a random mismatch 0–4 closes no
+    # triangle and is refused, the tracks stay.
+    views = np.array([0, 1, 2, 0, 1, 2])
+    true = [(0, 1), (1, 2), (0, 2), (3, 4), (4, 5), (3, 5)]
+    tracks, st = sv.build_tracks(views, np.array([(0, 4)] + true))
+    assert [list(t) for t in tracks] == [[0, 1, 2], [3, 4, 5]]
+    assert (st.matches, st.refused, st.ambiguous, st.tracks) == (7, 1, 0, 2)
+    # Repeated structure: 0–4 and 2–4 together close a triangle with 0–2: both tracks dropped.
+    tracks, st = sv.build_tracks(views, np.array(true + [(0, 4), (2, 4)]))
+    assert tracks == [] and st.ambiguous == 2 and st.ambiguous_features == 6
+
+
+def test_build_tracks_on_a_percolating_loop():
+    # 40 views, 2000 points each seen in 6 consecutive views, 5 % of the matches to a random
+    # feature of the second view: every track keeps one feature per view and most features are
+    # in a track of their own point.
+    rng = np.random.default_rng(3)
+    views, point, per_view, nodes = [], [], [[] for _ in range(40)], []
+    for p in range(2000):
+        first = rng.integers(40)
+        nodes.append([])
+        for k in range(6):
+            v = (first + k) % 40
+            nodes[-1].append(len(views))
+            per_view[v].append(len(views))
+            views.append(v), point.append(p)
+    matches = []
+    for p in range(2000):
+        for i in range(6):
+            for j in range(i + 1, 6):
+                b = nodes[p][j]
+                if rng.random() < 0.05:
+                    b = rng.choice(per_view[views[b]])
+                matches.append((nodes[p][i], b))
+    views, point = np.array(views), np.array(point)
+    tracks, st = sv.build_tracks(views, np.array(matches))
+    correct = 0
+    for t in tracks:
+        assert len(set(views[t])) == len(t)
+        values, counts = np.unique(point[t], return_counts=True)
+        correct += counts.max() if 2 * counts.max() > len(t) else 0
+    assert correct > 0.95 * len(views) and st.refused > 0
+
+
+@pytest.mark.parametrize("views, matches, min_length", [
+    ([0, 1], [(0, 2)], 2),  # node out of range
+    ([0, 0], [(0, 1)], 2),  # a match within one view
+    ([0, 1], [(0, 1)], 1),  # min_length < 2
+    ([0, -1], [(0, 1)], 2),  # negative view
+])
+def test_build_tracks_bad_input_is_a_value_error(views, matches, min_length):
+    with pytest.raises(ValueError):
+        sv.build_tracks(np.array(views), np.array(matches), min_length)
+    with pytest.raises(ValueError):
+        sv.build_tracks(np.array(views), np.zeros((3, 3)))

@@ -227,16 +227,6 @@ const Camera& DbCamera(const Database& db, std::uint32_t image_id) {
   return db.cameras.front();
 }
 
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int Find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void Unite(int a, int b) { parent[Find(a)] = Find(b); }
-};
-
 }  // namespace
 
 void UpgradeOptions::Check() const {
@@ -286,11 +276,16 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     if (used.count(im.image_id))
       view[im.image_id] = static_cast<int>(res.image_ids.size()),
       res.image_ids.push_back(im.image_id);
-  // Nodes = (view, keypoint); tracks by union–find over the inlier matches.
+  // Nodes = (view, keypoint); tracks grown from the inlier matches, best-supported first, never
+  // two keypoints of one image in a track (projective/tracks.h).
   std::vector<int> offset(res.image_ids.size() + 1, 0);
   for (size_t v = 0; v < res.image_ids.size(); ++v)
     offset[v + 1] = offset[v] + static_cast<int>(db.keypoints.at(res.image_ids[v]).size());
-  UnionFind uf(offset.back());
+  std::vector<int> node_view(offset.back());
+  for (size_t v = 0; v < res.image_ids.size(); ++v)
+    std::fill(node_view.begin() + offset[v], node_view.begin() + offset[v + 1],
+              static_cast<int>(v));
+  std::vector<std::pair<int, int>> matches;
   for (const auto& [ids, g] : pairs) {
     const int va = view.at(ids.first), vb = view.at(ids.second);
     const int na = offset[va + 1] - offset[va], nb = offset[vb + 1] - offset[vb];
@@ -298,30 +293,19 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
       STRATVIEW_CHECK(static_cast<int>(a) < na && static_cast<int>(b) < nb,
                       "inlier match (" << a << ", " << b << ") out of range for images "
                                        << ids.first << ", " << ids.second);
-      uf.Unite(offset[va] + static_cast<int>(a), offset[vb] + static_cast<int>(b));
+      matches.emplace_back(offset[va] + static_cast<int>(a), offset[vb] + static_cast<int>(b));
     }
   }
   res.num_pairs = static_cast<int>(pairs.size());
-  std::map<int, std::vector<int>> members;
-  for (int node = 0; node < offset.back(); ++node) members[uf.Find(node)].push_back(node);
+  const std::vector<std::vector<int>> tracks =
+      BuildTracks(node_view, matches, options.min_track_length, &res.track_statistics);
+  std::vector<std::pair<int, int>>().swap(matches);
   std::vector<Observation> obs;
   std::vector<std::pair<int, int>> obs_kp;  // (view, keypoint)
   int track_id = 0;
-  for (const auto& [root, nodes] : members) {
-    if (static_cast<int>(nodes.size()) < options.min_track_length) continue;
-    std::set<int> views;
-    bool conflict = false;
+  for (const std::vector<int>& nodes : tracks) {
     for (int node : nodes) {
-      const int v =
-          static_cast<int>(std::upper_bound(offset.begin(), offset.end(), node) - offset.begin()) -
-          1;
-      conflict |= !views.insert(v).second;
-    }
-    if (conflict) continue;  // two keypoints of one image in a track: a mismatch, dropped
-    for (int node : nodes) {
-      const int v =
-          static_cast<int>(std::upper_bound(offset.begin(), offset.end(), node) - offset.begin()) -
-          1;
+      const int v = node_view[node];
       const int k = node - offset[v];
       obs.push_back({v, track_id, db.keypoints.at(res.image_ids[v])[k]});
       obs_kp.emplace_back(v, k);

@@ -13,6 +13,7 @@
 #include "stratview/colmap/model.h"
 #include "stratview/metric/self_calibration.h"
 #include "stratview/projective/incremental.h"
+#include "stratview/projective/tracks.h"
 #include "stratview/recognition/index.h"
 
 namespace stratview::colmap {
@@ -86,8 +87,9 @@ struct ReconstructResult {
   Vector4dList ladder_points;
   std::vector<Observation> ladder_observations;
   int num_tracks = 0, num_observations = 0, num_pairs = 0;
-  double outlier_threshold = 0.0;  // pixels: the projective gate of the result
-  std::string status;              // the ladder's status, or why reconstruction failed
+  TrackStatistics track_statistics;  // how the tracks were built (projective/tracks.h)
+  double outlier_threshold = 0.0;    // pixels: the projective gate of the result
+  std::string status;                // the ladder's status, or why reconstruction failed
 };
 
 // Throws std::invalid_argument for a database without usable images or pairs.
