@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
@@ -375,7 +376,16 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     res.ladder_observations = used_obs;
     ReportProgress(options.progress, "self-calibration", static_cast<int>(Ps.size()),
                    static_cast<int>(res.image_ids.size()));
-    res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
+    lo.Check();  // a bad option is the caller's error, thrown
+    try {
+      res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
+    } catch (const std::invalid_argument& e) {
+      // The options are checked: what the ladder refuses is the projective reconstruction this
+      // stage built (e.g. two views whose centres coincide — entry-P10, a nearly planar scene,
+      // on one pycolmap database). A failure of this attempt, not of the call.
+      res.ladder = SelfCalibrationResult{};
+      res.ladder.reason = std::string("the projective reconstruction is degenerate: ") + e.what();
+    }
     if (res.ladder.HasMetricModel()) break;
     if (g + 1 < gates.size())
       earlier += " gate " + Num(gates[g]) + " px: " + res.ladder.StatusName() + " (" +
