@@ -27,7 +27,13 @@ struct IncrementalOptions {
   int min_resection_points = 6;         // ≥ 6 (DLT)
   int min_initial_matches = 8;          // ≥ 8 (8-point)
   bool bundle_adjust_each_view = true;  // local adjustment after each view (else only global)
-  int max_iterations = 50;              // per global bundle adjustment
+  // Per global bundle adjustment. The projective gauge left free (only the first camera is
+  // fixed) lets Levenberg–Marquardt creep on after the cost has settled: with 50, the final
+  // global adjustments of benchmarks/scale.py's 100-view database took 22.6 s, with 15 9.0 s,
+  // the whole reconstruct 57 → 33 s, focal error 0.026–0.032 % → 0.018 %; castle-P30 148 →
+  // 126 s, focal error 0.147 → 0.151 %, median rotation error 0.082° both; entry-P10 (two
+  // databases) 0.050 / 0.051 % → 0.053 / 0.052 %, 29 / 22 → 25 / 14 s.
+  int max_iterations = 15;
   // Local adjustment window: free cameras (0: a global adjustment after every view) and its
   // iterations; a global adjustment when the registered views have grown by global_ba_ratio.
   // 6 views and 10 iterations (COLMAP's mapper frees 6): on castle-P30 the whole reconstruct took
