@@ -503,9 +503,8 @@ int Reconstruct(const Flags& f) {
            db.schema + "); reconstructing");
   const ReconstructResult r = ReconstructFromDatabase(db, o);
   Progress(std::to_string(r.num_tracks) + " tracks (" + std::to_string(r.track_statistics.refused) +
-           " merges refused: two keypoints of one " + "image), " +
-           std::to_string(r.num_observations) + " observations; projective RMS " +
-           std::to_string(r.projective.rms) + " px");
+           " merges refused: two keypoints of one image), " + std::to_string(r.num_observations) +
+           " observations; projective RMS " + std::to_string(r.projective.rms) + " px");
   PrintSummary(r.ladder);
   if (r.status != "ok" && r.status != "near-critical") {
     std::cerr << "stratview reconstruct: " << r.status << ": " << r.ladder.reason << "\n";

@@ -28,12 +28,15 @@ class ViewDisjointSets {
   bool Unite(int a, int b) {
     a = Find(a), b = Find(b);
     if (a == b) return true;
-    std::vector<int> va = Views(a), vb = Views(b);
-    std::vector<int> merged;
-    merged.reserve(va.size() + vb.size());
-    std::merge(va.begin(), va.end(), vb.begin(), vb.end(), std::back_inserter(merged));
+    const int one_a = node_view_[a], one_b = node_view_[b];  // a root's view set when it is alone
+    const int* pa = views_[a].empty() ? &one_a : views_[a].data();
+    const int* pb = views_[b].empty() ? &one_b : views_[b].data();
+    const size_t na = std::max<size_t>(views_[a].size(), 1),
+                 nb = std::max<size_t>(views_[b].size(), 1);
+    std::vector<int> merged(na + nb);
+    std::merge(pa, pa + na, pb, pb + nb, merged.begin());
     if (std::adjacent_find(merged.begin(), merged.end()) != merged.end()) return false;
-    if (va.size() < vb.size()) std::swap(a, b);
+    if (na < nb) std::swap(a, b);
     parent_[b] = a;
     ambiguous_[a] = ambiguous_[a] || ambiguous_[b];
     views_[a] = std::move(merged);
@@ -46,9 +49,6 @@ class ViewDisjointSets {
   bool Ambiguous(int a) { return ambiguous_[Find(a)] != 0; }
 
  private:
-  std::vector<int> Views(int root) const {
-    return views_[root].empty() ? std::vector<int>{node_view_[root]} : views_[root];
-  }
   const std::vector<int>& node_view_;
   std::vector<int> parent_;
   std::vector<std::vector<int>> views_;  // at roots; empty: the root's own view only
