@@ -8,8 +8,8 @@ database, keypoints with 0.5 px noise, 10 % outlier keypoints, matches between v
 `window` apart along the loop with 5 % wrong matches kept among the verified inliers
 (two-view geometries with the true F). A view sees ~1200 wall points; tracks are ~10 views long.
 
-For each N: wall time, peak RSS (each program in its own child process), views registered and
-focal error of stratview (C++ through the Python bindings, the CLI's code path) and of
+For each N: wall time, peak RSS (each program in its own child process), views registered,
+camera-centre error (after the best similarity) and focal error of stratview (C++ through the Python bindings, the CLI's code path) and of
 pycolmap.incremental_mapping (COLMAP 4.2.1's mapper, CPU). Optionally castle-P30 (real photos).
 Writes benchmarks/results/scale.md and scale.png (time vs images, matplotlib).
 
@@ -155,13 +155,46 @@ def run_isolated(fn, *args):
     return out
 
 
+def quat_to_R(q):
+    w, x, y, z = np.asarray(q, float) / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def centre_error(centres, n):
+    """Camera centres against the truth: RMS distance after the best similarity (Umeyama), in %
+    of the true centres' RMS distance from their mean. centres: {view index: centre}."""
+    cams, _ = loop_scene(n, 0)
+    keys = sorted(centres)
+    if len(keys) < 3:
+        return float("nan")
+    A = np.array([centres[k] for k in keys])
+    B = np.array([-R.T @ t for R, t in (cams[k] for k in keys)])
+    ma, mb = A.mean(0), B.mean(0)
+    A0, B0 = A - ma, B - mb
+    U, S, Vt = np.linalg.svd(B0.T @ A0 / len(A))
+    D = np.eye(3)
+    D[2, 2] = np.sign(np.linalg.det(U @ Vt))
+    R = U @ D @ Vt
+    s = np.trace(np.diag(S) @ D) / (A0 ** 2).sum(1).mean()
+    E = s * A0 @ R.T - B0
+    return float(100 * np.sqrt((E ** 2).sum(1).mean() / (B0 ** 2).sum(1).mean()))
+
+
+def view_index(name):
+    return int(name.split("_")[1].split(".")[0])  # view_0042.png
+
+
 def run_stratview(db_path, out_dir):
     import stratview.colmap as svc
 
     r = svc.reconstruct(db_path, camera_model="SIMPLE_PINHOLE", progress=False) if _has_progress() else \
         svc.reconstruct(db_path, camera_model="SIMPLE_PINHOLE")
     f = float(r.model.cameras[0].params[0]) if len(r.model.cameras) else float("nan")
-    return {"registered": len(r.model.images), "focal": f, "status": str(r.status)}
+    images = list(r.model.images.values()) if hasattr(r.model.images, "values") else list(r.model.images)
+    centres = {view_index(im.name): -quat_to_R(im.qvec).T @ np.asarray(im.tvec) for im in images}
+    return {"registered": len(r.model.images), "focal": f, "status": str(r.status), "centres": centres}
 
 
 def _has_progress():
@@ -181,7 +214,8 @@ def run_colmap(db_path, out_dir):
         return {"registered": 0, "focal": float("nan"), "status": "failed"}
     best = max(recs.values(), key=lambda r: r.num_reg_images())
     cam = next(iter(best.cameras.values()))
-    return {"registered": best.num_reg_images(), "focal": float(cam.params[0]), "status": "ok"}
+    centres = {view_index(im.name): np.asarray(im.projection_center()) for im in best.images.values()}
+    return {"registered": best.num_reg_images(), "focal": float(cam.params[0]), "status": "ok", "centres": centres}
 
 
 def plot(out, views, stratview_s, colmap_s=None):
@@ -226,21 +260,26 @@ def main(argv=None):
         pairs, npts = write_database(db, n)
         s = run_isolated(run_stratview, str(db), str(work / f"sv_{n}"))
         c = {} if args.skip_colmap else run_isolated(run_colmap, str(db), str(work / f"colmap_{n}"))
+        for r in (s, c):
+            if "centres" in r:
+                r["centre_err"] = centre_error(r.pop("centres"), n)
         rows.append((n, pairs, npts, s, c))
         print(n, s, c, flush=True)
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     lines = ["# Speed and scale (benchmarks/scale.py)", "",
              "Synthetic databases: arcs (6° yaw steps) below 60 views, closed loops above (see the script's docstring); one run each on this machine, each",
-             "program in its own process. Focal error against the true f = 1000 px.", "",
-             "| views | pairs | points | stratview s | COLMAP s | ratio | stratview RSS MB | COLMAP RSS MB | registered (sv / COLMAP) | focal err % (sv / COLMAP) | stratview status |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "program in its own process. Focal error against the true f = 1000 px; centre error: RMS distance of the",
+             "camera centres from the true ones after the best similarity, in % of the true centres' RMS spread.", "",
+             "| views | pairs | points | stratview s | COLMAP s | ratio | stratview RSS MB | COLMAP RSS MB | registered (sv / COLMAP) | focal err % (sv / COLMAP) | centre err % (sv / COLMAP) | stratview status |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for n, pairs, npts, s, c in rows:
         fe = lambda r: abs(r.get("focal", float("nan")) / FOCAL - 1) * 100
         ratio = s["time"] / c["time"] if c.get("time") else float("nan")
         lines.append(f"| {n} | {pairs} | {npts} | {s['time']:.1f} | {c.get('time', float('nan')):.1f} | {ratio:.2f} | "
                      f"{s['rss_mb']:.0f} | {c.get('rss_mb', float('nan')):.0f} | {s.get('registered', 0)} / {c.get('registered', 0)} | "
-                     f"{fe(s):.3f} / {fe(c):.3f} | {s.get('status', s.get('error'))} |")
+                     f"{fe(s):.3f} / {fe(c):.3f} | {s.get('centre_err', float('nan')):.3f} / {c.get('centre_err', float('nan')):.3f} | "
+                     f"{s.get('status', s.get('error'))} |")
     (out / "scale.md").write_text("\n".join(lines) + "\n")
     plot(out, [r[0] for r in rows], [r[3]["time"] for r in rows],
          None if args.skip_colmap else [r[4]["time"] for r in rows])

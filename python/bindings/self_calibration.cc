@@ -286,6 +286,8 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("method", &StageReport::method)
       .def_readonly("status", &StageReport::status)
       .def_readonly("detail", &StageReport::detail)
+      .def_readonly("seconds", &StageReport::seconds,
+                    "wall time of the stage (from the end of the previous one)")
       .def_property_readonly("values",
                              [](const StageReport& s) {
                                py::dict d;

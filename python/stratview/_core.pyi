@@ -1385,6 +1385,11 @@ class StageReport:
     def name(self) -> str:
         ...
     @property
+    def seconds(self) -> float:
+        """
+        wall time of the stage (from the end of the previous one)
+        """
+    @property
     def status(self) -> str:
         ...
     @property

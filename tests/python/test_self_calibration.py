@@ -111,7 +111,9 @@ def test_upgrade_ladder_constant_intrinsics(seed):
     assert rel_up_to_scale(res.plane_at_infinity, G.T @ np.array([0, 0, 0, 1.0])) < 1e-7
     assert res.metric_rms < 1e-6 and res.intrinsics == "constant"
     assert [s.name for s in res.stages][:2] == ["input", "projective refinement"]
-    assert "| stage |" in res.report()
+    assert "| stage | method | status | s |" in res.report()
+    # Each stage's wall time, from the end of the previous one: they add up to the call's.
+    assert all(st.seconds >= 0.0 for st in res.stages) and sum(st.seconds for st in res.stages) > 0.0
     # Metric points reproject onto the observations; the first two centres are 1 apart.
     for c, p, xy in zip(*obs):
         x = res.cameras[c] @ res.points[p]
@@ -156,6 +158,24 @@ def test_upgrade_noisy_observations_and_metric_bundle_adjustment():
         sv.bundle_adjust_metric(res.cameras, res.points, *obs)
     with pytest.raises(ValueError, match="function_tolerance"):
         sv.bundle_adjust_metric(res.cameras, res.points[:, :3], *obs, function_tolerance=0.0)
+
+
+def test_metric_bundle_adjustment_without_observations_of_view_0():
+    """The first observed view holds the gauge; view 0, unobserved, keeps its start (this
+    aborted the process inside Ceres before)."""
+    g = np.random.default_rng(5)
+    A = np.array([[800.0, 0, 320], [0, 800, 240], [0, 0, 1]])
+    A, G, P, Q, X, Xq, obs = distorted_scene(5, n=5, npts=40, A=A, sigma=0.5)
+    ci, pi, xy = obs
+    keep = ci != 0
+    start = [A @ np.c_[sv.decompose_camera(p).R, sv.decompose_camera(p).T] for p in P]
+    Xs = X + g.normal(0, 1e-3, X.shape)
+    ba = sv.bundle_adjust_metric(start, Xs, ci[keep], pi[keep], xy[keep])
+    assert np.isfinite(ba.final_rms) and ba.final_rms < 0.8
+    for i in (0, 1):  # poses at their starts (the shared intrinsics moved)
+        d = sv.decompose_camera(start[i])
+        assert np.allclose(ba.R[i], d.R, atol=1e-12) and np.allclose(ba.t[i], d.T, atol=1e-9)
+    assert not np.allclose(ba.R[2], sv.decompose_camera(start[2]).R, atol=1e-9)
 
 
 def test_metric_focal_uncertainty_matches_a_profile_of_the_cost():

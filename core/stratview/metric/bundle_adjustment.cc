@@ -191,7 +191,14 @@ void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points
   if (options.radial_coefficients < 2) fixed_dist.push_back(1);
   if (!options.tangential) fixed_dist.insert(fixed_dist.end(), {2, 3});
   for (auto& d : dist) HoldFixed(problem, d.data(), 4, fixed_dist);
-  problem.SetParameterBlockConstant(pose[0].data());
+  // The gauge: the pose of the first view with observations is held — view 0 unless it has none
+  // (a view without observations is not in the problem and keeps its start; holding view 0's
+  // pose then aborted the process inside Ceres).
+  for (size_t i = 0; i < n; ++i)
+    if (problem.HasParameterBlock(pose[i].data())) {
+      problem.SetParameterBlockConstant(pose[i].data());
+      break;
+    }
   std::vector<int> fixed;
   if (!options.refine_focal) fixed.push_back(0);
   if (options.square_pixels || !options.refine_aspect) fixed.push_back(1);

@@ -1,8 +1,9 @@
 // Metric bundle adjustment (Ceres) after the upgrade: x = A_c · distort_c(π([R_i | t_i] X)) with
 // intrinsics (and lens distortion, camera/distortion.h) shared by all views or per view, a choice
 // of free intrinsic parameters, rotations as angle-axis, optional robust (Huber) loss and a soft
-// focal-length prior; pixel residuals. The first pose is held fixed (the
-// similarity gauge's rotation and translation); the remaining scale gauge is left to the damping.
+// focal-length prior; pixel residuals. The pose of the first view with observations (view 0
+// unless it has none) is held fixed (the similarity gauge's rotation and translation); the
+// remaining scale gauge is left to the damping. A view without observations keeps its start.
 #pragma once
 
 #include <Eigen/Core>

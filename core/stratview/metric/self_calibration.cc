@@ -1,6 +1,7 @@
 #include "stratview/metric/self_calibration.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -86,69 +87,6 @@ bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>
 
 }  // namespace
 
-void SelfCalibrationOptions::Check() const {
-  STRATVIEW_CHECK(
-      intrinsics == "constant" || intrinsics == "per_image" || intrinsics == "auto",
-      "intrinsics must be 'constant', 'per_image' or 'auto', got '" << intrinsics << "'");
-  if (plane_at_infinity) CheckFinite(*plane_at_infinity, "plane_at_infinity");
-  calibration.Check();
-  modulus.Check();
-  bundle.Check();
-  for (const auto& p : principal_points) CheckFinite(p, "principal point");
-  CheckPositive(pure_translation_tol, "pure_translation_tol");
-  CheckPositive(coincident_centres_tol, "coincident_centres_tol");
-  CheckPositive(near_critical_deg, "near_critical_deg");
-  CheckPositive(max_metric_rms_ratio, "max_metric_rms_ratio");
-  STRATVIEW_CHECK(std::isfinite(metric_outlier_threshold),
-                  "metric_outlier_threshold must be finite");
-  CheckPositive(change_tol, "change_tol");
-  CheckPositive(max_focal_uncertainty, "max_focal_uncertainty");
-  CheckPositive(forward_motion_deg, "forward_motion_deg");
-  CheckPositive(small_rotation_deg, "small_rotation_deg");
-  STRATVIEW_CHECK(max_hypotheses > 0, "max_hypotheses must be positive");
-  STRATVIEW_CHECK(hypotheses_refined >= 0, "hypotheses_refined must be ≥ 0");
-  STRATVIEW_CHECK(verified_modulus_starts >= 0, "verified_modulus_starts must be ≥ 0");
-  STRATVIEW_CHECK(modulus_give_up_starts >= 0, "modulus_give_up_starts must be ≥ 0");
-  STRATVIEW_CHECK(screen_iterations > 0, "screen_iterations must be positive");
-  STRATVIEW_CHECK(screen_points_per_view > 0, "screen_points_per_view must be positive");
-  STRATVIEW_CHECK(focal_sweep_candidates > 0, "focal_sweep_candidates must be positive");
-  STRATVIEW_CHECK(std::isfinite(focal_prior) && focal_prior >= 0.0, "focal_prior must be ≥ 0");
-  CheckPositive(focal_prior_sigma, "focal_prior_sigma");
-  STRATVIEW_CHECK(std::isfinite(change_rms_ratio) && change_rms_ratio > 1.0,
-                  "change_rms_ratio must exceed 1");
-  STRATVIEW_CHECK(calibration_points_per_view >= 0, "calibration_points_per_view must be ≥ 0");
-}
-
-const char* SelfCalibrationStatusName(SelfCalibrationStatus status) {
-  switch (status) {
-    case SelfCalibrationStatus::kOk:
-      return "ok";
-    case SelfCalibrationStatus::kNearCritical:
-      return "near-critical";
-    case SelfCalibrationStatus::kCritical:
-      return "critical";
-    case SelfCalibrationStatus::kFailed:
-      return "failed";
-  }
-  return "failed";
-}
-
-std::string SelfCalibrationResult::Report() const {
-  std::ostringstream os;
-  os << "| stage | method | status | values | detail |\n|---|---|---|---|---|\n";
-  for (const auto& s : stages) {
-    os << "| " << s.name << " | " << s.method << " | " << s.status << " | ";
-    for (size_t k = 0; k < s.values.size(); ++k)
-      os << (k ? ", " : "") << s.values[k].first << " = " << Num(s.values[k].second);
-    os << " | " << s.detail << " |\n";
-  }
-  os << "\nstatus: " << StatusName();
-  if (!critical_motion.empty()) os << " (" << critical_motion << ")";
-  if (!reason.empty()) os << " — " << reason;
-  os << "\n";
-  return os.str();
-}
-
 namespace {
 
 SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector4dList& points_in,
@@ -227,6 +165,14 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     return rv;
   }
   SelfCalibrationResult res;
+  // Each stage's wall time: from the end of the previous one (the input checks for the first).
+  auto stage_clock = std::chrono::steady_clock::now();
+  auto push = [&res, &stage_clock](StageReport stage) {
+    const auto now = std::chrono::steady_clock::now();
+    stage.seconds = std::chrono::duration<double>(now - stage_clock).count();
+    stage_clock = now;
+    res.stages.push_back(std::move(stage));
+  };
   res.intrinsics = options.intrinsics;
   res.camera_model = options.camera_model;  // the model fitted, or tried when none fits
   const bool have_obs = !observations.empty() && !points_in.empty();
@@ -235,7 +181,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     s.values = {{"views", double(n)},
                 {"points", double(points_in.size())},
                 {"observations", double(observations.size())}};
-    res.stages.push_back(s);
+    push(s);
   }
   auto fail = [&](SelfCalibrationStatus status, const std::string& motion, const std::string& why) {
     res.status = status;
@@ -269,7 +215,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       s.status = "skipped";
       s.values = {{"rms", res.projective_rms}};
     }
-    res.stages.push_back(s);
+    push(s);
   }
 
   // 2. Critical motions visible in the projective reconstruction.
@@ -283,7 +229,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (coincide <= options.coincident_centres_tol) {
       s.status = "critical";
       s.detail = "all optical centres coincide";
-      res.stages.push_back(s);
+      push(s);
       res.unobservable = {"the scene structure (no projective reconstruction exists)"};
       return fail(SelfCalibrationStatus::kCritical, "pure rotation",
                   "all optical centres coincide: the views are related by homographies and no "
@@ -304,7 +250,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (translation <= options.pure_translation_tol) {
       s.status = "critical";
       s.detail = "every F is skew-symmetric: H∞ = I";
-      res.stages.push_back(s);
+      push(s);
       // The affine stratum is available: H∞ = I between the first pair fixes π∞.
       const PlaneAtInfinity pr = PlaneAtInfinityFromHomography(
           Ps[0], Ps[1], Eigen::Matrix3d::Identity(), std::numeric_limits<double>::max());
@@ -326,7 +272,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         res.orbital_projective = true;
       }
     }
-    res.stages.push_back(s);
+    push(s);
   }
 
   std::string model = options.intrinsics;
@@ -377,7 +323,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       if (n < 3) {
         s.status = "failed";
         s.detail = "the modulus constraint needs ≥ 3 views";
-        res.stages.push_back(s);
+        push(s);
         res.critical_motion = "too few views";
         res.unobservable = {
             "the plane at infinity (3 parameters): two views of constant "
@@ -413,7 +359,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       s.detail = m.status;
       if (m.candidates.empty()) {
         s.status = "failed";
-        res.stages.push_back(s);
+        push(s);
         res.reason = "plane at infinity not found: " + m.status;
         if (!daq) return false;
         s.status = "";  // the dual quadric start below may still succeed
@@ -430,7 +376,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       }
       if (planes.size() > 1) s.detail += "; " + std::to_string(planes.size()) + " candidate planes";
     }
-    if (!s.status.empty()) res.stages.push_back(s);
+    if (!s.status.empty()) push(s);
     StageReport c{"calibration", "K = H∞ K H∞ᵀ over all H∞1i (eq. 63)", "", "", {}};
     std::vector<double> hyp_residual;
     CalibrationOptions copt = options.calibration;
@@ -537,12 +483,12 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     }
     if (hyps.empty()) {
       c.status = family ? "critical" : "failed";
-      res.stages.push_back(c);
+      push(c);
       res.reason = "calibration failed: " + cal.status;
       return false;
     }
     c.status = family ? "resolved by constraints" : "ok";
-    res.stages.push_back(c);
+    push(c);
     return true;
   };
 
@@ -557,7 +503,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (pp_guess.empty()) {
       s.status = "failed";
       s.detail = "varying intrinsics need principal_points (or observations)";
-      res.stages.push_back(s);
+      push(s);
       res.reason =
           "varying intrinsics need principal_points (e.g. the image centres) or "
           "observations (their bounding-box centre is then used)";
@@ -574,7 +520,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                  std::abs(d.eigenvalues(3)) / std::max(1e-300, std::abs(d.eigenvalues(2)))}};
     s.detail += d.status;
     s.status = d.status == "ok" ? "ok" : "failed";
-    res.stages.push_back(s);
+    push(s);
     if (d.status != "ok") {
       if (d.status.rfind("too few", 0) == 0) res.critical_motion = "too few views";
       res.reason = "dual quadric: " + d.status;
@@ -609,7 +555,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       u.status = "skipped";
       u.detail = "the plane at infinity passes through the first centre";
     }
-    res.stages.push_back(u);
+    push(u);
     return true;
   };
 
@@ -666,7 +612,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (!std::isfinite(best)) {
       s.status = "failed";
       s.detail = tried.str();
-      res.stages.push_back(s);
+      push(s);
       return fail(SelfCalibrationStatus::kFailed, res.critical_motion,
                   "metric bundle adjustment failed: " + tried.str());
     }
@@ -684,7 +630,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (subsampled) s.values.push_back({"calibration subset (tracks)", double(Xs.size())});
     s.detail = "best: " + hyps[chosen].label + " (lowest RMS); tried: " + tried.str();
     s.status = best <= limit ? "ok" : "inconsistent";
-    res.stages.push_back(s);
+    push(s);
     MetricFit fit = fits[chosen];
     if (model == "constant" && options.model_ladder) {
       StageReport l{"camera model",
@@ -696,7 +642,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       const LadderChoice lc = FitModelLadder(options, fits, pp_guess, projective_rms_s,
                                              ProjectiveViewRms(Ps, Xs, kept_s), limit,
                                              static_cast<int>(Xs.size()), n, &l);
-      res.stages.push_back(l);
+      push(l);
       if (lc.index >= 0) {
         fit = lc.fit;
         chosen = lc.hypothesis;
@@ -732,6 +678,16 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       } else if (!all.failure.empty()) {
         res.stages.back().detail += "; final adjustment on all tracks failed: " + all.failure;
       }
+      // Its own stage (and wall time): on large problems it is the longest one.
+      StageReport fa{"final adjustment",
+                     "metric bundle adjustment of the chosen model on every track",
+                     on_all ? "ok" : "failed",
+                     on_all ? "" : all.failure,
+                     {}};
+      if (on_all)
+        fa.values = {{"rms", fit.ba.final_rms},
+                     {"observations", static_cast<double>(fit.problem.obs.size())}};
+      push(fa);
     }
     if (fit.problem.map.size() != X.size()) {
       // Still the subset's fit: its points in input indexing, the others left out.
@@ -846,7 +802,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     s.status = res.critical_motion.empty() ? "near-critical" : "critical";
     s.detail = near;
   }
-  res.stages.push_back(s);
+  push(s);
   if (!near.empty()) {
     const bool exact = !res.critical_motion.empty();  // the calibration saw an exact family
     res.critical_motion = near;

@@ -137,6 +137,7 @@ struct StageReport {
   std::string status;  // "ok", "skipped", "failed", "critical", "near-critical", …
   std::string detail;
   std::vector<std::pair<std::string, double>> values;  // residuals, condition numbers, …
+  double seconds = 0.0;  // wall time of the stage (from the end of the previous one)
 };
 
 // The outcome of the ladder (the C API's SV_STATUS_* have the same values).

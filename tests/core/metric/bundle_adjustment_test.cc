@@ -70,6 +70,35 @@ TEST(BundleAdjustMetric, ReachesTheNoiseLevelAndRecoversSharedIntrinsics) {
   }
 }
 
+// View 0 holds the gauge; without observations of its own (a subset of the tracks, outliers
+// dropped) the first observed view does, and view 0 keeps its start. Holding view 0's pose
+// regardless aborted the process inside Ceres (seen on the 1000-view loop of scale.py).
+TEST(BundleAdjustMetric, AViewWithoutObservationsKeepsItsStartAndView0NeedNotHaveAny) {
+  Random rng(122);
+  const Scene s = MakeScene(rng, 5, 60, 0.5);
+  std::vector<Observation> without0;
+  for (const auto& o : s.obs)
+    if (o.camera != 0) without0.push_back(o);
+  Matrix34dList P0 = s.P;
+  const CameraDecomposition d1 = DecomposeCamera(s.P[1]);
+  Eigen::Matrix3d A0 = d1.A;
+  A0(0, 0) *= 1.03;
+  for (size_t i = 1; i < P0.size(); ++i) {
+    const CameraDecomposition d = DecomposeCamera(s.P[i]);
+    P0[i] = ComposeCamera(A0, d.R, d.T);
+  }
+  const MetricBundleResult r = BundleAdjustMetric(P0, s.X, without0, MetricBundleOptions{});
+  EXPECT_LT(r.final_rms, r.initial_rms);
+  EXPECT_LT(r.final_rms, 0.8);  // σ√2 ≈ 0.71 at the optimum
+  EXPECT_NEAR(r.A[1](0, 0), d1.A(0, 0), 0.02 * d1.A(0, 0));
+  // View 1 held (the first observed one), view 0 not adjusted: both at their starts.
+  const CameraDecomposition s0 = DecomposeCamera(P0[0]), s1 = DecomposeCamera(P0[1]);
+  EXPECT_MATRIX_NEAR(r.R[0], s0.R, 1e-12);
+  EXPECT_MATRIX_NEAR(r.t[0], s0.T, 1e-9 * (1.0 + s0.T.norm()));
+  EXPECT_MATRIX_NEAR(r.R[1], s1.R, 1e-12);
+  EXPECT_MATRIX_NEAR(r.t[1], s1.T, 1e-9 * (1.0 + s1.T.norm()));
+}
+
 TEST(BundleAdjustMetric, AfterTheUpgradeCostsNothingOnExactData) {
   Random rng(122);
   Scene s = MakeScene(rng, 5, 30, 0.0);

@@ -208,6 +208,12 @@ TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
     ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << "trial " << trial << "\n" << r.Report();
     for (const auto& Ai : r.A) EXPECT_MATRIX_NEAR(Ai, A, 1e-8) << "trial " << trial;
     EXPECT_LE(r.metric_rms, 1e-6);
+    double seconds = 0.0;  // each stage's wall time (from the end of the previous one)
+    for (const auto& st : r.stages) {
+      EXPECT_GE(st.seconds, 0.0) << st.name;
+      seconds += st.seconds;
+    }
+    EXPECT_GT(seconds, 0.0);
     // Cheirality (the reflection ambiguity resolved): every point in front of every camera.
     for (const auto& C : r.cameras) {
       const CameraDecomposition d = DecomposeCamera(C);
