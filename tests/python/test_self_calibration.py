@@ -178,6 +178,18 @@ def test_metric_bundle_adjustment_without_observations_of_view_0():
     assert not np.allclose(ba.R[2], sv.decompose_camera(start[2]).R, atol=1e-9)
 
 
+def test_stratification_diagnostic_reports_the_deviation_of_one_upgrade():
+    """The metric cameras as P_i·ℋ for one ℋ: the focal length's deviation is reported (small on
+    a well-conditioned scene; a diagnostic, not a gate)."""
+    A = np.array([[900.0, 0, 320], [0, 900, 240], [0, 0, 1]])
+    A, G, P, Q, X, Xq, obs = distorted_scene(21, n=8, npts=80, A=A, sigma=0.5)
+    res = sv.upgrade(Q, points=Xq, observations=obs)
+    assert res.status == "ok", res.report()
+    st = [s for s in res.stages if s.name == "critical motions (metric)"][0]
+    assert 0.0 <= st.values["focal deviation of P·ℋ (median)"] < 0.01
+    assert st.values["focal deviation of P·ℋ (median)"] <= st.values["focal deviation of P·ℋ (max)"]
+
+
 def test_metric_focal_uncertainty_matches_a_profile_of_the_cost():
     """Gauss–Newton 1σ of f at the metric optimum against two adjustments with f held at
     f̂(1 ± 2 %): σ = 0.02 / √(Δχ²/2), Δχ² in units of the residual variance."""

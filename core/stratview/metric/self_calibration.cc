@@ -786,6 +786,26 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     weak.push_back("the focal length: 1σ ≈ " + Num(100.0 * res.focal_uncertainty) +
                    " % (Gauss–Newton, metric fit)");
   }
+  // Stratification diagnostic: the metric cameras as one projective transformation ℋ of the
+  // projective ones (fitted over all views) — the relative deviation of the focal length of P_i ℋ
+  // from A_i's. Reported, not gated: a projective reconstruction of a long sequence with short
+  // tracks drifts along it (300-view loop of benchmarks/scale.py: median 15 %, the metric fit
+  // right — centres 0.1–0.2 % off; 1000 views: 24 %, the metric fit bent — centres 22 % off;
+  // a 100-view loop and entry-P10: 2–3 %), so the deviation does not tell a bent fit from a good
+  // one.
+  if (have_obs && options.metric_refine && static_cast<int>(res.cameras.size()) == n &&
+      static_cast<int>(res.A.size()) == n) {
+    const Eigen::Matrix4d Hs = HomographyToCameras(Ps, res.cameras);
+    std::vector<double> dev;
+    for (int i = 0; i < n; ++i) {
+      const double fm = res.A[i](0, 0), fp = DecomposeCamera(Ps[i] * Hs).A(0, 0);
+      dev.push_back(std::isfinite(fp) ? std::abs(fp - fm) / fm : 1.0);
+    }
+    std::sort(dev.begin(), dev.end());
+    const double median = dev[dev.size() / 2];
+    s.values.push_back({"focal deviation of P·ℋ (median)", median});
+    s.values.push_back({"focal deviation of P·ℋ (max)", dev.back()});
+  }
   if (!weak.empty() && res.critical_motion.empty()) res.unobservable = weak;
   // The orbit test of the projective frame (coplanar centres on a conic, by singular-value
   // ratios) depends on that frame's conditioning: in a poorly conditioned frame non-coplanar

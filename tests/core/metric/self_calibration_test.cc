@@ -195,6 +195,29 @@ TEST(PropagateCalibration, FollowsAZoomAndFlagsWhereItChanges) {
   EXPECT_FALSE(s.changed[4]);
 }
 
+// The stratification diagnostic: the metric cameras as P_i ℋ for one ℋ, the focal length's
+// deviation reported (small on a well-conditioned scene).
+TEST(SelfCalibrate, StratificationDiagnosticReportsTheDeviationOfOneUpgrade) {
+  Random rng(4242);
+  const Eigen::Matrix3d A = rng.Intrinsics();
+  Matrix34dList P;
+  for (int i = 0; i < 8; ++i) P.push_back(rng.CameraWithIntrinsics(A));
+  const Scene s = Distort(rng, P, 60, 0.5);
+  SelfCalibrationOptions o;
+  o.bundle.zero_skew = false;
+  const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << r.Report();
+  double median = -1.0, max = -1.0;
+  for (const auto& st : r.stages)
+    for (const auto& [k, v] : st.values) {
+      if (k == "focal deviation of P·ℋ (median)") median = v;
+      if (k == "focal deviation of P·ℋ (max)") max = v;
+    }
+  EXPECT_GE(median, 0.0);
+  EXPECT_LT(median, 0.01);
+  EXPECT_LE(median, max);
+}
+
 TEST(SelfCalibrate, ConstantIntrinsicsNoiseFreeRecoverAOnTwentyScenes) {
   Random rng(507);
   for (int trial = 0; trial < testing::Trials(20); ++trial) {
