@@ -2,10 +2,12 @@
 // exception → status boundary.
 #include "stratview/stratview.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +26,7 @@
 #include "stratview/metric/euclidean.h"
 #include "stratview/metric/self_calibration.h"
 #include "stratview/projective/multi_view.h"
+#include "stratview/projective/tracks.h"
 #include "stratview/projective/two_view.h"
 #include "stratview/recognition/index.h"
 
@@ -43,6 +46,11 @@ struct sv_index {
 
 struct sv_query_result {
   stratview::QueryResult r;
+};
+
+struct sv_tracks {
+  std::vector<std::vector<int>> tracks;
+  stratview::TrackStatistics stats;
 };
 
 namespace {
@@ -739,5 +747,46 @@ const char* sv_query_result_status(const sv_query_result* result) {
   return result ? result->r.status.c_str() : "";
 }
 void sv_query_result_destroy(sv_query_result* result) { delete result; }
+
+int sv_build_tracks(sv_context* ctx, size_t n_nodes, const int* node_view, size_t n_matches,
+                    const int* matches, int min_length, sv_tracks** tracks) {
+  static const char* kName = "sv_build_tracks";
+  return Guard(ctx, kName, [&] {
+    if (!tracks || (n_nodes > 0 && !node_view) || (n_matches > 0 && !matches))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "NULL argument");
+    *tracks = nullptr;
+    if (n_nodes > static_cast<size_t>(std::numeric_limits<int>::max()))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT, "more features than an int can number");
+    const std::vector<int> views(node_view, node_view + n_nodes);
+    std::vector<std::pair<int, int>> m(n_matches);
+    for (size_t k = 0; k < n_matches; ++k) m[k] = {matches[2 * k], matches[2 * k + 1]};
+    auto out = std::make_unique<sv_tracks>();
+    out->tracks = stratview::BuildTracks(views, m, min_length, &out->stats);  // bad input throws
+    *tracks = out.release();
+    return SV_OK;
+  });
+}
+
+size_t sv_tracks_count(const sv_tracks* tracks) { return tracks ? tracks->tracks.size() : 0; }
+
+size_t sv_tracks_length(const sv_tracks* tracks, size_t i) {
+  return tracks && i < tracks->tracks.size() ? tracks->tracks[i].size() : 0;
+}
+
+int sv_tracks_features(const sv_tracks* tracks, size_t i, int* features) {
+  if (!tracks || !features || i >= tracks->tracks.size()) return SV_ERROR_INVALID_ARGUMENT;
+  std::copy(tracks->tracks[i].begin(), tracks->tracks[i].end(), features);
+  return SV_OK;
+}
+
+int sv_tracks_statistics(const sv_tracks* tracks, int statistics[6]) {
+  if (!tracks || !statistics) return SV_ERROR_INVALID_ARGUMENT;
+  const stratview::TrackStatistics& t = tracks->stats;
+  const int v[6] = {t.matches, t.supported, t.refused, t.ambiguous, t.ambiguous_features, t.tracks};
+  std::copy(v, v + 6, statistics);
+  return SV_OK;
+}
+
+void sv_tracks_destroy(sv_tracks* tracks) { delete tracks; }
 
 }  // extern "C"

@@ -287,6 +287,25 @@ SV_API int sv_query_result_match(const sv_query_result *result, size_t i, const 
 SV_API const char *sv_query_result_status(const sv_query_result *result);
 SV_API void sv_query_result_destroy(sv_query_result *result);
 
+/* ---- Feature tracks from pairwise matches (projective/tracks.h: matches merged by decreasing
+   support — the triangles they close —, a merge putting two features of one view in a track
+   refused, the tracks of a refused supported match dropped). n_nodes features, node_view[i] ≥ 0
+   the view of feature i; n_matches matches, matches[2k] and matches[2k + 1] features of two
+   different views; tracks of at least min_length (≥ 2) features, at most one per view, each
+   sorted, ordered by their first feature. A feature out of range, a negative view, a match within
+   one view or min_length < 2: SV_ERROR_INVALID_ARGUMENT. */
+typedef struct sv_tracks sv_tracks;
+SV_API int sv_build_tracks(sv_context *ctx, size_t n_nodes, const int *node_view, size_t n_matches,
+                           const int *matches, int min_length, sv_tracks **tracks);
+SV_API size_t sv_tracks_count(const sv_tracks *tracks);
+/* The number of features of track i (0 when i is out of range), and the features themselves
+   (sv_tracks_length(tracks, i) entries). */
+SV_API size_t sv_tracks_length(const sv_tracks *tracks, size_t i);
+SV_API int sv_tracks_features(const sv_tracks *tracks, size_t i, int *features);
+/* matches, supported, refused, ambiguous, ambiguous_features, tracks (TrackStatistics). */
+SV_API int sv_tracks_statistics(const sv_tracks *tracks, int statistics[6]);
+SV_API void sv_tracks_destroy(sv_tracks *tracks);
+
 #ifdef __cplusplus
 }
 #endif

@@ -652,6 +652,37 @@ static void test_colmap_model_and_database(const char *tmpdir) {
   sv_context_destroy(ctx);
 }
 
+static void test_tracks(void) {
+  /* Views 0, 1, 2; features 0, 1 | 2, 3, 6 | 4, 5. A triangle 0-2-4 (each match closes it), 1-3,
+     and 0-6, which would put features 2 and 6 of view 1 in one track: refused. */
+  const int view[7] = {0, 0, 1, 1, 2, 2, 1};
+  const int matches[10] = {0, 2, 2, 4, 0, 4, 1, 3, 0, 6};
+  const int same_view[2] = {2, 6}, out_of_range[2] = {0, 99};
+  sv_context *ctx = sv_context_create();
+  sv_tracks *t = NULL;
+  int f[3] = {-1, -1, -1}, st[6];
+  CHECK(sv_build_tracks(ctx, 7, view, 5, matches, 2, &t) == SV_OK);
+  CHECK(sv_tracks_count(t) == 2);
+  CHECK(sv_tracks_length(t, 0) == 3 && sv_tracks_length(t, 1) == 2 && sv_tracks_length(t, 2) == 0);
+  CHECK(sv_tracks_features(t, 0, f) == SV_OK && f[0] == 0 && f[1] == 2 && f[2] == 4);
+  CHECK(sv_tracks_features(t, 1, f) == SV_OK && f[0] == 1 && f[1] == 3);
+  CHECK(sv_tracks_features(t, 2, f) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_tracks_statistics(t, st) == SV_OK);
+  CHECK(st[0] == 5 && st[1] == 3 && st[2] == 1 && st[3] == 0 && st[4] == 0 && st[5] == 2);
+  sv_tracks_destroy(t);
+  CHECK(sv_build_tracks(ctx, 7, view, 5, matches, 3, &t) == SV_OK && sv_tracks_count(t) == 1);
+  sv_tracks_destroy(t);
+  t = NULL;
+  CHECK(sv_build_tracks(ctx, 7, view, 1, same_view, 2, &t) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(t == NULL && strlen(sv_context_last_error(ctx)) > 0);
+  CHECK(sv_build_tracks(ctx, 7, view, 1, out_of_range, 2, &t) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_build_tracks(ctx, 7, view, 5, matches, 1, &t) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_build_tracks(ctx, 7, NULL, 5, matches, 2, &t) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(sv_tracks_count(NULL) == 0 && sv_tracks_statistics(NULL, st) == SV_ERROR_INVALID_ARGUMENT);
+  sv_tracks_destroy(NULL);
+  sv_context_destroy(ctx);
+}
+
 int main(int argc, char **argv) {
   test_version_and_context();
   test_fundamental();
@@ -662,6 +693,7 @@ int main(int argc, char **argv) {
   test_canonical_forms();
   test_invariants_with_covariance();
   test_transfer();
+  test_tracks();
   test_index(argc > 1 ? argv[1] : ".");
   test_space_index();
   test_colmap_model_and_database(argc > 1 ? argv[1] : ".");
