@@ -135,6 +135,13 @@ void BindMetric(py::module_& m) {
       .def_readonly("residual", &CalibrationCandidate::residual)
       .def_readonly("degenerate", &CalibrationCandidate::degenerate)
       .def_readonly("reason", &CalibrationCandidate::reason);
+  py::enum_<CalibrationOutcome>(
+      m, "CalibrationOutcome", "Outcome of K = H K Hᵀ (CalibrationResult.status says it in words).")
+      .value("ok", CalibrationOutcome::kOk)
+      .value("one_parameter_family", CalibrationOutcome::kOneParameterFamily)
+      .value("pure_translation", CalibrationOutcome::kPureTranslation)
+      .value("underconstrained", CalibrationOutcome::kUnderconstrained)
+      .value("no_valid_root", CalibrationOutcome::kNoValidRoot);
   py::class_<CalibrationResult>(
       m, "CalibrationResult",
       "candidates (non-degenerate first, by residual), best, family, status.")
@@ -145,6 +152,7 @@ void BindMetric(py::module_& m) {
                                return py::cast(r.candidates[r.best]);
                              })
       .def_readonly("family", &CalibrationResult::family)
+      .def_readonly("outcome", &CalibrationResult::outcome)
       .def_readonly("status", &CalibrationResult::status);
   m.def(
       "is_non_singular_homography",

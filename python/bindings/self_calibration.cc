@@ -46,6 +46,13 @@ void BindSelfCalibration(py::module_& m) {
   using namespace pybind11::literals;
 
   // ---- the absolute dual quadric
+  py::enum_<DualQuadricOutcome>(m, "DualQuadricOutcome",
+                                "Outcome of the linear dual quadric (DualQuadricResult.status says "
+                                "why in words).")
+      .value("ok", DualQuadricOutcome::kOk)
+      .value("approximate", DualQuadricOutcome::kApproximate)
+      .value("too_few_views", DualQuadricOutcome::kTooFewViews)
+      .value("degenerate", DualQuadricOutcome::kDegenerate);
   py::class_<DualQuadricResult>(
       m, "DualQuadricResult",
       "Q (rank 3, PSD), H (metric cameras Ps[i] @ H), plane_at_infinity, A per view.")
@@ -57,6 +64,7 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("eigenvalues", &DualQuadricResult::eigenvalues)
       .def_readonly("residual", &DualQuadricResult::residual)
       .def_readonly("condition", &DualQuadricResult::condition)
+      .def_readonly("outcome", &DualQuadricResult::outcome)
       .def_readonly("status", &DualQuadricResult::status);
   m.def(
       "self_calibrate_dual_quadric",

@@ -18,7 +18,7 @@ def test_two_motions_give_the_intrinsics(seed):
     P = [r.camera_with_intrinsics(A) for _ in range(3)]
     res = sv.calibrate_from_infinity_homographies(
         [sv.infinity_homography(P[0], P[1]), sv.infinity_homography(P[0], P[2])])
-    assert res.status == "ok"
+    assert res.status == "ok" and res.outcome == sv.CalibrationOutcome.ok
     assert rel(res.best.A, A) < 1e-8
     assert rel(sv.update_calibration(A, sv.infinity_homography(P[0], P[1])), A) < 1e-9
 
@@ -31,7 +31,10 @@ def test_one_motion_family_and_zero_skew_roots(seed):
     H = sv.infinity_homography(P1, P2)
     fam = sv.calibrate_from_infinity_homographies([H])
     assert len(fam.family) == 2 and fam.best is None and "family" in fam.status
+    assert fam.outcome == sv.CalibrationOutcome.one_parameter_family
     res = sv.calibrate_from_infinity_homographies([H], zero_skew=True)
+    assert res.outcome in (sv.CalibrationOutcome.one_parameter_family,
+                           sv.CalibrationOutcome.no_valid_root)
     assert any((not c.degenerate) and rel(c.A, A) < 1e-7 for c in res.candidates)
     assert all(c.reason for c in res.candidates if c.degenerate)
     pp = sv.calibrate_from_infinity_homographies([H], principal_point=A[:2, 2])
@@ -57,7 +60,8 @@ def test_moduli_and_degenerate_inputs():
     B[0, 0] *= 1.4
     assert not sv.moduli_suggest_equal_intrinsics(
         sv.infinity_homography(P1, r.camera_with_intrinsics(B)), 1e-3)
-    assert "pure translation" in sv.calibrate_from_infinity_homographies([np.eye(3)]).status
+    pure = sv.calibrate_from_infinity_homographies([np.eye(3)])
+    assert "pure translation" in pure.status and pure.outcome == sv.CalibrationOutcome.pure_translation
     with pytest.raises(ValueError):
         sv.calibrate_from_infinity_homographies([np.zeros((3, 3))])
     with pytest.raises(ValueError, match="shape"):
@@ -329,7 +333,9 @@ def test_upgrade_varying_focal_lengths_and_zoom_detection():
     assert all(rel(a, b) < 1e-8 for a, b in zip(res.A, As))
     assert res.intrinsics_changes == [3]
     d = sv.self_calibrate_dual_quadric(Q, pp)
-    assert d.status == "ok" and rel(d.A[4], As[4]) < 1e-8
+    assert d.status == "ok" and d.outcome == sv.DualQuadricOutcome.ok and rel(d.A[4], As[4]) < 1e-8
+    few = sv.self_calibrate_dual_quadric(Q[:2], pp[:2], square_pixels=False)
+    assert few.outcome == sv.DualQuadricOutcome.too_few_views and few.status.startswith("too few")
     plane, _ = sv.locate_plane_at_infinity(Q, method="dual_quadric", principal_points=pp)
     assert rel_up_to_scale(plane, G.T @ np.array([0, 0, 0, 1.0])) < 1e-8
     # "auto": the modulus constraint finds no consistent constant K, the dual quadric does.

@@ -58,6 +58,7 @@ DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
   const int per_view = 3 + (options.square_pixels ? 1 : 0);
   DualQuadricResult out;
   if (n * per_view < 9) {
+    out.outcome = DualQuadricOutcome::kTooFewViews;
     out.status = "too few views: the dual quadric needs ≥ 9 constraints, " +
                  std::to_string(n * per_view) + " available";
     return out;
@@ -114,6 +115,7 @@ DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
   bool clipped = false;
   if (!(out.eigenvalues.head<3>().minCoeff() > 0.0)) {
     if (!options.clip_eigenvalues || !(out.eigenvalues(0) > 0.0)) {
+      out.outcome = DualQuadricOutcome::kDegenerate;
       out.status =
           "degenerate: the dual quadric is not positive semi-definite of rank 3 "
           "(eigenvalues of mixed sign; the constraints do not fit this camera model or "
@@ -136,6 +138,7 @@ DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
   for (int i = 0; i < n; ++i) {
     const Matrix3x4d C = Ps[i] * H;
     if (!IsFiniteCamera(C)) {
+      out.outcome = DualQuadricOutcome::kDegenerate;
       out.status = "degenerate: an optical centre lies on the recovered plane at infinity";
       out.cameras.clear();
       out.A.clear();
@@ -144,6 +147,7 @@ DualQuadricResult SelfCalibrateDualQuadric(const Matrix34dList& Ps,
     out.cameras.push_back(C);
     out.A.push_back(DecomposeCamera(C).A);
   }
+  out.outcome = clipped ? DualQuadricOutcome::kApproximate : DualQuadricOutcome::kOk;
   out.status = clipped ? "approximate: eigenvalues of mixed sign clipped (noisy data; an "
                          "initialisation only)"
                        : "ok";

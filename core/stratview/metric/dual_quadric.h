@@ -34,7 +34,11 @@ struct DualQuadricOptions {
   void Check(int num_views) const;
 };
 
+// The outcome of the linear dual quadric, typed (DualQuadricResult::status says why in words).
+enum class DualQuadricOutcome { kOk, kApproximate, kTooFewViews, kDegenerate };
+
 struct DualQuadricResult {
+  DualQuadricOutcome outcome = DualQuadricOutcome::kDegenerate;
   Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();  // rank 3, PSD, ‖Q‖ = 1
   Eigen::Matrix4d H = Eigen::Matrix4d::Identity();
   Eigen::Vector4d plane_at_infinity = Eigen::Vector4d::Zero();

@@ -150,7 +150,7 @@ CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Mat
   for (int k = 6 - std::max(null_dim, 1); k < 6; ++k)
     r.family.push_back(FromVec(d.asDiagonal() * svd.matrixV().col(k)));
 
-  auto finish = [&](const std::string& status) {
+  auto finish = [&](const std::string& status, CalibrationOutcome outcome) {
     std::stable_sort(r.candidates.begin(), r.candidates.end(),
                      [](const CalibrationCandidate& a, const CalibrationCandidate& b) {
                        if (a.degenerate != b.degenerate) return !a.degenerate;
@@ -158,18 +158,21 @@ CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Mat
                      });
     r.best = (!r.candidates.empty() && !r.candidates[0].degenerate) ? 0 : -1;
     r.status = r.best >= 0 ? status : (r.candidates.empty() ? status : "no valid root");
+    r.outcome = r.best >= 0 || r.candidates.empty() ? outcome : CalibrationOutcome::kNoValidRoot;
     return r;
   };
 
   if (null_dim >= 4) {
+    r.outcome = CalibrationOutcome::kPureTranslation;
     r.status = "pure translation (H_inf = I): no constraint on the intrinsics";
     return r;
   }
   if (null_dim <= 1) {
     r.candidates.push_back(MakeCandidate(Hn, r.family.back(), 0.0, options.max_residual));
-    return finish("ok");
+    return finish("ok", CalibrationOutcome::kOk);
   }
   if (null_dim == 3) {
+    r.outcome = CalibrationOutcome::kUnderconstrained;
     r.status = "underconstrained: a three-dimensional family of solutions";
     return r;
   }
@@ -178,6 +181,7 @@ CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Mat
   const std::string family_status = "one-parameter family (one motion or parallel rotation axes)";
   const bool any_constraint = options.zero_skew || options.square_pixels || options.principal_point;
   if (!any_constraint) {
+    r.outcome = CalibrationOutcome::kOneParameterFamily;
     r.status = family_status + "; add zero_skew, square_pixels or principal_point";
     return r;
   }
@@ -210,7 +214,8 @@ CalibrationResult CalibrateFromInfinityHomographies(const std::vector<Eigen::Mat
     }
     r.candidates.push_back(MakeCandidate(Hn, Kn, cres, options.max_residual));
   }
-  return finish(family_status + ", resolved by the constraints");
+  return finish(family_status + ", resolved by the constraints",
+                CalibrationOutcome::kOneParameterFamily);
 }
 
 CalibrationSequence PropagateCalibration(const Eigen::Matrix3d& A0,

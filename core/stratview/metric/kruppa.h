@@ -44,7 +44,17 @@ struct CalibrationCandidate {
   std::string reason;
 };
 
+// The outcome of K = H K Hᵀ, typed (CalibrationResult::status says it in words).
+enum class CalibrationOutcome {
+  kOk,                  // a unique solution (up to scale)
+  kOneParameterFamily,  // one motion or parallel rotation axes (resolved by constraints, or not)
+  kPureTranslation,     // H∞ = I: no constraint
+  kUnderconstrained,    // a three-dimensional family
+  kNoValidRoot          // candidates, all degenerate
+};
+
 struct CalibrationResult {
+  CalibrationOutcome outcome = CalibrationOutcome::kOk;
   std::vector<CalibrationCandidate> candidates;  // sorted: non-degenerate first, by residual
   int best = -1;                                 // index into candidates, −1 if none
   std::vector<Eigen::Matrix3d> family;           // basis of the solutions of K = H K Hᵀ

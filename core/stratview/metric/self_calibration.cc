@@ -292,7 +292,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     dq.principal_points = pp_guess;
     dq.clip_eigenvalues = have_obs;  // only a start: metric BA verifies it
     daq = SelfCalibrateDualQuadric(Ps, dq);
-    if (daq->status != "ok" && daq->status.rfind("approximate", 0) != 0) daq.reset();
+    if (daq->outcome != DualQuadricOutcome::kOk && daq->outcome != DualQuadricOutcome::kApproximate)
+      daq.reset();
   }
 
   // 3a. Constant intrinsics: plane at infinity (given or modulus) and K from eq. 63.
@@ -474,7 +475,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     if (cal.best >= 0) c.values.push_back({"residual", cal.candidates[cal.best].residual});
     for (const auto& cd : cal.candidates)
       if (cd.degenerate) c.detail += "; flagged root: " + cd.reason;
-    const bool family = cal.status.rfind("one-parameter family", 0) == 0;
+    const bool family = cal.outcome == CalibrationOutcome::kOneParameterFamily;
     if (family) {
       res.critical_motion = "parallel rotation axes";
       res.unobservable = {
@@ -519,10 +520,11 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                 {"eigenvalue ratio λ4/λ3",
                  std::abs(d.eigenvalues(3)) / std::max(1e-300, std::abs(d.eigenvalues(2)))}};
     s.detail += d.status;
-    s.status = d.status == "ok" ? "ok" : "failed";
+    const bool dq_ok = d.outcome == DualQuadricOutcome::kOk;
+    s.status = dq_ok ? "ok" : "failed";
     push(s);
-    if (d.status != "ok") {
-      if (d.status.rfind("too few", 0) == 0) res.critical_motion = "too few views";
+    if (!dq_ok) {
+      if (d.outcome == DualQuadricOutcome::kTooFewViews) res.critical_motion = "too few views";
       res.reason = "dual quadric: " + d.status;
       return false;
     }

@@ -49,6 +49,7 @@ TEST(CalibrateFromInfinityHomographies, RecoversConstantIntrinsicsFromTwoMotions
     const CalibrationResult r = CalibrateFromInfinityHomographies(
         {InfinityHomography(P[0], P[1]), 3.0 * InfinityHomography(P[0], P[2])});
     ASSERT_EQ(r.status, "ok");
+    EXPECT_EQ(r.outcome, CalibrationOutcome::kOk);
     ASSERT_EQ(r.best, 0);
     EXPECT_MATRIX_NEAR(r.candidates[0].A, A, 1e-8);
     EXPECT_LE(r.candidates[0].residual, 1e-9);
@@ -66,6 +67,7 @@ TEST(CalibrateFromInfinityHomographies, OneMotionGivesAFamilyResolvedByZeroSkew)
     EXPECT_EQ(fam.family.size(), 2u);
     EXPECT_TRUE(fam.candidates.empty());
     EXPECT_NE(fam.status.find("one-parameter family"), std::string::npos);
+    EXPECT_EQ(fam.outcome, CalibrationOutcome::kOneParameterFamily);
     // K = AAᵀ lies in the family.
     const Eigen::Matrix3d K = KruppaFromIntrinsics(A);
     Eigen::Matrix<double, 9, 2> B;
@@ -104,6 +106,7 @@ TEST(CalibrateFromInfinityHomographies, KnownPrincipalPointResolvesTheFamilyLine
 TEST(CalibrateFromInfinityHomographies, ReportsPureTranslationAndBadInput) {
   const CalibrationResult r = CalibrateFromInfinityHomographies({Eigen::Matrix3d::Identity()});
   EXPECT_NE(r.status.find("pure translation"), std::string::npos);
+  EXPECT_EQ(r.outcome, CalibrationOutcome::kPureTranslation);
   EXPECT_EQ(r.best, -1);
   EXPECT_THROW(CalibrateFromInfinityHomographies({}), std::invalid_argument);
   EXPECT_THROW(CalibrateFromInfinityHomographies({Eigen::Matrix3d::Zero()}), std::invalid_argument);

@@ -145,7 +145,9 @@ TEST(DualQuadric, ReportsTooFewViewsAndRejectsMissingPrincipalPoints) {
   DualQuadricOptions o;
   EXPECT_THROW(SelfCalibrateDualQuadric(P, o), std::invalid_argument);
   o.principal_points = {Eigen::Vector2d(320, 240)};
-  EXPECT_NE(SelfCalibrateDualQuadric(P, o).status.find("too few views"), std::string::npos);
+  const DualQuadricResult few = SelfCalibrateDualQuadric(P, o);
+  EXPECT_NE(few.status.find("too few views"), std::string::npos);
+  EXPECT_EQ(few.outcome, DualQuadricOutcome::kTooFewViews);
   o.principal_points = {Eigen::Vector2d(320, 240), Eigen::Vector2d(320, 240),
                         Eigen::Vector2d(1, 1)};
   EXPECT_THROW(SelfCalibrateDualQuadric(P, o), std::invalid_argument);  // 3 points, 2 views
@@ -164,10 +166,12 @@ TEST(DualQuadric, ModelMismatchGivesAStatusNeverNaN) {
     DualQuadricResult d;
     ASSERT_NO_THROW(d = SelfCalibrateDualQuadric(P, o));
     if (d.status == "ok") {
+      EXPECT_EQ(d.outcome, DualQuadricOutcome::kOk);
       for (const auto& A : d.A) EXPECT_TRUE(A.allFinite());
       EXPECT_TRUE(d.H.allFinite());
     } else {
       EXPECT_EQ(d.status.rfind("degenerate", 0), 0u) << d.status;
+      EXPECT_EQ(d.outcome, DualQuadricOutcome::kDegenerate);
       ++degenerate;
     }
   }
