@@ -169,16 +169,13 @@ def centre_error(centres, n):
     keys = sorted(centres)
     if len(keys) < 3:
         return float("nan")
+    from stratview.demo import _umeyama  # the demo's similarity fit (Umeyama 1991)
+
     A = np.array([centres[k] for k in keys])
     B = np.array([-R.T @ t for R, t in (cams[k] for k in keys)])
-    ma, mb = A.mean(0), B.mean(0)
-    A0, B0 = A - ma, B - mb
-    U, S, Vt = np.linalg.svd(B0.T @ A0 / len(A))
-    D = np.eye(3)
-    D[2, 2] = np.sign(np.linalg.det(U @ Vt))
-    R = U @ D @ Vt
-    s = np.trace(np.diag(S) @ D) / (A0 ** 2).sum(1).mean()
-    E = s * A0 @ R.T - B0
+    s, R, t = _umeyama(A, B)
+    E = s * A @ R.T + t - B
+    B0 = B - B.mean(0)
     return float(100 * np.sqrt((E ** 2).sum(1).mean() / (B0 ** 2).sum(1).mean()))
 
 
