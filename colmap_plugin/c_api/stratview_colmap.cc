@@ -63,6 +63,7 @@ void sv_reconstruct_options_init(sv_reconstruct_options* o) {
   o->min_inliers = d.min_inliers;
   o->text_output = 0;
   o->max_reprojection_error = d.outlier_threshold;
+  o->metric_after_views = d.metric_after_views;
 }
 
 int sv_colmap_reconstruct(sv_context* ctx, const char* database_path, const char* output_path,
@@ -79,6 +80,8 @@ int sv_colmap_reconstruct(sv_context* ctx, const char* database_path, const char
     ro.camera_model = static_cast<stratview::CameraModel>(o.camera_model);
     ro.min_inliers = o.min_inliers;
     ro.outlier_threshold = o.max_reprojection_error;
+    ro.metric_after_views = o.metric_after_views;
+    ro.Check();  // std::invalid_argument → SV_ERROR_INVALID_ARGUMENT, before any I/O
     if (!std::ifstream(database_path, std::ios::binary))
       return Fail(ctx, kName, SV_ERROR_IO,
                   std::string("cannot open the database '") + database_path + "'");

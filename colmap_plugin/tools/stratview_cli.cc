@@ -156,6 +156,8 @@ const char* kReconstructHelp =
     "  --max_reprojection_error PX        outlier gate of the projective stage (2; if no camera\n"
     "                                     model fits, once more at 4; the metric stage drops\n"
     "                                     ≤ 2 % more, mismatches the projective fit absorbed)\n"
+    "  --metric_after_views N             constant intrinsics, ≥ 2N images: leave the projective\n"
+    "                                     stratum once N views self-calibrate; 0: never (100)\n"
     "  --quiet                            no progress lines (stage, views registered, elapsed) on "
     "stderr\n";
 const char* kAnalyzeHelp =
@@ -486,6 +488,7 @@ int Reconstruct(const Flags& f) {
   o.intrinsics = Assume(f);
   o.min_inliers = std::stoi(Get(f, "min_inliers", "15"));
   o.outlier_threshold = std::stod(Get(f, "max_reprojection_error", "2"));
+  o.metric_after_views = std::stoi(Get(f, "metric_after_views", "100"));
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   const std::string type = Get(f, "output_type", "BIN");
   // Stage lines; the projective stage reports views registered / total, at most ~20 lines.
@@ -626,9 +629,10 @@ int main(int argc, char** argv) {
           Parse(argc, argv, 2,
                 {"input_path", "output_path", "assume", "output_type", "seed", "camera_model"}));
     if (cmd == "reconstruct")
-      return Reconstruct(Parse(argc, argv, 2,
-                               {"database_path", "output_path", "assume", "output_type",
-                                "min_inliers", "max_reprojection_error", "camera_model"}));
+      return Reconstruct(
+          Parse(argc, argv, 2,
+                {"database_path", "output_path", "assume", "output_type", "min_inliers",
+                 "max_reprojection_error", "camera_model", "metric_after_views"}));
     if (cmd == "analyze")
       return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
     if (cmd == "index") return Index(argc, argv);

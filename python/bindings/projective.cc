@@ -386,7 +386,9 @@ void BindProjective(py::module_& m) {
       .def_readonly("order", &ProjectiveReconstruction::order)
       .def_readonly("rms", &ProjectiveReconstruction::rms)
       .def_readonly("inlier", &ProjectiveReconstruction::inlier)
-      .def_readonly("status", &ProjectiveReconstruction::status);
+      .def_readonly("status", &ProjectiveReconstruction::status)
+      .def_readonly("metric_from_views", &ProjectiveReconstruction::metric_from_views,
+                    "views registered when the frame became metric (0: projective)");
   py::class_<IncrementalOptions>(m, "IncrementalOptions",
                                  "Options of reconstruct_projective (defaults from C++).")
       .def(py::init<>())
@@ -407,26 +409,7 @@ void BindProjective(py::module_& m) {
                      &IncrementalOptions::max_initial_pair_candidates)
       .def_readwrite("progress", &IncrementalOptions::progress,
                      "None, or a callable (stage: str, done: int, total: int).");
-  m.def(
-      "reconstruct_projective",
-      [](int num_views, const Array& camera_idx, const Array& point_idx, const Array& xy,
-         const std::optional<IncrementalOptions>& options, const py::kwargs& kwargs) {
-        // kwargs set fields of (a copy of) options by name, e.g. outlier_threshold=3.0.
-        py::object o = py::cast(options ? *options : IncrementalOptions());
-        for (const auto& [key, value] : kwargs) {
-          const std::string k = py::str(key);
-          if (k.rfind("_", 0) == 0 || !py::hasattr(o, k.c_str()))
-            throw std::invalid_argument("unknown reconstruct_projective option '" + k + "'");
-          o.attr(k.c_str()) = value;
-        }
-        const IncrementalOptions io = o.cast<IncrementalOptions>();
-        return ReconstructProjective(num_views, ToObservations(camera_idx, point_idx, xy), io);
-      },
-      "num_views"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a = py::none(),
-      "Projective reconstruction from point tracks: 8-point F of the initial pair (adaptive "
-      "RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, "
-      "local projective bundle adjustment windows and periodic global ones. Keyword arguments "
-      "set IncrementalOptions fields (e.g. outlier_threshold=3.0, local_ba_views=8).");
+  // reconstruct_projective is bound with the metric hooks (self_calibration.cc).
   py::class_<TrackStatistics>(m, "TrackStatistics", "How build_tracks grew its tracks.")
       .def_readonly("matches", &TrackStatistics::matches, "distinct matches")
       .def_readonly("supported", &TrackStatistics::supported,

@@ -6,6 +6,7 @@
 #include "stratview/camera/distortion.h"
 #include "stratview/metric/dual_quadric.h"
 #include "stratview/metric/focal_sweep.h"
+#include "stratview/metric/incremental_metric.h"
 #include "stratview/metric/kruppa.h"
 #include "stratview/metric/kruppa_equations.h"
 
@@ -366,6 +367,45 @@ void BindSelfCalibration(py::module_& m) {
       py::arg_v("options", SelfCalibrationOptions(), "SelfCalibrationOptions()"),
       "The whole ladder: projective (+ points, observations) → affine → metric → refined, with "
       "a report of every stage and critical motions named.");
+  py::class_<IncrementalMetricOptions>(
+      m, "IncrementalMetricOptions",
+      "reconstruct_projective(metric=…): leave the projective stratum once upgrade_after_views "
+      "views self-calibrate (status ok, one K) — calibrated resection and metric adjustments "
+      "from then on, so that a long sequence cannot drift.")
+      .def(py::init<>())
+      .def_readwrite("upgrade_after_views", &IncrementalMetricOptions::upgrade_after_views)
+      .def_readwrite("self_calibration", &IncrementalMetricOptions::self_calibration,
+                     "the ladder run on the registered set (constant intrinsics, pinhole)")
+      .def_readwrite("principal_points", &IncrementalMetricOptions::principal_points,
+                     "principal-point priors: one, or one per view")
+      .def_readwrite("pose", &IncrementalMetricOptions::pose,
+                     "calibrated resection (max_error used without an outlier threshold)")
+      .def("check", &IncrementalMetricOptions::Check, "ValueError for invalid options.");
+  m.def(
+      "reconstruct_projective",
+      [](int num_views, const Array& camera_idx, const Array& point_idx, const Array& xy,
+         const std::optional<IncrementalOptions>& options,
+         const std::optional<IncrementalMetricOptions>& metric, const py::kwargs& kwargs) {
+        // kwargs set fields of (a copy of) options by name, e.g. outlier_threshold=3.0.
+        py::object o = py::cast(options ? *options : IncrementalOptions());
+        for (const auto& [key, value] : kwargs) {
+          const std::string k = py::str(key);
+          if (k.rfind("_", 0) == 0 || !py::hasattr(o, k.c_str()))
+            throw std::invalid_argument("unknown reconstruct_projective option '" + k + "'");
+          o.attr(k.c_str()) = value;
+        }
+        IncrementalOptions io = o.cast<IncrementalOptions>();
+        if (metric) io.stratum = MetricStratumHooks(*metric);
+        return ReconstructProjective(num_views, ToObservations(camera_idx, point_idx, xy), io);
+      },
+      "num_views"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "options"_a = py::none(),
+      "metric"_a = py::none(),
+      "Projective reconstruction from point tracks: 8-point F of the initial pair (adaptive "
+      "RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, "
+      "local projective bundle adjustment windows and periodic global ones. With metric "
+      "(IncrementalMetricOptions) the frame becomes metric once that many views self-calibrate "
+      "(result.metric_from_views). Keyword arguments set IncrementalOptions fields (e.g. "
+      "outlier_threshold=3.0, local_ba_views=8).");
 }
 
 }  // namespace stratview::python

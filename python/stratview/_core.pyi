@@ -11,7 +11,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AbsolutePose', 'AbsolutePoseOptions', 'AbsolutePoseResult', 'BundleAdjustmentResult', 'CalibratedPlane', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationOutcome', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CameraModel', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricOutcome', 'DualQuadricResult', 'EssentialDecomposition', 'FocalCandidate', 'FocalSweepOptions', 'FourLineResult', 'IncrementalOptions', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryOptions', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'SelfCalibrationStatus', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'TrackStatistics', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'build_tracks', 'bundle_adjust_metric', 'bundle_adjust_metric_with', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'camera_model_from_name', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'distort', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_absolute_pose', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'feature_points', 'finite_camera_defect', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'focal_sweep', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'group_code_box', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'infinity_homography_moduli_spread', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'is_non_singular_homography', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'metric_focal_uncertainty', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'p3p', 'parallel_length_ratio', 'plane_at_infinity_from_calibration', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'space_feature_points', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'triangulate_segment', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'undistort', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
+__all__: list[str] = ['AbsolutePose', 'AbsolutePoseOptions', 'AbsolutePoseResult', 'BundleAdjustmentResult', 'CalibratedPlane', 'CalibrationCandidate', 'CalibrationOptions', 'CalibrationOutcome', 'CalibrationResult', 'CalibrationSequence', 'CameraClassOptions', 'CameraDecomposition', 'CameraModel', 'CanonicalAffineNView', 'CanonicalAffinePair', 'CanonicalDisplacementNView', 'CanonicalEuclideanNView', 'CanonicalEuclideanPair', 'CanonicalNView', 'CanonicalProjectivePair', 'CanonicalRelativeAffinePair', 'CanonicalUnimodularNView', 'DualQuadricOutcome', 'DualQuadricResult', 'EssentialDecomposition', 'FocalCandidate', 'FocalSweepOptions', 'FourLineResult', 'IncrementalMetricOptions', 'IncrementalOptions', 'KruppaResult', 'MetricBundleOptions', 'MetricBundleResult', 'MetricUpgrade', 'ModulusSolution', 'NormalizedAffine', 'ParameterCount', 'PlaneAtInfinityOptions', 'PlaneCandidate', 'ProjectiveReconstruction', 'QueryOptions', 'QueryResult', 'Random', 'RecognitionMatch', 'SelfCalibrationOptions', 'SelfCalibrationResult', 'SelfCalibrationStatus', 'StageReport', 'StratifiedFactorization', 'StratifiedPlane', 'ThreeViewProjective', 'ThreeViewReconstruction', 'TrackStatistics', 'UnimodularPair', 'VggDataset', 'affine_epipole_ratios', 'affine_plane_vector', 'affine_to_metric', 'angle', 'build_tracks', 'bundle_adjust_metric', 'bundle_adjust_metric_with', 'bundle_adjust_projective', 'butterfly_invariant', 'butterfly_invariant_3d', 'calibrate_from_infinity_homographies', 'calibrate_kruppa', 'camera_from_fundamentals', 'camera_model_from_name', 'cameras_from_fundamental', 'cameras_from_fundamental_graph', 'canonical_affine', 'canonical_affine_n_view', 'canonical_displacement_n_view', 'canonical_euclidean', 'canonical_euclidean_n_view', 'canonical_frame', 'canonical_projective', 'canonical_projective_n_view', 'canonical_relative_affine', 'canonical_unimodular_n_view', 'check_fundamental', 'classify_camera', 'classify_transform', 'cofactor', 'compatibility_residual', 'compose_affine', 'compose_camera', 'compose_euclidean', 'compose_projective', 'compose_unimodular', 'conic_line_invariant', 'conic_point_invariant', 'coplanarity_test', 'cross_ratio', 'cross_ratio_j', 'cross_ratio_of_lines', 'decompose_camera', 'distort', 'dual_conic', 'dual_fundamental', 'enforce_rank2', 'epipolar_projection', 'epipolar_projection_from_projections', 'epipolar_transfer', 'epipoles', 'essential_candidates', 'essential_decompose', 'essential_from_fundamental', 'essential_from_motion', 'estimate_absolute_pose', 'estimate_homography', 'estimate_transform', 'estimate_trifocal_tensor', 'factorize_fundamental', 'factorize_stratified', 'feature_points', 'finite_camera_defect', 'first_epipole', 'fit_conic', 'five_line_invariants', 'five_point_canonical_order', 'five_point_invariants', 'focal_sweep', 'four_line_invariants', 'four_line_invariants_two_view', 'four_line_transversals', 'four_points_one_line_invariant', 'four_points_one_line_invariant_3d', 'fundamental_eight_point', 'fundamental_from_essential', 'fundamental_from_projections', 'group_code', 'group_code_box', 'homography_from_fundamental_and_points', 'homography_from_plane', 'homography_from_plane_vector', 'homography_transfer_rms', 'image_of_absolute_conic', 'infinity_homography', 'infinity_homography_average', 'infinity_homography_from_far_points', 'infinity_homography_from_plane_vector', 'infinity_homography_from_vanishing_points', 'infinity_homography_moduli', 'infinity_homography_moduli_spread', 'intrinsics_from_kruppa', 'is_compatible_homography', 'is_finite_camera', 'is_non_singular_homography', 'j_invariant', 'kruppa_from_intrinsics', 'kruppa_residual', 'length_ratio', 'line_from_two_views', 'line_plane_intersection_two_view', 'line_through', 'load_vgg_dataset', 'locate_plane_at_infinity_modulus', 'meet', 'metric_focal_uncertainty', 'midpoint', 'moduli_suggest_equal_intrinsics', 'modulus_residual', 'normalized_affine', 'optical_center', 'optical_center_homogeneous', 'p3p', 'parallel_length_ratio', 'plane_at_infinity_from_calibration', 'plane_at_infinity_from_homography', 'plane_at_infinity_vector', 'plane_homography_from_projections', 'plane_vector', 'predict_point_from_cameras', 'projective_to_affine', 'propagate_calibration', 'propagate_infinity_homography', 'pure_translation_residual', 'reconstruct_projective', 'relative_affine_cameras', 'relative_error_up_to_scale', 'relative_motion', 'reprojection_error', 'resect_camera', 'sampson_distance', 'second_epipole', 'self_calibrate', 'self_calibrate_dual_quadric', 'six_point_invariants', 'six_point_invariants_two_view', 'six_points_gros_quan_invariants', 'six_points_gros_quan_invariants_3d', 'skew', 'space_feature_points', 'stratify_plane', 'swapped_epipolar_projection', 'swapped_fundamental', 'three_points_two_lines_invariants', 'three_points_two_lines_invariants_3d', 'three_view_from_fundamentals', 'three_view_projective', 'transform_between_camera_pairs', 'transform_camera', 'transform_conic', 'transform_line', 'transform_point', 'translation_ratios', 'triangulate', 'triangulate_canonical_pair', 'triangulate_points', 'triangulate_segment', 'trifocal_residual', 'trifocal_tensor', 'trifocal_tensor_residual', 'trifocal_transfer', 'two_conic_invariants', 'undistort', 'unimodular', 'update_calibration', 'upgrade_constant_intrinsics', 'upgrade_with_plane_at_infinity', 'volume_ratio']
 class Random:
     """
     Seeded random geometry (std::mt19937_64): cameras λ A [R | T] looking at the origin from 4–8 units, intrinsics, rotations, space homographies.
@@ -281,6 +281,11 @@ class ProjectiveReconstruction:
     @property
     def inlier(self) -> list[bool]:
         ...
+    @property
+    def metric_from_views(self) -> int:
+        """
+        views registered when the frame became metric (0: projective)
+        """
     @property
     def order(self) -> list[int]:
         ...
@@ -1644,6 +1649,46 @@ class SelfCalibrationResult:
     @property
     def unobservable(self) -> list[str]:
         ...
+class IncrementalMetricOptions:
+    """
+    reconstruct_projective(metric=…): leave the projective stratum once upgrade_after_views views self-calibrate (status ok, one K) — calibrated resection and metric adjustments from then on, so that a long sequence cannot drift.
+    """
+    def __init__(self) -> None:
+        ...
+    def check(self) -> None:
+        """
+        ValueError for invalid options.
+        """
+    @property
+    def pose(self) -> AbsolutePoseOptions:
+        """
+        calibrated resection (max_error used without an outlier threshold)
+        """
+    @pose.setter
+    def pose(self, arg0: AbsolutePoseOptions) -> None:
+        ...
+    @property
+    def principal_points(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
+        """
+        principal-point priors: one, or one per view
+        """
+    @principal_points.setter
+    def principal_points(self, arg0: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]]) -> None:
+        ...
+    @property
+    def self_calibration(self) -> SelfCalibrationOptions:
+        """
+        the ladder run on the registered set (constant intrinsics, pinhole)
+        """
+    @self_calibration.setter
+    def self_calibration(self, arg0: SelfCalibrationOptions) -> None:
+        ...
+    @property
+    def upgrade_after_views(self) -> int:
+        ...
+    @upgrade_after_views.setter
+    def upgrade_after_views(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class VggDataset:
     """
     A VGG multi-view dataset (cameras, corners, tracks, p3d).
@@ -2441,9 +2486,9 @@ def pure_translation_residual(F: typing.Annotated[numpy.typing.ArrayLike, numpy.
     """
     Compatibility residual of H∞ = I with F (≈ 0 for a pure translation, same intrinsics).
     """
-def reconstruct_projective(num_views: typing.SupportsInt | typing.SupportsIndex, camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], options: IncrementalOptions | None = None, **kwargs) -> ProjectiveReconstruction:
+def reconstruct_projective(num_views: typing.SupportsInt | typing.SupportsIndex, camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], options: IncrementalOptions | None = None, metric: IncrementalMetricOptions | None = None, **kwargs) -> ProjectiveReconstruction:
     """
-    Projective reconstruction from point tracks: 8-point F of the initial pair (adaptive RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, local projective bundle adjustment windows and periodic global ones. Keyword arguments set IncrementalOptions fields (e.g. outlier_threshold=3.0, local_ba_views=8).
+    Projective reconstruction from point tracks: 8-point F of the initial pair (adaptive RANSAC), realization P1 = [I | 0], triangulation, DLT resection of each further view, local projective bundle adjustment windows and periodic global ones. With metric (IncrementalMetricOptions) the frame becomes metric once that many views self-calibrate (result.metric_from_views). Keyword arguments set IncrementalOptions fields (e.g. outlier_threshold=3.0, local_ba_views=8).
     """
 def relative_affine_cameras(F: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], H_plane: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 4]"]]:
     """

@@ -360,3 +360,45 @@ def test_reconstruct_reports_progress_and_the_cli_is_quiet_on_request(tmp_path, 
     assert loud.returncode == 0 and quiet.returncode == 0, loud.stderr + quiet.stderr
     assert "projective: 6 / 6 views" in loud.stderr and "[stratview" in loud.stderr
     assert "[stratview" not in quiet.stderr
+
+
+def test_reconstruct_goes_metric_during_the_incremental_stage_on_long_sequences(tmp_path):
+    """metric_after_views: from 2 × N images (constant intrinsics) the incremental stage leaves
+    the projective stratum once N views self-calibrate (the drift of long sequences); the ladder
+    then starts from the known plane at infinity."""
+    import shutil
+    import subprocess
+    import sys
+
+    path = tmp_path / "db.db"
+    db = pycolmap.Database.open(str(path))
+    o = pycolmap.SyntheticDatasetOptions()
+    o.num_rigs = 1
+    o.num_frames_per_rig = 16
+    o.num_points3D = 300
+    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
+    o.camera_params = [900.0, 900.0, 512.0, 384.0]
+    pycolmap.set_random_seed(36)
+    pycolmap.synthesize_dataset(o, db)
+    db.close()
+    assert svc.ReconstructOptions().metric_after_views == 100
+    calls = []
+    opts = svc.ReconstructOptions()
+    opts.progress = lambda stage, done, total: calls.append((stage, done))
+    r = svc.reconstruct(path, options=opts, metric_after_views=6, camera_model="SIMPLE_PINHOLE")
+    assert r.status == "ok", r.ladder.report()
+    assert 6 <= r.projective.metric_from_views < 16
+    assert ("metric frame", r.projective.metric_from_views) in calls
+    assert {s.name: s for s in r.ladder.stages}["plane at infinity"].method == "given"
+    assert len(r.model.images) == 16 and abs(r.model.cameras[0].params[0] - 900.0) < 0.01 * 900.0
+    # Fewer than 2 × N images, or 0: projective throughout.
+    r0 = svc.reconstruct(path, metric_after_views=0, camera_model="SIMPLE_PINHOLE")
+    r9 = svc.reconstruct(path, metric_after_views=9, camera_model="SIMPLE_PINHOLE")
+    assert r0.projective.metric_from_views == 0 and r9.projective.metric_from_views == 0
+    assert r0.status == "ok" and abs(r0.model.cameras[0].params[0] - 900.0) < 0.01 * 900.0
+    with pytest.raises(ValueError, match="metric_after_views"):
+        svc.reconstruct(path, metric_after_views=2)
+    exe = shutil.which("stratview") or str(pathlib.Path(sys.prefix) / "bin" / "stratview")
+    out = subprocess.run([exe, "reconstruct", "--database_path", str(path), "--output_path", str(tmp_path / "m"),
+                          "--metric_after_views", "6"], capture_output=True, text=True)
+    assert out.returncode == 0 and "metric frame" in out.stderr, out.stderr

@@ -530,3 +530,61 @@ def test_upgrade_drops_gross_mismatches_as_metric_outliers():
     assert np.allclose(ba.project(2, ba.points[7]), x[:2] / x[2], atol=1e-9)
     with pytest.raises(ValueError, match="camera index"):
         ba.project(6, ba.points[7])
+
+
+def _sweep(seed, views=30, sigma=0.3):
+    """A sweep along x in front of a wall 8–12 units away (each point in ~15 of the views), with
+    yaw / pitch / roll jitter; f = 800, square pixels, 640 × 480 (the C++ test's scene)."""
+    rng = np.random.default_rng(seed)
+    K = np.array([[800.0, 0, 320], [0, 800, 240], [0, 0, 1]])
+    d = np.pi / 180
+
+    def rot(v):
+        a = np.linalg.norm(v)
+        k = v / a
+        Kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        return np.eye(3) + np.sin(a) * Kx + (1 - np.cos(a)) * Kx @ Kx
+
+    Rs, ts, cs = [], [], []
+    for v in range(views):
+        c = np.array([0.5 * v, rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)])
+        R = rot(np.array([rng.uniform(-8, 8) * d, rng.uniform(-8, 8) * d, rng.uniform(-5, 5) * d]))
+        Rs.append(R), ts.append(-R @ c), cs.append(c)
+    X = np.c_[rng.uniform(-6, 0.5 * views + 6, 60 * views), rng.uniform(-4, 4, 60 * views),
+              rng.uniform(8, 12, 60 * views)]
+    cam, pt, xy = [], [], []
+    for v in range(views):
+        y = (K @ (Rs[v] @ X.T + ts[v][:, None])).T
+        x = y[:, :2] / y[:, 2:]
+        ok = (y[:, 2] > 0) & (x[:, 0] >= 0) & (x[:, 0] <= 640) & (x[:, 1] >= 0) & (x[:, 1] <= 480)
+        idx = np.flatnonzero(ok)
+        cam += [v] * len(idx)
+        pt += list(idx)
+        xy.append(x[idx] + sigma * rng.standard_normal((len(idx), 2)))
+    return K, np.array(cs), (np.array(cam), np.array(pt), np.vstack(xy))
+
+
+def test_reconstruct_projective_leaves_the_projective_stratum_with_metric_options():
+    K, centres, obs = _sweep(3611)
+    mo = sv.IncrementalMetricOptions()
+    assert mo.upgrade_after_views == 100  # the C++ default
+    mo.upgrade_after_views = 10
+    mo.principal_points = [np.array([320.0, 240.0])]
+    mo.self_calibration.calibration.square_pixels = True
+    mo.self_calibration.bundle.square_pixels = True
+    calls = []
+    rec = sv.reconstruct_projective(30, *obs, metric=mo, outlier_threshold=2.0,
+                                    progress=lambda s, d, t: calls.append((s, d)))
+    assert rec.status == "ok" and all(rec.registered)
+    assert 10 <= rec.metric_from_views < 30 and ("metric frame", rec.metric_from_views) in calls
+    assert rec.rms < 0.45  # σ = 0.3
+    # Every camera is K [R | t] with one K, the true one within 1 %.
+    As = [sv.decompose_camera(P).A for P in rec.cameras]
+    assert all(rel(A, As[0]) < 1e-9 for A in As)
+    assert abs(As[0][0, 0] - 800.0) < 8.0 and abs(As[0][1, 2] - 240.0) < 5.0
+    plain = sv.reconstruct_projective(30, *obs, outlier_threshold=2.0)
+    assert plain.status == "ok" and plain.metric_from_views == 0
+    bad = sv.IncrementalMetricOptions()
+    bad.upgrade_after_views = 2
+    with pytest.raises(ValueError, match="upgrade_after_views"):
+        sv.reconstruct_projective(30, *obs, metric=bad)

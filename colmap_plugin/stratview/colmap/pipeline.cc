@@ -14,6 +14,7 @@
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
+#include "stratview/metric/incremental_metric.h"
 
 namespace stratview::colmap {
 
@@ -202,6 +203,8 @@ void ReconstructOptions::Check() const {
   for (double t : retry_outlier_thresholds)
     STRATVIEW_CHECK(std::isfinite(t) && t > 0.0, "retry_outlier_thresholds must be positive");
   STRATVIEW_CHECK(min_track_length >= 2, "min_track_length must be ≥ 2");
+  STRATVIEW_CHECK(metric_after_views == 0 || metric_after_views >= 3,
+                  "metric_after_views must be 0 (off) or ≥ 3");
   projective.Check();
 }
 
@@ -332,6 +335,21 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     IncrementalOptions io = options.projective;
     io.outlier_threshold = gates[g];
     io.progress = options.progress;
+    const int num_views = static_cast<int>(res.image_ids.size());
+    if (options.metric_after_views > 0 && options.intrinsics == "constant" &&
+        num_views >= 2 * options.metric_after_views) {
+      IncrementalMetricOptions mo;
+      mo.upgrade_after_views = options.metric_after_views;
+      mo.self_calibration = options.ladder;
+      mo.self_calibration.calibration.square_pixels |= options.square_pixels;
+      mo.self_calibration.bundle.square_pixels |= options.square_pixels;
+      for (std::uint32_t id : res.image_ids) {
+        const Camera& cam = DbCamera(db, id);
+        mo.principal_points.emplace_back(0.5 * static_cast<double>(cam.width),
+                                         0.5 * static_cast<double>(cam.height));
+      }
+      io.stratum = MetricStratumHooks(mo);
+    }
     res.projective = ReconstructProjective(static_cast<int>(res.image_ids.size()), obs, io);
     const ProjectiveReconstruction& pr = res.projective;
     // The registered views and triangulated tracks, reindexed.
@@ -354,6 +372,8 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     lo.camera_model = options.camera_model;
     lo.calibration.square_pixels = lo.calibration.square_pixels || options.square_pixels;
     lo.bundle.square_pixels = lo.bundle.square_pixels || options.square_pixels;
+    // A metric frame already (StratumHooks): the plane at infinity is known.
+    if (pr.metric_from_views > 0) lo.plane_at_infinity = Eigen::Vector4d::UnitW();
     if (lo.principal_points.empty()) {
       for (std::uint32_t id : reg_ids) {
         const Camera& cam = DbCamera(db, id);

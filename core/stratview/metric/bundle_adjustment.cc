@@ -194,7 +194,13 @@ void BuildMetricProblem(const Matrix34dList& cameras, const Vector3dList& points
   // The gauge: the pose of the first view with observations is held — view 0 unless it has none
   // (a view without observations is not in the problem and keeps its start; holding view 0's
   // pose then aborted the process inside Ceres).
-  for (size_t i = 0; i < n; ++i)
+  for (int v : options.constant_views) {
+    STRATVIEW_CHECK(v >= 0 && static_cast<size_t>(v) < n,
+                    "constant_views: view " << v << " out of range [0, " << n << ")");
+    if (problem.HasParameterBlock(pose[v].data()))
+      problem.SetParameterBlockConstant(pose[v].data());
+  }
+  for (size_t i = 0; i < n && options.constant_views.empty(); ++i)
     if (problem.HasParameterBlock(pose[i].data())) {
       problem.SetParameterBlockConstant(pose[i].data());
       break;

@@ -32,9 +32,12 @@ struct MetricBundleOptions {
   bool refine_skew = false;            // γ (held at its start unless refined)
   bool zero_skew = false;              // γ = 0 (set, not refined)
   double huber_delta = 0.0;            // > 0: Huber loss with this scale (pixels)
-  int num_threads = 0;                 // Ceres threads; 0: automatic (all cores from
-                                       // 50 000 observations, else one)
-  int dense_schur_max_cameras = 60;    // larger problems use a sparse Schur solver
+  // Views whose pose is held at its start (e.g. the cameras around a local adjustment window);
+  // non-empty, they hold the gauge instead of the first view with observations.
+  std::vector<int> constant_views;
+  int num_threads = 0;               // Ceres threads; 0: automatic (all cores from
+                                     // 50 000 observations, else one)
+  int dense_schur_max_cameras = 60;  // larger problems use a sparse Schur solver
   // Lens distortion (k1, k2, p1, p2 of camera/distortion.h), estimated from zero (or from
   // initial_distortion): 0, 1 (k1) or 2 (k1, k2) radial coefficients, tangential p1 p2 (OpenCV).
   int radial_coefficients = 0;

@@ -34,6 +34,9 @@ void IncrementalOptions::Check() const {
   STRATVIEW_CHECK(ransac_min_iterations >= 1 && ransac_max_iterations >= ransac_min_iterations,
                   "need 1 ≤ ransac_min_iterations ≤ ransac_max_iterations");
   STRATVIEW_CHECK(max_initial_pair_candidates >= 1, "max_initial_pair_candidates must be ≥ 1");
+  STRATVIEW_CHECK(stratum.upgrade_after_views >= 0, "stratum.upgrade_after_views must be ≥ 0");
+  STRATVIEW_CHECK(!stratum.Active() || (stratum.upgrade && stratum.resect && stratum.adjust),
+                  "stratum: upgrade_after_views > 0 needs the upgrade, resect and adjust hooks");
 }
 
 std::vector<Observation> ProjectiveReconstruction::UsableObservations(
@@ -129,6 +132,9 @@ class IncrementalMapper {
   void AdjustLocal(int v);
   void RetriangulateRejectedTracks();
   int Readmit();
+  // StratumHooks: the upgrade of the registered set to a metric frame (true when it happened).
+  bool TryUpgrade();
+  bool metric() const { return r_.metric_from_views > 0; }
   double InlierRms() const;
 
   int n_;
@@ -138,6 +144,7 @@ class IncrementalMapper {
   std::vector<std::vector<size_t>> view_obs_, track_;
   ProjectiveReconstruction r_;
   int registered_at_last_global_ = 0;
+  int next_upgrade_ = 0;  // registered views at which TryUpgrade is next called
 };
 
 void IncrementalMapper::InitialPair() {
@@ -272,6 +279,24 @@ bool IncrementalMapper::Register(int v, std::string* why) {
   for (size_t k : view_obs_[v])
     if (r_.inlier[k] && r_.triangulated[obs_[k].point])
       X.push_back(r_.points[obs_[k].point]), x.push_back(H(obs_[k].x)), ks.push_back(k);
+  if (metric()) {  // calibrated resection (StratumHooks::resect)
+    Vector2dList px(x.size());
+    for (size_t i = 0; i < x.size(); ++i) px[i] = x[i].hnormalized();
+    std::vector<bool> mask;
+    const std::optional<Matrix3x4d> P = o_.stratum.resect(X, px, o_.outlier_threshold, &mask);
+    int inliers = 0;
+    for (bool b : mask) inliers += b ? 1 : 0;
+    if (!P || mask.size() != X.size() || inliers < o_.min_resection_points) {
+      *why = "no calibrated pose with " + std::to_string(o_.min_resection_points) + " inliers";
+      return false;
+    }
+    for (size_t i = 0; i < mask.size(); ++i)
+      if (!mask[i]) r_.inlier[ks[i]] = false;
+    r_.cameras[v] = *P;
+    r_.registered[v] = true;
+    r_.order.push_back(v);
+    return true;
+  }
   if (o_.outlier_threshold > 0.0 && X.size() > 6) {
     Matrix3x4d Ps;
     Vector4dList A(6);
@@ -351,7 +376,8 @@ int IncrementalMapper::AdjustOnce(const std::vector<int>& free_views,
   for (size_t c = 0; c < cams.size(); ++c)
     if (!is_free[cam_of[c]]) bo.constant_cameras.push_back(static_cast<int>(c));
   if (bo.constant_cameras.empty()) bo.fix_first_camera = true;
-  const BundleAdjustmentResult b = BundleAdjustProjective(cams, pts, sub, bo);
+  const BundleAdjustmentResult b = metric() ? o_.stratum.adjust(cams, pts, sub, bo, global)
+                                            : BundleAdjustProjective(cams, pts, sub, bo);
   for (size_t c = 0; c < cams.size(); ++c)
     if (is_free[cam_of[c]]) r_.cameras[cam_of[c]] = b.cameras[c];
   for (int p : points)
@@ -424,6 +450,34 @@ void IncrementalMapper::AdjustLocal(int v) {
       break;
 }
 
+bool IncrementalMapper::TryUpgrade() {
+  // The registered views and triangulated tracks, reindexed, with their usable observations.
+  std::vector<int> vmap(n_, -1), pmap(num_points_, -1), views, points;
+  Matrix34dList cams;
+  Vector4dList pts;
+  for (int v : r_.order)
+    vmap[v] = static_cast<int>(views.size()), views.push_back(v), cams.push_back(r_.cameras[v]);
+  for (int p = 0; p < num_points_; ++p)
+    if (r_.triangulated[p])
+      pmap[p] = static_cast<int>(points.size()), points.push_back(p), pts.push_back(r_.points[p]);
+  std::vector<Observation> sub;
+  for (size_t k = 0; k < obs_.size(); ++k)
+    if (Usable(k)) sub.push_back({vmap[obs_[k].camera], pmap[obs_[k].point], obs_[k].x});
+  const int m = static_cast<int>(r_.order.size());
+  next_upgrade_ = static_cast<int>(std::ceil(o_.global_ba_ratio * m));
+  if (!o_.stratum.upgrade(views, &cams, &pts, sub)) return false;
+  STRATVIEW_CHECK(cams.size() == views.size() && pts.size() == points.size(),
+                  "stratum.upgrade changed the number of cameras or points");
+  for (size_t i = 0; i < views.size(); ++i) r_.cameras[views[i]] = cams[i];
+  for (size_t i = 0; i < points.size(); ++i) {
+    r_.points[points[i]] = pts[i];
+    if (pts[i].isZero()) r_.triangulated[points[i]] = false;  // retriangulated later
+  }
+  r_.metric_from_views = m;
+  ReportProgress(o_.progress, "metric frame", m, n_);
+  return true;
+}
+
 void IncrementalMapper::RetriangulateRejectedTracks() {
   // Tracks with rejections may have been captured by the mismatch itself: re-triangulate them
   // robustly (the two-view triangulation, over all pairs of the track's registered views, that
@@ -472,6 +526,7 @@ int IncrementalMapper::Readmit() {
 }
 
 ProjectiveReconstruction IncrementalMapper::Run() {
+  next_upgrade_ = o_.stratum.upgrade_after_views;
   InitialPair();
   TriangulateSeenBy(r_.order[0]);
   ReportProgress(o_.progress, "projective", 2, n_);
@@ -501,6 +556,11 @@ ProjectiveReconstruction IncrementalMapper::Run() {
     }
     TriangulateSeenBy(next);
     if (o_.bundle_adjust_each_view) AdjustLocal(next);
+    if (o_.stratum.Active() && !metric() && static_cast<int>(r_.order.size()) >= next_upgrade_ &&
+        TryUpgrade()) {
+      TriangulateAll();
+      AdjustGlobal(o_.function_tolerance, 2);
+    }
     ReportProgress(o_.progress, "projective", static_cast<int>(r_.order.size()), n_);
   }
   ReportProgress(o_.progress, "projective: final adjustment", static_cast<int>(r_.order.size()),

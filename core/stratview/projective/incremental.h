@@ -14,6 +14,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,40 @@
 #include "stratview/projective/bundle_adjustment.h"
 
 namespace stratview {
+
+// Leaving the projective stratum while the reconstruction grows. A projective reconstruction
+// grown view by view along a long sequence drifts: a projective transformation varying slowly
+// along the path costs almost no reprojection error with tracks of ~10 views, and only a
+// constant calibration pins it (benchmarks/scale.py's 1000-view loop: one homography fitted to
+// the true cameras on views 0–49 gives f ≈ 998 px at views 0 and 999 but 155 px at view 500, and
+// the metric adjustment of the finished loop stops in a bent minimum). With these hooks — the
+// metric layer provides them (metric/incremental_metric.h), this layer only calls them — the
+// mapper asks `upgrade` for a metric frame of what it has once upgrade_after_views views are
+// registered (again each time the registered set has grown by global_ba_ratio, until it
+// succeeds); from then on it registers views with `resect` (calibrated) and adjusts with `adjust`
+// (the calibration held in local windows, refined in global adjustments), so the drift cannot
+// start. The cameras stay 3 × 4 matrices throughout (x ∼ P X); after the upgrade P = K [R | t].
+struct StratumHooks {
+  int upgrade_after_views = 0;  // 0: never (projective throughout)
+  // The registered cameras (views[i] is the view of cameras[i]), the triangulated points and
+  // their observations (indices into these lists): true when it replaced cameras and points by
+  // metric ones (points with w = 1, or zero for a point it could not place).
+  std::function<bool(const std::vector<int>& views, Matrix34dList* cameras, Vector4dList* points,
+                     const std::vector<Observation>& observations)>
+      upgrade;
+  // The camera of a view from triangulated points and their pixels at this inlier threshold
+  // (pixels; 0: no rejection), with its inlier mask; std::nullopt when none is found.
+  std::function<std::optional<Matrix3x4d>(const Vector4dList& X, const Vector2dList& x,
+                                          double threshold, std::vector<bool>* inlier)>
+      resect;
+  // A bundle adjustment like BundleAdjustProjective's (same options: constant cameras, Huber
+  // loss, iterations); `global` when every registered view is free.
+  std::function<BundleAdjustmentResult(const Matrix34dList& cameras, const Vector4dList& points,
+                                       const std::vector<Observation>& observations,
+                                       const BundleAdjustmentOptions& options, bool global)>
+      adjust;
+  bool Active() const { return upgrade_after_views > 0; }
+};
 
 struct IncrementalOptions {
   int min_resection_points = 6;         // ≥ 6 (DLT)
@@ -62,6 +98,7 @@ struct IncrementalOptions {
   // are dropped as outliers (mismatches merged into tracks) and the adjustment is repeated;
   // the bundle adjustments then use a Huber loss of half this scale. 0: no rejection.
   double outlier_threshold = 0.0;
+  StratumHooks stratum;  // inactive by default (projective throughout)
   void Check() const;
 };
 
@@ -74,6 +111,9 @@ struct ProjectiveReconstruction {
   double rms = 0.0;                // final RMS reprojection error (pixels), over the inliers
   std::vector<bool> inlier;        // per input observation: used in the final adjustment
   std::string status;              // "ok", or which views could not be registered and why
+  // With StratumHooks: the number of views registered when the frame became metric (the cameras
+  // are then K [R | t] with one K: the plane at infinity is (0, 0, 0, 1)); 0: projective.
+  int metric_from_views = 0;
   // Observations whose camera is registered, whose point is triangulated and which are inliers.
   std::vector<Observation> UsableObservations(const std::vector<Observation>& obs) const;
 };

@@ -1,0 +1,40 @@
+// The metric layer's StratumHooks (projective/incremental.h): the incremental mapper leaves the
+// projective stratum once enough views are registered, so that a long sequence cannot drift.
+//   upgrade: the self-calibration ladder (metric/self_calibration.h; constant intrinsics, pinhole)
+//            on the registered set — accepted only with status ok and one K, else retried later;
+//            the cameras become K [R_i | t_i] (x ∼ K [R | t] X), the points Euclidean.
+//   resect:  calibrated absolute pose with that K (P3P + RANSAC + least squares,
+//            metric/absolute_pose.h) in place of the projective 6-point DLT (seed 001 §6).
+//   adjust:  metric bundle adjustment (metric/bundle_adjustment.h) with one K: held in local
+//            windows, its focal length and principal point refined in global adjustments.
+// The mapper's result is then metric with one pinhole K (plane at infinity (0, 0, 0, 1)); the
+// ladder run on it afterwards chooses the camera model (distortion included) and states it.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "stratview/metric/absolute_pose.h"
+#include "stratview/metric/self_calibration.h"
+#include "stratview/projective/incremental.h"
+
+namespace stratview {
+
+struct IncrementalMetricOptions {
+  // Registered views at which the upgrade is first tried (StratumHooks::upgrade_after_views).
+  int upgrade_after_views = 100;
+  // The ladder run on the registered set (its intrinsics, camera model and projective refinement
+  // are overridden: constant, pinhole, none — the mapper has just adjusted).
+  SelfCalibrationOptions self_calibration;
+  // Per mapper view (or one for all; empty: the ladder's own guess): the principal-point priors
+  // handed to the ladder for the registered views.
+  std::vector<Eigen::Vector2d> principal_points;
+  AbsolutePoseOptions pose;  // max_error: used when the mapper has no outlier threshold
+  void Check() const;
+};
+
+// Hooks sharing one state (the current K). Throws std::invalid_argument for bad options.
+StratumHooks MetricStratumHooks(const IncrementalMetricOptions& options);
+
+}  // namespace stratview
