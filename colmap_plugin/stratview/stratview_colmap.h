@@ -20,7 +20,8 @@ typedef struct sv_reconstruct_options {
   int text_output;    /* 1: cameras.txt / images.txt / points3D.txt; 0: binary (default) */
   double max_reprojection_error; /* pixels, outlier gate of the projective stage (default 2) */
   int metric_after_views; /* constant intrinsics, >= 2N images: metric once N views self-calibrate
-                             (default 100; 0: projective throughout) */
+                             (default -1: a third of the images, 5 to 100; 0: projective
+                             throughout) */
 } sv_reconstruct_options;
 
 SV_API void sv_reconstruct_options_init(sv_reconstruct_options *options);

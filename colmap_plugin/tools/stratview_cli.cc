@@ -157,7 +157,8 @@ const char* kReconstructHelp =
     "                                     model fits, once more at 4; the metric stage drops\n"
     "                                     ≤ 2 % more, mismatches the projective fit absorbed)\n"
     "  --metric_after_views N             constant intrinsics, ≥ 2N images: leave the projective\n"
-    "                                     stratum once N views self-calibrate; 0: never (100)\n"
+    "                                     stratum once N views self-calibrate; 0: never; -1\n"
+    "                                     (default): a third of the images, 5 to 100\n"
     "  --quiet                            no progress lines (stage, views registered, elapsed) on "
     "stderr\n";
 const char* kAnalyzeHelp =
@@ -488,7 +489,7 @@ int Reconstruct(const Flags& f) {
   o.intrinsics = Assume(f);
   o.min_inliers = std::stoi(Get(f, "min_inliers", "15"));
   o.outlier_threshold = std::stod(Get(f, "max_reprojection_error", "2"));
-  o.metric_after_views = std::stoi(Get(f, "metric_after_views", "100"));
+  o.metric_after_views = std::stoi(Get(f, "metric_after_views", "-1"));
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   const std::string type = Get(f, "output_type", "BIN");
   // Stage lines; the projective stage reports views registered / total, at most ~20 lines.

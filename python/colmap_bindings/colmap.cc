@@ -287,9 +287,12 @@ PYBIND11_MODULE(_colmap, m) {
       .def_readwrite("square_pixels", &ReconstructOptions::square_pixels)
       .def_readwrite("camera_model", &ReconstructOptions::camera_model)
       .def_readwrite("min_track_length", &ReconstructOptions::min_track_length)
+      .def("metric_after_views_for", &ReconstructOptions::MetricAfterViews, "num_images"_a,
+           "N used for this many images (0: the incremental stage stays projective)")
       .def_readwrite("metric_after_views", &ReconstructOptions::metric_after_views,
                      "constant intrinsics, ≥ 2N images: the incremental stage goes metric once "
-                     "N views self-calibrate (0: projective throughout)")
+                     "N views self-calibrate (−1: a third of the images, 5 to 100; 0: projective "
+                     "throughout)")
       .def_readwrite("ladder", &ReconstructOptions::ladder)
       .def_readwrite(
           "progress", &ReconstructOptions::progress,

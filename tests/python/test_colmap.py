@@ -381,7 +381,11 @@ def test_reconstruct_goes_metric_during_the_incremental_stage_on_long_sequences(
     pycolmap.set_random_seed(36)
     pycolmap.synthesize_dataset(o, db)
     db.close()
-    assert svc.ReconstructOptions().metric_after_views == 100
+    auto = svc.ReconstructOptions()
+    assert auto.metric_after_views == -1  # automatic: a third of the images, 5 to 100, from 2 N
+    assert [auto.metric_after_views_for(n) for n in (9, 10, 30, 300, 1000)] == [0, 5, 10, 100, 100]
+    auto.intrinsics = "per_image"
+    assert auto.metric_after_views_for(1000) == 0  # constant intrinsics only
     calls = []
     opts = svc.ReconstructOptions()
     opts.progress = lambda stage, done, total: calls.append((stage, done))

@@ -203,9 +203,14 @@ void ReconstructOptions::Check() const {
   for (double t : retry_outlier_thresholds)
     STRATVIEW_CHECK(std::isfinite(t) && t > 0.0, "retry_outlier_thresholds must be positive");
   STRATVIEW_CHECK(min_track_length >= 2, "min_track_length must be ≥ 2");
-  STRATVIEW_CHECK(metric_after_views == 0 || metric_after_views >= 3,
-                  "metric_after_views must be 0 (off) or ≥ 3");
+  STRATVIEW_CHECK(metric_after_views == -1 || metric_after_views == 0 || metric_after_views >= 3,
+                  "metric_after_views must be −1 (automatic), 0 (off) or ≥ 3");
   projective.Check();
+}
+
+int ReconstructOptions::MetricAfterViews(int num_images) const {
+  const int n = metric_after_views >= 0 ? metric_after_views : std::clamp(num_images / 3, 5, 100);
+  return intrinsics == "constant" && n > 0 && num_images >= 2 * n ? n : 0;
 }
 
 namespace {
@@ -336,10 +341,9 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     io.outlier_threshold = gates[g];
     io.progress = options.progress;
     const int num_views = static_cast<int>(res.image_ids.size());
-    if (options.metric_after_views > 0 && options.intrinsics == "constant" &&
-        num_views >= 2 * options.metric_after_views) {
+    if (const int after = options.MetricAfterViews(num_views); after > 0) {
       IncrementalMetricOptions mo;
-      mo.upgrade_after_views = options.metric_after_views;
+      mo.upgrade_after_views = after;
       mo.self_calibration = options.ladder;
       mo.self_calibration.calibration.square_pixels |= options.square_pixels;
       mo.self_calibration.bundle.square_pixels |= options.square_pixels;

@@ -70,12 +70,15 @@ struct ReconstructOptions {
   // The projective stage (incremental registration, local and global adjustments, RANSAC);
   // its outlier_threshold and progress are set from the fields above.
   IncrementalOptions projective;
-  // Constant intrinsics on sequences of at least 2 × metric_after_views views: the incremental
-  // stage leaves the projective stratum once this many views are registered and self-calibrate
-  // (status ok), and registers and adjusts the rest with that K (metric/incremental_metric.h;
-  // the projective reconstruction of a long sequence drifts — benchmarks/results/scale.md).
-  // 0: projective throughout.
-  int metric_after_views = 100;
+  // Constant intrinsics on sequences of at least 2 × N images: the incremental stage leaves the
+  // projective stratum once N views are registered and self-calibrate (status ok), and registers
+  // and adjusts the rest with that K (metric/incremental_metric.h; the projective reconstruction
+  // of a long sequence drifts — benchmarks/results/scale.md — and the metric stages are cheaper).
+  // N = metric_after_views; −1 (default): a third of the images, at least 5, at most 100
+  // (MetricAfterViews); 0: projective throughout.
+  int metric_after_views = -1;
+  // N for this many images (0: not used).
+  int MetricAfterViews(int num_images) const;
   // Stages ("tracks", "projective" with views registered / total, "self-calibration",
   // "metric model") as they start or progress; empty: silent (base/progress.h).
   ProgressCallback progress;
