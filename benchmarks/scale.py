@@ -236,8 +236,12 @@ def plot(out, views, stratview_s, colmap_s=None):
 
 def replot(out):
     """The figure again from the table in out/scale.md (no run)."""
-    rows = [l.split("|")[1:-1] for l in (pathlib.Path(out) / "scale.md").read_text().splitlines()
-            if l.startswith("| ") and l[2].isdigit()]
+    rows = []
+    for l in (pathlib.Path(out) / "scale.md").read_text().splitlines():
+        if l.startswith("| ") and l[2].isdigit():
+            rows.append(l.split("|")[1:-1])
+        elif rows:  # the first table only (older tables may follow in the notes)
+            break
     plot(out, [int(r[0]) for r in rows], [float(r[3]) for r in rows], [float(r[4]) for r in rows])
 
 
