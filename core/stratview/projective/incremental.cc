@@ -574,7 +574,9 @@ ProjectiveReconstruction IncrementalMapper::Run() {
     Readmit();
     TriangulateAll();
   }
-  AdjustGlobal(o_.final_function_tolerance, 2);
+  // A metric frame is adjusted once more by the ladder that follows (with its camera model):
+  // the tight final round is for the projective fit only.
+  if (!metric()) AdjustGlobal(o_.final_function_tolerance, 2);
   r_.status = failures.str().empty() ? "ok" : "not registered:" + failures.str();
   return r_;
 }
