@@ -12,6 +12,21 @@ import stratview.colmap as svc
 pycolmap = pytest.importorskip("pycolmap")
 
 
+def synthetic_database(path, frames, points, seed, rigs=None):
+    """A pycolmap synthetic database: one PINHOLE camera f = 900, 1024 × 768, `frames` views."""
+    db = pycolmap.Database.open(str(path))
+    o = pycolmap.SyntheticDatasetOptions()
+    if rigs is not None:
+        o.num_rigs = rigs
+    o.num_frames_per_rig = frames
+    o.num_points3D = points
+    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
+    o.camera_params = [900.0, 900.0, 512.0, 384.0]
+    pycolmap.set_random_seed(seed)
+    pycolmap.synthesize_dataset(o, db)
+    return db
+
+
 def synthetic_reconstruction(model="SIMPLE_RADIAL", params=None, rigs=1, cams_per_rig=1, frames=6,
                              points=60, seed=0):
     o = pycolmap.SyntheticDatasetOptions()
@@ -264,14 +279,7 @@ def test_database_bad_input(tmp_path):
 
 def test_reconstruct_skips_images_without_matches(tmp_path):
     path = tmp_path / "db.db"
-    db = pycolmap.Database.open(str(path))
-    o = pycolmap.SyntheticDatasetOptions()
-    o.num_frames_per_rig = 6
-    o.num_points3D = 150
-    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
-    o.camera_params = [900.0, 900.0, 512.0, 384.0]
-    pycolmap.set_random_seed(4)
-    pycolmap.synthesize_dataset(o, db)
+    db = synthetic_database(path, 6, 150, 4)
     cam = pycolmap.Camera.create_from_model_id(99, pycolmap.CameraModelId.SIMPLE_PINHOLE, 800.0, 1024, 768)
     cid = db.write_camera(cam, use_camera_id=True) if "use_camera_id" in db.write_camera.__doc__ else db.write_camera(cam)
     img = pycolmap.Image(name="lonely.png", camera_id=cid)
@@ -291,15 +299,7 @@ def test_cli_reconstruct_without_a_metric_model_exits_3_and_writes_the_projectiv
     import sys
 
     path = tmp_path / "db.db"
-    db = pycolmap.Database.open(str(path))
-    o = pycolmap.SyntheticDatasetOptions()
-    o.num_rigs = 1
-    o.num_frames_per_rig = 2  # two views: the plane at infinity cannot be located
-    o.num_points3D = 120
-    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
-    o.camera_params = [900.0, 900.0, 512.0, 384.0]
-    pycolmap.set_random_seed(5)
-    pycolmap.synthesize_dataset(o, db)
+    db = synthetic_database(path, 2, 120, 5, rigs=1)  # two views: the plane at infinity cannot be located
     db.close()
     exe = shutil.which("stratview") or str(pathlib.Path(sys.prefix) / "bin" / "stratview")
     out = subprocess.run([exe, "reconstruct", "--database_path", str(path), "--output_path", str(tmp_path / "out")],
@@ -327,15 +327,7 @@ def test_reconstruct_reports_progress_and_the_cli_is_quiet_on_request(tmp_path, 
     import sys
 
     path = tmp_path / "db.db"
-    db = pycolmap.Database.open(str(path))
-    o = pycolmap.SyntheticDatasetOptions()
-    o.num_rigs = 1
-    o.num_frames_per_rig = 6
-    o.num_points3D = 150
-    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
-    o.camera_params = [900.0, 900.0, 512.0, 384.0]
-    pycolmap.set_random_seed(6)
-    pycolmap.synthesize_dataset(o, db)
+    db = synthetic_database(path, 6, 150, 6, rigs=1)
     db.close()
     calls = []
     opts = svc.ReconstructOptions()
@@ -371,15 +363,7 @@ def test_reconstruct_goes_metric_during_the_incremental_stage_on_long_sequences(
     import sys
 
     path = tmp_path / "db.db"
-    db = pycolmap.Database.open(str(path))
-    o = pycolmap.SyntheticDatasetOptions()
-    o.num_rigs = 1
-    o.num_frames_per_rig = 16
-    o.num_points3D = 300
-    o.camera_model_id = pycolmap.CameraModelId.PINHOLE
-    o.camera_params = [900.0, 900.0, 512.0, 384.0]
-    pycolmap.set_random_seed(36)
-    pycolmap.synthesize_dataset(o, db)
+    db = synthetic_database(path, 16, 300, 36, rigs=1)
     db.close()
     auto = svc.ReconstructOptions()
     assert auto.metric_after_views == -1  # automatic: a third of the images, 5 to 100, from 2 N

@@ -62,13 +62,19 @@ IncrementalMetricOptions MetricOptions(int after) {
   return mo;
 }
 
+// The mapper's options for these tests: a 2 px gate, the metric hooks from 10 views on.
+IncrementalOptions MapperOptions() {
+  IncrementalOptions io;
+  io.outlier_threshold = 2.0;
+  io.stratum = MetricStratumHooks(MetricOptions(10));
+  return io;
+}
+
 TEST(MetricStratumHooks, TheMapperLeavesTheProjectiveStratumAndEndsWithOneTrueK) {
   Random rng(3601);
   const int views = 30;
   const Sweep s = MakeSweep(rng, views, 0.3);
-  IncrementalOptions io;
-  io.outlier_threshold = 2.0;
-  io.stratum = MetricStratumHooks(MetricOptions(10));
+  IncrementalOptions io = MapperOptions();
   const ProjectiveReconstruction r = ReconstructProjective(views, s.obs, io);
   ASSERT_EQ(r.status, "ok");
   EXPECT_GE(r.metric_from_views, 10);
@@ -98,9 +104,7 @@ TEST(MetricStratumHooks, AnUpgradeThatFailsIsRetriedAsTheSetGrowsAndTheResultSta
   Random rng(3602);
   const int views = 30;
   const Sweep s = MakeSweep(rng, views, 0.3);
-  IncrementalOptions io;
-  io.outlier_threshold = 2.0;
-  io.stratum = MetricStratumHooks(MetricOptions(10));
+  IncrementalOptions io = MapperOptions();
   std::vector<int> asked;
   io.stratum.upgrade = [&](const std::vector<int>& v, Matrix34dList*, Vector4dList*,
                            const std::vector<Observation>&) {
