@@ -334,27 +334,33 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   std::vector<Observation> used_obs;
   std::vector<std::pair<int, int>> used_kp;
   std::string earlier;  // the attempts that found no model
+  // Shared by every attempt: the image centres (principal-point priors, per view), the ladder's
+  // options with the square-pixel choice, and the metric hooks' options (state: one per attempt).
+  const int num_views = static_cast<int>(res.image_ids.size());
+  std::vector<Eigen::Vector2d> centres;
+  for (std::uint32_t id : res.image_ids) {
+    const Camera& cam = DbCamera(db, id);
+    centres.emplace_back(0.5 * static_cast<double>(cam.width),
+                         0.5 * static_cast<double>(cam.height));
+  }
+  SelfCalibrationOptions base = options.ladder;
+  base.calibration.square_pixels = base.calibration.square_pixels || options.square_pixels;
+  base.bundle.square_pixels = base.bundle.square_pixels || options.square_pixels;
+  const int metric_after = options.MetricAfterViews(num_views);
+  IncrementalMetricOptions mo;
+  if (metric_after > 0) {
+    mo.upgrade_after_views = metric_after;
+    mo.self_calibration = base;
+    if (base.principal_points.empty()) mo.principal_points = centres;
+  }
   for (size_t g = 0; g < gates.size(); ++g) {
     Ps.clear(), X.clear(), reg_ids.clear(), used_obs.clear(), used_kp.clear();
     res.outlier_threshold = gates[g];
     IncrementalOptions io = options.projective;
     io.outlier_threshold = gates[g];
     io.progress = options.progress;
-    const int num_views = static_cast<int>(res.image_ids.size());
-    if (const int after = options.MetricAfterViews(num_views); after > 0) {
-      IncrementalMetricOptions mo;
-      mo.upgrade_after_views = after;
-      mo.self_calibration = options.ladder;
-      mo.self_calibration.calibration.square_pixels |= options.square_pixels;
-      mo.self_calibration.bundle.square_pixels |= options.square_pixels;
-      for (std::uint32_t id : res.image_ids) {
-        const Camera& cam = DbCamera(db, id);
-        mo.principal_points.emplace_back(0.5 * static_cast<double>(cam.width),
-                                         0.5 * static_cast<double>(cam.height));
-      }
-      io.stratum = MetricStratumHooks(mo);
-    }
-    res.projective = ReconstructProjective(static_cast<int>(res.image_ids.size()), obs, io);
+    if (metric_after > 0) io.stratum = MetricStratumHooks(mo);
+    res.projective = ReconstructProjective(num_views, obs, io);
     const ProjectiveReconstruction& pr = res.projective;
     // The registered views and triangulated tracks, reindexed.
     std::vector<int> vmap(res.image_ids.size(), -1), pmap(track_id, -1);
@@ -369,22 +375,15 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
       used_obs.push_back({vmap[obs[k].camera], pmap[obs[k].point], obs[k].x});
       used_kp.push_back(obs_kp[k]);
     }
-    SelfCalibrationOptions lo = options.ladder;
+    SelfCalibrationOptions lo = base;
     // The projective stage ended with a global adjustment: the ladder does not repeat it.
     lo.projective_refine = false;
     lo.intrinsics = options.intrinsics;
     lo.camera_model = options.camera_model;
-    lo.calibration.square_pixels = lo.calibration.square_pixels || options.square_pixels;
-    lo.bundle.square_pixels = lo.bundle.square_pixels || options.square_pixels;
     // A metric frame already (StratumHooks): the plane at infinity is known.
     if (pr.metric_from_views > 0) lo.plane_at_infinity = Eigen::Vector4d::UnitW();
-    if (lo.principal_points.empty()) {
-      for (std::uint32_t id : reg_ids) {
-        const Camera& cam = DbCamera(db, id);
-        lo.principal_points.emplace_back(0.5 * static_cast<double>(cam.width),
-                                         0.5 * static_cast<double>(cam.height));
-      }
-    }
+    if (lo.principal_points.empty())
+      for (std::uint32_t id : reg_ids) lo.principal_points.push_back(centres[view.at(id)]);
     if (Ps.size() < 2) {
       res.status = "failed: fewer than two views registered (" + pr.status + ")";
       res.ladder = SelfCalibrationResult{};
