@@ -529,6 +529,63 @@ def vgg_table(g):
     return out
 
 
+def vgg_conditioning_table(g):
+    """Why a two-view VGG query can fail: how well its two views fix the points (the spread of the
+    triangulated points under N(0, 1²) px image noise, against the model's nearest-neighbour
+    spacing), and the same query with noise-free observations (the p3d points projected by the
+    VGG cameras) in an index of σ = 0.01 px — the grouping and voting alone."""
+    names = ["Merton-College-I", "Merton-College-II", "Corridor"]
+    ds = load_vgg(names)
+    if ds is None:
+        return ["\n## VGG conditioning: skipped (the shared VGG data was not found)"]
+    out = ["\n## Real data: how well two VGG views fix the structure (similarity level)\n",
+           "Spread: per matched point, the RMS (over 10 draws of N(0, 1²) px noise on both views' corners) of "
+           "its distance from the mean triangulated position (VGG cameras), quantiles over the points; spacing: "
+           "the median nearest-neighbour distance of the p3d points. Noise-free query: the pair's p3d points "
+           "projected by its cameras, queried in an index of the same models (and 20 distractors) built with "
+           "σ = 0.01 px, `query_neighbours = 6`.\n",
+           "| structure | views | matched points | spacing | spread p10 / p50 / p90 | spread p50 / spacing | "
+           "noise-free: codes | uninformative | rank | score | accepted |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    idx = sv.InvariantIndex(kind="space", level="similarity", sigma=0.01)
+    for n, d in ds.items():
+        idx.add_model(n, points=d.points)
+    for k in range(20):
+        d = ds[names[k % 3]]
+        idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (len(d.points) // 2, 3)))
+    idx.build()
+    pairs = {"Merton-College-I": [(0, 1), (0, 2)], "Merton-College-II": [(0, 1), (0, 2)], "Corridor": [(0, 4), (0, 8), (0, 10)]}
+    for n, d in ds.items():
+        dist = np.linalg.norm(d.points[:, None] - d.points[None], axis=2)
+        np.fill_diagonal(dist, np.inf)
+        spacing = float(np.median(dist.min(axis=1)))
+        for a, b in pairs[n]:
+            both = [p for p, t in enumerate(d.tracks) if t[a] >= 0 and t[b] >= 0]
+            x1, x2 = vgg_matches(d, a, b)
+            P = [d.cameras[a], d.cameras[b]]
+            draws = []
+            for _ in range(10):
+                y1, y2 = x1 + g.normal(0, 1, x1.shape), x2 + g.normal(0, 1, x2.shape)
+                X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(y1, y2)]).reshape(-1, 4)
+                draws.append(X[:, :3] / X[:, 3:])
+            draws = np.array(draws)
+            spread = np.sqrt(((draws - draws.mean(0)) ** 2).sum(axis=2).mean(axis=0))
+            q = np.percentile(spread, [10, 50, 90])
+            Xp = np.c_[d.points[both], np.ones(len(both))]
+            obs = []
+            for Pv in P:
+                h = (Pv @ Xp.T).T
+                obs.append(h[:, :2] / h[:, 2:])
+            res = idx.query(points=Xp, cameras=P, observations=obs, query_neighbours=6)
+            names_r = [r.name for r in res]
+            me = res[names_r.index(n)] if n in names_r else None
+            cells = f"{names_r.index(n) + 1} | {me.score:.1f} | {me.accepted}" if me else "— | — | —"
+            out.append(f"| {n} | {a},{b} | {len(both)} | {spacing:.2f} | {q[0]:.2f} / {q[1]:.2f} / {q[2]:.2f} | "
+                       f"{q[1] / spacing:.1f} | {idx.last_query_codes} | {idx.last_uninformative_codes} | {cells} |")
+            print(out[-1], flush=True)
+    return out
+
+
 def sacre_coeur_table(g):
     """COLMAP (pycolmap 4.2.1, CPU) on ../shared/data/sacre_coeur: the reconstruction of all 10
     photos is the model (among distractors); queries: (a) separate COLMAP reconstructions of
@@ -706,7 +763,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--large", action="store_true", help="also run 10⁷ codes (≈ 2 GB RAM, minutes)")
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "recognition.md"))
-    ap.add_argument("--only", default="plane,small,images,realplane,space,vgg,sacre,scale,brute", help="comma-separated sections to run")
+    ap.add_argument("--only", default="plane,small,images,realplane,space,vgg,sacre,scale,brute", help="comma-separated sections to run (also: conditioning)")
     args = ap.parse_args()
     only = set(args.only.split(","))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -726,6 +783,8 @@ def main():
     if "vgg" in only:
         lines += vgg_table(g)
         lines += vgg_lines_table(g)
+    if "conditioning" in only:
+        lines += vgg_conditioning_table(g)
     if "sacre" in only:
         lines += sacre_coeur_table(g)
     if "scale" in only:
