@@ -417,11 +417,27 @@ def vgg_matches(d, a, b):
     return (np.array([d.corners[a][d.tracks[p][a]] for p in both]), np.array([d.corners[b][d.tracks[p][b]] for p in both]))
 
 
+VGG_NAMES = ["Merton-College-I", "Merton-College-II", "Corridor"]
+
+
+def vgg_point_index(ds, g, level, sigma):
+    """A space index of the VGG p3d structures plus 20 random distractor structures of the same
+    extent (half as many points each)."""
+    idx = sv.InvariantIndex(kind="space", level=level, sigma=sigma)
+    for n, d in ds.items():
+        idx.add_model(n, points=d.points)
+    for k in range(20):
+        d = ds[VGG_NAMES[k % 3]]
+        idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (len(d.points) // 2, 3)))
+    idx.build()
+    return idx
+
+
 def vgg_lines_table(g):
     """The VGG 3D line sets (l3d) as space models through their junctions (space_feature_points);
     queries: the segments of two views matched by the VGG line tracks, triangulated with the VGG
     cameras (triangulate_segment) — alone, or with the two-view points."""
-    names = ["Merton-College-I", "Merton-College-II", "Corridor"]
+    names = VGG_NAMES
     ds = load_vgg(names)
     if ds is None:
         return ["\n## VGG lines: skipped (the shared VGG data was not found)"]
@@ -487,7 +503,7 @@ def vgg_lines_table(g):
 
 
 def vgg_table(g):
-    names = ["Merton-College-I", "Merton-College-II", "Corridor"]
+    names = VGG_NAMES
     ds = load_vgg(names)
     if ds is None:
         return ["\n## VGG structures: skipped (the shared VGG data was not found)"]
@@ -499,13 +515,7 @@ def vgg_table(g):
            "| level | structure | views | matched points | codes looked up | uninformative (skipped) | rank | score (log LR) | accepted | inliers | best other (score) | s/query |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for level in ("similarity", "projective"):
-        idx = sv.InvariantIndex(kind="space", level=level, sigma=1.0)
-        for n, d in ds.items():
-            idx.add_model(n, points=d.points)
-        for k in range(20):
-            d = ds[names[k % 3]]
-            idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (len(d.points) // 2, 3)))
-        idx.build()
+        idx = vgg_point_index(ds, g, level, 1.0)
         for n, pairs in [("Merton-College-I", [(0, 1), (0, 2)]), ("Merton-College-II", [(0, 1), (0, 2)]), ("Corridor", [(0, 4), (0, 8)])]:
             d = ds[n]
             for a, b in pairs:
@@ -534,7 +544,7 @@ def vgg_conditioning_table(g):
     triangulated points under N(0, 1²) px image noise, against the model's nearest-neighbour
     spacing), and the same query with noise-free observations (the p3d points projected by the
     VGG cameras) in an index of σ = 0.01 px — the grouping and voting alone."""
-    names = ["Merton-College-I", "Merton-College-II", "Corridor"]
+    names = VGG_NAMES
     ds = load_vgg(names)
     if ds is None:
         return ["\n## VGG conditioning: skipped (the shared VGG data was not found)"]
@@ -547,13 +557,7 @@ def vgg_conditioning_table(g):
            "| structure | views | matched points | spacing | spread p10 / p50 / p90 | spread p50 / spacing | "
            "noise-free: codes | uninformative | rank | score | accepted |",
            "|---|---|---|---|---|---|---|---|---|---|---|"]
-    idx = sv.InvariantIndex(kind="space", level="similarity", sigma=0.01)
-    for n, d in ds.items():
-        idx.add_model(n, points=d.points)
-    for k in range(20):
-        d = ds[names[k % 3]]
-        idx.add_model(f"distractor{k}", points=d.points.mean(0) + d.points.std(0) * g.uniform(-1.7, 1.7, (len(d.points) // 2, 3)))
-    idx.build()
+    idx = vgg_point_index(ds, g, "similarity", 0.01)
     pairs = {"Merton-College-I": [(0, 1), (0, 2)], "Merton-College-II": [(0, 1), (0, 2)], "Corridor": [(0, 4), (0, 8), (0, 10)]}
     for n, d in ds.items():
         dist = np.linalg.norm(d.points[:, None] - d.points[None], axis=2)
