@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "context.h"
+#include "stratview/affine/chirality.h"
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/affine/propagation.h"
 #include "stratview/base/check.h"
@@ -175,6 +176,23 @@ bool QueryOptionsOf(const sv_query_options* given, stratview::QueryOptions& q) {
   return true;
 }
 
+// n × 4 rows (camera, point, x, y) as observations; SV_ERROR_INVALID_ARGUMENT (reported) for a
+// row that is not finite or whose indices are not non-negative integers.
+int ReadObservations(sv_context* ctx, const char* name, size_t n, const double* rows,
+                     std::vector<stratview::Observation>* obs) {
+  for (size_t k = 0; k < n; ++k) {
+    const double* row = rows + 4 * k;
+    if (!AllFinite(row, 4) || row[0] < 0 || row[1] < 0 || row[0] != std::floor(row[0]) ||
+        row[1] != std::floor(row[1]))
+      return Fail(ctx, name, SV_ERROR_INVALID_ARGUMENT,
+                  "observation " + std::to_string(k) +
+                      " is not (camera, point, x, y) with integer indices");
+    obs->push_back(
+        {static_cast<int>(row[0]), static_cast<int>(row[1]), Eigen::Vector2d(row[2], row[3])});
+  }
+  return SV_OK;
+}
+
 static_assert(static_cast<int>(stratview::SelfCalibrationStatus::kOk) == SV_STATUS_OK &&
                   static_cast<int>(stratview::SelfCalibrationStatus::kNearCritical) ==
                       SV_STATUS_NEAR_CRITICAL &&
@@ -326,16 +344,9 @@ int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t 
     for (size_t j = 0; j < n_points; ++j)
       X.emplace_back(points[3 * j], points[3 * j + 1], points[3 * j + 2], 1.0);
     std::vector<stratview::Observation> obs;
-    for (size_t k = 0; k < n_observations; ++k) {
-      const double* row = observations + 4 * k;
-      if (!AllFinite(row, 4) || row[0] < 0 || row[1] < 0 || row[0] != std::floor(row[0]) ||
-          row[1] != std::floor(row[1]))
-        return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
-                    "observation " + std::to_string(k) +
-                        " is not (camera, point, x, y) with integer indices");
-      obs.push_back(
-          {static_cast<int>(row[0]), static_cast<int>(row[1]), Eigen::Vector2d(row[2], row[3])});
-    }
+    if (const int orc = ReadObservations(ctx, kName, n_observations, observations, &obs);
+        orc != SV_OK)
+      return orc;
     auto out = std::make_unique<sv_upgrade_result>();
     out->r =
         stratview::SelfCalibrate(Ps, X, obs, so);   // throws std::invalid_argument for bad input
@@ -466,6 +477,37 @@ int sv_canonical_n_view(sv_context* ctx, int level, size_t n, const double* came
     if (canonical)
       for (size_t i = 0; i < n; ++i) ToRowMajor(out[i], canonical + 12 * i);
     ToRowMajor(t, T);
+    return SV_OK;
+  });
+}
+
+int sv_check_quasi_affine(sv_context* ctx, size_t n_cameras, const double* cameras, size_t n_points,
+                          const double* points, size_t n_observations, const double* observations,
+                          const double plane[4], int* points_counted, int* point_violations,
+                          int* camera_violations) {
+  static const char* kName = "sv_check_quasi_affine";
+  return Guard(ctx, kName, [&] {
+    if (!cameras || !points || !observations || !plane)
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "NULL cameras, points, observations or plane");
+    if (!AllFinite(cameras, 12 * n_cameras) || !AllFinite(points, 4 * n_points) ||
+        !AllFinite(plane, 4))
+      return Fail(ctx, kName, SV_ERROR_INVALID_ARGUMENT,
+                  "a camera, point or the plane is not finite");
+    stratview::Matrix34dList Ps;
+    for (size_t i = 0; i < n_cameras; ++i) Ps.push_back(CameraFromRowMajor(cameras + 12 * i));
+    stratview::Vector4dList X;
+    for (size_t j = 0; j < n_points; ++j)
+      X.emplace_back(points[4 * j], points[4 * j + 1], points[4 * j + 2], points[4 * j + 3]);
+    std::vector<stratview::Observation> obs;
+    if (const int rc = ReadObservations(ctx, kName, n_observations, observations, &obs);
+        rc != SV_OK)
+      return rc;
+    const stratview::QuasiAffineCheck q = stratview::CheckQuasiAffine(
+        Ps, X, obs, Eigen::Vector4d(plane[0], plane[1], plane[2], plane[3]));
+    if (points_counted) *points_counted = q.points;
+    if (point_violations) *point_violations = q.point_violations;
+    if (camera_violations) *camera_violations = q.camera_violations;
     return SV_OK;
   });
 }

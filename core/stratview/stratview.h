@@ -185,6 +185,19 @@ SV_API int sv_canonical_two_view(sv_context *ctx, int level, const double P1[12]
 SV_API int sv_canonical_n_view(sv_context *ctx, int level, size_t n, const double *cameras,
                                double *canonical, double T[16]);
 
+/* Hartley's quasi-affine test of a candidate plane at infinity (stratview/affine/chirality.h):
+ * whether `plane` (4-vector) can be the plane at infinity of a frame in which every observed
+ * point lies in front of its cameras. cameras: n_cameras × 12 row-major; points: n_points × 4
+ * homogeneous (the projective frame's); observations: n_observations × 4 rows (camera, point,
+ * x, y). Outputs (any may be NULL): the points counted (observed, without an inconsistent
+ * observation), those beyond the plane, the centres beyond it; the plane passes when both
+ * violation counts are 0. */
+SV_API int sv_check_quasi_affine(sv_context *ctx, size_t n_cameras, const double *cameras,
+                                 size_t n_points, const double *points, size_t n_observations,
+                                 const double *observations, const double plane[4],
+                                 int *points_counted, int *point_violations,
+                                 int *camera_violations);
+
 /* ---- Invariants with their first-order covariance (seed 001 §5) --------------------------- */
 
 /* The two projective invariants of five coplanar points (x: 5 × 2 row-major, pixels), eq. 14,

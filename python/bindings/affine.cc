@@ -1,6 +1,8 @@
-// Bindings for core/stratview/affine: infinity homography, r∞, normalised quantities, (Q, s).
+// Bindings for core/stratview/affine: infinity homography, r∞, normalised quantities, (Q, s),
+// chirality and the quasi-affine test.
 #include "common.h"
 #include "stratview/affine/affine_calibration.h"
+#include "stratview/affine/chirality.h"
 #include "stratview/affine/infinity_homography.h"
 #include "stratview/affine/propagation.h"
 
@@ -234,6 +236,44 @@ void BindAffine(py::module_& m) {
       },
       "P1"_a, "P2"_a, "plane"_a,
       "Canonical decomposition relative to the plane π (seed 000 §7.1).");
+  m.def(
+      "cofactor_centre", [](const Array& P) { return CofactorCentre(ToCamera(P, "P")); }, "P"_a,
+      "C_k = (−1)^k det(P without column k): P C = 0, C₃ = −det M (Hartley's chirality).");
+  py::class_<ChiralitySigns>(m, "ChiralitySigns",
+                             "Signs σ_i, τ_j with σ_i τ_j (P_i X_j)₃ > 0 for the observations.")
+      .def_readonly("camera", &ChiralitySigns::camera)
+      .def_readonly("point", &ChiralitySigns::point, "0 for a point without observations")
+      .def_readonly("consistent", &ChiralitySigns::consistent,
+                    "share of the observations in front after the signs");
+  m.def(
+      "chirality_signs",
+      [](const py::object& cameras, const Array& points, const Array& camera_idx,
+         const Array& point_idx, const Array& xy) {
+        return SolveChiralitySigns(ToCameras(cameras, "cameras"), ToPoints3D(points, "points"),
+                                   ToObservations(camera_idx, point_idx, xy));
+      },
+      "cameras"_a, "points"_a, "camera_idx"_a, "point_idx"_a, "xy"_a,
+      "Chirality-consistent signs of a projective reconstruction (breadth-first, then majority).");
+  py::class_<QuasiAffineCheck>(m, "QuasiAffineCheck",
+                               "Hartley's quasi-affine test of a plane at infinity.")
+      .def_readonly("points", &QuasiAffineCheck::points,
+                    "points counted (observed, no inconsistent observation)")
+      .def_readonly("point_violations", &QuasiAffineCheck::point_violations)
+      .def_readonly("camera_violations", &QuasiAffineCheck::camera_violations)
+      .def_readonly("orientation", &QuasiAffineCheck::orientation)
+      .def_readonly("consistent", &QuasiAffineCheck::consistent)
+      .def_property_readonly("quasi_affine", &QuasiAffineCheck::quasi_affine)
+      .def_property_readonly("point_violation_share", &QuasiAffineCheck::point_violation_share);
+  m.def(
+      "check_quasi_affine",
+      [](const py::object& cameras, const Array& points, const Array& camera_idx,
+         const Array& point_idx, const Array& xy, const Array& plane) {
+        return CheckQuasiAffine(ToCameras(cameras, "cameras"), ToPoints3D(points, "points"),
+                                ToObservations(camera_idx, point_idx, xy), ToVec4(plane, "plane"));
+      },
+      "cameras"_a, "points"_a, "camera_idx"_a, "point_idx"_a, "xy"_a, "plane"_a,
+      "Whether `plane` can be the plane at infinity of a frame with every observed point in front "
+      "of its cameras (Hartley's chirality inequalities); the points and centres beyond it.");
 }
 
 }  // namespace stratview::python

@@ -197,6 +197,33 @@ static int upgrade_focal(sv_context *ctx, const double *cameras, const double *p
   return rc;
 }
 
+static void test_quasi_affine(void) {
+  sv_context *ctx = sv_context_create();
+  static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints];
+  static double X4[4 * kPoints];
+  const double truth[4] = {-0.05, 0.03, -0.02, 1.0}; /* Hᵀ⁻¹ (0, 0, 0, 1) of make_scene's H */
+  const double cut[4] = {1.0, 0.0, 0.0, 0.0};        /* the world plane x = 0 */
+  int counted = -1, pv = -1, cv = -1, i;
+  make_scene(cameras, points, obs);
+  for (i = 0; i < kPoints; ++i) {
+    memcpy(X4 + 4 * i, points + 3 * i, 3 * sizeof(double));
+    X4[4 * i + 3] = 1.0;
+  }
+  CHECK(sv_check_quasi_affine(ctx, kViews, cameras, kPoints, X4, (size_t)kViews * kPoints, obs,
+                              truth, &counted, &pv, &cv) == SV_OK);
+  CHECK(counted == kPoints && pv == 0 && cv == 0);
+  CHECK(sv_check_quasi_affine(ctx, kViews, cameras, kPoints, X4, (size_t)kViews * kPoints, obs, cut,
+                              &counted, &pv, &cv) == SV_OK);
+  CHECK(pv > 0 && pv < kPoints);
+  CHECK(sv_check_quasi_affine(ctx, kViews, cameras, kPoints, X4, (size_t)kViews * kPoints, obs,
+                              NULL, NULL, NULL, NULL) == SV_ERROR_INVALID_ARGUMENT);
+  obs[0] = kViews; /* a camera index out of range */
+  CHECK(sv_check_quasi_affine(ctx, kViews, cameras, kPoints, X4, (size_t)kViews * kPoints, obs,
+                              truth, NULL, NULL, NULL) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(strlen(sv_context_last_error(ctx)) > 0);
+  sv_context_destroy(ctx);
+}
+
 static void test_upgrade(void) {
   sv_context *ctx = sv_context_create();
   static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints];
@@ -694,6 +721,7 @@ int main(int argc, char **argv) {
   test_six_points();
   test_absolute_pose();
   test_upgrade();
+  test_quasi_affine();
   test_colmap_bad_input(argc > 1 ? argv[1] : ".");
   test_canonical_forms();
   test_invariants_with_covariance();

@@ -177,3 +177,46 @@ def test_estimate_absolute_pose_through_outliers_and_distortion():
         sv.estimate_absolute_pose(A, X, x, options=o)
     o.max_error = 1e-6
     assert sv.estimate_absolute_pose(A, X[:20], g.uniform(0, 600, size=(20, 2)), options=o) is None
+
+
+def _signed_projective_scene(seed, cameras=6, points=40):
+    """A metric scene mapped by a random space homography, every camera and point scaled by a
+    random factor of random sign; observations by every camera."""
+    r, g = sv.Random(seed), np.random.default_rng(seed)
+    H = r.space_homography()
+    Hi = np.linalg.inv(H)
+    s = lambda: g.choice([-1.0, 1.0]) * g.uniform(0.5, 2.0)  # noqa: E731
+    Ps = [s() * r.camera() @ H for _ in range(cameras)]
+    X = np.array([s() * (Hi @ r.point_near_origin()) for _ in range(points)])
+    cam = np.repeat(np.arange(cameras), points)
+    pt = np.tile(np.arange(points), cameras)
+    h = np.array([Ps[c] @ X[j] for c, j in zip(cam, pt)])
+    return Ps, X, cam, pt, h[:, :2] / h[:, 2:], H
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_chirality_signs_and_the_quasi_affine_test(seed):
+    Ps, X, cam, pt, xy, H = _signed_projective_scene(seed)
+    c = sv.chirality_signs(Ps, X, cam, pt, xy)
+    assert c.consistent == 1.0
+    depth = np.array([Ps[i][2] @ X[j] for i, j in zip(cam, pt)])
+    assert np.all(np.array(c.camera)[cam] * np.array(c.point)[pt] * depth > 0)
+    C = sv.cofactor_centre(Ps[0])
+    assert np.linalg.norm(Ps[0] @ C) < 1e-9 * np.linalg.norm(Ps[0]) * np.linalg.norm(C)
+    assert C[3] == pytest.approx(-np.linalg.det(Ps[0][:, :3]), rel=1e-9)
+    ok = sv.check_quasi_affine(Ps, X, cam, pt, xy, H.T @ np.array([0, 0, 0, 1.0]))
+    assert ok.quasi_affine and ok.points == 40
+    n = np.random.default_rng(seed).normal(size=3)
+    cut = sv.check_quasi_affine(Ps, X, cam, pt, xy, H.T @ np.r_[n / np.linalg.norm(n), 0.0])
+    assert not cut.quasi_affine and 0 < cut.point_violations < 40
+    assert cut.point_violation_share == pytest.approx(cut.point_violations / 40)
+
+
+def test_quasi_affine_bad_input_is_a_value_error():
+    Ps, X, cam, pt, xy, H = _signed_projective_scene(0, 3, 10)
+    with pytest.raises(ValueError):
+        sv.check_quasi_affine(Ps, X, cam, pt, xy, np.zeros(4))
+    with pytest.raises(ValueError):
+        sv.chirality_signs(Ps, X, np.r_[cam, 3], np.r_[pt, 0], np.vstack([xy, [0, 0]]))
+    with pytest.raises(ValueError):
+        sv.cofactor_centre(np.zeros((3, 4)))

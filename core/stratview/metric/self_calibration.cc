@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "stratview/affine/affine_calibration.h"
+#include "stratview/affine/chirality.h"
 #include "stratview/affine/propagation.h"
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
@@ -521,6 +522,18 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                  std::abs(d.eigenvalues(3)) / std::max(1e-300, std::abs(d.eigenvalues(2)))}};
     s.detail += d.status;
     const bool dq_ok = d.outcome == DualQuadricOutcome::kOk;
+    if (dq_ok && !observations.empty()) {  // Hartley's chirality test of the quadric's plane
+      const QuasiAffineCheck qa = CheckQuasiAffine(Ps, X, observations, d.plane_at_infinity);
+      s.values.push_back(
+          {"points beyond the plane (quasi-affine test)", double(qa.point_violations)});
+      s.values.push_back({"centres beyond the plane", double(qa.camera_violations)});
+      if (!qa.quasi_affine())
+        s.detail += "; not quasi-affine: the plane cuts the point cloud (" +
+                    Num(100.0 * qa.point_violation_share()) + " % of the points, " +
+                    std::to_string(qa.camera_violations) +
+                    " centres beyond it) — a metric adjustment from it ends with them behind the "
+                    "cameras";
+    }
     s.status = dq_ok ? "ok" : "failed";
     push(s);
     if (!dq_ok) {

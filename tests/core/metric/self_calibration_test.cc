@@ -279,6 +279,16 @@ TEST(SelfCalibrate, VaryingFocalLengthsNoiseFreeRecoverEveryA) {
     EXPECT_EQ(r.intrinsics, "per_image");
     for (int i = 0; i < 6; ++i) EXPECT_MATRIX_NEAR(r.A[i], A[i], 1e-8) << "trial " << trial;
     EXPECT_EQ(r.intrinsics_changes, (std::vector<int>{3})) << r.Report();
+    // The quadric's plane passes Hartley's quasi-affine test (no point or centre beyond it).
+    bool tested = false;
+    for (const StageReport& st : r.stages)
+      for (const auto& [name, value] : st.values)
+        if (name == "points beyond the plane (quasi-affine test)" ||
+            name == "centres beyond the plane") {
+          tested = true;
+          EXPECT_EQ(value, 0.0) << name << "\n" << r.Report();
+        }
+    EXPECT_TRUE(tested) << r.Report();
   }
 }
 
