@@ -165,8 +165,8 @@ std::string Rejection(const MetricBundleResult& b, const std::vector<Observation
   const double behind = BehindFraction(b, obs);
   if (behind > kMaxBehindFraction)
     return Num(100.0 * behind) +
-           " % of the observations behind their cameras (the plane at infinity separates the "
-           "cameras)";
+           " % of the observations behind their cameras (the plane at infinity is not "
+           "quasi-affine: it cuts the point cloud or separates the cameras)";
   return "";
 }
 
