@@ -256,6 +256,10 @@ void BindSelfCalibration(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("intrinsics", &SelfCalibrationOptions::intrinsics)
       .def_readwrite("plane_at_infinity", &SelfCalibrationOptions::plane_at_infinity)
+      .def_readwrite("plane_at_infinity_self_calibrated",
+                     &SelfCalibrationOptions::plane_at_infinity_self_calibrated,
+                     "the given plane was self-calibrated from these views: a critical motion "
+                     "still makes the result critical")
       .def_readwrite("calibration", &SelfCalibrationOptions::calibration)
       .def_readwrite("modulus", &SelfCalibrationOptions::modulus)
       .def_readwrite("principal_points", &SelfCalibrationOptions::principal_points)

@@ -1501,6 +1501,14 @@ class SelfCalibrationOptions:
     def plane_at_infinity(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"] | None) -> None:
         ...
     @property
+    def plane_at_infinity_self_calibrated(self) -> bool:
+        """
+        the given plane was self-calibrated from these views: a critical motion still makes the result critical
+        """
+    @plane_at_infinity_self_calibrated.setter
+    def plane_at_infinity_self_calibrated(self, arg0: bool) -> None:
+        ...
+    @property
     def principal_points(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]]:
         ...
     @principal_points.setter

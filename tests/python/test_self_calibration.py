@@ -588,3 +588,40 @@ def test_reconstruct_projective_leaves_the_projective_stratum_with_metric_option
     bad.upgrade_after_views = 2
     with pytest.raises(ValueError, match="upgrade_after_views"):
         sv.reconstruct_projective(30, *obs, metric=bad)
+
+
+def test_a_self_calibrated_plane_leaves_an_orbit_critical():
+    """A single-axis orbit with its plane at infinity given is resolved by zero skew (ok); the same
+    plane flagged as self-calibrated from these views (the incremental stage's metric frame) is no
+    independent evidence, and the orbit stays critical."""
+    g = np.random.default_rng(5)
+    A = np.array([[900.0, 0, 320], [0, 900, 240], [0, 0, 1]])
+    c0 = np.array([6.0, 0, 1.5])
+    z = -c0 / np.linalg.norm(c0)
+    x = np.cross([0, 0, 1.0], z)
+    x /= np.linalg.norm(x)
+    w = 0.2 * g.normal(size=3)  # a generic tilt of the camera on the turntable
+    W = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    R0 = (np.eye(3) + np.sin(np.linalg.norm(w)) / np.linalg.norm(w) * W
+          + (1 - np.cos(np.linalg.norm(w))) / np.linalg.norm(w) ** 2 * W @ W) @ np.vstack([x, np.cross(z, x), z])
+    H = np.eye(4) + 0.3 * g.normal(size=(4, 4))
+    X = np.c_[g.uniform(-1, 1, (40, 3)), np.ones(40)]
+    Ps = []
+    for i in range(7):
+        th = 0.5 * i + g.uniform(-0.1, 0.1)
+        Rz = np.array([[np.cos(th), -np.sin(th), 0], [np.sin(th), np.cos(th), 0], [0, 0, 1.0]])
+        R, C = R0 @ Rz, Rz.T @ c0
+        Ps.append(A @ np.c_[R, -R @ C] @ H)
+    Xp = np.linalg.solve(H, X.T).T
+    cam, pt = np.repeat(np.arange(7), 40), np.tile(np.arange(40), 7)
+    h = np.array([Ps[c] @ Xp[j] for c, j in zip(cam, pt)])
+    xy = h[:, :2] / h[:, 2:]
+    o = sv.SelfCalibrationOptions()
+    assert o.plane_at_infinity_self_calibrated is False
+    o.plane_at_infinity = H.T @ np.array([0, 0, 0, 1.0])
+    o.calibration.zero_skew = True
+    r = sv.self_calibrate(Ps, Xp, cam, pt, xy, o)
+    assert r.status == "ok" and r.critical_motion == "orbital (turntable) motion", r.report()
+    o.plane_at_infinity_self_calibrated = True
+    c = sv.self_calibrate(Ps, Xp, cam, pt, xy, o)
+    assert c.status == "critical" and c.critical_motion == "orbital (turntable) motion" and c.unobservable

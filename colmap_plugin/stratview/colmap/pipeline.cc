@@ -380,8 +380,12 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     lo.projective_refine = false;
     lo.intrinsics = options.intrinsics;
     lo.camera_model = options.camera_model;
-    // A metric frame already (StratumHooks): the plane at infinity is known.
-    if (pr.metric_from_views > 0) lo.plane_at_infinity = Eigen::Vector4d::UnitW();
+    // A metric frame already (StratumHooks): the plane at infinity is known — self-calibrated
+    // from the first views, so a critical motion of the whole set still applies.
+    if (pr.metric_from_views > 0) {
+      lo.plane_at_infinity = Eigen::Vector4d::UnitW();
+      lo.plane_at_infinity_self_calibrated = true;
+    }
     if (lo.principal_points.empty())
       for (std::uint32_t id : reg_ids) lo.principal_points.push_back(centres[view.at(id)]);
     if (Ps.size() < 2) {

@@ -103,7 +103,8 @@ SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps_in, const Vector4dLi
   const std::string name = "orbital (turntable) motion";
   if (r.status == SelfCalibrationStatus::kFailed ||
       r.status == SelfCalibrationStatus::kNearCritical ||
-      (r.status == SelfCalibrationStatus::kOk && !options.plane_at_infinity)) {
+      (r.status == SelfCalibrationStatus::kOk &&
+       (!options.plane_at_infinity || options.plane_at_infinity_self_calibrated))) {
     r.reason = name +
                ": the modulus constraint is degenerate (a family of planes satisfies it) and "
                "one combination of the intrinsics is unobservable; give the plane at infinity "

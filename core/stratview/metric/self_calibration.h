@@ -40,6 +40,10 @@ struct SelfCalibrationOptions {
   // constraint finds a consistent plane, else varying when principal points are given).
   std::string intrinsics = "constant";
   std::optional<Eigen::Vector4d> plane_at_infinity;  // known (e.g. from vanishing points)
+  // The given plane was itself self-calibrated from these views (the incremental stage's metric
+  // frame): it is no independent evidence, so a critical motion found (a single-axis orbit)
+  // still makes the result critical, as without a plane.
+  bool plane_at_infinity_self_calibrated = false;
   CalibrationOptions calibration;  // constraints for a one-parameter family (constant)
   PlaneAtInfinityOptions modulus;
   // With observations (metric BA verifies every candidate plane): the modulus search starts from

@@ -456,6 +456,14 @@ TEST(SelfCalibrate, OrbitalAndPlanarMotionAreNamedAndResolvedOnlyByConstraints) 
     EXPECT_EQ(z.critical_motion, circle ? "orbital (turntable) motion" : "planar motion")
         << z.Report();
     EXPECT_MATRIX_NEAR(z.A[0], A, 1e-6) << z.Report();
+    if (!circle) continue;
+    // A plane self-calibrated from the same orbit (the incremental stage's metric frame) is no
+    // independent evidence: the orbit stays critical.
+    o.plane_at_infinity_self_calibrated = true;
+    const SelfCalibrationResult c = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+    EXPECT_EQ(c.status, SelfCalibrationStatus::kCritical) << c.Report();
+    EXPECT_EQ(c.critical_motion, "orbital (turntable) motion") << c.Report();
+    EXPECT_FALSE(c.unobservable.empty());
   }
 }
 
