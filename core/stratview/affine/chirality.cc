@@ -37,14 +37,21 @@ void CheckInput(const Matrix34dList& Ps, const Vector4dList& X,
 
 int Sign(double v) { return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0); }
 
+// sign((P_i X_j)₃) per observation.
+std::vector<int> DepthSigns(const Matrix34dList& Ps, const Vector4dList& X,
+                            const std::vector<Observation>& observations) {
+  std::vector<int> depth(observations.size());
+  for (size_t k = 0; k < observations.size(); ++k)
+    depth[k] = Sign(Ps[observations[k].camera].row(2).dot(X[observations[k].point]));
+  return depth;
+}
+
 }  // namespace
 
 ChiralitySigns SolveChiralitySigns(const Matrix34dList& Ps, const Vector4dList& X,
                                    const std::vector<Observation>& observations) {
   CheckInput(Ps, X, observations);
-  std::vector<int> depth(observations.size());
-  for (size_t k = 0; k < observations.size(); ++k)
-    depth[k] = Sign(Ps[observations[k].camera].row(2).dot(X[observations[k].point]));
+  const std::vector<int> depth = DepthSigns(Ps, X, observations);
   ChiralitySigns s;
   s.camera.assign(Ps.size(), 0);
   s.point.assign(X.size(), 0);
@@ -120,29 +127,29 @@ QuasiAffineCheck CheckQuasiAffine(const Matrix34dList& Ps, const Vector4dList& X
                                   const Eigen::Vector4d& plane) {
   STRATVIEW_CHECK(plane.allFinite() && plane.norm() > 0.0, "the plane must be finite and non-zero");
   const ChiralitySigns s = SolveChiralitySigns(Ps, X, observations);
+  const std::vector<int> depth = DepthSigns(Ps, X, observations);
   // Points with an inconsistent observation are left out.
   std::vector<char> use(X.size(), 0);
   for (size_t j = 0; j < X.size(); ++j) use[j] = s.point[j] != 0;
-  for (const auto& o : observations)
-    if (s.camera[o.camera] * s.point[o.point] * Sign(Ps[o.camera].row(2).dot(X[o.point])) <= 0)
-      use[o.point] = 0;
+  for (size_t k = 0; k < observations.size(); ++k)
+    if (s.camera[observations[k].camera] * s.point[observations[k].point] * depth[k] <= 0)
+      use[observations[k].point] = 0;
+  // The signed sides once (only their signs matter): τ_j πᵀX_j and σ_i πᵀC_i.
+  std::vector<double> point_side, centre_side;
+  for (size_t j = 0; j < X.size(); ++j)
+    if (use[j]) point_side.push_back(s.point[j] * plane.dot(X[j]));
+  for (size_t i = 0; i < Ps.size(); ++i)
+    centre_side.push_back(s.camera[i] * plane.dot(CofactorCentre(Ps[i])));
   QuasiAffineCheck best;
-  best.consistent = s.consistent;
   bool first = true;
   for (const int sign : {1, -1})
     for (const int delta : {1, -1}) {
       QuasiAffineCheck c;
       c.orientation = delta;
       c.consistent = s.consistent;
-      for (size_t j = 0; j < X.size(); ++j) {
-        if (!use[j]) continue;
-        ++c.points;
-        c.point_violations += sign * s.point[j] * plane.dot(X[j].normalized()) <= 0.0;
-      }
-      for (size_t i = 0; i < Ps.size(); ++i) {
-        const Eigen::Vector4d C = CofactorCentre(Ps[i]);
-        c.camera_violations += sign * delta * s.camera[i] * plane.dot(C.normalized()) >= 0.0;
-      }
+      c.points = static_cast<int>(point_side.size());
+      for (const double v : point_side) c.point_violations += sign * v <= 0.0;
+      for (const double v : centre_side) c.camera_violations += sign * delta * v >= 0.0;
       if (first || c.point_violations + c.camera_violations <
                        best.point_violations + best.camera_violations) {
         best = c;
