@@ -23,6 +23,7 @@ import multiprocessing as mp
 import os
 import pathlib
 import resource
+import shutil
 import tempfile
 import time
 
@@ -251,11 +252,23 @@ def main(argv=None):
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results"))
     ap.add_argument("--skip-colmap", action="store_true")
     ap.add_argument("--replot", action="store_true", help="only redraw scale.png from scale.md")
+    ap.add_argument("--keep", action="store_true", help="keep the databases and models (printed folder)")
     args = ap.parse_args(argv)
     if args.replot:
         return replot(args.out)
-    rows = []
     work = pathlib.Path(tempfile.mkdtemp(prefix="stratview_scale_"))
+    try:
+        rows = measure(args, work)
+    finally:
+        if args.keep:
+            print("kept", work)
+        else:
+            shutil.rmtree(work, ignore_errors=True)
+    write_tables(args, rows)
+
+
+def measure(args, work):
+    rows = []
     for n in args.sizes:
         db = work / f"loop_{n}.db"
         pairs, npts = write_database(db, n)
@@ -266,6 +279,10 @@ def main(argv=None):
                 r["centre_err"] = centre_error(r.pop("centres"), n)
         rows.append((n, pairs, npts, s, c))
         print(n, s, c, flush=True)
+    return rows
+
+
+def write_tables(args, rows):
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     lines = ["# Speed and scale (benchmarks/scale.py)", "",

@@ -378,6 +378,7 @@ void BindSelfCalibration(py::module_& m) {
       "from then on, so that a long sequence cannot drift.")
       .def(py::init<>())
       .def_readwrite("upgrade_after_views", &IncrementalMetricOptions::upgrade_after_views)
+      .def_readwrite("upgrade_points_per_view", &IncrementalMetricOptions::upgrade_points_per_view)
       .def_readwrite("self_calibration", &IncrementalMetricOptions::self_calibration,
                      "the ladder run on the registered set (constant intrinsics, pinhole)")
       .def_readwrite("principal_points", &IncrementalMetricOptions::principal_points,

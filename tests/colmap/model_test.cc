@@ -19,13 +19,24 @@ std::string Slurp(const fs::path& p) {
   return s.str();
 }
 
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("stratview_colmap_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+// A scratch directory, removed when the test ends (passed or failed).
+struct TempDir {
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() /
+             ("stratview_colmap_test_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string string() const { return path.string(); }
+  fs::path operator/(const fs::path& p) const { return path / p; }
+  fs::path path;
+};
 
 // A small model exercising every field: two cameras of different models, images with matched
 // and unmatched keypoints, tracks, one rig with a posed second sensor, frames.
@@ -73,7 +84,7 @@ Model SampleModel() {
 }
 
 TEST(ColmapModel, BinaryRoundTripIsByteIdentical) {
-  const fs::path a = TempDir("bin_a"), b = TempDir("bin_b");
+  const TempDir a("bin_a"), b("bin_b");
   WriteModelBinary(SampleModel(), a.string());
   const Model m = ReadModelBinary(a.string());
   m.Validate();
@@ -86,7 +97,7 @@ TEST(ColmapModel, BinaryRoundTripIsByteIdentical) {
 }
 
 TEST(ColmapModel, TextRoundTripIsValueIdentical) {
-  const fs::path a = TempDir("txt_a"), b = TempDir("txt_b");
+  const TempDir a("txt_a"), b("txt_b");
   const Model s = SampleModel();
   WriteModelText(s, a.string());
   const Model m = ReadModelText(a.string());
@@ -114,7 +125,7 @@ TEST(ColmapModel, TextRoundTripIsValueIdentical) {
 }
 
 TEST(ColmapModel, EveryTruncationOfEveryBinaryFileIsAClearError) {
-  const fs::path a = TempDir("trunc");
+  const TempDir a("trunc");
   WriteModelBinary(SampleModel(), a.string());
   const std::string cams = Slurp(a / "cameras.bin"), imgs = Slurp(a / "images.bin"),
                     pts = Slurp(a / "points3D.bin"), rigs = Slurp(a / "rigs.bin"),
@@ -133,7 +144,7 @@ TEST(ColmapModel, EveryTruncationOfEveryBinaryFileIsAClearError) {
 }
 
 TEST(ColmapModel, CorruptedCountsAndModelIdsAreClearErrors) {
-  const fs::path a = TempDir("corrupt");
+  const TempDir a("corrupt");
   WriteModelBinary(SampleModel(), a.string());
   std::string cams = Slurp(a / "cameras.bin");
   std::string huge = cams;
@@ -154,7 +165,7 @@ TEST(ColmapModel, CorruptedCountsAndModelIdsAreClearErrors) {
 
 TEST(ColmapModel, RandomByteCorruptionNeverCrashes) {
   // A seeded mutation fuzz of every reader (the sanitizer build checks memory safety).
-  const fs::path a = TempDir("fuzz");
+  const TempDir a("fuzz");
   WriteModelBinary(SampleModel(), a.string());
   std::mt19937 rng(7);
   for (const char* f : {"cameras.bin", "images.bin", "points3D.bin", "rigs.bin", "frames.bin"}) {
@@ -236,7 +247,7 @@ TEST(ColmapDatabase, PairIdsFollowColmapsConvention) {
 }
 
 TEST(ColmapDatabase, MissingOrForeignFilesAreClearErrors) {
-  const fs::path d = TempDir("db");
+  const TempDir d("db");
   EXPECT_THROW(ReadDatabase((d / "none.db").string()), std::invalid_argument);
   std::ofstream((d / "junk.db").string()) << "not an sqlite file, not at all, really not";
   EXPECT_THROW(ReadDatabase((d / "junk.db").string()), std::invalid_argument);

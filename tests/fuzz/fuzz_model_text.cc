@@ -15,8 +15,15 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fs = std::filesystem;
-  static const fs::path dir =
-      fs::temp_directory_path() / ("stratview_fuzz_text_" + std::to_string(getpid()));
+  // One folder per process, removed at exit.
+  static const struct Scratch {
+    fs::path path = fs::temp_directory_path() / ("stratview_fuzz_text_" + std::to_string(getpid()));
+    ~Scratch() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } scratch;
+  const fs::path& dir = scratch.path;
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string in(reinterpret_cast<const char*>(data), size);

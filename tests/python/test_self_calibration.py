@@ -426,6 +426,9 @@ def test_reconstruct_projective_options_local_windows_and_progress():
         sv.reconstruct_projective(9, *obs, no_such_option=1)
     with pytest.raises(ValueError, match="global_ba_ratio"):
         sv.reconstruct_projective(9, *obs, global_ba_ratio=0.5)
+    assert o.growth_function_tolerance == 1e-4 and o.function_tolerance == 1e-6
+    with pytest.raises(ValueError, match="function tolerances"):
+        sv.reconstruct_projective(9, *obs, growth_function_tolerance=0.0)
 
 
 def test_average_homography_and_homography_dlt():
@@ -567,7 +570,7 @@ def _sweep(seed, views=30, sigma=0.3):
 def test_reconstruct_projective_leaves_the_projective_stratum_with_metric_options():
     K, centres, obs = _sweep(3611)
     mo = sv.IncrementalMetricOptions()
-    assert mo.upgrade_after_views == 100  # the C++ default
+    assert mo.upgrade_after_views == 100 and mo.upgrade_points_per_view == 200  # the C++ defaults
     mo.upgrade_after_views = 10
     mo.principal_points = [np.array([320.0, 240.0])]
     mo.self_calibration.calibration.square_pixels = True
@@ -584,9 +587,19 @@ def test_reconstruct_projective_leaves_the_projective_stratum_with_metric_option
     assert abs(As[0][0, 0] - 800.0) < 8.0 and abs(As[0][1, 2] - 240.0) < 5.0
     plain = sv.reconstruct_projective(30, *obs, outlier_threshold=2.0)
     assert plain.status == "ok" and plain.metric_from_views == 0
+    # The upgrade on every track (not a subset of 200 per view) ends in the same model.
+    mo.upgrade_points_per_view = 0
+    every = sv.reconstruct_projective(30, *obs, metric=mo, outlier_threshold=2.0)
+    assert every.status == "ok" and 10 <= every.metric_from_views < 30
+    A_every = sv.decompose_camera(every.cameras[0]).A
+    assert abs(A_every[0, 0] - As[0][0, 0]) < 0.002 * A_every[0, 0]
     bad = sv.IncrementalMetricOptions()
     bad.upgrade_after_views = 2
     with pytest.raises(ValueError, match="upgrade_after_views"):
+        sv.reconstruct_projective(30, *obs, metric=bad)
+    bad = sv.IncrementalMetricOptions()
+    bad.upgrade_points_per_view = -1
+    with pytest.raises(ValueError, match="upgrade_points_per_view"):
         sv.reconstruct_projective(30, *obs, metric=bad)
 
 

@@ -7,11 +7,13 @@
 #include "stratview/base/check.h"
 #include "stratview/camera/camera.h"
 #include "stratview/metric/bundle_adjustment.h"
+#include "stratview/metric/model_ladder.h"
 
 namespace stratview {
 
 void IncrementalMetricOptions::Check() const {
   STRATVIEW_CHECK(upgrade_after_views >= 3, "upgrade_after_views must be ≥ 3");
+  STRATVIEW_CHECK(upgrade_points_per_view >= 0, "upgrade_points_per_view must be ≥ 0");
   self_calibration.Check();
   pose.Check();
   for (const auto& c : principal_points) CheckFinite(c, "principal point");
@@ -48,9 +50,17 @@ bool Upgrade(const MetricStratumState& s, const std::vector<int>& views, Matrix3
       so.principal_points.push_back(pp.size() == 1 ? pp[0] : pp[v]);
     }
   }
+  // The upgrade works on a calibration subset of the tracks; the mapper re-triangulates the
+  // others from the metric cameras and adjusts every track right after.
+  const std::vector<int> subset = ladder_internal::CalibrationSubset(
+      static_cast<int>(cams->size()), static_cast<int>(pts->size()), obs,
+      s.options.upgrade_points_per_view);
+  Vector4dList Xs;
+  std::vector<Observation> obs_s;
+  ladder_internal::Subproblem(subset, *pts, obs, &Xs, &obs_s);
   SelfCalibrationResult r;
   try {
-    r = SelfCalibrate(*cams, *pts, obs, so);
+    r = SelfCalibrate(*cams, Xs, obs_s, so);
   } catch (const std::invalid_argument&) {
     return false;  // a degenerate registered set (e.g. coincident centres): try again later
   }
@@ -59,8 +69,9 @@ bool Upgrade(const MetricStratumState& s, const std::vector<int>& views, Matrix3
     if (!(A - r.A[0]).isZero(0.0)) return false;  // intrinsics changes: not one K
   *K = r.A[0];
   *cams = r.cameras;
-  for (size_t p = 0; p < pts->size(); ++p)
-    (*pts)[p] = Finite(r.points[p]) ? r.points[p] : Eigen::Vector4d::Zero();
+  for (Eigen::Vector4d& X : *pts) X.setZero();
+  for (size_t i = 0; i < subset.size(); ++i)
+    if (Finite(r.points[i])) (*pts)[static_cast<size_t>(subset[i])] = r.points[i];
   return true;
 }
 

@@ -27,6 +27,11 @@ struct IncrementalMetricOptions {
   // The ladder run on the registered set (its intrinsics, camera model and projective refinement
   // are overridden: constant, pinhole, none — the mapper has just adjusted).
   SelfCalibrationOptions self_calibration;
+  // The ladder works on at most this many tracks per view (the longest, spread over each view:
+  // SelfCalibrationOptions::calibration_points_per_view's subset); the mapper then
+  // re-triangulates every other track from the metric cameras and adjusts all of them. 0: every
+  // track.
+  int upgrade_points_per_view = 200;
   // Per mapper view (or one for all; empty: the ladder's own guess): the principal-point priors
   // handed to the ladder for the registered views.
   std::vector<Eigen::Vector2d> principal_points;

@@ -27,8 +27,9 @@ void IncrementalOptions::Check() const {
   STRATVIEW_CHECK(local_ba_views >= 0, "local_ba_views must be ≥ 0");
   STRATVIEW_CHECK(local_ba_iterations > 0, "local_ba_iterations must be positive");
   STRATVIEW_CHECK(global_ba_ratio > 1.0, "global_ba_ratio must be > 1");
-  STRATVIEW_CHECK(function_tolerance > 0.0 && final_function_tolerance > 0.0,
-                  "function tolerances must be positive");
+  STRATVIEW_CHECK(
+      growth_function_tolerance > 0.0 && function_tolerance > 0.0 && final_function_tolerance > 0.0,
+      "function tolerances must be positive");
   STRATVIEW_CHECK(ransac_confidence > 0.0 && ransac_confidence < 1.0,
                   "ransac_confidence must be in (0, 1)");
   STRATVIEW_CHECK(ransac_min_iterations >= 1 && ransac_max_iterations >= ransac_min_iterations,
@@ -422,7 +423,7 @@ void IncrementalMapper::AdjustLocal(int v) {
   const int m = static_cast<int>(r_.order.size());
   if (o_.local_ba_views <= 0 || m <= o_.local_ba_views ||
       m >= o_.global_ba_ratio * registered_at_last_global_) {
-    AdjustGlobal(o_.function_tolerance, 2);
+    AdjustGlobal(o_.growth_function_tolerance, 2);
     return;
   }
   // The new view and its most covisible registered views.
@@ -445,7 +446,7 @@ void IncrementalMapper::AdjustLocal(int v) {
     for (size_t k : view_obs_[u])
       if (Usable(k) && !mark[obs_[k].point]) mark[obs_[k].point] = 1, pts.push_back(obs_[k].point);
   for (int round = 0; round < 2; ++round)
-    if (AdjustOnce(free_views, pts, o_.local_ba_iterations, o_.function_tolerance) <=
+    if (AdjustOnce(free_views, pts, o_.local_ba_iterations, o_.growth_function_tolerance) <=
         static_cast<int>(pts.size()) / 1000)
       break;
 }
@@ -559,7 +560,7 @@ ProjectiveReconstruction IncrementalMapper::Run() {
     if (o_.stratum.Active() && !metric() && static_cast<int>(r_.order.size()) >= next_upgrade_ &&
         TryUpgrade()) {
       TriangulateAll();
-      AdjustGlobal(o_.function_tolerance, 2);
+      AdjustGlobal(o_.growth_function_tolerance, 2);
     }
     ReportProgress(o_.progress, "projective", static_cast<int>(r_.order.size()), n_);
   }

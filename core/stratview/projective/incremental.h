@@ -78,9 +78,17 @@ struct IncrementalOptions {
   int local_ba_views = 6;
   int local_ba_iterations = 10;
   double global_ba_ratio = 1.25;
-  // Relative cost change at which an adjustment stops (Ceres function_tolerance): the loose one
-  // while views are added, the tight one for the final global adjustments. The projective gauge
-  // left free makes Levenberg–Marquardt creep, so a tight tolerance mostly buys iterations.
+  // Relative cost change at which an adjustment stops (Ceres function_tolerance): the loosest
+  // while views are added (local windows, the periodic global adjustments, the one after the
+  // metric upgrade), function_tolerance for the global adjustments at the end, the tight one for
+  // the last projective round. The free gauge (projective, or the metric scale) and the weakly
+  // determined calibration make Levenberg–Marquardt creep along a valley — entry-P10's metric
+  // global adjustments at 8 and 10 views lowered the cost by 2–3·10⁻⁴ per iteration for 13 of
+  // their 15 — and the adjustments that follow refine what a looser stop leaves. 10⁻⁴ instead
+  // of 10⁻⁶ while growing: benchmarks/scale.py 10 / 30 views 2.3 → 1.2 s and 7.5 → 4.9 s (focal
+  // error 0.102 → 0.106 % and 0.028 → 0.026 %), entry-P10 focal error 0.032 % both, castle-P30
+  // BA work −27 % (iterations × observations), 70.6 → 63.1 s, focal error 0.079 → 0.090 %.
+  double growth_function_tolerance = 1e-4;
   double function_tolerance = 1e-6;
   double final_function_tolerance = 1e-9;
   // RANSAC (8-point F of the initial pair, 6-point DLT resection): iterations from the inlier

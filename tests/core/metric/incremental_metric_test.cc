@@ -100,6 +100,30 @@ TEST(MetricStratumHooks, TheMapperLeavesTheProjectiveStratumAndEndsWithOneTrueK)
   EXPECT_LE((aligned - truth).norm(), 0.01 * spread);
 }
 
+// The upgrade on a calibration subset (the default: 200 tracks per view) and on every track end
+// in the same metric model: the mapper re-triangulates the other tracks and adjusts them all.
+TEST(MetricStratumHooks, TheUpgradeOnATrackSubsetEndsWhereTheUpgradeOnEveryTrackDoes) {
+  Random rng(3602);
+  const int views = 30;
+  const Sweep s = MakeSweep(rng, views, 0.3);
+  std::vector<Eigen::Matrix3d> K;
+  for (const int per_view : {20, 0}) {
+    IncrementalMetricOptions mo = MetricOptions(10);
+    mo.upgrade_points_per_view = per_view;  // 20: well below the ~300 tracks a view sees
+    IncrementalOptions io = MapperOptions();
+    io.stratum = MetricStratumHooks(mo);
+    const ProjectiveReconstruction r = ReconstructProjective(views, s.obs, io);
+    ASSERT_EQ(r.status, "ok") << per_view;
+    EXPECT_GE(r.metric_from_views, 10) << per_view;
+    EXPECT_LT(r.rms, 0.45) << per_view;
+    for (int v = 0; v < views; ++v) EXPECT_TRUE(r.registered[v]) << per_view;
+    K.push_back(DecomposeCamera(r.cameras[0]).A);
+    EXPECT_NEAR(K.back()(0, 0), 800.0, 0.01 * 800.0) << per_view;
+  }
+  EXPECT_NEAR(K[0](0, 0), K[1](0, 0), 0.002 * K[1](0, 0));
+  EXPECT_NEAR(K[0](1, 2), K[1](1, 2), 1.0);
+}
+
 TEST(MetricStratumHooks, AnUpgradeThatFailsIsRetriedAsTheSetGrowsAndTheResultStaysProjective) {
   Random rng(3602);
   const int views = 30;
@@ -121,6 +145,9 @@ TEST(MetricStratumHooks, AnUpgradeThatFailsIsRetriedAsTheSetGrowsAndTheResultSta
 TEST(MetricStratumHooks, BadOptionsAreClearErrors) {
   IncrementalMetricOptions mo;
   mo.upgrade_after_views = 2;
+  EXPECT_THROW(MetricStratumHooks(mo), std::invalid_argument);
+  mo = IncrementalMetricOptions{};
+  mo.upgrade_points_per_view = -1;
   EXPECT_THROW(MetricStratumHooks(mo), std::invalid_argument);
   mo = IncrementalMetricOptions{};
   mo.principal_points = {Eigen::Vector2d(NAN, 1.0)};

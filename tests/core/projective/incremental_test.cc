@@ -178,6 +178,7 @@ TEST(IncrementalOptions, BadValuesAreClearErrors) {
   bad([](IncrementalOptions& o) { o.ransac_confidence = 1.0; });
   bad([](IncrementalOptions& o) { o.ransac_min_iterations = 10, o.ransac_max_iterations = 5; });
   bad([](IncrementalOptions& o) { o.function_tolerance = 0.0; });
+  bad([](IncrementalOptions& o) { o.growth_function_tolerance = 0.0; });
   bad([](IncrementalOptions& o) { o.max_initial_pair_candidates = 0; });
 }
 
