@@ -145,6 +145,20 @@ def _child(queue, fn, args):
     queue.put(out)
 
 
+def median_run(runs):
+    """The first run's results with the median time and the largest peak RSS of all runs ({} if none)."""
+    if not runs:
+        return {}
+    out = dict(runs[0])
+    times = [r["time"] for r in runs if "time" in r]
+    if times:
+        out["time"] = float(np.median(times))
+        out["times"] = times
+    if all("rss_mb" in r for r in runs):
+        out["rss_mb"] = max(r["rss_mb"] for r in runs)
+    return out
+
+
 def run_isolated(fn, *args):
     """fn(*args) in a fresh process (peak RSS of that run alone)."""
     ctx = mp.get_context("spawn")
@@ -253,6 +267,10 @@ def main(argv=None):
     ap.add_argument("--skip-colmap", action="store_true")
     ap.add_argument("--replot", action="store_true", help="only redraw scale.png from scale.md")
     ap.add_argument("--keep", action="store_true", help="keep the databases and models (printed folder)")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs of each program per size, alternated (stratview, COLMAP, stratview, …); "
+                         "the table gives the median times and the ratio of the medians — this machine's "
+                         "CPU speed varies by ±25 %% between runs of seconds")
     args = ap.parse_args(argv)
     if args.replot:
         return replot(args.out)
@@ -272,8 +290,12 @@ def measure(args, work):
     for n in args.sizes:
         db = work / f"loop_{n}.db"
         pairs, npts = write_database(db, n)
-        s = run_isolated(run_stratview, str(db), str(work / f"sv_{n}"))
-        c = {} if args.skip_colmap else run_isolated(run_colmap, str(db), str(work / f"colmap_{n}"))
+        runs_s, runs_c = [], []
+        for k in range(max(1, args.repeat)):
+            runs_s.append(run_isolated(run_stratview, str(db), str(work / f"sv_{n}_{k}")))
+            if not args.skip_colmap:
+                runs_c.append(run_isolated(run_colmap, str(db), str(work / f"colmap_{n}_{k}")))
+        s, c = median_run(runs_s), median_run(runs_c)
         for r in (s, c):
             if "centres" in r:
                 r["centre_err"] = centre_error(r.pop("centres"), n)
@@ -286,7 +308,9 @@ def write_tables(args, rows):
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     lines = ["# Speed and scale (benchmarks/scale.py)", "",
-             "Synthetic databases: arcs (6° yaw steps) below 60 views, closed loops above (see the script's docstring); one run each on this machine, each",
+             "Synthetic databases: arcs (6° yaw steps) below 60 views, closed loops above (see the script's docstring); "
+             + (f"{args.repeat} alternated runs of each program per size (median times; each run's time in the notes)"
+                if args.repeat > 1 else "one run each") + " on this machine, each",
              "program in its own process. Focal error against the true f = 1000 px; centre error: RMS distance of the",
              "camera centres from the true ones after the best similarity, in % of the true centres' RMS spread.", "",
              "| views | pairs | points | stratview s | COLMAP s | ratio | stratview RSS MB | COLMAP RSS MB | registered (sv / COLMAP) | focal err % (sv / COLMAP) | centre err % (sv / COLMAP) | stratview status |",
@@ -298,6 +322,11 @@ def write_tables(args, rows):
                      f"{s['rss_mb']:.0f} | {c.get('rss_mb', float('nan')):.0f} | {s.get('registered', 0)} / {c.get('registered', 0)} | "
                      f"{fe(s):.3f} / {fe(c):.3f} | {s.get('centre_err', float('nan')):.3f} / {c.get('centre_err', float('nan')):.3f} | "
                      f"{s.get('status', s.get('error'))} |")
+    if args.repeat > 1:
+        lines.append("")
+        for n, pairs, npts, s, c in rows:
+            lines.append(f"- {n} views: stratview " + ", ".join(f"{t:.1f}" for t in s.get("times", []))
+                         + " s; COLMAP " + ", ".join(f"{t:.1f}" for t in c.get("times", [])) + " s")
     (out / "scale.md").write_text("\n".join(lines) + "\n")
     plot(out, [r[0] for r in rows], [r[3]["time"] for r in rows],
          None if args.skip_colmap else [r[4]["time"] for r in rows])
