@@ -397,6 +397,7 @@ void BindProjective(py::module_& m) {
       .def_readwrite("bundle_adjust_each_view", &IncrementalOptions::bundle_adjust_each_view)
       .def_readwrite("max_iterations", &IncrementalOptions::max_iterations)
       .def_readwrite("outlier_threshold", &IncrementalOptions::outlier_threshold)
+      .def_readwrite("final_huber_loss", &IncrementalOptions::final_huber_loss)
       .def_readwrite("local_ba_views", &IncrementalOptions::local_ba_views)
       .def_readwrite("local_ba_iterations", &IncrementalOptions::local_ba_iterations)
       .def_readwrite("global_ba_ratio", &IncrementalOptions::global_ba_ratio)

@@ -309,6 +309,7 @@ class IncrementalOptions:
     Options of reconstruct_projective (defaults from C++).
     """
     bundle_adjust_each_view: bool
+    final_huber_loss: bool
     def __init__(self) -> None:
         ...
     @property

@@ -145,7 +145,8 @@ class IncrementalMapper {
   std::vector<std::vector<size_t>> view_obs_, track_;
   ProjectiveReconstruction r_;
   int registered_at_last_global_ = 0;
-  int next_upgrade_ = 0;  // registered views at which TryUpgrade is next called
+  int next_upgrade_ = 0;     // registered views at which TryUpgrade is next called
+  bool end_of_run_ = false;  // the global adjustments after the last registration
 };
 
 void IncrementalMapper::InitialPair() {
@@ -372,7 +373,7 @@ int IncrementalMapper::AdjustOnce(const std::vector<int>& free_views,
   BundleAdjustmentOptions bo;
   bo.max_iterations = iterations;
   bo.function_tolerance = tolerance;
-  bo.huber_delta = 0.5 * o_.outlier_threshold;
+  bo.huber_delta = end_of_run_ && !o_.final_huber_loss ? 0.0 : 0.5 * o_.outlier_threshold;
   bo.fix_first_camera = global;
   for (size_t c = 0; c < cams.size(); ++c)
     if (!is_free[cam_of[c]]) bo.constant_cameras.push_back(static_cast<int>(c));
@@ -566,6 +567,7 @@ ProjectiveReconstruction IncrementalMapper::Run() {
   }
   ReportProgress(o_.progress, "projective: final adjustment", static_cast<int>(r_.order.size()),
                  n_);
+  end_of_run_ = true;
   AdjustGlobal(o_.function_tolerance, 4);
   if (o_.outlier_threshold > 0.0) {
     RetriangulateRejectedTracks();

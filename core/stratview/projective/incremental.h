@@ -106,6 +106,14 @@ struct IncrementalOptions {
   // are dropped as outliers (mismatches merged into tracks) and the adjustment is repeated;
   // the bundle adjustments then use a Huber loss of half this scale. 0: no rejection.
   double outlier_threshold = 0.0;
+  // The global adjustments after the last registration (their observations passed the outlier
+  // test already) with the Huber loss too; false (default): plain least squares, as COLMAP's
+  // mapper. With the Huber loss the observations between its scale and the threshold make
+  // Levenberg–Marquardt creep: entry-P10's two end-of-run adjustments took 15 (the cap) and 13
+  // iterations for the last 0.14 % of the cost, without it 6 and 5 (1.3 + 1.1 s → 0.5 + 0.4 s);
+  // focal error 0.032 → 0.028 %, castle-P30 0.090 → 0.084 %, benchmarks/scale.py's 10 / 30
+  // views 0.152 % both / 0.038 → 0.039 %.
+  bool final_huber_loss = false;
   StratumHooks stratum;  // inactive by default (projective throughout)
   void Check() const;
 };

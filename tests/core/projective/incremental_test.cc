@@ -71,21 +71,25 @@ TEST(ReconstructProjective, DropsMismatchedObservationsAsOutliers) {
     t.obs[k].x += d * Eigen::Vector2d(std::cos(a), std::sin(a));
     corrupted[k] = true;
   }
-  IncrementalOptions o;
-  o.outlier_threshold = 3.0;
-  const ProjectiveReconstruction r = ReconstructProjective(6, t.obs, o);
-  ASSERT_EQ(r.status, "ok");
-  int caught = 0, false_alarms = 0;
-  for (size_t k = 0; k < t.obs.size(); ++k) {
-    const bool used = r.inlier[k] && r.triangulated[t.obs[k].point];
-    if (corrupted[k] && !used) ++caught;
-    if (!corrupted[k] && !used) ++false_alarms;
+  // The end-of-run adjustments by plain least squares (the default) and with the Huber loss.
+  for (const bool huber : {false, true}) {
+    IncrementalOptions o;
+    o.outlier_threshold = 3.0;
+    o.final_huber_loss = huber;
+    const ProjectiveReconstruction r = ReconstructProjective(6, t.obs, o);
+    ASSERT_EQ(r.status, "ok");
+    int caught = 0, false_alarms = 0;
+    for (size_t k = 0; k < t.obs.size(); ++k) {
+      const bool used = r.inlier[k] && r.triangulated[t.obs[k].point];
+      if (corrupted[k] && !used) ++caught;
+      if (!corrupted[k] && !used) ++false_alarms;
+    }
+    int n_corrupted = 0;
+    for (bool c : corrupted) n_corrupted += c ? 1 : 0;
+    EXPECT_EQ(caught, n_corrupted) << "false alarms " << false_alarms << " of " << t.obs.size();
+    EXPECT_LE(false_alarms, static_cast<int>(t.obs.size()) / 100);
+    EXPECT_LT(r.rms, 0.8) << huber;  // ≈ 1.2 σ over the inliers
   }
-  int n_corrupted = 0;
-  for (bool c : corrupted) n_corrupted += c ? 1 : 0;
-  EXPECT_EQ(caught, n_corrupted) << "false alarms " << false_alarms << " of " << t.obs.size();
-  EXPECT_LE(false_alarms, static_cast<int>(t.obs.size()) / 100);
-  EXPECT_LT(r.rms, 0.8);  // ≈ 1.2 σ over the inliers
 }
 
 TEST(ReconstructProjective, ReportsViewsThatCannotBeRegistered) {
