@@ -85,9 +85,10 @@ struct IncrementalOptions {
   // determined calibration make Levenberg–Marquardt creep along a valley — entry-P10's metric
   // global adjustments at 8 and 10 views lowered the cost by 2–3·10⁻⁴ per iteration for 13 of
   // their 15 — and the adjustments that follow refine what a looser stop leaves. 10⁻⁴ instead
-  // of 10⁻⁶ while growing: benchmarks/scale.py 10 / 30 views 2.3 → 1.2 s and 7.5 → 4.9 s (focal
-  // error 0.102 → 0.106 % and 0.028 → 0.026 %), entry-P10 focal error 0.032 % both, castle-P30
-  // BA work −27 % (iterations × observations), 70.6 → 63.1 s, focal error 0.079 → 0.090 %.
+  // of 10⁻⁶ while growing (medians of alternated runs): benchmarks/scale.py 10 / 30 views 1.66 →
+  // 1.37 s and 6.04 → 4.66 s (focal error 0.148 → 0.152 % and 0.041 → 0.038 %), entry-P10 focal
+  // error 0.032 % both, castle-P30 BA work −27 % (iterations × observations), 70.6 → 63.1 s
+  // (one run each), focal error 0.079 → 0.090 %.
   double growth_function_tolerance = 1e-4;
   double function_tolerance = 1e-6;
   double final_function_tolerance = 1e-9;
