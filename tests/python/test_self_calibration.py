@@ -1,3 +1,5 @@
+import pathlib
+
 import numpy as np
 import pytest
 
@@ -641,3 +643,21 @@ def test_a_self_calibrated_plane_leaves_an_orbit_critical():
     o.plane_at_infinity_self_calibrated = True
     c = sv.self_calibrate(Ps, Xp, cam, pt, xy, o)
     assert c.status == "critical" and c.critical_motion == "orbital (turntable) motion" and c.unobservable
+
+
+def test_upgrade_is_quiet_when_a_hypothesis_cannot_be_evaluated(capfd):
+    """The self-calibration benchmark's σ = 0.5 scene of seed 2012: one metric hypothesis stops
+    because a residual cannot be evaluated — Ceres logs that as a glog ERROR, which the ladder
+    handles and reports itself; nothing may reach stderr (quiet by default)."""
+    import sys
+
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "benchmarks"))
+    import self_calibration_benchmark as bench
+
+    t = bench.make_trial(2012, 10, 200, 0.5)
+    rec = sv.reconstruct_projective(10, *t["obs"])
+    capfd.readouterr()
+    res = sv.upgrade(rec.cameras, points=rec.points, observations=t["obs"])
+    assert res.status == "ok"
+    assert abs(res.A[0][0, 0] / t["A"][0, 0] - 1) < 0.01
+    assert capfd.readouterr().err == ""

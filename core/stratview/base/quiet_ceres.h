@@ -1,6 +1,9 @@
-// Scoped silencing of glog WARNINGs (Ceres reports recoverable Levenberg–Marquardt linear-solver
-// failures through glog; in gauge-deficient problems they are expected and harmless). The level
-// is restored on scope exit, exceptions included.
+// Scoped silencing of glog WARNINGs and ERRORs (Ceres reports recoverable Levenberg–Marquardt
+// linear-solver failures through glog — in gauge-deficient problems they are expected and
+// harmless — and a solve that stops because a residual cannot be evaluated, e.g. a metric
+// hypothesis that puts a point on a camera's principal plane, as an ERROR: every caller checks
+// the solve's result and reports such a failure itself). FATAL stays. The level is restored on
+// scope exit, exceptions included.
 #pragma once
 
 #include <glog/logging.h>
@@ -9,7 +12,7 @@ namespace stratview {
 
 class ScopedQuietCeresLog {
  public:
-  ScopedQuietCeresLog() : saved_(FLAGS_minloglevel) { FLAGS_minloglevel = 2; }
+  ScopedQuietCeresLog() : saved_(FLAGS_minloglevel) { FLAGS_minloglevel = 3; }
   ~ScopedQuietCeresLog() { FLAGS_minloglevel = saved_; }
   ScopedQuietCeresLog(const ScopedQuietCeresLog&) = delete;
   ScopedQuietCeresLog& operator=(const ScopedQuietCeresLog&) = delete;
