@@ -46,24 +46,22 @@ std::vector<int> DepthSigns(const Matrix34dList& Ps, const Vector4dList& X,
   return depth;
 }
 
-}  // namespace
-
-ChiralitySigns SolveChiralitySigns(const Matrix34dList& Ps, const Vector4dList& X,
-                                   const std::vector<Observation>& observations) {
-  CheckInput(Ps, X, observations);
-  const std::vector<int> depth = DepthSigns(Ps, X, observations);
+// The signs from the observations' depth signs (SolveChiralitySigns).
+ChiralitySigns SignsFromDepths(size_t num_cameras, size_t num_points,
+                               const std::vector<Observation>& observations,
+                               const std::vector<int>& depth) {
   ChiralitySigns s;
-  s.camera.assign(Ps.size(), 0);
-  s.point.assign(X.size(), 0);
+  s.camera.assign(num_cameras, 0);
+  s.point.assign(num_points, 0);
   // Breadth-first over the camera–point graph from each unsigned camera (exact for a consistent
   // reconstruction), then alternating majority votes (mismatches propagated by the search are
   // outvoted).
-  std::vector<std::vector<size_t>> of_camera(Ps.size()), of_point(X.size());
+  std::vector<std::vector<size_t>> of_camera(num_cameras), of_point(num_points);
   for (size_t k = 0; k < observations.size(); ++k) {
     of_camera[observations[k].camera].push_back(k);
     of_point[observations[k].point].push_back(k);
   }
-  for (size_t start = 0; start < Ps.size(); ++start) {
+  for (size_t start = 0; start < num_cameras; ++start) {
     if (s.camera[start] != 0) continue;
     s.camera[start] = 1;
     std::vector<int> queue = {static_cast<int>(start)};  // cameras ≥ 0, points −1 − j
@@ -87,18 +85,18 @@ ChiralitySigns SolveChiralitySigns(const Matrix34dList& Ps, const Vector4dList& 
   std::vector<long> vote;
   for (int pass = 0; pass < 20; ++pass) {
     bool changed = false;
-    vote.assign(X.size(), 0);
+    vote.assign(num_points, 0);
     for (size_t k = 0; k < observations.size(); ++k)
       vote[observations[k].point] += s.camera[observations[k].camera] * depth[k];
-    for (size_t j = 0; j < X.size(); ++j) {
+    for (size_t j = 0; j < num_points; ++j) {
       const int t = vote[j] > 0 ? 1 : (vote[j] < 0 ? -1 : (s.point[j] != 0 ? s.point[j] : 1));
       changed |= t != s.point[j];
       s.point[j] = t;
     }
-    vote.assign(Ps.size(), 0);
+    vote.assign(num_cameras, 0);
     for (size_t k = 0; k < observations.size(); ++k)
       vote[observations[k].camera] += s.point[observations[k].point] * depth[k];
-    for (size_t i = 0; i < Ps.size(); ++i) {
+    for (size_t i = 0; i < num_cameras; ++i) {
       const int t = vote[i] > 0 ? 1 : (vote[i] < 0 ? -1 : s.camera[i]);
       changed |= t != s.camera[i];
       s.camera[i] = t;
@@ -109,9 +107,9 @@ ChiralitySigns SolveChiralitySigns(const Matrix34dList& Ps, const Vector4dList& 
     for (int& c : s.camera) c = -c;
     for (int& t : s.point) t = -t;
   }
-  std::vector<char> seen(X.size(), 0);
+  std::vector<char> seen(num_points, 0);
   for (const auto& o : observations) seen[o.point] = 1;
-  for (size_t j = 0; j < X.size(); ++j)
+  for (size_t j = 0; j < num_points; ++j)
     if (!seen[j]) s.point[j] = 0;
   long good = 0;
   for (size_t k = 0; k < observations.size(); ++k)
@@ -122,12 +120,21 @@ ChiralitySigns SolveChiralitySigns(const Matrix34dList& Ps, const Vector4dList& 
   return s;
 }
 
+}  // namespace
+
+ChiralitySigns SolveChiralitySigns(const Matrix34dList& Ps, const Vector4dList& X,
+                                   const std::vector<Observation>& observations) {
+  CheckInput(Ps, X, observations);
+  return SignsFromDepths(Ps.size(), X.size(), observations, DepthSigns(Ps, X, observations));
+}
+
 QuasiAffineCheck CheckQuasiAffine(const Matrix34dList& Ps, const Vector4dList& X,
                                   const std::vector<Observation>& observations,
                                   const Eigen::Vector4d& plane) {
   STRATVIEW_CHECK(plane.allFinite() && plane.norm() > 0.0, "the plane must be finite and non-zero");
-  const ChiralitySigns s = SolveChiralitySigns(Ps, X, observations);
+  CheckInput(Ps, X, observations);
   const std::vector<int> depth = DepthSigns(Ps, X, observations);
+  const ChiralitySigns s = SignsFromDepths(Ps.size(), X.size(), observations, depth);
   // Points with an inconsistent observation are left out.
   std::vector<char> use(X.size(), 0);
   for (size_t j = 0; j < X.size(); ++j) use[j] = s.point[j] != 0;
