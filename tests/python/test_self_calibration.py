@@ -228,7 +228,7 @@ def test_metric_focal_uncertainty_matches_a_profile_of_the_cost():
 
 
 def test_upgrade_screened_search_matches_the_exhaustive_one():
-    """The default fast path (a few random modulus starts after the dual-quadric and focal-sweep
+    """The default fast path (no random modulus start after the dual-quadric and focal-sweep
     seeds; hypotheses screened, one refinement per distinct minimum) and the exhaustive settings
     give the same fit; the options are checked."""
     r = sv.Random(81)
@@ -236,7 +236,7 @@ def test_upgrade_screened_search_matches_the_exhaustive_one():
     A[0, 1] = 0.0
     A, G, P, Q, X, Xq, obs = distorted_scene(81, n=7, npts=80, A=A, sigma=0.5)
     fast = sv.upgrade(Q, points=Xq, observations=obs)
-    full = sv.upgrade(Q, points=Xq, observations=obs, verified_modulus_starts=0, hypotheses_refined=0)
+    full = sv.upgrade(Q, points=Xq, observations=obs, verified_modulus_starts=1000, hypotheses_refined=0)
     assert fast.status == full.status == "ok", fast.report()
     assert abs(fast.metric_rms - full.metric_rms) <= 1e-4 * full.metric_rms
     assert abs(fast.A[0][0, 0] - full.A[0][0, 0]) <= 1e-4 * full.A[0][0, 0]

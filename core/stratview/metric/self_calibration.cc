@@ -339,7 +339,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       PlaneAtInfinityOptions mo = options.modulus;
       if (daq) mo.initial_planes.push_back(daq->plane_at_infinity);
       for (const FocalCandidate& fc : sweep) mo.initial_planes.push_back(fc.plane.plane);
-      if (have_obs && options.verified_modulus_starts > 0)
+      if (have_obs)
         mo.min_starts_noisy = std::min(mo.min_starts_noisy, options.verified_modulus_starts);
       if (have_obs && daq && options.modulus_give_up_starts > 0 && mo.max_starts_without_plane == 0)
         mo.max_starts_without_plane = options.modulus_give_up_starts;

@@ -48,11 +48,12 @@ struct SelfCalibrationOptions {
   PlaneAtInfinityOptions modulus;
   // With observations (metric BA verifies every candidate plane): the modulus search starts from
   // the dual quadric's plane and the focal sweep's planes, then stops after this many random
-  // starts (its min_starts_noisy, if smaller; 0: modulus.min_starts_noisy) once one gave a
-  // positive definite K: the seeded planes are the candidates metric BA picks, a long random
-  // search adds none (benchmarks/results/defaults.md). Without observations the exact
-  // gates decide and the search runs as `modulus` says.
-  int verified_modulus_starts = 8;
+  // starts (its min_starts_noisy, if smaller) once one gave a positive definite K — 0: none once
+  // a seeded plane did (random starts only when none of them did); modulus.min_starts_noisy or
+  // more: the exhaustive search. The seeded planes are the candidates metric BA picks, random
+  // starts add none (benchmarks/results/defaults.md). Without observations the exact gates
+  // decide and the search runs as `modulus` says.
+  int verified_modulus_starts = 0;
   // With observations and the dual quadric's plane (a hypothesis metric BA verifies whatever the
   // modulus search finds): the search gives up after this many random starts when none reached an
   // admissible plane (its max_starts_without_plane; 0: modulus.num_starts). On real sequences

@@ -119,7 +119,7 @@ void PlaneAtInfinityOptions::Check() const {
   STRATVIEW_CHECK(num_starts > 0, "num_starts must be positive");
   STRATVIEW_CHECK(stop_after_solutions > 0, "stop_after_solutions must be positive");
   CheckPositive(accept_residual, "accept_residual");
-  STRATVIEW_CHECK(min_starts_noisy > 0, "min_starts_noisy must be positive");
+  STRATVIEW_CHECK(min_starts_noisy >= 0, "min_starts_noisy must be ≥ 0");
   STRATVIEW_CHECK(max_starts_without_plane >= 0, "max_starts_without_plane must be ≥ 0");
   STRATVIEW_CHECK(max_candidates > 0, "max_candidates must be positive");
   STRATVIEW_CHECK(max_search_views == 0 || max_search_views >= 3,

@@ -36,6 +36,7 @@ struct PlaneAtInfinityOptions {
   // accept_residual, or, when no plane found reaches accept_residual (noisy data), once
   // min_starts_noisy random starts (after the initial planes) have been tried and at least one
   // gave a positive definite K — the local minima found are kept; otherwise go on to num_starts.
+  // 0: no random start once an initial plane gave a positive definite K.
   int stop_after_solutions = 2;
   int min_starts_noisy = 1000;
   // Random starts after which the search gives up when none has reached an admissible plane (a

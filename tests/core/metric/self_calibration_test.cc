@@ -337,7 +337,7 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
   EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, o), std::invalid_argument);
 }
 
-// The fast path (seeded modulus search stopped after a few random starts, hypotheses screened
+// The fast path (seeded modulus search without random starts, hypotheses screened
 // on a subset and refined once per distinct minimum) against the exhaustive one (1000 random
 // starts, every hypothesis adjusted to convergence on all tracks): the same fit.
 TEST(SelfCalibrate, ScreenedHypothesesReachTheFitOfTheExhaustiveSearch) {
@@ -346,8 +346,8 @@ TEST(SelfCalibrate, ScreenedHypothesesReachTheFitOfTheExhaustiveSearch) {
     const auto [A, s] = EightViews(rng, 900, 120, 0.5);
     SelfCalibrationOptions fast;
     SelfCalibrationOptions full;
-    full.verified_modulus_starts = 0;
     full.modulus.num_starts = full.modulus.min_starts_noisy = testing::Trials(1000, 200);
+    full.verified_modulus_starts = full.modulus.min_starts_noisy;
     full.hypotheses_refined = 0;
     const SelfCalibrationResult a = SelfCalibrate(s.projective, s.Xp, s.obs, fast);
     const SelfCalibrationResult b = SelfCalibrate(s.projective, s.Xp, s.obs, full);
