@@ -116,8 +116,9 @@ typedef struct sv_upgrade_options {
   double max_metric_rms_ratio; /* metric RMS ≤ ratio · projective RMS + 1e-3 px (default 1.5) */
   /* The search's budget (C++ SelfCalibrationOptions, same names and defaults): random modulus
    * starts after the seeded ones once a start verified by metric BA gave a positive definite K
-   * (0: none once a seeded one did); hypotheses adjusted to convergence after screening (2; 0: all of them, unscreened);
-   * screening LM iterations (10) on at most screen_points_per_view tracks per view (20). */
+   * (0: none once a seeded one did); hypotheses adjusted to convergence after screening (2; 0: all
+   * of them, unscreened); screening LM iterations (10) on at most screen_points_per_view tracks per
+   * view (20). */
   int verified_modulus_starts;
   int hypotheses_refined;
   int screen_iterations;
