@@ -417,6 +417,13 @@ MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBu
   std::vector<double> e;
   for (const auto& o : p->obs)
     e.push_back(((cameras[o.camera] * p->X3[o.point].homogeneous()).hnormalized() - o.x).norm());
+  // A start with every observation within the threshold (clean data, a close start — the
+  // screened hypothesis carried to every track): plain least squares, which is the answer when
+  // every observation ends within the threshold too — the robust fit and its least-squares
+  // polish would drop nothing (10-view benchmark trials, σ 0.5 px: the two adjustments were a
+  // sixth of the upgrade's time). Otherwise the robust fit goes on from there.
+  const bool clean =
+      !e.empty() && std::all_of(e.begin(), e.end(), [&](double d) { return d <= threshold; });
   const bool far = !e.empty() && !(Median(std::move(e)) <= threshold);
   MetricBundleOptions robust = bo;
   robust.huber_delta = 0.5 * threshold;
@@ -439,12 +446,16 @@ MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBu
     return worst;  // beyond the Huber scale: the robust optimum is not the least-squares one
   };
   {
-    std::optional<MetricBundleResult> b = adjust(cameras, p->X3, far ? bo : robust);
+    std::optional<MetricBundleResult> b = adjust(cameras, p->X3, far || clean ? bo : robust);
     if (!b) return {std::nullopt, failure};
     r = *std::move(b);
     initial_rms = r.initial_rms, iterations = r.iterations;
   }
-  if (far && errors(r) > robust.huber_delta) {
+  if (clean && errors(r) <= threshold) {
+    NormalizeDepthSign(&r, p->obs);
+    return {std::move(r), {}};
+  }
+  if ((far || clean) && errors(r) > robust.huber_delta) {
     robust.initial_distortion = r.distortion;
     std::optional<MetricBundleResult> b = adjust(r.Cameras(), r.points, robust);
     if (!b) return {std::nullopt, failure};

@@ -119,9 +119,9 @@ class IncrementalMapper {
     return ReprojectionError(r_.cameras[obs_[k].camera], r_.points[obs_[k].point], obs_[k].x);
   }
   void InitialPair();
-  void Triangulate(const std::vector<int>& points);
+  int Triangulate(const std::vector<int>& points);  // the tracks newly triangulated
   void TriangulateSeenBy(int v);
-  void TriangulateAll();
+  int TriangulateAll();
   bool Register(int v, std::string* why);
   // Bundle adjustment of the given cameras (free) and points; every other registered camera
   // observing the points is held fixed (none: the first registered camera is). Then outliers
@@ -129,9 +129,10 @@ class IncrementalMapper {
   // number dropped.
   int AdjustOnce(const std::vector<int>& free_views, const std::vector<int>& points, int iterations,
                  double tolerance);
-  void AdjustGlobal(double tolerance, int rounds);
+  // Returns the observations its last round dropped.
+  int AdjustGlobal(double tolerance, int rounds);
   void AdjustLocal(int v);
-  void RetriangulateRejectedTracks();
+  int RetriangulateRejectedTracks();  // the tracks triangulated again
   int Readmit();
   // StratumHooks: the upgrade of the registered set to a metric frame (true when it happened).
   bool TryUpgrade();
@@ -243,9 +244,10 @@ void IncrementalMapper::InitialPair() {
   r_.order = {best_i, best_j};
 }
 
-void IncrementalMapper::Triangulate(const std::vector<int>& points) {
+int IncrementalMapper::Triangulate(const std::vector<int>& points) {
   Matrix34dList Ps;
   Vector3dList xs;
+  int added = 0;
   for (int p : points) {
     if (r_.triangulated[p]) continue;
     Ps.clear(), xs.clear();
@@ -258,7 +260,9 @@ void IncrementalMapper::Triangulate(const std::vector<int>& points) {
       continue;  // e.g. along the baseline: retried later
     r_.points[p] = *X;
     r_.triangulated[p] = true;
+    ++added;
   }
+  return added;
 }
 
 void IncrementalMapper::TriangulateSeenBy(int v) {
@@ -268,10 +272,10 @@ void IncrementalMapper::TriangulateSeenBy(int v) {
   Triangulate(pts);
 }
 
-void IncrementalMapper::TriangulateAll() {
+int IncrementalMapper::TriangulateAll() {
   std::vector<int> pts(num_points_);
   for (int p = 0; p < num_points_; ++p) pts[p] = p;
-  Triangulate(pts);
+  return Triangulate(pts);
 }
 
 bool IncrementalMapper::Register(int v, std::string* why) {
@@ -407,17 +411,20 @@ double IncrementalMapper::InlierRms() const {
   return m ? std::sqrt(s / m) : 0.0;
 }
 
-void IncrementalMapper::AdjustGlobal(double tolerance, int rounds) {
+int IncrementalMapper::AdjustGlobal(double tolerance, int rounds) {
   std::vector<int> pts(num_points_);
   for (int p = 0; p < num_points_; ++p) pts[p] = p;
   // Another round only while a round drops more than 0.1 % of the observations it adjusted.
+  int dropped = 0;
   for (int round = 0; round < rounds; ++round) {
     int used = 0;
     for (size_t k = 0; k < obs_.size(); ++k) used += Usable(k) ? 1 : 0;
-    if (AdjustOnce(r_.order, pts, o_.max_iterations, tolerance) <= used / 1000) break;
+    dropped = AdjustOnce(r_.order, pts, o_.max_iterations, tolerance);
+    if (dropped <= used / 1000) break;
   }
   if (o_.outlier_threshold > 0.0) r_.rms = InlierRms();  // over the inliers, without the Huber loss
   registered_at_last_global_ = static_cast<int>(r_.order.size());
+  return dropped;
 }
 
 void IncrementalMapper::AdjustLocal(int v) {
@@ -480,7 +487,8 @@ bool IncrementalMapper::TryUpgrade() {
   return true;
 }
 
-void IncrementalMapper::RetriangulateRejectedTracks() {
+int IncrementalMapper::RetriangulateRejectedTracks() {
+  int again = 0;
   // Tracks with rejections may have been captured by the mismatch itself: re-triangulate them
   // robustly (the two-view triangulation, over all pairs of the track's registered views, that
   // most observations agree with) and reset their inlier flags.
@@ -513,7 +521,9 @@ void IncrementalMapper::RetriangulateRejectedTracks() {
           ReprojectionError(r_.cameras[obs_[k].camera], best_X, obs_[k].x) <= o_.outlier_threshold;
     r_.points[p] = best_X;
     r_.triangulated[p] = true;
+    ++again;
   }
+  return again;
 }
 
 int IncrementalMapper::Readmit() {
@@ -568,14 +578,21 @@ ProjectiveReconstruction IncrementalMapper::Run() {
   ReportProgress(o_.progress, "projective: final adjustment", static_cast<int>(r_.order.size()),
                  n_);
   end_of_run_ = true;
-  AdjustGlobal(o_.function_tolerance, 4);
+  // Without outlier handling a projective frame goes straight to the tight final round (from the
+  // same start it reaches at least what this one would).
+  int changed = o_.outlier_threshold > 0.0 || metric() ? AdjustGlobal(o_.function_tolerance, 4) : 0;
   if (o_.outlier_threshold > 0.0) {
-    RetriangulateRejectedTracks();
-    Readmit();
-    TriangulateAll();  // tracks that lost support
-    AdjustGlobal(o_.function_tolerance, 2);
-    Readmit();
-    TriangulateAll();
+    changed += RetriangulateRejectedTracks();
+    changed += Readmit();
+    changed += TriangulateAll();  // tracks that lost support
+    // The same adjustment again only if something changed since the last one: restarted from its
+    // own optimum it only spends an iteration (the benchmark's clean 10-view trials: 4 ms of the
+    // 50 ms projective stage).
+    if (changed > 0) {
+      AdjustGlobal(o_.function_tolerance, 2);
+      Readmit();
+      TriangulateAll();
+    }
   }
   // A metric frame is adjusted once more by the ladder that follows (with its camera model):
   // the tight final round is for the projective fit only.
