@@ -133,6 +133,9 @@ typedef struct sv_upgrade_options {
    * gives up when none reached an admissible plane (64; 0: modulus_num_starts). Added last: a
    * struct_size ending before it keeps the default. */
   int modulus_give_up_starts;
+  /* The ladder skips the principal-point-at-prior rung when its Gauss–Newton predicted cost
+   * cannot pass the gate or win by BIC (1; 0: fit it). Added last, like the field above. */
+  int predict_rungs;
 } sv_upgrade_options;
 
 SV_API void sv_upgrade_options_init(sv_upgrade_options *options);

@@ -1408,6 +1408,7 @@ class SelfCalibrationOptions:
     metric_refine: bool
     model_ladder: bool
     modulus: PlaneAtInfinityOptions
+    predict_rungs: bool
     projective_refine: bool
     def __init__(self) -> None:
         ...

@@ -251,7 +251,7 @@ static void test_upgrade(void) {
   CHECK(sv_upgrade_result_focal_uncertainty(res) < 1e-9); /* exact data: −1 or ≈ 0 */
   sv_upgrade_result_destroy(res);
   CHECK(o.hypotheses_refined == 2 && o.screen_iterations == 10 && o.screen_points_per_view == 20 &&
-        o.verified_modulus_starts == 0);
+        o.verified_modulus_starts == 0 && o.predict_rungs == 1);
   {
     /* Noisy observations (±0.3 px), then the slow search (every hypothesis to convergence,
      * the modulus search's own stopping rule): the same f within its 1σ, now positive. */
@@ -273,10 +273,12 @@ static void test_upgrade(void) {
     sv_upgrade_result_destroy(res);
     o.hypotheses_refined = 0;
     o.verified_modulus_starts = 1000;
+    o.predict_rungs = 0;
     CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_OK);
     CHECK(fabs(f_fast - f_full) < u * f_full);
     o.hypotheses_refined = 2;
     o.verified_modulus_starts = 0;
+    o.predict_rungs = 1;
     o.screen_iterations = 0; /* must be positive */
     CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_ERROR_INVALID_ARGUMENT);
     CHECK(strstr(sv_context_last_error(ctx), "screen_iterations") != NULL);

@@ -248,6 +248,32 @@ def test_upgrade_screened_search_matches_the_exhaustive_one():
             sv.upgrade(Q, points=Xq, observations=obs, **bad)
 
 
+@pytest.mark.parametrize("offset", [(30.0, -20.0), (0.0, 0.0)])
+def test_ladder_prediction_skips_only_rungs_it_rules_out(offset):
+    """predict_rungs: a principal-point prior 36 px off the truth is ruled out by the Gauss–Newton
+    prediction (reported, within 5 % of the fitted rung's RMS) and every result is as with the rung
+    fitted; a prior at the truth is fitted and chosen either way."""
+    r = sv.Random(91)
+    A = r.intrinsics()
+    A[0, 1] = 0.0
+    A[1, 1] = A[0, 0]
+    A, G, P, Q, X, Xq, obs = distorted_scene(91, n=8, npts=120, A=A, sigma=0.5)
+    prior = [A[:2, 2] + np.array(offset)]
+    fast = sv.upgrade(Q, points=Xq, observations=obs, principal_points=prior)
+    full = sv.upgrade(Q, points=Xq, observations=obs, principal_points=prior, predict_rungs=False)
+    assert fast.status == full.status == "ok", fast.report()
+    assert fast.model_chosen == full.model_chosen
+    assert rel(fast.A[0], full.A[0]) < 1e-9 and fast.focal_uncertainty == pytest.approx(full.focal_uncertainty, rel=1e-9)
+    values = lambda res: next(dict(st.values) for st in res.stages if st.name == "camera model")
+    fitted = values(full)["principal point at prior rms"]
+    if offset == (0.0, 0.0):
+        assert fast.model_chosen == "principal point at prior", fast.report()
+        assert "principal point at prior rms (predicted)" not in values(fast)
+    else:
+        assert values(fast)["principal point at prior rms (predicted)"] == pytest.approx(fitted, rel=0.05)
+        assert "principal point at prior: not fitted (Gauss–Newton prediction" in fast.report()
+
+
 def test_modulus_search_gives_up_without_an_admissible_plane():
     """PlaneAtInfinityOptions.max_starts_without_plane: where no minimum qualifies (a different A
     per view), the search stops after that many random starts and says so; upgrade's

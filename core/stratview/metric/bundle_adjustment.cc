@@ -13,6 +13,7 @@
 #include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
 #include "stratview/camera/distortion.h"
+#include "stratview/metric/model_ladder.h"
 #include "stratview/metric/reprojection_costs.h"
 
 namespace stratview {
@@ -275,26 +276,37 @@ namespace {
 constexpr int kDenseFocalUncertaintyColumns = 1000;
 }  // namespace
 
-double MetricFocalUncertainty(const MetricBundleResult& fit,
-                              const std::vector<Observation>& observations,
-                              const MetricBundleOptions& options) {
+namespace ladder_internal {
+
+std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
+    const MetricBundleResult& fit, const std::vector<Observation>& observations,
+    const MetricBundleOptions& options) {
   STRATVIEW_CHECK(fit.distortion.size() == fit.A.size() && fit.R.size() == fit.A.size() &&
                       fit.t.size() == fit.A.size(),
                   "the fit must come from BundleAdjustMetric (one A, R, t, distortion per view)");
-  if (!options.refine_focal) return -1.0;
   MetricBundleOptions o = options;
   o.initial_distortion = fit.distortion;
   const Matrix34dList cameras = fit.Cameras();
   CheckMetricInput(cameras, fit.points, observations, o);
   const std::string defect = MetricStartDefect(cameras, fit.points);
   STRATVIEW_CHECK(defect.empty(), defect);
+  IntrinsicsUncertainty u;
+  // The refined coordinates of (f, aspect, cx, cy, skew), as BuildMetricProblem holds the others:
+  // they are the tangent coordinates of the intrinsics block, in this order.
+  const bool held[5] = {!o.refine_focal, o.square_pixels || !o.refine_aspect,
+                        !o.refine_principal_point, !o.refine_principal_point,
+                        !o.refine_skew || o.zero_skew};
+  for (int c = 0; c < 5; ++c)
+    if (!held[c]) u.coords.push_back(c);
+  if (u.coords.empty()) return std::nullopt;
   MetricProblemState state;
   BuildMetricProblem(cameras, fit.points, observations, o, &state);
   ceres::Problem& problem = state.problem;
-  // Columns: view 0's intrinsics block first (f is its first tangent coordinate: f is never held
-  // by the subset manifold here), the other camera-side blocks, then one 3-column block per
-  // point. Constant blocks are left out (they are not parameters).
+  // Columns: view 0's intrinsics block first (its tangent coordinates are u.coords), the other
+  // camera-side blocks, then one 3-column block per point. Constant blocks are left out (they are
+  // not parameters).
   double* const k0 = state.K[state.group[0]].data();
+  u.f = state.K[state.group[0]](0);
   std::vector<double*> blocks{k0};
   auto add = [&](double* b) {
     if (b != k0 && problem.HasParameterBlock(b) && !problem.IsParameterBlockConstant(b))
@@ -315,7 +327,7 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
   eo.parameter_blocks = blocks;
   double cost = 0.0;
   ceres::CRSMatrix J;
-  if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &J)) return -1.0;
+  if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &J)) return std::nullopt;
   // Information JᵀJ with the points eliminated: S = Hcc − Σ_p Hcp Hpp⁻¹ Hpc (the reduced camera
   // system of bundle adjustment). Each row touches one point (its 3 columns after camera_cols).
   const int nc = camera_cols;
@@ -355,52 +367,74 @@ double MetricFocalUncertainty(const MetricBundleResult& fit,
   }
   for (size_t p = 0; p < np; ++p) {
     const Eigen::LLT<Eigen::Matrix3d> llt(Hpp[p]);
-    if (llt.info() != Eigen::Success) return -1.0;  // a point the data do not determine
+    if (llt.info() != Eigen::Success) return std::nullopt;  // a point the data do not determine
     const auto& h = Hcp[p];
     for (const auto& [ci, hi] : h) {
       const Eigen::Vector3d w = llt.solve(hi.transpose());
       for (const auto& [cj, hj] : h) S(ci, cj) -= hj.dot(w);
     }
   }
-  // The scale gauge (left to the damping in the adjustment) is a null direction of S; f does not
-  // change along it, so its variance is that of the pseudo-inverse.
+  // The scale gauge (left to the damping in the adjustment) is a null direction of S; the
+  // intrinsics do not change along it, so their covariance is that of the pseudo-inverse.
   const Eigen::MatrixXd Ss = 0.5 * (S + S.transpose());
-  double var_f = 0.0;
+  const int m = static_cast<int>(u.coords.size());
+  u.inverse_information = Eigen::MatrixXd::Zero(m, m);
+  u.determined.assign(m, true);
   int null = 0;
   if (nc <= kDenseFocalUncertaintyColumns) {
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ss);
-    if (es.info() != Eigen::Success) return -1.0;
+    if (es.info() != Eigen::Success) return std::nullopt;
     const Eigen::VectorXd& ev = es.eigenvalues();
     const double top = ev.cwiseAbs().maxCoeff();
-    // One null direction (the scale) is expected; f's variance is meaningful only if f does not
-    // move along any of them (more means other parameters are not determined).
+    // One null direction (the scale) is expected; a coordinate is determined only if it does not
+    // move along any of them.
     for (int i = 0; i < nc; ++i) {
-      const double vf = es.eigenvectors()(0, i);
+      const Eigen::VectorXd vi = es.eigenvectors().col(i).head(m);
       if (ev(i) > 1e-12 * top) {
-        var_f += vf * vf / ev(i);
+        u.inverse_information += vi * vi.transpose() / ev(i);
       } else {
         ++null;
-        if (std::abs(vf) > 1e-6) return -1.0;
+        for (int a = 0; a < m; ++a)
+          if (std::abs(vi(a)) > 1e-6) u.determined[a] = false;
       }
     }
   } else {
-    // Large problems (the eigendecomposition is ~10 n³): e₀ᵀ x for any solution of S x = e₀ is
-    // e₀ᵀ S⁺ e₀ when e₀ is orthogonal to the null space — which the system's consistency tests
-    // (a residual of S x − e₀ means f moves along a null direction). Pivoted LDLᵀ, n³/3.
+    // Large problems (the eigendecomposition is ~10 n³): e_aᵀ x for any solution of S x = e_a is
+    // e_aᵀ S⁺ e_a when e_a is orthogonal to the null space — which the system's consistency tests
+    // (a residual of S x − e_a means the coordinate moves along a null direction). Pivoted LDLᵀ,
+    // n³/3.
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(Ss);
-    if (ldlt.info() != Eigen::Success) return -1.0;
+    if (ldlt.info() != Eigen::Success) return std::nullopt;
     const Eigen::VectorXd d = ldlt.vectorD();
     const double top = d.cwiseAbs().maxCoeff();
     for (int i = 0; i < nc; ++i) null += !(std::abs(d(i)) > 1e-12 * top);
-    const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(nc, 0);
-    const Eigen::VectorXd x = ldlt.solve(e0);
-    if (!x.allFinite() || !((Ss * x - e0).norm() <= 1e-6)) return -1.0;
-    var_f = x(0);
+    for (int a = 0; a < m; ++a) {
+      const Eigen::VectorXd e = Eigen::VectorXd::Unit(nc, a);
+      const Eigen::VectorXd x = ldlt.solve(e);
+      u.determined[a] = x.allFinite() && (Ss * x - e).norm() <= 1e-6;
+      if (u.determined[a]) u.inverse_information.col(a) = x.head(m);
+    }
+    u.inverse_information = 0.5 * (u.inverse_information + u.inverse_information.transpose());
   }
+  u.cost = cost;
   const double dof = static_cast<double>(J.num_rows) - (nc - null + 3.0 * np);
-  if (!(dof > 0.0) || !(var_f > 0.0)) return -1.0;
-  const double s2 = 2.0 * cost / dof;  // σ̂² of a pixel residual
-  return std::sqrt(s2 * var_f) / state.K[state.group[0]](0);
+  if (!(dof > 0.0)) return std::nullopt;
+  u.sigma2 = 2.0 * cost / dof;  // σ̂² of a pixel residual
+  return u;
+}
+
+}  // namespace ladder_internal
+
+double MetricFocalUncertainty(const MetricBundleResult& fit,
+                              const std::vector<Observation>& observations,
+                              const MetricBundleOptions& options) {
+  STRATVIEW_CHECK(fit.distortion.size() == fit.A.size() && fit.R.size() == fit.A.size() &&
+                      fit.t.size() == fit.A.size(),
+                  "the fit must come from BundleAdjustMetric (one A, R, t, distortion per view)");
+  if (!options.refine_focal) return -1.0;
+  const std::optional<ladder_internal::IntrinsicsUncertainty> u =
+      ladder_internal::MetricIntrinsicsUncertainty(fit, observations, options);
+  return u ? u->FocalSigma() : -1.0;
 }
 
 namespace {

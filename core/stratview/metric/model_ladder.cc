@@ -693,33 +693,6 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
   return fits;
 }
 
-// A start for a rung: the cameras (principal point moved to `pp` when given), points and
-// distortion of a previous fit.
-MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,
-                const std::optional<Eigen::Vector2d>& pp) {
-  MetricFit f;
-  f.problem = start.problem;
-  f.options = bo;
-  f.options.initial_distortion = start.ba.distortion;
-  f.rung = rung;
-  f.hypothesis = start.hypothesis;
-  Matrix34dList cams;
-  for (size_t i = 0; i < start.ba.R.size(); ++i) {
-    Eigen::Matrix3d A = start.ba.A[i];
-    if (pp) A(0, 2) = (*pp)(0), A(1, 2) = (*pp)(1);
-    cams.push_back(ComposeCamera(A, start.ba.R[i], start.ba.t[i]));
-  }
-  MetricBundleAttempt a = TryBundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);
-  if (!a.result) {
-    f.failure = std::move(a.failure);
-    return f;  // not valid
-  }
-  f.ba = *std::move(a.result);
-  NormalizeDepthSign(&f.ba, f.problem.obs);
-  f.valid = Rejection(f.ba, f.problem.obs).empty();
-  return f;
-}
-
 // The model ladder of the constant-intrinsics metric stage (see SelfCalibrationOptions).
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
                             const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
@@ -816,8 +789,34 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     if (st.bo.focal_prior > 0.0 && std::any_of(rungs.begin(), rungs.end(), [&](const MetricFit& r) {
           return r.ba.final_rms <= limit;
         })) {
-      skipped = "; " + st.name + ": not fitted (a rung without it was accepted)";
+      skipped += "; " + st.name + ": not fitted (a rung without it was accepted)";
       continue;
+    }
+    // The rung that holds the principal point at the prior, from a fit that refined it, once the
+    // general model passed the gate: not fitted when the Gauss–Newton prediction of its cost
+    // cannot pass the gate or win by BIC (castle-P30: 7 s of the final ladder).
+    if (options.predict_rungs && st.move_pp && pp && !st.bo.refine_principal_point &&
+        out.general_accepted && rungs.back().options.refine_principal_point &&
+        rungs.back().options.shared_intrinsics &&
+        std::all_of(rungs.back().options.intrinsics_groups.begin(),
+                    rungs.back().options.intrinsics_groups.end(), [](int g) { return g == 0; })) {
+      double best_bic = std::numeric_limits<double>::infinity();
+      for (const MetricFit& r : rungs)
+        if (r.ba.final_rms <= limit) best_bic = std::min(best_bic, bic(r));
+      const double gain =
+          (FreeIntrinsics(rungs.back().options, views) - FreeIntrinsics(st.bo, views)) *
+          std::log(2.0 * n_obs);
+      const std::optional<RungPrediction> pr = PredictHeldPrincipalPoint(
+          &rungs.back(), *pp, limit, sigma2, bic(rungs.back()), best_bic, gain);
+      if (pr && (pr->beyond_gate || pr->loses)) {
+        skipped +=
+            "; " + st.name + ": not fitted (Gauss–Newton prediction: rms " + Num(pr->rms) + " px" +
+            (pr->beyond_gate ? " > " + Num(limit)
+                             : ", BIC " + Num(pr->bic) + " > best accepted " + Num(best_bic)) +
+            ")";
+        stage->values.push_back({st.name + " rms (predicted)", pr->rms});
+        continue;
+      }
     }
     std::vector<const MetricFit*> starts{&rungs.back()};
     if (!out.general_accepted)
@@ -873,12 +872,6 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     out.fixed.push_back("focal length tied to " + Num(c.focal_prior) + " px by a soft prior (σ " +
                         Num(100.0 * options.focal_prior_sigma) + " %) (" + why + ")");
   return out;
-}
-
-double FocalUncertainty(const MetricFit& fit, StageReport* stage) {
-  const double sigma = MetricFocalUncertainty(fit.ba, fit.problem.obs, fit.options);
-  if (sigma > 0.0) stage->values.push_back({"focal 1σ (relative, Gauss–Newton)", sigma});
-  return sigma;
 }
 
 }  // namespace stratview::ladder_internal

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,8 @@ struct MetricFit {
   int hypothesis = 0;
   bool valid = false;
   std::string failure;  // why the adjustment could not run or diverged (then not valid)
+  // View 0's relative focal 1σ at this fit when already computed (FocalUncertainty), 0 if not.
+  double focal_sigma = 0.0;
 };
 
 struct LadderChoice {
@@ -114,6 +117,9 @@ MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& 
 constexpr double kMaxOutlierFraction = 0.02;
 // The function tolerance of RobustMetricFit's Huber stage.
 constexpr double kRobustFunctionTolerance = 1e-4;
+// A rung is not fitted when the Gauss–Newton prediction of its excess cost over the fit it
+// starts from exceeds this many times what the gate allows (RMS² − RMS₀² against limit² − RMS₀²).
+constexpr double kRungPredictionMargin = 2.0;
 // No result (the reason instead) when an adjustment cannot start or diverges.
 MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
                                     double threshold, MetricProblem* p);
@@ -174,8 +180,54 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
                             const std::vector<double>& projective_view_rms, double limit,
                             int num_points, int views, StageReport* stage);
 
-// Relative 1σ of view 0's focal length at the fit (Gauss–Newton, MetricFocalUncertainty); −1
-// when it cannot be computed.
+// Relative 1σ of view 0's focal length at the fit (Gauss–Newton, MetricFocalUncertainty, or the
+// fit's focal_sigma when computed already); −1 when it cannot be computed.
 double FocalUncertainty(const MetricFit& fit, StageReport* stage);
+
+// Gauss–Newton analysis of view 0's refined intrinsics at a least-squares optimum `fit` of
+// BundleAdjustMetric run with the same options (implemented in bundle_adjustment.cc; the engine
+// of MetricFocalUncertainty): (JᵀJ)⁺ restricted to the refined coordinates, the points eliminated
+// (Schur complement) and the scale gauge removed. None when the Jacobian cannot be evaluated, a
+// point is not determined, or there are no degrees of freedom left.
+struct IntrinsicsUncertainty {
+  std::vector<int> coords;              // refined coordinates: 0 f, 1 aspect, 2 cx, 3 cy, 4 skew
+  Eigen::MatrixXd inverse_information;  // (JᵀJ)⁺ over coords (pixels² per unit residual²)
+  std::vector<bool> determined;         // per coordinate: no null direction of JᵀJ moves it
+  double cost = 0.0;                    // ½ Σ residual² at the fit
+  double sigma2 = 0.0;                  // σ̂² = Σ residual² / degrees of freedom
+  double f = 0.0;                       // view 0's focal length
+  // Index of coordinate c in coords, −1 when held.
+  int Index(int c) const {
+    for (size_t k = 0; k < coords.size(); ++k)
+      if (coords[k] == c) return static_cast<int>(k);
+    return -1;
+  }
+  // Relative 1σ of f (−1 when f is held or not determined).
+  double FocalSigma() const {
+    const int k = Index(0);
+    if (k < 0 || !determined[k] || !(inverse_information(k, k) > 0.0) || !(f != 0.0)) return -1.0;
+    return std::sqrt(sigma2 * inverse_information(k, k)) / std::abs(f);
+  }
+};
+std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
+    const MetricBundleResult& fit, const std::vector<Observation>& observations,
+    const MetricBundleOptions& options);
+
+// The Gauss–Newton prediction (rung_prediction.cc) of the fit `from` (least-squares optimum, its
+// principal point refined, one shared intrinsics block) with the principal point held at `pp`:
+// moving it by δ with every other parameter re-optimised adds δᵀ C⁻¹ δ to Σ residual², to first
+// order, C the principal point's block of (JᵀJ)⁺. Sets from->focal_sigma (the analysis gives it;
+// reused if that fit is chosen). None when the principal point is not determined.
+struct RungPrediction {
+  double rms = 0.0;          // predicted RMS of the held fit
+  double bic = 0.0;          // predicted BIC
+  bool beyond_gate = false;  // its excess cost over `from` is beyond kRungPredictionMargin × the
+                             // gate's allowance (limit² − RMS²) per observation
+  bool loses = false;  // accepted, its BIC would exceed best_bic (margin kRungPredictionMargin)
+};
+std::optional<RungPrediction> PredictHeldPrincipalPoint(MetricFit* from, const Eigen::Vector2d& pp,
+                                                        double limit, double sigma2,
+                                                        double bic_from, double best_bic,
+                                                        double parameters_gain);
 
 }  // namespace stratview::ladder_internal

@@ -116,6 +116,12 @@ struct SelfCalibrationOptions {
   // rung only when no other was accepted). The status is "ok"
   // only when the general model was accepted, "near-critical" when only a constrained one was.
   bool model_ladder = true;
+  // Once the general model was accepted, the principal-point-at-prior rung is not fitted when
+  // the Gauss–Newton prediction of its cost (from the fit it starts from; the stage report gives
+  // it) is beyond twice what the RMS gate allows, or beyond twice what it could lose and still
+  // win by BIC. Measured: the predicted excess cost within 0.82–1.09 of the fitted one on 90
+  // benchmark trials; entry-P10, castle-P30 (benchmarks/results/defaults.md). false: fit it.
+  bool predict_rungs = true;
   double focal_prior = 0.0;         // pixels; ≤ 0: 1.2 · max(w, h), the image size taken as
                                     // twice the largest principal-point coordinate
   double focal_prior_sigma = 0.25;  // relative standard deviation of the soft focal prior

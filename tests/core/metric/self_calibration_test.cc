@@ -337,6 +337,50 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
   EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, o), std::invalid_argument);
 }
 
+// The principal-point-at-prior rung skipped by its Gauss–Newton prediction (predict_rungs) leaves
+// every result as fitting it does: with the prior 36 px off the true principal point the rung is
+// not fitted and its predicted RMS is within 5 % of the fitted one; with the prior at the truth
+// the rung is fitted and chosen either way.
+TEST(SelfCalibrate, TheLadderSkipsOnlyTheRungsItsPredictionRulesOut) {
+  Random rng(531);
+  for (int trial = 0; trial < testing::Trials(3, 1); ++trial) {
+    const auto [A, s] = EightViews(rng, 900, 150, 0.5);
+    const Eigen::Vector2d truth = A.col(2).head<2>();
+    for (const Eigen::Vector2d& prior :
+         {Eigen::Vector2d(truth + Eigen::Vector2d(30, -20)), truth}) {
+      SelfCalibrationOptions fast;
+      fast.principal_points = {prior};
+      SelfCalibrationOptions full = fast;
+      full.predict_rungs = false;
+      const SelfCalibrationResult a = SelfCalibrate(s.projective, s.Xp, s.obs, fast);
+      const SelfCalibrationResult b = SelfCalibrate(s.projective, s.Xp, s.obs, full);
+      ASSERT_EQ(a.status, SelfCalibrationStatus::kOk) << a.Report();
+      ASSERT_EQ(b.status, SelfCalibrationStatus::kOk) << b.Report();
+      EXPECT_EQ(a.model_chosen, b.model_chosen) << a.Report() << b.Report();
+      EXPECT_LE((a.A[0] - b.A[0]).norm(), 1e-9 * b.A[0].norm());
+      EXPECT_NEAR(a.focal_uncertainty, b.focal_uncertainty, 1e-9 * b.focal_uncertainty);
+      double predicted = -1, fitted = -1;
+      for (const auto& st : a.stages)
+        for (const auto& [name, value] : st.values)
+          if (name == "principal point at prior rms (predicted)") predicted = value;
+      for (const auto& st : b.stages)
+        for (const auto& [name, value] : st.values)
+          if (name == "principal point at prior rms") fitted = value;
+      ASSERT_GT(fitted, 0.0) << b.Report();
+      if (prior == truth) {
+        EXPECT_EQ(a.model_chosen, "principal point at prior") << a.Report();
+        EXPECT_EQ(predicted, -1.0) << a.Report();
+      } else {
+        ASSERT_GT(predicted, 0.0) << a.Report();
+        EXPECT_NEAR(predicted, fitted, 0.05 * fitted) << a.Report() << b.Report();
+        EXPECT_NE(a.Report().find("principal point at prior: not fitted (Gauss–Newton prediction"),
+                  std::string::npos)
+            << a.Report();
+      }
+    }
+  }
+}
+
 // The fast path (seeded modulus search without random starts, hypotheses screened
 // on a subset and refined once per distinct minimum) against the exhaustive one (1000 random
 // starts, every hypothesis adjusted to convergence on all tracks): the same fit.

@@ -1,0 +1,83 @@
+// The rungs of the camera-model ladder (model_ladder.h): a rung refitted from a previous fit,
+// the Gauss–Newton prediction of a rung (whether holding the principal point at its prior can
+// pass the RMS gate or win by BIC, without fitting it) and the focal 1σ of the chosen one.
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+
+#include "stratview/camera/camera.h"
+#include "stratview/metric/model_ladder.h"
+
+namespace stratview::ladder_internal {
+
+// A start for a rung: the cameras (principal point moved to `pp` when given), points and
+// distortion of a previous fit.
+MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,
+                const std::optional<Eigen::Vector2d>& pp) {
+  MetricFit f;
+  f.problem = start.problem;
+  f.options = bo;
+  f.options.initial_distortion = start.ba.distortion;
+  f.rung = rung;
+  f.hypothesis = start.hypothesis;
+  Matrix34dList cams;
+  for (size_t i = 0; i < start.ba.R.size(); ++i) {
+    Eigen::Matrix3d A = start.ba.A[i];
+    if (pp) A(0, 2) = (*pp)(0), A(1, 2) = (*pp)(1);
+    cams.push_back(ComposeCamera(A, start.ba.R[i], start.ba.t[i]));
+  }
+  MetricBundleAttempt a = TryBundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);
+  if (!a.result) {
+    f.failure = std::move(a.failure);
+    return f;  // not valid
+  }
+  f.ba = *std::move(a.result);
+  NormalizeDepthSign(&f.ba, f.problem.obs);
+  f.valid = Rejection(f.ba, f.problem.obs).empty();
+  return f;
+}
+
+double FocalUncertainty(const MetricFit& fit, StageReport* stage) {
+  const double sigma = fit.focal_sigma != 0.0
+                           ? fit.focal_sigma
+                           : MetricFocalUncertainty(fit.ba, fit.problem.obs, fit.options);
+  if (sigma > 0.0) stage->values.push_back({"focal 1σ (relative, Gauss–Newton)", sigma});
+  return sigma;
+}
+
+std::optional<RungPrediction> PredictHeldPrincipalPoint(MetricFit* from, const Eigen::Vector2d& pp,
+                                                        double limit, double sigma2,
+                                                        double bic_from, double best_bic,
+                                                        double parameters_gain) {
+  const std::optional<IntrinsicsUncertainty> u =
+      MetricIntrinsicsUncertainty(from->ba, from->problem.obs, from->options);
+  if (!u) return std::nullopt;
+  from->focal_sigma = u->FocalSigma();
+  const int ix = u->Index(2), iy = u->Index(3);
+  const double n = static_cast<double>(from->problem.obs.size());
+  if (ix < 0 || iy < 0 || !u->determined[ix] || !u->determined[iy] || !(n > 0.0))
+    return std::nullopt;
+  Eigen::Matrix2d C;
+  C << u->inverse_information(ix, ix), u->inverse_information(ix, iy),
+      u->inverse_information(iy, ix), u->inverse_information(iy, iy);
+  const Eigen::LLT<Eigen::Matrix2d> llt(C);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Vector2d d = pp - from->ba.A[0].block<2, 1>(0, 2);
+  const double dS = d.dot(llt.solve(d));  // Σ residual² added, to first order
+  const double r0 = from->ba.final_rms;
+  RungPrediction p;
+  p.rms = std::sqrt(r0 * r0 + dS / n);
+  // It cannot pass the gate.
+  const double allowed = limit * limit - r0 * r0;
+  p.beyond_gate = !(allowed > 0.0) || dS / n > kRungPredictionMargin * allowed;
+  // Accepted, it cannot be chosen: with ΔS = 0 it would gain parameters_gain (log 2n per
+  // parameter it fixes); it loses once ΔS/σ² exceeds what it needs to beat best_bic.
+  const double dS_units = dS / std::max(sigma2, 1e-300);
+  const double needed = best_bic - bic_from + parameters_gain;
+  p.bic = bic_from + dS_units - parameters_gain;
+  p.loses =
+      std::isfinite(best_bic) && (!(needed > 0.0) || dS_units > kRungPredictionMargin * needed);
+  return p;
+}
+
+}  // namespace stratview::ladder_internal
