@@ -182,8 +182,11 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
     if (!(std::abs(pc(3)) > 1e-12 * pc.norm())) continue;  // through the first centre
     seeds.push_back(dbal.cwiseInverse().asDiagonal() * Eigen::Vector3d(pc.head<3>() / pc(3)));
   }
-  // LM on the modulus residuals of every pair of `views` (view 0 first), from *v; the RMS.
-  auto solve = [&](const std::vector<int>& views, Eigen::Vector3d* v, int iterations = 200) {
+  // LM on the modulus residuals of every pair of `views` (view 0 first), from *v; the RMS. With
+  // `chain`, only the pairs (0, j) and (j−1, j) of consecutive views: O(n) pairs, not O(n²) — the
+  // polish of a long sequence (1000 views: 499 500 pairs, 1.7 s of the 1.9 s stage).
+  auto solve = [&](const std::vector<int>& views, Eigen::Vector3d* v, int iterations = 200,
+                   bool chain = false) {
     ceres::Problem problem;
     int residuals = 0;
     for (size_t b = 1; b < views.size(); ++b) {
@@ -192,7 +195,7 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
                                    new ModulusCost(can.cameras[0], can.cameras[j], true)),
                                nullptr, v->data());
       ++residuals;
-      for (size_t a = 1; a < b; ++a) {
+      for (size_t a = chain && b > 1 ? b - 1 : 1; a < b; ++a) {
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ModulusCost, 1, 3>(
                                      new ModulusCost(can.cameras[views[a]], can.cameras[j], false)),
                                  nullptr, v->data());
@@ -295,11 +298,11 @@ ModulusSolution LocatePlaneAtInfinityModulus(const Matrix34dList& Ps,
       // The polished minimum, or the screening one (all-pairs residual, no iterations) when
       // polishing leaves the region of positive definite K.
       Eigen::Vector3d v = l.v;
-      const double polished = solve(all, &v);
+      const double polished = solve(all, &v, 200, true);
       if (std::isfinite(polished) && v.allFinite() && admissible(v)) {
         l.v = v, l.residual = polished;
       } else {
-        l.residual = solve(all, &l.v, 0);
+        l.residual = solve(all, &l.v, 0, true);
         if (!std::isfinite(l.residual)) continue;
       }
       bool merged = false;

@@ -51,8 +51,9 @@ struct PlaneAtInfinityOptions {
   // search at once. Off when several exact solutions are expected (three views).
   bool trust_initial_planes = true;
   // More views than this: the multi-start uses the pairs of this many views spread evenly over
-  // the sequence (view 0 included), and every local minimum found is then refined on all pairs
-  // (0: all pairs throughout; a start costs O(views²)).
+  // the sequence (view 0 included), and every local minimum found is then refined on the pairs
+  // (0, j) and (j−1, j) of every view j — O(views) pairs; all pairs (O(views²)) took 1.7 s at
+  // 1000 views (0: all pairs throughout; a start costs O(views²)).
   int max_search_views = 12;
   // A minimum whose infinity homographies H∞0j (any view j) have eigenvalue moduli spread by more
   // than this ratio, largest over smallest, is a spurious root of the modulus polynomial, not a
