@@ -155,7 +155,8 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("min_focal", &FocalSweepOptions::min_focal)
       .def_readwrite("max_focal", &FocalSweepOptions::max_focal)
       .def_readwrite("steps", &FocalSweepOptions::steps)
-      .def_readwrite("max_candidates", &FocalSweepOptions::max_candidates);
+      .def_readwrite("max_candidates", &FocalSweepOptions::max_candidates)
+      .def_readwrite("max_views", &FocalSweepOptions::max_views);
   py::class_<FocalCandidate>(m, "FocalCandidate")
       .def_readonly("focal", &FocalCandidate::focal)
       .def_readonly("plane", &FocalCandidate::plane);

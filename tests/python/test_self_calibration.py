@@ -534,6 +534,19 @@ def test_focal_sweep_and_calibrated_plane():
         sv.focal_sweep(Q[:2], o)
     with pytest.raises(ValueError, match="scale"):
         sv.focal_sweep(Q, sv.FocalSweepOptions())
+    # A long sequence: the sweep on max_views of its views, each candidate's plane from all of them.
+    rng = np.random.default_rng(82)
+    L = [r.camera_with_intrinsics(A) @ G for _ in range(150)]
+    L = [P + 1e-8 * np.linalg.norm(P) * rng.normal(size=(3, 4)) for P in L]
+    assert o.max_views == 100
+    sub = sv.focal_sweep(L, o)[0]
+    o.max_views = 0
+    full = sv.focal_sweep(L, o)[0]
+    assert abs(sub.focal - full.focal) < 2e-3 * full.focal and abs(full.focal - A[0, 0]) < 5e-3 * A[0, 0]
+    assert sub.plane.residual <= 1.05 * full.plane.residual
+    o.max_views = 2
+    with pytest.raises(ValueError, match="max_views"):
+        sv.focal_sweep(L, o)
 
 
 def test_upgrade_drops_gross_mismatches_as_metric_outliers():

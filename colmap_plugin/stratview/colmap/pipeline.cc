@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
@@ -134,13 +136,25 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp,
                                               << " points)");
   Model m;
   std::set<std::uint32_t> written;
-  std::map<std::pair<int, int>, Eigen::Vector2d> undistorted;
-  std::set<std::pair<int, int>> outlier;  // (image index, keypoint) the metric fit dropped
+  // Per image and keypoint: the imported observation's index (−1: not imported). Vectors, not
+  // ordered maps over every observation (1000 images × 8·10⁵ observations: 0.7 s).
+  std::vector<std::vector<int>> obs_of(source.images.size());
+  for (size_t i = 0; i < source.images.size(); ++i)
+    obs_of[i].assign(source.images[i].points2D.size(), -1);
   for (size_t k = 0; k < imp.keypoints.size(); ++k) {
-    undistorted[imp.keypoints[k]] = imp.observations[k].x;
-    if (!r.inlier.empty() && !r.inlier[k]) outlier.insert(imp.keypoints[k]);
+    const auto [i, kp] = imp.keypoints[k];
+    STRATVIEW_CHECK(
+        i >= 0 && static_cast<size_t>(i) < obs_of.size() && kp >= 0 &&
+            static_cast<size_t>(kp) < obs_of[i].size(),
+        "the import does not match the model (keypoint " << kp << " of image " << i << ")");
+    obs_of[i][kp] = static_cast<int>(k);
   }
-  std::map<std::uint32_t, int> index_of;
+  // (image index, keypoint) the metric fit dropped.
+  auto outlier = [&](int i, int kp) {
+    const int k = obs_of[i][kp];
+    return k >= 0 && !r.inlier.empty() && !r.inlier[k];
+  };
+  std::unordered_map<std::uint32_t, int> index_of;
   for (size_t i = 0; i < source.images.size(); ++i)
     index_of[source.images[i].image_id] = static_cast<int>(i);
   for (size_t i = 0; i < source.images.size(); ++i) {
@@ -157,26 +171,24 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp,
     im.camera_id = cid;
     im.qvec = Quaternion(d.R);
     im.tvec = d.T;
+    im.points2D.reserve(src.points2D.size());
     for (size_t k = 0; k < src.points2D.size(); ++k) {
       Point2D p = src.points2D[k];
-      const auto it = undistorted.find({static_cast<int>(i), static_cast<int>(k)});
-      if (it != undistorted.end())
-        p.xy = it->second;
-      else
-        p.xy = sc.Undistort(p.xy);
+      const int o = obs_of[i][k];
+      p.xy = o >= 0 ? imp.observations[o].x : sc.Undistort(p.xy);
       im.points2D.push_back(p);
     }
     m.images.push_back(im);
   }
   // Points the metric fit left out, and observations it dropped as outliers, are not written.
-  std::set<std::uint64_t> kept;
+  std::unordered_set<std::uint64_t> kept;
+  kept.reserve(source.points3D.size());
   for (size_t k = 0; k < source.points3D.size(); ++k) {
     Point3D p = source.points3D[k];
     const Eigen::Vector4d X = r.points[k];
     std::vector<TrackElement> track;
     for (const auto& e : p.track)
-      if (!outlier.count({index_of.at(e.image_id), static_cast<int>(e.point2D_idx)}))
-        track.push_back(e);
+      if (!outlier(index_of.at(e.image_id), static_cast<int>(e.point2D_idx))) track.push_back(e);
     if (X(3) == 0.0 || track.size() < 2) continue;
     p.track = std::move(track);
     p.xyz = X.hnormalized();
@@ -187,7 +199,7 @@ Model MetricModel(const Model& source, const ProjectiveImport& imp,
     for (size_t k = 0; k < m.images[i].points2D.size(); ++k) {
       auto& id = m.images[i].points2D[k].point3D_id;
       if (id != kInvalidPoint3DId &&
-          (!kept.count(id) || outlier.count({static_cast<int>(i), static_cast<int>(k)})))
+          (!kept.count(id) || outlier(static_cast<int>(i), static_cast<int>(k))))
         id = kInvalidPoint3DId;
     }
   return m;

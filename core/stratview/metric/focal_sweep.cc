@@ -151,6 +151,7 @@ void FocalSweepOptions::Check() const {
                   "max_focal must exceed min_focal");
   STRATVIEW_CHECK(steps >= 3, "steps must be ≥ 3");
   STRATVIEW_CHECK(max_candidates >= 1, "max_candidates must be ≥ 1");
+  STRATVIEW_CHECK(max_views == 0 || max_views >= 3, "max_views must be 0 or ≥ 3");
 }
 
 std::vector<FocalCandidate> FocalSweep(const Matrix34dList& Ps, const FocalSweepOptions& options) {
@@ -160,9 +161,19 @@ std::vector<FocalCandidate> FocalSweep(const Matrix34dList& Ps, const FocalSweep
   const double lo = std::log(options.min_focal * options.scale);
   const double hi = std::log(options.max_focal * options.scale);
   const Eigen::Vector3d e2 = SecondEpipole(Ps[0], Ps[1]);  // throws for coincident centres
-  auto eval = [&](double logf) {
-    return Solve(Canonical(Ps, e2, Calibration(std::exp(logf), options.principal_point)));
+  const int n = static_cast<int>(Ps.size());
+  Matrix34dList sub;  // the sweep's views: every view, or max_views spread over the sequence
+  if (options.max_views > 0 && n > options.max_views) {
+    sub = {Ps[0], Ps[1]};
+    for (int k = 1; k < options.max_views - 1; ++k)
+      sub.push_back(Ps[1 + static_cast<int>(std::lround(static_cast<double>(k) * (n - 2) /
+                                                        (options.max_views - 1)))]);
+  }
+  const Matrix34dList& swept = sub.empty() ? Ps : sub;
+  auto eval_on = [&](const Matrix34dList& views, double logf) {
+    return Solve(Canonical(views, e2, Calibration(std::exp(logf), options.principal_point)));
   };
+  auto eval = [&](double logf) { return eval_on(swept, logf); };
   std::vector<double> logf(options.steps), res(options.steps);
   for (int k = 0; k < options.steps; ++k) {
     logf[k] = lo + (hi - lo) * k / (options.steps - 1);
@@ -186,7 +197,7 @@ std::vector<FocalCandidate> FocalSweep(const Matrix34dList& Ps, const FocalSweep
     const double best = f1 < f2 ? x1 : x2;
     FocalCandidate c;
     c.focal = std::exp(best);
-    c.plane = eval(best);
+    c.plane = eval_on(Ps, best);  // the plane (and residual) from every view
     out.push_back(c);
   }
   std::sort(out.begin(), out.end(), [](const FocalCandidate& a, const FocalCandidate& b) {

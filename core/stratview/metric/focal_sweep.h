@@ -39,6 +39,11 @@ struct FocalSweepOptions {
   double max_focal = 6.0;
   int steps = 120;
   int max_candidates = 3;  // local minima of the residual kept, best first
+  // More views than this: the sweep and the golden-section polish run on this many views spread
+  // evenly over the sequence (the first two, which fix the canonical frame, included) and each
+  // candidate's plane and residual are then computed from every view (1000 views: 0.34 s of
+  // evaluations over every view). 0: every view throughout.
+  int max_views = 100;
   void Check() const;
 };
 

@@ -66,6 +66,32 @@ TEST(FocalSweep, FindsTheTrueFocalLengthAndPlane) {
   }
 }
 
+// A long sequence (perturbed cameras): the sweep on max_views of its views, each candidate's
+// plane and residual from all of them, finds the minimum of the sweep over every view.
+TEST(FocalSweep, ALongSequenceIsSweptOnASubsetOfItsViews) {
+  Random rng(305);
+  Projective s = MakeProjective(rng, 250);
+  for (auto& P : s.P) P += 1e-8 * P.norm() * Matrix3x4d(rng.NormalMatrix(3, 4));
+  FocalSweepOptions o;
+  o.principal_point = s.A.block<2, 1>(0, 2);
+  o.scale = 2.0 * o.principal_point.maxCoeff();
+  ASSERT_EQ(o.max_views, 100);
+  const std::vector<FocalCandidate> sub = FocalSweep(s.P, o);
+  o.max_views = 0;
+  const std::vector<FocalCandidate> full = FocalSweep(s.P, o);
+  ASSERT_FALSE(sub.empty());
+  ASSERT_FALSE(full.empty());
+  EXPECT_NEAR(sub[0].focal, full[0].focal, 2e-3 * full[0].focal);
+  EXPECT_NEAR(full[0].focal, s.A(0, 0), 5e-3 * s.A(0, 0));
+  EXPECT_LE(sub[0].plane.residual, 1.05 * full[0].plane.residual);
+  // The plane moves with f; the subset's is as close to the truth as the full sweep's.
+  const double e_sub = PlaneError(sub[0].plane.plane, s.plane);
+  const double e_full = PlaneError(full[0].plane.plane, s.plane);
+  EXPECT_LE(e_sub, 1.5 * e_full + 1e-6) << e_sub << " vs " << e_full;
+  o.max_views = 2;
+  EXPECT_THROW(FocalSweep(s.P, o), std::invalid_argument);
+}
+
 TEST(FocalSweep, RejectsBadInput) {
   Random rng(304);
   const Projective s = MakeProjective(rng, 4);
