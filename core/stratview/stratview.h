@@ -136,6 +136,9 @@ typedef struct sv_upgrade_options {
   /* The ladder skips the principal-point-at-prior rung when its Gauss–Newton predicted cost
    * cannot pass the gate or win by BIC (1; 0: fit it). Added last, like the field above. */
   int predict_rungs;
+  /* The first trust region of the upgrade's adjustments (1e8: nearly Gauss–Newton steps from
+   * their near-optimal starts; Ceres' default 1e4; > 0). Added last, like the fields above. */
+  double trust_region_radius;
 } sv_upgrade_options;
 
 SV_API void sv_upgrade_options_init(sv_upgrade_options *options);

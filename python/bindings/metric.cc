@@ -205,7 +205,8 @@ void BindMetric(py::module_& m) {
       [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
          const Array& xy, bool shared_intrinsics, bool refine_focal, bool refine_aspect,
          bool square_pixels, bool refine_principal_point, bool refine_skew, bool zero_skew,
-         double huber_delta, int max_iterations, double function_tolerance) {
+         double huber_delta, int max_iterations, double function_tolerance,
+         double initial_trust_region_radius) {
         Vector3dList pts;
         for (const auto& Xh : ToPoints3D(X, "X", 3)) pts.push_back(Xh.head<3>());
         const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
@@ -220,6 +221,7 @@ void BindMetric(py::module_& m) {
         o.huber_delta = huber_delta;
         o.max_iterations = max_iterations;
         o.function_tolerance = function_tolerance;
+        o.initial_trust_region_radius = initial_trust_region_radius;
         return BundleAdjustMetric(ToCameras(Ps, "Ps"), pts, obs, o);
       },
       "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a,
@@ -232,10 +234,13 @@ void BindMetric(py::module_& m) {
       "huber_delta"_a = kMetricBundle.huber_delta,
       "max_iterations"_a = kMetricBundle.max_iterations,
       "function_tolerance"_a = kMetricBundle.function_tolerance,
+      "initial_trust_region_radius"_a = kMetricBundle.initial_trust_region_radius,
       "Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters "
       "(f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses "
       "(first fixed), Huber loss if huber_delta > 0; pixel RMS before/after. Stops after "
-      "max_iterations or when a step changes the cost by less than function_tolerance of it.");
+      "max_iterations or when a step changes the cost by less than function_tolerance of it; "
+      "initial_trust_region_radius is Levenberg–Marquardt's first trust region (large: nearly "
+      "Gauss–Newton steps).");
 
   // ---- calibrated absolute pose
   py::class_<AbsolutePose>(m, "AbsolutePose", "X_cam = R X + t (R world → camera).")

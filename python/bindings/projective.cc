@@ -365,17 +365,20 @@ void BindProjective(py::module_& m) {
   m.def(
       "bundle_adjust_projective",
       [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,
-         const Array& xy, int max_iterations) {
+         const Array& xy, int max_iterations, double initial_trust_region_radius) {
         const Vector4dList pts = ToPoints3D(X, "X", 4);
         const std::vector<Observation> obs = ToObservations(camera_idx, point_idx, xy);
         BundleAdjustmentOptions o;
         o.max_iterations = max_iterations;
+        o.initial_trust_region_radius = initial_trust_region_radius;
         return BundleAdjustProjective(ToCameras(Ps, "Ps"), pts, obs, o);
       },
       "Ps"_a, "X"_a, "camera_idx"_a, "point_idx"_a, "xy"_a,
       "max_iterations"_a = BundleAdjustmentOptions().max_iterations,
+      "initial_trust_region_radius"_a = BundleAdjustmentOptions().initial_trust_region_radius,
       "Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel "
-      "reprojection error; the first camera is held fixed.");
+      "reprojection error; the first camera is held fixed. initial_trust_region_radius is "
+      "Levenberg–Marquardt's first trust region (large: nearly Gauss–Newton steps).");
   py::class_<ProjectiveReconstruction>(m, "ProjectiveReconstruction",
                                        "Cameras and homogeneous points up to one 4×4 H.")
       .def_readonly("cameras", &ProjectiveReconstruction::cameras)

@@ -1553,6 +1553,12 @@ class SelfCalibrationOptions:
     def small_rotation_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def trust_region_radius(self) -> float:
+        ...
+    @trust_region_radius.setter
+    def trust_region_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def verified_modulus_starts(self) -> int:
         ...
     @verified_modulus_starts.setter
@@ -2084,17 +2090,17 @@ def build_tracks(node_view: typing.Annotated[numpy.typing.ArrayLike, numpy.int64
     """
     Feature tracks from pairwise matches (nodes = features, node_view[i] the view of node i; matches an (m, 2) array of node pairs): matches merged in order of decreasing support (triangles they close), a merge that would put two features of one view in one track refused, and both tracks of a refused match that closes a triangle dropped (repeated structure). Returns (tracks — sorted node arrays ordered by first node —, TrackStatistics). ValueError for a node out of range, a match within one view, min_length < 2.
     """
-def bundle_adjust_metric(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], shared_intrinsics: bool = True, refine_focal: bool = True, refine_aspect: bool = True, square_pixels: bool = False, refine_principal_point: bool = True, refine_skew: bool = False, zero_skew: bool = False, huber_delta: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 100, function_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> MetricBundleResult:
+def bundle_adjust_metric(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], shared_intrinsics: bool = True, refine_focal: bool = True, refine_aspect: bool = True, square_pixels: bool = False, refine_principal_point: bool = True, refine_skew: bool = False, zero_skew: bool = False, huber_delta: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_iterations: typing.SupportsInt | typing.SupportsIndex = 100, function_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-06, initial_trust_region_radius: typing.SupportsFloat | typing.SupportsIndex = 10000.0) -> MetricBundleResult:
     """
-    Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters (f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses (first fixed), Huber loss if huber_delta > 0; pixel RMS before/after. Stops after max_iterations or when a step changes the cost by less than function_tolerance of it.
+    Metric bundle adjustment (Ceres): A shared or per view with a choice of free parameters (f; aspect (fx, fy) unless square_pixels; principal point; skew), angle-axis poses (first fixed), Huber loss if huber_delta > 0; pixel RMS before/after. Stops after max_iterations or when a step changes the cost by less than function_tolerance of it; initial_trust_region_radius is Levenberg–Marquardt's first trust region (large: nearly Gauss–Newton steps).
     """
 def bundle_adjust_metric_with(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], options: MetricBundleOptions) -> MetricBundleResult:
     """
     Metric bundle adjustment with every MetricBundleOptions field (intrinsics groups, lens distortion, focal prior, …).
     """
-def bundle_adjust_projective(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_iterations: typing.SupportsInt | typing.SupportsIndex = 100) -> BundleAdjustmentResult:
+def bundle_adjust_projective(Ps: typing.Any, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], camera_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], point_idx: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_iterations: typing.SupportsInt | typing.SupportsIndex = 100, initial_trust_region_radius: typing.SupportsFloat | typing.SupportsIndex = 10000.0) -> BundleAdjustmentResult:
     """
-    Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel reprojection error; the first camera is held fixed.
+    Projective bundle adjustment (Ceres) of cameras and homogeneous points on pixel reprojection error; the first camera is held fixed. initial_trust_region_radius is Levenberg–Marquardt's first trust region (large: nearly Gauss–Newton steps).
     """
 def butterfly_invariant(x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], sigma: typing.Any = None, cov: typing.Any = None) -> typing.Any:
     """

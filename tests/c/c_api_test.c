@@ -251,7 +251,7 @@ static void test_upgrade(void) {
   CHECK(sv_upgrade_result_focal_uncertainty(res) < 1e-9); /* exact data: −1 or ≈ 0 */
   sv_upgrade_result_destroy(res);
   CHECK(o.hypotheses_refined == 2 && o.screen_iterations == 10 && o.screen_points_per_view == 20 &&
-        o.verified_modulus_starts == 0 && o.predict_rungs == 1);
+        o.verified_modulus_starts == 0 && o.predict_rungs == 1 && o.trust_region_radius == 1e8);
   {
     /* Noisy observations (±0.3 px), then the slow search (every hypothesis to convergence,
      * the modulus search's own stopping rule): the same f within its 1σ, now positive. */
@@ -305,6 +305,16 @@ static void test_upgrade(void) {
     CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
     sv_upgrade_options_init(&o);
     CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_full) == SV_OK);
+    CHECK(f_fast == f_full);
+    /* Ceres' own first trust region: the same optimum, within the focal 1σ. */
+    o.trust_region_radius = 1e4;
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
+    CHECK(fabs(f_fast - f_full) < u * f_full);
+    o.trust_region_radius = 0.0; /* must be positive */
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_ERROR_INVALID_ARGUMENT);
+    CHECK(strstr(sv_context_last_error(ctx), "trust_region_radius") != NULL);
+    o.struct_size = offsetof(sv_upgrade_options, trust_region_radius); /* keeps the default */
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
     CHECK(f_fast == f_full);
   }
   CHECK(sv_upgrade_result_focal_uncertainty(NULL) == -1.0);

@@ -157,6 +157,13 @@ def test_eight_point_and_bundle_adjustment():
                                      np.r_[np.arange(n), np.arange(n)], np.vstack([noisy1, x2]))
     assert ba.final_rms <= ba.initial_rms
     assert ba.points.shape == (n, 4)
+    gn = sv.bundle_adjust_projective([Q1, Q2], Xh, np.r_[np.zeros(n), np.ones(n)],
+                                     np.r_[np.arange(n), np.arange(n)], np.vstack([noisy1, x2]),
+                                     initial_trust_region_radius=1e8)  # nearly Gauss–Newton
+    assert abs(ba.final_rms - gn.final_rms) <= 1e-6 * ba.final_rms
+    with pytest.raises(ValueError, match="initial_trust_region_radius"):
+        sv.bundle_adjust_projective([Q1, Q2], Xh, np.zeros(2 * n), np.r_[np.arange(n), np.arange(n)],
+                                    np.vstack([noisy1, x2]), initial_trust_region_radius=-1.0)
     with pytest.raises(ValueError, match="at least 8"):
         sv.fundamental_eight_point(x1[:7], x2[:7])
 

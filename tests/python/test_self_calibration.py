@@ -164,6 +164,20 @@ def test_upgrade_noisy_observations_and_metric_bundle_adjustment():
         sv.bundle_adjust_metric(res.cameras, res.points, *obs)
     with pytest.raises(ValueError, match="function_tolerance"):
         sv.bundle_adjust_metric(res.cameras, res.points[:, :3], *obs, function_tolerance=0.0)
+    # Levenberg–Marquardt's first trust region (default 1e4, Ceres'): large, the same optimum —
+    # in fewer iterations from near it.
+    near = [p + 1e-6 * np.linalg.norm(p) * np.sin(np.arange(12.0) + i).reshape(3, 4)
+            for i, p in enumerate(res.cameras)]
+    runs = {tr: sv.bundle_adjust_metric(start, res.points[:, :3], *obs, function_tolerance=1e-10,
+                                        initial_trust_region_radius=tr)
+            for start in [near] for tr in (1e4, 1e8)}
+    assert runs[1e8].iterations < runs[1e4].iterations
+    assert runs[1e8].final_rms == pytest.approx(runs[1e4].final_rms, rel=1e-8)
+    far = sv.bundle_adjust_metric(Ps, res.points[:, :3], *obs, function_tolerance=1e-10,
+                                  initial_trust_region_radius=1e8)
+    assert far.final_rms == pytest.approx(tight.final_rms, rel=1e-8)
+    with pytest.raises(ValueError, match="initial_trust_region_radius"):
+        sv.bundle_adjust_metric(Ps, res.points[:, :3], *obs, initial_trust_region_radius=0.0)
 
 
 def test_metric_bundle_adjustment_without_observations_of_view_0():
@@ -272,6 +286,24 @@ def test_ladder_prediction_skips_only_rungs_it_rules_out(offset):
     else:
         assert values(fast)["principal point at prior rms (predicted)"] == pytest.approx(fitted, rel=0.05)
         assert "principal point at prior: not fitted (Gauss–Newton prediction" in fast.report()
+
+
+def test_upgrade_trust_region_reaches_the_same_optimum():
+    """trust_region_radius (1e8: the upgrade's adjustments take nearly Gauss–Newton steps) gives
+    the fit Ceres' default first trust region (1e4) gives, within the focal 1σ; it must be > 0."""
+    r = sv.Random(93)
+    A = r.intrinsics()
+    A[0, 1] = 0.0
+    A, G, P, Q, X, Xq, obs = distorted_scene(93, n=8, npts=120, A=A, sigma=0.5)
+    fast = sv.upgrade(Q, points=Xq, observations=obs)
+    slow = sv.upgrade(Q, points=Xq, observations=obs, trust_region_radius=1e4)
+    assert fast.status == slow.status == "ok", fast.report()
+    assert fast.model_chosen == slow.model_chosen
+    f, g = fast.A[0][0, 0], slow.A[0][0, 0]
+    assert abs(f - g) < fast.focal_uncertainty * f
+    assert fast.metric_rms == pytest.approx(slow.metric_rms, rel=1e-4)
+    with pytest.raises(ValueError, match="trust_region_radius"):
+        sv.upgrade(Q, points=Xq, observations=obs, trust_region_radius=0.0)
 
 
 def test_modulus_search_gives_up_without_an_admissible_plane():

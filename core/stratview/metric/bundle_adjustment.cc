@@ -4,8 +4,12 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include "stratview/base/ceres_solver.h"
 #include "stratview/base/check.h"
@@ -41,6 +45,7 @@ double Rms(const MetricBundleResult& r, const std::vector<Observation>& obs) {
 void MetricBundleOptions::Check() const {
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
   CheckPositive(function_tolerance, "function_tolerance");
+  CheckPositive(initial_trust_region_radius, "initial_trust_region_radius");
   STRATVIEW_CHECK(std::isfinite(huber_delta) && huber_delta >= 0.0, "huber_delta must be ≥ 0");
   STRATVIEW_CHECK(num_threads >= 0, "num_threads must be ≥ 0");
   STRATVIEW_CHECK(dense_schur_max_cameras >= 0, "dense_schur_max_cameras must be ≥ 0");
@@ -242,6 +247,7 @@ MetricBundleAttempt TryBundleAdjustMetric(const Matrix34dList& cameras, const Ve
   ceres::Solver::Options so;
   so.max_num_iterations = options.max_iterations;
   so.function_tolerance = options.function_tolerance;
+  so.initial_trust_region_radius = options.initial_trust_region_radius;
   ChooseSchurSolver(static_cast<int>(n), options.dense_schur_max_cameras, &so);
   so.logging_type = ceres::SILENT;
   so.num_threads = CeresThreads(options.num_threads, static_cast<int>(observations.size()));
@@ -271,16 +277,104 @@ MetricBundleAttempt TryBundleAdjustMetric(const Matrix34dList& cameras, const Ve
 }
 
 namespace {
-// Reduced camera systems up to this size are analysed by their eigendecomposition (the null
-// directions counted and checked one by one); larger ones by a pivoted LDLᵀ solve.
-constexpr int kDenseFocalUncertaintyColumns = 1000;
+
+// The lower block triangle of a symmetric matrix over consecutive column blocks (block b holds
+// columns [start[b], start[b + 1])), only the block pairs ever touched stored.
+class SymmetricBlocks {
+ public:
+  explicit SymmetricBlocks(std::vector<int> start) : start_(std::move(start)) {}
+  // Block (i, j), i ≥ j, zero when new. The reference is valid until the next call.
+  Eigen::MatrixXd& At(int i, int j) {
+    const std::uint64_t key = (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j);
+    const auto [it, fresh] = index_.try_emplace(key, blocks_.size());
+    if (fresh) {
+      pairs_.emplace_back(i, j);
+      blocks_.push_back(Eigen::MatrixXd::Zero(Size(i), Size(j)));
+    }
+    return blocks_[it->second];
+  }
+  // += v vᵀ for the sparse vector v given as (column, value) entries.
+  void AddOuter(std::vector<std::pair<int, double>>& v, const std::vector<int>& block_of) {
+    std::sort(v.begin(), v.end());
+    size_t a = 0;
+    seg_.clear();
+    for (size_t k = 1; k <= v.size(); ++k)
+      if (k == v.size() ||
+          block_of[static_cast<size_t>(v[k].first)] != block_of[static_cast<size_t>(v[a].first)]) {
+        seg_.emplace_back(a, k);
+        a = k;
+      }
+    for (size_t s = 0; s < seg_.size(); ++s)
+      for (size_t t = 0; t <= s; ++t) {
+        const int bi = block_of[static_cast<size_t>(v[seg_[s].first].first)],
+                  bj = block_of[static_cast<size_t>(v[seg_[t].first].first)];
+        Eigen::MatrixXd& M = At(bi, bj);
+        for (size_t p = seg_[s].first; p < seg_[s].second; ++p)
+          for (size_t q = seg_[t].first; q < seg_[t].second; ++q)
+            M(v[p].first - start_[bi], v[q].first - start_[bj]) += v[p].second * v[q].second;
+      }
+  }
+  int Size(int b) const { return start_[b + 1] - start_[b]; }
+  int Columns() const { return start_.back(); }
+  Eigen::MatrixXd Dense() const {
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(Columns(), Columns());
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      const auto [i, j] = pairs_[k];
+      S.block(start_[i], start_[j], Size(i), Size(j)) += blocks_[k];
+      if (i != j) S.block(start_[j], start_[i], Size(j), Size(i)) += blocks_[k].transpose();
+    }
+    return 0.5 * (S + S.transpose());
+  }
+  // The lower triangle without row and column `drop` (none when < 0).
+  Eigen::SparseMatrix<double> SparseLower(int drop) const {
+    std::vector<Eigen::Triplet<double>> t;
+    auto at = [drop](int c) { return c - (drop >= 0 && c > drop ? 1 : 0); };
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      const auto [i, j] = pairs_[k];
+      const Eigen::MatrixXd& M = blocks_[k];
+      for (int r = 0; r < Size(i); ++r)
+        for (int c = 0; c < (i == j ? r + 1 : Size(j)); ++c) {
+          const int row = start_[i] + r, col = start_[j] + c;
+          if (row == drop || col == drop) continue;
+          t.emplace_back(at(row), at(col), i == j ? 0.5 * (M(r, c) + M(c, r)) : M(r, c));
+        }
+    }
+    const int n = Columns() - (drop >= 0 ? 1 : 0);
+    Eigen::SparseMatrix<double> S(n, n);
+    S.setFromTriplets(t.begin(), t.end());
+    return S;
+  }
+  Eigen::VectorXd Times(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(Columns());
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      const auto [i, j] = pairs_[k];
+      y.segment(start_[i], Size(i)) += blocks_[k] * x.segment(start_[j], Size(j));
+      if (i != j)
+        y.segment(start_[j], Size(j)) += blocks_[k].transpose() * x.segment(start_[i], Size(i));
+    }
+    return y;
+  }
+  double MaxAbs() const {
+    double m = 0.0;
+    for (const auto& b : blocks_) m = std::max(m, b.cwiseAbs().maxCoeff());
+    return m;
+  }
+
+ private:
+  std::vector<int> start_;
+  std::unordered_map<std::uint64_t, size_t> index_;
+  std::vector<std::pair<int, int>> pairs_;
+  std::vector<Eigen::MatrixXd> blocks_;
+  std::vector<std::pair<size_t, size_t>> seg_;
+};
+
 }  // namespace
 
 namespace ladder_internal {
 
 std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     const MetricBundleResult& fit, const std::vector<Observation>& observations,
-    const MetricBundleOptions& options) {
+    const MetricBundleOptions& options, int dense_max_columns) {
   STRATVIEW_CHECK(fit.distortion.size() == fit.A.size() && fit.R.size() == fit.A.size() &&
                       fit.t.size() == fit.A.size(),
                   "the fit must come from BundleAdjustMetric (one A, R, t, distortion per view)");
@@ -299,6 +393,7 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
   for (int c = 0; c < 5; ++c)
     if (!held[c]) u.coords.push_back(c);
   if (u.coords.empty()) return std::nullopt;
+  const auto T0 = std::chrono::steady_clock::now();
   MetricProblemState state;
   BuildMetricProblem(cameras, fit.points, observations, o, &state);
   ceres::Problem& problem = state.problem;
@@ -329,15 +424,22 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
   ceres::CRSMatrix J;
   if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &J)) return std::nullopt;
   // Information JᵀJ with the points eliminated: S = Hcc − Σ_p Hcp Hpp⁻¹ Hpc (the reduced camera
-  // system of bundle adjustment). Each row touches one point (its 3 columns after camera_cols).
+  // system of bundle adjustment), block-sparse over the camera-side parameter blocks: a block
+  // pair is nonzero only when a point is seen through both (dense, S took nc² doubles and its
+  // factorisation nc³/3 operations — tens of seconds at 1000 views).
   const int nc = camera_cols;
   const size_t np = point_of_block.size();
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nc, nc);
+  const size_t nb = blocks.size() - np;  // camera-side blocks
+  std::vector<int> block_start(nb + 1, 0), block_of(static_cast<size_t>(nc));
+  for (size_t b = 0; b < nb; ++b) {
+    block_start[b + 1] = block_start[b] + problem.ParameterBlockTangentSize(blocks[b]);
+    for (int c = block_start[b]; c < block_start[b + 1]; ++c)
+      block_of[static_cast<size_t>(c)] = static_cast<int>(b);
+  }
+  SymmetricBlocks S(block_start);
   std::vector<Eigen::Matrix3d> Hpp(np, Eigen::Matrix3d::Zero());
-  // Hcp of a point is nonzero only in the columns of the views that see it: kept sparse, as
-  // (column, row of Hcp) pairs (dense, it took np · nc · 3 doubles — 14 GB for 1000 views and
-  // 10⁵ points — and np · nc² operations to eliminate).
-  std::vector<std::vector<std::pair<int, Eigen::RowVector3d>>> Hcp(np);
+  // Hcp of a point: one (block, size × 3) entry per camera-side block that sees it.
+  std::vector<std::vector<std::pair<int, Eigen::MatrixX3d>>> Hcp(np);
   std::vector<std::pair<int, double>> jc;  // the row's camera-side entries (a dozen of nc)
   for (int row = 0; row < J.num_rows; ++row) {
     jc.clear();
@@ -352,37 +454,38 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
         jp((c - nc) % 3) = J.values[e];
       }
     }
+    S.AddOuter(jc, block_of);
+    if (point < 0) continue;
+    auto& h = Hcp[static_cast<size_t>(point)];
     for (const auto& [ci, vi] : jc) {
-      for (const auto& [cj, vj] : jc) S(ci, cj) += vi * vj;
-      if (point < 0) continue;
-      auto& h = Hcp[static_cast<size_t>(point)];
-      const auto at =
-          std::find_if(h.begin(), h.end(), [c = ci](const auto& x) { return x.first == c; });
-      if (at == h.end())
-        h.emplace_back(ci, vi * jp.transpose());
-      else
-        at->second += vi * jp.transpose();
+      const int b = block_of[static_cast<size_t>(ci)];
+      auto at = std::find_if(h.begin(), h.end(), [b](const auto& x) { return x.first == b; });
+      if (at == h.end()) {
+        h.emplace_back(b, Eigen::MatrixX3d::Zero(block_start[b + 1] - block_start[b], 3));
+        at = h.end() - 1;
+      }
+      at->second.row(ci - block_start[b]) += vi * jp.transpose();
     }
-    if (point >= 0) Hpp[point] += jp * jp.transpose();
+    Hpp[point] += jp * jp.transpose();
   }
   for (size_t p = 0; p < np; ++p) {
     const Eigen::LLT<Eigen::Matrix3d> llt(Hpp[p]);
     if (llt.info() != Eigen::Success) return std::nullopt;  // a point the data do not determine
     const auto& h = Hcp[p];
-    for (const auto& [ci, hi] : h) {
-      const Eigen::Vector3d w = llt.solve(hi.transpose());
-      for (const auto& [cj, hj] : h) S(ci, cj) -= hj.dot(w);
+    for (const auto& [bi, hi] : h) {
+      const Eigen::MatrixXd w = llt.solve(hi.transpose());  // 3 × size(bi)
+      for (const auto& [bj, hj] : h)
+        if (bi >= bj) S.At(bi, bj).noalias() -= w.transpose() * hj.transpose();
     }
   }
-  // The scale gauge (left to the damping in the adjustment) is a null direction of S; the
-  // intrinsics do not change along it, so their covariance is that of the pseudo-inverse.
-  const Eigen::MatrixXd Ss = 0.5 * (S + S.transpose());
   const int m = static_cast<int>(u.coords.size());
   u.inverse_information = Eigen::MatrixXd::Zero(m, m);
   u.determined.assign(m, true);
   int null = 0;
-  if (nc <= kDenseFocalUncertaintyColumns) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ss);
+  if (nc <= dense_max_columns) {
+    // The scale gauge (left to the damping in the adjustment) is a null direction of S; the
+    // intrinsics do not change along it, so their covariance is that of the pseudo-inverse.
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S.Dense());
     if (es.info() != Eigen::Success) return std::nullopt;
     const Eigen::VectorXd& ev = es.eigenvalues();
     const double top = ev.cwiseAbs().maxCoeff();
@@ -399,20 +502,92 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
       }
     }
   } else {
-    // Large problems (the eigendecomposition is ~10 n³): e_aᵀ x for any solution of S x = e_a is
-    // e_aᵀ S⁺ e_a when e_a is orthogonal to the null space — which the system's consistency tests
-    // (a residual of S x − e_a means the coordinate moves along a null direction). Pivoted LDLᵀ,
-    // n³/3.
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Ss);
+    // Large problems (the eigendecomposition is ~10 nc³): the scale gauge removed by holding the
+    // camera coordinate that moves most along it — with one view's pose held, scaling about its
+    // centre C₀ moves view i's translation by tᵢ + Rᵢ C₀. The intrinsics are gauge-invariant, so
+    // their covariance is the same in this gauge as by the pseudo-inverse. e_aᵀ x for S' x = e_a
+    // by a sparse LDLᵀ (AMD ordering); a residual of S' x − e_a means the coordinate moves along a
+    // further null direction.
+    int held = 0;
+    Eigen::Vector3d C0 = Eigen::Vector3d::Zero();
+    for (auto& pose : state.pose)
+      if (problem.HasParameterBlock(pose.data()) && problem.IsParameterBlockConstant(pose.data())) {
+        ++held;
+        Eigen::Matrix3d R0;
+        ceres::AngleAxisToRotationMatrix(pose.data(), ceres::ColumnMajorAdapter3x3(R0.data()));
+        C0 = -R0.transpose() * pose.tail<3>();
+      }
+    Eigen::VectorXd n = Eigen::VectorXd::Zero(nc);
+    for (size_t b = 0; b < nb && held == 1; ++b)
+      for (auto& pose : state.pose)
+        if (blocks[b] == pose.data()) {
+          if (block_start[b + 1] - block_start[b] != 6) return std::nullopt;
+          Eigen::Matrix3d R;
+          ceres::AngleAxisToRotationMatrix(pose.data(), ceres::ColumnMajorAdapter3x3(R.data()));
+          n.segment<3>(block_start[b] + 3) = pose.tail<3>() + R * C0;
+        }
+    int gauge = -1;
+    if (held == 1) {
+      n.cwiseAbs().maxCoeff(&gauge);
+      // The direction must be null (to rounding): otherwise the problem is not the one described.
+      if (!(S.Times(n).norm() <= 1e-8 * S.MaxAbs() * n.norm())) return std::nullopt;
+      null = 1;
+    }
+    // Factorised with unit diagonal (Jacobi scaling s): S̃ = s S' s, so that the pivots compare
+    // across the coordinates' units.
+    Eigen::SparseMatrix<double> Ss = S.SparseLower(gauge);
+    Eigen::VectorXd sc = Ss.diagonal();
+    if (!(sc.minCoeff() > 0.0)) return std::nullopt;  // a coordinate no residual depends on
+    sc = sc.cwiseSqrt().cwiseInverse();
+    Ss = sc.asDiagonal() * Ss * sc.asDiagonal();
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(Ss);
     if (ldlt.info() != Eigen::Success) return std::nullopt;
-    const Eigen::VectorXd d = ldlt.vectorD();
-    const double top = d.cwiseAbs().maxCoeff();
-    for (int i = 0; i < nc; ++i) null += !(std::abs(d(i)) > 1e-12 * top);
-    for (int a = 0; a < m; ++a) {
-      const Eigen::VectorXd e = Eigen::VectorXd::Unit(nc, a);
-      const Eigen::VectorXd x = ldlt.solve(e);
-      u.determined[a] = x.allFinite() && (Ss * x - e).norm() <= 1e-6;
-      if (u.determined[a]) u.inverse_information.col(a) = x.head(m);
+    // Further null directions: a pivoted-free LDLᵀ does not show them as zero pivots (rounding
+    // leaves ~1e-8), so the smallest eigenpairs of S̃ are found by subspace inverse iteration
+    // (its solves are cheap) and a Rayleigh–Ritz step. S̃ has unit diagonal, so its largest
+    // eigenvalue is between 1 and its size; one ≤ 1e-8 is taken as null (a condition beyond 10⁸
+    // after the scaling: exact symmetries of the data that the fit breaks at the level of its
+    // noise and convergence — a pure translation's intrinsics: 1e-9 — and not weak directions of
+    // a determined model: ≥ 1e-5 on 8 views of 60 points).
+    const int n_s = static_cast<int>(Ss.cols()), k = std::min(8, n_s);
+    Eigen::MatrixXd V(n_s, k);
+    for (int c = 0; c < k; ++c)
+      for (int r = 0; r < n_s; ++r) V(r, c) = std::sin(1.0 + r * (c + 1.0) * 0.7548776662);
+    const auto full = Ss.selfadjointView<Eigen::Lower>();
+    Eigen::MatrixXd Q;
+    for (int it = 0; it < 4; ++it) {
+      Q = Eigen::HouseholderQR<Eigen::MatrixXd>(V).householderQ() *
+          Eigen::MatrixXd::Identity(n_s, k);
+      V = ldlt.solve(Q);
+      if (!V.allFinite()) return std::nullopt;
+    }
+    Q = Eigen::HouseholderQR<Eigen::MatrixXd>(V).householderQ() * Eigen::MatrixXd::Identity(n_s, k);
+    const Eigen::MatrixXd SQ = full * Q;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ritz(Q.transpose() * SQ);
+    std::vector<Eigen::VectorXd> nulls;  // unit null directions of S̃
+    for (int c = 0; c < k; ++c)
+      if (ritz.eigenvalues()(c) <= 1e-8)
+        nulls.push_back((Q * ritz.eigenvectors().col(c)).normalized());
+    null += static_cast<int>(nulls.size());
+    for (const auto& q : nulls) {
+      const Eigen::VectorXd w = sc.cwiseProduct(q);  // the direction in S' coordinates
+      for (int a = 0; a < m; ++a)
+        if (!(std::abs(w(a)) <= 1e-6 * w.norm())) u.determined[a] = false;
+    }
+    // A generalised inverse: the null directions projected out before and after the solve. The
+    // intrinsics that are determined do not depend on which.
+    auto project = [&](Eigen::VectorXd x) {
+      for (const auto& q : nulls) x -= q.dot(x) * q;
+      return x;
+    };
+    for (int a = 0; a < m; ++a) {  // intrinsics columns come first: never the gauge column
+      if (!u.determined[a]) continue;
+      const Eigen::VectorXd e = project(Eigen::VectorXd::Unit(n_s, a));
+      const Eigen::VectorXd x = project(ldlt.solve(e));
+      u.determined[a] = x.allFinite() && (full * x - e).norm() <= 1e-6;
+      // S'⁻¹ = s S̃⁻¹ s: column a of it is s_a · s ∘ (S̃⁻¹ e_a).
+      if (u.determined[a])
+        u.inverse_information.col(a) = sc(a) * sc.head(m).cwiseProduct(x.head(m));
     }
     u.inverse_information = 0.5 * (u.inverse_information + u.inverse_information.transpose());
   }

@@ -38,6 +38,11 @@ struct MetricBundleOptions {
   int num_threads = 0;               // Ceres threads; 0: automatic (all cores from
                                      // 50 000 observations, else one)
   int dense_schur_max_cameras = 60;  // larger problems use a sparse Schur solver
+  // Levenberg–Marquardt's first trust region (Ceres' initial_trust_region_radius and default).
+  // Large (1e8), the first steps are nearly Gauss–Newton steps: from near the optimum (a polish,
+  // a refit under one more constraint) 2–3 iterations instead of 6–8; from far (180 px RMS) 17
+  // instead of 11. SelfCalibrationOptions::trust_region_radius sets it for the upgrade's fits.
+  double initial_trust_region_radius = 1e4;
   // Lens distortion (k1, k2, p1, p2 of camera/distortion.h), estimated from zero (or from
   // initial_distortion): 0, 1 (k1) or 2 (k1, k2) radial coefficients, tangential p1 p2 (OpenCV).
   int radial_coefficients = 0;

@@ -46,6 +46,7 @@ Vector4dList MetricPoints(const Eigen::Matrix4d& H, const Vector4dList& X, int* 
 MetricBundleOptions GeneralBundleOptions(const SelfCalibrationOptions& options,
                                          const std::string& model) {
   MetricBundleOptions bo = options.bundle;
+  bo.initial_trust_region_radius = options.trust_region_radius;
   bo.shared_intrinsics = model == "constant";
   if (model == "per_image") bo.square_pixels = true, bo.refine_skew = false;
   if (HasSquarePixels(options.camera_model)) bo.square_pixels = true;

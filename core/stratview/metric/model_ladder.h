@@ -209,9 +209,13 @@ struct IntrinsicsUncertainty {
     return std::sqrt(sigma2 * inverse_information(k, k)) / std::abs(f);
   }
 };
+// Reduced camera systems of up to `dense_max_columns` columns are analysed by their
+// eigendecomposition (every null direction found); larger ones by a sparse LDLᵀ with the scale
+// gauge held (one null direction assumed and checked; another makes a coordinate undetermined).
+constexpr int kDenseIntrinsicsColumns = 1000;
 std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     const MetricBundleResult& fit, const std::vector<Observation>& observations,
-    const MetricBundleOptions& options);
+    const MetricBundleOptions& options, int dense_max_columns = kDenseIntrinsicsColumns);
 
 // The Gauss–Newton prediction (rung_prediction.cc) of the fit `from` (least-squares optimum, its
 // principal point refined, one shared intrinsics block) with the principal point held at `pp`:

@@ -206,6 +206,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       // adjusted input (measured: 20 iterations, 64 ms, for an RMS change of 6e-8 of itself).
       BundleAdjustmentOptions bo;
       bo.function_tolerance = 1e-6;
+      bo.initial_trust_region_radius = options.trust_region_radius;
       const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations, bo);
       Ps = b.cameras;
       X = b.points;

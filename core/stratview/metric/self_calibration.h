@@ -122,6 +122,12 @@ struct SelfCalibrationOptions {
   // win by BIC. Measured: the predicted excess cost within 0.82–1.09 of the fitted one on 90
   // benchmark trials; entry-P10, castle-P30 (benchmarks/results/defaults.md). false: fit it.
   bool predict_rungs = true;
+  // The first trust region of the upgrade's adjustments — the projective refinement, the metric
+  // hypotheses and the ladder's fits (it overrides bundle.initial_trust_region_radius): their
+  // starts are near their optima, where nearly Gauss–Newton steps converge in a third of the
+  // iterations of Ceres' default (1e4). Measured (benchmarks/results/defaults.md): a 300-view
+  // upgrade 24.9 → 14.7 s, the 10-view benchmark trial 48.7 → 41.0 ms, the same optima.
+  double trust_region_radius = 1e8;
   double focal_prior = 0.0;         // pixels; ≤ 0: 1.2 · max(w, h), the image size taken as
                                     // twice the largest principal-point coordinate
   double focal_prior_sigma = 0.25;  // relative standard deviation of the soft focal prior

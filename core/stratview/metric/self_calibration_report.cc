@@ -42,6 +42,7 @@ void SelfCalibrationOptions::Check() const {
   STRATVIEW_CHECK(std::isfinite(change_rms_ratio) && change_rms_ratio > 1.0,
                   "change_rms_ratio must exceed 1");
   STRATVIEW_CHECK(calibration_points_per_view >= 0, "calibration_points_per_view must be ≥ 0");
+  CheckPositive(trust_region_radius, "trust_region_radius");
 }
 
 const char* SelfCalibrationStatusName(SelfCalibrationStatus status) {

@@ -114,6 +114,7 @@ bool ProjectiveReprojectionAnalytic::Evaluate(double const* const* parameters, d
 void BundleAdjustmentOptions::Check() const {
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
   CheckPositive(function_tolerance, "function_tolerance");
+  CheckPositive(initial_trust_region_radius, "initial_trust_region_radius");
   STRATVIEW_CHECK(std::isfinite(huber_delta) && huber_delta >= 0.0, "huber_delta must be ≥ 0");
   STRATVIEW_CHECK(num_threads >= 0, "num_threads must be ≥ 0");
   STRATVIEW_CHECK(dense_schur_max_cameras >= 0, "dense_schur_max_cameras must be ≥ 0");
@@ -198,6 +199,7 @@ BundleAdjustmentResult BundleAdjustProjective(const Matrix34dList& cameras,
   ceres::Solver::Options so;
   so.max_num_iterations = options.max_iterations;
   so.function_tolerance = options.function_tolerance;
+  so.initial_trust_region_radius = options.initial_trust_region_radius;
   ChooseSchurSolver(static_cast<int>(cameras.size()), options.dense_schur_max_cameras, &so);
   so.logging_type = ceres::SILENT;
   so.num_threads = CeresThreads(options.num_threads, static_cast<int>(observations.size()));

@@ -25,6 +25,11 @@ struct Observation {
 struct BundleAdjustmentOptions {
   int max_iterations = 100;
   double function_tolerance = 1e-12;
+  // Levenberg–Marquardt's first trust region (Ceres' initial_trust_region_radius and default).
+  // Large (1e8), the first steps are nearly Gauss–Newton steps: from near the optimum (a polish,
+  // a refit under one more constraint) 2–3 iterations instead of 6–8; from far (180 px RMS) 17
+  // instead of 11. SelfCalibrationOptions::trust_region_radius sets it for the upgrade's fits.
+  double initial_trust_region_radius = 1e4;
   bool fix_first_camera = true;
   double huber_delta = 0.0;           // > 0: Huber loss with this scale (pixels)
   std::vector<int> constant_cameras;  // indices of further cameras held fixed (local adjustment)

@@ -9,6 +9,7 @@
 
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
+#include "stratview/metric/model_ladder.h"
 #include "stratview/metric/reprojection_costs.h"
 #include "stratview/metric/upgrade.h"
 #include "testing/matchers.h"
@@ -221,6 +222,51 @@ TEST(MetricFocalUncertainty, AgreesWithTheProfileAndTheSpreadOverNoise) {
   // 16 draws: the ratio of the empirical to the predicted variance is χ²₁₆/16 (5–95 %: 0.50–1.64).
   EXPECT_GT(mse / mean_var, 0.4);
   EXPECT_LT(mse / mean_var, 1.9);
+}
+
+// Large reduced camera systems are solved sparse with the scale gauge held (one translation
+// coordinate); the intrinsics are gauge-invariant, so that path must give the pseudo-inverse's
+// covariance of the eigendecomposition path: forced on small problems, zero or refined skew,
+// with radial distortion, with two views held (no scale gauge left) — and a pure
+// translation (every view's rotation the same: the intrinsics are not determined at all).
+TEST(MetricIntrinsicsUncertainty, TheSparseGaugeHeldSolveAgreesWithThePseudoInverse) {
+  Random rng(406);
+  for (int config = 0; config < 5; ++config) {
+    Scene s = MakeScene(rng, 8, 60, 0.5);
+    if (config == 4) {  // the same views translated, not rotated
+      const CameraDecomposition d0 = DecomposeCamera(s.P[0]);
+      for (auto& P : s.P) {
+        const CameraDecomposition d = DecomposeCamera(P);
+        P = ComposeCamera(s.A, d0.R, d0.R * (d0.R.transpose() * d0.T - d.R.transpose() * d.T));
+      }
+      for (auto& o : s.obs)
+        o.x = (s.P[o.camera] * s.X[o.point].homogeneous()).hnormalized() +
+              Eigen::Vector2d(rng.Normal(0, 0.5), rng.Normal(0, 0.5));
+    }
+    MetricBundleOptions o;
+    o.zero_skew = config != 1;
+    o.refine_skew = config == 1;
+    if (config == 2) o.radial_coefficients = 1;
+    if (config == 3) o.constant_views = {0, 5};
+    const MetricBundleResult fit = BundleAdjustMetric(s.P, s.X, s.obs, o);
+    const auto dense = ladder_internal::MetricIntrinsicsUncertainty(fit, s.obs, o);
+    const auto sparse = ladder_internal::MetricIntrinsicsUncertainty(fit, s.obs, o, 0);
+    ASSERT_TRUE(dense && sparse) << "config " << config;
+    ASSERT_EQ(dense->coords, sparse->coords);
+    EXPECT_EQ(dense->coords.size(), config == 1 ? 5u : 4u);  // f, aspect, cx, cy (, skew)
+    EXPECT_EQ(dense->determined, sparse->determined) << "config " << config;
+    for (bool d : dense->determined) EXPECT_EQ(d, config != 4) << "config " << config;
+    if (config == 4) continue;
+    const double scale = dense->inverse_information.cwiseAbs().maxCoeff();
+    EXPECT_LT((dense->inverse_information - sparse->inverse_information).cwiseAbs().maxCoeff(),
+              1e-7 * scale)
+        << "config " << config << "\n"
+        << dense->inverse_information << "\n\n"
+        << sparse->inverse_information;
+    // The same degrees of freedom: one null direction (the scale) unless two views are held.
+    EXPECT_NEAR(sparse->sigma2, dense->sigma2, 1e-12 * dense->sigma2) << "config " << config;
+    EXPECT_NEAR(sparse->FocalSigma(), dense->FocalSigma(), 1e-7 * dense->FocalSigma());
+  }
 }
 
 TEST(MetricFocalUncertainty, NotComputedForAHeldFocalLengthAndRejectsAForeignFit) {
