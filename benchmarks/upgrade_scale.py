@@ -99,7 +99,7 @@ def write_scene(path: pathlib.Path, n_cams: int, n_points: int, seed: int = 0, m
     return sum(len(t[2]) for t in tracks), len(tracks)
 
 
-def stratview_upgrade(path, threads, points_per_view=0, linear_only=False):
+def stratview_upgrade(path, threads, points_per_view=-1, linear_only=False):
     """``linear_only``: no projective refinement, no metric BA — the plane at infinity and the
     calibration from the input cameras (the linear stages)."""
     import stratview as sv
@@ -147,8 +147,9 @@ def main(argv=None):
     ap.add_argument("--cameras", type=int, default=1000)
     ap.add_argument("--points", type=int, default=100000)
     ap.add_argument("--threads", type=int, default=0, help="Ceres threads of both (0: automatic / all)")
-    ap.add_argument("--points_per_view", type=int, nargs="+", default=[0],
-                    help="SelfCalibrationOptions.calibration_points_per_view values to run (0: all tracks)")
+    ap.add_argument("--points_per_view", type=int, nargs="+", default=[-1],
+                    help="SelfCalibrationOptions.calibration_points_per_view values to run (0: all tracks, "
+                         "-1: the library's automatic rule)")
     ap.add_argument("--out", type=pathlib.Path, default=OUT)
     args = ap.parse_args(argv)
     import pycolmap

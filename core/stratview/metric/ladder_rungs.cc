@@ -1,7 +1,9 @@
 // The rungs of the camera-model ladder (model_ladder.h): a rung refitted from a previous fit,
 // the Gauss–Newton prediction of a rung (whether holding the principal point at its prior can
-// pass the RMS gate or win by BIC, without fitting it) and the focal 1σ of the chosen one.
+// pass the RMS gate or win by BIC, without fitting it) and the focal 1σ of the chosen one; the
+// projective points outside a calibration subset refined on the subset's cameras.
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <cmath>
 #include <limits>
 
@@ -78,6 +80,61 @@ std::optional<RungPrediction> PredictHeldPrincipalPoint(MetricFit* from, const E
   p.loses =
       std::isfinite(best_bic) && (!(needed > 0.0) || dS_units > kRungPredictionMargin * needed);
   return p;
+}
+
+void RefineProjectivePoints(const Matrix34dList& P, const std::vector<Observation>& obs,
+                            const std::vector<char>& refine, Vector4dList* X, int iterations) {
+  std::vector<std::vector<const Observation*>> seen(X->size());
+  for (const auto& o : obs)
+    if (refine[static_cast<size_t>(o.point)]) seen[static_cast<size_t>(o.point)].push_back(&o);
+  auto cost = [&](const Eigen::Vector4d& Y, const std::vector<const Observation*>& v) {
+    double c = 0.0;
+    for (const Observation* o : v) {
+      const Eigen::Vector3d y = P[o->camera] * Y;
+      c += (y.hnormalized() - o->x).squaredNorm();
+    }
+    return c;
+  };
+  for (size_t p = 0; p < X->size(); ++p) {
+    const auto& v = seen[p];
+    if (v.size() < 2) continue;
+    Eigen::Vector4d Y = (*X)[p].normalized();
+    double c = cost(Y, v), mu = 1e-6;
+    for (int it = 0; it < iterations; ++it) {
+      // Tangent basis of S³ at Y: the three columns orthogonal to it.
+      const Eigen::Matrix4d Q = Eigen::HouseholderQR<Eigen::Vector4d>(Y).householderQ();
+      const Eigen::Matrix<double, 4, 3> B = Q.rightCols<3>();
+      Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      bool finite = true;
+      for (const Observation* o : v) {
+        const Eigen::Vector3d y = P[o->camera] * Y;
+        if (!(std::abs(y(2)) > 0.0)) {
+          finite = false;
+          break;
+        }
+        Eigen::Matrix<double, 2, 3> dpi;
+        dpi << 1.0 / y(2), 0.0, -y(0) / (y(2) * y(2)), 0.0, 1.0 / y(2), -y(1) / (y(2) * y(2));
+        const Eigen::Matrix<double, 2, 3> J = dpi * P[o->camera] * B;
+        const Eigen::Vector2d r = y.hnormalized() - o->x;
+        H += J.transpose() * J;
+        g += J.transpose() * r;
+      }
+      if (!finite) break;
+      bool improved = false;
+      for (int tries = 0; tries < 8 && !improved; ++tries, mu *= 10.0) {
+        const Eigen::Matrix3d Hd = H + mu * Eigen::Matrix3d(H.diagonal().asDiagonal());
+        const Eigen::Vector3d d = Hd.ldlt().solve(-g);
+        if (!d.allFinite()) continue;
+        const Eigen::Vector4d Z = (Y + B * d).normalized();
+        const double cz = cost(Z, v);
+        if (cz < c)
+          Y = Z, improved = !(c - cz < 1e-12 * c), c = cz, mu = std::max(mu / 100.0, 1e-9);
+      }
+      if (!improved) break;
+    }
+    (*X)[p] = Y;
+  }
 }
 
 }  // namespace stratview::ladder_internal

@@ -63,6 +63,17 @@ MetricProblem CompactProblem(const Eigen::Matrix4d& H, const Vector4dList& X,
 // view's observations, the first per_view kept; the sorted union (all points when per_view ≤ 0).
 std::vector<int> CalibrationSubset(int num_views, int num_points,
                                    const std::vector<Observation>& obs, int per_view);
+// SelfCalibrationOptions::calibration_points_per_view for n views (the automatic rule for −1).
+constexpr int kAutoCalibrationPointsPerView = 200, kAutoCalibrationSubsetViews = 500;
+inline int CalibrationPointsPerView(const SelfCalibrationOptions& options, int n) {
+  if (options.calibration_points_per_view >= 0) return options.calibration_points_per_view;
+  return n >= kAutoCalibrationSubsetViews ? kAutoCalibrationPointsPerView : 0;
+}
+// The points marked in `refine` moved to their least-squares projective position (pixel
+// reprojection error, unit 4-vectors) in the fixed cameras P: damped Gauss–Newton, at most
+// `iterations` steps each — the tracks left out of a calibration subset's projective refinement.
+void RefineProjectivePoints(const Matrix34dList& P, const std::vector<Observation>& obs,
+                            const std::vector<char>& refine, Vector4dList* X, int iterations = 5);
 // ℋ′ with P_i ℋ′ ∼ Q_i over all views (least squares, per-view scales eliminated).
 Eigen::Matrix4d HomographyToCameras(const Matrix34dList& P, const Matrix34dList& Q);
 bool ValidIntrinsics(const MetricBundleResult& b);

@@ -192,6 +192,14 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     return res;
   };
 
+  // The working set of the projective refinement, the hypotheses, the ladder and the focal 1σ
+  // (all tracks unless calibration_points_per_view asks for a subset).
+  const std::vector<int> subset =
+      have_obs ? CalibrationSubset(n, static_cast<int>(points_in.size()), observations,
+                                   CalibrationPointsPerView(options, n))
+               : std::vector<int>{};
+  const bool subsampled = have_obs && subset.size() < points_in.size();
+
   // 1. Projective refinement.
   Matrix34dList Ps = Ps_in;
   Vector4dList X = points_in;
@@ -207,12 +215,34 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       BundleAdjustmentOptions bo;
       bo.function_tolerance = 1e-6;
       bo.initial_trust_region_radius = options.trust_region_radius;
-      const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations, bo);
-      Ps = b.cameras;
-      X = b.points;
-      res.projective_rms = b.final_rms;
+      if (!subsampled) {
+        const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations, bo);
+        Ps = b.cameras;
+        X = b.points;
+        res.projective_rms = b.final_rms;
+        s.values = {{"rms_before", b.initial_rms}, {"rms_after", b.final_rms}};
+      } else {
+        // Cameras and the subset's points adjusted on the subset; every other point then moved
+        // to its optimum in those cameras (the projective RMS of all tracks: an upper bound of
+        // their joint optimum's).
+        Vector4dList Xs;
+        std::vector<Observation> obs_s;
+        Subproblem(subset, X, observations, &Xs, &obs_s, nullptr);
+        const double before = ReprojectionRms(Ps, X, observations);
+        const BundleAdjustmentResult b = BundleAdjustProjective(Ps, Xs, obs_s, bo);
+        Ps = b.cameras;
+        std::vector<char> rest(X.size(), 1);
+        for (size_t k = 0; k < subset.size(); ++k)
+          X[static_cast<size_t>(subset[k])] = b.points[k], rest[static_cast<size_t>(subset[k])] = 0;
+        RefineProjectivePoints(Ps, observations, rest, &X);
+        res.projective_rms = ReprojectionRms(Ps, X, observations);
+        s.method += " on the calibration subset, the other points in its cameras";
+        s.values = {{"rms_before", before},
+                    {"rms_after", res.projective_rms},
+                    {"subset rms_after", b.final_rms},
+                    {"calibration subset (tracks)", double(subset.size())}};
+      }
       s.status = "ok";
-      s.values = {{"rms_before", b.initial_rms}, {"rms_after", b.final_rms}};
     } else {
       res.projective_rms = ReprojectionRms(Ps, X, observations);
       s.status = "skipped";
@@ -596,10 +626,6 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   bool constrained_only = false;
   if (have_obs && options.metric_refine) {
     const MetricBundleOptions general = GeneralBundleOptions(options, model);
-    // Working set of the hypotheses, the ladder and the focal 1σ (all tracks on small problems).
-    const std::vector<int> subset = CalibrationSubset(n, static_cast<int>(X.size()), observations,
-                                                      options.calibration_points_per_view);
-    const bool subsampled = subset.size() < X.size();
     Vector4dList Xs;
     std::vector<Observation> obs_s;
     std::vector<int> source_s;  // obs_s → observations

@@ -137,14 +137,17 @@ struct SelfCalibrationOptions {
   // lists them in intrinsics_changes / intrinsics_groups, and the status is then "near-critical".
   bool detect_intrinsics_changes = true;
   double change_rms_ratio = 1.25;
-  // > 0: the metric hypotheses, the model ladder and the focal profile work on a subset of the
-  // tracks — per view at most this many, the longest tracks first, spread over a 4 × 4 grid of
-  // the view's observations — and the final metric bundle adjustment of the chosen model uses
-  // every track; the gate is checked on the subset, then again on all tracks. 0 (default): all
-  // tracks throughout. Off by default: on the synthetic loops of benchmarks/scale.py (30 and 100
-  // views) it saved no time, and on 30 views the final adjustment from the subset's fit ended in
-  // a worse local minimum (1.6 % focal error instead of 0.19 %).
-  int calibration_points_per_view = 0;
+  // > 0: the projective refinement, the metric hypotheses, the model ladder and the focal 1σ work
+  // on a subset of the tracks — per view at most this many, the longest tracks first, spread over
+  // a 4 × 4 grid of the view's observations —; the other points are then placed in the refined
+  // projective cameras, and the final metric bundle adjustment of the chosen model uses every
+  // track; the gate is checked on the subset, then again on all tracks. 0: all tracks throughout.
+  // −1 (default): kAutoCalibrationPointsPerView (200) from kAutoCalibrationSubsetViews (500)
+  // views on, else all. Not on smaller problems: on the synthetic loops of benchmarks/scale.py
+  // (30 and 100 views) it saved no time, and on 30 views the final adjustment from the subset's
+  // fit ended in a worse local minimum (1.6 % focal error instead of 0.19 %). 1000 cameras ×
+  // 10⁵ points (benchmarks/upgrade_scale.py): see benchmarks/results/defaults.md.
+  int calibration_points_per_view = -1;
   void Check() const;
 };
 

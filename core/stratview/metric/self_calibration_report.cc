@@ -41,7 +41,8 @@ void SelfCalibrationOptions::Check() const {
   CheckPositive(focal_prior_sigma, "focal_prior_sigma");
   STRATVIEW_CHECK(std::isfinite(change_rms_ratio) && change_rms_ratio > 1.0,
                   "change_rms_ratio must exceed 1");
-  STRATVIEW_CHECK(calibration_points_per_view >= 0, "calibration_points_per_view must be ≥ 0");
+  STRATVIEW_CHECK(calibration_points_per_view >= -1,
+                  "calibration_points_per_view must be ≥ 0, or −1 (automatic)");
   CheckPositive(trust_region_radius, "trust_region_radius");
 }
 

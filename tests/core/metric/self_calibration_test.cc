@@ -319,6 +319,7 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
   const auto [A, s] = EightViews(rng, 1000, 150, 0.5);
   SelfCalibrationOptions o;
   o.modulus.num_starts = o.modulus.min_starts_noisy = 200;
+  o.calibration_points_per_view = 0;
   const SelfCalibrationResult all = SelfCalibrate(s.projective, s.Xp, s.obs, o);
   o.calibration_points_per_view = 30;  // 30 of the 150 tracks per view for the ladder
   const SelfCalibrationResult sub = SelfCalibrate(s.projective, s.Xp, s.obs, o);
@@ -333,7 +334,20 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
   EXPECT_NEAR(sub.metric_rms, all.metric_rms, 1e-3 * all.metric_rms) << sub.Report();
   EXPECT_NEAR(sub.A[0](0, 0), all.A[0](0, 0), 1e-3 * all.A[0](0, 0));
   ASSERT_EQ(sub.points.size(), s.Xp.size());
+  // The projective refinement on the subset, the other points placed in its cameras: the
+  // projective RMS of all tracks bounds the joint optimum's from above, and is near it — cameras
+  // fitted on a fifth of the tracks miss the optimum of all by about their 11 (n − 1) parameters'
+  // share of the noise, Σr² up by ≈ σ² · 11 (n − 1) ≤ 2 · that of the 2 · 1200 residuals' σ².
+  EXPECT_GE(sub.projective_rms, all.projective_rms * (1.0 - 1e-9)) << sub.Report();
+  const double excess = 2.0 * 11.0 * 7.0 / (2.0 * static_cast<double>(s.obs.size()));
+  EXPECT_LE(sub.projective_rms * sub.projective_rms,
+            (1.0 + excess) * all.projective_rms * all.projective_rms)
+      << sub.Report();
+  // −1: automatic — all tracks below kAutoCalibrationSubsetViews views (the same fit as 0).
   o.calibration_points_per_view = -1;
+  const SelfCalibrationResult automatic = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  EXPECT_EQ(automatic.A[0], all.A[0]);
+  o.calibration_points_per_view = -2;
   EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, o), std::invalid_argument);
 }
 
