@@ -9,6 +9,7 @@
 
 #include "stratview/camera/camera.h"
 #include "stratview/metric/model_ladder.h"
+#include "stratview/projective/bundle_adjustment.h"
 
 namespace stratview::ladder_internal {
 
@@ -135,6 +136,59 @@ void RefineProjectivePoints(const Matrix34dList& P, const std::vector<Observatio
     }
     (*X)[p] = Y;
   }
+}
+
+StageReport ProjectiveRefinement(const SelfCalibrationOptions& options,
+                                 const std::vector<int>& subset,
+                                 const std::vector<Observation>& observations, Matrix34dList* Ps,
+                                 Vector4dList* X, double* projective_rms) {
+  StageReport s{"projective refinement",
+                "bundle adjustment (Ceres, points on S³, cameras on S¹¹)",
+                "ok",
+                "",
+                {}};
+  if (!options.projective_refine) {
+    *projective_rms = ReprojectionRms(*Ps, *X, observations);
+    s.status = "skipped";
+    s.values = {{"rms", *projective_rms}};
+    return s;
+  }
+  // Stop at a 1e-6 relative cost change: the default 1e-12 crept along the projective gauge on
+  // adjusted input (measured: 20 iterations, 64 ms, for an RMS change of 6e-8 of itself).
+  BundleAdjustmentOptions bo;
+  bo.function_tolerance = 1e-6;
+  bo.initial_trust_region_radius = options.trust_region_radius;
+  if (subset.size() >= X->size()) {
+    const BundleAdjustmentResult b = BundleAdjustProjective(*Ps, *X, observations, bo);
+    *Ps = b.cameras;
+    *X = b.points;
+    *projective_rms = b.final_rms;
+    s.values = {{"rms_before", b.initial_rms}, {"rms_after", b.final_rms}};
+    return s;
+  }
+  // Cameras and the subset's points adjusted on the subset; every other point then moved to its
+  // optimum in those cameras (the projective RMS of all tracks: an upper bound of their joint
+  // optimum's).
+  Vector4dList Xs;
+  std::vector<Observation> obs_s;
+  Subproblem(subset, *X, observations, &Xs, &obs_s, nullptr);
+  const double before = ReprojectionRms(*Ps, *X, observations);
+  const BundleAdjustmentResult b = BundleAdjustProjective(*Ps, Xs, obs_s, bo);
+  *Ps = b.cameras;
+  std::vector<char> rest(X->size(), 1);
+  for (size_t k = 0; k < subset.size(); ++k) {
+    const auto p = static_cast<size_t>(subset[k]);
+    (*X)[p] = b.points[k];
+    rest[p] = 0;
+  }
+  RefineProjectivePoints(*Ps, observations, rest, X);
+  *projective_rms = ReprojectionRms(*Ps, *X, observations);
+  s.method += " on the calibration subset, the other points in its cameras";
+  s.values = {{"rms_before", before},
+              {"rms_after", *projective_rms},
+              {"subset rms_after", b.final_rms},
+              {"calibration subset (tracks)", static_cast<double>(subset.size())}};
+  return s;
 }
 
 }  // namespace stratview::ladder_internal

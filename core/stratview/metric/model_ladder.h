@@ -74,6 +74,13 @@ inline int CalibrationPointsPerView(const SelfCalibrationOptions& options, int n
 // `iterations` steps each — the tracks left out of a calibration subset's projective refinement.
 void RefineProjectivePoints(const Matrix34dList& P, const std::vector<Observation>& obs,
                             const std::vector<char>& refine, Vector4dList* X, int iterations = 5);
+// Stage 1 of the self-calibration: the projective bundle adjustment of (Ps, X) — on the subset's
+// tracks when `subset` leaves points out, those then placed by RefineProjectivePoints — or, with
+// options.projective_refine off, only the input's RMS. Sets *projective_rms (all tracks).
+StageReport ProjectiveRefinement(const SelfCalibrationOptions& options,
+                                 const std::vector<int>& subset,
+                                 const std::vector<Observation>& observations, Matrix34dList* Ps,
+                                 Vector4dList* X, double* projective_rms);
 // ℋ′ with P_i ℋ′ ∼ Q_i over all views (least squares, per-view scales eliminated).
 Eigen::Matrix4d HomographyToCameras(const Matrix34dList& P, const Matrix34dList& Q);
 bool ValidIntrinsics(const MetricBundleResult& b);

@@ -203,53 +203,8 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
   // 1. Projective refinement.
   Matrix34dList Ps = Ps_in;
   Vector4dList X = points_in;
-  if (have_obs) {
-    StageReport s{"projective refinement",
-                  "bundle adjustment (Ceres, points on S³, cameras on S¹¹)",
-                  "",
-                  "",
-                  {}};
-    if (options.projective_refine) {
-      // Stop at a 1e-6 relative cost change: the default 1e-12 crept along the projective gauge on
-      // adjusted input (measured: 20 iterations, 64 ms, for an RMS change of 6e-8 of itself).
-      BundleAdjustmentOptions bo;
-      bo.function_tolerance = 1e-6;
-      bo.initial_trust_region_radius = options.trust_region_radius;
-      if (!subsampled) {
-        const BundleAdjustmentResult b = BundleAdjustProjective(Ps, X, observations, bo);
-        Ps = b.cameras;
-        X = b.points;
-        res.projective_rms = b.final_rms;
-        s.values = {{"rms_before", b.initial_rms}, {"rms_after", b.final_rms}};
-      } else {
-        // Cameras and the subset's points adjusted on the subset; every other point then moved
-        // to its optimum in those cameras (the projective RMS of all tracks: an upper bound of
-        // their joint optimum's).
-        Vector4dList Xs;
-        std::vector<Observation> obs_s;
-        Subproblem(subset, X, observations, &Xs, &obs_s, nullptr);
-        const double before = ReprojectionRms(Ps, X, observations);
-        const BundleAdjustmentResult b = BundleAdjustProjective(Ps, Xs, obs_s, bo);
-        Ps = b.cameras;
-        std::vector<char> rest(X.size(), 1);
-        for (size_t k = 0; k < subset.size(); ++k)
-          X[static_cast<size_t>(subset[k])] = b.points[k], rest[static_cast<size_t>(subset[k])] = 0;
-        RefineProjectivePoints(Ps, observations, rest, &X);
-        res.projective_rms = ReprojectionRms(Ps, X, observations);
-        s.method += " on the calibration subset, the other points in its cameras";
-        s.values = {{"rms_before", before},
-                    {"rms_after", res.projective_rms},
-                    {"subset rms_after", b.final_rms},
-                    {"calibration subset (tracks)", double(subset.size())}};
-      }
-      s.status = "ok";
-    } else {
-      res.projective_rms = ReprojectionRms(Ps, X, observations);
-      s.status = "skipped";
-      s.values = {{"rms", res.projective_rms}};
-    }
-    push(s);
-  }
+  if (have_obs)
+    push(ProjectiveRefinement(options, subset, observations, &Ps, &X, &res.projective_rms));
 
   // 2. Critical motions visible in the projective reconstruction.
   {
