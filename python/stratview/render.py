@@ -6,7 +6,8 @@ conventions: x_cam = R X + t, pixel = K x_cam / z with the centre of the top-lef
 (0.5, 0.5). ``render_dataset`` writes the images and ``ground_truth.json`` (K, R, t per image).
 
 Motions: ``"general"`` (cameras around the scene at varied elevation and distance, constant K),
-``"zoom"`` (the same with a focal length that changes along the sequence) and ``"orbit"`` (a
+``"zoom"`` (the same path with a focal length that grows along the sequence, 1 → 1.6 times, and the
+distance to the scene growing with it, so that every view frames as much of the scene) and ``"orbit"`` (a
 single-axis turntable orbit at fixed elevation — a critical motion for self-calibration, kept as
 a deliberate negative case).
 """
@@ -153,7 +154,12 @@ def camera_path(motion: str, n: int, seed: int = 0, width: int = 640, height: in
             R = look_at(C, (0, 0, 0.5))
         elif motion in ("general", "zoom"):
             ang = -0.9 + 1.8 * i / max(1, n - 1) + g.uniform(-0.1, 0.1)
-            radius = g.uniform(5.0, 7.0) * (0.75 if motion == "zoom" else 1.0)
+            # Zoom: the distance grows with the focal length (the framing kept). Cameras brought in
+            # closer while zooming in saw one or two planes in their last views, where the projective
+            # reconstruction is not determined: a projective BA started at the true cameras drifted to
+            # the same wrong optimum as the reconstruction (RMS 0.199 vs 0.267 px at the truth), and
+            # 4 of 8 seeds failed (0.75 times the distance, seeds 2–9; 2026-12-24).
+            radius = g.uniform(5.0, 7.0) * (f / focal if motion == "zoom" else 1.0)
             C = np.array([radius * np.cos(ang) - 0.5, radius * np.sin(ang), g.uniform(1.2, 3.8)])
             target = np.array([g.uniform(-0.6, 0.6), g.uniform(-0.6, 0.6), g.uniform(0.0, 1.0)])
             R = look_at(C, target, roll=g.uniform(-0.25, 0.25))

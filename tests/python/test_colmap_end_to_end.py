@@ -39,7 +39,10 @@ def errors(model, truth):
 @pytest.fixture(scope="module")
 def scenes(tmp_path_factory):
     out = {}
-    for motion, seed in (("general", 1), ("zoom", 2), ("orbit", 2)):
+    # Zoom seed 1: on 8 seeds of this path (2026-12-24) every per-image reconstruction was ok, focal
+    # error 0.16–0.63 %, rotation error 0.13–0.50°; seed 1 with five slightly noisy renderings
+    # (σ 0.7 grey levels, features found again) 0.16–0.26 % and 0.13–0.36°.
+    for motion, seed in (("general", 1), ("zoom", 1), ("orbit", 2)):
         folder = tmp_path_factory.mktemp(motion)
         truth = render.render_dataset(folder, motion, 10, seed=seed)
         out[motion] = (folder, truth, colmap_database(folder))
