@@ -238,11 +238,61 @@ std::optional<Eigen::Vector3d> TriangulateNormalised(const Matrix34dList& Rt,
   return Eigen::Vector3d(Y->head<3>() / (*Y)(3));
 }
 
+namespace {
+
+// Gauss–Newton on one point's reprojection error of its undistorted observations (uv: camera,
+// normalised undistorted observation; the error mapped to pixels by the linear part of A_i: the
+// pixel error itself without distortion), the cameras fixed; a step is taken only when it lowers
+// the cost with the point in front of every camera. Returns the point (the start when no step
+// was taken).
+Eigen::Vector3d RefineCarriedPoint(const MetricBundleResult& b,
+                                   const std::vector<std::pair<int, Eigen::Vector2d>>& uv,
+                                   Eigen::Vector3d Y) {
+  auto cost = [&](const Eigen::Vector3d& Z) {
+    double c = 0.0;
+    for (const auto& [cam, u] : uv) {
+      const Eigen::Vector3d q = b.R[cam] * Z + b.t[cam];
+      if (!(q(2) > 0.0)) return std::numeric_limits<double>::infinity();
+      c += (b.A[cam].topLeftCorner<2, 2>() * (q.head<2>() / q(2) - u)).squaredNorm();
+    }
+    return c;
+  };
+  double c0 = cost(Y);
+  if (!std::isfinite(c0)) return Y;
+  for (int it = 0; it < kCarriedPointIterations; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+    for (const auto& [cam, u] : uv) {
+      const Eigen::Vector3d q = b.R[cam] * Y + b.t[cam];
+      const double z = q(2);
+      Eigen::Matrix<double, 2, 3> Jq;
+      Jq << 1.0 / z, 0.0, -q(0) / (z * z), 0.0, 1.0 / z, -q(1) / (z * z);
+      const Eigen::Matrix2d L = b.A[cam].topLeftCorner<2, 2>();
+      const Eigen::Matrix<double, 2, 3> J = L * Jq * b.R[cam];
+      JtJ += J.transpose() * J;
+      Jtr += J.transpose() * (L * (q.head<2>() / z - u));
+    }
+    const Eigen::Vector3d d = JtJ.ldlt().solve(-Jtr);
+    if (!d.allFinite()) break;
+    const double c1 = cost(Y + d);
+    if (!(c1 < c0)) break;
+    Y += d;
+    if (c0 - c1 <= 1e-12 * c0) break;
+    c0 = c1;
+  }
+  return Y;
+}
+
+}  // namespace
+
 // Each point of X in the frame of a fit's cameras: the better, by squared reprojection error
 // under those cameras (distortion included), of its image under the homography Ps → cameras and
 // its linear triangulation from the cameras, a candidate in front of more of the cameras that
 // see it first; a point with no finite candidate is left out (map −1). The homography alone is
 // not enough: fitted on a subset, it maps points near the subset's plane at infinity far off.
+// The point is then moved to its optimum in those cameras (RefineCarriedPoint): the adjustment
+// that follows starts with every point at its optimum, and on clean data (every observation
+// within the outlier threshold) is one least-squares solve instead of a Huber fit and a polish.
 MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& Ps,
                              const Vector4dList& X, const std::vector<Observation>& observations) {
   const Matrix34dList Pm = ba.Cameras();
@@ -250,6 +300,8 @@ MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& 
   const Vector4dList Xm = MetricPoints(HomographyToCameras(Ps, Pm), X, &at_inf);
   std::vector<std::vector<const Observation*>> seen(X.size());
   for (const auto& o : observations) seen[o.point].push_back(&o);
+  const std::vector<std::optional<Eigen::Vector3d>> un = NormalisedObservations(ba, observations);
+  std::vector<std::pair<int, Eigen::Vector2d>> uv;
   // (observations behind their camera, squared reprojection error): fewer behind first.
   using Cost = std::pair<int, double>;
   const Cost none{std::numeric_limits<int>::max(), 0.0};
@@ -281,6 +333,18 @@ MetricProblem CarriedProblem(const MetricBundleResult& ba, const Matrix34dList& 
       }
     }
     if (best_cost == none) continue;
+    if (v.size() >= 2 && best_cost.first == 0) {
+      uv.clear();
+      for (const Observation* o : v) {
+        const auto& u = un[static_cast<size_t>(o - observations.data())];
+        if (!u) break;
+        uv.emplace_back(o->camera, u->head<2>());
+      }
+      if (uv.size() == v.size()) {
+        const Eigen::Vector3d y = RefineCarriedPoint(ba, uv, best);
+        if (cost(v, y) < best_cost) best = y;
+      }
+    }
     p.map[k] = static_cast<int>(p.X3.size());
     p.X3.push_back(best);
   }

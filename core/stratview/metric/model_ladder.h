@@ -95,6 +95,8 @@ std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList
 // their points (Hartley's chirality); a few outlier tracks may be behind, not whole views.
 double BehindFraction(const MetricBundleResult& b, const std::vector<Observation>& obs);
 constexpr double kMaxBehindFraction = 0.02;
+// Gauss–Newton iterations of a carried point's placement (CarriedProblem).
+constexpr int kCarriedPointIterations = 5;
 // Why a fit is not acceptable ("" when it is): degenerate intrinsics, or more than
 // kMaxBehindFraction of its observations behind their cameras.
 std::string Rejection(const MetricBundleResult& b, const std::vector<Observation>& obs);

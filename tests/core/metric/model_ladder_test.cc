@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
 
@@ -70,6 +72,55 @@ TEST(LadderCheirality, AFitWithEveryPointBehindIsReflectedWithTheSameImages) {
   const MetricBundleResult before = b;
   NormalizeDepthSign(&b, obs);
   EXPECT_EQ(b.t[2], before.t[2]);
+}
+
+TEST(CarriedProblem, PlacesEveryPointAtItsOptimumInTheFitsCameras) {
+  Random rng(617);
+  std::vector<Observation> obs;
+  MetricBundleResult b = FourViewsOfACloud(rng, &obs);
+  b.distortion[1] = Eigen::Vector4d(-0.05, 0.01, 0.0, 0.0);
+  for (auto& o : obs)
+    o.x = b.Project(o.camera, b.points[o.point]) +
+          Eigen::Vector2d(rng.Normal(0, 0.5), rng.Normal(0, 0.5));
+  // The points handed over in a projective frame (X = H⁻¹ X, cameras P_i H), moved ≈ 0.035.
+  const Eigen::Matrix4d H = rng.SpaceHomography();
+  Matrix34dList Ps;
+  for (const auto& P : b.Cameras()) Ps.push_back(P * H);
+  Vector4dList X;
+  for (const auto& Y : b.points)
+    X.push_back(H.inverse() * (Y + 0.02 * rng.NormalMatrix(3, 1).col(0)).homogeneous());
+  const MetricProblem p = CarriedProblem(b, Ps, X, obs);
+  ASSERT_EQ(p.X3.size(), b.points.size());
+  // Optimal for its undistorted observations (the error in pixels through the linear part of A):
+  // the gradient of each point's cost vanishes (central differences); the pixel error is at the
+  // noise level.
+  const auto un = NormalisedObservations(b, obs);
+  auto cost = [&](int point, const Eigen::Vector3d& Y) {
+    double c = 0.0;
+    for (size_t k = 0; k < obs.size(); ++k)
+      if (obs[k].point == point)
+        c += (b.A[obs[k].camera].topLeftCorner<2, 2>() *
+              ((b.R[obs[k].camera] * Y + b.t[obs[k].camera]).hnormalized() - un[k]->head<2>()))
+                 .squaredNorm();
+    return c;
+  };
+  double sq = 0.0;
+  for (size_t k = 0; k < p.obs.size(); ++k)
+    sq += (b.Project(p.obs[k].camera, p.X3[p.obs[k].point]) - p.obs[k].x).squaredNorm();
+  EXPECT_LT(std::sqrt(sq / static_cast<double>(p.obs.size())), 0.6);
+  for (size_t j = 0; j < p.X3.size(); ++j) {
+    const Eigen::Vector3d Y = p.X3[p.map[j]];
+    Eigen::Vector3d g;
+    const double h = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+      const Eigen::Vector3d d = h * Eigen::Vector3d::Unit(a);
+      g(a) = (cost(static_cast<int>(j), Y + d) - cost(static_cast<int>(j), Y - d)) / (2 * h);
+    }
+    // The cost's curvature is ≈ 2·4·(f/5)² ≈ 2·10⁵ px² per unit² (four views at distance 5,
+    // f ≈ 800): a gradient below 1e-3 is a point within 10⁻⁸ units (≈ 10⁻⁶ px) of its optimum;
+    // the starts are ≈ 3.5·10⁻² units off (a gradient of ≈ 10⁴).
+    EXPECT_LT(g.norm(), 1e-3) << "point " << j;
+  }
 }
 
 // Six views of 200 points (shared A, f = 800), σ = 0.3 px, and `bad` observations moved 15 px
