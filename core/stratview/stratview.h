@@ -139,6 +139,10 @@ typedef struct sv_upgrade_options {
   /* The first trust region of the upgrade's adjustments (1e8: nearly Gauss–Newton steps from
    * their near-optimal starts; Ceres' default 1e4; > 0). Added last, like the fields above. */
   double trust_region_radius;
+  /* The calibration subset: the self-calibration works on at most this many tracks per view (the
+   * longest, spread over each view), the final adjustment on every track (-1: automatic — 200
+   * from 500 views on, else every track; 0: every track). Added last, like the fields above. */
+  int calibration_points_per_view;
 } sv_upgrade_options;
 
 SV_API void sv_upgrade_options_init(sv_upgrade_options *options);

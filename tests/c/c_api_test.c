@@ -316,6 +316,19 @@ static void test_upgrade(void) {
     o.struct_size = offsetof(sv_upgrade_options, trust_region_radius); /* keeps the default */
     CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
     CHECK(f_fast == f_full);
+    /* The calibration subset (automatic: every track at this size): self-calibration on 10
+     * tracks per view, the final adjustment on every track — the same optimum within the 1σ. */
+    sv_upgrade_options_init(&o);
+    CHECK(o.calibration_points_per_view == -1);
+    o.calibration_points_per_view = 10;
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
+    CHECK(fabs(f_fast - f_full) < u * f_full);
+    o.calibration_points_per_view = -2; /* ≥ 0, or −1 */
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_ERROR_INVALID_ARGUMENT);
+    CHECK(strstr(sv_context_last_error(ctx), "calibration_points_per_view") != NULL);
+    o.struct_size = offsetof(sv_upgrade_options, calibration_points_per_view); /* the default */
+    CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
+    CHECK(f_fast == f_full);
   }
   CHECK(sv_upgrade_result_focal_uncertainty(NULL) == -1.0);
   /* Defaults (NULL options), no points: the modulus constraint alone. */
