@@ -71,7 +71,8 @@ inline int CalibrationPointsPerView(const SelfCalibrationOptions& options, int n
 }
 // The points marked in `refine` moved to their least-squares projective position (pixel
 // reprojection error, unit 4-vectors) in the fixed cameras P: damped Gauss–Newton, at most
-// `iterations` steps each — the tracks left out of a calibration subset's projective refinement.
+// `iterations` steps each — the tracks left out of a calibration subset's projective refinement,
+// and (pinhole cameras A_i [R_i | t_i], undistorted observations) the points CarriedProblem places.
 void RefineProjectivePoints(const Matrix34dList& P, const std::vector<Observation>& obs,
                             const std::vector<char>& refine, Vector4dList* X, int iterations = 5);
 // Stage 1 of the self-calibration: the projective bundle adjustment of (Ps, X) — on the subset's
