@@ -6,7 +6,6 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -393,7 +392,6 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
   for (int c = 0; c < 5; ++c)
     if (!held[c]) u.coords.push_back(c);
   if (u.coords.empty()) return std::nullopt;
-  const auto T0 = std::chrono::steady_clock::now();
   MetricProblemState state;
   BuildMetricProblem(cameras, fit.points, observations, o, &state);
   ceres::Problem& problem = state.problem;
