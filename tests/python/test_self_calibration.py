@@ -406,6 +406,32 @@ def test_upgrade_varying_focal_lengths_and_zoom_detection():
     assert seq.segments == [0, 3] and all(rel(a, b) < 1e-9 for a, b in zip(seq.A, As))
 
 
+def test_per_image_ladder_holds_each_principal_point_at_its_prior():
+    # A zoom over eight views (f 800–1500 px), each view's principal point its own, 0.5 px noise.
+    r, g = sv.Random(92), np.random.default_rng(92)
+    P, As = [], []
+    for i in range(8):
+        f = 800.0 + 100.0 * i
+        A = np.array([[f, 0, 320.0 + 7 * i], [0, f, 240.0 - 5 * i], [0, 0, 1]])
+        As.append(A)
+        P.append(r.camera_with_intrinsics(A))
+    pp = np.array([A[:2, 2] for A in As])
+    G = r.space_homography()
+    X = np.array([r.point_near_origin()[:3] for _ in range(120)])
+    obs = project(P, X, sigma=0.5, g=g)
+    Xq = np.linalg.solve(G, np.c_[X, np.ones(len(X))].T).T
+    Q = [p @ G for p in P]
+    res = sv.upgrade(Q, points=Xq, observations=obs, intrinsics="per_image", principal_points=pp)
+    assert res.status == "ok" and res.model_chosen == "principal point at prior", res.report()
+    assert any("every view's principal point at its prior" in f for f in res.fixed), res.fixed
+    assert all(np.allclose(a[:2, 2], c, atol=1e-9) for a, c in zip(res.A, pp))
+    general = sv.upgrade(Q, points=Xq, observations=obs, intrinsics="per_image", principal_points=pp,
+                         model_ladder=False)
+    assert general.status == "ok" and general.model_chosen == "general", general.report()
+    err = lambda res: np.mean([abs(a[0, 0] / b[0, 0] - 1) for a, b in zip(res.A, As)])
+    assert err(res) < 0.7 * err(general), (err(res), err(general))
+
+
 def test_kruppa_equations_from_fundamental_matrices():
     r = sv.Random(91)
     A = r.intrinsics()

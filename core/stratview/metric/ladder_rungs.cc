@@ -13,10 +13,10 @@
 
 namespace stratview::ladder_internal {
 
-// A start for a rung: the cameras (principal point moved to `pp` when given), points and
+// A start for a rung: the cameras (principal points moved to `pp` when given), points and
 // distortion of a previous fit.
 MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,
-                const std::optional<Eigen::Vector2d>& pp) {
+                const std::vector<Eigen::Vector2d>& pp) {
   MetricFit f;
   f.problem = start.problem;
   f.options = bo;
@@ -26,7 +26,7 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
   Matrix34dList cams;
   for (size_t i = 0; i < start.ba.R.size(); ++i) {
     Eigen::Matrix3d A = start.ba.A[i];
-    if (pp) A(0, 2) = (*pp)(0), A(1, 2) = (*pp)(1);
+    if (!pp.empty()) A.block<2, 1>(0, 2) = pp.size() == 1 ? pp[0] : pp.at(i);
     cams.push_back(ComposeCamera(A, start.ba.R[i], start.ba.t[i]));
   }
   MetricBundleAttempt a = TryBundleAdjustMetric(cams, start.ba.points, f.problem.obs, f.options);

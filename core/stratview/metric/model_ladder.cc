@@ -360,7 +360,7 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
   return fits;
 }
 
-// The model ladder of the constant-intrinsics metric stage (see SelfCalibrationOptions).
+// The model ladder of the metric stage (see SelfCalibrationOptions::model_ladder).
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
                             const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
                             const std::vector<double>& projective_view_rms, double limit,
@@ -394,7 +394,8 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   // worst-fitting views always lowers the cost a little (the residual lens and aspect mismatch),
   // which BIC over 10⁵ observations would take for a change of camera (castle-P30: view 23 split
   // off at RMS 0.349 vs 0.355 px, one camera throughout).
-  if (options.detect_intrinsics_changes && views >= 4 && !out.general_accepted) {
+  const bool shared = general.options.shared_intrinsics;
+  if (shared && options.detect_intrinsics_changes && views >= 4 && !out.general_accepted) {
     MetricFit cur = general;
     bool changed = false;
     std::vector<int> groups(views, 0);
@@ -415,7 +416,7 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
       groups[worst] = next_group++;
       MetricBundleOptions bo = cur.options;
       bo.intrinsics_groups = groups;
-      MetricFit f = Refit(cur, bo, "intrinsics change", std::nullopt);
+      MetricFit f = Refit(cur, bo, "intrinsics change", {});
       if (!f.valid) break;
       cur = std::move(f);
       changed = true;
@@ -432,6 +433,12 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   const bool square_rung = !bo.square_pixels;
   const std::optional<Eigen::Vector2d> pp =
       pp_guess.empty() ? std::nullopt : std::optional<Eigen::Vector2d>(pp_guess[0]);
+  // The principal points a rung holds: the one prior of a shared block; per view, each view's.
+  std::vector<Eigen::Vector2d> held_pp;
+  if (pp) {
+    const bool per_view = !shared && pp_guess.size() == static_cast<size_t>(views);
+    held_pp = per_view ? pp_guess : std::vector<Eigen::Vector2d>{*pp};
+  }
   struct Step {
     std::string name;
     MetricBundleOptions bo;
@@ -491,7 +498,8 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     MetricFit best;
     for (const MetricFit* s : starts) {
       if (!s->valid) continue;
-      MetricFit f = Refit(*s, st.bo, st.name, st.move_pp ? pp : std::nullopt);
+      MetricFit f =
+          Refit(*s, st.bo, st.name, st.move_pp ? held_pp : std::vector<Eigen::Vector2d>{});
       if (f.valid && (!best.valid || TruncatedRms(f) < TruncatedRms(best))) best = std::move(f);
     }
     if (!best.valid) break;
@@ -532,11 +540,14 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   else if (c.square_pixels)
     out.fixed.push_back("aspect ratio 1 (" + why + ")");
   if (c.zero_skew) out.fixed.push_back("skew 0 (assumed)");
-  if (!c.refine_principal_point && pp)
-    out.fixed.push_back("principal point at (" + Num((*pp)(0)) + ", " + Num((*pp)(1)) + ") (" +
-                        why + ")");
+  if (!c.refine_principal_point && pp && held_pp.size() > 1)
+    out.fixed.push_back("every view's principal point at its prior (" + why + ")");
+  else if (!c.refine_principal_point && pp)
+    out.fixed.push_back(std::string(shared ? "" : "every view's ") + "principal point at (" +
+                        Num((*pp)(0)) + ", " + Num((*pp)(1)) + ") (" + why + ")");
   if (c.focal_prior > 0.0)
-    out.fixed.push_back("focal length tied to " + Num(c.focal_prior) + " px by a soft prior (σ " +
+    out.fixed.push_back(std::string(shared ? "" : "every view's ") + "focal length tied to " +
+                        Num(c.focal_prior) + " px by a soft prior (σ " +
                         Num(100.0 * options.focal_prior_sigma) + " %) (" + why + ")");
   return out;
 }

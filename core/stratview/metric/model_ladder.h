@@ -190,12 +190,17 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
                                      const Matrix34dList& Ps, const Vector4dList& Xs,
                                      const std::vector<Observation>& obs_s, int n,
                                      double outlier_threshold, std::vector<std::string>* notes);
-// Metric BA under `bo` started from a previous fit's cameras (principal point moved to `pp` when
-// given), points and distortion; valid if it succeeded with valid intrinsics.
+// Metric BA under `bo` started from a previous fit's cameras (principal points moved to `pp`:
+// none when empty, one for every view, or one per view), points and distortion; valid if it
+// succeeded with valid intrinsics.
 MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std::string& rung,
-                const std::optional<Eigen::Vector2d>& pp);
+                const std::vector<Eigen::Vector2d>& pp);
 
-// The ladder from the general fits of every hypothesis; adds its values to `stage`.
+// The ladder from the general fits of every hypothesis; adds its values to `stage`. Constant
+// intrinsics (one shared block): general → intrinsics changes (when the general model fails the
+// gate) → square pixels → principal point at pp_guess[0] → focal prior. Per-view intrinsics
+// (square pixels already): general → every view's principal point at its prior (pp_guess: one
+// for all views or one per view) → focal prior on every view.
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
                             const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
                             const std::vector<double>& projective_view_rms, double limit,

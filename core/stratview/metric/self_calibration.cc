@@ -630,10 +630,13 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     s.status = best <= limit ? "ok" : "inconsistent";
     push(s);
     MetricFit fit = fits[chosen];
-    if (model == "constant" && options.model_ladder) {
+    if (options.model_ladder) {
       StageReport l{"camera model",
-                    "ladder: general → square pixels → principal point at prior → "
-                    "focal prior; RMS gate, then BIC",
+                    model == "constant"
+                        ? "ladder: general → square pixels → principal point at prior → "
+                          "focal prior; RMS gate, then BIC"
+                        : "ladder (per-view intrinsics): general → principal points at their "
+                          "priors → focal prior; RMS gate, then BIC",
                     "",
                     "",
                     {}};

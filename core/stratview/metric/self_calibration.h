@@ -109,11 +109,13 @@ struct SelfCalibrationOptions {
   // (constant intrinsics).
   bool focal_sweep = true;
   int focal_sweep_candidates = 3;
-  // The model ladder (constant intrinsics, with observations): after the general model, the
-  // constrained ones — square pixels, principal point at its prior (principal_points or the
-  // observations' centre), a soft focal prior — are fitted; a model is accepted by the RMS gate
-  // (max_metric_rms_ratio) and the accepted one with the lowest BIC is kept (the focal-prior
-  // rung only when no other was accepted). The status is "ok"
+  // The model ladder (with observations): after the general model, the constrained ones —
+  // square pixels, principal point at its prior (principal_points or the observations' centre),
+  // a soft focal prior — are fitted; a model is accepted by the RMS gate (max_metric_rms_ratio)
+  // and the accepted one with the lowest BIC is kept (the focal-prior rung only when no other
+  // was accepted). Per-view intrinsics ("per_image", square pixels already): every view's
+  // principal point held at its prior (principal_points: one per view, or one for all), then a
+  // focal prior on every view. The status is "ok"
   // only when the general model was accepted, "near-critical" when only a constrained one was.
   bool model_ladder = true;
   // Once the general model was accepted, the principal-point-at-prior rung is not fitted when

@@ -614,5 +614,56 @@ TEST(SelfCalibrationLadder, KeepsTheGeneralModelWhenNothingChanged) {
   EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, bad), std::invalid_argument);
 }
 
+// Per-view intrinsics (a zoom: focal length 800–1600 px along eight views, each view's principal
+// point at its own prior, 0.5 px noise): the ladder holds every principal point at its prior
+// (BIC: 16 parameters fewer at no cost) and the focal lengths come out closer to the truth than
+// with each view's principal point estimated; with priors 40 px off the truth it keeps the
+// general model (the held fit fails the gate).
+TEST(SelfCalibrationLadder, PerViewIntrinsicsHoldThePrincipalPointsAtTheirPriors) {
+  Random rng(553);
+  double err_ladder = 0.0, err_general = 0.0;
+  const int trials = testing::Trials(4, 2);
+  for (int trial = 0; trial < trials; ++trial) {
+    Matrix34dList P;
+    std::vector<Eigen::Matrix3d> A;
+    std::vector<Eigen::Vector2d> pp;
+    for (int i = 0; i < 8; ++i) {
+      A.push_back(ZeroSkewSquare(rng, 800.0 + 100.0 * i + rng.Uniform(-20, 20)));
+      pp.push_back(A.back().col(2).head<2>());
+      const double a = 0.4 * i;
+      const Eigen::Vector3d C(4.0 * std::sin(a), 1.5 * std::cos(1.3 * a), -4.0 * std::cos(a));
+      P.push_back(Pose(A.back(), LookAt(C, rng), C));
+    }
+    const Scene s = Distort(rng, P, 120, 0.5);
+    SelfCalibrationOptions o;
+    o.intrinsics = "per_image";
+    o.principal_points = pp;
+    const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+    ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << "trial " << trial << "\n" << r.Report();
+    EXPECT_EQ(r.model_chosen, "principal point at prior") << r.Report();
+    ASSERT_FALSE(r.fixed.empty());
+    EXPECT_NE(r.fixed.back().find("every view's principal point at its prior"), std::string::npos)
+        << r.Report();
+    SelfCalibrationOptions general = o;
+    general.model_ladder = false;
+    const SelfCalibrationResult g = SelfCalibrate(s.projective, s.Xp, s.obs, general);
+    ASSERT_EQ(g.status, SelfCalibrationStatus::kOk) << g.Report();
+    EXPECT_EQ(g.model_chosen, "general");
+    for (int i = 0; i < 8; ++i) {
+      EXPECT_MATRIX_NEAR(r.A[i].col(2).head<2>(), pp[i], 1e-9);  // held
+      err_ladder += std::abs(r.A[i](0, 0) / A[i](0, 0) - 1.0);
+      err_general += std::abs(g.A[i](0, 0) / A[i](0, 0) - 1.0);
+    }
+    // Priors 40 px off: the general model.
+    SelfCalibrationOptions off = o;
+    for (auto& c : off.principal_points) c += Eigen::Vector2d(40.0, -30.0);
+    const SelfCalibrationResult w = SelfCalibrate(s.projective, s.Xp, s.obs, off);
+    ASSERT_EQ(w.status, SelfCalibrationStatus::kOk) << w.Report();
+    EXPECT_EQ(w.model_chosen, "general") << w.Report();
+  }
+  EXPECT_LT(err_ladder, 0.7 * err_general)
+      << err_ladder / (8 * trials) << " vs " << err_general / (8 * trials);
+}
+
 }  // namespace
 }  // namespace stratview
