@@ -65,7 +65,7 @@ bool InvariantIndex::built() const { return impl_->built; }
 std::vector<std::string> InvariantIndex::model_names() const { return impl_->names; }
 size_t InvariantIndex::memory_bytes() const {
   size_t b = impl_->codes.size() * sizeof(float) + impl_->entries.size() * sizeof(Entry) +
-             impl_->coords.size() * sizeof(double) + impl_->node_box.size() * sizeof(std::uint16_t);
+             impl_->coords.size() * sizeof(double) + impl_->BoxBytes();
   for (const auto& kv : impl_->hash) b += sizeof(kv) + kv.second.size() * sizeof(std::uint32_t);
   return b;
 }
@@ -208,17 +208,10 @@ void InvariantIndex::Build() {
     }
   }
   STRATVIEW_CHECK(!entries.empty(), "no model gave a single non-degenerate group");
-  std::vector<std::uint32_t> perm(entries.size());
-  std::iota(perm.begin(), perm.end(), 0u);
-  m.MakeExtent(raw.data(), entries.size());
-  m.BuildTree(perm, 0, perm.size(), raw);
-  m.codes.resize(raw.size());
-  m.entries.resize(entries.size());
-  for (size_t i = 0; i < perm.size(); ++i) {
-    std::copy_n(raw.begin() + static_cast<long>(perm[i]) * m.dims, m.dims,
-                m.codes.begin() + static_cast<long>(i) * m.dims);
-    m.entries[i] = entries[perm[i]];
-  }
+  m.codes.assign(raw.begin(), raw.end());
+  raw = {};
+  m.entries = std::move(entries);
+  m.Order();
   m.BuildBounds();
   if (m.options.structure == IndexStructure::hash) m.BuildHash();
   m.built = true;

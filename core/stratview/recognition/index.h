@@ -51,8 +51,10 @@
 // monotone, so the box holds the code whenever every value lies in its interval — also where
 // values tie and swap under noise, which the sorted code's own first-order covariance misses).
 // A candidate must lie in the box.
-// Look-up structures: a k-d tree (box range search) or a hash of quantile (equal-population) bins
-// on the four dimensions of largest spread, probing every bucket the tolerance box overlaps.
+// Look-up structures: `kdtree`, a packed box tree in k-d order (leaves of 4 consecutive codes,
+// nodes of 8 consecutive children, the order made by median splits on the widest dimension; box
+// range search level by level), or a hash of quantile (equal-population) bins on the four
+// dimensions of largest spread, probing every bucket the tolerance box overlaps.
 // Verification: the transformation of the level (homography / affinity / similarity of the plane
 // or of space) from the matched correspondences; plane: the model points mapped into the query,
 // inliers within `inlier_px`; space: the model points mapped into the query frame and projected by
@@ -72,7 +74,8 @@
 //   f64 reserved[2] (written as 1; once unused bin widths) · model table (u64 first_point, u64
 //   num_points, u64 name_offset, u64 name_length) · points (f64 × 2 or 3) · names (u64 length,
 //   bytes, padded) · codes (f32 × dims) · entries (u32 model, u32 p[group]) · u64 FNV-1a checksum
-//   of everything before it. (The k-d tree is the order of the codes; the hash is rebuilt on load.
+//   of everything before it. (The tree is the order of the codes — format 3; formats 1 and 2 hold
+//   an implicit binary k-d tree's order and are reordered at load —; the hash is rebuilt on load.
 //   A plane index's group size follows from dims: 5 / 10 / 10 for five points at the projective /
 //   affine / similarity level, 30 / 20 / 15 for six; format 2 files hold five-point plane indexes.)
 #pragma once

@@ -60,7 +60,7 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   ByteReader r(s, path);
   r.Take(8, "magic");
   const auto version = r.Get<std::uint32_t>("version");
-  STRATVIEW_CHECK(version == kVersion || version == 1, path << ": index format version " << version
+  STRATVIEW_CHECK(version >= 1 && version <= kVersion, path << ": index format version " << version
                                                             << ", this library reads 1 to "
                                                             << kVersion);
   STRATVIEW_CHECK(Fnv1a(s.data(), s.size() - 8) == stored,
@@ -148,11 +148,7 @@ InvariantIndex InvariantIndex::Load(const std::string& path) {
   r.Align();
   STRATVIEW_CHECK(r.at() == s.size() - 8, path << ": trailing bytes before the checksum");
   STRATVIEW_CHECK(!m.entries.empty(), path << ": the index holds no codes");
-  if (version == 1) {
-    m.leaf = 8;
-    m.widest_split = false;
-  }
-  m.MakeExtent(m.codes.data(), m.size());
+  if (version < 3) m.Order();  // an implicit k-d tree's order: the packed tree's instead
   m.BuildBounds();
   if (o.structure == IndexStructure::hash) m.BuildHash();
   m.built = true;

@@ -1,9 +1,9 @@
 // Internal (not installed): what the translation units of the invariant index share —
 // index_codes.cc (group codes, their gradients and tolerance boxes), index.cc (build, plane
 // queries, raw look-ups), index_space_query.cc (space queries), index_file.cc (the file format) —
-// and the index's implementation, InvariantIndex::Impl: the look-up structures (implicit k-d
-// tree with 16-bit node records, or a hash over quantile bins) and the query machinery shared by
-// plane and space queries (casting votes, ranking models, hypotheses, acceptance).
+// and the index's implementation, InvariantIndex::Impl: the look-up structures (a packed box
+// tree of fan-out 8 with 16-bit boxes, or a hash over quantile bins) and the query machinery shared
+// by plane and space queries (casting votes, ranking models, hypotheses, acceptance).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,8 +14,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -23,6 +25,10 @@
 #include <string>
 #include <unordered_map>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "stratview/base/check.h"
 #include "stratview/invariants/uncertainty.h"
@@ -32,9 +38,11 @@ namespace stratview {
 namespace index_internal {
 
 constexpr char kMagic[8] = {'S', 'V', 'I', 'N', 'D', 'E', 'X', '\0'};
-constexpr std::uint32_t kVersion =
-    2;  // 2: widest-dimension k-d splits, leaves of 16 (1: cyclic, 8)
-constexpr int kLeaf = 16;
+// 3: the packed box tree's order (Impl::Arrange); 2: an implicit binary k-d tree, widest-dimension
+// splits, leaves of 16; 1: cyclic splits, leaves of 8 (1 and 2 are reordered at load).
+constexpr std::uint32_t kVersion = 3;
+constexpr int kLeaf = 4;
+constexpr size_t kFanout = 8;
 constexpr int kMaxGroup = 6;
 constexpr int kMaxDims = 30;  // the largest CodeDimension (plane, six points, projective)
 
@@ -193,6 +201,50 @@ double LogLikelihoodRatio(int k_in, int n_visible, int fitted, double p1, double
 
 }  // namespace index_internal
 
+namespace index_internal {
+// The allocator of the index's large arrays (codes, boxes): on Linux, blocks of ≥ 4 MiB are
+// aligned to 2 MiB and marked MADV_HUGEPAGE, so that transparent huge pages back them where the
+// system allows it ("madvise" or "always"): a look-up at 10⁷ codes touches ≈ 85 scattered 4 KiB
+// pages, each a page-table walk. Elsewhere, and for smaller blocks, plain operator new.
+template <class T>
+struct LargeAllocator {
+  using value_type = T;
+  static constexpr size_t kHuge = size_t{2} << 20, kThreshold = size_t{4} << 20;
+  LargeAllocator() = default;
+  template <class U>
+  LargeAllocator(const LargeAllocator<U>&) {}  // NOLINT: allocator conversion
+  T* allocate(size_t n) {
+    const size_t bytes = n * sizeof(T);
+#if defined(__linux__)
+    if (bytes >= kThreshold) {
+      const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+      void* p = std::aligned_alloc(kHuge, rounded);
+      if (p == nullptr) throw std::bad_alloc();
+      madvise(p, rounded, MADV_HUGEPAGE);  // advice only: no error is fatal
+      return static_cast<T*>(p);
+    }
+#endif
+    return static_cast<T*>(::operator new(bytes));
+  }
+  void deallocate(T* p, size_t n) {
+#if defined(__linux__)
+    if (n * sizeof(T) >= kThreshold) return std::free(p);
+#endif
+    ::operator delete(p);
+  }
+  template <class U>
+  bool operator==(const LargeAllocator<U>&) const {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const LargeAllocator<U>&) const {
+    return false;
+  }
+};
+template <class T>
+using LargeVector = std::vector<T, LargeAllocator<T>>;
+}  // namespace index_internal
+
 struct InvariantIndex::Impl {
   IndexOptions options;
   bool built = false;
@@ -202,7 +254,7 @@ struct InvariantIndex::Impl {
   std::vector<std::uint64_t> first_point, num_points;
   std::vector<double> coords;  // points, pdim per point
   int dims = 0;
-  std::vector<float> codes;                    // n × dims, in k-d tree order after Build
+  index_internal::LargeVector<float> codes;    // n × dims, in the packed tree's order
   std::vector<index_internal::Entry> entries;  // same order
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> hash;
 
@@ -222,42 +274,34 @@ struct InvariantIndex::Impl {
     return p;
   }
 
-  // Implicit balanced k-d tree over the codes in stored order: the node of [a, b) (heap
-  // numbering: root 1, children 2t and 2t + 1) holds its median at mid = (a + b) / 2, the left
-  // child [a, mid) and the right one [mid + 1, b); ranges of ≤ `leaf` codes are leaves. Format 2
-  // splits each node on its widest dimension (bounding-box extent relative to the whole index's,
-  // lowest dimension on ties) — recomputed exactly from the stored codes at load, since minima
-  // and maxima do not depend on order; format 1 split on dimension depth % dims with leaves of 8.
-  int leaf = index_internal::kLeaf;
-  bool widest_split = true;
+  // Packed box tree over the codes in stored order (format 3): leaves are the consecutive runs
+  // of kLeaf codes, and each node of level ℓ + 1 the consecutive run of kFanout nodes of level
+  // ℓ — no pointers, no split values. The stored order makes those runs compact: Arrange
+  // partitions every run into its children's runs by median splits on the widest dimension
+  // (k-d style, at multiples of the children's capacity). Each level's boxes are stored in
+  // groups of kFanout siblings, dimension-major (lo of dimension 0 for the 8 siblings, then
+  // dimension 1, …, then the hi values), quantised outward to 16 bits of the index's extent: one
+  // 16-bit compare per dimension tests all eight siblings (SSE2), and a visit reads one
+  // contiguous block. Formats 1 and 2 (an implicit binary k-d tree with a median code per node)
+  // are reordered at load. Measured at 10⁷ similarity codes: the binary tree's look-up visited
+  // 284 nodes (235 met, 77 straddled medians, 29 leaves) — a cache line each, scattered.
   std::vector<float> extent;  // per dimension, of all codes (1 where they are all equal)
-  // Per node: its bounding box — pruning on every dimension —, quantised outward to 16 bits of
-  // the index's extent (lo rounded down, hi up: a node is never pruned that the exact box would
-  // keep, and the codes themselves are tested exactly), lo[dims] then hi[dims] side by side: one
-  // cache line per node visit, which is what a look-up mostly waits for (perf, 10⁶ codes).
   std::vector<float> origin;  // per dimension, the least code
-  // Each node's record also holds its split: the median code's value on the split dimension (a
-  // float, 2 words) and the dimension (1 word, 1 of padding), so that a visit reads one record
-  // and not also the median code (at 10⁷ codes a look-up waits mostly for these loads).
-  std::vector<std::uint16_t>
-      node_box;  // per node: lo[dims], hi[dims], split value, split dimension, 0
-  size_t Stride() const { return 2 * static_cast<size_t>(dims) + 4; }
-  const std::uint16_t* NodeBox(size_t t) const { return node_box.data() + t * Stride(); }
-  float SplitValue(const std::uint16_t* rec) const {
-    float v;
-    std::memcpy(&v, rec + 2 * dims, sizeof v);
-    return v;
+  // boxes[ℓ]: the boxes of level ℓ's nodes (level 0: the leaves), group g (nodes g·kFanout …)
+  // at offset g · GroupStride(); levels.size() − 1 is the root's level (its box is not stored:
+  // the search starts at its children).
+  std::vector<index_internal::LargeVector<std::uint16_t>> boxes;
+  std::vector<size_t> level_nodes;  // nodes per level
+  size_t GroupStride() const { return 2 * static_cast<size_t>(dims) * index_internal::kFanout; }
+  size_t BoxBytes() const {
+    size_t b = 0;
+    for (const auto& v : boxes) b += v.size() * sizeof(std::uint16_t);
+    return b;
   }
   double Quantised(double x, int d) const {
     return std::clamp(
         (x - origin[static_cast<size_t>(d)]) / extent[static_cast<size_t>(d)] * 65535.0, 0.0,
         65535.0);
-  }
-
-  size_t NodeCount() const {
-    size_t nodes = 2;
-    while (nodes / 2 * static_cast<size_t>(leaf) < 2 * size() + 2) nodes *= 2;
-    return nodes;
   }
   void MakeExtent(const float* c, size_t n) {
     extent.assign(static_cast<size_t>(dims), 1.0f);
@@ -272,98 +316,118 @@ struct InvariantIndex::Impl {
       if (n > 0) origin[static_cast<size_t>(d)] = lo;
     }
   }
-  int Widest(const float* lo, const float* hi) const {
-    int best = 0;
-    float w = -1;
-    for (int d = 0; d < dims; ++d) {
-      const float x = (hi[d] - lo[d]) / extent[static_cast<size_t>(d)];
-      if (x > w) {
-        w = x;
-        best = d;
-      }
-    }
-    return best;
+  // The capacity (codes) of the root: the least kLeaf · kFanoutʰ ≥ n.
+  static size_t RootCapacity(size_t n) {
+    size_t cap = index_internal::kLeaf;
+    while (cap < n) cap *= index_internal::kFanout;
+    return cap;
   }
-
-  void BuildTree(std::vector<std::uint32_t>& perm, size_t lo, size_t hi,
-                 const std::vector<float>& raw) {
-    if (hi - lo <= static_cast<size_t>(leaf)) return;
-    std::vector<float> bl(static_cast<size_t>(dims), std::numeric_limits<float>::infinity()),
-        bh(static_cast<size_t>(dims), -std::numeric_limits<float>::infinity());
-    for (size_t i = lo; i < hi; ++i)
-      for (int d = 0; d < dims; ++d) {
-        const float v = raw[perm[i] * static_cast<size_t>(dims) + static_cast<size_t>(d)];
-        bl[static_cast<size_t>(d)] = std::min(bl[static_cast<size_t>(d)], v);
-        bh[static_cast<size_t>(d)] = std::max(bh[static_cast<size_t>(d)], v);
-      }
-    const int dim = Widest(bl.data(), bh.data());
-    const size_t mid = (lo + hi) / 2;
-    std::nth_element(perm.begin() + static_cast<long>(lo), perm.begin() + static_cast<long>(mid),
-                     perm.begin() + static_cast<long>(hi), [&](std::uint32_t a, std::uint32_t b) {
-                       return raw[a * static_cast<size_t>(dims) + dim] <
-                              raw[b * static_cast<size_t>(dims) + dim];
-                     });
-    BuildTree(perm, lo, mid, raw);
-    BuildTree(perm, mid + 1, hi, raw);
+  // The stored order: perm[a, b) (indices into raw, dims per code) arranged as a node of
+  // capacity `cap` — its children's runs of cap / kFanout codes, each arranged in turn.
+  void Arrange(std::vector<std::uint32_t>& perm, size_t a, size_t b, size_t cap,
+               const index_internal::LargeVector<float>& raw) const {
+    if (b - a <= static_cast<size_t>(index_internal::kLeaf)) return;
+    const size_t child = cap / index_internal::kFanout;
+    SplitRuns(perm, a, b, child, raw);
   }
-
-  // Node records (boxes and splits) from the stored codes (after build and load).
-  void BuildBounds() {
-    const size_t nodes = NodeCount();
+  void SplitRuns(std::vector<std::uint32_t>& perm, size_t a, size_t b, size_t child,
+                 const index_internal::LargeVector<float>& raw) const {
+    const size_t runs = (b - a + child - 1) / child;
+    if (runs <= 1) return Arrange(perm, a, b, child, raw);
     const size_t D = static_cast<size_t>(dims);
-    std::vector<float> box(2 * nodes * D);
-    for (size_t t = 0; t < nodes; ++t) {
-      std::fill(box.begin() + static_cast<long>(2 * t * D),
-                box.begin() + static_cast<long>((2 * t + 1) * D),
-                std::numeric_limits<float>::infinity());
-      std::fill(box.begin() + static_cast<long>((2 * t + 1) * D),
-                box.begin() + static_cast<long>((2 * t + 2) * D),
-                -std::numeric_limits<float>::infinity());
-    }
-    std::vector<Split> split(nodes);
-    Bound(box, split, 1, 0, size(), 0);
-    node_box.assign(nodes * Stride(), 0);
-    for (size_t t = 0; t < nodes; ++t) {
-      std::uint16_t* rec = node_box.data() + t * Stride();
-      for (int d = 0; d < dims; ++d) {
-        const float lo = box[2 * t * D + static_cast<size_t>(d)],
-                    hi = box[(2 * t + 1) * D + static_cast<size_t>(d)];
-        if (!(lo <= hi)) continue;  // an empty (unused) node: never visited
-        rec[d] = static_cast<std::uint16_t>(std::floor(Quantised(lo, d)));
-        rec[D + static_cast<size_t>(d)] = static_cast<std::uint16_t>(std::ceil(Quantised(hi, d)));
+    std::vector<float> bl(D, std::numeric_limits<float>::infinity()),
+        bh(D, -std::numeric_limits<float>::infinity());
+    for (size_t i = a; i < b; ++i)
+      for (size_t d = 0; d < D; ++d) {
+        const float v = raw[perm[i] * D + d];
+        bl[d] = std::min(bl[d], v);
+        bh[d] = std::max(bh[d], v);
       }
-      std::memcpy(rec + 2 * D, &split[t].value, sizeof(float));
-      rec[2 * D + 2] = split[t].dim;
+    int dim = 0;
+    float w = -1;
+    for (size_t d = 0; d < D; ++d) {
+      const float x = (bh[d] - bl[d]) / extent[d];
+      if (x > w) w = x, dim = static_cast<int>(d);
     }
+    const size_t mid = a + runs / 2 * child;
+    std::nth_element(perm.begin() + static_cast<long>(a), perm.begin() + static_cast<long>(mid),
+                     perm.begin() + static_cast<long>(b), [&](std::uint32_t x, std::uint32_t y) {
+                       return raw[x * D + static_cast<size_t>(dim)] <
+                              raw[y * D + static_cast<size_t>(dim)];
+                     });
+    SplitRuns(perm, a, mid, child, raw);
+    SplitRuns(perm, mid, b, child, raw);
   }
-  struct Split {
-    std::uint16_t dim = 0;
-    float value = 0;  // the median code's on dim
-  };
-  void Bound(std::vector<float>& box, std::vector<Split>& split, size_t t, size_t a, size_t b,
-             int depth) {
-    float* lo = box.data() + 2 * t * static_cast<size_t>(dims);
-    float* hi = lo + dims;
-    auto grow = [&](const float* l, const float* h) {
-      for (int d = 0; d < dims; ++d) {
-        lo[d] = std::min(lo[d], l[d]);
-        hi[d] = std::max(hi[d], h[d]);
+  // codes and entries put in the stored order (Arrange) from any order.
+  void Order() {
+    std::vector<std::uint32_t> perm(size());
+    std::iota(perm.begin(), perm.end(), 0u);
+    MakeExtent(codes.data(), size());
+    Arrange(perm, 0, size(), RootCapacity(size()), codes);
+    index_internal::LargeVector<float> c(codes.size());
+    std::vector<index_internal::Entry> e(entries.size());
+    const size_t D = static_cast<size_t>(dims);
+    for (size_t i = 0; i < perm.size(); ++i) {
+      std::copy_n(codes.begin() + static_cast<long>(perm[i] * D), D,
+                  c.begin() + static_cast<long>(i * D));
+      e[i] = entries[perm[i]];
+    }
+    codes = std::move(c);
+    entries = std::move(e);
+  }
+  // The boxes of every level from the stored codes (after build and load).
+  void BuildBounds() {
+    MakeExtent(codes.data(), size());
+    const size_t D = static_cast<size_t>(dims), F = index_internal::kFanout;
+    boxes.clear();
+    level_nodes.clear();
+    // Exact float boxes of the current level's nodes, lo[D] hi[D] each.
+    std::vector<float> cur;
+    size_t nodes = (size() + index_internal::kLeaf - 1) / index_internal::kLeaf;
+    cur.assign(2 * D * nodes, 0.0f);
+    for (size_t j = 0; j < nodes; ++j) {
+      float* lo = cur.data() + 2 * D * j;
+      std::fill(lo, lo + D, std::numeric_limits<float>::infinity());
+      std::fill(lo + D, lo + 2 * D, -std::numeric_limits<float>::infinity());
+      const size_t end = std::min(size(), (j + 1) * index_internal::kLeaf);
+      for (size_t i = j * index_internal::kLeaf; i < end; ++i)
+        for (size_t d = 0; d < D; ++d) {
+          lo[d] = std::min(lo[d], code(i)[d]);
+          lo[D + d] = std::max(lo[D + d], code(i)[d]);
+        }
+    }
+    while (true) {
+      level_nodes.push_back(nodes);
+      if (nodes == 1) break;  // the root: no box stored
+      const size_t groups = (nodes + F - 1) / F;
+      index_internal::LargeVector<std::uint16_t> q(groups * GroupStride());
+      std::vector<float> up(2 * D * groups);
+      for (size_t g = 0; g < groups; ++g) {
+        std::uint16_t* rec = q.data() + g * GroupStride();
+        float* ulo = up.data() + 2 * D * g;
+        std::fill(ulo, ulo + D, std::numeric_limits<float>::infinity());
+        std::fill(ulo + D, ulo + 2 * D, -std::numeric_limits<float>::infinity());
+        for (size_t k = 0; k < F; ++k) {
+          const size_t j = g * F + k;
+          for (size_t d = 0; d < D; ++d) {
+            // A missing sibling (the last group) gets an empty box: lo 65535 > hi 0.
+            std::uint16_t l = 65535, h = 0;
+            if (j < nodes) {
+              const float lo = cur[2 * D * j + d], hi = cur[2 * D * j + D + d];
+              l = static_cast<std::uint16_t>(std::floor(Quantised(lo, static_cast<int>(d))));
+              h = static_cast<std::uint16_t>(std::ceil(Quantised(hi, static_cast<int>(d))));
+              ulo[d] = std::min(ulo[d], lo);
+              ulo[D + d] = std::max(ulo[D + d], hi);
+            }
+            rec[d * F + k] = l;
+            rec[(D + d) * F + k] = h;
+          }
+        }
       }
-    };
-    if (b - a <= static_cast<size_t>(leaf)) {
-      for (size_t i = a; i < b; ++i) grow(code(i), code(i));
-      return;
+      boxes.push_back(std::move(q));
+      cur = std::move(up);
+      nodes = groups;
     }
-    const size_t mid = (a + b) / 2;
-    Bound(box, split, 2 * t, a, mid, depth + 1);
-    Bound(box, split, 2 * t + 1, mid + 1, b, depth + 1);
-    grow(code(mid), code(mid));
-    for (const size_t c : {2 * t, 2 * t + 1}) {
-      const float* cl = box.data() + 2 * c * static_cast<size_t>(dims);
-      grow(cl, cl + dims);
-    }
-    split[t].dim = static_cast<std::uint16_t>(widest_split ? Widest(lo, hi) : depth % dims);
-    split[t].value = code(mid)[split[t].dim];
   }
 
   // A double box as the float box holding exactly the same float codes: x ≥ lo ⟺ x ≥ (the
@@ -387,41 +451,39 @@ struct InvariantIndex::Impl {
     }
     return b;
   }
-  // Whether node t's box meets the query box, and whether code i lies in it. With SSE2 (every
-  // x86-64) all dimensions are compared at once — 8 or 4 per instruction, a last block
-  // overlapping the previous one — and the one branch left (mostly "no") is well predicted; a
-  // branch per dimension is mispredicted about once per node or code.
-  bool Meets(size_t t, const FloatBox& b) const {
-    const std::uint16_t* nl = NodeBox(t);
-    const std::uint16_t* nh = nl + dims;
+  // Which of a group's eight siblings meet the query box: bit k for sibling k. With SSE2 (every
+  // x86-64) one compare pair per dimension tests all eight (unsigned order as signed order after
+  // flipping the top bit); a scalar loop on other targets.
+  unsigned MeetMask(const std::uint16_t* rec, const FloatBox& b) const {
+    const size_t D = static_cast<size_t>(dims), F = index_internal::kFanout;
 #if defined(__SSE2__)
-    // Unsigned 16-bit order as signed order after flipping the top bit.
+    static_assert(index_internal::kFanout == 8, "eight 16-bit lanes");
     const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
     __m128i bad = _mm_setzero_si128();
-    auto block = [&](int d, auto load) {
-      const __m128i l = _mm_xor_si128(load(nl + d), flip), h = _mm_xor_si128(load(nh + d), flip);
-      const __m128i ql = _mm_xor_si128(load(b.qlo.data() + d), flip),
-                    qh = _mm_xor_si128(load(b.qhi.data() + d), flip);
+    for (size_t d = 0; d < D; ++d) {
+      const __m128i l =
+          _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rec + d * F)), flip);
+      const __m128i h =
+          _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rec + (D + d) * F)), flip);
+      const __m128i ql = _mm_set1_epi16(static_cast<short>(b.qlo[d] ^ 0x8000u));
+      const __m128i qh = _mm_set1_epi16(static_cast<short>(b.qhi[d] ^ 0x8000u));
       bad = _mm_or_si128(bad, _mm_or_si128(_mm_cmpgt_epi16(ql, h), _mm_cmpgt_epi16(l, qh)));
-    };
-    auto load8 = [](const std::uint16_t* p) {
-      return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-    };
-    auto load4 = [](const std::uint16_t* p) {
-      return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
-    };
-    int d = 0;
-    for (; d + 8 <= dims; d += 8) block(d, load8);
-    for (; d + 4 <= dims; d += 4) block(d, load4);
-    if (d < dims) block(dims - 4, load4);  // dims ≥ 5 always
-    return _mm_movemask_epi8(bad) == 0;
+    }
+    // One bit per 16-bit lane: the even bytes of the byte mask.
+    const unsigned m = static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(bad, bad))) & 0xffu;
+    return ~m & 0xffu;
 #else
-    for (int d = 0; d < dims; ++d)
-      if (nh[d] < b.qlo[static_cast<size_t>(d)] || nl[d] > b.qhi[static_cast<size_t>(d)])
-        return false;
-    return true;
+    unsigned m = 0;
+    for (size_t k = 0; k < F; ++k) {
+      bool meets = true;
+      for (size_t d = 0; d < D && meets; ++d)
+        meets = rec[(D + d) * F + k] >= b.qlo[d] && rec[d * F + k] <= b.qhi[d];
+      m |= meets ? 1u << k : 0u;
+    }
+    return m;
 #endif
   }
+  // Whether code i lies in the box (SSE2: four dimensions per compare).
   bool InBox(size_t i, const FloatBox& b) const {
     const float* c = code(i);
 #if defined(__SSE2__)
@@ -442,48 +504,55 @@ struct InvariantIndex::Impl {
 #endif
   }
 
-  // Box range search of the implicit tree, iterative (an explicit stack of nodes).
-  // Stops (returns false) once more than `limit` codes were found (0: no limit).
+  // Box range search of the packed tree, level by level: every group of the next level that a
+  // met node holds is requested before any is tested, and every met leaf's codes before the first
+  // is scanned, so that a look-up waits about once per level rather than once per node (at 10⁷
+  // codes a look-up reads ≈ 48 groups and 37 leaves, mostly from memory). The answer is in
+  // stored order. Stops (returns false) once more than `limit` codes were found (0: no limit).
   bool Search(const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v,
               std::vector<std::uint32_t>& out, size_t limit) const {
     const FloatBox box = ToFloat(lo_v.data(), hi_v.data());
-    struct Range {
-      size_t a, b, t;
-    };
-    Range stack[128];
-    // A pushed node's record is fetched while the search goes on (perf at 10⁷ codes: most of the
-    // look-up time is waiting for records and leaf codes; prefetching the leaves' codes as well
-    // made no difference beyond the noise).
-    auto Push = [&](const Range& r) {
+    const size_t F = index_internal::kFanout, L = index_internal::kLeaf;
+    const size_t D = static_cast<size_t>(dims);
+    thread_local std::vector<size_t> frontier, next;
+    frontier.assign(1, 0);  // the root's children: group 0 of the top stored level
+    if (boxes.empty()) {    // one leaf, no boxes
+      next.assign(1, 0);
+    } else {
+      for (size_t level = boxes.size(); level-- > 0;) {
+        next.clear();
+        for (const size_t g : frontier) {
+          unsigned m = MeetMask(boxes[level].data() + g * GroupStride(), box);
+          for (size_t k = 0; m != 0; ++k, m >>= 1) {
+            if (!(m & 1u)) continue;
+            const size_t node = g * F + k;
+            // A missing sibling of the last group (an empty box) still meets a query box that
+            // spans the whole extent in every dimension.
+            if (node >= level_nodes[level]) break;
+            next.push_back(node);
 #if defined(__GNUC__)
-      __builtin_prefetch(NodeBox(r.t));
-      __builtin_prefetch(NodeBox(r.t) + Stride() -
-                         1);  // a record (48 bytes for 10 dimensions) may span two lines
-#else
-      (void)r;
+            if (level > 0) {
+              const std::uint16_t* r = boxes[level - 1].data() + node * GroupStride();
+              for (size_t off = 0; off < GroupStride(); off += 32) __builtin_prefetch(r + off);
+            } else {
+              const float* c = code(node * L);
+              const size_t n = (std::min(size(), (node + 1) * L) - node * L) * D;
+              for (size_t off = 0; off < n; off += 16) __builtin_prefetch(c + off);
+            }
 #endif
-    };
-    int top = 0;
-    stack[top++] = {0, size(), 1};
-    while (top > 0) {
-      if (limit > 0 && out.size() > limit) return false;
-      const Range r = stack[--top];
-      if (!Meets(r.t, box)) continue;
-      if (r.b - r.a <= static_cast<size_t>(leaf)) {
-        for (size_t i = r.a; i < r.b; ++i)
-          if (InBox(i, box)) out.push_back(static_cast<std::uint32_t>(i));
-        continue;
+          }
+        }
+        if (next.empty()) return true;
+        if (level > 0) std::swap(frontier, next);
       }
-      const size_t mid = (r.a + r.b) / 2;
-      const std::uint16_t* rec = NodeBox(r.t);
-      const size_t dim = rec[2 * dims + 2];
-      const float v = SplitValue(rec);
-      const bool right = box.hi[dim] >= v, left = box.lo[dim] <= v;
-      if (right && left && InBox(mid, box)) out.push_back(static_cast<std::uint32_t>(mid));
-      if (right) Push(stack[top++] = {mid + 1, r.b, 2 * r.t + 1});
-      if (left) Push(stack[top++] = {r.a, mid, 2 * r.t});
     }
-    return limit == 0 || out.size() <= limit;
+    for (const size_t leaf : next) {  // the met leaves
+      const size_t end = std::min(size(), (leaf + 1) * L);
+      for (size_t i = leaf * L; i < end; ++i)
+        if (InBox(i, box)) out.push_back(static_cast<std::uint32_t>(i));
+      if (limit > 0 && out.size() > limit) return false;
+    }
+    return true;
   }
 
   // Σ ((x − c)/sd)² of a code (scaled: w = 1/sd).

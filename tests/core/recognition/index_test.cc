@@ -461,6 +461,13 @@ void ExpectLookUpsEqualBruteForce(const InvariantIndex& idx, std::uint64_t seed,
         << "asymmetric box (" << frac << " of the range)";
   }
   EXPECT_GT(found, lookups);  // the boxes are not all empty
+  // A box beyond the whole extent: every code once — the missing siblings of the packed tree's
+  // last group (empty boxes) are not visited either.
+  const Eigen::VectorXd mid = 0.5 * (lo + hi), wide = (hi - lo).array() + 1.0;
+  std::vector<std::uint32_t> all = idx.Candidates(mid, wide);
+  std::sort(all.begin(), all.end());
+  ASSERT_EQ(all.size(), idx.num_codes());
+  for (size_t i = 0; i < all.size(); ++i) ASSERT_EQ(all[i], i);
 }
 
 TEST(InvariantIndex, BoxLookUpsReturnExactlyTheCodesInTheBox) {
@@ -749,17 +756,26 @@ TEST(InvariantIndex, SixPointCodesAreInvariantAndLabellingFree) {
   EXPECT_THROW(o.Check(), std::invalid_argument);
 }
 
-TEST(InvariantIndex, ReadsFormatOneFiles) {
-  // Files written by format 1 (k-d splits cycling over the dimensions, leaves of 8), kept in the
-  // fuzz corpus: they load and their look-ups are exact.
-  for (const char* name :
-       {"seed_v1_affine_hash.svx", "seed_v1_projective_kdtree.svx", "seed_v1_similarity_kdtree.svx",
-        "seed_v1_space_similarity_kdtree.svx"}) {
+TEST(InvariantIndex, ReadsFormatOneAndTwoFiles) {
+  // Files written by format 1 (k-d splits cycling over the dimensions, leaves of 8) and format 2
+  // (an implicit binary k-d tree, widest-dimension splits, leaves of 16), kept in the fuzz
+  // corpus: they load — reordered into the packed tree — and their look-ups are exact; saved
+  // again (format 3) and loaded, the same codes in the same order.
+  for (const char* name : {"seed_v1_affine_hash.svx", "seed_v1_projective_kdtree.svx",
+                           "seed_v1_similarity_kdtree.svx", "seed_v1_space_similarity_kdtree.svx",
+                           "seed_affine_hash.svx", "seed_projective6_kdtree.svx",
+                           "seed_similarity_kdtree.svx", "seed_space_similarity_kdtree.svx"}) {
     SCOPED_TRACE(name);
     const InvariantIndex idx =
         InvariantIndex::Load(std::string(STRATVIEW_SOURCE_DIR) + "/data/fuzz/index/" + name);
     EXPECT_EQ(idx.num_models(), 2u);
     ExpectLookUpsEqualBruteForce(idx, 3, 100);
+    const std::string path = ::testing::TempDir() + "/v3_" + name;
+    idx.Save(path);
+    const InvariantIndex again = InvariantIndex::Load(path);
+    ASSERT_EQ(again.num_codes(), idx.num_codes());
+    for (size_t i = 0; i < idx.num_codes(); ++i)
+      ASSERT_EQ(again.StoredCode(i), idx.StoredCode(i)) << i;
   }
 }
 
