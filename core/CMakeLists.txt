@@ -58,7 +58,7 @@ if(NOT STRATVIEW_SANITIZE AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
 endif()
 install(DIRECTORY stratview DESTINATION include COMPONENT dev
         FILES_MATCHING PATTERN "*.h" PATTERN "vision" EXCLUDE PATTERN "model_ladder.h" EXCLUDE PATTERN "motion_geometry.h" EXCLUDE PATTERN "reprojection_costs.h" EXCLUDE PATTERN "projective_cost.h" EXCLUDE PATTERN "normalization.h" EXCLUDE
-        PATTERN "quiet_ceres.h" EXCLUDE PATTERN "ceres_solver.h" EXCLUDE PATTERN "index_internal.h" EXCLUDE PATTERN "byte_io.h" EXCLUDE PATTERN "text_io.h" EXCLUDE
+        PATTERN "quiet_ceres.h" EXCLUDE PATTERN "ceres_solver.h" EXCLUDE PATTERN "index_internal.h" EXCLUDE PATTERN "index_memory.h" EXCLUDE PATTERN "byte_io.h" EXCLUDE PATTERN "text_io.h" EXCLUDE
         PATTERN "ransac.h" EXCLUDE)
 
 # stratview::vision — OpenCV adapters at the edge (features, lines, conics, drawing).
