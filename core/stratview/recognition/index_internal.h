@@ -137,28 +137,52 @@ std::optional<Eigen::VectorXd> TryGroupCode(const Vector3dList& f, Stratum level
 std::optional<CodeBox> TryPlaneBox(const Vector2dList& f, Stratum level, double sigma,
                                    double sigmas, std::vector<int>* order);
 
-// Uniform grid over 2D points for nearest-neighbour look-ups within a radius.
+// Uniform grid over 2D points for nearest-neighbour look-ups within a radius: dense cells (side
+// the radius, or more beyond kMaxCells) over the points' extent, each cell's points contiguous.
+// Probed once per mapped model point (a hash map of cells took ≈ 30 % of an affine query).
 class PointGrid {
  public:
+  static constexpr double kMaxCells = 1 << 22;
   PointGrid(const Vector2dList& p, double radius) : p_(p), r_(radius) {
     for (size_t i = 0; i < p.size(); ++i) {
       if (!std::isfinite(p[i].x()) || !std::isfinite(p[i].y())) continue;
-      grid_[Key(Cell(p[i].x()), Cell(p[i].y()))].push_back(static_cast<int>(i));
       if (n_ == 0) lo_ = hi_ = p[i];
       lo_ = lo_.cwiseMin(p[i]);
       hi_ = hi_.cwiseMax(p[i]);
       ++n_;
     }
+    if (n_ == 0) return;
+    const Eigen::Vector2d span = hi_ - lo_;
+    cell_ = std::max(r_, std::sqrt(std::max(span.x(), r_) * std::max(span.y(), r_) / kMaxCells));
+    nx_ = static_cast<long>(span.x() / cell_) + 1;
+    ny_ = static_cast<long>(span.y() / cell_) + 1;
+    start_.assign(static_cast<size_t>(nx_ * ny_ + 1), 0);
+    std::vector<long> cell_of(p.size(), -1);
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!std::isfinite(p[i].x()) || !std::isfinite(p[i].y())) continue;
+      cell_of[i] = CellX(p[i].x()) + nx_ * CellY(p[i].y());
+      ++start_[static_cast<size_t>(cell_of[i]) + 1];
+    }
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    index_.resize(n_);
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t i = 0; i < p.size(); ++i)  // in index order within a cell
+      if (cell_of[i] >= 0)
+        index_[static_cast<size_t>(fill[static_cast<size_t>(cell_of[i])]++)] = static_cast<int>(i);
   }
   int Nearest(const Eigen::Vector2d& z) const {
-    const long cx = Cell(z.x()), cy = Cell(z.y());
     int best = -1;
+    if (n_ == 0 || !(z.x() >= lo_.x() - cell_ && z.x() <= hi_.x() + cell_ &&
+                     z.y() >= lo_.y() - cell_ && z.y() <= hi_.y() + cell_))
+      return best;
+    const long cx = static_cast<long>(std::floor((z.x() - lo_.x()) / cell_)),
+               cy = static_cast<long>(std::floor((z.y() - lo_.y()) / cell_));
     double bd = r_ * r_;
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) {
-        const auto it = grid_.find(Key(cx + dx, cy + dy));
-        if (it == grid_.end()) continue;
-        for (int i : it->second) {
+    for (long x = std::max(0l, cx - 1); x <= std::min(nx_ - 1, cx + 1); ++x)
+      for (long y = std::max(0l, cy - 1); y <= std::min(ny_ - 1, cy + 1); ++y) {
+        const size_t c = static_cast<size_t>(x + nx_ * y);
+        for (int k = start_[c]; k < start_[c + 1]; ++k) {
+          const int i = index_[static_cast<size_t>(k)];
           const double d = (p_[static_cast<size_t>(i)] - z).squaredNorm();
           if (d <= bd) {
             bd = d;
@@ -180,16 +204,15 @@ class PointGrid {
   const Eigen::Vector2d& hi() const { return hi_; }
 
  private:
-  long Cell(double v) const { return static_cast<long>(std::floor(v / r_)); }
-  static std::uint64_t Key(long x, long y) {
-    return (static_cast<std::uint64_t>(x + (1l << 30)) << 32) ^
-           static_cast<std::uint64_t>(y + (1l << 30));
-  }
+  long CellX(double x) const { return std::min(nx_ - 1, static_cast<long>((x - lo_.x()) / cell_)); }
+  long CellY(double y) const { return std::min(ny_ - 1, static_cast<long>((y - lo_.y()) / cell_)); }
   const Vector2dList& p_;
   double r_;
   size_t n_ = 0;
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();
-  std::unordered_map<std::uint64_t, std::vector<int>> grid_;
+  double cell_ = 1.0;
+  long nx_ = 0, ny_ = 0;
+  std::vector<int> start_, index_;
 };
 
 // log of the likelihood ratio of k_in inliers among n_visible model points (p1: inlier
