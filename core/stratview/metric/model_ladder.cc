@@ -540,15 +540,16 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   else if (c.square_pixels)
     out.fixed.push_back("aspect ratio 1 (" + why + ")");
   if (c.zero_skew) out.fixed.push_back("skew 0 (assumed)");
-  if (!c.refine_principal_point && pp && held_pp.size() > 1)
-    out.fixed.push_back("every view's principal point at its prior (" + why + ")");
-  else if (!c.refine_principal_point && pp)
-    out.fixed.push_back(std::string(shared ? "" : "every view's ") + "principal point at (" +
-                        Num((*pp)(0)) + ", " + Num((*pp)(1)) + ") (" + why + ")");
+  const std::string each = shared ? "" : "every view's ";
+  if (!c.refine_principal_point && pp)
+    out.fixed.push_back(held_pp.size() > 1
+                            ? "every view's principal point at its prior (" + why + ")"
+                            : each + "principal point at (" + Num((*pp)(0)) + ", " + Num((*pp)(1)) +
+                                  ") (" + why + ")");
   if (c.focal_prior > 0.0)
-    out.fixed.push_back(std::string(shared ? "" : "every view's ") + "focal length tied to " +
-                        Num(c.focal_prior) + " px by a soft prior (σ " +
-                        Num(100.0 * options.focal_prior_sigma) + " %) (" + why + ")");
+    out.fixed.push_back(each + "focal length tied to " + Num(c.focal_prior) +
+                        " px by a soft prior (σ " + Num(100.0 * options.focal_prior_sigma) +
+                        " %) (" + why + ")");
   return out;
 }
 

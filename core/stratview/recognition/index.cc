@@ -159,7 +159,7 @@ void InvariantIndex::Build() {
   Impl& m = *impl_;
   STRATVIEW_CHECK(!m.built, "the index is already built");
   STRATVIEW_CHECK(!m.names.empty(), "the index has no models");
-  std::vector<float> raw;
+  index_internal::LargeVector<float> raw;  // the codes, in the order the groups were made
   std::vector<Entry> entries;
   std::vector<int> order;
   const bool plane = m.options.kind == IndexKind::plane;
@@ -208,8 +208,7 @@ void InvariantIndex::Build() {
     }
   }
   STRATVIEW_CHECK(!entries.empty(), "no model gave a single non-degenerate group");
-  m.codes.assign(raw.begin(), raw.end());
-  raw = {};
+  m.codes = std::move(raw);
   m.entries = std::move(entries);
   m.Order();
   m.BuildBounds();

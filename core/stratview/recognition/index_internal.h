@@ -264,8 +264,8 @@ struct InvariantIndex::Impl {
   std::vector<float> extent;  // per dimension, of all codes (1 where they are all equal)
   std::vector<float> origin;  // per dimension, the least code
   // boxes[ℓ]: the boxes of level ℓ's nodes (level 0: the leaves), group g (nodes g·kFanout …)
-  // at offset g · GroupStride(); levels.size() − 1 is the root's level (its box is not stored:
-  // the search starts at its children).
+  // at offset g · GroupStride(); level boxes.size() is the root's (its box is not stored: the
+  // search starts at its children, group 0 of the top stored level).
   std::vector<index_internal::LargeVector<std::uint16_t>> boxes;
   std::vector<size_t> level_nodes;  // nodes per level
   size_t GroupStride() const { return 2 * static_cast<size_t>(dims) * index_internal::kFanout; }
@@ -386,7 +386,8 @@ struct InvariantIndex::Impl {
         for (size_t k = 0; k < F; ++k) {
           const size_t j = g * F + k;
           for (size_t d = 0; d < D; ++d) {
-            // A missing sibling (the last group) gets an empty box: lo 65535 > hi 0.
+            // A missing sibling of a level's last group: lo 65535 > hi 0, which prunes it for
+            // every query box but one spanning the whole extent (Search stops at level_nodes).
             std::uint16_t l = 65535, h = 0;
             if (j < nodes) {
               const float lo = cur[2 * D * j + d], hi = cur[2 * D * j + D + d];
@@ -482,9 +483,9 @@ struct InvariantIndex::Impl {
 
   // Box range search of the packed tree, level by level: every group of the next level that a
   // met node holds is requested before any is tested, and every met leaf's codes before the first
-  // is scanned, so that a look-up waits about once per level rather than once per node (at 10⁷
-  // codes a look-up reads ≈ 48 groups and 37 leaves, mostly from memory). The answer is in
-  // stored order. Stops (returns false) once more than `limit` codes were found (0: no limit).
+  // is scanned, so that a look-up waits about once per level rather than once per node. The answer
+  // is in stored order. Stops (returns false) once more than `limit` codes were found (0: no
+  // limit).
   bool Search(const Eigen::VectorXd& lo_v, const Eigen::VectorXd& hi_v,
               std::vector<std::uint32_t>& out, size_t limit) const {
     const FloatBox box = ToFloat(lo_v.data(), hi_v.data());
@@ -502,9 +503,7 @@ struct InvariantIndex::Impl {
           for (size_t k = 0; m != 0; ++k, m >>= 1) {
             if (!(m & 1u)) continue;
             const size_t node = g * F + k;
-            // A missing sibling of the last group (an empty box) still meets a query box that
-            // spans the whole extent in every dimension.
-            if (node >= level_nodes[level]) break;
+            if (node >= level_nodes[level]) break;  // a missing sibling (BuildBounds)
             next.push_back(node);
 #if defined(__GNUC__)
             if (level > 0) {
