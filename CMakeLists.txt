@@ -28,6 +28,22 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
+# Debian's Ceres config (its SuiteSparse targets, through FindBLAS) names ATLAS's own libraries
+# (libf77blas, libatlas) beside libblas: loaded first, they supply dgemm & co. to CHOLMOD whatever
+# BLAS the system selects. Without them BLAS comes through libblas.so.3 / liblapack.so.3, the
+# system's alternative: OpenBLAS from scripts/setup.sh, with which the supernodal factorizations of
+# large adjustments run 2-3x faster than with Debian's generic ATLAS build (the 1000-camera upgrade
+# benchmark's projective iterations 1.7 -> 0.7 s).
+foreach(_t Ceres::ceres SuiteSparse::CHOLMOD SuiteSparse::SPQR SuiteSparse::Config
+        CXSparse::CXSparse BLAS::BLAS LAPACK::LAPACK)
+  if(TARGET ${_t})
+    get_target_property(_links ${_t} INTERFACE_LINK_LIBRARIES)
+    if(_links)
+      list(FILTER _links EXCLUDE REGEX "lib(f77blas|atlas)\\.(so|a)$")
+      set_target_properties(${_t} PROPERTIES INTERFACE_LINK_LIBRARIES "${_links}")
+    endif()
+  endif()
+endforeach()
 
 set(STRATVIEW_PC_COLMAP_LIB "")
 if(STRATVIEW_BUILD_COLMAP_PLUGIN)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Idempotent set-up of a Debian 12 machine for stratview (run as root from the repository root):
-# Debian packages (Eigen 3.4, Ceres 2.1, OpenCV 4.6, SQLite3, pybind11, gtest, benchmark, ninja)
+# Debian packages (Eigen 3.4, Ceres 2.1, OpenBLAS as the system BLAS, OpenCV 4.6, SQLite3,
+# pybind11, gtest, benchmark, ninja)
 # and a project virtualenv .venv with the Python tools and peers used by tests and benchmarks.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,6 +9,7 @@ cd "$(dirname "$0")/.."
 APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git ccache clang-format
   libeigen3-dev libceres-dev libopencv-dev libsqlite3-dev pybind11-dev colmap
+  libopenblas0-pthread
   libgtest-dev libbenchmark-dev
   python3 python3-dev python3-venv python3-pip
 )

@@ -512,7 +512,7 @@ def test_reconstruct_projective_options_local_windows_and_progress():
         sv.reconstruct_projective(9, *obs, no_such_option=1)
     with pytest.raises(ValueError, match="global_ba_ratio"):
         sv.reconstruct_projective(9, *obs, global_ba_ratio=0.5)
-    assert o.growth_function_tolerance == 1e-4 and o.function_tolerance == 1e-6
+    assert o.growth_function_tolerance == 1e-3 and o.function_tolerance == 1e-6
     assert not o.final_huber_loss  # the end-of-run adjustments: plain least squares
     huber = sv.reconstruct_projective(9, *obs, options=o, outlier_threshold=2.0, final_huber_loss=True)
     assert huber.status == "ok" and huber.rms < 1e-6

@@ -153,10 +153,13 @@ StageReport ProjectiveRefinement(const SelfCalibrationOptions& options,
     s.values = {{"rms", *projective_rms}};
     return s;
   }
-  // Stop at a 1e-6 relative cost change: the default 1e-12 crept along the projective gauge on
-  // adjusted input (measured: 20 iterations, 64 ms, for an RMS change of 6e-8 of itself).
+  // Stop at a 10⁻⁴ relative cost change: what this adjustment gives the later stages is a start
+  // (the metric fits adjust it again) and the gate's reference RMS, which 10⁻⁴ of the cost moves
+  // by 5·10⁻⁵ of itself. The default 10⁻¹² crept along the projective gauge on adjusted input (20
+  // iterations, 64 ms, for an RMS change of 6·10⁻⁸); 10⁻⁶ still spent two of its four iterations
+  // of the 1000-camera upgrade benchmark (0.7 s each) on the last 4·10⁻⁵ of the cost.
   BundleAdjustmentOptions bo;
-  bo.function_tolerance = 1e-6;
+  bo.function_tolerance = 1e-4;
   bo.initial_trust_region_radius = options.trust_region_radius;
   if (subset.size() >= X->size()) {
     const BundleAdjustmentResult b = BundleAdjustProjective(*Ps, *X, observations, bo);

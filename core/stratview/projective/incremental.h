@@ -88,8 +88,13 @@ struct IncrementalOptions {
   // of 10⁻⁶ while growing (medians of alternated runs): benchmarks/scale.py 10 / 30 views 1.66 →
   // 1.37 s and 6.04 → 4.66 s (focal error 0.148 → 0.152 % and 0.041 → 0.038 %), entry-P10 focal
   // error 0.032 % both, castle-P30 BA work −27 % (iterations × observations), 70.6 → 63.1 s
-  // (one run each), focal error 0.079 → 0.090 %.
-  double growth_function_tolerance = 1e-4;
+  // (one run each), focal error 0.079 → 0.090 %. 10⁻³ instead of 10⁻⁴: entry-P10's metric global
+  // adjustment at 10 views still spent 10 of its 14 iterations on the last 10⁻³ of the cost (the
+  // Huber loss's creep); alternated runs 4.5–4.9 → 3.3–3.4 s (focal error 0.033 → 0.035 %, pp
+  // 2.71 → 2.64 px, rotation median 0.068° both), castle-P30 26.3 → 23.9 s (0.088 → 0.086 %),
+  // benchmarks/scale.py 10 / 30 / 100 views (medians of 3) 0.7 / 2.3 / 9.2 → 0.5 / 2.0 / 8.2 s
+  // (focal error 0.098 / 0.026 / 0.020 → 0.102 / 0.025 / 0.024 %).
+  double growth_function_tolerance = 1e-3;
   double function_tolerance = 1e-6;
   double final_function_tolerance = 1e-9;
   // RANSAC (8-point F of the initial pair, 6-point DLT resection): iterations from the inlier
