@@ -288,6 +288,27 @@ def test_ladder_prediction_skips_only_rungs_it_rules_out(offset):
         assert "principal point at prior: not fitted (Gauss–Newton prediction" in fast.report()
 
 
+def test_ladder_rung_predicted_to_win_is_adjusted_only_on_every_track():
+    """With a calibration subset (the chosen rung adjusted on every track afterwards), square
+    pixels on a square-pixel camera is chosen by its Gauss–Newton prediction without a fit on the
+    subset, and the result is that of the ladder that adjusts every rung."""
+    r = sv.Random(95)
+    A = r.intrinsics()
+    A[0, 1] = 0.0
+    A[1, 1] = A[0, 0]
+    A, G, P, Q, X, Xq, obs = distorted_scene(95, n=8, npts=150, A=A, sigma=0.5)
+    fast = sv.upgrade(Q, points=Xq, observations=obs, calibration_points_per_view=30)
+    full = sv.upgrade(Q, points=Xq, observations=obs, calibration_points_per_view=30, predict_rungs=False)
+    assert fast.status == full.status == "ok", fast.report()
+    assert fast.model_chosen == full.model_chosen == "square pixels", fast.report()
+    values = lambda res: next(dict(st.values) for st in res.stages if st.name == "camera model")
+    assert "square pixels rms (predicted)" in values(fast) and "square pixels rms" not in values(fast)
+    assert "square pixels rms" in values(full)
+    assert fast.A[0][1, 1] == fast.A[0][0, 0]
+    assert rel(fast.A[0], full.A[0]) < 1e-5 and fast.metric_rms == pytest.approx(full.metric_rms, rel=1e-6)
+    assert abs(fast.A[0][0, 0] - A[0, 0]) / A[0, 0] < 0.01
+
+
 def test_upgrade_trust_region_reaches_the_same_optimum():
     """trust_region_radius (1e8: the upgrade's adjustments take nearly Gauss–Newton steps) gives
     the fit Ceres' default first trust region (1e4) gives, within the focal 1σ; it must be > 0."""

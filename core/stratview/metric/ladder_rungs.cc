@@ -1,6 +1,6 @@
 // The rungs of the camera-model ladder (model_ladder.h): a rung refitted from a previous fit,
-// the Gauss–Newton prediction of a rung (whether holding the principal point at its prior can
-// pass the RMS gate or win by BIC, without fitting it) and the focal 1σ of the chosen one; the
+// the Gauss–Newton prediction of a rung (whether holding intrinsics at given values can pass the
+// RMS gate, lose or win by BIC, without fitting it) and the focal 1σ of the chosen one; the
 // projective points outside a calibration subset refined on the subset's cameras.
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
@@ -48,24 +48,35 @@ double FocalUncertainty(const MetricFit& fit, StageReport* stage) {
   return sigma;
 }
 
-std::optional<RungPrediction> PredictHeldPrincipalPoint(MetricFit* from, const Eigen::Vector2d& pp,
-                                                        double limit, double sigma2,
-                                                        double bic_from, double best_bic,
-                                                        double parameters_gain) {
-  const std::optional<IntrinsicsUncertainty> u =
-      MetricIntrinsicsUncertainty(from->ba, from->problem.obs, from->options);
-  if (!u) return std::nullopt;
-  from->focal_sigma = u->FocalSigma();
-  const int ix = u->Index(2), iy = u->Index(3);
+std::optional<RungPrediction> PredictHeld(const MetricFit* from,
+                                          const std::optional<IntrinsicsUncertainty>& u,
+                                          const std::vector<std::pair<int, double>>& held,
+                                          double limit, double sigma2, double bic_from,
+                                          double best_bic, double parameters_gain) {
+  if (held.empty() || !u) return std::nullopt;
   const double n = static_cast<double>(from->problem.obs.size());
-  if (ix < 0 || iy < 0 || !u->determined[ix] || !u->determined[iy] || !(n > 0.0))
-    return std::nullopt;
-  Eigen::Matrix2d C;
-  C << u->inverse_information(ix, ix), u->inverse_information(ix, iy),
-      u->inverse_information(iy, ix), u->inverse_information(iy, iy);
-  const Eigen::LLT<Eigen::Matrix2d> llt(C);
+  if (!(n > 0.0)) return std::nullopt;
+  const Eigen::Matrix3d& A = from->ba.A[0];
+  const int m = static_cast<int>(held.size());
+  std::vector<int> at(held.size());
+  Eigen::VectorXd d(m);
+  for (int k = 0; k < m; ++k) {
+    const auto [c, value] = held[k];
+    at[k] = u->Index(c);
+    if (at[k] < 0 || !u->determined[at[k]]) return std::nullopt;
+    // The fit's value of coordinate c (the intrinsics block: f, aspect, cx, cy, skew).
+    const double now = c == 0   ? A(0, 0)
+                       : c == 1 ? A(1, 1) / A(0, 0)
+                       : c == 2 ? A(0, 2)
+                       : c == 3 ? A(1, 2)
+                                : A(0, 1);
+    d(k) = value - now;
+  }
+  Eigen::MatrixXd C(m, m);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) C(i, j) = u->inverse_information(at[i], at[j]);
+  const Eigen::LLT<Eigen::MatrixXd> llt(C);
   if (llt.info() != Eigen::Success) return std::nullopt;
-  const Eigen::Vector2d d = pp - from->ba.A[0].block<2, 1>(0, 2);
   const double dS = d.dot(llt.solve(d));  // Σ residual² added, to first order
   const double r0 = from->ba.final_rms;
   RungPrediction p;
@@ -80,6 +91,17 @@ std::optional<RungPrediction> PredictHeldPrincipalPoint(MetricFit* from, const E
   p.bic = bic_from + dS_units - parameters_gain;
   p.loses =
       std::isfinite(best_bic) && (!(needed > 0.0) || dS_units > kRungPredictionMargin * needed);
+  p.wins = allowed > 0.0 && kRungPredictionMargin * dS / n <= allowed && std::isfinite(best_bic) &&
+           needed > 0.0 && kRungPredictionMargin * dS_units < needed &&
+           kRungPredictionMargin * dS_units < parameters_gain;
+  // f's 1σ with the held coordinates fixed: the conditional covariance C_ff − C_fh C_hh⁻¹ C_hf.
+  const int fi = u->Index(0);
+  if (fi >= 0 && u->determined[fi] && A(0, 0) != 0.0) {
+    Eigen::VectorXd cf(m);
+    for (int k = 0; k < m; ++k) cf(k) = u->inverse_information(fi, at[k]);
+    const double v = u->inverse_information(fi, fi) - cf.dot(llt.solve(cf));
+    if (v > 0.0) p.focal_sigma = std::sqrt(u->sigma2 * v) / std::abs(A(0, 0));
+  }
   return p;
 }
 

@@ -364,7 +364,7 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
                             const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
                             const std::vector<double>& projective_view_rms, double limit,
-                            int num_points, int views, StageReport* stage) {
+                            int num_points, int views, StageReport* stage, bool refit_follows) {
   LadderChoice out;
   std::vector<int> order;
   for (size_t h = 0; h < fits.size(); ++h)
@@ -457,6 +457,9 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     steps.push_back({"focal prior", bo, true});
   }
   std::string skipped;
+  // The Gauss–Newton analysis of the rung predictions start from (computed once per rung).
+  std::optional<IntrinsicsUncertainty> base_u;
+  size_t base_u_of = std::numeric_limits<size_t>::max();
   for (const Step& st : steps) {
     // The focal-prior rung can be chosen only when no rung without it was accepted (below): once
     // one was, its adjustment would be work without a use.
@@ -466,29 +469,60 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
       skipped += "; " + st.name + ": not fitted (a rung without it was accepted)";
       continue;
     }
-    // The rung that holds the principal point at the prior, from a fit that refined it, once the
-    // general model passed the gate: not fitted when the Gauss–Newton prediction of its cost
-    // cannot pass the gate or win by BIC (castle-P30: 7 s of the final ladder).
-    if (options.predict_rungs && st.move_pp && pp && !st.bo.refine_principal_point &&
-        out.general_accepted && rungs.back().options.refine_principal_point &&
-        rungs.back().options.shared_intrinsics &&
-        std::all_of(rungs.back().options.intrinsics_groups.begin(),
-                    rungs.back().options.intrinsics_groups.end(), [](int g) { return g == 0; })) {
+    // Once the general model passed the gate (one shared block), a rung that holds the aspect
+    // or the principal point is predicted from the last adjusted rung before it is fitted: the
+    // principal-point rung is not fitted when it cannot pass the gate or win by BIC (castle-P30:
+    // 7 s of the final ladder); with refit_follows, a rung predicted to win is not adjusted here
+    // (the adjustment on every track fits it; 1000-camera upgrade: two fits of 1.6 s).
+    const MetricFit* base = nullptr;
+    for (const MetricFit& r : rungs)
+      if (!r.predicted) base = &r;
+    const bool one_block =
+        base && base->options.shared_intrinsics &&
+        std::all_of(base->options.intrinsics_groups.begin(), base->options.intrinsics_groups.end(),
+                    [](int g) { return g == 0; });
+    std::vector<std::pair<int, double>> held;
+    if (base && base->options.refine_aspect && !base->options.square_pixels && st.bo.square_pixels)
+      held.emplace_back(1, 1.0);
+    if (pp && base && base->options.refine_principal_point && !st.bo.refine_principal_point)
+      held.emplace_back(2, (*pp)(0)), held.emplace_back(3, (*pp)(1));
+    if (options.predict_rungs && out.general_accepted && one_block && !held.empty() &&
+        st.bo.focal_prior <= 0.0 && (st.move_pp || refit_follows)) {
       double best_bic = std::numeric_limits<double>::infinity();
       for (const MetricFit& r : rungs)
         if (r.ba.final_rms <= limit) best_bic = std::min(best_bic, bic(r));
-      const double gain =
-          (FreeIntrinsics(rungs.back().options, views) - FreeIntrinsics(st.bo, views)) *
-          std::log(2.0 * n_obs);
-      const std::optional<RungPrediction> pr = PredictHeldPrincipalPoint(
-          &rungs.back(), *pp, limit, sigma2, bic(rungs.back()), best_bic, gain);
-      if (pr && (pr->beyond_gate || pr->loses)) {
+      const double gain = (FreeIntrinsics(base->options, views) - FreeIntrinsics(st.bo, views)) *
+                          std::log(2.0 * n_obs);
+      MetricFit& from = rungs[static_cast<size_t>(base - rungs.data())];
+      if (base_u_of != static_cast<size_t>(base - rungs.data())) {
+        base_u = MetricIntrinsicsUncertainty(from.ba, from.problem.obs, from.options);
+        base_u_of = static_cast<size_t>(base - rungs.data());
+        if (base_u) from.focal_sigma = base_u->FocalSigma();
+      }
+      const std::optional<RungPrediction> pr =
+          PredictHeld(&from, base_u, held, limit, sigma2, bic(from), best_bic, gain);
+      if (pr && st.move_pp && (pr->beyond_gate || pr->loses)) {
         skipped +=
             "; " + st.name + ": not fitted (Gauss–Newton prediction: rms " + Num(pr->rms) + " px" +
             (pr->beyond_gate ? " > " + Num(limit)
                              : ", BIC " + Num(pr->bic) + " > best accepted " + Num(best_bic)) +
             ")";
         stage->values.push_back({st.name + " rms (predicted)", pr->rms});
+        continue;
+      }
+      if (pr && refit_follows && pr->wins) {
+        MetricFit f = from;
+        f.options = st.bo;
+        f.options.initial_distortion = from.ba.distortion;
+        f.rung = st.name;
+        f.predicted = true;
+        f.focal_sigma = pr->focal_sigma > 0.0 ? pr->focal_sigma : 0.0;
+        for (Eigen::Matrix3d& A : f.ba.A) {
+          if (st.bo.square_pixels) A(1, 1) = A(0, 0);
+          if (!st.bo.refine_principal_point && pp) A.block<2, 1>(0, 2) = *pp;
+        }
+        f.ba.final_rms = pr->rms;
+        rungs.push_back(std::move(f));
         continue;
       }
     }
@@ -510,9 +544,12 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   for (size_t k = 0; k < rungs.size(); ++k) {
     const bool ok = rungs[k].ba.final_rms <= limit;
     const double b = bic(rungs[k]);
-    os << (k ? "; " : "") << rungs[k].rung << ": rms " << Num(rungs[k].ba.final_rms) << " px, BIC "
-       << Num(b) << (ok ? " (accepted)" : " (rejected: rms > " + Num(limit) + ")");
-    stage->values.push_back({rungs[k].rung + " rms", rungs[k].ba.final_rms});
+    const char* predicted = rungs[k].predicted ? " (Gauss–Newton prediction, not adjusted)" : "";
+    os << (k ? "; " : "") << rungs[k].rung << ": rms " << Num(rungs[k].ba.final_rms) << " px"
+       << predicted << ", BIC " << Num(b)
+       << (ok ? " (accepted)" : " (rejected: rms > " + Num(limit) + ")");
+    stage->values.push_back({rungs[k].rung + (rungs[k].predicted ? " rms (predicted)" : " rms"),
+                             rungs[k].ba.final_rms});
     // The soft focal prior frees nothing (f stays free, tied to a guess): BIC can prefer it over
     // the rung it starts from only by the solver's last digits, so it is chosen only when no
     // rung without it was accepted.

@@ -46,6 +46,10 @@ struct MetricFit {
   std::string failure;  // why the adjustment could not run or diverged (then not valid)
   // View 0's relative focal 1σ at this fit when already computed (FocalUncertainty), 0 if not.
   double focal_sigma = 0.0;
+  // A rung predicted, not adjusted (FitModelLadder with refit_follows): `ba` is the fit it was
+  // predicted from with the held intrinsics set to their values, its final_rms the predicted
+  // RMS, focal_sigma the predicted 1σ; the adjustment on every track that follows fits it.
+  bool predicted = false;
 };
 
 struct LadderChoice {
@@ -201,10 +205,16 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
 // gate) → square pixels → principal point at pp_guess[0] → focal prior. Per-view intrinsics
 // (square pixels already): general → every view's principal point at its prior (pp_guess: one
 // for all views or one per view) → focal prior on every view.
+// refit_follows: the chosen rung is adjusted on every track afterwards, under the gate again —
+// then the square-pixels and principal-point rungs that the Gauss–Newton prediction shows to win
+// (RungPrediction::wins) are not adjusted here but predicted (MetricFit::predicted), and the
+// caller runs the ladder again without refit_follows if the adjustment of a predicted choice
+// fails.
 LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<MetricFit>& fits,
                             const std::vector<Eigen::Vector2d>& pp_guess, double projective_rms,
                             const std::vector<double>& projective_view_rms, double limit,
-                            int num_points, int views, StageReport* stage);
+                            int num_points, int views, StageReport* stage,
+                            bool refit_follows = false);
 
 // Relative 1σ of view 0's focal length at the fit (Gauss–Newton, MetricFocalUncertainty, or the
 // fit's focal_sigma when computed already); −1 when it cannot be computed.
@@ -254,10 +264,20 @@ struct RungPrediction {
   bool beyond_gate = false;  // its excess cost over `from` is beyond kRungPredictionMargin × the
                              // gate's allowance (limit² − RMS²) per observation
   bool loses = false;  // accepted, its BIC would exceed best_bic (margin kRungPredictionMargin)
+  // Accepted and chosen even at kRungPredictionMargin × its predicted excess cost: within the
+  // gate, and below best_bic (and below bic_from: the parameters it fixes pay for it).
+  bool wins = false;
+  double focal_sigma = -1.0;  // relative 1σ of f with the held coordinates fixed (first order)
 };
-std::optional<RungPrediction> PredictHeldPrincipalPoint(MetricFit* from, const Eigen::Vector2d& pp,
-                                                        double limit, double sigma2,
-                                                        double bic_from, double best_bic,
-                                                        double parameters_gain);
+// Holding intrinsics coordinates of `from` (0 f, 1 aspect, 2 cx, 3 cy, 4 skew, each refined
+// there) at the given values: ΔS = dᵀ C⁻¹ d to first order, C the block of (JᵀJ)⁺ over the held
+// coordinates (u: MetricIntrinsicsUncertainty of `from`), d the values minus the fit's.
+// parameters_gain: the BIC penalty the held coordinates no longer pay. No prediction without u or
+// when a held coordinate is not refined or not determined.
+std::optional<RungPrediction> PredictHeld(const MetricFit* from,
+                                          const std::optional<IntrinsicsUncertainty>& u,
+                                          const std::vector<std::pair<int, double>>& held,
+                                          double limit, double sigma2, double bic_from,
+                                          double best_bic, double parameters_gain);
 
 }  // namespace stratview::ladder_internal

@@ -630,20 +630,27 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     s.status = best <= limit ? "ok" : "inconsistent";
     push(s);
     MetricFit fit = fits[chosen];
-    if (options.model_ladder) {
-      StageReport l{"camera model",
-                    model == "constant"
-                        ? "ladder: general → square pixels → principal point at prior → "
-                          "focal prior; RMS gate, then BIC"
-                        : "ladder (per-view intrinsics): general → principal points at their "
-                          "priors → focal prior; RMS gate, then BIC",
-                    "",
-                    "",
-                    {}};
+    // The ladder (its stage appended, or replacing the last one when run again).
+    const auto fixed0 = res.fixed;
+    const auto changes0 = res.intrinsics_changes;
+    const auto reason0 = res.reason;
+    auto run_ladder = [&](bool refit_follows, bool replace) {
+      StageReport l;
+      l.name = "camera model";
+      l.method = model == "constant" ? "ladder: general → square pixels → principal point at prior "
+                                       "→ focal prior; RMS gate, then BIC"
+                                     : "ladder (per-view intrinsics): general → principal points "
+                                       "at their priors → focal prior; RMS gate, then BIC";
       const LadderChoice lc = FitModelLadder(options, fits, pp_guess, projective_rms_s,
                                              ProjectiveViewRms(Ps, Xs, kept_s), limit,
-                                             static_cast<int>(Xs.size()), n, &l);
-      push(l);
+                                             static_cast<int>(Xs.size()), n, &l, refit_follows);
+      if (replace) {
+        l.seconds = res.stages.back().seconds;
+        res.stages.back() = std::move(l);
+      } else {
+        push(l);
+      }
+      res.fixed = fixed0, res.intrinsics_changes = changes0, res.reason = reason0;
       if (lc.index >= 0) {
         fit = lc.fit;
         chosen = lc.hypothesis;
@@ -656,25 +663,46 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
           res.reason = "the general model failed the metric gate (RMS " + Num(general_rms) +
                        " px > " + Num(limit) + " px); accepted: " + fit.rung;
       }
-    }
+    };
+    if (options.model_ladder) run_ladder(subsampled, false);
     res.model_chosen = fit.rung;
     // 1σ of the focal length (view 0's; shared, or the first of the per-view ones), on the
     // working set: with a subset the 1σ is conservative (fewer observations than the final fit).
-    if (fit.ba.final_rms <= limit && fit.options.focal_prior <= 0.0) {
-      const double sigma = FocalUncertainty(fit, &res.stages.back());
-      if (sigma > 0.0) res.focal_uncertainty = sigma;
-    }
+    auto focal_1sigma = [&] {
+      res.focal_uncertainty = -1.0;
+      if (fit.ba.final_rms <= limit && fit.options.focal_prior <= 0.0) {
+        const double sigma = FocalUncertainty(fit, &res.stages.back());
+        if (sigma > 0.0) res.focal_uncertainty = sigma;
+      }
+    };
+    focal_1sigma();
     double final_limit = limit;
     bool on_all = !subsampled;
     if (subsampled && fit.valid) {
       // The chosen model on every track, the gate again on all tracks.
       MetricFit all = RefitOn(fit, Ps, X, observations, tau);
+      auto gate_on_all = [&](const MetricFit& f) {
+        return options.max_metric_rms_ratio *
+                   ReprojectionRms(Ps, X, KeptObservations(f.problem, observations)) +
+               1e-3;
+      };
+      if (fit.predicted && (!all.valid || all.ba.final_rms > gate_on_all(all))) {
+        // A rung chosen by its prediction failed its first adjustment: the ladder again, every
+        // rung adjusted.
+        const std::string note =
+            "; the predicted choice " + fit.rung + " failed on every track (" +
+            (all.valid ? "rms " + Num(all.ba.final_rms) + " px" : all.failure) +
+            "): every rung adjusted";
+        fit = fits[chosen];
+        run_ladder(false, true);
+        res.stages.back().detail += note;
+        focal_1sigma();
+        all = RefitOn(fit, Ps, X, observations, tau);
+      }
       if (all.valid) {
         fit = std::move(all);
         on_all = true;
-        final_limit = options.max_metric_rms_ratio *
-                          ReprojectionRms(Ps, X, KeptObservations(fit.problem, observations)) +
-                      1e-3;
+        final_limit = gate_on_all(fit);
         res.stages.back().values.push_back({"rms (all tracks)", fit.ba.final_rms});
       } else if (!all.failure.empty()) {
         res.stages.back().detail += "; final adjustment on all tracks failed: " + all.failure;

@@ -122,7 +122,10 @@ struct SelfCalibrationOptions {
   // the Gauss–Newton prediction of its cost (from the fit it starts from; the stage report gives
   // it) is beyond twice what the RMS gate allows, or beyond twice what it could lose and still
   // win by BIC. Measured: the predicted excess cost within 0.82–1.09 of the fitted one on 90
-  // benchmark trials; entry-P10, castle-P30 (benchmarks/results/defaults.md). false: fit it.
+  // benchmark trials; entry-P10, castle-P30 (benchmarks/results/defaults.md). With a calibration
+  // subset (the chosen rung refitted on every track, under the gate again), a square-pixels or
+  // principal-point rung predicted to pass and win by BIC even at twice its predicted excess is
+  // not adjusted on the subset either (docs/colmap.md). false: fit every rung.
   bool predict_rungs = true;
   // The first trust region of the upgrade's adjustments — the projective refinement, the metric
   // hypotheses and the ladder's fits (it overrides bundle.initial_trust_region_radius): their

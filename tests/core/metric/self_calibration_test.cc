@@ -351,6 +351,34 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
   EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, o), std::invalid_argument);
 }
 
+// With a calibration subset (the chosen rung adjusted on every track afterwards), a rung whose
+// Gauss–Newton prediction wins is not adjusted on the subset: square pixels on a zero-skew,
+// square-pixel camera is chosen by its prediction, and the result on every track is the one of
+// the ladder that adjusts every rung (the same model, the same optimum from another start).
+TEST(SelfCalibrate, ARungPredictedToWinIsAdjustedOnlyOnEveryTrack) {
+  Random rng(533);
+  const auto [A, s] = EightViews(rng, 1000, 150, 0.5);
+  SelfCalibrationOptions fast;
+  fast.calibration_points_per_view = 30;
+  SelfCalibrationOptions full = fast;
+  full.predict_rungs = false;
+  const SelfCalibrationResult a = SelfCalibrate(s.projective, s.Xp, s.obs, fast);
+  const SelfCalibrationResult b = SelfCalibrate(s.projective, s.Xp, s.obs, full);
+  ASSERT_EQ(a.status, SelfCalibrationStatus::kOk) << a.Report();
+  ASSERT_EQ(b.status, SelfCalibrationStatus::kOk) << b.Report();
+  EXPECT_EQ(a.model_chosen, "square pixels") << a.Report();
+  EXPECT_EQ(a.model_chosen, b.model_chosen) << a.Report() << b.Report();
+  EXPECT_NE(a.Report().find("square pixels rms (predicted)"), std::string::npos) << a.Report();
+  EXPECT_EQ(b.Report().find("square pixels rms (predicted)"), std::string::npos) << b.Report();
+  EXPECT_DOUBLE_EQ(a.A[0](1, 1), a.A[0](0, 0));  // held, not just near
+  EXPECT_LE((a.A[0] - b.A[0]).norm(), 1e-5 * b.A[0].norm()) << a.A[0] << "\n" << b.A[0];
+  EXPECT_NEAR(a.metric_rms, b.metric_rms, 1e-6 * b.metric_rms);
+  EXPECT_LE(std::abs(a.A[0](0, 0) - A(0, 0)) / A(0, 0), 0.01) << a.Report();
+  // Its focal 1σ: the general fit's with the aspect held (first order), near the adjusted one's.
+  EXPECT_GT(a.focal_uncertainty, 0.0);
+  EXPECT_NEAR(a.focal_uncertainty, b.focal_uncertainty, 0.1 * b.focal_uncertainty);
+}
+
 // The principal-point-at-prior rung skipped by its Gauss–Newton prediction (predict_rungs) leaves
 // every result as fitting it does: with the prior 36 px off the true principal point the rung is
 // not fitted and its predicted RMS is within 5 % of the fitted one; with the prior at the truth
