@@ -29,6 +29,15 @@ foreach(area IN LISTS STRATVIEW_AREAS)
   list(APPEND STRATVIEW_AREA_TARGETS stratview_${area})
 endforeach()
 target_link_libraries(stratview_base PUBLIC Eigen3::Eigen Ceres::ceres)
+# The metric stage's Gauss–Newton analysis factorises with CHOLMOD when Ceres brings it (its
+# SuiteSparse target: the headers here, the library already in Ceres' link interface).
+if(TARGET SuiteSparse::CHOLMOD)
+  get_target_property(_cholmod_include SuiteSparse::CHOLMOD INTERFACE_INCLUDE_DIRECTORIES)
+  if(_cholmod_include)
+    target_include_directories(stratview_metric PRIVATE ${_cholmod_include})
+    target_compile_definitions(stratview_metric PRIVATE STRATVIEW_HAVE_CHOLMOD)
+  endif()
+endif()
 # The same map for the include check (tests: layering, cmake/check_layering.cmake).
 set(STRATVIEW_LAYERS_FILE ${PROJECT_BINARY_DIR}/stratview_layers.cmake)
 file(WRITE ${STRATVIEW_LAYERS_FILE} "set(STRATVIEW_AREAS ${STRATVIEW_AREAS})\n")

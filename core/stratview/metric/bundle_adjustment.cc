@@ -5,6 +5,9 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#ifdef STRATVIEW_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -538,8 +541,27 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     if (!(sc.minCoeff() > 0.0)) return std::nullopt;  // a coordinate no residual depends on
     sc = sc.cwiseSqrt().cwiseInverse();
     Ss = sc.asDiagonal() * Ss * sc.asDiagonal();
-    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(Ss);
-    if (ldlt.info() != Eigen::Success) return std::nullopt;
+    // CHOLMOD's supernodal Cholesky when built in (BLAS-3 on the dense fronts of S̃: 0.9 → 0.1 s
+    // at 1000 views), Eigen's simplicial LDLᵀ otherwise or when S̃ is not numerically positive
+    // definite (a null direction's pivot rounded below zero).
+#ifdef STRATVIEW_HAVE_CHOLMOD
+    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> chol;
+    chol.compute(Ss);
+    const bool supernodal = chol.info() == Eigen::Success;
+#else
+    const bool supernodal = false;
+#endif
+    std::optional<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>> simplicial;
+    if (!supernodal) {
+      simplicial.emplace(Ss);
+      if (simplicial->info() != Eigen::Success) return std::nullopt;
+    }
+    auto solve = [&](const Eigen::MatrixXd& B) -> Eigen::MatrixXd {
+#ifdef STRATVIEW_HAVE_CHOLMOD
+      if (supernodal) return chol.solve(B);
+#endif
+      return simplicial->solve(B);
+    };
     // Further null directions: a pivoted-free LDLᵀ does not show them as zero pivots (rounding
     // leaves ~1e-8), so the smallest eigenpairs of S̃ are found by subspace inverse iteration
     // (its solves are cheap) and a Rayleigh–Ritz step. S̃ has unit diagonal, so its largest
@@ -556,7 +578,7 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     for (int it = 0; it < 4; ++it) {
       Q = Eigen::HouseholderQR<Eigen::MatrixXd>(V).householderQ() *
           Eigen::MatrixXd::Identity(n_s, k);
-      V = ldlt.solve(Q);
+      V = solve(Q);
       if (!V.allFinite()) return std::nullopt;
     }
     Q = Eigen::HouseholderQR<Eigen::MatrixXd>(V).householderQ() * Eigen::MatrixXd::Identity(n_s, k);
@@ -581,7 +603,7 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     for (int a = 0; a < m; ++a) {  // intrinsics columns come first: never the gauge column
       if (!u.determined[a]) continue;
       const Eigen::VectorXd e = project(Eigen::VectorXd::Unit(n_s, a));
-      const Eigen::VectorXd x = project(ldlt.solve(e));
+      const Eigen::VectorXd x = project(solve(e));
       u.determined[a] = x.allFinite() && (full * x - e).norm() <= 1e-6;
       // S'⁻¹ = s S̃⁻¹ s: column a of it is s_a · s ∘ (S̃⁻¹ e_a).
       if (u.determined[a])

@@ -268,11 +268,16 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
   Vector4dList Xss;  // the screening set: at most screen_points_per_view tracks per view
   std::vector<Observation> obs_ss;
   if (screen) {
-    first.max_iterations = options.screen_iterations;
     Subproblem(
         CalibrationSubset(n, static_cast<int>(Xs.size()), obs_s, options.screen_points_per_view),
         Xs, obs_s, &Xss, &obs_ss);
   }
+  // The screening in two halves: after the first, a fit still beyond kScreenHopelessRatio × the
+  // lowest RMS is not adjusted further (the other half could not bring it within the 2× that
+  // screened fits must reach below); the others go on from where they stopped.
+  const int half = screen ? (options.screen_iterations + 1) / 2 : 0;
+  if (screen) first.max_iterations = half;
+  std::vector<char> stopped(starts.size(), 0);  // at the first half's iteration cap
   for (size_t h = 0; h < starts.size(); ++h) {
     MetricFit& f = fits[h];
     f.problem =
@@ -287,14 +292,51 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
       continue;
     }
     f.ba = *std::move(a.result);
+    stopped[h] = screen && f.ba.iterations > half;
+    f.valid = true;
+  }
+  if (screen) {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const MetricFit& f : fits)
+      if (f.valid) lowest = std::min(lowest, f.ba.final_rms);
+    MetricBundleOptions rest = first;
+    rest.max_iterations = options.screen_iterations - half;
+    for (size_t h = 0; h < starts.size(); ++h) {
+      MetricFit& f = fits[h];
+      if (!f.valid || !stopped[h] || rest.max_iterations <= 0) continue;
+      if (f.ba.final_rms > kScreenHopelessRatio * lowest) {
+        f.valid = false;
+        (*notes)[h] = "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) + " in " +
+                      std::to_string(half) + " iterations (screened out: beyond " +
+                      Num(kScreenHopelessRatio) + "× the lowest, " + Num(lowest) + ")";
+        stopped[h] = 2;
+        continue;
+      }
+      MetricProblem p = f.problem;
+      p.X3 = f.ba.points;
+      rest.initial_distortion = f.ba.distortion;
+      MetricBundleAttempt a = RobustMetricFit(f.ba.Cameras(), rest, 0.0, &p);
+      if (!a.result) {
+        f.valid = false;
+        f.failure = (*notes)[h] = a.failure;
+        stopped[h] = 2;
+        continue;
+      }
+      a.result->initial_rms = f.ba.initial_rms;
+      a.result->iterations += f.ba.iterations;
+      f.ba = *std::move(a.result);
+    }
+  }
+  for (size_t h = 0; h < starts.size(); ++h) {
+    MetricFit& f = fits[h];
+    if (!f.valid || stopped[h] == 2) continue;
     (*notes)[h] =
         "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) + OutlierNote(f.problem);
     const std::string why = Rejection(f.ba, f.problem.obs);
     if (!why.empty()) {
       (*notes)[h] += " (rejected: " + why + ")";
-      continue;
+      f.valid = false;
     }
-    f.valid = true;
   }
   if (screen) {
     std::vector<size_t> order;

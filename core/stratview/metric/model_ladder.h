@@ -145,6 +145,9 @@ constexpr double kRobustFunctionTolerance = 1e-4;
 // A rung is not fitted when the Gauss–Newton prediction of its excess cost over the fit it
 // starts from exceeds this many times what the gate allows (RMS² − RMS₀² against limit² − RMS₀²).
 constexpr double kRungPredictionMargin = 2.0;
+// A screened fit beyond this many times the lowest RMS after half the screening iterations is not
+// adjusted further (FitHypotheses).
+constexpr double kScreenHopelessRatio = 100.0;
 // No result (the reason instead) when an adjustment cannot start or diverges.
 MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
                                     double threshold, MetricProblem* p);

@@ -269,6 +269,45 @@ TEST(MetricIntrinsicsUncertainty, TheSparseGaugeHeldSolveAgreesWithThePseudoInve
   }
 }
 
+// The screening of metric hypotheses in two halves: a start far from any metric frame (cameras
+// whose intrinsics differ wildly) is still beyond kScreenHopelessRatio × the lowest RMS after
+// half the screening iterations and is not adjusted further; the true frame's fit is the same as
+// with the screening of that start alone.
+TEST(FitHypotheses, AHopelessStartIsScreenedOutAfterHalfTheScreening) {
+  Random rng(411);
+  const Scene s = MakeScene(rng, 8, 80, 0.5);
+  const Eigen::Matrix4d G = rng.SpaceHomography();  // projective frame: Ps = P G, Xs = G⁻¹ X
+  Matrix34dList Ps;
+  for (const auto& P : s.P) Ps.push_back(P * G);
+  Vector4dList Xs;
+  for (const auto& X : s.X) Xs.push_back(G.inverse() * X.homogeneous());
+  auto start = [&](const Eigen::Matrix4d& H, const std::string& label) {
+    ladder_internal::HypothesisStart h{H, {}, label};
+    for (const auto& P : Ps) h.cameras.push_back(P * H);
+    return h;
+  };
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();  // moves the plane at infinity far off
+  M.row(3) << 3.0, -2.0, 1.5, 1.0;
+  const auto good = start(G.inverse(), "truth"), bad = start(G.inverse() * M, "far");
+  SelfCalibrationOptions o;
+  o.hypotheses_refined = 1;  // two starts: screened
+  MetricBundleOptions general;
+  general.zero_skew = true;
+  std::vector<std::string> notes, notes_alone;
+  const std::vector<ladder_internal::MetricFit> fits =
+      ladder_internal::FitHypotheses(o, general, {good, bad}, Ps, Xs, s.obs, 8, 2.0, &notes);
+  ASSERT_EQ(fits.size(), 2u);
+  EXPECT_TRUE(fits[0].valid) << notes[0];
+  EXPECT_FALSE(fits[1].valid) << notes[1];
+  EXPECT_NE(notes[1].find("screened out: beyond 100× the lowest"), std::string::npos) << notes[1];
+  o.hypotheses_refined = 0;  // the true frame alone, to convergence
+  const std::vector<ladder_internal::MetricFit> alone =
+      ladder_internal::FitHypotheses(o, general, {good}, Ps, Xs, s.obs, 8, 2.0, &notes_alone);
+  ASSERT_TRUE(alone[0].valid) << notes_alone[0];
+  EXPECT_NEAR(fits[0].ba.final_rms, alone[0].ba.final_rms, 1e-6 * alone[0].ba.final_rms);
+  EXPECT_NEAR(fits[0].ba.A[0](0, 0), s.A(0, 0), 0.02 * s.A(0, 0));
+}
+
 TEST(MetricFocalUncertainty, NotComputedForAHeldFocalLengthAndRejectsAForeignFit) {
   Random rng(405);
   const Scene s = MakeScene(rng, 4, 30, 0.5);
