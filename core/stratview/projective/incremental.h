@@ -93,7 +93,10 @@ struct IncrementalOptions {
   // Huber loss's creep); alternated runs 4.5–4.9 → 3.3–3.4 s (focal error 0.033 → 0.035 %, pp
   // 2.71 → 2.64 px, rotation median 0.068° both), castle-P30 26.3 → 23.9 s (0.088 → 0.086 %),
   // benchmarks/scale.py 10 / 30 / 100 views (medians of 3) 0.7 / 2.3 / 9.2 → 0.5 / 2.0 / 8.2 s
-  // (focal error 0.098 / 0.026 / 0.020 → 0.102 / 0.025 / 0.024 %).
+  // (focal error 0.098 / 0.026 / 0.020 → 0.102 / 0.025 / 0.024 %). This is the tolerance for up to
+  // 30 views; beyond, it falls as the square of the number of views (not below
+  // function_tolerance): a long loop's drift needs the tight adjustments (1000 views: camera
+  // centres 0.59 % off at 10⁻³, 0.070 % at 10⁻⁶, in about the same time).
   double growth_function_tolerance = 1e-3;
   double function_tolerance = 1e-6;
   double final_function_tolerance = 1e-9;
