@@ -355,17 +355,26 @@ TEST(SelfCalibrate, ACalibrationSubsetThenAllTracksMatchesTheFullFit) {
 // Gauss–Newton prediction wins is not adjusted on the subset: square pixels on a zero-skew,
 // square-pixel camera is chosen by its prediction, and the result on every track is the one of
 // the ladder that adjusts every rung (the same model, the same optimum from another start).
+// The upgrade with `fast` and with the same options but predict_rungs off; both must be ok.
+std::pair<SelfCalibrationResult, SelfCalibrationResult> WithAndWithoutPrediction(
+    const Scene& s, const SelfCalibrationOptions& fast) {
+  SelfCalibrationOptions full = fast;
+  full.predict_rungs = false;
+  std::pair<SelfCalibrationResult, SelfCalibrationResult> r{
+      SelfCalibrate(s.projective, s.Xp, s.obs, fast),
+      SelfCalibrate(s.projective, s.Xp, s.obs, full)};
+  EXPECT_EQ(r.first.status, SelfCalibrationStatus::kOk) << r.first.Report();
+  EXPECT_EQ(r.second.status, SelfCalibrationStatus::kOk) << r.second.Report();
+  return r;
+}
+
 TEST(SelfCalibrate, ARungPredictedToWinIsAdjustedOnlyOnEveryTrack) {
   Random rng(533);
   const auto [A, s] = EightViews(rng, 1000, 150, 0.5);
   SelfCalibrationOptions fast;
   fast.calibration_points_per_view = 30;
-  SelfCalibrationOptions full = fast;
-  full.predict_rungs = false;
-  const SelfCalibrationResult a = SelfCalibrate(s.projective, s.Xp, s.obs, fast);
-  const SelfCalibrationResult b = SelfCalibrate(s.projective, s.Xp, s.obs, full);
-  ASSERT_EQ(a.status, SelfCalibrationStatus::kOk) << a.Report();
-  ASSERT_EQ(b.status, SelfCalibrationStatus::kOk) << b.Report();
+  const auto [a, b] = WithAndWithoutPrediction(s, fast);
+  ASSERT_FALSE(a.A.empty() || b.A.empty());
   EXPECT_EQ(a.model_chosen, "square pixels") << a.Report();
   EXPECT_EQ(a.model_chosen, b.model_chosen) << a.Report() << b.Report();
   EXPECT_NE(a.Report().find("square pixels rms (predicted)"), std::string::npos) << a.Report();
@@ -392,12 +401,8 @@ TEST(SelfCalibrate, TheLadderSkipsOnlyTheRungsItsPredictionRulesOut) {
          {Eigen::Vector2d(truth + Eigen::Vector2d(30, -20)), truth}) {
       SelfCalibrationOptions fast;
       fast.principal_points = {prior};
-      SelfCalibrationOptions full = fast;
-      full.predict_rungs = false;
-      const SelfCalibrationResult a = SelfCalibrate(s.projective, s.Xp, s.obs, fast);
-      const SelfCalibrationResult b = SelfCalibrate(s.projective, s.Xp, s.obs, full);
-      ASSERT_EQ(a.status, SelfCalibrationStatus::kOk) << a.Report();
-      ASSERT_EQ(b.status, SelfCalibrationStatus::kOk) << b.Report();
+      const auto [a, b] = WithAndWithoutPrediction(s, fast);
+      ASSERT_FALSE(a.A.empty() || b.A.empty());
       EXPECT_EQ(a.model_chosen, b.model_chosen) << a.Report() << b.Report();
       EXPECT_LE((a.A[0] - b.A[0]).norm(), 1e-9 * b.A[0].norm());
       EXPECT_NEAR(a.focal_uncertainty, b.focal_uncertainty, 1e-9 * b.focal_uncertainty);
