@@ -134,7 +134,9 @@ typedef struct sv_upgrade_options {
    * struct_size ending before it keeps the default. */
   int modulus_give_up_starts;
   /* The ladder skips the principal-point-at-prior rung when its Gauss–Newton predicted cost
-   * cannot pass the gate or win by BIC (1; 0: fit it). Added last, like the field above. */
+   * cannot pass the gate or win by BIC, and — with a calibration subset — does not adjust on the
+   * subset a square-pixels or principal-point rung predicted to win (the adjustment on every
+   * track fits it) (1; 0: fit every rung). Added last, like the field above. */
   int predict_rungs;
   /* The first trust region of the upgrade's adjustments (1e8: nearly Gauss–Newton steps from
    * their near-optimal starts; Ceres' default 1e4; > 0). Added last, like the fields above. */
