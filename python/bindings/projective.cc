@@ -404,6 +404,7 @@ void BindProjective(py::module_& m) {
       .def_readwrite("local_ba_views", &IncrementalOptions::local_ba_views)
       .def_readwrite("local_ba_iterations", &IncrementalOptions::local_ba_iterations)
       .def_readwrite("global_ba_ratio", &IncrementalOptions::global_ba_ratio)
+      .def_readwrite("ransac_local_optimization", &IncrementalOptions::ransac_local_optimization)
       .def_readwrite("growth_function_tolerance", &IncrementalOptions::growth_function_tolerance)
       .def_readwrite("function_tolerance", &IncrementalOptions::function_tolerance)
       .def_readwrite("final_function_tolerance", &IncrementalOptions::final_function_tolerance)

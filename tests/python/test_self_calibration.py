@@ -516,6 +516,23 @@ def test_reconstruct_projective_from_tracks_then_upgrade():
         sv.reconstruct_projective(2, *obs)
 
 
+def test_reconstruct_projective_lo_ransac_option():
+    """ransac_local_optimization (LO-RANSAC, 3 refits by default; 0: plain RANSAC): both
+    reconstruct the noisy scene with outliers, to the same RMS; a negative value is refused."""
+    A, G, P, Q, X, Xq, obs = distorted_scene(97, n=8, npts=60, sigma=0.5)
+    cams, pts, xy = (np.asarray(a).copy() for a in obs)
+    g = np.random.default_rng(7)
+    bad = g.choice(len(xy), size=len(xy) // 10, replace=False)
+    xy[bad] += g.normal(0, 40, (len(bad), 2))  # 10 % gross outliers
+    assert sv.IncrementalOptions().ransac_local_optimization == 3
+    lo = sv.reconstruct_projective(8, cams, pts, xy, outlier_threshold=2.0)
+    plain = sv.reconstruct_projective(8, cams, pts, xy, outlier_threshold=2.0, ransac_local_optimization=0)
+    assert lo.status == plain.status == "ok" and all(lo.registered) and all(plain.registered)
+    assert lo.rms == pytest.approx(plain.rms, rel=0.05) and lo.rms < 1.0
+    with pytest.raises(ValueError, match="ransac_local_optimization"):
+        sv.reconstruct_projective(8, cams, pts, xy, ransac_local_optimization=-1)
+
+
 def test_reconstruct_projective_options_local_windows_and_progress():
     A, G, P, Q, X, Xq, obs = distorted_scene(96, n=9, npts=40)
     calls = []

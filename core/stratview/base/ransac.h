@@ -44,6 +44,11 @@ struct RansacSettings {
   // quadratic cost Σ min(e², threshold²) (MSAC, Torr & Zisserman 2000) — between models with
   // about as many inliers, the one that fits them better (e.g. the two poses of a planar scene).
   bool msac = false;
+  // LO-RANSAC (Chum, Matas & Kittler 2003, the simple variant): each new best model's inliers are
+  // fitted again — fit() called with all of them, so only for fits that take any number of data
+  // ≥ the sample size (linear least squares) — up to this many times while that improves the
+  // score; 0: none.
+  int local_optimization_steps = 0;
 };
 
 struct RansacOutcome {
@@ -66,27 +71,48 @@ RansacOutcome Ransac(int n, int sample, double threshold, const RansacSettings& 
   double best_cost = std::numeric_limits<double>::infinity();
   const double t2 = threshold * threshold;
   int needed = s.max_iterations;
+  // Scores model m of the current fit; makes it the best (keep(m)) if it beats the best so far.
+  auto consider = [&](int m) {
+    std::vector<bool> mask(n, false);
+    int count = 0;
+    double cost = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double e = error(m, i);
+      if (e <= threshold)
+        mask[i] = true, ++count, cost += e * e;
+      else
+        cost += t2;
+    }
+    if (s.msac ? !(cost < best_cost) : count <= best_count) return false;
+    best_count = count, best_cost = cost, out.inlier = std::move(mask), out.num_inliers = count;
+    keep(m);
+    return true;
+  };
+  std::vector<int> inliers;
   for (int it = 0; it < needed; ++it) {
     out.iterations = it + 1;
     const int models = fit(sampler.Draw(sample));
     for (int m = 0; m < models; ++m) {
-      std::vector<bool> mask(n, false);
-      int count = 0;
-      double cost = 0.0;
-      for (int i = 0; i < n; ++i) {
-        const double e = error(m, i);
-        if (e <= threshold)
-          mask[i] = true, ++count, cost += e * e;
-        else
-          cost += t2;
+      if (!consider(m)) continue;
+      // Local optimisation: the new best model's inliers fitted again while that improves it (the
+      // sample's other models are not scored after it: fit() has replaced them).
+      bool refitted = false;
+      for (int step = 0; step < s.local_optimization_steps && best_count > sample; ++step) {
+        inliers.clear();
+        for (int i = 0; i < n; ++i)
+          if (out.inlier[static_cast<size_t>(i)]) inliers.push_back(i);
+        const int lo_models = fit(inliers);
+        refitted = true;
+        bool better = false;
+        for (int j = 0; j < lo_models; ++j) better = consider(j) || better;
+        if (!better) break;
       }
-      if (s.msac ? !(cost < best_cost) : count <= best_count) continue;
-      best_count = count, best_cost = cost, out.inlier = std::move(mask), out.num_inliers = count;
-      keep(m);
+      const int count = best_count;
       const double w = static_cast<double>(count) / n;
       const double miss = 1.0 - std::pow(w, sample);
       const double k = miss <= 0.0 ? 0.0 : std::log(1.0 - s.confidence) / std::log(miss);
       needed = std::clamp(static_cast<int>(std::ceil(k)), s.min_iterations, s.max_iterations);
+      if (refitted) break;
     }
   }
   return out;

@@ -34,6 +34,7 @@ void IncrementalOptions::Check() const {
                   "ransac_confidence must be in (0, 1)");
   STRATVIEW_CHECK(ransac_min_iterations >= 1 && ransac_max_iterations >= ransac_min_iterations,
                   "need 1 ≤ ransac_min_iterations ≤ ransac_max_iterations");
+  STRATVIEW_CHECK(ransac_local_optimization >= 0, "ransac_local_optimization must be ≥ 0");
   STRATVIEW_CHECK(max_initial_pair_candidates >= 1, "max_initial_pair_candidates must be ≥ 1");
   STRATVIEW_CHECK(stratum.upgrade_after_views >= 0, "stratum.upgrade_after_views must be ≥ 0");
   STRATVIEW_CHECK(!stratum.Active() || (stratum.upgrade && stratum.resect && stratum.adjust),
@@ -68,8 +69,9 @@ double ReprojectionError(const Matrix3x4d& P, const Eigen::Vector4d& X, const Ei
                                : std::numeric_limits<double>::infinity();
 }
 
-// Adaptive RANSAC (base/ransac.h) over minimal samples of a linear fit with one model per sample:
-// fit returns false for a degenerate sample. Returns the best inlier mask (empty: no model).
+// Adaptive LO-RANSAC (base/ransac.h) over minimal samples of a linear fit with one model per
+// sample (also called with a best model's inliers): fit returns false for a degenerate sample.
+// Returns the best inlier mask (empty: no model).
 template <typename Fit, typename Error>
 std::vector<bool> Ransac(int n, int sample, double threshold, const IncrementalOptions& o, Fit fit,
                          Error error) {
@@ -77,6 +79,7 @@ std::vector<bool> Ransac(int n, int sample, double threshold, const IncrementalO
   s.confidence = o.ransac_confidence;
   s.min_iterations = o.ransac_min_iterations;
   s.max_iterations = o.ransac_max_iterations;
+  s.local_optimization_steps = o.ransac_local_optimization;
   return stratview::Ransac(
              n, sample, threshold, s,
              [&](const std::vector<int>& subset) { return fit(subset) ? 1 : 0; },

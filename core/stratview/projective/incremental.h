@@ -106,6 +106,9 @@ struct IncrementalOptions {
   double ransac_confidence = 0.9999;
   int ransac_min_iterations = 50;
   int ransac_max_iterations = 2000;
+  // LO-RANSAC (base/ransac.h): each new best model of the initial pair's F and of a resection
+  // refitted on its inliers up to this many times while that gains inliers (0: plain RANSAC).
+  int ransac_local_optimization = 3;
   // Initial pair: at most this many of the best-connected pairs are scored for parallax.
   int max_initial_pair_candidates = 100;
   // Called with ("projective", views registered, views) after each registration and each global
