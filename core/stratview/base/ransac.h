@@ -107,8 +107,7 @@ RansacOutcome Ransac(int n, int sample, double threshold, const RansacSettings& 
         for (int j = 0; j < lo_models; ++j) better = consider(j) || better;
         if (!better) break;
       }
-      const int count = best_count;
-      const double w = static_cast<double>(count) / n;
+      const double w = static_cast<double>(best_count) / n;
       const double miss = 1.0 - std::pow(w, sample);
       const double k = miss <= 0.0 ? 0.0 : std::log(1.0 - s.confidence) / std::log(miss);
       needed = std::clamp(static_cast<int>(std::ceil(k)), s.min_iterations, s.max_iterations);

@@ -309,7 +309,6 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
         (*notes)[h] = "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) + " in " +
                       std::to_string(half) + " iterations (screened out: beyond " +
                       Num(kScreenHopelessRatio) + "× the lowest, " + Num(lowest) + ")";
-        stopped[h] = 2;
         continue;
       }
       MetricProblem p = f.problem;
@@ -319,7 +318,6 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
       if (!a.result) {
         f.valid = false;
         f.failure = (*notes)[h] = a.failure;
-        stopped[h] = 2;
         continue;
       }
       a.result->initial_rms = f.ba.initial_rms;
@@ -329,7 +327,7 @@ std::vector<MetricFit> FitHypotheses(const SelfCalibrationOptions& options,
   }
   for (size_t h = 0; h < starts.size(); ++h) {
     MetricFit& f = fits[h];
-    if (!f.valid || stopped[h] == 2) continue;
+    if (!f.valid) continue;
     (*notes)[h] =
         "rms " + Num(f.ba.initial_rms) + " → " + Num(f.ba.final_rms) + OutlierNote(f.problem);
     const std::string why = Rejection(f.ba, f.problem.obs);
@@ -516,29 +514,28 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     // principal-point rung is not fitted when it cannot pass the gate or win by BIC (castle-P30:
     // 7 s of the final ladder); with refit_follows, a rung predicted to win is not adjusted here
     // (the adjustment on every track fits it; 1000-camera upgrade: two fits of 1.6 s).
-    const MetricFit* base = nullptr;
-    for (const MetricFit& r : rungs)
-      if (!r.predicted) base = &r;
-    const bool one_block =
-        base && base->options.shared_intrinsics &&
-        std::all_of(base->options.intrinsics_groups.begin(), base->options.intrinsics_groups.end(),
-                    [](int g) { return g == 0; });
+    size_t b = 0;  // the last adjusted rung (rungs[0], the general fit, always is)
+    for (size_t k = 0; k < rungs.size(); ++k)
+      if (!rungs[k].predicted) b = k;
+    MetricFit& from = rungs[b];
+    const MetricBundleOptions& fo = from.options;
+    const bool one_block = fo.shared_intrinsics &&
+                           std::all_of(fo.intrinsics_groups.begin(), fo.intrinsics_groups.end(),
+                                       [](int g) { return g == 0; });
     std::vector<std::pair<int, double>> held;
-    if (base && base->options.refine_aspect && !base->options.square_pixels && st.bo.square_pixels)
-      held.emplace_back(1, 1.0);
-    if (pp && base && base->options.refine_principal_point && !st.bo.refine_principal_point)
+    if (fo.refine_aspect && !fo.square_pixels && st.bo.square_pixels) held.emplace_back(1, 1.0);
+    if (pp && fo.refine_principal_point && !st.bo.refine_principal_point)
       held.emplace_back(2, (*pp)(0)), held.emplace_back(3, (*pp)(1));
     if (options.predict_rungs && out.general_accepted && one_block && !held.empty() &&
         st.bo.focal_prior <= 0.0 && (st.move_pp || refit_follows)) {
       double best_bic = std::numeric_limits<double>::infinity();
       for (const MetricFit& r : rungs)
         if (r.ba.final_rms <= limit) best_bic = std::min(best_bic, bic(r));
-      const double gain = (FreeIntrinsics(base->options, views) - FreeIntrinsics(st.bo, views)) *
-                          std::log(2.0 * n_obs);
-      MetricFit& from = rungs[static_cast<size_t>(base - rungs.data())];
-      if (base_u_of != static_cast<size_t>(base - rungs.data())) {
+      const double gain =
+          (FreeIntrinsics(fo, views) - FreeIntrinsics(st.bo, views)) * std::log(2.0 * n_obs);
+      if (base_u_of != b) {
         base_u = MetricIntrinsicsUncertainty(from.ba, from.problem.obs, from.options);
-        base_u_of = static_cast<size_t>(base - rungs.data());
+        base_u_of = b;
         if (base_u) from.focal_sigma = base_u->FocalSigma();
       }
       const std::optional<RungPrediction> pr =
