@@ -66,7 +66,8 @@ def truth_of(name: str, kind: str | None):
     """name → (K, R world→cam) or None."""
     if kind == "strecha":
         d = json.loads((SHARED / "strecha" / name / "truth.json").read_text())
-        return {k: (np.array(v["K"]), np.array(v["R_cam_to_world"]).T) for k, v in d.items()}
+        return {k: (colmap_pixel_convention(np.array(v["K"])), np.array(v["R_cam_to_world"]).T)
+                for k, v in d.items()}
     if kind == "vgg":
         root = SHARED / "vgg" / name
         out = {}
@@ -76,6 +77,16 @@ def truth_of(name: str, kind: str | None):
             out[p.stem + ".jpg"] = (K, R)
         return out
     return None
+
+
+def colmap_pixel_convention(K):
+    """truth.json's K puts pixel centres at integer coordinates (SOURCE.md scales it by
+    c' = (c + 0.5)/2 − 0.5); COLMAP's keypoints — and so every camera estimated from them — put
+    the first pixel's centre at (0.5, 0.5) (its SIFT adds 0.5 to VLFeat's positions): the truth's
+    principal point in COLMAP's convention is c + 0.5."""
+    K = K.copy()
+    K[:2, 2] += 0.5
+    return K
 
 
 def rq(M):
@@ -150,7 +161,7 @@ def run_stratview(db, per_image, camera_model="SIMPLE_RADIAL"):
     return dict(status=r.status, views=len(r.model.images) if ok else 0,
                 cams=cameras_of(r.model) if ok else {}, rms=r.ladder.metric_rms if ok else np.nan,
                 main=main_camera_images(r.model) if ok else set(), model=model, time=t,
-                note=r.ladder.reason)
+                note=r.ladder.reason, result=r)
 
 
 def run_colmap(db, images, work):
@@ -166,6 +177,62 @@ def run_colmap(db, images, work):
     m = svc.from_pycolmap(best)
     return dict(status="ok", views=best.num_reg_images(), cams=cameras_of(m), rms=rms_of(best),
                 main=main_camera_images(m), model="SIMPLE_RADIAL", time=t, note="")
+
+
+def truth_consistency_rows(name, db, r):
+    """How the ground truth fits the observations stratview kept (its final fit's inliers): the
+    truth's cameras with the points adjusted; K adjusted with every pose held at the truth
+    (calibration from known poses: PINHOLE, fx fy cx cy); and free metric bundle adjustments
+    (SIMPLE_RADIAL, the first pose held) started from the truth and from stratview's result — the
+    same minimum from both means the errors of the table above are those of the least-squares
+    optimum on these observations, not of the pipeline's path to it."""
+    import stratview as sv
+
+    d = json.loads((SHARED / "strecha" / name / "truth.json").read_text())
+    names = {im.image_id: im.name for im in svc.read_database(str(db)).images}
+    reg = [i for i, ok in zip(r.image_ids, r.projective.registered) if ok]
+    cams = []
+    for i in reg:
+        K = colmap_pixel_convention(np.array(d[names[i]]["K"]))
+        R = np.array(d[names[i]]["R_cam_to_world"]).T
+        cams.append(K @ np.c_[R, -R @ np.array(d[names[i]]["C"])])
+    Kt = colmap_pixel_convention(np.array(d[names[reg[0]]]["K"]))
+    ci, pi, xy = (np.asarray(a) for a in r.ladder_observations)
+    finite = np.array([abs(x[3]) > 1e-12 for x in r.ladder.points])
+    m = np.asarray(r.ladder.inlier, bool) & finite[pi]
+    ci, pi, xy = ci[m], pi[m], xy[m]
+    X = np.zeros((int(pi.max()) + 1, 3))
+    for p in np.unique(pi):
+        k = pi == p
+        Xh = np.asarray(sv.triangulate([cams[c] for c in ci[k]], [np.r_[u, 1] for u in xy[k]])).ravel()
+        X[p] = Xh[:3] / Xh[3]
+
+    def opts(**kw):
+        o = sv.MetricBundleOptions()
+        o.zero_skew, o.function_tolerance, o.max_iterations = True, 1e-10, 500
+        for k, v in kw.items():
+            setattr(o, k, v)
+        return o
+
+    held = list(range(len(cams)))
+    pts = sv.bundle_adjust_metric_with(cams, X, ci, pi, xy, opts(
+        constant_views=held, refine_focal=False, refine_aspect=False, refine_principal_point=False,
+        huber_delta=1.0, max_iterations=50))
+    X = np.asarray(pts.points)
+    ours = ([np.asarray(P) for P in r.ladder.cameras],
+            np.array([x[:3] / x[3] if f else np.zeros(3) for x, f in zip(r.ladder.points, finite)]))
+    fits = [("the truth's cameras, points adjusted", pts),
+            ("poses held at the truth, K adjusted (PINHOLE)",
+             sv.bundle_adjust_metric_with(cams, X, ci, pi, xy, opts(constant_views=held)))]
+    for start, (P, Y) in (("the truth", (cams, X)), ("stratview's result", ours)):
+        fits.append((f"free (SIMPLE_RADIAL) from {start}", sv.bundle_adjust_metric_with(
+            P, Y, ci, pi, xy, opts(square_pixels=True, radial_coefficients=1))))
+    rows = []
+    for label, f in fits:
+        A = np.array(f.A[0])
+        rows.append(f"| {name} | {label} | {len(pi)} | {f.final_rms:.4f} | {100 * (A[0, 0] / Kt[0, 0] - 1):+.3f} | "
+                    f"{100 * (A[1, 1] / Kt[1, 1] - 1):+.3f} | {A[0, 2] - Kt[0, 2]:+.2f}, {A[1, 2] - Kt[1, 2]:+.2f} |")
+    return rows
 
 
 def corridor_rows():
@@ -208,7 +275,7 @@ def main(argv=None):
                     help="stratview rows: one per camera model (COLMAP's mapper keeps its default)")
     args = ap.parse_args(argv)
     pycolmap.logging.minloglevel = 2
-    rows, notes = [], []
+    rows, notes, consistency = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         work = args.work or pathlib.Path(tmp)
         for name in args.sets:
@@ -231,6 +298,8 @@ def main(argv=None):
                 med, mx = rotation_errors(res["cams"], truth) if truth else (np.nan, np.nan)
                 rows.append([name, who, f"{res['views']}/{n_images}", fe, fg, pe, med, mx, res["rms"],
                              res["model"], res["status"], res["time"]])
+                if kind == "strecha" and res.get("result") is not None and res["status"] in ("ok", "near-critical"):
+                    consistency += truth_consistency_rows(name, db, res["result"])
                 if res["note"]:
                     notes.append(f"- {name}, {who}: {res['note']}")
             if t_db:
@@ -248,6 +317,12 @@ def main(argv=None):
     for r in rows:
         lines.append("| " + " | ".join([r[0], r[1], r[2], f(r[3]), f(r[4]), f(r[5], 1), f(r[6]), f(r[7]), f(r[8]),
                                         r[9], r[10], f(r[11], 1)]) + " |")
+    if consistency:
+        lines += ["", "The ground truth against the observations stratview kept (`truth_consistency_rows`; "
+                  "truth principal point in COLMAP's pixel convention, `colmap_pixel_convention`; plain least "
+                  "squares but the points' placement, Huber 1 px). Errors relative to the truth's K:", "",
+                  "| set | fit | observations | RMS px | fx error % | fy error % | pp error px (x, y) |",
+                  "|---|---|---|---|---|---|---|"] + consistency
     lines += [""] + corridor_rows()
     lines += ["", "Notes:", ""] + notes
     text = "\n".join(lines) + "\n"

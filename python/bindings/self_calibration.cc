@@ -229,7 +229,11 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("initial_distortion", &MetricBundleOptions::initial_distortion)
       .def_readwrite("focal_prior", &MetricBundleOptions::focal_prior)
       .def_readwrite("focal_prior_sigma", &MetricBundleOptions::focal_prior_sigma)
-      .def_readwrite("prior_noise", &MetricBundleOptions::prior_noise);
+      .def_readwrite("prior_noise", &MetricBundleOptions::prior_noise)
+      .def_readwrite("constant_views", &MetricBundleOptions::constant_views)
+      .def_readwrite("initial_trust_region_radius",
+                     &MetricBundleOptions::initial_trust_region_radius)
+      .def_readwrite("function_tolerance", &MetricBundleOptions::function_tolerance);
   m.def(
       "bundle_adjust_metric_with",
       [](const py::object& Ps, const Array& X, const Array& camera_idx, const Array& point_idx,

@@ -64,7 +64,8 @@ def test_entry_p10_is_metric_and_accurate_or_reports_its_failure(shared_data, tm
     K = np.array(truth["0000.jpg"]["K"])
     f_true = np.sqrt(K[0, 0] * K[1, 1])
     focal_error = abs(cam.params[0] - f_true) / f_true
-    pp_error = np.linalg.norm(np.array(cam.params[1:3]) - K[:2, 2])
+    # truth.json: pixel centres at integers; COLMAP's keypoints: the first pixel's centre at 0.5.
+    pp_error = np.linalg.norm(np.array(cam.params[1:3]) - (K[:2, 2] + 0.5))
     rot = []
     est = {im.name: im.rotation() for im in r.model.images}
     for a, b in itertools.combinations(sorted(est), 2):

@@ -241,6 +241,34 @@ def test_metric_focal_uncertainty_matches_a_profile_of_the_cost():
         sv.metric_focal_uncertainty(fit, obs[0], obs[1] + 1000, obs[2], o)
 
 
+def test_metric_bundle_with_every_pose_held_calibrates_from_known_poses():
+    """constant_views holding every pose: the poses stay as given and the intrinsics (shared,
+    from a start 2 % off in f and 5 px in the principal point) are recovered from noise-free
+    observations — calibration from known poses; a view out of range is a ValueError."""
+    A, G, P, Q, X, Xq, obs = distorted_scene(79, n=6, npts=60)
+    A0 = np.array(A, dtype=float) @ np.diag([1.02, 1.02, 1.0])
+    A0[:, 2] = np.array(A)[:, 2] + np.array([5.0, -5.0, 0.0])
+    start = []
+    for Pi in P:
+        Rt = np.linalg.solve(np.array(A), Pi)
+        start.append(A0 @ Rt)
+    o = sv.MetricBundleOptions()
+    o.zero_skew = True
+    o.constant_views = list(range(6))
+    o.function_tolerance = 1e-12
+    fit = sv.bundle_adjust_metric_with(start, X, *obs, o)
+    assert fit.final_rms < 1e-6
+    for Pi, Ri, ti in zip(P, fit.R, fit.t):
+        Rt = np.linalg.solve(np.array(A), Pi)
+        Rt = Rt / np.cbrt(np.linalg.det(Rt[:, :3]))
+        assert np.allclose(np.c_[Ri, ti], Rt, atol=1e-9)
+    Af = np.array(fit.A[0])
+    assert np.allclose(Af[[0, 1, 0, 1], [0, 1, 2, 2]], np.array(A)[[0, 1, 0, 1], [0, 1, 2, 2]], rtol=1e-7)
+    o.constant_views = [6]
+    with pytest.raises(ValueError, match="constant_views"):
+        sv.bundle_adjust_metric_with(start, X, *obs, o)
+
+
 def test_upgrade_screened_search_matches_the_exhaustive_one():
     """The default fast path (no random modulus start after the dual-quadric and focal-sweep
     seeds; hypotheses screened, one refinement per distinct minimum) and the exhaustive settings
