@@ -185,7 +185,9 @@ def truth_consistency_rows(name, db, r):
     (calibration from known poses: PINHOLE, fx fy cx cy); and free metric bundle adjustments
     (SIMPLE_RADIAL, the first pose held) started from the truth and from stratview's result — the
     same minimum from both means the errors of the table above are those of the least-squares
-    optimum on these observations, not of the pipeline's path to it."""
+    optimum on these observations, not of the pipeline's path to it; then the same without the
+    observations that the truth (its cameras, the points adjusted) misses by more than 2 px — a
+    selection by the truth, for the diagnosis only."""
     import stratview as sv
 
     d = json.loads((SHARED / "strecha" / name / "truth.json").read_text())
@@ -221,16 +223,22 @@ def truth_consistency_rows(name, db, r):
     X = np.asarray(pts.points)
     ours = ([np.asarray(P) for P in r.ladder.cameras],
             np.array([x[:3] / x[3] if f else np.zeros(3) for x, f in zip(r.ladder.points, finite)]))
-    fits = [("the truth's cameras, points adjusted", pts),
-            ("poses held at the truth, K adjusted (PINHOLE)",
+    every = np.ones(len(pi), bool)
+    fits = [("the truth's cameras, points adjusted", every, pts),
+            ("poses held at the truth, K adjusted (PINHOLE)", every,
              sv.bundle_adjust_metric_with(cams, X, ci, pi, xy, opts(constant_views=held)))]
-    for start, (P, Y) in (("the truth", (cams, X)), ("stratview's result", ours)):
-        fits.append((f"free (SIMPLE_RADIAL) from {start}", sv.bundle_adjust_metric_with(
-            P, Y, ci, pi, xy, opts(square_pixels=True, radial_coefficients=1))))
+    # The observations the truth misses by > 2 px (tracks it does not explain, which the
+    # reconstruction absorbs): the free fits again without them.
+    Y = np.einsum("nij,nj->ni", np.array(cams)[ci], np.c_[X[pi], np.ones(len(pi))])
+    near = np.linalg.norm(Y[:, :2] / Y[:, 2:] - xy, axis=1) <= 2.0
+    for sel, what in ((np.ones(len(pi), bool), ""), (near, ", without the observations the truth misses by > 2 px")):
+        for start, (P, Y) in (("the truth", (cams, X)), ("stratview's result", ours)):
+            fits.append((f"free (SIMPLE_RADIAL) from {start}{what}", sel, sv.bundle_adjust_metric_with(
+                P, Y, ci[sel], pi[sel], xy[sel], opts(square_pixels=True, radial_coefficients=1))))
     rows = []
-    for label, f in fits:
+    for label, sel, f in fits:
         A = np.array(f.A[0])
-        rows.append(f"| {name} | {label} | {len(pi)} | {f.final_rms:.4f} | {100 * (A[0, 0] / Kt[0, 0] - 1):+.3f} | "
+        rows.append(f"| {name} | {label} | {sel.sum()} | {f.final_rms:.4f} | {100 * (A[0, 0] / Kt[0, 0] - 1):+.3f} | "
                     f"{100 * (A[1, 1] / Kt[1, 1] - 1):+.3f} | {A[0, 2] - Kt[0, 2]:+.2f}, {A[1, 2] - Kt[1, 2]:+.2f} |")
     return rows
 
