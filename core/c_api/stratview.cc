@@ -406,6 +406,13 @@ double sv_upgrade_result_projective_rms(const sv_upgrade_result* result) {
 double sv_upgrade_result_focal_uncertainty(const sv_upgrade_result* result) {
   return result ? result->r.focal_uncertainty : -1.0;
 }
+int sv_upgrade_result_principal_point_uncertainty(const sv_upgrade_result* result,
+                                                  double sigma[2]) {
+  if (!result || !sigma) return SV_ERROR_INVALID_ARGUMENT;
+  sigma[0] = result->r.principal_point_uncertainty(0);
+  sigma[1] = result->r.principal_point_uncertainty(1);
+  return SV_OK;
+}
 const char* sv_upgrade_result_reason(const sv_upgrade_result* result) {
   return result ? result->r.reason.c_str() : "";
 }

@@ -175,6 +175,11 @@ SV_API double sv_upgrade_result_projective_rms(const sv_upgrade_result *result);
 /* Relative 1σ of the focal length (Gauss–Newton at the metric optimum; −1: not computed, e.g.
  * without observations, on exact data or with a focal prior). */
 SV_API double sv_upgrade_result_focal_uncertainty(const sv_upgrade_result *result);
+/* 1σ of the first view's principal point (x, y) in pixels, Gauss–Newton like the focal 1σ;
+ * sigma[k] = −1 when not computed, held by the chosen model or not determined. Statistical only:
+ * on real photographs the model's omissions dominate. SV_ERROR_INVALID_ARGUMENT for NULL. */
+SV_API int sv_upgrade_result_principal_point_uncertainty(const sv_upgrade_result *result,
+                                                         double sigma[2]);
 /* Why the status is not OK ("" when it is), and the stage report (Markdown); owned by result. */
 SV_API const char *sv_upgrade_result_reason(const sv_upgrade_result *result);
 SV_API const char *sv_upgrade_result_report(const sv_upgrade_result *result);

@@ -346,6 +346,8 @@ void BindSelfCalibration(py::module_& m) {
       .def_readonly("projective_rms", &SelfCalibrationResult::projective_rms)
       .def_readonly("metric_rms", &SelfCalibrationResult::metric_rms)
       .def_readonly("focal_uncertainty", &SelfCalibrationResult::focal_uncertainty)
+      .def_readonly("principal_point_uncertainty",
+                    &SelfCalibrationResult::principal_point_uncertainty)
       .def_readonly("camera_model", &SelfCalibrationResult::camera_model)
       .def_readonly("distortion", &SelfCalibrationResult::distortion)
       .def_readonly("model_chosen", &SelfCalibrationResult::model_chosen)

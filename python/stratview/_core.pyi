@@ -1726,6 +1726,9 @@ class SelfCalibrationResult:
     def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
     @property
+    def principal_point_uncertainty(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @property
     def projective_rms(self) -> float:
         ...
     @property

@@ -270,6 +270,16 @@ static void test_upgrade(void) {
     f_fast = K[0];
     u = sv_upgrade_result_focal_uncertainty(res);
     CHECK(u > 0.0 && u < 0.01);
+    {
+      /* The principal point's 1σ: −1 when the chosen rung holds it at its prior, else positive. */
+      double pp_sigma[2] = {0.0, 0.0};
+      CHECK(sv_upgrade_result_principal_point_uncertainty(res, pp_sigma) == SV_OK);
+      if (strstr(sv_upgrade_result_report(res), "chosen: principal point at prior") != NULL)
+        CHECK(pp_sigma[0] == -1.0 && pp_sigma[1] == -1.0);
+      else
+        CHECK(pp_sigma[0] > 0.0 && pp_sigma[0] < 5.0 && pp_sigma[1] > 0.0 && pp_sigma[1] < 5.0);
+      CHECK(sv_upgrade_result_principal_point_uncertainty(res, NULL) == SV_ERROR_INVALID_ARGUMENT);
+    }
     sv_upgrade_result_destroy(res);
     o.hypotheses_refined = 0;
     o.verified_modulus_starts = 1000;
@@ -331,6 +341,10 @@ static void test_upgrade(void) {
     CHECK(f_fast == f_full);
   }
   CHECK(sv_upgrade_result_focal_uncertainty(NULL) == -1.0);
+  {
+    double s[2];
+    CHECK(sv_upgrade_result_principal_point_uncertainty(NULL, s) == SV_ERROR_INVALID_ARGUMENT);
+  }
   /* Defaults (NULL options), no points: the modulus constraint alone. */
   res = NULL;
   CHECK(sv_upgrade(ctx, kViews, cameras, 0, NULL, 0, NULL, NULL, &res) == SV_OK);

@@ -241,6 +241,26 @@ def test_metric_focal_uncertainty_matches_a_profile_of_the_cost():
         sv.metric_focal_uncertainty(fit, obs[0], obs[1] + 1000, obs[2], o)
 
 
+def test_principal_point_uncertainty_matches_the_errors_on_exact_model_data():
+    """On data the model describes exactly (pinhole cameras, N(0, 0.5²) px noise) the principal
+    point's Gauss–Newton 1σ is the size of its actual error: over 12 scenes the normalised
+    errors (estimate − truth)/σ have an RMS near 1 and none beyond 4.5; the 1σ is also in the
+    stage report."""
+    z = []
+    for seed in range(12):
+        A = np.array([[900.0, 0, 320], [0, 900, 240], [0, 0, 1]])
+        A, G, P, Q, X, Xq, obs = distorted_scene(9100 + seed, n=8, npts=80, A=A, sigma=0.5)
+        res = sv.upgrade(Q, points=Xq, observations=obs)
+        assert res.status == "ok", res.report()
+        s = np.asarray(res.principal_point_uncertainty)
+        assert s.shape == (2,) and np.all(s > 0.0) and np.all(s < 20.0), s
+        z.extend((np.asarray(res.A[0])[:2, 2] - A[:2, 2]) / s)
+        values = {k: v for st in res.stages for k, v in st.values.items()}
+        assert values["principal point x 1σ (px, Gauss–Newton)"] == pytest.approx(s[0])
+    z = np.array(z)
+    assert np.max(np.abs(z)) < 4.5 and 0.5 < np.sqrt(np.mean(z ** 2)) < 1.6, z
+
+
 def test_metric_bundle_with_every_pose_held_calibrates_from_known_poses():
     """constant_views holding every pose: the poses stay as given and the intrinsics (shared,
     from a start 2 % off in f and 5 px in the principal point) are recovered from noise-free

@@ -40,11 +40,23 @@ MetricFit Refit(const MetricFit& start, const MetricBundleOptions& bo, const std
   return f;
 }
 
-double FocalUncertainty(const MetricFit& fit, StageReport* stage) {
-  const double sigma = fit.focal_sigma != 0.0
-                           ? fit.focal_sigma
-                           : MetricFocalUncertainty(fit.ba, fit.problem.obs, fit.options);
+double FocalUncertainty(const MetricFit& fit, StageReport* stage, Eigen::Vector2d* pp_sigma) {
+  double sigma = fit.focal_sigma;
+  Eigen::Vector2d pp = fit.pp_sigma;
+  if (sigma == 0.0) {
+    sigma = -1.0, pp.setConstant(-1.0);
+    if (fit.options.refine_focal || fit.options.refine_principal_point)
+      if (const auto u = MetricIntrinsicsUncertainty(fit.ba, fit.problem.obs, fit.options)) {
+        if (fit.options.refine_focal) sigma = u->FocalSigma();
+        pp = u->PrincipalPointSigma();
+      }
+  }
   if (sigma > 0.0) stage->values.push_back({"focal 1σ (relative, Gauss–Newton)", sigma});
+  if (pp(0) > 0.0 && pp(1) > 0.0) {
+    stage->values.push_back({"principal point x 1σ (px, Gauss–Newton)", pp(0)});
+    stage->values.push_back({"principal point y 1σ (px, Gauss–Newton)", pp(1)});
+  }
+  if (pp_sigma) *pp_sigma = pp;
   return sigma;
 }
 
@@ -94,14 +106,21 @@ std::optional<RungPrediction> PredictHeld(const MetricFit* from,
   p.wins = allowed > 0.0 && kRungPredictionMargin * dS / n <= allowed && std::isfinite(best_bic) &&
            needed > 0.0 && kRungPredictionMargin * dS_units < needed &&
            kRungPredictionMargin * dS_units < parameters_gain;
-  // f's 1σ with the held coordinates fixed: the conditional covariance C_ff − C_fh C_hh⁻¹ C_hf.
-  const int fi = u->Index(0);
-  if (fi >= 0 && u->determined[fi] && A(0, 0) != 0.0) {
-    Eigen::VectorXd cf(m);
-    for (int k = 0; k < m; ++k) cf(k) = u->inverse_information(fi, at[k]);
-    const double v = u->inverse_information(fi, fi) - cf.dot(llt.solve(cf));
-    if (v > 0.0) p.focal_sigma = std::sqrt(u->sigma2 * v) / std::abs(A(0, 0));
-  }
+  // The 1σ of f and of (cx, cy) with the held coordinates fixed: the conditional covariance
+  // C_cc − C_ch C_hh⁻¹ C_hc of each coordinate c that stays refined.
+  auto conditional_sigma = [&](int c) {
+    const int ci = u->Index(c);
+    if (ci < 0 || !u->determined[ci] ||
+        std::any_of(held.begin(), held.end(), [c](const auto& h) { return h.first == c; }))
+      return -1.0;
+    Eigen::VectorXd cc(m);
+    for (int k = 0; k < m; ++k) cc(k) = u->inverse_information(ci, at[k]);
+    const double v = u->inverse_information(ci, ci) - cc.dot(llt.solve(cc));
+    return v > 0.0 ? std::sqrt(u->sigma2 * v) : -1.0;
+  };
+  const double sf = conditional_sigma(0);
+  if (sf > 0.0 && A(0, 0) != 0.0) p.focal_sigma = sf / std::abs(A(0, 0));
+  p.pp_sigma = {conditional_sigma(2), conditional_sigma(3)};
   return p;
 }
 

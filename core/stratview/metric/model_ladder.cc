@@ -536,7 +536,8 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
       if (base_u_of != b) {
         base_u = MetricIntrinsicsUncertainty(from.ba, from.problem.obs, from.options);
         base_u_of = b;
-        if (base_u) from.focal_sigma = base_u->FocalSigma();
+        if (base_u)
+          from.focal_sigma = base_u->FocalSigma(), from.pp_sigma = base_u->PrincipalPointSigma();
       }
       const std::optional<RungPrediction> pr =
           PredictHeld(&from, base_u, held, limit, sigma2, bic(from), best_bic, gain);
@@ -556,6 +557,7 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
         f.rung = st.name;
         f.predicted = true;
         f.focal_sigma = pr->focal_sigma > 0.0 ? pr->focal_sigma : 0.0;
+        f.pp_sigma = pr->pp_sigma;
         for (Eigen::Matrix3d& A : f.ba.A) {
           if (st.bo.square_pixels) A(1, 1) = A(0, 0);
           if (!st.bo.refine_principal_point && pp) A.block<2, 1>(0, 2) = *pp;

@@ -12,6 +12,7 @@
 #include "stratview/base/types.h"
 #include "stratview/metric/bundle_adjustment.h"
 #include "stratview/metric/self_calibration.h"
+#include "stratview/projective/multi_view.h"
 
 namespace stratview::ladder_internal {
 
@@ -44,8 +45,10 @@ struct MetricFit {
   int hypothesis = 0;
   bool valid = false;
   std::string failure;  // why the adjustment could not run or diverged (then not valid)
-  // View 0's relative focal 1σ at this fit when already computed (FocalUncertainty), 0 if not.
+  // View 0's relative focal 1σ at this fit when already computed (FocalUncertainty), 0 if not;
+  // with it, view 0's principal-point 1σ (pixels, x and y; −1 when held or not determined).
   double focal_sigma = 0.0;
+  Eigen::Vector2d pp_sigma{-1.0, -1.0};
   // A rung predicted, not adjusted (FitModelLadder with refit_follows): `ba` is the fit it was
   // predicted from with the held intrinsics set to their values, its final_rms the predicted
   // RMS, focal_sigma the predicted 1σ; the adjustment on every track that follows fits it.
@@ -185,6 +188,16 @@ struct HypothesisStart {
   Matrix34dList cameras;
   std::string label;
 };
+// The hypothesis of one plane at infinity v (of the canonical frame `can`) and intrinsics A:
+// ℋ = UpgradeHomography(can, v, A), cameras P_i ℋ.
+HypothesisStart BuildHypothesis(const Matrix34dList& Ps, const CanonicalNView& can,
+                                const Eigen::Vector3d& v, const Eigen::Matrix3d& A,
+                                const std::string& label);
+// Every camera finite; then the scale fixed (the first two optical centres one unit apart) and
+// the reflection of the similarity chosen by cheirality (most points in front of the cameras
+// that see them — all cameras × points without observations). False when a camera is not finite.
+bool UsableHypothesis(HypothesisStart& h, const Vector4dList& X,
+                      const std::vector<Observation>& obs);
 // The general fit of every hypothesis on the working set (Xs, obs_s in the frame of Ps): each
 // adjusted to convergence (RobustMetricFit with outlier_threshold), or — with more than
 // options.hypotheses_refined of them — screened (options.screen_iterations on ≤
@@ -219,9 +232,12 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
                             int num_points, int views, StageReport* stage,
                             bool refit_follows = false);
 
-// Relative 1σ of view 0's focal length at the fit (Gauss–Newton, MetricFocalUncertainty, or the
-// fit's focal_sigma when computed already); −1 when it cannot be computed.
-double FocalUncertainty(const MetricFit& fit, StageReport* stage);
+// Relative 1σ of view 0's focal length at the fit (Gauss–Newton, MetricIntrinsicsUncertainty, or
+// the fit's focal_sigma when computed already); −1 when it cannot be computed. *pp_sigma (if
+// given) receives view 0's principal-point 1σ in pixels (−1 per axis when held or undetermined).
+// Both are added to the stage's values.
+double FocalUncertainty(const MetricFit& fit, StageReport* stage,
+                        Eigen::Vector2d* pp_sigma = nullptr);
 
 // Gauss–Newton analysis of view 0's refined intrinsics at a least-squares optimum `fit` of
 // BundleAdjustMetric run with the same options (implemented in bundle_adjustment.cc; the engine
@@ -241,12 +257,19 @@ struct IntrinsicsUncertainty {
       if (coords[k] == c) return static_cast<int>(k);
     return -1;
   }
+  // 1σ of coordinate c in its own units (pixels; the aspect unitless); −1 when held or not
+  // determined.
+  double Sigma(int c) const {
+    const int k = Index(c);
+    if (k < 0 || !determined[k] || !(inverse_information(k, k) > 0.0)) return -1.0;
+    return std::sqrt(sigma2 * inverse_information(k, k));
+  }
   // Relative 1σ of f (−1 when f is held or not determined).
   double FocalSigma() const {
-    const int k = Index(0);
-    if (k < 0 || !determined[k] || !(inverse_information(k, k) > 0.0) || !(f != 0.0)) return -1.0;
-    return std::sqrt(sigma2 * inverse_information(k, k)) / std::abs(f);
+    const double s = Sigma(0);
+    return s > 0.0 && f != 0.0 ? s / std::abs(f) : -1.0;
   }
+  Eigen::Vector2d PrincipalPointSigma() const { return {Sigma(2), Sigma(3)}; }
 };
 // Reduced camera systems of up to `dense_max_columns` columns are analysed by their
 // eigendecomposition (every null direction found); larger ones by a sparse LDLᵀ with the scale
@@ -271,6 +294,7 @@ struct RungPrediction {
   // gate, and below best_bic (and below bic_from: the parameters it fixes pay for it).
   bool wins = false;
   double focal_sigma = -1.0;  // relative 1σ of f with the held coordinates fixed (first order)
+  Eigen::Vector2d pp_sigma{-1.0, -1.0};  // the same for (cx, cy), pixels (−1: held / not refined)
 };
 // Holding intrinsics coordinates of `from` (0 f, 1 aspect, 2 cx, 3 cy, 4 skew, each refined
 // there) at the given values: ΔS = dᵀ C⁻¹ d to first order, C the block of (JᵀJ)⁺ over the held

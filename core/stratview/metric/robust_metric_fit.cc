@@ -363,6 +363,7 @@ MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dL
                   const std::vector<Observation>& observations, double outlier_threshold) {
   MetricFit out = fit;
   out.focal_sigma = 0.0;  // a new fit: the cached 1σ was the start's
+  out.pp_sigma.setConstant(-1.0);
   out.problem = CarriedProblem(fit.ba, Ps, X, observations);
   MetricBundleOptions bo = fit.options;
   bo.initial_distortion = fit.ba.distortion;

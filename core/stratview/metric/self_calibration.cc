@@ -25,66 +25,7 @@ using namespace ladder_internal;
 
 namespace {
 
-// A metric camera set from a plane at infinity and one calibration candidate (constant model).
 using Hypothesis = HypothesisStart;
-
-Hypothesis Build(const Matrix34dList& Ps, const CanonicalNView& can, const Eigen::Vector3d& v,
-                 const Eigen::Matrix3d& A, const std::string& label) {
-  Hypothesis h;
-  h.H = UpgradeHomography(can, v, A);
-  for (const auto& P : Ps) h.cameras.push_back(P * h.H);
-  h.label = label;
-  return h;
-}
-
-// Fixes the similarity's scale: the first two optical centres one unit apart (X′ = X/d, so
-// ℋ′ = ℋ diag(1, 1, 1, 1/d)). Also keeps bundle adjustment well scaled.
-void NormalizeScale(Hypothesis& h) {
-  auto centre = [](const Matrix3x4d& P) {  // of a finite camera (Usable checks)
-    const Eigen::Vector4d c = CameraKernel(P);
-    return Eigen::Vector3d(c.head<3>() / c(3));
-  };
-  const double d = (centre(h.cameras[1]) - centre(h.cameras[0])).norm();
-  if (!(d > 0.0) || !std::isfinite(d)) return;
-  Eigen::Matrix4d S = Eigen::Matrix4d::Identity();
-  S(3, 3) = 1.0 / d;
-  h.H = h.H * S;
-  for (auto& C : h.cameras) C = C * S;
-}
-
-// Every camera finite and well conditioned; then the scale is normalised. False otherwise.
-// The similarity of a metric upgrade includes a reflection ambiguity (ℋ and ℋ diag(1, 1, −1, 1)
-// give the same K); cheirality fixes it: the points must lie in front of the cameras that see
-// them. depth ∝ sign(det M) (P X)₃ X₄ (Hartley); a reflection flips every depth.
-void FixReflection(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>& obs) {
-  if (X.empty()) return;
-  const Eigen::Matrix4d Hi = h.H.inverse();
-  auto depth_sign = [&](int c, int p) {
-    const Eigen::Vector4d Xm = Hi * X[p];
-    const double d = h.cameras[c].leftCols<3>().determinant() * (h.cameras[c] * Xm)(2) * Xm(3);
-    return d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
-  };
-  long balance = 0;
-  if (!obs.empty()) {
-    for (const auto& o : obs) balance += depth_sign(o.camera, o.point);
-  } else {
-    for (size_t c = 0; c < h.cameras.size(); ++c)
-      for (size_t p = 0; p < X.size(); ++p)
-        balance += depth_sign(static_cast<int>(c), static_cast<int>(p));
-  }
-  if (balance >= 0) return;
-  const Eigen::Matrix4d M = Eigen::Vector4d(1.0, 1.0, -1.0, 1.0).asDiagonal();
-  h.H = h.H * M;
-  for (auto& C : h.cameras) C = C * M;
-}
-
-bool Usable(Hypothesis& h, const Vector4dList& X, const std::vector<Observation>& obs) {
-  for (const auto& C : h.cameras)
-    if (!C.allFinite() || !IsFiniteCameraUnchecked(C)) return false;
-  NormalizeScale(h);
-  FixReflection(h, X, obs);
-  return true;
-}
 
 }  // namespace
 
@@ -394,10 +335,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
         res.calibration = cal;
       for (size_t r = 0; r < cal.candidates.size(); ++r) {
         if (cal.candidates[r].degenerate) continue;
-        Hypothesis h = Build(Ps, can, planes[k].first, cal.candidates[r].A,
-                             planes[k].second + ", root " + std::to_string(r) + " (residual " +
-                                 Num(cal.candidates[r].residual) + ")");
-        if (!Usable(h, X, observations))
+        Hypothesis h = BuildHypothesis(Ps, can, planes[k].first, cal.candidates[r].A,
+                                       planes[k].second + ", root " + std::to_string(r) +
+                                           " (residual " + Num(cal.candidates[r].residual) + ")");
+        if (!UsableHypothesis(h, X, observations))
           continue;  // a centre on the plane: not the plane at infinity
         hyp_residual.push_back(cal.candidates[r].residual);
         hyps.push_back(h);
@@ -412,7 +353,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       h.label = options.principal_points.empty()
                     ? "dual quadric (principal point: centre of the observations)"
                     : "dual quadric (principal points given)";
-      if (Usable(h, X, observations)) {
+      if (UsableHypothesis(h, X, observations)) {
         hyps.push_back(h);
         hyp_residual.push_back(std::numeric_limits<double>::infinity());  // last without data
       }
@@ -442,10 +383,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
       if (!(std::abs(pc(3)) > 1e-12 * pc.norm())) continue;
       Eigen::Matrix3d A;
       A << fc.focal, 0.0, pp_guess[0](0), 0.0, fc.focal, pp_guess[0](1), 0.0, 0.0, 1.0;
-      Hypothesis h =
-          Build(Ps, can, pc.head<3>() / pc(3), A,
-                "focal sweep f = " + Num(fc.focal) + " (residual " + Num(fc.plane.residual) + ")");
-      if (!Usable(h, X, observations)) continue;
+      Hypothesis h = BuildHypothesis(
+          Ps, can, pc.head<3>() / pc(3), A,
+          "focal sweep f = " + Num(fc.focal) + " (residual " + Num(fc.plane.residual) + ")");
+      if (!UsableHypothesis(h, X, observations)) continue;
       hyps.push_back(h);
       ++swept;
     }
@@ -532,7 +473,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     h.H = d.H;
     h.cameras = d.cameras;
     h.label = "dual quadric";
-    if (!Usable(h, X, observations)) {
+    if (!UsableHypothesis(h, X, observations)) {
       res.reason = "dual quadric: an optical centre lies on the recovered plane at infinity";
       return false;
     }
@@ -670,8 +611,10 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     // working set: with a subset the 1σ is conservative (fewer observations than the final fit).
     auto focal_1sigma = [&] {
       res.focal_uncertainty = -1.0;
+      res.principal_point_uncertainty.setConstant(-1.0);
       if (fit.ba.final_rms <= limit && fit.options.focal_prior <= 0.0) {
-        const double sigma = FocalUncertainty(fit, &res.stages.back());
+        const double sigma =
+            FocalUncertainty(fit, &res.stages.back(), &res.principal_point_uncertainty);
         if (sigma > 0.0) res.focal_uncertainty = sigma;
       }
     };

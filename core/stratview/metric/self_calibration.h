@@ -199,6 +199,11 @@ struct SelfCalibrationResult {
                                         // with changes detected by the model ladder)
   double projective_rms = -1.0, metric_rms = -1.0;  // pixels; −1 without observations
   double focal_uncertainty = -1.0;  // relative 1σ of f (Gauss–Newton; −1: not computed)
+  // View 0's principal point 1σ (x, y) in pixels, Gauss–Newton like focal_uncertainty; −1 per
+  // axis when not computed, held by the chosen model or not determined. Statistical only: on
+  // real photographs the error is dominated by what the camera model leaves out
+  // (benchmarks/results/real_photos.md: 8–11σ on the Strecha sets).
+  Eigen::Vector2d principal_point_uncertainty{-1.0, -1.0};
   CameraModel camera_model = CameraModel::kPinhole;  // the model fitted (or tried) last
   std::vector<Eigen::Vector4d> distortion;  // (k1, k2, p1, p2) per view (camera/distortion.h)
   std::string model_chosen;                 // rung of the model ladder: "general", "square pixels",
