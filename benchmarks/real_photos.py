@@ -41,6 +41,9 @@ SHARED = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA",
 SETS = {
     "entry-P10": ("strecha/entry-P10/images", "strecha", False),
     "castle-P30": ("strecha/castle-P30/images", "strecha", False),
+    # Eight photos of one façade of repeated windows (sorted names 18–25), a harder short sequence:
+    # self-calibration finds no plane at infinity there (docs/colmap.md, the calibrated fallback).
+    "castle-P30[18:26]": ("strecha/castle-P30/images", "strecha", False),
     "Merton-College-I": ("vgg/Merton-College-I/images", "vgg", False),
     "sacre_coeur": ("sacre_coeur/images", None, True),
 }
@@ -62,8 +65,29 @@ def build_database(db: pathlib.Path, images: pathlib.Path, per_image: bool) -> f
     return time.perf_counter() - t0
 
 
+def base_set(name: str) -> str:
+    """"castle-P30[18:26]" → "castle-P30"."""
+    return name.split("[")[0]
+
+
+def set_images(name: str, work: pathlib.Path) -> pathlib.Path:
+    """The images folder of a set; for a "set[a:b]" subset, a folder of links to the sorted
+    images a … b − 1 under work."""
+    images = SHARED / SETS[name][0]
+    if "[" not in name:
+        return images
+    a, b = (int(v) for v in name.split("[")[1].rstrip("]").split(":"))
+    out = work / "images"
+    out.mkdir(parents=True, exist_ok=True)
+    for src in sorted(images.glob("*.jpg"))[a:b]:
+        if not (out / src.name).exists():
+            (out / src.name).symlink_to(src)
+    return out
+
+
 def truth_of(name: str, kind: str | None):
     """name → (K, R world→cam) or None."""
+    name = base_set(name)
     if kind == "strecha":
         d = json.loads((SHARED / "strecha" / name / "truth.json").read_text())
         return {k: (colmap_pixel_convention(np.array(v["K"])), np.array(v["R_cam_to_world"]).T)
@@ -190,7 +214,7 @@ def truth_consistency_rows(name, db, r):
     selection by the truth, for the diagnosis only."""
     import stratview as sv
 
-    d = json.loads((SHARED / "strecha" / name / "truth.json").read_text())
+    d = json.loads((SHARED / "strecha" / base_set(name) / "truth.json").read_text())
     names = {im.image_id: im.name for im in svc.read_database(str(db)).images}
     reg = [i for i, ok in zip(r.image_ids, r.projective.registered) if ok]
     cams = []
@@ -294,6 +318,7 @@ def main(argv=None):
                 continue
             d = work / name
             d.mkdir(parents=True, exist_ok=True)
+            images = set_images(name, d)
             db = d / "database.db"
             t_db = build_database(db, images, per_image)
             truth = truth_of(name, kind)

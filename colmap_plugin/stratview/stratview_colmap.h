@@ -19,9 +19,12 @@ typedef struct sv_reconstruct_options {
   int min_inliers;    /* verified pairs with fewer inlier matches are ignored (default 15) */
   int text_output;    /* 1: cameras.txt / images.txt / points3D.txt; 0: binary (default) */
   double max_reprojection_error; /* pixels, outlier gate of the projective stage (default 2) */
-  int metric_after_views; /* constant intrinsics, >= 2N images: metric once N views self-calibrate
-                             (default -1: a third of the images, 5 to 100; 0: projective
-                             throughout) */
+  int metric_after_views;  /* constant intrinsics, >= 2N images: metric once N views self-calibrate
+                              (default -1: a third of the images, 5 to 100; 0: projective
+                              throughout) */
+  int calibrated_fallback; /* 1 (default): constant intrinsics, when self-calibration gives no
+                              model, a calibrated start at the focal guess 1.2 max(w, h) (status
+                              near-critical, the guess stated); 0: none */
 } sv_reconstruct_options;
 
 SV_API void sv_reconstruct_options_init(sv_reconstruct_options *options);

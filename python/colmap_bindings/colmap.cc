@@ -293,6 +293,10 @@ PYBIND11_MODULE(_colmap, m) {
                      "constant intrinsics, ≥ 2N images: the incremental stage goes metric once "
                      "N views self-calibrate (−1: a third of the images, 5 to 100; 0: projective "
                      "throughout)")
+      .def_readwrite("calibrated_fallback", &ReconstructOptions::calibrated_fallback,
+                     "constant intrinsics: when self-calibration gives no model, a calibrated "
+                     "start at the focal guess (ladder.focal_prior, else 1.2 · max(w, h)) — "
+                     "status near-critical, the guess stated in ladder.fixed")
       .def_readwrite("ladder", &ReconstructOptions::ladder)
       .def_readwrite(
           "progress", &ReconstructOptions::progress,

@@ -407,6 +407,7 @@ static void test_colmap_bad_input(const char *tmpdir) {
   CHECK(sv_colmap_reconstruct(ctx, path, tmpdir, &o) == SV_ERROR_INVALID_ARGUMENT);
   sv_reconstruct_options_init(&o);
   CHECK(o.metric_after_views == -1);
+  CHECK(o.calibrated_fallback == 1);
   o.metric_after_views = 2; /* -1, 0 (off) or >= 3 */
   CHECK(sv_colmap_reconstruct(ctx, path, tmpdir, &o) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(strstr(sv_context_last_error(ctx), "metric_after_views") != NULL);

@@ -302,13 +302,15 @@ def test_cli_reconstruct_without_a_metric_model_exits_3_and_writes_the_projectiv
     db = synthetic_database(path, 2, 120, 5, rigs=1)  # two views: the plane at infinity cannot be located
     db.close()
     exe = shutil.which("stratview") or str(pathlib.Path(sys.prefix) / "bin" / "stratview")
-    out = subprocess.run([exe, "reconstruct", "--database_path", str(path), "--output_path", str(tmp_path / "out")],
-                         capture_output=True, text=True)
+    out = subprocess.run([exe, "reconstruct", "--database_path", str(path), "--output_path", str(tmp_path / "out"),
+                          "--calibrated_fallback", "0"], capture_output=True, text=True)
     assert out.returncode == 3, out.stdout + out.stderr
     assert "projective reconstruction was written" in out.stderr
     # No model under the first gate (2 px), nor under the retry (4 px): the last attempt is kept
     # and the reason lists the earlier one.
-    r = svc.reconstruct(path)
+    o = svc.ReconstructOptions()
+    o.calibrated_fallback = False
+    r = svc.reconstruct(path, options=o)
     assert r.status in ("failed", "critical") and r.outlier_threshold == 4.0
     assert "after: gate 2 px" in r.ladder.reason, r.ladder.reason
     cams = [l.split() for l in (tmp_path / "out" / "projective" / "cameras.txt").read_text().splitlines()[1:]]
@@ -319,6 +321,33 @@ def test_cli_reconstruct_without_a_metric_model_exits_3_and_writes_the_projectiv
     P = np.array([np.array(c[1:], float).reshape(3, 4) for c in cams])
     x = P[0] @ pts.T
     assert np.all(np.isfinite(x[:2] / x[2]))
+
+
+def test_reconstruct_falls_back_to_a_calibrated_start_when_self_calibration_finds_no_model(tmp_path):
+    """Two views: no plane at infinity can be self-calibrated, so the last attempt is a
+    calibrated start at the focal guess 1.2 · max(w, h) (COLMAP's way): a metric model, status
+    near-critical, the guess stated; the CLI writes it and exits 0. Its option is checked in the
+    C API's defaults too."""
+    import shutil
+    import subprocess
+    import sys
+
+    path = tmp_path / "db.db"
+    db = synthetic_database(path, 2, 120, 5, rigs=1)
+    db.close()
+    r = svc.reconstruct(path)
+    assert svc.ReconstructOptions().calibrated_fallback is True
+    assert r.status == "near-critical", r.ladder.report()
+    assert len(r.model.images) == 2 and len(r.model.points3D) >= 50
+    assert any("calibrated start at the focal guess f = 1228.8 px" in f for f in r.ladder.fixed), r.ladder.fixed
+    assert "self-calibration found no metric model" in r.ladder.reason
+    assert r.ladder.metric_rms < 1.0
+    exe = shutil.which("stratview") or str(pathlib.Path(sys.prefix) / "bin" / "stratview")
+    out = subprocess.run([exe, "reconstruct", "--database_path", str(path), "--output_path", str(tmp_path / "out")],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    m = svc.read_model(tmp_path / "out")
+    assert len(m.images) == 2
 
 
 def test_reconstruct_reports_progress_and_the_cli_is_quiet_on_request(tmp_path, capsys):

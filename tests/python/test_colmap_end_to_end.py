@@ -76,12 +76,25 @@ def test_zooming_camera_with_per_image_intrinsics(scenes):
 
 
 def test_single_axis_orbit_is_reported_critical(scenes):
+    """A turntable orbit is critical for self-calibration: without the calibrated fallback no
+    model ("critical"); with it (the default) a metric model from the focal guess, labelled
+    near-critical, the orbit and what it leaves unobservable still stated."""
     folder, truth, db = scenes["orbit"]
-    r = svc.reconstruct(db)
+    o = svc.ReconstructOptions()
+    o.calibrated_fallback = False
+    r = svc.reconstruct(db, options=o)
     print(f"[e2e orbit] {r.status}: {r.ladder.critical_motion}")
     assert r.status == "critical"
     assert "orbital" in r.ladder.critical_motion
     assert r.ladder.unobservable
+    r = svc.reconstruct(db)
+    assert r.status == "near-critical", r.ladder.report()
+    assert "orbital" in r.ladder.critical_motion and r.ladder.unobservable
+    assert any("calibrated start at the focal guess" in f for f in r.ladder.fixed), r.ladder.fixed
+    focal, rot = errors(r.model, truth)
+    print(f"[e2e orbit, calibrated fallback] {len(r.model.images)} views, focal error max "
+          f"{100 * focal.max():.3f} %, rotation error max {rot.max():.3f}°")
+    assert len(r.model.images) == 10 and focal.max() < 0.02
 
 
 def test_reconstruct_bad_input(tmp_path):

@@ -365,13 +365,29 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     mo.self_calibration = base;
     if (base.principal_points.empty()) mo.principal_points = centres;
   }
+  // The last attempt, when no gate gave a model (constant intrinsics): the calibrated start at the
+  // focal guess (ReconstructOptions::calibrated_fallback), under the first gate.
+  const double f_guess = base.focal_prior > 0.0
+                             ? base.focal_prior
+                             : 1.2 * 2.0 * std::max(centres[0](0), centres[0](1));
+  const bool fallback = options.calibrated_fallback && options.intrinsics == "constant";
+  if (fallback) gates.push_back(options.outlier_threshold);
   for (size_t g = 0; g < gates.size(); ++g) {
     Ps.clear(), X.clear(), reg_ids.clear(), used_obs.clear(), used_kp.clear();
+    const bool calibrated = fallback && g + 1 == gates.size();
     res.outlier_threshold = gates[g];
     IncrementalOptions io = options.projective;
     io.outlier_threshold = gates[g];
     io.progress = options.progress;
     if (metric_after > 0) io.stratum = MetricStratumHooks(mo);
+    if (calibrated) {
+      IncrementalMetricOptions co = mo;
+      co.self_calibration = base;
+      co.upgrade_after_views = 2;
+      co.calibrated_focal = f_guess;
+      if (base.principal_points.empty()) co.principal_points = centres;
+      io.stratum = MetricStratumHooks(co);
+    }
     res.projective = ReconstructProjective(num_views, obs, io);
     const ProjectiveReconstruction& pr = res.projective;
     // The registered views and triangulated tracks, reindexed.
@@ -396,7 +412,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     // from the first views, so a critical motion of the whole set still applies.
     if (pr.metric_from_views > 0) {
       lo.plane_at_infinity = Eigen::Vector4d::UnitW();
-      lo.plane_at_infinity_self_calibrated = true;
+      lo.plane_at_infinity_self_calibrated = !calibrated;
     }
     if (lo.principal_points.empty())
       for (std::uint32_t id : reg_ids) lo.principal_points.push_back(centres[view.at(id)]);
@@ -424,6 +440,21 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
       // on one pycolmap database). A failure of this attempt, not of the call.
       res.ladder = SelfCalibrationResult{};
       res.ladder.reason = std::string("the projective reconstruction is degenerate: ") + e.what();
+    }
+    if (calibrated && res.ladder.HasMetricModel()) {
+      // Not self-calibrated: the frame rests on the focal guess (the adjustments refine f).
+      res.ladder.status = SelfCalibrationStatus::kNearCritical;
+      res.ladder.fixed.push_back(
+          "the plane at infinity: from a calibrated start at the focal guess f = " + Num(f_guess) +
+          " px and the image centre (no self-calibration succeeded), f refined by bundle "
+          "adjustment");
+      res.ladder.reason =
+          "self-calibration found no metric model; the metric frame comes from a "
+          "calibrated start at the focal guess " +
+          Num(f_guess) +
+          " px (the essential matrix of the pair sharing most "
+          "tracks), refined with the camera model — as COLMAP's mapper does" +
+          (res.ladder.reason.empty() ? "" : "; " + res.ladder.reason);
     }
     if (res.ladder.HasMetricModel()) break;
     if (g + 1 < gates.size())

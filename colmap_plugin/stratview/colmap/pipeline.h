@@ -77,6 +77,12 @@ struct ReconstructOptions {
   // N = metric_after_views; −1 (default): a third of the images, at least 5, at most 100
   // (MetricAfterViews); 0: projective throughout.
   int metric_after_views = -1;
+  // Constant intrinsics: when self-calibration gives no model under any gate, one more attempt
+  // with a calibrated start — the essential matrix of the best pair at the focal guess
+  // (ladder.focal_prior, else 1.2 · max(w, h)) and the image centre, views registered by P3P, K
+  // refined by bundle adjustment (IncrementalMetricOptions::calibrated_focal) — as COLMAP's
+  // mapper does; its result is "near-critical", the guess stated in `fixed` and the reason.
+  bool calibrated_fallback = true;
   // N for this many images (0: not used).
   int MetricAfterViews(int num_images) const;
   // Stages ("tracks", "projective" with views registered / total, "self-calibration",

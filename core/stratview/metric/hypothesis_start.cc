@@ -1,11 +1,16 @@
 // The metric hypotheses of SelfCalibrate (model_ladder.h): cameras from a plane at infinity and a
 // calibration, checked, their scale and reflection fixed.
+#include <Eigen/SVD>
 #include <cmath>
+#include <map>
+#include <stdexcept>
 
 #include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
+#include "stratview/metric/euclidean.h"
 #include "stratview/metric/model_ladder.h"
 #include "stratview/metric/upgrade.h"
+#include "stratview/projective/two_view.h"
 
 namespace stratview::ladder_internal {
 
@@ -71,6 +76,61 @@ bool UsableHypothesis(HypothesisStart& h, const Vector4dList& X,
   NormalizeScale(h);
   FixReflection(h, X, obs);
   return true;
+}
+
+std::optional<HypothesisStart> EssentialHypothesis(const Matrix34dList& Ps,
+                                                   const std::vector<Observation>& obs,
+                                                   const Eigen::Matrix3d& A0) {
+  int num_points = 0;
+  for (const Observation& o : obs) num_points = std::max(num_points, o.point + 1);
+  std::vector<std::vector<const Observation*>> seen(num_points);
+  for (const Observation& o : obs) seen[o.point].push_back(&o);
+  std::map<std::pair<int, int>, int> shared;
+  for (const auto& v : seen)
+    for (size_t i = 0; i < v.size(); ++i)
+      for (size_t j = i + 1; j < v.size(); ++j)
+        if (v[i]->camera != v[j]->camera)
+          ++shared[{std::min(v[i]->camera, v[j]->camera), std::max(v[i]->camera, v[j]->camera)}];
+  std::pair<int, int> pair{-1, -1};
+  int most = 0;
+  for (const auto& [ab, count] : shared)
+    if (count > most) most = count, pair = ab;
+  if (most < 8) return std::nullopt;
+  const auto [a, b] = pair;
+  const Eigen::Matrix3d Ai = A0.inverse();
+  Vector3dList x1, x2;
+  for (const auto& v : seen) {
+    const Observation *oa = nullptr, *ob = nullptr;
+    for (const Observation* o : v) {
+      if (o->camera == a) oa = o;
+      if (o->camera == b) ob = o;
+    }
+    if (oa && ob) x1.push_back(Ai * oa->x.homogeneous()), x2.push_back(Ai * ob->x.homogeneous());
+  }
+  EssentialDecomposition d;
+  try {
+    // A0 is a guess: A0ᵀ F A0 is essential only up to its error, so it is projected onto the
+    // essential matrices (two equal singular values) first.
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
+        EssentialFromFundamental(FundamentalFromProjections(Ps[a], Ps[b]), A0, A0),
+        Eigen::ComputeFullU | Eigen::ComputeFullV);
+    d = DecomposeEssential(
+        svd.matrixU() * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal() * svd.matrixV().transpose(), x1,
+        x2);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;  // a degenerate pair: coincident centres, no track in front
+  }
+  if (2 * d.num_in_front < d.num_points) return std::nullopt;
+  Matrix3x4d Ma, Mb;
+  Ma << A0, Eigen::Vector3d::Zero();
+  Mb << A0 * d.R, A0 * d.t;
+  HypothesisStart h;
+  h.H = HomographyToCameras({Ps[a], Ps[b]}, {Ma, Mb});
+  if (!h.H.allFinite()) return std::nullopt;
+  for (const auto& P : Ps) h.cameras.push_back(P * h.H);
+  h.label = "essential matrix of views " + std::to_string(a) + ", " + std::to_string(b) +
+            " at f = " + Num(A0(0, 0));
+  return h;
 }
 
 }  // namespace stratview::ladder_internal

@@ -12,7 +12,10 @@
 namespace stratview {
 
 void IncrementalMetricOptions::Check() const {
-  STRATVIEW_CHECK(upgrade_after_views >= 3, "upgrade_after_views must be ≥ 3");
+  STRATVIEW_CHECK(upgrade_after_views >= (calibrated_focal > 0.0 ? 2 : 3),
+                  "upgrade_after_views must be ≥ 3 (≥ 2 with calibrated_focal)");
+  STRATVIEW_CHECK(std::isfinite(calibrated_focal) && calibrated_focal >= 0.0,
+                  "calibrated_focal must be ≥ 0 (0: self-calibrated upgrade)");
   STRATVIEW_CHECK(upgrade_points_per_view >= 0, "upgrade_points_per_view must be ≥ 0");
   self_calibration.Check();
   pose.Check();
@@ -35,8 +38,31 @@ Matrix3x4d Compose(const Eigen::Matrix3d& K, const Eigen::Matrix3d& R, const Eig
   return K * P;
 }
 
+// The calibrated start (IncrementalMetricOptions::calibrated_focal).
+bool CalibratedUpgrade(const MetricStratumState& s, const std::vector<int>& views,
+                       Matrix34dList* cams, Vector4dList* pts, const std::vector<Observation>& obs,
+                       Eigen::Matrix3d* K) {
+  const auto& pp = s.options.principal_points;
+  STRATVIEW_CHECK(!pp.empty(), "calibrated_focal needs principal_points");
+  const Eigen::Vector2d c = pp.size() == 1 ? pp[0] : pp.at(views.at(0));
+  Eigen::Matrix3d K0;
+  K0 << s.options.calibrated_focal, 0.0, c(0), 0.0, s.options.calibrated_focal, c(1), 0.0, 0.0, 1.0;
+  std::optional<ladder_internal::HypothesisStart> h =
+      ladder_internal::EssentialHypothesis(*cams, obs, K0);
+  if (!h || !ladder_internal::UsableHypothesis(*h, *pts, obs)) return false;
+  *K = K0;
+  *cams = h->cameras;
+  const Eigen::Matrix4d Hi = h->H.inverse();
+  for (Eigen::Vector4d& X : *pts) {
+    const Eigen::Vector4d Y = Hi * X;
+    X = Finite(Y) ? Eigen::Vector4d(Y / Y(3)) : Eigen::Vector4d::Zero();
+  }
+  return true;
+}
+
 bool Upgrade(const MetricStratumState& s, const std::vector<int>& views, Matrix34dList* cams,
              Vector4dList* pts, const std::vector<Observation>& obs, Eigen::Matrix3d* K) {
+  if (s.options.calibrated_focal > 0.0) return CalibratedUpgrade(s, views, cams, pts, obs, K);
   SelfCalibrationOptions so = s.options.self_calibration;
   so.intrinsics = "constant";
   so.camera_model = CameraModel::kPinhole;

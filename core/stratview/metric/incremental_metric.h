@@ -36,6 +36,13 @@ struct IncrementalMetricOptions {
   // handed to the ladder for the registered views.
   std::vector<Eigen::Vector2d> principal_points;
   AbsolutePoseOptions pose;  // max_error: used when the mapper has no outlier threshold
+  // > 0: no self-calibration — the upgrade is a calibrated start at K0 = (calibrated_focal,
+  // square pixels, zero skew, the principal-point prior of the registered set's first view):
+  // the essential matrix of the pair sharing most tracks (ladder_internal::EssentialHypothesis),
+  // COLMAP's way; then resection and adjustments as above, K refined in the global adjustments.
+  // upgrade_after_views may then be 2 (right after the initial pair, before any projective
+  // resection). The ladder afterwards states that the frame rests on this guess.
+  double calibrated_focal = 0.0;
   void Check() const;
 };
 

@@ -188,6 +188,15 @@ struct HypothesisStart {
   Matrix34dList cameras;
   std::string label;
 };
+// A calibrated metric frame, as an incremental mapper's first pair (COLMAP's): the pair of views
+// sharing most tracks, E = A0ᵀ F A0 from its projective cameras' F at the guessed intrinsics A0
+// (projected onto the essential matrices), (R, t) by cheirality (DecomposeEssential), and
+// ℋ = HomographyToCameras of the projective pair to A0 [I | 0], A0 [R | t]; cameras P_i ℋ. No
+// self-calibration: the frame is as metric as A0 is right. None with fewer than 8 shared tracks,
+// a degenerate pair, or fewer than half of the pair's tracks in front of both cameras.
+std::optional<HypothesisStart> EssentialHypothesis(const Matrix34dList& Ps,
+                                                   const std::vector<Observation>& obs,
+                                                   const Eigen::Matrix3d& A0);
 // The hypothesis of one plane at infinity v (of the canonical frame `can`) and intrinsics A:
 // ℋ = UpgradeHomography(can, v, A), cameras P_i ℋ.
 HypothesisStart BuildHypothesis(const Matrix34dList& Ps, const CanonicalNView& can,

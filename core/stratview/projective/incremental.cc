@@ -563,6 +563,12 @@ ProjectiveReconstruction IncrementalMapper::Run() {
   next_upgrade_ = o_.stratum.upgrade_after_views;
   InitialPair();
   TriangulateSeenBy(r_.order[0]);
+  // A stratum that upgrades from the initial pair (a calibrated start) does so before any
+  // resection.
+  if (o_.stratum.Active() && next_upgrade_ <= 2 && TryUpgrade()) {
+    TriangulateAll();
+    AdjustGlobal(GrowthTolerance(), 2);
+  }
   ReportProgress(o_.progress, "projective", 2, n_);
   std::ostringstream failures;
   std::vector<bool> failed(n_, false);

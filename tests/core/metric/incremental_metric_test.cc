@@ -142,9 +142,45 @@ TEST(MetricStratumHooks, AnUpgradeThatFailsIsRetriedAsTheSetGrowsAndTheResultSta
   EXPECT_EQ(asked, (std::vector<int>{10, 13, 17, 22, 28}));
 }
 
+// The calibrated start (calibrated_focal, COLMAP's way): metric from the initial pair at the
+// focal guess, 25 % off; the global adjustments refine K to the truth.
+TEST(MetricStratumHooks, ACalibratedStartAtAWrongFocalGuessEndsWithTheTrueK) {
+  Random rng(3603);
+  const int views = 12;
+  const Sweep s = MakeSweep(rng, views, 0.3);
+  IncrementalMetricOptions mo = MetricOptions(2);
+  mo.calibrated_focal = 1000.0;  // the truth: 800
+  IncrementalOptions io = MapperOptions();
+  io.stratum = MetricStratumHooks(mo);
+  const ProjectiveReconstruction r = ReconstructProjective(views, s.obs, io);
+  ASSERT_EQ(r.status, "ok");
+  EXPECT_EQ(r.metric_from_views, 2);  // right after the initial pair
+  EXPECT_LT(r.rms, 0.45);
+  const Eigen::Matrix3d K0 = DecomposeCamera(r.cameras[0]).A;
+  for (int v = 0; v < views; ++v) {
+    ASSERT_TRUE(r.registered[v]);
+    EXPECT_LE((DecomposeCamera(r.cameras[v]).A - K0).norm(), 1e-9 * K0.norm()) << "view " << v;
+  }
+  EXPECT_NEAR(K0(0, 0), 800.0, 0.01 * 800.0);
+  EXPECT_NEAR(K0(0, 2), 320.0, 5.0);
+  EXPECT_NEAR(K0(1, 2), 240.0, 5.0);
+  // Without a principal-point prior the calibrated start has no K: a clear error.
+  mo.principal_points.clear();
+  IncrementalOptions bad = MapperOptions();
+  bad.stratum = MetricStratumHooks(mo);
+  EXPECT_THROW(ReconstructProjective(views, s.obs, bad), std::invalid_argument);
+}
+
 TEST(MetricStratumHooks, BadOptionsAreClearErrors) {
   IncrementalMetricOptions mo;
   mo.upgrade_after_views = 2;
+  EXPECT_THROW(MetricStratumHooks(mo), std::invalid_argument);
+  mo.calibrated_focal = 900.0;  // a calibrated start may upgrade the initial pair
+  EXPECT_NO_THROW(MetricStratumHooks(mo));
+  mo.upgrade_after_views = 1;
+  EXPECT_THROW(MetricStratumHooks(mo), std::invalid_argument);
+  mo.upgrade_after_views = 2;
+  mo.calibrated_focal = -1.0;
   EXPECT_THROW(MetricStratumHooks(mo), std::invalid_argument);
   mo = IncrementalMetricOptions{};
   mo.upgrade_points_per_view = -1;
