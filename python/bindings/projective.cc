@@ -396,6 +396,8 @@ void BindProjective(py::module_& m) {
                                  "Options of reconstruct_projective (defaults from C++).")
       .def(py::init<>())
       .def_readwrite("min_resection_points", &IncrementalOptions::min_resection_points)
+      .def_readwrite("min_inlier_ratio", &IncrementalOptions::min_inlier_ratio)
+      .def_readwrite("min_registration_inliers", &IncrementalOptions::min_registration_inliers)
       .def_readwrite("min_initial_matches", &IncrementalOptions::min_initial_matches)
       .def_readwrite("bundle_adjust_each_view", &IncrementalOptions::bundle_adjust_each_view)
       .def_readwrite("max_iterations", &IncrementalOptions::max_iterations)

@@ -581,6 +581,23 @@ def test_reconstruct_projective_lo_ransac_option():
         sv.reconstruct_projective(8, cams, pts, xy, ransac_local_optimization=-1)
 
 
+def test_reconstruct_projective_registration_needs_enough_inliers():
+    """min_registration_inliers / min_inlier_ratio (15 and 0.25 by default): a view whose pose
+    explains too few of its correspondences is left out, with the reason; out of range refused."""
+    A, G, P, Q, X, Xq, obs = distorted_scene(98, n=6, npts=60, sigma=0.3)
+    o = sv.IncrementalOptions()
+    assert o.min_registration_inliers == 15 and o.min_inlier_ratio == 0.25
+    rec = sv.reconstruct_projective(6, *obs, options=o, outlier_threshold=2.0)
+    assert rec.status == "ok" and all(rec.registered)
+    o.min_registration_inliers = 1000
+    rec = sv.reconstruct_projective(6, *obs, options=o, outlier_threshold=2.0)
+    assert sum(rec.registered) == 2 and "explains only" in rec.status, rec.status
+    o.min_registration_inliers = 15
+    o.min_inlier_ratio = 1.0
+    with pytest.raises(ValueError, match="min_inlier_ratio"):
+        sv.reconstruct_projective(6, *obs, options=o)
+
+
 def test_reconstruct_projective_options_local_windows_and_progress():
     A, G, P, Q, X, Xq, obs = distorted_scene(96, n=9, npts=40)
     calls = []

@@ -20,6 +20,9 @@ namespace stratview {
 
 void IncrementalOptions::Check() const {
   STRATVIEW_CHECK(min_resection_points >= 6, "min_resection_points must be ≥ 6");
+  STRATVIEW_CHECK(min_inlier_ratio >= 0.0 && min_inlier_ratio < 1.0,
+                  "min_inlier_ratio must be in [0, 1)");
+  STRATVIEW_CHECK(min_registration_inliers >= 0, "min_registration_inliers must be ≥ 0");
   STRATVIEW_CHECK(min_initial_matches >= 8, "min_initial_matches must be ≥ 8");
   STRATVIEW_CHECK(max_iterations > 0, "max_iterations must be positive");
   STRATVIEW_CHECK(std::isfinite(outlier_threshold) && outlier_threshold >= 0.0,
@@ -312,6 +315,12 @@ bool IncrementalMapper::Register(int v, std::string* why) {
       *why = "no calibrated pose with " + std::to_string(o_.min_resection_points) + " inliers";
       return false;
     }
+    if (inliers < o_.min_registration_inliers ||
+        inliers < o_.min_inlier_ratio * static_cast<double>(X.size())) {
+      *why = "the calibrated pose explains only " + std::to_string(inliers) + " of " +
+             std::to_string(X.size()) + " correspondences";
+      return false;
+    }
     for (size_t i = 0; i < mask.size(); ++i)
       if (!mask[i]) r_.inlier[ks[i]] = false;
     r_.cameras[v] = *P;
@@ -345,6 +354,12 @@ bool IncrementalMapper::Register(int v, std::string* why) {
     }
     if (static_cast<int>(A.size()) < o_.min_resection_points) {
       *why = "fewer than " + std::to_string(o_.min_resection_points) + " inliers for the resection";
+      return false;
+    }
+    if (static_cast<int>(A.size()) < o_.min_registration_inliers ||
+        static_cast<double>(A.size()) < o_.min_inlier_ratio * static_cast<double>(mask.size())) {
+      *why = "the resection explains only " + std::to_string(A.size()) + " of " +
+             std::to_string(mask.size()) + " correspondences";
       return false;
     }
     X = A, x = b;

@@ -60,7 +60,17 @@ struct StratumHooks {
 };
 
 struct IncrementalOptions {
-  int min_resection_points = 6;         // ≥ 6 (DLT)
+  int min_resection_points = 6;  // ≥ 6 (DLT)
+  // A view is registered only when its pose has at least min_registration_inliers inliers and
+  // they are at least min_inlier_ratio of its correspondences with triangulated tracks: a facade
+  // of repeated windows offers poses that explain a few correspondences (castle-P30, every third
+  // photo: a view registered by P3P with 10 inliers of 28, 76° of rotation error). COLMAP's
+  // mapper asks for 30 inliers and a ratio of 0.25; 15 here: small scenes register early views
+  // at 19–28 inliers of 52 (60 points, 10 % outliers, before any adjustment). Checked where a
+  // pose is estimated robustly (outlier_threshold > 0, and the calibrated resection). Ratio in
+  // [0, 1).
+  int min_registration_inliers = 15;
+  double min_inlier_ratio = 0.25;
   int min_initial_matches = 8;          // ≥ 8 (8-point)
   bool bundle_adjust_each_view = true;  // local adjustment after each view (else only global)
   // Per global bundle adjustment. The projective gauge left free (only the first camera is

@@ -103,6 +103,30 @@ TEST(ReconstructProjective, ReportsViewsThatCannotBeRegistered) {
   EXPECT_NE(r.status.find("view 3"), std::string::npos) << r.status;
 }
 
+// A view is registered only when its resection has min_registration_inliers inliers that are at
+// least min_inlier_ratio of its correspondences (view 4: 24 of its 80 observations 50–150 px
+// off, so about 70 % of them agree with its pose).
+TEST(ReconstructProjective, AViewExplainedByTooFewCorrespondencesIsNotRegistered) {
+  Random rng(408);
+  Tracks t = MakeTracks(rng, 5, 80, 0.0);
+  for (auto& o : t.obs)
+    if (o.camera == 4 && o.point >= 56)
+      o.x += rng.Uniform(50.0, 150.0) * Eigen::Vector2d(rng.Normal(), rng.Normal()).normalized();
+  IncrementalOptions o;
+  o.outlier_threshold = 2.0;
+  EXPECT_TRUE(ReconstructProjective(5, t.obs, o).registered[4]);  // the defaults: 15 and 0.25
+  o.min_inlier_ratio = 0.9;
+  ProjectiveReconstruction r = ReconstructProjective(5, t.obs, o);
+  EXPECT_FALSE(r.registered[4]);
+  EXPECT_NE(r.status.find("view 4 (the resection explains only"), std::string::npos) << r.status;
+  for (int v = 0; v < 4; ++v) EXPECT_TRUE(r.registered[v]) << v;
+  o.min_inlier_ratio = 0.25;
+  o.min_registration_inliers = 70;
+  r = ReconstructProjective(5, t.obs, o);
+  EXPECT_FALSE(r.registered[4]);
+  EXPECT_NE(r.status.find("view 4 (the resection explains only"), std::string::npos) << r.status;
+}
+
 // Tracks of a sweep: view v sees the points p with |p / per_step − v| ≤ window (tracks of
 // 2·window + 1 views), so local adjustment windows are a strict part of the problem.
 Tracks MakeSweep(Random& rng, int views, int per_step, int window, double sigma) {
@@ -184,6 +208,8 @@ TEST(IncrementalOptions, BadValuesAreClearErrors) {
   bad([](IncrementalOptions& o) { o.function_tolerance = 0.0; });
   bad([](IncrementalOptions& o) { o.growth_function_tolerance = 0.0; });
   bad([](IncrementalOptions& o) { o.max_initial_pair_candidates = 0; });
+  bad([](IncrementalOptions& o) { o.min_inlier_ratio = 1.0; });
+  bad([](IncrementalOptions& o) { o.min_registration_inliers = -1; });
 }
 
 TEST(ReconstructProjective, RejectsBadInput) {
