@@ -367,9 +367,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   }
   // The last attempt, when no gate gave a model (constant intrinsics): the calibrated start at the
   // focal guess (ReconstructOptions::calibrated_fallback), under the first gate.
-  const double f_guess = base.focal_prior > 0.0
-                             ? base.focal_prior
-                             : 1.2 * 2.0 * std::max(centres[0](0), centres[0](1));
+  const double f_guess = FocalGuess(base, centres[0]);
   const bool fallback = options.calibrated_fallback && options.intrinsics == "constant";
   if (fallback) gates.push_back(options.outlier_threshold);
   for (size_t g = 0; g < gates.size(); ++g) {

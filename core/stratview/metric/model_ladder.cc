@@ -488,8 +488,9 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   if (square_rung) bo.square_pixels = true, steps.push_back({"square pixels", bo, false});
   if (pp)
     bo.refine_principal_point = false, steps.push_back({"principal point at prior", bo, true});
-  const double f0 =
-      options.focal_prior > 0.0 ? options.focal_prior : (pp ? 1.2 * 2.0 * pp->maxCoeff() : 0.0);
+  const double f0 = options.focal_prior > 0.0 || pp
+                        ? FocalGuess(options, pp ? *pp : Eigen::Vector2d::Zero())
+                        : 0.0;
   if (f0 > 0.0) {
     bo.focal_prior = f0;
     bo.focal_prior_sigma = options.focal_prior_sigma * f0;

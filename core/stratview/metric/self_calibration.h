@@ -227,6 +227,13 @@ struct SelfCalibrationResult {
 // points: homogeneous 4-vectors (may be empty); observations index cameras and points as in
 // BundleAdjustProjective (may be empty). Throws for bad input (< 2 cameras, non-finite,
 // infinite cameras, bad indices, bad options).
+// The focal-length guess of the ladder's focal-prior rung and of the calibrated fallback: the
+// focal prior when given, else 1.2 · max(w, h) with the image size taken as twice the
+// principal-point guess (COLMAP's default prior).
+inline double FocalGuess(const SelfCalibrationOptions& options, const Eigen::Vector2d& pp) {
+  return options.focal_prior > 0.0 ? options.focal_prior : 1.2 * 2.0 * pp.maxCoeff();
+}
+
 SelfCalibrationResult SelfCalibrate(const Matrix34dList& Ps, const Vector4dList& points = {},
                                     const std::vector<Observation>& observations = {},
                                     const SelfCalibrationOptions& options = {});

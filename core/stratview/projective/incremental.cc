@@ -133,6 +133,7 @@ class IncrementalMapper {
   void TriangulateSeenBy(int v);
   int TriangulateAll();
   bool Register(int v, std::string* why);
+  bool EnoughInliers(int inliers, size_t correspondences, const char* what, std::string* why) const;
   // Bundle adjustment of the given cameras (free) and points; every other registered camera
   // observing the points is held fixed (none: the first registered camera is). Then outliers
   // beyond the threshold are dropped and tracks left with < 2 views untriangulated; returns the
@@ -297,6 +298,18 @@ int IncrementalMapper::TriangulateAll() {
   return Triangulate(pts);
 }
 
+// IncrementalOptions::min_registration_inliers and min_inlier_ratio for a pose with `inliers`
+// of `correspondences`; *why says what failed.
+bool IncrementalMapper::EnoughInliers(int inliers, size_t correspondences, const char* what,
+                                      std::string* why) const {
+  if (inliers >= o_.min_registration_inliers &&
+      inliers >= o_.min_inlier_ratio * static_cast<double>(correspondences))
+    return true;
+  *why = std::string(what) + " explains only " + std::to_string(inliers) + " of " +
+         std::to_string(correspondences) + " correspondences";
+  return false;
+}
+
 bool IncrementalMapper::Register(int v, std::string* why) {
   Vector4dList X;
   Vector3dList x;
@@ -315,12 +328,7 @@ bool IncrementalMapper::Register(int v, std::string* why) {
       *why = "no calibrated pose with " + std::to_string(o_.min_resection_points) + " inliers";
       return false;
     }
-    if (inliers < o_.min_registration_inliers ||
-        inliers < o_.min_inlier_ratio * static_cast<double>(X.size())) {
-      *why = "the calibrated pose explains only " + std::to_string(inliers) + " of " +
-             std::to_string(X.size()) + " correspondences";
-      return false;
-    }
+    if (!EnoughInliers(inliers, X.size(), "the calibrated pose", why)) return false;
     for (size_t i = 0; i < mask.size(); ++i)
       if (!mask[i]) r_.inlier[ks[i]] = false;
     r_.cameras[v] = *P;
@@ -356,12 +364,7 @@ bool IncrementalMapper::Register(int v, std::string* why) {
       *why = "fewer than " + std::to_string(o_.min_resection_points) + " inliers for the resection";
       return false;
     }
-    if (static_cast<int>(A.size()) < o_.min_registration_inliers ||
-        static_cast<double>(A.size()) < o_.min_inlier_ratio * static_cast<double>(mask.size())) {
-      *why = "the resection explains only " + std::to_string(A.size()) + " of " +
-             std::to_string(mask.size()) + " correspondences";
-      return false;
-    }
+    if (!EnoughInliers(static_cast<int>(A.size()), mask.size(), "the resection", why)) return false;
     X = A, x = b;
   }
   const std::optional<Matrix3x4d> P = TryResectCamera(X, x);
