@@ -241,6 +241,30 @@ def test_metric_focal_uncertainty_matches_a_profile_of_the_cost():
         sv.metric_focal_uncertainty(fit, obs[0], obs[1] + 1000, obs[2], o)
 
 
+def test_metric_focal_uncertainty_leaves_out_a_point_at_infinity():
+    """A point whose rays are parallel to rounding (far background: castle-P30 photos 20–27 hold
+    35) does not fix its position; it is left out of the analysis instead of making the whole
+    1σ undefined (−1)."""
+    A, G, P, Q, X, Xq, obs = distorted_scene(79, n=6, npts=60, sigma=0.5)
+    o = sv.MetricBundleOptions()
+    o.zero_skew = True
+    o.function_tolerance, o.max_iterations = 1e-15, 500  # both fits at the optimum
+    fit = sv.bundle_adjust_metric_with(P, X, *obs, o)
+    ref = sv.metric_focal_uncertainty(fit, *obs, o)
+    C0 = sv.optical_center(P[0])
+    C0 = C0[:3] / C0[3]
+    Xfar = C0 + 1e9 * np.asarray(P[0])[2, :3] / np.linalg.norm(np.asarray(P[0])[2, :3])
+    cams = [np.asarray(c) for c in fit.cameras]
+    far = [(c @ np.r_[Xfar, 1.0]) for c in cams]
+    ci = np.r_[obs[0], np.arange(6)]
+    pi = np.r_[obs[1], np.full(6, 60)]
+    xy = np.r_[obs[2], np.array([x[:2] / x[2] for x in far])]
+    pts = np.r_[np.asarray(fit.points), [Xfar]]
+    with_far = sv.bundle_adjust_metric_with(cams, pts, ci, pi, xy, o)
+    u = sv.metric_focal_uncertainty(with_far, ci, pi, xy, o)
+    assert ref > 0.0 and u == pytest.approx(ref, rel=1e-6)
+
+
 def test_principal_point_uncertainty_matches_the_errors_on_exact_model_data():
     """On data the model describes exactly (pinhole cameras, N(0, 0.5²) px noise) the principal
     point's Gauss–Newton 1σ is the size of its actual error: over 12 scenes the normalised

@@ -437,24 +437,47 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     for (int c = block_start[b]; c < block_start[b + 1]; ++c)
       block_of[static_cast<size_t>(c)] = static_cast<int>(b);
   }
-  SymmetricBlocks S(block_start);
+  // Each row's point (−1: none) and its 3 columns of J.
+  auto row_point = [&](int row, Eigen::Vector3d* jp) {
+    int point = -1;
+    jp->setZero();
+    for (int e = J.rows[row]; e < J.rows[row + 1]; ++e)
+      if (const int c = J.cols[e]; c >= nc) point = (c - nc) / 3, (*jp)((c - nc) % 3) = J.values[e];
+    return point;
+  };
   std::vector<Eigen::Matrix3d> Hpp(np, Eigen::Matrix3d::Zero());
+  Eigen::Vector3d jp;
+  for (int row = 0; row < J.num_rows; ++row)
+    if (const int point = row_point(row, &jp); point >= 0) Hpp[point] += jp * jp.transpose();
+  // A point whose position the data do not fix (rays nearly parallel — far points, seen from
+  // centres close together: castle-P30 photos 20–27 hold 35 at 10⁴–10⁷ units) has a (nearly)
+  // singular Hpp; eliminating it would remove the rounding of that direction, not information.
+  // Its rows are left out: what it says about the rotations is given up, so the 1σ is
+  // conservative, never undefined for the whole fit.
+  std::vector<char> usable(np, 1);
+  std::vector<Eigen::LLT<Eigen::Matrix3d>> Lpp(np);
+  for (size_t p = 0; p < np; ++p) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(Hpp[p], Eigen::EigenvaluesOnly);
+    const Eigen::Vector3d ev = es.eigenvalues();  // ascending
+    Lpp[p].compute(Hpp[p]);
+    if (!(ev(0) > kUndeterminedPointRatio * ev(2)) || Lpp[p].info() != Eigen::Success)
+      usable[p] = 0, ++u.undetermined_points;
+  }
+  SymmetricBlocks S(block_start);
   // Hcp of a point: one (block, size × 3) entry per camera-side block that sees it.
   std::vector<std::vector<std::pair<int, Eigen::MatrixX3d>>> Hcp(np);
   std::vector<std::pair<int, double>> jc;  // the row's camera-side entries (a dozen of nc)
+  int rows_left_out = 0;
   for (int row = 0; row < J.num_rows; ++row) {
-    jc.clear();
-    Eigen::Vector3d jp = Eigen::Vector3d::Zero();
-    int point = -1;
-    for (int e = J.rows[row]; e < J.rows[row + 1]; ++e) {
-      const int c = J.cols[e];
-      if (c < nc) {
-        jc.emplace_back(c, J.values[e]);
-      } else {
-        point = (c - nc) / 3;
-        jp((c - nc) % 3) = J.values[e];
-      }
+    const int point = row_point(row, &jp);
+    if (point >= 0 && !usable[static_cast<size_t>(point)]) {
+      ++rows_left_out;
+      continue;
     }
+    jc.clear();
+    for (int e = J.rows[row]; e < J.rows[row + 1]; ++e)
+      if (const int c = J.cols[e]; c < nc) jc.emplace_back(c, J.values[e]);
     S.AddOuter(jc, block_of);
     if (point < 0) continue;
     auto& h = Hcp[static_cast<size_t>(point)];
@@ -467,14 +490,12 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
       }
       at->second.row(ci - block_start[b]) += vi * jp.transpose();
     }
-    Hpp[point] += jp * jp.transpose();
   }
   for (size_t p = 0; p < np; ++p) {
-    const Eigen::LLT<Eigen::Matrix3d> llt(Hpp[p]);
-    if (llt.info() != Eigen::Success) return std::nullopt;  // a point the data do not determine
+    if (!usable[p]) continue;
     const auto& h = Hcp[p];
     for (const auto& [bi, hi] : h) {
-      const Eigen::MatrixXd w = llt.solve(hi.transpose());  // 3 × size(bi)
+      const Eigen::MatrixXd w = Lpp[p].solve(hi.transpose());  // 3 × size(bi)
       for (const auto& [bj, hj] : h)
         if (bi >= bj) S.At(bi, bj).noalias() -= w.transpose() * hj.transpose();
     }
@@ -485,8 +506,18 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
   int null = 0;
   if (nc <= dense_max_columns) {
     // The scale gauge (left to the damping in the adjustment) is a null direction of S; the
-    // intrinsics do not change along it, so their covariance is that of the pseudo-inverse.
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S.Dense());
+    // intrinsics do not change along it, so their covariance is that of the pseudo-inverse —
+    // of any generalised inverse. S is Jacobi-scaled first (S̃ = D S D, unit diagonal): a
+    // rotation's column holds ≈ f² × its observations, the focal length's ≈ 1 per px², and an
+    // eigenvalue threshold relative to the largest of the unscaled S (1.1·10¹² on castle-P30's
+    // photos 14–21) took f's own direction (0.18) for a null one. D S̃⁺ D is a generalised inverse
+    // of S, and a coordinate moves along a null direction of S exactly when it does along D⁻¹'s
+    // image of it, so the test below is unchanged in meaning.
+    Eigen::MatrixXd Sd = S.Dense();
+    Eigen::VectorXd dsc = Sd.diagonal();
+    for (int i = 0; i < nc; ++i) dsc(i) = dsc(i) > 0.0 ? 1.0 / std::sqrt(dsc(i)) : 1.0;
+    Sd = dsc.asDiagonal() * Sd * dsc.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Sd);
     if (es.info() != Eigen::Success) return std::nullopt;
     const Eigen::VectorXd& ev = es.eigenvalues();
     const double top = ev.cwiseAbs().maxCoeff();
@@ -495,7 +526,8 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     for (int i = 0; i < nc; ++i) {
       const Eigen::VectorXd vi = es.eigenvectors().col(i).head(m);
       if (ev(i) > 1e-12 * top) {
-        u.inverse_information += vi * vi.transpose() / ev(i);
+        const Eigen::VectorXd wi = dsc.head(m).cwiseProduct(vi);
+        u.inverse_information += wi * wi.transpose() / ev(i);
       } else {
         ++null;
         for (int a = 0; a < m; ++a)
@@ -612,7 +644,10 @@ std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     u.inverse_information = 0.5 * (u.inverse_information + u.inverse_information.transpose());
   }
   u.cost = cost;
-  const double dof = static_cast<double>(J.num_rows) - (nc - null + 3.0 * np);
+  // Degrees of freedom of the residuals analysed (the points left out and their rows not counted;
+  // their residuals are ≈ 0 — such a point fits any rays).
+  const double dof = static_cast<double>(J.num_rows - rows_left_out) -
+                     (nc - null + 3.0 * static_cast<double>(np - u.undetermined_points));
   if (!(dof > 0.0)) return std::nullopt;
   u.sigma2 = 2.0 * cost / dof;  // σ̂² of a pixel residual
   return u;

@@ -260,6 +260,9 @@ struct IntrinsicsUncertainty {
   double cost = 0.0;                    // ½ Σ residual² at the fit
   double sigma2 = 0.0;                  // σ̂² = Σ residual² / degrees of freedom
   double f = 0.0;                       // view 0's focal length
+  // Points left out: their Hpp (JₚᵀJₚ) is singular to kUndeterminedPointRatio — the rays of a far
+  // point nearly parallel, so the data do not fix its position.
+  int undetermined_points = 0;
   // Index of coordinate c in coords, −1 when held.
   int Index(int c) const {
     for (size_t k = 0; k < coords.size(); ++k)
@@ -284,6 +287,9 @@ struct IntrinsicsUncertainty {
 // eigendecomposition (every null direction found); larger ones by a sparse LDLᵀ with the scale
 // gauge held (one null direction assumed and checked; another makes a coordinate undetermined).
 constexpr int kDenseIntrinsicsColumns = 1000;
+// λ_min / λ_max of a point's 3×3 information below which MetricIntrinsicsUncertainty leaves the
+// point out (rays within ≈ 10⁻⁵ rad of each other).
+constexpr double kUndeterminedPointRatio = 1e-10;
 std::optional<IntrinsicsUncertainty> MetricIntrinsicsUncertainty(
     const MetricBundleResult& fit, const std::vector<Observation>& observations,
     const MetricBundleOptions& options, int dense_max_columns = kDenseIntrinsicsColumns);

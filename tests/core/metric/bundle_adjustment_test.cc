@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -266,6 +267,79 @@ TEST(MetricIntrinsicsUncertainty, TheSparseGaugeHeldSolveAgreesWithThePseudoInve
     // The same degrees of freedom: one null direction (the scale) unless two views are held.
     EXPECT_NEAR(sparse->sigma2, dense->sigma2, 1e-12 * dense->sigma2) << "config " << config;
     EXPECT_NEAR(sparse->FocalSigma(), dense->FocalSigma(), 1e-7 * dense->FocalSigma());
+  }
+}
+
+// Photographs: f ≈ 3000 px and thousands of points put the rotations' information ≈ 10¹² above
+// the focal length's (castle-P30 photos 14–21: 1.1·10¹² against 0.18); an eigenvalue threshold
+// relative to the unscaled top one took f for undetermined. The dense path must agree with the
+// sparse one there too.
+TEST(MetricIntrinsicsUncertainty, ThePathsAgreeWhenTheRotationsDominateTheInformation) {
+  Random rng(408);
+  Scene s;
+  s.A << 3000.0, 0.0, 1500.0, 0.0, 3000.0, 1000.0, 0.0, 0.0, 1.0;
+  // A façade sequence: centres along a line 10 units from a shallow slab of points, rotations of
+  // a few degrees (f weakly fixed, as on castle-P30's short stretches).
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(0.04 * (i - 3.5), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d C(0.6 * (i - 3.5), 0.05 * i, -10.0);
+    s.P.push_back(ComposeCamera(s.A, R, -R * C));
+  }
+  for (int p = 0; p < 4000; ++p) {
+    s.X.push_back(Eigen::Vector3d(rng.Uniform(-4, 4), rng.Uniform(-3, 3), rng.Uniform(-0.5, 0.5)));
+    for (int i = 0; i < 8; ++i)
+      s.obs.push_back({i, p,
+                       (s.P[i] * s.X.back().homogeneous()).hnormalized() +
+                           Eigen::Vector2d(rng.Normal(0, 0.3), rng.Normal(0, 0.3))});
+  }
+  MetricBundleOptions o;
+  o.zero_skew = true;
+  o.square_pixels = true;
+  o.radial_coefficients = 1;
+  const MetricBundleResult fit = BundleAdjustMetric(s.P, s.X, s.obs, o);
+  const auto dense = ladder_internal::MetricIntrinsicsUncertainty(fit, s.obs, o);
+  const auto sparse = ladder_internal::MetricIntrinsicsUncertainty(fit, s.obs, o, 0);
+  ASSERT_TRUE(dense && sparse);
+  for (bool d : dense->determined) EXPECT_TRUE(d);
+  EXPECT_EQ(dense->determined, sparse->determined);
+  EXPECT_GT(dense->FocalSigma(), 0.0);
+  EXPECT_NEAR(dense->FocalSigma(), sparse->FocalSigma(), 1e-6 * sparse->FocalSigma());
+  EXPECT_NEAR(dense->Sigma(2), sparse->Sigma(2), 1e-6 * sparse->Sigma(2));
+}
+
+// A far point (rays parallel to rounding: castle-P30 photos 20–27 hold 35 at 10⁴–10⁷ units) made
+// the whole analysis undefined (its 3×3 information not positive definite); it is left out, and
+// the covariance is that of the same fit without its observations, on both solve paths.
+TEST(MetricIntrinsicsUncertainty, AFarPointIsLeftOutInsteadOfUndefiningTheFit) {
+  Random rng(407);
+  Scene s = MakeScene(rng, 8, 60, 0.5);
+  MetricBundleOptions o;
+  o.zero_skew = true;
+  const MetricBundleResult fit = BundleAdjustMetric(s.P, s.X, s.obs, o);
+  // Two far points along view 0's optical axis, observed exactly by every view.
+  MetricBundleResult with = fit;
+  std::vector<Observation> obs = s.obs;
+  const CameraDecomposition d0 = DecomposeCamera(fit.Cameras()[0]);
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector3d X = -d0.R.transpose() * d0.T +
+                              1e9 * (d0.R.row(2).transpose() + 0.01 * k * d0.R.row(0).transpose());
+    with.points.push_back(X);
+    for (int i = 0; i < 8; ++i)
+      obs.push_back({i, static_cast<int>(with.points.size()) - 1,
+                     (fit.Cameras()[i] * X.homogeneous()).hnormalized()});
+  }
+  for (int dense_max : {ladder_internal::kDenseIntrinsicsColumns, 0}) {
+    const auto ref = ladder_internal::MetricIntrinsicsUncertainty(fit, s.obs, o, dense_max);
+    const auto u = ladder_internal::MetricIntrinsicsUncertainty(with, obs, o, dense_max);
+    ASSERT_TRUE(ref && u) << dense_max;
+    EXPECT_EQ(ref->undetermined_points, 0);
+    EXPECT_EQ(u->undetermined_points, 2);
+    EXPECT_EQ(u->determined, ref->determined);
+    EXPECT_LT((u->inverse_information - ref->inverse_information).cwiseAbs().maxCoeff(),
+              1e-9 * ref->inverse_information.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(u->sigma2, ref->sigma2, 1e-9 * ref->sigma2);  // its rows are not counted
+    EXPECT_NEAR(u->FocalSigma(), ref->FocalSigma(), 1e-8 * ref->FocalSigma());
   }
 }
 
