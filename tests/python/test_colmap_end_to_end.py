@@ -13,12 +13,19 @@ pycolmap = pytest.importorskip("pycolmap")
 
 
 def colmap_database(folder):
+    """The rendered views' COLMAP database, the same on every run: SIFT on one thread (several give
+    other keypoints from run to run) and geometric verification with a fixed RANSAC seed. The
+    turntable orbit's calibrated start is not stable across such variations (docs/colmap.md)."""
     db = folder / "database.db"
     ro = pycolmap.ImageReaderOptions()
     ro.camera_model = "SIMPLE_PINHOLE"
+    eo = pycolmap.FeatureExtractionOptions()
+    eo.num_threads = 1
     pycolmap.extract_features(str(db), str(folder / "images"), camera_mode=pycolmap.CameraMode.SINGLE,
-                              reader_options=ro, device=pycolmap.Device.cpu)
-    pycolmap.match_exhaustive(str(db), device=pycolmap.Device.cpu)
+                              reader_options=ro, extraction_options=eo, device=pycolmap.Device.cpu)
+    vo = pycolmap.TwoViewGeometryOptions()
+    vo.ransac.random_seed = 0
+    pycolmap.match_exhaustive(str(db), verification_options=vo, device=pycolmap.Device.cpu)
     return db
 
 
@@ -91,6 +98,8 @@ def test_single_axis_orbit_is_reported_critical(scenes):
     assert r.status == "near-critical", r.ladder.report()
     assert "orbital" in r.ladder.critical_motion and r.ladder.unobservable
     assert any("calibrated start at the focal guess" in f for f in r.ladder.fixed), r.ladder.fixed
+    # The orbit is the cameras' path: the looser projective gate is not tried before the fallback.
+    assert "gate 4 px: not tried (a critical motion" in r.ladder.reason, r.ladder.reason
     focal, rot = errors(r.model, truth)
     print(f"[e2e orbit, calibrated fallback] {len(r.model.images)} views, focal error max "
           f"{100 * focal.max():.3f} %, rotation error max {rot.max():.3f}°")

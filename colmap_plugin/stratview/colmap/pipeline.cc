@@ -458,6 +458,14 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     if (g + 1 < gates.size())
       earlier += " gate " + Num(gates[g]) + " px: " + res.ladder.StatusName() + " (" +
                  res.ladder.reason + ");";
+    // A critical motion of all the views is the cameras' path, not the gate's: the looser gates
+    // would find it again (the rendered orbit: 6 s of 26), so the calibrated start comes next.
+    if (fallback && !calibrated && res.ladder.status == SelfCalibrationStatus::kCritical &&
+        static_cast<int>(Ps.size()) == num_views)
+      for (; g + 2 < gates.size(); ++g)
+        earlier += " gate " + Num(gates[g + 1]) +
+                   " px: not tried (a critical motion of all the views does not depend on the "
+                   "outlier gate);";
   }
   if (!earlier.empty())
     res.ladder.reason += (res.ladder.reason.empty() ? "" : "; ") + std::string("projective gate ") +
