@@ -356,7 +356,7 @@ def space_query(g, model, level, sigma, clutter=0.2, occlusion=0.2):
         obs.append(y[:, :2] / y[:, 2:] + g.normal(0, sigma, (len(X), 2)))
     if level == "projective":
         return dict(views=(obs[0], obs[1]))
-    Xr = np.array([sv.triangulate(cams, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(*obs)]).reshape(-1, 4)
+    Xr = np.array([sv.triangulate(cams, [np.r_[u, 1], np.r_[v, 1]], refine=True) for u, v in zip(*obs)]).reshape(-1, 4)
     T = np.eye(4)
     T[:3, :3] = g.normal(size=(3, 3)) if level == "affine" else g.uniform(0.2, 5) * np.linalg.qr(g.normal(size=(3, 3)))[0]
     T[:3, 3] = g.normal(size=3)
@@ -510,13 +510,14 @@ def vgg_table(g):
     out = ["\n## Real data: the VGG structures recognised from two of their images\n",
            "Models: the three VGG 3D point sets (p3d) plus 20 random distractor structures of the same extent. "
            "Queries: the corners matched between two views (VGG tracks); similarity — the metric two-view "
-           "reconstruction with the VGG cameras; projective — the matches only (F by the eight-point algorithm). "
-           "σ = 1 px, `query_neighbours = 6`.\n",
-           "| level | structure | views | matched points | codes looked up | uninformative (skipped) | rank | score (log LR) | accepted | inliers | best other (score) | s/query |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for level in ("similarity", "projective"):
-        idx = vgg_point_index(ds, g, level, 1.0)
-        for n, pairs in [("Merton-College-I", [(0, 1), (0, 2)]), ("Merton-College-II", [(0, 1), (0, 2)]), ("Corridor", [(0, 4), (0, 8)])]:
+           "reconstruction with the VGG cameras, each point triangulated by least squares on its reprojection error; "
+           "projective — the matches only (F by the eight-point algorithm). σ = 1 px, and σ = 0.35 px (the corners' "
+           "own error: the p3d points reprojected, median 0.28–0.42 px); `query_neighbours = 6`.\n",
+           "| level | σ px | structure | views | matched points | codes looked up | uninformative (skipped) | rank | score (log LR) | accepted | inliers | best other (score) | s/query |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for level, sigma in (("similarity", 1.0), ("projective", 1.0), ("similarity", 0.35), ("projective", 0.35)):
+        idx = vgg_point_index(ds, g, level, sigma)
+        for n, pairs in [("Merton-College-I", [(0, 1), (0, 2)]), ("Merton-College-II", [(0, 1), (0, 2)]), ("Corridor", [(0, 4), (0, 8), (0, 10)])]:
             d = ds[n]
             for a, b in pairs:
                 x1, x2 = vgg_matches(d, a, b)
@@ -525,14 +526,14 @@ def vgg_table(g):
                     res = idx.query(views=(x1, x2), query_neighbours=6)
                 else:
                     P = [d.cameras[a], d.cameras[b]]
-                    X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]]) for u, v in zip(x1, x2)]).reshape(-1, 4)
+                    X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]], refine=True) for u, v in zip(x1, x2)]).reshape(-1, 4)
                     res = idx.query(points=X, cameras=P, observations=[x1, x2], query_neighbours=6)
                 dt = time.perf_counter() - t0
                 names_r = [r.name for r in res]
                 rank = names_r.index(n) + 1 if n in names_r else "—"
                 me = res[names_r.index(n)] if n in names_r else None
                 other = next((r for r in res if r.name != n), None)
-                head = f"| {level} | {n} | {a},{b} | {len(x1)} | {idx.last_query_codes} | {idx.last_uninformative_codes} | "
+                head = f"| {level} | {sigma:g} | {n} | {a},{b} | {len(x1)} | {idx.last_query_codes} | {idx.last_uninformative_codes} | "
                 out.append(head + (f"{rank} | {me.score:.1f} | {me.accepted} | {me.inliers} | " if me else "— | — | — | — | "))
                 out[-1] += (f"{other.name} ({other.score:.1f}) | {dt:.1f} |" if other else f"— | {dt:.1f} |")
                 print(out[-1], flush=True)

@@ -655,7 +655,8 @@ def colmap_space_query(model):
 def two_view_reconstruction(x1, x2, F=None):
     """Projective reconstruction of matched points (N, 2) of two views: ``(X (N, 4), [P1, P2],
     [x1, x2])`` with P1 = [I | 0] and P2 from F (seed 001 Prop. 4.6; F from the normalised eight
-    point algorithm of the matches when not given; x2ᵀ F x1 = 0)."""
+    point algorithm of the matches when not given; x2ᵀ F x1 = 0), each point triangulated by least
+    squares on its reprojection error."""
     import numpy as _np
 
     x1 = _np.asarray(x1, float)
@@ -667,9 +668,9 @@ def two_view_reconstruction(x1, x2, F=None):
     if F is None:
         F = _core.fundamental_eight_point(h1, h2)
     P1, P2 = _core.cameras_from_fundamental(_np.asarray(F, float))
-    X = _np.asarray(_core.triangulate_points(P1, P2, h1, h2))
-    if X.shape[0] == 4 and X.shape[1] != 4:
-        X = X.T
+    # Least squares on the reprojection error (the DLT point is far from it under forward motion,
+    # and a space query's tolerances are that estimate's covariance).
+    X = _np.array([_core.triangulate([P1, P2], _np.array([a, b]), refine=True) for a, b in zip(h1, h2)]).reshape(-1, 4)
     return X, [P1, P2], [x1, x2]
 
 

@@ -297,12 +297,12 @@ def test_space_index_bad_input():
 VGG_STRUCTURES = ["Merton-College-I", "Merton-College-II", "Corridor"]
 
 
-def vgg_space_index(shared_data, level):
+def vgg_space_index(shared_data, level, sigma=1.0):
     """The VGG structures (p3d) and 6 random distractor structures of the same extent in a space
-    index at ``level`` (σ = 1 px): ``(datasets, index)``."""
+    index at ``level`` (σ = 1 px unless given): ``(datasets, index)``."""
     ds = {n: sv.load_vgg_dataset(str(shared_data / "vgg" / n)) for n in VGG_STRUCTURES}
     g = np.random.default_rng(5)
-    idx = sv.InvariantIndex(kind="space", level=level, sigma=1.0)
+    idx = sv.InvariantIndex(kind="space", level=level, sigma=sigma)
     for n, d in ds.items():
         idx.add_model(n, points=d.points)
     for k in range(6):
@@ -343,6 +343,23 @@ def test_vgg_structures_recognised_from_their_images(shared_data):
         assert not any(m.accepted for m in res if m.name.startswith("distractor"))
         if n.startswith("Merton"):
             assert rank == 1 and res[0].accepted and res[0].inliers > 0.5 * len(x1)
+
+
+def test_the_corridor_is_recognised_from_two_forward_moving_views_at_its_corners_noise(shared_data):
+    """The VGG Corridor from views 0 and 4 (forward motion: both epipoles inside the images) at
+    the corners' own noise (σ = 0.35 px: the p3d points reprojected, median 0.28–0.42 px), the
+    points triangulated by least squares on the reprojection error: found at rank 1 and accepted.
+    The query's tolerances are the covariance of that estimate — the linear triangulation's,
+    propagated before, was 3–6× wider under forward motion and left nothing informative."""
+    ds, idx = vgg_space_index(shared_data, "similarity", sigma=0.35)
+    d = ds["Corridor"]
+    x1, x2 = vgg_pair(d, 0, 4)
+    P = [d.cameras[0], d.cameras[4]]
+    X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]], refine=True) for u, v in zip(x1, x2)]).reshape(-1, 4)
+    res = idx.query(points=X, cameras=P, observations=[x1, x2], query_neighbours=6)
+    rank = vgg_rank("Corridor", (0, 4), len(x1), res)
+    assert rank == 1 and res[0].accepted, [(m.name, m.score, m.accepted) for m in res]
+    assert not any(m.accepted for m in res[1:])
 
 
 def test_vgg_structures_recognised_at_the_projective_level_from_two_uncalibrated_views(shared_data):

@@ -11,6 +11,7 @@
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
 #include "stratview/base/homogeneous.h"
+#include "stratview/base/quiet_ceres.h"
 #include "stratview/camera/camera.h"
 
 namespace stratview {
@@ -159,7 +160,12 @@ Eigen::Vector4d TriangulatePointRefined(const Matrix34dList& Ps, const Vector3dL
   const ceres::Solver::Options solver_options =
       SmallDenseOptions(options.max_iterations, options.function_tolerance, 1e-14, 1e-16);
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
+  {
+    // A start on a camera's principal plane cannot be evaluated: Ceres says so as an ERROR and
+    // leaves the DLT point, which is returned.
+    const ScopedQuietCeresLog quiet;
+    ceres::Solve(solver_options, &problem, &summary);
+  }
   STRATVIEW_CHECK(X.allFinite(), "triangulation refinement diverged");
   return FixSign(Ps[0], xs[0], X);
 }

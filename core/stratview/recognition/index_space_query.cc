@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <tuple>
 
 #include "index_internal.h"
@@ -180,41 +181,55 @@ QueryResult InvariantIndex::Query(const SpaceQuery& sq, const QueryOptions& o) c
     }
     groups = NearestGroups<6>(level == Stratum::affine ? Whitened(z) : z, qn);
   }
-  // Each usable point triangulated from (at most three of) its observations, with the covariance
-  // of its homogeneous (unit) vector from σ on each image coordinate (first order, numeric); a
-  // group's code covariance follows by the chain rule through the block-diagonal point covariances.
+  // Each usable point triangulated from all its observations by least squares on the
+  // reprojection error (Ceres, TriangulatePointRefined) with the first-order covariance of that
+  // estimate, σ² (JᵀJ)⁺ over its unit homogeneous vector (J = ∂π(P_c X)/∂X, 2m × 4, null along
+  // X); a group's code covariance follows by the chain rule through the block-diagonal point
+  // covariances. The linear (DLT) triangulation, propagated before 2026-12-25, is far from that
+  // optimum under forward motion: on the VGG Corridor's views 0 and 10 its spread at σ 0.35 px
+  // was 1.17 / 6.0 (median / p90, units of the structure, neighbour spacing 0.56) against
+  // 0.43 / 0.96 for the least-squares point — and a third view made the DLT's worse.
   std::vector<Eigen::Vector4d> tri(n, Eigen::Vector4d::Zero());
   std::vector<Eigen::Matrix4d> tri_cov(n, Eigen::Matrix4d::Zero());
   std::vector<char> tri_ok(n, 0);
+  const double sigma2 = m.options.sigma * m.options.sigma;
   for (int i : usable) {
     const auto& vs = seen[static_cast<size_t>(i)];
-    const size_t nv = std::min<size_t>(3, vs.size());
     Matrix34dList Ps;
-    Eigen::VectorXd x(2 * static_cast<Eigen::Index>(nv));
-    for (size_t k = 0; k < nv; ++k) {
-      Ps.push_back(sq.cameras[static_cast<size_t>(vs[k])]);
-      x.segment<2>(2 * static_cast<Eigen::Index>(k)) =
-          sq.observations[static_cast<size_t>(vs[k])][static_cast<size_t>(i)];
+    Vector3dList xs;
+    for (int c : vs) {
+      Ps.push_back(sq.cameras[static_cast<size_t>(c)]);
+      xs.push_back(sq.observations[static_cast<size_t>(c)][static_cast<size_t>(i)].homogeneous());
     }
-    Vector3dList xs0;
-    for (size_t k = 0; k < nv; ++k)
-      xs0.push_back(x.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
-    const std::optional<Eigen::Vector4d> X0 = TryTriangulatePoint(Ps, xs0);
-    if (!X0) continue;  // the rays do not determine the point (on a baseline)
-    const std::optional<Uncertain> u = TryPropagateCovariance(
-        [&](const Eigen::VectorXd& v) {
-          Vector3dList xs;
-          for (size_t k = 0; k < nv; ++k)
-            xs.push_back(v.segment<2>(2 * static_cast<Eigen::Index>(k)).homogeneous());
-          const std::optional<Eigen::Vector4d> X = TryTriangulatePoint(Ps, xs);
-          if (!X) return Eigen::VectorXd::Constant(4, std::nan("")).eval();
-          // One sign, so the numeric derivative is continuous.
-          return Eigen::VectorXd(X->dot(*X0) < 0 ? Eigen::Vector4d(-*X) : *X);
-        },
-        x, IsotropicCovariance(static_cast<int>(x.size()), m.options.sigma));
-    if (!u) continue;
-    tri[static_cast<size_t>(i)] = u->value;
-    tri_cov[static_cast<size_t>(i)] = u->covariance;
+    Eigen::Vector4d X;
+    try {
+      X = TriangulatePointRefined(Ps, xs);  // quiet when Ceres stops early (reconstruction.cc)
+    } catch (const std::invalid_argument&) {
+      continue;  // the rays do not determine the point
+    }
+    X.normalize();
+    Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
+    bool finite = true;
+    for (const Matrix3x4d& P : Ps) {
+      const Eigen::Vector3d y = P * X;
+      if (!(std::abs(y(2)) > 1e-12 * y.norm())) {
+        finite = false;  // a point on a camera's principal plane
+        break;
+      }
+      Eigen::Matrix<double, 2, 4> J;
+      J.row(0) = (P.row(0) * y(2) - y(0) * P.row(2)) / (y(2) * y(2));
+      J.row(1) = (P.row(1) * y(2) - y(1) * P.row(2)) / (y(2) * y(2));
+      N += J.transpose() * J;
+    }
+    if (!finite) continue;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(N);
+    const Eigen::Vector4d ev = es.eigenvalues();  // ascending; ev(0) ≈ 0 along X
+    if (!(ev(1) > 1e-12 * ev(3))) continue;       // rays (nearly) parallel: not determined
+    Eigen::Matrix4d C = Eigen::Matrix4d::Zero();
+    for (int k = 1; k < 4; ++k)
+      C += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose() / ev(k);
+    tri[static_cast<size_t>(i)] = X;
+    tri_cov[static_cast<size_t>(i)] = sigma2 * C;
     tri_ok[static_cast<size_t>(i)] = 1;
   }
   Impl::Votes votes;
