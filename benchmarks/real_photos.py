@@ -53,14 +53,12 @@ def build_database(db: pathlib.Path, images: pathlib.Path, per_image: bool) -> f
     if db.exists():
         return 0.0
     t0 = time.perf_counter()
-    ro = pycolmap.ImageReaderOptions()
-    ro.camera_model = "SIMPLE_RADIAL"
-    mode = pycolmap.CameraMode.PER_IMAGE if per_image else pycolmap.CameraMode.SINGLE
     tmp = db.with_suffix(".partial")
     tmp.unlink(missing_ok=True)
-    pycolmap.extract_features(str(tmp), str(images), camera_mode=mode, reader_options=ro,
-                              device=pycolmap.Device.cpu)
-    pycolmap.match_exhaustive(str(tmp), device=pycolmap.Device.cpu)
+    # The same database on every run (SIFT on one thread, RANSAC seed 0): with pycolmap's threaded
+    # defaults the short castle-P30 stretches self-calibrated on one extraction and needed the
+    # calibrated fallback on another.
+    svc.build_database(tmp, images, camera_model="SIMPLE_RADIAL", single_camera=not per_image)
     tmp.rename(db)
     return time.perf_counter() - t0
 

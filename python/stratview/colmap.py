@@ -6,7 +6,9 @@ readers (binary round trips are byte-identical, rigs/frames of COLMAP 4.x are ke
 ``to_projective(model, H=…)`` turns a model into a projective reconstruction (P_i = A_i [R_i | t_i]
 of the undistorted pinhole core, times H⁻¹ to discard the metric frame), with undistorted
 observations; ``upgrade(model, …)`` runs the self-calibration ladder on it and returns a metric
-PINHOLE model with image names, ids and tracks preserved.
+PINHOLE model with image names, ids and tracks preserved. ``build_database(db, images)`` makes a
+new COLMAP database with pycolmap (SIFT, exhaustive matching; the same on every run), and
+``reconstruct(db)`` the metric model from it alone.
 
 Conventions are COLMAP's: poses are cam_from_world, pixel centres at +0.5.
 """
@@ -33,7 +35,7 @@ __all__ = [
     "FrameData", "SensorId", "Model", "INVALID_POINT3D_ID", "camera_model_id", "camera_model_name",
     "camera_model_num_params", "read_model", "write_model", "from_pycolmap", "to_pycolmap",
     "to_projective", "ProjectiveImport", "metric_model", "upgrade", "read_database", "pair_id",
-    "reconstruct", "ReconstructOptions",
+    "reconstruct", "ReconstructOptions", "build_database",
 ]
 
 
@@ -182,3 +184,38 @@ def reconstruct(database_path, assume: str = "constant", options=None, progress:
     finally:
         opts.progress = None
         bar.close()
+
+
+def build_database(database_path, image_path, camera_model: str = "SIMPLE_RADIAL",
+                   single_camera: bool = True, deterministic: bool = True):
+    """A new COLMAP database of the images in ``image_path`` by pycolmap 4.2.1 on the CPU: SIFT
+    features, exhaustive matching and two-view geometric verification, COLMAP's defaults but for
+    ``camera_model`` (the model the database's cameras get), ``single_camera`` (one camera shared by
+    all images, else one per image) and ``deterministic``: SIFT on one thread and the verification's
+    RANSAC seeded with 0, so that the same images give the same database on every run (with several
+    threads the keypoints differ from run to run, and what the reconstruction finds on a weak
+    sequence with them; measured on entry-P10: identical keypoints and geometries over two runs).
+    Returns the path. ValueError if ``database_path`` exists: a database is never written over."""
+    import pathlib
+
+    import pycolmap
+
+    db = pathlib.Path(database_path)
+    if db.exists():
+        raise ValueError(f"{db} exists: build_database writes only a new database")
+    if not pathlib.Path(image_path).is_dir():
+        raise ValueError(f"{image_path} is not a folder of images")
+    if camera_model_id(camera_model) < 0:
+        raise ValueError(f"unknown COLMAP camera model {camera_model!r}")
+    ro = pycolmap.ImageReaderOptions()
+    ro.camera_model = camera_model
+    eo = pycolmap.FeatureExtractionOptions()
+    vo = pycolmap.TwoViewGeometryOptions()
+    if deterministic:
+        eo.num_threads = 1
+        vo.ransac.random_seed = 0
+    mode = pycolmap.CameraMode.SINGLE if single_camera else pycolmap.CameraMode.PER_IMAGE
+    pycolmap.extract_features(str(db), str(image_path), camera_mode=mode, reader_options=ro,
+                              extraction_options=eo, device=pycolmap.Device.cpu)
+    pycolmap.match_exhaustive(str(db), verification_options=vo, device=pycolmap.Device.cpu)
+    return db

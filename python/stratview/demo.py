@@ -182,11 +182,7 @@ def run_pipeline(output, n=10, seed=1, compare_colmap=True):
     if db.exists():
         db.unlink()
     print("[demo] COLMAP (pycolmap, CPU): SIFT extraction and exhaustive matching")
-    ro = pycolmap.ImageReaderOptions()
-    ro.camera_model = "SIMPLE_PINHOLE"
-    pycolmap.extract_features(str(db), str(out / "images"), camera_mode=pycolmap.CameraMode.SINGLE,
-                              reader_options=ro, device=pycolmap.Device.cpu)
-    pycolmap.match_exhaustive(str(db), device=pycolmap.Device.cpu)
+    svc.build_database(db, out / "images", camera_model="SIMPLE_PINHOLE")  # the same on every run
     t2 = time.time()
     print("[demo] stratview reconstruct from the database alone (no intrinsics)")
     r = svc.reconstruct(db)

@@ -13,20 +13,10 @@ pycolmap = pytest.importorskip("pycolmap")
 
 
 def colmap_database(folder):
-    """The rendered views' COLMAP database, the same on every run: SIFT on one thread (several give
-    other keypoints from run to run) and geometric verification with a fixed RANSAC seed. The
-    turntable orbit's calibrated start is not stable across such variations (docs/colmap.md)."""
-    db = folder / "database.db"
-    ro = pycolmap.ImageReaderOptions()
-    ro.camera_model = "SIMPLE_PINHOLE"
-    eo = pycolmap.FeatureExtractionOptions()
-    eo.num_threads = 1
-    pycolmap.extract_features(str(db), str(folder / "images"), camera_mode=pycolmap.CameraMode.SINGLE,
-                              reader_options=ro, extraction_options=eo, device=pycolmap.Device.cpu)
-    vo = pycolmap.TwoViewGeometryOptions()
-    vo.ransac.random_seed = 0
-    pycolmap.match_exhaustive(str(db), verification_options=vo, device=pycolmap.Device.cpu)
-    return db
+    """The rendered views' COLMAP database, the same on every run (`build_database`: SIFT on one
+    thread, RANSAC seed 0). The turntable orbit's calibrated start is not stable across other
+    extractions (docs/colmap.md)."""
+    return svc.build_database(folder / "database.db", folder / "images", camera_model="SIMPLE_PINHOLE")
 
 
 def errors(model, truth):
@@ -54,6 +44,33 @@ def scenes(tmp_path_factory):
         truth = render.render_dataset(folder, motion, 10, seed=seed)
         out[motion] = (folder, truth, colmap_database(folder))
     return out
+
+
+def test_build_database_is_the_same_on_every_run_and_never_overwrites(scenes, tmp_path):
+    """The same images give the same keypoints, matches and verified geometries twice; an existing
+    database is refused (never written over), as are a missing folder and an unknown model."""
+    import sqlite3
+
+    folder, _, db = scenes["general"]
+    again = svc.build_database(tmp_path / "again.db", folder / "images", camera_model="SIMPLE_PINHOLE")
+
+    def tables(path):
+        with sqlite3.connect(path) as c:
+            return {t: c.execute(f"select * from {t} order by 1").fetchall()
+                    for t in ("cameras", "images", "keypoints", "descriptors", "matches", "two_view_geometries")}
+
+    first, second = tables(db), tables(again)
+    assert len(first["keypoints"]) == 10 and len(first["two_view_geometries"]) > 0
+    assert first == second
+    before = again.read_bytes()
+    with pytest.raises(ValueError, match="exists"):
+        svc.build_database(again, folder / "images")
+    assert again.read_bytes() == before
+    with pytest.raises(ValueError, match="not a folder"):
+        svc.build_database(tmp_path / "x.db", tmp_path / "missing")
+    with pytest.raises(ValueError, match="unknown COLMAP camera model"):
+        svc.build_database(tmp_path / "y.db", folder / "images", camera_model="FISHY")
+    assert not (tmp_path / "x.db").exists() and not (tmp_path / "y.db").exists()
 
 
 def test_constant_intrinsics_from_the_database_alone(scenes, tmp_path):

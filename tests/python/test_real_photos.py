@@ -2,9 +2,10 @@
 cameras in truth.json) → pycolmap 4.2.1 SIFT + exhaustive matching on CPU → stratview reconstruct
 from the database alone (default SIMPLE_RADIAL camera model) → errors against the truth.
 
-pycolmap's two-view verification is not deterministic (its RANSAC differs between runs even with
-a fixed seed), and on some of its databases the projective stage mis-registers views of this mostly
-planar scene; the ladder must then say so (status "failed", the RMS numbers, no metric model) rather
+The database is the same on every run here (`build_database`: SIFT on one thread, RANSAC seed 0;
+with pycolmap's defaults the keypoints differ from run to run, and on some of those databases the
+projective stage mis-registered views of this mostly planar scene). Another machine's SIFT may
+still differ, and where the reconstruction fails the ladder must say so (status "failed", the RMS numbers, no metric model) rather
 than return a wrong K labelled ok. So the test holds the contract on every branch: an "ok" model is
 accurate (regression bounds around benchmarks/results/real_photos.md, not the issue's 0.05 %
 target), a "near-critical" one says what it needed, a failure keeps the projective
@@ -30,12 +31,7 @@ def test_entry_p10_is_metric_and_accurate_or_reports_its_failure(shared_data, tm
     if not images.is_dir():
         pytest.fail(f"{images} missing from the shared data")
     truth = json.loads((shared_data / "strecha" / "entry-P10" / "truth.json").read_text())
-    db = tmp_path / "database.db"
-    ro = pycolmap.ImageReaderOptions()
-    ro.camera_model = "SIMPLE_RADIAL"
-    pycolmap.extract_features(str(db), str(images), camera_mode=pycolmap.CameraMode.SINGLE,
-                              reader_options=ro, device=pycolmap.Device.cpu)
-    pycolmap.match_exhaustive(str(db), device=pycolmap.Device.cpu)
+    db = svc.build_database(tmp_path / "database.db", images)  # the same on every run
     r = svc.reconstruct(db)
     assert r.ladder.camera_model == sv.CameraModel.SIMPLE_RADIAL
     print(f"[entry-P10] status {r.status}, projective RMS {r.ladder.projective_rms:.3f} px, "
