@@ -44,6 +44,9 @@ SETS = {
     # Eight photos of one façade of repeated windows (sorted names 18–25), a harder short sequence:
     # self-calibration finds no plane at infinity there (docs/colmap.md, the calibrated fallback).
     "castle-P30[18:26]": ("strecha/castle-P30/images", "strecha", False),
+    # Two more 8-photo stretches of façades where COLMAP's focal length was the better one (stop 44).
+    "castle-P30[20:28]": ("strecha/castle-P30/images", "strecha", False),
+    "castle-P30[22:30]": ("strecha/castle-P30/images", "strecha", False),
     "Merton-College-I": ("vgg/Merton-College-I/images", "vgg", False),
     "sacre_coeur": ("sacre_coeur/images", None, True),
 }

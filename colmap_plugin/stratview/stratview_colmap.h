@@ -25,6 +25,9 @@ typedef struct sv_reconstruct_options {
   int calibrated_fallback; /* 1 (default): constant intrinsics, when self-calibration gives no
                               model, a calibrated start at the focal guess 1.2 max(w, h) (status
                               near-critical, the guess stated); 0: none */
+  int ladder_min_track_views; /* the self-calibration ladder fits the tracks seen in at least this
+                                 many views when they are plentiful, the others are placed by its
+                                 metric cameras after (default 3; 2: every track) */
 } sv_reconstruct_options;
 
 SV_API void sv_reconstruct_options_init(sv_reconstruct_options *options);

@@ -162,6 +162,9 @@ const char* kReconstructHelp =
     "  --calibrated_fallback 0|1          constant intrinsics: when self-calibration gives no\n"
     "                                     model, a calibrated start at the focal guess\n"
     "                                     1.2·max(w, h) (near-critical, stated; default 1)\n"
+    "  --ladder_min_track_views N         self-calibration fits the tracks seen in ≥ N views\n"
+    "                                     when they are plentiful; the others are placed by\n"
+    "                                     its metric cameras after (default 3; 2: all tracks)\n"
     "  --quiet                            no progress lines (stage, views registered, elapsed) on "
     "stderr\n";
 const char* kAnalyzeHelp =
@@ -494,6 +497,7 @@ int Reconstruct(const Flags& f) {
   o.outlier_threshold = std::stod(Get(f, "max_reprojection_error", "2"));
   o.metric_after_views = std::stoi(Get(f, "metric_after_views", "-1"));
   o.calibrated_fallback = std::stoi(Get(f, "calibrated_fallback", "1")) != 0;
+  o.ladder_min_track_views = std::stoi(Get(f, "ladder_min_track_views", "3"));
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   const std::string type = Get(f, "output_type", "BIN");
   // Stage lines; the projective stage reports views registered / total, at most ~20 lines.
@@ -634,10 +638,11 @@ int main(int argc, char** argv) {
           Parse(argc, argv, 2,
                 {"input_path", "output_path", "assume", "output_type", "seed", "camera_model"}));
     if (cmd == "reconstruct")
-      return Reconstruct(Parse(
-          argc, argv, 2,
-          {"database_path", "output_path", "assume", "output_type", "min_inliers",
-           "max_reprojection_error", "camera_model", "metric_after_views", "calibrated_fallback"}));
+      return Reconstruct(
+          Parse(argc, argv, 2,
+                {"database_path", "output_path", "assume", "output_type", "min_inliers",
+                 "max_reprojection_error", "camera_model", "metric_after_views",
+                 "calibrated_fallback", "ladder_min_track_views"}));
     if (cmd == "analyze")
       return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
     if (cmd == "index") return Index(argc, argv);

@@ -297,6 +297,10 @@ PYBIND11_MODULE(_colmap, m) {
                      "constant intrinsics: when self-calibration gives no model, a calibrated "
                      "start at the focal guess (ladder.focal_prior, else 1.2 · max(w, h)) — "
                      "status near-critical, the guess stated in ladder.fixed")
+      .def_readwrite("ladder_min_track_views", &ReconstructOptions::ladder_min_track_views,
+                     "the ladder fits the tracks seen in at least this many views when they hold "
+                     "≥ 30 % of the observations and ≥ 30 of every view's; the others are placed "
+                     "by its metric cameras after, within its outlier gate (2: every track)")
       .def_readwrite("ladder", &ReconstructOptions::ladder)
       .def_readwrite(
           "progress", &ReconstructOptions::progress,

@@ -191,10 +191,11 @@ def build_database(database_path, image_path, camera_model: str = "SIMPLE_RADIAL
     """A new COLMAP database of the images in ``image_path`` by pycolmap 4.2.1 on the CPU: SIFT
     features, exhaustive matching and two-view geometric verification, COLMAP's defaults but for
     ``camera_model`` (the model the database's cameras get), ``single_camera`` (one camera shared by
-    all images, else one per image) and ``deterministic``: SIFT on one thread and the verification's
-    RANSAC seeded with 0, so that the same images give the same database on every run (with several
-    threads the keypoints differ from run to run, and what the reconstruction finds on a weak
-    sequence with them; measured on entry-P10: identical keypoints and geometries over two runs).
+    all images, else one per image) and ``deterministic``: SIFT and matching on one thread and the
+    verification's RANSAC seeded with 0, so that the same images give the same database on every
+    run (with several threads the keypoints differ from run to run, and what the reconstruction
+    finds on a weak sequence with them; measured on entry-P10: identical keypoints and geometries
+    over two runs).
     Returns the path. ValueError if ``database_path`` exists: a database is never written over."""
     import pathlib
 
@@ -210,12 +211,15 @@ def build_database(database_path, image_path, camera_model: str = "SIMPLE_RADIAL
     ro = pycolmap.ImageReaderOptions()
     ro.camera_model = camera_model
     eo = pycolmap.FeatureExtractionOptions()
+    mo = pycolmap.FeatureMatchingOptions()
     vo = pycolmap.TwoViewGeometryOptions()
     if deterministic:
         eo.num_threads = 1
+        mo.num_threads = 1  # the pairs verified in one order, whatever the machine's load
         vo.ransac.random_seed = 0
     mode = pycolmap.CameraMode.SINGLE if single_camera else pycolmap.CameraMode.PER_IMAGE
     pycolmap.extract_features(str(db), str(image_path), camera_mode=mode, reader_options=ro,
                               extraction_options=eo, device=pycolmap.Device.cpu)
-    pycolmap.match_exhaustive(str(db), verification_options=vo, device=pycolmap.Device.cpu)
+    pycolmap.match_exhaustive(str(db), matching_options=mo, verification_options=vo,
+                              device=pycolmap.Device.cpu)
     return db

@@ -411,6 +411,11 @@ static void test_colmap_bad_input(const char *tmpdir) {
   o.metric_after_views = 2; /* -1, 0 (off) or >= 3 */
   CHECK(sv_colmap_reconstruct(ctx, path, tmpdir, &o) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(strstr(sv_context_last_error(ctx), "metric_after_views") != NULL);
+  sv_reconstruct_options_init(&o);
+  CHECK(o.ladder_min_track_views == 3);
+  o.ladder_min_track_views = 1; /* >= 2 (2: every track in the ladder) */
+  CHECK(sv_colmap_reconstruct(ctx, path, tmpdir, &o) == SV_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(sv_context_last_error(ctx), "ladder_min_track_views") != NULL);
   sv_context_destroy(ctx);
 }
 

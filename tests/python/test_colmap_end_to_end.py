@@ -61,7 +61,9 @@ def test_build_database_is_the_same_on_every_run_and_never_overwrites(scenes, tm
 
     first, second = tables(db), tables(again)
     assert len(first["keypoints"]) == 10 and len(first["two_view_geometries"]) > 0
-    assert first == second
+    differ = {t: sum(a != b for a, b in zip(first[t], second[t])) + abs(len(first[t]) - len(second[t]))
+              for t in first if first[t] != second[t]}
+    assert not differ, f"rows that differ between two builds, per table: {differ}"
     before = again.read_bytes()
     with pytest.raises(ValueError, match="exists"):
         svc.build_database(again, folder / "images")
@@ -87,6 +89,37 @@ def test_constant_intrinsics_from_the_database_alone(scenes, tmp_path):
     svc.write_model(r.model, tmp_path / "model")
     rec = pycolmap.Reconstruction(str(tmp_path / "model"))
     assert rec.num_reg_images() == 10 and rec.num_points3D() == len(r.model.points3D)
+
+
+def test_the_ladder_fits_the_multi_view_tracks_and_places_the_two_view_ones_after(scenes):
+    """ladder_min_track_views (default 3): self-calibration and the metric adjustment fit the tracks
+    seen in three or more views; the two-view tracks are then triangulated with its metric cameras
+    and kept within its outlier gate — every track is in the model, the stage report counts them.
+    2: every track in the ladder (the former behaviour); 1 is refused."""
+    folder, truth, db = scenes["general"]
+    assert svc.ReconstructOptions().ladder_min_track_views == 3
+    r = svc.reconstruct(db)
+    assert r.status == "ok", r.ladder.report()
+    st = {s.name: s for s in r.ladder.stages}["tracks after the ladder"]
+    v = st.values
+    fitted, placed, dropped = v["tracks fitted by the ladder"], v["tracks placed"], v["tracks dropped"]
+    tracks = len(r.ladder_points)
+    assert fitted + placed + dropped == tracks and placed > 0 and fitted >= 0.3 * tracks
+    assert dropped <= 0.05 * placed
+    # Every observation of a placed track is an inlier; the model holds the placed tracks too.
+    assert len(r.ladder.points) == tracks and len(r.ladder.inlier) == len(r.ladder_observations[0])
+    assert len(r.model.points3D) >= fitted + placed - 0.02 * tracks
+    focal, rot = errors(r.model, truth)
+    all_tracks = svc.reconstruct(db, ladder_min_track_views=2)
+    assert all_tracks.status == "ok", all_tracks.ladder.report()
+    assert "tracks after the ladder" not in [s.name for s in all_tracks.ladder.stages]
+    focal2, rot2 = errors(all_tracks.model, truth)
+    print(f"[e2e general] tracks in >= 3 views: {fitted:.0f} fitted, {placed:.0f} placed, {dropped:.0f} dropped; "
+          f"focal error {100 * focal.max():.3f} % (all tracks: {100 * focal2.max():.3f} %), rotation max "
+          f"{rot.max():.3f}° ({rot2.max():.3f}°)")
+    assert focal.max() <= 0.01 and rot.max() <= 0.2
+    with pytest.raises(ValueError, match="ladder_min_track_views"):
+        svc.reconstruct(db, ladder_min_track_views=1)
 
 
 def test_zooming_camera_with_per_image_intrinsics(scenes):

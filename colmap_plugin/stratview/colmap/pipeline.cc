@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -16,7 +17,9 @@
 #include "stratview/base/check.h"
 #include "stratview/base/decompositions.h"
 #include "stratview/camera/camera.h"
+#include "stratview/camera/distortion.h"
 #include "stratview/metric/incremental_metric.h"
+#include "stratview/projective/reconstruction.h"
 
 namespace stratview::colmap {
 
@@ -215,6 +218,7 @@ void ReconstructOptions::Check() const {
   for (double t : retry_outlier_thresholds)
     STRATVIEW_CHECK(std::isfinite(t) && t > 0.0, "retry_outlier_thresholds must be positive");
   STRATVIEW_CHECK(min_track_length >= 2, "min_track_length must be ≥ 2");
+  STRATVIEW_CHECK(ladder_min_track_views >= 2, "ladder_min_track_views must be ≥ 2");
   STRATVIEW_CHECK(metric_after_views == -1 || metric_after_views == 0 || metric_after_views >= 3,
                   "metric_after_views must be −1 (automatic), 0 (off) or ≥ 3");
   projective.Check();
@@ -246,6 +250,65 @@ const Camera& DbCamera(const Database& db, std::uint32_t image_id) {
     if (c.camera_id == cid) return c;
   STRATVIEW_CHECK(false, "image " << image_id << " has no camera row (camera " << cid << ")");
   return db.cameras.front();
+}
+
+// The tracks the ladder fits (ReconstructOptions::ladder_min_track_views): per point, whether it
+// is seen in at least min_views views — when those tracks hold ≥ 30 % of the observations and
+// ≥ 30 of every view's; otherwise every track (empty result: all).
+std::vector<char> LadderTracks(const std::vector<Observation>& obs, size_t num_points,
+                               size_t num_views, int min_views) {
+  if (min_views <= 2) return {};
+  std::vector<int> len(num_points, 0), per_view(num_views, 0);
+  for (const Observation& o : obs) ++len[static_cast<size_t>(o.point)];
+  std::vector<char> keep(num_points, 0);
+  size_t kept = 0;
+  for (size_t p = 0; p < num_points; ++p) keep[p] = len[p] >= min_views;
+  for (const Observation& o : obs)
+    if (keep[static_cast<size_t>(o.point)]) ++kept, ++per_view[static_cast<size_t>(o.camera)];
+  const bool enough =
+      10 * kept >= 3 * obs.size() && *std::min_element(per_view.begin(), per_view.end()) >= 30;
+  return enough ? keep : std::vector<char>{};
+}
+
+// A track the ladder did not fit, placed by the metric cameras: each observation undistorted,
+// the point triangulated by least squares, then kept only if it lies in front of every camera and
+// every distorted reprojection is within gate pixels (a two-view track has one redundant
+// coordinate: an observation beyond the gate leaves the point undetermined). W = 0: dropped.
+Eigen::Vector4d PlaceTrack(const SelfCalibrationResult& r, const std::vector<Observation>& obs,
+                           const std::vector<size_t>& ks, double gate) {
+  Matrix34dList Rt;
+  Vector3dList xs;
+  std::vector<CameraDecomposition> ds;
+  for (size_t k : ks) {
+    const Observation& o = obs[k];
+    const CameraDecomposition d = DecomposeCamera(r.cameras[static_cast<size_t>(o.camera)]);
+    const Eigen::Vector3d n = d.A.inverse() * o.x.homogeneous();
+    const std::optional<Eigen::Vector2d> u =
+        UndistortNormalized(DistortionOf(r, static_cast<size_t>(o.camera)), n.hnormalized());
+    if (!u) return Eigen::Vector4d::Zero();
+    Matrix3x4d P;
+    P << d.R, d.T;
+    Rt.push_back(P);
+    xs.push_back(u->homogeneous());
+    ds.push_back(d);
+  }
+  Eigen::Vector4d X;
+  try {
+    X = TriangulatePointRefined(Rt, xs);
+  } catch (const std::invalid_argument&) {
+    return Eigen::Vector4d::Zero();
+  }
+  if (!(std::abs(X(3)) > 1e-12 * X.norm())) return Eigen::Vector4d::Zero();
+  const Eigen::Vector3d Xe = X.hnormalized();
+  for (size_t j = 0; j < ks.size(); ++j) {
+    const Eigen::Vector3d Xc = ds[j].R * Xe + ds[j].T;
+    const Observation& o = obs[ks[j]];
+    if (!(Xc(2) > 0.0) ||
+        !((ProjectWithDistortion(ds[j].A, DistortionOf(r, static_cast<size_t>(o.camera)), Xc) - o.x)
+              .norm() <= gate))
+      return Eigen::Vector4d::Zero();
+  }
+  return Xe.homogeneous();
 }
 
 }  // namespace
@@ -345,7 +408,9 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   std::vector<std::uint32_t> reg_ids;
   std::vector<Observation> used_obs;
   std::vector<std::pair<int, int>> used_kp;
-  std::string earlier;  // the attempts that found no model
+  std::vector<char> in_ladder;  // per point of X: fitted by the ladder (empty: all)
+  std::vector<int> lpoint;      // per point of X: its index among the ladder's points, or −1
+  std::string earlier;          // the attempts that found no model
   // Shared by every attempt: the image centres (principal-point priors, per view), the ladder's
   // options with the square-pixel choice, and the metric hooks' options (state: one per attempt).
   const int num_views = static_cast<int>(res.image_ids.size());
@@ -424,14 +489,26 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
       if (!earlier.empty()) res.status += " (also tried:" + earlier + ")";
       return res;
     }
+    // The ladder fits the tracks seen in ≥ ladder_min_track_views views (LadderTracks); the
+    // others are placed by its metric cameras after the loop (PlaceTrack).
+    in_ladder = LadderTracks(used_obs, X.size(), Ps.size(), options.ladder_min_track_views);
+    Vector4dList lX;
+    std::vector<Observation> lobs;
+    lpoint.assign(X.size(), -1);
+    for (size_t p = 0; p < X.size(); ++p)
+      if (in_ladder.empty() || in_ladder[p])
+        lpoint[p] = static_cast<int>(lX.size()), lX.push_back(X[p]);
+    for (const Observation& o : used_obs)
+      if (lpoint[static_cast<size_t>(o.point)] >= 0)
+        lobs.push_back({o.camera, lpoint[static_cast<size_t>(o.point)], o.x});
     res.ladder_cameras = Ps;
-    res.ladder_points = X;
-    res.ladder_observations = used_obs;
+    res.ladder_points = lX;
+    res.ladder_observations = lobs;
     ReportProgress(options.progress, "self-calibration", static_cast<int>(Ps.size()),
                    static_cast<int>(res.image_ids.size()));
     lo.Check();  // a bad option is the caller's error, thrown
     try {
-      res.ladder = SelfCalibrate(Ps, X, used_obs, lo);
+      res.ladder = SelfCalibrate(Ps, lX, lobs, lo);
     } catch (const std::invalid_argument& e) {
       // The options are checked: what the ladder refuses is the projective reconstruction this
       // stage built (e.g. two views whose centres coincide — entry-P10, a nearly planar scene,
@@ -473,6 +550,60 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   res.status = res.ladder.StatusName();
   ReportProgress(options.progress, "metric model", 0, 0);
   if (!res.ladder.HasMetricModel()) return res;
+  if (!in_ladder.empty()) {
+    // Every track in the model: the ladder's, then the others placed by its metric cameras and
+    // kept within the metric stage's outlier gate (SelfCalibrationOptions::
+    // metric_outlier_threshold's rule; plain least squares: the projective gate).
+    const double mt = options.ladder.metric_outlier_threshold;
+    const double gate = mt > 0.0   ? mt
+                        : mt < 0.0 ? res.outlier_threshold
+                                   : std::max(1.0, 5.0 * res.ladder.projective_rms);
+    Vector4dList points(X.size(), Eigen::Vector4d::Zero());
+    std::vector<bool> inlier(used_obs.size(), false);
+    std::vector<std::vector<size_t>> of_point(X.size());
+    size_t li = 0;  // the ladder's observations are used_obs' of its points, in order
+    for (size_t k = 0; k < used_obs.size(); ++k) {
+      const size_t p = static_cast<size_t>(used_obs[k].point);
+      if (lpoint[p] < 0) {
+        of_point[p].push_back(k);
+        continue;
+      }
+      inlier[k] = res.ladder.inlier.empty() || res.ladder.inlier[li];
+      ++li;
+      points[p] = res.ladder.points[static_cast<size_t>(lpoint[p])];
+    }
+    int placed = 0, dropped = 0, placed_obs = 0;
+    for (size_t p = 0; p < X.size(); ++p) {
+      if (lpoint[p] >= 0 || of_point[p].empty()) continue;
+      points[p] = PlaceTrack(res.ladder, used_obs, of_point[p], gate);
+      if (points[p](3) == 0.0) {
+        ++dropped;
+        continue;
+      }
+      ++placed, placed_obs += static_cast<int>(of_point[p].size());
+      for (size_t k : of_point[p]) inlier[k] = true;
+    }
+    res.ladder.points = std::move(points);
+    res.ladder.inlier = std::move(inlier);
+    res.ladder_points = X;
+    res.ladder_observations = used_obs;
+    StageReport st{"tracks after the ladder",
+                   "the tracks in fewer than " + Num(options.ladder_min_track_views) +
+                       " views: triangulated with the metric cameras (least squares on the "
+                       "undistorted observations), kept within the outlier gate",
+                   "ok",
+                   "the camera model, plane at infinity and metric adjustment use only the "
+                   "tracks in more views: a two-view track has one redundant coordinate, and "
+                   "mismatches along the epipolar lines (repeated structure) bend the intrinsics",
+                   {{"tracks fitted by the ladder",
+                     static_cast<double>(std::count_if(lpoint.begin(), lpoint.end(),
+                                                       [](int q) { return q >= 0; }))},
+                    {"tracks placed", static_cast<double>(placed)},
+                    {"observations placed", static_cast<double>(placed_obs)},
+                    {"tracks dropped", static_cast<double>(dropped)},
+                    {"gate (px)", gate}}};
+    res.ladder.stages.push_back(st);
+  }
   // The metric model: one image per registered view, one point per triangulated track.
   std::set<std::uint32_t> written;
   Model& m = res.model;

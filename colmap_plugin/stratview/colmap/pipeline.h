@@ -66,6 +66,15 @@ struct ReconstructOptions {
   // distortion estimated in the metric bundle adjustment). COLMAP's default.
   CameraModel camera_model = CameraModel::kSimpleRadial;
   int min_track_length = 2;
+  // The ladder (plane at infinity, camera model, metric adjustment) fits the tracks seen in at
+  // least this many views when they hold ≥ 30 % of the observations and ≥ 30 of every view's;
+  // the others are then triangulated with its metric cameras and kept within its outlier gate
+  // (the stage report's "tracks after the ladder"). A two-view track has one redundant
+  // coordinate, and mismatches along the epipolar lines — the repeated windows of a façade —
+  // bend the intrinsics: on three 8-photo stretches of castle-P30 the fit of all tracks put the
+  // principal point 15–21 px from the truth, that of the tracks in ≥ 3 views within 1 px
+  // (2026-12-25). 2: every track.
+  int ladder_min_track_views = 3;
   SelfCalibrationOptions ladder;  // intrinsics/principal_points are set from the above
   // The projective stage (incremental registration, local and global adjustments, RANSAC);
   // its outlier_threshold and progress are set from the fields above.
@@ -97,7 +106,9 @@ struct ReconstructResult {
   ProjectiveReconstruction projective;
   std::vector<std::uint32_t> image_ids;  // per view index
   // The ladder's input: the registered views' projective cameras, the triangulated tracks and
-  // their inlier observations (indices into these two lists; pixels).
+  // their inlier observations (indices into these two lists; pixels). With a metric model, every
+  // track (those ReconstructOptions::ladder_min_track_views left to after the ladder too), so
+  // that ladder.points and ladder.inlier index them.
   Matrix34dList ladder_cameras;
   Vector4dList ladder_points;
   std::vector<Observation> ladder_observations;
