@@ -499,6 +499,7 @@ int Reconstruct(const Flags& f) {
   o.calibrated_fallback = std::stoi(Get(f, "calibrated_fallback", "1")) != 0;
   o.ladder_min_track_views = std::stoi(Get(f, "ladder_min_track_views", "3"));
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
+  o.Check();  // a bad flag is reported before the database is read
   const std::string type = Get(f, "output_type", "BIN");
   // Stage lines; the projective stage reports views registered / total, at most ~20 lines.
   o.progress = [last = -1](const std::string& stage, int done, int total) mutable {

@@ -96,6 +96,11 @@ def test_the_ladder_fits_the_multi_view_tracks_and_places_the_two_view_ones_afte
     seen in three or more views; the two-view tracks are then triangulated with its metric cameras
     and kept within its outlier gate — every track is in the model, the stage report counts them.
     2: every track in the ladder (the former behaviour); 1 is refused."""
+    import pathlib
+    import shutil
+    import subprocess
+    import sys
+
     folder, truth, db = scenes["general"]
     assert svc.ReconstructOptions().ladder_min_track_views == 3
     r = svc.reconstruct(db)
@@ -120,6 +125,12 @@ def test_the_ladder_fits_the_multi_view_tracks_and_places_the_two_view_ones_afte
     assert focal.max() <= 0.01 and rot.max() <= 0.2
     with pytest.raises(ValueError, match="ladder_min_track_views"):
         svc.reconstruct(db, ladder_min_track_views=1)
+    # The command line checks its flags before it reads the database.
+    exe = shutil.which("stratview") or str(pathlib.Path(sys.prefix) / "bin" / "stratview")
+    out = subprocess.run([exe, "reconstruct", "--database_path", str(db.parent / "absent.db"), "--output_path",
+                          str(db.parent / "never"), "--ladder_min_track_views", "1"], capture_output=True, text=True)
+    assert out.returncode == 1 and "ladder_min_track_views must be" in out.stderr, out.stderr
+    assert "reading" not in out.stderr and not (db.parent / "never").exists()
 
 
 def test_zooming_camera_with_per_image_intrinsics(scenes):
