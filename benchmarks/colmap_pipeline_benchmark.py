@@ -35,11 +35,7 @@ SHARED = pathlib.Path(os.environ.get("STRATVIEW_SHARED_DATA",
 
 
 def features(db, images, per_image=False, model="SIMPLE_PINHOLE"):
-    ro = pycolmap.ImageReaderOptions()
-    ro.camera_model = model
-    mode = pycolmap.CameraMode.PER_IMAGE if per_image else pycolmap.CameraMode.SINGLE
-    pycolmap.extract_features(str(db), str(images), camera_mode=mode, reader_options=ro, device=pycolmap.Device.cpu)
-    pycolmap.match_exhaustive(str(db), device=pycolmap.Device.cpu)
+    svc.build_database(db, images, camera_model=model, single_camera=not per_image)
 
 
 def mapper(db, images, out):

@@ -616,9 +616,7 @@ def sacre_coeur_table(g):
             for n in subset:
                 shutil.copy(root / n, d / "images" / n)
             db = d / "database.db"
-            pycolmap.extract_features(str(db), str(d / "images"), camera_mode=pycolmap.CameraMode.PER_IMAGE,
-                                      device=pycolmap.Device.cpu)
-            pycolmap.match_exhaustive(str(db), device=pycolmap.Device.cpu)
+            svc.build_database(db, d / "images", single_camera=False)
             (d / "sparse").mkdir()
             recs = pycolmap.incremental_mapping(str(db), str(d / "images"), str(d / "sparse"))
             if not recs:  # COLMAP's registrations vary between runs; none is a result too

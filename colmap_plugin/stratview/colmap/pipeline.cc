@@ -274,14 +274,15 @@ std::vector<char> LadderTracks(const std::vector<Observation>& obs, size_t num_p
 // the point triangulated by least squares, then kept only if it lies in front of every camera and
 // every distorted reprojection is within gate pixels (a two-view track has one redundant
 // coordinate: an observation beyond the gate leaves the point undetermined). W = 0: dropped.
-Eigen::Vector4d PlaceTrack(const SelfCalibrationResult& r, const std::vector<Observation>& obs,
-                           const std::vector<size_t>& ks, double gate) {
+Eigen::Vector4d PlaceTrack(const SelfCalibrationResult& r,
+                           const std::vector<CameraDecomposition>& dec,
+                           const std::vector<Observation>& obs, const std::vector<size_t>& ks,
+                           double gate) {
   Matrix34dList Rt;
   Vector3dList xs;
-  std::vector<CameraDecomposition> ds;
   for (size_t k : ks) {
     const Observation& o = obs[k];
-    const CameraDecomposition d = DecomposeCamera(r.cameras[static_cast<size_t>(o.camera)]);
+    const CameraDecomposition& d = dec[static_cast<size_t>(o.camera)];
     const Eigen::Vector3d n = d.A.inverse() * o.x.homogeneous();
     const std::optional<Eigen::Vector2d> u =
         UndistortNormalized(DistortionOf(r, static_cast<size_t>(o.camera)), n.hnormalized());
@@ -290,7 +291,6 @@ Eigen::Vector4d PlaceTrack(const SelfCalibrationResult& r, const std::vector<Obs
     P << d.R, d.T;
     Rt.push_back(P);
     xs.push_back(u->homogeneous());
-    ds.push_back(d);
   }
   Eigen::Vector4d X;
   try {
@@ -300,11 +300,12 @@ Eigen::Vector4d PlaceTrack(const SelfCalibrationResult& r, const std::vector<Obs
   }
   if (!(std::abs(X(3)) > 1e-12 * X.norm())) return Eigen::Vector4d::Zero();
   const Eigen::Vector3d Xe = X.hnormalized();
-  for (size_t j = 0; j < ks.size(); ++j) {
-    const Eigen::Vector3d Xc = ds[j].R * Xe + ds[j].T;
-    const Observation& o = obs[ks[j]];
+  for (size_t k : ks) {
+    const Observation& o = obs[k];
+    const CameraDecomposition& d = dec[static_cast<size_t>(o.camera)];
+    const Eigen::Vector3d Xc = d.R * Xe + d.T;
     if (!(Xc(2) > 0.0) ||
-        !((ProjectWithDistortion(ds[j].A, DistortionOf(r, static_cast<size_t>(o.camera)), Xc) - o.x)
+        !((ProjectWithDistortion(d.A, DistortionOf(r, static_cast<size_t>(o.camera)), Xc) - o.x)
               .norm() <= gate))
       return Eigen::Vector4d::Zero();
   }
@@ -408,9 +409,9 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   std::vector<std::uint32_t> reg_ids;
   std::vector<Observation> used_obs;
   std::vector<std::pair<int, int>> used_kp;
-  std::vector<char> in_ladder;  // per point of X: fitted by the ladder (empty: all)
-  std::vector<int> lpoint;      // per point of X: its index among the ladder's points, or −1
-  std::string earlier;          // the attempts that found no model
+  bool ladder_subset = false;  // the ladder fitted a subset of the tracks (LadderTracks)
+  std::vector<int> lpoint;     // per point of X: its index among the ladder's points, or −1
+  std::string earlier;         // the attempts that found no model
   // Shared by every attempt: the image centres (principal-point priors, per view), the ladder's
   // options with the square-pixel choice, and the metric hooks' options (state: one per attempt).
   const int num_views = static_cast<int>(res.image_ids.size());
@@ -491,12 +492,14 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     }
     // The ladder fits the tracks seen in ≥ ladder_min_track_views views (LadderTracks); the
     // others are placed by its metric cameras after the loop (PlaceTrack).
-    in_ladder = LadderTracks(used_obs, X.size(), Ps.size(), options.ladder_min_track_views);
+    const std::vector<char> in_ladder =
+        LadderTracks(used_obs, X.size(), Ps.size(), options.ladder_min_track_views);
+    ladder_subset = !in_ladder.empty();
     Vector4dList lX;
     std::vector<Observation> lobs;
     lpoint.assign(X.size(), -1);
     for (size_t p = 0; p < X.size(); ++p)
-      if (in_ladder.empty() || in_ladder[p])
+      if (!ladder_subset || in_ladder[p])
         lpoint[p] = static_cast<int>(lX.size()), lX.push_back(X[p]);
     for (const Observation& o : used_obs)
       if (lpoint[static_cast<size_t>(o.point)] >= 0)
@@ -550,14 +553,13 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
   res.status = res.ladder.StatusName();
   ReportProgress(options.progress, "metric model", 0, 0);
   if (!res.ladder.HasMetricModel()) return res;
-  if (!in_ladder.empty()) {
+  std::vector<CameraDecomposition> dec;  // per view: the metric camera A [R | T]
+  for (const Matrix3x4d& P : res.ladder.cameras) dec.push_back(DecomposeCamera(P));
+  if (ladder_subset) {
     // Every track in the model: the ladder's, then the others placed by its metric cameras and
-    // kept within the metric stage's outlier gate (SelfCalibrationOptions::
-    // metric_outlier_threshold's rule; plain least squares: the projective gate).
-    const double mt = options.ladder.metric_outlier_threshold;
-    const double gate = mt > 0.0   ? mt
-                        : mt < 0.0 ? res.outlier_threshold
-                                   : std::max(1.0, 5.0 * res.ladder.projective_rms);
+    // kept within the metric stage's outlier gate (plain least squares: the projective gate).
+    double gate = options.ladder.MetricOutlierGate(res.ladder.projective_rms);
+    if (gate == 0.0) gate = res.outlier_threshold;
     Vector4dList points(X.size(), Eigen::Vector4d::Zero());
     std::vector<bool> inlier(used_obs.size(), false);
     std::vector<std::vector<size_t>> of_point(X.size());
@@ -575,7 +577,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     int placed = 0, dropped = 0, placed_obs = 0;
     for (size_t p = 0; p < X.size(); ++p) {
       if (lpoint[p] >= 0 || of_point[p].empty()) continue;
-      points[p] = PlaceTrack(res.ladder, used_obs, of_point[p], gate);
+      points[p] = PlaceTrack(res.ladder, dec, used_obs, of_point[p], gate);
       if (points[p](3) == 0.0) {
         ++dropped;
         continue;
@@ -616,7 +618,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
     const std::uint32_t id = reg_ids[v];
     const int vi = view.at(id);
     const Camera& dcam = DbCamera(db, id);
-    const CameraDecomposition d = DecomposeCamera(res.ladder.cameras[v]);
+    const CameraDecomposition& d = dec[v];
     const std::uint32_t cid = CameraIdOf(res.ladder, v);
     if (!written.count(cid) && written.insert(cid).second)
       m.cameras.push_back(MetricCamera(cid, res.ladder.camera_model, d.A,
@@ -644,7 +646,7 @@ ReconstructResult ReconstructFromDatabase(const Database& db, const ReconstructO
         {reg_ids[o.camera], static_cast<std::uint32_t>(used_kp[k].second)});
     const Eigen::Vector4d& Xm = res.ladder.points[o.point];
     if (Xm(3) == 0.0) continue;
-    const CameraDecomposition dc = DecomposeCamera(res.ladder.cameras[o.camera]);
+    const CameraDecomposition& dc = dec[static_cast<size_t>(o.camera)];
     const Eigen::Vector3d Xc = dc.R * Xm.hnormalized() + dc.T;
     err2[o.point] +=
         (ProjectWithDistortion(dc.A, DistortionOf(res.ladder, o.camera), Xc) - o.x).squaredNorm();

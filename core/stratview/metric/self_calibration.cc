@@ -527,9 +527,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     std::vector<int> source_s;  // obs_s → observations
     Subproblem(subset, X, observations, &Xs, &obs_s, &source_s);
     double projective_rms_s = subsampled ? ReprojectionRms(Ps, Xs, obs_s) : res.projective_rms;
-    const double tau = options.metric_outlier_threshold != 0.0
-                           ? std::max(options.metric_outlier_threshold, 0.0)
-                           : std::max(5.0 * projective_rms_s, 1.0);
+    const double tau = options.MetricOutlierGate(projective_rms_s);
     StageReport s{"metric refinement",
                   "metric bundle adjustment (Ceres), " +
                       std::string(model == "constant" ? "shared" : "per-view") + " intrinsics, " +

@@ -154,6 +154,10 @@ struct SelfCalibrationOptions {
   // 10⁵ points (benchmarks/upgrade_scale.py): see benchmarks/results/defaults.md.
   int calibration_points_per_view = -1;
   void Check() const;
+  // The metric fits' outlier threshold (pixels) for a projective RMS, by the rule of
+  // metric_outlier_threshold: itself when positive, 5 × the RMS (at least 1 px) when 0, 0 (plain
+  // least squares, no threshold) when negative.
+  double MetricOutlierGate(double projective_rms) const;
 };
 
 struct StageReport {

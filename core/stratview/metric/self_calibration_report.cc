@@ -1,4 +1,5 @@
 // SelfCalibrationOptions::Check, the status names and the stage report (metric/self_calibration.h).
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -44,6 +45,11 @@ void SelfCalibrationOptions::Check() const {
   STRATVIEW_CHECK(calibration_points_per_view >= -1,
                   "calibration_points_per_view must be ≥ 0, or −1 (automatic)");
   CheckPositive(trust_region_radius, "trust_region_radius");
+}
+
+double SelfCalibrationOptions::MetricOutlierGate(double projective_rms) const {
+  return metric_outlier_threshold != 0.0 ? std::max(metric_outlier_threshold, 0.0)
+                                         : std::max(5.0 * projective_rms, 1.0);
 }
 
 const char* SelfCalibrationStatusName(SelfCalibrationStatus status) {
