@@ -66,6 +66,7 @@ void sv_reconstruct_options_init(sv_reconstruct_options* o) {
   o->metric_after_views = d.metric_after_views;
   o->calibrated_fallback = d.calibrated_fallback ? 1 : 0;
   o->ladder_min_track_views = d.ladder_min_track_views;
+  o->distortion_rung = d.ladder.distortion_rung ? 1 : 0;
 }
 
 int sv_colmap_reconstruct(sv_context* ctx, const char* database_path, const char* output_path,
@@ -85,6 +86,7 @@ int sv_colmap_reconstruct(sv_context* ctx, const char* database_path, const char
     ro.metric_after_views = o.metric_after_views;
     ro.calibrated_fallback = o.calibrated_fallback != 0;
     ro.ladder_min_track_views = o.ladder_min_track_views;
+    ro.ladder.distortion_rung = o.distortion_rung != 0;
     ro.Check();  // std::invalid_argument → SV_ERROR_INVALID_ARGUMENT, before any I/O
     if (!std::ifstream(database_path, std::ios::binary))
       return Fail(ctx, kName, SV_ERROR_IO,

@@ -28,6 +28,9 @@ typedef struct sv_reconstruct_options {
   int ladder_min_track_views; /* the self-calibration ladder fits the tracks seen in at least this
                                  many views when they are plentiful, the others are placed by its
                                  metric cameras after (default 3; 2: every track) */
+  int distortion_rung; /* 1 (default): the camera model the ladder chose is also fitted without
+                          its lens distortion, BIC keeps the distortion only when the data pay
+                          for it; 0: keep the camera model's distortion terms */
 } sv_reconstruct_options;
 
 SV_API void sv_reconstruct_options_init(sv_reconstruct_options *options);

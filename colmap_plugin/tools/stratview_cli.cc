@@ -139,7 +139,10 @@ const char* kUpgradeHelp =
     "  --camera_model SIMPLE_PINHOLE|PINHOLE|SIMPLE_RADIAL|RADIAL|OPENCV  (default SIMPLE_RADIAL;\n"
     "                                     lens distortion is estimated in the metric BA)\n"
     "  --output_type BIN|TXT              (default BIN)\n"
-    "  --seed N                           seed of the random H (default 0)\n";
+    "  --seed N                           seed of the random H (default 0)\n"
+    "  --distortion_rung 0|1              the chosen camera model also without lens distortion,\n"
+    "                                     BIC keeps the distortion only when the data pay for it\n"
+    "                                     (default 1)\n";
 const char* kReconstructHelp =
     "stratview reconstruct --database_path DB --output_path DIR [options]\n"
     "  Uncalibrated SfM from a COLMAP database alone (opened read-only): tracks from the verified\n"
@@ -165,6 +168,9 @@ const char* kReconstructHelp =
     "  --ladder_min_track_views N         self-calibration fits the tracks seen in ≥ N views\n"
     "                                     when they are plentiful; the others are placed by\n"
     "                                     its metric cameras after (default 3; 2: all tracks)\n"
+    "  --distortion_rung 0|1              the chosen camera model also without lens distortion,\n"
+    "                                     BIC keeps the distortion only when the data pay for it\n"
+    "                                     (default 1)\n"
     "  --quiet                            no progress lines (stage, views registered, elapsed) on "
     "stderr\n";
 const char* kAnalyzeHelp =
@@ -450,6 +456,7 @@ int Upgrade(const Flags& f) {
   o.intrinsics = assume;
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   o.seed = std::stoull(Get(f, "seed", "0"));
+  o.ladder.distortion_rung = std::stoi(Get(f, "distortion_rung", "1")) != 0;
   const UpgradeResult u = UpgradeModel(m, o);
   const SelfCalibrationResult& r = u.ladder;
   PrintSummary(r);
@@ -498,6 +505,7 @@ int Reconstruct(const Flags& f) {
   o.metric_after_views = std::stoi(Get(f, "metric_after_views", "-1"));
   o.calibrated_fallback = std::stoi(Get(f, "calibrated_fallback", "1")) != 0;
   o.ladder_min_track_views = std::stoi(Get(f, "ladder_min_track_views", "3"));
+  o.ladder.distortion_rung = std::stoi(Get(f, "distortion_rung", "1")) != 0;
   o.camera_model = CameraModelFromName(Get(f, "camera_model", "SIMPLE_RADIAL"));
   o.Check();  // a bad flag is reported before the database is read
   const std::string type = Get(f, "output_type", "BIN");
@@ -635,15 +643,15 @@ int main(int argc, char** argv) {
   if (RunsInPython(argc, argv)) return RunPython(argc, argv);
   try {
     if (cmd == "upgrade")
-      return Upgrade(
-          Parse(argc, argv, 2,
-                {"input_path", "output_path", "assume", "output_type", "seed", "camera_model"}));
+      return Upgrade(Parse(argc, argv, 2,
+                           {"input_path", "output_path", "assume", "output_type", "seed",
+                            "camera_model", "distortion_rung"}));
     if (cmd == "reconstruct")
       return Reconstruct(
           Parse(argc, argv, 2,
                 {"database_path", "output_path", "assume", "output_type", "min_inliers",
                  "max_reprojection_error", "camera_model", "metric_after_views",
-                 "calibrated_fallback", "ladder_min_track_views"}));
+                 "calibrated_fallback", "ladder_min_track_views", "distortion_rung"}));
     if (cmd == "analyze")
       return Analyze(Parse(argc, argv, 2, {"input_path", "database_path", "assume"}));
     if (cmd == "index") return Index(argc, argv);

@@ -310,6 +310,7 @@ void sv_upgrade_options_init(sv_upgrade_options* o) {
   o->predict_rungs = d.predict_rungs ? 1 : 0;
   o->trust_region_radius = d.trust_region_radius;
   o->calibration_points_per_view = d.calibration_points_per_view;
+  o->distortion_rung = d.distortion_rung ? 1 : 0;
 }
 
 int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t n_points,
@@ -344,6 +345,7 @@ int sv_upgrade(sv_context* ctx, size_t n_cameras, const double* cameras, size_t 
     so.predict_rungs = o.predict_rungs != 0;
     so.trust_region_radius = o.trust_region_radius;
     so.calibration_points_per_view = o.calibration_points_per_view;
+    so.distortion_rung = o.distortion_rung != 0;
     stratview::Matrix34dList Ps;
     for (size_t i = 0; i < n_cameras; ++i) Ps.push_back(CameraFromRowMajor(cameras + 12 * i));
     stratview::Vector4dList X;

@@ -145,6 +145,10 @@ typedef struct sv_upgrade_options {
    * longest, spread over each view), the final adjustment on every track (-1: automatic — 200
    * from 500 views on, else every track; 0: every track). Added last, like the fields above. */
   int calibration_points_per_view;
+  /* Camera models with distortion: the model the ladder chose is also fitted without its
+   * distortion terms, and BIC keeps the distortion only when the data pay for it (1; 0: keep the
+   * camera model's terms). Added last, like the fields above. */
+  int distortion_rung;
 } sv_upgrade_options;
 
 SV_API void sv_upgrade_options_init(sv_upgrade_options *options);

@@ -291,6 +291,7 @@ void BindSelfCalibration(py::module_& m) {
       .def_readwrite("focal_sweep_candidates", &SelfCalibrationOptions::focal_sweep_candidates)
       .def_readwrite("model_ladder", &SelfCalibrationOptions::model_ladder)
       .def_readwrite("predict_rungs", &SelfCalibrationOptions::predict_rungs)
+      .def_readwrite("distortion_rung", &SelfCalibrationOptions::distortion_rung)
       .def_readwrite("trust_region_radius", &SelfCalibrationOptions::trust_region_radius)
       .def_readwrite("focal_prior", &SelfCalibrationOptions::focal_prior)
       .def_readwrite("focal_prior_sigma", &SelfCalibrationOptions::focal_prior_sigma)

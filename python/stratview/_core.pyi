@@ -1445,6 +1445,7 @@ class SelfCalibrationOptions:
     calibration: CalibrationOptions
     camera_model: CameraModel
     detect_intrinsics_changes: bool
+    distortion_rung: bool
     focal_sweep: bool
     intrinsics: str
     metric_refine: bool

@@ -197,6 +197,18 @@ static int upgrade_focal(sv_context *ctx, const double *cameras, const double *p
   return rc;
 }
 
+/* Whether the report of the upgrade under options o contains text. */
+static int upgrade_report_has(sv_context *ctx, const double *cameras, const double *points,
+                              const double *obs, const sv_upgrade_options *o, const char *text) {
+  sv_upgrade_result *res = NULL;
+  int found = 0;
+  if (sv_upgrade(ctx, kViews, cameras, kPoints, points, (size_t)kViews * kPoints, obs, o, &res) ==
+      SV_OK)
+    found = strstr(sv_upgrade_result_report(res), text) != NULL;
+  sv_upgrade_result_destroy(res);
+  return found;
+}
+
 static void test_quasi_affine(void) {
   sv_context *ctx = sv_context_create();
   static double cameras[12 * kViews], points[3 * kPoints], obs[4 * kViews * kPoints];
@@ -339,6 +351,19 @@ static void test_upgrade(void) {
     o.struct_size = offsetof(sv_upgrade_options, calibration_points_per_view); /* the default */
     CHECK(upgrade_focal(ctx, cameras, points, noisy, &o, &f_fast) == SV_OK);
     CHECK(f_fast == f_full);
+    /* The lens-distortion rung: SIMPLE_RADIAL on these pinhole images — BIC drops the k1 the
+     * noise alone would pay for (the report's "chosen: <rung>, no lens distortion; …"); off,
+     * no such rung. */
+    sv_upgrade_options_init(&o);
+    CHECK(o.distortion_rung == 1);
+    o.camera_model = SV_CAMERA_SIMPLE_RADIAL;
+    CHECK(upgrade_report_has(ctx, cameras, points, noisy, &o, ", no lens distortion;"));
+    o.struct_size = offsetof(sv_upgrade_options, distortion_rung); /* keeps the default */
+    CHECK(upgrade_report_has(ctx, cameras, points, noisy, &o, ", no lens distortion;"));
+    o.struct_size = sizeof o;
+    o.distortion_rung = 0;
+    CHECK(upgrade_report_has(ctx, cameras, points, noisy, &o, "chosen: "));
+    CHECK(!upgrade_report_has(ctx, cameras, points, noisy, &o, "no lens distortion"));
   }
   CHECK(sv_upgrade_result_focal_uncertainty(NULL) == -1.0);
   {
@@ -413,6 +438,7 @@ static void test_colmap_bad_input(const char *tmpdir) {
   CHECK(strstr(sv_context_last_error(ctx), "metric_after_views") != NULL);
   sv_reconstruct_options_init(&o);
   CHECK(o.ladder_min_track_views == 3);
+  CHECK(o.distortion_rung == 1);
   o.ladder_min_track_views = 1; /* >= 2 (2: every track in the ladder) */
   CHECK(sv_colmap_reconstruct(ctx, path, tmpdir, &o) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(strstr(sv_context_last_error(ctx), "ladder_min_track_views") != NULL);

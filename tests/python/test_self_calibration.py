@@ -701,6 +701,37 @@ def test_upgrade_estimates_radial_distortion_with_a_radial_camera_model():
         sv.upgrade(Q, points=Xq, observations=obs, camera_model=3)
 
 
+def test_the_distortion_rung_keeps_a_radial_term_only_when_the_data_pay_for_it():
+    """SIMPLE_RADIAL on noisy images (σ 0.3 px): with k1 = −0.05 in the images the ladder keeps
+    the radial term; with none it drops the k1 the noise alone would pay for (BIC), says so in
+    `fixed`, and its distortion is zero; distortion_rung=False keeps the term."""
+    rng = np.random.default_rng(83)
+    for k1 in (-0.05, 0.0):
+        A, Q, Xq, (ci, pi, xy) = radially_distorted_scene(83, k1=k1)
+        obs = (ci, pi, xy + rng.normal(0.0, 0.3, xy.shape))
+        res = sv.upgrade(Q, points=Xq, observations=obs, camera_model="SIMPLE_RADIAL")
+        assert res.status == "ok", res.report()
+        ladder = next(s for s in res.stages if s.name == "camera model")
+        assert "general, no lens distortion: rms" in ladder.detail  # the rung was fitted
+        if k1 != 0.0:
+            assert res.model_chosen == "general", ladder.detail
+            assert abs(res.distortion[0][0] - k1) < 0.005
+            assert not any("lens distortion 0" in f for f in res.fixed)
+        else:
+            assert res.model_chosen == "general, no lens distortion", ladder.detail
+            assert np.all(np.asarray(res.distortion) == 0.0)
+            assert any("lens distortion 0" in f and "BIC" in f for f in res.fixed), res.fixed
+            assert res.camera_model == sv.CameraModel.SIMPLE_RADIAL
+            assert abs(res.A[0][0, 0] - A[0, 0]) < 0.01 * A[0, 0]
+            kept = sv.upgrade(Q, points=Xq, observations=obs, camera_model="SIMPLE_RADIAL",
+                              distortion_rung=False)
+            assert kept.model_chosen == "general" and kept.distortion[0][0] != 0.0
+            assert "no lens distortion" not in kept.report()
+    # A pinhole camera model has no distortion to drop: no such rung.
+    pin = sv.upgrade(Q, points=Xq, observations=obs, camera_model="PINHOLE")
+    assert "no lens distortion" not in next(s for s in pin.stages if s.name == "camera model").detail
+
+
 def test_focal_sweep_and_calibrated_plane():
     r = sv.Random(82)
     A = zero_skew_intrinsics(r)

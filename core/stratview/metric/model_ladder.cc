@@ -581,8 +581,37 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
     if (!best.valid) break;
     rungs.push_back(std::move(best));
   }
+  // The rule of the choice: accepted by the gate, then the lowest BIC (the soft focal prior frees
+  // nothing — f stays free, tied to a guess —, so BIC could prefer it over the rung it starts
+  // from only by the solver's last digits: it is chosen only when no rung without it was
+  // accepted).
+  auto choose = [&] {
+    int pick = -1;
+    for (size_t k = 0; k < rungs.size(); ++k) {
+      const bool fallback = rungs[k].options.focal_prior > 0.0;
+      if (rungs[k].ba.final_rms <= limit &&
+          (pick < 0 || (!fallback && bic(rungs[k]) < bic(rungs[pick]))))
+        pick = static_cast<int>(k);
+    }
+    return pick;
+  };
+  // The lens-distortion rung (SelfCalibrationOptions::distortion_rung): the chosen model without
+  // its distortion terms, from its fit; BIC keeps the distortion only when the data pay for it.
+  if (options.distortion_rung) {
+    const int provisional = choose();
+    if (provisional >= 0) {
+      const MetricFit& from = rungs[static_cast<size_t>(provisional)];
+      if (from.options.radial_coefficients > 0 || from.options.tangential) {
+        MetricBundleOptions nd = from.options;
+        nd.radial_coefficients = 0;
+        nd.tangential = false;
+        MetricFit f = Refit(from, nd, from.rung + ", no lens distortion", {});
+        if (f.valid) rungs.push_back(std::move(f));
+      }
+    }
+  }
   std::ostringstream os;
-  int pick = -1;
+  const int pick = choose();
   for (size_t k = 0; k < rungs.size(); ++k) {
     const bool ok = rungs[k].ba.final_rms <= limit;
     const double b = bic(rungs[k]);
@@ -592,11 +621,6 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
        << (ok ? " (accepted)" : " (rejected: rms > " + Num(limit) + ")");
     stage->values.push_back({rungs[k].rung + (rungs[k].predicted ? " rms (predicted)" : " rms"),
                              rungs[k].ba.final_rms});
-    // The soft focal prior frees nothing (f stays free, tied to a guess): BIC can prefer it over
-    // the rung it starts from only by the solver's last digits, so it is chosen only when no
-    // rung without it was accepted.
-    const bool fallback = rungs[k].options.focal_prior > 0.0;
-    if (ok && (pick < 0 || (!fallback && b < bic(rungs[pick])))) pick = static_cast<int>(k);
   }
   os << skipped;
   if (pick < 0) {
@@ -619,6 +643,10 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   else if (c.square_pixels)
     out.fixed.push_back("aspect ratio 1 (" + why + ")");
   if (c.zero_skew) out.fixed.push_back("skew 0 (assumed)");
+  if ((RadialCoefficients(options.camera_model) > 0 || HasTangential(options.camera_model)) &&
+      c.radial_coefficients == 0 && !c.tangential)
+    out.fixed.push_back(std::string("lens distortion 0 (camera model ") +
+                        CameraModelName(options.camera_model) + ": BIC prefers no distortion)");
   const std::string each = shared ? "" : "every view's ";
   if (!c.refine_principal_point && pp)
     out.fixed.push_back(held_pp.size() > 1

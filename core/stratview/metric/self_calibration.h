@@ -127,6 +127,13 @@ struct SelfCalibrationOptions {
   // principal-point rung predicted to pass and win by BIC even at twice its predicted excess is
   // not adjusted on the subset either (docs/colmap.md). false: fit every rung.
   bool predict_rungs = true;
+  // The lens-distortion rung (camera models with distortion): the model the ladder chose is
+  // fitted again without its distortion terms (from its fit, the same gate), and BIC decides —
+  // the distortion is kept only when the data pay for it. On photographs that are already
+  // undistorted a radial term otherwise absorbs systematic errors and moves f (the Strecha sets:
+  // benchmarks/results/real_photos.md). The model written keeps the camera model, its
+  // distortion 0; `fixed` says so. false: keep the camera model's distortion terms.
+  bool distortion_rung = true;
   // The first trust region of the upgrade's adjustments — the projective refinement, the metric
   // hypotheses and the ladder's fits (it overrides bundle.initial_trust_region_radius): their
   // starts are near their optima, where nearly Gauss–Newton steps converge in a third of the

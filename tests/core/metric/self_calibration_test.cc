@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
 #include "stratview/base/random.h"
 #include "stratview/camera/camera.h"
@@ -645,6 +646,28 @@ TEST(SelfCalibrationLadder, KeepsTheGeneralModelWhenNothingChanged) {
   bad = o;
   bad.focal_prior_sigma = 0.0;
   EXPECT_THROW(SelfCalibrate(s.projective, s.Xp, s.obs, bad), std::invalid_argument);
+}
+
+// The lens-distortion rung: SIMPLE_RADIAL on pinhole images (0.5 px noise) — BIC drops the k1 the
+// noise alone pays for, says so in `fixed`, and the distortion is zero; off, k1 is estimated.
+TEST(SelfCalibrationLadder, DropsALensDistortionTheDataDoNotPayFor) {
+  Random rng(553);
+  const auto [A, s] = EightViews(rng, 1000, 100, 0.5);
+  SelfCalibrationOptions o;
+  o.camera_model = CameraModel::kSimpleRadial;
+  const SelfCalibrationResult r = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  ASSERT_EQ(r.status, SelfCalibrationStatus::kOk) << r.Report();
+  EXPECT_NE(r.model_chosen.find(", no lens distortion"), std::string::npos) << r.Report();
+  for (const Eigen::Vector4d& d : r.distortion) EXPECT_TRUE(d.isZero(0.0)) << d.transpose();
+  EXPECT_TRUE(std::any_of(r.fixed.begin(), r.fixed.end(), [](const std::string& f) {
+    return f.find("lens distortion 0") != std::string::npos;
+  })) << r.Report();
+  EXPECT_NEAR(r.A[0](0, 0), A(0, 0), 0.02 * A(0, 0));
+  o.distortion_rung = false;
+  const SelfCalibrationResult kept = SelfCalibrate(s.projective, s.Xp, s.obs, o);
+  ASSERT_EQ(kept.status, SelfCalibrationStatus::kOk) << kept.Report();
+  EXPECT_EQ(kept.model_chosen.find("no lens distortion"), std::string::npos) << kept.Report();
+  EXPECT_NE(kept.distortion[0](0), 0.0);
 }
 
 // Per-view intrinsics (a zoom: focal length 800–1600 px along eight views, each view's principal
