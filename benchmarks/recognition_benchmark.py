@@ -12,6 +12,7 @@ clutter, 20 % occlusion; absent-model queries are clutter only. Single core thro
 """
 
 import argparse
+import itertools
 import os
 import pathlib
 import tempfile
@@ -591,6 +592,58 @@ def vgg_conditioning_table(g):
     return out
 
 
+def vgg_pairs_table(g, sigma=0.35):
+    """The Corridor (forward motion along it) queried from every pair of its 11 views with ≥ 30
+    matched corners, at each level: projective from the matches alone (F by the eight-point
+    algorithm), projective with the VGG cameras given (the points triangulated with them: the
+    projective query without the error of its own two-view reconstruction), affine and
+    similarity (VGG cameras; each level's own index of the three p3d structures and 20
+    distractors)."""
+    ds = load_vgg(VGG_NAMES)
+    if ds is None:
+        return ["\n## VGG Corridor pairs: skipped (the shared VGG data was not found)"]
+    d = ds["Corridor"]
+    levels = [("projective", "views"), ("projective", "cameras"), ("affine", "cameras"), ("similarity", "cameras")]
+    indexes = {lv: vgg_point_index(ds, g, lv, sigma) for lv in ("projective", "affine", "similarity")}
+    out = [f"\n## Real data: the Corridor from every pair of its views (σ = {sigma:g} px)\n",
+           "Each cell: the Corridor's rank, log LR and whether accepted (— : not among the answers); "
+           "`query_neighbours = 6`. Projective (matches): only the matched corners; projective (cameras): "
+           "the points triangulated with the VGG cameras and those cameras given (a projective frame that "
+           "happens to be metric — the codes are still local affine); affine / similarity: the same points and "
+           "cameras in those levels' indexes.\n",
+           "| views | matched points | " + " | ".join(f"{lv} ({how})" for lv, how in levels) + " |",
+           "|---|---|" + "---|" * len(levels)]
+    found = {k: [] for k in levels}
+    pairs = [(a, b) for a, b in itertools.combinations(range(len(d.cameras)), 2) if len(vgg_matches(d, a, b)[0]) >= 30]
+    for a, b in pairs:
+        x1, x2 = vgg_matches(d, a, b)
+        P = [d.cameras[a], d.cameras[b]]
+        X = np.array([sv.triangulate(P, [np.r_[u, 1], np.r_[v, 1]], refine=True) for u, v in zip(x1, x2)]).reshape(-1, 4)
+        cells = []
+        for lv, how in levels:
+            idx = indexes[lv]
+            if how == "views":
+                res = idx.query(views=(x1, x2), query_neighbours=6)
+            else:
+                res = idx.query(points=X, cameras=P, observations=[x1, x2], query_neighbours=6)
+            names_r = [r.name for r in res]
+            if "Corridor" in names_r:
+                me = res[names_r.index("Corridor")]
+                rank = names_r.index("Corridor") + 1
+                cells.append(f"{rank} / {me.score:.1f} / {'accepted' if me.accepted else 'no'}")
+                if rank == 1 and me.accepted:
+                    found[(lv, how)].append(f"{a},{b}")
+            else:
+                cells.append("—")
+        out.append(f"| {a},{b} | {len(x1)} | " + " | ".join(cells) + " |")
+        print(out[-1], flush=True)
+    out.append("")
+    for (lv, how), hits in found.items():
+        out.append(f"- {lv} ({how}): found at rank 1 and accepted from {len(hits)} of {len(pairs)} pairs"
+                   + (f" ({'; '.join(hits)})" if hits else ""))
+    return out
+
+
 def sacre_coeur_table(g):
     """COLMAP (pycolmap 4.2.1, CPU) on ../shared/data/sacre_coeur: the reconstruction of all 10
     photos is the model (among distractors); queries: (a) separate COLMAP reconstructions of
@@ -766,7 +819,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--large", action="store_true", help="also run 10⁷ codes (≈ 2 GB RAM, minutes)")
     ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "recognition.md"))
-    ap.add_argument("--only", default="plane,small,images,realplane,space,vgg,sacre,scale,brute", help="comma-separated sections to run (also: conditioning)")
+    ap.add_argument("--only", default="plane,small,images,realplane,space,vgg,sacre,scale,brute", help="comma-separated sections to run (also: conditioning, pairs)")
     args = ap.parse_args()
     only = set(args.only.split(","))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -788,6 +841,8 @@ def main():
         lines += vgg_lines_table(g)
     if "conditioning" in only:
         lines += vgg_conditioning_table(g)
+    if "pairs" in only:
+        lines += vgg_pairs_table(g)
     if "sacre" in only:
         lines += sacre_coeur_table(g)
     if "scale" in only:
