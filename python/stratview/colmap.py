@@ -152,6 +152,10 @@ class _ProgressBar:
             self.bar.close()
 
 
+# Settings of the self-calibration ladder (SelfCalibrationOptions) that reconstruct() also takes.
+_LADDER_SETTINGS = ("distortion_rung", "predict_rungs", "max_metric_rms_ratio", "focal_prior", "focal_prior_sigma")
+
+
 def reconstruct(database_path, assume: str = "constant", options=None, progress: bool = False, **settings):
     """Uncalibrated SfM from a COLMAP database alone (read-only): tracks from the verified
     inlier matches, projective reconstruction (RANSAC + resection + local / global projective BA
@@ -159,7 +163,9 @@ def reconstruct(database_path, assume: str = "constant", options=None, progress:
     only the image sizes are used, for the principal-point guess), metric BA. Returns a
     ReconstructResult (``model`` — a metric COLMAP model —, ``ladder`` with its stage report,
     ``projective``, ``status``). ``settings`` set ReconstructOptions fields, e.g.
-    ``camera_model="SIMPLE_RADIAL"`` (the default; "SIMPLE_PINHOLE", "PINHOLE", "RADIAL", "OPENCV").
+    ``camera_model="SIMPLE_RADIAL"`` (the default; "SIMPLE_PINHOLE", "PINHOLE", "RADIAL", "OPENCV"), and
+    the ladder's ``distortion_rung``, ``predict_rungs``, ``max_metric_rms_ratio``, ``focal_prior``,
+    ``focal_prior_sigma`` (set on ``options.ladder``).
     ``progress=True`` shows a tqdm progress bar (stage, views registered / total)."""
     import stratview as sv
 
@@ -169,11 +175,16 @@ def reconstruct(database_path, assume: str = "constant", options=None, progress:
         raise ValueError(f"assume must be one of {sorted(modes)}, got {assume!r}")
     opts.intrinsics = modes[assume]
     for key, value in settings.items():
-        if key.startswith("_") or not hasattr(opts, key):
+        if key.startswith("_"):
             raise ValueError(f"unknown reconstruct setting {key!r}")
         if key == "camera_model":
             value = sv.camera_model(value)
-        setattr(opts, key, value)
+        if hasattr(opts, key):
+            setattr(opts, key, value)
+        elif key in _LADDER_SETTINGS:  # a setting of the self-calibration ladder
+            setattr(opts.ladder, key, value)
+        else:
+            raise ValueError(f"unknown reconstruct setting {key!r}")
     db = read_database(database_path)
     if not progress:
         return _colmap.reconstruct_from_database(db, opts)

@@ -174,6 +174,12 @@ def test_reconstruct_bad_input(tmp_path):
         svc.reconstruct(tmp_path / "none.db", assume="zoom")
     with pytest.raises(ValueError, match="unknown reconstruct setting"):
         svc.reconstruct(tmp_path / "none.db", focal=3)
+    # The ladder's settings go to options.ladder (set before the database is read).
+    opts = svc.ReconstructOptions()
+    assert opts.ladder.distortion_rung
+    with pytest.raises(ValueError, match="not found"):
+        svc.reconstruct(tmp_path / "none.db", options=opts, distortion_rung=False, focal_prior_sigma=0.5)
+    assert not opts.ladder.distortion_rung and opts.ladder.focal_prior_sigma == 0.5
     opts = svc.ReconstructOptions()
     opts.retry_outlier_thresholds = [4.0, -1.0]
     with pytest.raises(ValueError, match="retry_outlier_thresholds"):
