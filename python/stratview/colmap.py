@@ -105,10 +105,11 @@ def metric_model(source: Model, imported, result) -> Model:
 
 
 def upgrade(model: Model, assume: str = "constant", H=None, random_H: bool = True, seed: int = 0,
-            **settings):
+            camera_model: str = "SIMPLE_RADIAL", **settings):
     """Discards the metric frame of ``model`` (a random H unless given), runs the ladder
-    (``assume="constant"|"per_image"|"auto"``; settings as in :func:`stratview.upgrade`) and
-    returns ``(metric_model, result, imported)``."""
+    (``assume="constant"|"per_image"|"auto"``; ``camera_model`` SIMPLE_RADIAL by default, as
+    ``stratview upgrade`` and COLMAP — "SIMPLE_PINHOLE", "PINHOLE", "RADIAL", "OPENCV"; other
+    settings as in :func:`stratview.upgrade`) and returns ``(metric_model, result, imported)``."""
     import stratview as sv
 
     modes = {"constant": "constant", "per_image": "per_image", "auto": "auto"}
@@ -116,7 +117,7 @@ def upgrade(model: Model, assume: str = "constant", H=None, random_H: bool = Tru
         raise ValueError(f"assume must be one of {sorted(modes)}, got {assume!r}")
     imp = to_projective(model, H=H, random_H=random_H, seed=seed)
     res = sv.upgrade(imp.cameras, points=imp.points, observations=imp.observations,
-                     intrinsics=modes[assume], **settings)
+                     intrinsics=modes[assume], camera_model=camera_model, **settings)
     out = metric_model(model, imp, res) if res.status in ("ok", "near-critical") else None
     return out, res, imp
 

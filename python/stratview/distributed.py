@@ -614,8 +614,8 @@ def main(argv=None):
         b.add_argument("--retries", type=int, default=2)
         b.add_argument("--no_resume", action="store_true", help="run inputs whose output is already complete again")
         b.add_argument("--quiet", action="store_true", help="no progress bar")
-        if name == "reconstruct":
-            b.add_argument("--camera_model", default=None, help="SIMPLE_PINHOLE|PINHOLE|SIMPLE_RADIAL|RADIAL|OPENCV")
+        b.add_argument("--camera_model", default=None,
+                       help="SIMPLE_PINHOLE|PINHOLE|SIMPLE_RADIAL|RADIAL|OPENCV (default SIMPLE_RADIAL)")
     index = top.add_parser("index", help="a sharded invariant index")
     isub = index.add_subparsers(dest="sub", required=True)
     ib = isub.add_parser("build")
