@@ -114,6 +114,7 @@ void sv_colmap_upgrade_options_init(sv_colmap_upgrade_options* o) {
   o->camera_model = static_cast<int>(d.camera_model);
   o->seed = d.seed;
   o->text_output = 0;
+  o->distortion_rung = d.ladder.distortion_rung ? 1 : 0;
 }
 
 int sv_colmap_upgrade(sv_context* ctx, const char* input_path, const char* output_path,
@@ -129,6 +130,7 @@ int sv_colmap_upgrade(sv_context* ctx, const char* input_path, const char* outpu
     if (rc != SV_OK) return rc;
     uo.camera_model = static_cast<stratview::CameraModel>(o.camera_model);
     uo.seed = o.seed;
+    uo.ladder.distortion_rung = o.distortion_rung != 0;
     stratview::colmap::Model m;
     rc = ReadOrIo(ctx, kName, [&] { m = stratview::colmap::ReadModel(input_path); });
     if (rc != SV_OK) return rc;

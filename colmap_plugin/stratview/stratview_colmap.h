@@ -50,6 +50,9 @@ typedef struct sv_colmap_upgrade_options {
   int camera_model;        /* SV_CAMERA_* of the model written (default SIMPLE_RADIAL) */
   unsigned long long seed; /* of the homography that discards the metric frame (default 0) */
   int text_output;         /* 1: text files; 0: binary (default) */
+  int distortion_rung;     /* 1 (default): the camera model the ladder chose is also fitted
+                              without its lens distortion, BIC keeps the distortion only when the
+                              data pay for it; 0: keep the camera model's distortion terms */
 } sv_colmap_upgrade_options;
 
 SV_API void sv_colmap_upgrade_options_init(sv_colmap_upgrade_options *options);

@@ -740,6 +740,7 @@ static void test_colmap_model_and_database(const char *tmpdir) {
   char path[4096];
   sv_colmap_upgrade_options_init(&u);
   CHECK(u.struct_size == sizeof u && u.camera_model == SV_CAMERA_SIMPLE_RADIAL && u.seed == 0);
+  CHECK(u.distortion_rung == 1);
   CHECK(sv_colmap_model_read(ctx, "/nonexistent/sparse", &model) == SV_ERROR_IO && model == NULL);
   CHECK(sv_colmap_model_read(ctx, NULL, &model) == SV_ERROR_INVALID_ARGUMENT);
   CHECK(sv_colmap_upgrade(ctx, "/nonexistent/sparse", tmpdir, NULL) == SV_ERROR_IO);
