@@ -576,10 +576,15 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
     auto run_ladder = [&](bool refit_follows, bool replace) {
       StageReport l;
       l.name = "camera model";
-      l.method = model == "constant" ? "ladder: general → square pixels → principal point at prior "
-                                       "→ focal prior; RMS gate, then BIC"
-                                     : "ladder (per-view intrinsics): general → principal points "
-                                       "at their priors → focal prior; RMS gate, then BIC";
+      l.method = std::string(model == "constant"
+                                 ? "ladder: general → square pixels → principal point at prior "
+                                   "→ focal prior; RMS gate, then BIC"
+                                 : "ladder (per-view intrinsics): general → principal points "
+                                   "at their priors → focal prior; RMS gate, then BIC") +
+                 (options.distortion_rung && (RadialCoefficients(options.camera_model) > 0 ||
+                                              HasTangential(options.camera_model))
+                      ? "; the chosen model also without lens distortion"
+                      : "");
       const LadderChoice lc = FitModelLadder(options, fits, pp_guess, projective_rms_s,
                                              ProjectiveViewRms(Ps, Xs, kept_s), limit,
                                              static_cast<int>(Xs.size()), n, &l, refit_follows);
