@@ -1,4 +1,7 @@
-/* The C API from C99 (-std=c99 -pedantic -Werror): every entry point, bad input included. */
+/* The C API from C99 (-std=c99 -pedantic -Werror): every entry point, bad input included.
+   Files go to the folder given as the first argument (ctest passes its binary folder), else to a
+   fresh folder under /tmp (mkdtemp) — never into the current directory. */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -788,20 +791,27 @@ static void test_tracks(void) {
 }
 
 int main(int argc, char **argv) {
+  char scratch[] = "/tmp/stratview_c_api_test.XXXXXX";
+  const char *dir = argc > 1 ? argv[1] : mkdtemp(scratch);
+  if (!dir) {
+    perror("mkdtemp");
+    return 1;
+  }
   test_version_and_context();
   test_fundamental();
   test_six_points();
   test_absolute_pose();
   test_upgrade();
   test_quasi_affine();
-  test_colmap_bad_input(argc > 1 ? argv[1] : ".");
+  test_colmap_bad_input(dir);
   test_canonical_forms();
   test_invariants_with_covariance();
   test_transfer();
   test_tracks();
-  test_index(argc > 1 ? argv[1] : ".");
+  test_index(dir);
   test_space_index();
-  test_colmap_model_and_database(argc > 1 ? argv[1] : ".");
+  test_colmap_model_and_database(dir);
+  if (argc <= 1) printf("C API: files written to %s\n", dir);
   if (failures)
     fprintf(stderr, "%d check(s) failed\n", failures);
   else
