@@ -165,6 +165,15 @@ constexpr double kMisplacedViewFactor = 2.0;
 std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
     const MetricBundleResult& r, const std::vector<Observation>& obs,
     const std::vector<double>& err, double threshold, int* reregistered);
+// The same registration for the views flagged in `views` (one flag per view of r): std::nullopt
+// when none or half of them or more are flagged, or none could be registered.
+std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterViews(
+    const MetricBundleResult& r, const std::vector<Observation>& obs,
+    const std::vector<char>& views, double threshold, int* reregistered);
+// Per view of a fit: facing away from its points — more than half of its observations behind it
+// (depth ≤ 0). RobustMetricFit registers such views again when the fit has more than
+// kMaxBehindFraction of its observations behind and keeps the new fit when fewer are.
+std::vector<char> FacingAwayViews(const MetricBundleResult& r, const std::vector<Observation>& obs);
 // The observations a fit kept (its problem's sources in `obs`, in input numbering).
 std::vector<Observation> KeptObservations(const MetricProblem& p,
                                           const std::vector<Observation>& obs);

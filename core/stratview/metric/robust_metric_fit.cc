@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "stratview/base/check.h"
 #include "stratview/camera/camera.h"
 #include "stratview/camera/distortion.h"
 #include "stratview/metric/absolute_pose.h"
@@ -141,12 +142,34 @@ std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
   std::vector<std::vector<double>> view_err(n);
   for (size_t k = 0; k < obs.size(); ++k) view_err[obs[k].camera].push_back(err[k]);
   const double overall = Median(err);
+  if (!(overall > 0.0)) return std::nullopt;
   std::vector<char> misplaced(n, 0);
-  int count = 0;
   for (int i = 0; i < n; ++i)
     if (!view_err[i].empty() && Median(view_err[i]) > kMisplacedViewFactor * overall)
-      misplaced[i] = 1, ++count;
-  if (count == 0 || 2 * count >= n || !(overall > 0.0)) return std::nullopt;
+      misplaced[i] = 1;
+  return ReRegisterViews(r, obs, misplaced, threshold, reregistered);
+}
+
+std::vector<char> FacingAwayViews(const MetricBundleResult& r,
+                                  const std::vector<Observation>& obs) {
+  const size_t n = r.A.size();
+  std::vector<double> behind(n, 0.0), seen(n, 0.0);
+  for (const auto& o : obs) {
+    seen[o.camera] += 1.0;
+    if (!((r.R[o.camera] * r.points[o.point] + r.t[o.camera])(2) > 0.0)) behind[o.camera] += 1.0;
+  }
+  std::vector<char> away(n, 0);
+  for (size_t i = 0; i < n; ++i) away[i] = seen[i] > 0.0 && 2.0 * behind[i] > seen[i];
+  return away;
+}
+
+std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterViews(
+    const MetricBundleResult& r, const std::vector<Observation>& obs,
+    const std::vector<char>& misplaced, double threshold, int* reregistered) {
+  const int n = static_cast<int>(r.A.size());
+  STRATVIEW_CHECK(misplaced.size() == r.A.size(), "one flag per view");
+  const int count = static_cast<int>(std::count(misplaced.begin(), misplaced.end(), 1));
+  if (count == 0 || 2 * count >= n) return std::nullopt;
   Matrix34dList P(n);  // normalised cameras [R | t]
   for (int i = 0; i < n; ++i) P[i] << r.R[i], r.t[i];
   const auto un = NormalisedObservations(r, obs);
@@ -222,8 +245,11 @@ std::optional<std::pair<Matrix34dList, Vector3dList>> ReRegisterMisplacedViews(
   return std::make_pair(P, X);
 }
 
-MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
-                                    double threshold, MetricProblem* p) {
+namespace {
+
+// RobustMetricFit but for the views found facing away at its end.
+MetricBundleAttempt RobustMetricFitOnce(const Matrix34dList& cameras, const MetricBundleOptions& bo,
+                                        double threshold, MetricProblem* p) {
   std::string failure;
   auto adjust = [&](const Matrix34dList& c, const Vector3dList& X,
                     const MetricBundleOptions& o) -> std::optional<MetricBundleResult> {
@@ -357,6 +383,34 @@ MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBu
   r.initial_rms = initial_rms;
   NormalizeDepthSign(&r, p->obs);
   return {std::move(r), {}};
+}
+
+}  // namespace
+
+MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBundleOptions& bo,
+                                    double threshold, MetricProblem* p) {
+  MetricBundleAttempt a = RobustMetricFitOnce(cameras, bo, threshold, p);
+  if (!a.result || !(threshold > 0.0)) return a;
+  const double behind = BehindFraction(*a.result, p->obs);
+  if (!(behind > kMaxBehindFraction)) return a;
+  // Whole views facing away from their points, the others in front (castle-P30 photos 22–29:
+  // the last view, 3.8 % of the observations, behind at 0.25 px RMS): a start whose plane at
+  // infinity put that view's centre on the far side; reprojection error does not see it, so
+  // the adjustment cannot bring the view round. Registered again against the others (P3P puts
+  // the points in front) and adjusted from there; kept when fewer observations are behind.
+  int moved = 0;
+  const auto start =
+      ReRegisterViews(*a.result, p->obs, FacingAwayViews(*a.result, p->obs), threshold, &moved);
+  if (!start) return a;
+  MetricProblem q = *p;
+  q.X3 = start->second;
+  MetricBundleOptions o = bo;
+  o.initial_distortion = a.result->distortion;
+  MetricBundleAttempt b = RobustMetricFitOnce(start->first, o, threshold, &q);
+  if (!b.result || !(BehindFraction(*b.result, q.obs) < behind)) return a;
+  q.reregistered += moved;
+  *p = std::move(q);
+  return b;
 }
 
 MetricFit RefitOn(const MetricFit& fit, const Matrix34dList& Ps, const Vector4dList& X,

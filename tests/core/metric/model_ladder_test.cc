@@ -265,5 +265,51 @@ TEST(ReRegisterMisplacedViews, RegistersTheMisplacedViewsAgainstTheOthers) {
   EXPECT_FALSE(ReRegisterMisplacedViews(truth, obs, even, 2.0, &moved).has_value());
 }
 
+// The same eight views; view 7 turned half round about its vertical axis through its centre —
+// facing away, every point behind it, as a fit from a plane at infinity that put its centre on
+// the far side leaves it (castle-P30 photos 22–29).
+TEST(ReRegisterViews, RegistersAViewFacingAwayInFrontOfItsPoints) {
+  Random rng(616);
+  MetricBundleResult r;
+  Eigen::Matrix3d A;
+  A << 900, 0, 330, 0, 900, 250, 0, 0, 1;
+  for (int v = 0; v < 8; ++v) {
+    r.A.push_back(A);
+    r.distortion.push_back(Eigen::Vector4d::Zero());
+    r.R.push_back(Eigen::AngleAxisd(0.12 * (v - 3.5), Eigen::Vector3d::UnitY()).matrix());
+    r.t.push_back(Eigen::Vector3d(0.3 * (v - 3.5), 0, 6));
+  }
+  const MetricBundleResult truth = r;
+  std::vector<Observation> obs;
+  for (int p = 0; p < 300; ++p) {
+    r.points.push_back(1.5 * rng.PointNearOrigin().head<3>());
+    for (int v = 0; v < 8; ++v)
+      obs.push_back({v, p,
+                     r.Project(v, r.points.back()) +
+                         Eigen::Vector2d(rng.Normal(0, 0.3), rng.Normal(0, 0.3))});
+  }
+  // R' = R_y(π) R about the same centre c = −Rᵀt: t' = −R' c.
+  const Eigen::Vector3d c = -r.R[7].transpose() * r.t[7];
+  r.R[7] = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()) * r.R[7];
+  r.t[7] = -r.R[7] * c;
+  const std::vector<char> away = FacingAwayViews(r, obs);
+  EXPECT_EQ(away, std::vector<char>({0, 0, 0, 0, 0, 0, 0, 1}));
+  EXPECT_NEAR(BehindFraction(r, obs), 1.0 / 8.0, 1e-12);
+  int moved = -1;
+  const auto start = ReRegisterViews(r, obs, away, 2.0, &moved);
+  ASSERT_TRUE(start.has_value());
+  EXPECT_EQ(moved, 1);
+  const CameraDecomposition d = DecomposeCamera(start->first[7]);
+  EXPECT_LT(Eigen::AngleAxisd(d.R * truth.R[7].transpose()).angle(), 2e-3);
+  EXPECT_LT((d.T - truth.t[7]).norm(), 0.02);
+  MetricBundleResult again = truth;
+  again.points = start->second;
+  EXPECT_EQ(BehindFraction(again, obs), 0.0);
+  // Nothing to do, or too much (half the views): no start.
+  EXPECT_FALSE(ReRegisterViews(r, obs, std::vector<char>(8, 0), 2.0, &moved).has_value());
+  EXPECT_FALSE(ReRegisterViews(r, obs, {1, 1, 1, 1, 0, 0, 0, 0}, 2.0, &moved).has_value());
+  EXPECT_THROW(ReRegisterViews(r, obs, {1, 0}, 2.0, &moved), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace stratview::ladder_internal
