@@ -210,29 +210,41 @@ TEST(RobustMetricFit, DropsNothingWhenMoreThanTwoPercentWouldGo) {
   EXPECT_GT(r.final_rms, 1.0);  // the plain fit over everything, for the gate to judge
 }
 
-// Eight views around 300 points (shared A, distortion k1), σ = 0.3 px; views 6 and 7 misplaced
-// by the fit (turned 4° and shifted), as a bent projective frame leaves a weakly connected chain.
-TEST(ReRegisterMisplacedViews, RegistersTheMisplacedViewsAgainstTheOthers) {
-  Random rng(615);
-  MetricBundleResult r;
+Eigen::Matrix3d EightViewsA() {
   Eigen::Matrix3d A;
   A << 900, 0, 330, 0, 900, 250, 0, 0, 1;
-  const Eigen::Vector4d d(-0.05, 0.0, 0.0, 0.0);
+  return A;
+}
+
+// Eight views on an arc around 300 points near the origin (shared A = EightViewsA(), distortion
+// d); their observations with σ = 0.3 px noise.
+MetricBundleResult EightViewsAroundPoints(Random& rng, const Eigen::Vector4d& d,
+                                          std::vector<Observation>* obs) {
+  MetricBundleResult r;
   for (int v = 0; v < 8; ++v) {
-    r.A.push_back(A);
+    r.A.push_back(EightViewsA());
     r.distortion.push_back(d);
     r.R.push_back(Eigen::AngleAxisd(0.12 * (v - 3.5), Eigen::Vector3d::UnitY()).matrix());
     r.t.push_back(Eigen::Vector3d(0.3 * (v - 3.5), 0, 6));
   }
-  const MetricBundleResult truth = r;
-  std::vector<Observation> obs;
   for (int p = 0; p < 300; ++p) {
     r.points.push_back(1.5 * rng.PointNearOrigin().head<3>());
     for (int v = 0; v < 8; ++v)
-      obs.push_back({v, p,
-                     r.Project(v, r.points.back()) +
-                         Eigen::Vector2d(rng.Normal(0, 0.3), rng.Normal(0, 0.3))});
+      obs->push_back({v, p,
+                      r.Project(v, r.points.back()) +
+                          Eigen::Vector2d(rng.Normal(0, 0.3), rng.Normal(0, 0.3))});
   }
+  return r;
+}
+
+// Eight views around 300 points (shared A, distortion k1), σ = 0.3 px; views 6 and 7 misplaced
+// by the fit (turned 4° and shifted), as a bent projective frame leaves a weakly connected chain.
+TEST(ReRegisterMisplacedViews, RegistersTheMisplacedViewsAgainstTheOthers) {
+  Random rng(615);
+  const Eigen::Matrix3d A = EightViewsA();
+  std::vector<Observation> obs;
+  MetricBundleResult r = EightViewsAroundPoints(rng, Eigen::Vector4d(-0.05, 0.0, 0.0, 0.0), &obs);
+  const MetricBundleResult truth = r;
   for (int v : {6, 7}) {
     r.R[v] = Eigen::AngleAxisd(0.07, Eigen::Vector3d(1, 1, 0).normalized()) * r.R[v];
     r.t[v] += Eigen::Vector3d(0.2, -0.1, 0.3);
@@ -270,24 +282,9 @@ TEST(ReRegisterMisplacedViews, RegistersTheMisplacedViewsAgainstTheOthers) {
 // the far side leaves it (castle-P30 photos 22–29).
 TEST(ReRegisterViews, RegistersAViewFacingAwayInFrontOfItsPoints) {
   Random rng(616);
-  MetricBundleResult r;
-  Eigen::Matrix3d A;
-  A << 900, 0, 330, 0, 900, 250, 0, 0, 1;
-  for (int v = 0; v < 8; ++v) {
-    r.A.push_back(A);
-    r.distortion.push_back(Eigen::Vector4d::Zero());
-    r.R.push_back(Eigen::AngleAxisd(0.12 * (v - 3.5), Eigen::Vector3d::UnitY()).matrix());
-    r.t.push_back(Eigen::Vector3d(0.3 * (v - 3.5), 0, 6));
-  }
-  const MetricBundleResult truth = r;
   std::vector<Observation> obs;
-  for (int p = 0; p < 300; ++p) {
-    r.points.push_back(1.5 * rng.PointNearOrigin().head<3>());
-    for (int v = 0; v < 8; ++v)
-      obs.push_back({v, p,
-                     r.Project(v, r.points.back()) +
-                         Eigen::Vector2d(rng.Normal(0, 0.3), rng.Normal(0, 0.3))});
-  }
+  MetricBundleResult r = EightViewsAroundPoints(rng, Eigen::Vector4d::Zero(), &obs);
+  const MetricBundleResult truth = r;
   // R' = R_y(π) R about the same centre c = −Rᵀt: t' = −R' c.
   const Eigen::Vector3d c = -r.R[7].transpose() * r.t[7];
   r.R[7] = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()) * r.R[7];
