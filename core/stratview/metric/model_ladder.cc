@@ -235,6 +235,9 @@ double TruncatedRms(const MetricFit& f) {
 std::string OutlierNote(const MetricProblem& p) {
   std::string note = p.outliers ? " (" + std::to_string(p.outliers) + " outliers)" : "";
   if (p.reregistered) note += " (" + std::to_string(p.reregistered) + " views registered again)";
+  if (p.turned)
+    note +=
+        " (" + std::to_string(p.turned) + " views facing away from their points registered again)";
   return note;
 }
 

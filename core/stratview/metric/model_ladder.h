@@ -34,6 +34,7 @@ struct MetricProblem {
   int outliers = 0;                // input observations dropped as outliers of the metric model
   double outlier_threshold = 0.0;  // pixels, the threshold they were dropped at
   int reregistered = 0;            // views registered again (ReRegisterMisplacedViews)
+  int turned = 0;                  // views facing away registered again (FacingAwayViews)
 };
 
 // One metric fit: a hypothesis' problem, the options it was adjusted with and the result.

@@ -408,7 +408,7 @@ MetricBundleAttempt RobustMetricFit(const Matrix34dList& cameras, const MetricBu
   o.initial_distortion = a.result->distortion;
   MetricBundleAttempt b = RobustMetricFitOnce(start->first, o, threshold, &q);
   if (!b.result || !(BehindFraction(*b.result, q.obs) < behind)) return a;
-  q.reregistered += moved;
+  q.turned += moved;
   *p = std::move(q);
   return b;
 }
