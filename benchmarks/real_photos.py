@@ -42,10 +42,13 @@ SETS = {
     "entry-P10": ("strecha/entry-P10/images", "strecha", False),
     "castle-P30": ("strecha/castle-P30/images", "strecha", False),
     # Eight photos of one façade of repeated windows (sorted names 18–25), a harder short sequence:
-    # self-calibration finds no plane at infinity there (docs/colmap.md, the calibrated fallback).
+    # self-calibration once found no plane at infinity there (the calibrated fallback, docs/colmap.md);
+    # since the ladder fits the multi-view tracks it does, at the 4 px projective gate.
     "castle-P30[18:26]": ("strecha/castle-P30/images", "strecha", False),
     # Two more 8-photo stretches of façades where COLMAP's focal length was the better one (stop 44).
     "castle-P30[20:28]": ("strecha/castle-P30/images", "strecha", False),
+    # Photos 22–29: the last view faced away from its points after every metric fit until views
+    # facing away were registered again (stop 49; before, the calibrated fallback).
     "castle-P30[22:30]": ("strecha/castle-P30/images", "strecha", False),
     "Merton-College-I": ("vgg/Merton-College-I/images", "vgg", False),
     "sacre_coeur": ("sacre_coeur/images", None, True),
