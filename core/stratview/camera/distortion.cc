@@ -57,6 +57,10 @@ int RadialCoefficients(CameraModel model) {
 
 bool HasTangential(CameraModel model) { return model == CameraModel::kOpenCV; }
 
+bool HasDistortion(CameraModel model) {
+  return RadialCoefficients(model) > 0 || HasTangential(model);
+}
+
 Eigen::Vector2d ProjectWithDistortion(const Eigen::Matrix3d& A, const Eigen::Vector4d& d,
                                       const Eigen::Vector3d& X) {
   const double u = X(0) / X(2), v = X(1) / X(2);

@@ -37,6 +37,7 @@ const char* CameraModelName(CameraModel model);
 bool HasSquarePixels(CameraModel model);    // one focal length
 int RadialCoefficients(CameraModel model);  // 0, 1 or 2
 bool HasTangential(CameraModel model);
+bool HasDistortion(CameraModel model);  // radial or tangential terms
 
 // x = A · distort(X/Z, Y/Z) (pixels) for a point in camera coordinates (Z ≠ 0).
 Eigen::Vector2d ProjectWithDistortion(const Eigen::Matrix3d& A, const Eigen::Vector4d& d,

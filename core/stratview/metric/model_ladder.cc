@@ -152,11 +152,15 @@ bool ValidIntrinsics(const MetricBundleResult& b) {
   return valid;
 }
 
+bool Behind(const MetricBundleResult& b, const Observation& o) {
+  return (b.R[o.camera] * b.points[o.point] + b.t[o.camera])(2) <= 0.0;
+}
+
 double BehindFraction(const MetricBundleResult& b, const std::vector<Observation>& obs) {
   if (obs.empty()) return 0.0;
   size_t behind = 0;
   for (const auto& o : obs)
-    if ((b.R[o.camera] * b.points[o.point] + b.t[o.camera])(2) <= 0.0) ++behind;
+    if (Behind(b, o)) ++behind;
   return static_cast<double>(behind) / static_cast<double>(obs.size());
 }
 
@@ -646,8 +650,7 @@ LadderChoice FitModelLadder(const SelfCalibrationOptions& options, std::vector<M
   else if (c.square_pixels)
     out.fixed.push_back("aspect ratio 1 (" + why + ")");
   if (c.zero_skew) out.fixed.push_back("skew 0 (assumed)");
-  if ((RadialCoefficients(options.camera_model) > 0 || HasTangential(options.camera_model)) &&
-      c.radial_coefficients == 0 && !c.tangential)
+  if (HasDistortion(options.camera_model) && c.radial_coefficients == 0 && !c.tangential)
     out.fixed.push_back(std::string("lens distortion 0 (camera model ") +
                         CameraModelName(options.camera_model) + ": BIC prefers no distortion)");
   const std::string each = shared ? "" : "every view's ";

@@ -103,6 +103,8 @@ std::vector<double> ProjectiveViewRms(const Matrix34dList& P, const Vector4dList
 // infinity that separates the optical centres still fits — with some views facing away from
 // their points (Hartley's chirality); a few outlier tracks may be behind, not whole views.
 double BehindFraction(const MetricBundleResult& b, const std::vector<Observation>& obs);
+// Whether observation o's point is behind (depth ≤ 0) its camera under fit b.
+bool Behind(const MetricBundleResult& b, const Observation& o);
 constexpr double kMaxBehindFraction = 0.02;
 // Gauss–Newton iterations of a carried point's placement (CarriedProblem).
 constexpr int kCarriedPointIterations = 5;

@@ -156,7 +156,7 @@ std::vector<char> FacingAwayViews(const MetricBundleResult& r,
   std::vector<double> behind(n, 0.0), seen(n, 0.0);
   for (const auto& o : obs) {
     seen[o.camera] += 1.0;
-    if (!((r.R[o.camera] * r.points[o.point] + r.t[o.camera])(2) > 0.0)) behind[o.camera] += 1.0;
+    if (Behind(r, o)) behind[o.camera] += 1.0;
   }
   std::vector<char> away(n, 0);
   for (size_t i = 0; i < n; ++i) away[i] = seen[i] > 0.0 && 2.0 * behind[i] > seen[i];

@@ -581,8 +581,7 @@ SelfCalibrationResult SelfCalibrateImpl(const Matrix34dList& Ps_in, const Vector
                                    "→ focal prior; RMS gate, then BIC"
                                  : "ladder (per-view intrinsics): general → principal points "
                                    "at their priors → focal prior; RMS gate, then BIC") +
-                 (options.distortion_rung && (RadialCoefficients(options.camera_model) > 0 ||
-                                              HasTangential(options.camera_model))
+                 (options.distortion_rung && HasDistortion(options.camera_model)
                       ? "; the chosen model also without lens distortion"
                       : "");
       const LadderChoice lc = FitModelLadder(options, fits, pp_guess, projective_rms_s,
